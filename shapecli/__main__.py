@@ -1,0 +1,3 @@
+from shapecli.cli import main
+
+main()

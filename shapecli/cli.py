@@ -1,0 +1,170 @@
+"""The shapecli command line (the only module that prints).
+
+Exit codes: 0 success; 1 the design was made but fails its checks; 2 the task cannot be
+used (bad file, bad values, or constraints no shape can meet), nothing written.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from shapecli import __version__
+
+app = typer.Typer(
+    name="shapecli",
+    help=(
+        "Shape for contact: compute the shape of a rigid finger, gripper jaw or cam from the "
+        "contacts it must make, for a known 1-DOF mechanism (Rodriguez, CMU 2013)."
+    ),
+    no_args_is_help=True,
+    add_completion=True,
+    pretty_exceptions_enable=False,
+)
+
+EXIT_CHECK_FAILED = 1
+EXIT_BAD_INPUT = 2
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"shapecli {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(
+    version: Annotated[
+        bool,
+        typer.Option("--version", callback=_version, is_eager=True, help="Print the version."),
+    ] = False,
+) -> None:
+    pass
+
+
+def _fail(message: str, code: int = EXIT_BAD_INPUT) -> typer.Exit:
+    typer.echo(message, err=True)
+    return typer.Exit(code)
+
+
+def _load(path: Path):
+    from shapecli.errors import TaskError
+    from shapecli.task import load_task
+
+    try:
+        return load_task(path)
+    except TaskError as e:
+        raise _fail(str(e)) from None
+
+
+@app.command()
+def synth(
+    task_file: Annotated[Path, typer.Argument(help="Task file (YAML), see DESIGN.md §3.")],
+    out: Annotated[
+        Path | None,
+        typer.Option("--out", "-o", help="Output folder (default: out/NAME)."),
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only problems.")] = False,
+) -> None:
+    """Synthesise the effector's shape for a task, verify it and write OUT/design.json.
+
+    The shape is found exactly (an ODE for the configuration t(l) at which each contact is
+    made) and then checked independently: for every contact, the configuration at which the
+    produced profile passes through the contact point and the normal error there.
+    """
+    from shapecli.errors import ShapeError
+    from shapecli.files import write_atomic
+    from shapecli.synth import synthesize
+
+    task = _load(task_file)
+    try:
+        design = synthesize(task)
+    except ShapeError as e:
+        raise _fail(_locate(task, e)) from None
+    out_dir = out if out is not None else Path("out") / task.name
+    target = write_atomic(out_dir / "design.json", design.to_json())
+    if not quiet:
+        typer.echo(_summary(task, design))
+        typer.echo(f"wrote {target}")
+    if not design.passed:
+        raise _fail(f"{task.source}: design fails its checks (see warnings above)",
+                    EXIT_CHECK_FAILED)
+
+
+@app.command()
+def validate(
+    task_files: Annotated[list[Path], typer.Argument(help="Task files to check.")],
+) -> None:
+    """Check task files without solving them; print one line per problem."""
+    from shapecli.errors import TaskError
+    from shapecli.task import load_task
+
+    bad = 0
+    for path in task_files:
+        try:
+            load_task(path)
+            typer.echo(f"{path}: ok")
+        except TaskError as e:
+            typer.echo(str(e), err=True)
+            bad += 1
+    if bad:
+        raise typer.Exit(EXIT_BAD_INPUT)
+
+
+def _locate(task, error) -> str:
+    """Prefix a domain error with the file, line and YAML path of the family it concerns."""
+    family = getattr(error, "family", None) or getattr(error, "first", None)
+    if family is None:
+        return f"{task.source}: {error}"
+    return f"{task.where(('contacts', task.family_index(family)))}: {error}"
+
+
+def _fmt_t(design, t: float) -> str:
+    return f"{math.degrees(t):.4g} deg" if design.angular else f"{t:.4g}"
+
+
+def _summary(task, design) -> str:
+    units = design.units
+    lines = [
+        f"{design.name}: {design.mechanism['type']} mechanism, units {units}, "
+        f"{len(design.families)} contact famil{'y' if len(design.families) == 1 else 'ies'}",
+        "",
+        f"  {'family':<16}{'samples':>8}  {'configuration range':<26}"
+        f"{'max normal err':>16}{'max position err':>20}",
+    ]
+    for f in design.families:
+        t_range = f"{_fmt_t(design, f.t.min())} .. {_fmt_t(design, f.t.max())}"
+        ne = _nanmax(f.normal_error_deg)
+        pe = _nanmax(f.position_error)
+        lines.append(
+            f"  {f.name:<16}{len(f.l):>8}  {t_range:<26}{ne:>12.2e} deg{pe:>16.2e} {units}"
+        )
+    tol = design.tolerances
+    status = "OK" if design.passed else "FAIL"
+    lines += [
+        "",
+        f"  local check: {status} (limits {tol['normal_error_deg']:.0e} deg, "
+        f"{tol['position_error']:.1e} {units}); solver and verifier agree on t to "
+        f"{_fmt_t(design, design.max_t_disagreement)}",
+        "  warnings: " + ("none" if not design.warnings else ""),
+    ]
+    lines += [f"    - {w}" for w in design.warnings]
+    return "\n".join(lines)
+
+
+def _nanmax(values) -> float:
+    import numpy as np
+
+    finite = values[np.isfinite(values)]
+    return float(finite.max()) if finite.size else math.nan
+
+
+def main() -> None:
+    app()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,238 @@
+"""The Design: a synthesised effector with its proof, and its JSON form (DESIGN.md §4)."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+__all__ = ["SCHEMA", "Design", "FamilyRecord", "design_from_solution"]
+
+SCHEMA = "shapecli.design/1"
+
+
+@dataclass(frozen=True)
+class FamilyRecord:
+    """One family of the design with its per-sample plan and local verification."""
+
+    name: str
+    start: float
+    l: np.ndarray
+    points: np.ndarray
+    normals: np.ndarray
+    t: np.ndarray
+    shape: np.ndarray
+    shape_normals: np.ndarray
+    verified_t: np.ndarray
+    crossings: np.ndarray
+    normal_error_deg: np.ndarray
+    position_error: np.ndarray
+
+
+@dataclass(frozen=True)
+class Design:
+    """A synthesised planar design.
+
+    Attributes
+    ----------
+    name, units : str
+    mechanism : dict
+        The task's mechanism section with defaults filled in (task-file units).
+    angular : bool
+        Whether t is an angle (then ``t`` values are radians; ``t_deg`` is added in JSON).
+    size : float, task units
+        The task's size (relative tolerances scale with it).
+    families : list of FamilyRecord
+    warnings : list of str
+    tolerances : dict
+        The pass/fail limits the checks were held to.
+    """
+
+    name: str
+    units: str
+    mechanism: dict
+    angular: bool
+    size: float
+    families: list[FamilyRecord]
+    warnings: list[str] = field(default_factory=list)
+    tolerances: dict = field(default_factory=dict)
+
+    @property
+    def profile_points(self) -> np.ndarray:
+        return np.concatenate([f.shape for f in self.families])
+
+    @property
+    def profile_normals(self) -> np.ndarray:
+        return np.concatenate([f.shape_normals for f in self.families])
+
+    def _all(self, attr: str) -> np.ndarray:
+        return np.concatenate([getattr(f, attr) for f in self.families])
+
+    @property
+    def missed(self) -> int:
+        return int(np.sum(self._all("crossings") == 0))
+
+    @property
+    def max_normal_error_deg(self) -> float:
+        return _nanmax(self._all("normal_error_deg"))
+
+    @property
+    def max_position_error(self) -> float:
+        return _nanmax(self._all("position_error"))
+
+    @property
+    def max_t_disagreement(self) -> float:
+        """Largest |verified t - planned t| (rad or length): the solver and the verifier agree."""
+        return _nanmax(np.abs(self._all("verified_t") - self._all("t")))
+
+    @property
+    def passed(self) -> bool:
+        return (
+            self.missed == 0
+            and self.max_normal_error_deg <= self.tolerances["normal_error_deg"]
+            and self.max_position_error <= self.tolerances["position_error"]
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        profile_segments = []
+        start = 0
+        for f in self.families:
+            profile_segments.append({"family": f.name, "start": start, "stop": start + len(f.l)})
+            start += len(f.l)
+        return {
+            "schema": SCHEMA,
+            "name": self.name,
+            "units": self.units,
+            "mechanism": self.mechanism,
+            "profile": {
+                "points": self.profile_points.tolist(),
+                "normals": self.profile_normals.tolist(),
+                "segments": profile_segments,
+            },
+            "families": [self._family_dict(f) for f in self.families],
+            "targets": [],
+            "checks": {
+                "passed": self.passed,
+                "max_normal_error_deg": _json_float(self.max_normal_error_deg),
+                "max_position_error": _json_float(self.max_position_error),
+                "max_t_disagreement": _json_float(self.max_t_disagreement),
+                "missed": self.missed,
+                "tolerances": self.tolerances,
+                "first_contact": [],
+                "warnings": list(self.warnings),
+            },
+        }
+
+    def _family_dict(self, f: FamilyRecord) -> dict[str, Any]:
+        samples = []
+        for i in range(len(f.l)):
+            s = {
+                "l": float(f.l[i]),
+                "point": f.points[i].tolist(),
+                "normal": f.normals[i].tolist(),
+                "t": float(f.t[i]),
+            }
+            if self.angular:
+                s["t_deg"] = math.degrees(f.t[i])
+            s.update(
+                shape_point=f.shape[i].tolist(),
+                verified_t=_json_float(f.verified_t[i]),
+                crossings=int(f.crossings[i]),
+                normal_error_deg=_json_float(f.normal_error_deg[i]),
+                position_error=_json_float(f.position_error[i]),
+            )
+            samples.append(s)
+        out = {"name": f.name, "start": f.start}
+        if self.angular:
+            out["start_deg"] = math.degrees(f.start)
+        out["samples"] = samples
+        return out
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict(), indent=1, allow_nan=False) + "\n"
+
+
+def _nanmax(values: np.ndarray) -> float:
+    finite = values[np.isfinite(values)]
+    return float(finite.max()) if finite.size else math.nan
+
+
+def _json_float(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+def design_from_solution(task, solution, checks) -> Design:
+    """Assemble a Design from a solved task and the local checks of each family.
+
+    Parameters
+    ----------
+    task : shapecli.task.Task
+    solution : shapecli.synth.planar.PlanarSolution
+    checks : list of shapecli.verify.ConstraintCheck, one per family
+    """
+    from shapecli import tolerances as tol
+
+    families = [
+        FamilyRecord(
+            name=f.name,
+            start=start,
+            l=f.l,
+            points=f.points,
+            normals=f.normals,
+            t=f.t,
+            shape=f.shape,
+            shape_normals=f.shape_normals,
+            verified_t=c.t,
+            crossings=c.crossings,
+            normal_error_deg=c.normal_error_deg,
+            position_error=c.position_error,
+        )
+        for f, c, start in zip(solution.families, checks, task.starts, strict=True)
+    ]
+    warnings = list(solution.warnings)
+    for fam in families:
+        missed = np.flatnonzero(fam.crossings == 0)
+        if missed.size:
+            warnings.append(
+                f"family '{fam.name}': the profile never passes through {missed.size} of its "
+                f"contact points within the travel (first: sample {int(missed[0])})"
+            )
+        multi = np.flatnonzero(fam.crossings > 1)
+        if multi.size:
+            warnings.append(
+                f"family '{fam.name}': {multi.size} contact points are passed through more "
+                f"than once during the travel (first: sample {int(multi[0])}); the planned "
+                "one is the crossing with the right normal"
+            )
+    tolerances = {
+        "normal_error_deg": tol.VERIFY_NORMAL_DEG,
+        "position_error": tol.VERIFY_POSITION_REL * task.size,
+    }
+    design = Design(
+        name=task.name,
+        units=task.units,
+        mechanism=task.model.mechanism.model_dump(mode="json"),
+        angular=task.mechanism.angular,
+        size=task.size,
+        families=families,
+        warnings=warnings,
+        tolerances=tolerances,
+    )
+    if not math.isnan(design.max_normal_error_deg) and (
+        design.max_normal_error_deg > tolerances["normal_error_deg"]
+    ):
+        warnings.append(
+            f"max normal error {design.max_normal_error_deg:.3g} deg exceeds "
+            f"{tolerances['normal_error_deg']:.3g} deg"
+        )
+    if not math.isnan(design.max_position_error) and (
+        design.max_position_error > tolerances["position_error"]
+    ):
+        warnings.append(
+            f"max position error {design.max_position_error:.3g} {task.units} exceeds "
+            f"{tolerances['position_error']:.3g} {task.units}"
+        )
+    return design

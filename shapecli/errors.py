@@ -1,0 +1,133 @@
+"""Domain errors. Each carries the context a user needs to find and fix the problem.
+
+The core raises these; only the CLI turns them into printed lines and exit codes
+(task errors exit 2, infeasible designs exit 1... see ``cli.py``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+__all__ = [
+    "ShapeError",
+    "TaskIssue",
+    "TaskError",
+    "InfeasibleFamily",
+    "ConflictingFamilies",
+    "SelfIntersection",
+]
+
+
+class ShapeError(Exception):
+    """Base class of every error shapecli reports to a user."""
+
+
+@dataclass(frozen=True)
+class TaskIssue:
+    """One problem in a task file.
+
+    Attributes
+    ----------
+    path : str
+        The YAML path of the bad value, e.g. ``contacts[0].normal`` (empty: the whole file).
+    message : str
+        What is wrong, what arrived and what was expected.
+    line : int or None
+        1-based line in the YAML file, when known.
+    """
+
+    path: str
+    message: str
+    line: int | None = None
+
+    def render(self, source: str) -> str:
+        where = f"{source}:{self.line}" if self.line is not None else source
+        return f"{where}: {self.path}: {self.message}" if self.path else f"{where}: {self.message}"
+
+
+@dataclass
+class TaskError(ShapeError):
+    """A task file that cannot be used as written (bad YAML, wrong keys, bad values)."""
+
+    source: str
+    issues: list[TaskIssue] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        super().__init__(self.__str__())
+
+    def __str__(self) -> str:
+        return "\n".join(issue.render(self.source) for issue in self.issues)
+
+
+@dataclass
+class InfeasibleFamily(ShapeError):
+    """A contact family the mechanism cannot produce (DESIGN.md §2, failure modes).
+
+    Attributes
+    ----------
+    family : str
+        Name of the contact family.
+    sample : int
+        Index of the sample (0-based, in the resampled family) where it fails.
+    reason : str
+        Why, in the designer's terms.
+    hint : str
+        What to change, when there is an obvious fix.
+    """
+
+    family: str
+    sample: int
+    reason: str
+    hint: str = ""
+
+    def __post_init__(self) -> None:
+        super().__init__(self.__str__())
+
+    def __str__(self) -> str:
+        text = f"family '{self.family}', sample {self.sample}: {self.reason}"
+        return f"{text}; {self.hint}" if self.hint else text
+
+
+@dataclass
+class ConflictingFamilies(ShapeError):
+    """Two families ask for different normals on the same motion orbit (thesis §4.1, §5)."""
+
+    first: str
+    first_sample: int
+    second: str
+    second_sample: int
+    point: tuple[float, float]
+    angle_deg: float
+
+    def __post_init__(self) -> None:
+        super().__init__(self.__str__())
+
+    def __str__(self) -> str:
+        x, y = self.point
+        return (
+            f"families '{self.first}' (sample {self.first_sample}) and '{self.second}' "
+            f"(sample {self.second_sample}) claim the same motion orbit at t = 0, point "
+            f"({x:.6g}, {y:.6g}), with normals {self.angle_deg:.3g} deg apart: only one "
+            "contact per orbit can be imposed; move one family's contacts or its start"
+        )
+
+
+@dataclass
+class SelfIntersection(ShapeError):
+    """The synthesised shape curve of one family crosses itself."""
+
+    family: str
+    first_sample: int
+    second_sample: int
+    point: tuple[float, float]
+
+    def __post_init__(self) -> None:
+        super().__init__(self.__str__())
+
+    def __str__(self) -> str:
+        x, y = self.point
+        return (
+            f"family '{self.family}': the synthesised profile crosses itself between samples "
+            f"{self.first_sample} and {self.second_sample} near ({x:.6g}, {y:.6g}); "
+            "shorten the family or reduce the travel it needs"
+        )

@@ -1,0 +1,88 @@
+"""The Mechanism protocol and SE(2) stack helpers shared by every planar mechanism."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+if TYPE_CHECKING:
+    from shapecli.task import MechanismModel
+
+__all__ = ["Mechanism", "from_model", "inverse_pose", "rotation", "se2", "J"]
+
+# Rotation by +90 deg: J @ v turns v counter-clockwise (the planar cross product z x v).
+J = np.array([[0.0, -1.0], [1.0, 0.0]])
+
+
+@runtime_checkable
+class Mechanism(Protocol):
+    """A 1-DOF planar mechanism A: T -> SE(2) with A(0) = I (thesis §3)."""
+
+    kind: str
+    angular: bool
+    travel: tuple[float, float]
+
+    def pose(self, t: ArrayLike) -> NDArray[np.float64]:
+        """A(t) = T_world_effector(t), shape t.shape + (3, 3)."""
+        ...
+
+    def velocity(self, p: ArrayLike, t: ArrayLike) -> NDArray[np.float64]:
+        """Motion field v(p, t), shape p.shape (..., 2); t broadcasts against p[..., 0]."""
+        ...
+
+
+def rotation(theta: ArrayLike) -> NDArray[np.float64]:
+    """Rotation matrices, shape theta.shape + (2, 2), counter-clockwise by theta (rad)."""
+    theta = np.asarray(theta, dtype=float)
+    c, s = np.cos(theta), np.sin(theta)
+    return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)
+
+
+def se2(theta: ArrayLike, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
+    """Homogeneous SE(2) stack from a rotation angle and a translation, broadcast together."""
+    theta, x, y = np.broadcast_arrays(
+        np.asarray(theta, float), np.asarray(x, float), np.asarray(y, float)
+    )
+    out = np.zeros(theta.shape + (3, 3))
+    out[..., :2, :2] = rotation(theta)
+    out[..., 0, 2] = x
+    out[..., 1, 2] = y
+    out[..., 2, 2] = 1.0
+    return out
+
+
+def inverse_pose(T: ArrayLike) -> NDArray[np.float64]:
+    """Inverse of an SE(2) stack (..., 3, 3) without a general matrix inverse."""
+    T = np.asarray(T, dtype=float)
+    R = T[..., :2, :2]
+    Rt = np.swapaxes(R, -1, -2)
+    out = np.zeros_like(T)
+    out[..., :2, :2] = Rt
+    out[..., :2, 2] = -np.einsum("...ij,...j->...i", Rt, T[..., :2, 2])
+    out[..., 2, 2] = 1.0
+    return out
+
+
+def apply(T: ArrayLike, p: ArrayLike) -> NDArray[np.float64]:
+    """Apply SE(2) stack T (..., 3, 3) to points p (..., 2)."""
+    T = np.asarray(T, dtype=float)
+    p = np.asarray(p, dtype=float)
+    return np.einsum("...ij,...j->...i", T[..., :2, :2], p) + T[..., :2, 2]
+
+
+def from_model(model: MechanismModel) -> Mechanism:
+    """Resolve a validated task-file mechanism model into a core mechanism.
+
+    Parameters
+    ----------
+    model : MechanismModel
+        The pydantic model of the task's ``mechanism:`` section.
+    """
+    from shapecli.mechanisms.poses import PoseTable
+    from shapecli.mechanisms.prismatic import Prismatic
+    from shapecli.mechanisms.revolute import Revolute
+
+    table = {"revolute": Revolute, "prismatic": Prismatic, "poses": PoseTable}
+    return table[model.type].from_model(model)

@@ -1,0 +1,275 @@
+"""Exact synthesis of planar contact families (DESIGN.md §2; thesis §4-§6).
+
+For a family (p(l), n(l)) let t(l) be the configuration at which constraint l is met. The
+shape point is alpha(l) = A(t(l))^-1 p(l) and
+
+    d alpha / dl = R(t)^T ( p'(l) - t'(l) v(p(l), t) ).
+
+Requiring d alpha/dl to be perpendicular to the propagated normal R(t)^T n(l) gives the
+scalar ODE
+
+    t'(l) = ( n . p'(l) ) / ( n . v(p(l), t) ),    t(0) = t_start,
+
+which we integrate with ``scipy.integrate.solve_ivp`` (DOP853, rtol = ``ODE_RTOL``). No
+vector-field approximation of the loci is needed and the loci need not be disjoint
+(contrast the thesis's §7.1 method). The solver never integrates through a failure: a
+singular or wrong-way normal, a configuration leaving the travel, a self-intersecting
+profile and two families on the same orbit are reported as errors.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from shapecli import tolerances as tol
+from shapecli.constraints import ContactFamily
+from shapecli.errors import ConflictingFamilies, InfeasibleFamily, SelfIntersection
+from shapecli.geometry import angle_between, segment_crossings
+from shapecli.mechanisms.base import Mechanism, apply, inverse_pose
+
+__all__ = ["FamilySolution", "PlanarSolution", "solve_family", "solve_task"]
+
+
+@dataclass(frozen=True)
+class FamilySolution:
+    """One family's synthesised profile.
+
+    Attributes
+    ----------
+    name : str
+    l : (n,) float
+        Family parameter of each sample.
+    t : (n,) float
+        Configuration at which each constraint is met (rad or length).
+    points, normals : (n, 2) float
+        The requested contact points and unit normals (workspace).
+    shape, shape_normals : (n, 2) float
+        The profile at t = 0: alpha = A(t)^-1 p and R(t)^T n.
+    warnings : list of str
+    """
+
+    name: str
+    l: NDArray[np.float64]
+    t: NDArray[np.float64]
+    points: NDArray[np.float64]
+    normals: NDArray[np.float64]
+    shape: NDArray[np.float64]
+    shape_normals: NDArray[np.float64]
+    warnings: list[str] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class PlanarSolution:
+    """Every family of a task solved; the profile is their concatenation in task order."""
+
+    families: list[FamilySolution]
+
+    @property
+    def warnings(self) -> list[str]:
+        return [w for f in self.families for w in f.warnings]
+
+    @property
+    def profile_points(self) -> NDArray[np.float64]:
+        return np.concatenate([f.shape for f in self.families])
+
+    @property
+    def profile_normals(self) -> NDArray[np.float64]:
+        return np.concatenate([f.shape_normals for f in self.families])
+
+
+def _format_t(mechanism: Mechanism, t: float) -> str:
+    return f"{math.degrees(t):.6g} deg" if mechanism.angular else f"{t:.6g}"
+
+
+def solve_family(
+    mechanism: Mechanism, family: ContactFamily, t_start: float, size: float
+) -> FamilySolution:
+    """Integrate t(l) for one contact family and map it back to the t = 0 profile.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+    family : ContactFamily
+    t_start : float
+        Configuration at which the family's first sample is contacted (rad or length).
+    size : float, task units
+        The task's size (scales the velocity floor of the singularity test).
+
+    Returns
+    -------
+    FamilySolution
+
+    Raises
+    ------
+    InfeasibleFamily
+        Normal perpendicular to the motion field (singular), normal on the wrong side
+        (n . v < 0), or t leaving the travel; the sample and the reason are given.
+    SelfIntersection
+        The synthesised profile crosses itself.
+
+    Notes
+    -----
+    DESIGN.md §2; thesis §4.1 (propagation along orbits), §6.1 for the closed forms this
+    reproduces.
+    """
+    from scipy.integrate import solve_ivp
+
+    t_min, t_max = mechanism.travel
+    span = t_max - t_min
+    v_floor = tol.VELOCITY_FLOOR_REL * size / span
+    name = family.name
+
+    def normal_cos(l: float, t: float) -> float:
+        n = family.normal(l)
+        v = mechanism.velocity(family.point(l), t)
+        return float(n @ v) / (math.hypot(v[0], v[1]) + v_floor)
+
+    # The start must already be a proper contact: wrong side and singular are told apart.
+    cos0 = normal_cos(0.0, t_start)
+    if cos0 < -tol.SINGULAR_COS:
+        raise InfeasibleFamily(
+            name,
+            0,
+            f"n . v < 0 at t = {_format_t(mechanism, t_start)}: as t grows the effector "
+            "moves away from the object there (the contact normal points against the motion)",
+            "flip the normal (it is the effector's outward normal, pointing from the effector "
+            "into the object) or reverse the mechanism's direction of travel",
+        )
+    if cos0 <= tol.SINGULAR_COS:
+        raise InfeasibleFamily(
+            name,
+            0,
+            "the contact normal is perpendicular to the motion field "
+            f"(cos = {cos0:.2g} at t = {_format_t(mechanism, t_start)}): the mechanism moves "
+            "the effector along the requested tangent, so no shape can make this contact",
+            "tilt the normal or move the contact away from the mechanism's centre",
+        )
+
+    def rhs(l, y):
+        p = family.point(l)
+        n = family.normal(l)
+        v = mechanism.velocity(p, y[0])
+        return [float(n @ family.tangent(l)) / float(n @ v)]
+
+    def singular(l, y):
+        return normal_cos(l, y[0]) - tol.SINGULAR_COS
+
+    def below(l, y):
+        return y[0] - t_min
+
+    def above(l, y):
+        return t_max - y[0]
+
+    for event in (singular, below, above):
+        event.terminal = True
+        event.direction = -1
+
+    sol = solve_ivp(
+        rhs,
+        (0.0, 1.0),
+        [t_start],
+        method="DOP853",
+        t_eval=family.l,
+        events=(singular, below, above),
+        rtol=tol.ODE_RTOL,
+        atol=tol.ODE_ATOL_REL * span,
+    )
+    if sol.status == 1:  # a terminal event fired before l = 1
+        which = next(k for k, ev in enumerate(sol.t_events) if ev.size)
+        l_stop = float(sol.t_events[which][0])
+        t_stop = float(sol.y_events[which][0][0])
+        sample = int(np.searchsorted(family.l, l_stop))
+        where = f"at l = {l_stop:.4g} (t = {_format_t(mechanism, t_stop)})"
+        if which == 0:
+            raise InfeasibleFamily(
+                name,
+                sample,
+                f"the contact normal turns perpendicular to the motion field {where}: the "
+                "mechanism would have to slide along the requested tangent (t' grows without "
+                "bound), so the family cannot be completed",
+                "shorten the family before this sample or change its normals",
+            )
+        bound = t_min if which == 1 else t_max
+        raise InfeasibleFamily(
+            name,
+            sample,
+            f"the configuration leaves the travel {where}; the travel ends at "
+            f"{_format_t(mechanism, bound)}",
+            "widen the mechanism's travel or start the family elsewhere",
+        )
+    if sol.status != 0 or sol.y.shape[1] != family.l.size:
+        raise InfeasibleFamily(name, int(sol.y.shape[1]), f"integration failed: {sol.message}")
+
+    t = sol.y[0]
+    shape, shape_normals = _to_orbit_space(mechanism, family.points, family.normals, t)
+    warnings = _stationary_warnings(name, shape, family.points)
+    crossings = segment_crossings(shape, tol=tol.INTERSECT_TOL_REL * size)
+    if crossings:
+        i, j, point = crossings[0]
+        raise SelfIntersection(name, i, j + 1, (float(point[0]), float(point[1])))
+    return FamilySolution(
+        name=name,
+        l=family.l,
+        t=t,
+        points=family.points,
+        normals=family.normals,
+        shape=shape,
+        shape_normals=shape_normals,
+        warnings=warnings,
+    )
+
+
+def _to_orbit_space(
+    mechanism: Mechanism, points: NDArray, normals: NDArray, t: NDArray
+) -> tuple[NDArray, NDArray]:
+    """Propagate each (p_k, n_k) to t = 0 along its own orbit at its own t_k (Def. 7)."""
+    T_effector_world = inverse_pose(mechanism.pose(t))
+    shape = apply(T_effector_world, points)
+    shape_normals = np.einsum("kij,kj->ki", T_effector_world[:, :2, :2], normals)
+    return shape, shape_normals
+
+
+def _stationary_warnings(name: str, shape: NDArray, points: NDArray) -> list[str]:
+    step = np.linalg.norm(np.diff(shape, axis=0), axis=1)
+    spacing = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    bad = np.flatnonzero(step < tol.STATIONARY_REL * spacing)
+    if bad.size == 0:
+        return []
+    return [
+        f"family '{name}': the profile is stationary near sample {int(bad[0])} (the contacts "
+        "follow one effector point's motion orbit), so the shape has a corner there"
+    ]
+
+
+def solve_task(task) -> PlanarSolution:
+    """Solve every family of a resolved task and check that they agree with each other.
+
+    Raises
+    ------
+    InfeasibleFamily, SelfIntersection
+        From :func:`solve_family`.
+    ConflictingFamilies
+        Two families' profiles cross: they ask for different normals on one motion orbit
+        (thesis §5, "inconsistent constraints").
+    """
+    solutions = [
+        solve_family(task.mechanism, fam, start, task.size)
+        for fam, start in zip(task.families, task.starts, strict=True)
+    ]
+    for a in range(len(solutions)):
+        for b in range(a + 1, len(solutions)):
+            fa, fb = solutions[a], solutions[b]
+            for i, j, point in segment_crossings(
+                fa.shape, fb.shape, tol=tol.INTERSECT_TOL_REL * task.size
+            ):
+                angle = float(angle_between(fa.shape_normals[i], fb.shape_normals[j]))
+                if angle > tol.CONFLICT_ANGLE:
+                    raise ConflictingFamilies(
+                        fa.name, i, fb.name, j, (float(point[0]), float(point[1])),
+                        math.degrees(angle),
+                    )
+    return PlanarSolution(families=solutions)

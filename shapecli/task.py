@@ -1,0 +1,553 @@
+"""The task file (DESIGN.md §3): pydantic models that mirror the YAML, and its loader.
+
+The models are strict (unknown keys are errors, NaN/inf rejected) and know nothing of the
+core; :func:`resolve` turns a validated model into core objects (a mechanism and contact
+families, radians and float64 throughout). Every problem is reported as a
+:class:`~shapecli.errors.TaskError` whose lines name the file, the line, the YAML path, the
+bad value and what was expected.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Annotated, Any, Literal, Union
+
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+)
+from pydantic_core import PydanticCustomError
+
+from shapecli import tolerances as tol
+from shapecli.errors import TaskError, TaskIssue
+
+__all__ = [
+    "TaskModel",
+    "RevoluteModel",
+    "PrismaticModel",
+    "PosesModel",
+    "MechanismModel",
+    "ContactModel",
+    "Task",
+    "PLANNED_MECHANISMS",
+    "load_task",
+    "parse_task",
+    "resolve",
+]
+
+# Mechanism types of DESIGN.md §3 that later issues add; named here so that a task using
+# one gets "not available in this version" rather than "unknown type".
+PLANNED_MECHANISMS = ("four_bar", "hoekens", "elliptic_trammel", "revolute3d", "double_revolute",
+                      "poses3d")
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=False)
+
+
+def _direction(value: tuple[float, float]) -> tuple[float, float]:
+    if math.hypot(*value) <= tol.NORMAL_MIN_NORM:
+        raise PydanticCustomError(
+            "zero_vector", "zero vector; expected a direction like [0, 1]"
+        )
+    return value
+
+
+Vec2 = tuple[float, float]
+Direction = Annotated[Vec2, Field(description="a direction [dx, dy]; need not be unit length")]
+Span = Annotated[tuple[float, float], Field(description="[min, max]")]
+
+
+class RevoluteModel(_Strict):
+    """Planar revolute joint; t turns the effector counter-clockwise about ``center``."""
+
+    type: Literal["revolute"]
+    center: Vec2 = Field((0.0, 0.0), description="joint centre [x, y], task units")
+    travel_deg: Span = Field(description="[min, max] joint angle in degrees; must contain 0")
+
+
+class PrismaticModel(_Strict):
+    """Planar prismatic joint; t translates the effector along ``direction``."""
+
+    type: Literal["prismatic"]
+    direction: Direction
+    travel: Span = Field(description="[min, max] displacement, task units; must contain 0")
+
+    _check_direction = field_validator("direction")(_direction)
+
+
+class PosesModel(_Strict):
+    """Effector poses [t, x, y, theta_deg] at tabulated t, interpolated C² in t."""
+
+    type: Literal["poses"]
+    table: list[tuple[float, float, float, float]] = Field(
+        min_length=2, description="rows [t, x, y, theta_deg], t strictly increasing"
+    )
+    travel: Span | None = Field(None, description="[min, max] t; default the table's range")
+
+
+MechanismModel = Annotated[
+    Union[RevoluteModel, PrismaticModel, PosesModel], Field(discriminator="type")
+]
+
+
+class ContactModel(_Strict):
+    """One contact family: a polyline of contact points with their normals (DESIGN.md §1)."""
+
+    name: str = Field(min_length=1, description="family name, used in reports")
+    points: list[Vec2] = Field(
+        min_length=2, description="polyline through the contact points, task units"
+    )
+    normal: Direction | None = Field(
+        None, description="one effector-outward normal for all points (n.v > 0)"
+    )
+    normals: list[Direction] | None = Field(None, description="one normal per point")
+    samples: int = Field(200, ge=10, le=100_000, description="resampled constraints")
+    start_deg: float | None = Field(
+        None, description="angular mechanisms: t (deg) at which points[0] is contacted"
+    )
+    start: float | None = Field(
+        None, description="other mechanisms: t at which points[0] is contacted"
+    )
+
+    _check_normal = field_validator("normal")(_direction)
+
+    @field_validator("normals")
+    @classmethod
+    def _check_normals(cls, value):
+        if value is not None:
+            for n in value:
+                _direction(n)
+        return value
+
+
+class TaskModel(_Strict):
+    """A shapecli task file."""
+
+    name: str = Field(
+        pattern=r"^[A-Za-z0-9][A-Za-z0-9._-]*$",
+        description="task name, used for output file names",
+    )
+    units: Literal["mm", "in"] = "mm"
+    mechanism: MechanismModel
+    contacts: list[ContactModel] = Field(min_length=1)
+
+
+@dataclass(frozen=True)
+class Task:
+    """A validated task resolved into core objects.
+
+    Attributes
+    ----------
+    model : TaskModel
+        The task as written (with defaults filled in).
+    mechanism : Mechanism
+        The core mechanism.
+    families : list of ContactFamily
+        One per ``contacts`` entry, resampled.
+    starts : list of float
+        Start configuration of each family (rad or length).
+    size : float, task units
+        The task's size: the diagonal of the bounding box of every contact point and the
+        mechanism's fixed geometry. Relative tolerances scale with it.
+    source : str
+        Where the task came from (file path), for messages.
+    lines : dict
+        YAML path tuple -> 1-based line, for messages about a part of the task.
+    """
+
+    def where(self, loc: tuple) -> str:
+        """``FILE:LINE: PATH`` for a YAML path, as error messages start."""
+        line = _line_of(loc, self.lines)
+        head = f"{self.source}:{line}" if line is not None else self.source
+        return f"{head}: {_format_path(loc)}"
+
+    def family_index(self, name: str) -> int:
+        return next(i for i, c in enumerate(self.model.contacts) if c.name == name)
+
+    model: TaskModel
+    mechanism: Any
+    families: list
+    starts: list[float]
+    size: float
+    source: str = "<task>"
+    lines: dict = field(default_factory=dict, repr=False, compare=False)
+
+    @property
+    def name(self) -> str:
+        return self.model.name
+
+    @property
+    def units(self) -> str:
+        return self.model.units
+
+
+# ----------------------------------------------------------------------------- loading
+
+
+def load_task(path: str | Path) -> Task:
+    """Read, validate and resolve a task file.
+
+    Raises
+    ------
+    TaskError
+        With one line per problem: ``FILE:LINE: PATH: message``.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError as e:
+        raise TaskError(str(path), [TaskIssue("", "no such file")]) from e
+    except (OSError, UnicodeDecodeError) as e:
+        raise TaskError(str(path), [TaskIssue("", f"cannot read the file: {e}")]) from e
+    model, lines = parse_task(text, str(path))
+    return resolve(model, str(path), lines)
+
+
+def parse_task(text: str, source: str = "<task>") -> tuple[TaskModel, dict]:
+    """Parse YAML text into a validated :class:`TaskModel` and its line index.
+
+    Returns
+    -------
+    model : TaskModel
+    lines : dict
+        YAML path tuple -> 1-based line number.
+    """
+    import yaml
+
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        line = mark.line + 1 if mark is not None else None
+        problem = getattr(e, "problem", None) or str(e)
+        raise TaskError(source, [TaskIssue("", f"not valid YAML: {problem}", line)]) from e
+    if root is None:
+        raise TaskError(source, [TaskIssue("", "empty file; expected a task mapping")])
+    lines: dict[tuple, int] = {}
+    issues: list[TaskIssue] = []
+    _index_lines(root, (), lines, issues)
+    if issues:
+        raise TaskError(source, issues)
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as e:  # e.g. a tag the safe loader refuses
+        raise TaskError(source, [TaskIssue("", f"not valid YAML: {e}")]) from e
+    if not isinstance(data, dict):
+        raise TaskError(
+            source,
+            [TaskIssue("", f"expected a mapping of task keys, got {type(data).__name__}", 1)],
+        )
+    try:
+        model = TaskModel.model_validate(data)
+    except ValidationError as e:
+        raise TaskError(source, [_issue_from_pydantic(err, data, lines) for err in e.errors()])
+    issues = [
+        TaskIssue(_format_path(loc), message, _line_of(loc, lines))
+        for loc, message in _semantic_problems(model)
+    ]
+    if issues:
+        raise TaskError(source, issues)
+    return model, lines
+
+
+def _index_lines(node, prefix: tuple, lines: dict, issues: list) -> None:
+    """Record the 1-based line of every YAML node by its path; flag duplicate keys."""
+    import yaml
+
+    lines[prefix] = node.start_mark.line + 1
+    if isinstance(node, yaml.MappingNode):
+        seen: set = set()
+        for key_node, value_node in node.value:
+            key = key_node.value
+            if key in seen:
+                issues.append(
+                    TaskIssue(
+                        _format_path(prefix + (key,)),
+                        "duplicate key; each key may appear once",
+                        key_node.start_mark.line + 1,
+                    )
+                )
+            seen.add(key)
+            _index_lines(value_node, prefix + (key,), lines, issues)
+    elif isinstance(node, yaml.SequenceNode):
+        for i, item in enumerate(node.value):
+            _index_lines(item, prefix + (i,), lines, issues)
+
+
+def _format_path(loc: tuple) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += f".{part}" if out else str(part)
+    return out
+
+
+def _line_of(loc: tuple, lines: dict) -> int | None:
+    for n in range(len(loc), -1, -1):
+        if loc[:n] in lines:
+            return lines[loc[:n]]
+    return None
+
+
+def _show(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _issue_from_pydantic(err: dict, data: Any, lines: dict) -> TaskIssue:
+    """Turn one pydantic error into a TaskIssue that says what arrived and what was expected."""
+    loc = list(err["loc"])
+    kind = err["type"]
+    # A discriminated union puts the tag in the location: mechanism.revolute.center.
+    if len(loc) >= 2 and loc[0] == "mechanism" and isinstance(loc[1], str):
+        mech = data.get("mechanism") if isinstance(data, dict) else None
+        if isinstance(mech, dict) and mech.get("type") == loc[1]:
+            del loc[1]
+    loc_t = tuple(loc)
+    line = _line_of(loc_t, lines)
+    value = err.get("input")
+    if kind == "union_tag_invalid":
+        tag = err.get("ctx", {}).get("tag")
+        if tag in PLANNED_MECHANISMS:
+            msg = (
+                f"mechanism type {tag!r} is not available in this version of shapecli; "
+                "expected one of revolute, prismatic, poses"
+            )
+        else:
+            msg = f"unknown mechanism type {tag!r}; expected one of revolute, prismatic, poses"
+        return TaskIssue(_format_path(loc_t + ("type",)), msg, _line_of(loc_t + ("type",), lines))
+    if kind == "union_tag_not_found":
+        return TaskIssue(
+            _format_path(loc_t + ("type",)),
+            "missing; expected one of revolute, prismatic, poses",
+            line,
+        )
+    if kind == "missing":
+        return TaskIssue(_format_path(loc_t), "missing required key", line)
+    if kind == "extra_forbidden":
+        allowed = _allowed_keys(loc_t[:-1], data)
+        msg = "unknown key"
+        if allowed:
+            close = difflib.get_close_matches(str(loc_t[-1]), allowed, n=1)
+            msg += f" (did you mean {close[0]!r}?)" if close else ""
+            msg += f"; expected one of: {', '.join(allowed)}"
+        return TaskIssue(_format_path(loc_t), msg, line)
+    if kind in ("too_short", "too_long") and isinstance(value, (list, tuple)):
+        ctx = err.get("ctx", {})
+        if isinstance(loc_t[-1], str) and loc_t[-1] == "points":
+            return TaskIssue(
+                _format_path(loc_t), f"need at least 2 points, got {len(value)}", line
+            )
+        return TaskIssue(_format_path(loc_t), f"{err['msg']}; got {_show(value)}", line)
+    if kind == "zero_vector":
+        return TaskIssue(_format_path(loc_t), err["msg"], line)
+    if kind in ("finite_number",):
+        return TaskIssue(_format_path(loc_t), f"expected a finite number, got {_show(value)}", line)
+    msg = err["msg"]
+    if msg.startswith("Value error, "):
+        msg = msg[len("Value error, ") :]
+    return TaskIssue(_format_path(loc_t), f"{msg[0].lower()}{msg[1:]}; got {_show(value)}", line)
+
+
+def _allowed_keys(loc: tuple, data: Any) -> list[str]:
+    """The keys the model at ``loc`` accepts (resolving list items and the union's tag)."""
+    model: Any = TaskModel
+    obj = data
+    for part in loc:
+        try:
+            obj = obj[part]
+        except (KeyError, IndexError, TypeError):
+            return []
+        if isinstance(part, int):
+            continue
+        if not (isinstance(model, type) and issubclass(model, BaseModel)):
+            return []
+        field = model.model_fields.get(part)
+        if field is None:
+            return []
+        model = _inner_model(field.annotation, obj)
+    if isinstance(model, type) and issubclass(model, BaseModel):
+        return list(model.model_fields)
+    return []
+
+
+def _inner_model(annotation: Any, obj: Any) -> Any:
+    origin = typing.get_origin(annotation)
+    args = typing.get_args(annotation)
+    if origin is Annotated:
+        return _inner_model(args[0], obj)
+    if origin is list:
+        return _inner_model(args[0], obj[0] if isinstance(obj, list) and obj else None)
+    if origin is Union or (origin is not None and type(annotation).__name__ == "UnionType"):
+        for member in args:
+            if isinstance(member, type) and issubclass(member, BaseModel):
+                tag = member.model_fields.get("type")
+                if tag is None or not isinstance(obj, dict):
+                    return member
+                if obj.get("type") in typing.get_args(tag.annotation):
+                    return member
+        return None
+    return annotation
+
+
+def _semantic_problems(model: TaskModel) -> list[tuple[tuple, str]]:
+    """Checks that involve several fields; each problem is (YAML path, message)."""
+    problems: list[tuple[tuple, str]] = []
+    mech = model.mechanism
+    angular = mech.type == "revolute"
+    if mech.type == "revolute":
+        travel, travel_key, unit = mech.travel_deg, "travel_deg", "deg"
+    elif mech.type == "prismatic":
+        travel, travel_key, unit = mech.travel, "travel", model.units
+    else:
+        rows = mech.table
+        ts = [row[0] for row in rows]
+        for i in range(1, len(ts)):
+            if ts[i] <= ts[i - 1]:
+                problems.append(
+                    (("mechanism", "table", i, 0),
+                     f"t = {ts[i]:g} does not increase (previous row has t = {ts[i - 1]:g}); "
+                     "expected rows sorted by strictly increasing t")
+                )
+                return problems
+        travel_key, unit = "travel", ""
+        travel = mech.travel if mech.travel is not None else (ts[0], ts[-1])
+        if not ts[0] <= 0.0 <= ts[-1]:
+            problems.append(
+                (("mechanism", "table"),
+                 f"the table covers t in [{ts[0]:g}, {ts[-1]:g}], which does not contain 0; "
+                 "expected a row range containing t = 0, the reference configuration")
+            )
+        elif mech.travel is not None and not (ts[0] <= travel[0] and travel[1] <= ts[-1]):
+            problems.append(
+                (("mechanism", "travel"),
+                 f"[{travel[0]:g}, {travel[1]:g}] reaches beyond the table's t range "
+                 f"[{ts[0]:g}, {ts[-1]:g}]; expected a travel inside the table")
+            )
+    lo, hi = travel
+    span_min = tol.TRAVEL_MIN_SPAN * (1.0 if angular else max(1.0, _points_size(model)))
+    u = f" {unit}" if unit else ""
+    if not hi - lo > span_min:
+        problems.append(
+            (("mechanism", travel_key),
+             f"degenerate travel [{lo:g}, {hi:g}]{u}; expected [min, max] with min < max")
+        )
+    elif not lo <= 0.0 <= hi:
+        problems.append(
+            (("mechanism", travel_key),
+             f"[{lo:g}, {hi:g}]{u} does not contain 0; expected a travel containing the "
+             "reference configuration t = 0, where the shape is defined")
+        )
+    start_key, other_key = ("start_deg", "start") if angular else ("start", "start_deg")
+    seen_names: dict[str, int] = {}
+    for i, c in enumerate(model.contacts):
+        where = ("contacts", i)
+        if c.name in seen_names:
+            problems.append(
+                (where + ("name",),
+                 f"{c.name!r} is already the name of contacts[{seen_names[c.name]}]; expected "
+                 "a unique family name")
+            )
+        seen_names.setdefault(c.name, i)
+        if getattr(c, other_key) is not None:
+            what = "an angle" if angular else "not an angle"
+            problems.append(
+                (where + (other_key,),
+                 f"a {mech.type} mechanism's configuration is {what}; use {start_key}")
+            )
+        start = getattr(c, start_key)
+        if start is not None and not lo <= start <= hi:
+            problems.append(
+                (where + (start_key,),
+                 f"{start:g}{u} is outside the travel [{lo:g}, {hi:g}]{u}; expected a start "
+                 "inside the travel")
+            )
+        for j in range(1, len(c.points)):
+            if math.dist(c.points[j], c.points[j - 1]) <= tol.INTERSECT_TOL_REL * max(
+                1.0, _points_size(model)
+            ):
+                problems.append(
+                    (where + ("points", j),
+                     f"{list(c.points[j])} repeats the previous point; expected distinct "
+                     "consecutive points")
+                )
+        if (c.normal is None) == (c.normals is None):
+            problems.append(
+                (where,
+                 "give exactly one of `normal` (one direction for all points) or `normals` "
+                 "(one per point)")
+            )
+        elif c.normals is not None:
+            if len(c.normals) != len(c.points):
+                problems.append(
+                    (where + ("normals",),
+                     f"{len(c.normals)} normals for {len(c.points)} points; expected one "
+                     "normal per point")
+                )
+            else:
+                for j in range(1, len(c.normals)):
+                    a, b = c.normals[j - 1], c.normals[j]
+                    cos = (a[0] * b[0] + a[1] * b[1]) / (math.hypot(*a) * math.hypot(*b))
+                    if cos < tol.NORMAL_FLIP_COS:
+                        problems.append(
+                            (where + ("normals", j),
+                             f"{list(b)} nearly opposes the previous normal {list(a)}; "
+                             "expected normals that turn smoothly along the family")
+                        )
+    return problems
+
+
+def _points_size(model: TaskModel) -> float:
+    xs = [p[0] for c in model.contacts for p in c.points]
+    ys = [p[1] for c in model.contacts for p in c.points]
+    if model.mechanism.type == "revolute":
+        xs.append(model.mechanism.center[0])
+        ys.append(model.mechanism.center[1])
+    return math.hypot(max(xs) - min(xs), max(ys) - min(ys)) if xs else 0.0
+
+
+# ----------------------------------------------------------------------------- resolving
+
+
+def resolve(model: TaskModel, source: str = "<task>", lines: dict | None = None) -> Task:
+    """Resolve a validated model into core objects (mechanism, families) in radians."""
+    import numpy as np
+
+    from shapecli.constraints import ContactFamily
+    from shapecli.mechanisms import from_model
+
+    mechanism = from_model(model.mechanism)
+    families = []
+    starts = []
+    for c in model.contacts:
+        normals = [c.normal] * len(c.points) if c.normal is not None else c.normals
+        families.append(
+            ContactFamily.from_polyline(c.name, np.asarray(c.points), np.asarray(normals),
+                                        c.samples)
+        )
+        if mechanism.angular:
+            starts.append(math.radians(c.start_deg or 0.0))
+        else:
+            starts.append(float(c.start or 0.0))
+    size = _points_size(model)
+    if size <= 0.0:
+        raise TaskError(source, [TaskIssue("contacts", "all contact points coincide")])
+    return Task(
+        model=model,
+        mechanism=mechanism,
+        families=families,
+        starts=starts,
+        size=size,
+        source=source,
+        lines=lines or {},
+    )

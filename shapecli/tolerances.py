@@ -1,0 +1,83 @@
+"""Every numerical tolerance shapecli uses, each with the reason for its value.
+
+Lengths are relative to the task's size (the largest extent of its contact points and
+mechanism geometry) unless the name says otherwise; angles are in radians.
+"""
+
+__all__ = [
+    "ODE_RTOL",
+    "ODE_ATOL_REL",
+    "SINGULAR_COS",
+    "NORMAL_MIN_NORM",
+    "NORMAL_FLIP_COS",
+    "TRAVEL_MIN_SPAN",
+    "NEWTON_TOL_REL",
+    "NEWTON_MAX_ITER",
+    "INTERSECT_TOL_REL",
+    "CONFLICT_ANGLE",
+    "VERIFY_NORMAL_DEG",
+    "VERIFY_POSITION_REL",
+    "LOCUS_COARSE",
+    "LOCUS_REFINE",
+    "VELOCITY_FLOOR_REL",
+    "STATIONARY_REL",
+]
+
+# scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (DESIGN.md §2 asks
+# rtol <= 1e-10). 1e-12 keeps the closed-form comparison (<= 1e-8) two orders clear.
+ODE_RTOL = 1e-12
+# Absolute tolerance for t: t is an angle (rad) or a length; relative to the travel span so
+# that a prismatic task in mm and one in m get the same number of significant digits.
+ODE_ATOL_REL = 1e-13
+
+# The solver stops and reports a singular family when the cosine between the requested
+# contact normal and the motion field falls below this value: the mechanism then moves the
+# effector almost along the requested tangent and t'(l) = n.p'/n.v grows as 1/SINGULAR_COS.
+# 1e-3 (the motion within 0.057 deg of the tangent) is where t' is ~1000x the geometry's own
+# rate; beyond it the shape is numerically meaningless for a part that must be made.
+SINGULAR_COS = 1e-3
+
+# A normal given in a task file is unit-able only if its length exceeds this (task files
+# give directions like [0, 1]; anything shorter than 1e-9 is a typo or a zero vector).
+NORMAL_MIN_NORM = 1e-9
+# Two consecutive normals of a family whose cosine is below this point in nearly opposite
+# directions: interpolating between them passes through zero length.
+NORMAL_FLIP_COS = -0.9
+
+# A travel shorter than this (radians for angular mechanisms, fraction of the task size for
+# lengths) is degenerate: the mechanism does not move.
+TRAVEL_MIN_SPAN = 1e-9
+
+# Newton iterations in the verifier stop at this step size relative to the task size;
+# 1e-14 is ~50 ulp of float64 for a unit-size task.
+NEWTON_TOL_REL = 1e-14
+NEWTON_MAX_ITER = 50
+
+# Two profile segments closer than this (relative to task size) are treated as touching
+# when looking for self-intersections and conflicting families.
+INTERSECT_TOL_REL = 1e-12
+# Two families claiming the same orbit conflict when their normals there differ by more
+# than this angle (radians): 1e-6 rad is far below any manufacturing tolerance yet far
+# above the solver's own error (~1e-10 rad).
+CONFLICT_ANGLE = 1e-6
+
+# Quality bar of the local verification (issue "Planar synthesis core"): a shipped design
+# must meet its contacts to these tolerances; the CLI warns above them.
+VERIFY_NORMAL_DEG = 1e-6
+VERIFY_POSITION_REL = 1e-9
+
+# The verifier screens each locus on LOCUS_COARSE configurations spread over the travel,
+# then resamples each flagged interval at LOCUS_REFINE configurations to seed Newton.
+# The screening rule is exact (see verify._seeds), so the coarse grid only sets the cost;
+# 128 x 16 resolves two crossings 1/2048 of the travel apart (0.07 deg on 150 deg).
+LOCUS_COARSE = 128
+LOCUS_REFINE = 16
+
+# A motion field slower than this (relative to size / travel span, the speed of a mechanism
+# that moves the effector by its own size over the travel) counts as no motion at all: the
+# point sits on the instantaneous centre of rotation and cannot be pushed into a contact.
+VELOCITY_FLOOR_REL = 1e-9
+# Consecutive profile points closer than this (relative to the family's contact-point
+# spacing) mean the shape is stationary there: the contacts follow one effector particle's
+# orbit and the profile has a corner (a cusp) instead of a smooth tangent.
+STATIONARY_REL = 1e-6

@@ -1,0 +1,287 @@
+"""Local verification of a planar design (DESIGN.md §2, "Verification" 1).
+
+For every requested constraint (p, n) the verifier works from the produced profile alone
+-- the polyline of the effector at t = 0 -- and the mechanism, never from the solver's
+t(l):
+
+1. it interpolates each profile segment with a quintic spline in chord length;
+2. it finds every configuration t at which the moved profile passes through p, i.e. every
+   crossing of the constraint's locus A(t)^-1 p with the profile (coarse grid over the
+   travel, then Newton on A(t) gamma(u) = p);
+3. at each crossing it measures the *normal error*, the angle between the moved profile's
+   outward normal and n, and the *position error*: the distance from p to the point of the
+   moved profile that is extreme in direction n near the crossing -- where a wall through p
+   with normal n would actually be touched. Both vanish for a correct design.
+
+The crossing with the smallest normal error is the planned contact; further crossings mean
+the effector passes through p more than once during its travel.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from shapecli import tolerances as tol
+from shapecli.geometry import angle_between
+from shapecli.mechanisms.base import Mechanism, apply
+
+__all__ = ["ConstraintCheck", "verify_local", "ProfileCurve"]
+
+
+@dataclass(frozen=True)
+class ConstraintCheck:
+    """Local verification of a set of constraints (one family).
+
+    Attributes
+    ----------
+    t : (k,) float
+        Configuration of the planned crossing (NaN where the profile never reaches p).
+    crossings : (k,) int
+        How many configurations in the travel put the profile through p.
+    normal_error_deg : (k,) float
+        Angle between the moved profile's normal and n at the planned crossing (NaN: none).
+    position_error : (k,) float, task units
+        Distance from p to where a wall through p with normal n is touched (NaN: none).
+    closest_approach : (k,) float, task units
+        Closest the locus comes to the profile (0 when it crosses it).
+    """
+
+    t: NDArray[np.float64]
+    crossings: NDArray[np.int64]
+    normal_error_deg: NDArray[np.float64]
+    position_error: NDArray[np.float64]
+    closest_approach: NDArray[np.float64]
+
+    @property
+    def missed(self) -> int:
+        return int(np.sum(self.crossings == 0))
+
+
+class ProfileCurve:
+    """A smooth interpolant of one profile polyline, parametrised by chord length.
+
+    Parameters
+    ----------
+    points : (n, 2) float, task units
+        Profile vertices (n >= 6).
+    normals : (n, 2) float
+        Outward normals at the vertices; only their side is used, to orient the
+        interpolant's normal.
+    """
+
+    def __init__(self, points: NDArray, normals: NDArray) -> None:
+        from scipy.interpolate import make_interp_spline
+
+        self.points = np.asarray(points, dtype=float)
+        chord = np.linalg.norm(np.diff(self.points, axis=0), axis=1)
+        self.u = np.concatenate([[0.0], np.cumsum(chord)])
+        k = min(5, len(self.u) - 1)
+        self.spline = make_interp_spline(self.u, self.points, k=k, axis=0)
+        self.d1 = self.spline.derivative(1)
+        self.d2 = self.spline.derivative(2)
+        tangent = self.d1(self.u)
+        # Outward side: +J tangent or -J tangent, whichever agrees with the given normals.
+        left = np.stack([-tangent[:, 1], tangent[:, 0]], -1)
+        self.side = 1.0 if np.sum(left * np.asarray(normals)) >= 0 else -1.0
+        self.spacing = float(chord.max())
+
+    @property
+    def length(self) -> float:
+        return float(self.u[-1])
+
+    def normal(self, u: NDArray) -> NDArray[np.float64]:
+        d = self.d1(u)
+        n = self.side * np.stack([-d[..., 1], d[..., 0]], -1)
+        return n / np.linalg.norm(n, axis=-1, keepdims=True)
+
+
+def verify_local(
+    mechanism: Mechanism,
+    profile: list[tuple[NDArray, NDArray]],
+    points: NDArray,
+    normals: NDArray,
+    size: float,
+) -> ConstraintCheck:
+    """Check constraints (points, normals) against a profile made of one or more segments.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+    profile : list of ((n_i, 2) points, (n_i, 2) normals)
+        The effector at t = 0, one polyline per segment (e.g. per family).
+    points, normals : (k, 2) float
+        The constraints to check.
+    size : float, task units
+        The task's size (Newton tolerances).
+
+    Returns
+    -------
+    ConstraintCheck
+    """
+    points = np.asarray(points, dtype=float)
+    normals = np.asarray(normals, dtype=float)
+    k = len(points)
+    curves = [ProfileCurve(p, n) for p, n in profile]
+    best_t = np.full(k, np.nan)
+    best_err = np.full(k, np.inf)
+    best_pos = np.full(k, np.nan)
+    count = np.zeros(k, dtype=np.int64)
+    closest = np.full(k, np.inf)
+    roots_t: list[list[float]] = [[] for _ in range(k)]
+    span = mechanism.travel[1] - mechanism.travel[0]
+    for curve in curves:
+        seeds_k, seeds_u, seeds_t, approach = _seeds(mechanism, curve, points)
+        closest = np.minimum(closest, approach)
+        if seeds_k.size == 0:
+            continue
+        u, t, ok = _newton_crossing(mechanism, curve, points[seeds_k], seeds_u, seeds_t, size)
+        for idx in np.flatnonzero(ok):
+            kk = seeds_k[idx]
+            if any(abs(t[idx] - r) <= 1e-9 * span for r in roots_t[kk]):
+                continue  # two seeds converged to the same crossing
+            roots_t[kk].append(float(t[idx]))
+            count[kk] += 1
+            closest[kk] = 0.0
+        kk, uu, tt = seeds_k[ok], u[ok], t[ok]
+        if kk.size == 0:
+            continue
+        R = mechanism.pose(tt)[:, :2, :2]
+        moved_normal = np.einsum("kij,kj->ki", R, curve.normal(uu))
+        err = np.degrees(angle_between(moved_normal, normals[kk]))
+        pos = _wall_contact_error(mechanism, curve, points[kk], normals[kk], uu, tt, size)
+        for i in range(kk.size):
+            if err[i] < best_err[kk[i]]:
+                best_err[kk[i]] = err[i]
+                best_t[kk[i]] = tt[i]
+                best_pos[kk[i]] = pos[i]
+    best_err[count == 0] = np.nan
+    return ConstraintCheck(
+        t=best_t,
+        crossings=count,
+        normal_error_deg=best_err,
+        position_error=best_pos,
+        closest_approach=closest,
+    )
+
+
+def _seeds(mechanism: Mechanism, curve: ProfileCurve, points: NDArray):
+    """Initial (constraint, u, t) guesses for every crossing of a locus with the curve.
+
+    A coarse grid of configurations is screened with the rule: if the locus crosses the
+    profile between grid configurations t_g and t_g+1, then the nearer of the two locus
+    points lies within half the arc between them plus half the vertex spacing of a profile
+    vertex (triangle inequality). Flagged intervals are resampled finely and the local
+    minima of the distance to the profile become Newton seeds.
+    """
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(curve.points)
+    lo, hi = mechanism.travel
+    grid = np.linspace(lo, hi, tol.LOCUS_COARSE)
+    q = _locus_points(mechanism.pose(grid)[None], points[:, None, :])  # (k, g, 2)
+    d, _ = tree.query(q.reshape(-1, 2))
+    d = d.reshape(q.shape[:2])
+    step = np.linalg.norm(np.diff(q, axis=1), axis=-1)
+    # 1.2: margin for the arc being longer than its chord between grid configurations.
+    reach = 1.2 * (0.5 * step + 0.5 * curve.spacing)
+    flagged = np.minimum(d[:, :-1], d[:, 1:]) <= reach
+    kk, gg = np.nonzero(flagged)
+    approach = d.min(axis=1)
+    if kk.size == 0:
+        return kk, np.empty(0), np.empty(0), approach
+    sub = np.linspace(0.0, 1.0, tol.LOCUS_REFINE)
+    fine_t = grid[gg][:, None] + sub[None, :] * (grid[1] - grid[0])  # (c, s)
+    qf = _locus_points(mechanism.pose(fine_t), points[kk][:, None, :])  # (c, s, 2)
+    df, idx = tree.query(qf.reshape(-1, 2))
+    df = df.reshape(qf.shape[:2])
+    idx = idx.reshape(qf.shape[:2])
+    # Local minima of the distance along each fine interval (ends included).
+    left = np.concatenate([np.full((df.shape[0], 1), np.inf), df[:, :-1]], axis=1)
+    right = np.concatenate([df[:, 1:], np.full((df.shape[0], 1), np.inf)], axis=1)
+    fine_step = np.linalg.norm(np.diff(qf, axis=1), axis=-1).max(axis=1, keepdims=True)
+    is_min = (df <= left) & (df <= right) & (df <= fine_step + curve.spacing)
+    ci, si = np.nonzero(is_min)
+    return kk[ci], curve.u[idx[ci, si]], fine_t[ci, si], approach
+
+
+def _locus_points(A: NDArray, p: NDArray) -> NDArray[np.float64]:
+    """A(t)^-1 p for broadcast stacks A (..., 3, 3) and p (..., 2) (thesis §4.2)."""
+    R = A[..., :2, :2]
+    return np.einsum("...ji,...j->...i", R, p - A[..., :2, 2])
+
+
+def _newton_crossing(mechanism, curve: ProfileCurve, p, u, t, size):
+    """Solve A(t) gamma(u) = p for (u, t) by Newton, vectorised over candidates."""
+    lo, hi = mechanism.travel
+    u = u.astype(float).copy()
+    t = t.astype(float).copy()
+    ok = np.zeros(u.shape, dtype=bool)
+    for _ in range(tol.NEWTON_MAX_ITER):
+        A = mechanism.pose(t)
+        g = curve.spline(u)
+        x = apply(A, g)
+        F = x - p
+        Ju = np.einsum("kij,kj->ki", A[:, :2, :2], curve.d1(u))
+        Jt = mechanism.velocity(x, t)
+        det = Ju[:, 0] * Jt[:, 1] - Ju[:, 1] * Jt[:, 0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            du = (F[:, 0] * Jt[:, 1] - F[:, 1] * Jt[:, 0]) / det
+            dt = (Ju[:, 0] * F[:, 1] - Ju[:, 1] * F[:, 0]) / det
+        u = np.clip(u - du, -curve.spacing, curve.length + curve.spacing)
+        t = np.clip(t - dt, lo - 0.01 * (hi - lo), hi + 0.01 * (hi - lo))
+        if np.all(~np.isfinite(du) | (np.abs(du) < tol.NEWTON_TOL_REL * size)):
+            break
+    A = mechanism.pose(t)
+    resid = np.linalg.norm(apply(A, curve.spline(u)) - p, axis=-1)
+    # Accept crossings on the profile (u within its ends) and inside the travel. The end
+    # slack is the Newton tolerance: a family's end sample sits exactly at a profile end.
+    slack = 1e3 * tol.NEWTON_TOL_REL * size
+    ok = (
+        np.isfinite(resid)
+        & (resid <= 1e3 * tol.NEWTON_TOL_REL * size)
+        & (u >= -slack)
+        & (u <= curve.length + slack)
+        & (t >= lo - 1e-12 * (hi - lo))
+        & (t <= hi + 1e-12 * (hi - lo))
+    )
+    return u, t, ok
+
+
+def _wall_contact_error(mechanism, curve: ProfileCurve, p, n, u, t, size):
+    """Distance from p to the point of the moved profile extreme along n near u (Newton)."""
+    R = mechanism.pose(t)[:, :2, :2]
+    w = u.copy()
+    for _ in range(tol.NEWTON_MAX_ITER):
+        f1 = np.einsum("ki,kij,kj->k", n, R, curve.d1(w))
+        f2 = np.einsum("ki,kij,kj->k", n, R, curve.d2(w))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = np.where(np.abs(f2) > 0, f1 / f2, np.inf)
+        # A flat stretch (f2 = 0) or a step off the profile ends at the profile's end in
+        # the direction the support function grows: the wall touches a corner there.
+        new = np.where(np.isfinite(step), w - step, np.where(f1 > 0, curve.length, 0.0))
+        new = np.clip(new, 0.0, curve.length)
+        done = np.abs(new - w) < tol.NEWTON_TOL_REL * size
+        w = new
+        if np.all(done):
+            break
+    x = apply(mechanism.pose(t), curve.spline(w))
+    return np.linalg.norm(x - p, axis=-1)
+
+
+def summarize(check: ConstraintCheck) -> dict:
+    """Worst figures of a check, NaN-aware (missed constraints are counted, not averaged)."""
+    found = check.crossings > 0
+    return {
+        "max_normal_error_deg": float(np.max(check.normal_error_deg[found]))
+        if found.any()
+        else math.nan,
+        "max_position_error": float(np.max(check.position_error[found]))
+        if found.any()
+        else math.nan,
+        "missed": check.missed,
+        "multiple_crossings": int(np.sum(check.crossings > 1)),
+    }
