@@ -228,6 +228,9 @@ def parse_task(text: str, source: str = "<task>") -> tuple[TaskModel, dict]:
         mark = getattr(e, "problem_mark", None)
         line = mark.line + 1 if mark is not None else None
         problem = getattr(e, "problem", None) or str(e)
+        context, context_mark = getattr(e, "context", None), getattr(e, "context_mark", None)
+        if context and context_mark is not None:
+            problem += f" ({context} that starts at line {context_mark.line + 1})"
         raise TaskError(source, [TaskIssue("", f"not valid YAML: {problem}", line)]) from e
     if root is None:
         raise TaskError(source, [TaskIssue("", "empty file; expected a task mapping")])
@@ -243,7 +246,8 @@ def parse_task(text: str, source: str = "<task>") -> tuple[TaskModel, dict]:
     if not isinstance(data, dict):
         raise TaskError(
             source,
-            [TaskIssue("", f"expected a mapping of task keys, got {type(data).__name__}", 1)],
+            [TaskIssue("", f"expected a mapping of task keys, got {type(data).__name__}",
+                       root.start_mark.line + 1)],
         )
     try:
         model = TaskModel.model_validate(data)
@@ -277,6 +281,8 @@ def _index_lines(node, prefix: tuple, lines: dict, issues: list) -> None:
                 )
             seen.add(key)
             _index_lines(value_node, prefix + (key,), lines, issues)
+            # A key's own line is where a designer looks, also for block values.
+            lines[prefix + (key,)] = key_node.start_mark.line + 1
     elif isinstance(node, yaml.SequenceNode):
         for i, item in enumerate(node.value):
             _index_lines(item, prefix + (i,), lines, issues)
@@ -349,10 +355,17 @@ def _issue_from_pydantic(err: dict, data: Any, lines: dict) -> TaskIssue:
                 _format_path(loc_t), f"need at least 2 points, got {len(value)}", line
             )
         return TaskIssue(_format_path(loc_t), f"{err['msg']}; got {_show(value)}", line)
+    if kind == "string_pattern_mismatch" and loc_t == ("name",):
+        return TaskIssue(
+            "name",
+            f"{_show(value)} cannot name output files; expected letters, digits, '.', '_' or "
+            "'-', starting with a letter or digit",
+            line,
+        )
     if kind == "zero_vector":
         return TaskIssue(_format_path(loc_t), err["msg"], line)
     if kind in ("finite_number",):
-        return TaskIssue(_format_path(loc_t), f"expected a finite number, got {_show(value)}", line)
+        return TaskIssue(_format_path(loc_t), f"expected a finite number; got {_show(value)}", line)
     msg = err["msg"]
     if msg.startswith("Value error, "):
         msg = msg[len("Value error, ") :]
@@ -434,6 +447,8 @@ def _semantic_problems(model: TaskModel) -> list[tuple[tuple, str]]:
                  f"[{travel[0]:g}, {travel[1]:g}] reaches beyond the table's t range "
                  f"[{ts[0]:g}, {ts[-1]:g}]; expected a travel inside the table")
             )
+        if problems:
+            return problems
     lo, hi = travel
     span_min = tol.TRAVEL_MIN_SPAN * (1.0 if angular else max(1.0, _points_size(model)))
     u = f" {unit}" if unit else ""

@@ -21,6 +21,7 @@ __all__ = [
     "LOCUS_REFINE",
     "VELOCITY_FLOOR_REL",
     "STATIONARY_REL",
+    "PROFILE_SPLINE_DEGREE",
 ]
 
 # scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (DESIGN.md §2 asks
@@ -81,3 +82,9 @@ VELOCITY_FLOOR_REL = 1e-9
 # spacing) mean the shape is stationary there: the contacts follow one effector particle's
 # orbit and the profile has a corner (a cusp) instead of a smooth tangent.
 STATIONARY_REL = 1e-6
+
+# Degree of the verifier's spline through the profile points (chord-length parameter).
+# Measured on the Case II spirals at 200 samples (worst tangent error, at a profile end):
+# degree 3: 1.5e-4 deg, 5: 4.6e-6 deg, 7: 3.8e-7 deg, 9: 5.8e-8 deg. 7 is the lowest degree
+# that keeps the verifier's own error below VERIFY_NORMAL_DEG.
+PROFILE_SPLINE_DEGREE = 7

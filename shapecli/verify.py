@@ -4,7 +4,9 @@ For every requested constraint (p, n) the verifier works from the produced profi
 -- the polyline of the effector at t = 0 -- and the mechanism, never from the solver's
 t(l):
 
-1. it interpolates each profile segment with a quintic spline in chord length;
+1. it interpolates each profile segment with a degree-7 spline in chord length (degree 7:
+   at 200 samples its tangent error at the profile's ends is ~1e-7 deg, where degree 5
+   gives ~1e-5 deg and degree 3 ~1e-4 deg on the Case II spirals);
 2. it finds every configuration t at which the moved profile passes through p, i.e. every
    crossing of the constraint's locus A(t)^-1 p with the profile (coarse grid over the
    travel, then Newton on A(t) gamma(u) = p);
@@ -67,7 +69,7 @@ class ProfileCurve:
     Parameters
     ----------
     points : (n, 2) float, task units
-        Profile vertices (n >= 6).
+        Profile vertices (n >= 2; the spline degree drops for very short profiles).
     normals : (n, 2) float
         Outward normals at the vertices; only their side is used, to orient the
         interpolant's normal.
@@ -79,7 +81,7 @@ class ProfileCurve:
         self.points = np.asarray(points, dtype=float)
         chord = np.linalg.norm(np.diff(self.points, axis=0), axis=1)
         self.u = np.concatenate([[0.0], np.cumsum(chord)])
-        k = min(5, len(self.u) - 1)
+        k = min(tol.PROFILE_SPLINE_DEGREE, len(self.u) - 1)
         self.spline = make_interp_spline(self.u, self.points, k=k, axis=0)
         self.d1 = self.spline.derivative(1)
         self.d2 = self.spline.derivative(2)
@@ -252,22 +254,29 @@ def _newton_crossing(mechanism, curve: ProfileCurve, p, u, t, size):
 
 
 def _wall_contact_error(mechanism, curve: ProfileCurve, p, n, u, t, size):
-    """Distance from p to the point of the moved profile extreme along n near u (Newton)."""
+    """Distance from p to where a wall through p with normal n touches the moved profile.
+
+    Starting at the crossing u, Newton walks along the profile to the nearest point whose
+    moved tangent is perpendicular to n (a critical point of the support function n . x).
+    A point whose tangent is already perpendicular to n within a tenth of the normal
+    tolerance counts as touching -- this also covers flat faces against a flat wall
+    (Case III), where every point of the face touches. A flat stretch that is not aligned,
+    or a walk off the profile, ends at the profile's end: the wall touches a corner there.
+    """
     R = mechanism.pose(t)[:, :2, :2]
+    touch = np.sin(np.radians(0.1 * tol.VERIFY_NORMAL_DEG))
     w = u.copy()
     for _ in range(tol.NEWTON_MAX_ITER):
-        f1 = np.einsum("ki,kij,kj->k", n, R, curve.d1(w))
+        d1 = curve.d1(w)
+        f1 = np.einsum("ki,kij,kj->k", n, R, d1)
         f2 = np.einsum("ki,kij,kj->k", n, R, curve.d2(w))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = np.where(np.abs(f2) > 0, f1 / f2, np.inf)
-        # A flat stretch (f2 = 0) or a step off the profile ends at the profile's end in
-        # the direction the support function grows: the wall touches a corner there.
-        new = np.where(np.isfinite(step), w - step, np.where(f1 > 0, curve.length, 0.0))
-        new = np.clip(new, 0.0, curve.length)
-        done = np.abs(new - w) < tol.NEWTON_TOL_REL * size
-        w = new
+        done = np.abs(f1) <= touch * np.linalg.norm(d1, axis=-1)
         if np.all(done):
             break
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = np.where(np.abs(f2) > 0, f1 / f2, np.inf)
+        new = np.where(np.isfinite(step), w - step, np.where(f1 > 0, curve.length, 0.0))
+        w = np.where(done, w, np.clip(new, 0.0, curve.length))
     x = apply(mechanism.pose(t), curve.spline(w))
     return np.linalg.norm(x - p, axis=-1)
 

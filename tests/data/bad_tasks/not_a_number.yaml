@@ -1,0 +1,10 @@
+# expect: not_a_number.yaml:5: mechanism\.center\[0\]: input should be a valid number.*; got 'left'
+name: cam
+mechanism:
+  type: revolute
+  center: [left, 0]
+  travel_deg: [-30, 120]
+contacts:
+  - name: wall
+    points: [[0, 20], [0, 26]]
+    normal: [-0.23, 0.97]
