@@ -26,6 +26,8 @@ class FamilyRecord:
     t: np.ndarray
     shape: np.ndarray
     shape_normals: np.ndarray
+    profile: np.ndarray
+    profile_normals: np.ndarray
     verified_t: np.ndarray
     crossings: np.ndarray
     normal_error_deg: np.ndarray
@@ -62,11 +64,11 @@ class Design:
 
     @property
     def profile_points(self) -> np.ndarray:
-        return np.concatenate([f.shape for f in self.families])
+        return np.concatenate([f.profile for f in self.families])
 
     @property
     def profile_normals(self) -> np.ndarray:
-        return np.concatenate([f.shape_normals for f in self.families])
+        return np.concatenate([f.profile_normals for f in self.families])
 
     def _all(self, attr: str) -> np.ndarray:
         return np.concatenate([getattr(f, attr) for f in self.families])
@@ -100,8 +102,9 @@ class Design:
         profile_segments = []
         start = 0
         for f in self.families:
-            profile_segments.append({"family": f.name, "start": start, "stop": start + len(f.l)})
-            start += len(f.l)
+            stop = start + len(f.profile)
+            profile_segments.append({"family": f.name, "start": start, "stop": stop})
+            start = stop
         return {
             "schema": SCHEMA,
             "name": self.name,
@@ -185,6 +188,8 @@ def design_from_solution(task, solution, checks) -> Design:
             t=f.t,
             shape=f.shape,
             shape_normals=f.shape_normals,
+            profile=f.profile,
+            profile_normals=f.profile_normals,
             verified_t=c.t,
             crossings=c.crossings,
             normal_error_deg=c.normal_error_deg,

@@ -22,6 +22,10 @@ __all__ = [
     "VELOCITY_FLOOR_REL",
     "STATIONARY_REL",
     "PROFILE_SPLINE_DEGREE",
+    "PROFILE_MAX_TURN_DEG",
+    "PROFILE_MAX_POINTS",
+    "WALL_TOUCH_DEG",
+    "PROFILE_FIT_DEG",
 ]
 
 # scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (DESIGN.md §2 asks
@@ -88,3 +92,25 @@ STATIONARY_REL = 1e-6
 # degree 3: 1.5e-4 deg, 5: 4.6e-6 deg, 7: 3.8e-7 deg, 9: 5.8e-8 deg. 7 is the lowest degree
 # that keeps the verifier's own error below VERIFY_NORMAL_DEG.
 PROFILE_SPLINE_DEGREE = 7
+
+# The exported and verified profile gets extra points (from the ODE's dense output) wherever
+# its normal turns by more than this between consecutive points, so a coarse `samples`
+# still yields a profile that follows the exact shape; capped at PROFILE_MAX_POINTS.
+# Measured on a 10-sample spiral turning 250 deg: 1.0 deg leaves a worst verifier tangent
+# error of 1.1e-7 deg, 0.5 deg leaves 4.5e-10 deg.
+PROFILE_MAX_TURN_DEG = 0.5
+PROFILE_MAX_POINTS = 200_000
+
+# The verifier counts a point of the moved profile as touching a wall with normal n when
+# its tangent is perpendicular to n within this angle (deg). It matters only for flat
+# faces (Case III), which touch a wall along their whole length when aligned; 1e-3 of the
+# normal tolerance keeps the position error of curved profiles continuous in the normal
+# error (offset = normal error x radius of curvature) down to 1e-9 deg.
+WALL_TOUCH_DEG = 1e-3 * VERIFY_NORMAL_DEG
+
+# ... and wherever the profile curve through its points (shapecli.profile) misses the exact
+# normal at a point by more than this (deg): 1e-2 of VERIFY_NORMAL_DEG, so that the
+# verifier's figures measure the design, not the polyline's resolution. The turning rule
+# alone is not enough near a singularity, where the curvature changes fast: measured on a
+# Case II spiral (beta = 60 deg, 200 samples) it left 3.9e-7 deg; with this rule 5e-9 deg.
+PROFILE_FIT_DEG = 1e-2 * VERIFY_NORMAL_DEG

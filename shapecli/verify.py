@@ -30,8 +30,9 @@ from numpy.typing import NDArray
 from shapecli import tolerances as tol
 from shapecli.geometry import angle_between
 from shapecli.mechanisms.base import Mechanism, apply
+from shapecli.profile import ProfileCurve
 
-__all__ = ["ConstraintCheck", "verify_local", "ProfileCurve"]
+__all__ = ["ConstraintCheck", "verify_local"]
 
 
 @dataclass(frozen=True)
@@ -61,44 +62,6 @@ class ConstraintCheck:
     @property
     def missed(self) -> int:
         return int(np.sum(self.crossings == 0))
-
-
-class ProfileCurve:
-    """A smooth interpolant of one profile polyline, parametrised by chord length.
-
-    Parameters
-    ----------
-    points : (n, 2) float, task units
-        Profile vertices (n >= 2; the spline degree drops for very short profiles).
-    normals : (n, 2) float
-        Outward normals at the vertices; only their side is used, to orient the
-        interpolant's normal.
-    """
-
-    def __init__(self, points: NDArray, normals: NDArray) -> None:
-        from scipy.interpolate import make_interp_spline
-
-        self.points = np.asarray(points, dtype=float)
-        chord = np.linalg.norm(np.diff(self.points, axis=0), axis=1)
-        self.u = np.concatenate([[0.0], np.cumsum(chord)])
-        k = min(tol.PROFILE_SPLINE_DEGREE, len(self.u) - 1)
-        self.spline = make_interp_spline(self.u, self.points, k=k, axis=0)
-        self.d1 = self.spline.derivative(1)
-        self.d2 = self.spline.derivative(2)
-        tangent = self.d1(self.u)
-        # Outward side: +J tangent or -J tangent, whichever agrees with the given normals.
-        left = np.stack([-tangent[:, 1], tangent[:, 0]], -1)
-        self.side = 1.0 if np.sum(left * np.asarray(normals)) >= 0 else -1.0
-        self.spacing = float(chord.max())
-
-    @property
-    def length(self) -> float:
-        return float(self.u[-1])
-
-    def normal(self, u: NDArray) -> NDArray[np.float64]:
-        d = self.d1(u)
-        n = self.side * np.stack([-d[..., 1], d[..., 0]], -1)
-        return n / np.linalg.norm(n, axis=-1, keepdims=True)
 
 
 def verify_local(
@@ -258,13 +221,13 @@ def _wall_contact_error(mechanism, curve: ProfileCurve, p, n, u, t, size):
 
     Starting at the crossing u, Newton walks along the profile to the nearest point whose
     moved tangent is perpendicular to n (a critical point of the support function n . x).
-    A point whose tangent is already perpendicular to n within a tenth of the normal
-    tolerance counts as touching -- this also covers flat faces against a flat wall
-    (Case III), where every point of the face touches. A flat stretch that is not aligned,
+    A point whose tangent is already perpendicular to n within ``WALL_TOUCH_DEG`` counts as
+    touching -- this covers flat faces against a flat wall (Case III), where every point of
+    the face touches. A flat stretch that is not aligned,
     or a walk off the profile, ends at the profile's end: the wall touches a corner there.
     """
     R = mechanism.pose(t)[:, :2, :2]
-    touch = np.sin(np.radians(0.1 * tol.VERIFY_NORMAL_DEG))
+    touch = np.sin(np.radians(tol.WALL_TOUCH_DEG))
     w = u.copy()
     for _ in range(tol.NEWTON_MAX_ITER):
         d1 = curve.d1(w)

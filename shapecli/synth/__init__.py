@@ -14,7 +14,7 @@ def synthesize(task):
     from shapecli.verify import verify_local
 
     solution = solve_task(task)
-    profile = [(f.shape, f.shape_normals) for f in solution.families]
+    profile = [(f.profile, f.profile_normals) for f in solution.families]
     checks = [
         verify_local(task.mechanism, profile, f.points, f.normals, task.size)
         for f in solution.families

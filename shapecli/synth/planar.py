@@ -30,6 +30,7 @@ from shapecli.constraints import ContactFamily
 from shapecli.errors import ConflictingFamilies, InfeasibleFamily, SelfIntersection
 from shapecli.geometry import angle_between, segment_crossings
 from shapecli.mechanisms.base import Mechanism, apply, inverse_pose
+from shapecli.profile import ProfileCurve
 
 __all__ = ["FamilySolution", "PlanarSolution", "solve_family", "solve_task"]
 
@@ -48,7 +49,13 @@ class FamilySolution:
     points, normals : (n, 2) float
         The requested contact points and unit normals (workspace).
     shape, shape_normals : (n, 2) float
-        The profile at t = 0: alpha = A(t)^-1 p and R(t)^T n.
+        The profile at t = 0 at the samples: alpha = A(t)^-1 p and R(t)^T n.
+    profile_l : (m,) float
+        Family parameter of the profile points: the samples plus the points inserted where
+        the profile turns by more than ``PROFILE_MAX_TURN_DEG`` between samples.
+    profile, profile_normals : (m, 2) float
+        The profile at t = 0 at ``profile_l`` (from the ODE's dense output, so as exact as
+        the samples): the polyline exported and checked.
     warnings : list of str
     """
 
@@ -59,6 +66,9 @@ class FamilySolution:
     normals: NDArray[np.float64]
     shape: NDArray[np.float64]
     shape_normals: NDArray[np.float64]
+    profile_l: NDArray[np.float64]
+    profile: NDArray[np.float64]
+    profile_normals: NDArray[np.float64]
     warnings: list[str] = field(default_factory=list)
 
 
@@ -74,11 +84,11 @@ class PlanarSolution:
 
     @property
     def profile_points(self) -> NDArray[np.float64]:
-        return np.concatenate([f.shape for f in self.families])
+        return np.concatenate([f.profile for f in self.families])
 
     @property
     def profile_normals(self) -> NDArray[np.float64]:
-        return np.concatenate([f.shape_normals for f in self.families])
+        return np.concatenate([f.profile_normals for f in self.families])
 
 
 def _format_t(mechanism: Mechanism, t: float) -> str:
@@ -174,6 +184,7 @@ def solve_family(
         [t_start],
         method="DOP853",
         t_eval=family.l,
+        dense_output=True,
         events=(singular, below, above),
         rtol=tol.ODE_RTOL,
         atol=tol.ODE_ATOL_REL * span,
@@ -207,10 +218,13 @@ def solve_family(
     t = sol.y[0]
     shape, shape_normals = _to_orbit_space(mechanism, family.points, family.normals, t)
     warnings = _stationary_warnings(name, shape, family.points)
-    crossings = segment_crossings(shape, tol=tol.INTERSECT_TOL_REL * size)
+    profile_l, profile, profile_normals = _dense_profile(mechanism, family, sol.sol)
+    crossings = segment_crossings(profile, tol=tol.INTERSECT_TOL_REL * size)
     if crossings:
         i, j, point = crossings[0]
-        raise SelfIntersection(name, i, j + 1, (float(point[0]), float(point[1])))
+        sample_i, sample_j = np.searchsorted(family.l, profile_l[[i, j + 1]])
+        raise SelfIntersection(name, int(sample_i), int(sample_j),
+                               (float(point[0]), float(point[1])))
     return FamilySolution(
         name=name,
         l=family.l,
@@ -219,8 +233,38 @@ def solve_family(
         normals=family.normals,
         shape=shape,
         shape_normals=shape_normals,
+        profile_l=profile_l,
+        profile=profile,
+        profile_normals=profile_normals,
         warnings=warnings,
     )
+
+
+def _dense_profile(mechanism: Mechanism, family: ContactFamily, t_of_l):
+    """The profile at the samples plus the points it needs to be represented exactly.
+
+    Two refinements, each halving intervals (t from the ODE's dense output) until it holds
+    or ``PROFILE_MAX_POINTS`` is reached:
+
+    1. the normal turns by at most ``PROFILE_MAX_TURN_DEG`` between consecutive points;
+    2. the profile curve through the points (:class:`~shapecli.profile.ProfileCurve`, the
+       representation every consumer of the design uses) has, at every point, the exact
+       normal to within ``PROFILE_FIT_DEG``.
+    """
+    l = family.l
+    max_turn = math.radians(tol.PROFILE_MAX_TURN_DEG)
+    max_fit = math.radians(tol.PROFILE_FIT_DEG)
+    while True:
+        t = t_of_l(l)[0]
+        profile, normals = _to_orbit_space(mechanism, family.point(l), family.normal(l), t)
+        bad = angle_between(normals[:-1], normals[1:]) > max_turn
+        if not bad.any():
+            misfit = ProfileCurve(profile, normals).knot_normal_error(normals) > max_fit
+            # a point whose curve normal is off refines both intervals next to it
+            bad = misfit[:-1] | misfit[1:]
+        if not bad.any() or l.size + bad.sum() > tol.PROFILE_MAX_POINTS:
+            return l, profile, normals
+        l = np.sort(np.concatenate([l, 0.5 * (l[:-1][bad] + l[1:][bad])]))
 
 
 def _to_orbit_space(
@@ -264,12 +308,13 @@ def solve_task(task) -> PlanarSolution:
         for b in range(a + 1, len(solutions)):
             fa, fb = solutions[a], solutions[b]
             for i, j, point in segment_crossings(
-                fa.shape, fb.shape, tol=tol.INTERSECT_TOL_REL * task.size
+                fa.profile, fb.profile, tol=tol.INTERSECT_TOL_REL * task.size
             ):
-                angle = float(angle_between(fa.shape_normals[i], fb.shape_normals[j]))
+                angle = float(angle_between(fa.profile_normals[i], fb.profile_normals[j]))
                 if angle > tol.CONFLICT_ANGLE:
                     raise ConflictingFamilies(
-                        fa.name, i, fb.name, j, (float(point[0]), float(point[1])),
-                        math.degrees(angle),
+                        fa.name, int(np.searchsorted(fa.l, fa.profile_l[i])),
+                        fb.name, int(np.searchsorted(fb.l, fb.profile_l[j])),
+                        (float(point[0]), float(point[1])), math.degrees(angle),
                     )
     return PlanarSolution(families=solutions)
