@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from shapecli.interp import smooth_interpolant
 from shapecli.mechanisms.base import Mechanism, apply, inverse_pose
 
 __all__ = ["ContactFamily", "locus"]
@@ -46,8 +47,9 @@ class ContactFamily:
         """Build a family from polyline vertices and one normal per vertex.
 
         The vertices are parametrised by cumulative chord length scaled to [0, 1]; points
-        and normals are interpolated by cubic splines in that parameter (a straight polyline
-        stays exactly straight) and normals are renormalised.
+        and normals are interpolated by splines in that parameter
+        (:func:`~shapecli.interp.smooth_interpolant`: degree 5 from 6 vertices on, a line
+        for 2, so a straight polyline stays exactly straight) and normals are renormalised.
 
         Parameters
         ----------
@@ -58,16 +60,13 @@ class ContactFamily:
         samples : int
             Number of resampled constraints.
         """
-        from scipy.interpolate import CubicSpline
-
         points = np.asarray(points, dtype=float)
         normals = np.asarray(normals, dtype=float)
         normals = normals / np.linalg.norm(normals, axis=1, keepdims=True)
         chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
         u = chord / chord[-1]
-        bc = "not-a-knot" if len(u) > 3 else "natural"
-        p_spline = CubicSpline(u, points, axis=0, bc_type=bc)
-        n_spline = CubicSpline(u, normals, axis=0, bc_type=bc)
+        p_spline = smooth_interpolant(u, points)
+        n_spline = smooth_interpolant(u, normals)
         fam = cls(name=name, l=np.empty(0), points=np.empty((0, 2)), normals=np.empty((0, 2)),
                   _p=p_spline, _n=n_spline)
         l = np.linspace(0.0, 1.0, samples)

@@ -35,8 +35,11 @@ def segment_crossings(
 
     Notes
     -----
-    Candidate pairs come from a k-d tree on segment midpoints (radius: the longest
-    segment), so the cost is O(n log n) rather than O(n m).
+    Candidate pairs of ordinary segments come from a k-d tree on segment midpoints (radius:
+    the longest ordinary segment), so the cost is O(n log n) rather than O(n m). Segments
+    longer than 4x the median length are few; they are screened against every segment of
+    the other polyline by bounding boxes, in chunks, so one long segment cannot make the
+    k-d tree's radius (and its candidate lists) span the whole profile.
     """
     from scipy.spatial import cKDTree
 
@@ -48,15 +51,44 @@ def segment_crossings(
     b0, b1 = b[:-1], b[1:]
     la = np.linalg.norm(a1 - a0, axis=1)
     lb = np.linalg.norm(b1 - b0, axis=1)
-    radius = 0.5 * (la.max() + lb.max()) + tol
-    tree_a = cKDTree(0.5 * (a0 + a1))
-    tree_b = tree_a if same else cKDTree(0.5 * (b0 + b1))
-    pairs = tree_a.query_ball_tree(tree_b, r=radius)
-    ii = np.array([i for i, js in enumerate(pairs) for _ in js], dtype=int)
-    jj = np.array([j for js in pairs for j in js], dtype=int)
+    cut = 4.0 * np.median(np.concatenate([la, lb]))
+    long_a, long_b = la > cut, lb > cut
+    ia, ib = np.flatnonzero(~long_a), np.flatnonzero(~long_b)
+    ii_parts, jj_parts = [], []
+    if ia.size and ib.size:
+        radius = 0.5 * (la[ia].max() + lb[ib].max()) + tol
+        tree_a = cKDTree(0.5 * (a0[ia] + a1[ia]))
+        tree_b = tree_a if same else cKDTree(0.5 * (b0[ib] + b1[ib]))
+        pairs = tree_a.query_ball_tree(tree_b, r=radius)
+        ii_parts.append(ia[np.array([i for i, js in enumerate(pairs) for _ in js], dtype=int)])
+        jj_parts.append(ib[np.array([j for js in pairs for j in js], dtype=int)])
+    lo_b = np.minimum(b0, b1) - tol
+    hi_b = np.maximum(b0, b1) + tol
+    lo_a = np.minimum(a0, a1) - tol
+    hi_a = np.maximum(a0, a1) + tol
+    for rows, lo_r, hi_r, lo_c, hi_c, swap in (
+        (np.flatnonzero(long_a), lo_a, hi_a, lo_b, hi_b, False),
+        (np.flatnonzero(long_b), lo_b, hi_b, lo_a, hi_a, True),
+    ):
+        for start in range(0, rows.size, 256):
+            r = rows[start : start + 256]
+            overlap = np.all(
+                (lo_r[r][:, None, :] <= hi_c[None]) & (hi_r[r][:, None, :] >= lo_c[None]), axis=-1
+            )
+            ri, ci = np.nonzero(overlap)
+            i_r, i_c = r[ri], ci
+            ii_parts.append(i_c if swap else i_r)
+            jj_parts.append(i_r if swap else i_c)
+    ii = np.concatenate(ii_parts) if ii_parts else np.empty(0, dtype=int)
+    jj = np.concatenate(jj_parts) if jj_parts else np.empty(0, dtype=int)
     if same:
-        keep = jj > ii + 1
-        ii, jj = ii[keep], jj[keep]
+        lo, hi = np.minimum(ii, jj), np.maximum(ii, jj)
+        keep = hi > lo + 1
+        pairs_unique = np.unique(np.stack([lo[keep], hi[keep]], -1), axis=0)
+        ii, jj = pairs_unique[:, 0], pairs_unique[:, 1]
+    else:
+        pairs_unique = np.unique(np.stack([ii, jj], -1), axis=0)
+        ii, jj = pairs_unique[:, 0], pairs_unique[:, 1]
     if ii.size == 0:
         return []
     p, r = a0[ii], a1[ii] - a0[ii]
@@ -73,7 +105,5 @@ def segment_crossings(
         & (u_a >= -scale_a) & (u_a <= 1 + scale_a)
         & (u_b >= -scale_b) & (u_b <= 1 + scale_b)
     )
-    out = []
-    for k in np.flatnonzero(hit):
-        out.append((int(ii[k]), int(jj[k]), p[k] + np.clip(u_a[k], 0, 1) * r[k]))
-    return out
+    return [(int(ii[k]), int(jj[k]), p[k] + np.clip(u_a[k], 0, 1) * r[k])
+            for k in np.flatnonzero(hit)]

@@ -24,6 +24,7 @@ __all__ = [
     "PROFILE_SPLINE_DEGREE",
     "PROFILE_MAX_TURN_DEG",
     "PROFILE_MAX_POINTS",
+    "PROFILE_MAX_ROUNDS",
     "WALL_TOUCH_DEG",
     "PROFILE_FIT_DEG",
 ]
@@ -99,7 +100,10 @@ PROFILE_SPLINE_DEGREE = 7
 # Measured on a 10-sample spiral turning 250 deg: 1.0 deg leaves a worst verifier tangent
 # error of 1.1e-7 deg, 0.5 deg leaves 4.5e-10 deg.
 PROFILE_MAX_TURN_DEG = 0.5
-PROFILE_MAX_POINTS = 200_000
+PROFILE_MAX_POINTS = 50_000
+# Each refinement round halves the flagged intervals; 12 rounds allow 4096x the sample
+# density locally, beyond which refining does not converge (a corner in the profile).
+PROFILE_MAX_ROUNDS = 12
 
 # The verifier counts a point of the moved profile as touching a wall with normal n when
 # its tangent is perpendicular to n within this angle (deg). It matters only for flat

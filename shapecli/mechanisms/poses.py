@@ -1,4 +1,4 @@
-"""A mechanism given as a table of effector poses, interpolated C² in t (DESIGN.md §3)."""
+"""A mechanism given as a table of effector poses, interpolated smoothly in t (DESIGN.md §3)."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from shapecli.interp import smooth_interpolant
 from shapecli.mechanisms.base import J, inverse_pose, se2
 
 __all__ = ["PoseTable"]
@@ -16,8 +17,10 @@ __all__ = ["PoseTable"]
 class PoseTable:
     """Effector frame poses B(t) = (x(t), y(t), theta(t)) at tabulated t, made smooth.
 
-    x, y and theta are each interpolated by a cubic spline (not-a-knot, so C² in t) and
-    the mechanism is normalised as A(t) = B(t) B(0)^-1 so that A(0) = I.
+    x, y and theta are each interpolated by a spline in t
+    (:func:`~shapecli.interp.smooth_interpolant`: degree 5, so C4, from 6 rows on; at
+    least C2 from 4 rows) and the mechanism is normalised as A(t) = B(t) B(0)^-1 so that
+    A(0) = I.
 
     Notes
     -----
@@ -35,16 +38,13 @@ class PoseTable:
     _B0_inv: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        from scipy.interpolate import CubicSpline
-
         t = np.asarray(self.t, dtype=float)
         xy = np.asarray(self.xy, dtype=float)
         theta = np.unwrap(np.asarray(self.theta, dtype=float))
-        bc = "not-a-knot" if t.size > 3 else "natural"
         splines = (
-            CubicSpline(t, xy[:, 0], bc_type=bc),
-            CubicSpline(t, xy[:, 1], bc_type=bc),
-            CubicSpline(t, theta, bc_type=bc),
+            smooth_interpolant(t, xy[:, 0]),
+            smooth_interpolant(t, xy[:, 1]),
+            smooth_interpolant(t, theta),
         )
         object.__setattr__(self, "_splines", splines)
         object.__setattr__(self, "_B0_inv", inverse_pose(self._frame(np.array(0.0))))

@@ -250,21 +250,33 @@ def _dense_profile(mechanism: Mechanism, family: ContactFamily, t_of_l):
     2. the profile curve through the points (:class:`~shapecli.profile.ProfileCurve`, the
        representation every consumer of the design uses) has, at every point, the exact
        normal to within ``PROFILE_FIT_DEG``.
+
+    After ``PROFILE_MAX_ROUNDS`` rounds the profile is returned as it is; whatever error
+    remains is then measured and reported by the verifier, not hidden.
     """
     l = family.l
     max_turn = math.radians(tol.PROFILE_MAX_TURN_DEG)
     max_fit = math.radians(tol.PROFILE_FIT_DEG)
-    while True:
+    previous_misfit = math.inf
+    for _ in range(tol.PROFILE_MAX_ROUNDS):
         t = t_of_l(l)[0]
         profile, normals = _to_orbit_space(mechanism, family.point(l), family.normal(l), t)
         bad = angle_between(normals[:-1], normals[1:]) > max_turn
         if not bad.any():
-            misfit = ProfileCurve(profile, normals).knot_normal_error(normals) > max_fit
+            misfit = ProfileCurve(profile, normals).knot_normal_error(normals)
+            worst = float(misfit.max())
+            # Refining past float64 round-off makes the curve's tangent worse, not better:
+            # stop as soon as a round no longer halves the worst misfit.
+            if worst > 0.5 * previous_misfit:
+                break
+            previous_misfit = worst
+            flagged = misfit > max_fit
             # a point whose curve normal is off refines both intervals next to it
-            bad = misfit[:-1] | misfit[1:]
+            bad = flagged[:-1] | flagged[1:]
         if not bad.any() or l.size + bad.sum() > tol.PROFILE_MAX_POINTS:
-            return l, profile, normals
+            break
         l = np.sort(np.concatenate([l, 0.5 * (l[:-1][bad] + l[1:][bad])]))
+    return l, profile, normals
 
 
 def _to_orbit_space(
