@@ -20,7 +20,9 @@ __all__ = [
     "LOCUS_COARSE",
     "LOCUS_REFINE",
     "VELOCITY_FLOOR_REL",
-    "STATIONARY_REL",
+    "CUSP_SPEED_REL",
+    "CUSP_CHECK_DENSITY",
+    "TRAVEL_EDGE_REL",
     "PROFILE_SPLINE_DEGREE",
     "PROFILE_MAX_TURN_DEG",
     "PROFILE_MAX_POINTS",
@@ -83,10 +85,18 @@ LOCUS_REFINE = 16
 # that moves the effector by its own size over the travel) counts as no motion at all: the
 # point sits on the instantaneous centre of rotation and cannot be pushed into a contact.
 VELOCITY_FLOOR_REL = 1e-9
-# Consecutive profile points closer than this (relative to the family's contact-point
-# spacing) mean the shape is stationary there: the contacts follow one effector particle's
-# orbit and the profile has a corner (a cusp) instead of a smooth tangent.
-STATIONARY_REL = 1e-6
+# The profile's speed |d alpha/dl| relative to the contact points' |dp/dl| below which the
+# profile counts as having a cusp (the contacts follow one effector point's orbit). Near
+# a cusp the profile's curvature grows as 1/speed and no polyline in float64 represents
+# its tangent: measured (property tests, 10 samples) a speed of 2.5e-3 left the best
+# refined profile 1.05e-6 deg off, above VERIFY_NORMAL_DEG; 1e-2 keeps a margin.
+CUSP_SPEED_REL = 1e-2
+# The cusp test samples the family this many times per sample interval, so that a speed
+# that dips through zero between two samples is not missed.
+CUSP_CHECK_DENSITY = 8
+# A start closer than this (relative to the travel span) to an end of the travel counts as
+# on it.
+TRAVEL_EDGE_REL = 1e-9
 
 # Degree of the verifier's spline through the profile points (chord-length parameter).
 # Measured on the Case II spirals at 200 samples (worst tangent error, at a profile end):
@@ -101,9 +111,8 @@ PROFILE_SPLINE_DEGREE = 7
 # error of 1.1e-7 deg, 0.5 deg leaves 4.5e-10 deg.
 PROFILE_MAX_TURN_DEG = 0.5
 PROFILE_MAX_POINTS = 50_000
-# Each refinement round halves the flagged intervals; 12 rounds allow 4096x the sample
-# density locally, beyond which refining does not converge (a corner in the profile).
-PROFILE_MAX_ROUNDS = 12
+# Each refinement round halves every interval; 10 rounds allow 1024x the sample density.
+PROFILE_MAX_ROUNDS = 10
 
 # The verifier counts a point of the moved profile as touching a wall with normal n when
 # its tangent is perpendicular to n within this angle (deg). It matters only for flat

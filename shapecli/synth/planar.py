@@ -159,6 +159,25 @@ def solve_family(
             "tilt the normal or move the contact away from the mechanism's centre",
         )
 
+    def rate(l: float, t: float) -> float:
+        return float(family.normal(l) @ family.tangent(l)) / float(
+            family.normal(l) @ mechanism.velocity(family.point(l), t)
+        )
+
+    # Starting on a bound of the travel and moving out of it: stop before integrating
+    # (solve_ivp cannot take a zero-length first step to the event).
+    edge = tol.TRAVEL_EDGE_REL * span
+    rate0 = rate(0.0, t_start)
+    if (t_start - t_min <= edge and rate0 < 0) or (t_max - t_start <= edge and rate0 > 0):
+        bound = t_min if rate0 < 0 else t_max
+        raise InfeasibleFamily(
+            name,
+            0,
+            f"the family starts on the end of the travel ({_format_t(mechanism, bound)}) "
+            "and its next contacts need configurations beyond it",
+            "widen the mechanism's travel or start the family elsewhere",
+        )
+
     def rhs(l, y):
         p = family.point(l)
         n = family.normal(l)
@@ -217,7 +236,7 @@ def solve_family(
 
     t = sol.y[0]
     shape, shape_normals = _to_orbit_space(mechanism, family.points, family.normals, t)
-    warnings = _stationary_warnings(name, shape, family.points)
+    _check_no_cusp(mechanism, family, sol.sol)
     profile_l, profile, profile_normals = _dense_profile(mechanism, family, sol.sol)
     crossings = segment_crossings(profile, tol=tol.INTERSECT_TOL_REL * size)
     if crossings:
@@ -236,47 +255,50 @@ def solve_family(
         profile_l=profile_l,
         profile=profile,
         profile_normals=profile_normals,
-        warnings=warnings,
     )
 
 
 def _dense_profile(mechanism: Mechanism, family: ContactFamily, t_of_l):
-    """The profile at the samples plus the points it needs to be represented exactly.
+    """The profile at the samples, densified until it represents the exact shape.
 
-    Two refinements, each halving intervals (t from the ODE's dense output) until it holds
-    or ``PROFILE_MAX_POINTS`` is reached:
+    The points are the samples, then every interval halved (t from the ODE's dense output,
+    so the new points are as exact as the samples), round after round, until
 
-    1. the normal turns by at most ``PROFILE_MAX_TURN_DEG`` between consecutive points;
+    1. the normal turns by at most ``PROFILE_MAX_TURN_DEG`` between consecutive points, and
     2. the profile curve through the points (:class:`~shapecli.profile.ProfileCurve`, the
        representation every consumer of the design uses) has, at every point, the exact
        normal to within ``PROFILE_FIT_DEG``.
 
-    After ``PROFILE_MAX_ROUNDS`` rounds the profile is returned as it is; whatever error
-    remains is then measured and reported by the verifier, not hidden.
+    Refinement is uniform: halving only the flagged intervals grades the spacing, and the
+    spline's error at the grading then stalls the refinement (measured: a 10-sample family
+    stuck at 1.1e-6 deg adaptively, 8e-9 deg uniformly at 640 points). It stops early after
+    ``PROFILE_MAX_ROUNDS`` rounds, at ``PROFILE_MAX_POINTS`` points, or when two rounds in a
+    row bring no improvement (round-off in the points, ~1e-15 of their coordinates, then
+    dominates the curve's tangent); it returns the best round. Whatever error remains is
+    measured and reported by the verifier, not hidden.
     """
     l = family.l
     max_turn = math.radians(tol.PROFILE_MAX_TURN_DEG)
     max_fit = math.radians(tol.PROFILE_FIT_DEG)
-    previous_misfit = math.inf
+    best, best_misfit, stalled = None, math.inf, 0
     for _ in range(tol.PROFILE_MAX_ROUNDS):
         t = t_of_l(l)[0]
         profile, normals = _to_orbit_space(mechanism, family.point(l), family.normal(l), t)
-        bad = angle_between(normals[:-1], normals[1:]) > max_turn
-        if not bad.any():
-            misfit = ProfileCurve(profile, normals).knot_normal_error(normals)
-            worst = float(misfit.max())
-            # Refining past float64 round-off makes the curve's tangent worse, not better:
-            # stop as soon as a round no longer halves the worst misfit.
-            if worst > 0.5 * previous_misfit:
+        turn = float(angle_between(normals[:-1], normals[1:]).max())
+        misfit = float(ProfileCurve(profile, normals).knot_normal_error(normals).max())
+        if turn <= max_turn and misfit <= max_fit:
+            return l, profile, normals
+        if turn <= max_turn:
+            if misfit < best_misfit:
+                best, best_misfit, stalled = (l, profile, normals), misfit, 0
+            else:
+                stalled += 1
+            if stalled >= 2:
                 break
-            previous_misfit = worst
-            flagged = misfit > max_fit
-            # a point whose curve normal is off refines both intervals next to it
-            bad = flagged[:-1] | flagged[1:]
-        if not bad.any() or l.size + bad.sum() > tol.PROFILE_MAX_POINTS:
+        if 2 * l.size - 1 > tol.PROFILE_MAX_POINTS:
             break
-        l = np.sort(np.concatenate([l, 0.5 * (l[:-1][bad] + l[1:][bad])]))
-    return l, profile, normals
+        l = np.sort(np.concatenate([l, 0.5 * (l[:-1] + l[1:])]))
+    return best if best is not None else (l, profile, normals)
 
 
 def _to_orbit_space(
@@ -289,16 +311,39 @@ def _to_orbit_space(
     return shape, shape_normals
 
 
-def _stationary_warnings(name: str, shape: NDArray, points: NDArray) -> list[str]:
-    step = np.linalg.norm(np.diff(shape, axis=0), axis=1)
-    spacing = np.linalg.norm(np.diff(points, axis=0), axis=1)
-    bad = np.flatnonzero(step < tol.STATIONARY_REL * spacing)
-    if bad.size == 0:
-        return []
-    return [
-        f"family '{name}': the profile is stationary near sample {int(bad[0])} (the contacts "
-        "follow one effector point's motion orbit), so the shape has a corner there"
-    ]
+def _check_no_cusp(mechanism: Mechanism, family: ContactFamily, t_of_l) -> None:
+    """Report a profile that stops or turns back: a cusp, no smooth shape (DESIGN.md §2).
+
+    In the workspace the profile moves at w = p' - t' v, which is perpendicular to n by the
+    ODE, so w = sigma J^T n with a signed speed sigma. Where the contact points move along
+    the mechanism's motion (p' parallel to v) sigma passes through zero: one effector
+    point would make a run of contacts and the profile folds back on itself at a cusp. We
+    require sigma to keep its sign and |sigma| >= ``CUSP_SPEED_REL`` |p'|, checked on
+    ``CUSP_CHECK_DENSITY`` points per sample interval.
+    """
+    n_check = tol.CUSP_CHECK_DENSITY * (family.l.size - 1) + 1
+    l = np.linspace(0.0, 1.0, n_check)
+    t = t_of_l(l)[0]
+    p, dp, n = family.point(l), family.tangent(l), family.normal(l)
+    v = mechanism.velocity(p, t)
+    rate = np.sum(n * dp, axis=1) / np.sum(n * v, axis=1)
+    w = dp - rate[:, None] * v
+    sigma = (w[:, 0] * n[:, 1] - w[:, 1] * n[:, 0]) / np.linalg.norm(dp, axis=1)
+    flips = np.flatnonzero(np.sign(sigma[1:]) != np.sign(sigma[:-1]))
+    slow = np.flatnonzero(np.abs(sigma) < tol.CUSP_SPEED_REL)
+    bad = np.concatenate([flips, slow])
+    if bad.size:
+        k = int(bad.min())
+        raise InfeasibleFamily(
+            family.name,
+            int(np.searchsorted(family.l, l[k])),
+            "the contact points move along the mechanism's motion orbit there (the profile's "
+            f"speed drops to {abs(sigma[k]):.2g} of theirs"
+            + (" and turns back" if k in set(flips.tolist()) else "")
+            + "), so one effector point would make these contacts and the profile has a cusp "
+            "instead of a smooth curve",
+            "let the contact line cross the motion more steeply, or start the family elsewhere",
+        )
 
 
 def solve_task(task) -> PlanarSolution:

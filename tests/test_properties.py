@@ -1,0 +1,96 @@
+"""Property tests: random planar tasks either solve exactly or fail with a named reason.
+
+Random revolute and prismatic mechanisms, straight contact lines and constant normals in
+every orientation (DESIGN.md §2): the result is a design whose local check meets the
+quality bar (normal error <= 1e-6 deg, every contact reached, at the planned t) or one of
+the solver's infeasibility errors -- never another exception.
+"""
+
+import math
+import os
+
+import numpy as np
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from shapecli.errors import ConflictingFamilies, InfeasibleFamily, SelfIntersection
+from shapecli.geometry import segment_crossings
+from shapecli.synth import synthesize
+from tests.conftest import make_task
+
+coord = st.floats(-50, 50, allow_nan=False)
+angle = st.floats(-math.pi, math.pi, allow_nan=False)
+
+
+@st.composite
+def planar_tasks(draw):
+    kind = draw(st.sampled_from(["revolute", "prismatic"]))
+    p0 = np.array([draw(coord), draw(coord)])
+    direction = draw(angle)
+    length = draw(st.floats(0.5, 60))
+    p1 = p0 + length * np.array([math.cos(direction), math.sin(direction)])
+    phi = draw(angle)
+    normal = [math.cos(phi), math.sin(phi)]
+    lo = draw(st.floats(-200, 0))
+    hi = draw(st.floats(1, 200))
+    start = draw(st.floats(lo, hi))
+    contact = {"name": "f", "points": [p0.tolist(), p1.tolist()], "normal": normal,
+               "samples": draw(st.integers(10, 300))}
+    if kind == "revolute":
+        mech = {"type": "revolute", "center": [draw(coord), draw(coord)],
+                "travel_deg": [lo, hi]}
+        contact["start_deg"] = start
+    else:
+        d = draw(angle)
+        mech = {"type": "prismatic", "direction": [math.cos(d), math.sin(d)], "travel": [lo, hi]}
+        contact["start"] = start
+    return {"name": "random", "mechanism": mech, "contacts": [contact]}
+
+
+@settings(max_examples=int(os.environ.get("SHAPECLI_EXAMPLES", 150)), deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(planar_tasks())
+def test_random_tasks_solve_exactly_or_fail_by_name(data):
+    task = make_task(data)
+    try:
+        design = synthesize(task)
+    except InfeasibleFamily as e:
+        assert e.family == "f" and 0 <= e.sample < data["contacts"][0]["samples"]
+        assert e.reason
+        return
+    except (SelfIntersection, ConflictingFamilies):  # pragma: no cover - named failures
+        return
+    assert design.missed == 0
+    assert design.max_normal_error_deg <= 1e-6
+    span = task.mechanism.travel[1] - task.mechanism.travel[0]
+    assert design.max_t_disagreement <= 1e-8 * span
+
+
+def _brute_crossings(a, b=None):
+    same = b is None
+    b = a if same else b
+    out = set()
+    for i in range(len(a) - 1):
+        for j in range(len(b) - 1):
+            if same and j <= i + 1:
+                continue
+            p, r = a[i], a[i + 1] - a[i]
+            q, s = b[j], b[j + 1] - b[j]
+            rxs = r[0] * s[1] - r[1] * s[0]
+            if rxs == 0:
+                continue
+            ua = ((q - p)[0] * s[1] - (q - p)[1] * s[0]) / rxs
+            ub = ((q - p)[0] * r[1] - (q - p)[1] * r[0]) / rxs
+            if 0 <= ua <= 1 and 0 <= ub <= 1:
+                out.add((i, j))
+    return out
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_segment_crossings_match_brute_force(seed):
+    rng = np.random.default_rng(seed)
+    # random walks with a mix of short and long steps (exercising the long-segment path)
+    a = np.cumsum(rng.normal(size=(40, 2)) * rng.choice([0.1, 1, 8], size=(40, 1)), axis=0)
+    b = np.cumsum(rng.normal(size=(30, 2)), axis=0)
+    assert {(i, j) for i, j, _ in segment_crossings(a)} == _brute_crossings(a)
+    assert {(i, j) for i, j, _ in segment_crossings(a, b)} == _brute_crossings(a, b)
