@@ -95,12 +95,10 @@ def verify_local(
     best_err = np.full(k, np.inf)
     best_pos = np.full(k, np.nan)
     count = np.zeros(k, dtype=np.int64)
-    closest = np.full(k, np.inf)
     roots_t: list[list[float]] = [[] for _ in range(k)]
     span = mechanism.travel[1] - mechanism.travel[0]
     for curve in curves:
-        seeds_k, seeds_u, seeds_t, approach = _seeds(mechanism, curve, points)
-        closest = np.minimum(closest, approach)
+        seeds_k, seeds_u, seeds_t = _seeds(mechanism, curve, points)
         if seeds_k.size == 0:
             continue
         u, t, ok = _newton_crossing(mechanism, curve, points[seeds_k], seeds_u, seeds_t, size)
@@ -110,7 +108,6 @@ def verify_local(
                 continue  # two seeds converged to the same crossing
             roots_t[kk].append(float(t[idx]))
             count[kk] += 1
-            closest[kk] = 0.0
         kk, uu, tt = seeds_k[ok], u[ok], t[ok]
         if kk.size == 0:
             continue
@@ -124,6 +121,9 @@ def verify_local(
                 best_t[kk[i]] = tt[i]
                 best_pos[kk[i]] = pos[i]
     best_err[count == 0] = np.nan
+    closest = np.zeros(k)
+    if np.any(count == 0):
+        closest[count == 0] = _closest_approach(mechanism, curves, points[count == 0])
     return ConstraintCheck(
         t=best_t,
         crossings=count,
@@ -148,16 +148,21 @@ def _seeds(mechanism: Mechanism, curve: ProfileCurve, points: NDArray):
     lo, hi = mechanism.travel
     grid = np.linspace(lo, hi, tol.LOCUS_COARSE)
     q = _locus_points(mechanism.pose(grid)[None], points[:, None, :])  # (k, g, 2)
-    d, _ = tree.query(q.reshape(-1, 2))
-    d = d.reshape(q.shape[:2])
     step = np.linalg.norm(np.diff(q, axis=1), axis=-1)
     # 1.2: margin for the arc being longer than its chord between grid configurations.
     reach = 1.2 * (0.5 * step + 0.5 * curve.spacing)
+    # Only locus points within the largest reach of the profile's bounding box can be
+    # flagged; the k-d tree is asked about those alone, and stops searching beyond it.
+    reach_max = float(reach.max())
+    box_lo = curve.points.min(axis=0) - reach_max
+    box_hi = curve.points.max(axis=0) + reach_max
+    near = np.all((q >= box_lo) & (q <= box_hi), axis=-1)
+    d = np.full(q.shape[:2], np.inf)
+    d[near] = tree.query(q[near], distance_upper_bound=reach_max)[0]
     flagged = np.minimum(d[:, :-1], d[:, 1:]) <= reach
     kk, gg = np.nonzero(flagged)
-    approach = d.min(axis=1)
     if kk.size == 0:
-        return kk, np.empty(0), np.empty(0), approach
+        return kk, np.empty(0), np.empty(0)
     sub = np.linspace(0.0, 1.0, tol.LOCUS_REFINE)
     fine_t = grid[gg][:, None] + sub[None, :] * (grid[1] - grid[0])  # (c, s)
     qf = _locus_points(mechanism.pose(fine_t), points[kk][:, None, :])  # (c, s, 2)
@@ -170,7 +175,17 @@ def _seeds(mechanism: Mechanism, curve: ProfileCurve, points: NDArray):
     fine_step = np.linalg.norm(np.diff(qf, axis=1), axis=-1).max(axis=1, keepdims=True)
     is_min = (df <= left) & (df <= right) & (df <= fine_step + curve.spacing)
     ci, si = np.nonzero(is_min)
-    return kk[ci], curve.u[idx[ci, si]], fine_t[ci, si], approach
+    return kk[ci], curve.u[idx[ci, si]], fine_t[ci, si]
+
+
+def _closest_approach(mechanism: Mechanism, curves: list[ProfileCurve], points: NDArray):
+    """Closest distance (task units) each locus comes to any profile vertex over the travel."""
+    from scipy.spatial import cKDTree
+
+    grid = np.linspace(*mechanism.travel, tol.LOCUS_COARSE * tol.LOCUS_REFINE)
+    q = _locus_points(mechanism.pose(grid)[None], points[:, None, :]).reshape(-1, 2)
+    d = np.min([cKDTree(c.points).query(q)[0] for c in curves], axis=0)
+    return d.reshape(len(points), -1).min(axis=1)
 
 
 def _locus_points(A: NDArray, p: NDArray) -> NDArray[np.float64]:

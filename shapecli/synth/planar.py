@@ -197,17 +197,21 @@ def solve_family(
         event.terminal = True
         event.direction = -1
 
-    sol = solve_ivp(
-        rhs,
-        (0.0, 1.0),
-        [t_start],
+    options = dict(
         method="DOP853",
         t_eval=family.l,
-        dense_output=True,
         events=(singular, below, above),
         rtol=tol.ODE_RTOL,
         atol=tol.ODE_ATOL_REL * span,
     )
+    try:
+        sol = solve_ivp(rhs, (0.0, 1.0), [t_start], dense_output=True, **options)
+    except ValueError:
+        # scipy cannot build the dense output when a terminal event ends the very first
+        # step (it repeats the event's l); that run is a failure we report below anyway.
+        sol = solve_ivp(rhs, (0.0, 1.0), [t_start], dense_output=False, **options)
+        if sol.status != 1:
+            raise
     if sol.status == 1:  # a terminal event fired before l = 1
         which = next(k for k, ev in enumerate(sol.t_events) if ev.size)
         l_stop = float(sol.t_events[which][0])
