@@ -76,10 +76,11 @@ VERIFY_POSITION_REL = 1e-9
 
 # The verifier screens each locus on LOCUS_COARSE configurations spread over the travel,
 # then resamples each flagged interval at LOCUS_REFINE configurations to seed Newton.
-# The screening rule is exact (see verify._seeds), so the coarse grid only sets the cost;
-# 128 x 16 resolves two crossings 1/2048 of the travel apart (0.07 deg on 150 deg).
-LOCUS_COARSE = 128
-LOCUS_REFINE = 16
+# The screening rule is exact (see verify._seeds); two crossings of one locus closer than
+# 1/LOCUS_COARSE of the travel (2.3 deg on a 150 deg travel) are reported as one. 64 is
+# where `make bench` met the 20 ms core target (128: 22 ms, 48: 17 ms on the cam).
+LOCUS_COARSE = 64
+LOCUS_REFINE = 8
 
 # A motion field slower than this (relative to size / travel span, the speed of a mechanism
 # that moves the effector by its own size over the travel) counts as no motion at all: the

@@ -91,35 +91,47 @@ def verify_local(
     normals = np.asarray(normals, dtype=float)
     k = len(points)
     curves = [ProfileCurve(p, n) for p, n in profile]
-    best_t = np.full(k, np.nan)
-    best_err = np.full(k, np.inf)
-    best_pos = np.full(k, np.nan)
-    count = np.zeros(k, dtype=np.int64)
-    roots_t: list[list[float]] = [[] for _ in range(k)]
     span = mechanism.travel[1] - mechanism.travel[0]
+    found = []  # per curve: (constraint index, t, u, normal error, position error)
     for curve in curves:
         seeds_k, seeds_u, seeds_t = _seeds(mechanism, curve, points)
         if seeds_k.size == 0:
             continue
         u, t, ok = _newton_crossing(mechanism, curve, points[seeds_k], seeds_u, seeds_t, size)
-        for idx in np.flatnonzero(ok):
-            kk = seeds_k[idx]
-            if any(abs(t[idx] - r) <= 1e-9 * span for r in roots_t[kk]):
-                continue  # two seeds converged to the same crossing
-            roots_t[kk].append(float(t[idx]))
-            count[kk] += 1
         kk, uu, tt = seeds_k[ok], u[ok], t[ok]
         if kk.size == 0:
             continue
+        # Seeds from neighbouring grid intervals converge to one crossing: keep one each.
+        order = np.lexsort((tt, kk))
+        kk, uu, tt = kk[order], uu[order], tt[order]
+        new = np.ones(kk.size, dtype=bool)
+        new[1:] = (kk[1:] != kk[:-1]) | (np.diff(tt) > 1e-9 * span)
+        kk, uu, tt = kk[new], uu[new], tt[new]
         R = mechanism.pose(tt)[:, :2, :2]
         moved_normal = np.einsum("kij,kj->ki", R, curve.normal(uu))
         err = np.degrees(angle_between(moved_normal, normals[kk]))
         pos = _wall_contact_error(mechanism, curve, points[kk], normals[kk], uu, tt, size)
-        for i in range(kk.size):
-            if err[i] < best_err[kk[i]]:
-                best_err[kk[i]] = err[i]
-                best_t[kk[i]] = tt[i]
-                best_pos[kk[i]] = pos[i]
+        found.append((kk, tt, err, pos))
+    best_t = np.full(k, np.nan)
+    best_err = np.full(k, np.inf)
+    best_pos = np.full(k, np.nan)
+    count = np.zeros(k, dtype=np.int64)
+    if found:
+        kk, tt, err, pos = (np.concatenate(parts) for parts in zip(*found, strict=True))
+        # one crossing met at a junction of two segments counts once
+        order = np.lexsort((tt, kk))
+        kk, tt, err, pos = kk[order], tt[order], err[order], pos[order]
+        new = np.ones(kk.size, dtype=bool)
+        new[1:] = (kk[1:] != kk[:-1]) | (np.diff(tt) > 1e-9 * span)
+        count = np.bincount(kk[new], minlength=k).astype(np.int64)
+        # the planned crossing of each constraint: the one with the smallest normal error
+        order = np.lexsort((err, kk))
+        first = np.ones(order.size, dtype=bool)
+        first[1:] = kk[order][1:] != kk[order][:-1]
+        pick = order[first]
+        best_t[kk[pick]] = tt[pick]
+        best_err[kk[pick]] = err[pick]
+        best_pos[kk[pick]] = pos[pick]
     best_err[count == 0] = np.nan
     closest = np.zeros(k)
     if np.any(count == 0):
@@ -139,8 +151,9 @@ def _seeds(mechanism: Mechanism, curve: ProfileCurve, points: NDArray):
     A coarse grid of configurations is screened with the rule: if the locus crosses the
     profile between grid configurations t_g and t_g+1, then the nearer of the two locus
     points lies within half the arc between them plus half the vertex spacing of a profile
-    vertex (triangle inequality). Flagged intervals are resampled finely and the local
-    minima of the distance to the profile become Newton seeds.
+    vertex (triangle inequality). Each flagged interval is resampled finely and its
+    configuration nearest the profile becomes a Newton seed (two crossings within one
+    coarse interval, 1/``LOCUS_COARSE`` of the travel, count as one).
     """
     from scipy.spatial import cKDTree
 
@@ -169,13 +182,11 @@ def _seeds(mechanism: Mechanism, curve: ProfileCurve, points: NDArray):
     df, idx = tree.query(qf.reshape(-1, 2))
     df = df.reshape(qf.shape[:2])
     idx = idx.reshape(qf.shape[:2])
-    # Local minima of the distance along each fine interval (ends included).
-    left = np.concatenate([np.full((df.shape[0], 1), np.inf), df[:, :-1]], axis=1)
-    right = np.concatenate([df[:, 1:], np.full((df.shape[0], 1), np.inf)], axis=1)
-    fine_step = np.linalg.norm(np.diff(qf, axis=1), axis=-1).max(axis=1, keepdims=True)
-    is_min = (df <= left) & (df <= right) & (df <= fine_step + curve.spacing)
-    ci, si = np.nonzero(is_min)
-    return kk[ci], curve.u[idx[ci, si]], fine_t[ci, si]
+    # One seed per flagged interval: its configuration nearest the profile. Neighbouring
+    # intervals seed the same crossing; verify_local keeps one of each.
+    si = np.argmin(df, axis=1)
+    ci = np.arange(df.shape[0])
+    return kk, curve.u[idx[ci, si]], fine_t[ci, si]
 
 
 def _closest_approach(mechanism: Mechanism, curves: list[ProfileCurve], points: NDArray):
