@@ -34,8 +34,11 @@ __all__ = [
 # scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (DESIGN.md §2 asks
 # rtol <= 1e-10). 1e-12 keeps the closed-form comparison (<= 1e-8) two orders clear.
 ODE_RTOL = 1e-12
-# Absolute tolerance for t: t is an angle (rad) or a length; relative to the travel span so
-# that a prismatic task in mm and one in m get the same number of significant digits.
+# Absolute tolerance for t, set per family as ODE_ATOL_REL * size / |v| at its start: an
+# error dt moves a profile point by |v| dt, so this keeps that below 1e-13 of the task's
+# size whatever the units and however far the mechanism carries the effector (a travel
+# span as the scale left 1e-11 mm of noise on a 0.5 mm profile carried 95 mm, which the
+# profile curve's tangent amplified to 1.5e-6 deg).
 ODE_ATOL_REL = 1e-13
 
 # The solver stops and reports a singular family when the cosine between the requested
@@ -99,11 +102,14 @@ CUSP_CHECK_DENSITY = 8
 # on it.
 TRAVEL_EDGE_REL = 1e-9
 
-# Degree of the verifier's spline through the profile points (chord-length parameter).
-# Measured on the Case II spirals at 200 samples (worst tangent error, at a profile end):
-# degree 3: 1.5e-4 deg, 5: 4.6e-6 deg, 7: 3.8e-7 deg, 9: 5.8e-8 deg. 7 is the lowest degree
-# that keeps the verifier's own error below VERIFY_NORMAL_DEG.
-PROFILE_SPLINE_DEGREE = 7
+# Degree of the spline through the profile points (chord-length parameter) that the
+# verifier and the solver's refinement use. Truncation error falls with the degree, but
+# float64 round-off in the points is amplified more at the profile's ends: measured on a
+# 0.5 mm straight profile carried 95 mm (property tests), degree 7 read 1.0e-6 deg of pure
+# round-off at an end, degree 5 4.9e-7 deg, degree 3 6e-8 deg; degree 3 needs ~10x the
+# points for the same truncation error. Degree 5, with the solver's refinement
+# (PROFILE_FIT_DEG), keeps both below VERIFY_NORMAL_DEG.
+PROFILE_SPLINE_DEGREE = 5
 
 # The exported and verified profile gets extra points (from the ODE's dense output) wherever
 # its normal turns by more than this between consecutive points, so a coarse `samples`
@@ -115,12 +121,13 @@ PROFILE_MAX_POINTS = 50_000
 # Each refinement round halves every interval; 10 rounds allow 1024x the sample density.
 PROFILE_MAX_ROUNDS = 10
 
-# The verifier counts a point of the moved profile as touching a wall with normal n when
-# its tangent is perpendicular to n within this angle (deg). It matters only for flat
-# faces (Case III), which touch a wall along their whole length when aligned; 1e-3 of the
-# normal tolerance keeps the position error of curved profiles continuous in the normal
-# error (offset = normal error x radius of curvature) down to 1e-9 deg.
-WALL_TOUCH_DEG = 1e-3 * VERIFY_NORMAL_DEG
+# The verifier's position error is the distance from the contact point to the nearest
+# point of the moved profile whose normal matches the contact normal within this angle
+# (deg): the point a wall through p would touch. It is the normal tolerance itself, so
+# that a profile within the normal tolerance at p has no position error, including a flat
+# face (Case III), which touches a wall along its whole length (a stricter value turns
+# float64 noise in a flat face's tangent into a jump to the face's end).
+WALL_TOUCH_DEG = VERIFY_NORMAL_DEG
 
 # ... and wherever the profile curve through its points (shapecli.profile) misses the exact
 # normal at a point by more than this (deg): 1e-2 of VERIFY_NORMAL_DEG, so that the

@@ -4,16 +4,16 @@ For every requested constraint (p, n) the verifier works from the produced profi
 -- the polyline of the effector at t = 0 -- and the mechanism, never from the solver's
 t(l):
 
-1. it interpolates each profile segment with a degree-7 spline in chord length (degree 7:
-   at 200 samples its tangent error at the profile's ends is ~1e-7 deg, where degree 5
-   gives ~1e-5 deg and degree 3 ~1e-4 deg on the Case II spirals);
+1. it interpolates each profile segment by the profile curve of :mod:`shapecli.profile`
+   (a spline in chord length);
 2. it finds every configuration t at which the moved profile passes through p, i.e. every
    crossing of the constraint's locus A(t)^-1 p with the profile (coarse grid over the
    travel, then Newton on A(t) gamma(u) = p);
 3. at each crossing it measures the *normal error*, the angle between the moved profile's
-   outward normal and n, and the *position error*: the distance from p to the point of the
-   moved profile that is extreme in direction n near the crossing -- where a wall through p
-   with normal n would actually be touched. Both vanish for a correct design.
+   outward normal and n, and the *position error*: the distance from p to the nearest point
+   of the moved profile whose normal matches n (within the normal tolerance) -- where a
+   wall through p with normal n would actually be touched. Both vanish for a correct
+   design.
 
 The crossing with the smallest normal error is the planned contact; further crossings mean
 the effector passes through p more than once during its travel.

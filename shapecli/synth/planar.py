@@ -140,6 +140,7 @@ def solve_family(
 
     # The start must already be a proper contact: wrong side and singular are told apart.
     cos0 = normal_cos(0.0, t_start)
+    speed0 = max(float(np.linalg.norm(mechanism.velocity(family.point(0.0), t_start))), v_floor)
     if cos0 < -tol.SINGULAR_COS:
         raise InfeasibleFamily(
             name,
@@ -202,7 +203,7 @@ def solve_family(
         t_eval=family.l,
         events=(singular, below, above),
         rtol=tol.ODE_RTOL,
-        atol=tol.ODE_ATOL_REL * span,
+        atol=tol.ODE_ATOL_REL * size / speed0,
     )
     try:
         sol = solve_ivp(rhs, (0.0, 1.0), [t_start], dense_output=True, **options)
