@@ -40,27 +40,37 @@ def main() -> int:
 
     tasks = sorted((ROOT / "tasks").glob("*.yaml"))
     out = Path(tempfile.mkdtemp(prefix="shapecli-bench-"))
-    print(f"{'task':<28}{'samples':>8}{'core (ms)':>12}{'cli (s)':>10}   targets: core "
-          f"<= {CORE_TARGET_S * 1e3:.0f} ms per 200 samples, cli <= {CLI_TARGET_S:.1f} s")
+    print(
+        f"{'task':<28}{'samples':>8}{'core (ms)':>12}{'cli (s)':>10}   targets: core "
+        f"<= {CORE_TARGET_S * 1e3:.0f} ms per 200 samples, cli <= {CLI_TARGET_S:.1f} s"
+    )
     ok = True
     try:
         for path in tasks:
             task = load_task(path)
             synthesize(task)  # warm caches (imports, scipy's first calls)
             core = median_time(lambda task=task: synthesize(task), 21)
-            cli = median_time(lambda path=path: run(
-                [*SHAPECLI, "synth", str(path), "--out", str(out / path.stem), "-q"]), 5)
+            cli = median_time(
+                lambda path=path: run(
+                    [*SHAPECLI, "synth", str(path), "--out", str(out / path.stem), "-q"]
+                ),
+                5,
+            )
             samples = sum(len(f.l) for f in task.families)
             core_ok = core <= CORE_TARGET_S * samples / 200
             cli_ok = cli <= CLI_TARGET_S
             ok &= core_ok and cli_ok
-            print(f"{path.stem:<28}{samples:>8}{core * 1e3:>12.1f}{cli:>10.3f}   "
-                  f"{'ok' if core_ok else 'SLOW core'} {'ok' if cli_ok else 'SLOW cli'}")
+            print(
+                f"{path.stem:<28}{samples:>8}{core * 1e3:>12.1f}{cli:>10.3f}   "
+                f"{'ok' if core_ok else 'SLOW core'} {'ok' if cli_ok else 'SLOW cli'}"
+            )
         help_time = median_time(lambda: run([*SHAPECLI, "--help"]), 7)
         help_ok = help_time <= HELP_TARGET_S
         ok &= help_ok
-        print(f"shapecli --help: {help_time:.3f} s (target <= {HELP_TARGET_S} s) "
-              f"{'ok' if help_ok else 'SLOW'}")
+        print(
+            f"shapecli --help: {help_time:.3f} s (target <= {HELP_TARGET_S} s) "
+            f"{'ok' if help_ok else 'SLOW'}"
+        )
     finally:
         shutil.rmtree(out, ignore_errors=True)
     print("all targets met" if ok else "some targets missed")

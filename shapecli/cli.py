@@ -90,8 +90,9 @@ def synth(
         typer.echo(_summary(task, design))
         typer.echo(f"wrote {target}")
     if not design.passed:
-        raise _fail(f"{task.source}: design fails its checks (see warnings above)",
-                    EXIT_CHECK_FAILED)
+        raise _fail(
+            f"{task.source}: design fails its checks (see warnings above)", EXIT_CHECK_FAILED
+        )
 
 
 @app.command()

@@ -67,8 +67,14 @@ class ContactFamily:
         u = chord / chord[-1]
         p_spline = smooth_interpolant(u, points)
         n_spline = smooth_interpolant(u, normals)
-        fam = cls(name=name, l=np.empty(0), points=np.empty((0, 2)), normals=np.empty((0, 2)),
-                  _p=p_spline, _n=n_spline)
+        fam = cls(
+            name=name,
+            l=np.empty(0),
+            points=np.empty((0, 2)),
+            normals=np.empty((0, 2)),
+            _p=p_spline,
+            _n=n_spline,
+        )
         l = np.linspace(0.0, 1.0, samples)
         object.__setattr__(fam, "l", l)
         object.__setattr__(fam, "points", fam.point(l))

@@ -102,8 +102,11 @@ def segment_crossings(
     scale_b = tol / np.maximum(lb[jj], 1e-300)
     hit = (
         (np.abs(rxs) > 0)
-        & (u_a >= -scale_a) & (u_a <= 1 + scale_a)
-        & (u_b >= -scale_b) & (u_b <= 1 + scale_b)
+        & (u_a >= -scale_a)
+        & (u_a <= 1 + scale_a)
+        & (u_b >= -scale_b)
+        & (u_b <= 1 + scale_b)
     )
-    return [(int(ii[k]), int(jj[k]), p[k] + np.clip(u_a[k], 0, 1) * r[k])
-            for k in np.flatnonzero(hit)]
+    return [
+        (int(ii[k]), int(jj[k]), p[k] + np.clip(u_a[k], 0, 1) * r[k]) for k in np.flatnonzero(hit)
+    ]

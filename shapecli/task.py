@@ -44,8 +44,14 @@ __all__ = [
 
 # Mechanism types of DESIGN.md §3 that later issues add; named here so that a task using
 # one gets "not available in this version" rather than "unknown type".
-PLANNED_MECHANISMS = ("four_bar", "hoekens", "elliptic_trammel", "revolute3d", "double_revolute",
-                      "poses3d")
+PLANNED_MECHANISMS = (
+    "four_bar",
+    "hoekens",
+    "elliptic_trammel",
+    "revolute3d",
+    "double_revolute",
+    "poses3d",
+)
 
 
 class _Strict(BaseModel):
@@ -54,9 +60,7 @@ class _Strict(BaseModel):
 
 def _direction(value: tuple[float, float]) -> tuple[float, float]:
     if math.hypot(*value) <= tol.NORMAL_MIN_NORM:
-        raise PydanticCustomError(
-            "zero_vector", "zero vector; expected a direction like [0, 1]"
-        )
+        raise PydanticCustomError("zero_vector", "zero vector; expected a direction like [0, 1]")
     return value
 
 
@@ -94,7 +98,7 @@ class PosesModel(_Strict):
 
 
 MechanismModel = Annotated[
-    Union[RevoluteModel, PrismaticModel, PosesModel], Field(discriminator="type")
+    RevoluteModel | PrismaticModel | PosesModel, Field(discriminator="type")
 ]
 
 
@@ -246,13 +250,19 @@ def parse_task(text: str, source: str = "<task>") -> tuple[TaskModel, dict]:
     if not isinstance(data, dict):
         raise TaskError(
             source,
-            [TaskIssue("", f"expected a mapping of task keys, got {type(data).__name__}",
-                       root.start_mark.line + 1)],
+            [
+                TaskIssue(
+                    "",
+                    f"expected a mapping of task keys, got {type(data).__name__}",
+                    root.start_mark.line + 1,
+                )
+            ],
         )
     try:
         model = TaskModel.model_validate(data)
     except ValidationError as e:
-        raise TaskError(source, [_issue_from_pydantic(err, data, lines) for err in e.errors()])
+        issues = [_issue_from_pydantic(err, data, lines) for err in e.errors()]
+        raise TaskError(source, issues) from None
     issues = [
         TaskIssue(_format_path(loc), message, _line_of(loc, lines))
         for loc, message in _semantic_problems(model)
@@ -349,11 +359,8 @@ def _issue_from_pydantic(err: dict, data: Any, lines: dict) -> TaskIssue:
             msg += f"; expected one of: {', '.join(allowed)}"
         return TaskIssue(_format_path(loc_t), msg, line)
     if kind in ("too_short", "too_long") and isinstance(value, (list, tuple)):
-        ctx = err.get("ctx", {})
         if isinstance(loc_t[-1], str) and loc_t[-1] == "points":
-            return TaskIssue(
-                _format_path(loc_t), f"need at least 2 points, got {len(value)}", line
-            )
+            return TaskIssue(_format_path(loc_t), f"need at least 2 points, got {len(value)}", line)
         return TaskIssue(_format_path(loc_t), f"{err['msg']}; got {_show(value)}", line)
     if kind == "string_pattern_mismatch" and loc_t == ("name",):
         return TaskIssue(
@@ -428,24 +435,30 @@ def _semantic_problems(model: TaskModel) -> list[tuple[tuple, str]]:
         for i in range(1, len(ts)):
             if ts[i] <= ts[i - 1]:
                 problems.append(
-                    (("mechanism", "table", i, 0),
-                     f"t = {ts[i]:g} does not increase (previous row has t = {ts[i - 1]:g}); "
-                     "expected rows sorted by strictly increasing t")
+                    (
+                        ("mechanism", "table", i, 0),
+                        f"t = {ts[i]:g} does not increase (previous row has t = {ts[i - 1]:g}); "
+                        "expected rows sorted by strictly increasing t",
+                    )
                 )
                 return problems
         travel_key, unit = "travel", ""
         travel = mech.travel if mech.travel is not None else (ts[0], ts[-1])
         if not ts[0] <= 0.0 <= ts[-1]:
             problems.append(
-                (("mechanism", "table"),
-                 f"the table covers t in [{ts[0]:g}, {ts[-1]:g}], which does not contain 0; "
-                 "expected a row range containing t = 0, the reference configuration")
+                (
+                    ("mechanism", "table"),
+                    f"the table covers t in [{ts[0]:g}, {ts[-1]:g}], which does not contain 0; "
+                    "expected a row range containing t = 0, the reference configuration",
+                )
             )
         elif mech.travel is not None and not (ts[0] <= travel[0] and travel[1] <= ts[-1]):
             problems.append(
-                (("mechanism", "travel"),
-                 f"[{travel[0]:g}, {travel[1]:g}] reaches beyond the table's t range "
-                 f"[{ts[0]:g}, {ts[-1]:g}]; expected a travel inside the table")
+                (
+                    ("mechanism", "travel"),
+                    f"[{travel[0]:g}, {travel[1]:g}] reaches beyond the table's t range "
+                    f"[{ts[0]:g}, {ts[-1]:g}]; expected a travel inside the table",
+                )
             )
         if problems:
             return problems
@@ -454,14 +467,18 @@ def _semantic_problems(model: TaskModel) -> list[tuple[tuple, str]]:
     u = f" {unit}" if unit else ""
     if not hi - lo > span_min:
         problems.append(
-            (("mechanism", travel_key),
-             f"degenerate travel [{lo:g}, {hi:g}]{u}; expected [min, max] with min < max")
+            (
+                ("mechanism", travel_key),
+                f"degenerate travel [{lo:g}, {hi:g}]{u}; expected [min, max] with min < max",
+            )
         )
     elif not lo <= 0.0 <= hi:
         problems.append(
-            (("mechanism", travel_key),
-             f"[{lo:g}, {hi:g}]{u} does not contain 0; expected a travel containing the "
-             "reference configuration t = 0, where the shape is defined")
+            (
+                ("mechanism", travel_key),
+                f"[{lo:g}, {hi:g}]{u} does not contain 0; expected a travel containing the "
+                "reference configuration t = 0, where the shape is defined",
+            )
         )
     start_key, other_key = ("start_deg", "start") if angular else ("start", "start_deg")
     seen_names: dict[str, int] = {}
@@ -469,45 +486,57 @@ def _semantic_problems(model: TaskModel) -> list[tuple[tuple, str]]:
         where = ("contacts", i)
         if c.name in seen_names:
             problems.append(
-                (where + ("name",),
-                 f"{c.name!r} is already the name of contacts[{seen_names[c.name]}]; expected "
-                 "a unique family name")
+                (
+                    where + ("name",),
+                    f"{c.name!r} is already the name of contacts[{seen_names[c.name]}]; expected "
+                    "a unique family name",
+                )
             )
         seen_names.setdefault(c.name, i)
         if getattr(c, other_key) is not None:
             what = "an angle" if angular else "not an angle"
             problems.append(
-                (where + (other_key,),
-                 f"a {mech.type} mechanism's configuration is {what}; use {start_key}")
+                (
+                    where + (other_key,),
+                    f"a {mech.type} mechanism's configuration is {what}; use {start_key}",
+                )
             )
         start = getattr(c, start_key)
         if start is not None and not lo <= start <= hi:
             problems.append(
-                (where + (start_key,),
-                 f"{start:g}{u} is outside the travel [{lo:g}, {hi:g}]{u}; expected a start "
-                 "inside the travel")
+                (
+                    where + (start_key,),
+                    f"{start:g}{u} is outside the travel [{lo:g}, {hi:g}]{u}; expected a start "
+                    "inside the travel",
+                )
             )
         for j in range(1, len(c.points)):
             if math.dist(c.points[j], c.points[j - 1]) <= tol.INTERSECT_TOL_REL * max(
                 1.0, _points_size(model)
             ):
                 problems.append(
-                    (where + ("points", j),
-                     f"{list(c.points[j])} repeats the previous point; expected distinct "
-                     "consecutive points")
+                    (
+                        where + ("points", j),
+                        f"{list(c.points[j])} repeats the previous point; expected distinct "
+                        "consecutive points",
+                    )
                 )
         if (c.normal is None) == (c.normals is None):
             problems.append(
-                (where,
-                 "give exactly one of `normal` (one direction for all points) or `normals` "
-                 "(one per point)")
+                (
+                    where,
+                    "give exactly one of `normal` (one direction for all points) or `normals` "
+                    "(one per point)",
+                )
             )
         elif c.normals is not None:
             if len(c.normals) != len(c.points):
                 problems.append(
-                    (where + ("normals",),
-                     f"{len(c.normals)} normals for {len(c.points)} points; expected one "
-                     "normal per point")
+                    (
+                        where + ("normals",),
+                        f"{len(c.normals)} normals for {len(c.points)} points; expected one "
+                        "normal per point",
+                    )
                 )
             else:
                 for j in range(1, len(c.normals)):
@@ -515,9 +544,11 @@ def _semantic_problems(model: TaskModel) -> list[tuple[tuple, str]]:
                     cos = (a[0] * b[0] + a[1] * b[1]) / (math.hypot(*a) * math.hypot(*b))
                     if cos < tol.NORMAL_FLIP_COS:
                         problems.append(
-                            (where + ("normals", j),
-                             f"{list(b)} nearly opposes the previous normal {list(a)}; "
-                             "expected normals that turn smoothly along the family")
+                            (
+                                where + ("normals", j),
+                                f"{list(b)} nearly opposes the previous normal {list(a)}; "
+                                "expected normals that turn smoothly along the family",
+                            )
                         )
     return problems
 
@@ -547,8 +578,9 @@ def resolve(model: TaskModel, source: str = "<task>", lines: dict | None = None)
     for c in model.contacts:
         normals = [c.normal] * len(c.points) if c.normal is not None else c.normals
         families.append(
-            ContactFamily.from_polyline(c.name, np.asarray(c.points), np.asarray(normals),
-                                        c.samples)
+            ContactFamily.from_polyline(
+                c.name, np.asarray(c.points), np.asarray(normals), c.samples
+            )
         )
         if mechanism.angular:
             starts.append(math.radians(c.start_deg or 0.0))

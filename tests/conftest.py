@@ -21,20 +21,30 @@ def make_task(data: dict, source: str = "<test>"):
     return resolve(model, source, lines)
 
 
-def revolute_task(points, normal, travel_deg=(-180, 180), center=(0, 0), start_deg=0.0,
-                  samples=200, normals=None):
-    contact = {"name": "f", "points": [list(map(float, p)) for p in points],
-               "samples": samples, "start_deg": float(start_deg)}
+def revolute_task(
+    points, normal, travel_deg=(-180, 180), center=(0, 0), start_deg=0.0, samples=200, normals=None
+):
+    contact = {
+        "name": "f",
+        "points": [list(map(float, p)) for p in points],
+        "samples": samples,
+        "start_deg": float(start_deg),
+    }
     if normals is None:
         contact["normal"] = list(map(float, normal))
     else:
         contact["normals"] = [list(map(float, n)) for n in normals]
-    return make_task({
-        "name": "t",
-        "mechanism": {"type": "revolute", "center": list(map(float, center)),
-                      "travel_deg": list(map(float, travel_deg))},
-        "contacts": [contact],
-    })
+    return make_task(
+        {
+            "name": "t",
+            "mechanism": {
+                "type": "revolute",
+                "center": list(map(float, center)),
+                "travel_deg": list(map(float, travel_deg)),
+            },
+            "contacts": [contact],
+        }
+    )
 
 
 def rigid(theta: float, shift, scale: float = 1.0):

@@ -27,16 +27,19 @@ def test_synth_writes_a_design_that_checks_independently(path, runner, tmp_path)
     assert design["mechanism"]["type"] == task.model.mechanism.type
     assert design["checks"]["passed"] is True
     assert design["checks"]["max_normal_error_deg"] <= 1e-6
-    assert [s["family"] for s in design["profile"]["segments"]] == [c.name for c in
-                                                                   task.model.contacts]
+    assert [s["family"] for s in design["profile"]["segments"]] == [
+        c.name for c in task.model.contacts
+    ]
     for fam in design["families"]:
         for s in fam["samples"]:
             assert set(s) >= {"l", "point", "normal", "t", "normal_error_deg", "position_error"}
     # Re-check the written profile from the file alone, as a user of design.json would.
     pts = np.array(design["profile"]["points"])
     nrm = np.array(design["profile"]["normals"])
-    segs = [(pts[s["start"]:s["stop"]], nrm[s["start"]:s["stop"]])
-            for s in design["profile"]["segments"]]
+    segs = [
+        (pts[s["start"] : s["stop"]], nrm[s["start"] : s["stop"]])
+        for s in design["profile"]["segments"]
+    ]
     mech = from_model(task.model.mechanism)
     for fam in design["families"]:
         p = np.array([s["point"] for s in fam["samples"]])
@@ -48,8 +51,9 @@ def test_synth_writes_a_design_that_checks_independently(path, runner, tmp_path)
 
 
 def test_summary_lists_families_range_errors_and_warnings(runner, tmp_path):
-    result = runner.invoke(app, ["synth", str(ROOT / "tasks" / "climbing_cam.yaml"),
-                                 "--out", str(tmp_path)])
+    result = runner.invoke(
+        app, ["synth", str(ROOT / "tasks" / "climbing_cam.yaml"), "--out", str(tmp_path)]
+    )
     text = result.stdout
     assert "climbing-cam: revolute mechanism, units mm, 1 contact family" in text
     assert "wall" in text and "200" in text
@@ -63,8 +67,9 @@ def test_check_failure_exits_1_but_keeps_the_design(runner, tmp_path, monkeypatc
     # The exact solver meets the shipped limits with margin, so hold the design to a limit
     # below float64 resolution: the check must then fail, say why, and exit 1.
     monkeypatch.setattr("shapecli.tolerances.VERIFY_NORMAL_DEG", 1e-14)
-    result = runner.invoke(app, ["synth", str(ROOT / "tasks" / "climbing_cam.yaml"),
-                                 "--out", str(tmp_path / "o")])
+    result = runner.invoke(
+        app, ["synth", str(ROOT / "tasks" / "climbing_cam.yaml"), "--out", str(tmp_path / "o")]
+    )
     assert result.exit_code == 1, result.output
     assert "local check: FAIL" in result.stdout
     assert "max normal error" in result.stdout and "exceeds 1e-14 deg" in result.stdout
@@ -105,9 +110,18 @@ def test_version_and_help(runner):
 def test_console_script_runs(tmp_path):
     """The installed entry point, as a user runs it (python -m shapecli)."""
     proc = subprocess.run(
-        [sys.executable, "-m", "shapecli", "synth", str(ROOT / "tasks" / "climbing_cam.yaml"),
-         "--out", str(tmp_path)],
-        capture_output=True, text=True, timeout=60,
+        [
+            sys.executable,
+            "-m",
+            "shapecli",
+            "synth",
+            str(ROOT / "tasks" / "climbing_cam.yaml"),
+            "--out",
+            str(tmp_path),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
     )
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "design.json").exists()

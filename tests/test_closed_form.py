@@ -19,7 +19,7 @@ from shapecli.synth.closed_form import (
     fit_case_ii,
     normal_for_beta,
 )
-from tests.conftest import make_task, rigid, revolute_task
+from tests.conftest import make_task, revolute_task, rigid
 
 POSES = [(0.0, (0.0, 0.0), 1.0), (0.7, (12.0, -3.0), 17.0), (-2.1, (-40.0, 8.0), 0.02)]
 
@@ -27,8 +27,9 @@ POSES = [(0.0, (0.0, 0.0), 1.0), (0.7, (12.0, -3.0), 17.0), (-2.1, (-40.0, 8.0),
 def _solve_moved(points, normal, pose, travel_deg=(-300, 300)):
     theta, shift, scale = pose
     move_p, move_d, R = rigid(theta, shift, scale)
-    task = revolute_task(move_p(points), move_d(normal), travel_deg=travel_deg,
-                         center=move_p([0.0, 0.0]))
+    task = revolute_task(
+        move_p(points), move_d(normal), travel_deg=travel_deg, center=move_p([0.0, 0.0])
+    )
     shape = solve_task(task).families[0].shape
     back = ((shape - np.asarray(shift)) @ R) / scale
     return back
@@ -57,8 +58,7 @@ def test_case_ii_spiral_family(beta_deg, pose):
 
 def test_case_ii_closed_form_is_not_fitted_to_anything():
     """A profile for a different beta does not fit: the comparison can fail."""
-    shape = _solve_moved([[1.0, -0.05], [1.0, -0.5]], normal_for_beta(math.radians(30)),
-                         POSES[0])
+    shape = _solve_moved([[1.0, -0.05], [1.0, -0.5]], normal_for_beta(math.radians(30)), POSES[0])
     _, rel = fit_case_ii(shape, math.radians(35))
     assert rel.max() > 1e-4
 
@@ -69,8 +69,7 @@ def test_case_ii_singularity_is_reported():
 
     beta = math.radians(60.0)
     y_singular = -math.sqrt(case_ii_singular_radius(beta) ** 2 - 1)  # -0.577
-    task = revolute_task([[1.0, -0.05], [1.0, -0.9]], normal_for_beta(beta),
-                         travel_deg=(-300, 300))
+    task = revolute_task([[1.0, -0.05], [1.0, -0.9]], normal_for_beta(beta), travel_deg=(-300, 300))
     with pytest.raises(InfeasibleFamily, match="perpendicular to the motion field") as e:
         solve_task(task)
     # the failing sample is where the contact line passes y = -cot(beta)
@@ -94,12 +93,20 @@ def test_case_iii_prismatic_is_straight(direction):
     normal = np.array([-0.7071067811865476, -0.7071067811865476])
     if np.dot(normal, direction) < 0:
         normal = -normal
-    task = make_task({
-        "name": "jaw",
-        "mechanism": {"type": "prismatic", "direction": list(direction), "travel": [-100, 100]},
-        "contacts": [{"name": "f", "points": [[14.1, 34.1], [3.5, 8.5]], "normal":
-                      normal.tolist(), "samples": 200}],
-    })
+    task = make_task(
+        {
+            "name": "jaw",
+            "mechanism": {"type": "prismatic", "direction": list(direction), "travel": [-100, 100]},
+            "contacts": [
+                {
+                    "name": "f",
+                    "points": [[14.1, 34.1], [3.5, 8.5]],
+                    "normal": normal.tolist(),
+                    "samples": 200,
+                }
+            ],
+        }
+    )
     shape = solve_task(task).families[0].shape
     chord = shape[-1] - shape[0]
     length = np.linalg.norm(chord)

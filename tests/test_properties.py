@@ -34,11 +34,14 @@ def planar_tasks(draw):
     lo = draw(st.floats(-200, 0))
     hi = draw(st.floats(1, 200))
     start = draw(st.floats(lo, hi))
-    contact = {"name": "f", "points": [p0.tolist(), p1.tolist()], "normal": normal,
-               "samples": draw(st.integers(10, 300))}
+    contact = {
+        "name": "f",
+        "points": [p0.tolist(), p1.tolist()],
+        "normal": normal,
+        "samples": draw(st.integers(10, 300)),
+    }
     if kind == "revolute":
-        mech = {"type": "revolute", "center": [draw(coord), draw(coord)],
-                "travel_deg": [lo, hi]}
+        mech = {"type": "revolute", "center": [draw(coord), draw(coord)], "travel_deg": [lo, hi]}
         contact["start_deg"] = start
     else:
         d = draw(angle)
@@ -47,7 +50,11 @@ def planar_tasks(draw):
     return {"name": "random", "mechanism": mech, "contacts": [contact]}
 
 
-@settings(max_examples=int(os.environ.get("SHAPECLI_EXAMPLES", 150)), deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    max_examples=int(os.environ.get("SHAPECLI_EXAMPLES", 150)),
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
 @given(planar_tasks())
 def test_random_tasks_solve_exactly_or_fail_by_name(data):
     task = make_task(data)

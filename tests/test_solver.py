@@ -21,9 +21,13 @@ def contacts_for_shape(mech, shape, shape_normals, t):
 
 
 def family_dict(name, points, normals, start_deg=0.0, samples=200):
-    return {"name": name, "points": np.asarray(points).tolist(),
-            "normals": np.asarray(normals).tolist(), "samples": samples,
-            "start_deg": start_deg}
+    return {
+        "name": name,
+        "points": np.asarray(points).tolist(),
+        "normals": np.asarray(normals).tolist(),
+        "samples": samples,
+        "start_deg": start_deg,
+    }
 
 
 def test_wrong_side_normal_names_family_sample_and_flip():
@@ -85,12 +89,21 @@ def test_self_intersecting_profile_is_reported():
     normals = np.stack([np.cos(psi), np.sin(psi)], -1)
     t = psi - np.pi / 2  # the motion field x'(t) = r (-sin t, cos t) points along psi
     x = radius * np.stack([np.cos(t), np.sin(t)], -1) - [radius, 0.0]
-    task = make_task({
-        "name": "loop",
-        "mechanism": {"type": "poses", "table": table},
-        "contacts": [{"name": "loop", "points": (shape + x).tolist(), "normals": normals.tolist(),
-                      "samples": 400, "start": float(t[0])}],
-    })
+    task = make_task(
+        {
+            "name": "loop",
+            "mechanism": {"type": "poses", "table": table},
+            "contacts": [
+                {
+                    "name": "loop",
+                    "points": (shape + x).tolist(),
+                    "normals": normals.tolist(),
+                    "samples": 400,
+                    "start": float(t[0]),
+                }
+            ],
+        }
+    )
     with pytest.raises(SelfIntersection, match="family 'loop': the synthesised profile crosses"):
         solve_task(task)
 
@@ -105,29 +118,39 @@ def test_families_on_the_same_orbit_conflict():
     nb = np.repeat(np.array([[16.0, 7.0]]) / math.hypot(16, 7), 50, axis=0)
     nb *= np.sign(np.sum(nb * (shape_b @ np.array([[0, 1], [-1, 0]])), axis=1))[:, None]
     points_b, normals_b = contacts_for_shape(mech, shape_b, nb, np.full(50, 0.4))
-    task = make_task({
-        "name": "two",
-        "mechanism": {"type": "revolute", "travel_deg": [-180, 180]},
-        "contacts": [
-            family_dict("spiral", a.points, a.normals),
-            family_dict("straight", points_b, normals_b, math.degrees(0.4)),
-        ],
-    })
-    with pytest.raises(ConflictingFamilies, match="families 'spiral' .* and 'straight' .* "
-                       "claim the same motion orbit"):
+    task = make_task(
+        {
+            "name": "two",
+            "mechanism": {"type": "revolute", "travel_deg": [-180, 180]},
+            "contacts": [
+                family_dict("spiral", a.points, a.normals),
+                family_dict("straight", points_b, normals_b, math.degrees(0.4)),
+            ],
+        }
+    )
+    with pytest.raises(
+        ConflictingFamilies,
+        match="families 'spiral' .* and 'straight' .* claim the same motion orbit",
+    ):
         solve_task(task)
 
 
 def test_separate_families_solve_independently():
-    task = make_task({
-        "name": "two",
-        "mechanism": {"type": "revolute", "travel_deg": [-30, 150]},
-        "contacts": [
-            {"name": "inner", "points": [[0, 15], [0, 20]], "normal": CAM_NORMAL},
-            {"name": "outer", "points": [[0, 30], [0, 34]], "normal": CAM_NORMAL,
-             "start_deg": 10},
-        ],
-    })
+    task = make_task(
+        {
+            "name": "two",
+            "mechanism": {"type": "revolute", "travel_deg": [-30, 150]},
+            "contacts": [
+                {"name": "inner", "points": [[0, 15], [0, 20]], "normal": CAM_NORMAL},
+                {
+                    "name": "outer",
+                    "points": [[0, 30], [0, 34]],
+                    "normal": CAM_NORMAL,
+                    "start_deg": 10,
+                },
+            ],
+        }
+    )
     sol = solve_task(task)
     assert [f.name for f in sol.families] == ["inner", "outer"]
     assert sol.families[1].t[0] == pytest.approx(math.radians(10))

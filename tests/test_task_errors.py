@@ -16,7 +16,7 @@ BAD = sorted((Path(__file__).parent / "data" / "bad_tasks").glob("*.yaml"))
 def _expected(path: Path) -> str:
     first = path.read_text().splitlines()[0]
     assert first.startswith("# expect: "), f"{path.name} lacks its '# expect:' line"
-    return first[len("# expect: "):]
+    return first[len("# expect: ") :]
 
 
 @pytest.mark.parametrize("path", BAD, ids=lambda p: p.stem)

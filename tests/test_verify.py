@@ -36,8 +36,9 @@ def test_straight_profile_for_the_cam_is_reported_with_a_large_error():
     d = straight[-1] - straight[0]
     n = np.array([-d[1], d[0]]) / np.linalg.norm(d)
     n = n if n @ fam.shape_normals[0] > 0 else -n
-    check = verify_local(task.mechanism, [(straight, np.repeat(n[None], 200, 0))],
-                         fam.points, fam.normals, task.size)
+    check = verify_local(
+        task.mechanism, [(straight, np.repeat(n[None], 200, 0))], fam.points, fam.normals, task.size
+    )
     # a chord of a 62-degree spiral arc is off by up to tens of degrees
     assert np.nanmax(check.normal_error_deg) > 10.0
     assert np.nanmax(check.position_error) > 1.0
@@ -48,8 +49,9 @@ def test_small_bump_in_the_profile_is_located():
     l = np.linspace(0, 1, 200)
     bump = 1e-3 * np.exp(-(((l - 0.5) / 0.05) ** 2))  # 1 micrometre on a 26 mm cam
     bumped = fam.shape + bump[:, None] * fam.shape_normals
-    check = verify_local(task.mechanism, [(bumped, fam.shape_normals)], fam.points,
-                         fam.normals, task.size)
+    check = verify_local(
+        task.mechanism, [(bumped, fam.shape_normals)], fam.points, fam.normals, task.size
+    )
     worst = int(np.nanargmax(check.normal_error_deg))
     assert 1e-3 < check.normal_error_deg[worst] < 1.0
     assert abs(worst - 100) < 30  # on the flank of the bump, not somewhere else
@@ -62,8 +64,13 @@ def test_profile_turned_about_the_joint_is_detected_by_the_configuration():
     task, fam = _cam()
     turn = math.radians(5.0)
     R = np.array([[math.cos(turn), -math.sin(turn)], [math.sin(turn), math.cos(turn)]])
-    check = verify_local(task.mechanism, [(fam.shape @ R.T, fam.shape_normals @ R.T)],
-                         fam.points, fam.normals, task.size)
+    check = verify_local(
+        task.mechanism,
+        [(fam.shape @ R.T, fam.shape_normals @ R.T)],
+        fam.points,
+        fam.normals,
+        task.size,
+    )
     inside = check.crossings > 0
     assert inside.sum() > 150
     assert np.allclose(check.t[inside] - fam.t[inside], -turn, atol=1e-9)
@@ -72,8 +79,9 @@ def test_profile_turned_about_the_joint_is_detected_by_the_configuration():
 def test_profile_that_never_reaches_the_contact_is_a_miss():
     task, fam = _cam()
     far = fam.shape * 2.0  # radii 40..52: never through r = 20..26
-    check = verify_local(task.mechanism, [(far, fam.shape_normals)], fam.points,
-                         fam.normals, task.size)
+    check = verify_local(
+        task.mechanism, [(far, fam.shape_normals)], fam.points, fam.normals, task.size
+    )
     assert check.missed == len(fam.points)
     assert np.all(check.closest_approach > 10.0)
 

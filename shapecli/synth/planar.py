@@ -247,8 +247,9 @@ def solve_family(
     if crossings:
         i, j, point = crossings[0]
         sample_i, sample_j = np.searchsorted(family.l, profile_l[[i, j + 1]])
-        raise SelfIntersection(name, int(sample_i), int(sample_j),
-                               (float(point[0]), float(point[1])))
+        raise SelfIntersection(
+            name, int(sample_i), int(sample_j), (float(point[0]), float(point[1]))
+        )
     return FamilySolution(
         name=name,
         l=family.l,
@@ -375,8 +376,11 @@ def solve_task(task) -> PlanarSolution:
                 angle = float(angle_between(fa.profile_normals[i], fb.profile_normals[j]))
                 if angle > tol.CONFLICT_ANGLE:
                     raise ConflictingFamilies(
-                        fa.name, int(np.searchsorted(fa.l, fa.profile_l[i])),
-                        fb.name, int(np.searchsorted(fb.l, fb.profile_l[j])),
-                        (float(point[0]), float(point[1])), math.degrees(angle),
+                        fa.name,
+                        int(np.searchsorted(fa.l, fa.profile_l[i])),
+                        fb.name,
+                        int(np.searchsorted(fb.l, fb.profile_l[j])),
+                        (float(point[0]), float(point[1])),
+                        math.degrees(angle),
                     )
     return PlanarSolution(families=solutions)
