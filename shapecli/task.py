@@ -97,9 +97,7 @@ class PosesModel(_Strict):
     travel: Span | None = Field(None, description="[min, max] t; default the table's range")
 
 
-MechanismModel = Annotated[
-    RevoluteModel | PrismaticModel | PosesModel, Field(discriminator="type")
-]
+MechanismModel = Annotated[RevoluteModel | PrismaticModel | PosesModel, Field(discriminator="type")]
 
 
 class ContactModel(_Strict):
