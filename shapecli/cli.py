@@ -145,8 +145,11 @@ def _summary(task, design) -> str:
         )
     tol = design.tolerances
     status = "OK" if design.passed else "FAIL"
+    lo, hi = design.profile_points.min(axis=0), design.profile_points.max(axis=0)
     lines += [
         "",
+        f"  profile at t = 0: {len(design.profile_points)} points, spans "
+        f"x {lo[0]:.4g} .. {hi[0]:.4g}, y {lo[1]:.4g} .. {hi[1]:.4g} {units}",
         f"  local check: {status} (limits {tol['normal_error_deg']:.0e} deg, "
         f"{tol['position_error']:.1e} {units}); solver and verifier agree on t to "
         f"{_fmt_t(design, design.max_t_disagreement)}",
