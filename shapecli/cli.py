@@ -85,7 +85,10 @@ def synth(
     except ShapeError as e:
         raise _fail(_locate(task, e)) from None
     out_dir = out if out is not None else Path("out") / task.name
-    target = write_atomic(out_dir / "design.json", design.to_json())
+    try:
+        target = write_atomic(out_dir / "design.json", design.to_json())
+    except OSError as e:
+        raise _fail(f"{out_dir}: cannot write the design there: {e.strerror or e}") from None
     if not quiet:
         typer.echo(_summary(task, design))
         typer.echo(f"wrote {target}")

@@ -41,8 +41,10 @@ class TaskIssue:
     line: int | None = None
 
     def render(self, source: str) -> str:
+        """One line: ``FILE:LINE: PATH: message`` (line breaks in the parts become spaces)."""
         where = f"{source}:{self.line}" if self.line is not None else source
-        return f"{where}: {self.path}: {self.message}" if self.path else f"{where}: {self.message}"
+        text = f"{where}: {self.path}: {self.message}" if self.path else f"{where}: {self.message}"
+        return " ".join(text.splitlines())
 
 
 @dataclass

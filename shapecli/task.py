@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -301,6 +302,8 @@ def _format_path(loc: tuple) -> str:
     for part in loc:
         if isinstance(part, int):
             out += f"[{part}]"
+        elif not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_-]*", str(part)):
+            out += f"[{str(part)!r}]"  # a key with spaces, control characters, or none
         else:
             out += f".{part}" if out else str(part)
     return out

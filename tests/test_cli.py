@@ -125,3 +125,14 @@ def test_console_script_runs(tmp_path):
     )
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "design.json").exists()
+
+
+def test_unwritable_output_is_a_clear_error(runner, tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    result = runner.invoke(
+        app, ["synth", str(ROOT / "tasks" / "climbing_cam.yaml"), "--out", str(blocker / "sub")]
+    )
+    assert result.exit_code == 2
+    assert "cannot write the design there" in result.stderr
+    assert "Traceback" not in result.output

@@ -1,0 +1,91 @@
+"""Mangled task files never produce a traceback: solved, or a one-line error and exit 2.
+
+Each example takes a shipped task and replaces one value anywhere in it by junk (wrong
+types, NaN, huge or empty values, nested junk), or feeds raw bytes.
+"""
+
+import os
+import tempfile
+from pathlib import Path
+
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from shapecli.cli import app
+from tests.conftest import SHIPPED
+
+junk = st.recursive(
+    st.none()
+    | st.booleans()
+    | st.integers(-(10**12), 10**12)
+    | st.floats(allow_nan=True, allow_infinity=True)
+    | st.text(max_size=8),
+    lambda children: (
+        st.lists(children, max_size=4) | st.dictionaries(st.text(max_size=6), children, max_size=3)
+    ),
+    max_leaves=6,
+)
+
+
+def _paths(node, prefix=()):
+    yield prefix
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _paths(v, prefix + (k,))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _paths(v, prefix + (i,))
+
+
+def _replace(node, path, value):
+    if not path:
+        return value
+    head, rest = path[0], path[1:]
+    if isinstance(node, dict):
+        return {k: (_replace(v, rest, value) if k == head else v) for k, v in node.items()}
+    return [(_replace(v, rest, value) if i == head else v) for i, v in enumerate(node)]
+
+
+BASES = [yaml.safe_load(p.read_text()) for p in SHIPPED]
+EXAMPLES = int(os.environ.get("SHAPECLI_EXAMPLES", 150))
+
+
+def _check(runner, tmp_root, text: bytes):
+    # hypothesis reuses the function-scoped tmp_path across examples: one folder each
+    tmp_path = Path(tempfile.mkdtemp(dir=tmp_root))
+    task = tmp_path / "fuzz.yaml"
+    task.write_bytes(text)
+    out = tmp_path / "out"
+    result = runner.invoke(app, ["synth", str(task), "--out", str(out)])
+    assert result.exception is None or isinstance(result.exception, SystemExit), repr(
+        result.exception
+    )
+    assert result.exit_code in (0, 1, 2), result.output
+    if result.exit_code == 2:
+        assert "Traceback" not in result.output
+        lines = [x for x in result.stderr.strip().splitlines() if x]
+        assert lines and all(x.startswith(str(task)) for x in lines), result.stderr
+        assert not out.exists()
+
+
+@settings(
+    max_examples=EXAMPLES,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
+@given(base=st.sampled_from(BASES), data=st.data(), value=junk)
+def test_one_mangled_value(runner, tmp_path, base, data, value):
+    path = data.draw(st.sampled_from(list(_paths(base))))
+    mangled = _replace(base, path, value)
+    _check(runner, tmp_path, yaml.safe_dump(mangled, allow_unicode=True).encode())
+
+
+@settings(
+    max_examples=EXAMPLES // 3,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
+)
+@given(raw=st.binary(max_size=200))
+def test_binary_junk(runner, tmp_path, raw):
+    _check(runner, tmp_path, raw)
