@@ -59,15 +59,28 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=False)
 
 
-def _direction(value: tuple[float, float]) -> tuple[float, float]:
-    if math.hypot(*value) <= tol.NORMAL_MIN_NORM:
+def _direction(value: tuple[float, float] | None) -> tuple[float, float] | None:
+    """A nonzero direction, returned as a unit vector (scaled first, so no overflow)."""
+    if value is None:  # optional directions (`normal:` left empty)
+        return value
+    big = max(abs(value[0]), abs(value[1]))
+    if not big > 0 or math.hypot(*value) <= tol.NORMAL_MIN_NORM:
         raise PydanticCustomError("zero_vector", "zero vector; expected a direction like [0, 1]")
-    return value
+    x, y = value[0] / big, value[1] / big
+    norm = math.hypot(x, y)
+    return (x / norm, y / norm)
 
 
-Vec2 = tuple[float, float]
-Direction = Annotated[Vec2, Field(description="a direction [dx, dy]; need not be unit length")]
-Span = Annotated[tuple[float, float], Field(description="[min, max]")]
+# Lengths beyond a kilometre in mm (1e9 units) are typos or junk, and squaring them would
+# overflow float64 in the geometry; within it every computation keeps ~1e-7 relative
+# precision to spare.
+MAX_COORDINATE = 1e9
+Coordinate = Annotated[float, Field(ge=-MAX_COORDINATE, le=MAX_COORDINATE)]
+Vec2 = tuple[Coordinate, Coordinate]
+Direction = Annotated[
+    tuple[float, float], Field(description="a direction [dx, dy]; need not be unit length")
+]
+Span = Annotated[tuple[Coordinate, Coordinate], Field(description="[min, max]")]
 
 
 class RevoluteModel(_Strict):
@@ -92,7 +105,7 @@ class PosesModel(_Strict):
     """Effector poses [t, x, y, theta_deg] at tabulated t, interpolated C² in t."""
 
     type: Literal["poses"]
-    table: list[tuple[float, float, float, float]] = Field(
+    table: list[tuple[Coordinate, Coordinate, Coordinate, Coordinate]] = Field(
         min_length=2, description="rows [t, x, y, theta_deg], t strictly increasing"
     )
     travel: Span | None = Field(None, description="[min, max] t; default the table's range")
@@ -125,10 +138,7 @@ class ContactModel(_Strict):
     @field_validator("normals")
     @classmethod
     def _check_normals(cls, value):
-        if value is not None:
-            for n in value:
-                _direction(n)
-        return value
+        return None if value is None else [_direction(n) for n in value]
 
 
 class TaskModel(_Strict):
@@ -511,10 +521,10 @@ def _semantic_problems(model: TaskModel) -> list[tuple[tuple, str]]:
                     "inside the travel",
                 )
             )
+        xs, ys = [p[0] for p in c.points], [p[1] for p in c.points]
+        extent = math.hypot(max(xs) - min(xs), max(ys) - min(ys))
         for j in range(1, len(c.points)):
-            if math.dist(c.points[j], c.points[j - 1]) <= tol.INTERSECT_TOL_REL * max(
-                1.0, _points_size(model)
-            ):
+            if math.dist(c.points[j], c.points[j - 1]) <= tol.INTERSECT_TOL_REL * max(1.0, extent):
                 problems.append(
                     (
                         where + ("points", j),
