@@ -34,7 +34,12 @@ __all__ = [
     "RevoluteModel",
     "PrismaticModel",
     "PosesModel",
+    "FourBarModel",
+    "HoekensModel",
+    "EllipticTrammelModel",
     "MechanismModel",
+    "ANGULAR_MECHANISMS",
+    "MECHANISM_TYPES",
     "ContactModel",
     "Task",
     "PLANNED_MECHANISMS",
@@ -46,9 +51,6 @@ __all__ = [
 # Mechanism types of DESIGN.md §3 that later issues add; named here so that a task using
 # one gets "not available in this version" rather than "unknown type".
 PLANNED_MECHANISMS = (
-    "four_bar",
-    "hoekens",
-    "elliptic_trammel",
     "revolute3d",
     "double_revolute",
     "poses3d",
@@ -81,6 +83,7 @@ Direction = Annotated[
     tuple[float, float], Field(description="a direction [dx, dy]; need not be unit length")
 ]
 Span = Annotated[tuple[Coordinate, Coordinate], Field(description="[min, max]")]
+PositiveLength = Annotated[float, Field(gt=0, le=MAX_COORDINATE)]
 
 
 class RevoluteModel(_Strict):
@@ -101,6 +104,44 @@ class PrismaticModel(_Strict):
     _check_direction = field_validator("direction")(_direction)
 
 
+class FourBarModel(_Strict):
+    """Four-bar linkage, effector on the coupler; t turns the crank counter-clockwise."""
+
+    type: Literal["four_bar"]
+    crank_pivot: Vec2 = Field(description="ground pivot A of the crank [x, y]")
+    rocker_pivot: Vec2 = Field(description="ground pivot D of the rocker [x, y]")
+    crank: PositiveLength = Field(description="crank length |AB|")
+    coupler: PositiveLength = Field(description="coupler length |BC|")
+    rocker: PositiveLength = Field(description="rocker length |DC|")
+    crank_angle_deg: float = Field(0.0, description="crank angle at t = 0, from +x")
+    branch: Literal["open", "crossed"] = Field(
+        "open", description="assembly mode: C left (open) or right (crossed) of B -> D"
+    )
+    travel_deg: Span = Field(description="[min, max] crank rotation in degrees; contains 0")
+
+
+class HoekensModel(_Strict):
+    """Hoekens straight-line linkage: a four-bar with links 1 : 2.5 : 2.5 and ground 2."""
+
+    type: Literal["hoekens"]
+    origin: Vec2 = Field((0.0, 0.0), description="crank pivot [x, y]")
+    scale: PositiveLength = Field(description="crank length; the other links scale with it")
+    rotation_deg: float = Field(0.0, description="direction of the rocker pivot from origin")
+    crank_angle_deg: float = Field(0.0, description="crank angle at t = 0, from +x")
+    branch: Literal["open", "crossed"] = "open"
+    travel_deg: Span = Field(description="[min, max] crank rotation in degrees; contains 0")
+
+
+class EllipticTrammelModel(_Strict):
+    """A rod whose ends slide on the x and y guides through ``origin``."""
+
+    type: Literal["elliptic_trammel"]
+    origin: Vec2 = Field((0.0, 0.0), description="where the guides cross [x, y]")
+    length: PositiveLength = Field(description="rod length")
+    angle_deg: float = Field(45.0, description="rod angle parameter q at t = 0")
+    travel_deg: Span = Field(description="[min, max] change of q in degrees; contains 0")
+
+
 class PosesModel(_Strict):
     """Effector poses [t, x, y, theta_deg] at tabulated t, interpolated C² in t."""
 
@@ -111,7 +152,18 @@ class PosesModel(_Strict):
     travel: Span | None = Field(None, description="[min, max] t; default the table's range")
 
 
-MechanismModel = Annotated[RevoluteModel | PrismaticModel | PosesModel, Field(discriminator="type")]
+MechanismModel = Annotated[
+    RevoluteModel
+    | PrismaticModel
+    | FourBarModel
+    | HoekensModel
+    | EllipticTrammelModel
+    | PosesModel,
+    Field(discriminator="type"),
+]
+# Mechanisms whose configuration t is an angle (task files: `travel_deg`, `start_deg`).
+ANGULAR_MECHANISMS = ("revolute", "four_bar", "hoekens", "elliptic_trammel")
+MECHANISM_TYPES = ("revolute", "prismatic", "four_bar", "hoekens", "elliptic_trammel", "poses")
 
 
 class ContactModel(_Strict):
@@ -348,15 +400,15 @@ def _issue_from_pydantic(err: dict, data: Any, lines: dict) -> TaskIssue:
         if tag in PLANNED_MECHANISMS:
             msg = (
                 f"mechanism type {tag!r} is not available in this version of shapecli; "
-                "expected one of revolute, prismatic, poses"
+                f"expected one of {', '.join(MECHANISM_TYPES)}"
             )
         else:
-            msg = f"unknown mechanism type {tag!r}; expected one of revolute, prismatic, poses"
+            msg = f"unknown mechanism type {tag!r}; expected one of {', '.join(MECHANISM_TYPES)}"
         return TaskIssue(_format_path(loc_t + ("type",)), msg, _line_of(loc_t + ("type",), lines))
     if kind == "union_tag_not_found":
         return TaskIssue(
             _format_path(loc_t + ("type",)),
-            "missing; expected one of revolute, prismatic, poses",
+            f"missing; expected one of {', '.join(MECHANISM_TYPES)}",
             line,
         )
     if kind == "missing":
@@ -435,8 +487,8 @@ def _semantic_problems(model: TaskModel) -> list[tuple[tuple, str]]:
     """Checks that involve several fields; each problem is (YAML path, message)."""
     problems: list[tuple[tuple, str]] = []
     mech = model.mechanism
-    angular = mech.type == "revolute"
-    if mech.type == "revolute":
+    angular = mech.type in ANGULAR_MECHANISMS
+    if angular:
         travel, travel_key, unit = mech.travel_deg, "travel_deg", "deg"
     elif mech.type == "prismatic":
         travel, travel_key, unit = mech.travel, "travel", model.units
@@ -582,8 +634,16 @@ def resolve(model: TaskModel, source: str = "<task>", lines: dict | None = None)
 
     from shapecli.constraints import ContactFamily
     from shapecli.mechanisms import from_model
+    from shapecli.mechanisms.four_bar import LinkageError
 
-    mechanism = from_model(model.mechanism)
+    try:
+        mechanism = from_model(model.mechanism)
+    except LinkageError as e:
+        key = "travel_deg"
+        raise TaskError(
+            source,
+            [TaskIssue(f"mechanism.{key}", str(e), _line_of(("mechanism", key), lines or {}))],
+        ) from None
     families = []
     starts = []
     for c in model.contacts:

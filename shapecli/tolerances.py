@@ -29,6 +29,8 @@ __all__ = [
     "PROFILE_MAX_ROUNDS",
     "WALL_TOUCH_DEG",
     "PROFILE_FIT_DEG",
+    "LINKAGE_CHECK_POINTS",
+    "LINKAGE_DEAD_REL",
 ]
 
 # scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (DESIGN.md §2 asks
@@ -135,3 +137,11 @@ WALL_TOUCH_DEG = VERIFY_NORMAL_DEG
 # alone is not enough near a singularity, where the curvature changes fast: measured on a
 # Case II spiral (beta = 60 deg, 200 samples) it left 3.9e-7 deg; with this rule 5e-9 deg.
 PROFILE_FIT_DEG = 1e-2 * VERIFY_NORMAL_DEG
+
+# A linkage's travel is checked for assembly and dead points on this many configurations.
+LINKAGE_CHECK_POINTS = 4001
+# A four-bar is at a dead point when the closure's half-chord y (the distance of C from the
+# line B-D) falls below this fraction of its shorter floating link: there the rocker's
+# rate w_r = B'.(C-B) / (J(C-D)).(C-B) has a near-zero denominator and the crank cannot
+# drive the linkage through.
+LINKAGE_DEAD_REL = 1e-3

@@ -22,11 +22,16 @@ Every mechanism implements the :class:`Mechanism` protocol:
 from __future__ import annotations
 
 from shapecli.mechanisms.base import Mechanism, from_model, inverse_pose, rotation
+from shapecli.mechanisms.elliptic_trammel import EllipticTrammel
+from shapecli.mechanisms.four_bar import FourBar, LinkageError
 from shapecli.mechanisms.poses import PoseTable
 from shapecli.mechanisms.prismatic import Prismatic
 from shapecli.mechanisms.revolute import Revolute
 
 __all__ = [
+    "EllipticTrammel",
+    "FourBar",
+    "LinkageError",
     "Mechanism",
     "PoseTable",
     "Prismatic",

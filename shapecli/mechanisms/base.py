@@ -80,9 +80,18 @@ def from_model(model: MechanismModel) -> Mechanism:
     model : MechanismModel
         The pydantic model of the task's ``mechanism:`` section.
     """
+    from shapecli.mechanisms.elliptic_trammel import EllipticTrammel
+    from shapecli.mechanisms.four_bar import FourBar
     from shapecli.mechanisms.poses import PoseTable
     from shapecli.mechanisms.prismatic import Prismatic
     from shapecli.mechanisms.revolute import Revolute
 
-    table = {"revolute": Revolute, "prismatic": Prismatic, "poses": PoseTable}
+    table = {
+        "revolute": Revolute,
+        "prismatic": Prismatic,
+        "four_bar": FourBar,
+        "hoekens": FourBar,
+        "elliptic_trammel": EllipticTrammel,
+        "poses": PoseTable,
+    }
     return table[model.type].from_model(model)

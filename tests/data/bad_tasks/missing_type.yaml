@@ -1,4 +1,4 @@
-# expect: missing_type.yaml:3: mechanism\.type: missing; expected one of revolute, prismatic, poses
+# expect: missing_type.yaml:3: mechanism\.type: missing; expected one of revolute, prismatic, four_bar, hoekens, elliptic_trammel, poses
 name: cam
 mechanism:
   travel_deg: [-30, 120]

@@ -1,8 +1,8 @@
-# expect: planned_mechanism.yaml:4: mechanism\.type: mechanism type 'four_bar' is not available in this version
-name: linkage
+# expect: planned_mechanism.yaml:4: mechanism\.type: mechanism type 'revolute3d' is not available in this version
+name: finger
 mechanism:
-  type: four_bar
-  crank: 1
+  type: revolute3d
+  point: [0, 0, 0]
 contacts:
   - name: wall
     points: [[0, 20], [0, 26]]

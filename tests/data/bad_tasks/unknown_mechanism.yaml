@@ -1,4 +1,4 @@
-# expect: unknown_mechanism.yaml:4: mechanism\.type: unknown mechanism type 'gear'; expected one of revolute, prismatic, poses
+# expect: unknown_mechanism.yaml:4: mechanism\.type: unknown mechanism type 'gear'; expected one of revolute, prismatic, four_bar, hoekens, elliptic_trammel, poses
 name: cam
 mechanism:
   type: gear
