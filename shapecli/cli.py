@@ -99,6 +99,53 @@ def synth(
 
 
 @app.command()
+def plot(
+    task_file: Annotated[Path, typer.Argument(help="Task file (YAML).")],
+    out: Annotated[
+        Path | None,
+        typer.Option("--out", "-o", help="Output folder (default: out/NAME)."),
+    ] = None,
+    formats: Annotated[
+        str, typer.Option("--formats", help="Comma-separated image formats.")
+    ] = "png,svg",
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only problems.")] = False,
+) -> None:
+    """Draw the mechanism, the loci of the contacts and the synthesised shape.
+
+    Writes OUT/NAME-motion (motion field slices and orbits, thesis Fig. 11-12),
+    OUT/NAME-loci (loci in orbit space, Fig. 14), OUT/NAME-shape (the profile over the
+    loci, Fig. 25) and OUT/NAME-contacts (the effector moved to make its contacts), each as
+    PNG and SVG.
+    """
+    import io
+
+    from shapecli.errors import ShapeError
+    from shapecli.files import write_atomic
+    from shapecli.plot import figures
+    from shapecli.synth import synthesize
+
+    kinds = [f.strip().lower() for f in formats.split(",") if f.strip()]
+    bad = [f for f in kinds if f not in ("png", "svg", "pdf")]
+    if bad or not kinds:
+        raise _fail(f"--formats: {formats!r}; expected a comma-separated list of png, svg, pdf")
+    task = _load(task_file)
+    try:
+        design = synthesize(task)
+    except ShapeError as e:
+        raise _fail(_locate(task, e)) from None
+    out_dir = out if out is not None else Path("out") / task.name
+    written = []
+    for name, fig in figures(task, design).items():
+        for kind in kinds:
+            buffer = io.BytesIO()
+            fig.savefig(buffer, format=kind, dpi=130)
+            written.append(write_atomic(out_dir / f"{task.name}-{name}.{kind}", buffer.getvalue()))
+    if not quiet:
+        for path in written:
+            typer.echo(f"wrote {path}")
+
+
+@app.command()
 def validate(
     task_files: Annotated[list[Path], typer.Argument(help="Task files to check.")],
 ) -> None:
