@@ -128,7 +128,8 @@ def _shown(family) -> np.ndarray:
 def _draw_loci(ax, task, design) -> None:
     mech = task.mechanism
     ts = np.linspace(*mech.travel, 300)
-    scale = 0.04 * task.size
+    lo, hi = _region(task, design)
+    scale = 0.03 * float(np.max(hi - lo))
     colors = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown"]
     for f_i, fam in enumerate(design.families):
         color = colors[f_i % len(colors)]
@@ -224,7 +225,8 @@ def contacts_figure(task, design):
         for fam in design.families
         for i in np.unique(np.linspace(0, len(fam.l) - 1, 5).astype(int))
     ]
-    arrow = 0.08 * task.size
+    lo, hi = _region(task, design)
+    arrow = 0.06 * float(np.max(hi - lo))
     for k, (fam, i) in enumerate(picks):
         color = cmap(k / max(len(picks) - 1, 1))
         moved = apply(mech.pose(fam.t[i]), prof)
@@ -236,7 +238,7 @@ def contacts_figure(task, design):
             label=f"'{fam.name}' #{i} at t = {_t_label(task, fam.t[i])}",
         )
         p, n = fam.points[i], fam.normals[i]
-        wall = p + np.outer([-1.0, 1.0], 0.1 * task.size * np.array([-n[1], n[0]]))
+        wall = p + np.outer([-1.0, 1.0], arrow * np.array([-n[1], n[0]]))
         ax.plot(
             wall[:, 0],
             wall[:, 1],
