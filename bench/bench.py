@@ -35,6 +35,7 @@ def run(args: list[str]) -> None:
 
 
 def main() -> int:
+    from shapecli.errors import ShapeError
     from shapecli.synth import synthesize
     from shapecli.task import load_task
 
@@ -64,6 +65,27 @@ def main() -> int:
                 f"{path.stem:<28}{samples:>8}{core * 1e3:>12.1f}{cli:>10.3f}   "
                 f"{'ok' if core_ok else 'SLOW core'} {'ok' if cli_ok else 'SLOW cli'}"
             )
+        print()
+        print("exact vs the thesis's vector-field method (errors measured by the verifier)")
+        print(f"{'task':<24}{'method':<14}{'max normal err (deg)':>22}{'time (ms)':>11}")
+        for path in tasks:
+            task = load_task(path)
+            rows = []
+            for method, interp in (("exact", "rbf"), ("field", "rbf"), ("field", "linear")):
+                try:
+                    design = synthesize(task, method, interp)
+                    err = f"{design.max_normal_error_deg:.2e}"
+                    elapsed = median_time(
+                        lambda task=task, m=method, i=interp: synthesize(task, m, i),
+                        7 if method == "exact" else 3,
+                    )
+                except ShapeError as e:
+                    err, elapsed = type(e).__name__, float("nan")
+                label = method if method == "exact" else f"field/{interp}"
+                rows.append((label, err, elapsed))
+                print(f"{path.stem:<24}{label:<14}{err:>22}{elapsed * 1e3:>11.1f}")
+            speedup = rows[1][2] / rows[0][2]
+            print(f"{'':<24}exact is {speedup:.0f}x faster than field/rbf")
         help_time = median_time(lambda: run([*SHAPECLI, "--help"]), 7)
         help_ok = help_time <= HELP_TARGET_S
         ok &= help_ok

@@ -7,6 +7,7 @@ used (bad file, bad values, or constraints no shape can meet), nothing written.
 from __future__ import annotations
 
 import math
+from enum import StrEnum
 from pathlib import Path
 from typing import Annotated
 
@@ -21,12 +22,23 @@ app = typer.Typer(
         "contacts it must make, for a known 1-DOF mechanism (Rodriguez, CMU 2013)."
     ),
     no_args_is_help=True,
+    rich_markup_mode="markdown",
     add_completion=True,
     pretty_exceptions_enable=False,
 )
 
 EXIT_CHECK_FAILED = 1
 EXIT_BAD_INPUT = 2
+
+
+class Method(StrEnum):
+    exact = "exact"
+    field = "field"
+
+
+class Interpolation(StrEnum):
+    rbf = "rbf"
+    linear = "linear"
 
 
 def _version(value: bool) -> None:
@@ -67,6 +79,18 @@ def synth(
         Path | None,
         typer.Option("--out", "-o", help="Output folder (default: out/NAME)."),
     ] = None,
+    method: Annotated[
+        Method,
+        typer.Option(
+            "--method",
+            help="exact: the ODE solver (default); field: the thesis's loci -> vector field "
+            "-> integral curve method (§7.1), for comparison.",
+        ),
+    ] = Method.exact,
+    field_interp: Annotated[
+        Interpolation,
+        typer.Option("--field-interp", help="How --method field interpolates the loci."),
+    ] = Interpolation.rbf,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only problems.")] = False,
 ) -> None:
     """Synthesise the effector's shape for a task, verify it and write OUT/design.json.
@@ -81,7 +105,7 @@ def synth(
 
     task = _load(task_file)
     try:
-        design = synthesize(task)
+        design = synthesize(task, method.value, field_interp.value)
     except ShapeError as e:
         raise _fail(_locate(task, e)) from None
     out_dir = out if out is not None else Path("out") / task.name

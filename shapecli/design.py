@@ -61,6 +61,7 @@ class Design:
     families: list[FamilyRecord]
     warnings: list[str] = field(default_factory=list)
     tolerances: dict = field(default_factory=dict)
+    method: str = "exact"
 
     @property
     def profile_points(self) -> np.ndarray:
@@ -109,6 +110,7 @@ class Design:
             "schema": SCHEMA,
             "name": self.name,
             "units": self.units,
+            "method": self.method,
             "mechanism": self.mechanism,
             "profile": {
                 "points": self.profile_points.tolist(),
@@ -167,7 +169,7 @@ def _json_float(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
 
-def design_from_solution(task, solution, checks) -> Design:
+def design_from_solution(task, solution, checks, method: str = "exact") -> Design:
     """Assemble a Design from a solved task and the local checks of each family.
 
     Parameters
@@ -225,6 +227,7 @@ def design_from_solution(task, solution, checks) -> Design:
         families=families,
         warnings=warnings,
         tolerances=tolerances,
+        method=method,
     )
     if not math.isnan(design.max_normal_error_deg) and (
         design.max_normal_error_deg > tolerances["normal_error_deg"]

@@ -15,6 +15,7 @@ __all__ = [
     "InfeasibleFamily",
     "ConflictingFamilies",
     "SelfIntersection",
+    "ConflictingLoci",
 ]
 
 
@@ -132,4 +133,27 @@ class SelfIntersection(ShapeError):
             f"family '{self.family}': the synthesised profile crosses itself between samples "
             f"{self.first_sample} and {self.second_sample} near ({x:.6g}, {y:.6g}); "
             "shorten the family or reduce the travel it needs"
+        )
+
+
+@dataclass
+class ConflictingLoci(ShapeError):
+    """The vector-field method's loci cross with different directions (thesis §7.1)."""
+
+    family: str
+    sample: int
+    other_sample: int
+    point: tuple[float, float]
+    angle_deg: float
+
+    def __post_init__(self) -> None:
+        super().__init__(self.__str__())
+
+    def __str__(self) -> str:
+        x, y = self.point
+        return (
+            f"family '{self.family}': the loci of samples {self.sample} and "
+            f"{self.other_sample} cross near ({x:.6g}, {y:.6g}) with directions "
+            f"{self.angle_deg:.3g} deg apart, so the vector field of the loci is not defined "
+            "there; use --method exact, which does not need disjoint loci"
         )

@@ -31,6 +31,13 @@ __all__ = [
     "PROFILE_FIT_DEG",
     "LINKAGE_CHECK_POINTS",
     "LINKAGE_DEAD_REL",
+    "FIELD_CONSTRAINTS",
+    "FIELD_CONFIGS",
+    "FIELD_NEIGHBORS",
+    "FIELD_RTOL",
+    "FIELD_REACH",
+    "FIELD_CONFLICT_DEG",
+    "FIELD_END_MARGIN",
 ]
 
 # scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (DESIGN.md §2 asks
@@ -145,3 +152,20 @@ LINKAGE_CHECK_POINTS = 4001
 # rate w_r = B'.(C-B) / (J(C-D)).(C-B) has a near-zero denominator and the crank cannot
 # drive the linkage through.
 LINKAGE_DEAD_REL = 1e-3
+
+# The vector-field method (synth/field.py, thesis §7.1): loci of FIELD_CONSTRAINTS
+# constraints at FIELD_CONFIGS configurations (the 100 x 240 samples of the issue's
+# reference measurement), a thin-plate RBF on the FIELD_NEIGHBORS nearest samples, the
+# integral curve traced at this relative tolerance.
+FIELD_CONSTRAINTS = 100
+FIELD_CONFIGS = 240
+FIELD_NEIGHBORS = 30
+FIELD_RTOL = 1e-10
+# The curve must stay within FIELD_REACH typical sample spacings of the scattered loci.
+FIELD_REACH = 3.0
+# Loci of different constraints within that reach of the curve whose normals differ by
+# more than this (deg) make the field ambiguous there: a conflict. Adjacent loci of a
+# smooth family differ by far less at the sample spacing.
+FIELD_CONFLICT_DEG = 5.0
+# Fraction of the family by which its loci are sampled beyond each end.
+FIELD_END_MARGIN = 0.02

@@ -352,8 +352,11 @@ def _check_no_cusp(mechanism: Mechanism, family: ContactFamily, t_of_l) -> None:
         )
 
 
-def solve_task(task) -> PlanarSolution:
+def solve_task(task, solve=None) -> PlanarSolution:
     """Solve every family of a resolved task and check that they agree with each other.
+
+    ``solve`` is the per-family solver, :func:`solve_family` (exact) by default, or the
+    vector-field method's (:func:`shapecli.synth.field.solve_family`).
 
     Raises
     ------
@@ -363,8 +366,9 @@ def solve_task(task) -> PlanarSolution:
         Two families' profiles cross: they ask for different normals on one motion orbit
         (thesis §5, "inconsistent constraints").
     """
+    solve = solve or solve_family
     solutions = [
-        solve_family(task.mechanism, fam, start, task.size)
+        solve(task.mechanism, fam, start, task.size)
         for fam, start in zip(task.families, task.starts, strict=True)
     ]
     for a in range(len(solutions)):
