@@ -86,6 +86,21 @@ def main() -> int:
                 print(f"{path.stem:<24}{label:<14}{err:>22}{elapsed * 1e3:>11.1f}")
             speedup = rows[1][2] / rows[0][2]
             print(f"{'':<24}exact is {speedup:.0f}x faster than field/rbf")
+        print()
+        print("grasp stability (thesis §7.2): designed vs straight fingers' energy wells")
+        from shapecli.stability import study
+
+        for name in ("stability_revolute", "stability_hoekens"):
+            task = load_task(ROOT / "tasks" / f"{name}.yaml")
+            design = synthesize(task)
+            elapsed = median_time(lambda task=task, design=design: study(task, design), 3)
+            result = study(task, design)
+            d, s = result.designed, result.straight
+            print(
+                f"{name:<24}U''(0) {d.curvature():.3f} vs {s.curvature():.3f} "
+                f"(x{d.curvature() / s.curvature():.2f}), rise at +-0.1 {d.rise(0.1):.4f} vs "
+                f"{s.rise(0.1):.4f} (x{d.rise(0.1) / s.rise(0.1):.2f}), {elapsed:.2f} s"
+            )
         help_time = median_time(lambda: run([*SHAPECLI, "--help"]), 7)
         help_ok = help_time <= HELP_TARGET_S
         ok &= help_ok

@@ -170,6 +170,99 @@ def plot(
 
 
 @app.command()
+def stability(
+    task_file: Annotated[Path, typer.Argument(help="Task file with a grasp_stability section.")],
+    out: Annotated[
+        Path | None,
+        typer.Option("--out", "-o", help="Output folder (default: out/NAME)."),
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only problems.")] = False,
+) -> None:
+    """Grasp energy U(x) of eq. (16) against the disk's position (thesis §7.2, Fig. 26).
+
+    Synthesises the fingers, closes them on disks across the designed range (first-contact
+    simulation) for the designed and for straight fingers on the same mechanism, prints
+    the energy wells and writes OUT/NAME-stability.json and OUT/NAME-stability.png/.svg.
+    """
+    import io
+    import json
+
+    import numpy as np
+
+    from shapecli.errors import ShapeError
+    from shapecli.files import write_atomic
+    from shapecli.stability import study as stability_study
+    from shapecli.synth import synthesize
+
+    task = _load(task_file)
+    if task.model.grasp_stability is None:
+        raise _fail(f"{task.source}: grasp_stability: missing; this command needs that section")
+    try:
+        design = synthesize(task)
+        result = stability_study(task, design)
+    except ShapeError as e:
+        raise _fail(_locate(task, e)) from None
+    out_dir = out if out is not None else Path("out") / task.name
+    curves = (result.designed, result.straight)
+    payload = {
+        "name": task.name,
+        "mechanism": task.model.mechanism.type,
+        "x": result.designed.x.tolist(),
+        "curves": [
+            {
+                "label": c.label,
+                "energy": c.energy.tolist(),
+                "theta_right": c.theta_right.tolist(),
+                "curvature": c.curvature(),
+                "rise_at_0.1": c.rise(0.1),
+                "minimum_x": c.minimum_x,
+            }
+            for c in curves
+        ],
+    }
+    written = [write_atomic(out_dir / f"{task.name}-stability.json", json.dumps(payload, indent=1))]
+    fig = _stability_figure(task, result)
+    for kind in ("png", "svg"):
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format=kind, dpi=130)
+        written.append(write_atomic(out_dir / f"{task.name}-stability.{kind}", buffer.getvalue()))
+    if quiet:
+        return
+    typer.echo(f"{task.name}: grasp energy U(x) of eq. (16), {task.model.mechanism.type} fingers")
+    typer.echo(
+        f"  {'fingers':<20}{'minimum at x':>14}{'U at x=0':>12}{chr(85) + chr(39) * 2 + '(0)':>10}"
+        f"{'U(+-0.1) - U(0)':>18}"
+    )
+    for c in curves:
+        u0 = float(np.interp(0.0, c.x, c.energy))
+        typer.echo(
+            f"  {c.label:<20}{c.minimum_x:>14.3g}{u0:>12.3g}{c.curvature():>10.3f}"
+            f"{c.rise(0.1):>18.4f}"
+        )
+    typer.echo(
+        f"  designed / straight: curvature x{curves[0].curvature() / curves[1].curvature():.2f}, "
+        f"rise x{curves[0].rise(0.1) / curves[1].rise(0.1):.2f}"
+    )
+    for path in written:
+        typer.echo(f"wrote {path}")
+
+
+def _stability_figure(task, result):
+    from shapecli.plot import _pyplot
+
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
+    for c, style in zip((result.designed, result.straight), ("-", "--"), strict=True):
+        ax.plot(c.x, c.energy, style, lw=2, label=f"{c.label} (U''(0) = {c.curvature():.2f})")
+    ax.set_xlabel("disk position x (palm radius = 1)")
+    ax.set_ylabel("grasp energy U, zeroed at its minimum")
+    ax.set_title(f"{task.name}: grasp energy of eq. (16), {task.model.mechanism.type} fingers")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return fig
+
+
+@app.command()
 def validate(
     task_files: Annotated[list[Path], typer.Argument(help="Task files to check.")],
 ) -> None:
@@ -194,7 +287,7 @@ def _locate(task, error) -> str:
     family = getattr(error, "family", None) or getattr(error, "first", None)
     if family is None:
         return f"{task.source}: {error}"
-    return f"{task.where(('contacts', task.family_index(family)))}: {error}"
+    return f"{task.where(task.family_path(family))}: {error}"
 
 
 def _fmt_t(design, t: float) -> str:

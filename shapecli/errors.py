@@ -16,6 +16,7 @@ __all__ = [
     "ConflictingFamilies",
     "SelfIntersection",
     "ConflictingLoci",
+    "SimulationError",
 ]
 
 
@@ -157,3 +158,8 @@ class ConflictingLoci(ShapeError):
             f"{self.angle_deg:.3g} deg apart, so the vector field of the loci is not defined "
             "there; use --method exact, which does not need disjoint loci"
         )
+
+
+class SimulationError(ShapeError):
+    """A first-contact simulation that cannot be run as set up (e.g. the object is inside
+    the open effector, or the effector never reaches it)."""

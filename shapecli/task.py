@@ -41,6 +41,8 @@ __all__ = [
     "ANGULAR_MECHANISMS",
     "MECHANISM_TYPES",
     "ContactModel",
+    "GraspStabilityModel",
+    "GENERATED_STABILITY_FAMILY",
     "Task",
     "PLANNED_MECHANISMS",
     "load_task",
@@ -193,6 +195,33 @@ class ContactModel(_Strict):
         return None if value is None else [_direction(n) for n in value]
 
 
+class GraspStabilityModel(_Strict):
+    """The grasp-stability study of thesis §7.2 (Fig. 23-26), dimensionless as there.
+
+    A two-fingered gripper with a flat palm (y = 0, from -palm_half_width to
+    +palm_half_width) grasps a disk resting on the palm at lateral position x. The task's
+    mechanism drives the right finger; the left finger is its mirror image about x = 0.
+    The right finger's contact constraints follow the thesis's three rules: at the central
+    grasp it touches the disk at ``central_contact_deg`` (angle about the disk's centre,
+    from +x); a disk displaced towards it (x > 0) is touched nearer the equator, where the
+    finger pushes it back easily; a disk displaced away (x < 0) higher up, where pushing
+    it further away is hard: the contact angle is central_contact_deg - contact_slope_deg x.
+    """
+
+    disk_radius: PositiveLength = Field(0.5, description="disk radius (diameter 1 in §7.2)")
+    palm_half_width: PositiveLength = Field(1.0, description="palm radius (1 in §7.2)")
+    finger_stiffness: PositiveLength = Field(1.0, description="k_f of eq. (16)")
+    stall_torque: PositiveLength = Field(1.0, description="tau_m of eq. (16)")
+    central_contact_deg: float = Field(30.0, gt=0, lt=90)
+    contact_slope_deg: float = Field(60.0, description="deg of contact angle per unit x")
+    displacement: PositiveLength = Field(0.25, description="disk positions x in [-d, d]")
+    samples: int = Field(200, ge=10, le=100_000)
+    start_deg: float = Field(0.0, description="t at which the disk at x = -d is touched")
+
+
+GENERATED_STABILITY_FAMILY = "grasp-stability"
+
+
 class TaskModel(_Strict):
     """A shapecli task file."""
 
@@ -202,7 +231,8 @@ class TaskModel(_Strict):
     )
     units: Literal["mm", "in"] = "mm"
     mechanism: MechanismModel
-    contacts: list[ContactModel] = Field(min_length=1)
+    contacts: list[ContactModel] = Field(default_factory=list)
+    grasp_stability: GraspStabilityModel | None = None
 
 
 @dataclass(frozen=True)
@@ -236,6 +266,12 @@ class Task:
 
     def family_index(self, name: str) -> int:
         return next(i for i, c in enumerate(self.model.contacts) if c.name == name)
+
+    def family_path(self, name: str) -> tuple:
+        """The YAML path a family comes from (a generated family: its generating section)."""
+        if name == GENERATED_STABILITY_FAMILY and self.model.grasp_stability is not None:
+            return ("grasp_stability",)
+        return ("contacts", self.family_index(name))
 
     model: TaskModel
     mechanism: Any
@@ -324,6 +360,25 @@ def parse_task(text: str, source: str = "<task>") -> tuple[TaskModel, dict]:
     except ValidationError as e:
         issues = [_issue_from_pydantic(err, data, lines) for err in e.errors()]
         raise TaskError(source, issues) from None
+    if model.grasp_stability is not None:
+        from shapecli.targets.stability import stability_contact_model
+
+        model = model.model_copy(
+            update={"contacts": [*model.contacts, stability_contact_model(model.grasp_stability)]}
+        )
+        # a generated family's problems are the grasp_stability section's
+        lines[("contacts", len(model.contacts) - 1)] = lines.get(("grasp_stability",), 1)
+    if not model.contacts:
+        raise TaskError(
+            source,
+            [
+                TaskIssue(
+                    "contacts",
+                    "missing; give contact families or a grasp_stability section",
+                    _line_of((), lines),
+                )
+            ],
+        )
     issues = [
         TaskIssue(_format_path(loc), message, _line_of(loc, lines))
         for loc, message in _semantic_problems(model)

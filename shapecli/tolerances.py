@@ -38,6 +38,11 @@ __all__ = [
     "FIELD_REACH",
     "FIELD_CONFLICT_DEG",
     "FIELD_END_MARGIN",
+    "FIRST_CONTACT_GRID",
+    "FIRST_CONTACT_TOL_REL",
+    "STABILITY_POSITIONS",
+    "STABILITY_FIT_HALF_WIDTH",
+    "STABILITY_UPSAMPLE",
 ]
 
 # scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (DESIGN.md §2 asks
@@ -169,3 +174,16 @@ FIELD_REACH = 3.0
 FIELD_CONFLICT_DEG = 5.0
 # Fraction of the family by which its loci are sampled beyond each end.
 FIELD_END_MARGIN = 0.02
+
+# First-contact simulation (shapecli.first_contact): the closing effector is screened on
+# FIRST_CONTACT_GRID configurations and the first touch bisected to this fraction of the
+# travel (the bar: <= 1e-9 of the travel).
+FIRST_CONTACT_GRID = 512
+FIRST_CONTACT_TOL_REL = 1e-10
+
+# Grasp-stability study (shapecli.stability): disk positions on the energy curve (odd, so
+# that x = 0 is one of them; 4x denser than the 41 of the thesis's Fig. 26 resolution), and
+# the half-width over which a parabola is fitted to measure the well's curvature U''(0).
+STABILITY_POSITIONS = 161
+STABILITY_FIT_HALF_WIDTH = 0.05
+STABILITY_UPSAMPLE = 8
