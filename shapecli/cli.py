@@ -31,6 +31,12 @@ EXIT_CHECK_FAILED = 1
 EXIT_BAD_INPUT = 2
 
 
+OutOption = Annotated[
+    Path | None, typer.Option("--out", "-o", help="Output folder (default: out/NAME).")
+]
+QuietOption = Annotated[bool, typer.Option("--quiet", "-q", help="Print only problems.")]
+
+
 class Method(StrEnum):
     exact = "exact"
     field = "field"
@@ -75,10 +81,7 @@ def _load(path: Path):
 @app.command()
 def synth(
     task_file: Annotated[Path, typer.Argument(help="Task file (YAML), see DESIGN.md §3.")],
-    out: Annotated[
-        Path | None,
-        typer.Option("--out", "-o", help="Output folder (default: out/NAME)."),
-    ] = None,
+    out: OutOption = None,
     method: Annotated[
         Method,
         typer.Option(
@@ -91,7 +94,7 @@ def synth(
         Interpolation,
         typer.Option("--field-interp", help="How --method field interpolates the loci."),
     ] = Interpolation.rbf,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only problems.")] = False,
+    quiet: QuietOption = False,
 ) -> None:
     """Synthesise the effector's shape for a task, verify it and write OUT/design.json.
 
@@ -99,15 +102,10 @@ def synth(
     made) and then checked independently: for every contact, the configuration at which the
     produced profile passes through the contact point and the normal error there.
     """
-    from shapecli.errors import ShapeError
     from shapecli.files import write_atomic
-    from shapecli.synth import synthesize
 
     task = _load(task_file)
-    try:
-        design = synthesize(task, method.value, field_interp.value)
-    except ShapeError as e:
-        raise _fail(_locate(task, e)) from None
+    design = _synthesize(task, method.value, field_interp.value)
     out_dir = out if out is not None else Path("out") / task.name
     try:
         target = write_atomic(out_dir / "design.json", design.to_json())
@@ -125,14 +123,11 @@ def synth(
 @app.command()
 def plot(
     task_file: Annotated[Path, typer.Argument(help="Task file (YAML).")],
-    out: Annotated[
-        Path | None,
-        typer.Option("--out", "-o", help="Output folder (default: out/NAME)."),
-    ] = None,
+    out: OutOption = None,
     formats: Annotated[
         str, typer.Option("--formats", help="Comma-separated image formats.")
     ] = "png,svg",
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only problems.")] = False,
+    quiet: QuietOption = False,
 ) -> None:
     """Draw the mechanism, the loci of the contacts and the synthesised shape.
 
@@ -141,29 +136,18 @@ def plot(
     loci, Fig. 25) and OUT/NAME-contacts (the effector moved to make its contacts), each as
     PNG and SVG.
     """
-    import io
-
-    from shapecli.errors import ShapeError
-    from shapecli.files import write_atomic
     from shapecli.plot import figures
-    from shapecli.synth import synthesize
 
     kinds = [f.strip().lower() for f in formats.split(",") if f.strip()]
     bad = [f for f in kinds if f not in ("png", "svg", "pdf")]
     if bad or not kinds:
         raise _fail(f"--formats: {formats!r}; expected a comma-separated list of png, svg, pdf")
     task = _load(task_file)
-    try:
-        design = synthesize(task)
-    except ShapeError as e:
-        raise _fail(_locate(task, e)) from None
+    design = _synthesize(task)
     out_dir = out if out is not None else Path("out") / task.name
     written = []
     for name, fig in figures(task, design).items():
-        for kind in kinds:
-            buffer = io.BytesIO()
-            fig.savefig(buffer, format=kind, dpi=130)
-            written.append(write_atomic(out_dir / f"{task.name}-{name}.{kind}", buffer.getvalue()))
+        written += _save_figure(fig, out_dir, f"{task.name}-{name}", kinds)
     if not quiet:
         for path in written:
             typer.echo(f"wrote {path}")
@@ -172,11 +156,8 @@ def plot(
 @app.command()
 def stability(
     task_file: Annotated[Path, typer.Argument(help="Task file with a grasp_stability section.")],
-    out: Annotated[
-        Path | None,
-        typer.Option("--out", "-o", help="Output folder (default: out/NAME)."),
-    ] = None,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only problems.")] = False,
+    out: OutOption = None,
+    quiet: QuietOption = False,
 ) -> None:
     """Grasp energy U(x) of eq. (16) against the disk's position (thesis §7.2, Fig. 26).
 
@@ -184,7 +165,6 @@ def stability(
     simulation) for the designed and for straight fingers on the same mechanism, prints
     the energy wells and writes OUT/NAME-stability.json and OUT/NAME-stability.png/.svg.
     """
-    import io
     import json
 
     import numpy as np
@@ -192,13 +172,12 @@ def stability(
     from shapecli.errors import ShapeError
     from shapecli.files import write_atomic
     from shapecli.stability import study as stability_study
-    from shapecli.synth import synthesize
 
     task = _load(task_file)
     if task.model.grasp_stability is None:
         raise _fail(f"{task.source}: grasp_stability: missing; this command needs that section")
+    design = _synthesize(task)
     try:
-        design = synthesize(task)
         result = stability_study(task, design)
     except ShapeError as e:
         raise _fail(_locate(task, e)) from None
@@ -221,11 +200,9 @@ def stability(
         ],
     }
     written = [write_atomic(out_dir / f"{task.name}-stability.json", json.dumps(payload, indent=1))]
-    fig = _stability_figure(task, result)
-    for kind in ("png", "svg"):
-        buffer = io.BytesIO()
-        fig.savefig(buffer, format=kind, dpi=130)
-        written.append(write_atomic(out_dir / f"{task.name}-stability.{kind}", buffer.getvalue()))
+    written += _save_figure(
+        _stability_figure(task, result), out_dir, f"{task.name}-stability", ("png", "svg")
+    )
     if quiet:
         return
     typer.echo(f"{task.name}: grasp energy U(x) of eq. (16), {task.model.mechanism.type} fingers")
@@ -280,6 +257,31 @@ def validate(
             bad += 1
     if bad:
         raise typer.Exit(EXIT_BAD_INPUT)
+
+
+def _synthesize(task, method: str = "exact", interpolation: str = "rbf"):
+    """Synthesise a loaded task; a domain error becomes a located message and exit 2."""
+    from shapecli.errors import ShapeError
+    from shapecli.synth import synthesize
+
+    try:
+        return synthesize(task, method, interpolation)
+    except ShapeError as e:
+        raise _fail(_locate(task, e)) from None
+
+
+def _save_figure(fig, out_dir: Path, stem: str, kinds) -> list[Path]:
+    """Write a matplotlib figure once per format, atomically; returns the paths."""
+    import io
+
+    from shapecli.files import write_atomic
+
+    written = []
+    for kind in kinds:
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format=kind, dpi=130)
+        written.append(write_atomic(out_dir / f"{stem}.{kind}", buffer.getvalue()))
+    return written
 
 
 def _locate(task, error) -> str:

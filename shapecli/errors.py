@@ -24,6 +24,13 @@ class ShapeError(Exception):
     """Base class of every error shapecli reports to a user."""
 
 
+class _ContextError(ShapeError):
+    """A ShapeError dataclass whose message is its ``__str__`` (built from its fields)."""
+
+    def __post_init__(self) -> None:
+        super().__init__(self.__str__())
+
+
 @dataclass(frozen=True)
 class TaskIssue:
     """One problem in a task file.
@@ -50,21 +57,18 @@ class TaskIssue:
 
 
 @dataclass
-class TaskError(ShapeError):
+class TaskError(_ContextError):
     """A task file that cannot be used as written (bad YAML, wrong keys, bad values)."""
 
     source: str
     issues: list[TaskIssue] = field(default_factory=list)
-
-    def __post_init__(self) -> None:
-        super().__init__(self.__str__())
 
     def __str__(self) -> str:
         return "\n".join(issue.render(self.source) for issue in self.issues)
 
 
 @dataclass
-class InfeasibleFamily(ShapeError):
+class InfeasibleFamily(_ContextError):
     """A contact family the mechanism cannot produce (DESIGN.md §2, failure modes).
 
     Attributes
@@ -84,16 +88,13 @@ class InfeasibleFamily(ShapeError):
     reason: str
     hint: str = ""
 
-    def __post_init__(self) -> None:
-        super().__init__(self.__str__())
-
     def __str__(self) -> str:
         text = f"family '{self.family}', sample {self.sample}: {self.reason}"
         return f"{text}; {self.hint}" if self.hint else text
 
 
 @dataclass
-class ConflictingFamilies(ShapeError):
+class ConflictingFamilies(_ContextError):
     """Two families ask for different normals on the same motion orbit (thesis §4.1, §5)."""
 
     first: str
@@ -102,9 +103,6 @@ class ConflictingFamilies(ShapeError):
     second_sample: int
     point: tuple[float, float]
     angle_deg: float
-
-    def __post_init__(self) -> None:
-        super().__init__(self.__str__())
 
     def __str__(self) -> str:
         x, y = self.point
@@ -117,16 +115,13 @@ class ConflictingFamilies(ShapeError):
 
 
 @dataclass
-class SelfIntersection(ShapeError):
+class SelfIntersection(_ContextError):
     """The synthesised shape curve of one family crosses itself."""
 
     family: str
     first_sample: int
     second_sample: int
     point: tuple[float, float]
-
-    def __post_init__(self) -> None:
-        super().__init__(self.__str__())
 
     def __str__(self) -> str:
         x, y = self.point
@@ -138,7 +133,7 @@ class SelfIntersection(ShapeError):
 
 
 @dataclass
-class ConflictingLoci(ShapeError):
+class ConflictingLoci(_ContextError):
     """The vector-field method's loci cross with different directions (thesis §7.1)."""
 
     family: str
@@ -146,9 +141,6 @@ class ConflictingLoci(ShapeError):
     other_sample: int
     point: tuple[float, float]
     angle_deg: float
-
-    def __post_init__(self) -> None:
-        super().__init__(self.__str__())
 
     def __str__(self) -> str:
         x, y = self.point

@@ -46,8 +46,17 @@ MECHANISMS = [
     ),
     EllipticTrammel(origin=(1.0, -2.0), length=5.0, angle=0.6, travel=(-0.5, 0.9)),
     # the Hoekens preset as a task file builds it (crank 2, coupler and rocker 5, ground 4)
-    FourBar(crank_pivot=(1.0, 1.0), rocker_pivot=(4.684, 2.558), crank=2.0, coupler=5.0,
-            rocker=5.0, crank_angle=np.pi, branch="open", travel=(-1.4, 1.4), kind="hoekens"),
+    FourBar(
+        crank_pivot=(1.0, 1.0),
+        rocker_pivot=(4.684, 2.558),
+        crank=2.0,
+        coupler=5.0,
+        rocker=5.0,
+        crank_angle=np.pi,
+        branch="open",
+        travel=(-1.4, 1.4),
+        kind="hoekens",
+    ),
 ]
 
 
