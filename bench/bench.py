@@ -101,6 +101,24 @@ def main() -> int:
                 f"(x{d.curvature() / s.curvature():.2f}), rise at +-0.1 {d.rise(0.1):.4f} vs "
                 f"{s.rise(0.1):.4f} (x{d.rise(0.1) / s.rise(0.1):.2f}), {elapsed:.2f} s"
             )
+        print()
+        print("exporters (part built once; median of 5 runs each)")
+        from shapecli.export import EXPORTERS, export_bytes, part_for_design
+
+        for name in ("climbing_cam", "prismatic_jaw", "scale_invariant_finger"):
+            task = load_task(ROOT / "tasks" / f"{name}.yaml")
+            design = synthesize(task).to_dict()
+            build = median_time(lambda d=design, t=task: part_for_design(d, t.model.export.part), 5)
+            part, units = part_for_design(design, task.model.export.part)
+            timings = []
+            for fmt in EXPORTERS:
+
+                def one(fmt=fmt, part=part, name=name, units=units):
+                    return export_bytes(part, fmt, name, units)
+
+                timings.append(f"{fmt} {median_time(one, 5) * 1e3:.1f} ms")
+            times = "  ".join(timings)
+            print(f"{name:<24}part {build * 1e3:.1f} ms  {times}")
         help_time = median_time(lambda: run([*SHAPECLI, "--help"]), 7)
         help_ok = help_time <= HELP_TARGET_S
         ok &= help_ok

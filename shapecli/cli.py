@@ -37,6 +37,11 @@ OutOption = Annotated[
 QuietOption = Annotated[bool, typer.Option("--quiet", "-q", help="Print only problems.")]
 
 
+class Units(StrEnum):
+    mm = "mm"
+    inch = "in"
+
+
 class Method(StrEnum):
     exact = "exact"
     field = "field"
@@ -102,22 +107,88 @@ def synth(
     made) and then checked independently: for every contact, the configuration at which the
     produced profile passes through the contact point and the normal error there.
     """
-    from shapecli.files import write_atomic
-
     task = _load(task_file)
     design = _synthesize(task, method.value, field_interp.value)
     out_dir = out if out is not None else Path("out") / task.name
-    try:
-        target = write_atomic(out_dir / "design.json", design.to_json())
-    except OSError as e:
-        raise _fail(f"{out_dir}: cannot write the design there: {e.strerror or e}") from None
+    design_dict = design.to_dict()
+    files = {"design.json": design.to_json().encode()}
+    formats = task.model.export.formats
+    if formats:
+        files.update(_export_files(task.source, design_dict, task.model.export.part, formats, None))
+    written = _write_all(out_dir, files)
     if not quiet:
         typer.echo(_summary(task, design))
-        typer.echo(f"wrote {target}")
+        for path in written:
+            typer.echo(f"wrote {path}")
     if not design.passed:
         raise _fail(
             f"{task.source}: design fails its checks (see warnings above)", EXIT_CHECK_FAILED
         )
+
+
+@app.command()
+def export(
+    design_file: Annotated[Path, typer.Argument(help="A design.json written by synth.")],
+    svg: Annotated[bool, typer.Option("--svg", help="SVG outline in true units.")] = False,
+    dxf: Annotated[bool, typer.Option("--dxf", help="DXF outline on named layers.")] = False,
+    stl: Annotated[bool, typer.Option("--stl", help="Binary STL of the plate.")] = False,
+    three_mf: Annotated[bool, typer.Option("--3mf", help="3MF of the plate.")] = False,
+    out: OutOption = None,
+    units: Annotated[
+        Units | None,
+        typer.Option("--units", help="Convert to these units (default: the design's)."),
+    ] = None,
+    quiet: QuietOption = False,
+) -> None:
+    """Write a design's part (the profile closed into a plate, with a hub and bore at a
+    revolute joint or a mounting flange otherwise) as SVG, DXF, STL and 3MF.
+
+    Without a format flag it writes the formats the task asked for, or all of them. The
+    part's dimensions come from the task's `export.part` section (stored in design.json).
+    """
+    import json
+
+    from shapecli.task import EXPORT_FORMATS, PartModel
+
+    source = str(design_file)
+    try:
+        design = json.loads(design_file.read_text(encoding="utf-8"))
+        part_model = PartModel.model_validate(design.get("export", {}).get("part", {}))
+        asked = design.get("export", {}).get("formats") or list(EXPORT_FORMATS)
+        design["profile"], design["mechanism"], design["units"], design["name"]
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        raise _fail(f"{source}: not a shapecli design file ({e})") from None
+    flags = {"svg": svg, "dxf": dxf, "stl": stl, "3mf": three_mf}
+    formats = [f for f, on in flags.items() if on] or asked
+    out_dir = out if out is not None else design_file.parent
+    files = _export_files(source, design, part_model, formats, units.value if units else None)
+    for path in _write_all(out_dir, files):
+        if not quiet:
+            typer.echo(f"wrote {path}")
+
+
+def _export_files(source: str, design: dict, part_model, formats, units) -> dict[str, bytes]:
+    """Every requested export of a design, in memory (nothing written if one fails)."""
+    from shapecli.errors import ShapeError
+    from shapecli.export import export_bytes, part_for_design
+
+    try:
+        part, part_units = part_for_design(design, part_model, units)
+        return {
+            f"{design['name']}.{fmt}": export_bytes(part, fmt, design["name"], part_units)
+            for fmt in formats
+        }
+    except ShapeError as e:
+        raise _fail(f"{source}: {e}") from None
+
+
+def _write_all(out_dir: Path, files: dict[str, bytes]) -> list[Path]:
+    from shapecli.files import write_atomic
+
+    try:
+        return [write_atomic(out_dir / name, data) for name, data in files.items()]
+    except OSError as e:
+        raise _fail(f"{out_dir}: cannot write there: {e.strerror or e}") from None
 
 
 @app.command()

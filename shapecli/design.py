@@ -62,6 +62,7 @@ class Design:
     warnings: list[str] = field(default_factory=list)
     tolerances: dict = field(default_factory=dict)
     method: str = "exact"
+    export: dict = field(default_factory=dict)
 
     @property
     def profile_points(self) -> np.ndarray:
@@ -118,6 +119,7 @@ class Design:
                 "segments": profile_segments,
             },
             "families": [self._family_dict(f) for f in self.families],
+            "export": self.export,
             "targets": [],
             "checks": {
                 "passed": self.passed,
@@ -228,6 +230,7 @@ def design_from_solution(task, solution, checks, method: str = "exact") -> Desig
         warnings=warnings,
         tolerances=tolerances,
         method=method,
+        export=task.model.export.model_dump(mode="json"),
     )
     if not math.isnan(design.max_normal_error_deg) and (
         design.max_normal_error_deg > tolerances["normal_error_deg"]

@@ -42,6 +42,9 @@ __all__ = [
     "MECHANISM_TYPES",
     "ContactModel",
     "GraspStabilityModel",
+    "ExportModel",
+    "PartModel",
+    "EXPORT_FORMATS",
     "GENERATED_STABILITY_FAMILY",
     "Task",
     "PLANNED_MECHANISMS",
@@ -221,6 +224,39 @@ class GraspStabilityModel(_Strict):
 
 GENERATED_STABILITY_FAMILY = "grasp-stability"
 
+EXPORT_FORMATS = ("svg", "dxf", "stl", "3mf")
+
+
+class PartModel(_Strict):
+    """How the working profile becomes a part (a plate), all lengths in task units."""
+
+    thickness: PositiveLength = Field(5.0, description="extrusion depth of the plate")
+    back_offset: PositiveLength = Field(
+        4.0, description="width of the plate behind the working edge (offset along -n)"
+    )
+    hub_radius: float = Field(
+        6.0, ge=0, le=MAX_COORDINATE, description="revolute: hub round the joint (0: none)"
+    )
+    bore_diameter: float = Field(
+        4.0, ge=0, le=MAX_COORDINATE, description="revolute: bore at the joint (0: none)"
+    )
+    flange_length: float = Field(
+        10.0,
+        ge=0,
+        le=MAX_COORDINATE,
+        description="other mechanisms: mounting tab behind the plate's middle (0: none)",
+    )
+    flange_width: PositiveLength = Field(8.0, description="width of the mounting tab")
+
+
+class ExportModel(_Strict):
+    """Which files `shapecli synth` writes beside design.json, and the part they show."""
+
+    formats: list[Literal["svg", "dxf", "stl", "3mf"]] = Field(
+        default_factory=list, description="export formats"
+    )
+    part: PartModel = Field(default_factory=PartModel)
+
 
 class TaskModel(_Strict):
     """A shapecli task file."""
@@ -233,6 +269,7 @@ class TaskModel(_Strict):
     mechanism: MechanismModel
     contacts: list[ContactModel] = Field(default_factory=list)
     grasp_stability: GraspStabilityModel | None = None
+    export: ExportModel = Field(default_factory=ExportModel)
 
 
 @dataclass(frozen=True)

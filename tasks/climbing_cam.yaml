@@ -19,3 +19,10 @@ contacts:
     normal: [-0.2334453638559054, 0.9723699203976766]
     samples: 200
     start_deg: 0                # the narrowest crack is met at t = 0
+export:
+  formats: [svg, dxf, stl, 3mf]
+  part:
+    thickness: 6                # lobe thickness
+    back_offset: 8              # plate width behind the working edge
+    hub_radius: 6
+    bore_diameter: 4            # axle

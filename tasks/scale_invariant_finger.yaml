@@ -18,3 +18,10 @@ contacts:
     normal: [-0.8660254037844386, -0.5]
     samples: 200
     start_deg: 20               # the smallest disk is met with the finger turned 20 deg in
+export:
+  formats: [svg, stl]
+  part:
+    thickness: 8
+    back_offset: 6
+    hub_radius: 7
+    bore_diameter: 5

@@ -134,5 +134,5 @@ def test_unwritable_output_is_a_clear_error(runner, tmp_path):
         app, ["synth", str(ROOT / "tasks" / "climbing_cam.yaml"), "--out", str(blocker / "sub")]
     )
     assert result.exit_code == 2
-    assert "cannot write the design there" in result.stderr
+    assert "cannot write there" in result.stderr
     assert "Traceback" not in result.output

@@ -1,0 +1,83 @@
+"""Exporters: a planar design's part as SVG, DXF, STL and 3MF (issue "Exports").
+
+Pure functions from a :class:`~shapecli.export.part.Part` to bytes or text; the CLI writes
+them with :func:`shapecli.files.write_atomic`. ``EXPORTERS`` maps a format to its function.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shapecli.export.part import Part, PartError, build_part
+
+__all__ = ["EXPORTERS", "Part", "PartError", "build_part", "export_bytes", "part_for_design"]
+
+# inches and millimetres: 1 in = 25.4 mm exactly
+UNIT_SCALE = {("mm", "mm"): 1.0, ("in", "in"): 1.0, ("in", "mm"): 25.4, ("mm", "in"): 1 / 25.4}
+
+
+def _svg(part, name, units):
+    from shapecli.export.svg import to_svg
+
+    return to_svg(part, name, units).encode()
+
+
+def _dxf(part, name, units):
+    from shapecli.export.dxf import to_dxf
+
+    return to_dxf(part, name, units).encode()
+
+
+def _stl(part, name, units):
+    from shapecli.export.mesh import to_stl
+
+    return to_stl(part)
+
+
+def _3mf(part, name, units):
+    from shapecli.export.mesh import to_3mf
+
+    return to_3mf(part)
+
+
+EXPORTERS = {"svg": _svg, "dxf": _dxf, "stl": _stl, "3mf": _3mf}
+
+
+def part_for_design(design: dict, part_model, units: str | None = None) -> tuple[Part, str]:
+    """Build the part of a design (its JSON form), optionally converted to other units.
+
+    Returns the part and the units it is in.
+    """
+    segments = design["profile"].get("segments", [])
+    if len(segments) > 1:
+        raise PartError(
+            "segments",
+            f"the design has {len(segments)} separate profile segments (one per family); "
+            "joining them into one part needs bridges between families, not available yet",
+        )
+    from_units = design["units"]
+    to_units = units or from_units
+    scale = UNIT_SCALE[(from_units, to_units)]
+    points = np.asarray(design["profile"]["points"], dtype=float) * scale
+    normals = np.asarray(design["profile"]["normals"], dtype=float)
+    mech = design["mechanism"]
+    joint = np.asarray(mech["center"], dtype=float) * scale if mech["type"] == "revolute" else None
+    scaled = part_model.model_copy(
+        update={
+            k: getattr(part_model, k) * scale
+            for k in (
+                "thickness",
+                "back_offset",
+                "hub_radius",
+                "bore_diameter",
+                "flange_length",
+                "flange_width",
+            )
+        }
+    )
+    extent = float(np.max(np.ptp(points, axis=0)))
+    return build_part(points, normals, scaled, joint, extent), to_units
+
+
+def export_bytes(part: Part, fmt: str, name: str, units: str) -> bytes:
+    return EXPORTERS[fmt](part, name, units)

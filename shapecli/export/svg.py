@@ -1,0 +1,64 @@
+"""SVG of a planar part in true units, for laser cutters and drawings (issue "Exports").
+
+Hand-written: ``width``/``height`` carry the unit (``mm`` or ``in``) and the viewBox is in
+the same unit, so one user unit is one millimetre (inch) in Inkscape and in a browser. The
+drawing is one group whose transform flips y (SVG's y points down) and moves the part into
+the viewBox, so the path coordinates are the part's own workspace coordinates. The outline
+is one path with ``fill-rule="evenodd"`` (holes cut); the working (contact) edge is a
+separate, differently coloured path; the joint centre is a small cross. Coordinates keep
+``SVG_DECIMALS`` decimals (1e-7 units, inside the issue's 1e-6 round-trip bar).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["to_svg", "SVG_DECIMALS"]
+
+SVG_DECIMALS = 7
+# Margin round the part, as a fraction of its larger extent.
+MARGIN = 0.05
+
+
+def _fmt(v: float) -> str:
+    text = f"{v:.{SVG_DECIMALS}f}".rstrip("0").rstrip(".")
+    return "0" if text in ("-0", "") else text
+
+
+def to_svg(part, name: str, units: str, annotations: bool = True) -> str:
+    """The part as an SVG document (str). Lengths in ``units`` (``mm`` or ``in``)."""
+    allp = np.concatenate(part.polygons)
+    lo, hi = allp.min(axis=0), allp.max(axis=0)
+    pad = MARGIN * float(np.max(hi - lo))
+    x0, y1 = lo[0] - pad, hi[1] + pad
+    width = float(hi[0] - lo[0] + 2 * pad)
+    height = float(hi[1] - lo[1] + 2 * pad)
+
+    def xy(p) -> str:
+        return f"{_fmt(p[0])},{_fmt(p[1])}"
+
+    stroke = 0.002 * max(width, height)
+    outline = " ".join("M " + " L ".join(xy(p) for p in poly) + " Z" for poly in part.polygons)
+    edge = "M " + " L ".join(xy(p) for p in part.working_edge)
+    lines = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{_fmt(width)}{units}" '
+        f'height="{_fmt(height)}{units}" viewBox="0 0 {_fmt(width)} {_fmt(height)}">',
+        f"  <title>{name}: part outline, units {units}</title>",
+        f'  <g id="part" transform="translate({_fmt(-x0)} {_fmt(y1)}) scale(1 -1)">',
+        f'  <path id="outline" d="{outline}" fill="none" fill-rule="evenodd" stroke="#000000" '
+        f'stroke-width="{_fmt(stroke)}"/>',
+        f'  <path id="working-edge" d="{edge}" fill="none" stroke="#d62728" '
+        f'stroke-width="{_fmt(2 * stroke)}"/>',
+    ]
+    if part.joint is not None and annotations:
+        c = part.joint
+        arm = 0.03 * max(width, height)
+        lines.append(
+            f'  <path id="joint" d="M {xy((c[0] - arm, c[1]))} L {xy((c[0] + arm, c[1]))} '
+            f'M {xy((c[0], c[1] - arm))} L {xy((c[0], c[1] + arm))}" stroke="#1f77b4" '
+            f'stroke-width="{_fmt(stroke)}"/>'
+        )
+    lines.append("  </g>")
+    lines.append("</svg>")
+    return "\n".join(lines) + "\n"

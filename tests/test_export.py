@@ -1,0 +1,223 @@
+"""Exports read back by independent readers: trimesh (STL, 3MF), XML (SVG), ezdxf (DXF)."""
+
+import io
+import json
+import re
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+import trimesh
+
+from shapecli.cli import app
+from shapecli.export import PartError, export_bytes, part_for_design
+from shapecli.synth import synthesize
+from shapecli.task import PartModel, load_task
+from tests.conftest import ROOT, make_task
+
+SVG_NS = "{http://www.w3.org/2000/svg}"
+
+
+def _design(name):
+    task = load_task(ROOT / "tasks" / f"{name}.yaml")
+    return task, synthesize(task).to_dict()
+
+
+def _svg_paths(text):
+    root = ET.fromstring(text)
+    out = {}
+    for path in root.iter(f"{SVG_NS}path"):
+        runs = re.split(r"M ", path.get("d"))[1:]
+        out[path.get("id")] = [
+            np.array(
+                [[float(v) for v in xy.split(",")] for xy in re.findall(r"[-0-9.]+,[-0-9.]+", r)]
+            )
+            for r in runs
+        ]
+    return root, out
+
+
+def test_plate_volume_matches_the_analytic_volume():
+    """A straight chamfer of length L, plate width w, thickness h, no flange: V = L w h."""
+    _, design = _design("prismatic_jaw")
+    part_model = PartModel(thickness=10, back_offset=5, flange_length=0)
+    part, _ = part_for_design(design, part_model)
+    edge = np.asarray(design["profile"]["points"])
+    length = np.linalg.norm(edge[-1] - edge[0])
+    mesh = trimesh.load(io.BytesIO(export_bytes(part, "stl", "jaw", "mm")), file_type="stl")
+    assert mesh.is_watertight and mesh.is_winding_consistent and mesh.volume > 0
+    assert abs(mesh.volume - length * 5 * 10) <= 1e-3 * length * 5 * 10
+
+
+@pytest.mark.parametrize("name", ["climbing_cam", "scale_invariant_finger", "prismatic_jaw"])
+def test_stl_and_3mf_are_the_same_watertight_solid(name):
+    task, design = _design(name)
+    part, _ = part_for_design(design, task.model.export.part)
+    stl = trimesh.load(io.BytesIO(export_bytes(part, "stl", name, "mm")), file_type="stl")
+    three = trimesh.load(io.BytesIO(export_bytes(part, "3mf", name, "mm")), file_type="3mf")
+    three = three.to_geometry() if hasattr(three, "to_geometry") else three.dump(concatenate=True)
+    assert stl.is_watertight and stl.is_winding_consistent
+    # STL stores float32 vertices (7 significant digits)
+    assert stl.volume == pytest.approx(part.area * part.thickness, rel=1e-6)
+    assert three.volume == pytest.approx(stl.volume, rel=1e-6)
+
+
+def test_svg_is_in_true_units_and_carries_the_profile():
+    task, design = _design("climbing_cam")
+    part, _ = part_for_design(design, task.model.export.part)
+    text = export_bytes(part, "svg", "climbing-cam", "mm").decode()
+    root, paths = _svg_paths(text)
+    width = float(root.get("width").removesuffix("mm"))
+    assert root.get("width").endswith("mm") and root.get("viewBox").split()[2] == root.get(
+        "width"
+    ).removesuffix("mm")
+    (edge,) = paths["working-edge"]
+    assert np.max(np.abs(edge - np.asarray(design["profile"]["points"]))) <= 1e-6
+    assert len(paths["outline"]) == 2  # the plate and the bore
+    assert width > np.ptp(edge[:, 0])
+    assert "joint" in paths
+    # no full-page background rectangle that a laser cutter would cut
+    assert not list(root.iter(f"{SVG_NS}rect"))
+
+
+def test_dxf_reads_back_with_layers_units_and_the_profile():
+    import ezdxf
+
+    task, design = _design("climbing_cam")
+    part, _ = part_for_design(design, task.model.export.part)
+    doc = ezdxf.read(io.StringIO(export_bytes(part, "dxf", "climbing-cam", "mm").decode()))
+    assert doc.header["$INSUNITS"] == 4
+    assert {"OUTLINE", "WORKING_EDGE", "JOINT"} <= {layer.dxf.name for layer in doc.layers}
+    msp = doc.modelspace()
+    edges = msp.query('LWPOLYLINE[layer=="WORKING_EDGE"]')
+    pts = np.array([p[:2] for p in edges[0].get_points()])
+    assert np.max(np.abs(pts - np.asarray(design["profile"]["points"]))) <= 1e-9
+    assert len(msp.query('LWPOLYLINE[layer=="OUTLINE"]')) == len(part.polygons)
+
+
+def test_inch_task_exports_in_inches_and_converts_to_mm(runner, tmp_path):
+    text = (ROOT / "tasks" / "climbing_cam.yaml").read_text()
+    # the same cam drawn in inches: every length / 25.4
+    task = make_task(
+        {
+            "name": "cam-in",
+            "units": "in",
+            "mechanism": {"type": "revolute", "center": [0, 0], "travel_deg": [-10, 140]},
+            "contacts": [
+                {
+                    "name": "wall",
+                    "points": [[0, 15 / 25.4], [0, 26 / 25.4]],
+                    "normal": [-0.2334453638559054, 0.9723699203976766],
+                }
+            ],
+            "export": {
+                "formats": ["svg", "dxf"],
+                "part": {
+                    "thickness": 0.25,
+                    "back_offset": 0.3,
+                    "hub_radius": 0.25,
+                    "bore_diameter": 0.16,
+                },
+            },
+        }
+    )
+    assert "climbing" in text
+    design = synthesize(task).to_dict()
+    part_in, units = part_for_design(design, task.model.export.part)
+    assert units == "in"
+    root, paths = _svg_paths(export_bytes(part_in, "svg", "cam-in", "in").decode())
+    assert root.get("width").endswith("in")
+    part_mm, units = part_for_design(design, task.model.export.part, "mm")
+    root_mm, paths_mm = _svg_paths(export_bytes(part_mm, "svg", "cam-in", "mm").decode())
+    assert units == "mm" and root_mm.get("width").endswith("mm")
+    assert np.allclose(paths_mm["working-edge"][0], 25.4 * paths["working-edge"][0], atol=1e-5)
+    import ezdxf
+
+    doc = ezdxf.read(io.StringIO(export_bytes(part_in, "dxf", "cam-in", "in").decode()))
+    assert doc.header["$INSUNITS"] == 1
+
+
+def test_back_offset_that_would_fold_the_plate_is_refused():
+    task, design = _design("climbing_cam")
+    with pytest.raises(
+        PartError,
+        match=r"export.part.back_offset: 40 is not less than the "
+        r"working edge's smallest radius of curvature behind it",
+    ):
+        part_for_design(design, PartModel(back_offset=40))
+
+
+def test_hub_over_the_working_edge_is_refused():
+    _, design = _design("climbing_cam")
+    with pytest.raises(
+        PartError,
+        match=r"export.part.hub_radius: the hub and web cover the "
+        r"working edge",
+    ):
+        part_for_design(design, PartModel(hub_radius=18, back_offset=2))
+
+
+def test_synth_writes_the_requested_exports_and_export_rewrites_them(runner, tmp_path):
+    out = tmp_path / "cam"
+    result = runner.invoke(
+        app, ["synth", str(ROOT / "tasks" / "climbing_cam.yaml"), "--out", str(out)]
+    )
+    assert result.exit_code == 0, result.output
+    for ext in ("svg", "dxf", "stl", "3mf"):
+        assert (out / f"climbing-cam.{ext}").stat().st_size > 0
+    design = json.loads((out / "design.json").read_text())
+    assert design["export"]["part"]["bore_diameter"] == 4
+    again = tmp_path / "again"
+    result = runner.invoke(
+        app,
+        [
+            "export",
+            str(out / "design.json"),
+            "--stl",
+            "--svg",
+            "--out",
+            str(again),
+            "--units",
+            "in",
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    assert sorted(p.name for p in again.iterdir()) == ["climbing-cam.stl", "climbing-cam.svg"]
+    assert 'width="' in (again / "climbing-cam.svg").read_text()
+    assert 'in" height' in (again / "climbing-cam.svg").read_text()
+
+
+def test_export_of_a_bad_design_file_is_a_clear_error(runner, tmp_path):
+    bad = tmp_path / "design.json"
+    bad.write_text("{not json")
+    result = runner.invoke(app, ["export", str(bad), "--svg"])
+    assert result.exit_code == 2
+    assert "not a shapecli design file" in result.stderr
+
+
+NUMBER = re.compile(r"-?\d+(?:\.\d+)?")
+
+
+@pytest.mark.parametrize("name", ["climbing_cam", "prismatic_jaw", "scale_invariant_finger"])
+def test_svg_matches_its_golden_file(name):
+    """Unintended geometry changes show here; regenerate with python -m tests.regenerate_golden.
+    Numbers are compared to 1e-6 units (last-digit noise of the solver is not a change)."""
+    from tests.regenerate_golden import GOLDEN, golden_svg
+
+    new, old = golden_svg(name), (GOLDEN / f"{name}.svg").read_text()
+    assert NUMBER.sub("#", new) == NUMBER.sub("#", old)
+    a = np.array([float(v) for v in NUMBER.findall(new)])
+    b = np.array([float(v) for v in NUMBER.findall(old)])
+    assert a.shape == b.shape and np.max(np.abs(a - b)) <= 1e-6
+
+
+def test_stl_carries_the_working_edge():
+    task, design = _design("climbing_cam")
+    part, _ = part_for_design(design, task.model.export.part)
+    mesh = trimesh.load(io.BytesIO(export_bytes(part, "stl", "cam", "mm")), file_type="stl")
+    from scipy.spatial import cKDTree
+
+    bottom = mesh.vertices[np.abs(mesh.vertices[:, 2]) < 1e-9][:, :2]
+    d, _ = cKDTree(bottom).query(np.asarray(design["profile"]["points"]))
+    size = float(np.max(np.ptp(mesh.vertices, axis=0)))
+    assert d.max() <= 1e-4 * size
