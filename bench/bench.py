@@ -108,6 +108,7 @@ def main() -> int:
         for name in ("climbing_cam", "prismatic_jaw", "scale_invariant_finger"):
             task = load_task(ROOT / "tasks" / f"{name}.yaml")
             design = synthesize(task).to_dict()
+            # (the MLab finger joins this list once the spatial issue lands)
             build = median_time(lambda d=design, t=task: part_for_design(d, t.model.export.part), 5)
             part, units = part_for_design(design, task.model.export.part)
             timings = []

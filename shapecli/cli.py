@@ -133,6 +133,9 @@ def export(
     dxf: Annotated[bool, typer.Option("--dxf", help="DXF outline on named layers.")] = False,
     stl: Annotated[bool, typer.Option("--stl", help="Binary STL of the plate.")] = False,
     three_mf: Annotated[bool, typer.Option("--3mf", help="3MF of the plate.")] = False,
+    step: Annotated[
+        bool, typer.Option("--step", help="STEP B-rep solid (needs shapecli[step]).")
+    ] = False,
     out: OutOption = None,
     units: Annotated[
         Units | None,
@@ -141,7 +144,7 @@ def export(
     quiet: QuietOption = False,
 ) -> None:
     """Write a design's part (the profile closed into a plate, with a hub and bore at a
-    revolute joint or a mounting flange otherwise) as SVG, DXF, STL and 3MF.
+    revolute joint or a mounting flange otherwise) as SVG, DXF, STL, 3MF and STEP.
 
     Without a format flag it writes the formats the task asked for, or all of them. The
     part's dimensions come from the task's `export.part` section (stored in design.json).
@@ -158,7 +161,7 @@ def export(
         design["profile"], design["mechanism"], design["units"], design["name"]
     except (OSError, ValueError, KeyError, TypeError) as e:
         raise _fail(f"{source}: not a shapecli design file ({e})") from None
-    flags = {"svg": svg, "dxf": dxf, "stl": stl, "3mf": three_mf}
+    flags = {"svg": svg, "dxf": dxf, "stl": stl, "3mf": three_mf, "step": step}
     formats = [f for f, on in flags.items() if on] or asked
     out_dir = out if out is not None else design_file.parent
     files = _export_files(source, design, part_model, formats, units.value if units else None)

@@ -224,7 +224,7 @@ class GraspStabilityModel(_Strict):
 
 GENERATED_STABILITY_FAMILY = "grasp-stability"
 
-EXPORT_FORMATS = ("svg", "dxf", "stl", "3mf")
+EXPORT_FORMATS = ("svg", "dxf", "stl", "3mf", "step")
 
 
 class PartModel(_Strict):
@@ -252,7 +252,7 @@ class PartModel(_Strict):
 class ExportModel(_Strict):
     """Which files `shapecli synth` writes beside design.json, and the part they show."""
 
-    formats: list[Literal["svg", "dxf", "stl", "3mf"]] = Field(
+    formats: list[Literal["svg", "dxf", "stl", "3mf", "step"]] = Field(
         default_factory=list, description="export formats"
     )
     part: PartModel = Field(default_factory=PartModel)

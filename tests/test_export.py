@@ -221,3 +221,43 @@ def test_stl_carries_the_working_edge():
     d, _ = cKDTree(bottom).query(np.asarray(design["profile"]["points"]))
     size = float(np.max(np.ptp(mesh.vertices, axis=0)))
     assert d.max() <= 1e-4 * size
+
+
+@pytest.mark.parametrize("name", ["climbing_cam", "scale_invariant_finger", "prismatic_jaw"])
+def test_step_is_one_valid_solid_with_the_stl_volume(name):
+    from shapecli.export.step import step_solids
+
+    task, design = _design(name)
+    part, units = part_for_design(design, task.model.export.part)
+    solids, volume, valid = step_solids(export_bytes(part, "step", name, units))
+    stl = trimesh.load(io.BytesIO(export_bytes(part, "stl", name, units)), file_type="stl")
+    assert solids == 1 and valid
+    assert abs(volume - stl.volume) <= 5e-3 * stl.volume
+
+
+def test_step_working_edge_is_the_profile():
+    from OCP.GeomAPI import GeomAPI_ProjectPointOnCurve
+    from OCP.gp import gp_Pnt
+
+    from shapecli.export.step import fit_working_edge
+
+    _, design = _design("climbing_cam")
+    points = np.asarray(design["profile"]["points"])
+    size = float(np.max(np.ptp(points, axis=0)))
+    curve = fit_working_edge(points, size)
+    far = max(
+        GeomAPI_ProjectPointOnCurve(gp_Pnt(x, y, 0.0), curve).LowerDistance() for x, y in points
+    )
+    assert far <= 1e-4 * size
+
+
+def test_step_in_inches_has_an_inch_length_unit():
+    from shapecli.export.step import step_solids
+
+    task, design = _design("climbing_cam")
+    part_in, units = part_for_design(design, task.model.export.part, "in")
+    data = export_bytes(part_in, "step", "cam", units)
+    assert b"CONVERSION_BASED_UNIT('INCH'" in data
+    solids, volume, valid = step_solids(data, "in")
+    assert solids == 1 and valid
+    assert volume == pytest.approx(part_in.area * part_in.thickness, rel=5e-3)

@@ -1,4 +1,4 @@
-"""Exporters: a planar design's part as SVG, DXF, STL and 3MF (issue "Exports").
+"""Exporters: a planar design's part as SVG, DXF, STL, 3MF and STEP (issue "Exports").
 
 Pure functions from a :class:`~shapecli.export.part.Part` to bytes or text; the CLI writes
 them with :func:`shapecli.files.write_atomic`. ``EXPORTERS`` maps a format to its function.
@@ -40,7 +40,19 @@ def _3mf(part, name, units):
     return to_3mf(part)
 
 
-EXPORTERS = {"svg": _svg, "dxf": _dxf, "stl": _stl, "3mf": _3mf}
+def _step(part, name, units):
+    try:
+        from shapecli.export.step import to_step
+    except ImportError as e:  # OCP is the optional `step` extra
+        raise PartError(
+            "formats",
+            "STEP export needs OCP (Open CASCADE): pip install 'shapecli[step]' "
+            f"(it installs cadquery-ocp-novtk; {e})",
+        ) from None
+    return to_step(part, name, units)
+
+
+EXPORTERS = {"svg": _svg, "dxf": _dxf, "stl": _stl, "3mf": _3mf, "step": _step}
 
 
 def part_for_design(design: dict, part_model, units: str | None = None) -> tuple[Part, str]:
