@@ -114,7 +114,16 @@ def synth(
     files = {"design.json": design.to_json().encode()}
     formats = task.model.export.formats
     if formats:
-        files.update(_export_files(task.source, design_dict, task.model.export.part, formats, None))
+        files.update(
+            _export_files(
+                task.source,
+                design_dict,
+                task.model.export.part,
+                formats,
+                None,
+                task.model.export.annotate,
+            )
+        )
     written = _write_all(out_dir, files)
     if not quiet:
         typer.echo(_summary(task, design))
@@ -135,6 +144,9 @@ def export(
     three_mf: Annotated[bool, typer.Option("--3mf", help="3MF of the plate.")] = False,
     step: Annotated[
         bool, typer.Option("--step", help="STEP B-rep solid (needs shapecli[step]).")
+    ] = False,
+    annotate: Annotated[
+        bool, typer.Option("--annotate", help="SVG: mark each family's contacts (not for cutting).")
     ] = False,
     out: OutOption = None,
     units: Annotated[
@@ -164,21 +176,31 @@ def export(
     flags = {"svg": svg, "dxf": dxf, "stl": stl, "3mf": three_mf, "step": step}
     formats = [f for f, on in flags.items() if on] or asked
     out_dir = out if out is not None else design_file.parent
-    files = _export_files(source, design, part_model, formats, units.value if units else None)
+    files = _export_files(
+        source,
+        design,
+        part_model,
+        formats,
+        units.value if units else None,
+        annotate or design.get("export", {}).get("annotate", False),
+    )
     for path in _write_all(out_dir, files):
         if not quiet:
             typer.echo(f"wrote {path}")
 
 
-def _export_files(source: str, design: dict, part_model, formats, units) -> dict[str, bytes]:
+def _export_files(
+    source: str, design: dict, part_model, formats, units, annotate: bool = False
+) -> dict[str, bytes]:
     """Every requested export of a design, in memory (nothing written if one fails)."""
     from shapecli.errors import ShapeError
-    from shapecli.export import export_bytes, part_for_design
+    from shapecli.export import export_bytes, family_annotations, part_for_design
 
     try:
         part, part_units = part_for_design(design, part_model, units)
+        notes = family_annotations(design, part_units) if annotate else ()
         return {
-            f"{design['name']}.{fmt}": export_bytes(part, fmt, design["name"], part_units)
+            f"{design['name']}.{fmt}": export_bytes(part, fmt, design["name"], part_units, notes)
             for fmt in formats
         }
     except ShapeError as e:

@@ -256,6 +256,9 @@ class ExportModel(_Strict):
         default_factory=list, description="export formats"
     )
     part: PartModel = Field(default_factory=PartModel)
+    annotate: bool = Field(
+        False, description="SVG: mark where each family's contacts are made (not for cutting)"
+    )
 
 
 class TaskModel(_Strict):

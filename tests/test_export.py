@@ -261,3 +261,18 @@ def test_step_in_inches_has_an_inch_length_unit():
     solids, volume, valid = step_solids(data, "in")
     assert solids == 1 and valid
     assert volume == pytest.approx(part_in.area * part_in.thickness, rel=5e-3)
+
+
+def test_svg_annotations_mark_the_contacts_and_the_camming_angle(runner, tmp_path):
+    out = tmp_path / "cam"
+    runner.invoke(app, ["synth", str(ROOT / "tasks" / "climbing_cam.yaml"), "--out", str(out)])
+    plain = (out / "climbing-cam.svg").read_text()
+    assert 'id="annotations"' not in plain  # what a laser cutter gets by default
+    result = runner.invoke(app, ["export", str(out / "design.json"), "--svg", "--annotate",
+                                 "--out", str(tmp_path / "notes")])
+    assert result.exit_code == 0, result.output
+    root = ET.parse(tmp_path / "notes" / "climbing-cam.svg").getroot()
+    group = [g for g in root.iter(f"{SVG_NS}g") if g.get("id") == "annotations"][0]
+    assert len(list(group.iter(f"{SVG_NS}circle"))) == 5
+    label = next(group.iter(f"{SVG_NS}text")).text
+    assert label == "wall (normal 13.5 deg from the contact line)"

@@ -10,16 +10,24 @@ import numpy as np
 
 from shapecli.export.part import Part, PartError, build_part
 
-__all__ = ["EXPORTERS", "Part", "PartError", "build_part", "export_bytes", "part_for_design"]
+__all__ = [
+    "EXPORTERS",
+    "Part",
+    "PartError",
+    "build_part",
+    "export_bytes",
+    "family_annotations",
+    "part_for_design",
+]
 
 # inches and millimetres: 1 in = 25.4 mm exactly
 UNIT_SCALE = {("mm", "mm"): 1.0, ("in", "in"): 1.0, ("in", "mm"): 25.4, ("mm", "in"): 1 / 25.4}
 
 
-def _svg(part, name, units):
+def _svg(part, name, units, annotations=()):
     from shapecli.export.svg import to_svg
 
-    return to_svg(part, name, units).encode()
+    return to_svg(part, name, units, annotations).encode()
 
 
 def _dxf(part, name, units):
@@ -91,5 +99,34 @@ def part_for_design(design: dict, part_model, units: str | None = None) -> tuple
     return build_part(points, normals, scaled, joint, extent), to_units
 
 
-def export_bytes(part: Part, fmt: str, name: str, units: str) -> bytes:
+def export_bytes(part: Part, fmt: str, name: str, units: str, annotations=()) -> bytes:
+    """One format's bytes; ``annotations`` (see :func:`family_annotations`) only for SVG."""
+    if fmt == "svg":
+        return _svg(part, name, units, annotations)
     return EXPORTERS[fmt](part, name, units)
+
+
+def family_annotations(design: dict, units: str | None = None, per_family: int = 5):
+    """(label, points) for each family: a few of its contact points on the working edge
+    (the profile at the samples), labelled with the family's name and, for a straight
+    contact line with a constant normal, the angle between them (a cam's camming angle)."""
+    scale = UNIT_SCALE[(design["units"], units or design["units"])]
+    out = []
+    for fam in design["families"]:
+        samples = fam["samples"]
+        pick = np.unique(np.linspace(0, len(samples) - 1, per_family).astype(int))
+        shape = np.array([samples[i]["shape_point"] for i in pick]) * scale
+        points = np.array([s["point"] for s in samples])
+        normals = np.array([s["normal"] for s in samples])
+        label = fam["name"]
+        line = points[-1] - points[0]
+        rel = points - points[0]
+        deviation = np.abs(line[0] * rel[:, 1] - line[1] * rel[:, 0])
+        straight = deviation.max() < 1e-9 * np.linalg.norm(line) ** 2
+        if np.ptp(normals, axis=0).max() < 1e-9 and straight:
+            cos = abs(float(normals[0] @ line)) / np.linalg.norm(line)
+            label += (
+                f" (normal {np.degrees(np.arccos(min(cos, 1.0))):.4g} deg from the contact line)"
+            )
+        out.append((label, shape))
+    return out

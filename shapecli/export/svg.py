@@ -25,8 +25,13 @@ def _fmt(v: float) -> str:
     return "0" if text in ("-0", "") else text
 
 
-def to_svg(part, name: str, units: str, annotations: bool = True) -> str:
-    """The part as an SVG document (str). Lengths in ``units`` (``mm`` or ``in``)."""
+def to_svg(part, name: str, units: str, annotations=()) -> str:
+    """The part as an SVG document (str). Lengths in ``units`` (``mm`` or ``in``).
+
+    ``annotations``: (label, points (k, 2)) pairs -- where on the working edge a contact
+    family's contacts are made -- drawn as small circles with the label, in a group of
+    their own (``id="annotations"``) that a laser-cutter user can hide.
+    """
     allp = np.concatenate(part.polygons)
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     pad = MARGIN * float(np.max(hi - lo))
@@ -51,7 +56,7 @@ def to_svg(part, name: str, units: str, annotations: bool = True) -> str:
         f'  <path id="working-edge" d="{edge}" fill="none" stroke="#d62728" '
         f'stroke-width="{_fmt(2 * stroke)}"/>',
     ]
-    if part.joint is not None and annotations:
+    if part.joint is not None:
         c = part.joint
         arm = 0.03 * max(width, height)
         lines.append(
@@ -59,6 +64,27 @@ def to_svg(part, name: str, units: str, annotations: bool = True) -> str:
             f'M {xy((c[0], c[1] - arm))} L {xy((c[0], c[1] + arm))}" stroke="#1f77b4" '
             f'stroke-width="{_fmt(stroke)}"/>'
         )
+    if annotations:
+        mark = 0.008 * max(width, height)
+        lines.append('  <g id="annotations" fill="none" stroke="#2ca02c">')
+        for label, pts in annotations:
+            for p in pts:
+                lines.append(
+                    f'    <circle cx="{_fmt(p[0])}" cy="{_fmt(p[1])}" r="{_fmt(mark)}" '
+                    f'stroke-width="{_fmt(stroke)}"/>'
+                )
+            x, y = pts[len(pts) // 2]
+            # text is drawn un-flipped: undo the group's y flip locally
+            lines.append(
+                f'    <text x="{_fmt(x + 2 * mark)}" y="{_fmt(-y)}" '
+                f'transform="scale(1 -1)" font-size="{_fmt(4 * mark)}" '
+                f'fill="#2ca02c" stroke="none">{_escape(label)}</text>'
+            )
+        lines.append("  </g>")
     lines.append("  </g>")
     lines.append("</svg>")
     return "\n".join(lines) + "\n"
+
+
+def _escape(text: str) -> str:
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
