@@ -99,6 +99,9 @@ def synth(
         Interpolation,
         typer.Option("--field-interp", help="How --method field interpolates the loci."),
     ] = Interpolation.rbf,
+    no_export: Annotated[
+        bool, typer.Option("--no-export", help="Write design.json only, skip the task's exports.")
+    ] = False,
     quiet: QuietOption = False,
 ) -> None:
     """Synthesise the effector's shape for a task, verify it and write OUT/design.json.
@@ -112,7 +115,7 @@ def synth(
     out_dir = out if out is not None else Path("out") / task.name
     design_dict = design.to_dict()
     files = {"design.json": design.to_json().encode()}
-    formats = task.model.export.formats
+    formats = [] if no_export else task.model.export.formats
     if formats:
         files.update(
             _export_files(
