@@ -139,7 +139,16 @@ def test_unwritable_output_is_a_clear_error(runner, tmp_path):
 
 
 def test_no_export_writes_only_the_design(runner, tmp_path):
-    result = runner.invoke(app, ["synth", str(ROOT / "tasks" / "climbing_cam.yaml"),
-                                 "--out", str(tmp_path), "--no-export", "-q"])
+    result = runner.invoke(
+        app,
+        [
+            "synth",
+            str(ROOT / "tasks" / "climbing_cam.yaml"),
+            "--out",
+            str(tmp_path),
+            "--no-export",
+            "-q",
+        ],
+    )
     assert result.exit_code == 0
     assert [p.name for p in tmp_path.iterdir()] == ["design.json"]

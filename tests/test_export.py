@@ -268,8 +268,17 @@ def test_svg_annotations_mark_the_contacts_and_the_camming_angle(runner, tmp_pat
     runner.invoke(app, ["synth", str(ROOT / "tasks" / "climbing_cam.yaml"), "--out", str(out)])
     plain = (out / "climbing-cam.svg").read_text()
     assert 'id="annotations"' not in plain  # what a laser cutter gets by default
-    result = runner.invoke(app, ["export", str(out / "design.json"), "--svg", "--annotate",
-                                 "--out", str(tmp_path / "notes")])
+    result = runner.invoke(
+        app,
+        [
+            "export",
+            str(out / "design.json"),
+            "--svg",
+            "--annotate",
+            "--out",
+            str(tmp_path / "notes"),
+        ],
+    )
     assert result.exit_code == 0, result.output
     root = ET.parse(tmp_path / "notes" / "climbing-cam.svg").getroot()
     group = [g for g in root.iter(f"{SVG_NS}g") if g.get("id") == "annotations"][0]
