@@ -4,9 +4,19 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import os
+
 import numpy as np
 import pytest
 import yaml
+from hypothesis import settings
+
+# CI runs the property tests on a fixed sequence of examples, so that a submission's result
+# does not depend on the draw; locally they explore new examples each run
+# (SHAPECLI_EXAMPLES=5000 for a long search).
+settings.register_profile("ci", derandomize=True, print_blob=True)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 
 ROOT = Path(__file__).resolve().parent.parent
 TASKS = ROOT / "tasks"
