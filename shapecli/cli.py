@@ -339,6 +339,248 @@ def _stability_figure(task, result):
 
 
 @app.command()
+def batch(
+    specs: Annotated[
+        list[str], typer.Argument(help="Task folders, globs, task files or .txt lists of them.")
+    ],
+    out: Annotated[
+        Path, typer.Option("--out", "-o", help="Output root: OUT/NAME/ per task.")
+    ] = Path("out"),
+    jobs: Annotated[int, typer.Option("--jobs", "-j", min=1, help="Worker processes.")] = 1,
+    sweep: Annotated[
+        list[str] | None,
+        typer.Option("--sweep", help="key=start:stop:count, repeatable: a grid of variants."),
+    ] = None,
+    rank_by: Annotated[
+        str, typer.Option("--rank-by", help="Summary order: task, max_normal_error_deg, time_s.")
+    ] = "task",
+    changed_only: Annotated[
+        bool, typer.Option("--changed-only", help="Skip tasks unchanged since the last run.")
+    ] = False,
+    junit: Annotated[
+        Path | None, typer.Option("--junit", help="Also write a JUnit XML report here.")
+    ] = None,
+    no_export: Annotated[bool, typer.Option("--no-export", help="design.json only.")] = False,
+    quiet: QuietOption = False,
+) -> None:
+    """Synthesise, check and export many tasks in parallel; write OUT/summary.json.
+
+    Exit code 0 when every task passes, 1 when any fails its checks, 2 when any task file
+    cannot be used (the others still run). Each task's outputs land atomically in
+    OUT/NAME/. Interrupted (Ctrl-C), it keeps the finished tasks, lists the rest as not
+    run in summary.json, and exits 130; a rerun with --changed-only completes them.
+    """
+    import json
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    from shapecli import __version__
+    from shapecli.batch import (
+        TaskResult,
+        collect_tasks,
+        expand_sweeps,
+        junit_xml,
+        run_task,
+        task_hash,
+    )
+    from shapecli.files import write_atomic
+
+    if rank_by not in ("task", "max_normal_error_deg", "time_s"):
+        raise _fail(f"--rank-by: {rank_by!r}; expected task, max_normal_error_deg or time_s")
+    paths = collect_tasks(specs)
+    if not paths:
+        raise _fail(f"{' '.join(specs)}: no task files found")
+    items, results = [], []
+    stems = [p.stem for p in paths]
+    for path in paths:
+        # OUT/NAME: the file's stem, or parent-stem where two files share a stem
+        name = path.stem if stems.count(path.stem) == 1 else f"{path.parent.name}-{path.stem}"
+        try:
+            text = path.read_text(encoding="utf-8")
+            items += expand_sweeps(name, str(path), text, sweep or [])
+        except (OSError, UnicodeDecodeError) as e:
+            results.append(TaskResult(path.stem, str(path), "error", "", f"{path}: {e}"))
+        except ValueError as e:
+            raise _fail(str(e)) from None
+    previous = {}
+    summary_path = out / "summary.json"
+    if changed_only and summary_path.exists():
+        try:
+            old = json.loads(summary_path.read_text())
+            previous = {t["task"]: t for t in old.get("tasks", [])}
+        except (OSError, ValueError):
+            previous = {}
+    todo = []
+    for item in items:
+        before = previous.get(item.name)
+        if (
+            before
+            and before.get("hash") == task_hash(item.text)
+            and before["status"] in ("passed", "skipped")
+        ):
+            skipped = TaskResult(**{**before, "status": "skipped"})
+            results.append(skipped)
+        else:
+            todo.append(item)
+    progress = _BatchProgress(len(todo), quiet)
+    not_run: list[str] = []
+    interrupted = False
+    pool = ProcessPoolExecutor(max_workers=jobs) if jobs > 1 else None
+    try:
+        if pool is None:
+            for item in todo:
+                progress.start(item.name)
+                results.append(run_task(item, str(out), not no_export))
+                progress.done(results[-1])
+        else:
+            futures = {pool.submit(run_task, item, str(out), not no_export): item for item in todo}
+            for future in as_completed(futures):
+                results.append(future.result())
+                progress.done(results[-1])
+    except KeyboardInterrupt:
+        interrupted = True
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
+        finished = {r.task for r in results}
+        not_run = [item.name for item in todo if item.name not in finished]
+    finally:
+        if pool is not None:
+            pool.shutdown(wait=True)
+        progress.close()
+    key = {
+        "task": lambda r: r.task,
+        "max_normal_error_deg": lambda r: (
+            r.max_normal_error_deg is None,
+            r.max_normal_error_deg or 0.0,
+        ),
+        "time_s": lambda r: r.time_s,
+    }[rank_by]
+    results.sort(key=key)
+    summary = {
+        "shapecli_version": __version__,
+        "tasks": [r.to_dict() for r in results],
+        "not_run": not_run,
+        "interrupted": interrupted,
+    }
+    write_atomic(summary_path, json.dumps(summary, indent=1) + "\n")
+    if junit is not None:
+        write_atomic(junit, junit_xml(results, not_run))
+    if not quiet:
+        typer.echo(_batch_table(results, not_run))
+        typer.echo(f"wrote {summary_path}" + (f" and {junit}" if junit else ""))
+    for r in results:
+        if r.status in ("error", "failed"):
+            typer.echo(r.message.splitlines()[0] if r.message else r.task, err=True)
+    if interrupted:
+        raise typer.Exit(130)
+    statuses = {r.status for r in results}
+    if "error" in statuses:
+        raise typer.Exit(EXIT_BAD_INPUT)
+    if "failed" in statuses:
+        raise typer.Exit(EXIT_CHECK_FAILED)
+
+
+class _BatchProgress:
+    """A rich progress bar on a terminal, plain lines otherwise (CI logs)."""
+
+    def __init__(self, total: int, quiet: bool) -> None:
+        import sys
+
+        self.total, self.count, self.failed, self.quiet = total, 0, 0, quiet
+        self.bar = None
+        if not quiet and sys.stdout.isatty() and total:
+            from rich.progress import (
+                BarColumn,
+                MofNCompleteColumn,
+                Progress,
+                TextColumn,
+                TimeRemainingColumn,
+            )
+
+            self.bar = Progress(
+                TextColumn("{task.description}"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TextColumn("failed: {task.fields[failed]}"),
+                TimeRemainingColumn(),
+            )
+            self.bar.start()
+            self.task = self.bar.add_task("batch", total=total, failed=0)
+
+    def start(self, name: str) -> None:
+        if self.bar is not None:
+            self.bar.update(self.task, description=name)
+
+    def done(self, result) -> None:
+        self.count += 1
+        self.failed += result.status in ("failed", "error")
+        if self.bar is not None:
+            self.bar.update(self.task, advance=1, failed=self.failed, description=result.task)
+        elif not self.quiet:
+            typer.echo(
+                f"[{self.count}/{self.total}] {result.status:<7} {result.task} "
+                f"({result.time_s:.2f} s)"
+            )
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+
+
+def _batch_table(results, not_run) -> str:
+    rows = [f"  {'task':<40}{'status':<9}{'max normal err':>16}{'time':>8}  outputs"]
+    for r in results:
+        err = f"{r.max_normal_error_deg:.2e} deg" if r.max_normal_error_deg is not None else "-"
+        rows.append(f"  {r.task:<40}{r.status:<9}{err:>16}{r.time_s:>7.2f}s  {len(r.outputs)}")
+    for name in not_run:
+        rows.append(f"  {name:<40}{'not run':<9}")
+    counts = {
+        s: sum(r.status == s for r in results) for s in ("passed", "failed", "error", "skipped")
+    }
+    rows.append(
+        "  "
+        + ", ".join(f"{v} {k}" for k, v in counts.items() if v)
+        + (f", {len(not_run)} not run" if not_run else "")
+    )
+    return "\n".join(rows)
+
+
+@app.command()
+def new(
+    kind: Annotated[str, typer.Argument(help="cam, gripper or linkage.")],
+    path: Annotated[Path, typer.Argument(help="The task file to write (NAME.yaml).")],
+    force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
+) -> None:
+    """Write a commented starter task of a kind, valid as written: edit it, then synth it."""
+    import re
+
+    from shapecli.files import write_atomic
+    from shapecli.starters import PLANNED_STARTERS, STARTERS, starter
+
+    if kind in PLANNED_STARTERS:
+        raise _fail(
+            f"{kind}: that starter is not available in this version; expected one "
+            f"of {', '.join(STARTERS)}"
+        )
+    if kind not in STARTERS:
+        raise _fail(f"{kind!r}: unknown kind; expected one of {', '.join(STARTERS)}")
+    if path.exists() and not force:
+        raise _fail(f"{path}: exists; use --force to overwrite it")
+    name = re.sub(r"[^A-Za-z0-9._-]+", "-", path.stem).strip("-.") or "task"
+    write_atomic(path, starter(kind, name))
+    typer.echo(f"wrote {path}; next: shapecli synth {path}")
+
+
+@app.command()
+def schema() -> None:
+    """Print the JSON Schema of the task file (for editor completion and validation)."""
+    import json
+
+    from shapecli.task import TaskModel
+
+    typer.echo(json.dumps(TaskModel.model_json_schema(), indent=1))
+
+
+@app.command()
 def validate(
     task_files: Annotated[list[Path], typer.Argument(help="Task files to check.")],
 ) -> None:

@@ -1,0 +1,98 @@
+"""Commented starter task files for `shapecli new KIND NAME.yaml`, valid as written.
+
+Each is a shipped task (tasks/) with the name replaced; tests check that every starter
+loads and synthesises.
+"""
+
+from __future__ import annotations
+
+__all__ = ["STARTERS", "PLANNED_STARTERS", "starter"]
+
+STARTERS = {
+    "cam": """# Rock-climbing cam lobe (thesis §1.1, §6.1.1 Case I).
+# The lobe turns about its axle at the origin. Against a crack's wall it must always push at
+# the camming angle beta = 13.5 deg (Raymond Jardine's cam): the angle between the wall's
+# normal and the line from the axle to the contact point. Walls of every width meet the lobe
+# along one line through the axle, so the contact family is that line with a constant normal,
+# and the exact shape is the logarithmic spiral r = C exp(-theta tan beta).
+name: {name}
+units: mm
+mechanism:
+  type: revolute
+  center: [0, 0]
+  travel_deg: [-10, 140]        # the lobe opens counter-clockwise as the crack widens
+contacts:
+  - name: wall
+    # contact points along +y from the axle: half crack widths 15 mm .. 26 mm
+    # (about a #1 cam's range, 30-52 mm cracks)
+    points: [[0, 15], [0, 26]]
+    # effector-outward normal at 13.5 deg to the contact line: (-sin 13.5, cos 13.5)
+    normal: [-0.2334453638559054, 0.9723699203976766]
+    samples: 200
+    start_deg: 0                # the narrowest crack is met at t = 0
+export:
+  formats: [svg, dxf, stl, 3mf, step]
+  part:
+    thickness: 6                # lobe thickness
+    back_offset: 8              # plate width behind the working edge
+    hub_radius: 6
+    bore_diameter: 4            # axle
+""",
+    "gripper": """# Scale-invariant finger (thesis §6.2.1, Fig. 19 and 21a; §6.1.2 Case II).
+# Disks of radius 15..30 mm rest on a palm (the x axis) touching it at the origin. The right
+# finger turns counter-clockwise about a joint on the palm at (40, 0) and must touch every
+# disk at 30 deg above its equator, with the normal through the disk's centre: together with
+# the mirrored left finger and the palm, an equilateral triangular grasp at every size.
+# Disk of radius r: centre (0, r), contact (r cos 30, r + r sin 30) = r (0.866, 1.5), so the
+# contacts lie on a line through the origin at a distance from the joint (Case II), with the
+# constant normal -(cos 30, sin 30).
+name: {name}
+units: mm
+mechanism:
+  type: revolute
+  center: [40, 0]
+  travel_deg: [-20, 90]
+contacts:
+  - name: disk-contact
+    points: [[12.990381056766580, 22.5], [25.980762113533160, 45.0]]   # r = 15 .. 30 mm
+    normal: [-0.8660254037844386, -0.5]
+    samples: 200
+    start_deg: 20               # the smallest disk is met with the finger turned 20 deg in
+export:
+  formats: [svg, stl]
+  part:
+    thickness: 8
+    back_offset: 6
+    hub_radius: 7
+    bore_diameter: 5
+""",
+    "linkage": """# A pusher on a Hoekens straight-line linkage (thesis Fig. 11-14, §7).
+# Crank pivot at the origin, rocker pivot at (20, 0), links 10 : 25 : 25 mm; the effector is
+# fixed to the coupler, whose point 50 mm along it runs along the line y = 40 while the
+# crank turns through the half-turn away from the rocker pivot (crank angle 90..270 deg).
+# The pusher must meet a wall tilted 10 deg from vertical standing further out the higher
+# the contact (6 mm at 34 mm height to 16 mm at 46 mm),
+# always pushing along the wall's normal: the loci are not circles, so no closed form exists.
+name: {name}
+units: mm
+mechanism:
+  type: hoekens
+  origin: [0, 0]
+  scale: 10                     # crank length; coupler and rocker 25, ground 20
+  crank_angle_deg: 180          # t = 0 with the crank pointing away from the rocker pivot
+  travel_deg: [-80, 80]
+contacts:
+  - name: face
+    points: [[6, 34], [16, 46]]   # walls further out as they get higher
+    normal: [-0.984807753012208, 0.17364817766693033]
+    samples: 200
+    start_deg: 30
+""",
+}
+# Kinds named by the issue that need later work (the MLab hand needs spatial synthesis).
+PLANNED_STARTERS = ("mlab-hand",)
+
+
+def starter(kind: str, name: str) -> str:
+    """The starter text of ``kind`` with its task name set to ``name``."""
+    return STARTERS[kind].replace("{name}", name)

@@ -1,0 +1,185 @@
+"""`shapecli batch`: many tasks in parallel, atomic outputs, summary, JUnit, sweeps, reruns."""
+
+import json
+import shutil
+import xml.etree.ElementTree as ET
+
+from shapecli.batch import parse_sweep
+from shapecli.cli import app
+from tests.conftest import ROOT
+
+FAST = ["climbing_cam.yaml", "prismatic_jaw.yaml", "poses_swing_jaw.yaml"]
+
+
+def _tasks(tmp_path, bad=False):
+    folder = tmp_path / "tasks"
+    folder.mkdir()
+    for name in FAST:
+        shutil.copy(ROOT / "tasks" / name, folder / name)
+    if bad:
+        shutil.copy(ROOT / "tests" / "data" / "bad_tasks" / "zero_normal.yaml", folder)
+    return folder
+
+
+def test_batch_runs_every_task_in_parallel_and_reports(runner, tmp_path):
+    folder = _tasks(tmp_path, bad=True)
+    out = tmp_path / "out"
+    report = tmp_path / "report.xml"
+    result = runner.invoke(
+        app,
+        [
+            "batch",
+            str(folder),
+            "--out",
+            str(out),
+            "--jobs",
+            "2",
+            "--junit",
+            str(report),
+            "--no-export",
+        ],
+    )
+    assert result.exit_code == 2, result.output  # one task file cannot be used
+    summary = json.loads((out / "summary.json").read_text())
+    status = {t["task"]: t["status"] for t in summary["tasks"]}
+    assert status == {
+        "climbing_cam": "passed",
+        "prismatic_jaw": "passed",
+        "poses_swing_jaw": "passed",
+        "zero_normal": "error",
+    }
+    bad = next(t for t in summary["tasks"] if t["task"] == "zero_normal")
+    assert "contacts[0].normal: zero vector" in bad["message"]
+    assert not (out / "zero_normal").exists()
+    for name in ("climbing_cam", "prismatic_jaw", "poses_swing_jaw"):
+        assert [p.name for p in (out / name).iterdir()] == ["design.json"]
+    assert not [p for p in out.iterdir() if p.name.startswith(".")]  # no temporary folders
+    suite = ET.parse(report).getroot()
+    assert suite.get("tests") == "4" and suite.get("errors") == "1"
+    assert "[1/4]" in result.stdout or "[1/" in result.stdout  # plain progress lines (no TTY)
+
+
+def test_parallel_and_serial_give_identical_designs(runner, tmp_path):
+    folder = _tasks(tmp_path)
+    for jobs in ("1", "2"):
+        result = runner.invoke(
+            app,
+            [
+                "batch",
+                str(folder),
+                "--out",
+                str(tmp_path / jobs),
+                "--jobs",
+                jobs,
+                "--no-export",
+                "-q",
+            ],
+        )
+        assert result.exit_code == 0, result.output
+    for name in ("climbing_cam", "prismatic_jaw", "poses_swing_jaw"):
+        one = (tmp_path / "1" / name / "design.json").read_bytes()
+        two = (tmp_path / "2" / name / "design.json").read_bytes()
+        assert one == two
+
+
+def test_changed_only_skips_unchanged_tasks(runner, tmp_path):
+    folder = _tasks(tmp_path)
+    out = tmp_path / "out"
+    args = ["batch", str(folder), "--out", str(out), "--no-export", "-q", "--changed-only"]
+    assert runner.invoke(app, args).exit_code == 0
+    (folder / "prismatic_jaw.yaml").write_text(
+        (folder / "prismatic_jaw.yaml").read_text().replace("samples: 200", "samples: 150")
+    )
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0
+    status = {
+        t["task"]: t["status"] for t in json.loads((out / "summary.json").read_text())["tasks"]
+    }
+    assert status == {
+        "climbing_cam": "skipped",
+        "poses_swing_jaw": "skipped",
+        "prismatic_jaw": "passed",
+    }
+
+
+def test_sweep_expands_a_task_into_named_variants(runner, tmp_path):
+    out = tmp_path / "out"
+    result = runner.invoke(
+        app,
+        [
+            "batch",
+            str(ROOT / "tasks" / "climbing_cam.yaml"),
+            "--out",
+            str(out),
+            "--no-export",
+            "--sweep",
+            "contacts[0].start_deg=0:8:3",
+            "--rank-by",
+            "max_normal_error_deg",
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    names = sorted(p.name for p in out.iterdir() if p.is_dir())
+    assert names == [f"climbing_cam--contacts.0.start_deg-{v}" for v in (0, 4, 8)]
+    summary = json.loads((out / "summary.json").read_text())
+    errors = [t["max_normal_error_deg"] for t in summary["tasks"]]
+    assert errors == sorted(errors)
+    design = json.loads((out / names[1] / "design.json").read_text())
+    assert design["families"][0]["start_deg"] == 4.0
+
+
+def test_bad_sweep_is_a_usage_error(runner, tmp_path):
+    result = runner.invoke(
+        app,
+        [
+            "batch",
+            str(ROOT / "tasks" / "climbing_cam.yaml"),
+            "--out",
+            str(tmp_path),
+            "--sweep",
+            "nope",
+        ],
+    )
+    assert result.exit_code == 2
+    assert "expected key=start:stop:count" in result.stderr
+    result = runner.invoke(
+        app,
+        [
+            "batch",
+            str(ROOT / "tasks" / "climbing_cam.yaml"),
+            "--out",
+            str(tmp_path),
+            "--sweep",
+            "mechanism.radius=1:2:2",
+        ],
+    )
+    assert result.exit_code == 2 and "mechanism.radius is not in the task" in result.stderr
+
+
+def test_parse_sweep():
+    path, values = parse_sweep("mechanism.center[0]=-5:5:3")
+    assert path == ("mechanism", "center", 0) and values == [-5.0, 0.0, 5.0]
+
+
+def test_schema_is_the_task_models_json_schema(runner):
+    result = runner.invoke(app, ["schema"])
+    schema = json.loads(result.stdout)
+    assert schema["title"] == "TaskModel"
+    assert {"name", "mechanism", "contacts"} <= set(schema["properties"])
+
+
+def test_every_starter_is_valid_as_written(runner, tmp_path):
+    from shapecli.starters import STARTERS
+    from shapecli.synth import synthesize
+    from shapecli.task import load_task
+
+    for kind in STARTERS:
+        path = tmp_path / f"my {kind}.yaml"
+        result = runner.invoke(app, ["new", kind, str(path)])
+        assert result.exit_code == 0, result.output
+        task = load_task(path)
+        assert task.name == f"my-{kind}"
+        assert synthesize(task).passed
+    again = runner.invoke(app, ["new", "cam", str(tmp_path / "my cam.yaml")])
+    assert again.exit_code == 2 and "exists; use --force" in again.stderr
+    assert runner.invoke(app, ["new", "mlab-hand", str(tmp_path / "h.yaml")]).exit_code == 2
