@@ -361,6 +361,14 @@ def batch(
         Path | None, typer.Option("--junit", help="Also write a JUnit XML report here.")
     ] = None,
     no_export: Annotated[bool, typer.Option("--no-export", help="design.json only.")] = False,
+    scheduler: Annotated[
+        str | None,
+        typer.Option(
+            "--scheduler",
+            help="Run on a Dask cluster (tcp://HOST:8786); needs shapecli[distributed]. "
+            "Default: a local process pool.",
+        ),
+    ] = None,
     quiet: QuietOption = False,
 ) -> None:
     """Synthesise, check and export many tasks in parallel; write OUT/summary.json.
@@ -371,7 +379,6 @@ def batch(
     run in summary.json, and exits 130; a rerun with --changed-only completes them.
     """
     import json
-    from concurrent.futures import ProcessPoolExecutor, as_completed
 
     from shapecli import __version__
     from shapecli.batch import (
@@ -424,28 +431,26 @@ def batch(
     progress = _BatchProgress(len(todo), quiet)
     not_run: list[str] = []
     interrupted = False
-    pool = ProcessPoolExecutor(max_workers=jobs) if jobs > 1 else None
     try:
-        if pool is None:
+        if scheduler is not None:
+            results += _run_on_cluster(scheduler, todo, str(out), not no_export, progress)
+        elif jobs == 1:
             for item in todo:
                 progress.start(item.name)
                 results.append(run_task(item, str(out), not no_export))
                 progress.done(results[-1])
         else:
-            futures = {pool.submit(run_task, item, str(out), not no_export): item for item in todo}
-            for future in as_completed(futures):
-                results.append(future.result())
-                progress.done(results[-1])
+            results += _run_in_pool(jobs, todo, str(out), not no_export, progress)
+    except _Interrupted as e:
+        interrupted = True
+        results += e.finished
     except KeyboardInterrupt:
         interrupted = True
-        if pool is not None:
-            pool.shutdown(wait=True, cancel_futures=True)
+    finally:
+        progress.close()
+    if interrupted:
         finished = {r.task for r in results}
         not_run = [item.name for item in todo if item.name not in finished]
-    finally:
-        if pool is not None:
-            pool.shutdown(wait=True)
-        progress.close()
     key = {
         "task": lambda r: r.task,
         "max_normal_error_deg": lambda r: (
@@ -477,6 +482,68 @@ def batch(
         raise typer.Exit(EXIT_BAD_INPUT)
     if "failed" in statuses:
         raise typer.Exit(EXIT_CHECK_FAILED)
+
+
+class _Interrupted(Exception):
+    def __init__(self, finished) -> None:
+        super().__init__("interrupted")
+        self.finished = finished
+
+
+def _ignore_sigint() -> None:
+    """Pool workers leave Ctrl-C to the parent, which lets running tasks finish."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _run_in_pool(jobs, todo, out_root, export, progress):
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    from shapecli.batch import run_task
+
+    results = []
+    pool = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_sigint)
+    futures = [pool.submit(run_task, item, out_root, export) for item in todo]
+    try:
+        for future in as_completed(futures):
+            results.append(future.result())
+            progress.done(results[-1])
+    except KeyboardInterrupt:
+        for future in futures:
+            future.cancel()
+        pool.shutdown(wait=True)  # running tasks finish and land; queued ones do not start
+        seen = {r.task for r in results}
+        late = [f.result() for f in futures if f.done() and not f.cancelled()]
+        raise _Interrupted(results + [r for r in late if r.task not in seen]) from None
+    pool.shutdown(wait=True)
+    return results
+
+
+def _run_on_cluster(address, todo, out_root, export, progress):
+    try:
+        from distributed import Client, as_completed
+    except ImportError:
+        raise _fail(
+            "--scheduler needs dask.distributed: pip install 'shapecli[distributed]'"
+        ) from None
+    from shapecli.batch import run_task
+
+    results = []
+    try:
+        client = Client(address, timeout="3s")
+    except OSError as e:
+        raise _fail(f"--scheduler {address}: cannot connect ({e})") from None
+    with client:
+        futures = client.map(run_task, todo, out_root=out_root, export=export, pure=False)
+        try:
+            for future in as_completed(futures):
+                results.append(future.result())
+                progress.done(results[-1])
+        except KeyboardInterrupt:
+            client.cancel(futures)
+            raise _Interrupted(results) from None
+    return results
 
 
 class _BatchProgress:

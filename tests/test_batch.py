@@ -183,3 +183,112 @@ def test_every_starter_is_valid_as_written(runner, tmp_path):
     again = runner.invoke(app, ["new", "cam", str(tmp_path / "my cam.yaml")])
     assert again.exit_code == 2 and "exists; use --force" in again.stderr
     assert runner.invoke(app, ["new", "mlab-hand", str(tmp_path / "h.yaml")]).exit_code == 2
+
+
+def _heavy_sweep_task(tmp_path):
+    task = tmp_path / "cam.yaml"
+    task.write_text(
+        (ROOT / "tasks" / "climbing_cam.yaml").read_text().replace("samples: 200", "samples: 1500")
+    )
+    return task
+
+
+def test_interrupted_batch_keeps_complete_outputs_and_reruns_the_rest(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    task = _heavy_sweep_task(tmp_path)
+    out = tmp_path / "out"
+    args = [
+        sys.executable,
+        "-m",
+        "shapecli",
+        "batch",
+        str(task),
+        "--out",
+        str(out),
+        "--no-export",
+        "--changed-only",
+        "--sweep",
+        "contacts[0].start_deg=0:8:24",
+    ]
+    proc = subprocess.Popen(
+        args,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
+    deadline = time.time() + 60
+    while time.time() < deadline:
+        done = (
+            [p for p in out.glob("cam--*") if (p / "design.json").exists()] if out.exists() else []
+        )
+        if len(done) >= 2:
+            break
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["interrupted"] and summary["not_run"]
+    assert not [p for p in out.iterdir() if p.name.startswith(".")]
+    for folder in out.glob("cam--*"):
+        json.loads((folder / "design.json").read_text())  # complete, parseable
+    finished = {t["task"] for t in summary["tasks"]}
+    assert finished.isdisjoint(summary["not_run"])
+    rerun = subprocess.run(args, capture_output=True, text=True, timeout=300)
+    assert rerun.returncode == 0, rerun.stderr
+    again = json.loads((out / "summary.json").read_text())
+    assert not again["not_run"] and len(again["tasks"]) == 24
+    assert {t["task"] for t in again["tasks"] if t["status"] == "skipped"} >= finished
+
+
+def test_dask_cluster_gives_byte_identical_designs(runner, tmp_path):
+    distributed = __import__("pytest").importorskip("distributed")
+    folder = _tasks(tmp_path)
+    local = runner.invoke(
+        app, ["batch", str(folder), "--out", str(tmp_path / "local"), "--no-export", "-q"]
+    )
+    assert local.exit_code == 0
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
+        result = runner.invoke(
+            app,
+            [
+                "batch",
+                str(folder),
+                "--out",
+                str(tmp_path / "dask"),
+                "--no-export",
+                "-q",
+                "--scheduler",
+                cluster.scheduler_address,
+            ],
+        )
+    assert result.exit_code == 0, result.output
+    for name in ("climbing_cam", "prismatic_jaw", "poses_swing_jaw"):
+        assert (tmp_path / "dask" / name / "design.json").read_bytes() == (
+            tmp_path / "local" / name / "design.json"
+        ).read_bytes()
+
+
+def test_unreachable_scheduler_is_a_clear_error(runner, tmp_path):
+    __import__("pytest").importorskip("distributed")
+    result = runner.invoke(
+        app,
+        [
+            "batch",
+            str(ROOT / "tasks" / "prismatic_jaw.yaml"),
+            "--out",
+            str(tmp_path),
+            "--scheduler",
+            "tcp://127.0.0.1:9",
+        ],
+    )
+    assert result.exit_code == 2
+    assert "--scheduler tcp://127.0.0.1:9: cannot connect" in result.stderr
