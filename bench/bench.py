@@ -122,6 +122,33 @@ def main() -> int:
                 timings.append(f"{fmt} {median_time(one, 5) * 1e3:.1f} ms")
             times = "  ".join(timings)
             print(f"{name:<24}part {build * 1e3:.1f} ms  {times}")
+        print()
+        print("batch of 50 planar tasks: a 50-variant sweep of the climbing cam, each one")
+        print("synthesised, checked and exported (SVG, DXF, STL, 3MF, STEP)")
+        batch = [
+            *SHAPECLI,
+            "batch",
+            str(ROOT / "tasks" / "climbing_cam.yaml"),
+            "-q",
+            "--sweep",
+            "contacts[0].start_deg=0:8:50",
+        ]
+        walls = {}
+        for jobs in (1, 2):
+            target = out / f"batch-{jobs}"
+            walls[jobs] = median_time(
+                lambda jobs=jobs, target=target: run(
+                    [*batch, "--out", str(target), "--jobs", str(jobs)]
+                ),
+                3,
+            )
+        ratio = walls[1] / walls[2]
+        batch_ok = ratio >= 1.7
+        ok &= batch_ok
+        print(
+            f"--jobs 1: {walls[1]:.2f} s, --jobs 2: {walls[2]:.2f} s, speed-up x{ratio:.2f} "
+            f"(target >= 1.7) {'ok' if batch_ok else 'SLOW'}"
+        )
         help_time = median_time(lambda: run([*SHAPECLI, "--help"]), 7)
         help_ok = help_time <= HELP_TARGET_S
         ok &= help_ok

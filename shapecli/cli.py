@@ -500,6 +500,11 @@ def _ignore_sigint() -> None:
 def _run_in_pool(jobs, todo, out_root, export, progress):
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
+    # Import the heavy modules once here: forked workers inherit them instead of each
+    # importing scipy, manifold3d and friends again.
+    import shapecli.export  # noqa: F401
+    import shapecli.synth  # noqa: F401
+    import shapecli.verify  # noqa: F401
     from shapecli.batch import run_task
 
     results = []
