@@ -35,6 +35,18 @@ OutOption = Annotated[
     Path | None, typer.Option("--out", "-o", help="Output folder (default: out/NAME).")
 ]
 QuietOption = Annotated[bool, typer.Option("--quiet", "-q", help="Print only problems.")]
+JsonOption = Annotated[
+    bool, typer.Option("--json", help="Machine-readable JSON on stdout instead of the report.")
+]
+VerboseOption = Annotated[
+    bool, typer.Option("--verbose", "-v", help="Also print timings and every sample's check.")
+]
+
+
+def _emit_json(data) -> None:
+    import json
+
+    typer.echo(json.dumps(data, indent=1, default=str))
 
 
 class Units(StrEnum):
@@ -103,6 +115,8 @@ def synth(
         bool, typer.Option("--no-export", help="Write design.json only, skip the task's exports.")
     ] = False,
     quiet: QuietOption = False,
+    json_out: JsonOption = False,
+    verbose: VerboseOption = False,
 ) -> None:
     """Synthesise the effector's shape for a task, verify it and write OUT/design.json.
 
@@ -110,8 +124,13 @@ def synth(
     made) and then checked independently: for every contact, the configuration at which the
     produced profile passes through the contact point and the normal error there.
     """
+    import time
+
+    started = time.perf_counter()
     task = _load(task_file)
+    loaded = time.perf_counter()
     design = _synthesize(task, method.value, field_interp.value)
+    solved = time.perf_counter()
     out_dir = out if out is not None else Path("out") / task.name
     design_dict = design.to_dict()
     files = {"design.json": design.to_json().encode()}
@@ -128,8 +147,37 @@ def synth(
             )
         )
     written = _write_all(out_dir, files)
-    if not quiet:
+    finished = time.perf_counter()
+    if json_out:
+        _emit_json(
+            {
+                "task": task.name,
+                "source": task.source,
+                "checks": design_dict["checks"],
+                "families": [{"name": f.name, "samples": len(f.l)} for f in design.families],
+                "written": [str(p) for p in written],
+                "time_s": {
+                    "load": loaded - started,
+                    "synthesis": solved - loaded,
+                    "write": finished - solved,
+                },
+            }
+        )
+    elif not quiet:
         typer.echo(_summary(task, design))
+        if verbose:
+            typer.echo(
+                f"  times: load {loaded - started:.3f} s, synthesis + check "
+                f"{solved - loaded:.3f} s, exports + write {finished - solved:.3f} s"
+            )
+            for fam in design.families:
+                for i in range(len(fam.l)):
+                    typer.echo(
+                        f"    {fam.name}[{i}] t = {_fmt_t(design, fam.t[i])}  "
+                        f"normal err {fam.normal_error_deg[i]:.2e} deg  "
+                        f"position err {fam.position_error[i]:.2e}  "
+                        f"crossings {fam.crossings[i]}"
+                    )
         for path in written:
             typer.echo(f"wrote {path}")
     if not design.passed:
@@ -151,6 +199,7 @@ def export(
     annotate: Annotated[
         bool, typer.Option("--annotate", help="SVG: mark each family's contacts (not for cutting).")
     ] = False,
+    json_out: JsonOption = False,
     out: OutOption = None,
     units: Annotated[
         Units | None,
@@ -187,8 +236,11 @@ def export(
         units.value if units else None,
         annotate or design.get("export", {}).get("annotate", False),
     )
-    for path in _write_all(out_dir, files):
-        if not quiet:
+    written = _write_all(out_dir, files)
+    if json_out:
+        _emit_json({"written": [str(p) for p in written]})
+    elif not quiet:
+        for path in written:
             typer.echo(f"wrote {path}")
 
 
@@ -227,6 +279,7 @@ def plot(
         str, typer.Option("--formats", help="Comma-separated image formats.")
     ] = "png,svg",
     quiet: QuietOption = False,
+    json_out: JsonOption = False,
 ) -> None:
     """Draw the mechanism, the loci of the contacts and the synthesised shape.
 
@@ -247,7 +300,9 @@ def plot(
     written = []
     for name, fig in figures(task, design).items():
         written += _save_figure(fig, out_dir, f"{task.name}-{name}", kinds)
-    if not quiet:
+    if json_out:
+        _emit_json({"written": [str(p) for p in written]})
+    elif not quiet:
         for path in written:
             typer.echo(f"wrote {path}")
 
@@ -257,6 +312,7 @@ def stability(
     task_file: Annotated[Path, typer.Argument(help="Task file with a grasp_stability section.")],
     out: OutOption = None,
     quiet: QuietOption = False,
+    json_out: JsonOption = False,
 ) -> None:
     """Grasp energy U(x) of eq. (16) against the disk's position (thesis §7.2, Fig. 26).
 
@@ -302,6 +358,9 @@ def stability(
     written += _save_figure(
         _stability_figure(task, result), out_dir, f"{task.name}-stability", ("png", "svg")
     )
+    if json_out:
+        _emit_json({**payload, "written": [str(p) for p in written]})
+        return
     if quiet:
         return
     typer.echo(f"{task.name}: grasp energy U(x) of eq. (16), {task.model.mechanism.type} fingers")
@@ -370,6 +429,7 @@ def batch(
         ),
     ] = None,
     quiet: QuietOption = False,
+    json_out: JsonOption = False,
 ) -> None:
     """Synthesise, check and export many tasks in parallel; write OUT/summary.json.
 
@@ -428,7 +488,7 @@ def batch(
             results.append(skipped)
         else:
             todo.append(item)
-    progress = _BatchProgress(len(todo), quiet)
+    progress = _BatchProgress(len(todo), quiet or json_out)
     not_run: list[str] = []
     interrupted = False
     try:
@@ -469,7 +529,9 @@ def batch(
     write_atomic(summary_path, json.dumps(summary, indent=1) + "\n")
     if junit is not None:
         write_atomic(junit, junit_xml(results, not_run))
-    if not quiet:
+    if json_out:
+        _emit_json(summary)
+    elif not quiet:
         typer.echo(_batch_table(results, not_run))
         typer.echo(f"wrote {summary_path}" + (f" and {junit}" if junit else ""))
     for r in results:
@@ -621,6 +683,7 @@ def new(
     kind: Annotated[str, typer.Argument(help="cam, gripper or linkage.")],
     path: Annotated[Path, typer.Argument(help="The task file to write (NAME.yaml).")],
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
+    json_out: JsonOption = False,
 ) -> None:
     """Write a commented starter task of a kind, valid as written: edit it, then synth it."""
     import re
@@ -639,7 +702,10 @@ def new(
         raise _fail(f"{path}: exists; use --force to overwrite it")
     name = re.sub(r"[^A-Za-z0-9._-]+", "-", path.stem).strip("-.") or "task"
     write_atomic(path, starter(kind, name))
-    typer.echo(f"wrote {path}; next: shapecli synth {path}")
+    if json_out:
+        _emit_json({"written": [str(path)], "kind": kind, "name": name})
+    else:
+        typer.echo(f"wrote {path}; next: shapecli synth {path}")
 
 
 @app.command()
@@ -655,20 +721,28 @@ def schema() -> None:
 @app.command()
 def validate(
     task_files: Annotated[list[Path], typer.Argument(help="Task files to check.")],
+    json_out: JsonOption = False,
+    quiet: QuietOption = False,
 ) -> None:
     """Check task files without solving them; print one line per problem."""
     from shapecli.errors import TaskError
     from shapecli.task import load_task
 
-    bad = 0
+    report = []
     for path in task_files:
         try:
             load_task(path)
-            typer.echo(f"{path}: ok")
+            report.append({"file": str(path), "ok": True, "problems": []})
+            if not (quiet or json_out):
+                typer.echo(f"{path}: ok")
         except TaskError as e:
-            typer.echo(str(e), err=True)
-            bad += 1
-    if bad:
+            lines = str(e).splitlines()
+            report.append({"file": str(path), "ok": False, "problems": lines})
+            if not json_out:
+                typer.echo(str(e), err=True)
+    if json_out:
+        _emit_json(report)
+    if not all(r["ok"] for r in report):
         raise typer.Exit(EXIT_BAD_INPUT)
 
 

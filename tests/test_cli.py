@@ -152,3 +152,25 @@ def test_no_export_writes_only_the_design(runner, tmp_path):
     )
     assert result.exit_code == 0
     assert [p.name for p in tmp_path.iterdir()] == ["design.json"]
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["synth", "tasks/prismatic_jaw.yaml", "--no-export"],
+        ["validate", "tasks/climbing_cam.yaml"],
+        ["batch", "tasks/prismatic_jaw.yaml", "--no-export"],
+        ["stability", "tasks/stability_revolute.yaml"],
+        ["plot", "tasks/prismatic_jaw.yaml", "--formats", "png"],
+        ["new", "cam", "NEW"],
+    ],
+    ids=lambda a: a[0],
+)
+def test_json_output_is_machine_readable(args, runner, tmp_path):
+    args = [str(ROOT / a) if a.startswith("tasks/") else a for a in args]
+    args = [str(tmp_path / "new.yaml") if a == "NEW" else a for a in args]
+    if args[0] not in ("validate", "new"):
+        args += ["--out", str(tmp_path / "o")]
+    result = runner.invoke(app, [*args, "--json"])
+    assert result.exit_code == 0, result.output
+    json.loads(result.stdout)

@@ -38,6 +38,19 @@ def _paths(node, prefix=()):
             yield from _paths(v, prefix + (i,))
 
 
+def _delete(node, path):
+    if not path:
+        return node
+    head, rest = path[0], path[1:]
+    if isinstance(node, dict):
+        if not rest:
+            return {k: v for k, v in node.items() if k != head}
+        return {k: (_delete(v, rest) if k == head else v) for k, v in node.items()}
+    if not rest:
+        return [v for i, v in enumerate(node) if i != head]
+    return [(_delete(v, rest) if i == head else v) for i, v in enumerate(node)]
+
+
 def _replace(node, path, value):
     if not path:
         return value
@@ -48,7 +61,7 @@ def _replace(node, path, value):
 
 
 BASES = [yaml.safe_load(p.read_text()) for p in SHIPPED]
-EXAMPLES = int(os.environ.get("SHAPECLI_EXAMPLES", 150))
+EXAMPLES = int(os.environ.get("SHAPECLI_EXAMPLES", 1000))
 
 
 def _check(runner, tmp_root, text: bytes):
@@ -77,7 +90,10 @@ def _check(runner, tmp_root, text: bytes):
 @given(base=st.sampled_from(BASES), data=st.data(), value=junk)
 def test_one_mangled_value(runner, tmp_path, base, data, value):
     path = data.draw(st.sampled_from(list(_paths(base))))
-    mangled = _replace(base, path, value)
+    if path and data.draw(st.booleans()):
+        mangled = _delete(base, path)  # a missing key or list item
+    else:
+        mangled = _replace(base, path, value)
     _check(runner, tmp_path, yaml.safe_dump(mangled, allow_unicode=True).encode())
 
 
