@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["segment_crossings", "angle_between"]
+__all__ = ["segment_crossings", "segment_parameters", "angle_between"]
 
 
 def angle_between(a: NDArray, b: NDArray) -> NDArray[np.float64]:
@@ -13,6 +13,20 @@ def angle_between(a: NDArray, b: NDArray) -> NDArray[np.float64]:
     cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
     dot = np.sum(a * b, axis=-1)
     return np.abs(np.arctan2(cross, dot))
+
+
+def segment_parameters(p: NDArray, r: NDArray, q: NDArray, s: NDArray):
+    """Where segments p + u r and q + w s (stacks (k, 2)) meet: (u, w, r x s).
+
+    u and w are in [0, 1] on both segments when they cross; r x s = 0 for parallel ones
+    (u and w are then inf or nan).
+    """
+    rxs = r[:, 0] * s[:, 1] - r[:, 1] * s[:, 0]
+    qp = q - p
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = (qp[:, 0] * s[:, 1] - qp[:, 1] * s[:, 0]) / rxs
+        w = (qp[:, 0] * r[:, 1] - qp[:, 1] * r[:, 0]) / rxs
+    return u, w, rxs
 
 
 def segment_crossings(
@@ -93,11 +107,7 @@ def segment_crossings(
         return []
     p, r = a0[ii], a1[ii] - a0[ii]
     q, s = b0[jj], b1[jj] - b0[jj]
-    rxs = r[:, 0] * s[:, 1] - r[:, 1] * s[:, 0]
-    qp = q - p
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u_a = (qp[:, 0] * s[:, 1] - qp[:, 1] * s[:, 0]) / rxs
-        u_b = (qp[:, 0] * r[:, 1] - qp[:, 1] * r[:, 0]) / rxs
+    u_a, u_b, rxs = segment_parameters(p, r, q, s)
     scale_a = tol / np.maximum(la[ii], 1e-300)
     scale_b = tol / np.maximum(lb[jj], 1e-300)
     hit = (

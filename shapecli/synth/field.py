@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from shapecli import tolerances as tol
 from shapecli.constraints import ContactFamily, locus
 from shapecli.errors import ConflictingLoci, InfeasibleFamily
-from shapecli.geometry import angle_between
+from shapecli.geometry import angle_between, segment_parameters
 from shapecli.mechanisms.base import J, Mechanism, apply, inverse_pose
 from shapecli.synth.planar import FamilySolution
 
@@ -225,12 +225,7 @@ def _check_conflicts(name, tree, X, values, owner, curve, reach) -> None:
     keep = owner[seg[i]] != owner[seg[j]]
     i, j = i[keep], j[keep]
     p, r = a0[i], a1[i] - a0[i]
-    q, d = a0[j], a1[j] - a0[j]
-    rxd = r[:, 0] * d[:, 1] - r[:, 1] * d[:, 0]
-    qp = q - p
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u = (qp[:, 0] * d[:, 1] - qp[:, 1] * d[:, 0]) / rxd
-        w = (qp[:, 0] * r[:, 1] - qp[:, 1] * r[:, 0]) / rxd
+    u, w, rxd = segment_parameters(p, r, a0[j], a1[j] - a0[j])
     cross = (rxd != 0) & (u >= 0) & (u <= 1) & (w >= 0) & (w <= 1)
     angles = angle_between(values[seg[i], :2], values[seg[j], :2])
     bad = np.flatnonzero(cross & (angles > limit))
