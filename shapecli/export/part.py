@@ -121,7 +121,7 @@ def build_part(points: NDArray, normals: NDArray, part, joint: NDArray | None, s
         )
     back = points - w * normals
     strip = np.concatenate([points, back[::-1]])
-    if _signed_area(strip) < 0:
+    if signed_area(strip) < 0:
         strip = strip[::-1]
     shapes = [manifold3d.CrossSection([strip.tolist()])]
     bore = 0.0
@@ -131,7 +131,7 @@ def build_part(points: NDArray, normals: NDArray, part, joint: NDArray | None, s
             manifold3d.CrossSection.circle(part.hub_radius, CIRCLE_SEGMENTS).translate(tuple(joint))
         )
         fan = np.concatenate([joint[None], back])
-        if _signed_area(fan) < 0:
+        if signed_area(fan) < 0:
             fan = fan[::-1]
         shapes.append(manifold3d.CrossSection([fan.tolist()], manifold3d.FillRule.NonZero))
         if part.bore_diameter > 0:
@@ -149,7 +149,7 @@ def build_part(points: NDArray, normals: NDArray, part, joint: NDArray | None, s
         root = back[mid] + 0.5 * w * n_mid  # inside the strip, so the union is one piece
         tip = back[mid] - part.flange_length * n_mid
         tab = np.array([root - side, root + side, tip + side, tip - side])
-        if _signed_area(tab) < 0:
+        if signed_area(tab) < 0:
             tab = tab[::-1]
         shapes.append(manifold3d.CrossSection([tab.tolist()]))
     section = manifold3d.CrossSection.batch_boolean(shapes, manifold3d.OpType.Add)
@@ -172,7 +172,8 @@ def build_part(points: NDArray, normals: NDArray, part, joint: NDArray | None, s
     )
 
 
-def _signed_area(poly: NDArray) -> float:
+def signed_area(poly: NDArray) -> float:
+    """Shoelace area of a closed polygon (n, 2): positive when counter-clockwise."""
     x, y = poly[:, 0], poly[:, 1]
     return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
 

@@ -85,9 +85,9 @@ def _solid(part):
     from OCP.BRepPrimAPI import BRepPrimAPI_MakePrism
     from OCP.gp import gp_Ax2, gp_Circ, gp_Dir, gp_Pnt, gp_Vec
 
-    from shapecli.export.part import PartError
+    from shapecli.export.part import PartError, signed_area
 
-    outers = [p for p in part.polygons if _area(p) > 0]
+    outers = [p for p in part.polygons if signed_area(p) > 0]
     if len(outers) != 1:
         raise PartError("segments", f"the part has {len(outers)} separate pieces; expected one")
     outer = outers[0]
@@ -100,11 +100,6 @@ def _solid(part):
         hole.Reverse()
         face.Add(hole)
     return BRepPrimAPI_MakePrism(face.Face(), gp_Vec(0, 0, part.thickness)).Shape()
-
-
-def _area(poly: np.ndarray) -> float:
-    x, y = poly[:, 0], poly[:, 1]
-    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
 
 
 def to_step(part, name: str, units: str) -> bytes:
