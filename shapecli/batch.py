@@ -55,6 +55,10 @@ class TaskResult:
     time_s: float = 0.0
     outputs: list[str] = field(default_factory=list)
     sweep: dict = field(default_factory=dict)
+    # the design's first-contact checks (DESIGN.md §2, "global"): objects checked / failed;
+    # zero checked for a design without grasp targets
+    first_contact_checked: int = 0
+    first_contact_failed: int = 0
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -212,6 +216,9 @@ def run_task(item: BatchItem, out_root: str, export: bool = True) -> TaskResult:
         result.status = "passed" if design.passed else "failed"
         if not design.passed:
             result.message = "; ".join(design.warnings) or "fails its checks"
+        first = design.to_dict()["checks"]["first_contact"]
+        result.first_contact_checked = len(first)
+        result.first_contact_failed = sum(not c.get("ok", False) for c in first)
         result.max_normal_error_deg = _finite(design.max_normal_error_deg)
         result.max_position_error = _finite(design.max_position_error)
         target = Path(out_root) / item.name

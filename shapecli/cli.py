@@ -38,9 +38,7 @@ QuietOption = Annotated[bool, typer.Option("--quiet", "-q", help="Print only pro
 JsonOption = Annotated[
     bool, typer.Option("--json", help="Machine-readable JSON on stdout instead of the report.")
 ]
-VerboseOption = Annotated[
-    bool, typer.Option("--verbose", "-v", help="Also print timings and every sample's check.")
-]
+VerboseOption = Annotated[bool, typer.Option("--verbose", "-v", help="More detail in the report.")]
 
 
 def _emit_json(data) -> None:
@@ -200,6 +198,7 @@ def export(
         bool, typer.Option("--annotate", help="SVG: mark each family's contacts (not for cutting).")
     ] = False,
     json_out: JsonOption = False,
+    verbose: VerboseOption = False,
     out: OutOption = None,
     units: Annotated[
         Units | None,
@@ -214,6 +213,8 @@ def export(
     part's dimensions come from the task's `export.part` section (stored in design.json).
     """
     import json
+
+    import numpy as np
 
     from shapecli.task import EXPORT_FORMATS, PartModel
 
@@ -240,6 +241,17 @@ def export(
     if json_out:
         _emit_json({"written": [str(p) for p in written]})
     elif not quiet:
+        if verbose:
+            from shapecli.export import part_for_design
+
+            part, part_units = part_for_design(design, part_model, units.value if units else None)
+            lo, hi = np.concatenate(part.polygons).min(0), np.concatenate(part.polygons).max(0)
+            typer.echo(
+                f"part: {hi[0] - lo[0]:.4g} x {hi[1] - lo[1]:.4g} x {part.thickness:.4g} "
+                f"{part_units}, area {part.area:.6g}, volume "
+                f"{part.area * part.thickness:.6g} {part_units}^3, "
+                f"{len(part.polygons)} contour(s)"
+            )
         for path in written:
             typer.echo(f"wrote {path}")
 
@@ -280,6 +292,7 @@ def plot(
     ] = "png,svg",
     quiet: QuietOption = False,
     json_out: JsonOption = False,
+    verbose: VerboseOption = False,
 ) -> None:
     """Draw the mechanism, the loci of the contacts and the synthesised shape.
 
@@ -303,6 +316,8 @@ def plot(
     if json_out:
         _emit_json({"written": [str(p) for p in written]})
     elif not quiet:
+        if verbose:
+            typer.echo(_summary(task, design))
         for path in written:
             typer.echo(f"wrote {path}")
 
@@ -313,6 +328,7 @@ def stability(
     out: OutOption = None,
     quiet: QuietOption = False,
     json_out: JsonOption = False,
+    verbose: VerboseOption = False,
 ) -> None:
     """Grasp energy U(x) of eq. (16) against the disk's position (thesis §7.2, Fig. 26).
 
@@ -378,6 +394,13 @@ def stability(
         f"  designed / straight: curvature x{curves[0].curvature() / curves[1].curvature():.2f}, "
         f"rise x{curves[0].rise(0.1) / curves[1].rise(0.1):.2f}"
     )
+    if verbose:
+        typer.echo(f"  {'x':>8}{'U designed':>14}{'U straight':>14}")
+        for k in range(0, len(result.designed.x), 10):
+            typer.echo(
+                f"  {result.designed.x[k]:>8.3f}{result.designed.energy[k]:>14.5f}"
+                f"{result.straight.energy[k]:>14.5f}"
+            )
     for path in written:
         typer.echo(f"wrote {path}")
 
@@ -430,6 +453,7 @@ def batch(
     ] = None,
     quiet: QuietOption = False,
     json_out: JsonOption = False,
+    verbose: VerboseOption = False,
 ) -> None:
     """Synthesise, check and export many tasks in parallel; write OUT/summary.json.
 
@@ -532,7 +556,7 @@ def batch(
     if json_out:
         _emit_json(summary)
     elif not quiet:
-        typer.echo(_batch_table(results, not_run))
+        typer.echo(_batch_table(results, not_run, verbose))
         typer.echo(f"wrote {summary_path}" + (f" and {junit}" if junit else ""))
     for r in results:
         if r.status in ("error", "failed"):
@@ -660,11 +684,24 @@ class _BatchProgress:
             self.bar.stop()
 
 
-def _batch_table(results, not_run) -> str:
-    rows = [f"  {'task':<40}{'status':<9}{'max normal err':>16}{'time':>8}  outputs"]
+def _batch_table(results, not_run, verbose: bool = False) -> str:
+    rows = [
+        f"  {'task':<40}{'status':<9}{'max normal err':>16}{'first contact':>15}"
+        f"{'time':>8}  outputs"
+    ]
     for r in results:
         err = f"{r.max_normal_error_deg:.2e} deg" if r.max_normal_error_deg is not None else "-"
-        rows.append(f"  {r.task:<40}{r.status:<9}{err:>16}{r.time_s:>7.2f}s  {len(r.outputs)}")
+        if r.first_contact_checked == 0:
+            first = "no targets"
+        else:
+            bad = r.first_contact_failed
+            first = f"{r.first_contact_checked - bad}/{r.first_contact_checked} ok"
+        rows.append(
+            f"  {r.task:<40}{r.status:<9}{err:>16}{first:>15}{r.time_s:>7.2f}s  {len(r.outputs)}"
+        )
+        if verbose:
+            rows += [f"      {line}" for line in r.message.splitlines()]
+            rows += [f"      -> {path}" for path in r.outputs]
     for name in not_run:
         rows.append(f"  {name:<40}{'not run':<9}")
     counts = {
@@ -684,6 +721,7 @@ def new(
     path: Annotated[Path, typer.Argument(help="The task file to write (NAME.yaml).")],
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
     json_out: JsonOption = False,
+    verbose: VerboseOption = False,
 ) -> None:
     """Write a commented starter task of a kind, valid as written: edit it, then synth it."""
     import re
@@ -705,6 +743,8 @@ def new(
     if json_out:
         _emit_json({"written": [str(path)], "kind": kind, "name": name})
     else:
+        if verbose:
+            typer.echo(starter(kind, name), nl=False)
         typer.echo(f"wrote {path}; next: shapecli synth {path}")
 
 
@@ -723,6 +763,7 @@ def validate(
     task_files: Annotated[list[Path], typer.Argument(help="Task files to check.")],
     json_out: JsonOption = False,
     quiet: QuietOption = False,
+    verbose: VerboseOption = False,
 ) -> None:
     """Check task files without solving them; print one line per problem."""
     from shapecli.errors import TaskError
@@ -731,10 +772,17 @@ def validate(
     report = []
     for path in task_files:
         try:
-            load_task(path)
+            task = load_task(path)
             report.append({"file": str(path), "ok": True, "problems": []})
             if not (quiet or json_out):
-                typer.echo(f"{path}: ok")
+                detail = ""
+                if verbose:
+                    fams = ", ".join(f"{f.name} ({len(f.l)} samples)" for f in task.families)
+                    detail = (
+                        f" ({task.model.mechanism.type} mechanism, units {task.units}; "
+                        f"families: {fams})"
+                    )
+                typer.echo(f"{path}: ok{detail}")
         except TaskError as e:
             lines = str(e).splitlines()
             report.append({"file": str(path), "ok": False, "problems": lines})
@@ -758,16 +806,21 @@ def _synthesize(task, method: str = "exact", interpolation: str = "rbf"):
 
 
 def _save_figure(fig, out_dir: Path, stem: str, kinds) -> list[Path]:
-    """Write a matplotlib figure once per format, atomically; returns the paths."""
+    """Write a matplotlib figure once per format, atomically, then close it; the paths."""
     import io
+
+    import matplotlib.pyplot as plt
 
     from shapecli.files import write_atomic
 
     written = []
-    for kind in kinds:
-        buffer = io.BytesIO()
-        fig.savefig(buffer, format=kind, dpi=130)
-        written.append(write_atomic(out_dir / f"{stem}.{kind}", buffer.getvalue()))
+    try:
+        for kind in kinds:
+            buffer = io.BytesIO()
+            fig.savefig(buffer, format=kind, dpi=130)
+            written.append(write_atomic(out_dir / f"{stem}.{kind}", buffer.getvalue()))
+    finally:
+        plt.close(fig)  # pyplot keeps every figure alive until closed
     return written
 
 

@@ -174,3 +174,26 @@ def test_json_output_is_machine_readable(args, runner, tmp_path):
     result = runner.invoke(app, [*args, "--json"])
     assert result.exit_code == 0, result.output
     json.loads(result.stdout)
+
+
+@pytest.mark.parametrize(
+    "args, extra",
+    [
+        (["synth", "tasks/prismatic_jaw.yaml", "--no-export"], "times: load"),
+        (["validate", "tasks/climbing_cam.yaml"], "families: wall (200 samples)"),
+        (["batch", "tasks/prismatic_jaw.yaml", "--no-export"], "-> "),
+        (["stability", "tasks/stability_revolute.yaml"], "U designed"),
+        (["plot", "tasks/prismatic_jaw.yaml", "--formats", "png"], "local check: OK"),
+        (["new", "cam", "NEW", "--force"], "Rock-climbing cam lobe"),
+    ],
+    ids=lambda a: a[0] if isinstance(a, list) else "",
+)
+def test_verbose_adds_detail(args, extra, runner, tmp_path):
+    args = [str(ROOT / a) if a.startswith("tasks/") else a for a in args]
+    args = [str(tmp_path / "new.yaml") if a == "NEW" else a for a in args]
+    if args[0] not in ("validate", "new"):
+        args += ["--out", str(tmp_path / "o")]
+    plain = runner.invoke(app, args)
+    verbose = runner.invoke(app, [*args, "--verbose"])
+    assert plain.exit_code == verbose.exit_code == 0, verbose.output
+    assert extra in verbose.stdout and extra not in plain.stdout
