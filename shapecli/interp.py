@@ -8,6 +8,27 @@ from numpy.typing import ArrayLike
 __all__ = ["smooth_interpolant"]
 
 
+class _Segment:
+    """The straight line through two samples, called like a scipy spline: f(x), f(x, nu).
+
+    Two samples make a degree-1 spline anyway; this one is plain arithmetic, which matters
+    inside the ODE's right-hand side (called thousands of times per family).
+    """
+
+    def __init__(self, x: np.ndarray, y: np.ndarray) -> None:
+        self.x0 = float(x[0])
+        self.dx = float(x[1] - x[0])
+        self.y0 = y[0]
+        self.dy = y[1] - y[0]
+
+    def __call__(self, x, nu: int = 0):
+        x = np.asarray(x, dtype=float)
+        if nu == 0:
+            return self.y0 + np.multiply.outer((x - self.x0) / self.dx, self.dy)
+        rate = self.dy / self.dx if nu == 1 else np.zeros_like(self.dy)
+        return np.broadcast_to(rate, x.shape + np.shape(self.dy)).copy()
+
+
 def smooth_interpolant(x: ArrayLike, y: ArrayLike):
     """An interpolating spline through (x, y) along axis 0, as smooth as the data allow.
 
@@ -27,5 +48,7 @@ def smooth_interpolant(x: ArrayLike, y: ArrayLike):
     from scipy.interpolate import make_interp_spline
 
     n = len(x)
+    if n == 2:
+        return _Segment(x, y)
     k = 5 if n >= 6 else 3 if n >= 4 else n - 1
     return make_interp_spline(x, y, k=k, axis=0)

@@ -217,3 +217,16 @@ def test_linkage_through_a_dead_point_is_refused():
             branch="open",
             travel=(-np.pi, np.pi),
         )
+
+
+@pytest.mark.parametrize(
+    "mech", [m for m in MECHANISMS if isinstance(m, FourBar)], ids=lambda m: f"{m.kind}-{m.branch}"
+)
+def test_four_bar_scalar_velocity_equals_the_vectorised_one(mech):
+    rng = np.random.default_rng(7)
+    lo, hi = mech.travel
+    for _ in range(20):
+        p, t = rng.uniform(-5, 5, 2), rng.uniform(lo, hi)
+        assert np.allclose(
+            mech.velocity(p, t), mech.velocity(p[None], np.array([t]))[0], rtol=0, atol=1e-13
+        )

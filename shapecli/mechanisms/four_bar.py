@@ -8,6 +8,7 @@ motion field needs no finite differences.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -122,6 +123,8 @@ class FourBar:
 
     def velocity(self, p: ArrayLike, t: ArrayLike) -> NDArray[np.float64]:
         p = np.asarray(p, dtype=float)
+        if p.shape == (2,) and np.ndim(t) == 0:
+            return self._velocity_scalar(float(p[0]), float(p[1]), float(t))
         B, C, _ = self.joints(t)
         A = np.asarray(self.crank_pivot)
         D = np.asarray(self.rocker_pivot)
@@ -132,6 +135,29 @@ class FourBar:
         dC = w_r[..., None] * JCD
         w_c = np.sum((dC - dB) * (CB @ J.T), axis=-1) / self.coupler**2
         return dB + w_c[..., None] * ((p - B) @ J.T)
+
+    def _velocity_scalar(self, px: float, py: float, t: float) -> NDArray[np.float64]:
+        """The same motion field for one point and one t, in plain floats: the ODE's
+        right-hand side calls it once per step stage, where numpy's per-call overhead
+        (~50 us) dominated the solve."""
+        ax, ay = self.crank_pivot
+        dx, dy = self.rocker_pivot
+        phi = self.crank_angle + t
+        bx, by = ax + self.crank * math.cos(phi), ay + self.crank * math.sin(phi)
+        ex, ey = dx - bx, dy - by
+        dist = math.hypot(ex, ey)
+        x = (self.coupler**2 - self.rocker**2 + dist**2) / (2 * dist)
+        y = math.sqrt(max(self.coupler**2 - x**2, 0.0))
+        s = 1.0 if self.branch == "open" else -1.0
+        cx = bx + (x * ex - s * y * ey) / dist
+        cy = by + (x * ey + s * y * ex) / dist
+        dbx, dby = -(by - ay), bx - ax  # J (B - A)
+        cbx, cby = cx - bx, cy - by
+        jcdx, jcdy = -(cy - dy), cx - dx  # J (C - D)
+        w_r = (dbx * cbx + dby * cby) / (jcdx * cbx + jcdy * cby)
+        dcx, dcy = w_r * jcdx, w_r * jcdy
+        w_c = ((dcx - dbx) * -cby + (dcy - dby) * cbx) / self.coupler**2
+        return np.array([dbx - w_c * (py - by), dby + w_c * (px - bx)])
 
     def _check_travel(self) -> None:
         """Refuse a travel in which the linkage cannot assemble or reaches a dead point.
