@@ -198,14 +198,13 @@ def run_task(item: BatchItem, out_root: str, export: bool = True) -> TaskResult:
         model, lines = parse_task(item.text, item.source)
         task = resolve(model, item.source, lines)
         design = synthesize(task)
-        files = {"design.json": design.to_json().encode()}
+        as_dict = design.to_dict()
+        files = {"design.json": design.to_json(as_dict).encode()}
         if export and task.model.export.formats:
-            from shapecli.export import export_bytes, part_for_design
+            from shapecli.export import export_files
 
-            as_dict = design.to_dict()
-            part, units = part_for_design(as_dict, task.model.export.part)
-            for fmt in task.model.export.formats:
-                files[f"{task.name}.{fmt}"] = export_bytes(part, fmt, task.name, units)
+            spec = task.model.export
+            files.update(export_files(as_dict, spec.part, spec.formats, None, spec.annotate))
     except TaskError as e:
         result.message = str(e)
     except ShapeError as e:
@@ -216,7 +215,7 @@ def run_task(item: BatchItem, out_root: str, export: bool = True) -> TaskResult:
         result.status = "passed" if design.passed else "failed"
         if not design.passed:
             result.message = "; ".join(design.warnings) or "fails its checks"
-        first = design.to_dict()["checks"]["first_contact"]
+        first = as_dict["checks"]["first_contact"]
         result.first_contact_checked = len(first)
         result.first_contact_failed = sum(not c.get("ok", False) for c in first)
         result.max_normal_error_deg = _finite(design.max_normal_error_deg)

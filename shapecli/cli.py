@@ -131,7 +131,7 @@ def synth(
     solved = time.perf_counter()
     out_dir = out if out is not None else Path("out") / task.name
     design_dict = design.to_dict()
-    files = {"design.json": design.to_json().encode()}
+    files = {"design.json": design.to_json(design_dict).encode()}
     formats = [] if no_export else task.model.export.formats
     if formats:
         files.update(
@@ -261,15 +261,10 @@ def _export_files(
 ) -> dict[str, bytes]:
     """Every requested export of a design, in memory (nothing written if one fails)."""
     from shapecli.errors import ShapeError
-    from shapecli.export import export_bytes, family_annotations, part_for_design
+    from shapecli.export import export_files
 
     try:
-        part, part_units = part_for_design(design, part_model, units)
-        notes = family_annotations(design, part_units) if annotate else ()
-        return {
-            f"{design['name']}.{fmt}": export_bytes(part, fmt, design["name"], part_units, notes)
-            for fmt in formats
-        }
+        return export_files(design, part_model, formats, units, annotate)
     except ShapeError as e:
         raise _fail(f"{source}: {e}") from None
 

@@ -158,8 +158,9 @@ class Design:
         out["samples"] = samples
         return out
 
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict(), indent=1, allow_nan=False) + "\n"
+    def to_json(self, as_dict: dict | None = None) -> str:
+        """The design file's text; pass ``as_dict`` when :meth:`to_dict` was already made."""
+        return json.dumps(as_dict or self.to_dict(), indent=1, allow_nan=False) + "\n"
 
 
 def _nanmax(values: np.ndarray) -> float:

@@ -16,6 +16,7 @@ __all__ = [
     "PartError",
     "build_part",
     "export_bytes",
+    "export_files",
     "family_annotations",
     "part_for_design",
 ]
@@ -97,6 +98,18 @@ def part_for_design(design: dict, part_model, units: str | None = None) -> tuple
     )
     extent = float(np.max(np.ptp(points, axis=0)))
     return build_part(points, normals, scaled, joint, extent), to_units
+
+
+def export_files(
+    design: dict, part_model, formats, units: str | None = None, annotate: bool = False
+) -> dict[str, bytes]:
+    """Every requested export of a design (its JSON form), as {file name: bytes}."""
+    part, part_units = part_for_design(design, part_model, units)
+    notes = family_annotations(design, part_units) if annotate else ()
+    return {
+        f"{design['name']}.{fmt}": export_bytes(part, fmt, design["name"], part_units, notes)
+        for fmt in formats
+    }
 
 
 def export_bytes(part: Part, fmt: str, name: str, units: str, annotations=()) -> bytes:
