@@ -832,6 +832,8 @@ def _fmt_t(design, t: float) -> str:
 
 
 def _summary(task, design) -> str:
+    from shapecli.design import nanmax as _nanmax
+
     units = design.units
     lines = [
         f"{design.name}: {design.mechanism['type']} mechanism, units {units}, "
@@ -861,13 +863,6 @@ def _summary(task, design) -> str:
     ]
     lines += [f"    - {w}" for w in design.warnings]
     return "\n".join(lines)
-
-
-def _nanmax(values) -> float:
-    import numpy as np
-
-    finite = values[np.isfinite(values)]
-    return float(finite.max()) if finite.size else math.nan
 
 
 def main() -> None:

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["SCHEMA", "Design", "FamilyRecord", "design_from_solution"]
+__all__ = ["SCHEMA", "Design", "FamilyRecord", "design_from_solution", "nanmax"]
 
 SCHEMA = "shapecli.design/1"
 
@@ -81,16 +81,16 @@ class Design:
 
     @property
     def max_normal_error_deg(self) -> float:
-        return _nanmax(self._all("normal_error_deg"))
+        return nanmax(self._all("normal_error_deg"))
 
     @property
     def max_position_error(self) -> float:
-        return _nanmax(self._all("position_error"))
+        return nanmax(self._all("position_error"))
 
     @property
     def max_t_disagreement(self) -> float:
         """Largest |verified t - planned t| (rad or length): the solver and the verifier agree."""
-        return _nanmax(np.abs(self._all("verified_t") - self._all("t")))
+        return nanmax(np.abs(self._all("verified_t") - self._all("t")))
 
     @property
     def passed(self) -> bool:
@@ -163,7 +163,8 @@ class Design:
         return json.dumps(as_dict or self.to_dict(), indent=1, allow_nan=False) + "\n"
 
 
-def _nanmax(values: np.ndarray) -> float:
+def nanmax(values: np.ndarray) -> float:
+    """Largest finite value (NaN when there is none: every contact missed)."""
     finite = values[np.isfinite(values)]
     return float(finite.max()) if finite.size else math.nan
 

@@ -21,7 +21,6 @@ the effector passes through p more than once during its travel.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -268,18 +267,3 @@ def _wall_contact_error(mechanism, curve: ProfileCurve, p, n, u, t, size):
         w = np.where(done, w, np.clip(new, 0.0, curve.length))
     x = apply(mechanism.pose(t), curve.spline(w))
     return np.linalg.norm(x - p, axis=-1)
-
-
-def summarize(check: ConstraintCheck) -> dict:
-    """Worst figures of a check, NaN-aware (missed constraints are counted, not averaged)."""
-    found = check.crossings > 0
-    return {
-        "max_normal_error_deg": float(np.max(check.normal_error_deg[found]))
-        if found.any()
-        else math.nan,
-        "max_position_error": float(np.max(check.position_error[found]))
-        if found.any()
-        else math.nan,
-        "missed": check.missed,
-        "multiple_crossings": int(np.sum(check.crossings > 1)),
-    }

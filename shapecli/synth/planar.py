@@ -180,10 +180,7 @@ def solve_family(
         )
 
     def rhs(l, y):
-        p = family.point(l)
-        n = family.normal(l)
-        v = mechanism.velocity(p, y[0])
-        return [float(n @ family.tangent(l)) / float(n @ v)]
+        return [rate(l, y[0])]
 
     def singular(l, y):
         return normal_cos(l, y[0]) - tol.SINGULAR_COS
