@@ -256,6 +256,60 @@ def export(
             typer.echo(f"wrote {path}")
 
 
+@app.command()
+def check(
+    design_file: Annotated[Path, typer.Argument(help="A design.json written by synth.")],
+    quiet: QuietOption = False,
+    json_out: JsonOption = False,
+    verbose: VerboseOption = False,
+) -> None:
+    """Re-run the first-contact check of a design from its file alone.
+
+    For every object instance the design lists under `targets` (the sampled objects and
+    those between them, for each finger), close the finger from t_min until it first
+    touches the object and compare the contact with the planned one. `synth` runs the same
+    check at its end; this command lets anyone re-check a design file. Exit 0 when every
+    object gets its planned first contact, 1 otherwise, 2 for a file that is not a design.
+    """
+    import json
+
+    from shapecli.errors import ShapeError
+    from shapecli.grasp_check import check_design_file, summarize
+
+    source = str(design_file)
+    try:
+        design = json.loads(design_file.read_text(encoding="utf-8"))
+        checks = check_design_file(design)
+    except ShapeError as e:
+        raise _fail(f"{source}: {e}") from None
+    except (OSError, ValueError, KeyError, TypeError, IndexError) as e:
+        raise _fail(f"{source}: not a shapecli design file ({type(e).__name__}: {e})") from None
+    failed = sum(not c.ok for c in checks)
+    if json_out:
+        _emit_json(
+            {
+                "design": source,
+                "passed": failed == 0,
+                "summary": summarize(checks),
+                "first_contact": [
+                    c.to_dict(design["mechanism"]["type"] != "prismatic") for c in checks
+                ]
+                if verbose
+                else [c.to_dict(True) for c in checks if not c.ok],
+            }
+        )
+    elif not quiet:
+        if not checks:
+            typer.echo(f"{source}: the design has no targets, so there is nothing to close on")
+        else:
+            typer.echo(
+                f"{design.get('name', source)}: first-contact check of {len(checks)} objects"
+            )
+            typer.echo("\n".join(_first_contact_table(checks, design.get("units", ""), verbose)))
+    if failed:
+        raise _fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
+
+
 def _export_files(
     source: str, design: dict, part_model, formats, units, annotate: bool = False
 ) -> dict[str, bytes]:
@@ -824,7 +878,13 @@ def _locate(task, error) -> str:
     family = getattr(error, "family", None) or getattr(error, "first", None)
     if family is None:
         return f"{task.source}: {error}"
-    return f"{task.where(task.family_path(family))}: {error}"
+    text = f"{task.where(task.family_path(family))}: {error}"
+    sample = getattr(error, "sample", None)
+    for plan in task.targets:
+        obj = plan.family_object(family, sample) if sample is not None else None
+        if obj is not None:
+            text += f" (target '{plan.name}', object: {obj.shape.describe()})"
+    return text
 
 
 def _fmt_t(design, t: float) -> str:
@@ -835,11 +895,12 @@ def _summary(task, design) -> str:
     from shapecli.design import nanmax as _nanmax
 
     units = design.units
+    width = max(16, *(len(f.name) + 2 for f in design.families))
     lines = [
         f"{design.name}: {design.mechanism['type']} mechanism, units {units}, "
         f"{len(design.families)} contact famil{'y' if len(design.families) == 1 else 'ies'}",
         "",
-        f"  {'family':<16}{'samples':>8}  {'configuration range':<26}"
+        f"  {'family':<{width}}{'samples':>8}  {'configuration range':<26}"
         f"{'max normal err':>16}{'max position err':>20}",
     ]
     for f in design.families:
@@ -847,10 +908,10 @@ def _summary(task, design) -> str:
         ne = _nanmax(f.normal_error_deg)
         pe = _nanmax(f.position_error)
         lines.append(
-            f"  {f.name:<16}{len(f.l):>8}  {t_range:<26}{ne:>12.2e} deg{pe:>16.2e} {units}"
+            f"  {f.name:<{width}}{len(f.l):>8}  {t_range:<26}{ne:>12.2e} deg{pe:>16.2e} {units}"
         )
     tol = design.tolerances
-    status = "OK" if design.passed else "FAIL"
+    status = "OK" if design.local_passed else "FAIL"
     lo, hi = design.profile_points.min(axis=0), design.profile_points.max(axis=0)
     lines += [
         "",
@@ -859,10 +920,49 @@ def _summary(task, design) -> str:
         f"  local check: {status} (limits {tol['normal_error_deg']:.0e} deg, "
         f"{tol['position_error']:.1e} {units}); solver and verifier agree on t to "
         f"{_fmt_t(design, design.max_t_disagreement)}",
-        "  warnings: " + ("none" if not design.warnings else ""),
     ]
+    for b in design.bridges:
+        how = "start chosen for it" if b.start_chosen else "start given"
+        lines.append(
+            f"  bridge {b.name}: G2, length {b.length:.4g} {units}, "
+            f"bending int k^2 ds {b.bending:.3g} /{units} ({how})"
+        )
+    if design.first_contact:
+        lines += ["", *_first_contact_table(design.first_contact, units)]
+    lines.append("  warnings: " + ("none" if not design.warnings else ""))
     lines += [f"    - {w}" for w in design.warnings]
     return "\n".join(lines)
+
+
+def _first_contact_table(checks, units: str, verbose: bool = False) -> list[str]:
+    """The first-contact check per target: objects, failures, worst errors."""
+    from shapecli import tolerances as tol
+    from shapecli.grasp_check import summarize
+
+    lines = [
+        "  first contact: each finger closed from t_min on every object, sampled and "
+        f"between (limits {tol.FIRST_CONTACT_NORMAL_DEG:g} deg, "
+        f"{tol.FIRST_CONTACT_POINT_REL:.0e} x object size)",
+        f"  {'target':<16}{'objects':>8}{'failed':>8}{'max normal err':>18}"
+        f"{'max point err / size':>22}  result",
+    ]
+    for row in summarize(checks):
+        ne, pe = row["max_normal_error_deg"], row["max_point_error_rel"]
+        lines.append(
+            f"  {row['target']:<16}{row['objects']:>8}{row['failed']:>8}"
+            f"{(f'{ne:.2e} deg' if ne is not None else '-'):>18}"
+            f"{(f'{pe:.2e}' if pe is not None else '-'):>22}  "
+            + ("OK" if row["failed"] == 0 else "FAIL")
+        )
+    failed = [c for c in checks if not c.ok]
+    for c in failed if verbose else failed[:3]:
+        lines.append(
+            f"    FAIL {c.instance.target} / {c.instance.family}, finger {c.instance.finger}, "
+            f"{c.instance.shape.describe()}: {c.reason}"
+        )
+    if len(failed) > 3 and not verbose:
+        lines.append(f"    ... {len(failed) - 3} more (--verbose lists them)")
+    return lines
 
 
 def main() -> None:

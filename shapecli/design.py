@@ -9,6 +9,8 @@ from typing import Any
 
 import numpy as np
 
+from shapecli import tolerances as tol
+
 __all__ = ["SCHEMA", "Design", "FamilyRecord", "design_from_solution", "nanmax"]
 
 SCHEMA = "shapecli.design/1"
@@ -63,14 +65,50 @@ class Design:
     tolerances: dict = field(default_factory=dict)
     method: str = "exact"
     export: dict = field(default_factory=dict)
+    bridges: list = field(default_factory=list)
+    targets: list = field(default_factory=list)
+    first_contact: list = field(default_factory=list)
+    gripper: dict | None = None
+
+    def pieces(self) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
+        """The profile's pieces in order: (kind, name, points, normals), kind "family" or
+        "bridge"; ``bridges[k]`` joins families k and k + 1, sharing their junction points."""
+        out = []
+        for k, fam in enumerate(self.families):
+            out.append(("family", fam.name, fam.profile, fam.profile_normals))
+            if k < len(self.bridges):
+                b = self.bridges[k]
+                out.append(("bridge", b.name, b.points, b.normals))
+        return out
 
     @property
     def profile_points(self) -> np.ndarray:
-        return np.concatenate([f.profile for f in self.families])
+        return _join([p[2] for p in self.pieces()])
 
     @property
     def profile_normals(self) -> np.ndarray:
-        return np.concatenate([f.profile_normals for f in self.families])
+        return _join([p[3] for p in self.pieces()])
+
+    @property
+    def first_contact_failed(self) -> int:
+        return sum(not c.ok for c in self.first_contact)
+
+    def with_first_contact(self, checks: list) -> Design:
+        """This design with its first-contact checks (:mod:`shapecli.grasp_check`)."""
+        from dataclasses import replace
+
+        design = replace(self, first_contact=list(checks), warnings=list(self.warnings))
+        failed = [c for c in checks if not c.ok]
+        for target in {c.instance.target for c in failed}:
+            mine = [c for c in failed if c.instance.target == target]
+            first = mine[0]
+            design.warnings.append(
+                f"target '{target}': infeasible for this finger: {len(mine)} of "
+                f"{sum(c.instance.target == target for c in checks)} objects fail their first "
+                f"contact; first: {first.instance.shape.describe()} (finger "
+                f"{first.instance.finger}): {first.reason}"
+            )
+        return design
 
     def _all(self, attr: str) -> np.ndarray:
         return np.concatenate([getattr(f, attr) for f in self.families])
@@ -93,20 +131,40 @@ class Design:
         return nanmax(np.abs(self._all("verified_t") - self._all("t")))
 
     @property
-    def passed(self) -> bool:
+    def local_passed(self) -> bool:
+        """Every constraint met at its planned configuration (verification 1)."""
         return (
             self.missed == 0
             and self.max_normal_error_deg <= self.tolerances["normal_error_deg"]
             and self.max_position_error <= self.tolerances["position_error"]
         )
 
-    def to_dict(self) -> dict[str, Any]:
-        profile_segments = []
+    @property
+    def passed(self) -> bool:
+        """The local check and every object's first contact (verifications 1 and 2)."""
+        return self.local_passed and self.first_contact_failed == 0
+
+    def _segments(self) -> list[dict]:
+        """Index ranges of the pieces in the joined profile (neighbours share one point)."""
+        out = []
         start = 0
-        for f in self.families:
-            stop = start + len(f.profile)
-            profile_segments.append({"family": f.name, "start": start, "stop": stop})
-            start = stop
+        for kind, name, points, _ in self.pieces():
+            stop = start + len(points)
+            seg = {kind: name, "start": start, "stop": stop}
+            if kind == "bridge":
+                b = next(b for b in self.bridges if b.name == name)
+                seg.update(bending=b.bending, length=b.length, start_chosen=b.start_chosen)
+            out.append(seg)
+            start = stop - 1
+        return out
+
+    def _first_contact_summary(self) -> list[dict]:
+        from shapecli.grasp_check import summarize
+
+        kinds = {t.name: t.kind for t in self.targets}
+        return [{**row, "type": kinds.get(row["target"])} for row in summarize(self.first_contact)]
+
+    def to_dict(self) -> dict[str, Any]:
         return {
             "schema": SCHEMA,
             "name": self.name,
@@ -116,11 +174,20 @@ class Design:
             "profile": {
                 "points": self.profile_points.tolist(),
                 "normals": self.profile_normals.tolist(),
-                "segments": profile_segments,
+                "segments": self._segments(),
             },
             "families": [self._family_dict(f) for f in self.families],
             "export": self.export,
-            "targets": [],
+            "gripper": self.gripper,
+            "targets": [
+                {
+                    "name": t.name,
+                    "type": t.kind,
+                    "families": [f.name for f in t.families],
+                    "objects": [o.to_dict() for o in t.objects],
+                }
+                for t in self.targets
+            ],
             "checks": {
                 "passed": self.passed,
                 "max_normal_error_deg": _json_float(self.max_normal_error_deg),
@@ -128,7 +195,12 @@ class Design:
                 "max_t_disagreement": _json_float(self.max_t_disagreement),
                 "missed": self.missed,
                 "tolerances": self.tolerances,
-                "first_contact": [],
+                "first_contact_summary": self._first_contact_summary(),
+                "first_contact_tolerances": {
+                    "normal_error_deg": tol.FIRST_CONTACT_NORMAL_DEG,
+                    "point_error_rel": tol.FIRST_CONTACT_POINT_REL,
+                },
+                "first_contact": [c.to_dict(self.angular) for c in self.first_contact],
                 "warnings": list(self.warnings),
             },
         }
@@ -163,6 +235,11 @@ class Design:
         return json.dumps(as_dict or self.to_dict(), indent=1, allow_nan=False) + "\n"
 
 
+def _join(arrays: list[np.ndarray]) -> np.ndarray:
+    """Concatenate profile pieces that share their junction points (kept once)."""
+    return np.concatenate([arrays[0]] + [a[1:] for a in arrays[1:]])
+
+
 def nanmax(values: np.ndarray) -> float:
     """Largest finite value (NaN when there is none: every contact missed)."""
     finite = values[np.isfinite(values)]
@@ -182,8 +259,6 @@ def design_from_solution(task, solution, checks, method: str = "exact") -> Desig
     solution : shapecli.synth.planar.PlanarSolution
     checks : list of shapecli.verify.ConstraintCheck, one per family
     """
-    from shapecli import tolerances as tol
-
     families = [
         FamilyRecord(
             name=f.name,
@@ -201,7 +276,7 @@ def design_from_solution(task, solution, checks, method: str = "exact") -> Desig
             normal_error_deg=c.normal_error_deg,
             position_error=c.position_error,
         )
-        for f, c, start in zip(solution.families, checks, task.starts, strict=True)
+        for f, c, start in zip(solution.families, checks, solution.starts, strict=True)
     ]
     warnings = list(solution.warnings)
     for fam in families:
@@ -233,6 +308,11 @@ def design_from_solution(task, solution, checks, method: str = "exact") -> Desig
         tolerances=tolerances,
         method=method,
         export=task.model.export.model_dump(mode="json"),
+        bridges=list(solution.bridges),
+        targets=list(task.targets),
+        gripper=(
+            task.model.gripper.model_dump(mode="json") if task.model.gripper is not None else None
+        ),
     )
     if not math.isnan(design.max_normal_error_deg) and (
         design.max_normal_error_deg > tolerances["normal_error_deg"]

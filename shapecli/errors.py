@@ -122,9 +122,12 @@ class SelfIntersection(_ContextError):
     first_sample: int
     second_sample: int
     point: tuple[float, float]
+    message: str = ""
 
     def __str__(self) -> str:
         x, y = self.point
+        if self.message:
+            return f"family '{self.family}': {self.message}"
         return (
             f"family '{self.family}': the synthesised profile crosses itself between samples "
             f"{self.first_sample} and {self.second_sample} near ({x:.6g}, {y:.6g}); "

@@ -10,7 +10,10 @@ them. Axes are in task units with equal aspect.
 - ``shape``: the synthesised profile over those loci, each crossing marked where the
   constraint is met (Fig. 25 middle);
 - ``contacts``: the effector moved to the configurations of a few constraints, making
-  each contact (the planned point and normal marked).
+  each contact (the planned point and normal marked);
+- ``grasps`` (designs with grasp targets): the whole gripper closed on a few objects of
+  each target, planned and simulated first contacts marked (Fig. 21, 22, 33;
+  :mod:`shapecli.plot_grasps`).
 """
 
 from __future__ import annotations
@@ -257,12 +260,18 @@ def contacts_figure(task, design):
     return fig
 
 
-def figures(task, design, which=FIGURES) -> dict:
-    """Build the named figures; returns {name: matplotlib Figure}."""
+def figures(task, design, which=None) -> dict:
+    """Build the named figures (default: all, ``grasps`` only for a design with targets);
+    returns {name: matplotlib Figure}."""
+    from shapecli.plot_grasps import grasps_figure
+
     table = {
         "motion": motion_figure,
         "loci": loci_figure,
         "shape": shape_figure,
         "contacts": contacts_figure,
+        "grasps": grasps_figure,
     }
+    if which is None:
+        which = FIGURES + (("grasps",) if design.first_contact else ())
     return {name: table[name](task, design) for name in which}

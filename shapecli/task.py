@@ -19,15 +19,24 @@ from typing import Annotated, Any, Literal, Union
 
 from pydantic import (
     BaseModel,
-    ConfigDict,
     Field,
     ValidationError,
     field_validator,
 )
-from pydantic_core import PydanticCustomError
 
 from shapecli import tolerances as tol
 from shapecli.errors import TaskError, TaskIssue
+from shapecli.model_types import (
+    MAX_COORDINATE,
+    Coordinate,
+    Direction,
+    PositiveLength,
+    Span,
+    Vec2,
+)
+from shapecli.model_types import Strict as _Strict
+from shapecli.model_types import direction as _direction
+from shapecli.targets.models import TARGET_TYPES, GripperModel, TargetModel
 
 __all__ = [
     "TaskModel",
@@ -60,35 +69,6 @@ PLANNED_MECHANISMS = (
     "double_revolute",
     "poses3d",
 )
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=False)
-
-
-def _direction(value: tuple[float, float] | None) -> tuple[float, float] | None:
-    """A nonzero direction, returned as a unit vector (scaled first, so no overflow)."""
-    if value is None:  # optional directions (`normal:` left empty)
-        return value
-    big = max(abs(value[0]), abs(value[1]))
-    if not big > 0 or math.hypot(*value) <= tol.NORMAL_MIN_NORM:
-        raise PydanticCustomError("zero_vector", "zero vector; expected a direction like [0, 1]")
-    x, y = value[0] / big, value[1] / big
-    norm = math.hypot(x, y)
-    return (x / norm, y / norm)
-
-
-# Lengths beyond a kilometre in mm (1e9 units) are typos or junk, and squaring them would
-# overflow float64 in the geometry; within it every computation keeps ~1e-7 relative
-# precision to spare.
-MAX_COORDINATE = 1e9
-Coordinate = Annotated[float, Field(ge=-MAX_COORDINATE, le=MAX_COORDINATE)]
-Vec2 = tuple[Coordinate, Coordinate]
-Direction = Annotated[
-    tuple[float, float], Field(description="a direction [dx, dy]; need not be unit length")
-]
-Span = Annotated[tuple[Coordinate, Coordinate], Field(description="[min, max]")]
-PositiveLength = Annotated[float, Field(gt=0, le=MAX_COORDINATE)]
 
 
 class RevoluteModel(_Strict):
@@ -272,6 +252,12 @@ class TaskModel(_Strict):
     mechanism: MechanismModel
     contacts: list[ContactModel] = Field(default_factory=list)
     grasp_stability: GraspStabilityModel | None = None
+    targets: list[TargetModel] = Field(
+        default_factory=list, description="grasp targets: objects and the grasps wanted on them"
+    )
+    gripper: GripperModel | None = Field(
+        None, description="the whole gripper: mirrored fingers and the palm"
+    )
     export: ExportModel = Field(default_factory=ExportModel)
 
 
@@ -287,8 +273,9 @@ class Task:
         The core mechanism.
     families : list of ContactFamily
         One per ``contacts`` entry, resampled.
-    starts : list of float
-        Start configuration of each family (rad or length).
+    starts : list of float or None
+        Start configuration of each family (rad or length); None: chosen by the solver
+        for the smoothest bridge from the previous family.
     size : float, task units
         The task's size: the diagonal of the bounding box of every contact point and the
         mechanism's fixed geometry. Relative tolerances scale with it.
@@ -296,6 +283,9 @@ class Task:
         Where the task came from (file path), for messages.
     lines : dict
         YAML path tuple -> 1-based line, for messages about a part of the task.
+    targets : list of TargetPlan
+        The grasp targets planned: their families (already in ``families``) and the object
+        instances the first-contact check closes the gripper on.
     """
 
     def where(self, loc: tuple) -> str:
@@ -309,17 +299,19 @@ class Task:
 
     def family_path(self, name: str) -> tuple:
         """The YAML path a family comes from (a generated family: its generating section)."""
-        if name == GENERATED_STABILITY_FAMILY and self.model.grasp_stability is not None:
-            return ("grasp_stability",)
+        generated = generated_family_paths(self.model)
+        if name in generated:
+            return generated[name]
         return ("contacts", self.family_index(name))
 
     model: TaskModel
     mechanism: Any
     families: list
-    starts: list[float]
+    starts: list[float | None]
     size: float
     source: str = "<task>"
     lines: dict = field(default_factory=dict, repr=False, compare=False)
+    targets: list = field(default_factory=list, repr=False, compare=False)
 
     @property
     def name(self) -> str:
@@ -406,23 +398,30 @@ def parse_task(text: str, source: str = "<task>") -> tuple[TaskModel, dict]:
         model = model.model_copy(
             update={"contacts": [*model.contacts, stability_contact_model(model.grasp_stability)]}
         )
-        # a generated family's problems are the grasp_stability section's
-        lines[("contacts", len(model.contacts) - 1)] = lines.get(("grasp_stability",), 1)
+    issues = [
+        TaskIssue(_format_path(loc), message, _line_of(loc, lines))
+        for loc, message in _target_problems(model)
+    ]
+    if issues:
+        raise TaskError(source, issues)
+    if model.targets:
+        model = model.model_copy(update={"contacts": [*model.contacts, *_target_contacts(model)]})
     if not model.contacts:
         raise TaskError(
             source,
             [
                 TaskIssue(
                     "contacts",
-                    "missing; give contact families or a grasp_stability section",
+                    "missing; give contact families, targets or a grasp_stability section",
                     _line_of((), lines),
                 )
             ],
         )
-    issues = [
-        TaskIssue(_format_path(loc), message, _line_of(loc, lines))
-        for loc, message in _semantic_problems(model)
-    ]
+    origins = generated_family_paths(model)
+    issues = []
+    for loc, message in _semantic_problems(model):
+        loc = _origin_path(loc, origins, model)
+        issues.append(TaskIssue(_format_path(loc), message, _line_of(loc, lines)))
     if issues:
         raise TaskError(source, issues)
     return model, lines
@@ -487,23 +486,31 @@ def _issue_from_pydantic(err: dict, data: Any, lines: dict) -> TaskIssue:
         mech = data.get("mechanism") if isinstance(data, dict) else None
         if isinstance(mech, dict) and mech.get("type") == loc[1]:
             del loc[1]
+    # ... and so does the targets list: targets.0.disk_scale.radius.
+    if len(loc) >= 3 and loc[0] == "targets" and isinstance(loc[1], int):
+        items = data.get("targets") if isinstance(data, dict) else None
+        item = items[loc[1]] if isinstance(items, list) and loc[1] < len(items) else None
+        if isinstance(item, dict) and item.get("type") == loc[2]:
+            del loc[2]
+    types = TARGET_TYPES if loc and loc[0] == "targets" else MECHANISM_TYPES
     loc_t = tuple(loc)
     line = _line_of(loc_t, lines)
     value = err.get("input")
     if kind == "union_tag_invalid":
         tag = err.get("ctx", {}).get("tag")
+        what = "target" if types is TARGET_TYPES else "mechanism"
         if tag in PLANNED_MECHANISMS:
             msg = (
                 f"mechanism type {tag!r} is not available in this version of shapecli; "
-                f"expected one of {', '.join(MECHANISM_TYPES)}"
+                f"expected one of {', '.join(types)}"
             )
         else:
-            msg = f"unknown mechanism type {tag!r}; expected one of {', '.join(MECHANISM_TYPES)}"
+            msg = f"unknown {what} type {tag!r}; expected one of {', '.join(types)}"
         return TaskIssue(_format_path(loc_t + ("type",)), msg, _line_of(loc_t + ("type",), lines))
     if kind == "union_tag_not_found":
         return TaskIssue(
             _format_path(loc_t + ("type",)),
-            f"missing; expected one of {', '.join(MECHANISM_TYPES)}",
+            f"missing; expected one of {', '.join(types)}",
             line,
         )
     if kind == "missing":
@@ -576,6 +583,136 @@ def _inner_model(annotation: Any, obj: Any) -> Any:
                     return member
         return None
     return annotation
+
+
+def generated_family_paths(model: TaskModel) -> dict[str, tuple]:
+    """Name -> YAML path of every contact family a section generates (not ``contacts``)."""
+    out: dict[str, tuple] = {}
+    if model.grasp_stability is not None:
+        out[GENERATED_STABILITY_FAMILY] = ("grasp_stability",)
+    for i, target in enumerate(model.targets):
+        if target.type == "spheres_planar":
+            for kind in ("enveloping", "fingertip"):
+                out[f"{target.name}.{kind}"] = ("targets", i, kind)
+        else:
+            out[target.name] = ("targets", i)
+    return out
+
+
+def _origin_path(loc: tuple, origins: dict[str, tuple], model: TaskModel | None = None) -> tuple:
+    """A problem found in a generated ``contacts`` entry, moved to the section it came from
+    (keys the section has too, like ``start_deg``, are kept; generated points are not)."""
+    if model is None or len(loc) < 2 or loc[0] != "contacts" or not isinstance(loc[1], int):
+        return loc
+    name = model.contacts[loc[1]].name
+    if name not in origins:
+        return loc
+    rest = loc[2:3] if loc[2:3] and loc[2] in ("start_deg", "start", "samples", "name") else ()
+    return origins[name] + rest
+
+
+def _target_contacts(model: TaskModel) -> list[ContactModel]:
+    """The ``contacts`` entries the targets generate (thesis §6.2: grasp -> contacts)."""
+    from shapecli.targets import plan_targets
+
+    angular = model.mechanism.type in ANGULAR_MECHANISMS
+    out = []
+    for plan in plan_targets(model):
+        for fam in plan.families:
+            out.append(
+                ContactModel(
+                    name=fam.name,
+                    points=[tuple(map(float, p)) for p in fam.points],
+                    normals=[tuple(map(float, n)) for n in fam.normals],
+                    samples=fam.samples,
+                    start_deg=fam.start if angular else None,
+                    start=None if angular else fam.start,
+                )
+            )
+    return out
+
+
+def _target_problems(model: TaskModel) -> list[tuple[tuple, str]]:
+    """Checks of the targets and gripper sections that involve several fields."""
+    problems: list[tuple[tuple, str]] = []
+    mech = model.mechanism
+    angular = mech.type in ANGULAR_MECHANISMS
+    start_key, other_key = ("start_deg", "start") if angular else ("start", "start_deg")
+    seen: dict[str, int] = {}
+
+    def span(loc: tuple, value, what: str, positive: bool) -> None:
+        lo, hi = value
+        if not lo < hi:
+            problems.append((loc, f"[{lo:g}, {hi:g}]: expected [min, max] {what} with min < max"))
+        elif positive and not lo > 0:
+            problems.append((loc, f"[{lo:g}, {hi:g}]: expected positive {what}"))
+
+    for i, target in enumerate(model.targets):
+        where = ("targets", i)
+        if target.name in seen:
+            problems.append(
+                (
+                    where + ("name",),
+                    f"{target.name!r} is already the name of targets[{seen[target.name]}]; "
+                    "expected a unique target name",
+                )
+            )
+        seen.setdefault(target.name, i)
+        starts = (
+            [(where + (kind,), getattr(target, kind)) for kind in ("enveloping", "fingertip")]
+            if target.type == "spheres_planar"
+            else [(where, target)]
+        )
+        for loc, section in starts:
+            if getattr(section, other_key, None) is not None:
+                what = "an angle" if angular else "not an angle"
+                problems.append(
+                    (
+                        loc + (other_key,),
+                        f"a {mech.type} mechanism's configuration is {what}; use {start_key}",
+                    )
+                )
+        if target.type == "disk_scale":
+            span(where + ("radius",), target.radius, "radii", True)
+        elif target.type == "disk_pose":
+            span(where + ("position",), target.position, "positions", False)
+        elif target.type == "crack":
+            span(where + ("width",), target.width, "widths", True)
+            if mech.type != "revolute":
+                problems.append(
+                    (
+                        where + ("type",),
+                        f"a crack target needs a revolute mechanism (the cam's axle); the "
+                        f"mechanism is {mech.type}",
+                    )
+                )
+        elif target.type == "spheres_planar":
+            if not angular:
+                problems.append(
+                    (
+                        where + ("type",),
+                        f"spheres_planar gives its starts in degrees and needs an angular "
+                        f"mechanism; the mechanism is {mech.type}",
+                    )
+                )
+            for kind in ("enveloping", "fingertip"):
+                grasp = getattr(target, kind)
+                span(where + (kind, "radius"), grasp.radius, "radii", True)
+            if target.enveloping.height is not None:
+                problems.append(
+                    (
+                        where + ("enveloping", "height"),
+                        "enveloped spheres rest on the palm; expected no height here",
+                    )
+                )
+            if target.fingertip.height is None:
+                problems.append(
+                    (
+                        where + ("fingertip",),
+                        "missing height: the height of the held spheres' centres above the palm",
+                    )
+                )
+    return problems
 
 
 def _semantic_problems(model: TaskModel) -> list[tuple[tuple, str]]:
@@ -748,10 +885,16 @@ def resolve(model: TaskModel, source: str = "<task>", lines: dict | None = None)
                 c.name, np.asarray(c.points), np.asarray(normals), c.samples
             )
         )
-        if mechanism.angular:
-            starts.append(math.radians(c.start_deg or 0.0))
+        start = c.start_deg if mechanism.angular else c.start
+        if start is None:
+            # the first family starts at t = 0 unless told; a later one is placed by the
+            # solver, for the smoothest bridge from the family before it
+            starts.append(0.0 if not families[:-1] else None)
         else:
-            starts.append(float(c.start or 0.0))
+            starts.append(math.radians(start) if mechanism.angular else float(start))
+    from shapecli.targets import plan_targets
+
+    targets = plan_targets(model)
     size = _points_size(model)
     if size <= 0.0:
         raise TaskError(source, [TaskIssue("contacts", "all contact points coincide")])
@@ -763,4 +906,5 @@ def resolve(model: TaskModel, source: str = "<task>", lines: dict | None = None)
         size=size,
         source=source,
         lines=lines or {},
+        targets=targets,
     )

@@ -43,6 +43,19 @@ __all__ = [
     "STABILITY_POSITIONS",
     "STABILITY_FIT_HALF_WIDTH",
     "STABILITY_UPSAMPLE",
+    "FIRST_CONTACT_NORMAL_DEG",
+    "FIRST_CONTACT_POINT_REL",
+    "FIRST_CONTACT_NEWTON_ITER",
+    "BRIDGE_QUADRATURE",
+    "BRIDGE_JET_STEP",
+    "BRIDGE_SPEED_XTOL",
+    "BRIDGE_SPEED_LOG_RANGE",
+    "BRIDGE_EVAL_POINTS",
+    "BRIDGE_MIN_SEGMENTS",
+    "BRIDGE_START_CANDIDATES",
+    "BRIDGE_START_REFINE",
+    "BRIDGE_START_XTOL",
+    "BRIDGE_START_TRIES",
 ]
 
 # scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (DESIGN.md §2 asks
@@ -187,3 +200,37 @@ FIRST_CONTACT_TOL_REL = 1e-10
 STABILITY_POSITIONS = 161
 STABILITY_FIT_HALF_WIDTH = 0.05
 STABILITY_UPSAMPLE = 8
+
+# A planned first contact is met when the simulated contact normal is within this angle of
+# the planned one and the contact point within FIRST_CONTACT_POINT_REL x the object's size
+# (disk radius, crack width) of it: the bar for "geometrically correct grasps"
+# (thesis §8.2.2), two orders above what the exact solver leaves (~1e-8 deg, ~1e-12).
+FIRST_CONTACT_NORMAL_DEG = 0.05
+FIRST_CONTACT_POINT_REL = 1e-6
+# Newton steps for the closest point of the smooth profile curve to an object, started at
+# the nearest polyline vertex (quadratic convergence: 8 steps take a vertex-spacing start to
+# round-off).
+FIRST_CONTACT_NEWTON_ITER = 8
+
+# Bridges between families (shapecli.synth.bridge). Gauss-Legendre nodes for the bending
+# energy of a quintic (the integrand is smooth; 64 nodes integrate it to ~1e-12 relative for
+# bridges that turn less than a full circle).
+BRIDGE_QUADRATURE = 64
+# Step in l for the start jet's quartic fit: its curvature error is O(h^3) ~ 1e-9 relative
+# and round-off (eps / h^2 ~ 2e-10) stays below it.
+BRIDGE_JET_STEP = 1e-3
+# Nelder-Mead tolerance on the log end speeds (1e-6: the energy is flat to 1e-12 there) and
+# the range they may take (e^4 ~ 55 x the chord: beyond that the bridge is a loop).
+BRIDGE_SPEED_XTOL = 1e-6
+BRIDGE_SPEED_LOG_RANGE = 4.0
+# Points on the quintic for arc length, and the fewest segments of a bridge's polyline.
+BRIDGE_EVAL_POINTS = 2001
+BRIDGE_MIN_SEGMENTS = 16
+# A later family's free start: candidates across the travel (every ~3 deg of a 150 deg
+# travel), the best few refined by a bounded search to this fraction of the travel.
+BRIDGE_START_CANDIDATES = 48
+BRIDGE_START_REFINE = 3
+BRIDGE_START_XTOL = 1e-8
+# How many of the best candidate starts are solved in full before giving up (a candidate can
+# be smooth at l = 0 and still leave the travel later in the family).
+BRIDGE_START_TRIES = 8

@@ -27,9 +27,17 @@ def test_synth_writes_a_design_that_checks_independently(path, runner, tmp_path)
     assert design["mechanism"]["type"] == task.model.mechanism.type
     assert design["checks"]["passed"] is True
     assert design["checks"]["max_normal_error_deg"] <= 1e-6
-    assert [s["family"] for s in design["profile"]["segments"]] == [
+    segments = design["profile"]["segments"]
+    assert [s["family"] for s in segments if "family" in s] == [
         c.name for c in task.model.contacts
     ]
+    # families alternate with the bridges that join them, end to end
+    assert all(("family" in s) == (k % 2 == 0) for k, s in enumerate(segments))
+    assert all(b["start"] == a["stop"] - 1 for a, b in zip(segments, segments[1:], strict=False))
+    assert all(c["ok"] for c in design["checks"]["first_contact"])
+    assert len(design["checks"]["first_contact"]) == sum(
+        len(t["objects"]) for t in design["targets"]
+    )
     for fam in design["families"]:
         for s in fam["samples"]:
             assert set(s) >= {"l", "point", "normal", "t", "normal_error_deg", "position_error"}

@@ -154,7 +154,15 @@ def test_separate_families_solve_independently():
     sol = solve_task(task)
     assert [f.name for f in sol.families] == ["inner", "outer"]
     assert sol.families[1].t[0] == pytest.approx(math.radians(10))
-    assert len(sol.profile_points) == 400
+    # one profile: inner, the bridge, outer (junction points shared)
+    inner, outer = sol.families
+    (bridge,) = sol.bridges
+    assert bridge.name == "inner -> outer" and not bridge.start_chosen
+    assert np.array_equal(bridge.points[0], inner.profile[-1])
+    assert np.array_equal(bridge.points[-1], outer.profile[0])
+    assert len(sol.profile_points) == len(inner.profile) + len(bridge.points) + len(
+        outer.profile
+    ) - 2
 
 
 def test_rotation_helper_is_counter_clockwise():

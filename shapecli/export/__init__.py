@@ -6,6 +6,8 @@ them with :func:`shapecli.files.write_atomic`. ``EXPORTERS`` maps a format to it
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 import numpy as np
 
 from shapecli.export.part import Part, PartError, build_part
@@ -70,11 +72,13 @@ def part_for_design(design: dict, part_model, units: str | None = None) -> tuple
     Returns the part and the units it is in.
     """
     segments = design["profile"].get("segments", [])
-    if len(segments) > 1:
+    # pieces joined by bridges share their junction points: one contiguous working edge
+    joined = all(b["start"] == a["stop"] - 1 for a, b in pairwise(segments))
+    if not joined:
         raise PartError(
             "segments",
-            f"the design has {len(segments)} separate profile segments (one per family); "
-            "joining them into one part needs bridges between families, not available yet",
+            f"the design's {len(segments)} profile segments are not joined end to end; "
+            "expected one working edge (families joined by bridges)",
         )
     from_units = design["units"]
     to_units = units or from_units
@@ -104,12 +108,40 @@ def export_files(
     design: dict, part_model, formats, units: str | None = None, annotate: bool = False
 ) -> dict[str, bytes]:
     """Every requested export of a design (its JSON form), as {file name: bytes}."""
+    from shapecli.export.assembly import (
+        ASSEMBLY_FORMATS,
+        assembly_bytes,
+        assembly_parts,
+        has_assembly,
+    )
+
     part, part_units = part_for_design(design, part_model, units)
     notes = family_annotations(design, part_units) if annotate else ()
-    return {
-        f"{design['name']}.{fmt}": export_bytes(part, fmt, design["name"], part_units, notes)
-        for fmt in formats
-    }
+    name = design["name"]
+    files = {f"{name}.{fmt}": export_bytes(part, fmt, name, part_units, notes) for fmt in formats}
+    if has_assembly(design):
+        scaled = dict(design)
+        if design.get("gripper"):
+            scaled["gripper"] = _scaled_gripper(
+                design["gripper"], UNIT_SCALE[(design["units"], part_units)]
+            )
+        parts = assembly_parts(scaled, part)
+        for fmt in formats:
+            if fmt in ASSEMBLY_FORMATS:
+                files[f"{name}-assembly.{fmt}"] = assembly_bytes(parts, fmt, name, part_units)
+    return files
+
+
+def _scaled_gripper(gripper: dict, scale: float) -> dict:
+    """The gripper section's lengths in the export's units."""
+    out = dict(gripper, axis_x=gripper.get("axis_x", 0.0) * scale)
+    palm = gripper.get("palm")
+    if palm:
+        out["palm"] = {
+            k: (v * scale if isinstance(v, (int, float)) and not isinstance(v, bool) else v)
+            for k, v in palm.items()
+        }
+    return out
 
 
 def export_bytes(part: Part, fmt: str, name: str, units: str, annotations=()) -> bytes:

@@ -130,10 +130,7 @@ def build_part(points: NDArray, normals: NDArray, part, joint: NDArray | None, s
         shapes.append(
             manifold3d.CrossSection.circle(part.hub_radius, CIRCLE_SEGMENTS).translate(tuple(joint))
         )
-        fan = np.concatenate([joint[None], back])
-        if signed_area(fan) < 0:
-            fan = fan[::-1]
-        shapes.append(manifold3d.CrossSection([fan.tolist()], manifold3d.FillRule.NonZero))
+        shapes.append(_web(points, back, joint, part.hub_radius, size))
         if part.bore_diameter > 0:
             if part.bore_diameter >= 2 * part.hub_radius:
                 raise PartError(
@@ -170,6 +167,37 @@ def build_part(points: NDArray, normals: NDArray, part, joint: NDArray | None, s
         area=float(section.area()),
         cross_section=section,
     )
+
+
+def _web(points: NDArray, back: NDArray, joint: NDArray, hub_radius: float, size: float):
+    """What joins the hub to the strip: the fan from the joint to the back edge when the
+    joint is behind the working edge, else an arm from the hub to the strip's nearer end
+    (a finger whose working face looks towards its joint, e.g. a pick-up tool's)."""
+    import manifold3d
+
+    fan = np.concatenate([joint[None], back])
+    if signed_area(fan) < 0:
+        fan = fan[::-1]
+    if not _fan_crosses_edge(points, fan, size):
+        return manifold3d.CrossSection([fan.tolist()], manifold3d.FillRule.NonZero)
+    from scipy.spatial import ConvexHull
+
+    end = 0 if np.linalg.norm(points[0] - joint) <= np.linalg.norm(points[-1] - joint) else -1
+    toward = points[end] - joint
+    perp = np.array([-toward[1], toward[0]]) / np.linalg.norm(toward)
+    corners = np.stack(
+        [joint + hub_radius * perp, joint - hub_radius * perp, points[end], back[end]]
+    )
+    hull = corners[ConvexHull(corners).vertices]
+    return manifold3d.CrossSection([hull.tolist()])
+
+
+def _fan_crosses_edge(points: NDArray, fan: NDArray, size: float) -> bool:
+    """Whether the fan polygon reaches over any working-edge point (even-odd test)."""
+    from matplotlib.path import Path
+
+    inside = Path(fan).contains_points(points[1:-1], radius=-1e-9 * size)
+    return bool(np.any(inside))
 
 
 def signed_area(poly: NDArray) -> float:

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["to_svg", "SVG_DECIMALS"]
+__all__ = ["to_svg", "to_svg_assembly", "SVG_DECIMALS"]
 
 SVG_DECIMALS = 7
 # Margin round the part, as a fraction of its larger extent.
@@ -32,7 +32,13 @@ def to_svg(part, name: str, units: str, annotations=()) -> str:
     family's contacts are made -- drawn as small circles with the label, in a group of
     their own (``id="annotations"``) that a laser-cutter user can hide.
     """
-    allp = np.concatenate(part.polygons)
+    return to_svg_assembly([("part", part)], name, units, annotations, "part outline")
+
+
+def to_svg_assembly(parts, name: str, units: str, annotations=(), what="assembly") -> str:
+    """Several parts (``(id, Part)`` pairs, e.g. two fingers and the palm) in one SVG, each
+    its own group of paths, in the shared workspace coordinates."""
+    allp = np.concatenate([np.concatenate(p.polygons) for _, p in parts])
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     pad = MARGIN * float(np.max(hi - lo))
     x0, y1 = lo[0] - pad, hi[1] + pad
@@ -43,45 +49,52 @@ def to_svg(part, name: str, units: str, annotations=()) -> str:
         return f"{_fmt(p[0])},{_fmt(p[1])}"
 
     stroke = 0.002 * max(width, height)
-    outline = " ".join("M " + " L ".join(xy(p) for p in poly) + " Z" for poly in part.polygons)
-    edge = "M " + " L ".join(xy(p) for p in part.working_edge)
     lines = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{_fmt(width)}{units}" '
         f'height="{_fmt(height)}{units}" viewBox="0 0 {_fmt(width)} {_fmt(height)}">',
-        f"  <title>{name}: part outline, units {units}</title>",
-        f'  <g id="part" transform="translate({_fmt(-x0)} {_fmt(y1)}) scale(1 -1)">',
-        f'  <path id="outline" d="{outline}" fill="none" fill-rule="evenodd" stroke="#000000" '
-        f'stroke-width="{_fmt(stroke)}"/>',
-        f'  <path id="working-edge" d="{edge}" fill="none" stroke="#d62728" '
-        f'stroke-width="{_fmt(2 * stroke)}"/>',
+        f"  <title>{name}: {what}, units {units}</title>",
     ]
-    if part.joint is not None:
-        c = part.joint
-        arm = 0.03 * max(width, height)
-        lines.append(
-            f'  <path id="joint" d="M {xy((c[0] - arm, c[1]))} L {xy((c[0] + arm, c[1]))} '
-            f'M {xy((c[0], c[1] - arm))} L {xy((c[0], c[1] + arm))}" stroke="#1f77b4" '
-            f'stroke-width="{_fmt(stroke)}"/>'
-        )
-    if annotations:
-        mark = 0.008 * max(width, height)
-        lines.append('  <g id="annotations" fill="none" stroke="#2ca02c">')
-        for label, pts in annotations:
-            for p in pts:
-                lines.append(
-                    f'    <circle cx="{_fmt(p[0])}" cy="{_fmt(p[1])}" r="{_fmt(mark)}" '
-                    f'stroke-width="{_fmt(stroke)}"/>'
-                )
-            x, y = pts[len(pts) // 2]
-            # text is drawn un-flipped: undo the group's y flip locally
+    for group, part in parts:
+        prefix = "" if len(parts) == 1 else f"{group}-"
+        outline = " ".join("M " + " L ".join(xy(p) for p in poly) + " Z" for poly in part.polygons)
+        lines += [
+            f'  <g id="{group}" transform="translate({_fmt(-x0)} {_fmt(y1)}) scale(1 -1)">',
+            f'  <path id="{prefix}outline" d="{outline}" fill="none" fill-rule="evenodd" '
+            f'stroke="#000000" stroke-width="{_fmt(stroke)}"/>',
+        ]
+        if len(part.working_edge):
+            edge = "M " + " L ".join(xy(p) for p in part.working_edge)
             lines.append(
-                f'    <text x="{_fmt(x + 2 * mark)}" y="{_fmt(-y)}" '
-                f'transform="scale(1 -1)" font-size="{_fmt(4 * mark)}" '
-                f'fill="#2ca02c" stroke="none">{_escape(label)}</text>'
+                f'  <path id="{prefix}working-edge" d="{edge}" fill="none" stroke="#d62728" '
+                f'stroke-width="{_fmt(2 * stroke)}"/>'
             )
+        if part.joint is not None:
+            c = part.joint
+            arm = 0.03 * max(width, height)
+            lines.append(
+                f'  <path id="{prefix}joint" d="M {xy((c[0] - arm, c[1]))} L '
+                f"{xy((c[0] + arm, c[1]))} M {xy((c[0], c[1] - arm))} L "
+                f'{xy((c[0], c[1] + arm))}" stroke="#1f77b4" stroke-width="{_fmt(stroke)}"/>'
+            )
+        if annotations and group == parts[0][0]:
+            mark = 0.008 * max(width, height)
+            lines.append('  <g id="annotations" fill="none" stroke="#2ca02c">')
+            for label, pts in annotations:
+                for p in pts:
+                    lines.append(
+                        f'    <circle cx="{_fmt(p[0])}" cy="{_fmt(p[1])}" r="{_fmt(mark)}" '
+                        f'stroke-width="{_fmt(stroke)}"/>'
+                    )
+                x, y = pts[len(pts) // 2]
+                # text is drawn un-flipped: undo the group's y flip locally
+                lines.append(
+                    f'    <text x="{_fmt(x + 2 * mark)}" y="{_fmt(-y)}" '
+                    f'transform="scale(1 -1)" font-size="{_fmt(4 * mark)}" '
+                    f'fill="#2ca02c" stroke="none">{_escape(label)}</text>'
+                )
+            lines.append("  </g>")
         lines.append("  </g>")
-    lines.append("  </g>")
     lines.append("</svg>")
     return "\n".join(lines) + "\n"
 

@@ -4,6 +4,7 @@ from shapecli.synth.planar import FamilySolution, PlanarSolution, solve_family, 
 
 __all__ = [
     "METHODS",
+    "check_targets",
     "FamilySolution",
     "PlanarSolution",
     "solve_family",
@@ -38,9 +39,21 @@ def synthesize(task, method: str = "exact", interpolation: str = "rbf"):
         solution = solve_task(task, partial(field.solve_family, interpolation=interpolation))
     else:
         solution = solve_task(task)
-    profile = [(f.profile, f.profile_normals) for f in solution.families]
+    profile = [(points, normals) for _, _, points, normals in solution.pieces()]
     checks = [
         verify_local(task.mechanism, profile, f.points, f.normals, task.size)
         for f in solution.families
     ]
-    return design_from_solution(task, solution, checks, method)
+    design = design_from_solution(task, solution, checks, method)
+    if task.targets:
+        design = design.with_first_contact(check_targets(task.mechanism, design))
+    return design
+
+
+def check_targets(mechanism, design) -> list:
+    """The first-contact check of every object instance of a design's targets."""
+    from shapecli.grasp_check import GripperGeometry, check_objects
+
+    instances = [o for t in design.targets for o in t.objects]
+    pieces = [(name, points, normals) for _, name, points, normals in design.pieces()]
+    return check_objects(mechanism, pieces, instances, GripperGeometry.from_dict(design.gripper))

@@ -1,3 +1,54 @@
-"""Grasp targets: objects and the grasps wanted on them, turned into contact families."""
+"""Grasp targets: objects and the grasps wanted on them, turned into contact families
+(thesis §6.2, §1.1, §8.2.2) and into the object instances the first-contact check uses."""
 
-__all__: list[str] = []
+from __future__ import annotations
+
+from shapecli.targets import crack, disk_lift, disk_pose, disk_scale, spheres_planar
+from shapecli.targets.objects import Crack, Disk, ObjectInstance
+from shapecli.targets.plan import CHECK_DENSITY, FamilySpec, TargetContext, TargetPlan
+
+__all__ = [
+    "CHECK_DENSITY",
+    "PLANNERS",
+    "Crack",
+    "Disk",
+    "FamilySpec",
+    "ObjectInstance",
+    "TargetContext",
+    "TargetPlan",
+    "context_of",
+    "plan_targets",
+]
+
+# target type -> plan(model, index, context) -> TargetPlan
+PLANNERS = {
+    "disk_scale": disk_scale.plan,
+    "disk_pose": disk_pose.plan,
+    "disk_lift": disk_lift.plan,
+    "crack": crack.plan,
+    "spheres_planar": spheres_planar.plan,
+}
+
+
+def context_of(task_model) -> TargetContext:
+    """The gripper geometry the targets of a task model refer to."""
+    from shapecli.task import ANGULAR_MECHANISMS
+
+    gripper = task_model.gripper
+    palm = gripper.palm if gripper is not None else None
+    return TargetContext(
+        palm_height=palm.height if palm is not None else 0.0,
+        axis_x=gripper.axis_x if gripper is not None else 0.0,
+        fingers=gripper.fingers if gripper is not None else 1,
+        mechanism=task_model.mechanism,
+        angular=task_model.mechanism.type in ANGULAR_MECHANISMS,
+    )
+
+
+def plan_targets(task_model) -> list[TargetPlan]:
+    """Every target of a (validated) task model, planned."""
+    context = context_of(task_model)
+    return [
+        PLANNERS[target.type](target, index, context)
+        for index, target in enumerate(task_model.targets)
+    ]

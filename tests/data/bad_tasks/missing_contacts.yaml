@@ -1,4 +1,4 @@
-# expect: missing_contacts.yaml:2: contacts: missing; give contact families or a grasp_stability section
+# expect: missing_contacts.yaml:2: contacts: missing; give contact families, targets or a grasp_stability section
 name: cam
 mechanism:
   type: revolute

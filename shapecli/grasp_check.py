@@ -1,0 +1,374 @@
+"""The first-contact check of a design's grasp targets (DESIGN.md §2, verification 2).
+
+For every object instance of every target -- the sampled ones and those between -- close
+the finger from t_min towards t_max until it first touches the object, and compare that
+contact with the planned one: the normal within ``FIRST_CONTACT_NORMAL_DEG``, the point
+within ``FIRST_CONTACT_POINT_REL`` x the object's size. The palm counts too: a finger that
+reaches the palm before the object fails. Finger 1 (the mirror image of finger 0) is
+checked on the mirrored object, which is the same simulation by symmetry.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from shapecli import tolerances as tol
+from shapecli.first_contact import (
+    TouchProfile,
+    first_touch_disks,
+    first_touch_half_planes,
+    first_touch_palm,
+)
+from shapecli.geometry import angle_between
+from shapecli.mechanisms.base import apply
+from shapecli.targets.objects import (
+    Crack,
+    Disk,
+    ObjectInstance,
+    mirror_direction,
+    mirror_point,
+)
+
+__all__ = ["GripperGeometry", "ObjectCheck", "check_design_file", "check_objects", "summarize"]
+
+
+@dataclass(frozen=True)
+class GripperGeometry:
+    """What the check needs of the gripper: the mirror axis and the palm.
+
+    ``palm_height`` is None without a palm; ``palm_range`` is the palm's x extent.
+    """
+
+    axis_x: float = 0.0
+    palm_height: float | None = None
+    palm_range: tuple[float, float] = (-math.inf, math.inf)
+    coplanar: bool = True
+
+    @classmethod
+    def from_dict(cls, data: dict | None) -> GripperGeometry:
+        """From design.json's ``gripper`` entry (the task's section with defaults)."""
+        if not data:
+            return cls()
+        palm = data.get("palm")
+        axis = float(data.get("axis_x", 0.0))
+        coplanar = bool(data.get("coplanar", True))
+        if not palm:
+            return cls(axis_x=axis, coplanar=coplanar)
+        half = palm.get("half_width")
+        rng = (-math.inf, math.inf) if half is None else (axis - half, axis + half)
+        return cls(
+            axis_x=axis,
+            palm_height=float(palm.get("height", 0.0)),
+            palm_range=rng,
+            coplanar=coplanar,
+        )
+
+
+@dataclass(frozen=True)
+class ObjectCheck:
+    """The simulated first contact on one object instance against its plan.
+
+    Attributes
+    ----------
+    instance : ObjectInstance
+    t : float
+        First-contact configuration (NaN: none).
+    point, normal : (2,) float
+        The simulated contact in the workspace (on the instance's finger).
+    piece : str
+        The part of the profile that touched (a family or a bridge).
+    normal_error_deg, point_error : float
+        Against the planned contact (point error in task units).
+    palm_t : float
+        When the finger would reach the palm (NaN: never, or no palm).
+    ok : bool
+    reason : str
+        Why it fails ("" when ok).
+    """
+
+    instance: ObjectInstance
+    t: float
+    point: NDArray[np.float64]
+    normal: NDArray[np.float64]
+    piece: str
+    normal_error_deg: float
+    point_error: float
+    palm_t: float
+    ok: bool
+    reason: str
+
+    def to_dict(self, angular: bool) -> dict:
+        def f(x):
+            return float(x) if math.isfinite(x) else None
+
+        out = {
+            "target": self.instance.target,
+            "family": self.instance.family,
+            "finger": self.instance.finger,
+            "object": self.instance.shape.describe(),
+            "sampled": self.instance.sampled,
+            "ok": self.ok,
+            "t": f(self.t),
+        }
+        if angular:
+            out["t_deg"] = f(math.degrees(self.t)) if math.isfinite(self.t) else None
+        out.update(
+            point=[f(x) for x in self.point],
+            normal=[f(x) for x in self.normal],
+            planned_point=self.instance.planned_point.tolist(),
+            planned_normal=self.instance.planned_normal.tolist(),
+            touched_by=self.piece,
+            normal_error_deg=f(self.normal_error_deg),
+            point_error=f(self.point_error),
+            palm_t=f(self.palm_t),
+            reason=self.reason,
+        )
+        return out
+
+
+def _in_finger0_frame(instance: ObjectInstance, axis_x: float):
+    """The object and planned contact as finger 0 meets them (mirrored for finger 1)."""
+    if instance.finger == 0:
+        return instance.shape, instance.planned_point, instance.planned_normal
+    return (
+        instance.shape.mirrored(axis_x),
+        mirror_point(instance.planned_point, axis_x),
+        mirror_direction(instance.planned_normal),
+    )
+
+
+def _key(shape) -> tuple:
+    """Identity of an object's geometry, to simulate each distinct one once."""
+    values = [shape.type, *np.round(np.atleast_1d(shape.center), 12).tolist()]
+    values.append(round(shape.size, 12))
+    if isinstance(shape, Crack):
+        values += np.round(np.abs(shape.axis), 12).tolist()
+    return tuple(values)
+
+
+def check_objects(
+    mechanism,
+    pieces: list[tuple[str, NDArray, NDArray]],
+    instances: list[ObjectInstance],
+    gripper: GripperGeometry,
+) -> list[ObjectCheck]:
+    """Simulate the first contact on every object instance and compare it with its plan.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        Finger 0's mechanism.
+    pieces : list of (name, (n, 2) points, (n, 2) normals)
+        The profile at t = 0, piece by piece (families and bridges, in order).
+    instances : list of ObjectInstance
+    gripper : GripperGeometry
+    """
+    if not instances:
+        return []
+    profile = TouchProfile([(p, n) for _, p, n in pieces])
+    names = [name for name, _, _ in pieces]
+    frames = [_in_finger0_frame(inst, gripper.axis_x) for inst in instances]
+    unique: dict[tuple, int] = {}
+    shapes = []
+    for shape, _, _ in frames:
+        key = _key(shape)
+        if key not in unique:
+            unique[key] = len(shapes)
+            shapes.append(shape)
+    sims = _simulate(mechanism, profile, shapes)
+    palm_t = math.nan
+    if gripper.palm_height is not None:
+        palm_t = first_touch_palm(mechanism, profile, gripper.palm_height, gripper.palm_range)
+    out = []
+    for inst, (shape, p_plan, n_plan) in zip(instances, frames, strict=True):
+        t, point, normal, piece, overlapping = sims[unique[_key(shape)]]
+        out.append(
+            _judge(
+                inst, gripper, t, point, normal, names, piece, overlapping, palm_t, p_plan, n_plan
+            )
+        )
+    if not gripper.coplanar:
+        return out
+    return _check_fingers_clear(mechanism, profile.points, out, gripper.axis_x)
+
+
+def _check_fingers_clear(mechanism, points, checks: list[ObjectCheck], axis_x: float):
+    """Fail both fingers' checks of an object where, closed on it, their working profiles
+    cross each other (the two fingers would collide)."""
+    from dataclasses import replace
+
+    from scipy.spatial import cKDTree
+
+    from shapecli.geometry import segment_crossings
+
+    pairs: dict[tuple, dict[int, int]] = {}
+    for k, c in enumerate(checks):
+        key = (c.instance.target, c.instance.family, c.instance.parameter)
+        pairs.setdefault(key, {})[c.instance.finger] = k
+    spacing = float(np.max(np.linalg.norm(np.diff(points, axis=0), axis=1)))
+    size = float(np.max(np.ptp(points, axis=0)))
+    for both in pairs.values():
+        if set(both) != {0, 1}:
+            continue
+        c0, c1 = checks[both[0]], checks[both[1]]
+        if not (c0.ok and c1.ok):
+            continue
+        f0 = apply(mechanism.pose(c0.t), points)
+        f1 = mirror_point(apply(mechanism.pose(c1.t), points), axis_x)
+        if cKDTree(f1).query(f0, distance_upper_bound=2 * spacing)[0].min() == np.inf:
+            continue  # farther apart than two vertex spacings: cannot cross
+        hits = segment_crossings(f0, f1, tol=tol.INTERSECT_TOL_REL * size)
+        if hits:
+            x, y = hits[0][2]
+            reason = f"the two fingers, closed on it, cross each other near ({x:.4g}, {y:.4g})"
+            checks[both[0]] = replace(c0, ok=False, reason=reason)
+            checks[both[1]] = replace(c1, ok=False, reason=reason)
+    return checks
+
+
+def _simulate(mechanism, profile: TouchProfile, shapes) -> list[tuple]:
+    """(t, point, normal, piece, overlapping) per shape, in finger 0's workspace."""
+    results: list[tuple | None] = [None] * len(shapes)
+    disks = [k for k, s in enumerate(shapes) if isinstance(s, Disk)]
+    if disks:
+        touch = first_touch_disks(
+            mechanism,
+            profile,
+            np.array([shapes[k].center for k in disks]),
+            np.array([shapes[k].radius for k in disks]),
+        )
+        for i, k in enumerate(disks):
+            results[k] = (
+                touch.t[i],
+                touch.point[i],
+                touch.normal[i],
+                int(touch.piece[i]),
+                bool(touch.overlapping[i]),
+            )
+    cracks = [k for k, s in enumerate(shapes) if isinstance(s, Crack)]
+    if cracks:
+        walls = [shapes[k].walls() for k in cracks]
+        touch = first_touch_half_planes(
+            mechanism,
+            profile,
+            np.concatenate([w[0] for w in walls]),
+            np.concatenate([w[1] for w in walls]),
+        )
+        for i, k in enumerate(cracks):
+            pair = [2 * i, 2 * i + 1]
+            ts = np.where(np.isnan(touch.t[pair]), np.inf, touch.t[pair])
+            j = pair[int(np.argmin(ts))]  # the wall touched first
+            results[k] = (
+                touch.t[j],
+                touch.point[j],
+                touch.normal[j],
+                int(touch.piece[j]),
+                bool(touch.overlapping[pair].any()),
+            )
+    return results
+
+
+def _judge(inst, gripper, t, point, normal, names, piece, overlapping, palm_t, p_plan, n_plan):
+    """Compare one simulated contact (finger 0's frame) with its plan; report in W."""
+    size = inst.shape.size
+    point_limit = tol.FIRST_CONTACT_POINT_REL * size
+    if math.isfinite(t):
+        normal_error = math.degrees(float(angle_between(normal, n_plan)))
+        point_error = float(np.linalg.norm(point - p_plan))
+    else:
+        normal_error = point_error = math.nan
+    if inst.finger == 1:  # report on finger 1, in the workspace
+        point, normal = mirror_point(point, gripper.axis_x), mirror_direction(normal)
+    piece_name = names[piece] if math.isfinite(t) else ""
+    if overlapping:
+        reason = "the object already overlaps the open finger at t_min"
+    elif not math.isfinite(t):
+        reason = "the finger never touches the object within its travel"
+    elif math.isfinite(palm_t) and palm_t < t:
+        reason = f"the finger reaches the palm (t = {palm_t:.6g}) before the object (t = {t:.6g})"
+    elif normal_error > tol.FIRST_CONTACT_NORMAL_DEG or point_error > point_limit:
+        where = (
+            f"another part of its own family '{inst.family}'"
+            if piece_name == inst.family
+            else f"'{piece_name}', not the planned family '{inst.family}',"
+        )
+        reason = (
+            f"first touched by {where} {point_error:.3g} from the planned point with the "
+            f"normal {normal_error:.3g} deg off (limits {point_limit:.3g}, "
+            f"{tol.FIRST_CONTACT_NORMAL_DEG:g} deg)"
+        )
+    else:
+        reason = ""
+    return ObjectCheck(
+        instance=inst,
+        t=float(t),
+        point=np.asarray(point, dtype=float),
+        normal=np.asarray(normal, dtype=float),
+        piece=piece_name,
+        normal_error_deg=normal_error,
+        point_error=point_error,
+        palm_t=palm_t,
+        ok=reason == "",
+        reason=reason,
+    )
+
+
+def check_design_file(design: dict) -> list[ObjectCheck]:
+    """Re-run the first-contact check from a design file's contents alone (DESIGN.md §4):
+    its mechanism, profile (with its segments) and target object instances.
+
+    Raises
+    ------
+    KeyError, TypeError, ValueError
+        The dict is not a shapecli design (the CLI reports it as a bad file).
+    """
+    from pydantic import TypeAdapter
+
+    from shapecli.mechanisms import from_model
+    from shapecli.task import MechanismModel
+
+    mechanism = from_model(TypeAdapter(MechanismModel).validate_python(design["mechanism"]))
+    points = np.asarray(design["profile"]["points"], dtype=float)
+    normals = np.asarray(design["profile"]["normals"], dtype=float)
+    segments = design["profile"].get("segments") or [
+        {"family": "profile", "start": 0, "stop": len(points)}
+    ]
+    pieces = [
+        (
+            seg.get("family") or seg.get("bridge") or "",
+            points[seg["start"] : seg["stop"]],
+            normals[seg["start"] : seg["stop"]],
+        )
+        for seg in segments
+    ]
+    instances = [
+        ObjectInstance.from_dict(t["name"], o)
+        for t in design.get("targets", [])
+        for o in t["objects"]
+    ]
+    return check_objects(
+        mechanism, pieces, instances, GripperGeometry.from_dict(design.get("gripper"))
+    )
+
+
+def summarize(checks: list[ObjectCheck]) -> list[dict]:
+    """Per target: objects checked, failures, worst normal and relative point errors."""
+    out = []
+    for target in dict.fromkeys(c.instance.target for c in checks):
+        mine = [c for c in checks if c.instance.target == target]
+        normal = [c.normal_error_deg for c in mine if math.isfinite(c.normal_error_deg)]
+        rel = [c.point_error / c.instance.shape.size for c in mine if math.isfinite(c.point_error)]
+        out.append(
+            {
+                "target": target,
+                "objects": len(mine),
+                "failed": sum(not c.ok for c in mine),
+                "max_normal_error_deg": max(normal) if normal else None,
+                "max_point_error_rel": max(rel) if rel else None,
+            }
+        )
+    return out

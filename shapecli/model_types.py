@@ -1,0 +1,55 @@
+"""Field types and the strict base model shared by every task-file section (DESIGN.md §3).
+
+Kept apart from :mod:`shapecli.task` so that section models living elsewhere (grasp targets,
+the gripper) use the same rules: unknown keys are errors, NaN/inf rejected, coordinates bounded.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated
+
+from pydantic import BaseModel, ConfigDict, Field
+from pydantic_core import PydanticCustomError
+
+from shapecli import tolerances as tol
+
+__all__ = [
+    "MAX_COORDINATE",
+    "Coordinate",
+    "Direction",
+    "PositiveLength",
+    "Span",
+    "Vec2",
+    "Strict",
+    "direction",
+]
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=False)
+
+
+def direction(value: tuple[float, float] | None) -> tuple[float, float] | None:
+    """A nonzero direction, returned as a unit vector (scaled first, so no overflow)."""
+    if value is None:  # optional directions (`normal:` left empty)
+        return value
+    big = max(abs(value[0]), abs(value[1]))
+    if not big > 0 or math.hypot(*value) <= tol.NORMAL_MIN_NORM:
+        raise PydanticCustomError("zero_vector", "zero vector; expected a direction like [0, 1]")
+    x, y = value[0] / big, value[1] / big
+    norm = math.hypot(x, y)
+    return (x / norm, y / norm)
+
+
+# Lengths beyond a kilometre in mm (1e9 units) are typos or junk, and squaring them would
+# overflow float64 in the geometry; within it every computation keeps ~1e-7 relative
+# precision to spare.
+MAX_COORDINATE = 1e9
+Coordinate = Annotated[float, Field(ge=-MAX_COORDINATE, le=MAX_COORDINATE)]
+Vec2 = tuple[Coordinate, Coordinate]
+Direction = Annotated[
+    tuple[float, float], Field(description="a direction [dx, dy]; need not be unit length")
+]
+Span = Annotated[tuple[Coordinate, Coordinate], Field(description="[min, max]")]
+PositiveLength = Annotated[float, Field(gt=0, le=MAX_COORDINATE)]

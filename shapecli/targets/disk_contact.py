@@ -1,0 +1,32 @@
+"""The contact a finger makes on a disk at a fixed angle (thesis §6.2: grasp invariance).
+
+A disk of centre c and radius r touched at angle psi (about c, from +x) is touched at
+p = c + r u(psi), u = (cos psi, sin psi), where the finger's outward normal is n = -u (it
+points into the disk, through its centre). When c moves linearly with the target's varying
+quantity (radius, position, lift), so does p, and n is constant: a straight contact line
+with a constant normal, the setting of thesis §6.1's closed forms.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import partial
+
+import numpy as np
+
+from shapecli.targets.objects import Disk
+
+__all__ = ["contact_at_angle", "disk_family_line"]
+
+
+def contact_at_angle(psi: float, disk: Disk):
+    """(point, normal) of the contact at angle psi (rad) on a disk."""
+    u = np.array([math.cos(psi), math.sin(psi)])
+    return disk.center + disk.radius * u, -u
+
+
+def disk_family_line(shape_at, psi: float, values: tuple[float, float]):
+    """Endpoints (2, 2) and normals (2, 2) of the contact line over the varying quantity."""
+    contact = partial(contact_at_angle, psi)
+    (p0, n0), (p1, n1) = contact(shape_at(values[0])), contact(shape_at(values[1]))
+    return np.stack([p0, p1]), np.stack([n0, n1]), contact

@@ -1,0 +1,180 @@
+"""Task-file sections for grasp targets and the gripper (issue "Grasp targets"; thesis §6.2,
+§1.1, §8.2.2). Pydantic models only: they mirror the YAML; :mod:`shapecli.targets` turns
+them into contact families and object instances.
+
+Conventions (DESIGN.md §1): the palm's surface is the line y = ``gripper.palm.height``
+(default 0) and objects rest on it from above; the designed finger is finger 0, driven by
+the task's mechanism; with ``symmetry: mirror`` finger 1 is its mirror image about the line
+x = ``gripper.axis_x``. A contact angle is measured on the object about its centre from +x,
+counter-clockwise: where finger 0 touches it (finger 1 touches the mirror angle,
+180 deg - angle).
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field
+
+from shapecli.model_types import Coordinate, PositiveLength, Span, Strict
+
+__all__ = [
+    "CrackModel",
+    "DiskLiftModel",
+    "DiskPoseModel",
+    "DiskScaleModel",
+    "GripperModel",
+    "PalmModel",
+    "SpheresPlanarModel",
+    "TARGET_TYPES",
+    "TargetModel",
+]
+
+# Samples of a generated family: the constraints the local check verifies. The shape itself
+# does not depend on it (the solver's dense output fills in the profile), and the
+# first-contact check adds CHECK_DENSITY - 1 objects between samples, so 40 samples mean
+# 157 simulated objects per family.
+TARGET_SAMPLES = 40
+
+Samples = Annotated[
+    int, Field(TARGET_SAMPLES, ge=2, le=10_000, description="sampled object instances")
+]
+Angle = Annotated[float, Field(ge=-360.0, le=360.0)]
+
+
+class _Start(Strict):
+    """The configuration at which the family's first object is touched."""
+
+    start_deg: float | None = Field(
+        None, description="angular mechanisms: t (deg) at which the first object is touched"
+    )
+    start: float | None = Field(None, description="other mechanisms: t of the first object")
+
+
+class DiskScaleModel(_Start):
+    """Disks of every radius in ``radius`` resting on the palm at x = ``position``, touched
+    at a fixed angle on the disk: scale-invariant grasping (thesis §6.2.1, Fig. 19, 21a).
+    The default 30 deg with the palm at -90 deg and finger 1 at 150 deg is the equilateral
+    triangular grasp of Fig. 19."""
+
+    type: Literal["disk_scale"]
+    name: str = Field("disk-scale", min_length=1, description="target name, used in reports")
+    radius: Span = Field(description="[min, max] disk radius, task units")
+    position: Coordinate | None = Field(
+        None, description="x where the disks touch the palm (default: the gripper's axis)"
+    )
+    contact_angle_deg: Angle = Field(30.0, description="where finger 0 touches the disk")
+    samples: Samples
+
+
+class DiskPoseModel(_Start):
+    """A disk of fixed radius anywhere along a segment of the palm, touched at a fixed angle:
+    pose-invariant grasping (thesis §6.2.2, Fig. 20, 21b)."""
+
+    type: Literal["disk_pose"]
+    name: str = Field("disk-pose", min_length=1)
+    radius: PositiveLength = Field(description="disk radius, task units")
+    position: Span = Field(description="[min, max] x of the disk's centre along the palm")
+    contact_angle_deg: Angle = Field(30.0, description="where finger 0 touches the disk")
+    samples: Samples
+
+
+class DiskLiftModel(_Start):
+    """A disk lifted off the ground (the palm line) by the closing fingers, the contact
+    geometry invariant during the lift: the pick-up tool (thesis §6.2.3, Fig. 22). The
+    disk's centre rises from radius to radius + lift above the ground as t grows."""
+
+    type: Literal["disk_lift"]
+    name: str = Field("disk-lift", min_length=1)
+    radius: PositiveLength = Field(description="disk radius, task units")
+    position: Coordinate | None = Field(
+        None, description="x of the disk's centre (default: the gripper's axis)"
+    )
+    lift: PositiveLength = Field(description="how high the disk is lifted, task units")
+    contact_angle_deg: Angle = Field(-40.0, description="where finger 0 touches the disk")
+    samples: Samples
+
+
+class CrackModel(_Start):
+    """A rock crack of every width in ``width``: two parallel walls at x = c_x +- w/2 about
+    the cam's axle c (the task's revolute centre), met by the lobe at the camming angle
+    (thesis §1.1, §6.1.1): the lobe's contact normal is the wall's normal (+x) and the line
+    from the axle to the contact makes the angle beta with it, below the axle."""
+
+    type: Literal["crack"]
+    name: str = Field("crack", min_length=1)
+    width: Span = Field(description="[min, max] crack width, task units")
+    camming_angle_deg: float = Field(
+        13.5, gt=0.0, lt=90.0, description="beta (Jardine's cam: 13.5 deg)"
+    )
+    samples: Samples
+
+
+class SphereGraspModel(Strict):
+    """One grasp type of :class:`SpheresPlanarModel`."""
+
+    radius: Span = Field(description="[min, max] sphere radius, task units")
+    contact_angle_deg: Angle = Field(description="where finger 0 touches the sphere")
+    height: PositiveLength | None = Field(
+        None,
+        description="fingertip grasps: height of the sphere's centre above the palm "
+        "(enveloping grasps: the spheres rest on the palm)",
+    )
+    samples: Samples
+    start_deg: float | None = Field(
+        None,
+        description="t (deg) at which this grasp's first sphere is touched; fingertip: "
+        "default chosen for the smoothest bridge",
+    )
+
+
+class SpheresPlanarModel(Strict):
+    """The MLab Hand's planar example (thesis §8.2.2, Fig. 31-33): spheres (disks in the
+    finger's plane) in enveloping contact on the proximal part of the finger, resting on the
+    palm, and smaller ones in fingertip contact on the distal part, held at a fixed height.
+    Two families on one finger, joined by a smooth bridge. The enveloping family runs from
+    the smallest sphere to the largest, the fingertip family from the largest to the
+    smallest, so that both run away from the joint."""
+
+    type: Literal["spheres_planar"]
+    name: str = Field("spheres", min_length=1)
+    position: Coordinate | None = Field(
+        None, description="x of the spheres' centres (default: the gripper's axis)"
+    )
+    enveloping: SphereGraspModel
+    fingertip: SphereGraspModel
+
+
+TargetModel = Annotated[
+    DiskScaleModel | DiskPoseModel | DiskLiftModel | CrackModel | SpheresPlanarModel,
+    Field(discriminator="type"),
+]
+TARGET_TYPES = ("disk_scale", "disk_pose", "disk_lift", "crack", "spheres_planar")
+
+
+class PalmModel(Strict):
+    """The palm: its surface is the line y = ``height``; objects rest on it."""
+
+    height: Coordinate = Field(0.0, description="y of the palm's surface")
+    half_width: PositiveLength | None = Field(
+        None,
+        description="the palm spans |x - axis_x| <= half_width (default: unbounded, e.g. "
+        "the ground under a pick-up tool)",
+    )
+    thickness: PositiveLength = Field(5.0, description="drawn and exported below the surface")
+
+
+class GripperModel(Strict):
+    """The whole gripper: finger 0 (the task's mechanism), its mirror image, the palm."""
+
+    fingers: Literal[1, 2] = Field(2, description="1: the designed finger alone")
+    symmetry: Literal["mirror"] = Field(
+        "mirror", description="finger 1 is finger 0 mirrored about x = axis_x"
+    )
+    axis_x: Coordinate = Field(0.0, description="the gripper's axis of symmetry x = axis_x")
+    palm: PalmModel | None = Field(None, description="the palm (omit for a cam or a tool)")
+    coplanar: bool = Field(
+        True,
+        description="the fingers move in one plane, so closed on an object they must not "
+        "cross each other; false for side-by-side fingers (a cam's lobes on one axle)",
+    )

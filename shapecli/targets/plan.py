@@ -1,0 +1,130 @@
+"""What a grasp target asks of the finger: contact families and the objects to check.
+
+Every target kind (one module each) is a pure function from its task-file model to a
+:class:`TargetPlan`: the contact families the solver synthesises (thesis §6.2: the contacts
+that make the grasp geometry invariant) and the object instances the first-contact check
+closes the gripper on -- the sampled ones and ``CHECK_DENSITY - 1`` more between each pair
+of samples, because a design that only works at the samples is not a design.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from shapecli.targets.objects import ObjectInstance, mirror_direction, mirror_point
+
+__all__ = ["CHECK_DENSITY", "FamilySpec", "TargetContext", "TargetPlan", "object_instances"]
+
+# Objects checked per sample interval (issue "Grasp targets": at least 4x denser than the
+# samples); 4 puts three unsampled objects between each pair of samples.
+CHECK_DENSITY = 4
+
+
+@dataclass(frozen=True)
+class TargetContext:
+    """What a target needs from the rest of the task.
+
+    Attributes
+    ----------
+    palm_height : float
+        y of the palm's surface (objects rest on it).
+    axis_x : float
+        The gripper's axis: finger 1 is finger 0 mirrored about x = axis_x.
+    fingers : int
+    mechanism : pydantic mechanism model
+    angular : bool
+        Whether t is an angle (then starts are in degrees in the task file).
+    """
+
+    palm_height: float
+    axis_x: float
+    fingers: int
+    mechanism: object
+    angular: bool
+
+
+@dataclass(frozen=True)
+class FamilySpec:
+    """A generated contact family, in the task file's terms (becomes a ``contacts`` entry).
+
+    ``start`` is in task-file units: degrees for angular mechanisms; None lets the solver
+    choose it (a later family: the smoothest bridge from the previous one).
+    """
+
+    name: str
+    points: NDArray[np.float64]
+    normals: NDArray[np.float64]
+    samples: int
+    start: float | None
+    describe: Callable[[float], str] = field(repr=False, compare=False, default=str)
+    parameter: tuple[float, float] = (0.0, 1.0)
+
+
+@dataclass(frozen=True)
+class TargetPlan:
+    """A target's families and the object instances that check them."""
+
+    name: str
+    kind: str
+    index: int
+    families: list[FamilySpec]
+    objects: list[ObjectInstance]
+
+    def family_object(self, family: str, sample: int) -> ObjectInstance | None:
+        """The sampled object of ``family``'s ``sample`` (finger 0), for messages."""
+        spec = next((f for f in self.families if f.name == family), None)
+        if spec is None:
+            return None
+        mine = [o for o in self.objects if o.family == family and o.finger == 0 and o.sampled]
+        return mine[sample] if 0 <= sample < len(mine) else None
+
+
+def object_instances(
+    target: str,
+    family: str,
+    values: tuple[float, float],
+    samples: int,
+    shape_at: Callable[[float], object],
+    contact_on: Callable[[object], tuple[NDArray, NDArray]],
+    context: TargetContext,
+) -> list[ObjectInstance]:
+    """Object instances of one family at CHECK_DENSITY x its sample density, for every finger.
+
+    Parameters
+    ----------
+    values : (lo, hi)
+        Range of the target's varying quantity; sample k of the family is at
+        lo + k (hi - lo) / (samples - 1).
+    shape_at : callable
+        The object at a value of the quantity.
+    contact_on : callable
+        The contact finger 0 makes on an object: (point, normal), the finger's outward
+        normal. Finger 1's contact on an object is the mirror image of finger 0's on the
+        mirrored object.
+    """
+    count = CHECK_DENSITY * (samples - 1) + 1
+    out = []
+    for k, value in enumerate(np.linspace(values[0], values[1], count)):
+        shape = shape_at(float(value))
+        p, n = contact_on(shape)
+        sampled = k % CHECK_DENSITY == 0
+        out.append(ObjectInstance(target, family, 0, shape, float(value), sampled, p, n))
+        if context.fingers == 2:
+            p1, n1 = contact_on(shape.mirrored(context.axis_x))
+            out.append(
+                ObjectInstance(
+                    target,
+                    family,
+                    1,
+                    shape,
+                    float(value),
+                    sampled,
+                    mirror_point(p1, context.axis_x),
+                    mirror_direction(n1),
+                )
+            )
+    return out
