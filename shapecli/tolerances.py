@@ -52,6 +52,7 @@ __all__ = [
     "BRIDGE_SPEED_LOG_RANGE",
     "BRIDGE_EVAL_POINTS",
     "BRIDGE_MIN_SEGMENTS",
+    "BRIDGE_MAX_SEGMENTS",
     "BRIDGE_START_CANDIDATES",
     "BRIDGE_START_REFINE",
     "BRIDGE_START_XTOL",
@@ -226,6 +227,10 @@ BRIDGE_SPEED_LOG_RANGE = 4.0
 # Points on the quintic for arc length, and the fewest segments of a bridge's polyline.
 BRIDGE_EVAL_POINTS = 2001
 BRIDGE_MIN_SEGMENTS = 16
+# ... and the most: 2000 segments keep a bridge's turn per segment <= 0.5 deg up to a total
+# turning of 1000 deg, far beyond any bridge that makes a part (a sharper one is a kink the
+# checks and the part builder report).
+BRIDGE_MAX_SEGMENTS = 2000
 # A later family's free start: candidates across the travel (every ~3 deg of a 150 deg
 # travel), the best few refined by a bounded search to this fraction of the travel.
 BRIDGE_START_CANDIDATES = 48

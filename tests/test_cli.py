@@ -28,9 +28,7 @@ def test_synth_writes_a_design_that_checks_independently(path, runner, tmp_path)
     assert design["checks"]["passed"] is True
     assert design["checks"]["max_normal_error_deg"] <= 1e-6
     segments = design["profile"]["segments"]
-    assert [s["family"] for s in segments if "family" in s] == [
-        c.name for c in task.model.contacts
-    ]
+    assert [s["family"] for s in segments if "family" in s] == [c.name for c in task.model.contacts]
     # families alternate with the bridges that join them, end to end
     assert all(("family" in s) == (k % 2 == 0) for k, s in enumerate(segments))
     assert all(b["start"] == a["stop"] - 1 for a, b in zip(segments, segments[1:], strict=False))

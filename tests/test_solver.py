@@ -160,9 +160,9 @@ def test_separate_families_solve_independently():
     assert bridge.name == "inner -> outer" and not bridge.start_chosen
     assert np.array_equal(bridge.points[0], inner.profile[-1])
     assert np.array_equal(bridge.points[-1], outer.profile[0])
-    assert len(sol.profile_points) == len(inner.profile) + len(bridge.points) + len(
-        outer.profile
-    ) - 2
+    assert (
+        len(sol.profile_points) == len(inner.profile) + len(bridge.points) + len(outer.profile) - 2
+    )
 
 
 def test_rotation_helper_is_counter_clockwise():

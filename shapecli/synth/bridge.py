@@ -243,12 +243,19 @@ def bridge_between(
     pos = _hermite(s, 0) @ C
     arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pos, axis=0).T))])
     length = float(arc[-1])
-    turn = math.sqrt(energy * length)  # >= total turning by Cauchy-Schwarz
+    d1, d2 = _hermite(s, 1) @ C, _hermite(s, 2) @ C
+    kappa_max = float(
+        np.max(np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.hypot(*d1.T) ** 3)
+    )
     count = max(
         int(math.ceil(length / spacing)),
-        int(math.ceil(turn / math.radians(tol.PROFILE_MAX_TURN_DEG))),
+        # uniform in arc length, a segment turns by at most kappa_max x its length
+        int(math.ceil(length * kappa_max / math.radians(tol.PROFILE_MAX_TURN_DEG))),
         tol.BRIDGE_MIN_SEGMENTS,
     )
+    # a bridge bent almost to a cusp would need unbounded points: cap it (the first-contact
+    # check and the part builder then see the sharp bend)
+    count = min(count, tol.BRIDGE_MAX_SEGMENTS)
     s_uniform = np.interp(np.linspace(0.0, length, count + 1), arc, s)
     points = _hermite(s_uniform, 0) @ C
     points[0], points[-1] = j0.point, j1.point  # exact junctions

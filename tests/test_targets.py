@@ -1,0 +1,177 @@
+"""Grasp targets -> contact families and object instances, and the shipped target tasks
+checked by simulation (issue "Grasp targets": quality bar)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from shapecli.mechanisms.base import rotation
+from shapecli.synth import synthesize
+from shapecli.targets import CHECK_DENSITY
+from shapecli.task import load_task
+from tests.conftest import ROOT, make_task
+
+TARGET_TASKS = [
+    "climbing_cam_targets",
+    "scale_invariant_gripper",
+    "pose_invariant_gripper",
+    "pickup_tool",
+    "mlab_planar_spheres",
+]
+
+
+@pytest.fixture(scope="module")
+def designs():
+    out = {}
+    for name in TARGET_TASKS:
+        task = load_task(ROOT / "tasks" / f"{name}.yaml")
+        out[name] = (task, synthesize(task))
+    return out
+
+
+def test_disk_scale_family_is_the_contact_line_of_fig_19():
+    task = make_task(
+        {
+            "name": "s",
+            "mechanism": {"type": "revolute", "center": [40, -15], "travel_deg": [-20, 90]},
+            "targets": [{"type": "disk_scale", "radius": [15, 30], "samples": 11, "position": 2.0}],
+            "gripper": {"fingers": 2, "axis_x": 1.0, "palm": {"height": -1.0}},
+        }
+    )
+    (fam,) = task.families
+    psi = math.radians(30)
+    r = np.linspace(15, 30, 11)
+    # disk of radius r resting on the palm (y = -1) at x = 2: contact 30 deg up its side
+    expected = np.stack([2 + r * math.cos(psi), -1 + r + r * math.sin(psi)], -1)
+    assert np.allclose(fam.points, expected, atol=1e-12)
+    assert np.allclose(fam.normals, [-math.cos(psi), -math.sin(psi)], atol=1e-15)
+    (plan,) = task.targets
+    finger0 = [o for o in plan.objects if o.finger == 0]
+    finger1 = [o for o in plan.objects if o.finger == 1]
+    assert len(finger0) == len(finger1) == CHECK_DENSITY * 10 + 1
+    assert [o.sampled for o in finger0].count(True) == 11
+    for o in finger1:  # the mirror finger touches the mirror angle, 150 deg (axis x = 1)
+        c = o.shape.center
+        mirrored = np.array([2 * 1.0 - c[0], c[1]])  # the disk finger 0 sees
+        p0 = mirrored + o.shape.radius * np.array([math.cos(psi), math.sin(psi)])
+        assert np.allclose(o.planned_point, [2 * 1.0 - p0[0], p0[1]], atol=1e-12)
+        assert np.allclose(o.planned_normal, [math.cos(psi), -math.sin(psi)], atol=1e-15)
+
+
+@pytest.mark.parametrize("name", TARGET_TASKS)
+def test_every_object_gets_its_planned_first_contact(designs, name):
+    """The issue's bar: every object, sampled and between, first touched at its planned
+    contact, normal within 0.05 deg and point within 1e-6 x the object's size."""
+    task, design = designs[name]
+    checks = design.first_contact
+    assert len(checks) == sum(len(t.objects) for t in task.targets) > 0
+    for fam in task.families:  # 4x denser than the samples, for every finger
+        for finger in {c.instance.finger for c in checks}:
+            mine = [c for c in checks if c.instance.family == fam.name]
+            mine = [c for c in mine if c.instance.finger == finger]
+            assert len(mine) == CHECK_DENSITY * (len(fam.l) - 1) + 1
+    worst_normal = max(c.normal_error_deg for c in checks)
+    worst_point = max(c.point_error / c.instance.shape.size for c in checks)
+    assert all(c.ok for c in checks), [c.reason for c in checks if not c.ok][:3]
+    assert worst_normal <= 0.05 and worst_point <= 1e-6
+    assert design.passed
+
+
+def test_scale_invariant_contact_angle_is_constant_in_simulation(designs):
+    """The grasp geometry measured from the simulated contacts, not from the plan."""
+    _, design = designs["scale_invariant_gripper"]
+    angles = []
+    for c in design.first_contact:
+        if c.instance.finger == 0:
+            d = c.point - c.instance.shape.center
+            angles.append(math.degrees(math.atan2(d[1], d[0])))
+    angles = np.array(angles)
+    radii = [c.instance.shape.radius for c in design.first_contact]
+    assert min(radii) == 15 and max(radii) == 30
+    assert np.ptp(angles) <= 0.05 and abs(angles.mean() - 30.0) <= 0.05
+
+
+def test_crack_target_makes_the_core_climbing_cam(designs):
+    """The crack-specified lobe is climbing_cam.yaml's log spiral, turned by -(90 + beta)
+    about the axle (the contact ray at -beta instead of +y)."""
+    _, design = designs["climbing_cam_targets"]
+    core = synthesize(load_task(ROOT / "tasks" / "climbing_cam.yaml"))
+    turned = design.profile_points @ rotation(math.radians(90 + 13.5)).T
+    from shapecli.first_contact import point_to_polyline
+
+    distance, _ = point_to_polyline(turned, core.profile_points)
+    spacing = np.max(np.linalg.norm(np.diff(core.profile_points, axis=0), axis=1))
+    # on the core cam's polyline to within its chords' sag, and exactly at the ends
+    assert distance.max() <= spacing**2 / 10
+    assert np.allclose(turned[0], core.profile_points[0], atol=1e-9 * 15)
+    # Case I closed form: r = 15 exp(theta tan beta) along the lobe
+    r = np.linalg.norm(design.profile_points, axis=1)
+    assert r.min() == pytest.approx(15, rel=1e-9) and r.max() == pytest.approx(23, rel=1e-9)
+
+
+def test_the_full_core_cam_range_is_reported_infeasible_for_real_cracks(runner, tmp_path):
+    """Contacts 15..26 mm: the lobe's tail reaches into the opposite wall of narrow cracks."""
+    from shapecli.cli import app
+
+    text = (ROOT / "tasks" / "climbing_cam_targets.yaml").read_text()
+    bad = tmp_path / "cam.yaml"
+    bad.write_text(text.replace("44.729016338", "50.563235861"))
+    result = runner.invoke(app, ["synth", str(bad), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 1
+    assert "target 'crack': infeasible for this finger" in result.stdout
+    assert "crack w = 29.1711" in result.stdout
+    assert "already overlaps the open finger at t_min" in result.stdout
+
+
+def test_joint_on_the_palm_line_makes_the_distal_finger_hit_first(runner, tmp_path):
+    from shapecli.cli import app
+
+    text = (ROOT / "tasks" / "scale_invariant_gripper.yaml").read_text()
+    bad = tmp_path / "g.yaml"
+    bad.write_text(text.replace("center: [40, -15]", "center: [40, 0]"))
+    result = runner.invoke(app, ["synth", str(bad), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 1
+    assert "target 'disks': infeasible for this finger: 314 of 314 objects" in result.stdout
+    assert "disk r = 15 at (0, 15)" in result.stdout
+    assert "first touched by another part of its own family 'disks'" in result.stdout
+
+
+def test_fingers_that_cross_and_fingers_that_scrape_the_ground_fail(runner, tmp_path):
+    from shapecli.cli import app
+
+    text = (ROOT / "tasks" / "pickup_tool.yaml").read_text()
+    for change, message in (
+        (("lift: 15 ", "lift: 25 "), "the two fingers, closed on it, cross each other"),
+        (
+            ("contact_angle_deg: 215", "contact_angle_deg: 230"),
+            "the finger reaches the palm",
+        ),
+    ):
+        bad = tmp_path / "p.yaml"
+        bad.write_text(text.replace(*change))
+        result = runner.invoke(app, ["synth", str(bad), "--out", str(tmp_path / "o")])
+        assert result.exit_code == 1, result.output
+        assert message in result.stdout
+
+
+def test_non_monotonic_contacts_are_infeasible_naming_target_and_object(runner, tmp_path):
+    """Enveloping contacts whose distance from the joint first falls then rises: the
+    contact line touches a motion orbit, so one finger point would make several contacts."""
+    from shapecli.cli import app
+
+    text = (ROOT / "tasks" / "mlab_planar_spheres.yaml").read_text()
+    bad = tmp_path / "m.yaml"
+    bad.write_text(
+        text.replace("center: [2, -0.5]", "center: [2, 0.25]").replace(
+            "contact_angle_deg: 30, samples: 40", "contact_angle_deg: 20, samples: 40"
+        )
+    )
+    result = runner.invoke(app, ["synth", str(bad), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2
+    assert "targets[0].enveloping: family 'spheres.enveloping', sample" in result.stderr
+    assert "motion orbit" in result.stderr
+    assert "(target 'spheres', object: disk r = 0." in result.stderr
+    assert not (tmp_path / "o").exists()
