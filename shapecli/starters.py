@@ -38,26 +38,32 @@ export:
     hub_radius: 6
     bore_diameter: 4            # axle
 """,
-    "gripper": """# Scale-invariant finger (thesis §6.2.1, Fig. 19 and 21a; §6.1.2 Case II).
-# Disks of radius 15..30 mm rest on a palm (the x axis) touching it at the origin. The right
-# finger turns counter-clockwise about a joint on the palm at (40, 0) and must touch every
-# disk at 30 deg above its equator, with the normal through the disk's centre: together with
-# the mirrored left finger and the palm, an equilateral triangular grasp at every size.
-# Disk of radius r: centre (0, r), contact (r cos 30, r + r sin 30) = r (0.866, 1.5), so the
-# contacts lie on a line through the origin at a distance from the joint (Case II), with the
-# constant normal -(cos 30, sin 30).
+    "gripper": """# Scale-invariant gripper (thesis §6.2.1, Fig. 19 and 21a; Case II of §6.1.2).
+# Disks of radius 15-30 mm rest on the palm (y = 0) at its centre. Each finger must touch
+# every disk 30 deg above its equator, the normal through the disk's centre: with the palm
+# that is the equilateral triangular grasp of Fig. 19 at every size. The right finger turns
+# counter-clockwise about a joint beside and below the palm (40, -15); the left finger is its
+# mirror image. The joint's height matters: on the palm line (y = 0) the distal part of the
+# finger would cut into the smaller disks before the planned contact -- the first-contact
+# check reports that (try it: center [40, 0]).
 name: {name}
 units: mm
 mechanism:
   type: revolute
-  center: [40, 0]
+  center: [40, -15]
   travel_deg: [-20, 90]
-contacts:
-  - name: disk-contact
-    points: [[12.990381056766580, 22.5], [25.980762113533160, 45.0]]   # r = 15 .. 30 mm
-    normal: [-0.8660254037844386, -0.5]
-    samples: 200
+targets:
+  - type: disk_scale
+    name: disks
+    radius: [15, 30]
+    contact_angle_deg: 30       # the equilateral triangular grasp (palm at -90, left at 150)
+    samples: 40
     start_deg: 20               # the smallest disk is met with the finger turned 20 deg in
+gripper:
+  fingers: 2
+  symmetry: mirror
+  axis_x: 0
+  palm: {height: 0, half_width: 40, thickness: 6}
 export:
   formats: [svg, stl]
   part:

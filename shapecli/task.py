@@ -435,6 +435,16 @@ def _index_lines(node, prefix: tuple, lines: dict, issues: list) -> None:
     if isinstance(node, yaml.MappingNode):
         seen: set = set()
         for key_node, value_node in node.value:
+            if not isinstance(key_node, yaml.ScalarNode):
+                issues.append(
+                    TaskIssue(
+                        _format_path(prefix),
+                        "a key is itself a list or mapping (stray braces or brackets?); "
+                        "expected plain key names",
+                        key_node.start_mark.line + 1,
+                    )
+                )
+                continue
             key = key_node.value
             if key in seen:
                 issues.append(

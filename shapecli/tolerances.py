@@ -49,6 +49,7 @@ __all__ = [
     "BRIDGE_QUADRATURE",
     "BRIDGE_JET_STEP",
     "BRIDGE_SPEED_XTOL",
+    "BRIDGE_SEARCH_XTOL",
     "BRIDGE_SPEED_LOG_RANGE",
     "BRIDGE_EVAL_POINTS",
     "BRIDGE_MIN_SEGMENTS",
@@ -224,6 +225,9 @@ BRIDGE_JET_STEP = 1e-3
 # the range they may take (e^4 ~ 55 x the chord: beyond that the bridge is a loop).
 BRIDGE_SPEED_XTOL = 1e-6
 BRIDGE_SPEED_LOG_RANGE = 4.0
+# While searching the start, the speeds only rank the candidates: 1e-3 in log speed moves
+# the measure by ~1e-6 of itself (it is flat at its minimum), and halves the evaluations.
+BRIDGE_SEARCH_XTOL = 1e-3
 # Points on the quintic for arc length, and the fewest segments of a bridge's polyline.
 BRIDGE_EVAL_POINTS = 2001
 BRIDGE_MIN_SEGMENTS = 16

@@ -16,7 +16,7 @@ __all__ = [
 METHODS = ("exact", "field")
 
 
-def synthesize(task, method: str = "exact", interpolation: str = "rbf"):
+def synthesize(task, method: str = "exact", interpolation: str = "rbf", first_contact: bool = True):
     """Solve a resolved task, verify every constraint locally, return the Design.
 
     Parameters
@@ -25,6 +25,8 @@ def synthesize(task, method: str = "exact", interpolation: str = "rbf"):
         The exact ODE solver (DESIGN.md §2) or the thesis's vector-field method (§7.1).
     interpolation : {"rbf", "linear"}
         The field method's interpolation of the loci.
+    first_contact : bool
+        Run the first-contact check of the task's grasp targets (verification 2).
 
     Raises the solver's domain errors (:mod:`shapecli.errors`) for infeasible tasks.
     """
@@ -45,7 +47,7 @@ def synthesize(task, method: str = "exact", interpolation: str = "rbf"):
         for f in solution.families
     ]
     design = design_from_solution(task, solution, checks, method)
-    if task.targets:
+    if task.targets and first_contact:
         design = design.with_first_contact(check_targets(task.mechanism, design))
     return design
 

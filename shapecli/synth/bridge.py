@@ -147,6 +147,10 @@ def _hermite(s: NDArray, derivative: int) -> NDArray[np.float64]:
     return powers @ c.T
 
 
+_GAUSS_H1 = _hermite(_GAUSS_S, 1)
+_GAUSS_H2 = _hermite(_GAUSS_S, 2)
+
+
 def _controls(a: float, b: float, j0: EndJet, j1: EndJet) -> NDArray[np.float64]:
     """The six Hermite data (6, 2): P0, B'(0), B''(0), P1, B'(1), B''(1)."""
     n0 = np.array([-j0.tangent[1], j0.tangent[0]])
@@ -166,8 +170,8 @@ def _controls(a: float, b: float, j0: EndJet, j1: EndJet) -> NDArray[np.float64]
 def _bending(a: float, b: float, j0: EndJet, j1: EndJet) -> tuple[float, float]:
     """int kappa^2 ds and the length of the bridge with end speeds a, b (Gauss-Legendre)."""
     C = _controls(a, b, j0, j1)
-    d1 = _hermite(_GAUSS_S, 1) @ C
-    d2 = _hermite(_GAUSS_S, 2) @ C
+    d1 = _GAUSS_H1 @ C
+    d2 = _GAUSS_H2 @ C
     speed = np.hypot(d1[:, 0], d1[:, 1])
     if not speed.min() > 1e-12 * (a + b):  # a cusp: no smooth bridge with these speeds
         return math.inf, math.inf
@@ -191,7 +195,7 @@ def _measure(a: float, b: float, j0: EndJet, j1: EndJet, scale: float) -> float:
 
 
 def _least_bending(
-    j0: EndJet, j1: EndJet, scale: float | None = None
+    j0: EndJet, j1: EndJet, scale: float | None = None, xtol: float | None = None
 ) -> tuple[float, float, float]:
     """End speeds (a, b) of the least-bending bridge and its measure (:func:`_measure`)."""
     from scipy.optimize import minimize
@@ -211,7 +215,7 @@ def _least_bending(
         measure,
         [0.0, 0.0],
         method="Nelder-Mead",
-        options={"xatol": tol.BRIDGE_SPEED_XTOL, "fatol": 0.0, "maxiter": 400},
+        options={"xatol": xtol or tol.BRIDGE_SPEED_XTOL, "fatol": 0.0, "maxiter": 400},
     )
     return chord * math.exp(best.x[0]), chord * math.exp(best.x[1]), float(best.fun)
 
@@ -294,7 +298,7 @@ def choose_start(
         j1 = jet if jet is not None else start_jet(mechanism, family, t2)
         if j1 is None or j1.side != j0.side:
             return math.inf
-        return _least_bending(j0, j1, scale)[2]
+        return _least_bending(j0, j1, scale, tol.BRIDGE_SEARCH_XTOL)[2]
 
     values = np.array([energy(float(t), j) for t, j in zip(grid, jets, strict=True)])
     finite = np.flatnonzero(np.isfinite(values))
