@@ -146,3 +146,23 @@ def test_grasps_figure_shows_the_simulated_contacts():
     first = next(c for c in design.first_contact if c.instance.finger == 0)
     assert any(np.allclose(d, first.point) for d in dots)
     assert "OK" in panels[0].get_title()
+
+
+def test_step_assembly_is_one_solid_per_part(runner, tmp_path):
+    import trimesh
+
+    from shapecli.export.step import step_solids
+
+    text = (ROOT / "tasks" / "scale_invariant_gripper.yaml").read_text()
+    task = tmp_path / "g.yaml"
+    task.write_text(text.replace("formats: [svg, stl]", "formats: [stl, step]"))
+    out = tmp_path / "o"
+    result = runner.invoke(app, ["synth", str(task), "--out", str(out), "-q"])
+    assert result.exit_code == 0, result.output
+    solids, volume, valid = step_solids(
+        (out / "scale-invariant-gripper-assembly.step").read_bytes()
+    )
+    assert solids == 3 and valid
+    mesh = trimesh.load(out / "scale-invariant-gripper-assembly.stl")
+    stl_volume = sum(b.volume for b in mesh.split(only_watertight=False))
+    assert volume == pytest.approx(stl_volume, rel=1e-3)

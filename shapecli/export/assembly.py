@@ -3,7 +3,7 @@
 (Issue "Grasp targets": "every export and plot shows the assembly".) ``NAME.FORMAT`` stays
 the one part a maker cuts or prints; ``NAME-assembly.FORMAT`` places every part of the
 gripper in the workspace frame W at t = 0 (DESIGN.md §4): SVG and DXF with one group or
-layer per part, STL and 3MF with one closed body per part. STEP carries the single part.
+layer per part, STL and 3MF with one closed body per part, STEP with one solid per part.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from shapecli.targets.objects import mirror_point
 
 __all__ = ["ASSEMBLY_FORMATS", "assembly_bytes", "assembly_parts", "has_assembly"]
 
-ASSEMBLY_FORMATS = ("svg", "dxf", "stl", "3mf")
+ASSEMBLY_FORMATS = ("svg", "dxf", "stl", "3mf", "step")
 
 
 def has_assembly(design: dict) -> bool:
@@ -88,6 +88,10 @@ def assembly_bytes(parts, fmt: str, name: str, units: str) -> bytes:
         return to_svg_assembly(parts, name, units).encode()
     if fmt == "dxf":
         return _dxf(parts, units).encode()
+    if fmt == "step":
+        from shapecli.export.step import to_step_assembly
+
+        return to_step_assembly(parts, name, units)
     meshes = [_mesh(part) for _, part in parts]
     if fmt == "stl":
         import trimesh

@@ -13,7 +13,7 @@ import tempfile
 
 import numpy as np
 
-__all__ = ["to_step", "STEP_FIT_REL", "fit_working_edge", "step_solids"]
+__all__ = ["to_step", "to_step_assembly", "STEP_FIT_REL", "fit_working_edge", "step_solids"]
 
 # B-spline fit tolerance of the working edge, relative to the part's size: far inside the
 # issue's 1e-4 bar for the exported working edge, far above float64 noise.
@@ -102,13 +102,45 @@ def _solid(part):
     return BRepPrimAPI_MakePrism(face.Face(), gp_Vec(0, 0, part.thickness)).Shape()
 
 
+def _polygon_solid(part):
+    """A plain plate (e.g. the palm): its outline as line segments, extruded."""
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeFace, BRepBuilderAPI_MakePolygon
+    from OCP.BRepPrimAPI import BRepPrimAPI_MakePrism
+    from OCP.gp import gp_Pnt, gp_Vec
+
+    polygon = BRepBuilderAPI_MakePolygon()
+    for x, y in part.polygons[0]:
+        polygon.Add(gp_Pnt(float(x), float(y), 0.0))
+    polygon.Close()
+    face = BRepBuilderAPI_MakeFace(polygon.Wire(), True)
+    return BRepPrimAPI_MakePrism(face.Face(), gp_Vec(0, 0, part.thickness)).Shape()
+
+
 def to_step(part, name: str, units: str) -> bytes:
     """The part as STEP AP214 bytes, length unit ``units``."""
+    _quiet()
+    return _write(_solid(part), name, units)
+
+
+def to_step_assembly(parts, name: str, units: str) -> bytes:
+    """Several parts ((name, Part) pairs: fingers, palm) as one STEP compound of solids."""
+    from OCP.BRep import BRep_Builder
+    from OCP.TopoDS import TopoDS_Compound
+
+    _quiet()
+    builder = BRep_Builder()
+    compound = TopoDS_Compound()
+    builder.MakeCompound(compound)
+    for _, part in parts:
+        solid = _solid(part) if len(part.working_edge) >= 4 else _polygon_solid(part)
+        builder.Add(compound, solid)
+    return _write(compound, name, units)
+
+
+def _write(shape, name: str, units: str) -> bytes:
     from OCP.Interface import Interface_Static
     from OCP.STEPControl import STEPControl_AsIs, STEPControl_Writer
 
-    _quiet()
-    shape = _solid(part)
     writer = STEPControl_Writer()
     Interface_Static.SetCVal_s("write.step.schema", "AP214IS")
     # the shape's coordinates are in `units` already: tell OCP so, or it converts from mm
