@@ -292,10 +292,8 @@ def check(
                 "passed": failed == 0,
                 "summary": summarize(checks),
                 "first_contact": [
-                    c.to_dict(design["mechanism"]["type"] != "prismatic") for c in checks
-                ]
-                if verbose
-                else [c.to_dict(True) for c in checks if not c.ok],
+                    c.to_dict(_angular(design)) for c in checks if verbose or not c.ok
+                ],
             }
         )
     elif not quiet:
@@ -305,9 +303,16 @@ def check(
             typer.echo(
                 f"{design.get('name', source)}: first-contact check of {len(checks)} objects"
             )
-            typer.echo("\n".join(_first_contact_table(checks, design.get("units", ""), verbose)))
+            table = _first_contact_table(checks, design.get("units", ""), verbose, _angular(design))
+            typer.echo("\n".join(table))
     if failed:
         raise _fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
+
+
+def _angular(design: dict) -> bool:
+    from shapecli.task import ANGULAR_MECHANISMS
+
+    return design["mechanism"]["type"] in ANGULAR_MECHANISMS
 
 
 def _export_files(
@@ -928,13 +933,15 @@ def _summary(task, design) -> str:
             f"bending int k^2 ds {b.bending:.3g} /{units} ({how})"
         )
     if design.first_contact:
-        lines += ["", *_first_contact_table(design.first_contact, units)]
+        lines += ["", *_first_contact_table(design.first_contact, units, angular=design.angular)]
     lines.append("  warnings: " + ("none" if not design.warnings else ""))
     lines += [f"    - {w}" for w in design.warnings]
     return "\n".join(lines)
 
 
-def _first_contact_table(checks, units: str, verbose: bool = False) -> list[str]:
+def _first_contact_table(
+    checks, units: str, verbose: bool = False, angular: bool = True
+) -> list[str]:
     """The first-contact check per target: objects, failures, worst errors."""
     from shapecli import tolerances as tol
     from shapecli.grasp_check import summarize
@@ -954,6 +961,25 @@ def _first_contact_table(checks, units: str, verbose: bool = False) -> list[str]
             f"{(f'{pe:.2e}' if pe is not None else '-'):>22}  "
             + ("OK" if row["failed"] == 0 else "FAIL")
         )
+    if verbose:
+        lines.append(
+            f"    {'finger':>6}  {'object':<34}{'t':>12}  {'contact point':<26}"
+            f"{'normal':<22}{'planned point':<26}{'planned normal':<22}result"
+        )
+        for c in checks:
+            if not math.isfinite(c.t):
+                t = "never"
+            else:
+                t = f"{math.degrees(c.t):.5g} deg" if angular else f"{c.t:.5g}"
+
+            def vec(v):
+                return "(" + ", ".join(f"{x:.5g}" for x in v) + ")"
+
+            lines.append(
+                f"    {c.instance.finger:>6}  {c.instance.shape.describe():<34}{t:>12}  "
+                f"{vec(c.point):<26}{vec(c.normal):<22}{vec(c.instance.planned_point):<26}"
+                f"{vec(c.instance.planned_normal):<22}{'OK' if c.ok else 'FAIL'}"
+            )
     failed = [c for c in checks if not c.ok]
     for c in failed if verbose else failed[:3]:
         lines.append(
