@@ -9,8 +9,13 @@ __all__ = ["segment_crossings", "segment_parameters", "angle_between"]
 
 
 def angle_between(a: NDArray, b: NDArray) -> NDArray[np.float64]:
-    """Unsigned angle (rad) between direction stacks a and b (..., 2), robust near 0 and pi."""
-    cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    """Unsigned angle (rad) between direction stacks a and b, (..., 2) or (..., 3), robust
+    near 0 and pi (atan2 of |a x b| and a . b)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if a.shape[-1] == 3:
+        cross = np.linalg.norm(np.cross(a, b), axis=-1)
+    else:
+        cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
     dot = np.sum(a * b, axis=-1)
     return np.abs(np.arctan2(cross, dot))
 

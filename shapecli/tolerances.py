@@ -58,6 +58,8 @@ __all__ = [
     "BRIDGE_START_REFINE",
     "BRIDGE_START_XTOL",
     "BRIDGE_START_TRIES",
+    "PATCH_MAX_ITER",
+    "PATCH_TOL",
 ]
 
 # scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (DESIGN.md §2 asks
@@ -243,3 +245,9 @@ BRIDGE_START_XTOL = 1e-8
 # How many of the best candidate starts are solved in full before giving up (a candidate can
 # be smooth at l = 0 and still leave the travel later in the family).
 BRIDGE_START_TRIES = 8
+
+# Spatial patches (shapecli.synth.spatial): the least-squares configuration field is iterated
+# (n . v depends on t except for a revolute joint) until it changes by less than PATCH_TOL
+# relative (1e-13, round-off of the lsqr solution) or PATCH_MAX_ITER times.
+PATCH_MAX_ITER = 50
+PATCH_TOL = 1e-13

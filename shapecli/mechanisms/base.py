@@ -54,22 +54,25 @@ def se2(theta: ArrayLike, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
 
 
 def inverse_pose(T: ArrayLike) -> NDArray[np.float64]:
-    """Inverse of an SE(2) stack (..., 3, 3) without a general matrix inverse."""
+    """Inverse of an SE(2) (..., 3, 3) or SE(3) (..., 4, 4) stack, without a general
+    matrix inverse."""
     T = np.asarray(T, dtype=float)
-    R = T[..., :2, :2]
+    d = T.shape[-1] - 1
+    R = T[..., :d, :d]
     Rt = np.swapaxes(R, -1, -2)
     out = np.zeros_like(T)
-    out[..., :2, :2] = Rt
-    out[..., :2, 2] = -np.einsum("...ij,...j->...i", Rt, T[..., :2, 2])
-    out[..., 2, 2] = 1.0
+    out[..., :d, :d] = Rt
+    out[..., :d, d] = -np.einsum("...ij,...j->...i", Rt, T[..., :d, d])
+    out[..., d, d] = 1.0
     return out
 
 
 def apply(T: ArrayLike, p: ArrayLike) -> NDArray[np.float64]:
-    """Apply SE(2) stack T (..., 3, 3) to points p (..., 2)."""
+    """Apply an SE(2) stack (..., 3, 3) to points (..., 2), or SE(3) (..., 4, 4) to (..., 3)."""
     T = np.asarray(T, dtype=float)
     p = np.asarray(p, dtype=float)
-    return np.einsum("...ij,...j->...i", T[..., :2, :2], p) + T[..., :2, 2]
+    d = T.shape[-1] - 1
+    return np.einsum("...ij,...j->...i", T[..., :d, :d], p) + T[..., :d, d]
 
 
 def from_model(model: MechanismModel) -> Mechanism:

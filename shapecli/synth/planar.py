@@ -32,7 +32,13 @@ from shapecli.geometry import angle_between, segment_crossings
 from shapecli.mechanisms.base import Mechanism, apply, inverse_pose
 from shapecli.profile import ProfileCurve
 
-__all__ = ["FamilySolution", "PlanarSolution", "solve_family", "solve_task"]
+__all__ = [
+    "FamilySolution",
+    "PlanarSolution",
+    "integrate_configuration",
+    "solve_family",
+    "solve_task",
+]
 
 
 @dataclass(frozen=True)
@@ -153,6 +159,48 @@ def solve_family(
     DESIGN.md §2; thesis §4.1 (propagation along orbits), §6.1 for the closed forms this
     reproduces.
     """
+    sol = integrate_configuration(mechanism, family, t_start, size)
+    name = family.name
+    t = sol.y[0]
+    shape, shape_normals = _to_orbit_space(mechanism, family.points, family.normals, t)
+    _check_no_cusp(mechanism, family, sol.sol)
+    profile_l, profile, profile_normals = _dense_profile(mechanism, family, sol.sol)
+    crossings = segment_crossings(profile, tol=tol.INTERSECT_TOL_REL * size)
+    if crossings:
+        i, j, point = crossings[0]
+        sample_i, sample_j = np.searchsorted(family.l, profile_l[[i, j + 1]])
+        raise SelfIntersection(
+            name, int(sample_i), int(sample_j), (float(point[0]), float(point[1]))
+        )
+    return FamilySolution(
+        name=name,
+        l=family.l,
+        t=t,
+        points=family.points,
+        normals=family.normals,
+        shape=shape,
+        shape_normals=shape_normals,
+        profile_l=profile_l,
+        profile=profile,
+        profile_normals=profile_normals,
+    )
+
+
+def integrate_configuration(
+    mechanism: Mechanism, family: ContactFamily, t_start: float, size: float
+):
+    """The ODE t'(l) = (n . p') / (n . v(p, t)), t(0) = t_start, solved over l in [0, 1]
+    with every failure mode reported (DESIGN.md §2): the scipy solution, with dense output.
+
+    Planar and spatial families alike (points and normals of 2 or 3 components): the
+    configuration at which each constraint is met does not depend on the dimension.
+
+    Raises
+    ------
+    InfeasibleFamily
+        Wrong-side or singular normal, a start on the travel's end moving out, the normal
+        turning perpendicular to the motion field, or t leaving the travel.
+    """
     from scipy.integrate import solve_ivp
 
     t_min, t_max = mechanism.travel
@@ -163,7 +211,7 @@ def solve_family(
     def normal_cos(l: float, t: float) -> float:
         n = family.normal(l)
         v = mechanism.velocity(family.point(l), t)
-        return float(n @ v) / (math.hypot(v[0], v[1]) + v_floor)
+        return float(n @ v) / (float(np.linalg.norm(v)) + v_floor)
 
     # The start must already be a proper contact: wrong side and singular are told apart.
     cos0 = normal_cos(0.0, t_start)
@@ -263,29 +311,7 @@ def solve_family(
     if sol.status != 0 or sol.y.shape[1] != family.l.size:
         raise InfeasibleFamily(name, int(sol.y.shape[1]), f"integration failed: {sol.message}")
 
-    t = sol.y[0]
-    shape, shape_normals = _to_orbit_space(mechanism, family.points, family.normals, t)
-    _check_no_cusp(mechanism, family, sol.sol)
-    profile_l, profile, profile_normals = _dense_profile(mechanism, family, sol.sol)
-    crossings = segment_crossings(profile, tol=tol.INTERSECT_TOL_REL * size)
-    if crossings:
-        i, j, point = crossings[0]
-        sample_i, sample_j = np.searchsorted(family.l, profile_l[[i, j + 1]])
-        raise SelfIntersection(
-            name, int(sample_i), int(sample_j), (float(point[0]), float(point[1]))
-        )
-    return FamilySolution(
-        name=name,
-        l=family.l,
-        t=t,
-        points=family.points,
-        normals=family.normals,
-        shape=shape,
-        shape_normals=shape_normals,
-        profile_l=profile_l,
-        profile=profile,
-        profile_normals=profile_normals,
-    )
+    return sol
 
 
 def _dense_profile(mechanism: Mechanism, family: ContactFamily, t_of_l):
@@ -334,10 +360,12 @@ def _dense_profile(mechanism: Mechanism, family: ContactFamily, t_of_l):
 def _to_orbit_space(
     mechanism: Mechanism, points: NDArray, normals: NDArray, t: NDArray
 ) -> tuple[NDArray, NDArray]:
-    """Propagate each (p_k, n_k) to t = 0 along its own orbit at its own t_k (Def. 7)."""
+    """Propagate each (p_k, n_k) to t = 0 along its own orbit at its own t_k (Def. 7);
+    planar (k, 2) or spatial (k, 3)."""
     T_effector_world = inverse_pose(mechanism.pose(t))
+    d = points.shape[-1]
     shape = apply(T_effector_world, points)
-    shape_normals = np.einsum("kij,kj->ki", T_effector_world[:, :2, :2], normals)
+    shape_normals = np.einsum("kij,kj->ki", T_effector_world[:, :d, :d], normals)
     return shape, shape_normals
 
 

@@ -1,0 +1,111 @@
+"""Spatial strips and patches (DESIGN.md §2 "Spatial families"), against independent
+references: the planar closed form, surfaces made up front, the constraints themselves."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from shapecli.constraints import ContactFamily
+from shapecli.mechanisms.base import apply
+from shapecli.mechanisms.revolute3d import Revolute3D
+from shapecli.synth.spatial import solve_patch, solve_strip
+
+BETA = math.radians(13.5)
+
+
+def test_strip_in_a_plane_is_the_climbing_cams_log_spiral():
+    """A revolute3d about +z through the origin, the cam's contact line in z = 0: the
+    strip is Case I's logarithmic spiral (thesis §6.1.1)."""
+    mech = Revolute3D((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), (math.radians(-10), math.radians(140)))
+    n = [-math.sin(BETA), math.cos(BETA), 0.0]
+    fam = ContactFamily.from_polyline("wall", [[0, 15, 0], [0, 26, 0]], [n, n], 200)
+    strip = solve_strip(mech, fam, 0.0, 26.0)
+    r = np.linalg.norm(strip.shape[:, :2], axis=1)
+    assert np.allclose(strip.shape[:, 2], 0.0, atol=1e-14)
+    # Case I: r = C exp(theta tan beta) along the contact line, r(t) = 15 exp(t tan beta)
+    assert np.allclose(r, 15.0 * np.exp(strip.t * math.tan(BETA)), rtol=1e-10)
+    assert strip.normal_error_deg.max() <= 1e-6
+
+
+def test_mlab_enveloping_strip_is_exact():
+    """Spheres r in [0.75, 1.5] in on the palm, touched 20 deg above the equator in finger
+    0's plane (DESIGN.md §6), finger on its rim joint: normal error <= 1e-6 deg (issue bar)."""
+    finger = Revolute3D((2.0, 0.0, 0.25), (0.0, -1.0, 0.0), (math.radians(-60), math.radians(90)))
+    psi = math.radians(20)
+    u = np.array([math.cos(psi), 0.0, math.sin(psi)])
+    pts = [r * u + [0, 0, r] for r in (0.75, 1.5)]
+    fam = ContactFamily.from_polyline("enveloping", pts, [-u, -u], 100)
+    strip = solve_strip(finger, fam, 0.0, 2.0)
+    assert strip.normal_error_deg.max() <= 1e-6
+    # each shape point, moved to its configuration, is the requested contact
+    moved = np.stack([apply(finger.pose(t), a) for t, a in zip(strip.t, strip.shape, strict=True)])
+    assert np.allclose(moved, fam.points, atol=1e-12)
+
+
+def _made_patch(mech, t_field):
+    """Contacts produced by a known surface at a known configuration field: compatible."""
+    lam = np.linspace(0.0, 1.0, 21)
+    mu = np.linspace(0.0, 1.0, 17)
+    L, M = np.meshgrid(lam, mu, indexing="ij")
+    # a bumpy surface in front of the joint, outward normal towards -x
+    S = np.stack([1.2 + 0.1 * np.sin(2 * L) * M, 0.4 * M - 0.2, 1.0 + 1.5 * L], -1)
+    S_l = np.stack([0.2 * np.cos(2 * L) * M, 0 * L, 1.5 + 0 * L], -1)
+    S_m = np.stack([0.1 * np.sin(2 * L), 0.4 + 0 * L, 0 * L], -1)
+    n0 = np.cross(S_m, S_l)
+    n0 /= np.linalg.norm(n0, axis=-1, keepdims=True)
+    T = t_field(L, M)
+    A = mech.pose(T)
+    P = apply(A, S)
+    N = np.einsum("...ij,...j->...i", A[..., :3, :3], n0)
+    return S, n0, T, P, N
+
+
+def test_compatible_patch_recovers_its_configuration_field():
+    mech = Revolute3D((2.0, 0.0, 0.25), (0.0, -1.0, 0.0), (-1.0, 1.5))
+    # t must make n . v > 0: the surface faces -x, the joint turns it towards -x
+    S, n0, T, P, N = _made_patch(mech, lambda L, M: 0.3 * L - 0.2 * M + 0.1 * L * M)
+    if np.any(np.sum(N * mech.velocity(P.reshape(-1, 3), T.ravel()).reshape(P.shape), -1) <= 0):
+        N = -N
+    sol = solve_patch("made", mech, P, N, float(T[0, 0]))
+    # second-order differences on a 21 x 17 grid: errors of order h^2 ~ 3e-3 of the field's
+    # curvature, far below the incompatible patch's below
+    assert np.max(np.abs(sol.t - T)) <= 2e-4
+    assert sol.gradient_residual <= 1e-5
+    assert np.max(sol.normal_error_deg) <= 0.05
+
+
+def test_incompatible_patch_is_measured():
+    """A cylinder's line contact with a fixed normal (DESIGN.md §6, prismatic fingertip),
+    as a (r, z) patch: t_r = -1 / (z - 0.25) depends on z, so no configuration field fits;
+    worse, every mapped point stays in the finger's plane y = 0, so the patch is a planar
+    region whose normal (+-y) is 90 deg from the requested in-plane normals."""
+    mech = Revolute3D((2.0, 0.0, 0.25), (0.0, -1.0, 0.0), (-1.0, 1.5))
+    r = np.linspace(0.125, 0.5, 9)
+    z = np.linspace(2.0, 3.5, 9)
+    R, Z = np.meshgrid(r, z, indexing="ij")
+    P = np.stack([R, 0 * R, Z], -1)
+    N = np.broadcast_to([-1.0, 0.0, 0.0], P.shape).copy()
+    sol = solve_patch("cylinders", mech, P, N, 0.0, (0.125, 0.5), (2.0, 3.5))
+    assert sol.gradient_residual > 1e-3
+    assert np.max(sol.normal_error_deg) == pytest.approx(90.0, abs=1e-6)
+    # a thin band (z within 0.1 in of 3 in, the default) is nearly compatible
+    Zb = np.linspace(2.9, 3.1, 9)
+    R2, Z2 = np.meshgrid(r, Zb, indexing="ij")
+    band = solve_patch(
+        "band", mech, np.stack([R2, 0 * R2, Z2], -1), N, 0.0, (0.125, 0.5), (2.9, 3.1)
+    )
+    assert band.gradient_residual < sol.gradient_residual / 5
+
+
+def test_patch_with_wrong_side_normals_is_infeasible():
+    from shapecli.errors import InfeasibleFamily
+
+    mech = Revolute3D((2.0, 0.0, 0.25), (0.0, -1.0, 0.0), (-1.0, 1.5))
+    R, Z = np.meshgrid(np.linspace(0.1, 0.5, 5), np.linspace(2, 3, 5), indexing="ij")
+    P = np.stack([R, 0 * R, Z], -1)
+    N = np.broadcast_to([1.0, 0.0, 0.0], P.shape).copy()
+    with pytest.raises(InfeasibleFamily, match=r"n \. v <= 0 at grid point \(0, 0\)"):
+        solve_patch("wrong", mech, P, N, 0.0)
