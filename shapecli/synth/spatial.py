@@ -78,6 +78,20 @@ def solve_strip(
     rate = np.sum(n * dp, axis=1) / np.sum(n * v, axis=1)  # t'(l) at the solution's t
     R_t = np.swapaxes(mechanism.pose(t)[:, :3, :3], 1, 2)
     tangent = np.einsum("kij,kj->ki", R_t, dp - rate[:, None] * v)
+    # a strip that stops (one effector point making a run of contacts: the contact curve
+    # runs along a motion orbit) has a cusp, as in the plane (planar._check_no_cusp)
+    speed = np.linalg.norm(tangent, axis=1) / np.linalg.norm(dp, axis=1)
+    slow = np.flatnonzero(speed < tol.CUSP_SPEED_REL)
+    if slow.size:
+        k = int(slow[0])
+        raise InfeasibleFamily(
+            family.name,
+            k,
+            "the contact points move along the mechanism's motion orbit there (the strip's "
+            f"speed drops to {speed[k]:.2g} of theirs), so one effector point would make "
+            "these contacts and the strip has a cusp",
+            "let the contacts cross the motion more steeply, or move the joint",
+        )
     cos = np.sum(tangent * shape_normals, axis=1) / np.linalg.norm(tangent, axis=1)
     error = np.degrees(np.abs(np.arcsin(np.clip(cos, -1.0, 1.0))))
     return StripSolution(family.name, family.l, t, p, n, shape, shape_normals, error)
