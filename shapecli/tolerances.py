@@ -59,6 +59,7 @@ __all__ = [
     "BRIDGE_START_XTOL",
     "BRIDGE_START_TRIES",
     "PATCH_MAX_ITER",
+    "SURFACE_MIN_FACING",
     "PATCH_TOL",
 ]
 
@@ -251,3 +252,6 @@ BRIDGE_START_TRIES = 8
 # relative (1e-13, round-off of the lsqr solution) or PATCH_MAX_ITER times.
 PATCH_MAX_ITER = 50
 PATCH_TOL = 1e-13
+# A constraint normal on the spatial working surface x = F(y, z) must face -x by at least
+# this (cos of 84 deg): steeper, the slope n_y / -n_x exceeds ~10 and the graph is a wall.
+SURFACE_MIN_FACING = 0.1

@@ -1,0 +1,169 @@
+"""The spatial effector's working surface: one smooth surface through every strip and patch
+(DESIGN.md §2 "Spatial families"; thesis §8.2.3, Fig. 35-36).
+
+At t = 0 the working surface faces -x (DESIGN.md §6: finger 0 stands upright at the palm's
+rim and faces the palm's centre) and is the graph x = F(y, z) over its outline, a
+rectangle [y0, y1] x [z0, z1] given in the task file. F is a bicubic tensor-product
+B-spline fitted by least squares to
+
+- the constraint points (x_i = F(y_i, z_i)),
+- their normals, as slopes (an outward normal n = (-1, F_y, F_z) / |.| gives
+  F_y = n_y / -n_x, F_z = n_z / -n_x), and
+- a thin-plate smoothing term, int F_yy^2 + 2 F_yz^2 + F_zz^2, which fills the surface
+  smoothly between the regions the grasps use.
+
+The fit is linear; its residuals at the constraints are what the check reports.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from shapecli import tolerances as tol
+
+__all__ = ["HeightSurface", "SurfaceError", "fit_surface"]
+
+
+class SurfaceError(ValueError):
+    """Constraints that the graph x = F(y, z) cannot hold (outside the outline, or a
+    normal that does not face -x)."""
+
+
+def _basis(knots: NDArray, k: int, x: NDArray, derivative: int) -> NDArray[np.float64]:
+    """Values (or derivatives) of every B-spline basis function at x, (len(x), n)."""
+    from scipy.interpolate import BSpline
+
+    n = len(knots) - k - 1
+    spline = BSpline(knots, np.eye(n), k, extrapolate=False)
+    if derivative:
+        spline = spline.derivative(derivative)
+    return np.nan_to_num(spline(np.clip(x, knots[k], knots[-k - 1])))
+
+
+def _knots(lo: float, hi: float, intervals: int, k: int = 3) -> NDArray[np.float64]:
+    inner = np.linspace(lo, hi, intervals + 1)
+    return np.concatenate([[lo] * k, inner, [hi] * k])
+
+
+@dataclass(frozen=True)
+class HeightSurface:
+    """x = F(y, z) on [y0, y1] x [z0, z1], F a bicubic B-spline (coefficients (ny, nz))."""
+
+    knots_y: NDArray[np.float64]
+    knots_z: NDArray[np.float64]
+    coefficients: NDArray[np.float64]
+    outline: tuple[float, float, float, float]
+
+    def _eval(self, y, z, dy: int = 0, dz: int = 0) -> NDArray[np.float64]:
+        y, z = np.broadcast_arrays(np.asarray(y, dtype=float), np.asarray(z, dtype=float))
+        By = _basis(self.knots_y, 3, y.ravel(), dy)
+        Bz = _basis(self.knots_z, 3, z.ravel(), dz)
+        return np.einsum("ni,ij,nj->n", By, self.coefficients, Bz).reshape(y.shape)
+
+    def point(self, y, z) -> NDArray[np.float64]:
+        """Surface points (..., 3)."""
+        y, z = np.broadcast_arrays(np.asarray(y, dtype=float), np.asarray(z, dtype=float))
+        return np.stack([self._eval(y, z), y, z], -1)
+
+    def normal(self, y, z) -> NDArray[np.float64]:
+        """Outward unit normals (..., 3), facing -x."""
+        fy, fz = self._eval(y, z, dy=1), self._eval(y, z, dz=1)
+        n = np.stack([-np.ones_like(fy), fy, fz], -1)
+        return n / np.linalg.norm(n, axis=-1, keepdims=True)
+
+    def grid(self, ny: int, nz: int) -> tuple[NDArray, NDArray]:
+        """Vertices (ny, nz, 3) and normals on a uniform grid over the outline."""
+        y0, y1, z0, z1 = self.outline
+        Y, Z = np.meshgrid(np.linspace(y0, y1, ny), np.linspace(z0, z1, nz), indexing="ij")
+        return self.point(Y, Z), self.normal(Y, Z)
+
+    def mesh(self, ny: int, nz: int) -> tuple[NDArray, NDArray]:
+        """The working surface as a triangle mesh: vertices (ny nz, 3), faces (m, 3)."""
+        verts, _ = self.grid(ny, nz)
+        idx = np.arange(ny * nz).reshape(ny, nz)
+        a, b = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel()
+        c, d = idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
+        faces = np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)])
+        return verts.reshape(-1, 3), faces
+
+
+def fit_surface(
+    points: NDArray,
+    normals: NDArray,
+    outline: tuple[float, float, float, float],
+    intervals: tuple[int, int],
+    smoothing: float,
+    size: float,
+) -> HeightSurface:
+    """Least-squares bicubic x = F(y, z) through constraint points with their normals.
+
+    Parameters
+    ----------
+    points, normals : (n, 3) float
+        Constraints on the effector at t = 0 (the strips' and patches' shape points and
+        propagated normals).
+    outline : (y0, y1, z0, z1)
+    intervals : (iy, iz)
+        Knot intervals across (y) and along (z) the finger.
+    smoothing : float
+        Weight of the thin-plate term relative to the constraints (dimensionless; the
+        term is scaled by the outline's area and the task's size).
+    size : float
+        The task's size: the point rows are divided by it so that points and slopes
+        weigh alike.
+
+    Raises
+    ------
+    SurfaceError
+        A constraint outside the outline or with a normal that does not face -x.
+    """
+    P = np.asarray(points, dtype=float)
+    N = np.asarray(normals, dtype=float)
+    y0, y1, z0, z1 = outline
+    outside = (P[:, 1] < y0) | (P[:, 1] > y1) | (P[:, 2] < z0) | (P[:, 2] > z1)
+    if outside.any():
+        i = int(np.flatnonzero(outside)[0])
+        raise SurfaceError(
+            f"constraint {i} at {P[i].round(6).tolist()} lies outside the finger's outline "
+            f"y in [{y0:g}, {y1:g}], z in [{z0:g}, {z1:g}]"
+        )
+    away = N[:, 0] > -tol.SURFACE_MIN_FACING
+    if away.any():
+        i = int(np.flatnonzero(away)[0])
+        raise SurfaceError(
+            f"constraint {i} has the normal {N[i].round(6).tolist()}, which does not face the "
+            "palm (-x at t = 0): the working surface x = F(y, z) cannot hold it"
+        )
+    ky, kz = _knots(y0, y1, intervals[0]), _knots(z0, z1, intervals[1])
+    By, Bz = (_basis(ky, 3, P[:, 1], 0), _basis(kz, 3, P[:, 2], 0))
+    dBy, dBz = (_basis(ky, 3, P[:, 1], 1), _basis(kz, 3, P[:, 2], 1))
+
+    def rows(a, b):  # row-wise Kronecker products: F = sum c_ij By_i Bz_j
+        return np.einsum("ni,nj->nij", a, b).reshape(len(a), -1)
+
+    slope_y, slope_z = N[:, 1] / -N[:, 0], N[:, 2] / -N[:, 0]
+    blocks = [rows(By, Bz) / size, rows(dBy, Bz), rows(By, dBz)]
+    rhs = [P[:, 0] / size, slope_y, slope_z]
+    # thin-plate energy on a quadrature grid (midpoints), scaled to be dimensionless
+    gy = np.linspace(y0, y1, 2 * intervals[0] + 1)
+    gz = np.linspace(z0, z1, 2 * intervals[1] + 1)
+    Y, Z = (a.ravel() for a in np.meshgrid(gy, gz, indexing="ij"))
+    area = (y1 - y0) * (z1 - z0) / len(Y)
+    scale = np.sqrt(smoothing * area) * size
+    b0y, b0z = _basis(ky, 3, Y, 0), _basis(kz, 3, Z, 0)
+    b1y, b1z = _basis(ky, 3, Y, 1), _basis(kz, 3, Z, 1)
+    b2y, b2z = _basis(ky, 3, Y, 2), _basis(kz, 3, Z, 2)
+    blocks += [
+        scale * rows(b2y, b0z),
+        scale * np.sqrt(2.0) * rows(b1y, b1z),
+        scale * rows(b0y, b2z),
+    ]
+    rhs += [np.zeros(len(Y))] * 3
+    A = np.concatenate(blocks)
+    b = np.concatenate(rhs)
+    c, *_ = np.linalg.lstsq(A, b, rcond=None)
+    shape = (len(ky) - 4, len(kz) - 4)
+    return HeightSurface(ky, kz, c.reshape(shape), (y0, y1, z0, z1))

@@ -1,0 +1,71 @@
+"""The spatial working surface: a least-squares bicubic graph through points and normals."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from shapecli.surface import SurfaceError, fit_surface
+
+
+def _known(y, z):
+    """A smooth reference surface x = F(y, z) and its slopes."""
+    f = 0.3 * np.sin(1.3 * z) + 0.2 * y**2 - 0.1 * y * z
+    fy = 0.4 * y - 0.1 * z
+    fz = 0.39 * np.cos(1.3 * z) - 0.1 * y
+    return f, fy, fz
+
+
+def _samples(n=400, seed=1):
+    rng = np.random.default_rng(seed)
+    y = rng.uniform(-0.5, 0.5, n)
+    z = rng.uniform(1.0, 3.5, n)
+    f, fy, fz = _known(y, z)
+    normals = np.stack([-np.ones(n), fy, fz], -1)
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    return np.stack([f, y, z], -1), normals
+
+
+def test_fit_recovers_a_known_surface_and_its_normals():
+    points, normals = _samples()
+    surf = fit_surface(points, normals, (-0.5, 0.5, 1.0, 3.5), (6, 12), 1e-8, 3.5)
+    Y, Z = np.meshgrid(np.linspace(-0.45, 0.45, 9), np.linspace(1.1, 3.4, 15), indexing="ij")
+    f, fy, fz = _known(Y, Z)
+    assert np.max(np.abs(surf.point(Y, Z)[..., 0] - f)) <= 1e-4
+    n = surf.normal(Y, Z)
+    ref = np.stack([-np.ones_like(fy), fy, fz], -1)
+    ref /= np.linalg.norm(ref, axis=-1, keepdims=True)
+    angle = np.degrees(np.arccos(np.clip(np.sum(n * ref, -1), -1, 1)))
+    assert angle.max() <= 0.05
+
+
+def test_smoothing_fills_between_separate_regions():
+    """Constraints only in two bands of z: the fill between them stays smooth (no wiggle
+    beyond the bands' own slopes)."""
+    points, normals = _samples(800)
+    band = (points[:, 2] < 1.8) | (points[:, 2] > 2.8)
+    surf = fit_surface(points[band], normals[band], (-0.5, 0.5, 1.0, 3.5), (6, 12), 1e-4, 3.5)
+    z = np.linspace(1.0, 3.5, 101)
+    x = surf.point(np.zeros_like(z), z)[:, 0]
+    curvature = np.abs(np.diff(x, 2)) / (z[1] - z[0]) ** 2
+    assert curvature.max() < 2.0  # the reference's own |F_zz| <= 0.51
+
+
+def test_constraints_the_graph_cannot_hold_are_refused():
+    points, normals = _samples(10)
+    with pytest.raises(SurfaceError, match="outside the finger's outline"):
+        fit_surface(points, normals, (-0.1, 0.1, 1.0, 3.5), (4, 4), 1e-6, 3.5)
+    normals[3] = [1.0, 0.0, 0.0]
+    with pytest.raises(SurfaceError, match="does not face the palm"):
+        fit_surface(points, normals, (-0.5, 0.5, 1.0, 3.5), (4, 4), 1e-6, 3.5)
+
+
+def test_mesh_is_a_consistently_wound_grid():
+    points, normals = _samples()
+    surf = fit_surface(points, normals, (-0.5, 0.5, 1.0, 3.5), (6, 12), 1e-6, 3.5)
+    verts, faces = surf.mesh(5, 7)
+    assert verts.shape == (35, 3) and faces.shape == (2 * 4 * 6, 3)
+    tri = verts[faces]
+    face_normals = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    # every triangle faces the same way (-x: the working side)
+    assert np.all(np.sign(face_normals[:, 0]) == np.sign(face_normals[0, 0]))
