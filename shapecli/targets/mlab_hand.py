@@ -1,0 +1,69 @@
+"""The MLab Hand's geometry and its sphere grasps (thesis §8.2.3, Fig. 34, 37; DESIGN.md §6).
+
+Pure geometry, no task-file model yet (issue "Spatial synthesis": groundwork). The palm is a
+disk of radius P in z = 0; finger k stands at azimuth phi_k on a ``revolute3d`` joint
+through R_z(phi_k) (P, 0, h) with axis R_z(phi_k) (0, -1, 0), so t > 0 turns it towards
+the palm's centre. A contact (p, n) asked of finger k is the constraint
+(R_z(-phi_k) p, R_z(-phi_k) n) on finger 0; for objects on the palm's axis (spheres,
+upright cylinders) the three fingers ask the same of finger 0.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from shapecli.mechanisms.revolute3d import Revolute3D
+
+__all__ = ["HandGeometry", "enveloping_spheres", "fingertip_spheres"]
+
+
+@dataclass(frozen=True)
+class HandGeometry:
+    """Palm radius, joint height and travel (DESIGN.md §6 defaults: 2 in, 0.25 in)."""
+
+    palm_radius: float = 2.0
+    joint_height: float = 0.25
+    travel: tuple[float, float] = (math.radians(-60.0), math.radians(90.0))
+    azimuths: tuple[float, ...] = (0.0, 2 * math.pi / 3, 4 * math.pi / 3)
+
+    def finger(self, k: int = 0) -> Revolute3D:
+        """Finger k's joint."""
+        c, s = math.cos(self.azimuths[k]), math.sin(self.azimuths[k])
+        point = (self.palm_radius * c, self.palm_radius * s, self.joint_height)
+        axis = (s, -c, 0.0)  # R_z(phi) (0, -1, 0)
+        return Revolute3D(point, axis, self.travel)
+
+    def to_finger0(self, k: int, p: NDArray, n: NDArray) -> tuple[NDArray, NDArray]:
+        """Finger k's contact as the constraint it puts on finger 0 (rotation R_z(-phi_k))."""
+        c, s = math.cos(-self.azimuths[k]), math.sin(-self.azimuths[k])
+        Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        return np.asarray(p) @ Rz.T, np.asarray(n) @ Rz.T
+
+
+def _sphere_strip(radii: NDArray, centre_z: NDArray, psi: float):
+    u = np.array([math.cos(psi), 0.0, math.sin(psi)])
+    centres = np.stack([np.zeros_like(radii), np.zeros_like(radii), centre_z], -1)
+    points = centres + radii[:, None] * u
+    return points, np.broadcast_to(-u, points.shape).copy(), centres
+
+
+def enveloping_spheres(radii: NDArray, psi_deg: float = 20.0):
+    """Circular enveloping grasp: spheres resting on the palm, centre (0, 0, r), touched in
+    finger 0's radial plane at elevation psi above the equator.
+
+    Returns (points, normals, centres), each (n, 3): the constraints on finger 0 and the
+    spheres that check them.
+    """
+    r = np.asarray(radii, dtype=float)
+    return _sphere_strip(r, r, math.radians(psi_deg))
+
+
+def fingertip_spheres(radii: NDArray, height: float = 2.2, psi_deg: float = -15.0):
+    """Circular fingertip grasp: spheres held with their centre at (0, 0, height), touched
+    at elevation psi (below the equator: the fingertips hold them from beneath)."""
+    r = np.asarray(radii, dtype=float)
+    return _sphere_strip(r, np.full_like(r, height), math.radians(psi_deg))
