@@ -9,8 +9,11 @@ B-spline fitted by least squares to
 - the constraint points (x_i = F(y_i, z_i)),
 - their normals, as slopes (an outward normal n = (-1, F_y, F_z) / |.| gives
   F_y = n_y / -n_x, F_z = n_z / -n_x), and
-- a thin-plate smoothing term, int F_yy^2 + 2 F_yz^2 + F_zz^2, which fills the surface
-  smoothly between the regions the grasps use.
+- a thin-plate smoothing term, int s F_yy^2 + 2 F_yz^2 + F_zz^2, which fills the surface
+  smoothly between the regions the grasps use; s = ``SURFACE_ACROSS_STIFFNESS`` keeps the
+  finger's cross-sections straight where no constraint says otherwise (with the plain
+  thin-plate term, strips along the finger's centre line let the fill wrap round a sphere
+  and touch it off the centre line first).
 
 The fit is linear; its residuals at the constraints are what the check reports.
 """
@@ -97,6 +100,7 @@ def fit_surface(
     intervals: tuple[int, int],
     smoothing: float,
     size: float,
+    across: float = tol.SURFACE_ACROSS_STIFFNESS,
 ) -> HeightSurface:
     """Least-squares bicubic x = F(y, z) through constraint points with their normals.
 
@@ -114,6 +118,8 @@ def fit_surface(
     size : float
         The task's size: the point rows are divided by it so that points and slopes
         weigh alike.
+    across : float
+        Weight of bending across the finger (F_yy^2) in the smoothing term.
 
     Raises
     ------
@@ -157,7 +163,7 @@ def fit_surface(
     b1y, b1z = _basis(ky, 3, Y, 1), _basis(kz, 3, Z, 1)
     b2y, b2z = _basis(ky, 3, Y, 2), _basis(kz, 3, Z, 2)
     blocks += [
-        scale * rows(b2y, b0z),
+        scale * np.sqrt(across) * rows(b2y, b0z),
         scale * np.sqrt(2.0) * rows(b1y, b1z),
         scale * rows(b0y, b2z),
     ]

@@ -36,6 +36,13 @@ from shapecli.model_types import (
 )
 from shapecli.model_types import Strict as _Strict
 from shapecli.model_types import direction as _direction
+from shapecli.targets.hand_models import (
+    SPATIAL_MECHANISMS,
+    DoubleRevoluteModel,
+    HandModel,
+    Poses3DModel,
+    Revolute3DModel,
+)
 from shapecli.targets.models import TARGET_TYPES, GripperModel, TargetModel
 
 __all__ = [
@@ -64,11 +71,7 @@ __all__ = [
 
 # Mechanism types of DESIGN.md §3 that later issues add; named here so that a task using
 # one gets "not available in this version" rather than "unknown type".
-PLANNED_MECHANISMS = (
-    "revolute3d",
-    "double_revolute",
-    "poses3d",
-)
+PLANNED_MECHANISMS: tuple[str, ...] = ()
 
 
 class RevoluteModel(_Strict):
@@ -143,12 +146,30 @@ MechanismModel = Annotated[
     | FourBarModel
     | HoekensModel
     | EllipticTrammelModel
-    | PosesModel,
+    | PosesModel
+    | Revolute3DModel
+    | DoubleRevoluteModel
+    | Poses3DModel,
     Field(discriminator="type"),
 ]
 # Mechanisms whose configuration t is an angle (task files: `travel_deg`, `start_deg`).
-ANGULAR_MECHANISMS = ("revolute", "four_bar", "hoekens", "elliptic_trammel")
-MECHANISM_TYPES = ("revolute", "prismatic", "four_bar", "hoekens", "elliptic_trammel", "poses")
+ANGULAR_MECHANISMS = (
+    "revolute",
+    "four_bar",
+    "hoekens",
+    "elliptic_trammel",
+    "revolute3d",
+    "double_revolute",
+)
+MECHANISM_TYPES = (
+    "revolute",
+    "prismatic",
+    "four_bar",
+    "hoekens",
+    "elliptic_trammel",
+    "poses",
+    *SPATIAL_MECHANISMS,
+)
 
 
 class ContactModel(_Strict):
@@ -258,6 +279,9 @@ class TaskModel(_Strict):
     gripper: GripperModel | None = Field(
         None, description="the whole gripper: mirrored fingers and the palm"
     )
+    hand: HandModel | None = Field(
+        None, description="spatial: the MLab Hand's grasps on finger 0 (DESIGN.md §6)"
+    )
     export: ExportModel = Field(default_factory=ExportModel)
 
 
@@ -302,6 +326,9 @@ class Task:
         generated = generated_family_paths(self.model)
         if name in generated:
             return generated[name]
+        if self.hand is not None:
+            k = next(i for i, f in enumerate(self.hand.families) if f.name == name)
+            return ("hand", "grasps", k)
         return ("contacts", self.family_index(name))
 
     model: TaskModel
@@ -312,6 +339,7 @@ class Task:
     source: str = "<task>"
     lines: dict = field(default_factory=dict, repr=False, compare=False)
     targets: list = field(default_factory=list, repr=False, compare=False)
+    hand: Any = field(default=None, repr=False, compare=False)
 
     @property
     def name(self) -> str:
@@ -398,6 +426,14 @@ def parse_task(text: str, source: str = "<task>") -> tuple[TaskModel, dict]:
         model = model.model_copy(
             update={"contacts": [*model.contacts, stability_contact_model(model.grasp_stability)]}
         )
+    if model.mechanism.type in SPATIAL_MECHANISMS or model.hand is not None:
+        issues = [
+            TaskIssue(_format_path(loc), message, _line_of(loc, lines))
+            for loc, message in _spatial_problems(model) + _semantic_problems(model)
+        ]
+        if issues:
+            raise TaskError(source, issues)
+        return model, lines
     issues = [
         TaskIssue(_format_path(loc), message, _line_of(loc, lines))
         for loc, message in _target_problems(model)
@@ -640,6 +676,51 @@ def _target_contacts(model: TaskModel) -> list[ContactModel]:
                 )
             )
     return out
+
+
+def _spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
+    """A spatial task: a spatial mechanism with a ``hand`` section, nothing planar."""
+    problems: list[tuple[tuple, str]] = []
+    spatial = model.mechanism.type in SPATIAL_MECHANISMS
+    if not spatial:
+        return [
+            (
+                ("hand",),
+                f"the hand is spatial; expected a revolute3d mechanism for finger 0, got "
+                f"{model.mechanism.type}",
+            )
+        ]
+    if model.hand is None:
+        return [
+            (
+                ("hand",),
+                "missing; a spatial mechanism's task needs a hand section in this version "
+                "(explicit spatial contacts are not available yet)",
+            )
+        ]
+    if model.mechanism.type != "revolute3d":
+        problems.append(
+            (
+                ("mechanism", "type"),
+                f"the hand's fingers turn on revolute3d joints; got {model.mechanism.type}",
+            )
+        )
+    for key in ("contacts", "targets", "grasp_stability", "gripper"):
+        if getattr(model, key):
+            problems.append(((key,), "planar section; a spatial task takes a hand section"))
+    lo, hi = model.hand.outline.z
+    if not lo < hi:
+        problems.append((("hand", "outline", "z"), f"[{lo:g}, {hi:g}]: expected min < max"))
+    for i, grasp in enumerate(model.hand.grasps):
+        where = ("hand", "grasps", i)
+        r0, r1 = grasp.radius
+        if not 0 < r0 < r1:
+            problems.append((where + ("radius",), f"[{r0:g}, {r1:g}]: expected 0 < min < max"))
+        if grasp.type == "circular_fingertip" and grasp.height is None:
+            problems.append((where, "missing height: the held spheres' centre above the palm"))
+        if grasp.type == "circular_enveloping" and grasp.height is not None:
+            problems.append((where + ("height",), "enveloped spheres rest on the palm"))
+    return problems
 
 
 def _target_problems(model: TaskModel) -> list[tuple[tuple, str]]:
@@ -886,6 +967,8 @@ def resolve(model: TaskModel, source: str = "<task>", lines: dict | None = None)
             source,
             [TaskIssue(f"mechanism.{key}", str(e), _line_of(("mechanism", key), lines or {}))],
         ) from None
+    if model.hand is not None:
+        return _resolve_hand(model, mechanism, source, lines)
     families = []
     starts = []
     for c in model.contacts:
@@ -917,4 +1000,26 @@ def resolve(model: TaskModel, source: str = "<task>", lines: dict | None = None)
         source=source,
         lines=lines or {},
         targets=targets,
+    )
+
+
+def _resolve_hand(model: TaskModel, mechanism, source: str, lines: dict | None) -> Task:
+    """A spatial hand task: its grasps as strips on finger 0 (DESIGN.md §6)."""
+    import numpy as np
+
+    from shapecli.targets.mlab_hand import plan_hand
+
+    plan = plan_hand(model.hand)
+    pts = np.concatenate([f.points for f in plan.families] + [np.atleast_2d(model.mechanism.point)])
+    size = float(np.linalg.norm(np.ptp(pts, axis=0)))
+    return Task(
+        model=model,
+        mechanism=mechanism,
+        families=plan.families,
+        starts=plan.starts,
+        size=size,
+        source=source,
+        lines=lines or {},
+        targets=[],
+        hand=plan,
     )

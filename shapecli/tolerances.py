@@ -60,6 +60,12 @@ __all__ = [
     "BRIDGE_START_TRIES",
     "PATCH_MAX_ITER",
     "SURFACE_MIN_FACING",
+    "SURFACE_ACROSS_STIFFNESS",
+    "STRIP_NORMAL_DEG",
+    "SURFACE_NORMAL_DEG",
+    "SURFACE_POSITION_REL",
+    "FIRST_CONTACT_3D_NORMAL_DEG",
+    "SURFACE_EXPORT_GRID",
     "PATCH_TOL",
 ]
 
@@ -255,3 +261,19 @@ PATCH_TOL = 1e-13
 # A constraint normal on the spatial working surface x = F(y, z) must face -x by at least
 # this (cos of 84 deg): steeper, the slope n_y / -n_x exceeds ~10 and the graph is a wall.
 SURFACE_MIN_FACING = 0.1
+# The spatial finger's bars (issue "Spatial synthesis"): exact strips within 1e-6 deg before
+# fitting; after fitting every constraint within 0.25 deg of its normal and 0.01 in of its
+# point (3e-3 of the 3.3 in MLab task; relative here so mm tasks get the same share); first
+# contacts within 0.5 deg of plan (and of the sphere's centre).
+STRIP_NORMAL_DEG = 1e-6
+SURFACE_NORMAL_DEG = 0.25
+SURFACE_POSITION_REL = 3e-3
+FIRST_CONTACT_3D_NORMAL_DEG = 0.5
+# The working surface's mesh in design.json and the exports (across, along): 0.025 in across
+# a 1 in finger, 0.01 in along 2 in.
+SURFACE_EXPORT_GRID = (41, 201)
+# Weight of F_yy^2 (bending across the finger) in the surface's smoothing relative to the
+# thin-plate terms: 1e3 keeps cross-sections straight to ~1e-3 of the along-finger bending
+# where only centre-line strips constrain the surface (measured: the MLab spheres' fill
+# wrapped round them with weight 1 and touched 0.02 in off the centre line).
+SURFACE_ACROSS_STIFFNESS = 1e3

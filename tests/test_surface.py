@@ -28,7 +28,7 @@ def _samples(n=400, seed=1):
 
 def test_fit_recovers_a_known_surface_and_its_normals():
     points, normals = _samples()
-    surf = fit_surface(points, normals, (-0.5, 0.5, 1.0, 3.5), (6, 12), 1e-8, 3.5)
+    surf = fit_surface(points, normals, (-0.5, 0.5, 1.0, 3.5), (6, 12), 1e-8, 3.5, across=1.0)
     Y, Z = np.meshgrid(np.linspace(-0.45, 0.45, 9), np.linspace(1.1, 3.4, 15), indexing="ij")
     f, fy, fz = _known(Y, Z)
     assert np.max(np.abs(surf.point(Y, Z)[..., 0] - f)) <= 1e-4
@@ -44,7 +44,9 @@ def test_smoothing_fills_between_separate_regions():
     beyond the bands' own slopes)."""
     points, normals = _samples(800)
     band = (points[:, 2] < 1.8) | (points[:, 2] > 2.8)
-    surf = fit_surface(points[band], normals[band], (-0.5, 0.5, 1.0, 3.5), (6, 12), 1e-4, 3.5)
+    surf = fit_surface(
+        points[band], normals[band], (-0.5, 0.5, 1.0, 3.5), (6, 12), 1e-4, 3.5, across=1.0
+    )
     z = np.linspace(1.0, 3.5, 101)
     x = surf.point(np.zeros_like(z), z)[:, 0]
     curvature = np.abs(np.diff(x, 2)) / (z[1] - z[0]) ** 2
@@ -69,3 +71,17 @@ def test_mesh_is_a_consistently_wound_grid():
     face_normals = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     # every triangle faces the same way (-x: the working side)
     assert np.all(np.sign(face_normals[:, 0]) == np.sign(face_normals[0, 0]))
+
+
+def test_cross_sections_stay_straight_without_data_across():
+    """Constraints on the centre line only (F_y = 0 there): the stiff default keeps the
+    finger straight across, so a sphere on the centre line is touched on it."""
+    z = np.linspace(1.0, 3.5, 60)
+    f, _, fz = _known(np.zeros_like(z), z)
+    n = np.stack([-np.ones_like(z), np.zeros_like(z), fz], -1)
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    pts = np.stack([f, np.zeros_like(z), z], -1)
+    surf = fit_surface(pts, n, (-0.5, 0.5, 1.0, 3.5), (4, 16), 1e-6, 3.5)
+    Y, Z = np.meshgrid(np.linspace(-0.5, 0.5, 11), z, indexing="ij")
+    x = surf.point(Y, Z)[..., 0]
+    assert np.ptp(x, axis=0).max() <= 1e-3

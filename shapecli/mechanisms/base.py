@@ -83,11 +83,14 @@ def from_model(model: MechanismModel) -> Mechanism:
     model : MechanismModel
         The pydantic model of the task's ``mechanism:`` section.
     """
+    from shapecli.mechanisms.double_revolute import DoubleRevolute
     from shapecli.mechanisms.elliptic_trammel import EllipticTrammel
     from shapecli.mechanisms.four_bar import FourBar
     from shapecli.mechanisms.poses import PoseTable
+    from shapecli.mechanisms.poses3d import PoseTable3D
     from shapecli.mechanisms.prismatic import Prismatic
     from shapecli.mechanisms.revolute import Revolute
+    from shapecli.mechanisms.revolute3d import Revolute3D
 
     table = {
         "revolute": Revolute,
@@ -96,5 +99,8 @@ def from_model(model: MechanismModel) -> Mechanism:
         "hoekens": FourBar,
         "elliptic_trammel": EllipticTrammel,
         "poses": PoseTable,
+        "revolute3d": Revolute3D,
+        "double_revolute": DoubleRevolute,
+        "poses3d": PoseTable3D,
     }
     return table[model.type].from_model(model)

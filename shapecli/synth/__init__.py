@@ -35,6 +35,10 @@ def synthesize(task, method: str = "exact", interpolation: str = "rbf", first_co
     from shapecli.design import design_from_solution
     from shapecli.verify import verify_local
 
+    if getattr(task, "hand", None) is not None:
+        from shapecli.synth.hand import synthesize_hand
+
+        return synthesize_hand(task)
     if method == "field":
         from shapecli.synth import field
 

@@ -18,7 +18,14 @@ from numpy.typing import NDArray
 
 from shapecli.mechanisms.revolute3d import Revolute3D
 
-__all__ = ["HandGeometry", "enveloping_spheres", "fingertip_spheres"]
+__all__ = [
+    "HandGeometry",
+    "HandPlan",
+    "SphereObjects",
+    "enveloping_spheres",
+    "fingertip_spheres",
+    "plan_hand",
+]
 
 
 @dataclass(frozen=True)
@@ -67,3 +74,59 @@ def fingertip_spheres(radii: NDArray, height: float = 2.2, psi_deg: float = -15.
     at elevation psi (below the equator: the fingertips hold them from beneath)."""
     r = np.asarray(radii, dtype=float)
     return _sphere_strip(r, np.full_like(r, height), math.radians(psi_deg))
+
+
+@dataclass(frozen=True)
+class SphereObjects:
+    """The spheres that check one grasp family on finger 0, 4x denser than its samples:
+    centres (k, 3), radii (k,), the planned contact points and normals (k, 3), and which
+    are samples."""
+
+    family: str
+    grasp: str
+    centres: NDArray[np.float64]
+    radii: NDArray[np.float64]
+    planned_points: NDArray[np.float64]
+    planned_normals: NDArray[np.float64]
+    sampled: NDArray[np.bool_]
+
+
+@dataclass(frozen=True)
+class HandPlan:
+    """The hand's grasps as strips on finger 0 and the spheres that check them."""
+
+    families: list
+    starts: list[float]
+    objects: list[SphereObjects]
+
+
+def plan_hand(model) -> HandPlan:
+    """Strips and check objects for every grasp of a ``hand`` section (spheres so far)."""
+    from shapecli.constraints import ContactFamily
+    from shapecli.targets.plan import CHECK_DENSITY
+
+    families, starts, objects = [], [], []
+    for i, grasp in enumerate(model.grasps):
+        name = grasp.name or f"{grasp.type}-{i}"
+        lo, hi = grasp.radius
+        if grasp.type == "circular_enveloping":
+            values = (lo, hi)  # away from the joint: small spheres touch the proximal part
+
+            def strip(r, g=grasp):
+                return enveloping_spheres(r, g.elevation_deg)
+        else:
+            values = (hi, lo)
+
+            def strip(r, g=grasp):
+                return fingertip_spheres(r, g.height, g.elevation_deg)
+
+        ends = np.array(values)
+        p, n, _ = strip(ends)
+        families.append(ContactFamily.from_polyline(name, p, n, grasp.samples))
+        starts.append(math.radians(grasp.start_deg))
+        count = CHECK_DENSITY * (grasp.samples - 1) + 1
+        radii = np.linspace(values[0], values[1], count)
+        pp, nn, centres = strip(radii)
+        sampled = np.arange(count) % CHECK_DENSITY == 0
+        objects.append(SphereObjects(name, grasp.type, centres, radii, pp, nn, sampled))
+    return HandPlan(families, starts, objects)

@@ -1,0 +1,116 @@
+"""Spatial first contact: close a finger until its working surface touches a sphere
+(DESIGN.md §2 verification 2; issue "Spatial synthesis", scope 5).
+
+As in the plane (:mod:`shapecli.first_contact`): the spheres move in the finger's frame by
+A(t)^-1; the gap is screened on ``FIRST_CONTACT_GRID`` configurations against the surface's
+mesh vertices (k-d tree), the first touch bracketed and bisected to ``FIRST_CONTACT_TOL_REL``
+of the travel on the smooth surface x = F(y, z), whose closest point to a centre is found by
+Gauss-Newton from the nearest vertex.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from shapecli import tolerances as tol
+from shapecli.mechanisms.base import apply, inverse_pose
+
+__all__ = ["SphereTouch", "first_touch_spheres"]
+
+
+@dataclass(frozen=True)
+class SphereTouch:
+    """First touches of k spheres: t (k,) (NaN: never), workspace contact points and the
+    surface's outward normals there (k, 3), the surface coordinates (y, z) of the contact
+    (k, 2), and whether the open finger already overlaps the sphere."""
+
+    t: NDArray[np.float64]
+    point: NDArray[np.float64]
+    normal: NDArray[np.float64]
+    yz: NDArray[np.float64]
+    overlapping: NDArray[np.bool_]
+
+
+def _closest(surface, q: NDArray, yz: NDArray) -> NDArray:
+    """Gauss-Newton for the point of x = F(y, z) closest to q (k, 3), from yz (k, 2)."""
+    y0, y1, z0, z1 = surface.outline
+    yz = yz.copy()
+    for _ in range(tol.FIRST_CONTACT_NEWTON_ITER):
+        y, z = yz[:, 0], yz[:, 1]
+        f = surface._eval(y, z)
+        fy, fz = surface._eval(y, z, dy=1), surface._eval(y, z, dz=1)
+        r = np.stack([f - q[:, 0], y - q[:, 1], z - q[:, 2]], -1)
+        # J = [[fy, fz], [1, 0], [0, 1]]: the normal equations (J^T J) d = -J^T r
+        a, b, c = fy * fy + 1.0, fy * fz, fz * fz + 1.0
+        g1 = fy * r[:, 0] + r[:, 1]
+        g2 = fz * r[:, 0] + r[:, 2]
+        det = a * c - b * b
+        dy = -(c * g1 - b * g2) / det
+        dz = -(a * g2 - b * g1) / det
+        yz[:, 0] = np.clip(y + dy, y0, y1)
+        yz[:, 1] = np.clip(z + dz, z0, z1)
+    return yz
+
+
+def first_touch_spheres(
+    mechanism, surface, centres: NDArray, radii: NDArray, mesh_shape=(41, 241)
+) -> SphereTouch:
+    """First touch of the closing finger's working surface with each sphere."""
+    from scipy.spatial import cKDTree
+
+    centres = np.asarray(centres, dtype=float)
+    radii = np.asarray(radii, dtype=float)
+    verts, _ = surface.grid(*mesh_shape)
+    verts = verts.reshape(-1, 3)
+    tree = cKDTree(verts)
+    lo, hi = mechanism.travel
+    grid = np.linspace(lo, hi, tol.FIRST_CONTACT_GRID)
+
+    def moved(t: NDArray) -> NDArray:
+        """The centres in the finger's frame at configurations t (k,) or (k, m)."""
+        T = inverse_pose(mechanism.pose(t))
+        c = centres.reshape((len(centres),) + (1,) * (t.ndim - 1) + (3,))
+        return apply(T, c)
+
+    def smooth_gap(t: NDArray):
+        q = moved(t)
+        _, k = tree.query(q)
+        yz = _closest(surface, q, verts[k][:, 1:])
+        on = surface.point(yz[:, 0], yz[:, 1])
+        return np.linalg.norm(on - q, axis=1) - radii, yz
+
+    q_grid = moved(np.broadcast_to(grid, (len(centres), grid.size)))
+    d, _ = tree.query(q_grid.reshape(-1, 3))
+    g = d.reshape(len(centres), grid.size) - radii[:, None]
+    overlapping = g[:, 0] <= 0
+    touched = g <= 0
+    found = touched.any(axis=1) & ~overlapping
+    first = np.argmax(touched, axis=1)
+    a, b = grid[np.maximum(first - 1, 0)], grid[first]
+    step = grid[1] - grid[0]
+    for _ in range(tol.FIRST_CONTACT_GRID):  # the surface may bulge past its vertices
+        closed = found & (smooth_gap(a)[0] <= 0) & (a > lo)
+        if not closed.any():
+            break
+        b = np.where(closed, a, b)
+        a = np.where(closed, np.maximum(a - step, lo), a)
+    while np.max(np.where(found, b - a, 0.0)) > tol.FIRST_CONTACT_TOL_REL * (hi - lo):
+        m = 0.5 * (a + b)
+        open_ = smooth_gap(m)[0] > 0
+        a, b = np.where(open_, m, a), np.where(open_, b, m)
+    t = 0.5 * (a + b)
+    _, yz = smooth_gap(t)
+    A = mechanism.pose(t)
+    point = apply(A, surface.point(yz[:, 0], yz[:, 1]))
+    normal = np.einsum("kij,kj->ki", A[:, :3, :3], surface.normal(yz[:, 0], yz[:, 1]))
+    nan = np.full_like(point, np.nan)
+    return SphereTouch(
+        t=np.where(found, t, np.nan),
+        point=np.where(found[:, None], point, nan),
+        normal=np.where(found[:, None], normal, nan),
+        yz=yz,
+        overlapping=overlapping,
+    )

@@ -1,0 +1,305 @@
+"""Spatial synthesis of the MLab Hand's finger (issue "Spatial synthesis"; thesis §8.2.3).
+
+Stages: every grasp's strip on finger 0 (exact ODE, :mod:`shapecli.synth.spatial`), one
+working surface through all strips (:mod:`shapecli.surface`), the surface checked at every
+strip sample (point and normal), then the first-contact check: finger 0 closed on every
+sphere of every grasp, sampled and between (:mod:`shapecli.first_contact3d`). By the hand's
+symmetry (objects on the palm's axis) fingers 1 and 2 make the same contacts turned by
+120 and 240 deg.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from shapecli import tolerances as tol
+from shapecli.geometry import angle_between
+
+__all__ = ["HandDesign", "SphereCheck", "synthesize_hand"]
+
+
+@dataclass(frozen=True)
+class SphereCheck:
+    """One sphere's simulated first contact on finger 0 against its plan."""
+
+    family: str
+    grasp: str
+    radius: float
+    centre: NDArray[np.float64]
+    sampled: bool
+    t: float
+    point: NDArray[np.float64]
+    normal: NDArray[np.float64]
+    planned_point: NDArray[np.float64]
+    planned_normal: NDArray[np.float64]
+    normal_error_deg: float
+    through_centre_deg: float
+    point_error: float
+    ok: bool
+    reason: str
+
+    def to_dict(self) -> dict:
+        def f(x):
+            return float(x) if math.isfinite(x) else None
+
+        return {
+            "family": self.family,
+            "grasp": self.grasp,
+            "type": "sphere",
+            "center": self.centre.tolist(),
+            "radius": self.radius,
+            "sampled": self.sampled,
+            "ok": self.ok,
+            "t_deg": f(math.degrees(self.t)) if math.isfinite(self.t) else None,
+            "point": [f(x) for x in self.point],
+            "normal": [f(x) for x in self.normal],
+            "planned_point": self.planned_point.tolist(),
+            "planned_normal": self.planned_normal.tolist(),
+            "normal_error_deg": f(self.normal_error_deg),
+            "through_centre_deg": f(self.through_centre_deg),
+            "point_error": f(self.point_error),
+            "reason": self.reason,
+        }
+
+
+@dataclass(frozen=True)
+class HandDesign:
+    """The finger's working surface with its proof (DESIGN.md §4, spatial)."""
+
+    name: str
+    units: str
+    mechanism: dict
+    hand: dict
+    size: float
+    strips: list
+    surface: object
+    surface_point_error: NDArray[np.float64]
+    surface_normal_error_deg: NDArray[np.float64]
+    first_contact: list = field(default_factory=list)
+    stage_times: dict = field(default_factory=dict)
+    warnings: list = field(default_factory=list)
+    angular: bool = True
+
+    @property
+    def strip_normal_error_deg(self) -> float:
+        return float(max(s.normal_error_deg.max() for s in self.strips))
+
+    @property
+    def max_normal_error_deg(self) -> float:
+        return float(self.surface_normal_error_deg.max())
+
+    @property
+    def max_position_error(self) -> float:
+        return float(self.surface_point_error.max())
+
+    @property
+    def first_contact_failed(self) -> int:
+        return sum(not c.ok for c in self.first_contact)
+
+    @property
+    def passed(self) -> bool:
+        return (
+            self.strip_normal_error_deg <= tol.STRIP_NORMAL_DEG
+            and self.max_normal_error_deg <= tol.SURFACE_NORMAL_DEG
+            and self.max_position_error <= tol.SURFACE_POSITION_REL * self.size
+            and self.first_contact_failed == 0
+        )
+
+    def summary_rows(self) -> list[dict]:
+        out = []
+        for fam in dict.fromkeys(c.family for c in self.first_contact):
+            mine = [c for c in self.first_contact if c.family == fam]
+            out.append(
+                {
+                    "family": fam,
+                    "grasp": mine[0].grasp,
+                    "objects": len(mine),
+                    "failed": sum(not c.ok for c in mine),
+                    "max_normal_error_deg": max(c.normal_error_deg for c in mine),
+                    "max_through_centre_deg": max(c.through_centre_deg for c in mine),
+                    "max_point_error": max(c.point_error for c in mine),
+                }
+            )
+        return out
+
+    def to_dict(self) -> dict:
+        verts, faces = self.surface.mesh(*tol.SURFACE_EXPORT_GRID)
+        return {
+            "schema": "shapecli.design/1",
+            "name": self.name,
+            "units": self.units,
+            "method": "exact",
+            "mechanism": self.mechanism,
+            "hand": self.hand,
+            "surface": {
+                "vertices": verts.tolist(),
+                "faces": faces.tolist(),
+                "outline": list(self.surface.outline),
+                "knots_y": self.surface.knots_y.tolist(),
+                "knots_z": self.surface.knots_z.tolist(),
+                "coefficients": self.surface.coefficients.tolist(),
+            },
+            "families": [
+                {
+                    "name": s.name,
+                    "samples": [
+                        {
+                            "l": float(s.l[i]),
+                            "point": s.points[i].tolist(),
+                            "normal": s.normals[i].tolist(),
+                            "t": float(s.t[i]),
+                            "t_deg": math.degrees(s.t[i]),
+                            "shape_point": s.shape[i].tolist(),
+                            "strip_normal_error_deg": float(s.normal_error_deg[i]),
+                            "normal_error_deg": float(self.surface_normal_error_deg[k + i]),
+                            "position_error": float(self.surface_point_error[k + i]),
+                        }
+                        for i in range(len(s.l))
+                    ],
+                }
+                for s, k in zip(self.strips, self._offsets(), strict=True)
+            ],
+            "targets": [
+                {
+                    "name": fam,
+                    "objects": [c.to_dict() for c in self.first_contact if c.family == fam],
+                }
+                for fam in dict.fromkeys(c.family for c in self.first_contact)
+            ],
+            "checks": {
+                "passed": self.passed,
+                "strip_normal_error_deg": self.strip_normal_error_deg,
+                "max_normal_error_deg": self.max_normal_error_deg,
+                "max_position_error": self.max_position_error,
+                "tolerances": {
+                    "strip_normal_error_deg": tol.STRIP_NORMAL_DEG,
+                    "normal_error_deg": tol.SURFACE_NORMAL_DEG,
+                    "position_error": tol.SURFACE_POSITION_REL * self.size,
+                    "first_contact_normal_deg": tol.FIRST_CONTACT_3D_NORMAL_DEG,
+                },
+                "first_contact_summary": self.summary_rows(),
+                "first_contact": [c.to_dict() for c in self.first_contact],
+                "stage_times_s": self.stage_times,
+                "warnings": list(self.warnings),
+            },
+        }
+
+    def _offsets(self) -> list[int]:
+        out, k = [], 0
+        for s in self.strips:
+            out.append(k)
+            k += len(s.l)
+        return out
+
+    def to_json(self, as_dict: dict | None = None) -> str:
+        import json
+
+        return json.dumps(as_dict or self.to_dict(), indent=1, allow_nan=False) + "\n"
+
+
+def synthesize_hand(task) -> HandDesign:
+    """Strips, surface, surface check and first contact for a ``hand`` task."""
+    from shapecli.surface import fit_surface
+    from shapecli.synth.spatial import solve_strip
+
+    times = {}
+    started = time.perf_counter()
+    strips = [
+        solve_strip(task.mechanism, fam, start, task.size)
+        for fam, start in zip(task.families, task.starts, strict=True)
+    ]
+    times["strips"] = time.perf_counter() - started
+    hand = task.model.hand
+    points = np.concatenate([s.shape for s in strips])
+    normals = np.concatenate([s.shape_normals for s in strips])
+    half = 0.5 * hand.outline.width
+    mark = time.perf_counter()
+    surface = fit_surface(
+        points,
+        normals,
+        (-half, half, *hand.outline.z),
+        tuple(hand.surface.intervals),
+        hand.surface.smoothing,
+        task.size,
+    )
+    on = surface.point(points[:, 1], points[:, 2])
+    point_error = np.abs(on[:, 0] - points[:, 0])
+    normal_error = np.degrees(angle_between(surface.normal(points[:, 1], points[:, 2]), normals))
+    times["surface fit"] = time.perf_counter() - mark
+    mark = time.perf_counter()
+    checks = _first_contact(task, surface)
+    times["verification"] = time.perf_counter() - mark
+    design = HandDesign(
+        name=task.name,
+        units=task.units,
+        mechanism=task.model.mechanism.model_dump(mode="json"),
+        hand=hand.model_dump(mode="json"),
+        size=task.size,
+        strips=strips,
+        surface=surface,
+        surface_point_error=point_error,
+        surface_normal_error_deg=normal_error,
+        first_contact=checks,
+        stage_times=times,
+    )
+    failed = [c for c in checks if not c.ok]
+    if failed:
+        design.warnings.append(
+            f"{len(failed)} of {len(checks)} spheres fail their first contact; first: "
+            f"{failed[0].grasp} r = {failed[0].radius:.6g}: {failed[0].reason}"
+        )
+    return design
+
+
+def _first_contact(task, surface) -> list[SphereCheck]:
+    from shapecli.first_contact3d import first_touch_spheres
+
+    out = []
+    limit = tol.FIRST_CONTACT_3D_NORMAL_DEG
+    for obj in task.hand.objects:
+        touch = first_touch_spheres(task.mechanism, surface, obj.centres, obj.radii)
+        for i in range(len(obj.radii)):
+            t = float(touch.t[i])
+            if math.isfinite(t):
+                ne = math.degrees(float(angle_between(touch.normal[i], obj.planned_normals[i])))
+                radial = obj.centres[i] - touch.point[i]
+                tc = math.degrees(float(angle_between(touch.normal[i], radial)))
+                pe = float(np.linalg.norm(touch.point[i] - obj.planned_points[i]))
+            else:
+                ne = tc = pe = math.nan
+            if touch.overlapping[i]:
+                reason = "the sphere already overlaps the open finger at t_min"
+            elif not math.isfinite(t):
+                reason = "the finger never touches the sphere within its travel"
+            elif ne > limit or tc > limit or pe > tol.SURFACE_POSITION_REL * task.size:
+                reason = (
+                    f"first touched {pe:.3g} from the planned point, normal {ne:.3g} deg off "
+                    f"the plan and {tc:.3g} deg off the centre (limit {limit:g} deg)"
+                )
+            else:
+                reason = ""
+            out.append(
+                SphereCheck(
+                    obj.family,
+                    obj.grasp,
+                    float(obj.radii[i]),
+                    obj.centres[i],
+                    bool(obj.sampled[i]),
+                    t,
+                    touch.point[i],
+                    touch.normal[i],
+                    obj.planned_points[i],
+                    obj.planned_normals[i],
+                    ne,
+                    tc,
+                    pe,
+                    reason == "",
+                    reason,
+                )
+            )
+    return out

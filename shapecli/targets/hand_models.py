@@ -1,0 +1,119 @@
+"""Task-file sections for spatial tasks: the spatial mechanisms (DESIGN.md §3) and the MLab
+Hand (`hand:`, DESIGN.md §6; thesis §8.2.3). Pydantic models only."""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+from pydantic import Field, field_validator
+from pydantic_core import PydanticCustomError
+
+from shapecli import tolerances as tol
+from shapecli.model_types import MAX_COORDINATE, Coordinate, PositiveLength, Span, Strict
+
+__all__ = [
+    "DoubleRevoluteModel",
+    "HandModel",
+    "Poses3DModel",
+    "Revolute3DModel",
+    "SPATIAL_MECHANISMS",
+]
+
+Vec3 = tuple[Coordinate, Coordinate, Coordinate]
+SPATIAL_MECHANISMS = ("revolute3d", "double_revolute", "poses3d")
+
+
+def _direction3(value):
+    big = max(abs(v) for v in value)
+    if not big > 0 or math.sqrt(sum(v * v for v in value)) <= tol.NORMAL_MIN_NORM:
+        raise PydanticCustomError("zero_vector", "zero vector; expected a direction like [0, 0, 1]")
+    scaled = [v / big for v in value]
+    norm = math.sqrt(sum(v * v for v in scaled))
+    return tuple(v / norm for v in scaled)
+
+
+class Revolute3DModel(Strict):
+    """Spatial revolute: t turns the effector about ``axis`` through ``point`` (right hand)."""
+
+    type: Literal["revolute3d"]
+    point: Vec3 = Field(description="a point on the joint axis [x, y, z]")
+    axis: Vec3 = Field(description="the joint axis direction")
+    travel_deg: Span = Field(description="[min, max] joint angle in degrees; must contain 0")
+
+    _check_axis = field_validator("axis")(_direction3)
+
+
+class DoubleRevoluteModel(Strict):
+    """Two synchronised revolutes in series (thesis Fig. 28): the second, on the first link,
+    turns ``ratio`` times as fast."""
+
+    type: Literal["double_revolute"]
+    point: Vec3
+    axis: Vec3
+    point2: Vec3
+    axis2: Vec3
+    ratio: float = Field(ge=-100.0, le=100.0)
+    travel_deg: Span
+
+    _check_axes = field_validator("axis", "axis2")(_direction3)
+
+
+class Poses3DModel(Strict):
+    """Effector poses [t, x, y, z, rx_deg, ry_deg, rz_deg] (rotation vector in degrees)."""
+
+    type: Literal["poses3d"]
+    table: list[tuple[Coordinate, Coordinate, Coordinate, Coordinate, float, float, float]] = Field(
+        min_length=4, description="rows, t strictly increasing"
+    )
+    travel: Span | None = None
+
+
+class OutlineModel(Strict):
+    """Finger 0's working surface at t = 0: y in [-width/2, width/2], z in ``z``."""
+
+    width: PositiveLength = Field(1.0, description="across the finger (y), task units")
+    z: Span = Field(description="[min, max] height range of the working surface at t = 0")
+
+
+class SurfaceFitModel(Strict):
+    """The least-squares bicubic x = F(y, z) (shapecli.surface)."""
+
+    intervals: tuple[int, int] = Field((4, 32), description="knot intervals across, along")
+    smoothing: float = Field(1e-7, gt=0.0, le=1.0, description="thin-plate weight")
+
+
+class HandPartModel(Strict):
+    """The finger as a solid: the working surface thickened inwards, a hub on the joint."""
+
+    thickness: PositiveLength = Field(0.2, description="finger plate thickness behind the surface")
+    hub_radius: PositiveLength = Field(0.2, description="hub round the joint axis")
+    palm_thickness: PositiveLength = Field(0.25, description="the palm disk (assembly)")
+
+
+class SphereGraspModel(Strict):
+    """A circular grasp of spheres (thesis Fig. 34, 37)."""
+
+    type: Literal["circular_enveloping", "circular_fingertip"]
+    name: str | None = Field(None, min_length=1)
+    radius: Span = Field(description="[min, max] sphere radius")
+    elevation_deg: float = Field(
+        description="where each finger touches: elevation above the equator in its plane"
+    )
+    height: PositiveLength | None = Field(
+        None, description="fingertip: the centre's height above the palm (enveloping: r)"
+    )
+    samples: int = Field(40, ge=10, le=10_000)
+    start_deg: float = Field(0.0, description="t at which the first sphere is touched")
+
+
+class HandModel(Strict):
+    """The MLab Hand (DESIGN.md §6): three fingers at 120 deg, finger 0 on the task's
+    ``revolute3d`` joint, the palm a disk of radius ``palm_radius`` in z = 0."""
+
+    palm_radius: PositiveLength = Field(2.0, le=MAX_COORDINATE)
+    fingers: Literal[1, 2, 3] = 3
+    outline: OutlineModel
+    surface: SurfaceFitModel = Field(default_factory=SurfaceFitModel)
+    part: HandPartModel = Field(default_factory=HandPartModel)
+    grasps: Annotated[list[SphereGraspModel], Field(min_length=1)]
