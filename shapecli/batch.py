@@ -200,7 +200,11 @@ def run_task(item: BatchItem, out_root: str, export: bool = True) -> TaskResult:
         design = synthesize(task)
         as_dict = design.to_dict()
         files = {"design.json": design.to_json(as_dict).encode()}
-        if export and task.model.export.formats:
+        if export and task.hand is not None:
+            from shapecli.export.hand import hand_files
+
+            files.update(hand_files(task, design, as_dict))
+        elif export and task.model.export.formats:
             from shapecli.export import export_files
 
             spec = task.model.export

@@ -130,6 +130,9 @@ def synth(
     design = _synthesize(task, method.value, field_interp.value)
     solved = time.perf_counter()
     out_dir = out if out is not None else Path("out") / task.name
+    if task.hand is not None:
+        _synth_hand(task, design, out_dir, no_export, quiet, json_out, solved - started)
+        return
     design_dict = design.to_dict()
     files = {"design.json": design.to_json(design_dict).encode()}
     formats = [] if no_export else task.model.export.formats
@@ -935,6 +938,72 @@ def _summary(task, design) -> str:
     if design.first_contact:
         lines += ["", *_first_contact_table(design.first_contact, units, angular=design.angular)]
     lines.append("  warnings: " + ("none" if not design.warnings else ""))
+    lines += [f"    - {w}" for w in design.warnings]
+    return "\n".join(lines)
+
+
+def _synth_hand(task, design, out_dir: Path, no_export, quiet, json_out, elapsed) -> None:
+    """`synth` for a spatial hand task: design.json, the finger and hand STL, renders."""
+    import time
+
+    mark = time.perf_counter()
+    design_dict = design.to_dict()
+    files = {"design.json": design.to_json(design_dict).encode()}
+    if not no_export:
+        from shapecli.errors import ShapeError
+        from shapecli.export.hand import hand_files
+
+        try:
+            files.update(hand_files(task, design, design_dict))
+        except ShapeError as e:
+            raise _fail(f"{task.source}: {e}") from None
+    design.stage_times["export"] = time.perf_counter() - mark
+    written = _write_all(out_dir, files)
+    if json_out:
+        _emit_json(
+            {
+                "task": task.name,
+                "checks": design_dict["checks"],
+                "written": [str(p) for p in written],
+                "time_s": design.stage_times,
+            }
+        )
+    elif not quiet:
+        typer.echo(_hand_summary(design))
+        for path in written:
+            typer.echo(f"wrote {path}")
+    if not design.passed:
+        raise _fail(f"{task.source}: design fails its checks", EXIT_CHECK_FAILED)
+
+
+def _hand_summary(design) -> str:
+    from shapecli import tolerances as tol
+
+    u = design.units
+    lines = [
+        f"{design.name}: MLab hand finger on a revolute3d joint, units {u}, "
+        f"{len(design.strips)} grasp strips",
+        "",
+        f"  strips (exact, before fitting): max normal error {design.strip_normal_error_deg:.2e} "
+        f"deg (limit {tol.STRIP_NORMAL_DEG:g})",
+        f"  surface x = F(y, z) on y {design.surface.outline[0]:g}..{design.surface.outline[1]:g}"
+        f", z {design.surface.outline[2]:g}..{design.surface.outline[3]:g} {u}: every strip "
+        f"sample within {design.max_normal_error_deg:.3g} deg and {design.max_position_error:.2e}"
+        f" {u} (limits {tol.SURFACE_NORMAL_DEG:g} deg, "
+        f"{tol.SURFACE_POSITION_REL * design.size:.3g} {u})",
+        "",
+        "  first contact (finger 0 closed on every sphere; fingers 1, 2 by symmetry):",
+        f"  {'grasp':<24}{'spheres':>8}{'failed':>8}{'max normal err':>18}"
+        f"{'off the centre':>16}{'max point err':>16}",
+    ]
+    for row in design.summary_rows():
+        lines.append(
+            f"  {row['grasp']:<24}{row['objects']:>8}{row['failed']:>8}"
+            f"{row['max_normal_error_deg']:>14.3g} deg{row['max_through_centre_deg']:>12.3g} deg"
+            f"{row['max_point_error']:>13.2e} {u}"
+        )
+    times = ", ".join(f"{k} {v:.2f} s" for k, v in design.stage_times.items())
+    lines += ["", f"  times: {times}", "  warnings: " + ("none" if not design.warnings else "")]
     lines += [f"    - {w}" for w in design.warnings]
     return "\n".join(lines)
 

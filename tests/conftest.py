@@ -19,7 +19,9 @@ if os.environ.get("CI"):
 
 ROOT = Path(__file__).resolve().parent.parent
 TASKS = ROOT / "tasks"
-SHIPPED = sorted(TASKS.glob("*.yaml"))
+# planar tasks (every test of the planar pipeline runs on them) and spatial hand tasks
+SHIPPED = sorted(p for p in TASKS.glob("*.yaml") if "\nhand:" not in p.read_text())
+SPATIAL = sorted(p for p in TASKS.glob("*.yaml") if "\nhand:" in p.read_text())
 
 
 def make_task(data: dict, source: str = "<test>"):

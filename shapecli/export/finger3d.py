@@ -1,0 +1,129 @@
+"""The spatial finger as a solid, and the hand assembly (issue "Spatial synthesis", scope 6).
+
+The working surface x = F(y, z) (in W at t = 0) is thickened inwards along -n by the part's
+thickness into a closed slab (front grid, back grid, four side strips: watertight and
+consistently wound by construction), and joined to a hub on the joint axis by the convex
+hull of the hub and the slab's proximal edge. manifold3d's booleans keep the union a valid
+2-manifold; its status and volume are checked. The hand assembly places the finger at the
+three azimuths and adds the palm disk below z = 0.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from shapecli.errors import ShapeError
+
+__all__ = ["finger_solid", "hand_assembly", "to_trimesh"]
+
+# segments of the hub and palm circles (1.5e-4 of the radius from a true circle)
+CIRCLE_SEGMENTS = 128
+
+
+def _slab(surface, thickness: float, grid: tuple[int, int]):
+    import manifold3d
+
+    front, normals = surface.grid(*grid)
+    back = front - thickness * normals
+    ny, nz = grid
+    idx = np.arange(ny * nz).reshape(ny, nz)
+    off = ny * nz
+    faces = []
+
+    def quads(a, b, c, d):  # two triangles a-b-c, a-c-d
+        faces.append(np.stack([a, b, c], 1))
+        faces.append(np.stack([a, c, d], 1))
+
+    i00, i10 = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel()
+    i11, i01 = idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
+    quads(i00, i01, i11, i10)  # front, facing the working side
+    quads(i00 + off, i10 + off, i11 + off, i01 + off)  # back, the other way
+    for edge in (idx[0, :], idx[:, -1], idx[-1, ::-1], idx[::-1, 0]):  # the rim, in order
+        a, b = edge[:-1], edge[1:]
+        quads(a, a + off, b + off, b)
+    tri = np.concatenate(faces)
+    verts = np.concatenate([front.reshape(-1, 3), back.reshape(-1, 3)])
+    mesh = manifold3d.Mesh(
+        vert_properties=verts.astype(np.float32), tri_verts=tri.astype(np.uint32)
+    )
+    slab = manifold3d.Manifold(mesh)
+    if slab.status() != manifold3d.Error.NoError or slab.volume() <= 0:
+        # wound the other way round: flip every triangle
+        mesh = manifold3d.Mesh(
+            vert_properties=verts.astype(np.float32), tri_verts=tri[:, ::-1].astype(np.uint32)
+        )
+        slab = manifold3d.Manifold(mesh)
+    if slab.status() != manifold3d.Error.NoError or slab.volume() <= 0:
+        raise ShapeError(
+            f"hand.part.thickness: the thickened surface is not a solid ({slab.status()})"
+        )
+    return slab, back
+
+
+def finger_solid(surface, mechanism_model: dict, part: dict, grid=(41, 201)):
+    """Finger 0 as a manifold3d solid in W at t = 0: the slab and the hub on its joint."""
+    import manifold3d
+
+    slab, back = _slab(surface, float(part["thickness"]), grid)
+    point = np.asarray(mechanism_model["point"], dtype=float)
+    axis = np.asarray(mechanism_model["axis"], dtype=float)
+    axis /= np.linalg.norm(axis)
+    width = surface.outline[1] - surface.outline[0]
+    r = float(part["hub_radius"])
+    hub = manifold3d.Manifold.cylinder(width, r, r, CIRCLE_SEGMENTS, True)
+    # the cylinder runs along z: turn z onto the joint axis, then move it to the joint
+    z = np.array([0.0, 0.0, 1.0])
+    v = np.cross(z, axis)
+    c = float(z @ axis)
+    if np.linalg.norm(v) < 1e-12:
+        R = np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
+    else:
+        K = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+        R = np.eye(3) + K + K @ K / (1 + c)
+    T = np.hstack([R, point[:, None]])
+    hub = hub.transform(T.tolist())
+    # the web: hull of the hub and a section of the slab a few rows in from its proximal
+    # end, pulled in from its sides and faces, so that no face of the hull coincides with
+    # one of the slab's (coincident faces leave slivers in the union)
+    front, normals = surface.grid(*grid)
+    inset = 0.05 * float(part["thickness"])
+    row = min(3, grid[1] - 1)
+    keep = slice(1, -1)
+    rim = np.concatenate(
+        [
+            front[keep, row, :] - inset * normals[keep, row, :],
+            back[keep, row, :] + inset * normals[keep, row, :],
+        ]
+    )
+    web = manifold3d.Manifold.hull_points(rim.tolist()) + hub
+    web = web.hull()
+    solid = slab + web
+    if solid.status() != manifold3d.Error.NoError or solid.volume() <= 0:
+        raise ShapeError(f"hand.part: the finger solid is not valid ({solid.status()})")
+    return solid
+
+
+def hand_assembly(finger, hand: dict):
+    """Three fingers at 0, 120, 240 deg about z and the palm disk (top face z = 0)."""
+    import manifold3d
+
+    parts = []
+    for k in range(int(hand.get("fingers", 3))):
+        phi = 2 * math.pi * k / 3
+        c, s = math.cos(phi), math.sin(phi)
+        parts.append(finger.transform([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0]]))
+    th = float(hand["part"]["palm_thickness"])
+    palm = manifold3d.Manifold.cylinder(th, float(hand["palm_radius"]), -1.0, CIRCLE_SEGMENTS)
+    parts.append(palm.translate((0.0, 0.0, -th)))
+    return parts
+
+
+def to_trimesh(solid):
+    import trimesh
+
+    mesh = solid.to_mesh()
+    return trimesh.Trimesh(
+        vertices=mesh.vert_properties[:, :3], faces=mesh.tri_verts, process=False
+    )

@@ -1,0 +1,31 @@
+"""Every file a hand design exports, in memory (issue "Spatial synthesis", file contract):
+``NAME.stl`` finger 0 in W at t = 0, ``NAME-assembly.stl`` the three fingers and the palm,
+``NAME-FAMILY.png`` a render per grasp type. The CLI and batch runs write them atomically."""
+
+from __future__ import annotations
+
+import io
+
+__all__ = ["hand_files"]
+
+
+def hand_files(task, design, design_dict: dict) -> dict[str, bytes]:
+    """{file name: bytes} of a hand design's exports (not design.json)."""
+    import matplotlib.pyplot as plt
+    import trimesh
+
+    from shapecli.export.finger3d import finger_solid, hand_assembly, to_trimesh
+    from shapecli.plot_hand import grasp_renders
+
+    solid = finger_solid(design.surface, design_dict["mechanism"], design.hand["part"])
+    files = {f"{task.name}.stl": to_trimesh(solid).export(file_type="stl")}
+    assembly = trimesh.util.concatenate([to_trimesh(p) for p in hand_assembly(solid, design.hand)])
+    files[f"{task.name}-assembly.stl"] = assembly.export(file_type="stl")
+    for fam, fig in grasp_renders(task, design).items():
+        buffer = io.BytesIO()
+        try:
+            fig.savefig(buffer, format="png", dpi=110)
+        finally:
+            plt.close(fig)
+        files[f"{task.name}-{fam}.png"] = buffer.getvalue()
+    return files

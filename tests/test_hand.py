@@ -1,0 +1,145 @@
+"""`shapecli synth` on the spatial hand tasks: the file contract, re-checked from the files."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from shapecli.cli import app
+from tests.conftest import ROOT, SPATIAL
+
+
+@pytest.fixture(scope="module")
+def mlab(tmp_path_factory):
+    from typer.testing import CliRunner
+
+    out = tmp_path_factory.mktemp("hand")
+    result = CliRunner().invoke(
+        app, ["synth", str(ROOT / "tasks" / "mlab_hand.yaml"), "--out", str(out)]
+    )
+    assert result.exit_code == 0, result.output
+    return out, result.stdout
+
+
+def test_spatial_tasks_are_shipped():
+    assert {p.stem for p in SPATIAL} == {"mlab_hand", "spatial_revolute_example"}
+
+
+def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
+    out, text = mlab
+    design = json.loads((out / "design.json").read_text())
+    checks = design["checks"]
+    assert checks["passed"] is True
+    assert checks["strip_normal_error_deg"] <= 1e-6  # exact strips, before fitting
+    assert checks["max_normal_error_deg"] <= 0.25 and checks["max_position_error"] <= 0.01
+    rows = {r["grasp"]: r for r in checks["first_contact_summary"]}
+    assert set(rows) == {"circular_enveloping", "circular_fingertip"}
+    for row in rows.values():
+        assert row["objects"] == 157 and row["failed"] == 0
+        assert row["max_normal_error_deg"] <= 0.5 and row["max_through_centre_deg"] <= 0.5
+    for stage in ("strips", "surface fit", "verification", "export"):
+        assert stage in text
+    # the thesis's sizes are among the checked spheres
+    radii = {round(o["radius"], 6) for t in design["targets"] for o in t["objects"]}
+    assert {0.75, 1.125, 1.5, 0.375} <= radii
+
+
+def test_surface_from_the_file_holds_every_strip_sample(mlab):
+    """Rebuild F(y, z) from design.json alone and re-measure the strips against it."""
+    from shapecli.surface import HeightSurface
+
+    out, _ = mlab
+    design = json.loads((out / "design.json").read_text())
+    s = design["surface"]
+    surface = HeightSurface(
+        np.asarray(s["knots_y"]),
+        np.asarray(s["knots_z"]),
+        np.asarray(s["coefficients"]),
+        tuple(s["outline"]),
+    )
+    for fam in design["families"]:
+        shape = np.array([x["shape_point"] for x in fam["samples"]])
+        x = surface.point(shape[:, 1], shape[:, 2])[:, 0]
+        assert np.max(np.abs(x - shape[:, 0])) <= 0.01
+    verts = np.asarray(s["vertices"])
+    assert np.allclose(surface.point(verts[:, 1], verts[:, 2]), verts, atol=1e-12)
+    assert np.asarray(s["faces"]).max() < len(verts)
+
+
+def test_finger_and_hand_meshes_are_solids(mlab):
+    import trimesh
+
+    out, _ = mlab
+    finger = trimesh.load(out / "mlab-hand.stl")
+    assert finger.is_watertight and finger.is_winding_consistent and finger.volume > 0
+    hand = trimesh.load(out / "mlab-hand-assembly.stl")
+    bodies = hand.split(only_watertight=False)
+    assert len(bodies) == 4  # three fingers and the palm
+    palm = np.pi * 2.0**2 * 0.25
+    assert hand.volume == pytest.approx(3 * finger.volume + palm, rel=2e-3)
+    for fam in ("enveloping", "fingertip"):
+        assert (out / f"mlab-hand-{fam}.png").read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (("      height: 2.5\n", ""), "missing height: the held spheres' centre above the palm"),
+        (("radius: [0.75, 1.5]", "radius: [1.5, 0.75]"), r"\[1.5, 0.75\]: expected 0 < min < max"),
+    ],
+)
+def test_bad_hand_tasks_are_clear_errors(runner, tmp_path, change, message):
+    import re
+
+    text = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
+    bad = tmp_path / "h.yaml"
+    bad.write_text(text.replace(*change, 1))
+    result = runner.invoke(app, ["synth", str(bad), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2, result.output
+    assert re.search(message, result.stderr), result.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_hand_on_a_planar_mechanism_is_explained(runner, tmp_path):
+    bad = tmp_path / "p.yaml"
+    text = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
+    start = text.index("mechanism:")
+    end = text.index("hand:")
+    bad.write_text(
+        text[:start] + "mechanism:\n  type: revolute\n  center: [2, 0]\n"
+        "  travel_deg: [-60, 90]\n" + text[end:]
+    )
+    result = runner.invoke(app, ["synth", str(bad), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2
+    assert "the hand is spatial; expected a revolute3d mechanism" in result.stderr
+
+
+def test_spatial_mechanism_without_a_hand_is_explained(runner, tmp_path):
+    bad = tmp_path / "s.yaml"
+    bad.write_text(
+        "name: s\nmechanism:\n  type: revolute3d\n  point: [0, 0, 0]\n  axis: [0, 0, 1]\n"
+        "  travel_deg: [-10, 10]\n"
+    )
+    result = runner.invoke(app, ["synth", str(bad), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2
+    assert "hand: missing; a spatial mechanism's task needs a hand section" in result.stderr
+
+
+def test_batch_runs_hand_tasks_beside_planar_ones(runner, tmp_path):
+    import shutil
+
+    folder = tmp_path / "tasks"
+    folder.mkdir()
+    for name in ("spatial_revolute_example.yaml", "prismatic_jaw.yaml"):
+        shutil.copy(ROOT / "tasks" / name, folder / name)
+    out = tmp_path / "out"
+    result = runner.invoke(app, ["batch", str(folder), "--out", str(out), "--jobs", "1"])
+    assert result.exit_code == 0, result.output
+    summary = json.loads((out / "summary.json").read_text())
+    assert {t["task"]: t["status"] for t in summary["tasks"]} == {
+        "spatial_revolute_example": "passed",
+        "prismatic_jaw": "passed",
+    }
+    assert (out / "spatial_revolute_example" / "spatial-revolute-example.stl").exists()
