@@ -66,6 +66,7 @@ __all__ = [
     "SURFACE_POSITION_REL",
     "FIRST_CONTACT_3D_NORMAL_DEG",
     "SURFACE_EXPORT_GRID",
+    "FINGER_MESH_GRID",
     "PATCH_TOL",
 ]
 
@@ -277,3 +278,7 @@ SURFACE_EXPORT_GRID = (41, 201)
 # where only centre-line strips constrain the surface (measured: the MLab spheres' fill
 # wrapped round them with weight 1 and touched 0.02 in off the centre line).
 SURFACE_ACROSS_STIFFNESS = 1e3
+# The spatial finger's solid for STL and STEP (across, along): 0.06 x 0.025 in on the MLab
+# finger, a chord sag of ~1e-4 in at its sharpest bend; coarse enough that sewing the STEP's
+# ~6k planar faces takes ~8 s (measured: 1.4 ms per triangle).
+FINGER_MESH_GRID = (17, 81)

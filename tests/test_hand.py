@@ -83,6 +83,17 @@ def test_finger_and_hand_meshes_are_solids(mlab):
         assert (out / f"mlab-hand-{fam}.png").read_bytes()[:4] == b"\x89PNG"
 
 
+def test_finger_step_reimports_as_one_solid_with_the_stl_volume(mlab):
+    import trimesh
+
+    from shapecli.export.step import step_solids
+
+    out, _ = mlab
+    solids, volume, valid = step_solids((out / "mlab-hand.step").read_bytes(), "in")
+    assert solids == 1 and valid
+    assert volume == pytest.approx(trimesh.load(out / "mlab-hand.stl").volume, rel=1e-2)
+
+
 @pytest.mark.parametrize(
     ("change", "message"),
     [

@@ -1,5 +1,6 @@
 """Every file a hand design exports, in memory (issue "Spatial synthesis", file contract):
-``NAME.stl`` finger 0 in W at t = 0, ``NAME-assembly.stl`` the three fingers and the palm,
+``NAME.stl`` and ``NAME.step`` finger 0 in W at t = 0 (one mesh for both, so their volumes
+agree; STEP when OCP is installed), ``NAME-assembly.stl`` the three fingers and the palm,
 ``NAME-FAMILY.png`` a render per grasp type. The CLI and batch runs write them atomically."""
 
 from __future__ import annotations
@@ -17,8 +18,21 @@ def hand_files(task, design, design_dict: dict) -> dict[str, bytes]:
     from shapecli.export.finger3d import finger_solid, hand_assembly, to_trimesh
     from shapecli.plot_hand import grasp_renders
 
-    solid = finger_solid(design.surface, design_dict["mechanism"], design.hand["part"])
-    files = {f"{task.name}.stl": to_trimesh(solid).export(file_type="stl")}
+    from shapecli import tolerances as tol
+
+    solid = finger_solid(
+        design.surface, design_dict["mechanism"], design.hand["part"], tol.FINGER_MESH_GRID
+    )
+    finger = to_trimesh(solid)
+    files = {f"{task.name}.stl": finger.export(file_type="stl")}
+    try:
+        from shapecli.export.step import to_step_mesh
+    except ImportError:  # OCP is the optional `step` extra: the STL is still complete
+        pass
+    else:
+        files[f"{task.name}.step"] = to_step_mesh(
+            finger.vertices, finger.faces, task.name, design.units
+        )
     assembly = trimesh.util.concatenate([to_trimesh(p) for p in hand_assembly(solid, design.hand)])
     files[f"{task.name}-assembly.stl"] = assembly.export(file_type="stl")
     for fam, fig in grasp_renders(task, design).items():

@@ -13,7 +13,7 @@ import tempfile
 
 import numpy as np
 
-__all__ = ["to_step", "to_step_assembly", "STEP_FIT_REL", "fit_working_edge", "step_solids"]
+__all__ = ["to_step", "to_step_assembly", "to_step_mesh", "STEP_FIT_REL", "fit_working_edge", "step_solids"]
 
 # B-spline fit tolerance of the working edge, relative to the part's size: far inside the
 # issue's 1e-4 bar for the exported working edge, far above float64 noise.
@@ -137,6 +137,35 @@ def to_step_assembly(parts, name: str, units: str) -> bytes:
     return _write(compound, name, units)
 
 
+def to_step_mesh(vertices: np.ndarray, faces: np.ndarray, name: str, units: str) -> bytes:
+    """A closed triangle mesh as one STEP solid (planar faces sewn into a shell): the
+    spatial finger, whose surface is already a fine mesh. Slower than a B-rep built from
+    curves (about 0.5 ms per triangle), so callers pass a coarser mesh than the STL's."""
+    from OCP.BRepBuilderAPI import (
+        BRepBuilderAPI_MakeFace,
+        BRepBuilderAPI_MakePolygon,
+        BRepBuilderAPI_MakeSolid,
+        BRepBuilderAPI_Sewing,
+    )
+    from OCP.gp import gp_Pnt
+    from OCP.TopoDS import TopoDS
+
+    _quiet()
+    span = float(np.max(np.ptp(vertices, axis=0)))
+    sewing = BRepBuilderAPI_Sewing(STEP_FIT_REL * span)
+    for a, b, c in faces:
+        polygon = BRepBuilderAPI_MakePolygon(
+            gp_Pnt(*map(float, vertices[a])),
+            gp_Pnt(*map(float, vertices[b])),
+            gp_Pnt(*map(float, vertices[c])),
+            True,
+        )
+        sewing.Add(BRepBuilderAPI_MakeFace(polygon.Wire(), True).Face())
+    sewing.Perform()
+    solid = BRepBuilderAPI_MakeSolid(TopoDS.Shell(sewing.SewedShape())).Solid()
+    return _write(solid, name, units)
+
+
 def _write(shape, name: str, units: str) -> bytes:
     from OCP.Interface import Interface_Static
     from OCP.STEPControl import STEPControl_AsIs, STEPControl_Writer
@@ -170,12 +199,14 @@ def step_solids(data: bytes, units: str = "mm"):
     from OCP.TopExp import TopExp_Explorer
 
     _quiet()
+    # the first reader of a process initialises the STEP parameters to their defaults
+    # (millimetres): create it before setting the unit, or an inch file reads as mm
+    reader = STEPControl_Reader()
     Interface_Static.SetCVal_s("xstep.cascade.unit", STEP_UNITS[units])
     fd, tmp = tempfile.mkstemp(suffix=".step")
     with os.fdopen(fd, "wb") as fh:
         fh.write(data)
     try:
-        reader = STEPControl_Reader()
         reader.ReadFile(tmp)
         reader.TransferRoots()
         shape = reader.OneShape()
