@@ -19,6 +19,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 SHAPECLI = [sys.executable, "-m", "shapecli"]
 CORE_TARGET_S, CLI_TARGET_S, HELP_TARGET_S = 0.020, 1.0, 0.3
+HAND_TARGET_S = 20.0  # issue "Spatial synthesis": mlab_hand end to end on 2 cores
 
 
 def median_time(fn, repeat: int) -> float:
@@ -50,6 +51,8 @@ def main() -> int:
     try:
         for path in tasks:
             task = load_task(path)
+            if task.hand is not None:
+                continue  # spatial: timed below
             synthesize(task, first_contact=False)  # warm caches (imports, scipy's first calls)
             core = median_time(lambda task=task: synthesize(task, first_contact=False), 21)
             synth = [*SHAPECLI, "synth", str(path), "--out", str(out / path.stem), "-q"]
@@ -89,7 +92,7 @@ def main() -> int:
         )
         for path in tasks:
             task = load_task(path)
-            if not task.targets:
+            if not task.targets or task.hand is not None:
                 continue
             from shapecli.synth import check_targets
 
@@ -111,10 +114,35 @@ def main() -> int:
                     f"{check_time:>11.2f}   {'ok' if worst_ok else 'MISSED'}"
                 )
         print()
+        print("MLab hand (tasks/mlab_hand.yaml): `shapecli synth` end to end, target <= 20 s")
+        hand_path = ROOT / "tasks" / "mlab_hand.yaml"
+        synth = [*SHAPECLI, "synth", str(hand_path), "--out", str(out / "hand"), "-q"]
+        wall = median_time(lambda synth=synth: run(synth), 3)
+        hand_ok = wall <= HAND_TARGET_S
+        ok &= hand_ok
+        hand_task = load_task(hand_path)
+        hand = synthesize(hand_task)
+        stages = ", ".join(f"{k} {v:.2f} s" for k, v in hand.stage_times.items())
+        print(f"  wall {wall:.2f} s {'ok' if hand_ok else 'SLOW'} (in process: {stages})")
+        print(
+            f"  strips {hand.strip_normal_error_deg:.1e} deg; surface at the strip samples "
+            f"{hand.max_normal_error_deg:.3g} deg, {hand.max_position_error:.1e} in"
+        )
+        print(f"  {'grasp':<22}{'radius (in)':>12}{'normal err (deg)':>18}{'off centre (deg)':>18}")
+        for fam in dict.fromkeys(c.family for c in hand.first_contact):
+            mine = [c for c in hand.first_contact if c.family == fam]
+            for c in mine[:: max(1, len(mine) // 8)]:
+                print(
+                    f"  {c.grasp:<22}{c.radius:>12.4f}{c.normal_error_deg:>18.2e}"
+                    f"{c.through_centre_deg:>18.2e}{'' if c.ok else '  FAIL'}"
+                )
+        print()
         print("exact vs the thesis's vector-field method (errors measured by the verifier)")
         print(f"{'task':<24}{'method':<14}{'max normal err (deg)':>22}{'time (ms)':>11}")
         for path in tasks:
             task = load_task(path)
+            if task.hand is not None:
+                continue
             rows = []
             for method, interp in (("exact", "rbf"), ("field", "rbf"), ("field", "linear")):
                 try:

@@ -15,10 +15,9 @@ def hand_files(task, design, design_dict: dict) -> dict[str, bytes]:
     import matplotlib.pyplot as plt
     import trimesh
 
+    from shapecli import tolerances as tol
     from shapecli.export.finger3d import finger_solid, hand_assembly, to_trimesh
     from shapecli.plot_hand import grasp_renders
-
-    from shapecli import tolerances as tol
 
     solid = finger_solid(
         design.surface, design_dict["mechanism"], design.hand["part"], tol.FINGER_MESH_GRID

@@ -13,7 +13,14 @@ import tempfile
 
 import numpy as np
 
-__all__ = ["to_step", "to_step_assembly", "to_step_mesh", "STEP_FIT_REL", "fit_working_edge", "step_solids"]
+__all__ = [
+    "to_step",
+    "to_step_assembly",
+    "to_step_mesh",
+    "STEP_FIT_REL",
+    "fit_working_edge",
+    "step_solids",
+]
 
 # B-spline fit tolerance of the working edge, relative to the part's size: far inside the
 # issue's 1e-4 bar for the exported working edge, far above float64 noise.
