@@ -774,7 +774,7 @@ def _batch_table(results, not_run, verbose: bool = False) -> str:
 
 @app.command()
 def new(
-    kind: Annotated[str, typer.Argument(help="cam, gripper or linkage.")],
+    kind: Annotated[str, typer.Argument(help="cam, gripper, linkage or mlab-hand.")],
     path: Annotated[Path, typer.Argument(help="The task file to write (NAME.yaml).")],
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
     json_out: JsonOption = False,

@@ -182,7 +182,9 @@ def test_every_starter_is_valid_as_written(runner, tmp_path):
         assert synthesize(task).passed
     again = runner.invoke(app, ["new", "cam", str(tmp_path / "my cam.yaml")])
     assert again.exit_code == 2 and "exists; use --force" in again.stderr
-    assert runner.invoke(app, ["new", "mlab-hand", str(tmp_path / "h.yaml")]).exit_code == 2
+    assert set(STARTERS) == {"cam", "gripper", "linkage", "mlab-hand"}
+    unknown = runner.invoke(app, ["new", "tripod", str(tmp_path / "t.yaml")])
+    assert unknown.exit_code == 2 and "tripod" in unknown.stderr
 
 
 def _heavy_sweep_task(tmp_path):
