@@ -21,6 +21,13 @@ from shapecli.mechanisms.base import apply, inverse_pose
 __all__ = ["SphereTouch", "first_touch_spheres"]
 
 
+def _line_distances(points: NDArray, q: NDArray, a: NDArray) -> NDArray:
+    """Distances (k, n) from points (n, 3) to the lines through q (k, 3) along a (k, 3)."""
+    d = points[None, :, :] - q[:, None, :]
+    along = np.einsum("knj,kj->kn", d, a)
+    return np.sqrt(np.maximum(np.einsum("knj,knj->kn", d, d) - along**2, 0.0))
+
+
 @dataclass(frozen=True)
 class SphereTouch:
     """First touches of k spheres: t (k,) (NaN: never), workspace contact points and the
@@ -34,31 +41,39 @@ class SphereTouch:
     overlapping: NDArray[np.bool_]
 
 
-def _closest(surface, q: NDArray, yz: NDArray) -> NDArray:
-    """Gauss-Newton for the point of x = F(y, z) closest to q (k, 3), from yz (k, 2)."""
+def _closest(surface, q: NDArray, yz: NDArray, axes: NDArray | None = None) -> NDArray:
+    """Gauss-Newton for the point of x = F(y, z) closest to q (k, 3) -- or, with ``axes``
+    (k, 3), to the line through q along each axis -- from yz (k, 2)."""
     y0, y1, z0, z1 = surface.outline
     yz = yz.copy()
+    P = np.eye(3) if axes is None else np.eye(3) - np.einsum("ki,kj->kij", axes, axes)
     for _ in range(tol.FIRST_CONTACT_NEWTON_ITER):
         y, z = yz[:, 0], yz[:, 1]
         f = surface._eval(y, z)
         fy, fz = surface._eval(y, z, dy=1), surface._eval(y, z, dz=1)
         r = np.stack([f - q[:, 0], y - q[:, 1], z - q[:, 2]], -1)
-        # J = [[fy, fz], [1, 0], [0, 1]]: the normal equations (J^T J) d = -J^T r
-        a, b, c = fy * fy + 1.0, fy * fz, fz * fz + 1.0
-        g1 = fy * r[:, 0] + r[:, 1]
-        g2 = fz * r[:, 0] + r[:, 2]
-        det = a * c - b * b
-        dy = -(c * g1 - b * g2) / det
-        dz = -(a * g2 - b * g1) / det
-        yz[:, 0] = np.clip(y + dy, y0, y1)
-        yz[:, 1] = np.clip(z + dz, z0, z1)
+        J = np.stack(
+            [
+                np.stack([fy, np.ones_like(fy), np.zeros_like(fy)], -1),
+                np.stack([fz, np.zeros_like(fz), np.ones_like(fz)], -1),
+            ],
+            -1,
+        )  # (k, 3, 2)
+        r = np.einsum("...ij,kj->ki", P, r) if axes is None else np.einsum("kij,kj->ki", P, r)
+        J = np.einsum("...ij,kjl->kil", P, J) if axes is None else np.einsum("kij,kjl->kil", P, J)
+        JtJ = np.einsum("kji,kjl->kil", J, J)
+        Jtr = np.einsum("kji,kj->ki", J, r)
+        step = -np.linalg.solve(JtJ + 1e-300 * np.eye(2), Jtr[..., None])[..., 0]
+        yz[:, 0] = np.clip(y + step[:, 0], y0, y1)
+        yz[:, 1] = np.clip(z + step[:, 1], z0, z1)
     return yz
 
 
 def first_touch_spheres(
-    mechanism, surface, centres: NDArray, radii: NDArray, mesh_shape=(41, 241)
+    mechanism, surface, centres: NDArray, radii: NDArray, mesh_shape=(41, 241), axes=None
 ) -> SphereTouch:
-    """First touch of the closing finger's working surface with each sphere."""
+    """First touch of the closing finger's working surface with each sphere -- or, with
+    ``axes`` (k, 3), with each (long) cylinder whose axis runs through ``centres``."""
     from scipy.spatial import cKDTree
 
     centres = np.asarray(centres, dtype=float)
@@ -69,24 +84,46 @@ def first_touch_spheres(
     lo, hi = mechanism.travel
     grid = np.linspace(lo, hi, tol.FIRST_CONTACT_GRID)
 
+    axes = None if axes is None else np.asarray(axes, dtype=float)
+
     def moved(t: NDArray) -> NDArray:
         """The centres in the finger's frame at configurations t (k,) or (k, m)."""
         T = inverse_pose(mechanism.pose(t))
         c = centres.reshape((len(centres),) + (1,) * (t.ndim - 1) + (3,))
         return apply(T, c)
 
+    def moved_axes(t: NDArray) -> NDArray:
+        R = np.swapaxes(mechanism.pose(t)[..., :3, :3], -1, -2)
+        a = axes.reshape((len(axes),) + (1,) * (t.ndim - 1) + (3,))
+        return np.einsum("...ij,...j->...i", R, a)
+
     def smooth_gap(t: NDArray):
         q = moved(t)
-        _, k = tree.query(q)
-        yz = _closest(surface, q, verts[k][:, 1:])
-        on = surface.point(yz[:, 0], yz[:, 1])
-        return np.linalg.norm(on - q, axis=1) - radii, yz
+        if axes is None:
+            _, k = tree.query(q)
+            yz = _closest(surface, q, verts[k][:, 1:])
+            on = surface.point(yz[:, 0], yz[:, 1])
+            return np.linalg.norm(on - q, axis=1) - radii, yz
+        a = moved_axes(t)
+        d = _line_distances(coarse, q, a)
+        yz = _closest(surface, q, coarse[np.argmin(d, axis=1)][:, 1:], a)
+        on = surface.point(yz[:, 0], yz[:, 1]) - q
+        perp = on - np.sum(on * a, axis=1, keepdims=True) * a
+        return np.linalg.norm(perp, axis=1) - radii, yz
 
-    q_grid = moved(np.broadcast_to(grid, (len(centres), grid.size)))
-    # only "is a vertex within r" matters while screening: bounding the search keeps the
-    # k-d tree from walking the whole mesh for far-away centres (10x faster)
-    d, _ = tree.query(q_grid.reshape(-1, 3), distance_upper_bound=float(radii.max()) * 1.01)
-    g = d.reshape(len(centres), grid.size) - radii[:, None]
+    if axes is None:
+        q_grid = moved(np.broadcast_to(grid, (len(centres), grid.size)))
+        # only "is a vertex within r" matters while screening: bounding the search keeps
+        # the k-d tree from walking the whole mesh for far-away centres (10x faster)
+        d, _ = tree.query(q_grid.reshape(-1, 3), distance_upper_bound=float(radii.max()) * 1.01)
+        g = d.reshape(len(centres), grid.size) - radii[:, None]
+    else:
+        coarse, _ = surface.grid(*tol.FIRST_CONTACT_3D_COARSE)
+        coarse = coarse.reshape(-1, 3)
+        g = np.empty((len(centres), grid.size))
+        for j, tj in enumerate(grid):  # (k, vertices) per configuration
+            t_j = np.full(len(centres), tj)
+            g[:, j] = _line_distances(coarse, moved(t_j), moved_axes(t_j)).min(axis=1) - radii
     overlapping = g[:, 0] <= 0
     touched = g <= 0
     found = touched.any(axis=1) & ~overlapping

@@ -94,7 +94,8 @@ contacts:
     samples: 200
     start_deg: 30
 """,
-    "mlab-hand": """# The MLab Hand's finger (thesis §8.2.3, Fig. 34-39; DESIGN.md §6), in inches as in the thesis.
+    "mlab-hand": """\
+# The MLab Hand's finger (thesis §8.2.3, Fig. 34-39; DESIGN.md §6), in inches as in the thesis.
 # A palm disk of radius 2 in in z = 0; three identical fingers at 120 deg, each on a joint at
 # the palm's rim whose axis is tangent to the rim (finger 0: through (2, 0, -0.5), axis -y), so
 # t > 0 turns the upright finger towards the palm's centre. shapecli synthesises finger 0's

@@ -67,6 +67,7 @@ __all__ = [
     "FIRST_CONTACT_3D_NORMAL_DEG",
     "SURFACE_EXPORT_GRID",
     "FINGER_MESH_GRID",
+    "FIRST_CONTACT_3D_COARSE",
     "PATCH_TOL",
 ]
 
@@ -282,3 +283,7 @@ SURFACE_ACROSS_STIFFNESS = 1e3
 # finger, a chord sag of ~1e-4 in at its sharpest bend; coarse enough that sewing the STEP's
 # ~6k planar faces takes ~8 s (measured: 1.4 ms per triangle).
 FINGER_MESH_GRID = (17, 81)
+# Cylinders are screened against a coarser vertex grid of the finger (a line has no k-d
+# tree query): 13 x 81 vertices, 0.08 x 0.025 in on the MLab finger; the smooth refinement
+# that follows does not depend on it.
+FIRST_CONTACT_3D_COARSE = (13, 81)
