@@ -63,10 +63,21 @@ def _closest(surface, q: NDArray, yz: NDArray, axes: NDArray | None = None) -> N
         J = np.einsum("...ij,kjl->kil", P, J) if axes is None else np.einsum("kij,kjl->kil", P, J)
         JtJ = np.einsum("kji,kjl->kil", J, J)
         Jtr = np.einsum("kji,kj->ki", J, r)
-        step = -np.linalg.solve(JtJ + 1e-300 * np.eye(2), Jtr[..., None])[..., 0]
-        yz[:, 0] = np.clip(y + step[:, 0], y0, y1)
-        yz[:, 1] = np.clip(z + step[:, 1], z0, z1)
+        # Levenberg-Marquardt damping: along a line contact the distance is flat in one
+        # direction (J^T J singular), where plain Gauss-Newton would leap to the outline
+        damp = tol.LM_DAMPING * (np.trace(JtJ, axis1=1, axis2=2) + 1e-300)[:, None, None]
+        step = -np.linalg.solve(JtJ + damp * np.eye(2), Jtr[..., None])[..., 0]
+        trial = np.stack([np.clip(y + step[:, 0], y0, y1), np.clip(z + step[:, 1], z0, z1)], -1)
+        better = _residual(surface, q, trial, P) < np.sum(r * r, axis=1)
+        yz = np.where(better[:, None], trial, yz)
     return yz
+
+
+def _residual(surface, q, yz, P) -> NDArray:
+    """|P (X(y, z) - q)|^2 for each row."""
+    r = surface.point(yz[:, 0], yz[:, 1]) - q
+    r = np.einsum("...ij,kj->ki", P, r) if P.ndim == 2 else np.einsum("kij,kj->ki", P, r)
+    return np.sum(r * r, axis=1)
 
 
 def first_touch_spheres(

@@ -718,6 +718,14 @@ def _spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
             problems.append((where + ("radius",), f"[{r0:g}, {r1:g}]: expected 0 < min < max"))
         if grasp.type == "circular_fingertip" and grasp.height is None:
             problems.append((where, "missing height: the held spheres' centre above the palm"))
+        if grasp.type == "prismatic_fingertip" and grasp.height is None:
+            problems.append((where, "missing height: where the fingertips touch the cylinders"))
+        if grasp.type.startswith("circular") and grasp.elevation_deg is None:
+            problems.append((where, "missing elevation_deg: where each finger touches the sphere"))
+        if grasp.type == "prismatic_fingertip" and grasp.elevation_deg is not None:
+            problems.append(
+                (where + ("elevation_deg",), "cylinders are touched square on; expected none")
+            )
         if grasp.type == "circular_enveloping" and grasp.height is not None:
             problems.append((where + ("height",), "enveloped spheres rest on the palm"))
     return problems

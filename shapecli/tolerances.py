@@ -68,6 +68,7 @@ __all__ = [
     "SURFACE_EXPORT_GRID",
     "FINGER_MESH_GRID",
     "FIRST_CONTACT_3D_COARSE",
+    "LM_DAMPING",
     "PATCH_TOL",
 ]
 
@@ -287,3 +288,7 @@ FINGER_MESH_GRID = (17, 81)
 # tree query): 13 x 81 vertices, 0.08 x 0.025 in on the MLab finger; the smooth refinement
 # that follows does not depend on it.
 FIRST_CONTACT_3D_COARSE = (13, 81)
+# Levenberg-Marquardt damping of the closest-point iteration, relative to trace(J^T J):
+# negligible where the closest point is unique (quadratic convergence kept to ~1e-6), and
+# bounded steps where it is not (a cylinder along a line contact).
+LM_DAMPING = 1e-6

@@ -154,3 +154,36 @@ def test_batch_runs_hand_tasks_beside_planar_ones(runner, tmp_path):
         "prismatic_jaw": "passed",
     }
     assert (out / "spatial_revolute_example" / "spatial-revolute-example.stl").exists()
+
+
+def test_cylinder_first_contact_matches_a_brute_force_sweep():
+    """Upright cylinders (prismatic fingertip grasp) against the MLab finger: the first
+    touch found by screening + Levenberg-Marquardt on the smooth surface agrees with a
+    brute-force sweep of a dense vertex grid over the travel."""
+    import math
+
+    from shapecli.first_contact3d import first_touch_spheres
+    from shapecli.mechanisms.base import apply
+    from shapecli.synth import synthesize
+    from shapecli.task import load_task
+
+    design = synthesize(load_task(ROOT / "tasks" / "mlab_hand.yaml"))
+    mech = load_task(ROOT / "tasks" / "mlab_hand.yaml").mechanism
+    radii = np.array([0.5, 0.3, 0.15])
+    centres = np.array([[0.0, 0.0, 3.0]] * 3)
+    axes = np.array([[0.0, 0.0, 1.0]] * 3)
+    touch = first_touch_spheres(mech, design.surface, centres, radii, axes=axes)
+    verts, _ = design.surface.grid(81, 401)
+    verts = verts.reshape(-1, 3)
+    ts = np.linspace(*mech.travel, 3001)
+    for i, r in enumerate(radii):
+        first = None
+        for t in ts:
+            x = apply(mech.pose(t), verts)
+            if np.min(np.hypot(x[:, 0], x[:, 1])) <= r:
+                first = t
+                break
+        assert first is not None
+        # within one sweep step plus the dense grid's chord sag
+        assert touch.t[i] == pytest.approx(first, abs=2 * (ts[1] - ts[0]))
+        assert math.hypot(touch.point[i][0], touch.point[i][1]) == pytest.approx(r, abs=1e-6)

@@ -42,6 +42,7 @@ class SphereCheck:
     point_error: float
     ok: bool
     reason: str
+    axis: NDArray[np.float64] | None = None
 
     def to_dict(self) -> dict:
         def f(x):
@@ -50,7 +51,8 @@ class SphereCheck:
         return {
             "family": self.family,
             "grasp": self.grasp,
-            "type": "sphere",
+            "type": "sphere" if self.axis is None else "cylinder",
+            **({} if self.axis is None else {"axis": self.axis.tolist()}),
             "center": self.centre.tolist(),
             "radius": self.radius,
             "sampled": self.sampled,
@@ -262,12 +264,14 @@ def _first_contact(task, surface) -> list[SphereCheck]:
     out = []
     limit = tol.FIRST_CONTACT_3D_NORMAL_DEG
     for obj in task.hand.objects:
-        touch = first_touch_spheres(task.mechanism, surface, obj.centres, obj.radii)
+        touch = first_touch_spheres(task.mechanism, surface, obj.centres, obj.radii, axes=obj.axes)
         for i in range(len(obj.radii)):
             t = float(touch.t[i])
             if math.isfinite(t):
                 ne = math.degrees(float(angle_between(touch.normal[i], obj.planned_normals[i])))
                 radial = obj.centres[i] - touch.point[i]
+                if obj.axes is not None:  # a cylinder: towards its axis, square to it
+                    radial = radial - float(radial @ obj.axes[i]) * obj.axes[i]
                 tc = math.degrees(float(angle_between(touch.normal[i], radial)))
                 pe = float(np.linalg.norm(touch.point[i] - obj.planned_points[i]))
             else:
@@ -300,6 +304,7 @@ def _first_contact(task, surface) -> list[SphereCheck]:
                     pe,
                     reason == "",
                     reason,
+                    None if obj.axes is None else obj.axes[i],
                 )
             )
     return out

@@ -92,16 +92,21 @@ class HandPartModel(Strict):
 
 
 class SphereGraspModel(Strict):
-    """A circular grasp of spheres (thesis Fig. 34, 37)."""
+    """A grasp of spheres (circular, thesis Fig. 34, 37) or of upright cylinders
+    (prismatic fingertip, Fig. 38: touched along the cylinder's line at ``height``)."""
 
-    type: Literal["circular_enveloping", "circular_fingertip"]
+    type: Literal["circular_enveloping", "circular_fingertip", "prismatic_fingertip"]
     name: str | None = Field(None, min_length=1)
-    radius: Span = Field(description="[min, max] sphere radius")
-    elevation_deg: float = Field(
-        description="where each finger touches: elevation above the equator in its plane"
+    radius: Span = Field(description="[min, max] sphere or cylinder radius")
+    elevation_deg: float | None = Field(
+        None,
+        description="circular grasps: where each finger touches, elevation above the "
+        "equator in its plane",
     )
     height: PositiveLength | None = Field(
-        None, description="fingertip: the centre's height above the palm (enveloping: r)"
+        None,
+        description="fingertip grasps: the sphere centre's or the cylinder contact's height "
+        "above the palm (enveloping: r)",
     )
     samples: int = Field(40, ge=10, le=10_000)
     start_deg: float = Field(0.0, description="t at which the first sphere is touched")

@@ -51,6 +51,21 @@ class HandGeometry:
         return np.asarray(p) @ Rz.T, np.asarray(n) @ Rz.T
 
 
+def fingertip_cylinders(radii: NDArray, height: float = 3.0):
+    """Prismatic fingertip grasp: upright cylinders on the palm's axis, touched square on
+    (normal -x for finger 0) at ``height``. Returns (points, normals, axis points) (n, 3).
+
+    Only the contact line's middle is imposed: an exact line contact over a range of sizes
+    is not possible for a finger on one revolute joint (the (r, z) patch is incompatible:
+    :func:`shapecli.synth.spatial.solve_patch` measures it), so the check reports how well
+    the finger meets the rest of the line."""
+    r = np.asarray(radii, dtype=float)
+    centres = np.stack([np.zeros_like(r), np.zeros_like(r), np.full_like(r, height)], -1)
+    points = centres + r[:, None] * np.array([1.0, 0.0, 0.0])
+    normals = np.broadcast_to([-1.0, 0.0, 0.0], points.shape).copy()
+    return points, normals, centres
+
+
 def _sphere_strip(radii: NDArray, centre_z: NDArray, psi: float):
     u = np.array([math.cos(psi), 0.0, math.sin(psi)])
     centres = np.stack([np.zeros_like(radii), np.zeros_like(radii), centre_z], -1)
@@ -89,6 +104,7 @@ class SphereObjects:
     planned_points: NDArray[np.float64]
     planned_normals: NDArray[np.float64]
     sampled: NDArray[np.bool_]
+    axes: NDArray[np.float64] | None = None  # cylinders: the axis through each centre
 
 
 @dataclass(frozen=True)
@@ -114,11 +130,16 @@ def plan_hand(model) -> HandPlan:
 
             def strip(r, g=grasp):
                 return enveloping_spheres(r, g.elevation_deg)
-        else:
+        elif grasp.type == "circular_fingertip":
             values = (hi, lo)
 
             def strip(r, g=grasp):
                 return fingertip_spheres(r, g.height, g.elevation_deg)
+        else:
+            values = (hi, lo)
+
+            def strip(r, g=grasp):
+                return fingertip_cylinders(r, g.height)
 
         ends = np.array(values)
         p, n, _ = strip(ends)
@@ -128,5 +149,10 @@ def plan_hand(model) -> HandPlan:
         radii = np.linspace(values[0], values[1], count)
         pp, nn, centres = strip(radii)
         sampled = np.arange(count) % CHECK_DENSITY == 0
-        objects.append(SphereObjects(name, grasp.type, centres, radii, pp, nn, sampled))
+        axes = (
+            np.broadcast_to([0.0, 0.0, 1.0], centres.shape).copy()
+            if grasp.type == "prismatic_fingertip"
+            else None
+        )
+        objects.append(SphereObjects(name, grasp.type, centres, radii, pp, nn, sampled, axes))
     return HandPlan(families, starts, objects)
