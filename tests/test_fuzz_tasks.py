@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from shapecli.cli import app
-from tests.conftest import SHIPPED
+from tests.conftest import SHIPPED, SPATIAL
 
 junk = st.recursive(
     st.none()
@@ -105,3 +105,33 @@ def test_one_mangled_value(runner, tmp_path, base, data, value):
 @given(raw=st.binary(max_size=200))
 def test_binary_junk(runner, tmp_path, raw):
     _check(runner, tmp_path, raw)
+
+
+SPATIAL_BASES = [yaml.safe_load(p.read_text()) for p in SPATIAL]
+
+
+@settings(
+    max_examples=EXAMPLES // 2,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
+@given(base=st.sampled_from(SPATIAL_BASES), data=st.data(), value=junk)
+def test_one_mangled_value_in_a_hand_task(runner, tmp_path, base, data, value):
+    """Hand tasks, mangled, through `validate` (a full synth takes seconds): either valid
+    or one error line per problem naming the file, exit 2, never a traceback."""
+    path = data.draw(st.sampled_from(list(_paths(base))))
+    if path and data.draw(st.booleans()):
+        mangled = _delete(base, path)
+    else:
+        mangled = _replace(base, path, value)
+    folder = Path(tempfile.mkdtemp(dir=tmp_path))
+    task = folder / "hand.yaml"
+    task.write_bytes(yaml.safe_dump(mangled, allow_unicode=True).encode())
+    result = runner.invoke(app, ["validate", str(task)])
+    assert result.exception is None or isinstance(result.exception, SystemExit), repr(
+        result.exception
+    )
+    assert result.exit_code in (0, 2), result.output
+    if result.exit_code == 2:
+        lines = [x for x in result.stderr.strip().splitlines() if x]
+        assert lines and all(x.startswith(str(task)) for x in lines), result.stderr
