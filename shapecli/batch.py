@@ -135,6 +135,9 @@ def expand_sweeps(name: str, source: str, text: str, sweeps: list[str]) -> list[
         return [BatchItem(name, source, text)]
     axes = [parse_sweep(s) for s in sweeps]
     data = yaml.safe_load(text)
+    # libyaml's dumper when present: the variants are written in the parent, serially, and
+    # the pure-Python one took 4 ms each (a fifth of a 50-variant batch's serial time)
+    dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
     items = []
     for combo in itertools.product(*[values for _, values in axes]):
         variant = _deep_copy(data)
@@ -145,7 +148,9 @@ def expand_sweeps(name: str, source: str, text: str, sweeps: list[str]) -> list[
         variant_name = _safe(f"{name}--{'--'.join(labels)}")
         if isinstance(variant, dict):
             variant["name"] = variant_name
-        items.append(BatchItem(variant_name, source, yaml.safe_dump(variant, sort_keys=False)))
+        items.append(
+            BatchItem(variant_name, source, yaml.dump(variant, Dumper=dumper, sort_keys=False))
+        )
     return items
 
 
