@@ -268,6 +268,13 @@ def _first_touch(mechanism, profile, locus, polyline_gap, smooth_gap, contact) -
             break
         b = np.where(closed, a, b)
         a = np.where(closed, np.maximum(a - (grid[1] - grid[0]), lo), a)
+    step = grid[1] - grid[0]
+    for _ in range(tol.FIRST_CONTACT_GRID):  # ... or stay outside the chords' first touch
+        still_open = found & (smooth_gap(*locus(b))[0] > 0) & (b < hi)
+        if not still_open.any():
+            break
+        a = np.where(still_open, b, a)
+        b = np.where(still_open, np.minimum(b + step, hi), b)
     while np.max(np.where(found, b - a, 0.0)) > tol.FIRST_CONTACT_TOL_REL * (hi - lo):
         m = 0.5 * (a + b)
         open_ = smooth_gap(*locus(m))[0] > 0

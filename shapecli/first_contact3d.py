@@ -147,6 +147,12 @@ def first_touch_spheres(
             break
         b = np.where(closed, a, b)
         a = np.where(closed, np.maximum(a - step, lo), a)
+    for _ in range(tol.FIRST_CONTACT_GRID):  # ... or stay outside its vertices' touch
+        still_open = found & (smooth_gap(b)[0] > 0) & (b < hi)
+        if not still_open.any():
+            break
+        a = np.where(still_open, b, a)
+        b = np.where(still_open, np.minimum(b + step, hi), b)
     while np.max(np.where(found, b - a, 0.0)) > tol.FIRST_CONTACT_TOL_REL * (hi - lo):
         m = 0.5 * (a + b)
         open_ = smooth_gap(m)[0] > 0

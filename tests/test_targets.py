@@ -175,3 +175,20 @@ def test_non_monotonic_contacts_are_infeasible_naming_target_and_object(runner, 
     assert "motion orbit" in result.stderr
     assert "(target 'spheres', object: disk r = 0." in result.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_first_touch_past_the_chords_is_bracketed(runner, tmp_path):
+    """Regression: at this start the polyline's chords touch a disk before the smooth
+    profile does; the bracket must move past them, or the contact comes out 2e-5 mm
+    (1.03e-6 x r) early and the check fails a correct finger."""
+    text = (ROOT / "tasks" / "scale_invariant_gripper.yaml").read_text()
+    task = tmp_path / "g.yaml"
+    task.write_text(
+        text.replace(
+            "start_deg: 20               # the smallest disk is met with the finger turned 20 deg in",
+            "start_deg: 13.26530612244898",
+        )
+    )
+    design = synthesize(load_task(task))
+    assert design.first_contact_failed == 0
+    assert max(c.point_error / c.instance.shape.size for c in design.first_contact) <= 1e-8
