@@ -183,12 +183,7 @@ def test_first_touch_past_the_chords_is_bracketed(runner, tmp_path):
     (1.03e-6 x r) early and the check fails a correct finger."""
     text = (ROOT / "tasks" / "scale_invariant_gripper.yaml").read_text()
     task = tmp_path / "g.yaml"
-    task.write_text(
-        text.replace(
-            "start_deg: 20               # the smallest disk is met with the finger turned 20 deg in",
-            "start_deg: 13.26530612244898",
-        )
-    )
+    task.write_text(text.replace("    start_deg: 20 ", "    start_deg: 13.26530612244898 "))
     design = synthesize(load_task(task))
     assert design.first_contact_failed == 0
     assert max(c.point_error / c.instance.shape.size for c in design.first_contact) <= 1e-8
