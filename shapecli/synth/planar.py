@@ -211,7 +211,7 @@ def integrate_configuration(
     def normal_cos(l: float, t: float) -> float:
         n = family.normal(l)
         v = mechanism.velocity(family.point(l), t)
-        return float(n @ v) / (float(np.linalg.norm(v)) + v_floor)
+        return float(n @ v) / (math.hypot(*v) + v_floor)  # 2 or 3 components
 
     # The start must already be a proper contact: wrong side and singular are told apart.
     cos0 = normal_cos(0.0, t_start)
