@@ -7,7 +7,12 @@
 # each grasp (4x denser than the samples); fingers 1 and 2 make the same contacts turned by
 # 120 and 240 deg (the spheres sit on the palm's axis).
 #
-# This version makes the circular grasps. The joint is 0.5 in below the palm's surface: at
+# This version makes the circular grasps. Enveloped spheres start at 0.95 in, not the
+# thesis's 0.75 in: closed on a smaller sphere this finger's distal (fingertip) region
+# crosses into its neighbours' sectors (the check: "reaches N deg past its sector of the
+# palm"; at 0.75 in the tips meet on the palm's axis). The enveloping start (-7.928451 deg)
+# keeps the strip where it lies in the 0.75-1.5 in design, so the fingertip start still
+# fits. The joint is 0.5 in below the palm's surface: at
 # DESIGN.md §6's 0.25 in above it the enveloping contacts first approach the joint and then
 # recede (a contact line tangent to a motion orbit: no smooth finger; tests pin it). The
 # fingertip grasp's start is the one tasks/mlab_planar_spheres.yaml chooses for the smoothest
@@ -28,10 +33,10 @@ hand:
   grasps:
     - type: circular_enveloping         # spheres resting on the palm, proximal region
       name: enveloping
-      radius: [0.75, 1.5]
+      radius: [0.95, 1.5]
       elevation_deg: 30
       samples: 40
-      start_deg: 0
+      start_deg: -7.928451
     - type: circular_fingertip          # smaller spheres held 2.5 in up, distal region
       name: fingertip
       radius: [0.375, 0.75]

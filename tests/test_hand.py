@@ -41,9 +41,10 @@ def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
         assert row["max_normal_error_deg"] <= 0.5 and row["max_through_centre_deg"] <= 0.5
     for stage in ("strips", "surface fit", "verification", "export"):
         assert stage in text
-    # the thesis's sizes are among the checked spheres
+    # the thesis's sizes are among the checked spheres (enveloping from 0.95 in: below it
+    # the fingers collide, see the next test)
     radii = {round(o["radius"], 6) for t in design["targets"] for o in t["objects"]}
-    assert {0.75, 1.125, 1.5, 0.375} <= radii
+    assert {1.125, 1.5, 0.375, 0.75} <= radii
 
 
 def test_surface_from_the_file_holds_every_strip_sample(mlab):
@@ -187,3 +188,23 @@ def test_cylinder_first_contact_matches_a_brute_force_sweep():
         # within one sweep step plus the dense grid's chord sag
         assert touch.t[i] == pytest.approx(first, abs=2 * (ts[1] - ts[0]))
         assert math.hypot(touch.point[i][0], touch.point[i][1]) == pytest.approx(r, abs=1e-6)
+
+
+def test_fingers_that_would_collide_fail_the_check(runner, tmp_path):
+    """The thesis's 0.75 in enveloped sphere: closed on it, this finger's fingertip region
+    crosses into its neighbours' sectors (the tips meet on the palm's axis)."""
+    text = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
+    bad = tmp_path / "h.yaml"
+    bad.write_text(
+        text.replace("radius: [0.95, 1.5]", "radius: [0.75, 1.5]").replace(
+            "start_deg: -7.928451", "start_deg: 0"
+        )
+    )
+    out = tmp_path / "o"
+    result = runner.invoke(app, ["synth", str(bad), "--out", str(out), "--no-export"])
+    assert result.exit_code == 1
+    checks = json.loads((out / "design.json").read_text())["checks"]["first_contact"]
+    failed = [c for c in checks if not c["ok"]]
+    assert failed and all(c["grasp"] == "circular_enveloping" for c in failed)
+    assert max(c["radius"] for c in failed) < 0.95
+    assert "past its sector of the palm" in failed[0]["reason"]

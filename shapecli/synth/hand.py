@@ -258,6 +258,21 @@ def synthesize_hand(task) -> HandDesign:
     return design
 
 
+def _sector_overrun_deg(task, surface, t: float) -> float:
+    """How far (deg) finger 0's working surface at configuration t reaches past its own
+    sector of the palm (|azimuth| <= 180 deg / fingers): where it does, the identical
+    fingers beside it, turned by the same t, can collide with it (0: clear)."""
+    from shapecli.mechanisms.base import apply
+
+    fingers = int(task.model.hand.fingers)
+    if fingers == 1 or not math.isfinite(t):
+        return 0.0
+    verts, _ = surface.grid(*tol.FIRST_CONTACT_3D_COARSE)
+    X = apply(task.mechanism.pose(t), verts.reshape(-1, 3))
+    azimuth = np.degrees(np.abs(np.arctan2(X[:, 1], X[:, 0])))
+    return float(max(0.0, azimuth.max() - 180.0 / fingers))
+
+
 def _first_contact(task, surface) -> list[SphereCheck]:
     from shapecli.first_contact3d import first_touch_spheres
 
@@ -276,10 +291,16 @@ def _first_contact(task, surface) -> list[SphereCheck]:
                 pe = float(np.linalg.norm(touch.point[i] - obj.planned_points[i]))
             else:
                 ne = tc = pe = math.nan
+            overrun = _sector_overrun_deg(task, surface, t)
             if touch.overlapping[i]:
                 reason = "the sphere already overlaps the open finger at t_min"
             elif not math.isfinite(t):
                 reason = "the finger never touches the sphere within its travel"
+            elif overrun > 0.0:
+                reason = (
+                    f"closed on it, the finger reaches {overrun:.3g} deg past its sector of the "
+                    "palm: it would collide with the fingers beside it"
+                )
             elif ne > limit or tc > limit or pe > tol.SURFACE_POSITION_REL * task.size:
                 reason = (
                     f"first touched {pe:.3g} from the planned point, normal {ne:.3g} deg off "
