@@ -43,8 +43,14 @@ def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
         assert stage in text
     # the thesis's sizes are among the checked spheres (enveloping from 0.95 in: below it
     # the fingers collide, see the next test)
-    radii = {round(o["radius"], 6) for t in design["targets"] for o in t["objects"]}
-    assert {1.125, 1.5, 0.375, 0.75} <= radii
+    by_grasp = {}
+    for t in design["targets"]:
+        for o in t["objects"]:
+            by_grasp.setdefault(o["grasp"], []).append(o["radius"])
+    env, tip = np.sort(by_grasp["circular_enveloping"]), np.sort(by_grasp["circular_fingertip"])
+    assert env[0] == pytest.approx(0.95) and env[-1] == pytest.approx(1.5)
+    assert tip[0] == pytest.approx(0.375) and tip[-1] == pytest.approx(0.75)
+    assert np.diff(env).max() <= 0.004 and np.diff(tip).max() <= 0.003  # every size between
 
 
 def test_surface_from_the_file_holds_every_strip_sample(mlab):
@@ -99,7 +105,7 @@ def test_finger_step_reimports_as_one_solid_with_the_stl_volume(mlab):
     ("change", "message"),
     [
         (("      height: 2.5\n", ""), "missing height: the held spheres' centre above the palm"),
-        (("radius: [0.75, 1.5]", "radius: [1.5, 0.75]"), r"\[1.5, 0.75\]: expected 0 < min < max"),
+        (("radius: [0.95, 1.5]", "radius: [1.5, 0.95]"), r"\[1.5, 0.95\]: expected 0 < min < max"),
     ],
 )
 def test_bad_hand_tasks_are_clear_errors(runner, tmp_path, change, message):
