@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.synth.planar import join_pieces, profile_pieces
 
 __all__ = ["SCHEMA", "Design", "FamilyRecord", "design_from_solution", "nanmax"]
 
@@ -71,23 +72,16 @@ class Design:
     gripper: dict | None = None
 
     def pieces(self) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
-        """The profile's pieces in order: (kind, name, points, normals), kind "family" or
-        "bridge"; ``bridges[k]`` joins families k and k + 1, sharing their junction points."""
-        out = []
-        for k, fam in enumerate(self.families):
-            out.append(("family", fam.name, fam.profile, fam.profile_normals))
-            if k < len(self.bridges):
-                b = self.bridges[k]
-                out.append(("bridge", b.name, b.points, b.normals))
-        return out
+        """The profile's pieces in order (:func:`shapecli.synth.planar.profile_pieces`)."""
+        return profile_pieces(self.families, self.bridges)
 
     @property
     def profile_points(self) -> np.ndarray:
-        return _join([p[2] for p in self.pieces()])
+        return join_pieces([p[2] for p in self.pieces()])
 
     @property
     def profile_normals(self) -> np.ndarray:
-        return _join([p[3] for p in self.pieces()])
+        return join_pieces([p[3] for p in self.pieces()])
 
     @property
     def first_contact_failed(self) -> int:
@@ -233,11 +227,6 @@ class Design:
     def to_json(self, as_dict: dict | None = None) -> str:
         """The design file's text; pass ``as_dict`` when :meth:`to_dict` was already made."""
         return json.dumps(as_dict or self.to_dict(), indent=1, allow_nan=False) + "\n"
-
-
-def _join(arrays: list[np.ndarray]) -> np.ndarray:
-    """Concatenate profile pieces that share their junction points (kept once)."""
-    return np.concatenate([arrays[0]] + [a[1:] for a in arrays[1:]])
 
 
 def nanmax(values: np.ndarray) -> float:

@@ -37,6 +37,7 @@ __all__ = [
     "first_contact_disks",
     "first_touch_disks",
     "first_touch_half_planes",
+    "first_touch_configuration",
     "first_touch_palm",
     "point_to_polyline",
 ]
@@ -245,6 +246,45 @@ def point_to_polyline(q: NDArray, polyline: NDArray, tree=None) -> tuple[NDArray
     return best_d, best_p
 
 
+def first_touch_configuration(grid: NDArray, screened: NDArray, smooth_gap):
+    """The first configuration at which each of k obstacles touches: (t, found, overlapping).
+
+    ``screened`` (k, grid) is the gap on the discretised effector (polyline or mesh
+    vertices) at every grid configuration; ``smooth_gap(t)`` (k,) is the gap to the smooth
+    effector at one configuration per obstacle. The first grid touch brackets the smooth
+    one, the bracket moved back while the smooth effector bulges past its vertices and on
+    while it stays outside their first touch, then bisected to ``FIRST_CONTACT_TOL_REL`` of
+    the travel. ``found`` is False where there is no touch or the obstacle already overlaps
+    the open effector (``overlapping``).
+    """
+    lo, hi = grid[0], grid[-1]
+    step = grid[1] - grid[0]
+    overlapping = screened[:, 0] <= 0
+    touched = screened <= 0
+    found = touched.any(axis=1) & ~overlapping
+    first = np.argmax(touched, axis=1)
+    a = grid[np.maximum(first - 1, 0)]
+    b = grid[first]
+    for _ in range(len(grid)):  # the smooth effector may bulge past its vertices
+        closed = found & (smooth_gap(a) <= 0) & (a > lo)
+        if not closed.any():
+            break
+        b = np.where(closed, a, b)
+        a = np.where(closed, np.maximum(a - step, lo), a)
+    for _ in range(len(grid)):  # ... or stay outside their first touch
+        still_open = found & (smooth_gap(b) > 0) & (b < hi)
+        if not still_open.any():
+            break
+        a = np.where(still_open, b, a)
+        b = np.where(still_open, np.minimum(b + step, hi), b)
+    while np.max(np.where(found, b - a, 0.0)) > tol.FIRST_CONTACT_TOL_REL * (hi - lo):
+        m = 0.5 * (a + b)
+        open_ = smooth_gap(m) > 0
+        a = np.where(open_, m, a)
+        b = np.where(open_, b, m)
+    return 0.5 * (a + b), found, overlapping
+
+
 def _first_touch(mechanism, profile, locus, polyline_gap, smooth_gap, contact) -> Touch:
     """Screen, bracket and bisect the first touch of k obstacles (see the module notes).
 
@@ -252,35 +292,9 @@ def _first_touch(mechanism, profile, locus, polyline_gap, smooth_gap, contact) -
     (k,) or (k, grid); ``polyline_gap`` and ``smooth_gap`` measure the gap there;
     ``contact(t, piece, u)`` gives the workspace contact point and normal.
     """
-    lo, hi = mechanism.travel
-    grid = np.linspace(lo, hi, tol.FIRST_CONTACT_GRID)
+    grid = np.linspace(*mechanism.travel, tol.FIRST_CONTACT_GRID)
     g = polyline_gap(*locus(np.broadcast_to(grid, (locus.count, grid.size))))  # (k, grid)
-    overlapping = g[:, 0] <= 0
-    touched = g <= 0
-    found = touched.any(axis=1) & ~overlapping
-    first = np.argmax(touched, axis=1)
-    a = grid[np.maximum(first - 1, 0)]
-    b = grid[first]
-    # the smooth curve may bulge past its chords: make sure the bracket starts open
-    for _ in range(tol.FIRST_CONTACT_GRID):
-        closed = found & (smooth_gap(*locus(a))[0] <= 0) & (a > lo)
-        if not closed.any():
-            break
-        b = np.where(closed, a, b)
-        a = np.where(closed, np.maximum(a - (grid[1] - grid[0]), lo), a)
-    step = grid[1] - grid[0]
-    for _ in range(tol.FIRST_CONTACT_GRID):  # ... or stay outside the chords' first touch
-        still_open = found & (smooth_gap(*locus(b))[0] > 0) & (b < hi)
-        if not still_open.any():
-            break
-        a = np.where(still_open, b, a)
-        b = np.where(still_open, np.minimum(b + step, hi), b)
-    while np.max(np.where(found, b - a, 0.0)) > tol.FIRST_CONTACT_TOL_REL * (hi - lo):
-        m = 0.5 * (a + b)
-        open_ = smooth_gap(*locus(m))[0] > 0
-        a = np.where(open_, m, a)
-        b = np.where(open_, b, m)
-    t = 0.5 * (a + b)
+    t, found, overlapping = first_touch_configuration(grid, g, lambda t: smooth_gap(*locus(t))[0])
     _, piece, u = smooth_gap(*locus(t))
     point, normal = contact(t, piece, u)
     nan = np.full_like(point, np.nan)

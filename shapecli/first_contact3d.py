@@ -1,11 +1,12 @@
 """Spatial first contact: close a finger until its working surface touches a sphere
 (DESIGN.md §2 verification 2; issue "Spatial synthesis", scope 5).
 
-As in the plane (:mod:`shapecli.first_contact`): the spheres move in the finger's frame by
-A(t)^-1; the gap is screened on ``FIRST_CONTACT_GRID`` configurations against the surface's
-mesh vertices (k-d tree), the first touch bracketed and bisected to ``FIRST_CONTACT_TOL_REL``
-of the travel on the smooth surface x = F(y, z), whose closest point to a centre is found by
-Gauss-Newton from the nearest vertex.
+As in the plane, with the same bracketing
+(:func:`shapecli.first_contact.first_touch_configuration`): the spheres move in the
+finger's frame by A(t)^-1; the gap is screened on ``FIRST_CONTACT_GRID`` configurations
+against the surface's mesh vertices (k-d tree), then bisected on the smooth surface
+x = F(y, z), whose closest point to a centre is found by Gauss-Newton from the nearest
+vertex.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
+from shapecli.first_contact import first_touch_configuration
 from shapecli.mechanisms.base import apply, inverse_pose
 
 __all__ = ["SphereTouch", "first_touch_spheres"]
@@ -135,29 +137,7 @@ def first_touch_spheres(
         for j, tj in enumerate(grid):  # (k, vertices) per configuration
             t_j = np.full(len(centres), tj)
             g[:, j] = _line_distances(coarse, moved(t_j), moved_axes(t_j)).min(axis=1) - radii
-    overlapping = g[:, 0] <= 0
-    touched = g <= 0
-    found = touched.any(axis=1) & ~overlapping
-    first = np.argmax(touched, axis=1)
-    a, b = grid[np.maximum(first - 1, 0)], grid[first]
-    step = grid[1] - grid[0]
-    for _ in range(tol.FIRST_CONTACT_GRID):  # the surface may bulge past its vertices
-        closed = found & (smooth_gap(a)[0] <= 0) & (a > lo)
-        if not closed.any():
-            break
-        b = np.where(closed, a, b)
-        a = np.where(closed, np.maximum(a - step, lo), a)
-    for _ in range(tol.FIRST_CONTACT_GRID):  # ... or stay outside its vertices' touch
-        still_open = found & (smooth_gap(b)[0] > 0) & (b < hi)
-        if not still_open.any():
-            break
-        a = np.where(still_open, b, a)
-        b = np.where(still_open, np.minimum(b + step, hi), b)
-    while np.max(np.where(found, b - a, 0.0)) > tol.FIRST_CONTACT_TOL_REL * (hi - lo):
-        m = 0.5 * (a + b)
-        open_ = smooth_gap(m)[0] > 0
-        a, b = np.where(open_, m, a), np.where(open_, b, m)
-    t = 0.5 * (a + b)
+    t, found, overlapping = first_touch_configuration(grid, g, lambda t: smooth_gap(t)[0])
     _, yz = smooth_gap(t)
     A = mechanism.pose(t)
     point = apply(A, surface.point(yz[:, 0], yz[:, 1]))

@@ -258,17 +258,17 @@ def synthesize_hand(task) -> HandDesign:
     return design
 
 
-def _sector_overrun_deg(task, surface, t: float) -> float:
-    """How far (deg) finger 0's working surface at configuration t reaches past its own
-    sector of the palm (|azimuth| <= 180 deg / fingers): where it does, the identical
-    fingers beside it, turned by the same t, can collide with it (0: clear)."""
+def _sector_overrun_deg(task, verts: NDArray, t: float) -> float:
+    """How far (deg) finger 0's working surface (``verts`` (n, 3) at t = 0) at
+    configuration t reaches past its own sector of the palm (|azimuth| <= 180 deg /
+    fingers): where it does, the identical fingers beside it, turned by the same t, can
+    collide with it (0: clear)."""
     from shapecli.mechanisms.base import apply
 
     fingers = int(task.model.hand.fingers)
     if fingers == 1 or not math.isfinite(t):
         return 0.0
-    verts, _ = surface.grid(*tol.FIRST_CONTACT_3D_COARSE)
-    X = apply(task.mechanism.pose(t), verts.reshape(-1, 3))
+    X = apply(task.mechanism.pose(t), verts)
     azimuth = np.degrees(np.abs(np.arctan2(X[:, 1], X[:, 0])))
     return float(max(0.0, azimuth.max() - 180.0 / fingers))
 
@@ -278,6 +278,7 @@ def _first_contact(task, surface) -> list[SphereCheck]:
 
     out = []
     limit = tol.FIRST_CONTACT_3D_NORMAL_DEG
+    sector_verts = surface.grid(*tol.FIRST_CONTACT_3D_COARSE)[0].reshape(-1, 3)
     for obj in task.hand.objects:
         touch = first_touch_spheres(task.mechanism, surface, obj.centres, obj.radii, axes=obj.axes)
         for i in range(len(obj.radii)):
@@ -291,7 +292,7 @@ def _first_contact(task, surface) -> list[SphereCheck]:
                 pe = float(np.linalg.norm(touch.point[i] - obj.planned_points[i]))
             else:
                 ne = tc = pe = math.nan
-            overrun = _sector_overrun_deg(task, surface, t)
+            overrun = _sector_overrun_deg(task, sector_verts, t)
             if touch.overlapping[i]:
                 reason = "the sphere already overlaps the open finger at t_min"
             elif not math.isfinite(t):

@@ -36,6 +36,8 @@ __all__ = [
     "FamilySolution",
     "PlanarSolution",
     "integrate_configuration",
+    "join_pieces",
+    "profile_pieces",
     "solve_family",
     "solve_task",
 ]
@@ -100,15 +102,7 @@ class PlanarSolution:
         return [w for f in self.families for w in f.warnings]
 
     def pieces(self) -> list[tuple[str, str, NDArray, NDArray]]:
-        """The profile's pieces in order: (kind, name, points, normals), kind "family" or
-        "bridge"; consecutive pieces share their junction point."""
-        out = []
-        for k, fam in enumerate(self.families):
-            out.append(("family", fam.name, fam.profile, fam.profile_normals))
-            if k < len(self.bridges):
-                b = self.bridges[k]
-                out.append(("bridge", b.name, b.points, b.normals))
-        return out
+        return profile_pieces(self.families, self.bridges)
 
     @property
     def profile_points(self) -> NDArray[np.float64]:
@@ -117,6 +111,19 @@ class PlanarSolution:
     @property
     def profile_normals(self) -> NDArray[np.float64]:
         return join_pieces([p[3] for p in self.pieces()])
+
+
+def profile_pieces(families, bridges) -> list[tuple[str, str, NDArray, NDArray]]:
+    """The profile's pieces in order: (kind, name, points, normals), kind "family" or
+    "bridge"; ``bridges[k]`` joins families k and k + 1, sharing their junction points.
+    ``families`` are anything with ``name``, ``profile`` and ``profile_normals``."""
+    out = []
+    for k, fam in enumerate(families):
+        out.append(("family", fam.name, fam.profile, fam.profile_normals))
+        if k < len(bridges):
+            b = bridges[k]
+            out.append(("bridge", b.name, b.points, b.normals))
+    return out
 
 
 def join_pieces(arrays: list[NDArray]) -> NDArray[np.float64]:

@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from shapecli.targets.objects import Crack
-from shapecli.targets.plan import FamilySpec, TargetContext, TargetPlan, object_instances
+from shapecli.targets.plan import TargetContext, TargetPlan, line_target_plan
 
 __all__ = ["plan"]
 
@@ -39,18 +39,4 @@ def plan(model, index: int, context: TargetContext) -> TargetPlan:
             [1.0, 0.0]
         )
 
-    values = tuple(model.width)
-    (p0, n0), (p1, n1) = contact(shape_at(values[0])), contact(shape_at(values[1]))
-    family = FamilySpec(
-        name=model.name,
-        points=np.stack([p0, p1]),
-        normals=np.stack([n0, n1]),
-        samples=model.samples,
-        start=model.start_deg if context.angular else model.start,
-        describe=lambda w: shape_at(w).describe(),
-        parameter=values,
-    )
-    objects = object_instances(
-        model.name, model.name, values, model.samples, shape_at, contact, context
-    )
-    return TargetPlan(model.name, model.type, index, [family], objects)
+    return line_target_plan(model, index, context, shape_at, contact, tuple(model.width))

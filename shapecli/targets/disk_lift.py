@@ -4,12 +4,13 @@ ground, the disk sliding along them with the contact geometry invariant during t
 from __future__ import annotations
 
 import math
+from functools import partial
 
 import numpy as np
 
-from shapecli.targets.disk_contact import disk_family_line
+from shapecli.targets.disk_contact import contact_at_angle
 from shapecli.targets.objects import Disk
-from shapecli.targets.plan import FamilySpec, TargetContext, TargetPlan, object_instances
+from shapecli.targets.plan import TargetContext, TargetPlan, line_target_plan
 
 __all__ = ["plan"]
 
@@ -32,20 +33,13 @@ def plan(model, index: int, context: TargetContext) -> TargetPlan:
     def shape_at(z: float) -> Disk:
         return Disk(np.array([x0, h + r + z]), r)
 
-    values = (0.0, float(model.lift))
-    points, normals, contact = disk_family_line(
-        shape_at, math.radians(model.contact_angle_deg), values
+    contact = partial(contact_at_angle, math.radians(model.contact_angle_deg))
+    return line_target_plan(
+        model,
+        index,
+        context,
+        shape_at,
+        contact,
+        (0.0, float(model.lift)),
+        lambda z: f"{shape_at(z).describe()} (lifted {z:.6g})",
     )
-    family = FamilySpec(
-        name=model.name,
-        points=points,
-        normals=normals,
-        samples=model.samples,
-        start=model.start_deg if context.angular else model.start,
-        describe=lambda z: f"{shape_at(z).describe()} (lifted {z:.6g})",
-        parameter=values,
-    )
-    objects = object_instances(
-        model.name, model.name, values, model.samples, shape_at, contact, context
-    )
-    return TargetPlan(model.name, model.type, index, [family], objects)

@@ -4,12 +4,13 @@ range, resting on the palm at one point, all touched at the same angle on the di
 from __future__ import annotations
 
 import math
+from functools import partial
 
 import numpy as np
 
-from shapecli.targets.disk_contact import disk_family_line
+from shapecli.targets.disk_contact import contact_at_angle
 from shapecli.targets.objects import Disk
-from shapecli.targets.plan import FamilySpec, TargetContext, TargetPlan, object_instances
+from shapecli.targets.plan import TargetContext, TargetPlan, line_target_plan
 
 __all__ = ["plan"]
 
@@ -29,20 +30,5 @@ def plan(model, index: int, context: TargetContext) -> TargetPlan:
     def shape_at(r: float) -> Disk:
         return Disk(np.array([x0, h + r]), r)
 
-    values = tuple(model.radius)
-    points, normals, contact = disk_family_line(
-        shape_at, math.radians(model.contact_angle_deg), values
-    )
-    family = FamilySpec(
-        name=model.name,
-        points=points,
-        normals=normals,
-        samples=model.samples,
-        start=model.start_deg if context.angular else model.start,
-        describe=lambda r: shape_at(r).describe(),
-        parameter=values,
-    )
-    objects = object_instances(
-        model.name, model.name, values, model.samples, shape_at, contact, context
-    )
-    return TargetPlan(model.name, model.type, index, [family], objects)
+    contact = partial(contact_at_angle, math.radians(model.contact_angle_deg))
+    return line_target_plan(model, index, context, shape_at, contact, tuple(model.radius))

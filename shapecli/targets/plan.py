@@ -17,7 +17,14 @@ from numpy.typing import NDArray
 
 from shapecli.targets.objects import ObjectInstance, mirror_direction, mirror_point
 
-__all__ = ["CHECK_DENSITY", "FamilySpec", "TargetContext", "TargetPlan", "object_instances"]
+__all__ = [
+    "CHECK_DENSITY",
+    "FamilySpec",
+    "TargetContext",
+    "TargetPlan",
+    "line_target_plan",
+    "object_instances",
+]
 
 # Objects checked per sample interval (issue "Grasp targets": at least 4x denser than the
 # samples); 4 puts three unsampled objects between each pair of samples.
@@ -128,3 +135,31 @@ def object_instances(
                 )
             )
     return out
+
+
+def line_target_plan(
+    model,
+    index: int,
+    context: TargetContext,
+    shape_at: Callable[[float], object],
+    contact_on: Callable[[object], tuple[NDArray, NDArray]],
+    values: tuple[float, float],
+    describe: Callable[[float], str] | None = None,
+) -> TargetPlan:
+    """The plan of a target with one family whose contacts move linearly with the target's
+    varying quantity (all the planar kinds but ``spheres_planar``): the family is the line
+    between the contacts on the first and the last object, and its objects the check's."""
+    (p0, n0), (p1, n1) = contact_on(shape_at(values[0])), contact_on(shape_at(values[1]))
+    family = FamilySpec(
+        name=model.name,
+        points=np.stack([p0, p1]),
+        normals=np.stack([n0, n1]),
+        samples=model.samples,
+        start=model.start_deg if context.angular else model.start,
+        describe=describe or (lambda v: shape_at(v).describe()),
+        parameter=values,
+    )
+    objects = object_instances(
+        model.name, model.name, values, model.samples, shape_at, contact_on, context
+    )
+    return TargetPlan(model.name, model.type, index, [family], objects)
