@@ -282,6 +282,11 @@ def check(
     source = str(design_file)
     try:
         design = json.loads(design_file.read_text(encoding="utf-8"))
+        if isinstance(design, dict) and design.get("hand") is not None:
+            raise _fail(
+                f"{source}: re-checking a spatial (hand) design from its file is not available "
+                "yet; `shapecli synth` checks it (see checks.first_contact in the file)"
+            )
         checks = check_design_file(design)
     except ShapeError as e:
         raise _fail(f"{source}: {e}") from None

@@ -214,3 +214,10 @@ def test_fingers_that_would_collide_fail_the_check(runner, tmp_path):
     assert failed and all(c["grasp"] == "circular_enveloping" for c in failed)
     assert max(c["radius"] for c in failed) < 0.95
     assert "past its sector of the palm" in failed[0]["reason"]
+
+
+def test_check_says_hand_designs_are_checked_by_synth(runner, mlab):
+    out, _ = mlab
+    result = runner.invoke(app, ["check", str(out / "design.json")])
+    assert result.exit_code == 2
+    assert "re-checking a spatial (hand) design from its file is not available" in result.stderr
