@@ -996,6 +996,21 @@ def _hand_summary(design) -> str:
         f"sample within {design.max_normal_error_deg:.3g} deg and {design.max_position_error:.2e}"
         f" {u} (limits {tol.SURFACE_NORMAL_DEG:g} deg, "
         f"{tol.SURFACE_POSITION_REL * design.size:.3g} {u})",
+    ]
+    if design.surface.taper is not None:
+        za, zb, scale = design.surface.taper
+        width = design.surface.outline[1] - design.surface.outline[0]
+        lines.append(
+            f"  outline narrows from {width:g} to {scale * width:g} {u} between z {za:g} and "
+            f"{zb:g} {u}"
+        )
+    for b in design.bridges:
+        lines.append(
+            f"  bridge {b.name}: G2 in the centre plane, length {b.length:.4g} {u}, bending "
+            f"int k^2 ds {b.bending:.3g} /{u}"
+            + (" (start chosen for it)" if b.start_chosen else "")
+        )
+    lines += [
         "",
         "  first contact (finger 0 closed on every sphere; fingers 1, 2 by symmetry):",
         f"  {'grasp':<24}{'spheres':>8}{'failed':>8}{'max normal err':>18}"

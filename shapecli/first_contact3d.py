@@ -46,7 +46,6 @@ class SphereTouch:
 def _closest(surface, q: NDArray, yz: NDArray, axes: NDArray | None = None) -> NDArray:
     """Gauss-Newton for the point of x = F(y, z) closest to q (k, 3) -- or, with ``axes``
     (k, 3), to the line through q along each axis -- from yz (k, 2)."""
-    y0, y1, z0, z1 = surface.outline
     yz = yz.copy()
     P = np.eye(3) if axes is None else np.eye(3) - np.einsum("ki,kj->kij", axes, axes)
     for _ in range(tol.FIRST_CONTACT_NEWTON_ITER):
@@ -69,7 +68,7 @@ def _closest(surface, q: NDArray, yz: NDArray, axes: NDArray | None = None) -> N
         # direction (J^T J singular), where plain Gauss-Newton would leap to the outline
         damp = tol.LM_DAMPING * (np.trace(JtJ, axis1=1, axis2=2) + 1e-300)[:, None, None]
         step = -np.linalg.solve(JtJ + damp * np.eye(2), Jtr[..., None])[..., 0]
-        trial = np.stack([np.clip(y + step[:, 0], y0, y1), np.clip(z + step[:, 1], z0, z1)], -1)
+        trial = np.stack(surface.clip(y + step[:, 0], z + step[:, 1]), -1)
         better = _residual(surface, q, trial, P) < np.sum(r * r, axis=1)
         yz = np.where(better[:, None], trial, yz)
     return yz

@@ -104,16 +104,20 @@ contacts:
 # each grasp (4x denser than the samples); fingers 1 and 2 make the same contacts turned by
 # 120 and 240 deg (the spheres sit on the palm's axis).
 #
-# This version makes the circular grasps. Enveloped spheres start at 0.95 in, not the
-# thesis's 0.75 in: closed on a smaller sphere this finger's distal (fingertip) region
-# crosses into its neighbours' sectors (the check: "reaches N deg past its sector of the
-# palm"; at 0.75 in the tips meet on the palm's axis). The enveloping start (-7.928451 deg)
-# keeps the strip where it lies in the 0.75-1.5 in design, so the fingertip start still
-# fits. The joint is 0.5 in below the palm's surface: at
-# DESIGN.md §6's 0.25 in above it the enveloping contacts first approach the joint and then
-# recede (a contact line tangent to a motion orbit: no smooth finger; tests pin it). The
-# fingertip grasp's start is the one tasks/mlab_planar_spheres.yaml chooses for the smoothest
-# bridge (-15.818487 deg). Prismatic and pinch grasps are not available yet.
+# This version makes the circular grasps at the thesis's sizes (enveloping 0.75-1.5 in).
+# Both strips lie in the finger's centre plane, so they are solved and joined as the planar
+# finger is (tasks/mlab_planar_spheres.yaml): a G2 bridge, the fingertip start chosen for the
+# least-bending bridge. The numbers come from the check:
+#  - the joint is 0.5 in below the palm's surface: at DESIGN.md §6's 0.25 in above it the
+#    enveloping contacts first approach the joint and then recede (a cusp; tests pin it);
+#  - elevation 26 deg, fingertip spheres at 2.2 in: at 30 deg / 2.5 in (the planar task) the
+#    three fingertips meet on the palm's axis round the 0.75 in sphere; below ~26 deg the
+#    finger's proximal end cuts the larger enveloped spheres;
+#  - the finger narrows from 1 in to 0.6 in above z = 1.45 in: closed on the 0.75 in sphere,
+#    a 1 in wide distal part would reach into its neighbours' sectors of the palm;
+#  - 160 knot intervals along the finger, spaced by its turning, resolve the 0.08 in knuckle
+#    between the regions (with 96-128 a few enveloped spheres are touched 0.5-0.9 deg off).
+# Prismatic (cylinder) and pinch grasps are not available yet.
 name: {name}
 units: in
 mechanism:
@@ -124,23 +128,23 @@ mechanism:
 hand:
   palm_radius: 2
   fingers: 3
-  outline: {width: 1.0, z: [0.9, 2.9]}   # finger 0's working surface at t = 0
-  surface: {intervals: [4, 32], smoothing: 1.0e-7}
+  # finger 0's working surface at t = 0; its height range is that of the strips and bridge
+  outline: {width: 1.0, tip_width: 0.6, taper_z: [1.45, 1.6]}
+  surface: {intervals: [4, 160], smoothing: 1.0e-7}
   part: {thickness: 0.2, hub_radius: 0.2, palm_thickness: 0.25}
   grasps:
     - type: circular_enveloping         # spheres resting on the palm, proximal region
       name: enveloping
-      radius: [0.95, 1.5]
-      elevation_deg: 30
+      radius: [0.75, 1.5]
+      elevation_deg: 26
       samples: 40
-      start_deg: -7.928451
-    - type: circular_fingertip          # smaller spheres held 2.5 in up, distal region
-      name: fingertip
+      start_deg: 0
+    - type: circular_fingertip          # smaller spheres held 2.2 in up, distal region
+      name: fingertip                   # start: chosen for the least-bending bridge
       radius: [0.375, 0.75]
-      height: 2.5
+      height: 2.2
       elevation_deg: -15
       samples: 40
-      start_deg: -15.818487
 """,
 }
 # Kinds named by an issue that need later work (none left).

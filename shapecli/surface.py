@@ -51,14 +51,69 @@ def _knots(lo: float, hi: float, intervals: int, k: int = 3) -> NDArray[np.float
     return np.concatenate([[lo] * k, inner, [hi] * k])
 
 
+def _turning_knots(
+    lo: float, hi: float, intervals: int, z: NDArray, normals: NDArray, k: int = 3
+) -> NDArray[np.float64]:
+    """Knots along the finger spaced by length and turning alike: equal steps of
+    (z - lo) / (hi - lo) + T(z) / T_total, T the cumulative turning (in the x-z plane) of
+    the constraints' mean normal in 4 x ``intervals`` bins of z. A tight knuckle between
+    two grasps' regions gets knots as dense as its bend needs; straight stretches keep half
+    the uniform spacing's share."""
+    edges = np.linspace(lo, hi, 4 * intervals + 1)
+    phi = np.arctan2(normals[:, 2], -normals[:, 0])
+    which = np.clip(np.searchsorted(edges, z, side="right") - 1, 0, len(edges) - 2)
+    count = np.bincount(which, minlength=len(edges) - 1)
+    mean = np.bincount(which, weights=phi, minlength=len(edges) - 1)[count > 0] / count[count > 0]
+    if mean.size < 2:
+        return _knots(lo, hi, intervals, k)
+    centres = 0.5 * (edges[:-1] + edges[1:])[count > 0]
+    turn = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(mean)))])
+    if turn[-1] <= 0.0:
+        return _knots(lo, hi, intervals, k)
+    measure = (edges - lo) / (hi - lo) + np.interp(edges, centres, turn) / turn[-1]
+    inner = np.interp(np.linspace(0.0, measure[-1], intervals + 1), measure, edges)
+    inner[0], inner[-1] = lo, hi
+    return np.concatenate([[lo] * k, inner, [hi] * k])
+
+
 @dataclass(frozen=True)
 class HeightSurface:
-    """x = F(y, z) on [y0, y1] x [z0, z1], F a bicubic B-spline (coefficients (ny, nz))."""
+    """x = F(y, z), F a bicubic B-spline (coefficients (ny, nz)) on [y0, y1] x [z0, z1].
+
+    The finger's outline is that rectangle, or with ``taper`` = (za, zb, scale) a tapered
+    one: the width about the centre line is full up to za, shrinks linearly to ``scale``
+    times it at zb and stays so up to z1 (a narrower fingertip). Grids and closest points
+    stay in the outline."""
 
     knots_y: NDArray[np.float64]
     knots_z: NDArray[np.float64]
     coefficients: NDArray[np.float64]
     outline: tuple[float, float, float, float]
+    taper: tuple[float, float, float] | None = None
+
+    def half_width(self, z) -> NDArray[np.float64]:
+        """Half the outline's width at height(s) z."""
+        y0, y1, _, _ = self.outline
+        z = np.asarray(z, dtype=float)
+        if self.taper is None:
+            return np.full(z.shape, 0.5 * (y1 - y0))
+        za, zb, scale = self.taper
+        u = np.clip((z - za) / (zb - za), 0.0, 1.0)
+        return 0.5 * (y1 - y0) * (1.0 + (scale - 1.0) * u)
+
+    def clip(self, y, z) -> tuple[NDArray, NDArray]:
+        """(y, z) moved to the nearest point of the outline along y after clipping z."""
+        y0, y1, z0, z1 = self.outline
+        z = np.clip(z, z0, z1)
+        c, h = 0.5 * (y0 + y1), self.half_width(z)
+        return np.clip(y, c - h, c + h), z
+
+    def inside(self, y, z, slack: float = 0.0) -> NDArray[np.bool_]:
+        """Whether (y, z) lies in the outline (to ``slack``)."""
+        y0, y1, z0, z1 = self.outline
+        c = 0.5 * (y0 + y1)
+        y, z = np.asarray(y, dtype=float), np.asarray(z, dtype=float)
+        return (np.abs(y - c) <= self.half_width(z) + slack) & (z >= z0 - slack) & (z <= z1 + slack)
 
     def _eval(self, y, z, dy: int = 0, dz: int = 0) -> NDArray[np.float64]:
         y, z = np.broadcast_arrays(np.asarray(y, dtype=float), np.asarray(z, dtype=float))
@@ -78,9 +133,11 @@ class HeightSurface:
         return n / np.linalg.norm(n, axis=-1, keepdims=True)
 
     def grid(self, ny: int, nz: int) -> tuple[NDArray, NDArray]:
-        """Vertices (ny, nz, 3) and normals on a uniform grid over the outline."""
+        """Vertices (ny, nz, 3) and normals on a grid over the outline, uniform along z and
+        across it at each z."""
         y0, y1, z0, z1 = self.outline
-        Y, Z = np.meshgrid(np.linspace(y0, y1, ny), np.linspace(z0, z1, nz), indexing="ij")
+        S, Z = np.meshgrid(np.linspace(-1.0, 1.0, ny), np.linspace(z0, z1, nz), indexing="ij")
+        Y = 0.5 * (y0 + y1) + S * self.half_width(Z)
         return self.point(Y, Z), self.normal(Y, Z)
 
     def mesh(self, ny: int, nz: int) -> tuple[NDArray, NDArray]:
@@ -101,6 +158,7 @@ def fit_surface(
     smoothing: float,
     size: float,
     across: float = tol.SURFACE_ACROSS_STIFFNESS,
+    taper: tuple[float, float, float] | None = None,
 ) -> HeightSurface:
     """Least-squares bicubic x = F(y, z) through constraint points with their normals.
 
@@ -110,6 +168,9 @@ def fit_surface(
         Constraints on the effector at t = 0 (the strips' and patches' shape points and
         propagated normals).
     outline : (y0, y1, z0, z1)
+    taper : (za, zb, scale) or None
+        The outline narrowing to ``scale`` of its width between za and zb
+        (:class:`HeightSurface`).
     intervals : (iy, iz)
         Knot intervals across (y) and along (z) the finger.
     smoothing : float
@@ -129,12 +190,18 @@ def fit_surface(
     P = np.asarray(points, dtype=float)
     N = np.asarray(normals, dtype=float)
     y0, y1, z0, z1 = outline
-    outside = (P[:, 1] < y0) | (P[:, 1] > y1) | (P[:, 2] < z0) | (P[:, 2] > z1)
+    frame = HeightSurface(np.zeros(0), np.zeros(0), np.zeros((0, 0)), outline, taper)
+    outside = ~frame.inside(P[:, 1], P[:, 2])
     if outside.any():
         i = int(np.flatnonzero(outside)[0])
+        narrow = (
+            ""
+            if taper is None
+            else f", narrowing to {taper[2]:g} of the width from z = {taper[0]:g} to {taper[1]:g}"
+        )
         raise SurfaceError(
             f"constraint {i} at {P[i].round(6).tolist()} lies outside the finger's outline "
-            f"y in [{y0:g}, {y1:g}], z in [{z0:g}, {z1:g}]"
+            f"y in [{y0:g}, {y1:g}], z in [{z0:g}, {z1:g}]{narrow}"
         )
     away = N[:, 0] > -tol.SURFACE_MIN_FACING
     if away.any():
@@ -143,7 +210,8 @@ def fit_surface(
             f"constraint {i} has the normal {N[i].round(6).tolist()}, which does not face the "
             "palm (-x at t = 0): the working surface x = F(y, z) cannot hold it"
         )
-    ky, kz = _knots(y0, y1, intervals[0]), _knots(z0, z1, intervals[1])
+    ky = _knots(y0, y1, intervals[0])
+    kz = _turning_knots(z0, z1, intervals[1], P[:, 2], N)
     By, Bz = (_basis(ky, 3, P[:, 1], 0), _basis(kz, 3, P[:, 2], 0))
     dBy, dBz = (_basis(ky, 3, P[:, 1], 1), _basis(kz, 3, P[:, 2], 1))
 
@@ -151,8 +219,9 @@ def fit_surface(
         return np.einsum("ni,nj->nij", a, b).reshape(len(a), -1)
 
     slope_y, slope_z = N[:, 1] / -N[:, 0], N[:, 2] / -N[:, 0]
-    blocks = [rows(By, Bz) / size, rows(dBy, Bz), rows(By, dBz)]
-    rhs = [P[:, 0] / size, slope_y, slope_z]
+    w = tol.SURFACE_POINT_WEIGHT / size
+    blocks = [w * rows(By, Bz), rows(dBy, Bz), rows(By, dBz)]
+    rhs = [w * P[:, 0], slope_y, slope_z]
     # thin-plate energy on a quadrature grid (midpoints), scaled to be dimensionless
     gy = np.linspace(y0, y1, 2 * intervals[0] + 1)
     gz = np.linspace(z0, z1, 2 * intervals[1] + 1)
@@ -172,4 +241,4 @@ def fit_surface(
     b = np.concatenate(rhs)
     c, *_ = np.linalg.lstsq(A, b, rcond=None)
     shape = (len(ky) - 4, len(kz) - 4)
-    return HeightSurface(ky, kz, c.reshape(shape), (y0, y1, z0, z1))
+    return HeightSurface(ky, kz, c.reshape(shape), (y0, y1, z0, z1), taper)

@@ -708,9 +708,26 @@ def _spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
     for key in ("contacts", "targets", "grasp_stability", "gripper"):
         if getattr(model, key):
             problems.append(((key,), "planar section; a spatial task takes a hand section"))
-    lo, hi = model.hand.outline.z
+    lo, hi = model.hand.outline.z or (0.0, 1.0)
     if not lo < hi:
         problems.append((("hand", "outline", "z"), f"[{lo:g}, {hi:g}]: expected min < max"))
+    outline = model.hand.outline
+    if outline.taper_z is not None:
+        za, zb = outline.taper_z
+        if not za < zb:
+            problems.append(
+                (("hand", "outline", "taper_z"), f"[{za:g}, {zb:g}]: expected start < end")
+            )
+        if outline.tip_width is None:
+            problems.append((("hand", "outline", "taper_z"), "given without a tip_width"))
+    if outline.tip_width is not None and outline.tip_width > outline.width:
+        problems.append(
+            (
+                ("hand", "outline", "tip_width"),
+                f"{outline.tip_width:g}: expected at most the width ({outline.width:g}); "
+                "the fingertip narrows",
+            )
+        )
     for i, grasp in enumerate(model.hand.grasps):
         where = ("hand", "grasps", i)
         r0, r1 = grasp.radius

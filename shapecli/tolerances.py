@@ -70,6 +70,8 @@ __all__ = [
     "FIRST_CONTACT_3D_COARSE",
     "LM_DAMPING",
     "PATCH_TOL",
+    "PLANE_TOL_REL",
+    "SURFACE_POINT_WEIGHT",
 ]
 
 # scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (DESIGN.md §2 asks
@@ -292,3 +294,14 @@ FIRST_CONTACT_3D_COARSE = (13, 81)
 # negligible where the closest point is unique (quadratic convergence kept to ~1e-6), and
 # bounded steps where it is not (a cylinder along a line contact).
 LM_DAMPING = 1e-6
+# A spatial strip lies in the joint's plane (and is solved and bridged as a planar family,
+# shapecli.synth.centre_line) when its points are within 1e-9 of the task's size of the plane
+# and its normals within 1e-9 rad of it: round-off of strips built in the plane.
+PLANE_TOL_REL = 1e-9
+# Weight of the surface fit's point rows (divided by the task's size) against its slope rows.
+# Where a finger conforms to a sphere (enveloping), neighbouring points are nearly as close as
+# the planned one: a position error e moves the first touch by ~sqrt(2 e r) (0.0093 in for
+# e = 1e-4 in on the 0.75 in sphere, 0.7 deg off). Measured on tasks/mlab_hand.yaml: weight 1
+# left 4e-4 in next to the knuckle and 14 spheres failed; 300 holds the points to 3e-5 in
+# with the normals within 0.06 deg.
+SURFACE_POINT_WEIGHT = 300.0

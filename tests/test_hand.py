@@ -41,16 +41,15 @@ def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
         assert row["max_normal_error_deg"] <= 0.5 and row["max_through_centre_deg"] <= 0.5
     for stage in ("strips", "surface fit", "verification", "export"):
         assert stage in text
-    # the thesis's sizes are among the checked spheres (enveloping from 0.95 in: below it
-    # the fingers collide, see the next test)
+    # the thesis's sizes are among the checked spheres
     by_grasp = {}
     for t in design["targets"]:
         for o in t["objects"]:
             by_grasp.setdefault(o["grasp"], []).append(o["radius"])
     env, tip = np.sort(by_grasp["circular_enveloping"]), np.sort(by_grasp["circular_fingertip"])
-    assert env[0] == pytest.approx(0.95) and env[-1] == pytest.approx(1.5)
+    assert env[0] == pytest.approx(0.75) and env[-1] == pytest.approx(1.5)
     assert tip[0] == pytest.approx(0.375) and tip[-1] == pytest.approx(0.75)
-    assert np.diff(env).max() <= 0.004 and np.diff(tip).max() <= 0.003  # every size between
+    assert np.diff(env).max() <= 0.005 and np.diff(tip).max() <= 0.003  # every size between
 
 
 def test_surface_from_the_file_holds_every_strip_sample(mlab):
@@ -65,6 +64,7 @@ def test_surface_from_the_file_holds_every_strip_sample(mlab):
         np.asarray(s["knots_z"]),
         np.asarray(s["coefficients"]),
         tuple(s["outline"]),
+        None if s["taper"] is None else tuple(s["taper"]),
     )
     for fam in design["families"]:
         shape = np.array([x["shape_point"] for x in fam["samples"]])
@@ -72,6 +72,16 @@ def test_surface_from_the_file_holds_every_strip_sample(mlab):
         assert np.max(np.abs(x - shape[:, 0])) <= 0.01
     verts = np.asarray(s["vertices"])
     assert np.allclose(surface.point(verts[:, 1], verts[:, 2]), verts, atol=1e-12)
+    # the mesh keeps to the tapered outline: 1 in wide at the base, 0.6 in at the tip
+    assert np.all(surface.inside(verts[:, 1], verts[:, 2], slack=1e-12))
+    top = verts[:, 2] >= verts[:, 2].max() - 1e-12
+    assert np.ptp(verts[top, 1]) == pytest.approx(0.6)
+    assert np.ptp(verts[verts[:, 2] <= verts[:, 2].min() + 1e-12, 1]) == pytest.approx(1.0)
+    # the bridge between the grasps is in the file and the surface follows it too
+    (bridge,) = design["bridges"]
+    assert bridge["name"] == "enveloping -> fingertip" and bridge["start_chosen"] is True
+    bp = np.asarray(bridge["points"])
+    assert np.max(np.abs(surface.point(bp[:, 1], bp[:, 2])[:, 0] - bp[:, 0])) <= 1e-3
     assert np.asarray(s["faces"]).max() < len(verts)
 
 
@@ -104,8 +114,13 @@ def test_finger_step_reimports_as_one_solid_with_the_stl_volume(mlab):
 @pytest.mark.parametrize(
     ("change", "message"),
     [
-        (("      height: 2.5\n", ""), "missing height: the held spheres' centre above the palm"),
-        (("radius: [0.95, 1.5]", "radius: [1.5, 0.95]"), r"\[1.5, 0.95\]: expected 0 < min < max"),
+        (("      height: 2.2\n", ""), "missing height: the held spheres' centre above the palm"),
+        (("radius: [0.75, 1.5]", "radius: [1.5, 0.75]"), r"\[1.5, 0.75\]: expected 0 < min < max"),
+        (
+            ("tip_width: 0.6", "tip_width: 1.2"),
+            r"hand.outline.tip_width: 1.2: expected at most the width \(1\)",
+        ),
+        (("tip_width: 0.6, ", ""), r"hand.outline.taper_z: given without a tip_width"),
     ],
 )
 def test_bad_hand_tasks_are_clear_errors(runner, tmp_path, change, message):
@@ -197,22 +212,19 @@ def test_cylinder_first_contact_matches_a_brute_force_sweep():
 
 
 def test_fingers_that_would_collide_fail_the_check(runner, tmp_path):
-    """The thesis's 0.75 in enveloped sphere: closed on it, this finger's fingertip region
-    crosses into its neighbours' sectors (the tips meet on the palm's axis)."""
+    """Without its narrower tip, closed on the smaller enveloped spheres the finger's distal
+    part reaches into its neighbours' sectors of the palm (measured: up to 9 deg past it,
+    spheres up to 0.81 in)."""
     text = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
     bad = tmp_path / "h.yaml"
-    bad.write_text(
-        text.replace("radius: [0.95, 1.5]", "radius: [0.75, 1.5]").replace(
-            "start_deg: -7.928451", "start_deg: 0"
-        )
-    )
+    bad.write_text(text.replace("width: 1.0, tip_width: 0.6, taper_z: [1.45, 1.6]", "width: 1.0"))
     out = tmp_path / "o"
     result = runner.invoke(app, ["synth", str(bad), "--out", str(out), "--no-export"])
     assert result.exit_code == 1
     checks = json.loads((out / "design.json").read_text())["checks"]["first_contact"]
     failed = [c for c in checks if not c["ok"]]
     assert failed and all(c["grasp"] == "circular_enveloping" for c in failed)
-    assert max(c["radius"] for c in failed) < 0.95
+    assert max(c["radius"] for c in failed) < 0.9
     assert "past its sector of the palm" in failed[0]["reason"]
 
 

@@ -111,3 +111,40 @@ def test_patch_with_wrong_side_normals_is_infeasible():
     N = np.broadcast_to([1.0, 0.0, 0.0], P.shape).copy()
     with pytest.raises(InfeasibleFamily, match=r"n \. v <= 0 at grid point \(0, 0\)"):
         solve_patch("wrong", mech, P, N, 0.0)
+
+
+def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger():
+    """The hand's strips lie in finger 0's joint plane: their chosen start and bridge are
+    those of the same problem posed as a planar task (a revolute at (2, -0.5) in x-z)."""
+    from shapecli.synth.centre_line import in_joint_plane, solve_centre_line
+    from shapecli.synth.planar import solve_task
+    from shapecli.task import load_task, parse_task, resolve
+    from tests.conftest import ROOT
+
+    hand = load_task(ROOT / "tasks" / "mlab_hand.yaml")
+    assert all(in_joint_plane(hand.mechanism, f, hand.size) for f in hand.families)
+    centre = solve_centre_line(hand.mechanism, hand.families, hand.starts, hand.size)
+    text = (
+        (ROOT / "tasks" / "mlab_planar_spheres.yaml")
+        .read_text()
+        .replace("contact_angle_deg: 30,", "contact_angle_deg: 26,")
+        .replace("height: 2.5, contact_angle_deg: -15", "height: 2.2, contact_angle_deg: -15")
+        .replace("travel_deg: [-90, 120]", "travel_deg: [-60, 90]")  # the start search's grid
+    )
+    model, lines = parse_task(text, "planar")
+    planar = solve_task(resolve(model, "planar", lines))
+    assert centre.starts[0] == 0.0
+    # the same to the start search's tolerance (BRIDGE_START_XTOL x the travel, 2.6e-8 rad):
+    # the planar problem here is posed about (0, 0), there about (2, -0.5)
+    assert centre.starts[1] == pytest.approx(planar.starts[1], abs=1e-6)
+    (bridge,) = centre.bridges
+    pb = planar.bridges[0]
+    assert bridge.points[:, 1] == pytest.approx(0.0, abs=1e-15)
+    assert np.allclose(bridge.points[:, [0, 2]], pb.points, atol=1e-6)
+    assert np.allclose(bridge.normals[:, [0, 2]], pb.normals, atol=1e-5)
+    # a strip off the plane is not bridged
+    from shapecli.constraints import ContactFamily
+
+    fam = hand.families[0]
+    moved = ContactFamily.from_polyline("off", fam.points + [0.0, 0.1, 0.0], fam.normals, 10)
+    assert not in_joint_plane(hand.mechanism, moved, hand.size)

@@ -36,7 +36,9 @@ def test_fit_recovers_a_known_surface_and_its_normals():
     ref = np.stack([-np.ones_like(fy), fy, fz], -1)
     ref /= np.linalg.norm(ref, axis=-1, keepdims=True)
     angle = np.degrees(np.arccos(np.clip(np.sum(n * ref, -1), -1, 1)))
-    assert angle.max() <= 0.05
+    # the fit favours points over slopes (SURFACE_POINT_WEIGHT): 0.07 deg measured, against
+    # 0.026 deg with equal weights; the product's bar is 0.25 deg
+    assert angle.max() <= 0.1
 
 
 def test_smoothing_fills_between_separate_regions():
@@ -85,3 +87,60 @@ def test_cross_sections_stay_straight_without_data_across():
     Y, Z = np.meshgrid(np.linspace(-0.5, 0.5, 11), z, indexing="ij")
     x = surf.point(Y, Z)[..., 0]
     assert np.ptp(x, axis=0).max() <= 1e-3
+
+
+def test_tapered_outline_keeps_grids_and_closest_points_inside():
+    """A finger 1 wide narrowing to 0.6 between z = 2 and 3: the grid's rows span the
+    outline's width at their height, clipping lands on the outline, and a constraint in the
+    cut-away corner is refused."""
+    points, normals = _samples()
+    keep = np.abs(points[:, 1]) <= 0.3
+    surf = fit_surface(
+        points[keep],
+        normals[keep],
+        (-0.5, 0.5, 1.0, 3.5),
+        (6, 12),
+        1e-6,
+        3.5,
+        taper=(2.0, 3.0, 0.6),
+    )
+    assert surf.half_width([1.0, 2.0, 2.5, 3.0, 3.5]) == pytest.approx([0.5, 0.5, 0.4, 0.3, 0.3])
+    verts, _ = surf.grid(9, 26)
+    widths = np.ptp(verts[..., 1], axis=0)
+    assert widths == pytest.approx(2 * surf.half_width(verts[0, :, 2]))
+    y, z = surf.clip(np.array([0.45, -0.45, 0.1]), np.array([2.5, 3.4, 4.0]))
+    assert y == pytest.approx([0.4, -0.3, 0.1]) and z == pytest.approx([2.5, 3.4, 3.5])
+    corner = points[(points[:, 2] > 3.1) & (np.abs(points[:, 1]) > 0.35)][:1]
+    with pytest.raises(SurfaceError, match="narrowing to 0.6 of the width from z = 2 to 3"):
+        fit_surface(
+            corner, normals[:1], (-0.5, 0.5, 1.0, 3.5), (4, 4), 1e-6, 3.5, taper=(2.0, 3.0, 0.6)
+        )
+
+
+def test_knots_follow_a_knuckle(monkeypatch):
+    """A profile with a tight bend (radius 0.05 at z = 2): the knots crowd into the bend and
+    the fit there is better than with uniform knots of the same count."""
+    from shapecli.surface import _knots, _turning_knots
+
+    z = np.linspace(1.0, 3.0, 801)
+    phi = 0.9 * np.tanh((z - 2.0) / 0.05)  # the normal turns by 1.8 rad within ~0.1
+    n = np.stack([-np.cos(phi), np.zeros_like(z), np.sin(phi)], -1)
+    slope = n[:, 2] / -n[:, 0]
+    x = np.concatenate([[0.0], np.cumsum(0.5 * (slope[1:] + slope[:-1]) * np.diff(z))])
+    pts = np.stack([x, np.zeros_like(z), z], -1)
+    k_turn = _turning_knots(1.0, 3.0, 24, z, n)
+    inner = k_turn[3:-3]
+    near = np.abs(0.5 * (inner[1:] + inner[:-1]) - 2.0) < 0.1
+    assert np.diff(inner)[near].max() < 0.5 * np.diff(_knots(1.0, 3.0, 24)[3:-3]).min()
+
+    def worst_deg():
+        surf = fit_surface(pts, n, (-0.2, 0.2, 1.0, 3.0), (2, 24), 1e-9, 2.0)
+        cos = np.sum(surf.normal(pts[:, 1], pts[:, 2]) * n, 1)
+        return np.degrees(np.arccos(np.clip(cos, -1, 1))).max()
+
+    turning = worst_deg()
+    monkeypatch.setattr(
+        "shapecli.surface._turning_knots", lambda lo, hi, m, z, n, k=3: _knots(lo, hi, m, k)
+    )
+    uniform = worst_deg()
+    assert turning < 0.5 * uniform

@@ -79,6 +79,7 @@ class HandDesign:
     hand: dict
     size: float
     strips: list
+    bridges: list
     surface: object
     surface_point_error: NDArray[np.float64]
     surface_normal_error_deg: NDArray[np.float64]
@@ -142,6 +143,7 @@ class HandDesign:
                 "vertices": verts.tolist(),
                 "faces": faces.tolist(),
                 "outline": list(self.surface.outline),
+                "taper": None if self.surface.taper is None else list(self.surface.taper),
                 "knots_y": self.surface.knots_y.tolist(),
                 "knots_z": self.surface.knots_z.tolist(),
                 "coefficients": self.surface.coefficients.tolist(),
@@ -166,6 +168,7 @@ class HandDesign:
                 }
                 for s, k in zip(self.strips, self._offsets(), strict=True)
             ],
+            "bridges": [b.to_dict() for b in self.bridges],
             "targets": [
                 {
                     "name": fam,
@@ -206,28 +209,44 @@ class HandDesign:
 
 def synthesize_hand(task) -> HandDesign:
     """Strips, surface, surface check and first contact for a ``hand`` task."""
+    from shapecli.errors import InfeasibleFamily
     from shapecli.surface import fit_surface
+    from shapecli.synth.centre_line import solve_centre_line
     from shapecli.synth.spatial import solve_strip
 
     times = {}
     started = time.perf_counter()
+    centre = solve_centre_line(task.mechanism, task.families, task.starts, task.size)
+    for fam, start in zip(task.families, centre.starts, strict=True):
+        if start is None:
+            raise InfeasibleFamily(
+                fam.name,
+                0,
+                "it lies off the finger's centre plane, so no bridge can choose its start",
+                "give this grasp a start_deg",
+            )
     strips = [
         solve_strip(task.mechanism, fam, start, task.size)
-        for fam, start in zip(task.families, task.starts, strict=True)
+        for fam, start in zip(task.families, centre.starts, strict=True)
     ]
     times["strips"] = time.perf_counter() - started
     hand = task.model.hand
     points = np.concatenate([s.shape for s in strips])
     normals = np.concatenate([s.shape_normals for s in strips])
+    # the bridges join the centre-line strips (synth.centre_line): the fit follows them too
+    fit_points = np.concatenate([points] + [b.points for b in centre.bridges])
+    fit_normals = np.concatenate([normals] + [b.normals for b in centre.bridges])
     half = 0.5 * hand.outline.width
+    z_span = hand.outline.z or (float(fit_points[:, 2].min()), float(fit_points[:, 2].max()))
     mark = time.perf_counter()
     surface = fit_surface(
-        points,
-        normals,
-        (-half, half, *hand.outline.z),
+        fit_points,
+        fit_normals,
+        (-half, half, *z_span),
         tuple(hand.surface.intervals),
         hand.surface.smoothing,
         task.size,
+        taper=hand.outline.taper(z_span),
     )
     on = surface.point(points[:, 1], points[:, 2])
     point_error = np.abs(on[:, 0] - points[:, 0])
@@ -243,6 +262,7 @@ def synthesize_hand(task) -> HandDesign:
         hand=hand.model_dump(mode="json"),
         size=task.size,
         strips=strips,
+        bridges=centre.bridges,
         surface=surface,
         surface_point_error=point_error,
         surface_normal_error_deg=normal_error,

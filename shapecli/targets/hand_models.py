@@ -73,7 +73,29 @@ class OutlineModel(Strict):
     """Finger 0's working surface at t = 0: y in [-width/2, width/2], z in ``z``."""
 
     width: PositiveLength = Field(1.0, description="across the finger (y), task units")
-    z: Span = Field(description="[min, max] height range of the working surface at t = 0")
+    tip_width: PositiveLength | None = Field(
+        None,
+        description="a narrower fingertip: the width from taper_z's end up (omitted: width)",
+    )
+    taper_z: Span | None = Field(
+        None,
+        description="[start, end] heights over which the width narrows linearly from width "
+        "to tip_width (omitted: the whole of z)",
+    )
+
+    def taper(self, z: tuple[float, float]) -> tuple[float, float, float] | None:
+        """(za, zb, tip_width / width) for :class:`shapecli.surface.HeightSurface` on an
+        outline spanning ``z``."""
+        if self.tip_width is None:
+            return None
+        za, zb = self.taper_z or z
+        return (float(za), float(zb), float(self.tip_width) / float(self.width))
+
+    z: Span | None = Field(
+        None,
+        description="[min, max] height range of the working surface at t = 0; omitted: "
+        "from the lowest to the highest constraint (strips and bridges)",
+    )
 
 
 class SurfaceFitModel(Strict):
@@ -109,7 +131,11 @@ class SphereGraspModel(Strict):
         "above the palm (enveloping: r)",
     )
     samples: int = Field(40, ge=10, le=10_000)
-    start_deg: float = Field(0.0, description="t at which the first sphere is touched")
+    start_deg: float | None = Field(
+        None,
+        description="t (deg) at which the first object is touched; omitted: the first grasp "
+        "starts at 0, a later one where the bridge from the grasp before it bends least",
+    )
 
 
 class HandModel(Strict):

@@ -144,7 +144,7 @@ def plan_hand(model) -> HandPlan:
         ends = np.array(values)
         p, n, _ = strip(ends)
         families.append(ContactFamily.from_polyline(name, p, n, grasp.samples))
-        starts.append(math.radians(grasp.start_deg))
+        starts.append(None if grasp.start_deg is None else math.radians(grasp.start_deg))
         count = CHECK_DENSITY * (grasp.samples - 1) + 1
         radii = np.linspace(values[0], values[1], count)
         pp, nn, centres = strip(radii)
