@@ -1012,15 +1012,31 @@ def _hand_summary(design) -> str:
         )
     lines += [
         "",
-        "  first contact (finger 0 closed on every sphere; fingers 1, 2 by symmetry):",
-        f"  {'grasp':<24}{'spheres':>8}{'failed':>8}{'max normal err':>18}"
-        f"{'off the centre':>16}{'max point err':>16}",
+        "  first contact (finger 0 closed on every object; fingers 1, 2 by symmetry; 'off "
+        "geometry': a sphere's normal from its centre, a cylinder's from square to its axis, "
+        "a pinch's from opposite the other finger's):",
+        f"  {'grasp (strip)':<36}{'objects':>8}{'failed':>8}{'max normal err':>18}"
+        f"{'off geometry':>16}{'max point err':>16}",
     ]
     for row in design.summary_rows():
+        label = f"{row['grasp']} ({row['family']})"
         lines.append(
-            f"  {row['grasp']:<24}{row['objects']:>8}{row['failed']:>8}"
+            f"  {label:<36}{row['objects']:>8}{row['failed']:>8}"
             f"{row['max_normal_error_deg']:>14.3g} deg{row['max_through_centre_deg']:>12.3g} deg"
             f"{row['max_point_error']:>13.2e} {u}"
+        )
+    pinch = [c for c in design.first_contact if c.kind == "prism" and c.extra["finger"] == 1]
+    if pinch:
+        by0 = [c.extra["finger0"] for c in pinch if c.extra["finger0"] is not None]
+        faces = ", ".join(sorted({f["face"] for f in by0}))
+        lines.append(
+            f"  pinch, finger 0 (closing on its own): touches {len(by0)} of {len(pinch)} prisms"
+            + (
+                f" on their {faces} face at t {min(f['t_deg'] for f in by0):.3g}.."
+                f"{max(f['t_deg'] for f in by0):.3g} deg"
+                if by0
+                else ", misses every prism within its travel"
+            )
         )
     times = ", ".join(f"{k} {v:.2f} s" for k, v in design.stage_times.items())
     lines += ["", f"  times: {times}", "  warnings: " + ("none" if not design.warnings else "")]

@@ -20,7 +20,7 @@ from shapecli import tolerances as tol
 from shapecli.first_contact import first_touch_configuration
 from shapecli.mechanisms.base import apply, inverse_pose
 
-__all__ = ["SphereTouch", "first_touch_spheres"]
+__all__ = ["BoxTouch", "SphereTouch", "first_touch_boxes", "first_touch_spheres"]
 
 
 def _line_distances(points: NDArray, q: NDArray, a: NDArray) -> NDArray:
@@ -147,5 +147,142 @@ def first_touch_spheres(
         point=np.where(found[:, None], point, nan),
         normal=np.where(found[:, None], normal, nan),
         yz=yz,
+        overlapping=overlapping,
+    )
+
+
+@dataclass(frozen=True)
+class BoxTouch:
+    """First touches of k boxes: t (k,) (NaN: never), workspace contact points and the
+    surface's outward normals (k, 3), the surface coordinates (k, 2), which face of each
+    box was touched (k,) (0-5: +-axis 0, +-axis 1, +-axis 2) and whether the open finger
+    already overlaps it."""
+
+    t: NDArray[np.float64]
+    point: NDArray[np.float64]
+    normal: NDArray[np.float64]
+    yz: NDArray[np.float64]
+    face: NDArray[np.int64]
+    overlapping: NDArray[np.bool_]
+
+
+def _box_distances(verts: NDArray, centres: NDArray, axes: NDArray, half: NDArray) -> NDArray:
+    """Signed distances (k, n) of points (n, 3) to k boxes (centres (k, 3), axes (k, 3, 3)
+    as columns, half sizes (k, 3)): negative inside."""
+    # V A - c A (matmul, not einsum: 3x faster on the screening's (k, n, 3) arrays)
+    local = np.matmul(verts[None, :, :], axes) - np.matmul(centres[:, None, :], axes)
+    q = np.abs(local, out=local)
+    q -= half[:, None, :]
+    inside = np.minimum(q.max(axis=2), 0.0)
+    np.maximum(q, 0.0, out=q)
+    return np.sqrt(np.sum(q * q, axis=2)) + inside
+
+
+def _support_min(surface, m: NDArray, yz: NDArray) -> NDArray:
+    """Damped Newton for the surface point minimising m . X(y, z) (k directions m (k, 3))
+    from yz (k, 2): where the surface's normal is -m, the point of a face-on contact."""
+    yz = yz.copy()
+
+    def value(p):
+        return np.sum(surface.point(p[:, 0], p[:, 1]) * m, axis=1)
+
+    for _ in range(tol.FIRST_CONTACT_NEWTON_ITER):
+        y, z = yz[:, 0], yz[:, 1]
+        fy, fz = surface._eval(y, z, dy=1), surface._eval(y, z, dz=1)
+        fyy, fyz, fzz = (
+            surface._eval(y, z, dy=2),
+            surface._eval(y, z, dy=1, dz=1),
+            surface._eval(y, z, dz=2),
+        )
+        g = np.stack([m[:, 0] * fy + m[:, 1], m[:, 0] * fz + m[:, 2]], -1)
+        H = m[:, 0, None, None] * np.stack([np.stack([fyy, fyz], -1), np.stack([fyz, fzz], -1)], -2)
+        # Levenberg-Marquardt-style damping keeps the step bounded where H is not positive
+        damp = (tol.LM_DAMPING * np.abs(np.trace(H, axis1=1, axis2=2)) + 1e-12)[:, None, None]
+        H = H + damp * np.eye(2)
+        step = -np.linalg.solve(H, g[..., None])[..., 0]
+        trial = np.stack(surface.clip(y + step[:, 0], z + step[:, 1]), -1)
+        better = value(trial) < value(yz)
+        yz = np.where(better[:, None], trial, yz)
+    return yz
+
+
+def first_touch_boxes(mechanism, surface, centres, half_sizes, box_axes) -> BoxTouch:
+    """First touch of the closing finger's working surface with each box (e.g. a prism
+    pinched between two fingers; DESIGN.md §6 item 5).
+
+    Screening: signed distances of the surface's coarse vertex grid to each box at every
+    grid configuration. Smooth gap: the largest, over the box's six faces, of the surface's
+    separation from the face's plane (min over the surface of m . X, by damped Newton from
+    the best vertex, minus the face's offset) -- the separating-axis test on the face
+    normals: exact for a face touched by the surface, conservative (an earlier touch) where
+    an edge would touch first, which the planned-contact check then reports.
+    """
+    centres = np.asarray(centres, dtype=float)
+    half = np.asarray(half_sizes, dtype=float)
+    box_axes = np.asarray(box_axes, dtype=float)
+    coarse, _ = surface.grid(*tol.FIRST_CONTACT_3D_COARSE)
+    coarse = coarse.reshape(-1, 3)
+    lo, hi = mechanism.travel
+    grid = np.linspace(lo, hi, tol.FIRST_CONTACT_GRID)
+
+    def moved(t: NDArray):
+        """Centres and axes in the finger's frame at configurations t (k,)."""
+        A = mechanism.pose(t)
+        R_t = np.swapaxes(A[..., :3, :3], -1, -2)
+        c = np.einsum("kij,kj->ki", R_t, centres - A[:, :3, 3])
+        return c, np.einsum("kij,kjl->kil", R_t, box_axes)
+
+    from scipy.spatial import cKDTree
+
+    # screening: a box can hold a vertex only if one lies within its circumscribed ball, so
+    # the k-d tree's nearest vertex bounds the gap from below and exact box distances are
+    # needed only where that bound is not positive (10x fewer than every box x config)
+    tree = cKDTree(coarse)
+    ball = np.linalg.norm(half, axis=1)
+    g = np.empty((len(centres), grid.size))
+    for j, tj in enumerate(grid):
+        c, ax = moved(np.full(len(centres), tj))
+        near, _ = tree.query(c)
+        g[:, j] = near - ball
+        close = np.flatnonzero(g[:, j] <= 0.0)
+        if close.size:
+            g[close, j] = _box_distances(coarse, c[close], ax[close], half[close]).min(axis=1)
+
+    def faces(t: NDArray):
+        c, ax = moved(t)
+        best = np.full(len(c), -np.inf)
+        where = np.zeros((len(c), 2))
+        which = np.zeros(len(c), dtype=np.int64)
+        for f in range(6):
+            axis, sign = f // 2, 1.0 if f % 2 == 0 else -1.0
+            m = sign * ax[:, :, axis]
+            offset = np.sum(m * c, axis=1) + half[:, axis]
+            k0 = np.argmin(coarse @ m.T, axis=0)
+            yz = coarse[k0][:, 1:]
+            # only a face looking at the working side (m_x > 0: the surface faces -x) can
+            # be touched face-on; for the others the vertices' bound is enough (they only
+            # ever separate, and a lower separation is the conservative side)
+            facing = m[:, 0] > tol.SURFACE_MIN_FACING
+            if facing.any():
+                yz[facing] = _support_min(surface, m[facing], yz[facing])
+            gap = np.sum(surface.point(yz[:, 0], yz[:, 1]) * m, axis=1) - offset
+            take = gap > best
+            best = np.where(take, gap, best)
+            where = np.where(take[:, None], yz, where)
+            which = np.where(take, f, which)
+        return best, where, which
+
+    t, found, overlapping = first_touch_configuration(grid, g, lambda t: faces(t)[0])
+    _, yz, face = faces(t)
+    A = mechanism.pose(t)
+    point = apply(A, surface.point(yz[:, 0], yz[:, 1]))
+    normal = np.einsum("kij,kj->ki", A[:, :3, :3], surface.normal(yz[:, 0], yz[:, 1]))
+    nan = np.full_like(point, np.nan)
+    return BoxTouch(
+        t=np.where(found, t, np.nan),
+        point=np.where(found[:, None], point, nan),
+        normal=np.where(found[:, None], normal, nan),
+        yz=yz,
+        face=face,
         overlapping=overlapping,
     )

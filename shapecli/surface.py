@@ -52,25 +52,36 @@ def _knots(lo: float, hi: float, intervals: int, k: int = 3) -> NDArray[np.float
 
 
 def _turning_knots(
-    lo: float, hi: float, intervals: int, z: NDArray, normals: NDArray, k: int = 3
+    lo: float,
+    hi: float,
+    intervals: int,
+    z: NDArray,
+    normals: NDArray,
+    groups: NDArray | None = None,
+    k: int = 3,
 ) -> NDArray[np.float64]:
     """Knots along the finger spaced by length and turning alike: equal steps of
     (z - lo) / (hi - lo) + T(z) / T_total, T the cumulative turning (in the x-z plane) of
-    the constraints' mean normal in 4 x ``intervals`` bins of z. A tight knuckle between
-    two grasps' regions gets knots as dense as its bend needs; straight stretches keep half
-    the uniform spacing's share."""
+    the constraints' normals along z, summed over the constraint ``groups`` (each strip or
+    bridge on its own: strips side by side need not turn alike) and binned in 4 x
+    ``intervals`` bins of z. A tight knuckle between two grasps' regions gets knots as
+    dense as its bend needs; straight stretches keep half the uniform spacing's share."""
     edges = np.linspace(lo, hi, 4 * intervals + 1)
+    groups = np.zeros(len(z), dtype=int) if groups is None else np.asarray(groups)
     phi = np.arctan2(normals[:, 2], -normals[:, 0])
-    which = np.clip(np.searchsorted(edges, z, side="right") - 1, 0, len(edges) - 2)
-    count = np.bincount(which, minlength=len(edges) - 1)
-    mean = np.bincount(which, weights=phi, minlength=len(edges) - 1)[count > 0] / count[count > 0]
-    if mean.size < 2:
+    density = np.zeros(len(edges) - 1)
+    for g in np.unique(groups):
+        mine = np.flatnonzero(groups == g)
+        order = mine[np.argsort(z[mine])]
+        if order.size < 2:
+            continue
+        mid = 0.5 * (z[order][1:] + z[order][:-1])
+        which = np.clip(np.searchsorted(edges, mid, side="right") - 1, 0, len(edges) - 2)
+        np.add.at(density, which, np.abs(np.diff(phi[order])))
+    if density.sum() <= 0.0:
         return _knots(lo, hi, intervals, k)
-    centres = 0.5 * (edges[:-1] + edges[1:])[count > 0]
-    turn = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(mean)))])
-    if turn[-1] <= 0.0:
-        return _knots(lo, hi, intervals, k)
-    measure = (edges - lo) / (hi - lo) + np.interp(edges, centres, turn) / turn[-1]
+    turn = np.concatenate([[0.0], np.cumsum(density)])
+    measure = (edges - lo) / (hi - lo) + turn / turn[-1]
     inner = np.interp(np.linspace(0.0, measure[-1], intervals + 1), measure, edges)
     inner[0], inner[-1] = lo, hi
     return np.concatenate([[lo] * k, inner, [hi] * k])
@@ -159,6 +170,7 @@ def fit_surface(
     size: float,
     across: float = tol.SURFACE_ACROSS_STIFFNESS,
     taper: tuple[float, float, float] | None = None,
+    groups: NDArray | None = None,
 ) -> HeightSurface:
     """Least-squares bicubic x = F(y, z) through constraint points with their normals.
 
@@ -171,6 +183,8 @@ def fit_surface(
     taper : (za, zb, scale) or None
         The outline narrowing to ``scale`` of its width between za and zb
         (:class:`HeightSurface`).
+    groups : (n,) int or None
+        Which strip or bridge each constraint belongs to (knot spacing by turning).
     intervals : (iy, iz)
         Knot intervals across (y) and along (z) the finger.
     smoothing : float
@@ -211,7 +225,7 @@ def fit_surface(
             "palm (-x at t = 0): the working surface x = F(y, z) cannot hold it"
         )
     ky = _knots(y0, y1, intervals[0])
-    kz = _turning_knots(z0, z1, intervals[1], P[:, 2], N)
+    kz = _turning_knots(z0, z1, intervals[1], P[:, 2], N, groups)
     By, Bz = (_basis(ky, 3, P[:, 1], 0), _basis(kz, 3, P[:, 2], 0))
     dBy, dBz = (_basis(ky, 3, P[:, 1], 1), _basis(kz, 3, P[:, 2], 1))
 

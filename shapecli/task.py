@@ -730,6 +730,21 @@ def _spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
         )
     for i, grasp in enumerate(model.hand.grasps):
         where = ("hand", "grasps", i)
+        if grasp.type == "pinch":
+            a0, a1 = grasp.side
+            if not 0 < a0 < a1:
+                problems.append((where + ("side",), f"[{a0:g}, {a1:g}]: expected 0 < min < max"))
+            length = grasp.length or 2 * grasp.height
+            if length <= grasp.height:
+                problems.append(
+                    (
+                        where + ("length",),
+                        f"{length:g}: expected more than the contact height ({grasp.height:g})",
+                    )
+                )
+            if model.hand.fingers < 3:
+                problems.append((where, "a pinch is made by fingers 1 and 2; expected fingers: 3"))
+            continue
         r0, r1 = grasp.radius
         if not 0 < r0 < r1:
             problems.append((where + ("radius",), f"[{r0:g}, {r1:g}]: expected 0 < min < max"))

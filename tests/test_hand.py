@@ -233,3 +233,75 @@ def test_check_says_hand_designs_are_checked_by_synth(runner, mlab):
     result = runner.invoke(app, ["check", str(out / "design.json")])
     assert result.exit_code == 2
     assert "re-checking a spatial (hand) design from its file is not available" in result.stderr
+
+
+def test_box_first_contact_matches_a_brute_force_sweep():
+    """Prisms (pinch grasp) against the MLab finger, checked by a sweep of a dense vertex
+    grid over the travel: face-on touches (boxes square to the finger) agree within two
+    sweep steps and lie on the box; where a box's edge touches first (boxes turned by 0.3
+    rad) the face-separation test is conservative: never later than the sweep, measured
+    0.7-1.5 deg earlier (the check then reports the touch as off its plan)."""
+    from shapecli.first_contact3d import _box_distances, first_touch_boxes
+    from shapecli.mechanisms.base import apply
+    from shapecli.synth import synthesize
+    from shapecli.task import load_task
+
+    task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
+    design = synthesize(task)
+    mech = task.mechanism
+    centres = np.array([[-0.2, 0.0, 1.0], [0.1, 0.1, 1.2], [-0.5, -0.1, 0.8], [-0.3, 0.0, 1.5]])
+    half = np.array([[0.3, 0.3, 1.0], [0.2, 0.4, 1.2], [0.5, 0.25, 0.8], [0.2, 0.2, 1.5]])
+    verts, _ = design.surface.grid(61, 301)
+    verts = verts.reshape(-1, 3)
+    ts = np.linspace(*mech.travel, 1501)
+    step = ts[1] - ts[0]
+    c, s = np.cos(0.3), np.sin(0.3)
+    square = np.array([np.eye(3)] * 4)
+    turned = np.array([[[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]] * 4)
+    for axes in (square, turned):
+        touch = first_touch_boxes(mech, design.surface, centres, half, axes)
+        for i in range(4):
+            box = (centres[i : i + 1], axes[i : i + 1], half[i : i + 1])
+            first = next(
+                t for t in ts if _box_distances(apply(mech.pose(t), verts), *box).min() <= 0
+            )
+            if axes is square:
+                assert touch.t[i] == pytest.approx(first, abs=2 * step)
+                on_box = _box_distances(touch.point[i][None], *box)
+                assert abs(float(on_box[0, 0])) <= 1e-6
+            else:
+                assert touch.t[i] <= first + step
+
+
+def test_a_pinch_is_planned_simulated_and_reported(runner, tmp_path):
+    """A pinch grasp: two mirror strips on finger 0 (fingers 1 and 2), every prism closed on
+    by both, the opposition of their normals and what finger 0 does, in design.json, the
+    summary and a render. (No shipped finger makes it yet: the check says where it fails.)"""
+    text = (ROOT / "tasks" / "mlab_hand.yaml").read_text() + (
+        "    - type: pinch\n"
+        "      name: pinch\n"
+        "      side: [0.25, 1.0]\n"
+        "      height: 1.8\n"
+        "      length: 2.0\n"
+        "      samples: 10\n"
+        "      start_deg: 0\n"
+    )
+    task = tmp_path / "pinch.yaml"
+    task.write_text(text)
+    out = tmp_path / "o"
+    result = runner.invoke(app, ["synth", str(task), "--out", str(out)])
+    assert result.exit_code in (0, 1), result.output
+    design = json.loads((out / "design.json").read_text())
+    prisms = [c for c in design["checks"]["first_contact"] if c["type"] == "prism"]
+    assert len(prisms) == 2 * 37 and {c["finger"] for c in prisms} == {1, 2}
+    for c in prisms:
+        assert {"side", "face", "opposite_deg", "finger0"} <= set(c)
+        assert c["ok"] == (c["reason"] == "")
+    by_side = {}
+    for c in prisms:
+        by_side.setdefault(c["side"], []).append(c)
+    for pair in by_side.values():  # fingers 1 and 2 are mirror images: same t, same errors
+        a, b = pair
+        assert a["t_deg"] == pytest.approx(b["t_deg"], abs=1e-6)
+    assert "pinch" in result.stdout
+    assert (out / "mlab-hand-pinch.png").exists()

@@ -43,6 +43,8 @@ class SphereCheck:
     ok: bool
     reason: str
     axis: NDArray[np.float64] | None = None
+    kind: str = ""  # "sphere", "cylinder" or "prism" (set from ``axis`` when empty)
+    extra: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         def f(x):
@@ -51,10 +53,11 @@ class SphereCheck:
         return {
             "family": self.family,
             "grasp": self.grasp,
-            "type": "sphere" if self.axis is None else "cylinder",
-            **({} if self.axis is None else {"axis": self.axis.tolist()}),
+            "type": self.kind or ("sphere" if self.axis is None else "cylinder"),
+            **({} if self.axis is None or self.kind else {"axis": self.axis.tolist()}),
             "center": self.centre.tolist(),
-            "radius": self.radius,
+            ("side" if self.kind == "prism" else "radius"): self.radius,
+            **self.extra,
             "sampled": self.sampled,
             "ok": self.ok,
             "t_deg": f(math.degrees(self.t)) if math.isfinite(self.t) else None,
@@ -236,6 +239,8 @@ def synthesize_hand(task) -> HandDesign:
     # the bridges join the centre-line strips (synth.centre_line): the fit follows them too
     fit_points = np.concatenate([points] + [b.points for b in centre.bridges])
     fit_normals = np.concatenate([normals] + [b.normals for b in centre.bridges])
+    pieces = [s.shape for s in strips] + [b.points for b in centre.bridges]
+    groups = np.concatenate([np.full(len(p), k) for k, p in enumerate(pieces)])
     half = 0.5 * hand.outline.width
     z_span = hand.outline.z or (float(fit_points[:, 2].min()), float(fit_points[:, 2].max()))
     mark = time.perf_counter()
@@ -247,6 +252,7 @@ def synthesize_hand(task) -> HandDesign:
         hand.surface.smoothing,
         task.size,
         taper=hand.outline.taper(z_span),
+        groups=groups,
     )
     on = surface.point(points[:, 1], points[:, 2])
     point_error = np.abs(on[:, 0] - points[:, 0])
@@ -272,8 +278,9 @@ def synthesize_hand(task) -> HandDesign:
     failed = [c for c in checks if not c.ok]
     if failed:
         design.warnings.append(
-            f"{len(failed)} of {len(checks)} spheres fail their first contact; first: "
-            f"{failed[0].grasp} r = {failed[0].radius:.6g}: {failed[0].reason}"
+            f"{len(failed)} of {len(checks)} objects fail their first contact; first: "
+            f"{failed[0].grasp} {'side' if failed[0].kind == 'prism' else 'r'} = "
+            f"{failed[0].radius:.6g}: {failed[0].reason}"
         )
     return design
 
@@ -295,11 +302,17 @@ def _sector_overrun_deg(task, verts: NDArray, t: float) -> float:
 
 def _first_contact(task, surface) -> list[SphereCheck]:
     from shapecli.first_contact3d import first_touch_spheres
+    from shapecli.targets.mlab_hand import BoxObjects
 
     out = []
     limit = tol.FIRST_CONTACT_3D_NORMAL_DEG
     sector_verts = surface.grid(*tol.FIRST_CONTACT_3D_COARSE)[0].reshape(-1, 3)
+    boxes = [o for o in task.hand.objects if isinstance(o, BoxObjects)]
+    if boxes:
+        out += _pinch_checks(task, surface, boxes, sector_verts)
     for obj in task.hand.objects:
+        if isinstance(obj, BoxObjects):
+            continue
         touch = first_touch_spheres(task.mechanism, surface, obj.centres, obj.radii, axes=obj.axes)
         for i in range(len(obj.radii)):
             t = float(touch.t[i])
@@ -347,6 +360,118 @@ def _first_contact(task, surface) -> list[SphereCheck]:
                     reason == "",
                     reason,
                     None if obj.axes is None else obj.axes[i],
+                )
+            )
+    return out
+
+
+_FACES = ("+x", "-x", "+y", "-y", "+z", "-z")  # first_touch_boxes' face order, prism axes
+
+
+def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
+    """Fingers 1 and 2 closed on every prism (each as finger 0 on the turned prism), the
+    two contact normals' opposition in W, and what finger 0 does: closed on the same
+    prism, where it first touches it (or that it misses it within its travel)."""
+    from shapecli.first_contact3d import first_touch_boxes
+    from shapecli.mechanisms.base import apply
+    from shapecli.targets.mlab_hand import HandGeometry
+
+    geometry = HandGeometry()
+    limit = tol.FIRST_CONTACT_3D_NORMAL_DEG
+    touches = {
+        o.family: first_touch_boxes(task.mechanism, surface, o.centres, o.half_sizes, o.box_axes)
+        for o in boxes
+    }
+    world_normals = {}
+    for o in boxes:
+        phi = geometry.azimuths[o.finger]
+        c, s = math.cos(phi), math.sin(phi)
+        Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        world_normals[o.family] = touches[o.family].normal @ Rz.T
+    # finger 0 on the same prisms in W (the first pinch family's prisms turned back by phi)
+    first = boxes[0]
+    phi = geometry.azimuths[first.finger]
+    c, s = math.cos(phi), math.sin(phi)
+    Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    world_centres = first.centres @ Rz.T
+    world_axes = np.einsum("ij,kjl->kil", Rz, first.box_axes)
+    finger0 = first_touch_boxes(
+        task.mechanism, surface, world_centres, first.half_sizes, world_axes
+    )
+    out = []
+    for o in boxes:
+        touch = touches[o.family]
+        partner = next((b for b in boxes if b.grasp == o.grasp and b.finger != o.finger), None)
+        for i in range(len(o.sides)):
+            t = float(touch.t[i])
+            if math.isfinite(t):
+                ne = math.degrees(float(angle_between(touch.normal[i], o.planned_normals[i])))
+                pe = float(np.linalg.norm(touch.point[i] - o.planned_points[i]))
+                other = None if partner is None else world_normals[partner.family][i]
+                opp = (
+                    math.degrees(float(angle_between(world_normals[o.family][i], -other)))
+                    if other is not None and np.all(np.isfinite(other))
+                    else math.nan
+                )
+            else:
+                ne = pe = opp = math.nan
+            X = apply(task.mechanism.pose(t), sector_verts) if math.isfinite(t) else None
+            # the finger beside it at the same configuration is the other pinching finger
+            # (finger 1's is on its +y side, finger 2's on its -y side)
+            side = 1.0 if o.finger == 1 else -1.0
+            overrun = (
+                0.0
+                if X is None
+                else max(0.0, float(np.degrees(side * np.arctan2(X[:, 1], X[:, 0])).max()) - 60.0)
+            )
+            t0 = float(finger0.t[i])
+            extra = {
+                "finger": o.finger,
+                "opposite_deg": None if not math.isfinite(opp) else opp,
+                "face": _FACES[int(touch.face[i])] if math.isfinite(t) else None,
+                "finger0": (
+                    {"t_deg": math.degrees(t0), "face": _FACES[int(finger0.face[i])]}
+                    if math.isfinite(t0)
+                    else None
+                ),
+            }
+            if touch.overlapping[i]:
+                reason = "the prism already overlaps the open finger at t_min"
+            elif not math.isfinite(t):
+                reason = "the finger never touches the prism within its travel"
+            elif overrun > 0.0:
+                reason = (
+                    f"closed on it, the finger reaches {overrun:.3g} deg past its sector of the "
+                    "palm: it would collide with the other pinching finger"
+                )
+            elif ne > limit or pe > tol.SURFACE_POSITION_REL * task.size or not opp <= limit:
+                reason = (
+                    f"first touched {pe:.3g} from the planned point ({extra['face']} face), "
+                    f"normal {ne:.3g} deg off the plan and {opp:.3g} deg from opposite the "
+                    f"other finger's (limit {limit:g} deg)"
+                )
+            else:
+                reason = ""
+            out.append(
+                SphereCheck(
+                    o.family,
+                    o.grasp,
+                    float(o.sides[i]),
+                    o.centres[i],
+                    bool(o.sampled[i]),
+                    t,
+                    touch.point[i],
+                    touch.normal[i],
+                    o.planned_points[i],
+                    o.planned_normals[i],
+                    ne,
+                    opp,
+                    pe,
+                    reason == "",
+                    reason,
+                    None,
+                    "prism",
+                    extra,
                 )
             )
     return out

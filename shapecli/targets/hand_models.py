@@ -138,6 +138,34 @@ class SphereGraspModel(Strict):
     )
 
 
+class PinchGraspModel(Strict):
+    """Two-finger pinch of upright square prisms (thesis Fig. 34, 39; DESIGN.md §6 item 5):
+    prisms of side ``side`` standing on the palm between fingers 1 and 2, their faces of
+    normal +-y pinched at ``height`` above the palm, each finger touching with the point of
+    its working surface ``offset`` off its centre line (finger 1 on its +y side, finger 2
+    mirrored). Every prism sits where that happens: centred on the x axis at
+    x = -(offset + side / 4) / cos 30 deg."""
+
+    type: Literal["pinch"]
+    name: str | None = Field(None, min_length=1)
+    side: Span = Field(description="[min, max] side of the square prisms")
+    height: PositiveLength = Field(description="the contacts' height above the palm")
+    length: PositiveLength | None = Field(
+        None, description="the prisms' height (omitted: twice the contact height)"
+    )
+    offset: PositiveLength = Field(
+        0.25, description="the contacts' distance from the finger's centre line (across)"
+    )
+    samples: int = Field(40, ge=10, le=10_000)
+    start_deg: float = Field(
+        description="t (deg) at which the smallest prism is touched (the pinch strips lie off "
+        "the finger's centre plane: no bridge chooses it)"
+    )
+
+
+GraspModel = Annotated[SphereGraspModel | PinchGraspModel, Field(discriminator="type")]
+
+
 class HandModel(Strict):
     """The MLab Hand (DESIGN.md §6): three fingers at 120 deg, finger 0 on the task's
     ``revolute3d`` joint, the palm a disk of radius ``palm_radius`` in z = 0."""
@@ -147,4 +175,4 @@ class HandModel(Strict):
     outline: OutlineModel
     surface: SurfaceFitModel = Field(default_factory=SurfaceFitModel)
     part: HandPartModel = Field(default_factory=HandPartModel)
-    grasps: Annotated[list[SphereGraspModel], Field(min_length=1)]
+    grasps: Annotated[list[GraspModel], Field(min_length=1)]

@@ -19,11 +19,13 @@ from numpy.typing import NDArray
 from shapecli.mechanisms.revolute3d import Revolute3D
 
 __all__ = [
+    "BoxObjects",
     "HandGeometry",
     "HandPlan",
     "SphereObjects",
     "enveloping_spheres",
     "fingertip_spheres",
+    "pinch_prisms",
     "plan_hand",
 ]
 
@@ -107,6 +109,42 @@ class SphereObjects:
     axes: NDArray[np.float64] | None = None  # cylinders: the axis through each centre
 
 
+def pinch_prisms(sides: NDArray, height: float, offset: float, length: float, finger: int):
+    """Pinch grasp (DESIGN.md §6 item 5): upright square prisms between fingers 1 and 2,
+    finger ``finger`` (1: +y face, 2: -y face) touching at ``height`` with the point
+    ``offset`` off its centre line. Returns, in finger 0's frame (the constraint finger
+    ``finger`` puts on finger 0): points, normals (n, 3), and the prisms as boxes:
+    centres (n, 3), half sizes (n, 3) and box axes (n, 3, 3) (columns)."""
+    a = np.asarray(sides, dtype=float)
+    side = 1.0 if finger == 1 else -1.0
+    x_c = -(offset + a / 4.0) / math.cos(math.radians(30.0))
+    points = np.stack([x_c, side * a / 2.0, np.full_like(a, height)], -1)
+    normals = np.broadcast_to([0.0, -side, 0.0], points.shape).copy()
+    centres = np.stack([x_c, np.zeros_like(a), np.full_like(a, length / 2.0)], -1)
+    half = np.stack([a / 2.0, a / 2.0, np.full_like(a, length / 2.0)], -1)
+    geometry = HandGeometry()
+    p0, n0 = geometry.to_finger0(finger, points, normals)
+    c0, axes = geometry.to_finger0(finger, centres, np.eye(3))
+    return p0, n0, c0, half, np.broadcast_to(axes.T, (len(a), 3, 3)).copy()
+
+
+@dataclass(frozen=True)
+class BoxObjects:
+    """The prisms that check one pinch strip on finger 0 (in finger 0's frame: the finger
+    that makes the strip turned onto finger 0), 4x denser than its samples."""
+
+    family: str
+    grasp: str
+    finger: int
+    sides: NDArray[np.float64]
+    centres: NDArray[np.float64]
+    half_sizes: NDArray[np.float64]
+    box_axes: NDArray[np.float64]
+    planned_points: NDArray[np.float64]
+    planned_normals: NDArray[np.float64]
+    sampled: NDArray[np.bool_]
+
+
 @dataclass(frozen=True)
 class HandPlan:
     """The hand's grasps as strips on finger 0 and the spheres that check them."""
@@ -124,6 +162,9 @@ def plan_hand(model) -> HandPlan:
     families, starts, objects = [], [], []
     for i, grasp in enumerate(model.grasps):
         name = grasp.name or f"{grasp.type}-{i}"
+        if grasp.type == "pinch":
+            _plan_pinch(grasp, name, families, starts, objects)
+            continue
         lo, hi = grasp.radius
         if grasp.type == "circular_enveloping":
             values = (lo, hi)  # away from the joint: small spheres touch the proximal part
@@ -156,3 +197,25 @@ def plan_hand(model) -> HandPlan:
         )
         objects.append(SphereObjects(name, grasp.type, centres, radii, pp, nn, sampled, axes))
     return HandPlan(families, starts, objects)
+
+
+def _plan_pinch(grasp, name: str, families: list, starts: list, objects: list) -> None:
+    """The two strips a pinch puts on finger 0 (fingers 1 and 2) and their prisms."""
+    from shapecli.constraints import ContactFamily
+    from shapecli.targets.plan import CHECK_DENSITY
+
+    length = grasp.length or 2.0 * grasp.height
+    count = CHECK_DENSITY * (grasp.samples - 1) + 1
+    sides = np.linspace(*grasp.side, count)
+    sampled = np.arange(count) % CHECK_DENSITY == 0
+    for finger in (1, 2):
+        fam = f"{name}.finger{finger}"
+        p, n, *_ = pinch_prisms(np.array(grasp.side), grasp.height, grasp.offset, length, finger)
+        families.append(ContactFamily.from_polyline(fam, p, n, grasp.samples))
+        starts.append(math.radians(grasp.start_deg))
+        pp, nn, centres, half, axes = pinch_prisms(
+            sides, grasp.height, grasp.offset, length, finger
+        )
+        objects.append(
+            BoxObjects(fam, "pinch", finger, sides, centres, half, axes, pp, nn, sampled)
+        )
