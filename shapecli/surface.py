@@ -63,11 +63,14 @@ def _turning_knots(
     """Knots along the finger spaced by length and turning alike: equal steps of
     (z - lo) / (hi - lo) + T(z) / T_total, T the cumulative turning (in the x-z plane) of
     the constraints' normals along z, summed over the constraint ``groups`` (each strip or
-    bridge on its own: strips side by side need not turn alike) and binned in 4 x
-    ``intervals`` bins of z. A tight knuckle between two grasps' regions gets knots as
-    dense as its bend needs; straight stretches keep half the uniform spacing's share."""
+    bridge on its own: strips side by side need not turn alike; uniform knots without
+    groups) and binned in 4 x ``intervals`` bins of z. A tight knuckle between two grasps'
+    regions gets knots as dense as its bend needs; straight stretches keep half the uniform
+    spacing's share."""
+    if groups is None:  # scattered constraints: no curve to follow
+        return _knots(lo, hi, intervals, k)
     edges = np.linspace(lo, hi, 4 * intervals + 1)
-    groups = np.zeros(len(z), dtype=int) if groups is None else np.asarray(groups)
+    groups = np.asarray(groups)
     phi = np.arctan2(normals[:, 2], -normals[:, 0])
     density = np.zeros(len(edges) - 1)
     for g in np.unique(groups):
@@ -171,6 +174,7 @@ def fit_surface(
     across: float = tol.SURFACE_ACROSS_STIFFNESS,
     taper: tuple[float, float, float] | None = None,
     groups: NDArray | None = None,
+    crown: tuple[NDArray, NDArray, NDArray] | None = None,
 ) -> HeightSurface:
     """Least-squares bicubic x = F(y, z) through constraint points with their normals.
 
@@ -184,7 +188,13 @@ def fit_surface(
         The outline narrowing to ``scale`` of its width between za and zb
         (:class:`HeightSurface`).
     groups : (n,) int or None
-        Which strip or bridge each constraint belongs to (knot spacing by turning).
+        Which strip or bridge each constraint belongs to: knots along z are then spaced by
+        the strips' turning (None: uniform).
+    crown : (points (m, 3), curvature (m,), slope F_y (m,)) or None
+        A prescribed curvature of the cross-section (x = F(y) at fixed z) at the points:
+        F_yy = curvature (1 + F_y^2)^(3/2), weighted like the slopes. A face-on contact with
+        a flat face (a pinch) needs the finger convex across there, or its edge touches
+        first.
     intervals : (iy, iz)
         Knot intervals across (y) and along (z) the finger.
     smoothing : float
@@ -251,6 +261,12 @@ def fit_surface(
         scale * rows(b0y, b2z),
     ]
     rhs += [np.zeros(len(Y))] * 3
+    if crown is not None:  # prescribed curvature across at given points
+        cp, kappa = np.asarray(crown[0], dtype=float), np.asarray(crown[1], dtype=float)
+        cy, cz = _basis(ky, 3, cp[:, 1], 2), _basis(kz, 3, cp[:, 2], 0)
+        slope = np.asarray(crown[2], dtype=float)
+        blocks.append(size * rows(cy, cz))
+        rhs.append(size * kappa * (1.0 + slope**2) ** 1.5)
     A = np.concatenate(blocks)
     b = np.concatenate(rhs)
     c, *_ = np.linalg.lstsq(A, b, rcond=None)

@@ -36,7 +36,7 @@ def test_fit_recovers_a_known_surface_and_its_normals():
     ref = np.stack([-np.ones_like(fy), fy, fz], -1)
     ref /= np.linalg.norm(ref, axis=-1, keepdims=True)
     angle = np.degrees(np.arccos(np.clip(np.sum(n * ref, -1), -1, 1)))
-    # the fit favours points over slopes (SURFACE_POINT_WEIGHT): 0.07 deg measured, against
+    # the fit favours points over slopes (SURFACE_POINT_WEIGHT): 0.087 deg measured, against
     # 0.026 deg with equal weights; the product's bar is 0.25 deg
     assert angle.max() <= 0.1
 
@@ -128,13 +128,15 @@ def test_knots_follow_a_knuckle(monkeypatch):
     slope = n[:, 2] / -n[:, 0]
     x = np.concatenate([[0.0], np.cumsum(0.5 * (slope[1:] + slope[:-1]) * np.diff(z))])
     pts = np.stack([x, np.zeros_like(z), z], -1)
-    k_turn = _turning_knots(1.0, 3.0, 24, z, n)
+    k_turn = _turning_knots(1.0, 3.0, 24, z, n, np.zeros(len(z), dtype=int))
     inner = k_turn[3:-3]
     near = np.abs(0.5 * (inner[1:] + inner[:-1]) - 2.0) < 0.1
     assert np.diff(inner)[near].max() < 0.5 * np.diff(_knots(1.0, 3.0, 24)[3:-3]).min()
 
     def worst_deg():
-        surf = fit_surface(pts, n, (-0.2, 0.2, 1.0, 3.0), (2, 24), 1e-9, 2.0)
+        surf = fit_surface(
+            pts, n, (-0.2, 0.2, 1.0, 3.0), (2, 24), 1e-9, 2.0, groups=np.zeros(len(z), dtype=int)
+        )
         cos = np.sum(surf.normal(pts[:, 1], pts[:, 2]) * n, 1)
         return np.degrees(np.arccos(np.clip(cos, -1, 1))).max()
 

@@ -253,6 +253,7 @@ def synthesize_hand(task) -> HandDesign:
         task.size,
         taper=hand.outline.taper(z_span),
         groups=groups,
+        crown=_crown(strips, task.hand.crowns),
     )
     on = surface.point(points[:, 1], points[:, 2])
     point_error = np.abs(on[:, 0] - points[:, 0])
@@ -283,6 +284,17 @@ def synthesize_hand(task) -> HandDesign:
             f"{failed[0].radius:.6g}: {failed[0].reason}"
         )
     return design
+
+
+def _crown(strips, crowns):
+    """The surface fit's curvature-across rows for the strips that ask for one (pinch)."""
+    picked = [(s, k) for s, k in zip(strips, crowns or [None] * len(strips), strict=True) if k]
+    if not picked:
+        return None
+    points = np.concatenate([s.shape for s, _ in picked])
+    normals = np.concatenate([s.shape_normals for s, _ in picked])
+    kappa = np.concatenate([np.full(len(s.shape), k) for s, k in picked])
+    return points, kappa, normals[:, 1] / -normals[:, 0]
 
 
 def _sector_overrun_deg(task, verts: NDArray, t: float) -> float:

@@ -156,6 +156,11 @@ class PinchGraspModel(Strict):
     offset: PositiveLength = Field(
         0.25, description="the contacts' distance from the finger's centre line (across)"
     )
+    crown_radius: PositiveLength = Field(
+        0.3,
+        description="the finger's radius across its pinch region: a flat face is touched "
+        "at the planned point only where the finger is convex across",
+    )
     samples: int = Field(40, ge=10, le=10_000)
     start_deg: float = Field(
         description="t (deg) at which the smallest prism is touched (the pinch strips lie off "

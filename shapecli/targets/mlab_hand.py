@@ -152,6 +152,7 @@ class HandPlan:
     families: list
     starts: list[float]
     objects: list[SphereObjects]
+    crowns: list = None  # per family: curvature across its strip (pinch), or None
 
 
 def plan_hand(model) -> HandPlan:
@@ -159,11 +160,12 @@ def plan_hand(model) -> HandPlan:
     from shapecli.constraints import ContactFamily
     from shapecli.targets.plan import CHECK_DENSITY
 
-    families, starts, objects = [], [], []
+    families, starts, objects, crowns = [], [], [], []
     for i, grasp in enumerate(model.grasps):
         name = grasp.name or f"{grasp.type}-{i}"
         if grasp.type == "pinch":
             _plan_pinch(grasp, name, families, starts, objects)
+            crowns += [1.0 / grasp.crown_radius] * 2
             continue
         lo, hi = grasp.radius
         if grasp.type == "circular_enveloping":
@@ -185,6 +187,7 @@ def plan_hand(model) -> HandPlan:
         ends = np.array(values)
         p, n, _ = strip(ends)
         families.append(ContactFamily.from_polyline(name, p, n, grasp.samples))
+        crowns.append(None)
         starts.append(None if grasp.start_deg is None else math.radians(grasp.start_deg))
         count = CHECK_DENSITY * (grasp.samples - 1) + 1
         radii = np.linspace(values[0], values[1], count)
@@ -196,7 +199,7 @@ def plan_hand(model) -> HandPlan:
             else None
         )
         objects.append(SphereObjects(name, grasp.type, centres, radii, pp, nn, sampled, axes))
-    return HandPlan(families, starts, objects)
+    return HandPlan(families, starts, objects, crowns)
 
 
 def _plan_pinch(grasp, name: str, families: list, starts: list, objects: list) -> None:
