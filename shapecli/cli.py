@@ -271,8 +271,10 @@ def check(
     For every object instance the design lists under `targets` (the sampled objects and
     those between them, for each finger), close the finger from t_min until it first
     touches the object and compare the contact with the planned one. `synth` runs the same
-    check at its end; this command lets anyone re-check a design file. Exit 0 when every
-    object gets its planned first contact, 1 otherwise, 2 for a file that is not a design.
+    check at its end; this command lets anyone re-check a design file. A hand design
+    (spatial) is re-checked from its joint, surface spline and objects: spheres, upright
+    cylinders and pinched prisms. Exit 0 when every object gets its planned first contact,
+    1 otherwise, 2 for a file that is not a design.
     """
     import json
 
@@ -283,10 +285,12 @@ def check(
     try:
         design = json.loads(design_file.read_text(encoding="utf-8"))
         if isinstance(design, dict) and design.get("hand") is not None:
-            raise _fail(
-                f"{source}: re-checking a spatial (hand) design from its file is not available "
-                "yet; `shapecli synth` checks it (see checks.first_contact in the file)"
+            from shapecli.hand_check import check_hand_design_file
+
+            _report_hand_check(
+                source, design, check_hand_design_file(design), quiet, json_out, verbose
             )
+            return
         checks = check_design_file(design)
     except ShapeError as e:
         raise _fail(f"{source}: {e}") from None
@@ -313,6 +317,47 @@ def check(
             )
             table = _first_contact_table(checks, design.get("units", ""), verbose, _angular(design))
             typer.echo("\n".join(table))
+    if failed:
+        raise _fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
+
+
+def _report_hand_check(source: str, design: dict, checks, quiet, json_out, verbose) -> None:
+    """`check` on a hand design: the table, and how the re-run compares with the file."""
+    import math
+
+    from shapecli.synth.hand import summary_rows
+
+    recorded = {
+        (o["family"], i): o.get("t_deg")
+        for t in design.get("targets", [])
+        for i, o in enumerate(t["objects"])
+    }
+    seen: dict[str, int] = {}
+    drift = 0.0
+    for c in checks:
+        i = seen.get(c.family, 0)
+        seen[c.family] = i + 1
+        before = recorded.get((c.family, i))
+        if before is not None and math.isfinite(c.t):
+            drift = max(drift, abs(math.degrees(c.t) - before))
+    failed = sum(not c.ok for c in checks)
+    if json_out:
+        _emit_json(
+            {
+                "design": source,
+                "passed": failed == 0,
+                "summary": summary_rows(checks),
+                "max_t_change_deg": drift,
+                "first_contact": [c.to_dict() for c in checks if verbose or not c.ok],
+            }
+        )
+    elif not quiet:
+        u = design.get("units", "")
+        typer.echo(
+            f"{design.get('name', source)}: first-contact check of {len(checks)} objects "
+            f"re-run from the file (first-touch t within {drift:.2g} deg of the file's)"
+        )
+        typer.echo("\n".join(_hand_contact_table(checks, u, verbose)))
     if failed:
         raise _fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
 
@@ -1010,22 +1055,32 @@ def _hand_summary(design) -> str:
             f"int k^2 ds {b.bending:.3g} /{u}"
             + (" (start chosen for it)" if b.start_chosen else "")
         )
-    lines += [
-        "",
+    lines += [""] + _hand_contact_table(design.first_contact, u)
+    times = ", ".join(f"{k} {v:.2f} s" for k, v in design.stage_times.items())
+    lines += ["", f"  times: {times}", "  warnings: " + ("none" if not design.warnings else "")]
+    lines += [f"    - {w}" for w in design.warnings]
+    return "\n".join(lines)
+
+
+def _hand_contact_table(checks, u: str, verbose: bool = False) -> list[str]:
+    """The hand's first-contact table: per strip, and what finger 0 does in a pinch."""
+    from shapecli.synth.hand import summary_rows
+
+    lines = [
         "  first contact (finger 0 closed on every object; fingers 1, 2 by symmetry; 'off "
         "geometry': a sphere's normal from its centre, a cylinder's from square to its axis, "
         "a pinch's from opposite the other finger's):",
         f"  {'grasp (strip)':<36}{'objects':>8}{'failed':>8}{'max normal err':>18}"
         f"{'off geometry':>16}{'max point err':>16}",
     ]
-    for row in design.summary_rows():
+    for row in summary_rows(checks):
         label = f"{row['grasp']} ({row['family']})"
         lines.append(
             f"  {label:<36}{row['objects']:>8}{row['failed']:>8}"
             f"{row['max_normal_error_deg']:>14.3g} deg{row['max_through_centre_deg']:>12.3g} deg"
             f"{row['max_point_error']:>13.2e} {u}"
         )
-    pinch = [c for c in design.first_contact if c.kind == "prism" and c.extra["finger"] == 1]
+    pinch = [c for c in checks if c.kind == "prism" and c.extra["finger"] == 1]
     if pinch:
         by0 = [c.extra["finger0"] for c in pinch if c.extra["finger0"] is not None]
         faces = ", ".join(sorted({f["face"] for f in by0}))
@@ -1038,10 +1093,16 @@ def _hand_summary(design) -> str:
                 else ", misses every prism within its travel"
             )
         )
-    times = ", ".join(f"{k} {v:.2f} s" for k, v in design.stage_times.items())
-    lines += ["", f"  times: {times}", "  warnings: " + ("none" if not design.warnings else "")]
-    lines += [f"    - {w}" for w in design.warnings]
-    return "\n".join(lines)
+    shown = [c for c in checks if verbose or not c.ok]
+    for c in shown[: None if verbose else 5]:
+        what = "side" if c.kind == "prism" else "r"
+        lines.append(
+            f"    {'OK  ' if c.ok else 'FAIL'} {c.family}, {what} = {c.radius:.6g} {u}: "
+            + (c.reason or "as planned")
+        )
+    if not verbose and len(shown) > 5:
+        lines.append(f"    ... {len(shown) - 5} more (--verbose lists them)")
+    return lines
 
 
 def _first_contact_table(

@@ -228,11 +228,26 @@ def test_fingers_that_would_collide_fail_the_check(runner, tmp_path):
     assert "past its sector of the palm" in failed[0]["reason"]
 
 
-def test_check_says_hand_designs_are_checked_by_synth(runner, mlab):
+def test_check_reruns_a_hand_design_from_its_file(runner, mlab, tmp_path):
+    """`shapecli check` rebuilds the joint, the surface (with its taper) and every object
+    from design.json alone, gets synth's first touches back, and fails a tampered file."""
     out, _ = mlab
-    result = runner.invoke(app, ["check", str(out / "design.json")])
-    assert result.exit_code == 2
-    assert "re-checking a spatial (hand) design from its file is not available" in result.stderr
+    result = runner.invoke(app, ["check", str(out / "design.json"), "--json"])
+    assert result.exit_code == 0, result.output
+    report = json.loads(result.stdout)
+    assert report["passed"] is True and report["max_t_change_deg"] <= 1e-9
+    assert {r["grasp"] for r in report["summary"]} == {"circular_enveloping", "circular_fingertip"}
+    assert sum(r["objects"] for r in report["summary"]) == 314
+    design = json.loads((out / "design.json").read_text())
+    # the finger's surface 0.05 in nearer the palm: every contact lands off its plan
+    design["surface"]["coefficients"] = (
+        np.asarray(design["surface"]["coefficients"]) - 0.05
+    ).tolist()
+    bad = tmp_path / "moved.json"
+    bad.write_text(json.dumps(design))
+    result = runner.invoke(app, ["check", str(bad)])
+    assert result.exit_code == 1
+    assert "objects fail their first contact" in result.stderr
 
 
 def test_box_first_contact_matches_a_brute_force_sweep():

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 from shapecli import tolerances as tol
 from shapecli.geometry import angle_between
 
-__all__ = ["HandDesign", "SphereCheck", "synthesize_hand"]
+__all__ = ["HandDesign", "SphereCheck", "first_contact_checks", "summary_rows", "synthesize_hand"]
 
 
 @dataclass(frozen=True)
@@ -117,21 +117,7 @@ class HandDesign:
         )
 
     def summary_rows(self) -> list[dict]:
-        out = []
-        for fam in dict.fromkeys(c.family for c in self.first_contact):
-            mine = [c for c in self.first_contact if c.family == fam]
-            out.append(
-                {
-                    "family": fam,
-                    "grasp": mine[0].grasp,
-                    "objects": len(mine),
-                    "failed": sum(not c.ok for c in mine),
-                    "max_normal_error_deg": max(c.normal_error_deg for c in mine),
-                    "max_through_centre_deg": max(c.through_centre_deg for c in mine),
-                    "max_point_error": max(c.point_error for c in mine),
-                }
-            )
-        return out
+        return summary_rows(self.first_contact)
 
     def to_dict(self) -> dict:
         verts, faces = self.surface.mesh(*tol.SURFACE_EXPORT_GRID)
@@ -139,6 +125,7 @@ class HandDesign:
             "schema": "shapecli.design/1",
             "name": self.name,
             "units": self.units,
+            "size": self.size,
             "method": "exact",
             "mechanism": self.mechanism,
             "hand": self.hand,
@@ -210,6 +197,31 @@ class HandDesign:
         return json.dumps(as_dict or self.to_dict(), indent=1, allow_nan=False) + "\n"
 
 
+def summary_rows(checks: list[SphereCheck]) -> list[dict]:
+    """Per strip: objects checked, failures, worst errors (NaN-safe: a never-touched object
+    counts as failed and does not hide the others' errors)."""
+
+    def worst(values) -> float:
+        finite = [v for v in values if math.isfinite(v)]
+        return max(finite) if finite else math.nan
+
+    out = []
+    for fam in dict.fromkeys(c.family for c in checks):
+        mine = [c for c in checks if c.family == fam]
+        out.append(
+            {
+                "family": fam,
+                "grasp": mine[0].grasp,
+                "objects": len(mine),
+                "failed": sum(not c.ok for c in mine),
+                "max_normal_error_deg": worst(c.normal_error_deg for c in mine),
+                "max_through_centre_deg": worst(c.through_centre_deg for c in mine),
+                "max_point_error": worst(c.point_error for c in mine),
+            }
+        )
+    return out
+
+
 def synthesize_hand(task) -> HandDesign:
     """Strips, surface, surface check and first contact for a ``hand`` task."""
     from shapecli.errors import InfeasibleFamily
@@ -260,7 +272,7 @@ def synthesize_hand(task) -> HandDesign:
     normal_error = np.degrees(angle_between(surface.normal(points[:, 1], points[:, 2]), normals))
     times["surface fit"] = time.perf_counter() - mark
     mark = time.perf_counter()
-    checks = _first_contact(task, surface)
+    checks = first_contact_checks(task, surface)
     times["verification"] = time.perf_counter() - mark
     design = HandDesign(
         name=task.name,
@@ -312,7 +324,9 @@ def _sector_overrun_deg(task, verts: NDArray, t: float) -> float:
     return float(max(0.0, azimuth.max() - 180.0 / fingers))
 
 
-def _first_contact(task, surface) -> list[SphereCheck]:
+def first_contact_checks(task, surface) -> list[SphereCheck]:
+    """Finger 0 closed on every object of ``task.hand.objects`` (``task``: anything with
+    ``mechanism``, ``size``, ``hand.objects`` and ``model.hand.fingers``)."""
     from shapecli.first_contact3d import first_touch_spheres
     from shapecli.targets.mlab_hand import BoxObjects
 
@@ -439,6 +453,8 @@ def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
             t0 = float(finger0.t[i])
             extra = {
                 "finger": o.finger,
+                "half_sizes": o.half_sizes[i].tolist(),
+                "box_axes": o.box_axes[i].tolist(),
                 "opposite_deg": None if not math.isfinite(opp) else opp,
                 "face": _FACES[int(touch.face[i])] if math.isfinite(t) else None,
                 "finger0": (
