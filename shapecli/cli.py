@@ -1031,8 +1031,9 @@ def _hand_summary(design) -> str:
 
     u = design.units
     lines = [
-        f"{design.name}: MLab hand finger on a revolute3d joint, units {u}, "
-        f"{len(design.strips)} grasp strips",
+        f"{design.name}: hand finger on a revolute3d joint, units {u}, "
+        f"{len(design.strips)} strip{'' if len(design.strips) == 1 else 's'}"
+        + (f", {len(design.patches)} patch(es)" if design.patches else ""),
         "",
         f"  strips (exact, before fitting): max normal error {design.strip_normal_error_deg:.2e} "
         f"deg (limit {tol.STRIP_NORMAL_DEG:g})",
@@ -1055,7 +1056,19 @@ def _hand_summary(design) -> str:
             f"int k^2 ds {b.bending:.3g} /{u}"
             + (" (start chosen for it)" if b.start_chosen else "")
         )
-    lines += [""] + _hand_contact_table(design.first_contact, u)
+    for p in design.patches:
+        sol = p.patch
+        lines.append(
+            f"  patch {sol.name}: t {math.degrees(sol.t.min()):.4g}.."
+            f"{math.degrees(sol.t.max()):.4g} deg, incompatibility residual "
+            f"{sol.gradient_residual:.2g}, mapped surface "
+            f"{sol.normal_error_deg.max():.2g} deg off the normals; fitted within "
+            f"{p.normal_error_deg:.3g} deg and {p.point_error:.2e} {u}"
+        )
+    if design.first_contact:
+        lines += [""] + _hand_contact_table(design.first_contact, u)
+    else:
+        lines += ["", "  first contact: no grasps, so no objects to close the finger on"]
     times = ", ".join(f"{k} {v:.2f} s" for k, v in design.stage_times.items())
     lines += ["", f"  times: {times}", "  warnings: " + ("none" if not design.warnings else "")]
     lines += [f"    - {w}" for w in design.warnings]

@@ -26,11 +26,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
+from shapecli.errors import ShapeError
 
 __all__ = ["HeightSurface", "SurfaceError", "fit_surface"]
 
 
-class SurfaceError(ValueError):
+class SurfaceError(ShapeError, ValueError):
     """Constraints that the graph x = F(y, z) cannot hold (outside the outline, or a
     normal that does not face -x)."""
 

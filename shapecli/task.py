@@ -327,8 +327,15 @@ class Task:
         if name in generated:
             return generated[name]
         if self.hand is not None:
-            k = next(i for i, f in enumerate(self.hand.families) if f.name == name)
-            return ("hand", "grasps", k)
+            hand = self.model.hand
+            for k, c in enumerate(hand.contacts):
+                if c.name == name:
+                    return ("hand", "contacts", k)
+            for k, g in enumerate(hand.grasps):
+                label = g.name or f"{g.type}-{k}"
+                if name == label or name.startswith(label + ".finger"):
+                    return ("hand", "grasps", k)
+            return ("hand",)
         return ("contacts", self.family_index(name))
 
     model: TaskModel
@@ -728,6 +735,9 @@ def _spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
                 "the fingertip narrows",
             )
         )
+    if not model.hand.grasps and not model.hand.contacts:
+        problems.append((("hand",), "no grasps and no contacts: nothing to shape the finger"))
+    problems += _hand_contact_problems(model.hand.contacts)
     for i, grasp in enumerate(model.hand.grasps):
         where = ("hand", "grasps", i)
         if grasp.type == "pinch":
@@ -760,6 +770,63 @@ def _spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
             )
         if grasp.type == "circular_enveloping" and grasp.height is not None:
             problems.append((where + ("height",), "enveloped spheres rest on the palm"))
+    return problems
+
+
+def _hand_contact_problems(contacts) -> list[tuple[tuple, str]]:
+    """Explicit spatial strips and patches: one kind each, matching shapes, real normals."""
+    import numpy as np
+
+    problems: list[tuple[tuple, str]] = []
+    names: dict[str, int] = {}
+    for i, c in enumerate(contacts):
+        where = ("hand", "contacts", i)
+        if c.name in names:
+            problems.append((where + ("name",), f"{c.name!r} is used by contacts[{names[c.name]}]"))
+        names.setdefault(c.name, i)
+        strip, patch = c.points is not None or c.normals is not None, c.grid is not None
+        if strip == patch:
+            problems.append(
+                (where, "expected a strip (points and normals) or a patch (grid), not both/none")
+            )
+            continue
+        if strip:
+            if c.points is None or c.normals is None:
+                problems.append((where, "a strip needs both points and normals"))
+                continue
+            if len(c.points) != len(c.normals):
+                problems.append(
+                    (
+                        where + ("normals",),
+                        f"{len(c.normals)} normals for {len(c.points)} points: expected one each",
+                    )
+                )
+            pts = np.asarray(c.points, dtype=float)
+            if np.any(np.linalg.norm(np.diff(pts, axis=0), axis=1) == 0.0):
+                problems.append((where + ("points",), "two consecutive points coincide"))
+            normals = c.normals
+        else:
+            rows = [len(r) for r in c.grid.points]
+            if len(set(rows)) != 1 or rows[0] < 3:
+                problems.append(
+                    (
+                        where + ("grid", "points"),
+                        f"rows of {rows} points: expected equal rows of >= 3",
+                    )
+                )
+                continue
+            if [len(r) for r in c.grid.normals] != rows:
+                problems.append(
+                    (where + ("grid", "normals"), "expected one normal per grid point, row by row")
+                )
+                continue
+            if c.start_deg is None:
+                problems.append((where, "a patch needs start_deg (t at its first grid point)"))
+            normals = [n for r in c.grid.normals for n in r]
+        for k, n in enumerate(normals):
+            if np.linalg.norm(n) == 0.0:
+                problems.append((where, f"normal {k} is zero; expected a direction"))
+                break
     return problems
 
 
@@ -1050,7 +1117,11 @@ def _resolve_hand(model: TaskModel, mechanism, source: str, lines: dict | None) 
     from shapecli.targets.mlab_hand import plan_hand
 
     plan = plan_hand(model.hand)
-    pts = np.concatenate([f.points for f in plan.families] + [np.atleast_2d(model.mechanism.point)])
+    pts = np.concatenate(
+        [f.points for f in plan.families]
+        + [p[1].reshape(-1, 3) for p in plan.patches]
+        + [np.atleast_2d(model.mechanism.point)]
+    )
     size = float(np.linalg.norm(np.ptp(pts, axis=0)))
     return Task(
         model=model,

@@ -86,6 +86,7 @@ class HandDesign:
     surface: object
     surface_point_error: NDArray[np.float64]
     surface_normal_error_deg: NDArray[np.float64]
+    patches: list = field(default_factory=list)
     first_contact: list = field(default_factory=list)
     stage_times: dict = field(default_factory=dict)
     warnings: list = field(default_factory=list)
@@ -93,15 +94,18 @@ class HandDesign:
 
     @property
     def strip_normal_error_deg(self) -> float:
-        return float(max(s.normal_error_deg.max() for s in self.strips))
+        return float(max((s.normal_error_deg.max() for s in self.strips), default=0.0))
 
     @property
     def max_normal_error_deg(self) -> float:
-        return float(self.surface_normal_error_deg.max())
+        """Worst normal error of the surface at every strip sample and patch point."""
+        values = [float(self.surface_normal_error_deg.max(initial=0.0))]
+        return max(values + [p.normal_error_deg for p in self.patches])
 
     @property
     def max_position_error(self) -> float:
-        return float(self.surface_point_error.max())
+        values = [float(self.surface_point_error.max(initial=0.0))]
+        return max(values + [p.point_error for p in self.patches])
 
     @property
     def first_contact_failed(self) -> int:
@@ -159,6 +163,7 @@ class HandDesign:
                 for s, k in zip(self.strips, self._offsets(), strict=True)
             ],
             "bridges": [b.to_dict() for b in self.bridges],
+            "patches": [p.to_dict() for p in self.patches],
             "targets": [
                 {
                     "name": fam,
@@ -225,9 +230,9 @@ def summary_rows(checks: list[SphereCheck]) -> list[dict]:
 def synthesize_hand(task) -> HandDesign:
     """Strips, surface, surface check and first contact for a ``hand`` task."""
     from shapecli.errors import InfeasibleFamily
-    from shapecli.surface import fit_surface
+    from shapecli.surface import SurfaceError, fit_surface
     from shapecli.synth.centre_line import solve_centre_line
-    from shapecli.synth.spatial import solve_strip
+    from shapecli.synth.spatial import solve_patch, solve_strip
 
     times = {}
     started = time.perf_counter()
@@ -244,32 +249,47 @@ def synthesize_hand(task) -> HandDesign:
         solve_strip(task.mechanism, fam, start, task.size)
         for fam, start in zip(task.families, centre.starts, strict=True)
     ]
+    patches = [
+        solve_patch(name, task.mechanism, P, N, t0) for name, P, N, t0 in task.hand.patches or []
+    ]
     times["strips"] = time.perf_counter() - started
     hand = task.model.hand
-    points = np.concatenate([s.shape for s in strips])
-    normals = np.concatenate([s.shape_normals for s in strips])
+    points = np.concatenate([s.shape for s in strips] or [np.zeros((0, 3))])
+    normals = np.concatenate([s.shape_normals for s in strips] or [np.zeros((0, 3))])
     # the bridges join the centre-line strips (synth.centre_line): the fit follows them too
     fit_points = np.concatenate([points] + [b.points for b in centre.bridges])
     fit_normals = np.concatenate([normals] + [b.normals for b in centre.bridges])
-    pieces = [s.shape for s in strips] + [b.points for b in centre.bridges]
+    # each patch row (fixed lam) is a curve of its own for the knots' turning measure
+    rows = [row for p in patches for row in p.shape]
+    fit_points = np.concatenate([fit_points] + rows) if rows else fit_points
+    fit_normals = (
+        np.concatenate([fit_normals] + [row for p in patches for row in p.shape_normals])
+        if rows
+        else fit_normals
+    )
+    pieces = [s.shape for s in strips] + [b.points for b in centre.bridges] + rows
     groups = np.concatenate([np.full(len(p), k) for k, p in enumerate(pieces)])
     half = 0.5 * hand.outline.width
     z_span = hand.outline.z or (float(fit_points[:, 2].min()), float(fit_points[:, 2].max()))
     mark = time.perf_counter()
-    surface = fit_surface(
-        fit_points,
-        fit_normals,
-        (-half, half, *z_span),
-        tuple(hand.surface.intervals),
-        hand.surface.smoothing,
-        task.size,
-        taper=hand.outline.taper(z_span),
-        groups=groups,
-        crown=_crown(strips, task.hand.crowns),
-    )
+    try:
+        surface = fit_surface(
+            fit_points,
+            fit_normals,
+            (-half, half, *z_span),
+            tuple(hand.surface.intervals),
+            hand.surface.smoothing,
+            task.size,
+            taper=hand.outline.taper(z_span),
+            groups=groups,
+            crown=_crown(strips, task.hand.crowns),
+        )
+    except SurfaceError as e:
+        raise SurfaceError(f"hand.outline: {e}") from None
     on = surface.point(points[:, 1], points[:, 2])
     point_error = np.abs(on[:, 0] - points[:, 0])
     normal_error = np.degrees(angle_between(surface.normal(points[:, 1], points[:, 2]), normals))
+    patch_fits = [_patch_fit(surface, p) for p in patches]
     times["surface fit"] = time.perf_counter() - mark
     mark = time.perf_counter()
     checks = first_contact_checks(task, surface)
@@ -282,6 +302,7 @@ def synthesize_hand(task) -> HandDesign:
         size=task.size,
         strips=strips,
         bridges=centre.bridges,
+        patches=patch_fits,
         surface=surface,
         surface_point_error=point_error,
         surface_normal_error_deg=normal_error,
@@ -296,6 +317,36 @@ def synthesize_hand(task) -> HandDesign:
             f"{failed[0].radius:.6g}: {failed[0].reason}"
         )
     return design
+
+
+@dataclass(frozen=True)
+class PatchFit:
+    """An explicit patch (:class:`shapecli.synth.spatial.PatchSolution`) and how the fitted
+    surface holds it: worst normal (deg) and point errors over its grid."""
+
+    patch: object
+    normal_error_deg: float
+    point_error: float
+
+    def to_dict(self) -> dict:
+        p = self.patch
+        return {
+            "name": p.name,
+            "t_deg": np.degrees(p.t).tolist(),
+            "shape": p.shape.tolist(),
+            "gradient_residual": p.gradient_residual,
+            "mapped_normal_error_deg": float(p.normal_error_deg.max()),
+            "normal_error_deg": self.normal_error_deg,
+            "position_error": self.point_error,
+        }
+
+
+def _patch_fit(surface, patch) -> PatchFit:
+    pts = patch.shape.reshape(-1, 3)
+    nrm = patch.shape_normals.reshape(-1, 3)
+    on = surface.point(pts[:, 1], pts[:, 2])
+    normal = np.degrees(angle_between(surface.normal(pts[:, 1], pts[:, 2]), nrm))
+    return PatchFit(patch, float(normal.max()), float(np.abs(on[:, 0] - pts[:, 0]).max()))
 
 
 def _crown(strips, crowns):

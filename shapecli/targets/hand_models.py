@@ -171,6 +171,28 @@ class PinchGraspModel(Strict):
 GraspModel = Annotated[SphereGraspModel | PinchGraspModel, Field(discriminator="type")]
 
 
+class PatchGridModel(Strict):
+    """A 2-parameter contact family on a grid: rows (lam) of points (mu) and their normals."""
+
+    points: list[list[Vec3]] = Field(min_length=3, description="rows of contact points")
+    normals: list[list[Vec3]] = Field(min_length=3, description="one normal per point")
+
+
+class HandContactModel(Strict):
+    """An explicit spatial contact family on finger 0 (DESIGN.md §2 "Spatial families"):
+    a strip (``points`` + ``normals``, a polyline) or a patch (``grid``). Contacts are in
+    W, normals effector-outward (n . v > 0); ``start_deg`` is t at the first point (a strip
+    in the joint's plane after another one may leave it to the bridge; a patch anchors its
+    least-squares configuration field there)."""
+
+    name: str = Field(min_length=1)
+    points: list[Vec3] | None = Field(None, min_length=2, description="strip: polyline")
+    normals: list[Vec3] | None = Field(None, min_length=2, description="strip: one per point")
+    grid: PatchGridModel | None = None
+    samples: int = Field(40, ge=10, le=10_000, description="strip: resampled constraints")
+    start_deg: float | None = None
+
+
 class HandModel(Strict):
     """The MLab Hand (DESIGN.md §6): three fingers at 120 deg, finger 0 on the task's
     ``revolute3d`` joint, the palm a disk of radius ``palm_radius`` in z = 0."""
@@ -180,4 +202,7 @@ class HandModel(Strict):
     outline: OutlineModel
     surface: SurfaceFitModel = Field(default_factory=SurfaceFitModel)
     part: HandPartModel = Field(default_factory=HandPartModel)
-    grasps: Annotated[list[GraspModel], Field(min_length=1)]
+    grasps: list[GraspModel] = Field(default_factory=list)
+    contacts: list[HandContactModel] = Field(
+        default_factory=list, description="explicit strips and patches (besides the grasps)"
+    )

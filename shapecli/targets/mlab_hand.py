@@ -153,6 +153,7 @@ class HandPlan:
     starts: list[float]
     objects: list[SphereObjects]
     crowns: list = None  # per family: curvature across its strip (pinch), or None
+    patches: list = None  # explicit patches: (name, points (m, k, 3), normals, start)
 
 
 def plan_hand(model) -> HandPlan:
@@ -199,7 +200,19 @@ def plan_hand(model) -> HandPlan:
             else None
         )
         objects.append(SphereObjects(name, grasp.type, centres, radii, pp, nn, sampled, axes))
-    return HandPlan(families, starts, objects, crowns)
+    patches = []
+    for c in model.contacts:  # explicit strips and patches (no objects to close on)
+        if c.grid is None:
+            families.append(ContactFamily.from_polyline(c.name, c.points, c.normals, c.samples))
+            starts.append(None if c.start_deg is None else math.radians(c.start_deg))
+            crowns.append(None)
+        else:
+            normals = np.asarray(c.grid.normals, dtype=float)
+            normals /= np.linalg.norm(normals, axis=-1, keepdims=True)
+            patches.append(
+                (c.name, np.asarray(c.grid.points, dtype=float), normals, math.radians(c.start_deg))
+            )
+    return HandPlan(families, starts, objects, crowns, patches)
 
 
 def _plan_pinch(grasp, name: str, families: list, starts: list, objects: list) -> None:
