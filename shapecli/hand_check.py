@@ -90,6 +90,7 @@ def check_hand_design_file(design: dict) -> list:
     """
     from pydantic import TypeAdapter
 
+    from shapecli.body_check import finger_body_vertices
     from shapecli.mechanisms.revolute3d import Revolute3D
     from shapecli.synth.hand import first_contact_checks
     from shapecli.targets.hand_models import Revolute3DModel
@@ -107,4 +108,6 @@ def check_hand_design_file(design: dict) -> list:
         hand=SimpleNamespace(objects=_objects(design.get("targets", []))),
         model=SimpleNamespace(hand=SimpleNamespace(fingers=int(hand.get("fingers", 3)))),
     )
-    return first_contact_checks(task, _surface(design["surface"]))
+    surface = _surface(design["surface"])
+    body = finger_body_vertices(surface, design["mechanism"], hand["part"])
+    return first_contact_checks(task, surface, body)

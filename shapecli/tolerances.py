@@ -72,6 +72,8 @@ __all__ = [
     "PATCH_TOL",
     "PLANE_TOL_REL",
     "SURFACE_POINT_WEIGHT",
+    "BODY_SAMPLE_EDGE_REL",
+    "BODY_EXACT_MARGIN",
 ]
 
 # scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (DESIGN.md §2 asks
@@ -305,3 +307,11 @@ PLANE_TOL_REL = 1e-9
 # left 4e-4 in next to the knuckle and 14 spheres failed; 300 holds the points to 3e-5 in
 # with the normals within 0.06 deg.
 SURFACE_POINT_WEIGHT = 300.0
+# The finger body check (shapecli.body_check) samples the solid's boundary with its mesh
+# subdivided to edges of at most 2% of the part's size (0.09 in on the MLab finger, 40k
+# points: a flat face's sag into a 0.375 in sphere between samples is then <= 3e-3 in).
+BODY_SAMPLE_EDGE_REL = 0.02
+# With exact entry angles (revolute joint, spheres) the body must not enter an object more
+# than 1e-6 rad before the working surface's first touch (that touch is bisected to 1e-10
+# of the travel; the margin only absorbs round-off of points on the surface's edge).
+BODY_EXACT_MARGIN = 1e-6

@@ -389,3 +389,47 @@ def test_an_incompatible_patch_is_reported(runner, tmp_path):
     (patch,) = design["patches"]
     assert patch["mapped_normal_error_deg"] >= 60.0
     assert design["checks"]["passed"] is False
+
+
+def test_the_finger_body_reaching_an_object_first_fails(runner, tmp_path):
+    """A hub of radius 1.4 in makes the web (the hull of hub and plate) swell into the
+    enveloped spheres before the working surface touches them: every one fails, named."""
+    text = (
+        (ROOT / "tasks" / "mlab_hand.yaml")
+        .read_text()
+        .replace("hub_radius: 0.2", "hub_radius: 1.4")
+    )
+    bad = tmp_path / "hub.yaml"
+    bad.write_text(text)
+    out = tmp_path / "o"
+    result = runner.invoke(app, ["synth", str(bad), "--out", str(out), "--no-export"])
+    assert result.exit_code == 1
+    checks = json.loads((out / "design.json").read_text())["checks"]["first_contact"]
+    env = [c for c in checks if c["grasp"] == "circular_enveloping"]
+    assert env and all("the finger's body" in c["reason"] for c in env)
+    assert all(c["ok"] for c in checks if c["grasp"] == "circular_fingertip")
+
+
+def test_exact_body_entry_agrees_with_the_screening_grid():
+    """The body check's exact entry angles (revolute joint) against the configuration-grid
+    screening it falls back to for other mechanisms: the grid's first touch is never
+    earlier and at most one grid step later."""
+    from types import SimpleNamespace
+
+    from shapecli import tolerances as tol
+    from shapecli.body_check import body_first_touch, finger_body_vertices
+    from shapecli.synth import synthesize
+    from shapecli.task import load_task
+
+    task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
+    design = synthesize(task)
+    part = dict(task.model.hand.part.model_dump(mode="json"), hub_radius=1.4)
+    body = finger_body_vertices(design.surface, task.model.mechanism.model_dump(mode="json"), part)
+    obj = task.hand.objects[0]
+    never = np.full(len(obj.radii), np.nan)
+    exact = body_first_touch(task.mechanism, body, obj, never)
+    plain = SimpleNamespace(pose=task.mechanism.pose, travel=task.mechanism.travel)
+    grid = body_first_touch(plain, body, obj, never)
+    step = (plain.travel[1] - plain.travel[0]) / (tol.FIRST_CONTACT_GRID - 1)
+    assert np.all(np.isfinite(exact)) and np.all(np.isfinite(grid))
+    assert np.all(grid >= exact - 1e-12) and np.all(grid - exact <= step + 1e-12)

@@ -292,7 +292,12 @@ def synthesize_hand(task) -> HandDesign:
     patch_fits = [_patch_fit(surface, p) for p in patches]
     times["surface fit"] = time.perf_counter() - mark
     mark = time.perf_counter()
-    checks = first_contact_checks(task, surface)
+    from shapecli.body_check import finger_body_vertices
+
+    body = finger_body_vertices(
+        surface, task.model.mechanism.model_dump(mode="json"), hand.part.model_dump(mode="json")
+    )
+    checks = first_contact_checks(task, surface, body)
     times["verification"] = time.perf_counter() - mark
     design = HandDesign(
         name=task.name,
@@ -375,9 +380,47 @@ def _sector_overrun_deg(task, verts: NDArray, t: float) -> float:
     return float(max(0.0, azimuth.max() - 180.0 / fingers))
 
 
-def first_contact_checks(task, surface) -> list[SphereCheck]:
+def first_contact_checks(task, surface, body: NDArray | None = None) -> list[SphereCheck]:
     """Finger 0 closed on every object of ``task.hand.objects`` (``task``: anything with
-    ``mechanism``, ``size``, ``hand.objects`` and ``model.hand.fingers``)."""
+    ``mechanism``, ``size``, ``hand.objects`` and ``model.hand.fingers``); with ``body``
+    (the finger solid's vertices), an object the rest of the part reaches first fails."""
+    checks = _surface_checks(task, surface)
+    if body is None:
+        return checks
+    return _body_checks(task, body, checks)
+
+
+def _body_checks(task, body: NDArray, checks: list[SphereCheck]) -> list[SphereCheck]:
+    """Fail the objects that the finger's body (:mod:`shapecli.body_check`) enters before
+    its working surface touches them."""
+    from dataclasses import replace
+
+    from shapecli.body_check import body_first_touch
+
+    out = list(checks)
+    index = {}
+    for k, c in enumerate(checks):
+        index.setdefault(c.family, []).append(k)
+    for obj in task.hand.objects:
+        ks = index.get(obj.family, [])
+        before = np.array([checks[k].t for k in ks])
+        early = body_first_touch(task.mechanism, body, obj, before)
+        for k, tb in zip(ks, early, strict=True):
+            if math.isfinite(tb) and checks[k].ok:
+                t = checks[k].t
+                when = f"t = {math.degrees(t):.4g} deg" if math.isfinite(t) else "never"
+                out[k] = replace(
+                    checks[k],
+                    ok=False,
+                    reason=(
+                        f"the finger's body (its back, sides, web or hub) reaches it at t = "
+                        f"{math.degrees(tb):.4g} deg, before the working surface does ({when})"
+                    ),
+                )
+    return out
+
+
+def _surface_checks(task, surface) -> list[SphereCheck]:
     from shapecli.first_contact3d import first_touch_spheres
     from shapecli.targets.mlab_hand import BoxObjects
 

@@ -1,0 +1,140 @@
+"""The whole finger, not just its working surface, against the objects (issue "Spatial
+synthesis", scope 5: "is the first contact the planned one?").
+
+The first-contact simulation (:mod:`shapecli.first_contact3d`) closes the working surface
+x = F(y, z) on each object. The part also has a back (the surface thickened inwards), side
+walls, and a web and hub joining it to the joint (:mod:`shapecli.export.finger3d`); any of
+them could reach an object before the working surface does. Points on the solid's boundary
+(its mesh subdivided to ``BODY_SAMPLE_EDGE_REL``, the working surface itself left out: it
+is checked exactly) are closed on each object: exactly for spheres on a revolute joint (the
+angle at which each point enters), on the simulation's configuration grid otherwise. An
+object the body enters before the working surface touches it fails.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from shapecli import tolerances as tol
+from shapecli.first_contact3d import _box_distances, _line_distances
+from shapecli.mechanisms.base import apply, inverse_pose
+
+__all__ = ["body_first_touch", "finger_body_vertices"]
+
+
+def finger_body_vertices(surface, mechanism_model: dict, part: dict) -> NDArray[np.float64]:
+    """Points on the finger solid's whole boundary (n, 3), in W at t = 0: its mesh
+    subdivided until no edge is longer than ``BODY_SAMPLE_EDGE_REL`` x its size (the hub's
+    and web's long flat faces have no vertices inside otherwise)."""
+    import trimesh
+
+    from shapecli.export.finger3d import finger_solid
+
+    mesh = finger_solid(surface, mechanism_model, part, tol.FINGER_MESH_GRID).to_mesh()
+    verts = np.asarray(mesh.vert_properties[:, :3], dtype=float)
+    faces = np.asarray(mesh.tri_verts, dtype=np.int64)
+    size = float(np.linalg.norm(np.ptp(verts, axis=0)))
+    fine, _ = trimesh.remesh.subdivide_to_size(verts, faces, tol.BODY_SAMPLE_EDGE_REL * size)
+    points = np.unique(np.asarray(fine, dtype=float).round(12), axis=0)
+    # drop the working surface itself (checked exactly on the smooth surface; its mesh's
+    # chords lie up to their sag in front of it): keep points a quarter of the thickness
+    # behind it or outside its outline (sides, web, hub)
+    y, z = points[:, 1], points[:, 2]
+    behind = points[:, 0] - surface._eval(*surface.clip(y, z))
+    keep = ~surface.inside(y, z) | (behind > 0.25 * float(part["thickness"]))
+    return points[keep]
+
+
+def body_first_touch(mechanism, verts: NDArray, obj, before: NDArray) -> NDArray:
+    """For each object of ``obj`` (SphereObjects with or without axes, or BoxObjects), the
+    first grid configuration more than a grid step before ``before`` (k,; NaN: the whole
+    travel) at which a body vertex enters it (NaN: none does)."""
+    from scipy.spatial import cKDTree
+
+    lo, hi = mechanism.travel
+    grid = np.linspace(lo, hi, tol.FIRST_CONTACT_GRID)
+    step = grid[1] - grid[0]
+    limit = np.where(np.isfinite(before), before, hi) - step  # more than a step earlier
+    out = np.full(len(limit), np.nan)
+    open_ = np.ones(len(limit), dtype=bool)
+    spheres = getattr(obj, "radii", None) is not None and obj.axes is None
+    tree = cKDTree(verts) if spheres else None
+    if spheres and hasattr(mechanism, "axis"):  # a revolute joint: exact entry angles
+        exact = np.where(np.isfinite(before), before, hi) - tol.BODY_EXACT_MARGIN
+        return _revolute_sphere_entry(mechanism, verts, obj.centres, obj.radii, exact)
+    if spheres:  # every configuration at once: one k-d tree query
+        q = apply(
+            inverse_pose(mechanism.pose(np.broadcast_to(grid, (len(limit), grid.size)))),
+            obj.centres[:, None, :],
+        )
+        # only the configurations before each touch: past it the sphere is deep in the
+        # finger and a query would visit thousands of points
+        before = grid[None, :] < limit[:, None]
+        radius = np.broadcast_to(obj.radii[:, None], before.shape)[before]
+        count = tree.query_ball_point(q[before], radius, return_length=True)
+        inside = np.zeros(before.shape, dtype=bool)
+        inside[before] = count > 0
+        first = np.argmax(inside, axis=1)
+        return np.where(inside.any(axis=1), grid[first], np.nan)
+    for t in grid:
+        if t >= limit.max():
+            break
+        todo = np.flatnonzero(open_ & (t < limit))
+        if todo.size == 0:
+            continue
+        T = inverse_pose(mechanism.pose(np.full(todo.size, t)))
+        R_t = T[:, :3, :3]
+        if hasattr(obj, "half_sizes"):  # boxes, moved into the finger's frame
+            c = apply(T, obj.centres[todo])
+            ax = np.einsum("kij,kjl->kil", R_t, obj.box_axes[todo])
+            inside = _box_distances(verts, c, ax, obj.half_sizes[todo]).min(axis=1) <= 0.0
+        elif obj.axes is not None:  # cylinders
+            c = apply(T, obj.centres[todo])
+            a = np.einsum("kij,kj->ki", R_t, obj.axes[todo])
+            inside = _line_distances(verts, c, a).min(axis=1) <= obj.radii[todo]
+        else:  # spheres
+            d, _ = tree.query(apply(T, obj.centres[todo]), distance_upper_bound=obj.radii.max())
+            inside = d <= obj.radii[todo]
+        hit = todo[inside]
+        out[hit] = t
+        open_[hit] = False
+    return out
+
+
+def _revolute_sphere_entry(mechanism, verts, centres, radii, limit, chunk=16) -> NDArray:
+    """For a revolute joint, the first t in [t_min, limit) at which any point of ``verts``
+    (finger frame) enters each sphere, exactly: a point at u from the joint, turned by t,
+    is at squared distance |u|^2 + |w|^2 - 2 (C0 + M cos(t - phi)) from a centre at w, so it
+    is inside for cos(t - phi) >= kappa, an interval of t (NaN: never)."""
+    a = np.asarray(mechanism.axis, dtype=float)
+    o = np.asarray(mechanism.point, dtype=float)
+    lo, _ = mechanism.travel
+    u = verts - o
+    u_par = u @ a
+    u_perp = u - u_par[:, None] * a
+    a_cross = np.cross(a, u_perp)
+    uu = np.sum(u * u, axis=1)
+    out = np.full(len(centres), np.nan)
+    for s in range(0, len(centres), chunk):
+        w = centres[s : s + chunk] - o  # (c, 3)
+        r = radii[s : s + chunk, None]
+        c0 = u_par[None, :] * (w @ a)[:, None]
+        p = w @ u_perp.T
+        q = w @ a_cross.T
+        m = np.hypot(p, q)
+        phi = np.arctan2(q, p)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            kappa = (uu[None, :] + np.sum(w * w, axis=1)[:, None] - 2.0 * c0 - r**2) / (2.0 * m)
+        ok = kappa <= 1.0
+        half = np.arccos(np.clip(kappa, -1.0, 1.0))
+        first = np.full(kappa.shape, np.inf)
+        for k in (-1, 0, 1):  # the travel is shorter than a turn
+            start = phi - half + 2 * np.pi * k
+            end = phi + half + 2 * np.pi * k
+            enter = np.maximum(start, lo)
+            valid = ok & (end >= lo) & (enter < limit[s : s + chunk, None])
+            first = np.where(valid & (enter < first), enter, first)
+        best = first.min(axis=1)
+        out[s : s + chunk] = np.where(np.isfinite(best), best, np.nan)
+    return out
