@@ -74,6 +74,7 @@ def _objects(targets: list) -> list:
                     col("planned_normal"),
                     sampled,
                     col("axis") if kind == "cylinder" else None,
+                    finger=int(objs[0].get("finger", 0)),
                 )
             )
     return out

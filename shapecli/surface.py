@@ -33,7 +33,11 @@ __all__ = ["HeightSurface", "SurfaceError", "fit_surface"]
 
 class SurfaceError(ShapeError, ValueError):
     """Constraints that the graph x = F(y, z) cannot hold (outside the outline, or a
-    normal that does not face -x)."""
+    normal that does not face -x); ``index`` is the first such constraint's row."""
+
+    def __init__(self, message: str, index: int | None = None):
+        super().__init__(message)
+        self.index = index
 
 
 def _basis(knots: NDArray, k: int, x: NDArray, derivative: int) -> NDArray[np.float64]:
@@ -226,14 +230,16 @@ def fit_surface(
         )
         raise SurfaceError(
             f"constraint {i} at {P[i].round(6).tolist()} lies outside the finger's outline "
-            f"y in [{y0:g}, {y1:g}], z in [{z0:g}, {z1:g}]{narrow}"
+            f"y in [{y0:g}, {y1:g}], z in [{z0:g}, {z1:g}]{narrow}",
+            i,
         )
     away = N[:, 0] > -tol.SURFACE_MIN_FACING
     if away.any():
         i = int(np.flatnonzero(away)[0])
         raise SurfaceError(
             f"constraint {i} has the normal {N[i].round(6).tolist()}, which does not face the "
-            "palm (-x at t = 0): the working surface x = F(y, z) cannot hold it"
+            "palm (-x at t = 0): the working surface x = F(y, z) cannot hold it",
+            i,
         )
     ky = _knots(y0, y1, intervals[0])
     kz = _turning_knots(z0, z1, intervals[1], P[:, 2], N, groups)

@@ -758,6 +758,12 @@ def _spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
         r0, r1 = grasp.radius
         if not 0 < r0 < r1:
             problems.append((where + ("radius",), f"[{r0:g}, {r1:g}]: expected 0 < min < max"))
+        if grasp.type == "prismatic_enveloping":
+            if model.hand.fingers < 3:
+                problems.append(
+                    (where, "fingers 1 and 2 make half of this grasp; expected fingers: 3")
+                )
+            continue
         if grasp.type == "circular_fingertip" and grasp.height is None:
             problems.append((where, "missing height: the held spheres' centre above the palm"))
         if grasp.type == "prismatic_fingertip" and grasp.height is None:

@@ -14,6 +14,7 @@ from shapecli.mechanisms.base import apply
 from shapecli.surface import fit_surface
 from shapecli.synth.spatial import solve_strip
 from shapecli.targets.mlab_hand import HandGeometry, enveloping_spheres, fingertip_spheres
+from tests.conftest import ROOT
 
 
 def _strip(name, mech, points, normals, samples=60):
@@ -75,3 +76,52 @@ def test_sphere_strips_are_exact_and_one_surface_holds_both():
     n_fit = surface.normal(points[:, 1], points[:, 2])
     normal_error = np.degrees(np.arccos(np.clip(np.sum(n_fit * normals, 1), -1, 1)))
     assert point_error.max() <= 0.01 and normal_error.max() <= 0.25
+
+
+def test_lying_cylinders_are_touched_where_planned_by_each_finger():
+    """Prismatic enveloping (DESIGN.md §6 item 4): finger 0's contact in its own plane on
+    the +x side; fingers 1, 2 on the -x side, turned onto finger 0: every contact lies on
+    its cylinder with the normal square to the axis and through it, finger 1's at the
+    finger's -offset across, finger 2's its mirror image."""
+    from types import SimpleNamespace
+
+    from shapecli.targets.mlab_hand import lying_cylinders
+
+    grasp = SimpleNamespace(axis_x=-0.2, elevation_deg=20.0, oblique_elevation_deg=40.0, offset=0.3)
+    radii = np.linspace(0.5, 1.0, 6)
+    for finger in (0, 1, 2):
+        p, n, c, a = lying_cylinders(radii, grasp, finger)
+        d = p - c
+        along = np.sum(d * a, axis=1)
+        radial = d - along[:, None] * a
+        assert np.linalg.norm(radial, axis=1) == pytest.approx(radii, abs=1e-12)
+        assert np.abs(np.sum(n * a, axis=1)).max() <= 1e-12  # square to the axis
+        outward = radial / np.linalg.norm(radial, axis=1, keepdims=True)
+        assert np.allclose(n, -outward, atol=1e-12)  # the finger pushes towards the axis
+        if finger == 0:
+            assert np.abs(p[:, 1]).max() <= 1e-12
+        else:
+            assert p[:, 1] == pytest.approx(-0.3 if finger == 1 else 0.3)
+    p1, n1, *_ = lying_cylinders(radii, grasp, 1)
+    p2, n2, *_ = lying_cylinders(radii, grasp, 2)
+    mirror = np.array([1.0, -1.0, 1.0])
+    assert np.allclose(p2, p1 * mirror) and np.allclose(n2, n1 * mirror)
+
+
+def test_an_unholdable_prismatic_enveloping_is_reported_at_its_grasp(runner, tmp_path):
+    """On tasks/mlab_hand.yaml's finger, fingers 1 and 2's contacts with a lying cylinder
+    turn onto finger 0 leaning 60 deg sideways and then, over the sizes, past what the
+    graph x = F(y, z) can hold: exit 2, naming the grasp, the strip and the sample."""
+    from shapecli.cli import app
+
+    text = (ROOT / "tasks" / "mlab_hand.yaml").read_text() + (
+        "    - type: prismatic_enveloping\n      name: logs\n      radius: [0.5, 1.0]\n"
+        "      samples: 10\n      oblique_start_deg: 0\n      oblique_elevation_deg: 60\n"
+    )
+    task = tmp_path / "logs.yaml"
+    task.write_text(text)
+    result = runner.invoke(app, ["synth", str(task), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2
+    assert "hand.grasps[2]: family 'logs.finger1'" in result.stderr
+    assert "cannot hold it" in result.stderr
+    assert not (tmp_path / "o").exists()

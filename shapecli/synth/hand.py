@@ -285,7 +285,7 @@ def synthesize_hand(task) -> HandDesign:
             crown=_crown(strips, task.hand.crowns),
         )
     except SurfaceError as e:
-        raise SurfaceError(f"hand.outline: {e}") from None
+        raise _located_surface_error(e, task, pieces, strips, centre.bridges, patches) from None
     on = surface.point(points[:, 1], points[:, 2])
     point_error = np.abs(on[:, 0] - points[:, 0])
     normal_error = np.degrees(angle_between(surface.normal(points[:, 1], points[:, 2]), normals))
@@ -322,6 +322,32 @@ def synthesize_hand(task) -> HandDesign:
             f"{failed[0].radius:.6g}: {failed[0].reason}"
         )
     return design
+
+
+def _located_surface_error(error, task, pieces, strips, bridges, patches):
+    """The fit's refusal, naming the strip (and sample), bridge or patch it concerns."""
+    from shapecli.errors import InfeasibleFamily
+    from shapecli.surface import SurfaceError
+
+    names = (
+        [s.name for s in strips]
+        + [f"bridge {b.name}" for b in bridges]
+        + [f"patch {p.name}" for p in patches for _ in p.shape]
+    )
+    index = getattr(error, "index", None)
+    if index is not None:
+        ends = np.cumsum([len(p) for p in pieces])
+        k = int(np.searchsorted(ends, index, side="right"))
+        sample = index - (int(ends[k - 1]) if k else 0)
+        if k < len(strips):  # a strip: located at its grasp or contact in the task file
+            return InfeasibleFamily(
+                strips[k].name,
+                sample,
+                str(error),
+                "move this grasp's contacts, its start, or the finger's outline",
+            )
+        return SurfaceError(f"hand.outline: {names[k]}: {error}")
+    return SurfaceError(f"hand.outline: {error}")
 
 
 @dataclass(frozen=True)
@@ -480,6 +506,8 @@ def _surface_checks(task, surface) -> list[SphereCheck]:
                     reason == "",
                     reason,
                     None if obj.axes is None else obj.axes[i],
+                    "",
+                    {"finger": obj.finger} if obj.finger else {},
                 )
             )
     return out

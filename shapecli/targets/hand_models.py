@@ -168,7 +168,32 @@ class PinchGraspModel(Strict):
     )
 
 
-GraspModel = Annotated[SphereGraspModel | PinchGraspModel, Field(discriminator="type")]
+class PrismaticEnvelopingModel(Strict):
+    """Prismatic enveloping grasp (thesis Fig. 34; DESIGN.md §6 item 4): cylinders of radius
+    ``radius`` lying on the palm, axis along y through x = ``axis_x``. Finger 0 touches the
+    +x side in its own plane at ``elevation_deg`` above the axis' height; fingers 1 and 2
+    touch the -x side at ``oblique_elevation_deg`` with the point ``offset`` off their centre
+    line (their normals turned onto finger 0 lean 60 deg sideways: a side bevel)."""
+
+    type: Literal["prismatic_enveloping"]
+    name: str | None = Field(None, min_length=1)
+    radius: Span = Field(description="[min, max] cylinder radius")
+    elevation_deg: float = Field(20.0, gt=-90.0, lt=90.0)
+    oblique_elevation_deg: float | None = Field(
+        None, gt=0.0, lt=90.0, description="fingers 1, 2 (omitted: elevation_deg)"
+    )
+    axis_x: Coordinate = Field(0.0, description="x of the cylinders' axis")
+    offset: PositiveLength = Field(0.3, description="fingers 1, 2: contact off the centre line")
+    samples: int = Field(40, ge=10, le=10_000)
+    start_deg: float | None = Field(
+        None, description="finger 0's strip (in its centre plane: may be bridge-chosen)"
+    )
+    oblique_start_deg: float = Field(description="t (deg) of fingers 1, 2 at the first size")
+
+
+GraspModel = Annotated[
+    SphereGraspModel | PinchGraspModel | PrismaticEnvelopingModel, Field(discriminator="type")
+]
 
 
 class PatchGridModel(Strict):

@@ -107,6 +107,7 @@ class SphereObjects:
     planned_normals: NDArray[np.float64]
     sampled: NDArray[np.bool_]
     axes: NDArray[np.float64] | None = None  # cylinders: the axis through each centre
+    finger: int = 0  # the finger that makes these contacts (objects turned onto finger 0)
 
 
 def pinch_prisms(sides: NDArray, height: float, offset: float, length: float, finger: int):
@@ -167,6 +168,10 @@ def plan_hand(model) -> HandPlan:
         if grasp.type == "pinch":
             _plan_pinch(grasp, name, families, starts, objects)
             crowns += [1.0 / grasp.crown_radius] * 2
+            continue
+        if grasp.type == "prismatic_enveloping":
+            _plan_prismatic_enveloping(grasp, name, families, starts, objects)
+            crowns += [None] * 3
             continue
         lo, hi = grasp.radius
         if grasp.type == "circular_enveloping":
@@ -234,4 +239,52 @@ def _plan_pinch(grasp, name: str, families: list, starts: list, objects: list) -
         )
         objects.append(
             BoxObjects(fam, "pinch", finger, sides, centres, half, axes, pp, nn, sampled)
+        )
+
+
+def lying_cylinders(radii, grasp, finger: int):
+    """Prismatic enveloping (DESIGN.md §6 item 4): cylinders on the palm, axis along y
+    through x = axis_x, touched by ``finger``. Returns, in finger 0's frame: contact points,
+    normals, axis points (n, 3) and axis directions (n, 3)."""
+    r = np.asarray(radii, dtype=float)
+    x0 = float(grasp.axis_x)
+    centres = np.stack([np.full_like(r, x0), np.zeros_like(r), r], -1)
+    axis = np.broadcast_to([0.0, 1.0, 0.0], centres.shape).copy()
+    if finger == 0:
+        psi = math.radians(grasp.elevation_deg)
+        u = np.array([math.cos(psi), 0.0, math.sin(psi)])
+        return centres + r[:, None] * u, np.broadcast_to(-u, centres.shape).copy(), centres, axis
+    geometry = HandGeometry()
+    beta = math.radians(grasp.oblique_elevation_deg or grasp.elevation_deg)
+    phi = geometry.azimuths[finger]
+    x = x0 - r * math.cos(beta)
+    side = -1.0 if finger == 1 else 1.0  # where the turned normal leans: the bevel's side
+    # the contact's lateral coordinate on the finger: y' = sin(-phi) x + cos(-phi) y_c
+    y_c = (side * grasp.offset - math.sin(-phi) * x) / math.cos(-phi)
+    points = np.stack([x, y_c, r + r * math.sin(beta)], -1)
+    normals = np.broadcast_to([math.cos(beta), 0.0, -math.sin(beta)], points.shape).copy()
+    p0, n0 = geometry.to_finger0(finger, points, normals)
+    c0, a0 = geometry.to_finger0(finger, centres, axis)
+    return p0, n0, c0, a0
+
+
+def _plan_prismatic_enveloping(grasp, name, families, starts, objects) -> None:
+    """Three strips on finger 0 (its own contacts and fingers 1, 2 turned onto it) and the
+    cylinders that check them."""
+    from shapecli.constraints import ContactFamily
+    from shapecli.targets.plan import CHECK_DENSITY
+
+    lo, hi = grasp.radius
+    count = CHECK_DENSITY * (grasp.samples - 1) + 1
+    radii = np.linspace(lo, hi, count)
+    sampled = np.arange(count) % CHECK_DENSITY == 0
+    for finger in (0, 1, 2):
+        fam = f"{name}.finger{finger}"
+        p, n, _, _ = lying_cylinders(np.array([lo, hi]), grasp, finger)
+        families.append(ContactFamily.from_polyline(fam, p, n, grasp.samples))
+        start = grasp.start_deg if finger == 0 else grasp.oblique_start_deg
+        starts.append(None if start is None else math.radians(start))
+        pp, nn, centres, axes = lying_cylinders(radii, grasp, finger)
+        objects.append(
+            SphereObjects(fam, grasp.type, centres, radii, pp, nn, sampled, axes, finger=finger)
         )
