@@ -472,22 +472,20 @@ def _surface_checks(task, surface) -> list[SphereCheck]:
             else:
                 ne = tc = pe = math.nan
             overrun = _sector_overrun_deg(task, sector_verts, t)
-            if touch.overlapping[i]:
-                reason = "the sphere already overlaps the open finger at t_min"
-            elif not math.isfinite(t):
-                reason = "the finger never touches the sphere within its travel"
-            elif overrun > 0.0:
-                reason = (
-                    f"closed on it, the finger reaches {overrun:.3g} deg past its sector of the "
-                    "palm: it would collide with the fingers beside it"
-                )
-            elif ne > limit or tc > limit or pe > tol.SURFACE_POSITION_REL * task.size:
+            reason = _unreached(
+                "sphere" if obj.axes is None else "cylinder",
+                bool(touch.overlapping[i]),
+                t,
+                overrun,
+                "the fingers beside it",
+            )
+            if not reason and (
+                ne > limit or tc > limit or pe > tol.SURFACE_POSITION_REL * task.size
+            ):
                 reason = (
                     f"first touched {pe:.3g} from the planned point, normal {ne:.3g} deg off "
                     f"the plan and {tc:.3g} deg off the centre (limit {limit:g} deg)"
                 )
-            else:
-                reason = ""
             out.append(
                 SphereCheck(
                     obj.family,
@@ -511,6 +509,21 @@ def _surface_checks(task, surface) -> list[SphereCheck]:
                 )
             )
     return out
+
+
+def _unreached(what: str, overlapping: bool, t: float, overrun: float, neighbour: str) -> str:
+    """Why an object is not even reached as planned ("" when it is): it overlaps the open
+    finger, is never touched, or the closed finger leaves its sector of the palm."""
+    if overlapping:
+        return f"the {what} already overlaps the open finger at t_min"
+    if not math.isfinite(t):
+        return f"the finger never touches the {what} within its travel"
+    if overrun > 0.0:
+        return (
+            f"closed on it, the finger reaches {overrun:.3g} deg past its sector of the "
+            f"palm: it would collide with {neighbour}"
+        )
+    return ""
 
 
 _FACES = ("+x", "-x", "+y", "-y", "+z", "-z")  # first_touch_boxes' face order, prism axes
@@ -585,23 +598,16 @@ def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
                     else None
                 ),
             }
-            if touch.overlapping[i]:
-                reason = "the prism already overlaps the open finger at t_min"
-            elif not math.isfinite(t):
-                reason = "the finger never touches the prism within its travel"
-            elif overrun > 0.0:
-                reason = (
-                    f"closed on it, the finger reaches {overrun:.3g} deg past its sector of the "
-                    "palm: it would collide with the other pinching finger"
-                )
-            elif ne > limit or pe > tol.SURFACE_POSITION_REL * task.size or not opp <= limit:
+            reason = _unreached(
+                "prism", bool(touch.overlapping[i]), t, overrun, "the other pinching finger"
+            )
+            off = ne > limit or pe > tol.SURFACE_POSITION_REL * task.size or not opp <= limit
+            if not reason and off:
                 reason = (
                     f"first touched {pe:.3g} from the planned point ({extra['face']} face), "
                     f"normal {ne:.3g} deg off the plan and {opp:.3g} deg from opposite the "
                     f"other finger's (limit {limit:g} deg)"
                 )
-            else:
-                reason = ""
             out.append(
                 SphereCheck(
                     o.family,
