@@ -60,6 +60,7 @@ def body_first_touch(mechanism, verts: NDArray, obj, before: NDArray) -> NDArray
     open_ = np.ones(len(limit), dtype=bool)
     spheres = getattr(obj, "radii", None) is not None and obj.axes is None
     tree = cKDTree(verts) if spheres else None
+    box_tree = cKDTree(verts) if hasattr(obj, "half_sizes") else None
     if spheres and hasattr(mechanism, "axis"):  # a revolute joint: exact entry angles
         exact = np.where(np.isfinite(before), before, hi) - tol.BODY_EXACT_MARGIN
         return _revolute_sphere_entry(mechanism, verts, obj.centres, obj.radii, exact)
@@ -88,7 +89,13 @@ def body_first_touch(mechanism, verts: NDArray, obj, before: NDArray) -> NDArray
         if hasattr(obj, "half_sizes"):  # boxes, moved into the finger's frame
             c = apply(T, obj.centres[todo])
             ax = np.einsum("kij,kjl->kil", R_t, obj.box_axes[todo])
-            inside = _box_distances(verts, c, ax, obj.half_sizes[todo]).min(axis=1) <= 0.0
+            # only points in a box's circumscribed ball can be inside it
+            near = box_tree.query_ball_point(c, np.linalg.norm(obj.half_sizes[todo], axis=1))
+            inside = np.zeros(todo.size, dtype=bool)
+            for m, idx in enumerate(near):
+                if idx:
+                    box = (c[m : m + 1], ax[m : m + 1], obj.half_sizes[todo][m : m + 1])
+                    inside[m] = _box_distances(verts[idx], *box).min() <= 0.0
         elif obj.axes is not None:  # cylinders
             c = apply(T, obj.centres[todo])
             a = np.einsum("kij,kj->ki", R_t, obj.axes[todo])

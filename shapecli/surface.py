@@ -136,9 +136,29 @@ class HeightSurface:
 
     def _eval(self, y, z, dy: int = 0, dz: int = 0) -> NDArray[np.float64]:
         y, z = np.broadcast_arrays(np.asarray(y, dtype=float), np.asarray(z, dtype=float))
-        By = _basis(self.knots_y, 3, y.ravel(), dy)
-        Bz = _basis(self.knots_z, 3, z.ravel(), dz)
-        return np.einsum("ni,ij,nj->n", By, self.coefficients, Bz).reshape(y.shape)
+        ky = self.knots_y
+        By = np.nan_to_num(self._spline("across", dy)(np.clip(y.ravel(), ky[3], ky[-4])))
+        # along z, one spline with a coefficient per basis function across: its value is
+        # sum_j c_ij B_j(z) for every i at once (local support: cheap for many knots)
+        kz = self.knots_z
+        Gz = np.nan_to_num(self._spline("along", dz)(np.clip(z.ravel(), kz[3], kz[-4])))
+        return np.sum(By * Gz, axis=1).reshape(y.shape)
+
+    def _spline(self, which: str, derivative: int):
+        """Cached splines: "across", the basis functions in y (identity coefficients);
+        "along", the z-spline whose coefficients are the rows of ``coefficients``."""
+        from scipy.interpolate import BSpline
+
+        cache = self.__dict__.setdefault("_spline_cache", {})
+        key = (which, derivative)
+        if key not in cache:
+            if which == "across":
+                n = len(self.knots_y) - 4
+                spline = BSpline(self.knots_y, np.eye(n), 3, extrapolate=False)
+            else:
+                spline = BSpline(self.knots_z, self.coefficients.T, 3, extrapolate=False)
+            cache[key] = spline.derivative(derivative) if derivative else spline
+        return cache[key]
 
     def point(self, y, z) -> NDArray[np.float64]:
         """Surface points (..., 3)."""
