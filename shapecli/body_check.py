@@ -20,18 +20,24 @@ from shapecli import tolerances as tol
 from shapecli.first_contact3d import _box_distances, _line_distances
 from shapecli.mechanisms.base import apply, inverse_pose
 
-__all__ = ["body_first_touch", "finger_body_vertices"]
+__all__ = ["body_first_touch", "finger_body", "finger_body_vertices"]
 
 
-def finger_body_vertices(surface, mechanism_model: dict, part: dict) -> NDArray[np.float64]:
+def finger_body(surface, mechanism_model: dict, part: dict):
+    """The finger solid (manifold3d, as exported) and :func:`finger_body_vertices` of it."""
+    from shapecli.export.finger3d import finger_solid
+
+    solid = finger_solid(surface, mechanism_model, part, tol.FINGER_MESH_GRID)
+    return solid, finger_body_vertices(surface, part, solid)
+
+
+def finger_body_vertices(surface, part: dict, solid) -> NDArray[np.float64]:
     """Points on the finger solid's whole boundary (n, 3), in W at t = 0: its mesh
     subdivided until no edge is longer than ``BODY_SAMPLE_EDGE_REL`` x its size (the hub's
     and web's long flat faces have no vertices inside otherwise)."""
     import trimesh
 
-    from shapecli.export.finger3d import finger_solid
-
-    mesh = finger_solid(surface, mechanism_model, part, tol.FINGER_MESH_GRID).to_mesh()
+    mesh = solid.to_mesh()
     verts = np.asarray(mesh.vert_properties[:, :3], dtype=float)
     faces = np.asarray(mesh.tri_verts, dtype=np.int64)
     size = float(np.linalg.norm(np.ptp(verts, axis=0)))

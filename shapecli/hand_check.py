@@ -91,7 +91,7 @@ def check_hand_design_file(design: dict) -> list:
     """
     from pydantic import TypeAdapter
 
-    from shapecli.body_check import finger_body_vertices
+    from shapecli.body_check import finger_body
     from shapecli.mechanisms.revolute3d import Revolute3D
     from shapecli.synth.hand import first_contact_checks
     from shapecli.targets.hand_models import Revolute3DModel
@@ -110,5 +110,5 @@ def check_hand_design_file(design: dict) -> list:
         model=SimpleNamespace(hand=SimpleNamespace(fingers=int(hand.get("fingers", 3)))),
     )
     surface = _surface(design["surface"])
-    body = finger_body_vertices(surface, design["mechanism"], hand["part"])
+    body = finger_body(surface, design["mechanism"], hand["part"])
     return first_contact_checks(task, surface, body)

@@ -74,6 +74,7 @@ __all__ = [
     "SURFACE_POINT_WEIGHT",
     "BODY_SAMPLE_EDGE_REL",
     "BODY_EXACT_MARGIN",
+    "COLLISION_VOLUME_REL",
 ]
 
 # scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (DESIGN.md §2 asks
@@ -315,3 +316,6 @@ BODY_SAMPLE_EDGE_REL = 0.02
 # than 1e-6 rad before the working surface's first touch (that touch is bisected to 1e-10
 # of the travel; the margin only absorbs round-off of points on the surface's edge).
 BODY_EXACT_MARGIN = 1e-6
+# Two closed fingers collide when their solids overlap by more than 1e-9 x size^3 (4e-8 in^3
+# on the MLab hand: round-off of manifold3d's booleans on touching faces is far below it).
+COLLISION_VOLUME_REL = 1e-9

@@ -236,7 +236,7 @@ def test_cylinder_first_contact_matches_a_brute_force_sweep():
 def test_fingers_that_would_collide_fail_the_check(runner, tmp_path):
     """Without its narrower tip, closed on the smaller enveloped spheres the finger's distal
     part reaches into its neighbours' sectors of the palm (measured: up to 9 deg past it,
-    spheres up to 0.81 in)."""
+    spheres up to 0.81 in), and there the fingers' solids overlap (up to 0.005 in^3)."""
     text = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
     bad = tmp_path / "h.yaml"
     bad.write_text(text.replace("width: 1.0, tip_width: 0.6, taper_z: [1.45, 1.6]", "width: 1.0"))
@@ -247,7 +247,7 @@ def test_fingers_that_would_collide_fail_the_check(runner, tmp_path):
     failed = [c for c in checks if not c["ok"]]
     assert failed and all(c["grasp"] == "circular_enveloping" for c in failed)
     assert max(c["radius"] for c in failed) < 0.9
-    assert "past its sector of the palm" in failed[0]["reason"]
+    assert "overlap" in failed[0]["reason"] and "they collide" in failed[0]["reason"]
 
 
 def test_check_reruns_a_hand_design_from_its_file(runner, mlab, tmp_path):
@@ -417,14 +417,14 @@ def test_exact_body_entry_agrees_with_the_screening_grid():
     from types import SimpleNamespace
 
     from shapecli import tolerances as tol
-    from shapecli.body_check import body_first_touch, finger_body_vertices
+    from shapecli.body_check import body_first_touch, finger_body
     from shapecli.synth import synthesize
     from shapecli.task import load_task
 
     task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
     design = synthesize(task)
     part = dict(task.model.hand.part.model_dump(mode="json"), hub_radius=1.4)
-    body = finger_body_vertices(design.surface, task.model.mechanism.model_dump(mode="json"), part)
+    _, body = finger_body(design.surface, task.model.mechanism.model_dump(mode="json"), part)
     obj = task.hand.objects[0]
     never = np.full(len(obj.radii), np.nan)
     exact = body_first_touch(task.mechanism, body, obj, never)
@@ -433,3 +433,31 @@ def test_exact_body_entry_agrees_with_the_screening_grid():
     step = (plain.travel[1] - plain.travel[0]) / (tol.FIRST_CONTACT_GRID - 1)
     assert np.all(np.isfinite(exact)) and np.all(np.isfinite(grid))
     assert np.all(grid >= exact - 1e-12) and np.all(grid - exact <= step + 1e-12)
+
+
+def test_the_sector_screen_is_settled_by_the_fingers_solids():
+    """A closed finger flagged by the sector screen fails only if the fingers' solids
+    really overlap: fully open (t_min) they do not, closed 30 deg past upright they do."""
+    import math
+    from dataclasses import replace
+
+    from shapecli.body_check import finger_body
+    from shapecli.synth import synthesize
+    from shapecli.synth.hand import _collision_checks
+    from shapecli.task import load_task
+
+    task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
+    design = synthesize(task)
+    solid, _ = finger_body(
+        design.surface,
+        task.model.mechanism.model_dump(mode="json"),
+        task.model.hand.part.model_dump(mode="json"),
+    )
+    base = design.first_contact[0]
+    flagged = [
+        replace(base, t=t, extra={"sector_overrun_deg": 1.0})
+        for t in (task.mechanism.travel[0], math.radians(30.0))
+    ]
+    open_, closed = _collision_checks(task, solid, flagged)
+    assert open_.ok
+    assert not closed.ok and "they collide" in closed.reason

@@ -292,9 +292,9 @@ def synthesize_hand(task) -> HandDesign:
     patch_fits = [_patch_fit(surface, p) for p in patches]
     times["surface fit"] = time.perf_counter() - mark
     mark = time.perf_counter()
-    from shapecli.body_check import finger_body_vertices
+    from shapecli.body_check import finger_body
 
-    body = finger_body_vertices(
+    body = finger_body(
         surface, task.model.mechanism.model_dump(mode="json"), hand.part.model_dump(mode="json")
     )
     checks = first_contact_checks(task, surface, body)
@@ -406,14 +406,97 @@ def _sector_overrun_deg(task, verts: NDArray, t: float) -> float:
     return float(max(0.0, azimuth.max() - 180.0 / fingers))
 
 
-def first_contact_checks(task, surface, body: NDArray | None = None) -> list[SphereCheck]:
+def first_contact_checks(task, surface, body=None) -> list[SphereCheck]:
     """Finger 0 closed on every object of ``task.hand.objects`` (``task``: anything with
-    ``mechanism``, ``size``, ``hand.objects`` and ``model.hand.fingers``); with ``body``
-    (the finger solid's vertices), an object the rest of the part reaches first fails."""
+    ``mechanism``, ``size``, ``hand.objects`` and ``model.hand.fingers``).
+
+    With ``body`` (:func:`shapecli.body_check.finger_body`: the finger solid and points on
+    its boundary) an object the rest of the part reaches first fails, and where a closed
+    finger leaves its sector of the palm the fingers' solids are intersected (a collision
+    fails); without it leaving the sector fails (the conservative screen)."""
     checks = _surface_checks(task, surface)
     if body is None:
-        return checks
-    return _body_checks(task, body, checks)
+        return [_fail_on_sector(c) for c in checks]
+    solid, points = body
+    checks = _body_checks(task, points, checks)
+    return _collision_checks(task, solid, checks)
+
+
+def _fail_on_sector(check: SphereCheck) -> SphereCheck:
+    from dataclasses import replace
+
+    overrun = check.extra.get("sector_overrun_deg", 0.0)
+    if not check.ok or not overrun > 0.0:
+        return check
+    neighbour = "the other pinching finger" if check.kind == "prism" else "the fingers beside it"
+    return replace(check, ok=False, reason=_sector_reason(overrun, neighbour))
+
+
+def _finger_configurations(task, checks: list[SphereCheck], k: int) -> list[float]:
+    """Each finger's configuration when closed on the object of ``checks[k]``: its own
+    strip's first touch where the grasp has one per finger ("NAME.fingerJ"), a pinch's
+    finger 0 where it first touches the prism (t_min if it misses), else the same t."""
+    fingers = int(task.model.hand.fingers)
+    check = checks[k]
+    base, _, own = check.family.rpartition(".finger")
+    if not (base and own.isdigit()):
+        return [check.t] * fingers
+    index = sum(1 for c in checks[:k] if c.family == check.family)
+    out = []
+    for j in range(fingers):
+        mine = [c for c in checks if c.family == f"{base}.finger{j}"]
+        if mine:
+            out.append(mine[index].t)
+        elif check.kind == "prism":
+            f0 = check.extra.get("finger0")
+            out.append(math.radians(f0["t_deg"]) if f0 else task.mechanism.travel[0])
+        else:
+            out.append(check.t)
+    return out
+
+
+def _collision_checks(task, solid, checks: list[SphereCheck]) -> list[SphereCheck]:
+    """Where the sector screen flags a closed finger, intersect the fingers' solids at
+    their configurations: an overlap of more than ``COLLISION_VOLUME_REL`` x size^3 fails."""
+    from dataclasses import replace
+
+    fingers = int(task.model.hand.fingers)
+    limit = tol.COLLISION_VOLUME_REL * task.size**3
+    out = list(checks)
+    for k, c in enumerate(checks):
+        if not c.ok or not c.extra.get("sector_overrun_deg", 0.0) > 0.0 or fingers == 1:
+            continue
+        ts = _finger_configurations(task, checks, k)
+        placed = [
+            _placed(solid, task.mechanism, t, 2 * math.pi * j / 3)
+            for j, t in enumerate(ts)
+            if math.isfinite(t)
+        ]
+        worst, pair = 0.0, None
+        for a in range(len(placed)):
+            for b in range(a + 1, len(placed)):
+                v = float((placed[a] ^ placed[b]).volume())
+                if v > worst:
+                    worst, pair = v, (a, b)
+        if worst > limit:
+            out[k] = replace(
+                c,
+                ok=False,
+                reason=(
+                    f"closed on it, fingers {pair[0]} and {pair[1]} overlap ({worst:.3g} "
+                    f"{'cubic units' if not task.units else task.units + '^3'}): they collide"
+                ),
+            )
+    return out
+
+
+def _placed(solid, mechanism, t: float, phi: float):
+    """The finger solid at configuration t, turned to azimuth phi about the palm's axis."""
+    A = mechanism.pose(t)
+    c, s = math.cos(phi), math.sin(phi)
+    Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    M = np.hstack([Rz @ A[:3, :3], (Rz @ A[:3, 3])[:, None]])
+    return solid.transform(M.tolist())
 
 
 def _body_checks(task, body: NDArray, checks: list[SphereCheck]) -> list[SphereCheck]:
@@ -473,11 +556,7 @@ def _surface_checks(task, surface) -> list[SphereCheck]:
                 ne = tc = pe = math.nan
             overrun = _sector_overrun_deg(task, sector_verts, t)
             reason = _unreached(
-                "sphere" if obj.axes is None else "cylinder",
-                bool(touch.overlapping[i]),
-                t,
-                overrun,
-                "the fingers beside it",
+                "sphere" if obj.axes is None else "cylinder", bool(touch.overlapping[i]), t
             )
             if not reason and (
                 ne > limit or tc > limit or pe > tol.SURFACE_POSITION_REL * task.size
@@ -505,25 +584,30 @@ def _surface_checks(task, surface) -> list[SphereCheck]:
                     reason,
                     None if obj.axes is None else obj.axes[i],
                     "",
-                    {"finger": obj.finger} if obj.finger else {},
+                    {
+                        "sector_overrun_deg": overrun,
+                        **({"finger": obj.finger} if obj.finger else {}),
+                    },
                 )
             )
     return out
 
 
-def _unreached(what: str, overlapping: bool, t: float, overrun: float, neighbour: str) -> str:
-    """Why an object is not even reached as planned ("" when it is): it overlaps the open
-    finger, is never touched, or the closed finger leaves its sector of the palm."""
+def _unreached(what: str, overlapping: bool, t: float) -> str:
+    """Why an object is not even reached ("" when it is): it overlaps the open finger, or
+    is never touched."""
     if overlapping:
         return f"the {what} already overlaps the open finger at t_min"
     if not math.isfinite(t):
         return f"the finger never touches the {what} within its travel"
-    if overrun > 0.0:
-        return (
-            f"closed on it, the finger reaches {overrun:.3g} deg past its sector of the "
-            f"palm: it would collide with {neighbour}"
-        )
     return ""
+
+
+def _sector_reason(overrun: float, neighbour: str) -> str:
+    return (
+        f"closed on it, the finger reaches {overrun:.3g} deg past its sector of the palm: it "
+        f"would collide with {neighbour}"
+    )
 
 
 _FACES = ("+x", "-x", "+y", "-y", "+z", "-z")  # first_touch_boxes' face order, prism axes
@@ -588,6 +672,7 @@ def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
             t0 = float(finger0.t[i])
             extra = {
                 "finger": o.finger,
+                "sector_overrun_deg": overrun,
                 "half_sizes": o.half_sizes[i].tolist(),
                 "box_axes": o.box_axes[i].tolist(),
                 "opposite_deg": None if not math.isfinite(opp) else opp,
@@ -598,9 +683,7 @@ def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
                     else None
                 ),
             }
-            reason = _unreached(
-                "prism", bool(touch.overlapping[i]), t, overrun, "the other pinching finger"
-            )
+            reason = _unreached("prism", bool(touch.overlapping[i]), t)
             off = ne > limit or pe > tol.SURFACE_POSITION_REL * task.size or not opp <= limit
             if not reason and off:
                 reason = (
