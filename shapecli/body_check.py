@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.first_contact3d import _box_distances, _line_distances
+from shapecli.first_contact3d import _line_distances, box_gaps
 from shapecli.mechanisms.base import apply, inverse_pose
 
 __all__ = ["body_first_touch", "finger_body", "finger_body_vertices"]
@@ -65,8 +65,8 @@ def body_first_touch(mechanism, verts: NDArray, obj, before: NDArray) -> NDArray
     out = np.full(len(limit), np.nan)
     open_ = np.ones(len(limit), dtype=bool)
     spheres = getattr(obj, "radii", None) is not None and obj.axes is None
-    tree = cKDTree(verts) if spheres else None
-    box_tree = cKDTree(verts) if hasattr(obj, "half_sizes") else None
+    boxes = hasattr(obj, "half_sizes")
+    tree = cKDTree(verts) if spheres or boxes else None
     if spheres and hasattr(mechanism, "axis"):  # a revolute joint: exact entry angles
         exact = np.where(np.isfinite(before), before, hi) - tol.BODY_EXACT_MARGIN
         return _revolute_sphere_entry(mechanism, verts, obj.centres, obj.radii, exact)
@@ -92,23 +92,13 @@ def body_first_touch(mechanism, verts: NDArray, obj, before: NDArray) -> NDArray
             continue
         T = inverse_pose(mechanism.pose(np.full(todo.size, t)))
         R_t = T[:, :3, :3]
-        if hasattr(obj, "half_sizes"):  # boxes, moved into the finger's frame
-            c = apply(T, obj.centres[todo])
+        c = apply(T, obj.centres[todo])
+        if boxes:  # moved into the finger's frame
             ax = np.einsum("kij,kjl->kil", R_t, obj.box_axes[todo])
-            # only points in a box's circumscribed ball can be inside it
-            near = box_tree.query_ball_point(c, np.linalg.norm(obj.half_sizes[todo], axis=1))
-            inside = np.zeros(todo.size, dtype=bool)
-            for m, idx in enumerate(near):
-                if idx:
-                    box = (c[m : m + 1], ax[m : m + 1], obj.half_sizes[todo][m : m + 1])
-                    inside[m] = _box_distances(verts[idx], *box).min() <= 0.0
-        elif obj.axes is not None:  # cylinders
-            c = apply(T, obj.centres[todo])
+            inside = box_gaps(tree, verts, c, ax, obj.half_sizes[todo]) <= 0.0
+        else:  # cylinders (spheres are done above)
             a = np.einsum("kij,kj->ki", R_t, obj.axes[todo])
             inside = _line_distances(verts, c, a).min(axis=1) <= obj.radii[todo]
-        else:  # spheres
-            d, _ = tree.query(apply(T, obj.centres[todo]), distance_upper_bound=obj.radii.max())
-            inside = d <= obj.radii[todo]
         hit = todo[inside]
         out[hit] = t
         open_[hit] = False

@@ -20,7 +20,7 @@ from shapecli import tolerances as tol
 from shapecli.first_contact import first_touch_configuration
 from shapecli.mechanisms.base import apply, inverse_pose
 
-__all__ = ["BoxTouch", "SphereTouch", "first_touch_boxes", "first_touch_spheres"]
+__all__ = ["BoxTouch", "SphereTouch", "box_gaps", "first_touch_boxes", "first_touch_spheres"]
 
 
 def _line_distances(points: NDArray, q: NDArray, a: NDArray) -> NDArray:
@@ -178,6 +178,24 @@ def _box_distances(verts: NDArray, centres: NDArray, axes: NDArray, half: NDArra
     return np.sqrt(np.sum(q * q, axis=2)) + inside
 
 
+def box_gaps(tree, verts: NDArray, centres: NDArray, axes: NDArray, half: NDArray) -> NDArray:
+    """The least signed distance (k,) of points ``verts`` (n, 3; ``tree`` their k-d tree) to
+    each of k boxes: exact where a point lies in the box's circumscribed ball, else the
+    nearest point's distance minus the ball's radius (a positive lower bound: only the
+    sign matters there). Exact box distances are needed only for the close boxes and the
+    points in their balls (10x fewer than every box at every configuration)."""
+    ball = np.linalg.norm(half, axis=1)
+    near, _ = tree.query(centres)
+    gap = near - ball
+    close = np.flatnonzero(gap <= 0.0)
+    # only the points in a close box's ball can be inside it (a tall prism's ball holds a
+    # fraction of the finger's points)
+    for m, idx in zip(close, tree.query_ball_point(centres[close], ball[close]), strict=True):
+        box = (centres[m : m + 1], axes[m : m + 1], half[m : m + 1])
+        gap[m] = _box_distances(verts[idx], *box).min()
+    return gap
+
+
 def _support_min(surface, m: NDArray, yz: NDArray) -> NDArray:
     """Damped Newton for the surface point minimising m . X(y, z) (k directions m (k, 3))
     from yz (k, 2): where the surface's normal is -m, the point of a face-on contact."""
@@ -234,19 +252,11 @@ def first_touch_boxes(mechanism, surface, centres, half_sizes, box_axes) -> BoxT
 
     from scipy.spatial import cKDTree
 
-    # screening: a box can hold a vertex only if one lies within its circumscribed ball, so
-    # the k-d tree's nearest vertex bounds the gap from below and exact box distances are
-    # needed only where that bound is not positive (10x fewer than every box x config)
     tree = cKDTree(coarse)
-    ball = np.linalg.norm(half, axis=1)
     g = np.empty((len(centres), grid.size))
     for j, tj in enumerate(grid):
         c, ax = moved(np.full(len(centres), tj))
-        near, _ = tree.query(c)
-        g[:, j] = near - ball
-        close = np.flatnonzero(g[:, j] <= 0.0)
-        if close.size:
-            g[close, j] = _box_distances(coarse, c[close], ax[close], half[close]).min(axis=1)
+        g[:, j] = box_gaps(tree, coarse, c, ax, half)
 
     def faces(t: NDArray):
         c, ax = moved(t)

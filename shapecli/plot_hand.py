@@ -9,13 +9,9 @@ import math
 import numpy as np
 
 from shapecli.mechanisms.base import apply
+from shapecli.targets.mlab_hand import rz
 
 __all__ = ["grasp_renders"]
-
-
-def _rz(phi: float) -> np.ndarray:
-    c, s = math.cos(phi), math.sin(phi)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def _draw_object(ax, check, turn: np.ndarray) -> None:
@@ -24,9 +20,10 @@ def _draw_object(ax, check, turn: np.ndarray) -> None:
     r = check.radius
     u, v = np.meshgrid(np.linspace(0, 2 * math.pi, 30), np.linspace(0, math.pi, 15))
     if check.kind == "prism":
-        half = np.array([r / 2, r / 2, c[2]])
+        half = np.asarray(check.extra["half_sizes"])
+        axes = turn @ np.asarray(check.extra["box_axes"])  # columns, in W
         corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-        pts = c + corners * half
+        pts = c + (corners * half) @ axes.T
         for i in range(8):
             for j in range(i + 1, 8):
                 if np.sum(corners[i] != corners[j]) == 1:
@@ -94,7 +91,7 @@ def grasp_renders(task, design) -> dict:
                 if not math.isfinite(t):
                     continue
                 moved = apply(task.mechanism.pose(t), verts)
-                finger = moved @ _rz(2 * math.pi * k / 3).T
+                finger = moved @ rz(2 * math.pi * k / 3).T
                 ax.plot_trisurf(
                     finger[:, 0],
                     finger[:, 1],
@@ -106,9 +103,9 @@ def grasp_renders(task, design) -> dict:
                 )
                 mine = own[i] if own is not None else None
                 if mine is not None and math.isfinite(mine.t):
-                    ax.scatter(*(_rz(2 * math.pi * k / 3) @ mine.point), color="k", s=12)
+                    ax.scatter(*(rz(2 * math.pi * k / 3) @ mine.point), color="k", s=12)
             made_by = lead_k or 0
-            _draw_object(ax, check, _rz(2 * math.pi * made_by / 3))
+            _draw_object(ax, check, rz(2 * math.pi * made_by / 3))
             span = 1.1 * palm_r  # a cube round the palm: the fingers and objects fit in it
             ax.set_xlim(-span, span)
             ax.set_ylim(-span, span)

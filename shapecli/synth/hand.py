@@ -256,19 +256,17 @@ def synthesize_hand(task) -> HandDesign:
     hand = task.model.hand
     points = np.concatenate([s.shape for s in strips] or [np.zeros((0, 3))])
     normals = np.concatenate([s.shape_normals for s in strips] or [np.zeros((0, 3))])
-    # the bridges join the centre-line strips (synth.centre_line): the fit follows them too
-    fit_points = np.concatenate([points] + [b.points for b in centre.bridges])
-    fit_normals = np.concatenate([normals] + [b.normals for b in centre.bridges])
-    # each patch row (fixed lam) is a curve of its own for the knots' turning measure
-    rows = [row for p in patches for row in p.shape]
-    fit_points = np.concatenate([fit_points] + rows) if rows else fit_points
-    fit_normals = (
-        np.concatenate([fit_normals] + [row for p in patches for row in p.shape_normals])
-        if rows
-        else fit_normals
+    # the fit's pieces: the strips, the bridges joining the centre-line strips
+    # (synth.centre_line) and each patch row (fixed lam), each a curve of its own for the
+    # knots' turning measure
+    pieces = (
+        [(s.shape, s.shape_normals) for s in strips]
+        + [(b.points, b.normals) for b in centre.bridges]
+        + [row for p in patches for row in zip(p.shape, p.shape_normals, strict=True)]
     )
-    pieces = [s.shape for s in strips] + [b.points for b in centre.bridges] + rows
-    groups = np.concatenate([np.full(len(p), k) for k, p in enumerate(pieces)])
+    fit_points = np.concatenate([p for p, _ in pieces])
+    fit_normals = np.concatenate([n for _, n in pieces])
+    groups = np.concatenate([np.full(len(p), k) for k, (p, _) in enumerate(pieces)])
     half = 0.5 * hand.outline.width
     z_span = hand.outline.z or (float(fit_points[:, 2].min()), float(fit_points[:, 2].max()))
     mark = time.perf_counter()
@@ -285,7 +283,9 @@ def synthesize_hand(task) -> HandDesign:
             crown=_crown(strips, task.hand.crowns),
         )
     except SurfaceError as e:
-        raise _located_surface_error(e, task, pieces, strips, centre.bridges, patches) from None
+        raise _located_surface_error(
+            e, [p for p, _ in pieces], strips, centre.bridges, patches
+        ) from None
     on = surface.point(points[:, 1], points[:, 2])
     point_error = np.abs(on[:, 0] - points[:, 0])
     normal_error = np.degrees(angle_between(surface.normal(points[:, 1], points[:, 2]), normals))
@@ -324,7 +324,7 @@ def synthesize_hand(task) -> HandDesign:
     return design
 
 
-def _located_surface_error(error, task, pieces, strips, bridges, patches):
+def _located_surface_error(error, pieces, strips, bridges, patches):
     """The fit's refusal, naming the strip (and sample), bridge or patch it concerns."""
     from shapecli.errors import InfeasibleFamily
     from shapecli.surface import SurfaceError
@@ -391,19 +391,20 @@ def _crown(strips, crowns):
     return points, kappa, normals[:, 1] / -normals[:, 0]
 
 
-def _sector_overrun_deg(task, verts: NDArray, t: float) -> float:
+def _sector_overrun_deg(task, verts: NDArray, t: float, side: float | None = None) -> float:
     """How far (deg) finger 0's working surface (``verts`` (n, 3) at t = 0) at
     configuration t reaches past its own sector of the palm (|azimuth| <= 180 deg /
-    fingers): where it does, the identical fingers beside it, turned by the same t, can
-    collide with it (0: clear)."""
+    fingers; with ``side`` +-1 only towards that side's neighbour): where it does, the
+    identical fingers beside it, turned by the same t, can collide with it (0: clear)."""
     from shapecli.mechanisms.base import apply
 
     fingers = int(task.model.hand.fingers)
     if fingers == 1 or not math.isfinite(t):
         return 0.0
     X = apply(task.mechanism.pose(t), verts)
-    azimuth = np.degrees(np.abs(np.arctan2(X[:, 1], X[:, 0])))
-    return float(max(0.0, azimuth.max() - 180.0 / fingers))
+    azimuth = np.arctan2(X[:, 1], X[:, 0])
+    azimuth = np.abs(azimuth) if side is None else side * azimuth
+    return float(max(0.0, np.degrees(azimuth).max() - 180.0 / fingers))
 
 
 def first_contact_checks(task, surface, body=None) -> list[SphereCheck]:
@@ -492,9 +493,10 @@ def _collision_checks(task, solid, checks: list[SphereCheck]) -> list[SphereChec
 
 def _placed(solid, mechanism, t: float, phi: float):
     """The finger solid at configuration t, turned to azimuth phi about the palm's axis."""
+    from shapecli.targets.mlab_hand import rz
+
     A = mechanism.pose(t)
-    c, s = math.cos(phi), math.sin(phi)
-    Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    Rz = rz(phi)
     M = np.hstack([Rz @ A[:3, :3], (Rz @ A[:3, 3])[:, None]])
     return solid.transform(M.tolist())
 
@@ -618,8 +620,7 @@ def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
     two contact normals' opposition in W, and what finger 0 does: closed on the same
     prism, where it first touches it (or that it misses it within its travel)."""
     from shapecli.first_contact3d import first_touch_boxes
-    from shapecli.mechanisms.base import apply
-    from shapecli.targets.mlab_hand import HandGeometry
+    from shapecli.targets.mlab_hand import HandGeometry, rz
 
     geometry = HandGeometry()
     limit = tol.FIRST_CONTACT_3D_NORMAL_DEG
@@ -627,17 +628,12 @@ def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
         o.family: first_touch_boxes(task.mechanism, surface, o.centres, o.half_sizes, o.box_axes)
         for o in boxes
     }
-    world_normals = {}
-    for o in boxes:
-        phi = geometry.azimuths[o.finger]
-        c, s = math.cos(phi), math.sin(phi)
-        Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        world_normals[o.family] = touches[o.family].normal @ Rz.T
+    world_normals = {
+        o.family: touches[o.family].normal @ rz(geometry.azimuths[o.finger]).T for o in boxes
+    }
     # finger 0 on the same prisms in W (the first pinch family's prisms turned back by phi)
     first = boxes[0]
-    phi = geometry.azimuths[first.finger]
-    c, s = math.cos(phi), math.sin(phi)
-    Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    Rz = rz(geometry.azimuths[first.finger])
     world_centres = first.centres @ Rz.T
     world_axes = np.einsum("ij,kjl->kil", Rz, first.box_axes)
     finger0 = first_touch_boxes(
@@ -660,15 +656,10 @@ def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
                 )
             else:
                 ne = pe = opp = math.nan
-            X = apply(task.mechanism.pose(t), sector_verts) if math.isfinite(t) else None
             # the finger beside it at the same configuration is the other pinching finger
             # (finger 1's is on its +y side, finger 2's on its -y side)
             side = 1.0 if o.finger == 1 else -1.0
-            overrun = (
-                0.0
-                if X is None
-                else max(0.0, float(np.degrees(side * np.arctan2(X[:, 1], X[:, 0])).max()) - 60.0)
-            )
+            overrun = _sector_overrun_deg(task, sector_verts, t, side)
             t0 = float(finger0.t[i])
             extra = {
                 "finger": o.finger,

@@ -27,7 +27,14 @@ __all__ = [
     "fingertip_spheres",
     "pinch_prisms",
     "plan_hand",
+    "rz",
 ]
+
+
+def rz(phi: float) -> NDArray[np.float64]:
+    """The rotation by phi about the palm's axis (z)."""
+    c, s = math.cos(phi), math.sin(phi)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 @dataclass(frozen=True)
@@ -48,8 +55,7 @@ class HandGeometry:
 
     def to_finger0(self, k: int, p: NDArray, n: NDArray) -> tuple[NDArray, NDArray]:
         """Finger k's contact as the constraint it puts on finger 0 (rotation R_z(-phi_k))."""
-        c, s = math.cos(-self.azimuths[k]), math.sin(-self.azimuths[k])
-        Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        Rz = rz(-self.azimuths[k])
         return np.asarray(p) @ Rz.T, np.asarray(n) @ Rz.T
 
 
