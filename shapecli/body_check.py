@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.first_contact3d import _line_distances, box_gaps
+from shapecli.first_contact3d import PointClusters, boxes_reach, lines_reach
 from shapecli.mechanisms.base import apply, inverse_pose
 
 __all__ = ["body_first_touch", "finger_body", "finger_body_vertices"]
@@ -66,7 +66,9 @@ def body_first_touch(mechanism, verts: NDArray, obj, before: NDArray) -> NDArray
     open_ = np.ones(len(limit), dtype=bool)
     spheres = getattr(obj, "radii", None) is not None and obj.axes is None
     boxes = hasattr(obj, "half_sizes")
-    tree = cKDTree(verts) if spheres or boxes else None
+    tree = cKDTree(verts) if spheres else None
+    if not spheres:  # cylinders and boxes: no k-d tree query fits them
+        clusters = PointClusters.of(verts, tol.BODY_CLUSTER_REL * float(np.ptp(verts, 0).max()))
     if spheres and hasattr(mechanism, "axis"):  # a revolute joint: exact entry angles
         exact = np.where(np.isfinite(before), before, hi) - tol.BODY_EXACT_MARGIN
         return _revolute_sphere_entry(mechanism, verts, obj.centres, obj.radii, exact)
@@ -95,10 +97,10 @@ def body_first_touch(mechanism, verts: NDArray, obj, before: NDArray) -> NDArray
         c = apply(T, obj.centres[todo])
         if boxes:  # moved into the finger's frame
             ax = np.einsum("kij,kjl->kil", R_t, obj.box_axes[todo])
-            inside = box_gaps(tree, verts, c, ax, obj.half_sizes[todo]) <= 0.0
+            inside = boxes_reach(clusters, c, ax, obj.half_sizes[todo])
         else:  # cylinders (spheres are done above)
             a = np.einsum("kij,kj->ki", R_t, obj.axes[todo])
-            inside = _line_distances(verts, c, a).min(axis=1) <= obj.radii[todo]
+            inside = lines_reach(clusters, c, a, obj.radii[todo])
         hit = todo[inside]
         out[hit] = t
         open_[hit] = False

@@ -20,7 +20,16 @@ from shapecli import tolerances as tol
 from shapecli.first_contact import first_touch_configuration
 from shapecli.mechanisms.base import apply, inverse_pose
 
-__all__ = ["BoxTouch", "SphereTouch", "box_gaps", "first_touch_boxes", "first_touch_spheres"]
+__all__ = [
+    "BoxTouch",
+    "PointClusters",
+    "SphereTouch",
+    "box_gaps",
+    "boxes_reach",
+    "first_touch_boxes",
+    "first_touch_spheres",
+    "lines_reach",
+]
 
 
 def _line_distances(points: NDArray, q: NDArray, a: NDArray) -> NDArray:
@@ -28,6 +37,71 @@ def _line_distances(points: NDArray, q: NDArray, a: NDArray) -> NDArray:
     d = points[None, :, :] - q[:, None, :]
     along = np.einsum("knj,kj->kn", d, a)
     return np.sqrt(np.maximum(np.einsum("knj,knj->kn", d, d) - along**2, 0.0))
+
+
+@dataclass(frozen=True)
+class PointClusters:
+    """Points (n, 3) grouped in cubes of side ``h``: each cluster's centroid and radius
+    (the farthest member's distance), its members contiguous in ``order``."""
+
+    points: NDArray[np.float64]
+    centres: NDArray[np.float64]
+    radius: NDArray[np.float64]
+    order: NDArray[np.int64]
+    starts: NDArray[np.int64]  # (m + 1,): members of cluster j are order[starts[j]:starts[j+1]]
+
+    @classmethod
+    def of(cls, points: NDArray, h: float) -> PointClusters:
+        points = np.asarray(points, dtype=float)
+        _, label = np.unique(np.floor(points / h).astype(np.int64), axis=0, return_inverse=True)
+        label = label.ravel()
+        m = int(label.max()) + 1
+        count = np.bincount(label, minlength=m)
+        centres = np.stack([np.bincount(label, points[:, i], m) for i in range(3)], -1)
+        centres /= count[:, None]
+        radius = np.zeros(m)
+        np.maximum.at(radius, label, np.linalg.norm(points - centres[label], axis=1))
+        order = np.argsort(label, kind="stable")
+        return cls(points, centres, radius, order, np.concatenate([[0], np.cumsum(count)]))
+
+
+def _pairs(clusters: PointClusters, near: NDArray) -> tuple[NDArray, NDArray]:
+    """For near (k, m) (object k may reach cluster m): every (object, point) pair to
+    measure, flat: the owners (p,) and the point indices (p,)."""
+    obj, cl = np.nonzero(near)
+    lo, hi = clusters.starts[cl], clusters.starts[cl + 1]
+    sizes = hi - lo
+    # members of every candidate cluster: lo_j, lo_j + 1, ..., hi_j - 1 for each pair
+    offsets = np.arange(sizes.sum()) - np.repeat(np.cumsum(sizes) - sizes, sizes)
+    return np.repeat(obj, sizes), clusters.order[np.repeat(lo, sizes) + offsets]
+
+
+def lines_reach(clusters: PointClusters, q: NDArray, a: NDArray, radii: NDArray) -> NDArray:
+    """Whether any point lies within radii (k,) of the line through q (k, 3) along a (k, 3),
+    exactly: clusters farther than radius + their own radius are skipped, the members of the
+    others measured (the body check's cylinders: ~300x fewer distances than every point)."""
+    near = _line_distances(clusters.centres, q, a) - clusters.radius <= radii[:, None]
+    owner, members = _pairs(clusters, near)
+    d = clusters.points[members] - q[owner]
+    along = np.sum(d * a[owner], axis=1)
+    inside = np.sum(d * d, axis=1) - along**2 <= radii[owner] ** 2
+    out = np.zeros(len(q), dtype=bool)
+    out[owner[inside]] = True
+    return out
+
+
+def boxes_reach(clusters: PointClusters, centres: NDArray, axes: NDArray, half: NDArray):
+    """Whether any point lies in each of k boxes (centres (k, 3), axes (k, 3, 3) as columns,
+    half sizes (k, 3)), exactly, skipping the clusters that lie a radius clear of the box
+    (a tall prism's circumscribed ball holds most of the finger: a k-d tree ball query
+    then measures nearly every point)."""
+    near = _box_distances(clusters.centres, centres, axes, half) <= clusters.radius
+    owner, members = _pairs(clusters, near)
+    local = np.einsum("pj,pji->pi", clusters.points[members] - centres[owner], axes[owner])
+    inside = np.all(np.abs(local) <= half[owner], axis=1)
+    out = np.zeros(len(centres), dtype=bool)
+    out[owner[inside]] = True
+    return out
 
 
 @dataclass(frozen=True)
@@ -44,11 +118,18 @@ class SphereTouch:
 
 
 def _closest(surface, q: NDArray, yz: NDArray, axes: NDArray | None = None) -> NDArray:
-    """Gauss-Newton for the point of x = F(y, z) closest to q (k, 3) -- or, with ``axes``
-    (k, 3), to the line through q along each axis -- from yz (k, 2)."""
+    """Newton for the point of x = F(y, z) closest to q (k, 3) -- or, with ``axes`` (k, 3),
+    to the line through q along each axis -- from yz (k, 2).
+
+    The Hessian of |P (X - q)|^2 / 2 is J^T J + r_x [[F_yy, F_yz], [F_yz, F_zz]] (X = (F, y,
+    z) is linear in y, z but for F). The curvature term matters: where a cylinder's line is
+    tangent to the surface, moving along it changes the distance only to second order and
+    Gauss-Newton (J^T J alone) stalls 0.3 deg from the contact. Where that Hessian is not
+    positive definite the step falls back to damped Gauss-Newton."""
     yz = yz.copy()
     P = np.eye(3) if axes is None else np.eye(3) - np.einsum("ki,kj->kij", axes, axes)
-    for _ in range(tol.FIRST_CONTACT_NEWTON_ITER):
+    lam = np.full(len(yz), tol.LM_DAMPING)
+    for _ in range(tol.FIRST_CONTACT_3D_NEWTON_ITER):
         y, z = yz[:, 0], yz[:, 1]
         f = surface._eval(y, z)
         fy, fz = surface._eval(y, z, dy=1), surface._eval(y, z, dz=1)
@@ -64,13 +145,23 @@ def _closest(surface, q: NDArray, yz: NDArray, axes: NDArray | None = None) -> N
         J = np.einsum("...ij,kjl->kil", P, J) if axes is None else np.einsum("kij,kjl->kil", P, J)
         JtJ = np.einsum("kji,kjl->kil", J, J)
         Jtr = np.einsum("kji,kj->ki", J, r)
-        # Levenberg-Marquardt damping: along a line contact the distance is flat in one
-        # direction (J^T J singular), where plain Gauss-Newton would leap to the outline
-        damp = tol.LM_DAMPING * (np.trace(JtJ, axis1=1, axis2=2) + 1e-300)[:, None, None]
-        step = -np.linalg.solve(JtJ + damp * np.eye(2), Jtr[..., None])[..., 0]
-        trial = np.stack(surface.clip(y + step[:, 0], z + step[:, 1]), -1)
+        fyy, fzz = surface._eval(y, z, dy=2), surface._eval(y, z, dz=2)
+        fyz = surface._eval(y, z, dy=1, dz=1)
+        H = JtJ + r[:, 0, None, None] * np.stack(
+            [np.stack([fyy, fyz], -1), np.stack([fyz, fzz], -1)], -2
+        )
+        definite = (H[:, 0, 0] > 0) & (np.linalg.det(H) > 0)
+        H = np.where(definite[:, None, None], H, JtJ)
+        # Levenberg-Marquardt damping relative to trace(H): along a line contact the
+        # distance is flat in one direction (J^T J singular), where an undamped step would
+        # leap to the outline; a rejected step is retried 100x more damped (the knuckle's
+        # curvature changes within a step), an accepted one relaxes it 10x
+        scale = np.trace(H, axis1=1, axis2=2) + 1e-300
+        step = -np.linalg.solve(H + (lam * scale)[:, None, None] * np.eye(2), Jtr[..., None])
+        trial = np.stack(surface.clip(y + step[:, 0, 0], z + step[:, 1, 0]), -1)
         better = _residual(surface, q, trial, P) < np.sum(r * r, axis=1)
         yz = np.where(better[:, None], trial, yz)
+        lam = np.where(better, np.maximum(lam / 10.0, tol.LM_DAMPING), lam * 100.0)
     return yz
 
 

@@ -200,6 +200,7 @@ def fit_surface(
     taper: tuple[float, float, float] | None = None,
     groups: NDArray | None = None,
     crown: tuple[NDArray, NDArray, NDArray] | None = None,
+    crown_curvature: float = 0.0,
 ) -> HeightSurface:
     """Least-squares bicubic x = F(y, z) through constraint points with their normals.
 
@@ -229,7 +230,10 @@ def fit_surface(
         The task's size: the point rows are divided by it so that points and slopes
         weigh alike.
     across : float
-        Weight of bending across the finger (F_yy^2) in the smoothing term.
+        Weight of bending across the finger in the smoothing term: (F_yy - crown_curvature)^2.
+    crown_curvature : float
+        The cross-sections' preferred curvature F_yy (0: straight; k: the parabola
+        x = k y^2 / 2, convex towards the palm).
 
     Raises
     ------
@@ -287,7 +291,8 @@ def fit_surface(
         scale * np.sqrt(2.0) * rows(b1y, b1z),
         scale * rows(b0y, b2z),
     ]
-    rhs += [np.zeros(len(Y))] * 3
+    rhs += [np.full(len(Y), scale * np.sqrt(across) * crown_curvature), np.zeros(len(Y))]
+    rhs += [np.zeros(len(Y))]
     if crown is not None:  # prescribed curvature across at given points
         cp, kappa = np.asarray(crown[0], dtype=float), np.asarray(crown[1], dtype=float)
         cy, cz = _basis(ky, 3, cp[:, 1], 2), _basis(kz, 3, cp[:, 2], 0)

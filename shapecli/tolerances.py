@@ -69,11 +69,13 @@ __all__ = [
     "FINGER_MESH_GRID",
     "FIRST_CONTACT_3D_COARSE",
     "LM_DAMPING",
+    "FIRST_CONTACT_3D_NEWTON_ITER",
     "PATCH_TOL",
     "PLANE_TOL_REL",
     "SURFACE_POINT_WEIGHT",
     "BODY_SAMPLE_EDGE_REL",
     "BODY_EXACT_MARGIN",
+    "BODY_CLUSTER_REL",
     "COLLISION_VOLUME_REL",
 ]
 
@@ -297,6 +299,10 @@ FIRST_CONTACT_3D_COARSE = (13, 81)
 # negligible where the closest point is unique (quadratic convergence kept to ~1e-6), and
 # bounded steps where it is not (a cylinder along a line contact).
 LM_DAMPING = 1e-6
+# Damped Newton steps of that iteration: 8 converge where the surface's curvature is steady
+# (as FIRST_CONTACT_NEWTON_ITER); past the MLab knuckle, where F_zz falls from 15 to 0 in
+# 0.005 in, up to 4 rejected steps (damping x100 each) come first.
+FIRST_CONTACT_3D_NEWTON_ITER = 16
 # A spatial strip lies in the joint's plane (and is solved and bridged as a planar family,
 # shapecli.synth.centre_line) when its points are within 1e-9 of the task's size of the plane
 # and its normals within 1e-9 rad of it: round-off of strips built in the plane.
@@ -316,6 +322,11 @@ BODY_SAMPLE_EDGE_REL = 0.02
 # than 1e-6 rad before the working surface's first touch (that touch is bisected to 1e-10
 # of the travel; the margin only absorbs round-off of points on the surface's edge).
 BODY_EXACT_MARGIN = 1e-6
+# The body check groups its points in cubes of this fraction of the finger's extent to
+# measure them against cylinders' lines (shapecli.first_contact3d.lines_reach): exact at
+# any size; 0.1 (~0.35 in cubes on the MLab finger) measured fastest among 0.02-0.2
+# (0.17 s for 157 cylinders against 49k points, 53 s measuring every point).
+BODY_CLUSTER_REL = 0.1
 # Two closed fingers collide when their solids overlap by more than 1e-9 x size^3 (4e-8 in^3
 # on the MLab hand: round-off of manifold3d's booleans on touching faces is far below it).
 COLLISION_VOLUME_REL = 1e-9

@@ -39,7 +39,7 @@ def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
     assert checks["strip_normal_error_deg"] <= 1e-6  # exact strips, before fitting
     assert checks["max_normal_error_deg"] <= 0.25 and checks["max_position_error"] <= 0.01
     rows = {r["grasp"]: r for r in checks["first_contact_summary"]}
-    assert set(rows) == {"circular_enveloping", "circular_fingertip"}
+    assert set(rows) == {"circular_enveloping", "circular_fingertip", "prismatic_fingertip"}
     for row in rows.values():
         assert row["objects"] == 157 and row["failed"] == 0
         assert row["max_normal_error_deg"] <= 0.5 and row["max_through_centre_deg"] <= 0.5
@@ -51,9 +51,12 @@ def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
         for o in t["objects"]:
             by_grasp.setdefault(o["grasp"], []).append(o["radius"])
     env, tip = np.sort(by_grasp["circular_enveloping"]), np.sort(by_grasp["circular_fingertip"])
+    cyl = np.sort(by_grasp["prismatic_fingertip"])
     assert env[0] == pytest.approx(0.75) and env[-1] == pytest.approx(1.5)
     assert tip[0] == pytest.approx(0.375) and tip[-1] == pytest.approx(0.75)
+    assert cyl[0] == pytest.approx(0.125) and cyl[-1] == pytest.approx(0.5)
     assert np.diff(env).max() <= 0.005 and np.diff(tip).max() <= 0.003  # every size between
+    assert np.diff(cyl).max() <= 0.003
 
 
 def test_surface_from_the_file_holds_every_strip_sample(mlab):
@@ -76,16 +79,17 @@ def test_surface_from_the_file_holds_every_strip_sample(mlab):
         assert np.max(np.abs(x - shape[:, 0])) <= 0.01
     verts = np.asarray(s["vertices"])
     assert np.allclose(surface.point(verts[:, 1], verts[:, 2]), verts, atol=1e-12)
-    # the mesh keeps to the tapered outline: 1 in wide at the base, 0.6 in at the tip
+    # the mesh keeps to the tapered outline: 1 in wide at the base, 0.4 in at the tip
     assert np.all(surface.inside(verts[:, 1], verts[:, 2], slack=1e-12))
     top = verts[:, 2] >= verts[:, 2].max() - 1e-12
-    assert np.ptp(verts[top, 1]) == pytest.approx(0.6)
+    assert np.ptp(verts[top, 1]) == pytest.approx(0.4)
     assert np.ptp(verts[verts[:, 2] <= verts[:, 2].min() + 1e-12, 1]) == pytest.approx(1.0)
-    # the bridge between the grasps is in the file and the surface follows it too
-    (bridge,) = design["bridges"]
-    assert bridge["name"] == "enveloping -> fingertip" and bridge["start_chosen"] is True
-    bp = np.asarray(bridge["points"])
-    assert np.max(np.abs(surface.point(bp[:, 1], bp[:, 2])[:, 0] - bp[:, 0])) <= 1e-3
+    # the bridges between the grasps are in the file and the surface follows them too
+    names = [b["name"] for b in design["bridges"]]
+    assert names == ["enveloping -> cylinders", "cylinders -> fingertip"]
+    for bridge in design["bridges"]:
+        bp = np.asarray(bridge["points"])
+        assert np.max(np.abs(surface.point(bp[:, 1], bp[:, 2])[:, 0] - bp[:, 0])) <= 1e-3
     assert np.asarray(s["faces"]).max() < len(verts)
 
 
@@ -100,7 +104,7 @@ def test_finger_and_hand_meshes_are_solids(mlab):
     assert len(bodies) == 4  # three fingers and the palm
     palm = np.pi * 2.0**2 * 0.25
     assert hand.volume == pytest.approx(3 * finger.volume + palm, rel=2e-3)
-    for fam in ("enveloping", "fingertip"):
+    for fam in ("enveloping", "cylinders", "fingertip"):
         assert (out / f"mlab-hand-{fam}.png").read_bytes()[:4] == b"\x89PNG"
 
 
@@ -118,13 +122,13 @@ def test_finger_step_reimports_as_one_solid_with_the_stl_volume(mlab):
 @pytest.mark.parametrize(
     ("change", "message"),
     [
-        (("      height: 2.2\n", ""), "missing height: the held spheres' centre above the palm"),
+        (("      height: 2.6\n", ""), "missing height: the held spheres' centre above the palm"),
         (("radius: [0.75, 1.5]", "radius: [1.5, 0.75]"), r"\[1.5, 0.75\]: expected 0 < min < max"),
         (
-            ("tip_width: 0.6", "tip_width: 1.2"),
+            ("tip_width: 0.4", "tip_width: 1.2"),
             r"hand.outline.tip_width: 1.2: expected at most the width \(1\)",
         ),
-        (("tip_width: 0.6, ", ""), r"hand.outline.taper_z: given without a tip_width"),
+        (("tip_width: 0.4, ", ""), r"hand.outline.taper_z: given without a tip_width"),
         (
             (
                 "  grasps:",
@@ -231,23 +235,28 @@ def test_cylinder_first_contact_matches_a_brute_force_sweep():
         # within one sweep step plus the dense grid's chord sag
         assert touch.t[i] == pytest.approx(first, abs=2 * (ts[1] - ts[0]))
         assert math.hypot(touch.point[i][0], touch.point[i][1]) == pytest.approx(r, abs=1e-6)
+        # the contact normal is square to the axis: the closest point is converged along the
+        # line contact (Gauss-Newton without the surface's curvature stalled 0.26 deg off)
+        assert abs(touch.normal[i][2]) <= 1e-7
 
 
 def test_fingers_that_would_collide_fail_the_check(runner, tmp_path):
-    """Without its narrower tip, closed on the smaller enveloped spheres the finger's distal
-    part reaches into its neighbours' sectors of the palm (measured: up to 9 deg past it,
-    spheres up to 0.81 in), and there the fingers' solids overlap (up to 0.005 in^3)."""
+    """Without its narrower distal part (1 in wide throughout), closed on the smaller
+    enveloped spheres and the smaller cylinders the fingers' solids overlap (measured: 88 of
+    471 objects, spheres up to 0.82 in, cylinders up to 0.29 in): every failure says so."""
     text = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
     bad = tmp_path / "h.yaml"
-    bad.write_text(text.replace("width: 1.0, tip_width: 0.6, taper_z: [1.45, 1.6]", "width: 1.0"))
+    bad.write_text(text.replace("width: 1.0, tip_width: 0.4, taper_z: [1.45, 1.6]", "width: 1.0"))
     out = tmp_path / "o"
     result = runner.invoke(app, ["synth", str(bad), "--out", str(out), "--no-export"])
     assert result.exit_code == 1
     checks = json.loads((out / "design.json").read_text())["checks"]["first_contact"]
     failed = [c for c in checks if not c["ok"]]
-    assert failed and all(c["grasp"] == "circular_enveloping" for c in failed)
-    assert max(c["radius"] for c in failed) < 0.9
-    assert "overlap" in failed[0]["reason"] and "they collide" in failed[0]["reason"]
+    assert all("overlap" in c["reason"] and "they collide" in c["reason"] for c in failed)
+    enveloped = [c["radius"] for c in failed if c["grasp"] == "circular_enveloping"]
+    assert enveloped and max(enveloped) < 0.9
+    cylinders = [c["radius"] for c in failed if c["grasp"] == "prismatic_fingertip"]
+    assert cylinders and max(cylinders) < 0.35  # the small ones: the pads meet round them
 
 
 def test_check_reruns_a_hand_design_from_its_file(runner, mlab, tmp_path):
@@ -258,8 +267,12 @@ def test_check_reruns_a_hand_design_from_its_file(runner, mlab, tmp_path):
     assert result.exit_code == 0, result.output
     report = json.loads(result.stdout)
     assert report["passed"] is True and report["max_t_change_deg"] <= 1e-9
-    assert {r["grasp"] for r in report["summary"]} == {"circular_enveloping", "circular_fingertip"}
-    assert sum(r["objects"] for r in report["summary"]) == 314
+    assert {r["grasp"] for r in report["summary"]} == {
+        "circular_enveloping",
+        "circular_fingertip",
+        "prismatic_fingertip",
+    }
+    assert sum(r["objects"] for r in report["summary"]) == 471
     design = json.loads((out / "design.json").read_text())
     # the finger's surface 0.05 in nearer the palm: every contact lands off its plan
     design["surface"]["coefficients"] = (
@@ -277,7 +290,7 @@ def test_box_first_contact_matches_a_brute_force_sweep():
     grid over the travel: face-on touches (boxes square to the finger) agree within two
     sweep steps and lie on the box; where a box's edge touches first (boxes turned by 0.3
     rad) the face-separation test is conservative: never later than the sweep, measured
-    0.7-1.5 deg earlier (the check then reports the touch as off its plan)."""
+    0.06-0.6 deg earlier (the check then reports the touch as off its plan)."""
     from shapecli.first_contact3d import _box_distances, first_touch_boxes
     from shapecli.mechanisms.base import apply
     from shapecli.synth import synthesize
@@ -286,8 +299,8 @@ def test_box_first_contact_matches_a_brute_force_sweep():
     task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
     design = synthesize(task)
     mech = task.mechanism
-    centres = np.array([[-0.2, 0.0, 1.0], [0.1, 0.1, 1.2], [-0.5, -0.1, 0.8], [-0.3, 0.0, 1.5]])
-    half = np.array([[0.3, 0.3, 1.0], [0.2, 0.4, 1.2], [0.5, 0.25, 0.8], [0.2, 0.2, 1.5]])
+    centres = np.array([[-0.2, 0.0, 1.0], [0.1, 0.1, 1.2], [-0.5, -0.1, 1.2], [-0.3, 0.0, 1.5]])
+    half = np.array([[0.3, 0.3, 1.0], [0.2, 0.4, 1.2], [0.5, 0.25, 1.2], [0.2, 0.2, 1.5]])
     verts, _ = design.surface.grid(61, 301)
     verts = verts.reshape(-1, 3)
     ts = np.linspace(*mech.travel, 1501)
@@ -320,6 +333,7 @@ def test_a_pinch_is_planned_simulated_and_reported(runner, tmp_path):
         "      side: [0.25, 1.0]\n"
         "      height: 1.8\n"
         "      length: 2.0\n"
+        "      offset: 0.1\n"
         "      samples: 10\n"
         "      start_deg: 0\n"
     )

@@ -113,15 +113,25 @@ def test_patch_with_wrong_side_normals_is_infeasible():
         solve_patch("wrong", mech, P, N, 0.0)
 
 
-def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger():
+def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger(tmp_path):
     """The hand's strips lie in finger 0's joint plane: their chosen start and bridge are
-    those of the same problem posed as a planar task (a revolute at (2, -0.5) in x-z)."""
+    those of the same problem posed as a planar task (a revolute at (2, -0.5) in x-z).
+    The hand is tasks/mlab_hand.yaml's with the spheres alone, the fingertip's start left
+    to the bridge (the planar task's grasps)."""
     from shapecli.synth.centre_line import in_joint_plane, solve_centre_line
     from shapecli.synth.planar import solve_task
     from shapecli.task import load_task, parse_task, resolve
     from tests.conftest import ROOT
 
-    hand = load_task(ROOT / "tasks" / "mlab_hand.yaml")
+    shipped = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
+    cylinders = shipped.index("    - type: prismatic_fingertip")
+    spheres = shipped.index("    - type: circular_fingertip")
+    text = shipped[:cylinders] + shipped[spheres:]
+    text = text.replace("      height: 2.6\n", "      height: 2.2\n")
+    text = text.replace("      start_deg: -11.4\n", "")
+    (tmp_path / "spheres.yaml").write_text(text)
+    hand = load_task(tmp_path / "spheres.yaml")
+    assert len(hand.families) == 2
     assert all(in_joint_plane(hand.mechanism, f, hand.size) for f in hand.families)
     centre = solve_centre_line(hand.mechanism, hand.families, hand.starts, hand.size)
     text = (
@@ -148,3 +158,47 @@ def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger():
     fam = hand.families[0]
     moved = ContactFamily.from_polyline("off", fam.points + [0.0, 0.1, 0.0], fam.normals, 10)
     assert not in_joint_plane(hand.mechanism, moved, hand.size)
+
+
+def test_clustered_line_screen_equals_measuring_every_point():
+    """The body check's cylinders (first_contact3d.lines_reach): clusters skipped by their
+    bounding radius, the rest measured -- the same verdict as every point's distance, for
+    lines that miss, graze and cut a cloud, at several cluster sizes."""
+    from shapecli.first_contact3d import PointClusters, _line_distances, lines_reach
+
+    rng = np.random.default_rng(7)
+    points = rng.normal(size=(4000, 3)) * [1.0, 0.5, 2.0]
+    q = rng.uniform(-2.0, 2.0, size=(300, 3))
+    a = rng.normal(size=(300, 3))
+    a /= np.linalg.norm(a, axis=1, keepdims=True)
+    nearest = _line_distances(points, q, a).min(axis=1)
+    # radii just below and above each line's nearest point, and some far misses
+    radii = nearest * rng.choice([0.999, 1.001, 0.5], size=300)
+    expected = nearest <= radii
+    assert 50 < expected.sum() < 250
+    for h in (0.05, 0.3, 1.0):
+        clusters = PointClusters.of(points, h)
+        assert len(clusters.centres) < len(points)
+        assert np.array_equal(lines_reach(clusters, q, a, radii), expected)
+
+
+def test_clustered_box_screen_equals_measuring_every_point():
+    """The body check's prisms (first_contact3d.boxes_reach): the same verdict as every
+    point's signed box distance, for turned boxes that miss, graze and hold points."""
+    from shapecli.first_contact3d import PointClusters, _box_distances, boxes_reach
+
+    rng = np.random.default_rng(11)
+    points = rng.normal(size=(3000, 3)) * [1.0, 0.5, 2.0]
+    k = 200
+    centres = rng.uniform(-2.0, 2.0, size=(k, 3))
+    axes = np.linalg.qr(rng.normal(size=(k, 3, 3)))[0]  # random rotations (columns)
+    half = rng.uniform(0.02, 0.3, size=(k, 3))
+    # grazing boxes: grown by their gap to the nearest point, give or take 1e-6 of it
+    gap = _box_distances(points, centres, axes, half).min(axis=1)
+    graze = rng.choice([1.0 - 1e-6, 1.0 + 1e-6, 0.0], size=k)
+    half = half + np.maximum(gap, 0.0)[:, None] * graze[:, None]
+    expected = _box_distances(points, centres, axes, half).min(axis=1) <= 0.0
+    assert 30 < expected.sum() < 170, expected.sum()
+    for h in (0.05, 0.3, 1.0):
+        clusters = PointClusters.of(points, h)
+        assert np.array_equal(boxes_reach(clusters, centres, axes, half), expected)

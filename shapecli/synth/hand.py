@@ -281,6 +281,9 @@ def synthesize_hand(task) -> HandDesign:
             taper=hand.outline.taper(z_span),
             groups=groups,
             crown=_crown(strips, task.hand.crowns),
+            crown_curvature=(
+                0.0 if hand.surface.crown_radius is None else 1.0 / hand.surface.crown_radius
+            ),
         )
     except SurfaceError as e:
         raise _located_surface_error(

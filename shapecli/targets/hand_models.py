@@ -103,6 +103,12 @@ class SurfaceFitModel(Strict):
 
     intervals: tuple[int, int] = Field((4, 32), description="knot intervals across, along")
     smoothing: float = Field(1e-7, gt=0.0, le=1.0, description="thin-plate weight")
+    crown_radius: PositiveLength | None = Field(
+        None,
+        description="the finger's cross-sections where no contact shapes them: parabolas "
+        "x = y^2 / (2 crown_radius) (omitted: straight). A crowned finger is convex across, "
+        "so a flat face (a pinch) is touched at the point whose slope across matches it",
+    )
 
 
 class HandPartModel(Strict):
