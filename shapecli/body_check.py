@@ -68,7 +68,7 @@ def body_first_touch(mechanism, verts: NDArray, obj, before: NDArray) -> NDArray
     boxes = hasattr(obj, "half_sizes")
     tree = cKDTree(verts) if spheres else None
     if not spheres:  # cylinders and boxes: no k-d tree query fits them
-        clusters = PointClusters.of(verts, tol.BODY_CLUSTER_REL * float(np.ptp(verts, 0).max()))
+        clusters = PointClusters.of(verts, tol.POINT_CLUSTER_REL * float(np.ptp(verts, 0).max()))
     if spheres and hasattr(mechanism, "axis"):  # a revolute joint: exact entry angles
         exact = np.where(np.isfinite(before), before, hi) - tol.BODY_EXACT_MARGIN
         return _revolute_sphere_entry(mechanism, verts, obj.centres, obj.radii, exact)

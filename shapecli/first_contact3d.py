@@ -24,7 +24,6 @@ __all__ = [
     "BoxTouch",
     "PointClusters",
     "SphereTouch",
-    "box_gaps",
     "boxes_reach",
     "first_touch_boxes",
     "first_touch_spheres",
@@ -269,24 +268,6 @@ def _box_distances(verts: NDArray, centres: NDArray, axes: NDArray, half: NDArra
     return np.sqrt(np.sum(q * q, axis=2)) + inside
 
 
-def box_gaps(tree, verts: NDArray, centres: NDArray, axes: NDArray, half: NDArray) -> NDArray:
-    """The least signed distance (k,) of points ``verts`` (n, 3; ``tree`` their k-d tree) to
-    each of k boxes: exact where a point lies in the box's circumscribed ball, else the
-    nearest point's distance minus the ball's radius (a positive lower bound: only the
-    sign matters there). Exact box distances are needed only for the close boxes and the
-    points in their balls (10x fewer than every box at every configuration)."""
-    ball = np.linalg.norm(half, axis=1)
-    near, _ = tree.query(centres)
-    gap = near - ball
-    close = np.flatnonzero(gap <= 0.0)
-    # only the points in a close box's ball can be inside it (a tall prism's ball holds a
-    # fraction of the finger's points)
-    for m, idx in zip(close, tree.query_ball_point(centres[close], ball[close]), strict=True):
-        box = (centres[m : m + 1], axes[m : m + 1], half[m : m + 1])
-        gap[m] = _box_distances(verts[idx], *box).min()
-    return gap
-
-
 def _support_min(surface, m: NDArray, yz: NDArray) -> NDArray:
     """Damped Newton for the surface point minimising m . X(y, z) (k directions m (k, 3))
     from yz (k, 2): where the surface's normal is -m, the point of a face-on contact."""
@@ -341,13 +322,20 @@ def first_touch_boxes(mechanism, surface, centres, half_sizes, box_axes) -> BoxT
         c = np.einsum("kij,kj->ki", R_t, centres - A[:, :3, 3])
         return c, np.einsum("kij,kjl->kil", R_t, box_axes)
 
-    from scipy.spatial import cKDTree
-
-    tree = cKDTree(coarse)
-    g = np.empty((len(centres), grid.size))
+    # only the sign of the screening gap matters (first_touch_configuration brackets the
+    # first grid configuration at which a vertex is in the box); once a box is entered its
+    # later columns are left "in" (the first entry is what is used)
+    clusters = PointClusters.of(coarse, tol.POINT_CLUSTER_REL * float(np.ptp(coarse, 0).max()))
+    g = np.full((len(centres), grid.size), -1.0)
+    open_ = np.ones(len(centres), dtype=bool)
     for j, tj in enumerate(grid):
+        todo = np.flatnonzero(open_)
+        if todo.size == 0:
+            break
         c, ax = moved(np.full(len(centres), tj))
-        g[:, j] = box_gaps(tree, coarse, c, ax, half)
+        inside = boxes_reach(clusters, c[todo], ax[todo], half[todo])
+        g[todo, j] = np.where(inside, -1.0, 1.0)
+        open_[todo[inside]] = False
 
     def faces(t: NDArray):
         c, ax = moved(t)

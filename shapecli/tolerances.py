@@ -75,7 +75,7 @@ __all__ = [
     "SURFACE_POINT_WEIGHT",
     "BODY_SAMPLE_EDGE_REL",
     "BODY_EXACT_MARGIN",
-    "BODY_CLUSTER_REL",
+    "POINT_CLUSTER_REL",
     "COLLISION_VOLUME_REL",
 ]
 
@@ -322,11 +322,12 @@ BODY_SAMPLE_EDGE_REL = 0.02
 # than 1e-6 rad before the working surface's first touch (that touch is bisected to 1e-10
 # of the travel; the margin only absorbs round-off of points on the surface's edge).
 BODY_EXACT_MARGIN = 1e-6
-# The body check groups its points in cubes of this fraction of the finger's extent to
-# measure them against cylinders' lines (shapecli.first_contact3d.lines_reach): exact at
-# any size; 0.1 (~0.35 in cubes on the MLab finger) measured fastest among 0.02-0.2
-# (0.17 s for 157 cylinders against 49k points, 53 s measuring every point).
-BODY_CLUSTER_REL = 0.1
+# Points measured against cylinders' lines and boxes (the body check's points, the box
+# screening's vertices; shapecli.first_contact3d.lines_reach / boxes_reach) are grouped in
+# cubes of this fraction of their extent: exact at any size; 0.1 (~0.35 in cubes on the
+# MLab finger) measured fastest among 0.02-0.2 (0.17 s for 157 cylinders against 49k body
+# points, 53 s measuring every point; 77 prisms 0.13 s vs 22 s with a k-d tree ball query).
+POINT_CLUSTER_REL = 0.1
 # Two closed fingers collide when their solids overlap by more than 1e-9 x size^3 (4e-8 in^3
 # on the MLab hand: round-off of manifold3d's booleans on touching faces is far below it).
 COLLISION_VOLUME_REL = 1e-9

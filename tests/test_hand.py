@@ -38,25 +38,41 @@ def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
     assert checks["passed"] is True
     assert checks["strip_normal_error_deg"] <= 1e-6  # exact strips, before fitting
     assert checks["max_normal_error_deg"] <= 0.25 and checks["max_position_error"] <= 0.01
-    rows = {r["grasp"]: r for r in checks["first_contact_summary"]}
-    assert set(rows) == {"circular_enveloping", "circular_fingertip", "prismatic_fingertip"}
-    for row in rows.values():
-        assert row["objects"] == 157 and row["failed"] == 0
+    rows = checks["first_contact_summary"]  # one per strip: the pinch has one per finger
+    assert sorted(r["grasp"] for r in rows) == sorted(
+        ["circular_enveloping", "circular_fingertip", "prismatic_fingertip", "pinch", "pinch"]
+    )
+    for row in rows:
+        assert row["objects"] == (97 if row["grasp"] == "pinch" else 157)
+        assert row["failed"] == 0
         assert row["max_normal_error_deg"] <= 0.5 and row["max_through_centre_deg"] <= 0.5
+    # the contact geometry the issue asks of each object type, to the simulation's precision
+    worst = {r["grasp"]: r["max_through_centre_deg"] for r in rows}
+    assert worst["prismatic_fingertip"] <= 1e-4 and worst["pinch"] <= 1e-4
+    assert max(worst["circular_enveloping"], worst["circular_fingertip"]) <= 1e-2
     for stage in ("strips", "surface fit", "verification", "export"):
         assert stage in text
     # the thesis's sizes are among the checked spheres
     by_grasp = {}
     for t in design["targets"]:
         for o in t["objects"]:
-            by_grasp.setdefault(o["grasp"], []).append(o["radius"])
+            by_grasp.setdefault(o["grasp"], []).append(o.get("radius", o.get("side")))
     env, tip = np.sort(by_grasp["circular_enveloping"]), np.sort(by_grasp["circular_fingertip"])
     cyl = np.sort(by_grasp["prismatic_fingertip"])
     assert env[0] == pytest.approx(0.75) and env[-1] == pytest.approx(1.5)
     assert tip[0] == pytest.approx(0.375) and tip[-1] == pytest.approx(0.75)
-    assert cyl[0] == pytest.approx(0.125) and cyl[-1] == pytest.approx(0.5)
+    assert cyl[0] == pytest.approx(0.125) and cyl[-1] == pytest.approx(0.625)
     assert np.diff(env).max() <= 0.005 and np.diff(tip).max() <= 0.003  # every size between
-    assert np.diff(cyl).max() <= 0.003
+    assert np.diff(cyl).max() <= 0.0033
+    sides = np.sort(by_grasp["pinch"])
+    assert sides[0] == pytest.approx(0.25) and sides[-1] == pytest.approx(1.0)
+    # the thesis's sizes (Fig. 37-39) are checked sizes, not only bracketed by them
+    for sizes, thesis in [
+        (env, (0.75, 1.125, 1.5)),
+        (cyl, (0.125, 0.25, 0.5)),
+        (sides, (0.25, 0.5, 1.0)),
+    ]:
+        assert all(np.min(np.abs(sizes - v)) <= 1e-9 for v in thesis)
 
 
 def test_surface_from_the_file_holds_every_strip_sample(mlab):
@@ -79,11 +95,11 @@ def test_surface_from_the_file_holds_every_strip_sample(mlab):
         assert np.max(np.abs(x - shape[:, 0])) <= 0.01
     verts = np.asarray(s["vertices"])
     assert np.allclose(surface.point(verts[:, 1], verts[:, 2]), verts, atol=1e-12)
-    # the mesh keeps to the tapered outline: 1 in wide at the base, 0.4 in at the tip
+    # the mesh keeps to the tapered outline: 0.6 in wide at the base, 0.4 in at the tip
     assert np.all(surface.inside(verts[:, 1], verts[:, 2], slack=1e-12))
     top = verts[:, 2] >= verts[:, 2].max() - 1e-12
     assert np.ptp(verts[top, 1]) == pytest.approx(0.4)
-    assert np.ptp(verts[verts[:, 2] <= verts[:, 2].min() + 1e-12, 1]) == pytest.approx(1.0)
+    assert np.ptp(verts[verts[:, 2] <= verts[:, 2].min() + 1e-12, 1]) == pytest.approx(0.6)
     # the bridges between the grasps are in the file and the surface follows them too
     names = [b["name"] for b in design["bridges"]]
     assert names == ["enveloping -> cylinders", "cylinders -> fingertip"]
@@ -104,7 +120,7 @@ def test_finger_and_hand_meshes_are_solids(mlab):
     assert len(bodies) == 4  # three fingers and the palm
     palm = np.pi * 2.0**2 * 0.25
     assert hand.volume == pytest.approx(3 * finger.volume + palm, rel=2e-3)
-    for fam in ("enveloping", "cylinders", "fingertip"):
+    for fam in ("enveloping", "cylinders", "fingertip", "pinch"):
         assert (out / f"mlab-hand-{fam}.png").read_bytes()[:4] == b"\x89PNG"
 
 
@@ -122,11 +138,11 @@ def test_finger_step_reimports_as_one_solid_with_the_stl_volume(mlab):
 @pytest.mark.parametrize(
     ("change", "message"),
     [
-        (("      height: 2.6\n", ""), "missing height: the held spheres' centre above the palm"),
+        (("      height: 3.0\n", ""), "missing height: the held spheres' centre above the palm"),
         (("radius: [0.75, 1.5]", "radius: [1.5, 0.75]"), r"\[1.5, 0.75\]: expected 0 < min < max"),
         (
             ("tip_width: 0.4", "tip_width: 1.2"),
-            r"hand.outline.tip_width: 1.2: expected at most the width \(1\)",
+            r"hand.outline.tip_width: 1.2: expected at most the width \(0.6\)",
         ),
         (("tip_width: 0.4, ", ""), r"hand.outline.taper_z: given without a tip_width"),
         (
@@ -241,22 +257,32 @@ def test_cylinder_first_contact_matches_a_brute_force_sweep():
 
 
 def test_fingers_that_would_collide_fail_the_check(runner, tmp_path):
-    """Without its narrower distal part (1 in wide throughout), closed on the smaller
-    enveloped spheres and the smaller cylinders the fingers' solids overlap (measured: 88 of
-    471 objects, spheres up to 0.82 in, cylinders up to 0.29 in): every failure says so."""
+    """A 1 in wide finger with straight cross-sections (no crown, no narrower tip; the
+    shipped task without its pinch, which needs the crown): closed on the smaller enveloped
+    spheres and the smaller cylinders the fingers' solids overlap, and every failure says
+    so. (With the crown the same width passes: the curled-back edges stay clear.)"""
     text = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
+    text = text[: text.index("    - type: pinch")]
+    text = text.replace("width: 0.6, tip_width: 0.4, taper_z: [1.45, 1.6]", "width: 1.0")
     bad = tmp_path / "h.yaml"
-    bad.write_text(text.replace("width: 1.0, tip_width: 0.4, taper_z: [1.45, 1.6]", "width: 1.0"))
+    bad.write_text(text.replace(", crown_radius: 0.173}", "}"))
     out = tmp_path / "o"
     result = runner.invoke(app, ["synth", str(bad), "--out", str(out), "--no-export"])
     assert result.exit_code == 1
     checks = json.loads((out / "design.json").read_text())["checks"]["first_contact"]
+    # measured: 98 of 471 collide (spheres up to 0.83 in enveloped and 0.44 in held,
+    # cylinders up to 0.29 in); one more, r = 1.495 in by the knuckle, lands 0.014 in off
+    # plan (without the crown the fit there differs)
     failed = [c for c in checks if not c["ok"]]
-    assert all("overlap" in c["reason"] and "they collide" in c["reason"] for c in failed)
-    enveloped = [c["radius"] for c in failed if c["grasp"] == "circular_enveloping"]
-    assert enveloped and max(enveloped) < 0.9
-    cylinders = [c["radius"] for c in failed if c["grasp"] == "prismatic_fingertip"]
-    assert cylinders and max(cylinders) < 0.35  # the small ones: the pads meet round them
+    collide = [c for c in failed if "overlap" in c["reason"] and "they collide" in c["reason"]]
+    assert len(collide) >= 0.9 * len(failed)
+    for grasp, largest in [
+        ("circular_enveloping", 0.9),
+        ("circular_fingertip", 0.5),
+        ("prismatic_fingertip", 0.35),  # the small ones: the pads meet round them
+    ]:
+        radii = [c["radius"] for c in collide if c["grasp"] == grasp]
+        assert radii and max(radii) < largest
 
 
 def test_check_reruns_a_hand_design_from_its_file(runner, mlab, tmp_path):
@@ -271,8 +297,9 @@ def test_check_reruns_a_hand_design_from_its_file(runner, mlab, tmp_path):
         "circular_enveloping",
         "circular_fingertip",
         "prismatic_fingertip",
+        "pinch",
     }
-    assert sum(r["objects"] for r in report["summary"]) == 471
+    assert sum(r["objects"] for r in report["summary"]) == 665
     design = json.loads((out / "design.json").read_text())
     # the finger's surface 0.05 in nearer the palm: every contact lands off its plan
     design["surface"]["coefficients"] = (
@@ -323,38 +350,28 @@ def test_box_first_contact_matches_a_brute_force_sweep():
                 assert touch.t[i] <= first + step
 
 
-def test_a_pinch_is_planned_simulated_and_reported(runner, tmp_path):
-    """A pinch grasp: two mirror strips on finger 0 (fingers 1 and 2), every prism closed on
-    by both, the opposition of their normals and what finger 0 does, in design.json, the
-    summary and a render. (No shipped finger makes it yet: the check says where it fails.)"""
-    text = (ROOT / "tasks" / "mlab_hand.yaml").read_text() + (
-        "    - type: pinch\n"
-        "      name: pinch\n"
-        "      side: [0.25, 1.0]\n"
-        "      height: 1.8\n"
-        "      length: 2.0\n"
-        "      offset: 0.1\n"
-        "      samples: 10\n"
-        "      start_deg: 0\n"
-    )
-    task = tmp_path / "pinch.yaml"
-    task.write_text(text)
-    out = tmp_path / "o"
-    result = runner.invoke(app, ["synth", str(task), "--out", str(out)])
-    assert result.exit_code in (0, 1), result.output
+def test_the_shipped_pinch_is_planned_simulated_and_reported(mlab):
+    """tasks/mlab_hand.yaml's pinch: two mirror strips on finger 0 (fingers 1 and 2), every
+    prism of side 0.25-1 in closed on by both and touched where planned, the two normals
+    opposite, and what finger 0 does (it closes on the prism's +x face afterwards), in
+    design.json, the summary and a render."""
+    out, text = mlab
     design = json.loads((out / "design.json").read_text())
     prisms = [c for c in design["checks"]["first_contact"] if c["type"] == "prism"]
-    assert len(prisms) == 2 * 37 and {c["finger"] for c in prisms} == {1, 2}
+    assert len(prisms) == 2 * 97 and {c["finger"] for c in prisms} == {1, 2}
     for c in prisms:
         assert {"side", "face", "opposite_deg", "finger0"} <= set(c)
-        assert c["ok"] == (c["reason"] == "")
+        assert c["ok"] and c["reason"] == ""
+        assert c["opposite_deg"] <= 0.5 and c["normal_error_deg"] <= 0.5
     by_side = {}
     for c in prisms:
         by_side.setdefault(c["side"], []).append(c)
     for pair in by_side.values():  # fingers 1 and 2 are mirror images: same t, same errors
         a, b = pair
         assert a["t_deg"] == pytest.approx(b["t_deg"], abs=1e-6)
-    assert "pinch" in result.stdout
+        # finger 0 reaches the prism only after both pinching fingers have touched it
+        assert a["finger0"]["t_deg"] > a["t_deg"]
+    assert "pinch, finger 0" in text
     assert (out / "mlab-hand-pinch.png").exists()
 
 
@@ -467,7 +484,7 @@ def test_the_sector_screen_is_settled_by_the_fingers_solids():
         task.model.mechanism.model_dump(mode="json"),
         task.model.hand.part.model_dump(mode="json"),
     )
-    base = design.first_contact[0]
+    base = next(c for c in design.first_contact if c.grasp == "circular_enveloping")
     flagged = [
         replace(base, t=t, extra={"sector_overrun_deg": 1.0})
         for t in (task.mechanism.travel[0], math.radians(30.0))

@@ -122,6 +122,6 @@ def test_an_unholdable_prismatic_enveloping_is_reported_at_its_grasp(runner, tmp
     task.write_text(text)
     result = runner.invoke(app, ["synth", str(task), "--out", str(tmp_path / "o")])
     assert result.exit_code == 2
-    assert "hand.grasps[3]: family 'logs.finger1'" in result.stderr
+    assert "hand.grasps[4]: family 'logs.finger1'" in result.stderr
     assert "cannot hold it" in result.stderr
     assert not (tmp_path / "o").exists()

@@ -126,9 +126,10 @@ def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger(tmp_path
     shipped = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
     cylinders = shipped.index("    - type: prismatic_fingertip")
     spheres = shipped.index("    - type: circular_fingertip")
-    text = shipped[:cylinders] + shipped[spheres:]
-    text = text.replace("      height: 2.6\n", "      height: 2.2\n")
-    text = text.replace("      start_deg: -11.4\n", "")
+    pinch = shipped.index("    - type: pinch")
+    text = shipped[:cylinders] + shipped[spheres:pinch]
+    text = text.replace("      height: 3.0\n", "      height: 2.2\n")
+    text = text.replace("      start_deg: -9.6\n", "")
     (tmp_path / "spheres.yaml").write_text(text)
     hand = load_task(tmp_path / "spheres.yaml")
     assert len(hand.families) == 2
