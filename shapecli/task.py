@@ -1118,11 +1118,16 @@ def resolve(model: TaskModel, source: str = "<task>", lines: dict | None = None)
 
 def _resolve_hand(model: TaskModel, mechanism, source: str, lines: dict | None) -> Task:
     """A spatial hand task: its grasps as strips on finger 0 (DESIGN.md §6)."""
+    import time
+    from dataclasses import replace
+
     import numpy as np
 
     from shapecli.targets.mlab_hand import plan_hand
 
+    started = time.perf_counter()
     plan = plan_hand(model.hand)
+    plan = replace(plan, seconds=time.perf_counter() - started)
     pts = np.concatenate(
         [f.points for f in plan.families]
         + [p[1].reshape(-1, 3) for p in plan.patches]

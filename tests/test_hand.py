@@ -50,7 +50,7 @@ def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
     worst = {r["grasp"]: r["max_through_centre_deg"] for r in rows}
     assert worst["prismatic_fingertip"] <= 1e-4 and worst["pinch"] <= 1e-4
     assert max(worst["circular_enveloping"], worst["circular_fingertip"]) <= 1e-2
-    for stage in ("strips", "surface fit", "verification", "export"):
+    for stage in ("targets", "strips", "surface fit", "verification", "export"):
         assert stage in text
     # the thesis's sizes are among the checked spheres
     by_grasp = {}

@@ -234,7 +234,7 @@ def synthesize_hand(task) -> HandDesign:
     from shapecli.synth.centre_line import solve_centre_line
     from shapecli.synth.spatial import solve_patch, solve_strip
 
-    times = {}
+    times = {"targets": task.hand.seconds}  # planned when the task was loaded
     started = time.perf_counter()
     centre = solve_centre_line(task.mechanism, task.families, task.starts, task.size)
     for fam, start in zip(task.families, centre.starts, strict=True):

@@ -161,6 +161,7 @@ class HandPlan:
     objects: list[SphereObjects]
     crowns: list = None  # per family: curvature across its strip (pinch), or None
     patches: list = None  # explicit patches: (name, points (m, k, 3), normals, start)
+    seconds: float = 0.0  # how long planning took (the "targets" stage)
 
 
 def plan_hand(model) -> HandPlan:
