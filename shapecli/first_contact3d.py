@@ -4,9 +4,9 @@
 As in the plane, with the same bracketing
 (:func:`shapecli.first_contact.first_touch_configuration`): the spheres move in the
 finger's frame by A(t)^-1; the gap is screened on ``FIRST_CONTACT_GRID`` configurations
-against the surface's mesh vertices (k-d tree), then bisected on the smooth surface
-x = F(y, z), whose closest point to a centre is found by Gauss-Newton from the nearest
-vertex.
+against the surface's mesh vertices (a k-d tree for spheres; point clusters for the
+lines of cylinders and for boxes), then bisected on the smooth surface x = F(y, z), whose
+closest point to a centre (or an axis) is found by damped Newton from the nearest vertex.
 """
 
 from __future__ import annotations
@@ -300,12 +300,13 @@ def first_touch_boxes(mechanism, surface, centres, half_sizes, box_axes) -> BoxT
     """First touch of the closing finger's working surface with each box (e.g. a prism
     pinched between two fingers; DESIGN.md §6 item 5).
 
-    Screening: signed distances of the surface's coarse vertex grid to each box at every
-    grid configuration. Smooth gap: the largest, over the box's six faces, of the surface's
-    separation from the face's plane (min over the surface of m . X, by damped Newton from
-    the best vertex, minus the face's offset) -- the separating-axis test on the face
-    normals: exact for a face touched by the surface, conservative (an earlier touch) where
-    an edge would touch first, which the planned-contact check then reports.
+    Screening: whether a vertex of the surface's coarse grid lies in each box at every
+    grid configuration (:func:`boxes_reach`). Smooth gap: the largest, over the box's six
+    faces, of the surface's separation from the face's plane (min over the surface of
+    m . X, by damped Newton from the best vertex, minus the face's offset) -- the
+    separating-axis test on the face normals: exact for a face touched by the surface,
+    conservative (an earlier touch) where an edge would touch first, which the
+    planned-contact check then reports.
     """
     centres = np.asarray(centres, dtype=float)
     half = np.asarray(half_sizes, dtype=float)
