@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.first_contact3d import PointClusters, boxes_reach, lines_reach
+from shapecli.first_contact3d import PointClusters, boxes_reach, first_entries, lines_reach
 from shapecli.mechanisms.base import apply, inverse_pose
 
 __all__ = ["body_first_touch", "finger_body", "finger_body_vertices"]
@@ -62,17 +62,12 @@ def body_first_touch(mechanism, verts: NDArray, obj, before: NDArray) -> NDArray
     grid = np.linspace(lo, hi, tol.FIRST_CONTACT_GRID)
     step = grid[1] - grid[0]
     limit = np.where(np.isfinite(before), before, hi) - step  # more than a step earlier
-    out = np.full(len(limit), np.nan)
-    open_ = np.ones(len(limit), dtype=bool)
     spheres = getattr(obj, "radii", None) is not None and obj.axes is None
-    boxes = hasattr(obj, "half_sizes")
-    tree = cKDTree(verts) if spheres else None
-    if not spheres:  # cylinders and boxes: no k-d tree query fits them
-        clusters = PointClusters.of(verts, tol.POINT_CLUSTER_REL * float(np.ptp(verts, 0).max()))
     if spheres and hasattr(mechanism, "axis"):  # a revolute joint: exact entry angles
         exact = np.where(np.isfinite(before), before, hi) - tol.BODY_EXACT_MARGIN
         return _revolute_sphere_entry(mechanism, verts, obj.centres, obj.radii, exact)
     if spheres:  # every configuration at once: one k-d tree query
+        tree = cKDTree(verts)
         q = apply(
             inverse_pose(mechanism.pose(np.broadcast_to(grid, (len(limit), grid.size)))),
             obj.centres[:, None, :],
@@ -86,25 +81,20 @@ def body_first_touch(mechanism, verts: NDArray, obj, before: NDArray) -> NDArray
         inside[before] = count > 0
         first = np.argmax(inside, axis=1)
         return np.where(inside.any(axis=1), grid[first], np.nan)
-    for t in grid:
-        if t >= limit.max():
-            break
-        todo = np.flatnonzero(open_ & (t < limit))
-        if todo.size == 0:
-            continue
+    clusters = PointClusters.of(verts)  # cylinders and boxes: no k-d tree query fits them
+    boxes = hasattr(obj, "half_sizes")
+
+    def reach(t, todo):
         T = inverse_pose(mechanism.pose(np.full(todo.size, t)))
-        R_t = T[:, :3, :3]
         c = apply(T, obj.centres[todo])
         if boxes:  # moved into the finger's frame
-            ax = np.einsum("kij,kjl->kil", R_t, obj.box_axes[todo])
-            inside = boxes_reach(clusters, c, ax, obj.half_sizes[todo])
-        else:  # cylinders (spheres are done above)
-            a = np.einsum("kij,kj->ki", R_t, obj.axes[todo])
-            inside = lines_reach(clusters, c, a, obj.radii[todo])
-        hit = todo[inside]
-        out[hit] = t
-        open_[hit] = False
-    return out
+            ax = np.einsum("kij,kjl->kil", T[:, :3, :3], obj.box_axes[todo])
+            return boxes_reach(clusters, c, ax, obj.half_sizes[todo])
+        a = np.einsum("kij,kj->ki", T[:, :3, :3], obj.axes[todo])
+        return lines_reach(clusters, c, a, obj.radii[todo])
+
+    first = first_entries(grid, len(limit), reach, limit)
+    return np.where(first >= 0, grid[np.maximum(first, 0)], np.nan)
 
 
 def _revolute_sphere_entry(mechanism, verts, centres, radii, limit, chunk=16) -> NDArray:

@@ -25,6 +25,7 @@ __all__ = [
     "PointClusters",
     "SphereTouch",
     "boxes_reach",
+    "first_entries",
     "first_touch_boxes",
     "first_touch_spheres",
     "lines_reach",
@@ -50,8 +51,11 @@ class PointClusters:
     starts: NDArray[np.int64]  # (m + 1,): members of cluster j are order[starts[j]:starts[j+1]]
 
     @classmethod
-    def of(cls, points: NDArray, h: float) -> PointClusters:
+    def of(cls, points: NDArray, h: float | None = None) -> PointClusters:
+        """Cubes of side h (None: ``POINT_CLUSTER_REL`` x the points' extent)."""
         points = np.asarray(points, dtype=float)
+        if h is None:
+            h = tol.POINT_CLUSTER_REL * float(np.ptp(points, axis=0).max())
         _, label = np.unique(np.floor(points / h).astype(np.int64), axis=0, return_inverse=True)
         label = label.ravel()
         m = int(label.max()) + 1
@@ -75,6 +79,13 @@ def _pairs(clusters: PointClusters, near: NDArray) -> tuple[NDArray, NDArray]:
     return np.repeat(obj, sizes), clusters.order[np.repeat(lo, sizes) + offsets]
 
 
+def _any_per_object(count: int, owner: NDArray, inside: NDArray) -> NDArray:
+    """(count,) bool: whether any measured pair of each object was inside."""
+    out = np.zeros(count, dtype=bool)
+    out[owner[inside]] = True
+    return out
+
+
 def lines_reach(clusters: PointClusters, q: NDArray, a: NDArray, radii: NDArray) -> NDArray:
     """Whether any point lies within radii (k,) of the line through q (k, 3) along a (k, 3),
     exactly: clusters farther than radius + their own radius are skipped, the members of the
@@ -83,10 +94,7 @@ def lines_reach(clusters: PointClusters, q: NDArray, a: NDArray, radii: NDArray)
     owner, members = _pairs(clusters, near)
     d = clusters.points[members] - q[owner]
     along = np.sum(d * a[owner], axis=1)
-    inside = np.sum(d * d, axis=1) - along**2 <= radii[owner] ** 2
-    out = np.zeros(len(q), dtype=bool)
-    out[owner[inside]] = True
-    return out
+    return _any_per_object(len(q), owner, np.sum(d * d, axis=1) - along**2 <= radii[owner] ** 2)
 
 
 def boxes_reach(clusters: PointClusters, centres: NDArray, axes: NDArray, half: NDArray):
@@ -97,10 +105,31 @@ def boxes_reach(clusters: PointClusters, centres: NDArray, axes: NDArray, half: 
     near = _box_distances(clusters.centres, centres, axes, half) <= clusters.radius
     owner, members = _pairs(clusters, near)
     local = np.einsum("pj,pji->pi", clusters.points[members] - centres[owner], axes[owner])
-    inside = np.all(np.abs(local) <= half[owner], axis=1)
-    out = np.zeros(len(centres), dtype=bool)
-    out[owner[inside]] = True
-    return out
+    return _any_per_object(len(centres), owner, np.all(np.abs(local) <= half[owner], axis=1))
+
+
+def first_entries(grid: NDArray, count: int, reach, limit: NDArray | None = None) -> NDArray:
+    """For each of ``count`` objects, the index of the first configuration of ``grid`` at
+    which ``reach(t, todo)`` (bool per object index in ``todo``) holds, -1 if none does;
+    with ``limit`` (count,), only configurations t < limit[k] are tried. Objects leave
+    the loop once entered: past that the question is settled."""
+    first = np.full(count, -1)
+    stop = np.full(count, np.inf) if limit is None else np.asarray(limit, dtype=float)
+    for j, t in enumerate(grid):
+        todo = np.flatnonzero((first < 0) & (t < stop))
+        if todo.size == 0:
+            if t >= stop.max() or (first >= 0).all():
+                break
+            continue
+        first[todo[reach(t, todo)]] = j
+    return first
+
+
+def _entry_screen(first: NDArray, size: int) -> NDArray:
+    """The screening gap's sign (k, size) for first_touch_configuration, which uses only
+    "<= 0": -1 from each object's first entry on, +1 before it (and where it never enters)."""
+    columns = np.arange(size)[None, :]
+    return np.where((first[:, None] >= 0) & (columns >= first[:, None]), -1.0, 1.0)
 
 
 @dataclass(frozen=True)
@@ -222,10 +251,13 @@ def first_touch_spheres(
     else:
         coarse, _ = surface.grid(*tol.FIRST_CONTACT_3D_COARSE)
         coarse = coarse.reshape(-1, 3)
-        g = np.empty((len(centres), grid.size))
-        for j, tj in enumerate(grid):  # (k, vertices) per configuration
-            t_j = np.full(len(centres), tj)
-            g[:, j] = _line_distances(coarse, moved(t_j), moved_axes(t_j)).min(axis=1) - radii
+        clusters = PointClusters.of(coarse)
+
+        def reach(t, todo):
+            t_k = np.full(len(centres), t)
+            return lines_reach(clusters, moved(t_k)[todo], moved_axes(t_k)[todo], radii[todo])
+
+        g = _entry_screen(first_entries(grid, len(centres), reach), grid.size)
     t, found, overlapping = first_touch_configuration(grid, g, lambda t: smooth_gap(t)[0])
     _, yz = smooth_gap(t)
     A = mechanism.pose(t)
@@ -323,20 +355,13 @@ def first_touch_boxes(mechanism, surface, centres, half_sizes, box_axes) -> BoxT
         c = np.einsum("kij,kj->ki", R_t, centres - A[:, :3, 3])
         return c, np.einsum("kij,kjl->kil", R_t, box_axes)
 
-    # only the sign of the screening gap matters (first_touch_configuration brackets the
-    # first grid configuration at which a vertex is in the box); once a box is entered its
-    # later columns are left "in" (the first entry is what is used)
-    clusters = PointClusters.of(coarse, tol.POINT_CLUSTER_REL * float(np.ptp(coarse, 0).max()))
-    g = np.full((len(centres), grid.size), -1.0)
-    open_ = np.ones(len(centres), dtype=bool)
-    for j, tj in enumerate(grid):
-        todo = np.flatnonzero(open_)
-        if todo.size == 0:
-            break
-        c, ax = moved(np.full(len(centres), tj))
-        inside = boxes_reach(clusters, c[todo], ax[todo], half[todo])
-        g[todo, j] = np.where(inside, -1.0, 1.0)
-        open_[todo[inside]] = False
+    clusters = PointClusters.of(coarse)
+
+    def reach(t, todo):
+        c, ax = moved(np.full(len(centres), t))
+        return boxes_reach(clusters, c[todo], ax[todo], half[todo])
+
+    g = _entry_screen(first_entries(grid, len(centres), reach), grid.size)
 
     def faces(t: NDArray):
         c, ax = moved(t)

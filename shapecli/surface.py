@@ -291,8 +291,8 @@ def fit_surface(
         scale * np.sqrt(2.0) * rows(b1y, b1z),
         scale * rows(b0y, b2z),
     ]
-    rhs += [np.full(len(Y), scale * np.sqrt(across) * crown_curvature), np.zeros(len(Y))]
-    rhs += [np.zeros(len(Y))]
+    # the cross-sections' bending is measured from the crown's curvature (0: straight)
+    rhs += [np.full(len(Y), scale * np.sqrt(across) * crown_curvature)] + [np.zeros(len(Y))] * 2
     if crown is not None:  # prescribed curvature across at given points
         cp, kappa = np.asarray(crown[0], dtype=float), np.asarray(crown[1], dtype=float)
         cy, cz = _basis(ky, 3, cp[:, 1], 2), _basis(kz, 3, cp[:, 2], 0)

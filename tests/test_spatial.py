@@ -203,3 +203,23 @@ def test_clustered_box_screen_equals_measuring_every_point():
     for h in (0.05, 0.3, 1.0):
         clusters = PointClusters.of(points, h)
         assert np.array_equal(boxes_reach(clusters, centres, axes, half), expected)
+
+
+def test_first_entries_finds_each_objects_first_configuration_before_its_limit():
+    """The screening loop shared by the box and cylinder first contact and the body check:
+    the first grid configuration at which each object is reached, none past its limit."""
+    from shapecli.first_contact3d import first_entries
+
+    grid = np.linspace(0.0, 1.0, 11)
+    enter = np.array([0.0, 0.35, 0.7, 2.0, 0.5])  # object 3 is never reached
+    calls = []
+
+    def reach(t, todo):
+        calls.append(todo.copy())
+        return t >= enter[todo] - 1e-12
+
+    assert first_entries(grid, 5, reach).tolist() == [0, 4, 7, -1, 5]
+    # entered objects leave the loop: object 0 is asked once
+    assert sum(0 in c for c in calls) == 1
+    limit = np.array([1.0, 0.3, 1.0, 1.0, 0.55])  # only t < limit counts
+    assert first_entries(grid, 5, reach, limit).tolist() == [0, -1, 7, -1, 5]
