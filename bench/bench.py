@@ -128,13 +128,16 @@ def main() -> int:
             f"  strips {hand.strip_normal_error_deg:.1e} deg; surface at the strip samples "
             f"{hand.max_normal_error_deg:.3g} deg, {hand.max_position_error:.1e} in"
         )
-        print(f"  {'grasp':<22}{'radius (in)':>12}{'normal err (deg)':>18}{'off centre (deg)':>18}")
+        print(
+            f"  {'grasp':<22}{'strip':<16}{'size (in)':>10}{'normal err (deg)':>18}"
+            f"{'off geometry (deg)':>20}"
+        )
         for fam in dict.fromkeys(c.family for c in hand.first_contact):
             mine = [c for c in hand.first_contact if c.family == fam]
             for c in mine[:: max(1, len(mine) // 8)]:
                 print(
-                    f"  {c.grasp:<22}{c.radius:>12.4f}{c.normal_error_deg:>18.2e}"
-                    f"{c.through_centre_deg:>18.2e}{'' if c.ok else '  FAIL'}"
+                    f"  {c.grasp:<22}{c.family:<16}{c.radius:>10.4f}{c.normal_error_deg:>18.2e}"
+                    f"{c.through_centre_deg:>20.2e}{'' if c.ok else '  FAIL'}"
                 )
         print()
         print("exact vs the thesis's vector-field method (errors measured by the verifier)")

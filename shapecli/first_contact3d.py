@@ -153,44 +153,63 @@ def _closest(surface, q: NDArray, yz: NDArray, axes: NDArray | None = None) -> N
     z) is linear in y, z but for F). The curvature term matters: where a cylinder's line is
     tangent to the surface, moving along it changes the distance only to second order and
     Gauss-Newton (J^T J alone) stalls 0.3 deg from the contact. Where that Hessian is not
-    positive definite the step falls back to damped Gauss-Newton."""
+    positive definite the step falls back to damped Gauss-Newton. All rows take
+    ``FIRST_CONTACT_3D_NEWTON_ITER`` steps; those whose residual is not yet along the
+    surface's normal go on alone, up to ``FIRST_CONTACT_3D_NEWTON_MAX``."""
     yz = yz.copy()
     P = np.eye(3) if axes is None else np.eye(3) - np.einsum("ki,kj->kij", axes, axes)
     lam = np.full(len(yz), tol.LM_DAMPING)
-    for _ in range(tol.FIRST_CONTACT_3D_NEWTON_ITER):
-        y, z = yz[:, 0], yz[:, 1]
-        f = surface._eval(y, z)
-        fy, fz = surface._eval(y, z, dy=1), surface._eval(y, z, dz=1)
-        r = np.stack([f - q[:, 0], y - q[:, 1], z - q[:, 2]], -1)
-        J = np.stack(
-            [
-                np.stack([fy, np.ones_like(fy), np.zeros_like(fy)], -1),
-                np.stack([fz, np.zeros_like(fz), np.ones_like(fz)], -1),
-            ],
-            -1,
-        )  # (k, 3, 2)
-        r = np.einsum("...ij,kj->ki", P, r) if axes is None else np.einsum("kij,kj->ki", P, r)
-        J = np.einsum("...ij,kjl->kil", P, J) if axes is None else np.einsum("kij,kjl->kil", P, J)
-        JtJ = np.einsum("kji,kjl->kil", J, J)
-        Jtr = np.einsum("kji,kj->ki", J, r)
-        fyy, fzz = surface._eval(y, z, dy=2), surface._eval(y, z, dz=2)
-        fyz = surface._eval(y, z, dy=1, dz=1)
-        H = JtJ + r[:, 0, None, None] * np.stack(
-            [np.stack([fyy, fyz], -1), np.stack([fyz, fzz], -1)], -2
-        )
-        definite = (H[:, 0, 0] > 0) & (np.linalg.det(H) > 0)
-        H = np.where(definite[:, None, None], H, JtJ)
-        # Levenberg-Marquardt damping relative to trace(H): along a line contact the
-        # distance is flat in one direction (J^T J singular), where an undamped step would
-        # leap to the outline; a rejected step is retried 100x more damped (the knuckle's
-        # curvature changes within a step), an accepted one relaxes it 10x
-        scale = np.trace(H, axis1=1, axis2=2) + 1e-300
-        step = -np.linalg.solve(H + (lam * scale)[:, None, None] * np.eye(2), Jtr[..., None])
-        trial = np.stack(surface.clip(y + step[:, 0, 0], z + step[:, 1, 0]), -1)
-        better = _residual(surface, q, trial, P) < np.sum(r * r, axis=1)
-        yz = np.where(better[:, None], trial, yz)
-        lam = np.where(better, np.maximum(lam / 10.0, tol.LM_DAMPING), lam * 100.0)
+    rows = np.arange(len(yz))
+    for step in range(tol.FIRST_CONTACT_3D_NEWTON_MAX):
+        Pk = P if P.ndim == 2 else P[rows]
+        yz[rows], lam[rows], off = _newton_step(surface, q[rows], yz[rows], Pk, lam[rows])
+        if step + 1 >= tol.FIRST_CONTACT_3D_NEWTON_ITER:
+            going = (off > tol.FIRST_CONTACT_3D_CONVERGED) & (lam[rows] < tol.LM_STALLED)
+            rows = rows[going]
+            if not len(rows):
+                break
     return yz
+
+
+def _newton_step(surface, q: NDArray, yz: NDArray, P: NDArray, lam: NDArray):
+    """One damped Newton step of :func:`_closest` for its rows: (yz, damping, how far (rad)
+    the residual was from the surface's normal before the step)."""
+    y, z = yz[:, 0], yz[:, 1]
+    f = surface._eval(y, z)
+    fy, fz = surface._eval(y, z, dy=1), surface._eval(y, z, dz=1)
+    r = np.stack([f - q[:, 0], y - q[:, 1], z - q[:, 2]], -1)
+    J = np.stack(
+        [
+            np.stack([fy, np.ones_like(fy), np.zeros_like(fy)], -1),
+            np.stack([fz, np.zeros_like(fz), np.ones_like(fz)], -1),
+        ],
+        -1,
+    )  # (k, 3, 2)
+    r = np.einsum("...ij,kj->ki", P, r) if P.ndim == 2 else np.einsum("kij,kj->ki", P, r)
+    J = np.einsum("...ij,kjl->kil", P, J) if P.ndim == 2 else np.einsum("kij,kjl->kil", P, J)
+    JtJ = np.einsum("kji,kjl->kil", J, J)
+    Jtr = np.einsum("kji,kj->ki", J, r)
+    # the residual's angle from the normal: |J^T r| / (|r| |J|), 0 at the closest point
+    size = np.linalg.norm(r, axis=1) * np.sqrt(np.trace(JtJ, axis1=1, axis2=2)) + 1e-300
+    off = np.linalg.norm(Jtr, axis=1) / size
+    fyy, fzz = surface._eval(y, z, dy=2), surface._eval(y, z, dz=2)
+    fyz = surface._eval(y, z, dy=1, dz=1)
+    H = JtJ + r[:, 0, None, None] * np.stack(
+        [np.stack([fyy, fyz], -1), np.stack([fyz, fzz], -1)], -2
+    )
+    definite = (H[:, 0, 0] > 0) & (np.linalg.det(H) > 0)
+    H = np.where(definite[:, None, None], H, JtJ)
+    # Levenberg-Marquardt damping relative to trace(H): along a line contact the
+    # distance is flat in one direction (J^T J singular), where an undamped step would
+    # leap to the outline; a rejected step is retried 100x more damped (the knuckle's
+    # curvature changes within a step), an accepted one relaxes it 10x
+    scale = np.trace(H, axis1=1, axis2=2) + 1e-300
+    step = -np.linalg.solve(H + (lam * scale)[:, None, None] * np.eye(2), Jtr[..., None])
+    trial = np.stack(surface.clip(y + step[:, 0, 0], z + step[:, 1, 0]), -1)
+    better = _residual(surface, q, trial, P) < np.sum(r * r, axis=1)
+    yz = np.where(better[:, None], trial, yz)
+    lam = np.where(better, np.maximum(lam / 10.0, tol.LM_DAMPING), lam * 100.0)
+    return yz, lam, off
 
 
 def _residual(surface, q, yz, P) -> NDArray:

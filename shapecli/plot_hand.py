@@ -1,6 +1,10 @@
 """Renders of the hand closed on its objects (issue "Spatial synthesis", scope 6; thesis
 Fig. 37-39): for each grasp type, the palm, the three fingers each at its simulated
-first-contact configuration, and spheres of the grasp's smallest, middle and largest size."""
+first-contact configuration, and the grasp's smallest, middle and largest object.
+
+Given the finger's solid (the exported mesh), the fingers and the palm are drawn as shaded
+solids (flat Lambert shading per triangle, lit from the viewer's upper left) and the objects
+as translucent shaded surfaces, so the contacts show; without it, the working surfaces."""
 
 from __future__ import annotations
 
@@ -14,37 +18,91 @@ from shapecli.targets.mlab_hand import rz
 __all__ = ["grasp_renders"]
 
 
-def _draw_object(ax, check, turn: np.ndarray) -> None:
-    """A wireframe of the checked object in W (``turn``: finger frame -> W)."""
+# light direction for the flat shading (towards the light, in W): from above, on the
+# viewer's side of the default view (elev 22 deg, azim -60 deg)
+LIGHT = np.array([0.3, -0.6, 0.75]) / np.linalg.norm([0.3, -0.6, 0.75])
+FINGER_COLOURS = ("tab:blue", "tab:orange", "tab:green")
+
+
+def _shaded(ax, triangles: np.ndarray, colour, alpha: float = 1.0, zorder: int = 2) -> None:
+    """Triangles (m, 3, 3) in W as one flat-shaded collection (depth-sorted within itself):
+    35 % ambient light plus 65 % Lambert (two-sided, so the winding does not matter)."""
+    from matplotlib.colors import to_rgba
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    n = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+    shade = 0.35 + 0.65 * np.abs(n @ LIGHT)
+    rgba = np.tile(to_rgba(colour, alpha), (len(triangles), 1))
+    rgba[:, :3] *= shade[:, None]
+    coll = Poly3DCollection(triangles, facecolors=rgba, edgecolors="none", lw=0, zorder=zorder)
+    ax.add_collection3d(coll)
+
+
+def _grid_triangles(X: np.ndarray) -> np.ndarray:
+    """A grid of points (m, k, 3) as triangles (2 (m-1)(k-1), 3, 3)."""
+    a, b, c, d = X[:-1, :-1], X[1:, :-1], X[1:, 1:], X[:-1, 1:]
+    return np.concatenate([np.stack([a, b, c], -2), np.stack([a, c, d], -2)]).reshape(-1, 3, 3)
+
+
+def _object_grid(check, turn: np.ndarray) -> np.ndarray:
+    """The checked object's surface in W as a grid (m, k, 3) (``turn``: finger frame ->
+    W); a prism as its six faces' corners (6, 4, 3)."""
     c = turn @ check.centre
     r = check.radius
-    u, v = np.meshgrid(np.linspace(0, 2 * math.pi, 30), np.linspace(0, math.pi, 15))
     if check.kind == "prism":
         half = np.asarray(check.extra["half_sizes"])
         axes = turn @ np.asarray(check.extra["box_axes"])  # columns, in W
-        corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-        pts = c + (corners * half) @ axes.T
-        for i in range(8):
-            for j in range(i + 1, 8):
-                if np.sum(corners[i] != corners[j]) == 1:
-                    ax.plot(*pts[[i, j]].T, color="0.4", lw=0.8)
-        return
+        faces = []
+        for k in range(3):
+            i, j = [m for m in range(3) if m != k]
+            for side in (-1.0, 1.0):
+                square = np.zeros((4, 3))
+                square[:, k] = side
+                square[:, i] = (-1, 1, 1, -1)
+                square[:, j] = (-1, -1, 1, 1)
+                faces.append(c + (square * half) @ axes.T)
+        return np.array(faces)
     if check.axis is not None:  # a cylinder, drawn 2 units either side of its centre
         a = turn @ check.axis
         e1 = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
         e1 /= np.linalg.norm(e1)
         e2 = np.cross(a, e1)
-        U, S = np.meshgrid(np.linspace(0, 2 * math.pi, 30), np.linspace(-2.0, 2.0, 15))
-        X = c + r * (np.cos(U)[..., None] * e1 + np.sin(U)[..., None] * e2) + S[..., None] * a
-        ax.plot_wireframe(X[..., 0], X[..., 1], X[..., 2], color="0.5", lw=0.4)
+        U, S = np.meshgrid(np.linspace(0, 2 * math.pi, 37), np.linspace(-2.0, 2.0, 9))
+        return c + r * (np.cos(U)[..., None] * e1 + np.sin(U)[..., None] * e2) + S[..., None] * a
+    u, v = np.meshgrid(np.linspace(0, 2 * math.pi, 37), np.linspace(0, math.pi, 19))
+    unit = np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)], -1)
+    return c + r * unit
+
+
+def _draw_object(ax, check, turn: np.ndarray, solid: bool) -> None:
+    """The checked object: translucent shaded surface (``solid``) or a wireframe."""
+    X = _object_grid(check, turn)
+    if check.kind == "prism":
+        if solid:
+            quads = X
+            _shaded(ax, np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]]), "0.7", 0.45, 3)
+        for face in X:
+            ax.plot(*np.vstack([face, face[:1]]).T, color="0.35", lw=0.6, zorder=3)
         return
-    ax.plot_wireframe(
-        c[0] + r * np.cos(u) * np.sin(v),
-        c[1] + r * np.sin(u) * np.sin(v),
-        c[2] + r * np.cos(v),
-        color="0.5",
-        lw=0.4,
-    )
+    if solid:
+        _shaded(ax, _grid_triangles(X), "0.75", 0.3, 3)
+    else:
+        ax.plot_wireframe(X[..., 0], X[..., 1], X[..., 2], color="0.5", lw=0.4)
+
+
+def _draw_palm(ax, radius: float, thickness: float, solid: bool) -> None:
+    """The palm: a shaded disk of ``thickness`` below z = 0, or its rim."""
+    a = np.linspace(0, 2 * math.pi, 73)
+    rim = np.stack([radius * np.cos(a), radius * np.sin(a), 0 * a], -1)
+    if not solid:
+        ax.plot(*rim.T, color="0.4")
+        return
+    centre = np.zeros(3)
+    top = np.stack([np.broadcast_to(centre, rim[:-1].shape), rim[:-1], rim[1:]], 1)
+    side = rim - [0.0, 0.0, thickness]
+    wall = np.stack([rim[:-1], side[:-1], side[1:], rim[1:]], 1)
+    _shaded(ax, np.concatenate([top, wall[:, [0, 1, 2]], wall[:, [0, 2, 3]]]), "0.6", 0.55, 1)
 
 
 def _groups(checks) -> dict:
@@ -60,14 +118,23 @@ def _groups(checks) -> dict:
     return out
 
 
-def grasp_renders(task, design) -> dict:
+def grasp_renders(task, design, finger_mesh=None) -> dict:
     """{grasp name: matplotlib Figure}, one panel per shown object: the smallest, middle
     and largest of each grasp, every finger at its own simulated first contact (a pinch:
-    fingers 1 and 2 at the pinch, finger 0 where it first touches the prism, or open)."""
+    fingers 1 and 2 at the pinch, finger 0 where it first touches the prism, or open).
+
+    ``finger_mesh``: (vertices (n, 3), faces (m, 3)) of finger 0's solid in W at t = 0 (the
+    exported STL's), drawn shaded; None: the working surface."""
     from shapecli.plot import _pyplot
 
     plt = _pyplot()
-    verts, faces = design.surface.mesh(13, 41)
+    solid = finger_mesh is not None
+    verts, faces = (
+        (np.asarray(finger_mesh[0], float), np.asarray(finger_mesh[1]))
+        if solid
+        else design.surface.mesh(13, 41)
+    )
+    palm_th = float(design.hand.get("part", {}).get("palm_thickness", 0.25))
     palm_r = float(design.hand["palm_radius"])
     fingers = int(design.hand.get("fingers", 3))
     out = {}
@@ -79,8 +146,10 @@ def grasp_renders(task, design) -> dict:
         for j, i in enumerate(picks):
             check = lead[i]
             ax = fig.add_subplot(1, 3, j + 1, projection="3d")
-            a = np.linspace(0, 2 * math.pi, 60)
-            ax.plot(palm_r * np.cos(a), palm_r * np.sin(a), 0 * a, color="0.4")
+            # drawn in a fixed order (palm, fingers, translucent object, contacts): mplot3d's
+            # depth sort between collections hides the contact marks inside the objects
+            ax.computed_zorder = not solid
+            _draw_palm(ax, palm_r, palm_th, solid)
             for k in range(fingers):
                 own = by_finger.get(k, by_finger.get(None))
                 if own is not None:
@@ -92,20 +161,30 @@ def grasp_renders(task, design) -> dict:
                     continue
                 moved = apply(task.mechanism.pose(t), verts)
                 finger = moved @ rz(2 * math.pi * k / 3).T
-                ax.plot_trisurf(
-                    finger[:, 0],
-                    finger[:, 1],
-                    finger[:, 2],
-                    triangles=faces,
-                    color=("tab:blue", "tab:orange", "tab:green")[k],
-                    alpha=0.8,
-                    lw=0,
-                )
+                if solid:
+                    _shaded(ax, finger[faces], FINGER_COLOURS[k])
+                else:
+                    ax.plot_trisurf(
+                        finger[:, 0],
+                        finger[:, 1],
+                        finger[:, 2],
+                        triangles=faces,
+                        color=FINGER_COLOURS[k],
+                        alpha=0.8,
+                        lw=0,
+                    )
                 mine = own[i] if own is not None else None
                 if mine is not None and math.isfinite(mine.t):
-                    ax.scatter(*(rz(2 * math.pi * k / 3) @ mine.point), color="k", s=12)
+                    ax.scatter(
+                        *(rz(2 * math.pi * k / 3) @ mine.point),
+                        color="red",
+                        edgecolors="k",
+                        s=20,
+                        depthshade=False,
+                        zorder=4,
+                    )
             made_by = lead_k or 0
-            _draw_object(ax, check, rz(2 * math.pi * made_by / 3))
+            _draw_object(ax, check, rz(2 * math.pi * made_by / 3), solid)
             span = 1.1 * palm_r  # a cube round the palm: the fingers and objects fit in it
             ax.set_xlim(-span, span)
             ax.set_ylim(-span, span)

@@ -100,20 +100,23 @@ contacts:
 # the palm's rim whose axis is tangent to the rim (finger 0: through (2, 0, -0.5), axis -y), so
 # t > 0 turns the upright finger towards the palm's centre. shapecli synthesises finger 0's
 # working surface x = F(y, z) (it faces the palm's centre at t = 0) through the strips the
-# grasps ask for, checks it at every strip sample, and closes the fingers on 665 objects
+# grasps ask for, checks it at every strip sample, and closes the fingers on 1088 objects
 # (4x denser than the samples): fingers 1 and 2 make the same contacts turned by 120 and
 # 240 deg (spheres and cylinders on the palm's axis); a pinch is made by fingers 1 and 2.
 #
-# Four of the thesis's five grasps at the thesis's sizes: spheres enveloped (0.75-1.5 in)
-# and held at the fingertips (0.375-0.75 in), upright cylinders (0.125-0.625 in) held square
-# on, and square prisms (0.25-1 in) pinched between fingers 1 and 2. Along the finger: the
-# enveloping cradle, a 0.13 in knuckle, the cylinder pad, a 0.52 in bridge, the sphere pad.
-# The three centre-line strips are solved and joined as the planar finger is
-# (tasks/mlab_planar_spheres.yaml: G2 bridges). The numbers come from the check:
+# The thesis's five grasps at the thesis's sizes: spheres enveloped (0.75-1.5 in) and held at
+# the fingertips (0.375-0.75 in), upright cylinders (0.125-0.625 in) held square on, square
+# prisms (0.25-1 in) pinched between fingers 1 and 2, and cylinders (0.75-1 in) lying on the
+# palm, enveloped by all three fingers. Along the finger: the proximal flanks (the lying
+# cylinders' fingers 1 and 2), the enveloping cradle, a 0.13 in knuckle, the cylinder pad, a
+# 0.52 in bridge, the sphere pad. The three centre-line strips are solved and joined as the
+# planar finger is (tasks/mlab_planar_spheres.yaml: G2 bridges). The numbers come from the
+# check:
 #  - the joint is 0.5 in below the palm's surface: at DESIGN.md §6's 0.25 in above it the
 #    enveloping contacts first approach the joint and then recede (a cusp; tests pin it);
 #  - elevation 26 deg: at 30 deg the three fingertips meet on the palm's axis round the
-#    0.75 in sphere; below ~26 deg the finger's proximal end cuts the enveloped spheres;
+#    0.75 in sphere; below ~26 deg the finger's proximal end cuts the enveloped spheres (the
+#    cradle starts osculating the 0.75 in sphere: curvature 1 / 0.75 in);
 #  - the cylinders are touched 2.0 in up on a convex pad past the knuckle, not at the very
 #    tip (DESIGN.md §6: 3.0 in): a cylinder stands the whole height of the finger, so its
 #    contact must be the finger's innermost point at that t; a 3.0 in tip beyond the sphere
@@ -129,20 +132,37 @@ contacts:
 #    (the 1 in prism's contact), hence the cylinders up to 0.625 in (a grid on which the
 #    thesis's 0.25 and 0.5 in are checked sizes); the pinch start -0.74 deg puts the
 #    contacts 0.029 in behind the centre line, the crown's sag at 0.1 in (on a 1.9 in pad a
-#    start of 1 deg asked for a concave cross-section: prisms touched 0.13 in off);
+#    start of 1 deg asked for a concave cross-section: prisms touched 0.13 in off); 49
+#    samples: with 25, 310 knot intervals let the pad wave between them (12 prisms 0.3-0.5
+#    deg off);
 #  - the cylinder pad at 2.0 in, not 1.9 in, leaves a 0.13 in knuckle below it: with the
 #    pad at 1.9 in extended to 0.61 in cylinders the knuckle is 0.04 in and the pad touches
 #    enveloped spheres over 1.03 in first, 0.67 in off their plan;
 #  - the fingertip spheres are held 3.0 in up, start -9.6 deg: the normals must keep rising
-#    across the bridge from the cylinder pad. Measured: -10.1, -9.6 and -8.6 pass; at -10.6
-#    the bridge dips and 22 cylinders and 4 prisms are touched on it, 0.38 in off; at -9.1
-#    one enveloped sphere (r = 1.47 in) lands 0.0124 in off (bar 0.0117): the knuckle's fit
-#    moves with the knots, the tightest spot of this finger;
-#  - 0.6 in wide, narrowing to 0.4 in above z = 1.45 in: closed on a 1 in wide finger the
-#    fingers' solids overlap round the smaller spheres and cylinders (test);
-#  - 224 knot intervals along the finger, spaced by its turning, resolve the knuckle (with
-#    160, fingertip start -10.1: one enveloped sphere, r = 1.486 in, touched 0.64 deg off).
-# Prismatic enveloping is implemented but no finger here makes it yet.
+#    across the bridge from the cylinder pad (-10.6 deg: the bridge dips and 22 cylinders
+#    and 4 prisms are touched on it, 0.38 in off);
+#  - lying cylinders (DESIGN.md §6 item 4) from 0.75 in, not 0.5: in finger 0's plane a
+#    cylinder lying along y on the palm's axis is the circle of the sphere of its radius, so
+#    finger 0 makes them with the enveloping strip (finger0: enveloping); below 0.75 in that
+#    strip's cradle is tighter than the sphere (measured: continued to 0.5 in, spheres of
+#    0.75-0.79 in were touched 0.09 in low). Fingers 1 and 2 meet such a cylinder across
+#    their bases (in their plane it is an ellipse 2r wide): they touch it with the flank of
+#    the proximal part, opened by 35-55 deg. Their elevations and offsets (11 values, every
+#    0.025 in of radius) are those of the first contacts of this finger without them (the
+#    grasp removed, the rest as here): the oblique contacts go where the crowned flank
+#    already faces the cylinders, 0.36-0.38 in off the centre line, and the strips make it
+#    so; planned elsewhere they fight the cradle (a strip at the flank's lower edge was
+#    touched first by the web below, 1.2 deg early);
+#  - the working surface reaches down to z = 0.3 in for those flanks (up to the fingertip
+#    strip's top, 2.84078 in) and is 0.8 in wide there, narrowing to 0.4 in between z 1.3
+#    and 1.6 in: the flank contacts need a crown slope of ~65 deg, 0.37 in out. Below the
+#    cradle the centre line follows a lead turned 10 deg away from the palm (lead_deg; 15:
+#    the flank contacts reach the outline's edge), with a curvature break where it meets
+#    the cradle (the cradle's start osculates the 0.75 in sphere; rounded off by the spline
+#    it bulged into spheres of 0.76 in, 0.0074 in low);
+#  - 320 knot intervals along the finger, spaced by its turning, resolve the knuckle and the
+#    cradle's start (measured: 280-380 pass; 224 leaves two spheres near 1.48 in 0.6-0.8
+#    deg off).
 name: {name}
 units: in
 mechanism:
@@ -154,8 +174,8 @@ hand:
   palm_radius: 2
   fingers: 3
   # finger 0's working surface at t = 0; its height range is that of the strips and bridges
-  outline: {width: 0.6, tip_width: 0.4, taper_z: [1.45, 1.6]}
-  surface: {intervals: [4, 224], smoothing: 1.0e-7, crown_radius: 0.173}
+  outline: {width: 0.8, tip_width: 0.4, taper_z: [1.3, 1.6], z: [0.3, 2.84078]}
+  surface: {intervals: [4, 320], smoothing: 1.0e-7, crown_radius: 0.173, lead_deg: 10}
   part: {thickness: 0.2, hub_radius: 0.2, palm_thickness: 0.25}
   grasps:
     - type: circular_enveloping         # spheres resting on the palm, proximal region
@@ -183,8 +203,18 @@ hand:
       height: 2.0
       offset: 0.1
       crown_radius: 0.267               # the crown's curvature at its 30 deg slope
-      samples: 25
+      samples: 49
       start_deg: -0.74
+    - type: prismatic_enveloping        # cylinders lying along y, proximal flanks
+      name: lying
+      radius: [0.75, 1.0]
+      finger0: enveloping               # finger 0 touches them with the enveloping strip
+      oblique_elevation_deg: [1.827, 0.64, -0.515, -1.637, -2.727, -3.789, -4.824, -5.832,
+                              -6.818, -7.784, -8.728]
+      offset: [0.3826, 0.3829, 0.3824, 0.3814, 0.3798, 0.3777, 0.3751, 0.3721, 0.3687, 0.365,
+               0.3611]
+      samples: 20
+      oblique_start_deg: -34.945
 """,
 }
 # Kinds named by an issue that need later work (none left).

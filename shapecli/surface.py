@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy import sparse
 
 from shapecli import tolerances as tol
 from shapecli.errors import ShapeError
@@ -49,6 +50,16 @@ def _basis(knots: NDArray, k: int, x: NDArray, derivative: int) -> NDArray[np.fl
     if derivative:
         spline = spline.derivative(derivative)
     return np.nan_to_num(spline(np.clip(x, knots[k], knots[-k - 1])))
+
+
+def _gauss_points(knots: NDArray) -> tuple[NDArray, NDArray]:
+    """Two Gauss-Legendre points in every nonempty knot interval and their weights."""
+    edges = np.unique(knots)
+    a, b = edges[:-1], edges[1:]
+    half, mid = 0.5 * (b - a), 0.5 * (a + b)
+    u = 1.0 / np.sqrt(3.0)
+    points = np.stack([mid - half * u, mid + half * u], -1).ravel()
+    return points, np.repeat(half, 2)
 
 
 def _knots(lo: float, hi: float, intervals: int, k: int = 3) -> NDArray[np.float64]:
@@ -201,6 +212,7 @@ def fit_surface(
     groups: NDArray | None = None,
     crown: tuple[NDArray, NDArray, NDArray] | None = None,
     crown_curvature: float = 0.0,
+    breaks: tuple[float, ...] = (),
 ) -> HeightSurface:
     """Least-squares bicubic x = F(y, z) through constraint points with their normals.
 
@@ -234,6 +246,10 @@ def fit_surface(
     crown_curvature : float
         The cross-sections' preferred curvature F_yy (0: straight; k: the parabola
         x = k y^2 / 2, convex towards the palm).
+    breaks : heights z
+        Where the surface's curvature along z may jump (two extra knots each: C1 there
+        instead of C2), e.g. where a strip that must end with a given curvature meets the
+        fill beyond it (:func:`shapecli.synth.centre_line.lead_in`).
 
     Raises
     ------
@@ -244,7 +260,7 @@ def fit_surface(
     N = np.asarray(normals, dtype=float)
     y0, y1, z0, z1 = outline
     frame = HeightSurface(np.zeros(0), np.zeros(0), np.zeros((0, 0)), outline, taper)
-    outside = ~frame.inside(P[:, 1], P[:, 2])
+    outside = ~frame.inside(P[:, 1], P[:, 2], tol.SURFACE_OUTLINE_SLACK_REL * size)
     if outside.any():
         i = int(np.flatnonzero(outside)[0])
         narrow = (
@@ -267,40 +283,80 @@ def fit_surface(
         )
     ky = _knots(y0, y1, intervals[0])
     kz = _turning_knots(z0, z1, intervals[1], P[:, 2], N, groups)
+    for b in (float(b) for b in breaks if z0 < b < z1):
+        # a double knot: the surface stays C1 there and its curvature may jump (a knot
+        # already there counts; a triple one would leave it only C0)
+        near = np.abs(kz - b) <= tol.VERIFY_POSITION_REL * (z1 - z0)
+        kz = np.sort(np.concatenate([kz[~near], [b, b]]))
     By, Bz = (_basis(ky, 3, P[:, 1], 0), _basis(kz, 3, P[:, 2], 0))
     dBy, dBz = (_basis(ky, 3, P[:, 1], 1), _basis(kz, 3, P[:, 2], 1))
 
-    def rows(a, b):  # row-wise Kronecker products: F = sum c_ij By_i Bz_j
-        return np.einsum("ni,nj->nij", a, b).reshape(len(a), -1)
+    def rows(a, b):  # row-wise Kronecker products: F = sum c_ij By_i Bz_j (column i nz + j)
+        b = sparse.csr_matrix(b)
+        return sparse.hstack([b.multiply(a[:, [i]]) for i in range(a.shape[1])], format="csr")
 
     slope_y, slope_z = N[:, 1] / -N[:, 0], N[:, 2] / -N[:, 0]
     w = tol.SURFACE_POINT_WEIGHT / size
     blocks = [w * rows(By, Bz), rows(dBy, Bz), rows(By, dBz)]
     rhs = [w * P[:, 0], slope_y, slope_z]
-    # thin-plate energy on a quadrature grid (midpoints), scaled to be dimensionless
-    gy = np.linspace(y0, y1, 2 * intervals[0] + 1)
-    gz = np.linspace(z0, z1, 2 * intervals[1] + 1)
+    # thin-plate energy, scaled to be dimensionless, by 2 x 2 Gauss points in every knot
+    # cell: exact for the bicubic (its second derivatives are linear in each cell), and no
+    # basis function escapes it however the knots crowd at a knuckle
+    (gy, wy), (gz, wz) = _gauss_points(ky), _gauss_points(kz)
     Y, Z = (a.ravel() for a in np.meshgrid(gy, gz, indexing="ij"))
-    area = (y1 - y0) * (z1 - z0) / len(Y)
-    scale = np.sqrt(smoothing * area) * size
+    scale = np.sqrt(smoothing * np.outer(wy, wz).ravel())[:, None] * size
     b0y, b0z = _basis(ky, 3, Y, 0), _basis(kz, 3, Z, 0)
     b1y, b1z = _basis(ky, 3, Y, 1), _basis(kz, 3, Z, 1)
     b2y, b2z = _basis(ky, 3, Y, 2), _basis(kz, 3, Z, 2)
     blocks += [
-        scale * np.sqrt(across) * rows(b2y, b0z),
-        scale * np.sqrt(2.0) * rows(b1y, b1z),
-        scale * rows(b0y, b2z),
+        rows(b2y, b0z).multiply(scale * np.sqrt(across)),
+        rows(b1y, b1z).multiply(scale * np.sqrt(2.0)),
+        rows(b0y, b2z).multiply(scale),
     ]
     # the cross-sections' bending is measured from the crown's curvature (0: straight)
-    rhs += [np.full(len(Y), scale * np.sqrt(across) * crown_curvature)] + [np.zeros(len(Y))] * 2
+    rhs += [scale[:, 0] * np.sqrt(across) * crown_curvature] + [np.zeros(len(Y))] * 2
     if crown is not None:  # prescribed curvature across at given points
         cp, kappa = np.asarray(crown[0], dtype=float), np.asarray(crown[1], dtype=float)
         cy, cz = _basis(ky, 3, cp[:, 1], 2), _basis(kz, 3, cp[:, 2], 0)
         slope = np.asarray(crown[2], dtype=float)
         blocks.append(size * rows(cy, cz))
         rhs.append(size * kappa * (1.0 + slope**2) ** 1.5)
-    A = np.concatenate(blocks)
-    b = np.concatenate(rhs)
-    c, *_ = np.linalg.lstsq(A, b, rcond=None)
     shape = (len(ky) - 4, len(kz) - 4)
+    c = banded_least_squares(sparse.vstack(blocks, format="csr"), np.concatenate(rhs), shape)
     return HeightSurface(ky, kz, c.reshape(shape), (y0, y1, z0, z1), taper)
+
+
+def banded_least_squares(A, b: NDArray, shape: tuple[int, int]) -> NDArray[np.float64]:
+    """min |A c - b| for a tensor-product spline's coefficients c (ny x nz, y-major).
+
+    Ordered z-major, the normal matrix A^T A of a bicubic fit is banded (half-bandwidth
+    4 ny - 1: a basis function overlaps those of its 4 neighbours along z, each with all
+    ny across), so a banded Cholesky solves it in O(n ny^2) instead of a dense QR's
+    O(m n^2) (the MLab finger's 1.6k coefficients: 2.0 s -> 0.1 s). The normal equations
+    square the condition number; ``SURFACE_LSTSQ_REFINE`` steps of refinement on the true
+    residual (c += (A^T A)^-1 A^T (b - A c)) bring c back to the dense solution's (measured:
+    coefficients within 2e-11, the same residual). Falls back to the dense solution where
+    A^T A is not positive definite (a rank-deficient fit)."""
+    from scipy.linalg import LinAlgError, cho_solve_banded, cholesky_banded
+
+    ny, nz = shape
+    n = ny * nz
+    perm = (np.arange(ny)[None, :] * nz + np.arange(nz)[:, None]).ravel()  # z-major order
+    Ap = sparse.csr_matrix(A)[:, perm]
+    N = (Ap.T @ Ap).todia()
+    width = 4 * ny
+    banded = np.zeros((width + 1, n))
+    for offset, diagonal in zip(N.offsets, N.data, strict=True):
+        if 0 <= offset <= width:  # upper diagonals; dia data are aligned by column
+            banded[width - offset, offset:] = diagonal[offset:]
+    try:
+        factor = cholesky_banded(banded)
+    except LinAlgError:
+        c, *_ = np.linalg.lstsq(sparse.csr_matrix(A).toarray(), b, rcond=None)
+        return c
+    x = cho_solve_banded((factor, False), Ap.T @ b)
+    for _ in range(tol.SURFACE_LSTSQ_REFINE):
+        x = x + cho_solve_banded((factor, False), Ap.T @ (b - Ap @ x))
+    c = np.empty(n)
+    c[perm] = x
+    return c

@@ -763,6 +763,8 @@ def _spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
                 problems.append(
                     (where, "fingers 1 and 2 make half of this grasp; expected fingers: 3")
                 )
+            if grasp.finger0 is not None:
+                problems += _shared_strip_problems(model, grasp, where)
             continue
         if grasp.type == "circular_fingertip" and grasp.height is None:
             problems.append((where, "missing height: the held spheres' centre above the palm"))
@@ -916,6 +918,50 @@ def _target_problems(model: TaskModel) -> list[tuple[tuple, str]]:
                         "missing height: the height of the held spheres' centres above the palm",
                     )
                 )
+    return problems
+
+
+def _shared_strip_problems(model: TaskModel, grasp, where: tuple) -> list[tuple[tuple, str]]:
+    """A prismatic enveloping whose finger 0 shares a circular_enveloping grasp's strip: that
+    grasp exists, and its circles are the cylinders' (axis on the palm's axis, its
+    elevation, radii within its range)."""
+    names = {g.name: g for g in model.hand.grasps if g.type == "circular_enveloping"}
+    shared = names.get(grasp.finger0)
+    if shared is None:
+        listed = ", ".join(repr(n) for n in names if n) or "none named"
+        return [
+            (
+                where + ("finger0",),
+                f"{grasp.finger0!r}: expected the name of a circular_enveloping grasp ({listed})",
+            )
+        ]
+    problems = []
+    if grasp.axis_x != 0.0:
+        problems.append(
+            (
+                where + ("axis_x",),
+                f"{grasp.axis_x:g}: finger 0 shares the strip of {grasp.finger0!r}, whose spheres "
+                "are on the palm's axis; expected 0",
+            )
+        )
+    for key in ("elevation_deg", "start_deg"):
+        if key in grasp.model_fields_set:
+            problems.append(
+                (
+                    where + (key,),
+                    f"finger 0 shares the strip of {grasp.finger0!r} (its elevation and start); "
+                    "expected none",
+                )
+            )
+    (r0, r1), (s0, s1) = grasp.radius, shared.radius
+    if not (s0 <= r0 and r1 <= s1):
+        problems.append(
+            (
+                where + ("radius",),
+                f"[{r0:g}, {r1:g}]: finger 0 shares the strip of {grasp.finger0!r}; expected "
+                f"radii within its [{s0:g}, {s1:g}]",
+            )
+        )
     return problems
 
 

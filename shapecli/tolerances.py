@@ -271,6 +271,10 @@ PATCH_TOL = 1e-13
 # A constraint normal on the spatial working surface x = F(y, z) must face -x by at least
 # this (cos of 84 deg): steeper, the slope n_y / -n_x exceeds ~10 and the graph is a wall.
 SURFACE_MIN_FACING = 0.1
+# A constraint counts as inside the finger's outline to this share of the task's size: a
+# contact placed on the outline's edge by design (an offset equal to the half width) lands
+# there only to rounding (~1e-16), which must not refuse it.
+SURFACE_OUTLINE_SLACK_REL = 1e-12
 # The spatial finger's bars (issue "Spatial synthesis"): exact strips within 1e-6 deg before
 # fitting; after fitting every constraint within 0.25 deg of its normal and 0.01 in of its
 # point (3e-3 of the 3.3 in MLab task; relative here so mm tasks get the same share); first
@@ -287,10 +291,19 @@ SURFACE_EXPORT_GRID = (41, 201)
 # where only centre-line strips constrain the surface (measured: the MLab spheres' fill
 # wrapped round them with weight 1 and touched 0.02 in off the centre line).
 SURFACE_ACROSS_STIFFNESS = 1e3
+# Refinement steps of the surface fit's banded normal equations (shapecli.surface.
+# banded_least_squares): each gains the digits the squared condition number cost; two bring
+# the MLab finger's coefficients within 2e-11 of a dense QR's (measured), a third changes
+# nothing.
+SURFACE_LSTSQ_REFINE = 2
 # The spatial finger's solid for STL and STEP (across, along): 0.06 x 0.025 in on the MLab
 # finger, a chord sag of ~1e-4 in at its sharpest bend; coarse enough that sewing the STEP's
 # ~6k planar faces takes ~8 s (measured: 1.4 ms per triangle).
 FINGER_MESH_GRID = (17, 81)
+# The same solid for the grasp renders: 0.12 x 0.05 in on the MLab finger (2.3k triangles
+# instead of 6.4k; the fifteen panels take 2.1 s instead of 2.8 s, measured) — finer than a
+# 110 dpi panel shows.
+FINGER_RENDER_GRID = (9, 41)
 # Cylinders are screened against a coarser vertex grid of the finger (a line has no k-d
 # tree query): 13 x 81 vertices, 0.08 x 0.025 in on the MLab finger; the smooth refinement
 # that follows does not depend on it.
@@ -301,8 +314,18 @@ FIRST_CONTACT_3D_COARSE = (13, 81)
 LM_DAMPING = 1e-6
 # Damped Newton steps of that iteration: 8 converge where the surface's curvature is steady
 # (as FIRST_CONTACT_NEWTON_ITER); past the MLab knuckle, where F_zz falls from 15 to 0 in
-# 0.005 in, up to 4 rejected steps (damping x100 each) come first.
+# 0.005 in, up to 4 rejected steps (damping x100 each) come first. Rows not converged by
+# then (the residual more than FIRST_CONTACT_3D_CONVERGED rad off the surface's normal) go
+# on alone up to FIRST_CONTACT_3D_NEWTON_MAX steps: a lying cylinder started from a far
+# coarse vertex took 20-30 (measured: one of 157 stopped 0.26 deg off square after 16).
+# A row also stops once its damping reaches LM_STALLED (five rejected steps in a row,
+# 1e-6 x 100^5: its steps are a ten-thousandth of a gradient step): a closest point held on
+# the outline's edge by the clipping never gets its residual along the normal. Three (1.0)
+# stopped a cylinder at a curvature break of the surface 0.017 in short (measured).
 FIRST_CONTACT_3D_NEWTON_ITER = 16
+FIRST_CONTACT_3D_NEWTON_MAX = 64
+FIRST_CONTACT_3D_CONVERGED = 1e-10
+LM_STALLED = 1e4
 # A spatial strip lies in the joint's plane (and is solved and bridged as a planar family,
 # shapecli.synth.centre_line) when its points are within 1e-9 of the task's size of the plane
 # and its normals within 1e-9 rad of it: round-off of strips built in the plane.

@@ -38,17 +38,25 @@ def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
     assert checks["passed"] is True
     assert checks["strip_normal_error_deg"] <= 1e-6  # exact strips, before fitting
     assert checks["max_normal_error_deg"] <= 0.25 and checks["max_position_error"] <= 0.01
-    rows = checks["first_contact_summary"]  # one per strip: the pinch has one per finger
+    # one row per strip: the pinch has one per finger, the lying cylinders one per finger
+    # (finger 0's on the enveloping strip)
+    rows = checks["first_contact_summary"]
     assert sorted(r["grasp"] for r in rows) == sorted(
-        ["circular_enveloping", "circular_fingertip", "prismatic_fingertip", "pinch", "pinch"]
+        ["circular_enveloping", "circular_fingertip", "prismatic_fingertip"]
+        + ["pinch"] * 2
+        + ["prismatic_enveloping"] * 3
     )
+    count = {"pinch": 193, "prismatic_enveloping": 77}
     for row in rows:
-        assert row["objects"] == (97 if row["grasp"] == "pinch" else 157)
+        assert row["objects"] == count.get(row["grasp"], 157)
         assert row["failed"] == 0
         assert row["max_normal_error_deg"] <= 0.5 and row["max_through_centre_deg"] <= 0.5
     # the contact geometry the issue asks of each object type, to the simulation's precision
-    worst = {r["grasp"]: r["max_through_centre_deg"] for r in rows}
+    worst = {}
+    for r in rows:
+        worst[r["grasp"]] = max(worst.get(r["grasp"], 0.0), r["max_through_centre_deg"])
     assert worst["prismatic_fingertip"] <= 1e-4 and worst["pinch"] <= 1e-4
+    assert worst["prismatic_enveloping"] <= 1e-4
     assert max(worst["circular_enveloping"], worst["circular_fingertip"]) <= 1e-2
     for stage in ("targets", "strips", "surface fit", "verification", "export"):
         assert stage in text
@@ -66,6 +74,9 @@ def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
     assert np.diff(cyl).max() <= 0.0033
     sides = np.sort(by_grasp["pinch"])
     assert sides[0] == pytest.approx(0.25) and sides[-1] == pytest.approx(1.0)
+    lying = np.unique(by_grasp["prismatic_enveloping"])  # each size once per finger
+    assert lying[0] == pytest.approx(0.75) and lying[-1] == pytest.approx(1.0)
+    assert len(by_grasp["prismatic_enveloping"]) == 3 * len(lying) == 3 * 77
     # the thesis's sizes (Fig. 37-39) are checked sizes, not only bracketed by them
     for sizes, thesis in [
         (env, (0.75, 1.125, 1.5)),
@@ -95,14 +106,14 @@ def test_surface_from_the_file_holds_every_strip_sample(mlab):
         assert np.max(np.abs(x - shape[:, 0])) <= 0.01
     verts = np.asarray(s["vertices"])
     assert np.allclose(surface.point(verts[:, 1], verts[:, 2]), verts, atol=1e-12)
-    # the mesh keeps to the tapered outline: 0.6 in wide at the base, 0.4 in at the tip
+    # the mesh keeps to the tapered outline: 0.8 in wide at the base, 0.4 in at the tip
     assert np.all(surface.inside(verts[:, 1], verts[:, 2], slack=1e-12))
     top = verts[:, 2] >= verts[:, 2].max() - 1e-12
     assert np.ptp(verts[top, 1]) == pytest.approx(0.4)
-    assert np.ptp(verts[verts[:, 2] <= verts[:, 2].min() + 1e-12, 1]) == pytest.approx(0.6)
+    assert np.ptp(verts[verts[:, 2] <= verts[:, 2].min() + 1e-12, 1]) == pytest.approx(0.8)
     # the bridges between the grasps are in the file and the surface follows them too
     names = [b["name"] for b in design["bridges"]]
-    assert names == ["enveloping -> cylinders", "cylinders -> fingertip"]
+    assert names == ["lead -> enveloping", "enveloping -> cylinders", "cylinders -> fingertip"]
     for bridge in design["bridges"]:
         bp = np.asarray(bridge["points"])
         assert np.max(np.abs(surface.point(bp[:, 1], bp[:, 2])[:, 0] - bp[:, 0])) <= 1e-3
@@ -120,7 +131,7 @@ def test_finger_and_hand_meshes_are_solids(mlab):
     assert len(bodies) == 4  # three fingers and the palm
     palm = np.pi * 2.0**2 * 0.25
     assert hand.volume == pytest.approx(3 * finger.volume + palm, rel=2e-3)
-    for fam in ("enveloping", "cylinders", "fingertip", "pinch"):
+    for fam in ("enveloping", "cylinders", "fingertip", "pinch", "lying"):
         assert (out / f"mlab-hand-{fam}.png").read_bytes()[:4] == b"\x89PNG"
 
 
@@ -142,7 +153,7 @@ def test_finger_step_reimports_as_one_solid_with_the_stl_volume(mlab):
         (("radius: [0.75, 1.5]", "radius: [1.5, 0.75]"), r"\[1.5, 0.75\]: expected 0 < min < max"),
         (
             ("tip_width: 0.4", "tip_width: 1.2"),
-            r"hand.outline.tip_width: 1.2: expected at most the width \(0.6\)",
+            r"hand.outline.tip_width: 1.2: expected at most the width \(0.8\)",
         ),
         (("tip_width: 0.4, ", ""), r"hand.outline.taper_z: given without a tip_width"),
         (
@@ -262,17 +273,19 @@ def test_fingers_that_would_collide_fail_the_check(runner, tmp_path):
     spheres and the smaller cylinders the fingers' solids overlap, and every failure says
     so. (With the crown the same width passes: the curled-back edges stay clear.)"""
     text = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
-    text = text[: text.index("    - type: pinch")]
-    text = text.replace("width: 0.6, tip_width: 0.4, taper_z: [1.45, 1.6]", "width: 1.0")
+    text = text[: text.index("    - type: pinch")]  # and the lying cylinders after it
+    old = "width: 0.8, tip_width: 0.4, taper_z: [1.3, 1.6], z: [0.3, 2.84078]"
+    assert old in text
+    text = text.replace(old, "width: 1.0")
     bad = tmp_path / "h.yaml"
-    bad.write_text(text.replace(", crown_radius: 0.173}", "}"))
+    assert ", crown_radius: 0.173" in text
+    bad.write_text(text.replace(", crown_radius: 0.173", ""))
     out = tmp_path / "o"
     result = runner.invoke(app, ["synth", str(bad), "--out", str(out), "--no-export"])
     assert result.exit_code == 1
     checks = json.loads((out / "design.json").read_text())["checks"]["first_contact"]
-    # measured: 98 of 471 collide (spheres up to 0.83 in enveloped and 0.44 in held,
-    # cylinders up to 0.29 in); one more, r = 1.495 in by the knuckle, lands 0.014 in off
-    # plan (without the crown the fit there differs)
+    # measured: 96 of 471 collide (spheres up to 0.83 in enveloped and 0.44 in held,
+    # cylinders up to 0.29 in), and nothing else fails
     failed = [c for c in checks if not c["ok"]]
     collide = [c for c in failed if "overlap" in c["reason"] and "they collide" in c["reason"]]
     assert len(collide) >= 0.9 * len(failed)
@@ -298,8 +311,9 @@ def test_check_reruns_a_hand_design_from_its_file(runner, mlab, tmp_path):
         "circular_fingertip",
         "prismatic_fingertip",
         "pinch",
+        "prismatic_enveloping",
     }
-    assert sum(r["objects"] for r in report["summary"]) == 665
+    assert sum(r["objects"] for r in report["summary"]) == 1088
     design = json.loads((out / "design.json").read_text())
     # the finger's surface 0.05 in nearer the palm: every contact lands off its plan
     design["surface"]["coefficients"] = (
@@ -358,7 +372,7 @@ def test_the_shipped_pinch_is_planned_simulated_and_reported(mlab):
     out, text = mlab
     design = json.loads((out / "design.json").read_text())
     prisms = [c for c in design["checks"]["first_contact"] if c["type"] == "prism"]
-    assert len(prisms) == 2 * 97 and {c["finger"] for c in prisms} == {1, 2}
+    assert len(prisms) == 2 * 193 and {c["finger"] for c in prisms} == {1, 2}
     for c in prisms:
         assert {"side", "face", "opposite_deg", "finger0"} <= set(c)
         assert c["ok"] and c["reason"] == ""
@@ -423,8 +437,11 @@ def test_an_incompatible_patch_is_reported(runner, tmp_path):
 
 
 def test_the_finger_body_reaching_an_object_first_fails(runner, tmp_path):
-    """A hub of radius 1.4 in makes the web (the hull of hub and plate) swell into the
-    enveloped spheres before the working surface touches them: every one fails, named."""
+    """A hub of radius 1.4 in makes the finger's body (the hub and the web, the hull of hub
+    and plate) reach objects before the working surface does: the larger enveloped spheres
+    (measured: from 1.27 in, touched with the finger opened furthest) and every lying
+    cylinder of fingers 1 and 2 (their flanks are just above the hub) fail, each named; the
+    fingertip spheres, far from the hub, pass."""
     text = (
         (ROOT / "tasks" / "mlab_hand.yaml")
         .read_text()
@@ -436,8 +453,12 @@ def test_the_finger_body_reaching_an_object_first_fails(runner, tmp_path):
     result = runner.invoke(app, ["synth", str(bad), "--out", str(out), "--no-export"])
     assert result.exit_code == 1
     checks = json.loads((out / "design.json").read_text())["checks"]["first_contact"]
-    env = [c for c in checks if c["grasp"] == "circular_enveloping"]
-    assert env and all("the finger's body" in c["reason"] for c in env)
+    body = "the finger's body"
+    env = [c for c in checks if c["grasp"] == "circular_enveloping" and not c["ok"]]
+    assert len(env) >= 30 and all(body in c["reason"] for c in env)
+    assert min(c["radius"] for c in env) >= 1.2
+    flanks = [c for c in checks if c["family"] in ("lying.finger1", "lying.finger2")]
+    assert len(flanks) == 2 * 77 and all(body in c["reason"] for c in flanks)
     assert all(c["ok"] for c in checks if c["grasp"] == "circular_fingertip")
 
 
@@ -492,3 +513,49 @@ def test_the_sector_screen_is_settled_by_the_fingers_solids():
     open_, closed = _collision_checks(task, solid, flagged)
     assert open_.ok
     assert not closed.ok and "they collide" in closed.reason
+
+
+def test_renders_draw_the_fingers_solids_shaded():
+    """Given the finger's solid, every panel draws it (all its triangles) flat-shaded (the
+    faces' brightness varies with their slope to the light) above the palm, the object
+    translucent over it and the contact marks on top (fixed drawing order)."""
+    import matplotlib.pyplot as plt
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    from shapecli import tolerances as tol
+    from shapecli.export.finger3d import finger_solid, to_trimesh
+    from shapecli.plot_hand import grasp_renders
+    from shapecli.synth.hand import synthesize_hand
+    from shapecli.task import load_task
+
+    task = load_task(ROOT / "tasks" / "spatial_revolute_example.yaml")
+    design = synthesize_hand(task)
+    mesh = to_trimesh(
+        finger_solid(
+            design.surface,
+            task.model.mechanism.model_dump(mode="json"),
+            design.hand["part"],
+            tol.FINGER_RENDER_GRID,
+        )
+    )
+    figures = grasp_renders(task, design, (mesh.vertices, mesh.faces))
+    assert list(figures) == ["enveloping"]
+    try:
+        for ax in figures["enveloping"].axes:
+            assert ax.computed_zorder is False
+            shaded = [c for c in ax.collections if isinstance(c, Poly3DCollection)]
+            finger = [c for c in shaded if len(c.get_facecolor()) == len(mesh.faces)]
+            assert len(finger) == 1  # one finger (the task's fingers: 1), every triangle
+            brightness = finger[0].get_facecolor()[:, :3].sum(axis=1)
+            assert brightness.max() >= 1.5 * brightness.min()  # lit: slopes show
+            assert finger[0].get_facecolor()[0, 3] == 1.0
+            palm, obj = (
+                min(shaded, key=lambda c: c.get_zorder()),
+                max(shaded, key=lambda c: c.get_zorder()),
+            )
+            assert palm.get_zorder() < finger[0].get_zorder() < obj.get_zorder()
+            assert obj.get_facecolor()[0, 3] < 1.0  # the sphere is translucent
+            marks = [c for c in ax.collections if not isinstance(c, Poly3DCollection)]
+            assert marks and min(m.get_zorder() for m in marks) > obj.get_zorder()
+    finally:
+        plt.close("all")

@@ -82,46 +82,124 @@ def test_lying_cylinders_are_touched_where_planned_by_each_finger():
     """Prismatic enveloping (DESIGN.md §6 item 4): finger 0's contact in its own plane on
     the +x side; fingers 1, 2 on the -x side, turned onto finger 0: every contact lies on
     its cylinder with the normal square to the axis and through it, finger 1's at the
-    finger's -offset across, finger 2's its mirror image."""
+    finger's -offset across, finger 2's its mirror image; with the elevations and the
+    offset given per radius ([smallest, largest]), the same at every radius between."""
     from types import SimpleNamespace
 
     from shapecli.targets.mlab_hand import lying_cylinders
 
-    grasp = SimpleNamespace(axis_x=-0.2, elevation_deg=20.0, oblique_elevation_deg=40.0, offset=0.3)
+    constant = SimpleNamespace(
+        axis_x=-0.2, elevation_deg=20.0, oblique_elevation_deg=40.0, offset=0.3
+    )
+    # the same with every angle and the offset varying linearly over the radii
+    varying = SimpleNamespace(
+        axis_x=0.25,
+        radius=(0.5, 1.0),
+        elevation_deg=(16.0, 8.0),
+        oblique_elevation_deg=(20.0, 5.0),
+        offset=(0.26, 0.34),
+    )
     radii = np.linspace(0.5, 1.0, 6)
-    for finger in (0, 1, 2):
-        p, n, c, a = lying_cylinders(radii, grasp, finger)
-        d = p - c
-        along = np.sum(d * a, axis=1)
-        radial = d - along[:, None] * a
-        assert np.linalg.norm(radial, axis=1) == pytest.approx(radii, abs=1e-12)
-        assert np.abs(np.sum(n * a, axis=1)).max() <= 1e-12  # square to the axis
-        outward = radial / np.linalg.norm(radial, axis=1, keepdims=True)
-        assert np.allclose(n, -outward, atol=1e-12)  # the finger pushes towards the axis
-        if finger == 0:
-            assert np.abs(p[:, 1]).max() <= 1e-12
-        else:
-            assert p[:, 1] == pytest.approx(-0.3 if finger == 1 else 0.3)
-    p1, n1, *_ = lying_cylinders(radii, grasp, 1)
-    p2, n2, *_ = lying_cylinders(radii, grasp, 2)
-    mirror = np.array([1.0, -1.0, 1.0])
-    assert np.allclose(p2, p1 * mirror) and np.allclose(n2, n1 * mirror)
+    for grasp in (constant, varying):
+        offsets = np.interp(radii, [0.5, 1.0], np.broadcast_to(grasp.offset, 2))
+        for finger in (0, 1, 2):
+            p, n, c, a = lying_cylinders(radii, grasp, finger)
+            d = p - c
+            along = np.sum(d * a, axis=1)
+            radial = d - along[:, None] * a
+            assert np.linalg.norm(radial, axis=1) == pytest.approx(radii, abs=1e-12)
+            assert np.abs(np.sum(n * a, axis=1)).max() <= 1e-12  # square to the axis
+            outward = radial / np.linalg.norm(radial, axis=1, keepdims=True)
+            assert np.allclose(n, -outward, atol=1e-12)  # the finger pushes towards the axis
+            if finger == 0:
+                assert np.abs(p[:, 1]).max() <= 1e-12
+                elevation = np.degrees(np.arcsin(-n[:, 2]))
+                psi = np.interp(radii, [0.5, 1.0], np.broadcast_to(grasp.elevation_deg, 2))
+                assert elevation == pytest.approx(psi, abs=1e-9)
+            else:
+                assert p[:, 1] == pytest.approx(offsets * (-1.0 if finger == 1 else 1.0))
+        p1, n1, *_ = lying_cylinders(radii, grasp, 1)
+        p2, n2, *_ = lying_cylinders(radii, grasp, 2)
+        mirror = np.array([1.0, -1.0, 1.0])
+        assert np.allclose(p2, p1 * mirror) and np.allclose(n2, n1 * mirror)
 
 
 def test_an_unholdable_prismatic_enveloping_is_reported_at_its_grasp(runner, tmp_path):
-    """On tasks/mlab_hand.yaml's finger, fingers 1 and 2's contacts with a lying cylinder
-    turn onto finger 0 leaning 60 deg sideways and then, over the sizes, past what the
-    graph x = F(y, z) can hold: exit 2, naming the grasp, the strip and the sample."""
+    """On tasks/mlab_hand.yaml's finger, a second lying-cylinder grasp whose fingers 1 and 2
+    touch 60 deg up the cylinders from t = 0 asks for contacts off the finger's outline
+    (they would need a side wall): exit 2, naming the grasp, the strip and the sample, and
+    no files."""
     from shapecli.cli import app
 
     text = (ROOT / "tasks" / "mlab_hand.yaml").read_text() + (
-        "    - type: prismatic_enveloping\n      name: logs\n      radius: [0.5, 1.0]\n"
-        "      samples: 10\n      oblique_start_deg: 0\n      oblique_elevation_deg: 60\n"
+        "    - type: prismatic_enveloping\n      name: logs\n      radius: [0.75, 1.0]\n"
+        "      finger0: enveloping\n      samples: 10\n      oblique_start_deg: 0\n"
+        "      oblique_elevation_deg: 60\n"
     )
     task = tmp_path / "logs.yaml"
     task.write_text(text)
     result = runner.invoke(app, ["synth", str(task), "--out", str(tmp_path / "o")])
     assert result.exit_code == 2
-    assert "hand.grasps[4]: family 'logs.finger1'" in result.stderr
-    assert "cannot hold it" in result.stderr
+    assert "hand.grasps[5]: family 'logs.finger1', sample 4:" in result.stderr
+    assert "lies outside the finger's outline" in result.stderr
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (
+            ("      finger0: enveloping", "      finger0: cradle"),
+            r"hand.grasps\[4\].finger0: 'cradle': expected the name of a circular_enveloping "
+            r"grasp \('enveloping'\)",
+        ),
+        (
+            ("      finger0: enveloping", "      finger0: enveloping\n      axis_x: 0.2"),
+            r"hand.grasps\[4\].axis_x: 0.2: finger 0 shares the strip of 'enveloping'",
+        ),
+        (
+            ("      finger0: enveloping", "      finger0: enveloping\n      elevation_deg: 20"),
+            r"hand.grasps\[4\].elevation_deg: finger 0 shares the strip of 'enveloping'",
+        ),
+        (
+            ("      radius: [0.75, 1.0]", "      radius: [0.5, 1.0]"),
+            r"hand.grasps\[4\].radius: \[0.5, 1\]: finger 0 shares the strip of 'enveloping'; "
+            r"expected radii within its \[0.75, 1.5\]",
+        ),
+    ],
+)
+def test_a_shared_strip_must_be_the_cylinders_circles(runner, tmp_path, change, message):
+    """Lying cylinders whose finger 0 shares the enveloping strip (``finger0``): the named
+    grasp must exist and its spheres' circles must be the cylinders' (on the palm's axis,
+    its elevation, radii within its range); anything else is a clear error, exit 2."""
+    import re
+
+    from shapecli.cli import app
+
+    text = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
+    assert change[0] in text
+    bad = tmp_path / "shared.yaml"
+    bad.write_text(text.replace(*change, 1))
+    result = runner.invoke(app, ["synth", str(bad), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2, result.output
+    assert re.search(message, result.stderr), result.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_shared_strip_plans_finger_0_on_the_spheres_circles():
+    """With ``finger0`` the lying cylinders add no strip of finger 0's own (two strips:
+    fingers 1 and 2), and finger 0's planned contact with each cylinder is the enveloping
+    strip's contact with the sphere of that radius."""
+    from shapecli.task import load_task
+
+    task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
+    names = [f.name for f in task.families]
+    assert "lying.finger0" not in names and {"lying.finger1", "lying.finger2"} <= set(names)
+    objects = {o.family: o for o in task.hand.objects}
+    cyl, env = objects["lying.finger0"], objects["enveloping"]
+    p, n, _ = enveloping_spheres(cyl.radii, 26.0)
+    assert np.allclose(cyl.planned_points, p, atol=1e-14)
+    assert np.allclose(cyl.planned_normals, n, atol=1e-14)
+    # the same circles as the spheres' of those radii
+    assert np.allclose(cyl.centres[:, [0, 2]], np.stack([0 * cyl.radii, cyl.radii], -1))
+    assert env.radii.min() <= cyl.radii.min() and cyl.radii.max() <= env.radii.max()

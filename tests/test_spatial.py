@@ -12,6 +12,7 @@ from shapecli.constraints import ContactFamily
 from shapecli.mechanisms.base import apply
 from shapecli.mechanisms.revolute3d import Revolute3D
 from shapecli.synth.spatial import solve_patch, solve_strip
+from tests.conftest import ROOT
 
 BETA = math.radians(13.5)
 
@@ -223,3 +224,44 @@ def test_first_entries_finds_each_objects_first_configuration_before_its_limit()
     assert sum(0 in c for c in calls) == 1
     limit = np.array([1.0, 0.3, 1.0, 1.0, 0.55])  # only t < limit counts
     assert first_entries(grid, 5, reach, limit).tolist() == [0, -1, 7, -1, 5]
+
+
+def test_the_lead_joins_the_lowest_strip_g2_and_recedes_from_the_palm():
+    """Below the enveloping strip (the shipped finger's outline reaches z = 0.3 in) the
+    centre line follows the lead: it meets the strip's start with the same point, tangent
+    and curvature (G2), reaches the outline's bottom, turns lead_deg from the strip's
+    tangent there, and stays behind the strip's tangent line (away from the palm)."""
+    import math
+
+    from shapecli.profile import ProfileCurve
+    from shapecli.synth.bridge import end_jet
+    from shapecli.synth.centre_line import joint_plane, lead_in
+    from shapecli.synth.spatial import solve_strip
+    from shapecli.task import load_task
+
+    task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
+    k = [f.name for f in task.families].index("enveloping")
+    strip = solve_strip(task.mechanism, task.families[k], math.radians(0.0), task.size)
+    lead = lead_in(
+        task.mechanism, "enveloping", strip.shape, strip.shape_normals, 0.3, math.radians(10)
+    )
+    origin, e1, e2 = joint_plane(task.mechanism)
+    E = np.stack([e1, e2], 1)
+    pl, nl = (lead.points - origin) @ E, lead.normals @ E
+    ps, ns = (strip.shape - origin) @ E, strip.shape_normals @ E
+    # both jets estimated from the sampled polylines (splines through them): the quintic's
+    # exact G2 junction shows to 2e-5 rad in the tangent and 1 % in the curvature
+    a, b = end_jet(pl, nl, at_end=True), end_jet(ps, ns, at_end=False)
+    assert np.allclose(a.point, b.point, atol=1e-12)
+    assert math.acos(min(1.0, float(a.tangent @ b.tangent))) <= 1e-4
+    assert a.curvature == pytest.approx(b.curvature, rel=2e-2)
+    assert b.curvature == pytest.approx(1 / 0.75, rel=1e-3)  # osculating the 0.75 in sphere
+    assert lead.points[0, 2] == pytest.approx(0.3) and np.all(lead.points[:, 1] == 0.0)
+    start = end_jet(pl, nl, at_end=False)
+    assert math.degrees(math.acos(float(start.tangent @ b.tangent))) == pytest.approx(
+        10.0, abs=1e-2
+    )
+    # behind the tangent line of the strip's start: the outward normal points at the palm
+    away = -b.side * np.array([-b.tangent[1], b.tangent[0]])
+    assert np.min((pl - b.point) @ away) >= -1e-3 and np.max((pl - b.point) @ away) > 0.1
+    assert ProfileCurve(pl, nl).length == pytest.approx(lead.length, rel=1e-3)

@@ -86,7 +86,10 @@ def test_cross_sections_stay_straight_without_data_across():
     surf = fit_surface(pts, n, (-0.5, 0.5, 1.0, 3.5), (4, 16), 1e-6, 3.5)
     Y, Z = np.meshgrid(np.linspace(-0.5, 0.5, 11), z, indexing="ij")
     x = surf.point(Y, Z)[..., 0]
-    assert np.ptp(x, axis=0).max() <= 1e-3
+    # measured 1.6e-3 in over the 1 in width (a curvature across of ~0.01 /in against a
+    # sphere's 1 /in): with the thin-plate energy integrated exactly (Gauss points) the edges
+    # are no longer stiffened by the old grid's points on them (1.0e-3 then)
+    assert np.ptp(x, axis=0).max() <= 2e-3
 
 
 def test_tapered_outline_keeps_grids_and_closest_points_inside():
@@ -146,3 +149,64 @@ def test_knots_follow_a_knuckle(monkeypatch):
     )
     uniform = worst_deg()
     assert turning < 0.5 * uniform
+
+
+def test_banded_normal_equations_give_the_dense_least_squares_solution():
+    """The fit's solver (banded Cholesky of A^T A in z-major order, refined on the true
+    residual) against numpy's dense QR on the same bicubic system: the same coefficients."""
+    from scipy import sparse
+
+    from shapecli.surface import _basis, _knots, banded_least_squares
+
+    rng = np.random.default_rng(3)
+    ky, kz = _knots(-0.5, 0.5, 4), _knots(1.0, 3.5, 40)
+    ny, nz = len(ky) - 4, len(kz) - 4
+    y, z = rng.uniform(-0.5, 0.5, 3000), rng.uniform(1.0, 3.5, 3000)
+    By, Bz = _basis(ky, 3, y, 0), _basis(kz, 3, z, 0)
+    A = np.einsum("ni,nj->nij", By, Bz).reshape(len(y), -1)
+    # rows of very different weights, as the fit's points, slopes and smoothing have
+    A[:1000] *= 1e3
+    b = _known(y, z)[0] * np.where(np.arange(len(y)) < 1000, 1e3, 1.0)
+    dense, *_ = np.linalg.lstsq(A, b, rcond=None)
+    banded = banded_least_squares(sparse.csr_matrix(A), b, (ny, nz))
+    assert np.max(np.abs(banded - dense)) <= 1e-9 * np.max(np.abs(dense))
+
+
+def test_gauss_points_integrate_the_bicubic_energy_exactly():
+    """Two Gauss points per knot interval integrate a cubic's squared second derivative
+    (a quadratic in each interval) exactly, however unevenly the knots crowd."""
+    from shapecli.surface import _gauss_points
+
+    knots = np.array([0.0, 0.0, 0.0, 0.0, 0.01, 0.013, 0.5, 2.0, 2.0, 2.0, 2.0])
+    x, w = _gauss_points(knots)
+    assert len(x) == 2 * 4 and w.sum() == pytest.approx(2.0)
+
+    def second(t):  # of the cubic t^3 - t^2 + t, squared
+        return (6.0 * t - 2.0) ** 2
+
+    exact = (6.0 * 2.0 - 2.0) ** 3 / 18.0 - (-2.0) ** 3 / 18.0
+    assert np.sum(w * second(x)) == pytest.approx(exact, rel=1e-12)
+
+
+def test_a_break_lets_the_curvature_jump_where_a_strip_meets_the_fill():
+    """Below z = 2 the data turn (x = (z - 2)^2 / 2: curvature 1), above they are straight:
+    a curvature jump at z = 2. Without a break the spline rounds it off; with a double knot
+    there (``breaks``) it keeps both sides."""
+
+    def profile(z):
+        return np.where(z < 2.0, 0.5 * (z - 2.0) ** 2, 0.0), np.where(z < 2.0, z - 2.0, 0.0)
+
+    z = np.linspace(1.0, 3.0, 201)
+    y = np.zeros_like(z)
+    x, slope = profile(z)
+    points = np.stack([x, y, z], -1)
+    normals = np.stack([-np.ones_like(z), np.zeros_like(z), slope], -1)
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    errors = []
+    for breaks in ((), (2.0,)):
+        surf = fit_surface(
+            points, normals, (-0.5, 0.5, 1.0, 3.0), (4, 12), 1e-8, 3.0, breaks=breaks
+        )
+        errors.append(np.max(np.abs(surf.point(y, z)[:, 0] - x)))
+    rounded, kept = errors
+    assert kept <= 1e-9 < 1e-5 <= rounded

@@ -1,7 +1,8 @@
 """Every file a hand design exports, in memory (issue "Spatial synthesis", file contract):
 ``NAME.stl`` and ``NAME.step`` finger 0 in W at t = 0 (one mesh for both, so their volumes
 agree; STEP when OCP is installed), ``NAME-assembly.stl`` the three fingers and the palm,
-``NAME-FAMILY.png`` a render per grasp type. The CLI and batch runs write them atomically."""
+``NAME-FAMILY.png`` a render per grasp type (the fingers' solids, shaded). The CLI and
+batch runs write them atomically."""
 
 from __future__ import annotations
 
@@ -34,7 +35,12 @@ def hand_files(task, design, design_dict: dict) -> dict[str, bytes]:
         )
     assembly = trimesh.util.concatenate([to_trimesh(p) for p in hand_assembly(solid, design.hand)])
     files[f"{task.name}-assembly.stl"] = assembly.export(file_type="stl")
-    for fam, fig in grasp_renders(task, design).items():
+    coarse = to_trimesh(
+        finger_solid(
+            design.surface, design_dict["mechanism"], design.hand["part"], tol.FINGER_RENDER_GRID
+        )
+    )
+    for fam, fig in grasp_renders(task, design, (coarse.vertices, coarse.faces)).items():
         buffer = io.BytesIO()
         try:
             fig.savefig(buffer, format="png", dpi=110)

@@ -15,6 +15,7 @@ thin-plate fill would make of the gap.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from types import SimpleNamespace
 
@@ -25,7 +26,14 @@ from shapecli import tolerances as tol
 from shapecli.constraints import ContactFamily
 from shapecli.mechanisms.revolute import Revolute
 
-__all__ = ["CentreLine", "LiftedBridge", "in_joint_plane", "joint_plane", "solve_centre_line"]
+__all__ = [
+    "CentreLine",
+    "LiftedBridge",
+    "in_joint_plane",
+    "joint_plane",
+    "lead_in",
+    "solve_centre_line",
+]
 
 
 @dataclass(frozen=True)
@@ -135,3 +143,44 @@ def solve_centre_line(mechanism, families, starts, size: float) -> CentreLine:
         for b in solution.bridges
     ]
     return CentreLine(out_starts, bridges)
+
+
+def lead_in(mechanism, name: str, points: NDArray, normals: NDArray, z_low: float, turn: float):
+    """The centre line below its lowest strip, down to height ``z_low`` (W at t = 0), as a
+    G2 bridge (:func:`shapecli.synth.bridge.bridge_between`) into that strip's start from a
+    straight line turned by ``turn`` (rad) away from the palm.
+
+    Where the working surface reaches below the lowest centre-line strip (another grasp's
+    contacts lie lower at the finger's sides), the thin-plate fill would meet the strip's
+    start with a jump in curvature that the spline rounds off; the enveloping spheres'
+    strip starts osculating its smallest sphere (curvature 1 / r), so the rounding bulges
+    into that sphere (measured: spheres 0.76 in touched 0.0074 in below their plan). The
+    lead keeps the strip's curvature at the junction and then recedes from the palm.
+    Returns None when the strip does not run upwards at its start."""
+    from shapecli.synth.bridge import EndJet, bridge_between, end_jet
+
+    origin, e1, e2 = joint_plane(mechanism)
+    E = np.stack([e1, e2], 1)
+    p2, n2 = (points - origin) @ E, normals @ E
+    j1 = end_jet(p2, n2, at_end=False)
+    T1 = j1.tangent
+    c, s = math.cos(turn), math.sin(turn)
+    away = -j1.side * np.array([-T1[1], T1[0]])  # the outward normal is side x J T
+    T0 = np.array([c * T1[0] - s * T1[1], s * T1[0] + c * T1[1]])
+    if float(T0 @ away) > 0.0:  # turned towards the palm: turn the other way
+        T0 = np.array([c * T1[0] + s * T1[1], -s * T1[0] + c * T1[1]])
+    # heights in the plane: z = origin_z + (plane coordinates) . (e1_z, e2_z)
+    rise = float(T0 @ E[2])
+    if rise <= 0.0 or float(T1 @ E[2]) <= 0.0:
+        return None
+    j0 = EndJet(j1.point - (float(points[0, 2]) - z_low) / rise * T0, T0, 0.0, j1.side)
+    spacing = float(np.min(np.linalg.norm(np.diff(p2[:3], axis=0), axis=1)))
+    b = bridge_between("lead", name, j0, j1, spacing)
+    return LiftedBridge(
+        f"lead -> {name}",
+        origin + b.points @ E.T,
+        b.normals @ E.T,
+        float(b.length),
+        float(b.bending),
+        False,
+    )

@@ -254,6 +254,10 @@ def synthesize_hand(task) -> HandDesign:
     ]
     times["strips"] = time.perf_counter() - started
     hand = task.model.hand
+    bridges = list(centre.bridges)
+    lead = _lead(task, strips, hand)
+    if lead is not None:
+        bridges.insert(0, lead)
     points = np.concatenate([s.shape for s in strips] or [np.zeros((0, 3))])
     normals = np.concatenate([s.shape_normals for s in strips] or [np.zeros((0, 3))])
     # the fit's pieces: the strips, the bridges joining the centre-line strips
@@ -261,7 +265,7 @@ def synthesize_hand(task) -> HandDesign:
     # knots' turning measure
     pieces = (
         [(s.shape, s.shape_normals) for s in strips]
-        + [(b.points, b.normals) for b in centre.bridges]
+        + [(b.points, b.normals) for b in bridges]
         + [row for p in patches for row in zip(p.shape, p.shape_normals, strict=True)]
     )
     fit_points = np.concatenate([p for p, _ in pieces])
@@ -284,11 +288,11 @@ def synthesize_hand(task) -> HandDesign:
             crown_curvature=(
                 0.0 if hand.surface.crown_radius is None else 1.0 / hand.surface.crown_radius
             ),
+            # the lead keeps the strip's curvature only at the junction: let it jump there
+            breaks=() if lead is None else (float(lead.points[-1, 2]),),
         )
     except SurfaceError as e:
-        raise _located_surface_error(
-            e, [p for p, _ in pieces], strips, centre.bridges, patches
-        ) from None
+        raise _located_surface_error(e, [p for p, _ in pieces], strips, bridges, patches) from None
     on = surface.point(points[:, 1], points[:, 2])
     point_error = np.abs(on[:, 0] - points[:, 0])
     normal_error = np.degrees(angle_between(surface.normal(points[:, 1], points[:, 2]), normals))
@@ -309,7 +313,7 @@ def synthesize_hand(task) -> HandDesign:
         hand=hand.model_dump(mode="json"),
         size=task.size,
         strips=strips,
-        bridges=centre.bridges,
+        bridges=bridges,
         patches=patch_fits,
         surface=surface,
         surface_point_error=point_error,
@@ -325,6 +329,34 @@ def synthesize_hand(task) -> HandDesign:
             f"{failed[0].radius:.6g}: {failed[0].reason}"
         )
     return design
+
+
+def _lead(task, strips, hand):
+    """The centre line's lead into its lowest strip (:func:`shapecli.synth.centre_line.lead_in`)
+    where the task's outline reaches below every centre-line strip and bridge; else None."""
+    from shapecli.synth.centre_line import in_joint_plane, lead_in
+
+    if hand.outline.z is None:
+        return None
+    on = [
+        s
+        for s, f in zip(strips, task.families, strict=True)
+        if in_joint_plane(task.mechanism, f, task.size)
+    ]
+    if not on:
+        return None
+    low = min(on, key=lambda s: float(s.shape[:, 2].min()))
+    z_low = float(hand.outline.z[0])
+    if z_low >= float(low.shape[:, 2].min()) - tol.VERIFY_POSITION_REL * task.size:
+        return None
+    return lead_in(
+        task.mechanism,
+        low.name,
+        low.shape,
+        low.shape_normals,
+        z_low,
+        math.radians(hand.surface.lead_deg),
+    )
 
 
 def _located_surface_error(error, pieces, strips, bridges, patches):

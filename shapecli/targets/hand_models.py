@@ -109,6 +109,14 @@ class SurfaceFitModel(Strict):
         "x = y^2 / (2 crown_radius) (omitted: straight). A crowned finger is convex across, "
         "so a flat face (a pinch) is touched at the point whose slope across matches it",
     )
+    lead_deg: float = Field(
+        10.0,
+        ge=0.0,
+        lt=45.0,
+        description="where the outline reaches below the lowest centre-line strip, the centre "
+        "line leads into that strip along a G2 curve from a line turned this far away from "
+        "the palm (shapecli.synth.centre_line.lead_in)",
+    )
 
 
 class HandPartModel(Strict):
@@ -174,27 +182,53 @@ class PinchGraspModel(Strict):
     )
 
 
+Elevation = Annotated[float, Field(gt=-90.0, lt=90.0)]
+
+
 class PrismaticEnvelopingModel(Strict):
     """Prismatic enveloping grasp (thesis Fig. 34; DESIGN.md §6 item 4): cylinders of radius
     ``radius`` lying on the palm, axis along y through x = ``axis_x``. Finger 0 touches the
     +x side in its own plane at ``elevation_deg`` above the axis' height; fingers 1 and 2
     touch the -x side at ``oblique_elevation_deg`` with the point ``offset`` off their centre
-    line (their normals turned onto finger 0 lean 60 deg sideways: a side bevel)."""
+    line (their normals turned onto finger 0 lean 60 deg sideways: a side bevel).
+
+    With ``finger0`` naming a circular_enveloping grasp, finger 0 puts no strip of its own:
+    in finger 0's plane a cylinder lying along y on the palm's axis is the circle of the
+    sphere of its radius, so that grasp's strip makes its contact (axis_x 0, the grasp's
+    elevation, radii within its range; no separate strip to conflict with it)."""
 
     type: Literal["prismatic_enveloping"]
     name: str | None = Field(None, min_length=1)
     radius: Span = Field(description="[min, max] cylinder radius")
-    elevation_deg: float = Field(20.0, gt=-90.0, lt=90.0)
-    oblique_elevation_deg: float | None = Field(
-        None, gt=0.0, lt=90.0, description="fingers 1, 2 (omitted: elevation_deg)"
+    elevation_deg: Elevation | Annotated[list[Elevation], Field(min_length=2)] = Field(
+        20.0,
+        description="finger 0: one angle, or a list from the smallest to the largest radius "
+        "(evenly spaced radii, linear between)",
+    )
+    oblique_elevation_deg: Elevation | Annotated[list[Elevation], Field(min_length=2)] | None = (
+        Field(
+            None,
+            description="fingers 1, 2: one angle, or a list from the smallest to the largest "
+            "radius (evenly spaced radii, linear between; omitted: elevation_deg)",
+        )
     )
     axis_x: Coordinate = Field(0.0, description="x of the cylinders' axis")
-    offset: PositiveLength = Field(0.3, description="fingers 1, 2: contact off the centre line")
+    offset: PositiveLength | Annotated[list[PositiveLength], Field(min_length=2)] = Field(
+        0.3,
+        description="fingers 1, 2: contact off the centre line; one length, or a list from "
+        "the smallest to the largest radius (evenly spaced radii, linear between)",
+    )
     samples: int = Field(40, ge=10, le=10_000)
     start_deg: float | None = Field(
         None, description="finger 0's strip (in its centre plane: may be bridge-chosen)"
     )
     oblique_start_deg: float = Field(description="t (deg) of fingers 1, 2 at the first size")
+    finger0: str | None = Field(
+        None,
+        min_length=1,
+        description="the circular_enveloping grasp whose strip finger 0 shares (omitted: "
+        "finger 0 has a strip of its own)",
+    )
 
 
 GraspModel = Annotated[

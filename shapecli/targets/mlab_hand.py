@@ -177,8 +177,9 @@ def plan_hand(model) -> HandPlan:
             crowns += [1.0 / grasp.crown_radius] * 2
             continue
         if grasp.type == "prismatic_enveloping":
-            _plan_prismatic_enveloping(grasp, name, families, starts, objects)
-            crowns += [None] * 3
+            shared = next((g for g in model.grasps if g.name and g.name == grasp.finger0), None)
+            added = _plan_prismatic_enveloping(grasp, name, families, starts, objects, shared)
+            crowns += [None] * added
             continue
         lo, hi = grasp.radius
         if grasp.type == "circular_enveloping":
@@ -249,6 +250,16 @@ def _plan_pinch(grasp, name: str, families: list, starts: list, objects: list) -
         )
 
 
+def along_radius(grasp, value, radii: NDArray) -> NDArray[np.float64]:
+    """A grasp parameter given as one number or as a list of values from the smallest to
+    the largest radius (at evenly spaced radii, linear between), at ``radii``."""
+    r = np.asarray(radii, dtype=float)
+    if np.ndim(value) == 0:
+        return np.full(r.shape, float(value))
+    lo, hi = grasp.radius
+    return np.interp(r, np.linspace(lo, hi, len(value)), np.asarray(value, dtype=float))
+
+
 def lying_cylinders(radii, grasp, finger: int):
     """Prismatic enveloping (DESIGN.md §6 item 4): cylinders on the palm, axis along y
     through x = axis_x, touched by ``finger``. Returns, in finger 0's frame: contact points,
@@ -258,26 +269,29 @@ def lying_cylinders(radii, grasp, finger: int):
     centres = np.stack([np.full_like(r, x0), np.zeros_like(r), r], -1)
     axis = np.broadcast_to([0.0, 1.0, 0.0], centres.shape).copy()
     if finger == 0:
-        psi = math.radians(grasp.elevation_deg)
-        u = np.array([math.cos(psi), 0.0, math.sin(psi)])
-        return centres + r[:, None] * u, np.broadcast_to(-u, centres.shape).copy(), centres, axis
+        psi = np.radians(along_radius(grasp, grasp.elevation_deg, r))
+        u = np.stack([np.cos(psi), np.zeros_like(r), np.sin(psi)], -1)
+        return centres + r[:, None] * u, -u, centres, axis
     geometry = HandGeometry()
-    beta = math.radians(grasp.oblique_elevation_deg or grasp.elevation_deg)
+    oblique = grasp.oblique_elevation_deg
+    beta = np.radians(along_radius(grasp, grasp.elevation_deg if oblique is None else oblique, r))
+    offset = along_radius(grasp, grasp.offset, r)
     phi = geometry.azimuths[finger]
-    x = x0 - r * math.cos(beta)
+    x = x0 - r * np.cos(beta)
     side = -1.0 if finger == 1 else 1.0  # where the turned normal leans: the bevel's side
     # the contact's lateral coordinate on the finger: y' = sin(-phi) x + cos(-phi) y_c
-    y_c = (side * grasp.offset - math.sin(-phi) * x) / math.cos(-phi)
-    points = np.stack([x, y_c, r + r * math.sin(beta)], -1)
-    normals = np.broadcast_to([math.cos(beta), 0.0, -math.sin(beta)], points.shape).copy()
+    y_c = (side * offset - math.sin(-phi) * x) / math.cos(-phi)
+    points = np.stack([x, y_c, r + r * np.sin(beta)], -1)
+    normals = np.stack([np.cos(beta), np.zeros_like(r), -np.sin(beta)], -1)
     p0, n0 = geometry.to_finger0(finger, points, normals)
     c0, a0 = geometry.to_finger0(finger, centres, axis)
     return p0, n0, c0, a0
 
 
-def _plan_prismatic_enveloping(grasp, name, families, starts, objects) -> None:
-    """Three strips on finger 0 (its own contacts and fingers 1, 2 turned onto it) and the
-    cylinders that check them."""
+def _plan_prismatic_enveloping(grasp, name, families, starts, objects, shared=None) -> int:
+    """The strips on finger 0 (its own contacts and fingers 1, 2 turned onto it; finger 0's
+    none when it shares the ``shared`` circular_enveloping grasp's strip) and the cylinders
+    that check every finger. Returns how many strips it added."""
     from shapecli.constraints import ContactFamily
     from shapecli.targets.plan import CHECK_DENSITY
 
@@ -285,13 +299,22 @@ def _plan_prismatic_enveloping(grasp, name, families, starts, objects) -> None:
     count = CHECK_DENSITY * (grasp.samples - 1) + 1
     radii = np.linspace(lo, hi, count)
     sampled = np.arange(count) % CHECK_DENSITY == 0
+    if shared is not None:  # finger 0 touches the circles of the shared grasp's spheres
+        grasp = grasp.model_copy(update={"elevation_deg": shared.elevation_deg})
+    added = 0
     for finger in (0, 1, 2):
         fam = f"{name}.finger{finger}"
-        p, n, _, _ = lying_cylinders(np.array([lo, hi]), grasp, finger)
-        families.append(ContactFamily.from_polyline(fam, p, n, grasp.samples))
-        start = grasp.start_deg if finger == 0 else grasp.oblique_start_deg
-        starts.append(None if start is None else math.radians(start))
         pp, nn, centres, axes = lying_cylinders(radii, grasp, finger)
         objects.append(
             SphereObjects(fam, grasp.type, centres, radii, pp, nn, sampled, axes, finger=finger)
         )
+        if finger == 0 and shared is not None:
+            continue
+        # the strip through its contacts at the sample radii (exactly straight when the
+        # elevation and offset are constant: from_polyline keeps a straight polyline so)
+        p, n, _, _ = lying_cylinders(np.linspace(lo, hi, grasp.samples), grasp, finger)
+        families.append(ContactFamily.from_polyline(fam, p, n, grasp.samples))
+        start = grasp.start_deg if finger == 0 else grasp.oblique_start_deg
+        starts.append(None if start is None else math.radians(start))
+        added += 1
+    return added
