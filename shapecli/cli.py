@@ -1041,8 +1041,18 @@ def _hand_summary(design) -> str:
         f", z {design.surface.outline[2]:g}..{design.surface.outline[3]:g} {u}: every strip "
         f"sample within {design.max_normal_error_deg:.3g} deg and {design.max_position_error:.2e}"
         f" {u} (limits {tol.SURFACE_NORMAL_DEG:g} deg, "
-        f"{tol.SURFACE_POSITION_REL * design.size:.3g} {u})",
+        f"{tol.SURFACE_POSITION_REL * design.size:.3g} {u}); worst per strip:",
     ]
+    rows = design.surface_fit_rows()
+    for k in range(0, len(rows), 3):  # three strips a line
+        lines.append(
+            "    "
+            + "; ".join(
+                f"{r['family']} {r['max_normal_error_deg']:.3g} deg, "
+                f"{r['max_position_error']:.1e} {u}"
+                for r in rows[k : k + 3]
+            )
+        )
     if design.surface.taper is not None:
         za, zb, scale = design.surface.taper
         width = design.surface.outline[1] - design.surface.outline[0]

@@ -105,6 +105,28 @@ def _draw_palm(ax, radius: float, thickness: float, solid: bool) -> None:
     _shaded(ax, np.concatenate([top, wall[:, [0, 1, 2]], wall[:, [0, 2, 3]]]), "0.6", 0.55, 1)
 
 
+# the sizes the thesis shows (Fig. 37-39, inches): enveloped spheres, fingertip cylinders,
+# pinched prisms
+THESIS_SIZES = {
+    "circular_enveloping": (0.75, 1.125, 1.5),
+    "prismatic_fingertip": (0.125, 0.25, 0.5),
+    "pinch": (0.25, 0.5, 1.0),
+}
+
+
+def _shown(checks, units: str) -> list[int]:
+    """Which of a grasp's checks to draw: the thesis's three sizes where the grasp has them
+    and they are among the checked sizes, else the smallest, middle and largest."""
+    sizes = np.array([c.radius for c in checks])
+    thesis = THESIS_SIZES.get(checks[0].grasp) if units == "in" else None
+    if thesis is not None:
+        picks = [int(np.argmin(np.abs(sizes - v))) for v in thesis]
+        if all(abs(sizes[i] - v) <= 1e-9 for i, v in zip(picks, thesis, strict=True)):
+            return picks
+    order = np.argsort(sizes)
+    return [int(order[0]), int(order[len(order) // 2]), int(order[-1])]
+
+
 def _groups(checks) -> dict:
     """{grasp name: {finger: [checks]}}: a grasp made by several fingers has a strip per
     finger ("NAME.fingerK"); the others' checks stand for every finger."""
@@ -141,7 +163,7 @@ def grasp_renders(task, design, finger_mesh=None) -> dict:
     for name, by_finger in _groups(design.first_contact).items():
         lead_k = min(k for k in by_finger if k is not None) if None not in by_finger else None
         lead = by_finger[lead_k]
-        picks = [0, len(lead) // 2, len(lead) - 1]
+        picks = _shown(lead, design.units)
         fig = plt.figure(figsize=(13, 4.6), constrained_layout=True)
         for j, i in enumerate(picks):
             check = lead[i]

@@ -162,7 +162,10 @@ contacts:
 #    it bulged into spheres of 0.76 in, 0.0074 in low);
 #  - 320 knot intervals along the finger, spaced by its turning, resolve the knuckle and the
 #    cradle's start (measured: 280-380 pass; 224 leaves two spheres near 1.48 in 0.6-0.8
-#    deg off).
+#    deg off);
+#  - the part is at most 0.2 in thick: behind the crown (radius 0.173 in) and the knuckle
+#    the back keeps to 0.8 of the convex radius, 0.11-0.14 in (a plain 0.2 in offset folds
+#    the back onto itself there).
 name: {name}
 units: in
 mechanism:

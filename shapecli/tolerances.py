@@ -277,11 +277,12 @@ SURFACE_MIN_FACING = 0.1
 SURFACE_OUTLINE_SLACK_REL = 1e-12
 # The spatial finger's bars (issue "Spatial synthesis"): exact strips within 1e-6 deg before
 # fitting; after fitting every constraint within 0.25 deg of its normal and 0.01 in of its
-# point (3e-3 of the 3.3 in MLab task; relative here so mm tasks get the same share); first
-# contacts within 0.5 deg of plan (and of the sphere's centre).
+# point (2.3e-3 of the MLab task's 4.28 in size -- its strips' extent: 0.0098 in; relative
+# here so mm tasks get the same share); first contacts within 0.5 deg of plan (and of the
+# sphere's centre) and that share of the size of the planned point.
 STRIP_NORMAL_DEG = 1e-6
 SURFACE_NORMAL_DEG = 0.25
-SURFACE_POSITION_REL = 3e-3
+SURFACE_POSITION_REL = 2.3e-3
 FIRST_CONTACT_3D_NORMAL_DEG = 0.5
 # The working surface's mesh in design.json and the exports (across, along): 0.025 in across
 # a 1 in finger, 0.01 in along 2 in.
@@ -300,6 +301,12 @@ SURFACE_LSTSQ_REFINE = 2
 # finger, a chord sag of ~1e-4 in at its sharpest bend; coarse enough that sewing the STEP's
 # ~6k planar faces takes ~8 s (measured: 1.4 ms per triangle).
 FINGER_MESH_GRID = (17, 81)
+# The finger's back lies at most this share of the local convex radius behind its working
+# surface (shapecli.export.finger3d.back_offsets): an offset past the centre of curvature
+# folds the back onto itself. Measured on the MLab finger with its 0.2 in thickness: 784
+# folded cells across the crown (radius 0.173 in) and 122 along the knuckle (~0.13 in);
+# 0.8 leaves a fifth of the radius in hand for the mesh's chords.
+FINGER_OFFSET_SHARE = 0.8
 # The same solid for the grasp renders: 0.12 x 0.05 in on the MLab finger (2.3k triangles
 # instead of 6.4k; the fifteen panels take 2.1 s instead of 2.8 s, measured) — finer than a
 # 110 dpi panel shows.

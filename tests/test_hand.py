@@ -38,6 +38,13 @@ def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
     assert checks["passed"] is True
     assert checks["strip_normal_error_deg"] <= 1e-6  # exact strips, before fitting
     assert checks["max_normal_error_deg"] <= 0.25 and checks["max_position_error"] <= 0.01
+    # the fit's worst per strip (the issue: per grasp type), in the file and the summary
+    fits = {r["family"]: r for r in checks["surface_fit"]}
+    assert set(fits) == {f["name"] for f in design["families"]}
+    assert all(r["max_normal_error_deg"] <= 0.25 for r in fits.values())
+    assert all(r["max_position_error"] <= 0.01 for r in fits.values())
+    assert "worst per strip:" in text and "lying.finger1 " in text
+    assert checks["tolerances"]["position_error"] <= 0.01  # the issue's 0.01 in
     # one row per strip: the pinch has one per finger, the lying cylinders one per finger
     # (finger 0's on the enveloping strip)
     rows = checks["first_contact_summary"]
@@ -518,7 +525,8 @@ def test_the_sector_screen_is_settled_by_the_fingers_solids():
 def test_renders_draw_the_fingers_solids_shaded():
     """Given the finger's solid, every panel draws it (all its triangles) flat-shaded (the
     faces' brightness varies with their slope to the light) above the palm, the object
-    translucent over it and the contact marks on top (fixed drawing order)."""
+    translucent over it and the contact marks on top (fixed drawing order); the panels show
+    the thesis's sphere sizes."""
     import matplotlib.pyplot as plt
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
@@ -541,6 +549,10 @@ def test_renders_draw_the_fingers_solids_shaded():
     figures = grasp_renders(task, design, (mesh.vertices, mesh.faces))
     assert list(figures) == ["enveloping"]
     try:
+        # the thesis's sizes (Fig. 37), which are among the checked ones
+        titles = [ax.get_title() for ax in figures["enveloping"].axes]
+        for title, r in zip(titles, ("0.75", "1.125", "1.5"), strict=True):
+            assert f"r = {r} in: OK" in title
         for ax in figures["enveloping"].axes:
             assert ax.computed_zorder is False
             shaded = [c for c in ax.collections if isinstance(c, Poly3DCollection)]
@@ -559,3 +571,36 @@ def test_renders_draw_the_fingers_solids_shaded():
             assert marks and min(m.get_zorder() for m in marks) > obj.get_zorder()
     finally:
         plt.close("all")
+
+
+def test_the_finger_back_never_folds_onto_itself(mlab):
+    """The slab's back (shapecli.export.finger3d.back_offsets): behind every cross-section
+    by at most 0.8 of the surface's smallest convex radius there, so no grid cell of the
+    back turns over (its neighbours keep their order across and along the finger); the
+    plain 0.2 in offset would fold across the crown (radius 0.173 in) and at the knuckle."""
+    from shapecli import tolerances as tol
+    from shapecli.export.finger3d import back_offsets
+    from shapecli.surface import HeightSurface
+
+    out, _ = mlab
+    s = json.loads((out / "design.json").read_text())["surface"]
+    surface = HeightSurface(
+        np.asarray(s["knots_y"]),
+        np.asarray(s["knots_z"]),
+        np.asarray(s["coefficients"]),
+        tuple(s["outline"]),
+        tuple(s["taper"]),
+    )
+
+    def folds(front, back):
+        across = np.sum(np.diff(front, axis=0) * np.diff(back, axis=0), -1) <= 0
+        along = np.sum(np.diff(front, axis=1) * np.diff(back, axis=1), -1) <= 0
+        return int(across.sum()), int(along.sum())
+
+    for grid in (tol.FINGER_MESH_GRID, (41, 801)):
+        front, normals = surface.grid(*grid)
+        t = back_offsets(surface, front, 0.2)
+        assert folds(front, front - t[..., None] * normals) == (0, 0)
+        assert 0.05 <= t.min() and t.max() <= 0.2
+        plain_across, plain_along = folds(front, front - 0.2 * normals)
+        assert plain_across > 0 and plain_along > 0

@@ -1,7 +1,8 @@
 """The spatial finger as a solid, and the hand assembly (issue "Spatial synthesis", scope 6).
 
 The working surface x = F(y, z) (in W at t = 0) is thickened inwards along -n by the part's
-thickness into a closed slab (front grid, back grid, four side strips: watertight and
+thickness (less where the surface is more sharply convex: :func:`back_offsets`) into a
+closed slab (front grid, back grid, four side strips: watertight and
 consistently wound by construction), and joined to a hub on the joint axis by the convex
 hull of the hub and the slab's proximal edge. manifold3d's booleans keep the union a valid
 2-manifold; its status and volume are checked. The hand assembly places the finger at the
@@ -13,20 +14,38 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import NDArray
 
+from shapecli import tolerances as tol
 from shapecli.errors import ShapeError
 
-__all__ = ["finger_solid", "hand_assembly", "to_trimesh"]
+__all__ = ["back_offsets", "finger_solid", "hand_assembly", "to_trimesh"]
 
 # segments of the hub and palm circles (1.5e-4 of the radius from a true circle)
 CIRCLE_SEGMENTS = 128
+
+
+def back_offsets(surface, front: NDArray, thickness: float) -> NDArray[np.float64]:
+    """How far behind each front vertex (ny, nz, 3) the slab's back lies: the part's
+    thickness, or less where the surface is sharply convex towards the palm, so that the
+    back never passes a centre of curvature (an offset beyond it folds the back onto
+    itself). Each cross-section (fixed z) keeps one thickness, at most
+    ``FINGER_OFFSET_SHARE`` of the smallest convex radius across it and along the finger
+    there (a thickness varying across the section would tilt its back and fold it anyway)."""
+    y, z = front[..., 1], front[..., 2]
+    fy, fz = surface._eval(y, z, dy=1), surface._eval(y, z, dz=1)
+    across = surface._eval(y, z, dy=2) / (1.0 + fy**2) ** 1.5
+    along = surface._eval(y, z, dz=2) / (1.0 + fz**2) ** 1.5
+    convex = np.max(np.maximum(across, along), axis=0)  # per cross-section
+    limit = tol.FINGER_OFFSET_SHARE / np.maximum(convex, 1e-300)
+    return np.broadcast_to(np.minimum(thickness, limit), y.shape)
 
 
 def _slab(surface, thickness: float, grid: tuple[int, int]):
     import manifold3d
 
     front, normals = surface.grid(*grid)
-    back = front - thickness * normals
+    back = front - back_offsets(surface, front, thickness)[..., None] * normals
     ny, nz = grid
     idx = np.arange(ny * nz).reshape(ny, nz)
     off = ny * nz

@@ -123,6 +123,20 @@ class HandDesign:
     def summary_rows(self) -> list[dict]:
         return summary_rows(self.first_contact)
 
+    def surface_fit_rows(self) -> list[dict]:
+        """Per strip: the worst normal and point error of the fitted surface at its samples
+        (the issue's bar: 0.25 deg and 0.01 in, reported per grasp type)."""
+        return [
+            {
+                "family": s.name,
+                "max_normal_error_deg": float(
+                    self.surface_normal_error_deg[k : k + len(s.l)].max()
+                ),
+                "max_position_error": float(self.surface_point_error[k : k + len(s.l)].max()),
+            }
+            for s, k in zip(self.strips, self._offsets(), strict=True)
+        ]
+
     def to_dict(self) -> dict:
         verts, faces = self.surface.mesh(*tol.SURFACE_EXPORT_GRID)
         return {
@@ -182,6 +196,7 @@ class HandDesign:
                     "position_error": tol.SURFACE_POSITION_REL * self.size,
                     "first_contact_normal_deg": tol.FIRST_CONTACT_3D_NORMAL_DEG,
                 },
+                "surface_fit": self.surface_fit_rows(),
                 "first_contact_summary": self.summary_rows(),
                 "first_contact": [c.to_dict() for c in self.first_contact],
                 "stage_times_s": self.stage_times,
