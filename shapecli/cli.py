@@ -1090,9 +1090,10 @@ def _hand_contact_table(checks, u: str, verbose: bool = False) -> list[str]:
     from shapecli.synth.hand import summary_rows
 
     lines = [
-        "  first contact (finger 0 closed on every object; fingers 1, 2 by symmetry; 'off "
-        "geometry': a sphere's normal from its centre, a cylinder's from square to its axis, "
-        "a pinch's from opposite the other finger's):",
+        "  first contact (every object closed on by finger 0, fingers 1 and 2 by symmetry, "
+        "where a strip is a finger's (NAME.fingerK) by that finger; 'off geometry': a "
+        "sphere's normal from its centre, a cylinder's from square to its axis, a pinch's "
+        "from opposite the other finger's):",
         f"  {'grasp (strip)':<36}{'objects':>8}{'failed':>8}{'max normal err':>18}"
         f"{'off geometry':>16}{'max point err':>16}",
     ]

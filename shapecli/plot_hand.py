@@ -26,14 +26,18 @@ FINGER_COLOURS = ("tab:blue", "tab:orange", "tab:green")
 
 def _shaded(ax, triangles: np.ndarray, colour, alpha: float = 1.0, zorder: int = 2) -> None:
     """Triangles (m, 3, 3) in W as one flat-shaded collection (depth-sorted within itself):
-    35 % ambient light plus 65 % Lambert (two-sided, so the winding does not matter)."""
+    35 % ambient light plus 65 % Lambert (two-sided, so the winding does not matter).
+    ``colour``: one colour, or one RGBA row per triangle (m, 4)."""
     from matplotlib.colors import to_rgba
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     n = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
     n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
     shade = 0.35 + 0.65 * np.abs(n @ LIGHT)
-    rgba = np.tile(to_rgba(colour, alpha), (len(triangles), 1))
+    if np.ndim(colour) == 2:
+        rgba = np.array(colour, dtype=float)
+    else:
+        rgba = np.tile(to_rgba(colour, alpha), (len(triangles), 1))
     rgba[:, :3] *= shade[:, None]
     coll = Poly3DCollection(triangles, facecolors=rgba, edgecolors="none", lw=0, zorder=zorder)
     ax.add_collection3d(coll)
@@ -172,6 +176,8 @@ def grasp_renders(task, design, finger_mesh=None) -> dict:
             # depth sort between collections hides the contact marks inside the objects
             ax.computed_zorder = not solid
             _draw_palm(ax, palm_r, palm_th, solid)
+            solids = []  # every finger's triangles and colours: one collection, so that
+            # the fingers hide each other by depth, not by the order they are drawn in
             for k in range(fingers):
                 own = by_finger.get(k, by_finger.get(None))
                 if own is not None:
@@ -184,7 +190,7 @@ def grasp_renders(task, design, finger_mesh=None) -> dict:
                 moved = apply(task.mechanism.pose(t), verts)
                 finger = moved @ rz(2 * math.pi * k / 3).T
                 if solid:
-                    _shaded(ax, finger[faces], FINGER_COLOURS[k])
+                    solids.append((finger[faces], FINGER_COLOURS[k]))
                 else:
                     ax.plot_trisurf(
                         finger[:, 0],
@@ -205,6 +211,14 @@ def grasp_renders(task, design, finger_mesh=None) -> dict:
                         depthshade=False,
                         zorder=4,
                     )
+            if solids:
+                from matplotlib.colors import to_rgba
+
+                _shaded(
+                    ax,
+                    np.concatenate([tri for tri, _ in solids]),
+                    np.concatenate([np.tile(to_rgba(c), (len(tri), 1)) for tri, c in solids]),
+                )
             made_by = lead_k or 0
             _draw_object(ax, check, rz(2 * math.pi * made_by / 3), solid)
             span = 1.1 * palm_r  # a cube round the palm: the fingers and objects fit in it

@@ -1,11 +1,12 @@
-"""The MLab Hand's geometry and its sphere grasps (thesis §8.2.3, Fig. 34, 37; DESIGN.md §6).
+"""The MLab Hand's geometry and its five grasps as strips on finger 0 and the objects that
+check them (thesis §8.2.3, Fig. 34-39; DESIGN.md §6).
 
-Pure geometry, no task-file model yet (issue "Spatial synthesis": groundwork). The palm is a
-disk of radius P in z = 0; finger k stands at azimuth phi_k on a ``revolute3d`` joint
-through R_z(phi_k) (P, 0, h) with axis R_z(phi_k) (0, -1, 0), so t > 0 turns it towards
-the palm's centre. A contact (p, n) asked of finger k is the constraint
-(R_z(-phi_k) p, R_z(-phi_k) n) on finger 0; for objects on the palm's axis (spheres,
-upright cylinders) the three fingers ask the same of finger 0.
+The palm is a disk of radius P in z = 0; finger k stands at azimuth phi_k on a
+``revolute3d`` joint through R_z(phi_k) (P, 0, h) with axis R_z(phi_k) (0, -1, 0), so
+t > 0 turns it towards the palm's centre. A contact (p, n) asked of finger k is the
+constraint (R_z(-phi_k) p, R_z(-phi_k) n) on finger 0; for objects on the palm's axis
+(spheres, upright cylinders) the three fingers ask the same of finger 0; a pinch and the
+lying cylinders put a strip of their own on finger 0 for fingers 1 and 2.
 """
 
 from __future__ import annotations
@@ -23,8 +24,11 @@ __all__ = [
     "HandGeometry",
     "HandPlan",
     "SphereObjects",
+    "along_radius",
     "enveloping_spheres",
+    "fingertip_cylinders",
     "fingertip_spheres",
+    "lying_cylinders",
     "pinch_prisms",
     "plan_hand",
     "rz",
@@ -165,7 +169,7 @@ class HandPlan:
 
 
 def plan_hand(model) -> HandPlan:
-    """Strips and check objects for every grasp of a ``hand`` section (spheres so far)."""
+    """Strips and check objects for every grasp and explicit contact of a ``hand`` section."""
     from shapecli.constraints import ContactFamily
     from shapecli.targets.plan import CHECK_DENSITY
 
