@@ -151,11 +151,13 @@ def lead_in(mechanism, name: str, points: NDArray, normals: NDArray, z_low: floa
     straight line turned by ``turn`` (rad) away from the palm.
 
     Where the working surface reaches below the lowest centre-line strip (another grasp's
-    contacts lie lower at the finger's sides), the thin-plate fill would meet the strip's
-    start with a jump in curvature that the spline rounds off; the enveloping spheres'
-    strip starts osculating its smallest sphere (curvature 1 / r), so the rounding bulges
-    into that sphere (measured: spheres 0.76 in touched 0.0074 in below their plan). The
-    lead keeps the strip's curvature at the junction and then recedes from the palm.
+    contacts lie lower at the finger's sides), the lead gives the centre line there a fair
+    shape that recedes from the palm (the thin-plate fill alone would carry on along the
+    strip's tangent). It meets the strip G2; the surface fit is still given a curvature
+    break at the junction (``fit_surface(breaks=...)``, from :mod:`shapecli.synth.hand`):
+    the enveloping strip starts osculating its smallest sphere (curvature 1 / r), and the
+    spline's rounding of the curvature change below it bulged into that sphere (measured:
+    spheres of 0.76 in touched 0.0074 in below their plan, with or without the lead).
     Returns None when the strip does not run upwards at its start."""
     from shapecli.synth.bridge import EndJet, bridge_between, end_jet
 
