@@ -43,10 +43,15 @@ def _shaded(ax, triangles: np.ndarray, colour, alpha: float = 1.0, zorder: int =
     ax.add_collection3d(coll)
 
 
+def _quad_triangles(quads: np.ndarray) -> np.ndarray:
+    """Quadrilaterals (..., 4, 3) (corners in order) as triangles (n, 3, 3): a-b-c, a-c-d."""
+    quads = quads.reshape(-1, 4, 3)
+    return np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
+
+
 def _grid_triangles(X: np.ndarray) -> np.ndarray:
     """A grid of points (m, k, 3) as triangles (2 (m-1)(k-1), 3, 3)."""
-    a, b, c, d = X[:-1, :-1], X[1:, :-1], X[1:, 1:], X[:-1, 1:]
-    return np.concatenate([np.stack([a, b, c], -2), np.stack([a, c, d], -2)]).reshape(-1, 3, 3)
+    return _quad_triangles(np.stack([X[:-1, :-1], X[1:, :-1], X[1:, 1:], X[:-1, 1:]], -2))
 
 
 def _object_grid(check, turn: np.ndarray) -> np.ndarray:
@@ -84,8 +89,7 @@ def _draw_object(ax, check, turn: np.ndarray, solid: bool) -> None:
     X = _object_grid(check, turn)
     if check.kind == "prism":
         if solid:
-            quads = X
-            _shaded(ax, np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]]), "0.7", 0.45, 3)
+            _shaded(ax, _quad_triangles(X), "0.7", 0.45, 3)
         for face in X:
             ax.plot(*np.vstack([face, face[:1]]).T, color="0.35", lw=0.6, zorder=3)
         return
@@ -106,7 +110,7 @@ def _draw_palm(ax, radius: float, thickness: float, solid: bool) -> None:
     top = np.stack([np.broadcast_to(centre, rim[:-1].shape), rim[:-1], rim[1:]], 1)
     side = rim - [0.0, 0.0, thickness]
     wall = np.stack([rim[:-1], side[:-1], side[1:], rim[1:]], 1)
-    _shaded(ax, np.concatenate([top, wall[:, [0, 1, 2]], wall[:, [0, 2, 3]]]), "0.6", 0.55, 1)
+    _shaded(ax, np.concatenate([top, _quad_triangles(wall)]), "0.6", 0.55, 1)
 
 
 # the sizes the thesis shows (Fig. 37-39, inches): enveloped spheres, fingertip cylinders,

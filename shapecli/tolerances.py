@@ -77,6 +77,13 @@ __all__ = [
     "BODY_EXACT_MARGIN",
     "POINT_CLUSTER_REL",
     "COLLISION_VOLUME_REL",
+    "SURFACE_OUTLINE_SLACK_REL",
+    "SURFACE_LSTSQ_REFINE",
+    "FINGER_OFFSET_SHARE",
+    "FINGER_RENDER_GRID",
+    "FIRST_CONTACT_3D_NEWTON_MAX",
+    "FIRST_CONTACT_3D_CONVERGED",
+    "LM_STALLED",
 ]
 
 # scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (DESIGN.md §2 asks
@@ -293,9 +300,8 @@ SURFACE_EXPORT_GRID = (41, 201)
 # wrapped round them with weight 1 and touched 0.02 in off the centre line).
 SURFACE_ACROSS_STIFFNESS = 1e3
 # Refinement steps of the surface fit's banded normal equations (shapecli.surface.
-# banded_least_squares): each gains the digits the squared condition number cost; two bring
-# the MLab finger's coefficients within 2e-11 of a dense QR's (measured), a third changes
-# nothing.
+# banded_least_squares): each gains back digits the squared condition number cost; two bring
+# the MLab finger's coefficients within 2e-11 of a dense QR's (measured).
 SURFACE_LSTSQ_REFINE = 2
 # The spatial finger's solid for STL and STEP (across, along): 0.06 x 0.025 in on the MLab
 # finger, a chord sag of ~1e-4 in at its sharpest bend; coarse enough that sewing the STEP's
@@ -303,9 +309,9 @@ SURFACE_LSTSQ_REFINE = 2
 FINGER_MESH_GRID = (17, 81)
 # The finger's back lies at most this share of the local convex radius behind its working
 # surface (shapecli.export.finger3d.back_offsets): an offset past the centre of curvature
-# folds the back onto itself. Measured on the MLab finger with its 0.2 in thickness: 784
-# folded cells across the crown (radius 0.173 in) and 122 along the knuckle (~0.13 in);
-# 0.8 leaves a fifth of the radius in hand for the mesh's chords.
+# folds the back onto itself. Measured on the MLab finger with its 0.2 in thickness, on a
+# 17 x 401 grid: 784 folded cells across the crown (radius 0.173 in) and 122 along the
+# knuckle (radius ~0.1 in); 0.8 leaves a fifth of the radius in hand for the mesh's chords.
 FINGER_OFFSET_SHARE = 0.8
 # The same solid for the grasp renders: 0.12 x 0.05 in on the MLab finger (2.3k triangles
 # instead of 6.4k; the fifteen panels take 2.1 s instead of 2.8 s, measured) — finer than a
