@@ -425,7 +425,8 @@ def parse_task(text: str, source: str = "<task>") -> tuple[TaskModel, dict]:
     try:
         model = TaskModel.model_validate(data)
     except ValidationError as e:
-        issues = [_issue_from_pydantic(err, data, lines) for err in e.errors()]
+        errors = _without_other_branches(e.errors(), data)
+        issues = [_issue_from_pydantic(err, data, lines) for err in errors]
         raise TaskError(source, issues) from None
     if model.grasp_stability is not None:
         from shapecli.targets.stability import stability_contact_model
@@ -530,21 +531,54 @@ def _show(value: Any) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
+def _data_path(loc: tuple, data: Any) -> tuple[tuple, bool]:
+    """pydantic's error location as a path in the task file, and whether a union member's
+    label was dropped from it. Unions put labels in the location that are no key of the
+    file: a discriminated union its tag (mechanism.revolute.center, targets.0.disk_scale,
+    hand.grasps.4.pinch.side), a plain one its member's type (offset.constrained-float,
+    offset.list[constrained-float].0). Each is dropped where the file has no such key: at a
+    mapping whose ``type`` it is, or inside a value that is no mapping."""
+    out, node, dropped = [], data, False
+    for part in loc:
+        if isinstance(part, int):
+            out.append(part)
+            ok = isinstance(node, list) and 0 <= part < len(node)
+            node = node[part] if ok else None
+        elif isinstance(node, dict) and part in node:
+            out.append(part)
+            node = node[part]
+        elif isinstance(node, dict) and node.get("type") == part:
+            pass  # a discriminated union's tag
+        elif node is not None and not isinstance(node, dict):
+            dropped = True  # a plain union's member label, inside the value
+        else:
+            out.append(part)  # a missing or unknown key
+            node = None
+    return tuple(out), dropped
+
+
+# pydantic's "input is not of this member's type" errors: where a value may be one number or a
+# list of them, the member that does not fit the given kind says only that
+_WRONG_KIND = ("float_type", "int_type", "list_type", "string_type", "tuple_type", "dict_type")
+
+
+def _without_other_branches(errors: list[dict], data: Any) -> list[dict]:
+    """Drop a plain union member's "not of my kind" error where another member of the same
+    value says what is wrong with it (offset: [-0.4, ...] is reported as its first element
+    being negative, not also as "not a number")."""
+    paths = [_data_path(tuple(err["loc"]), data) for err in errors]
+    out = []
+    for k, (err, (path, dropped)) in enumerate(zip(errors, paths, strict=True)):
+        told = any(p[: len(path)] == path for j, (p, _) in enumerate(paths) if j != k)
+        if not (dropped and err["type"] in _WRONG_KIND and told):
+            out.append(err)
+    return out
+
+
 def _issue_from_pydantic(err: dict, data: Any, lines: dict) -> TaskIssue:
     """Turn one pydantic error into a TaskIssue that says what arrived and what was expected."""
-    loc = list(err["loc"])
+    loc = list(_data_path(tuple(err["loc"]), data)[0])
     kind = err["type"]
-    # A discriminated union puts the tag in the location: mechanism.revolute.center.
-    if len(loc) >= 2 and loc[0] == "mechanism" and isinstance(loc[1], str):
-        mech = data.get("mechanism") if isinstance(data, dict) else None
-        if isinstance(mech, dict) and mech.get("type") == loc[1]:
-            del loc[1]
-    # ... and so does the targets list: targets.0.disk_scale.radius.
-    if len(loc) >= 3 and loc[0] == "targets" and isinstance(loc[1], int):
-        items = data.get("targets") if isinstance(data, dict) else None
-        item = items[loc[1]] if isinstance(items, list) and loc[1] < len(items) else None
-        if isinstance(item, dict) and item.get("type") == loc[2]:
-            del loc[2]
     types = TARGET_TYPES if loc and loc[0] == "targets" else MECHANISM_TYPES
     loc_t = tuple(loc)
     line = _line_of(loc_t, lines)
@@ -601,22 +635,34 @@ def _allowed_keys(loc: tuple, data: Any) -> list[str]:
     """The keys the model at ``loc`` accepts (resolving list items and the union's tag)."""
     model: Any = TaskModel
     obj = data
+    item = None  # a list field's item annotation, resolved once the index says which item
     for part in loc:
         try:
             obj = obj[part]
         except (KeyError, IndexError, TypeError):
             return []
         if isinstance(part, int):
+            if item is not None:
+                model, item = _inner_model(item, obj), None
             continue
         if not (isinstance(model, type) and issubclass(model, BaseModel)):
             return []
         field = model.model_fields.get(part)
         if field is None:
             return []
+        item = _list_item(field.annotation)
         model = _inner_model(field.annotation, obj)
     if isinstance(model, type) and issubclass(model, BaseModel):
         return list(model.model_fields)
     return []
+
+
+def _list_item(annotation: Any) -> Any:
+    """The item annotation of a list-valued field (through Annotated), else None."""
+    origin = typing.get_origin(annotation)
+    if origin is Annotated:
+        return _list_item(typing.get_args(annotation)[0])
+    return typing.get_args(annotation)[0] if origin is list else None
 
 
 def _inner_model(annotation: Any, obj: Any) -> Any:
