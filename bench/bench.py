@@ -38,7 +38,7 @@ def run(args: list[str]) -> None:
 def main() -> int:
     from shapecli.errors import ShapeError
     from shapecli.synth import synthesize
-    from shapecli.task import load_task
+    from shapecli.config.task import load_task
 
     tasks = sorted((ROOT / "tasks").glob("*.yaml"))
     out = Path(tempfile.mkdtemp(prefix="shapecli-bench-"))
@@ -166,7 +166,7 @@ def main() -> int:
             print(f"{'':<24}exact is {speedup:.0f}x faster than field/rbf")
         print()
         print("grasp stability (thesis §7.2): designed vs straight fingers' energy wells")
-        from shapecli.stability import study
+        from shapecli.checks.stability import study
 
         for name in ("stability_revolute", "stability_hoekens"):
             task = load_task(ROOT / "tasks" / f"{name}.yaml")

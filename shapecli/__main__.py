@@ -1,3 +1,3 @@
-from shapecli.cli import main
+from shapecli.cli.main import main
 
 main()

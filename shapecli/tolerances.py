@@ -184,7 +184,7 @@ PROFILE_MAX_ROUNDS = 10
 # float64 noise in a flat face's tangent into a jump to the face's end).
 WALL_TOUCH_DEG = VERIFY_NORMAL_DEG
 
-# ... and wherever the profile curve through its points (shapecli.profile) misses the exact
+# ... and wherever the profile curve through its points (shapecli.geometry.profile) misses the exact
 # normal at a point by more than this (deg): 1e-2 of VERIFY_NORMAL_DEG, so that the
 # verifier's figures measure the design, not the polyline's resolution. The turning rule
 # alone is not enough near a singularity, where the curvature changes fast: measured on a
@@ -216,13 +216,13 @@ FIELD_CONFLICT_DEG = 5.0
 # Fraction of the family by which its loci are sampled beyond each end.
 FIELD_END_MARGIN = 0.02
 
-# First-contact simulation (shapecli.first_contact): the closing effector is screened on
+# First-contact simulation (shapecli.checks.first_contact): the closing effector is screened on
 # FIRST_CONTACT_GRID configurations and the first touch bisected to this fraction of the
 # travel (the issue's bar: <= 1e-9 of the travel).
 FIRST_CONTACT_GRID = 512
 FIRST_CONTACT_TOL_REL = 1e-10
 
-# Grasp-stability study (shapecli.stability): disk positions on the energy curve (odd, so
+# Grasp-stability study (shapecli.checks.stability): disk positions on the energy curve (odd, so
 # that x = 0 is one of them; 4x denser than the 41 of the thesis's Fig. 26 resolution), and
 # the half-width over which a parabola is fitted to measure the well's curvature U''(0).
 STABILITY_POSITIONS = 161
@@ -299,7 +299,7 @@ SURFACE_EXPORT_GRID = (41, 201)
 # where only centre-line strips constrain the surface (measured: the MLab spheres' fill
 # wrapped round them with weight 1 and touched 0.02 in off the centre line).
 SURFACE_ACROSS_STIFFNESS = 1e3
-# Refinement steps of the surface fit's banded normal equations (shapecli.surface.
+# Refinement steps of the surface fit's banded normal equations (shapecli.geometry.surface.
 # banded_least_squares): each gains back digits the squared condition number cost; two bring
 # the MLab finger's coefficients within 2e-11 of a dense QR's (measured).
 SURFACE_LSTSQ_REFINE = 2
@@ -308,7 +308,7 @@ SURFACE_LSTSQ_REFINE = 2
 # ~6k planar faces takes ~8 s (measured: 1.4 ms per triangle).
 FINGER_MESH_GRID = (17, 81)
 # The finger's back lies at most this share of the local convex radius behind its working
-# surface (shapecli.export.finger3d.back_offsets): an offset past the centre of curvature
+# surface (shapecli.geometry.finger_solid.back_offsets): an offset past the centre of curvature
 # folds the back onto itself. Measured on the MLab finger with its 0.2 in thickness, on a
 # 17 x 401 grid: 784 folded cells across the crown (radius 0.173 in) and 122 along the
 # knuckle (radius ~0.1 in); 0.8 leaves a fifth of the radius in hand for the mesh's chords.
@@ -350,7 +350,7 @@ PLANE_TOL_REL = 1e-9
 # left 4e-4 in next to the knuckle and 14 spheres failed; 300 holds the points to 3e-5 in
 # with the normals within 0.06 deg.
 SURFACE_POINT_WEIGHT = 300.0
-# The finger body check (shapecli.body_check) samples the solid's boundary with its mesh
+# The finger body check (shapecli.checks.body) samples the solid's boundary with its mesh
 # subdivided to edges of at most 2% of the part's size (0.09 in on the MLab finger, 40k
 # points: a flat face's sag into a 0.375 in sphere between samples is then <= 3e-3 in).
 BODY_SAMPLE_EDGE_REL = 0.02
@@ -359,7 +359,7 @@ BODY_SAMPLE_EDGE_REL = 0.02
 # of the travel; the margin only absorbs round-off of points on the surface's edge).
 BODY_EXACT_MARGIN = 1e-6
 # Points measured against cylinders' lines and boxes (the body check's points, the box
-# screening's vertices; shapecli.first_contact3d.lines_reach / boxes_reach) are grouped in
+# screening's vertices; shapecli.checks.first_contact3d.lines_reach / boxes_reach) are grouped in
 # cubes of this fraction of their extent: exact at any size; 0.1 (~0.35 in cubes on the
 # MLab finger) measured fastest among 0.02-0.2 (0.17 s for 157 cylinders against 49k body
 # points, 53 s measuring every point; 77 prisms 0.13 s vs 22 s with a k-d tree ball query).

@@ -4,8 +4,8 @@ import json
 import shutil
 import xml.etree.ElementTree as ET
 
-from shapecli.batch import parse_sweep
-from shapecli.cli import app
+from shapecli.app.batch import parse_sweep
+from shapecli.cli.main import app
 from tests.conftest import ROOT
 
 FAST = ["climbing_cam.yaml", "prismatic_jaw.yaml", "poses_swing_jaw.yaml"]
@@ -169,9 +169,9 @@ def test_schema_is_the_task_models_json_schema(runner):
 
 
 def test_every_starter_is_valid_as_written(runner, tmp_path):
-    from shapecli.starters import STARTERS
+    from shapecli.app.starters import STARTERS
     from shapecli.synth import synthesize
-    from shapecli.task import load_task
+    from shapecli.config.task import load_task
 
     for kind in STARTERS:
         path = tmp_path / f"my {kind}.yaml"

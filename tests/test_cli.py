@@ -8,10 +8,10 @@ import sys
 import numpy as np
 import pytest
 
-from shapecli.cli import app
+from shapecli.cli.main import app
 from shapecli.mechanisms import from_model
-from shapecli.task import load_task
-from shapecli.verify import verify_local
+from shapecli.config.task import load_task
+from shapecli.checks.local import verify_local
 from tests.conftest import ROOT, SHIPPED
 
 

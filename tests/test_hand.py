@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from shapecli.cli import app
+from shapecli.cli.main import app
 from tests.conftest import ROOT, SPATIAL
 
 
@@ -95,7 +95,7 @@ def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
 
 def test_surface_from_the_file_holds_every_strip_sample(mlab):
     """Rebuild F(y, z) from design.json alone and re-measure the strips against it."""
-    from shapecli.surface import HeightSurface
+    from shapecli.geometry.surface import HeightSurface
 
     out, _ = mlab
     design = json.loads((out / "design.json").read_text())
@@ -244,10 +244,10 @@ def test_cylinder_first_contact_matches_a_brute_force_sweep():
     brute-force sweep of a dense vertex grid over the travel."""
     import math
 
-    from shapecli.first_contact3d import first_touch_spheres
+    from shapecli.checks.first_contact3d import first_touch_spheres
     from shapecli.mechanisms.base import apply
     from shapecli.synth import synthesize
-    from shapecli.task import load_task
+    from shapecli.config.task import load_task
 
     design = synthesize(load_task(ROOT / "tasks" / "mlab_hand.yaml"))
     mech = load_task(ROOT / "tasks" / "mlab_hand.yaml").mechanism
@@ -339,10 +339,10 @@ def test_box_first_contact_matches_a_brute_force_sweep():
     sweep steps and lie on the box; where a box's edge touches first (boxes turned by 0.3
     rad) the face-separation test is conservative: never later than the sweep, measured
     0.06-0.6 deg earlier (the check then reports the touch as off its plan)."""
-    from shapecli.first_contact3d import _box_distances, first_touch_boxes
+    from shapecli.checks.first_contact3d import _box_distances, first_touch_boxes
     from shapecli.mechanisms.base import apply
     from shapecli.synth import synthesize
-    from shapecli.task import load_task
+    from shapecli.config.task import load_task
 
     task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
     design = synthesize(task)
@@ -476,9 +476,9 @@ def test_exact_body_entry_agrees_with_the_screening_grid():
     from types import SimpleNamespace
 
     from shapecli import tolerances as tol
-    from shapecli.body_check import body_first_touch, finger_body
+    from shapecli.checks.body import body_first_touch, finger_body
     from shapecli.synth import synthesize
-    from shapecli.task import load_task
+    from shapecli.config.task import load_task
 
     task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
     design = synthesize(task)
@@ -500,10 +500,10 @@ def test_the_sector_screen_is_settled_by_the_fingers_solids():
     import math
     from dataclasses import replace
 
-    from shapecli.body_check import finger_body
+    from shapecli.checks.body import finger_body
     from shapecli.synth import synthesize
     from shapecli.synth.hand import _collision_checks
-    from shapecli.task import load_task
+    from shapecli.config.task import load_task
 
     task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
     design = synthesize(task)
@@ -531,10 +531,10 @@ def test_renders_draw_the_fingers_solids_shaded():
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     from shapecli import tolerances as tol
-    from shapecli.export.finger3d import finger_solid, to_trimesh
-    from shapecli.plot_hand import grasp_renders
+    from shapecli.geometry.finger_solid import finger_solid, to_trimesh
+    from shapecli.plot.hand import grasp_renders
     from shapecli.synth.hand import synthesize_hand
-    from shapecli.task import load_task
+    from shapecli.config.task import load_task
 
     task = load_task(ROOT / "tasks" / "spatial_revolute_example.yaml")
     design = synthesize_hand(task)
@@ -574,13 +574,13 @@ def test_renders_draw_the_fingers_solids_shaded():
 
 
 def test_the_finger_back_never_folds_onto_itself(mlab):
-    """The slab's back (shapecli.export.finger3d.back_offsets): behind every cross-section
+    """The slab's back (shapecli.geometry.finger_solid.back_offsets): behind every cross-section
     by at most 0.8 of the surface's smallest convex radius there, so no grid cell of the
     back turns over (its neighbours keep their order across and along the finger); the
     plain 0.2 in offset would fold across the crown (radius 0.173 in) and at the knuckle."""
     from shapecli import tolerances as tol
-    from shapecli.export.finger3d import back_offsets
-    from shapecli.surface import HeightSurface
+    from shapecli.geometry.finger_solid import back_offsets
+    from shapecli.geometry.surface import HeightSurface
 
     out, _ = mlab
     s = json.loads((out / "design.json").read_text())["surface"]

@@ -14,7 +14,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from shapecli.errors import ConflictingFamilies, InfeasibleFamily, SelfIntersection
-from shapecli.geometry import segment_crossings
+from shapecli.geometry.polyline import segment_crossings
 from shapecli.synth import synthesize
 from tests.conftest import make_task
 

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from shapecli.constraints import ContactFamily
+from shapecli.targets.family import ContactFamily
 from shapecli.mechanisms.base import apply
 from shapecli.mechanisms.revolute3d import Revolute3D
 from shapecli.synth.spatial import solve_patch, solve_strip
@@ -121,7 +121,7 @@ def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger(tmp_path
     to the bridge (the planar task's grasps)."""
     from shapecli.synth.centre_line import in_joint_plane, solve_centre_line
     from shapecli.synth.planar import solve_task
-    from shapecli.task import load_task, parse_task, resolve
+    from shapecli.config.task import load_task, parse_task, resolve
     from tests.conftest import ROOT
 
     shipped = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
@@ -155,7 +155,7 @@ def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger(tmp_path
     assert np.allclose(bridge.points[:, [0, 2]], pb.points, atol=1e-6)
     assert np.allclose(bridge.normals[:, [0, 2]], pb.normals, atol=1e-5)
     # a strip off the plane is not bridged
-    from shapecli.constraints import ContactFamily
+    from shapecli.targets.family import ContactFamily
 
     fam = hand.families[0]
     moved = ContactFamily.from_polyline("off", fam.points + [0.0, 0.1, 0.0], fam.normals, 10)
@@ -166,7 +166,7 @@ def test_clustered_line_screen_equals_measuring_every_point():
     """The body check's cylinders (first_contact3d.lines_reach): clusters skipped by their
     bounding radius, the rest measured -- the same verdict as every point's distance, for
     lines that miss, graze and cut a cloud, at several cluster sizes."""
-    from shapecli.first_contact3d import PointClusters, _line_distances, lines_reach
+    from shapecli.checks.first_contact3d import PointClusters, _line_distances, lines_reach
 
     rng = np.random.default_rng(7)
     points = rng.normal(size=(4000, 3)) * [1.0, 0.5, 2.0]
@@ -187,7 +187,7 @@ def test_clustered_line_screen_equals_measuring_every_point():
 def test_clustered_box_screen_equals_measuring_every_point():
     """The body check's prisms (first_contact3d.boxes_reach): the same verdict as every
     point's signed box distance, for turned boxes that miss, graze and hold points."""
-    from shapecli.first_contact3d import PointClusters, _box_distances, boxes_reach
+    from shapecli.checks.first_contact3d import PointClusters, _box_distances, boxes_reach
 
     rng = np.random.default_rng(11)
     points = rng.normal(size=(3000, 3)) * [1.0, 0.5, 2.0]
@@ -209,7 +209,7 @@ def test_clustered_box_screen_equals_measuring_every_point():
 def test_first_entries_finds_each_objects_first_configuration_before_its_limit():
     """The screening loop shared by the box and cylinder first contact and the body check:
     the first grid configuration at which each object is reached, none past its limit."""
-    from shapecli.first_contact3d import first_entries
+    from shapecli.checks.first_contact3d import first_entries
 
     grid = np.linspace(0.0, 1.0, 11)
     enter = np.array([0.0, 0.35, 0.7, 2.0, 0.5])  # object 3 is never reached
@@ -233,11 +233,11 @@ def test_the_lead_joins_the_lowest_strip_g2_and_recedes_from_the_palm():
     tangent there, and stays behind the strip's tangent line (away from the palm)."""
     import math
 
-    from shapecli.profile import ProfileCurve
+    from shapecli.geometry.profile import ProfileCurve
     from shapecli.synth.bridge import end_jet
     from shapecli.synth.centre_line import joint_plane, lead_in
     from shapecli.synth.spatial import solve_strip
-    from shapecli.task import load_task
+    from shapecli.config.task import load_task
 
     task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
     k = [f.name for f in task.families].index("enveloping")

@@ -9,7 +9,7 @@ from shapecli.mechanisms.base import apply, inverse_pose
 from shapecli.mechanisms.double_revolute import DoubleRevolute
 from shapecli.mechanisms.poses3d import PoseTable3D
 from shapecli.mechanisms.revolute3d import Revolute3D
-from shapecli.mechanisms.spatial_base import axis_rotation
+from shapecli.geometry.se3 import axis_rotation
 
 
 def _mechanisms():

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from shapecli.surface import SurfaceError, fit_surface
+from shapecli.geometry.surface import SurfaceError, fit_surface
 
 
 def _known(y, z):
@@ -123,7 +123,7 @@ def test_tapered_outline_keeps_grids_and_closest_points_inside():
 def test_knots_follow_a_knuckle(monkeypatch):
     """A profile with a tight bend (radius 0.05 at z = 2): the knots crowd into the bend and
     the fit there is better than with uniform knots of the same count."""
-    from shapecli.surface import _knots, _turning_knots
+    from shapecli.geometry.surface import _knots, _turning_knots
 
     z = np.linspace(1.0, 3.0, 801)
     phi = 0.9 * np.tanh((z - 2.0) / 0.05)  # the normal turns by 1.8 rad within ~0.1
@@ -145,7 +145,7 @@ def test_knots_follow_a_knuckle(monkeypatch):
 
     turning = worst_deg()
     monkeypatch.setattr(
-        "shapecli.surface._turning_knots", lambda lo, hi, m, z, n, g=None, k=3: _knots(lo, hi, m, k)
+        "shapecli.geometry.surface._turning_knots", lambda lo, hi, m, z, n, g=None, k=3: _knots(lo, hi, m, k)
     )
     uniform = worst_deg()
     assert turning < 0.5 * uniform
@@ -156,7 +156,7 @@ def test_banded_normal_equations_give_the_dense_least_squares_solution():
     residual) against numpy's dense QR on the same bicubic system: the same coefficients."""
     from scipy import sparse
 
-    from shapecli.surface import _basis, _knots, banded_least_squares
+    from shapecli.geometry.surface import _basis, _knots, banded_least_squares
 
     rng = np.random.default_rng(3)
     ky, kz = _knots(-0.5, 0.5, 4), _knots(1.0, 3.5, 40)
@@ -175,7 +175,7 @@ def test_banded_normal_equations_give_the_dense_least_squares_solution():
 def test_gauss_points_integrate_the_bicubic_energy_exactly():
     """Two Gauss points per knot interval integrate a cubic's squared second derivative
     (a quadratic in each interval) exactly, however unevenly the knots crowd."""
-    from shapecli.surface import _gauss_points
+    from shapecli.geometry.surface import _gauss_points
 
     knots = np.array([0.0, 0.0, 0.0, 0.0, 0.01, 0.013, 0.5, 2.0, 2.0, 2.0, 2.0])
     x, w = _gauss_points(knots)

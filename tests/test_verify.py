@@ -7,8 +7,8 @@ import pytest
 
 from shapecli.mechanisms import Revolute
 from shapecli.synth import solve_task, synthesize
-from shapecli.task import load_task
-from shapecli.verify import verify_local
+from shapecli.config.task import load_task
+from shapecli.checks.local import verify_local
 from tests.conftest import SHIPPED, revolute_task
 
 CAM_NORMAL = [-math.sin(math.radians(13.5)), math.cos(math.radians(13.5))]

@@ -1,7 +1,7 @@
 """Exporters: a planar design's part as SVG, DXF, STL, 3MF and STEP (issue "Exports").
 
-Pure functions from a :class:`~shapecli.export.part.Part` to bytes or text; the CLI writes
-them with :func:`shapecli.files.write_atomic`. ``EXPORTERS`` maps a format to its function.
+Pure functions from a :class:`~shapecli.geometry.part.Part` to bytes or text; the CLI writes
+them with :func:`shapecli.app.files.write_atomic`. ``EXPORTERS`` maps a format to its function.
 """
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ from itertools import pairwise
 
 import numpy as np
 
-from shapecli.export.part import Part, PartError, build_part
+from shapecli.geometry.part import Part, PartError, build_part
 
 __all__ = [
     "EXPORTERS",

@@ -12,7 +12,7 @@ import io
 
 import numpy as np
 
-from shapecli.export.part import Part, signed_area
+from shapecli.geometry.part import Part, signed_area
 from shapecli.targets.objects import mirror_point
 
 __all__ = ["ASSEMBLY_FORMATS", "assembly_bytes", "assembly_parts", "has_assembly"]

@@ -17,8 +17,8 @@ def hand_files(task, design, design_dict: dict) -> dict[str, bytes]:
     import trimesh
 
     from shapecli import tolerances as tol
-    from shapecli.export.finger3d import finger_solid, hand_assembly, to_trimesh
-    from shapecli.plot_hand import grasp_renders
+    from shapecli.geometry.finger_solid import finger_solid, hand_assembly, to_trimesh
+    from shapecli.plot.hand import grasp_renders
 
     solid = finger_solid(
         design.surface, design_dict["mechanism"], design.hand["part"], tol.FINGER_MESH_GRID

@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 if TYPE_CHECKING:
-    from shapecli.task import MechanismModel
+    from shapecli.config.task import MechanismModel
 
 __all__ = ["Mechanism", "from_model", "inverse_pose", "rotation", "se2", "J"]
 

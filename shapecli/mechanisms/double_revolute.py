@@ -9,7 +9,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from shapecli.mechanisms.base import apply
 from shapecli.mechanisms.revolute3d import Revolute3D
-from shapecli.mechanisms.spatial_base import unit
+from shapecli.geometry.se3 import unit
 
 __all__ = ["DoubleRevolute"]
 

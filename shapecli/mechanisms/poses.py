@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from shapecli.interp import smooth_interpolant
+from shapecli.geometry.interp import smooth_interpolant
 from shapecli.mechanisms.base import J, inverse_pose, se2
 
 __all__ = ["PoseTable"]
@@ -18,7 +18,7 @@ class PoseTable:
     """Effector frame poses B(t) = (x(t), y(t), theta(t)) at tabulated t, made smooth.
 
     x, y and theta are each interpolated by a spline in t
-    (:func:`~shapecli.interp.smooth_interpolant`: degree 5, so C4, from 6 rows on; at
+    (:func:`~shapecli.geometry.interp.smooth_interpolant`: degree 5, so C4, from 6 rows on; at
     least C2 from 4 rows) and the mechanism is normalised as A(t) = B(t) B(0)^-1 so that
     A(0) = I.
 

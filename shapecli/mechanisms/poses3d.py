@@ -7,9 +7,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from shapecli.interp import smooth_interpolant
+from shapecli.geometry.interp import smooth_interpolant
 from shapecli.mechanisms.base import inverse_pose
-from shapecli.mechanisms.spatial_base import se3
+from shapecli.geometry.se3 import se3
 
 __all__ = ["PoseTable3D"]
 
@@ -18,7 +18,7 @@ __all__ = ["PoseTable3D"]
 class PoseTable3D:
     """Effector frame poses B(t) = (x(t), R(t)) at tabulated t, made smooth.
 
-    The origin is interpolated by splines in t (:func:`~shapecli.interp.smooth_interpolant`)
+    The origin is interpolated by splines in t (:func:`~shapecli.geometry.interp.smooth_interpolant`)
     and the orientation by scipy's ``RotationSpline`` (C2, with its angular rate); the
     mechanism is A(t) = B(t) B(0)^-1, so A(0) = I.
 

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from shapecli.mechanisms.spatial_base import axis_rotation, se3, unit
+from shapecli.geometry.se3 import axis_rotation, se3, unit
 
 __all__ = ["Revolute3D"]
 

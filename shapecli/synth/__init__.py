@@ -32,8 +32,8 @@ def synthesize(task, method: str = "exact", interpolation: str = "rbf", first_co
     """
     from functools import partial
 
-    from shapecli.design import design_from_solution
-    from shapecli.verify import verify_local
+    from shapecli.design.planar import design_from_solution
+    from shapecli.checks.local import verify_local
 
     if getattr(task, "hand", None) is not None:
         from shapecli.synth.hand import synthesize_hand
@@ -58,7 +58,7 @@ def synthesize(task, method: str = "exact", interpolation: str = "rbf", first_co
 
 def check_targets(mechanism, design) -> list:
     """The first-contact check of every object instance of a design's targets."""
-    from shapecli.grasp_check import GripperGeometry, check_objects
+    from shapecli.checks.grasp import GripperGeometry, check_objects
 
     instances = [o for t in design.targets for o in t.objects]
     pieces = [(name, points, normals) for _, name, points, normals in design.pieces()]

@@ -23,10 +23,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.constraints import ContactFamily
+from shapecli.targets.family import ContactFamily
 from shapecli.errors import InfeasibleFamily
 from shapecli.mechanisms.base import Mechanism, apply, inverse_pose
-from shapecli.profile import ProfileCurve
+from shapecli.geometry.profile import ProfileCurve
 
 __all__ = ["Bridge", "EndJet", "bridge_between", "choose_start", "end_jet", "start_jet"]
 
@@ -78,7 +78,7 @@ class Bridge:
 
 def end_jet(points: NDArray, normals: NDArray, at_end: bool) -> EndJet:
     """The jet of a solved profile piece at its end (``at_end``) or its start, from the
-    profile curve (:mod:`shapecli.profile`) that every consumer of the design uses."""
+    profile curve (:mod:`shapecli.geometry.profile`) that every consumer of the design uses."""
     curve = ProfileCurve(points, normals)
     u = curve.length if at_end else 0.0
     d1, d2 = curve.d1(u), curve.d2(u)

@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.constraints import ContactFamily
+from shapecli.targets.family import ContactFamily
 from shapecli.mechanisms.revolute import Revolute
 
 __all__ = [

@@ -26,9 +26,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.constraints import ContactFamily, locus
+from shapecli.targets.family import ContactFamily, locus
 from shapecli.errors import ConflictingLoci, InfeasibleFamily
-from shapecli.geometry import angle_between, segment_parameters
+from shapecli.geometry.polyline import angle_between, segment_parameters
 from shapecli.mechanisms.base import J, Mechanism, apply, inverse_pose
 from shapecli.synth.planar import FamilySolution
 

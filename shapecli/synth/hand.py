@@ -1,9 +1,9 @@
 """Spatial synthesis of the MLab Hand's finger (issue "Spatial synthesis"; thesis §8.2.3).
 
 Stages: every grasp's strip on finger 0 (exact ODE, :mod:`shapecli.synth.spatial`), one
-working surface through all strips (:mod:`shapecli.surface`), the surface checked at every
+working surface through all strips (:mod:`shapecli.geometry.surface`), the surface checked at every
 strip sample (point and normal), then the first-contact check: finger 0 closed on every
-sphere of every grasp, sampled and between (:mod:`shapecli.first_contact3d`). By the hand's
+sphere of every grasp, sampled and between (:mod:`shapecli.checks.first_contact3d`). By the hand's
 symmetry (objects on the palm's axis) fingers 1 and 2 make the same contacts turned by
 120 and 240 deg.
 """
@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.geometry import angle_between
+from shapecli.geometry.polyline import angle_between
 
 __all__ = ["HandDesign", "SphereCheck", "first_contact_checks", "summary_rows", "synthesize_hand"]
 
@@ -245,7 +245,7 @@ def summary_rows(checks: list[SphereCheck]) -> list[dict]:
 def synthesize_hand(task) -> HandDesign:
     """Strips, surface, surface check and first contact for a ``hand`` task."""
     from shapecli.errors import InfeasibleFamily
-    from shapecli.surface import SurfaceError, fit_surface
+    from shapecli.geometry.surface import SurfaceError, fit_surface
     from shapecli.synth.centre_line import solve_centre_line
     from shapecli.synth.spatial import solve_patch, solve_strip
 
@@ -314,7 +314,7 @@ def synthesize_hand(task) -> HandDesign:
     patch_fits = [_patch_fit(surface, p) for p in patches]
     times["surface fit"] = time.perf_counter() - mark
     mark = time.perf_counter()
-    from shapecli.body_check import finger_body
+    from shapecli.checks.body import finger_body
 
     body = finger_body(
         surface, task.model.mechanism.model_dump(mode="json"), hand.part.model_dump(mode="json")
@@ -377,7 +377,7 @@ def _lead(task, strips, hand):
 def _located_surface_error(error, pieces, strips, bridges, patches):
     """The fit's refusal, naming the strip (and sample), bridge or patch it concerns."""
     from shapecli.errors import InfeasibleFamily
-    from shapecli.surface import SurfaceError
+    from shapecli.geometry.surface import SurfaceError
 
     names = (
         [s.name for s in strips]
@@ -461,7 +461,7 @@ def first_contact_checks(task, surface, body=None) -> list[SphereCheck]:
     """Finger 0 closed on every object of ``task.hand.objects`` (``task``: anything with
     ``mechanism``, ``size``, ``hand.objects`` and ``model.hand.fingers``).
 
-    With ``body`` (:func:`shapecli.body_check.finger_body`: the finger solid and points on
+    With ``body`` (:func:`shapecli.checks.body.finger_body`: the finger solid and points on
     its boundary) an object the rest of the part reaches first fails, and where a closed
     finger leaves its sector of the palm the fingers' solids are intersected (a collision
     fails); without it leaving the sector fails (the conservative screen)."""
@@ -552,11 +552,11 @@ def _placed(solid, mechanism, t: float, phi: float):
 
 
 def _body_checks(task, body: NDArray, checks: list[SphereCheck]) -> list[SphereCheck]:
-    """Fail the objects that the finger's body (:mod:`shapecli.body_check`) enters before
+    """Fail the objects that the finger's body (:mod:`shapecli.checks.body`) enters before
     its working surface touches them."""
     from dataclasses import replace
 
-    from shapecli.body_check import body_first_touch
+    from shapecli.checks.body import body_first_touch
 
     out = list(checks)
     index = {}
@@ -582,7 +582,7 @@ def _body_checks(task, body: NDArray, checks: list[SphereCheck]) -> list[SphereC
 
 
 def _surface_checks(task, surface) -> list[SphereCheck]:
-    from shapecli.first_contact3d import first_touch_spheres
+    from shapecli.checks.first_contact3d import first_touch_spheres
     from shapecli.targets.mlab_hand import BoxObjects
 
     out = []
@@ -669,7 +669,7 @@ def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
     """Fingers 1 and 2 closed on every prism (each as finger 0 on the turned prism), the
     two contact normals' opposition in W, and what finger 0 does: closed on the same
     prism, where it first touches it (or that it misses it within its travel)."""
-    from shapecli.first_contact3d import first_touch_boxes
+    from shapecli.checks.first_contact3d import first_touch_boxes
     from shapecli.targets.mlab_hand import HandGeometry, rz
 
     geometry = HandGeometry()

@@ -26,11 +26,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.constraints import ContactFamily
+from shapecli.targets.family import ContactFamily
 from shapecli.errors import ConflictingFamilies, InfeasibleFamily, SelfIntersection
-from shapecli.geometry import angle_between, segment_crossings
+from shapecli.geometry.polyline import angle_between, segment_crossings
 from shapecli.mechanisms.base import Mechanism, apply, inverse_pose
-from shapecli.profile import ProfileCurve
+from shapecli.geometry.profile import ProfileCurve
 
 __all__ = [
     "FamilySolution",
@@ -328,7 +328,7 @@ def _dense_profile(mechanism: Mechanism, family: ContactFamily, t_of_l):
     so the new points are as exact as the samples), round after round, until
 
     1. the normal turns by at most ``PROFILE_MAX_TURN_DEG`` between consecutive points, and
-    2. the profile curve through the points (:class:`~shapecli.profile.ProfileCurve`, the
+    2. the profile curve through the points (:class:`~shapecli.geometry.profile.ProfileCurve`, the
        representation every consumer of the design uses) has, at every point, the exact
        normal to within ``PROFILE_FIT_DEG``.
 

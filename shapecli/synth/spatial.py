@@ -25,9 +25,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.constraints import ContactFamily
+from shapecli.targets.family import ContactFamily
 from shapecli.errors import InfeasibleFamily
-from shapecli.geometry import angle_between
+from shapecli.geometry.polyline import angle_between
 from shapecli.mechanisms.base import Mechanism
 from shapecli.synth.planar import _to_orbit_space, integrate_configuration
 

@@ -32,7 +32,7 @@ PLANNERS = {
 
 def context_of(task_model) -> TargetContext:
     """The gripper geometry the targets of a task model refer to."""
-    from shapecli.task import ANGULAR_MECHANISMS
+    from shapecli.config.task import ANGULAR_MECHANISMS
 
     gripper = task_model.gripper
     palm = gripper.palm if gripper is not None else None

@@ -170,7 +170,7 @@ class HandPlan:
 
 def plan_hand(model) -> HandPlan:
     """Strips and check objects for every grasp and explicit contact of a ``hand`` section."""
-    from shapecli.constraints import ContactFamily
+    from shapecli.targets.family import ContactFamily
     from shapecli.targets.plan import CHECK_DENSITY
 
     families, starts, objects, crowns = [], [], [], []
@@ -234,7 +234,7 @@ def plan_hand(model) -> HandPlan:
 
 def _plan_pinch(grasp, name: str, families: list, starts: list, objects: list) -> None:
     """The two strips a pinch puts on finger 0 (fingers 1 and 2) and their prisms."""
-    from shapecli.constraints import ContactFamily
+    from shapecli.targets.family import ContactFamily
     from shapecli.targets.plan import CHECK_DENSITY
 
     length = grasp.length or 2.0 * grasp.height
@@ -296,7 +296,7 @@ def _plan_prismatic_enveloping(grasp, name, families, starts, objects, shared=No
     """The strips on finger 0 (its own contacts and fingers 1, 2 turned onto it; finger 0's
     none when it shares the ``shared`` circular_enveloping grasp's strip) and the cylinders
     that check every finger. Returns how many strips it added."""
-    from shapecli.constraints import ContactFamily
+    from shapecli.targets.family import ContactFamily
     from shapecli.targets.plan import CHECK_DENSITY
 
     lo, hi = grasp.radius

@@ -31,7 +31,7 @@ def disk_contact(model, x):
 def stability_contact_model(model):
     """The right finger's contact family as a task-file contact entry (one point per sample
     of x, so the family's polyline follows the curved contact path exactly)."""
-    from shapecli.task import GENERATED_STABILITY_FAMILY, ContactModel
+    from shapecli.config.task import GENERATED_STABILITY_FAMILY, ContactModel
 
     x = np.linspace(-model.displacement, model.displacement, max(model.samples, 10))
     points, normals = disk_contact(model, x)

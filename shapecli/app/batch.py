@@ -193,7 +193,7 @@ def run_task(item: BatchItem, out_root: str, export: bool = True) -> TaskResult:
     """
     from shapecli.errors import ShapeError, TaskError
     from shapecli.synth import synthesize
-    from shapecli.task import parse_task, resolve
+    from shapecli.config.task import parse_task, resolve
 
     start = time.perf_counter()
     result = TaskResult(

@@ -155,7 +155,7 @@ def grasp_renders(task, design, finger_mesh=None) -> dict:
 
     ``finger_mesh``: (vertices (n, 3), faces (m, 3)) of finger 0's solid in W at t = 0 (the
     exported STL's), drawn shaded; None: the working surface."""
-    from shapecli.plot import _pyplot
+    from shapecli.plot.planar import _pyplot
 
     plt = _pyplot()
     solid = finger_mesh is not None

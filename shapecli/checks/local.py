@@ -4,7 +4,7 @@ For every requested constraint (p, n) the verifier works from the produced profi
 -- the polyline of the effector at t = 0 -- and the mechanism, never from the solver's
 t(l):
 
-1. it interpolates each profile segment by the profile curve of :mod:`shapecli.profile`
+1. it interpolates each profile segment by the profile curve of :mod:`shapecli.geometry.profile`
    (a spline in chord length);
 2. it finds every configuration t at which the moved profile passes through p, i.e. every
    crossing of the constraint's locus A(t)^-1 p with the profile (coarse grid over the
@@ -27,9 +27,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.geometry import angle_between
+from shapecli.geometry.polyline import angle_between
 from shapecli.mechanisms.base import Mechanism, apply
-from shapecli.profile import ProfileCurve
+from shapecli.geometry.profile import ProfileCurve
 
 __all__ = ["ConstraintCheck", "verify_local"]
 

@@ -26,7 +26,7 @@ from pydantic import (
 
 from shapecli import tolerances as tol
 from shapecli.errors import TaskError, TaskIssue
-from shapecli.model_types import (
+from shapecli.config.types import (
     MAX_COORDINATE,
     Coordinate,
     Direction,
@@ -34,16 +34,16 @@ from shapecli.model_types import (
     Span,
     Vec2,
 )
-from shapecli.model_types import Strict as _Strict
-from shapecli.model_types import direction as _direction
-from shapecli.targets.hand_models import (
+from shapecli.config.types import Strict as _Strict
+from shapecli.config.types import direction as _direction
+from shapecli.config.hand import (
     SPATIAL_MECHANISMS,
     DoubleRevoluteModel,
     HandModel,
     Poses3DModel,
     Revolute3DModel,
 )
-from shapecli.targets.models import TARGET_TYPES, GripperModel, TargetModel
+from shapecli.config.targets import TARGET_TYPES, GripperModel, TargetModel
 
 __all__ = [
     "TaskModel",
@@ -1160,7 +1160,7 @@ def resolve(model: TaskModel, source: str = "<task>", lines: dict | None = None)
     """Resolve a validated model into core objects (mechanism, families) in radians."""
     import numpy as np
 
-    from shapecli.constraints import ContactFamily
+    from shapecli.targets.family import ContactFamily
     from shapecli.mechanisms import from_model
     from shapecli.mechanisms.four_bar import LinkageError
 

@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.geometry import angle_between
+from shapecli.geometry.polyline import angle_between
 
 __all__ = ["ProfileCurve"]
 

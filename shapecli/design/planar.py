@@ -88,7 +88,7 @@ class Design:
         return sum(not c.ok for c in self.first_contact)
 
     def with_first_contact(self, checks: list) -> Design:
-        """This design with its first-contact checks (:mod:`shapecli.grasp_check`)."""
+        """This design with its first-contact checks (:mod:`shapecli.checks.grasp`)."""
         from dataclasses import replace
 
         design = replace(self, first_contact=list(checks), warnings=list(self.warnings))
@@ -153,7 +153,7 @@ class Design:
         return out
 
     def _first_contact_summary(self) -> list[dict]:
-        from shapecli.grasp_check import summarize
+        from shapecli.checks.grasp import summarize
 
         kinds = {t.name: t.kind for t in self.targets}
         return [{**row, "type": kinds.get(row["target"])} for row in summarize(self.first_contact)]
@@ -244,9 +244,9 @@ def design_from_solution(task, solution, checks, method: str = "exact") -> Desig
 
     Parameters
     ----------
-    task : shapecli.task.Task
+    task : shapecli.config.task.Task
     solution : shapecli.synth.planar.PlanarSolution
-    checks : list of shapecli.verify.ConstraintCheck, one per family
+    checks : list of shapecli.checks.local.ConstraintCheck, one per family
     """
     families = [
         FamilyRecord(

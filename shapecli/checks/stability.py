@@ -11,7 +11,7 @@ writes +tau_m t with t measured the other way), so
 
 Stable grasps are minima of U over the disk's lateral position x; a sharper, deeper well
 is a more stable grasp. The finger angles come from the first-contact simulation
-(:mod:`shapecli.first_contact`), for the designed fingers and for straight fingers on the
+(:mod:`shapecli.checks.first_contact`), for the designed fingers and for straight fingers on the
 same mechanism (the tangent to the designed finger at its central contact).
 """
 
@@ -24,8 +24,8 @@ from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
 from shapecli.errors import SimulationError
-from shapecli.first_contact import first_contact_disks
-from shapecli.profile import ProfileCurve
+from shapecli.checks.first_contact import first_contact_disks
+from shapecli.geometry.profile import ProfileCurve
 
 __all__ = ["EnergyCurve", "StabilityStudy", "grasp_energy", "straight_finger", "study"]
 

@@ -16,7 +16,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
-from shapecli.model_types import Coordinate, PositiveLength, Span, Strict
+from shapecli.config.types import Coordinate, PositiveLength, Span, Strict
 
 __all__ = [
     "CrackModel",

@@ -10,7 +10,7 @@ from pydantic import Field, field_validator
 from pydantic_core import PydanticCustomError
 
 from shapecli import tolerances as tol
-from shapecli.model_types import MAX_COORDINATE, Coordinate, PositiveLength, Span, Strict
+from shapecli.config.types import MAX_COORDINATE, Coordinate, PositiveLength, Span, Strict
 
 __all__ = [
     "DoubleRevoluteModel",
@@ -84,7 +84,7 @@ class OutlineModel(Strict):
     )
 
     def taper(self, z: tuple[float, float]) -> tuple[float, float, float] | None:
-        """(za, zb, tip_width / width) for :class:`shapecli.surface.HeightSurface` on an
+        """(za, zb, tip_width / width) for :class:`shapecli.geometry.surface.HeightSurface` on an
         outline spanning ``z``."""
         if self.tip_width is None:
             return None
@@ -99,7 +99,7 @@ class OutlineModel(Strict):
 
 
 class SurfaceFitModel(Strict):
-    """The least-squares bicubic x = F(y, z) (shapecli.surface)."""
+    """The least-squares bicubic x = F(y, z) (shapecli.geometry.surface)."""
 
     intervals: tuple[int, int] = Field((4, 32), description="knot intervals across, along")
     smoothing: float = Field(1e-7, gt=0.0, le=1.0, description="thin-plate weight")

@@ -1,9 +1,9 @@
 """The whole finger, not just its working surface, against the objects (issue "Spatial
 synthesis", scope 5: "is the first contact the planned one?").
 
-The first-contact simulation (:mod:`shapecli.first_contact3d`) closes the working surface
+The first-contact simulation (:mod:`shapecli.checks.first_contact3d`) closes the working surface
 x = F(y, z) on each object. The part also has a back (the surface thickened inwards), side
-walls, and a web and hub joining it to the joint (:mod:`shapecli.export.finger3d`); any of
+walls, and a web and hub joining it to the joint (:mod:`shapecli.geometry.finger_solid`); any of
 them could reach an object before the working surface does. Points on the solid's boundary
 (its mesh subdivided to ``BODY_SAMPLE_EDGE_REL``, the working surface itself left out: it
 is checked exactly) are closed on each object: exactly for spheres on a revolute joint (the
@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.first_contact3d import PointClusters, boxes_reach, first_entries, lines_reach
+from shapecli.checks.first_contact3d import PointClusters, boxes_reach, first_entries, lines_reach
 from shapecli.mechanisms.base import apply, inverse_pose
 
 __all__ = ["body_first_touch", "finger_body", "finger_body_vertices"]
@@ -25,7 +25,7 @@ __all__ = ["body_first_touch", "finger_body", "finger_body_vertices"]
 
 def finger_body(surface, mechanism_model: dict, part: dict):
     """The finger solid (manifold3d, as exported) and :func:`finger_body_vertices` of it."""
-    from shapecli.export.finger3d import finger_solid
+    from shapecli.geometry.finger_solid import finger_solid
 
     solid = finger_solid(surface, mechanism_model, part, tol.FINGER_MESH_GRID)
     return solid, finger_body_vertices(surface, part, solid)

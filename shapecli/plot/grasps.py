@@ -25,7 +25,7 @@ def finger_outline(task, design) -> list[np.ndarray]:
     """Finger 0's outline at t = 0: the exported part's contours, or the working profile
     when the part cannot be built with the task's part settings."""
     from shapecli.errors import ShapeError
-    from shapecli.export.part import build_part
+    from shapecli.geometry.part import build_part
 
     points, normals = design.profile_points, design.profile_normals
     joint = np.asarray(task.model.mechanism.center) if task.mechanism.kind == "revolute" else None
@@ -72,7 +72,7 @@ def _draw_object(ax, shape, lim) -> None:
 
 def grasps_figure(task, design):
     """The gripper closed on a few objects of every target (see the module notes)."""
-    from shapecli.plot import _finish, _pyplot
+    from shapecli.plot.planar import _finish, _pyplot
 
     plt = _pyplot()
     chosen = _pick(design.first_contact, PANELS_PER_TARGET)

@@ -20,7 +20,7 @@ __all__ = ["check_hand_design_file"]
 
 
 def _surface(data: dict):
-    from shapecli.surface import HeightSurface
+    from shapecli.geometry.surface import HeightSurface
 
     taper = data.get("taper")
     return HeightSurface(
@@ -91,10 +91,10 @@ def check_hand_design_file(design: dict) -> list:
     """
     from pydantic import TypeAdapter
 
-    from shapecli.body_check import finger_body
+    from shapecli.checks.body import finger_body
     from shapecli.mechanisms.revolute3d import Revolute3D
     from shapecli.synth.hand import first_contact_checks
-    from shapecli.targets.hand_models import Revolute3DModel
+    from shapecli.config.hand import Revolute3DModel
 
     mechanism = Revolute3D.from_model(
         TypeAdapter(Revolute3DModel).validate_python(design["mechanism"])

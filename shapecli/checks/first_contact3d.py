@@ -2,7 +2,7 @@
 (DESIGN.md §2 verification 2; issue "Spatial synthesis", scope 5).
 
 As in the plane, with the same bracketing
-(:func:`shapecli.first_contact.first_touch_configuration`): the spheres move in the
+(:func:`shapecli.checks.first_contact.first_touch_configuration`): the spheres move in the
 finger's frame by A(t)^-1; the gap is screened on ``FIRST_CONTACT_GRID`` configurations
 against the surface's mesh vertices (a k-d tree for spheres; point clusters for the
 lines of cylinders and for boxes), then bisected on the smooth surface x = F(y, z), whose
@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.first_contact import first_touch_configuration
+from shapecli.checks.first_contact import first_touch_configuration
 from shapecli.mechanisms.base import apply, inverse_pose
 
 __all__ = [

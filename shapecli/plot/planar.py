@@ -13,14 +13,14 @@ them. Axes are in task units with equal aspect.
   each contact (the planned point and normal marked);
 - ``grasps`` (designs with grasp targets): the whole gripper closed on a few objects of
   each target, planned and simulated first contacts marked (Fig. 21, 22, 33;
-  :mod:`shapecli.plot_grasps`).
+  :mod:`shapecli.plot.grasps`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from shapecli.constraints import locus
+from shapecli.targets.family import locus
 from shapecli.mechanisms.base import apply, inverse_pose
 
 __all__ = ["FIGURES", "figures"]
@@ -263,7 +263,7 @@ def contacts_figure(task, design):
 def figures(task, design, which=None) -> dict:
     """Build the named figures (default: all, ``grasps`` only for a design with targets);
     returns {name: matplotlib Figure}."""
-    from shapecli.plot_grasps import grasps_figure
+    from shapecli.plot.grasps import grasps_figure
 
     table = {
         "motion": motion_figure,

@@ -8,7 +8,7 @@ an obstacle is found in two stages, vectorised over the obstacles:
    for the polyline: nearest vertex and its segments for a disk; the support function of the
    polyline's convex hull for a half-plane), which brackets the first touch;
 2. *refinement* by bisection on t to ``FIRST_CONTACT_TOL_REL`` of the travel, where the gap
-   is measured to the smooth profile curve (:mod:`shapecli.profile`, the curve every
+   is measured to the smooth profile curve (:mod:`shapecli.geometry.profile`, the curve every
    consumer of the design uses): Newton on the closest point, started at the nearest vertex.
 
 The simulation works in the effector's frame at t = 0: there the profile is fixed and each
@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 from shapecli import tolerances as tol
 from shapecli.errors import SimulationError
 from shapecli.mechanisms.base import Mechanism, apply, inverse_pose
-from shapecli.profile import ProfileCurve
+from shapecli.geometry.profile import ProfileCurve
 
 __all__ = [
     "DiskContact",

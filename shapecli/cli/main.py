@@ -85,7 +85,7 @@ def _fail(message: str, code: int = EXIT_BAD_INPUT) -> typer.Exit:
 
 def _load(path: Path):
     from shapecli.errors import TaskError
-    from shapecli.task import load_task
+    from shapecli.config.task import load_task
 
     try:
         return load_task(path)
@@ -219,7 +219,7 @@ def export(
 
     import numpy as np
 
-    from shapecli.task import EXPORT_FORMATS, PartModel
+    from shapecli.config.task import EXPORT_FORMATS, PartModel
 
     source = str(design_file)
     try:
@@ -279,13 +279,13 @@ def check(
     import json
 
     from shapecli.errors import ShapeError
-    from shapecli.grasp_check import check_design_file, summarize
+    from shapecli.checks.grasp import check_design_file, summarize
 
     source = str(design_file)
     try:
         design = json.loads(design_file.read_text(encoding="utf-8"))
         if isinstance(design, dict) and design.get("hand") is not None:
-            from shapecli.hand_check import check_hand_design_file
+            from shapecli.checks.recheck import check_hand_design_file
 
             _report_hand_check(
                 source, design, check_hand_design_file(design), quiet, json_out, verbose
@@ -363,7 +363,7 @@ def _report_hand_check(source: str, design: dict, checks, quiet, json_out, verbo
 
 
 def _angular(design: dict) -> bool:
-    from shapecli.task import ANGULAR_MECHANISMS
+    from shapecli.config.task import ANGULAR_MECHANISMS
 
     return design["mechanism"]["type"] in ANGULAR_MECHANISMS
 
@@ -382,7 +382,7 @@ def _export_files(
 
 
 def _write_all(out_dir: Path, files: dict[str, bytes]) -> list[Path]:
-    from shapecli.files import write_atomic
+    from shapecli.app.files import write_atomic
 
     try:
         return [write_atomic(out_dir / name, data) for name, data in files.items()]
@@ -408,7 +408,7 @@ def plot(
     loci, Fig. 25) and OUT/NAME-contacts (the effector moved to make its contacts), each as
     PNG and SVG.
     """
-    from shapecli.plot import figures
+    from shapecli.plot.planar import figures
 
     kinds = [f.strip().lower() for f in formats.split(",") if f.strip()]
     bad = [f for f in kinds if f not in ("png", "svg", "pdf")]
@@ -448,8 +448,8 @@ def stability(
     import numpy as np
 
     from shapecli.errors import ShapeError
-    from shapecli.files import write_atomic
-    from shapecli.stability import study as stability_study
+    from shapecli.app.files import write_atomic
+    from shapecli.checks.stability import study as stability_study
 
     task = _load(task_file)
     if task.model.grasp_stability is None:
@@ -513,7 +513,7 @@ def stability(
 
 
 def _stability_figure(task, result):
-    from shapecli.plot import _pyplot
+    from shapecli.plot.planar import _pyplot
 
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
@@ -572,7 +572,7 @@ def batch(
     import json
 
     from shapecli import __version__
-    from shapecli.batch import (
+    from shapecli.app.batch import (
         TaskResult,
         collect_tasks,
         expand_sweeps,
@@ -580,7 +580,7 @@ def batch(
         run_task,
         task_hash,
     )
-    from shapecli.files import write_atomic
+    from shapecli.app.files import write_atomic
 
     if rank_by not in ("task", "max_normal_error_deg", "time_s"):
         raise _fail(f"--rank-by: {rank_by!r}; expected task, max_normal_error_deg or time_s")
@@ -697,8 +697,8 @@ def _run_in_pool(jobs, todo, out_root, export, progress):
     # importing scipy, manifold3d and friends again.
     import shapecli.export  # noqa: F401
     import shapecli.synth  # noqa: F401
-    import shapecli.verify  # noqa: F401
-    from shapecli.batch import run_task
+    import shapecli.checks.local  # noqa: F401
+    from shapecli.app.batch import run_task
 
     results = []
     pool = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_sigint)
@@ -725,7 +725,7 @@ def _run_on_cluster(address, todo, out_root, export, progress):
         raise _fail(
             "--scheduler needs dask.distributed: pip install 'shapecli[distributed]'"
         ) from None
-    from shapecli.batch import run_task
+    from shapecli.app.batch import run_task
 
     results = []
     try:
@@ -833,8 +833,8 @@ def new(
     """Write a commented starter task of a kind, valid as written: edit it, then synth it."""
     import re
 
-    from shapecli.files import write_atomic
-    from shapecli.starters import PLANNED_STARTERS, STARTERS, starter
+    from shapecli.app.files import write_atomic
+    from shapecli.app.starters import PLANNED_STARTERS, STARTERS, starter
 
     if kind in PLANNED_STARTERS:
         raise _fail(
@@ -860,7 +860,7 @@ def schema() -> None:
     """Print the JSON Schema of the task file (for editor completion and validation)."""
     import json
 
-    from shapecli.task import TaskModel
+    from shapecli.config.task import TaskModel
 
     typer.echo(json.dumps(TaskModel.model_json_schema(), indent=1))
 
@@ -874,7 +874,7 @@ def validate(
 ) -> None:
     """Check task files without solving them; print one line per problem."""
     from shapecli.errors import TaskError
-    from shapecli.task import load_task
+    from shapecli.config.task import load_task
 
     report = []
     for path in task_files:
@@ -918,7 +918,7 @@ def _save_figure(fig, out_dir: Path, stem: str, kinds) -> list[Path]:
 
     import matplotlib.pyplot as plt
 
-    from shapecli.files import write_atomic
+    from shapecli.app.files import write_atomic
 
     written = []
     try:
@@ -950,7 +950,7 @@ def _fmt_t(design, t: float) -> str:
 
 
 def _summary(task, design) -> str:
-    from shapecli.design import nanmax as _nanmax
+    from shapecli.design.planar import nanmax as _nanmax
 
     units = design.units
     width = max(16, *(len(f.name) + 2 for f in design.families))
@@ -1134,7 +1134,7 @@ def _first_contact_table(
 ) -> list[str]:
     """The first-contact check per target: objects, failures, worst errors."""
     from shapecli import tolerances as tol
-    from shapecli.grasp_check import summarize
+    from shapecli.checks.grasp import summarize
 
     lines = [
         "  first contact: each finger closed from t_min on every object, sampled and "

@@ -17,13 +17,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.first_contact import (
+from shapecli.checks.first_contact import (
     TouchProfile,
     first_touch_disks,
     first_touch_half_planes,
     first_touch_palm,
 )
-from shapecli.geometry import angle_between
+from shapecli.geometry.polyline import angle_between
 from shapecli.mechanisms.base import apply
 from shapecli.targets.objects import (
     Crack,
@@ -203,7 +203,7 @@ def _check_fingers_clear(mechanism, points, checks: list[ObjectCheck], axis_x: f
 
     from scipy.spatial import cKDTree
 
-    from shapecli.geometry import segment_crossings
+    from shapecli.geometry.polyline import segment_crossings
 
     pairs: dict[tuple, dict[int, int]] = {}
     for k, c in enumerate(checks):
@@ -329,7 +329,7 @@ def check_design_file(design: dict) -> list[ObjectCheck]:
     from pydantic import TypeAdapter
 
     from shapecli.mechanisms import from_model
-    from shapecli.task import MechanismModel
+    from shapecli.config.task import MechanismModel
 
     mechanism = from_model(TypeAdapter(MechanismModel).validate_python(design["mechanism"]))
     points = np.asarray(design["profile"]["points"], dtype=float)

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from shapecli.interp import smooth_interpolant
+from shapecli.geometry.interp import smooth_interpolant
 from shapecli.mechanisms.base import Mechanism, apply, inverse_pose
 
 __all__ = ["ContactFamily", "locus"]
@@ -48,7 +48,7 @@ class ContactFamily:
 
         The vertices are parametrised by cumulative chord length scaled to [0, 1]; points
         and normals are interpolated by splines in that parameter
-        (:func:`~shapecli.interp.smooth_interpolant`: degree 5 from 6 vertices on, a line
+        (:func:`~shapecli.geometry.interp.smooth_interpolant`: degree 5 from 6 vertices on, a line
         for 2, so a straight polyline stays exactly straight) and normals are renormalised.
 
         Parameters
