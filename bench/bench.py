@@ -38,7 +38,7 @@ def run(args: list[str]) -> None:
 def main() -> int:
     from shapecli.errors import ShapeError
     from shapecli.synth import synthesize
-    from shapecli.config.task import load_task
+    from shapecli.config import load_task
 
     tasks = sorted((ROOT / "tasks").glob("*.yaml"))
     out = Path(tempfile.mkdtemp(prefix="shapecli-bench-"))

@@ -1,3 +1,3 @@
-from shapecli.cli.main import main
+from shapecli.cli import main
 
 main()

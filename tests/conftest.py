@@ -26,7 +26,7 @@ SPATIAL = sorted(p for p in TASKS.glob("*.yaml") if "\nhand:" in p.read_text())
 
 def make_task(data: dict, source: str = "<test>"):
     """Validate and resolve a task given as a dict (as if read from YAML)."""
-    from shapecli.config.task import parse_task, resolve
+    from shapecli.config import parse_task, resolve
 
     model, lines = parse_task(yaml.safe_dump(data, sort_keys=False), source)
     return resolve(model, source, lines)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from shapecli.export import export_bytes, part_for_design
 from shapecli.synth import synthesize
-from shapecli.config.task import load_task
+from shapecli.config import load_task
 
 ROOT = Path(__file__).resolve().parent.parent
 GOLDEN = Path(__file__).resolve().parent / "data" / "golden"

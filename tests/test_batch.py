@@ -5,7 +5,7 @@ import shutil
 import xml.etree.ElementTree as ET
 
 from shapecli.app.batch import parse_sweep
-from shapecli.cli.main import app
+from shapecli.cli import app
 from tests.conftest import ROOT
 
 FAST = ["climbing_cam.yaml", "prismatic_jaw.yaml", "poses_swing_jaw.yaml"]
@@ -171,7 +171,7 @@ def test_schema_is_the_task_models_json_schema(runner):
 def test_every_starter_is_valid_as_written(runner, tmp_path):
     from shapecli.app.starters import STARTERS
     from shapecli.synth import synthesize
-    from shapecli.config.task import load_task
+    from shapecli.config import load_task
 
     for kind in STARTERS:
         path = tmp_path / f"my {kind}.yaml"

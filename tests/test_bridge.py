@@ -11,7 +11,7 @@ import pytest
 from shapecli.geometry.profile import ProfileCurve
 from shapecli.synth import synthesize
 from shapecli.synth.bridge import _least_bending, end_jet, start_jet
-from shapecli.config.task import load_task
+from shapecli.config import load_task
 from tests.conftest import ROOT
 
 
@@ -97,7 +97,7 @@ def test_start_jet_matches_the_solved_family(mlab):
 def test_bridge_that_touches_first_is_reported_with_the_object(runner, tmp_path):
     """Give the fingertip family a start far from the smooth one: its bridge sweeps into
     the held spheres before the fingertip does."""
-    from shapecli.cli.main import app
+    from shapecli.cli import app
 
     text = (ROOT / "tasks" / "mlab_planar_spheres.yaml").read_text()
     bad = tmp_path / "b.yaml"

@@ -8,9 +8,9 @@ import sys
 import numpy as np
 import pytest
 
-from shapecli.cli.main import app
+from shapecli.cli import app
 from shapecli.mechanisms import from_model
-from shapecli.config.task import load_task
+from shapecli.config import load_task
 from shapecli.checks.local import verify_local
 from tests.conftest import ROOT, SHIPPED
 

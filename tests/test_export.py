@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 import trimesh
 
-from shapecli.cli.main import app
+from shapecli.cli import app
 from shapecli.export import PartError, export_bytes, part_for_design
 from shapecli.synth import synthesize
-from shapecli.config.task import PartModel, load_task
+from shapecli.config import PartModel, load_task
 from tests.conftest import ROOT, make_task
 
 SVG_NS = "{http://www.w3.org/2000/svg}"

@@ -2,10 +2,10 @@
 
 import pytest
 
-from shapecli.cli.main import app
+from shapecli.cli import app
 from shapecli.errors import ConflictingLoci
 from shapecli.synth import synthesize
-from shapecli.config.task import load_task
+from shapecli.config import load_task
 from tests.conftest import ROOT, make_task
 
 

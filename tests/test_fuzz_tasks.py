@@ -12,7 +12,7 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from shapecli.cli.main import app
+from shapecli.cli import app
 from tests.conftest import SHIPPED, SPATIAL
 
 junk = st.recursive(

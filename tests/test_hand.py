@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from shapecli.cli.main import app
+from shapecli.cli import app
 from tests.conftest import ROOT, SPATIAL
 
 
@@ -245,9 +245,9 @@ def test_cylinder_first_contact_matches_a_brute_force_sweep():
     import math
 
     from shapecli.checks.first_contact3d import first_touch_spheres
-    from shapecli.mechanisms.base import apply
+    from shapecli.geometry.se2 import apply
     from shapecli.synth import synthesize
-    from shapecli.config.task import load_task
+    from shapecli.config import load_task
 
     design = synthesize(load_task(ROOT / "tasks" / "mlab_hand.yaml"))
     mech = load_task(ROOT / "tasks" / "mlab_hand.yaml").mechanism
@@ -340,9 +340,9 @@ def test_box_first_contact_matches_a_brute_force_sweep():
     rad) the face-separation test is conservative: never later than the sweep, measured
     0.06-0.6 deg earlier (the check then reports the touch as off its plan)."""
     from shapecli.checks.first_contact3d import _box_distances, first_touch_boxes
-    from shapecli.mechanisms.base import apply
+    from shapecli.geometry.se2 import apply
     from shapecli.synth import synthesize
-    from shapecli.config.task import load_task
+    from shapecli.config import load_task
 
     task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
     design = synthesize(task)
@@ -478,7 +478,7 @@ def test_exact_body_entry_agrees_with_the_screening_grid():
     from shapecli import tolerances as tol
     from shapecli.checks.body import body_first_touch, finger_body
     from shapecli.synth import synthesize
-    from shapecli.config.task import load_task
+    from shapecli.config import load_task
 
     task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
     design = synthesize(task)
@@ -502,8 +502,8 @@ def test_the_sector_screen_is_settled_by_the_fingers_solids():
 
     from shapecli.checks.body import finger_body
     from shapecli.synth import synthesize
-    from shapecli.synth.hand import _collision_checks
-    from shapecli.config.task import load_task
+    from shapecli.checks.hand import _collision_checks
+    from shapecli.config import load_task
 
     task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
     design = synthesize(task)
@@ -534,7 +534,7 @@ def test_renders_draw_the_fingers_solids_shaded():
     from shapecli.geometry.finger_solid import finger_solid, to_trimesh
     from shapecli.plot.hand import grasp_renders
     from shapecli.synth.hand import synthesize_hand
-    from shapecli.config.task import load_task
+    from shapecli.config import load_task
 
     task = load_task(ROOT / "tasks" / "spatial_revolute_example.yaml")
     design = synthesize_hand(task)

@@ -3,16 +3,10 @@
 import numpy as np
 import pytest
 
-from shapecli.mechanisms import (
-    EllipticTrammel,
-    FourBar,
-    LinkageError,
-    PoseTable,
-    Prismatic,
-    Revolute,
-    inverse_pose,
-)
-from shapecli.mechanisms.base import apply
+from shapecli.mechanisms import EllipticTrammel, FourBar, LinkageError, PoseTable, Prismatic, Revolute
+
+from shapecli.geometry.se2 import inverse_pose
+from shapecli.geometry.se2 import apply
 
 MECHANISMS = [
     Revolute(center=(3.0, -2.0), travel=(-1.0, 2.0)),

@@ -10,7 +10,7 @@ import pytest
 
 from shapecli.targets.family import ContactFamily
 from shapecli.errors import InfeasibleFamily
-from shapecli.mechanisms.base import apply
+from shapecli.geometry.se2 import apply
 from shapecli.geometry.surface import fit_surface
 from shapecli.synth.spatial import solve_strip
 from shapecli.targets.mlab_hand import HandGeometry, enveloping_spheres, fingertip_spheres
@@ -129,7 +129,7 @@ def test_an_unholdable_prismatic_enveloping_is_reported_at_its_grasp(runner, tmp
     touch 60 deg up the cylinders from t = 0 asks for contacts off the finger's outline
     (they would need a side wall): exit 2, naming the grasp, the strip and the sample, and
     no files."""
-    from shapecli.cli.main import app
+    from shapecli.cli import app
 
     text = (ROOT / "tasks" / "mlab_hand.yaml").read_text() + (
         "    - type: prismatic_enveloping\n      name: logs\n      radius: [0.75, 1.0]\n"
@@ -174,7 +174,7 @@ def test_a_shared_strip_must_be_the_cylinders_circles(runner, tmp_path, change, 
     its elevation, radii within its range); anything else is a clear error, exit 2."""
     import re
 
-    from shapecli.cli.main import app
+    from shapecli.cli import app
 
     text = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
     assert change[0] in text
@@ -190,7 +190,7 @@ def test_shared_strip_plans_finger_0_on_the_spheres_circles():
     """With ``finger0`` the lying cylinders add no strip of finger 0's own (two strips:
     fingers 1 and 2), and finger 0's planned contact with each cylinder is the enveloping
     strip's contact with the sphere of that radius."""
-    from shapecli.config.task import load_task
+    from shapecli.config import load_task
 
     task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
     names = [f.name for f in task.families]

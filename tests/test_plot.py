@@ -4,10 +4,10 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from shapecli.cli.main import app
+from shapecli.cli import app
 from shapecli.plot.planar import FIGURES, figures
 from shapecli.synth import synthesize
-from shapecli.config.task import load_task
+from shapecli.config import load_task
 from tests.conftest import ROOT
 
 

@@ -7,7 +7,7 @@ import pytest
 
 from shapecli.errors import ConflictingFamilies, InfeasibleFamily, SelfIntersection
 from shapecli.mechanisms import Revolute
-from shapecli.mechanisms.base import apply, rotation
+from shapecli.geometry.se2 import apply, rotation
 from shapecli.synth import solve_task
 from tests.conftest import make_task, revolute_task
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from shapecli.targets.family import ContactFamily
-from shapecli.mechanisms.base import apply
+from shapecli.geometry.se2 import apply
 from shapecli.mechanisms.revolute3d import Revolute3D
 from shapecli.synth.spatial import solve_patch, solve_strip
 from tests.conftest import ROOT
@@ -121,7 +121,7 @@ def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger(tmp_path
     to the bridge (the planar task's grasps)."""
     from shapecli.synth.centre_line import in_joint_plane, solve_centre_line
     from shapecli.synth.planar import solve_task
-    from shapecli.config.task import load_task, parse_task, resolve
+    from shapecli.config import load_task, parse_task, resolve
     from tests.conftest import ROOT
 
     shipped = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
@@ -237,7 +237,7 @@ def test_the_lead_joins_the_lowest_strip_g2_and_recedes_from_the_palm():
     from shapecli.synth.bridge import end_jet
     from shapecli.synth.centre_line import joint_plane, lead_in
     from shapecli.synth.spatial import solve_strip
-    from shapecli.config.task import load_task
+    from shapecli.config import load_task
 
     task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
     k = [f.name for f in task.families].index("enveloping")

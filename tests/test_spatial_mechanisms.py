@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from shapecli.mechanisms.base import apply, inverse_pose
+from shapecli.geometry.se2 import apply, inverse_pose
 from shapecli.mechanisms.double_revolute import DoubleRevolute
 from shapecli.mechanisms.poses3d import PoseTable3D
 from shapecli.mechanisms.revolute3d import Revolute3D

@@ -6,13 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from shapecli.cli.main import app
+from shapecli.cli import app
 from shapecli.checks.first_contact import first_contact_disk, point_to_polyline
 from shapecli.mechanisms import Revolute
 from shapecli.checks.stability import grasp_energy, study
 from shapecli.synth import synthesize
 from shapecli.targets.stability import disk_contact
-from shapecli.config.task import load_task
+from shapecli.config import load_task
 from tests.conftest import ROOT
 
 TASKS = {kind: ROOT / "tasks" / f"stability_{kind}.yaml" for kind in ("revolute", "hoekens")}

@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from shapecli.mechanisms.base import rotation
+from shapecli.geometry.se2 import rotation
 from shapecli.synth import synthesize
 from shapecli.targets import CHECK_DENSITY
-from shapecli.config.task import load_task
+from shapecli.config import load_task
 from tests.conftest import ROOT, make_task
 
 TARGET_TASKS = [
@@ -114,7 +114,7 @@ def test_crack_target_makes_the_core_climbing_cam(designs):
 
 def test_the_full_core_cam_range_is_reported_infeasible_for_real_cracks(runner, tmp_path):
     """Contacts 15..26 mm: the lobe's tail reaches into the opposite wall of narrow cracks."""
-    from shapecli.cli.main import app
+    from shapecli.cli import app
 
     text = (ROOT / "tasks" / "climbing_cam_targets.yaml").read_text()
     bad = tmp_path / "cam.yaml"
@@ -127,7 +127,7 @@ def test_the_full_core_cam_range_is_reported_infeasible_for_real_cracks(runner, 
 
 
 def test_joint_on_the_palm_line_makes_the_distal_finger_hit_first(runner, tmp_path):
-    from shapecli.cli.main import app
+    from shapecli.cli import app
 
     text = (ROOT / "tasks" / "scale_invariant_gripper.yaml").read_text()
     bad = tmp_path / "g.yaml"
@@ -140,7 +140,7 @@ def test_joint_on_the_palm_line_makes_the_distal_finger_hit_first(runner, tmp_pa
 
 
 def test_fingers_that_cross_and_fingers_that_scrape_the_ground_fail(runner, tmp_path):
-    from shapecli.cli.main import app
+    from shapecli.cli import app
 
     text = (ROOT / "tasks" / "pickup_tool.yaml").read_text()
     for change, message in (
@@ -160,7 +160,7 @@ def test_fingers_that_cross_and_fingers_that_scrape_the_ground_fail(runner, tmp_
 def test_non_monotonic_contacts_are_infeasible_naming_target_and_object(runner, tmp_path):
     """Enveloping contacts whose distance from the joint first falls then rises: the
     contact line touches a motion orbit, so one finger point would make several contacts."""
-    from shapecli.cli.main import app
+    from shapecli.cli import app
 
     text = (ROOT / "tasks" / "mlab_planar_spheres.yaml").read_text()
     bad = tmp_path / "m.yaml"

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from shapecli.cli.main import app
+from shapecli.cli import app
 
 BAD = sorted((Path(__file__).parent / "data" / "bad_tasks").glob("*.yaml"))
 

@@ -7,7 +7,7 @@ import pytest
 
 from shapecli.mechanisms import Revolute
 from shapecli.synth import solve_task, synthesize
-from shapecli.config.task import load_task
+from shapecli.config import load_task
 from shapecli.checks.local import verify_local
 from tests.conftest import SHIPPED, revolute_task
 

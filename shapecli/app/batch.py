@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import glob
 import hashlib
+import itertools
 import math
 import os
 import re
@@ -19,6 +20,11 @@ import tempfile
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+
+from shapecli import __version__
+from shapecli.app.pipeline import Options, run
+from shapecli.config import load_text
+from shapecli.errors import ShapeError, TaskError
 
 __all__ = [
     "BatchItem",
@@ -66,7 +72,6 @@ class TaskResult:
 
 def task_hash(text: str) -> str:
     """Hash of a task's text and the shapecli version: unchanged hash, unchanged result."""
-    from shapecli import __version__
 
     return hashlib.sha256(f"{__version__}\n{text}".encode()).hexdigest()
 
@@ -127,7 +132,6 @@ def expand_sweeps(name: str, source: str, text: str, sweeps: list[str]) -> list[
     """The grid of variants of one task (every combination of the sweeps), each named
     ``NAME--key-value--...`` deterministically (the key's path dotted, e.g.
     ``cam--contacts.0.start_deg-5``), a valid task name. Without sweeps: the task itself."""
-    import itertools
 
     import yaml
 
@@ -191,29 +195,14 @@ def run_task(item: BatchItem, out_root: str, export: bool = True) -> TaskResult:
     Never raises for a problem with the task: it is reported in the result (status
     ``error`` for a task that cannot be used, ``failed`` for a design failing its checks).
     """
-    from shapecli.errors import ShapeError, TaskError
-    from shapecli.synth import synthesize
-    from shapecli.config.task import parse_task, resolve
-
     start = time.perf_counter()
     result = TaskResult(
         task=item.name, source=item.source, status="error", hash=task_hash(item.text)
     )
     try:
-        model, lines = parse_task(item.text, item.source)
-        task = resolve(model, item.source, lines)
-        design = synthesize(task)
-        as_dict = design.to_dict()
-        files = {"design.json": design.to_json(as_dict).encode()}
-        if export and task.hand is not None:
-            from shapecli.export.hand import hand_files
-
-            files.update(hand_files(task, design, as_dict))
-        elif export and task.model.export.formats:
-            from shapecli.export import export_files
-
-            spec = task.model.export
-            files.update(export_files(as_dict, spec.part, spec.formats, None, spec.annotate))
+        task = load_text(item.text, item.source)
+        outcome = run(task, Options(export=export))
+        design, as_dict, files = outcome.design, outcome.design_dict, outcome.files
     except TaskError as e:
         result.message = str(e)
     except ShapeError as e:

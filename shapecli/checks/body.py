@@ -18,14 +18,14 @@ from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
 from shapecli.checks.first_contact3d import PointClusters, boxes_reach, first_entries, lines_reach
-from shapecli.mechanisms.base import apply, inverse_pose
+from shapecli.geometry.finger_solid import finger_solid
+from shapecli.geometry.se2 import apply, inverse_pose
 
 __all__ = ["body_first_touch", "finger_body", "finger_body_vertices"]
 
 
 def finger_body(surface, mechanism_model: dict, part: dict):
     """The finger solid (manifold3d, as exported) and :func:`finger_body_vertices` of it."""
-    from shapecli.geometry.finger_solid import finger_solid
 
     solid = finger_solid(surface, mechanism_model, part, tol.FINGER_MESH_GRID)
     return solid, finger_body_vertices(surface, part, solid)

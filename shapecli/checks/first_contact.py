@@ -26,8 +26,9 @@ from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
 from shapecli.errors import SimulationError
-from shapecli.mechanisms.base import Mechanism, apply, inverse_pose
 from shapecli.geometry.profile import ProfileCurve
+from shapecli.geometry.se2 import apply, inverse_pose
+from shapecli.mechanisms.base import Mechanism
 
 __all__ = [
     "DiskContact",

@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
 from shapecli.checks.first_contact import first_touch_configuration
-from shapecli.mechanisms.base import apply, inverse_pose
+from shapecli.geometry.se2 import apply, inverse_pose
 
 __all__ = [
     "BoxTouch",

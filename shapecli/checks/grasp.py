@@ -11,7 +11,7 @@ checked on the mirrored object, which is the same simulation by symmetry.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -23,8 +23,8 @@ from shapecli.checks.first_contact import (
     first_touch_half_planes,
     first_touch_palm,
 )
-from shapecli.geometry.polyline import angle_between
-from shapecli.mechanisms.base import apply
+from shapecli.geometry.polyline import angle_between, segment_crossings
+from shapecli.geometry.se2 import apply
 from shapecli.targets.objects import (
     Crack,
     Disk,
@@ -33,7 +33,7 @@ from shapecli.targets.objects import (
     mirror_point,
 )
 
-__all__ = ["GripperGeometry", "ObjectCheck", "check_design_file", "check_objects", "summarize"]
+__all__ = ["GripperGeometry", "ObjectCheck", "check_objects", "summarize"]
 
 
 @dataclass(frozen=True)
@@ -199,11 +199,9 @@ def check_objects(
 def _check_fingers_clear(mechanism, points, checks: list[ObjectCheck], axis_x: float):
     """Fail both fingers' checks of an object where, closed on it, their working profiles
     cross each other (the two fingers would collide)."""
-    from dataclasses import replace
 
     from scipy.spatial import cKDTree
 
-    from shapecli.geometry.polyline import segment_crossings
 
     pairs: dict[tuple, dict[int, int]] = {}
     for k, c in enumerate(checks):
@@ -314,44 +312,6 @@ def _judge(inst, gripper, t, point, normal, names, piece, overlapping, palm_t, p
         palm_t=palm_t,
         ok=reason == "",
         reason=reason,
-    )
-
-
-def check_design_file(design: dict) -> list[ObjectCheck]:
-    """Re-run the first-contact check from a design file's contents alone (DESIGN.md §4):
-    its mechanism, profile (with its segments) and target object instances.
-
-    Raises
-    ------
-    KeyError, TypeError, ValueError
-        The dict is not a shapecli design (the CLI reports it as a bad file).
-    """
-    from pydantic import TypeAdapter
-
-    from shapecli.mechanisms import from_model
-    from shapecli.config.task import MechanismModel
-
-    mechanism = from_model(TypeAdapter(MechanismModel).validate_python(design["mechanism"]))
-    points = np.asarray(design["profile"]["points"], dtype=float)
-    normals = np.asarray(design["profile"]["normals"], dtype=float)
-    segments = design["profile"].get("segments") or [
-        {"family": "profile", "start": 0, "stop": len(points)}
-    ]
-    pieces = [
-        (
-            seg.get("family") or seg.get("bridge") or "",
-            points[seg["start"] : seg["stop"]],
-            normals[seg["start"] : seg["stop"]],
-        )
-        for seg in segments
-    ]
-    instances = [
-        ObjectInstance.from_dict(t["name"], o)
-        for t in design.get("targets", [])
-        for o in t["objects"]
-    ]
-    return check_objects(
-        mechanism, pieces, instances, GripperGeometry.from_dict(design.get("gripper"))
     )
 
 

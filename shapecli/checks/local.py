@@ -28,8 +28,9 @@ from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
 from shapecli.geometry.polyline import angle_between
-from shapecli.mechanisms.base import Mechanism, apply
 from shapecli.geometry.profile import ProfileCurve
+from shapecli.geometry.se2 import apply
+from shapecli.mechanisms.base import Mechanism
 
 __all__ = ["ConstraintCheck", "verify_local"]
 

@@ -1,26 +1,31 @@
-"""Re-check a spatial (hand) design from its design.json alone (DESIGN.md §4; issue "Spatial
-synthesis", scope 6: "so the check can be re-run by anyone").
+"""Re-check a design from its design.json alone (DESIGN.md §4: "so the check can be re-run by
+anyone"), planar or hand.
 
-The file holds finger 0's joint (``mechanism``), the working surface as its spline
+A planar file holds the mechanism, the profile with its segments and every object instance
+with its planned contact; the same first-contact simulation as ``synth``'s is run again
+(:func:`shapecli.checks.grasp.check_objects`). A hand file holds finger 0's joint (``mechanism``), the working surface as its spline
 (``surface``: knots, coefficients, outline, taper) and every object instance of every grasp
 with its planned contact (``targets``; spheres, upright cylinders, pinched prisms in finger
 0's frame). From these alone the same first-contact simulation as ``synth``'s
-(:func:`shapecli.synth.hand.first_contact_checks`) is run again.
+(:func:`shapecli.checks.hand.first_contact_checks`) is run again.
 """
 
 from __future__ import annotations
 
-from types import SimpleNamespace
-
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.checks.body import finger_body
+from shapecli.checks.grasp import GripperGeometry, ObjectCheck, check_objects
+from shapecli.checks.hand import HandSetting, first_contact_checks
+from shapecli.geometry.surface import HeightSurface
+from shapecli.targets.mlab_hand import BoxObjects, SphereObjects
+from shapecli.targets.objects import ObjectInstance
 
-__all__ = ["check_hand_design_file"]
+__all__ = ["check_design_file", "check_hand_design_file"]
 
 
 def _surface(data: dict):
-    from shapecli.geometry.surface import HeightSurface
 
     taper = data.get("taper")
     return HeightSurface(
@@ -34,7 +39,6 @@ def _surface(data: dict):
 
 def _objects(targets: list) -> list:
     """SphereObjects / BoxObjects per strip from the file's object instances."""
-    from shapecli.targets.mlab_hand import BoxObjects, SphereObjects
 
     out = []
     for target in targets:
@@ -80,35 +84,60 @@ def _objects(targets: list) -> list:
     return out
 
 
-def check_hand_design_file(design: dict) -> list:
-    """The first-contact checks (:class:`shapecli.synth.hand.SphereCheck`) of a hand
-    design, re-run from the file.
+def check_hand_design_file(design: dict, mechanism) -> list:
+    """The first-contact checks (:class:`shapecli.checks.hand.SphereCheck`) of a hand
+    design, re-run from the file with finger 0's joint ``mechanism`` (built from the file's
+    ``mechanism`` section).
 
     Raises
     ------
     KeyError, TypeError, ValueError
         The dict is not a shapecli hand design (the CLI reports it as a bad file).
     """
-    from pydantic import TypeAdapter
-
-    from shapecli.checks.body import finger_body
-    from shapecli.mechanisms.revolute3d import Revolute3D
-    from shapecli.synth.hand import first_contact_checks
-    from shapecli.config.hand import Revolute3DModel
-
-    mechanism = Revolute3D.from_model(
-        TypeAdapter(Revolute3DModel).validate_python(design["mechanism"])
-    )
     size = design.get("size")
     if size is None:  # files before "size" was written: the tolerance it set
         size = design["checks"]["tolerances"]["position_error"] / tol.SURFACE_POSITION_REL
     hand = design["hand"]
-    task = SimpleNamespace(
+    setting = HandSetting(
         mechanism=mechanism,
         size=float(size),
-        hand=SimpleNamespace(objects=_objects(design.get("targets", []))),
-        model=SimpleNamespace(hand=SimpleNamespace(fingers=int(hand.get("fingers", 3)))),
+        objects=_objects(design.get("targets", [])),
+        fingers=int(hand.get("fingers", 3)),
+        units=design.get("units", ""),
     )
     surface = _surface(design["surface"])
     body = finger_body(surface, design["mechanism"], hand["part"])
-    return first_contact_checks(task, surface, body)
+    return first_contact_checks(setting, surface, body)
+
+
+def check_design_file(design: dict, mechanism) -> list[ObjectCheck]:
+    """Re-run the planar first-contact check from a design file's contents alone (DESIGN.md
+    §4): its mechanism (built from the file's section), profile (with its segments) and
+    target object instances.
+
+    Raises
+    ------
+    KeyError, TypeError, ValueError
+        The dict is not a shapecli design (the CLI reports it as a bad file).
+    """
+    points = np.asarray(design["profile"]["points"], dtype=float)
+    normals = np.asarray(design["profile"]["normals"], dtype=float)
+    segments = design["profile"].get("segments") or [
+        {"family": "profile", "start": 0, "stop": len(points)}
+    ]
+    pieces = [
+        (
+            seg.get("family") or seg.get("bridge") or "",
+            points[seg["start"] : seg["stop"]],
+            normals[seg["start"] : seg["stop"]],
+        )
+        for seg in segments
+    ]
+    instances = [
+        ObjectInstance.from_dict(t["name"], o)
+        for t in design.get("targets", [])
+        for o in t["objects"]
+    ]
+    return check_objects(
+        mechanism, pieces, instances, GripperGeometry.from_dict(design.get("gripper"))
+    )

@@ -23,8 +23,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.errors import SimulationError
 from shapecli.checks.first_contact import first_contact_disks
+from shapecli.errors import SimulationError
 from shapecli.geometry.profile import ProfileCurve
 
 __all__ = ["EnergyCurve", "StabilityStudy", "grasp_energy", "straight_finger", "study"]
@@ -115,7 +115,7 @@ def energy_curve(mechanism, profile, model, x: NDArray, label: str) -> EnergyCur
 
 def study(task, design, count: int | None = None) -> StabilityStudy:
     """Energy curves of the designed and the straight fingers over the designed range."""
-    model = task.model.grasp_stability
+    model = task.stability
     count = count or tol.STABILITY_POSITIONS
     x = np.linspace(-model.displacement, model.displacement, count)
     # The simulation touches the disk with a polyline; its chords lean by half the turn

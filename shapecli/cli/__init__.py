@@ -1,0 +1,17 @@
+"""The shapecli command line: one module per command, all report tables in
+:mod:`shapecli.cli.tables`; the only layer that prints or chooses exit codes.
+
+Exit codes: 0 success; 1 the design was made but fails its checks; 2 the task cannot be
+used (bad file, bad values, or constraints no shape can meet), nothing written.
+"""
+
+from shapecli.cli import batch, check, export, plot, stability, synth, tasks
+from shapecli.cli.common import EXIT_BAD_INPUT, EXIT_CHECK_FAILED, app
+
+__all__ = ["EXIT_BAD_INPUT", "EXIT_CHECK_FAILED", "app", "main"]
+_COMMANDS = (synth, export, check, plot, stability, batch, tasks)  # each registers itself
+
+
+def main() -> None:
+    """The ``shapecli`` console script."""
+    app()

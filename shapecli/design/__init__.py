@@ -1,0 +1,63 @@
+"""Designs: a synthesised effector with its proof, and its JSON form (DESIGN.md §4).
+
+:func:`build_design` checks a solution (:mod:`shapecli.checks`) and assembles the design:
+:class:`~shapecli.design.planar.Design` for a planar task,
+:class:`~shapecli.design.hand.HandDesign` for a hand. Both answer the same small protocol,
+:class:`DesignLike`: ``to_dict()``, ``to_json()``, ``summary_rows()`` and ``passed``.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol, runtime_checkable
+
+from shapecli.checks.grasp import GripperGeometry, check_objects
+from shapecli.checks.local import verify_local
+from shapecli.design.hand import HandDesign, hand_design
+from shapecli.design.planar import SCHEMA, Design, design_from_solution
+from shapecli.synth.hand import HandSolution
+
+__all__ = ["SCHEMA", "Design", "DesignLike", "HandDesign", "build_design", "check_targets"]
+
+
+@runtime_checkable
+class DesignLike(Protocol):
+    """What every design offers the app and the CLI."""
+
+    name: str
+    units: str
+
+    @property
+    def passed(self) -> bool: ...
+
+    def to_dict(self) -> dict: ...
+
+    def to_json(self, as_dict: dict | None = None) -> str: ...
+
+    def summary_rows(self) -> list[dict]: ...
+
+
+def build_design(task, solution, method: str = "exact", first_contact: bool = True):
+    """Check a solution and assemble its design.
+
+    Planar: every family verified locally (verification 1), then, with ``first_contact``,
+    every target object closed on (verification 2). Hand: the surface at every strip sample
+    and every object's first contact.
+    """
+    if isinstance(solution, HandSolution):
+        return hand_design(task, solution)
+    profile = [(points, normals) for _, _, points, normals in solution.pieces()]
+    checks = [
+        verify_local(task.mechanism, profile, f.points, f.normals, task.size)
+        for f in solution.families
+    ]
+    design = design_from_solution(task, solution, checks, method)
+    if task.targets and first_contact:
+        design = design.with_first_contact(check_targets(task.mechanism, design))
+    return design
+
+
+def check_targets(mechanism, design: Design) -> list:
+    """The first-contact check of every object instance of a design's targets."""
+    instances = [o for t in design.targets for o in t.objects]
+    pieces = [(name, points, normals) for _, name, points, normals in design.pieces()]
+    return check_objects(mechanism, pieces, instances, GripperGeometry.from_dict(design.gripper))

@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.checks.grasp import summarize
 from shapecli.synth.planar import join_pieces, profile_pieces
 
 __all__ = ["SCHEMA", "Design", "FamilyRecord", "design_from_solution", "nanmax"]
@@ -89,7 +90,6 @@ class Design:
 
     def with_first_contact(self, checks: list) -> Design:
         """This design with its first-contact checks (:mod:`shapecli.checks.grasp`)."""
-        from dataclasses import replace
 
         design = replace(self, first_contact=list(checks), warnings=list(self.warnings))
         failed = [c for c in checks if not c.ok]
@@ -153,7 +153,6 @@ class Design:
         return out
 
     def _first_contact_summary(self) -> list[dict]:
-        from shapecli.checks.grasp import summarize
 
         kinds = {t.name: t.kind for t in self.targets}
         return [{**row, "type": kinds.get(row["target"])} for row in summarize(self.first_contact)]
@@ -244,7 +243,7 @@ def design_from_solution(task, solution, checks, method: str = "exact") -> Desig
 
     Parameters
     ----------
-    task : shapecli.config.task.Task
+    task : shapecli.config.Task
     solution : shapecli.synth.planar.PlanarSolution
     checks : list of shapecli.checks.local.ConstraintCheck, one per family
     """
@@ -289,19 +288,17 @@ def design_from_solution(task, solution, checks, method: str = "exact") -> Desig
     design = Design(
         name=task.name,
         units=task.units,
-        mechanism=task.model.mechanism.model_dump(mode="json"),
+        mechanism=task.mechanism_spec.to_dict(),
         angular=task.mechanism.angular,
         size=task.size,
         families=families,
         warnings=warnings,
         tolerances=tolerances,
         method=method,
-        export=task.model.export.model_dump(mode="json"),
+        export=task.export.to_dict(),
         bridges=list(solution.bridges),
         targets=list(task.targets),
-        gripper=(
-            task.model.gripper.model_dump(mode="json") if task.model.gripper is not None else None
-        ),
+        gripper=task.gripper.to_dict() if task.gripper is not None else None,
     )
     if not math.isnan(design.max_normal_error_deg) and (
         design.max_normal_error_deg > tolerances["normal_error_deg"]

@@ -10,6 +10,15 @@ from itertools import pairwise
 
 import numpy as np
 
+from shapecli.export.assembly import (
+    ASSEMBLY_FORMATS,
+    assembly_bytes,
+    assembly_parts,
+    has_assembly,
+)
+from shapecli.export.dxf import to_dxf
+from shapecli.export.mesh import to_3mf, to_stl
+from shapecli.export.svg import to_svg
 from shapecli.geometry.part import Part, PartError, build_part
 
 __all__ = [
@@ -28,25 +37,21 @@ UNIT_SCALE = {("mm", "mm"): 1.0, ("in", "in"): 1.0, ("in", "mm"): 25.4, ("mm", "
 
 
 def _svg(part, name, units, annotations=()):
-    from shapecli.export.svg import to_svg
 
     return to_svg(part, name, units, annotations).encode()
 
 
 def _dxf(part, name, units):
-    from shapecli.export.dxf import to_dxf
 
     return to_dxf(part, name, units).encode()
 
 
 def _stl(part, name, units):
-    from shapecli.export.mesh import to_stl
 
     return to_stl(part)
 
 
 def _3mf(part, name, units):
-    from shapecli.export.mesh import to_3mf
 
     return to_3mf(part)
 
@@ -87,8 +92,8 @@ def part_for_design(design: dict, part_model, units: str | None = None) -> tuple
     normals = np.asarray(design["profile"]["normals"], dtype=float)
     mech = design["mechanism"]
     joint = np.asarray(mech["center"], dtype=float) * scale if mech["type"] == "revolute" else None
-    scaled = part_model.model_copy(
-        update={
+    scaled = part_model.replace(
+        **{
             k: getattr(part_model, k) * scale
             for k in (
                 "thickness",
@@ -108,12 +113,6 @@ def export_files(
     design: dict, part_model, formats, units: str | None = None, annotate: bool = False
 ) -> dict[str, bytes]:
     """Every requested export of a design (its JSON form), as {file name: bytes}."""
-    from shapecli.export.assembly import (
-        ASSEMBLY_FORMATS,
-        assembly_bytes,
-        assembly_parts,
-        has_assembly,
-    )
 
     part, part_units = part_for_design(design, part_model, units)
     notes = family_annotations(design, part_units) if annotate else ()

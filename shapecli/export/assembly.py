@@ -12,6 +12,10 @@ import io
 
 import numpy as np
 
+from shapecli.export.dxf import INSUNITS
+from shapecli.export.mesh import to_trimesh
+from shapecli.export.step import to_step_assembly
+from shapecli.export.svg import to_svg_assembly
 from shapecli.geometry.part import Part, signed_area
 from shapecli.targets.objects import mirror_point
 
@@ -83,13 +87,11 @@ def assembly_parts(design: dict, finger: Part) -> list[tuple[str, Part]]:
 def assembly_bytes(parts, fmt: str, name: str, units: str) -> bytes:
     """One assembly file's bytes."""
     if fmt == "svg":
-        from shapecli.export.svg import to_svg_assembly
 
         return to_svg_assembly(parts, name, units).encode()
     if fmt == "dxf":
         return _dxf(parts, units).encode()
     if fmt == "step":
-        from shapecli.export.step import to_step_assembly
 
         return to_step_assembly(parts, name, units)
     meshes = [_mesh(part) for _, part in parts]
@@ -110,7 +112,6 @@ def assembly_bytes(parts, fmt: str, name: str, units: str) -> bytes:
 
 
 def _mesh(part: Part):
-    from shapecli.export.mesh import to_trimesh
 
     return to_trimesh(part)
 
@@ -118,7 +119,6 @@ def _mesh(part: Part):
 def _dxf(parts, units: str) -> str:
     import ezdxf
 
-    from shapecli.export.dxf import INSUNITS
 
     doc = ezdxf.new("R2010")
     doc.header["$INSUNITS"] = INSUNITS[units]

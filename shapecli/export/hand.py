@@ -1,24 +1,19 @@
 """Every file a hand design exports, in memory (issue "Spatial synthesis", file contract):
 ``NAME.stl`` and ``NAME.step`` finger 0 in W at t = 0 (one mesh for both, so their volumes
-agree; STEP when OCP is installed), ``NAME-assembly.stl`` the three fingers and the palm,
-``NAME-FAMILY.png`` a render per grasp type (the fingers' solids, shaded). The CLI and
-batch runs write them atomically."""
+agree; STEP when OCP is installed), ``NAME-assembly.stl`` the three fingers and the palm. The renders are
+:func:`shapecli.plot.hand.render_files`'; the app writes both atomically."""
 
 from __future__ import annotations
 
-import io
+from shapecli import tolerances as tol
+from shapecli.geometry.finger_solid import finger_solid, hand_assembly, to_trimesh
 
 __all__ = ["hand_files"]
 
 
 def hand_files(task, design, design_dict: dict) -> dict[str, bytes]:
     """{file name: bytes} of a hand design's exports (not design.json)."""
-    import matplotlib.pyplot as plt
     import trimesh
-
-    from shapecli import tolerances as tol
-    from shapecli.geometry.finger_solid import finger_solid, hand_assembly, to_trimesh
-    from shapecli.plot.hand import grasp_renders
 
     solid = finger_solid(
         design.surface, design_dict["mechanism"], design.hand["part"], tol.FINGER_MESH_GRID
@@ -35,16 +30,4 @@ def hand_files(task, design, design_dict: dict) -> dict[str, bytes]:
         )
     assembly = trimesh.util.concatenate([to_trimesh(p) for p in hand_assembly(solid, design.hand)])
     files[f"{task.name}-assembly.stl"] = assembly.export(file_type="stl")
-    coarse = to_trimesh(
-        finger_solid(
-            design.surface, design_dict["mechanism"], design.hand["part"], tol.FINGER_RENDER_GRID
-        )
-    )
-    for fam, fig in grasp_renders(task, design, (coarse.vertices, coarse.faces)).items():
-        buffer = io.BytesIO()
-        try:
-            fig.savefig(buffer, format="png", dpi=110)
-        finally:
-            plt.close(fig)
-        files[f"{task.name}-{fam}.png"] = buffer.getvalue()
     return files

@@ -13,6 +13,8 @@ import tempfile
 
 import numpy as np
 
+from shapecli.geometry.part import PartError, signed_area
+
 __all__ = [
     "to_step",
     "to_step_assembly",
@@ -92,7 +94,6 @@ def _solid(part):
     from OCP.BRepPrimAPI import BRepPrimAPI_MakePrism
     from OCP.gp import gp_Ax2, gp_Circ, gp_Dir, gp_Pnt, gp_Vec
 
-    from shapecli.geometry.part import PartError, signed_area
 
     outers = [p for p in part.polygons if signed_area(p) > 0]
     if len(outers) != 1:

@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli.errors import ShapeError
+from shapecli.geometry.profile import ProfileCurve
 
 __all__ = ["PartError", "Part", "build_part"]
 
@@ -70,7 +71,6 @@ class Part:
 
 def _min_back_radius(points: NDArray, normals: NDArray) -> tuple[float, int]:
     """Smallest radius of curvature whose centre lies behind the working edge (on -n)."""
-    from shapecli.geometry.profile import ProfileCurve
 
     curve = ProfileCurve(points, normals)
     d1, d2 = curve.d1(curve.u), curve.d2(curve.u)
@@ -93,7 +93,7 @@ def build_part(points: NDArray, normals: NDArray, part, joint: NDArray | None, s
     ----------
     points, normals : (n, 2) float
         The working profile at t = 0 and its outward normals.
-    part : shapecli.config.task.PartModel
+    part : shapecli.config.PartModel
     joint : (2,) float or None
         The revolute joint's centre (hub and bore), or None (flange).
     size : float

@@ -21,22 +21,48 @@ Every mechanism implements the :class:`Mechanism` protocol:
 
 from __future__ import annotations
 
-from shapecli.mechanisms.base import Mechanism, from_model, inverse_pose, rotation
+from shapecli.geometry.se2 import inverse_pose, rotation
+from shapecli.mechanisms.base import Mechanism
+from shapecli.mechanisms.double_revolute import DoubleRevolute
 from shapecli.mechanisms.elliptic_trammel import EllipticTrammel
 from shapecli.mechanisms.four_bar import FourBar, LinkageError
 from shapecli.mechanisms.poses import PoseTable
+from shapecli.mechanisms.poses3d import PoseTable3D
 from shapecli.mechanisms.prismatic import Prismatic
 from shapecli.mechanisms.revolute import Revolute
+from shapecli.mechanisms.revolute3d import Revolute3D
 
 __all__ = [
+    "KINDS",
+    "DoubleRevolute",
     "EllipticTrammel",
     "FourBar",
     "LinkageError",
     "Mechanism",
     "PoseTable",
+    "PoseTable3D",
     "Prismatic",
     "Revolute",
-    "from_model",
+    "Revolute3D",
+    "from_spec",
     "inverse_pose",
     "rotation",
 ]
+
+# the task file's mechanism type -> the class that builds it from its section
+KINDS = {
+    "revolute": Revolute,
+    "prismatic": Prismatic,
+    "four_bar": FourBar,
+    "hoekens": FourBar,
+    "elliptic_trammel": EllipticTrammel,
+    "poses": PoseTable,
+    "revolute3d": Revolute3D,
+    "double_revolute": DoubleRevolute,
+    "poses3d": PoseTable3D,
+}
+
+
+def from_spec(spec) -> Mechanism:
+    """The core mechanism of a resolved ``mechanism`` section (a Spec with ``type``)."""
+    return KINDS[spec.type].from_spec(spec)

@@ -7,9 +7,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from shapecli.mechanisms.base import apply
-from shapecli.mechanisms.revolute3d import Revolute3D
+from shapecli.geometry.se2 import apply
 from shapecli.geometry.se3 import unit
+from shapecli.mechanisms.revolute3d import Revolute3D
 
 __all__ = ["DoubleRevolute"]
 
@@ -35,16 +35,16 @@ class DoubleRevolute:
     angular: bool = True
 
     @classmethod
-    def from_model(cls, model) -> DoubleRevolute:
-        lo, hi = np.radians(model.travel_deg)
+    def from_spec(cls, spec) -> DoubleRevolute:
+        lo, hi = np.radians(spec.travel_deg)
         travel = (float(lo), float(hi))
         first = Revolute3D(
-            tuple(map(float, model.point)), tuple(map(float, unit(model.axis))), travel
+            tuple(map(float, spec.point)), tuple(map(float, unit(spec.axis))), travel
         )
         second = Revolute3D(
-            tuple(map(float, model.point2)), tuple(map(float, unit(model.axis2))), travel
+            tuple(map(float, spec.point2)), tuple(map(float, unit(spec.axis2))), travel
         )
-        return cls(first=first, second=second, ratio=float(model.ratio), travel=travel)
+        return cls(first=first, second=second, ratio=float(spec.ratio), travel=travel)
 
     def pose(self, t: ArrayLike) -> NDArray[np.float64]:
         t = np.asarray(t, dtype=float)

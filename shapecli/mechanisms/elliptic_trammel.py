@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from shapecli.mechanisms.base import J, inverse_pose, se2
+from shapecli.geometry.se2 import J, inverse_pose, se2
 
 __all__ = ["EllipticTrammel"]
 
@@ -41,12 +41,12 @@ class EllipticTrammel:
         object.__setattr__(self, "_T0_inv", inverse_pose(self._rod_frame(np.array(0.0))))
 
     @classmethod
-    def from_model(cls, model) -> EllipticTrammel:
+    def from_spec(cls, spec) -> EllipticTrammel:
         return cls(
-            origin=tuple(map(float, model.origin)),
-            length=float(model.length),
-            angle=float(np.radians(model.angle_deg)),
-            travel=tuple(map(float, np.radians(model.travel_deg))),
+            origin=tuple(map(float, spec.origin)),
+            length=float(spec.length),
+            angle=float(np.radians(spec.angle_deg)),
+            travel=tuple(map(float, np.radians(spec.travel_deg))),
         )
 
     def midpoint(self, t: ArrayLike) -> NDArray[np.float64]:

@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from shapecli import tolerances as tol
 from shapecli.errors import ShapeError
-from shapecli.mechanisms.base import J, inverse_pose, se2
+from shapecli.geometry.se2 import J, inverse_pose, se2
 
 __all__ = ["FourBar", "LinkageError", "hoekens_geometry"]
 
@@ -70,29 +70,29 @@ class FourBar:
         object.__setattr__(self, "_T0_inv", inverse_pose(self._coupler_frame(np.array(0.0))))
 
     @classmethod
-    def from_model(cls, model) -> FourBar:
-        if model.type == "hoekens":
-            a, d = hoekens_geometry(model.origin, model.scale, np.radians(model.rotation_deg))
+    def from_spec(cls, spec) -> FourBar:
+        if spec.type == "hoekens":
+            a, d = hoekens_geometry(spec.origin, spec.scale, np.radians(spec.rotation_deg))
             return cls(
                 crank_pivot=a,
                 rocker_pivot=d,
-                crank=model.scale,
-                coupler=2.5 * model.scale,
-                rocker=2.5 * model.scale,
-                crank_angle=float(np.radians(model.crank_angle_deg)),
-                branch=model.branch,
-                travel=tuple(map(float, np.radians(model.travel_deg))),
+                crank=spec.scale,
+                coupler=2.5 * spec.scale,
+                rocker=2.5 * spec.scale,
+                crank_angle=float(np.radians(spec.crank_angle_deg)),
+                branch=spec.branch,
+                travel=tuple(map(float, np.radians(spec.travel_deg))),
                 kind="hoekens",
             )
         return cls(
-            crank_pivot=tuple(map(float, model.crank_pivot)),
-            rocker_pivot=tuple(map(float, model.rocker_pivot)),
-            crank=float(model.crank),
-            coupler=float(model.coupler),
-            rocker=float(model.rocker),
-            crank_angle=float(np.radians(model.crank_angle_deg)),
-            branch=model.branch,
-            travel=tuple(map(float, np.radians(model.travel_deg))),
+            crank_pivot=tuple(map(float, spec.crank_pivot)),
+            rocker_pivot=tuple(map(float, spec.rocker_pivot)),
+            crank=float(spec.crank),
+            coupler=float(spec.coupler),
+            rocker=float(spec.rocker),
+            crank_angle=float(np.radians(spec.crank_angle_deg)),
+            branch=spec.branch,
+            travel=tuple(map(float, np.radians(spec.travel_deg))),
         )
 
     # ------------------------------------------------------------------ kinematics

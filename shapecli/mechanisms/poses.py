@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from shapecli.geometry.interp import smooth_interpolant
-from shapecli.mechanisms.base import J, inverse_pose, se2
+from shapecli.geometry.se2 import J, inverse_pose, se2
 
 __all__ = ["PoseTable"]
 
@@ -50,9 +50,9 @@ class PoseTable:
         object.__setattr__(self, "_B0_inv", inverse_pose(self._frame(np.array(0.0))))
 
     @classmethod
-    def from_model(cls, model) -> PoseTable:
-        rows = np.asarray(model.table, dtype=float)
-        travel = model.travel if model.travel is not None else (rows[0, 0], rows[-1, 0])
+    def from_spec(cls, spec) -> PoseTable:
+        rows = np.asarray(spec.table, dtype=float)
+        travel = spec.travel if spec.travel is not None else (rows[0, 0], rows[-1, 0])
         return cls(
             t=tuple(rows[:, 0]),
             xy=tuple(map(tuple, rows[:, 1:3])),

@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from shapecli.geometry.interp import smooth_interpolant
-from shapecli.mechanisms.base import inverse_pose
+from shapecli.geometry.se2 import inverse_pose
 from shapecli.geometry.se3 import se3
 
 __all__ = ["PoseTable3D"]
@@ -48,9 +48,9 @@ class PoseTable3D:
         object.__setattr__(self, "_B0_inv", inverse_pose(self._frame(np.array(0.0))))
 
     @classmethod
-    def from_model(cls, model) -> PoseTable3D:
-        rows = np.asarray(model.table, dtype=float)
-        travel = model.travel if model.travel is not None else (rows[0, 0], rows[-1, 0])
+    def from_spec(cls, spec) -> PoseTable3D:
+        rows = np.asarray(spec.table, dtype=float)
+        travel = spec.travel if spec.travel is not None else (rows[0, 0], rows[-1, 0])
         return cls(
             t=tuple(rows[:, 0]),
             origins=tuple(map(tuple, rows[:, 1:4])),

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from shapecli.mechanisms.base import se2
+from shapecli.geometry.se2 import se2
 
 __all__ = ["Prismatic"]
 
@@ -29,10 +29,10 @@ class Prismatic:
     angular: bool = False
 
     @classmethod
-    def from_model(cls, model) -> Prismatic:
-        d = np.asarray(model.direction, dtype=float)
+    def from_spec(cls, spec) -> Prismatic:
+        d = np.asarray(spec.direction, dtype=float)
         d = d / np.linalg.norm(d)
-        return cls(direction=(float(d[0]), float(d[1])), travel=tuple(map(float, model.travel)))
+        return cls(direction=(float(d[0]), float(d[1])), travel=tuple(map(float, spec.travel)))
 
     def pose(self, t: ArrayLike) -> NDArray[np.float64]:
         t = np.asarray(t, dtype=float)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from shapecli.mechanisms.base import J, se2
+from shapecli.geometry.se2 import J, se2
 
 __all__ = ["Revolute"]
 
@@ -29,9 +29,9 @@ class Revolute:
     angular: bool = True
 
     @classmethod
-    def from_model(cls, model) -> Revolute:
-        lo, hi = np.radians(model.travel_deg)
-        return cls(center=tuple(map(float, model.center)), travel=(float(lo), float(hi)))
+    def from_spec(cls, spec) -> Revolute:
+        lo, hi = np.radians(spec.travel_deg)
+        return cls(center=tuple(map(float, spec.center)), travel=(float(lo), float(hi)))
 
     def pose(self, t: ArrayLike) -> NDArray[np.float64]:
         t = np.asarray(t, dtype=float)

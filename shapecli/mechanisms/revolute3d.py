@@ -29,11 +29,11 @@ class Revolute3D:
     angular: bool = True
 
     @classmethod
-    def from_model(cls, model) -> Revolute3D:
-        lo, hi = np.radians(model.travel_deg)
+    def from_spec(cls, spec) -> Revolute3D:
+        lo, hi = np.radians(spec.travel_deg)
         return cls(
-            point=tuple(map(float, model.point)),
-            axis=tuple(map(float, unit(model.axis))),
+            point=tuple(map(float, spec.point)),
+            axis=tuple(map(float, unit(spec.axis))),
             travel=(float(lo), float(hi)),
         )
 

@@ -12,7 +12,10 @@ import math
 
 import numpy as np
 
-from shapecli.mechanisms.base import apply
+from shapecli.errors import ShapeError
+from shapecli.geometry.part import build_part
+from shapecli.geometry.se2 import apply
+from shapecli.plot._mpl import finish, pyplot
 from shapecli.targets.objects import Crack, Disk, mirror_point
 
 __all__ = ["PANELS_PER_TARGET", "finger_outline", "grasps_figure"]
@@ -24,14 +27,12 @@ PANELS_PER_TARGET = 4
 def finger_outline(task, design) -> list[np.ndarray]:
     """Finger 0's outline at t = 0: the exported part's contours, or the working profile
     when the part cannot be built with the task's part settings."""
-    from shapecli.errors import ShapeError
-    from shapecli.geometry.part import build_part
 
     points, normals = design.profile_points, design.profile_normals
-    joint = np.asarray(task.model.mechanism.center) if task.mechanism.kind == "revolute" else None
+    joint = np.asarray(task.mechanism_spec.center) if task.mechanism.kind == "revolute" else None
     try:
         part = build_part(
-            points, normals, task.model.export.part, joint, float(np.max(np.ptp(points, 0)))
+            points, normals, task.export.part, joint, float(np.max(np.ptp(points, 0)))
         )
         return [np.vstack([p, p[:1]]) for p in part.polygons]
     except ShapeError:
@@ -72,9 +73,8 @@ def _draw_object(ax, shape, lim) -> None:
 
 def grasps_figure(task, design):
     """The gripper closed on a few objects of every target (see the module notes)."""
-    from shapecli.plot.planar import _finish, _pyplot
 
-    plt = _pyplot()
+    plt = pyplot()
     chosen = _pick(design.first_contact, PANELS_PER_TARGET)
     by_key = {}
     for c in design.first_contact:
@@ -136,7 +136,7 @@ def grasps_figure(task, design):
             )
             ax.plot(*check.point, "o", color=color, ms=4, zorder=6)
         status = "OK" if c0.ok and (c1 is None or c1.ok) else "FAIL"
-        _finish(ax, task, f"{shape.describe()}: {status}")
+        finish(ax, task, f"{shape.describe()}: {status}")
         ax.legend(loc="lower left", fontsize=6)
     fig.suptitle(
         f"{task.name}: the gripper closed on its objects (x: planned contacts and normals, "

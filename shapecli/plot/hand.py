@@ -12,7 +12,10 @@ import math
 
 import numpy as np
 
-from shapecli.mechanisms.base import apply
+from shapecli import tolerances as tol
+from shapecli.geometry.finger_solid import finger_solid, to_trimesh
+from shapecli.geometry.se2 import apply
+from shapecli.plot._mpl import figure_bytes, pyplot
 from shapecli.targets.mlab_hand import rz
 
 __all__ = ["grasp_renders"]
@@ -155,9 +158,8 @@ def grasp_renders(task, design, finger_mesh=None) -> dict:
 
     ``finger_mesh``: (vertices (n, 3), faces (m, 3)) of finger 0's solid in W at t = 0 (the
     exported STL's), drawn shaded; None: the working surface."""
-    from shapecli.plot.planar import _pyplot
 
-    plt = _pyplot()
+    plt = pyplot()
     solid = finger_mesh is not None
     verts, faces = (
         (np.asarray(finger_mesh[0], float), np.asarray(finger_mesh[1]))
@@ -241,3 +243,15 @@ def grasp_renders(task, design, finger_mesh=None) -> dict:
         fig.suptitle(f"{task.name}: {name} (fingers at their simulated first contact)")
         out[name] = fig
     return out
+
+
+def render_files(task, design, design_dict: dict) -> dict[str, bytes]:
+    """{``NAME-FAMILY.png``: bytes}: a render per grasp type, the fingers' solids shaded
+    (a coarser build of the exported solid)."""
+    coarse = to_trimesh(
+        finger_solid(
+            design.surface, design_dict["mechanism"], design.hand["part"], tol.FINGER_RENDER_GRID
+        )
+    )
+    renders = grasp_renders(task, design, (coarse.vertices, coarse.faces))
+    return {f"{task.name}-{fam}.png": figure_bytes(fig, "png", 110) for fam, fig in renders.items()}

@@ -20,8 +20,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from shapecli.geometry.se2 import apply, inverse_pose
+from shapecli.plot._mpl import finish, pyplot
+from shapecli.plot.grasps import grasps_figure
 from shapecli.targets.family import locus
-from shapecli.mechanisms.base import apply, inverse_pose
 
 __all__ = ["FIGURES", "figures"]
 
@@ -29,15 +31,6 @@ FIGURES = ("motion", "loci", "shape", "contacts")
 # How many constraints per family a figure shows: enough to see the pattern, few enough
 # that the loci stay legible.
 LOCI_SHOWN = 12
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _region(task, design, margin: float = 0.25):
@@ -56,14 +49,6 @@ def _t_label(task, t: float) -> str:
     return f"{np.degrees(t):.0f} deg" if task.mechanism.angular else f"{t:.3g}"
 
 
-def _finish(ax, task, title: str) -> None:
-    ax.set_aspect("equal")
-    ax.set_xlabel(f"x ({task.units})")
-    ax.set_ylabel(f"y ({task.units})")
-    ax.set_title(title, fontsize=10)
-    ax.grid(True, alpha=0.25)
-
-
 def _pivots(ax, task) -> None:
     mech = task.mechanism
     for name in ("center", "crank_pivot", "rocker_pivot", "origin"):
@@ -76,7 +61,7 @@ def _pivots(ax, task) -> None:
 
 def motion_figure(task, design):
     """Motion field slices and orbits at three configurations (thesis Fig. 11-12)."""
-    plt = _pyplot()
+    plt = pyplot()
     mech = task.mechanism
     lo, hi = _region(task, design)
     t_min, t_max = mech.travel
@@ -117,7 +102,7 @@ def motion_figure(task, design):
         _pivots(ax, task)
         ax.set_xlim(lo[0], hi[0])
         ax.set_ylim(lo[1], hi[1])
-        _finish(ax, task, f"motion field at t = {_t_label(task, t0)}")
+        finish(ax, task, f"motion field at t = {_t_label(task, t0)}")
         ax.legend(loc="upper right", fontsize=7)
     fig.colorbar(q, ax=axes, shrink=0.8, label=f"speed ({task.units} per unit t)")
     fig.suptitle(f"{task.name}: {mech.kind} mechanism, motion field and orbits", fontsize=12)
@@ -172,11 +157,11 @@ def _draw_loci(ax, task, design) -> None:
 
 def loci_figure(task, design):
     """Loci of the contact constraints in orbit space (thesis Fig. 14, Fig. 25 top)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 7), constrained_layout=True)
     _draw_loci(ax, task, design)
     _pivots(ax, task)
-    _finish(
+    finish(
         ax,
         task,
         f"{task.name}: loci of the contact constraints at t = 0 (arrows: propagated normals)",
@@ -187,7 +172,7 @@ def loci_figure(task, design):
 
 def shape_figure(task, design):
     """The synthesised profile over the loci, constraints met at the marked points."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 7), constrained_layout=True)
     _draw_loci(ax, task, design)
     prof = design.profile_points
@@ -205,7 +190,7 @@ def shape_figure(task, design):
         )
     _pivots(ax, task)
     status = "verified" if design.passed else "FAILS its check"
-    _finish(
+    finish(
         ax,
         task,
         f"{task.name}: shape over the loci ({status}, max normal error "
@@ -217,7 +202,7 @@ def shape_figure(task, design):
 
 def contacts_figure(task, design):
     """The effector moved to the configurations of five constraints, making each contact."""
-    plt = _pyplot()
+    plt = pyplot()
     mech = task.mechanism
     fig, ax = plt.subplots(figsize=(8, 7), constrained_layout=True)
     cmap = plt.get_cmap("plasma")
@@ -255,7 +240,7 @@ def contacts_figure(task, design):
             "", xy=p + arrow * n, xytext=p, arrowprops=dict(arrowstyle="->", color=color, lw=1.2)
         )
     _pivots(ax, task)
-    _finish(ax, task, f"{task.name}: the effector making its contacts (arrows: planned normals)")
+    finish(ax, task, f"{task.name}: the effector making its contacts (arrows: planned normals)")
     ax.legend(loc="best", fontsize=7)
     return fig
 
@@ -263,7 +248,6 @@ def contacts_figure(task, design):
 def figures(task, design, which=None) -> dict:
     """Build the named figures (default: all, ``grasps`` only for a design with targets);
     returns {name: matplotlib Figure}."""
-    from shapecli.plot.grasps import grasps_figure
 
     table = {
         "motion": motion_figure,

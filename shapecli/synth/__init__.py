@@ -1,23 +1,38 @@
-"""Shape synthesis: from contact families to the effector's profile (thesis §5-§8)."""
+"""Shape synthesis: from contact families to the effector's profile or surface (thesis §5-§8).
 
-from shapecli.synth.planar import FamilySolution, PlanarSolution, solve_family, solve_task
+:func:`synthesize` is the one entry: a planar task's families solved by the configuration
+ODE (:mod:`shapecli.synth.ode`, or the thesis's vector-field method :mod:`shapecli.synth.field`)
+and joined (:mod:`shapecli.synth.planar`); a hand task's strips and working surface
+(:mod:`shapecli.synth.hand`). The checks of the result are :mod:`shapecli.checks`'.
+"""
+
+from __future__ import annotations
+
+from functools import partial
+
+from shapecli.synth import field
+from shapecli.synth.hand import HandSolution, synthesize_hand
+from shapecli.synth.ode import FamilySolution, solve_family
+from shapecli.synth.planar import PlanarSolution, solve_families
+from shapecli.synth.task import Task
 
 __all__ = [
     "METHODS",
-    "check_targets",
     "FamilySolution",
+    "HandSolution",
     "PlanarSolution",
+    "Task",
+    "solve_families",
     "solve_family",
-    "solve_task",
     "synthesize",
 ]
-
 
 METHODS = ("exact", "field")
 
 
-def synthesize(task, method: str = "exact", interpolation: str = "rbf", first_contact: bool = True):
-    """Solve a resolved task, verify every constraint locally, return the Design.
+def synthesize(task: Task, method: str = "exact", interpolation: str = "rbf"):
+    """Solve a resolved task: a :class:`PlanarSolution`, or a :class:`HandSolution` for a
+    hand task.
 
     Parameters
     ----------
@@ -25,41 +40,14 @@ def synthesize(task, method: str = "exact", interpolation: str = "rbf", first_co
         The exact ODE solver (DESIGN.md §2) or the thesis's vector-field method (§7.1).
     interpolation : {"rbf", "linear"}
         The field method's interpolation of the loci.
-    first_contact : bool
-        Run the first-contact check of the task's grasp targets (verification 2).
 
     Raises the solver's domain errors (:mod:`shapecli.errors`) for infeasible tasks.
     """
-    from functools import partial
-
-    from shapecli.design.planar import design_from_solution
-    from shapecli.checks.local import verify_local
-
-    if getattr(task, "hand", None) is not None:
-        from shapecli.synth.hand import synthesize_hand
-
+    if task.hand is not None:
         return synthesize_hand(task)
-    if method == "field":
-        from shapecli.synth import field
-
-        solution = solve_task(task, partial(field.solve_family, interpolation=interpolation))
-    else:
-        solution = solve_task(task)
-    profile = [(points, normals) for _, _, points, normals in solution.pieces()]
-    checks = [
-        verify_local(task.mechanism, profile, f.points, f.normals, task.size)
-        for f in solution.families
-    ]
-    design = design_from_solution(task, solution, checks, method)
-    if task.targets and first_contact:
-        design = design.with_first_contact(check_targets(task.mechanism, design))
-    return design
-
-
-def check_targets(mechanism, design) -> list:
-    """The first-contact check of every object instance of a design's targets."""
-    from shapecli.checks.grasp import GripperGeometry, check_objects
-
-    instances = [o for t in design.targets for o in t.objects]
-    pieces = [(name, points, normals) for _, name, points, normals in design.pieces()]
-    return check_objects(mechanism, pieces, instances, GripperGeometry.from_dict(design.gripper))
+    solve = (
+        partial(field.solve_family, interpolation=interpolation)
+        if method == "field"
+        else solve_family
+    )
+    return solve_families(task.mechanism, task.families, task.starts, task.size, solve)

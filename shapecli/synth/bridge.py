@@ -23,10 +23,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.targets.family import ContactFamily
 from shapecli.errors import InfeasibleFamily
-from shapecli.mechanisms.base import Mechanism, apply, inverse_pose
 from shapecli.geometry.profile import ProfileCurve
+from shapecli.geometry.se2 import apply, inverse_pose
+from shapecli.mechanisms.base import Mechanism
+from shapecli.targets.family import ContactFamily
 
 __all__ = ["Bridge", "EndJet", "bridge_between", "choose_start", "end_jet", "start_jet"]
 

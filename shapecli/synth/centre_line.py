@@ -17,14 +17,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from types import SimpleNamespace
 
 import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.targets.family import ContactFamily
 from shapecli.mechanisms.revolute import Revolute
+from shapecli.synth.bridge import EndJet, bridge_between, end_jet
+from shapecli.synth.planar import solve_families
+from shapecli.targets.family import ContactFamily
 
 __all__ = [
     "CentreLine",
@@ -100,10 +101,8 @@ def solve_centre_line(mechanism, families, starts, size: float) -> CentreLine:
     Raises
     ------
     InfeasibleFamily, SelfIntersection, ConflictingFamilies
-        As :func:`shapecli.synth.planar.solve_task` does for the planar profile.
+        As :func:`shapecli.synth.planar.solve_families` does for the planar profile.
     """
-    from shapecli.synth.planar import solve_task
-
     origin, e1, e2 = joint_plane(mechanism)
     E = np.stack([e1, e2], 1)  # (3, 2): W -> plane coordinates
     on = [k for k, f in enumerate(families) if in_joint_plane(mechanism, f, size)]
@@ -122,13 +121,8 @@ def solve_centre_line(mechanism, families, starts, size: float) -> CentreLine:
     chosen = [starts[k] for k in on]
     if chosen[0] is None:
         chosen[0] = 0.0
-    problem = SimpleNamespace(
-        families=planar,
-        starts=chosen,
-        mechanism=Revolute(center=(0.0, 0.0), travel=tuple(mechanism.travel)),
-        size=size,
-    )
-    solution = solve_task(problem)
+    joint = Revolute(center=(0.0, 0.0), travel=tuple(mechanism.travel))
+    solution = solve_families(joint, planar, chosen, size)
     for k, t in zip(on, solution.starts, strict=True):
         out_starts[k] = float(t)
     bridges = [
@@ -159,7 +153,6 @@ def lead_in(mechanism, name: str, points: NDArray, normals: NDArray, z_low: floa
     spline's rounding of the curvature change below it bulged into that sphere (measured:
     spheres of 0.76 in touched 0.0074 in below their plan, with or without the lead).
     Returns None when the strip does not run upwards at its start."""
-    from shapecli.synth.bridge import EndJet, bridge_between, end_jet
 
     origin, e1, e2 = joint_plane(mechanism)
     E = np.stack([e1, e2], 1)

@@ -26,11 +26,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.targets.family import ContactFamily, locus
 from shapecli.errors import ConflictingLoci, InfeasibleFamily
 from shapecli.geometry.polyline import angle_between, segment_parameters
-from shapecli.mechanisms.base import J, Mechanism, apply, inverse_pose
-from shapecli.synth.planar import FamilySolution
+from shapecli.geometry.se2 import J, apply, inverse_pose
+from shapecli.mechanisms.base import Mechanism
+from shapecli.synth.ode import FamilySolution
+from shapecli.targets.family import ContactFamily, locus
 
 __all__ = ["INTERPOLATIONS", "solve_family"]
 

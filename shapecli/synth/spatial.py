@@ -25,11 +25,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.targets.family import ContactFamily
 from shapecli.errors import InfeasibleFamily
 from shapecli.geometry.polyline import angle_between
 from shapecli.mechanisms.base import Mechanism
-from shapecli.synth.planar import _to_orbit_space, integrate_configuration
+from shapecli.synth.ode import integrate_configuration, to_orbit_space
+from shapecli.targets.family import ContactFamily
 
 __all__ = ["PatchSolution", "StripSolution", "solve_patch", "solve_strip"]
 
@@ -72,7 +72,7 @@ def solve_strip(
     """
     sol = integrate_configuration(mechanism, family, t_start, size)
     t = sol.y[0]
-    shape, shape_normals = _to_orbit_space(mechanism, family.points, family.normals, t)
+    shape, shape_normals = to_orbit_space(mechanism, family.points, family.normals, t)
     p, dp, n = family.points, family.tangent(family.l), family.normals
     v = mechanism.velocity(p, t)
     rate = np.sum(n * dp, axis=1) / np.sum(n * v, axis=1)  # t'(l) at the solution's t
@@ -208,7 +208,7 @@ def solve_patch(
         raise InfeasibleFamily(name, 0, "the patch's configuration field did not converge")
     residual = A @ t.ravel() - b
     rms = float(math.sqrt(np.mean(residual[:-1] ** 2)))
-    shape, shape_normals = _to_orbit_space(mechanism, P.reshape(-1, 3), N.reshape(-1, 3), t.ravel())
+    shape, shape_normals = to_orbit_space(mechanism, P.reshape(-1, 3), N.reshape(-1, 3), t.ravel())
     shape = shape.reshape(P.shape)
     shape_normals = shape_normals.reshape(P.shape)
     a_lam = np.gradient(shape, h_lam, axis=0, edge_order=2)

@@ -30,25 +30,20 @@ PLANNERS = {
 }
 
 
-def context_of(task_model) -> TargetContext:
-    """The gripper geometry the targets of a task model refer to."""
-    from shapecli.config.task import ANGULAR_MECHANISMS
-
-    gripper = task_model.gripper
+def context_of(gripper, mechanism, angular: bool) -> TargetContext:
+    """The gripper geometry the targets refer to (``gripper``: the task's gripper Spec or
+    None, ``mechanism``: its mechanism Spec)."""
     palm = gripper.palm if gripper is not None else None
     return TargetContext(
         palm_height=palm.height if palm is not None else 0.0,
         axis_x=gripper.axis_x if gripper is not None else 0.0,
         fingers=gripper.fingers if gripper is not None else 1,
-        mechanism=task_model.mechanism,
-        angular=task_model.mechanism.type in ANGULAR_MECHANISMS,
+        mechanism=mechanism,
+        angular=angular,
     )
 
 
-def plan_targets(task_model) -> list[TargetPlan]:
-    """Every target of a (validated) task model, planned."""
-    context = context_of(task_model)
-    return [
-        PLANNERS[target.type](target, index, context)
-        for index, target in enumerate(task_model.targets)
-    ]
+def plan_targets(targets, gripper, mechanism, angular: bool) -> list[TargetPlan]:
+    """Every target (a Spec each, in file order), planned."""
+    context = context_of(gripper, mechanism, angular)
+    return [PLANNERS[target.type](target, index, context) for index, target in enumerate(targets)]

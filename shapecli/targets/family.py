@@ -13,7 +13,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from shapecli.geometry.interp import smooth_interpolant
-from shapecli.mechanisms.base import Mechanism, apply, inverse_pose
+from shapecli.geometry.se2 import apply, inverse_pose
+from shapecli.mechanisms.base import Mechanism
 
 __all__ = ["ContactFamily", "locus"]
 

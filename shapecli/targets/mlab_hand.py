@@ -18,6 +18,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli.mechanisms.revolute3d import Revolute3D
+from shapecli.targets.family import ContactFamily
+from shapecli.targets.plan import CHECK_DENSITY
 
 __all__ = [
     "BoxObjects",
@@ -170,8 +172,6 @@ class HandPlan:
 
 def plan_hand(model) -> HandPlan:
     """Strips and check objects for every grasp and explicit contact of a ``hand`` section."""
-    from shapecli.targets.family import ContactFamily
-    from shapecli.targets.plan import CHECK_DENSITY
 
     families, starts, objects, crowns = [], [], [], []
     for i, grasp in enumerate(model.grasps):
@@ -234,8 +234,6 @@ def plan_hand(model) -> HandPlan:
 
 def _plan_pinch(grasp, name: str, families: list, starts: list, objects: list) -> None:
     """The two strips a pinch puts on finger 0 (fingers 1 and 2) and their prisms."""
-    from shapecli.targets.family import ContactFamily
-    from shapecli.targets.plan import CHECK_DENSITY
 
     length = grasp.length or 2.0 * grasp.height
     count = CHECK_DENSITY * (grasp.samples - 1) + 1
@@ -296,15 +294,13 @@ def _plan_prismatic_enveloping(grasp, name, families, starts, objects, shared=No
     """The strips on finger 0 (its own contacts and fingers 1, 2 turned onto it; finger 0's
     none when it shares the ``shared`` circular_enveloping grasp's strip) and the cylinders
     that check every finger. Returns how many strips it added."""
-    from shapecli.targets.family import ContactFamily
-    from shapecli.targets.plan import CHECK_DENSITY
 
     lo, hi = grasp.radius
     count = CHECK_DENSITY * (grasp.samples - 1) + 1
     radii = np.linspace(lo, hi, count)
     sampled = np.arange(count) % CHECK_DENSITY == 0
     if shared is not None:  # finger 0 touches the circles of the shared grasp's spheres
-        grasp = grasp.model_copy(update={"elevation_deg": shared.elevation_deg})
+        grasp = grasp.replace(elevation_deg=shared.elevation_deg)
     added = 0
     for finger in (0, 1, 2):
         fam = f"{name}.finger{finger}"

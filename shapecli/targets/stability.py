@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["contact_angle", "disk_contact", "disk_positions", "stability_contact_model"]
+__all__ = ["contact_angle", "disk_contact", "disk_positions", "stability_contact"]
 
 
 def contact_angle(model, x):
@@ -28,20 +28,11 @@ def disk_contact(model, x):
     return points, normals
 
 
-def stability_contact_model(model):
-    """The right finger's contact family as a task-file contact entry (one point per sample
-    of x, so the family's polyline follows the curved contact path exactly)."""
-    from shapecli.config.task import GENERATED_STABILITY_FAMILY, ContactModel
-
-    x = np.linspace(-model.displacement, model.displacement, max(model.samples, 10))
-    points, normals = disk_contact(model, x)
-    return ContactModel(
-        name=GENERATED_STABILITY_FAMILY,
-        points=[tuple(map(float, p)) for p in points],
-        normals=[tuple(map(float, n)) for n in normals],
-        samples=model.samples,
-        start_deg=model.start_deg,
-    )
+def stability_contact(spec) -> tuple[np.ndarray, np.ndarray]:
+    """The right finger's contact family: points and normals, one per sample of x (so the
+    family's polyline follows the curved contact path exactly)."""
+    x = np.linspace(-spec.displacement, spec.displacement, max(spec.samples, 10))
+    return disk_contact(spec, x)
 
 
 def disk_positions(model, count: int) -> np.ndarray:

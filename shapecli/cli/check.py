@@ -1,0 +1,124 @@
+"""``shapecli check``: re-run a design's first-contact check from its file alone."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from shapecli.checks.grasp import summarize
+from shapecli.checks.hand import summary_rows
+from shapecli.checks.recheck import check_design_file, check_hand_design_file
+from shapecli.cli.common import (
+    EXIT_CHECK_FAILED,
+    JsonOption,
+    QuietOption,
+    VerboseOption,
+    angular_design,
+    app,
+    emit_json,
+    fail,
+)
+from shapecli.cli.tables import first_contact_table, hand_contact_table
+from shapecli.config import design_mechanism
+from shapecli.errors import ShapeError
+
+
+@app.command()
+def check(
+    design_file: Annotated[Path, typer.Argument(help="A design.json written by synth.")],
+    quiet: QuietOption = False,
+    json_out: JsonOption = False,
+    verbose: VerboseOption = False,
+) -> None:
+    """Re-run the first-contact check of a design from its file alone.
+
+    For every object instance the design lists under `targets` (the sampled objects and
+    those between them, for each finger), close the finger from t_min until it first
+    touches the object and compare the contact with the planned one. `synth` runs the same
+    check at its end; this command lets anyone re-check a design file. A hand design
+    (spatial) is re-checked from its joint, surface spline and objects: spheres, upright
+    cylinders and pinched prisms. Exit 0 when every object gets its planned first contact,
+    1 otherwise, 2 for a file that is not a design.
+    """
+
+
+    source = str(design_file)
+    try:
+        design = json.loads(design_file.read_text(encoding="utf-8"))
+        if isinstance(design, dict) and design.get("hand") is not None:
+
+            _report_hand_check(
+                source, design, check_hand_design_file(design, design_mechanism(design["mechanism"])), quiet, json_out, verbose
+            )
+            return
+        checks = check_design_file(design, design_mechanism(design["mechanism"]))
+    except ShapeError as e:
+        raise fail(f"{source}: {e}") from None
+    except (OSError, ValueError, KeyError, TypeError, IndexError) as e:
+        raise fail(f"{source}: not a shapecli design file ({type(e).__name__}: {e})") from None
+    failed = sum(not c.ok for c in checks)
+    if json_out:
+        emit_json(
+            {
+                "design": source,
+                "passed": failed == 0,
+                "summary": summarize(checks),
+                "first_contact": [
+                    c.to_dict(angular_design(design)) for c in checks if verbose or not c.ok
+                ],
+            }
+        )
+    elif not quiet:
+        if not checks:
+            typer.echo(f"{source}: the design has no targets, so there is nothing to close on")
+        else:
+            typer.echo(
+                f"{design.get('name', source)}: first-contact check of {len(checks)} objects"
+            )
+            table = first_contact_table(checks, design.get("units", ""), verbose, angular_design(design))
+            typer.echo("\n".join(table))
+    if failed:
+        raise fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
+
+
+def _report_hand_check(source: str, design: dict, checks, quiet, json_out, verbose) -> None:
+    """`check` on a hand design: the table, and how the re-run compares with the file."""
+
+
+    recorded = {
+        (o["family"], i): o.get("t_deg")
+        for t in design.get("targets", [])
+        for i, o in enumerate(t["objects"])
+    }
+    seen: dict[str, int] = {}
+    drift = 0.0
+    for c in checks:
+        i = seen.get(c.family, 0)
+        seen[c.family] = i + 1
+        before = recorded.get((c.family, i))
+        if before is not None and math.isfinite(c.t):
+            drift = max(drift, abs(math.degrees(c.t) - before))
+    failed = sum(not c.ok for c in checks)
+    if json_out:
+        emit_json(
+            {
+                "design": source,
+                "passed": failed == 0,
+                "summary": summary_rows(checks),
+                "max_t_change_deg": drift,
+                "first_contact": [c.to_dict() for c in checks if verbose or not c.ok],
+            }
+        )
+    elif not quiet:
+        u = design.get("units", "")
+        typer.echo(
+            f"{design.get('name', source)}: first-contact check of {len(checks)} objects "
+            f"re-run from the file (first-touch t within {drift:.2g} deg of the file's)"
+        )
+        typer.echo("\n".join(hand_contact_table(checks, u, verbose)))
+    if failed:
+        raise fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)

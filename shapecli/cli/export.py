@@ -1,0 +1,93 @@
+"""``shapecli export``: a design file's part as SVG, DXF, STL, 3MF and STEP."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from shapecli.cli.common import (
+    JsonOption,
+    OutOption,
+    QuietOption,
+    Units,
+    VerboseOption,
+    app,
+    emit_json,
+    export_or_fail,
+    fail,
+    write_all,
+)
+from shapecli.config import EXPORT_FORMATS, PartModel, spec_of
+from shapecli.export import part_for_design
+
+
+@app.command()
+def export(
+    design_file: Annotated[Path, typer.Argument(help="A design.json written by synth.")],
+    svg: Annotated[bool, typer.Option("--svg", help="SVG outline in true units.")] = False,
+    dxf: Annotated[bool, typer.Option("--dxf", help="DXF outline on named layers.")] = False,
+    stl: Annotated[bool, typer.Option("--stl", help="Binary STL of the plate.")] = False,
+    three_mf: Annotated[bool, typer.Option("--3mf", help="3MF of the plate.")] = False,
+    step: Annotated[
+        bool, typer.Option("--step", help="STEP B-rep solid (needs shapecli[step]).")
+    ] = False,
+    annotate: Annotated[
+        bool, typer.Option("--annotate", help="SVG: mark each family's contacts (not for cutting).")
+    ] = False,
+    json_out: JsonOption = False,
+    verbose: VerboseOption = False,
+    out: OutOption = None,
+    units: Annotated[
+        Units | None,
+        typer.Option("--units", help="Convert to these units (default: the design's)."),
+    ] = None,
+    quiet: QuietOption = False,
+) -> None:
+    """Write a design's part (the profile closed into a plate, with a hub and bore at a
+    revolute joint or a mounting flange otherwise) as SVG, DXF, STL, 3MF and STEP.
+
+    Without a format flag it writes the formats the task asked for, or all of them. The
+    part's dimensions come from the task's `export.part` section (stored in design.json).
+    """
+
+    import numpy as np
+
+
+    source = str(design_file)
+    try:
+        design = json.loads(design_file.read_text(encoding="utf-8"))
+        part_model = spec_of(PartModel.model_validate(design.get("export", {}).get("part", {})))
+        asked = design.get("export", {}).get("formats") or list(EXPORT_FORMATS)
+        design["profile"], design["mechanism"], design["units"], design["name"]
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        raise fail(f"{source}: not a shapecli design file ({e})") from None
+    flags = {"svg": svg, "dxf": dxf, "stl": stl, "3mf": three_mf, "step": step}
+    formats = [f for f, on in flags.items() if on] or asked
+    out_dir = out if out is not None else design_file.parent
+    files = export_or_fail(
+        source,
+        design,
+        part_model,
+        formats,
+        units.value if units else None,
+        annotate or design.get("export", {}).get("annotate", False),
+    )
+    written = write_all(out_dir, files)
+    if json_out:
+        emit_json({"written": [str(p) for p in written]})
+    elif not quiet:
+        if verbose:
+
+            part, part_units = part_for_design(design, part_model, units.value if units else None)
+            lo, hi = np.concatenate(part.polygons).min(0), np.concatenate(part.polygons).max(0)
+            typer.echo(
+                f"part: {hi[0] - lo[0]:.4g} x {hi[1] - lo[1]:.4g} x {part.thickness:.4g} "
+                f"{part_units}, area {part.area:.6g}, volume "
+                f"{part.area * part.thickness:.6g} {part_units}^3, "
+                f"{len(part.polygons)} contour(s)"
+            )
+        for path in written:
+            typer.echo(f"wrote {path}")

@@ -1,0 +1,110 @@
+"""``shapecli synth``: a task file in, its design, exports and report out."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from shapecli.app.pipeline import Options, run
+from shapecli.cli.common import (
+    EXIT_CHECK_FAILED,
+    Interpolation,
+    JsonOption,
+    Method,
+    OutOption,
+    QuietOption,
+    VerboseOption,
+    app,
+    emit_json,
+    fail,
+    load,
+    write_all,
+)
+from shapecli.cli.tables import fmt_t, hand_summary, summary
+from shapecli.config import locate
+from shapecli.design import HandDesign
+from shapecli.errors import ShapeError
+
+
+@app.command()
+def synth(
+    task_file: Annotated[Path, typer.Argument(help="Task file (YAML), see DESIGN.md §3.")],
+    out: OutOption = None,
+    method: Annotated[
+        Method,
+        typer.Option(
+            "--method",
+            help="exact: the ODE solver (default); field: the thesis's loci -> vector field "
+            "-> integral curve method (§7.1), for comparison.",
+        ),
+    ] = Method.exact,
+    field_interp: Annotated[
+        Interpolation,
+        typer.Option("--field-interp", help="How --method field interpolates the loci."),
+    ] = Interpolation.rbf,
+    no_export: Annotated[
+        bool, typer.Option("--no-export", help="Write design.json only, skip the task's exports.")
+    ] = False,
+    quiet: QuietOption = False,
+    json_out: JsonOption = False,
+    verbose: VerboseOption = False,
+) -> None:
+    """Synthesise the effector's shape for a task, verify it and write OUT/design.json.
+
+    The shape is found exactly (an ODE for the configuration t(l) at which each contact is
+    made) and then checked independently: for every contact, the configuration at which the
+    produced profile passes through the contact point and the normal error there.
+    """
+    started = time.perf_counter()
+    task = load(task_file)
+    loaded = time.perf_counter()
+    try:
+        outcome = run(task, Options(method.value, field_interp.value, export=not no_export))
+    except ShapeError as e:
+        raise fail(locate(task, e)) from None
+    out_dir = out if out is not None else Path("out") / task.name
+    written = write_all(out_dir, outcome.files)
+    design = outcome.design
+    if isinstance(design, HandDesign):
+        times = outcome.stage_times
+        report = hand_summary(design)
+    else:
+        times = {"load": loaded - started, **outcome.stage_times}
+        times["write"] += time.perf_counter() - loaded - sum(outcome.stage_times.values())
+        report = summary(task, design)
+    if json_out:
+        payload = {"task": task.name}
+        if not isinstance(design, HandDesign):
+            payload["source"] = task.source
+        payload["checks"] = outcome.design_dict["checks"]
+        if not isinstance(design, HandDesign):
+            payload["families"] = [{"name": f.name, "samples": len(f.l)} for f in design.families]
+        emit_json({**payload, "written": [str(p) for p in written], "time_s": times})
+    elif not quiet:
+        typer.echo(report)
+        if verbose and not isinstance(design, HandDesign):
+            _print_samples(design, times)
+        for path in written:
+            typer.echo(f"wrote {path}")
+    if not design.passed:
+        hint = "" if isinstance(design, HandDesign) else " (see warnings above)"
+        raise fail(f"{task.source}: design fails its checks{hint}", EXIT_CHECK_FAILED)
+
+
+def _print_samples(design, times: dict) -> None:
+    """--verbose: the stage times and every sample's configuration and errors."""
+    typer.echo(
+        f"  times: load {times['load']:.3f} s, synthesis + check "
+        f"{times['synthesis']:.3f} s, exports + write {times['write']:.3f} s"
+    )
+    for fam in design.families:
+        for i in range(len(fam.l)):
+            typer.echo(
+                f"    {fam.name}[{i}] t = {fmt_t(design, fam.t[i])}  "
+                f"normal err {fam.normal_error_deg[i]:.2e} deg  "
+                f"position err {fam.position_error[i]:.2e}  "
+                f"crossings {fam.crossings[i]}"
+            )

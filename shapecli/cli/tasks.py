@@ -1,0 +1,96 @@
+"""``shapecli new``, ``schema`` and ``validate``: starting and checking task files."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from shapecli.app.files import write_atomic
+from shapecli.app.starters import PLANNED_STARTERS, STARTERS, starter
+from shapecli.cli.common import (
+    EXIT_BAD_INPUT,
+    JsonOption,
+    QuietOption,
+    VerboseOption,
+    app,
+    emit_json,
+    fail,
+)
+from shapecli.config import TaskModel, load_task
+from shapecli.errors import TaskError
+
+
+@app.command()
+def new(
+    kind: Annotated[str, typer.Argument(help="cam, gripper, linkage or mlab-hand.")],
+    path: Annotated[Path, typer.Argument(help="The task file to write (NAME.yaml).")],
+    force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
+    json_out: JsonOption = False,
+    verbose: VerboseOption = False,
+) -> None:
+    """Write a commented starter task of a kind, valid as written: edit it, then synth it."""
+
+
+    if kind in PLANNED_STARTERS:
+        raise fail(
+            f"{kind}: that starter is not available in this version; expected one "
+            f"of {', '.join(STARTERS)}"
+        )
+    if kind not in STARTERS:
+        raise fail(f"{kind!r}: unknown kind; expected one of {', '.join(STARTERS)}")
+    if path.exists() and not force:
+        raise fail(f"{path}: exists; use --force to overwrite it")
+    name = re.sub(r"[^A-Za-z0-9._-]+", "-", path.stem).strip("-.") or "task"
+    write_atomic(path, starter(kind, name))
+    if json_out:
+        emit_json({"written": [str(path)], "kind": kind, "name": name})
+    else:
+        if verbose:
+            typer.echo(starter(kind, name), nl=False)
+        typer.echo(f"wrote {path}; next: shapecli synth {path}")
+
+
+@app.command()
+def schema() -> None:
+    """Print the JSON Schema of the task file (for editor completion and validation)."""
+
+
+    typer.echo(json.dumps(TaskModel.model_json_schema(), indent=1))
+
+
+@app.command()
+def validate(
+    task_files: Annotated[list[Path], typer.Argument(help="Task files to check.")],
+    json_out: JsonOption = False,
+    quiet: QuietOption = False,
+    verbose: VerboseOption = False,
+) -> None:
+    """Check task files without solving them; print one line per problem."""
+
+    report = []
+    for path in task_files:
+        try:
+            task = load_task(path)
+            report.append({"file": str(path), "ok": True, "problems": []})
+            if not (quiet or json_out):
+                detail = ""
+                if verbose:
+                    fams = ", ".join(f"{f.name} ({len(f.l)} samples)" for f in task.families)
+                    detail = (
+                        f" ({task.kind} mechanism, units {task.units}; "
+                        f"families: {fams})"
+                    )
+                typer.echo(f"{path}: ok{detail}")
+        except TaskError as e:
+            lines = str(e).splitlines()
+            report.append({"file": str(path), "ok": False, "problems": lines})
+            if not json_out:
+                typer.echo(str(e), err=True)
+    if json_out:
+        emit_json(report)
+    if not all(r["ok"] for r in report):
+        raise typer.Exit(EXIT_BAD_INPUT)

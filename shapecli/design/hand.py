@@ -1,0 +1,204 @@
+"""The hand design: the finger's working surface with its proof, and its JSON form (DESIGN.md §4)."""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from shapecli import tolerances as tol
+from shapecli.checks.body import finger_body
+from shapecli.checks.hand import (
+    HandSetting,
+    first_contact_checks,
+    patch_fit,
+    summary_rows,
+    surface_fit_errors,
+)
+
+__all__ = ["HandDesign", "hand_design"]
+
+
+@dataclass(frozen=True)
+class HandDesign:
+    """The finger's working surface with its proof (DESIGN.md §4, spatial)."""
+
+    name: str
+    units: str
+    mechanism: dict
+    hand: dict
+    size: float
+    strips: list
+    bridges: list
+    surface: object
+    surface_point_error: NDArray[np.float64]
+    surface_normal_error_deg: NDArray[np.float64]
+    patches: list = field(default_factory=list)
+    first_contact: list = field(default_factory=list)
+    stage_times: dict = field(default_factory=dict)
+    warnings: list = field(default_factory=list)
+    angular: bool = True
+
+    @property
+    def strip_normal_error_deg(self) -> float:
+        return float(max((s.normal_error_deg.max() for s in self.strips), default=0.0))
+
+    @property
+    def max_normal_error_deg(self) -> float:
+        """Worst normal error of the surface at every strip sample and patch point."""
+        values = [float(self.surface_normal_error_deg.max(initial=0.0))]
+        return max(values + [p.normal_error_deg for p in self.patches])
+
+    @property
+    def max_position_error(self) -> float:
+        values = [float(self.surface_point_error.max(initial=0.0))]
+        return max(values + [p.point_error for p in self.patches])
+
+    @property
+    def first_contact_failed(self) -> int:
+        return sum(not c.ok for c in self.first_contact)
+
+    @property
+    def passed(self) -> bool:
+        return (
+            self.strip_normal_error_deg <= tol.STRIP_NORMAL_DEG
+            and self.max_normal_error_deg <= tol.SURFACE_NORMAL_DEG
+            and self.max_position_error <= tol.SURFACE_POSITION_REL * self.size
+            and self.first_contact_failed == 0
+        )
+
+    def summary_rows(self) -> list[dict]:
+        return summary_rows(self.first_contact)
+
+    def surface_fit_rows(self) -> list[dict]:
+        """Per strip: the worst normal and point error of the fitted surface at its samples
+        (the issue's bar: 0.25 deg and 0.01 in, reported per grasp type)."""
+        return [
+            {
+                "family": s.name,
+                "max_normal_error_deg": float(
+                    self.surface_normal_error_deg[k : k + len(s.l)].max()
+                ),
+                "max_position_error": float(self.surface_point_error[k : k + len(s.l)].max()),
+            }
+            for s, k in zip(self.strips, self._offsets(), strict=True)
+        ]
+
+    def to_dict(self) -> dict:
+        verts, faces = self.surface.mesh(*tol.SURFACE_EXPORT_GRID)
+        return {
+            "schema": "shapecli.design/1",
+            "name": self.name,
+            "units": self.units,
+            "size": self.size,
+            "method": "exact",
+            "mechanism": self.mechanism,
+            "hand": self.hand,
+            "surface": {
+                "vertices": verts.tolist(),
+                "faces": faces.tolist(),
+                "outline": list(self.surface.outline),
+                "taper": None if self.surface.taper is None else list(self.surface.taper),
+                "knots_y": self.surface.knots_y.tolist(),
+                "knots_z": self.surface.knots_z.tolist(),
+                "coefficients": self.surface.coefficients.tolist(),
+            },
+            "families": [
+                {
+                    "name": s.name,
+                    "samples": [
+                        {
+                            "l": float(s.l[i]),
+                            "point": s.points[i].tolist(),
+                            "normal": s.normals[i].tolist(),
+                            "t": float(s.t[i]),
+                            "t_deg": math.degrees(s.t[i]),
+                            "shape_point": s.shape[i].tolist(),
+                            "strip_normal_error_deg": float(s.normal_error_deg[i]),
+                            "normal_error_deg": float(self.surface_normal_error_deg[k + i]),
+                            "position_error": float(self.surface_point_error[k + i]),
+                        }
+                        for i in range(len(s.l))
+                    ],
+                }
+                for s, k in zip(self.strips, self._offsets(), strict=True)
+            ],
+            "bridges": [b.to_dict() for b in self.bridges],
+            "patches": [p.to_dict() for p in self.patches],
+            "targets": [
+                {
+                    "name": fam,
+                    "objects": [c.to_dict() for c in self.first_contact if c.family == fam],
+                }
+                for fam in dict.fromkeys(c.family for c in self.first_contact)
+            ],
+            "checks": {
+                "passed": self.passed,
+                "strip_normal_error_deg": self.strip_normal_error_deg,
+                "max_normal_error_deg": self.max_normal_error_deg,
+                "max_position_error": self.max_position_error,
+                "tolerances": {
+                    "strip_normal_error_deg": tol.STRIP_NORMAL_DEG,
+                    "normal_error_deg": tol.SURFACE_NORMAL_DEG,
+                    "position_error": tol.SURFACE_POSITION_REL * self.size,
+                    "first_contact_normal_deg": tol.FIRST_CONTACT_3D_NORMAL_DEG,
+                },
+                "surface_fit": self.surface_fit_rows(),
+                "first_contact_summary": self.summary_rows(),
+                "first_contact": [c.to_dict() for c in self.first_contact],
+                "stage_times_s": self.stage_times,
+                "warnings": list(self.warnings),
+            },
+        }
+
+    def _offsets(self) -> list[int]:
+        out, k = [], 0
+        for s in self.strips:
+            out.append(k)
+            k += len(s.l)
+        return out
+
+    def to_json(self, as_dict: dict | None = None) -> str:
+
+        return json.dumps(as_dict or self.to_dict(), indent=1, allow_nan=False) + "\n"
+
+
+def hand_design(task, solution) -> HandDesign:
+    """Check a hand's synthesised finger (:class:`shapecli.synth.hand.HandSolution`): the
+    surface at every strip sample and patch point, and every object's first contact."""
+    times = dict(solution.stage_times)
+    mark = time.perf_counter()
+    surface = solution.surface
+    point_error, normal_error = surface_fit_errors(surface, solution.strips)
+    patch_fits = [patch_fit(surface, p) for p in solution.patches]
+    mechanism = task.mechanism_spec.to_dict()
+    body = finger_body(surface, mechanism, task.hand_spec.part.to_dict())
+    checks = first_contact_checks(HandSetting.of(task), surface, body)
+    times["verification"] = time.perf_counter() - mark
+    design = HandDesign(
+        name=task.name,
+        units=task.units,
+        mechanism=mechanism,
+        hand=task.hand_spec.to_dict(),
+        size=task.size,
+        strips=solution.strips,
+        bridges=solution.bridges,
+        patches=patch_fits,
+        surface=surface,
+        surface_point_error=point_error,
+        surface_normal_error_deg=normal_error,
+        first_contact=checks,
+        stage_times=times,
+    )
+    failed = [c for c in checks if not c.ok]
+    if failed:
+        design.warnings.append(
+            f"{len(failed)} of {len(checks)} objects fail their first contact; first: "
+            f"{failed[0].grasp} {'side' if failed[0].kind == 'prism' else 'r'} = "
+            f"{failed[0].radius:.6g}: {failed[0].reason}"
+        )
+    return design
