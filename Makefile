@@ -27,6 +27,7 @@ bench: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check shapecli tests bench
 	$(BIN)/ruff format --check shapecli tests bench
+	$(BIN)/lint-imports
 
 clean:
 	rm -rf out build dist *.egg-info .pytest_cache .ruff_cache .hypothesis

@@ -36,9 +36,9 @@ def run(args: list[str]) -> None:
 
 
 def main() -> int:
-    from shapecli.errors import ShapeError
-    from shapecli.synth import synthesize
+    from shapecli.app.pipeline import synthesize_design
     from shapecli.config import load_task
+    from shapecli.errors import ShapeError
 
     tasks = sorted((ROOT / "tasks").glob("*.yaml"))
     out = Path(tempfile.mkdtemp(prefix="shapecli-bench-"))
@@ -53,8 +53,10 @@ def main() -> int:
             task = load_task(path)
             if task.hand is not None:
                 continue  # spatial: timed below
-            synthesize(task, first_contact=False)  # warm caches (imports, scipy's first calls)
-            core = median_time(lambda task=task: synthesize(task, first_contact=False), 21)
+            synthesize_design(
+                task, first_contact=False
+            )  # warm caches (imports, scipy's first calls)
+            core = median_time(lambda task=task: synthesize_design(task, first_contact=False), 21)
             synth = [*SHAPECLI, "synth", str(path), "--out", str(out / path.stem), "-q"]
             cli = median_time(lambda synth=synth: run([*synth, "--no-export"]), 5)
             formats = task.model.export.formats
@@ -94,9 +96,9 @@ def main() -> int:
             task = load_task(path)
             if not task.targets or task.hand is not None:
                 continue
-            from shapecli.synth import check_targets
+            from shapecli.design import check_targets
 
-            design = synthesize(task, first_contact=False)
+            design = synthesize_design(task, first_contact=False)
             check_time = median_time(
                 lambda task=task, design=design: check_targets(task.mechanism, design), 3
             )
@@ -121,7 +123,7 @@ def main() -> int:
         hand_ok = wall <= HAND_TARGET_S
         ok &= hand_ok
         hand_task = load_task(hand_path)
-        hand = synthesize(hand_task)
+        hand = synthesize_design(hand_task)
         stages = ", ".join(f"{k} {v:.2f} s" for k, v in hand.stage_times.items())
         print(f"  wall {wall:.2f} s {'ok' if hand_ok else 'SLOW'} (in process: {stages})")
         print(
@@ -149,10 +151,10 @@ def main() -> int:
             rows = []
             for method, interp in (("exact", "rbf"), ("field", "rbf"), ("field", "linear")):
                 try:
-                    design = synthesize(task, method, interp, first_contact=False)
+                    design = synthesize_design(task, method, interp, first_contact=False)
                     err = f"{design.max_normal_error_deg:.2e}"
                     elapsed = median_time(
-                        lambda task=task, m=method, i=interp: synthesize(
+                        lambda task=task, m=method, i=interp: synthesize_design(
                             task, m, i, first_contact=False
                         ),
                         7 if method == "exact" else 3,
@@ -170,7 +172,7 @@ def main() -> int:
 
         for name in ("stability_revolute", "stability_hoekens"):
             task = load_task(ROOT / "tasks" / f"{name}.yaml")
-            design = synthesize(task)
+            design = synthesize_design(task)
             elapsed = median_time(lambda task=task, design=design: study(task, design), 3)
             result = study(task, design)
             d, s = result.designed, result.straight
@@ -185,7 +187,7 @@ def main() -> int:
 
         for name in ("climbing_cam", "prismatic_jaw", "scale_invariant_finger"):
             task = load_task(ROOT / "tasks" / f"{name}.yaml")
-            design = synthesize(task).to_dict()
+            design = synthesize_design(task).to_dict()
             # (the MLab finger joins this list once the spatial issue lands)
             build = median_time(lambda d=design, t=task: part_for_design(d, t.model.export.part), 5)
             part, units = part_for_design(design, task.model.export.part)

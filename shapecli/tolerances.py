@@ -84,6 +84,18 @@ __all__ = [
     "FIRST_CONTACT_3D_NEWTON_MAX",
     "FIRST_CONTACT_3D_CONVERGED",
     "LM_STALLED",
+    "CROSSING_DISTINCT_REL",
+    "SEED_REACH",
+    "NEWTON_OVERSHOOT_REL",
+    "NEWTON_ACCEPT_FACTOR",
+    "TRAVEL_INSIDE_REL",
+    "STRAIGHT_REL",
+    "FAN_INSIDE_REL",
+    "WORKING_EDGE_KEPT_REL",
+    "PIECE_END_REL",
+    "FIELD_DIFF_STEP_REL",
+    "STEP_FIT_REL",
+    "STEP_VOLUME_EPS",
 ]
 
 # scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (DESIGN.md §2 asks
@@ -367,3 +379,40 @@ POINT_CLUSTER_REL = 0.1
 # Two closed fingers collide when their solids overlap by more than 1e-9 x size^3 (4e-8 in^3
 # on the MLab hand: round-off of manifold3d's booleans on touching faces is far below it).
 COLLISION_VOLUME_REL = 1e-9
+
+
+# --- strays gathered from the checks, the exporters and the field method ------------------
+# Verification: two crossings of one contact point closer than this fraction of the travel
+# are one crossing seen twice by the seeding (float64 noise on t, far below any real gap).
+CROSSING_DISTINCT_REL = 1e-9
+# Verification seeds: a seed's search reach is half the configuration step plus half the
+# curve's point spacing, with this 20% margin so neighbouring seeds' reaches overlap.
+SEED_REACH = 1.2
+# Verification Newton: a step may leave the travel by this fraction of it (the crossing may
+# sit on the travel's end); a converged crossing counts when its residual is within
+# NEWTON_ACCEPT_FACTOR x NEWTON_TOL_REL x size and it lies inside the travel up to
+# TRAVEL_INSIDE_REL of it (rounding of t on the travel's ends).
+NEWTON_OVERSHOOT_REL = 0.01
+NEWTON_ACCEPT_FACTOR = 1e3
+TRAVEL_INSIDE_REL = 1e-12
+# Exports: a family whose points lie this close to their chord (relative to its length
+# squared) and whose normals vary by less than this is drawn as one straight segment.
+STRAIGHT_REL = 1e-9
+# Part outline: the web's fan must contain no working-edge point by more than this (of the
+# part's size): rounding of the 2D booleans, not a real overlap.
+FAN_INSIDE_REL = 1e-9
+# Part outline: every working-edge point stays on the outline within this (of the size);
+# manifold3d's CrossSection rounds to a 1e-8 grid in task units, so 1e-6 is far above that
+# and far below anything a maker can see.
+WORKING_EDGE_KEPT_REL = 1e-6
+# First contact on a polyline: a foot point this close (of the piece's length) to a piece's
+# end is at the end (the piece's normal there is the end normal, not the segment's).
+PIECE_END_REL = 1e-12
+# Field method (thesis §7.1): the step (of the loci's spacing) across the start point at
+# which the interpolated field's t is compared to orient the integral curve.
+FIELD_DIFF_STEP_REL = 1e-3
+# STEP: the working edge's B-spline fit, relative to the part's size: far inside the 1e-4
+# bar for the exported working edge, far above float64 noise; also the sewing tolerance.
+STEP_FIT_REL = 1e-6
+# STEP volume read-back: OCP's default integration accuracy is ~0.5% off; this is explicit.
+STEP_VOLUME_EPS = 1e-6

@@ -5,9 +5,9 @@
 
 from pathlib import Path
 
-from shapecli.export import export_bytes, part_for_design
-from shapecli.synth import synthesize
+from shapecli.app.pipeline import synthesize_design
 from shapecli.config import load_task
+from shapecli.export import export_bytes, part_for_design
 
 ROOT = Path(__file__).resolve().parent.parent
 GOLDEN = Path(__file__).resolve().parent / "data" / "golden"
@@ -16,8 +16,8 @@ GOLDEN_TASKS = ("climbing_cam", "prismatic_jaw", "scale_invariant_finger")
 
 def golden_svg(name: str) -> str:
     task = load_task(ROOT / "tasks" / f"{name}.yaml")
-    design = synthesize(task).to_dict()
-    part, units = part_for_design(design, task.model.export.part)
+    design = synthesize_design(task).to_dict()
+    part, units = part_for_design(design, task.export.part)
     return export_bytes(part, "svg", task.name, units).decode()
 
 

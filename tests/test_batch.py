@@ -169,8 +169,8 @@ def test_schema_is_the_task_models_json_schema(runner):
 
 
 def test_every_starter_is_valid_as_written(runner, tmp_path):
+    from shapecli.app.pipeline import synthesize_design
     from shapecli.app.starters import STARTERS
-    from shapecli.synth import synthesize
     from shapecli.config import load_task
 
     for kind in STARTERS:
@@ -179,7 +179,7 @@ def test_every_starter_is_valid_as_written(runner, tmp_path):
         assert result.exit_code == 0, result.output
         task = load_task(path)
         assert task.name == f"my-{kind}"
-        assert synthesize(task).passed
+        assert synthesize_design(task).passed
     again = runner.invoke(app, ["new", "cam", str(tmp_path / "my cam.yaml")])
     assert again.exit_code == 2 and "exists; use --force" in again.stderr
     assert set(STARTERS) == {"cam", "gripper", "linkage", "mlab-hand"}

@@ -8,10 +8,9 @@ import sys
 import numpy as np
 import pytest
 
-from shapecli.cli import app
-from shapecli.mechanisms import from_model
-from shapecli.config import load_task
 from shapecli.checks.local import verify_local
+from shapecli.cli import app
+from shapecli.config import design_mechanism, load_task
 from tests.conftest import ROOT, SHIPPED
 
 
@@ -24,11 +23,11 @@ def test_synth_writes_a_design_that_checks_independently(path, runner, tmp_path)
     assert design["schema"] == "shapecli.design/1"
     task = load_task(path)
     assert design["name"] == task.name and design["units"] == task.units
-    assert design["mechanism"]["type"] == task.model.mechanism.type
+    assert design["mechanism"]["type"] == task.kind
     assert design["checks"]["passed"] is True
     assert design["checks"]["max_normal_error_deg"] <= 1e-6
     segments = design["profile"]["segments"]
-    assert [s["family"] for s in segments if "family" in s] == [c.name for c in task.model.contacts]
+    assert [s["family"] for s in segments if "family" in s] == [f.name for f in task.families]
     # families alternate with the bridges that join them, end to end
     assert all(("family" in s) == (k % 2 == 0) for k, s in enumerate(segments))
     assert all(b["start"] == a["stop"] - 1 for a, b in zip(segments, segments[1:], strict=False))
@@ -46,7 +45,7 @@ def test_synth_writes_a_design_that_checks_independently(path, runner, tmp_path)
         (pts[s["start"] : s["stop"]], nrm[s["start"] : s["stop"]])
         for s in design["profile"]["segments"]
     ]
-    mech = from_model(task.model.mechanism)
+    mech = design_mechanism(design["mechanism"])
     for fam in design["families"]:
         p = np.array([s["point"] for s in fam["samples"]])
         n = np.array([s["normal"] for s in fam["samples"]])

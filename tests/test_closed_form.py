@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from shapecli.synth import solve_task
+from shapecli.synth import synthesize
 from shapecli.synth.closed_form import (
     case_ii_singular_radius,
     case_ii_theta,
@@ -30,7 +30,7 @@ def _solve_moved(points, normal, pose, travel_deg=(-300, 300)):
     task = revolute_task(
         move_p(points), move_d(normal), travel_deg=travel_deg, center=move_p([0.0, 0.0])
     )
-    shape = solve_task(task).families[0].shape
+    shape = synthesize(task).families[0].shape
     back = ((shape - np.asarray(shift)) @ R) / scale
     return back
 
@@ -71,7 +71,7 @@ def test_case_ii_singularity_is_reported():
     y_singular = -math.sqrt(case_ii_singular_radius(beta) ** 2 - 1)  # -0.577
     task = revolute_task([[1.0, -0.05], [1.0, -0.9]], normal_for_beta(beta), travel_deg=(-300, 300))
     with pytest.raises(InfeasibleFamily, match="perpendicular to the motion field") as e:
-        solve_task(task)
+        synthesize(task)
     # the failing sample is where the contact line passes y = -cot(beta)
     l_stop = (-0.05 - y_singular) / (0.9 - 0.05)
     assert abs(e.value.sample / 199 - l_stop) < 0.01
@@ -107,7 +107,7 @@ def test_case_iii_prismatic_is_straight(direction):
             ],
         }
     )
-    shape = solve_task(task).families[0].shape
+    shape = synthesize(task).families[0].shape
     chord = shape[-1] - shape[0]
     length = np.linalg.norm(chord)
     d = shape - shape[0]

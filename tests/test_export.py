@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 import trimesh
 
+from shapecli.app.pipeline import synthesize_design
 from shapecli.cli import app
-from shapecli.export import PartError, export_bytes, part_for_design
-from shapecli.synth import synthesize
 from shapecli.config import PartModel, load_task
+from shapecli.export import PartError, export_bytes, part_for_design
 from tests.conftest import ROOT, make_task
 
 SVG_NS = "{http://www.w3.org/2000/svg}"
@@ -20,7 +20,7 @@ SVG_NS = "{http://www.w3.org/2000/svg}"
 
 def _design(name):
     task = load_task(ROOT / "tasks" / f"{name}.yaml")
-    return task, synthesize(task).to_dict()
+    return task, synthesize_design(task).to_dict()
 
 
 def _svg_paths(text):
@@ -52,7 +52,7 @@ def test_plate_volume_matches_the_analytic_volume():
 @pytest.mark.parametrize("name", ["climbing_cam", "scale_invariant_finger", "prismatic_jaw"])
 def test_stl_and_3mf_are_the_same_watertight_solid(name):
     task, design = _design(name)
-    part, _ = part_for_design(design, task.model.export.part)
+    part, _ = part_for_design(design, task.export.part)
     stl = trimesh.load(io.BytesIO(export_bytes(part, "stl", name, "mm")), file_type="stl")
     three = trimesh.load(io.BytesIO(export_bytes(part, "3mf", name, "mm")), file_type="3mf")
     three = three.to_geometry() if hasattr(three, "to_geometry") else three.dump(concatenate=True)
@@ -64,7 +64,7 @@ def test_stl_and_3mf_are_the_same_watertight_solid(name):
 
 def test_svg_is_in_true_units_and_carries_the_profile():
     task, design = _design("climbing_cam")
-    part, _ = part_for_design(design, task.model.export.part)
+    part, _ = part_for_design(design, task.export.part)
     text = export_bytes(part, "svg", "climbing-cam", "mm").decode()
     root, paths = _svg_paths(text)
     width = float(root.get("width").removesuffix("mm"))
@@ -84,7 +84,7 @@ def test_dxf_reads_back_with_layers_units_and_the_profile():
     import ezdxf
 
     task, design = _design("climbing_cam")
-    part, _ = part_for_design(design, task.model.export.part)
+    part, _ = part_for_design(design, task.export.part)
     doc = ezdxf.read(io.StringIO(export_bytes(part, "dxf", "climbing-cam", "mm").decode()))
     assert doc.header["$INSUNITS"] == 4
     assert {"OUTLINE", "WORKING_EDGE", "JOINT"} <= {layer.dxf.name for layer in doc.layers}
@@ -122,12 +122,12 @@ def test_inch_task_exports_in_inches_and_converts_to_mm(runner, tmp_path):
         }
     )
     assert "climbing" in text
-    design = synthesize(task).to_dict()
-    part_in, units = part_for_design(design, task.model.export.part)
+    design = synthesize_design(task).to_dict()
+    part_in, units = part_for_design(design, task.export.part)
     assert units == "in"
     root, paths = _svg_paths(export_bytes(part_in, "svg", "cam-in", "in").decode())
     assert root.get("width").endswith("in")
-    part_mm, units = part_for_design(design, task.model.export.part, "mm")
+    part_mm, units = part_for_design(design, task.export.part, "mm")
     root_mm, paths_mm = _svg_paths(export_bytes(part_mm, "svg", "cam-in", "mm").decode())
     assert units == "mm" and root_mm.get("width").endswith("mm")
     assert np.allclose(paths_mm["working-edge"][0], 25.4 * paths["working-edge"][0], atol=1e-5)
@@ -213,7 +213,7 @@ def test_svg_matches_its_golden_file(name):
 
 def test_stl_carries_the_working_edge():
     task, design = _design("climbing_cam")
-    part, _ = part_for_design(design, task.model.export.part)
+    part, _ = part_for_design(design, task.export.part)
     mesh = trimesh.load(io.BytesIO(export_bytes(part, "stl", "cam", "mm")), file_type="stl")
     from scipy.spatial import cKDTree
 
@@ -228,7 +228,7 @@ def test_step_is_one_valid_solid_with_the_stl_volume(name):
     from shapecli.export.step import step_solids
 
     task, design = _design(name)
-    part, units = part_for_design(design, task.model.export.part)
+    part, units = part_for_design(design, task.export.part)
     solids, volume, valid = step_solids(export_bytes(part, "step", name, units))
     stl = trimesh.load(io.BytesIO(export_bytes(part, "stl", name, units)), file_type="stl")
     assert solids == 1 and valid
@@ -255,7 +255,7 @@ def test_step_in_inches_has_an_inch_length_unit():
     from shapecli.export.step import step_solids
 
     task, design = _design("climbing_cam")
-    part_in, units = part_for_design(design, task.model.export.part, "in")
+    part_in, units = part_for_design(design, task.export.part, "in")
     data = export_bytes(part_in, "step", "cam", units)
     assert b"CONVERSION_BASED_UNIT('INCH'" in data
     solids, volume, valid = step_solids(data, "in")

@@ -2,18 +2,18 @@
 
 import pytest
 
+from shapecli.app.pipeline import synthesize_design
 from shapecli.cli import app
-from shapecli.errors import ConflictingLoci
-from shapecli.synth import synthesize
 from shapecli.config import load_task
+from shapecli.errors import ConflictingLoci
 from tests.conftest import ROOT, make_task
 
 
 @pytest.mark.parametrize("interp, bound", [("rbf", 1e-3), ("linear", 1e-2)])
 def test_field_method_approximates_the_cam(interp, bound):
     task = load_task(ROOT / "tasks" / "climbing_cam.yaml")
-    field = synthesize(task, "field", interp)
-    exact = synthesize(task)
+    field = synthesize_design(task, "field", interp)
+    exact = synthesize_design(task)
     # measured by the verifier, not reported by the solvers
     assert field.missed == 0
     assert 1e-7 < field.max_normal_error_deg <= bound
@@ -24,7 +24,7 @@ def test_field_method_approximates_the_cam(interp, bound):
 
 def test_field_method_on_a_linkage():
     task = load_task(ROOT / "tasks" / "hoekens_pusher.yaml")
-    assert synthesize(task, "field").max_normal_error_deg <= 1e-3
+    assert synthesize_design(task, "field").max_normal_error_deg <= 1e-3
 
 
 def test_crossing_loci_are_reported_by_the_field_method_but_solved_exactly():
@@ -52,13 +52,13 @@ def test_crossing_loci_are_reported_by_the_field_method_but_solved_exactly():
         ],
     }
     task = make_task(data)
-    assert synthesize(task).max_normal_error_deg <= 1e-6
+    assert synthesize_design(task).max_normal_error_deg <= 1e-6
     with pytest.raises(
         ConflictingLoci,
         match=r"family 'f': the loci of samples \d+ and \d+ "
         r"cross near .* deg apart",
     ):
-        synthesize(task, "field")
+        synthesize_design(task, "field")
 
 
 def test_cli_field_method_fails_its_exact_check_and_says_why(runner, tmp_path):

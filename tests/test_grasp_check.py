@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from shapecli.cli import app
 from shapecli.checks.first_contact import TouchProfile, first_touch_disks, first_touch_half_planes
+from shapecli.cli import app
 from shapecli.mechanisms.revolute import Revolute
 from tests.conftest import ROOT
 
@@ -127,12 +127,12 @@ def test_assembly_exports_hold_both_fingers_and_the_palm(gripper_design):
 
 
 def test_grasps_figure_shows_the_simulated_contacts():
-    from shapecli.plot.planar import figures
-    from shapecli.synth import synthesize
+    from shapecli.app.pipeline import synthesize_design
     from shapecli.config import load_task
+    from shapecli.plot.planar import figures
 
     task = load_task(ROOT / "tasks" / "pose_invariant_gripper.yaml")
-    design = synthesize(task)
+    design = synthesize_design(task)
     figs = figures(task, design)
     assert "grasps" in figs
     fig = figs["grasps"]

@@ -244,12 +244,12 @@ def test_cylinder_first_contact_matches_a_brute_force_sweep():
     brute-force sweep of a dense vertex grid over the travel."""
     import math
 
+    from shapecli.app.pipeline import synthesize_design
     from shapecli.checks.first_contact3d import first_touch_spheres
-    from shapecli.geometry.se2 import apply
-    from shapecli.synth import synthesize
     from shapecli.config import load_task
+    from shapecli.geometry.se2 import apply
 
-    design = synthesize(load_task(ROOT / "tasks" / "mlab_hand.yaml"))
+    design = synthesize_design(load_task(ROOT / "tasks" / "mlab_hand.yaml"))
     mech = load_task(ROOT / "tasks" / "mlab_hand.yaml").mechanism
     radii = np.array([0.5, 0.3, 0.15])
     centres = np.array([[0.0, 0.0, 3.0]] * 3)
@@ -339,13 +339,13 @@ def test_box_first_contact_matches_a_brute_force_sweep():
     sweep steps and lie on the box; where a box's edge touches first (boxes turned by 0.3
     rad) the face-separation test is conservative: never later than the sweep, measured
     0.06-0.6 deg earlier (the check then reports the touch as off its plan)."""
+    from shapecli.app.pipeline import synthesize_design
     from shapecli.checks.first_contact3d import _box_distances, first_touch_boxes
-    from shapecli.geometry.se2 import apply
-    from shapecli.synth import synthesize
     from shapecli.config import load_task
+    from shapecli.geometry.se2 import apply
 
     task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
-    design = synthesize(task)
+    design = synthesize_design(task)
     mech = task.mechanism
     centres = np.array([[-0.2, 0.0, 1.0], [0.1, 0.1, 1.2], [-0.5, -0.1, 1.2], [-0.3, 0.0, 1.5]])
     half = np.array([[0.3, 0.3, 1.0], [0.2, 0.4, 1.2], [0.5, 0.25, 1.2], [0.2, 0.2, 1.5]])
@@ -476,14 +476,14 @@ def test_exact_body_entry_agrees_with_the_screening_grid():
     from types import SimpleNamespace
 
     from shapecli import tolerances as tol
+    from shapecli.app.pipeline import synthesize_design
     from shapecli.checks.body import body_first_touch, finger_body
-    from shapecli.synth import synthesize
     from shapecli.config import load_task
 
     task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
-    design = synthesize(task)
-    part = dict(task.model.hand.part.model_dump(mode="json"), hub_radius=1.4)
-    _, body = finger_body(design.surface, task.model.mechanism.model_dump(mode="json"), part)
+    design = synthesize_design(task)
+    part = dict(task.hand_spec.part.to_dict(), hub_radius=1.4)
+    _, body = finger_body(design.surface, task.mechanism_spec.to_dict(), part)
     obj = task.hand.objects[0]
     never = np.full(len(obj.radii), np.nan)
     exact = body_first_touch(task.mechanism, body, obj, never)
@@ -500,17 +500,17 @@ def test_the_sector_screen_is_settled_by_the_fingers_solids():
     import math
     from dataclasses import replace
 
+    from shapecli.app.pipeline import synthesize_design
     from shapecli.checks.body import finger_body
-    from shapecli.synth import synthesize
     from shapecli.checks.hand import _collision_checks
     from shapecli.config import load_task
 
     task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
-    design = synthesize(task)
+    design = synthesize_design(task)
     solid, _ = finger_body(
         design.surface,
-        task.model.mechanism.model_dump(mode="json"),
-        task.model.hand.part.model_dump(mode="json"),
+        task.mechanism_spec.to_dict(),
+        task.hand_spec.part.to_dict(),
     )
     base = next(c for c in design.first_contact if c.grasp == "circular_enveloping")
     flagged = [
@@ -531,17 +531,17 @@ def test_renders_draw_the_fingers_solids_shaded():
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     from shapecli import tolerances as tol
+    from shapecli.config import load_task
     from shapecli.geometry.finger_solid import finger_solid, to_trimesh
     from shapecli.plot.hand import grasp_renders
     from shapecli.synth.hand import synthesize_hand
-    from shapecli.config import load_task
 
     task = load_task(ROOT / "tasks" / "spatial_revolute_example.yaml")
     design = synthesize_hand(task)
     mesh = to_trimesh(
         finger_solid(
             design.surface,
-            task.model.mechanism.model_dump(mode="json"),
+            task.mechanism_spec.to_dict(),
             design.hand["part"],
             tol.FINGER_RENDER_GRID,
         )

@@ -3,10 +3,15 @@
 import numpy as np
 import pytest
 
-from shapecli.mechanisms import EllipticTrammel, FourBar, LinkageError, PoseTable, Prismatic, Revolute
-
-from shapecli.geometry.se2 import inverse_pose
-from shapecli.geometry.se2 import apply
+from shapecli.geometry.se2 import apply, inverse_pose
+from shapecli.mechanisms import (
+    EllipticTrammel,
+    FourBar,
+    LinkageError,
+    PoseTable,
+    Prismatic,
+    Revolute,
+)
 
 MECHANISMS = [
     Revolute(center=(3.0, -2.0), travel=(-1.0, 2.0)),

@@ -8,11 +8,11 @@ import math
 import numpy as np
 import pytest
 
-from shapecli.targets.family import ContactFamily
 from shapecli.errors import InfeasibleFamily
 from shapecli.geometry.se2 import apply
 from shapecli.geometry.surface import fit_surface
 from shapecli.synth.spatial import solve_strip
+from shapecli.targets.family import ContactFamily
 from shapecli.targets.mlab_hand import HandGeometry, enveloping_spheres, fingertip_spheres
 from tests.conftest import ROOT
 

@@ -4,10 +4,10 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
+from shapecli.app.pipeline import synthesize_design
 from shapecli.cli import app
-from shapecli.plot.planar import FIGURES, figures
-from shapecli.synth import synthesize
 from shapecli.config import load_task
+from shapecli.plot.planar import FIGURES, figures
 from tests.conftest import ROOT
 
 
@@ -27,7 +27,7 @@ def test_plot_writes_png_and_svg_for_every_figure(runner, tmp_path):
 
 def test_shape_figure_draws_the_synthesised_profile():
     task = load_task(ROOT / "tasks" / "climbing_cam.yaml")
-    design = synthesize(task)
+    design = synthesize_design(task)
     fig = figures(task, design, which=("shape",))["shape"]
     ax = fig.axes[0]
     drawn = [np.asarray(line.get_xydata()) for line in ax.get_lines()]

@@ -13,9 +13,9 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from shapecli.app.pipeline import synthesize_design
 from shapecli.errors import ConflictingFamilies, InfeasibleFamily, SelfIntersection
 from shapecli.geometry.polyline import segment_crossings
-from shapecli.synth import synthesize
 from tests.conftest import make_task
 
 coord = st.floats(-50, 50, allow_nan=False)
@@ -59,7 +59,7 @@ def planar_tasks(draw):
 def test_random_tasks_solve_exactly_or_fail_by_name(data):
     task = make_task(data)
     try:
-        design = synthesize(task)
+        design = synthesize_design(task)
     except InfeasibleFamily as e:
         assert e.family == "f" and 0 <= e.sample < data["contacts"][0]["samples"]
         assert e.reason

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from shapecli.errors import ConflictingFamilies, InfeasibleFamily, SelfIntersection
-from shapecli.mechanisms import Revolute
 from shapecli.geometry.se2 import apply, rotation
-from shapecli.synth import solve_task
+from shapecli.mechanisms import Revolute
+from shapecli.synth import synthesize
 from tests.conftest import make_task, revolute_task
 
 CAM_NORMAL = [-math.sin(math.radians(13.5)), math.cos(math.radians(13.5))]
@@ -33,20 +33,20 @@ def family_dict(name, points, normals, start_deg=0.0, samples=200):
 def test_wrong_side_normal_names_family_sample_and_flip():
     task = revolute_task([[0, 20], [0, 26]], [-c for c in CAM_NORMAL])
     with pytest.raises(InfeasibleFamily, match=r"sample 0: n \. v < 0.*flip the normal") as e:
-        solve_task(task)
+        synthesize(task)
     assert e.value.family == "f" and e.value.sample == 0
 
 
 def test_normal_perpendicular_to_motion_is_singular():
     task = revolute_task([[0, 20], [0, 26]], [0, 1])  # radial normal: v is tangent
     with pytest.raises(InfeasibleFamily, match="perpendicular to the motion field"):
-        solve_task(task)
+        synthesize(task)
 
 
 def test_contact_at_the_joint_centre_is_singular():
     task = revolute_task([[0, 0], [0, 6]], CAM_NORMAL)
     with pytest.raises(InfeasibleFamily, match="perpendicular to the motion field"):
-        solve_task(task)
+        synthesize(task)
 
 
 def test_family_turning_singular_midway_is_stopped_there():
@@ -54,7 +54,7 @@ def test_family_turning_singular_midway_is_stopped_there():
     normals = [CAM_NORMAL, [-math.sin(math.radians(-10)), math.cos(math.radians(-10))]]
     task = revolute_task([[0, 20], [0, 26]], None, normals=normals, travel_deg=(-30, 36000))
     with pytest.raises(InfeasibleFamily, match="turns perpendicular to the motion field") as e:
-        solve_task(task)
+        synthesize(task)
     assert 0 < e.value.sample < 199
 
 
@@ -62,12 +62,12 @@ def test_family_turning_singular_midway_is_stopped_there():
 def test_configuration_leaving_the_travel(travel, bound):
     task = revolute_task([[0, 20], [0, 26]], CAM_NORMAL, travel_deg=travel)
     if bound is None:
-        assert solve_task(task).families[0].t.max() == pytest.approx(
+        assert synthesize(task).families[0].t.max() == pytest.approx(
             math.log(1.3) / math.tan(math.radians(13.5)), rel=1e-10
         )
         return
     with pytest.raises(InfeasibleFamily, match=f"leaves the travel.*ends at {bound}") as e:
-        solve_task(task)
+        synthesize(task)
     # t(l) = ln(1 + 0.3 l) / tan(beta) reaches 40 deg at l = (exp(40 deg tan b) - 1) / 0.3
     l_exit = (math.exp(math.radians(40) * math.tan(math.radians(13.5))) - 1) / 0.3
     assert e.value.sample == int(np.ceil(l_exit * 199))
@@ -105,7 +105,7 @@ def test_self_intersecting_profile_is_reported():
         }
     )
     with pytest.raises(SelfIntersection, match="family 'loop': the synthesised profile crosses"):
-        solve_task(task)
+        synthesize(task)
 
 
 def test_families_on_the_same_orbit_conflict():
@@ -132,7 +132,7 @@ def test_families_on_the_same_orbit_conflict():
         ConflictingFamilies,
         match="families 'spiral' .* and 'straight' .* claim the same motion orbit",
     ):
-        solve_task(task)
+        synthesize(task)
 
 
 def test_separate_families_solve_independently():
@@ -151,7 +151,7 @@ def test_separate_families_solve_independently():
             ],
         }
     )
-    sol = solve_task(task)
+    sol = synthesize(task)
     assert [f.name for f in sol.families] == ["inner", "outer"]
     assert sol.families[1].t[0] == pytest.approx(math.radians(10))
     # one profile: inner, the bridge, outer (junction points shared)

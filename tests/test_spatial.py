@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from shapecli.targets.family import ContactFamily
 from shapecli.geometry.se2 import apply
 from shapecli.mechanisms.revolute3d import Revolute3D
 from shapecli.synth.spatial import solve_patch, solve_strip
+from shapecli.targets.family import ContactFamily
 from tests.conftest import ROOT
 
 BETA = math.radians(13.5)
@@ -119,9 +119,9 @@ def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger(tmp_path
     those of the same problem posed as a planar task (a revolute at (2, -0.5) in x-z).
     The hand is tasks/mlab_hand.yaml's with the spheres alone, the fingertip's start left
     to the bridge (the planar task's grasps)."""
-    from shapecli.synth.centre_line import in_joint_plane, solve_centre_line
-    from shapecli.synth.planar import solve_task
     from shapecli.config import load_task, parse_task, resolve
+    from shapecli.synth import synthesize
+    from shapecli.synth.centre_line import in_joint_plane, solve_centre_line
     from tests.conftest import ROOT
 
     shipped = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
@@ -144,7 +144,7 @@ def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger(tmp_path
         .replace("travel_deg: [-90, 120]", "travel_deg: [-60, 90]")  # the start search's grid
     )
     model, lines = parse_task(text, "planar")
-    planar = solve_task(resolve(model, "planar", lines))
+    planar = synthesize(resolve(model, "planar", lines))
     assert centre.starts[0] == 0.0
     # the same to the start search's tolerance (BRIDGE_START_XTOL x the travel, 2.6e-8 rad):
     # the planar problem here is posed about (0, 0), there about (2, -0.5)
@@ -233,11 +233,11 @@ def test_the_lead_joins_the_lowest_strip_g2_and_recedes_from_the_palm():
     tangent there, and stays behind the strip's tangent line (away from the palm)."""
     import math
 
+    from shapecli.config import load_task
     from shapecli.geometry.profile import ProfileCurve
     from shapecli.synth.bridge import end_jet
     from shapecli.synth.centre_line import joint_plane, lead_in
     from shapecli.synth.spatial import solve_strip
-    from shapecli.config import load_task
 
     task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
     k = [f.name for f in task.families].index("enveloping")

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from shapecli.geometry.se2 import apply, inverse_pose
+from shapecli.geometry.se3 import axis_rotation
 from shapecli.mechanisms.double_revolute import DoubleRevolute
 from shapecli.mechanisms.poses3d import PoseTable3D
 from shapecli.mechanisms.revolute3d import Revolute3D
-from shapecli.geometry.se3 import axis_rotation
 
 
 def _mechanisms():

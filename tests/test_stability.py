@@ -6,13 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from shapecli.cli import app
+from shapecli.app.pipeline import synthesize_design
 from shapecli.checks.first_contact import first_contact_disk, point_to_polyline
-from shapecli.mechanisms import Revolute
 from shapecli.checks.stability import grasp_energy, study
-from shapecli.synth import synthesize
-from shapecli.targets.stability import disk_contact
+from shapecli.cli import app
 from shapecli.config import load_task
+from shapecli.mechanisms import Revolute
+from shapecli.targets.stability import disk_contact
 from tests.conftest import ROOT
 
 TASKS = {kind: ROOT / "tasks" / f"stability_{kind}.yaml" for kind in ("revolute", "hoekens")}
@@ -23,7 +23,7 @@ def studies():
     out = {}
     for kind, path in TASKS.items():
         task = load_task(path)
-        design = synthesize(task)
+        design = synthesize_design(task)
         out[kind] = (task, design, study(task, design))
     return out
 
@@ -78,7 +78,7 @@ def test_energy_formula_matches_direct_minimisation():
 def test_designed_fingers_make_the_planned_contacts(studies, kind):
     task, design, result = studies[kind]
     assert design.passed
-    planned, _ = disk_contact(task.model.grasp_stability, result.designed.x)
+    planned, _ = disk_contact(task.stability, result.designed.x)
     # first contacts by simulation, disks between the samples included
     assert np.max(np.linalg.norm(result.designed.contacts - planned, axis=1)) <= 1e-3
 

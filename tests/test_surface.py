@@ -145,7 +145,8 @@ def test_knots_follow_a_knuckle(monkeypatch):
 
     turning = worst_deg()
     monkeypatch.setattr(
-        "shapecli.geometry.surface._turning_knots", lambda lo, hi, m, z, n, g=None, k=3: _knots(lo, hi, m, k)
+        "shapecli.geometry.surface._turning_knots",
+        lambda lo, hi, m, z, n, g=None, k=3: _knots(lo, hi, m, k),
     )
     uniform = worst_deg()
     assert turning < 0.5 * uniform

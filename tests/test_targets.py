@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from shapecli.geometry.se2 import rotation
-from shapecli.synth import synthesize
-from shapecli.targets import CHECK_DENSITY
+from shapecli.app.pipeline import synthesize_design
 from shapecli.config import load_task
+from shapecli.geometry.se2 import rotation
+from shapecli.targets import CHECK_DENSITY
 from tests.conftest import ROOT, make_task
 
 TARGET_TASKS = [
@@ -28,7 +28,7 @@ def designs():
     out = {}
     for name in TARGET_TASKS:
         task = load_task(ROOT / "tasks" / f"{name}.yaml")
-        out[name] = (task, synthesize(task))
+        out[name] = (task, synthesize_design(task))
     return out
 
 
@@ -98,7 +98,7 @@ def test_crack_target_makes_the_core_climbing_cam(designs):
     """The crack-specified lobe is climbing_cam.yaml's log spiral, turned by -(90 + beta)
     about the axle (the contact ray at -beta instead of +y)."""
     _, design = designs["climbing_cam_targets"]
-    core = synthesize(load_task(ROOT / "tasks" / "climbing_cam.yaml"))
+    core = synthesize_design(load_task(ROOT / "tasks" / "climbing_cam.yaml"))
     turned = design.profile_points @ rotation(math.radians(90 + 13.5)).T
     from shapecli.checks.first_contact import point_to_polyline
 
@@ -184,6 +184,6 @@ def test_first_touch_past_the_chords_is_bracketed(runner, tmp_path):
     text = (ROOT / "tasks" / "scale_invariant_gripper.yaml").read_text()
     task = tmp_path / "g.yaml"
     task.write_text(text.replace("    start_deg: 20 ", "    start_deg: 13.26530612244898 "))
-    design = synthesize(load_task(task))
+    design = synthesize_design(load_task(task))
     assert design.first_contact_failed == 0
     assert max(c.point_error / c.instance.shape.size for c in design.first_contact) <= 1e-8

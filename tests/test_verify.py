@@ -5,10 +5,11 @@ import math
 import numpy as np
 import pytest
 
-from shapecli.mechanisms import Revolute
-from shapecli.synth import solve_task, synthesize
-from shapecli.config import load_task
+from shapecli.app.pipeline import synthesize_design
 from shapecli.checks.local import verify_local
+from shapecli.config import load_task
+from shapecli.mechanisms import Revolute
+from shapecli.synth import synthesize
 from tests.conftest import SHIPPED, revolute_task
 
 CAM_NORMAL = [-math.sin(math.radians(13.5)), math.cos(math.radians(13.5))]
@@ -17,7 +18,7 @@ CAM_NORMAL = [-math.sin(math.radians(13.5)), math.cos(math.radians(13.5))]
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.stem)
 def test_shipped_tasks_meet_the_quality_bar(path):
     task = load_task(path)
-    design = synthesize(task)
+    design = synthesize_design(task)
     assert design.missed == 0
     assert design.max_normal_error_deg <= 1e-6
     assert design.max_position_error <= 1e-9 * task.size
@@ -26,7 +27,7 @@ def test_shipped_tasks_meet_the_quality_bar(path):
 
 def _cam():
     task = revolute_task([[0, 20], [0, 26]], CAM_NORMAL, travel_deg=(-30, 120))
-    fam = solve_task(task).families[0]
+    fam = synthesize(task).families[0]
     return task, fam
 
 

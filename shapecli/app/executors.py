@@ -37,7 +37,6 @@ def run_serial(todo, out_root, export, progress):
 def run_in_pool(jobs, todo, out_root, export, progress):
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
-
     results = []
     pool = ProcessPoolExecutor(max_workers=jobs, initializer=ignore_sigint)
     futures = [pool.submit(run_task, item, out_root, export) for item in todo]

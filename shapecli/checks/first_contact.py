@@ -202,8 +202,8 @@ class TouchProfile:
         u = self._newton(piece, u, residual)
         gap = gap_of(piece, u)
         lengths = np.array([c.length for c in self.curves])
-        at_end = np.abs(u - lengths[piece]) <= 1e-12 * lengths[piece]
-        at_start = u <= 1e-12 * lengths[piece]
+        at_end = np.abs(u - lengths[piece]) <= tol.PIECE_END_REL * lengths[piece]
+        at_start = u <= tol.PIECE_END_REL * lengths[piece]
         for cross, step in (
             (at_end & (piece < len(self.curves) - 1), 1),
             (at_start & (piece > 0), -1),

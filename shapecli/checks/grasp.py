@@ -202,7 +202,6 @@ def _check_fingers_clear(mechanism, points, checks: list[ObjectCheck], axis_x: f
 
     from scipy.spatial import cKDTree
 
-
     pairs: dict[tuple, dict[int, int]] = {}
     for k, c in enumerate(checks):
         key = (c.instance.target, c.instance.family, c.instance.parameter)

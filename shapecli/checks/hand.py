@@ -271,7 +271,6 @@ def _body_checks(task, body: NDArray, checks: list[SphereCheck]) -> list[SphereC
     """Fail the objects that the finger's body (:mod:`shapecli.checks.body`) enters before
     its working surface touches them."""
 
-
     out = list(checks)
     index = {}
     for k, c in enumerate(checks):

@@ -105,7 +105,7 @@ def verify_local(
         order = np.lexsort((tt, kk))
         kk, uu, tt = kk[order], uu[order], tt[order]
         new = np.ones(kk.size, dtype=bool)
-        new[1:] = (kk[1:] != kk[:-1]) | (np.diff(tt) > 1e-9 * span)
+        new[1:] = (kk[1:] != kk[:-1]) | (np.diff(tt) > tol.CROSSING_DISTINCT_REL * span)
         kk, uu, tt = kk[new], uu[new], tt[new]
         R = mechanism.pose(tt)[:, :2, :2]
         moved_normal = np.einsum("kij,kj->ki", R, curve.normal(uu))
@@ -122,7 +122,7 @@ def verify_local(
         order = np.lexsort((tt, kk))
         kk, tt, err, pos = kk[order], tt[order], err[order], pos[order]
         new = np.ones(kk.size, dtype=bool)
-        new[1:] = (kk[1:] != kk[:-1]) | (np.diff(tt) > 1e-9 * span)
+        new[1:] = (kk[1:] != kk[:-1]) | (np.diff(tt) > tol.CROSSING_DISTINCT_REL * span)
         count = np.bincount(kk[new], minlength=k).astype(np.int64)
         # the planned crossing of each constraint: the one with the smallest normal error
         order = np.lexsort((err, kk))
@@ -163,7 +163,7 @@ def _seeds(mechanism: Mechanism, curve: ProfileCurve, points: NDArray):
     q = _locus_points(mechanism.pose(grid)[None], points[:, None, :])  # (k, g, 2)
     step = np.linalg.norm(np.diff(q, axis=1), axis=-1)
     # 1.2: margin for the arc being longer than its chord between grid configurations.
-    reach = 1.2 * (0.5 * step + 0.5 * curve.spacing)
+    reach = tol.SEED_REACH * (0.5 * step + 0.5 * curve.spacing)
     # Only locus points within the largest reach of the profile's bounding box can be
     # flagged; the k-d tree is asked about those alone, and stops searching beyond it.
     reach_max = float(reach.max())
@@ -223,21 +223,22 @@ def _newton_crossing(mechanism, curve: ProfileCurve, p, u, t, size):
             du = (F[:, 0] * Jt[:, 1] - F[:, 1] * Jt[:, 0]) / det
             dt = (Ju[:, 0] * F[:, 1] - Ju[:, 1] * F[:, 0]) / det
         u = np.clip(u - du, -curve.spacing, curve.length + curve.spacing)
-        t = np.clip(t - dt, lo - 0.01 * (hi - lo), hi + 0.01 * (hi - lo))
+        over = tol.NEWTON_OVERSHOOT_REL * (hi - lo)
+        t = np.clip(t - dt, lo - over, hi + over)
         if np.all(~np.isfinite(du) | (np.abs(du) < tol.NEWTON_TOL_REL * size)):
             break
     A = mechanism.pose(t)
     resid = np.linalg.norm(apply(A, curve.spline(u)) - p, axis=-1)
     # Accept crossings on the profile (u within its ends) and inside the travel. The end
     # slack is the Newton tolerance: a family's end sample sits exactly at a profile end.
-    slack = 1e3 * tol.NEWTON_TOL_REL * size
+    slack = tol.NEWTON_ACCEPT_FACTOR * tol.NEWTON_TOL_REL * size
     ok = (
         np.isfinite(resid)
-        & (resid <= 1e3 * tol.NEWTON_TOL_REL * size)
+        & (resid <= tol.NEWTON_ACCEPT_FACTOR * tol.NEWTON_TOL_REL * size)
         & (u >= -slack)
         & (u <= curve.length + slack)
-        & (t >= lo - 1e-12 * (hi - lo))
-        & (t <= hi + 1e-12 * (hi - lo))
+        & (t >= lo - tol.TRAVEL_INSIDE_REL * (hi - lo))
+        & (t <= hi + tol.TRAVEL_INSIDE_REL * (hi - lo))
     )
     return u, t, ok
 

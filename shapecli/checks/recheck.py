@@ -3,7 +3,8 @@ anyone"), planar or hand.
 
 A planar file holds the mechanism, the profile with its segments and every object instance
 with its planned contact; the same first-contact simulation as ``synth``'s is run again
-(:func:`shapecli.checks.grasp.check_objects`). A hand file holds finger 0's joint (``mechanism``), the working surface as its spline
+(:func:`shapecli.checks.grasp.check_objects`). A hand file holds finger 0's joint
+(``mechanism``), the working surface as its spline
 (``surface``: knots, coefficients, outline, taper) and every object instance of every grasp
 with its planned contact (``targets``; spheres, upright cylinders, pinched prisms in finger
 0's frame). From these alone the same first-contact simulation as ``synth``'s

@@ -81,7 +81,6 @@ def batch(
     run in summary.json, and exits 130; a rerun with --changed-only completes them.
     """
 
-
     if rank_by not in ("task", "max_normal_error_deg", "time_s"):
         raise fail(f"--rank-by: {rank_by!r}; expected task, max_normal_error_deg or time_s")
     paths = collect_tasks(specs)

@@ -45,14 +45,17 @@ def check(
     1 otherwise, 2 for a file that is not a design.
     """
 
-
     source = str(design_file)
     try:
         design = json.loads(design_file.read_text(encoding="utf-8"))
         if isinstance(design, dict) and design.get("hand") is not None:
-
             _report_hand_check(
-                source, design, check_hand_design_file(design, design_mechanism(design["mechanism"])), quiet, json_out, verbose
+                source,
+                design,
+                check_hand_design_file(design, design_mechanism(design["mechanism"])),
+                quiet,
+                json_out,
+                verbose,
             )
             return
         checks = check_design_file(design, design_mechanism(design["mechanism"]))
@@ -79,7 +82,9 @@ def check(
             typer.echo(
                 f"{design.get('name', source)}: first-contact check of {len(checks)} objects"
             )
-            table = first_contact_table(checks, design.get("units", ""), verbose, angular_design(design))
+            table = first_contact_table(
+                checks, design.get("units", ""), verbose, angular_design(design)
+            )
             typer.echo("\n".join(table))
     if failed:
         raise fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
@@ -87,7 +92,6 @@ def check(
 
 def _report_hand_check(source: str, design: dict, checks, quiet, json_out, verbose) -> None:
     """`check` on a hand design: the table, and how the re-run compares with the file."""
-
 
     recorded = {
         (o["family"], i): o.get("t_deg")

@@ -55,7 +55,6 @@ def export(
 
     import numpy as np
 
-
     source = str(design_file)
     try:
         design = json.loads(design_file.read_text(encoding="utf-8"))
@@ -80,7 +79,6 @@ def export(
         emit_json({"written": [str(p) for p in written]})
     elif not quiet:
         if verbose:
-
             part, part_units = part_for_design(design, part_model, units.value if units else None)
             lo, hi = np.concatenate(part.polygons).min(0), np.concatenate(part.polygons).max(0)
             typer.echo(

@@ -44,7 +44,6 @@ def stability(
 
     import numpy as np
 
-
     task = load(task_file)
     if task.stability is None:
         raise fail(f"{task.source}: grasp_stability: missing; this command needs that section")

@@ -1,4 +1,4 @@
-"""Every report table the commands print: the design summaries, first-contact tables, batch table."""
+"""Every report table the commands print: design summaries, first-contact tables, batches."""
 
 from __future__ import annotations
 

@@ -34,7 +34,6 @@ def new(
 ) -> None:
     """Write a commented starter task of a kind, valid as written: edit it, then synth it."""
 
-
     if kind in PLANNED_STARTERS:
         raise fail(
             f"{kind}: that starter is not available in this version; expected one "
@@ -58,7 +57,6 @@ def new(
 def schema() -> None:
     """Print the JSON Schema of the task file (for editor completion and validation)."""
 
-
     typer.echo(json.dumps(TaskModel.model_json_schema(), indent=1))
 
 
@@ -80,10 +78,7 @@ def validate(
                 detail = ""
                 if verbose:
                     fams = ", ".join(f"{f.name} ({len(f.l)} samples)" for f in task.families)
-                    detail = (
-                        f" ({task.kind} mechanism, units {task.units}; "
-                        f"families: {fams})"
-                    )
+                    detail = f" ({task.kind} mechanism, units {task.units}; families: {fams})"
                 typer.echo(f"{path}: ok{detail}")
         except TaskError as e:
             lines = str(e).splitlines()

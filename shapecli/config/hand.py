@@ -231,6 +231,15 @@ class PrismaticEnvelopingModel(Strict):
     )
 
 
+# the hand's grasp types (thesis §8.2, Fig. 34), as ``hand.grasps[k].type`` names them
+GRASP_TYPES = (
+    "circular_enveloping",
+    "circular_fingertip",
+    "prismatic_fingertip",
+    "prismatic_enveloping",
+    "pinch",
+)
+
 GraspModel = Annotated[
     SphereGraspModel | PinchGraspModel | PrismaticEnvelopingModel, Field(discriminator="type")
 ]

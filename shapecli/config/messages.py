@@ -1,4 +1,5 @@
-"""pydantic's validation errors as task-file messages: the file's path, what arrived, what was expected."""
+"""pydantic's validation errors as task-file messages: the file's path, what arrived, what
+was expected."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ from pydantic import (
     BaseModel,
 )
 
+from shapecli.config.hand import GRASP_TYPES
 from shapecli.config.lines import format_path, line_of
 from shapecli.config.models import MECHANISM_TYPES, PLANNED_MECHANISMS, TaskModel
 from shapecli.config.targets import TARGET_TYPES
@@ -65,24 +67,34 @@ def without_other_branches(errors: list[dict], data: Any) -> list[dict]:
     return out
 
 
+def _union_types(loc: list) -> tuple[tuple[str, ...], str]:
+    """The tagged union a location is in: its types and what the file calls them."""
+    if loc and loc[0] == "targets":
+        return TARGET_TYPES, "target"
+    if loc[:2] == ["hand", "grasps"]:
+        return GRASP_TYPES, "grasp"
+    return MECHANISM_TYPES, "mechanism"
+
+
 def issue_from_pydantic(err: dict, data: Any, lines: dict) -> TaskIssue:
     """Turn one pydantic error into a TaskIssue that says what arrived and what was expected."""
     loc = list(_data_path(tuple(err["loc"]), data)[0])
     kind = err["type"]
-    types = TARGET_TYPES if loc and loc[0] == "targets" else MECHANISM_TYPES
+    types, what = _union_types(loc)
     loc_t = tuple(loc)
     line = line_of(loc_t, lines)
     value = err.get("input")
     if kind == "union_tag_invalid":
         tag = err.get("ctx", {}).get("tag")
-        what = "target" if types is TARGET_TYPES else "mechanism"
         if tag in PLANNED_MECHANISMS:
             msg = (
                 f"mechanism type {tag!r} is not available in this version of shapecli; "
                 f"expected one of {', '.join(types)}"
             )
         else:
-            msg = f"unknown {what} type {tag!r}; expected one of {', '.join(types)}"
+            close = difflib.get_close_matches(str(tag), types, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            msg = f"unknown {what} type {tag!r}{hint}; expected one of {', '.join(types)}"
         return TaskIssue(format_path(loc_t + ("type",)), msg, line_of(loc_t + ("type",), lines))
     if kind == "union_tag_not_found":
         return TaskIssue(

@@ -70,9 +70,7 @@ def resolve(model: TaskModel, source: str = "<task>", lines: dict | None = None)
     mechanism_spec = spec_of(model.mechanism)
     gripper = spec_of(model.gripper)
     angular = model.mechanism.type in ANGULAR_MECHANISMS
-    plans = plan_targets(
-        [spec_of(t) for t in model.targets], gripper, mechanism_spec, angular
-    )
+    plans = plan_targets([spec_of(t) for t in model.targets], gripper, mechanism_spec, angular)
     generated = [
         _GeneratedContact(
             fam.name,

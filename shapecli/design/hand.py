@@ -1,4 +1,5 @@
-"""The hand design: the finger's working surface with its proof, and its JSON form (DESIGN.md §4)."""
+"""The hand design: the finger's working surface with its proof, and its JSON form
+(DESIGN.md §4)."""
 
 from __future__ import annotations
 

@@ -6,10 +6,12 @@ them with :func:`shapecli.app.files.write_atomic`. ``EXPORTERS`` maps a format t
 
 from __future__ import annotations
 
+from importlib.util import find_spec
 from itertools import pairwise
 
 import numpy as np
 
+from shapecli import tolerances as tol
 from shapecli.export.assembly import (
     ASSEMBLY_FORMATS,
     assembly_bytes,
@@ -18,6 +20,7 @@ from shapecli.export.assembly import (
 )
 from shapecli.export.dxf import to_dxf
 from shapecli.export.mesh import to_3mf, to_stl
+from shapecli.export.step import to_step
 from shapecli.export.svg import to_svg
 from shapecli.geometry.part import Part, PartError, build_part
 
@@ -57,14 +60,12 @@ def _3mf(part, name, units):
 
 
 def _step(part, name, units):
-    try:
-        from shapecli.export.step import to_step
-    except ImportError as e:  # OCP is the optional `step` extra
+    if find_spec("OCP") is None:  # OCP is the optional `step` extra
         raise PartError(
             "formats",
             "STEP export needs OCP (Open CASCADE): pip install 'shapecli[step]' "
-            f"(it installs cadquery-ocp-novtk; {e})",
-        ) from None
+            "(it installs cadquery-ocp-novtk)",
+        )
     return to_step(part, name, units)
 
 
@@ -166,8 +167,8 @@ def family_annotations(design: dict, units: str | None = None, per_family: int =
         line = points[-1] - points[0]
         rel = points - points[0]
         deviation = np.abs(line[0] * rel[:, 1] - line[1] * rel[:, 0])
-        straight = deviation.max() < 1e-9 * np.linalg.norm(line) ** 2
-        if np.ptp(normals, axis=0).max() < 1e-9 and straight:
+        straight = deviation.max() < tol.STRAIGHT_REL * np.linalg.norm(line) ** 2
+        if np.ptp(normals, axis=0).max() < tol.STRAIGHT_REL and straight:
             cos = abs(float(normals[0] @ line)) / np.linalg.norm(line)
             label += (
                 f" (normal {np.degrees(np.arccos(min(cos, 1.0))):.4g} deg from the contact line)"

@@ -87,12 +87,10 @@ def assembly_parts(design: dict, finger: Part) -> list[tuple[str, Part]]:
 def assembly_bytes(parts, fmt: str, name: str, units: str) -> bytes:
     """One assembly file's bytes."""
     if fmt == "svg":
-
         return to_svg_assembly(parts, name, units).encode()
     if fmt == "dxf":
         return _dxf(parts, units).encode()
     if fmt == "step":
-
         return to_step_assembly(parts, name, units)
     meshes = [_mesh(part) for _, part in parts]
     if fmt == "stl":
@@ -118,7 +116,6 @@ def _mesh(part: Part):
 
 def _dxf(parts, units: str) -> str:
     import ezdxf
-
 
     doc = ezdxf.new("R2010")
     doc.header["$INSUNITS"] = INSUNITS[units]

@@ -1,11 +1,14 @@
 """Every file a hand design exports, in memory (issue "Spatial synthesis", file contract):
 ``NAME.stl`` and ``NAME.step`` finger 0 in W at t = 0 (one mesh for both, so their volumes
-agree; STEP when OCP is installed), ``NAME-assembly.stl`` the three fingers and the palm. The renders are
-:func:`shapecli.plot.hand.render_files`'; the app writes both atomically."""
+agree; STEP when OCP is installed), ``NAME-assembly.stl`` the three fingers and the palm.
+The renders are :func:`shapecli.plot.hand.render_files`'; the app writes both atomically."""
 
 from __future__ import annotations
 
+from importlib.util import find_spec
+
 from shapecli import tolerances as tol
+from shapecli.export.step import to_step_mesh
 from shapecli.geometry.finger_solid import finger_solid, hand_assembly, to_trimesh
 
 __all__ = ["hand_files"]
@@ -20,11 +23,7 @@ def hand_files(task, design, design_dict: dict) -> dict[str, bytes]:
     )
     finger = to_trimesh(solid)
     files = {f"{task.name}.stl": finger.export(file_type="stl")}
-    try:
-        from shapecli.export.step import to_step_mesh
-    except ImportError:  # OCP is the optional `step` extra: the STL is still complete
-        pass
-    else:
+    if find_spec("OCP") is not None:  # OCP is the optional `step` extra: the STL is complete
         files[f"{task.name}.step"] = to_step_mesh(
             finger.vertices, finger.faces, task.name, design.units
         )

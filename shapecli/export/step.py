@@ -13,6 +13,7 @@ import tempfile
 
 import numpy as np
 
+from shapecli import tolerances as tol
 from shapecli.geometry.part import PartError, signed_area
 
 __all__ = [
@@ -24,9 +25,7 @@ __all__ = [
     "step_solids",
 ]
 
-# B-spline fit tolerance of the working edge, relative to the part's size: far inside the
-# issue's 1e-4 bar for the exported working edge, far above float64 noise.
-STEP_FIT_REL = 1e-6
+STEP_FIT_REL = tol.STEP_FIT_REL
 STEP_UNITS = {"mm": "MM", "in": "INCH"}
 
 
@@ -93,7 +92,6 @@ def _solid(part):
     )
     from OCP.BRepPrimAPI import BRepPrimAPI_MakePrism
     from OCP.gp import gp_Ax2, gp_Circ, gp_Dir, gp_Pnt, gp_Vec
-
 
     outers = [p for p in part.polygons if signed_area(p) > 0]
     if len(outers) != 1:
@@ -227,5 +225,5 @@ def step_solids(data: bytes, units: str = "mm"):
         explorer.Next()
     props = GProp_GProps()
     # explicit eps: the default is ~0.5% off (issue "Exports", known pitfalls)
-    BRepGProp.VolumeProperties_s(shape, props, 1e-6)
+    BRepGProp.VolumeProperties_s(shape, props, tol.STEP_VOLUME_EPS)
     return solids, props.Mass(), BRepCheck_Analyzer(shape).IsValid()

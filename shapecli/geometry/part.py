@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from shapecli import tolerances as tol
 from shapecli.errors import ShapeError
 from shapecli.geometry.profile import ProfileCurve
 
@@ -196,7 +197,7 @@ def _fan_crosses_edge(points: NDArray, fan: NDArray, size: float) -> bool:
     """Whether the fan polygon reaches over any working-edge point (even-odd test)."""
     from matplotlib.path import Path
 
-    inside = Path(fan).contains_points(points[1:-1], radius=-1e-9 * size)
+    inside = Path(fan).contains_points(points[1:-1], radius=-tol.FAN_INSIDE_REL * size)
     return bool(np.any(inside))
 
 
@@ -212,10 +213,8 @@ def _check_working_edge(points: NDArray, polygons, size: float, key: str) -> Non
     from scipy.spatial import cKDTree
 
     d, _ = cKDTree(vertices).query(points)
-    # The outline's vertices are the profile's points, up to the 2D booleans' rounding
-    # (manifold3d's CrossSection works on a 1e-8 grid, in task units): 1e-6 of the size is
-    # far above that and far below anything a maker can see.
-    bad = np.flatnonzero(d > 1e-6 * size)
+    # the outline's vertices are the profile's points, up to the 2D booleans' rounding
+    bad = np.flatnonzero(d > tol.WORKING_EDGE_KEPT_REL * size)
     if bad.size:
         x, y = points[bad[0]]
         raise PartError(

@@ -18,8 +18,9 @@ __all__ = ["PoseTable3D"]
 class PoseTable3D:
     """Effector frame poses B(t) = (x(t), R(t)) at tabulated t, made smooth.
 
-    The origin is interpolated by splines in t (:func:`~shapecli.geometry.interp.smooth_interpolant`)
-    and the orientation by scipy's ``RotationSpline`` (C2, with its angular rate); the
+    The origin is interpolated by splines in t
+    (:func:`~shapecli.geometry.interp.smooth_interpolant`) and the
+    orientation by scipy's ``RotationSpline`` (C2, with its angular rate); the
     mechanism is A(t) = B(t) B(0)^-1, so A(0) = I.
 
     Notes

@@ -106,7 +106,7 @@ def solve_family(
     alpha0 = apply(inverse_pose(mechanism.pose(t_start)), family.points[0])
     n_start = sample(alpha0)[0, :2]
     tangent0 = n_start @ J  # J^T n: the tangent with the normal on its right... either way
-    h = 1e-3 * spacing
+    h = tol.FIELD_DIFF_STEP_REL * spacing
     sign = (
         1.0 if sample(alpha0 + h * tangent0)[0, 2] >= sample(alpha0 - h * tangent0)[0, 2] else -1.0
     )

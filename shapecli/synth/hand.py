@@ -155,10 +155,6 @@ def _located_surface_error(error, pieces, strips, bridges, patches):
     return SurfaceError(f"hand.outline: {error}")
 
 
-
-
-
-
 def _crown(strips, crowns):
     """The surface fit's curvature-across rows for the strips that ask for one (pinch)."""
     picked = [(s, k) for s, k in zip(strips, crowns or [None] * len(strips), strict=True) if k]
@@ -168,27 +164,3 @@ def _crown(strips, crowns):
     normals = np.concatenate([s.shape_normals for s, _ in picked])
     kappa = np.concatenate([np.full(len(s.shape), k) for s, k in picked])
     return points, kappa, normals[:, 1] / -normals[:, 0]
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-

@@ -21,8 +21,6 @@ from shapecli.synth.ode import FamilySolution, solve_family
 __all__ = ["PlanarSolution", "join_pieces", "profile_pieces", "solve_families"]
 
 
-
-
 @dataclass(frozen=True)
 class PlanarSolution:
     """Every family of a task solved, in task order, joined by G2 bridges.
@@ -72,18 +70,6 @@ def profile_pieces(families, bridges) -> list[tuple[str, str, NDArray, NDArray]]
 def join_pieces(arrays: list[NDArray]) -> NDArray[np.float64]:
     """Concatenate profile pieces that share their junction points (kept once)."""
     return np.concatenate([arrays[0]] + [a[1:] for a in arrays[1:]])
-
-
-
-
-
-
-
-
-
-
-
-
 
 
 def solve_families(mechanism, families, starts, size: float, solve=None) -> PlanarSolution:
