@@ -11,7 +11,7 @@ import trimesh
 
 from shapecli.app.pipeline import synthesize_design
 from shapecli.cli import app
-from shapecli.config import PartModel, load_task
+from shapecli.config import PartModel, load_task, spec_of
 from shapecli.export import PartError, export_bytes, part_for_design
 from tests.conftest import ROOT, make_task
 
@@ -40,7 +40,7 @@ def _svg_paths(text):
 def test_plate_volume_matches_the_analytic_volume():
     """A straight chamfer of length L, plate width w, thickness h, no flange: V = L w h."""
     _, design = _design("prismatic_jaw")
-    part_model = PartModel(thickness=10, back_offset=5, flange_length=0)
+    part_model = spec_of(PartModel(thickness=10, back_offset=5, flange_length=0))
     part, _ = part_for_design(design, part_model)
     edge = np.asarray(design["profile"]["points"])
     length = np.linalg.norm(edge[-1] - edge[0])
@@ -144,7 +144,7 @@ def test_back_offset_that_would_fold_the_plate_is_refused():
         match=r"export.part.back_offset: 40 is not less than the "
         r"working edge's smallest radius of curvature behind it",
     ):
-        part_for_design(design, PartModel(back_offset=40))
+        part_for_design(design, spec_of(PartModel(back_offset=40)))
 
 
 def test_hub_over_the_working_edge_is_refused():
@@ -154,7 +154,7 @@ def test_hub_over_the_working_edge_is_refused():
         match=r"export.part.hub_radius: the hub and web cover the "
         r"working edge",
     ):
-        part_for_design(design, PartModel(hub_radius=18, back_offset=2))
+        part_for_design(design, spec_of(PartModel(hub_radius=18, back_offset=2)))
 
 
 def test_synth_writes_the_requested_exports_and_export_rewrites_them(runner, tmp_path):

@@ -502,7 +502,7 @@ def test_the_sector_screen_is_settled_by_the_fingers_solids():
 
     from shapecli.app.pipeline import synthesize_design
     from shapecli.checks.body import finger_body
-    from shapecli.checks.hand import _collision_checks
+    from shapecli.checks.hand import HandSetting, _collision_checks
     from shapecli.config import load_task
 
     task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
@@ -517,7 +517,7 @@ def test_the_sector_screen_is_settled_by_the_fingers_solids():
         replace(base, t=t, extra={"sector_overrun_deg": 1.0})
         for t in (task.mechanism.travel[0], math.radians(30.0))
     ]
-    open_, closed = _collision_checks(task, solid, flagged)
+    open_, closed = _collision_checks(HandSetting.of(task), solid, flagged)
     assert open_.ok
     assert not closed.ok and "they collide" in closed.reason
 
@@ -531,13 +531,13 @@ def test_renders_draw_the_fingers_solids_shaded():
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     from shapecli import tolerances as tol
+    from shapecli.app.pipeline import synthesize_design
     from shapecli.config import load_task
     from shapecli.geometry.finger_solid import finger_solid, to_trimesh
     from shapecli.plot.hand import grasp_renders
-    from shapecli.synth.hand import synthesize_hand
 
     task = load_task(ROOT / "tasks" / "spatial_revolute_example.yaml")
-    design = synthesize_hand(task)
+    design = synthesize_design(task)
     mesh = to_trimesh(
         finger_solid(
             design.surface,
