@@ -1,4 +1,4 @@
-# expect: target_unknown_type.yaml:7: targets\[0\]\.type: unknown target type 'disk_size'; expected one of disk_scale, disk_pose, disk_lift, crack, spheres_planar
+# expect: target_unknown_type.yaml:7: targets\[0\]\.type: unknown target type 'disk_size' \(did you mean 'disk_pose'\?\); expected one of disk_scale, disk_pose, disk_lift, crack, spheres_planar
 name: g
 mechanism:
   type: revolute
