@@ -17,6 +17,7 @@ __all__ = [
     "SelfIntersection",
     "ConflictingLoci",
     "SimulationError",
+    "ExportError",
 ]
 
 
@@ -153,6 +154,11 @@ class ConflictingLoci(_ContextError):
             f"{self.angle_deg:.3g} deg apart, so the vector field of the loci is not defined "
             "there; use --method exact, which does not need disjoint loci"
         )
+
+
+class ExportError(ShapeError):
+    """An export that cannot be written: a format that does not apply to the design, or
+    one whose optional package is not installed."""
 
 
 class SimulationError(ShapeError):

@@ -1,14 +1,18 @@
-"""Shared helpers for the shapecli tests."""
+"""Test fixtures: the hypothesis profile, a CLI runner, and the shipped tasks synthesised
+once per session (helpers live in tests/helpers.py)."""
 
 from __future__ import annotations
 
 import os
-from pathlib import Path
 
-import numpy as np
 import pytest
-import yaml
 from hypothesis import settings
+from typer.testing import CliRunner
+
+from shapecli.app.pipeline import Options, run
+from shapecli.cli import app
+from shapecli.config import load_task
+from tests.helpers import TASKS
 
 # CI runs the property tests on a fixed sequence of examples, so that a submission's result
 # does not depend on the draw; locally they explore new examples each run
@@ -17,57 +21,51 @@ settings.register_profile("ci", derandomize=True, print_blob=True)
 if os.environ.get("CI"):
     settings.load_profile("ci")
 
-ROOT = Path(__file__).resolve().parent.parent
-TASKS = ROOT / "tasks"
-# planar tasks (every test of the planar pipeline runs on them) and spatial hand tasks
-SHIPPED = sorted(p for p in TASKS.glob("*.yaml") if "\nhand:" not in p.read_text())
-SPATIAL = sorted(p for p in TASKS.glob("*.yaml") if "\nhand:" in p.read_text())
-
-
-def make_task(data: dict, source: str = "<test>"):
-    """Validate and resolve a task given as a dict (as if read from YAML)."""
-    from shapecli.config import parse_task, resolve
-
-    model, lines = parse_task(yaml.safe_dump(data, sort_keys=False), source)
-    return resolve(model, source, lines)
-
-
-def revolute_task(
-    points, normal, travel_deg=(-180, 180), center=(0, 0), start_deg=0.0, samples=200, normals=None
-):
-    contact = {
-        "name": "f",
-        "points": [list(map(float, p)) for p in points],
-        "samples": samples,
-        "start_deg": float(start_deg),
-    }
-    if normals is None:
-        contact["normal"] = list(map(float, normal))
-    else:
-        contact["normals"] = [list(map(float, n)) for n in normals]
-    return make_task(
-        {
-            "name": "t",
-            "mechanism": {
-                "type": "revolute",
-                "center": list(map(float, center)),
-                "travel_deg": list(map(float, travel_deg)),
-            },
-            "contacts": [contact],
-        }
-    )
-
-
-def rigid(theta: float, shift, scale: float = 1.0):
-    """A similarity transform x -> scale * R(theta) x + shift, for points and directions."""
-    c, s = np.cos(theta), np.sin(theta)
-    R = np.array([[c, -s], [s, c]])
-    shift = np.asarray(shift, dtype=float)
-    return (lambda x: scale * np.asarray(x) @ R.T + shift), (lambda d: np.asarray(d) @ R.T), R
-
 
 @pytest.fixture
 def runner():
-    from typer.testing import CliRunner
-
     return CliRunner()
+
+
+class Shipped:
+    """Shipped tasks, each loaded, synthesised and written at most once per session.
+
+    ``task(name)`` the resolved task, ``outcome(name)`` :func:`shapecli.app.pipeline.run`'s
+    outcome (design, files, diagnostics), ``design(name)`` its design, ``synth(name)``
+    ``shapecli synth``'s output folder and stdout. The results are shared: read them, do
+    not change them.
+    """
+
+    def __init__(self, root):
+        self._root = root
+        self._cache: dict = {}
+
+    def _once(self, key, make):
+        if key not in self._cache:
+            self._cache[key] = make()
+        return self._cache[key]
+
+    def task(self, name: str):
+        return self._once(("task", name), lambda: load_task(TASKS / f"{name}.yaml"))
+
+    def outcome(self, name: str):
+        return self._once(("outcome", name), lambda: run(self.task(name), Options()))
+
+    def design(self, name: str):
+        return self.outcome(name).design
+
+    def synth(self, name: str):
+        def make():
+            out = self._root / name
+            result = CliRunner().invoke(
+                app, ["synth", str(TASKS / f"{name}.yaml"), "--out", str(out)]
+            )
+            assert result.exit_code == 0, result.output
+            return out, result.stdout
+
+        return self._once(("synth", name), make)
+
+
+@pytest.fixture(scope="session")
+def shipped(tmp_path_factory):
+    return Shipped(tmp_path_factory.mktemp("shipped"))

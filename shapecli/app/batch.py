@@ -212,7 +212,8 @@ def run_task(item: BatchItem, out_root: str, export: bool = True) -> TaskResult:
     else:
         result.status = "passed" if design.passed else "failed"
         if not design.passed:
-            result.message = "; ".join(design.warnings) or "fails its checks"
+            failures = [str(d) for d in outcome.diagnostics if d.level == "failure"]
+            result.message = "; ".join(failures) or "fails its checks"
         first = as_dict["checks"]["first_contact"]
         result.first_contact_checked = len(first)
         result.first_contact_failed = sum(not c.get("ok", False) for c in first)

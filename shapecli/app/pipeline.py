@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from shapecli.design import build_design
 from shapecli.design.hand import HandDesign
 from shapecli.export import export_files
-from shapecli.export.hand import hand_files
+from shapecli.export.units import has_ocp
 from shapecli.plot.hand import render_files
 from shapecli.synth import synthesize
 from shapecli.synth.task import Task
@@ -35,7 +35,8 @@ class Options:
 @dataclass(frozen=True)
 class Outcome:
     """A run's result: the design, its JSON form, the files to write ({name: bytes}, with
-    design.json first), the design's warnings and the time each stage took (s)."""
+    design.json first), the design's diagnostics (:class:`shapecli.diagnostics.Diagnostic`)
+    and the time each stage took (s)."""
 
     design: object
     design_dict: dict
@@ -54,7 +55,9 @@ def synthesize_design(
 def task_files(task: Task, design, design_dict: dict) -> dict[str, bytes]:
     """The exports the task asks for (a hand: the finger, the assembly and the renders)."""
     if isinstance(design, HandDesign):
-        return {**hand_files(task, design, design_dict), **render_files(task, design, design_dict)}
+        formats = ("stl", "step") if has_ocp() else ("stl",)  # STEP needs the `step` extra
+        files = export_files(design_dict, None, formats)
+        return {**files, **render_files(task, design, design_dict)}
     spec = task.export
     if not spec.formats:
         return {}
@@ -79,4 +82,4 @@ def run(task: Task, options: Options | None = None) -> Outcome:
     if isinstance(design, HandDesign):
         design.stage_times["export"] = finished - solved
         times = dict(design.stage_times)
-    return Outcome(design, design_dict, files, list(design.warnings), times)
+    return Outcome(design, design_dict, files, list(design.diagnostics), times)

@@ -20,6 +20,7 @@ tell whether the palm is hit before the object).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 from numpy.typing import NDArray
@@ -349,9 +350,7 @@ def first_touch_disks(
     radii = np.broadcast_to(np.asarray(radii, dtype=float), len(centers)).copy()
     locus = _Locus(mechanism, centers, extra=radii)
 
-    def contact(t, piece, u):
-        return _effector_contact(mechanism, profile, t, piece, u)
-
+    contact = partial(_effector_contact, mechanism, profile)
     return _first_touch(
         mechanism,
         profile,
@@ -371,9 +370,7 @@ def first_touch_half_planes(
     normals = np.asarray(normals, dtype=float)
     locus = _Locus(mechanism, points, directions=normals)
 
-    def contact(t, piece, u):
-        return _effector_contact(mechanism, profile, t, piece, u)
-
+    contact = partial(_effector_contact, mechanism, profile)
     return _first_touch(
         mechanism,
         profile,

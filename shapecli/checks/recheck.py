@@ -26,18 +26,6 @@ from shapecli.targets.objects import ObjectInstance
 __all__ = ["check_design_file", "check_hand_design_file"]
 
 
-def _surface(data: dict):
-
-    taper = data.get("taper")
-    return HeightSurface(
-        np.asarray(data["knots_y"], dtype=float),
-        np.asarray(data["knots_z"], dtype=float),
-        np.asarray(data["coefficients"], dtype=float),
-        tuple(float(v) for v in data["outline"]),
-        None if taper is None else tuple(float(v) for v in taper),
-    )
-
-
 def _objects(targets: list) -> list:
     """SphereObjects / BoxObjects per strip from the file's object instances."""
 
@@ -106,7 +94,7 @@ def check_hand_design_file(design: dict, mechanism) -> list:
         fingers=int(hand.get("fingers", 3)),
         units=design.get("units", ""),
     )
-    surface = _surface(design["surface"])
+    surface = HeightSurface.from_dict(design["surface"])
     body = finger_body(surface, design["mechanism"], hand["part"])
     return first_contact_checks(setting, surface, body)
 

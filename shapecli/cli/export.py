@@ -1,4 +1,5 @@
-"""``shapecli export``: a design file's part as SVG, DXF, STL, 3MF and STEP."""
+"""``shapecli export``: a design file's part(s) as SVG, DXF, STL, 3MF, STEP and GLB, planar or
+hand."""
 
 from __future__ import annotations
 
@@ -21,7 +22,8 @@ from shapecli.cli.common import (
     write_all,
 )
 from shapecli.config import EXPORT_FORMATS, PartModel, spec_of
-from shapecli.export import part_for_design
+from shapecli.export import is_hand_design, part_for_design
+from shapecli.export.units import has_ocp
 
 
 @app.command()
@@ -31,6 +33,9 @@ def export(
     dxf: Annotated[bool, typer.Option("--dxf", help="DXF outline on named layers.")] = False,
     stl: Annotated[bool, typer.Option("--stl", help="Binary STL of the plate.")] = False,
     three_mf: Annotated[bool, typer.Option("--3mf", help="3MF of the plate.")] = False,
+    glb: Annotated[
+        bool, typer.Option("--glb", help="glTF binary of every part, in metres (any viewer).")
+    ] = False,
     step: Annotated[
         bool, typer.Option("--step", help="STEP B-rep solid (needs shapecli[step]).")
     ] = False,
@@ -46,11 +51,14 @@ def export(
     ] = None,
     quiet: QuietOption = False,
 ) -> None:
-    """Write a design's part (the profile closed into a plate, with a hub and bore at a
-    revolute joint or a mounting flange otherwise) as SVG, DXF, STL, 3MF and STEP.
+    """Write a design's part as SVG, DXF, STL, 3MF, STEP and GLB, from its design.json alone.
 
-    Without a format flag it writes the formats the task asked for, or all of them. The
-    part's dimensions come from the task's `export.part` section (stored in design.json).
+    A planar design: the profile closed into a plate (a hub and bore at a revolute joint, a
+    mounting flange otherwise; dimensions from the task's `export.part` section, stored in
+    design.json), and the gripper's assembly when it has one. Without a format flag it
+    writes the formats the task asked for, or all of them. A hand design: finger 0 (STL,
+    3MF, STEP) and the hand's assembly (STL; GLB); without a flag STL and STEP, as synth
+    does. A format that does not apply to the design is refused (exit 2).
     """
 
     import numpy as np
@@ -58,12 +66,19 @@ def export(
     source = str(design_file)
     try:
         design = json.loads(design_file.read_text(encoding="utf-8"))
-        part_model = spec_of(PartModel.model_validate(design.get("export", {}).get("part", {})))
-        asked = design.get("export", {}).get("formats") or list(EXPORT_FORMATS)
-        design["profile"], design["mechanism"], design["units"], design["name"]
-    except (OSError, ValueError, KeyError, TypeError) as e:
+        hand = is_hand_design(design)
+        if hand:
+            part_model = None
+            asked = ["stl", "step"] if has_ocp() else ["stl"]
+            design["surface"], design["mechanism"], design["units"], design["name"]
+        else:
+            part = design.get("export", {}).get("part", {})
+            part_model = spec_of(PartModel.model_validate(part))
+            asked = design.get("export", {}).get("formats") or list(EXPORT_FORMATS)
+            design["profile"], design["mechanism"], design["units"], design["name"]
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
         raise fail(f"{source}: not a shapecli design file ({e})") from None
-    flags = {"svg": svg, "dxf": dxf, "stl": stl, "3mf": three_mf, "step": step}
+    flags = {"svg": svg, "dxf": dxf, "stl": stl, "3mf": three_mf, "step": step, "glb": glb}
     formats = [f for f, on in flags.items() if on] or asked
     out_dir = out if out is not None else design_file.parent
     files = export_or_fail(
@@ -78,7 +93,7 @@ def export(
     if json_out:
         emit_json({"written": [str(p) for p in written]})
     elif not quiet:
-        if verbose:
+        if verbose and not hand:
             part, part_units = part_for_design(design, part_model, units.value if units else None)
             lo, hi = np.concatenate(part.polygons).min(0), np.concatenate(part.polygons).max(0)
             typer.echo(

@@ -82,15 +82,6 @@ class OutlineModel(Strict):
         description="[start, end] heights over which the width narrows linearly from width "
         "to tip_width (omitted: the whole of z)",
     )
-
-    def taper(self, z: tuple[float, float]) -> tuple[float, float, float] | None:
-        """(za, zb, tip_width / width) for :class:`shapecli.geometry.surface.HeightSurface` on an
-        outline spanning ``z``."""
-        if self.tip_width is None:
-            return None
-        za, zb = self.taper_z or z
-        return (float(za), float(zb), float(self.tip_width) / float(self.width))
-
     z: Span | None = Field(
         None,
         description="[min, max] height range of the working surface at t = 0; omitted: "

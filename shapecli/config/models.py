@@ -209,7 +209,7 @@ class GraspStabilityModel(_Strict):
 
 GENERATED_STABILITY_FAMILY = "grasp-stability"
 
-EXPORT_FORMATS = ("svg", "dxf", "stl", "3mf", "step")
+EXPORT_FORMATS = ("svg", "dxf", "stl", "3mf", "step", "glb")
 
 
 class PartModel(_Strict):
@@ -237,8 +237,9 @@ class PartModel(_Strict):
 class ExportModel(_Strict):
     """Which files `shapecli synth` writes beside design.json, and the part they show."""
 
-    formats: list[Literal["svg", "dxf", "stl", "3mf", "step"]] = Field(
-        default_factory=list, description="export formats"
+    formats: list[Literal["svg", "dxf", "stl", "3mf", "step", "glb"]] = Field(
+        default_factory=list,
+        description="export formats (glb: the whole gripper as a glTF scene, in metres)",
     )
     part: PartModel = Field(default_factory=PartModel)
     annotate: bool = Field(

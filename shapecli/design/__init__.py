@@ -3,7 +3,8 @@
 :func:`build_design` checks a solution (:mod:`shapecli.checks`) and assembles the design:
 :class:`~shapecli.design.planar.Design` for a planar task,
 :class:`~shapecli.design.hand.HandDesign` for a hand. Both answer the same small protocol,
-:class:`DesignLike`: ``to_dict()``, ``to_json()``, ``summary_rows()`` and ``passed``.
+:class:`DesignLike`: ``to_dict()``, ``to_json()``, ``summary_rows()``, ``passed`` and
+``diagnostics`` (:mod:`shapecli.diagnostics`: failures and warnings with their location).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from shapecli.checks.grasp import GripperGeometry, check_objects
 from shapecli.checks.local import verify_local
 from shapecli.design.hand import HandDesign, hand_design
 from shapecli.design.planar import SCHEMA, Design, design_from_solution
+from shapecli.diagnostics import Diagnostic
 from shapecli.synth.hand import HandSolution
 
 __all__ = ["SCHEMA", "Design", "DesignLike", "HandDesign", "build_design", "check_targets"]
@@ -28,6 +30,9 @@ class DesignLike(Protocol):
 
     @property
     def passed(self) -> bool: ...
+
+    @property
+    def diagnostics(self) -> list[Diagnostic] | tuple[Diagnostic, ...]: ...
 
     def to_dict(self) -> dict: ...
 

@@ -20,6 +20,7 @@ from shapecli.checks.hand import (
     summary_rows,
     surface_fit_errors,
 )
+from shapecli.diagnostics import Diagnostic, failure
 
 __all__ = ["HandDesign", "hand_design"]
 
@@ -41,7 +42,6 @@ class HandDesign:
     patches: list = field(default_factory=list)
     first_contact: list = field(default_factory=list)
     stage_times: dict = field(default_factory=dict)
-    warnings: list = field(default_factory=list)
     angular: bool = True
 
     @property
@@ -71,6 +71,45 @@ class HandDesign:
             and self.max_position_error <= tol.SURFACE_POSITION_REL * self.size
             and self.first_contact_failed == 0
         )
+
+    @property
+    def diagnostics(self) -> list[Diagnostic]:
+        """What the checks found: each limit the surface exceeds and the objects whose
+        first contact fails (:mod:`shapecli.diagnostics`)."""
+        out = []
+        limits = (
+            ("strip normal error", self.strip_normal_error_deg, tol.STRIP_NORMAL_DEG, "deg"),
+            ("surface normal error", self.max_normal_error_deg, tol.SURFACE_NORMAL_DEG, "deg"),
+            (
+                "surface position error",
+                self.max_position_error,
+                tol.SURFACE_POSITION_REL * self.size,
+                self.units,
+            ),
+        )
+        for what, value, limit, unit in limits:
+            if value > limit:
+                out.append(
+                    failure("checks", "", f"max {what} {value:.3g} {unit} exceeds {limit:.3g}")
+                )
+        failed = [c for c in self.first_contact if not c.ok]
+        if failed:
+            first = failed[0]
+            out.append(
+                failure(
+                    "checks",
+                    "",
+                    f"{len(failed)} of {len(self.first_contact)} objects fail their first "
+                    f"contact; first: {first.grasp} {'side' if first.kind == 'prism' else 'r'}"
+                    f" = {first.radius:.6g}: {first.reason}",
+                )
+            )
+        return out
+
+    @property
+    def warnings(self) -> list[str]:
+        """The diagnostics as the report and design.json print them."""
+        return [str(d) for d in self.diagnostics]
 
     def summary_rows(self) -> list[dict]:
         return summary_rows(self.first_contact)
@@ -180,7 +219,7 @@ def hand_design(task, solution) -> HandDesign:
     body = finger_body(surface, mechanism, task.hand_spec.part.to_dict())
     checks = first_contact_checks(HandSetting.of(task), surface, body)
     times["verification"] = time.perf_counter() - mark
-    design = HandDesign(
+    return HandDesign(
         name=task.name,
         units=task.units,
         mechanism=mechanism,
@@ -195,11 +234,3 @@ def hand_design(task, solution) -> HandDesign:
         first_contact=checks,
         stage_times=times,
     )
-    failed = [c for c in checks if not c.ok]
-    if failed:
-        design.warnings.append(
-            f"{len(failed)} of {len(checks)} objects fail their first contact; first: "
-            f"{failed[0].grasp} {'side' if failed[0].kind == 'prism' else 'r'} = "
-            f"{failed[0].radius:.6g}: {failed[0].reason}"
-        )
-    return design

@@ -11,6 +11,7 @@ import numpy as np
 
 from shapecli import tolerances as tol
 from shapecli.checks.grasp import summarize
+from shapecli.diagnostics import Diagnostic, failure, warning
 from shapecli.synth.planar import join_pieces, profile_pieces
 
 __all__ = ["SCHEMA", "Design", "FamilyRecord", "design_from_solution", "nanmax"]
@@ -52,7 +53,8 @@ class Design:
     size : float, task units
         The task's size (relative tolerances scale with it).
     families : list of FamilyRecord
-    warnings : list of str
+    diagnostics : tuple of Diagnostic
+        The checks' findings (:mod:`shapecli.diagnostics`); ``warnings`` is their text.
     tolerances : dict
         The pass/fail limits the checks were held to.
     """
@@ -63,7 +65,7 @@ class Design:
     angular: bool
     size: float
     families: list[FamilyRecord]
-    warnings: list[str] = field(default_factory=list)
+    diagnostics: tuple[Diagnostic, ...] = ()
     tolerances: dict = field(default_factory=dict)
     method: str = "exact"
     export: dict = field(default_factory=dict)
@@ -88,21 +90,18 @@ class Design:
     def first_contact_failed(self) -> int:
         return sum(not c.ok for c in self.first_contact)
 
+    @property
+    def warnings(self) -> list[str]:
+        """The diagnostics as the report and design.json print them."""
+        return [str(d) for d in self.diagnostics]
+
     def with_first_contact(self, checks: list) -> Design:
         """This design with its first-contact checks (:mod:`shapecli.checks.grasp`)."""
-
-        design = replace(self, first_contact=list(checks), warnings=list(self.warnings))
-        failed = [c for c in checks if not c.ok]
-        for target in {c.instance.target for c in failed}:
-            mine = [c for c in failed if c.instance.target == target]
-            first = mine[0]
-            design.warnings.append(
-                f"target '{target}': infeasible for this finger: {len(mine)} of "
-                f"{sum(c.instance.target == target for c in checks)} objects fail their first "
-                f"contact; first: {first.instance.shape.describe()} (finger "
-                f"{first.instance.finger}): {first.reason}"
-            )
-        return design
+        return replace(
+            self,
+            first_contact=list(checks),
+            diagnostics=self.diagnostics + tuple(first_contact_failures(checks)),
+        )
 
     def _all(self, attr: str) -> np.ndarray:
         return np.concatenate([getattr(f, attr) for f in self.families])
@@ -152,8 +151,8 @@ class Design:
             start = stop - 1
         return out
 
-    def _first_contact_summary(self) -> list[dict]:
-
+    def summary_rows(self) -> list[dict]:
+        """Per target: objects checked, failed and the worst errors (design.json's summary)."""
         kinds = {t.name: t.kind for t in self.targets}
         return [{**row, "type": kinds.get(row["target"])} for row in summarize(self.first_contact)]
 
@@ -188,7 +187,7 @@ class Design:
                 "max_t_disagreement": _json_float(self.max_t_disagreement),
                 "missed": self.missed,
                 "tolerances": self.tolerances,
-                "first_contact_summary": self._first_contact_summary(),
+                "first_contact_summary": self.summary_rows(),
                 "first_contact_tolerances": {
                     "normal_error_deg": tol.FIRST_CONTACT_NORMAL_DEG,
                     "point_error_rel": tol.FIRST_CONTACT_POINT_REL,
@@ -266,33 +265,19 @@ def design_from_solution(task, solution, checks, method: str = "exact") -> Desig
         )
         for f, c, start in zip(solution.families, checks, solution.starts, strict=True)
     ]
-    warnings = list(solution.warnings)
-    for fam in families:
-        missed = np.flatnonzero(fam.crossings == 0)
-        if missed.size:
-            warnings.append(
-                f"family '{fam.name}': the profile never passes through {missed.size} of its "
-                f"contact points within the travel (first: sample {int(missed[0])})"
-            )
-        multi = np.flatnonzero(fam.crossings > 1)
-        if multi.size:
-            warnings.append(
-                f"family '{fam.name}': {multi.size} contact points are passed through more "
-                f"than once during the travel (first: sample {int(multi[0])}); the planned "
-                "one is the crossing with the right normal"
-            )
     tolerances = {
         "normal_error_deg": tol.VERIFY_NORMAL_DEG,
         "position_error": tol.VERIFY_POSITION_REL * task.size,
     }
-    design = Design(
+    return Design(
         name=task.name,
         units=task.units,
         mechanism=task.mechanism_spec.to_dict(),
         angular=task.mechanism.angular,
         size=task.size,
         families=families,
-        warnings=warnings,
+        diagnostics=tuple(solution.diagnostics)
+        + tuple(local_diagnostics(families, tolerances, task.units)),
         tolerances=tolerances,
         method=method,
         export=task.export.to_dict(),
@@ -300,18 +285,72 @@ def design_from_solution(task, solution, checks, method: str = "exact") -> Desig
         targets=list(task.targets),
         gripper=task.gripper.to_dict() if task.gripper is not None else None,
     )
-    if not math.isnan(design.max_normal_error_deg) and (
-        design.max_normal_error_deg > tolerances["normal_error_deg"]
-    ):
-        warnings.append(
-            f"max normal error {design.max_normal_error_deg:.3g} deg exceeds "
-            f"{tolerances['normal_error_deg']:.3g} deg"
+
+
+def local_diagnostics(families: list[FamilyRecord], tolerances: dict, units: str):
+    """What the local check (verification 1) found: contact points never passed through
+    and error limits exceeded fail the design; points passed more than once warn."""
+    out = []
+    for fam in families:
+        missed = np.flatnonzero(fam.crossings == 0)
+        if missed.size:
+            out.append(
+                failure(
+                    "family",
+                    fam.name,
+                    f"the profile never passes through {missed.size} of its contact points "
+                    f"within the travel (first: sample {int(missed[0])})",
+                )
+            )
+        multi = np.flatnonzero(fam.crossings > 1)
+        if multi.size:
+            out.append(
+                warning(
+                    "family",
+                    fam.name,
+                    f"{multi.size} contact points are passed through more than once during "
+                    f"the travel (first: sample {int(multi[0])}); the planned one is the "
+                    "crossing with the right normal",
+                )
+            )
+    normal = nanmax(np.concatenate([f.normal_error_deg for f in families]))
+    if not math.isnan(normal) and normal > tolerances["normal_error_deg"]:
+        out.append(
+            failure(
+                "checks",
+                "",
+                f"max normal error {normal:.3g} deg exceeds "
+                f"{tolerances['normal_error_deg']:.3g} deg",
+            )
         )
-    if not math.isnan(design.max_position_error) and (
-        design.max_position_error > tolerances["position_error"]
-    ):
-        warnings.append(
-            f"max position error {design.max_position_error:.3g} {task.units} exceeds "
-            f"{tolerances['position_error']:.3g} {task.units}"
+    position = nanmax(np.concatenate([f.position_error for f in families]))
+    if not math.isnan(position) and position > tolerances["position_error"]:
+        out.append(
+            failure(
+                "checks",
+                "",
+                f"max position error {position:.3g} {units} exceeds "
+                f"{tolerances['position_error']:.3g} {units}",
+            )
         )
-    return design
+    return out
+
+
+def first_contact_failures(checks: list):
+    """One failure per target whose objects' first contacts fail (verification 2)."""
+    failed = [c for c in checks if not c.ok]
+    out = []
+    for target in dict.fromkeys(c.instance.target for c in failed):  # in check order
+        mine = [c for c in failed if c.instance.target == target]
+        first = mine[0]
+        out.append(
+            failure(
+                "target",
+                target,
+                f"infeasible for this finger: {len(mine)} of "
+                f"{sum(c.instance.target == target for c in checks)} objects fail their first "
+                f"contact; first: {first.instance.shape.describe()} (finger "
+                f"{first.instance.finger}): {first.reason}",
+            )
+        )
+    return out

@@ -1,17 +1,20 @@
-"""Exporters: a planar design's part as SVG, DXF, STL, 3MF and STEP (issue "Exports").
+"""Exporters: a design file's part(s) as bytes, planar and hand alike (issue "Exports").
 
-Pure functions from a :class:`~shapecli.geometry.part.Part` to bytes or text; the CLI writes
-them with :func:`shapecli.app.files.write_atomic`. ``EXPORTERS`` maps a format to its function.
+:func:`export_files` is the one entry, from a design's JSON form: a planar design's part as
+SVG, DXF, STL, 3MF and STEP (``EXPORTERS`` maps a format to its function on a
+:class:`~shapecli.geometry.part.Part`), its gripper's assembly, and the whole as GLB; a
+hand design's finger and assembly (:mod:`shapecli.export.hand`). Pure functions: the app
+and the CLI write the bytes with :func:`shapecli.app.files.write_atomic`.
 """
 
 from __future__ import annotations
 
-from importlib.util import find_spec
 from itertools import pairwise
 
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.errors import ExportError
 from shapecli.export.assembly import (
     ASSEMBLY_FORMATS,
     assembly_bytes,
@@ -19,13 +22,20 @@ from shapecli.export.assembly import (
     has_assembly,
 )
 from shapecli.export.dxf import to_dxf
-from shapecli.export.mesh import to_3mf, to_stl
+from shapecli.export.glb import to_glb
+from shapecli.export.hand import HAND_FORMATS, hand_files
+from shapecli.export.mesh import to_3mf, to_stl, to_trimesh
 from shapecli.export.step import to_step
 from shapecli.export.svg import to_svg
+from shapecli.export.units import UNIT_SCALE, has_ocp
 from shapecli.geometry.part import Part, PartError, build_part
 
 __all__ = [
     "EXPORTERS",
+    "FORMATS",
+    "HAND_FORMATS",
+    "UNIT_SCALE",
+    "is_hand_design",
     "Part",
     "PartError",
     "build_part",
@@ -34,9 +44,6 @@ __all__ = [
     "family_annotations",
     "part_for_design",
 ]
-
-# inches and millimetres: 1 in = 25.4 mm exactly
-UNIT_SCALE = {("mm", "mm"): 1.0, ("in", "in"): 1.0, ("in", "mm"): 25.4, ("mm", "in"): 1 / 25.4}
 
 
 def _svg(part, name, units, annotations=()):
@@ -60,7 +67,7 @@ def _3mf(part, name, units):
 
 
 def _step(part, name, units):
-    if find_spec("OCP") is None:  # OCP is the optional `step` extra
+    if not has_ocp():
         raise PartError(
             "formats",
             "STEP export needs OCP (Open CASCADE): pip install 'shapecli[step]' "
@@ -70,6 +77,14 @@ def _step(part, name, units):
 
 
 EXPORTERS = {"svg": _svg, "dxf": _dxf, "stl": _stl, "3mf": _3mf, "step": _step}
+
+# every format of a planar design: its part's, and the whole gripper as a glTF scene
+FORMATS = (*EXPORTERS, "glb")
+
+
+def is_hand_design(design: dict) -> bool:
+    """Whether a design file is a hand's (spatial finger) rather than a planar part's."""
+    return design.get("hand") is not None
 
 
 def part_for_design(design: dict, part_model, units: str | None = None) -> tuple[Part, str]:
@@ -113,12 +128,29 @@ def part_for_design(design: dict, part_model, units: str | None = None) -> tuple
 def export_files(
     design: dict, part_model, formats, units: str | None = None, annotate: bool = False
 ) -> dict[str, bytes]:
-    """Every requested export of a design (its JSON form), as {file name: bytes}."""
+    """Every requested export of a design (its JSON form), as {file name: bytes}.
 
+    ``part_model`` (the planar part's dimensions) is not used for a hand design, whose
+    part section is in the file. Raises :class:`~shapecli.errors.ExportError` for a
+    format that does not apply to the design.
+    """
+    if is_hand_design(design):
+        wrong = [f for f in formats if f not in HAND_FORMATS]
+        if wrong:
+            raise ExportError(
+                f"format {wrong[0]!r} does not apply to a hand design (the finger's drawings "
+                f"are not written yet); expected one of {', '.join(HAND_FORMATS)}"
+            )
+        return hand_files(design, formats, units)
     part, part_units = part_for_design(design, part_model, units)
     notes = family_annotations(design, part_units) if annotate else ()
     name = design["name"]
-    files = {f"{name}.{fmt}": export_bytes(part, fmt, name, part_units, notes) for fmt in formats}
+    files = {
+        f"{name}.{fmt}": export_bytes(part, fmt, name, part_units, notes)
+        for fmt in formats
+        if fmt in EXPORTERS
+    }
+    parts = [(name, part)]
     if has_assembly(design):
         scaled = dict(design)
         if design.get("gripper"):
@@ -129,6 +161,9 @@ def export_files(
         for fmt in formats:
             if fmt in ASSEMBLY_FORMATS:
                 files[f"{name}-assembly.{fmt}"] = assembly_bytes(parts, fmt, name, part_units)
+    if "glb" in formats:
+        meshes = [(label, to_trimesh(p)) for label, p in parts]
+        files[f"{name}.glb"] = to_glb([(k, (m.vertices, m.faces)) for k, m in meshes], part_units)
     return files
 
 

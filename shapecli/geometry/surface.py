@@ -121,6 +121,19 @@ class HeightSurface:
     outline: tuple[float, float, float, float]
     taper: tuple[float, float, float] | None = None
 
+    @classmethod
+    def from_dict(cls, data: dict) -> HeightSurface:
+        """The surface from a hand design file's ``surface`` section (its own knots and
+        coefficients, so the spline is the fitted one exactly)."""
+        taper = data.get("taper")
+        return cls(
+            np.asarray(data["knots_y"], dtype=float),
+            np.asarray(data["knots_z"], dtype=float),
+            np.asarray(data["coefficients"], dtype=float),
+            tuple(float(v) for v in data["outline"]),
+            None if taper is None else tuple(float(v) for v in taper),
+        )
+
     def half_width(self, z) -> NDArray[np.float64]:
         """Half the outline's width at height(s) z."""
         y0, y1, _, _ = self.outline

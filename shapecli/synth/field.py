@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
+from shapecli.diagnostics import warning
 from shapecli.errors import ConflictingLoci, InfeasibleFamily
 from shapecli.geometry.polyline import angle_between, segment_parameters
 from shapecli.geometry.se2 import J, apply, inverse_pose
@@ -189,9 +190,13 @@ def solve_family(
         profile_l=l_curve,
         profile=curve,
         profile_normals=profile_normals,
-        warnings=[
-            f"family '{name}': solved by the thesis's vector-field method "
-            f"({interpolation}); the exact method is more accurate"
+        diagnostics=[
+            warning(
+                "family",
+                name,
+                f"solved by the thesis's vector-field method ({interpolation}); "
+                "the exact method is more accurate",
+            )
         ],
     )
 

@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
+from shapecli.diagnostics import Diagnostic
 from shapecli.errors import InfeasibleFamily, SelfIntersection
 from shapecli.geometry.polyline import angle_between, segment_crossings
 from shapecli.geometry.profile import ProfileCurve
@@ -54,7 +55,8 @@ class FamilySolution:
     profile, profile_normals : (m, 2) float
         The profile at t = 0 at ``profile_l`` (from the ODE's dense output, so as exact as
         the samples): the polyline exported and checked.
-    warnings : list of str
+    diagnostics : list of Diagnostic
+        What the solver noted (the field method says it was used).
     """
 
     name: str
@@ -67,7 +69,7 @@ class FamilySolution:
     profile_l: NDArray[np.float64]
     profile: NDArray[np.float64]
     profile_normals: NDArray[np.float64]
-    warnings: list[str] = field(default_factory=list)
+    diagnostics: list[Diagnostic] = field(default_factory=list)
 
 
 def format_t(mechanism: Mechanism, t: float) -> str:

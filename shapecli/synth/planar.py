@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
+from shapecli.diagnostics import Diagnostic
 from shapecli.errors import ConflictingFamilies, InfeasibleFamily, SelfIntersection
 from shapecli.geometry.polyline import angle_between, segment_crossings
 from shapecli.synth.bridge import bridge_between, choose_start, end_jet
@@ -39,8 +40,8 @@ class PlanarSolution:
     bridges: list = field(default_factory=list)
 
     @property
-    def warnings(self) -> list[str]:
-        return [w for f in self.families for w in f.warnings]
+    def diagnostics(self) -> list[Diagnostic]:
+        return [d for f in self.families for d in f.diagnostics]
 
     def pieces(self) -> list[tuple[str, str, NDArray, NDArray]]:
         return profile_pieces(self.families, self.bridges)

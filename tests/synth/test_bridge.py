@@ -8,17 +8,14 @@ import math
 import numpy as np
 import pytest
 
-from shapecli.app.pipeline import synthesize_design
-from shapecli.config import load_task
 from shapecli.geometry.profile import ProfileCurve
 from shapecli.synth.bridge import _least_bending, end_jet, start_jet
-from tests.conftest import ROOT
+from tests.helpers import ROOT
 
 
-@pytest.fixture(scope="module")
-def mlab():
-    task = load_task(ROOT / "tasks" / "mlab_planar_spheres.yaml")
-    return task, synthesize_design(task)
+@pytest.fixture
+def mlab(shipped):
+    return shipped.task("mlab_planar_spheres"), shipped.design("mlab_planar_spheres")
 
 
 def test_bridge_is_g2_at_both_junctions(mlab):

@@ -6,24 +6,21 @@ import math
 import numpy as np
 import pytest
 
-from shapecli.app.pipeline import synthesize_design
 from shapecli.checks.first_contact import first_contact_disk, point_to_polyline
 from shapecli.checks.stability import grasp_energy, study
 from shapecli.cli import app
-from shapecli.config import load_task
 from shapecli.mechanisms import Revolute
 from shapecli.targets.stability import disk_contact
-from tests.conftest import ROOT
+from tests.helpers import ROOT
 
 TASKS = {kind: ROOT / "tasks" / f"stability_{kind}.yaml" for kind in ("revolute", "hoekens")}
 
 
 @pytest.fixture(scope="module")
-def studies():
+def studies(shipped):
     out = {}
     for kind, path in TASKS.items():
-        task = load_task(path)
-        design = synthesize_design(task)
+        task, design = shipped.task(path.stem), shipped.design(path.stem)
         out[kind] = (task, design, study(task, design))
     return out
 

@@ -9,8 +9,9 @@ from pathlib import Path
 import pytest
 
 from shapecli.cli import app
+from tests.helpers import DATA, TASKS
 
-BAD = sorted((Path(__file__).parent / "data" / "bad_tasks").glob("*.yaml"))
+BAD = sorted((DATA / "bad_tasks").glob("*.yaml"))
 
 
 def _expected(path: Path) -> str:
@@ -36,7 +37,7 @@ def test_every_message_names_the_file(path, runner):
 
 
 def test_validate_reports_bad_and_good(runner):
-    good = Path(__file__).parent.parent / "tasks" / "climbing_cam.yaml"
+    good = TASKS / "climbing_cam.yaml"
     result = runner.invoke(app, ["validate", str(good), str(BAD[0])])
     assert result.exit_code == 2
     assert f"{good}: ok" in result.stdout

@@ -14,7 +14,7 @@ from shapecli.geometry.surface import fit_surface
 from shapecli.synth.spatial import solve_strip
 from shapecli.targets.family import ContactFamily
 from shapecli.targets.mlab_hand import HandGeometry, enveloping_spheres, fingertip_spheres
-from tests.conftest import ROOT
+from tests.helpers import ROOT
 
 
 def _strip(name, mech, points, normals, samples=60):

@@ -12,7 +12,7 @@ from shapecli.app.pipeline import synthesize_design
 from shapecli.config import load_task
 from shapecli.geometry.se2 import rotation
 from shapecli.targets import CHECK_DENSITY
-from tests.conftest import ROOT, make_task
+from tests.helpers import ROOT, make_task
 
 TARGET_TASKS = [
     "climbing_cam_targets",
@@ -23,13 +23,9 @@ TARGET_TASKS = [
 ]
 
 
-@pytest.fixture(scope="module")
-def designs():
-    out = {}
-    for name in TARGET_TASKS:
-        task = load_task(ROOT / "tasks" / f"{name}.yaml")
-        out[name] = (task, synthesize_design(task))
-    return out
+@pytest.fixture
+def designs(shipped):
+    return {name: (shipped.task(name), shipped.design(name)) for name in TARGET_TASKS}
 
 
 def test_disk_scale_family_is_the_contact_line_of_fig_19():
@@ -94,11 +90,11 @@ def test_scale_invariant_contact_angle_is_constant_in_simulation(designs):
     assert np.ptp(angles) <= 0.05 and abs(angles.mean() - 30.0) <= 0.05
 
 
-def test_crack_target_makes_the_core_climbing_cam(designs):
+def test_crack_target_makes_the_core_climbing_cam(designs, shipped):
     """The crack-specified lobe is climbing_cam.yaml's log spiral, turned by -(90 + beta)
     about the axle (the contact ray at -beta instead of +y)."""
     _, design = designs["climbing_cam_targets"]
-    core = synthesize_design(load_task(ROOT / "tasks" / "climbing_cam.yaml"))
+    core = shipped.design("climbing_cam")
     turned = design.profile_points @ rotation(math.radians(90 + 13.5)).T
     from shapecli.checks.first_contact import point_to_polyline
 

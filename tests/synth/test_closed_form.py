@@ -19,7 +19,7 @@ from shapecli.synth.closed_form import (
     fit_case_ii,
     normal_for_beta,
 )
-from tests.conftest import make_task, revolute_task, rigid
+from tests.helpers import make_task, revolute_task, rigid
 
 POSES = [(0.0, (0.0, 0.0), 1.0), (0.7, (12.0, -3.0), 17.0), (-2.1, (-40.0, 8.0), 0.02)]
 

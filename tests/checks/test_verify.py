@@ -5,20 +5,18 @@ import math
 import numpy as np
 import pytest
 
-from shapecli.app.pipeline import synthesize_design
 from shapecli.checks.local import verify_local
-from shapecli.config import load_task
 from shapecli.mechanisms import Revolute
 from shapecli.synth import synthesize
-from tests.conftest import SHIPPED, revolute_task
+from tests.helpers import SHIPPED, revolute_task
 
 CAM_NORMAL = [-math.sin(math.radians(13.5)), math.cos(math.radians(13.5))]
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.stem)
-def test_shipped_tasks_meet_the_quality_bar(path):
-    task = load_task(path)
-    design = synthesize_design(task)
+def test_shipped_tasks_meet_the_quality_bar(path, shipped):
+    task = shipped.task(path.stem)
+    design = shipped.design(path.stem)
     assert design.missed == 0
     assert design.max_normal_error_deg <= 1e-6
     assert design.max_position_error <= 1e-9 * task.size

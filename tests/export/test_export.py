@@ -11,16 +11,17 @@ import trimesh
 
 from shapecli.app.pipeline import synthesize_design
 from shapecli.cli import app
-from shapecli.config import PartModel, load_task, spec_of
+from shapecli.config import PartModel, spec_of
 from shapecli.export import PartError, export_bytes, part_for_design
-from tests.conftest import ROOT, make_task
+from tests.helpers import GOLDEN, GOLDEN_TASKS, ROOT, make_task, svg_of
 
 SVG_NS = "{http://www.w3.org/2000/svg}"
 
 
-def _design(name):
-    task = load_task(ROOT / "tasks" / f"{name}.yaml")
-    return task, synthesize_design(task).to_dict()
+@pytest.fixture
+def design_of(shipped):
+    """A shipped task and its design file's dict (synthesised once per session)."""
+    return lambda name: (shipped.task(name), shipped.outcome(name).design_dict)
 
 
 def _svg_paths(text):
@@ -37,9 +38,9 @@ def _svg_paths(text):
     return root, out
 
 
-def test_plate_volume_matches_the_analytic_volume():
+def test_plate_volume_matches_the_analytic_volume(design_of):
     """A straight chamfer of length L, plate width w, thickness h, no flange: V = L w h."""
-    _, design = _design("prismatic_jaw")
+    _, design = design_of("prismatic_jaw")
     part_model = spec_of(PartModel(thickness=10, back_offset=5, flange_length=0))
     part, _ = part_for_design(design, part_model)
     edge = np.asarray(design["profile"]["points"])
@@ -50,8 +51,8 @@ def test_plate_volume_matches_the_analytic_volume():
 
 
 @pytest.mark.parametrize("name", ["climbing_cam", "scale_invariant_finger", "prismatic_jaw"])
-def test_stl_and_3mf_are_the_same_watertight_solid(name):
-    task, design = _design(name)
+def test_stl_and_3mf_are_the_same_watertight_solid(name, design_of):
+    task, design = design_of(name)
     part, _ = part_for_design(design, task.export.part)
     stl = trimesh.load(io.BytesIO(export_bytes(part, "stl", name, "mm")), file_type="stl")
     three = trimesh.load(io.BytesIO(export_bytes(part, "3mf", name, "mm")), file_type="3mf")
@@ -62,8 +63,8 @@ def test_stl_and_3mf_are_the_same_watertight_solid(name):
     assert three.volume == pytest.approx(stl.volume, rel=1e-6)
 
 
-def test_svg_is_in_true_units_and_carries_the_profile():
-    task, design = _design("climbing_cam")
+def test_svg_is_in_true_units_and_carries_the_profile(design_of):
+    task, design = design_of("climbing_cam")
     part, _ = part_for_design(design, task.export.part)
     text = export_bytes(part, "svg", "climbing-cam", "mm").decode()
     root, paths = _svg_paths(text)
@@ -80,10 +81,10 @@ def test_svg_is_in_true_units_and_carries_the_profile():
     assert not list(root.iter(f"{SVG_NS}rect"))
 
 
-def test_dxf_reads_back_with_layers_units_and_the_profile():
+def test_dxf_reads_back_with_layers_units_and_the_profile(design_of):
     import ezdxf
 
-    task, design = _design("climbing_cam")
+    task, design = design_of("climbing_cam")
     part, _ = part_for_design(design, task.export.part)
     doc = ezdxf.read(io.StringIO(export_bytes(part, "dxf", "climbing-cam", "mm").decode()))
     assert doc.header["$INSUNITS"] == 4
@@ -137,8 +138,8 @@ def test_inch_task_exports_in_inches_and_converts_to_mm(runner, tmp_path):
     assert doc.header["$INSUNITS"] == 1
 
 
-def test_back_offset_that_would_fold_the_plate_is_refused():
-    task, design = _design("climbing_cam")
+def test_back_offset_that_would_fold_the_plate_is_refused(design_of):
+    task, design = design_of("climbing_cam")
     with pytest.raises(
         PartError,
         match=r"export.part.back_offset: 40 is not less than the "
@@ -147,8 +148,8 @@ def test_back_offset_that_would_fold_the_plate_is_refused():
         part_for_design(design, spec_of(PartModel(back_offset=40)))
 
 
-def test_hub_over_the_working_edge_is_refused():
-    _, design = _design("climbing_cam")
+def test_hub_over_the_working_edge_is_refused(design_of):
+    _, design = design_of("climbing_cam")
     with pytest.raises(
         PartError,
         match=r"export.part.hub_radius: the hub and web cover the "
@@ -198,21 +199,19 @@ def test_export_of_a_bad_design_file_is_a_clear_error(runner, tmp_path):
 NUMBER = re.compile(r"-?\d+(?:\.\d+)?")
 
 
-@pytest.mark.parametrize("name", ["climbing_cam", "prismatic_jaw", "scale_invariant_finger"])
-def test_svg_matches_its_golden_file(name):
+@pytest.mark.parametrize("name", GOLDEN_TASKS)
+def test_svg_matches_its_golden_file(name, design_of):
     """Unintended geometry changes show here; regenerate with python -m tests.regenerate_golden.
     Numbers are compared to 1e-6 units (last-digit noise of the solver is not a change)."""
-    from tests.regenerate_golden import GOLDEN, golden_svg
-
-    new, old = golden_svg(name), (GOLDEN / f"{name}.svg").read_text()
+    new, old = svg_of(*design_of(name)), (GOLDEN / f"{name}.svg").read_text()
     assert NUMBER.sub("#", new) == NUMBER.sub("#", old)
     a = np.array([float(v) for v in NUMBER.findall(new)])
     b = np.array([float(v) for v in NUMBER.findall(old)])
     assert a.shape == b.shape and np.max(np.abs(a - b)) <= 1e-6
 
 
-def test_stl_carries_the_working_edge():
-    task, design = _design("climbing_cam")
+def test_stl_carries_the_working_edge(design_of):
+    task, design = design_of("climbing_cam")
     part, _ = part_for_design(design, task.export.part)
     mesh = trimesh.load(io.BytesIO(export_bytes(part, "stl", "cam", "mm")), file_type="stl")
     from scipy.spatial import cKDTree
@@ -224,10 +223,10 @@ def test_stl_carries_the_working_edge():
 
 
 @pytest.mark.parametrize("name", ["climbing_cam", "scale_invariant_finger", "prismatic_jaw"])
-def test_step_is_one_valid_solid_with_the_stl_volume(name):
+def test_step_is_one_valid_solid_with_the_stl_volume(name, design_of):
     from shapecli.export.step import step_solids
 
-    task, design = _design(name)
+    task, design = design_of(name)
     part, units = part_for_design(design, task.export.part)
     solids, volume, valid = step_solids(export_bytes(part, "step", name, units))
     stl = trimesh.load(io.BytesIO(export_bytes(part, "stl", name, units)), file_type="stl")
@@ -235,13 +234,13 @@ def test_step_is_one_valid_solid_with_the_stl_volume(name):
     assert abs(volume - stl.volume) <= 5e-3 * stl.volume
 
 
-def test_step_working_edge_is_the_profile():
+def test_step_working_edge_is_the_profile(design_of):
     from OCP.GeomAPI import GeomAPI_ProjectPointOnCurve
     from OCP.gp import gp_Pnt
 
     from shapecli.export.step import fit_working_edge
 
-    _, design = _design("climbing_cam")
+    _, design = design_of("climbing_cam")
     points = np.asarray(design["profile"]["points"])
     size = float(np.max(np.ptp(points, axis=0)))
     curve = fit_working_edge(points, size)
@@ -251,10 +250,10 @@ def test_step_working_edge_is_the_profile():
     assert far <= 1e-4 * size
 
 
-def test_step_in_inches_has_an_inch_length_unit():
+def test_step_in_inches_has_an_inch_length_unit(design_of):
     from shapecli.export.step import step_solids
 
-    task, design = _design("climbing_cam")
+    task, design = design_of("climbing_cam")
     part_in, units = part_for_design(design, task.export.part, "in")
     data = export_bytes(part_in, "step", "cam", units)
     assert b"CONVERSION_BASED_UNIT('INCH'" in data

@@ -6,14 +6,14 @@ from shapecli.app.pipeline import synthesize_design
 from shapecli.cli import app
 from shapecli.config import load_task
 from shapecli.errors import ConflictingLoci
-from tests.conftest import ROOT, make_task
+from tests.helpers import ROOT, make_task
 
 
 @pytest.mark.parametrize("interp, bound", [("rbf", 1e-3), ("linear", 1e-2)])
-def test_field_method_approximates_the_cam(interp, bound):
-    task = load_task(ROOT / "tasks" / "climbing_cam.yaml")
+def test_field_method_approximates_the_cam(interp, bound, shipped):
+    task = shipped.task("climbing_cam")
     field = synthesize_design(task, "field", interp)
-    exact = synthesize_design(task)
+    exact = shipped.design("climbing_cam")
     # measured by the verifier, not reported by the solvers
     assert field.missed == 0
     assert 1e-7 < field.max_normal_error_deg <= bound

@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from shapecli.cli import app
-from tests.conftest import SHIPPED, SPATIAL
+from tests.helpers import SHIPPED, SPATIAL
 
 junk = st.recursive(
     st.none()

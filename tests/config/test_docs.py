@@ -1,11 +1,8 @@
 """The generated task-file reference is current, and names every top-level key."""
 
-from pathlib import Path
-
 from shapecli.config.models import TaskModel
 from shapecli.config.reference import task_file_reference
-
-ROOT = Path(__file__).resolve().parent.parent
+from tests.helpers import ROOT
 
 
 def test_task_file_reference_is_current():

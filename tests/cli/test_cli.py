@@ -11,7 +11,7 @@ import pytest
 from shapecli.checks.local import verify_local
 from shapecli.cli import app
 from shapecli.config import design_mechanism, load_task
-from tests.conftest import ROOT, SHIPPED
+from tests.helpers import ROOT, SHIPPED
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.stem)

@@ -6,7 +6,7 @@ import xml.etree.ElementTree as ET
 
 from shapecli.app.batch import parse_sweep
 from shapecli.cli import app
-from tests.conftest import ROOT
+from tests.helpers import ROOT
 
 FAST = ["climbing_cam.yaml", "prismatic_jaw.yaml", "poses_swing_jaw.yaml"]
 

@@ -4,11 +4,9 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from shapecli.app.pipeline import synthesize_design
 from shapecli.cli import app
-from shapecli.config import load_task
 from shapecli.plot.planar import FIGURES, figures
-from tests.conftest import ROOT
+from tests.helpers import ROOT
 
 
 def test_plot_writes_png_and_svg_for_every_figure(runner, tmp_path):
@@ -25,9 +23,8 @@ def test_plot_writes_png_and_svg_for_every_figure(runner, tmp_path):
         assert "hoekens" in svg.read_text()
 
 
-def test_shape_figure_draws_the_synthesised_profile():
-    task = load_task(ROOT / "tasks" / "climbing_cam.yaml")
-    design = synthesize_design(task)
+def test_shape_figure_draws_the_synthesised_profile(shipped):
+    task, design = shipped.task("climbing_cam"), shipped.design("climbing_cam")
     fig = figures(task, design, which=("shape",))["shape"]
     ax = fig.axes[0]
     drawn = [np.asarray(line.get_xydata()) for line in ax.get_lines()]

@@ -12,7 +12,7 @@ from shapecli.geometry.se2 import apply
 from shapecli.mechanisms.revolute3d import Revolute3D
 from shapecli.synth.spatial import solve_patch, solve_strip
 from shapecli.targets.family import ContactFamily
-from tests.conftest import ROOT
+from tests.helpers import ROOT
 
 BETA = math.radians(13.5)
 
@@ -122,7 +122,7 @@ def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger(tmp_path
     from shapecli.config import load_task, parse_task, resolve
     from shapecli.synth import synthesize
     from shapecli.synth.centre_line import in_joint_plane, solve_centre_line
-    from tests.conftest import ROOT
+    from tests.helpers import ROOT
 
     shipped = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
     cylinders = shipped.index("    - type: prismatic_fingertip")

@@ -9,7 +9,7 @@ from shapecli.errors import ConflictingFamilies, InfeasibleFamily, SelfIntersect
 from shapecli.geometry.se2 import apply, rotation
 from shapecli.mechanisms import Revolute
 from shapecli.synth import synthesize
-from tests.conftest import make_task, revolute_task
+from tests.helpers import make_task, revolute_task
 
 CAM_NORMAL = [-math.sin(math.radians(13.5)), math.cos(math.radians(13.5))]
 

@@ -8,19 +8,13 @@ import numpy as np
 import pytest
 
 from shapecli.cli import app
-from tests.conftest import ROOT, SPATIAL
+from tests.helpers import ROOT, SPATIAL
 
 
-@pytest.fixture(scope="module")
-def mlab(tmp_path_factory):
-    from typer.testing import CliRunner
-
-    out = tmp_path_factory.mktemp("hand")
-    result = CliRunner().invoke(
-        app, ["synth", str(ROOT / "tasks" / "mlab_hand.yaml"), "--out", str(out)]
-    )
-    assert result.exit_code == 0, result.output
-    return out, result.stdout
+@pytest.fixture
+def mlab(shipped):
+    """`shapecli synth tasks/mlab_hand.yaml`: its output folder and stdout."""
+    return shipped.synth("mlab_hand")
 
 
 def test_spatial_tasks_are_shipped():
@@ -238,42 +232,6 @@ def test_batch_runs_hand_tasks_beside_planar_ones(runner, tmp_path):
     assert (out / "spatial_revolute_example" / "spatial-revolute-example.stl").exists()
 
 
-def test_cylinder_first_contact_matches_a_brute_force_sweep():
-    """Upright cylinders (prismatic fingertip grasp) against the MLab finger: the first
-    touch found by screening + Levenberg-Marquardt on the smooth surface agrees with a
-    brute-force sweep of a dense vertex grid over the travel."""
-    import math
-
-    from shapecli.app.pipeline import synthesize_design
-    from shapecli.checks.first_contact3d import first_touch_spheres
-    from shapecli.config import load_task
-    from shapecli.geometry.se2 import apply
-
-    design = synthesize_design(load_task(ROOT / "tasks" / "mlab_hand.yaml"))
-    mech = load_task(ROOT / "tasks" / "mlab_hand.yaml").mechanism
-    radii = np.array([0.5, 0.3, 0.15])
-    centres = np.array([[0.0, 0.0, 3.0]] * 3)
-    axes = np.array([[0.0, 0.0, 1.0]] * 3)
-    touch = first_touch_spheres(mech, design.surface, centres, radii, axes=axes)
-    verts, _ = design.surface.grid(81, 401)
-    verts = verts.reshape(-1, 3)
-    ts = np.linspace(*mech.travel, 3001)
-    for i, r in enumerate(radii):
-        first = None
-        for t in ts:
-            x = apply(mech.pose(t), verts)
-            if np.min(np.hypot(x[:, 0], x[:, 1])) <= r:
-                first = t
-                break
-        assert first is not None
-        # within one sweep step plus the dense grid's chord sag
-        assert touch.t[i] == pytest.approx(first, abs=2 * (ts[1] - ts[0]))
-        assert math.hypot(touch.point[i][0], touch.point[i][1]) == pytest.approx(r, abs=1e-6)
-        # the contact normal is square to the axis: the closest point is converged along the
-        # line contact (Gauss-Newton without the surface's curvature stalled 0.26 deg off)
-        assert abs(touch.normal[i][2]) <= 1e-7
-
-
 def test_fingers_that_would_collide_fail_the_check(runner, tmp_path):
     """A 1 in wide finger with straight cross-sections (no crown, no narrower tip; the
     shipped task without its pinch, which needs the crown): closed on the smaller enveloped
@@ -331,44 +289,6 @@ def test_check_reruns_a_hand_design_from_its_file(runner, mlab, tmp_path):
     result = runner.invoke(app, ["check", str(bad)])
     assert result.exit_code == 1
     assert "objects fail their first contact" in result.stderr
-
-
-def test_box_first_contact_matches_a_brute_force_sweep():
-    """Prisms (pinch grasp) against the MLab finger, checked by a sweep of a dense vertex
-    grid over the travel: face-on touches (boxes square to the finger) agree within two
-    sweep steps and lie on the box; where a box's edge touches first (boxes turned by 0.3
-    rad) the face-separation test is conservative: never later than the sweep, measured
-    0.06-0.6 deg earlier (the check then reports the touch as off its plan)."""
-    from shapecli.app.pipeline import synthesize_design
-    from shapecli.checks.first_contact3d import _box_distances, first_touch_boxes
-    from shapecli.config import load_task
-    from shapecli.geometry.se2 import apply
-
-    task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
-    design = synthesize_design(task)
-    mech = task.mechanism
-    centres = np.array([[-0.2, 0.0, 1.0], [0.1, 0.1, 1.2], [-0.5, -0.1, 1.2], [-0.3, 0.0, 1.5]])
-    half = np.array([[0.3, 0.3, 1.0], [0.2, 0.4, 1.2], [0.5, 0.25, 1.2], [0.2, 0.2, 1.5]])
-    verts, _ = design.surface.grid(61, 301)
-    verts = verts.reshape(-1, 3)
-    ts = np.linspace(*mech.travel, 1501)
-    step = ts[1] - ts[0]
-    c, s = np.cos(0.3), np.sin(0.3)
-    square = np.array([np.eye(3)] * 4)
-    turned = np.array([[[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]] * 4)
-    for axes in (square, turned):
-        touch = first_touch_boxes(mech, design.surface, centres, half, axes)
-        for i in range(4):
-            box = (centres[i : i + 1], axes[i : i + 1], half[i : i + 1])
-            first = next(
-                t for t in ts if _box_distances(apply(mech.pose(t), verts), *box).min() <= 0
-            )
-            if axes is square:
-                assert touch.t[i] == pytest.approx(first, abs=2 * step)
-                on_box = _box_distances(touch.point[i][None], *box)
-                assert abs(float(on_box[0, 0])) <= 1e-6
-            else:
-                assert touch.t[i] <= first + step
 
 
 def test_the_shipped_pinch_is_planned_simulated_and_reported(mlab):
@@ -467,110 +387,6 @@ def test_the_finger_body_reaching_an_object_first_fails(runner, tmp_path):
     flanks = [c for c in checks if c["family"] in ("lying.finger1", "lying.finger2")]
     assert len(flanks) == 2 * 77 and all(body in c["reason"] for c in flanks)
     assert all(c["ok"] for c in checks if c["grasp"] == "circular_fingertip")
-
-
-def test_exact_body_entry_agrees_with_the_screening_grid():
-    """The body check's exact entry angles (revolute joint) against the configuration-grid
-    screening it falls back to for other mechanisms: the grid's first touch is never
-    earlier and at most one grid step later."""
-    from types import SimpleNamespace
-
-    from shapecli import tolerances as tol
-    from shapecli.app.pipeline import synthesize_design
-    from shapecli.checks.body import body_first_touch, finger_body
-    from shapecli.config import load_task
-
-    task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
-    design = synthesize_design(task)
-    part = dict(task.hand_spec.part.to_dict(), hub_radius=1.4)
-    _, body = finger_body(design.surface, task.mechanism_spec.to_dict(), part)
-    obj = task.hand.objects[0]
-    never = np.full(len(obj.radii), np.nan)
-    exact = body_first_touch(task.mechanism, body, obj, never)
-    plain = SimpleNamespace(pose=task.mechanism.pose, travel=task.mechanism.travel)
-    grid = body_first_touch(plain, body, obj, never)
-    step = (plain.travel[1] - plain.travel[0]) / (tol.FIRST_CONTACT_GRID - 1)
-    assert np.all(np.isfinite(exact)) and np.all(np.isfinite(grid))
-    assert np.all(grid >= exact - 1e-12) and np.all(grid - exact <= step + 1e-12)
-
-
-def test_the_sector_screen_is_settled_by_the_fingers_solids():
-    """A closed finger flagged by the sector screen fails only if the fingers' solids
-    really overlap: fully open (t_min) they do not, closed 30 deg past upright they do."""
-    import math
-    from dataclasses import replace
-
-    from shapecli.app.pipeline import synthesize_design
-    from shapecli.checks.body import finger_body
-    from shapecli.checks.hand import HandSetting, _collision_checks
-    from shapecli.config import load_task
-
-    task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
-    design = synthesize_design(task)
-    solid, _ = finger_body(
-        design.surface,
-        task.mechanism_spec.to_dict(),
-        task.hand_spec.part.to_dict(),
-    )
-    base = next(c for c in design.first_contact if c.grasp == "circular_enveloping")
-    flagged = [
-        replace(base, t=t, extra={"sector_overrun_deg": 1.0})
-        for t in (task.mechanism.travel[0], math.radians(30.0))
-    ]
-    open_, closed = _collision_checks(HandSetting.of(task), solid, flagged)
-    assert open_.ok
-    assert not closed.ok and "they collide" in closed.reason
-
-
-def test_renders_draw_the_fingers_solids_shaded():
-    """Given the finger's solid, every panel draws it (all its triangles) flat-shaded (the
-    faces' brightness varies with their slope to the light) above the palm, the object
-    translucent over it and the contact marks on top (fixed drawing order); the panels show
-    the thesis's sphere sizes."""
-    import matplotlib.pyplot as plt
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-
-    from shapecli import tolerances as tol
-    from shapecli.app.pipeline import synthesize_design
-    from shapecli.config import load_task
-    from shapecli.geometry.finger_solid import finger_solid, to_trimesh
-    from shapecli.plot.hand import grasp_renders
-
-    task = load_task(ROOT / "tasks" / "spatial_revolute_example.yaml")
-    design = synthesize_design(task)
-    mesh = to_trimesh(
-        finger_solid(
-            design.surface,
-            task.mechanism_spec.to_dict(),
-            design.hand["part"],
-            tol.FINGER_RENDER_GRID,
-        )
-    )
-    figures = grasp_renders(task, design, (mesh.vertices, mesh.faces))
-    assert list(figures) == ["enveloping"]
-    try:
-        # the thesis's sizes (Fig. 37), which are among the checked ones
-        titles = [ax.get_title() for ax in figures["enveloping"].axes]
-        for title, r in zip(titles, ("0.75", "1.125", "1.5"), strict=True):
-            assert f"r = {r} in: OK" in title
-        for ax in figures["enveloping"].axes:
-            assert ax.computed_zorder is False
-            shaded = [c for c in ax.collections if isinstance(c, Poly3DCollection)]
-            finger = [c for c in shaded if len(c.get_facecolor()) == len(mesh.faces)]
-            assert len(finger) == 1  # one finger (the task's fingers: 1), every triangle
-            brightness = finger[0].get_facecolor()[:, :3].sum(axis=1)
-            assert brightness.max() >= 1.5 * brightness.min()  # lit: slopes show
-            assert finger[0].get_facecolor()[0, 3] == 1.0
-            palm, obj = (
-                min(shaded, key=lambda c: c.get_zorder()),
-                max(shaded, key=lambda c: c.get_zorder()),
-            )
-            assert palm.get_zorder() < finger[0].get_zorder() < obj.get_zorder()
-            assert obj.get_facecolor()[0, 3] < 1.0  # the sphere is translucent
-            marks = [c for c in ax.collections if not isinstance(c, Poly3DCollection)]
-            assert marks and min(m.get_zorder() for m in marks) > obj.get_zorder()
-    finally:
-        plt.close("all")
 
 
 def test_the_finger_back_never_folds_onto_itself(mlab):

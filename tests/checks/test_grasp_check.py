@@ -12,7 +12,7 @@ from scipy.optimize import brentq
 from shapecli.checks.first_contact import TouchProfile, first_touch_disks, first_touch_half_planes
 from shapecli.cli import app
 from shapecli.mechanisms.revolute import Revolute
-from tests.conftest import ROOT
+from tests.helpers import ROOT
 
 
 def _arc(radius: float, a0: float, a1: float, n: int = 400):
@@ -58,16 +58,9 @@ def test_disk_contact_of_a_turning_arc_matches_geometry():
     assert np.allclose(touch.point[0], expected_point, atol=1e-7)
 
 
-@pytest.fixture(scope="module")
-def gripper_design(tmp_path_factory):
-    from typer.testing import CliRunner
-
-    out = tmp_path_factory.mktemp("g")
-    result = CliRunner().invoke(
-        app, ["synth", str(ROOT / "tasks" / "scale_invariant_gripper.yaml"), "--out", str(out)]
-    )
-    assert result.exit_code == 0, result.output
-    return out
+@pytest.fixture
+def gripper_design(shipped):
+    return shipped.synth("scale_invariant_gripper")[0]
 
 
 def test_check_reruns_the_first_contact_from_the_design_file(runner, gripper_design):
@@ -126,13 +119,11 @@ def test_assembly_exports_hold_both_fingers_and_the_palm(gripper_design):
     assert total == pytest.approx(2 * part.volume + palm, rel=1e-6)
 
 
-def test_grasps_figure_shows_the_simulated_contacts():
-    from shapecli.app.pipeline import synthesize_design
-    from shapecli.config import load_task
+def test_grasps_figure_shows_the_simulated_contacts(shipped):
     from shapecli.plot.planar import figures
 
-    task = load_task(ROOT / "tasks" / "pose_invariant_gripper.yaml")
-    design = synthesize_design(task)
+    task = shipped.task("pose_invariant_gripper")
+    design = shipped.design("pose_invariant_gripper")
     figs = figures(task, design)
     assert "grasps" in figs
     fig = figs["grasps"]

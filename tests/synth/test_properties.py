@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 from shapecli.app.pipeline import synthesize_design
 from shapecli.errors import ConflictingFamilies, InfeasibleFamily, SelfIntersection
 from shapecli.geometry.polyline import segment_crossings
-from tests.conftest import make_task
+from tests.helpers import make_task
 
 coord = st.floats(-50, 50, allow_nan=False)
 angle = st.floats(-math.pi, math.pi, allow_nan=False)

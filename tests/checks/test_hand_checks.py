@@ -1,0 +1,116 @@
+"""The hand's first-contact checks on the shipped MLab finger, against brute-force sweeps
+and the fingers' solids (checks/first_contact3d.py, checks/body.py, checks/hand.py)."""
+
+import math
+from dataclasses import replace
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from shapecli import tolerances as tol
+from shapecli.checks.body import body_first_touch, finger_body
+from shapecli.checks.first_contact3d import _box_distances, first_touch_boxes, first_touch_spheres
+from shapecli.checks.hand import HandSetting, _collision_checks
+from shapecli.geometry.se2 import apply
+
+
+def test_cylinder_first_contact_matches_a_brute_force_sweep(shipped):
+    """Upright cylinders (prismatic fingertip grasp) against the MLab finger: the first
+    touch found by screening + Levenberg-Marquardt on the smooth surface agrees with a
+    brute-force sweep of a dense vertex grid over the travel."""
+
+    design = shipped.design("mlab_hand")
+    mech = shipped.task("mlab_hand").mechanism
+    radii = np.array([0.5, 0.3, 0.15])
+    centres = np.array([[0.0, 0.0, 3.0]] * 3)
+    axes = np.array([[0.0, 0.0, 1.0]] * 3)
+    touch = first_touch_spheres(mech, design.surface, centres, radii, axes=axes)
+    verts, _ = design.surface.grid(81, 401)
+    verts = verts.reshape(-1, 3)
+    ts = np.linspace(*mech.travel, 3001)
+    for i, r in enumerate(radii):
+        first = None
+        for t in ts:
+            x = apply(mech.pose(t), verts)
+            if np.min(np.hypot(x[:, 0], x[:, 1])) <= r:
+                first = t
+                break
+        assert first is not None
+        # within one sweep step plus the dense grid's chord sag
+        assert touch.t[i] == pytest.approx(first, abs=2 * (ts[1] - ts[0]))
+        assert math.hypot(touch.point[i][0], touch.point[i][1]) == pytest.approx(r, abs=1e-6)
+        # the contact normal is square to the axis: the closest point is converged along the
+        # line contact (Gauss-Newton without the surface's curvature stalled 0.26 deg off)
+        assert abs(touch.normal[i][2]) <= 1e-7
+
+
+def test_box_first_contact_matches_a_brute_force_sweep(shipped):
+    """Prisms (pinch grasp) against the MLab finger, checked by a sweep of a dense vertex
+    grid over the travel: face-on touches (boxes square to the finger) agree within two
+    sweep steps and lie on the box; where a box's edge touches first (boxes turned by 0.3
+    rad) the face-separation test is conservative: never later than the sweep, measured
+    0.06-0.6 deg earlier (the check then reports the touch as off its plan)."""
+
+    task, design = shipped.task("mlab_hand"), shipped.design("mlab_hand")
+    mech = task.mechanism
+    centres = np.array([[-0.2, 0.0, 1.0], [0.1, 0.1, 1.2], [-0.5, -0.1, 1.2], [-0.3, 0.0, 1.5]])
+    half = np.array([[0.3, 0.3, 1.0], [0.2, 0.4, 1.2], [0.5, 0.25, 1.2], [0.2, 0.2, 1.5]])
+    verts, _ = design.surface.grid(61, 301)
+    verts = verts.reshape(-1, 3)
+    ts = np.linspace(*mech.travel, 1501)
+    step = ts[1] - ts[0]
+    c, s = np.cos(0.3), np.sin(0.3)
+    square = np.array([np.eye(3)] * 4)
+    turned = np.array([[[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]] * 4)
+    for axes in (square, turned):
+        touch = first_touch_boxes(mech, design.surface, centres, half, axes)
+        for i in range(4):
+            box = (centres[i : i + 1], axes[i : i + 1], half[i : i + 1])
+            first = next(
+                t for t in ts if _box_distances(apply(mech.pose(t), verts), *box).min() <= 0
+            )
+            if axes is square:
+                assert touch.t[i] == pytest.approx(first, abs=2 * step)
+                on_box = _box_distances(touch.point[i][None], *box)
+                assert abs(float(on_box[0, 0])) <= 1e-6
+            else:
+                assert touch.t[i] <= first + step
+
+
+def test_exact_body_entry_agrees_with_the_screening_grid(shipped):
+    """The body check's exact entry angles (revolute joint) against the configuration-grid
+    screening it falls back to for other mechanisms: the grid's first touch is never
+    earlier and at most one grid step later."""
+
+    task, design = shipped.task("mlab_hand"), shipped.design("mlab_hand")
+    part = dict(task.hand_spec.part.to_dict(), hub_radius=1.4)
+    _, body = finger_body(design.surface, task.mechanism_spec.to_dict(), part)
+    obj = task.hand.objects[0]
+    never = np.full(len(obj.radii), np.nan)
+    exact = body_first_touch(task.mechanism, body, obj, never)
+    plain = SimpleNamespace(pose=task.mechanism.pose, travel=task.mechanism.travel)
+    grid = body_first_touch(plain, body, obj, never)
+    step = (plain.travel[1] - plain.travel[0]) / (tol.FIRST_CONTACT_GRID - 1)
+    assert np.all(np.isfinite(exact)) and np.all(np.isfinite(grid))
+    assert np.all(grid >= exact - 1e-12) and np.all(grid - exact <= step + 1e-12)
+
+
+def test_the_sector_screen_is_settled_by_the_fingers_solids(shipped):
+    """A closed finger flagged by the sector screen fails only if the fingers' solids
+    really overlap: fully open (t_min) they do not, closed 30 deg past upright they do."""
+
+    task, design = shipped.task("mlab_hand"), shipped.design("mlab_hand")
+    solid, _ = finger_body(
+        design.surface,
+        task.mechanism_spec.to_dict(),
+        task.hand_spec.part.to_dict(),
+    )
+    base = next(c for c in design.first_contact if c.grasp == "circular_enveloping")
+    flagged = [
+        replace(base, t=t, extra={"sector_overrun_deg": 1.0})
+        for t in (task.mechanism.travel[0], math.radians(30.0))
+    ]
+    open_, closed = _collision_checks(HandSetting.of(task), solid, flagged)
+    assert open_.ok
+    assert not closed.ok and "they collide" in closed.reason

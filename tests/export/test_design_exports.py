@@ -1,0 +1,93 @@
+"""`shapecli export` on every shipped design, planar and hand: each applicable format is
+written from design.json alone and read back by an independent reader."""
+
+import io
+import json
+import xml.etree.ElementTree as ET
+
+import ezdxf
+import numpy as np
+import pytest
+import trimesh
+
+from shapecli.cli import app
+from shapecli.config import EXPORT_FORMATS
+from shapecli.export import HAND_FORMATS
+from shapecli.export.step import step_solids
+from shapecli.export.units import METRES
+from tests.helpers import SHIPPED, SPATIAL, read_glb
+
+ALL = sorted(SHIPPED + SPATIAL)
+
+
+def _export(runner, folder, out, *flags):
+    result = runner.invoke(app, ["export", str(folder / "design.json"), "--out", str(out), *flags])
+    assert result.exit_code == 0, result.output
+    return {p.name: p.read_bytes() for p in out.iterdir()}
+
+
+@pytest.mark.parametrize("path", ALL, ids=lambda p: p.stem)
+def test_every_design_exports_every_applicable_format(path, shipped, runner, tmp_path):
+    folder, _ = shipped.synth(path.stem)
+    design = json.loads((folder / "design.json").read_text())
+    hand = design.get("hand") is not None
+    formats = HAND_FORMATS if hand else EXPORT_FORMATS
+    files = _export(runner, folder, tmp_path, *(f"--{f}" for f in formats))
+    name, units = design["name"], design["units"]
+    stl = trimesh.load(io.BytesIO(files[f"{name}.stl"]), file_type="stl")
+    assert stl.is_watertight and stl.volume > 0
+    if f"{name}.3mf" in files:
+        solid = trimesh.load(io.BytesIO(files[f"{name}.3mf"]), file_type="3mf")
+        assert solid.volume == pytest.approx(stl.volume, rel=1e-6)
+    solids, volume, valid = step_solids(files[f"{name}.step"], units)
+    assert valid and volume == pytest.approx(stl.volume, rel=1e-2)
+    if not hand:
+        ET.fromstring(files[f"{name}.svg"])
+        doc = ezdxf.read(io.StringIO(files[f"{name}.dxf"].decode()))
+        assert doc.header["$INSUNITS"] == {"mm": 4, "in": 1}[units]
+    nodes = read_glb(files[f"{name}.glb"])
+    lo = np.min([v[0] for v in nodes.values()], axis=0)
+    hi = np.max([v[1] for v in nodes.values()], axis=0)
+    # the scene holds every part: at least finger 0, in metres (both float32: 1e-7 m)
+    assert np.all(lo <= stl.bounds[0] * METRES[units] + 1e-7)
+    assert np.all(hi >= stl.bounds[1] * METRES[units] - 1e-7)
+    # synth's own exports are the same bytes as export's, from the file alone
+    for written in folder.iterdir():
+        if written.suffix in (".stl", ".svg") and written.name in files:
+            assert files[written.name] == written.read_bytes(), written.name
+
+
+def test_a_hand_design_exports_its_finger_and_assembly(shipped, runner, tmp_path):
+    folder, _ = shipped.synth("mlab_hand")
+    files = _export(runner, folder, tmp_path, "--stl", "--glb", "--units", "mm")
+    finger = trimesh.load(io.BytesIO(files["mlab-hand.stl"]), file_type="stl")
+    inches = trimesh.load(folder / "mlab-hand.stl")
+    assert finger.volume == pytest.approx(inches.volume * 25.4**3, rel=1e-6)  # float32 STL
+    nodes = read_glb(files["mlab-hand.glb"])
+    assert set(nodes) == {"finger-0", "finger-1", "finger-2", "palm"}
+    lo, hi = nodes["finger-0"]
+    assert np.allclose(lo, inches.bounds[0] * 0.0254, atol=1e-7)  # float32 files
+    assert np.allclose(hi, inches.bounds[1] * 0.0254, atol=1e-7)
+
+
+def test_a_format_a_hand_does_not_have_is_refused(shipped, runner, tmp_path):
+    folder, _ = shipped.synth("mlab_hand")
+    result = runner.invoke(
+        app, ["export", str(folder / "design.json"), "--svg", "--out", str(tmp_path / "o")]
+    )
+    assert result.exit_code == 2
+    assert "format 'svg' does not apply to a hand design" in result.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_gripper_scene_has_both_fingers_and_the_palm(shipped, runner, tmp_path):
+    folder, _ = shipped.synth("scale_invariant_gripper")
+    files = _export(runner, folder, tmp_path, "--glb")
+    assert set(files) == {"scale-invariant-gripper.glb"}
+    nodes = read_glb(files["scale-invariant-gripper.glb"])
+    assert set(nodes) == {"finger-0", "finger-1", "palm"}
+    (lo0, hi0), (lo1, hi1) = nodes["finger-0"], nodes["finger-1"]
+    axis = json.loads((folder / "design.json").read_text())["gripper"]["axis_x"] * 1e-3
+    # finger 1 is finger 0 mirrored about the gripper's axis
+    assert lo1[0] == pytest.approx(2 * axis - hi0[0], abs=1e-9)
+    assert np.allclose([lo1[1], hi1[1]], [lo0[1], hi0[1]], atol=1e-9)

@@ -1,0 +1,89 @@
+"""Helpers shared by the tests: where the shipped tasks are, and tasks built from dicts."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from shapecli.config import parse_task, resolve
+from shapecli.export import export_bytes, part_for_design
+
+ROOT = Path(__file__).resolve().parent.parent
+TASKS = ROOT / "tasks"
+DATA = ROOT / "tests" / "data"
+# planar tasks (every test of the planar pipeline runs on them) and spatial hand tasks
+SHIPPED = sorted(p for p in TASKS.glob("*.yaml") if "\nhand:" not in p.read_text())
+SPATIAL = sorted(p for p in TASKS.glob("*.yaml") if "\nhand:" in p.read_text())
+
+
+def make_task(data: dict, source: str = "<test>"):
+    """Validate and resolve a task given as a dict (as if read from YAML)."""
+    model, lines = parse_task(yaml.safe_dump(data, sort_keys=False), source)
+    return resolve(model, source, lines)
+
+
+def revolute_task(
+    points, normal, travel_deg=(-180, 180), center=(0, 0), start_deg=0.0, samples=200, normals=None
+):
+    contact = {
+        "name": "f",
+        "points": [list(map(float, p)) for p in points],
+        "samples": samples,
+        "start_deg": float(start_deg),
+    }
+    if normals is None:
+        contact["normal"] = list(map(float, normal))
+    else:
+        contact["normals"] = [list(map(float, n)) for n in normals]
+    return make_task(
+        {
+            "name": "t",
+            "mechanism": {
+                "type": "revolute",
+                "center": list(map(float, center)),
+                "travel_deg": list(map(float, travel_deg)),
+            },
+            "contacts": [contact],
+        }
+    )
+
+
+def rigid(theta: float, shift, scale: float = 1.0):
+    """A similarity transform x -> scale * R(theta) x + shift, for points and directions."""
+    c, s = np.cos(theta), np.sin(theta)
+    R = np.array([[c, -s], [s, c]])
+    shift = np.asarray(shift, dtype=float)
+    return (lambda x: scale * np.asarray(x) @ R.T + shift), (lambda d: np.asarray(d) @ R.T), R
+
+
+GOLDEN = DATA / "golden"
+GOLDEN_TASKS = ("climbing_cam", "prismatic_jaw", "scale_invariant_finger")
+
+
+def svg_of(task, design_dict: dict) -> str:
+    """The SVG export of a design, as the golden files hold it."""
+    part, units = part_for_design(design_dict, task.export.part)
+    return export_bytes(part, "svg", task.name, units).decode()
+
+
+def read_glb(data: bytes) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """An independent GLB reader (the glTF 2.0 container read with struct and json): each
+    named node's mesh as (min, max) of its POSITION accessor, in the file's metres."""
+    import json
+    import struct
+
+    magic, version, length = struct.unpack_from("<4sII", data, 0)
+    assert magic == b"glTF" and version == 2 and length == len(data)
+    chunk_length, chunk_type = struct.unpack_from("<II", data, 12)
+    assert chunk_type == 0x4E4F534A  # "JSON"
+    gltf = json.loads(data[20 : 20 + chunk_length])
+    out = {}
+    for node in gltf["nodes"]:
+        if "mesh" not in node:
+            continue
+        (primitive,) = gltf["meshes"][node["mesh"]]["primitives"]
+        accessor = gltf["accessors"][primitive["attributes"]["POSITION"]]
+        out[node["name"]] = (np.array(accessor["min"]), np.array(accessor["max"]))
+    return out
