@@ -59,7 +59,7 @@ def main() -> int:
             core = median_time(lambda task=task: synthesize_design(task, first_contact=False), 21)
             synth = [*SHAPECLI, "synth", str(path), "--out", str(out / path.stem), "-q"]
             cli = median_time(lambda synth=synth: run([*synth, "--no-export"]), 5)
-            formats = task.model.export.formats
+            formats = task.export.formats
             samples = sum(len(f.l) for f in task.families)
             # 20 ms per family of up to 200 samples (the profile's refinement does not
             # shrink with fewer samples); a later family whose start is searched for the
@@ -188,9 +188,8 @@ def main() -> int:
         for name in ("climbing_cam", "prismatic_jaw", "scale_invariant_finger"):
             task = load_task(ROOT / "tasks" / f"{name}.yaml")
             design = synthesize_design(task).to_dict()
-            # (the MLab finger joins this list once the spatial issue lands)
-            build = median_time(lambda d=design, t=task: part_for_design(d, t.model.export.part), 5)
-            part, units = part_for_design(design, task.model.export.part)
+            build = median_time(lambda d=design, t=task: part_for_design(d, t.export.part), 5)
+            part, units = part_for_design(design, task.export.part)
             timings = []
             for fmt in EXPORTERS:
 
@@ -200,6 +199,22 @@ def main() -> int:
                 timings.append(f"{fmt} {median_time(one, 5) * 1e3:.1f} ms")
             times = "  ".join(timings)
             print(f"{name:<24}part {build * 1e3:.1f} ms  {times}")
+        from shapecli.export import HAND_FORMATS, export_files
+
+        hand_dict = hand.to_dict()
+        timings = [
+            f"{fmt} {median_time(lambda f=fmt: export_files(hand_dict, None, (f,)), 3):.2f} s"
+            for fmt in HAND_FORMATS
+        ]
+        print(f"{'mlab_hand (from file)':<24}" + "  ".join(timings) + "  (stl: with the assembly)")
+        print("gripper parts with the palm's keep-out (web routed round the palm; median of 3)")
+        for name in ("scale_invariant_gripper", "pose_invariant_gripper", "mlab_planar_spheres"):
+            task = load_task(ROOT / "tasks" / f"{name}.yaml")
+            design = synthesize_design(task).to_dict()
+            build = median_time(
+                lambda d=design, t=task: part_for_design(d, t.export.part, None, t.mechanism), 3
+            )
+            print(f"{name:<24}part {build:.2f} s")
         print()
         # Two 50-task batches. The bar (>= 1.7x) is on the gripper sweep: each task is
         # synthesised, closed on 314 disks and exported (~0.2 s of work). The cam sweep's

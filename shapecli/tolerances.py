@@ -91,6 +91,10 @@ __all__ = [
     "TRAVEL_INSIDE_REL",
     "STRAIGHT_REL",
     "FAN_INSIDE_REL",
+    "PART_CLEARANCE_REL",
+    "PART_OVERLAP_REL",
+    "PART_OBJECT_SLACK_REL",
+    "WEB_GRID_REL",
     "WORKING_EDGE_KEPT_REL",
     "PIECE_END_REL",
     "FIELD_DIFF_STEP_REL",
@@ -405,6 +409,21 @@ FAN_INSIDE_REL = 1e-9
 # manifold3d's CrossSection rounds to a 1e-8 grid in task units, so 1e-6 is far above that
 # and far below anything a maker can see.
 WORKING_EDGE_KEPT_REL = 1e-6
+# Whole-part clearance: a gripper's part keeps this gap (of the finger's extent, profile
+# and joint) to the palm over the configurations it uses; 1 % is 0.5-0.6 mm on the shipped
+# grippers, above a printer's or a laser's kerf, so the printed fingers close freely.
+PART_CLEARANCE_REL = 1e-2
+# An overlap of two outlines counts when its area exceeds this (of the size squared): far
+# below a clearance's, far above manifold3d's 1e-8 rounding of the booleans.
+PART_OVERLAP_REL = 1e-9
+# At its first contact an object may meet the part only at the working profile: the disk,
+# shrunk by this (of the finger's extent), must not overlap the part. The profile's
+# polyline cuts its curve by less (its chords' sag is under 1e-6 of the size).
+PART_OBJECT_SLACK_REL = 1e-4
+# The routed web's grid cell (of the extent of the hub and the strip): 0.4 mm on a 60 mm
+# finger. Its centre line keeps one cell more than the arm's half-width from the keep-out,
+# so the cell sets only how close to shortest the route is, not the clearance.
+WEB_GRID_REL = 6.7e-3
 # First contact on a polyline: a foot point this close (of the piece's length) to a piece's
 # end is at the end (the piece's normal there is the end normal, not the segment's).
 PIECE_END_REL = 1e-12

@@ -13,7 +13,9 @@ from typing import Protocol, runtime_checkable
 
 from shapecli.checks.grasp import GripperGeometry, check_objects
 from shapecli.checks.local import verify_local
+from shapecli.checks.part import part_clearance
 from shapecli.design.hand import HandDesign, hand_design
+from shapecli.design.part import finger_extent, part_for_design
 from shapecli.design.planar import SCHEMA, Design, design_from_solution
 from shapecli.diagnostics import Diagnostic
 from shapecli.synth.hand import HandSolution
@@ -45,7 +47,8 @@ def build_design(task, solution, method: str = "exact", first_contact: bool = Tr
     """Check a solution and assemble its design.
 
     Planar: every family verified locally (verification 1), then, with ``first_contact``,
-    every target object closed on (verification 2). Hand: the surface at every strip sample
+    every target object closed on (verification 2) and, for a gripper, its whole part on
+    the way to each (:mod:`shapecli.checks.part`). Hand: the surface at every strip sample
     and every object's first contact.
     """
     if isinstance(solution, HandSolution):
@@ -58,7 +61,23 @@ def build_design(task, solution, method: str = "exact", first_contact: bool = Tr
     design = design_from_solution(task, solution, checks, method)
     if task.targets and first_contact:
         design = design.with_first_contact(check_targets(task.mechanism, design))
+        # the whole part once its working profile makes every planned first contact
+        if task.gripper is not None and design.first_contact_failed == 0:
+            design = design.with_part_clearance(check_part(task, design))
     return design
+
+
+def check_part(task, design: Design) -> list:
+    """The whole part's clearance on the way to every object (the part as exported)."""
+    as_dict = design.to_dict()
+    part, _ = part_for_design(as_dict, task.export.part, None, task.mechanism)
+    return part_clearance(
+        task.mechanism,
+        part.polygons,
+        as_dict["gripper"],
+        design.first_contact,
+        finger_extent(as_dict),
+    )
 
 
 def check_targets(mechanism, design: Design) -> list:

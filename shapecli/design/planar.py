@@ -73,6 +73,7 @@ class Design:
     targets: list = field(default_factory=list)
     first_contact: list = field(default_factory=list)
     gripper: dict | None = None
+    part_clearance: list = field(default_factory=list)
 
     def pieces(self) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
         """The profile's pieces in order (:func:`shapecli.synth.planar.profile_pieces`)."""
@@ -91,6 +92,10 @@ class Design:
         return sum(not c.ok for c in self.first_contact)
 
     @property
+    def part_clearance_failed(self) -> int:
+        return sum(not c.ok for c in self.part_clearance)
+
+    @property
     def warnings(self) -> list[str]:
         """The diagnostics as the report and design.json print them."""
         return [str(d) for d in self.diagnostics]
@@ -101,6 +106,14 @@ class Design:
             self,
             first_contact=list(checks),
             diagnostics=self.diagnostics + tuple(first_contact_failures(checks)),
+        )
+
+    def with_part_clearance(self, rows: list) -> Design:
+        """This design with its whole part's clearance (:mod:`shapecli.checks.part`)."""
+        return replace(
+            self,
+            part_clearance=list(rows),
+            diagnostics=self.diagnostics + tuple(part_clearance_failures(rows)),
         )
 
     def _all(self, attr: str) -> np.ndarray:
@@ -134,8 +147,11 @@ class Design:
 
     @property
     def passed(self) -> bool:
-        """The local check and every object's first contact (verifications 1 and 2)."""
-        return self.local_passed and self.first_contact_failed == 0
+        """The local check, every object's first contact (verifications 1 and 2) and the
+        whole part's clearance on the way to each."""
+        return (
+            self.local_passed and self.first_contact_failed == 0 and self.part_clearance_failed == 0
+        )
 
     def _segments(self) -> list[dict]:
         """Index ranges of the pieces in the joined profile (neighbours share one point)."""
@@ -193,8 +209,26 @@ class Design:
                     "point_error_rel": tol.FIRST_CONTACT_POINT_REL,
                 },
                 "first_contact": [c.to_dict(self.angular) for c in self.first_contact],
+                **self._part_clearance_dict(),
                 "warnings": list(self.warnings),
             },
+        }
+
+    def _part_clearance_dict(self) -> dict:
+        """design.json's record of the whole part's clearance (absent when not checked)."""
+        if not self.part_clearance:
+            return {}
+        rows = self.part_clearance
+        return {
+            "part_clearance": {
+                "checked": len(rows),
+                "failed": self.part_clearance_failed,
+                "max_palm_overlap": max(r.palm for r in rows),
+                "max_finger_overlap": max(r.other_finger for r in rows),
+                "max_object_overlap": max(r.object_overlap for r in rows),
+                "overlap_limit": rows[0].limit,
+                "failures": [r.to_dict() for r in rows if not r.ok],
+            }
         }
 
     def _family_dict(self, f: FamilyRecord) -> dict[str, Any]:
@@ -351,6 +385,24 @@ def first_contact_failures(checks: list):
                 f"{sum(c.instance.target == target for c in checks)} objects fail their first "
                 f"contact; first: {first.instance.shape.describe()} (finger "
                 f"{first.instance.finger}): {first.reason}",
+            )
+        )
+    return out
+
+
+def part_clearance_failures(rows: list):
+    """One failure per target whose objects the whole part does not reach cleanly."""
+    out = []
+    for target in dict.fromkeys(r.target for r in rows if not r.ok):
+        mine = [r for r in rows if r.target == target]
+        failed = [r for r in mine if not r.ok]
+        first = failed[0]
+        out.append(
+            failure(
+                "target",
+                target,
+                f"{len(failed)} of {len(mine)} objects are not reached cleanly by the whole "
+                f"part; first: {first.object} (finger {first.finger}): {first.reason}",
             )
         )
     return out

@@ -9,11 +9,10 @@ and the CLI write the bytes with :func:`shapecli.app.files.write_atomic`.
 
 from __future__ import annotations
 
-from itertools import pairwise
-
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.design.part import part_for_design
 from shapecli.errors import ExportError
 from shapecli.export.assembly import (
     ASSEMBLY_FORMATS,
@@ -87,44 +86,6 @@ def is_hand_design(design: dict) -> bool:
     return design.get("hand") is not None
 
 
-def part_for_design(design: dict, part_model, units: str | None = None) -> tuple[Part, str]:
-    """Build the part of a design (its JSON form), optionally converted to other units.
-
-    Returns the part and the units it is in.
-    """
-    segments = design["profile"].get("segments", [])
-    # pieces joined by bridges share their junction points: one contiguous working edge
-    joined = all(b["start"] == a["stop"] - 1 for a, b in pairwise(segments))
-    if not joined:
-        raise PartError(
-            "segments",
-            f"the design's {len(segments)} profile segments are not joined end to end; "
-            "expected one working edge (families joined by bridges)",
-        )
-    from_units = design["units"]
-    to_units = units or from_units
-    scale = UNIT_SCALE[(from_units, to_units)]
-    points = np.asarray(design["profile"]["points"], dtype=float) * scale
-    normals = np.asarray(design["profile"]["normals"], dtype=float)
-    mech = design["mechanism"]
-    joint = np.asarray(mech["center"], dtype=float) * scale if mech["type"] == "revolute" else None
-    scaled = part_model.replace(
-        **{
-            k: getattr(part_model, k) * scale
-            for k in (
-                "thickness",
-                "back_offset",
-                "hub_radius",
-                "bore_diameter",
-                "flange_length",
-                "flange_width",
-            )
-        }
-    )
-    extent = float(np.max(np.ptp(points, axis=0)))
-    return build_part(points, normals, scaled, joint, extent), to_units
-
-
 def export_files(
     design: dict, part_model, formats, units: str | None = None, annotate: bool = False
 ) -> dict[str, bytes]:
@@ -138,8 +99,8 @@ def export_files(
         wrong = [f for f in formats if f not in HAND_FORMATS]
         if wrong:
             raise ExportError(
-                f"format {wrong[0]!r} does not apply to a hand design (the finger's drawings "
-                f"are not written yet); expected one of {', '.join(HAND_FORMATS)}"
+                f"format {wrong[0]!r} does not apply to a hand design; expected one of "
+                f"{', '.join(HAND_FORMATS)}"
             )
         return hand_files(design, formats, units)
     part, part_units = part_for_design(design, part_model, units)

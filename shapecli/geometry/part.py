@@ -17,9 +17,11 @@ from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
 from shapecli.errors import ShapeError
+from shapecli.geometry.polyline import signed_area
 from shapecli.geometry.profile import ProfileCurve
+from shapecli.geometry.web import arm_or_fan, routed_arm
 
-__all__ = ["PartError", "Part", "build_part"]
+__all__ = ["PartError", "Part", "build_part", "signed_area"]
 
 # Segments of the hub and bore circles: a 1 mm bore then deviates from a circle by
 # r (1 - cos(pi / 128)) = 1.5e-4 of its radius.
@@ -87,7 +89,14 @@ def _min_back_radius(points: NDArray, normals: NDArray) -> tuple[float, int]:
     return float(radius[k]), k
 
 
-def build_part(points: NDArray, normals: NDArray, part, joint: NDArray | None, size: float) -> Part:
+def build_part(
+    points: NDArray,
+    normals: NDArray,
+    part,
+    joint: NDArray | None,
+    size: float,
+    keep_out=None,
+) -> Part:
     """Build the part outline for a working profile.
 
     Parameters
@@ -99,12 +108,18 @@ def build_part(points: NDArray, normals: NDArray, part, joint: NDArray | None, s
         The revolute joint's centre (hub and bore), or None (flange).
     size : float
         The task's size (tolerance of the working-edge check).
+    keep_out : manifold3d.CrossSection, optional
+        Where the part must not be at t = 0 (what the palm sweeps in its frame, grown by the
+        clearance: :mod:`shapecli.geometry.sweep`). A web that enters it is routed round it
+        (:func:`shapecli.geometry.web.routed_arm`); a strip, hub or flange that enters it
+        cannot be, and is refused.
 
     Raises
     ------
     PartError
-        A back offset that would fold the plate, a bore wider than its hub, or a hub/web
-        or flange that covers the working edge.
+        A back offset that would fold the plate, a bore wider than its hub, a hub/web
+        or flange that covers the working edge, or a part that cannot be kept out of
+        ``keep_out``.
     """
     import manifold3d
 
@@ -131,7 +146,10 @@ def build_part(points: NDArray, normals: NDArray, part, joint: NDArray | None, s
         shapes.append(
             manifold3d.CrossSection.circle(part.hub_radius, CIRCLE_SEGMENTS).translate(tuple(joint))
         )
-        shapes.append(_web(points, back, joint, part.hub_radius, size))
+        web = arm_or_fan(points, back, joint, part.hub_radius, size)
+        if keep_out is not None:
+            web = _clear_web(shapes, web, joint, part, keep_out, size)
+        shapes.append(web)
         if part.bore_diameter > 0:
             if part.bore_diameter >= 2 * part.hub_radius:
                 raise PartError(
@@ -151,6 +169,14 @@ def build_part(points: NDArray, normals: NDArray, part, joint: NDArray | None, s
             tab = tab[::-1]
         shapes.append(manifold3d.CrossSection([tab.tolist()]))
     section = manifold3d.CrossSection.batch_boolean(shapes, manifold3d.OpType.Add)
+    if keep_out is not None and _overlap(section, keep_out, size):
+        key = "flange_length" if joint is None else "back_offset"
+        raise PartError(
+            key,
+            "the part enters the palm over the configurations it uses (the plate behind the "
+            "working edge or its tab, not the web); expected a smaller "
+            f"{key.replace('_', ' ')} or a palm clear of the finger",
+        )
     if bore > 0:
         section = section - manifold3d.CrossSection.circle(bore, CIRCLE_SEGMENTS).translate(
             tuple(joint)
@@ -170,41 +196,35 @@ def build_part(points: NDArray, normals: NDArray, part, joint: NDArray | None, s
     )
 
 
-def _web(points: NDArray, back: NDArray, joint: NDArray, hub_radius: float, size: float):
-    """What joins the hub to the strip: the fan from the joint to the back edge when the
-    joint is behind the working edge, else an arm from the hub to the strip's nearer end
-    (a finger whose working face looks towards its joint, e.g. a pick-up tool's)."""
+def _overlap(a, b, size: float) -> bool:
+    return (a ^ b).area() > tol.PART_OVERLAP_REL * size**2
+
+
+def _clear_web(shapes, web, joint, part, keep_out, size: float):
+    """The web, routed round ``keep_out`` when the straight one enters it."""
     import manifold3d
 
-    fan = np.concatenate([joint[None], back])
-    if signed_area(fan) < 0:
-        fan = fan[::-1]
-    if not _fan_crosses_edge(points, fan, size):
-        return manifold3d.CrossSection([fan.tolist()], manifold3d.FillRule.NonZero)
-    from scipy.spatial import ConvexHull
-
-    end = 0 if np.linalg.norm(points[0] - joint) <= np.linalg.norm(points[-1] - joint) else -1
-    toward = points[end] - joint
-    perp = np.array([-toward[1], toward[0]]) / np.linalg.norm(toward)
-    corners = np.stack(
-        [joint + hub_radius * perp, joint - hub_radius * perp, points[end], back[end]]
-    )
-    hull = corners[ConvexHull(corners).vertices]
-    return manifold3d.CrossSection([hull.tolist()])
-
-
-def _fan_crosses_edge(points: NDArray, fan: NDArray, size: float) -> bool:
-    """Whether the fan polygon reaches over any working-edge point (even-odd test)."""
-    from matplotlib.path import Path
-
-    inside = Path(fan).contains_points(points[1:-1], radius=-tol.FAN_INSIDE_REL * size)
-    return bool(np.any(inside))
-
-
-def signed_area(poly: NDArray) -> float:
-    """Shoelace area of a closed polygon (n, 2): positive when counter-clockwise."""
-    x, y = poly[:, 0], poly[:, 1]
-    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+    if not _overlap(web, keep_out, size):
+        return web
+    strip, hub = shapes
+    for key, piece in (("back_offset", strip), ("hub_radius", hub)):
+        if _overlap(piece, keep_out, size):
+            raise PartError(
+                key,
+                f"the {'hub' if key == 'hub_radius' else 'plate behind the working edge'} "
+                "enters the palm over the configurations the finger uses, so no web can "
+                "route round it; expected a palm clear of the joint (or a smaller "
+                f"{key.replace('_', ' ')})",
+            )
+    arm = routed_arm(strip, joint, part.hub_radius, 0.5 * part.back_offset, keep_out, size)
+    if arm is None or _overlap(arm, keep_out, size):
+        raise PartError(
+            "hub_radius",
+            "the web from the hub to the plate crosses the palm over the configurations "
+            "the finger uses, and no route round the palm was found; expected a joint "
+            "farther from the palm's edge",
+        )
+    return manifold3d.CrossSection.batch_boolean([arm, hub], manifold3d.OpType.Add)
 
 
 def _check_working_edge(points: NDArray, polygons, size: float, key: str) -> None:

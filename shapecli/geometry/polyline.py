@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["segment_crossings", "segment_parameters", "angle_between"]
+__all__ = ["signed_area", "segment_crossings", "segment_parameters", "angle_between"]
 
 
 def angle_between(a: NDArray, b: NDArray) -> NDArray[np.float64]:
@@ -125,3 +125,9 @@ def segment_crossings(
     return [
         (int(ii[k]), int(jj[k]), p[k] + np.clip(u_a[k], 0, 1) * r[k]) for k in np.flatnonzero(hit)
     ]
+
+
+def signed_area(poly: NDArray) -> float:
+    """Shoelace area of a closed polygon (n, 2): positive when counter-clockwise."""
+    x, y = poly[:, 0], poly[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))

@@ -113,7 +113,9 @@ def test_assembly_exports_hold_both_fingers_and_the_palm(gripper_design):
     # finger 1 is finger 0 mirrored about x = 0: the assembly's x range is symmetric
     lo, hi = mesh.bounds[:, 0]
     assert lo == pytest.approx(-hi, abs=1e-6)
-    assert hi == pytest.approx(40.0 + 7.0, abs=1e-3)  # the hub round the joint at x = 40
+    # finger 0 reaches farthest right: its web routed round the palm's end beside the hub
+    # round the joint at x = 40
+    assert hi == pytest.approx(part.bounds[1, 0], abs=1e-6) and hi >= 40.0 + 7.0
     total = sum(b.volume for b in bodies if b.is_watertight)
     palm = 80.0 * 6.0 * 8.0
     assert total == pytest.approx(2 * part.volume + palm, rel=1e-6)

@@ -3,6 +3,7 @@ written from design.json alone and read back by an independent reader."""
 
 import io
 import json
+import re
 import xml.etree.ElementTree as ET
 
 import ezdxf
@@ -12,9 +13,11 @@ import trimesh
 
 from shapecli.cli import app
 from shapecli.config import EXPORT_FORMATS
-from shapecli.export import HAND_FORMATS
+from shapecli.errors import ExportError
+from shapecli.export import HAND_FORMATS, export_files
 from shapecli.export.step import step_solids
 from shapecli.export.units import METRES
+from shapecli.geometry.surface import HeightSurface
 from tests.helpers import SHIPPED, SPATIAL, read_glb
 
 ALL = sorted(SHIPPED + SPATIAL)
@@ -41,10 +44,10 @@ def test_every_design_exports_every_applicable_format(path, shipped, runner, tmp
         assert solid.volume == pytest.approx(stl.volume, rel=1e-6)
     solids, volume, valid = step_solids(files[f"{name}.step"], units)
     assert valid and volume == pytest.approx(stl.volume, rel=1e-2)
-    if not hand:
-        ET.fromstring(files[f"{name}.svg"])
-        doc = ezdxf.read(io.StringIO(files[f"{name}.dxf"].decode()))
-        assert doc.header["$INSUNITS"] == {"mm": 4, "in": 1}[units]
+    drawing = f"{name}-drawing" if hand else name
+    ET.fromstring(files[f"{drawing}.svg"])
+    doc = ezdxf.read(io.StringIO(files[f"{drawing}.dxf"].decode()))
+    assert doc.header["$INSUNITS"] == {"mm": 4, "in": 1}[units]
     nodes = read_glb(files[f"{name}.glb"])
     lo = np.min([v[0] for v in nodes.values()], axis=0)
     hi = np.max([v[1] for v in nodes.values()], axis=0)
@@ -70,14 +73,46 @@ def test_a_hand_design_exports_its_finger_and_assembly(shipped, runner, tmp_path
     assert np.allclose(hi, inches.bounds[1] * 0.0254, atol=1e-7)
 
 
-def test_a_format_a_hand_does_not_have_is_refused(shipped, runner, tmp_path):
+def test_a_format_no_exporter_has_is_refused(shipped):
+    design = shipped.outcome("mlab_hand").design_dict
+    with pytest.raises(ExportError, match="format 'pdf' does not apply to a hand design"):
+        export_files(design, None, ["stl", "pdf"])
+
+
+def test_the_finger_drawing_is_in_true_units_and_carries_the_surface(shipped, runner, tmp_path):
+    """The side view's centre line is the fitted spline's x = F(c, z) on the centre plane
+    (at its vertices and between them, within 1e-4 in); the DXF has a layer per view."""
     folder, _ = shipped.synth("mlab_hand")
-    result = runner.invoke(
-        app, ["export", str(folder / "design.json"), "--svg", "--out", str(tmp_path / "o")]
+    design = json.loads((folder / "design.json").read_text())
+    files = _export(runner, folder, tmp_path, "--svg", "--dxf")
+    assert set(files) == {"mlab-hand-drawing.svg", "mlab-hand-drawing.dxf"}
+    root = ET.fromstring(files["mlab-hand-drawing.svg"])
+    ns = "{http://www.w3.org/2000/svg}"
+    width, height = root.get("width"), root.get("height")
+    assert width.endswith("in") and height.endswith("in")
+    assert root.get("viewBox") == f"0 0 {width[:-2]} {height[:-2]}"
+    paths = {p.get("id"): p.get("d") for p in root.iter(f"{ns}path")}
+    xz = np.array(
+        [
+            [float(v) for v in pair.split(",")]
+            for pair in re.findall(r"[-\d.]+,[-\d.]+", paths["centre-line"])
+        ]
     )
-    assert result.exit_code == 2
-    assert "format 'svg' does not apply to a hand design" in result.stderr
-    assert not (tmp_path / "o").exists()
+    surface = HeightSurface.from_dict(design["surface"])
+    y0, y1, z0, z1 = surface.outline
+    mid = 0.5 * (xz[1:] + xz[:-1])
+    for pts in (xz, mid):
+        exact = surface.point(np.full(len(pts), 0.5 * (y0 + y1)), pts[:, 1])[:, 0]
+        assert np.max(np.abs(pts[:, 0] - exact)) <= 1e-4
+    assert xz[0, 1] == pytest.approx(z0) and xz[-1, 1] == pytest.approx(z1)
+    groups = {g.get("id") for g in root.iter(f"{ns}g")}
+    assert {"side-view", "palm-view", "section-A", "dimensions"} <= groups
+    doc = ezdxf.read(io.StringIO(files["mlab-hand-drawing.dxf"].decode()))
+    assert doc.header["$INSUNITS"] == 1
+    layers = {e.dxf.layer for e in doc.modelspace()}
+    assert {"SIDE", "CENTRE_LINE", "PALM_VIEW", "SECTIONS", "DIMENSIONS"} <= layers
+    texts = " ".join(e.dxf.text for e in doc.modelspace().query("TEXT"))
+    assert "overall length" in texts and "joint at x 2" in texts
 
 
 def test_a_gripper_scene_has_both_fingers_and_the_palm(shipped, runner, tmp_path):

@@ -1,0 +1,127 @@
+"""The part a planar design is made into, from its design file: the plate behind the working
+edge, with a hub and web at a revolute joint or a flange otherwise
+(:func:`shapecli.geometry.part.build_part`). A gripper with a palm gets the palm's keep-out:
+what the palm sweeps in the finger's frame from the open configuration to the last first
+contact, grown by the clearance, so the web is routed round the palm (whole-part
+clearance, issue "Parts a maker can build").
+"""
+
+from __future__ import annotations
+
+import math
+from itertools import pairwise
+
+import numpy as np
+
+from shapecli import tolerances as tol
+from shapecli.geometry.part import Part, PartError, build_part
+from shapecli.geometry.sweep import palm_polygon, swept_region
+from shapecli.geometry.units import UNIT_SCALE
+from shapecli.mechanisms import from_spec
+from shapecli.spec import Spec
+
+__all__ = [
+    "design_mechanism_of",
+    "finger_extent",
+    "palm_keep_out",
+    "part_for_design",
+    "used_travel",
+]
+
+_LENGTHS = (
+    "thickness",
+    "back_offset",
+    "hub_radius",
+    "bore_diameter",
+    "flange_length",
+    "flange_width",
+)
+
+
+def design_mechanism_of(design: dict):
+    """The core mechanism of a design file synth wrote (its section has every default
+    filled in; ``config.design_mechanism`` validates a file from elsewhere first)."""
+    return from_spec(Spec(design["mechanism"]))
+
+
+def used_travel(design: dict, mechanism) -> tuple[float, float]:
+    """The configurations the part goes through: from the open end of the travel to the
+    last first contact of its objects (the whole travel without objects)."""
+    lo, hi = (float(v) for v in mechanism.travel)
+    ts = [
+        c["t"]
+        for c in design.get("checks", {}).get("first_contact", [])
+        if c.get("t") is not None and math.isfinite(c["t"])
+    ]
+    return (lo, max(ts)) if ts else (lo, hi)
+
+
+def finger_points(design: dict) -> np.ndarray:
+    """The working profile's points and, at a revolute joint, its centre: what the
+    finger's extent (the clearance's scale) is measured on."""
+    points = np.asarray(design["profile"]["points"], dtype=float)
+    mech = design["mechanism"]
+    if mech["type"] == "revolute":
+        points = np.concatenate([points, [np.asarray(mech["center"], dtype=float)]])
+    return points
+
+
+def finger_extent(design: dict) -> float:
+    return float(np.max(np.ptp(finger_points(design), axis=0)))
+
+
+def palm_keep_out(design: dict, mechanism):
+    """The palm's swept region in the finger's frame, grown by the clearance (None without
+    a palm): ``tol.PART_CLEARANCE_REL`` of the finger's extent (its profile and joint)."""
+    import manifold3d
+
+    points = finger_points(design)
+    gripper = design.get("gripper") or {}
+    centre = np.array([float(gripper.get("axis_x", 0.0)), 0.0])
+    reach = 1.5 * float(np.max(np.linalg.norm(points - centre, axis=1)))
+    palm = palm_polygon(gripper, reach)
+    if palm is None:
+        return None
+    clearance = tol.PART_CLEARANCE_REL * finger_extent(design)
+    step = 0.5 * clearance  # the sweep is grown by its step, then by the rest
+    region = swept_region(mechanism.pose, used_travel(design, mechanism), palm, step)
+    return region.offset(clearance - step, manifold3d.JoinType.Round, circular_segments=64)
+
+
+def part_for_design(
+    design: dict, part_model, units: str | None = None, mechanism=None
+) -> tuple[Part, str]:
+    """Build the part of a design (its JSON form), optionally converted to other units.
+
+    ``mechanism``: the design's (built from its file when not given), for a gripper's
+    palm keep-out (applied when every first contact in the file passes). Returns the part
+    and the units it is in.
+    """
+    segments = design["profile"].get("segments", [])
+    # pieces joined by bridges share their junction points: one contiguous working edge
+    joined = all(b["start"] == a["stop"] - 1 for a, b in pairwise(segments))
+    if not joined:
+        raise PartError(
+            "segments",
+            f"the design's {len(segments)} profile segments are not joined end to end; "
+            "expected one working edge (families joined by bridges)",
+        )
+    from_units = design["units"]
+    to_units = units or from_units
+    scale = UNIT_SCALE[(from_units, to_units)]
+    raw = np.asarray(design["profile"]["points"], dtype=float)
+    points = raw * scale
+    normals = np.asarray(design["profile"]["normals"], dtype=float)
+    mech = design["mechanism"]
+    joint = np.asarray(mech["center"], dtype=float) * scale if mech["type"] == "revolute" else None
+    scaled = part_model.replace(**{k: getattr(part_model, k) * scale for k in _LENGTHS})
+    extent = float(np.max(np.ptp(raw, axis=0)))
+    keep_out = None
+    contacts = design.get("checks", {}).get("first_contact", [])
+    # the palm's keep-out once the working profile makes every planned first contact (a
+    # failing design is exported as it is, for a look at why it fails)
+    if (design.get("gripper") or {}).get("palm") and all(c.get("ok") for c in contacts):
+        keep_out = palm_keep_out(design, mechanism or design_mechanism_of(design))
+        if keep_out is not None and scale != 1.0:
+            keep_out = keep_out.scale((scale, scale))
+    return build_part(points, normals, scaled, joint, extent * scale, keep_out), to_units

@@ -1,0 +1,67 @@
+"""Keep-out regions in a part's own frame: what a fixed body (the palm) sweeps relative to
+the moving part over the configurations the part goes through.
+
+A point x of the part at t = 0 is at A(t) x; it enters the palm P when x is in
+A(t)^-1 P. The union over the configurations used is the region the part must stay out
+of (whole-part clearance, issue "Parts a maker can build"). Poses are sampled until
+consecutive ones move the region's vertices by at most ``step``; the union is then grown
+by that step, so it covers the motion between samples (conservative by at most ``step``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from shapecli.geometry.se2 import apply, inverse_pose
+
+__all__ = ["palm_polygon", "swept_region", "swept_samples"]
+
+# at most this many configurations are sampled for one region (a finer step is refused)
+MAX_SAMPLES = 4096
+
+
+def palm_polygon(gripper: dict | None, reach: float) -> NDArray[np.float64] | None:
+    """The palm's rectangle (counter-clockwise) from design.json's ``gripper`` section, as
+    the assembly draws it; an unbounded palm (the ground) is ``reach`` wide either side of
+    the axis and as deep, so it stands for a half-plane near the part. None: no palm."""
+    palm = (gripper or {}).get("palm")
+    if not palm:
+        return None
+    axis = float(gripper.get("axis_x", 0.0))
+    h = float(palm.get("height", 0.0))
+    half = palm.get("half_width")
+    if half is None:
+        half, depth = reach, reach
+    else:
+        half, depth = float(half), float(palm.get("thickness", 5.0))
+    return np.array(
+        [[axis - half, h - depth], [axis + half, h - depth], [axis + half, h], [axis - half, h]]
+    )
+
+
+def swept_samples(pose, t_range: tuple[float, float], points: NDArray, step: float):
+    """Configurations in ``t_range`` such that the points ``points`` (in W) seen from the
+    part, A(t)^-1 x, move by at most ``step`` between consecutive ones."""
+    t0, t1 = t_range
+    n = 16
+    while True:
+        ts = np.linspace(t0, t1, n + 1)
+        seen = apply(inverse_pose(pose(ts))[:, None], points[None])  # (n + 1, k, 2)
+        moved = float(np.max(np.linalg.norm(np.diff(seen, axis=0), axis=-1), initial=0.0))
+        if moved <= step or n >= MAX_SAMPLES:
+            return ts
+        n = min(MAX_SAMPLES, int(np.ceil(n * moved / step)) + 1)
+
+
+def swept_region(pose, t_range: tuple[float, float], polygon: NDArray, step: float):
+    """The union over t in ``t_range`` of A(t)^-1 ``polygon``, grown by ``step``, as a
+    manifold3d CrossSection in the part's frame at t = 0."""
+    import manifold3d
+
+    polygon = np.asarray(polygon, dtype=float)
+    ts = swept_samples(pose, t_range, polygon, step)
+    seen = apply(inverse_pose(pose(ts))[:, None], polygon[None])
+    pieces = [manifold3d.CrossSection([p.tolist()]) for p in seen]
+    union = manifold3d.CrossSection.batch_boolean(pieces, manifold3d.OpType.Add)
+    return union.offset(step, manifold3d.JoinType.Round, circular_segments=32)
