@@ -99,7 +99,11 @@ __all__ = [
     "PIECE_END_REL",
     "FIELD_DIFF_STEP_REL",
     "STEP_FIT_REL",
-    "STEP_VOLUME_EPS",
+    "STEP_CORNER_DEG",
+    "STEP_ARC_REL",
+    "STEP_RUN_FIT_REL",
+    "STEP_FUSE_FUZZY_REL",
+    "STEP_VOLUME_DEFLECTION_REL",
 ]
 
 # scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (DESIGN.md §2 asks
@@ -433,5 +437,22 @@ FIELD_DIFF_STEP_REL = 1e-3
 # STEP: the working edge's B-spline fit, relative to the part's size: far inside the 1e-4
 # bar for the exported working edge, far above float64 noise; also the sewing tolerance.
 STEP_FIT_REL = 1e-6
-# STEP volume read-back: OCP's default integration accuracy is ~0.5% off; this is explicit.
-STEP_VOLUME_EPS = 1e-6
+# STEP of a planar part: the outline's runs break at a turn above this (a polygon of the
+# hub's 128 segments turns 2.8 deg per vertex, the back edge less; corners turn 45-180)
+STEP_CORNER_DEG = 15.0
+# ... and a vertex within this (of the part's size) of the hub's circle is on it (manifold3d
+# keeps the circle's vertices to 1e-8 units)
+STEP_ARC_REL = 1e-6
+# ... and a curved run becomes a B-spline when the fit stays this close (of the part's size)
+# to the polyline (else its halves are fitted, down to straight segments): 10x the working
+# edge's fit, still under a thousandth of a millimetre on the shipped parts
+STEP_RUN_FIT_REL = 1e-5
+# The hand finger's B-rep: the slab's fuse with the web and hub, fuzzy by this (of the
+# finger's length): the web's hull grazes the slab near its rim, where an exact fuse left
+# an invalid solid on a shipped finger
+STEP_FUSE_FUZZY_REL = 1e-4
+# STEP volume read-back: measured on OCP's tessellation of the solid with this deflection (of
+# its size): within 1e-4 of the STL's on the shipped parts, 3.5 s and 0.5 GB on the MLab
+# finger (1e-6 took 260 s and 21 GB); OCP's integration, BRepGProp, drifted by 3 % on a
+# plate bounded by long B-spline edges.
+STEP_VOLUME_DEFLECTION_REL = 1e-4

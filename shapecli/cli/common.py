@@ -110,11 +110,11 @@ def angular_design(design: dict) -> bool:
 
 
 def export_or_fail(
-    source: str, design: dict, part_model, formats, units, annotate: bool = False
+    source: str, design: dict, part_model, formats, units, annotate: bool = False, closed_on=None
 ) -> dict[str, bytes]:
     """Every requested export of a design, in memory (nothing written if one fails)."""
     try:
-        return export_files(design, part_model, formats, units, annotate)
+        return export_files(design, part_model, formats, units, annotate, closed_on)
     except ShapeError as e:
         raise fail(f"{source}: {e}") from None
 

@@ -36,6 +36,15 @@ def export(
     glb: Annotated[
         bool, typer.Option("--glb", help="glTF binary of every part, in metres (any viewer).")
     ] = False,
+    closed_on: Annotated[
+        int | None,
+        typer.Option(
+            "--closed-on",
+            help="GLB: the gripper closed on this object (its index in design.json's "
+            "checks.first_contact), with the object.",
+            metavar="INDEX",
+        ),
+    ] = None,
     step: Annotated[
         bool, typer.Option("--step", help="STEP B-rep solid (needs shapecli[step]).")
     ] = False,
@@ -57,8 +66,9 @@ def export(
     mounting flange otherwise; dimensions from the task's `export.part` section, stored in
     design.json), and the gripper's assembly when it has one. Without a format flag it
     writes the formats the task asked for, or all of them. A hand design: finger 0 (STL,
-    3MF, STEP) and the hand's assembly (STL; GLB); without a flag STL and STEP, as synth
-    does. A format that does not apply to the design is refused (exit 2).
+    3MF, STEP), the hand's assembly (STL, GLB) and the finger's drawing (SVG, DXF); without
+    a flag STL and STEP, as synth does. A format or option that does not apply to the
+    design is refused (exit 2).
     """
 
     import numpy as np
@@ -88,6 +98,7 @@ def export(
         formats,
         units.value if units else None,
         annotate or design.get("export", {}).get("annotate", False),
+        closed_on,
     )
     written = write_all(out_dir, files)
     if json_out:

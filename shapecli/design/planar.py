@@ -347,26 +347,15 @@ def local_diagnostics(families: list[FamilyRecord], tolerances: dict, units: str
                     "crossing with the right normal",
                 )
             )
-    normal = nanmax(np.concatenate([f.normal_error_deg for f in families]))
-    if not math.isnan(normal) and normal > tolerances["normal_error_deg"]:
-        out.append(
-            failure(
-                "checks",
-                "",
-                f"max normal error {normal:.3g} deg exceeds "
-                f"{tolerances['normal_error_deg']:.3g} deg",
-            )
-        )
-    position = nanmax(np.concatenate([f.position_error for f in families]))
-    if not math.isnan(position) and position > tolerances["position_error"]:
-        out.append(
-            failure(
-                "checks",
-                "",
-                f"max position error {position:.3g} {units} exceeds "
-                f"{tolerances['position_error']:.3g} {units}",
-            )
-        )
+    for what, attr, unit in (
+        ("normal", "normal_error_deg", "deg"),
+        ("position", "position_error", units),
+    ):
+        worst = nanmax(np.concatenate([getattr(f, attr) for f in families]))
+        limit = tolerances[attr]
+        if not math.isnan(worst) and worst > limit:
+            message = f"max {what} error {worst:.3g} {unit} exceeds {limit:.3g} {unit}"
+            out.append(failure("checks", "", message))
     return out
 
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from shapecli import tolerances as tol
-from shapecli.design.part import part_for_design
+from shapecli.design.part import design_mechanism_of, part_for_design
 from shapecli.errors import ExportError
 from shapecli.export.assembly import (
     ASSEMBLY_FORMATS,
@@ -21,7 +21,7 @@ from shapecli.export.assembly import (
     has_assembly,
 )
 from shapecli.export.dxf import to_dxf
-from shapecli.export.glb import to_glb
+from shapecli.export.glb import first_contact_of, to_glb
 from shapecli.export.hand import HAND_FORMATS, hand_files
 from shapecli.export.mesh import to_3mf, to_stl, to_trimesh
 from shapecli.export.step import to_step
@@ -87,14 +87,24 @@ def is_hand_design(design: dict) -> bool:
 
 
 def export_files(
-    design: dict, part_model, formats, units: str | None = None, annotate: bool = False
+    design: dict,
+    part_model,
+    formats,
+    units: str | None = None,
+    annotate: bool = False,
+    closed_on: int | None = None,
 ) -> dict[str, bytes]:
     """Every requested export of a design (its JSON form), as {file name: bytes}.
 
     ``part_model`` (the planar part's dimensions) is not used for a hand design, whose
-    part section is in the file. Raises :class:`~shapecli.errors.ExportError` for a
-    format that does not apply to the design.
+    part section is in the file. ``closed_on``: the GLB shows the gripper closed on this
+    object (its index in design.json's ``checks.first_contact``), with the object, instead
+    of open at t = 0. Raises :class:`~shapecli.errors.ExportError` for a format or an
+    option that does not apply to the design.
     """
+    if closed_on is not None and "glb" not in formats:
+        raise ExportError("closed_on: only the GLB scene can show the gripper closed; add glb")
+
     if is_hand_design(design):
         wrong = [f for f in formats if f not in HAND_FORMATS]
         if wrong:
@@ -102,7 +112,7 @@ def export_files(
                 f"format {wrong[0]!r} does not apply to a hand design; expected one of "
                 f"{', '.join(HAND_FORMATS)}"
             )
-        return hand_files(design, formats, units)
+        return hand_files(design, formats, units, closed_on)
     part, part_units = part_for_design(design, part_model, units)
     notes = family_annotations(design, part_units) if annotate else ()
     name = design["name"]
@@ -124,8 +134,49 @@ def export_files(
                 files[f"{name}-assembly.{fmt}"] = assembly_bytes(parts, fmt, name, part_units)
     if "glb" in formats:
         meshes = [(label, to_trimesh(p)) for label, p in parts]
+        if closed_on is not None:
+            scale = UNIT_SCALE[(design["units"], part_units)]
+            meshes = closed_scene(design, meshes, closed_on, scale, part.thickness)
         files[f"{name}.glb"] = to_glb([(k, (m.vertices, m.faces)) for k, m in meshes], part_units)
     return files
+
+
+def closed_scene(design: dict, meshes: list, index: int, scale: float, thickness: float):
+    """The scene's meshes with finger 0 (and its mirror image) turned to the first contact
+    of object ``index`` and the object added (a disk as a cylinder as thick as the part)."""
+    import trimesh
+
+    contact = first_contact_of(design, index)
+    objects = [o for t in design.get("targets", []) for o in t["objects"]]
+    t = contact.get("t")
+    if t is None:
+        raise ExportError(f"closed_on: object {index} is never touched, so no closed pose")
+    pose = design_mechanism_of(design).pose(np.array(t))
+    move = np.eye(4)
+    move[:2, :2], move[:2, 3] = pose[:2, :2], pose[:2, 2] * scale
+    axis = float((design.get("gripper") or {}).get("axis_x", 0.0)) * scale
+    out = []
+    finger = None
+    for label, mesh in meshes:
+        if label == "finger-1":
+            continue
+        if label != "palm":
+            mesh = mesh.copy()
+            mesh.apply_transform(move)
+            finger = mesh
+        out.append((label, mesh))
+    if any(label == "finger-1" for label, _ in meshes):
+        mirror = np.diag([-1.0, 1.0, 1.0, 1.0])
+        mirror[0, 3] = 2 * axis
+        twin = finger.copy()
+        twin.apply_transform(mirror)  # trimesh flips the winding of a reflection
+        out.insert(1, ("finger-1", twin))
+    obj = objects[index]
+    if obj.get("type") == "disk":
+        disk = trimesh.creation.cylinder(radius=float(obj["radius"]) * scale, height=thickness)
+        disk.apply_translation([*(np.asarray(obj["center"], dtype=float) * scale), 0.5 * thickness])
+        out.append(("object", disk))
+    return out
 
 
 def _scaled_gripper(gripper: dict, scale: float) -> dict:

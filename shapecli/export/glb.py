@@ -7,9 +7,23 @@ import io
 
 import numpy as np
 
+from shapecli.errors import ExportError
 from shapecli.export.units import METRES
 
-__all__ = ["to_glb"]
+__all__ = ["first_contact_of", "to_glb"]
+
+
+def first_contact_of(design: dict, index: int) -> dict:
+    """The design file's first-contact record of object ``index`` (for a closed scene)."""
+    checks = design.get("checks", {}).get("first_contact", [])
+    if not checks:
+        raise ExportError("closed_on: the design has no objects (no targets) to close on")
+    if not 0 <= index < len(checks):
+        raise ExportError(
+            f"closed_on: {index} is not an object of this design; expected 0 .. "
+            f"{len(checks) - 1} (its checks.first_contact)"
+        )
+    return checks[index]
 
 
 def to_glb(parts, units: str) -> bytes:

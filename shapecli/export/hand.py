@@ -1,20 +1,21 @@
 """A hand design's exports from its design file alone (issue "Spatial synthesis", file
-contract): ``NAME.stl``, ``NAME.3mf`` and ``NAME.step`` finger 0 in W at t = 0 (one mesh for
-all, so their volumes agree), ``NAME-assembly.stl`` the fingers and the palm, ``NAME.glb``
-the same as a glTF scene (one node per part, metres), ``NAME-drawing.svg`` and ``.dxf`` the
-finger's drawing (:mod:`shapecli.export.drawing`). The finger is rebuilt from the file's
-surface spline (its own knots and coefficients), joint and part section, so ``shapecli
-export`` and ``synth`` write the same bytes. The renders are
-:func:`shapecli.plot.hand.render_files`'.
+contract): ``NAME.stl`` and ``NAME.3mf`` finger 0 in W at t = 0 as a mesh, ``NAME.step`` as a
+B-rep whose working face is the fitted spline itself (:mod:`shapecli.export.step_finger`),
+``NAME-assembly.stl`` the fingers and the palm, ``NAME.glb`` the same as a glTF scene (one
+node per part, metres), ``NAME-drawing.svg`` and ``.dxf`` the finger's drawing
+(:mod:`shapecli.export.drawing`). The finger is rebuilt from the file's surface spline (its
+own knots and coefficients), joint and part section, so ``shapecli export`` and ``synth``
+write the same bytes. The renders are :func:`shapecli.plot.hand.render_files`'.
 """
 
 from __future__ import annotations
 
 from shapecli import tolerances as tol
+from shapecli.design.part import design_mechanism_of
 from shapecli.errors import ExportError
 from shapecli.export.drawing import drawing_dxf, drawing_svg, finger_views, scaled_views
-from shapecli.export.glb import to_glb
-from shapecli.export.step import to_step_mesh
+from shapecli.export.glb import first_contact_of, to_glb
+from shapecli.export.step_finger import to_step_finger
 from shapecli.export.units import UNIT_SCALE, has_ocp
 from shapecli.geometry.finger_solid import finger_solid, hand_assembly, to_trimesh
 from shapecli.geometry.surface import HeightSurface
@@ -24,7 +25,38 @@ __all__ = ["HAND_FORMATS", "hand_files"]
 HAND_FORMATS = ("stl", "3mf", "step", "glb", "svg", "dxf")
 
 
-def hand_files(design: dict, formats=("stl", "step"), units: str | None = None) -> dict:
+def closed_hand(design: dict, solid, index: int):
+    """(finger 0's solid closed on object ``index``, the object as a trimesh) for a
+    sphere or an upright cylinder on the hand's axis, which every finger closes on alike."""
+    import math
+
+    import numpy as np
+    import trimesh
+
+    obj = first_contact_of(design, index)
+    centre = np.asarray(obj["center"], dtype=float)
+    upright = obj["type"] == "cylinder" and np.allclose(obj.get("axis"), [0.0, 0.0, 1.0])
+    if not (obj["type"] == "sphere" or upright) or np.hypot(*centre[:2]) > 1e-9:
+        raise ExportError(
+            f"closed_on: object {index} ({obj['grasp']}, a {obj['type']}) is not on the hand's "
+            "axis, so the fingers do not close on it alike; expected a sphere or an upright "
+            "cylinder"
+        )
+    if obj.get("t_deg") is None:
+        raise ExportError(f"closed_on: object {index} is never touched, so no closed pose")
+    pose = design_mechanism_of(design).pose(np.array(math.radians(obj["t_deg"])))
+    r = float(obj["radius"])
+    if obj["type"] == "sphere":
+        shape = trimesh.creation.icosphere(subdivisions=4, radius=r)
+    else:
+        shape = trimesh.creation.cylinder(radius=r, height=2.0 * centre[2], sections=128)
+    shape.apply_translation(centre)
+    return solid.transform(pose[:3, :4].tolist()), shape
+
+
+def hand_files(
+    design: dict, formats=("stl", "step"), units: str | None = None, closed_on=None
+) -> dict:
     """{file name: bytes} of a hand design's exports (its JSON form; not design.json).
 
     ``stl`` also writes the assembly's STL, as synth always has. Raises
@@ -54,7 +86,7 @@ def hand_files(design: dict, formats=("stl", "step"), units: str | None = None) 
     if "3mf" in formats:
         files[f"{name}.3mf"] = finger.export(file_type="3mf")
     if "step" in formats:
-        files[f"{name}.step"] = to_step_mesh(finger.vertices, finger.faces, name, to_units)
+        files[f"{name}.step"] = to_step_finger(design, to_units)
     if "stl" in formats:
         files[f"{name}-assembly.stl"] = trimesh.util.concatenate(parts).export(file_type="stl")
     if "svg" in formats or "dxf" in formats:
@@ -66,8 +98,17 @@ def hand_files(design: dict, formats=("stl", "step"), units: str | None = None) 
         if "dxf" in formats:
             files[f"{name}-drawing.dxf"] = drawing_dxf(views, name, to_units).encode()
     if "glb" in formats:
+        scene = parts
+        if closed_on is not None:
+            closed, shape = closed_hand(design, solid, closed_on)
+            shape.apply_scale(scale)
+            scene = [to_trimesh(p) for p in hand_assembly(closed, hand)]
+            for part in scene:
+                part.apply_scale(scale)
+            scene.append(shape)
         names = [f"finger-{k}" for k in range(len(parts) - 1)] + ["palm"]
+        names += ["object"] * (len(scene) - len(names))
         files[f"{name}.glb"] = to_glb(
-            list(zip(names, ((p.vertices, p.faces) for p in parts), strict=True)), to_units
+            list(zip(names, ((p.vertices, p.faces) for p in scene), strict=True)), to_units
         )
     return files

@@ -2,7 +2,9 @@
 
 The plate's outline becomes a planar face: the working edge is one B-spline curve fitted
 through the profile points (``GeomAPI_PointsToBSpline``, C2, within ``STEP_FIT_REL`` of the
-part's size), the rest of the outline straight edges, the bore a true circle. The face is
+part's size); the rest of the outline is cut at its corners into runs: arcs where it runs
+on the hub's circle, B-splines through curved runs (the back edge, a routed web's rounds),
+straight edges elsewhere; the bore a true circle. The face is
 extruded by the part's thickness. The STEP file's length unit is the part's (mm or in).
 """
 
@@ -52,9 +54,77 @@ def fit_working_edge(points: np.ndarray, size: float):
     return GeomAPI_PointsToBSpline(array, 3, 8, GeomAbs_C2, STEP_FIT_REL * size).Curve()
 
 
-def _outer_wire(outer: np.ndarray, edge: np.ndarray, size: float):
-    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeWire
+def _runs(points: np.ndarray, joint, hub_radius: float, size: float) -> list:
+    """The outline from the working edge's end round to its start, cut into runs: at
+    corners (a turn over ``STEP_CORNER_DEG``) and where it goes on or off the hub's circle.
+    Each run is (points, on_hub)."""
+    n = len(points)
+    if joint is None or hub_radius <= 0:
+        on = np.zeros(n, dtype=bool)
+    else:
+        gap = np.abs(np.linalg.norm(points - joint, axis=1) - hub_radius)
+        on = gap <= tol.STEP_ARC_REL * size
+    d = np.diff(points, axis=0)
+    turn = np.degrees(
+        np.abs(
+            np.arctan2(
+                d[:-1, 0] * d[1:, 1] - d[:-1, 1] * d[1:, 0], np.einsum("ij,ij->i", d[:-1], d[1:])
+            )
+        )
+    )
+    cut = {0, n - 1}
+    cut |= {k + 1 for k in np.flatnonzero(turn > tol.STEP_CORNER_DEG)}
+    # a run on the circle is the vertices on it: cut where a segment leaves or joins it
+    cut |= {k for k in range(1, n - 1) if on[k] and not (on[k - 1] and on[k + 1])}
+    cuts = sorted(cut)
+    runs = []
+    for a, b in zip(cuts[:-1], cuts[1:], strict=True):
+        run = points[a : b + 1]
+        runs.append((run, bool(np.all(on[a : b + 1])) and len(run) >= 3))
+    return runs
+
+
+def _distance_to_polyline(points: np.ndarray, run: np.ndarray) -> np.ndarray:
+    """Each point's distance to the polyline ``run``."""
+    a, b = run[:-1], run[1:]
+    ab = b - a
+    u = np.einsum("pkj,kj->pk", points[:, None] - a[None], ab) / np.einsum("kj,kj->k", ab, ab)
+    foot = a[None] + np.clip(u, 0.0, 1.0)[..., None] * ab[None]
+    return np.min(np.linalg.norm(points[:, None] - foot, axis=-1), axis=1)
+
+
+def _run_edges(run: np.ndarray, on_hub: bool, size: float) -> list:
+    """One run's edges: an arc of the hub's circle, a B-spline through a smooth curved run,
+    or straight segments."""
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge
+    from OCP.GC import GC_MakeArcOfCircle
     from OCP.gp import gp_Pnt
+
+    def pnt(p):
+        return gp_Pnt(float(p[0]), float(p[1]), 0.0)
+
+    if on_hub:
+        arc = GC_MakeArcOfCircle(pnt(run[0]), pnt(run[len(run) // 2]), pnt(run[-1])).Value()
+        return [BRepBuilderAPI_MakeEdge(arc).Edge()]
+    if len(run) >= 6:
+        curve = fit_working_edge(run, size)
+        # the fit must follow the polyline (an unevenly sampled run can make it swing wide)
+        u = np.linspace(curve.FirstParameter(), curve.LastParameter(), 4 * len(run))
+        on = np.array([[curve.Value(float(t)).X(), curve.Value(float(t)).Y()] for t in u])
+        if _distance_to_polyline(on, run).max() <= tol.STEP_RUN_FIT_REL * size:
+            return [BRepBuilderAPI_MakeEdge(curve).Edge()]
+        if len(run) >= 12:  # fit the halves (they share the middle vertex)
+            half = len(run) // 2
+            return _run_edges(run[: half + 1], False, size) + _run_edges(run[half:], False, size)
+    return [
+        BRepBuilderAPI_MakeEdge(pnt(a), pnt(b)).Edge()
+        for a, b in zip(run[:-1], run[1:], strict=True)
+        if np.linalg.norm(np.asarray(b) - np.asarray(a)) > 0
+    ]
+
+
+def _outer_wire(outer: np.ndarray, edge: np.ndarray, size: float, joint=None, hub=0.0):
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeWire
     from scipy.spatial import cKDTree
 
     n = len(outer)
@@ -72,13 +142,9 @@ def _outer_wire(outer: np.ndarray, edge: np.ndarray, size: float):
     rest.append(run[0])
     wire = BRepBuilderAPI_MakeWire()
     wire.Add(BRepBuilderAPI_MakeEdge(fit_working_edge(run, size)).Edge())
-    for a, b in zip(rest[:-1], rest[1:], strict=True):
-        if np.linalg.norm(np.asarray(b) - np.asarray(a)) > 0:
-            wire.Add(
-                BRepBuilderAPI_MakeEdge(
-                    gp_Pnt(float(a[0]), float(a[1]), 0.0), gp_Pnt(float(b[0]), float(b[1]), 0.0)
-                ).Edge()
-            )
+    for piece, on_hub in _runs(np.asarray(rest, dtype=float), joint, hub, size):
+        for e in _run_edges(piece, on_hub, size):
+            wire.Add(e)
     if not wire.IsDone():
         raise RuntimeError("STEP export: the outline does not close into a wire")
     return wire.Wire()
@@ -98,7 +164,9 @@ def _solid(part):
         raise PartError("segments", f"the part has {len(outers)} separate pieces; expected one")
     outer = outers[0]
     size = float(np.max(np.ptp(outer, axis=0)))
-    face = BRepBuilderAPI_MakeFace(_outer_wire(outer, part.working_edge, size), True)
+    hub = _hub_radius(part)
+    wire = _outer_wire(outer, part.working_edge, size, part.joint, hub)
+    face = BRepBuilderAPI_MakeFace(wire, True)
     if part.bore_radius > 0:
         axis = gp_Ax2(gp_Pnt(float(part.joint[0]), float(part.joint[1]), 0.0), gp_Dir(0, 0, 1))
         circle = BRepBuilderAPI_MakeEdge(gp_Circ(axis, part.bore_radius)).Edge()
@@ -106,6 +174,18 @@ def _solid(part):
         hole.Reverse()
         face.Add(hole)
     return BRepPrimAPI_MakePrism(face.Face(), gp_Vec(0, 0, part.thickness)).Shape()
+
+
+def _hub_radius(part) -> float:
+    """The hub's radius, read off the outline: the distance from the joint that most of the
+    outline's vertices near the joint share (0 without a joint)."""
+    if part.joint is None:
+        return 0.0
+    vertices = np.concatenate(part.polygons)
+    r = np.linalg.norm(vertices - part.joint, axis=1)
+    r = r[r > part.bore_radius * (1 + 1e-6)]
+    values, counts = np.unique(np.round(r, 6), return_counts=True)
+    return float(values[np.argmax(counts)]) if counts.max() >= 8 else 0.0
 
 
 def _polygon_solid(part):
@@ -197,8 +277,6 @@ def _write(shape, name: str, units: str) -> bytes:
 def step_solids(data: bytes, units: str = "mm"):
     """Read STEP bytes back with OCP: (solids, volume in ``units``^3, valid)."""
     from OCP.BRepCheck import BRepCheck_Analyzer
-    from OCP.BRepGProp import BRepGProp
-    from OCP.GProp import GProp_GProps
     from OCP.Interface import Interface_Static
     from OCP.STEPControl import STEPControl_Reader
     from OCP.TopAbs import TopAbs_SOLID
@@ -223,7 +301,28 @@ def step_solids(data: bytes, units: str = "mm"):
     while explorer.More():
         solids += 1
         explorer.Next()
-    props = GProp_GProps()
-    # explicit eps: the default is ~0.5% off (issue "Exports", known pitfalls)
-    BRepGProp.VolumeProperties_s(shape, props, tol.STEP_VOLUME_EPS)
-    return solids, props.Mass(), BRepCheck_Analyzer(shape).IsValid()
+    return solids, _tessellated_volume(shape), BRepCheck_Analyzer(shape).IsValid()
+
+
+def _tessellated_volume(shape) -> float:
+    """The solid's volume from OCP's own tessellation of it (``STEP_VOLUME_DEFLECTION_REL``),
+    read with trimesh: OCP's volume integration (BRepGProp) drifts by percents on planar
+    faces bounded by long B-spline edges, its tessellation does not."""
+    import trimesh
+    from OCP.Bnd import Bnd_Box
+    from OCP.BRepBndLib import BRepBndLib
+    from OCP.BRepMesh import BRepMesh_IncrementalMesh
+    from OCP.StlAPI import StlAPI_Writer
+
+    box = Bnd_Box()
+    BRepBndLib.Add_s(shape, box)
+    lo, hi = box.CornerMin(), box.CornerMax()
+    size = max(hi.X() - lo.X(), hi.Y() - lo.Y(), hi.Z() - lo.Z())
+    BRepMesh_IncrementalMesh(shape, tol.STEP_VOLUME_DEFLECTION_REL * size, False, 0.1, True)
+    fd, tmp = tempfile.mkstemp(suffix=".stl")
+    os.close(fd)
+    try:
+        StlAPI_Writer().Write(shape, tmp)
+        return float(trimesh.load(tmp, file_type="stl").volume)
+    finally:
+        os.unlink(tmp)

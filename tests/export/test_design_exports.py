@@ -21,6 +21,9 @@ from shapecli.geometry.surface import HeightSurface
 from tests.helpers import SHIPPED, SPATIAL, read_glb
 
 ALL = sorted(SHIPPED + SPATIAL)
+# hand fingers whose B-rep fails its checks and are written as the sewn mesh instead: this
+# one's fitted back folds over a side face where its surface curls across the edge
+FACETED_FINGERS = {"spatial_contacts_example"}
 
 
 def _export(runner, folder, out, *flags):
@@ -42,8 +45,18 @@ def test_every_design_exports_every_applicable_format(path, shipped, runner, tmp
     if f"{name}.3mf" in files:
         solid = trimesh.load(io.BytesIO(files[f"{name}.3mf"]), file_type="3mf")
         assert solid.volume == pytest.approx(stl.volume, rel=1e-6)
-    solids, volume, valid = step_solids(files[f"{name}.step"], units)
-    assert valid and volume == pytest.approx(stl.volume, rel=1e-2)
+    step = files[f"{name}.step"]
+    solids, volume, valid = step_solids(step, units)
+    assert solids == 1 and valid and volume == pytest.approx(stl.volume, rel=5e-3)
+    if hand:  # a B-rep with the spline's own surface, or the known faceted fallback
+        faceted = path.stem in FACETED_FINGERS
+        assert (b"B_SPLINE_SURFACE_WITH_KNOTS" not in step) == faceted
+    else:
+        assert b"B_SPLINE_CURVE_WITH_KNOTS" in step
+    if not hand:  # curves, not the outline's thousands of segments: the hub an arc
+        assert len(step) < 300_000
+        if design["mechanism"]["type"] == "revolute" and design["export"]["part"]["hub_radius"]:
+            assert step.count(b"CIRCLE(") >= 2  # the bore and the hub's arc
     drawing = f"{name}-drawing" if hand else name
     ET.fromstring(files[f"{drawing}.svg"])
     doc = ezdxf.read(io.StringIO(files[f"{drawing}.dxf"].decode()))
@@ -126,3 +139,39 @@ def test_a_gripper_scene_has_both_fingers_and_the_palm(shipped, runner, tmp_path
     # finger 1 is finger 0 mirrored about the gripper's axis
     assert lo1[0] == pytest.approx(2 * axis - hi0[0], abs=1e-9)
     assert np.allclose([lo1[1], hi1[1]], [lo0[1], hi0[1]], atol=1e-9)
+
+
+def test_the_scene_closed_on_an_object_shows_the_finger_touching_it(shipped, runner, tmp_path):
+    folder, _ = shipped.synth("scale_invariant_gripper")
+    design = json.loads((folder / "design.json").read_text())
+    k = 5
+    files = _export(runner, folder, tmp_path, "--glb", "--closed-on", str(k))
+    scene = trimesh.load(io.BytesIO(files["scale-invariant-gripper.glb"]), file_type="glb")
+    assert set(scene.geometry) == {"finger-0", "finger-1", "palm", "object"}
+    obj = [o for t in design["targets"] for o in t["objects"]][k]
+    centre, r = np.asarray(obj["center"]) * 1e-3, obj["radius"] * 1e-3
+    for name in ("finger-0", "finger-1"):  # both fingers touch the disk, neither enters it
+        xy = scene.geometry[name].vertices[:, :2]
+        gap = np.linalg.norm(xy - centre, axis=1) - r
+        assert gap.min() >= -1e-7 and gap.min() <= 1e-5  # metres (float32 vertices)
+    bad = runner.invoke(
+        app, ["export", str(folder / "design.json"), "--glb", "--closed-on", "9999"]
+    )
+    assert bad.exit_code == 2 and "is not an object of this design" in bad.stderr
+
+
+def test_the_hand_scene_closed_on_a_sphere_has_every_finger_touching_it(shipped, runner, tmp_path):
+    folder, _ = shipped.synth("mlab_hand")
+    design = json.loads((folder / "design.json").read_text())
+    checks = design["checks"]["first_contact"]
+    k = next(i for i, c in enumerate(checks) if c["type"] == "sphere")
+    files = _export(runner, folder, tmp_path, "--glb", "--closed-on", str(k))
+    scene = trimesh.load(io.BytesIO(files["mlab-hand.glb"]), file_type="glb")
+    centre, r = np.asarray(checks[k]["center"]) * 0.0254, checks[k]["radius"] * 0.0254
+    for name in ("finger-0", "finger-1", "finger-2"):
+        gap = np.linalg.norm(scene.geometry[name].vertices - centre, axis=1) - r
+        assert -1e-7 <= gap.min() <= 1e-5  # metres: touching, not entering
+    pinch = next(i for i, c in enumerate(checks) if c["type"] == "prism")
+    args = ["export", str(folder / "design.json"), "--glb", "--closed-on", str(pinch)]
+    refused = runner.invoke(app, args)
+    assert refused.exit_code == 2 and "not on the hand's axis" in refused.stderr

@@ -1,0 +1,82 @@
+"""The hand finger's STEP is a B-rep whose working face is the fitted spline itself: read
+back with OCP, one valid solid without self-intersections, the STL's volume, and every
+sampled point of the design file's spline on its working face."""
+
+import json
+
+import numpy as np
+import pytest
+import trimesh
+
+from shapecli.export.step import step_solids
+from shapecli.export.step_finger import self_intersections
+from shapecli.geometry.surface import HeightSurface
+
+
+def _read(data: bytes):
+    import os
+    import tempfile
+
+    from OCP.STEPControl import STEPControl_Reader
+
+    fd, path = tempfile.mkstemp(suffix=".step")
+    with os.fdopen(fd, "wb") as fh:
+        fh.write(data)
+    try:
+        reader = STEPControl_Reader()
+        reader.ReadFile(path)
+        reader.TransferRoots()
+        return reader.OneShape()
+    finally:
+        os.unlink(path)
+
+
+def _bspline_faces(shape):
+    from OCP.BRep import BRep_Tool
+    from OCP.GeomAbs import GeomAbs_BSplineSurface
+    from OCP.GeomAdaptor import GeomAdaptor_Surface
+    from OCP.TopAbs import TopAbs_FACE
+    from OCP.TopExp import TopExp_Explorer
+    from OCP.TopoDS import TopoDS
+
+    out, count = [], 0
+    explorer = TopExp_Explorer(shape, TopAbs_FACE)
+    while explorer.More():
+        count += 1
+        face = TopoDS.Face(explorer.Current())
+        surface = BRep_Tool.Surface_s(face)
+        if GeomAdaptor_Surface(surface).GetType() == GeomAbs_BSplineSurface:
+            out.append(GeomAdaptor_Surface(surface).BSpline())
+        explorer.Next()
+    return out, count
+
+
+def test_the_finger_step_carries_the_fitted_spline(shipped):
+    from OCP.GeomAPI import GeomAPI_ProjectPointOnSurf
+    from OCP.gp import gp_Pnt
+
+    folder, _ = shipped.synth("mlab_hand")
+    design = json.loads((folder / "design.json").read_text())
+    data = (folder / "mlab-hand.step").read_bytes()
+    assert len(data) < 2_000_000
+    solids, volume, valid = step_solids(data, "in")
+    stl = trimesh.load(folder / "mlab-hand.stl")
+    assert solids == 1 and valid
+    assert volume == pytest.approx(stl.volume, rel=5e-3)
+    shape = _read(data)
+    assert self_intersections(shape) == 0
+    splines, faces = _bspline_faces(shape)
+    assert faces < 400  # a B-rep, not the mesh's thousands of triangles
+    surface = HeightSurface.from_dict(design["surface"])
+    ny, nz = surface.coefficients.shape
+    (working,) = [s for s in splines if (s.NbUPoles(), s.NbVPoles()) == (ny, nz)]
+    assert (working.UDegree(), working.VDegree()) == (3, 3)
+    rng = np.random.default_rng(7)
+    y0, y1, z0, z1 = surface.outline
+    z = rng.uniform(z0, z1, 1200)
+    y = 0.5 * (y0 + y1) + rng.uniform(-1, 1, 1200) * surface.half_width(z)
+    points = surface.point(y, z)
+    far = max(
+        GeomAPI_ProjectPointOnSurf(gp_Pnt(*map(float, p)), working).LowerDistance() for p in points
+    )
+    assert far <= 1e-6
