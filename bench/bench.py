@@ -103,7 +103,7 @@ def main() -> int:
                 lambda task=task, design=design: check_targets(task.mechanism, design), 3
             )
             checked = design.with_first_contact(check_targets(task.mechanism, design))
-            for row in checked._first_contact_summary():
+            for row in checked.summary_rows():
                 worst_ok = (
                     row["failed"] == 0
                     and row["max_normal_error_deg"] <= 0.05
