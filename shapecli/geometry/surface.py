@@ -24,7 +24,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy import sparse
 
 from shapecli import tolerances as tol
 from shapecli.errors import ShapeError
@@ -269,6 +268,8 @@ def fit_surface(
     SurfaceError
         A constraint outside the outline or with a normal that does not face -x.
     """
+    from scipy import sparse  # heavy: imported when a surface is fitted
+
     P = np.asarray(points, dtype=float)
     N = np.asarray(normals, dtype=float)
     y0, y1, z0, z1 = outline
@@ -350,6 +351,7 @@ def banded_least_squares(A, b: NDArray, shape: tuple[int, int]) -> NDArray[np.fl
     residual (c += (A^T A)^-1 A^T (b - A c)) bring c back to the dense solution's (measured:
     coefficients within 2e-11, the same residual). Falls back to the dense solution where
     A^T A is not positive definite (a rank-deficient fit)."""
+    from scipy import sparse  # heavy: imported when a surface is fitted
     from scipy.linalg import LinAlgError, cho_solve_banded, cholesky_banded
 
     ny, nz = shape
