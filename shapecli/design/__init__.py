@@ -17,7 +17,8 @@ from shapecli.checks.part import part_clearance
 from shapecli.design.hand import HandDesign, hand_design
 from shapecli.design.part import finger_extent, part_for_design
 from shapecli.design.planar import SCHEMA, Design, design_from_solution
-from shapecli.diagnostics import Diagnostic
+from shapecli.diagnostics import Diagnostic, failure
+from shapecli.geometry.part import PartError
 from shapecli.synth.hand import HandSolution
 
 __all__ = ["SCHEMA", "Design", "DesignLike", "HandDesign", "build_design", "check_targets"]
@@ -63,21 +64,30 @@ def build_design(task, solution, method: str = "exact", first_contact: bool = Tr
         design = design.with_first_contact(check_targets(task.mechanism, design))
         # the whole part once its working profile makes every planned first contact
         if task.gripper is not None and design.first_contact_failed == 0:
-            design = design.with_part_clearance(check_part(task, design))
+            design = check_part(task, design)
     return design
 
 
-def check_part(task, design: Design) -> list:
-    """The whole part's clearance on the way to every object (the part as exported)."""
+def check_part(task, design: Design) -> Design:
+    """The design with its whole part's clearance on the way to every object (the part as
+    exported). A part that cannot be kept out of the palm (its hub or plate inside what the
+    palm sweeps) fails the design with the reason, and is checked as built without the
+    keep-out, so its overlaps are measured and its files can be looked at."""
     as_dict = design.to_dict()
-    part, _ = part_for_design(as_dict, task.export.part, None, task.mechanism)
-    return part_clearance(
+    problem = None
+    try:
+        part, _ = part_for_design(as_dict, task.export.part, None, task.mechanism)
+    except PartError as e:
+        problem = failure("part", e.key, str(e).split(": ", 1)[-1])
+        part, _ = part_for_design(as_dict, task.export.part, None, task.mechanism, False)
+    rows = part_clearance(
         task.mechanism,
         part.polygons,
         as_dict["gripper"],
         design.first_contact,
         finger_extent(as_dict),
     )
+    return design.with_part_clearance(rows, problem)
 
 
 def check_targets(mechanism, design: Design) -> list:

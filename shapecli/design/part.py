@@ -89,13 +89,14 @@ def palm_keep_out(design: dict, mechanism):
 
 
 def part_for_design(
-    design: dict, part_model, units: str | None = None, mechanism=None
+    design: dict, part_model, units: str | None = None, mechanism=None, keep_out: bool = True
 ) -> tuple[Part, str]:
     """Build the part of a design (its JSON form), optionally converted to other units.
 
     ``mechanism``: the design's (built from its file when not given), for a gripper's
-    palm keep-out (applied when every first contact in the file passes). Returns the part
-    and the units it is in.
+    palm keep-out (with ``keep_out``, when every first contact in the file passes and the
+    file does not record that the part could not be kept out). Returns the part and the
+    units it is in.
     """
     segments = design["profile"].get("segments", [])
     # pieces joined by bridges share their junction points: one contiguous working edge
@@ -116,12 +117,15 @@ def part_for_design(
     joint = np.asarray(mech["center"], dtype=float) * scale if mech["type"] == "revolute" else None
     scaled = part_model.replace(**{k: getattr(part_model, k) * scale for k in _LENGTHS})
     extent = float(np.max(np.ptp(raw, axis=0)))
-    keep_out = None
-    contacts = design.get("checks", {}).get("first_contact", [])
+    checks = design.get("checks", {})
+    contacts = checks.get("first_contact", [])
+    kept = checks.get("part_clearance", {}).get("kept_out_of_palm", True)
+    region = None
     # the palm's keep-out once the working profile makes every planned first contact (a
     # failing design is exported as it is, for a look at why it fails)
-    if (design.get("gripper") or {}).get("palm") and all(c.get("ok") for c in contacts):
-        keep_out = palm_keep_out(design, mechanism or design_mechanism_of(design))
-        if keep_out is not None and scale != 1.0:
-            keep_out = keep_out.scale((scale, scale))
-    return build_part(points, normals, scaled, joint, extent * scale, keep_out), to_units
+    palm = (design.get("gripper") or {}).get("palm")
+    if keep_out and kept and palm and all(c.get("ok") for c in contacts):
+        region = palm_keep_out(design, mechanism or design_mechanism_of(design))
+        if region is not None and scale != 1.0:
+            region = region.scale((scale, scale))
+    return build_part(points, normals, scaled, joint, extent * scale, region), to_units

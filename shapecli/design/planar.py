@@ -74,6 +74,7 @@ class Design:
     first_contact: list = field(default_factory=list)
     gripper: dict | None = None
     part_clearance: list = field(default_factory=list)
+    part_routed: bool = True
 
     def pieces(self) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
         """The profile's pieces in order (:func:`shapecli.synth.planar.profile_pieces`)."""
@@ -108,12 +109,15 @@ class Design:
             diagnostics=self.diagnostics + tuple(first_contact_failures(checks)),
         )
 
-    def with_part_clearance(self, rows: list) -> Design:
-        """This design with its whole part's clearance (:mod:`shapecli.checks.part`)."""
+    def with_part_clearance(self, rows: list, problem=None) -> Design:
+        """This design with its whole part's clearance (:mod:`shapecli.checks.part`);
+        ``problem``: the failure that kept the part from being routed round the palm."""
+        extra = () if problem is None else (problem,)
         return replace(
             self,
             part_clearance=list(rows),
-            diagnostics=self.diagnostics + tuple(part_clearance_failures(rows)),
+            part_routed=problem is None,
+            diagnostics=self.diagnostics + extra + tuple(part_clearance_failures(rows)),
         )
 
     def _all(self, attr: str) -> np.ndarray:
@@ -150,7 +154,10 @@ class Design:
         """The local check, every object's first contact (verifications 1 and 2) and the
         whole part's clearance on the way to each."""
         return (
-            self.local_passed and self.first_contact_failed == 0 and self.part_clearance_failed == 0
+            self.local_passed
+            and self.first_contact_failed == 0
+            and self.part_clearance_failed == 0
+            and self.part_routed
         )
 
     def _segments(self) -> list[dict]:
@@ -227,6 +234,7 @@ class Design:
                 "max_finger_overlap": max(r.other_finger for r in rows),
                 "max_object_overlap": max(r.object_overlap for r in rows),
                 "overlap_limit": rows[0].limit,
+                "kept_out_of_palm": self.part_routed,
                 "failures": [r.to_dict() for r in rows if not r.ok],
             }
         }

@@ -3,6 +3,7 @@ stays out of the palm and the other finger; a web that would cross the palm is r
 round it, a hub inside the palm is refused."""
 
 import io
+import json
 import math
 from types import SimpleNamespace
 
@@ -92,16 +93,22 @@ def test_the_straight_web_crossed_the_palm_and_the_routed_one_does_not(shipped):
     assert all(r.ok for r in design.part_clearance)
 
 
-def test_a_hub_inside_the_palm_is_refused(runner, tmp_path):
+def test_a_hub_inside_the_palm_fails_the_design_with_the_reason(runner, tmp_path):
+    """The previous release's pose-invariant gripper (hub radius 7: the hub inside the
+    palm): still synthesised and written, but the design fails, naming the key, and the
+    straight part's overlaps are measured."""
     text = (TASKS / "pose_invariant_gripper.yaml").read_text()
     old = "hub_radius: 3.25"
     assert old in text
     bad = tmp_path / "g.yaml"
     bad.write_text(text.replace(old, "hub_radius: 7"))
     result = runner.invoke(app, ["synth", str(bad), "--out", str(tmp_path / "o")])
-    assert result.exit_code == 2, result.output
-    assert "export.part.hub_radius: the hub enters the palm" in result.stderr
-    assert not (tmp_path / "o").exists()
+    assert result.exit_code == 1, result.output
+    assert "part 'hub_radius': the hub enters the palm" in result.stdout
+    record = json.loads((tmp_path / "o" / "design.json").read_text())["checks"]
+    assert record["passed"] is False
+    assert record["part_clearance"]["kept_out_of_palm"] is False
+    assert record["part_clearance"]["max_palm_overlap"] > 1.0  # mm^2
 
 
 def test_overlaps_are_measured_against_geometry():
