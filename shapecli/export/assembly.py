@@ -30,7 +30,7 @@ def has_assembly(design: dict) -> bool:
     return gripper.get("fingers", 1) == 2 or bool(gripper.get("palm"))
 
 
-def _part_from_polygons(polygons, working_edge, joint, bore, thickness) -> Part:
+def _part_from_polygons(polygons, working_edge, joint, bore, thickness, hub=0.0) -> Part:
     import manifold3d
 
     section = manifold3d.CrossSection([p.tolist() for p in polygons], manifold3d.FillRule.EvenOdd)
@@ -42,6 +42,7 @@ def _part_from_polygons(polygons, working_edge, joint, bore, thickness) -> Part:
         thickness=thickness,
         area=float(section.area()),
         cross_section=section,
+        hub_radius=hub,
     )
 
 
@@ -61,6 +62,7 @@ def assembly_parts(design: dict, finger: Part) -> list[tuple[str, Part]]:
                     None if finger.joint is None else mirror_point(finger.joint, axis),
                     finger.bore_radius,
                     finger.thickness,
+                    finger.hub_radius,
                 ),
             )
         )

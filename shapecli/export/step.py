@@ -164,8 +164,7 @@ def _solid(part):
         raise PartError("segments", f"the part has {len(outers)} separate pieces; expected one")
     outer = outers[0]
     size = float(np.max(np.ptp(outer, axis=0)))
-    hub = _hub_radius(part)
-    wire = _outer_wire(outer, part.working_edge, size, part.joint, hub)
+    wire = _outer_wire(outer, part.working_edge, size, part.joint, part.hub_radius)
     face = BRepBuilderAPI_MakeFace(wire, True)
     if part.bore_radius > 0:
         axis = gp_Ax2(gp_Pnt(float(part.joint[0]), float(part.joint[1]), 0.0), gp_Dir(0, 0, 1))
@@ -174,18 +173,6 @@ def _solid(part):
         hole.Reverse()
         face.Add(hole)
     return BRepPrimAPI_MakePrism(face.Face(), gp_Vec(0, 0, part.thickness)).Shape()
-
-
-def _hub_radius(part) -> float:
-    """The hub's radius, read off the outline: the distance from the joint that most of the
-    outline's vertices near the joint share (0 without a joint)."""
-    if part.joint is None:
-        return 0.0
-    vertices = np.concatenate(part.polygons)
-    r = np.linalg.norm(vertices - part.joint, axis=1)
-    r = r[r > part.bore_radius * (1 + 1e-6)]
-    values, counts = np.unique(np.round(r, 6), return_counts=True)
-    return float(values[np.argmax(counts)]) if counts.max() >= 8 else 0.0
 
 
 def _polygon_solid(part):

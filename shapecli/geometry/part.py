@@ -52,6 +52,8 @@ class Part:
     thickness : float
     area : float
         Outline area (task units squared).
+    hub_radius : float
+        The hub's radius round the joint (0: none); the STEP writer draws it as an arc.
     """
 
     polygons: list[NDArray[np.float64]]
@@ -61,6 +63,7 @@ class Part:
     thickness: float
     area: float
     cross_section: object
+    hub_radius: float = 0.0
 
     def solid(self):
         """The extruded manifold3d solid (z from 0 to ``thickness``)."""
@@ -193,6 +196,7 @@ def build_part(
         thickness=part.thickness,
         area=float(section.area()),
         cross_section=section,
+        hub_radius=float(part.hub_radius) if joint is not None else 0.0,
     )
 
 
