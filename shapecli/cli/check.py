@@ -22,8 +22,9 @@ from shapecli.cli.common import (
     emit_json,
     fail,
 )
-from shapecli.cli.tables import first_contact_table, hand_contact_table
-from shapecli.config import design_mechanism
+from shapecli.cli.tables import first_contact_table, hand_contact_table, whole_part_line
+from shapecli.config import PartModel, design_mechanism, spec_of
+from shapecli.design.part import clearance_of_part
 from shapecli.errors import ShapeError
 
 
@@ -41,8 +42,11 @@ def check(
     touches the object and compare the contact with the planned one. `synth` runs the same
     check at its end; this command lets anyone re-check a design file. A hand design
     (spatial) is re-checked from its joint, surface spline and objects: spheres, upright
-    cylinders and pinched prisms. Exit 0 when every object gets its planned first contact,
-    1 otherwise, 2 for a file that is not a design.
+    cylinders and pinched prisms. A planar gripper's whole part (plate, web, hub, rebuilt
+    from the file's profile and `export.part`) is closed on every object again: it must
+    not enter the palm or the other finger, nor touch the object before its working
+    profile. Exit 0 when every object gets its planned first contact (and the part is
+    clear), 1 otherwise, 2 for a file that is not a design.
     """
 
     source = str(design_file)
@@ -58,21 +62,29 @@ def check(
                 verbose,
             )
             return
-        checks = check_design_file(design, design_mechanism(design["mechanism"]))
+        mechanism = design_mechanism(design["mechanism"])
+        checks = check_design_file(design, mechanism)
+        part = _part_rows(design, mechanism, checks)
     except ShapeError as e:
         raise fail(f"{source}: {e}") from None
     except (OSError, ValueError, KeyError, TypeError, IndexError) as e:
         raise fail(f"{source}: not a shapecli design file ({type(e).__name__}: {e})") from None
     failed = sum(not c.ok for c in checks)
+    part_failed = sum(not r.ok for r in part)
     if json_out:
         emit_json(
             {
                 "design": source,
-                "passed": failed == 0,
+                "passed": failed == 0 and part_failed == 0,
                 "summary": summarize(checks),
                 "first_contact": [
                     c.to_dict(angular_design(design)) for c in checks if verbose or not c.ok
                 ],
+                "part_clearance": {
+                    "checked": len(part),
+                    "failed": part_failed,
+                    "failures": [r.to_dict() for r in part if not r.ok],
+                },
             }
         )
     elif not quiet:
@@ -86,8 +98,28 @@ def check(
                 checks, design.get("units", ""), verbose, angular_design(design)
             )
             typer.echo("\n".join(table))
+            if part:
+                typer.echo(whole_part_line(part, design.get("units", "")))
+                for r in part if verbose else [r for r in part if not r.ok]:
+                    typer.echo(f"    {r.target} finger {r.finger} {r.object}: {r.reason or 'OK'}")
     if failed:
         raise fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
+    if part_failed:
+        raise fail(
+            f"{source}: the whole part does not reach {part_failed} objects cleanly",
+            EXIT_CHECK_FAILED,
+        )
+
+
+def _part_rows(design: dict, mechanism, checks) -> list:
+    """The whole part's clearance re-run from the file (a gripper whose every object gets
+    its planned first contact, as synth checks it): the part is rebuilt from the file's
+    profile and `export.part` dimensions."""
+    if design.get("gripper") is None or any(not c.ok for c in checks):
+        return []
+    part_model = spec_of(PartModel.model_validate(design.get("export", {}).get("part", {})))
+    rows, _ = clearance_of_part(design, part_model, mechanism, checks)
+    return rows
 
 
 def _report_hand_check(source: str, design: dict, checks, quiet, json_out, verbose) -> None:

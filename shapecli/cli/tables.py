@@ -83,14 +83,7 @@ def summary(task, design) -> str:
     if design.first_contact:
         lines += ["", *first_contact_table(design.first_contact, units, angular=design.angular)]
     if design.part_clearance:
-        rows = design.part_clearance
-        worst = max(max(r.palm, r.other_finger, r.object_overlap) for r in rows)
-        lines.append(
-            f"  whole part: {'OK' if design.part_clearance_failed == 0 else 'FAIL'}, "
-            f"{len(rows) - design.part_clearance_failed} of {len(rows)} objects reached with "
-            f"no overlap of the palm, the other finger or the object (largest {worst:.3g} "
-            f"{units}^2)"
-        )
+        lines.append(whole_part_line(design.part_clearance, units))
     lines.append("  warnings: " + ("none" if not design.warnings else ""))
     lines += [f"    - {w}" for w in design.warnings]
     return "\n".join(lines)
@@ -245,3 +238,16 @@ def first_contact_table(
     if len(failed) > 3 and not verbose:
         lines.append(f"    ... {len(failed) - 3} more (--verbose lists them)")
     return lines
+
+
+def whole_part_line(rows: list, units: str) -> str:
+    """One line for the whole part's clearance (:class:`shapecli.checks.part.PartClearance`
+    rows)."""
+    failed = sum(not r.ok for r in rows)
+    worst = max(max(r.palm, r.other_finger, r.object_overlap) for r in rows)
+    return (
+        f"  whole part: {'OK' if failed == 0 else 'FAIL'}, "
+        f"{len(rows) - failed} of {len(rows)} objects reached with "
+        f"no overlap of the palm, the other finger or the object (largest {worst:.3g} "
+        f"{units}^2)"
+    )

@@ -13,12 +13,10 @@ from typing import Protocol, runtime_checkable
 
 from shapecli.checks.grasp import GripperGeometry, check_objects
 from shapecli.checks.local import verify_local
-from shapecli.checks.part import part_clearance
 from shapecli.design.hand import HandDesign, hand_design
-from shapecli.design.part import finger_extent, part_for_design
+from shapecli.design.part import clearance_of_part
 from shapecli.design.planar import SCHEMA, Design, design_from_solution
-from shapecli.diagnostics import Diagnostic, failure
-from shapecli.geometry.part import PartError
+from shapecli.diagnostics import Diagnostic
 from shapecli.synth.hand import HandSolution
 
 __all__ = ["SCHEMA", "Design", "DesignLike", "HandDesign", "build_design", "check_targets"]
@@ -73,19 +71,8 @@ def check_part(task, design: Design) -> Design:
     exported). A part that cannot be kept out of the palm (its hub or plate inside what the
     palm sweeps) fails the design with the reason, and is checked as built without the
     keep-out, so its overlaps are measured and its files can be looked at."""
-    as_dict = design.to_dict()
-    problem = None
-    try:
-        part, _ = part_for_design(as_dict, task.export.part, None, task.mechanism)
-    except PartError as e:
-        problem = failure("part", e.key, str(e).split(": ", 1)[-1])
-        part, _ = part_for_design(as_dict, task.export.part, None, task.mechanism, False)
-    rows = part_clearance(
-        task.mechanism,
-        part.polygons,
-        as_dict["gripper"],
-        design.first_contact,
-        finger_extent(as_dict),
+    rows, problem = clearance_of_part(
+        design.to_dict(), task.export.part, task.mechanism, design.first_contact
     )
     return design.with_part_clearance(rows, problem)
 

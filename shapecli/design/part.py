@@ -14,6 +14,8 @@ from itertools import pairwise
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.checks.part import part_clearance
+from shapecli.diagnostics import failure
 from shapecli.geometry.part import Part, PartError, build_part
 from shapecli.geometry.sweep import palm_polygon, swept_region
 from shapecli.geometry.units import UNIT_SCALE
@@ -21,6 +23,7 @@ from shapecli.mechanisms import from_spec
 from shapecli.spec import Spec
 
 __all__ = [
+    "clearance_of_part",
     "design_mechanism_of",
     "finger_extent",
     "palm_keep_out",
@@ -129,3 +132,21 @@ def part_for_design(
         if region is not None and scale != 1.0:
             region = region.scale((scale, scale))
     return build_part(points, normals, scaled, joint, extent * scale, region), to_units
+
+
+def clearance_of_part(design: dict, part_model, mechanism, checks) -> tuple[list, object]:
+    """The whole part's clearance (:func:`shapecli.checks.part.part_clearance`) on the way
+    to each of ``checks`` (the design's first-contact checks), the part built from the
+    design file as it is exported. Returns the rows and the failure that kept the part
+    from being routed round the palm (None when it was): such a part (its hub or plate
+    inside what the palm sweeps) is measured as built without the keep-out."""
+    problem = None
+    try:
+        part, _ = part_for_design(design, part_model, None, mechanism)
+    except PartError as e:
+        problem = failure("part", e.key, str(e).split(": ", 1)[-1])
+        part, _ = part_for_design(design, part_model, None, mechanism, False)
+    rows = part_clearance(
+        mechanism, part.polygons, design.get("gripper"), checks, finger_extent(design)
+    )
+    return rows, problem
