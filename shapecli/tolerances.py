@@ -80,6 +80,7 @@ __all__ = [
     "SURFACE_OUTLINE_SLACK_REL",
     "SURFACE_LSTSQ_REFINE",
     "FINGER_OFFSET_SHARE",
+    "FINGER_OFFSET_SLOPE",
     "FINGER_RENDER_GRID",
     "FIRST_CONTACT_3D_NEWTON_MAX",
     "FIRST_CONTACT_3D_CONVERGED",
@@ -94,6 +95,7 @@ __all__ = [
     "PART_CLEARANCE_REL",
     "PART_OVERLAP_REL",
     "PART_OBJECT_SLACK_REL",
+    "SEARCH_PART_STEP_REL",
     "WEB_GRID_REL",
     "WORKING_EDGE_KEPT_REL",
     "PIECE_END_REL",
@@ -333,6 +335,13 @@ FINGER_MESH_GRID = (17, 81)
 # 17 x 401 grid: 784 folded cells across the crown (radius 0.173 in) and 122 along the
 # knuckle (radius ~0.1 in); 0.8 leaves a fifth of the radius in hand for the mesh's chords.
 FINGER_OFFSET_SHARE = 0.8
+# ... and its thickness changes along the finger by at most this much per unit length: the
+# largest offset within the share limit with this slope (a lower envelope). A thickness that
+# dips within a few grid cells where a bumpy surface is sharply convex spikes the back
+# towards the front, and its rulings cross (spatial_contacts_example: 0.2 -> 0.03 in within
+# 0.05 in). 1 (45 deg) leaves the MLab finger's mesh as it was (its steepest change on the
+# mesh grid: 0.78).
+FINGER_OFFSET_SLOPE = 1.0
 # The same solid for the grasp renders: 0.12 x 0.05 in on the MLab finger (2.3k triangles
 # instead of 6.4k; the fifteen panels take 2.1 s instead of 2.8 s, measured) — finer than a
 # 110 dpi panel shows.
@@ -424,6 +433,11 @@ PART_OVERLAP_REL = 1e-9
 # shrunk by this (of the finger's extent), must not overlap the part. The profile's
 # polyline cuts its curve by less (its chords' sag is under 1e-6 of the size).
 PART_OBJECT_SLACK_REL = 1e-4
+# The design search screens a candidate's whole part on a coarser sweep: its vertices move
+# by at most this (of the task's size) between the configurations checked (the full check:
+# a quarter of PART_OBJECT_SLACK_REL). An overlap missed between them is caught when the
+# best candidates are verified in full.
+SEARCH_PART_STEP_REL = 2e-3
 # The routed web's grid cell (of the extent of the hub and the strip): 0.4 mm on a 60 mm
 # finger. Its centre line keeps one cell more than the arm's half-width from the keep-out,
 # so the cell sets only how close to shortest the route is, not the clearance.
@@ -449,7 +463,8 @@ STEP_ARC_REL = 1e-6
 STEP_RUN_FIT_REL = 1e-5
 # The hand finger's B-rep: the slab's fuse with the web and hub, fuzzy by this (of the
 # finger's length): the web's hull grazes the slab near its rim, where an exact fuse left
-# an invalid solid on a shipped finger
+# an invalid solid on a shipped finger; where the fuzzy fuse splits the finger in two solids
+# (spatial_contacts_example), the exact one is used
 STEP_FUSE_FUZZY_REL = 1e-4
 # STEP volume read-back: measured on OCP's tessellation of the solid with this deflection (of
 # its size): within 1e-4 of the STL's on the shipped parts, 3.5 s and 0.5 GB on the MLab

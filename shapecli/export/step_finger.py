@@ -257,8 +257,9 @@ def _fuse(a, b, fuzzy: float):
 def finger_brep(design: dict):
     """Finger 0 of a hand design file as one OCP solid in W at t = 0 (task units), or None
     when the construction fails its checks: the slab (front, back, sides) with a
-    self-intersection (the fitted back can fold over a side face where the surface curls
-    across its edge), or a fused result that is not one valid solid."""
+    self-intersection, or a fused result that is not one valid solid (the fuse is fuzzy,
+    ``STEP_FUSE_FUZZY_REL`` of the finger's length, and exact where the fuzzy one splits
+    the finger in two)."""
     from OCP.BRepCheck import BRepCheck_Analyzer
     from OCP.BRepFill import BRepFill
     from OCP.BRepPrimAPI import BRepPrimAPI_MakeCylinder
@@ -282,15 +283,18 @@ def finger_brep(design: dict):
     mesh_back = grid[0] - back_offsets(surface, grid[0], thickness)[..., None] * grid[1]
     web, start, axis, width, r = _web(surface, grid, mesh_back, design["mechanism"], part)
     hub = BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(*start), gp_Dir(*axis)), r, width).Shape()
-    solid = _fuse(slab, _fuse(web, hub, 0.0), tol.STEP_FUSE_FUZZY_REL * size)
-    unify = ShapeUpgrade_UnifySameDomain(solid, True, True, False)
-    unify.Build()
-    shape = unify.Shape()
-    explorer, solids = TopExp_Explorer(shape, TopAbs_SOLID), 0
-    while explorer.More():
-        solids += 1
-        explorer.Next()
-    return shape if solids == 1 and BRepCheck_Analyzer(shape).IsValid() else None
+    rest = _fuse(web, hub, 0.0)
+    for fuzzy in (tol.STEP_FUSE_FUZZY_REL * size, 0.0):  # the fuzzy fuse, else the exact one
+        unify = ShapeUpgrade_UnifySameDomain(_fuse(slab, rest, fuzzy), True, True, False)
+        unify.Build()
+        shape = unify.Shape()
+        explorer, solids = TopExp_Explorer(shape, TopAbs_SOLID), 0
+        while explorer.More():
+            solids += 1
+            explorer.Next()
+        if solids == 1 and BRepCheck_Analyzer(shape).IsValid():
+            return shape
+    return None
 
 
 def self_intersections(shape) -> int:

@@ -31,14 +31,20 @@ def back_offsets(surface, front: NDArray, thickness: float) -> NDArray[np.float6
     back never passes a centre of curvature (an offset beyond it folds the back onto
     itself). Each cross-section (fixed z) keeps one thickness, at most
     ``FINGER_OFFSET_SHARE`` of the smallest convex radius across it and along the finger
-    there (a thickness varying across the section would tilt its back and fold it anyway)."""
+    there (a thickness varying across the section would tilt its back and fold it anyway),
+    and the thickness changes along the finger at most ``FINGER_OFFSET_SLOPE`` per unit
+    length (a sharp dip would spike the back)."""
     y, z = front[..., 1], front[..., 2]
     fy, fz = surface._eval(y, z, dy=1), surface._eval(y, z, dz=1)
     across = surface._eval(y, z, dy=2) / (1.0 + fy**2) ** 1.5
     along = surface._eval(y, z, dz=2) / (1.0 + fz**2) ** 1.5
     convex = np.max(np.maximum(across, along), axis=0)  # per cross-section
-    limit = tol.FINGER_OFFSET_SHARE / np.maximum(convex, 1e-300)
-    return np.broadcast_to(np.minimum(thickness, limit), y.shape)
+    limit = np.minimum(thickness, tol.FINGER_OFFSET_SHARE / np.maximum(convex, 1e-300))
+    # the largest offset under the limit that changes at most FINGER_OFFSET_SLOPE per unit
+    # along the finger (each section's z: the grid is uniform across at each z)
+    zs = z[0]
+    envelope = np.min(limit[None, :] + tol.FINGER_OFFSET_SLOPE * np.abs(zs[:, None] - zs), axis=1)
+    return np.broadcast_to(envelope, y.shape)
 
 
 def _slab(surface, thickness: float, grid: tuple[int, int]):

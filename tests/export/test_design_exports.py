@@ -21,9 +21,6 @@ from shapecli.geometry.surface import HeightSurface
 from tests.helpers import SHIPPED, SPATIAL, read_glb
 
 ALL = sorted(SHIPPED + SPATIAL)
-# hand fingers whose B-rep fails its checks and are written as the sewn mesh instead: this
-# one's fitted back folds over a side face where its surface curls across the edge
-FACETED_FINGERS = {"spatial_contacts_example"}
 
 
 def _export(runner, folder, out, *flags):
@@ -48,9 +45,8 @@ def test_every_design_exports_every_applicable_format(path, shipped, runner, tmp
     step = files[f"{name}.step"]
     solids, volume, valid = step_solids(step, units)
     assert solids == 1 and valid and volume == pytest.approx(stl.volume, rel=5e-3)
-    if hand:  # a B-rep with the spline's own surface, or the known faceted fallback
-        faceted = path.stem in FACETED_FINGERS
-        assert (b"B_SPLINE_SURFACE_WITH_KNOTS" not in step) == faceted
+    if hand:  # a B-rep with the spline's own surface, not the faceted fallback
+        assert b"B_SPLINE_SURFACE_WITH_KNOTS" in step and len(step) < 2_000_000
     else:
         assert b"B_SPLINE_CURVE_WITH_KNOTS" in step
     if not hand:  # curves, not the outline's thousands of segments: the hub an arc

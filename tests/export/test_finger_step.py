@@ -80,3 +80,21 @@ def test_the_finger_step_carries_the_fitted_spline(shipped):
         GeomAPI_ProjectPointOnSurf(gp_Pnt(*map(float, p)), working).LowerDistance() for p in points
     )
     assert far <= 1e-6
+
+
+def test_a_finger_whose_brep_fails_is_written_as_its_sewn_mesh(shipped, monkeypatch):
+    """Where the B-rep fails its checks the finger is still one valid solid: its mesh's
+    triangles sewn, the STL's volume, no B-spline surface."""
+    from shapecli.export import step_finger
+    from shapecli.geometry.finger_solid import finger_solid, to_trimesh
+
+    folder, _ = shipped.synth("spatial_revolute_example")
+    design = json.loads((folder / "design.json").read_text())
+    monkeypatch.setattr(step_finger, "finger_brep", lambda design: None)
+    monkeypatch.setattr("shapecli.tolerances.FINGER_MESH_GRID", (9, 41))  # sewn in ~2 s
+    data = step_finger.to_step_finger(design)
+    assert b"B_SPLINE_SURFACE_WITH_KNOTS" not in data
+    solids, volume, valid = step_solids(data, design["units"])
+    surface = HeightSurface.from_dict(design["surface"])
+    mesh = to_trimesh(finger_solid(surface, design["mechanism"], design["hand"]["part"], (9, 41)))
+    assert solids == 1 and valid and volume == pytest.approx(mesh.volume, rel=1e-6)

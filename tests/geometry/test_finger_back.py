@@ -1,0 +1,52 @@
+"""The finger slab's back (shapecli.geometry.finger_solid.back_offsets): under the convex
+radius's share, and changing along the finger by at most FINGER_OFFSET_SLOPE, so a bumpy
+surface's back does not spike towards its front."""
+
+import json
+
+import numpy as np
+
+from shapecli import tolerances as tol
+from shapecli.geometry.finger_solid import back_offsets
+from shapecli.geometry.surface import HeightSurface
+
+
+def _share_limit(surface, front, thickness):
+    """The per-section limit alone: thickness, at most the share of the convex radius."""
+    y, z = front[..., 1], front[..., 2]
+    fy, fz = surface._eval(y, z, dy=1), surface._eval(y, z, dz=1)
+    across = surface._eval(y, z, dy=2) / (1.0 + fy**2) ** 1.5
+    along = surface._eval(y, z, dz=2) / (1.0 + fz**2) ** 1.5
+    convex = np.max(np.maximum(across, along), axis=0)
+    return np.minimum(thickness, tol.FINGER_OFFSET_SHARE / np.maximum(convex, 1e-300))
+
+
+def test_the_back_thickness_changes_gently_and_stays_under_the_share(shipped):
+    for name, grid in (("spatial_contacts_example", (17, 401)), ("mlab_hand", (17, 401))):
+        folder, _ = shipped.synth(name)
+        design = json.loads((folder / "design.json").read_text())
+        surface = HeightSurface.from_dict(design["surface"])
+        thickness = design["hand"]["part"]["thickness"]
+        front, _ = surface.grid(*grid)
+        b = back_offsets(surface, front, thickness)
+        assert np.all(b == b[:1])  # one thickness per cross-section
+        z, b, limit = front[0, :, 2], b[0], _share_limit(surface, front, thickness)
+        assert np.all(b <= limit) and b.min() > 0
+        assert np.max(np.abs(np.diff(b) / np.diff(z))) <= tol.FINGER_OFFSET_SLOPE * (1 + 1e-9)
+        # the largest such thickness: it touches the limit at its deepest dip
+        assert b[np.argmin(limit)] == limit.min()
+        if name == "spatial_contacts_example":  # the bumpy surface: the share alone spikes
+            assert np.max(np.abs(np.diff(limit) / np.diff(z))) > 5 * tol.FINGER_OFFSET_SLOPE
+
+
+def test_the_mlab_mesh_back_is_the_share_limit_itself(shipped):
+    """On the MLab finger's mesh grid the share limit already changes gently: the slope limit
+    leaves it exactly as it was."""
+    folder, _ = shipped.synth("mlab_hand")
+    design = json.loads((folder / "design.json").read_text())
+    surface = HeightSurface.from_dict(design["surface"])
+    front, _ = surface.grid(*tol.FINGER_MESH_GRID)
+    thickness = design["hand"]["part"]["thickness"]
+    assert np.array_equal(
+        back_offsets(surface, front, thickness)[0], _share_limit(surface, front, thickness)
+    )
