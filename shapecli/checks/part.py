@@ -78,9 +78,13 @@ def _turned(section, pose):
     return section.transform(pose[:2, :].tolist())
 
 
-def part_clearance(mechanism, polygons, gripper: dict | None, checks, size: float) -> list:
+def part_clearance(
+    mechanism, polygons, gripper: dict | None, checks, size: float, step: float | None = None
+) -> list:
     """One :class:`PartClearance` per first-contact check (``checks``: the design's
-    :class:`shapecli.checks.grasp.ObjectCheck`) of a part outline (``polygons`` at t = 0)."""
+    :class:`shapecli.checks.grasp.ObjectCheck`) of a part outline (``polygons`` at t = 0).
+    ``step``: how far the part's vertices move between the configurations it is checked
+    at (default a quarter of the object slack; the design search screens coarser)."""
     import manifold3d
 
     gripper = gripper or {}
@@ -95,7 +99,8 @@ def part_clearance(mechanism, polygons, gripper: dict | None, checks, size: floa
     slack = tol.PART_OBJECT_SLACK_REL * size
     ts = [c.t for c in checks if math.isfinite(c.t)]
     t0 = float(mechanism.travel[0])
-    grid = swept_samples(mechanism.pose, (t0, max(ts, default=t0)), vertices, 0.25 * slack)
+    step = 0.25 * slack if step is None else step
+    grid = swept_samples(mechanism.pose, (t0, max(ts, default=t0)), vertices, step)
     sweep = {"palm": np.zeros(len(grid)), "finger": np.zeros(len(grid))}
     for k, pose in enumerate(mechanism.pose(grid)):
         placed = _turned(part, pose)

@@ -23,10 +23,12 @@ from shapecli.cli.common import (
     load,
     write_all,
 )
+from shapecli.cli.search import record, search_and_verify, search_lines
 from shapecli.cli.tables import fmt_t, hand_summary, summary
 from shapecli.config import locate
+from shapecli.config.search import load_search_space
 from shapecli.design import HandDesign
-from shapecli.errors import ShapeError
+from shapecli.errors import ShapeError, TaskError
 
 
 @app.command()
@@ -48,6 +50,24 @@ def synth(
     no_export: Annotated[
         bool, typer.Option("--no-export", help="Write design.json only, skip the task's exports.")
     ] = False,
+    jobs: Annotated[
+        int, typer.Option("--jobs", "-j", min=1, help="Search: candidates screened in parallel.")
+    ] = 1,
+    seed: Annotated[int, typer.Option("--seed", help="Search: the random seed.")] = 0,
+    budget: Annotated[
+        int, typer.Option("--budget", min=1, help="Search: at most this many candidates.")
+    ] = 400,
+    time_limit: Annotated[
+        float | None,
+        typer.Option("--time-limit", min=0.0, help="Search: stop after this many seconds."),
+    ] = None,
+    scheduler: Annotated[
+        str | None,
+        typer.Option(
+            "--scheduler",
+            help="Search on a Dask cluster (tcp://HOST:8786); needs shapecli[distributed].",
+        ),
+    ] = None,
     quiet: QuietOption = False,
     json_out: JsonOption = False,
     verbose: VerboseOption = False,
@@ -57,14 +77,35 @@ def synth(
     The shape is found exactly (an ODE for the configuration t(l) at which each contact is
     made) and then checked independently: for every contact, the configuration at which the
     produced profile passes through the contact point and the normal error there.
+
+    A task with free parameters (a value written `{search: [min, max]}`, or `{search:
+    auto}` for a start) is searched first: a seeded differential evolution screens
+    candidates (--jobs in parallel, --budget, --time-limit; Ctrl-C stops with the best so
+    far), the best are verified in full, and OUT/NAME.resolved.yaml gets the chosen values
+    (synth of it makes the same design without searching). Objective: every object passes,
+    then the largest margin.
     """
     started = time.perf_counter()
-    task = load(task_file)
-    loaded = time.perf_counter()
     try:
-        outcome = run(task, Options(method.value, field_interp.value, export=not no_export))
-    except ShapeError as e:
-        raise fail(locate(task, e)) from None
+        space = load_search_space(task_file)
+    except TaskError as e:
+        raise fail(str(e)) from None
+    options = Options(method.value, field_interp.value, export=not no_export)
+    searched = None
+    if space is None:
+        task = load(task_file)
+        loaded = time.perf_counter()
+        try:
+            outcome = run(task, options)
+        except ShapeError as e:
+            raise fail(locate(task, e)) from None
+    else:
+        task, outcome, values, result, verified = search_and_verify(
+            space, options, seed, budget, time_limit, jobs, scheduler, quiet or json_out
+        )
+        record(space, outcome, task, values, result, seed, verified)
+        searched = search_lines(space, values, result, verified, outcome.design.passed)
+        loaded = time.perf_counter() - sum(outcome.stage_times.values())
     out_dir = out if out is not None else Path("out") / task.name
     written = write_all(out_dir, outcome.files)
     design = outcome.design
@@ -82,9 +123,13 @@ def synth(
         payload["checks"] = outcome.design_dict["checks"]
         if not isinstance(design, HandDesign):
             payload["families"] = [{"name": f.name, "samples": len(f.l)} for f in design.families]
+        if searched:
+            payload["search"] = outcome.design_dict["search"]
         emit_json({**payload, "written": [str(p) for p in written], "time_s": times})
     elif not quiet:
         typer.echo(report)
+        if searched:
+            typer.echo("\n".join(searched))
         if verbose and not isinstance(design, HandDesign):
             _print_samples(design, times)
         for path in written:

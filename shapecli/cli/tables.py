@@ -84,6 +84,8 @@ def summary(task, design) -> str:
         lines += ["", *first_contact_table(design.first_contact, units, angular=design.angular)]
     if design.part_clearance:
         lines.append(whole_part_line(design.part_clearance, units))
+    if design.margin is not None:
+        lines.append(margin_line(design.margin, units))
     lines.append("  warnings: " + ("none" if not design.warnings else ""))
     lines += [f"    - {w}" for w in design.warnings]
     return "\n".join(lines)
@@ -250,4 +252,20 @@ def whole_part_line(rows: list, units: str) -> str:
         f"{len(rows) - failed} of {len(rows)} objects reached with "
         f"no overlap of the palm, the other finger or the object (largest {worst:.3g} "
         f"{units}^2)"
+    )
+
+
+def margin_line(margin, units: str) -> str:
+    """The margin (:class:`shapecli.checks.margin.Margin`): how near the nearest unplanned
+    touch comes at the planned first contacts."""
+
+    def g(x, unit=""):
+        return f"{x:.4g}{unit}" if math.isfinite(x) else "-"
+
+    if not math.isfinite(margin.value):
+        return "  margin: - (no palm and no second finger to keep clear of)"
+    return (
+        f"  margin: {margin.value:.3g} (smallest at the planned contacts: palm gap "
+        f"{g(margin.palm_gap, ' ' + units)}, finger gap {g(margin.finger_gap, ' ' + units)}, "
+        f"palm travel {g(margin.palm_travel)} of the travel; set by {margin.limiting})"
     )

@@ -21,6 +21,7 @@ from shapecli.config.models import (
 )
 from shapecli.config.problems import semantic_problems, spatial_problems, target_problems
 from shapecli.config.resolve import resolve
+from shapecli.config.search import free_values
 from shapecli.errors import TaskError, TaskIssue
 from shapecli.synth.task import Task
 from shapecli.targets.stability import stability_contact
@@ -91,6 +92,20 @@ def parse_task(text: str, source: str = "<task>") -> tuple[TaskModel, dict]:
                     f"expected a mapping of task keys, got {type(data).__name__}",
                     root.start_mark.line + 1,
                 )
+            ],
+        )
+    free = free_values(data)
+    if free:
+        raise TaskError(
+            source,
+            [
+                TaskIssue(
+                    format_path(path),
+                    "a free parameter ({search: ...}): only `shapecli synth` searches; use "
+                    "the file it writes, OUT/NAME.resolved.yaml, which has the chosen values",
+                    line_of(path, lines),
+                )
+                for path, _ in free
             ],
         )
     try:

@@ -13,6 +13,7 @@ from typing import Protocol, runtime_checkable
 
 from shapecli.checks.grasp import GripperGeometry, check_objects
 from shapecli.checks.local import verify_local
+from shapecli.checks.margin import planar_margin
 from shapecli.design.hand import HandDesign, hand_design
 from shapecli.design.part import clearance_of_part
 from shapecli.design.planar import SCHEMA, Design, design_from_solution
@@ -60,21 +61,31 @@ def build_design(task, solution, method: str = "exact", first_contact: bool = Tr
     design = design_from_solution(task, solution, checks, method)
     if task.targets and first_contact:
         design = design.with_first_contact(check_targets(task.mechanism, design))
+        if task.gripper is not None:
+            design = design.with_margin(margin_of(task.mechanism, design))
         # the whole part once its working profile makes every planned first contact
         if task.gripper is not None and design.first_contact_failed == 0:
             design = check_part(task, design)
     return design
 
 
-def check_part(task, design: Design) -> Design:
+def check_part(task, design: Design, step: float | None = None) -> Design:
     """The design with its whole part's clearance on the way to every object (the part as
     exported). A part that cannot be kept out of the palm (its hub or plate inside what the
     palm sweeps) fails the design with the reason, and is checked as built without the
     keep-out, so its overlaps are measured and its files can be looked at."""
     rows, problem = clearance_of_part(
-        design.to_dict(), task.export.part, task.mechanism, design.first_contact
+        design.to_dict(), task.export.part, task.mechanism, design.first_contact, step
     )
     return design.with_part_clearance(rows, problem)
+
+
+def margin_of(mechanism, design: Design):
+    """The margin of a gripper's design at its objects' first contacts
+    (:func:`shapecli.checks.margin.planar_margin`)."""
+    return planar_margin(
+        mechanism, design.profile_points, design.gripper, design.first_contact, design.size
+    )
 
 
 def check_targets(mechanism, design: Design) -> list:

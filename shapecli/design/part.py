@@ -134,12 +134,15 @@ def part_for_design(
     return build_part(points, normals, scaled, joint, extent * scale, region), to_units
 
 
-def clearance_of_part(design: dict, part_model, mechanism, checks) -> tuple[list, object]:
+def clearance_of_part(
+    design: dict, part_model, mechanism, checks, step: float | None = None
+) -> tuple[list, object]:
     """The whole part's clearance (:func:`shapecli.checks.part.part_clearance`) on the way
     to each of ``checks`` (the design's first-contact checks), the part built from the
     design file as it is exported. Returns the rows and the failure that kept the part
     from being routed round the palm (None when it was): such a part (its hub or plate
-    inside what the palm sweeps) is measured as built without the keep-out."""
+    inside what the palm sweeps) is measured as built without the keep-out. ``step``: the
+    sweep's (:func:`shapecli.checks.part.part_clearance`)."""
     problem = None
     try:
         part, _ = part_for_design(design, part_model, None, mechanism)
@@ -147,6 +150,6 @@ def clearance_of_part(design: dict, part_model, mechanism, checks) -> tuple[list
         problem = failure("part", e.key, str(e).split(": ", 1)[-1])
         part, _ = part_for_design(design, part_model, None, mechanism, False)
     rows = part_clearance(
-        mechanism, part.polygons, design.get("gripper"), checks, finger_extent(design)
+        mechanism, part.polygons, design.get("gripper"), checks, finger_extent(design), step
     )
     return rows, problem

@@ -11,6 +11,7 @@ import numpy as np
 
 from shapecli import tolerances as tol
 from shapecli.checks.grasp import summarize
+from shapecli.checks.margin import Margin
 from shapecli.diagnostics import Diagnostic, failure, warning
 from shapecli.synth.planar import join_pieces, profile_pieces
 
@@ -75,6 +76,7 @@ class Design:
     gripper: dict | None = None
     part_clearance: list = field(default_factory=list)
     part_routed: bool = True
+    margin: Margin | None = None
 
     def pieces(self) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
         """The profile's pieces in order (:func:`shapecli.synth.planar.profile_pieces`)."""
@@ -108,6 +110,10 @@ class Design:
             first_contact=list(checks),
             diagnostics=self.diagnostics + tuple(first_contact_failures(checks)),
         )
+
+    def with_margin(self, margin: Margin) -> Design:
+        """This design with its margin (:mod:`shapecli.checks.margin`)."""
+        return replace(self, margin=margin)
 
     def with_part_clearance(self, rows: list, problem=None) -> Design:
         """This design with its whole part's clearance (:mod:`shapecli.checks.part`);
@@ -217,6 +223,7 @@ class Design:
                 },
                 "first_contact": [c.to_dict(self.angular) for c in self.first_contact],
                 **self._part_clearance_dict(),
+                **({} if self.margin is None else {"margin": self.margin.to_dict()}),
                 "warnings": list(self.warnings),
             },
         }

@@ -1,0 +1,133 @@
+"""``shapecli synth`` of a task with free parameters: the seeded search, its progress, the
+verification of the best candidates, the search's record and the resolved task file."""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import typer
+
+from shapecli.app.pipeline import Options, run
+from shapecli.app.search import (
+    UNMADE,
+    VERIFY_CANDIDATES,
+    Evaluator,
+    run_search,
+    search_section,
+)
+from shapecli.cli.common import EXIT_CHECK_FAILED, fail
+
+
+class SearchProgress:
+    """A rich progress bar with the best objective so far on a terminal; a line per
+    generation otherwise (CI logs); nothing when quiet."""
+
+    def __init__(self, budget: int, quiet: bool) -> None:
+        self.quiet, self.bar = quiet, None
+        if not quiet and sys.stderr.isatty():
+            from rich.console import Console
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+
+            self.bar = Progress(
+                TextColumn("search"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TextColumn("best {task.fields[best]}, passing {task.fields[passing]}"),
+                console=Console(stderr=True),
+            )
+            self.bar.start()
+            self.task = self.bar.add_task("search", total=budget, best="-", passing=0)
+
+    def __call__(self, result) -> None:
+        best = min(e.objective for e in result.evaluations)
+        passing = sum(e.passed for e in result.evaluations)
+        if self.bar is not None:
+            self.bar.update(
+                self.task, completed=len(result.evaluations), best=f"{best:.4g}", passing=passing
+            )
+        elif not self.quiet:
+            typer.echo(
+                f"  search: {len(result.evaluations)} evaluations, best objective {best:.4g}, "
+                f"{passing} passing",
+                err=True,
+            )
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+
+
+def search_and_verify(space, options: Options, seed, budget, time_limit, jobs, scheduler, quiet):
+    """Search ``space``, then run the full pipeline on the best screened candidates until
+    one passes (or on the best one when none passed). Returns (task, outcome, values,
+    result, verified)."""
+    from shapecli.app.executors import SchedulerError
+
+    progress = SearchProgress(budget, quiet)
+    try:
+        with Evaluator(space, jobs, scheduler) as evaluate:
+            result = run_search(
+                space,
+                evaluate,
+                seed=seed,
+                budget=budget,
+                time_limit=time_limit,
+                on_batch=progress,
+            )
+    except SchedulerError as e:
+        raise fail(str(e)) from None
+    finally:
+        progress.close()
+    ranked = result.ranked()
+    if not ranked:
+        raise fail(f"{space.source}: the search stopped before any candidate was evaluated")
+    if ranked[0].objective >= UNMADE:
+        why = "; ".join(ranked[0].failures)
+        raise fail(
+            f"{space.source}: no candidate in the ranges can be made "
+            f"({len(ranked)} tried); the first: {why}",
+            EXIT_CHECK_FAILED,
+        )
+    passing = [e for e in ranked if e.passed][:VERIFY_CANDIDATES]
+    verified = 0
+    for candidate in passing or ranked[:1]:
+        task = space.task_at(candidate.values)
+        outcome = run(task, options)
+        verified += 1
+        if outcome.design.passed:
+            break
+    return task, outcome, candidate.values, result, verified
+
+
+def record(space, outcome, task, values, result, seed: int, verified: int) -> None:
+    """Put the search's section into design.json and the resolved task file beside it."""
+    design_dict = outcome.design_dict
+    design_dict["search"] = search_section(space, result, values, seed, verified)
+    outcome.files["design.json"] = outcome.design.to_json(design_dict).encode()
+    header = (
+        f"# {space.source} with the values chosen by `shapecli synth --seed {seed}` written "
+        "in; `shapecli synth` of this file makes the same design without searching.\n"
+    )
+    outcome.files[f"{task.name}.resolved.yaml"] = (header + space.text_at(values)).encode()
+
+
+def search_lines(space, values, result, verified: int, passed: bool) -> list[str]:
+    """The report's search lines: what was searched, what was chosen, how it ended."""
+    lines = [
+        f"  search: {len(result.evaluations)} candidates screened in {result.seconds:.1f} s "
+        f"(stopped: {result.stopped}), {sum(e.passed for e in result.evaluations)} passed the "
+        f"screen; {verified} verified in full",
+    ]
+    for p, v in zip(space.parameters, values, strict=True):
+        lines.append(f"    {p.name} = {v:.6g}  (searched {p.lo:g} .. {p.hi:g}, line {p.line})")
+    if not passed:
+        best = result.best
+        why = "; ".join(best.failures) if best is not None and best.failures else "see above"
+        lines.append(f"    no candidate in the ranges passes; the best fails: {why}")
+    return lines
+
+
+def margin_value(outcome) -> float:
+    margin = getattr(outcome.design, "margin", None)
+    return math.inf if margin is None else margin.value

@@ -1,0 +1,192 @@
+"""Free parameters of a task file: a value written ``{search: [min, max]}`` (or
+``{search: auto}`` where the task gives the range) is left to the design search (thesis
+§9.2: choose the mechanism's and the shape's free parameters together).
+
+A :class:`SearchSpace` keeps the file's text and where each free value is written; a
+candidate is that text with numbers written in place of the free values (the same lines,
+comments kept), read by :func:`shapecli.config.load_text` like any task file. The resolved
+file a search writes is the same text at the chosen values, so ``shapecli synth`` of it
+reproduces the design exactly.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+from shapecli.config.lines import format_path
+from shapecli.errors import TaskError, TaskIssue
+
+__all__ = ["FreeParameter", "SearchSpace", "free_values", "load_search_space"]
+
+SEARCH_KEY = "search"
+# where `search: auto` knows the range: the start of a family or grasp within the travel
+AUTO_FROM_TRAVEL = {"start_deg": "travel_deg", "start": "travel"}
+
+
+@dataclass(frozen=True)
+class FreeParameter:
+    """One free value: its YAML path, its range, its 1-based line and where its
+    ``{search: ...}`` is written in the text (character offsets)."""
+
+    path: tuple
+    lo: float
+    hi: float
+    line: int
+    span: tuple[int, int]
+
+    @property
+    def name(self) -> str:
+        return format_path(self.path)
+
+    def to_dict(self, value: float | None = None) -> dict:
+        out = {"path": self.name, "min": self.lo, "max": self.hi, "line": self.line}
+        if value is not None:
+            out["value"] = value
+        return out
+
+
+@dataclass(frozen=True)
+class SearchSpace:
+    """A task file with free parameters: its text, source and the parameters in order of
+    appearance."""
+
+    text: str
+    source: str
+    parameters: tuple[FreeParameter, ...]
+
+    @property
+    def bounds(self) -> list[tuple[float, float]]:
+        return [(p.lo, p.hi) for p in self.parameters]
+
+    def text_at(self, values) -> str:
+        """The task file with ``values`` written in place of the free parameters."""
+        if len(values) != len(self.parameters):
+            raise ValueError(f"{len(values)} values for {len(self.parameters)} free parameters")
+        out, at = [], 0
+        for p, v in zip(self.parameters, values, strict=True):
+            a, b = p.span
+            out += [self.text[at:a], repr(float(v)), "\n" * self.text[a:b].count("\n")]
+            at = b
+        return "".join(out) + self.text[at:]
+
+    def task_at(self, values):
+        """The resolved task at ``values`` (:class:`shapecli.errors.TaskError` where these
+        values make the file invalid, located in the original file's lines)."""
+        from shapecli.config.load import load_text
+
+        return load_text(self.text_at(values), self.source)
+
+    def midpoint(self) -> list[float]:
+        return [0.5 * (p.lo + p.hi) for p in self.parameters]
+
+
+def _nodes(node, prefix: tuple, out: dict) -> None:
+    import yaml
+
+    out[prefix] = node
+    if isinstance(node, yaml.MappingNode):
+        for key, value in node.value:
+            if isinstance(key, yaml.ScalarNode):
+                _nodes(value, prefix + (key.value,), out)
+    elif isinstance(node, yaml.SequenceNode):
+        for i, item in enumerate(node.value):
+            _nodes(item, prefix + (i,), out)
+
+
+def free_values(data, prefix: tuple = ()) -> list[tuple[tuple, object]]:
+    """Every ``{search: ...}`` mapping in parsed YAML data: (path, what follows search)."""
+    if isinstance(data, dict):
+        if SEARCH_KEY in data:
+            return [(prefix, data)]
+        return [hit for k, v in data.items() for hit in free_values(v, prefix + (k,))]
+    if isinstance(data, list):
+        return [hit for i, v in enumerate(data) for hit in free_values(v, prefix + (i,))]
+    return []
+
+
+def _travel(data: dict, key: str):
+    mech = data.get("mechanism")
+    return mech.get(key) if isinstance(mech, dict) else None
+
+
+def _range(path: tuple, spec, data: dict) -> tuple[float, float] | str:
+    """(lo, hi) of one free value, or what is wrong with it."""
+    if set(spec) != {SEARCH_KEY}:
+        extra = ", ".join(sorted(str(k) for k in spec if k != SEARCH_KEY))
+        return f"a free parameter takes only `search`, got also {extra}"
+    value = spec[SEARCH_KEY]
+    if value == "auto":
+        key = path[-1] if path and isinstance(path[-1], str) else None
+        travel = _travel(data, AUTO_FROM_TRAVEL[key]) if key in AUTO_FROM_TRAVEL else None
+        if key not in AUTO_FROM_TRAVEL:
+            return (
+                "`search: auto` knows the range of a start (start_deg, start) only; "
+                "expected search: [min, max] here"
+            )
+        if not (isinstance(travel, list) and len(travel) == 2):
+            where = f"mechanism.{AUTO_FROM_TRAVEL[key]}"
+            return f"`search: auto` takes the range from {where}, which is not given"
+        value = travel
+    ok = (
+        isinstance(value, list)
+        and len(value) == 2
+        and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
+    )
+    if not ok or not all(math.isfinite(v) for v in value):
+        return f"expected search: [min, max] with two numbers (or search: auto), got {value!r}"
+    lo, hi = float(value[0]), float(value[1])
+    if not lo < hi:
+        return f"expected min < max, got [{value[0]}, {value[1]}]"
+    return lo, hi
+
+
+def parse_search_space(text: str, source: str = "<task>") -> SearchSpace | None:
+    """The free parameters of a task file's text (None when it has none).
+
+    Raises
+    ------
+    TaskError
+        A free value written wrongly, or a file that is not valid at the ranges' middle
+        (the located messages of any task file).
+    """
+    import yaml
+
+    try:
+        data = yaml.safe_load(text)
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError:
+        return None  # the task loader reports it, located
+    if not isinstance(data, dict):
+        return None
+    hits = free_values(data)
+    if not hits:
+        return None
+    nodes: dict = {}
+    _nodes(root, (), nodes)
+    params, issues = [], []
+    for path, spec in hits:
+        node = nodes[path]
+        found = _range(path, spec, data)
+        line = node.start_mark.line + 1
+        if isinstance(found, str):
+            issues.append(TaskIssue(format_path(path), found, line))
+            continue
+        span = (node.start_mark.index, node.end_mark.index)
+        params.append(FreeParameter(path, found[0], found[1], line, span))
+    if issues:
+        raise TaskError(source, issues)
+    space = SearchSpace(text, source, tuple(params))
+    space.task_at(space.midpoint())  # a file that is wrong whatever the values: exit 2 now
+    return space
+
+
+def load_search_space(path: str | Path) -> SearchSpace | None:
+    """:func:`parse_search_space` of a file (None without free parameters, or when the
+    file cannot be read: the task loader reports that)."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return None
+    return parse_search_space(text, str(path))

@@ -1,0 +1,204 @@
+"""The design search (shapecli.config.search, shapecli.app.search): free parameters in a task
+file, a seeded differential evolution that finds the known optimum of an analytic objective
+and a passing gripper with a larger margin than the hand-tuned one, the same design for the
+same seed whatever the jobs, a resolved file that reproduces it, and a specification no
+design meets reported as such."""
+
+import json
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from shapecli.app.search import Evaluation, run_search, screen
+from shapecli.cli import app
+from shapecli.config import load_text
+from shapecli.config.search import parse_search_space
+from shapecli.errors import TaskError
+from tests.helpers import TASKS
+
+GRIPPER = """\
+name: searched-gripper
+units: mm
+mechanism:
+  type: revolute
+  center: [{search: [25, 60]}, -15]   # the joint's x, placed by the search
+  travel_deg: [-20, 90]
+targets:
+  - type: disk_scale
+    name: disks
+    radius: [15, 30]
+    contact_angle_deg: 30
+    samples: 6
+    start_deg:
+      search: auto
+gripper:
+  fingers: 2
+  symmetry: mirror
+  axis_x: 0
+  palm: {height: PALM, half_width: 40, thickness: 6}
+export:
+  formats: [svg]
+  part: {thickness: 8, back_offset: 6, hub_radius: 7, bore_diameter: 5}
+"""
+
+
+def _write(tmp_path, text, name="task.yaml"):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def test_free_parameters_are_found_with_their_lines_and_ranges():
+    space = parse_search_space(GRIPPER.replace("PALM", "0"), "g.yaml")
+    names = [(p.name, p.lo, p.hi, p.line) for p in space.parameters]
+    # auto: a start ranges over the travel
+    assert names == [("mechanism.center[0]", 25, 60, 5), ("targets[0].start_deg", -20, 90, 14)]
+    text = space.text_at([40.0, 20.0])
+    assert "center: [40.0, -15]   # the joint's x" in text  # comments and lines kept
+    assert text.count("\n") == GRIPPER.count("\n")
+    task = load_text(text, "g.yaml")
+    assert task.mechanism.center == (40.0, -15.0)
+
+
+@pytest.mark.parametrize(
+    ("value", "expected"),
+    [
+        ("{search: [60, 25]}", "expected min < max, got [60, 25]"),
+        ("{search: [1, two]}", "expected search: [min, max] with two numbers"),
+        ("{search: auto}", "`search: auto` knows the range of a start"),
+        ("{search: [25, 60], step: 1}", "a free parameter takes only `search`, got also step"),
+    ],
+)
+def test_a_free_parameter_written_wrongly_is_a_located_error(value, expected, runner, tmp_path):
+    text = GRIPPER.replace("PALM", "0").replace("{search: [25, 60]}", value)
+    path = _write(tmp_path, text)
+    result = runner.invoke(app, ["synth", str(path), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2
+    assert f"{path}:5: mechanism.center[0]: {expected}" in result.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_only_synth_searches(runner, tmp_path):
+    path = _write(tmp_path, GRIPPER.replace("PALM", "0"))
+    result = runner.invoke(app, ["plot", str(path), "--out", str(tmp_path / "p.png")])
+    assert result.exit_code == 2
+    assert f"{path}:5: mechanism.center[0]: a free parameter" in result.stderr
+    with pytest.raises(TaskError, match="resolved.yaml"):
+        load_text(GRIPPER.replace("PALM", "0"), "g.yaml")
+
+
+def test_the_search_finds_a_known_optimum():
+    """An analytic objective on two free parameters: the passing region is the disk of
+    radius 0.5 about (0.3, -0.2) and the margin falls off from its centre, so the optimum
+    is (0.3, -0.2) with margin 0.25."""
+    space = SimpleNamespace(parameters=[None, None], bounds=[(-1.0, 1.0), (-1.0, 1.0)])
+
+    def evaluate(batch):
+        out = []
+        for x, y in batch:
+            r2 = (x - 0.3) ** 2 + (y + 0.2) ** 2
+            margin = 0.25 - r2
+            passed = margin > 0
+            out.append(Evaluation((x, y), -margin if passed else 1 + r2, passed, margin))
+        return out
+
+    result = run_search(space, evaluate, seed=3, budget=2000, patience=30)
+    best = result.best
+    assert best.passed and np.allclose(best.values, (0.3, -0.2), atol=1e-2)
+    assert best.margin == pytest.approx(0.25, abs=1e-4)
+    assert result.history == sorted(result.history, reverse=True)  # best so far, per generation
+    again = run_search(space, evaluate, seed=3, budget=2000, patience=30)
+    assert again.best.values == best.values and len(again.evaluations) == len(result.evaluations)
+
+
+def test_a_searched_gripper_passes_with_more_margin_than_the_tuned_one(runner, tmp_path):
+    """The joint's x and the start left free: the search's design passes every check in
+    full, with a larger margin than the shipped scale-invariant gripper's hand-placed joint
+    (40, -15) and start 20 deg; the resolved file reproduces it without searching."""
+    path = _write(tmp_path, GRIPPER.replace("PALM", "0"))
+    out = tmp_path / "o"
+    result = runner.invoke(
+        app, ["synth", str(path), "--out", str(out), "--budget", "40", "--seed", "1"]
+    )
+    assert result.exit_code == 0, result.output
+    design = json.loads((out / "design.json").read_text())
+    assert design["checks"]["passed"]
+    search = design["search"]
+    assert search["seed"] == 1 and search["evaluations"] == 40
+    assert [p["path"] for p in search["parameters"]] == [
+        "mechanism.center[0]",
+        "targets[0].start_deg",
+    ]
+    x, start = (p["value"] for p in search["parameters"])
+    assert 25 <= x <= 60 and -20 <= start <= 90
+    assert len(search["objective_history"]) >= 2
+    shipped = (
+        (TASKS / "scale_invariant_gripper.yaml").read_text().replace("samples: 40", "samples: 6")
+    )
+    tuned = _write(tmp_path, shipped, "tuned.yaml")
+    assert (
+        runner.invoke(
+            app, ["synth", str(tuned), "--out", str(tmp_path / "t"), "--no-export"]
+        ).exit_code
+        == 0
+    )
+    tuned_margin = json.loads((tmp_path / "t" / "design.json").read_text())["checks"]["margin"]
+    assert design["checks"]["margin"]["value"] > tuned_margin["value"] > 0
+    assert "mechanism.center[0] = " in result.stdout and "search: 40 candidates" in result.stdout
+    # the resolved file: the same design without searching
+    resolved = out / "searched-gripper.resolved.yaml"
+    again = runner.invoke(
+        app, ["synth", str(resolved), "--out", str(tmp_path / "r"), "--no-export"]
+    )
+    assert again.exit_code == 0, again.output
+    redo = json.loads((tmp_path / "r" / "design.json").read_text())
+    assert "search" not in redo
+    assert (
+        np.max(np.abs(np.subtract(redo["profile"]["points"], design["profile"]["points"]))) <= 1e-9
+    )
+    assert redo["checks"]["margin"] == design["checks"]["margin"]
+
+
+def test_the_same_seed_gives_the_same_candidates_whatever_the_jobs():
+    space = parse_search_space(GRIPPER.replace("PALM", "0"), "g.yaml")
+    from shapecli.app.search import Evaluator
+
+    runs = []
+    for jobs in (1, 2):
+        with Evaluator(space, jobs) as evaluate:
+            runs.append(run_search(space, evaluate, seed=5, budget=24))
+    assert [e.values for e in runs[0].evaluations] == [e.values for e in runs[1].evaluations]
+    assert [e.objective for e in runs[0].evaluations] == [e.objective for e in runs[1].evaluations]
+    other = run_search(space, lambda b: [screen(space, x) for x in b], seed=6, budget=24)
+    assert [e.values for e in other.evaluations] != [e.values for e in runs[0].evaluations]
+
+
+def test_a_specification_no_design_meets_is_reported(runner, tmp_path):
+    """The joint inside the smallest disk's reach: every candidate's finger crosses its
+    mirror image or misses; exit 1, the best candidate written, the reason printed."""
+    text = GRIPPER.replace("PALM", "0").replace("{search: [25, 60]}", "{search: [1, 4]}")
+    path = _write(tmp_path, text)
+    out = tmp_path / "o"
+    result = runner.invoke(app, ["synth", str(path), "--out", str(out), "--budget", "20"])
+    assert result.exit_code == 1, result.output
+    assert "no candidate in the ranges passes; the best fails:" in result.stdout
+    design = json.loads((out / "design.json").read_text())
+    assert design["checks"]["passed"] is False
+    assert design["search"]["passing_screened"] == 0
+    assert (out / "searched-gripper.resolved.yaml").exists()
+
+
+def test_candidates_are_ranked_made_and_failing_below_passing():
+    """Objective: a candidate the solver refuses 3, one whose objects fail 1 + their share,
+    a passing one minus its margin."""
+    text = GRIPPER.replace("PALM", "0").replace("{search: [25, 60]}", "{search: [-100, 100]}")
+    space = parse_search_space(text, "g.yaml")
+    refused = screen(space, [0.0, 20.0])  # the family leaves the travel
+    crossing = screen(space, [5.0, 20.0])  # the fingers cross on the smallest disks
+    good = screen(space, [40.0, 20.0])
+    assert refused.objective == 3.0 and "leaves the travel" in refused.failures[0]
+    assert 1 < crossing.objective < 2 and "cross each other" in crossing.failures[0]
+    assert good.passed and good.objective == pytest.approx(-good.margin) and good.margin > 0
+    assert not refused.passed and math.isinf(refused.margin)
