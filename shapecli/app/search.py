@@ -10,11 +10,12 @@ dependency beyond scipy; CMA-ES would need ``cma`` and gains little on the few (
 bounded parameters a task leaves free.
 
 Each candidate is **screened**: synthesised, checked locally, closed on its *sampled*
-objects only and, when those pass, its whole part closed on them too (:func:`screen`). Objective: a candidate
-that cannot be made scores 3; one that fails scores 1 + the share of its objects that
-fail (and 1 more if a family fails its local check); one that passes scores minus its
-margin (at most 1). The best candidates are then **verified** by the full pipeline
-(:func:`shapecli.app.pipeline.run`: every object, the part), best first, until one passes.
+objects only and, when those pass, its whole part closed on them too (:func:`screen`).
+Objective: a candidate that cannot be made scores 3; one whose part cannot be built 2; one
+that fails scores 1 + the share of its objects that fail (and 1 more if a family fails its
+local check); one that passes scores minus its margin (at most 1). The best candidates are
+then **verified** by the full pipeline (:func:`shapecli.app.pipeline.run`: every object,
+the part), best first, until one passes.
 """
 
 from __future__ import annotations
@@ -38,6 +39,8 @@ __all__ = [
 
 # objective of a candidate the task loader or the solver refuses
 UNMADE = 3.0
+# ... and of one whose profile passes but whose part cannot be built (export.part)
+PART_UNBUILT = 2.0
 # a passing candidate's margin counts up to this (an infinite margin: nothing to keep clear)
 MARGIN_CAP = 1.0
 # candidates per generation (at least 5 per free parameter)
@@ -139,7 +142,10 @@ def screen(space, values) -> Evaluation:
             if not local_failed and design.first_contact_failed == 0:
                 # the whole part, once the profile passes, on a coarser sweep
                 step = tol.SEARCH_PART_STEP_REL * task.size
-                design = check_part(task, design, step)
+                try:
+                    design = check_part(task, design, step)
+                except ShapeError as e:  # a part the task's dimensions cannot build
+                    return done(PART_UNBUILT, failures=[str(e).splitlines()[0]])
     failed = design.first_contact_failed + design.part_clearance_failed
     total = max(len(design.first_contact), 1)
     if local_failed or failed or not design.part_routed:
@@ -169,9 +175,10 @@ def run_search(
 ) -> SearchResult:
     """Differential evolution over ``space``'s ranges; ``evaluate_batch(list of value
     tuples) -> list of Evaluation`` screens one generation (in order). Stops at ``budget``
-    evaluations, at ``time_limit`` seconds, after ``patience`` generations without a
-    better passing candidate once one passes, or at Ctrl-C (the evaluations so far are
-    kept). ``on_batch(result)`` is called after each generation."""
+    evaluations, at the first generation that ends after ``time_limit`` seconds, after
+    ``patience`` generations without a better passing candidate once one passes, or at
+    Ctrl-C (the evaluations so far are kept). ``on_batch(result)`` is called after each
+    generation."""
     from scipy.optimize import differential_evolution
 
     result = SearchResult()
@@ -183,8 +190,6 @@ def run_search(
         room = budget - len(result.evaluations)
         if room <= 0:
             raise Stop(f"budget of {budget} evaluations")
-        if time_limit is not None and time.perf_counter() - started > time_limit:
-            raise Stop(f"time limit of {time_limit:g} s")
         try:
             batch = evaluate_batch(xs[:room])
         except KeyboardInterrupt:
@@ -200,6 +205,8 @@ def run_search(
             on_batch(result)
         if len(batch) < len(xs):
             raise Stop(f"budget of {budget} evaluations")
+        if time_limit is not None and time.perf_counter() - started > time_limit:
+            raise Stop(f"time limit of {time_limit:g} s")
         if state["best"] < 0 and state["stale"] >= patience:
             raise Stop(f"no better design in {patience} generations")
         return [e.objective for e in batch]
@@ -222,6 +229,8 @@ def run_search(
         result.stopped = "converged"
     except Stop as stop:
         result.stopped = stop.reason
+    except KeyboardInterrupt:  # between generations: keep what was screened
+        result.stopped = "interrupted"
     result.seconds = time.perf_counter() - started
     return result
 

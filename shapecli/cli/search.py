@@ -17,6 +17,8 @@ from shapecli.app.search import (
     search_section,
 )
 from shapecli.cli.common import EXIT_CHECK_FAILED, fail
+from shapecli.config import locate
+from shapecli.errors import ShapeError
 
 
 class SearchProgress:
@@ -91,12 +93,23 @@ def search_and_verify(space, options: Options, seed, budget, time_limit, jobs, s
         )
     passing = [e for e in ranked if e.passed][:VERIFY_CANDIDATES]
     verified = 0
+    outcome = None
     for candidate in passing or ranked[:1]:
         task = space.task_at(candidate.values)
-        outcome = run(task, options)
         verified += 1
+        try:
+            outcome = run(task, options)
+        except ShapeError as e:  # the best failing candidate's part cannot be built
+            problem = locate(task, e)
+            continue
         if outcome.design.passed:
             break
+    if outcome is None:
+        raise fail(
+            f"{space.source}: no candidate in the ranges passes, and the best cannot be "
+            f"built: {problem}",
+            EXIT_CHECK_FAILED,
+        )
     return task, outcome, candidate.values, result, verified
 
 

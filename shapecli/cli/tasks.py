@@ -21,6 +21,7 @@ from shapecli.cli.common import (
     fail,
 )
 from shapecli.config import TaskModel, load_task
+from shapecli.config.search import load_search_space
 from shapecli.errors import TaskError
 
 
@@ -67,18 +68,22 @@ def validate(
     quiet: QuietOption = False,
     verbose: VerboseOption = False,
 ) -> None:
-    """Check task files without solving them; print one line per problem."""
+    """Check task files without solving them; print one line per problem. A file with free
+    parameters ({search: [min, max]}) is checked with each at its range's middle."""
 
     report = []
     for path in task_files:
         try:
-            task = load_task(path)
+            space = load_search_space(path)  # free parameters: valid at their ranges' middle
+            task = load_task(path) if space is None else space.task_at(space.midpoint())
             report.append({"file": str(path), "ok": True, "problems": []})
             if not (quiet or json_out):
                 detail = ""
+                if space is not None:
+                    detail = f" ({len(space.parameters)} free parameters for synth to search)"
                 if verbose:
                     fams = ", ".join(f"{f.name} ({len(f.l)} samples)" for f in task.families)
-                    detail = f" ({task.kind} mechanism, units {task.units}; families: {fams})"
+                    detail += f" ({task.kind} mechanism, units {task.units}; families: {fams})"
                 typer.echo(f"{path}: ok{detail}")
         except TaskError as e:
             lines = str(e).splitlines()

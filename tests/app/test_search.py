@@ -11,7 +11,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from shapecli.app.search import Evaluation, run_search, screen
+from shapecli.app.search import Evaluation, Evaluator, run_search, screen
 from shapecli.cli import app
 from shapecli.config import load_text
 from shapecli.config.search import parse_search_space
@@ -81,10 +81,14 @@ def test_a_free_parameter_written_wrongly_is_a_located_error(value, expected, ru
 
 
 def test_only_synth_searches(runner, tmp_path):
+    """plot refuses a free parameter (pointing to the resolved file); validate checks the
+    file at the ranges' middle."""
     path = _write(tmp_path, GRIPPER.replace("PALM", "0"))
     result = runner.invoke(app, ["plot", str(path), "--out", str(tmp_path / "p.png")])
     assert result.exit_code == 2
     assert f"{path}:5: mechanism.center[0]: a free parameter" in result.stderr
+    checked = runner.invoke(app, ["validate", str(path)])
+    assert checked.exit_code == 0 and "ok (2 free parameters for synth to search)" in checked.stdout
     with pytest.raises(TaskError, match="resolved.yaml"):
         load_text(GRIPPER.replace("PALM", "0"), "g.yaml")
 
@@ -161,16 +165,24 @@ def test_a_searched_gripper_passes_with_more_margin_than_the_tuned_one(runner, t
     assert redo["checks"]["margin"] == design["checks"]["margin"]
 
 
-def test_the_same_seed_gives_the_same_candidates_whatever_the_jobs():
-    space = parse_search_space(GRIPPER.replace("PALM", "0"), "g.yaml")
-    from shapecli.app.search import Evaluator
+def test_the_same_seed_gives_the_same_candidates_on_one_two_jobs_or_a_cluster():
+    import distributed
 
+    space = parse_search_space(GRIPPER.replace("PALM", "0"), "g.yaml")
     runs = []
     for jobs in (1, 2):
         with Evaluator(space, jobs) as evaluate:
             runs.append(run_search(space, evaluate, seed=5, budget=24))
-    assert [e.values for e in runs[0].evaluations] == [e.values for e in runs[1].evaluations]
-    assert [e.objective for e in runs[0].evaluations] == [e.objective for e in runs[1].evaluations]
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
+        with Evaluator(space, scheduler=cluster.scheduler_address) as evaluate:
+            runs.append(run_search(space, evaluate, seed=5, budget=24))
+    for other in runs[1:]:
+        assert [e.values for e in other.evaluations] == [e.values for e in runs[0].evaluations]
+        assert [e.objective for e in other.evaluations] == [
+            e.objective for e in runs[0].evaluations
+        ]
     other = run_search(space, lambda b: [screen(space, x) for x in b], seed=6, budget=24)
     assert [e.values for e in other.evaluations] != [e.values for e in runs[0].evaluations]
 
@@ -202,3 +214,24 @@ def test_candidates_are_ranked_made_and_failing_below_passing():
     assert 1 < crossing.objective < 2 and "cross each other" in crossing.failures[0]
     assert good.passed and good.objective == pytest.approx(-good.margin) and good.margin > 0
     assert not refused.passed and math.isinf(refused.margin)
+
+
+def test_ctrl_c_and_the_limits_stop_with_what_was_screened():
+    space = SimpleNamespace(parameters=[None], bounds=[(0.0, 1.0)])
+    calls = []
+
+    def evaluate(batch):
+        calls.append(len(batch))
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return [Evaluation(tuple(x), 1.0 + x[0], False, -math.inf) for x in batch]
+
+    result = run_search(space, evaluate, seed=0, budget=1000)
+    assert result.stopped == "interrupted"
+    assert len(result.evaluations) == sum(calls[:2]) and len(result.history) == 2
+    calls.clear()
+    capped = run_search(space, evaluate, seed=0, budget=30)
+    assert capped.stopped == "budget of 30 evaluations" and len(capped.evaluations) == 30
+    calls.clear()
+    timed = run_search(space, evaluate, seed=0, time_limit=0.0)  # the first generation runs
+    assert timed.stopped == "time limit of 0 s" and len(timed.evaluations) == calls[0] == 20
