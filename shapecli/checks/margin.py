@@ -22,9 +22,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapecli.checks.grasp import GripperGeometry
-from shapecli.geometry.se2 import apply
+from shapecli.geometry.se2 import apply, inverse_pose
 
-__all__ = ["Margin", "planar_margin"]
+__all__ = ["EdgeMargin", "Margin", "edge_margin", "planar_margin"]
 
 
 @dataclass(frozen=True)
@@ -97,3 +97,40 @@ def planar_margin(mechanism, points, gripper, checks, size: float) -> Margin:
         palm_travel=float(np.min(palm_travel)),
         limiting=limiting,
     )
+
+
+@dataclass(frozen=True)
+class EdgeMargin:
+    """A hand finger's margin: the smallest distance (task units) from an object's simulated
+    first contact to the edge of the finger's working surface (its sides and tip, in the
+    finger's frame), over the task's size; ``limiting``: the object that sets it."""
+
+    value: float
+    edge: float
+    limiting: str
+
+    def to_dict(self) -> dict:
+        finite = math.isfinite(self.value)
+        return {
+            "value": float(self.value) if finite else None,
+            "edge": float(self.edge) if finite else None,
+            "limiting": self.limiting,
+        }
+
+
+def edge_margin(mechanism, surface, checks, size: float) -> EdgeMargin:
+    """How far inside the working surface's outline each object's first contact lies
+    (``checks``: :class:`shapecli.checks.hand.SphereCheck`, points in finger 0's frame at
+    their configuration): a contact planned near the finger's side edge is made by the
+    edge itself when the part or the object is a little off."""
+    reached = [c for c in checks if math.isfinite(c.t) and np.all(np.isfinite(c.point))]
+    if not reached:
+        return EdgeMargin(math.inf, math.inf, "")
+    ts = np.array([c.t for c in reached])
+    points = np.stack([c.point for c in reached])
+    body = apply(inverse_pose(mechanism.pose(ts)), points)  # on the finger at t = 0
+    edge = surface.edge_distance(body[:, 1], body[:, 2])
+    k = int(np.argmin(edge))
+    c = reached[k]
+    what = f"{c.grasp} {'side' if c.kind == 'prism' else 'r'} = {c.radius:.4g} ({c.family})"
+    return EdgeMargin(float(edge[k]) / size, float(edge[k]), what)

@@ -141,6 +141,12 @@ def hand_summary(design) -> str:
         )
     if design.first_contact:
         lines += [""] + hand_contact_table(design.first_contact, u)
+        if design.margin is not None and math.isfinite(design.margin.value):
+            m = design.margin
+            lines.append(
+                f"  margin: {m.value:.3g} (the contact nearest the surface's side or tip edge: "
+                f"{m.edge:.3g} {u} inside it, {m.limiting})"
+            )
     else:
         lines += ["", "  first contact: no grasps, so no objects to close the finger on"]
     times = ", ".join(f"{k} {v:.2f} s" for k, v in design.stage_times.items())

@@ -20,6 +20,7 @@ from shapecli.checks.hand import (
     summary_rows,
     surface_fit_errors,
 )
+from shapecli.checks.margin import EdgeMargin, edge_margin
 from shapecli.diagnostics import Diagnostic, failure
 
 __all__ = ["HandDesign", "hand_design"]
@@ -43,6 +44,7 @@ class HandDesign:
     first_contact: list = field(default_factory=list)
     stage_times: dict = field(default_factory=dict)
     angular: bool = True
+    margin: EdgeMargin | None = None
 
     @property
     def strip_normal_error_deg(self) -> float:
@@ -190,6 +192,7 @@ class HandDesign:
                 "surface_fit": self.surface_fit_rows(),
                 "first_contact_summary": self.summary_rows(),
                 "first_contact": [c.to_dict() for c in self.first_contact],
+                **({} if self.margin is None else {"margin": self.margin.to_dict()}),
                 "stage_times_s": self.stage_times,
                 "warnings": list(self.warnings),
             },
@@ -233,4 +236,5 @@ def hand_design(task, solution) -> HandDesign:
         surface_normal_error_deg=normal_error,
         first_contact=checks,
         stage_times=times,
+        margin=edge_margin(task.mechanism, surface, checks, task.size) if checks else None,
     )

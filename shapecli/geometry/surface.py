@@ -143,6 +143,26 @@ class HeightSurface:
         u = np.clip((z - za) / (zb - za), 0.0, 1.0)
         return 0.5 * (y1 - y0) * (1.0 + (scale - 1.0) * u)
 
+    def edge_distance(self, y, z) -> NDArray[np.float64]:
+        """Distance in (y, z) from points inside the outline to its sides and tip (not its
+        base, where the finger's web joins): the outline is straight between its corners
+        at z0, the taper's ends and z1."""
+        y0, y1, z0, z1 = self.outline
+        c = 0.5 * (y0 + y1)
+        kinks = [] if self.taper is None else [v for v in self.taper[:2] if z0 < v < z1]
+        zs = np.array([z0, *kinks, z1])
+        hw = self.half_width(zs)
+        side = [np.stack([c + s * hw, zs], -1) for s in (1.0, -1.0)]
+        segments = [(a[k], a[k + 1]) for a in side for k in range(len(zs) - 1)]
+        segments.append((side[0][-1], side[1][-1]))  # the tip
+        p = np.stack(np.broadcast_arrays(np.asarray(y, float), np.asarray(z, float)), -1)
+        out = np.full(p.shape[:-1], np.inf)
+        for a, b in segments:
+            d = b - a
+            u = np.clip(((p - a) @ d) / float(d @ d), 0.0, 1.0)
+            out = np.minimum(out, np.linalg.norm(p - a - u[..., None] * d, axis=-1))
+        return out
+
     def clip(self, y, z) -> tuple[NDArray, NDArray]:
         """(y, z) moved to the nearest point of the outline along y after clipping z."""
         y0, y1, z0, z1 = self.outline
