@@ -121,9 +121,11 @@ def screen(space, values) -> Evaluation:
     try:
         task = space.task_at(values)
         if task.hand is not None:
-            from shapecli.app.pipeline import synthesize_design
+            from shapecli.design.hand import hand_design
+            from shapecli.targets.mlab_hand import sampled_only
 
-            return _judged(done, synthesize_design(task))
+            solution = synthesize(task)
+            return _judged(done, hand_design(task, solution, sampled_only(task.hand.objects)))
         design = build_design(task, synthesize(task), "exact", first_contact=False)
     except (TaskError, ShapeError) as e:
         return done(UNMADE, failures=[str(e).splitlines()[0]])
@@ -156,12 +158,18 @@ def screen(space, values) -> Evaluation:
 
 
 def _judged(done, design):
-    """A hand candidate: its full checks (no cheaper screen, and no margin, yet)."""
-    failures = [d for d in design.diagnostics if d.level == "failure"]
-    if failures:
-        share = len(failures) / (len(failures) + 1)
-        return done(1.0 + share, failures=[str(f) for f in failures[:3]])
-    return done(-MARGIN_CAP, True, math.inf)
+    """A hand candidate, closed on its sampled objects: 1 + the share that fail (+1 when the
+    surface misses its strips), or minus its margin (:func:`shapecli.checks.margin.edge_margin`)."""
+    failed = design.first_contact_failed
+    surface_failed = any(
+        d.level == "failure" and "objects fail" not in d.message for d in design.diagnostics
+    )
+    if failed or surface_failed:
+        reasons = [str(d) for d in design.diagnostics if d.level == "failure"][:3]
+        share = failed / max(len(design.first_contact), 1)
+        return done(1.0 + share + float(surface_failed), failures=reasons)
+    margin = design.margin.value if design.margin is not None else math.inf
+    return done(-min(margin, MARGIN_CAP), True, margin)
 
 
 def run_search(

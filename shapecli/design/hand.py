@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -210,9 +210,10 @@ class HandDesign:
         return json.dumps(as_dict or self.to_dict(), indent=1, allow_nan=False) + "\n"
 
 
-def hand_design(task, solution) -> HandDesign:
+def hand_design(task, solution, objects: list | None = None) -> HandDesign:
     """Check a hand's synthesised finger (:class:`shapecli.synth.hand.HandSolution`): the
-    surface at every strip sample and patch point, and every object's first contact."""
+    surface at every strip sample and patch point, and every object's first contact
+    (``objects``: only these, e.g. the samples when the design search screens)."""
     times = dict(solution.stage_times)
     mark = time.perf_counter()
     surface = solution.surface
@@ -220,7 +221,10 @@ def hand_design(task, solution) -> HandDesign:
     patch_fits = [patch_fit(surface, p) for p in solution.patches]
     mechanism = task.mechanism_spec.to_dict()
     body = finger_body(surface, mechanism, task.hand_spec.part.to_dict())
-    checks = first_contact_checks(HandSetting.of(task), surface, body)
+    setting = HandSetting.of(task)
+    if objects is not None:
+        setting = replace(setting, objects=objects)
+    checks = first_contact_checks(setting, surface, body)
     times["verification"] = time.perf_counter() - mark
     return HandDesign(
         name=task.name,

@@ -318,3 +318,22 @@ def _plan_prismatic_enveloping(grasp, name, families, starts, objects, shared=No
         starts.append(None if start is None else math.radians(start))
         added += 1
     return added
+
+
+def sampled_only(objects: list) -> list:
+    """The objects of each family (:class:`SphereObjects`, :class:`BoxObjects`) that are
+    samples, without those between them: what the design search screens a hand on."""
+    from dataclasses import fields, replace
+
+    out = []
+    for objs in objects:
+        keep = np.asarray(objs.sampled, dtype=bool)
+        n = keep.size
+        changes = {
+            f.name: getattr(objs, f.name)[keep]
+            for f in fields(objs)
+            if isinstance(getattr(objs, f.name), np.ndarray)
+            and getattr(objs, f.name).shape[:1] == (n,)
+        }
+        out.append(replace(objs, **changes))
+    return out

@@ -235,3 +235,30 @@ def test_ctrl_c_and_the_limits_stop_with_what_was_screened():
     calls.clear()
     timed = run_search(space, evaluate, seed=0, time_limit=0.0)  # the first generation runs
     assert timed.stopped == "time limit of 0 s" and len(timed.evaluations) == calls[0] == 20
+
+
+HAND = """\
+name: searched-hand
+units: in
+mechanism: {type: revolute3d, point: [2, 0, -0.5], axis: [0, -1, 0], travel_deg: [-60, 90]}
+hand:
+  palm_radius: 2
+  fingers: 1
+  outline: {width: 0.8, z: [{search: [0.3, 0.9]}, 2.1]}
+  grasps:
+    - {type: circular_enveloping, name: enveloping, radius: [0.75, 1.5], samples: 30,
+       elevation_deg: {search: [10, 40]}}
+"""
+
+
+def test_a_hand_candidate_is_screened_on_its_sampled_spheres():
+    """A hand's free parameters (the outline's base, the grasp's elevation): a candidate is
+    closed on its sampled spheres only (30 of the 117 the full check closes on) and scored
+    by its edge margin when they all pass."""
+    space = parse_search_space(HAND, "hand.yaml")
+    good = screen(space, [0.3, 40.0])
+    assert good.passed and good.objective == pytest.approx(-good.margin) and 0 < good.margin < 1
+    low = screen(space, [0.5, 20.0])  # the smallest spheres touch the finger's base first
+    assert not low.passed and 1 < low.objective < 2 and "of 30 objects fail" in low.failures[0]
+    outside = screen(space, [0.9, 10.0])  # contacts below the outline
+    assert outside.objective == 3.0 and "outside the finger's outline" in outside.failures[0]
