@@ -88,6 +88,19 @@ def main() -> int:
             f"\nsearch of {task.stem}, 60 candidates: --jobs 1 {times[1]:.1f} s, --jobs 2 "
             f"{times[2]:.1f} s: speed-up x{times[1] / times[2]:.2f}"
         )
+        seeds = []
+        for seed in (1, 2, 3):
+            out = Path(tmp) / f"seed-{seed}"
+            _synth(task, out, args.jobs, 100, seed)
+            design = json.loads((out / "design.json").read_text())
+            margin = (design["checks"].get("margin") or {}).get("value")
+            seeds.append(
+                f"seed {seed}: {'pass' if design['checks']['passed'] else 'FAIL'}, "
+                f"margin {margin:.4f}"
+                if margin is not None
+                else f"seed {seed}: -"
+            )
+        print(f"{task.stem}, 100 candidates per seed: " + "; ".join(seeds))
     print(f"{len(TASKS) - failed} of {len(TASKS)} tasks pass")
     return 0 if failed == 0 else 1
 

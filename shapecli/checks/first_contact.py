@@ -103,7 +103,7 @@ class TouchProfile:
     """
 
     def __init__(self, pieces) -> None:
-        from scipy.spatial import ConvexHull, cKDTree
+        from scipy.spatial import ConvexHull, QhullError, cKDTree
 
         self.curves = [ProfileCurve(p, n) for p, n in pieces]
         owner, local = [], []
@@ -115,11 +115,12 @@ class TouchProfile:
         self.owner = np.asarray(owner)
         self.local = np.asarray(local)
         self.tree = cKDTree(self.points)
-        self.hull = (
-            self.points[ConvexHull(self.points).vertices]
-            if len(self.points) >= 3 and np.linalg.matrix_rank(self.points - self.points[0]) == 2
-            else self.points
-        )
+        self.hull = self.points  # a straight profile (a flat jaw): every point
+        if len(self.points) >= 3 and np.linalg.matrix_rank(self.points - self.points[0]) == 2:
+            try:
+                self.hull = self.points[ConvexHull(self.points).vertices]
+            except QhullError:  # straight to roundoff: rank 2 by a hair
+                pass
 
     # -- screening on the polyline ------------------------------------------------------
     def polyline_disk_gap(self, q: NDArray, r: NDArray) -> NDArray:

@@ -117,6 +117,46 @@ def test_the_search_finds_a_known_optimum():
     assert again.best.values == best.values and len(again.evaluations) == len(result.evaluations)
 
 
+JAWS = """\
+name: jaws
+units: mm
+mechanism: {type: prismatic, direction: [-1, 0], travel: [-10, 60]}
+targets:
+  - {type: disk_scale, name: disks, radius: [10, 25], samples: 6, start: 58,
+     contact_angle_deg: {search: [10, 40]}}
+gripper:
+  fingers: 2
+  axis_x: 0
+  palm: {height: 0, half_width: 60, thickness: 6}
+"""
+
+
+def test_the_search_finds_the_derived_optimum_of_parallel_jaws():
+    """Two jaws sliding along x onto disks of radius 10-25 on the palm, touched at the
+    contact angle a. The profile makes contact r at p(r) = r (cos a, 1 + sin a) plus its
+    travel s(r), with s' = -(1 + sin a) / cos a (the jaw's normal must be the disk's), so
+    the jaw is straight; closed on the smallest disk its lowest point is 10 (1 + sin a)
+    above the palm and its point nearest the axis (the largest disk's) 25 cos a -
+    15 (1 + sin a) / cos a from it. The margin is the smaller gap (over the task's size):
+    largest where the palm gap equals the finger gap, 2 (25 cos a - 15 (1 + sin a) / cos a),
+    and the fingers cross beyond sin a = 0.4."""
+    from scipy.optimize import brentq
+
+    def gaps(a):
+        palm = 10 * (1 + math.sin(a))
+        finger = 2 * (25 * math.cos(a) - 15 * (1 + math.sin(a)) / math.cos(a))
+        return palm, finger
+
+    best = math.degrees(brentq(lambda a: gaps(a)[0] - gaps(a)[1], 0.1, 0.4))
+    space = parse_search_space(JAWS, "jaws.yaml")
+    at = screen(space, [best])
+    assert at.passed
+    assert not screen(space, [math.degrees(math.asin(0.4)) + 0.2]).passed  # the fingers cross
+    result = run_search(space, lambda b: [screen(space, x) for x in b], seed=0, budget=200)
+    assert result.best.values[0] == pytest.approx(best, abs=0.01)  # deg
+    assert result.best.margin == pytest.approx(at.margin, rel=1e-4)
+
+
 def test_a_searched_gripper_passes_with_more_margin_than_the_tuned_one(runner, tmp_path):
     """The joint's x and the start left free: the search's design passes every check in
     full, with a larger margin than the shipped scale-invariant gripper's hand-placed joint
