@@ -107,7 +107,7 @@ class Stop(Exception):
 def screen(space, values) -> Evaluation:
     """Screen one candidate of a :class:`shapecli.config.search.SearchSpace` (pure: the
     same values give the same evaluation)."""
-    from shapecli.design import build_design, check_part, margin_of
+    from shapecli.design import build_design, check_part, check_targets, margin_of
     from shapecli.synth import synthesize
 
     started = time.perf_counter()
@@ -131,14 +131,7 @@ def screen(space, values) -> Evaluation:
         return done(UNMADE, failures=[str(e).splitlines()[0]])
     local_failed = not design.passed
     if task.targets:
-        from shapecli.checks.grasp import GripperGeometry, check_objects
-
-        instances = [o for t in design.targets for o in t.objects if o.sampled]
-        pieces = [(name, p, n) for _, name, p, n in design.pieces()]
-        checks = check_objects(
-            task.mechanism, pieces, instances, GripperGeometry.from_dict(design.gripper)
-        )
-        design = design.with_first_contact(checks)
+        design = design.with_first_contact(check_targets(task.mechanism, design, True))
         if task.gripper is not None:
             design = design.with_margin(margin_of(task.mechanism, design))
             if not local_failed and design.first_contact_failed == 0:
@@ -153,21 +146,23 @@ def screen(space, values) -> Evaluation:
     if local_failed or failed or not design.part_routed:
         reasons = [str(d) for d in design.diagnostics if d.level == "failure"][:3]
         return done(1.0 + failed / total + float(local_failed), failures=reasons)
-    margin = design.margin.value if design.margin is not None else math.inf
-    return done(-min(margin, MARGIN_CAP), True, margin)
+    return _passing(done, design)
 
 
 def _judged(done, design):
     """A hand candidate, closed on its sampled objects: 1 + the share that fail (+1 when the
     surface misses its strips), or minus its margin (:func:`shapecli.checks.margin.edge_margin`)."""
     failed = design.first_contact_failed
-    surface_failed = any(
-        d.level == "failure" and "objects fail" not in d.message for d in design.diagnostics
-    )
+    surface_failed = not design.surface_passed
     if failed or surface_failed:
         reasons = [str(d) for d in design.diagnostics if d.level == "failure"][:3]
         share = failed / max(len(design.first_contact), 1)
         return done(1.0 + share + float(surface_failed), failures=reasons)
+    return _passing(done, design)
+
+
+def _passing(done, design):
+    """A passing candidate scores minus its margin (infinite without one: capped)."""
     margin = design.margin.value if design.margin is not None else math.inf
     return done(-min(margin, MARGIN_CAP), True, margin)
 

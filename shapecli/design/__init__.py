@@ -88,8 +88,9 @@ def margin_of(mechanism, design: Design):
     )
 
 
-def check_targets(mechanism, design: Design) -> list:
-    """The first-contact check of every object instance of a design's targets."""
-    instances = [o for t in design.targets for o in t.objects]
+def check_targets(mechanism, design: Design, sampled_only: bool = False) -> list:
+    """The first-contact check of every object instance of a design's targets (or of the
+    sampled ones only: the design search's screen)."""
+    instances = [o for t in design.targets for o in t.objects if o.sampled or not sampled_only]
     pieces = [(name, points, normals) for _, name, points, normals in design.pieces()]
     return check_objects(mechanism, pieces, instances, GripperGeometry.from_dict(design.gripper))

@@ -66,13 +66,17 @@ class HandDesign:
         return sum(not c.ok for c in self.first_contact)
 
     @property
-    def passed(self) -> bool:
+    def surface_passed(self) -> bool:
+        """Whether the strips and the fitted surface meet their limits."""
         return (
             self.strip_normal_error_deg <= tol.STRIP_NORMAL_DEG
             and self.max_normal_error_deg <= tol.SURFACE_NORMAL_DEG
             and self.max_position_error <= tol.SURFACE_POSITION_REL * self.size
-            and self.first_contact_failed == 0
         )
+
+    @property
+    def passed(self) -> bool:
+        return self.surface_passed and self.first_contact_failed == 0
 
     @property
     def diagnostics(self) -> list[Diagnostic]:
