@@ -96,6 +96,7 @@ __all__ = [
     "PART_OVERLAP_REL",
     "PART_OBJECT_SLACK_REL",
     "SEARCH_PART_STEP_REL",
+    "SEARCH_SWEEP_HULL_REL",
     "WEB_GRID_REL",
     "WORKING_EDGE_KEPT_REL",
     "PIECE_END_REL",
@@ -438,6 +439,11 @@ PART_OBJECT_SLACK_REL = 1e-4
 # a quarter of PART_OBJECT_SLACK_REL). An overlap missed between them is caught when the
 # best candidates are verified in full.
 SEARCH_PART_STEP_REL = 2e-3
+# ... and the palm keep-out it routes the web round from poses whose vertices move by up to
+# this (of the finger's extent), with the convex hull between consecutive ones
+# (shapecli.geometry.sweep.swept_hulls: the exact sweep grown as before, plus the arcs'
+# sagitta): ~10x fewer poses than the full keep-out's half-clearance steps.
+SEARCH_SWEEP_HULL_REL = 5e-2
 # The routed web's grid cell (of the extent of the hub and the strip): 0.4 mm on a 60 mm
 # finger. Its centre line keeps one cell more than the arm's half-width from the keep-out,
 # so the cell sets only how close to shortest the route is, not the clearance.

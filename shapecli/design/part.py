@@ -17,7 +17,7 @@ from shapecli import tolerances as tol
 from shapecli.checks.part import part_clearance
 from shapecli.diagnostics import failure
 from shapecli.geometry.part import Part, PartError, build_part
-from shapecli.geometry.sweep import palm_polygon, swept_region
+from shapecli.geometry.sweep import palm_polygon, swept_hulls, swept_region
 from shapecli.geometry.units import UNIT_SCALE
 from shapecli.mechanisms import from_spec
 from shapecli.spec import Spec
@@ -73,9 +73,11 @@ def finger_extent(design: dict) -> float:
     return float(np.max(np.ptp(finger_points(design), axis=0)))
 
 
-def palm_keep_out(design: dict, mechanism):
+def palm_keep_out(design: dict, mechanism, coarse: float | None = None):
     """The palm's swept region in the finger's frame, grown by the clearance (None without
-    a palm): ``tol.PART_CLEARANCE_REL`` of the finger's extent (its profile and joint)."""
+    a palm): ``tol.PART_CLEARANCE_REL`` of the finger's extent (its profile and joint).
+    ``coarse``: sampled that coarsely, with hulls between samples
+    (:func:`shapecli.geometry.sweep.swept_hulls`; the design search's screen)."""
     import manifold3d
 
     points = finger_points(design)
@@ -87,19 +89,28 @@ def palm_keep_out(design: dict, mechanism):
         return None
     clearance = tol.PART_CLEARANCE_REL * finger_extent(design)
     step = 0.5 * clearance  # the sweep is grown by its step, then by the rest
-    region = swept_region(mechanism.pose, used_travel(design, mechanism), palm, step)
+    used = used_travel(design, mechanism)
+    if coarse is None:
+        region = swept_region(mechanism.pose, used, palm, step)
+    else:
+        region = swept_hulls(mechanism.pose, used, palm, step, coarse)
     return region.offset(clearance - step, manifold3d.JoinType.Round, circular_segments=64)
 
 
 def part_for_design(
-    design: dict, part_model, units: str | None = None, mechanism=None, keep_out: bool = True
+    design: dict,
+    part_model,
+    units: str | None = None,
+    mechanism=None,
+    keep_out: bool = True,
+    coarse: float | None = None,
 ) -> tuple[Part, str]:
     """Build the part of a design (its JSON form), optionally converted to other units.
 
     ``mechanism``: the design's (built from its file when not given), for a gripper's
     palm keep-out (with ``keep_out``, when every first contact in the file passes and the
-    file does not record that the part could not be kept out). Returns the part and the
-    units it is in.
+    file does not record that the part could not be kept out; ``coarse``: the keep-out's
+    sweep, see :func:`palm_keep_out`). Returns the part and the units it is in.
     """
     segments = design["profile"].get("segments", [])
     # pieces joined by bridges share their junction points: one contiguous working edge
@@ -128,7 +139,7 @@ def part_for_design(
     # failing design is exported as it is, for a look at why it fails)
     palm = (design.get("gripper") or {}).get("palm")
     if keep_out and kept and palm and all(c.get("ok") for c in contacts):
-        region = palm_keep_out(design, mechanism or design_mechanism_of(design))
+        region = palm_keep_out(design, mechanism or design_mechanism_of(design), coarse)
         if region is not None and scale != 1.0:
             region = region.scale((scale, scale))
     return build_part(points, normals, scaled, joint, extent * scale, region), to_units
@@ -141,11 +152,13 @@ def clearance_of_part(
     to each of ``checks`` (the design's first-contact checks), the part built from the
     design file as it is exported. Returns the rows and the failure that kept the part
     from being routed round the palm (None when it was): such a part (its hub or plate
-    inside what the palm sweeps) is measured as built without the keep-out. ``step``: the
-    sweep's (:func:`shapecli.checks.part.part_clearance`)."""
+    inside what the palm sweeps) is measured as built without the keep-out. ``step``: a
+    coarser sweep, for the part's clearance (:func:`shapecli.checks.part.part_clearance`)
+    and its palm keep-out (:func:`palm_keep_out`): the design search's screen."""
     problem = None
     try:
-        part, _ = part_for_design(design, part_model, None, mechanism)
+        coarse = None if step is None else tol.SEARCH_SWEEP_HULL_REL * finger_extent(design)
+        part, _ = part_for_design(design, part_model, None, mechanism, coarse=coarse)
     except PartError as e:
         problem = failure("part", e.key, str(e).split(": ", 1)[-1])
         part, _ = part_for_design(design, part_model, None, mechanism, False)

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from shapecli.geometry.se2 import apply, inverse_pose
 
-__all__ = ["palm_polygon", "swept_region", "swept_samples"]
+__all__ = ["palm_polygon", "swept_hulls", "swept_region", "swept_samples"]
 
 # at most this many configurations are sampled for one region (a finer step is refused)
 MAX_SAMPLES = 4096
@@ -65,3 +65,26 @@ def swept_region(pose, t_range: tuple[float, float], polygon: NDArray, step: flo
     pieces = [manifold3d.CrossSection([p.tolist()]) for p in seen]
     union = manifold3d.CrossSection.batch_boolean(pieces, manifold3d.OpType.Add)
     return union.offset(step, manifold3d.JoinType.Round, circular_segments=32)
+
+
+def swept_hulls(pose, t_range: tuple[float, float], polygon: NDArray, step: float, coarse: float):
+    """A faster :func:`swept_region` of a convex ``polygon`` (the palm): poses sampled so
+    that its vertices move by at most ``coarse`` between them, and the convex hull of each
+    consecutive pair, which holds the rigid motion between them but for the arcs' sagitta
+    (a point moving by a chord c while turning by d has sagitta c tan(d / 4) / 2, at most
+    ``coarse`` tan(d_max / 4) / 2), unioned and grown by ``step`` plus that sagitta: it
+    contains the exact sweep grown by ``step``. What the design search screens with."""
+    import manifold3d
+
+    polygon = np.asarray(polygon, dtype=float)
+    ts = swept_samples(pose, t_range, polygon, coarse)
+    poses = pose(ts)
+    seen = apply(inverse_pose(poses)[:, None], polygon[None])
+    turn = np.abs(np.diff(np.unwrap(np.arctan2(poses[:, 1, 0], poses[:, 0, 0]))))
+    sagitta = 0.5 * coarse * float(np.tan(np.max(turn, initial=0.0) / 4.0))
+    pieces = [
+        manifold3d.CrossSection([np.concatenate([a, b]).tolist()]).hull()
+        for a, b in zip(seen[:-1], seen[1:], strict=True)
+    ] or [manifold3d.CrossSection([seen[0].tolist()])]
+    union = manifold3d.CrossSection.batch_boolean(pieces, manifold3d.OpType.Add)
+    return union.offset(step + sagitta, manifold3d.JoinType.Round, circular_segments=32)
