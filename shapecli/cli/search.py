@@ -3,7 +3,6 @@ verification of the best candidates, the search's record and the resolved task f
 
 from __future__ import annotations
 
-import math
 import sys
 
 import typer
@@ -92,8 +91,7 @@ def search_and_verify(space, options: Options, seed, budget, time_limit, jobs, s
             EXIT_CHECK_FAILED,
         )
     passing = [e for e in ranked if e.passed][:VERIFY_CANDIDATES]
-    verified = 0
-    outcome = None
+    verified, first, problem = 0, None, ""
     for candidate in passing or ranked[:1]:
         task = space.task_at(candidate.values)
         verified += 1
@@ -103,14 +101,15 @@ def search_and_verify(space, options: Options, seed, budget, time_limit, jobs, s
             problem = locate(task, e)
             continue
         if outcome.design.passed:
-            break
-    if outcome is None:
+            return task, outcome, candidate.values, result, verified
+        first = first or (task, outcome, candidate.values)
+    if first is None:
         raise fail(
             f"{space.source}: no candidate in the ranges passes, and the best cannot be "
             f"built: {problem}",
             EXIT_CHECK_FAILED,
         )
-    return task, outcome, candidate.values, result, verified
+    return *first, result, verified  # none passes in full: the best screened one
 
 
 def record(space, outcome, task, values, result, seed: int, verified: int) -> None:
@@ -136,11 +135,12 @@ def search_lines(space, values, result, verified: int, passed: bool) -> list[str
         lines.append(f"    {p.name} = {v:.6g}  (searched {p.lo:g} .. {p.hi:g}, line {p.line})")
     if not passed:
         best = result.best
-        why = "; ".join(best.failures) if best is not None and best.failures else "see above"
-        lines.append(f"    no candidate in the ranges passes; the best fails: {why}")
+        if best is not None and best.passed:
+            lines.append(
+                f"    the {verified} best screened candidates fail their full check (every "
+                "object, the whole part); the best is written: see its failures above"
+            )
+        else:
+            why = "; ".join(best.failures) if best is not None else "none screened"
+            lines.append(f"    no candidate in the ranges passes; the best fails: {why}")
     return lines
-
-
-def margin_value(outcome) -> float:
-    margin = getattr(outcome.design, "margin", None)
-    return math.inf if margin is None else margin.value
