@@ -180,11 +180,11 @@ class HeightSurface:
     def _eval(self, y, z, dy: int = 0, dz: int = 0) -> NDArray[np.float64]:
         y, z = np.broadcast_arrays(np.asarray(y, dtype=float), np.asarray(z, dtype=float))
         ky = self.knots_y
-        By = np.nan_to_num(self._spline("across", dy)(np.clip(y.ravel(), ky[3], ky[-4])))
+        By = _zero_nan(self._spline("across", dy)(np.clip(y.ravel(), ky[3], ky[-4])))
         # along z, one spline with a coefficient per basis function across: its value is
         # sum_j c_ij B_j(z) for every i at once (local support: cheap for many knots)
         kz = self.knots_z
-        Gz = np.nan_to_num(self._spline("along", dz)(np.clip(z.ravel(), kz[3], kz[-4])))
+        Gz = _zero_nan(self._spline("along", dz)(np.clip(z.ravel(), kz[3], kz[-4])))
         return np.sum(By * Gz, axis=1).reshape(y.shape)
 
     def _spline(self, which: str, derivative: int):
@@ -230,6 +230,13 @@ class HeightSurface:
         c, d = idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
         faces = np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)])
         return verts.reshape(-1, 3), faces
+
+
+def _zero_nan(values: NDArray) -> NDArray:
+    """NaN (a NaN coordinate) as 0, as ``np.nan_to_num`` would (finite coefficients at
+    clipped coordinates give no infinities), without its cost where there is none: the
+    surface is evaluated tens of thousands of times per first-contact check."""
+    return np.nan_to_num(values) if np.isnan(values).any() else values
 
 
 def fit_surface(
