@@ -107,7 +107,7 @@ class Stop(Exception):
 def screen(space, values) -> Evaluation:
     """Screen one candidate of a :class:`shapecli.config.search.SearchSpace` (pure: the
     same values give the same evaluation)."""
-    from shapecli.design import build_design, check_part, check_targets, margin_of
+    from shapecli.design import build_design, close_on_targets
     from shapecli.synth import synthesize
 
     started = time.perf_counter()
@@ -131,16 +131,12 @@ def screen(space, values) -> Evaluation:
         return done(UNMADE, failures=[str(e).splitlines()[0]])
     local_failed = not design.passed
     if task.targets:
-        design = design.with_first_contact(check_targets(task.mechanism, design, True))
-        if task.gripper is not None:
-            design = design.with_margin(margin_of(task.mechanism, design))
-            if not local_failed and design.first_contact_failed == 0:
-                # the whole part, once the profile passes, on a coarser sweep
-                step = tol.SEARCH_PART_STEP_REL * task.size
-                try:
-                    design = check_part(task, design, step)
-                except ShapeError as e:  # a part the task's dimensions cannot build
-                    return done(PART_UNBUILT, failures=[str(e).splitlines()[0]])
+        # the whole part, once the profile passes, on a coarser sweep
+        step = tol.SEARCH_PART_STEP_REL * task.size
+        try:
+            design = close_on_targets(task, design, True, not local_failed, step)
+        except ShapeError as e:  # a part the task's dimensions cannot build
+            return done(PART_UNBUILT, failures=[str(e).splitlines()[0]])
     failed = design.first_contact_failed + design.part_clearance_failed
     total = max(len(design.first_contact), 1)
     if local_failed or failed or not design.part_routed:

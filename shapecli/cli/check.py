@@ -23,7 +23,7 @@ from shapecli.cli.common import (
     fail,
 )
 from shapecli.cli.tables import first_contact_table, hand_contact_table, whole_part_line
-from shapecli.config import PartModel, design_mechanism, spec_of
+from shapecli.config import design_mechanism, design_part_model
 from shapecli.design.part import clearance_of_part
 from shapecli.errors import ShapeError
 
@@ -117,8 +117,7 @@ def _part_rows(design: dict, mechanism, checks) -> list:
     profile and `export.part` dimensions."""
     if design.get("gripper") is None or any(not c.ok for c in checks):
         return []
-    part_model = spec_of(PartModel.model_validate(design.get("export", {}).get("part", {})))
-    rows, _ = clearance_of_part(design, part_model, mechanism, checks)
+    rows, _ = clearance_of_part(design, design_part_model(design), mechanism, checks)
     return rows
 
 

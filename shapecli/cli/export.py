@@ -21,7 +21,7 @@ from shapecli.cli.common import (
     fail,
     write_all,
 )
-from shapecli.config import EXPORT_FORMATS, PartModel, spec_of
+from shapecli.config import EXPORT_FORMATS, design_part_model
 from shapecli.export import is_hand_design, part_for_design
 from shapecli.export.units import has_ocp
 
@@ -82,8 +82,7 @@ def export(
             asked = ["stl", "step"] if has_ocp() else ["stl"]
             design["surface"], design["mechanism"], design["units"], design["name"]
         else:
-            part = design.get("export", {}).get("part", {})
-            part_model = spec_of(PartModel.model_validate(part))
+            part_model = design_part_model(design)
             asked = design.get("export", {}).get("formats") or list(EXPORT_FORMATS)
             design["profile"], design["mechanism"], design["units"], design["name"]
     except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:

@@ -13,7 +13,14 @@ from shapecli.config.models import (
     PartModel,
     TaskModel,
 )
-from shapecli.config.resolve import design_mechanism, locate, resolve, spec_of, where
+from shapecli.config.resolve import (
+    design_mechanism,
+    design_part_model,
+    locate,
+    resolve,
+    spec_of,
+    where,
+)
 
 __all__ = [
     "ANGULAR_MECHANISMS",
@@ -23,6 +30,7 @@ __all__ = [
     "PartModel",
     "TaskModel",
     "design_mechanism",
+    "design_part_model",
     "load_task",
     "load_text",
     "locate",

@@ -20,6 +20,7 @@ from shapecli.config.models import (
     ANGULAR_MECHANISMS,
     GENERATED_STABILITY_FAMILY,
     MechanismModel,
+    PartModel,
     TaskModel,
 )
 from shapecli.config.problems import points_size, semantic_problems
@@ -258,3 +259,15 @@ def design_mechanism(section: dict):
     """
     model = TypeAdapter(MechanismModel).validate_python(section)
     return from_spec(spec_of(model))
+
+
+def design_part_model(design: dict):
+    """The part dimensions a planar design file records (``export.part``, validated as a
+    task's; defaults where the file has none), as the exporters take them.
+
+    Raises
+    ------
+    pydantic.ValidationError (a ValueError)
+        The section is not a part (the CLI reports the file as not a design).
+    """
+    return spec_of(PartModel.model_validate(design.get("export", {}).get("part", {})))

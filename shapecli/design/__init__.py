@@ -60,12 +60,22 @@ def build_design(task, solution, method: str = "exact", first_contact: bool = Tr
     ]
     design = design_from_solution(task, solution, checks, method)
     if task.targets and first_contact:
-        design = design.with_first_contact(check_targets(task.mechanism, design))
-        if task.gripper is not None:
-            design = design.with_margin(margin_of(task.mechanism, design))
-        # the whole part once its working profile makes every planned first contact
-        if task.gripper is not None and design.first_contact_failed == 0:
-            design = check_part(task, design)
+        design = close_on_targets(task, design)
+    return design
+
+
+def close_on_targets(
+    task, design: Design, sampled_only: bool = False, part: bool = True, step=None
+) -> Design:
+    """The design closed on its targets' objects (all, or the sampled ones: the design
+    search's screen) and, for a gripper, its margin and, once its working profile makes
+    every planned first contact (and with ``part``), its whole part's clearance
+    (``step``: the sweep's, :func:`check_part`)."""
+    design = design.with_first_contact(check_targets(task.mechanism, design, sampled_only))
+    if task.gripper is not None:
+        design = design.with_margin(margin_of(task.mechanism, design))
+        if part and design.first_contact_failed == 0:
+            design = check_part(task, design, step)
     return design
 
 
