@@ -19,7 +19,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 SHAPECLI = [sys.executable, "-m", "shapecli"]
 CORE_TARGET_S, CLI_TARGET_S, HELP_TARGET_S = 0.020, 1.0, 0.3
-HAND_TARGET_S = 20.0  # issue "Spatial synthesis": mlab_hand end to end on 2 cores
+HAND_TARGET_S = 8.0  # issue "Design search": the resolved MLab file end to end on 2 cores
 
 
 def median_time(fn, repeat: int) -> float:
@@ -116,8 +116,8 @@ def main() -> int:
                     f"{check_time:>11.2f}   {'ok' if worst_ok else 'MISSED'}"
                 )
         print()
-        print("MLab hand (tasks/mlab_hand.yaml): `shapecli synth` end to end, target <= 20 s")
-        hand_path = ROOT / "tasks" / "mlab_hand.yaml"
+        print("MLab hand (tasks/mlab_hand.resolved.yaml): `shapecli synth`, target <= 8 s")
+        hand_path = ROOT / "tasks" / "mlab_hand.resolved.yaml"
         synth = [*SHAPECLI, "synth", str(hand_path), "--out", str(out / "hand"), "-q"]
         wall = median_time(lambda synth=synth: run(synth), 3)
         hand_ok = wall <= HAND_TARGET_S

@@ -1,5 +1,6 @@
 """`make bench-search`: the design search on task files it was not tuned for
-(bench/search/*.yaml), and its speed-up from one job to two.
+(bench/search/*.yaml, and the MLab specification changed as a new user would:
+:func:`hand_specifications`), and its speed-up from one job to two.
 
 Prints a table: task, evaluations, time, margin, passed; then the screen's time per
 candidate and the speed-up of the search from --jobs 1 to --jobs 2 on one task. Not part
@@ -18,6 +19,100 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 TASKS = sorted((HERE / "search").glob("*.yaml"))
+HAND_SPEC = HERE.parent / "tasks" / "mlab_hand.yaml"
+SCALAR_LENGTHS = (
+    "palm_radius",
+    "width",
+    "tip_width",
+    "crown_radius",
+    "height",
+    "axis_x",
+    "length",
+    "thickness",
+    "hub_radius",
+    "palm_thickness",
+)
+RANGE_LENGTHS = ("radius", "side", "taper_z", "z", "point")
+
+
+def _scaled(node, factor: float, key: str = ""):
+    """Every length of a hand task's data times ``factor`` (angles, counts, auto kept)."""
+    if isinstance(node, dict):
+        if "search" in node:  # a free length's range
+            lo, hi = node["search"]
+            return {"search": [lo * factor, hi * factor]}
+        return {k: _scaled(v, factor, k) for k, v in node.items()}
+    if isinstance(node, list) and key in RANGE_LENGTHS:
+        return [v * factor if isinstance(v, (int, float)) else v for v in node]
+    if isinstance(node, list):
+        return [_scaled(v, factor, key) for v in node]
+    if key in SCALAR_LENGTHS and isinstance(node, (int, float)) and not isinstance(node, bool):
+        return node * factor
+    return node
+
+
+def hand_specifications() -> dict[str, dict]:
+    """The MLab specification changed as a new user would (issue "Design search"), as task
+    data: palm radius 1.75, 2.25 and 2.5 in (the joint moved with it), every object range
+    x0.8 and x1.2, the task in mm, the three sphere and cylinder grasps alone, the pinch
+    alone, the fingertip spheres held at 2.9 in."""
+    import yaml
+
+    base = yaml.safe_load(HAND_SPEC.read_text())
+    out = {}
+
+    def variant(name, change):
+        data = yaml.safe_load(yaml.safe_dump(base))
+        change(data)
+        data["name"] = f"mlab-{name}"
+        out[f"hand_{name}"] = data
+
+    def palm(r):
+        def change(d):
+            d["hand"]["palm_radius"] = r
+            d["mechanism"]["point"][0] = r
+
+        return change
+
+    def ranges(f):
+        def change(d):
+            for g in d["hand"]["grasps"]:
+                key = "side" if g["type"] == "pinch" else "radius"
+                g[key] = [v * f for v in g[key]]
+
+        return change
+
+    def only(*types):
+        def change(d):
+            d["hand"]["grasps"] = [g for g in d["hand"]["grasps"] if g["type"] in types]
+
+        return change
+
+    def fingertip_height(h):
+        def change(d):
+            for g in d["hand"]["grasps"]:
+                if g["type"] == "circular_fingertip":
+                    g["height"] = h
+
+        return change
+
+    def mm(d):
+        d.update(_scaled({k: v for k, v in d.items() if k != "units"}, 25.4))
+        d["units"] = "mm"
+
+    variant("palm_1.75", palm(1.75))
+    variant("palm_2.25", palm(2.25))
+    variant("palm_2.5", palm(2.5))
+    variant("ranges_x0.8", ranges(0.8))
+    variant("ranges_x1.2", ranges(1.2))
+    variant("mm", mm)
+    variant(
+        "spheres_cylinders",
+        only("circular_enveloping", "circular_fingertip", "prismatic_fingertip"),
+    )
+    variant("pinch_only", only("pinch"))
+    variant("fingertip_2.9", fingertip_height(2.9))
+    return out
 
 
 def _synth(task: Path, out: Path, jobs: int, budget: int, seed: int) -> tuple[int, float]:
@@ -54,13 +149,27 @@ def main() -> int:
     parser.add_argument("--budget", type=int, default=200)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--speedup-task", default="disk_scale_revolute")
+    parser.add_argument("--hand-budget", type=int, default=300)
+    parser.add_argument(
+        "--only", choices=("planar", "hands"), default=None, help="one table (default: both)"
+    )
     args = parser.parse_args()
     rows, failed = [], 0
     with tempfile.TemporaryDirectory() as tmp:
+        tasks = [] if args.only == "hands" else list(TASKS)
+        budgets = {t: args.budget for t in tasks}
+        if args.only != "planar":
+            import yaml
+
+            for name, data in hand_specifications().items():
+                path = Path(tmp) / f"{name}.yaml"
+                path.write_text(yaml.safe_dump(data, sort_keys=False))
+                tasks.append(path)
+                budgets[path] = args.hand_budget
         print(f"{'task':<24} {'evals':>6} {'time s':>8} {'per eval':>9} {'margin':>8}  passed")
-        for task in TASKS:
+        for task in tasks:
             out = Path(tmp) / task.stem
-            code, seconds = _synth(task, out, args.jobs, args.budget, args.seed)
+            code, seconds = _synth(task, out, args.jobs, budgets[task], args.seed)
             if not (out / "design.json").exists():
                 print(f"{task.stem:<24} {'-':>6} {seconds:8.1f} {'-':>9} {'-':>8}  error")
                 failed += 1
@@ -78,6 +187,9 @@ def main() -> int:
                 f"{task.stem:<24} {search['evaluations']:>6} {seconds:8.1f} {per:9.2f} "
                 f"{m:>8}  {why}"
             )
+        print(f"{len(tasks) - failed} of {len(tasks)} tasks pass")
+        if args.only == "hands":
+            return 0 if failed == 0 else 1
         task = HERE / "search" / f"{args.speedup_task}.yaml"
         times = {}
         for jobs in (1, 2):
@@ -101,7 +213,6 @@ def main() -> int:
                 else f"seed {seed}: -"
             )
         print(f"{task.stem}, 100 candidates per seed: " + "; ".join(seeds))
-    print(f"{len(TASKS) - failed} of {len(TASKS)} tasks pass")
     return 0 if failed == 0 else 1
 
 

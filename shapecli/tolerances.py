@@ -97,6 +97,9 @@ __all__ = [
     "PART_OBJECT_SLACK_REL",
     "SEARCH_PART_STEP_REL",
     "SEARCH_SWEEP_HULL_REL",
+    "SHORTFALL_FLOOR",
+    "SEARCH_CONTACT_GRID",
+    "SHORTFALL_DECADES",
     "WEB_GRID_REL",
     "WORKING_EDGE_KEPT_REL",
     "PIECE_END_REL",
@@ -477,3 +480,13 @@ STEP_FUSE_FUZZY_REL = 1e-4
 # finger (1e-6 took 260 s and 21 GB); OCP's integration, BRepGProp, drifted by 3 % on a
 # plate bounded by long B-spline edges.
 STEP_VOLUME_DEFLECTION_REL = 1e-4
+# A failing search candidate is scored by how far each object misses its check
+# (shapecli.checks.shortfall): any failure counts at least SHORTFALL_FLOOR, rising with the
+# decades its worst error exceeds the limit, up to 1 at SHORTFALL_DECADES decades (the
+# planar point limit is 1e-6 of the size: a contact on the wrong family is ~6 decades off).
+SHORTFALL_FLOOR = 0.25
+SHORTFALL_DECADES = 6.0
+# The search screens a hand's first touches on this many configurations (the full check:
+# FIRST_CONTACT_GRID): a touch that starts and ends between two of them can be missed by
+# the screen, never by the verification of the best candidates.
+SEARCH_CONTACT_GRID = 128

@@ -8,14 +8,20 @@ import numpy as np
 import yaml
 
 from shapecli.config import parse_task, resolve
+from shapecli.config.search import load_search_space
 from shapecli.export import export_bytes, part_for_design
 
 ROOT = Path(__file__).resolve().parent.parent
 TASKS = ROOT / "tasks"
 DATA = ROOT / "tests" / "data"
-# planar tasks (every test of the planar pipeline runs on them) and spatial hand tasks
-SHIPPED = sorted(p for p in TASKS.glob("*.yaml") if "\nhand:" not in p.read_text())
-SPATIAL = sorted(p for p in TASKS.glob("*.yaml") if "\nhand:" in p.read_text())
+# planar tasks (every test of the planar pipeline runs on them), spatial hand tasks, and
+# specifications (free parameters: the design search fills them in; each ships beside its
+# resolved file, NAME.resolved.yaml, which the tests synthesise)
+SPECS = sorted(p for p in TASKS.glob("*.yaml") if load_search_space(p) is not None)
+SHIPPED = sorted(
+    p for p in TASKS.glob("*.yaml") if "\nhand:" not in p.read_text() and p not in SPECS
+)
+SPATIAL = sorted(p for p in TASKS.glob("*.yaml") if "\nhand:" in p.read_text() and p not in SPECS)
 
 
 def make_task(data: dict, source: str = "<test>"):

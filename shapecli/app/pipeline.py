@@ -12,6 +12,7 @@ import time
 from dataclasses import dataclass, field
 
 from shapecli.design import build_design
+from shapecli.design.derive import derived_task
 from shapecli.design.hand import HandDesign
 from shapecli.export import export_files
 from shapecli.export.units import has_ocp
@@ -48,7 +49,9 @@ class Outcome:
 def synthesize_design(
     task: Task, method: str = "exact", interpolation: str = "rbf", first_contact: bool = True
 ):
-    """Synthesise a task and check it: its Design (planar) or HandDesign."""
+    """Synthesise a task and check it: its Design (planar) or HandDesign (its ``auto``
+    grasp values found first: :func:`shapecli.design.derive.derived_task`)."""
+    task = derived_task(task)
     return build_design(task, synthesize(task, method, interpolation), method, first_contact)
 
 
@@ -71,6 +74,7 @@ def run(task: Task, options: Options | None = None) -> Outcome:
     """
     options = options or Options()
     started = time.perf_counter()
+    task = derived_task(task)
     design = synthesize_design(task, options.method, options.interpolation)
     solved = time.perf_counter()
     design_dict = design.to_dict()

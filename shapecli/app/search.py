@@ -12,10 +12,13 @@ bounded parameters a task leaves free.
 Each candidate is **screened**: synthesised, checked locally, closed on its *sampled*
 objects only and, when those pass, its whole part closed on them too (:func:`screen`).
 Objective: a candidate that cannot be made scores 3; one whose part cannot be built 2; one
-that fails scores 1 + the share of its objects that fail (and 1 more if a family fails its
-local check); one that passes scores minus its margin (at most 1). The best candidates are
-then **verified** by the full pipeline (:func:`shapecli.app.pipeline.run`: every object,
-the part), best first, until one passes.
+that fails scores 1 + its objects' mean shortfall (:mod:`shapecli.checks.shortfall`: how
+many decades each misses its limits by; and 1 more if a family fails its local check, or
+the hand's surface's shortfall); one that passes scores minus its margin (at most 1).
+Differential evolution spends ``GLOBAL_SHARE`` of the budget; a compass search from its
+best spends the rest (:func:`_polish`). The best candidates are then **verified** by the
+full pipeline (:func:`shapecli.app.pipeline.run`: every object, the part), best first,
+until one passes.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ import time
 from dataclasses import dataclass, field
 
 from shapecli import tolerances as tol
+from shapecli.checks.shortfall import excess_shortfall, mean_shortfall, object_shortfall
 from shapecli.errors import ShapeError, TaskError
 
 __all__ = [
@@ -47,6 +51,13 @@ MARGIN_CAP = 1.0
 POPULATION = 20
 # verified best-first until one passes, at most this many
 VERIFY_CANDIDATES = 5
+# differential evolution gets this share of the budget; the rest polishes its best by a
+# compass search (the MLab hand's starts pass only within ~0.1 deg: a global search lands
+# near such a window, a local one finds it)
+GLOBAL_SHARE = 0.6
+# the compass search's first step and the step it stops at (of each parameter's range)
+POLISH_STEP = 0.125
+POLISH_TOL = 1e-3
 
 
 @dataclass(frozen=True)
@@ -121,11 +132,16 @@ def screen(space, values) -> Evaluation:
     try:
         task = space.task_at(values)
         if task.hand is not None:
+            from shapecli.design.derive import derived_task
             from shapecli.design.hand import hand_design
+
+            task = derived_task(task)
             from shapecli.targets.mlab_hand import sampled_only
 
             solution = synthesize(task)
-            return _judged(done, hand_design(task, solution, sampled_only(task.hand.objects)))
+            objects = sampled_only(task.hand.objects)
+            design = hand_design(task, solution, objects, tol.SEARCH_CONTACT_GRID)
+            return _judged(done, design)
         design = build_design(task, synthesize(task), "exact", first_contact=False)
     except (TaskError, ShapeError) as e:
         return done(UNMADE, failures=[str(e).splitlines()[0]])
@@ -138,22 +154,53 @@ def screen(space, values) -> Evaluation:
         except ShapeError as e:  # a part the task's dimensions cannot build
             return done(PART_UNBUILT, failures=[str(e).splitlines()[0]])
     failed = design.first_contact_failed + design.part_clearance_failed
-    total = max(len(design.first_contact), 1)
     if local_failed or failed or not design.part_routed:
         reasons = [str(d) for d in design.diagnostics if d.level == "failure"][:3]
-        return done(1.0 + failed / total + float(local_failed), failures=reasons)
+        return done(1.0 + _planar_shortfall(design) + float(local_failed), failures=reasons)
     return _passing(done, design)
 
 
+def _planar_shortfall(design) -> float:
+    """The mean shortfall (:mod:`shapecli.checks.shortfall`) of a gripper's objects: their
+    first contacts against the check's limits, and their whole-part clearance rows."""
+    rows = [
+        object_shortfall(
+            c.ok,
+            (
+                c.normal_error_deg / tol.FIRST_CONTACT_NORMAL_DEG,
+                c.point_error / (tol.FIRST_CONTACT_POINT_REL * c.instance.shape.size),
+            ),
+        )
+        for c in design.first_contact
+    ]
+    rows += [0.0 if r.ok else 1.0 for r in design.part_clearance]
+    return mean_shortfall(rows)
+
+
 def _judged(done, design):
-    """A hand candidate, closed on its sampled objects: 1 + the share that fail (+1 when the
-    surface misses its strips), or minus its margin (:func:`shapecli.checks.margin.edge_margin`)."""
-    failed = design.first_contact_failed
-    surface_failed = not design.surface_passed
-    if failed or surface_failed:
+    """A hand candidate, closed on its sampled objects: 1 + its objects' mean shortfall +
+    the surface's (how far it misses its strips; :mod:`shapecli.checks.shortfall`), or
+    minus its margin (:func:`shapecli.checks.margin.edge_margin`)."""
+    if design.first_contact_failed or not design.surface_passed:
         reasons = [str(d) for d in design.diagnostics if d.level == "failure"][:3]
-        share = failed / max(len(design.first_contact), 1)
-        return done(1.0 + share + float(surface_failed), failures=reasons)
+        point_limit = tol.SURFACE_POSITION_REL * design.size
+        objects = mean_shortfall(
+            object_shortfall(
+                c.ok,
+                (
+                    c.normal_error_deg / tol.FIRST_CONTACT_3D_NORMAL_DEG,
+                    c.through_centre_deg / tol.FIRST_CONTACT_3D_NORMAL_DEG,
+                    c.point_error / point_limit,
+                ),
+            )
+            for c in design.first_contact
+        )
+        surface = max(
+            excess_shortfall(design.strip_normal_error_deg, tol.STRIP_NORMAL_DEG),
+            excess_shortfall(design.max_normal_error_deg, tol.SURFACE_NORMAL_DEG),
+            excess_shortfall(design.max_position_error, point_limit),
+        )
+        return done(1.0 + objects + surface, failures=reasons)
     return _passing(done, design)
 
 
@@ -171,41 +218,52 @@ def run_search(
     time_limit: float | None = None,
     patience: int = 8,
     on_batch=None,
+    polish: bool = True,
 ) -> SearchResult:
     """Differential evolution over ``space``'s ranges; ``evaluate_batch(list of value
     tuples) -> list of Evaluation`` screens one generation (in order). Stops at ``budget``
     evaluations, at the first generation that ends after ``time_limit`` seconds, after
     ``patience`` generations without a better passing candidate once one passes, or at
-    Ctrl-C (the evaluations so far are kept). ``on_batch(result)`` is called after each
-    generation."""
+    Ctrl-C (the evaluations so far are kept). With ``polish`` differential evolution gets
+    ``GLOBAL_SHARE`` of the budget and a compass search from its best the rest
+    (:func:`_polish`). ``on_batch(result)`` is called after each batch."""
     from scipy.optimize import differential_evolution
 
     result = SearchResult()
     started = time.perf_counter()
     state = {"best": math.inf, "stale": 0}
+    share = budget if polish is False else max(1, int(budget * GLOBAL_SHARE))
 
-    def mapper(_func, population):
-        xs = [tuple(float(v) for v in x) for x in population]
-        room = budget - len(result.evaluations)
+    def run_batch(xs, limit):
+        """Screen ``xs`` (up to ``limit`` evaluations in all); raises Stop at the limits."""
+        room = limit - len(result.evaluations)
         if room <= 0:
-            raise Stop(f"budget of {budget} evaluations")
+            raise Stop(f"budget of {limit} evaluations")
         try:
             batch = evaluate_batch(xs[:room])
         except KeyboardInterrupt:
             raise Stop("interrupted") from None
         result.evaluations.extend(batch)
-        best = min(e.objective for e in result.evaluations)
-        result.history.append(best)
+        result.history.append(min(e.objective for e in result.evaluations))
+        if on_batch is not None:
+            on_batch(result)
+        return batch
+
+    def check_time():
+        if time_limit is not None and time.perf_counter() - started > time_limit:
+            raise Stop(f"time limit of {time_limit:g} s")
+
+    def mapper(_func, population):
+        xs = [tuple(float(v) for v in x) for x in population]
+        batch = run_batch(xs, share)
+        best = result.history[-1]
         if best < state["best"] - 1e-9:
             state["best"], state["stale"] = best, 0
         else:
             state["stale"] += 1
-        if on_batch is not None:
-            on_batch(result)
         if len(batch) < len(xs):
-            raise Stop(f"budget of {budget} evaluations")
-        if time_limit is not None and time.perf_counter() - started > time_limit:
-            raise Stop(f"time limit of {time_limit:g} s")
+            raise Stop(f"budget of {share} evaluations")
+        check_time()
         if state["best"] < 0 and state["stale"] >= patience:
             raise Stop(f"no better design in {patience} generations")
         return [e.objective for e in batch]
@@ -230,21 +288,68 @@ def run_search(
         result.stopped = stop.reason
     except KeyboardInterrupt:  # between generations: keep what was screened
         result.stopped = "interrupted"
+    if polish is not False and result.evaluations and result.stopped not in _FINAL:
+        try:
+            _polish(space.bounds, lambda xs: run_batch(xs, budget), result, check_time)
+            result.stopped = "polished"
+        except Stop as stop:
+            result.stopped = stop.reason
+        except KeyboardInterrupt:
+            result.stopped = "interrupted"
     result.seconds = time.perf_counter() - started
     return result
+
+
+_FINAL = ("interrupted",)  # no polish after Ctrl-C (after a time limit it stops at once)
+
+
+def _polish(bounds, run_batch, result: SearchResult, check_time) -> None:
+    """Compass search from the best screened candidate: each round screens one step up and
+    down every parameter (one batch: parallel), moves to the best if it is better, else
+    halves the steps, until they are below ``POLISH_TOL`` of the ranges. Deterministic:
+    it depends only on the evaluations so far."""
+    lo = [float(a) for a, _ in bounds]
+    hi = [float(b) for _, b in bounds]
+    x = list(result.best.values)
+    f = result.best.objective
+    steps = [POLISH_STEP * (b - a) for a, b in zip(lo, hi, strict=True)]
+    seen = {e.values: e for e in result.evaluations}
+    while any(st > POLISH_TOL * (b - a) for st, a, b in zip(steps, lo, hi, strict=True)):
+        check_time()
+        around = []
+        for i, st in enumerate(steps):
+            for sign in (1.0, -1.0):
+                y = list(x)
+                y[i] = min(hi[i], max(lo[i], x[i] + sign * st))
+                if tuple(y) != tuple(x) and tuple(y) not in around:
+                    around.append(tuple(y))
+        fresh = [y for y in around if y not in seen]
+        if fresh:
+            for e in run_batch(fresh):
+                seen[e.values] = e
+        scored = [seen[y] for y in around if y in seen]
+        better = min(scored, key=lambda e: e.objective, default=None)
+        if better is not None and better.objective < f - 1e-12:
+            x, f = list(better.values), better.objective
+        else:
+            steps = [0.5 * st for st in steps]
 
 
 def _never_called(x):  # the mapper screens; differential_evolution needs a function
     raise AssertionError("candidates are screened by the mapper")
 
 
-def search_section(space, result: SearchResult, chosen, seed: int, verified: int) -> dict:
+def search_section(
+    space, result: SearchResult, chosen, seed: int, verified: int, budget: int | None = None
+) -> dict:
     """design.json's ``search`` section: the free parameters with their chosen values, the
     evaluations, the best objective per generation, time and seed."""
     best = result.best
     return {
-        "method": "differential_evolution (scipy), screened on the sampled objects",
+        "method": "differential_evolution (scipy) then a compass search, screened on the "
+        "sampled objects",
         "seed": seed,
+        "budget": budget,
         "parameters": [p.to_dict(v) for p, v in zip(space.parameters, chosen, strict=True)],
         "evaluations": len(result.evaluations),
         "verified": verified,

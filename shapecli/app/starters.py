@@ -95,7 +95,12 @@ contacts:
     start_deg: 30
 """,
     "mlab-hand": """\
-# The MLab Hand's finger (thesis §8.2.3, Fig. 34-39; DESIGN.md §6), in inches as in the thesis.
+# The MLab Hand's finger (thesis §8.2.3, Fig. 34-39; DESIGN.md §6) as a specification, in
+# inches as in the thesis: what the hand must grasp, not how the finger does it. The design
+# search finds the rest (`shapecli synth tasks/mlab_hand.yaml --jobs 2 --budget 300`, 8 min on 2
+# cores); tasks/mlab_hand.resolved.yaml is what it found (seed 0), which `shapecli synth`
+# makes and proves without searching.
+#
 # A palm disk of radius 2 in in z = 0; three identical fingers at 120 deg, each on a joint at
 # the palm's rim whose axis is tangent to the rim (finger 0: through (2, 0, -0.5), axis -y), so
 # t > 0 turns the upright finger towards the palm's centre. shapecli synthesises finger 0's
@@ -108,10 +113,17 @@ contacts:
 # the fingertips (0.375-0.75 in), upright cylinders (0.125-0.625 in) held square on, square
 # prisms (0.25-1 in) pinched between fingers 1 and 2, and cylinders (0.75-1 in) lying on the
 # palm, enveloped by all three fingers. Along the finger: the proximal flanks (the lying
-# cylinders' fingers 1 and 2), the enveloping cradle, a 0.13 in knuckle, the cylinder pad, a
-# 0.52 in bridge, the sphere pad. The three centre-line strips are solved and joined as the
-# planar finger is (tasks/mlab_planar_spheres.yaml: G2 bridges). The numbers come from the
-# check:
+# cylinders' fingers 1 and 2), the enveloping cradle, a knuckle, the cylinder pad, a bridge,
+# the sphere pad. The three centre-line strips are solved and joined as the planar finger
+# is (tasks/mlab_planar_spheres.yaml: G2 bridges).
+#
+# Searched ({search: [min, max]}): the configurations at which the cylinder pad, the sphere
+# pad and the pinch start. Each passes only within ~0.1-0.2 deg (the fit of the strips to
+# one surface and the first touches decide it), so they are left to the search. Found by
+# the finger itself (auto): the lying cylinders' contacts on fingers 1 and 2 (where those
+# fingers first touch them on the finger made without these strips), the pinch's offset and
+# crown (where the crown slopes 30 deg), the surface's top (the highest strip's).
+# The design choices kept, and why:
 #  - the joint is 0.5 in below the palm's surface: at DESIGN.md §6's 0.25 in above it the
 #    enveloping contacts first approach the joint and then recede (a cusp; tests pin it);
 #  - elevation 26 deg: at 30 deg the three fingertips meet on the palm's axis round the
@@ -120,52 +132,34 @@ contacts:
 #  - the cylinders are touched 2.0 in up on a convex pad past the knuckle, not at the very
 #    tip (DESIGN.md §6: 3.0 in): a cylinder stands the whole height of the finger, so its
 #    contact must be the finger's innermost point at that t; a 3.0 in tip beyond the sphere
-#    pad (normals 2-12 deg up) is not, and all 157 cylinders are first touched by the sphere
-#    pad, 9.8 deg off. From the knuckle to the tip the normals rise steadily (the pad from
-#    -11.09 deg at r = 0.625 in to +0.37 deg at 0.125 in, then the spheres'): a convex distal
-#    finger, each object touched at its own support point;
+#    pad (normals 2-12 deg up) is not. From the knuckle to the tip the normals rise
+#    steadily: a convex distal finger, each object touched at its own support point;
 #  - the pinch uses the same pad off its centre line: the finger is crowned across
-#    (cross-sections x = y^2 / (2 x 0.173 in), surface.crown_radius), so a face of normal
-#    +-y is touched where the crown's slope is tan 30 deg, 0.1 in off the centre line (the
-#    pinch's offset), and there the pad's support point is at the cylinders' height: the
-#    pinch's height is 2.0 in too. The pad must reach as far as a 0.61 in cylinder would
-#    (the 1 in prism's contact), hence the cylinders up to 0.625 in (a grid on which the
-#    thesis's 0.25 and 0.5 in are checked sizes); the pinch start -0.74 deg puts the
-#    contacts 0.029 in behind the centre line, the crown's sag at 0.1 in (on a 1.9 in pad a
-#    start of 1 deg asked for a concave cross-section: prisms touched 0.13 in off); 49
-#    samples: with 25, 310 knot intervals let the pad wave between them (12 prisms 0.3-0.5
-#    deg off);
-#  - the cylinder pad at 2.0 in, not 1.9 in, leaves a 0.13 in knuckle below it: with the
-#    pad at 1.9 in extended to 0.61 in cylinders the knuckle is 0.04 in and the pad touches
-#    enveloped spheres over 1.03 in first, 0.67 in off their plan;
-#  - the fingertip spheres are held 3.0 in up, start -9.6 deg: the normals must keep rising
-#    across the bridge from the cylinder pad (-10.6 deg: the bridge dips and 22 cylinders
-#    and 4 prisms are touched on it, 0.38 in off);
+#    (cross-sections x = y^2 / (2 x 0.173 in), surface.crown_radius: the pinch 0.1 in off
+#    the centre line), so a face of normal +-y is touched where the crown's slope is tan 30
+#    deg (the pinch's offset: auto), and there the pad's support point is at the cylinders'
+#    height: the pinch's height is 2.0 in too. The pad must reach as far as a 0.61 in
+#    cylinder would (the 1 in prism's contact), hence the cylinders up to 0.625 in (a grid
+#    on which the thesis's 0.25 and 0.5 in are checked sizes); 49 samples: with 25, 310
+#    knot intervals let the pad wave between them;
+#  - the cylinder pad at 2.0 in, not 1.9 in, leaves a knuckle below it: with the pad at
+#    1.9 in the pad touches enveloped spheres over 1.03 in first, 0.67 in off their plan;
+#  - the fingertip spheres are held 3.0 in up (DESIGN.md §6);
 #  - lying cylinders (DESIGN.md §6 item 4) from 0.75 in, not 0.5: in finger 0's plane a
 #    cylinder lying along y on the palm's axis is the circle of the sphere of its radius, so
 #    finger 0 makes them with the enveloping strip (finger0: enveloping); below 0.75 in that
-#    strip's cradle is tighter than the sphere (measured: continued to 0.5 in, spheres of
-#    0.75-0.79 in were touched 0.09 in low). Fingers 1 and 2 meet such a cylinder across
+#    strip's cradle is tighter than the sphere. Fingers 1 and 2 meet such a cylinder across
 #    their bases (in their plane it is an ellipse 2r wide): they touch it with the flank of
-#    the proximal part, opened by 35-55 deg. Their elevations and offsets (11 values, every
-#    0.025 in of radius) are those of the first contacts of this finger without them (the
-#    grasp removed, the rest as here): the oblique contacts go where the crowned flank
-#    already faces the cylinders, 0.36-0.38 in off the centre line, and the strips make it
-#    so; planned elsewhere they fight the cradle (a strip at the flank's lower edge was
-#    touched first by the web below, 1.2 deg early);
-#  - the working surface reaches down to z = 0.3 in for those flanks (up to the fingertip
-#    strip's top, 2.84078 in) and is 0.8 in wide there, narrowing to 0.4 in between z 1.3
-#    and 1.6 in: the flank contacts need a crown slope of ~65 deg, 0.37 in out. Below the
-#    cradle the centre line follows a lead turned 10 deg away from the palm (lead_deg; 15:
-#    the flank contacts reach the outline's edge), with a curvature break where it meets
-#    the cradle (the cradle's start osculates the 0.75 in sphere; rounded off by the spline
-#    it bulged into spheres of 0.76 in, 0.0074 in low);
+#    the proximal part, opened by 35-55 deg, 0.36-0.38 in off the centre line (auto);
+#    planned elsewhere they fight the cradle;
+#  - the working surface reaches down to z = 0.3 in for those flanks and is 0.8 in wide
+#    there, narrowing to 0.4 in between z 1.3 and 1.6 in: the flank contacts need a crown
+#    slope of ~65 deg, 0.37 in out. Below the cradle the centre line follows a lead turned
+#    10 deg away from the palm (lead_deg; 15: the flank contacts reach the outline's edge);
 #  - 320 knot intervals along the finger, spaced by its turning, resolve the knuckle and the
-#    cradle's start (measured: 280-380 pass; 224 leaves two spheres near 1.48 in 0.6-0.8
-#    deg off);
+#    cradle's start (280-380 pass; 224 leaves two spheres near 1.48 in 0.6-0.8 deg off);
 #  - the part is at most 0.2 in thick: behind the crown (radius 0.173 in) and the knuckle
-#    the back keeps to 0.8 of the convex radius, 0.11-0.14 in (a plain 0.2 in offset folds
-#    the back onto itself there).
+#    the back keeps to 0.8 of the convex radius.
 name: {name}
 units: in
 mechanism:
@@ -176,8 +170,8 @@ mechanism:
 hand:
   palm_radius: 2
   fingers: 3
-  # finger 0's working surface at t = 0; its height range is that of the strips and bridges
-  outline: {width: 0.8, tip_width: 0.4, taper_z: [1.3, 1.6], z: [0.3, 2.84078]}
+  # finger 0's working surface at t = 0, up to the highest strip
+  outline: {width: 0.8, tip_width: 0.4, taper_z: [1.3, 1.6], z: [0.3, auto]}
   surface: {intervals: [4, 320], smoothing: 1.0e-7, crown_radius: 0.173, lead_deg: 10}
   part: {thickness: 0.2, hub_radius: 0.2, palm_thickness: 0.25}
   grasps:
@@ -192,32 +186,30 @@ hand:
       radius: [0.125, 0.625]
       height: 2.0
       samples: 40
-      start_deg: -11.09
+      start_deg: -11.2519265084134
     - type: circular_fingertip          # smaller spheres held 3.0 in up, distal region
       name: fingertip
       radius: [0.375, 0.75]
       height: 3.0
       elevation_deg: -15
       samples: 40
-      start_deg: -9.6
+      start_deg: -9.972073740325868
     - type: pinch                       # prisms between fingers 1 and 2, off the centre line
       name: pinch
       side: [0.25, 1.0]
       height: 2.0
-      offset: 0.1
-      crown_radius: 0.267               # the crown's curvature at its 30 deg slope
+      offset: auto                      # where the crown slopes 30 deg: 0.0999 in
+      crown_radius: auto                # the crown's curvature there: 0.266 in
       samples: 49
-      start_deg: -0.74
+      start_deg: -0.9002981130033731
     - type: prismatic_enveloping        # cylinders lying along y, proximal flanks
       name: lying
       radius: [0.75, 1.0]
       finger0: enveloping               # finger 0 touches them with the enveloping strip
-      oblique_elevation_deg: [1.827, 0.64, -0.515, -1.637, -2.727, -3.789, -4.824, -5.832,
-                              -6.818, -7.784, -8.728]
-      offset: [0.3826, 0.3829, 0.3824, 0.3814, 0.3798, 0.3777, 0.3751, 0.3721, 0.3687, 0.365,
-               0.3611]
+      oblique_elevation_deg: auto       # fingers 1, 2: where they first touch the cylinders
+      offset: auto                      # on the finger made without these strips
       samples: 20
-      oblique_start_deg: -34.945
+      oblique_start_deg: auto
 """,
 }
 # Kinds named by an issue that need later work (none left).

@@ -52,14 +52,16 @@ def finger_body_vertices(surface, part: dict, solid) -> NDArray[np.float64]:
     return points[keep]
 
 
-def body_first_touch(mechanism, verts: NDArray, obj, before: NDArray) -> NDArray:
+def body_first_touch(
+    mechanism, verts: NDArray, obj, before: NDArray, grid_size: int = tol.FIRST_CONTACT_GRID
+) -> NDArray:
     """For each object of ``obj`` (SphereObjects with or without axes, or BoxObjects), the
-    first grid configuration more than a grid step before ``before`` (k,; NaN: the whole
-    travel) at which a body vertex enters it (NaN: none does)."""
+    first configuration of a ``grid_size`` grid, more than a grid step before ``before``
+    (k,; NaN: the whole travel), at which a body vertex enters it (NaN: none does)."""
     from scipy.spatial import cKDTree
 
     lo, hi = mechanism.travel
-    grid = np.linspace(lo, hi, tol.FIRST_CONTACT_GRID)
+    grid = np.linspace(lo, hi, grid_size)
     step = grid[1] - grid[0]
     limit = np.where(np.isfinite(before), before, hi) - step  # more than a step earlier
     spheres = getattr(obj, "radii", None) is not None and obj.axes is None

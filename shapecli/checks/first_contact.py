@@ -280,12 +280,44 @@ def first_touch_configuration(grid: NDArray, screened: NDArray, smooth_gap):
             break
         a = np.where(still_open, b, a)
         b = np.where(still_open, np.minimum(b + step, hi), b)
-    while np.max(np.where(found, b - a, 0.0)) > tol.FIRST_CONTACT_TOL_REL * (hi - lo):
-        m = 0.5 * (a + b)
-        open_ = smooth_gap(m) > 0
-        a = np.where(open_, m, a)
-        b = np.where(open_, b, m)
-    return 0.5 * (a + b), found, overlapping
+    return (
+        _squeeze(a, b, found, smooth_gap, tol.FIRST_CONTACT_TOL_REL * (hi - lo)),
+        found,
+        overlapping,
+    )
+
+
+def _squeeze(a, b, found, smooth_gap, width: float):
+    """Shrink brackets [a, b] (open at a, touching at b) to ``width`` round the first
+    touch, and return their middles. Each round probes two configurations per obstacle:
+    on either side of the secant root of the gap (its zero between a and b, the gap being
+    smooth there), ``width`` / 2.04 from it, so one round usually closes the bracket;
+    where a round did not halve it the next bisects instead (a kink in the gap where the
+    nearest point jumps). The bracket only ever moves by the gap's sign, as bisection's."""
+    ga, gb = smooth_gap(a), smooth_gap(b)
+    half = width / 2.04
+    bisect = np.zeros(a.shape, dtype=bool)
+    while True:
+        w = np.where(found, b - a, 0.0)
+        active = w > width
+        if not active.any():
+            return 0.5 * (a + b)
+        denom = ga - gb
+        secant = a + (b - a) * np.clip(
+            np.where(denom > 0, ga / np.where(denom > 0, denom, 1.0), 0.5), 0.0, 1.0
+        )
+        secant = np.where(bisect | ~np.isfinite(secant), 0.5 * (a + b), secant)
+        lo_t = np.clip(secant - half, a, b)
+        hi_t = np.clip(secant + half, a, b)
+        before = b - a
+        for t in (lo_t, hi_t):
+            g = smooth_gap(t)
+            inside = active & (t > a) & (t < b)
+            open_ = inside & (g > 0)
+            shut = inside & ~(g > 0)
+            a, ga = np.where(open_, t, a), np.where(open_, g, ga)
+            b, gb = np.where(shut, t, b), np.where(shut, g, gb)
+        bisect = active & (b - a > 0.5 * before)
 
 
 def _first_touch(mechanism, profile, locus, polyline_gap, smooth_gap, contact) -> Touch:

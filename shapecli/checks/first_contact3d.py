@@ -175,8 +175,7 @@ def _newton_step(surface, q: NDArray, yz: NDArray, P: NDArray, lam: NDArray):
     """One damped Newton step of :func:`_closest` for its rows: (yz, damping, how far (rad)
     the residual was from the surface's normal before the step)."""
     y, z = yz[:, 0], yz[:, 1]
-    f = surface._eval(y, z)
-    fy, fz = surface._eval(y, z, dy=1), surface._eval(y, z, dz=1)
+    f, fy, fz, fyy, fyz, fzz = surface.jet(y, z)
     r = np.stack([f - q[:, 0], y - q[:, 1], z - q[:, 2]], -1)
     J = np.stack(
         [
@@ -192,8 +191,6 @@ def _newton_step(surface, q: NDArray, yz: NDArray, P: NDArray, lam: NDArray):
     # the residual's angle from the normal: |J^T r| / (|r| |J|), 0 at the closest point
     size = np.linalg.norm(r, axis=1) * np.sqrt(np.trace(JtJ, axis1=1, axis2=2)) + 1e-300
     off = np.linalg.norm(Jtr, axis=1) / size
-    fyy, fzz = surface._eval(y, z, dy=2), surface._eval(y, z, dz=2)
-    fyz = surface._eval(y, z, dy=1, dz=1)
     H = JtJ + r[:, 0, None, None] * np.stack(
         [np.stack([fyy, fyz], -1), np.stack([fyz, fzz], -1)], -2
     )
@@ -220,10 +217,17 @@ def _residual(surface, q, yz, P) -> NDArray:
 
 
 def first_touch_spheres(
-    mechanism, surface, centres: NDArray, radii: NDArray, mesh_shape=(41, 241), axes=None
+    mechanism,
+    surface,
+    centres: NDArray,
+    radii: NDArray,
+    mesh_shape=(41, 241),
+    axes=None,
+    grid_size: int = tol.FIRST_CONTACT_GRID,
 ) -> SphereTouch:
     """First touch of the closing finger's working surface with each sphere -- or, with
-    ``axes`` (k, 3), with each (long) cylinder whose axis runs through ``centres``."""
+    ``axes`` (k, 3), with each (long) cylinder whose axis runs through ``centres`` --
+    screened on ``grid_size`` configurations."""
     from scipy.spatial import cKDTree
 
     centres = np.asarray(centres, dtype=float)
@@ -232,7 +236,7 @@ def first_touch_spheres(
     verts = verts.reshape(-1, 3)
     tree = cKDTree(verts)
     lo, hi = mechanism.travel
-    grid = np.linspace(lo, hi, tol.FIRST_CONTACT_GRID)
+    grid = np.linspace(lo, hi, grid_size)
 
     axes = None if axes is None else np.asarray(axes, dtype=float)
 
@@ -329,12 +333,7 @@ def _support_min(surface, m: NDArray, yz: NDArray) -> NDArray:
 
     for _ in range(tol.FIRST_CONTACT_NEWTON_ITER):
         y, z = yz[:, 0], yz[:, 1]
-        fy, fz = surface._eval(y, z, dy=1), surface._eval(y, z, dz=1)
-        fyy, fyz, fzz = (
-            surface._eval(y, z, dy=2),
-            surface._eval(y, z, dy=1, dz=1),
-            surface._eval(y, z, dz=2),
-        )
+        _, fy, fz, fyy, fyz, fzz = surface.jet(y, z)
         g = np.stack([m[:, 0] * fy + m[:, 1], m[:, 0] * fz + m[:, 2]], -1)
         H = m[:, 0, None, None] * np.stack([np.stack([fyy, fyz], -1), np.stack([fyz, fzz], -1)], -2)
         # Levenberg-Marquardt-style damping keeps the step bounded where H is not positive
@@ -347,7 +346,9 @@ def _support_min(surface, m: NDArray, yz: NDArray) -> NDArray:
     return yz
 
 
-def first_touch_boxes(mechanism, surface, centres, half_sizes, box_axes) -> BoxTouch:
+def first_touch_boxes(
+    mechanism, surface, centres, half_sizes, box_axes, grid_size: int = tol.FIRST_CONTACT_GRID
+) -> BoxTouch:
     """First touch of the closing finger's working surface with each box (e.g. a prism
     pinched between two fingers; DESIGN.md §6 item 5).
 
@@ -365,7 +366,7 @@ def first_touch_boxes(mechanism, surface, centres, half_sizes, box_axes) -> BoxT
     coarse, _ = surface.grid(*tol.FIRST_CONTACT_3D_COARSE)
     coarse = coarse.reshape(-1, 3)
     lo, hi = mechanism.travel
-    grid = np.linspace(lo, hi, tol.FIRST_CONTACT_GRID)
+    grid = np.linspace(lo, hi, grid_size)
 
     def moved(t: NDArray):
         """Centres and axes in the finger's frame at configurations t (k,)."""

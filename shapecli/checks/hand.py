@@ -31,13 +31,15 @@ __all__ = [
 @dataclass(frozen=True)
 class HandSetting:
     """What the hand's checks need of a task: finger 0's joint, the task's size and units,
-    the objects to close on (:mod:`shapecli.targets.mlab_hand`) and how many fingers."""
+    the objects to close on (:mod:`shapecli.targets.mlab_hand`), how many fingers and how
+    many configurations the first touches are screened on."""
 
     mechanism: object
     size: float
     objects: list
     fingers: int
     units: str = ""
+    grid: int = tol.FIRST_CONTACT_GRID  # configurations screened (coarser: the search)
 
     @classmethod
     def of(cls, task) -> HandSetting:
@@ -278,7 +280,7 @@ def _body_checks(task, body: NDArray, checks: list[SphereCheck]) -> list[SphereC
     for obj in task.objects:
         ks = index.get(obj.family, [])
         before = np.array([checks[k].t for k in ks])
-        early = body_first_touch(task.mechanism, body, obj, before)
+        early = body_first_touch(task.mechanism, body, obj, before, task.grid)
         for k, tb in zip(ks, early, strict=True):
             if math.isfinite(tb) and checks[k].ok:
                 t = checks[k].t
@@ -305,7 +307,9 @@ def _surface_checks(task, surface) -> list[SphereCheck]:
     for obj in task.objects:
         if isinstance(obj, BoxObjects):
             continue
-        touch = first_touch_spheres(task.mechanism, surface, obj.centres, obj.radii, axes=obj.axes)
+        touch = first_touch_spheres(
+            task.mechanism, surface, obj.centres, obj.radii, axes=obj.axes, grid_size=task.grid
+        )
         for i in range(len(obj.radii)):
             t = float(touch.t[i])
             if math.isfinite(t):
@@ -384,7 +388,9 @@ def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
     geometry = HandGeometry()
     limit = tol.FIRST_CONTACT_3D_NORMAL_DEG
     touches = {
-        o.family: first_touch_boxes(task.mechanism, surface, o.centres, o.half_sizes, o.box_axes)
+        o.family: first_touch_boxes(
+            task.mechanism, surface, o.centres, o.half_sizes, o.box_axes, task.grid
+        )
         for o in boxes
     }
     world_normals = {
@@ -396,7 +402,7 @@ def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
     world_centres = first.centres @ Rz.T
     world_axes = np.einsum("ij,kjl->kil", Rz, first.box_axes)
     finger0 = first_touch_boxes(
-        task.mechanism, surface, world_centres, first.half_sizes, world_axes
+        task.mechanism, surface, world_centres, first.half_sizes, world_axes, task.grid
     )
     out = []
     for o in boxes:

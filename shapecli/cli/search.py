@@ -112,14 +112,15 @@ def search_and_verify(space, options: Options, seed, budget, time_limit, jobs, s
     return *first, result, verified  # none passes in full: the best screened one
 
 
-def record(space, outcome, task, values, result, seed: int, verified: int) -> None:
+def record(space, outcome, task, values, result, seed: int, verified: int, budget: int) -> None:
     """Put the search's section into design.json and the resolved task file beside it."""
     design_dict = outcome.design_dict
-    design_dict["search"] = search_section(space, result, values, seed, verified)
+    design_dict["search"] = search_section(space, result, values, seed, verified, budget)
     outcome.files["design.json"] = outcome.design.to_json(design_dict).encode()
     header = (
-        f"# {space.source} with the values chosen by `shapecli synth --seed {seed}` written "
-        "in; `shapecli synth` of this file makes the same design without searching.\n"
+        f"# {space.source} with the values chosen by `shapecli synth --seed {seed} --budget "
+        f"{budget}` written in; `shapecli synth` of this file makes the same design without "
+        "searching.\n"
     )
     outcome.files[f"{task.name}.resolved.yaml"] = (header + space.text_at(values)).encode()
 

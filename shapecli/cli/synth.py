@@ -103,7 +103,7 @@ def synth(
         task, outcome, values, result, verified = search_and_verify(
             space, options, seed, budget, time_limit, jobs, scheduler, quiet or json_out
         )
-        record(space, outcome, task, values, result, seed, verified)
+        record(space, outcome, task, values, result, seed, verified, budget)
         searched = search_lines(space, values, result, verified, outcome.design.passed)
         loaded = time.perf_counter() - sum(outcome.stage_times.values())
     out_dir = out if out is not None else Path("out") / task.name

@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
-from pydantic import Field, field_validator
+from pydantic import Field, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
 from shapecli import tolerances as tol
@@ -82,10 +82,11 @@ class OutlineModel(Strict):
         description="[start, end] heights over which the width narrows linearly from width "
         "to tip_width (omitted: the whole of z)",
     )
-    z: Span | None = Field(
+    z: Span | tuple[Coordinate, Literal["auto"]] | None = Field(
         None,
         description="[min, max] height range of the working surface at t = 0; omitted: "
-        "from the lowest to the highest constraint (strips and bridges)",
+        "from the lowest to the highest constraint (strips and bridges); [min, auto]: from "
+        "min to the highest constraint",
     )
 
 
@@ -158,13 +159,16 @@ class PinchGraspModel(Strict):
     length: PositiveLength | None = Field(
         None, description="the prisms' height (omitted: twice the contact height)"
     )
-    offset: PositiveLength = Field(
-        0.25, description="the contacts' distance from the finger's centre line (across)"
+    offset: PositiveLength | Literal["auto"] = Field(
+        0.25,
+        description="the contacts' distance from the finger's centre line (across); auto: "
+        "where the crown (surface.crown_radius) slopes as the face, at 30 deg",
     )
-    crown_radius: PositiveLength = Field(
+    crown_radius: PositiveLength | Literal["auto"] = Field(
         0.3,
         description="the finger's radius across its pinch region: a flat face is touched "
-        "at the planned point only where the finger is convex across",
+        "at the planned point only where the finger is convex across; auto: the crown's "
+        "(surface.crown_radius) radius of curvature at the offset",
     )
     samples: int = Field(40, ge=10, le=10_000)
     start_deg: float = Field(
@@ -196,30 +200,49 @@ class PrismaticEnvelopingModel(Strict):
         description="finger 0: one angle, or a list from the smallest to the largest radius "
         "(evenly spaced radii, linear between)",
     )
-    oblique_elevation_deg: Elevation | Annotated[list[Elevation], Field(min_length=2)] | None = (
-        Field(
-            None,
-            description="fingers 1, 2: one angle, or a list from the smallest to the largest "
-            "radius (evenly spaced radii, linear between; omitted: elevation_deg)",
-        )
+    oblique_elevation_deg: (
+        Elevation | Annotated[list[Elevation], Field(min_length=2)] | Literal["auto"] | None
+    ) = Field(
+        None,
+        description="fingers 1, 2: one angle, or a list from the smallest to the largest "
+        "radius (evenly spaced radii, linear between; omitted: elevation_deg); auto: where "
+        "fingers 1 and 2 first touch the cylinders on the finger made without these strips "
+        "(offset and oblique_start_deg auto too)",
     )
     axis_x: Coordinate = Field(0.0, description="x of the cylinders' axis")
-    offset: PositiveLength | Annotated[list[PositiveLength], Field(min_length=2)] = Field(
+    offset: (
+        PositiveLength | Annotated[list[PositiveLength], Field(min_length=2)] | Literal["auto"]
+    ) = Field(
         0.3,
         description="fingers 1, 2: contact off the centre line; one length, or a list from "
-        "the smallest to the largest radius (evenly spaced radii, linear between)",
+        "the smallest to the largest radius (evenly spaced radii, linear between); auto: "
+        "with oblique_elevation_deg",
     )
     samples: int = Field(40, ge=10, le=10_000)
     start_deg: float | None = Field(
         None, description="finger 0's strip (in its centre plane: may be bridge-chosen)"
     )
-    oblique_start_deg: float = Field(description="t (deg) of fingers 1, 2 at the first size")
+    oblique_start_deg: float | Literal["auto"] = Field(
+        description="t (deg) of fingers 1, 2 at the first size; auto: with oblique_elevation_deg"
+    )
     finger0: str | None = Field(
         None,
         min_length=1,
         description="the circular_enveloping grasp whose strip finger 0 shares (omitted: "
         "finger 0 has a strip of its own)",
     )
+
+    @model_validator(mode="after")
+    def _auto_together(self):
+        values = (self.oblique_elevation_deg, self.offset, self.oblique_start_deg)
+        autos = [v == "auto" for v in values]
+        if any(autos) and not all(autos):
+            raise PydanticCustomError(
+                "auto_together",
+                "oblique_elevation_deg, offset and oblique_start_deg are auto together (one "
+                "first-contact run gives all three); expected all three auto or none",
+            )
+        return self
 
 
 # the hand's grasp types (thesis §8.2, Fig. 34), as ``hand.grasps[k].type`` names them
@@ -271,3 +294,15 @@ class HandModel(Strict):
     contacts: list[HandContactModel] = Field(
         default_factory=list, description="explicit strips and patches (besides the grasps)"
     )
+
+    @model_validator(mode="after")
+    def _crowned_for_auto(self):
+        for g in self.grasps:
+            if g.type == "pinch" and "auto" in (g.offset, g.crown_radius):
+                if self.surface.crown_radius is None:
+                    raise PydanticCustomError(
+                        "auto_needs_crown",
+                        "a pinch's offset or crown_radius auto follows from the finger's "
+                        "crown; expected surface.crown_radius to be given",
+                    )
+        return self

@@ -62,7 +62,9 @@ def without_other_branches(errors: list[dict], data: Any) -> list[dict]:
     out = []
     for k, (err, (path, dropped)) in enumerate(zip(errors, paths, strict=True)):
         told = any(p[: len(path)] == path for j, (p, _) in enumerate(paths) if j != k)
-        if not (dropped and err["type"] in _WRONG_KIND and told):
+        # a word the value may be instead (offset: auto) is no answer to a number or list
+        word = err["type"] == "literal_error" and not isinstance(err.get("input"), str)
+        if not ((dropped or word) and (err["type"] in _WRONG_KIND or word) and told):
             out.append(err)
     return out
 

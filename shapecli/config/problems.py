@@ -42,7 +42,7 @@ def spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
         if getattr(model, key):
             problems.append(((key,), "planar section; a spatial task takes a hand section"))
     lo, hi = model.hand.outline.z or (0.0, 1.0)
-    if not lo < hi:
+    if hi != "auto" and not lo < hi:
         problems.append((("hand", "outline", "z"), f"[{lo:g}, {hi:g}]: expected min < max"))
     outline = model.hand.outline
     if outline.taper_z is not None:

@@ -31,7 +31,7 @@ from shapecli.spec import Spec
 from shapecli.synth.task import Task
 from shapecli.targets import plan_targets
 from shapecli.targets.family import ContactFamily
-from shapecli.targets.mlab_hand import plan_hand
+from shapecli.targets.mlab_hand import hand_size, plan_hand
 
 __all__ = ["design_mechanism", "generated_family_paths", "locate", "resolve", "spec_of", "where"]
 
@@ -188,12 +188,7 @@ def _resolve_hand(model: TaskModel, source: str, lines: dict) -> Task:
     started = time.perf_counter()
     plan = plan_hand(hand)
     plan = replace(plan, seconds=time.perf_counter() - started)
-    pts = np.concatenate(
-        [f.points for f in plan.families]
-        + [p[1].reshape(-1, 3) for p in plan.patches]
-        + [np.atleast_2d(model.mechanism.point)]
-    )
-    size = float(np.linalg.norm(np.ptp(pts, axis=0)))
+    size = hand_size(plan, model.mechanism.point)
     paths = {}
     for f in plan.families:
         paths[f.name] = _hand_family_path(model, f.name)

@@ -173,7 +173,10 @@ def parse_search_space(text: str, source: str = "<task>") -> SearchSpace | None:
         if isinstance(found, str):
             issues.append(TaskIssue(format_path(path), found, line))
             continue
-        span = (node.start_mark.index, node.end_mark.index)
+        # a block mapping ends where the next key starts: its indentation is not the
+        # value's, so the span stops at the value's last character
+        start, end = node.start_mark.index, node.end_mark.index
+        span = (start, start + len(text[start:end].rstrip()))
         params.append(FreeParameter(path, found[0], found[1], line, span))
     if issues:
         raise TaskError(source, issues)

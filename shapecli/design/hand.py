@@ -214,10 +214,11 @@ class HandDesign:
         return json.dumps(as_dict or self.to_dict(), indent=1, allow_nan=False) + "\n"
 
 
-def hand_design(task, solution, objects: list | None = None) -> HandDesign:
+def hand_design(task, solution, objects: list | None = None, grid: int | None = None) -> HandDesign:
     """Check a hand's synthesised finger (:class:`shapecli.synth.hand.HandSolution`): the
     surface at every strip sample and patch point, and every object's first contact
-    (``objects``: only these, e.g. the samples when the design search screens)."""
+    (``objects``: only these, and ``grid``: screened on that many configurations, e.g.
+    the samples on a coarser grid when the design search screens)."""
     times = dict(solution.stage_times)
     mark = time.perf_counter()
     surface = solution.surface
@@ -228,6 +229,8 @@ def hand_design(task, solution, objects: list | None = None) -> HandDesign:
     setting = HandSetting.of(task)
     if objects is not None:
         setting = replace(setting, objects=objects)
+    if grid is not None:
+        setting = replace(setting, grid=grid)
     checks = first_contact_checks(setting, surface, body)
     times["verification"] = time.perf_counter() - mark
     return HandDesign(

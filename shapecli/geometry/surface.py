@@ -187,6 +187,18 @@ class HeightSurface:
         Gz = _zero_nan(self._spline("along", dz)(np.clip(z.ravel(), kz[3], kz[-4])))
         return np.sum(By * Gz, axis=1).reshape(y.shape)
 
+    def jet(self, y, z) -> tuple[NDArray, ...]:
+        """F and its derivatives up to second order at (y, z): (F, F_y, F_z, F_yy, F_yz,
+        F_zz), each as :meth:`_eval` gives it, from three basis evaluations per direction
+        instead of two per derivative (the first-contact Newton steps need all six)."""
+        y, z = np.broadcast_arrays(np.asarray(y, dtype=float), np.asarray(z, dtype=float))
+        ky, kz = self.knots_y, self.knots_z
+        yc, zc = np.clip(y.ravel(), ky[3], ky[-4]), np.clip(z.ravel(), kz[3], kz[-4])
+        By = [_zero_nan(self._spline("across", d)(yc)) for d in range(3)]
+        Gz = [_zero_nan(self._spline("along", d)(zc)) for d in range(3)]
+        pairs = ((0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2))
+        return tuple(np.sum(By[a] * Gz[b], axis=1).reshape(y.shape) for a, b in pairs)
+
     def _spline(self, which: str, derivative: int):
         """Cached splines: "across", the basis functions in y (identity coefficients);
         "along", the z-spline whose coefficients are the rows of ``coefficients``."""

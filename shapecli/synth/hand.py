@@ -43,6 +43,23 @@ def outline_taper(outline, z: tuple[float, float]) -> tuple[float, float, float]
     return (float(za), float(zb), float(outline.tip_width) / float(outline.width))
 
 
+def outline_z(outline, fit_points) -> tuple[float, float]:
+    """The working surface's height range: the outline's ``z``, its ``auto`` top (or the
+    whole range when omitted) from the constraints' highest (lowest) point."""
+    top = float(fit_points[:, 2].max())
+    if outline.z is None:
+        return float(fit_points[:, 2].min()), top
+    lo, hi = outline.z
+    if hi == "auto":
+        if not float(lo) < top:
+            raise SurfaceError(
+                f"hand.outline.z: [{float(lo):g}, auto]: the highest constraint is at "
+                f"{top:g}; expected min below it"
+            )
+        return float(lo), top
+    return float(lo), float(hi)
+
+
 def synthesize_hand(task) -> HandSolution:
     """Strips, bridges, patches and the working surface of a ``hand`` task."""
     times = {"targets": task.hand.seconds}  # planned when the task was loaded
@@ -81,7 +98,7 @@ def synthesize_hand(task) -> HandSolution:
     fit_normals = np.concatenate([n for _, n in pieces])
     groups = np.concatenate([np.full(len(p), k) for k, (p, _) in enumerate(pieces)])
     half = 0.5 * hand.outline.width
-    z_span = hand.outline.z or (float(fit_points[:, 2].min()), float(fit_points[:, 2].max()))
+    z_span = outline_z(hand.outline, fit_points)
     mark = time.perf_counter()
     try:
         surface = fit_surface(

@@ -30,10 +30,13 @@ __all__ = [
     "enveloping_spheres",
     "fingertip_cylinders",
     "fingertip_spheres",
+    "hand_size",
     "lying_cylinders",
+    "pinch_on_crown",
     "pinch_prisms",
     "plan_hand",
     "rz",
+    "sampled_only",
 ]
 
 
@@ -177,6 +180,7 @@ def plan_hand(model) -> HandPlan:
     for i, grasp in enumerate(model.grasps):
         name = grasp.name or f"{grasp.type}-{i}"
         if grasp.type == "pinch":
+            grasp = pinch_on_crown(grasp, model.surface.crown_radius)
             _plan_pinch(grasp, name, families, starts, objects)
             crowns += [1.0 / grasp.crown_radius] * 2
             continue
@@ -230,6 +234,20 @@ def plan_hand(model) -> HandPlan:
                 (c.name, np.asarray(c.grid.points, dtype=float), normals, math.radians(c.start_deg))
             )
     return HandPlan(families, starts, objects, crowns, patches)
+
+
+def pinch_on_crown(grasp, crown_radius):
+    """A pinch with its ``auto`` offset and crown radius found on the finger's crown
+    x = y^2 / (2 R): the prism's faces (normals +-y in W) meet fingers 1 and 2, turned by
+    120 deg, at 30 deg across, where the crown's slope y / R is tan 30 deg; there its radius
+    of curvature is R (1 + tan^2 30 deg)^(3/2)."""
+    slope = math.tan(math.radians(30.0))
+    changes = {}
+    if grasp.offset == "auto":
+        changes["offset"] = crown_radius * slope
+    if grasp.crown_radius == "auto":
+        changes["crown_radius"] = crown_radius * (1.0 + slope**2) ** 1.5
+    return grasp.replace(**changes) if changes else grasp
 
 
 def _plan_pinch(grasp, name: str, families: list, starts: list, objects: list) -> None:
@@ -302,7 +320,10 @@ def _plan_prismatic_enveloping(grasp, name, families, starts, objects, shared=No
     if shared is not None:  # finger 0 touches the circles of the shared grasp's spheres
         grasp = grasp.replace(elevation_deg=shared.elevation_deg)
     added = 0
-    for finger in (0, 1, 2):
+    # auto: fingers 1 and 2's contacts are found on the finger made without them
+    # (shapecli.design.derive), which plans this grasp again with their values
+    fingers = (0,) if grasp.oblique_elevation_deg == "auto" else (0, 1, 2)
+    for finger in fingers:
         fam = f"{name}.finger{finger}"
         pp, nn, centres, axes = lying_cylinders(radii, grasp, finger)
         objects.append(
@@ -318,6 +339,16 @@ def _plan_prismatic_enveloping(grasp, name, families, starts, objects, shared=No
         starts.append(None if start is None else math.radians(start))
         added += 1
     return added
+
+
+def hand_size(plan: HandPlan, joint_point) -> float:
+    """A hand task's size: the diagonal of the box round every strip, patch and the joint."""
+    pts = np.concatenate(
+        [f.points for f in plan.families]
+        + [p[1].reshape(-1, 3) for p in plan.patches]
+        + [np.atleast_2d(np.asarray(joint_point, dtype=float))]
+    )
+    return float(np.linalg.norm(np.ptp(pts, axis=0)))
 
 
 def sampled_only(objects: list) -> list:

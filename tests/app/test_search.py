@@ -11,7 +11,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from shapecli.app.search import Evaluation, Evaluator, run_search, screen
+from shapecli.app.search import POLISH_TOL, Evaluation, Evaluator, run_search, screen
 from shapecli.cli import app
 from shapecli.config import load_text
 from shapecli.config.search import parse_search_space
@@ -153,8 +153,12 @@ def test_the_search_finds_the_derived_optimum_of_parallel_jaws():
     assert at.passed
     assert not screen(space, [math.degrees(math.asin(0.4)) + 0.2]).passed  # the fingers cross
     result = run_search(space, lambda b: [screen(space, x) for x in b], seed=0, budget=200)
-    assert result.best.values[0] == pytest.approx(best, abs=0.01)  # deg
-    assert result.best.margin == pytest.approx(at.margin, rel=1e-4)
+    # to the polish's resolution (POLISH_TOL of the 30 deg range: 0.03 deg); the margin
+    # falls off by at most 4 x itself per radian either side of the kink (the finger gap
+    resolution = POLISH_TOL * 30.0
+    assert result.best.values[0] == pytest.approx(best, abs=resolution)  # deg
+    assert result.best.margin == pytest.approx(at.margin, rel=5 * math.radians(resolution))
+    assert result.best.margin <= at.margin * (1 + 1e-9)  # none beats the derived optimum
 
 
 def test_a_searched_gripper_passes_with_more_margin_than_the_tuned_one(runner, tmp_path):
@@ -259,10 +263,11 @@ def test_candidates_are_ranked_made_and_failing_below_passing():
 def test_ctrl_c_and_the_limits_stop_with_what_was_screened():
     space = SimpleNamespace(parameters=[None], bounds=[(0.0, 1.0)])
     calls = []
+    interrupt = [3]  # Ctrl-C during this call
 
     def evaluate(batch):
         calls.append(len(batch))
-        if len(calls) == 3:
+        if len(calls) == interrupt[0]:
             raise KeyboardInterrupt
         return [Evaluation(tuple(x), 1.0 + x[0], False, -math.inf) for x in batch]
 
@@ -270,8 +275,12 @@ def test_ctrl_c_and_the_limits_stop_with_what_was_screened():
     assert result.stopped == "interrupted"
     assert len(result.evaluations) == sum(calls[:2]) and len(result.history) == 2
     calls.clear()
-    capped = run_search(space, evaluate, seed=0, budget=30)
+    interrupt[0] = 0  # never again
+    capped = run_search(space, evaluate, seed=0, budget=30, polish=False)
     assert capped.stopped == "budget of 30 evaluations" and len(capped.evaluations) == 30
+    polished = run_search(space, evaluate, seed=0, budget=30)  # 18 global, then the polish
+    assert polished.stopped == "polished" and 18 < len(polished.evaluations) <= 30
+    assert polished.best.values == (0.0,)  # the bound: 1 + x is least there
     calls.clear()
     timed = run_search(space, evaluate, seed=0, time_limit=0.0)  # the first generation runs
     assert timed.stopped == "time limit of 0 s" and len(timed.evaluations) == calls[0] == 20
@@ -302,3 +311,50 @@ def test_a_hand_candidate_is_screened_on_its_sampled_spheres():
     assert not low.passed and 1 < low.objective < 2 and "of 30 objects fail" in low.failures[0]
     outside = screen(space, [0.9, 10.0])  # contacts below the outline
     assert outside.objective == 3.0 and "outside the finger's outline" in outside.failures[0]
+
+
+def test_the_polish_finds_a_narrow_window_the_global_search_lands_near():
+    """A design that passes only within 0.003 of 0.602 (as the MLab Hand's starts do,
+    ~0.1 deg of a 10 deg range), failing candidates graded by their distance to it:
+    differential evolution alone, on the whole budget, lands near the window; with the
+    compass search polishing its best for the last 40 %, the search passes, and the polish
+    is deterministic too."""
+    space = SimpleNamespace(parameters=[None], bounds=[(0.0, 1.0)])
+
+    def evaluate(batch):
+        out = []
+        for (x,) in batch:
+            off = abs(x - 0.602)
+            margin = 0.0015 - off
+            passed = margin > 0
+            out.append(Evaluation((x,), -margin if passed else 1 + off, passed, margin))
+        return out
+
+    alone = run_search(space, evaluate, seed=0, budget=60, polish=False)
+    assert not alone.best.passed and abs(alone.best.values[0] - 0.602) < 0.05
+    polished = run_search(space, evaluate, seed=0, budget=60)
+    assert polished.best.passed and len(polished.evaluations) <= 60
+    assert polished.stopped in ("polished", "budget of 60 evaluations")
+    again = run_search(space, evaluate, seed=0, budget=60)
+    assert [e.values for e in again.evaluations] == [e.values for e in polished.evaluations]
+
+
+def test_a_free_parameter_in_block_style_is_written_in_its_place():
+    """`{search: ...}` written as a block mapping (as yaml.safe_dump writes it): the value
+    replaces it on its own line, the keys after it keep their indentation and every line
+    its number."""
+    import yaml
+
+    data = yaml.safe_load(JAWS)
+    text = yaml.safe_dump(data, sort_keys=False)
+    assert "contact_angle_deg:\n    search:\n" in text
+    space = parse_search_space(text, "block.yaml")
+    (p,) = space.parameters
+    resolved = space.text_at([12.5])
+    assert resolved.count("\n") == text.count("\n")
+    again = yaml.safe_load(resolved)
+    assert again["targets"][0]["contact_angle_deg"] == 12.5
+    assert {k: v for k, v in again["targets"][0].items() if k != "contact_angle_deg"} == {
+        k: v for k, v in data["targets"][0].items() if k != "contact_angle_deg"
+    }
+    assert space.task_at([12.5]).name == "jaws"

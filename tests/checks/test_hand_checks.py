@@ -20,8 +20,8 @@ def test_cylinder_first_contact_matches_a_brute_force_sweep(shipped):
     touch found by screening + Levenberg-Marquardt on the smooth surface agrees with a
     brute-force sweep of a dense vertex grid over the travel."""
 
-    design = shipped.design("mlab_hand")
-    mech = shipped.task("mlab_hand").mechanism
+    design = shipped.design("mlab_hand.resolved")
+    mech = shipped.task("mlab_hand.resolved").mechanism
     radii = np.array([0.5, 0.3, 0.15])
     centres = np.array([[0.0, 0.0, 3.0]] * 3)
     axes = np.array([[0.0, 0.0, 1.0]] * 3)
@@ -52,10 +52,12 @@ def test_box_first_contact_matches_a_brute_force_sweep(shipped):
     rad) the face-separation test is conservative: never later than the sweep, measured
     0.06-0.6 deg earlier (the check then reports the touch as off its plan)."""
 
-    task, design = shipped.task("mlab_hand"), shipped.design("mlab_hand")
+    task, design = shipped.task("mlab_hand.resolved"), shipped.design("mlab_hand.resolved")
     mech = task.mechanism
-    centres = np.array([[-0.2, 0.0, 1.0], [0.1, 0.1, 1.2], [-0.5, -0.1, 1.2], [-0.3, 0.0, 1.5]])
-    half = np.array([[0.3, 0.3, 1.0], [0.2, 0.4, 1.2], [0.5, 0.25, 1.2], [0.2, 0.2, 1.5]])
+    # the first box reaches 0.1 in above the cylinder pad's support point (2.0007 in up on
+    # the shipped finger): a box ending at the pad's height is touched by its top edge
+    centres = np.array([[-0.2, 0.0, 1.05], [0.1, 0.1, 1.2], [-0.5, -0.1, 1.2], [-0.3, 0.0, 1.5]])
+    half = np.array([[0.3, 0.3, 1.05], [0.2, 0.4, 1.2], [0.5, 0.25, 1.2], [0.2, 0.2, 1.5]])
     verts, _ = design.surface.grid(61, 301)
     verts = verts.reshape(-1, 3)
     ts = np.linspace(*mech.travel, 1501)
@@ -83,7 +85,7 @@ def test_exact_body_entry_agrees_with_the_screening_grid(shipped):
     screening it falls back to for other mechanisms: the grid's first touch is never
     earlier and at most one grid step later."""
 
-    task, design = shipped.task("mlab_hand"), shipped.design("mlab_hand")
+    task, design = shipped.task("mlab_hand.resolved"), shipped.design("mlab_hand.resolved")
     part = dict(task.hand_spec.part.to_dict(), hub_radius=1.4)
     _, body = finger_body(design.surface, task.mechanism_spec.to_dict(), part)
     obj = task.hand.objects[0]
@@ -100,7 +102,7 @@ def test_the_sector_screen_is_settled_by_the_fingers_solids(shipped):
     """A closed finger flagged by the sector screen fails only if the fingers' solids
     really overlap: fully open (t_min) they do not, closed 30 deg past upright they do."""
 
-    task, design = shipped.task("mlab_hand"), shipped.design("mlab_hand")
+    task, design = shipped.task("mlab_hand.resolved"), shipped.design("mlab_hand.resolved")
     solid, _ = finger_body(
         design.surface,
         task.mechanism_spec.to_dict(),

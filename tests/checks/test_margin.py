@@ -63,7 +63,7 @@ def test_edge_distance_matches_a_densely_sampled_outline():
 def test_the_hand_margin_finds_contacts_at_the_finger_edge(shipped):
     """The shipped MLab finger's fingertip spheres are met at the outline's tip itself and
     the lying cylinders' flank contacts 0.017 in inside the side edge: the margin says so."""
-    task, design = shipped.task("mlab_hand"), shipped.design("mlab_hand")
+    task, design = shipped.task("mlab_hand.resolved"), shipped.design("mlab_hand.resolved")
     margin = design.margin
     assert margin.edge < 1e-4 and "circular_fingertip" in margin.limiting
     surface = design.surface

@@ -13,13 +13,13 @@ from tests.helpers import ROOT, SPATIAL
 
 @pytest.fixture
 def mlab(shipped):
-    """`shapecli synth tasks/mlab_hand.yaml`: its output folder and stdout."""
-    return shipped.synth("mlab_hand")
+    """`shapecli synth tasks/mlab_hand.resolved.yaml`: its output folder and stdout."""
+    return shipped.synth("mlab_hand.resolved")
 
 
 def test_spatial_tasks_are_shipped():
     assert {p.stem for p in SPATIAL} == {
-        "mlab_hand",
+        "mlab_hand.resolved",
         "spatial_revolute_example",
         "spatial_contacts_example",
     }
@@ -180,7 +180,7 @@ def test_finger_step_reimports_as_one_solid_with_the_stl_volume(mlab):
 def test_bad_hand_tasks_are_clear_errors(runner, tmp_path, change, message):
     import re
 
-    text = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
+    text = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text()
     bad = tmp_path / "h.yaml"
     bad.write_text(text.replace(*change, 1))
     result = runner.invoke(app, ["synth", str(bad), "--out", str(tmp_path / "o")])
@@ -191,7 +191,7 @@ def test_bad_hand_tasks_are_clear_errors(runner, tmp_path, change, message):
 
 def test_hand_on_a_planar_mechanism_is_explained(runner, tmp_path):
     bad = tmp_path / "p.yaml"
-    text = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
+    text = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text()
     start = text.index("mechanism:")
     end = text.index("hand:")
     bad.write_text(
@@ -237,9 +237,9 @@ def test_fingers_that_would_collide_fail_the_check(runner, tmp_path):
     shipped task without its pinch, which needs the crown): closed on the smaller enveloped
     spheres and the smaller cylinders the fingers' solids overlap, and every failure says
     so. (With the crown the same width passes: the curled-back edges stay clear.)"""
-    text = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
+    text = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text()
     text = text[: text.index("    - type: pinch")]  # and the lying cylinders after it
-    old = "width: 0.8, tip_width: 0.4, taper_z: [1.3, 1.6], z: [0.3, 2.84078]"
+    old = "width: 0.8, tip_width: 0.4, taper_z: [1.3, 1.6], z: [0.3, auto]"
     assert old in text
     text = text.replace(old, "width: 1.0")
     bad = tmp_path / "h.yaml"
@@ -370,7 +370,7 @@ def test_the_finger_body_reaching_an_object_first_fails(runner, tmp_path):
     cylinder of fingers 1 and 2 (their flanks are just above the hub) fail, each named; the
     fingertip spheres, far from the hub, pass."""
     text = (
-        (ROOT / "tasks" / "mlab_hand.yaml")
+        (ROOT / "tasks" / "mlab_hand.resolved.yaml")
         .read_text()
         .replace("hub_radius: 0.2", "hub_radius: 1.4")
     )

@@ -70,7 +70,9 @@ def _check(runner, tmp_root, text: bytes):
     task = tmp_path / "fuzz.yaml"
     task.write_bytes(text)
     out = tmp_path / "out"
-    result = runner.invoke(app, ["synth", str(task), "--out", str(out)])
+    # the exports' own bad input is caught when the task loads (its `export` section):
+    # writing the files of the tasks that solve adds minutes and no error path
+    result = runner.invoke(app, ["synth", str(task), "--out", str(out), "--no-export"])
     assert result.exception is None or isinstance(result.exception, SystemExit), repr(
         result.exception
     )

@@ -70,7 +70,7 @@ def test_every_design_exports_every_applicable_format(path, shipped, runner, tmp
 
 
 def test_a_hand_design_exports_its_finger_and_assembly(shipped, runner, tmp_path):
-    folder, _ = shipped.synth("mlab_hand")
+    folder, _ = shipped.synth("mlab_hand.resolved")
     files = _export(runner, folder, tmp_path, "--stl", "--glb", "--units", "mm")
     finger = trimesh.load(io.BytesIO(files["mlab-hand.stl"]), file_type="stl")
     inches = trimesh.load(folder / "mlab-hand.stl")
@@ -83,7 +83,7 @@ def test_a_hand_design_exports_its_finger_and_assembly(shipped, runner, tmp_path
 
 
 def test_a_format_no_exporter_has_is_refused(shipped):
-    design = shipped.outcome("mlab_hand").design_dict
+    design = shipped.outcome("mlab_hand.resolved").design_dict
     with pytest.raises(ExportError, match="format 'pdf' does not apply to a hand design"):
         export_files(design, None, ["stl", "pdf"])
 
@@ -91,7 +91,7 @@ def test_a_format_no_exporter_has_is_refused(shipped):
 def test_the_finger_drawing_is_in_true_units_and_carries_the_surface(shipped, runner, tmp_path):
     """The side view's centre line is the fitted spline's x = F(c, z) on the centre plane
     (at its vertices and between them, within 1e-4 in); the DXF has a layer per view."""
-    folder, _ = shipped.synth("mlab_hand")
+    folder, _ = shipped.synth("mlab_hand.resolved")
     design = json.loads((folder / "design.json").read_text())
     files = _export(runner, folder, tmp_path, "--svg", "--dxf")
     assert set(files) == {"mlab-hand-drawing.svg", "mlab-hand-drawing.dxf"}
@@ -157,7 +157,7 @@ def test_the_scene_closed_on_an_object_shows_the_finger_touching_it(shipped, run
 
 
 def test_the_hand_scene_closed_on_a_sphere_has_every_finger_touching_it(shipped, runner, tmp_path):
-    folder, _ = shipped.synth("mlab_hand")
+    folder, _ = shipped.synth("mlab_hand.resolved")
     design = json.loads((folder / "design.json").read_text())
     checks = design["checks"]["first_contact"]
     k = next(i for i, c in enumerate(checks) if c["type"] == "sphere")

@@ -55,7 +55,7 @@ def test_the_finger_step_carries_the_fitted_spline(shipped):
     from OCP.GeomAPI import GeomAPI_ProjectPointOnSurf
     from OCP.gp import gp_Pnt
 
-    folder, _ = shipped.synth("mlab_hand")
+    folder, _ = shipped.synth("mlab_hand.resolved")
     design = json.loads((folder / "design.json").read_text())
     data = (folder / "mlab-hand.step").read_bytes()
     assert len(data) < 2_000_000

@@ -22,7 +22,7 @@ def _share_limit(surface, front, thickness):
 
 
 def test_the_back_thickness_changes_gently_and_stays_under_the_share(shipped):
-    for name, grid in (("spatial_contacts_example", (17, 401)), ("mlab_hand", (17, 401))):
+    for name, grid in (("spatial_contacts_example", (17, 401)), ("mlab_hand.resolved", (17, 401))):
         folder, _ = shipped.synth(name)
         design = json.loads((folder / "design.json").read_text())
         surface = HeightSurface.from_dict(design["surface"])
@@ -42,7 +42,7 @@ def test_the_back_thickness_changes_gently_and_stays_under_the_share(shipped):
 def test_the_mlab_mesh_back_is_the_share_limit_itself(shipped):
     """On the MLab finger's mesh grid the share limit already changes gently: the slope limit
     leaves it exactly as it was."""
-    folder, _ = shipped.synth("mlab_hand")
+    folder, _ = shipped.synth("mlab_hand.resolved")
     design = json.loads((folder / "design.json").read_text())
     surface = HeightSurface.from_dict(design["surface"])
     front, _ = surface.grid(*tol.FINGER_MESH_GRID)

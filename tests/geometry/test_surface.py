@@ -211,3 +211,21 @@ def test_a_break_lets_the_curvature_jump_where_a_strip_meets_the_fill():
         errors.append(np.max(np.abs(surf.point(y, z)[:, 0] - x)))
     rounded, kept = errors
     assert kept <= 1e-9 < 1e-5 <= rounded
+
+
+def test_jet_gives_each_derivative_as_eval_does_and_matches_the_known_surface():
+    """``jet`` (the first-contact Newton steps' one call) gives F and its derivatives up
+    to second order bit for bit as ``_eval`` does, outside the outline too (clipped), and
+    the second derivatives of a fitted known surface match its closed form."""
+    points, normals = _samples()
+    surf = fit_surface(points, normals, (-0.5, 0.5, 1.0, 3.5), (6, 12), 1e-8, 3.5, across=1.0)
+    rng = np.random.default_rng(3)
+    y, z = rng.uniform(-0.7, 0.7, 50), rng.uniform(0.8, 3.7, 50)
+    orders = ((0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2))
+    for value, (dy, dz) in zip(surf.jet(y, z), orders, strict=True):
+        assert np.array_equal(value, surf._eval(y, z, dy=dy, dz=dz))
+    Y, Z = np.meshgrid(np.linspace(-0.4, 0.4, 5), np.linspace(1.3, 3.2, 7), indexing="ij")
+    _, _, _, fyy, fyz, fzz = surf.jet(Y, Z)
+    assert np.abs(fyy - 0.4).max() < 0.05
+    assert np.abs(fyz + 0.1).max() < 0.05
+    assert np.abs(fzz + 0.507 * np.sin(1.3 * Z)).max() < 0.05

@@ -4,6 +4,7 @@ references: the planar closed form, surfaces made up front, the constraints them
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -117,20 +118,20 @@ def test_patch_with_wrong_side_normals_is_infeasible():
 def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger(tmp_path):
     """The hand's strips lie in finger 0's joint plane: their chosen start and bridge are
     those of the same problem posed as a planar task (a revolute at (2, -0.5) in x-z).
-    The hand is tasks/mlab_hand.yaml's with the spheres alone, the fingertip's start left
+    The hand is tasks/mlab_hand.resolved.yaml's with the spheres alone, the fingertip's start left
     to the bridge (the planar task's grasps)."""
     from shapecli.config import load_task, parse_task, resolve
     from shapecli.synth import synthesize
     from shapecli.synth.centre_line import in_joint_plane, solve_centre_line
     from tests.helpers import ROOT
 
-    shipped = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
+    shipped = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text()
     cylinders = shipped.index("    - type: prismatic_fingertip")
     spheres = shipped.index("    - type: circular_fingertip")
     pinch = shipped.index("    - type: pinch")
-    text = shipped[:cylinders] + shipped[spheres:pinch]
+    fingertip = re.sub(r"      start_deg: [^\n]*\n", "", shipped[spheres:pinch], count=1)
+    text = shipped[:cylinders] + fingertip
     text = text.replace("      height: 3.0\n", "      height: 2.2\n")
-    text = text.replace("      start_deg: -9.6\n", "")
     (tmp_path / "spheres.yaml").write_text(text)
     hand = load_task(tmp_path / "spheres.yaml")
     assert len(hand.families) == 2
@@ -239,7 +240,7 @@ def test_the_lead_joins_the_lowest_strip_g2_and_recedes_from_the_palm():
     from shapecli.synth.centre_line import joint_plane, lead_in
     from shapecli.synth.spatial import solve_strip
 
-    task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
+    task = load_task(ROOT / "tasks" / "mlab_hand.resolved.yaml")
     k = [f.name for f in task.families].index("enveloping")
     strip = solve_strip(task.mechanism, task.families[k], math.radians(0.0), task.size)
     lead = lead_in(

@@ -131,7 +131,7 @@ def test_an_unholdable_prismatic_enveloping_is_reported_at_its_grasp(runner, tmp
     no files."""
     from shapecli.cli import app
 
-    text = (ROOT / "tasks" / "mlab_hand.yaml").read_text() + (
+    text = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text() + (
         "    - type: prismatic_enveloping\n      name: logs\n      radius: [0.75, 1.0]\n"
         "      finger0: enveloping\n      samples: 10\n      oblique_start_deg: 0\n"
         "      oblique_elevation_deg: 60\n"
@@ -162,6 +162,14 @@ def test_an_unholdable_prismatic_enveloping_is_reported_at_its_grasp(runner, tmp
             r"hand.grasps\[4\].elevation_deg: finger 0 shares the strip of 'enveloping'",
         ),
         (
+            ("      oblique_start_deg: auto", "      oblique_start_deg: -35"),
+            r"hand.grasps\[4\]: .*auto together.*expected all three auto or none",
+        ),
+        (
+            ("crown_radius: 0.173, ", ""),
+            r"hand: .*pinch's offset or crown_radius auto.*expected surface.crown_radius",
+        ),
+        (
             ("      radius: [0.75, 1.0]", "      radius: [0.5, 1.0]"),
             r"hand.grasps\[4\].radius: \[0.5, 1\]: finger 0 shares the strip of 'enveloping'; "
             r"expected radii within its \[0.75, 1.5\]",
@@ -176,7 +184,7 @@ def test_a_shared_strip_must_be_the_cylinders_circles(runner, tmp_path, change, 
 
     from shapecli.cli import app
 
-    text = (ROOT / "tasks" / "mlab_hand.yaml").read_text()
+    text = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text()
     assert change[0] in text
     bad = tmp_path / "shared.yaml"
     bad.write_text(text.replace(*change, 1))
@@ -191,8 +199,9 @@ def test_shared_strip_plans_finger_0_on_the_spheres_circles():
     fingers 1 and 2), and finger 0's planned contact with each cylinder is the enveloping
     strip's contact with the sphere of that radius."""
     from shapecli.config import load_task
+    from shapecli.design.derive import derived_task
 
-    task = load_task(ROOT / "tasks" / "mlab_hand.yaml")
+    task = derived_task(load_task(ROOT / "tasks" / "mlab_hand.resolved.yaml"))
     names = [f.name for f in task.families]
     assert "lying.finger0" not in names and {"lying.finger1", "lying.finger2"} <= set(names)
     objects = {o.family: o for o in task.hand.objects}
@@ -203,3 +212,96 @@ def test_shared_strip_plans_finger_0_on_the_spheres_circles():
     # the same circles as the spheres' of those radii
     assert np.allclose(cyl.centres[:, [0, 2]], np.stack([0 * cyl.radii, cyl.radii], -1))
     assert env.radii.min() <= cyl.radii.min() and cyl.radii.max() <= env.radii.max()
+
+
+def test_auto_oblique_contacts_are_the_first_touches_without_them():
+    """``oblique_elevation_deg: auto``: fingers 1 and 2's plan is where they first touch the
+    lying cylinders on the finger made without those strips; made with them, the finger
+    touches the cylinders there (to the check's limits) and the values are those measured
+    by hand before (the earlier release's 11-value lists, linear between, within 0.3 deg and
+    0.003 in: that surface differed a little; the shipped task passing shows the rest)."""
+    from shapecli.config import load_task
+    from shapecli.design.derive import derived_task
+    from shapecli.targets.mlab_hand import along_radius
+
+    raw = load_task(ROOT / "tasks" / "mlab_hand.resolved.yaml")
+    assert not any(f.name.startswith("lying.") for f in raw.families)
+    task = derived_task(raw)
+    lying = next(g for g in task.hand_spec.grasps if g.type == "prismatic_enveloping")
+    radii = np.linspace(*lying.radius, lying.samples)
+    assert len(lying.oblique_elevation_deg) == len(lying.offset) == lying.samples
+    before_elev = [
+        1.827,
+        0.64,
+        -0.515,
+        -1.637,
+        -2.727,
+        -3.789,
+        -4.824,
+        -5.832,
+        -6.818,
+        -7.784,
+        -8.728,
+    ]
+    before_off = [
+        0.3826,
+        0.3829,
+        0.3824,
+        0.3814,
+        0.3798,
+        0.3777,
+        0.3751,
+        0.3721,
+        0.3687,
+        0.365,
+        0.3611,
+    ]
+    old = lying.replace(oblique_elevation_deg=before_elev, offset=before_off)
+    assert np.abs(along_radius(old, before_elev, radii) - lying.oblique_elevation_deg).max() < 0.3
+    assert np.abs(along_radius(old, before_off, radii) - lying.offset).max() < 3e-3
+    assert abs(lying.oblique_start_deg - (-34.945)) < 0.3
+    assert derived_task(task) is task  # nothing left to derive
+
+
+def test_pinch_offset_and_crown_from_the_finger_crown():
+    """A pinch's auto offset is where the crown x = y^2 / (2 R) slopes tan 30 deg, its crown
+    radius the parabola's radius of curvature there (closed forms)."""
+    from shapecli.spec import Spec
+    from shapecli.targets.mlab_hand import pinch_on_crown
+
+    R = 0.173
+    g = pinch_on_crown(Spec({"offset": "auto", "crown_radius": "auto"}), R)
+    y = g.offset
+    assert abs(y / R - math.tan(math.radians(30))) < 1e-15
+    slope, curvature = y / R, 1.0 / R  # x' and x'' of the parabola at y
+    assert abs(g.crown_radius - (1 + slope**2) ** 1.5 / curvature) < 1e-15
+    kept = pinch_on_crown(Spec({"offset": 0.2, "crown_radius": 0.3}), R)
+    assert (kept.offset, kept.crown_radius) == (0.2, 0.3)
+
+
+def test_the_mlab_specification_is_what_its_resolved_file_fills_in():
+    """tasks/mlab_hand.yaml states the hand: the starts that pass only within a fraction of
+    a degree are free ({search: ...}), the values the finger decides are auto, and no grasp
+    carries a measured list or a start to the hundredth. tasks/mlab_hand.resolved.yaml is
+    the search's output for it (seed 0): the same text with the chosen values written in,
+    each inside its range, and nothing else changed."""
+    import yaml
+
+    from shapecli.config.search import load_search_space
+
+    spec = ROOT / "tasks" / "mlab_hand.yaml"
+    space = load_search_space(spec)
+    assert [p.name for p in space.parameters] == [f"hand.grasps[{k}].start_deg" for k in (1, 2, 3)]
+    header, body = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text().split("\n", 1)
+    assert header.startswith("# tasks/mlab_hand.yaml with the values chosen by ")
+    assert "--seed 0 --budget 300" in header
+    grasps = yaml.safe_load(body)["hand"]["grasps"]
+    values = [grasps[p.path[2]]["start_deg"] for p in space.parameters]
+    assert all(p.lo <= v <= p.hi for p, v in zip(space.parameters, values, strict=True))
+    assert space.text_at(values) == body
+    data = yaml.safe_load(spec.read_text())
+    assert data["hand"]["outline"]["z"][1] == "auto"
+    lying = next(g for g in data["hand"]["grasps"] if g["type"] == "prismatic_enveloping")
+    assert lying["oblique_elevation_deg"] == lying["offset"] == "auto"
+    pinch = next(g for g in data["hand"]["grasps"] if g["type"] == "pinch")
+    assert pinch["offset"] == pinch["crown_radius"] == "auto"

@@ -1,0 +1,110 @@
+"""Grasp values a hand task leaves to the finger itself (``auto``; issue "Design search").
+
+A pinch's offset and crown radius follow from the finger's crown
+(:func:`shapecli.targets.mlab_hand.pinch_on_crown`).
+
+A lying cylinder (thesis Fig. 34, prismatic enveloping) meets fingers 1 and 2 across their
+bases: where on the finger's crowned flank it lands follows from the rest of the finger.
+Planned anywhere else the oblique strips fight the cradle. With ``oblique_elevation_deg:
+auto`` the finger is first made without those strips, fingers 1 and 2 are closed on the
+cylinders, and the elevation, offset and start of their first touches become the strips'
+plan (at the grasp's sample radii), so the task states only the cylinders' sizes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from shapecli.checks.first_contact3d import first_touch_spheres
+from shapecli.errors import InfeasibleFamily
+from shapecli.synth.hand import synthesize_hand
+from shapecli.targets.mlab_hand import HandGeometry, hand_size, pinch_on_crown, plan_hand, rz
+
+__all__ = ["derived_task"]
+
+_FINGER = 1  # fingers 1 and 2 are mirror images: finger 1's touches give both
+
+
+def derived_task(task):
+    """``task`` with every ``auto`` grasp value found (unchanged when there is none)."""
+    hand = task.hand_spec
+    if hand is None:
+        return task
+    grasps = [
+        pinch_on_crown(g, hand.surface.crown_radius) if g.type == "pinch" else g
+        for g in hand.grasps
+    ]
+    auto = [
+        k
+        for k, g in enumerate(grasps)
+        if g.type == "prismatic_enveloping" and g.oblique_elevation_deg == "auto"
+    ]
+    if not auto and grasps == list(hand.grasps):
+        return task
+    if auto:
+        surface = synthesize_hand(task).surface
+    for k in auto:
+        grasps[k] = oblique_from_first_touch(task.mechanism, surface, grasps[k], k)
+    derived = hand.replace(grasps=tuple(grasps))
+    plan = replace(plan_hand(derived), seconds=task.hand.seconds)
+    paths = dict(task.family_paths)
+    for k in auto:
+        label = grasps[k].name or f"{grasps[k].type}-{k}"
+        for f in plan.families:
+            if f.name.startswith(label + ".finger"):
+                paths[f.name] = ("hand", "grasps", k)
+    return replace(
+        task,
+        families=plan.families,
+        starts=plan.starts,
+        hand=plan,
+        hand_spec=derived,
+        size=hand_size(plan, task.mechanism_spec.point),
+        family_paths=paths,
+    )
+
+
+def oblique_from_first_touch(mechanism, surface, grasp, index: int):
+    """A prismatic enveloping grasp with fingers 1 and 2's elevation, offset (lists at its
+    sample radii) and start where finger 1 first touches its cylinders on ``surface``."""
+    lo, hi = grasp.radius
+    r = np.linspace(lo, hi, grasp.samples)
+    x0 = float(grasp.axis_x)
+    centres = np.stack([np.full_like(r, x0), np.zeros_like(r), r], -1)
+    axes = np.broadcast_to([0.0, 1.0, 0.0], centres.shape)
+    geometry = HandGeometry()
+    c0, a0 = geometry.to_finger0(_FINGER, centres, axes)
+    touch = first_touch_spheres(mechanism, surface, c0, r, axes=a0)
+    name = f"{grasp.name or f'prismatic_enveloping-{index}'}.finger{_FINGER}"
+    missed = np.flatnonzero(~np.isfinite(touch.t))
+    if missed.size:
+        i = int(missed[0])
+        raise InfeasibleFamily(
+            name,
+            i,
+            f"finger {_FINGER} never touches the lying cylinder r = {r[i]:.6g} within its travel "
+            "on the finger made without its strips, so no contact can be derived (auto)",
+            "give oblique_elevation_deg, offset and oblique_start_deg",
+        )
+    phi = geometry.azimuths[_FINGER]
+    p = touch.point @ rz(phi).T  # finger 1's contact in W
+    beta = np.degrees(np.arctan2(p[:, 2] - r, x0 - p[:, 0]))
+    side = -1.0  # finger 1's bevel leans to -y (targets.mlab_hand.lying_cylinders)
+    offset = side * (p[:, 1] * math.cos(-phi) + math.sin(-phi) * p[:, 0])
+    if not (offset > 0).all():
+        i = int(np.flatnonzero(offset <= 0)[0])
+        raise InfeasibleFamily(
+            name,
+            i,
+            f"finger {_FINGER} first touches the lying cylinder r = {r[i]:.6g} on the wrong side "
+            f"of its centre line (offset {offset[i]:.3g}), so no flank contact can be derived",
+            "give oblique_elevation_deg, offset and oblique_start_deg",
+        )
+    return grasp.replace(
+        oblique_elevation_deg=tuple(float(b) for b in beta),
+        offset=tuple(float(o) for o in offset),
+        oblique_start_deg=math.degrees(float(touch.t[0])),
+    )
