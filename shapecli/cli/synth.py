@@ -55,7 +55,12 @@ def synth(
     ] = 1,
     seed: Annotated[int, typer.Option("--seed", help="Search: the random seed.")] = 0,
     budget: Annotated[
-        int, typer.Option("--budget", min=1, help="Search: at most this many candidates.")
+        int,
+        typer.Option(
+            "--budget",
+            min=1,
+            help="Search: at most this many candidates (3/5 global, the rest polish).",
+        ),
     ] = 400,
     time_limit: Annotated[
         float | None,
@@ -79,11 +84,11 @@ def synth(
     produced profile passes through the contact point and the normal error there.
 
     A task with free parameters (a value written `{search: [min, max]}`, or `{search:
-    auto}` for a start) is searched first: a seeded differential evolution screens
-    candidates (--jobs in parallel, --budget, --time-limit; Ctrl-C stops with the best so
-    far), the best are verified in full, and OUT/NAME.resolved.yaml gets the chosen values
-    (synth of it makes the same design without searching). Objective: every object passes,
-    then the largest margin.
+    auto}` for a start) is searched first: a seeded differential evolution, then a compass
+    search from its best, screens candidates (--jobs in parallel, --budget, --time-limit;
+    Ctrl-C stops with the best so far), the best are verified in full, and
+    OUT/NAME.resolved.yaml gets the chosen values (synth of it makes the same design
+    without searching). Objective: every object passes, then the largest margin.
     """
     started = time.perf_counter()
     try:

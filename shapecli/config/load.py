@@ -113,7 +113,8 @@ def parse_task(text: str, source: str = "<task>") -> tuple[TaskModel, dict]:
     except ValidationError as e:
         errors = without_other_branches(e.errors(), data)
         issues = [issue_from_pydantic(err, data, lines) for err in errors]
-        raise TaskError(source, issues) from None
+        # union members that fail alike (a span of numbers or of a number and auto)
+        raise TaskError(source, list(dict.fromkeys(issues))) from None
     if model.grasp_stability is not None:
         model = model.model_copy(
             update={"contacts": [*model.contacts, _stability_contact(model.grasp_stability)]}

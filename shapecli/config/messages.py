@@ -59,12 +59,20 @@ def without_other_branches(errors: list[dict], data: Any) -> list[dict]:
     value says what is wrong with it (offset: [-0.4, ...] is reported as its first element
     being negative, not also as "not a number")."""
     paths = [_data_path(tuple(err["loc"]), data) for err in errors]
-    out = []
-    for k, (err, (path, dropped)) in enumerate(zip(errors, paths, strict=True)):
-        told = any(p[: len(path)] == path for j, (p, _) in enumerate(paths) if j != k)
+
+    def weak(err, dropped: bool) -> bool:
         # a word the value may be instead (offset: auto) is no answer to a number or list
         word = err["type"] == "literal_error" and not isinstance(err.get("input"), str)
-        if not ((dropped or word) and (err["type"] in _WRONG_KIND or word) and told):
+        return word or (dropped and err["type"] in _WRONG_KIND)
+
+    weaks = [weak(err, dropped) for err, (_, dropped) in zip(errors, paths, strict=True)]
+    out = []
+    for k, (err, (path, _)) in enumerate(zip(errors, paths, strict=True)):
+        # told: a member that is not itself only "not of my kind" says what is wrong
+        told = any(
+            p[: len(path)] == path and not weaks[j] for j, (p, _) in enumerate(paths) if j != k
+        )
+        if not (weaks[k] and told):
             out.append(err)
     return out
 

@@ -420,3 +420,17 @@ def test_the_finger_back_never_folds_onto_itself(mlab):
         assert 0.05 <= t.min() and t.max() <= 0.2
         plain_across, plain_along = folds(front, front - 0.2 * normals)
         assert plain_across > 0 and plain_along > 0
+
+
+def test_an_outline_from_z_up_to_auto_must_start_below_the_strips(runner, tmp_path):
+    """`outline.z: [min, auto]` reaches from min to the highest strip; a min above every
+    strip is a located error, exit 2, nothing written."""
+    text = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text()
+    assert "z: [0.3, auto]}" in text
+    bad = tmp_path / "h.yaml"
+    bad.write_text(text.replace("z: [0.3, auto]}", "z: [3.5, auto]}"))
+    out = tmp_path / "o"
+    result = runner.invoke(app, ["synth", str(bad), "--out", str(out), "--no-export"])
+    assert result.exit_code == 2
+    assert "hand.outline.z: [3.5, auto]: the highest constraint is at" in result.stderr
+    assert "expected min below it" in result.stderr and not out.exists()
