@@ -115,7 +115,7 @@ def hand_specifications() -> dict[str, dict]:
     return out
 
 
-def _synth(task: Path, out: Path, jobs: int, budget: int, seed: int) -> tuple[int, float]:
+def _synth(task: Path, out: Path, jobs: int, budget: int, seed: int) -> tuple[int, float, str]:
     started = time.perf_counter()
     done = subprocess.run(
         [
@@ -138,9 +138,7 @@ def _synth(task: Path, out: Path, jobs: int, budget: int, seed: int) -> tuple[in
         capture_output=True,
         text=True,
     )
-    if done.returncode not in (0, 1):
-        print(done.stderr, file=sys.stderr)
-    return done.returncode, time.perf_counter() - started
+    return done.returncode, time.perf_counter() - started, done.stderr
 
 
 def main() -> int:
@@ -169,9 +167,10 @@ def main() -> int:
         print(f"{'task':<24} {'evals':>6} {'time s':>8} {'per eval':>9} {'margin':>8}  passed")
         for task in tasks:
             out = Path(tmp) / task.stem
-            code, seconds = _synth(task, out, args.jobs, budgets[task], args.seed)
+            code, seconds, stderr = _synth(task, out, args.jobs, budgets[task], args.seed)
             if not (out / "design.json").exists():
-                print(f"{task.stem:<24} {'-':>6} {seconds:8.1f} {'-':>9} {'-':>8}  error")
+                why = stderr.strip().splitlines()[-1] if stderr.strip() else f"exit {code}"
+                print(f"{task.stem:<24} {'-':>6} {seconds:8.1f} {'-':>9} {'-':>8}  NO: {why}")
                 failed += 1
                 continue
             design = json.loads((out / "design.json").read_text())
