@@ -134,10 +134,9 @@ def screen(space, values) -> Evaluation:
         if task.hand is not None:
             from shapecli.design.derive import derived_task
             from shapecli.design.hand import hand_design
-
-            task = derived_task(task)
             from shapecli.targets.mlab_hand import sampled_only
 
+            task = derived_task(task)
             solution = synthesize(task)
             objects = sampled_only(task.hand.objects)
             design = hand_design(task, solution, objects, tol.SEARCH_CONTACT_GRID)
@@ -232,7 +231,7 @@ def run_search(
     result = SearchResult()
     started = time.perf_counter()
     state = {"best": math.inf, "stale": 0}
-    share = budget if polish is False else max(1, int(budget * GLOBAL_SHARE))
+    share = max(1, int(budget * GLOBAL_SHARE)) if polish else budget
 
     def run_batch(xs, limit):
         """Screen ``xs`` (up to ``limit`` evaluations in all); raises Stop at the limits."""
@@ -288,7 +287,8 @@ def run_search(
         result.stopped = stop.reason
     except KeyboardInterrupt:  # between generations: keep what was screened
         result.stopped = "interrupted"
-    if polish is not False and result.evaluations and result.stopped not in _FINAL:
+    # no polish after Ctrl-C; after a time limit it stops at its first round
+    if polish and result.evaluations and result.stopped != "interrupted":
         try:
             _polish(space.bounds, lambda xs: run_batch(xs, budget), result, check_time)
             result.stopped = "polished"
@@ -298,9 +298,6 @@ def run_search(
             result.stopped = "interrupted"
     result.seconds = time.perf_counter() - started
     return result
-
-
-_FINAL = ("interrupted",)  # no polish after Ctrl-C (after a time limit it stops at once)
 
 
 def _polish(bounds, run_batch, result: SearchResult, check_time) -> None:

@@ -31,7 +31,7 @@ from shapecli.spec import Spec
 from shapecli.synth.task import Task
 from shapecli.targets import plan_targets
 from shapecli.targets.family import ContactFamily
-from shapecli.targets.mlab_hand import hand_size, plan_hand
+from shapecli.targets.mlab_hand import hand_size, pinch_on_crown, plan_hand
 
 __all__ = ["design_mechanism", "generated_family_paths", "locate", "resolve", "spec_of", "where"]
 
@@ -185,6 +185,13 @@ def _resolve_hand(model: TaskModel, source: str, lines: dict) -> Task:
     mechanism_spec = spec_of(model.mechanism)
     mechanism = _mechanism(mechanism_spec, source, lines)
     hand = spec_of(model.hand)
+    # a pinch's auto offset and crown follow from the finger's crown: numbers from here on
+    hand = hand.replace(
+        grasps=tuple(
+            pinch_on_crown(g, hand.surface.crown_radius) if g.type == "pinch" else g
+            for g in hand.grasps
+        )
+    )
     started = time.perf_counter()
     plan = plan_hand(hand)
     plan = replace(plan, seconds=time.perf_counter() - started)

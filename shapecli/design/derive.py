@@ -1,7 +1,7 @@
 """Grasp values a hand task leaves to the finger itself (``auto``; issue "Design search").
 
-A pinch's offset and crown radius follow from the finger's crown
-(:func:`shapecli.targets.mlab_hand.pinch_on_crown`).
+(A pinch's offset and crown radius follow from the finger's crown alone and are found
+when the task loads: :func:`shapecli.targets.mlab_hand.pinch_on_crown`.)
 
 A lying cylinder (thesis Fig. 34, prismatic enveloping) meets fingers 1 and 2 across their
 bases: where on the finger's crowned flank it lands follows from the rest of the finger.
@@ -21,7 +21,7 @@ import numpy as np
 from shapecli.checks.first_contact3d import first_touch_spheres
 from shapecli.errors import InfeasibleFamily
 from shapecli.synth.hand import synthesize_hand
-from shapecli.targets.mlab_hand import HandGeometry, hand_size, pinch_on_crown, plan_hand, rz
+from shapecli.targets.mlab_hand import HandGeometry, hand_size, plan_hand, rz
 
 __all__ = ["derived_task"]
 
@@ -33,19 +33,15 @@ def derived_task(task):
     hand = task.hand_spec
     if hand is None:
         return task
-    grasps = [
-        pinch_on_crown(g, hand.surface.crown_radius) if g.type == "pinch" else g
-        for g in hand.grasps
-    ]
+    grasps = list(hand.grasps)
     auto = [
         k
         for k, g in enumerate(grasps)
         if g.type == "prismatic_enveloping" and g.oblique_elevation_deg == "auto"
     ]
-    if not auto and grasps == list(hand.grasps):
+    if not auto:
         return task
-    if auto:
-        surface = synthesize_hand(task).surface
+    surface = synthesize_hand(task).surface
     for k in auto:
         grasps[k] = oblique_from_first_touch(task.mechanism, surface, grasps[k], k)
     derived = hand.replace(grasps=tuple(grasps))

@@ -180,7 +180,6 @@ def plan_hand(model) -> HandPlan:
     for i, grasp in enumerate(model.grasps):
         name = grasp.name or f"{grasp.type}-{i}"
         if grasp.type == "pinch":
-            grasp = pinch_on_crown(grasp, model.surface.crown_radius)
             _plan_pinch(grasp, name, families, starts, objects)
             crowns += [1.0 / grasp.crown_radius] * 2
             continue
@@ -240,7 +239,8 @@ def pinch_on_crown(grasp, crown_radius):
     """A pinch with its ``auto`` offset and crown radius found on the finger's crown
     x = y^2 / (2 R): the prism's faces (normals +-y in W) meet fingers 1 and 2, turned by
     120 deg, at 30 deg across, where the crown's slope y / R is tan 30 deg; there its radius
-    of curvature is R (1 + tan^2 30 deg)^(3/2)."""
+    of curvature is R (1 + tan^2 30 deg)^(3/2). Applied when the task loads
+    (:mod:`shapecli.config.resolve`), so :func:`plan_hand` sees numbers."""
     slope = math.tan(math.radians(30.0))
     changes = {}
     if grasp.offset == "auto":
