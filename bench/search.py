@@ -52,8 +52,8 @@ def _scaled(node, factor: float, key: str = ""):
 
 
 def hand_specifications() -> dict[str, dict]:
-    """The MLab specification changed as a new user would (issue "Design search"), as task
-    data: palm radius 1.75, 2.25 and 2.5 in (the joint moved with it), every object range
+    """The MLab specification, and changed as a new user would (issue "Design search"), as
+    task data: palm radius 1.75, 2.25 and 2.5 in (the joint moved with it), every object range
     x0.8 and x1.2, the task in mm, the three sphere and cylinder grasps alone, the pinch
     alone, the fingertip spheres held at 2.9 in."""
     import yaml
@@ -100,6 +100,7 @@ def hand_specifications() -> dict[str, dict]:
         d.update(_scaled({k: v for k, v in d.items() if k != "units"}, 25.4))
         d["units"] = "mm"
 
+    variant("spec", lambda d: None)  # the specification itself (the <= 10 min bar)
     variant("palm_1.75", palm(1.75))
     variant("palm_2.25", palm(2.25))
     variant("palm_2.5", palm(2.5))
