@@ -20,6 +20,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SHAPECLI = [sys.executable, "-m", "shapecli"]
 CORE_TARGET_S, CLI_TARGET_S, HELP_TARGET_S = 0.020, 1.0, 0.3
 HAND_TARGET_S = 8.0  # issue "Design search": the resolved MLab file end to end on 2 cores
+START_TARGET_S = 0.050  # issue "Design search": a later family's least-bending start
 
 
 def median_time(fn, repeat: int) -> float:
@@ -35,12 +36,44 @@ def run(args: list[str]) -> None:
     subprocess.run(args, check=True, capture_output=True)
 
 
+def start_choice(tasks: list[Path]) -> bool:
+    """A later family's start without a range: the least-bending choice, target <= 50 ms
+    (the first candidate, which the solver takes when its family is feasible)."""
+    import shapecli.synth.planar as planar
+    from shapecli.config import load_task
+    from shapecli.synth import synthesize
+
+    print(f"a later family's start (least-bending bridge): target <= {START_TARGET_S * 1e3:.0f} ms")
+    ok = True
+    choose = planar.choose_start
+    for path in tasks:
+        task = load_task(path)
+        if task.hand is not None or all(s is not None for s in task.starts[1:]):
+            continue
+        calls = []
+        planar.choose_start = lambda *a, calls=calls: calls.append(a) or choose(*a)
+        try:
+            synthesize(task)
+        finally:
+            planar.choose_start = choose
+        for args in calls:
+            elapsed = median_time(lambda args=args: next(choose(*args)[0]), 7)
+            ok &= elapsed <= START_TARGET_S
+            print(
+                f"  {path.stem:<28}family '{args[2].name}': {elapsed * 1e3:.1f} ms "
+                f"{'ok' if elapsed <= START_TARGET_S else 'SLOW'}"
+            )
+    return ok
+
+
 def main() -> int:
     from shapecli.app.pipeline import synthesize_design
     from shapecli.config import load_task
+    from shapecli.config.search import load_search_space
     from shapecli.errors import ShapeError
 
-    tasks = sorted((ROOT / "tasks").glob("*.yaml"))
+    # a specification (free parameters) is searched in `make bench-search`, not here
+    tasks = [p for p in sorted((ROOT / "tasks").glob("*.yaml")) if load_search_space(p) is None]
     out = Path(tempfile.mkdtemp(prefix="shapecli-bench-"))
     print(
         f"{'task':<28}{'samples':>8}{'core (ms)':>12}{'cli (s)':>10}   targets: core "
@@ -166,6 +199,8 @@ def main() -> int:
                 print(f"{path.stem:<24}{label:<14}{err:>22}{elapsed * 1e3:>11.1f}")
             speedup = rows[1][2] / rows[0][2]
             print(f"{'':<24}exact is {speedup:.0f}x faster than field/rbf")
+        print()
+        ok &= start_choice(tasks)
         print()
         print("grasp stability (thesis §7.2): designed vs straight fingers' energy wells")
         from shapecli.checks.stability import study

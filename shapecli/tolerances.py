@@ -49,7 +49,11 @@ __all__ = [
     "BRIDGE_QUADRATURE",
     "BRIDGE_JET_STEP",
     "BRIDGE_SPEED_XTOL",
-    "BRIDGE_SEARCH_XTOL",
+    "BRIDGE_NEWTON_STEP",
+    "BRIDGE_NEWTON_HALVINGS",
+    "BRIDGE_NEWTON_ITER",
+    "BRIDGE_NEWTON_XTOL",
+    "BRIDGE_NEWTON_FTOL",
     "BRIDGE_SPEED_LOG_RANGE",
     "BRIDGE_EVAL_POINTS",
     "BRIDGE_MIN_SEGMENTS",
@@ -57,6 +61,7 @@ __all__ = [
     "BRIDGE_START_CANDIDATES",
     "BRIDGE_START_REFINE",
     "BRIDGE_START_XTOL",
+    "BRIDGE_START_STEP",
     "BRIDGE_START_TRIES",
     "PATCH_MAX_ITER",
     "SURFACE_MIN_FACING",
@@ -277,9 +282,16 @@ BRIDGE_JET_STEP = 1e-3
 # the range they may take (e^4 ~ 55 x the chord: beyond that the bridge is a loop).
 BRIDGE_SPEED_XTOL = 1e-6
 BRIDGE_SPEED_LOG_RANGE = 4.0
-# While searching the start, the speeds only rank the candidates: 1e-3 in log speed moves
-# the measure by ~1e-6 of itself (it is flat at its minimum), and halves the evaluations.
-BRIDGE_SEARCH_XTOL = 1e-3
+# The start search's batched Newton on the log end speeds (synth/bridge_start.py): central
+# differences 1e-4 apart (truncation ~1e-9 in the gradient, round-off eps/1e-8 ~ 2e-8 of the
+# measure in the Hessian), steps shortened by up to 2^-7 until the measure falls, and done
+# when a step is below 1e-9 or the measure falls by less than 1e-15 of itself (it is then
+# at its minimum to round-off).
+BRIDGE_NEWTON_STEP = 1e-4
+BRIDGE_NEWTON_HALVINGS = 8
+BRIDGE_NEWTON_ITER = 60
+BRIDGE_NEWTON_XTOL = 1e-9
+BRIDGE_NEWTON_FTOL = 1e-15
 # Points on the quintic for arc length, and the fewest segments of a bridge's polyline.
 BRIDGE_EVAL_POINTS = 2001
 BRIDGE_MIN_SEGMENTS = 16
@@ -292,6 +304,10 @@ BRIDGE_MAX_SEGMENTS = 2000
 BRIDGE_START_CANDIDATES = 48
 BRIDGE_START_REFINE = 3
 BRIDGE_START_XTOL = 1e-8
+# ... by Newton on the measure with its slope from central differences 2e-5 of the travel
+# apart: the start jet's curvature carries round-off ~eps / BRIDGE_JET_STEP^2, so the measure
+# is noisy at ~1e-9; its slope is then good to ~2e-5 and the start to ~1e-8 of the travel.
+BRIDGE_START_STEP = 2e-5
 # How many of the best candidate starts are solved in full before giving up (a candidate can
 # be smooth at l = 0 and still leave the travel later in the family).
 BRIDGE_START_TRIES = 8

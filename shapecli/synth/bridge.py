@@ -7,11 +7,9 @@ k0) and the start of the next (P1, T1, k1) the bridge is the quintic Hermite cur
     B(s) = H0 P0 + H1 a T0 + H2 a^2 k0 N0 + H3 P1 + H4 b T1 + H5 b^2 k1 N1,   s in [0, 1],
 
 (N = J T, the left normal), which meets both pieces with the same position, tangent and
-curvature: G2 at both junctions. The speeds a, b > 0 are chosen for the least bending,
-measured scale-free as L int kappa^2 ds (see :func:`_fairness`). When the later family's
-start configuration is not given, it is chosen the same way: the start t2 that makes the
-fairest bridge, searched over the travel with each candidate's start point, tangent and
-curvature taken from the exact ODE (DESIGN.md §2) near l = 0.
+curvature: G2 at both junctions. The speeds a, b > 0 are chosen for the least bending
+(the elastic measure of :func:`_measure`). When the later family's start configuration is
+not given, it is chosen the same way (:mod:`shapecli.synth.bridge_start`).
 """
 
 from __future__ import annotations
@@ -23,13 +21,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.errors import InfeasibleFamily
 from shapecli.geometry.profile import ProfileCurve
-from shapecli.geometry.se2 import apply, inverse_pose
-from shapecli.mechanisms.base import Mechanism
-from shapecli.targets.family import ContactFamily
 
-__all__ = ["Bridge", "EndJet", "bridge_between", "choose_start", "end_jet", "start_jet"]
+__all__ = ["Bridge", "EndJet", "bridge_between", "end_jet"]
 
 _GAUSS_S, _GAUSS_W = np.polynomial.legendre.leggauss(tol.BRIDGE_QUADRATURE)
 _GAUSS_S = 0.5 * (_GAUSS_S + 1.0)
@@ -87,45 +81,6 @@ def end_jet(points: NDArray, normals: NDArray, at_end: bool) -> EndJet:
     tangent = d1 / speed
     kappa = float(d1[0] * d2[1] - d1[1] * d2[0]) / speed**3
     return EndJet(curve.spline(u), tangent, kappa, curve.side)
-
-
-def start_jet(mechanism: Mechanism, family: ContactFamily, t_start: float) -> EndJet | None:
-    """The jet at l = 0 of the profile a family would get if started at ``t_start``.
-
-    The exact ODE t'(l) = n.p'/n.v is integrated over l in [0, 4h] (h = ``BRIDGE_JET_STEP``)
-    and alpha(l) = A(t(l))^-1 p(l) fitted by a quartic through l = 0, h, ..., 4h: its first
-    two derivatives at 0 (errors O(h^3)). None when the start is not a proper contact
-    (n . v <= 0 there) or the ODE fails within the step.
-    """
-    from scipy.integrate import solve_ivp
-
-    n0, p0 = family.normal(0.0), family.point(0.0)
-    v0 = mechanism.velocity(p0, t_start)
-    if float(n0 @ v0) <= tol.SINGULAR_COS * float(np.hypot(*v0)):
-        return None
-    h = tol.BRIDGE_JET_STEP
-    l = h * np.arange(5)
-
-    def rhs(s, y):
-        n = family.normal(s)
-        return [float(n @ family.tangent(s)) / float(n @ mechanism.velocity(family.point(s), y[0]))]
-
-    sol = solve_ivp(rhs, (0.0, l[-1]), [t_start], t_eval=l, method="DOP853", rtol=tol.ODE_RTOL)
-    if sol.status != 0 or sol.y.shape[1] != l.size:
-        return None
-    t = sol.y[0]
-    T = inverse_pose(mechanism.pose(t))
-    alpha = apply(T, family.point(l))
-    c = np.polynomial.polynomial.polyfit(l, alpha, 4)  # (5, 2): alpha = sum c_k l^k
-    d1, d2 = c[1], 2.0 * c[2]
-    speed = float(np.hypot(*d1))
-    if speed <= 0.0:
-        return None
-    tangent = d1 / speed
-    kappa = float(d1[0] * d2[1] - d1[1] * d2[0]) / speed**3
-    normal0 = T[0, :2, :2] @ n0
-    side = 1.0 if float(normal0 @ np.array([-tangent[1], tangent[0]])) >= 0 else -1.0
-    return EndJet(alpha[0], tangent, kappa, side)
 
 
 def _hermite(s: NDArray, derivative: int) -> NDArray[np.float64]:
@@ -196,7 +151,7 @@ def _measure(a: float, b: float, j0: EndJet, j1: EndJet, scale: float) -> float:
 
 
 def _least_bending(
-    j0: EndJet, j1: EndJet, scale: float | None = None, xtol: float | None = None
+    j0: EndJet, j1: EndJet, scale: float | None = None
 ) -> tuple[float, float, float]:
     """End speeds (a, b) of the least-bending bridge and its measure (:func:`_measure`)."""
     from scipy.optimize import minimize
@@ -216,7 +171,7 @@ def _least_bending(
         measure,
         [0.0, 0.0],
         method="Nelder-Mead",
-        options={"xatol": xtol or tol.BRIDGE_SPEED_XTOL, "fatol": 0.0, "maxiter": 400},
+        options={"xatol": tol.BRIDGE_SPEED_XTOL, "fatol": 0.0, "maxiter": 400},
     )
     return chord * math.exp(best.x[0]), chord * math.exp(best.x[1]), float(best.fun)
 
@@ -268,59 +223,3 @@ def bridge_between(
     tangent = d1 / np.linalg.norm(d1, axis=1, keepdims=True)
     normals = j0.side * np.stack([-tangent[:, 1], tangent[:, 0]], -1)
     return Bridge(before, after, points, normals, energy, length, start_chosen)
-
-
-def choose_start(
-    mechanism: Mechanism, j0: EndJet, family: ContactFamily, previous: str
-) -> tuple[list[float], float]:
-    """Start configurations for ``family`` that bridge to it from ``j0`` with least bending,
-    best first (the caller solves the family at each until one is feasible), and the
-    bending measure's length scale (the shortest chord over the candidates).
-
-    Candidates are ``BRIDGE_START_CANDIDATES`` configurations across the travel; the best
-    few are refined by a bounded scalar search between their neighbours.
-
-    Raises
-    ------
-    InfeasibleFamily
-        No configuration of the travel starts the family as a proper contact on the same
-        side of the effector as ``previous``.
-    """
-    from scipy.optimize import minimize_scalar
-
-    lo, hi = mechanism.travel
-    grid = np.linspace(lo, hi, tol.BRIDGE_START_CANDIDATES + 2)[1:-1]
-    step = grid[1] - grid[0]
-    jets = [start_jet(mechanism, family, float(t)) for t in grid]
-    usable = [j for j in jets if j is not None and j.side == j0.side]
-    scale = min((float(np.hypot(*(j.point - j0.point))) for j in usable), default=1.0) or 1.0
-
-    def energy(t2: float, jet: EndJet | None = None) -> float:
-        j1 = jet if jet is not None else start_jet(mechanism, family, t2)
-        if j1 is None or j1.side != j0.side:
-            return math.inf
-        return _least_bending(j0, j1, scale, tol.BRIDGE_SEARCH_XTOL)[2]
-
-    values = np.array([energy(float(t), j) for t, j in zip(grid, jets, strict=True)])
-    finite = np.flatnonzero(np.isfinite(values))
-    if finite.size == 0:
-        raise InfeasibleFamily(
-            family.name,
-            0,
-            f"no start configuration in the travel makes its first contact on the same side "
-            f"of the effector as family '{previous}' with the effector moving into the object",
-            "give this family a start (start_deg) or reverse its points",
-        )
-    order = finite[np.argsort(values[finite])]
-    out = []
-    for k in order[: tol.BRIDGE_START_REFINE]:
-        t = float(grid[k])
-        res = minimize_scalar(
-            energy,
-            bounds=(max(lo, t - step), min(hi, t + step)),
-            method="bounded",
-            options={"xatol": tol.BRIDGE_START_XTOL * (hi - lo)},
-        )
-        out.append(float(res.x) if res.fun <= values[k] else t)
-    out += [float(grid[k]) for k in order[tol.BRIDGE_START_REFINE :]]
-    return out, scale

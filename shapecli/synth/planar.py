@@ -6,6 +6,7 @@ the same orbit with different normals, or a bridge crossing the profile, are err
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 
@@ -16,7 +17,8 @@ from shapecli import tolerances as tol
 from shapecli.diagnostics import Diagnostic
 from shapecli.errors import ConflictingFamilies, InfeasibleFamily, SelfIntersection
 from shapecli.geometry.polyline import angle_between, segment_crossings
-from shapecli.synth.bridge import bridge_between, choose_start, end_jet
+from shapecli.synth.bridge import bridge_between, end_jet
+from shapecli.synth.bridge_start import choose_start
 from shapecli.synth.ode import FamilySolution, solve_family
 
 __all__ = ["PlanarSolution", "join_pieces", "profile_pieces", "solve_families"]
@@ -133,7 +135,7 @@ def solve_families(mechanism, families, starts, size: float, solve=None) -> Plan
 def _solve_from_candidates(solve, mechanism, family, candidates, size: float):
     """Solve ``family`` from the first candidate start that is feasible."""
     error = None
-    for t2 in candidates[: tol.BRIDGE_START_TRIES]:
+    for t2 in itertools.islice(candidates, tol.BRIDGE_START_TRIES):
         try:
             return solve(mechanism, family, t2, size), t2
         except (InfeasibleFamily, SelfIntersection) as e:

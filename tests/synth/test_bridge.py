@@ -8,8 +8,10 @@ import math
 import numpy as np
 import pytest
 
+from shapecli import tolerances as tol
 from shapecli.geometry.profile import ProfileCurve
-from shapecli.synth.bridge import _least_bending, end_jet, start_jet
+from shapecli.synth.bridge import _least_bending, end_jet
+from shapecli.synth.bridge_start import least_measures, start_jet, start_jets
 from tests.helpers import ROOT
 
 
@@ -63,21 +65,65 @@ def test_quintic_meets_the_jets_exactly():
         assert kappa == pytest.approx(jet.curvature, rel=1e-12)
 
 
-def test_chosen_start_bends_least_among_its_neighbours(mlab):
+def _measure_at(task, j0, t2, scale):
+    """The least measure at start t2 by scipy's Nelder-Mead (the final bridge's minimiser,
+    independent of the start search's batched Newton)."""
+    return _least_bending(j0, start_jet(task.mechanism, task.families[1], t2), scale)[2]
+
+
+def test_chosen_start_is_the_least_bending_one(mlab):
+    """The chosen start against the measure's minimum found independently: the vertex of
+    its parabola through t* +- h (the measure by Nelder-Mead), Richardson-extrapolated
+    from h = 4e-4 and 2e-4 rad (the vertex moves as h^2). Within the search's tolerance,
+    BRIDGE_START_XTOL x the travel (3.7e-8 rad)."""
     task, design = mlab
-    env, tip = design.families
+    env = design.families[0]
     j0 = end_jet(env.profile, env.profile_normals, at_end=True)
     t2 = design.families[1].start
     (bridge,) = design.bridges
     assert bridge.start_chosen
-    scale = None
-    measures = []
-    for dt in (-2.0, 0.0, 2.0):
-        j1 = start_jet(task.mechanism, task.families[1], t2 + math.radians(dt))
-        if scale is None:
-            scale = float(np.hypot(*(j1.point - j0.point)))
-        measures.append(_least_bending(j0, j1, scale)[2])
-    assert measures[1] < measures[0] and measures[1] < measures[2]
+    grid = np.linspace(*task.mechanism.travel, tol.BRIDGE_START_CANDIDATES + 2)[1:-1]
+    jets = [j for j in start_jets(task.mechanism, task.families[1], grid) if j is not None]
+    scale = min(float(np.hypot(*(j.point - j0.point))) for j in jets if j.side == j0.side)
+
+    def vertex(h):
+        em, e0, ep = (_measure_at(task, j0, t2 + d, scale) for d in (-h, 0.0, h))
+        assert e0 < em and e0 < ep
+        return t2 - h * (ep - em) / (2 * (ep - 2 * e0 + em))
+
+    best = (4 * vertex(2e-4) - vertex(4e-4)) / 3
+    lo, hi = task.mechanism.travel
+    assert abs(best - t2) < tol.BRIDGE_START_XTOL * (hi - lo)
+
+
+def test_batched_measures_agree_with_nelder_mead(mlab):
+    """Every candidate start's least measure (batched Newton) against Nelder-Mead, for the
+    candidates within 5x of the best measure (18 of 48; the ones at the end of the travel
+    bridge close to a cusp, where the two may settle in different local minima: they never
+    rank first)."""
+    task, design = mlab
+    env = design.families[0]
+    j0 = end_jet(env.profile, env.profile_normals, at_end=True)
+    grid = np.linspace(*task.mechanism.travel, tol.BRIDGE_START_CANDIDATES + 2)[1:-1]
+    jets = start_jets(task.mechanism, task.families[1], grid)
+    usable = [j for j in jets if j is not None and j.side == j0.side]
+    assert len(usable) > 40
+    scale = min(float(np.hypot(*(j.point - j0.point))) for j in usable)
+    batched, _ = least_measures(j0, usable, scale)
+    near = batched <= 5 * batched.min()
+    assert near.sum() >= 15
+    reference = np.array(
+        [_least_bending(j0, j, scale)[2] for j, n in zip(usable, near, strict=True) if n]
+    )
+    assert np.allclose(batched[near], reference, rtol=1e-10, atol=0)
+    # a batch gives each candidate's jet as one call for it alone does
+    for k in (0, 20, 40):
+        one = start_jet(task.mechanism, task.families[1], grid[k])
+        if one is None:
+            assert jets[k] is None
+            continue
+        assert np.allclose(one.point, jets[k].point, rtol=0, atol=1e-14)
+        assert one.curvature == pytest.approx(jets[k].curvature, rel=1e-12)
 
 
 def test_start_jet_matches_the_solved_family(mlab):
