@@ -94,7 +94,9 @@ class SurfaceFitModel(Strict):
     """The least-squares bicubic x = F(y, z) (shapecli.geometry.surface)."""
 
     intervals: tuple[int, int] = Field((4, 32), description="knot intervals across, along")
-    smoothing: float = Field(1e-7, gt=0.0, le=1.0, description="thin-plate weight")
+    smoothing: float = Field(
+        1e-7, gt=0.0, le=1.0, description="thin-plate weight x (part size / 1 in)^2, in any units"
+    )
     crown_radius: PositiveLength | None = Field(
         None,
         description="the finger's cross-sections where no contact shapes them: parabolas "

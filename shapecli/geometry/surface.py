@@ -264,6 +264,7 @@ def fit_surface(
     crown: tuple[NDArray, NDArray, NDArray] | None = None,
     crown_curvature: float = 0.0,
     breaks: tuple[float, ...] = (),
+    inch: float = 1.0,
 ) -> HeightSurface:
     """Least-squares bicubic x = F(y, z) through constraint points with their normals.
 
@@ -287,8 +288,9 @@ def fit_surface(
     intervals : (iy, iz)
         Knot intervals across (y) and along (z) the finger.
     smoothing : float
-        Weight of the thin-plate term relative to the constraints (dimensionless; the
-        term is scaled by the outline's area and the task's size).
+        Weight of the thin-plate term (int F_yy^2 + 2 F_yz^2 + F_zz^2 dA, dimensionless)
+        relative to the constraints, times (size / 1 in)^2: the weight grows with the
+        part's size measured in inches, whatever the task's units.
     size : float
         The task's size: the point rows are divided by it so that points and slopes
         weigh alike.
@@ -301,6 +303,8 @@ def fit_surface(
         Where the surface's curvature along z may jump (two extra knots each: C1 there
         instead of C2), e.g. where a strip that must end with a given curvature meets the
         fill beyond it (:func:`shapecli.synth.centre_line.lead_in`).
+    inch : float
+        One inch in the task's units (1 for a task in inches, 25.4 in mm).
 
     Raises
     ------
@@ -357,7 +361,7 @@ def fit_surface(
     # basis function escapes it however the knots crowd at a knuckle
     (gy, wy), (gz, wz) = _gauss_points(ky), _gauss_points(kz)
     Y, Z = (a.ravel() for a in np.meshgrid(gy, gz, indexing="ij"))
-    scale = np.sqrt(smoothing * np.outer(wy, wz).ravel())[:, None] * size
+    scale = np.sqrt(smoothing * np.outer(wy, wz).ravel())[:, None] * (size / inch)
     b0y, b0z = _basis(ky, 3, Y, 0), _basis(kz, 3, Z, 0)
     b1y, b1z = _basis(ky, 3, Y, 1), _basis(kz, 3, Z, 1)
     b2y, b2z = _basis(ky, 3, Y, 2), _basis(kz, 3, Z, 2)

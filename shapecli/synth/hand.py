@@ -17,6 +17,7 @@ import numpy as np
 from shapecli import tolerances as tol
 from shapecli.errors import InfeasibleFamily
 from shapecli.geometry.surface import SurfaceError, fit_surface
+from shapecli.geometry.units import UNIT_SCALE
 from shapecli.synth.centre_line import in_joint_plane, lead_in, solve_centre_line
 from shapecli.synth.spatial import solve_patch, solve_strip
 
@@ -116,6 +117,7 @@ def synthesize_hand(task) -> HandSolution:
             ),
             # the lead keeps the strip's curvature only at the junction: let it jump there
             breaks=() if lead is None else (float(lead.points[-1, 2]),),
+            inch=UNIT_SCALE[("in", task.units)],
         )
     except SurfaceError as e:
         raise _located_surface_error(e, [p for p, _ in pieces], strips, bridges, patches) from None

@@ -55,6 +55,22 @@ def test_smoothing_fills_between_separate_regions():
     assert curvature.max() < 2.0  # the reference's own |F_zz| <= 0.51
 
 
+def test_fit_is_the_same_in_any_unit():
+    """The same constraints in mm (x 25.4) give the inch fit scaled: every row of the
+    least squares is dimensionless once the thin-plate term is measured in inches (a mm
+    MLab hand failed one fingertip sphere by 0.006 deg when it was not). Strong smoothing,
+    so that a unit-dependent weight would show."""
+    points, normals = _samples(300)
+    args = ((6, 12), 1e-3)
+    inch = fit_surface(points, normals, (-0.5, 0.5, 1.0, 3.5), *args, 3.5, across=1.0)
+    mm = fit_surface(
+        25.4 * points, normals, (-12.7, 12.7, 25.4, 88.9), *args, 88.9, across=1.0, inch=25.4
+    )
+    assert np.allclose(mm.coefficients / 25.4, inch.coefficients, rtol=0, atol=1e-12)
+    wrong = fit_surface(25.4 * points, normals, (-12.7, 12.7, 25.4, 88.9), *args, 88.9, across=1.0)
+    assert np.abs(wrong.coefficients / 25.4 - inch.coefficients).max() > 1e-4
+
+
 def test_constraints_the_graph_cannot_hold_are_refused():
     points, normals = _samples(10)
     with pytest.raises(SurfaceError, match="outside the finger's outline"):
