@@ -38,7 +38,9 @@ RANGE_LENGTHS = ("radius", "side", "taper_z", "z", "point")
 def _scaled(node, factor: float, key: str = ""):
     """Every length of a hand task's data times ``factor`` (angles, counts, auto kept)."""
     if isinstance(node, dict):
-        if "search" in node:  # a free length's range
+        if "search" in node:  # a free parameter's range: scaled where it is a length
+            if key not in SCALAR_LENGTHS and key not in RANGE_LENGTHS:
+                return node
             lo, hi = node["search"]
             return {"search": [lo * factor, hi * factor]}
         return {k: _scaled(v, factor, k) for k, v in node.items()}
@@ -142,6 +144,19 @@ def _synth(task: Path, out: Path, jobs: int, budget: int, seed: int) -> tuple[in
     return done.returncode, time.perf_counter() - started, done.stderr
 
 
+def _speedup(task: Path, tmp: Path, budget: int, seed: int) -> None:
+    """The search's wall time (its own clock) with --jobs 1 and --jobs 2, same candidates."""
+    times = {}
+    for jobs in (1, 2):
+        out = tmp / f"speedup-{task.stem}-{jobs}"
+        _synth(task, out, jobs, budget, seed)
+        times[jobs] = json.loads((out / "design.json").read_text())["search"]["time_s"]
+    print(
+        f"\nsearch of {task.stem}, {budget} candidates: --jobs 1 {times[1]:.1f} s, --jobs 2 "
+        f"{times[2]:.1f} s: speed-up x{times[1] / times[2]:.2f}"
+    )
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=2)
@@ -152,6 +167,15 @@ def main() -> int:
     parser.add_argument(
         "--only", choices=("planar", "hands"), default=None, help="one table (default: both)"
     )
+    parser.add_argument(
+        "--hands", default="", help="comma-separated hand rows to run, e.g. spec,mm (default: all)"
+    )
+    parser.add_argument(
+        "--hand-speedup-budget",
+        type=int,
+        default=40,
+        help="candidates of the MLab specification searched with --jobs 1 and 2 (0: skip)",
+    )
     args = parser.parse_args()
     rows, failed = [], 0
     with tempfile.TemporaryDirectory() as tmp:
@@ -160,7 +184,10 @@ def main() -> int:
         if args.only != "planar":
             import yaml
 
+            chosen = {f"hand_{h}" for h in args.hands.split(",") if h}
             for name, data in hand_specifications().items():
+                if chosen and name not in chosen:
+                    continue
                 path = Path(tmp) / f"{name}.yaml"
                 path.write_text(yaml.safe_dump(data, sort_keys=False))
                 tasks.append(path)
@@ -188,18 +215,12 @@ def main() -> int:
                 f"{m:>8}  {why}"
             )
         print(f"{len(tasks) - failed} of {len(tasks)} tasks pass")
+        if args.only != "planar" and args.hand_speedup_budget:
+            _speedup(HAND_SPEC, Path(tmp), args.hand_speedup_budget, args.seed)
         if args.only == "hands":
             return 0 if failed == 0 else 1
         task = HERE / "search" / f"{args.speedup_task}.yaml"
-        times = {}
-        for jobs in (1, 2):
-            out = Path(tmp) / f"speedup-{jobs}"
-            _synth(task, out, jobs, 60, args.seed)
-            times[jobs] = json.loads((out / "design.json").read_text())["search"]["time_s"]
-        print(
-            f"\nsearch of {task.stem}, 60 candidates: --jobs 1 {times[1]:.1f} s, --jobs 2 "
-            f"{times[2]:.1f} s: speed-up x{times[1] / times[2]:.2f}"
-        )
+        _speedup(task, Path(tmp), 60, args.seed)
         seeds = []
         for seed in (1, 2, 3):
             out = Path(tmp) / f"seed-{seed}"
