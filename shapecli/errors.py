@@ -13,6 +13,7 @@ __all__ = [
     "TaskIssue",
     "TaskError",
     "InfeasibleFamily",
+    "LeavesTravel",
     "ConflictingFamilies",
     "SelfIntersection",
     "ConflictingLoci",
@@ -92,6 +93,19 @@ class InfeasibleFamily(_ContextError):
     def __str__(self) -> str:
         text = f"family '{self.family}', sample {self.sample}: {self.reason}"
         return f"{text}; {self.hint}" if self.hint else text
+
+
+@dataclass
+class LeavesTravel(InfeasibleFamily):
+    """A family whose configurations run past an end of the mechanism's travel.
+
+    Attributes
+    ----------
+    side : int
+        -1: past the travel's start, +1: past its end.
+    """
+
+    side: int = 0
 
 
 @dataclass

@@ -63,6 +63,9 @@ __all__ = [
     "BRIDGE_START_XTOL",
     "BRIDGE_START_STEP",
     "BRIDGE_START_TRIES",
+    "TRAVEL_WIDEN_MARGIN_REL",
+    "TRAVEL_WIDEN_SLIDE_REL",
+    "TRAVEL_WIDEN_TRIES",
     "PATCH_MAX_ITER",
     "SURFACE_MIN_FACING",
     "SURFACE_ACROSS_STIFFNESS",
@@ -311,6 +314,14 @@ BRIDGE_START_STEP = 2e-5
 # How many of the best candidate starts are solved in full before giving up (a candidate can
 # be smooth at l = 0 and still leave the travel later in the family).
 BRIDGE_START_TRIES = 8
+
+# A travel that widens to what the families need (shapecli.design.travel): by 2 % of the
+# given travel's span beyond the families' configurations (the open finger then clears the
+# first family's start), a slide at most 10 x the task's size either way, and three tries
+# where a chosen start moves with the widened travel.
+TRAVEL_WIDEN_MARGIN_REL = 0.02
+TRAVEL_WIDEN_SLIDE_REL = 10.0
+TRAVEL_WIDEN_TRIES = 3
 
 # Spatial patches (shapecli.synth.spatial): the least-squares configuration field is iterated
 # (n . v depends on t except for a revolute joint) until it changes by less than PATCH_TOL

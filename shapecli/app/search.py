@@ -119,6 +119,7 @@ def screen(space, values) -> Evaluation:
     """Screen one candidate of a :class:`shapecli.config.search.SearchSpace` (pure: the
     same values give the same evaluation)."""
     from shapecli.design import build_design, close_on_targets
+    from shapecli.design.derive import derived_task
     from shapecli.synth import synthesize
 
     started = time.perf_counter()
@@ -130,13 +131,11 @@ def screen(space, values) -> Evaluation:
         )
 
     try:
-        task = space.task_at(values)
+        task = derived_task(space.task_at(values))
         if task.hand is not None:
-            from shapecli.design.derive import derived_task
             from shapecli.design.hand import hand_design
             from shapecli.targets.mlab_hand import sampled_only
 
-            task = derived_task(task)
             solution = synthesize(task)
             objects = sampled_only(task.hand.objects)
             design = hand_design(task, solution, objects, tol.SEARCH_CONTACT_GRID)

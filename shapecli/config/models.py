@@ -64,6 +64,11 @@ class RevoluteModel(_Strict):
     type: Literal["revolute"]
     center: Vec2 = Field((0.0, 0.0), description="joint centre [x, y], task units")
     travel_deg: Span = Field(description="[min, max] joint angle in degrees; must contain 0")
+    widen_travel: bool = Field(
+        False,
+        description="where a family needs configurations past the travel, widen it to "
+        "them (at most to [-180, 180]); the design reports the widened travel",
+    )
 
 
 class PrismaticModel(_Strict):
@@ -72,6 +77,11 @@ class PrismaticModel(_Strict):
     type: Literal["prismatic"]
     direction: Direction
     travel: Span = Field(description="[min, max] displacement, task units; must contain 0")
+    widen_travel: bool = Field(
+        False,
+        description="where a family needs displacements past the travel, widen it to them "
+        "(at most to 10 x the task's size either way); the design reports the widened travel",
+    )
 
     _check_direction = field_validator("direction")(_direction)
 

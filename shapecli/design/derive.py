@@ -19,6 +19,7 @@ from dataclasses import replace
 import numpy as np
 
 from shapecli.checks.first_contact3d import first_touch_spheres
+from shapecli.design.travel import widened_travel
 from shapecli.errors import InfeasibleFamily
 from shapecli.synth.hand import synthesize_hand
 from shapecli.targets.mlab_hand import HandGeometry, hand_size, plan_hand, rz
@@ -29,10 +30,12 @@ _FINGER = 1  # fingers 1 and 2 are mirror images: finger 1's touches give both
 
 
 def derived_task(task):
-    """``task`` with every ``auto`` grasp value found (unchanged when there is none)."""
+    """``task`` with every ``auto`` grasp value found and, for a planar one, its travel
+    widened where it may and must be (:mod:`shapecli.design.travel`); unchanged when
+    there is nothing to find."""
     hand = task.hand_spec
     if hand is None:
-        return task
+        return widened_travel(task)
     grasps = list(hand.grasps)
     auto = [
         k

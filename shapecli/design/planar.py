@@ -325,7 +325,8 @@ def design_from_solution(task, solution, checks, method: str = "exact") -> Desig
         angular=task.mechanism.angular,
         size=task.size,
         families=families,
-        diagnostics=tuple(solution.diagnostics)
+        diagnostics=tuple(task.notes)
+        + tuple(solution.diagnostics)
         + tuple(local_diagnostics(families, tolerances, task.units)),
         tolerances=tolerances,
         method=method,

@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
 from shapecli.diagnostics import Diagnostic
-from shapecli.errors import InfeasibleFamily, SelfIntersection
+from shapecli.errors import InfeasibleFamily, LeavesTravel, SelfIntersection
 from shapecli.geometry.polyline import angle_between, segment_crossings
 from shapecli.geometry.profile import ProfileCurve
 from shapecli.geometry.se2 import apply, inverse_pose
@@ -194,12 +194,13 @@ def integrate_configuration(
     rate0 = rate(0.0, t_start)
     if (t_start - t_min <= edge and rate0 < 0) or (t_max - t_start <= edge and rate0 > 0):
         bound = t_min if rate0 < 0 else t_max
-        raise InfeasibleFamily(
+        raise LeavesTravel(
             name,
             0,
             f"the family starts on the end of the travel ({format_t(mechanism, bound)}) "
             "and its next contacts need configurations beyond it",
             "widen the mechanism's travel or start the family elsewhere",
+            -1 if rate0 < 0 else 1,
         )
 
     def rhs(l, y):
@@ -249,12 +250,14 @@ def integrate_configuration(
                 "shorten the family before this sample or change its normals",
             )
         bound = t_min if which == 1 else t_max
-        raise InfeasibleFamily(
+        raise LeavesTravel(
             name,
             sample,
             f"the configuration leaves the travel {where}; the travel ends at "
             f"{format_t(mechanism, bound)}",
-            "widen the mechanism's travel or start the family elsewhere",
+            "widen the mechanism's travel (or let it widen: widen_travel: true) or start "
+            "the family elsewhere",
+            -1 if which == 1 else 1,
         )
     if sol.status != 0 or sol.y.shape[1] != family.l.size:
         raise InfeasibleFamily(name, int(sol.y.shape[1]), f"integration failed: {sol.message}")

@@ -48,6 +48,8 @@ class Task:
         A spatial hand task's strips, patches and check objects.
     hand_spec, gripper, stability : Spec or None
         The ``hand``, ``gripper`` and ``grasp_stability`` sections.
+    notes : tuple of Diagnostic
+        What deriving the task changed (a widened travel), reported with the design.
     export : Spec
         The ``export`` section (formats and the part's dimensions).
     """
@@ -68,6 +70,7 @@ class Task:
     hand_spec: Spec | None = field(default=None, repr=False, compare=False)
     gripper: Spec | None = field(default=None, repr=False, compare=False)
     stability: Spec | None = field(default=None, repr=False, compare=False)
+    notes: tuple = field(default=(), repr=False, compare=False)
 
     @property
     def kind(self) -> str:
