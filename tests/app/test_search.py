@@ -358,3 +358,22 @@ def test_a_free_parameter_in_block_style_is_written_in_its_place():
         k: v for k, v in data["targets"][0].items() if k != "contact_angle_deg"
     }
     assert space.task_at([12.5]).name == "jaws"
+
+
+def test_a_candidate_whose_family_leaves_the_travel_is_made_where_the_travel_may_widen():
+    """The refused candidate above, with ``widen_travel: true``: screened as a gripper,
+    its travel's start widened below -20 deg (the family runs back past it)."""
+    text = (
+        GRIPPER.replace("PALM", "0")
+        .replace("{search: [25, 60]}", "{search: [-100, 100]}")
+        .replace("  travel_deg: [-20, 90]\n", "  travel_deg: [-20, 90]\n  widen_travel: true\n")
+    )
+    space = parse_search_space(text, "g.yaml")
+    widened = screen(space, [0.0, 20.0])
+    assert widened.objective < 3.0
+    assert not any("leaves the travel" in f for f in widened.failures)
+    from shapecli.design.derive import derived_task
+
+    task = derived_task(space.task_at((0.0, 20.0)))
+    lo, hi = (math.degrees(t) for t in task.mechanism.travel)
+    assert lo < -20 and hi == pytest.approx(90)
