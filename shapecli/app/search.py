@@ -16,7 +16,9 @@ that fails scores 1 + its objects' mean shortfall (:mod:`shapecli.checks.shortfa
 many decades each misses its limits by; and 1 more if a family fails its local check, or
 the hand's surface's shortfall); one that passes scores minus its margin (at most 1).
 Differential evolution spends ``GLOBAL_SHARE`` of the budget; a compass search from its
-best spends the rest (:func:`_polish`). The best candidates are then **verified** by the
+best spends the rest (:func:`compass_polish`); a hand specification whose free parameters
+belong to several grasps is searched grasp by grasp instead (:mod:`shapecli.app.staged`).
+The best candidates are then **verified** by the
 full pipeline (:func:`shapecli.app.pipeline.run`: every object, the part), best first,
 until one passes.
 """
@@ -36,6 +38,7 @@ __all__ = [
     "Evaluator",
     "SearchResult",
     "Stop",
+    "compass_polish",
     "run_search",
     "screen",
     "search_section",
@@ -224,7 +227,7 @@ def run_search(
     ``patience`` generations without a better passing candidate once one passes, or at
     Ctrl-C (the evaluations so far are kept). With ``polish`` differential evolution gets
     ``GLOBAL_SHARE`` of the budget and a compass search from its best the rest
-    (:func:`_polish`). ``on_batch(result)`` is called after each batch."""
+    (:func:`compass_polish`). ``on_batch(result)`` is called after each batch."""
     from scipy.optimize import differential_evolution
 
     result = SearchResult()
@@ -289,7 +292,7 @@ def run_search(
     # no polish after Ctrl-C; after a time limit it stops at its first round
     if polish and result.evaluations and result.stopped != "interrupted":
         try:
-            _polish(space.bounds, lambda xs: run_batch(xs, budget), result, check_time)
+            compass_polish(space.bounds, lambda xs: run_batch(xs, budget), result, check_time)
             result.stopped = "polished"
         except Stop as stop:
             result.stopped = stop.reason
@@ -299,7 +302,7 @@ def run_search(
     return result
 
 
-def _polish(bounds, run_batch, result: SearchResult, check_time) -> None:
+def compass_polish(bounds, run_batch, result: SearchResult, check_time) -> None:
     """Compass search from the best screened candidate: each round screens one step up and
     down every parameter (one batch: parallel), moves to the best if it is better, else
     halves the steps, until they are below ``POLISH_TOL`` of the ranges. Deterministic:
@@ -341,19 +344,28 @@ def search_section(
     """design.json's ``search`` section: the free parameters with their chosen values, the
     evaluations, the best objective per generation, time and seed."""
     best = result.best
+    stages = getattr(result, "stages", None)
+    method = (
+        "grasp by grasp (differential evolution then a compass search on the specification "
+        "cut to each grasp), then a compass search on all, screened on the sampled objects"
+        if stages is not None
+        else "differential_evolution (scipy) then a compass search, screened on the sampled objects"
+    )
+    extra = {} if stages is None else {"stages": stages}
     return {
-        "method": "differential_evolution (scipy) then a compass search, screened on the "
-        "sampled objects",
+        "method": method,
         "seed": seed,
         "budget": budget,
         "parameters": [p.to_dict(v) for p, v in zip(space.parameters, chosen, strict=True)],
-        "evaluations": len(result.evaluations),
+        "evaluations": len(result.evaluations)
+        + sum(stage["evaluations"] for stage in stages or ()),
         "verified": verified,
         "stopped": result.stopped,
         "time_s": result.seconds,
         "objective_history": result.history,
         "best_screened": None if best is None else best.to_dict(),
         "passing_screened": sum(e.passed for e in result.evaluations),
+        **extra,
     }
 
 
@@ -390,13 +402,15 @@ class Evaluator:
             self.pool = ProcessPoolExecutor(max_workers=self.jobs, initializer=ignore_sigint)
         return self
 
-    def __call__(self, batch: list) -> list[Evaluation]:
+    def __call__(self, batch: list, space=None) -> list[Evaluation]:
+        """Screen ``batch`` of candidates of ``space`` (default: the evaluator's)."""
+        space = space or self.space
         if self.client is not None:
-            futures = self.client.map(screen, [self.space] * len(batch), batch, pure=False)
+            futures = self.client.map(screen, [space] * len(batch), batch, pure=False)
             return self.client.gather(futures)
         if self.pool is not None:
-            return list(self.pool.map(screen, [self.space] * len(batch), batch))
-        return [screen(self.space, x) for x in batch]
+            return list(self.pool.map(screen, [space] * len(batch), batch))
+        return [screen(space, x) for x in batch]
 
     def __exit__(self, *exc) -> None:
         if self.pool is not None:

@@ -97,9 +97,9 @@ contacts:
     "mlab-hand": """\
 # The MLab Hand's finger (thesis §8.2.3, Fig. 34-39; DESIGN.md §6) as a specification, in
 # inches as in the thesis: what the hand must grasp, not how the finger does it. The design
-# search finds the rest (`shapecli synth tasks/mlab_hand.yaml --jobs 2 --budget 300`, 8 min on 2
-# cores); tasks/mlab_hand.resolved.yaml is what it found (seed 0), which `shapecli synth`
-# makes and proves without searching.
+# search finds the rest, grasp by grasp (`shapecli synth tasks/mlab_hand.yaml --jobs 2 --budget
+# 300`, 5 min on 2 cores); tasks/mlab_hand.resolved.yaml is what it found (seed 0), which
+# `shapecli synth` makes and proves without searching.
 #
 # A palm disk of radius 2 in in z = 0; three identical fingers at 120 deg, each on a joint at
 # the palm's rim whose axis is tangent to the rim (finger 0: through (2, 0, -0.5), axis -y), so
@@ -186,14 +186,14 @@ hand:
       radius: [0.125, 0.625]
       height: 2.0
       samples: 40
-      start_deg: -11.2519265084134
+      start_deg: -11.094826317154489
     - type: circular_fingertip          # smaller spheres held 3.0 in up, distal region
       name: fingertip
       radius: [0.375, 0.75]
       height: 3.0
       elevation_deg: -15
       samples: 40
-      start_deg: -9.972073740325868
+      start_deg: -9.53969244750773
     - type: pinch                       # prisms between fingers 1 and 2, off the centre line
       name: pinch
       side: [0.25, 1.0]
@@ -201,7 +201,7 @@ hand:
       offset: auto                      # where the crown slopes 30 deg: 0.0999 in
       crown_radius: auto                # the crown's curvature there: 0.266 in
       samples: 49
-      start_deg: -0.9002981130033731
+      start_deg: -0.7379368497653758
     - type: prismatic_enveloping        # cylinders lying along y, proximal flanks
       name: lying
       radius: [0.75, 1.0]

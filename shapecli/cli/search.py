@@ -15,6 +15,7 @@ from shapecli.app.search import (
     run_search,
     search_section,
 )
+from shapecli.app.staged import grasp_stages, run_staged_search
 from shapecli.cli.common import EXIT_CHECK_FAILED, fail
 from shapecli.config import locate
 from shapecli.errors import ShapeError
@@ -68,14 +69,19 @@ def search_and_verify(space, options: Options, seed, budget, time_limit, jobs, s
     progress = SearchProgress(budget, quiet)
     try:
         with Evaluator(space, jobs, scheduler) as evaluate:
-            result = run_search(
-                space,
-                evaluate,
-                seed=seed,
-                budget=budget,
-                time_limit=time_limit,
-                on_batch=progress,
-            )
+            if grasp_stages(space) is not None:  # a hand: grasp by grasp
+                result = run_staged_search(
+                    space, evaluate, seed, budget, time_limit, on_batch=progress
+                )
+            else:
+                result = run_search(
+                    space,
+                    evaluate,
+                    seed=seed,
+                    budget=budget,
+                    time_limit=time_limit,
+                    on_batch=progress,
+                )
     except SchedulerError as e:
         raise fail(str(e)) from None
     finally:
@@ -127,11 +133,21 @@ def record(space, outcome, task, values, result, seed: int, verified: int, budge
 
 def search_lines(space, values, result, verified: int, passed: bool) -> list[str]:
     """The report's search lines: what was searched, what was chosen, how it ended."""
+    stages = getattr(result, "stages", None) or []
+    screened = len(result.evaluations) + sum(stage["evaluations"] for stage in stages)
     lines = [
-        f"  search: {len(result.evaluations)} candidates screened in {result.seconds:.1f} s "
+        f"  search: {screened} candidates screened in {result.seconds:.1f} s "
         f"(stopped: {result.stopped}), {sum(e.passed for e in result.evaluations)} passed the "
         f"screen; {verified} verified in full",
     ]
+    for stage in stages:
+        lines.append(
+            f"    grasp {stage['grasp']} alone with those before it: {stage['evaluations']} "
+            f"candidates, best {'passes' if stage['passed'] else 'fails'} "
+            f"({', '.join(stage['parameters'])})"
+        )
+    if stages:
+        lines.append(f"    then all grasps together: {len(result.evaluations)} candidates")
     for p, v in zip(space.parameters, values, strict=True):
         lines.append(f"    {p.name} = {v:.6g}  (searched {p.lo:g} .. {p.hi:g}, line {p.line})")
     if not passed:

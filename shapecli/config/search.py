@@ -81,6 +81,26 @@ class SearchSpace:
     def midpoint(self) -> list[float]:
         return [0.5 * (p.lo + p.hi) for p in self.parameters]
 
+    def grasp_of(self, parameter: FreeParameter) -> int | None:
+        """The index of the hand grasp a free parameter belongs to (None: not a grasp's)."""
+        path = parameter.path
+        return path[2] if len(path) > 3 and path[:2] == ("hand", "grasps") else None
+
+    def cut_to_grasps(self, count: int, fixed: dict) -> SearchSpace:
+        """The hand specification cut to its first ``count`` grasps, the free parameters in
+        ``fixed`` (path -> value) written in: one stage of a grasp-by-grasp search. Its text
+        is the cut data dumped again (comments and lines are not the file's)."""
+        import yaml
+
+        data = yaml.safe_load(self.text)
+        for path, value in fixed.items():
+            node = data
+            for key in path[:-1]:
+                node = node[key]
+            node[path[-1]] = float(value)
+        data["hand"]["grasps"] = data["hand"]["grasps"][:count]
+        return parse_search_space(yaml.safe_dump(data, sort_keys=False), self.source)
+
 
 def _nodes(node, prefix: tuple, out: dict) -> None:
     import yaml

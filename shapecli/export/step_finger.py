@@ -12,8 +12,9 @@
   back; the **hub** is a true cylinder on the joint axis; the **web** is the mesh's convex
   hull of the slab's proximal rim and the hub, as planar faces. The three are fused.
 
-The slab is checked for self-intersections (``BOPAlgo_ArgumentAnalyzer``, as fits and
-booleans can report success on a self-intersecting result) and the fused finger for being
+The back is checked for folds and refitted with other knots where it folds; the slab is
+checked for self-intersections (``BOPAlgo_ArgumentAnalyzer``, as fits and booleans can
+report success on a self-intersecting result) and the fused finger for being
 one valid solid (``BRepCheck_Analyzer``); a finger that fails is written as its sewn mesh
 instead. The tests run the analyzer on the whole shipped MLab finger too.
 """
@@ -33,8 +34,11 @@ __all__ = ["finger_brep", "self_intersections", "to_step_finger", "working_face_
 # samples of the back for its fit: across the outline, and along z (per piece of the taper)
 BACK_SAMPLES = (41, 201)
 # interior knots of the back's fit (across, along); its fit error is ~1e-3 of the part's
-# thickness where the offset's per-section limit kinks, and it is not a contact surface
+# thickness where the offset's per-section limit kinks, and it is not a contact surface.
+# A least-squares fit can fold where the offset's limit kinks (measured on one MLab design:
+# 120 knots along folded, 100 and 160 did not): the next count is tried where one folds.
 BACK_KNOTS = (6, 120)
+BACK_KNOTS_ALONG_RETRY = (100, 160, 80)
 # the web's hull meets the hub this far inside the cylinder (of its radius and length), so
 # the hull's faces cross the cylinder instead of touching it
 WEB_INSET = 1e-3
@@ -120,9 +124,9 @@ def _front(surface: HeightSurface, corners: list):
     return BRepBuilderAPI_MakeFace(geom, outline, True).Face(), edges
 
 
-def _back(surface: HeightSurface, thickness: float, breaks: list):
-    """The back's B-spline (parameters: s across the outline in [-1, 1], z) and its face,
-    with its edges in the front's outline order."""
+def _back(surface: HeightSurface, thickness: float, breaks: list, along: int = BACK_KNOTS[1]):
+    """The back's B-spline (parameters: s across the outline in [-1, 1], z; ``along``
+    interior knots in z) and its face, with its edges in the front's outline order."""
     from OCP.BRepBuilderAPI import (
         BRepBuilderAPI_MakeEdge,
         BRepBuilderAPI_MakeFace,
@@ -153,7 +157,7 @@ def _back(surface: HeightSurface, thickness: float, breaks: list):
         t = [x for x in t if all(abs(x - k) > 0.5 * (b - a) / (inner + 1) for k in triple)]
         return np.r_[[a] * 4, np.sort([*t, *(k for k in triple for _ in range(3))]), [b] * 4]
 
-    ts, tz = knots(-1.0, 1.0, BACK_KNOTS[0]), knots(z0, z1, BACK_KNOTS[1], breaks[1:-1])
+    ts, tz = knots(-1.0, 1.0, BACK_KNOTS[0]), knots(z0, z1, along, breaks[1:-1])
     rows = np.stack([make_lsq_spline(zs, points[i], tz, k=3).c for i in range(ns)])
     poles = np.stack(
         [make_lsq_spline(s, rows[:, j], ts, k=3).c for j in range(rows.shape[1])], axis=1
@@ -273,7 +277,12 @@ def finger_brep(design: dict):
     thickness = float(part["thickness"])
     corners, breaks = _outline(surface)
     front, front_edges = _front(surface, corners)
-    back, back_edges = _back(surface, thickness, breaks)
+    for along in (BACK_KNOTS[1], *BACK_KNOTS_ALONG_RETRY):
+        back, back_edges = _back(surface, thickness, breaks, along)
+        if not self_intersections(back):  # the face alone: a tenth of a second
+            break
+    else:
+        return None
     sides = [BRepFill.Face_s(f, b) for f, b in zip(front_edges, back_edges, strict=True)]
     size = float(np.ptp(surface.outline[2:]))
     slab = _solid_of([front, back, *sides], tol.STEP_FIT_REL * size * 10)

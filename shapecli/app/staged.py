@@ -1,0 +1,123 @@
+"""A hand specification searched grasp by grasp (issue "Design search"; thesis §8.2.2: the
+finger's regions, proximal to distal, each shaped for its grasp).
+
+A hand's grasps lie along the finger in task order, and a grasp's strip is bridged from
+the one before, so a later grasp's free start only makes sense once the earlier ones are
+placed; searched all at once, the narrow windows in which each start passes (0.1-0.2 deg)
+multiply. Stage k therefore searches grasp k's free parameters (:func:`run_search`:
+differential evolution, then the compass polish) on the specification cut to grasps
+0..k (:meth:`SearchSpace.cut_to_grasps`), the earlier grasps' values fixed at their
+stages' best; then the whole specification is polished from the staged values
+(:func:`compass_polish`). The stages share ``STAGED_SHARE`` of the budget.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+from shapecli.app.search import SearchResult, Stop, compass_polish, run_search
+
+__all__ = ["StagedResult", "grasp_stages", "run_staged_search"]
+
+STAGED_SHARE = 0.6
+
+
+@dataclass
+class StagedResult(SearchResult):
+    """A :class:`SearchResult` over the whole specification (the staged values and the
+    polish's candidates), with each stage's record."""
+
+    stages: list[dict] = field(default_factory=list)
+
+
+def grasp_stages(space) -> list[int] | None:
+    """The grasps with free parameters, in task order, where the search can go grasp by
+    grasp: every free parameter belongs to a grasp and at least two grasps have some."""
+    grasps = [space.grasp_of(p) for p in space.parameters]
+    if any(g is None for g in grasps) or len(set(grasps)) < 2:
+        return None
+    return sorted(set(grasps))
+
+
+def run_staged_search(
+    space, evaluate_batch, seed: int = 0, budget: int = 400, time_limit=None, on_batch=None
+) -> StagedResult:
+    """Search ``space`` grasp by grasp, then polish it whole. ``evaluate_batch(xs, space)``
+    screens candidates of ``space`` (a stage's or the whole one's); ``on_batch(result)``
+    gets, after each batch, a result whose ``evaluations`` are every candidate so far
+    (stages included, as the budget counts them)."""
+    started = time.perf_counter()
+    stages = grasp_stages(space)
+    result = StagedResult()
+    seen: list = []  # every evaluation, for the progress and the budget
+    each = max(2, int(budget * STAGED_SHARE) // len(stages))
+    fixed: dict = {}
+    stopped = ""
+
+    def report(batch):
+        seen.extend(batch)
+        if on_batch is not None:
+            on_batch(SearchResult(evaluations=list(seen)))
+
+    for g in stages:
+        stage = space.cut_to_grasps(g + 1, fixed)
+        left = None if time_limit is None else time_limit - (time.perf_counter() - started)
+
+        def screened(xs, stage=stage):
+            batch = evaluate_batch(xs, stage)
+            report(batch)
+            return batch
+
+        found = run_search(stage, screened, seed=seed, budget=each, time_limit=left)
+        best = found.best
+        if best is None:
+            stopped = found.stopped
+            break
+        fixed.update({p.path: v for p, v in zip(stage.parameters, best.values, strict=True)})
+        result.stages.append(
+            {
+                "grasp": g,
+                "parameters": [p.name for p in stage.parameters],
+                "values": list(best.values),
+                "evaluations": len(found.evaluations),
+                "best_objective": best.objective,
+                "passed": best.passed,
+                "stopped": found.stopped,
+            }
+        )
+        if found.stopped in ("interrupted",) or found.stopped.startswith("time limit"):
+            stopped = found.stopped
+            break
+    # the whole specification from the staged values (a grasp not reached: its midpoint)
+    x = tuple(float(fixed.get(p.path, 0.5 * (p.lo + p.hi))) for p in space.parameters)
+
+    def run_batch(xs):
+        room = budget - len(seen)
+        if room <= 0:
+            raise Stop(f"budget of {budget} evaluations")
+        try:
+            batch = evaluate_batch(xs[:room], space)
+        except KeyboardInterrupt:
+            raise Stop("interrupted") from None
+        result.evaluations.extend(batch)
+        result.history.append(min(e.objective for e in result.evaluations))
+        report(batch)
+        return batch
+
+    def check_time():
+        if time_limit is not None and time.perf_counter() - started > time_limit:
+            raise Stop(f"time limit of {time_limit:g} s")
+
+    try:
+        run_batch([x])
+        if not stopped:
+            compass_polish(space.bounds, run_batch, result, check_time)
+            stopped = "polished"
+    except Stop as stop:
+        stopped = stopped or stop.reason
+    except KeyboardInterrupt:
+        stopped = "interrupted"
+    result.stopped = stopped or "polished"
+    result.seconds = time.perf_counter() - started
+    return result

@@ -1,0 +1,74 @@
+"""The grasp-by-grasp search of a hand specification (shapecli.app.staged), on the MLab
+specification with a stand-in screen whose optimum is known (the real screen takes ~2 s a
+candidate: `make bench-search` runs it)."""
+
+from __future__ import annotations
+
+import yaml
+
+from shapecli.app.search import Evaluation
+from shapecli.app.staged import grasp_stages, run_staged_search
+from shapecli.config.search import load_search_space
+from tests.helpers import ROOT
+
+SPEC = ROOT / "tasks" / "mlab_hand.yaml"
+# the passing starts of tasks/mlab_hand.resolved.yaml, as the stand-in's optimum
+TARGET = {1: -11.2519265084134, 2: -9.972073740325868, 3: -0.9002981130033731}
+
+
+def _stand_in(log):
+    """Scores a candidate of a stage (or of the whole specification) by its distance from
+    TARGET, passing within 0.01 deg; records which space and grasps each batch saw."""
+
+    def evaluate(xs, space):
+        grasps = [space.grasp_of(p) for p in space.parameters]
+        count = len(yaml.safe_load(space.text)["hand"]["grasps"])
+        log.append((tuple(grasps), count, len(xs)))
+        out = []
+        for x in xs:
+            miss = max(abs(v - TARGET[g]) for v, g in zip(x, grasps, strict=True))
+            out.append(Evaluation(tuple(x), miss, miss < 0.01, -miss if miss < 0.01 else 0.0))
+        return out
+
+    return evaluate
+
+
+def test_a_specification_is_searched_grasp_by_grasp_then_whole():
+    space = load_search_space(SPEC)
+    assert grasp_stages(space) == [1, 2, 3]
+    log = []
+    result = run_staged_search(space, _stand_in(log), seed=0, budget=300)
+    # each stage sees its grasp's parameter alone on the task cut to the grasps before it
+    stage_batches = [(g, n) for g, n, _ in log if len(g) == 1]
+    assert {g for g, _ in stage_batches} == {(1,), (2,), (3,)}
+    assert all(n == g[0] + 1 for g, n in stage_batches)
+    assert [s["grasp"] for s in result.stages] == [1, 2, 3]
+    assert all(s["passed"] for s in result.stages)
+    # ... then the whole specification, from the staged values
+    assert all(n == 5 for g, n, _ in log if len(g) == 3)
+    best = result.best
+    assert best.passed
+    for v, g in zip(best.values, (1, 2, 3), strict=True):
+        assert abs(v - TARGET[g]) < 0.01
+    assert sum(n for *_, n in log) <= 300
+    # the same seed gives the same search
+    again = run_staged_search(space, _stand_in([]), seed=0, budget=300)
+    assert [e.values for e in again.evaluations] == [e.values for e in result.evaluations]
+
+
+def test_a_stage_writes_the_earlier_grasps_values_in():
+    space = load_search_space(SPEC)
+    stage = space.cut_to_grasps(3, {("hand", "grasps", 1, "start_deg"): -11.25})
+    data = yaml.safe_load(stage.text)
+    assert len(data["hand"]["grasps"]) == 3
+    assert data["hand"]["grasps"][1]["start_deg"] == -11.25
+    assert [p.name for p in stage.parameters] == ["hand.grasps[2].start_deg"]
+
+
+def test_a_task_with_parameters_outside_its_grasps_is_searched_at_once():
+    from shapecli.config.search import parse_search_space
+
+    text = SPEC.read_text().replace("palm_radius: 2\n", "palm_radius: {search: [1.9, 2.1]}\n")
+    space = parse_search_space(text, "spec.yaml")
+    assert any(space.grasp_of(p) is None for p in space.parameters)
+    assert grasp_stages(space) is None
