@@ -85,7 +85,8 @@ def synth(
 
     A task with free parameters (a value written `{search: [min, max]}`, or `{search:
     auto}` for a start) is searched first: a seeded differential evolution, then a compass
-    search from its best, screens candidates (--jobs in parallel, --budget, --time-limit;
+    search from its best (a hand with free values in several grasps: grasp by grasp, then
+    all together), screens candidates (--jobs in parallel, --budget, --time-limit;
     Ctrl-C stops with the best so far), the best are verified in full, and
     OUT/NAME.resolved.yaml gets the chosen values (synth of it makes the same design
     without searching). Objective: every object passes, then the largest margin.
