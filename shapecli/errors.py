@@ -97,15 +97,8 @@ class InfeasibleFamily(_ContextError):
 
 @dataclass
 class LeavesTravel(InfeasibleFamily):
-    """A family whose configurations run past an end of the mechanism's travel.
-
-    Attributes
-    ----------
-    side : int
-        -1: past the travel's start, +1: past its end.
-    """
-
-    side: int = 0
+    """A family whose configurations run past an end of the mechanism's travel (a travel
+    that may widen widens instead: :mod:`shapecli.design.travel`)."""
 
 
 @dataclass

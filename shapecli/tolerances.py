@@ -65,7 +65,6 @@ __all__ = [
     "BRIDGE_START_TRIES",
     "TRAVEL_WIDEN_MARGIN_REL",
     "TRAVEL_WIDEN_SLIDE_REL",
-    "TRAVEL_WIDEN_TRIES",
     "PATCH_MAX_ITER",
     "SURFACE_MIN_FACING",
     "SURFACE_ACROSS_STIFFNESS",
@@ -303,7 +302,7 @@ BRIDGE_MIN_SEGMENTS = 16
 # checks and the part builder report).
 BRIDGE_MAX_SEGMENTS = 2000
 # A later family's free start: candidates across the travel (every ~3 deg of a 150 deg
-# travel), the best few refined by a bounded search to this fraction of the travel.
+# travel), the best few refined (Newton on the bending measure) to this fraction of it.
 BRIDGE_START_CANDIDATES = 48
 BRIDGE_START_REFINE = 3
 BRIDGE_START_XTOL = 1e-8
@@ -317,11 +316,9 @@ BRIDGE_START_TRIES = 8
 
 # A travel that widens to what the families need (shapecli.design.travel): by 2 % of the
 # given travel's span beyond the families' configurations (the open finger then clears the
-# first family's start), a slide at most 10 x the task's size either way, and three tries
-# where a chosen start moves with the widened travel.
+# first family's start), a slide at most 10 x the task's size either way.
 TRAVEL_WIDEN_MARGIN_REL = 0.02
 TRAVEL_WIDEN_SLIDE_REL = 10.0
-TRAVEL_WIDEN_TRIES = 3
 
 # Spatial patches (shapecli.synth.spatial): the least-squares configuration field is iterated
 # (n . v depends on t except for a revolute joint) until it changes by less than PATCH_TOL

@@ -105,6 +105,11 @@ class SearchResult:
         return out
 
     @property
+    def screened(self) -> int:
+        """How many candidates were screened (a staged search: its stages' too)."""
+        return len(self.evaluations)
+
+    @property
     def best(self) -> Evaluation | None:
         ranked = self.ranked()
         return ranked[0] if ranked else None
@@ -357,8 +362,7 @@ def search_section(
         "seed": seed,
         "budget": budget,
         "parameters": [p.to_dict(v) for p, v in zip(space.parameters, chosen, strict=True)],
-        "evaluations": len(result.evaluations)
-        + sum(stage["evaluations"] for stage in stages or ()),
+        "evaluations": result.screened,
         "verified": verified,
         "stopped": result.stopped,
         "time_s": result.seconds,

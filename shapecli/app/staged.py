@@ -30,6 +30,10 @@ class StagedResult(SearchResult):
 
     stages: list[dict] = field(default_factory=list)
 
+    @property
+    def screened(self) -> int:
+        return len(self.evaluations) + sum(stage["evaluations"] for stage in self.stages)
+
 
 def grasp_stages(space) -> list[int] | None:
     """The grasps with free parameters, in task order, where the search can go grasp by
@@ -86,7 +90,7 @@ def run_staged_search(
                 "stopped": found.stopped,
             }
         )
-        if found.stopped in ("interrupted",) or found.stopped.startswith("time limit"):
+        if found.stopped == "interrupted" or found.stopped.startswith("time limit"):
             stopped = found.stopped
             break
     # the whole specification from the staged values (a grasp not reached: its midpoint)

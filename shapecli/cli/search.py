@@ -134,9 +134,8 @@ def record(space, outcome, task, values, result, seed: int, verified: int, budge
 def search_lines(space, values, result, verified: int, passed: bool) -> list[str]:
     """The report's search lines: what was searched, what was chosen, how it ended."""
     stages = getattr(result, "stages", None) or []
-    screened = len(result.evaluations) + sum(stage["evaluations"] for stage in stages)
     lines = [
-        f"  search: {screened} candidates screened in {result.seconds:.1f} s "
+        f"  search: {result.screened} candidates screened in {result.seconds:.1f} s "
         f"(stopped: {result.stopped}), {sum(e.passed for e in result.evaluations)} passed the "
         f"screen; {verified} verified in full",
     ]

@@ -46,22 +46,19 @@ def widened_travel(task):
     limit = travel_limit(task)
     lo, hi = task.mechanism.travel
     margin = tol.TRAVEL_WIDEN_MARGIN_REL * (hi - lo)
-    current = task
-    for _ in range(tol.TRAVEL_WIDEN_TRIES):
-        try:
-            solution = synthesize(replace(current, mechanism=_with_travel(current, limit)))
-        except LeavesTravel:
-            raise first from None  # not even the joint's limit reaches it
-        used = np.concatenate([f.t for f in solution.families])
-        lo = max(limit[0], min(lo, float(used.min()) - margin))
-        hi = min(limit[1], max(hi, float(used.max()) + margin))
-        current = _widened(task, (lo, hi))
-        try:  # a chosen start may move with the travel: check the widened one solves
-            synthesize(current)
-            return current
-        except LeavesTravel:
-            continue
-    raise first
+    try:
+        solution = synthesize(replace(task, mechanism=_with_travel(task, limit)))
+    except LeavesTravel:
+        raise first from None  # not even the joint's limit reaches it
+    used = np.concatenate([f.t for f in solution.families])
+    lo = max(limit[0], min(lo, float(used.min()) - margin))
+    hi = min(limit[1], max(hi, float(used.max()) + margin))
+    widened = _widened(task, (lo, hi))
+    try:  # a chosen start may move with the travel: the widened task must solve too
+        synthesize(widened)
+    except LeavesTravel:
+        raise first from None
+    return widened
 
 
 def _with_travel(task, travel: tuple[float, float]):

@@ -205,7 +205,7 @@ def choose_start(
     grid = np.linspace(lo, hi, tol.BRIDGE_START_CANDIDATES + 2)[1:-1]
     step = grid[1] - grid[0]
     jets = start_jets(mechanism, family, grid)
-    usable = [k for k, j in enumerate(jets) if j is not None and j.side == j0.side]
+    usable = _usable(jets, j0)
     scale = min((float(np.hypot(*(jets[k].point - j0.point))) for k in usable), default=1.0)
     scale = scale or 1.0
     values = np.full(grid.size, math.inf)
@@ -223,6 +223,11 @@ def choose_start(
         )
     order = finite[np.argsort(values[finite], kind="stable")]
     return _refined(mechanism, j0, family, grid, step, order, values, speeds, scale), scale
+
+
+def _usable(jets: list[EndJet | None], j0: EndJet) -> list[int]:
+    """Which jets start a proper contact on the previous family's side of the effector."""
+    return [k for k, j in enumerate(jets) if j is not None and j.side == j0.side]
 
 
 def _refined(mechanism, j0, family, grid, step, order, values, speeds, scale):
@@ -253,7 +258,7 @@ def _newton_start(mechanism, j0, family, t, bounds, speeds, scale) -> tuple[floa
 
     def energies(ts: list[float], warm: NDArray) -> tuple[NDArray, NDArray]:
         jets = start_jets(mechanism, family, np.array(ts))
-        keep = [i for i, j in enumerate(jets) if j is not None and j.side == j0.side]
+        keep = _usable(jets, j0)
         e, x = np.full(len(ts), math.inf), np.broadcast_to(warm, (len(ts), 2)).copy()
         if keep:
             e[keep], x[keep] = least_measures(j0, [jets[i] for i in keep], scale, x[keep])

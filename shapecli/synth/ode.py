@@ -72,6 +72,16 @@ class FamilySolution:
     diagnostics: list[Diagnostic] = field(default_factory=list)
 
 
+# mechanisms whose travel may widen (``widen_travel``, :mod:`shapecli.design.travel`), and
+# the hint a family that leaves the travel gets without it and with it
+_WIDENING_MECHANISMS = ("revolute", "prismatic")
+_WIDEN_HINT = {
+    False: "widen the mechanism's travel or start the family elsewhere",
+    True: "widen the mechanism's travel (or let it widen: widen_travel: true) or start the "
+    "family elsewhere",
+}
+
+
 def format_t(mechanism: Mechanism, t: float) -> str:
     return f"{math.degrees(t):.6g} deg" if mechanism.angular else f"{t:.6g}"
 
@@ -199,8 +209,7 @@ def integrate_configuration(
             0,
             f"the family starts on the end of the travel ({format_t(mechanism, bound)}) "
             "and its next contacts need configurations beyond it",
-            "widen the mechanism's travel or start the family elsewhere",
-            -1 if rate0 < 0 else 1,
+            _WIDEN_HINT[mechanism.kind in _WIDENING_MECHANISMS],
         )
 
     def rhs(l, y):
@@ -255,9 +264,7 @@ def integrate_configuration(
             sample,
             f"the configuration leaves the travel {where}; the travel ends at "
             f"{format_t(mechanism, bound)}",
-            "widen the mechanism's travel (or let it widen: widen_travel: true) or start "
-            "the family elsewhere",
-            -1 if which == 1 else 1,
+            _WIDEN_HINT[mechanism.kind in _WIDENING_MECHANISMS],
         )
     if sol.status != 0 or sol.y.shape[1] != family.l.size:
         raise InfeasibleFamily(name, int(sol.y.shape[1]), f"integration failed: {sol.message}")

@@ -57,8 +57,9 @@ def test_a_feasible_task_is_left_as_it_is():
 
 
 def test_without_widen_travel_the_family_still_fails():
-    with pytest.raises(LeavesTravel, match="leaves the travel.*ends at 40 deg"):
+    with pytest.raises(LeavesTravel, match="leaves the travel.*ends at 40 deg") as e:
         synthesize_design(cam((-30, 40), widen=False))
+    assert "widen_travel: true" in e.value.hint  # a revolute joint may widen
 
 
 def test_a_family_beyond_the_joints_half_turn_is_still_reported():
