@@ -52,6 +52,10 @@ class Spec(Mapping):
     def __setattr__(self, name: str, value: Any) -> None:
         raise AttributeError(f"a Spec is frozen; use replace({name}=...)")
 
+    def __reduce__(self):
+        # pickled (a task sent to a worker process) as its constructor's arguments
+        return (Spec, (self._fields, self.given))
+
     def __getitem__(self, key: str) -> Any:
         return self._fields[key]
 

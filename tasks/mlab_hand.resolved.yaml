@@ -2,7 +2,7 @@
 # The MLab Hand's finger (thesis §8.2.3, Fig. 34-39; DESIGN.md §6) as a specification, in
 # inches as in the thesis: what the hand must grasp, not how the finger does it. The design
 # search finds the rest, grasp by grasp (`shapecli synth tasks/mlab_hand.yaml --jobs 2 --budget
-# 300`, 5 min on 2 cores); tasks/mlab_hand.resolved.yaml is what it found (seed 0), which
+# 300`, 6 min on 2 cores); tasks/mlab_hand.resolved.yaml is what it found (seed 0), which
 # `shapecli synth` makes and proves without searching.
 #
 # A palm disk of radius 2 in in z = 0; three identical fingers at 120 deg, each on a joint at
@@ -21,18 +21,20 @@
 # the sphere pad. The three centre-line strips are solved and joined as the planar finger
 # is (tasks/mlab_planar_spheres.yaml: G2 bridges).
 #
-# Searched ({search: [min, max]}): the configurations at which the cylinder pad, the sphere
-# pad and the pinch start. Each passes only within ~0.1-0.2 deg (the fit of the strips to
-# one surface and the first touches decide it), so they are left to the search. Found by
+# Searched ({search: [min, max]}): the elevation at which the spheres are enveloped, and the
+# configurations at which the cylinder pad, the sphere pad and the pinch start. Each start
+# passes only within ~0.1-0.2 deg (the fit of the strips to one surface and the first
+# touches decide it), so they are left to the search. Found by
 # the finger itself (auto): the lying cylinders' contacts on fingers 1 and 2 (where those
 # fingers first touch them on the finger made without these strips), the pinch's offset and
 # crown (where the crown slopes 30 deg), the surface's top (the highest strip's).
 # The design choices kept, and why:
 #  - the joint is 0.5 in below the palm's surface: at DESIGN.md §6's 0.25 in above it the
 #    enveloping contacts first approach the joint and then recede (a cusp; tests pin it);
-#  - elevation 26 deg: at 30 deg the three fingertips meet on the palm's axis round the
-#    0.75 in sphere; below ~26 deg the finger's proximal end cuts the enveloped spheres (the
-#    cradle starts osculating the 0.75 in sphere: curvature 1 / 0.75 in);
+#  - the enveloping elevation is searched in 20-40 deg: towards 30 deg the three fingertips
+#    meet on the palm's axis round the 0.75 in sphere; low, the finger's proximal end cuts
+#    the enveloped spheres (the cradle osculates the 0.75 in sphere: curvature 1 / 0.75 in);
+#    with the palm 2 in it passes near 26 deg, a larger palm needs it higher;
 #  - the cylinders are touched 2.0 in up on a convex pad past the knuckle, not at the very
 #    tip (DESIGN.md §6: 3.0 in): a cylinder stands the whole height of the finger, so its
 #    contact must be the finger's innermost point at that t; a 3.0 in tip beyond the sphere
@@ -82,7 +84,7 @@ hand:
     - type: circular_enveloping         # spheres resting on the palm, proximal region
       name: enveloping
       radius: [0.75, 1.5]
-      elevation_deg: 26
+      elevation_deg: 25.773524711262695
       samples: 40
       start_deg: 0
     - type: prismatic_fingertip         # upright cylinders on the palm's axis, square on
@@ -97,7 +99,7 @@ hand:
       height: 3.0
       elevation_deg: -15
       samples: 40
-      start_deg: -9.53969244750773
+      start_deg: -9.919419161111193
     - type: pinch                       # prisms between fingers 1 and 2, off the centre line
       name: pinch
       side: [0.25, 1.0]

@@ -58,7 +58,9 @@ class Shipped:
         def make():
             out = self._root / name
             result = CliRunner().invoke(
-                app, ["synth", str(TASKS / f"{name}.yaml"), "--out", str(out)]
+                # two processes (a hand's STEP and renders beside its checks), as on CI's 2 cores
+                app,
+                ["synth", str(TASKS / f"{name}.yaml"), "--out", str(out), "--jobs", "2"],
             )
             assert result.exit_code == 0, result.output
             return out, result.stdout

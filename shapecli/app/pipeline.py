@@ -11,6 +11,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 
+from shapecli.app.hand_run import run_hand
 from shapecli.design import build_design
 from shapecli.design.derive import derived_task
 from shapecli.design.hand import HandDesign
@@ -26,11 +27,13 @@ __all__ = ["Options", "Outcome", "run", "synthesize_design", "task_files"]
 @dataclass(frozen=True)
 class Options:
     """How to run a task: the solver (``exact`` or the thesis's ``field``), the field
-    method's interpolation, and whether to make the task's exports."""
+    method's interpolation, whether to make the task's exports, and on how many processes
+    a hand's checks and exports may run (:mod:`shapecli.app.hand_run`; the same files)."""
 
     method: str = "exact"
     interpolation: str = "rbf"
     export: bool = True
+    workers: int = 1
 
 
 @dataclass(frozen=True)
@@ -75,12 +78,15 @@ def run(task: Task, options: Options | None = None) -> Outcome:
     options = options or Options()
     started = time.perf_counter()
     task = derived_task(task)
-    design = synthesize_design(task, options.method, options.interpolation)
-    solved = time.perf_counter()
-    design_dict = design.to_dict()
-    files = {"design.json": design.to_json(design_dict).encode()}
-    if options.export:
-        files.update(task_files(task, design, design_dict))
+    if task.hand is not None and options.export and options.workers > 1:
+        design, design_dict, files, solved = run_hand(task, options)
+    else:
+        design = synthesize_design(task, options.method, options.interpolation)
+        solved = time.perf_counter()
+        design_dict = design.to_dict()
+        files = {"design.json": design.to_json(design_dict).encode()}
+        if options.export:
+            files.update(task_files(task, design, design_dict))
     finished = time.perf_counter()
     times = {"synthesis": solved - started, "write": finished - solved}
     if isinstance(design, HandDesign):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import time
 from pathlib import Path
 from typing import Annotated
@@ -51,8 +52,16 @@ def synth(
         bool, typer.Option("--no-export", help="Write design.json only, skip the task's exports.")
     ] = False,
     jobs: Annotated[
-        int, typer.Option("--jobs", "-j", min=1, help="Search: candidates screened in parallel.")
-    ] = 1,
+        int | None,
+        typer.Option(
+            "--jobs",
+            "-j",
+            min=1,
+            help="Processes: the search's candidates screened in parallel (default 1); a "
+            "hand's STEP and renders made beside its checks (default: 2 where there are 2 "
+            "cores; the same files).",
+        ),
+    ] = None,
     seed: Annotated[int, typer.Option("--seed", help="Search: the random seed.")] = 0,
     budget: Annotated[
         int,
@@ -96,7 +105,9 @@ def synth(
         space = load_search_space(task_file)
     except TaskError as e:
         raise fail(str(e)) from None
-    options = Options(method.value, field_interp.value, export=not no_export)
+    workers = jobs if jobs is not None else min(2, os.cpu_count() or 1)
+    options = Options(method.value, field_interp.value, export=not no_export, workers=workers)
+    jobs = jobs or 1
     searched = None
     if space is None:
         task = load(task_file)

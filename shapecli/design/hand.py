@@ -23,7 +23,7 @@ from shapecli.checks.hand import (
 from shapecli.checks.margin import EdgeMargin, edge_margin
 from shapecli.diagnostics import Diagnostic, failure
 
-__all__ = ["HandDesign", "hand_design"]
+__all__ = ["HandDesign", "finger_file", "hand_design", "surface_section"]
 
 
 @dataclass(frozen=True)
@@ -135,7 +135,6 @@ class HandDesign:
         ]
 
     def to_dict(self) -> dict:
-        verts, faces = self.surface.mesh(*tol.SURFACE_EXPORT_GRID)
         return {
             "schema": "shapecli.design/1",
             "name": self.name,
@@ -144,15 +143,7 @@ class HandDesign:
             "method": "exact",
             "mechanism": self.mechanism,
             "hand": self.hand,
-            "surface": {
-                "vertices": verts.tolist(),
-                "faces": faces.tolist(),
-                "outline": list(self.surface.outline),
-                "taper": None if self.surface.taper is None else list(self.surface.taper),
-                "knots_y": self.surface.knots_y.tolist(),
-                "knots_z": self.surface.knots_z.tolist(),
-                "coefficients": self.surface.coefficients.tolist(),
-            },
+            "surface": surface_section(self.surface),
             "families": [
                 {
                     "name": s.name,
@@ -212,6 +203,34 @@ class HandDesign:
     def to_json(self, as_dict: dict | None = None) -> str:
 
         return json.dumps(as_dict or self.to_dict(), indent=1, allow_nan=False) + "\n"
+
+
+def surface_section(surface) -> dict:
+    """design.json's ``surface``: its mesh for viewers, and the spline itself (knots and
+    coefficients), from which every export rebuilds the finger."""
+    verts, faces = surface.mesh(*tol.SURFACE_EXPORT_GRID)
+    return {
+        "vertices": verts.tolist(),
+        "faces": faces.tolist(),
+        "outline": list(surface.outline),
+        "taper": None if surface.taper is None else list(surface.taper),
+        "knots_y": surface.knots_y.tolist(),
+        "knots_z": surface.knots_z.tolist(),
+        "coefficients": surface.coefficients.tolist(),
+    }
+
+
+def finger_file(task, surface) -> dict:
+    """The part of a hand's design file that its finger's exports read (name, units, joint,
+    hand and surface), before the finger is checked: the STEP can be made beside the
+    verification."""
+    return {
+        "name": task.name,
+        "units": task.units,
+        "mechanism": task.mechanism_spec.to_dict(),
+        "hand": task.hand_spec.to_dict(),
+        "surface": surface_section(surface),
+    }
 
 
 def hand_design(task, solution, objects: list | None = None, grid: int | None = None) -> HandDesign:

@@ -11,6 +11,7 @@ extruded by the part's thickness. The STEP file's length unit is the part's (mm 
 from __future__ import annotations
 
 import os
+import re
 import tempfile
 
 import numpy as np
@@ -256,9 +257,14 @@ def _write(shape, name: str, units: str) -> bytes:
         if not writer.Write(tmp):
             raise RuntimeError("STEP export: OCP could not write the file")
         with open(tmp, "rb") as fh:
-            return fh.read()
+            data = fh.read()
     finally:
         os.unlink(tmp)
+    # OCCT numbers the product by the STEP files this process has written ("NAME 3"), so
+    # the bytes depended on what ran before: the product is the design's name alone
+    quoted = re.escape(name.replace("'", "''").encode())
+    numbered = re.compile(rb"PRODUCT\('(" + quoted + rb") \d+','" + quoted + rb" \d+'")
+    return numbered.sub(lambda m: b"PRODUCT('" + m[1] + b"','" + m[1] + b"'", data, count=1)
 
 
 def step_solids(data: bytes, units: str = "mm"):

@@ -18,7 +18,7 @@ from shapecli.geometry.se2 import apply
 from shapecli.plot._mpl import figure_bytes, pyplot
 from shapecli.targets.mlab_hand import rz
 
-__all__ = ["grasp_renders"]
+__all__ = ["grasp_renders", "render_files", "render_grasps"]
 
 
 # light direction for the flat shading (towards the light, in W): from above, on the
@@ -151,13 +151,18 @@ def _groups(checks) -> dict:
     return out
 
 
-def grasp_renders(task, design, finger_mesh=None) -> dict:
+def render_grasps(design) -> list[str]:
+    """The grasps a hand design's renders show, in their order."""
+    return list(_groups(design.first_contact))
+
+
+def grasp_renders(task, design, finger_mesh=None, only=None) -> dict:
     """{grasp name: matplotlib Figure}, one panel per shown object: the smallest, middle
     and largest of each grasp, every finger at its own simulated first contact (a pinch:
     fingers 1 and 2 at the pinch, finger 0 where it first touches the prism, or open).
 
     ``finger_mesh``: (vertices (n, 3), faces (m, 3)) of finger 0's solid in W at t = 0 (the
-    exported STL's), drawn shaded; None: the working surface."""
+    exported STL's), drawn shaded; None: the working surface. ``only``: these grasps'."""
 
     plt = pyplot()
     solid = finger_mesh is not None
@@ -171,10 +176,14 @@ def grasp_renders(task, design, finger_mesh=None) -> dict:
     fingers = int(design.hand.get("fingers", 3))
     out = {}
     for name, by_finger in _groups(design.first_contact).items():
+        if only is not None and name not in only:
+            continue
         lead_k = min(k for k in by_finger if k is not None) if None not in by_finger else None
         lead = by_finger[lead_k]
         picks = _shown(lead, design.units)
-        fig = plt.figure(figsize=(13, 4.6), constrained_layout=True)
+        fig = plt.figure(figsize=(13, 4.6))
+        # fixed panel positions: a layout engine draws every figure twice to place them
+        fig.subplots_adjust(left=0.0, right=1.0, bottom=0.03, top=0.9, wspace=0.02)
         for j, i in enumerate(picks):
             check = lead[i]
             ax = fig.add_subplot(1, 3, j + 1, projection="3d")
@@ -245,13 +254,13 @@ def grasp_renders(task, design, finger_mesh=None) -> dict:
     return out
 
 
-def render_files(task, design, design_dict: dict) -> dict[str, bytes]:
-    """{``NAME-FAMILY.png``: bytes}: a render per grasp type, the fingers' solids shaded
-    (a coarser build of the exported solid)."""
+def render_files(task, design, design_dict: dict, only=None) -> dict[str, bytes]:
+    """{``NAME-FAMILY.png``: bytes}: a render per grasp type (``only``: these grasps'), the
+    fingers' solids shaded (a coarser build of the exported solid)."""
     coarse = to_trimesh(
         finger_solid(
             design.surface, design_dict["mechanism"], design.hand["part"], tol.FINGER_RENDER_GRID
         )
     )
-    renders = grasp_renders(task, design, (coarse.vertices, coarse.faces))
+    renders = grasp_renders(task, design, (coarse.vertices, coarse.faces), only)
     return {f"{task.name}-{fam}.png": figure_bytes(fig, "png", 110) for fam, fig in renders.items()}

@@ -12,22 +12,32 @@ from shapecli.config.search import load_search_space
 from tests.helpers import ROOT
 
 SPEC = ROOT / "tasks" / "mlab_hand.yaml"
-# the passing starts of tasks/mlab_hand.resolved.yaml, as the stand-in's optimum
-TARGET = {1: -11.2519265084134, 2: -9.972073740325868, 3: -0.9002981130033731}
+# the enveloping elevation and the passing starts of tasks/mlab_hand.resolved.yaml, as the
+# stand-in's optimum
+TARGET = {
+    0: 25.773524711262695,
+    1: -11.094826317154489,
+    2: -9.919419161111193,
+    3: -0.7379368497653758,
+}
 
 
 def _stand_in(log):
     """Scores a candidate of a stage (or of the whole specification) by its distance from
-    TARGET, passing within 0.01 deg; records which space and grasps each batch saw."""
+    TARGET in shares of each range, passing within 0.2 % of them (0.02 deg of a 10 deg
+    start range, as narrow as the real windows); records which space and grasps each batch
+    saw."""
 
     def evaluate(xs, space):
         grasps = [space.grasp_of(p) for p in space.parameters]
+        widths = [hi - lo for lo, hi in space.bounds]
         count = len(yaml.safe_load(space.text)["hand"]["grasps"])
         log.append((tuple(grasps), count, len(xs)))
         out = []
         for x in xs:
-            miss = max(abs(v - TARGET[g]) for v, g in zip(x, grasps, strict=True))
-            out.append(Evaluation(tuple(x), miss, miss < 0.01, -miss if miss < 0.01 else 0.0))
+            miss = max(abs(v - TARGET[g]) / w for v, g, w in zip(x, grasps, widths, strict=True))
+            ok = miss < 2e-3
+            out.append(Evaluation(tuple(x), miss, ok, -miss if ok else 0.0))
         return out
 
     return evaluate
@@ -35,21 +45,21 @@ def _stand_in(log):
 
 def test_a_specification_is_searched_grasp_by_grasp_then_whole():
     space = load_search_space(SPEC)
-    assert grasp_stages(space) == [1, 2, 3]
+    assert grasp_stages(space) == [0, 1, 2, 3]
     log = []
     result = run_staged_search(space, _stand_in(log), seed=0, budget=300)
     # each stage sees its grasp's parameter alone on the task cut to the grasps before it
     stage_batches = [(g, n) for g, n, _ in log if len(g) == 1]
-    assert {g for g, _ in stage_batches} == {(1,), (2,), (3,)}
+    assert {g for g, _ in stage_batches} == {(0,), (1,), (2,), (3,)}
     assert all(n == g[0] + 1 for g, n in stage_batches)
-    assert [s["grasp"] for s in result.stages] == [1, 2, 3]
+    assert [s["grasp"] for s in result.stages] == [0, 1, 2, 3]
     assert all(s["passed"] for s in result.stages)
     # ... then the whole specification, from the staged values
-    assert all(n == 5 for g, n, _ in log if len(g) == 3)
+    assert all(n == 5 for g, n, _ in log if len(g) == 4)
     best = result.best
     assert best.passed
-    for v, g in zip(best.values, (1, 2, 3), strict=True):
-        assert abs(v - TARGET[g]) < 0.01
+    for v, g, (lo, hi) in zip(best.values, (0, 1, 2, 3), space.bounds, strict=True):
+        assert abs(v - TARGET[g]) < 2e-3 * (hi - lo)
     assert sum(n for *_, n in log) <= 300
     # the same seed gives the same search
     again = run_staged_search(space, _stand_in([]), seed=0, budget=300)
@@ -58,9 +68,14 @@ def test_a_specification_is_searched_grasp_by_grasp_then_whole():
 
 def test_a_stage_writes_the_earlier_grasps_values_in():
     space = load_search_space(SPEC)
-    stage = space.cut_to_grasps(3, {("hand", "grasps", 1, "start_deg"): -11.25})
+    fixed = {
+        ("hand", "grasps", 0, "elevation_deg"): 26.5,
+        ("hand", "grasps", 1, "start_deg"): -11.25,
+    }
+    stage = space.cut_to_grasps(3, fixed)
     data = yaml.safe_load(stage.text)
     assert len(data["hand"]["grasps"]) == 3
+    assert data["hand"]["grasps"][0]["elevation_deg"] == 26.5
     assert data["hand"]["grasps"][1]["start_deg"] == -11.25
     assert [p.name for p in stage.parameters] == ["hand.grasps[2].start_deg"]
 

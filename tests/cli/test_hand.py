@@ -25,6 +25,29 @@ def test_spatial_tasks_are_shipped():
     }
 
 
+def _step_data(step: bytes) -> bytes:
+    return step.split(b"DATA;", 1)[1]  # the header holds the time it was written
+
+
+def test_two_processes_write_the_files_one_writes(mlab, shipped):
+    """synth --jobs 2 makes the STEP and some renders in a worker process
+    (:mod:`shapecli.app.hand_run`): every file is the one-process run's (design.json but
+    its stage times, the STEP but its header's time stamp)."""
+    out, _ = mlab
+    serial = shipped.outcome("mlab_hand.resolved").files
+    assert sorted(serial) == sorted(p.name for p in out.iterdir() if p.suffix != ".yaml")
+    for name, data in serial.items():
+        written = (out / name).read_bytes()
+        if name == "design.json":
+            a, b = json.loads(written), json.loads(data)
+            a["checks"].pop("stage_times_s"), b["checks"].pop("stage_times_s")
+            assert a == b
+        elif name.endswith(".step"):
+            assert _step_data(written) == _step_data(data)
+        else:
+            assert written == data, name
+
+
 def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
     out, text = mlab
     design = json.loads((out / "design.json").read_text())
@@ -53,12 +76,16 @@ def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
         assert row["failed"] == 0
         assert row["max_normal_error_deg"] <= 0.5 and row["max_through_centre_deg"] <= 0.5
     # the contact geometry the issue asks of each object type, to the simulation's precision
+    # (where the enveloping cradle osculates the smallest objects -- spheres, and the lying
+    # cylinders finger 0 meets with the same strip -- the touch's position is ill-conditioned)
     worst = {}
     for r in rows:
-        worst[r["grasp"]] = max(worst.get(r["grasp"], 0.0), r["max_through_centre_deg"])
+        key = "lying.finger0" if r["family"] == "lying.finger0" else r["grasp"]
+        worst[key] = max(worst.get(key, 0.0), r["max_through_centre_deg"])
     assert worst["prismatic_fingertip"] <= 1e-4 and worst["pinch"] <= 1e-4
-    assert worst["prismatic_enveloping"] <= 1e-4
-    assert max(worst["circular_enveloping"], worst["circular_fingertip"]) <= 1e-2
+    assert worst["prismatic_enveloping"] <= 1e-4  # fingers 1 and 2 on the flanks
+    assert max(worst["circular_enveloping"], worst["lying.finger0"]) <= 1e-2
+    assert worst["circular_fingertip"] <= 1e-2
     for stage in ("targets", "strips", "surface fit", "verification", "export"):
         assert stage in text
     # the thesis's sizes are among the checked spheres

@@ -134,13 +134,14 @@ def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger(tmp_path
     text = text.replace("      height: 3.0\n", "      height: 2.2\n")
     (tmp_path / "spheres.yaml").write_text(text)
     hand = load_task(tmp_path / "spheres.yaml")
+    elevation = hand.hand_spec.grasps[0].elevation_deg  # the searched one
     assert len(hand.families) == 2
     assert all(in_joint_plane(hand.mechanism, f, hand.size) for f in hand.families)
     centre = solve_centre_line(hand.mechanism, hand.families, hand.starts, hand.size)
     text = (
         (ROOT / "tasks" / "mlab_planar_spheres.yaml")
         .read_text()
-        .replace("contact_angle_deg: 30,", "contact_angle_deg: 26,")
+        .replace("contact_angle_deg: 30,", f"contact_angle_deg: {elevation!r},")
         .replace("height: 2.5, contact_angle_deg: -15", "height: 2.2, contact_angle_deg: -15")
         .replace("travel_deg: [-90, 120]", "travel_deg: [-60, 90]")  # the start search's grid
     )
@@ -256,7 +257,8 @@ def test_the_lead_joins_the_lowest_strip_g2_and_recedes_from_the_palm():
     assert np.allclose(a.point, b.point, atol=1e-12)
     assert math.acos(min(1.0, float(a.tangent @ b.tangent))) <= 1e-4
     assert a.curvature == pytest.approx(b.curvature, rel=2e-2)
-    assert b.curvature == pytest.approx(1 / 0.75, rel=1e-3)  # osculating the 0.75 in sphere
+    # osculating the 0.75 in sphere (to 0.1 % at elevation 26 deg; the search's 25.77: 0.7 %)
+    assert b.curvature == pytest.approx(1 / 0.75, rel=1e-2)
     assert lead.points[0, 2] == pytest.approx(0.3) and np.all(lead.points[:, 1] == 0.0)
     start = end_jet(pl, nl, at_end=False)
     assert math.degrees(math.acos(float(start.tangent @ b.tangent))) == pytest.approx(

@@ -206,7 +206,8 @@ def test_shared_strip_plans_finger_0_on_the_spheres_circles():
     assert "lying.finger0" not in names and {"lying.finger1", "lying.finger2"} <= set(names)
     objects = {o.family: o for o in task.hand.objects}
     cyl, env = objects["lying.finger0"], objects["enveloping"]
-    p, n, _ = enveloping_spheres(cyl.radii, 26.0)
+    enveloping = next(g for g in task.hand_spec.grasps if g.type == "circular_enveloping")
+    p, n, _ = enveloping_spheres(cyl.radii, enveloping.elevation_deg)
     assert np.allclose(cyl.planned_points, p, atol=1e-14)
     assert np.allclose(cyl.planned_normals, n, atol=1e-14)
     # the same circles as the spheres' of those radii
@@ -257,9 +258,10 @@ def test_auto_oblique_contacts_are_the_first_touches_without_them():
         0.3611,
     ]
     old = lying.replace(oblique_elevation_deg=before_elev, offset=before_off)
-    assert np.abs(along_radius(old, before_elev, radii) - lying.oblique_elevation_deg).max() < 0.3
-    assert np.abs(along_radius(old, before_off, radii) - lying.offset).max() < 3e-3
-    assert abs(lying.oblique_start_deg - (-34.945)) < 0.3
+    # (measured on an earlier finger, enveloping at 26 deg; this one's elevation is searched)
+    assert np.abs(along_radius(old, before_elev, radii) - lying.oblique_elevation_deg).max() < 0.5
+    assert np.abs(along_radius(old, before_off, radii) - lying.offset).max() < 5e-3
+    assert abs(lying.oblique_start_deg - (-34.945)) < 0.5
     assert derived_task(task) is task  # nothing left to derive
 
 
@@ -280,23 +282,25 @@ def test_pinch_offset_and_crown_from_the_finger_crown():
 
 
 def test_the_mlab_specification_is_what_its_resolved_file_fills_in():
-    """tasks/mlab_hand.yaml states the hand: the starts that pass only within a fraction of
-    a degree are free ({search: ...}), the values the finger decides are auto, and no grasp
-    carries a measured list or a start to the hundredth. tasks/mlab_hand.resolved.yaml is
-    the search's output for it (seed 0): the same text with the chosen values written in,
-    each inside its range, and nothing else changed."""
+    """tasks/mlab_hand.yaml states the hand: the enveloping elevation and the starts that
+    pass only within a fraction of a degree are free ({search: ...}), the values the finger
+    decides are auto, and no grasp carries a measured list or a start to the hundredth.
+    tasks/mlab_hand.resolved.yaml is the search's output for it (seed 0): the same text with
+    the chosen values written in, each inside its range, and nothing else changed."""
     import yaml
 
     from shapecli.config.search import load_search_space
 
     spec = ROOT / "tasks" / "mlab_hand.yaml"
     space = load_search_space(spec)
-    assert [p.name for p in space.parameters] == [f"hand.grasps[{k}].start_deg" for k in (1, 2, 3)]
+    assert [p.name for p in space.parameters] == ["hand.grasps[0].elevation_deg"] + [
+        f"hand.grasps[{k}].start_deg" for k in (1, 2, 3)
+    ]
     header, body = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text().split("\n", 1)
     assert header.startswith("# tasks/mlab_hand.yaml with the values chosen by ")
     assert "--seed 0 --budget 300" in header
     grasps = yaml.safe_load(body)["hand"]["grasps"]
-    values = [grasps[p.path[2]]["start_deg"] for p in space.parameters]
+    values = [grasps[p.path[2]][p.path[3]] for p in space.parameters]
     assert all(p.lo <= v <= p.hi for p, v in zip(space.parameters, values, strict=True))
     assert space.text_at(values) == body
     data = yaml.safe_load(spec.read_text())
