@@ -2,7 +2,7 @@
 # The MLab Hand's finger (thesis §8.2.3, Fig. 34-39; DESIGN.md §6) as a specification, in
 # inches as in the thesis: what the hand must grasp, not how the finger does it. The design
 # search finds the rest, grasp by grasp (`shapecli synth tasks/mlab_hand.yaml --jobs 2 --budget
-# 300`, 6 min on 2 cores); tasks/mlab_hand.resolved.yaml is what it found (seed 0), which
+# 300`, 4 min on 2 cores); tasks/mlab_hand.resolved.yaml is what it found (seed 0), which
 # `shapecli synth` makes and proves without searching.
 #
 # A palm disk of radius 2 in in z = 0; three identical fingers at 120 deg, each on a joint at

@@ -21,8 +21,8 @@ from shapecli.synth import synthesize
 
 __all__ = ["run_hand"]
 
-# of a hand's renders (one per grasp type), the worker makes this share once its STEP is
-# done (measured on the MLab hand: STEP ~7 s against verification + STL ~7 s here)
+# of a hand's renders (one per grasp type), the share the worker makes after its STEP (on
+# the MLab hand the STEP there and the checks and STL here take about as long)
 WORKER_RENDER_SHARE = 0.4
 
 

@@ -125,7 +125,15 @@ class Stop(Exception):
 
 def screen(space, values) -> Evaluation:
     """Screen one candidate of a :class:`shapecli.config.search.SearchSpace` (pure: the
-    same values give the same evaluation)."""
+    same values give the same evaluation), on one BLAS thread: the same arithmetic whatever
+    ``--jobs``, and parallel candidates do not oversubscribe the cores."""
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1):
+        return _screened(space, values)
+
+
+def _screened(space, values) -> Evaluation:
     from shapecli.design import build_design, close_on_targets
     from shapecli.design.derive import derived_task
     from shapecli.synth import synthesize
