@@ -72,9 +72,8 @@ def hand_files(
             "STEP export needs OCP (Open CASCADE): pip install 'shapecli[step]' "
             "(it installs cadquery-ocp-novtk)"
         )
-    files = {}
     if set(formats) <= {"step"}:  # the B-rep is built from the spline, not the mesh
-        return {f"{name}.step": to_step_finger(design, to_units)} if formats else files
+        return {f"{name}.step": to_step_finger(design, to_units)} if formats else {}
     surface = HeightSurface.from_dict(design["surface"])
     hand = design["hand"]
     solid = finger_solid(surface, design["mechanism"], hand["part"], tol.FINGER_MESH_GRID)
@@ -83,6 +82,7 @@ def hand_files(
     parts = [to_trimesh(p) for p in hand_assembly(solid, hand)]
     for part in parts:
         part.apply_scale(scale)
+    files = {}
     if "stl" in formats:
         files[f"{name}.stl"] = finger.export(file_type="stl")
     if "3mf" in formats:
