@@ -76,7 +76,6 @@ __all__ = [
     "FINGER_MESH_GRID",
     "FIRST_CONTACT_3D_COARSE",
     "LM_DAMPING",
-    "FIRST_CONTACT_3D_NEWTON_ITER",
     "PATCH_TOL",
     "PLANE_TOL_REL",
     "SURFACE_POINT_WEIGHT",
@@ -91,6 +90,7 @@ __all__ = [
     "FINGER_RENDER_GRID",
     "FIRST_CONTACT_3D_NEWTON_MAX",
     "FIRST_CONTACT_3D_CONVERGED",
+    "FIRST_CONTACT_3D_STALLED",
     "LM_STALLED",
     "CROSSING_DISTINCT_REL",
     "SEED_REACH",
@@ -382,19 +382,18 @@ FIRST_CONTACT_3D_COARSE = (13, 81)
 # negligible where the closest point is unique (quadratic convergence kept to ~1e-6), and
 # bounded steps where it is not (a cylinder along a line contact).
 LM_DAMPING = 1e-6
-# Damped Newton steps of that iteration: 8 converge where the surface's curvature is steady
-# (as FIRST_CONTACT_NEWTON_ITER); past the MLab knuckle, where F_zz falls from 15 to 0 in
-# 0.005 in, up to 4 rejected steps (damping x100 each) come first. Rows not converged by
-# then (the residual more than FIRST_CONTACT_3D_CONVERGED rad off the surface's normal) go
-# on alone up to FIRST_CONTACT_3D_NEWTON_MAX steps: a lying cylinder started from a far
-# coarse vertex took 20-30 (measured: one of 157 stopped 0.26 deg off square after 16).
-# A row also stops once its damping reaches LM_STALLED (five rejected steps in a row,
-# 1e-6 x 100^5: its steps are a ten-thousandth of a gradient step): a closest point held on
-# the outline's edge by the clipping never gets its residual along the normal. Three (1.0)
-# stopped a cylinder at a curvature break of the surface 0.017 in short (measured).
-FIRST_CONTACT_3D_NEWTON_ITER = 16
+# Damped Newton steps of that iteration (its Hessian made positive where it is not:
+# shapecli.checks.first_contact3d._saddle_free): a row stops once its residual is within
+# FIRST_CONTACT_3D_CONVERGED rad of the surface's normal (the closest point), or once a
+# step is rejected with the residual within FIRST_CONTACT_3D_STALLED of it (the squared
+# distance then changes below float64's resolution: rows end at 1e-9-3e-9 rad), or once
+# its damping reaches LM_STALLED (five rejected steps in a row, 1e-6 x 100^5: a closest
+# point held on the outline's edge by the clipping never gets its residual along the
+# normal); at most FIRST_CONTACT_3D_NEWTON_MAX steps (a lying cylinder started from a far
+# coarse vertex takes 20-30).
 FIRST_CONTACT_3D_NEWTON_MAX = 64
 FIRST_CONTACT_3D_CONVERGED = 1e-10
+FIRST_CONTACT_3D_STALLED = 1e-7
 LM_STALLED = 1e4
 # A spatial strip lies in the joint's plane (and is solved and bridged as a planar family,
 # shapecli.synth.centre_line) when its points are within 1e-9 of the task's size of the plane

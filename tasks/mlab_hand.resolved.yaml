@@ -2,7 +2,7 @@
 # The MLab Hand's finger (thesis §8.2.3, Fig. 34-39; DESIGN.md §6) as a specification, in
 # inches as in the thesis: what the hand must grasp, not how the finger does it. The design
 # search finds the rest, grasp by grasp (`shapecli synth tasks/mlab_hand.yaml --jobs 2 --budget
-# 300`, 4 min on 2 cores); tasks/mlab_hand.resolved.yaml is what it found (seed 0), which
+# 300`, 3 min on 2 cores); tasks/mlab_hand.resolved.yaml is what it found (seed 0), which
 # `shapecli synth` makes and proves without searching.
 #
 # A palm disk of radius 2 in in z = 0; three identical fingers at 120 deg, each on a joint at
@@ -22,9 +22,9 @@
 # is (tasks/mlab_planar_spheres.yaml: G2 bridges).
 #
 # Searched ({search: [min, max]}): the elevation at which the spheres are enveloped, and the
-# configurations at which the cylinder pad, the sphere pad and the pinch start. Each start
-# passes only within ~0.1-0.2 deg (the fit of the strips to one surface and the first
-# touches decide it), so they are left to the search. Found by
+# configurations at which the cylinder pad, the sphere pad and the pinch start, each over
+# a range 16-20 deg wide. Each start passes only within ~0.1-0.2 deg (the fit of the strips
+# to one surface and the first touches decide it), so they are left to the search. Found by
 # the finger itself (auto): the lying cylinders' contacts on fingers 1 and 2 (where those
 # fingers first touch them on the finger made without these strips), the pinch's offset and
 # crown (where the crown slopes 30 deg), the surface's top (the highest strip's).
@@ -92,14 +92,14 @@ hand:
       radius: [0.125, 0.625]
       height: 2.0
       samples: 40
-      start_deg: -11.094826317154489
+      start_deg: -11.520774961917336
     - type: circular_fingertip          # smaller spheres held 3.0 in up, distal region
       name: fingertip
       radius: [0.375, 0.75]
       height: 3.0
       elevation_deg: -15
       samples: 40
-      start_deg: -9.919419161111193
+      start_deg: -9.649821425710599
     - type: pinch                       # prisms between fingers 1 and 2, off the centre line
       name: pinch
       side: [0.25, 1.0]
@@ -107,7 +107,7 @@ hand:
       offset: auto                      # where the crown slopes 30 deg: 0.0999 in
       crown_radius: auto                # the crown's curvature there: 0.266 in
       samples: 49
-      start_deg: -0.7379368497653758
+      start_deg: -1.172819791599176
     - type: prismatic_enveloping        # cylinders lying along y, proximal flanks
       name: lying
       radius: [0.75, 1.0]

@@ -149,70 +149,90 @@ def _closest(surface, q: NDArray, yz: NDArray, axes: NDArray | None = None) -> N
     """Newton for the point of x = F(y, z) closest to q (k, 3) -- or, with ``axes`` (k, 3),
     to the line through q along each axis -- from yz (k, 2).
 
-    The Hessian of |P (X - q)|^2 / 2 is J^T J + r_x [[F_yy, F_yz], [F_yz, F_zz]] (X = (F, y,
-    z) is linear in y, z but for F). The curvature term matters: where a cylinder's line is
-    tangent to the surface, moving along it changes the distance only to second order and
-    Gauss-Newton (J^T J alone) stalls 0.3 deg from the contact. Where that Hessian is not
-    positive definite the step falls back to damped Gauss-Newton. All rows take
-    ``FIRST_CONTACT_3D_NEWTON_ITER`` steps; those whose residual is not yet along the
-    surface's normal go on alone, up to ``FIRST_CONTACT_3D_NEWTON_MAX``."""
+    The Hessian of |P (X - q)|^2 / 2 is J^T P J + (P r)_x [[F_yy, F_yz], [F_yz, F_zz]] (X =
+    (F, y, z) is linear in y, z but for F; P projects across the line, I for a point). The
+    curvature term matters: where a cylinder's line is tangent to the surface, moving along
+    it changes the distance only to second order and Gauss-Newton (J^T J alone) stalls 0.3
+    deg from the contact. Where that Hessian is not positive definite, its eigenvalues are
+    made absolute (:func:`_saddle_free`). A row stops once its residual lies along the
+    surface's normal (to ``FIRST_CONTACT_3D_CONVERGED``), once a step is rejected with the residual
+    within ``FIRST_CONTACT_3D_STALLED`` of it (float64's end: the distance no longer
+    changes), or once its damping reaches ``LM_STALLED``; at most
+    ``FIRST_CONTACT_3D_NEWTON_MAX`` steps."""
     yz = yz.copy()
-    P = np.eye(3) if axes is None else np.eye(3) - np.einsum("ki,kj->kij", axes, axes)
+    P = None if axes is None else np.eye(3) - np.einsum("ki,kj->kij", axes, axes)
     lam = np.full(len(yz), tol.LM_DAMPING)
     rows = np.arange(len(yz))
-    for step in range(tol.FIRST_CONTACT_3D_NEWTON_MAX):
-        Pk = P if P.ndim == 2 else P[rows]
-        yz[rows], lam[rows], off = _newton_step(surface, q[rows], yz[rows], Pk, lam[rows])
-        if step + 1 >= tol.FIRST_CONTACT_3D_NEWTON_ITER:
-            going = (off > tol.FIRST_CONTACT_3D_CONVERGED) & (lam[rows] < tol.LM_STALLED)
-            rows = rows[going]
-            if not len(rows):
-                break
+    for _ in range(tol.FIRST_CONTACT_3D_NEWTON_MAX):
+        Pk = None if P is None else P[rows]
+        yz[rows], lam_k, off, better = _newton_step(surface, q[rows], yz[rows], Pk, lam[rows])
+        lam[rows] = lam_k
+        going = (off > tol.FIRST_CONTACT_3D_CONVERGED) & (lam_k < tol.LM_STALLED)
+        going &= better | (off > tol.FIRST_CONTACT_3D_STALLED)
+        rows = rows[going]
+        if not len(rows):
+            break
     return yz
 
 
-def _newton_step(surface, q: NDArray, yz: NDArray, P: NDArray, lam: NDArray):
+def _newton_step(surface, q: NDArray, yz: NDArray, P: NDArray | None, lam: NDArray):
     """One damped Newton step of :func:`_closest` for its rows: (yz, damping, how far (rad)
-    the residual was from the surface's normal before the step)."""
+    the residual was from the surface's normal before the step, whether the step was
+    taken). The 2 x 2 systems are solved in closed form, row-wise."""
     y, z = yz[:, 0], yz[:, 1]
     f, fy, fz, fyy, fyz, fzz = surface.jet(y, z)
     r = np.stack([f - q[:, 0], y - q[:, 1], z - q[:, 2]], -1)
-    J = np.stack(
-        [
-            np.stack([fy, np.ones_like(fy), np.zeros_like(fy)], -1),
-            np.stack([fz, np.zeros_like(fz), np.ones_like(fz)], -1),
-        ],
-        -1,
-    )  # (k, 3, 2)
-    r = np.einsum("...ij,kj->ki", P, r) if P.ndim == 2 else np.einsum("kij,kj->ki", P, r)
-    J = np.einsum("...ij,kjl->kil", P, J) if P.ndim == 2 else np.einsum("kij,kjl->kil", P, J)
-    JtJ = np.einsum("kji,kjl->kil", J, J)
-    Jtr = np.einsum("kji,kj->ki", J, r)
+    if P is None:  # J's columns (F_y, 1, 0) and (F_z, 0, 1)
+        a, b, c = fy * fy + 1.0, fy * fz, fz * fz + 1.0
+        gy, gz = fy * r[:, 0] + r[:, 1], fz * r[:, 0] + r[:, 2]
+    else:
+        r = np.einsum("kij,kj->ki", P, r)
+        Jy = np.stack([fy, np.ones_like(fy), np.zeros_like(fy)], -1)
+        Jz = np.stack([fz, np.zeros_like(fz), np.ones_like(fz)], -1)
+        PJy, PJz = np.einsum("kij,kj->ki", P, Jy), np.einsum("kij,kj->ki", P, Jz)
+        a, b, c = (np.sum(u * v, axis=1) for u, v in ((Jy, PJy), (Jy, PJz), (Jz, PJz)))
+        gy, gz = np.sum(Jy * r, axis=1), np.sum(Jz * r, axis=1)
+    rr = np.sum(r * r, axis=1)
     # the residual's angle from the normal: |J^T r| / (|r| |J|), 0 at the closest point
-    size = np.linalg.norm(r, axis=1) * np.sqrt(np.trace(JtJ, axis1=1, axis2=2)) + 1e-300
-    off = np.linalg.norm(Jtr, axis=1) / size
-    H = JtJ + r[:, 0, None, None] * np.stack(
-        [np.stack([fyy, fyz], -1), np.stack([fyz, fzz], -1)], -2
-    )
-    definite = (H[:, 0, 0] > 0) & (np.linalg.det(H) > 0)
-    H = np.where(definite[:, None, None], H, JtJ)
+    off = np.hypot(gy, gz) / (np.sqrt(rr * (a + c)) + 1e-300)
+    ha, hb, hc = _saddle_free(a + r[:, 0] * fyy, b + r[:, 0] * fyz, c + r[:, 0] * fzz)
     # Levenberg-Marquardt damping relative to trace(H): along a line contact the
     # distance is flat in one direction (J^T J singular), where an undamped step would
     # leap to the outline; a rejected step is retried 100x more damped (the knuckle's
     # curvature changes within a step), an accepted one relaxes it 10x
-    scale = np.trace(H, axis1=1, axis2=2) + 1e-300
-    step = -np.linalg.solve(H + (lam * scale)[:, None, None] * np.eye(2), Jtr[..., None])
-    trial = np.stack(surface.clip(y + step[:, 0, 0], z + step[:, 1, 0]), -1)
-    better = _residual(surface, q, trial, P) < np.sum(r * r, axis=1)
+    damp = lam * (ha + hc + 1e-300)
+    ha, hc = ha + damp, hc + damp
+    det = ha * hc - hb * hb
+    trial = np.stack(surface.clip(y - (hc * gy - hb * gz) / det, z - (ha * gz - hb * gy) / det), -1)
+    better = _residual(surface, q, trial, P) < rr
     yz = np.where(better[:, None], trial, yz)
     lam = np.where(better, np.maximum(lam / 10.0, tol.LM_DAMPING), lam * 100.0)
-    return yz, lam, off
+    return yz, lam, off, better
+
+
+def _saddle_free(a: NDArray, b: NDArray, c: NDArray):
+    """The symmetric 2 x 2 matrices [[a, b], [b, c]] with their eigenvalues made absolute
+    (|H| = V |L| V^T, row-wise, closed form). A Newton step with |H| goes downhill where H
+    is indefinite -- away from a saddle of the distance at the speed its curvature allows
+    -- where Gauss-Newton (J^T J) crawls: a sphere nearly osculating a concave patch sits at
+    such a saddle, 0.003 in from its closest point (measured at the MLab knuckle: 64 steps
+    of 1e-5 in)."""
+    m, s = 0.5 * (a + c), np.hypot(0.5 * (a - c), b)
+    lo, hi = m - s, m + s
+    # |H| = (|hi| (H - lo I) - |lo| (H - hi I)) / (hi - lo); H itself where both are >= 0
+    span = np.where(s > 0, 2.0 * s, 1.0)
+    p, n = np.abs(hi) / span, np.abs(lo) / span
+    keep, round_ = lo >= 0, s == 0  # H positive semi-definite, or a multiple of I
+    fa = np.where(keep, a, np.where(round_, np.abs(m), p * (a - lo) - n * (a - hi)))
+    fb = np.where(keep | round_, np.where(keep, b, 0.0), (p - n) * b)
+    fc = np.where(keep, c, np.where(round_, np.abs(m), p * (c - lo) - n * (c - hi)))
+    return fa, fb, fc
 
 
 def _residual(surface, q, yz, P) -> NDArray:
     """|P (X(y, z) - q)|^2 for each row."""
     r = surface.point(yz[:, 0], yz[:, 1]) - q
-    r = np.einsum("...ij,kj->ki", P, r) if P.ndim == 2 else np.einsum("kij,kj->ki", P, r)
+    r = r if P is None else np.einsum("kij,kj->ki", P, r)
     return np.sum(r * r, axis=1)
 
 
@@ -325,24 +345,30 @@ def _box_distances(verts: NDArray, centres: NDArray, axes: NDArray, half: NDArra
 
 def _support_min(surface, m: NDArray, yz: NDArray) -> NDArray:
     """Damped Newton for the surface point minimising m . X(y, z) (k directions m (k, 3))
-    from yz (k, 2): where the surface's normal is -m, the point of a face-on contact."""
+    from yz (k, 2): where the surface's normal is -m, the point of a face-on contact. A
+    row stops once its normal is within ``FIRST_CONTACT_3D_CONVERGED`` of -m; at most
+    ``FIRST_CONTACT_NEWTON_ITER`` steps."""
     yz = yz.copy()
-
-    def value(p):
-        return np.sum(surface.point(p[:, 0], p[:, 1]) * m, axis=1)
-
+    rows = np.arange(len(yz))
     for _ in range(tol.FIRST_CONTACT_NEWTON_ITER):
-        y, z = yz[:, 0], yz[:, 1]
-        _, fy, fz, fyy, fyz, fzz = surface.jet(y, z)
-        g = np.stack([m[:, 0] * fy + m[:, 1], m[:, 0] * fz + m[:, 2]], -1)
-        H = m[:, 0, None, None] * np.stack([np.stack([fyy, fyz], -1), np.stack([fyz, fzz], -1)], -2)
+        y, z, mk = yz[rows, 0], yz[rows, 1], m[rows]
+        f, fy, fz, fyy, fyz, fzz = surface.jet(y, z)
+        gy, gz = mk[:, 0] * fy + mk[:, 1], mk[:, 0] * fz + mk[:, 2]
+        a, b, c = mk[:, 0] * fyy, mk[:, 0] * fyz, mk[:, 0] * fzz
         # Levenberg-Marquardt-style damping keeps the step bounded where H is not positive
-        damp = (tol.LM_DAMPING * np.abs(np.trace(H, axis1=1, axis2=2)) + 1e-12)[:, None, None]
-        H = H + damp * np.eye(2)
-        step = -np.linalg.solve(H, g[..., None])[..., 0]
-        trial = np.stack(surface.clip(y + step[:, 0], z + step[:, 1]), -1)
-        better = value(trial) < value(yz)
-        yz = np.where(better[:, None], trial, yz)
+        damp = tol.LM_DAMPING * np.abs(a + c) + 1e-12
+        a, c = a + damp, c + damp
+        det = a * c - b * b
+        trial = np.stack(surface.clip(y - (c * gy - b * gz) / det, z - (a * gz - b * gy) / det), -1)
+        value = mk[:, 0] * f + mk[:, 1] * y + mk[:, 2] * z
+        better = np.sum(surface.point(trial[:, 0], trial[:, 1]) * mk, axis=1) < value
+        yz[rows] = np.where(better[:, None], trial, yz[rows])
+        # the normal's angle from -m: |g| / (|m| |(1, F_y, F_z)|), 0 at the support point
+        off = np.hypot(gy, gz) / (np.linalg.norm(mk, axis=1) * np.sqrt(1 + fy * fy + fz * fz))
+        going = off > tol.FIRST_CONTACT_3D_CONVERGED
+        rows = rows[going]
+        if not len(rows):
+            break
     return yz
 
 

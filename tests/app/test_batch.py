@@ -218,7 +218,7 @@ def test_interrupted_batch_keeps_complete_outputs_and_reruns_the_rest(tmp_path):
         "--no-export",
         "--changed-only",
         "--sweep",
-        "contacts[0].start_deg=0:8:24",
+        "contacts[0].start_deg=0:8:48",  # ~9 s of tasks: not done before the signal
     ]
     proc = subprocess.Popen(
         args,
@@ -248,7 +248,7 @@ def test_interrupted_batch_keeps_complete_outputs_and_reruns_the_rest(tmp_path):
     rerun = subprocess.run(args, capture_output=True, text=True, timeout=300)
     assert rerun.returncode == 0, rerun.stderr
     again = json.loads((out / "summary.json").read_text())
-    assert not again["not_run"] and len(again["tasks"]) == 24
+    assert not again["not_run"] and len(again["tasks"]) == 48
     assert {t["task"] for t in again["tasks"] if t["status"] == "skipped"} >= finished
 
 

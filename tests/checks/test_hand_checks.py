@@ -10,9 +10,32 @@ import pytest
 
 from shapecli import tolerances as tol
 from shapecli.checks.body import body_first_touch, finger_body
-from shapecli.checks.first_contact3d import _box_distances, first_touch_boxes, first_touch_spheres
+from shapecli.checks.first_contact3d import (
+    _box_distances,
+    _closest,
+    first_touch_boxes,
+    first_touch_spheres,
+)
 from shapecli.checks.hand import HandSetting, _collision_checks
 from shapecli.geometry.se2 import apply
+from shapecli.geometry.surface import HeightSurface
+
+
+def test_the_closest_point_leaves_a_saddle_of_the_distance():
+    """x = -z^2 / 2 (a cylinder of radius 1 bending towards -x) seen from q = (-1.02, 0,
+    0), just beyond its centre of curvature: z = 0 is a saddle of the distance (its
+    curvature there -0.02), the closest points are at z = +-0.2 (d^2 = 1.0404 - 0.02 z^2 +
+    z^4 / 4). Started 1e-6 from the saddle, Gauss-Newton would move 2 % a step (64 steps:
+    4e-6); the step with the Hessian's eigenvalues made absolute doubles its distance."""
+    knots = np.r_[[0.0] * 4, [1.0] * 4]
+    bezier = np.array([-2.0, 2.0 / 3.0, 2.0 / 3.0, -2.0])  # -z^2 / 2 on [-2, 2]
+    surface = HeightSurface(
+        knots - 0.5, knots * 4 - 2, np.tile(bezier, (4, 1)), (-0.4, 0.4, -2.0, 2.0), None
+    )
+    assert surface.point(0.1, 1.0)[0] == pytest.approx(-0.5, abs=1e-14)
+    q = np.array([[-1.02, 0.0, 0.0], [-1.02, 0.0, 0.0]])
+    yz = _closest(surface, q, np.array([[0.0, 1e-6], [0.05, -1e-3]]))
+    assert np.allclose(yz, [[0.0, 0.2], [0.0, -0.2]], atol=1e-9)
 
 
 def test_cylinder_first_contact_matches_a_brute_force_sweep(shipped):

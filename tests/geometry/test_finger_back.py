@@ -39,14 +39,24 @@ def test_the_back_thickness_changes_gently_and_stays_under_the_share(shipped):
             assert np.max(np.abs(np.diff(limit) / np.diff(z))) > 5 * tol.FINGER_OFFSET_SLOPE
 
 
-def test_the_mlab_mesh_back_is_the_share_limit_itself(shipped):
-    """On the MLab finger's mesh grid the share limit already changes gently: the slope limit
-    leaves it exactly as it was."""
+def test_the_mlab_mesh_back_is_the_share_limit_but_round_its_knuckle(shipped):
+    """On the MLab finger's mesh grid the back is the share limit itself but where the
+    limit dips steeply (the knuckle, sharply convex), and nowhere thinner than it must be:
+    each section's thickness, a hair thicker, would break the share or the slope limit."""
     folder, _ = shipped.synth("mlab_hand.resolved")
     design = json.loads((folder / "design.json").read_text())
     surface = HeightSurface.from_dict(design["surface"])
     front, _ = surface.grid(*tol.FINGER_MESH_GRID)
     thickness = design["hand"]["part"]["thickness"]
-    assert np.array_equal(
-        back_offsets(surface, front, thickness)[0], _share_limit(surface, front, thickness)
+    back, limit = (
+        back_offsets(surface, front, thickness)[0],
+        _share_limit(surface, front, thickness),
     )
+    z = front[0, :, 2]
+    assert np.mean(back == limit) >= 0.9
+    thinned = np.flatnonzero(back < limit)
+    assert np.all(np.abs(z[thinned] - z[np.argmin(limit)]) <= 0.1)  # round the dip only
+    eps = 1e-9
+    for i in thinned:  # a thicker section would change faster than the slope limit allows
+        steps = [abs(back[i] + eps - back[j]) / abs(z[i] - z[j]) for j in (i - 1, i + 1)]
+        assert max(steps) > tol.FINGER_OFFSET_SLOPE
