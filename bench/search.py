@@ -2,15 +2,17 @@
 (bench/search/*.yaml, and the MLab specification changed as a new user would:
 :func:`hand_specifications`), and its speed-up from one job to two.
 
-Prints a table: task, evaluations, time, margin, passed; then the screen's time per
-candidate and the speed-up of the search from --jobs 1 to --jobs 2 on one task. Not part
-of `make test` (minutes, and timing).
+Prints a table: task, evaluations, time, a candidate's mean screen time on one core, margin,
+passed; then the speed-up of the search from --jobs 1 to --jobs 2 and the issue's bars,
+each PASS or FAIL (the exit status counts failing rows and bars). Not part of `make test`
+(minutes, and timing).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import subprocess
 import sys
 import tempfile
@@ -144,8 +146,9 @@ def _synth(task: Path, out: Path, jobs: int, budget: int, seed: int) -> tuple[in
     return done.returncode, time.perf_counter() - started, done.stderr
 
 
-def _speedup(task: Path, tmp: Path, budget: int, seed: int) -> None:
-    """The search's wall time (its own clock) with --jobs 1 and --jobs 2, same candidates."""
+def _speedup(task: Path, tmp: Path, budget: int, seed: int) -> float:
+    """The search's wall time (its own clock) with --jobs 1 and --jobs 2, same candidates:
+    the speed-up."""
     times = {}
     for jobs in (1, 2):
         out = tmp / f"speedup-{task.stem}-{jobs}"
@@ -155,6 +158,16 @@ def _speedup(task: Path, tmp: Path, budget: int, seed: int) -> None:
         f"\nsearch of {task.stem}, {budget} candidates: --jobs 1 {times[1]:.1f} s, --jobs 2 "
         f"{times[2]:.1f} s: speed-up x{times[1] / times[2]:.2f}"
     )
+    return times[1] / times[2]
+
+
+def _bars(bars: list[tuple[str, bool]]) -> int:
+    """Print the issue's quality bars, each PASS or FAIL; how many fail."""
+    if bars:
+        print("\nbars:")
+    for text, ok in bars:
+        print(f"  {'PASS' if ok else 'FAIL'}  {text}")
+    return sum(not ok for _, ok in bars)
 
 
 def main() -> int:
@@ -171,9 +184,14 @@ def main() -> int:
         "--hands", default="", help="comma-separated hand rows to run, e.g. spec,mm (default: all)"
     )
     parser.add_argument(
+        "--hand-seeds",
+        default="1,2",
+        help="other seeds the MLab specification is searched with (comma-separated; '': none)",
+    )
+    parser.add_argument(
         "--hand-speedup-budget",
         type=int,
-        default=40,
+        default=60,
         help="candidates of the MLab specification searched with --jobs 1 and 2 (0: skip)",
     )
     args = parser.parse_args()
@@ -192,7 +210,7 @@ def main() -> int:
                 path.write_text(yaml.safe_dump(data, sort_keys=False))
                 tasks.append(path)
                 budgets[path] = args.hand_budget
-        print(f"{'task':<24} {'evals':>6} {'time s':>8} {'per eval':>9} {'margin':>8}  passed")
+        print(f"{'task':<24} {'evals':>6} {'time s':>8} {'s/cand.':>9} {'margin':>8}  passed")
         for task in tasks:
             out = Path(tmp) / task.stem
             code, seconds, stderr = _synth(task, out, args.jobs, budgets[task], args.seed)
@@ -206,8 +224,8 @@ def main() -> int:
             margin = (design["checks"].get("margin") or {}).get("value")
             passed = design["checks"]["passed"]
             failed += not passed
-            per = search["time_s"] / max(search["evaluations"], 1) * args.jobs
-            rows.append((task.stem, search["evaluations"], seconds, margin, passed))
+            per = (search.get("screen_s") or {}).get("mean", math.nan)  # on one core
+            rows.append((task.stem, search["evaluations"], seconds, margin, passed, per))
             m = "-" if margin is None else f"{margin:.4f}"
             why = "yes" if passed else "NO: " + "; ".join(design["checks"]["warnings"][:2])
             print(
@@ -215,12 +233,38 @@ def main() -> int:
                 f"{m:>8}  {why}"
             )
         print(f"{len(tasks) - failed} of {len(tasks)} tasks pass")
+        bars = []
+        hands = [r for r in rows if r[0].startswith("hand_")]
+        spec = [r for r in hands if r[0] == "hand_spec"]
+        if spec and args.jobs == 2:
+            bars.append(
+                (f"the MLab specification in {spec[0][2]:.0f} s <= 600 s", spec[0][2] <= 600)
+            )
+        if hands:
+            worst = max(r[5] for r in hands)
+            bars.append(
+                (f"a hand candidate's screen: mean {worst:.2f} s (worst row) <= 1 s", worst <= 1)
+            )
+        for seed in [int(v) for v in args.hand_seeds.split(",") if v] if hands else []:
+            out = Path(tmp) / f"hand-seed-{seed}"
+            _, seconds, _ = _synth(HAND_SPEC, out, args.jobs, args.hand_budget, seed)
+            design = json.loads((out / "design.json").read_text())
+            margin = (design["checks"].get("margin") or {}).get("value")
+            ok = design["checks"]["passed"]
+            values = ", ".join(f"{p['value']:.4g}" for p in design["search"]["parameters"])
+            print(
+                f"MLab specification, seed {seed}: {'pass' if ok else 'FAIL'} in {seconds:.0f} s, "
+                f"margin {margin}, values {values}"
+            )
+            bars.append((f"the MLab specification passes with seed {seed}", ok))
         if args.only != "planar" and args.hand_speedup_budget:
-            _speedup(HAND_SPEC, Path(tmp), args.hand_speedup_budget, args.seed)
+            x = _speedup(HAND_SPEC, Path(tmp), args.hand_speedup_budget, args.seed)
+            bars.append((f"hand search speed-up x{x:.2f} >= 1.7", x >= 1.7))
         if args.only == "hands":
-            return 0 if failed == 0 else 1
+            return failed + _bars(bars)
         task = HERE / "search" / f"{args.speedup_task}.yaml"
-        _speedup(task, Path(tmp), 60, args.seed)
+        x = _speedup(task, Path(tmp), 60, args.seed)
+        bars.append((f"{task.stem} search speed-up x{x:.2f} >= 1.7", x >= 1.7))
         seeds = []
         for seed in (1, 2, 3):
             out = Path(tmp) / f"seed-{seed}"
@@ -234,7 +278,9 @@ def main() -> int:
                 else f"seed {seed}: -"
             )
         print(f"{task.stem}, 100 candidates per seed: " + "; ".join(seeds))
-    return 0 if failed == 0 else 1
+        bars.append(("other seeds pass", all(": pass," in s for s in seeds)))
+        failed += _bars(bars)
+    return failed
 
 
 if __name__ == "__main__":

@@ -26,6 +26,7 @@ until one passes.
 from __future__ import annotations
 
 import math
+import statistics
 import time
 from dataclasses import dataclass, field
 
@@ -108,6 +109,11 @@ class SearchResult:
     def screened(self) -> int:
         """How many candidates were screened (a staged search: its stages' too)."""
         return len(self.evaluations)
+
+    @property
+    def screen_seconds(self) -> list[float]:
+        """Each screened candidate's own time (s, on its worker's one core)."""
+        return [e.seconds for e in self.evaluations]
 
     @property
     def best(self) -> Evaluation | None:
@@ -377,7 +383,19 @@ def search_section(
         "objective_history": result.history,
         "best_screened": None if best is None else best.to_dict(),
         "passing_screened": sum(e.passed for e in result.evaluations),
+        "screen_s": _spread(result.screen_seconds),
         **extra,
+    }
+
+
+def _spread(seconds: list[float]) -> dict | None:
+    """Mean, median and largest of the candidates' screen times."""
+    if not seconds:
+        return None
+    return {
+        "mean": statistics.fmean(seconds),
+        "median": statistics.median(seconds),
+        "max": max(seconds),
     }
 
 

@@ -30,9 +30,15 @@ class StagedResult(SearchResult):
 
     stages: list[dict] = field(default_factory=list)
 
+    every: list = field(default_factory=list)  # every candidate, the stages' included
+
     @property
     def screened(self) -> int:
         return len(self.evaluations) + sum(stage["evaluations"] for stage in self.stages)
+
+    @property
+    def screen_seconds(self) -> list[float]:
+        return [e.seconds for e in self.every]
 
 
 def grasp_stages(space) -> list[int] | None:
@@ -54,7 +60,7 @@ def run_staged_search(
     started = time.perf_counter()
     stages = grasp_stages(space)
     result = StagedResult()
-    seen: list = []  # every evaluation, for the progress and the budget
+    seen = result.every  # every evaluation, for the progress and the budget
     each = max(2, int(budget * STAGED_SHARE) // len(stages))
     fixed: dict = {}
     stopped = ""

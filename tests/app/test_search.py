@@ -182,6 +182,8 @@ def test_a_searched_gripper_passes_with_more_margin_than_the_tuned_one(runner, t
     x, start = (p["value"] for p in search["parameters"])
     assert 25 <= x <= 60 and -20 <= start <= 90
     assert len(search["objective_history"]) >= 2
+    spread = search["screen_s"]
+    assert 0 < spread["median"] <= spread["max"] and spread["mean"] <= spread["max"]
     shipped = (
         (TASKS / "scale_invariant_gripper.yaml").read_text().replace("samples: 40", "samples: 6")
     )

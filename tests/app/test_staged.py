@@ -61,6 +61,8 @@ def test_a_specification_is_searched_grasp_by_grasp_then_whole():
     for v, g, (lo, hi) in zip(best.values, (0, 1, 2, 3), space.bounds, strict=True):
         assert abs(v - TARGET[g]) < 2e-3 * (hi - lo)
     assert sum(n for *_, n in log) <= 300
+    # every candidate's screen time, the stages' included
+    assert len(result.screen_seconds) == result.screened == sum(n for *_, n in log)
     # the same seed gives the same search
     again = run_staged_search(space, _stand_in([]), seed=0, budget=300)
     assert [e.values for e in again.evaluations] == [e.values for e in result.evaluations]
