@@ -252,9 +252,10 @@ def main() -> int:
             margin = (design["checks"].get("margin") or {}).get("value")
             ok = design["checks"]["passed"]
             values = ", ".join(f"{p['value']:.4g}" for p in design["search"]["parameters"])
+            why = "" if ok else " (" + "; ".join(design["checks"]["warnings"][:2]) + ")"
             print(
                 f"MLab specification, seed {seed}: {'pass' if ok else 'FAIL'} in {seconds:.0f} s, "
-                f"margin {margin}, values {values}"
+                f"margin {margin:.3g}, values {values}{why}"
             )
             bars.append((f"the MLab specification passes with seed {seed}", ok))
         if args.only != "planar" and args.hand_speedup_budget:

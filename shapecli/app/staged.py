@@ -8,7 +8,8 @@ multiply. Stage k therefore searches grasp k's free parameters (:func:`run_searc
 differential evolution, then the compass polish) on the specification cut to grasps
 0..k (:meth:`SearchSpace.cut_to_grasps`), the earlier grasps' values fixed at their
 stages' best; then the whole specification is polished from the staged values
-(:func:`compass_polish`). The stages share ``STAGED_SHARE`` of the budget.
+(:func:`compass_polish`). The stages share ``STAGED_SHARE`` of the budget; a stage that
+does not pass searches again with another seed (``STAGE_RETRIES``).
 """
 
 from __future__ import annotations
@@ -21,6 +22,9 @@ from shapecli.app.search import SearchResult, Stop, compass_polish, run_search
 __all__ = ["StagedResult", "grasp_stages", "run_staged_search"]
 
 STAGED_SHARE = 0.6
+# a stage whose best candidate fails searches again this many times (each another seed,
+# each its share of the budget, while the budget lasts)
+STAGE_RETRIES = 2
 
 
 @dataclass
@@ -80,6 +84,24 @@ def run_staged_search(
             return batch
 
         found = run_search(stage, screened, seed=seed, budget=each, time_limit=left)
+        tries = [found]
+        # a stage that has not passed searches again (another seed): a later grasp's start
+        # passes in a window of ~0.1 deg that one search of its share can miss
+        while (
+            found.best is not None
+            and not found.best.passed
+            and len(tries) <= STAGE_RETRIES
+            and budget - len(seen) > each
+            and tries[-1].stopped != "interrupted"
+            and not tries[-1].stopped.startswith("time limit")
+        ):
+            left = None if time_limit is None else time_limit - (time.perf_counter() - started)
+            again = run_search(
+                stage, screened, seed=seed + len(tries), budget=each, time_limit=left
+            )
+            tries.append(again)
+            if again.best is not None and again.best.objective < found.best.objective:
+                found = again
         best = found.best
         if best is None:
             stopped = found.stopped
@@ -90,14 +112,16 @@ def run_staged_search(
                 "grasp": g,
                 "parameters": [p.name for p in stage.parameters],
                 "values": list(best.values),
-                "evaluations": len(found.evaluations),
+                "evaluations": sum(len(f.evaluations) for f in tries),
+                "searches": len(tries),
                 "best_objective": best.objective,
                 "passed": best.passed,
                 "stopped": found.stopped,
             }
         )
-        if found.stopped == "interrupted" or found.stopped.startswith("time limit"):
-            stopped = found.stopped
+        last = tries[-1].stopped
+        if last == "interrupted" or last.startswith("time limit"):
+            stopped = last
             break
     # the whole specification from the staged values (a grasp not reached: its midpoint)
     x = tuple(float(fixed.get(p.path, 0.5 * (p.lo + p.hi))) for p in space.parameters)

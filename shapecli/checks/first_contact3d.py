@@ -214,9 +214,8 @@ def _saddle_free(a: NDArray, b: NDArray, c: NDArray):
     """The symmetric 2 x 2 matrices [[a, b], [b, c]] with their eigenvalues made absolute
     (|H| = V |L| V^T, row-wise, closed form). A Newton step with |H| goes downhill where H
     is indefinite -- away from a saddle of the distance at the speed its curvature allows
-    -- where Gauss-Newton (J^T J) crawls: a sphere nearly osculating a concave patch sits at
-    such a saddle, 0.003 in from its closest point (measured at the MLab knuckle: 64 steps
-    of 1e-5 in)."""
+    -- where Gauss-Newton (J^T J) crawls: a sphere that nearly osculates a concave patch
+    (the cradle, the knuckle) starts near such a saddle."""
     m, s = 0.5 * (a + c), np.hypot(0.5 * (a - c), b)
     lo, hi = m - s, m + s
     # |H| = (|hi| (H - lo I) - |lo| (H - hi I)) / (hi - lo); H itself where both are >= 0

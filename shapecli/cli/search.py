@@ -142,7 +142,7 @@ def search_lines(space, values, result, verified: int, passed: bool) -> list[str
     for stage in stages:
         lines.append(
             f"    grasp {stage['grasp']} alone with those before it: {stage['evaluations']} "
-            f"candidates, best {'passes' if stage['passed'] else 'fails'} "
+            f"candidates{_searches(stage)}, best {'passes' if stage['passed'] else 'fails'} "
             f"({', '.join(stage['parameters'])})"
         )
     if stages:
@@ -160,3 +160,9 @@ def search_lines(space, values, result, verified: int, passed: bool) -> list[str
             why = "; ".join(best.failures) if best is not None else "none screened"
             lines.append(f"    no candidate in the ranges passes; the best fails: {why}")
     return lines
+
+
+def _searches(stage: dict) -> str:
+    """How many searches a stage took, where it searched again (it had not passed)."""
+    n = stage.get("searches", 1)
+    return f" in {n} searches" if n > 1 else ""

@@ -4,6 +4,8 @@ candidate: `make bench-search` runs it)."""
 
 from __future__ import annotations
 
+import math
+
 import yaml
 
 from shapecli.app.search import Evaluation
@@ -16,15 +18,15 @@ SPEC = ROOT / "tasks" / "mlab_hand.yaml"
 # stand-in's optimum
 TARGET = {
     0: 25.773524711262695,
-    1: -11.094826317154489,
-    2: -9.919419161111193,
-    3: -0.7379368497653758,
+    1: -11.520774961917336,
+    2: -9.649821425710599,
+    3: -1.172819791599176,
 }
 
 
 def _stand_in(log):
     """Scores a candidate of a stage (or of the whole specification) by its distance from
-    TARGET in shares of each range, passing within 0.2 % of them (0.02 deg of a 10 deg
+    TARGET in shares of each range, passing within 0.2 % of them (0.04 deg of a 20 deg
     start range, as narrow as the real windows); records which space and grasps each batch
     saw."""
 
@@ -89,3 +91,23 @@ def test_a_task_with_parameters_outside_its_grasps_is_searched_at_once():
     space = parse_search_space(text, "spec.yaml")
     assert any(space.grasp_of(p) is None for p in space.parameters)
     assert grasp_stages(space) is None
+
+
+def test_a_stage_that_does_not_pass_searches_again_with_another_seed():
+    """Grasp 2's stand-in never passes: its stage searches 1 + STAGE_RETRIES times (each its
+    share), the others once; the whole run keeps to its budget."""
+    from shapecli.app.staged import STAGE_RETRIES
+
+    space = load_search_space(SPEC)
+    passing = _stand_in([])
+
+    def evaluate(xs, stage):
+        out = passing(xs, stage)
+        if len(stage.parameters) == 1 and stage.grasp_of(stage.parameters[0]) == 2:
+            return [Evaluation(e.values, 1.0 + e.objective, False, -math.inf) for e in out]
+        return out
+
+    result = run_staged_search(space, evaluate, seed=0, budget=600)
+    searches = {s["grasp"]: s["searches"] for s in result.stages}
+    assert searches == {0: 1, 1: 1, 2: 1 + STAGE_RETRIES, 3: 1}
+    assert not result.stages[2]["passed"] and result.screened <= 600
