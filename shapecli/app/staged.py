@@ -22,9 +22,10 @@ from shapecli.app.search import SearchResult, Stop, compass_polish, run_search
 __all__ = ["StagedResult", "grasp_stages", "run_staged_search"]
 
 STAGED_SHARE = 0.6
-# a stage whose best candidate fails searches again this many times (each another seed,
-# each its share of the budget, while the budget lasts)
-STAGE_RETRIES = 2
+# a stage whose best candidate fails searches again this many times (another seed, its
+# share of the budget again, while the later stages' shares and half the polish's are
+# left)
+STAGE_RETRIES = 1
 
 
 @dataclass
@@ -66,6 +67,8 @@ def run_staged_search(
     result = StagedResult()
     seen = result.every  # every evaluation, for the progress and the budget
     each = max(2, int(budget * STAGED_SHARE) // len(stages))
+    # a retry leaves room for the later stages and half the polish's share
+    reserve = max(1, int(budget * (1.0 - STAGED_SHARE) / 2))
     fixed: dict = {}
     stopped = ""
 
@@ -91,7 +94,7 @@ def run_staged_search(
             found.best is not None
             and not found.best.passed
             and len(tries) <= STAGE_RETRIES
-            and budget - len(seen) > each
+            and budget - len(seen) >= each * (len(stages) - stages.index(g)) + reserve
             and tries[-1].stopped != "interrupted"
             and not tries[-1].stopped.startswith("time limit")
         ):

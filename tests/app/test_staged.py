@@ -95,7 +95,8 @@ def test_a_task_with_parameters_outside_its_grasps_is_searched_at_once():
 
 def test_a_stage_that_does_not_pass_searches_again_with_another_seed():
     """Grasp 2's stand-in never passes: its stage searches 1 + STAGE_RETRIES times (each its
-    share), the others once; the whole run keeps to its budget."""
+    share), the others once; the later stage and the polish still get their room, and the
+    whole run keeps to its budget."""
     from shapecli.app.staged import STAGE_RETRIES
 
     space = load_search_space(SPEC)
@@ -107,7 +108,8 @@ def test_a_stage_that_does_not_pass_searches_again_with_another_seed():
             return [Evaluation(e.values, 1.0 + e.objective, False, -math.inf) for e in out]
         return out
 
-    result = run_staged_search(space, evaluate, seed=0, budget=600)
+    result = run_staged_search(space, evaluate, seed=0, budget=300)
     searches = {s["grasp"]: s["searches"] for s in result.stages}
     assert searches == {0: 1, 1: 1, 2: 1 + STAGE_RETRIES, 3: 1}
-    assert not result.stages[2]["passed"] and result.screened <= 600
+    assert not result.stages[2]["passed"] and result.stages[3]["passed"]
+    assert len(result.evaluations) >= 30 and result.screened <= 300
