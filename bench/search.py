@@ -161,6 +161,23 @@ def _speedup(task: Path, tmp: Path, budget: int, seed: int) -> float:
     return times[1] / times[2]
 
 
+def _seeded(task: Path, out: Path, jobs: int, budget: int, seed: int) -> tuple[bool, str]:
+    """Search ``task`` with ``seed``: whether its design passes, and a line saying so (its
+    margin and values, or why it fails)."""
+    _, seconds, stderr = _synth(task, out, jobs, budget, seed)
+    if not (out / "design.json").exists():
+        why = stderr.strip().splitlines()[-1] if stderr.strip() else "no design"
+        return False, f"seed {seed}: FAIL in {seconds:.0f} s ({why})"
+    design = json.loads((out / "design.json").read_text())
+    ok = design["checks"]["passed"]
+    margin = (design["checks"].get("margin") or {}).get("value")
+    m = "-" if margin is None else f"{margin:.4g}"
+    values = ", ".join(f"{p['value']:.4g}" for p in design["search"]["parameters"])
+    why = "" if ok else " (" + "; ".join(design["checks"]["warnings"][:2]) + ")"
+    verdict = "pass" if ok else "FAIL"
+    return ok, f"seed {seed}: {verdict} in {seconds:.0f} s, margin {m}, values {values}{why}"
+
+
 def _bars(bars: list[tuple[str, bool]]) -> int:
     """Print the issue's quality bars, each PASS or FAIL; how many fail."""
     if bars:
@@ -247,16 +264,8 @@ def main() -> int:
             )
         for seed in [int(v) for v in args.hand_seeds.split(",") if v] if hands else []:
             out = Path(tmp) / f"hand-seed-{seed}"
-            _, seconds, _ = _synth(HAND_SPEC, out, args.jobs, args.hand_budget, seed)
-            design = json.loads((out / "design.json").read_text())
-            margin = (design["checks"].get("margin") or {}).get("value")
-            ok = design["checks"]["passed"]
-            values = ", ".join(f"{p['value']:.4g}" for p in design["search"]["parameters"])
-            why = "" if ok else " (" + "; ".join(design["checks"]["warnings"][:2]) + ")"
-            print(
-                f"MLab specification, seed {seed}: {'pass' if ok else 'FAIL'} in {seconds:.0f} s, "
-                f"margin {margin:.3g}, values {values}{why}"
-            )
+            ok, line = _seeded(HAND_SPEC, out, args.jobs, args.hand_budget, seed)
+            print(f"MLab specification, {line}")
             bars.append((f"the MLab specification passes with seed {seed}", ok))
         if args.only != "planar" and args.hand_speedup_budget:
             x = _speedup(HAND_SPEC, Path(tmp), args.hand_speedup_budget, args.seed)
@@ -266,20 +275,10 @@ def main() -> int:
         task = HERE / "search" / f"{args.speedup_task}.yaml"
         x = _speedup(task, Path(tmp), 60, args.seed)
         bars.append((f"{task.stem} search speed-up x{x:.2f} >= 1.7", x >= 1.7))
-        seeds = []
         for seed in (1, 2, 3):
-            out = Path(tmp) / f"seed-{seed}"
-            _synth(task, out, args.jobs, 100, seed)
-            design = json.loads((out / "design.json").read_text())
-            margin = (design["checks"].get("margin") or {}).get("value")
-            seeds.append(
-                f"seed {seed}: {'pass' if design['checks']['passed'] else 'FAIL'}, "
-                f"margin {margin:.4f}"
-                if margin is not None
-                else f"seed {seed}: -"
-            )
-        print(f"{task.stem}, 100 candidates per seed: " + "; ".join(seeds))
-        bars.append(("other seeds pass", all(": pass," in s for s in seeds)))
+            ok, line = _seeded(task, Path(tmp) / f"seed-{seed}", args.jobs, 100, seed)
+            print(f"{task.stem}, 100 candidates, {line}")
+            bars.append((f"{task.stem} passes with seed {seed}", ok))
         failed += _bars(bars)
     return failed
 

@@ -34,16 +34,20 @@ class StagedResult(SearchResult):
     polish's candidates), with each stage's record."""
 
     stages: list[dict] = field(default_factory=list)
-
     every: list = field(default_factory=list)  # every candidate, the stages' included
 
     @property
     def screened(self) -> int:
-        return len(self.evaluations) + sum(stage["evaluations"] for stage in self.stages)
+        return len(self.every)
 
     @property
     def screen_seconds(self) -> list[float]:
         return [e.seconds for e in self.every]
+
+
+def _halted(stopped: str) -> bool:
+    """Whether a search stopped on Ctrl-C or its time limit (the run stops with it)."""
+    return stopped == "interrupted" or stopped.startswith("time limit")
 
 
 def grasp_stages(space) -> list[int] | None:
@@ -95,8 +99,7 @@ def run_staged_search(
             and not found.best.passed
             and len(tries) <= STAGE_RETRIES
             and budget - len(seen) >= each * (len(stages) - stages.index(g)) + reserve
-            and tries[-1].stopped != "interrupted"
-            and not tries[-1].stopped.startswith("time limit")
+            and not _halted(tries[-1].stopped)
         ):
             left = None if time_limit is None else time_limit - (time.perf_counter() - started)
             again = run_search(
@@ -122,9 +125,8 @@ def run_staged_search(
                 "stopped": found.stopped,
             }
         )
-        last = tries[-1].stopped
-        if last == "interrupted" or last.startswith("time limit"):
-            stopped = last
+        if _halted(tries[-1].stopped):
+            stopped = tries[-1].stopped
             break
     # the whole specification from the staged values (a grasp not reached: its midpoint)
     x = tuple(float(fixed.get(p.path, 0.5 * (p.lo + p.hi))) for p in space.parameters)

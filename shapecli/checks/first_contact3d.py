@@ -155,9 +155,9 @@ def _closest(surface, q: NDArray, yz: NDArray, axes: NDArray | None = None) -> N
     it changes the distance only to second order and Gauss-Newton (J^T J alone) stalls 0.3
     deg from the contact. Where that Hessian is not positive definite, its eigenvalues are
     made absolute (:func:`_saddle_free`). A row stops once its residual lies along the
-    surface's normal (to ``FIRST_CONTACT_3D_CONVERGED``), once a step is rejected with the residual
-    within ``FIRST_CONTACT_3D_STALLED`` of it (float64's end: the distance no longer
-    changes), or once its damping reaches ``LM_STALLED``; at most
+    surface's normal (to ``FIRST_CONTACT_3D_CONVERGED``), once a step is rejected with the
+    residual within ``FIRST_CONTACT_3D_STALLED`` of it (float64's end: the distance no
+    longer changes), or once its damping reaches ``LM_STALLED``; at most
     ``FIRST_CONTACT_3D_NEWTON_MAX`` steps."""
     yz = yz.copy()
     P = None if axes is None else np.eye(3) - np.einsum("ki,kj->kij", axes, axes)
