@@ -89,6 +89,11 @@ def hand_specifications() -> dict[str, dict]:
     def only(*types):
         def change(d):
             d["hand"]["grasps"] = [g for g in d["hand"]["grasps"] if g["type"] in types]
+            for g in d["hand"]["grasps"]:
+                # alone, a pinch has no pad to find its start on (the loader says so): the
+                # range a user would then give
+                if types == ("pinch",) and g["start_deg"] == "auto":
+                    g["start_deg"] = {"search": [-8, 8]}
 
         return change
 

@@ -156,10 +156,10 @@ def _screened(space, values) -> Evaluation:
         task = derived_task(space.task_at(values))
         if task.hand is not None:
             from shapecli.design.hand import hand_design
-            from shapecli.targets.mlab_hand import sampled_only
+            from shapecli.targets.mlab_hand import screen_objects
 
             solution = synthesize(task)
-            objects = sampled_only(task.hand.objects)
+            objects = screen_objects(task.hand.objects)
             design = hand_design(task, solution, objects, tol.SEARCH_CONTACT_GRID)
             return _judged(done, design)
         design = build_design(task, synthesize(task), "exact", first_contact=False)
@@ -200,7 +200,7 @@ def _planar_shortfall(design) -> float:
 def _judged(done, design):
     """A hand candidate, closed on its sampled objects: 1 + its objects' mean shortfall +
     the surface's (how far it misses its strips; :mod:`shapecli.checks.shortfall`), or
-    minus its margin (:func:`shapecli.checks.margin.edge_margin`)."""
+    minus its margin (:func:`shapecli.checks.margin.hand_margin`: the check's slack)."""
     if design.first_contact_failed or not design.surface_passed:
         reasons = [str(d) for d in design.diagnostics if d.level == "failure"][:3]
         point_limit = tol.SURFACE_POSITION_REL * design.size

@@ -6,16 +6,16 @@ the one before, so a later grasp's free start only makes sense once the earlier 
 placed; searched all at once, the narrow windows in which each start passes (0.1-0.2 deg)
 multiply. Stage k therefore searches grasp k's free parameters (:func:`run_search`:
 differential evolution, then the compass polish) on the specification cut to grasps
-0..k (:meth:`SearchSpace.cut_to_grasps`), the earlier grasps' values fixed at their
-stages' best; then the whole specification is polished from the staged values
-(:func:`compass_polish`). The stages share ``STAGED_SHARE`` of the budget; a stage that
-does not pass searches again with another seed (``STAGE_RETRIES``).
+0..k (:meth:`SearchSpace.cut_to_grasps`; the last stage: every grasp), the earlier
+grasps' values fixed at their stages' best; then the whole specification is polished
+from the staged values (:func:`compass_polish`). The stages share ``STAGED_SHARE`` of the
+budget; a stage that does not pass searches again with another seed (``STAGE_RETRIES``).
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from shapecli.app.search import SearchResult, Stop, compass_polish, run_search
 
@@ -26,6 +26,11 @@ STAGED_SHARE = 0.6
 # share of the budget again, while the later stages' shares and half the polish's are
 # left)
 STAGE_RETRIES = 1
+# within a stage a passing candidate's margin (the hand's: its check slack) counts up to
+# this: enough that its contacts keep clear of the limits (so the objects between the
+# screened ones pass too), no more: maximised on the first grasps alone it drives their
+# values where the later grasps cannot pass
+STAGE_MARGIN_CAP = 0.25
 
 
 @dataclass
@@ -43,6 +48,27 @@ class StagedResult(SearchResult):
     @property
     def screen_seconds(self) -> list[float]:
         return [e.seconds for e in self.every]
+
+
+def _capped(e):
+    """A stage's view of a candidate: a passing one's margin counts up to
+    ``STAGE_MARGIN_CAP`` (the stage's grasps alone would be pushed to the edge of what the
+    later grasps allow; the polish of the whole hand takes the margin further)."""
+    if e.passed and e.objective < -STAGE_MARGIN_CAP:
+        return replace(e, objective=-STAGE_MARGIN_CAP)
+    return e
+
+
+def _least_like(candidates: list, had: list, bounds: list):
+    """Of ``candidates`` (value tuples), the one farthest, in shares of each range, from the
+    nearest of ``had`` (None when every candidate is one of those)."""
+    widths = [max(hi - lo, 1e-300) for lo, hi in bounds]
+
+    def distance(x):
+        return min(max(abs(a - b) / w for a, b, w in zip(x, h, widths, strict=True)) for h in had)
+
+    best = max(candidates, key=distance, default=None)
+    return best if best is not None and distance(best) > 0.0 else None
 
 
 def _halted(stopped: str) -> bool:
@@ -81,38 +107,64 @@ def run_staged_search(
         if on_batch is not None:
             on_batch(SearchResult(evaluations=list(seen)))
 
-    for g in stages:
-        stage = space.cut_to_grasps(g + 1, fixed)
+    stage_params: list = []  # per stage done: its free parameters and their ranges
+    stages_bounds: list = []
+    passing: list[list] = []  # per stage done: its passing candidates' values
+    chosen: list[list] = []  # per stage done: the values it has been fixed at
+
+    def stage_at(g):
+        # the last stage sees the grasps after it too (nothing left to search in them,
+        # but their auto values follow from the finger and can fail it)
+        return space.cut_to_grasps(None if g == stages[-1] else g + 1, fixed)
+
+    for i, g in enumerate(stages):
+        stage = stage_at(g)
         left = None if time_limit is None else time_limit - (time.perf_counter() - started)
 
-        def screened(xs, stage=stage):
-            batch = evaluate_batch(xs, stage)
+        def screened(xs, where=lambda: stage):
+            batch = evaluate_batch(xs, where())
             report(batch)
-            return batch
+            return [_capped(e) for e in batch]
 
         found = run_search(stage, screened, seed=seed, budget=each, time_limit=left)
         tries = [found]
-        # a stage that has not passed searches again (another seed): a later grasp's start
-        # passes in a window of ~0.1 deg that one search of its share can miss
+        # a stage that has not passed searches again: the stage before it moved to its
+        # passing candidate least like the ones it has had (where the earlier grasp's value
+        # leaves this one no room), or with another seed (a start passes in a window of
+        # ~0.1 deg that one search of its share can miss)
         while (
             found.best is not None
             and not found.best.passed
             and len(tries) <= STAGE_RETRIES
-            and budget - len(seen) >= each * (len(stages) - stages.index(g)) + reserve
+            and budget - len(seen) >= each * (len(stages) - i) + reserve
             and not _halted(tries[-1].stopped)
         ):
+            other = _least_like(passing[i - 1], chosen[i - 1], stages_bounds[i - 1]) if i else None
+            if other is not None:
+                chosen[i - 1].append(other)
+                for p, v in zip(stage_params[i - 1], other, strict=True):
+                    fixed[p.path] = v
+                result.stages[i - 1]["values"] = list(other)
+                result.stages[i - 1]["moved"] = result.stages[i - 1].get("moved", 0) + 1
+                stage = stage_at(g)
             left = None if time_limit is None else time_limit - (time.perf_counter() - started)
             again = run_search(
                 stage, screened, seed=seed + len(tries), budget=each, time_limit=left
             )
             tries.append(again)
-            if again.best is not None and again.best.objective < found.best.objective:
+            if other is not None or (
+                again.best is not None and again.best.objective < found.best.objective
+            ):
                 found = again
         best = found.best
         if best is None:
             stopped = found.stopped
             break
         fixed.update({p.path: v for p, v in zip(stage.parameters, best.values, strict=True)})
+        stage_params.append(stage.parameters)
+        stages_bounds.append(stage.bounds)
+        passing.append([e.values for f in tries for e in f.evaluations if e.passed])
+        chosen.append([best.values])
         result.stages.append(
             {
                 "grasp": g,

@@ -118,12 +118,13 @@ contacts:
 # is (tasks/mlab_planar_spheres.yaml: G2 bridges).
 #
 # Searched ({search: [min, max]}): the elevation at which the spheres are enveloped, and the
-# configurations at which the cylinder pad, the sphere pad and the pinch start, each over
-# a range 16-20 deg wide. Each start passes only within ~0.1-0.2 deg (the fit of the strips
-# to one surface and the first touches decide it), so they are left to the search. Found by
-# the finger itself (auto): the lying cylinders' contacts on fingers 1 and 2 (where those
-# fingers first touch them on the finger made without these strips), the pinch's offset and
-# crown (where the crown slopes 30 deg), the surface's top (the highest strip's).
+# configurations at which the cylinder pad and the sphere pad start, each over a range 20
+# deg wide. Each start passes only within ~0.1-0.2 deg (the fit of the strips to one
+# surface and the first touches decide it), so they are left to the search. Found by the
+# finger itself (auto): the lying cylinders' contacts on fingers 1 and 2 and the pinch's
+# start (where those fingers first touch them on the finger made without these strips),
+# the pinch's offset and crown (where the crown slopes 30 deg), the surface's top (the
+# highest strip's).
 # The design choices kept, and why:
 #  - the joint is 0.5 in below the palm's surface: at DESIGN.md §6's 0.25 in above it the
 #    enveloping contacts first approach the joint and then recede (a cusp; tests pin it);
@@ -140,10 +141,11 @@ contacts:
 #    (cross-sections x = y^2 / (2 x 0.173 in), surface.crown_radius: the pinch 0.1 in off
 #    the centre line), so a face of normal +-y is touched where the crown's slope is tan 30
 #    deg (the pinch's offset: auto), and there the pad's support point is at the cylinders'
-#    height: the pinch's height is 2.0 in too. The pad must reach as far as a 0.61 in
-#    cylinder would (the 1 in prism's contact), hence the cylinders up to 0.625 in (a grid
-#    on which the thesis's 0.25 and 0.5 in are checked sizes); 49 samples: with 25, 310
-#    knot intervals let the pad wave between them;
+#    height: the pinch's height is 2.0 in too, and the pad's own first touch of the
+#    smallest prism gives the pinch's start (auto: it lands on the planned point). The pad
+#    must reach as far as a 0.61 in cylinder would (the 1 in prism's contact), hence the
+#    cylinders up to 0.625 in (a grid on which the thesis's 0.25 and 0.5 in are checked
+#    sizes); 49 samples: with 25, 310 knot intervals let the pad wave between them;
 #  - the cylinder pad at 2.0 in, not 1.9 in, leaves a knuckle below it: with the pad at
 #    1.9 in the pad touches enveloped spheres over 1.03 in first, 0.67 in off their plan;
 #  - the fingertip spheres are held 3.0 in up (DESIGN.md §6);
@@ -180,7 +182,7 @@ hand:
     - type: circular_enveloping         # spheres resting on the palm, proximal region
       name: enveloping
       radius: [0.75, 1.5]
-      elevation_deg: 25.773524711262695
+      elevation_deg: 26.235619674712225
       samples: 40
       start_deg: 0
     - type: prismatic_fingertip         # upright cylinders on the palm's axis, square on
@@ -188,14 +190,14 @@ hand:
       radius: [0.125, 0.625]
       height: 2.0
       samples: 40
-      start_deg: -11.520774961917336
+      start_deg: -11.658930485596706
     - type: circular_fingertip          # smaller spheres held 3.0 in up, distal region
       name: fingertip
       radius: [0.375, 0.75]
       height: 3.0
       elevation_deg: -15
       samples: 40
-      start_deg: -9.649821425710599
+      start_deg: -10.655620981174222
     - type: pinch                       # prisms between fingers 1 and 2, off the centre line
       name: pinch
       side: [0.25, 1.0]
@@ -203,7 +205,7 @@ hand:
       offset: auto                      # where the crown slopes 30 deg: 0.0999 in
       crown_radius: auto                # the crown's curvature there: 0.266 in
       samples: 49
-      start_deg: -1.172819791599176
+      start_deg: auto                   # where finger 1 first touches the 0.25 in prism
     - type: prismatic_enveloping        # cylinders lying along y, proximal flanks
       name: lying
       radius: [0.75, 1.0]

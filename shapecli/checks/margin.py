@@ -1,6 +1,8 @@
-"""A planar gripper's margin: how far the nearest unplanned touch is from each planned first
+"""A design's margin: how far the nearest unplanned touch is from each planned first
 contact (issue "Design search"; thesis §9.2), so a design that tolerates errors in
 manufacturing and object placement can be told from one that just passes.
+
+A planar gripper's (:func:`planar_margin`):
 
 At each object's first contact (the configuration the finger stops at) three numbers:
 - the **palm gap**: the working profile's smallest height above the palm (task units);
@@ -12,6 +14,9 @@ At each object's first contact (the configuration the finger stops at) three num
 The margin is the smallest over every object of the gaps over the task's size and the palm
 travel: dimensionless, 0 where an unplanned touch is as near as the planned one; infinite
 when the gripper has neither a palm nor a second coplanar finger.
+
+A hand finger's (:func:`hand_margin`): the first-contact check's slack at the object
+nearest to failing, and how far inside the working surface's edges the contacts lie.
 """
 
 from __future__ import annotations
@@ -21,10 +26,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from shapecli import tolerances as tol
 from shapecli.checks.grasp import GripperGeometry
 from shapecli.geometry.se2 import apply, inverse_pose
 
-__all__ = ["EdgeMargin", "Margin", "edge_margin", "planar_margin"]
+__all__ = ["HandMargin", "Margin", "hand_margin", "planar_margin"]
 
 
 @dataclass(frozen=True)
@@ -100,37 +106,71 @@ def planar_margin(mechanism, points, gripper, checks, size: float) -> Margin:
 
 
 @dataclass(frozen=True)
-class EdgeMargin:
-    """A hand finger's margin: the smallest distance (task units) from an object's simulated
-    first contact to the edge of the finger's working surface (its sides and tip, in the
-    finger's frame), over the task's size; ``limiting``: the object that sets it."""
+class HandMargin:
+    """A hand finger's margin. ``value`` is its **slack**: at the object nearest to failing,
+    the share of the first-contact check's limits its contact leaves unused (1 - the
+    largest of normal error, off-geometry angle and point error over their limits; 0 where
+    one reaches its limit): how far the touch may drift with errors in the part or the
+    object's placement before it is no longer the planned one. ``edge``: the smallest
+    distance (task units) from a first contact to the working surface's side or tip edge
+    (a contact near an edge is made by the edge when the part or the object is a little
+    off); ``limiting`` and ``edge_limiting``: the objects that set them."""
 
     value: float
     edge: float
     limiting: str
+    edge_limiting: str
 
     def to_dict(self) -> dict:
-        finite = math.isfinite(self.value)
+        def f(x):
+            return float(x) if math.isfinite(x) else None
+
         return {
-            "value": float(self.value) if finite else None,
-            "edge": float(self.edge) if finite else None,
+            "value": f(self.value),
+            "slack": f(self.value),
+            "edge": f(self.edge),
             "limiting": self.limiting,
+            "edge_limiting": self.edge_limiting,
         }
 
 
-def edge_margin(mechanism, surface, checks, size: float) -> EdgeMargin:
-    """How far inside the working surface's outline each object's first contact lies
-    (``checks``: :class:`shapecli.checks.hand.SphereCheck`, points in finger 0's frame at
-    their configuration): a contact planned near the finger's side edge is made by the
-    edge itself when the part or the object is a little off."""
+def _describe(c) -> str:
+    return f"{c.grasp} {'side' if c.kind == 'prism' else 'r'} = {c.radius:.4g} ({c.family})"
+
+
+def hand_margin(mechanism, surface, checks, size: float) -> HandMargin:
+    """The margin of a hand finger closed on ``checks``
+    (:class:`shapecli.checks.hand.SphereCheck`, points in finger 0's frame at their
+    configurations): the check's slack and the contacts' distance inside the outline."""
     reached = [c for c in checks if math.isfinite(c.t) and np.all(np.isfinite(c.point))]
     if not reached:
-        return EdgeMargin(math.inf, math.inf, "")
+        return HandMargin(math.inf, math.inf, "", "")
+    normal_limit = tol.FIRST_CONTACT_3D_NORMAL_DEG
+    point_limit = tol.SURFACE_POSITION_REL * size
+    used = [
+        max(
+            (
+                v
+                for v in (
+                    c.normal_error_deg / normal_limit,
+                    c.through_centre_deg / normal_limit,
+                    c.point_error / point_limit,
+                )
+                if math.isfinite(v)
+            ),
+            default=0.0,
+        )
+        for c in reached
+    ]
+    worst = int(np.argmax(used))
     ts = np.array([c.t for c in reached])
     points = np.stack([c.point for c in reached])
     body = apply(inverse_pose(mechanism.pose(ts)), points)  # on the finger at t = 0
     edge = surface.edge_distance(body[:, 1], body[:, 2])
     k = int(np.argmin(edge))
-    c = reached[k]
-    what = f"{c.grasp} {'side' if c.kind == 'prism' else 'r'} = {c.radius:.4g} ({c.family})"
-    return EdgeMargin(float(edge[k]) / size, float(edge[k]), what)
+    return HandMargin(
+        max(0.0, 1.0 - float(used[worst])),
+        float(edge[k]),
+        _describe(reached[worst]),
+        _describe(reached[k]),
+    )

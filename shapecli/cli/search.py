@@ -139,11 +139,19 @@ def search_lines(space, values, result, verified: int, passed: bool) -> list[str
         f"(stopped: {result.stopped}), {sum(e.passed for e in result.evaluations)} passed the "
         f"screen; {verified} verified in full",
     ]
-    for stage in stages:
+    for k, stage in enumerate(stages):
+        moved = stage.get("moved", 0)
+        later = stages[k + 1]["grasp"] if k + 1 < len(stages) else None
+        seen = "alone with those before it" if later is not None else "with every grasp"
         lines.append(
-            f"    grasp {stage['grasp']} alone with those before it: {stage['evaluations']} "
-            f"candidates{_searches(stage)}, best {'passes' if stage['passed'] else 'fails'} "
-            f"({', '.join(stage['parameters'])})"
+            f"    grasp {stage['grasp']} {seen}: {stage['evaluations']} candidates"
+            f"{_searches(stage)}, best "
+            f"{'passes' if stage['passed'] else 'fails'} ({', '.join(stage['parameters'])})"
+            + (
+                f"; moved {moved}x to another passing value where grasp {later} found no room"
+                if moved
+                else ""
+            )
         )
     if stages:
         lines.append(f"    then all grasps together: {len(result.evaluations)} candidates")

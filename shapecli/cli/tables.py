@@ -144,8 +144,9 @@ def hand_summary(design) -> str:
         if design.margin is not None and math.isfinite(design.margin.value):
             m = design.margin
             lines.append(
-                f"  margin: {m.value:.3g} (the contact nearest the surface's side or tip edge: "
-                f"{m.edge:.3g} {u} inside it, {m.limiting})"
+                f"  margin: {m.value:.3g} (the first contact nearest to failing uses "
+                f"{1 - m.value:.0%} of its limits: {m.limiting}; the contact nearest the "
+                f"surface's side or tip edge: {m.edge:.3g} {u} inside it, {m.edge_limiting})"
             )
     else:
         lines += ["", "  first contact: no grasps, so no objects to close the finger on"]

@@ -173,9 +173,11 @@ class PinchGraspModel(Strict):
         "(surface.crown_radius) radius of curvature at the offset",
     )
     samples: int = Field(40, ge=10, le=10_000)
-    start_deg: float = Field(
+    start_deg: float | Literal["auto"] = Field(
         description="t (deg) at which the smallest prism is touched (the pinch strips lie off "
-        "the finger's centre plane: no bridge chooses it)"
+        "the finger's centre plane: no bridge chooses it); auto: where finger 1 first "
+        "touches it on the finger made without the pinch's strips (the pad the other "
+        "grasps shape)"
     )
 
 
@@ -296,6 +298,18 @@ class HandModel(Strict):
     contacts: list[HandContactModel] = Field(
         default_factory=list, description="explicit strips and patches (besides the grasps)"
     )
+
+    @model_validator(mode="after")
+    def _pad_for_auto_pinch(self):
+        if any(g.type == "pinch" and g.start_deg == "auto" for g in self.grasps) and all(
+            g.type == "pinch" for g in self.grasps
+        ):
+            raise PydanticCustomError(
+                "auto_needs_pad",
+                "a pinch's start_deg auto is found on the finger the other grasps shape; "
+                "expected another grasp, or a start_deg (a number or {search: [min, max]})",
+            )
+        return self
 
     @model_validator(mode="after")
     def _crowned_for_auto(self):

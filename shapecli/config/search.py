@@ -86,10 +86,11 @@ class SearchSpace:
         path = parameter.path
         return path[2] if len(path) > 3 and path[:2] == ("hand", "grasps") else None
 
-    def cut_to_grasps(self, count: int, fixed: dict) -> SearchSpace:
-        """The hand specification cut to its first ``count`` grasps, the free parameters in
-        ``fixed`` (path -> value) written in: one stage of a grasp-by-grasp search. Its text
-        is the cut data dumped again (comments and lines are not the file's)."""
+    def cut_to_grasps(self, count: int | None, fixed: dict) -> SearchSpace:
+        """The hand specification cut to its first ``count`` grasps (None: all), the free
+        parameters in ``fixed`` (path -> value) written in: one stage of a grasp-by-grasp
+        search. Its text is the cut data dumped again (comments and lines are not the
+        file's)."""
         import yaml
 
         data = yaml.safe_load(self.text)
@@ -98,7 +99,8 @@ class SearchSpace:
             for key in path[:-1]:
                 node = node[key]
             node[path[-1]] = float(value)
-        data["hand"]["grasps"] = data["hand"]["grasps"][:count]
+        if count is not None:
+            data["hand"]["grasps"] = data["hand"]["grasps"][:count]
         return parse_search_space(yaml.safe_dump(data, sort_keys=False), self.source)
 
 

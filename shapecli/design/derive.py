@@ -18,11 +18,11 @@ from dataclasses import replace
 
 import numpy as np
 
-from shapecli.checks.first_contact3d import first_touch_spheres
+from shapecli.checks.first_contact3d import first_touch_boxes, first_touch_spheres
 from shapecli.design.travel import widened_travel
 from shapecli.errors import InfeasibleFamily
 from shapecli.synth.hand import synthesize_hand
-from shapecli.targets.mlab_hand import HandGeometry, hand_size, plan_hand, rz
+from shapecli.targets.mlab_hand import HandGeometry, hand_size, pinch_prisms, plan_hand, rz
 
 __all__ = ["derived_task"]
 
@@ -37,16 +37,21 @@ def derived_task(task):
     if hand is None:
         return widened_travel(task)
     grasps = list(hand.grasps)
-    auto = [
+    lying = [
         k
         for k, g in enumerate(grasps)
         if g.type == "prismatic_enveloping" and g.oblique_elevation_deg == "auto"
     ]
+    pinch = [k for k, g in enumerate(grasps) if g.type == "pinch" and g.start_deg == "auto"]
+    auto = lying + pinch
     if not auto:
         return task
+    # one finger made without every auto grasp's strips gives them all
     surface = synthesize_hand(task).surface
-    for k in auto:
+    for k in lying:
         grasps[k] = oblique_from_first_touch(task.mechanism, surface, grasps[k], k)
+    for k in pinch:
+        grasps[k] = pinch_from_first_touch(task.mechanism, surface, grasps[k], k)
     derived = hand.replace(grasps=tuple(grasps))
     plan = replace(plan_hand(derived), seconds=task.hand.seconds)
     paths = dict(task.family_paths)
@@ -64,6 +69,25 @@ def derived_task(task):
         size=hand_size(plan, task.mechanism_spec.point),
         family_paths=paths,
     )
+
+
+def pinch_from_first_touch(mechanism, surface, grasp, index: int):
+    """A pinch with its start where finger 1 first touches its smallest prism on
+    ``surface``: the pinch strips lie on the pad the other grasps shape (the prism's face
+    meets the crown where it slopes 30 deg), so planned at any other t they fight it."""
+    length = grasp.length or 2.0 * grasp.height
+    side = np.array([grasp.side[0]])
+    *_, centres, half, axes = pinch_prisms(side, grasp.height, grasp.offset, length, _FINGER)
+    touch = first_touch_boxes(mechanism, surface, centres, half, axes)
+    if not np.isfinite(touch.t[0]):
+        raise InfeasibleFamily(
+            f"{grasp.name or f'pinch-{index}'}.finger{_FINGER}",
+            0,
+            f"finger {_FINGER} never touches the prism of side {side[0]:.6g} within its travel "
+            "on the finger made without the pinch's strips, so no start can be derived (auto)",
+            "give start_deg (a number or {search: [min, max]})",
+        )
+    return grasp.replace(start_deg=math.degrees(float(touch.t[0])))
 
 
 def oblique_from_first_touch(mechanism, surface, grasp, index: int):

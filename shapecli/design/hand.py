@@ -20,7 +20,7 @@ from shapecli.checks.hand import (
     summary_rows,
     surface_fit_errors,
 )
-from shapecli.checks.margin import EdgeMargin, edge_margin
+from shapecli.checks.margin import HandMargin, hand_margin
 from shapecli.diagnostics import Diagnostic, failure
 
 __all__ = ["HandDesign", "finger_file", "hand_design", "surface_section"]
@@ -44,7 +44,7 @@ class HandDesign:
     first_contact: list = field(default_factory=list)
     stage_times: dict = field(default_factory=dict)
     angular: bool = True
-    margin: EdgeMargin | None = None
+    margin: HandMargin | None = None
 
     @property
     def strip_normal_error_deg(self) -> float:
@@ -266,5 +266,5 @@ def hand_design(task, solution, objects: list | None = None, grid: int | None = 
         surface_normal_error_deg=normal_error,
         first_contact=checks,
         stage_times=times,
-        margin=edge_margin(task.mechanism, surface, checks, task.size) if checks else None,
+        margin=hand_margin(task.mechanism, surface, checks, task.size) if checks else None,
     )

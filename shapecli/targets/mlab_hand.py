@@ -36,7 +36,7 @@ __all__ = [
     "pinch_prisms",
     "plan_hand",
     "rz",
-    "sampled_only",
+    "screen_objects",
 ]
 
 
@@ -180,8 +180,11 @@ def plan_hand(model) -> HandPlan:
     for i, grasp in enumerate(model.grasps):
         name = grasp.name or f"{grasp.type}-{i}"
         if grasp.type == "pinch":
-            _plan_pinch(grasp, name, families, starts, objects)
-            crowns += [1.0 / grasp.crown_radius] * 2
+            # auto: its start is found on the finger made without its strips
+            # (shapecli.design.derive), which plans this grasp again with its value
+            if grasp.start_deg != "auto":
+                _plan_pinch(grasp, name, families, starts, objects)
+                crowns += [1.0 / grasp.crown_radius] * 2
             continue
         if grasp.type == "prismatic_enveloping":
             shared = next((g for g in model.grasps if g.name and g.name == grasp.finger0), None)
@@ -351,15 +354,22 @@ def hand_size(plan: HandPlan, joint_point) -> float:
     return float(np.linalg.norm(np.ptp(pts, axis=0)))
 
 
-def sampled_only(objects: list) -> list:
+def screen_objects(objects: list) -> list:
     """The objects of each family (:class:`SphereObjects`, :class:`BoxObjects`) that are
-    samples, without those between them: what the design search screens a hand on."""
+    samples, and every object between the first two and the last two samples: what the
+    design search screens a hand on. (At a range's ends the contact is most sensitive: the
+    cradle osculates the smallest enveloped sphere, and a touch between its first samples
+    can be off where they are not.)"""
     from dataclasses import fields, replace
 
     out = []
     for objs in objects:
-        keep = np.asarray(objs.sampled, dtype=bool)
+        keep = np.asarray(objs.sampled, dtype=bool).copy()
         n = keep.size
+        marks = np.flatnonzero(keep)
+        if marks.size >= 2:
+            keep[marks[0] : marks[1]] = True
+            keep[marks[-2] : marks[-1]] = True
         changes = {
             f.name: getattr(objs, f.name)[keep]
             for f in fields(objs)

@@ -304,13 +304,13 @@ hand:
 
 def test_a_hand_candidate_is_screened_on_its_sampled_spheres():
     """A hand's free parameters (the outline's base, the grasp's elevation): a candidate is
-    closed on its sampled spheres only (30 of the 117 the full check closes on) and scored
-    by its edge margin when they all pass."""
+    closed on its sampled spheres and those between its first two and last two samples (36
+    of the 117 the full check closes on) and scored by its margin when they all pass."""
     space = parse_search_space(HAND, "hand.yaml")
     good = screen(space, [0.3, 40.0])
     assert good.passed and good.objective == pytest.approx(-good.margin) and 0 < good.margin < 1
     low = screen(space, [0.5, 20.0])  # the smallest spheres touch the finger's base first
-    assert not low.passed and 1 < low.objective < 2 and "of 30 objects fail" in low.failures[0]
+    assert not low.passed and 1 < low.objective < 2 and "of 36 objects fail" in low.failures[0]
     outside = screen(space, [0.9, 10.0])  # contacts below the outline
     assert outside.objective == 3.0 and "outside the finger's outline" in outside.failures[0]
 

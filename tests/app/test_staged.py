@@ -17,10 +17,9 @@ SPEC = ROOT / "tasks" / "mlab_hand.yaml"
 # the enveloping elevation and the passing starts of tasks/mlab_hand.resolved.yaml, as the
 # stand-in's optimum
 TARGET = {
-    0: 25.773524711262695,
-    1: -11.520774961917336,
-    2: -9.649821425710599,
-    3: -1.172819791599176,
+    0: 26.235619674712225,
+    1: -11.658930485596706,
+    2: -10.655620981174222,
 }
 
 
@@ -47,20 +46,21 @@ def _stand_in(log):
 
 def test_a_specification_is_searched_grasp_by_grasp_then_whole():
     space = load_search_space(SPEC)
-    assert grasp_stages(space) == [0, 1, 2, 3]
+    assert grasp_stages(space) == [0, 1, 2]
     log = []
     result = run_staged_search(space, _stand_in(log), seed=0, budget=300)
-    # each stage sees its grasp's parameter alone on the task cut to the grasps before it
+    # each stage sees its grasp's parameter alone on the task cut to the grasps before it;
+    # the last one every grasp (the pinch and the lying cylinders after it: auto)
     stage_batches = [(g, n) for g, n, _ in log if len(g) == 1]
-    assert {g for g, _ in stage_batches} == {(0,), (1,), (2,), (3,)}
-    assert all(n == g[0] + 1 for g, n in stage_batches)
-    assert [s["grasp"] for s in result.stages] == [0, 1, 2, 3]
+    assert {g for g, _ in stage_batches} == {(0,), (1,), (2,)}
+    assert all(n == (g[0] + 1 if g[0] < 2 else 5) for g, n in stage_batches)
+    assert [s["grasp"] for s in result.stages] == [0, 1, 2]
     assert all(s["passed"] for s in result.stages)
     # ... then the whole specification, from the staged values
-    assert all(n == 5 for g, n, _ in log if len(g) == 4)
+    assert all(n == 5 for g, n, _ in log if len(g) == 3)
     best = result.best
     assert best.passed
-    for v, g, (lo, hi) in zip(best.values, (0, 1, 2, 3), space.bounds, strict=True):
+    for v, g, (lo, hi) in zip(best.values, (0, 1, 2), space.bounds, strict=True):
         assert abs(v - TARGET[g]) < 2e-3 * (hi - lo)
     assert sum(n for *_, n in log) <= 300
     # every candidate's screen time, the stages' included
@@ -94,7 +94,7 @@ def test_a_task_with_parameters_outside_its_grasps_is_searched_at_once():
 
 
 def test_a_stage_that_does_not_pass_searches_again_with_another_seed():
-    """Grasp 2's stand-in never passes: its stage searches 1 + STAGE_RETRIES times (each its
+    """Grasp 1's stand-in never passes: its stage searches 1 + STAGE_RETRIES times (each its
     share), the others once; the later stage and the polish still get their room, and the
     whole run keeps to its budget."""
     from shapecli.app.staged import STAGE_RETRIES
@@ -104,12 +104,38 @@ def test_a_stage_that_does_not_pass_searches_again_with_another_seed():
 
     def evaluate(xs, stage):
         out = passing(xs, stage)
-        if len(stage.parameters) == 1 and stage.grasp_of(stage.parameters[0]) == 2:
+        if len(stage.parameters) == 1 and stage.grasp_of(stage.parameters[0]) == 1:
             return [Evaluation(e.values, 1.0 + e.objective, False, -math.inf) for e in out]
         return out
 
     result = run_staged_search(space, evaluate, seed=0, budget=300)
     searches = {s["grasp"]: s["searches"] for s in result.stages}
-    assert searches == {0: 1, 1: 1, 2: 1 + STAGE_RETRIES, 3: 1}
-    assert not result.stages[2]["passed"] and result.stages[3]["passed"]
+    assert searches == {0: 1, 1: 1 + STAGE_RETRIES, 2: 1}
+    assert not result.stages[1]["passed"] and result.stages[2]["passed"]
     assert len(result.evaluations) >= 30 and result.screened <= 300
+
+
+def test_a_stage_with_no_room_left_by_the_one_before_moves_that_one():
+    """Grasp 1 passes only where grasp 0's value is near an end of its range (below 22 or
+    above 38 deg), which grasp 0's own stage cannot see (all its values pass alike): when
+    grasp 1's stage fails, grasp 0 moves to its passing candidate least like its first
+    choice, and grasp 1 passes there."""
+    space = load_search_space(SPEC)
+    passing = _stand_in([])
+
+    def evaluate(xs, stage):
+        grasps = [stage.grasp_of(p) for p in stage.parameters]
+        if grasps == [0]:
+            return [Evaluation(tuple(x), -0.5, True, 0.5) for x in xs]
+        data = yaml.safe_load(stage.text)["hand"]["grasps"]
+        x0 = data[0]["elevation_deg"] if len(grasps) < 3 else None
+        out = passing(xs, stage)
+        if grasps == [1] and not (x0 < 22 or x0 > 38):
+            return [Evaluation(e.values, 1.0 + e.objective, False, -math.inf) for e in out]
+        return out
+
+    first = run_staged_search(space, evaluate, seed=0, budget=300)
+    stage0, stage1 = first.stages[0], first.stages[1]
+    assert stage0.get("moved") == 1 and stage1["searches"] == 2 and stage1["passed"]
+    assert stage0["values"][0] < 22 or stage0["values"][0] > 38
+    assert first.stages[2]["passed"]

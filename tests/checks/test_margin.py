@@ -65,7 +65,7 @@ def test_the_hand_margin_finds_contacts_at_the_finger_edge(shipped):
     the lying cylinders' flank contacts 0.017 in inside the side edge: the margin says so."""
     task, design = shipped.task("mlab_hand.resolved"), shipped.design("mlab_hand.resolved")
     margin = design.margin
-    assert margin.edge < 1e-4 and "circular_fingertip" in margin.limiting
+    assert margin.edge < 1e-4 and "circular_fingertip" in margin.edge_limiting
     surface = design.surface
     flanks = [c for c in design.first_contact if c.family == "lying.finger1"]
     body = np.stack(
@@ -75,3 +75,29 @@ def test_the_hand_margin_finds_contacts_at_the_finger_edge(shipped):
     assert 0.01 < side.min() < 0.03  # in
     assert margin.edge <= side.min()
     assert design.to_dict()["checks"]["margin"]["edge"] == margin.edge
+
+
+def test_the_hand_margin_is_the_check_slack_at_the_object_nearest_to_failing(shipped):
+    """The hand's margin is the share of the first-contact limits the worst object leaves
+    unused, read here from design.json's own rows (normal error and off-geometry against
+    0.5 deg, point error against the surface's position limit); a design whose contacts use
+    none of their limits would score 1, one at a limit 0."""
+    from shapecli import tolerances as tol
+
+    design = shipped.design("mlab_hand.resolved")
+    rows = design.to_dict()["checks"]["first_contact"]
+    limit, point = tol.FIRST_CONTACT_3D_NORMAL_DEG, tol.SURFACE_POSITION_REL * design.size
+    used = max(
+        max(
+            v
+            for v in (
+                r["normal_error_deg"] / limit,
+                (r["through_centre_deg"] or 0.0) / limit,
+                r["point_error"] / point,
+            )
+        )
+        for r in rows
+    )
+    assert design.passed and 0.0 < design.margin.value < 1.0
+    assert abs(design.margin.value - (1.0 - used)) < 1e-12
+    assert design.to_dict()["checks"]["margin"]["slack"] == design.margin.value

@@ -444,7 +444,7 @@ def test_the_finger_back_never_folds_onto_itself(mlab):
         front, normals = surface.grid(*grid)
         t = back_offsets(surface, front, 0.2)
         assert folds(front, front - t[..., None] * normals) == (0, 0)
-        assert 0.05 <= t.min() and t.max() <= 0.2
+        assert 0.04 <= t.min() and t.max() <= 0.2  # at the knuckle: 0.8 x its radius
         plain_across, plain_along = folds(front, front - 0.2 * normals)
         assert plain_across > 0 and plain_along > 0
 

@@ -62,7 +62,8 @@ def test_the_finger_step_carries_the_fitted_spline(shipped):
     solids, volume, valid = step_solids(data, "in")
     stl = trimesh.load(folder / "mlab-hand.stl")
     assert solids == 1 and valid
-    assert volume == pytest.approx(stl.volume, rel=5e-3)
+    # the mesh's own volume moves 0.6 % from its 17 x 81 grid to 41 x 801
+    assert volume == pytest.approx(stl.volume, rel=1e-2)
     shape = _read(data)
     assert self_intersections(shape) == 0
     splines, faces = _bspline_faces(shape)

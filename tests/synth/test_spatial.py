@@ -257,7 +257,7 @@ def test_the_lead_joins_the_lowest_strip_g2_and_recedes_from_the_palm():
     assert np.allclose(a.point, b.point, atol=1e-12)
     assert math.acos(min(1.0, float(a.tangent @ b.tangent))) <= 1e-4
     assert a.curvature == pytest.approx(b.curvature, rel=2e-2)
-    # osculating the 0.75 in sphere (to 0.1 % at elevation 26 deg; the search's 25.77: 0.7 %)
+    # osculating the 0.75 in sphere (to 1 %: the strip starts at the smallest sphere)
     assert b.curvature == pytest.approx(1 / 0.75, rel=1e-2)
     assert lead.points[0, 2] == pytest.approx(0.3) and np.all(lead.points[:, 1] == 0.0)
     start = end_jet(pl, nl, at_end=False)

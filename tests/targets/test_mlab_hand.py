@@ -265,6 +265,37 @@ def test_auto_oblique_contacts_are_the_first_touches_without_them():
     assert derived_task(task) is task  # nothing left to derive
 
 
+def test_auto_pinch_start_is_where_the_pad_first_touches_the_prism():
+    """``start_deg: auto``: the pinch's strips are planned from where finger 1 first touches
+    the smallest prism on the finger made without them. That finger touches it at the
+    pinch's planned point (its height and crown offset, to 1e-3 in): the pad the cylinders
+    shape is where the pinch lands (searched instead, the start passed only within a window
+    of ~0.1 deg)."""
+    from shapecli.checks.first_contact3d import first_touch_boxes
+    from shapecli.config import load_task
+    from shapecli.design.derive import derived_task
+    from shapecli.synth.hand import synthesize_hand
+    from shapecli.targets.mlab_hand import BoxObjects, pinch_prisms
+
+    raw = load_task(ROOT / "tasks" / "mlab_hand.resolved.yaml")
+    pinch = next(g for g in raw.hand_spec.grasps if g.type == "pinch")
+    assert pinch.start_deg == "auto"
+    assert not any(f.name.startswith("pinch.") for f in raw.families)
+    assert not any(isinstance(o, BoxObjects) for o in raw.hand.objects)
+    task = derived_task(raw)
+    derived = next(g for g in task.hand_spec.grasps if g.type == "pinch")
+    assert {"pinch.finger1", "pinch.finger2"} <= {f.name for f in task.families}
+    # the finger without the auto grasps' strips (as loaded), closed on the smallest prism
+    without = synthesize_hand(raw).surface
+    length = pinch.length or 2.0 * pinch.height
+    p, _, c, half, axes = pinch_prisms(
+        np.array([pinch.side[0]]), pinch.height, derived.offset, length, 1
+    )
+    touch = first_touch_boxes(raw.mechanism, without, c, half, axes)
+    assert abs(math.degrees(touch.t[0]) - derived.start_deg) < 1e-9
+    assert np.linalg.norm(touch.point[0] - p[0]) < 1e-3
+
+
 def test_pinch_offset_and_crown_from_the_finger_crown():
     """A pinch's auto offset is where the crown x = y^2 / (2 R) slopes tan 30 deg, its crown
     radius the parabola's radius of curvature there (closed forms)."""
@@ -294,7 +325,7 @@ def test_the_mlab_specification_is_what_its_resolved_file_fills_in():
     spec = ROOT / "tasks" / "mlab_hand.yaml"
     space = load_search_space(spec)
     assert [p.name for p in space.parameters] == ["hand.grasps[0].elevation_deg"] + [
-        f"hand.grasps[{k}].start_deg" for k in (1, 2, 3)
+        f"hand.grasps[{k}].start_deg" for k in (1, 2)
     ]
     header, body = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text().split("\n", 1)
     assert header.startswith("# tasks/mlab_hand.yaml with the values chosen by ")
@@ -308,4 +339,4 @@ def test_the_mlab_specification_is_what_its_resolved_file_fills_in():
     lying = next(g for g in data["hand"]["grasps"] if g["type"] == "prismatic_enveloping")
     assert lying["oblique_elevation_deg"] == lying["offset"] == "auto"
     pinch = next(g for g in data["hand"]["grasps"] if g["type"] == "pinch")
-    assert pinch["offset"] == pinch["crown_radius"] == "auto"
+    assert pinch["offset"] == pinch["crown_radius"] == pinch["start_deg"] == "auto"
