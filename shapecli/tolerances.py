@@ -116,6 +116,7 @@ __all__ = [
     "STEP_ARC_REL",
     "STEP_RUN_FIT_REL",
     "STEP_FUSE_FUZZY_REL",
+    "STEP_BACK_FIT_SHARE",
     "STEP_VOLUME_DEFLECTION_REL",
 ]
 
@@ -498,6 +499,12 @@ STEP_RUN_FIT_REL = 1e-5
 # an invalid solid on a shipped finger; where the fuzzy fuse splits the finger in two solids
 # (spatial_contacts_example), the exact one is used
 STEP_FUSE_FUZZY_REL = 1e-4
+# STEP of a hand finger: the back's B-spline stays within this share of the local thickness
+# of its target (the front moved in by the back's offset, which never folds onto the
+# front), checked 4x denser than it is fitted: so the slab's front and back cannot meet
+# (the fit strays up to ~0.1 of it where the offset's limit kinks at a thin knuckle; a fold
+# or a wave of the fit is far beyond)
+STEP_BACK_FIT_SHARE = 0.5
 # STEP volume read-back: measured on OCP's tessellation of the solid with this deflection (of
 # its size): within 1e-4 of the STL's on the shipped parts, 3.5 s and 0.5 GB on the MLab
 # finger (1e-6 took 260 s and 21 GB); OCP's integration, BRepGProp, drifted by 3 % on a

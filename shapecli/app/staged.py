@@ -22,10 +22,9 @@ from shapecli.app.search import SearchResult, Stop, compass_polish, run_search
 __all__ = ["StagedResult", "grasp_stages", "run_staged_search"]
 
 STAGED_SHARE = 0.6
-# a stage whose best candidate fails searches again this many times (another seed, its
-# share of the budget again, while the later stages' shares and half the polish's are
-# left)
-STAGE_RETRIES = 1
+# a stage whose best candidate fails searches again this many times (its share of the
+# budget each, while the later stages' shares and a quarter of the polish's are left)
+STAGE_RETRIES = 2
 # within a stage a passing candidate's margin (the hand's: its check slack) counts up to
 # this: enough that its contacts keep clear of the limits (so the objects between the
 # screened ones pass too), no more: maximised on the first grasps alone it drives their
@@ -97,8 +96,8 @@ def run_staged_search(
     result = StagedResult()
     seen = result.every  # every evaluation, for the progress and the budget
     each = max(2, int(budget * STAGED_SHARE) // len(stages))
-    # a retry leaves room for the later stages and half the polish's share
-    reserve = max(1, int(budget * (1.0 - STAGED_SHARE) / 2))
+    # a retry leaves room for the later stages and a quarter of the polish's share
+    reserve = max(1, int(budget * (1.0 - STAGED_SHARE) / 4))
     fixed: dict = {}
     stopped = ""
 
@@ -118,7 +117,7 @@ def run_staged_search(
         return space.cut_to_grasps(None if g == stages[-1] else g + 1, fixed)
 
     for i, g in enumerate(stages):
-        stage = stage_at(g)
+        stage = own = stage_at(g)  # own: this stage's parameters alone are free
         left = None if time_limit is None else time_limit - (time.perf_counter() - started)
 
         def screened(xs, where=lambda: stage):
@@ -127,11 +126,13 @@ def run_staged_search(
             return [_capped(e) for e in batch]
 
         found = run_search(stage, screened, seed=seed, budget=each, time_limit=left)
-        tries = [found]
-        # a stage that has not passed searches again: the stage before it moved to its
-        # passing candidate least like the ones it has had (where the earlier grasp's value
-        # leaves this one no room), or with another seed (a start passes in a window of
-        # ~0.1 deg that one search of its share can miss)
+        found_in = stage  # the space whose parameters found's values are
+        tries, spaces = [found], [stage]
+        # a stage that has not passed searches again: first with the stage before it moved
+        # to its passing candidate least like the ones it has had (an earlier grasp's value
+        # can leave this one no room), then with that stage's parameters searched again
+        # together with this one's; the first stage with another seed (a start passes in a
+        # window of ~0.1 deg that one search of its share can miss)
         while (
             found.best is not None
             and not found.best.passed
@@ -139,7 +140,9 @@ def run_staged_search(
             and budget - len(seen) >= each * (len(stages) - i) + reserve
             and not _halted(tries[-1].stopped)
         ):
-            other = _least_like(passing[i - 1], chosen[i - 1], stages_bounds[i - 1]) if i else None
+            other = None
+            if i and len(tries) == 1:
+                other = _least_like(passing[i - 1], chosen[i - 1], stages_bounds[i - 1])
             if other is not None:
                 chosen[i - 1].append(other)
                 for p, v in zip(stage_params[i - 1], other, strict=True):
@@ -147,28 +150,53 @@ def run_staged_search(
                 result.stages[i - 1]["values"] = list(other)
                 result.stages[i - 1]["moved"] = result.stages[i - 1].get("moved", 0) + 1
                 stage = stage_at(g)
+            elif i:  # the stage before and this one together, on this one's grasps
+                before = {p.path for p in stage_params[i - 1]}
+                count = None if g == stages[-1] else g + 1
+                stage = space.cut_to_grasps(
+                    count, {k: v for k, v in fixed.items() if k not in before}
+                )
             left = None if time_limit is None else time_limit - (time.perf_counter() - started)
             again = run_search(
                 stage, screened, seed=seed + len(tries), budget=each, time_limit=left
             )
             tries.append(again)
-            if other is not None or (
-                again.best is not None and again.best.objective < found.best.objective
-            ):
-                found = again
+            spaces.append(stage)
+            if i or (again.best is not None and again.best.objective < found.best.objective):
+                found, found_in = again, stage
         best = found.best
         if best is None:
             stopped = found.stopped
             break
-        fixed.update({p.path: v for p, v in zip(stage.parameters, best.values, strict=True)})
-        stage_params.append(stage.parameters)
-        stages_bounds.append(stage.bounds)
-        passing.append([e.values for f in tries for e in f.evaluations if e.passed])
+        values = dict(zip((p.path for p in found_in.parameters), best.values, strict=True))
+        fixed.update(values)
+        if (
+            i
+            and len(found_in.parameters) > len(stage_params[i - 1])
+            and any(p.path in values for p in stage_params[i - 1])
+        ):  # searched together with the stage before: that one's values move with it
+            moved = [values[p.path] for p in stage_params[i - 1]]
+            chosen[i - 1].append(tuple(moved))
+            result.stages[i - 1]["values"] = moved
+            result.stages[i - 1]["moved"] = result.stages[i - 1].get("moved", 0) + 1
+        best = replace(best, values=tuple(values[p.path] for p in own.parameters))
+        stage_params.append(own.parameters)
+        stages_bounds.append(own.bounds)
+        paths = [p.path for p in own.parameters]
+        passing.append(
+            [
+                e.values
+                for f, sp in zip(tries, spaces, strict=True)
+                if [p.path for p in sp.parameters] == paths
+                for e in f.evaluations
+                if e.passed
+            ]
+        )
         chosen.append([best.values])
         result.stages.append(
             {
                 "grasp": g,
-                "parameters": [p.name for p in stage.parameters],
+                "parameters": [p.name for p in own.parameters],
                 "values": list(best.values),
                 "evaluations": sum(len(f.evaluations) for f in tries),
                 "searches": len(tries),

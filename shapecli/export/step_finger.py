@@ -12,11 +12,13 @@
   back; the **hub** is a true cylinder on the joint axis; the **web** is the mesh's convex
   hull of the slab's proximal rim and the hub, as planar faces. The three are fused.
 
-The back is checked for folds and refitted with other knots where it folds; the slab is
-checked for self-intersections (``BOPAlgo_ArgumentAnalyzer``, as fits and booleans can
-report success on a self-intersecting result) and the fused finger for being
-one valid solid (``BRepCheck_Analyzer``); a finger that fails is written as its sewn mesh
-instead. The tests run the analyzer on the whole shipped MLab finger too.
+The back is checked for folds (``BOPAlgo_ArgumentAnalyzer`` on the face alone, as fits can
+report success on a self-intersecting result) and for keeping within half the local
+thickness of its target, which never folds onto the front (``STEP_BACK_FIT_SHARE``), and is
+refitted with other knots where it fails: so the slab's faces cannot cross (the analyzer on
+the whole slab took seconds). The fused finger is checked for being one valid solid
+(``BRepCheck_Analyzer``); a finger that fails is written as its sewn mesh instead. The
+tests run the self-intersection analyzer on the whole shipped MLab finger.
 """
 
 from __future__ import annotations
@@ -178,7 +180,30 @@ def _back(surface: HeightSurface, thickness: float, breaks: list, along: int = B
     wire = BRepBuilderAPI_MakeWire()
     for edge in edges:
         wire.Add(edge)
-    return BRepBuilderAPI_MakeFace(geom, wire.Wire(), True).Face(), edges
+    face = BRepBuilderAPI_MakeFace(geom, wire.Wire(), True).Face()
+    return face, edges, _fit_share(surface, thickness, (poles, ts, tz), (z_nodes, b_of_z))
+
+
+def _fit_share(surface: HeightSurface, thickness: float, spline, offsets) -> float:
+    """The back spline's largest distance from its target (the front moved in along -n by
+    the back's offset) over that offset, on a grid 4x denser than the fit's samples."""
+    from scipy.interpolate import BSpline
+
+    poles, ts, tz = spline
+    z_nodes, b_of_z = offsets
+    y0, y1, z0, z1 = surface.outline
+    c = 0.5 * (y0 + y1)
+    ns, nz = BACK_SAMPLES
+    s = np.linspace(-1.0, 1.0, 4 * (ns - 1) + 1)
+    zs = np.linspace(z0, z1, 4 * (nz - 1) + 1)
+    ms = BSpline.design_matrix(s, ts, 3).toarray()
+    mz = BSpline.design_matrix(zs, tz, 3).toarray()
+    fitted = np.einsum("ai,ijk,bj->abk", ms, poles, mz)
+    S, Z = np.meshgrid(s, zs, indexing="ij")
+    Y = c + S * surface.half_width(Z)
+    b = np.interp(Z, z_nodes, b_of_z)
+    target = surface.point(Y, Z) - b[..., None] * surface.normal(Y, Z)
+    return float(np.max(np.linalg.norm(fitted - target, axis=-1) / b))
 
 
 def _solid_of(faces, tolerance: float):
@@ -260,10 +285,10 @@ def _fuse(a, b, fuzzy: float):
 
 def finger_brep(design: dict):
     """Finger 0 of a hand design file as one OCP solid in W at t = 0 (task units), or None
-    when the construction fails its checks: the slab (front, back, sides) with a
-    self-intersection, or a fused result that is not one valid solid (the fuse is fuzzy,
-    ``STEP_FUSE_FUZZY_REL`` of the finger's length, and exact where the fuzzy one splits
-    the finger in two)."""
+    when the construction fails its checks: a back that folds or strays from its target
+    (with every knot count tried), or a fused result that is not one valid solid (the fuse
+    is fuzzy, ``STEP_FUSE_FUZZY_REL`` of the finger's length, and exact where the fuzzy one
+    splits the finger in two)."""
     from OCP.BRepCheck import BRepCheck_Analyzer
     from OCP.BRepFill import BRepFill
     from OCP.BRepPrimAPI import BRepPrimAPI_MakeCylinder
@@ -278,16 +303,15 @@ def finger_brep(design: dict):
     corners, breaks = _outline(surface)
     front, front_edges = _front(surface, corners)
     for along in (BACK_KNOTS[1], *BACK_KNOTS_ALONG_RETRY):
-        back, back_edges = _back(surface, thickness, breaks, along)
-        if not self_intersections(back):  # the face alone: a tenth of a second
+        back, back_edges, share = _back(surface, thickness, breaks, along)
+        # the face alone (a hundredth of a second), and its fit against its target
+        if not self_intersections(back) and share <= tol.STEP_BACK_FIT_SHARE:
             break
     else:
         return None
     sides = [BRepFill.Face_s(f, b) for f, b in zip(front_edges, back_edges, strict=True)]
     size = float(np.ptp(surface.outline[2:]))
     slab = _solid_of([front, back, *sides], tol.STEP_FIT_REL * size * 10)
-    if self_intersections(slab):
-        return None
     grid = surface.grid(*tol.FINGER_MESH_GRID)
     mesh_back = grid[0] - back_offsets(surface, grid[0], thickness)[..., None] * grid[1]
     web, start, axis, width, r = _web(surface, grid, mesh_back, design["mechanism"], part)

@@ -93,10 +93,11 @@ def test_a_task_with_parameters_outside_its_grasps_is_searched_at_once():
     assert grasp_stages(space) is None
 
 
-def test_a_stage_that_does_not_pass_searches_again_with_another_seed():
+def test_a_stage_that_does_not_pass_searches_again_while_the_budget_leaves_room():
     """Grasp 1's stand-in never passes: its stage searches 1 + STAGE_RETRIES times (each its
-    share), the others once; the later stage and the polish still get their room, and the
-    whole run keeps to its budget."""
+    share) where the budget leaves the later stage and a quarter of the polish their room, fewer
+    where it does not; the others once; the later stage still passes, and the whole run
+    keeps to its budget."""
     from shapecli.app.staged import STAGE_RETRIES
 
     space = load_search_space(SPEC)
@@ -104,15 +105,49 @@ def test_a_stage_that_does_not_pass_searches_again_with_another_seed():
 
     def evaluate(xs, stage):
         out = passing(xs, stage)
-        if len(stage.parameters) == 1 and stage.grasp_of(stage.parameters[0]) == 1:
+        if any(stage.grasp_of(p) == 1 for p in stage.parameters):
             return [Evaluation(e.values, 1.0 + e.objective, False, -math.inf) for e in out]
         return out
 
-    result = run_staged_search(space, evaluate, seed=0, budget=300)
-    searches = {s["grasp"]: s["searches"] for s in result.stages}
-    assert searches == {0: 1, 1: 1 + STAGE_RETRIES, 2: 1}
-    assert not result.stages[1]["passed"] and result.stages[2]["passed"]
-    assert len(result.evaluations) >= 30 and result.screened <= 300
+    for budget, retries in ((300, STAGE_RETRIES), (200, 1)):
+        result = run_staged_search(space, evaluate, seed=0, budget=budget)
+        searches = {s["grasp"]: s["searches"] for s in result.stages}
+        assert searches == {0: 1, 1: 1 + retries, 2: 1}
+        assert not result.stages[1]["passed"] and result.stages[2]["passed"]
+        assert len(result.evaluations) >= 30 and result.screened <= budget
+
+
+def test_a_stage_searches_with_the_one_before_where_moving_it_is_not_enough():
+    """Grasp 1 passes only where grasp 0's value is within 1 deg of 30 deg, which grasp 0's
+    own stage cannot see (all its values pass alike) and its least-like candidate misses:
+    the two grasps' parameters are then searched together, and both stages' values are the
+    pair found."""
+    space = load_search_space(SPEC)
+    passing = _stand_in([])
+
+    def evaluate(xs, stage):
+        grasps = [stage.grasp_of(p) for p in stage.parameters]
+        if grasps == [0]:
+            return [Evaluation(tuple(x), -0.5, True, 0.5) for x in xs]
+        if 1 not in grasps:
+            return passing(xs, stage)
+        data = yaml.safe_load(stage.text)["hand"]["grasps"]
+        out = []
+        for x in xs:
+            x0 = x[0] if 0 in grasps else data[0]["elevation_deg"]
+            x1 = x[grasps.index(1)]
+            off = max(0.0, abs(x0 - 30.0) - 1.0) / 20.0  # 0 within 1 deg of 30 deg
+            miss = abs(x1 - TARGET[1]) / 20.0 + off
+            ok = off == 0.0 and miss < 2e-3
+            out.append(Evaluation(tuple(x), -0.5 if ok else 1.0 + miss, ok, 0.5 if ok else 0.0))
+        return out
+
+    result = run_staged_search(space, evaluate, seed=0, budget=400)
+    stage0, stage1 = result.stages[0], result.stages[1]
+    assert stage1["searches"] == 3 and stage1["passed"]
+    assert abs(stage0["values"][0] - 30.0) < 1.0 and stage0["moved"] == 2
+    assert abs(stage1["values"][0] - TARGET[1]) < 2e-3 * 20
+    assert result.best.passed and abs(result.best.values[0] - 30.0) < 1.0
 
 
 def test_a_stage_with_no_room_left_by_the_one_before_moves_that_one():

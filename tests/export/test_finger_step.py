@@ -99,3 +99,37 @@ def test_a_finger_whose_brep_fails_is_written_as_its_sewn_mesh(shipped, monkeypa
     surface = HeightSurface.from_dict(design["surface"])
     mesh = to_trimesh(finger_solid(surface, design["mechanism"], design["hand"]["part"], (9, 41)))
     assert solids == 1 and valid and volume == pytest.approx(mesh.volume, rel=1e-6)
+
+
+def test_a_back_that_strays_from_its_target_is_refused(shipped):
+    """The back's fit is checked against its target 4x denser than it is fitted: the
+    shipped finger's fit keeps within a small share of the local thickness; the same
+    spline with one interior pole pushed forward by three thicknesses is far outside the
+    limit (the slab's front and back could then meet), so finger_brep would refit or fall
+    back to the mesh."""
+    from shapecli import tolerances as tol
+    from shapecli.export import step_finger as sf
+
+    folder, _ = shipped.synth("mlab_hand.resolved")
+    design = json.loads((folder / "design.json").read_text())
+    surface = HeightSurface.from_dict(design["surface"])
+    thickness = float(design["hand"]["part"]["thickness"])
+    _, breaks = sf._outline(surface)
+    captured = {}
+    real = sf._fit_share
+
+    def keep(surface, thickness, spline, offsets):
+        captured.update(spline=spline, offsets=offsets)
+        return real(surface, thickness, spline, offsets)
+
+    sf._fit_share = keep
+    try:
+        _, _, share = sf._back(surface, thickness, breaks)
+    finally:
+        sf._fit_share = real
+    assert share < 0.25 * tol.STEP_BACK_FIT_SHARE  # 0.08: where the offset kinks
+    poles, ts, tz = captured["spline"]
+    bent = poles.copy()
+    i, j = poles.shape[0] // 2, poles.shape[1] // 2
+    bent[i, j, 0] -= 3.0 * thickness  # towards the working side (-x)
+    assert real(surface, thickness, (bent, ts, tz), captured["offsets"]) > (tol.STEP_BACK_FIT_SHARE)
