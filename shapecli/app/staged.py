@@ -9,7 +9,9 @@ differential evolution, then the compass polish) on the specification cut to gra
 0..k (:meth:`SearchSpace.cut_to_grasps`; the last stage: every grasp), the earlier
 grasps' values fixed at their stages' best; then the whole specification is polished
 from the staged values (:func:`compass_polish`). The stages share ``STAGED_SHARE`` of the
-budget; a stage that does not pass searches again with another seed (``STAGE_RETRIES``).
+budget; a stage that does not pass searches again (``STAGE_RETRIES``): with the stage
+before it moved to another of its passing values, then with both stages' parameters
+free; the first stage with another seed.
 """
 
 from __future__ import annotations

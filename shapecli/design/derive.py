@@ -9,6 +9,10 @@ Planned anywhere else the oblique strips fight the cradle. With ``oblique_elevat
 auto`` the finger is first made without those strips, fingers 1 and 2 are closed on the
 cylinders, and the elevation, offset and start of their first touches become the strips'
 plan (at the grasp's sample radii), so the task states only the cylinders' sizes.
+
+A pinch's prisms meet the pad the other grasps shape (thesis Fig. 39): with ``start_deg:
+auto`` its start is where finger 1 first touches the smallest prism on that same finger
+(made without the pinch's strips), which puts the planned contact where the pad is.
 """
 
 from __future__ import annotations
