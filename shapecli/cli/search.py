@@ -148,7 +148,8 @@ def search_lines(space, values, result, verified: int, passed: bool) -> list[str
             f"{_searches(stage)}, best "
             f"{'passes' if stage['passed'] else 'fails'} ({', '.join(stage['parameters'])})"
             + (
-                f"; moved {moved}x to another passing value where grasp {later} found no room"
+                f"; moved {moved}x where grasp {later} found no room (to another of its "
+                f"passing values{', then searched together with it' if moved > 1 else ''})"
                 if moved
                 else ""
             )
