@@ -205,15 +205,7 @@ def _judged(done, design):
         reasons = [str(d) for d in design.diagnostics if d.level == "failure"][:3]
         point_limit = tol.SURFACE_POSITION_REL * design.size
         objects = mean_shortfall(
-            object_shortfall(
-                c.ok,
-                (
-                    c.normal_error_deg / tol.FIRST_CONTACT_3D_NORMAL_DEG,
-                    c.through_centre_deg / tol.FIRST_CONTACT_3D_NORMAL_DEG,
-                    c.point_error / point_limit,
-                ),
-            )
-            for c in design.first_contact
+            object_shortfall(c.ok, c.limit_shares(design.size)) for c in design.first_contact
         )
         surface = max(
             excess_shortfall(design.strip_normal_error_deg, tol.STRIP_NORMAL_DEG),

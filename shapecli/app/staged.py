@@ -108,18 +108,24 @@ def run_staged_search(
         if on_batch is not None:
             on_batch(SearchResult(evaluations=list(seen)))
 
-    stage_params: list = []  # per stage done: its free parameters and their ranges
-    stages_bounds: list = []
+    owns: list = []  # per stage done: its space, its own parameters free
     passing: list[list] = []  # per stage done: its passing candidates' values
     chosen: list[list] = []  # per stage done: the values it has been fixed at
 
-    def stage_at(g):
+    def stage_at(g, values):
         # the last stage sees the grasps after it too (nothing left to search in them,
         # but their auto values follow from the finger and can fail it)
-        return space.cut_to_grasps(None if g == stages[-1] else g + 1, fixed)
+        return space.cut_to_grasps(None if g == stages[-1] else g + 1, values)
+
+    def move(k, values):
+        """Stage k fixed at other values (a later stage found no room at its first)."""
+        chosen[k].append(tuple(values))
+        fixed.update({p.path: v for p, v in zip(owns[k].parameters, values, strict=True)})
+        result.stages[k]["values"] = list(values)
+        result.stages[k]["moved"] = result.stages[k].get("moved", 0) + 1
 
     for i, g in enumerate(stages):
-        stage = own = stage_at(g)  # own: this stage's parameters alone are free
+        stage = own = stage_at(g, fixed)  # own: this stage's parameters alone are free
         left = None if time_limit is None else time_limit - (time.perf_counter() - started)
 
         def screened(xs, where=lambda: stage):
@@ -144,20 +150,13 @@ def run_staged_search(
         ):
             other = None
             if i and len(tries) == 1:
-                other = _least_like(passing[i - 1], chosen[i - 1], stages_bounds[i - 1])
+                other = _least_like(passing[i - 1], chosen[i - 1], owns[i - 1].bounds)
             if other is not None:
-                chosen[i - 1].append(other)
-                for p, v in zip(stage_params[i - 1], other, strict=True):
-                    fixed[p.path] = v
-                result.stages[i - 1]["values"] = list(other)
-                result.stages[i - 1]["moved"] = result.stages[i - 1].get("moved", 0) + 1
-                stage = stage_at(g)
+                move(i - 1, other)
+                stage = stage_at(g, fixed)
             elif i:  # the stage before and this one together, on this one's grasps
-                before = {p.path for p in stage_params[i - 1]}
-                count = None if g == stages[-1] else g + 1
-                stage = space.cut_to_grasps(
-                    count, {k: v for k, v in fixed.items() if k not in before}
-                )
+                before = {p.path for p in owns[i - 1].parameters}
+                stage = stage_at(g, {k: v for k, v in fixed.items() if k not in before})
             left = None if time_limit is None else time_limit - (time.perf_counter() - started)
             again = run_search(
                 stage, screened, seed=seed + len(tries), budget=each, time_limit=left
@@ -172,18 +171,11 @@ def run_staged_search(
             break
         values = dict(zip((p.path for p in found_in.parameters), best.values, strict=True))
         fixed.update(values)
-        if (
-            i
-            and len(found_in.parameters) > len(stage_params[i - 1])
-            and any(p.path in values for p in stage_params[i - 1])
-        ):  # searched together with the stage before: that one's values move with it
-            moved = [values[p.path] for p in stage_params[i - 1]]
-            chosen[i - 1].append(tuple(moved))
-            result.stages[i - 1]["values"] = moved
-            result.stages[i - 1]["moved"] = result.stages[i - 1].get("moved", 0) + 1
+        if i and all(p.path in values for p in owns[i - 1].parameters):
+            # searched together with the stage before: that one's values move with it
+            move(i - 1, [values[p.path] for p in owns[i - 1].parameters])
         best = replace(best, values=tuple(values[p.path] for p in own.parameters))
-        stage_params.append(own.parameters)
-        stages_bounds.append(own.bounds)
+        owns.append(own)
         paths = [p.path for p in own.parameters]
         passing.append(
             [

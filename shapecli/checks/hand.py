@@ -83,6 +83,16 @@ class SphereCheck:
     kind: str = ""  # "sphere", "cylinder" or "prism" (set from ``axis`` when empty)
     extra: dict = field(default_factory=dict)
 
+    def limit_shares(self, size: float) -> tuple[float, float, float]:
+        """Its normal error, off-geometry angle and point error, each over the check's
+        limit (NaN where it has none to measure): > 1 fails."""
+        normal = tol.FIRST_CONTACT_3D_NORMAL_DEG
+        return (
+            self.normal_error_deg / normal,
+            self.through_centre_deg / normal,
+            self.point_error / (tol.SURFACE_POSITION_REL * size),
+        )
+
     def to_dict(self) -> dict:
         def f(x):
             return float(x) if math.isfinite(x) else None

@@ -26,7 +26,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shapecli import tolerances as tol
 from shapecli.checks.grasp import GripperGeometry
 from shapecli.geometry.se2 import apply, inverse_pose
 
@@ -145,22 +144,8 @@ def hand_margin(mechanism, surface, checks, size: float) -> HandMargin:
     reached = [c for c in checks if math.isfinite(c.t) and np.all(np.isfinite(c.point))]
     if not reached:
         return HandMargin(math.inf, math.inf, "", "")
-    normal_limit = tol.FIRST_CONTACT_3D_NORMAL_DEG
-    point_limit = tol.SURFACE_POSITION_REL * size
     used = [
-        max(
-            (
-                v
-                for v in (
-                    c.normal_error_deg / normal_limit,
-                    c.through_centre_deg / normal_limit,
-                    c.point_error / point_limit,
-                )
-                if math.isfinite(v)
-            ),
-            default=0.0,
-        )
-        for c in reached
+        max((v for v in c.limit_shares(size) if math.isfinite(v)), default=0.0) for c in reached
     ]
     worst = int(np.argmax(used))
     ts = np.array([c.t for c in reached])

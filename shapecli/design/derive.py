@@ -26,7 +26,14 @@ from shapecli.checks.first_contact3d import first_touch_boxes, first_touch_spher
 from shapecli.design.travel import widened_travel
 from shapecli.errors import InfeasibleFamily
 from shapecli.synth.hand import synthesize_hand
-from shapecli.targets.mlab_hand import HandGeometry, hand_size, pinch_prisms, plan_hand, rz
+from shapecli.targets.mlab_hand import (
+    HandGeometry,
+    hand_size,
+    pinch_length,
+    pinch_prisms,
+    plan_hand,
+    rz,
+)
 
 __all__ = ["derived_task"]
 
@@ -79,9 +86,10 @@ def pinch_from_first_touch(mechanism, surface, grasp, index: int):
     """A pinch with its start where finger 1 first touches its smallest prism on
     ``surface``: the pinch strips lie on the pad the other grasps shape (the prism's face
     meets the crown where it slopes 30 deg), so planned at any other t they fight it."""
-    length = grasp.length or 2.0 * grasp.height
     side = np.array([grasp.side[0]])
-    *_, centres, half, axes = pinch_prisms(side, grasp.height, grasp.offset, length, _FINGER)
+    *_, centres, half, axes = pinch_prisms(
+        side, grasp.height, grasp.offset, pinch_length(grasp), _FINGER
+    )
     touch = first_touch_boxes(mechanism, surface, centres, half, axes)
     if not np.isfinite(touch.t[0]):
         raise InfeasibleFamily(

@@ -181,10 +181,10 @@ def _back(surface: HeightSurface, thickness: float, breaks: list, along: int = B
     for edge in edges:
         wire.Add(edge)
     face = BRepBuilderAPI_MakeFace(geom, wire.Wire(), True).Face()
-    return face, edges, _fit_share(surface, thickness, (poles, ts, tz), (z_nodes, b_of_z))
+    return face, edges, _fit_share(surface, (poles, ts, tz), (z_nodes, b_of_z))
 
 
-def _fit_share(surface: HeightSurface, thickness: float, spline, offsets) -> float:
+def _fit_share(surface: HeightSurface, spline, offsets) -> float:
     """The back spline's largest distance from its target (the front moved in along -n by
     the back's offset) over that offset, on a grid 4x denser than the fit's samples."""
     from scipy.interpolate import BSpline

@@ -32,6 +32,7 @@ __all__ = [
     "fingertip_spheres",
     "hand_size",
     "lying_cylinders",
+    "pinch_length",
     "pinch_on_crown",
     "pinch_prisms",
     "plan_hand",
@@ -253,10 +254,15 @@ def pinch_on_crown(grasp, crown_radius):
     return grasp.replace(**changes) if changes else grasp
 
 
+def pinch_length(grasp) -> float:
+    """A pinch's prisms' height: the grasp's, or twice its contact height."""
+    return grasp.length or 2.0 * grasp.height
+
+
 def _plan_pinch(grasp, name: str, families: list, starts: list, objects: list) -> None:
     """The two strips a pinch puts on finger 0 (fingers 1 and 2) and their prisms."""
 
-    length = grasp.length or 2.0 * grasp.height
+    length = pinch_length(grasp)
     count = CHECK_DENSITY * (grasp.samples - 1) + 1
     sides = np.linspace(*grasp.side, count)
     sampled = np.arange(count) % CHECK_DENSITY == 0

@@ -44,6 +44,11 @@ def _stand_in(log):
     return evaluate
 
 
+def _alike(xs):
+    """Grasp 0's stage: every value passes alike (its own stage cannot tell them apart)."""
+    return [Evaluation(tuple(x), -0.5, True, 0.5) for x in xs]
+
+
 def test_a_specification_is_searched_grasp_by_grasp_then_whole():
     space = load_search_space(SPEC)
     assert grasp_stages(space) == [0, 1, 2]
@@ -128,7 +133,7 @@ def test_a_stage_searches_with_the_one_before_where_moving_it_is_not_enough():
     def evaluate(xs, stage):
         grasps = [stage.grasp_of(p) for p in stage.parameters]
         if grasps == [0]:
-            return [Evaluation(tuple(x), -0.5, True, 0.5) for x in xs]
+            return _alike(xs)
         if 1 not in grasps:
             return passing(xs, stage)
         data = yaml.safe_load(stage.text)["hand"]["grasps"]
@@ -161,7 +166,7 @@ def test_a_stage_with_no_room_left_by_the_one_before_moves_that_one():
     def evaluate(xs, stage):
         grasps = [stage.grasp_of(p) for p in stage.parameters]
         if grasps == [0]:
-            return [Evaluation(tuple(x), -0.5, True, 0.5) for x in xs]
+            return _alike(xs)
         data = yaml.safe_load(stage.text)["hand"]["grasps"]
         x0 = data[0]["elevation_deg"] if len(grasps) < 3 else None
         out = passing(xs, stage)

@@ -118,9 +118,9 @@ def test_a_back_that_strays_from_its_target_is_refused(shipped):
     captured = {}
     real = sf._fit_share
 
-    def keep(surface, thickness, spline, offsets):
+    def keep(surface, spline, offsets):
         captured.update(spline=spline, offsets=offsets)
-        return real(surface, thickness, spline, offsets)
+        return real(surface, spline, offsets)
 
     sf._fit_share = keep
     try:
@@ -132,4 +132,4 @@ def test_a_back_that_strays_from_its_target_is_refused(shipped):
     bent = poles.copy()
     i, j = poles.shape[0] // 2, poles.shape[1] // 2
     bent[i, j, 0] -= 3.0 * thickness  # towards the working side (-x)
-    assert real(surface, thickness, (bent, ts, tz), captured["offsets"]) > (tol.STEP_BACK_FIT_SHARE)
+    assert real(surface, (bent, ts, tz), captured["offsets"]) > (tol.STEP_BACK_FIT_SHARE)

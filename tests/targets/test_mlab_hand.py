@@ -275,7 +275,7 @@ def test_auto_pinch_start_is_where_the_pad_first_touches_the_prism():
     from shapecli.config import load_task
     from shapecli.design.derive import derived_task
     from shapecli.synth.hand import synthesize_hand
-    from shapecli.targets.mlab_hand import BoxObjects, pinch_prisms
+    from shapecli.targets.mlab_hand import BoxObjects, pinch_length, pinch_prisms
 
     raw = load_task(ROOT / "tasks" / "mlab_hand.resolved.yaml")
     pinch = next(g for g in raw.hand_spec.grasps if g.type == "pinch")
@@ -287,9 +287,8 @@ def test_auto_pinch_start_is_where_the_pad_first_touches_the_prism():
     assert {"pinch.finger1", "pinch.finger2"} <= {f.name for f in task.families}
     # the finger without the auto grasps' strips (as loaded), closed on the smallest prism
     without = synthesize_hand(raw).surface
-    length = pinch.length or 2.0 * pinch.height
     p, _, c, half, axes = pinch_prisms(
-        np.array([pinch.side[0]]), pinch.height, derived.offset, length, 1
+        np.array([pinch.side[0]]), pinch.height, derived.offset, pinch_length(pinch), 1
     )
     touch = first_touch_boxes(raw.mechanism, without, c, half, axes)
     assert abs(math.degrees(touch.t[0]) - derived.start_deg) < 1e-9
