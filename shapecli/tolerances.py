@@ -82,6 +82,8 @@ __all__ = [
     "BODY_SAMPLE_EDGE_REL",
     "BODY_EXACT_MARGIN",
     "POINT_CLUSTER_REL",
+    "POINT_CLUSTER_SPLIT",
+    "ADVANCE_SAFETY",
     "COLLISION_VOLUME_REL",
     "SURFACE_OUTLINE_SLACK_REL",
     "SURFACE_LSTSQ_REFINE",
@@ -421,6 +423,11 @@ BODY_EXACT_MARGIN = 1e-6
 # MLab finger) measured fastest among 0.02-0.2 (0.17 s for 157 cylinders against 49k body
 # points, 53 s measuring every point; 77 prisms 0.13 s vs 22 s with a k-d tree ball query).
 POINT_CLUSTER_REL = 0.1
+POINT_CLUSTER_SPLIT = 4
+# The screening skips the configurations an object's clearance d cannot close (d over the
+# finger points' largest speed; first_contact3d.first_entries): only 0.999 of that span, so
+# round-off in d, the speed and the grid step never skips the configuration of the entry.
+ADVANCE_SAFETY = 0.999
 # Two closed fingers collide when their solids overlap by more than 1e-9 x size^3 (4e-8 in^3
 # on the MLab hand: round-off of manifold3d's booleans on touching faces is far below it).
 COLLISION_VOLUME_REL = 1e-9

@@ -23,7 +23,18 @@ __all__ = ["run_hand"]
 
 # of a hand's renders (one per grasp type), the share the worker makes after its STEP (on
 # the MLab hand the STEP there and the checks and STL here take about as long)
-WORKER_RENDER_SHARE = 0.4
+WORKER_RENDER_SHARE = 0.2
+
+
+def _start_worker() -> None:
+    """The worker leaves Ctrl-C to the parent and runs one BLAS thread, as the parent does
+    during the run: two processes on two cores, not four threads."""
+    from threadpoolctl import threadpool_limits
+
+    from shapecli.app.executors import ignore_sigint
+
+    ignore_sigint()
+    threadpool_limits(limits=1)
 
 
 def _warm() -> None:
@@ -44,34 +55,35 @@ def run_hand(task, options):
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    from shapecli.app.executors import ignore_sigint
+    from threadpoolctl import threadpool_limits
 
     pool = ProcessPoolExecutor(
         max_workers=1,
         mp_context=multiprocessing.get_context("spawn"),
-        initializer=ignore_sigint,
+        initializer=_start_worker,
     )
     try:
-        warm = pool.submit(_warm)
-        solution = synthesize(task, options.method, options.interpolation)
-        step = pool.submit(_step, finger_file(task, solution.surface)) if has_ocp() else None
-        design = build_design(task, solution, options.method, True)
-        solved = time.perf_counter()
-        design_dict = design.to_dict()
-        files = {"design.json": design.to_json(design_dict).encode()}
-        grasps = render_grasps(design)
-        there = grasps[len(grasps) - round(WORKER_RENDER_SHARE * len(grasps)) :]
-        renders = pool.submit(render_files, task, design, design_dict, set(there))
-        mesh = export_files(design_dict, None, ("stl",))
-        here = render_files(task, design, design_dict, set(grasps) - set(there))
-        warm.result()
-        name = design_dict["name"]
-        files[f"{name}.stl"] = mesh.pop(f"{name}.stl")
-        if step is not None:
-            files.update(step.result())
-        files.update(mesh)
-        made = {**here, **renders.result()}
-        files.update({f"{name}-{g}.png": made[f"{name}-{g}.png"] for g in grasps})
+        with threadpool_limits(limits=1):  # one BLAS thread each, as the worker
+            warm = pool.submit(_warm)
+            solution = synthesize(task, options.method, options.interpolation)
+            step = pool.submit(_step, finger_file(task, solution.surface)) if has_ocp() else None
+            design = build_design(task, solution, options.method, True)
+            solved = time.perf_counter()
+            design_dict = design.to_dict()
+            files = {"design.json": design.to_json(design_dict).encode()}
+            grasps = render_grasps(design)
+            there = grasps[len(grasps) - round(WORKER_RENDER_SHARE * len(grasps)) :]
+            renders = pool.submit(render_files, task, design, design_dict, set(there))
+            mesh = export_files(design_dict, None, ("stl",))
+            here = render_files(task, design, design_dict, set(grasps) - set(there))
+            warm.result()
+            name = design_dict["name"]
+            files[f"{name}.stl"] = mesh.pop(f"{name}.stl")
+            if step is not None:
+                files.update(step.result())
+            files.update(mesh)
+            made = {**here, **renders.result()}
+            files.update({f"{name}-{g}.png": made[f"{name}-{g}.png"] for g in grasps})
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
     return design, design_dict, files, solved

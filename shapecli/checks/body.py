@@ -17,7 +17,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.checks.first_contact3d import PointClusters, boxes_reach, first_entries, lines_reach
+from shapecli.checks.first_contact3d import (
+    PointClusters,
+    boxes_reach,
+    first_entries,
+    lines_reach,
+    point_speed,
+)
 from shapecli.geometry.finger_solid import finger_solid
 from shapecli.geometry.se2 import apply, inverse_pose
 
@@ -95,7 +101,7 @@ def body_first_touch(
         a = np.einsum("kij,kj->ki", T[:, :3, :3], obj.axes[todo])
         return lines_reach(clusters, c, a, obj.radii[todo])
 
-    first = first_entries(grid, len(limit), reach, limit)
+    first = first_entries(grid, len(limit), reach, limit, point_speed(mechanism, verts))
     return np.where(first >= 0, grid[np.maximum(first, 0)], np.nan)
 
 

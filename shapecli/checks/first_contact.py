@@ -268,33 +268,35 @@ def first_touch_configuration(grid: NDArray, screened: NDArray, smooth_gap):
     first = np.argmax(touched, axis=1)
     a = grid[np.maximum(first - 1, 0)]
     b = grid[first]
+    ga = gb = None  # the gap at a and at b, once measured there
     for _ in range(len(grid)):  # the smooth effector may bulge past its vertices
-        closed = found & (smooth_gap(a) <= 0) & (a > lo)
+        ga = smooth_gap(a)
+        closed = found & (ga <= 0) & (a > lo)
         if not closed.any():
             break
-        b = np.where(closed, a, b)
-        a = np.where(closed, np.maximum(a - step, lo), a)
+        b, gb = np.where(closed, a, b), None
+        a, ga = np.where(closed, np.maximum(a - step, lo), a), None
     for _ in range(len(grid)):  # ... or stay outside their first touch
-        still_open = found & (smooth_gap(b) > 0) & (b < hi)
+        gb = smooth_gap(b)
+        still_open = found & (gb > 0) & (b < hi)
         if not still_open.any():
             break
-        a = np.where(still_open, b, a)
-        b = np.where(still_open, np.minimum(b + step, hi), b)
-    return (
-        _squeeze(a, b, found, smooth_gap, tol.FIRST_CONTACT_TOL_REL * (hi - lo)),
-        found,
-        overlapping,
-    )
+        a, ga = np.where(still_open, b, a), None
+        b, gb = np.where(still_open, np.minimum(b + step, hi), b), None
+    width = tol.FIRST_CONTACT_TOL_REL * (hi - lo)
+    return _squeeze(a, b, found, smooth_gap, width, ga, gb), found, overlapping
 
 
-def _squeeze(a, b, found, smooth_gap, width: float):
+def _squeeze(a, b, found, smooth_gap, width: float, ga=None, gb=None):
     """Shrink brackets [a, b] (open at a, touching at b) to ``width`` round the first
-    touch, and return their middles. Each round probes two configurations per obstacle:
+    touch, and return their middles (``ga``, ``gb``: the gap there, where measured).
+    Each round probes two configurations per obstacle:
     on either side of the secant root of the gap (its zero between a and b, the gap being
     smooth there), ``width`` / 2.04 from it, so one round usually closes the bracket;
     where a round did not halve it the next bisects instead (a kink in the gap where the
     nearest point jumps). The bracket only ever moves by the gap's sign, as bisection's."""
-    ga, gb = smooth_gap(a), smooth_gap(b)
+    ga = smooth_gap(a) if ga is None else ga
+    gb = smooth_gap(b) if gb is None else gb
     half = width / 2.04
     bisect = np.zeros(a.shape, dtype=bool)
     while True:

@@ -29,6 +29,7 @@ __all__ = [
     "first_touch_boxes",
     "first_touch_spheres",
     "lines_reach",
+    "point_speed",
 ]
 
 
@@ -42,20 +43,31 @@ def _line_distances(points: NDArray, q: NDArray, a: NDArray) -> NDArray:
 @dataclass(frozen=True)
 class PointClusters:
     """Points (n, 3) grouped in cubes of side ``h``: each cluster's centroid and radius
-    (the farthest member's distance), its members contiguous in ``order``."""
+    (the farthest member's distance), its members contiguous in ``order``; ``groups``: the
+    clusters grouped again in cubes ``POINT_CLUSTER_SPLIT`` times larger (their centres as
+    points, each radius grown to hold its members' balls), None at the top."""
 
     points: NDArray[np.float64]
     centres: NDArray[np.float64]
     radius: NDArray[np.float64]
     order: NDArray[np.int64]
     starts: NDArray[np.int64]  # (m + 1,): members of cluster j are order[starts[j]:starts[j+1]]
+    groups: PointClusters | None = None
 
     @classmethod
     def of(cls, points: NDArray, h: float | None = None) -> PointClusters:
-        """Cubes of side h (None: ``POINT_CLUSTER_REL`` x the points' extent)."""
+        """Cubes of side h / ``POINT_CLUSTER_SPLIT`` grouped in cubes of side h (None:
+        ``POINT_CLUSTER_REL`` x the points' extent)."""
         points = np.asarray(points, dtype=float)
         if h is None:
             h = tol.POINT_CLUSTER_REL * float(np.ptp(points, axis=0).max())
+        fine = cls._cubes(points, h / tol.POINT_CLUSTER_SPLIT, np.zeros(len(points)))
+        top = cls._cubes(fine.centres, h, fine.radius)
+        return cls(fine.points, fine.centres, fine.radius, fine.order, fine.starts, top)
+
+    @classmethod
+    def _cubes(cls, points: NDArray, h: float, reach: NDArray) -> PointClusters:
+        """One level: ``points`` with balls of radius ``reach`` (n,) in cubes of side h."""
         _, label = np.unique(np.floor(points / h).astype(np.int64), axis=0, return_inverse=True)
         label = label.ravel()
         m = int(label.max()) + 1
@@ -63,20 +75,36 @@ class PointClusters:
         centres = np.stack([np.bincount(label, points[:, i], m) for i in range(3)], -1)
         centres /= count[:, None]
         radius = np.zeros(m)
-        np.maximum.at(radius, label, np.linalg.norm(points - centres[label], axis=1))
+        np.maximum.at(radius, label, np.linalg.norm(points - centres[label], axis=1) + reach)
         order = np.argsort(label, kind="stable")
         return cls(points, centres, radius, order, np.concatenate([[0], np.cumsum(count)]))
 
 
-def _pairs(clusters: PointClusters, near: NDArray) -> tuple[NDArray, NDArray]:
-    """For near (k, m) (object k may reach cluster m): every (object, point) pair to
-    measure, flat: the owners (p,) and the point indices (p,)."""
-    obj, cl = np.nonzero(near)
+def _members(clusters: PointClusters, obj: NDArray, cl: NDArray) -> tuple[NDArray, NDArray]:
+    """For (object, cluster) pairs (p,): every (object, member) pair, flat: the owners and
+    the members' indices in ``clusters.points``."""
     lo, hi = clusters.starts[cl], clusters.starts[cl + 1]
     sizes = hi - lo
     # members of every candidate cluster: lo_j, lo_j + 1, ..., hi_j - 1 for each pair
     offsets = np.arange(sizes.sum()) - np.repeat(np.cumsum(sizes) - sizes, sizes)
     return np.repeat(obj, sizes), clusters.order[np.repeat(lo, sizes) + offsets]
+
+
+def _near(clusters: PointClusters, count: int, bound):
+    """The (object, cluster) pairs, flat, of ``clusters``' level that ``bound(owner,
+    centres, radius)`` (a lower bound of the clearance from a ball) does not rule out
+    (<= 0), coarse levels first; and each object's least bound over the pairs ruled out."""
+    if clusters.groups is None:
+        m = len(clusters.centres)
+        obj, cl, far = np.repeat(np.arange(count), m), np.tile(np.arange(m), count), None
+    else:
+        obj, cl, far = _near(clusters.groups, count, bound)
+        obj, cl = _members(clusters.groups, obj, cl)
+    far = np.full(count, np.inf) if far is None else far
+    b = bound(obj, clusters.centres[cl], clusters.radius[cl])
+    keep = b <= 0.0
+    np.minimum.at(far, obj[~keep], b[~keep])
+    return obj[keep], cl[keep], far
 
 
 def _any_per_object(count: int, owner: NDArray, inside: NDArray) -> NDArray:
@@ -86,42 +114,88 @@ def _any_per_object(count: int, owner: NDArray, inside: NDArray) -> NDArray:
     return out
 
 
-def lines_reach(clusters: PointClusters, q: NDArray, a: NDArray, radii: NDArray) -> NDArray:
+def lines_reach(clusters: PointClusters, q: NDArray, a: NDArray, radii: NDArray):
     """Whether any point lies within radii (k,) of the line through q (k, 3) along a (k, 3),
-    exactly: clusters farther than radius + their own radius are skipped, the members of the
-    others measured (the body check's cylinders: ~300x fewer distances than every point)."""
-    near = _line_distances(clusters.centres, q, a) - clusters.radius <= radii[:, None]
-    owner, members = _pairs(clusters, near)
-    d = clusters.points[members] - q[owner]
-    along = np.sum(d * a[owner], axis=1)
-    return _any_per_object(len(q), owner, np.sum(d * d, axis=1) - along**2 <= radii[owner] ** 2)
+    exactly: clusters farther than radius + their own radius are skipped, coarse first,
+    the members of the others measured (the body check's cylinders: ~300x fewer distances
+    than every point); and a lower bound of each line's clearance (its points' least
+    distance minus radius)."""
+
+    def square(o, x):
+        d = x - q[o]
+        along = np.sum(d * a[o], axis=1)
+        return np.sum(d * d, axis=1) - along**2
+
+    def bound(o, x, rho):
+        return np.sqrt(np.maximum(square(o, x), 0.0)) - rho - radii[o]
+
+    obj, cl, far = _near(clusters, len(q), bound)
+    owner, members = _members(clusters, obj, cl)
+    sq = square(owner, clusters.points[members])
+    inside = sq <= radii[owner] ** 2
+    np.minimum.at(far, owner, np.sqrt(np.maximum(sq, 0.0)) - radii[owner])
+    return _any_per_object(len(q), owner, inside), far
 
 
 def boxes_reach(clusters: PointClusters, centres: NDArray, axes: NDArray, half: NDArray):
     """Whether any point lies in each of k boxes (centres (k, 3), axes (k, 3, 3) as columns,
-    half sizes (k, 3)), exactly, skipping the clusters that lie a radius clear of the box
-    (a tall prism's circumscribed ball holds most of the finger: a k-d tree ball query
-    then measures nearly every point)."""
-    near = _box_distances(clusters.centres, centres, axes, half) <= clusters.radius
-    owner, members = _pairs(clusters, near)
-    local = np.einsum("pj,pji->pi", clusters.points[members] - centres[owner], axes[owner])
-    return _any_per_object(len(centres), owner, np.all(np.abs(local) <= half[owner], axis=1))
+    half sizes (k, 3)), exactly, skipping the clusters that lie a radius clear of the box,
+    coarse first (a tall prism's circumscribed ball holds most of the finger: a k-d tree
+    ball query then measures nearly every point); and a lower bound of each box's
+    clearance."""
+
+    def outside(o, x):
+        local = np.einsum("pj,pji->pi", x - centres[o], axes[o])
+        return np.abs(local) - half[o]
+
+    def bound(o, x, rho):  # the signed distance to the box, less the ball's radius
+        out = outside(o, x)
+        return np.linalg.norm(np.maximum(out, 0.0), axis=1) + np.minimum(out.max(axis=1), 0.0) - rho
+
+    obj, cl, far = _near(clusters, len(centres), bound)
+    owner, members = _members(clusters, obj, cl)
+    out = outside(owner, clusters.points[members])
+    inside = np.all(out <= 0.0, axis=1)
+    np.minimum.at(far, owner, np.linalg.norm(np.maximum(out, 0.0), axis=1))
+    return _any_per_object(len(centres), owner, inside), far
 
 
-def first_entries(grid: NDArray, count: int, reach, limit: NDArray | None = None) -> NDArray:
+def point_speed(mechanism, points: NDArray) -> float | None:
+    """The largest speed (per unit of t) of ``points`` (finger frame) relative to a fixed
+    object, over the whole travel, where the mechanism bounds it (a revolute joint: the
+    points' largest distance from its axis); None otherwise."""
+    if getattr(mechanism, "kind", "") != "revolute3d":
+        return None
+    a = np.asarray(mechanism.axis, dtype=float)
+    u = np.asarray(points, dtype=float) - np.asarray(mechanism.point, dtype=float)
+    return float(np.sqrt(np.max(np.sum(u * u, axis=1) - (u @ a) ** 2, initial=0.0)))
+
+
+def first_entries(
+    grid: NDArray, count: int, reach, limit: NDArray | None = None, speed: float | None = None
+) -> NDArray:
     """For each of ``count`` objects, the index of the first configuration of ``grid`` at
-    which ``reach(t, todo)`` (bool per object index in ``todo``) holds, -1 if none does;
-    with ``limit`` (count,), only configurations t < limit[k] are tried. Objects leave
-    the loop once entered: past that the question is settled."""
+    which ``reach(t, todo)`` -> (inside, clearance), per object index in ``todo``, says it
+    is inside; -1 if none does; with ``limit`` (count,), only configurations t < limit[k]
+    are tried. Objects leave the loop once entered: past that the question is settled.
+    With ``speed`` (:func:`point_speed`), an object whose clearance (a lower bound) is d
+    skips the configurations within d / speed: it cannot be reached there (conservative
+    advancement; the same indices as trying every configuration)."""
     first = np.full(count, -1)
     stop = np.full(count, np.inf) if limit is None else np.asarray(limit, dtype=float)
+    due = np.zeros(count, dtype=np.int64)  # the next configuration each object needs
+    step = abs(float(grid[1] - grid[0])) if len(grid) > 1 else 0.0
     for j, t in enumerate(grid):
-        todo = np.flatnonzero((first < 0) & (t < stop))
+        todo = np.flatnonzero((first < 0) & (t < stop) & (due <= j))
         if todo.size == 0:
             if t >= stop.max() or (first >= 0).all():
                 break
             continue
-        first[todo[reach(t, todo)]] = j
+        inside, clearance = reach(t, todo)
+        first[todo[inside]] = j
+        if speed and step > 0.0:
+            skip = np.floor(tol.ADVANCE_SAFETY * clearance / (speed * step))
+            due[todo] = j + np.maximum(np.nan_to_num(skip, posinf=len(grid)), 1).astype(np.int64)
     return first
 
 
@@ -286,10 +360,17 @@ def first_touch_spheres(
 
     if axes is None:
         q_grid = moved(np.broadcast_to(grid, (len(centres), grid.size)))
-        # only "is a vertex within r" matters while screening: bounding the search keeps
-        # the k-d tree from walking the whole mesh for far-away centres (10x faster)
-        d, _ = tree.query(q_grid.reshape(-1, 3), distance_upper_bound=float(radii.max()) * 1.01)
-        g = d.reshape(len(centres), grid.size) - radii[:, None]
+        bound = float(radii.max()) * 1.01
+
+        def reach(t, todo):
+            # only "is a vertex within r" matters while screening: bounding the search
+            # keeps the k-d tree from walking the whole mesh for far-away centres
+            d, _ = tree.query(q_grid[todo, index[t]], distance_upper_bound=bound)
+            return d <= radii[todo], np.minimum(d, bound) - radii[todo]
+
+        index = {t: j for j, t in enumerate(grid)}
+        first = first_entries(grid, len(centres), reach, speed=point_speed(mechanism, verts))
+        g = _entry_screen(first, grid.size)
     else:
         coarse, _ = surface.grid(*tol.FIRST_CONTACT_3D_COARSE)
         coarse = coarse.reshape(-1, 3)
@@ -299,7 +380,8 @@ def first_touch_spheres(
             t_k = np.full(len(centres), t)
             return lines_reach(clusters, moved(t_k)[todo], moved_axes(t_k)[todo], radii[todo])
 
-        g = _entry_screen(first_entries(grid, len(centres), reach), grid.size)
+        first = first_entries(grid, len(centres), reach, speed=point_speed(mechanism, coarse))
+        g = _entry_screen(first, grid.size)
     t, found, overlapping = first_touch_configuration(grid, g, lambda t: smooth_gap(t)[0])
     _, yz = smooth_gap(t)
     A = mechanism.pose(t)
@@ -406,7 +488,8 @@ def first_touch_boxes(
         c, ax = moved(np.full(len(centres), t))
         return boxes_reach(clusters, c[todo], ax[todo], half[todo])
 
-    g = _entry_screen(first_entries(grid, len(centres), reach), grid.size)
+    first = first_entries(grid, len(centres), reach, speed=point_speed(mechanism, coarse))
+    g = _entry_screen(first, grid.size)
 
     def faces(t: NDArray):
         c, ax = moved(t)

@@ -198,7 +198,7 @@ def _fit_share(surface: HeightSurface, spline, offsets) -> float:
     zs = np.linspace(z0, z1, 4 * (nz - 1) + 1)
     ms = BSpline.design_matrix(s, ts, 3).toarray()
     mz = BSpline.design_matrix(zs, tz, 3).toarray()
-    fitted = np.einsum("ai,ijk,bj->abk", ms, poles, mz)
+    fitted = np.einsum("ajk,bj->abk", np.tensordot(ms, poles, axes=1), mz)
     S, Z = np.meshgrid(s, zs, indexing="ij")
     Y = c + S * surface.half_width(Z)
     b = np.interp(Z, z_nodes, b_of_z)

@@ -57,9 +57,10 @@ def _grid_triangles(X: np.ndarray) -> np.ndarray:
     return _quad_triangles(np.stack([X[:-1, :-1], X[1:, :-1], X[1:, 1:], X[:-1, 1:]], -2))
 
 
-def _object_grid(check, turn: np.ndarray) -> np.ndarray:
+def _object_grid(check, turn: np.ndarray, reach: float) -> np.ndarray:
     """The checked object's surface in W as a grid (m, k, 3) (``turn``: finger frame ->
-    W); a prism as its six faces' corners (6, 4, 3)."""
+    W; a cylinder drawn ``reach`` either side of its centre); a prism as its six faces'
+    corners (6, 4, 3)."""
     c = turn @ check.centre
     r = check.radius
     if check.kind == "prism":
@@ -75,21 +76,22 @@ def _object_grid(check, turn: np.ndarray) -> np.ndarray:
                 square[:, j] = (-1, -1, 1, 1)
                 faces.append(c + (square * half) @ axes.T)
         return np.array(faces)
-    if check.axis is not None:  # a cylinder, drawn 2 units either side of its centre
+    if check.axis is not None:  # a cylinder
         a = turn @ check.axis
         e1 = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
         e1 /= np.linalg.norm(e1)
         e2 = np.cross(a, e1)
-        U, S = np.meshgrid(np.linspace(0, 2 * math.pi, 37), np.linspace(-2.0, 2.0, 9))
+        U, S = np.meshgrid(np.linspace(0, 2 * math.pi, 37), np.linspace(-reach, reach, 9))
         return c + r * (np.cos(U)[..., None] * e1 + np.sin(U)[..., None] * e2) + S[..., None] * a
     u, v = np.meshgrid(np.linspace(0, 2 * math.pi, 37), np.linspace(0, math.pi, 19))
     unit = np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)], -1)
     return c + r * unit
 
 
-def _draw_object(ax, check, turn: np.ndarray, solid: bool) -> None:
-    """The checked object: translucent shaded surface (``solid``) or a wireframe."""
-    X = _object_grid(check, turn)
+def _draw_object(ax, check, turn: np.ndarray, solid: bool, reach: float) -> None:
+    """The checked object: translucent shaded surface (``solid``) or a wireframe (a
+    cylinder ``reach`` either side of its centre)."""
+    X = _object_grid(check, turn, reach)
     if check.kind == "prism":
         if solid:
             _shaded(ax, _quad_triangles(X), "0.7", 0.45, 3)
@@ -165,6 +167,8 @@ def grasp_renders(task, design, finger_mesh=None, only=None) -> dict:
     exported STL's), drawn shaded; None: the working surface. ``only``: these grasps'."""
 
     plt = pyplot()
+    from matplotlib.ticker import MaxNLocator
+
     solid = finger_mesh is not None
     verts, faces = (
         (np.asarray(finger_mesh[0], float), np.asarray(finger_mesh[1]))
@@ -235,13 +239,16 @@ def grasp_renders(task, design, finger_mesh=None, only=None) -> dict:
                     np.concatenate([np.tile(to_rgba(c), (len(tri), 1)) for tri, c in solids]),
                 )
             made_by = lead_k or 0
-            _draw_object(ax, check, rz(2 * math.pi * made_by / 3), solid)
             span = 1.1 * palm_r  # a cube round the palm: the fingers and objects fit in it
+            _draw_object(ax, check, rz(2 * math.pi * made_by / 3), solid, span)
             ax.set_xlim(-span, span)
             ax.set_ylim(-span, span)
             ax.set_zlim(-0.3 * span, 1.7 * span)
             ax.view_init(elev=22, azim=-60)
             ax.set_box_aspect((1, 1, 1))
+            ax.grid(False)  # the panes and a few ticks give the scale: each tick and
+            for axis in (ax.xaxis, ax.yaxis, ax.zaxis):  # grid line costs a draw
+                axis.set_major_locator(MaxNLocator(4))
             ok = all(by_finger[k][i].ok for k in by_finger)
             size = "side" if check.kind == "prism" else "r"
             ax.set_title(

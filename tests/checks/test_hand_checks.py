@@ -121,6 +121,44 @@ def test_exact_body_entry_agrees_with_the_screening_grid(shipped):
     assert np.all(grid >= exact - 1e-12) and np.all(grid - exact <= step + 1e-12)
 
 
+def test_skipping_by_clearance_changes_no_first_touch(shipped):
+    """The screening skips the configurations an object's clearance rules out (the finger
+    points' speed about the joint, first_contact3d.first_entries): every first touch of the
+    working surface and of the body is the one found trying every configuration (a
+    mechanism that gives no speed), on every fifth object of every grasp."""
+
+    from shapecli.design.derive import derived_task
+
+    task = derived_task(shipped.task("mlab_hand.resolved"))  # with its pinch's prisms
+    mech, surface = task.mechanism, shipped.design("mlab_hand.resolved").surface
+    plain = SimpleNamespace(pose=mech.pose, travel=mech.travel)
+    _, body = finger_body(surface, task.mechanism_spec.to_dict(), task.hand_spec.part.to_dict())
+    boxes = spheres = 0
+    for obj in task.hand.objects:
+        if hasattr(obj, "half_sizes"):
+            some = SimpleNamespace(
+                centres=obj.centres[::5], half_sizes=obj.half_sizes[::5], box_axes=obj.box_axes[::5]
+            )
+            args = (some.centres, some.half_sizes, some.box_axes)
+            touches = [first_touch_boxes(m, surface, *args) for m in (mech, plain)]
+            boxes += len(some.centres)
+        else:
+            axes = None if obj.axes is None else obj.axes[::5]
+            some = SimpleNamespace(centres=obj.centres[::5], radii=obj.radii[::5], axes=axes)
+            touches = [
+                first_touch_spheres(m, surface, some.centres, some.radii, axes=axes)
+                for m in (mech, plain)
+            ]
+            spheres += len(some.centres)
+        assert np.array_equal(touches[0].t, touches[1].t, equal_nan=True)
+        assert np.all(np.isfinite(touches[0].t))
+        if getattr(some, "axes", 0) is not None:  # spheres: exact entry angles instead
+            never = np.full(len(some.centres), np.nan)
+            early = [body_first_touch(m, body, some, never) for m in (mech, plain)]
+            assert np.array_equal(early[0], early[1], equal_nan=True)
+    assert boxes > 60 and spheres > 100
+
+
 def test_the_sector_screen_is_settled_by_the_fingers_solids(shipped):
     """A closed finger flagged by the sector screen fails only if the fingers' solids
     really overlap: fully open (t_min) they do not, closed 30 deg past upright they do."""

@@ -182,8 +182,12 @@ def test_clustered_line_screen_equals_measuring_every_point():
     assert 50 < expected.sum() < 250
     for h in (0.05, 0.3, 1.0):
         clusters = PointClusters.of(points, h)
-        assert len(clusters.centres) < len(points)
-        assert np.array_equal(lines_reach(clusters, q, a, radii), expected)
+        assert len(clusters.groups.centres) < len(clusters.centres) <= len(points)
+        inside, clearance = lines_reach(clusters, q, a, radii)
+        assert np.array_equal(inside, expected)
+        # the clearance bounds the true one from below, and is exact where measured
+        assert np.all(clearance <= nearest - radii + 1e-12)
+        assert np.all(clearance[inside] <= 0.0)
 
 
 def test_clustered_box_screen_equals_measuring_every_point():
@@ -203,9 +207,12 @@ def test_clustered_box_screen_equals_measuring_every_point():
     half = half + np.maximum(gap, 0.0)[:, None] * graze[:, None]
     expected = _box_distances(points, centres, axes, half).min(axis=1) <= 0.0
     assert 30 < expected.sum() < 170, expected.sum()
+    gap = _box_distances(points, centres, axes, half).min(axis=1)
     for h in (0.05, 0.3, 1.0):
         clusters = PointClusters.of(points, h)
-        assert np.array_equal(boxes_reach(clusters, centres, axes, half), expected)
+        inside, clearance = boxes_reach(clusters, centres, axes, half)
+        assert np.array_equal(inside, expected)
+        assert np.all(clearance <= np.maximum(gap, 0.0) + 1e-12)
 
 
 def test_first_entries_finds_each_objects_first_configuration_before_its_limit():
@@ -219,13 +226,20 @@ def test_first_entries_finds_each_objects_first_configuration_before_its_limit()
 
     def reach(t, todo):
         calls.append(todo.copy())
-        return t >= enter[todo] - 1e-12
+        return t >= enter[todo] - 1e-12, enter[todo] - t
 
     assert first_entries(grid, 5, reach).tolist() == [0, 4, 7, -1, 5]
     # entered objects leave the loop: object 0 is asked once
     assert sum(0 in c for c in calls) == 1
+    asked = sum(len(c) for c in calls)
     limit = np.array([1.0, 0.3, 1.0, 1.0, 0.55])  # only t < limit counts
     assert first_entries(grid, 5, reach, limit).tolist() == [0, -1, 7, -1, 5]
+    # with the points' speed (clearance enter - t closes at 1 per unit of t) an object
+    # skips the configurations its clearance rules out: the same entries, fewer questions
+    calls.clear()
+    assert first_entries(grid, 5, reach, speed=1.0).tolist() == [0, 4, 7, -1, 5]
+    assert sum(3 in c for c in calls) == 1  # 2 away: never asked again
+    assert sum(len(c) for c in calls) < asked / 2
 
 
 def test_the_lead_joins_the_lowest_strip_g2_and_recedes_from_the_palm():
