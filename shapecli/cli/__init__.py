@@ -5,11 +5,11 @@ Exit codes: 0 success; 1 the design was made but fails its checks; 2 the task ca
 used (bad file, bad values, or constraints no shape can meet), nothing written.
 """
 
-from shapecli.cli import batch, check, export, plot, stability, synth, tasks
+from shapecli.cli import batch, check, export, plot, simulate, stability, synth, tasks
 from shapecli.cli.common import EXIT_BAD_INPUT, EXIT_CHECK_FAILED, app
 
 __all__ = ["EXIT_BAD_INPUT", "EXIT_CHECK_FAILED", "app", "main"]
-_COMMANDS = (synth, export, check, plot, stability, batch, tasks)  # each registers itself
+_COMMANDS = (synth, export, check, simulate, plot, stability, batch, tasks)  # each registers itself
 
 
 def main() -> None:

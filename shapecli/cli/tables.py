@@ -276,3 +276,40 @@ def margin_line(margin, units: str) -> str:
         f"{g(margin.palm_gap, ' ' + units)}, finger gap {g(margin.finger_gap, ' ' + units)}, "
         f"palm travel {g(margin.palm_travel)} of the travel; set by {margin.limiting})"
     )
+
+
+def simulation_table(result: dict, units: str) -> str:
+    """A simulation's report: per object its settled contact against the plan, whether
+    each gravity direction held, the largest offset and penetration; then the summary."""
+    rows = [
+        f"  {'object':<22}{'first err':>10}{'settled err':>12}  {'gravity +x -x +y -y +z -z':<27}"
+        f"{'offset':>10}{'penetr.':>10}{'mu needed':>10}"
+    ]
+    for r in result["objects"]:
+        err, first = r["settled_contact_error"], r["first_contact_error"]
+        held = " ".join(f"{'ok' if g['held'] else 'NO':>2}" for g in r["gravity"].values())
+        held = held or "(not closed)"
+
+        def num(x):
+            return "-" if x is None else f"{x:.3g}"
+
+        rows.append(
+            f"  {r['object']:<22}{'-' if first is None else f'{100 * first:.2f} %':>10}"
+            f"{'-' if err is None else f'{100 * err:.2f} %':>12}  "
+            f"{held:<27}{num(r['final_offset']):>10}{num(r['penetration']):>10}"
+            f"{num(r.get('friction_needed')):>10}"
+        )
+    s = result["summary"]
+    worst = s["max_settled_contact_error"]
+    rows.append(
+        f"  {s['success']} of {s['objects']} objects held in every direction (friction "
+        f"{s['friction']:g}); settled contact within "
+        f"{'-' if worst is None else f'{100 * worst:.2f} %'} of the object's radius from the "
+        f"plan; lengths in {units or 'task units'}"
+    )
+    if s.get("friction_needed_out_of_plane") is not None:
+        rows.append(
+            "  across the plane (gravity along z) a disk is held by friction alone (not "
+            f"force-closed): it needs friction >= {s['friction_needed_out_of_plane']:.3g}"
+        )
+    return "\n".join(rows)

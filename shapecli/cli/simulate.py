@@ -1,0 +1,98 @@
+"""``shapecli simulate``: do a design's grasps hold? (MuJoCo; the ``sim`` extra)."""
+
+from __future__ import annotations
+
+import json
+from enum import StrEnum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from shapecli.cli.common import (
+    EXIT_CHECK_FAILED,
+    JsonOption,
+    QuietOption,
+    app,
+    emit_json,
+    fail,
+    write_all,
+)
+from shapecli.cli.tables import simulation_table
+from shapecli.config import design_part_model
+from shapecli.errors import ShapeError
+from shapecli.sim import SimSettings, has_mujoco, simulate_design
+
+
+class Objects(StrEnum):
+    sampled = "sampled"
+    all = "all"
+
+
+@app.command()
+def simulate(
+    design_file: Annotated[Path, typer.Argument(help="A planar gripper's design.json.")],
+    objects: Annotated[
+        Objects, typer.Option("--objects", help="Which of the design's disks to close on.")
+    ] = Objects.sampled,
+    friction: Annotated[
+        float, typer.Option("--friction", min=0.0, help="Finger-object and palm-object friction.")
+    ] = SimSettings.friction,
+    grip: Annotated[
+        float,
+        typer.Option("--grip", min=0.0, help="The motor's stall force at the planned contact (N)."),
+    ] = SimSettings.grip_force,
+    mass: Annotated[float, typer.Option("--mass", min=0.0, help="The object's mass (kg).")] = (
+        SimSettings.object_mass
+    ),
+    out: Annotated[
+        Path | None,
+        typer.Option("--out", "-o", help="Folder for simulation.json (default: the design's)."),
+    ] = None,
+    quiet: QuietOption = False,
+    json_out: JsonOption = False,
+) -> None:
+    """Close a planar gripper on its disks in MuJoCo and hold them under gravity.
+
+    The finger plate is the exported part, cut into convex pieces (MuJoCo collides a mesh by
+    its hull) and extruded to the part's thickness; a mirrored finger follows finger 0 on
+    one motor. Per disk: the fingers close from the open end of the travel under the
+    motor's stall torque (the grip force at the planned contact) until the grasp settles;
+    the settled contact is compared with the planned one (as a share of the disk's
+    radius); then gravity (9.81 m/s^2) is held for 0.5 s in each of +-x, +-y (in the
+    plane) and +-z (across it, where only friction holds a disk). Writes
+    OUT/simulation.json. Exit 0 when every disk is held in every direction, 1 otherwise,
+    2 for a file that is not a planar gripper's design.
+    """
+    source = str(design_file)
+    if not has_mujoco():
+        raise fail("simulate needs MuJoCo: pip install 'shapecli[sim]'")
+    try:
+        design = json.loads(design_file.read_text(encoding="utf-8"))
+        part_model = None if design.get("hand") is not None else design_part_model(design)
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
+        raise fail(f"{source}: not a shapecli design file ({e})") from None
+    settings = SimSettings(friction=friction, grip_force=grip, object_mass=mass)
+
+    def progress(done: int, total: int) -> None:
+        if not (quiet or json_out):
+            typer.echo(f"\rsimulated {done} of {total} objects", err=True, nl=done == total)
+
+    try:
+        result = simulate_design(design, part_model, settings, objects.value, progress)
+    except ShapeError as e:
+        raise fail(f"{source}: {e}") from None
+    result = {"design": source, **result}
+    out_dir = out if out is not None else design_file.parent
+    written = write_all(
+        out_dir, {"simulation.json": (json.dumps(result, indent=1) + "\n").encode()}
+    )
+    if json_out:
+        emit_json(result)
+    elif not quiet:
+        typer.echo(simulation_table(result, design.get("units", "")))
+        for path in written:
+            typer.echo(f"wrote {path}")
+    summary = result["summary"]
+    if summary["success"] < summary["objects"]:
+        raise typer.Exit(EXIT_CHECK_FAILED)

@@ -1,0 +1,76 @@
+"""Physics check (issue "Physics check"; thesis §7.2): a design's grasps simulated in
+MuJoCo -- close until the motor stalls, where the grasp settles against the plan, and
+whether it holds under gravity in six directions. Needs the ``sim`` extra (``mujoco``).
+
+A design file in, a report out (``simulate_design``); the command line writes it.
+"""
+
+from __future__ import annotations
+
+import math
+
+from shapecli.errors import ExportError
+from shapecli.sim.world import SimSettings
+
+__all__ = ["SimSettings", "has_mujoco", "simulate_design"]
+
+
+def has_mujoco() -> bool:
+    """Whether the ``sim`` extra (MuJoCo) is installed."""
+    import importlib.util
+
+    return importlib.util.find_spec("mujoco") is not None
+
+
+def simulate_design(
+    design: dict,
+    part_model,
+    settings: SimSettings | None = None,
+    objects: str = "sampled",
+    progress=None,
+) -> dict:
+    """``{"objects": [...], "summary": {...}}`` for a planar gripper's design file (its
+    part from ``part_model``, the file's ``export.part``); ``objects``: ``sampled`` or
+    ``all``; ``progress(done, total)`` after each object. A hand design, or a gripper
+    with no disks, is refused (:class:`~shapecli.errors.ExportError`) with the reason."""
+    from shapecli.sim.planar import PlanarGripper, planar_objects, simulate_object
+
+    settings = settings or SimSettings()
+    if design.get("hand") is not None:
+        raise ExportError(
+            "simulate: hand designs are not simulated yet (planar grippers are); the hand's "
+            "fingers need a convex decomposition of the finger solid"
+        )
+    if design["mechanism"]["type"] not in ("revolute", "prismatic"):
+        raise ExportError(
+            f"simulate: a {design['mechanism']['type']} mechanism is not simulated; expected "
+            "a revolute or prismatic joint"
+        )
+    disks = planar_objects(design, objects)
+    if not disks:
+        raise ExportError("simulate: the design has no disks to close on (no disk targets)")
+    gripper = PlanarGripper.of(design, part_model)
+    rows = []
+    for k, disk in enumerate(disks):
+        rows.append(simulate_object(gripper, disk, settings).to_dict())
+        if progress is not None:
+            progress(k + 1, len(disks))
+    return {"objects": rows, "summary": _summary(rows, settings)}
+
+
+def _summary(rows: list[dict], settings: SimSettings) -> dict:
+    errors = [r["settled_contact_error"] for r in rows if r["settled_contact_error"] is not None]
+    directions = {}
+    for r in rows:
+        for label, g in r["gravity"].items():
+            directions.setdefault(label, []).append(g["held"])
+    needed = [r["friction_needed"] for r in rows if r.get("friction_needed") is not None]
+    return {
+        "objects": len(rows),
+        "success": sum(r["success"] for r in rows),
+        "max_settled_contact_error": max(errors) if errors else None,
+        "gravity_held": {k: sum(v) for k, v in directions.items()},
+        "friction": settings.friction,
+        "friction_needed_out_of_plane": max(needed) if needed else None,
+        "settings": {k: v for k, v in vars(settings).items() if not math.isnan(v)},
+    }

@@ -1,0 +1,422 @@
+"""A planar gripper's grasps simulated in MuJoCo (issue "Physics check"; thesis §7.2).
+
+The finger plate is the exported part (:func:`shapecli.design.part.part_for_design`), its
+outline cut into convex pieces (:mod:`shapecli.geometry.convex`) and extruded to the
+part's thickness: MuJoCo collides each mesh by its hull, so the pieces are the plate
+exactly. Finger 0 turns (or slides) on its joint; a mirrored finger is its image, held to
+the same configuration by a joint equality (one motor). The disk is a free cylinder as
+thick as the plate. Fingers touch only objects; objects touch fingers and the palm.
+
+Per object: the fingers close from the open end of the travel under the motor's stall
+torque (or force) until the grasp settles; the settled contact is compared with the
+planned one; then gravity is turned on in each of six directions, from the settled grasp.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from shapecli.design.part import design_mechanism_of, part_for_design
+from shapecli.geometry.convex import convex_pieces
+from shapecli.sim.world import SimSettings, contact_params, metres_per_unit, new_spec
+
+__all__ = ["GraspRun", "PlanarGripper", "planar_objects", "simulate_object"]
+
+FINGER, OBJECT, PALM = 1, 2, 4  # contact bits: fingers and the palm touch objects only
+DIRECTIONS = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 0)}
+DIRECTIONS |= {"+z": (0, 0, 1), "-z": (0, 0, -1)}
+CLOSING_SHARE = 0.5  # of the closing time, to cross the whole travel at full torque
+ARMATURE = 1e-3  # s: the motor's reflected inertia against its damping (a time constant)
+MOVED_REL = 1e-3  # an object moved by this share of its radius is no longer where placed
+SETTLED_REL = 1e-3  # an object at rest moves less than this share of its radius per second
+SETTLE_CHUNK_S = 0.05  # s between the checks that it rests
+SETTLE_MAX = 5  # times the closing time at most
+
+
+@dataclass(frozen=True)
+class PlanarGripper:
+    """What the simulation needs of a planar gripper's design file: the finger's convex
+    pieces (task units, in W at t = 0), the part's thickness, the mechanism, the mirror
+    axis (None: one finger), the palm box (centre, half sizes) and the units."""
+
+    pieces: list
+    thickness: float
+    mechanism: object
+    mirror_x: float | None
+    palm: tuple | None
+    units: str
+    size: float
+
+    @classmethod
+    def of(cls, design: dict, part_model) -> PlanarGripper:
+        part, _ = part_for_design(design, part_model)
+        outer = [p for p in part.polygons if _area(p) > 0]  # the bore is never reached
+        gripper = design.get("gripper") or {}
+        mirror = gripper.get("axis_x") if gripper.get("fingers", 1) == 2 else None
+        palm = gripper.get("palm")
+        box = None
+        if palm:
+            points = np.asarray(design["profile"]["points"], dtype=float)
+            wide = 10.0 * float(np.max(np.ptp(points, axis=0)))  # an unbounded palm line
+            h, th = float(palm["height"]), float(palm["thickness"])
+            w = wide if palm.get("half_width") is None else float(palm["half_width"])
+            box = ((float(gripper.get("axis_x", 0.0)), h - 0.5 * th), (w, 0.5 * th))
+        points = np.asarray(design["profile"]["points"], dtype=float)
+        return cls(
+            convex_pieces(outer),
+            float(part.thickness),
+            design_mechanism_of(design),
+            None if mirror is None else float(mirror),
+            box,
+            design["units"],
+            float(np.max(np.ptp(points, axis=0))),
+        )
+
+
+def _area(p) -> float:
+    x, y = np.asarray(p, dtype=float).T
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def planar_objects(design: dict, which: str = "sampled") -> list[dict]:
+    """The design's disks to simulate, one per object (finger 0's record, with finger 1's
+    planned contact beside it): ``sampled`` or ``all``."""
+    out = []
+    for target in design.get("targets", []):
+        rows = [o for o in target["objects"] if o.get("type") == "disk"]
+        mates = {}
+        for o in rows:
+            if o.get("finger", 0) == 1:
+                mates[(tuple(o["center"]), o["radius"])] = o
+        for o in rows:
+            if o.get("finger", 0) != 0 or (which == "sampled" and not o.get("sampled")):
+                continue
+            mate = mates.get((tuple(o["center"]), o["radius"]))
+            out.append(
+                {
+                    "target": target["name"],
+                    "center": o["center"],
+                    "radius": o["radius"],
+                    "planned": [o["planned_point"]] + ([mate["planned_point"]] if mate else []),
+                }
+            )
+    return out
+
+
+@dataclass
+class GraspRun:
+    """One object's simulation: the settled contacts (task units) of each finger, their
+    error from the plan over the object's radius, and per gravity direction whether the
+    grasp held, the object's offset from the settled grasp (task units), its creep rate
+    (task units/s over the hold's last half) and the deepest penetration (task units).
+    ``friction_needed``: the friction that holds the object's weight across the plane
+    (gravity along z: the fingers and palm hold it by friction alone, no grasp of a disk
+    in the plane is force-closed there) -- its weight over the settled normal forces."""
+
+    target: str
+    radius: float
+    settled_contacts: list
+    settled_contact_error: float
+    closed: bool
+    friction_needed: float  # to hold the object's weight out of the plane by friction alone
+    first_contact_error: float  # where fingers first touched it (still in place): the plan
+    gravity: dict = field(default_factory=dict)
+
+    @property
+    def success(self) -> bool:
+        return self.closed and all(g["held"] for g in self.gravity.values())
+
+    def to_dict(self) -> dict:
+        g = self.gravity.values()
+        return {
+            "target": self.target,
+            "object": f"disk r = {self.radius:.4g}",
+            "finger": 0,
+            "success": self.success,
+            "settled_contact_error": _finite(self.settled_contact_error),
+            "first_contact_error": _finite(self.first_contact_error),
+            "settled_contacts": [None if c is None else list(c) for c in self.settled_contacts],
+            "friction_needed": _finite(self.friction_needed),
+            "final_offset": max((x["offset"] for x in g), default=None),
+            "creep_rate": max((x["creep_rate"] for x in g), default=None),
+            "penetration": max((x["penetration"] for x in g), default=None),
+            "gravity": self.gravity,
+        }
+
+
+def _finite(x):
+    return x if x is not None and math.isfinite(x) else None
+
+
+def build_model(gripper: PlanarGripper, disk: dict, settings: SimSettings, torque: float):
+    """The MuJoCo model of the gripper open at the travel's start and the disk at its
+    centre: (model, names of the finger bodies, the object's body name)."""
+    import mujoco
+
+    s = metres_per_unit(gripper.units)
+    spec = new_spec(settings)
+    th = gripper.thickness * s
+    mech = gripper.mechanism
+    lo, hi = mech.travel
+    # a geared motor's damping: at full torque the fingers cross the travel in about
+    # ``CLOSING_SHARE`` of the closing time, and touch at that speed, not slammed
+    span = (hi - lo) * (1.0 if mech.kind == "revolute" else s)
+    damping = abs(torque) / (span / (CLOSING_SHARE * settings.close_s))
+    if gripper.palm is not None:
+        (cx, cy), (hw, hh) = gripper.palm
+        spec.worldbody.add_geom(
+            name="palm",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            pos=[cx * s, cy * s, 0.5 * th],
+            size=[hw * s, hh * s, 1.5 * th],
+            contype=PALM,
+            conaffinity=OBJECT,
+            friction=[settings.friction, 0.005, 0.0001],
+            **contact_params(settings),
+        )
+    for k, sign in enumerate([1.0] if gripper.mirror_x is None else [1.0, -1.0]):
+        name = f"finger{k}"
+        if mech.kind == "revolute":
+            c = np.asarray(mech.center, dtype=float)
+            if sign < 0:
+                c = np.array([2 * gripper.mirror_x - c[0], c[1]])
+            body = spec.worldbody.add_body(name=name, pos=[c[0] * s, c[1] * s, 0.0])
+            body.add_joint(
+                name=f"{name}.joint",
+                type=mujoco.mjtJoint.mjJNT_HINGE,
+                axis=[0.0, 0.0, sign],
+                range=[lo, hi],
+                limited=True,
+                damping=damping,
+                armature=ARMATURE * damping,
+            )
+        else:
+            c = np.zeros(2)
+            d = np.asarray(mech.direction, dtype=float)
+            axis = [d[0] * sign, d[1], 0.0]
+            body = spec.worldbody.add_body(name=name, pos=[0.0, 0.0, 0.0])
+            body.add_joint(
+                name=f"{name}.joint",
+                type=mujoco.mjtJoint.mjJNT_SLIDE,
+                axis=axis,
+                range=[lo * s, hi * s],
+                limited=True,
+                damping=damping,
+                armature=ARMATURE * damping,
+            )
+        for j, piece in enumerate(gripper.pieces):
+            xy = np.asarray(piece, dtype=float)
+            if sign < 0:
+                xy = np.stack([2 * gripper.mirror_x - xy[:, 0], xy[:, 1]], -1)
+            xy = (xy - c) * s
+            verts = np.concatenate([np.c_[xy, np.zeros(len(xy))], np.c_[xy, np.full(len(xy), th)]])
+            spec.add_mesh(name=f"{name}.piece{j}", uservert=verts.ravel().tolist())
+            body.add_geom(
+                type=mujoco.mjtGeom.mjGEOM_MESH,
+                meshname=f"{name}.piece{j}",
+                contype=FINGER,
+                conaffinity=OBJECT,
+                friction=[settings.friction, 0.005, 0.0001],
+                **contact_params(settings),
+                density=1200.0,
+            )
+    if gripper.mirror_x is not None:
+        spec.add_equality(
+            type=mujoco.mjtEq.mjEQ_JOINT,
+            name1="finger1.joint",
+            name2="finger0.joint",
+            data=[0.0, 1.0, 0.0, 0.0, 0.0] + [0.0] * 7,
+            **contact_params(settings),  # one motor's gearing: rigid, not a spring
+        )
+    # one motor: its torque on every finger's joint (a fixed tendon through them)
+    drive = spec.add_tendon(name="drive")
+    for k in range(1 if gripper.mirror_x is None else 2):
+        drive.wrap_joint(f"finger{k}.joint", 1.0)
+    motor = spec.add_actuator(name="motor", target="drive")
+    motor.trntype = mujoco.mjtTrn.mjTRN_TENDON
+    motor.gainprm[0] = 1.0
+    motor.ctrlrange = [-abs(torque), abs(torque)]
+    motor.ctrllimited = True
+    cx, cy = (float(v) for v in disk["center"])
+    obj = spec.worldbody.add_body(name="object", pos=[cx * s, cy * s, 0.5 * th])
+    obj.add_freejoint()
+    obj.add_geom(
+        name="object",
+        type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        size=[float(disk["radius"]) * s, 0.5 * th],
+        mass=settings.object_mass,
+        contype=OBJECT,
+        conaffinity=FINGER | PALM,
+        friction=[settings.friction, 0.005, 0.0001],
+        **contact_params(settings),
+    )
+    model = spec.compile()
+    return model
+
+
+def _lever(gripper: PlanarGripper, disk: dict) -> float:
+    """The planned contact's distance from the joint (m): the stall torque that gives the
+    settings' grip force there (1 for a prismatic joint: the force itself)."""
+    if gripper.mechanism.kind != "revolute":
+        return 1.0
+    c = np.asarray(gripper.mechanism.center, dtype=float)
+    p = np.asarray(disk["planned"][0], dtype=float)
+    return float(np.linalg.norm(p - c)) * metres_per_unit(gripper.units)
+
+
+def _finger_contacts(model, data, body_ids: list[int], obj_geom: int):
+    """Per finger body: the force-weighted mean contact point with the object (m, xy); the
+    deepest penetration (m) and the sum of the object's contact normal forces (N)."""
+    import mujoco
+
+    sums = {b: [np.zeros(2), 0.0] for b in body_ids}
+    deepest, total = 0.0, 0.0
+    force = np.zeros(6)
+    for i in range(data.ncon):
+        con = data.contact[i]
+        g1, g2 = int(con.geom1), int(con.geom2)
+        if obj_geom not in (g1, g2):
+            continue
+        other = g2 if g1 == obj_geom else g1
+        deepest = max(deepest, -float(con.dist))
+        mujoco.mj_contactForce(model, data, i, force)
+        total += abs(float(force[0]))
+        body = int(model.geom_bodyid[other])
+        if body not in sums:
+            continue
+        w = abs(float(force[0])) + 1e-12
+        sums[body][0] += w * np.asarray(con.pos[:2], dtype=float)
+        sums[body][1] += w
+    points = {b: (v[0] / v[1] if v[1] > 1e-9 else None) for b, v in sums.items()}
+    return points, deepest, total
+
+
+def _first_touches(model, data, bodies: list[int], obj_geom: int, settings: SimSettings):
+    """Step while the fingers close until each has touched the object (at most the
+    closing time): where each first touched it (m, xy), None where it never did or did
+    only once another finger had moved the object (``MOVED_REL`` of its size): a
+    kinematic first contact is planned for the object where it was placed."""
+    import mujoco
+
+    obj = int(model.geom_bodyid[obj_geom])
+    start = data.xpos[obj].copy()
+    moved = MOVED_REL * float(model.geom_size[obj_geom][0])
+    out = {b: None for b in bodies}
+    late = set()
+    for _ in range(int(settings.close_s / settings.timestep)):
+        mujoco.mj_step(model, data)
+        if data.ncon == 0:
+            continue
+        pairs = data.contact.geom[: data.ncon]
+        touching = np.any(pairs == obj_geom, axis=1)
+        if not touching.any():
+            continue
+        shifted = float(np.linalg.norm(data.xpos[obj] - start)) > moved
+        for b in [b for b in bodies if out[b] is None and b not in late]:
+            mine = touching & np.any(model.geom_bodyid[pairs] == b, axis=1)
+            if mine.any() and shifted:
+                late.add(b)
+            elif mine.any():
+                out[b] = np.mean(data.contact.pos[: data.ncon][mine, :2], axis=0)
+        if all(out[b] is not None or b in late for b in bodies):
+            break
+    return [out[b] for b in bodies]
+
+
+def _settle(model, data, body: int, radius: float, settings: SimSettings) -> bool:
+    """Step until the object rests (its speed under ``SETTLED_REL`` of its radius per
+    second, its turning under ``SETTLED_REL`` rad/s, over a ``SETTLE_CHUNK_S`` stretch)
+    after at least the closing time, at most ``SETTLE_MAX`` times it; whether it did."""
+    import mujoco
+
+    chunk = max(1, int(SETTLE_CHUNK_S / settings.timestep))
+    least = int(settings.close_s / settings.timestep)
+    steps = 0
+    while steps < SETTLE_MAX * least:
+        for _ in range(chunk):
+            mujoco.mj_step(model, data)
+        steps += chunk
+        adr = model.jnt_dofadr[model.body_jntadr[body]]
+        v, w = data.qvel[adr : adr + 3], data.qvel[adr + 3 : adr + 6]
+        if steps >= least and np.linalg.norm(v) < SETTLED_REL * radius:
+            if np.linalg.norm(w) < SETTLED_REL:
+                return True
+    return False
+
+
+def simulate_object(gripper: PlanarGripper, disk: dict, settings: SimSettings) -> GraspRun:
+    """Close the gripper on one disk, compare the settled contacts with the plan, then
+    hold it under gravity in six directions."""
+    import mujoco
+
+    s = metres_per_unit(gripper.units)
+    torque = settings.grip_force * _lever(gripper, disk)
+    model = build_model(gripper, disk, settings, torque)
+    data = mujoco.MjData(model)
+    lo = gripper.mechanism.travel[0]
+    joints = [
+        model.joint(f"finger{k}.joint").id for k in range(1 if gripper.mirror_x is None else 2)
+    ]
+    for j in joints:
+        data.qpos[model.jnt_qposadr[j]] = lo if gripper.mechanism.kind == "revolute" else lo * s
+    mujoco.mj_forward(model, data)
+    data.ctrl[0] = torque
+    bodies = [model.body(f"finger{k}").id for k in range(len(joints))]
+    obj_body, obj_geom = model.body("object").id, model.geom("object").id
+    r = float(disk["radius"])
+    first = _first_touches(model, data, bodies, obj_geom, settings)
+    _settle(model, data, obj_body, r * s, settings)
+    points, _, normal = _finger_contacts(model, data, bodies, obj_geom)
+    settled = [points[b] for b in bodies]
+
+    def error(found, every=True):
+        off = [
+            float(np.linalg.norm(p / s - np.asarray(q, dtype=float))) / r
+            for p, q in zip(found, disk["planned"], strict=False)
+            if p is not None
+        ]
+        whole = all(p is not None for p in found) or not every
+        return max(off) if off and whole else math.nan
+
+    closed = all(p is not None for p in settled)
+    run = GraspRun(
+        disk["target"],
+        r,
+        [None if p is None else (p / s).tolist() for p in settled],
+        error(settled),
+        closed,
+        settings.object_mass * settings.gravity / normal if normal > 0 else math.inf,
+        error(first, every=False),
+    )
+    if not closed:
+        return run
+    state = (data.qpos.copy(), data.qvel.copy(), data.act.copy(), data.time)
+    start = data.xpos[obj_body].copy()
+    steps = int(settings.hold_s / settings.timestep)
+    for label, direction in DIRECTIONS.items():
+        data.qpos[:], data.qvel[:], data.act[:] = state[0], state[1], state[2]
+        data.time = state[3]
+        model.opt.gravity[:] = settings.gravity * np.asarray(direction, dtype=float)
+        mujoco.mj_forward(model, data)
+        deepest, half = 0.0, None
+        for n in range(steps):
+            mujoco.mj_step(model, data)
+            if n == steps // 2:
+                half = (data.xpos[obj_body].copy(), data.time)
+            if n % 50 == 0:
+                deepest = max(deepest, _finger_contacts(model, data, [], obj_geom)[1])
+        points, depth, _ = _finger_contacts(model, data, bodies, obj_geom)
+        offset = float(np.linalg.norm(data.xpos[obj_body] - start)) / s
+        creep = float(np.linalg.norm(data.xpos[obj_body] - half[0])) / (data.time - half[1]) / s
+        held = all(p is not None for p in points.values()) and offset < 0.5 * r
+        run.gravity[label] = {
+            "held": bool(held),
+            "offset": offset,
+            "creep_rate": creep,
+            "penetration": max(deepest, depth) / s,
+        }
+    model.opt.gravity[:] = 0.0
+    return run
