@@ -66,6 +66,40 @@ def start_choice(tasks: list[Path]) -> bool:
     return ok
 
 
+SIM_TARGET_S = 0.5  # issue "Physics check": per object and protocol step, one core
+
+
+def simulate_times() -> bool:
+    """`shapecli simulate`'s time per object on the shipped disk grippers (close and settle,
+    then six gravity holds: seven protocol steps), target <= 0.5 s per object per step."""
+    from shapecli.app.pipeline import synthesize_design
+    from shapecli.config import design_part_model, load_task
+    from shapecli.sim import has_mujoco
+    from shapecli.sim.planar import PlanarGripper, planar_objects, simulate_object
+    from shapecli.sim.world import SimSettings
+
+    if not has_mujoco():
+        print("simulate: MuJoCo is not installed (the sim extra): not timed")
+        return True
+    print("simulate (MuJoCo): per object, close + 6 gravity holds, one core (every 8th disk)")
+    ok = True
+    for name in ("scale_invariant_gripper", "pose_invariant_gripper"):
+        design = synthesize_design(load_task(ROOT / "tasks" / f"{name}.yaml")).to_dict()
+        gripper = PlanarGripper.of(design, design_part_model(design))
+        disks = planar_objects(design)[::8]
+        start = time.perf_counter()
+        runs = [simulate_object(gripper, d, SimSettings()) for d in disks]
+        per = (time.perf_counter() - start) / len(disks)
+        step_ok = per / 7 <= SIM_TARGET_S
+        ok &= step_ok
+        held = sum(r.success for r in runs)
+        print(
+            f"  {name:<26}{len(disks)} disks, {per:.2f} s each ({per / 7:.3f} s per step, "
+            f"target <= {SIM_TARGET_S} s) {'ok' if step_ok else 'SLOW'}; {held} held"
+        )
+    return ok
+
+
 def main() -> int:
     from shapecli.app.pipeline import synthesize_design
     from shapecli.config import load_task
@@ -290,6 +324,7 @@ def main() -> int:
                 f"  --jobs 1: {walls[1]:.2f} s, --jobs 2: {walls[2]:.2f} s, speed-up "
                 f"x{ratio:.2f} (target >= 1.7) {verdict}"
             )
+        ok &= simulate_times()
         help_time = median_time(lambda: run([*SHAPECLI, "--help"]), 7)
         help_ok = help_time <= HELP_TARGET_S
         ok &= help_ok

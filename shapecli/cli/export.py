@@ -22,6 +22,7 @@ from shapecli.cli.common import (
     write_all,
 )
 from shapecli.config import EXPORT_FORMATS, design_part_model
+from shapecli.errors import ShapeError
 from shapecli.export import is_hand_design, part_for_design
 from shapecli.export.units import has_ocp
 
@@ -47,6 +48,14 @@ def export(
     ] = None,
     step: Annotated[
         bool, typer.Option("--step", help="STEP B-rep solid (needs shapecli[step]).")
+    ] = False,
+    mjcf: Annotated[
+        bool,
+        typer.Option(
+            "--mjcf",
+            help="MuJoCo model (NAME.xml, metres): palm, convex finger pieces, joints, "
+            "one motor, as `simulate` builds it (planar grippers; needs shapecli[sim]).",
+        ),
     ] = False,
     annotate: Annotated[
         bool, typer.Option("--annotate", help="SVG: mark each family's contacts (not for cutting).")
@@ -88,7 +97,7 @@ def export(
     except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
         raise fail(f"{source}: not a shapecli design file ({e})") from None
     flags = {"svg": svg, "dxf": dxf, "stl": stl, "3mf": three_mf, "step": step, "glb": glb}
-    formats = [f for f, on in flags.items() if on] or asked
+    formats = [f for f, on in flags.items() if on] or ([] if mjcf else asked)
     out_dir = out if out is not None else design_file.parent
     files = export_or_fail(
         source,
@@ -99,6 +108,8 @@ def export(
         annotate or design.get("export", {}).get("annotate", False),
         closed_on,
     )
+    if mjcf:
+        files[f"{design['name']}.xml"] = _mjcf_or_fail(source, design, part_model)
     written = write_all(out_dir, files)
     if json_out:
         emit_json({"written": [str(p) for p in written]})
@@ -114,3 +125,19 @@ def export(
             )
         for path in written:
             typer.echo(f"wrote {path}")
+
+
+def _mjcf_or_fail(source: str, design: dict, part_model) -> bytes:
+    """The design's MuJoCo model (a planar gripper's), or exit 2 saying why not."""
+    from shapecli.sim import has_mujoco
+
+    if part_model is None:
+        raise fail(f"{source}: --mjcf: hand designs are not modelled yet (planar grippers are)")
+    if not has_mujoco():
+        raise fail("--mjcf needs MuJoCo: pip install 'shapecli[sim]'")
+    from shapecli.sim.mjcf import gripper_mjcf
+
+    try:
+        return gripper_mjcf(design, part_model)
+    except ShapeError as e:
+        raise fail(f"{source}: --mjcf: {e}") from None

@@ -45,6 +45,9 @@ def simulate(
     mass: Annotated[float, typer.Option("--mass", min=0.0, help="The object's mass (kg).")] = (
         SimSettings.object_mass
     ),
+    jobs: Annotated[
+        int, typer.Option("--jobs", "-j", min=1, help="Processes: objects simulated in parallel.")
+    ] = 1,
     out: Annotated[
         Path | None,
         typer.Option("--out", "-o", help="Folder for simulation.json (default: the design's)."),
@@ -79,7 +82,7 @@ def simulate(
             typer.echo(f"\rsimulated {done} of {total} objects", err=True, nl=done == total)
 
     try:
-        result = simulate_design(design, part_model, settings, objects.value, progress)
+        result = simulate_design(design, part_model, settings, objects.value, progress, jobs)
     except ShapeError as e:
         raise fail(f"{source}: {e}") from None
     result = {"design": source, **result}

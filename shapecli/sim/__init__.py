@@ -28,10 +28,12 @@ def simulate_design(
     settings: SimSettings | None = None,
     objects: str = "sampled",
     progress=None,
+    jobs: int = 1,
 ) -> dict:
     """``{"objects": [...], "summary": {...}}`` for a planar gripper's design file (its
     part from ``part_model``, the file's ``export.part``); ``objects``: ``sampled`` or
-    ``all``; ``progress(done, total)`` after each object. A hand design, or a gripper
+    ``all``; ``progress(done, total)`` after each object; ``jobs`` processes (each object
+    is simulated alone: the same rows in the same order). A hand design, or a gripper
     with no disks, is refused (:class:`~shapecli.errors.ExportError`) with the reason."""
     from shapecli.sim.planar import PlanarGripper, planar_objects, simulate_object
 
@@ -50,11 +52,28 @@ def simulate_design(
     if not disks:
         raise ExportError("simulate: the design has no disks to close on (no disk targets)")
     gripper = PlanarGripper.of(design, part_model)
-    rows = []
-    for k, disk in enumerate(disks):
-        rows.append(simulate_object(gripper, disk, settings).to_dict())
+    rows: list = [None] * len(disks)
+
+    def done(k: int, run) -> None:
+        rows[k] = run.to_dict()
         if progress is not None:
-            progress(k + 1, len(disks))
+            progress(sum(r is not None for r in rows), len(disks))
+
+    if jobs <= 1:
+        for k, disk in enumerate(disks):
+            done(k, simulate_object(gripper, disk, settings))
+    else:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        spawn = multiprocessing.get_context("spawn")  # MuJoCo and BLAS run threads
+        with ProcessPoolExecutor(min(jobs, len(disks)), mp_context=spawn) as pool:
+            futures = {
+                pool.submit(simulate_object, gripper, disk, settings): k
+                for k, disk in enumerate(disks)
+            }
+            for future in as_completed(futures):
+                done(futures[future], future.result())
     return {"objects": rows, "summary": _summary(rows, settings)}
 
 

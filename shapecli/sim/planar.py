@@ -30,6 +30,9 @@ DIRECTIONS = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 
 DIRECTIONS |= {"+z": (0, 0, 1), "-z": (0, 0, -1)}
 CLOSING_SHARE = 0.5  # of the closing time, to cross the whole travel at full torque
 ARMATURE = 1e-3  # s: the motor's reflected inertia against its damping (a time constant)
+# the disk is this share of the plate's thickness, centred on it: it meets the plate's
+# sides, never their edges (whose tilted normals squeeze a disk out of the plane)
+OBJECT_THICKNESS = 0.9
 MOVED_REL = 1e-3  # an object moved by this share of its radius is no longer where placed
 SETTLED_REL = 1e-3  # an object at rest moves less than this share of its radius per second
 SETTLE_CHUNK_S = 0.05  # s between the checks that it rests
@@ -49,6 +52,7 @@ class PlanarGripper:
     palm: tuple | None
     units: str
     size: float
+    metres: float  # one task unit in metres
 
     @classmethod
     def of(cls, design: dict, part_model) -> PlanarGripper:
@@ -73,6 +77,7 @@ class PlanarGripper:
             box,
             design["units"],
             float(np.max(np.ptp(points, axis=0))),
+            metres_per_unit(design["units"]),
         )
 
 
@@ -152,11 +157,16 @@ def _finite(x):
 
 
 def build_model(gripper: PlanarGripper, disk: dict, settings: SimSettings, torque: float):
-    """The MuJoCo model of the gripper open at the travel's start and the disk at its
-    centre: (model, names of the finger bodies, the object's body name)."""
+    """The compiled MuJoCo model of the gripper and the disk at its centre."""
+    return gripper_spec(gripper, disk, settings, torque).compile()
+
+
+def gripper_spec(gripper: PlanarGripper, disk: dict | None, settings: SimSettings, torque: float):
+    """The MjSpec of the gripper (palm, fingers on their joints, one motor of stall
+    ``torque``) and, with ``disk``, the disk free at its centre."""
     import mujoco
 
-    s = metres_per_unit(gripper.units)
+    s = gripper.metres
     spec = new_spec(settings)
     th = gripper.thickness * s
     mech = gripper.mechanism
@@ -240,21 +250,31 @@ def build_model(gripper: PlanarGripper, disk: dict, settings: SimSettings, torqu
     motor.gainprm[0] = 1.0
     motor.ctrlrange = [-abs(torque), abs(torque)]
     motor.ctrllimited = True
+    if disk is None:
+        return spec
     cx, cy = (float(v) for v in disk["center"])
     obj = spec.worldbody.add_body(name="object", pos=[cx * s, cy * s, 0.5 * th])
     obj.add_freejoint()
     obj.add_geom(
         name="object",
         type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-        size=[float(disk["radius"]) * s, 0.5 * th],
+        size=[float(disk["radius"]) * s, 0.5 * OBJECT_THICKNESS * th],
         mass=settings.object_mass,
         contype=OBJECT,
         conaffinity=FINGER | PALM,
         friction=[settings.friction, 0.005, 0.0001],
         **contact_params(settings),
     )
-    model = spec.compile()
-    return model
+    return spec
+
+
+def stall_torque(gripper: PlanarGripper, disk: dict | None, settings: SimSettings) -> float:
+    """The motor's stall torque (N m; a prismatic joint's force, N) that gives the settings'
+    grip force at ``disk``'s planned contact (at the part's extent without a disk)."""
+    if disk is None:
+        lever = 1.0 if gripper.mechanism.kind != "revolute" else gripper.size
+        return settings.grip_force * lever * (1.0 if lever == 1.0 else gripper.metres)
+    return settings.grip_force * _lever(gripper, disk)
 
 
 def _lever(gripper: PlanarGripper, disk: dict) -> float:
@@ -264,7 +284,7 @@ def _lever(gripper: PlanarGripper, disk: dict) -> float:
         return 1.0
     c = np.asarray(gripper.mechanism.center, dtype=float)
     p = np.asarray(disk["planned"][0], dtype=float)
-    return float(np.linalg.norm(p - c)) * metres_per_unit(gripper.units)
+    return float(np.linalg.norm(p - c)) * gripper.metres
 
 
 def _finger_contacts(model, data, body_ids: list[int], obj_geom: int):
@@ -352,8 +372,8 @@ def simulate_object(gripper: PlanarGripper, disk: dict, settings: SimSettings) -
     hold it under gravity in six directions."""
     import mujoco
 
-    s = metres_per_unit(gripper.units)
-    torque = settings.grip_force * _lever(gripper, disk)
+    s = gripper.metres
+    torque = stall_torque(gripper, disk, settings)
     model = build_model(gripper, disk, settings, torque)
     data = mujoco.MjData(model)
     lo = gripper.mechanism.travel[0]

@@ -46,7 +46,7 @@ def test_the_pose_invariant_fingers_centre_the_disk_and_hold_it(shipped):
 def test_simulate_writes_its_report_and_refuses_a_hand(shipped, tmp_path):
     """The command writes simulation.json (objects and summary as --json prints them);
     a hand's design file is refused (exit 2), nothing written."""
-    design = dict(shipped.outcome("scale_invariant_gripper").design_dict)
+    design = json.loads(json.dumps(shipped.outcome("scale_invariant_gripper").design_dict))
     for target in design["targets"]:  # two disks keep it short
         target["objects"] = [o for o in target["objects"] if o["sampled"]][:4]
     path = tmp_path / "design.json"
@@ -61,6 +61,10 @@ def test_simulate_writes_its_report_and_refuses_a_hand(shipped, tmp_path):
     for key in ("target", "object", "finger", "success", "settled_contact_error"):
         assert key in row
     assert set(row["gravity"]) == {"+x", "-x", "+y", "-y", "+z", "-z"}
+    # two processes: the same rows, in the same order
+    parallel = CliRunner().invoke(app, ["simulate", str(path), "--json", "--jobs", "2"])
+    assert parallel.exit_code == 0, parallel.output
+    assert json.loads(parallel.stdout)["objects"] == written["objects"]
     hand = tmp_path / "hand"
     hand.mkdir()
     (hand / "design.json").write_text(
@@ -70,3 +74,44 @@ def test_simulate_writes_its_report_and_refuses_a_hand(shipped, tmp_path):
     assert refused.exit_code == 2
     assert "hand designs are not simulated yet" in refused.output
     assert not (hand / "simulation.json").exists()
+
+
+def test_the_mjcf_export_loads_and_grasps_as_simulate_does(shipped, tmp_path):
+    """`shapecli export --mjcf`: the model loads in MuJoCo with the palm, both fingers on
+    joints limited to the design's travel and one motor; with a disk added where the
+    design plans one, the motor closes the fingers onto it (both touch it)."""
+    import mujoco
+
+    design = shipped.outcome("scale_invariant_gripper").design_dict
+    path = tmp_path / "design.json"
+    path.write_text(json.dumps(design))
+    result = CliRunner().invoke(app, ["export", str(path), "--mjcf"])
+    assert result.exit_code == 0, result.output
+    xml = (tmp_path / f"{design['name']}.xml").read_text()
+    model = mujoco.MjModel.from_xml_string(xml)
+    assert model.njnt == 2 and model.nu == 1
+    lo, hi = (v * 3.141592653589793 / 180 for v in design["mechanism"]["travel_deg"])
+    assert abs(model.jnt_range[0][0] - lo) < 1e-5 and abs(model.jnt_range[0][1] - hi) < 1e-5
+    spec = mujoco.MjSpec.from_string(xml)
+    disk = planar_objects(design)[10]
+    body = spec.worldbody.add_body(pos=[disk["center"][0] * 1e-3, disk["center"][1] * 1e-3, 4e-3])
+    body.add_freejoint()
+    body.add_geom(
+        name="disk",
+        type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        size=[disk["radius"] * 1e-3, 3e-3],
+        mass=0.05,
+        contype=2,
+        conaffinity=5,
+    )
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    data.qpos[:2] = lo
+    data.ctrl[0] = model.actuator_ctrlrange[0][1]
+    for _ in range(2000):
+        mujoco.mj_step(model, data)
+    geom = model.geom("disk").id
+    touching = {
+        int(model.geom_bodyid[g]) for c in data.contact[: data.ncon] for g in c.geom if g != geom
+    }
+    assert {model.body("finger0").id, model.body("finger1").id} <= touching
