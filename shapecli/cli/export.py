@@ -57,6 +57,14 @@ def export(
             "one motor, as `simulate` builds it (planar grippers; needs shapecli[sim]).",
         ),
     ] = False,
+    urdf: Annotated[
+        bool,
+        typer.Option(
+            "--urdf",
+            help="URDF robot (NAME.urdf, NAME-meshes/: binary STL in metres; visual plates, "
+            "convex collision pieces, inertias at PLA's density; planar grippers).",
+        ),
+    ] = False,
     annotate: Annotated[
         bool, typer.Option("--annotate", help="SVG: mark each family's contacts (not for cutting).")
     ] = False,
@@ -97,7 +105,7 @@ def export(
     except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
         raise fail(f"{source}: not a shapecli design file ({e})") from None
     flags = {"svg": svg, "dxf": dxf, "stl": stl, "3mf": three_mf, "step": step, "glb": glb}
-    formats = [f for f, on in flags.items() if on] or ([] if mjcf else asked)
+    formats = [f for f, on in flags.items() if on] or ([] if mjcf or urdf else asked)
     out_dir = out if out is not None else design_file.parent
     files = export_or_fail(
         source,
@@ -109,7 +117,9 @@ def export(
         closed_on,
     )
     if mjcf:
-        files[f"{design['name']}.xml"] = _mjcf_or_fail(source, design, part_model)
+        files[f"{design['name']}.xml"] = _robot_or_fail(source, design, part_model, "mjcf")
+    if urdf:
+        files.update(_robot_or_fail(source, design, part_model, "urdf"))
     written = write_all(out_dir, files)
     if json_out:
         emit_json({"written": [str(p) for p in written]})
@@ -127,17 +137,21 @@ def export(
             typer.echo(f"wrote {path}")
 
 
-def _mjcf_or_fail(source: str, design: dict, part_model) -> bytes:
-    """The design's MuJoCo model (a planar gripper's), or exit 2 saying why not."""
+def _robot_or_fail(source: str, design: dict, part_model, kind: str):
+    """The design's MuJoCo model (``mjcf``: its bytes) or URDF robot (``urdf``: its files),
+    a planar gripper's, or exit 2 saying why not."""
     from shapecli.sim import has_mujoco
 
     if part_model is None:
-        raise fail(f"{source}: --mjcf: hand designs are not modelled yet (planar grippers are)")
-    if not has_mujoco():
+        raise fail(f"{source}: --{kind}: hand designs are not modelled yet (planar grippers are)")
+    if kind == "mjcf" and not has_mujoco():
         raise fail("--mjcf needs MuJoCo: pip install 'shapecli[sim]'")
     from shapecli.sim.mjcf import gripper_mjcf
+    from shapecli.sim.urdf import gripper_urdf
 
     try:
-        return gripper_mjcf(design, part_model)
+        return (
+            gripper_mjcf(design, part_model) if kind == "mjcf" else gripper_urdf(design, part_model)
+        )
     except ShapeError as e:
-        raise fail(f"{source}: --mjcf: {e}") from None
+        raise fail(f"{source}: --{kind}: {e}") from None

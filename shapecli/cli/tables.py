@@ -283,12 +283,14 @@ def simulation_table(result: dict, units: str) -> str:
     each gravity direction held, the largest offset and penetration; then the summary."""
     rows = [
         f"  {'object':<22}{'first err':>10}{'settled err':>12}  {'gravity +x -x +y -y +z -z':<27}"
+        f"{'push +x -x +y -y':<18}"
         f"{'offset':>10}{'penetr.':>10}{'mu needed':>10}"
     ]
     for r in result["objects"]:
         err, first = r["settled_contact_error"], r["first_contact_error"]
         held = " ".join(f"{'ok' if g['held'] else 'NO':>2}" for g in r["gravity"].values())
         held = held or "(not closed)"
+        pushed = " ".join(f"{'ok' if g['held'] else 'NO':>2}" for g in r.get("pushes", {}).values())
 
         def num(x):
             return "-" if x is None else f"{x:.3g}"
@@ -296,13 +298,13 @@ def simulation_table(result: dict, units: str) -> str:
         rows.append(
             f"  {r['object']:<22}{'-' if first is None else f'{100 * first:.2f} %':>10}"
             f"{'-' if err is None else f'{100 * err:.2f} %':>12}  "
-            f"{held:<27}{num(r['final_offset']):>10}{num(r['penetration']):>10}"
+            f"{held:<27}{pushed:<18}{num(r['final_offset']):>10}{num(r['penetration']):>10}"
             f"{num(r.get('friction_needed')):>10}"
         )
     s = result["summary"]
     worst = s["max_settled_contact_error"]
     rows.append(
-        f"  {s['success']} of {s['objects']} objects held in every direction (friction "
+        f"  {s['success']} of {s['objects']} objects held under gravity and pushes (friction "
         f"{s['friction']:g}); settled contact within "
         f"{'-' if worst is None else f'{100 * worst:.2f} %'} of the object's radius from the "
         f"plan; lengths in {units or 'task units'}"

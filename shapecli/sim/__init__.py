@@ -83,12 +83,17 @@ def _summary(rows: list[dict], settings: SimSettings) -> dict:
     for r in rows:
         for label, g in r["gravity"].items():
             directions.setdefault(label, []).append(g["held"])
+    pushes = {}
+    for r in rows:
+        for label, g in r["pushes"].items():
+            pushes.setdefault(label, []).append(g["held"])
     needed = [r["friction_needed"] for r in rows if r.get("friction_needed") is not None]
     return {
         "objects": len(rows),
         "success": sum(r["success"] for r in rows),
         "max_settled_contact_error": max(errors) if errors else None,
         "gravity_held": {k: sum(v) for k, v in directions.items()},
+        "pushes_held": {k: sum(v) for k, v in pushes.items()},
         "friction": settings.friction,
         "friction_needed_out_of_plane": max(needed) if needed else None,
         "settings": {k: v for k, v in vars(settings).items() if not math.isnan(v)},

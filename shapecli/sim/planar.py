@@ -28,6 +28,8 @@ __all__ = ["GraspRun", "PlanarGripper", "planar_objects", "simulate_object"]
 FINGER, OBJECT, PALM = 1, 2, 4  # contact bits: fingers and the palm touch objects only
 DIRECTIONS = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 0)}
 DIRECTIONS |= {"+z": (0, 0, 1), "-z": (0, 0, -1)}
+LAST_SHARE = 0.2  # of a hold over which the fingers must still touch the object
+PUSH_SHARE = 0.1  # of a hold the push lasts (Fit2Form: 20 of 200 steps)
 CLOSING_SHARE = 0.5  # of the closing time, to cross the whole travel at full torque
 ARMATURE = 1e-3  # s: the motor's reflected inertia against its damping (a time constant)
 # the disk is this share of the plate's thickness, centred on it: it meets the plate's
@@ -129,10 +131,12 @@ class GraspRun:
     friction_needed: float  # to hold the object's weight out of the plane by friction alone
     first_contact_error: float  # where fingers first touched it (still in place): the plan
     gravity: dict = field(default_factory=dict)
+    pushes: dict = field(default_factory=dict)
 
     @property
     def success(self) -> bool:
-        return self.closed and all(g["held"] for g in self.gravity.values())
+        tests = [*self.gravity.values(), *self.pushes.values()]
+        return self.closed and all(g["held"] for g in tests)
 
     def to_dict(self) -> dict:
         g = self.gravity.values()
@@ -149,6 +153,7 @@ class GraspRun:
             "creep_rate": max((x["creep_rate"] for x in g), default=None),
             "penetration": max((x["penetration"] for x in g), default=None),
             "gravity": self.gravity,
+            "pushes": self.pushes,
         }
 
 
@@ -231,7 +236,7 @@ def gripper_spec(gripper: PlanarGripper, disk: dict | None, settings: SimSetting
                 conaffinity=OBJECT,
                 friction=[settings.friction, 0.005, 0.0001],
                 **contact_params(settings),
-                density=1200.0,
+                density=settings.density,
             )
     if gripper.mirror_x is not None:
         spec.add_equality(
@@ -413,30 +418,60 @@ def simulate_object(gripper: PlanarGripper, disk: dict, settings: SimSettings) -
     )
     if not closed:
         return run
-    state = (data.qpos.copy(), data.qvel.copy(), data.act.copy(), data.time)
-    start = data.xpos[obj_body].copy()
-    steps = int(settings.hold_s / settings.timestep)
+    grasp = Grasp(model, data, bodies, obj_body, obj_geom, s, r)
     for label, direction in DIRECTIONS.items():
-        data.qpos[:], data.qvel[:], data.act[:] = state[0], state[1], state[2]
-        data.time = state[3]
-        model.opt.gravity[:] = settings.gravity * np.asarray(direction, dtype=float)
+        gravity = settings.gravity * np.asarray(direction, dtype=float)
+        run.gravity[label] = grasp.hold(gravity, np.zeros(3), settings.hold_s, settings)
+    for label, direction in DIRECTIONS.items():
+        if label[1] == "z":  # the pushes of Fit2Form's protocol: in the plane
+            continue
+        push = settings.push_force * np.asarray(direction, dtype=float)
+        run.pushes[label] = grasp.hold(np.zeros(3), push, settings.hold_s, settings)
+    return run
+
+
+class Grasp:
+    """A settled grasp to test from: each test starts from the same state."""
+
+    def __init__(self, model, data, bodies, body: int, geom: int, metres: float, radius: float):
+        self.model, self.data, self.bodies = model, data, bodies
+        self.body, self.geom, self.metres, self.radius = body, geom, metres, radius
+        self.state = (data.qpos.copy(), data.qvel.copy(), data.act.copy(), data.time)
+        self.start = data.xpos[body].copy()
+
+    def hold(self, gravity, push, seconds: float, settings: SimSettings) -> dict:
+        """Gravity (m/s^2) for ``seconds``, and ``push`` (N) on the object over the first
+        ``PUSH_SHARE`` of them: whether both fingers still touch it (over the last
+        ``LAST_SHARE`` of the hold) and it moved less than half its radius; its offset
+        and creep (task units, per s over the last half) and the deepest penetration
+        (task units)."""
+        import mujoco
+
+        model, data, s = self.model, self.data, self.metres
+        data.qpos[:], data.qvel[:], data.act[:] = self.state[0], self.state[1], self.state[2]
+        data.time = self.state[3]
+        model.opt.gravity[:] = gravity
         mujoco.mj_forward(model, data)
-        deepest, half = 0.0, None
+        steps = int(seconds / settings.timestep)
+        deepest, half, touched = 0.0, None, set()
         for n in range(steps):
+            data.xfrc_applied[self.body, :3] = push if n < PUSH_SHARE * steps else 0.0
             mujoco.mj_step(model, data)
             if n == steps // 2:
-                half = (data.xpos[obj_body].copy(), data.time)
-            if n % 50 == 0:
-                deepest = max(deepest, _finger_contacts(model, data, [], obj_geom)[1])
-        points, depth, _ = _finger_contacts(model, data, bodies, obj_geom)
-        offset = float(np.linalg.norm(data.xpos[obj_body] - start)) / s
-        creep = float(np.linalg.norm(data.xpos[obj_body] - half[0])) / (data.time - half[1]) / s
-        held = all(p is not None for p in points.values()) and offset < 0.5 * r
-        run.gravity[label] = {
+                half = (data.xpos[self.body].copy(), data.time)
+            if n % 10 == 0:
+                points, depth, _ = _finger_contacts(model, data, self.bodies, self.geom)
+                deepest = max(deepest, depth)
+                if n >= (1.0 - LAST_SHARE) * steps:  # a contact may flicker for a step
+                    touched |= {b for b, p in points.items() if p is not None}
+        data.xfrc_applied[self.body, :3] = 0.0
+        model.opt.gravity[:] = 0.0
+        offset = float(np.linalg.norm(data.xpos[self.body] - self.start)) / s
+        creep = float(np.linalg.norm(data.xpos[self.body] - half[0])) / (data.time - half[1]) / s
+        held = touched == set(self.bodies) and offset < 0.5 * self.radius
+        return {
             "held": bool(held),
             "offset": offset,
             "creep_rate": creep,
-            "penetration": max(deepest, depth) / s,
+            "penetration": deepest / s,
         }
-    model.opt.gravity[:] = 0.0
-    return run

@@ -5,7 +5,7 @@ API, SI units, and the contact settings that keep friction-held objects from cre
 Defaults follow the peers the issue names, so the numbers compare: an object of 0.05 kg
 (Fit2Form), friction 0.5 between finger and object (GraspIt!'s plastic-plastic 0.3 and
 plastic-rubber 1.0 bracket it), gravity held for 0.5 s in each of six directions
-(DexGraspNet: 100 steps).
+(DexGraspNet: 100 steps), and pushes of 1.5 N in the plane's four directions (Fit2Form).
 """
 
 from __future__ import annotations
@@ -20,7 +20,8 @@ class SimSettings:
     """How a grasp is simulated: friction (finger-object and palm-object), the object's
     mass (kg), the grip (the normal force the motor's stall torque gives at the planned
     contact, N), the timestep (s), how long the fingers close and how long each gravity
-    direction is held (s), gravity (m/s^2)."""
+    direction is held (s), gravity (m/s^2), the push on the object in each direction of
+    the plane (N, Fit2Form's 1.5 N, over a tenth of a hold)."""
 
     friction: float = 0.5
     object_mass: float = 0.05
@@ -29,6 +30,8 @@ class SimSettings:
     close_s: float = 0.6
     hold_s: float = 0.5
     gravity: float = 9.81
+    push_force: float = 1.5
+    density: float = 1240.0  # kg/m^3: a printed part (PLA, solid)
     impratio: float = 10.0
 
 

@@ -2,7 +2,9 @@
 six directions, the file contract (issue "Physics check")."""
 
 import json
+import math
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -25,7 +27,7 @@ def _runs(shipped, name: str, every: int = 4):
 def test_the_scale_invariant_grasp_settles_on_the_planned_contacts_and_holds(shipped):
     """Every fourth sampled disk: the grasp settles under the motor's stall torque within 2 %
     of the disk's radius of the planned contacts, and holds under gravity in each of six
-    directions."""
+    directions and against 1.5 N pushes in the plane's four."""
     for disk, run in _runs(shipped, "scale_invariant_gripper"):
         assert run.closed, disk
         assert run.settled_contact_error <= 0.02, (disk, run.settled_contacts)
@@ -61,6 +63,7 @@ def test_simulate_writes_its_report_and_refuses_a_hand(shipped, tmp_path):
     for key in ("target", "object", "finger", "success", "settled_contact_error"):
         assert key in row
     assert set(row["gravity"]) == {"+x", "-x", "+y", "-y", "+z", "-z"}
+    assert set(row["pushes"]) == {"+x", "-x", "+y", "-y"}
     # two processes: the same rows, in the same order
     parallel = CliRunner().invoke(app, ["simulate", str(path), "--json", "--jobs", "2"])
     assert parallel.exit_code == 0, parallel.output
@@ -115,3 +118,46 @@ def test_the_mjcf_export_loads_and_grasps_as_simulate_does(shipped, tmp_path):
         int(model.geom_bodyid[g]) for c in data.contact[: data.ncon] for g in c.geom if g != geom
     }
     assert {model.body("finger0").id, model.body("finger1").id} <= touching
+
+
+def test_the_urdf_export_loads_with_its_meshes_masses_and_convex_collision(shipped, tmp_path):
+    """`shapecli export --urdf`, read back by yourdfpy: both finger joints limited to the
+    travel (finger 1 mimics finger 0), each finger's mass PLA's density times its plate's
+    volume (the part's area x thickness, in metres), its collision pieces convex and
+    together exactly the plate's outline extruded (its bore, which no object reaches,
+    filled)."""
+    import trimesh
+    import yourdfpy
+
+    from shapecli.design.part import part_for_design
+
+    design = shipped.outcome("scale_invariant_gripper").design_dict
+    path = tmp_path / "design.json"
+    path.write_text(json.dumps(design))
+    result = CliRunner().invoke(app, ["export", str(path), "--urdf"])
+    assert result.exit_code == 0, result.output
+    robot = yourdfpy.URDF.load(str(tmp_path / f"{design['name']}.urdf"))
+    joints = {j.name: j for j in robot.robot.joints}
+    lo, hi = (math.radians(v) for v in design["mechanism"]["travel_deg"])
+    for joint in joints.values():
+        assert joint.limit.lower == pytest.approx(lo) and joint.limit.upper == pytest.approx(hi)
+    assert joints["finger1.joint"].mimic.joint == "finger0.joint"
+    part, _ = part_for_design(design, design_part_model(design))
+    volume = part.area * part.thickness * 1e-9  # mm^3 -> m^3
+    links = {link.name: link for link in robot.robot.links}
+    for name in ("finger0", "finger1"):
+        link = links[name]
+        assert link.inertial.mass == pytest.approx(SimSettings().density * volume, rel=1e-6)
+        pieces = [
+            trimesh.load(tmp_path / c.geometry.mesh.filename, force="mesh") for c in link.collisions
+        ]
+        assert all(p.is_convex for p in pieces)
+        outline = sum(max(_area(p), 0.0) for p in part.polygons)  # the bore is filled
+        assert sum(p.volume for p in pieces) == pytest.approx(
+            outline * part.thickness * 1e-9, rel=1e-6
+        )
+
+
+def _area(p) -> float:
+    x, y = np.asarray(p, dtype=float).T
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))

@@ -1,0 +1,150 @@
+"""A planar gripper as a URDF robot (issue "Physics check", export): the palm as the base
+link, each finger a link on its joint (limits: the travel; the mirrored finger mimics
+finger 0), its plate as a binary STL in metres for the visual, its convex pieces as the
+collision (a simulator hulls each mesh: the pieces keep the working edge's concavity), and
+its mass and inertia from the plate's solid at the settings' density."""
+
+from __future__ import annotations
+
+import math
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+from shapecli.design.part import part_for_design
+from shapecli.sim.planar import PlanarGripper, planar_objects, stall_torque
+from shapecli.sim.world import SimSettings
+
+__all__ = ["gripper_urdf"]
+
+JOINT_SPEED = 2.0  # rad/s (m/s for a slide): the limit the URDF states, a servo's
+
+
+def _stl(vertices: np.ndarray, faces: np.ndarray) -> bytes:
+    import trimesh
+
+    return trimesh.Trimesh(vertices, faces, process=False).export(file_type="stl")
+
+
+def _prism(polygon: np.ndarray, thickness: float) -> tuple[np.ndarray, np.ndarray]:
+    """A convex polygon (m, 2) extruded from z = 0 to ``thickness``: vertices and faces."""
+    import trimesh
+
+    points = np.concatenate([np.c_[polygon, np.zeros(len(polygon))]] * 2)
+    points[len(polygon) :, 2] = thickness
+    hull = trimesh.convex.convex_hull(points)
+    return np.asarray(hull.vertices), np.asarray(hull.faces)
+
+
+def gripper_urdf(design: dict, part_model, settings: SimSettings | None = None) -> dict:
+    """{file name: bytes}: ``NAME.urdf`` and its meshes (``NAME-meshes/``), in metres."""
+    import trimesh
+
+    settings = settings or SimSettings()
+    gripper = PlanarGripper.of(design, part_model)
+    part, _ = part_for_design(design, part_model)
+    name = design["name"]
+    s, th = gripper.metres, gripper.thickness * gripper.metres
+    mesh = part.solid().to_mesh()
+    plate = (np.asarray(mesh.vert_properties[:, :3], dtype=float), np.asarray(mesh.tri_verts))
+    mech = gripper.mechanism
+    lo, hi = mech.travel
+    disks = planar_objects(design)
+    effort = stall_torque(gripper, disks[0] if disks else None, settings)
+    files: dict = {}
+    links, joints = [_palm_link(gripper, s)], []
+    for k, sign in enumerate([1.0] if gripper.mirror_x is None else [1.0, -1.0]):
+        link = f"finger{k}"
+        origin = np.zeros(2)
+        if mech.kind == "revolute":
+            origin = np.asarray(mech.center, dtype=float)
+            if sign < 0:
+                origin = np.array([2 * gripper.mirror_x - origin[0], origin[1]])
+        verts, faces = plate[0].copy(), plate[1].copy()
+        if sign < 0:  # the mirror image, its faces turned back outwards
+            verts[:, 0] = 2 * gripper.mirror_x - verts[:, 0]
+            faces = faces[:, ::-1]
+        verts[:, :2] -= origin
+        verts *= s
+        visual = f"{name}-meshes/{link}.stl"
+        files[visual] = _stl(verts, faces)
+        solid = trimesh.Trimesh(verts, faces, process=False)
+        mass = settings.density * float(solid.volume)
+        inertia = settings.density * np.asarray(solid.moment_inertia)  # about the centroid
+        collisions = []
+        for j, piece in enumerate(gripper.pieces):
+            xy = np.asarray(piece, dtype=float)
+            if sign < 0:
+                xy = np.stack([2 * gripper.mirror_x - xy[:, 0], xy[:, 1]], -1)
+            path = f"{name}-meshes/{link}-collision-{j:03d}.stl"
+            files[path] = _stl(*_prism((xy - origin) * s, th))
+            collisions.append(path)
+        links.append(_finger_link(link, visual, collisions, mass, solid.center_mass, inertia))
+        joints.append(_joint(link, mech, origin * s, sign, lo, hi, s, effort, k > 0))
+    robot = "\n".join(
+        [
+            '<?xml version="1.0"?>',
+            f"<robot name={quoteattr(name)}>",
+            *links,
+            *joints,
+            "</robot>",
+            "",
+        ]
+    )
+    return {f"{name}.urdf": robot.encode(), **files}
+
+
+def _palm_link(gripper: PlanarGripper, s: float) -> str:
+    if gripper.palm is None:
+        return '  <link name="palm"/>'
+    (cx, cy), (hw, hh) = gripper.palm
+    th = gripper.thickness * s
+    box = f'<box size="{2 * hw * s:.9g} {2 * hh * s:.9g} {3 * th:.9g}"/>'
+    origin = f'<origin xyz="{cx * s:.9g} {cy * s:.9g} {0.5 * th:.9g}"/>'
+    geometry = f"{origin}<geometry>{box}</geometry>"
+    return (
+        f'  <link name="palm">\n    <visual>{geometry}</visual>\n'
+        f"    <collision>{geometry}</collision>\n  </link>"
+    )
+
+
+def _finger_link(name, visual, collisions, mass, centre, inertia) -> str:
+    i = inertia
+    lines = [
+        f"  <link name={quoteattr(name)}>",
+        "    <inertial>",
+        f'      <origin xyz="{centre[0]:.9g} {centre[1]:.9g} {centre[2]:.9g}"/>',
+        f'      <mass value="{mass:.9g}"/>',
+        f'      <inertia ixx="{i[0, 0]:.9g}" ixy="{i[0, 1]:.9g}" ixz="{i[0, 2]:.9g}" '
+        f'iyy="{i[1, 1]:.9g}" iyz="{i[1, 2]:.9g}" izz="{i[2, 2]:.9g}"/>',
+        "    </inertial>",
+        f"    <visual><geometry><mesh filename={quoteattr(visual)}/></geometry></visual>",
+    ]
+    lines += [
+        f"    <collision><geometry><mesh filename={quoteattr(p)}/></geometry></collision>"
+        for p in collisions
+    ]
+    lines.append("  </link>")
+    return "\n".join(lines)
+
+
+def _joint(link, mech, origin, sign, lo, hi, s, effort, mimic) -> str:
+    if mech.kind == "revolute":
+        kind, axis, limits = "revolute", (0.0, 0.0, sign), (lo, hi)
+    else:
+        d = np.asarray(mech.direction, dtype=float)
+        kind, axis, limits = "prismatic", (d[0] * sign, d[1], 0.0), (lo * s, hi * s)
+    lines = [
+        f'  <joint name="{link}.joint" type="{kind}">',
+        '    <parent link="palm"/>',
+        f"    <child link={quoteattr(link)}/>",
+        f'    <origin xyz="{origin[0]:.9g} {origin[1]:.9g} 0"/>',
+        f'    <axis xyz="{axis[0]:.9g} {axis[1]:.9g} {axis[2]:.9g}"/>',
+        f'    <limit lower="{limits[0]:.9g}" upper="{limits[1]:.9g}" '
+        f'effort="{abs(effort):.9g}" velocity="{JOINT_SPEED:g}"/>',
+    ]
+    if mimic:
+        lines.append('    <mimic joint="finger0.joint" multiplier="1" offset="0"/>')
+    lines.append("  </joint>")
+    assert math.isfinite(limits[0]) and math.isfinite(limits[1])
+    return "\n".join(lines)
