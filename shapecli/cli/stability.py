@@ -33,6 +33,14 @@ def stability(
     out: OutOption = None,
     quiet: QuietOption = False,
     json_out: JsonOption = False,
+    simulate: Annotated[
+        bool,
+        typer.Option(
+            "--simulate",
+            help="Also in MuJoCo (the sim extra): the disk displaced by 0.1, the force with "
+            "which each pair of fingers pushes it back, and how much of it they remove.",
+        ),
+    ] = False,
     verbose: VerboseOption = False,
 ) -> None:
     """Grasp energy U(x) of eq. (16) against the disk's position (thesis §7.2, Fig. 26).
@@ -70,6 +78,8 @@ def stability(
             for c in curves
         ],
     }
+    if simulate:
+        payload["simulation"] = _simulated(task, design)
     written = [write_atomic(out_dir / f"{task.name}-stability.json", json.dumps(payload, indent=1))]
     written += save_figure(
         stability_figure(task, result), out_dir, f"{task.name}-stability", ("png", "svg")
@@ -94,6 +104,22 @@ def stability(
         f"  designed / straight: curvature x{curves[0].curvature() / curves[1].curvature():.2f}, "
         f"rise x{curves[0].rise(0.1) / curves[1].rise(0.1):.2f}"
     )
+    if simulate:
+        sim = payload["simulation"]
+        d, st = sim["designed"], sim["straight"]
+        typer.echo(
+            f"  MuJoCo, the disk displaced by {sim['x0']:g} (springs k_f, stall torque tau_m, "
+            "frictionless): pushed back with"
+        )
+        typer.echo(
+            f"    {d['restoring_force']:.4g} tau_m/unit (designed) and {st['restoring_force']:.4g}"
+            f" (straight): x{d['restoring_force'] / st['restoring_force']:.2f}; eq. 16 predicts "
+            f"{d['predicted_force']:.4g} and {st['predicted_force']:.4g}"
+        )
+        typer.echo(
+            f"    let go for {sim['hold_s']:g} s: recentring {d['recentring']:.4f} (designed), "
+            f"{st['recentring']:.4f} (straight)"
+        )
     if verbose:
         typer.echo(f"  {'x':>8}{'U designed':>14}{'U straight':>14}")
         for k in range(0, len(result.designed.x), 10):
@@ -103,3 +129,18 @@ def stability(
             )
     for path in written:
         typer.echo(f"wrote {path}")
+
+
+def _simulated(task, design) -> dict:
+    """The §7.2 displaced-disk simulation (:mod:`shapecli.sim.stability`), or exit 2."""
+    from shapecli.sim import SimSettings, has_mujoco
+
+    if not has_mujoco():
+        raise fail("--simulate needs MuJoCo: pip install 'shapecli[sim]'")
+    from shapecli.sim.stability import displaced_disk
+
+    try:
+        result = displaced_disk(task, design)
+    except ShapeError as e:
+        raise fail(f"{task.source}: --simulate: {e}") from None
+    return {**result, "hold_s": SimSettings().hold_s}

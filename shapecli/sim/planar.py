@@ -161,14 +161,52 @@ def _finite(x):
     return x if x is not None and math.isfinite(x) else None
 
 
+def _springs(spec, gripper: PlanarGripper, torque: float, stiffness: float, damping: float):
+    """The motor's shaft (a hinge of its own, driven by ``torque``) and a spring of
+    ``stiffness`` from it to each finger's joint: a fixed tendon q_motor - q_finger of rest
+    length 0. The shaft turns on past the travel's end by the springs' stretch at stall."""
+    import mujoco
+
+    lo, hi = gripper.mechanism.travel
+    shaft = spec.worldbody.add_body(name="motor")
+    shaft.add_joint(
+        name="motor.joint",
+        type=mujoco.mjtJoint.mjJNT_HINGE,
+        axis=[0.0, 0.0, 1.0],
+        range=[lo, hi + 2.0 * abs(torque) / stiffness],
+        limited=True,
+        damping=damping,
+        armature=ARMATURE * damping,
+    )
+    inertia = {"size": [1e-3], "mass": 1e-3, "contype": 0, "conaffinity": 0}
+    shaft.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, **inertia)
+    for k in range(1 if gripper.mirror_x is None else 2):
+        spring = spec.add_tendon(name=f"spring{k}", stiffness=stiffness, springlength=[0.0, 0.0])
+        spring.wrap_joint("motor.joint", 1.0)
+        spring.wrap_joint(f"finger{k}.joint", -1.0)
+    motor = spec.add_actuator(name="motor", target="motor.joint")
+    motor.trntype = mujoco.mjtTrn.mjTRN_JOINT
+    motor.gainprm[0] = 1.0
+    motor.ctrlrange = [-abs(torque), abs(torque)]
+    motor.ctrllimited = True
+
+
 def build_model(gripper: PlanarGripper, disk: dict, settings: SimSettings, torque: float):
     """The compiled MuJoCo model of the gripper and the disk at its centre."""
     return gripper_spec(gripper, disk, settings, torque).compile()
 
 
-def gripper_spec(gripper: PlanarGripper, disk: dict | None, settings: SimSettings, torque: float):
+def gripper_spec(
+    gripper: PlanarGripper,
+    disk: dict | None,
+    settings: SimSettings,
+    torque: float,
+    stiffness: float | None = None,
+):
     """The MjSpec of the gripper (palm, fingers on their joints, one motor of stall
-    ``torque``) and, with ``disk``, the disk free at its centre."""
+    ``torque``) and, with ``disk``, the disk free at its centre. With ``stiffness`` (N m
+    per rad; a revolute joint) the motor drives each finger through a spring (thesis §7.2,
+    eq. 16: each finger stops at its own first contact) instead of rigidly."""
     import mujoco
 
     s = gripper.metres
@@ -238,6 +276,9 @@ def gripper_spec(gripper: PlanarGripper, disk: dict | None, settings: SimSetting
                 **contact_params(settings),
                 density=settings.density,
             )
+    if stiffness is not None:
+        _springs(spec, gripper, torque, stiffness, damping)
+        return _with_disk(spec, gripper, disk, settings)
     if gripper.mirror_x is not None:
         spec.add_equality(
             type=mujoco.mjtEq.mjEQ_JOINT,
@@ -255,8 +296,17 @@ def gripper_spec(gripper: PlanarGripper, disk: dict | None, settings: SimSetting
     motor.gainprm[0] = 1.0
     motor.ctrlrange = [-abs(torque), abs(torque)]
     motor.ctrllimited = True
+    return _with_disk(spec, gripper, disk, settings)
+
+
+def _with_disk(spec, gripper: PlanarGripper, disk: dict | None, settings: SimSettings):
+    """``spec`` with the disk free at its centre (as thick as ``OBJECT_THICKNESS`` of the
+    plate, centred on it)."""
+    import mujoco
+
     if disk is None:
         return spec
+    s, th = gripper.metres, gripper.thickness * gripper.metres
     cx, cy = (float(v) for v in disk["center"])
     obj = spec.worldbody.add_body(name="object", pos=[cx * s, cy * s, 0.5 * th])
     obj.add_freejoint()

@@ -1,0 +1,35 @@
+"""Thesis §7.2 in MuJoCo (sim/stability.py): the disk displaced by 0.1 between spring-driven
+fingers, designed against straight, checked against eq. 16's energy curve."""
+
+import pytest
+from typer.testing import CliRunner
+
+pytest.importorskip("mujoco")
+
+from shapecli.cli import app  # noqa: E402
+from shapecli.sim.stability import displaced_disk  # noqa: E402
+from tests.helpers import TASKS  # noqa: E402
+
+
+def test_designed_fingers_push_a_displaced_disk_back_harder_than_straight_ones(shipped):
+    """The lateral force on the held disk, measured from the simulated contacts, is eq.
+    16's -dU/dx to 5 % for both pairs of fingers (an independent check of the energy
+    study), the designed fingers' at least 1.5 x the straight ones'; let go, the designed
+    fingers remove more of the displacement."""
+    task = shipped.task("stability_revolute")
+    result = displaced_disk(task, shipped.design("stability_revolute"))
+    for label in ("designed", "straight"):
+        row = result[label]
+        assert row["restoring_force"] == pytest.approx(row["predicted_force"], rel=0.05)
+    designed, straight = result["designed"], result["straight"]
+    assert designed["restoring_force"] >= 1.5 * straight["restoring_force"]
+    assert designed["recentring"] > straight["recentring"] > 0.5
+
+
+def test_a_linkage_finger_is_refused_with_its_reason(tmp_path):
+    """The Hoekens linkage's finger is not simulated: exit 2, saying why."""
+    task = TASKS / "stability_hoekens.yaml"
+    result = CliRunner().invoke(app, ["stability", str(task), "--simulate", "-o", str(tmp_path)])
+    assert result.exit_code == 2
+    assert "a hoekens finger (a linkage) is not simulated" in result.output
+    assert not list(tmp_path.iterdir())
