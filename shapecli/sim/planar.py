@@ -21,9 +21,18 @@ import numpy as np
 
 from shapecli.design.part import design_mechanism_of, part_for_design
 from shapecli.geometry.convex import convex_pieces
+from shapecli.geometry.polyline import signed_area
 from shapecli.sim.world import SimSettings, contact_params, metres_per_unit, new_spec
 
-__all__ = ["GraspRun", "PlanarGripper", "planar_objects", "simulate_object"]
+__all__ = [
+    "GraspRun",
+    "PlanarGripper",
+    "finger_contacts",
+    "gripper_spec",
+    "planar_objects",
+    "simulate_object",
+    "stall_torque",
+]
 
 FINGER, OBJECT, PALM = 1, 2, 4  # contact bits: fingers and the palm touch objects only
 DIRECTIONS = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 0)}
@@ -59,7 +68,7 @@ class PlanarGripper:
     @classmethod
     def of(cls, design: dict, part_model) -> PlanarGripper:
         part, _ = part_for_design(design, part_model)
-        outer = [p for p in part.polygons if _area(p) > 0]  # the bore is never reached
+        outer = [p for p in part.polygons if signed_area(p) > 0]  # the bore is never reached
         gripper = design.get("gripper") or {}
         mirror = gripper.get("axis_x") if gripper.get("fingers", 1) == 2 else None
         palm = gripper.get("palm")
@@ -81,11 +90,6 @@ class PlanarGripper:
             float(np.max(np.ptp(points, axis=0))),
             metres_per_unit(design["units"]),
         )
-
-
-def _area(p) -> float:
-    x, y = np.asarray(p, dtype=float).T
-    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
 
 
 def planar_objects(design: dict, which: str = "sampled") -> list[dict]:
@@ -342,7 +346,7 @@ def _lever(gripper: PlanarGripper, disk: dict) -> float:
     return float(np.linalg.norm(p - c)) * gripper.metres
 
 
-def _finger_contacts(model, data, body_ids: list[int], obj_geom: int):
+def finger_contacts(model, data, body_ids: list[int], obj_geom: int):
     """Per finger body: the force-weighted mean contact point with the object (m, xy); the
     deepest penetration (m) and the sum of the object's contact normal forces (N)."""
     import mujoco
@@ -444,7 +448,7 @@ def simulate_object(gripper: PlanarGripper, disk: dict, settings: SimSettings) -
     r = float(disk["radius"])
     first = _first_touches(model, data, bodies, obj_geom, settings)
     _settle(model, data, obj_body, r * s, settings)
-    points, _, normal = _finger_contacts(model, data, bodies, obj_geom)
+    points, _, normal = finger_contacts(model, data, bodies, obj_geom)
     settled = [points[b] for b in bodies]
 
     def error(found, every=True):
@@ -510,7 +514,7 @@ class Grasp:
             if n == steps // 2:
                 half = (data.xpos[self.body].copy(), data.time)
             if n % 10 == 0:
-                points, depth, _ = _finger_contacts(model, data, self.bodies, self.geom)
+                points, depth, _ = finger_contacts(model, data, self.bodies, self.geom)
                 deepest = max(deepest, depth)
                 if n >= (1.0 - LAST_SHARE) * steps:  # a contact may flicker for a step
                     touched |= {b for b, p in points.items() if p is not None}

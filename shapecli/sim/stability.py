@@ -27,7 +27,8 @@ from shapecli.design.part import part_for_design
 from shapecli.errors import ExportError
 from shapecli.geometry.convex import convex_pieces
 from shapecli.geometry.part import build_part
-from shapecli.sim.planar import PlanarGripper, _finger_contacts, gripper_spec
+from shapecli.geometry.polyline import signed_area
+from shapecli.sim.planar import PlanarGripper, finger_contacts, gripper_spec
 from shapecli.sim.world import SimSettings
 
 __all__ = ["STUDY_METRES", "displaced_disk"]
@@ -86,18 +87,13 @@ def _size(design) -> float:
 
 
 def _gripper(task, design, part) -> PlanarGripper:
-    outer = [p for p in part.polygons if _area(p) > 0]
+    outer = [p for p in part.polygons if signed_area(p) > 0]
     th = float(part.thickness)
     palm = ((0.0, -0.5 * th), (float(task.stability.palm_half_width), 0.5 * th))
     pieces = convex_pieces(outer)
     return PlanarGripper(
         pieces, th, task.mechanism, 0.0, palm, design.units, _size(design), STUDY_METRES
     )
-
-
-def _area(p) -> float:
-    x, y = np.asarray(p, dtype=float).T
-    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
 
 
 def _drive(task, gripper, settings) -> tuple[float, float]:
@@ -148,7 +144,7 @@ def _held(task, gripper, x0, settings) -> tuple[float, dict]:
         world = contact.frame.reshape(3, 3).T @ force[:3]  # on geom2, from geom1
         lateral += world[0] if contact.geom2 == geom else -world[0]
     state = {n: float(data.qpos[model.jnt_qposadr[model.joint(n).id]]) for n in JOINTS}
-    touching = _finger_contacts(model, data, bodies, geom)[0]
+    touching = finger_contacts(model, data, bodies, geom)[0]
     if any(p is None for p in touching.values()):
         raise ExportError("the §7.2 simulation: a finger does not reach the held disk")
     return -np.sign(x0) * lateral * gripper.metres / torque, state
