@@ -31,7 +31,7 @@ class Objects(StrEnum):
 
 @app.command()
 def simulate(
-    design_file: Annotated[Path, typer.Argument(help="A planar gripper's design.json.")],
+    design_file: Annotated[Path, typer.Argument(help="A gripper's or hand's design.json.")],
     objects: Annotated[
         Objects, typer.Option("--objects", help="Which of the design's disks to close on.")
     ] = Objects.sampled,
@@ -55,17 +55,19 @@ def simulate(
     quiet: QuietOption = False,
     json_out: JsonOption = False,
 ) -> None:
-    """Close a planar gripper on its disks in MuJoCo and hold them under gravity.
+    """Close a gripper (or the MLab Hand) on its objects in MuJoCo and hold them.
 
-    The finger plate is the exported part, cut into convex pieces (MuJoCo collides a mesh by
-    its hull) and extruded to the part's thickness; a mirrored finger follows finger 0 on
-    one motor. Per disk: the fingers close from the open end of the travel under the
-    motor's stall torque (the grip force at the planned contact) until the grasp settles;
-    the settled contact is compared with the planned one (as a share of the disk's
-    radius); then gravity (9.81 m/s^2) is held for 0.5 s in each of +-x, +-y (in the
-    plane) and +-z (across it, where only friction holds a disk). Writes
-    OUT/simulation.json. Exit 0 when every disk is held in every direction, 1 otherwise,
-    2 for a file that is not a planar gripper's design.
+    A planar gripper: the finger plate is the exported part, cut into convex pieces
+    (MuJoCo collides a mesh by its hull) and extruded to the part's thickness; a mirrored
+    finger follows finger 0 on one motor. The MLab Hand: each finger's solid cut into
+    convex cells, the three fingers each driven from the motor through a spring. Per
+    object: the fingers close from the open end of the travel under the motor's stall
+    torque (the grip force at the planned contact) until the object rests; the settled
+    contact is compared with the planned one (a share of the object's size); then gravity
+    (9.81 m/s^2) is held for 0.5 s in each of +-x, +-y and +-z, and the object is pushed
+    with 1.5 N in the four directions of the plane. Writes OUT/simulation.json. Exit 0
+    when every object is held in every test, 1 otherwise, 2 for a file that is not a
+    design.
     """
     source = str(design_file)
     if not has_mujoco():

@@ -30,18 +30,21 @@ def simulate_design(
     progress=None,
     jobs: int = 1,
 ) -> dict:
-    """``{"objects": [...], "summary": {...}}`` for a planar gripper's design file (its
+    """``{"objects": [...], "summary": {...}}`` for a gripper's or hand's design file (its
     part from ``part_model``, the file's ``export.part``); ``objects``: ``sampled`` or
     ``all``; ``progress(done, total)`` after each object; ``jobs`` processes (each object
-    is simulated alone: the same rows in the same order). A hand design, or a gripper
-    with no disks, is refused (:class:`~shapecli.errors.ExportError`) with the reason."""
+    is simulated alone: the same rows in the same order). A linkage, or a gripper
+    with no disks, is refused (:class:`~shapecli.errors.ExportError`) with the reason. A
+    hand design (``part_model`` unused) is closed on its sampled objects of every grasp
+    (:mod:`shapecli.sim.hand`)."""
     from shapecli.sim.planar import PlanarGripper, planar_objects, simulate_object
 
     settings = settings or SimSettings()
     if design.get("hand") is not None:
-        raise ExportError(
-            "simulate: hand designs are not simulated yet (planar grippers are); the hand's "
-            "fingers need a convex decomposition of the finger solid"
+        from shapecli.sim.hand import hand_objects, simulate_hand_object
+
+        return _run(
+            simulate_hand_object, design, hand_objects(design, objects), settings, progress, jobs
         )
     if design["mechanism"]["type"] not in ("revolute", "prismatic"):
         raise ExportError(
@@ -52,25 +55,30 @@ def simulate_design(
     if not disks:
         raise ExportError("simulate: the design has no disks to close on (no disk targets)")
     gripper = PlanarGripper.of(design, part_model)
-    rows: list = [None] * len(disks)
+    return _run(simulate_object, gripper, disks, settings, progress, jobs)
+
+
+def _run(simulate, model, items: list, settings: SimSettings, progress, jobs: int) -> dict:
+    """``simulate(model, item, settings)`` for every item, on ``jobs`` processes: the rows
+    in the items' order and their summary."""
+    rows: list = [None] * len(items)
 
     def done(k: int, run) -> None:
         rows[k] = run.to_dict()
         if progress is not None:
-            progress(sum(r is not None for r in rows), len(disks))
+            progress(sum(r is not None for r in rows), len(items))
 
     if jobs <= 1:
-        for k, disk in enumerate(disks):
-            done(k, simulate_object(gripper, disk, settings))
+        for k, item in enumerate(items):
+            done(k, simulate(model, item, settings))
     else:
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor, as_completed
 
         spawn = multiprocessing.get_context("spawn")  # MuJoCo and BLAS run threads
-        with ProcessPoolExecutor(min(jobs, len(disks)), mp_context=spawn) as pool:
+        with ProcessPoolExecutor(min(jobs, len(items)), mp_context=spawn) as pool:
             futures = {
-                pool.submit(simulate_object, gripper, disk, settings): k
-                for k, disk in enumerate(disks)
+                pool.submit(simulate, model, item, settings): k for k, item in enumerate(items)
             }
             for future in as_completed(futures):
                 done(futures[future], future.result())

@@ -134,6 +134,7 @@ class GraspRun:
     closed: bool
     friction_needed: float  # to hold the object's weight out of the plane by friction alone
     first_contact_error: float  # where fingers first touched it (still in place): the plan
+    shape: str = "disk r"  # what the object is and what its size is
     gravity: dict = field(default_factory=dict)
     pushes: dict = field(default_factory=dict)
 
@@ -146,7 +147,7 @@ class GraspRun:
         g = self.gravity.values()
         return {
             "target": self.target,
-            "object": f"disk r = {self.radius:.4g}",
+            "object": f"{self.shape} = {self.radius:.4g}",
             "finger": 0,
             "success": self.success,
             "settled_contact_error": _finite(self.settled_contact_error),

@@ -45,9 +45,9 @@ def test_the_pose_invariant_fingers_centre_the_disk_and_hold_it(shipped):
         assert run.success, (disk, run.gravity)
 
 
-def test_simulate_writes_its_report_and_refuses_a_hand(shipped, tmp_path):
+def test_simulate_writes_its_report_and_refuses_a_linkage(shipped, tmp_path):
     """The command writes simulation.json (objects and summary as --json prints them);
-    a hand's design file is refused (exit 2), nothing written."""
+    a linkage's design file is refused (exit 2), nothing written."""
     design = json.loads(json.dumps(shipped.outcome("scale_invariant_gripper").design_dict))
     for target in design["targets"]:  # two disks keep it short
         target["objects"] = [o for o in target["objects"] if o["sampled"]][:4]
@@ -68,15 +68,37 @@ def test_simulate_writes_its_report_and_refuses_a_hand(shipped, tmp_path):
     parallel = CliRunner().invoke(app, ["simulate", str(path), "--json", "--jobs", "2"])
     assert parallel.exit_code == 0, parallel.output
     assert json.loads(parallel.stdout)["objects"] == written["objects"]
-    hand = tmp_path / "hand"
-    hand.mkdir()
-    (hand / "design.json").write_text(
-        json.dumps({"hand": {}, "mechanism": {"type": "revolute3d"}, "units": "in"})
-    )
-    refused = CliRunner().invoke(app, ["simulate", str(hand / "design.json")])
+    linkage = tmp_path / "linkage"
+    linkage.mkdir()
+    design["mechanism"] = {"type": "four_bar"}
+    (linkage / "design.json").write_text(json.dumps(design))
+    refused = CliRunner().invoke(app, ["simulate", str(linkage / "design.json")])
     assert refused.exit_code == 2
-    assert "hand designs are not simulated yet" in refused.output
-    assert not (hand / "simulation.json").exists()
+    assert "a four_bar mechanism is not simulated" in refused.output
+    assert not (linkage / "simulation.json").exists()
+
+
+def test_the_mlab_hand_holds_its_pinched_prisms_and_enveloped_spheres(shipped):
+    """The MLab Hand (sim/hand.py): the smallest, middle and largest sampled pinched prism
+    (sides 0.25 to 1 in) and enveloped sphere (0.75 to 1.5 in) are held under gravity in
+    all six directions, the spheres against the pushes too (a 1.5 N push along the pinch
+    takes a prism out of it: reported, not asserted); finger 0 settles on a sphere within
+    5 % of its radius of the planned contact."""
+    from shapecli.sim.hand import hand_objects, simulate_hand_object
+
+    design = shipped.outcome("mlab_hand.resolved").design_dict
+    objects = hand_objects(design)
+    picked = []
+    for grasp in ("pinch", "circular_enveloping"):
+        mine = [o for o in objects if o["target"] == grasp]
+        picked += [mine[0], mine[len(mine) // 2], mine[-1]]
+    for obj in picked:
+        run = simulate_hand_object(design, obj, SimSettings())
+        assert all(g["held"] for g in run.gravity.values()), (obj["radius"], run.gravity)
+        assert len(run.gravity) == 6
+        if obj["kind"] == "sphere":
+            assert run.success, (obj["radius"], run.pushes)
+            assert run.settled_contact_error <= 0.05, (obj["radius"], run.settled_contact_error)
 
 
 def test_the_mjcf_export_loads_and_grasps_as_simulate_does(shipped, tmp_path):

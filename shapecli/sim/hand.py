@@ -1,0 +1,291 @@
+"""The MLab Hand's grasps in MuJoCo (issue "Physics check"; thesis §8).
+
+Each finger is the design's solid cut into convex pieces the way it is built: the slab
+(the working surface thickened inwards) cell by cell of a grid over the outline (each
+cell's four front and four back corners: its hull fills the surface's concavity by the
+chord's sag only, ``HAND_SIM_GRID``), and the web with the hub (one convex hull by
+construction). The three fingers turn on their joints at 0, 120 and 240 deg about the
+palm's axis, each driven from one motor's shaft through a spring (each stops at its own
+first contact, as the lying cylinders and the pinch need), on the palm disk.
+
+Per object (the sampled ones of each grasp, as the checks closed finger 0 on them, in W):
+close under the stall torque until at rest, finger 0's settled contact against its plan,
+then gravity in six directions and pushes in the palm's plane (:class:`Grasp`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from shapecli.geometry.finger_solid import back_offsets
+from shapecli.geometry.surface import HeightSurface
+from shapecli.sim.planar import (
+    ARMATURE,
+    CLOSING_SHARE,
+    DIRECTIONS,
+    FINGER,
+    OBJECT,
+    PALM,
+    Grasp,
+    GraspRun,
+    _settle,
+    finger_contacts,
+)
+from shapecli.sim.world import SimSettings, contact_params, metres_per_unit, new_spec
+
+__all__ = ["HAND_SIM_GRID", "finger_pieces", "hand_objects", "simulate_hand_object"]
+
+HAND_SIM_GRID = (13, 61)  # slab cells across x along: the cradle's chord sag ~1.5e-3 in
+SPRING_STRETCH = 0.5  # rad: the springs' stretch at stall (tau_m / k_f)
+
+
+def _rz(phi: float) -> np.ndarray:
+    c, s = math.cos(phi), math.sin(phi)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def finger_pieces(design: dict, grid=HAND_SIM_GRID) -> list[np.ndarray]:
+    """Finger 0's convex pieces (each a point set, task units, W at t = 0): the slab's
+    cells and the web with the hub."""
+    surface = HeightSurface.from_dict(design["surface"])
+    part = design["hand"]["part"]
+    thickness = float(part["thickness"])
+    front, normals = surface.grid(*grid)
+    back = front - back_offsets(surface, front, thickness)[..., None] * normals
+    pieces = []
+    ny, nz = grid
+    for i in range(ny - 1):
+        for j in range(nz - 1):
+            cell = (slice(i, i + 2), slice(j, j + 2))
+            pieces.append(np.concatenate([front[cell].reshape(-1, 3), back[cell].reshape(-1, 3)]))
+    mech = design["mechanism"]
+    point, axis = (np.asarray(mech[k], dtype=float) for k in ("point", "axis"))
+    axis = axis / np.linalg.norm(axis)
+    width = surface.outline[1] - surface.outline[0]
+    r = float(part["hub_radius"])
+    e1 = np.cross(axis, [1.0, 0.0, 0.0] if abs(axis[0]) < 0.9 else [0.0, 0.0, 1.0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(axis, e1)
+    a = np.linspace(0.0, 2 * math.pi, 32, endpoint=False)
+    ring = r * (np.cos(a)[:, None] * e1 + np.sin(a)[:, None] * e2)
+    ends = [point + s * 0.5 * width * axis for s in (-1.0, 1.0)]
+    row = min(3, grid[1] - 1)
+    rim = np.concatenate([front[1:-1, row], back[1:-1, row]])
+    pieces.append(np.concatenate([rim, ends[0] + ring, ends[1] + ring]))
+    return pieces
+
+
+def hand_objects(design: dict, which: str = "sampled") -> list[dict]:
+    """The objects to close on, in W, one per object of each grasp: spheres, upright and
+    lying cylinders (as the checks made them for finger 0) and the pinch's prisms (finger
+    1's, turned to W), with finger 0's planned contact where finger 0 makes one."""
+    out = []
+    for c in design["checks"]["first_contact"]:
+        base, _, own = c["family"].rpartition(".finger")
+        pinch = c.get("type") == "prism"
+        if base and own.isdigit() and not pinch and own != "0":
+            continue  # fingers 1 and 2's view of the same object
+        if pinch and c.get("finger") != 1:
+            continue
+        if which == "sampled" and not c["sampled"]:
+            continue
+        turn = _rz(2 * math.pi * c["finger"] / 3) if pinch else np.eye(3)
+        row = {
+            "target": c["grasp"],
+            "family": c["family"],
+            "kind": c.get("type"),
+            "center": (turn @ np.asarray(c["center"], dtype=float)).tolist(),
+            "radius": c.get("radius"),
+            "planned": None if pinch else c["planned_point"],
+        }
+        if c.get("axis") is not None:
+            row["axis"] = c["axis"]
+        if pinch:
+            row["half_sizes"] = c["half_sizes"]
+            row["box_axes"] = (turn @ np.asarray(c["box_axes"], dtype=float)).tolist()
+            row["radius"] = float(min(c["half_sizes"]))
+        out.append(row)
+    return out
+
+
+def hand_spec(design: dict, obj: dict, settings: SimSettings, torque: float):
+    """The hand with ``obj`` free where the checks put it."""
+    import mujoco
+
+    s = metres_per_unit(design["units"])
+    spec = new_spec(settings)
+    hand = design["hand"]
+    palm_r, palm_th = float(hand["palm_radius"]), float(hand["part"]["palm_thickness"])
+    spec.worldbody.add_geom(
+        name="palm",
+        type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        pos=[0.0, 0.0, -0.5 * palm_th * s],
+        size=[palm_r * s, 0.5 * palm_th * s],
+        contype=PALM,
+        conaffinity=OBJECT,
+        friction=[settings.friction, 0.005, 0.0001],
+        **contact_params(settings),
+    )
+    mech = design["mechanism"]
+    point, axis = (np.asarray(mech[k], dtype=float) for k in ("point", "axis"))
+    axis = axis / np.linalg.norm(axis)
+    lo, hi = np.radians(mech["travel_deg"])
+    damping = abs(torque) / ((hi - lo) / (CLOSING_SHARE * settings.close_s))
+    pieces = finger_pieces(design)
+    fingers = int(hand.get("fingers", 3))
+    for k in range(fingers):
+        R = _rz(2 * math.pi * k / 3)
+        c = R @ point
+        body = spec.worldbody.add_body(name=f"finger{k}", pos=(c * s).tolist())
+        body.add_joint(
+            name=f"finger{k}.joint",
+            type=mujoco.mjtJoint.mjJNT_HINGE,
+            axis=(R @ axis).tolist(),
+            range=[lo, hi],
+            limited=True,
+            damping=damping,
+            armature=ARMATURE * damping,
+        )
+        for j, piece in enumerate(pieces):
+            verts = ((piece @ R.T) - c) * s
+            spec.add_mesh(name=f"finger{k}.piece{j}", uservert=verts.ravel().tolist())
+            body.add_geom(
+                type=mujoco.mjtGeom.mjGEOM_MESH,
+                meshname=f"finger{k}.piece{j}",
+                contype=FINGER,
+                conaffinity=OBJECT,
+                friction=[settings.friction, 0.005, 0.0001],
+                density=settings.density,
+                **contact_params(settings),
+            )
+    shaft = spec.worldbody.add_body(name="motor")
+    stiffness = abs(torque) / SPRING_STRETCH
+    shaft.add_joint(
+        name="motor.joint",
+        type=mujoco.mjtJoint.mjJNT_HINGE,
+        axis=[0.0, 0.0, 1.0],
+        range=[lo, hi + fingers * SPRING_STRETCH],
+        limited=True,
+        damping=damping,
+        armature=ARMATURE * damping,
+    )
+    shaft.add_geom(
+        type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[1e-3], mass=1e-3, contype=0, conaffinity=0
+    )
+    for k in range(fingers):
+        spring = spec.add_tendon(name=f"spring{k}", stiffness=stiffness, springlength=[0.0, 0.0])
+        spring.wrap_joint("motor.joint", 1.0)
+        spring.wrap_joint(f"finger{k}.joint", -1.0)
+    motor = spec.add_actuator(name="motor", target="motor.joint")
+    motor.trntype = mujoco.mjtTrn.mjTRN_JOINT
+    motor.gainprm[0] = 1.0
+    motor.ctrlrange = [-abs(torque), abs(torque)]
+    motor.ctrllimited = True
+    _add_object(spec, obj, s, settings)
+    return spec
+
+
+def _add_object(spec, obj: dict, s: float, settings: SimSettings) -> None:
+    import mujoco
+
+    body = spec.worldbody.add_body(name="object", pos=(np.asarray(obj["center"]) * s).tolist())
+    body.add_freejoint()
+    common = {
+        "name": "object",
+        "mass": settings.object_mass,
+        "contype": OBJECT,
+        "conaffinity": FINGER | PALM,
+        "friction": [settings.friction, 0.005, 0.0001],
+        **contact_params(settings),
+    }
+    r = float(obj["radius"]) * s
+    if obj["kind"] == "sphere":
+        body.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[r], **common)
+    elif obj["kind"] == "cylinder":
+        quat = np.zeros(4)
+        mujoco.mju_quatZ2Vec(quat, np.asarray(obj["axis"], dtype=float))
+        half = CYLINDER_HALF_LENGTH * s
+        body.add_geom(type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[r, half], quat=quat, **common)
+    else:
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, np.asarray(obj["box_axes"], dtype=float).ravel())
+        half = (np.asarray(obj["half_sizes"], dtype=float) * s).tolist()
+        body.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=half, quat=quat, **common)
+
+
+CYLINDER_HALF_LENGTH = 1.5  # task units: a long cylinder's half length (across the hand)
+
+
+def simulate_hand_object(design: dict, obj: dict, settings: SimSettings) -> GraspRun:
+    """Close the hand on one object, finger 0's settled contact against its plan, then
+    the gravity and push tests."""
+    import mujoco
+
+    s = metres_per_unit(design["units"])
+    mech = design["mechanism"]
+    lever = float(np.linalg.norm(np.asarray(obj["center"]) - np.asarray(mech["point"]))) * s
+    torque = settings.grip_force * lever
+    model = hand_spec(design, obj, settings, torque).compile()
+    data = mujoco.MjData(model)
+    lo = math.radians(mech["travel_deg"][0])
+    fingers = int(design["hand"].get("fingers", 3))
+    for name in ["motor.joint", *(f"finger{k}.joint" for k in range(fingers))]:
+        data.qpos[model.jnt_qposadr[model.joint(name).id]] = lo
+    mujoco.mj_forward(model, data)
+    data.ctrl[0] = torque
+    body, geom = model.body("object").id, model.geom("object").id
+    r = float(obj["radius"])
+    _settle(model, data, body, r * s, settings)
+    bodies = [model.body(f"finger{k}").id for k in range(fingers)]
+    points, _, normal = finger_contacts(model, data, bodies, geom)
+    touching = [b for b in bodies if points[b] is not None]
+    error = math.nan
+    p0 = points[bodies[0]]
+    if obj["planned"] is not None and p0 is not None:
+        off = _contact_3d(model, data, bodies[0], geom) / s - np.asarray(obj["planned"])
+        if obj["kind"] == "cylinder":  # a line contact: only across the axis
+            a = np.asarray(obj["axis"], dtype=float)
+            off = off - (off @ a) * a
+        error = float(np.linalg.norm(off)) / r
+    closed = len(touching) >= 2
+    run = GraspRun(
+        obj["target"],
+        r,
+        [None if points[b] is None else (points[b] / s).tolist() for b in bodies],
+        error,
+        closed,
+        settings.object_mass * settings.gravity / normal if normal > 0 else math.inf,
+        math.nan,
+        f"{obj['kind']} r" if obj["kind"] != "prism" else "prism half side",
+    )
+    if not closed:
+        return run
+    grasp = Grasp(model, data, touching, body, geom, s, r)
+    for label, direction in DIRECTIONS.items():
+        gravity = settings.gravity * np.asarray(direction, dtype=float)
+        run.gravity[label] = grasp.hold(gravity, np.zeros(3), settings.hold_s, settings)
+        if label[1] != "z":  # pushes in the palm's plane
+            push = settings.push_force * np.asarray(direction, dtype=float)
+            run.pushes[label] = grasp.hold(np.zeros(3), push, settings.hold_s, settings)
+    return run
+
+
+def _contact_3d(model, data, body: int, geom: int) -> np.ndarray:
+    """The force-weighted mean point (m, 3D) where finger ``body`` touches the object."""
+    import mujoco
+
+    total, weight, force = np.zeros(3), 0.0, np.zeros(6)
+    for i in range(data.ncon):
+        con = data.contact[i]
+        if geom not in (con.geom1, con.geom2):
+            continue
+        other = con.geom2 if con.geom1 == geom else con.geom1
+        if int(model.geom_bodyid[other]) != body:
+            continue
+        mujoco.mj_contactForce(model, data, i, force)
+        w = abs(float(force[0])) + 1e-12
+        total += w * np.asarray(con.pos, dtype=float)
+        weight += w
+    return total / weight
