@@ -2,8 +2,8 @@
 
 Each finger is the design's solid cut into convex pieces the way it is built: the slab
 (the working surface thickened inwards) cell by cell of a grid over the outline (each
-cell's four front and four back corners: its hull fills the surface's concavity by the
-chord's sag only, ``HAND_SIM_GRID``), and the web with the hub (one convex hull by
+cell the hull of its four front and four back corners, ``HAND_SIM_GRID``: its face is the
+surface's chords), and the web with the hub (one convex hull by
 construction). The three fingers turn on their joints at 0, 120 and 240 deg about the
 palm's axis, each driven from one motor's shaft through a spring (each stops at its own
 first contact, as the lying cylinders and the pinch need), on the palm disk.
@@ -37,7 +37,9 @@ from shapecli.sim.world import SimSettings, contact_params, metres_per_unit, new
 
 __all__ = ["HAND_SIM_GRID", "finger_pieces", "hand_objects", "simulate_hand_object"]
 
-HAND_SIM_GRID = (13, 61)  # slab cells across x along: the cradle's chord sag ~1.5e-3 in
+# slab cells across x along; on the MLab finger a cell's face lies at most 4.4e-3 in behind
+# the working surface (the knuckle), never in front of it
+HAND_SIM_GRID = (13, 61)
 SPRING_STRETCH = 0.5  # rad: the springs' stretch at stall (tau_m / k_f)
 
 

@@ -183,3 +183,27 @@ def test_the_urdf_export_loads_with_its_meshes_masses_and_convex_collision(shipp
 def _area(p) -> float:
     x, y = np.asarray(p, dtype=float).T
     return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def test_the_hand_fingers_convex_pieces_cover_the_solid_and_keep_the_working_surface(shipped):
+    """The hand's finger pieces (sim/hand.py): no cell's face lies in front of the working
+    surface by more than the surface check's tolerance (so no piece fills the cradle), and
+    the pieces' volumes sum to the solid's within 5 % (the web's hull overlaps the slab)."""
+    import trimesh
+
+    from shapecli import tolerances as tol
+    from shapecli.geometry.finger_solid import finger_solid, to_trimesh
+    from shapecli.geometry.surface import HeightSurface
+    from shapecli.sim.hand import HAND_SIM_GRID, finger_pieces
+
+    design = shipped.outcome("mlab_hand.resolved").design_dict
+    surface = HeightSurface.from_dict(design["surface"])
+    front, _ = surface.grid(*HAND_SIM_GRID)
+    middle = 0.25 * (front[:-1, :-1] + front[1:, :-1] + front[:-1, 1:] + front[1:, 1:])
+    on = surface.point(middle[..., 1], middle[..., 2])[..., 0]
+    size = float(np.ptp(surface.outline[2:]))
+    assert np.max(on - middle[..., 0]) <= tol.SURFACE_POSITION_REL * size  # -x: in front
+    pieces = finger_pieces(design)
+    total = sum(trimesh.convex.convex_hull(p).volume for p in pieces)
+    solid = finger_solid(surface, design["mechanism"], design["hand"]["part"], tol.FINGER_MESH_GRID)
+    assert 1.0 <= total / to_trimesh(solid).volume <= 1.05
