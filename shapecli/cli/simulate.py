@@ -33,7 +33,7 @@ class Objects(StrEnum):
 def simulate(
     design_file: Annotated[Path, typer.Argument(help="A gripper's or hand's design.json.")],
     objects: Annotated[
-        Objects, typer.Option("--objects", help="Which of the design's disks to close on.")
+        Objects, typer.Option("--objects", help="Which of the design's objects to close on.")
     ] = Objects.sampled,
     friction: Annotated[
         float, typer.Option("--friction", min=0.0, help="Finger-object and palm-object friction.")
@@ -45,6 +45,14 @@ def simulate(
     mass: Annotated[float, typer.Option("--mass", min=0.0, help="The object's mass (kg).")] = (
         SimSettings.object_mass
     ),
+    offset: Annotated[
+        float,
+        typer.Option(
+            "--offset",
+            help="Place each object this share of its radius off its plan along x (a "
+            "placement error; §7.2's displacement): where does it settle?",
+        ),
+    ] = 0.0,
     jobs: Annotated[
         int, typer.Option("--jobs", "-j", min=1, help="Processes: objects simulated in parallel.")
     ] = 1,
@@ -77,7 +85,7 @@ def simulate(
         part_model = None if design.get("hand") is not None else design_part_model(design)
     except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
         raise fail(f"{source}: not a shapecli design file ({e})") from None
-    settings = SimSettings(friction=friction, grip_force=grip, object_mass=mass)
+    settings = SimSettings(friction=friction, grip_force=grip, object_mass=mass, offset=offset)
 
     def progress(done: int, total: int) -> None:
         if not (quiet or json_out):

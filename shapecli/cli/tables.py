@@ -309,6 +309,11 @@ def simulation_table(result: dict, units: str) -> str:
         f"{'-' if worst is None else f'{100 * worst:.2f} %'} of the object's radius from the "
         f"plan; lengths in {units or 'task units'}"
     )
+    if s.get("offset"):
+        rows.append(
+            f"  placed {s['offset']:g} x its radius off its plan along x, each object settled "
+            f"within {s['max_settled_offset']:.3g} x its radius of its planned centre"
+        )
     if s.get("friction_needed_out_of_plane") is not None:
         rows.append(
             "  across the plane (gravity along z) a disk is held by friction alone (not "

@@ -87,6 +87,7 @@ def _run(simulate, model, items: list, settings: SimSettings, progress, jobs: in
 
 def _summary(rows: list[dict], settings: SimSettings) -> dict:
     errors = [r["settled_contact_error"] for r in rows if r["settled_contact_error"] is not None]
+    offsets = [r["settled_offset"] for r in rows if r["settled_offset"] is not None]
     directions = {}
     for r in rows:
         for label, g in r["gravity"].items():
@@ -100,6 +101,8 @@ def _summary(rows: list[dict], settings: SimSettings) -> dict:
         "objects": len(rows),
         "success": sum(r["success"] for r in rows),
         "max_settled_contact_error": max(errors) if errors else None,
+        "max_settled_offset": max(offsets) if offsets else None,
+        "offset": settings.offset,
         "gravity_held": {k: sum(v) for k, v in directions.items()},
         "pushes_held": {k: sum(v) for k, v in pushes.items()},
         "friction": settings.friction,

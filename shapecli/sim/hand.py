@@ -32,6 +32,8 @@ from shapecli.sim.planar import (
     GraspRun,
     _settle,
     finger_contacts,
+    offset_from_plan,
+    placed_object,
 )
 from shapecli.sim.world import SimSettings, contact_params, metres_per_unit, new_spec
 
@@ -229,7 +231,7 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings) -> Gras
     mech = design["mechanism"]
     lever = float(np.linalg.norm(np.asarray(obj["center"]) - np.asarray(mech["point"]))) * s
     torque = settings.grip_force * lever
-    model = hand_spec(design, obj, settings, torque).compile()
+    model = hand_spec(design, placed_object(obj, settings), settings, torque).compile()
     data = mujoco.MjData(model)
     lo = math.radians(mech["travel_deg"][0])
     fingers = int(design["hand"].get("fingers", 3))
@@ -262,6 +264,7 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings) -> Gras
         math.nan,
         f"{obj['kind']} r" if obj["kind"] != "prism" else "prism half side",
     )
+    run.settled_offset = offset_from_plan(data.xpos[body] / s, obj["center"], r)
     if not closed:
         return run
     grasp = Grasp(model, data, touching, body, geom, s, r)

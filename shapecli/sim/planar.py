@@ -135,6 +135,7 @@ class GraspRun:
     friction_needed: float  # to hold the object's weight out of the plane by friction alone
     first_contact_error: float  # where fingers first touched it (still in place): the plan
     shape: str = "disk r"  # what the object is and what its size is
+    settled_offset: float = math.nan  # its centre from the planned centre, over its radius
     gravity: dict = field(default_factory=dict)
     pushes: dict = field(default_factory=dict)
 
@@ -152,6 +153,7 @@ class GraspRun:
             "success": self.success,
             "settled_contact_error": _finite(self.settled_contact_error),
             "first_contact_error": _finite(self.first_contact_error),
+            "settled_offset": _finite(self.settled_offset),
             "settled_contacts": [None if c is None else list(c) for c in self.settled_contacts],
             "friction_needed": _finite(self.friction_needed),
             "final_offset": max((x["offset"] for x in g), default=None),
@@ -427,6 +429,24 @@ def _settle(model, data, body: int, radius: float, settings: SimSettings) -> boo
     return False
 
 
+def placed_object(obj: dict, settings: SimSettings) -> dict:
+    """The object where the simulation puts it: its planned centre, moved along x by the
+    settings' ``offset`` (a share of its radius: a placement error)."""
+    if not settings.offset:
+        return obj
+    centre = np.asarray(obj["center"], dtype=float).copy()
+    centre[0] += settings.offset * float(obj["radius"])
+    return {**obj, "center": centre.tolist()}
+
+
+def offset_from_plan(where, centre, radius: float) -> float:
+    """How far (a share of its radius) the settled object's centre lies from its planned
+    one, in the plane of the palm."""
+    return (
+        float(np.linalg.norm(np.asarray(where)[:2] - np.asarray(centre, dtype=float)[:2])) / radius
+    )
+
+
 def simulate_object(gripper: PlanarGripper, disk: dict, settings: SimSettings) -> GraspRun:
     """Close the gripper on one disk, compare the settled contacts with the plan, then
     hold it under gravity in six directions."""
@@ -434,7 +454,8 @@ def simulate_object(gripper: PlanarGripper, disk: dict, settings: SimSettings) -
 
     s = gripper.metres
     torque = stall_torque(gripper, disk, settings)
-    model = build_model(gripper, disk, settings, torque)
+    placed = placed_object(disk, settings)
+    model = build_model(gripper, placed, settings, torque)
     data = mujoco.MjData(model)
     lo = gripper.mechanism.travel[0]
     joints = [
@@ -471,6 +492,7 @@ def simulate_object(gripper: PlanarGripper, disk: dict, settings: SimSettings) -
         settings.object_mass * settings.gravity / normal if normal > 0 else math.inf,
         error(first, every=False),
     )
+    run.settled_offset = offset_from_plan(data.xpos[obj_body][:2] / s, disk["center"], r)
     if not closed:
         return run
     grasp = Grasp(model, data, bodies, obj_body, obj_geom, s, r)

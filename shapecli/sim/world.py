@@ -21,7 +21,8 @@ class SimSettings:
     mass (kg), the grip (the normal force the motor's stall torque gives at the planned
     contact, N), the timestep (s), how long the fingers close and how long each gravity
     direction is held (s), gravity (m/s^2), the push on the object in each direction of
-    the plane (N, Fit2Form's 1.5 N, over a tenth of a hold)."""
+    the plane (N, Fit2Form's 1.5 N, over a tenth of a hold), the object's placement error
+    (a share of its radius along x; 0: where planned)."""
 
     friction: float = 0.5
     object_mass: float = 0.05
@@ -32,6 +33,7 @@ class SimSettings:
     gravity: float = 9.81
     push_force: float = 1.5
     density: float = 1240.0  # kg/m^3: a printed part (PLA, solid)
+    offset: float = 0.0  # the object placed this share of its size off its plan, along x
     impratio: float = 10.0
 
 
