@@ -107,6 +107,11 @@ __all__ = [
     "SEARCH_PART_STEP_REL",
     "SEARCH_SWEEP_HULL_REL",
     "SEARCH_CONTACT_GRID",
+    "SIM_SETTLED_REL",
+    "SIM_MOVED_REL",
+    "SIM_SETTLE_CHUNK_S",
+    "SIM_SETTLE_MAX",
+    "SIM_HELD_SHARE",
     "SHORTFALL_FLOOR",
     "SHORTFALL_DECADES",
     "WEB_GRID_REL",
@@ -527,3 +532,15 @@ SHORTFALL_DECADES = 6.0
 # FIRST_CONTACT_GRID): a touch that starts and ends between two of them can be missed by
 # the screen, never by the verification of the best candidates.
 SEARCH_CONTACT_GRID = 128
+# The physics check (shapecli.sim): an object rests once it moves less than 1e-3 of its
+# radius per second (and turns less than 1e-3 rad/s), looked at every 0.05 s from the
+# closing time on, for at most 5 closing times (a disk jammed off its plan by friction
+# creeps on at ~1e-2 r/s and is waited for); it is still where it was placed until it has
+# moved 1e-3 of its radius (a first touch after that is another finger's push, not the
+# plan's); a hold keeps it when every finger still touches it over the hold's last fifth
+# (a contact between a mesh piece and the object can flicker off for a single step).
+SIM_SETTLED_REL = 1e-3
+SIM_MOVED_REL = 1e-3
+SIM_SETTLE_CHUNK_S = 0.05
+SIM_SETTLE_MAX = 5
+SIM_HELD_SHARE = 0.2

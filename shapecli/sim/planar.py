@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from shapecli import tolerances as tol
 from shapecli.design.part import design_mechanism_of, part_for_design
 from shapecli.geometry.convex import convex_pieces
 from shapecli.geometry.polyline import signed_area
@@ -37,17 +38,12 @@ __all__ = [
 FINGER, OBJECT, PALM = 1, 2, 4  # contact bits: fingers and the palm touch objects only
 DIRECTIONS = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 0)}
 DIRECTIONS |= {"+z": (0, 0, 1), "-z": (0, 0, -1)}
-LAST_SHARE = 0.2  # of a hold over which the fingers must still touch the object
 PUSH_SHARE = 0.1  # of a hold the push lasts (Fit2Form: 20 of 200 steps)
 CLOSING_SHARE = 0.5  # of the closing time, to cross the whole travel at full torque
 ARMATURE = 1e-3  # s: the motor's reflected inertia against its damping (a time constant)
 # the disk is this share of the plate's thickness, centred on it: it meets the plate's
 # sides, never their edges (whose tilted normals squeeze a disk out of the plane)
 OBJECT_THICKNESS = 0.9
-MOVED_REL = 1e-3  # an object moved by this share of its radius is no longer where placed
-SETTLED_REL = 1e-3  # an object at rest moves less than this share of its radius per second
-SETTLE_CHUNK_S = 0.05  # s between the checks that it rests
-SETTLE_MAX = 5  # times the closing time at most
 
 
 @dataclass(frozen=True)
@@ -379,13 +375,13 @@ def finger_contacts(model, data, body_ids: list[int], obj_geom: int):
 def _first_touches(model, data, bodies: list[int], obj_geom: int, settings: SimSettings):
     """Step while the fingers close until each has touched the object (at most the
     closing time): where each first touched it (m, xy), None where it never did or did
-    only once another finger had moved the object (``MOVED_REL`` of its size): a
+    only once another finger had moved the object (``SIM_MOVED_REL`` of its size): a
     kinematic first contact is planned for the object where it was placed."""
     import mujoco
 
     obj = int(model.geom_bodyid[obj_geom])
     start = data.xpos[obj].copy()
-    moved = MOVED_REL * float(model.geom_size[obj_geom][0])
+    moved = tol.SIM_MOVED_REL * float(model.geom_size[obj_geom][0])
     out = {b: None for b in bodies}
     late = set()
     for _ in range(int(settings.close_s / settings.timestep)):
@@ -409,22 +405,22 @@ def _first_touches(model, data, bodies: list[int], obj_geom: int, settings: SimS
 
 
 def _settle(model, data, body: int, radius: float, settings: SimSettings) -> bool:
-    """Step until the object rests (its speed under ``SETTLED_REL`` of its radius per
-    second, its turning under ``SETTLED_REL`` rad/s, over a ``SETTLE_CHUNK_S`` stretch)
-    after at least the closing time, at most ``SETTLE_MAX`` times it; whether it did."""
+    """Step until the object rests (``SIM_SETTLED_REL`` of its radius per second and rad/s,
+    looked at every ``SIM_SETTLE_CHUNK_S``) after at least the closing time, at most
+    ``SIM_SETTLE_MAX`` times it; whether it did."""
     import mujoco
 
-    chunk = max(1, int(SETTLE_CHUNK_S / settings.timestep))
+    chunk = max(1, int(tol.SIM_SETTLE_CHUNK_S / settings.timestep))
     least = int(settings.close_s / settings.timestep)
     steps = 0
-    while steps < SETTLE_MAX * least:
+    while steps < tol.SIM_SETTLE_MAX * least:
         for _ in range(chunk):
             mujoco.mj_step(model, data)
         steps += chunk
         adr = model.jnt_dofadr[model.body_jntadr[body]]
         v, w = data.qvel[adr : adr + 3], data.qvel[adr + 3 : adr + 6]
-        if steps >= least and np.linalg.norm(v) < SETTLED_REL * radius:
-            if np.linalg.norm(w) < SETTLED_REL:
+        if steps >= least and np.linalg.norm(v) < tol.SIM_SETTLED_REL * radius:
+            if np.linalg.norm(w) < tol.SIM_SETTLED_REL:
                 return True
     return False
 
@@ -519,7 +515,7 @@ class Grasp:
     def hold(self, gravity, push, seconds: float, settings: SimSettings) -> dict:
         """Gravity (m/s^2) for ``seconds``, and ``push`` (N) on the object over the first
         ``PUSH_SHARE`` of them: whether both fingers still touch it (over the last
-        ``LAST_SHARE`` of the hold) and it moved less than half its radius; its offset
+        ``SIM_HELD_SHARE`` of the hold) and it moved less than half its radius; its offset
         and creep (task units, per s over the last half) and the deepest penetration
         (task units)."""
         import mujoco
@@ -539,7 +535,7 @@ class Grasp:
             if n % 10 == 0:
                 points, depth, _ = finger_contacts(model, data, self.bodies, self.geom)
                 deepest = max(deepest, depth)
-                if n >= (1.0 - LAST_SHARE) * steps:  # a contact may flicker for a step
+                if n >= (1.0 - tol.SIM_HELD_SHARE) * steps:  # a contact may flicker for a step
                     touched |= {b for b, p in points.items() if p is not None}
         data.xfrc_applied[self.body, :3] = 0.0
         model.opt.gravity[:] = 0.0
