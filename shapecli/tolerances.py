@@ -423,14 +423,17 @@ BODY_SAMPLE_EDGE_REL = 0.02
 # of the travel; the margin only absorbs round-off of points on the surface's edge).
 BODY_EXACT_MARGIN = 1e-6
 # Points measured against cylinders' lines and boxes (the body check's points, the box
-# screening's vertices; shapecli.checks.first_contact3d.lines_reach / boxes_reach) are grouped in
+# screening's vertices; shapecli.checks.screen.lines_reach / boxes_reach) are grouped in
 # cubes of this fraction of their extent: exact at any size; 0.1 (~0.35 in cubes on the
 # MLab finger) measured fastest among 0.02-0.2 (0.17 s for 157 cylinders against 49k body
 # points, 53 s measuring every point; 77 prisms 0.13 s vs 22 s with a k-d tree ball query).
 POINT_CLUSTER_REL = 0.1
+# ... and those cubes in turn in cubes 4x smaller, measured first (a lying cylinder's line
+# passes within reach of most coarse cubes: 0.63 -> 0.10 s on the MLab body check; 2, 3, 6
+# measured 3.48, 3.38, 3.78 s against 3.32 s for the whole verification).
 POINT_CLUSTER_SPLIT = 4
 # The screening skips the configurations an object's clearance d cannot close (d over the
-# finger points' largest speed; first_contact3d.first_entries): only 0.999 of that span, so
+# finger points' largest speed; screen.first_entries): only 0.999 of that span, so
 # round-off in d, the speed and the grid step never skips the configuration of the entry.
 ADVANCE_SAFETY = 0.999
 # Two closed fingers collide when their solids overlap by more than 1e-9 x size^3 (4e-8 in^3

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.checks.first_contact3d import (
+from shapecli.checks.screen import (
     PointClusters,
     boxes_reach,
     first_entries,

@@ -21,21 +21,25 @@ import numpy as np
 
 from shapecli.geometry.finger_solid import back_offsets
 from shapecli.geometry.surface import HeightSurface
-from shapecli.sim.planar import (
-    ARMATURE,
-    CLOSING_SHARE,
+from shapecli.sim.drive import add_finger_joint, add_finger_piece, add_spring_drive, motor_damping
+from shapecli.sim.protocol import (
     DIRECTIONS,
-    FINGER,
-    OBJECT,
-    PALM,
     Grasp,
     GraspRun,
-    _settle,
     finger_contacts,
     offset_from_plan,
     placed_object,
+    settle,
 )
-from shapecli.sim.world import SimSettings, contact_params, metres_per_unit, new_spec
+from shapecli.sim.world import (
+    FINGER,
+    OBJECT,
+    PALM,
+    SimSettings,
+    contact_params,
+    metres_per_unit,
+    new_spec,
+)
 
 __all__ = ["HAND_SIM_GRID", "finger_pieces", "hand_objects", "simulate_hand_object"]
 
@@ -136,57 +140,18 @@ def hand_spec(design: dict, obj: dict, settings: SimSettings, torque: float):
     point, axis = (np.asarray(mech[k], dtype=float) for k in ("point", "axis"))
     axis = axis / np.linalg.norm(axis)
     lo, hi = np.radians(mech["travel_deg"])
-    damping = abs(torque) / ((hi - lo) / (CLOSING_SHARE * settings.close_s))
+    damping = motor_damping(torque, hi - lo, settings)
     pieces = finger_pieces(design)
     fingers = int(hand.get("fingers", 3))
     for k in range(fingers):
         R = _rz(2 * math.pi * k / 3)
         c = R @ point
         body = spec.worldbody.add_body(name=f"finger{k}", pos=(c * s).tolist())
-        body.add_joint(
-            name=f"finger{k}.joint",
-            type=mujoco.mjtJoint.mjJNT_HINGE,
-            axis=(R @ axis).tolist(),
-            range=[lo, hi],
-            limited=True,
-            damping=damping,
-            armature=ARMATURE * damping,
-        )
+        add_finger_joint(body, f"finger{k}.joint", True, R @ axis, (lo, hi), damping)
         for j, piece in enumerate(pieces):
-            verts = ((piece @ R.T) - c) * s
-            spec.add_mesh(name=f"finger{k}.piece{j}", uservert=verts.ravel().tolist())
-            body.add_geom(
-                type=mujoco.mjtGeom.mjGEOM_MESH,
-                meshname=f"finger{k}.piece{j}",
-                contype=FINGER,
-                conaffinity=OBJECT,
-                friction=[settings.friction, 0.005, 0.0001],
-                density=settings.density,
-                **contact_params(settings),
-            )
-    shaft = spec.worldbody.add_body(name="motor")
+            add_finger_piece(spec, body, f"finger{k}.piece{j}", ((piece @ R.T) - c) * s, settings)
     stiffness = abs(torque) / SPRING_STRETCH
-    shaft.add_joint(
-        name="motor.joint",
-        type=mujoco.mjtJoint.mjJNT_HINGE,
-        axis=[0.0, 0.0, 1.0],
-        range=[lo, hi + fingers * SPRING_STRETCH],
-        limited=True,
-        damping=damping,
-        armature=ARMATURE * damping,
-    )
-    shaft.add_geom(
-        type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[1e-3], mass=1e-3, contype=0, conaffinity=0
-    )
-    for k in range(fingers):
-        spring = spec.add_tendon(name=f"spring{k}", stiffness=stiffness, springlength=[0.0, 0.0])
-        spring.wrap_joint("motor.joint", 1.0)
-        spring.wrap_joint(f"finger{k}.joint", -1.0)
-    motor = spec.add_actuator(name="motor", target="motor.joint")
-    motor.trntype = mujoco.mjtTrn.mjTRN_JOINT
-    motor.gainprm[0] = 1.0
-    motor.ctrlrange = [-abs(torque), abs(torque)]
-    motor.ctrllimited = True
+    add_spring_drive(spec, (lo, hi), fingers, torque, stiffness, damping)
     _add_object(spec, obj, s, settings)
     return spec
 
@@ -241,7 +206,7 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings) -> Gras
     data.ctrl[0] = torque
     body, geom = model.body("object").id, model.geom("object").id
     r = float(obj["radius"])
-    _settle(model, data, body, r * s, settings)
+    settle(model, data, body, r * s, settings)
     bodies = [model.body(f"finger{k}").id for k in range(fingers)]
     points, _, normal = finger_contacts(model, data, bodies, geom)
     touching = [b for b in bodies if points[b] is not None]

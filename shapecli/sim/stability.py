@@ -28,7 +28,8 @@ from shapecli.errors import ExportError
 from shapecli.geometry.convex import convex_pieces
 from shapecli.geometry.part import build_part
 from shapecli.geometry.polyline import signed_area
-from shapecli.sim.planar import PlanarGripper, finger_contacts, gripper_spec
+from shapecli.sim.planar import PlanarGripper, gripper_spec
+from shapecli.sim.protocol import finger_contacts
 from shapecli.sim.world import SimSettings
 
 __all__ = ["STUDY_METRES", "displaced_disk"]

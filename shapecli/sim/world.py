@@ -12,7 +12,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["SimSettings", "contact_params", "metres_per_unit", "new_spec"]
+__all__ = [
+    "FINGER",
+    "OBJECT",
+    "PALM",
+    "SimSettings",
+    "contact_params",
+    "metres_per_unit",
+    "new_spec",
+]
+
+FINGER, OBJECT, PALM = 1, 2, 4  # contact bits: fingers and the palm touch objects only
 
 
 @dataclass(frozen=True)

@@ -10,13 +10,9 @@ import pytest
 
 from shapecli import tolerances as tol
 from shapecli.checks.body import body_first_touch, finger_body
-from shapecli.checks.first_contact3d import (
-    _box_distances,
-    _closest,
-    first_touch_boxes,
-    first_touch_spheres,
-)
+from shapecli.checks.first_contact3d import _closest, first_touch_boxes, first_touch_spheres
 from shapecli.checks.hand import HandSetting, _collision_checks
+from shapecli.checks.screen import box_distances
 from shapecli.geometry.se2 import apply
 from shapecli.geometry.surface import HeightSurface
 
@@ -93,11 +89,11 @@ def test_box_first_contact_matches_a_brute_force_sweep(shipped):
         for i in range(4):
             box = (centres[i : i + 1], axes[i : i + 1], half[i : i + 1])
             first = next(
-                t for t in ts if _box_distances(apply(mech.pose(t), verts), *box).min() <= 0
+                t for t in ts if box_distances(apply(mech.pose(t), verts), *box).min() <= 0
             )
             if axes is square:
                 assert touch.t[i] == pytest.approx(first, abs=2 * step)
-                on_box = _box_distances(touch.point[i][None], *box)
+                on_box = box_distances(touch.point[i][None], *box)
                 assert abs(float(on_box[0, 0])) <= 1e-6
             else:
                 assert touch.t[i] <= first + step

@@ -168,14 +168,14 @@ def test_clustered_line_screen_equals_measuring_every_point():
     """The body check's cylinders (first_contact3d.lines_reach): clusters skipped by their
     bounding radius, the rest measured -- the same verdict as every point's distance, for
     lines that miss, graze and cut a cloud, at several cluster sizes."""
-    from shapecli.checks.first_contact3d import PointClusters, _line_distances, lines_reach
+    from shapecli.checks.screen import PointClusters, line_distances, lines_reach
 
     rng = np.random.default_rng(7)
     points = rng.normal(size=(4000, 3)) * [1.0, 0.5, 2.0]
     q = rng.uniform(-2.0, 2.0, size=(300, 3))
     a = rng.normal(size=(300, 3))
     a /= np.linalg.norm(a, axis=1, keepdims=True)
-    nearest = _line_distances(points, q, a).min(axis=1)
+    nearest = line_distances(points, q, a).min(axis=1)
     # radii just below and above each line's nearest point, and some far misses
     radii = nearest * rng.choice([0.999, 1.001, 0.5], size=300)
     expected = nearest <= radii
@@ -193,7 +193,7 @@ def test_clustered_line_screen_equals_measuring_every_point():
 def test_clustered_box_screen_equals_measuring_every_point():
     """The body check's prisms (first_contact3d.boxes_reach): the same verdict as every
     point's signed box distance, for turned boxes that miss, graze and hold points."""
-    from shapecli.checks.first_contact3d import PointClusters, _box_distances, boxes_reach
+    from shapecli.checks.screen import PointClusters, box_distances, boxes_reach
 
     rng = np.random.default_rng(11)
     points = rng.normal(size=(3000, 3)) * [1.0, 0.5, 2.0]
@@ -202,12 +202,12 @@ def test_clustered_box_screen_equals_measuring_every_point():
     axes = np.linalg.qr(rng.normal(size=(k, 3, 3)))[0]  # random rotations (columns)
     half = rng.uniform(0.02, 0.3, size=(k, 3))
     # grazing boxes: grown by their gap to the nearest point, give or take 1e-6 of it
-    gap = _box_distances(points, centres, axes, half).min(axis=1)
+    gap = box_distances(points, centres, axes, half).min(axis=1)
     graze = rng.choice([1.0 - 1e-6, 1.0 + 1e-6, 0.0], size=k)
     half = half + np.maximum(gap, 0.0)[:, None] * graze[:, None]
-    expected = _box_distances(points, centres, axes, half).min(axis=1) <= 0.0
+    expected = box_distances(points, centres, axes, half).min(axis=1) <= 0.0
     assert 30 < expected.sum() < 170, expected.sum()
-    gap = _box_distances(points, centres, axes, half).min(axis=1)
+    gap = box_distances(points, centres, axes, half).min(axis=1)
     for h in (0.05, 0.3, 1.0):
         clusters = PointClusters.of(points, h)
         inside, clearance = boxes_reach(clusters, centres, axes, half)
@@ -218,7 +218,7 @@ def test_clustered_box_screen_equals_measuring_every_point():
 def test_first_entries_finds_each_objects_first_configuration_before_its_limit():
     """The screening loop shared by the box and cylinder first contact and the body check:
     the first grid configuration at which each object is reached, none past its limit."""
-    from shapecli.checks.first_contact3d import first_entries
+    from shapecli.checks.screen import first_entries
 
     grid = np.linspace(0.0, 1.0, 11)
     enter = np.array([0.0, 0.35, 0.7, 2.0, 0.5])  # object 3 is never reached

@@ -1,0 +1,116 @@
+"""The fingers on their joints and the one motor that drives them (issue "Physics check").
+
+Geared rigidly (a tendon through every finger's joint, the joints held equal: the planar
+gripper's mirrored fingers) or through a spring to each joint from the motor's own shaft
+(thesis §7.2, eq. 16: each finger stops at its own first contact; the hand, and the
+stability study). The joints are damped like a geared motor's: at full torque the fingers
+cross the travel in ``CLOSING_SHARE`` of the closing time, and touch at that speed, not
+slammed.
+"""
+
+from __future__ import annotations
+
+from shapecli.sim.world import FINGER, OBJECT, SimSettings, contact_params
+
+__all__ = [
+    "add_finger_joint",
+    "add_finger_piece",
+    "add_geared_drive",
+    "add_spring_drive",
+    "motor_damping",
+]
+
+CLOSING_SHARE = 0.5  # of the closing time, to cross the whole travel at full torque
+ARMATURE = 1e-3  # s: the motor's reflected inertia against its damping (a time constant)
+
+
+def motor_damping(torque: float, span: float, settings: SimSettings) -> float:
+    """The joints' damping that lets the stall ``torque`` cross ``span`` (the travel, rad
+    or m) in ``CLOSING_SHARE`` of the closing time."""
+    return abs(torque) / (span / (CLOSING_SHARE * settings.close_s))
+
+
+def add_finger_joint(body, name: str, hinge: bool, axis, limits, damping: float) -> None:
+    """A finger's hinge (or slide) on ``body``, limited to the travel, damped."""
+    import mujoco
+
+    body.add_joint(
+        name=name,
+        type=mujoco.mjtJoint.mjJNT_HINGE if hinge else mujoco.mjtJoint.mjJNT_SLIDE,
+        axis=list(axis),
+        range=list(limits),
+        limited=True,
+        damping=damping,
+        armature=ARMATURE * damping,
+    )
+
+
+def add_finger_piece(spec, body, name: str, vertices, settings: SimSettings) -> None:
+    """One convex piece of a finger (its vertices, body frame, m) as a mesh geom that
+    touches objects only."""
+    import mujoco
+
+    spec.add_mesh(name=name, uservert=vertices.ravel().tolist())
+    body.add_geom(
+        type=mujoco.mjtGeom.mjGEOM_MESH,
+        meshname=name,
+        contype=FINGER,
+        conaffinity=OBJECT,
+        friction=[settings.friction, 0.005, 0.0001],
+        **contact_params(settings),
+        density=settings.density,
+    )
+
+
+def _motor(spec, target: str, tendon: bool, torque: float) -> None:
+    import mujoco
+
+    motor = spec.add_actuator(name="motor", target=target)
+    motor.trntype = mujoco.mjtTrn.mjTRN_TENDON if tendon else mujoco.mjtTrn.mjTRN_JOINT
+    motor.gainprm[0] = 1.0
+    motor.ctrlrange = [-abs(torque), abs(torque)]
+    motor.ctrllimited = True
+
+
+def add_geared_drive(spec, fingers: int, torque: float, settings: SimSettings) -> None:
+    """One motor geared to every finger: its torque on each joint (a fixed tendon through
+    them), the joints held equal to finger 0's by stiff joint equalities."""
+    import mujoco
+
+    for k in range(1, fingers):
+        spec.add_equality(
+            type=mujoco.mjtEq.mjEQ_JOINT,
+            name1=f"finger{k}.joint",
+            name2="finger0.joint",
+            data=[0.0, 1.0, 0.0, 0.0, 0.0] + [0.0] * 7,
+            **contact_params(settings),  # one motor's gearing: rigid, not a spring
+        )
+    drive = spec.add_tendon(name="drive")
+    for k in range(fingers):
+        drive.wrap_joint(f"finger{k}.joint", 1.0)
+    _motor(spec, "drive", True, torque)
+
+
+def add_spring_drive(spec, travel, fingers: int, torque, stiffness, damping: float) -> None:
+    """The motor's shaft (a hinge of its own, driven by ``torque``) and a spring of
+    ``stiffness`` from it to each finger's joint: a fixed tendon q_motor - q_finger of rest
+    length 0. The shaft turns on past the travel's end by the springs' stretch at stall."""
+    import mujoco
+
+    lo, hi = travel
+    shaft = spec.worldbody.add_body(name="motor")
+    add_finger_joint(
+        shaft,
+        "motor.joint",
+        True,
+        (0.0, 0.0, 1.0),
+        (lo, hi + fingers * abs(torque) / stiffness),
+        damping,
+    )
+    inertia = {"size": [1e-3], "mass": 1e-3, "contype": 0, "conaffinity": 0}
+    shaft.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, **inertia)
+    for k in range(fingers):
+        spring = spec.add_tendon(name=f"spring{k}", stiffness=stiffness, springlength=[0.0, 0.0])
+        spring.wrap_joint("motor.joint", 1.0)
+        spring.wrap_joint(f"finger{k}.joint", -1.0)
+    _motor(spec, "motor.joint", False, torque)

@@ -1,0 +1,228 @@
+"""The tests a simulated grasp goes through (issue "Physics check"; the peers' protocol):
+the fingers close on the object until it rests (where each first touched it, while it was
+still where placed; where they settle against the plan), then from that grasp gravity in
+six directions (DexGraspNet) and pushes in the plane's four (Fit2Form), each held or not.
+Shared by the planar gripper (:mod:`shapecli.sim.planar`) and the hand
+(:mod:`shapecli.sim.hand`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from shapecli import tolerances as tol
+from shapecli.sim.world import SimSettings
+
+__all__ = [
+    "DIRECTIONS",
+    "Grasp",
+    "GraspRun",
+    "finger_contacts",
+    "first_touches",
+    "offset_from_plan",
+    "placed_object",
+    "settle",
+]
+
+DIRECTIONS = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 0)}
+DIRECTIONS |= {"+z": (0, 0, 1), "-z": (0, 0, -1)}
+PUSH_SHARE = 0.1  # of a hold the push lasts (Fit2Form: 20 of 200 steps)
+
+
+@dataclass
+class GraspRun:
+    """One object's simulation: the settled contacts (task units) of each finger, their
+    error from the plan over the object's radius, and per gravity direction whether the
+    grasp held, the object's offset from the settled grasp (task units), its creep rate
+    (task units/s over the hold's last half) and the deepest penetration (task units).
+    ``friction_needed``: the friction that holds the object's weight across the plane
+    (gravity along z: the fingers and palm hold it by friction alone, no grasp of a disk
+    in the plane is force-closed there) -- its weight over the settled normal forces."""
+
+    target: str
+    radius: float
+    settled_contacts: list
+    settled_contact_error: float
+    closed: bool
+    friction_needed: float  # to hold the object's weight out of the plane by friction alone
+    first_contact_error: float  # where fingers first touched it (still in place): the plan
+    shape: str = "disk r"  # what the object is and what its size is
+    settled_offset: float = math.nan  # its centre from the planned centre, over its radius
+    gravity: dict = field(default_factory=dict)
+    pushes: dict = field(default_factory=dict)
+
+    @property
+    def success(self) -> bool:
+        tests = [*self.gravity.values(), *self.pushes.values()]
+        return self.closed and all(g["held"] for g in tests)
+
+    def to_dict(self) -> dict:
+        g = self.gravity.values()
+        return {
+            "target": self.target,
+            "object": f"{self.shape} = {self.radius:.4g}",
+            "finger": 0,
+            "success": self.success,
+            "settled_contact_error": _finite(self.settled_contact_error),
+            "first_contact_error": _finite(self.first_contact_error),
+            "settled_offset": _finite(self.settled_offset),
+            "settled_contacts": [None if c is None else list(c) for c in self.settled_contacts],
+            "friction_needed": _finite(self.friction_needed),
+            "final_offset": max((x["offset"] for x in g), default=None),
+            "creep_rate": max((x["creep_rate"] for x in g), default=None),
+            "penetration": max((x["penetration"] for x in g), default=None),
+            "gravity": self.gravity,
+            "pushes": self.pushes,
+        }
+
+
+def _finite(x):
+    return x if x is not None and math.isfinite(x) else None
+
+
+def finger_contacts(model, data, body_ids: list[int], obj_geom: int):
+    """Per finger body: the force-weighted mean contact point with the object (m, xy); the
+    deepest penetration (m) and the sum of the object's contact normal forces (N)."""
+    import mujoco
+
+    sums = {b: [np.zeros(2), 0.0] for b in body_ids}
+    deepest, total = 0.0, 0.0
+    force = np.zeros(6)
+    for i in range(data.ncon):
+        con = data.contact[i]
+        g1, g2 = int(con.geom1), int(con.geom2)
+        if obj_geom not in (g1, g2):
+            continue
+        other = g2 if g1 == obj_geom else g1
+        deepest = max(deepest, -float(con.dist))
+        mujoco.mj_contactForce(model, data, i, force)
+        total += abs(float(force[0]))
+        body = int(model.geom_bodyid[other])
+        if body not in sums:
+            continue
+        w = abs(float(force[0])) + 1e-12
+        sums[body][0] += w * np.asarray(con.pos[:2], dtype=float)
+        sums[body][1] += w
+    points = {b: (v[0] / v[1] if v[1] > 1e-9 else None) for b, v in sums.items()}
+    return points, deepest, total
+
+
+def first_touches(model, data, bodies: list[int], obj_geom: int, settings: SimSettings):
+    """Step while the fingers close until each has touched the object (at most the
+    closing time): where each first touched it (m, xy), None where it never did or did
+    only once another finger had moved the object (``SIM_MOVED_REL`` of its size): a
+    kinematic first contact is planned for the object where it was placed."""
+    import mujoco
+
+    obj = int(model.geom_bodyid[obj_geom])
+    start = data.xpos[obj].copy()
+    moved = tol.SIM_MOVED_REL * float(model.geom_size[obj_geom][0])
+    out = {b: None for b in bodies}
+    late = set()
+    for _ in range(int(settings.close_s / settings.timestep)):
+        mujoco.mj_step(model, data)
+        if data.ncon == 0:
+            continue
+        pairs = data.contact.geom[: data.ncon]
+        touching = np.any(pairs == obj_geom, axis=1)
+        if not touching.any():
+            continue
+        shifted = float(np.linalg.norm(data.xpos[obj] - start)) > moved
+        for b in [b for b in bodies if out[b] is None and b not in late]:
+            mine = touching & np.any(model.geom_bodyid[pairs] == b, axis=1)
+            if mine.any() and shifted:
+                late.add(b)
+            elif mine.any():
+                out[b] = np.mean(data.contact.pos[: data.ncon][mine, :2], axis=0)
+        if all(out[b] is not None or b in late for b in bodies):
+            break
+    return [out[b] for b in bodies]
+
+
+def settle(model, data, body: int, radius: float, settings: SimSettings) -> bool:
+    """Step until the object rests (``SIM_SETTLED_REL`` of its radius per second and rad/s,
+    looked at every ``SIM_SETTLE_CHUNK_S``) after at least the closing time, at most
+    ``SIM_SETTLE_MAX`` times it; whether it did."""
+    import mujoco
+
+    chunk = max(1, int(tol.SIM_SETTLE_CHUNK_S / settings.timestep))
+    least = int(settings.close_s / settings.timestep)
+    steps = 0
+    while steps < tol.SIM_SETTLE_MAX * least:
+        for _ in range(chunk):
+            mujoco.mj_step(model, data)
+        steps += chunk
+        adr = model.jnt_dofadr[model.body_jntadr[body]]
+        v, w = data.qvel[adr : adr + 3], data.qvel[adr + 3 : adr + 6]
+        if steps >= least and np.linalg.norm(v) < tol.SIM_SETTLED_REL * radius:
+            if np.linalg.norm(w) < tol.SIM_SETTLED_REL:
+                return True
+    return False
+
+
+def placed_object(obj: dict, settings: SimSettings) -> dict:
+    """The object where the simulation puts it: its planned centre, moved along x by the
+    settings' ``offset`` (a share of its radius: a placement error)."""
+    if not settings.offset:
+        return obj
+    centre = np.asarray(obj["center"], dtype=float).copy()
+    centre[0] += settings.offset * float(obj["radius"])
+    return {**obj, "center": centre.tolist()}
+
+
+def offset_from_plan(where, centre, radius: float) -> float:
+    """How far (a share of its radius) the settled object's centre lies from its planned
+    one, in the plane of the palm."""
+    return (
+        float(np.linalg.norm(np.asarray(where)[:2] - np.asarray(centre, dtype=float)[:2])) / radius
+    )
+
+
+class Grasp:
+    """A settled grasp to test from: each test starts from the same state."""
+
+    def __init__(self, model, data, bodies, body: int, geom: int, metres: float, radius: float):
+        self.model, self.data, self.bodies = model, data, bodies
+        self.body, self.geom, self.metres, self.radius = body, geom, metres, radius
+        self.state = (data.qpos.copy(), data.qvel.copy(), data.act.copy(), data.time)
+        self.start = data.xpos[body].copy()
+
+    def hold(self, gravity, push, seconds: float, settings: SimSettings) -> dict:
+        """Gravity (m/s^2) for ``seconds``, and ``push`` (N) on the object over the first
+        ``PUSH_SHARE`` of them: whether both fingers still touch it (over the last
+        ``SIM_HELD_SHARE`` of the hold) and it moved less than half its radius; its offset
+        and creep (task units, per s over the last half) and the deepest penetration
+        (task units)."""
+        import mujoco
+
+        model, data, s = self.model, self.data, self.metres
+        data.qpos[:], data.qvel[:], data.act[:] = self.state[0], self.state[1], self.state[2]
+        data.time = self.state[3]
+        model.opt.gravity[:] = gravity
+        mujoco.mj_forward(model, data)
+        steps = int(seconds / settings.timestep)
+        deepest, half, touched = 0.0, None, set()
+        for n in range(steps):
+            data.xfrc_applied[self.body, :3] = push if n < PUSH_SHARE * steps else 0.0
+            mujoco.mj_step(model, data)
+            if n == steps // 2:
+                half = (data.xpos[self.body].copy(), data.time)
+            if n % 10 == 0:
+                points, depth, _ = finger_contacts(model, data, self.bodies, self.geom)
+                deepest = max(deepest, depth)
+                if n >= (1.0 - tol.SIM_HELD_SHARE) * steps:  # a contact may flicker for a step
+                    touched |= {b for b, p in points.items() if p is not None}
+        data.xfrc_applied[self.body, :3] = 0.0
+        model.opt.gravity[:] = 0.0
+        offset = float(np.linalg.norm(data.xpos[self.body] - self.start)) / s
+        creep = float(np.linalg.norm(data.xpos[self.body] - half[0])) / (data.time - half[1]) / s
+        held = touched == set(self.bodies) and offset < 0.5 * self.radius
+        return {
+            "held": bool(held),
+            "offset": offset,
+            "creep_rate": creep,
+            "penetration": deepest / s,
+        }
