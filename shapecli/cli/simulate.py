@@ -82,7 +82,10 @@ def simulate(
         raise fail("simulate needs MuJoCo: pip install 'shapecli[sim]'")
     try:
         design = json.loads(design_file.read_text(encoding="utf-8"))
-        part_model = None if design.get("hand") is not None else design_part_model(design)
+        hand = design.get("hand") is not None
+        design["mechanism"]["type"], design["units"], design["name"]  # a design file's keys
+        design["surface"] if hand else design["profile"]
+        part_model = None if hand else design_part_model(design)
     except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
         raise fail(f"{source}: not a shapecli design file ({e})") from None
     settings = SimSettings(friction=friction, grip_force=grip, object_mass=mass, offset=offset)

@@ -223,3 +223,14 @@ def test_a_misplaced_disk_is_pushed_to_its_planned_centre(shipped, tmp_path):
     summary = json.loads(result.stdout)["summary"]
     assert summary["objects"] >= 2 and summary["offset"] == 0.2
     assert summary["max_settled_offset"] <= 0.01
+
+
+def test_a_file_that_is_not_a_design_is_refused(tmp_path):
+    """JSON that is not a design file: exit 2 naming the file, no traceback, nothing
+    written."""
+    path = tmp_path / "design.json"
+    path.write_text(json.dumps({"a": 1}))
+    result = CliRunner().invoke(app, ["simulate", str(path)])
+    assert result.exit_code == 2
+    assert f"{path}: not a shapecli design file" in result.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["design.json"]
