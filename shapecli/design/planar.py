@@ -143,8 +143,13 @@ class Design:
 
     @property
     def max_t_disagreement(self) -> float:
-        """Largest |verified t - planned t| (rad or length): the solver and the verifier agree."""
-        return nanmax(np.abs(self._all("verified_t") - self._all("t")))
+        """Largest |verified t - planned t| (rad or length): the solver and the verifier agree.
+        A revolute travel of a full turn or more puts the part in one pose at t and t + 2 pi,
+        so angles are compared as poses (the difference wrapped to [-pi, pi])."""
+        d = self._all("verified_t") - self._all("t")
+        if self.angular:
+            d = np.remainder(d + np.pi, 2 * np.pi) - np.pi
+        return nanmax(np.abs(d))
 
     @property
     def local_passed(self) -> bool:

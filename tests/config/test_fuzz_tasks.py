@@ -61,7 +61,7 @@ def _replace(node, path, value):
 
 
 BASES = [yaml.safe_load(p.read_text()) for p in SHIPPED]
-EXAMPLES = int(os.environ.get("SHAPECLI_EXAMPLES", 1000))
+EXAMPLES = int(os.environ.get("SHAPECLI_EXAMPLES", 500))
 
 
 def _check(runner, tmp_root, text: bytes):

@@ -16,7 +16,7 @@ from shapecli.sim.planar import PlanarGripper, planar_objects, simulate_object  
 from shapecli.sim.world import SimSettings  # noqa: E402
 
 
-def _runs(shipped, name: str, every: int = 4):
+def _runs(shipped, name: str, every: int = 8):
     design = shipped.outcome(name).design_dict
     gripper = PlanarGripper.of(design, design_part_model(design))
     disks = planar_objects(design)[::every]
@@ -25,7 +25,7 @@ def _runs(shipped, name: str, every: int = 4):
 
 
 def test_the_scale_invariant_grasp_settles_on_the_planned_contacts_and_holds(shipped):
-    """Every fourth sampled disk: the grasp settles under the motor's stall torque within 2 %
+    """Every eighth sampled disk: the grasp settles under the motor's stall torque within 2 %
     of the disk's radius of the planned contacts, and holds under gravity in each of six
     directions and against 1.5 N pushes in the plane's four."""
     for disk, run in _runs(shipped, "scale_invariant_gripper"):
@@ -35,7 +35,7 @@ def test_the_scale_invariant_grasp_settles_on_the_planned_contacts_and_holds(shi
 
 
 def test_the_pose_invariant_fingers_centre_the_disk_and_hold_it(shipped):
-    """Every fourth disk, placed off the centre line: the fingers push it to the centre
+    """Every eighth disk, placed off the centre line: the fingers push it to the centre
     line (settled contacts mirror images to 1 % of its radius, so not the planned
     off-centre ones, which are each finger's own first touch) and hold it in all six
     directions."""

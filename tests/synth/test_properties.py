@@ -10,7 +10,7 @@ import math
 import os
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from shapecli.app.pipeline import synthesize_design
@@ -56,6 +56,21 @@ def planar_tasks(draw):
     suppress_health_check=[HealthCheck.too_slow],
 )
 @given(planar_tasks())
+@example(  # a full turn of travel: the start and the end of the travel are one pose
+    {
+        "name": "random",
+        "mechanism": {"type": "revolute", "center": [0.0, 0.0], "travel_deg": [-162.0, 198.0]},
+        "contacts": [
+            {
+                "name": "f",
+                "points": [[3.0, 0.0], [4.0, 0.0]],
+                "normal": [0.5403023058681398, 0.8414709848078965],
+                "samples": 10,
+                "start_deg": -162.0,
+            }
+        ],
+    }
+)
 def test_random_tasks_solve_exactly_or_fail_by_name(data):
     task = make_task(data)
     try:
