@@ -112,6 +112,7 @@ __all__ = [
     "SIM_SETTLE_CHUNK_S",
     "SIM_SETTLE_MAX",
     "SIM_HELD_SHARE",
+    "SIM_LIFT_REACHED_REL",
     "SHORTFALL_FLOOR",
     "SHORTFALL_DECADES",
     "WEB_GRID_REL",
@@ -547,3 +548,6 @@ SIM_MOVED_REL = 1e-3
 SIM_SETTLE_CHUNK_S = 0.05
 SIM_SETTLE_MAX = 5
 SIM_HELD_SHARE = 0.2
+# A lifted disk (shapecli.sim.lift) has reached its planned lift when it rests within 2 % of
+# its radius of it: the bar for a settled contact, in the lift's one coordinate.
+SIM_LIFT_REACHED_REL = 0.02

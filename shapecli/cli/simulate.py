@@ -21,7 +21,8 @@ from shapecli.cli.common import (
 from shapecli.cli.tables import simulation_table
 from shapecli.config import design_part_model
 from shapecli.errors import ShapeError
-from shapecli.sim import SimSettings, has_mujoco, simulate_design
+from shapecli.sim import has_mujoco, simulate_design
+from shapecli.sim.world import settings_of
 
 
 class Objects(StrEnum):
@@ -36,23 +37,35 @@ def simulate(
         Objects, typer.Option("--objects", help="Which of the design's objects to close on.")
     ] = Objects.sampled,
     friction: Annotated[
-        float, typer.Option("--friction", min=0.0, help="Finger-object and palm-object friction.")
-    ] = SimSettings.friction,
+        float | None,
+        typer.Option(
+            "--friction",
+            min=0.0,
+            help="Finger-object and palm-object friction [default: the design's simulation "
+            "section, else 0.5].",
+        ),
+    ] = None,
     grip: Annotated[
-        float,
-        typer.Option("--grip", min=0.0, help="The motor's stall force at the planned contact (N)."),
-    ] = SimSettings.grip_force,
-    mass: Annotated[float, typer.Option("--mass", min=0.0, help="The object's mass (kg).")] = (
-        SimSettings.object_mass
-    ),
+        float | None,
+        typer.Option(
+            "--grip",
+            min=0.0,
+            help="The motor's stall force at the planned contact, N [default: the section's "
+            "motor, else 2].",
+        ),
+    ] = None,
+    mass: Annotated[
+        float | None,
+        typer.Option("--mass", min=0.0, help="The object's mass, kg [default: 0.05]."),
+    ] = None,
     offset: Annotated[
-        float,
+        float | None,
         typer.Option(
             "--offset",
             help="Place each object this share of its radius off its plan along x (a "
-            "placement error; §7.2's displacement): where does it settle?",
+            "placement error; §7.2's displacement): where does it settle? [default: 0]",
         ),
-    ] = 0.0,
+    ] = None,
     jobs: Annotated[
         int, typer.Option("--jobs", "-j", min=1, help="Processes: objects simulated in parallel.")
     ] = 1,
@@ -75,7 +88,8 @@ def simulate(
     (9.81 m/s^2) is held for 0.5 s in each of +-x, +-y and +-z, and the object is pushed
     with 1.5 N in the four directions of the plane. Writes OUT/simulation.json. Exit 0
     when every object is held in every test, 1 otherwise, 2 for a file that is not a
-    design.
+    design. The task's `simulation` section (kept in design.json) sets friction, mass,
+    motor, timestep and protocol; the options here override it.
     """
     source = str(design_file)
     if not has_mujoco():
@@ -88,7 +102,13 @@ def simulate(
         part_model = None if hand else design_part_model(design)
     except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
         raise fail(f"{source}: not a shapecli design file ({e})") from None
-    settings = SimSettings(friction=friction, grip_force=grip, object_mass=mass, offset=offset)
+    overrides = {"friction": friction, "palm_friction": friction, "grip_force": grip}
+    try:
+        settings = settings_of(
+            design.get("simulation"), **overrides, object_mass=mass, offset=offset
+        )
+    except (TypeError, ValueError, AttributeError) as e:
+        raise fail(f"{source}: the design's simulation section is not one ({e})") from None
 
     def progress(done: int, total: int) -> None:
         if not (quiet or json_out):

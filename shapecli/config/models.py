@@ -21,6 +21,7 @@ from shapecli.config.hand import (
     Poses3DModel,
     Revolute3DModel,
 )
+from shapecli.config.simulation import SimulationModel
 from shapecli.config.targets import GripperModel, TargetModel
 from shapecli.config.types import (
     MAX_COORDINATE,
@@ -278,6 +279,9 @@ class TaskModel(_Strict):
         None, description="spatial: the MLab Hand's grasps on finger 0 (DESIGN.md §6)"
     )
     export: ExportModel = Field(default_factory=ExportModel)
+    simulation: SimulationModel | None = Field(
+        None, description="how `shapecli simulate` tests the grasps (kept in design.json)"
+    )
 
 
 # ----------------------------------------------------------------------------- loading

@@ -34,6 +34,7 @@ def _type(annotation) -> str:
         "shapecli.config.models.",
         "shapecli.config.hand.",
         "shapecli.config.targets.",
+        "shapecli.config.simulation.",
     ):
         text = text.replace(junk, "")
     return text.replace("|", "or").replace("`", "'")

@@ -45,6 +45,7 @@ class HandDesign:
     stage_times: dict = field(default_factory=dict)
     angular: bool = True
     margin: HandMargin | None = None
+    simulation: dict | None = None  # the task's `simulation` section, for `shapecli simulate`
 
     @property
     def strip_normal_error_deg(self) -> float:
@@ -191,6 +192,7 @@ class HandDesign:
                 "stage_times_s": self.stage_times,
                 "warnings": list(self.warnings),
             },
+            **({} if self.simulation is None else {"simulation": self.simulation}),
         }
 
     def _offsets(self) -> list[int]:
@@ -267,4 +269,5 @@ def hand_design(task, solution, objects: list | None = None, grid: int | None = 
         first_contact=checks,
         stage_times=times,
         margin=hand_margin(task.mechanism, surface, checks, task.size) if checks else None,
+        simulation=task.simulation.to_dict() if task.simulation is not None else None,
     )

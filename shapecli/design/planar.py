@@ -77,6 +77,7 @@ class Design:
     part_clearance: list = field(default_factory=list)
     part_routed: bool = True
     margin: Margin | None = None
+    simulation: dict | None = None  # the task's `simulation` section, for `shapecli simulate`
 
     def pieces(self) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
         """The profile's pieces in order (:func:`shapecli.synth.planar.profile_pieces`)."""
@@ -231,6 +232,7 @@ class Design:
                 **({} if self.margin is None else {"margin": self.margin.to_dict()}),
                 "warnings": list(self.warnings),
             },
+            **({} if self.simulation is None else {"simulation": self.simulation}),
         }
 
     def _part_clearance_dict(self) -> dict:
@@ -339,6 +341,7 @@ def design_from_solution(task, solution, checks, method: str = "exact") -> Desig
         bridges=list(solution.bridges),
         targets=list(task.targets),
         gripper=task.gripper.to_dict() if task.gripper is not None else None,
+        simulation=task.simulation.to_dict() if task.simulation is not None else None,
     )
 
 

@@ -37,7 +37,8 @@ def simulate_design(
     with no disks, is refused (:class:`~shapecli.errors.ExportError`) with the reason. A
     hand design (``part_model`` unused) is closed on its sampled objects of every grasp
     (:mod:`shapecli.sim.hand`)."""
-    from shapecli.sim.planar import PlanarGripper, planar_objects, simulate_object
+    from shapecli.sim.lift import lift_items
+    from shapecli.sim.planar import PlanarGripper, planar_objects
 
     settings = settings or SimSettings()
     if design.get("hand") is not None:
@@ -51,11 +52,28 @@ def simulate_design(
             f"simulate: a {design['mechanism']['type']} mechanism is not simulated; expected "
             "a revolute or prismatic joint"
         )
-    disks = planar_objects(design, objects)
-    if not disks:
+    if design["mechanism"]["type"] == "prismatic" and math.isfinite(settings.stiffness):
+        raise ExportError(
+            "simulate: simulation.motor.stiffness springs a revolute finger to its motor; "
+            "a prismatic gripper is geared rigidly (leave the stiffness out)"
+        )
+    lifting = {t["name"] for t in design.get("targets", []) if t["type"] == "disk_lift"}
+    disks = [d for d in planar_objects(design, objects) if d["target"] not in lifting]
+    items = disks + lift_items(design)
+    if not items:
         raise ExportError("simulate: the design has no disks to close on (no disk targets)")
     gripper = PlanarGripper.of(design, part_model)
-    return _run(simulate_object, gripper, disks, settings, progress, jobs)
+    return _run(_simulate_planar, gripper, items, settings, progress, jobs)
+
+
+def _simulate_planar(gripper, item: dict, settings: SimSettings):
+    """A disk grasped, or lifted (a ``disk_lift`` target: :mod:`shapecli.sim.lift`)."""
+    from shapecli.sim.lift import simulate_lift
+    from shapecli.sim.planar import simulate_object
+
+    if "lift" in item:
+        return simulate_lift(gripper, item, settings)
+    return simulate_object(gripper, item, settings)
 
 
 def _run(simulate, model, items: list, settings: SimSettings, progress, jobs: int) -> dict:
@@ -107,5 +125,5 @@ def _summary(rows: list[dict], settings: SimSettings) -> dict:
         "pushes_held": {k: sum(v) for k, v in pushes.items()},
         "friction": settings.friction,
         "friction_needed_out_of_plane": max(needed) if needed else None,
-        "settings": {k: v for k, v in vars(settings).items() if not math.isnan(v)},
+        "settings": settings.to_dict(),
     }

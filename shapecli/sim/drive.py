@@ -57,6 +57,7 @@ def add_finger_piece(spec, body, name: str, vertices, settings: SimSettings) -> 
         contype=FINGER,
         conaffinity=OBJECT,
         friction=[settings.friction, 0.005, 0.0001],
+        priority=1,  # a finger-object pair's friction is the finger's (the palm's: the palm's)
         **contact_params(settings),
         density=settings.density,
     )

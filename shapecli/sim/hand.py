@@ -133,7 +133,8 @@ def hand_spec(design: dict, obj: dict, settings: SimSettings, torque: float):
         size=[palm_r * s, 0.5 * palm_th * s],
         contype=PALM,
         conaffinity=OBJECT,
-        friction=[settings.friction, 0.005, 0.0001],
+        friction=[settings.palm, 0.005, 0.0001],
+        priority=1,
         **contact_params(settings),
     )
     mech = design["mechanism"]
@@ -150,7 +151,9 @@ def hand_spec(design: dict, obj: dict, settings: SimSettings, torque: float):
         add_finger_joint(body, f"finger{k}.joint", True, R @ axis, (lo, hi), damping)
         for j, piece in enumerate(pieces):
             add_finger_piece(spec, body, f"finger{k}.piece{j}", ((piece @ R.T) - c) * s, settings)
-    stiffness = abs(torque) / SPRING_STRETCH
+    stiffness = (
+        abs(torque) / SPRING_STRETCH if math.isnan(settings.stiffness) else settings.stiffness
+    )
     add_spring_drive(spec, (lo, hi), fingers, torque, stiffness, damping)
     _add_object(spec, obj, s, settings)
     return spec
@@ -195,7 +198,9 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings) -> Gras
     s = metres_per_unit(design["units"])
     mech = design["mechanism"]
     lever = float(np.linalg.norm(np.asarray(obj["center"]) - np.asarray(mech["point"]))) * s
-    torque = settings.grip_force * lever
+    torque = (
+        settings.grip_force * lever if math.isnan(settings.stall_torque) else settings.stall_torque
+    )
     model = hand_spec(design, placed_object(obj, settings), settings, torque).compile()
     data = mujoco.MjData(model)
     lo = math.radians(mech["travel_deg"][0])

@@ -30,14 +30,15 @@ from shapecli.sim.drive import (
     motor_damping,
 )
 from shapecli.sim.protocol import (
-    DIRECTIONS,
     Grasp,
     GraspRun,
+    closing_gravity,
     finger_contacts,
     first_touches,
     offset_from_plan,
     placed_object,
     settle,
+    test_grasp,
 )
 from shapecli.sim.world import (
     FINGER,
@@ -129,11 +130,6 @@ def planar_objects(design: dict, which: str = "sampled") -> list[dict]:
     return out
 
 
-def build_model(gripper: PlanarGripper, disk: dict, settings: SimSettings, torque: float):
-    """The compiled MuJoCo model of the gripper and the disk at its centre."""
-    return gripper_spec(gripper, disk, settings, torque).compile()
-
-
 def gripper_spec(
     gripper: PlanarGripper,
     disk: dict | None,
@@ -163,7 +159,8 @@ def gripper_spec(
             size=[hw * s, hh * s, 1.5 * th],
             contype=PALM,
             conaffinity=OBJECT,
-            friction=[settings.friction, 0.005, 0.0001],
+            friction=[settings.palm, 0.005, 0.0001],
+            priority=1,
             **contact_params(settings),
         )
     signs = [1.0] if gripper.mirror_x is None else [1.0, -1.0]
@@ -221,7 +218,10 @@ def _with_disk(spec, gripper: PlanarGripper, disk: dict | None, settings: SimSet
 
 def stall_torque(gripper: PlanarGripper, disk: dict | None, settings: SimSettings) -> float:
     """The motor's stall torque (N m; a prismatic joint's force, N) that gives the settings'
-    grip force at ``disk``'s planned contact (at the part's extent without a disk)."""
+    grip force at ``disk``'s planned contact (at the part's extent without a disk), or the
+    settings' own stall torque."""
+    if math.isfinite(settings.stall_torque):
+        return settings.stall_torque
     if disk is None:
         lever = 1.0 if gripper.mechanism.kind != "revolute" else gripper.size
         return settings.grip_force * lever * (1.0 if lever == 1.0 else gripper.metres)
@@ -246,17 +246,21 @@ def simulate_object(gripper: PlanarGripper, disk: dict, settings: SimSettings) -
     s = gripper.metres
     torque = stall_torque(gripper, disk, settings)
     placed = placed_object(disk, settings)
-    model = build_model(gripper, placed, settings, torque)
+    stiffness = settings.stiffness if math.isfinite(settings.stiffness) else None
+    model = gripper_spec(gripper, placed, settings, torque, stiffness).compile()
     data = mujoco.MjData(model)
     lo = gripper.mechanism.travel[0]
     joints = [
         model.joint(f"finger{k}.joint").id for k in range(1 if gripper.mirror_x is None else 2)
     ]
+    if stiffness is not None:
+        joints.append(model.joint("motor.joint").id)  # the motor's shaft, open as the fingers
     for j in joints:
         data.qpos[model.jnt_qposadr[j]] = lo if gripper.mechanism.kind == "revolute" else lo * s
+    model.opt.gravity[:] = closing_gravity(settings)
     mujoco.mj_forward(model, data)
     data.ctrl[0] = torque
-    bodies = [model.body(f"finger{k}").id for k in range(len(joints))]
+    bodies = [model.body(f"finger{k}").id for k in range(1 if gripper.mirror_x is None else 2)]
     obj_body, obj_geom = model.body("object").id, model.geom("object").id
     r = float(disk["radius"])
     first = first_touches(model, data, bodies, obj_geom, settings)
@@ -286,13 +290,6 @@ def simulate_object(gripper: PlanarGripper, disk: dict, settings: SimSettings) -
     run.settled_offset = offset_from_plan(data.xpos[obj_body][:2] / s, disk["center"], r)
     if not closed:
         return run
-    grasp = Grasp(model, data, bodies, obj_body, obj_geom, s, r)
-    for label, direction in DIRECTIONS.items():
-        gravity = settings.gravity * np.asarray(direction, dtype=float)
-        run.gravity[label] = grasp.hold(gravity, np.zeros(3), settings.hold_s, settings)
-    for label, direction in DIRECTIONS.items():
-        if label[1] == "z":  # the pushes of Fit2Form's protocol: in the plane
-            continue
-        push = settings.push_force * np.asarray(direction, dtype=float)
-        run.pushes[label] = grasp.hold(np.zeros(3), push, settings.hold_s, settings)
+    model.opt.gravity[:] = 0.0
+    test_grasp(run, Grasp(model, data, bodies, obj_body, obj_geom, s, r), settings)
     return run

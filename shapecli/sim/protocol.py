@@ -20,11 +20,13 @@ __all__ = [
     "DIRECTIONS",
     "Grasp",
     "GraspRun",
+    "closing_gravity",
     "finger_contacts",
     "first_touches",
     "offset_from_plan",
     "placed_object",
     "settle",
+    "test_grasp",
 ]
 
 DIRECTIONS = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 0)}
@@ -53,6 +55,7 @@ class GraspRun:
     settled_offset: float = math.nan  # its centre from the planned centre, over its radius
     gravity: dict = field(default_factory=dict)
     pushes: dict = field(default_factory=dict)
+    lift: dict | None = None  # a lifted disk: its planned and reached lift, contact error
 
     @property
     def success(self) -> bool:
@@ -76,6 +79,7 @@ class GraspRun:
             "penetration": max((x["penetration"] for x in g), default=None),
             "gravity": self.gravity,
             "pushes": self.pushes,
+            **({} if self.lift is None else {"lift": self.lift}),
         }
 
 
@@ -226,3 +230,25 @@ class Grasp:
             "creep_rate": creep,
             "penetration": deepest / s,
         }
+
+
+def closing_gravity(settings: SimSettings, auto: str | None = None) -> np.ndarray:
+    """Gravity while the fingers close (m/s^2): the settings' direction, ``auto``'s when
+    they say ``auto`` (None: none)."""
+    direction = {"auto": auto, "none": None}.get(settings.closing_gravity, settings.closing_gravity)
+    if direction is None:
+        return np.zeros(3)
+    return settings.gravity * np.asarray(DIRECTIONS[direction], dtype=float)
+
+
+def test_grasp(run: GraspRun, grasp: Grasp, settings: SimSettings) -> None:
+    """The settled grasp's tests into ``run``: gravity in each of six directions, then a
+    push in each of the plane's four."""
+    for label, direction in DIRECTIONS.items():
+        gravity = settings.gravity * np.asarray(direction, dtype=float)
+        run.gravity[label] = grasp.hold(gravity, np.zeros(3), settings.hold_s, settings)
+    for label, direction in DIRECTIONS.items():
+        if label[1] == "z":  # the pushes of Fit2Form's protocol: in the plane
+            continue
+        push = settings.push_force * np.asarray(direction, dtype=float)
+        run.pushes[label] = grasp.hold(np.zeros(3), push, settings.hold_s, settings)

@@ -10,6 +10,7 @@ plastic-rubber 1.0 bracket it), gravity held for 0.5 s in each of six directions
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 __all__ = [
@@ -20,6 +21,7 @@ __all__ = [
     "contact_params",
     "metres_per_unit",
     "new_spec",
+    "settings_of",
 ]
 
 FINGER, OBJECT, PALM = 1, 2, 4  # contact bits: fingers and the palm touch objects only
@@ -27,12 +29,15 @@ FINGER, OBJECT, PALM = 1, 2, 4  # contact bits: fingers and the palm touch objec
 
 @dataclass(frozen=True)
 class SimSettings:
-    """How a grasp is simulated: friction (finger-object and palm-object), the object's
-    mass (kg), the grip (the normal force the motor's stall torque gives at the planned
-    contact, N), the timestep (s), how long the fingers close and how long each gravity
-    direction is held (s), gravity (m/s^2), the push on the object in each direction of
-    the plane (N, Fit2Form's 1.5 N, over a tenth of a hold), the object's placement error
-    (a share of its radius along x; 0: where planned)."""
+    """How a grasp is simulated: friction (finger-object; palm-object, NaN: the same), the
+    object's mass (kg), the motor's stall torque as the grip it makes at the planned
+    contact (N) or as a torque (N m, NaN: from the grip), its springs' stiffness (N m/rad,
+    NaN: geared rigidly on a planar gripper, the model's default on the hand), the timestep
+    (s), how long the fingers close and how long each gravity direction is held (s),
+    gravity (m/s^2), the push on the object in each direction of the plane (N, Fit2Form's
+    1.5 N, over a tenth of a hold), the object's placement error (a share of its radius
+    along x; 0: where planned) and gravity while closing (``auto``, ``none`` or a
+    direction such as ``-y``)."""
 
     friction: float = 0.5
     object_mass: float = 0.05
@@ -45,6 +50,55 @@ class SimSettings:
     density: float = 1240.0  # kg/m^3: a printed part (PLA, solid)
     offset: float = 0.0  # the object placed this share of its size off its plan, along x
     impratio: float = 10.0
+    palm_friction: float = math.nan
+    stall_torque: float = math.nan
+    stiffness: float = math.nan
+    closing_gravity: str = "auto"
+
+    @property
+    def palm(self) -> float:
+        """The palm-object friction."""
+        return self.friction if math.isnan(self.palm_friction) else self.palm_friction
+
+    def to_dict(self) -> dict:
+        """The settings as simulation.json records them (unset values left out)."""
+        return {k: v for k, v in vars(self).items() if not (isinstance(v, float) and math.isnan(v))}
+
+
+# the task's `simulation` section (shapecli.config.simulation) -> SimSettings' names
+_SECTION = {
+    "friction": "friction",
+    "palm_friction": "palm_friction",
+    "object_mass": "object_mass",
+    "density": "density",
+    "timestep": "timestep",
+    "close_s": "close_s",
+    "hold_s": "hold_s",
+    "push": "push_force",
+    "offset": "offset",
+    "closing_gravity": "closing_gravity",
+}
+_MOTOR = {"grip": "grip_force", "stall_torque": "stall_torque", "stiffness": "stiffness"}
+
+
+def settings_of(section: dict | None, **overrides) -> SimSettings:
+    """The settings a design file's ``simulation`` section gives (defaults where it has
+    none), then ``overrides`` (SimSettings' names; None: not given). A motor's torque
+    given one way (grip or stall torque) replaces the other."""
+    values: dict = {}
+    section = section or {}
+    for key, name in _SECTION.items():
+        if section.get(key) is not None:
+            values[name] = section[key]
+    for key, name in _MOTOR.items():
+        if (section.get("motor") or {}).get(key) is not None:
+            values[name] = section["motor"][key]
+    given = {k: v for k, v in overrides.items() if v is not None}
+    if "grip_force" in given:
+        values["stall_torque"] = math.nan
+    if "stall_torque" in given:
+        values.pop("grip_force", None)
+    return SimSettings(**{**values, **given})
 
 
 def metres_per_unit(units: str) -> float:

@@ -52,6 +52,8 @@ class Task:
         What deriving the task changed (a widened travel), reported with the design.
     export : Spec
         The ``export`` section (formats and the part's dimensions).
+    simulation : Spec or None
+        The ``simulation`` section (`shapecli simulate` reads it from design.json).
     """
 
     name: str
@@ -71,6 +73,7 @@ class Task:
     gripper: Spec | None = field(default=None, repr=False, compare=False)
     stability: Spec | None = field(default=None, repr=False, compare=False)
     notes: tuple = field(default=(), repr=False, compare=False)
+    simulation: Spec | None = field(default=None, repr=False, compare=False)
 
     @property
     def kind(self) -> str:

@@ -14,6 +14,7 @@ from shapecli.cli import app  # noqa: E402
 from shapecli.config import design_part_model  # noqa: E402
 from shapecli.sim.planar import PlanarGripper, planar_objects, simulate_object  # noqa: E402
 from shapecli.sim.world import SimSettings  # noqa: E402
+from tests.helpers import TASKS  # noqa: E402
 
 
 def _runs(shipped, name: str, every: int = 8):
@@ -234,3 +235,62 @@ def test_a_file_that_is_not_a_design_is_refused(tmp_path):
     assert result.exit_code == 2
     assert f"{path}: not a shapecli design file" in result.output
     assert sorted(p.name for p in tmp_path.iterdir()) == ["design.json"]
+
+
+def test_the_pickup_tool_lifts_its_disk_off_the_ground_as_planned(shipped):
+    """Thesis §6.2.3 (pickup_tool.yaml, its simulation section's 5 N grip): the disk lies
+    on the ground under gravity, the fingers close under it and it rises along them to the
+    planned lift (within 2 % of its radius), touched where the plan touches it (in the
+    disk's frame) within 2 % of its radius all the way up; the lifted disk is a cradle's,
+    held against its weight toward the ground."""
+    from shapecli.sim.lift import lift_items, simulate_lift
+    from shapecli.sim.world import settings_of
+
+    design = shipped.outcome("pickup_tool").design_dict
+    assert design["simulation"]["motor"]["grip"] == 5
+    settings = settings_of(design["simulation"])
+    (item,) = lift_items(design)
+    run = simulate_lift(PlanarGripper.of(design, design_part_model(design)), item, settings)
+    assert run.closed
+    assert abs(run.lift["reached"] - run.lift["planned"]) <= 0.02 * item["radius"], run.lift
+    assert run.lift["contact_error"] <= 0.02, run.lift
+    assert run.settled_contact_error <= 0.02
+    assert run.gravity["-y"]["held"]
+    # 2 N: friction 0.5 jams the disk at the start of the lift (reported, not held)
+    jammed = simulate_lift(PlanarGripper.of(design, design_part_model(design)), item, SimSettings())
+    assert not jammed.closed and jammed.lift["reached"] < 0.2 * item["lift"] and not jammed.gravity
+
+
+def test_the_simulation_section_sets_what_simulate_does(shipped, tmp_path):
+    """A task's `simulation` section travels in design.json and sets the settings (the
+    command's options override it; a torque given one way replaces the other); the
+    palm's friction is the palm-object pair's (MuJoCo's geom priority), a spring per
+    finger with a stiffness; a task without the section writes no such key."""
+    from shapecli.sim.planar import gripper_spec
+    from shapecli.sim.world import settings_of
+
+    assert "simulation" not in shipped.outcome("scale_invariant_gripper").design_dict
+    section = {"friction": 0.8, "palm_friction": 0.3, "motor": {"stall_torque": 0.2}, "push": 2}
+    settings = settings_of(section)
+    assert (settings.friction, settings.palm, settings.stall_torque) == (0.8, 0.3, 0.2)
+    assert settings.push_force == 2 and settings.grip_force == SimSettings.grip_force
+    overridden = settings_of(section, grip_force=3.0, friction=0.4, palm_friction=0.4)
+    assert math.isnan(overridden.stall_torque) and overridden.grip_force == 3.0
+    assert overridden.palm == 0.4
+    design = shipped.outcome("scale_invariant_gripper").design_dict
+    gripper = PlanarGripper.of(design, design_part_model(design))
+    disk = planar_objects(design)[0]
+    model = gripper_spec(gripper, disk, settings, 0.2).compile()
+    palm, obj = model.geom("palm").id, model.geom("object").id
+    assert model.geom_priority[palm] > model.geom_priority[obj]
+    assert model.geom_friction[palm][0] == 0.3 and model.geom_friction[obj][0] == 0.8
+    sprung = gripper_spec(gripper, disk, settings, 0.2, stiffness=1.0).compile()
+    assert sprung.ntendon == 2 and sprung.njnt == 4  # two springs from the motor's shaft
+    # the section in a task file: design.json keeps it, a bad value is the file's error
+    text = (TASKS / "scale_invariant_gripper.yaml").read_text()
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text + "simulation:\n  motor: {grip: 2, stall_torque: 1}\n")
+    result = CliRunner().invoke(app, ["validate", str(bad)])
+    assert result.exit_code == 2
+    assert f"{bad}:" in result.stderr and "simulation.motor" in result.stderr
+    assert "grip or stall_torque" in result.stderr

@@ -1,0 +1,141 @@
+"""A disk lifted off the ground by fingers that close under it (thesis §6.2.3, Fig. 22:
+the pick-up tool; a ``disk_lift`` target), simulated in MuJoCo.
+
+The plan is one motion, not one grasp per object: the disk lies on the ground (the palm)
+under gravity, the fingers close from the open end of their travel and, as they turn, it
+slides up along them to the lift's last planned configuration, where the fingers stop.
+The plan is quasi-static, so the fingers close ``LIFT_SLOWDOWN`` times slower than for a
+grasp. Measured: where each finger touches the disk while it rises (in the disk's frame,
+the plan's contact is the same all the way), and the lift reached; then the grasp's tests
+(:mod:`shapecli.sim.protocol`) from the lifted disk.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from shapecli import tolerances as tol
+from shapecli.sim.planar import PlanarGripper, gripper_spec
+from shapecli.sim.protocol import (
+    Grasp,
+    GraspRun,
+    closing_gravity,
+    finger_contacts,
+    offset_from_plan,
+    settle,
+    test_grasp,
+)
+from shapecli.sim.world import SimSettings, contact_params
+
+__all__ = ["LIFT_SLOWDOWN", "lift_items", "simulate_lift"]
+
+LIFT_SLOWDOWN = 5  # the lift's fingers close this many times slower than a grasp's
+_TRACK_EVERY = 20  # steps between the looks at the rising disk's contacts
+
+
+def lift_items(design: dict) -> list[dict]:
+    """One item per ``disk_lift`` target of a gripper's design file: the disk on the ground
+    (its first object), finger 0's planned configurations and the disk's centre at each,
+    the contact in the disk's frame, and the lifted disk's planned contacts (both
+    fingers)."""
+    families = {f["name"]: f["samples"] for f in design.get("families", [])}
+    out = []
+    for target in design.get("targets", []):
+        if target["type"] != "disk_lift":
+            continue
+        objects = [o for o in target["objects"] if o.get("type") == "disk"]
+        own = sorted((o for o in objects if o.get("finger", 0) == 0), key=lambda o: o["parameter"])
+        last = own[-1]
+        mates = [o for o in objects if o.get("finger", 0) == 1 and o["center"] == last["center"]]
+        samples = families[target["families"][0]]
+        r = float(own[0]["radius"])
+        points = np.array([s["point"] for s in samples], dtype=float)
+        normals = np.array([s["normal"] for s in samples], dtype=float)
+        centre = np.asarray(own[0]["center"], dtype=float)
+        out.append(
+            {
+                "target": target["name"],
+                "center": own[0]["center"],
+                "radius": r,
+                "t": [s["t"] for s in samples],
+                "centre_y": (points[:, 1] + r * normals[:, 1]).tolist(),
+                "contact": (np.asarray(own[0]["planned_point"]) - centre).tolist(),
+                "final_center": last["center"],
+                "planned": [last["planned_point"]] + [m["planned_point"] for m in mates[:1]],
+                "lift": float(last["parameter"]),
+            }
+        )
+    return out
+
+
+def simulate_lift(gripper: PlanarGripper, item: dict, settings: SimSettings) -> GraspRun:
+    """Close the fingers under the disk with gravity toward the ground (unless the settings
+    say otherwise), follow its contacts as it rises, then test the lifted grasp."""
+    import mujoco
+
+    s, r = gripper.metres, float(item["radius"])
+    slow = replace(settings, close_s=LIFT_SLOWDOWN * settings.close_s)
+    c = np.asarray(gripper.mechanism.center, dtype=float)
+    lever = float(np.linalg.norm(np.asarray(item["planned"][0]) - c)) * s
+    torque = (
+        settings.stall_torque
+        if math.isfinite(settings.stall_torque)
+        else (settings.grip_force * lever)
+    )
+    spec = gripper_spec(gripper, item, slow, torque)
+    lo, end = gripper.mechanism.travel[0], float(item["t"][-1])
+    joints = ["finger0.joint"] + (["finger1.joint"] if gripper.mirror_x is not None else [])
+    for name in joints:  # the fingers stop where the plan's lift ends
+        joint = spec.joint(name)
+        joint.range = [lo, end]
+        joint.solref_limit = contact_params(settings)["solref"]
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    for name in joints:
+        data.qpos[model.jnt_qposadr[model.joint(name).id]] = lo
+    model.opt.gravity[:] = closing_gravity(settings, auto="-y")  # the disk on the ground
+    mujoco.mj_forward(model, data)
+    data.ctrl[0] = torque
+    bodies = [model.body(f"finger{k}").id for k in range(len(joints))]
+    body, geom = model.body("object").id, model.geom("object").id
+    planned = np.asarray(item["contact"], dtype=float)
+    worst, steps = 0.0, int(slow.close_s / settings.timestep)
+    for n in range(steps):
+        mujoco.mj_step(model, data)
+        if n % _TRACK_EVERY:
+            continue
+        points, _, _ = finger_contacts(model, data, bodies, geom)
+        p0 = points[bodies[0]]
+        if p0 is not None and all(points[b] is not None for b in bodies):
+            off = np.linalg.norm(p0 / s - data.xpos[body][:2] / s - planned) / r
+            worst = max(worst, float(off))
+    settle(model, data, body, r * s, slow)
+    points, _, normal = finger_contacts(model, data, bodies, geom)
+    settled = [points[b] for b in bodies]
+    where = data.xpos[body][:2] / s
+    lifted = float(where[1] - item["center"][1])
+    reached = abs(lifted - item["lift"]) <= tol.SIM_LIFT_REACHED_REL * r
+    errors = [
+        float(np.linalg.norm(p / s - np.asarray(q, dtype=float))) / r
+        for p, q in zip(settled, item["planned"], strict=False)
+        if p is not None
+    ]
+    closed = all(p is not None for p in settled) and reached
+    run = GraspRun(
+        item["target"],
+        r,
+        [None if p is None else (p / s).tolist() for p in settled],
+        max(errors) if errors and all(p is not None for p in settled) else math.nan,
+        closed,
+        settings.object_mass * settings.gravity / normal if normal > 0 else math.inf,
+        math.nan,
+    )
+    run.settled_offset = offset_from_plan(where, item["final_center"], r)
+    run.lift = {"planned": item["lift"], "reached": lifted, "contact_error": worst}
+    model.opt.gravity[:] = 0.0
+    if closed:
+        test_grasp(run, Grasp(model, data, bodies, body, geom, s, r), settings)
+    return run
