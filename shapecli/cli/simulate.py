@@ -21,7 +21,9 @@ from shapecli.cli.common import (
 from shapecli.cli.tables import simulation_table
 from shapecli.config import design_part_model
 from shapecli.errors import ShapeError
+from shapecli.plot.simulation import simulation_figure
 from shapecli.sim import has_mujoco, simulate_design
+from shapecli.sim.video import RenderError, use_offscreen_gl
 from shapecli.sim.world import settings_of
 
 
@@ -69,9 +71,28 @@ def simulate(
     jobs: Annotated[
         int, typer.Option("--jobs", "-j", min=1, help="Processes: objects simulated in parallel.")
     ] = 1,
+    scheduler: Annotated[
+        str | None,
+        typer.Option(
+            "--scheduler",
+            help="Simulate on a Dask cluster (tcp://HOST:8786); needs shapecli[distributed].",
+        ),
+    ] = None,
+    video: Annotated[
+        bool,
+        typer.Option(
+            "--video",
+            help="Also write NAME-grasp.gif: the first object that is not held (else the "
+            "first) closed on and tested, drawn by MuJoCo's offscreen renderer (EGL).",
+        ),
+    ] = False,
     out: Annotated[
         Path | None,
-        typer.Option("--out", "-o", help="Folder for simulation.json (default: the design's)."),
+        typer.Option(
+            "--out",
+            "-o",
+            help="Folder for simulation.json and simulation.png (default: the design's).",
+        ),
     ] = None,
     quiet: QuietOption = False,
     json_out: JsonOption = False,
@@ -86,12 +107,16 @@ def simulate(
     torque (the grip force at the planned contact) until the object rests; the settled
     contact is compared with the planned one (a share of the object's size); then gravity
     (9.81 m/s^2) is held for 0.5 s in each of +-x, +-y and +-z, and the object is pushed
-    with 1.5 N in the four directions of the plane. Writes OUT/simulation.json. Exit 0
+    with 1.5 N in the four directions of the plane. Writes OUT/simulation.json and
+    OUT/simulation.png (each object's settled contact error and tests held against its
+    size, per target; --video a GIF of one grasp). Exit 0
     when every object is held in every test, 1 otherwise, 2 for a file that is not a
     design. The task's `simulation` section (kept in design.json) sets friction, mass,
     motor, timestep and protocol; the options here override it.
     """
     source = str(design_file)
+    if video:
+        use_offscreen_gl()  # before MuJoCo is imported
     if not has_mujoco():
         raise fail("simulate needs MuJoCo: pip install 'shapecli[sim]'")
     try:
@@ -115,14 +140,25 @@ def simulate(
             typer.echo(f"\rsimulated {done} of {total} objects", err=True, nl=done == total)
 
     try:
-        result = simulate_design(design, part_model, settings, objects.value, progress, jobs)
+        result = simulate_design(
+            design, part_model, settings, objects.value, progress, jobs, scheduler
+        )
     except ShapeError as e:
         raise fail(f"{source}: {e}") from None
     result = {"design": source, **result}
+    files = {
+        "simulation.json": (json.dumps(result, indent=1) + "\n").encode(),
+        "simulation.png": simulation_figure(result, design.get("units", "")),
+    }
+    if video:
+        try:
+            files[f"{design['name']}-grasp.gif"] = _video(
+                design, part_model, settings, objects, result
+            )
+        except RenderError as e:
+            typer.echo(f"{source}: {e}; no video written", err=True)
     out_dir = out if out is not None else design_file.parent
-    written = write_all(
-        out_dir, {"simulation.json": (json.dumps(result, indent=1) + "\n").encode()}
-    )
+    written = write_all(out_dir, files)
     if json_out:
         emit_json(result)
     elif not quiet:
@@ -132,3 +168,14 @@ def simulate(
     summary = result["summary"]
     if summary["success"] < summary["objects"]:
         raise typer.Exit(EXIT_CHECK_FAILED)
+
+
+def _video(design: dict, part_model, settings, objects: Objects, result: dict) -> bytes:
+    """The GIF of the first object not held (else the first), simulated again."""
+    from shapecli.sim import simulation_plan
+    from shapecli.sim.video import grasp_video
+
+    simulate, model, items = simulation_plan(design, part_model, settings, objects.value)
+    rows = result["objects"]
+    pick = next((k for k, r in enumerate(rows) if not r["success"]), 0)
+    return grasp_video(design, simulate, model, items[pick], settings)

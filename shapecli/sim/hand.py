@@ -28,6 +28,7 @@ from shapecli.sim.protocol import (
     GraspRun,
     finger_contacts,
     offset_from_plan,
+    phase,
     placed_object,
     settle,
 )
@@ -190,7 +191,7 @@ def _add_object(spec, obj: dict, s: float, settings: SimSettings) -> None:
 CYLINDER_HALF_LENGTH = 1.5  # task units: a long cylinder's half length (across the hand)
 
 
-def simulate_hand_object(design: dict, obj: dict, settings: SimSettings) -> GraspRun:
+def simulate_hand_object(design: dict, obj: dict, settings: SimSettings, watch=None) -> GraspRun:
     """Close the hand on one object, finger 0's settled contact against its plan, then
     the gravity and push tests."""
     import mujoco
@@ -211,7 +212,8 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings) -> Gras
     data.ctrl[0] = torque
     body, geom = model.body("object").id, model.geom("object").id
     r = float(obj["radius"])
-    settle(model, data, body, r * s, settings)
+    phase(watch, "closing")
+    settle(model, data, body, r * s, settings, watch)
     bodies = [model.body(f"finger{k}").id for k in range(fingers)]
     points, _, normal = finger_contacts(model, data, bodies, geom)
     touching = [b for b in bodies if points[b] is not None]
@@ -240,10 +242,12 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings) -> Gras
     grasp = Grasp(model, data, touching, body, geom, s, r)
     for label, direction in DIRECTIONS.items():
         gravity = settings.gravity * np.asarray(direction, dtype=float)
-        run.gravity[label] = grasp.hold(gravity, np.zeros(3), settings.hold_s, settings)
+        phase(watch, f"gravity {label}")
+        run.gravity[label] = grasp.hold(gravity, np.zeros(3), settings.hold_s, settings, watch)
         if label[1] != "z":  # pushes in the palm's plane
             push = settings.push_force * np.asarray(direction, dtype=float)
-            run.pushes[label] = grasp.hold(np.zeros(3), push, settings.hold_s, settings)
+            phase(watch, f"push {label}")
+            run.pushes[label] = grasp.hold(np.zeros(3), push, settings.hold_s, settings, watch)
     return run
 
 

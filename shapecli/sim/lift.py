@@ -25,7 +25,9 @@ from shapecli.sim.protocol import (
     closing_gravity,
     finger_contacts,
     offset_from_plan,
+    phase,
     settle,
+    step,
     test_grasp,
 )
 from shapecli.sim.world import SimSettings, contact_params
@@ -71,7 +73,9 @@ def lift_items(design: dict) -> list[dict]:
     return out
 
 
-def simulate_lift(gripper: PlanarGripper, item: dict, settings: SimSettings) -> GraspRun:
+def simulate_lift(
+    gripper: PlanarGripper, item: dict, settings: SimSettings, watch=None
+) -> GraspRun:
     """Close the fingers under the disk with gravity toward the ground (unless the settings
     say otherwise), follow its contacts as it rises, then test the lifted grasp."""
     import mujoco
@@ -103,8 +107,9 @@ def simulate_lift(gripper: PlanarGripper, item: dict, settings: SimSettings) -> 
     body, geom = model.body("object").id, model.geom("object").id
     planned = np.asarray(item["contact"], dtype=float)
     worst, steps = 0.0, int(slow.close_s / settings.timestep)
+    phase(watch, "lifting")
     for n in range(steps):
-        mujoco.mj_step(model, data)
+        step(model, data, watch)
         if n % _TRACK_EVERY:
             continue
         points, _, _ = finger_contacts(model, data, bodies, geom)
@@ -112,7 +117,7 @@ def simulate_lift(gripper: PlanarGripper, item: dict, settings: SimSettings) -> 
         if p0 is not None and all(points[b] is not None for b in bodies):
             off = np.linalg.norm(p0 / s - data.xpos[body][:2] / s - planned) / r
             worst = max(worst, float(off))
-    settle(model, data, body, r * s, slow)
+    settle(model, data, body, r * s, slow, watch)
     points, _, normal = finger_contacts(model, data, bodies, geom)
     settled = [points[b] for b in bodies]
     where = data.xpos[body][:2] / s
@@ -137,5 +142,5 @@ def simulate_lift(gripper: PlanarGripper, item: dict, settings: SimSettings) -> 
     run.lift = {"planned": item["lift"], "reached": lifted, "contact_error": worst}
     model.opt.gravity[:] = 0.0
     if closed:
-        test_grasp(run, Grasp(model, data, bodies, body, geom, s, r), settings)
+        test_grasp(run, Grasp(model, data, bodies, body, geom, s, r), settings, watch)
     return run

@@ -36,6 +36,7 @@ from shapecli.sim.protocol import (
     finger_contacts,
     first_touches,
     offset_from_plan,
+    phase,
     placed_object,
     settle,
     test_grasp,
@@ -238,9 +239,11 @@ def _lever(gripper: PlanarGripper, disk: dict) -> float:
     return float(np.linalg.norm(p - c)) * gripper.metres
 
 
-def simulate_object(gripper: PlanarGripper, disk: dict, settings: SimSettings) -> GraspRun:
+def simulate_object(
+    gripper: PlanarGripper, disk: dict, settings: SimSettings, watch=None
+) -> GraspRun:
     """Close the gripper on one disk, compare the settled contacts with the plan, then
-    hold it under gravity in six directions."""
+    hold it under gravity in six directions (``watch``: told every step, a video)."""
     import mujoco
 
     s = gripper.metres
@@ -263,8 +266,9 @@ def simulate_object(gripper: PlanarGripper, disk: dict, settings: SimSettings) -
     bodies = [model.body(f"finger{k}").id for k in range(1 if gripper.mirror_x is None else 2)]
     obj_body, obj_geom = model.body("object").id, model.geom("object").id
     r = float(disk["radius"])
-    first = first_touches(model, data, bodies, obj_geom, settings)
-    settle(model, data, obj_body, r * s, settings)
+    phase(watch, "closing")
+    first = first_touches(model, data, bodies, obj_geom, settings, watch)
+    settle(model, data, obj_body, r * s, settings, watch)
     points, _, normal = finger_contacts(model, data, bodies, obj_geom)
     settled = [points[b] for b in bodies]
 
@@ -291,5 +295,5 @@ def simulate_object(gripper: PlanarGripper, disk: dict, settings: SimSettings) -
     if not closed:
         return run
     model.opt.gravity[:] = 0.0
-    test_grasp(run, Grasp(model, data, bodies, obj_body, obj_geom, s, r), settings)
+    test_grasp(run, Grasp(model, data, bodies, obj_body, obj_geom, s, r), settings, watch)
     return run

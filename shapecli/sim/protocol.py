@@ -25,7 +25,9 @@ __all__ = [
     "first_touches",
     "offset_from_plan",
     "placed_object",
+    "phase",
     "settle",
+    "step",
     "test_grasp",
 ]
 
@@ -67,6 +69,7 @@ class GraspRun:
         return {
             "target": self.target,
             "object": f"{self.shape} = {self.radius:.4g}",
+            "radius": self.radius,
             "finger": 0,
             "success": self.success,
             "settled_contact_error": _finite(self.settled_contact_error),
@@ -114,12 +117,20 @@ def finger_contacts(model, data, body_ids: list[int], obj_geom: int):
     return points, deepest, total
 
 
-def first_touches(model, data, bodies: list[int], obj_geom: int, settings: SimSettings):
+def step(model, data, watch=None) -> None:
+    """One timestep; ``watch(model, data)`` after it (a video's recorder), if given."""
+    import mujoco
+
+    mujoco.mj_step(model, data)
+    if watch is not None:
+        watch(model, data)
+
+
+def first_touches(model, data, bodies: list[int], obj_geom: int, settings: SimSettings, watch=None):
     """Step while the fingers close until each has touched the object (at most the
     closing time): where each first touched it (m, xy), None where it never did or did
     only once another finger had moved the object (``SIM_MOVED_REL`` of its size): a
     kinematic first contact is planned for the object where it was placed."""
-    import mujoco
 
     obj = int(model.geom_bodyid[obj_geom])
     start = data.xpos[obj].copy()
@@ -127,7 +138,7 @@ def first_touches(model, data, bodies: list[int], obj_geom: int, settings: SimSe
     out = {b: None for b in bodies}
     late = set()
     for _ in range(int(settings.close_s / settings.timestep)):
-        mujoco.mj_step(model, data)
+        step(model, data, watch)
         if data.ncon == 0:
             continue
         pairs = data.contact.geom[: data.ncon]
@@ -146,18 +157,16 @@ def first_touches(model, data, bodies: list[int], obj_geom: int, settings: SimSe
     return [out[b] for b in bodies]
 
 
-def settle(model, data, body: int, radius: float, settings: SimSettings) -> bool:
+def settle(model, data, body: int, radius: float, settings: SimSettings, watch=None) -> bool:
     """Step until the object rests (``SIM_SETTLED_REL`` of its radius per second and rad/s,
     looked at every ``SIM_SETTLE_CHUNK_S``) after at least the closing time, at most
     ``SIM_SETTLE_MAX`` times it; whether it did."""
-    import mujoco
-
     chunk = max(1, int(tol.SIM_SETTLE_CHUNK_S / settings.timestep))
     least = int(settings.close_s / settings.timestep)
     steps = 0
     while steps < tol.SIM_SETTLE_MAX * least:
         for _ in range(chunk):
-            mujoco.mj_step(model, data)
+            step(model, data, watch)
         steps += chunk
         adr = model.jnt_dofadr[model.body_jntadr[body]]
         v, w = data.qvel[adr : adr + 3], data.qvel[adr + 3 : adr + 6]
@@ -194,7 +203,7 @@ class Grasp:
         self.state = (data.qpos.copy(), data.qvel.copy(), data.act.copy(), data.time)
         self.start = data.xpos[body].copy()
 
-    def hold(self, gravity, push, seconds: float, settings: SimSettings) -> dict:
+    def hold(self, gravity, push, seconds: float, settings: SimSettings, watch=None) -> dict:
         """Gravity (m/s^2) for ``seconds``, and ``push`` (N) on the object over the first
         ``PUSH_SHARE`` of them: whether both fingers still touch it (over the last
         ``SIM_HELD_SHARE`` of the hold) and it moved less than half its radius; its offset
@@ -211,7 +220,7 @@ class Grasp:
         deepest, half, touched = 0.0, None, set()
         for n in range(steps):
             data.xfrc_applied[self.body, :3] = push if n < PUSH_SHARE * steps else 0.0
-            mujoco.mj_step(model, data)
+            step(model, data, watch)
             if n == steps // 2:
                 half = (data.xpos[self.body].copy(), data.time)
             if n % 10 == 0:
@@ -241,14 +250,22 @@ def closing_gravity(settings: SimSettings, auto: str | None = None) -> np.ndarra
     return settings.gravity * np.asarray(DIRECTIONS[direction], dtype=float)
 
 
-def test_grasp(run: GraspRun, grasp: Grasp, settings: SimSettings) -> None:
+def test_grasp(run: GraspRun, grasp: Grasp, settings: SimSettings, watch=None) -> None:
     """The settled grasp's tests into ``run``: gravity in each of six directions, then a
-    push in each of the plane's four."""
+    push in each of the plane's four (``watch`` told each test's name: :func:`phase`)."""
     for label, direction in DIRECTIONS.items():
         gravity = settings.gravity * np.asarray(direction, dtype=float)
-        run.gravity[label] = grasp.hold(gravity, np.zeros(3), settings.hold_s, settings)
+        phase(watch, f"gravity {label}")
+        run.gravity[label] = grasp.hold(gravity, np.zeros(3), settings.hold_s, settings, watch)
     for label, direction in DIRECTIONS.items():
         if label[1] == "z":  # the pushes of Fit2Form's protocol: in the plane
             continue
         push = settings.push_force * np.asarray(direction, dtype=float)
-        run.pushes[label] = grasp.hold(np.zeros(3), push, settings.hold_s, settings)
+        phase(watch, f"push {label}")
+        run.pushes[label] = grasp.hold(np.zeros(3), push, settings.hold_s, settings, watch)
+
+
+def phase(watch, name: str) -> None:
+    """Tell a watcher (a video's recorder) what the simulation does next."""
+    if watch is not None:
+        watch.phase = name

@@ -65,6 +65,7 @@ def test_simulate_writes_its_report_and_refuses_a_linkage(shipped, tmp_path):
         assert key in row
     assert set(row["gravity"]) == {"+x", "-x", "+y", "-y", "+z", "-z"}
     assert set(row["pushes"]) == {"+x", "-x", "+y", "-y"}
+    assert (tmp_path / "simulation.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     # two processes: the same rows, in the same order
     parallel = CliRunner().invoke(app, ["simulate", str(path), "--json", "--jobs", "2"])
     assert parallel.exit_code == 0, parallel.output
@@ -294,3 +295,67 @@ def test_the_simulation_section_sets_what_simulate_does(shipped, tmp_path):
     assert result.exit_code == 2
     assert f"{bad}:" in result.stderr and "simulation.motor" in result.stderr
     assert "grip or stall_torque" in result.stderr
+
+
+def test_simulate_on_a_dask_cluster_gives_the_same_rows(shipped, tmp_path):
+    """--scheduler: the objects simulated on a Dask cluster's workers give the rows one
+    process gives, in order; an unreachable scheduler is an error naming it (exit 2)."""
+    distributed = pytest.importorskip("distributed")
+    design = json.loads(json.dumps(shipped.outcome("scale_invariant_gripper").design_dict))
+    for target in design["targets"]:
+        target["objects"] = [o for o in target["objects"] if o["sampled"]][:4]
+    path = tmp_path / "design.json"
+    path.write_text(json.dumps(design))
+    local = CliRunner().invoke(app, ["simulate", str(path), "--json"])
+    assert local.exit_code == 0, local.output
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
+        remote = CliRunner().invoke(
+            app, ["simulate", str(path), "--json", "--scheduler", cluster.scheduler_address]
+        )
+    assert remote.exit_code == 0, remote.output
+    assert json.loads(remote.stdout)["objects"] == json.loads(local.stdout)["objects"]
+    lost = CliRunner().invoke(app, ["simulate", str(path), "--scheduler", "tcp://127.0.0.1:9"])
+    assert lost.exit_code == 2 and "tcp://127.0.0.1:9: cannot connect" in lost.output
+
+
+def test_video_shows_the_grasp_or_says_why_not(shipped, tmp_path):
+    """--video (a fresh process: MuJoCo picks its OpenGL platform when imported): a GIF of
+    the first disk's grasp, its frames drawn (the orange disk on them) and as many as the
+    simulated time gives at 20 frames a second; where no offscreen OpenGL works, the
+    simulation's files are still written and the message says what is missing."""
+    import os
+    import subprocess
+    import sys
+
+    from PIL import Image
+
+    design = json.loads(json.dumps(shipped.outcome("scale_invariant_gripper").design_dict))
+    for target in design["targets"]:
+        target["objects"] = [o for o in target["objects"] if o["sampled"]][:2]
+    path = tmp_path / "design.json"
+    path.write_text(json.dumps(design))
+    env = {k: v for k, v in os.environ.items() if k != "MUJOCO_GL"}
+    done = subprocess.run(
+        [sys.executable, "-m", "shapecli", "simulate", str(path), "--video", "-q"],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "simulation.json").exists()
+    gif = tmp_path / f"{design['name']}-grasp.gif"
+    if not gif.exists():
+        assert "offscreen renderer cannot start here" in done.stderr, done.stderr
+        pytest.skip("no offscreen OpenGL on this machine: " + done.stderr.strip())
+    rows = json.loads((tmp_path / "simulation.json").read_text())["objects"]
+    image = Image.open(gif)
+    # closing and settling (>= 0.6 s) and ten tests of 0.5 s each, at 20 frames a second
+    assert image.n_frames >= 20 * (0.6 + 10 * 0.5) - 2, image.n_frames
+    assert rows[0]["success"]
+    image.seek(image.n_frames // 2)
+    pixels = np.asarray(image.convert("RGB"), dtype=float)
+    orange = (pixels[..., 0] > 180) & (pixels[..., 1] > 90) & (pixels[..., 2] < 90)
+    assert orange.mean() > 0.01  # the disk is in view
