@@ -68,6 +68,16 @@ def simulate(
             "placement error; §7.2's displacement): where does it settle? [default: 0]",
         ),
     ] = None,
+    turn: Annotated[
+        float | None,
+        typer.Option(
+            "--turn",
+            min=-90.0,
+            max=90.0,
+            help="The hand's objects turned this many degrees about the palm's normal "
+            "(a placement error; Fit2Form: 10, 20, 30) [default: 0].",
+        ),
+    ] = None,
     jobs: Annotated[
         int, typer.Option("--jobs", "-j", min=1, help="Processes: objects simulated in parallel.")
     ] = 1,
@@ -130,7 +140,7 @@ def simulate(
     overrides = {"friction": friction, "palm_friction": friction, "grip_force": grip}
     try:
         settings = settings_of(
-            design.get("simulation"), **overrides, object_mass=mass, offset=offset
+            design.get("simulation"), **overrides, object_mass=mass, offset=offset, turn_deg=turn
         )
     except (TypeError, ValueError, AttributeError) as e:
         raise fail(f"{source}: the design's simulation section is not one ({e})") from None

@@ -63,6 +63,13 @@ class SimulationModel(Strict):
     offset: float = Field(
         0.0, ge=-1, le=1, description="each object placed this share of its radius off, along x"
     )
+    turn_deg: float = Field(
+        0.0,
+        ge=-90,
+        le=90,
+        description="the hand's objects turned this much about the palm's normal (Fit2Form: "
+        "10, 20, 30)",
+    )
     closing_gravity: Literal["auto", "none", "+x", "-x", "+y", "-y", "+z", "-z"] = Field(
         "auto",
         description="gravity while the fingers close (auto: toward the palm for a disk_lift "

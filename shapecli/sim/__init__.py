@@ -147,6 +147,7 @@ def _summary(rows: list[dict], settings: SimSettings) -> dict:
         "max_settled_contact_error": max(errors) if errors else None,
         "max_settled_offset": max(offsets) if offsets else None,
         "offset": settings.offset,
+        "turn_deg": settings.turn_deg,
         "gravity_held": {k: sum(v) for k, v in directions.items()},
         "pushes_held": {k: sum(v) for k, v in pushes.items()},
         "friction": settings.friction,

@@ -178,12 +178,22 @@ def settle(model, data, body: int, radius: float, settings: SimSettings, watch=N
 
 def placed_object(obj: dict, settings: SimSettings) -> dict:
     """The object where the simulation puts it: its planned centre, moved along x by the
-    settings' ``offset`` (a share of its radius: a placement error)."""
-    if not settings.offset:
+    settings' ``offset`` (a share of its radius: a placement error) and, for a spatial
+    object, turned about the palm's normal (z) through its centre by ``turn_deg`` (its
+    axis, or a prism's axes; a sphere and an upright cylinder look the same)."""
+    if not settings.offset and not settings.turn_deg:
         return obj
+    placed = dict(obj)
     centre = np.asarray(obj["center"], dtype=float).copy()
     centre[0] += settings.offset * float(obj["radius"])
-    return {**obj, "center": centre.tolist()}
+    placed["center"] = centre.tolist()
+    c, s = math.cos(math.radians(settings.turn_deg)), math.sin(math.radians(settings.turn_deg))
+    turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    if obj.get("axis") is not None:
+        placed["axis"] = (turn @ np.asarray(obj["axis"], dtype=float)).tolist()
+    if obj.get("box_axes") is not None:
+        placed["box_axes"] = (turn @ np.asarray(obj["box_axes"], dtype=float)).tolist()
+    return placed
 
 
 def offset_from_plan(where, centre, radius: float) -> float:

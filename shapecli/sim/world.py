@@ -36,7 +36,8 @@ class SimSettings:
     (s), how long the fingers close and how long each gravity direction is held (s),
     gravity (m/s^2), the push on the object in each direction of the plane (N, Fit2Form's
     1.5 N, over a tenth of a hold), the object's placement error (a share of its radius
-    along x; 0: where planned) and gravity while closing (``auto``, ``none`` or a
+    along x; 0: where planned; a spatial object also turned by ``turn_deg`` about the
+    palm's normal) and gravity while closing (``auto``, ``none`` or a
     direction such as ``-y``)."""
 
     friction: float = 0.5
@@ -54,6 +55,7 @@ class SimSettings:
     stall_torque: float = math.nan
     stiffness: float = math.nan
     closing_gravity: str = "auto"
+    turn_deg: float = 0.0  # a spatial object turned this much about the palm's normal
 
     @property
     def palm(self) -> float:
@@ -76,6 +78,7 @@ _SECTION = {
     "hold_s": "hold_s",
     "push": "push_force",
     "offset": "offset",
+    "turn_deg": "turn_deg",
     "closing_gravity": "closing_gravity",
 }
 _MOTOR = {"grip": "grip_force", "stall_torque": "stall_torque", "stiffness": "stiffness"}

@@ -359,3 +359,27 @@ def test_video_shows_the_grasp_or_says_why_not(shipped, tmp_path):
     pixels = np.asarray(image.convert("RGB"), dtype=float)
     orange = (pixels[..., 0] > 180) & (pixels[..., 1] > 90) & (pixels[..., 2] < 90)
     assert orange.mean() > 0.01  # the disk is in view
+
+
+def test_a_turned_object_is_placed_turned_and_the_pinch_still_holds_it(shipped):
+    """--turn (Fit2Form's robustness test): a spatial object placed turned about the
+    palm's normal through its centre (a cylinder's axis and a prism's axes turned, its
+    centre kept); the middle pinched prism turned by 20 deg is still held under gravity in
+    all six directions."""
+    from shapecli.sim.hand import hand_objects, simulate_hand_object
+    from shapecli.sim.protocol import placed_object
+
+    design = shipped.outcome("mlab_hand.resolved").design_dict
+    objects = hand_objects(design)
+    lying = next(o for o in objects if o["kind"] == "cylinder" and abs(o["axis"][2]) < 0.5)
+    turned = placed_object(lying, SimSettings(turn_deg=20.0))
+    assert turned["center"] == pytest.approx(lying["center"])
+    cos = float(np.dot(turned["axis"], lying["axis"]))
+    assert cos == pytest.approx(math.cos(math.radians(20.0)))
+    assert np.cross(lying["axis"], turned["axis"])[2] > 0  # counter-clockwise seen from above
+    prisms = [o for o in objects if o["kind"] == "prism"]
+    prism = prisms[len(prisms) // 2]
+    axes = np.asarray(placed_object(prism, SimSettings(turn_deg=20.0))["box_axes"])
+    assert axes @ axes.T == pytest.approx(np.eye(3))
+    run = simulate_hand_object(design, prism, SimSettings(turn_deg=20.0))
+    assert run.closed and all(g["held"] for g in run.gravity.values()), run.gravity
