@@ -71,7 +71,8 @@ SIM_TARGET_S = 0.5  # issue "Physics check": per object and protocol step, one c
 
 def simulate_times() -> bool:
     """`shapecli simulate`'s time per object on the shipped disk grippers (close and settle,
-    then six gravity holds: seven protocol steps), target <= 0.5 s per object per step."""
+    six gravity holds, four pushes: eleven protocol steps), target <= 0.5 s per object per
+    step; then the whole MLab Hand run (:func:`hand_simulation_time`)."""
     from shapecli.app.pipeline import synthesize_design
     from shapecli.config import design_part_model, load_task
     from shapecli.sim import has_mujoco
@@ -81,7 +82,7 @@ def simulate_times() -> bool:
     if not has_mujoco():
         print("simulate: MuJoCo is not installed (the sim extra): not timed")
         return True
-    print("simulate (MuJoCo): per object, close + 6 gravity holds, one core (every 8th disk)")
+    print("simulate (MuJoCo): per object, close + 6 gravity holds + 4 pushes, one core")
     ok = True
     for name in ("scale_invariant_gripper", "pose_invariant_gripper"):
         design = synthesize_design(load_task(ROOT / "tasks" / f"{name}.yaml")).to_dict()
@@ -90,14 +91,50 @@ def simulate_times() -> bool:
         start = time.perf_counter()
         runs = [simulate_object(gripper, d, SimSettings()) for d in disks]
         per = (time.perf_counter() - start) / len(disks)
-        step_ok = per / 7 <= SIM_TARGET_S
+        step_ok = per / SIM_STEPS <= SIM_TARGET_S
         ok &= step_ok
         held = sum(r.success for r in runs)
         print(
-            f"  {name:<26}{len(disks)} disks, {per:.2f} s each ({per / 7:.3f} s per step, "
-            f"target <= {SIM_TARGET_S} s) {'ok' if step_ok else 'SLOW'}; {held} held"
+            f"  {name:<26}{len(disks)} disks (every 8th), {per:.2f} s each "
+            f"({per / SIM_STEPS:.3f} s per step, target <= {SIM_TARGET_S} s) "
+            f"{'ok' if step_ok else 'SLOW'}; {held} held"
         )
-    return ok
+    return ok & hand_simulation_time()
+
+
+SIM_STEPS = 11  # close and settle, six gravity holds, four pushes
+
+
+def hand_simulation_time() -> bool:
+    """The whole MLab Hand run (resolved design, every sampled object, --jobs 2): wall
+    time, time per object per step on one core (2 x wall / objects / steps), and per grasp
+    how many objects are held under gravity in all six directions and in every test."""
+    from shapecli.app.pipeline import synthesize_design
+    from shapecli.config import load_task
+    from shapecli.sim import simulate_design
+    from shapecli.sim.world import SimSettings
+
+    design = synthesize_design(load_task(ROOT / "tasks" / "mlab_hand.resolved.yaml")).to_dict()
+    start = time.perf_counter()
+    result = simulate_design(design, None, SimSettings(), jobs=2)
+    wall = time.perf_counter() - start
+    rows = result["objects"]
+    per_step = 2 * wall / len(rows) / SIM_STEPS
+    step_ok = per_step <= SIM_TARGET_S
+    print(
+        f"  MLab Hand (resolved): {len(rows)} objects, --jobs 2: {wall:.0f} s; "
+        f"{per_step:.3f} s per object per step on one core {'ok' if step_ok else 'SLOW'}"
+    )
+    for target in dict.fromkeys(r["target"] for r in rows):
+        mine = [r for r in rows if r["target"] == target]
+        gravity = sum(
+            all(g["held"] for g in r["gravity"].values()) and r["gravity"] != {} for r in mine
+        )
+        print(
+            f"    {target:<24}{len(mine):>4} objects: gravity x6 held {gravity:>3}, "
+            f"every test {sum(r['success'] for r in mine):>3}"
+        )
+    return step_ok
 
 
 def main() -> int:

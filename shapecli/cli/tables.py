@@ -279,28 +279,55 @@ def margin_line(margin, units: str) -> str:
 
 
 def simulation_table(result: dict, units: str) -> str:
-    """A simulation's report: per object its settled contact against the plan, whether
-    each gravity direction held, the largest offset and penetration; then the summary."""
+    """A simulation's report, target by target: per object its first and settled contact
+    against the plan (and where on the object it settled against where the plan touches
+    it), whether each gravity direction and push held, the largest offset and
+    penetration, the friction needed across the plane; each target's tally; the summary."""
+
+    def num(x):
+        return "-" if x is None else f"{x:.3g}"
+
+    def share(x):
+        return "-" if x is None else f"{100 * x:.2f} %"
+
     rows = [
-        f"  {'object':<22}{'first err':>10}{'settled err':>12}  {'gravity +x -x +y -y +z -z':<27}"
-        f"{'push +x -x +y -y':<18}"
+        f"  {'object':<22}{'first err':>10}{'settled err':>12}{'on object':>10}  "
+        f"{'gravity +x -x +y -y +z -z':<27}{'push +x -x +y -y':<18}"
         f"{'offset':>10}{'penetr.':>10}{'mu needed':>10}"
     ]
-    for r in result["objects"]:
-        err, first = r["settled_contact_error"], r["first_contact_error"]
-        held = " ".join(f"{'ok' if g['held'] else 'NO':>2}" for g in r["gravity"].values())
-        held = held or "(not closed)"
-        pushed = " ".join(f"{'ok' if g['held'] else 'NO':>2}" for g in r.get("pushes", {}).values())
-
-        def num(x):
-            return "-" if x is None else f"{x:.3g}"
-
-        rows.append(
-            f"  {r['object']:<22}{'-' if first is None else f'{100 * first:.2f} %':>10}"
-            f"{'-' if err is None else f'{100 * err:.2f} %':>12}  "
-            f"{held:<27}{pushed:<18}{num(r['final_offset']):>10}{num(r['penetration']):>10}"
-            f"{num(r.get('friction_needed')):>10}"
+    for target in dict.fromkeys(r["target"] for r in result["objects"]):
+        mine = [r for r in result["objects"] if r["target"] == target]
+        held6 = sum(
+            bool(r["gravity"]) and all(g["held"] for g in r["gravity"].values()) for r in mine
         )
+        errors = [
+            r["settled_contact_error"] for r in mine if r["settled_contact_error"] is not None
+        ]
+        rows.append(
+            f"  target '{target}': {sum(r['success'] for r in mine)} of {len(mine)} held in "
+            f"every test, {held6} under gravity in all six directions; settled within "
+            f"{share(max(errors) if errors else None)} of the radius"
+        )
+        for r in mine:
+            held = " ".join(f"{'ok' if g['held'] else 'NO':>2}" for g in r["gravity"].values())
+            held = held or "(not closed)"
+            pushed = " ".join(
+                f"{'ok' if g['held'] else 'NO':>2}" for g in r.get("pushes", {}).values()
+            )
+            rows.append(
+                f"  {r['object']:<22}{share(r['first_contact_error']):>10}"
+                f"{share(r['settled_contact_error']):>12}"
+                f"{share(r.get('settled_contact_error_object')):>10}  "
+                f"{held:<27}{pushed:<18}{num(r['final_offset']):>10}{num(r['penetration']):>10}"
+                f"{num(r.get('friction_needed')):>10}"
+            )
+            if r.get("lift"):
+                lift = r["lift"]
+                rows.append(
+                    f"    lifted {lift['reached']:.4g} of the planned {lift['planned']:.4g}; "
+                    f"touched within {share(lift['contact_error'])} of the radius of the "
+                    "plan on the way up"
+                )
     s = result["summary"]
     worst = s["max_settled_contact_error"]
     rows.append(

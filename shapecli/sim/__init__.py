@@ -131,6 +131,11 @@ def _on_cluster(address: str, simulate, model, items: list, settings, done) -> N
 
 def _summary(rows: list[dict], settings: SimSettings) -> dict:
     errors = [r["settled_contact_error"] for r in rows if r["settled_contact_error"] is not None]
+    on_object = [
+        r["settled_contact_error_object"]
+        for r in rows
+        if r["settled_contact_error_object"] is not None
+    ]
     offsets = [r["settled_offset"] for r in rows if r["settled_offset"] is not None]
     directions = {}
     for r in rows:
@@ -145,6 +150,7 @@ def _summary(rows: list[dict], settings: SimSettings) -> dict:
         "objects": len(rows),
         "success": sum(r["success"] for r in rows),
         "max_settled_contact_error": max(errors) if errors else None,
+        "max_settled_contact_error_object": max(on_object) if on_object else None,
         "max_settled_offset": max(offsets) if offsets else None,
         "offset": settings.offset,
         "turn_deg": settings.turn_deg,

@@ -45,9 +45,13 @@ def add_finger_joint(body, name: str, hinge: bool, axis, limits, damping: float)
     )
 
 
-def add_finger_piece(spec, body, name: str, vertices, settings: SimSettings) -> None:
+def add_finger_piece(
+    spec, body, name: str, vertices, settings: SimSettings, torsion: float = 0.0
+) -> None:
     """One convex piece of a finger (its vertices, body frame, m) as a mesh geom that
-    touches objects only."""
+    touches objects only. With ``torsion`` (m) its contacts resist twisting about their
+    normal up to ``torsion`` x the normal force (MuJoCo's condim 4): a contact that is a
+    line, not a point."""
     import mujoco
 
     spec.add_mesh(name=name, uservert=vertices.ravel().tolist())
@@ -56,7 +60,8 @@ def add_finger_piece(spec, body, name: str, vertices, settings: SimSettings) -> 
         meshname=name,
         contype=FINGER,
         conaffinity=OBJECT,
-        friction=[settings.friction, 0.005, 0.0001],
+        friction=[settings.friction, torsion if torsion > 0 else 0.005, 0.0001],
+        condim=4 if torsion > 0 else 3,
         priority=1,  # a finger-object pair's friction is the finger's (the palm's: the palm's)
         **contact_params(settings),
         density=settings.density,

@@ -27,6 +27,7 @@ from shapecli.sim.protocol import (
     Grasp,
     GraspRun,
     finger_contacts,
+    object_frame_error,
     offset_from_plan,
     phase,
     placed_object,
@@ -217,14 +218,19 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings, watch=N
     bodies = [model.body(f"finger{k}").id for k in range(fingers)]
     points, _, normal = finger_contacts(model, data, bodies, geom)
     touching = [b for b in bodies if points[b] is not None]
-    error = math.nan
+    error = on_object = math.nan
     p0 = points[bodies[0]]
     if obj["planned"] is not None and p0 is not None:
-        off = _contact_3d(model, data, bodies[0], geom) / s - np.asarray(obj["planned"])
-        if obj["kind"] == "cylinder":  # a line contact: only across the axis
-            a = np.asarray(obj["axis"], dtype=float)
+        found = _contact_3d(model, data, bodies[0], geom) / s
+        off = found - np.asarray(obj["planned"])
+        axis = obj["axis"] if obj["kind"] == "cylinder" else None  # a line contact: across it
+        if axis is not None:
+            a = np.asarray(axis, dtype=float)
             off = off - (off @ a) * a
         error = float(np.linalg.norm(off)) / r
+        on_object = object_frame_error(
+            [found], data.xpos[body] / s, [obj["planned"]], obj["center"], r, axis
+        )
     closed = len(touching) >= 2
     run = GraspRun(
         obj["target"],
@@ -237,6 +243,7 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings, watch=N
         f"{obj['kind']} r" if obj["kind"] != "prism" else "prism half side",
     )
     run.settled_offset = offset_from_plan(data.xpos[body] / s, obj["center"], r)
+    run.settled_contact_error_object = on_object
     if not closed:
         return run
     grasp = Grasp(model, data, touching, body, geom, s, r)

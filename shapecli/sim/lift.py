@@ -24,6 +24,7 @@ from shapecli.sim.protocol import (
     GraspRun,
     closing_gravity,
     finger_contacts,
+    object_frame_error,
     offset_from_plan,
     phase,
     settle,
@@ -139,6 +140,13 @@ def simulate_lift(
         math.nan,
     )
     run.settled_offset = offset_from_plan(where, item["final_center"], r)
+    run.settled_contact_error_object = object_frame_error(
+        [None if p is None else p / s for p in settled],
+        where,
+        item["planned"],
+        item["final_center"],
+        r,
+    )
     run.lift = {"planned": item["lift"], "reached": lifted, "contact_error": worst}
     model.opt.gravity[:] = 0.0
     if closed:

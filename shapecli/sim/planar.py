@@ -35,6 +35,7 @@ from shapecli.sim.protocol import (
     closing_gravity,
     finger_contacts,
     first_touches,
+    object_frame_error,
     offset_from_plan,
     phase,
     placed_object,
@@ -164,6 +165,10 @@ def gripper_spec(
             priority=1,
             **contact_params(settings),
         )
+    # the plate's edge meets the disk along a line across its thickness, which resists a
+    # twist about the contact normal up to friction x N x a quarter of its length (a disk
+    # held by two point contacts tips out of the plane about the line through them)
+    torsion = settings.friction * OBJECT_THICKNESS * th / 4
     signs = [1.0] if gripper.mirror_x is None else [1.0, -1.0]
     for k, sign in enumerate(signs):
         name = f"finger{k}"
@@ -185,7 +190,7 @@ def gripper_spec(
                 xy = np.stack([2 * gripper.mirror_x - xy[:, 0], xy[:, 1]], -1)
             xy = (xy - c) * s
             verts = np.concatenate([np.c_[xy, np.zeros(len(xy))], np.c_[xy, np.full(len(xy), th)]])
-            add_finger_piece(spec, body, f"{name}.piece{j}", verts, settings)
+            add_finger_piece(spec, body, f"{name}.piece{j}", verts, settings, torsion)
     if stiffness is not None:
         add_spring_drive(spec, mech.travel, len(signs), torque, stiffness, damping)
     else:
@@ -291,7 +296,12 @@ def simulate_object(
         settings.object_mass * settings.gravity / normal if normal > 0 else math.inf,
         error(first, every=False),
     )
-    run.settled_offset = offset_from_plan(data.xpos[obj_body][:2] / s, disk["center"], r)
+    centre = data.xpos[obj_body][:2] / s
+    run.settled_offset = offset_from_plan(centre, disk["center"], r)
+    found = [None if p is None else p / s for p in settled]
+    run.settled_contact_error_object = object_frame_error(
+        found, centre, disk["planned"], disk["center"], r
+    )
     if not closed:
         return run
     model.opt.gravity[:] = 0.0

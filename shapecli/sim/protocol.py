@@ -23,6 +23,7 @@ __all__ = [
     "closing_gravity",
     "finger_contacts",
     "first_touches",
+    "object_frame_error",
     "offset_from_plan",
     "placed_object",
     "phase",
@@ -58,6 +59,9 @@ class GraspRun:
     gravity: dict = field(default_factory=dict)
     pushes: dict = field(default_factory=dict)
     lift: dict | None = None  # a lifted disk: its planned and reached lift, contact error
+    # where on the object the fingers settled against where the plan touches it (its own
+    # frame: an object the fingers move, e.g. pushed to the centre, is touched as planned)
+    settled_contact_error_object: float = math.nan
 
     @property
     def success(self) -> bool:
@@ -73,6 +77,7 @@ class GraspRun:
             "finger": 0,
             "success": self.success,
             "settled_contact_error": _finite(self.settled_contact_error),
+            "settled_contact_error_object": _finite(self.settled_contact_error_object),
             "first_contact_error": _finite(self.first_contact_error),
             "settled_offset": _finite(self.settled_offset),
             "settled_contacts": [None if c is None else list(c) for c in self.settled_contacts],
@@ -194,6 +199,22 @@ def placed_object(obj: dict, settings: SimSettings) -> dict:
     if obj.get("box_axes") is not None:
         placed["box_axes"] = (turn @ np.asarray(obj["box_axes"], dtype=float)).tolist()
     return placed
+
+
+def object_frame_error(points, centre, planned, planned_centre, radius: float, axis=None):
+    """The largest distance (a share of ``radius``) between where each finger touches the
+    object, seen from its centre, and where the plan touches it, seen from the planned
+    centre (along a cylinder's ``axis`` not counted); NaN when a finger does not touch."""
+    if not points or any(p is None for p in points):
+        return math.nan
+    worst = 0.0
+    for p, q in zip(points, planned, strict=False):
+        off = (np.asarray(p) - np.asarray(centre)) - (np.asarray(q) - np.asarray(planned_centre))
+        if axis is not None:
+            a = np.asarray(axis, dtype=float)
+            off = off - (off @ a) * a
+        worst = max(worst, float(np.linalg.norm(off)) / radius)
+    return worst
 
 
 def offset_from_plan(where, centre, radius: float) -> float:

@@ -38,11 +38,13 @@ def test_the_scale_invariant_grasp_settles_on_the_planned_contacts_and_holds(shi
 def test_the_pose_invariant_fingers_centre_the_disk_and_hold_it(shipped):
     """Every eighth disk, placed off the centre line: the fingers push it to the centre
     line (settled contacts mirror images to 1 % of its radius, so not the planned
-    off-centre ones, which are each finger's own first touch) and hold it in all six
-    directions."""
+    off-centre ones, which are each finger's own first touch), where each touches it
+    where the plan does, seen from the disk (30 deg above its equator: the pose-invariant
+    grasp), within 2 % of its radius; held in all six directions."""
     for disk, run in _runs(shipped, "pose_invariant_gripper"):
         (x0, y0), (x1, y1) = run.settled_contacts
         assert abs(x0 + x1) <= 0.01 * disk["radius"] and abs(y0 - y1) <= 0.01 * disk["radius"]
+        assert run.settled_contact_error_object <= 0.02, (disk, run.settled_contacts)
         assert run.success, (disk, run.gravity)
 
 
@@ -61,8 +63,9 @@ def test_simulate_writes_its_report_and_refuses_a_linkage(shipped, tmp_path):
     assert printed == written
     assert written["summary"]["objects"] == 2 == len(written["objects"])
     row = written["objects"][0]
-    for key in ("target", "object", "finger", "success", "settled_contact_error"):
+    for key in ("target", "object", "finger", "success", "settled_contact_error", "radius"):
         assert key in row
+    assert row["settled_contact_error_object"] <= 0.02  # the disk stays where placed
     assert set(row["gravity"]) == {"+x", "-x", "+y", "-y", "+z", "-z"}
     assert set(row["pushes"]) == {"+x", "-x", "+y", "-y"}
     assert (tmp_path / "simulation.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -383,3 +386,16 @@ def test_a_turned_object_is_placed_turned_and_the_pinch_still_holds_it(shipped):
     assert axes @ axes.T == pytest.approx(np.eye(3))
     run = simulate_hand_object(design, prism, SimSettings(turn_deg=20.0))
     assert run.closed and all(g["held"] for g in run.gravity.values()), run.gravity
+
+
+def test_a_fingertip_disk_held_below_its_centre_does_not_tip_out_of_the_plane(shipped):
+    """mlab_planar_spheres' fingertip disks are touched 15 deg below their equator by two
+    fingers alone: gravity across the plane pulls their centre off the line through the
+    two contacts. The plate's edge meets the disk along a line across its thickness, which
+    resists that twist (point contacts let the disk tip out within 0.1 s): the middle
+    disk is held under gravity along +-z."""
+    design = shipped.outcome("mlab_planar_spheres").design_dict
+    gripper = PlanarGripper.of(design, design_part_model(design))
+    tips = [d for d in planar_objects(design) if d["center"][1] > 2.0]  # held 2.5 in up
+    run = simulate_object(gripper, tips[len(tips) // 2], SimSettings())
+    assert run.closed and run.gravity["+z"]["held"] and run.gravity["-z"]["held"], run.gravity
