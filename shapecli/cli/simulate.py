@@ -88,6 +88,15 @@ def simulate(
             help="Simulate on a Dask cluster (tcp://HOST:8786); needs shapecli[distributed].",
         ),
     ] = None,
+    friction_needed: Annotated[
+        bool,
+        typer.Option(
+            "--friction-needed",
+            help="Simulate each object not held under gravity again with friction 0.3, "
+            "0.5, 1.0, 2.0 (GraspIt!'s plastic, rubber pairs) above --friction until it "
+            "is: the friction each grasp type needs.",
+        ),
+    ] = False,
     video: Annotated[
         bool,
         typer.Option(
@@ -151,7 +160,7 @@ def simulate(
 
     try:
         result = simulate_design(
-            design, part_model, settings, objects.value, progress, jobs, scheduler
+            design, part_model, settings, objects.value, progress, jobs, scheduler, friction_needed
         )
     except ShapeError as e:
         raise fail(f"{source}: {e}") from None

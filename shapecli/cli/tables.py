@@ -341,7 +341,13 @@ def simulation_table(result: dict, units: str) -> str:
             f"  placed {s['offset']:g} x its radius off its plan along x, each object settled "
             f"within {s['max_settled_offset']:.3g} x its radius of its planned centre"
         )
-    if s.get("friction_needed_out_of_plane") is not None:
+    for target, mu in s.get("friction_to_hold", {}).items():
+        rows.append(
+            f"  target '{target}': every object held under gravity in all six directions "
+            + ("by no friction tried (up to 2)" if mu is None else f"from friction {mu:g}")
+        )
+    disks = any(r["object"].startswith("disk") for r in result["objects"])
+    if disks and s.get("friction_needed_out_of_plane") is not None:
         rows.append(
             "  across the plane (gravity along z) a disk is held by friction alone (not "
             f"force-closed): it needs friction >= {s['friction_needed_out_of_plane']:.3g}"

@@ -8,6 +8,7 @@ A design file in, a report out (``simulate_design``); the command line writes it
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 from shapecli.errors import ExportError
 from shapecli.sim.world import SimSettings
@@ -22,6 +23,11 @@ def has_mujoco() -> bool:
     return importlib.util.find_spec("mujoco") is not None
 
 
+# the friction a grasp not held under gravity is tried again with (GraspIt!'s table:
+# plastic-plastic 0.3, plastic-rubber 1.0, rubber-rubber 2.0; and this tool's default)
+FRICTION_STEPS = (0.3, 0.5, 1.0, 2.0)
+
+
 def simulate_design(
     design: dict,
     part_model,
@@ -30,12 +36,16 @@ def simulate_design(
     progress=None,
     jobs: int = 1,
     scheduler: str | None = None,
+    friction_search: bool = False,
 ) -> dict:
     """``{"objects": [...], "summary": {...}}`` for a gripper's or hand's design file (its
     part from ``part_model``, the file's ``export.part``); ``objects``: ``sampled`` or
     ``all``; ``progress(done, total)`` after each object; ``jobs`` processes, or the Dask
     cluster at ``scheduler`` (each object is simulated alone: the same rows in the same
-    order). What is simulated: :func:`simulation_plan`."""
+    order). What is simulated: :func:`simulation_plan`. With ``friction_search`` an
+    object not held under gravity in every direction is simulated again with each higher
+    friction of ``FRICTION_STEPS`` until it is: its row's ``friction_to_hold`` (None:
+    not even the highest)."""
     settings = settings or SimSettings()
     simulate, model, items = simulation_plan(design, part_model, settings, objects)
     rows: list = [None] * len(items)
@@ -45,23 +55,58 @@ def simulate_design(
         if progress is not None:
             progress(sum(r is not None for r in rows), len(items))
 
+    _map(simulate, model, [(item, settings) for item in items], jobs, scheduler, done)
+    if friction_search:
+        _search_friction(simulate, model, items, rows, settings, jobs, scheduler)
+    return {"objects": rows, "summary": _summary(rows, settings)}
+
+
+def _search_friction(simulate, model, items, rows, settings, jobs, scheduler) -> None:
+    """Each row not held under gravity in every direction gets ``friction_to_hold``: the
+    least of ``FRICTION_STEPS`` above the settings' friction that holds it (every step
+    tried on every such object at once, then the ones still dropped go on)."""
+    todo = [k for k, r in enumerate(rows) if not _gravity_held(r)]
+    for k in range(len(rows)):
+        rows[k]["friction_to_hold"] = None if k in todo else settings.friction
+    for mu in (m for m in FRICTION_STEPS if m > settings.friction):
+        if not todo:
+            return
+        tried = replace(settings, friction=mu, palm_friction=mu)
+        held: list[int] = []
+
+        def done(j: int, run, mu=mu, held=held, todo=tuple(todo)) -> None:
+            if _gravity_held(run.to_dict()):
+                rows[todo[j]]["friction_to_hold"] = mu
+                held.append(todo[j])
+
+        _map(simulate, model, [(items[k], tried) for k in todo], jobs, scheduler, done)
+        todo = [k for k in todo if k not in held]
+
+
+def _gravity_held(row: dict) -> bool:
+    return bool(row["gravity"]) and all(g["held"] for g in row["gravity"].values())
+
+
+def _map(simulate, model, work: list, jobs: int, scheduler: str | None, done) -> None:
+    """``done(k, simulate(model, item, settings))`` for every (item, settings) of ``work``:
+    here, on ``jobs`` processes or on the Dask cluster at ``scheduler``."""
     if scheduler is not None:
-        _on_cluster(scheduler, simulate, model, items, settings, done)
+        _on_cluster(scheduler, simulate, model, work, done)
     elif jobs <= 1:
-        for k, item in enumerate(items):
+        for k, (item, settings) in enumerate(work):
             done(k, simulate(model, item, settings))
     else:
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor, as_completed
 
         spawn = multiprocessing.get_context("spawn")  # MuJoCo and BLAS run threads
-        with ProcessPoolExecutor(min(jobs, len(items)), mp_context=spawn) as pool:
+        with ProcessPoolExecutor(min(jobs, len(work)), mp_context=spawn) as pool:
             futures = {
-                pool.submit(simulate, model, item, settings): k for k, item in enumerate(items)
+                pool.submit(simulate, model, item, settings): k
+                for k, (item, settings) in enumerate(work)
             }
             for future in as_completed(futures):
                 done(futures[future], future.result())
-    return {"objects": rows, "summary": _summary(rows, settings)}
 
 
 def simulation_plan(design: dict, part_model, settings: SimSettings, objects: str = "sampled"):
@@ -106,9 +151,9 @@ def _simulate_planar(gripper, item: dict, settings: SimSettings, watch=None):
     return simulate_object(gripper, item, settings, watch)
 
 
-def _on_cluster(address: str, simulate, model, items: list, settings, done) -> None:
-    """Every item on the Dask cluster at ``address`` (the model sent once to every
-    worker); an unusable cluster is refused with the reason."""
+def _on_cluster(address: str, simulate, model, work: list, done) -> None:
+    """Every (item, settings) of ``work`` on the Dask cluster at ``address`` (the model
+    sent once to every worker); an unusable cluster is refused with the reason."""
     try:
         from distributed import Client, as_completed
     except ImportError:
@@ -123,7 +168,7 @@ def _on_cluster(address: str, simulate, model, items: list, settings, done) -> N
         shared = client.scatter(model, broadcast=True)
         futures = {
             client.submit(simulate, shared, item, settings, pure=False): k
-            for k, item in enumerate(items)
+            for k, (item, settings) in enumerate(work)
         }
         for future in as_completed(futures):
             done(futures[future], future.result())
@@ -158,5 +203,18 @@ def _summary(rows: list[dict], settings: SimSettings) -> dict:
         "pushes_held": {k: sum(v) for k, v in pushes.items()},
         "friction": settings.friction,
         "friction_needed_out_of_plane": max(needed) if needed else None,
+        **_friction_to_hold(rows),
         "settings": settings.to_dict(),
     }
+
+
+def _friction_to_hold(rows: list[dict]) -> dict:
+    """Per target, the friction that holds every object under gravity in every direction
+    (None: not the highest tried); absent when it was not searched."""
+    if not rows or "friction_to_hold" not in rows[0]:
+        return {}
+    out: dict = {}
+    for target in dict.fromkeys(r["target"] for r in rows):
+        values = [r["friction_to_hold"] for r in rows if r["target"] == target]
+        out[target] = None if None in values else max(values)
+    return {"friction_to_hold": out}

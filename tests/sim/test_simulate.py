@@ -399,3 +399,24 @@ def test_a_fingertip_disk_held_below_its_centre_does_not_tip_out_of_the_plane(sh
     tips = [d for d in planar_objects(design) if d["center"][1] > 2.0]  # held 2.5 in up
     run = simulate_object(gripper, tips[len(tips) // 2], SimSettings())
     assert run.closed and run.gravity["+z"]["held"] and run.gravity["-z"]["held"], run.gravity
+
+
+def test_friction_needed_finds_the_least_friction_that_holds(shipped, tmp_path):
+    """--friction-needed: without friction the scale-invariant grasp drops its disks when
+    gravity is across the plane (they need about 0.08: their weight over the normal
+    forces); simulated again with GraspIt!'s plastic-plastic 0.3 they hold, which each
+    row and the target's summary say."""
+    design = json.loads(json.dumps(shipped.outcome("scale_invariant_gripper").design_dict))
+    for target in design["targets"]:
+        target["objects"] = [o for o in target["objects"] if o["sampled"]][:4]
+    path = tmp_path / "design.json"
+    path.write_text(json.dumps(design))
+    args = ["simulate", str(path), "--json", "--friction", "0", "--friction-needed"]
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 1, result.output  # not held without friction
+    report = json.loads(result.stdout)
+    for row in report["objects"]:
+        assert not row["gravity"]["+z"]["held"] and not row["gravity"]["-z"]["held"]
+        assert 0.0 < row["friction_needed"] < 0.3
+        assert row["friction_to_hold"] == 0.3
+    assert report["summary"]["friction_to_hold"] == {"disks": 0.3}
