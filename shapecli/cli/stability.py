@@ -81,9 +81,8 @@ def stability(
     if simulate:
         payload["simulation"] = _simulated(task, design)
     written = [write_atomic(out_dir / f"{task.name}-stability.json", json.dumps(payload, indent=1))]
-    written += save_figure(
-        stability_figure(task, result), out_dir, f"{task.name}-stability", ("png", "svg")
-    )
+    figure = stability_figure(task, result, payload.get("simulation"))
+    written += save_figure(figure, out_dir, f"{task.name}-stability", ("png", "svg"))
     if json_out:
         emit_json({**payload, "written": [str(p) for p in written]})
         return
@@ -120,6 +119,17 @@ def stability(
             f"    let go for {sim['hold_s']:g} s: recentring {d['recentring']:.4f} (designed), "
             f"{st['recentring']:.4f} (straight)"
         )
+        typer.echo(
+            f"    {'x':>6}{'designed: sim':>16}{'eq. 16':>8}{'recentring':>12}"
+            f"{'straight: sim':>16}{'eq. 16':>8}{'recentring':>12}"
+        )
+        for run in sim["sweep"]:
+            cells = "".join(
+                f"{run[k]['restoring_force']:>16.4g}{run[k]['predicted_force']:>8.4g}"
+                f"{run[k]['recentring']:>12.4f}"
+                for k in ("designed", "straight")
+            )
+            typer.echo(f"    {run['x0']:>6g}{cells}")
     if verbose:
         typer.echo(f"  {'x':>8}{'U designed':>14}{'U straight':>14}")
         for k in range(0, len(result.designed.x), 10):
@@ -137,10 +147,11 @@ def _simulated(task, design) -> dict:
 
     if not has_mujoco():
         raise fail("--simulate needs MuJoCo: pip install 'shapecli[sim]'")
-    from shapecli.sim.stability import displaced_disk
+    from shapecli.sim.stability import displaced_sweep
 
     try:
-        result = displaced_disk(task, design)
+        sweep = displaced_sweep(task, design)
     except ShapeError as e:
         raise fail(f"{task.source}: --simulate: {e}") from None
-    return {**result, "hold_s": SimSettings().hold_s}
+    headline = min(sweep, key=lambda r: abs(r["x0"] - 0.1))  # the thesis's displacement
+    return {**headline, "hold_s": SimSettings().hold_s, "sweep": sweep}

@@ -32,10 +32,17 @@ from shapecli.sim.planar import PlanarGripper, gripper_spec
 from shapecli.sim.protocol import finger_contacts
 from shapecli.sim.world import SimSettings
 
-__all__ = ["STUDY_METRES", "displaced_disk"]
+__all__ = ["STUDY_METRES", "SWEEP_X", "displaced_disk", "displaced_sweep"]
 
 STUDY_METRES = 0.05  # one unit of the study (the palm radius), in metres
 JOINTS = ("motor.joint", "finger0.joint", "finger1.joint")
+SWEEP_X = (0.05, 0.1, 0.15, 0.2)  # the displacements simulated (x = 0.1: the thesis's)
+
+
+def displaced_sweep(task, design, xs=SWEEP_X, settings: SimSettings | None = None) -> list:
+    """:func:`displaced_disk` at each displacement of ``xs`` within the study's range."""
+    reach = float(task.stability.displacement)
+    return [displaced_disk(task, design, x, settings) for x in xs if abs(x) <= reach]
 
 
 def displaced_disk(task, design, x0: float = 0.1, settings: SimSettings | None = None) -> dict:

@@ -33,3 +33,26 @@ def test_a_linkage_finger_is_refused_with_its_reason(tmp_path):
     assert result.exit_code == 2
     assert "a hoekens finger (a linkage) is not simulated" in result.output
     assert not list(tmp_path.iterdir())
+
+
+def test_stability_simulate_sweeps_the_displacement_and_draws_it(tmp_path):
+    """`stability --simulate`: the disk displaced by 0.05 to 0.2; at every displacement the
+    designed fingers push it back harder than the straight ones and remove more of it;
+    the straight fingers' force is eq. 16's to 2 % (a flat finger's contact barely moves),
+    the designed ones' to 10 %; the figure gets the force and recentring panels."""
+    import json
+
+    task = TASKS / "stability_revolute.yaml"
+    args = ["stability", str(task), "--simulate", "-o", str(tmp_path), "--json"]
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 0, result.output
+    sweep = json.loads(result.stdout)["simulation"]["sweep"]
+    assert [run["x0"] for run in sweep] == [0.05, 0.1, 0.15, 0.2]
+    for run in sweep:
+        designed, straight = run["designed"], run["straight"]
+        assert designed["restoring_force"] > 1.5 * straight["restoring_force"]
+        assert designed["recentring"] > straight["recentring"]
+        assert straight["restoring_force"] == pytest.approx(straight["predicted_force"], rel=0.02)
+        assert designed["restoring_force"] == pytest.approx(designed["predicted_force"], rel=0.1)
+    png = tmp_path / "stability-revolute-stability.png"
+    assert png.read_bytes()[:4] == b"\x89PNG"
