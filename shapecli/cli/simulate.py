@@ -30,13 +30,19 @@ from shapecli.sim.world import settings_of
 class Objects(StrEnum):
     sampled = "sampled"
     all = "all"
+    thesis = "thesis"
 
 
 @app.command()
 def simulate(
     design_file: Annotated[Path, typer.Argument(help="A gripper's or hand's design.json.")],
     objects: Annotated[
-        Objects, typer.Option("--objects", help="Which of the design's objects to close on.")
+        Objects,
+        typer.Option(
+            "--objects",
+            help="Which of the design's objects to close on: the check's sampled ones, all, "
+            "or per target the thesis's range ends and its middle.",
+        ),
     ] = Objects.sampled,
     friction: Annotated[
         float | None,

@@ -39,13 +39,14 @@ def simulate_design(
     friction_search: bool = False,
 ) -> dict:
     """``{"objects": [...], "summary": {...}}`` for a gripper's or hand's design file (its
-    part from ``part_model``, the file's ``export.part``); ``objects``: ``sampled`` or
-    ``all``; ``progress(done, total)`` after each object; ``jobs`` processes, or the Dask
-    cluster at ``scheduler`` (each object is simulated alone: the same rows in the same
-    order). What is simulated: :func:`simulation_plan`. With ``friction_search`` an
-    object not held under gravity in every direction is simulated again with each higher
-    friction of ``FRICTION_STEPS`` until it is: its row's ``friction_to_hold`` (None:
-    not even the highest)."""
+    part from ``part_model``, the file's ``export.part``); ``objects``: ``sampled``,
+    ``all`` or ``thesis`` (each target's range ends and middle); ``progress(done,
+    total)`` after each object; ``jobs`` processes, or the Dask cluster at ``scheduler``
+    (each object is simulated alone: the same rows in the same order). What is
+    simulated: :func:`simulation_plan`. With ``friction_search`` an object not held
+    under gravity in every direction is simulated again with each higher friction of
+    ``FRICTION_STEPS`` until it is: its row's ``friction_to_hold`` (None: not even the
+    highest)."""
     settings = settings or SimSettings()
     simulate, model, items = simulation_plan(design, part_model, settings, objects)
     rows: list = [None] * len(items)
@@ -119,10 +120,12 @@ def simulation_plan(design: dict, part_model, settings: SimSettings, objects: st
     from shapecli.sim.lift import lift_items
     from shapecli.sim.planar import PlanarGripper, planar_objects
 
+    which = "all" if objects == "all" else "sampled"
+
     if design.get("hand") is not None:
         from shapecli.sim.hand import hand_objects, simulate_hand_object
 
-        return simulate_hand_object, design, hand_objects(design, objects)
+        return simulate_hand_object, design, _chosen(hand_objects(design, which), objects)
     if design["mechanism"]["type"] not in ("revolute", "prismatic"):
         raise ExportError(
             f"simulate: a {design['mechanism']['type']} mechanism is not simulated; expected "
@@ -134,11 +137,25 @@ def simulation_plan(design: dict, part_model, settings: SimSettings, objects: st
             "a prismatic gripper is geared rigidly (leave the stiffness out)"
         )
     lifting = {t["name"] for t in design.get("targets", []) if t["type"] == "disk_lift"}
-    disks = [d for d in planar_objects(design, objects) if d["target"] not in lifting]
-    items = disks + lift_items(design)
+    disks = [d for d in planar_objects(design, which) if d["target"] not in lifting]
+    items = _chosen(disks, objects) + lift_items(design)
     if not items:
         raise ExportError("simulate: the design has no disks to close on (no disk targets)")
     return _simulate_planar, PlanarGripper.of(design, part_model), items
+
+
+def _chosen(items: list[dict], objects: str) -> list[dict]:
+    """``thesis``: of each target's sampled objects (in the order of its sizes or
+    positions) the first, the middle and the last: the ends of the range the thesis
+    gives and its middle; otherwise every item."""
+    if objects != "thesis":
+        return items
+    out = []
+    for target in dict.fromkeys(i["target"] for i in items):
+        mine = [i for i in items if i["target"] == target]
+        picks = sorted({0, len(mine) // 2, len(mine) - 1})
+        out += [mine[k] for k in picks]
+    return out
 
 
 def _simulate_planar(gripper, item: dict, settings: SimSettings, watch=None):

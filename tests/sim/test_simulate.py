@@ -420,3 +420,22 @@ def test_friction_needed_finds_the_least_friction_that_holds(shipped, tmp_path):
         assert 0.0 < row["friction_needed"] < 0.3
         assert row["friction_to_hold"] == 0.3
     assert report["summary"]["friction_to_hold"] == {"disks": 0.3}
+
+
+def test_the_thesis_objects_are_each_ranges_ends_and_middle(shipped):
+    """--objects thesis: of each grasp's sampled objects the smallest, the largest (the
+    ends of the range the thesis gives, e.g. enveloped spheres 0.75 and 1.5 in) and the
+    middle one; three per grasp type."""
+    from shapecli.sim import simulation_plan
+
+    design = shipped.outcome("mlab_hand.resolved").design_dict
+    _, _, sampled = simulation_plan(design, None, SimSettings(), "sampled")
+    _, _, thesis = simulation_plan(design, None, SimSettings(), "thesis")
+    targets = list(dict.fromkeys(o["target"] for o in sampled))
+    assert len(thesis) == 3 * len(targets) == 15
+    for target in targets:
+        sizes = [o["radius"] for o in sampled if o["target"] == target]
+        mine = [o["radius"] for o in thesis if o["target"] == target]
+        assert {min(mine), max(mine)} == {min(sizes), max(sizes)}
+    enveloping = [o["radius"] for o in thesis if o["target"] == "circular_enveloping"]
+    assert enveloping[0] == pytest.approx(0.75) and enveloping[-1] == pytest.approx(1.5)
