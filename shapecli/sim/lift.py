@@ -41,8 +41,8 @@ _TRACK_EVERY = 20  # steps between the looks at the rising disk's contacts
 
 def lift_items(design: dict) -> list[dict]:
     """One item per ``disk_lift`` target of a gripper's design file: the disk on the ground
-    (its first object), finger 0's planned configurations and the disk's centre at each,
-    the contact in the disk's frame, and the lifted disk's planned contacts (both
+    (its first object), finger 0's planned configurations (the last: where the fingers
+    stop), the contact in the disk's frame, and the lifted disk's planned contacts (both
     fingers)."""
     families = {f["name"]: f["samples"] for f in design.get("families", [])}
     out = []
@@ -55,8 +55,6 @@ def lift_items(design: dict) -> list[dict]:
         mates = [o for o in objects if o.get("finger", 0) == 1 and o["center"] == last["center"]]
         samples = families[target["families"][0]]
         r = float(own[0]["radius"])
-        points = np.array([s["point"] for s in samples], dtype=float)
-        normals = np.array([s["normal"] for s in samples], dtype=float)
         centre = np.asarray(own[0]["center"], dtype=float)
         out.append(
             {
@@ -64,7 +62,6 @@ def lift_items(design: dict) -> list[dict]:
                 "center": own[0]["center"],
                 "radius": r,
                 "t": [s["t"] for s in samples],
-                "centre_y": (points[:, 1] + r * normals[:, 1]).tolist(),
                 "contact": (np.asarray(own[0]["planned_point"]) - centre).tolist(),
                 "final_center": last["center"],
                 "planned": [last["planned_point"]] + [m["planned_point"] for m in mates[:1]],
