@@ -35,6 +35,12 @@ class MotorModel(Strict):
         "the stall torque over 0.5 rad); none on a planar gripper: geared rigidly",
     )
 
+    servo: bool = Field(
+        False,
+        description="a position servo commanded to the travel's end, its force limited to "
+        "the stall torque (else a constant torque)",
+    )
+
     @model_validator(mode="after")
     def _one_torque(self):
         if self.grip is not None and self.stall_torque is not None:

@@ -17,11 +17,13 @@ __all__ = [
     "add_finger_piece",
     "add_geared_drive",
     "add_spring_drive",
+    "close",
     "motor_damping",
 ]
 
 CLOSING_SHARE = 0.5  # of the closing time, to cross the whole travel at full torque
 ARMATURE = 1e-3  # s: the motor's reflected inertia against its damping (a time constant)
+SERVO_LAG = 0.05  # of its stroke short of its target, a position servo gives its full force
 
 
 def motor_damping(torque: float, span: float, settings: SimSettings) -> float:
@@ -68,19 +70,38 @@ def add_finger_piece(
     )
 
 
-def _motor(spec, target: str, tendon: bool, torque: float) -> None:
+def _motor(spec, target: str, tendon: bool, torque: float, servo: tuple | None) -> None:
+    """The motor: a constant torque (its command, at most ``torque``), or with ``servo``
+    (the transmission's (open, closed) lengths) a position servo commanded to the closed
+    end, its force limited to ``torque`` and reached ``SERVO_LAG`` of the way short."""
     import mujoco
 
     motor = spec.add_actuator(name="motor", target=target)
     motor.trntype = mujoco.mjtTrn.mjTRN_TENDON if tendon else mujoco.mjtTrn.mjTRN_JOINT
-    motor.gainprm[0] = 1.0
-    motor.ctrlrange = [-abs(torque), abs(torque)]
     motor.ctrllimited = True
+    if servo is None:
+        motor.gainprm[0] = 1.0
+        motor.ctrlrange = [-abs(torque), abs(torque)]
+        return
+    lo, hi = servo
+    kp = abs(torque) / (SERVO_LAG * (hi - lo))
+    motor.gainprm[0] = kp
+    motor.biasprm[:3] = [0.0, -kp, 0.0]
+    motor.ctrlrange = [lo, hi]
+    motor.forcelimited = True
+    motor.forcerange = [-abs(torque), abs(torque)]
 
 
-def add_geared_drive(spec, fingers: int, torque: float, settings: SimSettings) -> None:
+def close(model, data) -> None:
+    """Command the motor to close: its full torque, or a servo's closed end (the top of
+    its command's range either way)."""
+    data.ctrl[0] = model.actuator_ctrlrange[0, 1]
+
+
+def add_geared_drive(spec, fingers: int, torque: float, settings: SimSettings, travel) -> None:
     """One motor geared to every finger: its torque on each joint (a fixed tendon through
-    them), the joints held equal to finger 0's by stiff joint equalities."""
+    them), the joints held equal to finger 0's by stiff joint equalities; a servo (the
+    settings') drives the tendon to the ``travel``'s end."""
     import mujoco
 
     for k in range(1, fingers):
@@ -94,29 +115,28 @@ def add_geared_drive(spec, fingers: int, torque: float, settings: SimSettings) -
     drive = spec.add_tendon(name="drive")
     for k in range(fingers):
         drive.wrap_joint(f"finger{k}.joint", 1.0)
-    _motor(spec, "drive", True, torque)
+    lo, hi = travel
+    servo = (fingers * lo, fingers * hi) if settings.servo else None
+    _motor(spec, "drive", True, torque, servo)
 
 
-def add_spring_drive(spec, travel, fingers: int, torque, stiffness, damping: float) -> None:
-    """The motor's shaft (a hinge of its own, driven by ``torque``) and a spring of
-    ``stiffness`` from it to each finger's joint: a fixed tendon q_motor - q_finger of rest
-    length 0. The shaft turns on past the travel's end by the springs' stretch at stall."""
+def add_spring_drive(
+    spec, travel, fingers: int, torque, stiffness, damping: float, servo: bool = False
+) -> None:
+    """The motor's shaft (a hinge of its own, driven by ``torque``; a ``servo`` drives it
+    to its range's end) and a spring of ``stiffness`` from it to each finger's joint: a
+    fixed tendon q_motor - q_finger of rest length 0. The shaft turns on past the travel's
+    end by the springs' stretch at stall."""
     import mujoco
 
     lo, hi = travel
     shaft = spec.worldbody.add_body(name="motor")
-    add_finger_joint(
-        shaft,
-        "motor.joint",
-        True,
-        (0.0, 0.0, 1.0),
-        (lo, hi + fingers * abs(torque) / stiffness),
-        damping,
-    )
+    stroke = (lo, hi + fingers * abs(torque) / stiffness)
+    add_finger_joint(shaft, "motor.joint", True, (0.0, 0.0, 1.0), stroke, damping)
     inertia = {"size": [1e-3], "mass": 1e-3, "contype": 0, "conaffinity": 0}
     shaft.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, **inertia)
     for k in range(fingers):
         spring = spec.add_tendon(name=f"spring{k}", stiffness=stiffness, springlength=[0.0, 0.0])
         spring.wrap_joint("motor.joint", 1.0)
         spring.wrap_joint(f"finger{k}.joint", -1.0)
-    _motor(spec, "motor.joint", False, torque)
+    _motor(spec, "motor.joint", False, torque, stroke if servo else None)

@@ -21,7 +21,13 @@ import numpy as np
 
 from shapecli.geometry.finger_solid import back_offsets
 from shapecli.geometry.surface import HeightSurface
-from shapecli.sim.drive import add_finger_joint, add_finger_piece, add_spring_drive, motor_damping
+from shapecli.sim.drive import (
+    add_finger_joint,
+    add_finger_piece,
+    add_spring_drive,
+    close,
+    motor_damping,
+)
 from shapecli.sim.protocol import (
     DIRECTIONS,
     Grasp,
@@ -156,7 +162,7 @@ def hand_spec(design: dict, obj: dict, settings: SimSettings, torque: float):
     stiffness = (
         abs(torque) / SPRING_STRETCH if math.isnan(settings.stiffness) else settings.stiffness
     )
-    add_spring_drive(spec, (lo, hi), fingers, torque, stiffness, damping)
+    add_spring_drive(spec, (lo, hi), fingers, torque, stiffness, damping, settings.servo)
     _add_object(spec, obj, s, settings)
     return spec
 
@@ -210,7 +216,7 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings, watch=N
     for name in ["motor.joint", *(f"finger{k}.joint" for k in range(fingers))]:
         data.qpos[model.jnt_qposadr[model.joint(name).id]] = lo
     mujoco.mj_forward(model, data)
-    data.ctrl[0] = torque
+    close(model, data)
     body, geom = model.body("object").id, model.geom("object").id
     r = float(obj["radius"])
     phase(watch, "closing")

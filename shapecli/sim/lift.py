@@ -18,6 +18,7 @@ from dataclasses import replace
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.sim.drive import close
 from shapecli.sim.planar import PlanarGripper, gripper_spec
 from shapecli.sim.protocol import (
     Grasp,
@@ -100,7 +101,7 @@ def simulate_lift(
         data.qpos[model.jnt_qposadr[model.joint(name).id]] = lo
     model.opt.gravity[:] = closing_gravity(settings, auto="-y")  # the disk on the ground
     mujoco.mj_forward(model, data)
-    data.ctrl[0] = torque
+    close(model, data)
     bodies = [model.body(f"finger{k}").id for k in range(len(joints))]
     body, geom = model.body("object").id, model.geom("object").id
     planned = np.asarray(item["contact"], dtype=float)

@@ -27,6 +27,7 @@ from shapecli.sim.drive import (
     add_finger_piece,
     add_geared_drive,
     add_spring_drive,
+    close,
     motor_damping,
 )
 from shapecli.sim.protocol import (
@@ -192,9 +193,10 @@ def gripper_spec(
             verts = np.concatenate([np.c_[xy, np.zeros(len(xy))], np.c_[xy, np.full(len(xy), th)]])
             add_finger_piece(spec, body, f"{name}.piece{j}", verts, settings, torsion)
     if stiffness is not None:
-        add_spring_drive(spec, mech.travel, len(signs), torque, stiffness, damping)
+        add_spring_drive(spec, mech.travel, len(signs), torque, stiffness, damping, settings.servo)
     else:
-        add_geared_drive(spec, len(signs), torque, settings)
+        scale = 1.0 if mech.kind == "revolute" else s
+        add_geared_drive(spec, len(signs), torque, settings, (lo * scale, hi * scale))
     return _with_disk(spec, gripper, disk, settings)
 
 
@@ -267,7 +269,7 @@ def simulate_object(
         data.qpos[model.jnt_qposadr[j]] = lo if gripper.mechanism.kind == "revolute" else lo * s
     model.opt.gravity[:] = closing_gravity(settings)
     mujoco.mj_forward(model, data)
-    data.ctrl[0] = torque
+    close(model, data)
     bodies = [model.body(f"finger{k}").id for k in range(1 if gripper.mirror_x is None else 2)]
     obj_body, obj_geom = model.body("object").id, model.geom("object").id
     r = float(disk["radius"])

@@ -28,6 +28,7 @@ from shapecli.errors import ExportError
 from shapecli.geometry.convex import convex_pieces
 from shapecli.geometry.part import build_part
 from shapecli.geometry.polyline import signed_area
+from shapecli.sim.drive import close
 from shapecli.sim.planar import PlanarGripper, gripper_spec
 from shapecli.sim.protocol import finger_contacts
 from shapecli.sim.world import SimSettings
@@ -135,7 +136,7 @@ def _held(task, gripper, x0, settings) -> tuple[float, dict]:
     model, data, torque = _model(task, gripper, x0, settings, free=False)
     for name in JOINTS:
         data.qpos[model.jnt_qposadr[model.joint(name).id]] = task.mechanism.travel[0]
-    data.ctrl[0] = torque
+    close(model, data)
     for _ in range(int(SETTLE_S / settings.timestep)):
         mujoco.mj_step(model, data)
     geom = model.geom("object").id
@@ -165,7 +166,7 @@ def _released(task, gripper, x0, settings, state) -> float:
     model, data, torque = _model(task, gripper, x0, settings, free=True)
     for name, q in state.items():
         data.qpos[model.jnt_qposadr[model.joint(name).id]] = q
-    data.ctrl[0] = torque
+    close(model, data)
     body = model.body("object").id
     for _ in range(int(settings.hold_s / settings.timestep)):
         mujoco.mj_step(model, data)

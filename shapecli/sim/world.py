@@ -56,6 +56,7 @@ class SimSettings:
     stiffness: float = math.nan
     closing_gravity: str = "auto"
     turn_deg: float = 0.0  # a spatial object turned this much about the palm's normal
+    servo: bool = False  # the motor a position servo (its force limited to the stall torque)
 
     @property
     def palm(self) -> float:
@@ -81,7 +82,12 @@ _SECTION = {
     "turn_deg": "turn_deg",
     "closing_gravity": "closing_gravity",
 }
-_MOTOR = {"grip": "grip_force", "stall_torque": "stall_torque", "stiffness": "stiffness"}
+_MOTOR = {
+    "grip": "grip_force",
+    "stall_torque": "stall_torque",
+    "stiffness": "stiffness",
+    "servo": "servo",
+}
 
 
 def settings_of(section: dict | None, **overrides) -> SimSettings:

@@ -439,3 +439,26 @@ def test_the_thesis_objects_are_each_ranges_ends_and_middle(shipped):
         assert {min(mine), max(mine)} == {min(sizes), max(sizes)}
     enveloping = [o["radius"] for o in thesis if o["target"] == "circular_enveloping"]
     assert enveloping[0] == pytest.approx(0.75) and enveloping[-1] == pytest.approx(1.5)
+
+
+def test_a_position_servo_closes_the_grasp_as_the_torque_motor_does(shipped):
+    """simulation.motor.servo: the motor a position servo commanded to the travel's end,
+    its force limited to the stall torque: the grasp it closes settles where the torque
+    motor's does (within 1 % of the radius) and holds under gravity in six directions."""
+    from shapecli.sim.world import settings_of
+
+    design = shipped.outcome("scale_invariant_gripper").design_dict
+    gripper = PlanarGripper.of(design, design_part_model(design))
+    disk = planar_objects(design)[20]
+    servo_settings = settings_of({"motor": {"servo": True}})
+    from shapecli.sim.planar import gripper_spec
+
+    model = gripper_spec(gripper, disk, servo_settings, 0.2).compile()
+    lo, hi = (2 * math.radians(v) for v in design["mechanism"]["travel_deg"])  # two joints
+    assert model.actuator_biasprm[0][1] < 0 and model.actuator_forcerange[0][1] == 0.2
+    assert model.actuator_ctrlrange[0] == pytest.approx([lo, hi])
+    servo = simulate_object(gripper, disk, servo_settings)
+    torque = simulate_object(gripper, disk, SimSettings())
+    assert servo.closed and all(g["held"] for g in servo.gravity.values()), servo.gravity
+    for a, b in zip(servo.settled_contacts, torque.settled_contacts, strict=True):
+        assert np.linalg.norm(np.subtract(a, b)) <= 0.01 * disk["radius"]
