@@ -25,12 +25,12 @@ from shapecli.sim.protocol import (
     GraspRun,
     closing_gravity,
     finger_contacts,
+    grasp_tests,
     object_frame_error,
     offset_from_plan,
     phase,
     settle,
     step,
-    test_grasp,
 )
 from shapecli.sim.world import SimSettings, contact_params
 
@@ -148,5 +148,5 @@ def simulate_lift(
     run.lift = {"planned": item["lift"], "reached": lifted, "contact_error": worst}
     model.opt.gravity[:] = 0.0
     if closed:
-        test_grasp(run, Grasp(model, data, bodies, body, geom, s, r), settings, watch)
+        grasp_tests(run, Grasp(model, data, bodies, body, geom, s, r), settings, watch)
     return run

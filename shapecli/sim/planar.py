@@ -36,12 +36,12 @@ from shapecli.sim.protocol import (
     closing_gravity,
     finger_contacts,
     first_touches,
+    grasp_tests,
     object_frame_error,
     offset_from_plan,
     phase,
     placed_object,
     settle,
-    test_grasp,
 )
 from shapecli.sim.world import (
     FINGER,
@@ -307,5 +307,5 @@ def simulate_object(
     if not closed:
         return run
     model.opt.gravity[:] = 0.0
-    test_grasp(run, Grasp(model, data, bodies, obj_body, obj_geom, s, r), settings, watch)
+    grasp_tests(run, Grasp(model, data, bodies, obj_body, obj_geom, s, r), settings, watch)
     return run

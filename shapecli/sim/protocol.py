@@ -23,13 +23,13 @@ __all__ = [
     "closing_gravity",
     "finger_contacts",
     "first_touches",
+    "grasp_tests",
     "object_frame_error",
     "offset_from_plan",
     "placed_object",
     "phase",
     "settle",
     "step",
-    "test_grasp",
 ]
 
 DIRECTIONS = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 0)}
@@ -281,7 +281,7 @@ def closing_gravity(settings: SimSettings, auto: str | None = None) -> np.ndarra
     return settings.gravity * np.asarray(DIRECTIONS[direction], dtype=float)
 
 
-def test_grasp(run: GraspRun, grasp: Grasp, settings: SimSettings, watch=None) -> None:
+def grasp_tests(run: GraspRun, grasp: Grasp, settings: SimSettings, watch=None) -> None:
     """The settled grasp's tests into ``run``: gravity in each of six directions, then a
     push in each of the plane's four (``watch`` told each test's name: :func:`phase`)."""
     for label, direction in DIRECTIONS.items():
