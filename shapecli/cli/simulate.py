@@ -132,12 +132,13 @@ def simulate(
     torque (the grip force at the planned contact) until the object rests; the settled
     contact is compared with the planned one (a share of the object's size); then gravity
     (9.81 m/s^2) is held for 0.5 s in each of +-x, +-y and +-z, and the object is pushed
-    with 1.5 N in the four directions of the plane. Writes OUT/simulation.json and
-    OUT/simulation.png (each object's settled contact error and tests held against its
-    size, per target; --video a GIF of one grasp). Exit 0
-    when every object is held in every test, 1 otherwise, 2 for a file that is not a
-    design. The task's `simulation` section (kept in design.json) sets friction, mass,
-    motor, timestep and protocol; the options here override it.
+    with 1.5 N in the four directions of the plane. A disk_lift target's disk is lifted
+    off the ground once, as planned (the lift reached, the contact on the way up). Writes
+    OUT/simulation.json and OUT/simulation.png (each object's settled contact error and
+    tests held against its size, per target; --video a GIF of one grasp). Exit 0 when
+    every object is held in every test, 1 otherwise, 2 for a file that is not a design.
+    The task's `simulation` section (kept in design.json) sets friction, mass, motor,
+    timestep and protocol; the options here override it.
     """
     source = str(design_file)
     if video:
