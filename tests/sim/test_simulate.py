@@ -462,3 +462,43 @@ def test_a_position_servo_closes_the_grasp_as_the_torque_motor_does(shipped):
     assert servo.closed and all(g["held"] for g in servo.gravity.values()), servo.gravity
     for a, b in zip(servo.settled_contacts, torque.settled_contacts, strict=True):
         assert np.linalg.norm(np.subtract(a, b)) <= 0.01 * disk["radius"]
+
+
+def test_a_parallel_jaw_gripper_on_slides_holds_its_disks(tmp_path):
+    """A prismatic gripper (jaws sliding towards the axis, disk_scale, contacts 20 deg
+    above the equator): the thesis objects (smallest, middle, largest disk) settle within
+    2 % of the radius of the plan and hold under gravity and pushes."""
+    from shapecli.app.pipeline import run
+    from tests.helpers import make_task
+
+    task = make_task(
+        {
+            "name": "slides",
+            "mechanism": {"type": "prismatic", "direction": [-1, 0], "travel": [-10, 60]},
+            "targets": [
+                {
+                    "type": "disk_scale",
+                    "name": "disks",
+                    "radius": [10, 25],
+                    "contact_angle_deg": 20,
+                    "samples": 20,
+                    "start": 45,
+                }
+            ],
+            "gripper": {
+                "fingers": 2,
+                "axis_x": 0,
+                "palm": {"height": 0, "half_width": 60, "thickness": 6},
+            },
+            "export": {"part": {"thickness": 8, "back_offset": 6, "flange_length": 12}},
+        }
+    )
+    outcome = run(task)
+    assert outcome.design.passed
+    path = tmp_path / "design.json"
+    path.write_bytes(outcome.files["design.json"])
+    result = CliRunner().invoke(app, ["simulate", str(path), "--objects", "thesis", "--json"])
+    assert result.exit_code == 0, result.output
+    rows = json.loads(result.stdout)["objects"]
+    assert len(rows) == 3 and all(r["success"] for r in rows)
+    assert max(r["settled_contact_error"] for r in rows) <= 0.02
