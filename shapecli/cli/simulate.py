@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated
@@ -161,9 +162,16 @@ def simulate(
     except (TypeError, ValueError, AttributeError) as e:
         raise fail(f"{source}: the design's simulation section is not one ({e})") from None
 
+    terminal = sys.stderr.isatty()
+
     def progress(done: int, total: int) -> None:
-        if not (quiet or json_out):
+        """A line updated in place on a terminal; in a log, a line at each tenth."""
+        if quiet or json_out:
+            return
+        if terminal:
             typer.echo(f"\rsimulated {done} of {total} objects", err=True, nl=done == total)
+        elif done == total or done % max(1, total // 10) == 0:
+            typer.echo(f"simulated {done} of {total} objects", err=True)
 
     try:
         result = simulate_design(
