@@ -34,9 +34,18 @@ class RenderError(ExportError):
 
 
 def use_offscreen_gl() -> None:
-    """Ask MuJoCo for a windowless OpenGL context (EGL) unless the environment chose one;
-    effective only before ``mujoco`` is first imported."""
-    os.environ.setdefault("MUJOCO_GL", "egl")
+    """Ask MuJoCo for a windowless OpenGL context (EGL, else OSMesa, whichever library
+    this machine has) unless the environment chose one; effective only before ``mujoco``
+    is first imported. With neither, MuJoCo keeps its default and the renderer's error
+    says what is missing."""
+    import ctypes.util
+
+    if "MUJOCO_GL" in os.environ:
+        return
+    for platform, library in (("egl", "EGL"), ("osmesa", "OSMesa")):
+        if ctypes.util.find_library(library):
+            os.environ["MUJOCO_GL"] = platform
+            return
 
 
 class Recorder:
@@ -54,10 +63,16 @@ class Recorder:
         self._steps += 1
         if self._steps % self.every:
             return
-        if self._renderer is None:
+        first = self._renderer is None
+        if first:
             self._start(model)
-        self._renderer.update_scene(data, camera=self._camera)
-        self.frames.append((self._renderer.render().copy(), self.phase))
+        try:
+            self._renderer.update_scene(data, camera=self._camera)
+            self.frames.append((self._renderer.render().copy(), self.phase))
+        except Exception as e:  # noqa: BLE001 -- a context that starts but cannot draw
+            if not first:
+                raise
+            raise RenderError(_why(e)) from None
 
     def _start(self, model) -> None:
         import mujoco
@@ -70,11 +85,7 @@ class Recorder:
         try:
             self._renderer = mujoco.Renderer(model, SIZE[1], SIZE[0])
         except Exception as e:  # noqa: BLE001 -- MuJoCo's and PyOpenGL's errors alike
-            raise RenderError(
-                f"--video: MuJoCo's offscreen renderer cannot start here (MUJOCO_GL="
-                f"{os.environ.get('MUJOCO_GL', '')}: {str(e).splitlines()[0]}); it needs EGL "
-                "(libegl1) or OSMesa (libosmesa6, MUJOCO_GL=osmesa)"
-            ) from None
+            raise RenderError(_why(e)) from None
         camera = mujoco.MjvCamera()
         camera.lookat[:] = self.view["lookat"]
         camera.distance = self.view["distance"]
@@ -104,6 +115,15 @@ class Recorder:
             loop=0,
         )
         return out.getvalue()
+
+
+def _why(error: Exception) -> str:
+    first = (str(error).splitlines() or [type(error).__name__])[0]
+    return (
+        f"--video: MuJoCo's offscreen renderer cannot start here (MUJOCO_GL="
+        f"{os.environ.get('MUJOCO_GL', '')}: {first}); it needs EGL (libegl1) or OSMesa "
+        "(libosmesa6, MUJOCO_GL=osmesa)"
+    )
 
 
 def grasp_video(design: dict, simulate, model, item: dict, settings: SimSettings) -> bytes:
