@@ -33,6 +33,7 @@ from shapecli.sim.protocol import (
     Grasp,
     GraspRun,
     finger_contacts,
+    first_touches,
     object_frame_error,
     offset_from_plan,
     phase,
@@ -219,24 +220,23 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings, watch=N
     close(model, data)
     body, geom = model.body("object").id, model.geom("object").id
     r = float(obj["radius"])
-    phase(watch, "closing")
-    settle(model, data, body, r * s, settings, watch)
     bodies = [model.body(f"finger{k}").id for k in range(fingers)]
+    phase(watch, "closing")
+    first = first_touches(model, data, bodies, geom, settings, watch, dims=3)[0]
+    settle(model, data, body, r * s, settings, watch)
     points, _, normal = finger_contacts(model, data, bodies, geom)
     touching = [b for b in bodies if points[b] is not None]
-    error = on_object = math.nan
+    error = on_object = first_error = math.nan
     p0 = points[bodies[0]]
+    axis = obj.get("axis") if obj["kind"] == "cylinder" else None  # a line contact: across it
     if obj["planned"] is not None and p0 is not None:
         found = _contact_3d(model, data, bodies[0], geom) / s
-        off = found - np.asarray(obj["planned"])
-        axis = obj["axis"] if obj["kind"] == "cylinder" else None  # a line contact: across it
-        if axis is not None:
-            a = np.asarray(axis, dtype=float)
-            off = off - (off @ a) * a
-        error = float(np.linalg.norm(off)) / r
+        error = _across(found - np.asarray(obj["planned"]), axis) / r
         on_object = object_frame_error(
             [found], data.xpos[body] / s, [obj["planned"]], obj["center"], r, axis
         )
+    if obj["planned"] is not None and first is not None:
+        first_error = _across(first / s - np.asarray(obj["planned"]), axis) / r
     closed = len(touching) >= 2
     run = GraspRun(
         obj["target"],
@@ -245,7 +245,7 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings, watch=N
         error,
         closed,
         settings.object_mass * settings.gravity / normal if normal > 0 else math.inf,
-        math.nan,
+        first_error,
         f"{obj['kind']} r" if obj["kind"] != "prism" else "prism half side",
     )
     run.settled_offset = offset_from_plan(data.xpos[body] / s, obj["center"], r)
@@ -262,6 +262,14 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings, watch=N
             phase(watch, f"push {label}")
             run.pushes[label] = grasp.hold(np.zeros(3), push, settings.hold_s, settings, watch)
     return run
+
+
+def _across(off: np.ndarray, axis) -> float:
+    """The length of ``off`` across a cylinder's ``axis`` (all of it without one)."""
+    if axis is not None:
+        a = np.asarray(axis, dtype=float)
+        off = off - (off @ a) * a
+    return float(np.linalg.norm(off))
 
 
 def _contact_3d(model, data, body: int, geom: int) -> np.ndarray:

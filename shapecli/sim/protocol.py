@@ -131,11 +131,14 @@ def step(model, data, watch=None) -> None:
         watch(model, data)
 
 
-def first_touches(model, data, bodies: list[int], obj_geom: int, settings: SimSettings, watch=None):
+def first_touches(
+    model, data, bodies: list[int], obj_geom: int, settings: SimSettings, watch=None, dims=2
+):
     """Step while the fingers close until each has touched the object (at most the
-    closing time): where each first touched it (m, xy), None where it never did or did
-    only once another finger had moved the object (``SIM_MOVED_REL`` of its size): a
-    kinematic first contact is planned for the object where it was placed."""
+    closing time): where each first touched it (m; xy, or xyz with ``dims`` 3), None
+    where it never did or did only once another finger had moved the object
+    (``SIM_MOVED_REL`` of its size): a kinematic first contact is planned for the object
+    where it was placed."""
 
     obj = int(model.geom_bodyid[obj_geom])
     start = data.xpos[obj].copy()
@@ -156,7 +159,7 @@ def first_touches(model, data, bodies: list[int], obj_geom: int, settings: SimSe
             if mine.any() and shifted:
                 late.add(b)
             elif mine.any():
-                out[b] = np.mean(data.contact.pos[: data.ncon][mine, :2], axis=0)
+                out[b] = np.mean(data.contact.pos[: data.ncon][mine, :dims], axis=0)
         if all(out[b] is not None or b in late for b in bodies):
             break
     return [out[b] for b in bodies]

@@ -87,8 +87,9 @@ def test_the_mlab_hand_holds_its_pinched_prisms_and_enveloped_spheres(shipped):
     """The MLab Hand (sim/hand.py): the smallest, middle and largest sampled pinched prism
     (sides 0.25 to 1 in) and enveloped sphere (0.75 to 1.5 in) are held under gravity in
     all six directions, the spheres against the pushes too (a 1.5 N push along the pinch
-    takes a prism out of it: reported, not asserted); finger 0 settles on a sphere within
-    5 % of its radius of the planned contact."""
+    takes a prism out of it: reported, not asserted); finger 0 first touches a sphere
+    within 10 % of its radius of the planned contact (the first contact step: noisy) and
+    settles within 5 %."""
     from shapecli.sim.hand import hand_objects, simulate_hand_object
 
     design = shipped.outcome("mlab_hand.resolved").design_dict
@@ -104,6 +105,7 @@ def test_the_mlab_hand_holds_its_pinched_prisms_and_enveloped_spheres(shipped):
         if obj["kind"] == "sphere":
             assert run.success, (obj["radius"], run.pushes)
             assert run.settled_contact_error <= 0.05, (obj["radius"], run.settled_contact_error)
+            assert run.first_contact_error <= 0.1, (obj["radius"], run.first_contact_error)
 
 
 def test_the_mjcf_export_loads_and_grasps_as_simulate_does(shipped, tmp_path):
