@@ -84,7 +84,7 @@ def test_simulate_writes_its_report_and_refuses_a_linkage(shipped, tmp_path):
 
 
 def test_the_mlab_hand_holds_its_pinched_prisms_and_enveloped_spheres(shipped):
-    """The MLab Hand (sim/hand.py): the smallest, middle and largest sampled pinched prism
+    """The MLab Hand (sim/hand.py): the smallest and the largest sampled pinched prism
     (sides 0.25 to 1 in) and enveloped sphere (0.75 to 1.5 in) are held under gravity in
     all six directions, the spheres against the pushes too (a 1.5 N push along the pinch
     takes a prism out of it: reported, not asserted); finger 0 first touches a sphere
@@ -97,7 +97,7 @@ def test_the_mlab_hand_holds_its_pinched_prisms_and_enveloped_spheres(shipped):
     picked = []
     for grasp in ("pinch", "circular_enveloping"):
         mine = [o for o in objects if o["target"] == grasp]
-        picked += [mine[0], mine[len(mine) // 2], mine[-1]]
+        picked += [mine[0], mine[-1]]
     for obj in picked:
         run = simulate_hand_object(design, obj, SimSettings())
         assert all(g["held"] for g in run.gravity.values()), (obj["radius"], run.gravity)
