@@ -111,7 +111,7 @@ def hand_simulation_time() -> bool:
     how many objects are held under gravity in all six directions and in every test."""
     from shapecli.app.pipeline import synthesize_design
     from shapecli.config import load_task
-    from shapecli.sim import simulate_design
+    from shapecli.sim import gravity_held, simulate_design
     from shapecli.sim.world import SimSettings
 
     design = synthesize_design(load_task(ROOT / "tasks" / "mlab_hand.resolved.yaml")).to_dict()
@@ -127,9 +127,7 @@ def hand_simulation_time() -> bool:
     )
     for target in dict.fromkeys(r["target"] for r in rows):
         mine = [r for r in rows if r["target"] == target]
-        gravity = sum(
-            all(g["held"] for g in r["gravity"].values()) and r["gravity"] != {} for r in mine
-        )
+        gravity = sum(gravity_held(r) for r in mine)
         print(
             f"    {target:<24}{len(mine):>4} objects: gravity x6 held {gravity:>3}, "
             f"every test {sum(r['success'] for r in mine):>3}"

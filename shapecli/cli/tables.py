@@ -8,6 +8,7 @@ from shapecli import tolerances as tol
 from shapecli.checks.grasp import summarize
 from shapecli.checks.hand import summary_rows
 from shapecli.design.planar import nanmax as _nanmax
+from shapecli.sim import gravity_held
 
 
 def batch_table(results, not_run, verbose: bool = False) -> str:
@@ -297,9 +298,7 @@ def simulation_table(result: dict, units: str) -> str:
     ]
     for target in dict.fromkeys(r["target"] for r in result["objects"]):
         mine = [r for r in result["objects"] if r["target"] == target]
-        held6 = sum(
-            bool(r["gravity"]) and all(g["held"] for g in r["gravity"].values()) for r in mine
-        )
+        held6 = sum(gravity_held(r) for r in mine)
         errors = [
             r["settled_contact_error"] for r in mine if r["settled_contact_error"] is not None
         ]

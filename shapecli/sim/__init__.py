@@ -13,7 +13,7 @@ from dataclasses import replace
 from shapecli.errors import ExportError
 from shapecli.sim.world import SimSettings
 
-__all__ = ["SimSettings", "has_mujoco", "simulate_design", "simulation_plan"]
+__all__ = ["SimSettings", "gravity_held", "has_mujoco", "simulate_design", "simulation_plan"]
 
 
 def has_mujoco() -> bool:
@@ -66,7 +66,7 @@ def _search_friction(simulate, model, items, rows, settings, jobs, scheduler) ->
     """Each row not held under gravity in every direction gets ``friction_to_hold``: the
     least of ``FRICTION_STEPS`` above the settings' friction that holds it (every step
     tried on every such object at once, then the ones still dropped go on)."""
-    todo = [k for k, r in enumerate(rows) if not _gravity_held(r)]
+    todo = [k for k, r in enumerate(rows) if not gravity_held(r)]
     for k in range(len(rows)):
         rows[k]["friction_to_hold"] = None if k in todo else settings.friction
     for mu in (m for m in FRICTION_STEPS if m > settings.friction):
@@ -76,7 +76,7 @@ def _search_friction(simulate, model, items, rows, settings, jobs, scheduler) ->
         held: list[int] = []
 
         def done(j: int, run, mu=mu, held=held, todo=tuple(todo)) -> None:
-            if _gravity_held(run.to_dict()):
+            if gravity_held(run.to_dict()):
                 rows[todo[j]]["friction_to_hold"] = mu
                 held.append(todo[j])
 
@@ -84,7 +84,9 @@ def _search_friction(simulate, model, items, rows, settings, jobs, scheduler) ->
         todo = [k for k in todo if k not in held]
 
 
-def _gravity_held(row: dict) -> bool:
+def gravity_held(row: dict) -> bool:
+    """Whether a simulation row's object was held under gravity in every direction (a
+    grasp that never closed was tested in none)."""
     return bool(row["gravity"]) and all(g["held"] for g in row["gravity"].values())
 
 

@@ -32,6 +32,7 @@ from shapecli.sim.protocol import (
     DIRECTIONS,
     Grasp,
     GraspRun,
+    across,
     finger_contacts,
     first_touches,
     object_frame_error,
@@ -231,12 +232,12 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings, watch=N
     axis = obj.get("axis") if obj["kind"] == "cylinder" else None  # a line contact: across it
     if obj["planned"] is not None and p0 is not None:
         found = _contact_3d(model, data, bodies[0], geom) / s
-        error = _across(found - np.asarray(obj["planned"]), axis) / r
+        error = across(found - np.asarray(obj["planned"]), axis) / r
         on_object = object_frame_error(
             [found], data.xpos[body] / s, [obj["planned"]], obj["center"], r, axis
         )
     if obj["planned"] is not None and first is not None:
-        first_error = _across(first / s - np.asarray(obj["planned"]), axis) / r
+        first_error = across(first / s - np.asarray(obj["planned"]), axis) / r
     closed = len(touching) >= 2
     run = GraspRun(
         obj["target"],
@@ -262,14 +263,6 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings, watch=N
             phase(watch, f"push {label}")
             run.pushes[label] = grasp.hold(np.zeros(3), push, settings.hold_s, settings, watch)
     return run
-
-
-def _across(off: np.ndarray, axis) -> float:
-    """The length of ``off`` across a cylinder's ``axis`` (all of it without one)."""
-    if axis is not None:
-        a = np.asarray(axis, dtype=float)
-        off = off - (off @ a) * a
-    return float(np.linalg.norm(off))
 
 
 def _contact_3d(model, data, body: int, geom: int) -> np.ndarray:

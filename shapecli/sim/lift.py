@@ -19,7 +19,7 @@ import numpy as np
 
 from shapecli import tolerances as tol
 from shapecli.sim.drive import close
-from shapecli.sim.planar import PlanarGripper, gripper_spec
+from shapecli.sim.planar import PlanarGripper, gripper_spec, planned_error, stall_torque
 from shapecli.sim.protocol import (
     Grasp,
     GraspRun,
@@ -81,13 +81,7 @@ def simulate_lift(
 
     s, r = gripper.metres, float(item["radius"])
     slow = replace(settings, close_s=LIFT_SLOWDOWN * settings.close_s)
-    c = np.asarray(gripper.mechanism.center, dtype=float)
-    lever = float(np.linalg.norm(np.asarray(item["planned"][0]) - c)) * s
-    torque = (
-        settings.stall_torque
-        if math.isfinite(settings.stall_torque)
-        else (settings.grip_force * lever)
-    )
+    torque = stall_torque(gripper, item, settings)  # the grip at the lifted disk's contact
     spec = gripper_spec(gripper, item, slow, torque)
     lo, end = gripper.mechanism.travel[0], float(item["t"][-1])
     joints = ["finger0.joint"] + (["finger1.joint"] if gripper.mirror_x is not None else [])
@@ -122,17 +116,12 @@ def simulate_lift(
     where = data.xpos[body][:2] / s
     lifted = float(where[1] - item["center"][1])
     reached = abs(lifted - item["lift"]) <= tol.SIM_LIFT_REACHED_REL * r
-    errors = [
-        float(np.linalg.norm(p / s - np.asarray(q, dtype=float))) / r
-        for p, q in zip(settled, item["planned"], strict=False)
-        if p is not None
-    ]
     closed = all(p is not None for p in settled) and reached
     run = GraspRun(
         item["target"],
         r,
         [None if p is None else (p / s).tolist() for p in settled],
-        max(errors) if errors and all(p is not None for p in settled) else math.nan,
+        planned_error(settled, item["planned"], r, s),
         closed,
         settings.object_mass * settings.gravity / normal if normal > 0 else math.inf,
         math.nan,

@@ -57,6 +57,7 @@ __all__ = [
     "PlanarGripper",
     "gripper_spec",
     "planar_objects",
+    "planned_error",
     "simulate_object",
     "stall_torque",
 ]
@@ -246,6 +247,19 @@ def _lever(gripper: PlanarGripper, disk: dict) -> float:
     return float(np.linalg.norm(p - c)) * gripper.metres
 
 
+def planned_error(found, planned, radius: float, metres: float, every: bool = True) -> float:
+    """The largest distance (a share of ``radius``) of a finger's contact (``found``, m;
+    None: no touch) from its planned one (task units); NaN with no touch, or, with
+    ``every``, when a finger does not touch."""
+    off = [
+        float(np.linalg.norm(p / metres - np.asarray(q, dtype=float))) / radius
+        for p, q in zip(found, planned, strict=False)
+        if p is not None
+    ]
+    whole = all(p is not None for p in found) or not every
+    return max(off) if off and whole else math.nan
+
+
 def simulate_object(
     gripper: PlanarGripper, disk: dict, settings: SimSettings, watch=None
 ) -> GraspRun:
@@ -279,24 +293,15 @@ def simulate_object(
     points, _, normal = finger_contacts(model, data, bodies, obj_geom)
     settled = [points[b] for b in bodies]
 
-    def error(found, every=True):
-        off = [
-            float(np.linalg.norm(p / s - np.asarray(q, dtype=float))) / r
-            for p, q in zip(found, disk["planned"], strict=False)
-            if p is not None
-        ]
-        whole = all(p is not None for p in found) or not every
-        return max(off) if off and whole else math.nan
-
     closed = all(p is not None for p in settled)
     run = GraspRun(
         disk["target"],
         r,
         [None if p is None else (p / s).tolist() for p in settled],
-        error(settled),
+        planned_error(settled, disk["planned"], r, s),
         closed,
         settings.object_mass * settings.gravity / normal if normal > 0 else math.inf,
-        error(first, every=False),
+        planned_error(first, disk["planned"], r, s, every=False),
     )
     centre = data.xpos[obj_body][:2] / s
     run.settled_offset = offset_from_plan(centre, disk["center"], r)

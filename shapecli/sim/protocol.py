@@ -20,6 +20,7 @@ __all__ = [
     "DIRECTIONS",
     "Grasp",
     "GraspRun",
+    "across",
     "closing_gravity",
     "finger_contacts",
     "first_touches",
@@ -213,11 +214,18 @@ def object_frame_error(points, centre, planned, planned_centre, radius: float, a
     worst = 0.0
     for p, q in zip(points, planned, strict=False):
         off = (np.asarray(p) - np.asarray(centre)) - (np.asarray(q) - np.asarray(planned_centre))
-        if axis is not None:
-            a = np.asarray(axis, dtype=float)
-            off = off - (off @ a) * a
-        worst = max(worst, float(np.linalg.norm(off)) / radius)
+        worst = max(worst, across(off, axis) / radius)
     return worst
+
+
+def across(off, axis=None) -> float:
+    """The length of ``off`` across a cylinder's ``axis`` (all of it without one): a line
+    contact is where it is along the axis."""
+    off = np.asarray(off, dtype=float)
+    if axis is not None:
+        a = np.asarray(axis, dtype=float)
+        off = off - (off @ a) * a
+    return float(np.linalg.norm(off))
 
 
 def offset_from_plan(where, centre, radius: float) -> float:
