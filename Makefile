@@ -19,7 +19,7 @@ demo: $(STAMP)
 	$(BIN)/shapecli synth tasks/climbing_cam.yaml --out out/climbing_cam
 
 test: $(STAMP)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto --dist worksteal
 
 bench: $(STAMP)
 	$(BIN)/python bench/bench.py
