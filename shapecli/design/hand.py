@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from dataclasses import dataclass, field, replace
@@ -21,6 +20,7 @@ from shapecli.checks.hand import (
     surface_fit_errors,
 )
 from shapecli.checks.margin import HandMargin, hand_margin
+from shapecli.design.file_text import design_text
 from shapecli.diagnostics import Diagnostic, failure
 
 __all__ = ["HandDesign", "finger_file", "hand_design", "surface_section"]
@@ -204,7 +204,7 @@ class HandDesign:
 
     def to_json(self, as_dict: dict | None = None) -> str:
 
-        return json.dumps(as_dict or self.to_dict(), indent=1, allow_nan=False) + "\n"
+        return design_text(as_dict or self.to_dict())
 
 
 def surface_section(surface) -> dict:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -12,6 +11,7 @@ import numpy as np
 from shapecli import tolerances as tol
 from shapecli.checks.grasp import summarize
 from shapecli.checks.margin import Margin
+from shapecli.design.file_text import design_text
 from shapecli.diagnostics import Diagnostic, failure, warning
 from shapecli.synth.planar import join_pieces, profile_pieces
 
@@ -280,7 +280,7 @@ class Design:
 
     def to_json(self, as_dict: dict | None = None) -> str:
         """The design file's text; pass ``as_dict`` when :meth:`to_dict` was already made."""
-        return json.dumps(as_dict or self.to_dict(), indent=1, allow_nan=False) + "\n"
+        return design_text(as_dict or self.to_dict())
 
 
 def nanmax(values: np.ndarray) -> float:
