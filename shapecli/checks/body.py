@@ -118,17 +118,26 @@ def _revolute_sphere_entry(mechanism, verts, centres, radii, limit, chunk=16) ->
     u_perp = u - u_par[:, None] * a
     a_cross = np.cross(a, u_perp)
     uu = np.sum(u * u, axis=1)
+    rho = np.sqrt(np.maximum(uu - u_par**2, 0.0))
     out = np.full(len(centres), np.nan)
     for s in range(0, len(centres), chunk):
         w = centres[s : s + chunk] - o  # (c, 3)
         r = radii[s : s + chunk, None]
-        c0 = u_par[None, :] * (w @ a)[:, None]
-        p = w @ u_perp.T
-        q = w @ a_cross.T
+        # a point's circle comes no nearer a centre than its axial and radial offsets: only
+        # the points some sphere of the chunk can hold are measured (a margin for rounding)
+        w_par = w @ a
+        w_rho = np.sqrt(np.maximum(np.sum(w * w, axis=1) - w_par**2, 0.0))
+        near = (u_par[None, :] - w_par[:, None]) ** 2 + (rho[None, :] - w_rho[:, None]) ** 2
+        keep = np.flatnonzero(np.any(near <= r**2 * (1 + 1e-9) + 1e-12 * (uu.max() + 1), axis=0))
+        if keep.size == 0:
+            continue
+        c0 = u_par[None, keep] * w_par[:, None]
+        p = w @ u_perp[keep].T
+        q = w @ a_cross[keep].T
         m = np.hypot(p, q)
         phi = np.arctan2(q, p)
         with np.errstate(divide="ignore", invalid="ignore"):
-            kappa = (uu[None, :] + np.sum(w * w, axis=1)[:, None] - 2.0 * c0 - r**2) / (2.0 * m)
+            kappa = (uu[None, keep] + np.sum(w * w, axis=1)[:, None] - 2.0 * c0 - r**2) / (2.0 * m)
         ok = kappa <= 1.0
         half = np.arccos(np.clip(kappa, -1.0, 1.0))
         first = np.full(kappa.shape, np.inf)
