@@ -77,10 +77,10 @@ def run(task: Task, options: Options | None = None) -> Outcome:
     """
     options = options or Options()
     started = time.perf_counter()
-    task = derived_task(task)
     if task.hand is not None and options.export and options.workers > 1:
-        design, design_dict, files, solved = run_hand(task, options)
+        design, design_dict, files, solved = run_hand(task, options)  # derives it there
     else:
+        task = derived_task(task)
         design = synthesize_design(task, options.method, options.interpolation)
         solved = time.perf_counter()
         design_dict = design.to_dict()
