@@ -164,14 +164,14 @@ def simulate(
 
     terminal = sys.stderr.isatty()
 
-    def progress(done: int, total: int) -> None:
+    def progress(done: int, total: int, what: str = "objects") -> None:
         """A line updated in place on a terminal; in a log, a line at each tenth."""
         if quiet or json_out:
             return
         if terminal:
-            typer.echo(f"\rsimulated {done} of {total} objects", err=True, nl=done == total)
+            typer.echo(f"\rsimulated {done} of {total} {what}", err=True, nl=done == total)
         elif done == total or done % max(1, total // 10) == 0:
-            typer.echo(f"simulated {done} of {total} objects", err=True)
+            typer.echo(f"simulated {done} of {total} {what}", err=True)
 
     try:
         result = simulate_design(

@@ -41,7 +41,8 @@ def simulate_design(
     """``{"objects": [...], "summary": {...}}`` for a gripper's or hand's design file (its
     part from ``part_model``, the file's ``export.part``); ``objects``: ``sampled``,
     ``all`` or ``thesis`` (each target's range ends and middle); ``progress(done,
-    total)`` after each object; ``jobs`` processes, or the Dask cluster at ``scheduler``
+    total, what)`` after each object (``what``: "objects", or which friction they are
+    tried with again); ``jobs`` processes, or the Dask cluster at ``scheduler``
     (each object is simulated alone: the same rows in the same order). What is
     simulated: :func:`simulation_plan`. With ``friction_search`` an object not held
     under gravity in every direction is simulated again with each higher friction of
@@ -54,15 +55,15 @@ def simulate_design(
     def done(k: int, run) -> None:
         rows[k] = run.to_dict()
         if progress is not None:
-            progress(sum(r is not None for r in rows), len(items))
+            progress(sum(r is not None for r in rows), len(items), "objects")
 
     _map(simulate, model, [(item, settings) for item in items], jobs, scheduler, done)
     if friction_search:
-        _search_friction(simulate, model, items, rows, settings, jobs, scheduler)
+        _search_friction(simulate, model, items, rows, settings, jobs, scheduler, progress)
     return {"objects": rows, "summary": _summary(rows, settings)}
 
 
-def _search_friction(simulate, model, items, rows, settings, jobs, scheduler) -> None:
+def _search_friction(simulate, model, items, rows, settings, jobs, scheduler, progress) -> None:
     """Each row not held under gravity in every direction gets ``friction_to_hold``: the
     least of ``FRICTION_STEPS`` above the settings' friction that holds it (every step
     tried on every such object at once, then the ones still dropped go on)."""
@@ -74,11 +75,15 @@ def _search_friction(simulate, model, items, rows, settings, jobs, scheduler) ->
             return
         tried = replace(settings, friction=mu, palm_friction=mu)
         held: list[int] = []
+        count = [0]
 
-        def done(j: int, run, mu=mu, held=held, todo=tuple(todo)) -> None:
+        def done(j: int, run, mu=mu, held=held, todo=tuple(todo), count=count) -> None:
             if gravity_held(run.to_dict()):
                 rows[todo[j]]["friction_to_hold"] = mu
                 held.append(todo[j])
+            count[0] += 1
+            if progress is not None:
+                progress(count[0], len(todo), f"objects not held, again at friction {mu:g}")
 
         _map(simulate, model, [(items[k], tried) for k in todo], jobs, scheduler, done)
         todo = [k for k in todo if k not in held]

@@ -407,16 +407,18 @@ def test_friction_needed_finds_the_least_friction_that_holds(shipped, tmp_path):
     """--friction-needed: without friction the scale-invariant grasp drops its disks when
     gravity is across the plane (they need about 0.08: their weight over the normal
     forces); simulated again with GraspIt!'s plastic-plastic 0.3 they hold, which each
-    row and the target's summary say."""
+    row and the target's summary say; the second round reports its progress."""
     design = json.loads(json.dumps(shipped.outcome("scale_invariant_gripper").design_dict))
     for target in design["targets"]:
         target["objects"] = [o for o in target["objects"] if o["sampled"]][:4]
     path = tmp_path / "design.json"
     path.write_text(json.dumps(design))
-    args = ["simulate", str(path), "--json", "--friction", "0", "--friction-needed"]
+    args = ["simulate", str(path), "--friction", "0", "--friction-needed"]
     result = CliRunner().invoke(app, args)
     assert result.exit_code == 1, result.output  # not held without friction
-    report = json.loads(result.stdout)
+    report = json.loads((tmp_path / "simulation.json").read_text())
+    n = len(report["objects"])
+    assert f"simulated {n} of {n} objects not held, again at friction 0.3" in result.stderr
     for row in report["objects"]:
         assert not row["gravity"]["+z"]["held"] and not row["gravity"]["-z"]["held"]
         assert 0.0 < row["friction_needed"] < 0.3
