@@ -29,12 +29,12 @@ from shapecli.sim.drive import (
     motor_damping,
 )
 from shapecli.sim.protocol import (
-    DIRECTIONS,
     Grasp,
     GraspRun,
     across,
     finger_contacts,
     first_touches,
+    grasp_tests,
     object_frame_error,
     offset_from_plan,
     phase,
@@ -253,15 +253,7 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings, watch=N
     run.settled_contact_error_object = on_object
     if not closed:
         return run
-    grasp = Grasp(model, data, touching, body, geom, s, r)
-    for label, direction in DIRECTIONS.items():
-        gravity = settings.gravity * np.asarray(direction, dtype=float)
-        phase(watch, f"gravity {label}")
-        run.gravity[label] = grasp.hold(gravity, np.zeros(3), settings.hold_s, settings, watch)
-        if label[1] != "z":  # pushes in the palm's plane
-            push = settings.push_force * np.asarray(direction, dtype=float)
-            phase(watch, f"push {label}")
-            run.pushes[label] = grasp.hold(np.zeros(3), push, settings.hold_s, settings, watch)
+    grasp_tests(run, Grasp(model, data, touching, body, geom, s, r), settings, watch)
     return run
 
 

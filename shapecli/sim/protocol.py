@@ -237,12 +237,18 @@ def offset_from_plan(where, centre, radius: float) -> float:
 
 
 class Grasp:
-    """A settled grasp to test from: each test starts from the same state."""
+    """A settled grasp to test from: each test starts from the same state, MuJoCo's whole
+    integration state (the solver's warm start and the controls too), so the tests' results
+    do not depend on their order."""
 
     def __init__(self, model, data, bodies, body: int, geom: int, metres: float, radius: float):
+        import mujoco
+
         self.model, self.data, self.bodies = model, data, bodies
         self.body, self.geom, self.metres, self.radius = body, geom, metres, radius
-        self.state = (data.qpos.copy(), data.qvel.copy(), data.act.copy(), data.time)
+        kind = mujoco.mjtState.mjSTATE_INTEGRATION
+        self.state = np.empty(mujoco.mj_stateSize(model, kind))
+        mujoco.mj_getState(model, data, self.state, kind)
         self.start = data.xpos[body].copy()
 
     def hold(self, gravity, push, seconds: float, settings: SimSettings, watch=None) -> dict:
@@ -254,8 +260,7 @@ class Grasp:
         import mujoco
 
         model, data, s = self.model, self.data, self.metres
-        data.qpos[:], data.qvel[:], data.act[:] = self.state[0], self.state[1], self.state[2]
-        data.time = self.state[3]
+        mujoco.mj_setState(model, data, self.state, mujoco.mjtState.mjSTATE_INTEGRATION)
         model.opt.gravity[:] = gravity
         mujoco.mj_forward(model, data)
         steps = int(seconds / settings.timestep)
