@@ -5,18 +5,24 @@ gripper's mirrored fingers) or through a spring to each joint from the motor's o
 (thesis §7.2, eq. 16: each finger stops at its own first contact; the hand, and the
 stability study). The joints are damped like a geared motor's: at full torque the fingers
 cross the travel in ``CLOSING_SHARE`` of the closing time, and touch at that speed, not
-slammed.
+slammed. A gripper's grasp starts the fingers just short of the object (:func:`approach`)
+and closes them over that approach: the plan is quasi-static, and a finger that reaches
+the object at the travel's full speed knocks it off its place.
 """
 
 from __future__ import annotations
 
+import numpy as np
+
 from shapecli.sim.world import FINGER, OBJECT, SimSettings, contact_params
 
 __all__ = [
+    "APPROACH_SHARE",
     "add_finger_joint",
     "add_finger_piece",
     "add_geared_drive",
     "add_spring_drive",
+    "approach",
     "close",
     "motor_damping",
 ]
@@ -24,6 +30,11 @@ __all__ = [
 CLOSING_SHARE = 0.5  # of the closing time, to cross the whole travel at full torque
 ARMATURE = 1e-3  # s: the motor's reflected inertia against its damping (a time constant)
 SERVO_LAG = 0.05  # of its stroke short of its target, a position servo gives its full force
+# of the travel, how far short of the first configuration at which a finger touches the
+# object a grasp's fingers start; they cross it at full torque in CLOSING_SHARE of the
+# closing time, 20 times slower than the whole travel (at the travel's speed a disk
+# touched below its equator is knocked a tenth of its radius away)
+APPROACH_SHARE = 0.05
 
 
 def motor_damping(torque: float, span: float, settings: SimSettings) -> float:
@@ -90,6 +101,37 @@ def _motor(spec, target: str, tendon: bool, torque: float, servo: tuple | None) 
     motor.ctrlrange = [lo, hi]
     motor.forcelimited = True
     motor.forcerange = [-abs(torque), abs(torque)]
+
+
+def approach(model, data, joints: list[int], travel, scale: float, geom: int) -> float:
+    """Put ``joints`` (the fingers', the motor's shaft) at ``APPROACH_SHARE`` of the travel
+    (task units; ``scale``: the joints' units per task unit) short of the first
+    configuration at which a finger touches ``geom`` (scanned from the travel's start in
+    steps of a quarter of that), at the travel's start at the earliest and where no
+    finger ever touches it; returns it."""
+    import mujoco
+
+    lo, hi = travel
+    back = APPROACH_SHARE * (hi - lo)
+
+    def touching(t: float) -> bool:
+        for j in joints:
+            data.qpos[model.jnt_qposadr[j]] = t * scale
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_collision(model, data)  # the contacts alone: no constraints to make
+        pairs = data.contact.geom[: data.ncon]
+        other = np.where(pairs[:, 0] == geom, pairs[:, 1], pairs[:, 0])
+        finger = (model.geom_contype[other] & FINGER) > 0
+        mine = np.any(pairs == geom, axis=1) & finger & (data.contact.dist[: data.ncon] < 0.0)
+        return bool(mine.any())
+
+    t = lo
+    while t < hi and not touching(t):
+        t += 0.25 * back
+    start = max(lo, t - back) if t < hi else lo
+    touching(start)
+    mujoco.mj_forward(model, data)
+    return start
 
 
 def close(model, data) -> None:

@@ -23,10 +23,12 @@ from shapecli.design.part import design_mechanism_of, part_for_design
 from shapecli.geometry.convex import convex_pieces
 from shapecli.geometry.polyline import signed_area
 from shapecli.sim.drive import (
+    APPROACH_SHARE,
     add_finger_joint,
     add_finger_piece,
     add_geared_drive,
     add_spring_drive,
+    approach,
     close,
     motor_damping,
 )
@@ -140,11 +142,14 @@ def gripper_spec(
     settings: SimSettings,
     torque: float,
     stiffness: float | None = None,
+    closing: float = 1.0,
 ):
     """The MjSpec of the gripper (palm, fingers on their joints, one motor of stall
     ``torque``) and, with ``disk``, the disk free at its centre. With ``stiffness`` (N m
     per rad; a revolute joint) the motor drives each finger through a spring (thesis §7.2,
-    eq. 16: each finger stops at its own first contact) instead of rigidly."""
+    eq. 16: each finger stops at its own first contact) instead of rigidly. ``closing``:
+    the share of the travel the fingers cross at full torque in
+    :data:`~shapecli.sim.drive.CLOSING_SHARE` of the closing time (a grasp's approach)."""
     import mujoco
 
     s = gripper.metres
@@ -152,7 +157,7 @@ def gripper_spec(
     th = gripper.thickness * s
     mech = gripper.mechanism
     lo, hi = mech.travel
-    span = (hi - lo) * (1.0 if mech.kind == "revolute" else s)
+    span = closing * (hi - lo) * (1.0 if mech.kind == "revolute" else s)
     damping = motor_damping(torque, span, settings)
     if gripper.palm is not None:
         (cx, cy), (hw, hh) = gripper.palm
@@ -271,21 +276,20 @@ def simulate_object(
     torque = stall_torque(gripper, disk, settings)
     placed = placed_object(disk, settings)
     stiffness = settings.stiffness if math.isfinite(settings.stiffness) else None
-    model = gripper_spec(gripper, placed, settings, torque, stiffness).compile()
+    spec = gripper_spec(gripper, placed, settings, torque, stiffness, APPROACH_SHARE)
+    model = spec.compile()
     data = mujoco.MjData(model)
-    lo = gripper.mechanism.travel[0]
     joints = [
         model.joint(f"finger{k}.joint").id for k in range(1 if gripper.mirror_x is None else 2)
     ]
     if stiffness is not None:
         joints.append(model.joint("motor.joint").id)  # the motor's shaft, open as the fingers
-    for j in joints:
-        data.qpos[model.jnt_qposadr[j]] = lo if gripper.mechanism.kind == "revolute" else lo * s
+    obj_body, obj_geom = model.body("object").id, model.geom("object").id
+    scale = 1.0 if gripper.mechanism.kind == "revolute" else s
+    approach(model, data, joints, gripper.mechanism.travel, scale, obj_geom)
     model.opt.gravity[:] = closing_gravity(settings)
-    mujoco.mj_forward(model, data)
     close(model, data)
     bodies = [model.body(f"finger{k}").id for k in range(1 if gripper.mirror_x is None else 2)]
-    obj_body, obj_geom = model.body("object").id, model.geom("object").id
     r = float(disk["radius"])
     phase(watch, "closing")
     first = first_touches(model, data, bodies, obj_geom, settings, watch)

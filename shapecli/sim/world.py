@@ -25,6 +25,13 @@ __all__ = [
 ]
 
 FINGER, OBJECT, PALM = 1, 2, 4  # contact bits: fingers and the palm touch objects only
+# MuJoCo's friction is soft: under a steady tangential load a friction-held object creeps
+# even in the elliptic cone (a disk held below its equator rises ~1 mm/s); the noslip
+# solver's passes after each step remove that slip where friction can hold it
+NOSLIP_ITERATIONS = 10
+# the noslip passes need more of the arena than MuJoCo's default for a finger of hundreds
+# of convex pieces (its first contacts: ~300)
+ARENA_BYTES = 64 << 20
 
 
 @dataclass(frozen=True)
@@ -116,8 +123,8 @@ def metres_per_unit(units: str) -> float:
 
 
 def new_spec(settings: SimSettings):
-    """An empty MjSpec with the settings' timestep, no gravity (the protocol turns it on)
-    and the elliptic friction cone."""
+    """An empty MjSpec with the settings' timestep, no gravity (the protocol turns it on),
+    the elliptic friction cone and the noslip solver."""
     import mujoco
 
     spec = mujoco.MjSpec()
@@ -127,6 +134,8 @@ def new_spec(settings: SimSettings):
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = settings.impratio
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.noslip_iterations = NOSLIP_ITERATIONS
+    spec.memory = ARENA_BYTES
     return spec
 
 

@@ -48,6 +48,63 @@ def test_the_pose_invariant_fingers_centre_the_disk_and_hold_it(shipped):
         assert run.success, (disk, run.gravity)
 
 
+def test_friction_held_fingertip_disks_settle_where_planned(shipped):
+    """mlab_planar_spheres' three smallest fingertip disks, touched 15 deg below their
+    equator (the squeeze pushes them away from the palm; friction holds them): the fingers
+    approach them slowly, so they are not knocked off their place, and the noslip solver
+    keeps them from creeping. Each settles within 2 % of its radius of the planned
+    contacts, seen from the plan and from the disk, and is held under gravity in all six
+    directions. (Closed from the open travel's full speed, without noslip: 5.7-16 % seen
+    from the disk, and they slipped.)"""
+    design = shipped.outcome("mlab_planar_spheres").design_dict
+    gripper = PlanarGripper.of(design, design_part_model(design))
+    tips = [d for d in planar_objects(design) if d["center"][1] > 2.0]
+    for disk in sorted(tips, key=lambda d: d["radius"])[:3]:
+        run = simulate_object(gripper, disk, SimSettings())
+        assert run.settled_contact_error <= 0.02, (disk["radius"], run.settled_contacts)
+        assert run.settled_contact_error_object <= 0.02, (disk["radius"], run.settled_contacts)
+        assert all(g["held"] for g in run.gravity.values()), (disk["radius"], run.gravity)
+
+
+def test_the_fingers_start_just_short_of_the_object(shipped):
+    """approach(): the fingers start where no finger touches the disk, and within the
+    approach (APPROACH_SHARE of the travel) of where one does."""
+    import mujoco
+
+    from shapecli.sim.drive import APPROACH_SHARE, approach
+    from shapecli.sim.planar import gripper_spec, stall_torque
+
+    design = shipped.outcome("scale_invariant_gripper").design_dict
+    gripper = PlanarGripper.of(design, design_part_model(design))
+    lo, hi = gripper.mechanism.travel
+    for disk in planar_objects(design)[::10]:
+        settings = SimSettings()
+        spec = gripper_spec(gripper, disk, settings, stall_torque(gripper, disk, settings))
+        model = spec.compile()
+        data = mujoco.MjData(model)
+        joints = [model.joint(f"finger{k}.joint").id for k in range(2)]
+        geom = model.geom("object").id
+        start = approach(model, data, joints, (lo, hi), 1.0, geom)
+        assert lo < start and not _finger_touches(model, data, joints, start), disk
+        assert _finger_touches(model, data, joints, start + APPROACH_SHARE * (hi - lo)), disk
+
+
+def _finger_touches(model, data, joints, t) -> bool:
+    """Whether a finger overlaps the object with the joints at ``t``."""
+    import mujoco
+
+    for j in joints:
+        data.qpos[model.jnt_qposadr[j]] = t
+    mujoco.mj_forward(model, data)
+    fingers = {model.body(f"finger{k}").id for k in range(len(joints))}
+    geom = model.geom("object").id
+    for c in data.contact[: data.ncon]:
+        bodies = {int(model.geom_bodyid[c.geom1]), int(model.geom_bodyid[c.geom2])}
+        if geom in (c.geom1, c.geom2) and bodies & fingers and c.dist < 0:
+            return True
+    return False
+
+
 def test_simulate_writes_its_report_and_refuses_a_linkage(shipped, tmp_path):
     """The command writes simulation.json (objects and summary as --json prints them);
     a linkage's design file is refused (exit 2), nothing written."""
@@ -358,7 +415,12 @@ def test_video_shows_the_grasp_or_says_why_not(shipped, tmp_path):
     rows = json.loads((tmp_path / "simulation.json").read_text())["objects"]
     image = Image.open(gif)
     # closing and settling (>= 0.6 s) and ten tests of 0.5 s each, at 20 frames a second
-    assert image.n_frames >= 20 * (0.6 + 10 * 0.5) - 2, image.n_frames
+    # (frames that repeat the one before are merged into it: a held grasp does not move)
+    shown = 0
+    for k in range(image.n_frames):
+        image.seek(k)
+        shown += image.info["duration"]
+    assert shown >= 1000 * (0.6 + 10 * 0.5) - 100, (shown, image.n_frames)
     assert rows[0]["success"]
     image.seek(image.n_frames // 2)
     pixels = np.asarray(image.convert("RGB"), dtype=float)
