@@ -151,11 +151,11 @@ def _synth(task: Path, out: Path, jobs: int, budget: int, seed: int) -> tuple[in
     return done.returncode, time.perf_counter() - started, done.stderr
 
 
-def _speedup(task: Path, tmp: Path, budget: int, seed: int) -> float:
+def _speedup(task: Path, tmp: Path, budget: int, seed: int, known: dict | None = None) -> float:
     """The search's wall time (its own clock) with --jobs 1 and --jobs 2, same candidates:
-    the speed-up."""
-    times = {}
-    for jobs in (1, 2):
+    the speed-up. ``known``: jobs -> a time already measured (not searched again)."""
+    times = dict(known or {})
+    for jobs in (j for j in (1, 2) if j not in times):
         out = tmp / f"speedup-{task.stem}-{jobs}"
         _synth(task, out, jobs, budget, seed)
         times[jobs] = json.loads((out / "design.json").read_text())["search"]["time_s"]
@@ -213,8 +213,9 @@ def main() -> int:
     parser.add_argument(
         "--hand-speedup-budget",
         type=int,
-        default=60,
-        help="candidates of the MLab specification searched with --jobs 1 and 2 (0: skip)",
+        default=None,
+        help="candidates of the MLab specification searched with --jobs 1 and 2 (default: "
+        "--hand-budget, whose --jobs 2 time is the specification's row; 0: skip)",
     )
     args = parser.parse_args()
     rows, failed = [], 0
@@ -272,8 +273,15 @@ def main() -> int:
             ok, line = _seeded(HAND_SPEC, out, args.jobs, args.hand_budget, seed)
             print(f"MLab specification, {line}")
             bars.append((f"the MLab specification passes with seed {seed}", ok))
-        if args.only != "planar" and args.hand_speedup_budget:
-            x = _speedup(HAND_SPEC, Path(tmp), args.hand_speedup_budget, args.seed)
+        speedup_budget = args.hand_speedup_budget
+        if speedup_budget is None:
+            speedup_budget = args.hand_budget
+        if args.only != "planar" and speedup_budget:
+            known = {}
+            if spec and args.jobs == 2 and speedup_budget == args.hand_budget:
+                row = json.loads((Path(tmp) / "hand_spec" / "design.json").read_text())
+                known[2] = row["search"]["time_s"]  # the same search: not run again
+            x = _speedup(HAND_SPEC, Path(tmp), speedup_budget, args.seed, known)
             bars.append((f"hand search speed-up x{x:.2f} >= 1.7", x >= 1.7))
         if args.only == "hands":
             return failed + _bars(bars)

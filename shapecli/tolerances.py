@@ -113,6 +113,7 @@ __all__ = [
     "SIM_SETTLE_MAX",
     "SIM_HELD_SHARE",
     "SIM_LIFT_REACHED_REL",
+    "SIM_PLACED_OVERLAP_REL",
     "SHORTFALL_FLOOR",
     "SHORTFALL_DECADES",
     "WEB_GRID_REL",
@@ -551,3 +552,8 @@ SIM_HELD_SHARE = 0.2
 # A lifted disk (shapecli.sim.lift) has reached its planned lift when it rests within 2 % of
 # its radius of it: the bar for a settled contact, in the lift's one coordinate.
 SIM_LIFT_REACHED_REL = 0.02
+# An object placed where it overlaps a finger or the palm by more than 2 % of its radius
+# (the open hand's fingers, a turned long object) is not simulated: MuJoCo would throw it
+# out of the overlap, not grasp it. An object resting on the palm, as planned, overlaps it
+# by the contact's margin only (~1e-4 of the radius).
+SIM_PLACED_OVERLAP_REL = 0.02

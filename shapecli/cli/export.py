@@ -54,15 +54,16 @@ def export(
         typer.Option(
             "--mjcf",
             help="MuJoCo model (NAME.xml, metres): palm, convex finger pieces, joints, "
-            "one motor, as `simulate` builds it (planar grippers; needs shapecli[sim]).",
+            "one motor, as `simulate` builds it (a gripper or a hand; needs shapecli[sim]).",
         ),
     ] = False,
     urdf: Annotated[
         bool,
         typer.Option(
             "--urdf",
-            help="URDF robot (NAME.urdf, NAME-meshes/: binary STL in metres; visual plates, "
-            "convex collision pieces, inertias at PLA's density; planar grippers).",
+            help="URDF robot (NAME.urdf, NAME-meshes/: binary STL in metres; visual parts, "
+            "convex collision pieces, inertias at the simulation section's density (PLA's "
+            "by default); a gripper or a hand).",
         ),
     ] = False,
     annotate: Annotated[
@@ -133,25 +134,36 @@ def export(
                 f"{part.area * part.thickness:.6g} {part_units}^3, "
                 f"{len(part.polygons)} contour(s)"
             )
+        meshes: dict = {}  # a robot's mesh folder: one line
         for path in written:
-            typer.echo(f"wrote {path}")
+            if path.parent.name.endswith("-meshes"):
+                meshes[path.parent] = meshes.get(path.parent, 0) + 1
+            else:
+                typer.echo(f"wrote {path}")
+        for folder, count in meshes.items():
+            typer.echo(f"wrote {folder}/ ({count} binary STL meshes)")
 
 
 def _robot_or_fail(source: str, design: dict, part_model, kind: str):
     """The design's MuJoCo model (``mjcf``: its bytes) or URDF robot (``urdf``: its files),
-    a planar gripper's, or exit 2 saying why not."""
+    a planar gripper's or a hand's, with the task's ``simulation`` section (grip, density),
+    or exit 2 saying why not."""
     from shapecli.sim import has_mujoco
 
-    if part_model is None:
-        raise fail(f"{source}: --{kind}: hand designs are not modelled yet (planar grippers are)")
     if kind == "mjcf" and not has_mujoco():
         raise fail("--mjcf needs MuJoCo: pip install 'shapecli[sim]'")
-    from shapecli.sim.mjcf import gripper_mjcf
-    from shapecli.sim.urdf import gripper_urdf
+    from shapecli.sim.mjcf import gripper_mjcf, hand_mjcf
+    from shapecli.sim.urdf import gripper_urdf, hand_urdf
+    from shapecli.sim.world import settings_of
 
     try:
-        return (
-            gripper_mjcf(design, part_model) if kind == "mjcf" else gripper_urdf(design, part_model)
-        )
+        settings = settings_of(design.get("simulation"))
+        if part_model is None:  # a hand
+            return hand_mjcf(design, settings) if kind == "mjcf" else hand_urdf(design, settings)
+        if kind == "mjcf":
+            return gripper_mjcf(design, part_model, settings)
+        return gripper_urdf(design, part_model, settings)
+    except (TypeError, ValueError, AttributeError) as e:
+        raise fail(f"{source}: the design's simulation section is not one ({e})") from None
     except ShapeError as e:
         raise fail(f"{source}: --{kind}: {e}") from None

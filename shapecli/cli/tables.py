@@ -310,6 +310,9 @@ def simulation_table(result: dict, units: str) -> str:
         for r in mine:
             held = " ".join(f"{'ok' if g['held'] else 'NO':>2}" for g in r["gravity"].values())
             held = held or "(not closed)"
+            if r.get("placed_overlap"):
+                o = r["placed_overlap"]
+                held = f"overlaps {o['body']} by {o['depth']:.3g} where placed: not simulated"
             pushed = " ".join(
                 f"{'ok' if g['held'] else 'NO':>2}" for g in r.get("pushes", {}).values()
             )

@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from shapecli import tolerances as tol
 from shapecli.geometry.finger_solid import back_offsets
 from shapecli.geometry.surface import HeightSurface
 from shapecli.sim.drive import (
@@ -39,6 +40,7 @@ from shapecli.sim.protocol import (
     offset_from_plan,
     phase,
     placed_object,
+    placed_overlap,
     settle,
 )
 from shapecli.sim.world import (
@@ -51,7 +53,14 @@ from shapecli.sim.world import (
     new_spec,
 )
 
-__all__ = ["HAND_SIM_GRID", "finger_pieces", "hand_objects", "simulate_hand_object"]
+__all__ = [
+    "HAND_SIM_GRID",
+    "finger_pieces",
+    "hand_objects",
+    "hand_spec",
+    "hand_torque",
+    "simulate_hand_object",
+]
 
 # slab cells across x along; on the MLab finger a cell's face lies at most 4.4e-3 in behind
 # the working surface (the knuckle), never in front of it
@@ -98,8 +107,11 @@ def finger_pieces(design: dict, grid=HAND_SIM_GRID) -> list[np.ndarray]:
 def hand_objects(design: dict, which: str = "sampled") -> list[dict]:
     """The objects to close on, in W, one per object of each grasp: spheres, upright and
     lying cylinders (as the checks made them for finger 0) and the pinch's prisms (finger
-    1's, turned to W), with finger 0's planned contact where finger 0 makes one."""
+    1's, turned to W), with finger 0's planned contact where finger 0 makes one. A
+    cylinder is long enough that every finger meets its side where planned, not an end:
+    fingers 1 and 2 meet a lying one ~2.4 in along its axis from the palm's centre."""
     out = []
+    reach = _cylinder_reach(design)
     for c in design["checks"]["first_contact"]:
         base, _, own = c["family"].rpartition(".finger")
         pinch = c.get("type") == "prism"
@@ -120,6 +132,8 @@ def hand_objects(design: dict, which: str = "sampled") -> list[dict]:
         }
         if c.get("axis") is not None:
             row["axis"] = c["axis"]
+        if c.get("type") == "cylinder":
+            row["half_length"] = max(CYLINDER_HALF_LENGTH, reach[_object_key(c)])
         if pinch:
             row["half_sizes"] = c["half_sizes"]
             row["box_axes"] = (turn @ np.asarray(c["box_axes"], dtype=float)).tolist()
@@ -128,8 +142,43 @@ def hand_objects(design: dict, which: str = "sampled") -> list[dict]:
     return out
 
 
-def hand_spec(design: dict, obj: dict, settings: SimSettings, torque: float):
-    """The hand with ``obj`` free where the checks put it."""
+def _object_key(row: dict) -> tuple:
+    """One object of a grasp, whichever finger's view of it ``row`` is."""
+    base = row["family"].rpartition(".finger")[0] or row["family"]
+    return row["grasp"], base, row["radius"], row["center"][2]
+
+
+def _cylinder_reach(design: dict) -> dict:
+    """Per cylinder: how far along its axis its planned contacts reach from its centre
+    (every finger's), plus the finger's width (its side then ends clear of the cylinder's
+    ends)."""
+    outline = design["surface"]["outline"]
+    width = float(outline[1] - outline[0])
+    reach: dict = {}
+    for c in design["checks"]["first_contact"]:
+        if c.get("type") != "cylinder" or c.get("planned_point") is None:
+            continue
+        along = np.asarray(c["planned_point"], dtype=float) - np.asarray(c["center"], dtype=float)
+        far = abs(float(along @ np.asarray(c["axis"], dtype=float))) + width
+        key = _object_key(c)
+        reach[key] = max(reach.get(key, 0.0), far)
+    return reach
+
+
+def hand_torque(design: dict, obj: dict | None, settings: SimSettings) -> float:
+    """The motor's stall torque (N m): the settings' stall torque, or their grip force at
+    ``obj``'s centre's distance from finger 0's joint (1 N m without an object)."""
+    if not math.isnan(settings.stall_torque):
+        return settings.stall_torque
+    if obj is None:
+        return 1.0
+    point = np.asarray(design["mechanism"]["point"], dtype=float)
+    lever = float(np.linalg.norm(np.asarray(obj["center"]) - point))
+    return settings.grip_force * lever * metres_per_unit(design["units"])
+
+
+def hand_spec(design: dict, obj: dict | None, settings: SimSettings, torque: float):
+    """The hand, with ``obj`` (if any) free where the checks put it."""
     import mujoco
 
     s = metres_per_unit(design["units"])
@@ -165,7 +214,8 @@ def hand_spec(design: dict, obj: dict, settings: SimSettings, torque: float):
         abs(torque) / SPRING_STRETCH if math.isnan(settings.stiffness) else settings.stiffness
     )
     add_spring_drive(spec, (lo, hi), fingers, torque, stiffness, damping, settings.servo)
-    _add_object(spec, obj, s, settings)
+    if obj is not None:
+        _add_object(spec, obj, s, settings)
     return spec
 
 
@@ -188,7 +238,7 @@ def _add_object(spec, obj: dict, s: float, settings: SimSettings) -> None:
     elif obj["kind"] == "cylinder":
         quat = np.zeros(4)
         mujoco.mju_quatZ2Vec(quat, np.asarray(obj["axis"], dtype=float))
-        half = CYLINDER_HALF_LENGTH * s
+        half = float(obj.get("half_length", CYLINDER_HALF_LENGTH)) * s
         body.add_geom(type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[r, half], quat=quat, **common)
     else:
         quat = np.zeros(4)
@@ -197,7 +247,7 @@ def _add_object(spec, obj: dict, s: float, settings: SimSettings) -> None:
         body.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=half, quat=quat, **common)
 
 
-CYLINDER_HALF_LENGTH = 1.5  # task units: a long cylinder's half length (across the hand)
+CYLINDER_HALF_LENGTH = 1.5  # task units: a cylinder's least half length (an upright one's)
 
 
 def simulate_hand_object(design: dict, obj: dict, settings: SimSettings, watch=None) -> GraspRun:
@@ -207,10 +257,7 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings, watch=N
 
     s = metres_per_unit(design["units"])
     mech = design["mechanism"]
-    lever = float(np.linalg.norm(np.asarray(obj["center"]) - np.asarray(mech["point"]))) * s
-    torque = (
-        settings.grip_force * lever if math.isnan(settings.stall_torque) else settings.stall_torque
-    )
+    torque = hand_torque(design, obj, settings)
     model = hand_spec(design, placed_object(obj, settings), settings, torque).compile()
     data = mujoco.MjData(model)
     lo = math.radians(mech["travel_deg"][0])
@@ -218,9 +265,15 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings, watch=N
     for name in ["motor.joint", *(f"finger{k}.joint" for k in range(fingers))]:
         data.qpos[model.jnt_qposadr[model.joint(name).id]] = lo
     mujoco.mj_forward(model, data)
-    close(model, data)
     body, geom = model.body("object").id, model.geom("object").id
     r = float(obj["radius"])
+    shape = f"{obj['kind']} r" if obj["kind"] != "prism" else "prism half side"
+    blocker, depth = placed_overlap(model, data, geom)
+    if depth > tol.SIM_PLACED_OVERLAP_REL * r * s:  # e.g. a turned long cylinder in the open hand
+        run = GraspRun(obj["target"], r, [None] * fingers, math.nan, False, math.nan, math.nan)
+        run.shape, run.placed_overlap = shape, (blocker, depth / s)
+        return run
+    close(model, data)
     bodies = [model.body(f"finger{k}").id for k in range(fingers)]
     phase(watch, "closing")
     first = first_touches(model, data, bodies, geom, settings, watch, dims=3)[0]
@@ -247,7 +300,7 @@ def simulate_hand_object(design: dict, obj: dict, settings: SimSettings, watch=N
         closed,
         settings.object_mass * settings.gravity / normal if normal > 0 else math.inf,
         first_error,
-        f"{obj['kind']} r" if obj["kind"] != "prism" else "prism half side",
+        shape,
     )
     run.settled_offset = offset_from_plan(data.xpos[body] / s, obj["center"], r)
     run.settled_contact_error_object = on_object

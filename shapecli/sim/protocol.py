@@ -28,6 +28,7 @@ __all__ = [
     "object_frame_error",
     "offset_from_plan",
     "placed_object",
+    "placed_overlap",
     "phase",
     "settle",
     "step",
@@ -63,6 +64,8 @@ class GraspRun:
     # where on the object the fingers settled against where the plan touches it (its own
     # frame: an object the fingers move, e.g. pushed to the centre, is touched as planned)
     settled_contact_error_object: float = math.nan
+    # where placed the object overlaps a body (its name and depth, task units): not simulated
+    placed_overlap: tuple | None = None
 
     @property
     def success(self) -> bool:
@@ -89,7 +92,12 @@ class GraspRun:
             "gravity": self.gravity,
             "pushes": self.pushes,
             **({} if self.lift is None else {"lift": self.lift}),
+            **({} if self.placed_overlap is None else {"placed_overlap": self._overlap()}),
         }
+
+    def _overlap(self) -> dict:
+        body, depth = self.placed_overlap
+        return {"body": body, "depth": depth}
 
 
 def _finite(x):
@@ -130,6 +138,19 @@ def step(model, data, watch=None) -> None:
     mujoco.mj_step(model, data)
     if watch is not None:
         watch(model, data)
+
+
+def placed_overlap(model, data, obj_geom: int) -> tuple[str, float]:
+    """The body the object overlaps most where placed, and by how much (m; 0 where it
+    touches nothing)."""
+    worst, body = 0.0, ""
+    for i in range(data.ncon):
+        con = data.contact[i]
+        if obj_geom not in (con.geom1, con.geom2) or -con.dist <= worst:
+            continue
+        other = con.geom2 if con.geom1 == obj_geom else con.geom1
+        worst, body = -float(con.dist), model.body(int(model.geom_bodyid[other])).name
+    return body, worst
 
 
 def first_touches(

@@ -1,8 +1,9 @@
-"""A planar gripper as a URDF robot (issue "Physics check", export): the palm as the base
-link, each finger a link on its joint (limits: the travel; the mirrored finger mimics
-finger 0), its plate as a binary STL in metres for the visual, its convex pieces as the
-collision (a simulator hulls each mesh: the pieces keep the working edge's concavity), and
-its mass and inertia from the plate's solid at the settings' density."""
+"""A planar gripper or the MLab Hand as a URDF robot (issue "Physics check", export): the
+palm as the base link, each finger a link on its joint (limits: the travel; the other
+fingers mimic finger 0: URDF has no springs, so the hand's compliant coupling is not in
+it), its solid as a binary STL in metres for the visual, its convex pieces as the collision
+(a simulator hulls each mesh: the pieces keep the working surface's concavity), and its
+mass and inertia from the solid at the settings' density."""
 
 from __future__ import annotations
 
@@ -15,7 +16,7 @@ from shapecli.design.part import part_for_design
 from shapecli.sim.planar import PlanarGripper, planar_objects, stall_torque
 from shapecli.sim.world import SimSettings
 
-__all__ = ["gripper_urdf"]
+__all__ = ["gripper_urdf", "hand_urdf"]
 
 JOINT_SPEED = 2.0  # rad/s (m/s for a slide): the limit the URDF states, a servo's
 
@@ -81,17 +82,7 @@ def gripper_urdf(design: dict, part_model, settings: SimSettings | None = None) 
             collisions.append(path)
         links.append(_finger_link(link, visual, collisions, mass, solid.center_mass, inertia))
         joints.append(_joint(link, mech, origin * s, sign, lo, hi, s, effort, k > 0))
-    robot = "\n".join(
-        [
-            '<?xml version="1.0"?>',
-            f"<robot name={quoteattr(name)}>",
-            *links,
-            *joints,
-            "</robot>",
-            "",
-        ]
-    )
-    return {f"{name}.urdf": robot.encode(), **files}
+    return {f"{name}.urdf": _robot(name, links, joints), **files}
 
 
 def _palm_link(gripper: PlanarGripper, s: float) -> str:
@@ -134,11 +125,17 @@ def _joint(link, mech, origin, sign, lo, hi, s, effort, mimic) -> str:
     else:
         d = np.asarray(mech.direction, dtype=float)
         kind, axis, limits = "prismatic", (d[0] * sign, d[1], 0.0), (lo * s, hi * s)
+    return _joint_xml(link, kind, (origin[0], origin[1], 0.0), axis, limits, effort, mimic)
+
+
+def _joint_xml(link, kind, origin, axis, limits, effort, mimic) -> str:
+    """A joint from the palm to ``link`` (origin in metres, limits in rad or m)."""
+    assert math.isfinite(limits[0]) and math.isfinite(limits[1])
     lines = [
         f'  <joint name="{link}.joint" type="{kind}">',
         '    <parent link="palm"/>',
         f"    <child link={quoteattr(link)}/>",
-        f'    <origin xyz="{origin[0]:.9g} {origin[1]:.9g} 0"/>',
+        f'    <origin xyz="{origin[0]:.9g} {origin[1]:.9g} {origin[2]:.9g}"/>',
         f'    <axis xyz="{axis[0]:.9g} {axis[1]:.9g} {axis[2]:.9g}"/>',
         f'    <limit lower="{limits[0]:.9g}" upper="{limits[1]:.9g}" '
         f'effort="{abs(effort):.9g}" velocity="{JOINT_SPEED:g}"/>',
@@ -146,5 +143,68 @@ def _joint(link, mech, origin, sign, lo, hi, s, effort, mimic) -> str:
     if mimic:
         lines.append('    <mimic joint="finger0.joint" multiplier="1" offset="0"/>')
     lines.append("  </joint>")
-    assert math.isfinite(limits[0]) and math.isfinite(limits[1])
     return "\n".join(lines)
+
+
+def hand_urdf(design: dict, settings: SimSettings | None = None) -> dict:
+    """{file name: bytes}: a hand design's ``NAME.urdf`` and meshes (``NAME-meshes/``), in
+    metres: the palm disk, the fingers at 0, 120 and 240 deg on their joints (fingers 1
+    and 2 mimic finger 0), each finger's solid as its visual and inertia, the convex
+    pieces ``simulate`` collides with as its collision."""
+    import trimesh
+
+    from shapecli import tolerances as tol
+    from shapecli.geometry.finger_solid import finger_solid, to_trimesh
+    from shapecli.geometry.surface import HeightSurface
+    from shapecli.sim.hand import finger_pieces, hand_objects, hand_torque
+    from shapecli.sim.world import metres_per_unit
+
+    settings = settings or SimSettings()
+    name, hand, mech = design["name"], design["hand"], design["mechanism"]
+    s = metres_per_unit(design["units"])
+    surface = HeightSurface.from_dict(design["surface"])
+    solid = to_trimesh(finger_solid(surface, mech, hand["part"], tol.FINGER_MESH_GRID))
+    pieces = finger_pieces(design)
+    point, axis = (np.asarray(mech[k], dtype=float) for k in ("point", "axis"))
+    axis = axis / np.linalg.norm(axis)
+    lo, hi = np.radians(mech["travel_deg"])
+    objects = hand_objects(design)
+    effort = hand_torque(design, objects[0] if objects else None, settings)
+    files: dict = {}
+    links, joints = [_hand_palm_link(hand, s)], []
+    for k in range(int(hand.get("fingers", 3))):
+        link = f"finger{k}"
+        phi = 2 * math.pi * k / 3
+        R = np.array([[math.cos(phi), -math.sin(phi), 0.0], [math.sin(phi), math.cos(phi), 0.0]])
+        R = np.vstack([R, [0.0, 0.0, 1.0]])
+        origin = R @ point
+        verts = (np.asarray(solid.vertices) @ R.T - origin) * s
+        visual = f"{name}-meshes/{link}.stl"
+        files[visual] = _stl(verts, np.asarray(solid.faces))
+        body = trimesh.Trimesh(verts, np.asarray(solid.faces), process=False)
+        mass = settings.density * float(body.volume)
+        inertia = settings.density * np.asarray(body.moment_inertia)  # about the centroid
+        collisions = []
+        for j, piece in enumerate(pieces):
+            hull = trimesh.convex.convex_hull((piece @ R.T - origin) * s)
+            path = f"{name}-meshes/{link}-collision-{j:03d}.stl"
+            files[path] = _stl(np.asarray(hull.vertices), np.asarray(hull.faces))
+            collisions.append(path)
+        links.append(_finger_link(link, visual, collisions, mass, body.center_mass, inertia))
+        joints.append(_joint_xml(link, "revolute", origin * s, R @ axis, (lo, hi), effort, k > 0))
+    return {f"{name}.urdf": _robot(name, links, joints), **files}
+
+
+def _hand_palm_link(hand: dict, s: float) -> str:
+    r, th = float(hand["palm_radius"]) * s, float(hand["part"]["palm_thickness"]) * s
+    origin = f'<origin xyz="0 0 {-0.5 * th:.9g}"/>'
+    geometry = f'{origin}<geometry><cylinder radius="{r:.9g}" length="{th:.9g}"/></geometry>'
+    return (
+        f'  <link name="palm">\n    <visual>{geometry}</visual>\n'
+        f"    <collision>{geometry}</collision>\n  </link>"
+    )
+
+
+def _robot(name: str, links: list[str], joints: list[str]) -> bytes:
+    lines = ['<?xml version="1.0"?>', f"<robot name={quoteattr(name)}>", *links, *joints]
+    return "\n".join([*lines, "</robot>", ""]).encode()

@@ -165,6 +165,55 @@ def test_the_mlab_hand_holds_its_pinched_prisms_and_enveloped_spheres(shipped):
             assert run.first_contact_error <= 0.1, (obj["radius"], run.first_contact_error)
 
 
+def test_a_lying_cylinder_reaches_past_every_fingers_contact_and_is_held(shipped):
+    """A lying cylinder is as long as its plan needs: fingers 1 and 2 plan to meet it
+    ~2.4 in along its axis, so a 3 in cylinder's ends caught them short of that and
+    finger 0 never reached it. The largest (r = 1 in) is touched by all three fingers on
+    its side and held in every test."""
+    from shapecli.sim.hand import hand_objects, simulate_hand_object
+
+    design = shipped.outcome("mlab_hand.resolved").design_dict
+    lying = [o for o in hand_objects(design) if o["target"] == "prismatic_enveloping"]
+    big = max(lying, key=lambda o: o["radius"])
+    rows = [
+        c
+        for c in design["checks"]["first_contact"]
+        if c["grasp"] == "prismatic_enveloping" and c["radius"] == big["radius"]
+    ]
+    assert len(rows) == 3  # fingers 0, 1 and 2
+    for c in rows:
+        along = np.subtract(c["planned_point"], c["center"]) @ np.asarray(c["axis"])
+        assert abs(along) + 0.5 < big["half_length"], (c["family"], along)
+    run = simulate_hand_object(design, big, SimSettings())
+    assert all(p is not None for p in run.settled_contacts), run.settled_contacts
+    # seen from above (the contacts' xy), along the axis from finger 0's, which meets the
+    # cylinder's middle: on the side, well inside the ends
+    centre, axis = np.asarray(run.settled_contacts[0])[:2], np.asarray(big["axis"])[:2]
+    for p in run.settled_contacts:
+        assert abs((np.asarray(p)[:2] - centre) @ axis) < big["half_length"] - 0.5
+    assert run.success, (run.gravity, run.pushes)
+
+
+def test_an_object_placed_into_a_finger_is_reported_not_simulated(shipped):
+    """A lying cylinder turned 20 deg (as long as its plan needs) overlaps finger 1 of the
+    open hand where placed: its row names the finger and the depth and has no tests
+    (MuJoCo would throw it out of the overlap); the report says so."""
+    from shapecli.cli.tables import simulation_table
+    from shapecli.sim import _summary
+    from shapecli.sim.hand import hand_objects, simulate_hand_object
+
+    design = shipped.outcome("mlab_hand.resolved").design_dict
+    lying = next(o for o in hand_objects(design) if o["target"] == "prismatic_enveloping")
+    run = simulate_hand_object(design, lying, SimSettings(turn_deg=20.0))
+    row = run.to_dict()
+    assert row["placed_overlap"]["body"] == "finger1"
+    assert row["placed_overlap"]["depth"] > 0.02 * lying["radius"]
+    assert not row["success"] and row["gravity"] == {}
+    result = {"objects": [row], "summary": _summary([row], SimSettings(turn_deg=20.0))}
+    assert "overlaps finger1 by" in simulation_table(result, "in")
+    assert simulate_hand_object(design, lying, SimSettings()).placed_overlap is None
+
+
 def test_the_mjcf_export_loads_and_grasps_as_simulate_does(shipped, tmp_path):
     """`shapecli export --mjcf`: the model loads in MuJoCo with the palm, both fingers on
     joints limited to the design's travel and one motor; with a disk added where the
@@ -242,6 +291,89 @@ def test_the_urdf_export_loads_with_its_meshes_masses_and_convex_collision(shipp
         assert sum(p.volume for p in pieces) == pytest.approx(
             outline * part.thickness * 1e-9, rel=1e-6
         )
+
+
+def test_the_hand_exports_as_mjcf_and_urdf(shipped, tmp_path):
+    """`shapecli export --mjcf --urdf` of the MLab Hand: the MJCF loads in MuJoCo (three
+    finger joints limited to the travel, the motor's shaft, one actuator) and, with the
+    largest enveloped sphere added where the checks put it, the motor closes all three
+    fingers onto it; the URDF, read back by yourdfpy, has the fingers on joints at 0, 120
+    and 240 deg about the palm's axis (fingers 1 and 2 mimic finger 0), each finger's mass
+    PLA's density times its solid's volume, its collision pieces convex."""
+    import mujoco
+    import trimesh
+    import yourdfpy
+
+    from shapecli import tolerances as tol
+    from shapecli.geometry.finger_solid import finger_solid
+    from shapecli.geometry.surface import HeightSurface
+    from shapecli.sim.hand import hand_objects
+
+    design = shipped.outcome("mlab_hand.resolved").design_dict
+    path = tmp_path / "design.json"
+    path.write_text(json.dumps(design))
+    result = CliRunner().invoke(app, ["export", str(path), "--mjcf", "--urdf"])
+    assert result.exit_code == 0, result.output
+    assert "binary STL meshes" in result.output  # the mesh folder: one line
+    name, inch = design["name"], 0.0254
+    lo, hi = (math.radians(v) for v in design["mechanism"]["travel_deg"])
+    spec = mujoco.MjSpec.from_file(str(tmp_path / f"{name}.xml"))
+    model = spec.compile()
+    assert model.njnt == 4 and model.nu == 1
+    for k in range(3):
+        # MuJoCo writes 6 significant digits
+        assert model.jnt_range[model.joint(f"finger{k}.joint").id] == pytest.approx(
+            [lo, hi], abs=1e-5
+        )
+    sphere = max(
+        (o for o in hand_objects(design) if o["target"] == "circular_enveloping"),
+        key=lambda o: o["radius"],
+    )
+    body = spec.worldbody.add_body(pos=[c * inch for c in sphere["center"]])
+    body.add_freejoint()
+    body.add_geom(
+        name="ball",
+        type=mujoco.mjtGeom.mjGEOM_SPHERE,
+        size=[sphere["radius"] * inch],
+        mass=0.05,
+        contype=2,
+        conaffinity=5,
+    )
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    for joint in ("motor.joint", "finger0.joint", "finger1.joint", "finger2.joint"):
+        data.qpos[model.jnt_qposadr[model.joint(joint).id]] = lo
+    data.ctrl[0] = model.actuator_ctrlrange[0][1]
+    model.opt.gravity[:] = 0.0
+    for _ in range(1500):
+        mujoco.mj_step(model, data)
+    ball = model.geom("ball").id
+    touching = {
+        int(model.geom_bodyid[g]) for c in data.contact[: data.ncon] for g in c.geom if g != ball
+    }
+    assert {model.body(f"finger{k}").id for k in range(3)} <= touching
+
+    robot = yourdfpy.URDF.load(
+        str(tmp_path / f"{name}.urdf"), mesh_dir=str(tmp_path), build_collision_scene_graph=False
+    )
+    joints = {j.name: j for j in robot.robot.joints}
+    point = np.asarray(design["mechanism"]["point"]) * inch
+    for k in range(3):
+        joint = joints[f"finger{k}.joint"]
+        assert joint.limit.lower == pytest.approx(lo) and joint.limit.upper == pytest.approx(hi)
+        phi = 2 * math.pi * k / 3
+        turned = [point[0] * math.cos(phi), point[0] * math.sin(phi), point[2]]
+        assert joint.origin[:3, 3] == pytest.approx(turned, abs=1e-9)
+        assert (joint.mimic is not None) == (k > 0)
+    surface = HeightSurface.from_dict(design["surface"])
+    solid = finger_solid(surface, design["mechanism"], design["hand"]["part"], tol.FINGER_MESH_GRID)
+    links = {link.name: link for link in robot.robot.links}
+    for k in range(3):
+        link = links[f"finger{k}"]
+        mass = SimSettings().density * solid.volume() * inch**3
+        assert link.inertial.mass == pytest.approx(mass, rel=1e-6)
+        for c in link.collisions[::97]:
+            assert trimesh.load(tmp_path / c.geometry.mesh.filename, force="mesh").is_convex
 
 
 def _area(p) -> float:
