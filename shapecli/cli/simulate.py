@@ -36,7 +36,13 @@ class Objects(StrEnum):
 
 @app.command()
 def simulate(
-    design_file: Annotated[Path, typer.Argument(help="A gripper's or hand's design.json.")],
+    design_file: Annotated[
+        Path,
+        typer.Argument(
+            help="A gripper's or hand's design.json, or a task file with a grasp_stability "
+            "section (thesis §7.2: designed against straight fingers)."
+        ),
+    ],
     objects: Annotated[
         Objects,
         typer.Option(
@@ -138,6 +144,11 @@ def simulate(
     OUT/simulation.json and OUT/simulation.png (each object's settled contact error and
     tests held against its size, per target; --video a GIF of one grasp). Exit 0 when
     every object is held in every test, 1 otherwise, 2 for a file that is not a design.
+    A task file with a grasp_stability section: thesis §7.2's disk displaced by 0.05-0.2
+    between the designed and between straight fingers (frictionless, springs k_f, stall
+    torque tau_m): the force pushing it back, and the share of the displacement removed
+    once let go (summary.recentring: designed and straight at x = 0.1); OUT/simulation.json
+    (default out/NAME); exit 1 when a displaced disk is not recentred.
     The task's `simulation` section (kept in design.json) sets friction, mass, motor,
     timestep and protocol; the options here override it.
     """
@@ -146,6 +157,9 @@ def simulate(
         use_offscreen_gl()  # before MuJoCo is imported
     if not has_mujoco():
         raise fail("simulate needs MuJoCo: pip install 'shapecli[sim]'")
+    if design_file.suffix.lower() in (".yaml", ".yml"):
+        _stability_task(design_file, out, quiet, json_out)
+        return
     try:
         design = json.loads(design_file.read_text(encoding="utf-8"))
         hand = design.get("hand") is not None
@@ -213,3 +227,58 @@ def _video(design: dict, part_model, settings, objects: Objects, result: dict) -
     rows = result["objects"]
     pick = next((k for k, r in enumerate(rows) if not r["success"]), 0)
     return grasp_video(design, simulate, model, items[pick], settings)
+
+
+def _stability_task(task_file: Path, out: Path | None, quiet: bool, json_out: bool) -> None:
+    """Thesis §7.2 in MuJoCo for a task with a grasp_stability section: a row per finger
+    set and displacement, summary.recentring at x = 0.1 (designed, straight)."""
+    from shapecli.cli.common import design_or_fail, load
+    from shapecli.cli.stability import simulated_lines, simulated_study
+
+    task = load(task_file)
+    if task.stability is None:
+        raise fail(
+            f"{task.source}: a task file is simulated for its grasp_stability study only; "
+            "for a gripper or a hand, run `shapecli synth` and simulate OUT/design.json"
+        )
+    sim = simulated_study(task, design_or_fail(task))
+    radius = float(task.stability.disk_radius)
+    rows = [
+        {
+            "target": "grasp_stability",
+            "object": f"disk r = {radius:.4g} at x = {run['x0']:g}",
+            "finger": label,
+            "success": run[label]["recentring"] > 0.0,
+            "settled_contact_error": None,
+            "final_offset": run[label]["final_offset"],
+            "creep_rate": None,
+            "penetration": None,
+            "x0": run["x0"],
+            **run[label],
+        }
+        for run in sim["sweep"]
+        for label in ("designed", "straight")
+    ]
+    summary = {
+        "objects": len(rows),
+        "success": sum(r["success"] for r in rows),
+        "x0": sim["x0"],
+        "recentring": {k: sim[k]["recentring"] for k in ("designed", "straight")},
+        "restoring_force": {k: sim[k]["restoring_force"] for k in ("designed", "straight")},
+        "hold_s": sim["hold_s"],
+    }
+    result = {"task": str(task_file), "objects": rows, "summary": summary}
+    out_dir = out if out is not None else Path("out") / task.name
+    written = write_all(
+        out_dir, {"simulation.json": (json.dumps(result, indent=1) + "\n").encode()}
+    )
+    if json_out:
+        emit_json(result)
+    elif not quiet:
+        typer.echo(f"{task.name}: thesis §7.2 in MuJoCo")
+        for line in simulated_lines(sim):
+            typer.echo(line)
+        for path in written:
+            typer.echo(f"wrote {path}")
+    if summary["success"] < summary["objects"]:
+        raise typer.Exit(EXIT_CHECK_FAILED)

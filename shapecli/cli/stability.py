@@ -79,7 +79,7 @@ def stability(
         ],
     }
     if simulate:
-        payload["simulation"] = _simulated(task, design)
+        payload["simulation"] = simulated_study(task, design)
     written = [write_atomic(out_dir / f"{task.name}-stability.json", json.dumps(payload, indent=1))]
     figure = stability_figure(task, result, payload.get("simulation"))
     written += save_figure(figure, out_dir, f"{task.name}-stability", ("png", "svg"))
@@ -104,32 +104,8 @@ def stability(
         f"rise x{curves[0].rise(0.1) / curves[1].rise(0.1):.2f}"
     )
     if simulate:
-        sim = payload["simulation"]
-        d, st = sim["designed"], sim["straight"]
-        typer.echo(
-            f"  MuJoCo, the disk displaced by {sim['x0']:g} (springs k_f, stall torque tau_m, "
-            "frictionless): pushed back with"
-        )
-        typer.echo(
-            f"    {d['restoring_force']:.4g} tau_m/unit (designed) and {st['restoring_force']:.4g}"
-            f" (straight): x{d['restoring_force'] / st['restoring_force']:.2f}; eq. 16 predicts "
-            f"{d['predicted_force']:.4g} and {st['predicted_force']:.4g}"
-        )
-        typer.echo(
-            f"    let go for {sim['hold_s']:g} s: recentring {d['recentring']:.4f} (designed), "
-            f"{st['recentring']:.4f} (straight)"
-        )
-        typer.echo(
-            f"    {'x':>6}{'designed: sim':>16}{'eq. 16':>8}{'recentring':>12}"
-            f"{'straight: sim':>16}{'eq. 16':>8}{'recentring':>12}"
-        )
-        for run in sim["sweep"]:
-            cells = "".join(
-                f"{run[k]['restoring_force']:>16.4g}{run[k]['predicted_force']:>8.4g}"
-                f"{run[k]['recentring']:>12.4f}"
-                for k in ("designed", "straight")
-            )
-            typer.echo(f"    {run['x0']:>6g}{cells}")
+        for line in simulated_lines(payload["simulation"]):
+            typer.echo(line)
     if verbose:
         typer.echo(f"  {'x':>8}{'U designed':>14}{'U straight':>14}")
         for k in range(0, len(result.designed.x), 10):
@@ -141,7 +117,7 @@ def stability(
         typer.echo(f"wrote {path}")
 
 
-def _simulated(task, design) -> dict:
+def simulated_study(task, design) -> dict:
     """The §7.2 displaced-disk simulation (:mod:`shapecli.sim.stability`), or exit 2."""
     from shapecli.sim import SimSettings, has_mujoco
 
@@ -155,3 +131,27 @@ def _simulated(task, design) -> dict:
         raise fail(f"{task.source}: --simulate: {e}") from None
     headline = min(sweep, key=lambda r: abs(r["x0"] - 0.1))  # the thesis's displacement
     return {**headline, "hold_s": SimSettings().hold_s, "sweep": sweep}
+
+
+def simulated_lines(sim: dict) -> list[str]:
+    """The report of :func:`simulated_study`: the headline displacement, then the sweep."""
+    d, st = sim["designed"], sim["straight"]
+    lines = [
+        f"  MuJoCo, the disk displaced by {sim['x0']:g} (springs k_f, stall torque tau_m, "
+        "frictionless): pushed back with",
+        f"    {d['restoring_force']:.4g} tau_m/unit (designed) and {st['restoring_force']:.4g}"
+        f" (straight): x{d['restoring_force'] / st['restoring_force']:.2f}; eq. 16 predicts "
+        f"{d['predicted_force']:.4g} and {st['predicted_force']:.4g}",
+        f"    let go for {sim['hold_s']:g} s: recentring {d['recentring']:.4f} (designed), "
+        f"{st['recentring']:.4f} (straight)",
+        f"    {'x':>6}{'designed: sim':>16}{'eq. 16':>8}{'recentring':>12}"
+        f"{'straight: sim':>16}{'eq. 16':>8}{'recentring':>12}",
+    ]
+    for run in sim["sweep"]:
+        cells = "".join(
+            f"{run[k]['restoring_force']:>16.4g}{run[k]['predicted_force']:>8.4g}"
+            f"{run[k]['recentring']:>12.4f}"
+            for k in ("designed", "straight")
+        )
+        lines.append(f"    {run['x0']:>6g}{cells}")
+    return lines

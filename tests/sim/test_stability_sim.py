@@ -56,3 +56,28 @@ def test_stability_simulate_sweeps_the_displacement_and_draws_it(tmp_path):
         assert designed["restoring_force"] == pytest.approx(designed["predicted_force"], rel=0.1)
     png = tmp_path / "stability-revolute-stability.png"
     assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_simulate_a_stability_task_reports_recentring_designed_and_straight(tmp_path):
+    """`shapecli simulate TASK.yaml --json` on a grasp_stability task: a row per finger set
+    and displacement in simulate's row format, summary.recentring at x = 0.1 for the
+    designed and the straight fingers (the designed remove more), the same in
+    OUT/simulation.json; a task file without the section is refused (exit 2)."""
+    import json
+
+    task = TASKS / "stability_revolute.yaml"
+    result = CliRunner().invoke(app, ["simulate", str(task), "-o", str(tmp_path), "--json"])
+    assert result.exit_code == 0, result.output
+    out = json.loads(result.stdout)
+    assert out == json.loads((tmp_path / "simulation.json").read_text())
+    rows = out["objects"]
+    assert len(rows) == 8 and {r["finger"] for r in rows} == {"designed", "straight"}
+    for key in ("target", "object", "success", "settled_contact_error", "final_offset"):
+        assert all(key in r for r in rows)
+    recentring = out["summary"]["recentring"]
+    assert out["summary"]["x0"] == 0.1
+    assert recentring["designed"] > recentring["straight"] > 0.5
+    at = {(r["x0"], r["finger"]): r for r in rows}
+    assert at[(0.1, "designed")]["recentring"] == recentring["designed"]
+    other = CliRunner().invoke(app, ["simulate", str(TASKS / "scale_invariant_gripper.yaml")])
+    assert other.exit_code == 2 and "grasp_stability study only" in other.output
