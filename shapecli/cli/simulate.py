@@ -148,7 +148,7 @@ def simulate(
     between the designed and between straight fingers (frictionless, springs k_f, stall
     torque tau_m): the force pushing it back, and the share of the displacement removed
     once let go (summary.recentring: designed and straight at x = 0.1); OUT/simulation.json
-    (default out/NAME); exit 1 when a displaced disk is not recentred.
+    and simulation.png (default out/NAME); exit 1 when a displaced disk is not recentred.
     The task's `simulation` section (kept in design.json) sets friction, mass, motor,
     timestep and protocol; the options here override it.
     """
@@ -158,6 +158,8 @@ def simulate(
     if not has_mujoco():
         raise fail("simulate needs MuJoCo: pip install 'shapecli[sim]'")
     if design_file.suffix.lower() in (".yaml", ".yml"):
+        if video:
+            typer.echo(f"{source}: a stability study has no grasp to film; no video", err=True)
         _stability_task(design_file, out, quiet, json_out)
         return
     try:
@@ -241,7 +243,16 @@ def _stability_task(task_file: Path, out: Path | None, quiet: bool, json_out: bo
             f"{task.source}: a task file is simulated for its grasp_stability study only; "
             "for a gripper or a hand, run `shapecli synth` and simulate OUT/design.json"
         )
-    sim = simulated_study(task, design_or_fail(task))
+    from shapecli.checks.stability import study as stability_study
+    from shapecli.plot._mpl import figure_bytes
+    from shapecli.plot.stability import stability_figure
+
+    design = design_or_fail(task)
+    sim = simulated_study(task, design)
+    try:
+        energy = stability_study(task, design)
+    except ShapeError as e:
+        raise fail(f"{task.source}: {e}") from None
     radius = float(task.stability.disk_radius)
     rows = [
         {
@@ -269,9 +280,12 @@ def _stability_task(task_file: Path, out: Path | None, quiet: bool, json_out: bo
     }
     result = {"task": str(task_file), "objects": rows, "summary": summary}
     out_dir = out if out is not None else Path("out") / task.name
-    written = write_all(
-        out_dir, {"simulation.json": (json.dumps(result, indent=1) + "\n").encode()}
-    )
+    files = {
+        "simulation.json": (json.dumps(result, indent=1) + "\n").encode(),
+        # the energy curve, and the simulated force and recentring against the displacement
+        "simulation.png": figure_bytes(stability_figure(task, energy, sim), "png"),
+    }
+    written = write_all(out_dir, files)
     if json_out:
         emit_json(result)
     elif not quiet:

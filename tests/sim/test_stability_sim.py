@@ -62,7 +62,8 @@ def test_simulate_a_stability_task_reports_recentring_designed_and_straight(tmp_
     """`shapecli simulate TASK.yaml --json` on a grasp_stability task: a row per finger set
     and displacement in simulate's row format, summary.recentring at x = 0.1 for the
     designed and the straight fingers (the designed remove more), the same in
-    OUT/simulation.json; a task file without the section is refused (exit 2)."""
+    OUT/simulation.json, the curves in simulation.png; a task file without the section
+    is refused (exit 2)."""
     import json
 
     task = TASKS / "stability_revolute.yaml"
@@ -70,6 +71,7 @@ def test_simulate_a_stability_task_reports_recentring_designed_and_straight(tmp_
     assert result.exit_code == 0, result.output
     out = json.loads(result.stdout)
     assert out == json.loads((tmp_path / "simulation.json").read_text())
+    assert (tmp_path / "simulation.png").read_bytes()[:4] == b"\x89PNG"
     rows = out["objects"]
     assert len(rows) == 8 and {r["finger"] for r in rows} == {"designed", "straight"}
     for key in ("target", "object", "success", "settled_contact_error", "final_offset"):
