@@ -121,8 +121,8 @@ def simulation_plan(design: dict, part_model, settings: SimSettings, objects: st
     """(simulate, model, items): ``simulate(model, item, settings[, watch])`` gives each
     item's :class:`~shapecli.sim.protocol.GraspRun`. A hand design (``part_model`` unused)
     is closed on its objects of every grasp (:mod:`shapecli.sim.hand`); a gripper on its
-    disks, a ``disk_lift`` target's disk lifted (:mod:`shapecli.sim.lift`). A linkage, or
-    a gripper with no disks, is refused (:class:`~shapecli.errors.ExportError`) with the
+    disks, a ``disk_lift`` target's disk lifted (:mod:`shapecli.sim.lift`). A linkage, a
+    gripper with no disks or a hand of one finger is refused (:class:`~shapecli.errors.ExportError`) with the
     reason."""
     from shapecli.sim.lift import lift_items
     from shapecli.sim.planar import PlanarGripper, planar_objects
@@ -131,6 +131,12 @@ def simulation_plan(design: dict, part_model, settings: SimSettings, objects: st
 
     if design.get("hand") is not None:
         from shapecli.sim.hand import hand_objects, simulate_hand_object
+
+        if int(design["hand"].get("fingers", 3)) < 2:
+            raise ExportError(
+                "simulate: a hand of one finger holds nothing: no finger opposes it, so it "
+                "pushes each object across the palm (hand.fingers: 1; expected 2 or 3)"
+            )
 
         return simulate_hand_object, design, _chosen(hand_objects(design, which), objects)
     if design["mechanism"]["type"] not in ("revolute", "prismatic"):

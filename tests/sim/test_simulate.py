@@ -214,6 +214,18 @@ def test_an_object_placed_into_a_finger_is_reported_not_simulated(shipped):
     assert simulate_hand_object(design, lying, SimSettings()).placed_overlap is None
 
 
+def test_a_hand_of_one_finger_is_refused_with_its_reason(shipped, tmp_path):
+    """tasks/spatial_revolute_example.yaml's one finger has nothing to oppose it: simulate
+    says so (exit 2) and writes nothing."""
+    design = shipped.outcome("spatial_revolute_example").design_dict
+    path = tmp_path / "design.json"
+    path.write_text(json.dumps(design))
+    result = CliRunner().invoke(app, ["simulate", str(path)])
+    assert result.exit_code == 2
+    assert "a hand of one finger holds nothing" in result.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["design.json"]
+
+
 def test_the_mjcf_export_loads_and_grasps_as_simulate_does(shipped, tmp_path):
     """`shapecli export --mjcf`: the model loads in MuJoCo with the palm, both fingers on
     joints limited to the design's travel and one motor; with a disk added where the
