@@ -122,8 +122,8 @@ def simulation_plan(design: dict, part_model, settings: SimSettings, objects: st
     item's :class:`~shapecli.sim.protocol.GraspRun`. A hand design (``part_model`` unused)
     is closed on its objects of every grasp (:mod:`shapecli.sim.hand`); a gripper on its
     disks, a ``disk_lift`` target's disk lifted (:mod:`shapecli.sim.lift`). A linkage, a
-    gripper with no disks or a hand of one finger is refused (:class:`~shapecli.errors.ExportError`) with the
-    reason."""
+    gripper with no disks or a hand of one finger is refused
+    (:class:`~shapecli.errors.ExportError`) with the reason."""
     from shapecli.sim.lift import lift_items
     from shapecli.sim.planar import PlanarGripper, planar_objects
 
