@@ -114,6 +114,7 @@ __all__ = [
     "SIM_HELD_SHARE",
     "SIM_LIFT_REACHED_REL",
     "SIM_PLACED_OVERLAP_REL",
+    "CLAIM_DEPTH_REL",
     "SHORTFALL_FLOOR",
     "SHORTFALL_DECADES",
     "WEB_GRID_REL",
@@ -350,6 +351,10 @@ SURFACE_OUTLINE_SLACK_REL = 1e-12
 STRIP_NORMAL_DEG = 1e-6
 SURFACE_NORMAL_DEG = 0.25
 SURFACE_POSITION_REL = 2.3e-3
+# Two grasps claim one part of the finger (shapecli.synth.claims) when a strip's point lies
+# deeper than 1e-3 of the hand's size inside another grasp's object where the finger
+# touches it: far above the strips' accuracy (1e-8), below the surface check's 2.3e-3.
+CLAIM_DEPTH_REL = 1e-3
 FIRST_CONTACT_3D_NORMAL_DEG = 0.5
 # The working surface's mesh in design.json and the exports (across, along): 0.025 in across
 # a 1 in finger, 0.01 in along 2 in.

@@ -19,6 +19,7 @@ from shapecli.errors import InfeasibleFamily
 from shapecli.geometry.surface import SurfaceError, fit_surface
 from shapecli.geometry.units import UNIT_SCALE
 from shapecli.synth.centre_line import in_joint_plane, lead_in, solve_centre_line
+from shapecli.synth.claims import claimed_twice
 from shapecli.synth.spatial import solve_patch, solve_strip
 
 __all__ = ["HandSolution", "outline_taper", "synthesize_hand"]
@@ -120,7 +121,10 @@ def synthesize_hand(task) -> HandSolution:
             inch=UNIT_SCALE[("in", task.units)],
         )
     except SurfaceError as e:
-        raise _located_surface_error(e, [p for p, _ in pieces], strips, bridges, patches) from None
+        # whether any finger could make these strips: one lying inside another's objects
+        claim = claimed_twice(task.mechanism, strips, task.hand.objects, task.size)
+        pieces_only = [p for p, _ in pieces]
+        raise _located_surface_error(e, pieces_only, strips, bridges, patches, claim) from None
     times["surface fit"] = time.perf_counter() - mark
     return HandSolution(strips, bridges, patches, surface, times)
 
@@ -151,8 +155,11 @@ def _lead(task, strips, hand):
     )
 
 
-def _located_surface_error(error, pieces, strips, bridges, patches):
-    """The fit's refusal, naming the strip (and sample), bridge or patch it concerns."""
+def _located_surface_error(error, pieces, strips, bridges, patches, claim=None):
+    """The fit's refusal, naming the strip (and sample), bridge or patch it concerns, and
+    ``claim`` (:func:`shapecli.synth.claims.claimed_twice`) when two grasps conflict."""
+    if claim:
+        error = SurfaceError(f"{error}; {claim}", getattr(error, "index", None))
     names = (
         [s.name for s in strips]
         + [f"bridge {b.name}" for b in bridges]
