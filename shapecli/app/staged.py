@@ -10,8 +10,10 @@ differential evolution, then the compass polish) on the specification cut to gra
 grasps' values fixed at their stages' best; then the whole specification is polished
 from the staged values (:func:`compass_polish`). The stages share ``STAGED_SHARE`` of the
 budget; a stage that does not pass searches again (``STAGE_RETRIES``): with the stage
-before it moved to another of its passing values, then with both stages' parameters
-free; the first stage with another seed.
+before it moved to another of its passing values, then with it moved where the strips
+leave this stage the most room and this stage's range cut to that room
+(:mod:`shapecli.app.claim_scan`), or, where the strips cannot tell, with both stages'
+parameters free; the first stage with another seed.
 """
 
 from __future__ import annotations
@@ -19,6 +21,9 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field, replace
 
+import numpy as np
+
+from shapecli.app.claim_scan import claim_free, narrowed
 from shapecli.app.search import SearchResult, Stop, compass_polish, run_search
 
 __all__ = ["StagedResult", "grasp_stages", "run_staged_search"]
@@ -32,6 +37,9 @@ STAGE_RETRIES = 2
 # screened ones pass too), no more: maximised on the first grasps alone it drives their
 # values where the later grasps cannot pass
 STAGE_MARGIN_CAP = 0.25
+# a stage's second retry looks at this many of the stage before's passing values for the
+# one where the strips leave it the most room (shapecli.app.claim_scan)
+CLAIM_SCAN_CANDIDATES = 8
 
 
 @dataclass
@@ -70,6 +78,33 @@ def _least_like(candidates: list, had: list, bounds: list):
 
     best = max(candidates, key=distance, default=None)
     return best if best is not None and distance(best) > 0.0 else None
+
+
+def _claim_guided(candidates: list, before, fixed: dict, stage_at):
+    """A stage's second retry: of the stage before's passing values (up to
+    ``CLAIM_SCAN_CANDIDATES``, spread over them), the one at which the strips leave this
+    stage the most room (:func:`shapecli.app.claim_scan.claim_free`), with that room:
+    (values, free values of this stage's parameter); None when the strips cannot tell or
+    leave it none (the two stages are then searched together)."""
+    best = None
+    for values in _spread(candidates, CLAIM_SCAN_CANDIDATES):
+        at = {**fixed, **{p.path: v for p, v in zip(before.parameters, values, strict=True)}}
+        free = claim_free(stage_at(at))
+        if free is None:
+            return None
+        if free and (best is None or len(free) > len(best[1])):
+            best = (values, free)
+    return best
+
+
+def _spread(candidates: list, count: int) -> list:
+    """Up to ``count`` of ``candidates`` (value tuples), distinct, evenly spread over them
+    in sorted order (the ends included)."""
+    distinct = sorted(set(candidates))
+    if len(distinct) <= count:
+        return distinct
+    picks = np.linspace(0, len(distinct) - 1, count).round().astype(int)
+    return [distinct[k] for k in dict.fromkeys(picks.tolist())]
 
 
 def _halted(stopped: str) -> bool:
@@ -136,6 +171,7 @@ def run_staged_search(
         found = run_search(stage, screened, seed=seed, budget=each, time_limit=left)
         found_in = stage  # the space whose parameters found's values are
         tries, spaces = [found], [stage]
+        window = None  # the range the strips left this stage (its second retry)
         # a stage that has not passed searches again: first with the stage before it moved
         # to its passing candidate least like the ones it has had (an earlier grasp's value
         # can leave this one no room), then with that stage's parameters searched again
@@ -148,12 +184,20 @@ def run_staged_search(
             and budget - len(seen) >= each * (len(stages) - i) + reserve
             and not _halted(tries[-1].stopped)
         ):
-            other = None
+            other = guided = None
             if i and len(tries) == 1:
                 other = _least_like(passing[i - 1], chosen[i - 1], owns[i - 1].bounds)
+            elif i:
+                guided = _claim_guided(
+                    passing[i - 1], owns[i - 1], fixed, lambda f, g=g: stage_at(g, f)
+                )
             if other is not None:
                 move(i - 1, other)
                 stage = stage_at(g, fixed)
+            elif guided is not None:  # where the strips leave this grasp room
+                move(i - 1, guided[0])
+                stage = narrowed(stage_at(g, fixed), guided[1])
+                window = list(stage.bounds[0])
             elif i:  # the stage before and this one together, on this one's grasps
                 before = {p.path for p in owns[i - 1].parameters}
                 stage = stage_at(g, {k: v for k, v in fixed.items() if k not in before})
@@ -197,6 +241,7 @@ def run_staged_search(
                 "best_objective": best.objective,
                 "passed": best.passed,
                 "stopped": found.stopped,
+                **({} if window is None else {"claim_free": window}),
             }
         )
         if _halted(tries[-1].stopped):

@@ -142,6 +142,10 @@ def search_lines(space, values, result, verified: int, passed: bool) -> list[str
     for k, stage in enumerate(stages):
         moved = stage.get("moved", 0)
         later = stages[k + 1]["grasp"] if k + 1 < len(stages) else None
+        room = stages[k + 1].get("claim_free") if later is not None else None
+        then = ", then searched together with it" if moved > 1 else ""
+        if room is not None:  # the second move: where the strips leave the later grasp room
+            then = f", then where the strips leave it room: {room[0]:.4g} .. {room[1]:.4g}"
         seen = "alone with those before it" if later is not None else "with every grasp"
         lines.append(
             f"    grasp {stage['grasp']} {seen}: {stage['evaluations']} candidates"
@@ -149,7 +153,7 @@ def search_lines(space, values, result, verified: int, passed: bool) -> list[str
             f"{'passes' if stage['passed'] else 'fails'} ({', '.join(stage['parameters'])})"
             + (
                 f"; moved {moved}x where grasp {later} found no room (to another of its "
-                f"passing values{', then searched together with it' if moved > 1 else ''})"
+                f"passing values{then})"
                 if moved
                 else ""
             )

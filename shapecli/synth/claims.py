@@ -15,22 +15,23 @@ import numpy as np
 from shapecli import tolerances as tol
 from shapecli.geometry.se3 import axis_rotation
 
-__all__ = ["claimed_twice"]
+__all__ = ["claimed_twice", "claims"]
 
 # grasps whose strip is the straight line between its end contacts, its objects evenly
 # spaced along it (shapecli.targets.mlab_hand.plan_hand): object k at k / (count - 1)
 STRAIGHT_STRIPS = ("circular_enveloping", "circular_fingertip", "prismatic_fingertip")
 
 
-def claimed_twice(mechanism, strips, objects, size: float) -> str | None:
-    """The worst pair (strip B inside grasp A's objects), said in a sentence, or None when
-    no strip lies inside another's objects. ``objects``: the plan's sphere and cylinder
-    objects per family (:class:`shapecli.targets.mlab_hand.SphereObjects` of the
-    ``STRAIGHT_STRIPS`` grasps; prisms and lying cylinders are not looked at);
-    ``strips``: the solved strips (finger 0, t = 0)."""
+def claims(mechanism, strips, objects, size: float) -> list[tuple]:
+    """Every pair (count, total, deepest, grasp A, strip B): strip B's points inside
+    ``count`` of grasp A's ``total`` objects where the finger touches them, ``deepest``
+    into one. ``objects``: the plan's sphere and cylinder objects per family
+    (:class:`shapecli.targets.mlab_hand.SphereObjects` of the ``STRAIGHT_STRIPS`` grasps;
+    prisms and lying cylinders are not looked at); ``strips``: solved strips (finger 0,
+    t = 0), any subset of the plan's."""
     by_name = {s.name: s for s in strips}
     deep = tol.CLAIM_DEPTH_REL * size
-    worst = None
+    found = []
     for obj in objects:
         own = by_name.get(obj.family)
         if own is None or getattr(obj, "grasp", None) not in STRAIGHT_STRIPS:
@@ -41,11 +42,20 @@ def claimed_twice(mechanism, strips, objects, size: float) -> str | None:
                 continue
             depth = _depths(np.asarray(other.shape, dtype=float), centres, axes, obj.radii)
             hit = depth > deep
-            if hit.any() and (worst is None or hit.sum() > worst[0]):
-                worst = (int(hit.sum()), len(depth), float(depth.max()), obj.family, other.name)
-    if worst is None:
+            if hit.any():
+                found.append(
+                    (int(hit.sum()), len(depth), float(depth.max()), obj.family, other.name)
+                )
+    return found
+
+
+def claimed_twice(mechanism, strips, objects, size: float) -> str | None:
+    """The worst of :func:`claims` said in a sentence, or None when no strip lies inside
+    another grasp's objects."""
+    found = claims(mechanism, strips, objects, size)
+    if not found:
         return None
-    count, total, depth, grasp, strip = worst
+    count, total, depth, grasp, strip = max(found, key=lambda c: c[0])
     return (
         f"no finger can make both: the '{strip}' strip lies inside {count} of the "
         f"{total} '{grasp}' objects where the finger touches them (up to {depth:.4g} deep): "

@@ -122,11 +122,12 @@ def test_a_stage_that_does_not_pass_searches_again_while_the_budget_leaves_room(
         assert len(result.evaluations) >= 30 and result.screened <= budget
 
 
-def test_a_stage_searches_with_the_one_before_where_moving_it_is_not_enough():
+def test_a_stage_searches_with_the_one_before_where_moving_it_is_not_enough(monkeypatch):
     """Grasp 1 passes only where grasp 0's value is within 1 deg of 30 deg, which grasp 0's
-    own stage cannot see (all its values pass alike) and its least-like candidate misses:
-    the two grasps' parameters are then searched together, and both stages' values are the
-    pair found."""
+    own stage cannot see (all its values pass alike) and its least-like candidate misses;
+    where the strips cannot tell where grasp 1 has room (here: made so), the two grasps'
+    parameters are then searched together, and both stages' values are the pair found."""
+    monkeypatch.setattr("shapecli.app.staged.claim_free", lambda stage: None)
     space = load_search_space(SPEC)
     passing = _stand_in([])
 
@@ -179,3 +180,61 @@ def test_a_stage_with_no_room_left_by_the_one_before_moves_that_one():
     assert stage0.get("moved") == 1 and stage1["searches"] == 2 and stage1["passed"]
     assert stage0["values"][0] < 22 or stage0["values"][0] > 38
     assert first.stages[2]["passed"]
+
+
+def test_a_stage_moves_the_one_before_where_the_strips_leave_it_room(monkeypatch):
+    """Grasp 1 passes only where grasp 0's value is within 3 deg of 30 deg (its least-like
+    candidate, at an end of the range, misses that); the strips say where grasp 1 has room
+    (stand-in: a window round grasp 1's target start, at grasp 0's values within 3 deg of
+    30 deg only): the second retry moves grasp 0 to one of those and searches grasp 1
+    within that window, where it passes."""
+    space = load_search_space(SPEC)
+    passing = _stand_in([])
+    asked = []
+
+    def free(stage):
+        x0 = yaml.safe_load(stage.text)["hand"]["grasps"][0]["elevation_deg"]
+        asked.append(x0)
+        return [TARGET[1] - 0.3, TARGET[1] + 0.3] if abs(x0 - 30.0) <= 3.0 else []
+
+    monkeypatch.setattr("shapecli.app.staged.claim_free", free)
+
+    def evaluate(xs, stage):
+        grasps = [stage.grasp_of(p) for p in stage.parameters]
+        if grasps == [0]:
+            return _alike(xs)
+        if 1 not in grasps:
+            return passing(xs, stage)
+        data = yaml.safe_load(stage.text)["hand"]["grasps"]
+        out = []
+        for x in xs:
+            x0 = x[0] if 0 in grasps else data[0]["elevation_deg"]
+            x1 = x[grasps.index(1)]
+            off = max(0.0, abs(x0 - 30.0) - 3.0) / 20.0
+            miss = abs(x1 - TARGET[1]) / 20.0 + off
+            ok = off == 0.0 and miss < 2e-3
+            out.append(Evaluation(tuple(x), -0.5 if ok else 1.0 + miss, ok, 0.5 if ok else 0.0))
+        return out
+
+    result = run_staged_search(space, evaluate, seed=0, budget=400)
+    stage0, stage1 = result.stages[0], result.stages[1]
+    assert len(asked) > 1  # several of grasp 0's passing values looked at
+    assert stage1["passed"] and stage1["searches"] == 3
+    lo, hi = stage1["claim_free"]
+    assert lo <= TARGET[1] <= hi and hi - lo < 1.2  # the window and a grid step round it
+    assert abs(stage0["values"][0] - 30.0) <= 3.0 and stage0["moved"] == 2
+    assert result.best.passed
+
+
+def test_the_strips_leave_the_cylinder_pad_a_window_around_its_found_start():
+    """shapecli.app.claim_scan on the MLab specification's cylinder stage at the found
+    elevation: no strip lies inside another grasp's objects for pad starts in a window
+    about 1.5 deg wide that holds the start the search found, and only there."""
+    from shapecli.app.claim_scan import claim_free
+
+    space = load_search_space(SPEC)
+    stage = space.cut_to_grasps(2, {space.parameters[0].path: TARGET[0]})
+    assert [p.name for p in stage.parameters] == ["hand.grasps[1].start_deg"]
+    free = claim_free(stage)
+    assert free and min(free) <= TARGET[1] <= max(free)
+    assert 0.5 < max(free) - min(free) < 3.0

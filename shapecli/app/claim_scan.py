@@ -1,0 +1,76 @@
+"""Where along one stage's parameter no two grasps claim one part of the finger (issue
+"Design search"; :mod:`shapecli.synth.claims`).
+
+A hand stage whose start passes only in a window a fraction of a degree wide (the MLab
+Hand's cylinder pad: below it the pad lies inside the enveloped spheres, above it the
+cradle inside the upright cylinders) is hard to find by sampling the whole range. The
+strips alone tell where the window can be: solving them (~10 ms a candidate, no surface,
+no objects closed on) on a grid of the parameter, and more densely where the claim changes,
+gives the values at which no strip lies inside another grasp's objects.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from shapecli.errors import ShapeError, TaskError
+
+__all__ = ["CLAIM_SCAN_GRID", "claim_free", "narrowed"]
+
+# the parameter's range in 80 steps (0.25 deg on a start's usual 20 deg), and 8 more values
+# between two steps whose claims differ: a window where neither grasp claims the other's
+# part of the finger is found down to ~0.03 deg
+CLAIM_SCAN_GRID = 81
+CLAIM_SCAN_REFINE = 8
+
+
+def claim_free(space) -> list[float] | None:
+    """The values of a one-parameter hand ``space`` (a stage) at which no strip lies
+    inside another grasp's objects, or None when the strips cannot tell (several free
+    parameters, not a hand, the stage's own strip never solved)."""
+    if len(space.parameters) != 1:
+        return None
+    p = space.parameters[0]
+    xs = np.linspace(p.lo, p.hi, CLAIM_SCAN_GRID)
+    labels = [_label(space, x) for x in xs]
+    if all(label is None for label in labels):
+        return None
+    free = [float(x) for x, label in zip(xs, labels, strict=True) if label == ()]
+    for a, b, la, lb in zip(xs, xs[1:], labels, labels[1:], strict=False):
+        if la != lb and la and lb:  # the claim changes: a window may lie between
+            for x in np.linspace(a, b, CLAIM_SCAN_REFINE + 2)[1:-1]:
+                if _label(space, x) == ():
+                    free.append(float(x))
+    return sorted(free)
+
+
+def narrowed(space, free: list[float]):
+    """``space`` with its one parameter's range cut to ``free``'s span and a grid step
+    around it (within the original range)."""
+    p = space.parameters[0]
+    step = (p.hi - p.lo) / (CLAIM_SCAN_GRID - 1)
+    lo, hi = max(p.lo, min(free) - step), min(p.hi, max(free) + step)
+    return replace(space, parameters=(replace(p, lo=lo, hi=hi),))
+
+
+def _label(space, x: float):
+    """Which strips claim which grasps' objects at ``x`` (() when none; None when the
+    stage's task has no hand or its strips cannot be solved there)."""
+    from shapecli.synth.claims import claims
+    from shapecli.synth.spatial import solve_strip
+
+    try:
+        task = space.task_at([float(x)])
+        if task.hand is None:
+            return None
+        strips = [
+            solve_strip(task.mechanism, f, start, task.size)
+            for f, start in zip(task.families, task.starts, strict=True)
+            if start is not None
+        ]
+    except (TaskError, ShapeError):
+        return None
+    found = claims(task.mechanism, strips, task.hand.objects, task.size)
+    return tuple(sorted((grasp, strip) for _, _, _, grasp, strip in found))
