@@ -63,7 +63,16 @@ class PointClusters:
     @classmethod
     def _cubes(cls, points: NDArray, h: float, reach: NDArray) -> PointClusters:
         """One level: ``points`` with balls of radius ``reach`` (n,) in cubes of side h."""
-        _, label = np.unique(np.floor(points / h).astype(np.int64), axis=0, return_inverse=True)
+        cells = np.floor(points / h).astype(np.int64)
+        cells -= cells.min(axis=0)
+        span = cells.max(axis=0) + 1
+        if float(np.prod(span.astype(float))) < 2.0**62:
+            # one key per cube, ordered as its (i, j, k) rows are: np.unique's labels of
+            # the rows, without its slow row-wise sort
+            key = (cells[:, 0] * span[1] + cells[:, 1]) * span[2] + cells[:, 2]
+            _, label = np.unique(key, return_inverse=True)
+        else:
+            _, label = np.unique(cells, axis=0, return_inverse=True)
         label = label.ravel()
         m = int(label.max()) + 1
         count = np.bincount(label, minlength=m)
