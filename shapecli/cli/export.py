@@ -158,12 +158,13 @@ def _robot_or_fail(source: str, design: dict, part_model, kind: str):
 
     try:
         settings = settings_of(design.get("simulation"))
+    except (TypeError, ValueError, AttributeError) as e:
+        raise fail(f"{source}: the design's simulation section is not one ({e})") from None
+    try:
         if part_model is None:  # a hand
             return hand_mjcf(design, settings) if kind == "mjcf" else hand_urdf(design, settings)
         if kind == "mjcf":
             return gripper_mjcf(design, part_model, settings)
         return gripper_urdf(design, part_model, settings)
-    except (TypeError, ValueError, AttributeError) as e:
-        raise fail(f"{source}: the design's simulation section is not one ({e})") from None
     except ShapeError as e:
         raise fail(f"{source}: --{kind}: {e}") from None

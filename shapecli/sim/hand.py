@@ -52,6 +52,7 @@ from shapecli.sim.world import (
     metres_per_unit,
     new_spec,
 )
+from shapecli.targets.mlab_hand import rz
 
 __all__ = [
     "HAND_SIM_GRID",
@@ -66,11 +67,6 @@ __all__ = [
 # the working surface (the knuckle), never in front of it
 HAND_SIM_GRID = (13, 61)
 SPRING_STRETCH = 0.5  # rad: the springs' stretch at stall (tau_m / k_f)
-
-
-def _rz(phi: float) -> np.ndarray:
-    c, s = math.cos(phi), math.sin(phi)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def finger_pieces(design: dict, grid=HAND_SIM_GRID) -> list[np.ndarray]:
@@ -121,7 +117,7 @@ def hand_objects(design: dict, which: str = "sampled") -> list[dict]:
             continue
         if which == "sampled" and not c["sampled"]:
             continue
-        turn = _rz(2 * math.pi * c["finger"] / 3) if pinch else np.eye(3)
+        turn = rz(2 * math.pi * c["finger"] / 3) if pinch else np.eye(3)
         row = {
             "target": c["grasp"],
             "family": c["family"],
@@ -173,8 +169,10 @@ def hand_torque(design: dict, obj: dict | None, settings: SimSettings) -> float:
     if obj is None:
         return 1.0
     point = np.asarray(design["mechanism"]["point"], dtype=float)
-    lever = float(np.linalg.norm(np.asarray(obj["center"]) - point))
-    return settings.grip_force * lever * metres_per_unit(design["units"])
+    lever = float(np.linalg.norm(np.asarray(obj["center"]) - point)) * metres_per_unit(
+        design["units"]
+    )
+    return settings.grip_force * lever
 
 
 def hand_spec(design: dict, obj: dict | None, settings: SimSettings, torque: float):
@@ -204,7 +202,7 @@ def hand_spec(design: dict, obj: dict | None, settings: SimSettings, torque: flo
     pieces = finger_pieces(design)
     fingers = int(hand.get("fingers", 3))
     for k in range(fingers):
-        R = _rz(2 * math.pi * k / 3)
+        R = rz(2 * math.pi * k / 3)
         c = R @ point
         body = spec.worldbody.add_body(name=f"finger{k}", pos=(c * s).tolist())
         add_finger_joint(body, f"finger{k}.joint", True, R @ axis, (lo, hi), damping)

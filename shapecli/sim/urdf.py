@@ -158,6 +158,7 @@ def hand_urdf(design: dict, settings: SimSettings | None = None) -> dict:
     from shapecli.geometry.surface import HeightSurface
     from shapecli.sim.hand import finger_pieces, hand_objects, hand_torque
     from shapecli.sim.world import metres_per_unit
+    from shapecli.targets.mlab_hand import rz
 
     settings = settings or SimSettings()
     name, hand, mech = design["name"], design["hand"], design["mechanism"]
@@ -174,9 +175,7 @@ def hand_urdf(design: dict, settings: SimSettings | None = None) -> dict:
     links, joints = [_hand_palm_link(hand, s)], []
     for k in range(int(hand.get("fingers", 3))):
         link = f"finger{k}"
-        phi = 2 * math.pi * k / 3
-        R = np.array([[math.cos(phi), -math.sin(phi), 0.0], [math.sin(phi), math.cos(phi), 0.0]])
-        R = np.vstack([R, [0.0, 0.0, 1.0]])
+        R = rz(2 * math.pi * k / 3)
         origin = R @ point
         verts = (np.asarray(solid.vertices) @ R.T - origin) * s
         visual = f"{name}-meshes/{link}.stl"

@@ -49,6 +49,31 @@ def _alike(xs):
     return [Evaluation(tuple(x), -0.5, True, 0.5) for x in xs]
 
 
+def _near_30_deg(band: float):
+    """A stand-in where grasp 0's stage passes every value alike but grasp 1 passes only
+    with grasp 0's value within ``band`` deg of 30 deg and its start at TARGET's."""
+    passing = _stand_in([])
+
+    def evaluate(xs, stage):
+        grasps = [stage.grasp_of(p) for p in stage.parameters]
+        if grasps == [0]:
+            return _alike(xs)
+        if 1 not in grasps:
+            return passing(xs, stage)
+        data = yaml.safe_load(stage.text)["hand"]["grasps"]
+        out = []
+        for x in xs:
+            x0 = x[0] if 0 in grasps else data[0]["elevation_deg"]
+            x1 = x[grasps.index(1)]
+            off = max(0.0, abs(x0 - 30.0) - band) / 20.0  # 0 within the band
+            miss = abs(x1 - TARGET[1]) / 20.0 + off
+            ok = off == 0.0 and miss < 2e-3
+            out.append(Evaluation(tuple(x), -0.5 if ok else 1.0 + miss, ok, 0.5 if ok else 0.0))
+        return out
+
+    return evaluate
+
+
 def test_a_specification_is_searched_grasp_by_grasp_then_whole():
     space = load_search_space(SPEC)
     assert grasp_stages(space) == [0, 1, 2]
@@ -129,25 +154,7 @@ def test_a_stage_searches_with_the_one_before_where_moving_it_is_not_enough(monk
     parameters are then searched together, and both stages' values are the pair found."""
     monkeypatch.setattr("shapecli.app.staged.claim_free", lambda stage: None)
     space = load_search_space(SPEC)
-    passing = _stand_in([])
-
-    def evaluate(xs, stage):
-        grasps = [stage.grasp_of(p) for p in stage.parameters]
-        if grasps == [0]:
-            return _alike(xs)
-        if 1 not in grasps:
-            return passing(xs, stage)
-        data = yaml.safe_load(stage.text)["hand"]["grasps"]
-        out = []
-        for x in xs:
-            x0 = x[0] if 0 in grasps else data[0]["elevation_deg"]
-            x1 = x[grasps.index(1)]
-            off = max(0.0, abs(x0 - 30.0) - 1.0) / 20.0  # 0 within 1 deg of 30 deg
-            miss = abs(x1 - TARGET[1]) / 20.0 + off
-            ok = off == 0.0 and miss < 2e-3
-            out.append(Evaluation(tuple(x), -0.5 if ok else 1.0 + miss, ok, 0.5 if ok else 0.0))
-        return out
-
+    evaluate = _near_30_deg(1.0)
     result = run_staged_search(space, evaluate, seed=0, budget=400)
     stage0, stage1 = result.stages[0], result.stages[1]
     assert stage1["searches"] == 3 and stage1["passed"]
@@ -189,7 +196,6 @@ def test_a_stage_moves_the_one_before_where_the_strips_leave_it_room(monkeypatch
     30 deg only): the second retry moves grasp 0 to one of those and searches grasp 1
     within that window, where it passes."""
     space = load_search_space(SPEC)
-    passing = _stand_in([])
     asked = []
 
     def free(stage):
@@ -198,24 +204,7 @@ def test_a_stage_moves_the_one_before_where_the_strips_leave_it_room(monkeypatch
         return [TARGET[1] - 0.3, TARGET[1] + 0.3] if abs(x0 - 30.0) <= 3.0 else []
 
     monkeypatch.setattr("shapecli.app.staged.claim_free", free)
-
-    def evaluate(xs, stage):
-        grasps = [stage.grasp_of(p) for p in stage.parameters]
-        if grasps == [0]:
-            return _alike(xs)
-        if 1 not in grasps:
-            return passing(xs, stage)
-        data = yaml.safe_load(stage.text)["hand"]["grasps"]
-        out = []
-        for x in xs:
-            x0 = x[0] if 0 in grasps else data[0]["elevation_deg"]
-            x1 = x[grasps.index(1)]
-            off = max(0.0, abs(x0 - 30.0) - 3.0) / 20.0
-            miss = abs(x1 - TARGET[1]) / 20.0 + off
-            ok = off == 0.0 and miss < 2e-3
-            out.append(Evaluation(tuple(x), -0.5 if ok else 1.0 + miss, ok, 0.5 if ok else 0.0))
-        return out
-
+    evaluate = _near_30_deg(3.0)
     result = run_staged_search(space, evaluate, seed=0, budget=400)
     stage0, stage1 = result.stages[0], result.stages[1]
     assert len(asked) > 1  # several of grasp 0's passing values looked at
