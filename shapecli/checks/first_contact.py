@@ -7,9 +7,11 @@ an obstacle is found in two stages, vectorised over the obstacles:
 1. *screening* on ``FIRST_CONTACT_GRID`` configurations with the profile's polyline (exact
    for the polyline: nearest vertex and its segments for a disk; the support function of the
    polyline's convex hull for a half-plane), which brackets the first touch;
-2. *refinement* by bisection on t to ``FIRST_CONTACT_TOL_REL`` of the travel, where the gap
-   is measured to the smooth profile curve (:mod:`shapecli.geometry.profile`, the curve every
-   consumer of the design uses): Newton on the closest point, started at the nearest vertex.
+2. *refinement* of that bracket on t to ``FIRST_CONTACT_TOL_REL`` of the travel
+   (Chandrupatla's bracketing root finder: interpolation where the gap is smooth, bisection
+   where not), where the gap is measured to the smooth profile curve
+   (:mod:`shapecli.geometry.profile`, the curve every consumer of the design uses): Newton on
+   the closest point, started at the nearest vertex.
 
 The simulation works in the effector's frame at t = 0: there the profile is fixed and each
 obstacle moves by A(t)^-1 (its locus). Obstacles: disks, half-planes (crack walls) and the
@@ -256,9 +258,9 @@ def first_touch_configuration(grid: NDArray, screened: NDArray, smooth_gap):
     vertices) at every grid configuration; ``smooth_gap(t)`` (k,) is the gap to the smooth
     effector at one configuration per obstacle. The first grid touch brackets the smooth
     one, the bracket moved back while the smooth effector bulges past its vertices and on
-    while it stays outside their first touch, then bisected to ``FIRST_CONTACT_TOL_REL`` of
-    the travel. ``found`` is False where there is no touch or the obstacle already overlaps
-    the open effector (``overlapping``).
+    while it stays outside their first touch, then shrunk (:func:`_squeeze`) to
+    ``FIRST_CONTACT_TOL_REL`` of the travel. ``found`` is False where there is no touch or
+    the obstacle already overlaps the open effector (``overlapping``).
     """
     lo, hi = grid[0], grid[-1]
     step = grid[1] - grid[0]
@@ -290,36 +292,51 @@ def first_touch_configuration(grid: NDArray, screened: NDArray, smooth_gap):
 def _squeeze(a, b, found, smooth_gap, width: float, ga=None, gb=None):
     """Shrink brackets [a, b] (open at a, touching at b) to ``width`` round the first
     touch, and return their middles (``ga``, ``gb``: the gap there, where measured).
-    Each round probes two configurations per obstacle:
-    on either side of the secant root of the gap (its zero between a and b, the gap being
-    smooth there), ``width`` / 2.04 from it, so one round usually closes the bracket;
-    where a round did not halve it the next bisects instead (a kink in the gap where the
-    nearest point jumps). The bracket only ever moves by the gap's sign, as bisection's."""
+
+    Chandrupatla's method, row-wise (one probe per obstacle and round): inverse quadratic
+    interpolation through the bracket's ends and the last point dropped from it where the
+    gap is smooth enough for it, bisection where not (a kink where the nearest point
+    jumps), the probe kept ``width`` / 2 inside the bracket so that the round which finds
+    the touch also closes the bracket; the third probe in a row on the same side of the
+    touch bisects. The
+    first probe is the secant's root. The bracket
+    only ever moves by the gap's sign, as bisection's (T. R. Chandrupatla, Adv. Eng.
+    Software 28, 1997)."""
     ga = smooth_gap(a) if ga is None else ga
     gb = smooth_gap(b) if gb is None else gb
-    half = width / 2.04
-    bisect = np.zeros(a.shape, dtype=bool)
+    # x1: the latest probe, x2: the bracket's other end, x3: the point last dropped
+    x1, f1, x2, f2 = a, ga, b, gb
+    x3, f3 = b, gb
+    denom = ga - gb
+    t = np.where(denom > 0, ga / np.where(denom > 0, denom, 1.0), 0.5)
+    t = np.where(np.isfinite(t), t, 0.5)
+    kept = np.zeros(a.shape, dtype=np.int64)  # rounds in a row the far end stayed
     while True:
-        w = np.where(found, b - a, 0.0)
-        active = w > width
+        dx = np.where(found, np.abs(x2 - x1), 0.0)
+        active = dx > width
         if not active.any():
-            return 0.5 * (a + b)
-        denom = ga - gb
-        secant = a + (b - a) * np.clip(
-            np.where(denom > 0, ga / np.where(denom > 0, denom, 1.0), 0.5), 0.0, 1.0
-        )
-        secant = np.where(bisect | ~np.isfinite(secant), 0.5 * (a + b), secant)
-        lo_t = np.clip(secant - half, a, b)
-        hi_t = np.clip(secant + half, a, b)
-        before = b - a
-        for t in (lo_t, hi_t):
-            g = smooth_gap(t)
-            inside = active & (t > a) & (t < b)
-            open_ = inside & (g > 0)
-            shut = inside & ~(g > 0)
-            a, ga = np.where(open_, t, a), np.where(open_, g, ga)
-            b, gb = np.where(shut, t, b), np.where(shut, g, gb)
-        bisect = active & (b - a > 0.5 * before)
+            lo, hi = np.minimum(x1, x2), np.maximum(x1, x2)
+            return 0.5 * (lo + hi)
+        # probes that keep landing on the same side (a gap flat at the touch) bisect
+        t = np.where(kept >= 2, 0.5, t)
+        tl = 0.5 * width / np.where(active, dx, 1.0)
+        x = x1 + np.clip(t, tl, 1.0 - tl) * (x2 - x1)
+        x = np.where(active, x, x1)
+        g = smooth_gap(x)
+        same = active & ((g > 0) == (f1 > 0))
+        other = active & ~same
+        kept = np.where(same, kept + 1, 0)
+        x3 = np.where(same, x1, np.where(other, x2, x3))
+        f3 = np.where(same, f1, np.where(other, f2, f3))
+        x2, f2 = np.where(other, x1, x2), np.where(other, f1, f2)
+        x1, f1 = np.where(active, x, x1), np.where(active, g, f1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xi = (x1 - x2) / (x3 - x2)
+            phi = (f1 - f2) / (f3 - f2)
+            alpha = (x3 - x1) / (x2 - x1)
+            quadratic = ((1.0 - np.sqrt(1.0 - xi)) < phi) & (phi < np.sqrt(xi))
+            t_q = f1 / (f1 - f2) * f3 / (f3 - f2) - alpha * f1 / (f3 - f1) * f2 / (f2 - f3)
+        t = np.where(quadratic & np.isfinite(t_q), t_q, 0.5)
 
 
 def _first_touch(mechanism, profile, locus, polyline_gap, smooth_gap, contact) -> Touch:

@@ -307,27 +307,22 @@ def first_touch_boxes(
 
     def faces(t: NDArray):
         c, ax = moved(t)
-        best = np.full(len(c), -np.inf)
-        where = np.zeros((len(c), 2))
-        which = np.zeros(len(c), dtype=np.int64)
-        for f in range(6):
-            axis, sign = f // 2, 1.0 if f % 2 == 0 else -1.0
-            m = sign * ax[:, :, axis]
-            offset = np.sum(m * c, axis=1) + half[:, axis]
-            k0 = np.argmin(coarse @ m.T, axis=0)
-            yz = coarse[k0][:, 1:]
-            # only a face looking at the working side (m_x > 0: the surface faces -x) can
-            # be touched face-on; for the others the vertices' bound is enough (they only
-            # ever separate, and a lower separation is the conservative side)
-            facing = m[:, 0] > tol.SURFACE_MIN_FACING
-            if facing.any():
-                yz[facing] = _support_min(surface, m[facing], yz[facing])
-            gap = np.sum(surface.point(yz[:, 0], yz[:, 1]) * m, axis=1) - offset
-            take = gap > best
-            best = np.where(take, gap, best)
-            where = np.where(take[:, None], yz, where)
-            which = np.where(take, f, which)
-        return best, where, which
+        # the six faces' outward normals m (6, k, 3) and offsets: +-axis 0, 1, 2
+        m = np.stack([sign * ax[:, :, axis] for axis in range(3) for sign in (1.0, -1.0)])
+        offset = np.sum(m * c, axis=2) + np.repeat(half.T, 2, axis=0)
+        yz = coarse[np.argmin(np.einsum("nj,fkj->fkn", coarse, m), axis=2)][..., 1:]
+        # only a face looking at the working side (m_x > 0: the surface faces -x) can
+        # be touched face-on; for the others the vertices' bound is enough (they only
+        # ever separate, and a lower separation is the conservative side); every face's
+        # Newton in one batch
+        facing = m[..., 0] > tol.SURFACE_MIN_FACING
+        if facing.any():
+            yz[facing] = _support_min(surface, m[facing], yz[facing])
+        gap = np.sum(surface.point(yz[..., 0], yz[..., 1]) * m, axis=2) - offset
+        gap = np.where(np.isnan(gap), -np.inf, gap)  # a NaN face never is the largest
+        which = np.argmax(gap, axis=0)  # the first of equal gaps
+        rows = np.arange(len(c))
+        return gap[which, rows], yz[which, rows], which
 
     t, found, overlapping = first_touch_configuration(grid, g, lambda t: faces(t)[0])
     _, yz, face = faces(t)

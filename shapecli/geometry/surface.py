@@ -40,15 +40,32 @@ class SurfaceError(ShapeError, ValueError):
         self.index = index
 
 
-def _basis(knots: NDArray, k: int, x: NDArray, derivative: int) -> NDArray[np.float64]:
-    """Values (or derivatives) of every B-spline basis function at x, (len(x), n)."""
+def _basis(knots: NDArray, k: int, x: NDArray, derivative: int):
+    """Values (or derivatives) of every B-spline basis function at x, (len(x), n), as a
+    sparse CSR matrix (k + 1 nonzeros a row): the design matrix of the derivative's own
+    knots times the derivative's coefficients over the basis, the same sums in the same
+    order as evaluating the B-spline with identity coefficients (and its zeros never
+    stored: the fit's z basis has hundreds of functions)."""
+    from scipy import sparse
+    from scipy.interpolate import BSpline
+
+    spline = _derivative_basis(knots, k, derivative)
+    x = np.clip(x, knots[k], knots[-k - 1])
+    design = BSpline.design_matrix(x, spline.t, spline.k).tocsr()
+    if not derivative:
+        return design
+    out = design @ sparse.csr_matrix(spline.c[: design.shape[1]])
+    out.eliminate_zeros()
+    return out
+
+
+def _derivative_basis(knots: NDArray, k: int, derivative: int):
+    """The B-spline with identity coefficients over ``knots`` (degree k), differentiated."""
     from scipy.interpolate import BSpline
 
     n = len(knots) - k - 1
     spline = BSpline(knots, np.eye(n), k, extrapolate=False)
-    if derivative:
-        spline = spline.derivative(derivative)
-    return np.nan_to_num(spline(np.clip(x, knots[k], knots[-k - 1])))
+    return spline.derivative(derivative) if derivative else spline
 
 
 def _gauss_points(knots: NDArray) -> tuple[NDArray, NDArray]:
@@ -178,26 +195,46 @@ class HeightSurface:
         return (np.abs(y - c) <= self.half_width(z) + slack) & (z >= z0 - slack) & (z <= z1 + slack)
 
     def _eval(self, y, z, dy: int = 0, dz: int = 0) -> NDArray[np.float64]:
-        y, z = np.broadcast_arrays(np.asarray(y, dtype=float), np.asarray(z, dtype=float))
-        ky = self.knots_y
-        By = _zero_nan(self._spline("across", dy)(np.clip(y.ravel(), ky[3], ky[-4])))
-        # along z, one spline with a coefficient per basis function across: its value is
-        # sum_j c_ij B_j(z) for every i at once (local support: cheap for many knots)
-        kz = self.knots_z
-        Gz = _zero_nan(self._spline("along", dz)(np.clip(z.ravel(), kz[3], kz[-4])))
-        return np.sum(By * Gz, axis=1).reshape(y.shape)
+        """The derivative d^(dy+dz) F / dy^dy dz^dz at (y, z), clipped to the knots' span
+        (0 where a coordinate is NaN)."""
+        return self._derivatives(y, z, ((dy, dz),))[0]
 
     def jet(self, y, z) -> tuple[NDArray, ...]:
         """F and its derivatives up to second order at (y, z): (F, F_y, F_z, F_yy, F_yz,
-        F_zz), each as :meth:`_eval` gives it, from three basis evaluations per direction
-        instead of two per derivative (the first-contact Newton steps need all six)."""
+        F_zz), as :meth:`_eval` gives each (the first-contact Newton steps need all six)."""
+        return self._derivatives(y, z, ((0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2)))
+
+    def _derivatives(self, y, z, pairs) -> tuple[NDArray, ...]:
+        """F's derivatives (dy, dz) for each of ``pairs`` at (y, z), from the knot cell's
+        bicubic in local coordinates (:meth:`_cells`): one gather and a few products per
+        point instead of a B-spline call per basis and derivative, which the Newton steps
+        of the first-contact checks make tens of thousands of times on a few points."""
         y, z = np.broadcast_arrays(np.asarray(y, dtype=float), np.asarray(z, dtype=float))
-        ky, kz = self.knots_y, self.knots_z
-        yc, zc = np.clip(y.ravel(), ky[3], ky[-4]), np.clip(z.ravel(), kz[3], kz[-4])
-        By = [_zero_nan(self._spline("across", d)(yc)) for d in range(3)]
-        Gz = [_zero_nan(self._spline("along", d)(zc)) for d in range(3)]
-        pairs = ((0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2))
-        return tuple(np.sum(By[a] * Gz[b], axis=1).reshape(y.shape) for a, b in pairs)
+        edges_y, edges_z, cells = self._cells()
+        i, u = _local(edges_y, y.ravel())
+        j, v = _local(edges_z, z.ravel())
+        A = cells[i, j]  # (k, 4, 4): the coefficient of u^m v^l
+        # Horner in v, then in u: W[b] (k, 4) = d^b/dz^b of F's coefficients of u^m
+        W = {b: _horner(A, v[:, None], b) for b in {b for _, b in pairs}}
+        out = [_horner(W[b], u, a).reshape(y.shape) for a, b in pairs]
+        nan = np.isnan(y) | np.isnan(z)
+        if nan.any():
+            out = [np.where(nan, 0.0, o) for o in out]
+        return tuple(out)
+
+    def _cells(self) -> tuple[NDArray, NDArray, NDArray]:
+        """Cached: the knots' distinct values across and along, and F on each cell between
+        them as a bicubic in the cell's local coordinates (u, v) = (y - y_i, z - z_j):
+        coefficients (cells across, cells along, 4, 4) of u^m v^l, from the B-spline's
+        derivatives at each cell's lower corner (:func:`_taylor`)."""
+        cache = self.__dict__.setdefault("_spline_cache", {})
+        if "cells" not in cache:
+            edges_y, edges_z = np.unique(self.knots_y), np.unique(self.knots_z)
+            across = _taylor(lambda d: self._spline("across", d), edges_y)
+            along = _taylor(lambda d: self._spline("along", d), edges_z)
+            cells = np.einsum("miq,ljq->ijml", across, along)
+            cache["cells"] = (edges_y, edges_z, np.ascontiguousarray(cells))
+        return cache["cells"]
 
     def _spline(self, which: str, derivative: int):
         """Cached splines: "across", the basis functions in y (identity coefficients);
@@ -222,7 +259,7 @@ class HeightSurface:
 
     def normal(self, y, z) -> NDArray[np.float64]:
         """Outward unit normals (..., 3), facing -x."""
-        fy, fz = self._eval(y, z, dy=1), self._eval(y, z, dz=1)
+        fy, fz = self._derivatives(y, z, ((1, 0), (0, 1)))
         n = np.stack([-np.ones_like(fy), fy, fz], -1)
         return n / np.linalg.norm(n, axis=-1, keepdims=True)
 
@@ -244,11 +281,31 @@ class HeightSurface:
         return verts.reshape(-1, 3), faces
 
 
-def _zero_nan(values: NDArray) -> NDArray:
-    """NaN (a NaN coordinate) as 0, as ``np.nan_to_num`` would (finite coefficients at
-    clipped coordinates give no infinities), without its cost where there is none: the
-    surface is evaluated tens of thousands of times per first-contact check."""
-    return np.nan_to_num(values) if np.isnan(values).any() else values
+def _local(edges: NDArray, x: NDArray) -> tuple[NDArray, NDArray]:
+    """The cell of each coordinate among ``edges`` (clipped to them; the last edge belongs
+    to the last cell) and the coordinate's offset from the cell's lower edge."""
+    x = np.minimum(np.maximum(x, edges[0]), edges[-1])
+    i = np.minimum(edges.searchsorted(x, side="right") - 1, len(edges) - 2)
+    return i, x - edges[i]
+
+
+def _horner(c: NDArray, u: NDArray, derivative: int) -> NDArray[np.float64]:
+    """The ``derivative``-th derivative (0, 1 or 2) of sum_m c[..., m] u^m, a cubic in u."""
+    if derivative == 0:
+        return ((c[..., 3] * u + c[..., 2]) * u + c[..., 1]) * u + c[..., 0]
+    if derivative == 1:
+        return (3.0 * c[..., 3] * u + 2.0 * c[..., 2]) * u + c[..., 1]
+    return 6.0 * c[..., 3] * u + 2.0 * c[..., 2]
+
+
+def _taylor(spline, edges: NDArray) -> NDArray[np.float64]:
+    """(4, cells, ...): a cubic B-spline's Taylor coefficients at each cell's lower edge
+    (``spline(d)`` its d-th derivative). The third comes from the second's change over
+    half the cell (the spline's third derivative is not defined at clamped ends)."""
+    a, half = edges[:-1], 0.5 * np.diff(edges)
+    second = spline(2)(a)
+    rate = (spline(2)(a + half) - second) / half.reshape(half.shape + (1,) * (second.ndim - 1))
+    return np.stack([spline(0)(a), spline(1)(a), 0.5 * second, rate / 6.0])
 
 
 def fit_surface(
@@ -349,7 +406,7 @@ def fit_surface(
     dBy, dBz = (_basis(ky, 3, P[:, 1], 1), _basis(kz, 3, P[:, 2], 1))
 
     def rows(a, b):  # row-wise Kronecker products: F = sum c_ij By_i Bz_j (column i nz + j)
-        b = sparse.csr_matrix(b)
+        a, b = a.toarray(), sparse.csr_matrix(b)
         return sparse.hstack([b.multiply(a[:, [i]]) for i in range(a.shape[1])], format="csr")
 
     slope_y, slope_z = N[:, 1] / -N[:, 0], N[:, 2] / -N[:, 0]

@@ -166,9 +166,19 @@ def integrate_configuration(
     v_floor = tol.VELOCITY_FLOOR_REL * size / span
     name = family.name
 
+    last: dict = {}
+
+    def field_at(l: float, t: float):
+        """(n(l), v(p(l), t)), kept for the last (l, t): each step's rate and the
+        singularity event ask at the same point."""
+        if last.get("at") != (l, t):
+            if last.get("l") != l:
+                last.update(l=l, n=family.normal(l), p=family.point(l), tangent=None)
+            last.update(at=(l, t), v=mechanism.velocity(last["p"], t))
+        return last["n"], last["v"]
+
     def normal_cos(l: float, t: float) -> float:
-        n = family.normal(l)
-        v = mechanism.velocity(family.point(l), t)
+        n, v = field_at(l, t)
         return float(n @ v) / (math.hypot(*v) + v_floor)  # 2 or 3 components
 
     # The start must already be a proper contact: wrong side and singular are told apart.
@@ -194,9 +204,10 @@ def integrate_configuration(
         )
 
     def rate(l: float, t: float) -> float:
-        return float(family.normal(l) @ family.tangent(l)) / float(
-            family.normal(l) @ mechanism.velocity(family.point(l), t)
-        )
+        n, v = field_at(l, t)
+        if last["tangent"] is None:
+            last["tangent"] = family.tangent(l)
+        return float(n @ last["tangent"]) / float(n @ v)
 
     # Starting on a bound of the travel and moving out of it: stop before integrating
     # (solve_ivp cannot take a zero-length first step to the event).

@@ -179,7 +179,7 @@ def test_banded_normal_equations_give_the_dense_least_squares_solution():
     ky, kz = _knots(-0.5, 0.5, 4), _knots(1.0, 3.5, 40)
     ny, nz = len(ky) - 4, len(kz) - 4
     y, z = rng.uniform(-0.5, 0.5, 3000), rng.uniform(1.0, 3.5, 3000)
-    By, Bz = _basis(ky, 3, y, 0), _basis(kz, 3, z, 0)
+    By, Bz = _basis(ky, 3, y, 0).toarray(), _basis(kz, 3, z, 0).toarray()
     A = np.einsum("ni,nj->nij", By, Bz).reshape(len(y), -1)
     # rows of very different weights, as the fit's points, slopes and smoothing have
     A[:1000] *= 1e3
@@ -245,3 +245,46 @@ def test_jet_gives_each_derivative_as_eval_does_and_matches_the_known_surface():
     assert np.abs(fyy - 0.4).max() < 0.05
     assert np.abs(fyz + 0.1).max() < 0.05
     assert np.abs(fzz + 0.507 * np.sin(1.3 * Z)).max() < 0.05
+
+
+def test_cell_polynomials_evaluate_the_b_spline_as_fitpack_does():
+    """The knot cells' bicubics (HeightSurface._cells) give F and every derivative up to
+    second order as FITPACK's own tensor-product evaluation (scipy's bisplev) does, on a
+    fit with a double knot (a break: C1 there) and with clipping outside the outline; a
+    NaN coordinate gives 0, as the basis' NaNs did."""
+    from scipy.interpolate import bisplev
+
+    points, normals = _samples()
+    surf = fit_surface(
+        points, normals, (-0.5, 0.5, 1.0, 3.5), (6, 12), 1e-8, 3.5, across=1.0, breaks=(2.2,)
+    )
+    assert np.sum(surf.knots_z == 2.2) == 2
+    rng = np.random.default_rng(5)
+    y, z = rng.uniform(-0.7, 0.7, 300), rng.uniform(0.8, 3.7, 300)
+    z[:3] = (2.2, 1.0, 3.5)  # on the break and at the ends
+    tck = (surf.knots_y, surf.knots_z, surf.coefficients.ravel(), 3, 3)
+    yc, zc = np.clip(y, -0.5, 0.5), np.clip(z, 1.0, 3.5)
+    orders = ((0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2))
+    for value, (dy, dz) in zip(surf.jet(y, z), orders, strict=True):
+        ref = np.array([bisplev(a, b, tck, dx=dy, dy=dz) for a, b in zip(yc, zc, strict=True)])
+        assert np.abs(value - ref).max() <= 1e-12 * max(1.0, np.abs(ref).max())
+    nan = surf.jet(np.array([np.nan, 0.0]), np.array([2.0, np.nan]))
+    assert all(np.array_equal(v, [0.0, 0.0]) for v in nan)
+
+
+def test_sparse_basis_is_the_b_spline_with_identity_coefficients_bit_for_bit():
+    """The fit's sparse basis rows (values and first and second derivatives, on crowded
+    knots with a double one) are exactly what evaluating the B-spline with identity
+    coefficients gives: the fitted surfaces do not move."""
+    from scipy.interpolate import BSpline
+
+    from shapecli.geometry.surface import _basis, _knots
+
+    kz = np.sort(np.concatenate([_knots(1.0, 3.5, 40), [2.2, 2.2]]))
+    x = np.random.default_rng(4).uniform(1.0, 3.5, 500)
+    x[:3] = (1.0, 2.2, 3.5)
+    n = len(kz) - 4
+    for d in range(3):
+        spline = BSpline(kz, np.eye(n), 3, extrapolate=False)
+        dense = (spline.derivative(d) if d else spline)(x)
+        assert np.array_equal(_basis(kz, 3, x, d).toarray(), dense)
