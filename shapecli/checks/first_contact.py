@@ -315,8 +315,7 @@ def _squeeze(a, b, found, smooth_gap, width: float, ga=None, gb=None):
         dx = np.where(found, np.abs(x2 - x1), 0.0)
         active = dx > width
         if not active.any():
-            lo, hi = np.minimum(x1, x2), np.maximum(x1, x2)
-            return 0.5 * (lo + hi)
+            return 0.5 * (x1 + x2)
         # probes that keep landing on the same side (a gap flat at the touch) bisect
         t = np.where(kept >= 2, 0.5, t)
         tl = 0.5 * width / np.where(active, dx, 1.0)

@@ -245,11 +245,10 @@ class HeightSurface:
         key = (which, derivative)
         if key not in cache:
             if which == "across":
-                n = len(self.knots_y) - 4
-                spline = BSpline(self.knots_y, np.eye(n), 3, extrapolate=False)
+                cache[key] = _derivative_basis(self.knots_y, 3, derivative)
             else:
                 spline = BSpline(self.knots_z, self.coefficients.T, 3, extrapolate=False)
-            cache[key] = spline.derivative(derivative) if derivative else spline
+                cache[key] = spline.derivative(derivative) if derivative else spline
         return cache[key]
 
     def point(self, y, z) -> NDArray[np.float64]:

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
@@ -166,16 +167,11 @@ def integrate_configuration(
     v_floor = tol.VELOCITY_FLOOR_REL * size / span
     name = family.name
 
-    last: dict = {}
-
+    @lru_cache(maxsize=4)
     def field_at(l: float, t: float):
-        """(n(l), v(p(l), t)), kept for the last (l, t): each step's rate and the
-        singularity event ask at the same point."""
-        if last.get("at") != (l, t):
-            if last.get("l") != l:
-                last.update(l=l, n=family.normal(l), p=family.point(l), tangent=None)
-            last.update(at=(l, t), v=mechanism.velocity(last["p"], t))
-        return last["n"], last["v"]
+        """(n(l), v(p(l), t)): each step's rate and the singularity event ask at the same
+        point."""
+        return family.normal(l), mechanism.velocity(family.point(l), t)
 
     def normal_cos(l: float, t: float) -> float:
         n, v = field_at(l, t)
@@ -205,9 +201,7 @@ def integrate_configuration(
 
     def rate(l: float, t: float) -> float:
         n, v = field_at(l, t)
-        if last["tangent"] is None:
-            last["tangent"] = family.tangent(l)
-        return float(n @ last["tangent"]) / float(n @ v)
+        return float(n @ family.tangent(l)) / float(n @ v)
 
     # Starting on a bound of the travel and moving out of it: stop before integrating
     # (solve_ivp cannot take a zero-length first step to the event).
