@@ -16,6 +16,7 @@ from shapecli.app.pipeline import synthesize_design
 from shapecli.config import ANGULAR_MECHANISMS, load_task, locate
 from shapecli.errors import ShapeError, TaskError
 from shapecli.export import export_files
+from shapecli.export.units import file_units
 from shapecli.plot._mpl import figure_bytes
 from shapecli.synth.task import Task
 
@@ -125,6 +126,15 @@ def write_all(out_dir: Path, files: dict[str, bytes]) -> list[Path]:
         return [write_atomic(out_dir / name, data) for name, data in files.items()]
     except OSError as e:
         raise fail(f"{out_dir}: cannot write there: {e.strerror or e}") from None
+
+
+def written_line(path: Path, design_units: str, asked: str | None = None) -> str:
+    """The report's line for a written file, naming the unit its lengths are in."""
+    unit = file_units(path.name, design_units, asked)
+    return f"wrote {path}" + (f" ({_UNIT_WORDS[unit]})" if unit else "")
+
+
+_UNIT_WORDS = {"mm": "mm", "in": "inches", "m": "metres"}
 
 
 def design_or_fail(task: Task, method: str = "exact", interpolation: str = "rbf"):

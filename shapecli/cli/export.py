@@ -20,6 +20,7 @@ from shapecli.cli.common import (
     export_or_fail,
     fail,
     write_all,
+    written_line,
 )
 from shapecli.config import EXPORT_FORMATS, design_part_model
 from shapecli.errors import ShapeError
@@ -139,9 +140,9 @@ def export(
             if path.parent.name.endswith("-meshes"):
                 meshes[path.parent] = meshes.get(path.parent, 0) + 1
             else:
-                typer.echo(f"wrote {path}")
+                typer.echo(written_line(path, design["units"], units.value if units else None))
         for folder, count in meshes.items():
-            typer.echo(f"wrote {folder}/ ({count} binary STL meshes)")
+            typer.echo(f"wrote {folder}/ ({count} binary STL meshes, metres)")
 
 
 def _robot_or_fail(source: str, design: dict, part_model, kind: str):

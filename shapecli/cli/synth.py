@@ -23,6 +23,7 @@ from shapecli.cli.common import (
     fail,
     load,
     write_all,
+    written_line,
 )
 from shapecli.cli.search import record, search_and_verify, search_lines
 from shapecli.cli.tables import fmt_t, hand_summary, summary
@@ -149,8 +150,9 @@ def synth(
             typer.echo("\n".join(searched))
         if verbose and not isinstance(design, HandDesign):
             _print_samples(design, times)
+        units = outcome.design_dict["units"]
         for path in written:
-            typer.echo(f"wrote {path}")
+            typer.echo(written_line(path, units))
     if not design.passed:
         hint = "" if isinstance(design, HandDesign) else " (see warnings above)"
         raise fail(f"{task.source}: design fails its checks{hint}", EXIT_CHECK_FAILED)

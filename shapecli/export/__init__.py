@@ -26,7 +26,7 @@ from shapecli.export.hand import HAND_FORMATS, hand_files
 from shapecli.export.mesh import to_3mf, to_stl, to_trimesh
 from shapecli.export.step import to_step
 from shapecli.export.svg import to_svg
-from shapecli.export.units import UNIT_SCALE, has_ocp
+from shapecli.export.units import MESH_FORMATS, MESH_UNITS, UNIT_SCALE, has_ocp
 from shapecli.geometry.part import Part, PartError, build_part
 
 __all__ = [
@@ -55,14 +55,13 @@ def _dxf(part, name, units):
     return to_dxf(part, name, units).encode()
 
 
-def _stl(part, name, units):
+def _stl(part, name, units, mesh_units=None):
+    return to_stl(part, UNIT_SCALE[(units, mesh_units or MESH_UNITS)])
 
-    return to_stl(part)
 
-
-def _3mf(part, name, units):
-
-    return to_3mf(part)
+def _3mf(part, name, units, mesh_units=None):
+    to = mesh_units or MESH_UNITS
+    return to_3mf(part, name, to, UNIT_SCALE[(units, to)])
 
 
 def _step(part, name, units):
@@ -116,11 +115,6 @@ def export_files(
     part, part_units = part_for_design(design, part_model, units)
     notes = family_annotations(design, part_units) if annotate else ()
     name = design["name"]
-    files = {
-        f"{name}.{fmt}": export_bytes(part, fmt, name, part_units, notes)
-        for fmt in formats
-        if fmt in EXPORTERS
-    }
     parts = [(name, part)]
     if has_assembly(design):
         scaled = dict(design)
@@ -129,9 +123,19 @@ def export_files(
                 design["gripper"], UNIT_SCALE[(design["units"], part_units)]
             )
         parts = assembly_parts(scaled, part)
+    # the part file's one object is named as the scene's node of that part
+    label = parts[0][0]
+    mesh_units = units or MESH_UNITS
+    files = {
+        f"{name}.{fmt}": export_bytes(part, fmt, name, part_units, notes, mesh_units, label)
+        for fmt in formats
+        if fmt in EXPORTERS
+    }
+    if has_assembly(design):
         for fmt in formats:
             if fmt in ASSEMBLY_FORMATS:
-                files[f"{name}-assembly.{fmt}"] = assembly_bytes(parts, fmt, name, part_units)
+                to = mesh_units if fmt in MESH_FORMATS else part_units
+                files[f"{name}-assembly.{fmt}"] = assembly_bytes(parts, fmt, name, part_units, to)
     if "glb" in formats:
         meshes = [(label, to_trimesh(p)) for label, p in parts]
         if closed_on is not None:
@@ -191,10 +195,23 @@ def _scaled_gripper(gripper: dict, scale: float) -> dict:
     return out
 
 
-def export_bytes(part: Part, fmt: str, name: str, units: str, annotations=()) -> bytes:
-    """One format's bytes; ``annotations`` (see :func:`family_annotations`) only for SVG."""
+def export_bytes(
+    part: Part,
+    fmt: str,
+    name: str,
+    units: str,
+    annotations=(),
+    mesh_units: str | None = None,
+    label: str | None = None,
+) -> bytes:
+    """One format's bytes of ``part`` (in ``units``); ``annotations`` (see
+    :func:`family_annotations`) only for SVG; STL and 3MF in ``mesh_units`` (default
+    :data:`~shapecli.export.units.MESH_UNITS`), the 3MF's object named ``label`` (default
+    ``name``)."""
     if fmt == "svg":
         return _svg(part, name, units, annotations)
+    if fmt in MESH_FORMATS:
+        return EXPORTERS[fmt](part, label or name, units, mesh_units)
     return EXPORTERS[fmt](part, name, units)
 
 

@@ -16,6 +16,8 @@ from shapecli.export.dxf import INSUNITS
 from shapecli.export.mesh import to_trimesh
 from shapecli.export.step import to_step_assembly
 from shapecli.export.svg import to_svg_assembly
+from shapecli.export.threemf import to_3mf_objects
+from shapecli.export.units import UNIT_SCALE
 from shapecli.geometry.part import Part, signed_area
 from shapecli.targets.objects import mirror_point
 
@@ -86,34 +88,26 @@ def assembly_parts(design: dict, finger: Part) -> list[tuple[str, Part]]:
     return parts
 
 
-def assembly_bytes(parts, fmt: str, name: str, units: str) -> bytes:
-    """One assembly file's bytes."""
+def assembly_bytes(parts, fmt: str, name: str, units: str, to_units: str | None = None) -> bytes:
+    """One assembly file's bytes: the parts are in ``units``; STL and 3MF are written in
+    ``to_units`` (default ``units``), the 3MF with one object per part, named as the part."""
     if fmt == "svg":
         return to_svg_assembly(parts, name, units).encode()
     if fmt == "dxf":
         return _dxf(parts, units).encode()
     if fmt == "step":
         return to_step_assembly(parts, name, units)
-    meshes = [_mesh(part) for _, part in parts]
+    to_units = to_units or units
+    meshes = [to_trimesh(part, UNIT_SCALE[(units, to_units)]) for _, part in parts]
     if fmt == "stl":
         import trimesh
 
         return trimesh.util.concatenate(meshes).export(file_type="stl")
     if fmt == "3mf":
-        import trimesh
-
-        scene = trimesh.Scene()
-        for (label, _), mesh in zip(parts, meshes, strict=True):
-            scene.add_geometry(mesh, node_name=label, geom_name=label)
-        buffer = io.BytesIO()
-        scene.export(buffer, file_type="3mf")
-        return buffer.getvalue()
+        pairs = zip(parts, meshes, strict=True)
+        objects = [(label, m.vertices, m.faces) for (label, _), m in pairs]
+        return to_3mf_objects(objects, to_units, f"{name} assembly")
     raise ValueError(f"no assembly export for {fmt!r}; expected one of {ASSEMBLY_FORMATS}")
-
-
-def _mesh(part: Part):
-
-    return to_trimesh(part)
 
 
 def _dxf(parts, units: str) -> str:

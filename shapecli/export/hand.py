@@ -1,12 +1,12 @@
-"""A hand design's exports from its design file alone (issue "Spatial synthesis", file
-contract): ``NAME.stl`` and ``NAME.3mf`` finger 0 in W at t = 0 as a mesh, ``NAME.step`` as a
-B-rep whose working face is the fitted spline itself (:mod:`shapecli.export.step_finger`),
-``NAME-assembly.stl`` the fingers and the palm, ``NAME.glb`` the same as a glTF scene (one
-node per part, metres), ``NAME-drawing.svg`` and ``.dxf`` the finger's drawing
-(:mod:`shapecli.export.drawing`). The finger is rebuilt from the file's surface spline (its
-own knots and coefficients), joint and part section, so ``shapecli export`` and ``synth``
-write the same bytes. The renders are :func:`shapecli.plot.hand.render_files`'.
-"""
+"""A hand design's exports from its design file alone: ``NAME.stl`` and ``NAME.3mf`` finger 0
+in W at t = 0 as a mesh (millimetres unless asked: STL has no unit and slicers read mm),
+``NAME.step`` as a B-rep whose working face is the fitted spline itself
+(:mod:`shapecli.export.step_finger`), ``NAME-assembly.stl`` and ``.3mf`` the fingers and the
+palm, ``NAME.glb`` the same as a glTF scene (one node per part, metres, +Y up),
+``NAME-drawing.svg`` and ``.dxf`` the finger's drawing (:mod:`shapecli.export.drawing`). The
+finger is rebuilt from the file's surface spline (its own knots and coefficients), joint and
+part section, so ``shapecli export`` and ``synth`` write the same bytes. The renders are
+:func:`shapecli.plot.hand.render_files`'."""
 
 from __future__ import annotations
 
@@ -16,7 +16,8 @@ from shapecli.errors import ExportError
 from shapecli.export.drawing import drawing_dxf, drawing_svg, finger_views, scaled_views
 from shapecli.export.glb import first_contact_of, to_glb
 from shapecli.export.step_finger import to_step_finger
-from shapecli.export.units import UNIT_SCALE, has_ocp
+from shapecli.export.threemf import to_3mf_objects
+from shapecli.export.units import MESH_UNITS, UNIT_SCALE, has_ocp
 from shapecli.geometry.finger_solid import finger_solid, hand_assembly, to_trimesh
 from shapecli.geometry.surface import HeightSurface
 
@@ -77,20 +78,32 @@ def hand_files(
     surface = HeightSurface.from_dict(design["surface"])
     hand = design["hand"]
     solid = finger_solid(surface, design["mechanism"], hand["part"], tol.FINGER_MESH_GRID)
+    # meshes (STL, 3MF) in millimetres unless asked: STL has no unit, slicers read mm
+    mesh_units = units or MESH_UNITS
+    mesh_scale = UNIT_SCALE[(design["units"], mesh_units)]
     finger = to_trimesh(solid)
-    finger.apply_scale(scale)
+    finger.apply_scale(mesh_scale)
     parts = [to_trimesh(p) for p in hand_assembly(solid, hand)]
     for part in parts:
-        part.apply_scale(scale)
+        part.apply_scale(mesh_scale)
+    names = [f"finger-{k}" for k in range(len(parts) - 1)] + ["palm"]
     files = {}
     if "stl" in formats:
         files[f"{name}.stl"] = finger.export(file_type="stl")
     if "3mf" in formats:
-        files[f"{name}.3mf"] = finger.export(file_type="3mf")
+        files[f"{name}.3mf"] = to_3mf_objects(
+            [("finger-0", finger.vertices, finger.faces)], mesh_units, f"{name} finger"
+        )
     if "step" in formats:
         files[f"{name}.step"] = to_step_finger(design, to_units)
     if "stl" in formats:
         files[f"{name}-assembly.stl"] = trimesh.util.concatenate(parts).export(file_type="stl")
+    if "3mf" in formats:
+        files[f"{name}-assembly.3mf"] = to_3mf_objects(
+            [(k, p.vertices, p.faces) for k, p in zip(names, parts, strict=True)],
+            mesh_units,
+            f"{name} assembly",
+        )
     if "svg" in formats or "dxf" in formats:
         views = finger_views(design, solid)
         if scale != 1.0:
@@ -99,18 +112,19 @@ def hand_files(
             files[f"{name}-drawing.svg"] = drawing_svg(views, name, to_units).encode()
         if "dxf" in formats:
             files[f"{name}-drawing.dxf"] = drawing_dxf(views, name, to_units).encode()
-    if "glb" in formats:
+    if "glb" in formats:  # in metres: the mesh units' scene, converted by to_glb
         scene = parts
         if closed_on is not None:
             closed, shape = closed_hand(design, solid, closed_on)
-            shape.apply_scale(scale)
+            shape.apply_scale(mesh_scale)
             scene = [to_trimesh(p) for p in hand_assembly(closed, hand)]
             for part in scene:
-                part.apply_scale(scale)
+                part.apply_scale(mesh_scale)
             scene.append(shape)
-        names = [f"finger-{k}" for k in range(len(parts) - 1)] + ["palm"]
-        names += ["object"] * (len(scene) - len(names))
+        labels = names + ["object"] * (len(scene) - len(names))
         files[f"{name}.glb"] = to_glb(
-            list(zip(names, ((p.vertices, p.faces) for p in scene), strict=True)), to_units
+            list(zip(labels, ((p.vertices, p.faces) for p in scene), strict=True)),
+            mesh_units,
+            z_up=True,
         )
     return files

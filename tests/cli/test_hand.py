@@ -157,7 +157,7 @@ def test_finger_and_hand_meshes_are_solids(mlab):
     hand = trimesh.load(out / "mlab-hand-assembly.stl")
     bodies = hand.split(only_watertight=False)
     assert len(bodies) == 4  # three fingers and the palm
-    palm = np.pi * 2.0**2 * 0.25
+    palm = np.pi * 2.0**2 * 0.25 * 25.4**3  # a 2 in disk 0.25 in thick; meshes in mm
     assert hand.volume == pytest.approx(3 * finger.volume + palm, rel=2e-3)
     for fam in ("enveloping", "cylinders", "fingertip", "pinch", "lying"):
         assert (out / f"mlab-hand-{fam}.png").read_bytes()[:4] == b"\x89PNG"
@@ -171,7 +171,8 @@ def test_finger_step_reimports_as_one_solid_with_the_stl_volume(mlab):
     out, _ = mlab
     solids, volume, valid = step_solids((out / "mlab-hand.step").read_bytes(), "in")
     assert solids == 1 and valid
-    assert volume == pytest.approx(trimesh.load(out / "mlab-hand.stl").volume, rel=1e-2)
+    stl_mm = trimesh.load(out / "mlab-hand.stl").volume  # STL in millimetres
+    assert volume * 25.4**3 == pytest.approx(stl_mm, rel=1e-2)
 
 
 @pytest.mark.parametrize(

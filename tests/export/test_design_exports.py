@@ -16,7 +16,8 @@ from shapecli.config import EXPORT_FORMATS
 from shapecli.errors import ExportError
 from shapecli.export import HAND_FORMATS, export_files
 from shapecli.export.step import step_solids
-from shapecli.export.units import METRES
+from shapecli.export.glb import Y_UP_FROM_Z_UP
+from shapecli.export.units import METRES, UNIT_SCALE
 from shapecli.geometry.surface import HeightSurface
 from tests.helpers import SHIPPED, SPATIAL, read_glb
 
@@ -37,7 +38,9 @@ def test_every_design_exports_every_applicable_format(path, shipped, runner, tmp
     formats = HAND_FORMATS if hand else EXPORT_FORMATS
     files = _export(runner, folder, tmp_path, *(f"--{f}" for f in formats))
     name, units = design["name"], design["units"]
+    # meshes are written in millimetres whatever the design's unit (STL has none)
     stl = trimesh.load(io.BytesIO(files[f"{name}.stl"]), file_type="stl")
+    to_mm = UNIT_SCALE[(units, "mm")]
     assert stl.is_watertight and stl.volume > 0
     if f"{name}.3mf" in files:
         solid = trimesh.load(io.BytesIO(files[f"{name}.3mf"]), file_type="3mf")
@@ -47,7 +50,7 @@ def test_every_design_exports_every_applicable_format(path, shipped, runner, tmp
     # a hand's B-rep fits its back and its sides; the mesh's own volume moves 0.6 % from
     # its 17 x 81 grid to 41 x 801 (the web's rim, the back's facets)
     rel = 1e-2 if hand else 5e-3
-    assert solids == 1 and valid and volume == pytest.approx(stl.volume, rel=rel)
+    assert solids == 1 and valid and volume * to_mm**3 == pytest.approx(stl.volume, rel=rel)
     if hand:  # a B-rep with the spline's own surface, not the faceted fallback
         assert b"B_SPLINE_SURFACE_WITH_KNOTS" in step and len(step) < 2_000_000
     else:
@@ -63,9 +66,12 @@ def test_every_design_exports_every_applicable_format(path, shipped, runner, tmp
     nodes = read_glb(files[f"{name}.glb"])
     lo = np.min([v[0] for v in nodes.values()], axis=0)
     hi = np.max([v[1] for v in nodes.values()], axis=0)
-    # the scene holds every part: at least finger 0, in metres (both float32: 1e-7 m)
-    assert np.all(lo <= stl.bounds[0] * METRES[units] + 1e-7)
-    assert np.all(hi >= stl.bounds[1] * METRES[units] - 1e-7)
+    # the scene holds every part: at least finger 0, in metres (both float32: 1e-7 m), a
+    # hand's turned from W's Z-up to glTF's Y-up
+    turn = Y_UP_FROM_Z_UP if hand else np.eye(3)
+    corners = trimesh.bounds.corners(stl.bounds) @ turn.T * METRES["mm"]
+    assert np.all(lo <= corners.min(0) + 1e-7)
+    assert np.all(hi >= corners.max(0) - 1e-7)
     # synth's own exports are the same bytes as export's, from the file alone
     for written in folder.iterdir():
         if written.suffix in (".stl", ".svg") and written.name in files:
@@ -76,13 +82,15 @@ def test_a_hand_design_exports_its_finger_and_assembly(shipped, runner, tmp_path
     folder, _ = shipped.synth("mlab_hand.resolved")
     files = _export(runner, folder, tmp_path, "--stl", "--glb", "--units", "mm")
     finger = trimesh.load(io.BytesIO(files["mlab-hand.stl"]), file_type="stl")
-    inches = trimesh.load(folder / "mlab-hand.stl")
+    inches = export_files(json.loads((folder / "design.json").read_text()), None, ["stl"], "in")
+    inches = trimesh.load(io.BytesIO(inches["mlab-hand.stl"]), file_type="stl")
     assert finger.volume == pytest.approx(inches.volume * 25.4**3, rel=1e-6)  # float32 STL
     nodes = read_glb(files["mlab-hand.glb"])
     assert set(nodes) == {"finger-0", "finger-1", "finger-2", "palm"}
     lo, hi = nodes["finger-0"]
-    assert np.allclose(lo, inches.bounds[0] * 0.0254, atol=1e-7)  # float32 files
-    assert np.allclose(hi, inches.bounds[1] * 0.0254, atol=1e-7)
+    corners = trimesh.bounds.corners(inches.bounds) @ Y_UP_FROM_Z_UP.T * 0.0254
+    assert np.allclose(lo, corners.min(0), atol=1e-7)  # float32 files
+    assert np.allclose(hi, corners.max(0), atol=1e-7)
 
 
 def test_a_format_no_exporter_has_is_refused(shipped):
@@ -166,7 +174,8 @@ def test_the_hand_scene_closed_on_a_sphere_has_every_finger_touching_it(shipped,
     k = next(i for i, c in enumerate(checks) if c["type"] == "sphere")
     files = _export(runner, folder, tmp_path, "--glb", "--closed-on", str(k))
     scene = trimesh.load(io.BytesIO(files["mlab-hand.glb"]), file_type="glb")
-    centre, r = np.asarray(checks[k]["center"]) * 0.0254, checks[k]["radius"] * 0.0254
+    centre = Y_UP_FROM_Z_UP @ np.asarray(checks[k]["center"]) * 0.0254  # glTF's Y-up
+    r = checks[k]["radius"] * 0.0254
     for name in ("finger-0", "finger-1", "finger-2"):
         gap = np.linalg.norm(scene.geometry[name].vertices - centre, axis=1) - r
         assert -1e-7 <= gap.min() <= 1e-5  # metres: touching, not entering

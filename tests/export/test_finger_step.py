@@ -60,10 +60,10 @@ def test_the_finger_step_carries_the_fitted_spline(shipped):
     data = (folder / "mlab-hand.step").read_bytes()
     assert len(data) < 2_000_000
     solids, volume, valid = step_solids(data, "in")
-    stl = trimesh.load(folder / "mlab-hand.stl")
+    stl = trimesh.load(folder / "mlab-hand.stl")  # in millimetres
     assert solids == 1 and valid
     # the mesh's own volume moves 0.6 % from its 17 x 81 grid to 41 x 801
-    assert volume == pytest.approx(stl.volume, rel=1e-2)
+    assert volume * 25.4**3 == pytest.approx(stl.volume, rel=1e-2)
     shape = _read(data)
     assert self_intersections(shape) == 0
     splines, faces = _bspline_faces(shape)
