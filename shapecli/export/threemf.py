@@ -12,8 +12,6 @@ from __future__ import annotations
 
 import io
 import zipfile
-from xml.sax.saxutils import quoteattr
-
 import numpy as np
 
 __all__ = ["THREEMF_UNITS", "to_3mf_objects"]
@@ -64,7 +62,7 @@ def to_3mf_objects(objects, units: str, title: str) -> bytes:
         "<resources>",
     ]
     for k, (name, vertices, faces) in enumerate(objects, start=1):
-        body.append(f'<object id="{k}" name={quoteattr(name)} type="model">')
+        body.append(f'<object id="{k}" name="{_escape(name)}" type="model">')
         body.append(_mesh_xml(vertices, faces))
         body.append("</object>")
     body.append("</resources>")
@@ -85,4 +83,7 @@ def to_3mf_objects(objects, units: str, title: str) -> bytes:
 
 
 def _escape(text: str) -> str:
-    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    """XML text and attribute values (xml.sax.saxutils would import urllib)."""
+    for plain, entity in (("&", "&amp;"), ("<", "&lt;"), (">", "&gt;"), ('"', "&quot;")):
+        text = text.replace(plain, entity)
+    return text
