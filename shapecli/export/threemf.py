@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import io
 import zipfile
+
 import numpy as np
 
 __all__ = ["THREEMF_UNITS", "to_3mf_objects"]
