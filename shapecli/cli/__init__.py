@@ -3,13 +3,13 @@
 
 Exit codes: 0 success; 1 the design was made but fails its checks; 2 the task cannot be
 used (bad file, bad values, or constraints no shape can meet), nothing written.
+
+Each command's module is imported when the command runs (:mod:`shapecli.cli.root`).
 """
 
-from shapecli.cli import batch, check, export, plot, simulate, stability, synth, tasks
-from shapecli.cli.common import EXIT_BAD_INPUT, EXIT_CHECK_FAILED, app
+from shapecli.cli.root import EXIT_BAD_INPUT, EXIT_CHECK_FAILED, app
 
 __all__ = ["EXIT_BAD_INPUT", "EXIT_CHECK_FAILED", "app", "main"]
-_COMMANDS = (synth, export, check, simulate, plot, stability, batch, tasks)  # each registers itself
 
 
 def main() -> None:

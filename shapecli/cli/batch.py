@@ -25,16 +25,8 @@ from shapecli.app.executors import (
     run_serial,
 )
 from shapecli.app.files import write_atomic
-from shapecli.cli.common import (
-    EXIT_BAD_INPUT,
-    EXIT_CHECK_FAILED,
-    JsonOption,
-    QuietOption,
-    VerboseOption,
-    app,
-    emit_json,
-    fail,
-)
+from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_json, fail
+from shapecli.cli.root import EXIT_BAD_INPUT, EXIT_CHECK_FAILED, app
 from shapecli.cli.tables import batch_table
 
 

@@ -12,16 +12,9 @@ import typer
 from shapecli.checks.grasp import summarize
 from shapecli.checks.hand import summary_rows
 from shapecli.checks.recheck import check_design_file, check_hand_design_file
-from shapecli.cli.common import (
-    EXIT_CHECK_FAILED,
-    JsonOption,
-    QuietOption,
-    VerboseOption,
-    angular_design,
-    app,
-    emit_json,
-    fail,
-)
+from shapecli.cli.common import angular_design
+from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_json, fail
+from shapecli.cli.root import EXIT_CHECK_FAILED, app
 from shapecli.cli.tables import first_contact_table, hand_contact_table, whole_part_line
 from shapecli.config import design_mechanism, design_part_model
 from shapecli.design.part import clearance_of_part

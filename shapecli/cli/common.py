@@ -1,100 +1,22 @@
-"""What every command shares: the typer app, the common options, exit codes, loading a task,
-writing files atomically and failing with a located message (only ``cli`` prints or exits)."""
+"""What the commands that load a task or a design share: loading a task, exporting and
+writing files atomically, each failing with a located message (only ``cli`` prints or
+exits; the options are :mod:`shapecli.cli.options`)."""
 
 from __future__ import annotations
 
-import json
-from enum import StrEnum
 from pathlib import Path
-from typing import Annotated
 
-import typer
-
-from shapecli import __version__
 from shapecli.app.files import write_atomic
 from shapecli.app.pipeline import synthesize_design
+from shapecli.cli.options import (
+    fail,
+)
 from shapecli.config import ANGULAR_MECHANISMS, load_task, locate
 from shapecli.errors import ShapeError, TaskError
 from shapecli.export import export_files
 from shapecli.export.units import file_units
 from shapecli.plot._mpl import figure_bytes
 from shapecli.synth.task import Task
-
-app = typer.Typer(
-    name="shapecli",
-    help=(
-        "Shape for contact: compute the shape of a rigid finger, gripper jaw or cam from the "
-        "contacts it must make, for a known 1-DOF mechanism (Rodriguez, CMU 2013)."
-    ),
-    no_args_is_help=True,
-    rich_markup_mode="markdown",
-    add_completion=True,
-    pretty_exceptions_enable=False,
-)
-
-
-EXIT_CHECK_FAILED = 1
-
-
-EXIT_BAD_INPUT = 2
-
-
-OutOption = Annotated[
-    Path | None, typer.Option("--out", "-o", help="Output folder (default: out/NAME).")
-]
-
-
-QuietOption = Annotated[bool, typer.Option("--quiet", "-q", help="Print only problems.")]
-
-
-JsonOption = Annotated[
-    bool, typer.Option("--json", help="Machine-readable JSON on stdout instead of the report.")
-]
-
-
-VerboseOption = Annotated[bool, typer.Option("--verbose", "-v", help="More detail in the report.")]
-
-
-def emit_json(data) -> None:
-
-    typer.echo(json.dumps(data, indent=1, default=str))
-
-
-class Units(StrEnum):
-    mm = "mm"
-    inch = "in"
-
-
-class Method(StrEnum):
-    exact = "exact"
-    field = "field"
-
-
-class Interpolation(StrEnum):
-    rbf = "rbf"
-    linear = "linear"
-
-
-def _version(value: bool) -> None:
-    if value:
-        typer.echo(f"shapecli {__version__}")
-        raise typer.Exit()
-
-
-@app.callback()
-def _main(
-    version: Annotated[
-        bool,
-        typer.Option("--version", callback=_version, is_eager=True, help="Print the version."),
-    ] = False,
-) -> None:
-    pass
-
-
-def fail(message: str, code: int = EXIT_BAD_INPUT) -> typer.Exit:
-    """Print ``message`` to stderr; the Exit to raise (2: the input cannot be used)."""
-    typer.echo(message, err=True)
-    return typer.Exit(code)
 
 
 def load(path: Path) -> Task:

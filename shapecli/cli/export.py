@@ -9,19 +9,17 @@ from typing import Annotated
 
 import typer
 
-from shapecli.cli.common import (
+from shapecli.cli.common import export_or_fail, write_all, written_line
+from shapecli.cli.options import (
     JsonOption,
     OutOption,
     QuietOption,
     Units,
     VerboseOption,
-    app,
     emit_json,
-    export_or_fail,
     fail,
-    write_all,
-    written_line,
 )
+from shapecli.cli.root import app
 from shapecli.config import EXPORT_FORMATS, design_part_model
 from shapecli.errors import ShapeError
 from shapecli.export import is_hand_design, part_for_design

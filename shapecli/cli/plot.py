@@ -7,18 +7,9 @@ from typing import Annotated
 
 import typer
 
-from shapecli.cli.common import (
-    JsonOption,
-    OutOption,
-    QuietOption,
-    VerboseOption,
-    app,
-    design_or_fail,
-    emit_json,
-    fail,
-    load,
-    save_figure,
-)
+from shapecli.cli.common import design_or_fail, load, save_figure
+from shapecli.cli.options import JsonOption, OutOption, QuietOption, VerboseOption, emit_json, fail
+from shapecli.cli.root import app
 from shapecli.cli.tables import summary
 from shapecli.plot.planar import figures
 

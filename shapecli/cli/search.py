@@ -16,7 +16,8 @@ from shapecli.app.search import (
     search_section,
 )
 from shapecli.app.staged import grasp_stages, run_staged_search
-from shapecli.cli.common import EXIT_CHECK_FAILED, fail
+from shapecli.cli.options import fail
+from shapecli.cli.root import EXIT_CHECK_FAILED
 from shapecli.config import locate
 from shapecli.errors import ShapeError
 

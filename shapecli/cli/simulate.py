@@ -10,15 +10,9 @@ from typing import Annotated
 
 import typer
 
-from shapecli.cli.common import (
-    EXIT_CHECK_FAILED,
-    JsonOption,
-    QuietOption,
-    app,
-    emit_json,
-    fail,
-    write_all,
-)
+from shapecli.cli.common import write_all
+from shapecli.cli.options import JsonOption, QuietOption, emit_json, fail
+from shapecli.cli.root import EXIT_CHECK_FAILED, app
 from shapecli.cli.tables import simulation_table
 from shapecli.config import design_part_model
 from shapecli.errors import ShapeError

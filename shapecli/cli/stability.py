@@ -10,18 +10,9 @@ import typer
 
 from shapecli.app.files import write_atomic
 from shapecli.checks.stability import study as stability_study
-from shapecli.cli.common import (
-    JsonOption,
-    OutOption,
-    QuietOption,
-    VerboseOption,
-    app,
-    design_or_fail,
-    emit_json,
-    fail,
-    load,
-    save_figure,
-)
+from shapecli.cli.common import design_or_fail, load, save_figure
+from shapecli.cli.options import JsonOption, OutOption, QuietOption, VerboseOption, emit_json, fail
+from shapecli.cli.root import app
 from shapecli.config import locate
 from shapecli.errors import ShapeError
 from shapecli.plot.stability import stability_figure

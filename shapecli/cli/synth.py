@@ -10,21 +10,18 @@ from typing import Annotated
 import typer
 
 from shapecli.app.pipeline import Options, run
-from shapecli.cli.common import (
-    EXIT_CHECK_FAILED,
+from shapecli.cli.common import load, write_all, written_line
+from shapecli.cli.options import (
     Interpolation,
     JsonOption,
     Method,
     OutOption,
     QuietOption,
     VerboseOption,
-    app,
     emit_json,
     fail,
-    load,
-    write_all,
-    written_line,
 )
+from shapecli.cli.root import EXIT_CHECK_FAILED, app
 from shapecli.cli.search import record, search_and_verify, search_lines
 from shapecli.cli.tables import fmt_t, hand_summary, summary
 from shapecli.config import locate

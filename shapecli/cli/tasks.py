@@ -11,15 +11,8 @@ import typer
 
 from shapecli.app.files import write_atomic
 from shapecli.app.starters import PLANNED_STARTERS, STARTERS, starter
-from shapecli.cli.common import (
-    EXIT_BAD_INPUT,
-    JsonOption,
-    QuietOption,
-    VerboseOption,
-    app,
-    emit_json,
-    fail,
-)
+from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_json, fail
+from shapecli.cli.root import EXIT_BAD_INPUT, app
 from shapecli.config import TaskModel, load_task
 from shapecli.config.search import load_search_space
 from shapecli.errors import TaskError
