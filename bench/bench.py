@@ -2,7 +2,7 @@
 
 For each shipped task: the median in-process core time (solver + local verification) and
 the median end-to-end `shapecli synth` wall time; then `shapecli --help`. Targets on the
-2-core reference machine (issue "Planar synthesis core"): core <= 20 ms for a 200-sample
+2-core reference machine: core <= 20 ms for a 200-sample
 family, CLI end-to-end <= 1.0 s, `--help` <= 0.3 s.
 """
 
@@ -19,8 +19,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 SHAPECLI = [sys.executable, "-m", "shapecli"]
 CORE_TARGET_S, CLI_TARGET_S, HELP_TARGET_S = 0.020, 1.0, 0.3
-HAND_TARGET_S = 8.0  # issue "Design search": the resolved MLab file end to end on 2 cores
-START_TARGET_S = 0.050  # issue "Design search": a later family's least-bending start
+HAND_TARGET_S = 8.0  # the resolved MLab file end to end on 2 cores
+START_TARGET_S = 0.050  # a later family's least-bending start
 
 
 def median_time(fn, repeat: int) -> float:
@@ -66,7 +66,7 @@ def start_choice(tasks: list[Path]) -> bool:
     return ok
 
 
-SIM_TARGET_S = 0.5  # issue "Physics check": per object and protocol step, one core
+SIM_TARGET_S = 0.5  # per object and protocol step, one core
 
 
 def simulate_times() -> bool:

@@ -3,7 +3,7 @@
 :func:`hand_specifications`), and its speed-up from one job to two.
 
 Prints a table: task, evaluations, time, a candidate's mean screen time on one core, margin,
-passed; then the speed-up of the search from --jobs 1 to --jobs 2 and the issue's bars,
+passed; then the speed-up of the search from --jobs 1 to --jobs 2 and the quality bars,
 each PASS or FAIL (the exit status counts failing rows and bars). Not part of `make test`
 (minutes, and timing).
 """
@@ -56,7 +56,7 @@ def _scaled(node, factor: float, key: str = ""):
 
 
 def hand_specifications() -> dict[str, dict]:
-    """The MLab specification, and changed as a new user would (issue "Design search"), as
+    """The MLab specification, and changed as a new user would, as
     task data: palm radius 1.75, 2.25 and 2.5 in (the joint moved with it), every object range
     x0.8 and x1.2, the task in mm, the three sphere and cylinder grasps alone, the pinch
     alone, the fingertip spheres held at 2.9 in."""
@@ -184,7 +184,7 @@ def _seeded(task: Path, out: Path, jobs: int, budget: int, seed: int) -> tuple[b
 
 
 def _bars(bars: list[tuple[str, bool]]) -> int:
-    """Print the issue's quality bars, each PASS or FAIL; how many fail."""
+    """Print the quality bars, each PASS or FAIL; how many fail."""
     if bars:
         print("\nbars:")
     for text, ok in bars:

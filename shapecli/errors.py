@@ -71,7 +71,7 @@ class TaskError(_ContextError):
 
 @dataclass
 class InfeasibleFamily(_ContextError):
-    """A contact family the mechanism cannot produce (DESIGN.md §2, failure modes).
+    """A contact family the mechanism cannot produce (docs/conventions.md §2, failure modes).
 
     Attributes
     ----------

@@ -130,7 +130,7 @@ __all__ = [
     "STEP_VOLUME_DEFLECTION_REL",
 ]
 
-# scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (DESIGN.md §2 asks
+# scipy.integrate.solve_ivp relative tolerance for the scalar ODE t(l) (docs/conventions.md §2 asks
 # rtol <= 1e-10). 1e-12 keeps the closed-form comparison (<= 1e-8) two orders clear.
 ODE_RTOL = 1e-12
 # Absolute tolerance for t, set per family as ODE_ATOL_REL * size / |v| at its start: an
@@ -171,7 +171,7 @@ INTERSECT_TOL_REL = 1e-12
 # above the solver's own error (~1e-10 rad).
 CONFLICT_ANGLE = 1e-6
 
-# Quality bar of the local verification (issue "Planar synthesis core"): a shipped design
+# Quality bar of the local verification: a shipped design
 # must meet its contacts to these tolerances; the CLI warns above them.
 VERIFY_NORMAL_DEG = 1e-6
 VERIFY_POSITION_REL = 1e-9
@@ -244,7 +244,7 @@ LINKAGE_CHECK_POINTS = 4001
 LINKAGE_DEAD_REL = 1e-3
 
 # The vector-field method (synth/field.py, thesis §7.1): loci of FIELD_CONSTRAINTS
-# constraints at FIELD_CONFIGS configurations (the 100 x 240 samples of the issue's
+# constraints at FIELD_CONFIGS configurations (the 100 x 240 samples of the
 # reference measurement), a thin-plate RBF on the FIELD_NEIGHBORS nearest samples, the
 # integral curve traced at this relative tolerance.
 FIELD_CONSTRAINTS = 100
@@ -262,7 +262,7 @@ FIELD_END_MARGIN = 0.02
 
 # First-contact simulation (shapecli.checks.first_contact): the closing effector is screened on
 # FIRST_CONTACT_GRID configurations and the first touch bisected to this fraction of the
-# travel (the issue's bar: <= 1e-9 of the travel).
+# travel (the quality bar: <= 1e-9 of the travel).
 FIRST_CONTACT_GRID = 512
 FIRST_CONTACT_TOL_REL = 1e-10
 
@@ -275,7 +275,7 @@ STABILITY_UPSAMPLE = 8
 
 # A planned first contact is met when the simulated contact normal is within this angle of
 # the planned one and the contact point within FIRST_CONTACT_POINT_REL x the object's size
-# (disk radius, crack width) of it: the issue's bar for "geometrically correct grasps"
+# (disk radius, crack width) of it: the quality bar for "geometrically correct grasps"
 # (thesis §8.2.2), two orders above what the exact solver leaves (~1e-8 deg, ~1e-12).
 FIRST_CONTACT_NORMAL_DEG = 0.05
 FIRST_CONTACT_POINT_REL = 1e-6
@@ -343,7 +343,7 @@ SURFACE_MIN_FACING = 0.1
 # contact placed on the outline's edge by design (an offset equal to the half width) lands
 # there only to rounding (~1e-16), which must not refuse it.
 SURFACE_OUTLINE_SLACK_REL = 1e-12
-# The spatial finger's bars (issue "Spatial synthesis"): exact strips within 1e-6 deg before
+# The spatial finger's bars: exact strips within 1e-6 deg before
 # fitting; after fitting every constraint within 0.25 deg of its normal and 0.01 in of its
 # point (2.3e-3 of the MLab task's 4.28 in size -- its strips' extent: 0.0098 in; relative
 # here so mm tasks get the same share); first contacts within 0.5 deg of plan (and of the
@@ -555,7 +555,7 @@ SIM_SETTLE_CHUNK_S = 0.05
 SIM_SETTLE_MAX = 5
 SIM_HELD_SHARE = 0.2
 # A lifted disk (shapecli.sim.lift) has reached its planned lift when it rests within 2 % of
-# its radius of it: the issue's bar for a settled contact, in the lift's one coordinate.
+# its radius of it: the quality bar for a settled contact, in the lift's one coordinate.
 SIM_LIFT_REACHED_REL = 0.02
 # An object placed where it overlaps a finger or the palm by more than 2 % of its radius
 # (the open hand's fingers, a turned long object) is not simulated: MuJoCo would throw it

@@ -61,8 +61,8 @@ class TaskResult:
     time_s: float = 0.0
     outputs: list[str] = field(default_factory=list)
     sweep: dict = field(default_factory=dict)
-    # the design's first-contact checks (DESIGN.md §2, "global"): objects checked / failed;
-    # zero checked for a design without grasp targets
+    # the design's first-contact checks (docs/conventions.md §2, "global"): objects checked /
+    # failed; zero checked for a design without grasp targets
     first_contact_checked: int = 0
     first_contact_failed: int = 0
 

@@ -1,5 +1,5 @@
-"""Where along one stage's parameter no two grasps claim one part of the finger (issue
-"Design search"; :mod:`shapecli.synth.claims`).
+"""Where along one stage's parameter no two grasps claim one part of the finger
+(:mod:`shapecli.synth.claims`).
 
 A hand stage whose start passes only in a window a fraction of a degree wide (the MLab
 Hand's cylinder pad: below it the pad lies inside the enveloped spheres, above it the

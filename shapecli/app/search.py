@@ -1,4 +1,4 @@
-"""Design search (thesis §9.2; issue "Design search"): a task file's free parameters
+"""Design search (thesis §9.2): a task file's free parameters
 (:mod:`shapecli.config.search`) chosen so that every object passes every check, with the
 largest margin (:mod:`shapecli.checks.margin`).
 

@@ -1,4 +1,4 @@
-"""A hand specification searched grasp by grasp (issue "Design search"; thesis §8.2.2: the
+"""A hand specification searched grasp by grasp (thesis §8.2.2: the
 finger's regions, proximal to distal, each shaped for its grasp).
 
 A hand's grasps lie along the finger in task order, and a grasp's strip is bridged from

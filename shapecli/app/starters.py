@@ -95,7 +95,7 @@ contacts:
     start_deg: 30
 """,
     "mlab-hand": """\
-# The MLab Hand's finger (thesis §8.2.3, Fig. 34-39; DESIGN.md §6) as a specification, in
+# The MLab Hand's finger (thesis §8.2.3, Fig. 34-39; docs/conventions.md §6) as a specification, in
 # inches as in the thesis: what the hand must grasp, not how the finger does it. The design
 # search finds the rest, grasp by grasp (`shapecli synth tasks/mlab_hand.yaml --jobs 2 --budget
 # 300`, 3 min on 2 cores); tasks/mlab_hand.resolved.yaml is what it found (seed 0), which
@@ -126,14 +126,14 @@ contacts:
 # the pinch's offset and crown (where the crown slopes 30 deg), the surface's top (the
 # highest strip's).
 # The design choices kept, and why:
-#  - the joint is 0.5 in below the palm's surface: at DESIGN.md §6's 0.25 in above it the
+#  - the joint is 0.5 in below the palm's surface: at docs/conventions.md §6's 0.25 in above it the
 #    enveloping contacts first approach the joint and then recede (a cusp; tests pin it);
 #  - the enveloping elevation is searched in 20-40 deg: towards 30 deg the three fingertips
 #    meet on the palm's axis round the 0.75 in sphere; low, the finger's proximal end cuts
 #    the enveloped spheres (the cradle osculates the 0.75 in sphere: curvature 1 / 0.75 in);
 #    with the palm 2 in it passes near 26 deg, a larger palm needs it higher;
 #  - the cylinders are touched 2.0 in up on a convex pad past the knuckle, not at the very
-#    tip (DESIGN.md §6: 3.0 in): a cylinder stands the whole height of the finger, so its
+#    tip (docs/conventions.md §6: 3.0 in): a cylinder stands the whole height of the finger, so its
 #    contact must be the finger's innermost point at that t; a 3.0 in tip beyond the sphere
 #    pad (normals 2-12 deg up) is not. From the knuckle to the tip the normals rise
 #    steadily: a convex distal finger, each object touched at its own support point;
@@ -148,8 +148,8 @@ contacts:
 #    sizes); 49 samples: with 25, 310 knot intervals let the pad wave between them;
 #  - the cylinder pad at 2.0 in, not 1.9 in, leaves a knuckle below it: with the pad at
 #    1.9 in the pad touches enveloped spheres over 1.03 in first, 0.67 in off their plan;
-#  - the fingertip spheres are held 3.0 in up (DESIGN.md §6);
-#  - lying cylinders (DESIGN.md §6 item 4) from 0.75 in, not 0.5: in finger 0's plane a
+#  - the fingertip spheres are held 3.0 in up (docs/conventions.md §6);
+#  - lying cylinders (docs/conventions.md §6 item 4) from 0.75 in, not 0.5: in finger 0's plane a
 #    cylinder lying along y on the palm's axis is the circle of the sphere of its radius, so
 #    finger 0 makes them with the enveloping strip (finger0: enveloping); below 0.75 in that
 #    strip's cradle is tighter than the sphere. Fingers 1 and 2 meet such a cylinder across
@@ -216,7 +216,7 @@ hand:
       oblique_start_deg: auto
 """,
 }
-# Kinds named by an issue that need later work (none left).
+# Kinds planned but not yet written (none left).
 PLANNED_STARTERS: tuple[str, ...] = ()
 
 

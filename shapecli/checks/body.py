@@ -1,5 +1,4 @@
-"""The whole finger, not just its working surface, against the objects (issue "Spatial
-synthesis", scope 5: "is the first contact the planned one?").
+"""The whole finger, not just its working surface, against the objects.
 
 The first-contact simulation (:mod:`shapecli.checks.first_contact3d`) closes the working surface
 x = F(y, z) on each object. The part also has a back (the surface thickened inwards), side

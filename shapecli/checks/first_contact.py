@@ -1,6 +1,6 @@
 """First-contact simulation: close the mechanism until the effector touches an object.
 
-DESIGN.md §2, verification 2 ("global"); issue "Grasp targets", scope 3. From t_min the
+docs/conventions.md §2, verification 2 ("global"). From t_min the
 mechanism closes towards t_max; the first configuration at which the moved profile touches
 an obstacle is found in two stages, vectorised over the obstacles:
 

@@ -1,5 +1,5 @@
 """Spatial first contact: close a finger until its working surface touches a sphere
-(DESIGN.md §2 verification 2; issue "Spatial synthesis", scope 5).
+(docs/conventions.md §2 verification 2).
 
 As in the plane, with the same bracketing
 (:func:`shapecli.checks.first_contact.first_touch_configuration`): the spheres move in the
@@ -271,7 +271,7 @@ def first_touch_boxes(
     mechanism, surface, centres, half_sizes, box_axes, grid_size: int = tol.FIRST_CONTACT_GRID
 ) -> BoxTouch:
     """First touch of the closing finger's working surface with each box (e.g. a prism
-    pinched between two fingers; DESIGN.md §6 item 5).
+    pinched between two fingers; docs/conventions.md §6 item 5).
 
     Screening: whether a vertex of the surface's coarse grid lies in each box at every
     grid configuration (:func:`boxes_reach`). Smooth gap: the largest, over the box's six

@@ -1,4 +1,4 @@
-"""The first-contact check of a design's grasp targets (DESIGN.md §2, verification 2).
+"""The first-contact check of a design's grasp targets (docs/conventions.md §2, verification 2).
 
 For every object instance of every target -- the sampled ones and those between -- close
 the finger from t_min towards t_max until it first touches the object, and compare that

@@ -1,4 +1,4 @@
-"""The hand's first-contact checks (thesis §8.2; issue "Spatial synthesis"): finger 0 closed on
+"""The hand's first-contact checks (thesis §8.2): finger 0 closed on
 every sphere, cylinder and prism of every grasp, sampled and between; the finger's whole body
 closed on them too, its sector of the palm and the fingers' solids against each other."""
 

@@ -1,4 +1,4 @@
-"""Local verification of a planar design (DESIGN.md §2, "Verification" 1).
+"""Local verification of a planar design (docs/conventions.md §2, "Verification" 1).
 
 For every requested constraint (p, n) the verifier works from the produced profile alone
 -- the polyline of the effector at t = 0 -- and the mechanism, never from the solver's

@@ -1,5 +1,5 @@
 """A design's margin: how far the nearest unplanned touch is from each planned first
-contact (issue "Design search"; thesis §9.2), so a design that tolerates errors in
+contact (thesis §9.2), so a design that tolerates errors in
 manufacturing and object placement can be told from one that just passes.
 
 A planar gripper's (:func:`planar_margin`):

@@ -1,4 +1,4 @@
-"""Whole-part clearance of a planar gripper (issue "Parts a maker can build"): the part's
+"""Whole-part clearance of a planar gripper: the part's
 whole outline (web, hub, plate, tab), not only its working profile, closed on each object.
 
 For every object instance, the part is turned through the configurations it goes through

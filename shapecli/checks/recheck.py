@@ -1,5 +1,5 @@
-"""Re-check a design from its design.json alone (DESIGN.md §4: "so the check can be re-run by
-anyone"), planar or hand.
+"""Re-check a design from its design.json alone (docs/conventions.md §4: "so the check can be
+re-run by anyone"), planar or hand.
 
 A planar file holds the mechanism, the profile with its segments and every object instance
 with its planned contact; the same first-contact simulation as ``synth``'s is run again
@@ -100,9 +100,9 @@ def check_hand_design_file(design: dict, mechanism) -> list:
 
 
 def check_design_file(design: dict, mechanism) -> list[ObjectCheck]:
-    """Re-run the planar first-contact check from a design file's contents alone (DESIGN.md
-    §4): its mechanism (built from the file's section), profile (with its segments) and
-    target object instances.
+    """Re-run the planar first-contact check from a design file's contents alone
+    (docs/conventions.md §4): its mechanism (built from the file's section), profile (with its
+    segments) and target object instances.
 
     Raises
     ------

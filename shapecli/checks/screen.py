@@ -1,11 +1,9 @@
-"""Screening a closing finger's points against objects (issue "Spatial synthesis", scope 5;
-issue "Design search"): whether any point lies within a line's radius or inside a box,
-the points grouped in two levels of clusters so that most are never measured, and the
-first configuration of a grid at which each object is entered, skipping those its
-clearance cannot close (conservative advancement). Shared by the working surface's first
+"""Screening a closing finger's points against objects: whether any point lies within a line's
+radius or inside a box, the points grouped in two levels of clusters so that most are never
+measured, and the first configuration of a grid at which each object is entered, skipping those
+its clearance cannot close (conservative advancement). Shared by the working surface's first
 touches (:mod:`shapecli.checks.first_contact3d`) and the body check
-(:mod:`shapecli.checks.body`).
-"""
+(:mod:`shapecli.checks.body`)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""How far a failing design is from passing (issue "Design search"): a graded score, so the
+"""How far a failing design is from passing: a graded score, so the
 search can tell a candidate whose contacts miss their plan by a hair from one that misses
 by a mile. A share of failing objects is flat over most of a range (every candidate fails
 every object) and gives differential evolution nothing to follow.

@@ -32,7 +32,9 @@ from shapecli.errors import ShapeError, TaskError
 
 @app.command()
 def synth(
-    task_file: Annotated[Path, typer.Argument(help="Task file (YAML), see DESIGN.md §3.")],
+    task_file: Annotated[
+        Path, typer.Argument(help="Task file (YAML); every key: docs/task-file.md.")
+    ],
     out: OutOption = None,
     method: Annotated[
         Method,

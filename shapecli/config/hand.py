@@ -1,5 +1,5 @@
-"""Task-file sections for spatial tasks: the spatial mechanisms (DESIGN.md §3) and the MLab
-Hand (`hand:`, DESIGN.md §6; thesis §8.2.3). Pydantic models only."""
+"""Task-file sections for spatial tasks: the spatial mechanisms (docs/conventions.md §3) and the
+MLab Hand (`hand:`, docs/conventions.md §6; thesis §8.2.3). Pydantic models only."""
 
 from __future__ import annotations
 
@@ -147,12 +147,12 @@ class SphereGraspModel(Strict):
 
 
 class PinchGraspModel(Strict):
-    """Two-finger pinch of upright square prisms (thesis Fig. 34, 39; DESIGN.md §6 item 5):
-    prisms of side ``side`` standing on the palm between fingers 1 and 2, their faces of
-    normal +-y pinched at ``height`` above the palm, each finger touching with the point of
+    """Two-finger pinch of upright square prisms (thesis Fig. 34, 39; docs/conventions.md §6
+    item 5): prisms of side ``side`` standing on the palm between fingers 1 and 2, their faces
+    of normal +-y pinched at ``height`` above the palm, each finger touching with the point of
     its working surface ``offset`` off its centre line (finger 1 on its +y side, finger 2
-    mirrored). Every prism sits where that happens: centred on the x axis at
-    x = -(offset + side / 4) / cos 30 deg."""
+    mirrored). Every prism sits where that happens: centred on the x axis at x = -(offset + side
+    / 4) / cos 30 deg."""
 
     type: Literal["pinch"]
     name: str | None = Field(None, min_length=1)
@@ -185,9 +185,9 @@ Elevation = Annotated[float, Field(gt=-90.0, lt=90.0)]
 
 
 class PrismaticEnvelopingModel(Strict):
-    """Prismatic enveloping grasp (thesis Fig. 34; DESIGN.md §6 item 4): cylinders of radius
-    ``radius`` lying on the palm, axis along y through x = ``axis_x``. Finger 0 touches the
-    +x side in its own plane at ``elevation_deg`` above the axis' height; fingers 1 and 2
+    """Prismatic enveloping grasp (thesis Fig. 34; docs/conventions.md §6 item 4): cylinders of
+    radius ``radius`` lying on the palm, axis along y through x = ``axis_x``. Finger 0 touches
+    the +x side in its own plane at ``elevation_deg`` above the axis' height; fingers 1 and 2
     touch the -x side at ``oblique_elevation_deg`` with the point ``offset`` off their centre
     line (their normals turned onto finger 0 lean 60 deg sideways: a side bevel).
 
@@ -271,7 +271,7 @@ class PatchGridModel(Strict):
 
 
 class HandContactModel(Strict):
-    """An explicit spatial contact family on finger 0 (DESIGN.md §2 "Spatial families"):
+    """An explicit spatial contact family on finger 0 (docs/conventions.md §2 "Spatial families"):
     a strip (``points`` + ``normals``, a polyline) or a patch (``grid``). Contacts are in
     W, normals effector-outward (n . v > 0); ``start_deg`` is t at the first point (a strip
     in the joint's plane after another one may leave it to the bridge; a patch anchors its
@@ -286,7 +286,7 @@ class HandContactModel(Strict):
 
 
 class HandModel(Strict):
-    """The MLab Hand (DESIGN.md §6): three fingers at 120 deg, finger 0 on the task's
+    """The MLab Hand (docs/conventions.md §6): three fingers at 120 deg, finger 0 on the task's
     ``revolute3d`` joint, the palm a disk of radius ``palm_radius`` in z = 0."""
 
     palm_radius: PositiveLength = Field(2.0, le=MAX_COORDINATE)

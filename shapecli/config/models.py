@@ -1,4 +1,4 @@
-"""The task file (DESIGN.md §3): pydantic models that mirror the YAML.
+"""The task file (docs/conventions.md §3): pydantic models that mirror the YAML.
 
 The models are strict (unknown keys are errors, NaN/inf rejected) and know nothing of the
 core; :func:`shapecli.config.resolve.resolve` turns a validated model into the core's Task.
@@ -54,8 +54,8 @@ __all__ = [
     "PLANNED_MECHANISMS",
 ]
 
-# Mechanism types of DESIGN.md §3 that later issues add; named here so that a task using
-# one gets "not available in this version" rather than "unknown type".
+# Mechanism types planned but not in this version (docs/conventions.md §3); named so that a
+# task using one gets "not available in this version" rather than "unknown type".
 PLANNED_MECHANISMS: tuple[str, ...] = ()
 
 
@@ -168,7 +168,8 @@ MECHANISM_TYPES = (
 
 
 class ContactModel(_Strict):
-    """One contact family: a polyline of contact points with their normals (DESIGN.md §1)."""
+    """One contact family: a polyline of contact points with their normals (docs/conventions.md
+    §1)."""
 
     name: str = Field(min_length=1, description="family name, used in reports")
     points: list[Vec2] = Field(
@@ -276,7 +277,7 @@ class TaskModel(_Strict):
         None, description="the whole gripper: mirrored fingers and the palm"
     )
     hand: HandModel | None = Field(
-        None, description="spatial: the MLab Hand's grasps on finger 0 (DESIGN.md §6)"
+        None, description="spatial: the MLab Hand's grasps on finger 0 (docs/conventions.md §6)"
     )
     export: ExportModel = Field(default_factory=ExportModel)
     simulation: SimulationModel | None = Field(

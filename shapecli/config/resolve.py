@@ -182,7 +182,7 @@ def _mechanism(spec: Spec, source: str, lines: dict):
 
 
 def _resolve_hand(model: TaskModel, source: str, lines: dict) -> Task:
-    """A spatial hand task: its grasps as strips on finger 0 (DESIGN.md §6)."""
+    """A spatial hand task: its grasps as strips on finger 0 (docs/conventions.md §6)."""
     mechanism_spec = spec_of(model.mechanism)
     mechanism = _mechanism(mechanism_spec, source, lines)
     hand = spec_of(model.hand)

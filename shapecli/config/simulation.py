@@ -1,6 +1,6 @@
-"""The task file's ``simulation`` section: how `shapecli simulate` tests the design's grasps
-(issue "Physics check"). Every value has the peers' default (``shapecli.sim.world``); the
-section travels in design.json, and the command's options override it."""
+"""The task file's ``simulation`` section: how `shapecli simulate` tests the design's grasps.
+Every value has the peers' default (``shapecli.sim.world``); the section travels in design.json,
+and the command's options override it."""
 
 from __future__ import annotations
 

@@ -1,8 +1,8 @@
-"""Task-file sections for grasp targets and the gripper (issue "Grasp targets"; thesis §6.2,
+"""Task-file sections for grasp targets and the gripper (thesis §6.2,
 §1.1, §8.2.2). Pydantic models only: they mirror the YAML; :mod:`shapecli.targets` turns
 them into contact families and object instances.
 
-Conventions (DESIGN.md §1): the palm's surface is the line y = ``gripper.palm.height``
+Conventions (docs/conventions.md §1): the palm's surface is the line y = ``gripper.palm.height``
 (default 0) and objects rest on it from above; the designed finger is finger 0, driven by
 the task's mechanism; with ``symmetry: mirror`` finger 1 is its mirror image about the line
 x = ``gripper.axis_x``. A contact angle is measured on the object about its centre from +x,

@@ -1,4 +1,4 @@
-"""Field types and the strict base model shared by every task-file section (DESIGN.md §3).
+"""Field types and the strict base model shared by every task-file section (docs/conventions.md §3).
 
 Kept apart from :mod:`shapecli.config` so that section models living elsewhere (grasp targets,
 the gripper) use the same rules: unknown keys are errors, NaN/inf rejected, coordinates bounded.

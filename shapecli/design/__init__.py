@@ -1,4 +1,4 @@
-"""Designs: a synthesised effector with its proof, and its JSON form (DESIGN.md §4).
+"""Designs: a synthesised effector with its proof, and its JSON form (docs/conventions.md §4).
 
 :func:`build_design` checks a solution (:mod:`shapecli.checks`) and assembles the design:
 :class:`~shapecli.design.planar.Design` for a planar task,

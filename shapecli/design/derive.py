@@ -1,4 +1,4 @@
-"""Grasp values a hand task leaves to the finger itself (``auto``; issue "Design search").
+"""Grasp values a hand task leaves to the finger itself (``auto``).
 
 (A pinch's offset and crown radius follow from the finger's crown alone and are found
 when the task loads: :func:`shapecli.targets.mlab_hand.pinch_on_crown`.)

@@ -1,5 +1,5 @@
 """The hand design: the finger's working surface with its proof, and its JSON form
-(DESIGN.md §4)."""
+(docs/conventions.md §4)."""
 
 from __future__ import annotations
 
@@ -28,7 +28,7 @@ __all__ = ["HandDesign", "finger_file", "hand_design", "surface_section"]
 
 @dataclass(frozen=True)
 class HandDesign:
-    """The finger's working surface with its proof (DESIGN.md §4, spatial)."""
+    """The finger's working surface with its proof (docs/conventions.md §4, spatial)."""
 
     name: str
     units: str
@@ -123,7 +123,7 @@ class HandDesign:
 
     def surface_fit_rows(self) -> list[dict]:
         """Per strip: the worst normal and point error of the fitted surface at its samples
-        (the issue's bar: 0.25 deg and 0.01 in, reported per grasp type)."""
+        (the quality bar: 0.25 deg and 0.01 in, reported per grasp type)."""
         return [
             {
                 "family": s.name,

@@ -3,7 +3,7 @@ edge, with a hub and web at a revolute joint or a flange otherwise
 (:func:`shapecli.geometry.part.build_part`). A gripper with a palm gets the palm's keep-out:
 what the palm sweeps in the finger's frame from the open configuration to the last first
 contact, grown by the clearance, so the web is routed round the palm (whole-part
-clearance, issue "Parts a maker can build").
+clearance).
 """
 
 from __future__ import annotations

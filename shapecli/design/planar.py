@@ -1,4 +1,4 @@
-"""The Design: a synthesised effector with its proof, and its JSON form (DESIGN.md §4)."""
+"""The Design: a synthesised effector with its proof, and its JSON form (docs/conventions.md §4)."""
 
 from __future__ import annotations
 

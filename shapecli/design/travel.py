@@ -1,4 +1,4 @@
-"""The travel a design needs (mechanism ``widen_travel: true``; issue "Design search").
+"""The travel a design needs (mechanism ``widen_travel: true``).
 
 A family whose configurations run past an end of the travel is infeasible as written
 (thesis §4: the mechanism must reach every contact's configuration). With

@@ -1,4 +1,4 @@
-"""A planar part's outline cut into convex pieces (issue "Physics check": a simulator
+"""A planar part's outline cut into convex pieces (a simulator
 collides each mesh by its convex hull, so a concave finger plate is given as convex parts
 that cover it exactly and never fill its working edge's concavity).
 

@@ -1,4 +1,4 @@
-"""The spatial finger as a solid, and the hand assembly (issue "Spatial synthesis", scope 6).
+"""The spatial finger as a solid, and the hand assembly.
 
 The working surface x = F(y, z) (in W at t = 0) is thickened inwards along -n by the part's
 thickness (less where the surface is more sharply convex: :func:`back_offsets`) into a

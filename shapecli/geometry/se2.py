@@ -1,5 +1,5 @@
 """SE(2) stacks: rotations and rigid motions of the plane as (..., 3, 3) arrays, and the
-inverse and action shared with SE(3) (DESIGN.md §1; thesis §3)."""
+inverse and action shared with SE(3) (docs/conventions.md §1; thesis §3)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""SE(3) stacks for the spatial mechanisms (DESIGN.md §3; thesis §8, Fig. 27-28).
+"""SE(3) stacks for the spatial mechanisms (docs/conventions.md §3; thesis §8, Fig. 27-28).
 
 A spatial mechanism is a smooth map A: T -> SE(3) with A(0) = I, as a planar one is into
 SE(2); ``pose(t)`` returns (..., 4, 4) stacks and ``velocity(p, t)`` the motion field

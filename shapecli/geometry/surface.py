@@ -1,7 +1,7 @@
 """The spatial effector's working surface: one smooth surface through every strip and patch
-(DESIGN.md §2 "Spatial families"; thesis §8.2.3, Fig. 35-36).
+(docs/conventions.md §2 "Spatial families"; thesis §8.2.3, Fig. 35-36).
 
-At t = 0 the working surface faces -x (DESIGN.md §6: finger 0 stands upright at the palm's
+At t = 0 the working surface faces -x (docs/conventions.md §6: finger 0 stands upright at the palm's
 rim and faces the palm's centre) and is the graph x = F(y, z) over its outline, a
 rectangle [y0, y1] x [z0, z1] given in the task file. F is a bicubic tensor-product
 B-spline fitted by least squares to

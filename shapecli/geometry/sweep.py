@@ -3,7 +3,7 @@ the moving part over the configurations the part goes through.
 
 A point x of the part at t = 0 is at A(t) x; it enters the palm P when x is in
 A(t)^-1 P. The union over the configurations used is the region the part must stay out
-of (whole-part clearance, issue "Parts a maker can build"). Poses are sampled until
+of (whole-part clearance). Poses are sampled until
 consecutive ones move the region's vertices by at most ``step``; the union is then grown
 by that step, so it covers the motion between samples (conservative by at most ``step``).
 """

@@ -1,4 +1,4 @@
-"""1-DOF mechanisms that drive an effector (thesis §3; DESIGN.md §1, §3).
+"""1-DOF mechanisms that drive an effector (thesis §3; docs/conventions.md §1, §3).
 
 A mechanism is a smooth map A: T -> SE(2), T = ``travel`` = [t_min, t_max], normalised so
 that A(0) = identity: the effector's shape is given in the workspace frame W at t = 0 (the

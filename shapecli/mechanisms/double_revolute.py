@@ -1,4 +1,5 @@
-"""Two synchronised revolutes in series (DESIGN.md §3, `double_revolute`; thesis §8, Fig. 28)."""
+"""Two synchronised revolutes in series (docs/conventions.md §3, `double_revolute`; thesis §8,
+Fig. 28)."""
 
 from __future__ import annotations
 

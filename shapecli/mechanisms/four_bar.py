@@ -1,4 +1,4 @@
-"""Planar four-bar linkage with the effector on the coupler (thesis §3, §7; DESIGN.md §3).
+"""Planar four-bar linkage with the effector on the coupler (thesis §3, §7; docs/conventions.md §3).
 
 Ground pivots A (crank) and D (rocker); crank AB, coupler BC, rocker DC. t is the crank's
 counter-clockwise rotation from ``crank_angle``. The coupler's pose is closed in closed

@@ -1,4 +1,5 @@
-"""A mechanism given as a table of effector poses, interpolated smoothly in t (DESIGN.md §3)."""
+"""A mechanism given as a table of effector poses, interpolated smoothly in t
+(docs/conventions.md §3)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""A spatial mechanism given as a table of effector poses (DESIGN.md §3, `poses3d`)."""
+"""A spatial mechanism given as a table of effector poses (docs/conventions.md §3, `poses3d`)."""
 
 from __future__ import annotations
 

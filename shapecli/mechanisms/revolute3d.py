@@ -1,4 +1,5 @@
-"""A spatial revolute joint (DESIGN.md §3, `revolute3d`; thesis §8, the MLab Hand's fingers)."""
+"""A spatial revolute joint (docs/conventions.md §3, `revolute3d`; thesis §8, the MLab Hand's
+fingers)."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
-"""Renders of the hand closed on its objects (issue "Spatial synthesis", scope 6; thesis
-Fig. 37-39): for each grasp type, the palm, the three fingers each at its simulated
-first-contact configuration, and the grasp's smallest, middle and largest object.
+"""Renders of the hand closed on its objects (thesis Fig. 37-39): for each grasp type, the
+palm, the three fingers each at its simulated first-contact configuration, and the grasp's
+smallest, middle and largest object.
 
 Given the finger's solid (the exported mesh), the fingers and the palm are drawn as shaded
 solids (flat Lambert shading per triangle, lit from the viewer's upper left) and the objects

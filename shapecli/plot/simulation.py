@@ -1,4 +1,4 @@
-"""The physics check's picture (`shapecli simulate`, issue "Physics check"): per target,
+"""The physics check's picture (`shapecli simulate`): per target,
 each object's settled contact error and how many of its tests held, against its size.
 Drawn from simulation.json's rows alone."""
 

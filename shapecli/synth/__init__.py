@@ -37,7 +37,7 @@ def synthesize(task: Task, method: str = "exact", interpolation: str = "rbf"):
     Parameters
     ----------
     method : {"exact", "field"}
-        The exact ODE solver (DESIGN.md §2) or the thesis's vector-field method (§7.1).
+        The exact ODE solver (docs/conventions.md §2) or the thesis's vector-field method (§7.1).
     interpolation : {"rbf", "linear"}
         The field method's interpolation of the loci.
 

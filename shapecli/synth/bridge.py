@@ -1,5 +1,5 @@
-"""Smooth bridges between consecutive contact families on one effector (issue "Grasp
-targets", scope 2; thesis §8.2.2: proximal and distal regions of one finger).
+"""Smooth bridges between consecutive contact families on one effector (thesis §8.2.2:
+proximal and distal regions of one finger).
 
 Between the end of one family's profile piece (point P0, unit tangent T0, signed curvature
 k0) and the start of the next (P1, T1, k1) the bridge is the quintic Hermite curve

@@ -1,4 +1,4 @@
-"""Spatial synthesis of the MLab Hand's finger (issue "Spatial synthesis"; thesis §8.2.3).
+"""Spatial synthesis of the MLab Hand's finger (thesis §8.2.3).
 
 Stages: every grasp's strip on finger 0 (exact ODE, :mod:`shapecli.synth.spatial`), the
 centre line's bridges and lead, and one working surface through all strips and patches

@@ -1,4 +1,4 @@
-"""The configuration ODE of a contact family (DESIGN.md §2; thesis §4-§6).
+"""The configuration ODE of a contact family (docs/conventions.md §2; thesis §4-§6).
 
 For a family (p(l), n(l)) let t(l) be the configuration at which constraint l is met. The
 shape point is alpha(l) = A(t(l))^-1 p(l) and
@@ -115,7 +115,7 @@ def solve_family(
 
     Notes
     -----
-    DESIGN.md §2; thesis §4.1 (propagation along orbits), §6.1 for the closed forms this
+    docs/conventions.md §2; thesis §4.1 (propagation along orbits), §6.1 for the closed forms this
     reproduces.
     """
     sol = integrate_configuration(mechanism, family, t_start, size)
@@ -149,7 +149,8 @@ def integrate_configuration(
     mechanism: Mechanism, family: ContactFamily, t_start: float, size: float
 ):
     """The ODE t'(l) = (n . p') / (n . v(p, t)), t(0) = t_start, solved over l in [0, 1]
-    with every failure mode reported (DESIGN.md §2): the scipy solution, with dense output.
+    with every failure mode reported (docs/conventions.md §2): the scipy solution, with dense
+    output.
 
     Planar and spatial families alike (points and normals of 2 or 3 components): the
     configuration at which each constraint is met does not depend on the dimension.
@@ -333,7 +334,7 @@ def to_orbit_space(
 
 
 def _check_no_cusp(mechanism: Mechanism, family: ContactFamily, t_of_l) -> None:
-    """Report a profile that stops or turns back: a cusp, no smooth shape (DESIGN.md §2).
+    """Report a profile that stops or turns back: a cusp, no smooth shape (docs/conventions.md §2).
 
     In the workspace the profile moves at w = p' - t' v, which is perpendicular to n by the
     ODE, so w = sigma J^T n with a signed speed sigma. Where the contact points move along

@@ -1,4 +1,4 @@
-"""A planar profile from its contact families (DESIGN.md §2; thesis §4-§6): each family
+"""A planar profile from its contact families (docs/conventions.md §2; thesis §4-§6): each family
 solved by the configuration ODE (:mod:`shapecli.synth.ode`), the families joined by G2
 bridges (:mod:`shapecli.synth.bridge`), and the joined profile checked: two families on
 the same orbit with different normals, or a bridge crossing the profile, are errors.

@@ -1,4 +1,5 @@
-"""Spatial contact families: strips and patches (DESIGN.md §2 "Spatial families"; thesis §8).
+"""Spatial contact families: strips and patches (docs/conventions.md §2 "Spatial families";
+thesis §8).
 
 *Strips* are 1-parameter families in 3D (a point and its tangent plane per sample, e.g.
 one sphere size per sample): the configuration at which each constraint is met obeys the
@@ -12,7 +13,7 @@ propagated tangent plane gives grad t = (n . p_lam, n . p_mu) / (n . v); a gradi
 exists only if the requested tangent planes are compatible, so t is found by least squares
 on the grid and the residual is reported: it measures how compatible the patch is.
 
-What is not here yet (issue "Spatial synthesis"): the finger surface through all strips and
+What is not here yet: the finger surface through all strips and
 patches, the MLab hand's targets, 3D first contact and the spatial exports.
 """
 

@@ -1,4 +1,4 @@
-"""The synthesis problem: what :func:`shapecli.synth.synthesize` takes (DESIGN.md §3).
+"""The synthesis problem: what :func:`shapecli.synth.synthesize` takes (docs/conventions.md §3).
 
 ``config.resolve`` builds a :class:`Task` from a validated task file; the core never sees
 the file or its pydantic models, only this: a mechanism, contact families, the planned

@@ -1,4 +1,4 @@
-"""Contact families and their loci (thesis §4, DESIGN.md §1-§2).
+"""Contact families and their loci (thesis §4, docs/conventions.md §1-§2).
 
 A contact constraint is a workspace point p with the effector's outward unit normal n
 there. A contact family is an ordered 1-parameter set (p(l), n(l)), l in [0, 1], given by a
@@ -99,7 +99,7 @@ class ContactFamily:
 def locus(
     mechanism: Mechanism, p: ArrayLike, n: ArrayLike, t: ArrayLike
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Constraint loci in orbit space (thesis §4.2, Def. 7; DESIGN.md §2).
+    """Constraint loci in orbit space (thesis §4.2, Def. 7; docs/conventions.md §2).
 
     Parameters
     ----------

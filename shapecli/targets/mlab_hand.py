@@ -1,5 +1,5 @@
 """The MLab Hand's geometry and its five grasps as strips on finger 0 and the objects that
-check them (thesis §8.2.3, Fig. 34-39; DESIGN.md §6).
+check them (thesis §8.2.3, Fig. 34-39; docs/conventions.md §6).
 
 The palm is a disk of radius P in z = 0; finger k stands at azimuth phi_k on a
 ``revolute3d`` joint through R_z(phi_k) (P, 0, h) with axis R_z(phi_k) (0, -1, 0), so
@@ -49,7 +49,7 @@ def rz(phi: float) -> NDArray[np.float64]:
 
 @dataclass(frozen=True)
 class HandGeometry:
-    """Palm radius, joint height and travel (DESIGN.md §6 defaults: 2 in, 0.25 in)."""
+    """Palm radius, joint height and travel (docs/conventions.md §6 defaults: 2 in, 0.25 in)."""
 
     palm_radius: float = 2.0
     joint_height: float = 0.25
@@ -127,7 +127,7 @@ class SphereObjects:
 
 
 def pinch_prisms(sides: NDArray, height: float, offset: float, length: float, finger: int):
-    """Pinch grasp (DESIGN.md §6 item 5): upright square prisms between fingers 1 and 2,
+    """Pinch grasp (docs/conventions.md §6 item 5): upright square prisms between fingers 1 and 2,
     finger ``finger`` (1: +y face, 2: -y face) touching at ``height`` with the point
     ``offset`` off its centre line. Returns, in finger 0's frame (the constraint finger
     ``finger`` puts on finger 0): points, normals (n, 3), and the prisms as boxes:
@@ -290,7 +290,7 @@ def along_radius(grasp, value, radii: NDArray) -> NDArray[np.float64]:
 
 
 def lying_cylinders(radii, grasp, finger: int):
-    """Prismatic enveloping (DESIGN.md §6 item 4): cylinders on the palm, axis along y
+    """Prismatic enveloping (docs/conventions.md §6 item 4): cylinders on the palm, axis along y
     through x = axis_x, touched by ``finger``. Returns, in finger 0's frame: contact points,
     normals, axis points (n, 3) and axis directions (n, 3)."""
     r = np.asarray(radii, dtype=float)

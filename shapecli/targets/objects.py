@@ -1,4 +1,5 @@
-"""Objects a gripper must grasp, as checked by the first-contact simulation (DESIGN.md §4).
+"""Objects a gripper must grasp, as checked by the first-contact simulation (docs/conventions.md
+§4).
 
 An object instance is one physical object (a disk of one size at one place, a crack of one
 width) with the contact planned on it for one finger. Object instances are what design.json

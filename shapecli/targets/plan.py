@@ -26,7 +26,7 @@ __all__ = [
     "object_instances",
 ]
 
-# Objects checked per sample interval (issue "Grasp targets": at least 4x denser than the
+# Objects checked per sample interval (at least 4x denser than the
 # samples); 4 puts three unsampled objects between each pair of samples.
 CHECK_DENSITY = 4
 

@@ -1,4 +1,5 @@
-"""`shapecli synth` end to end: design.json contract (DESIGN.md §4), summary, exit codes."""
+"""`shapecli synth` end to end: design.json contract (docs/conventions.md §4), summary, exit
+codes."""
 
 import json
 import math

@@ -55,13 +55,13 @@ def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
     assert checks["passed"] is True
     assert checks["strip_normal_error_deg"] <= 1e-6  # exact strips, before fitting
     assert checks["max_normal_error_deg"] <= 0.25 and checks["max_position_error"] <= 0.01
-    # the fit's worst per strip (the issue: per grasp type), in the file and the summary
+    # the fit's worst per strip (per grasp type), in the file and the summary
     fits = {r["family"]: r for r in checks["surface_fit"]}
     assert set(fits) == {f["name"] for f in design["families"]}
     assert all(r["max_normal_error_deg"] <= 0.25 for r in fits.values())
     assert all(r["max_position_error"] <= 0.01 for r in fits.values())
     assert "worst per strip:" in text and "lying.finger1 " in text
-    assert checks["tolerances"]["position_error"] <= 0.01  # the issue's 0.01 in
+    assert checks["tolerances"]["position_error"] <= 0.01  # the bar: 0.01 in
     # one row per strip: the pinch has one per finger, the lying cylinders one per finger
     # (finger 0's on the enveloping strip)
     rows = checks["first_contact_summary"]
@@ -75,7 +75,7 @@ def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
         assert row["objects"] == count.get(row["grasp"], 157)
         assert row["failed"] == 0
         assert row["max_normal_error_deg"] <= 0.5 and row["max_through_centre_deg"] <= 0.5
-    # the contact geometry the issue asks of each object type, to the simulation's precision
+    # the contact geometry asked of each object type, to the simulation's precision
     # (where the enveloping cradle osculates the smallest objects -- spheres, and the lying
     # cylinders finger 0 meets with the same strip -- the touch's position is ill-conditioned)
     worst = {}
@@ -367,9 +367,9 @@ def test_explicit_strip_and_patch_are_solved_and_fitted(runner, tmp_path):
 
 
 def test_an_incompatible_patch_is_reported(runner, tmp_path):
-    """The prismatic-fingertip line contact swept over cylinder sizes (DESIGN.md §6 item 3)
-    as an explicit patch: every mapped contact stays in the finger's plane, so the patch's
-    own surface is ~90 deg off its normals and the fitted finger cannot hold them."""
+    """The prismatic-fingertip line contact swept over cylinder sizes (docs/conventions.md §6
+    item 3) as an explicit patch: every mapped contact stays in the finger's plane, so the
+    patch's own surface is ~90 deg off its normals and the fitted finger cannot hold them."""
     rows = []
     normals = []
     for r in np.linspace(0.125, 0.5, 4):

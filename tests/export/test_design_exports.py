@@ -15,8 +15,8 @@ from shapecli.cli import app
 from shapecli.config import EXPORT_FORMATS
 from shapecli.errors import ExportError
 from shapecli.export import HAND_FORMATS, export_files
-from shapecli.export.step import step_solids
 from shapecli.export.glb import Y_UP_FROM_Z_UP
+from shapecli.export.step import step_solids
 from shapecli.export.units import METRES, UNIT_SCALE
 from shapecli.geometry.surface import HeightSurface
 from tests.helpers import SHIPPED, SPATIAL, read_glb

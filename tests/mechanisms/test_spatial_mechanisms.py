@@ -1,4 +1,5 @@
-"""Spatial mechanisms (DESIGN.md §3): A(0) = I, SE(3) stacks, motion field = dA/dt A^-1 p."""
+"""Spatial mechanisms (docs/conventions.md §3): A(0) = I, SE(3) stacks, motion field = dA/dt
+A^-1 p."""
 
 from __future__ import annotations
 
@@ -56,7 +57,7 @@ def test_motion_field_is_the_pose_derivative(name):
 
 
 def test_revolute3d_closes_the_mlab_finger_towards_the_palm():
-    """DESIGN.md §6: axis R_z(phi)(0, -1, 0) through the rim: t > 0 turns the upright
+    """docs/conventions.md §6: axis R_z(phi)(0, -1, 0) through the rim: t > 0 turns the upright
     finger towards the palm's centre."""
     finger = _mechanisms()["revolute3d"]
     tip = np.array([2.0, 0.0, 3.0])

@@ -1,5 +1,5 @@
 """The simulator's physics with shapecli's settings (sim/world.py: elliptic cone, impratio
-10, stiff contacts), against the closed forms of dry friction (issue "Physics check")."""
+10, stiff contacts), against the closed forms of dry friction."""
 
 import math
 

@@ -1,5 +1,5 @@
 """`shapecli simulate` on shipped grippers: the settled contact against the plan, gravity in
-six directions, the file contract (issue "Physics check")."""
+six directions, the file contract."""
 
 import json
 import math

@@ -1,4 +1,4 @@
-"""G2 bridges between families (issue "Grasp targets", scope 2), measured independently."""
+"""G2 bridges between families, measured independently."""
 
 from __future__ import annotations
 

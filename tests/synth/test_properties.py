@@ -1,7 +1,7 @@
 """Property tests: random planar tasks either solve exactly or fail with a named reason.
 
 Random revolute and prismatic mechanisms, straight contact lines and constant normals in
-every orientation (DESIGN.md §2): the result is a design whose local check meets the
+every orientation (docs/conventions.md §2): the result is a design whose local check meets the
 quality bar (normal error <= 1e-6 deg, every contact reached, at the planned t) or one of
 the solver's infeasibility errors -- never another exception.
 """

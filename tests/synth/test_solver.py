@@ -1,4 +1,5 @@
-"""The exact solver's failure modes (DESIGN.md §2): each is a specific error, never a profile."""
+"""The exact solver's failure modes (docs/conventions.md §2): each is a specific error, never a
+profile."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""Spatial strips and patches (DESIGN.md §2 "Spatial families"), against independent
+"""Spatial strips and patches (docs/conventions.md §2 "Spatial families"), against independent
 references: the planar closed form, surfaces made up front, the constraints themselves."""
 
 from __future__ import annotations
@@ -34,9 +34,9 @@ def test_strip_in_a_plane_is_the_climbing_cams_log_spiral():
 
 def test_mlab_enveloping_strip_is_exact():
     """Spheres r in [0.75, 1.5] in on the palm, touched 20 deg above the equator in finger
-    0's plane (DESIGN.md §6), finger on a rim joint 0.5 in below the palm (at DESIGN's
+    0's plane (docs/conventions.md §6), finger on a rim joint 0.5 in below the palm (at DESIGN's
     0.25 in above it the strip has a cusp: tests/test_mlab_hand.py): normal error
-    <= 1e-6 deg (issue bar)."""
+    <= 1e-6 deg (the bar)."""
     finger = Revolute3D((2.0, 0.0, -0.5), (0.0, -1.0, 0.0), (math.radians(-60), math.radians(90)))
     psi = math.radians(20)
     u = np.array([math.cos(psi), 0.0, math.sin(psi)])
@@ -82,7 +82,7 @@ def test_compatible_patch_recovers_its_configuration_field():
 
 
 def test_incompatible_patch_is_measured():
-    """A cylinder's line contact with a fixed normal (DESIGN.md §6, prismatic fingertip),
+    """A cylinder's line contact with a fixed normal (docs/conventions.md §6, prismatic fingertip),
     as a (r, z) patch: t_r = -1 / (z - 0.25) depends on z, so no configuration field fits;
     worse, every mapped point stays in the finger's plane y = 0, so the patch is a planar
     region whose normal (+-y) is 90 deg from the requested in-plane normals."""

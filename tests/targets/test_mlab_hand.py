@@ -1,5 +1,5 @@
 """The MLab Hand's sphere grasps as strips on finger 0 and one fitted surface through them
-(issue "Spatial synthesis", groundwork; DESIGN.md §6)."""
+(docs/conventions.md §6)."""
 
 from __future__ import annotations
 
@@ -37,7 +37,7 @@ def test_three_fingers_put_the_same_sphere_constraint_on_finger_0():
 
 
 def test_design_default_joint_height_puts_the_enveloping_strip_on_a_cusp():
-    """DESIGN.md §6's h = 0.25 in: the enveloping contacts first approach the joint, then
+    """docs/conventions.md §6's h = 0.25 in: the enveloping contacts first approach the joint, then
     recede (distances 1.50 -> 1.49 -> 1.85 in): the contact line touches a motion orbit."""
     hand = HandGeometry(joint_height=0.25)
     p, n, _ = enveloping_spheres(np.array([0.75, 1.5]))
@@ -48,9 +48,9 @@ def test_design_default_joint_height_puts_the_enveloping_strip_on_a_cusp():
 def test_sphere_strips_are_exact_and_one_surface_holds_both():
     """With the joint 0.5 in below the palm (as tasks/mlab_planar_spheres.yaml; at palm
     level the enveloping strip starts almost on a cusp and bends too sharply for the fit)
-    both sphere grasps are exact strips (issue bar: <= 1e-6 deg before fitting), and one
+    both sphere grasps are exact strips (the bar: <= 1e-6 deg before fitting), and one
     bicubic surface through them meets every strip sample within 0.25 deg and 0.01 in
-    (issue bar after fitting; measured 0.002 deg, 4e-6 in)."""
+    (the bar after fitting; measured 0.002 deg, 4e-6 in)."""
     hand = HandGeometry(joint_height=-0.5)
     finger = hand.finger(0)
     env_p, env_n, _ = enveloping_spheres(np.array([0.75, 1.5]), psi_deg=30.0)
@@ -79,7 +79,7 @@ def test_sphere_strips_are_exact_and_one_surface_holds_both():
 
 
 def test_lying_cylinders_are_touched_where_planned_by_each_finger():
-    """Prismatic enveloping (DESIGN.md §6 item 4): finger 0's contact in its own plane on
+    """Prismatic enveloping (docs/conventions.md §6 item 4): finger 0's contact in its own plane on
     the +x side; fingers 1, 2 on the -x side, turned onto finger 0: every contact lies on
     its cylinder with the normal square to the axis and through it, finger 1's at the
     finger's -offset across, finger 2's its mirror image; with the elevations and the

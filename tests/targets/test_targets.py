@@ -1,5 +1,5 @@
 """Grasp targets -> contact families and object instances, and the shipped target tasks
-checked by simulation (issue "Grasp targets": quality bar)."""
+checked by simulation (quality bar)."""
 
 from __future__ import annotations
 
@@ -59,7 +59,7 @@ def test_disk_scale_family_is_the_contact_line_of_fig_19():
 
 @pytest.mark.parametrize("name", TARGET_TASKS)
 def test_every_object_gets_its_planned_first_contact(designs, name):
-    """The issue's bar: every object, sampled and between, first touched at its planned
+    """The quality bar: every object, sampled and between, first touched at its planned
     contact, normal within 0.05 deg and point within 1e-6 x the object's size."""
     task, design = designs[name]
     checks = design.first_contact
