@@ -3,7 +3,8 @@
 For each shipped task: the median in-process core time (solver + local verification) and
 the median end-to-end `shapecli synth` wall time; then `shapecli --help`. Targets on the
 2-core reference machine: core <= 20 ms for a 200-sample
-family, CLI end-to-end <= 1.0 s, `--help` <= 0.3 s.
+family, CLI end-to-end <= 1.0 s, `--help` <= 0.3 s, `validate` <= 0.5 s (beside a bare
+interpreter's start, measured in the same minutes).
 """
 
 from __future__ import annotations
@@ -133,6 +134,28 @@ def hand_simulation_time() -> bool:
             f"every test {sum(r['success'] for r in mine):>3}"
         )
     return step_ok
+
+
+VALIDATE_TARGET_S = 0.5  # `shapecli validate TASK`, a command that loads the task models
+
+
+def start_up_times() -> bool:
+    """`shapecli --help` and `shapecli validate` against a bare interpreter's start, the
+    same minutes (the machine's speed varies by the hour)."""
+    bare = median_time(lambda: run([sys.executable, "-c", "pass"]), 7)
+    help_time = median_time(lambda: run([*SHAPECLI, "--help"]), 7)
+    task = str(ROOT / "tasks" / "climbing_cam.yaml")
+    validate = median_time(lambda: run([*SHAPECLI, "validate", task]), 7)
+    print(f"start-up (a bare `python -c pass`: {bare:.3f} s)")
+    ok = True
+    for what, seconds, target in (
+        ("shapecli --help", help_time, HELP_TARGET_S),
+        ("shapecli validate climbing_cam.yaml", validate, VALIDATE_TARGET_S),
+    ):
+        met = seconds <= target
+        ok &= met
+        print(f"  {what}: {seconds:.3f} s (target <= {target} s) {'ok' if met else 'SLOW'}")
+    return ok
 
 
 def main() -> int:
@@ -360,13 +383,7 @@ def main() -> int:
                 f"x{ratio:.2f} (target >= 1.7) {verdict}"
             )
         ok &= simulate_times()
-        help_time = median_time(lambda: run([*SHAPECLI, "--help"]), 7)
-        help_ok = help_time <= HELP_TARGET_S
-        ok &= help_ok
-        print(
-            f"shapecli --help: {help_time:.3f} s (target <= {HELP_TARGET_S} s) "
-            f"{'ok' if help_ok else 'SLOW'}"
-        )
+        ok &= start_up_times()
     finally:
         shutil.rmtree(out, ignore_errors=True)
     print("all targets met" if ok else "some targets missed")
