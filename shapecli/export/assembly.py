@@ -12,7 +12,7 @@ import io
 
 import numpy as np
 
-from shapecli.export.dxf import INSUNITS
+from shapecli.export.dxf import INSUNITS, write_dxf
 from shapecli.export.mesh import to_trimesh
 from shapecli.export.step import to_step_assembly
 from shapecli.export.svg import to_svg_assembly
@@ -128,6 +128,4 @@ def _dxf(parts, units: str) -> str:
         doc.layers.add(layer, color=k + 1)
         for poly in part.polygons:
             msp.add_lwpolyline(poly.tolist(), close=True, dxfattribs={"layer": layer})
-    stream = io.StringIO()
-    doc.write(stream)
-    return stream.getvalue()
+    return write_dxf(doc)
