@@ -1,23 +1,31 @@
-"""SVG of a planar part in true units, for laser cutters and drawings (issue "Exports").
+"""SVG of a planar part in true units, for laser cutters and drawings.
 
-Hand-written: ``width``/``height`` carry the unit (``mm`` or ``in``) and the viewBox is in
-the same unit, so one user unit is one millimetre (inch) in Inkscape and in a browser. The
-drawing is one group whose transform flips y (SVG's y points down) and moves the part into
-the viewBox, so the path coordinates are the part's own workspace coordinates. The outline
-is one path with ``fill-rule="evenodd"`` (holes cut); the working (contact) edge is a
-separate, differently coloured path; the joint centre is a small cross. Coordinates keep
-``SVG_DECIMALS`` decimals (1e-7 units, inside the issue's 1e-6 round-trip bar).
+Hand-written: ``width``/``height`` carry the unit (``mm`` or ``in``); the viewBox is in
+tenths of a millimetre (``USER_UNITS``: 10 a millimetre, 254 an inch), so that the
+annotations' font sizes are many user units (librsvg lays text out at the user unit's size
+and garbles fonts far below it). The drawing is one group per part whose transform scales
+it to the viewBox and flips y (SVG's y points down), so the path coordinates are the part's
+own workspace coordinates in its unit. The outline is one path with ``fill-rule="evenodd"``
+(holes cut); the working (contact) edge is a separate, differently coloured path; the joint
+centre is a small cross. Coordinates keep ``SVG_DECIMALS`` decimals (1e-7 units, inside the
+1e-6 round-trip bar). Annotation labels are placed clear of the outline and of each other
+(:mod:`shapecli.export.labels`), the sheet grown to hold them.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["to_svg", "to_svg_assembly", "SVG_DECIMALS"]
+__all__ = ["FONT_FAMILY", "SVG_DECIMALS", "USER_UNITS", "to_svg", "to_svg_assembly"]
 
 SVG_DECIMALS = 7
 # Margin round the part, as a fraction of its larger extent.
 MARGIN = 0.05
+# user units (of the viewBox) per unit: a user unit is 0.1 mm
+USER_UNITS = {"mm": 10.0, "in": 254.0}
+# the texts' fonts: common sans faces, DejaVu Sans (the widest, which the text boxes are
+# estimated for) where neither Arial nor Helvetica is installed
+FONT_FAMILY = "Arial, Helvetica, DejaVu Sans, Liberation Sans, sans-serif"
 
 
 def _fmt(v: float) -> str:
@@ -35,31 +43,62 @@ def to_svg(part, name: str, units: str, annotations=()) -> str:
     return to_svg_assembly([("part", part)], name, units, annotations, "part outline")
 
 
+def _labels(parts, annotations, size: float, mark: float, frame):
+    """Each annotation's label placed clear of the parts' lines, the marks and each other."""
+    from shapecli.export.labels import Occupancy, place
+
+    occ = Occupancy(0.15 * size)
+    for _, part in parts:
+        for poly in part.polygons:
+            occ.add_polyline(poly, closed=True)
+        if len(part.working_edge) >= 2:
+            occ.add_polyline(part.working_edge)
+    for _, pts in annotations:
+        for p in np.asarray(pts, dtype=float):
+            occ.add_box(np.concatenate([p - mark, p + mark]))
+    out = []
+    for label, pts in annotations:
+        anchor = np.asarray(pts, dtype=float)[len(pts) // 2]
+        out.append(place(occ, label, size, anchor, frame, prefer=0.0))
+    return out
+
+
 def to_svg_assembly(parts, name: str, units: str, annotations=(), what="assembly") -> str:
     """Several parts (``(id, Part)`` pairs, e.g. two fingers and the palm) in one SVG, each
     its own group of paths, in the shared workspace coordinates."""
     allp = np.concatenate([np.concatenate(p.polygons) for _, p in parts])
     lo, hi = allp.min(axis=0), allp.max(axis=0)
-    pad = MARGIN * float(np.max(hi - lo))
+    extent = float(np.max(hi - lo))
+    pad = MARGIN * extent
+    mark = 0.008 * extent
+    size = 4 * mark
+    placed = []
+    if annotations:
+        frame = np.concatenate([lo - pad, hi + pad])
+        placed = _labels(parts, annotations, size, mark, frame)
+        boxes = np.array([p.box for p in placed]).reshape(-1, 2)
+        lo, hi = np.minimum(lo, boxes.min(axis=0)), np.maximum(hi, boxes.max(axis=0))
     x0, y1 = lo[0] - pad, hi[1] + pad
     width = float(hi[0] - lo[0] + 2 * pad)
     height = float(hi[1] - lo[1] + 2 * pad)
+    u = USER_UNITS[units]
 
     def xy(p) -> str:
         return f"{_fmt(p[0])},{_fmt(p[1])}"
 
     stroke = 0.002 * max(width, height)
+    transform = f'transform="translate({_fmt(-u * x0)} {_fmt(u * y1)}) scale({_fmt(u)} {_fmt(-u)})"'
     lines = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{_fmt(width)}{units}" '
-        f'height="{_fmt(height)}{units}" viewBox="0 0 {_fmt(width)} {_fmt(height)}">',
-        f"  <title>{name}: {what}, units {units}</title>",
+        f'height="{_fmt(height)}{units}" viewBox="0 0 {_fmt(u * width)} {_fmt(u * height)}">',
+        f"  <title>{_escape(name)}: {what}, units {units}</title>",
     ]
     for group, part in parts:
         prefix = "" if len(parts) == 1 else f"{group}-"
         outline = " ".join("M " + " L ".join(xy(p) for p in poly) + " Z" for poly in part.polygons)
         lines += [
-            f'  <g id="{group}" transform="translate({_fmt(-x0)} {_fmt(y1)}) scale(1 -1)">',
+            f'  <g id="{group}" {transform}>',
             f'  <path id="{prefix}outline" d="{outline}" fill="none" fill-rule="evenodd" '
             f'stroke="#000000" stroke-width="{_fmt(stroke)}"/>',
         ]
@@ -77,23 +116,32 @@ def to_svg_assembly(parts, name: str, units: str, annotations=(), what="assembly
                 f"{xy((c[0] + arm, c[1]))} M {xy((c[0], c[1] - arm))} L "
                 f'{xy((c[0], c[1] + arm))}" stroke="#1f77b4" stroke-width="{_fmt(stroke)}"/>'
             )
-        if annotations and group == parts[0][0]:
-            mark = 0.008 * max(width, height)
-            lines.append('  <g id="annotations" fill="none" stroke="#2ca02c">')
-            for label, pts in annotations:
-                for p in pts:
-                    lines.append(
-                        f'    <circle cx="{_fmt(p[0])}" cy="{_fmt(p[1])}" r="{_fmt(mark)}" '
-                        f'stroke-width="{_fmt(stroke)}"/>'
-                    )
-                x, y = pts[len(pts) // 2]
-                # text is drawn un-flipped: undo the group's y flip locally
+        lines.append("  </g>")
+    if annotations:
+        # the marks in the parts' frame; the texts in user units (font sizes of many units)
+        lines.append(
+            f'  <g id="annotations" fill="none" stroke="#2ca02c" font-family="{FONT_FAMILY}">'
+        )
+        lines.append(f"    <g {transform}>")
+        for (_, pts), spot in zip(annotations, placed, strict=True):
+            for p in pts:
                 lines.append(
-                    f'    <text x="{_fmt(x + 2 * mark)}" y="{_fmt(-y)}" '
-                    f'transform="scale(1 -1)" font-size="{_fmt(4 * mark)}" '
-                    f'fill="#2ca02c" stroke="none">{_escape(label)}</text>'
+                    f'      <circle cx="{_fmt(p[0])}" cy="{_fmt(p[1])}" r="{_fmt(mark)}" '
+                    f'stroke-width="{_fmt(stroke)}"/>'
                 )
-            lines.append("  </g>")
+            if spot.leader is not None:
+                lines.append(
+                    f'      <path d="M {xy(spot.leader[0])} L {xy(spot.leader[1])}" '
+                    f'stroke-width="{_fmt(0.5 * stroke)}"/>'
+                )
+        lines.append("    </g>")
+        for (label, _), spot in zip(annotations, placed, strict=True):
+            anchor = "" if spot.align == "start" else f' text-anchor="{spot.align}"'
+            lines.append(
+                f'    <text x="{_fmt(u * (spot.x - x0))}" y="{_fmt(u * (y1 - spot.y))}" '
+                f'font-size="{_fmt(u * size)}"{anchor} fill="#2ca02c" stroke="none">'
+                f"{_escape(label)}</text>"
+            )
         lines.append("  </g>")
     lines.append("</svg>")
     return "\n".join(lines) + "\n"

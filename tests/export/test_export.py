@@ -69,9 +69,9 @@ def test_svg_is_in_true_units_and_carries_the_profile(design_of):
     text = export_bytes(part, "svg", "climbing-cam", "mm").decode()
     root, paths = _svg_paths(text)
     width = float(root.get("width").removesuffix("mm"))
-    assert root.get("width").endswith("mm") and root.get("viewBox").split()[2] == root.get(
-        "width"
-    ).removesuffix("mm")
+    # the viewBox in tenths of a millimetre (fonts of many user units); the paths in mm
+    assert root.get("width").endswith("mm")
+    assert float(root.get("viewBox").split()[2]) == pytest.approx(10 * width, rel=1e-7)
     (edge,) = paths["working-edge"]
     assert np.max(np.abs(edge - np.asarray(design["profile"]["points"]))) <= 1e-6
     assert len(paths["outline"]) == 2  # the plate and the bore
