@@ -1,273 +1,276 @@
-"""Finger drawings of a hand design, SVG and DXF in true units (issue "Parts a maker can
-build"): one sheet with the views laid out side by side.
+"""Finger drawings of a hand design, SVG and DXF in true units: one sheet with the views
+laid out side by side, in the unit the sheet is written in (every number on it too).
 
 - **Side view** (the finger's centre plane, looking along the joint axis): the finger
   solid's section there, the working surface's centre line x = F(c, z) evaluated from the
-  file's spline (``centre-line``), each grasp's stretch of it labelled, the joint marked.
+  file's spline (``centre-line``), each grasp's stretch of it labelled (grasps touching the
+  same stretch share one label), the joint and the hand frame's origin marked, and where
+  each section is cut (lettered).
 - **View from the palm** (looking along x): the solid's silhouette, showing the outline's
   width and its taper, and the hub.
 - **Cross-sections** at the heights where each grasp touches (the median height of its
-  strip), each labelled with the grasp and its height.
-- **Dimensions** a machinist needs: overall length (z), width (y), thickness, the joint's
-  position and the bore.
+  strip), each titled with its height and the grasps cut there.
+- **Dimensions**: the overall length and the width on the palm view, the thickness at the
+  tip and the joint's position from the frame's origin on the side view; the notes repeat
+  them with the hub radius.
 
-Each view is a group whose transform places it on the sheet and flips y (SVG's y points
-down), so its path coordinates are the finger's own (x, z), (y, z) or (x, y) at t = 0. The
-DXF has one layer per view (``SIDE``, ``CENTRE_LINE``, ``PALM_VIEW``, ``SECTIONS``,
-``DIMENSIONS``) with the same layout and ``$INSUNITS`` set.
+Labels are placed by :mod:`shapecli.export.labels` (no two texts overlap, none crosses a
+drawn line, the sheet grows to hold them); :mod:`shapecli.export.sheet_svg` and
+:mod:`shapecli.export.sheet_dxf` write the same sheet.
 """
 
 from __future__ import annotations
-
-import io
-from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.export.dxf import INSUNITS
-from shapecli.export.svg import _fmt
-from shapecli.geometry.finger_solid import finger_solid
+from shapecli.export.labels import CHAR_WIDTH, Placed, place, text_box
+from shapecli.export.sheet import Dimension, Sheet, View
+from shapecli.export.sheet_dxf import sheet_dxf
+from shapecli.export.sheet_svg import sheet_svg
+from shapecli.geometry.finger_solid import back_offsets, finger_solid
 from shapecli.geometry.surface import HeightSurface
+from shapecli.geometry.units import UNIT_SCALE
 
-__all__ = ["FingerViews", "drawing_dxf", "drawing_svg", "finger_views", "scaled_views"]
+__all__ = ["drawing_dxf", "drawing_svg", "finger_views"]
 
-# a view's title: its height (of the sheet's larger side), and one character's width in
-# heights (for spacing the titles of narrow sections)
-TITLE_REL = 0.02
-TITLE_CHAR = 0.6
+# titles' and notes' font size, of the finger's length; labels' and dimensions', of that
+TEXT_REL = 0.026
+LABEL_REL = 0.75
 # samples of the centre line along z (its chords then deviate from the spline by < 1e-6 in
 # on the shipped finger: h^2 kappa / 8 with h ~ 0.003 in, kappa < 1.5 /in)
 CENTRE_LINE_SAMPLES = 801
+# decimals of the dimensions' values, by unit
+DECIMALS = {"mm": 2, "in": 3}
 
 
-@dataclass
-class View:
-    """One view: its polygons, polylines and marks in its own 2D coordinates."""
-
-    name: str
-    title: str
-    polygons: list = field(default_factory=list)
-    lines: list = field(default_factory=list)  # (id, label, (n, 2))
-    marks: list = field(default_factory=list)  # (label, (2,))
-    offset: NDArray = field(default_factory=lambda: np.zeros(2))
-    height: float | None = None  # a section's z
-
-    def bounds(self) -> tuple[NDArray, NDArray]:
-        pts = np.concatenate([*self.polygons, *(p for _, _, p in self.lines)])
-        return pts.min(axis=0), pts.max(axis=0)
-
-
-@dataclass
-class FingerViews:
-    """The laid-out sheet: views with their offsets, and the dimension notes."""
-
-    views: list
-    notes: list
-    size: tuple[float, float]
-    text: float  # the titles' height
-
-
-def _slice(solid, rows, height: float) -> list[NDArray]:
+def _slice(solid, rows, height: float, scale: float) -> list[NDArray]:
     """The solid's section by the plane w = height after the rotation ``rows`` (3 x 3)."""
     turned = solid.transform(np.hstack([np.asarray(rows, float), np.zeros((3, 1))]).tolist())
-    return [np.asarray(p, dtype=float) for p in turned.slice(height).to_polygons()]
+    return [np.asarray(p, dtype=float) * scale for p in turned.slice(height).to_polygons()]
 
 
-def finger_views(design: dict, solid=None) -> FingerViews:
-    """The finger's drawing views from a hand design file (its spline, joint and part);
-    ``solid``: finger 0's solid when already built from them."""
-    surface = HeightSurface.from_dict(design["surface"])
-    mech, part = design["mechanism"], design["hand"]["part"]
-    if solid is None:
-        solid = finger_solid(surface, mech, part, tol.FINGER_MESH_GRID)
+def _merged(names: list[str]) -> str:
+    """One label for grasps on the same stretch: ``pinch (finger1, finger2)``."""
+    if len(names) == 1:
+        return names[0]
+    heads = {n.rpartition(".")[0] for n in names}
+    if len(heads) == 1 and "" not in heads:
+        return f"{heads.pop()} ({', '.join(n.rpartition('.')[2] for n in names)})"
+    return ", ".join(names)
+
+
+def _side_view(design, surface, solid, s: float):
     y0, y1, z0, z1 = surface.outline
     c = 0.5 * (y0 + y1)
-    joint = np.asarray(mech["point"], dtype=float)
-    # side view: (x, z); the rotation (x, y, z) -> (x, z, -y) keeps the solid's handedness
     side = View("side-view", "side view (centre plane)")
-    side.polygons = _slice(solid, [[1, 0, 0], [0, 0, 1], [0, -1, 0]], -c)
+    side.polygons = _slice(solid, [[1, 0, 0], [0, 0, 1], [0, -1, 0]], -c, s)
     z = np.linspace(z0, z1, CENTRE_LINE_SAMPLES)
-    x = surface.point(np.full_like(z, c), z)[:, 0]
-    centre = np.stack([x, z], -1)
-    side.lines.append(("centre-line", "working surface, centre line", centre))
-    heights = {}
+    centre = np.stack([surface.point(np.full_like(z, c), z)[:, 0], z], -1) * s
+    side.lines.append(("centre-line", None, centre))
+    stretches: dict = {}
+    heights: dict = {}
     for fam in design.get("families", []):
-        zs = np.array([s["shape_point"][2] for s in fam["samples"]])
+        zs = np.array([p["shape_point"][2] for p in fam["samples"]])
         keep = (z >= zs.min()) & (z <= zs.max())
         if keep.sum() >= 2:
-            side.lines.append((f"grasp-{fam['name']}", fam["name"], centre[keep]))
+            stretches.setdefault(keep.tobytes(), (keep, []))[1].append(fam["name"])
         heights.setdefault(fam["name"].split(".")[0], float(np.median(zs)))
-    side.marks.append(("joint", joint[[0, 2]]))
-    # from the palm: (y, z) silhouette, looking along x
-    palm = View("palm-view", "view from the palm")
-    turned = solid.transform([[0, 1, 0, 0], [0, 0, 1, 0], [1, 0, 0, 0]])
-    palm.polygons = [np.asarray(p, dtype=float) for p in turned.project().to_polygons()]
-    # sections at the grasps' heights: (x, y)
-    sections = []
-    length = z1 - z0
+    for k, (keep, names) in enumerate(stretches.values()):
+        side.lines.append((f"grasp-{k}", _merged(names), centre[keep]))
+    joint = np.asarray(design["mechanism"]["point"], dtype=float)[[0, 2]] * s
+    side.marks.append(("joint", "joint", joint))
+    side.marks.append(("origin", "W origin", np.zeros(2)))
+    return side, heights, centre
+
+
+def _sections(solid, side: View, heights: dict, length: float, s: float) -> list[View]:
+    """Sections at the grasps' heights (grasps within 2 % of the length share one), and
+    their cut lines on the side view."""
+    groups: list = []
     for name, h in sorted(heights.items(), key=lambda kv: kv[1]):
-        if any(abs(h - v.height) < 0.02 * length for v in sections):
-            continue
-        polygons = [np.asarray(p, dtype=float) for p in solid.slice(h).to_polygons()]
+        if groups and abs(h - groups[-1][0]) < 0.02 * length:
+            groups[-1][1].append(name)
+        else:
+            groups.append((h, [name]))
+    sections = []
+    for h, names in groups:
+        polygons = [np.asarray(p, dtype=float) * s for p in solid.slice(h).to_polygons()]
         if not polygons:
             continue
         letter = chr(ord("A") + len(sections))
-        view = View(f"section-{letter}", f"{letter}-{letter}: z {h:.4g}, {name}", polygons)
-        view.height = h
+        title = f"{letter}-{letter}: z {h * s:.4g}, {', '.join(names)}"
+        view = View(f"section-{letter}", title, polygons, height=h * s)
         sections.append(view)
-        # where the section is cut, on the side view: a line across it, lettered
         xs = np.concatenate(polygons)[:, 0]
         reach = 0.1 * (xs.max() - xs.min())
-        cut = np.array([[xs.min() - reach, h], [xs.max() + reach, h]])
+        cut = np.array([[xs.min() - reach, h * s], [xs.max() + reach, h * s]])
         side.lines.append((f"cut-{letter}", f"{letter}-{letter}", cut))
-    (lo, hi) = solid.bounding_box()[:3], solid.bounding_box()[3:]
-    units = design["units"]
-    notes = [
-        f"overall length {hi[2] - lo[2]:.4g} {units} (z {lo[2]:.4g} .. {hi[2]:.4g})",
-        f"width {hi[1] - lo[1]:.4g} {units}, thickness {float(part['thickness']):.4g} {units}",
-        f"joint at x {joint[0]:.4g}, z {joint[2]:.4g} {units}, axis along y; hub radius "
-        f"{float(part['hub_radius']):.4g} {units}",
-        "all views at t = 0 (the finger upright), in the hand's frame W",
-    ]
-    text = TITLE_REL * 1.3 * length
-    views = _lay_out([side, palm, *sections], 0.15 * length, text)
-    width = max(v.offset[0] + (v.bounds()[1] - v.bounds()[0])[0] for v in views)
-    height = max(v.offset[1] + (v.bounds()[1] - v.bounds()[0])[1] for v in views)
-    return FingerViews(views, notes, (float(width + 0.15 * length), float(height)), text)
+    return sections
 
 
-def scaled_views(views: FingerViews, scale: float) -> FingerViews:
-    """The sheet in other units (every coordinate times ``scale``; notes as written)."""
-    out = []
-    for v in views.views:
-        out.append(
-            View(
-                v.name,
-                v.title,
-                [p * scale for p in v.polygons],
-                [(k, label, p * scale) for k, label, p in v.lines],
-                [(label, p * scale) for label, p in v.marks],
-                v.offset * scale,
-                None if v.height is None else v.height * scale,
-            )
-        )
-    size = (views.size[0] * scale, views.size[1] * scale)
-    return FingerViews(out, views.notes, size, views.text * scale)
-
-
-def _lay_out(views: list[View], gap: float, title: float) -> list[View]:
-    """Side view and palm view in a row, the sections in a row above them; each view's
-    offset moves its lower-left corner there (a margin of ``gap`` round everything)."""
-    x = gap
-    row_top = gap
+def _lay_out(views: list[View], gap: float, title: float) -> None:
+    """Side view and palm view in a row, the sections in a row above them, ``gap`` apart;
+    each view's offset moves its lower-left corner there."""
+    x, row_top = 0.0, 0.0
     for v in views[:2]:
         lo, hi = v.bounds()
-        v.offset = np.array([x, gap]) - lo
+        v.offset = np.array([x, 0.0]) - lo
         x += (hi - lo)[0] + gap
-        row_top = max(row_top, gap + (hi - lo)[1])
-    x = gap
+        row_top = max(row_top, (hi - lo)[1])
+    x = 0.0
     for v in views[2:]:
         lo, hi = v.bounds()
-        v.offset = np.array([x, row_top + 2 * gap]) - lo
-        x += max((hi - lo)[0], TITLE_CHAR * title * len(v.title)) + gap
-    # text lines take room above the top row
-    return views
+        v.offset = np.array([x, row_top + gap]) - lo
+        x += max((hi - lo)[0], CHAR_WIDTH * title * len(v.title)) + gap
 
 
-def _path(points: NDArray, closed: bool) -> str:
-    d = "M " + " L ".join(f"{_fmt(p[0])},{_fmt(p[1])}" for p in points)
-    return d + (" Z" if closed else "")
+def _extreme(points: NDArray, key: int, sign: float, tie: int, tie_sign: float) -> NDArray:
+    """The point farthest along ``sign`` in coordinate ``key``, ties broken by ``tie``."""
+    best = sign * points[:, key]
+    pick = points[best >= best.max() - 1e-9 * max(1.0, abs(best).max())]
+    return pick[np.argmax(tie_sign * pick[:, tie])]
 
 
-def drawing_svg(views: FingerViews, name: str, units: str) -> str:
-    """The sheet as an SVG document: ``width``/``height`` in ``units``, viewBox the same."""
-    width, height = views.size
-    text = views.text
-    height += text * (len(views.notes) + 2)
-    stroke = 0.002 * max(width, height)
-    out = [
-        '<?xml version="1.0" encoding="UTF-8"?>',
-        f'<svg xmlns="http://www.w3.org/2000/svg" width="{_fmt(width)}{units}" '
-        f'height="{_fmt(height)}{units}" viewBox="0 0 {_fmt(width)} {_fmt(height)}">',
-        f"  <title>{name}: finger drawing, units {units}</title>",
+def _dimensions(sheet: Sheet, side: View, palm: View, tip: NDArray, label: float):
+    """Length and width on the palm view, the tip's thickness and the joint's position from
+    the frame's origin on the side view (sheet coordinates)."""
+    away = 3.0 * label
+    ppts = np.concatenate(palm.polygons) + palm.offset
+    (plo, phi) = ppts.min(axis=0), ppts.max(axis=0)
+    low, high = _extreme(ppts, 1, -1, 0, 1), _extreme(ppts, 1, 1, 0, 1)
+    left, right = _extreme(ppts, 0, -1, 1, -1), _extreme(ppts, 0, 1, 1, -1)
+    x_, y_ = np.array([1.0, 0.0]), np.array([0.0, 1.0])
+    dims = [
+        Dimension("length", low, high, y_, np.array([phi[0] + away, 0.0])),
+        Dimension("width", left, right, x_, np.array([0.0, plo[1] - away])),
     ]
-    for v in views.views:
-        dx, dy = v.offset
-        out.append(
-            f'  <g id="{v.name}" transform="translate({_fmt(dx)},{_fmt(height - dy)}) '
-            f'scale(1,-1)" fill="none" stroke="black" stroke-width="{_fmt(stroke)}">'
-        )
-        if v.polygons:
-            d = " ".join(_path(p, True) for p in v.polygons)
-            out.append(f'    <path id="{v.name}-outline" d="{d}" fill-rule="evenodd"/>')
-        for k, (key, _, pts) in enumerate(v.lines):
-            if key == "centre-line":
-                style = f'stroke="red" stroke-width="{_fmt(stroke)}"'
-            elif key.startswith("cut-"):  # a section's cutting plane: thin, dash-dot
-                dash = f"{_fmt(8 * stroke)},{_fmt(2 * stroke)},{_fmt(stroke)},{_fmt(2 * stroke)}"
-                style = f'stroke="gray" stroke-width="{_fmt(stroke)}" stroke-dasharray="{dash}"'
-            else:  # a grasp's stretch of the centre line
-                style = f'stroke="hsl({(70 * k) % 360},70%,40%)" stroke-width="{_fmt(3 * stroke)}"'
-            out.append(f'    <path id="{key}" d="{_path(pts, False)}" {style}/>')
-        for _, at in v.marks:
-            s = 4 * stroke
-            out.append(
-                f'    <path id="{v.name}-joint" d="M {_fmt(at[0] - s)},{_fmt(at[1])} L '
-                f"{_fmt(at[0] + s)},{_fmt(at[1])} M {_fmt(at[0])},{_fmt(at[1] - s)} L "
-                f'{_fmt(at[0])},{_fmt(at[1] + s)}" stroke="blue"/>'
-            )
-        out.append("  </g>")
+    front, back = tip + side.offset
+    along = (back - front) / np.linalg.norm(back - front)
+    normal = np.array([-along[1], along[0]])
+    normal = normal if normal[1] >= 0 else -normal
+    dims.append(Dimension("thickness", front, back, along, front + away * normal, aligned=True))
+    joint = next(at for k, _, at in side.marks if k == "joint") + side.offset
+    origin = next(at for k, _, at in side.marks if k == "origin") + side.offset
+    slo, _ = side.bounds()
+    slo = slo + side.offset
+    dims.append(Dimension("joint-x", origin, joint, x_, np.array([0.0, slo[1] - away])))
+    dims.append(Dimension("joint-z", origin, joint, y_, np.array([slo[0] - away, 0.0])))
+    sheet.dimensions += dims
+
+
+def _notes(design, solid, s: float, units: str, joint, built: NDArray) -> list[str]:
+    """The notes: ``built`` is the slab's thickness along the finger (the sheet's unit)."""
+    lo, hi = (np.asarray(solid.bounding_box()[:3]) * s, np.asarray(solid.bounding_box()[3:]) * s)
+    part = design["hand"]["part"]
+
+    def n(v):
+        return f"{v:.4g}"
+
+    return [
+        f"overall length {n(hi[2] - lo[2])} {units} (z {n(lo[2])} .. {n(hi[2])}), "
+        f"width {n(hi[1] - lo[1])} {units}",
+        f"thickness {n(float(part['thickness']) * s)} {units} asked, built {n(built.min())} .. "
+        f"{n(built.max())} {units} (less where the surface is sharply convex), "
+        f"{n(built[-1])} at the tip",
+        f"joint at x {n(joint[0])}, z {n(joint[1])} {units} from the origin of W, axis along "
+        f"y; hub radius {n(float(part['hub_radius']) * s)} {units}",
+        "all views at t = 0 (the finger upright), in the hand's frame W",
+    ]
+
+
+def finger_views(design: dict, solid=None, units: str | None = None) -> Sheet:
+    """The finger's drawing sheet from a hand design file (its spline, joint and part), in
+    ``units`` (the design's own by default); ``solid``: finger 0's solid when already built
+    from them."""
+    surface = HeightSurface.from_dict(design["surface"])
+    part = design["hand"]["part"]
+    units = units or design["units"]
+    s = UNIT_SCALE[(design["units"], units)]
+    if solid is None:
+        solid = finger_solid(surface, design["mechanism"], part, tol.FINGER_MESH_GRID)
+    y0, y1, z0, z1 = surface.outline
+    length = (z1 - z0) * s
+    side, heights, centre = _side_view(design, surface, solid, s)
+    palm = View("palm-view", "view from the palm")
+    turned = solid.transform([[0, 1, 0, 0], [0, 0, 1, 0], [1, 0, 0, 0]])
+    palm.polygons = [np.asarray(p, dtype=float) * s for p in turned.project().to_polygons()]
+    sections = _sections(solid, side, heights, (z1 - z0), s)
+    text, label = TEXT_REL * length, TEXT_REL * LABEL_REL * length
+    views = [side, palm, *sections]
+    _lay_out(views, 0.15 * length, text)
+    sheet = Sheet(units, views, stroke=0.0025 * length, arrow=0.8 * label)
+    sheet.decimals = DECIMALS[units]
+    # the slab's thickness (the solid's grid), and at the tip its front and back on the
+    # centre plane
+    front, normals = surface.grid(*tol.FINGER_MESH_GRID)
+    offs = back_offsets(surface, front, float(part["thickness"]))
+    mid = front.shape[0] // 2
+    tip_back = front[mid, -1] - offs[mid, -1] * normals[mid, -1]
+    tip = np.array([front[mid, -1, [0, 2]], tip_back[[0, 2]]]) * s
+    _dimensions(sheet, side, palm, tip, label)
+    # texts keep clear of lines by a margin and half the widest line (a grasp's stretch)
+    occ = sheet.occupancy(0.15 * label + 1.5 * sheet.stroke)
+    allp = sheet.drawn_segments().reshape(-1, 2)
+    top = float(allp[:, 1].max()) + 0.1 * length
+    frame = np.concatenate([allp.min(axis=0), allp.max(axis=0)]) + 0.06 * length * np.array(
+        [-1, -1, 1, 1]
+    )
+    # the notes: a block above everything, 1.5 x their DXF height (1.2 font sizes) apart
+    sheet.notes_pitch = 1.2 * text
+    joint = next(at for k, _, at in side.marks if k == "joint")
+    notes = _notes(design, solid, s, units, joint, offs[mid] * s)
+    for k, note in enumerate(notes):
+        y = top + (len(notes) - k) * sheet.notes_pitch
+        box = text_box(note, text, float(frame[0]), y)
+        sheet.add_text(f"note-{k + 1}", note, text, "note", occ.take(Placed(box[0], y, box)))
+    frame[3] = top + (len(notes) + 1) * sheet.notes_pitch
+    for dim in sheet.dimensions:
+        sheet.place_dimension_text(dim, occ, label)
+    _place_titles(sheet, occ, text)
+    _place_labels(sheet, side, occ, label, frame)
+    sheet.finish(0.05 * length)
+    return sheet
+
+
+def _place_titles(sheet: Sheet, occ, size: float) -> None:
+    """Each view's title above it (left, centred, right), else below it."""
+    for v in sheet.views:
         lo, hi = v.bounds()
-        tx, ty = dx + lo[0], height - (dy + hi[1]) - 0.5 * text
-        out.append(
-            f'  <text x="{_fmt(tx)}" y="{_fmt(ty)}" font-size="{_fmt(text)}">{v.title}</text>'
-        )
-        for _, label, pts in v.lines[1:]:
-            mid = pts[len(pts) // 2]
-            out.append(
-                f'  <text x="{_fmt(dx + mid[0] + text)}" y="{_fmt(height - dy - mid[1])}" '
-                f'font-size="{_fmt(0.6 * text)}">{label}</text>'
-            )
-    out.append('  <g id="dimensions">')
-    for k, note in enumerate(views.notes):
-        out.append(
-            f'    <text x="{_fmt(text)}" y="{_fmt((k + 1.5) * text)}" '
-            f'font-size="{_fmt(text)}">{note}</text>'
-        )
-    out += ["  </g>", "</svg>", ""]
-    return "\n".join(out)
+        lo, hi = lo + v.offset, hi + v.offset
+        w = len(v.title) * CHAR_WIDTH * size
+        h = 1.15 * size
+        spots = []
+        for y in (hi[1] + 0.6 * size + 0.5 * h, lo[1] - 0.6 * size - 0.5 * h):
+            for x in (lo[0] + 0.5 * w, 0.5 * (lo[0] + hi[0]), hi[0] - 0.5 * w):
+                spots.append((x, y))
+        placed = place(occ, v.title, size, spots[0], centres=spots)
+        sheet.add_text(f"title-{v.name}", v.title, size, "title", placed)
 
 
-def drawing_dxf(views: FingerViews, name: str, units: str) -> str:
-    """The sheet as DXF text: one layer per view, the same layout as the SVG's (y up)."""
-    import ezdxf
+def _place_labels(sheet: Sheet, side: View, occ, size: float, frame) -> None:
+    """Section letters at their cut lines' ends, the marks' names, the grasps' names at
+    their stretches' middles (towards the working side, -x)."""
+    for key, label, pts in side.lines:
+        if key.startswith("cut-"):
+            placed = place(occ, label, size, pts[-1] + side.offset, frame, prefer=0.0)
+            sheet.add_text(f"label-{key}", label, size, "label", placed)
+    for key, label, at in side.marks:
+        placed = place(occ, label, size, at + side.offset, frame, prefer=-0.75 * np.pi)
+        sheet.add_text(f"label-{key}", label, size, "label", placed)
+    for key, label, pts in side.lines:
+        if key.startswith("grasp-"):
+            at = pts[len(pts) // 2] + side.offset
+            placed = place(occ, label, size, at, frame, prefer=np.pi)
+            sheet.add_text(f"label-{key}", label, size, "label", placed)
 
-    doc = ezdxf.new("R2010")
-    doc.header["$INSUNITS"] = INSUNITS[units]
-    doc.header["$MEASUREMENT"] = 1 if units == "mm" else 0
-    msp = doc.modelspace()
-    layers = {"side-view": "SIDE", "palm-view": "PALM_VIEW"}
-    for k, layer in enumerate(("SIDE", "CENTRE_LINE", "GRASPS", "PALM_VIEW", "SECTIONS")):
-        doc.layers.add(layer, color=k + 1)
-    doc.layers.add("DIMENSIONS", color=7)
-    width, height = views.size
-    text = views.text
-    for v in views.views:
-        layer = layers.get(v.name, "SECTIONS")
-        for poly in v.polygons:
-            msp.add_lwpolyline((poly + v.offset).tolist(), close=True, dxfattribs={"layer": layer})
-        for key, _, pts in v.lines:
-            line_layer = "CENTRE_LINE" if key == "centre-line" else "GRASPS"
-            msp.add_lwpolyline((pts + v.offset).tolist(), dxfattribs={"layer": line_layer})
-        lo, hi = v.bounds()
-        at = (v.offset + [lo[0], hi[1] + 0.5 * text]).tolist()
-        msp.add_text(v.title, height=text, dxfattribs={"layer": "DIMENSIONS"}).set_placement(at)
-    for k, note in enumerate(views.notes):
-        msp.add_text(note, height=text, dxfattribs={"layer": "DIMENSIONS"}).set_placement(
-            (text, -(k + 1.5) * text)
-        )
-    stream = io.StringIO()
-    doc.write(stream)
-    return stream.getvalue()
+
+def drawing_svg(sheet: Sheet, name: str, units: str | None = None) -> str:
+    """The sheet as an SVG document (``units``: the sheet's own; kept for callers)."""
+    return sheet_svg(sheet, name)
+
+
+def drawing_dxf(sheet: Sheet, name: str, units: str | None = None) -> str:
+    """The sheet as DXF text."""
+    return sheet_dxf(sheet, name)

@@ -13,7 +13,7 @@ from __future__ import annotations
 from shapecli import tolerances as tol
 from shapecli.design.part import design_mechanism_of
 from shapecli.errors import ExportError
-from shapecli.export.drawing import drawing_dxf, drawing_svg, finger_views, scaled_views
+from shapecli.export.drawing import drawing_dxf, drawing_svg, finger_views
 from shapecli.export.glb import first_contact_of, to_glb
 from shapecli.export.step_finger import to_step_finger
 from shapecli.export.units import UNIT_SCALE, has_ocp
@@ -92,9 +92,7 @@ def hand_files(
     if "stl" in formats:
         files[f"{name}-assembly.stl"] = trimesh.util.concatenate(parts).export(file_type="stl")
     if "svg" in formats or "dxf" in formats:
-        views = finger_views(design, solid)
-        if scale != 1.0:
-            views = scaled_views(views, scale)
+        views = finger_views(design, solid, to_units)
         if "svg" in formats:
             files[f"{name}-drawing.svg"] = drawing_svg(views, name, to_units).encode()
         if "dxf" in formats:

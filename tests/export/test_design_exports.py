@@ -102,7 +102,10 @@ def test_the_finger_drawing_is_in_true_units_and_carries_the_surface(shipped, ru
     ns = "{http://www.w3.org/2000/svg}"
     width, height = root.get("width"), root.get("height")
     assert width.endswith("in") and height.endswith("in")
-    assert root.get("viewBox") == f"0 0 {width[:-2]} {height[:-2]}"
+    # one user unit is 0.1 mm: 254 an inch (the font sizes many user units)
+    box = [float(v) for v in root.get("viewBox").split()]
+    assert box[:2] == [0, 0]
+    assert box[2:] == pytest.approx([254 * float(width[:-2]), 254 * float(height[:-2])], rel=1e-7)
     paths = {p.get("id"): p.get("d") for p in root.iter(f"{ns}path")}
     xz = np.array(
         [
