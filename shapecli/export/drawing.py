@@ -11,8 +11,9 @@ laid out side by side, in the unit the sheet is written in (every number on it t
 - **Cross-sections** at the heights where each grasp touches (the median height of its
   strip), each titled with its height and the grasps cut there.
 - **Dimensions**: the overall length and the width on the palm view, the thickness at the
-  tip and the joint's position from the frame's origin on the side view; the notes repeat
-  them with the hub radius.
+  tip (the slab as built: the part's thickness, less where the surface is sharply convex)
+  and the joint's position from the frame's origin on the side view; the notes repeat them
+  with the thickness asked for, its range along the finger and the hub radius.
 
 Labels are placed by :mod:`shapecli.export.labels` (no two texts overlap, none crosses a
 drawn line, the sheet grows to hold them); :mod:`shapecli.export.sheet_svg` and
@@ -29,6 +30,7 @@ from shapecli.export.labels import CHAR_WIDTH, Placed, place, text_box
 from shapecli.export.sheet import Dimension, Sheet, View
 from shapecli.export.sheet_dxf import sheet_dxf
 from shapecli.export.sheet_svg import sheet_svg
+from shapecli.export.svg import MIN_FONT
 from shapecli.geometry.finger_solid import back_offsets, finger_solid
 from shapecli.geometry.surface import HeightSurface
 from shapecli.geometry.units import UNIT_SCALE
@@ -36,6 +38,7 @@ from shapecli.geometry.units import UNIT_SCALE
 __all__ = ["drawing_dxf", "drawing_svg", "finger_views"]
 
 # titles' and notes' font size, of the finger's length; labels' and dimensions', of that
+# (at least MIN_FONT, 1 mm)
 TEXT_REL = 0.026
 LABEL_REL = 0.75
 # samples of the centre line along z (its chords then deviate from the spline by < 1e-6 in
@@ -82,7 +85,7 @@ def _side_view(design, surface, solid, s: float):
     joint = np.asarray(design["mechanism"]["point"], dtype=float)[[0, 2]] * s
     side.marks.append(("joint", "joint", joint))
     side.marks.append(("origin", "W origin", np.zeros(2)))
-    return side, heights, centre
+    return side, heights
 
 
 def _sections(solid, side: View, heights: dict, length: float, s: float) -> list[View]:
@@ -173,7 +176,7 @@ def _notes(design, solid, s: float, units: str, joint, built: NDArray) -> list[s
         f"width {n(hi[1] - lo[1])} {units}",
         f"thickness {n(float(part['thickness']) * s)} {units} asked, built {n(built.min())} .. "
         f"{n(built.max())} {units} (less where the surface is sharply convex), "
-        f"{n(built[-1])} at the tip",
+        f"{n(built[-1])} {units} at the tip",
         f"joint at x {n(joint[0])}, z {n(joint[1])} {units} from the origin of W, axis along "
         f"y; hub radius {n(float(part['hub_radius']) * s)} {units}",
         "all views at t = 0 (the finger upright), in the hand's frame W",
@@ -192,12 +195,13 @@ def finger_views(design: dict, solid=None, units: str | None = None) -> Sheet:
         solid = finger_solid(surface, design["mechanism"], part, tol.FINGER_MESH_GRID)
     y0, y1, z0, z1 = surface.outline
     length = (z1 - z0) * s
-    side, heights, centre = _side_view(design, surface, solid, s)
+    side, heights = _side_view(design, surface, solid, s)
     palm = View("palm-view", "view from the palm")
     turned = solid.transform([[0, 1, 0, 0], [0, 0, 1, 0], [1, 0, 0, 0]])
     palm.polygons = [np.asarray(p, dtype=float) * s for p in turned.project().to_polygons()]
     sections = _sections(solid, side, heights, (z1 - z0), s)
-    text, label = TEXT_REL * length, TEXT_REL * LABEL_REL * length
+    label = max(TEXT_REL * LABEL_REL * length, MIN_FONT[units])
+    text = label / LABEL_REL
     views = [side, palm, *sections]
     _lay_out(views, 0.15 * length, text)
     sheet = Sheet(units, views, stroke=0.0025 * length, arrow=0.8 * label)

@@ -2,27 +2,30 @@
 
 Hand-written: ``width``/``height`` carry the unit (``mm`` or ``in``); the viewBox is in
 tenths of a millimetre (``USER_UNITS``: 10 a millimetre, 254 an inch), so that the
-annotations' font sizes are many user units (librsvg lays text out at the user unit's size
-and garbles fonts far below it). The drawing is one group per part whose transform scales
-it to the viewBox and flips y (SVG's y points down), so the path coordinates are the part's
-own workspace coordinates in its unit. The outline is one path with ``fill-rule="evenodd"``
-(holes cut); the working (contact) edge is a separate, differently coloured path; the joint
-centre is a small cross. Coordinates keep ``SVG_DECIMALS`` decimals (1e-7 units, inside the
-1e-6 round-trip bar). Annotation labels are placed clear of the outline and of each other
-(:mod:`shapecli.export.labels`), the sheet grown to hold them.
+annotations' font sizes (at least ``MIN_FONT``, 1 mm) are many user units (librsvg lays
+text out at the user unit's size and garbles fonts far below it). The drawing is one group
+per part whose transform scales it to the viewBox and flips y (SVG's y points down), so the
+path coordinates are the part's own workspace coordinates in its unit. The outline is one
+path with ``fill-rule="evenodd"`` (holes cut); the working (contact) edge is a separate,
+differently coloured path; the joint centre is a small cross. Coordinates keep
+``SVG_DECIMALS`` decimals (1e-7 units, inside the 1e-6 round-trip bar). Annotation labels
+are placed clear of the outline and of each other (:mod:`shapecli.export.labels`), the
+sheet grown to hold them.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["FONT_FAMILY", "SVG_DECIMALS", "USER_UNITS", "to_svg", "to_svg_assembly"]
+__all__ = ["FONT_FAMILY", "MIN_FONT", "SVG_DECIMALS", "USER_UNITS", "to_svg", "to_svg_assembly"]
 
 SVG_DECIMALS = 7
 # Margin round the part, as a fraction of its larger extent.
 MARGIN = 0.05
 # user units (of the viewBox) per unit: a user unit is 0.1 mm
 USER_UNITS = {"mm": 10.0, "in": 254.0}
+# the smallest font size, 1 mm (10 user units)
+MIN_FONT = {"mm": 1.0, "in": 1.0 / 25.4}
 # the texts' fonts: common sans faces, DejaVu Sans (the widest, which the text boxes are
 # estimated for) where neither Arial nor Helvetica is installed
 FONT_FAMILY = "Arial, Helvetica, DejaVu Sans, Liberation Sans, sans-serif"
@@ -71,7 +74,7 @@ def to_svg_assembly(parts, name: str, units: str, annotations=(), what="assembly
     extent = float(np.max(hi - lo))
     pad = MARGIN * extent
     mark = 0.008 * extent
-    size = 4 * mark
+    size = max(4 * mark, MIN_FONT[units])
     placed = []
     if annotations:
         frame = np.concatenate([lo - pad, hi + pad])

@@ -363,7 +363,7 @@ def test_the_dxf_drawing_carries_the_svg_content(hand, units):
         assert bbox.extents([e]).size.x <= len(e.dxf.text) * CHAR_WIDTH * size, e.dxf.text
 
 
-@pytest.mark.parametrize("name", GOLDEN_TASKS)
+@pytest.mark.parametrize("name", [*GOLDEN_TASKS, "scale_invariant_gripper"])
 def test_the_planar_dxf_cuts_the_outer_contour_once(name, shipped):
     """WORKING_EDGE and OUTLINE's open polyline meet end to end at the same vertices and
     together are the outer contour: every vertex of either on the other, the same length
