@@ -22,6 +22,8 @@ drawn line, the sheet grows to hold them); :mod:`shapecli.export.sheet_svg` and
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -80,8 +82,9 @@ def _side_view(design, surface, solid, s: float):
         if keep.sum() >= 2:
             stretches.setdefault(keep.tobytes(), (keep, []))[1].append(fam["name"])
         heights.setdefault(fam["name"].split(".")[0], float(np.median(zs)))
-    for k, (keep, names) in enumerate(stretches.values()):
-        side.lines.append((f"grasp-{k}", _merged(names), centre[keep]))
+    for keep, names in stretches.values():  # the id: the grasps' names, XML-safe
+        key = "grasp-" + re.sub(r"[^\w.-]", "-", "_".join(names))
+        side.lines.append((key, _merged(names), centre[keep]))
     joint = np.asarray(design["mechanism"]["point"], dtype=float)[[0, 2]] * s
     side.marks.append(("joint", "joint", joint))
     side.marks.append(("origin", "W origin", np.zeros(2)))
