@@ -8,8 +8,6 @@ layer per part, STL and 3MF with one closed body per part, STEP with one solid p
 
 from __future__ import annotations
 
-import io
-
 import numpy as np
 
 from shapecli.export.dxf import INSUNITS, write_dxf

@@ -67,7 +67,6 @@ def hand_files(
 
     name = design["name"]
     to_units = units or design["units"]
-    scale = UNIT_SCALE[(design["units"], to_units)]
     if "step" in formats and not has_ocp():
         raise ExportError(
             "STEP export needs OCP (Open CASCADE): pip install 'shapecli[step]' "
