@@ -54,7 +54,11 @@ def synthesize_design(
 ):
     """Synthesise a task and check it: its Design (planar) or HandDesign (its ``auto``
     grasp values found first: :func:`shapecli.design.derive.derived_task`)."""
-    task = derived_task(task)
+    return _design_of_derived(derived_task(task), method, interpolation, first_contact)
+
+
+def _design_of_derived(task: Task, method: str, interpolation: str, first_contact: bool = True):
+    """The design of a task whose ``auto`` values are found and travel widened already."""
     return build_design(task, synthesize(task, method, interpolation), method, first_contact)
 
 
@@ -81,7 +85,7 @@ def run(task: Task, options: Options | None = None) -> Outcome:
         design, design_dict, files, solved = run_hand(task, options)  # derives it there
     else:
         task = derived_task(task)
-        design = synthesize_design(task, options.method, options.interpolation)
+        design = _design_of_derived(task, options.method, options.interpolation)
         solved = time.perf_counter()
         design_dict = design.to_dict()
         files = {"design.json": design.to_json(design_dict).encode()}
