@@ -16,7 +16,8 @@ from shapecli.export.dxf import INSUNITS
 from shapecli.export.mesh import to_trimesh
 from shapecli.export.step import to_step_assembly
 from shapecli.export.svg import to_svg_assembly
-from shapecli.geometry.part import Part, signed_area
+from shapecli.geometry.part import Part
+from shapecli.geometry.sweep import assembly_palm
 from shapecli.targets.objects import mirror_point
 
 __all__ = ["ASSEMBLY_FORMATS", "assembly_bytes", "assembly_parts", "has_assembly"]
@@ -66,20 +67,9 @@ def assembly_parts(design: dict, finger: Part) -> list[tuple[str, Part]]:
                 ),
             )
         )
-    palm = gripper.get("palm")
-    if palm:
-        extent = np.concatenate([np.concatenate(p.polygons) for _, p in parts])
-        half = palm.get("half_width")
-        if half is None:  # unbounded (the ground): as wide as the fingers reach, and a bit
-            reach = float(np.max(np.abs(extent[:, 0] - axis)))
-            half = 1.25 * reach
-        h = float(palm.get("height", 0.0))
-        th = float(palm.get("thickness", 5.0))
-        rect = np.array(
-            [[axis - half, h - th], [axis + half, h - th], [axis + half, h], [axis - half, h]]
-        )
-        if signed_area(rect) < 0:
-            rect = rect[::-1]
+    # the palm; an unbounded one (the ground) as wide as the fingers reach, and a bit
+    rect = assembly_palm(gripper, [p for _, part in parts for p in part.polygons])
+    if rect is not None:
         parts.append(
             ("palm", _part_from_polygons([rect], rect[2:4][::-1], None, 0.0, finger.thickness))
         )

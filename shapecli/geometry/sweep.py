@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from shapecli.geometry.se2 import apply, inverse_pose
 
-__all__ = ["palm_polygon", "swept_hulls", "swept_region", "swept_samples"]
+__all__ = ["assembly_palm", "palm_polygon", "swept_hulls", "swept_region", "swept_samples"]
 
 # at most this many configurations are sampled for one region (a finer step is refused)
 MAX_SAMPLES = 4096
@@ -38,6 +38,22 @@ def palm_polygon(gripper: dict | None, reach: float) -> NDArray[np.float64] | No
     return np.array(
         [[axis - half, h - depth], [axis + half, h - depth], [axis + half, h], [axis - half, h]]
     )
+
+
+def assembly_palm(gripper: dict | None, polygons) -> NDArray[np.float64] | None:
+    """The palm's rectangle (counter-clockwise) as the gripper's assembly builds it (and
+    the robot files): :func:`palm_polygon`'s, an unbounded palm (the ground) 1.25 x the
+    parts' reach from the axis (``polygons``: the fingers' outlines) either side and as
+    deep as its thickness. None: no palm."""
+    palm = (gripper or {}).get("palm")
+    if not palm:
+        return None
+    if palm.get("half_width") is None:
+        axis = float(gripper.get("axis_x", 0.0))
+        extent = np.concatenate(list(polygons))
+        reach = float(np.max(np.abs(extent[:, 0] - axis)))
+        gripper = {**gripper, "palm": {**palm, "half_width": 1.25 * reach}}
+    return palm_polygon(gripper, 0.0)
 
 
 def swept_samples(pose, t_range: tuple[float, float], points: NDArray, step: float):
