@@ -105,6 +105,9 @@ __all__ = [
     "PART_OVERLAP_REL",
     "PART_OBJECT_SLACK_REL",
     "SEARCH_PART_STEP_REL",
+    "TRAVEL_STOP_STEP_REL",
+    "TRAVEL_STOP_HAND_STEP_REL",
+    "TRAVEL_STOP_XTOL",
     "SEARCH_SWEEP_HULL_REL",
     "SEARCH_CONTACT_GRID",
     "SIM_SETTLED_REL",
@@ -488,6 +491,17 @@ PART_OBJECT_SLACK_REL = 1e-4
 # a quarter of PART_OBJECT_SLACK_REL). An overlap missed between them is caught when the
 # best candidates are verified in full.
 SEARCH_PART_STEP_REL = 2e-3
+# A robot file's joint stops where the whole part first meets the palm or the other finger
+# (shapecli.checks.stops): the outlines are intersected at configurations between which
+# the part's vertices move at most this (of the size; 0.08 mm on an 80 mm gripper: an
+# overlap that starts and ends between two samples would be a sliver thinner than that),
+# the finger solids of a hand at configurations its farthest point moves this far
+# between (0.03 in on the MLab Hand; each boolean of its solids takes ~4 ms), ...
+TRAVEL_STOP_STEP_REL = 1e-3
+TRAVEL_STOP_HAND_STEP_REL = 5e-3
+# ... and the first overlap is bisected to this (of the travel's span: ~2e-9 rad on a
+# 110 deg travel, far below the joint limit's own give of ~1e-3 rad under the motor).
+TRAVEL_STOP_XTOL = 1e-9
 # ... and the palm keep-out it routes the web round from poses whose vertices move by up to
 # this (of the finger's extent), with the convex hull between consecutive ones
 # (shapecli.geometry.sweep.swept_hulls: the exact sweep grown as before, plus the arcs'
