@@ -53,17 +53,21 @@ def export(
         bool,
         typer.Option(
             "--mjcf",
-            help="MuJoCo model (NAME.xml, metres): palm, convex finger pieces, joints, "
-            "one motor, as `simulate` builds it (a gripper or a hand; needs shapecli[sim]).",
+            help="MuJoCo model (NAME.xml, metres, gravity on, the palm facing up): palm, "
+            "convex finger pieces with the solids' inertias, joints that stop where a finger "
+            "meets the palm or another finger, one motor, as `simulate` builds it; a comment "
+            "at its top says how to drive it and add an object (a gripper or a hand; needs "
+            "shapecli[sim]).",
         ),
     ] = False,
     urdf: Annotated[
         bool,
         typer.Option(
             "--urdf",
-            help="URDF robot (NAME.urdf, NAME-meshes/: binary STL in metres; visual parts, "
-            "convex collision pieces, inertias at the simulation section's density (PLA's "
-            "by default); a gripper or a hand).",
+            help="URDF robot in the MJCF's frames (NAME.urdf, NAME-meshes/: binary STL in "
+            "metres; visual parts, convex collision pieces, inertias at the simulation "
+            "section's density (PLA's by default), the MJCF's joint limits; a gripper or a "
+            "hand).",
         ),
     ] = False,
     annotate: Annotated[

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shapecli.sim.world import FINGER, OBJECT, SimSettings, contact_params
+from shapecli.sim.world import FINGER_RGBA, SimSettings, contact_params, limit_params
 
 __all__ = [
     "APPROACH_SHARE",
@@ -24,7 +24,10 @@ __all__ = [
     "add_spring_drive",
     "approach",
     "close",
+    "exclude_pairs",
     "motor_damping",
+    "set_inertial",
+    "solid_inertial",
 ]
 
 CLOSING_SHARE = 0.5  # of the closing time, to cross the whole travel at full torque
@@ -35,6 +38,7 @@ SERVO_LAG = 0.05  # of its stroke short of its target, a position servo gives it
 # closing time, 20 times slower than the whole travel (at the travel's speed a disk
 # touched below its equator is knocked a tenth of its radius away)
 APPROACH_SHARE = 0.05
+SHAFT_MASS, SHAFT_RADIUS = 1e-3, 1e-3  # kg, m: the motor's shaft, negligible beside a finger
 
 
 def motor_damping(torque: float, span: float, settings: SimSettings) -> float:
@@ -43,8 +47,11 @@ def motor_damping(torque: float, span: float, settings: SimSettings) -> float:
     return abs(torque) / (span / (CLOSING_SHARE * settings.close_s))
 
 
-def add_finger_joint(body, name: str, hinge: bool, axis, limits, damping: float) -> None:
-    """A finger's hinge (or slide) on ``body``, limited to the travel, damped."""
+def add_finger_joint(
+    body, name: str, hinge: bool, axis, limits, damping: float, settings: SimSettings
+) -> None:
+    """A finger's hinge (or slide) on ``body``, limited to ``limits`` (stiffly:
+    :func:`~shapecli.sim.world.limit_params`), damped."""
     import mujoco
 
     body.add_joint(
@@ -55,24 +62,24 @@ def add_finger_joint(body, name: str, hinge: bool, axis, limits, damping: float)
         limited=True,
         damping=damping,
         armature=ARMATURE * damping,
+        **limit_params(settings),
     )
 
 
 def add_finger_piece(
     spec, body, name: str, vertices, settings: SimSettings, torsion: float = 0.0
 ) -> None:
-    """One convex piece of a finger (its vertices, body frame, m) as a mesh geom that
-    touches objects only. With ``torsion`` (m) its contacts resist twisting about their
-    normal up to ``torsion`` x the normal force (MuJoCo's condim 4): a contact that is a
-    line, not a point."""
+    """One convex piece of a finger (its vertices, body frame, m) as a mesh geom (MuJoCo's
+    default contact bits: the palm and the other fingers are excluded by body). With
+    ``torsion`` (m) its contacts resist twisting about their normal up to ``torsion`` x
+    the normal force (MuJoCo's condim 4): a contact that is a line, not a point."""
     import mujoco
 
     spec.add_mesh(name=name, uservert=vertices.ravel().tolist())
     body.add_geom(
         type=mujoco.mjtGeom.mjGEOM_MESH,
         meshname=name,
-        contype=FINGER,
-        conaffinity=OBJECT,
+        rgba=list(FINGER_RGBA),
         friction=[settings.friction, torsion if torsion > 0 else 0.005, 0.0001],
         condim=4 if torsion > 0 else 3,
         priority=1,  # a finger-object pair's friction is the finger's (the palm's: the palm's)
@@ -103,12 +110,43 @@ def _motor(spec, target: str, tendon: bool, torque: float, servo: tuple | None) 
     motor.forcerange = [-abs(torque), abs(torque)]
 
 
-def approach(model, data, joints: list[int], travel, scale: float, geom: int) -> float:
+def solid_inertial(vertices, faces, density: float) -> tuple[float, np.ndarray, np.ndarray]:
+    """A closed solid's (vertices in m, triangles outwards) mass (kg), centre of mass and
+    inertia about it (kg m^2, the vertices' axes) at ``density`` (kg/m^3)."""
+    import trimesh
+
+    solid = trimesh.Trimesh(vertices, faces, process=False)
+    inertia = density * np.asarray(solid.moment_inertia)  # about the centre of mass
+    return density * float(solid.volume), np.asarray(solid.center_mass), inertia
+
+
+def set_inertial(body, mass: float, centre, inertia) -> None:
+    """``body``'s own mass (kg), centre of mass (m, body frame) and inertia about it (3 x 3,
+    kg m^2), in place of what MuJoCo would sum from its geoms (a finger's convex pieces
+    overlap where their hulls meet, and fill the bore)."""
+    i = np.asarray(inertia, dtype=float)
+    body.explicitinertial = True
+    body.mass = float(mass)
+    body.ipos = [float(v) for v in centre]  # the MJCF writer leaves an inertial out without it
+    body.fullinertia = [i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2]]
+
+
+def exclude_pairs(spec, bodies: list[str]) -> None:
+    """No contacts between any two of ``bodies`` (the palm and the fingers: their solids
+    meet at the joints and, on a hand, at the palm's rim), whatever their geoms' bits."""
+    for k, a in enumerate(bodies):
+        for b in bodies[k + 1 :]:
+            spec.add_exclude(bodyname1=a, bodyname2=b)
+
+
+def approach(
+    model, data, joints: list[int], travel, scale: float, geom: int, fingers: list[int]
+) -> float:
     """Put ``joints`` (the fingers', the motor's shaft) at ``APPROACH_SHARE`` of the travel
     (task units; ``scale``: the joints' units per task unit) short of the first
-    configuration at which a finger touches ``geom`` (scanned from the travel's start in
-    steps of a quarter of that), at the travel's start at the earliest and where no
-    finger ever touches it; returns it."""
+    configuration at which a finger (a body of ``fingers``) touches ``geom`` (scanned
+    from the travel's start in steps of a quarter of that), at the travel's start at the
+    earliest and where no finger ever touches it; returns it."""
     import mujoco
 
     lo, hi = travel
@@ -121,7 +159,7 @@ def approach(model, data, joints: list[int], travel, scale: float, geom: int) ->
         mujoco.mj_collision(model, data)  # the contacts alone: no constraints to make
         pairs = data.contact.geom[: data.ncon]
         other = np.where(pairs[:, 0] == geom, pairs[:, 1], pairs[:, 0])
-        finger = (model.geom_contype[other] & FINGER) > 0
+        finger = np.isin(model.geom_bodyid[other], fingers)
         mine = np.any(pairs == geom, axis=1) & finger & (data.contact.dist[: data.ncon] < 0.0)
         return bool(mine.any())
 
@@ -163,22 +201,20 @@ def add_geared_drive(spec, fingers: int, torque: float, settings: SimSettings, t
 
 
 def add_spring_drive(
-    spec, travel, fingers: int, torque, stiffness, damping: float, servo: bool = False
+    spec, travel, fingers: int, torque, stiffness, damping: float, settings: SimSettings, root=None
 ) -> None:
-    """The motor's shaft (a hinge of its own, driven by ``torque``; a ``servo`` drives it
-    to its range's end) and a spring of ``stiffness`` from it to each finger's joint: a
-    fixed tendon q_motor - q_finger of rest length 0. The shaft turns on past the travel's
-    end by the springs' stretch at stall."""
-    import mujoco
-
+    """The motor's shaft (a hinge of its own on ``root``, the world by default, driven by
+    ``torque``; the settings' servo drives it to its range's end) and a spring of ``stiffness``
+    from it to each finger's joint: a fixed tendon q_motor - q_finger of rest length 0.
+    The shaft turns on past the travel's end by the springs' stretch at stall."""
     lo, hi = travel
-    shaft = spec.worldbody.add_body(name="motor")
+    shaft = (spec.worldbody if root is None else root).add_body(name="motor")
     stroke = (lo, hi + fingers * abs(torque) / stiffness)
-    add_finger_joint(shaft, "motor.joint", True, (0.0, 0.0, 1.0), stroke, damping)
-    inertia = {"size": [1e-3], "mass": 1e-3, "contype": 0, "conaffinity": 0}
-    shaft.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, **inertia)
+    add_finger_joint(shaft, "motor.joint", True, (0.0, 0.0, 1.0), stroke, damping, settings)
+    # the shaft's own inertia, no geom: a sphere of 1 g and 1 mm radius (2/5 m r^2)
+    set_inertial(shaft, SHAFT_MASS, np.zeros(3), np.eye(3) * 0.4 * SHAFT_MASS * SHAFT_RADIUS**2)
     for k in range(fingers):
         spring = spec.add_tendon(name=f"spring{k}", stiffness=stiffness, springlength=[0.0, 0.0])
         spring.wrap_joint("motor.joint", 1.0)
         spring.wrap_joint(f"finger{k}.joint", -1.0)
-    _motor(spec, "motor.joint", False, torque, stroke if servo else None)
+    _motor(spec, "motor.joint", False, torque, stroke if settings.servo else None)

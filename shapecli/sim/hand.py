@@ -6,7 +6,9 @@ cell the hull of its four front and four back corners, ``HAND_SIM_GRID``: its fa
 surface's chords), and the web with the hub (one convex hull by
 construction). The three fingers turn on their joints at 0, 120 and 240 deg about the
 palm's axis, each driven from one motor's shaft through a spring (each stops at its own
-first contact, as the lying cylinders and the pinch need), on the palm disk.
+first contact, as the lying cylinders and the pinch need), on the palm disk; each has the
+exported solid's mass and inertia, and its joint stops where the fingers meet
+(:class:`HandFinger`). Fingers and the palm touch objects, not each other.
 
 Per object (the sampled ones of each grasp, as the checks closed finger 0 on them, in W):
 close under the stall torque until at rest, finger 0's settled contact against its plan,
@@ -15,19 +17,27 @@ then gravity in six directions and pushes in the palm's plane (:class:`Grasp`).
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from shapecli import tolerances as tol
-from shapecli.geometry.finger_solid import back_offsets
+from shapecli.checks.stops import TravelStop, hand_stop
+from shapecli.design.part import design_mechanism_of
+from shapecli.geometry.finger_solid import back_offsets, finger_solid
 from shapecli.geometry.surface import HeightSurface
 from shapecli.sim.drive import (
     add_finger_joint,
     add_finger_piece,
     add_spring_drive,
     close,
+    exclude_pairs,
     motor_damping,
+    set_inertial,
+    solid_inertial,
 )
 from shapecli.sim.protocol import (
     Grasp,
@@ -44,9 +54,8 @@ from shapecli.sim.protocol import (
     settle,
 )
 from shapecli.sim.world import (
-    FINGER,
-    OBJECT,
-    PALM,
+    OBJECT_RGBA,
+    PALM_RGBA,
     SimSettings,
     contact_params,
     metres_per_unit,
@@ -56,7 +65,9 @@ from shapecli.targets.mlab_hand import rz
 
 __all__ = [
     "HAND_SIM_GRID",
+    "HandFinger",
     "finger_pieces",
+    "hand_finger",
     "hand_objects",
     "hand_spec",
     "hand_torque",
@@ -98,6 +109,59 @@ def finger_pieces(design: dict, grid=HAND_SIM_GRID) -> list[np.ndarray]:
     rim = np.concatenate([front[1:-1, row], back[1:-1, row]])
     pieces.append(np.concatenate([rim, ends[0] + ring, ends[1] + ring]))
     return pieces
+
+
+@dataclass(frozen=True)
+class HandFinger:
+    """Finger 0's solid as exported (:func:`~shapecli.geometry.finger_solid.finger_solid`;
+    vertices in task units, W at t = 0, and triangles) and where its travel stops
+    (:func:`~shapecli.checks.stops.hand_stop`: where it first meets finger 1 or the palm
+    disk, of those it does not overlap already at the travel's open end; the MLab Hand's
+    roots cross the palm's rim over the whole travel, so its fingers stop where they meet
+    each other)."""
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    travel: tuple
+    stop: TravelStop | None
+
+    @property
+    def limits(self) -> tuple[float, float]:
+        """The joints' range (rad): the travel, ended at the stop."""
+        lo, hi = self.travel
+        if self.stop is not None and math.isfinite(self.stop.t):
+            hi = min(hi, self.stop.t)
+        return lo, hi
+
+
+_FINGERS: dict = {}  # a few designs' fingers by their digest: hand_spec runs once per object
+
+
+def hand_finger(design: dict) -> HandFinger:
+    """The design's :class:`HandFinger` (worked out once per design and process)."""
+    key = hashlib.sha256(
+        json.dumps([design.get(k) for k in ("surface", "mechanism", "hand", "size")]).encode()
+    ).hexdigest()
+    if key not in _FINGERS:
+        mech = design["mechanism"]
+        solid = finger_solid(
+            HeightSurface.from_dict(design["surface"]),
+            mech,
+            design["hand"]["part"],
+            tol.FINGER_MESH_GRID,
+        )
+        mesh = solid.to_mesh()
+        travel = tuple(float(v) for v in np.radians(mech["travel_deg"]))
+        stop = hand_stop(solid, design_mechanism_of(design), design["hand"], design["size"])
+        if len(_FINGERS) >= 4:
+            _FINGERS.pop(next(iter(_FINGERS)))
+        _FINGERS[key] = HandFinger(
+            np.asarray(mesh.vert_properties[:, :3], dtype=float),
+            np.asarray(mesh.tri_verts, dtype=np.int64),
+            travel,
+            stop,
+        )
+    return _FINGERS[key]
 
 
 def hand_objects(design: dict, which: str = "sampled") -> list[dict]:
@@ -183,13 +247,13 @@ def hand_spec(design: dict, obj: dict | None, settings: SimSettings, torque: flo
     spec = new_spec(settings)
     hand = design["hand"]
     palm_r, palm_th = float(hand["palm_radius"]), float(hand["part"]["palm_thickness"])
-    spec.worldbody.add_geom(
+    root = spec.worldbody.add_body(name="palm")
+    root.add_geom(
         name="palm",
         type=mujoco.mjtGeom.mjGEOM_CYLINDER,
         pos=[0.0, 0.0, -0.5 * palm_th * s],
         size=[palm_r * s, 0.5 * palm_th * s],
-        contype=PALM,
-        conaffinity=OBJECT,
+        rgba=list(PALM_RGBA),
         friction=[settings.palm, 0.005, 0.0001],
         priority=1,
         **contact_params(settings),
@@ -201,17 +265,21 @@ def hand_spec(design: dict, obj: dict | None, settings: SimSettings, torque: flo
     damping = motor_damping(torque, hi - lo, settings)
     pieces = finger_pieces(design)
     fingers = int(hand.get("fingers", 3))
+    solid = hand_finger(design)
     for k in range(fingers):
         R = rz(2 * math.pi * k / 3)
         c = R @ point
-        body = spec.worldbody.add_body(name=f"finger{k}", pos=(c * s).tolist())
-        add_finger_joint(body, f"finger{k}.joint", True, R @ axis, (lo, hi), damping)
+        body = root.add_body(name=f"finger{k}", pos=(c * s).tolist())
+        add_finger_joint(body, f"finger{k}.joint", True, R @ axis, solid.limits, damping, settings)
+        verts = (solid.vertices @ R.T - c) * s
+        set_inertial(body, *solid_inertial(verts, solid.faces, settings.density))
         for j, piece in enumerate(pieces):
             add_finger_piece(spec, body, f"finger{k}.piece{j}", ((piece @ R.T) - c) * s, settings)
     stiffness = (
         abs(torque) / SPRING_STRETCH if math.isnan(settings.stiffness) else settings.stiffness
     )
-    add_spring_drive(spec, (lo, hi), fingers, torque, stiffness, damping, settings.servo)
+    exclude_pairs(spec, ["palm", *(f"finger{k}" for k in range(fingers))])
+    add_spring_drive(spec, (lo, hi), fingers, torque, stiffness, damping, settings, root)
     if obj is not None:
         _add_object(spec, obj, s, settings)
     return spec
@@ -225,8 +293,7 @@ def _add_object(spec, obj: dict, s: float, settings: SimSettings) -> None:
     common = {
         "name": "object",
         "mass": settings.object_mass,
-        "contype": OBJECT,
-        "conaffinity": FINGER | PALM,
+        "rgba": list(OBJECT_RGBA),
         "friction": [settings.friction, 0.005, 0.0001],
         **contact_params(settings),
     }

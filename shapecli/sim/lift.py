@@ -32,7 +32,7 @@ from shapecli.sim.protocol import (
     settle,
     step,
 )
-from shapecli.sim.world import SimSettings, contact_params
+from shapecli.sim.world import SimSettings
 
 __all__ = ["LIFT_SLOWDOWN", "lift_items", "simulate_lift"]
 
@@ -86,9 +86,7 @@ def simulate_lift(
     lo, end = gripper.mechanism.travel[0], float(item["t"][-1])
     joints = ["finger0.joint"] + (["finger1.joint"] if gripper.mirror_x is not None else [])
     for name in joints:  # the fingers stop where the plan's lift ends
-        joint = spec.joint(name)
-        joint.range = [lo, end]
-        joint.solref_limit = contact_params(settings)["solref"]
+        spec.joint(name).range = [lo, end]
     model = spec.compile()
     data = mujoco.MjData(model)
     for name in joints:

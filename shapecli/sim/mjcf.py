@@ -1,23 +1,65 @@
-"""A gripper or the MLab Hand as a MuJoCo model file (MJCF; issue "Physics check", export):
-the palm, the fingers as convex collision pieces (inline meshes, metres), joints limited to
-the travel, the motor, as ``shapecli simulate`` builds them without an object."""
+"""A gripper or the MLab Hand as a MuJoCo model file (MJCF, `shapecli export --mjcf`):
+the model ``shapecli simulate`` builds, without an object, ready to build on.
+
+What it adds to simulate's model: gravity on, in a frame where the palm faces up (a
+planar design's W turned so that its +y, from the palm towards the fingers' reach, is
+MuJoCo's +z; the hand's palm already faces +z); the palm as the other exports have it (the
+assembly's, as thick as the plate); and a comment at the top saying what is in the file,
+how to drive the motor and how to add an object. Every geom has MuJoCo's default contact
+bits; the palm and the fingers do not collide with each other by ``<contact><exclude>``
+pairs, and each joint stops where the finger meets the palm or the other finger.
+"""
 
 from __future__ import annotations
+
+import math
+import textwrap
 
 from shapecli.sim.planar import PlanarGripper, gripper_spec, planar_objects, stall_torque
 from shapecli.sim.world import SimSettings
 
-__all__ = ["gripper_mjcf", "hand_mjcf"]
+__all__ = ["PLANAR_UP", "gripper_mjcf", "hand_mjcf"]
+
+# W turned +90 deg about x: W's +y is MuJoCo's +z (the palm faces up), W's +z its -y
+PLANAR_UP = (math.sqrt(0.5), math.sqrt(0.5), 0.0, 0.0)
 
 
 def gripper_mjcf(design: dict, part_model, settings: SimSettings | None = None) -> bytes:
     """The MJCF (XML) bytes of a planar gripper's design file: the motor's stall torque
     gives the settings' grip force at the first sampled disk's planned contact."""
     settings = settings or SimSettings()
-    gripper = PlanarGripper.of(design, part_model)
+    gripper = PlanarGripper.of(design, part_model, robot=True)
     disks = planar_objects(design)
     torque = stall_torque(gripper, disks[0] if disks else None, settings)
-    return _xml(gripper_spec(gripper, None, settings, torque), design["name"])
+    spec = gripper_spec(gripper, None, settings, torque, quat=PLANAR_UP)
+    fingers = 1 if gripper.mirror_x is None else 2
+    revolute = gripper.mechanism.kind == "revolute"
+    s = gripper.metres
+    lo, hi = gripper.limits
+    travel = gripper.mechanism.travel
+    if gripper.palm is not None:
+        (cx, cy), (hw, hh) = gripper.palm
+        top = (cy + hh) * s
+        palm = (
+            f"palm: body 'palm', a box {2 * hw * s:.6g} x {2 * hh * s:.6g} x "
+            f"{gripper.thickness * s:.6g} m (W's x, y, z) with its top face at W's y = "
+            f"{top / s:.6g} {gripper.units}, i.e. the world's z = {top:.6g} m"
+        )
+        drop = (cx * s, -0.5 * gripper.thickness * s, top)
+    else:
+        palm = "palm: body 'palm', the fingers' mount (this design has no palm to hold objects)"
+        drop = None
+    frame = [
+        "frames: the body 'palm' carries the design's workspace frame W in metres (task "
+        f"units x {s:g}): the fingers move in W's x-y plane, the plate spans W's z from 0 "
+        f"to {gripper.thickness * s:.6g} m; 'palm' is turned +90 deg about x, so W's +y "
+        "(from the palm towards the fingers' reach) is the world's +z: world (x, y, z) = "
+        "W (x, -z, y)"
+    ]
+    joints = _joint_lines(fingers, revolute, (lo, hi), travel, gripper.stop, s)
+    motor = _motor_lines(settings, torque, revolute, fingers, geared=True)
+    text = _comment(design["name"], settings, palm, fingers, frame, joints, motor, drop)
+    return _xml(spec, design["name"], text, settings)
 
 
 def hand_mjcf(design: dict, settings: SimSettings | None = None) -> bytes:
@@ -25,15 +67,125 @@ def hand_mjcf(design: dict, settings: SimSettings | None = None) -> bytes:
     each driven from the motor's shaft through a spring (thesis §8: one motor, compliantly
     coupled); the stall torque gives the settings' grip force at the first sampled
     object's centre."""
-    from shapecli.sim.hand import hand_objects, hand_spec, hand_torque
+    from shapecli.sim.hand import hand_finger, hand_objects, hand_spec, hand_torque
+    from shapecli.sim.world import metres_per_unit
 
     settings = settings or SimSettings()
     objects = hand_objects(design)
     torque = hand_torque(design, objects[0] if objects else None, settings)
-    return _xml(hand_spec(design, None, settings, torque), design["name"])
+    spec = hand_spec(design, None, settings, torque)
+    hand, s = design["hand"], metres_per_unit(design["units"])
+    finger = hand_finger(design)
+    fingers = int(hand.get("fingers", 3))
+    r, th = float(hand["palm_radius"]) * s, float(hand["part"]["palm_thickness"]) * s
+    palm = (
+        f"palm: body 'palm', a disk of radius {r:.6g} m and {th:.6g} m thick, its top face "
+        "at z = 0 (the fingers' roots pass through its rim: the assembly's palm, without "
+        "the notches a built palm has there)"
+    )
+    frame = [
+        f"frames: the world is the design's frame W in metres (task units x {s:g}), the "
+        "palm's normal +z; finger k's joint is finger 0's turned 120k deg about z"
+    ]
+    joints = _joint_lines(fingers, True, finger.limits, finger.travel, finger.stop, s)
+    motor = _motor_lines(settings, torque, True, fingers, geared=False)
+    text = _comment(
+        design["name"], settings, palm, fingers, frame, joints, motor, (0, 0, 0), geared=False
+    )
+    return _xml(spec, design["name"], text, settings)
 
 
-def _xml(spec, name: str) -> bytes:
+def _joint_lines(fingers, revolute, limits, travel, stop, s) -> list[str]:
+    unit = "rad" if revolute else "m"
+    scale = 1.0 if revolute else s
+    lo, hi = (v * scale for v in limits)
+    names = ", ".join(f"'finger{k}.joint'" for k in range(fingers))
+    lines = [
+        f"joints: {names} ({'hinge' if revolute else 'slide'}s, qpos = the design's "
+        f"configuration t{'' if revolute else ' in metres'}), range {lo:.6g} .. {hi:.6g} "
+        f"{unit}; qpos 0 is t = 0, where the design's parts are drawn"
+    ]
+    if stop is not None and math.isfinite(stop.t) and stop.t < travel[1]:
+        end = f"{math.degrees(travel[1]):.6g} deg" if revolute else f"{travel[1] * s:.6g} m"
+        lines.append(
+            f"the range ends at {stop.describe(revolute)} (the task's travel runs to "
+            f"{end}): those contacts are excluded below, so the stop stands for them"
+        )
+    lines.append(
+        "the limits are stiff (solreflimit: two timesteps): driven into its stop by the "
+        "motor, a joint runs past it by well under half a degree"
+    )
+    return lines
+
+
+def _motor_lines(settings, torque, revolute, fingers, geared) -> list[str]:
+    what = "N m" if revolute else "N"
+    if geared:
+        target = (
+            "tendon 'drive' (the sum of the finger joints: each finger gets the motor's "
+            "torque"
+            + (", and the joints are held equal by a joint equality)" if fingers > 1 else ")")
+        )
+    else:
+        target = (
+            "'motor.joint', the motor's shaft; each finger follows it through a spring (the "
+            "tendons 'springK', q_motor - q_fingerK): each stops at its own contact"
+        )
+    if settings.servo:
+        command = (
+            f"ctrl is a position servo's target (its force limited to the stall torque "
+            f"{abs(torque):.6g} {what}); the top of ctrlrange closes"
+        )
+    else:
+        command = (
+            f"ctrl is the torque ({what}), in [-{abs(torque):.6g}, {abs(torque):.6g}] (the "
+            "stall torque that gives the task's grip force at the first sampled object, or "
+            "at the part's extent without one): "
+            "positive closes, negative opens, 0 leaves the fingers to hang under gravity"
+        )
+    return [f"motor: actuator 'motor' on {target}", command]
+
+
+def _comment(name, settings, palm, fingers, frame, joints, motor, drop, geared=True) -> str:
+    lines = [
+        f"{name}: exported by shapecli (a shape-for-contact design)",
+        "",
+        "units: SI (metres, kilograms, seconds, radians)",
+        palm,
+        f"fingers: {', '.join(f'body {chr(39)}finger{k}{chr(39)}' for k in range(fingers))}"
+        ", each its convex collision pieces (mesh geoms, the working surface's concavity "
+        "kept) and the solid's own mass and inertia (<inertial>) at "
+        f"{settings.density:g} kg/m^3",
+        *frame,
+        *joints,
+        *motor,
+        f"gravity: {settings.gravity:g} m/s^2 along the world's -z (towards the palm)",
+        "options: shapecli simulate's (timestep, implicitfast integrator, elliptic friction "
+        "cone, impratio and noslip passes: a friction-held object does not creep)",
+        "collisions: every geom keeps MuJoCo's default contype = conaffinity = 1, so an "
+        "object with the default bits collides with the palm and the fingers; the palm and "
+        "the fingers do not collide with each other (<contact><exclude> pairs below)",
+    ]
+    if drop is not None:
+        x, y, z = drop
+        lines += [
+            "",
+            "to add an object, put a free body in <worldbody>, e.g. a sphere resting on the "
+            "palm once dropped:",
+            f'  <body name="ball" pos="{x:.6g} {y:.6g} {z + 0.02:.6g}">',
+            '    <freejoint/><geom type="sphere" size="0.01"/>',
+            "  </body>",
+            "(open the fingers first to drop it between them: qpos of the finger joints"
+            + ("" if geared else " and 'motor.joint'")
+            + " at the range's lower end, ctrl at its lower end)",
+        ]
+    wrapped = [textwrap.fill(line, 92, subsequent_indent="  ") if line else "" for line in lines]
+    return "\n".join(wrapped) + "\n"
+
+
+def _xml(spec, name: str, comment: str, settings: SimSettings) -> bytes:
     spec.modelname = name
+    spec.comment = "\n" + comment.replace("--", "- -")  # an XML comment has no "--"
+    spec.option.gravity = [0.0, 0.0, -settings.gravity]
     spec.compile()  # refuse a model MuJoCo would not load
     return spec.to_xml().encode()

@@ -4,8 +4,11 @@ The finger plate is the exported part (:func:`shapecli.design.part.part_for_desi
 outline cut into convex pieces (:mod:`shapecli.geometry.convex`) and extruded to the
 part's thickness: MuJoCo collides each mesh by its hull, so the pieces are the plate
 exactly. Finger 0 turns (or slides) on its joint; a mirrored finger is its image, held to
-the same configuration by a joint equality (one motor). The disk is a free cylinder as
-thick as the plate. Fingers touch only objects; objects touch fingers and the palm.
+the same configuration by a joint equality (one motor); each finger's mass and inertia
+are its part's solid's, its joint stops where the part meets the palm or the other finger
+(:mod:`shapecli.checks.stops`). The disk is a free cylinder as thick as the plate. Every
+geom has MuJoCo's default contact bits: fingers and the palm touch objects, not each
+other (excluded body pairs).
 
 Per object: the fingers close from the open end of the travel under the motor's stall
 torque (or force) until the grasp settles; the settled contact is compared with the
@@ -19,9 +22,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shapecli.design.part import design_mechanism_of, part_for_design
+from shapecli.checks.stops import TravelStop, planar_stop
+from shapecli.design.part import design_mechanism_of, finger_extent, part_for_design
 from shapecli.geometry.convex import convex_pieces
 from shapecli.geometry.polyline import signed_area
+from shapecli.geometry.sweep import assembly_palm
 from shapecli.sim.drive import (
     APPROACH_SHARE,
     add_finger_joint,
@@ -30,7 +35,10 @@ from shapecli.sim.drive import (
     add_spring_drive,
     approach,
     close,
+    exclude_pairs,
     motor_damping,
+    set_inertial,
+    solid_inertial,
 )
 from shapecli.sim.protocol import (
     Grasp,
@@ -46,9 +54,8 @@ from shapecli.sim.protocol import (
     settle,
 )
 from shapecli.sim.world import (
-    FINGER,
-    OBJECT,
-    PALM,
+    OBJECT_RGBA,
+    PALM_RGBA,
     SimSettings,
     contact_params,
     metres_per_unit,
@@ -57,6 +64,7 @@ from shapecli.sim.world import (
 
 __all__ = [
     "PlanarGripper",
+    "finger_origin",
     "gripper_spec",
     "planar_objects",
     "planned_error",
@@ -73,7 +81,10 @@ OBJECT_THICKNESS = 0.9
 class PlanarGripper:
     """What the simulation needs of a planar gripper's design file: the finger's convex
     pieces (task units, in W at t = 0), the part's thickness, the mechanism, the mirror
-    axis (None: one finger), the palm box (centre, half sizes) and the units."""
+    axis (None: one finger), the palm box (centre, half sizes) and the units; the part's
+    solid (vertices, task units, W at t = 0, and triangles; None: the pieces' mass) and
+    where its travel stops (:func:`~shapecli.checks.stops.planar_stop`; None: the
+    travel's end)."""
 
     pieces: list
     thickness: float
@@ -83,32 +94,74 @@ class PlanarGripper:
     units: str
     size: float
     metres: float  # one task unit in metres
+    # the palm box's extent across the plane, in plate thicknesses from the plate's face
+    # z = 0: simulate's reaches a thickness either side (a disk tipped out of the plane
+    # stays on it); the robot files' is the assembly's palm, as thick as the plate
+    palm_z: tuple = (-1.0, 2.0)
+    solid: tuple | None = None
+    stop: TravelStop | None = None
 
     @classmethod
-    def of(cls, design: dict, part_model) -> PlanarGripper:
+    def of(cls, design: dict, part_model, robot: bool = False) -> PlanarGripper:
+        """The gripper of a design file; ``robot``: with the palm of the assembly (the
+        robot files'), not simulate's (an unbounded palm 10 x the size wide, a thickness
+        deeper than the plate either side)."""
         part, _ = part_for_design(design, part_model)
         outer = [p for p in part.polygons if signed_area(p) > 0]  # the bore is never reached
         gripper = design.get("gripper") or {}
         mirror = gripper.get("axis_x") if gripper.get("fingers", 1) == 2 else None
         palm = gripper.get("palm")
-        box = None
-        if palm:
-            points = np.asarray(design["profile"]["points"], dtype=float)
+        points = np.asarray(design["profile"]["points"], dtype=float)
+        box, depth = None, (-1.0, 2.0)
+        if robot:
+            rect = assembly_palm(gripper, part.polygons)
+            if rect is not None:
+                lo, hi = rect.min(axis=0), rect.max(axis=0)
+                box, depth = (tuple(0.5 * (lo + hi)), tuple(0.5 * (hi - lo))), (0.0, 1.0)
+        elif palm:
             wide = 10.0 * float(np.max(np.ptp(points, axis=0)))  # an unbounded palm line
             h, th = float(palm["height"]), float(palm["thickness"])
             w = wide if palm.get("half_width") is None else float(palm["half_width"])
             box = ((float(gripper.get("axis_x", 0.0)), h - 0.5 * th), (w, 0.5 * th))
-        points = np.asarray(design["profile"]["points"], dtype=float)
+        mechanism = design_mechanism_of(design)
+        mesh = part.solid().to_mesh()
+        solid = (
+            np.asarray(mesh.vert_properties[:, :3], dtype=float),
+            np.asarray(mesh.tri_verts, dtype=np.int64),
+        )
         return cls(
             convex_pieces(outer),
             float(part.thickness),
-            design_mechanism_of(design),
+            mechanism,
             None if mirror is None else float(mirror),
             box,
             design["units"],
             float(np.max(np.ptp(points, axis=0))),
             metres_per_unit(design["units"]),
+            depth,
+            solid,
+            planar_stop(mechanism, part.polygons, gripper, finger_extent(design)),
         )
+
+    @property
+    def limits(self) -> tuple[float, float]:
+        """The joint's range (rad, or task units on a slide): the travel, ended where the
+        part meets the palm or the other finger."""
+        lo, hi = (float(v) for v in self.mechanism.travel)
+        if self.stop is not None and math.isfinite(self.stop.t):
+            hi = min(hi, self.stop.t)
+        return lo, hi
+
+    def finger_solid(self, sign: float, origin) -> tuple[np.ndarray, np.ndarray]:
+        """The part's solid for the finger of ``sign`` (-1: the mirror image, its faces
+        turned back outwards) in its body's frame (``origin``, task units, at the body's
+        origin), in metres."""
+        verts, faces = self.solid[0].copy(), self.solid[1].copy()
+        if sign < 0:
+            verts[:, 0] = 2 * self.mirror_x - verts[:, 0]
+            faces = faces[:, ::-1]
+        verts[:, :2] -= origin
+        return verts * self.metres, faces
 
 
 def planar_objects(design: dict, which: str = "sampled") -> list[dict]:
@@ -143,13 +196,16 @@ def gripper_spec(
     torque: float,
     stiffness: float | None = None,
     closing: float = 1.0,
+    quat=(1.0, 0.0, 0.0, 0.0),
 ):
     """The MjSpec of the gripper (palm, fingers on their joints, one motor of stall
     ``torque``) and, with ``disk``, the disk free at its centre. With ``stiffness`` (N m
     per rad; a revolute joint) the motor drives each finger through a spring (thesis §7.2,
     eq. 16: each finger stops at its own first contact) instead of rigidly. ``closing``:
     the share of the travel the fingers cross at full torque in
-    :data:`~shapecli.sim.drive.CLOSING_SHARE` of the closing time (a grasp's approach)."""
+    :data:`~shapecli.sim.drive.CLOSING_SHARE` of the closing time (a grasp's approach).
+    The palm and the fingers are one tree: a body ``palm`` (the palm box's, in W, turned
+    by ``quat`` in the world) and the fingers on their joints in it."""
     import mujoco
 
     s = gripper.metres
@@ -159,15 +215,16 @@ def gripper_spec(
     lo, hi = mech.travel
     span = closing * (hi - lo) * (1.0 if mech.kind == "revolute" else s)
     damping = motor_damping(torque, span, settings)
+    root = spec.worldbody.add_body(name="palm", quat=list(quat))
     if gripper.palm is not None:
         (cx, cy), (hw, hh) = gripper.palm
-        spec.worldbody.add_geom(
+        z0, z1 = gripper.palm_z
+        root.add_geom(
             name="palm",
             type=mujoco.mjtGeom.mjGEOM_BOX,
-            pos=[cx * s, cy * s, 0.5 * th],
-            size=[hw * s, hh * s, 1.5 * th],
-            contype=PALM,
-            conaffinity=OBJECT,
+            pos=[cx * s, cy * s, 0.5 * (z0 + z1) * th],
+            size=[hw * s, hh * s, 0.5 * (z1 - z0) * th],
+            rgba=list(PALM_RGBA),
             friction=[settings.palm, 0.005, 0.0001],
             priority=1,
             **contact_params(settings),
@@ -177,20 +234,20 @@ def gripper_spec(
     # held by two point contacts tips out of the plane about the line through them)
     torsion = settings.friction * OBJECT_THICKNESS * th / 4
     signs = [1.0] if gripper.mirror_x is None else [1.0, -1.0]
+    limits = np.asarray(gripper.limits) * (1.0 if mech.kind == "revolute" else s)
     for k, sign in enumerate(signs):
         name = f"finger{k}"
+        c = finger_origin(gripper, sign)
+        body = root.add_body(name=name, pos=[c[0] * s, c[1] * s, 0.0])
         if mech.kind == "revolute":
-            c = np.asarray(mech.center, dtype=float)
-            if sign < 0:
-                c = np.array([2 * gripper.mirror_x - c[0], c[1]])
-            body = spec.worldbody.add_body(name=name, pos=[c[0] * s, c[1] * s, 0.0])
-            add_finger_joint(body, f"{name}.joint", True, (0.0, 0.0, sign), (lo, hi), damping)
+            axis = (0.0, 0.0, sign)
         else:
-            c = np.zeros(2)
             d = np.asarray(mech.direction, dtype=float)
-            body = spec.worldbody.add_body(name=name, pos=[0.0, 0.0, 0.0])
             axis = (d[0] * sign, d[1], 0.0)
-            add_finger_joint(body, f"{name}.joint", False, axis, (lo * s, hi * s), damping)
+        hinge = mech.kind == "revolute"
+        add_finger_joint(body, f"{name}.joint", hinge, axis, limits, damping, settings)
+        if gripper.solid is not None:
+            set_inertial(body, *solid_inertial(*gripper.finger_solid(sign, c), settings.density))
         for j, piece in enumerate(gripper.pieces):
             xy = np.asarray(piece, dtype=float)
             if sign < 0:
@@ -198,12 +255,22 @@ def gripper_spec(
             xy = (xy - c) * s
             verts = np.concatenate([np.c_[xy, np.zeros(len(xy))], np.c_[xy, np.full(len(xy), th)]])
             add_finger_piece(spec, body, f"{name}.piece{j}", verts, settings, torsion)
+    exclude_pairs(spec, ["palm", *(f"finger{k}" for k in range(len(signs)))])
     if stiffness is not None:
-        add_spring_drive(spec, mech.travel, len(signs), torque, stiffness, damping, settings.servo)
+        add_spring_drive(spec, mech.travel, len(signs), torque, stiffness, damping, settings, root)
     else:
         scale = 1.0 if mech.kind == "revolute" else s
         add_geared_drive(spec, len(signs), torque, settings, (lo * scale, hi * scale))
     return _with_disk(spec, gripper, disk, settings)
+
+
+def finger_origin(gripper: PlanarGripper, sign: float) -> np.ndarray:
+    """Where the finger of ``sign`` (-1: the mirror image) has its body's origin (task
+    units, W): its joint's centre on a revolute joint, W's origin on a slide."""
+    if gripper.mechanism.kind != "revolute":
+        return np.zeros(2)
+    c = np.asarray(gripper.mechanism.center, dtype=float)
+    return c if sign > 0 else np.array([2 * gripper.mirror_x - c[0], c[1]])
 
 
 def _with_disk(spec, gripper: PlanarGripper, disk: dict | None, settings: SimSettings):
@@ -222,8 +289,7 @@ def _with_disk(spec, gripper: PlanarGripper, disk: dict | None, settings: SimSet
         type=mujoco.mjtGeom.mjGEOM_CYLINDER,
         size=[float(disk["radius"]) * s, 0.5 * OBJECT_THICKNESS * th],
         mass=settings.object_mass,
-        contype=OBJECT,
-        conaffinity=FINGER | PALM,
+        rgba=list(OBJECT_RGBA),
         friction=[settings.friction, 0.005, 0.0001],
         **contact_params(settings),
     )
@@ -286,10 +352,10 @@ def simulate_object(
         joints.append(model.joint("motor.joint").id)  # the motor's shaft, open as the fingers
     obj_body, obj_geom = model.body("object").id, model.geom("object").id
     scale = 1.0 if gripper.mechanism.kind == "revolute" else s
-    approach(model, data, joints, gripper.mechanism.travel, scale, obj_geom)
+    bodies = [model.body(f"finger{k}").id for k in range(1 if gripper.mirror_x is None else 2)]
+    approach(model, data, joints, gripper.mechanism.travel, scale, obj_geom, bodies)
     model.opt.gravity[:] = closing_gravity(settings)
     close(model, data)
-    bodies = [model.body(f"finger{k}").id for k in range(1 if gripper.mirror_x is None else 2)]
     r = float(disk["radius"])
     phase(watch, "closing")
     first = first_touches(model, data, bodies, obj_geom, settings, watch)

@@ -1,9 +1,13 @@
-"""A planar gripper or the MLab Hand as a URDF robot (issue "Physics check", export): the
-palm as the base link, each finger a link on its joint (limits: the travel; the other
-fingers mimic finger 0: URDF has no springs, so the hand's compliant coupling is not in
-it), its solid as a binary STL in metres for the visual, its convex pieces as the collision
-(a simulator hulls each mesh: the pieces keep the working surface's concavity), and its
-mass and inertia from the solid at the settings' density."""
+"""A planar gripper or the MLab Hand as a URDF robot (`shapecli export --urdf`), in
+the MJCF export's frames: the root link ``base`` is the MJCF's world, the palm link is
+fixed on it as the MJCF's body ``palm`` (a planar design's W turned +90 deg about x, so
+that its +y, from the palm towards the fingers' reach, is up), the palm the assembly's.
+Each finger is a link on its joint (limits: the travel, ended where the finger meets the
+palm or another finger; the other fingers mimic finger 0: URDF has no springs, so the
+hand's compliant coupling is not in it), its solid as a binary STL in metres for the
+visual, its convex pieces as the collision (a simulator hulls each mesh: the pieces keep
+the working surface's concavity), and its mass and inertia from the solid at the
+settings' density, as in the MJCF."""
 
 from __future__ import annotations
 
@@ -12,8 +16,8 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from shapecli.design.part import part_for_design
-from shapecli.sim.planar import PlanarGripper, planar_objects, stall_torque
+from shapecli.sim.drive import solid_inertial
+from shapecli.sim.planar import PlanarGripper, finger_origin, planar_objects, stall_torque
 from shapecli.sim.world import SimSettings
 
 __all__ = ["gripper_urdf", "hand_urdf"]
@@ -39,39 +43,23 @@ def _prism(polygon: np.ndarray, thickness: float) -> tuple[np.ndarray, np.ndarra
 
 def gripper_urdf(design: dict, part_model, settings: SimSettings | None = None) -> dict:
     """{file name: bytes}: ``NAME.urdf`` and its meshes (``NAME-meshes/``), in metres."""
-    import trimesh
-
     settings = settings or SimSettings()
-    gripper = PlanarGripper.of(design, part_model)
-    part, _ = part_for_design(design, part_model)
+    gripper = PlanarGripper.of(design, part_model, robot=True)
     name = design["name"]
     s, th = gripper.metres, gripper.thickness * gripper.metres
-    mesh = part.solid().to_mesh()
-    plate = (np.asarray(mesh.vert_properties[:, :3], dtype=float), np.asarray(mesh.tri_verts))
     mech = gripper.mechanism
-    lo, hi = mech.travel
+    lo, hi = gripper.limits
     disks = planar_objects(design)
     effort = stall_torque(gripper, disks[0] if disks else None, settings)
     files: dict = {}
-    links, joints = [_palm_link(gripper, s)], []
+    links, joints = [_BASE, _palm_link(gripper, s)], [_mount(PLANAR_UP_RPY)]
     for k, sign in enumerate([1.0] if gripper.mirror_x is None else [1.0, -1.0]):
         link = f"finger{k}"
-        origin = np.zeros(2)
-        if mech.kind == "revolute":
-            origin = np.asarray(mech.center, dtype=float)
-            if sign < 0:
-                origin = np.array([2 * gripper.mirror_x - origin[0], origin[1]])
-        verts, faces = plate[0].copy(), plate[1].copy()
-        if sign < 0:  # the mirror image, its faces turned back outwards
-            verts[:, 0] = 2 * gripper.mirror_x - verts[:, 0]
-            faces = faces[:, ::-1]
-        verts[:, :2] -= origin
-        verts *= s
+        origin = finger_origin(gripper, sign)
+        verts, faces = gripper.finger_solid(sign, origin)
         visual = f"{name}-meshes/{link}.stl"
         files[visual] = _stl(verts, faces)
-        solid = trimesh.Trimesh(verts, faces, process=False)
-        mass = settings.density * float(solid.volume)
-        inertia = settings.density * np.asarray(solid.moment_inertia)  # about the centroid
+        inertial = solid_inertial(verts, faces, settings.density)
         collisions = []
         for j, piece in enumerate(gripper.pieces):
             xy = np.asarray(piece, dtype=float)
@@ -80,18 +68,35 @@ def gripper_urdf(design: dict, part_model, settings: SimSettings | None = None) 
             path = f"{name}-meshes/{link}-collision-{j:03d}.stl"
             files[path] = _stl(*_prism((xy - origin) * s, th))
             collisions.append(path)
-        links.append(_finger_link(link, visual, collisions, mass, solid.center_mass, inertia))
+        links.append(_finger_link(link, visual, collisions, *inertial))
         joints.append(_joint(link, mech, origin * s, sign, lo, hi, s, effort, k > 0))
     return {f"{name}.urdf": _robot(name, links, joints), **files}
 
 
+# the root link is MuJoCo's world of the MJCF export; the palm is mounted on it as the
+# MJCF's body "palm" is: a planar design's W turned +90 deg about x (W's +y up)
+_BASE = '  <link name="base"/>'
+PLANAR_UP_RPY = (math.pi / 2, 0.0, 0.0)
+
+
+def _mount(rpy) -> str:
+    return (
+        '  <joint name="palm.mount" type="fixed">\n    <parent link="base"/>\n'
+        '    <child link="palm"/>\n'
+        f'    <origin xyz="0 0 0" rpy="{rpy[0]:.17g} {rpy[1]:.17g} {rpy[2]:.17g}"/>\n'
+        "  </joint>"
+    )
+
+
 def _palm_link(gripper: PlanarGripper, s: float) -> str:
+    """The palm: the assembly's box (as thick as the plate), as the MJCF has it."""
     if gripper.palm is None:
         return '  <link name="palm"/>'
     (cx, cy), (hw, hh) = gripper.palm
     th = gripper.thickness * s
-    box = f'<box size="{2 * hw * s:.9g} {2 * hh * s:.9g} {3 * th:.9g}"/>'
-    origin = f'<origin xyz="{cx * s:.9g} {cy * s:.9g} {0.5 * th:.9g}"/>'
+    z0, z1 = gripper.palm_z
+    box = f'<box size="{2 * hw * s:.9g} {2 * hh * s:.9g} {(z1 - z0) * th:.9g}"/>'
+    origin = f'<origin xyz="{cx * s:.9g} {cy * s:.9g} {0.5 * (z0 + z1) * th:.9g}"/>'
     geometry = f"{origin}<geometry>{box}</geometry>"
     return (
         f'  <link name="palm">\n    <visual>{geometry}</visual>\n'
@@ -153,44 +158,39 @@ def hand_urdf(design: dict, settings: SimSettings | None = None) -> dict:
     pieces ``simulate`` collides with as its collision."""
     import trimesh
 
-    from shapecli import tolerances as tol
-    from shapecli.geometry.finger_solid import finger_solid, to_trimesh
-    from shapecli.geometry.surface import HeightSurface
-    from shapecli.sim.hand import finger_pieces, hand_objects, hand_torque
+    from shapecli.sim.hand import finger_pieces, hand_finger, hand_objects, hand_torque
     from shapecli.sim.world import metres_per_unit
     from shapecli.targets.mlab_hand import rz
 
     settings = settings or SimSettings()
     name, hand, mech = design["name"], design["hand"], design["mechanism"]
     s = metres_per_unit(design["units"])
-    surface = HeightSurface.from_dict(design["surface"])
-    solid = to_trimesh(finger_solid(surface, mech, hand["part"], tol.FINGER_MESH_GRID))
+    finger = hand_finger(design)
     pieces = finger_pieces(design)
     point, axis = (np.asarray(mech[k], dtype=float) for k in ("point", "axis"))
     axis = axis / np.linalg.norm(axis)
-    lo, hi = np.radians(mech["travel_deg"])
     objects = hand_objects(design)
     effort = hand_torque(design, objects[0] if objects else None, settings)
     files: dict = {}
-    links, joints = [_hand_palm_link(hand, s)], []
+    links, joints = [_BASE, _hand_palm_link(hand, s)], [_mount((0.0, 0.0, 0.0))]
     for k in range(int(hand.get("fingers", 3))):
         link = f"finger{k}"
         R = rz(2 * math.pi * k / 3)
         origin = R @ point
-        verts = (np.asarray(solid.vertices) @ R.T - origin) * s
+        verts = (finger.vertices @ R.T - origin) * s
         visual = f"{name}-meshes/{link}.stl"
-        files[visual] = _stl(verts, np.asarray(solid.faces))
-        body = trimesh.Trimesh(verts, np.asarray(solid.faces), process=False)
-        mass = settings.density * float(body.volume)
-        inertia = settings.density * np.asarray(body.moment_inertia)  # about the centroid
+        files[visual] = _stl(verts, finger.faces)
+        inertial = solid_inertial(verts, finger.faces, settings.density)
         collisions = []
         for j, piece in enumerate(pieces):
             hull = trimesh.convex.convex_hull((piece @ R.T - origin) * s)
             path = f"{name}-meshes/{link}-collision-{j:03d}.stl"
             files[path] = _stl(np.asarray(hull.vertices), np.asarray(hull.faces))
             collisions.append(path)
-        links.append(_finger_link(link, visual, collisions, mass, body.center_mass, inertia))
-        joints.append(_joint_xml(link, "revolute", origin * s, R @ axis, (lo, hi), effort, k > 0))
+        links.append(_finger_link(link, visual, collisions, *inertial))
+        joints.append(
+            _joint_xml(link, "revolute", origin * s, R @ axis, finger.limits, effort, k > 0)
+        )
     return {f"{name}.urdf": _robot(name, links, joints), **files}
 
 

@@ -16,17 +16,12 @@ import os
 import numpy as np
 
 from shapecli.errors import ExportError
-from shapecli.sim.world import FINGER, OBJECT, PALM, SimSettings
+from shapecli.sim.world import SimSettings
 
 __all__ = ["RenderError", "Recorder", "grasp_video", "use_offscreen_gl"]
 
 FPS = 20  # frames per simulated second (the video plays in real time)
 SIZE = (480, 360)  # width, height (px)
-_RGBA = {
-    FINGER: (0.30, 0.45, 0.75, 1.0),
-    OBJECT: (0.95, 0.55, 0.15, 1.0),
-    PALM: (0.6, 0.6, 0.6, 1.0),
-}
 
 
 class RenderError(ExportError):
@@ -77,10 +72,6 @@ class Recorder:
     def _start(self, model) -> None:
         import mujoco
 
-        for g in range(model.ngeom):
-            for bit, rgba in _RGBA.items():
-                if model.geom_contype[g] & bit:
-                    model.geom_rgba[g] = rgba
         model.vis.global_.offwidth, model.vis.global_.offheight = SIZE
         try:
             self._renderer = mujoco.Renderer(model, SIZE[1], SIZE[0])

@@ -14,17 +14,23 @@ import math
 from dataclasses import dataclass
 
 __all__ = [
-    "FINGER",
-    "OBJECT",
-    "PALM",
+    "FINGER_RGBA",
+    "OBJECT_RGBA",
+    "PALM_RGBA",
     "SimSettings",
     "contact_params",
+    "limit_params",
     "metres_per_unit",
     "new_spec",
     "settings_of",
 ]
 
-FINGER, OBJECT, PALM = 1, 2, 4  # contact bits: fingers and the palm touch objects only
+# every geom keeps MuJoCo's default contact bits (contype = conaffinity = 1): anything
+# collides with the palm and the fingers, and the palm and the fingers do not collide
+# with each other by the model's <contact><exclude> pairs (sim/drive.py: exclude_pairs)
+FINGER_RGBA = (0.30, 0.45, 0.75, 1.0)
+OBJECT_RGBA = (0.95, 0.55, 0.15, 1.0)
+PALM_RGBA = (0.6, 0.6, 0.6, 1.0)
 # MuJoCo's friction is soft: under a steady tangential load a friction-held object creeps
 # even in the elliptic cone (a disk held below its equator rises ~1 mm/s); the noslip
 # solver's passes after each step remove that slip where friction can hold it
@@ -145,3 +151,16 @@ def contact_params(settings: SimSettings) -> dict:
     into a disk; four timesteps, the impedance reached within 0.5 mm, keep it to
     hundredths of one."""
     return {"solref": [4 * settings.timestep, 1.0], "solimp": [0.95, 0.99, 5e-4, 0.5, 2.0]}
+
+
+def limit_params(settings: SimSettings) -> dict:
+    """A joint limit's softness: MuJoCo's default (a 20 ms time constant) lets the stall
+    torque drive a finger 5-9 deg past its stop. Two timesteps, MuJoCo's stiffest stable
+    time constant, critically damped, with a contact's impedance (:func:`contact_params`;
+    its width in rad, or m on a slide): a finger closing at full speed into its stop runs
+    past it by at most a quarter of a degree on the shipped designs, and rests under
+    0.02 deg past it under the stall torque."""
+    return {
+        "solref_limit": [2 * settings.timestep, 1.0],
+        "solimp_limit": contact_params(settings)["solimp"],
+    }

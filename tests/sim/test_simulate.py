@@ -84,7 +84,8 @@ def test_the_fingers_start_just_short_of_the_object(shipped):
         data = mujoco.MjData(model)
         joints = [model.joint(f"finger{k}.joint").id for k in range(2)]
         geom = model.geom("object").id
-        start = approach(model, data, joints, (lo, hi), 1.0, geom)
+        fingers = [model.body(f"finger{k}").id for k in range(2)]
+        start = approach(model, data, joints, (lo, hi), 1.0, geom, fingers)
         assert lo < start and not _finger_touches(model, data, joints, start), disk
         assert _finger_touches(model, data, joints, start + APPROACH_SHARE * (hi - lo)), disk
 
@@ -228,8 +229,9 @@ def test_a_hand_of_one_finger_is_refused_with_its_reason(shipped, tmp_path):
 
 def test_the_mjcf_export_loads_and_grasps_as_simulate_does(shipped, tmp_path):
     """`shapecli export --mjcf`: the model loads in MuJoCo with the palm, both fingers on
-    joints limited to the design's travel and one motor; with a disk added where the
-    design plans one, the motor closes the fingers onto it (both touch it)."""
+    joints limited to the design's travel (ended where the fingers meet, short of its end)
+    and one motor; with a disk added where the design plans one (W is the palm body's
+    frame), the motor closes the fingers onto it (both touch it)."""
     import mujoco
 
     design = shipped.outcome("scale_invariant_gripper").design_dict
@@ -240,19 +242,22 @@ def test_the_mjcf_export_loads_and_grasps_as_simulate_does(shipped, tmp_path):
     xml = (tmp_path / f"{design['name']}.xml").read_text()
     model = mujoco.MjModel.from_xml_string(xml)
     assert model.njnt == 2 and model.nu == 1
-    lo, hi = (v * 3.141592653589793 / 180 for v in design["mechanism"]["travel_deg"])
-    assert abs(model.jnt_range[0][0] - lo) < 1e-5 and abs(model.jnt_range[0][1] - hi) < 1e-5
+    lo, hi = (math.radians(v) for v in design["mechanism"]["travel_deg"])
+    stop = PlanarGripper.of(design, design_part_model(design)).limits[1]
+    assert abs(model.jnt_range[0][0] - lo) < 1e-5 and abs(model.jnt_range[0][1] - stop) < 1e-5
+    assert stop < hi
     spec = mujoco.MjSpec.from_string(xml)
     disk = planar_objects(design)[10]
-    body = spec.worldbody.add_body(pos=[disk["center"][0] * 1e-3, disk["center"][1] * 1e-3, 4e-3])
+    turn = np.zeros(9)  # the palm's body carries W: the disk placed in it, in the world
+    mujoco.mju_quat2Mat(turn, model.body("palm").quat)
+    where = turn.reshape(3, 3) @ [disk["center"][0] * 1e-3, disk["center"][1] * 1e-3, 4e-3]
+    body = spec.worldbody.add_body(pos=where.tolist(), quat=model.body("palm").quat.tolist())
     body.add_freejoint()
     body.add_geom(
         name="disk",
         type=mujoco.mjtGeom.mjGEOM_CYLINDER,
         size=[disk["radius"] * 1e-3, 3e-3],
         mass=0.05,
-        contype=2,
-        conaffinity=5,
     )
     model = spec.compile()
     data = mujoco.MjData(model)
@@ -284,8 +289,9 @@ def test_the_urdf_export_loads_with_its_meshes_masses_and_convex_collision(shipp
     result = CliRunner().invoke(app, ["export", str(path), "--urdf"])
     assert result.exit_code == 0, result.output
     robot = yourdfpy.URDF.load(str(tmp_path / f"{design['name']}.urdf"))
-    joints = {j.name: j for j in robot.robot.joints}
-    lo, hi = (math.radians(v) for v in design["mechanism"]["travel_deg"])
+    joints = {j.name: j for j in robot.robot.joints if j.type != "fixed"}
+    lo = math.radians(design["mechanism"]["travel_deg"][0])
+    hi = PlanarGripper.of(design, design_part_model(design)).limits[1]  # the fingers meet
     for joint in joints.values():
         assert joint.limit.lower == pytest.approx(lo) and joint.limit.upper == pytest.approx(hi)
     assert joints["finger1.joint"].mimic.joint == "finger0.joint"
@@ -307,7 +313,8 @@ def test_the_urdf_export_loads_with_its_meshes_masses_and_convex_collision(shipp
 
 def test_the_hand_exports_as_mjcf_and_urdf(shipped, tmp_path):
     """`shapecli export --mjcf --urdf` of the MLab Hand: the MJCF loads in MuJoCo (three
-    finger joints limited to the travel, the motor's shaft, one actuator) and, with the
+    finger joints limited to the travel, ended where the fingers meet, the motor's shaft,
+    one actuator) and, with the
     largest enveloped sphere added where the checks put it, the motor closes all three
     fingers onto it; the URDF, read back by yourdfpy, has the fingers on joints at 0, 120
     and 240 deg about the palm's axis (fingers 1 and 2 mimic finger 0), each finger's mass
@@ -319,7 +326,7 @@ def test_the_hand_exports_as_mjcf_and_urdf(shipped, tmp_path):
     from shapecli import tolerances as tol
     from shapecli.geometry.finger_solid import finger_solid
     from shapecli.geometry.surface import HeightSurface
-    from shapecli.sim.hand import hand_objects
+    from shapecli.sim.hand import hand_finger, hand_objects
 
     design = shipped.outcome("mlab_hand.resolved").design_dict
     path = tmp_path / "design.json"
@@ -328,7 +335,8 @@ def test_the_hand_exports_as_mjcf_and_urdf(shipped, tmp_path):
     assert result.exit_code == 0, result.output
     assert "binary STL meshes" in result.output  # the mesh folder: one line
     name, inch = design["name"], 0.0254
-    lo, hi = (math.radians(v) for v in design["mechanism"]["travel_deg"])
+    lo, hi = hand_finger(design).limits
+    assert hi < math.radians(design["mechanism"]["travel_deg"][1])
     spec = mujoco.MjSpec.from_file(str(tmp_path / f"{name}.xml"))
     model = spec.compile()
     assert model.njnt == 4 and model.nu == 1
@@ -348,8 +356,6 @@ def test_the_hand_exports_as_mjcf_and_urdf(shipped, tmp_path):
         type=mujoco.mjtGeom.mjGEOM_SPHERE,
         size=[sphere["radius"] * inch],
         mass=0.05,
-        contype=2,
-        conaffinity=5,
     )
     model = spec.compile()
     data = mujoco.MjData(model)
@@ -368,7 +374,7 @@ def test_the_hand_exports_as_mjcf_and_urdf(shipped, tmp_path):
     robot = yourdfpy.URDF.load(
         str(tmp_path / f"{name}.urdf"), mesh_dir=str(tmp_path), build_collision_scene_graph=False
     )
-    joints = {j.name: j for j in robot.robot.joints}
+    joints = {j.name: j for j in robot.robot.joints if j.type != "fixed"}
     point = np.asarray(design["mechanism"]["point"]) * inch
     for k in range(3):
         joint = joints[f"finger{k}.joint"]
