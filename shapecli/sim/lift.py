@@ -32,12 +32,13 @@ from shapecli.sim.protocol import (
     settle,
     step,
 )
-from shapecli.sim.world import SimSettings
+from shapecli.sim.world import SimSettings, contact_params
 
 __all__ = ["LIFT_SLOWDOWN", "lift_items", "simulate_lift"]
 
 LIFT_SLOWDOWN = 5  # the lift's fingers close this many times slower than a grasp's
 _TRACK_EVERY = 20  # steps between the looks at the rising disk's contacts
+LIFT_STOP_SOLIMP = [0.9, 0.95, 0.001, 0.5, 2.0]  # MuJoCo's default: the end stop's impedance
 
 
 def lift_items(design: dict) -> list[dict]:
@@ -86,7 +87,13 @@ def simulate_lift(
     lo, end = gripper.mechanism.travel[0], float(item["t"][-1])
     joints = ["finger0.joint"] + (["finger1.joint"] if gripper.mirror_x is not None else [])
     for name in joints:  # the fingers stop where the plan's lift ends
-        spec.joint(name).range = [lo, end]
+        joint = spec.joint(name)
+        joint.range = [lo, end]
+        # the stop shares the motor's torque with the lifted disk by their softness: as
+        # soft as a contact, with MuJoCo's default impedance (the joints' stiffer stop,
+        # world.limit_params, would take more of it: friction needed 0.24 -> 0.41)
+        joint.solref_limit = contact_params(settings)["solref"]
+        joint.solimp_limit = LIFT_STOP_SOLIMP
     model = spec.compile()
     data = mujoco.MjData(model)
     for name in joints:
