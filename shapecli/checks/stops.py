@@ -1,9 +1,10 @@
 """Where a part's travel really ends: the first configuration, from the open end of the
 travel, at which the whole part meets the gripper's or hand's own other parts (the palm,
-the other finger). A robot file's joint stops there: its simulator does not collide a
-finger with the palm or with the other fingers (their solids meet at the joint and at
-the palm's rim by construction), so without the stop a finger driven past its last
-contact passes into them.
+the other finger), all fingers at the same configuration. The simulation does not collide
+a finger with the palm or with the other fingers (their solids meet at the joint and at
+the palm's rim by construction), so a planar gripper's joints stop there (its fingers are
+geared: always at the same configuration); a hand's fingers are sprung apart, so where
+they meet closed together is only reported.
 
 The overlap (an area of two outlines, or a volume of two solids, manifold3d's booleans)
 is sampled along the travel, finely enough that the part's points move at most

@@ -7,8 +7,8 @@ surface's chords), and the web with the hub (one convex hull by
 construction). The three fingers turn on their joints at 0, 120 and 240 deg about the
 palm's axis, each driven from one motor's shaft through a spring (each stops at its own
 first contact, as the lying cylinders and the pinch need), on the palm disk; each has the
-exported solid's mass and inertia, and its joint stops where the fingers meet
-(:class:`HandFinger`). Fingers and the palm touch objects, not each other.
+exported solid's mass and inertia (:class:`HandFinger`). Fingers and the palm touch
+objects, not each other.
 
 Per object (the sampled ones of each grasp, as the checks closed finger 0 on them, in W):
 close under the stall torque until at rest, finger 0's settled contact against its plan,
@@ -67,6 +67,7 @@ __all__ = [
     "HAND_SIM_GRID",
     "HandFinger",
     "finger_pieces",
+    "fingers_meet",
     "hand_finger",
     "hand_objects",
     "hand_spec",
@@ -113,55 +114,48 @@ def finger_pieces(design: dict, grid=HAND_SIM_GRID) -> list[np.ndarray]:
 
 @dataclass(frozen=True)
 class HandFinger:
-    """Finger 0's solid as exported (:func:`~shapecli.geometry.finger_solid.finger_solid`;
-    vertices in task units, W at t = 0, and triangles) and where its travel stops
-    (:func:`~shapecli.checks.stops.hand_stop`: where it first meets finger 1 or the palm
-    disk, of those it does not overlap already at the travel's open end; the MLab Hand's
-    roots cross the palm's rim over the whole travel, so its fingers stop where they meet
-    each other)."""
+    """Finger 0's solid as exported (:func:`~shapecli.geometry.finger_solid.finger_solid`):
+    vertices in task units, W at t = 0, and triangles; the solid itself (manifold3d)."""
 
     vertices: np.ndarray
     faces: np.ndarray
-    travel: tuple
-    stop: TravelStop | None
-
-    @property
-    def limits(self) -> tuple[float, float]:
-        """The joints' range (rad): the travel, ended at the stop."""
-        lo, hi = self.travel
-        if self.stop is not None and math.isfinite(self.stop.t):
-            hi = min(hi, self.stop.t)
-        return lo, hi
+    solid: object
 
 
 _FINGERS: dict = {}  # a few designs' fingers by their digest: hand_spec runs once per object
 
 
 def hand_finger(design: dict) -> HandFinger:
-    """The design's :class:`HandFinger` (worked out once per design and process)."""
+    """The design's :class:`HandFinger` (built once per design and process)."""
     key = hashlib.sha256(
-        json.dumps([design.get(k) for k in ("surface", "mechanism", "hand", "size")]).encode()
+        json.dumps([design.get(k) for k in ("surface", "mechanism", "hand")]).encode()
     ).hexdigest()
     if key not in _FINGERS:
-        mech = design["mechanism"]
         solid = finger_solid(
             HeightSurface.from_dict(design["surface"]),
-            mech,
+            design["mechanism"],
             design["hand"]["part"],
             tol.FINGER_MESH_GRID,
         )
         mesh = solid.to_mesh()
-        travel = tuple(float(v) for v in np.radians(mech["travel_deg"]))
-        stop = hand_stop(solid, design_mechanism_of(design), design["hand"], design["size"])
         if len(_FINGERS) >= 4:
             _FINGERS.pop(next(iter(_FINGERS)))
         _FINGERS[key] = HandFinger(
             np.asarray(mesh.vert_properties[:, :3], dtype=float),
             np.asarray(mesh.tri_verts, dtype=np.int64),
-            travel,
-            stop,
+            solid,
         )
     return _FINGERS[key]
+
+
+def fingers_meet(design: dict) -> TravelStop | None:
+    """Where the hand's fingers, closed together, first meet (or finger 0 first enters
+    the palm disk: never on the MLab Hand, whose fingers' roots cross its rim over the
+    whole travel): :func:`~shapecli.checks.stops.hand_stop`. Not a joint stop: the
+    fingers are sprung apart, and one held open by an object lets the others close on
+    (the pinch's finger 0 plans to reach past where the three meet)."""
+    solid = hand_finger(design).solid
+    return hand_stop(solid, design_mechanism_of(design), design["hand"], design["size"])
 
 
 def hand_objects(design: dict, which: str = "sampled") -> list[dict]:
@@ -270,7 +264,7 @@ def hand_spec(design: dict, obj: dict | None, settings: SimSettings, torque: flo
         R = rz(2 * math.pi * k / 3)
         c = R @ point
         body = root.add_body(name=f"finger{k}", pos=(c * s).tolist())
-        add_finger_joint(body, f"finger{k}.joint", True, R @ axis, solid.limits, damping, settings)
+        add_finger_joint(body, f"finger{k}.joint", True, R @ axis, (lo, hi), damping, settings)
         verts = (solid.vertices @ R.T - c) * s
         set_inertial(body, *solid_inertial(verts, solid.faces, settings.density))
         for j, piece in enumerate(pieces):

@@ -67,7 +67,7 @@ def hand_mjcf(design: dict, settings: SimSettings | None = None) -> bytes:
     each driven from the motor's shaft through a spring (thesis §8: one motor, compliantly
     coupled); the stall torque gives the settings' grip force at the first sampled
     object's centre."""
-    from shapecli.sim.hand import hand_finger, hand_objects, hand_spec, hand_torque
+    from shapecli.sim.hand import fingers_meet, hand_objects, hand_spec, hand_torque
     from shapecli.sim.world import metres_per_unit
 
     settings = settings or SimSettings()
@@ -75,7 +75,6 @@ def hand_mjcf(design: dict, settings: SimSettings | None = None) -> bytes:
     torque = hand_torque(design, objects[0] if objects else None, settings)
     spec = hand_spec(design, None, settings, torque)
     hand, s = design["hand"], metres_per_unit(design["units"])
-    finger = hand_finger(design)
     fingers = int(hand.get("fingers", 3))
     r, th = float(hand["palm_radius"]) * s, float(hand["part"]["palm_thickness"]) * s
     palm = (
@@ -87,7 +86,18 @@ def hand_mjcf(design: dict, settings: SimSettings | None = None) -> bytes:
         f"frames: the world is the design's frame W in metres (task units x {s:g}), the "
         "palm's normal +z; finger k's joint is finger 0's turned 120k deg about z"
     ]
-    joints = _joint_lines(fingers, True, finger.limits, finger.travel, finger.stop, s)
+    travel = tuple(math.radians(v) for v in design["mechanism"]["travel_deg"])
+    joints = _joint_lines(fingers, True, travel, travel, None, s)
+    meet = fingers_meet(design) if fingers > 1 else None
+    if meet is not None and math.isfinite(meet.t):
+        joints.insert(
+            1,
+            f"closed together the fingers first meet at {math.degrees(meet.t):.6g} deg; the "
+            "joints do not stop there (the fingers are sprung apart: one held open by an "
+            "object lets the others close on, as the pinch's finger 0 does), so closed on "
+            "nothing they pass into each other and, further on, into the palm (their contacts "
+            "are excluded below)",
+        )
     motor = _motor_lines(settings, torque, True, fingers, geared=False)
     text = _comment(
         design["name"], settings, palm, fingers, frame, joints, motor, (0, 0, 0), geared=False

@@ -169,6 +169,7 @@ def hand_urdf(design: dict, settings: SimSettings | None = None) -> dict:
     pieces = finger_pieces(design)
     point, axis = (np.asarray(mech[k], dtype=float) for k in ("point", "axis"))
     axis = axis / np.linalg.norm(axis)
+    lo, hi = np.radians(mech["travel_deg"])
     objects = hand_objects(design)
     effort = hand_torque(design, objects[0] if objects else None, settings)
     files: dict = {}
@@ -188,9 +189,7 @@ def hand_urdf(design: dict, settings: SimSettings | None = None) -> dict:
             files[path] = _stl(np.asarray(hull.vertices), np.asarray(hull.faces))
             collisions.append(path)
         links.append(_finger_link(link, visual, collisions, *inertial))
-        joints.append(
-            _joint_xml(link, "revolute", origin * s, R @ axis, finger.limits, effort, k > 0)
-        )
+        joints.append(_joint_xml(link, "revolute", origin * s, R @ axis, (lo, hi), effort, k > 0))
     return {f"{name}.urdf": _robot(name, links, joints), **files}
 
 

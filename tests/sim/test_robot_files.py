@@ -1,8 +1,9 @@
 """The exported robot files (`shapecli export --mjcf --urdf`) as a user builds on them: an
 object with MuJoCo's default collision bits lands on the palm under the file's own
-gravity, the motor drives each joint into its stop and no further, the joint stops where
-the finger first meets the palm or the other finger, and the URDF agrees with the MJCF
-(limits, masses, frames, the palm) and with the assembly's palm."""
+gravity, the motor drives each joint into its stop and no further, a gripper's joint stops
+where its finger first meets the palm or the other finger (a hand's file says where its
+fingers meet), and the URDF agrees with the MJCF (limits, masses, frames) and with the
+assembly's palm."""
 
 import json
 import math
@@ -187,36 +188,48 @@ def _solid(robot, out, link: str, cfg: dict):
     )
 
 
-@pytest.mark.parametrize("name", [GRIPPER, HAND])
-def test_the_joint_range_ends_where_the_finger_first_meets_the_palm_or_a_finger(exported, name):
+def _overlaps(robot, out, q: float) -> dict:
+    """How much finger 0 overlaps finger 1 and the palm (m^3) with finger 0's joint (and
+    those that mimic it) at ``q``."""
+    cfg = {"finger0.joint": q}
+    f0 = _solid(robot, out, "finger0", cfg)
+    others = {"finger": _solid(robot, out, "finger1", cfg), "palm": _solid(robot, out, "palm", cfg)}
+    return {k: (f0 ^ v).volume() for k, v in others.items()}
+
+
+def test_the_grippers_range_ends_where_its_finger_first_meets_the_palm_or_the_other(exported):
     """Measured on the URDF's own meshes, placed by yourdfpy: 1e-3 rad short of the range's
-    end finger 0 overlaps neither the palm nor finger 1; 1e-3 rad past it, it overlaps one
-    of them. The gripper's fingers meet each other at 22.6 deg (the palm would be entered
-    at 25.2), inside the task's travel (to 90 deg), as the hand's do at 2.0 deg (its
-    fingers' roots cross the palm disk's rim over the whole travel, so the palm cannot
-    stop them)."""
-    design, out, robot = _robot(exported, name)
+    end finger 0 overlaps neither the palm nor finger 1, 1e-3 rad past it finger 1; the
+    fingers meet at 22.6 deg, before the finger would enter the palm (25.2 deg: it does by
+    26 deg), well inside the task's travel (to 90 deg)."""
+    design, out, robot = _robot(exported, GRIPPER)
     joint = next(j for j in robot.robot.joints if j.name == "finger0.joint")
     hi = joint.limit.upper
-    assert hi < math.radians(design["mechanism"]["travel_deg"][1]) - 0.1
-    palm_always = name == HAND
+    assert math.degrees(hi) == pytest.approx(22.64, abs=0.01)
+    assert hi < math.radians(design["mechanism"]["travel_deg"][1])
+    short, past = _overlaps(robot, out, hi - 1e-3), _overlaps(robot, out, hi + 1e-3)
+    assert short["finger"] <= OVERLAP_M3 and short["palm"] <= OVERLAP_M3
+    assert past["finger"] > OVERLAP_M3
+    assert _overlaps(robot, out, math.radians(25.0))["palm"] <= OVERLAP_M3
+    assert _overlaps(robot, out, math.radians(26.0))["palm"] > OVERLAP_M3
 
-    def overlaps(q: float) -> dict:
-        cfg = {"finger0.joint": q}
-        f0 = _solid(robot, out, "finger0", cfg)
-        other = {
-            "finger": _solid(robot, out, "finger1", cfg),
-            "palm": _solid(robot, out, "palm", cfg),
-        }
-        return {k: (f0 ^ v).volume() for k, v in other.items()}
 
-    short, past = overlaps(hi - 1e-3), overlaps(hi + 1e-3)
-    assert short["finger"] <= OVERLAP_M3
-    assert past["finger"] > OVERLAP_M3 or past["palm"] > OVERLAP_M3
-    if palm_always:
-        assert overlaps(joint.limit.lower)["palm"] > OVERLAP_M3
-    else:
-        assert short["palm"] <= OVERLAP_M3
+def test_the_hands_comment_says_where_its_fingers_meet(exported):
+    """The hand's joints keep the task's travel (its fingers are sprung apart); its MJCF
+    says where the three, closed together, first meet, and the URDF's meshes agree (no
+    overlap 1e-3 rad short of it, an overlap 1e-3 rad past it). The fingers' roots cross
+    the palm disk's rim at every configuration, so the palm stops nothing."""
+    import re
+
+    design, out, robot = _robot(exported, HAND)
+    joint = next(j for j in robot.robot.joints if j.name == "finger0.joint")
+    assert joint.limit.upper == pytest.approx(math.radians(design["mechanism"]["travel_deg"][1]))
+    text = (out / f"{design['name']}.xml").read_text()
+    meet = math.radians(float(re.search(r"fingers\s+first\s+meet\s+at\s+([0-9.]+)\s+deg", text)[1]))
+    # the comment's 6 digits: 1e-5 deg
+    assert _overlaps(robot, out, meet - 1e-3)["finger"] <= OVERLAP_M3
+    assert _overlaps(robot, out, meet + 1e-3)["finger"] > OVERLAP_M3
+    assert _overlaps(robot, out, joint.limit.lower)["palm"] > OVERLAP_M3
 
 
 @pytest.mark.parametrize("name", [GRIPPER, CAM, HAND])

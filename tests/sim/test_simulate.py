@@ -313,8 +313,7 @@ def test_the_urdf_export_loads_with_its_meshes_masses_and_convex_collision(shipp
 
 def test_the_hand_exports_as_mjcf_and_urdf(shipped, tmp_path):
     """`shapecli export --mjcf --urdf` of the MLab Hand: the MJCF loads in MuJoCo (three
-    finger joints limited to the travel, ended where the fingers meet, the motor's shaft,
-    one actuator) and, with the
+    finger joints limited to the travel, the motor's shaft, one actuator) and, with the
     largest enveloped sphere added where the checks put it, the motor closes all three
     fingers onto it; the URDF, read back by yourdfpy, has the fingers on joints at 0, 120
     and 240 deg about the palm's axis (fingers 1 and 2 mimic finger 0), each finger's mass
@@ -326,7 +325,7 @@ def test_the_hand_exports_as_mjcf_and_urdf(shipped, tmp_path):
     from shapecli import tolerances as tol
     from shapecli.geometry.finger_solid import finger_solid
     from shapecli.geometry.surface import HeightSurface
-    from shapecli.sim.hand import hand_finger, hand_objects
+    from shapecli.sim.hand import hand_objects
 
     design = shipped.outcome("mlab_hand.resolved").design_dict
     path = tmp_path / "design.json"
@@ -335,8 +334,7 @@ def test_the_hand_exports_as_mjcf_and_urdf(shipped, tmp_path):
     assert result.exit_code == 0, result.output
     assert "binary STL meshes" in result.output  # the mesh folder: one line
     name, inch = design["name"], 0.0254
-    lo, hi = hand_finger(design).limits
-    assert hi < math.radians(design["mechanism"]["travel_deg"][1])
+    lo, hi = (math.radians(v) for v in design["mechanism"]["travel_deg"])
     spec = mujoco.MjSpec.from_file(str(tmp_path / f"{name}.xml"))
     model = spec.compile()
     assert model.njnt == 4 and model.nu == 1
