@@ -6,7 +6,9 @@ cell the hull of its four front and four back corners, ``HAND_SIM_GRID``: its fa
 surface's chords), and the web with the hub (one convex hull by
 construction). The three fingers turn on their joints at 0, 120 and 240 deg about the
 palm's axis, each driven from one motor's shaft through a spring (each stops at its own
-first contact, as the lying cylinders and the pinch need), on the palm disk.
+first contact, as the lying cylinders and the pinch need), on the palm disk; each has the
+exported solid's mass and inertia (:class:`HandFinger`). Fingers and the palm touch
+objects, not each other.
 
 Per object (the sampled ones of each grasp, as the checks closed finger 0 on them, in W):
 close under the stall torque until at rest, finger 0's settled contact against its plan,
@@ -15,19 +17,27 @@ then gravity in six directions and pushes in the palm's plane (:class:`Grasp`).
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from shapecli import tolerances as tol
-from shapecli.geometry.finger_solid import back_offsets
+from shapecli.checks.stops import TravelStop, hand_stop
+from shapecli.design.part import design_mechanism_of
+from shapecli.geometry.finger_solid import back_offsets, finger_solid
 from shapecli.geometry.surface import HeightSurface
 from shapecli.sim.drive import (
     add_finger_joint,
     add_finger_piece,
     add_spring_drive,
     close,
+    exclude_pairs,
     motor_damping,
+    set_inertial,
+    solid_inertial,
 )
 from shapecli.sim.protocol import (
     Grasp,
@@ -44,9 +54,8 @@ from shapecli.sim.protocol import (
     settle,
 )
 from shapecli.sim.world import (
-    FINGER,
-    OBJECT,
-    PALM,
+    OBJECT_RGBA,
+    PALM_RGBA,
     SimSettings,
     contact_params,
     metres_per_unit,
@@ -56,7 +65,10 @@ from shapecli.targets.mlab_hand import rz
 
 __all__ = [
     "HAND_SIM_GRID",
+    "HandFinger",
     "finger_pieces",
+    "fingers_meet",
+    "hand_finger",
     "hand_objects",
     "hand_spec",
     "hand_torque",
@@ -98,6 +110,52 @@ def finger_pieces(design: dict, grid=HAND_SIM_GRID) -> list[np.ndarray]:
     rim = np.concatenate([front[1:-1, row], back[1:-1, row]])
     pieces.append(np.concatenate([rim, ends[0] + ring, ends[1] + ring]))
     return pieces
+
+
+@dataclass(frozen=True)
+class HandFinger:
+    """Finger 0's solid as exported (:func:`~shapecli.geometry.finger_solid.finger_solid`):
+    vertices in task units, W at t = 0, and triangles; the solid itself (manifold3d)."""
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    solid: object
+
+
+_FINGERS: dict = {}  # a few designs' fingers by their digest: hand_spec runs once per object
+
+
+def hand_finger(design: dict) -> HandFinger:
+    """The design's :class:`HandFinger` (built once per design and process)."""
+    key = hashlib.sha256(
+        json.dumps([design.get(k) for k in ("surface", "mechanism", "hand")]).encode()
+    ).hexdigest()
+    if key not in _FINGERS:
+        solid = finger_solid(
+            HeightSurface.from_dict(design["surface"]),
+            design["mechanism"],
+            design["hand"]["part"],
+            tol.FINGER_MESH_GRID,
+        )
+        mesh = solid.to_mesh()
+        if len(_FINGERS) >= 4:
+            _FINGERS.pop(next(iter(_FINGERS)))
+        _FINGERS[key] = HandFinger(
+            np.asarray(mesh.vert_properties[:, :3], dtype=float),
+            np.asarray(mesh.tri_verts, dtype=np.int64),
+            solid,
+        )
+    return _FINGERS[key]
+
+
+def fingers_meet(design: dict) -> TravelStop | None:
+    """Where the hand's fingers, closed together, first meet (or finger 0 first enters
+    the palm disk: never on the MLab Hand, whose fingers' roots cross its rim over the
+    whole travel): :func:`~shapecli.checks.stops.hand_stop`. Not a joint stop: the
+    fingers are sprung apart, and one held open by an object lets the others close on
+    (the pinch's finger 0 plans to reach past where the three meet)."""
+    solid = hand_finger(design).solid
+    return hand_stop(solid, design_mechanism_of(design), design["hand"], design["size"])
 
 
 def hand_objects(design: dict, which: str = "sampled") -> list[dict]:
@@ -183,13 +241,13 @@ def hand_spec(design: dict, obj: dict | None, settings: SimSettings, torque: flo
     spec = new_spec(settings)
     hand = design["hand"]
     palm_r, palm_th = float(hand["palm_radius"]), float(hand["part"]["palm_thickness"])
-    spec.worldbody.add_geom(
+    root = spec.worldbody.add_body(name="palm")
+    root.add_geom(
         name="palm",
         type=mujoco.mjtGeom.mjGEOM_CYLINDER,
         pos=[0.0, 0.0, -0.5 * palm_th * s],
         size=[palm_r * s, 0.5 * palm_th * s],
-        contype=PALM,
-        conaffinity=OBJECT,
+        rgba=list(PALM_RGBA),
         friction=[settings.palm, 0.005, 0.0001],
         priority=1,
         **contact_params(settings),
@@ -201,17 +259,21 @@ def hand_spec(design: dict, obj: dict | None, settings: SimSettings, torque: flo
     damping = motor_damping(torque, hi - lo, settings)
     pieces = finger_pieces(design)
     fingers = int(hand.get("fingers", 3))
+    solid = hand_finger(design)
     for k in range(fingers):
         R = rz(2 * math.pi * k / 3)
         c = R @ point
-        body = spec.worldbody.add_body(name=f"finger{k}", pos=(c * s).tolist())
-        add_finger_joint(body, f"finger{k}.joint", True, R @ axis, (lo, hi), damping)
+        body = root.add_body(name=f"finger{k}", pos=(c * s).tolist())
+        add_finger_joint(body, f"finger{k}.joint", True, R @ axis, (lo, hi), damping, settings)
+        verts = (solid.vertices @ R.T - c) * s
+        set_inertial(body, *solid_inertial(verts, solid.faces, settings.density))
         for j, piece in enumerate(pieces):
             add_finger_piece(spec, body, f"finger{k}.piece{j}", ((piece @ R.T) - c) * s, settings)
     stiffness = (
         abs(torque) / SPRING_STRETCH if math.isnan(settings.stiffness) else settings.stiffness
     )
-    add_spring_drive(spec, (lo, hi), fingers, torque, stiffness, damping, settings.servo)
+    exclude_pairs(spec, ["palm", *(f"finger{k}" for k in range(fingers))])
+    add_spring_drive(spec, (lo, hi), fingers, torque, stiffness, damping, settings, root)
     if obj is not None:
         _add_object(spec, obj, s, settings)
     return spec
@@ -225,8 +287,7 @@ def _add_object(spec, obj: dict, s: float, settings: SimSettings) -> None:
     common = {
         "name": "object",
         "mass": settings.object_mass,
-        "contype": OBJECT,
-        "conaffinity": FINGER | PALM,
+        "rgba": list(OBJECT_RGBA),
         "friction": [settings.friction, 0.005, 0.0001],
         **contact_params(settings),
     }
