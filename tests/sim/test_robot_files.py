@@ -272,8 +272,7 @@ def _assembly_palm(out, name: str, design: dict, part_model):
     mesh = trimesh.load(trimesh.util.wrap_as_stream(stl), file_type="stl")
     bodies = mesh.split(only_watertight=False)
     palm = max(bodies, key=lambda b: float(np.ptp(b.vertices[:, 0])))
-    scale = {"mm": 1e-3, "in": 0.0254}[design["units"]]
-    return palm.bounds * scale
+    return palm.bounds * 1e-3  # mesh files are in millimetres
 
 
 @pytest.mark.parametrize("name", [GRIPPER, HAND])
