@@ -1,4 +1,4 @@
-"""Exporters: a design file's part(s) as bytes, planar and hand alike (issue "Exports").
+"""Exporters: a design file's part(s) as bytes, planar and hand alike.
 
 :func:`export_files` is the one entry, from a design's JSON form: a planar design's part as
 SVG, DXF, STL, 3MF and STEP (``EXPORTERS`` maps a format to its function on a

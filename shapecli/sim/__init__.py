@@ -1,4 +1,4 @@
-"""Physics check (issue "Physics check"; thesis §7.2): a design's grasps simulated in
+"""Physics check (thesis §7.2): a design's grasps simulated in
 MuJoCo -- close until the motor stalls, where the grasp settles against the plan, and
 whether it holds under gravity in six directions. Needs the ``sim`` extra (``mujoco``).
 

@@ -1,4 +1,4 @@
-"""The fingers on their joints and the one motor that drives them (issue "Physics check").
+"""The fingers on their joints and the one motor that drives them.
 
 Geared rigidly (a tendon through every finger's joint, the joints held equal: the planar
 gripper's mirrored fingers) or through a spring to each joint from the motor's own shaft

@@ -1,4 +1,4 @@
-"""The MLab Hand's grasps in MuJoCo (issue "Physics check"; thesis §8).
+"""The MLab Hand's grasps in MuJoCo (thesis §8).
 
 Each finger is the design's solid cut into convex pieces the way it is built: the slab
 (the working surface thickened inwards) cell by cell of a grid over the outline (each

@@ -1,4 +1,4 @@
-"""A planar gripper's grasps simulated in MuJoCo (issue "Physics check"; thesis §7.2).
+"""A planar gripper's grasps simulated in MuJoCo (thesis §7.2).
 
 The finger plate is the exported part (:func:`shapecli.design.part.part_for_design`), its
 outline cut into convex pieces (:mod:`shapecli.geometry.convex`) and extruded to the

@@ -1,4 +1,4 @@
-"""The tests a simulated grasp goes through (issue "Physics check"; the peers' protocol):
+"""The tests a simulated grasp goes through (the peers' protocol):
 the fingers close on the object until it rests (where each first touched it, while it was
 still where placed; where they settle against the plan), then from that grasp gravity in
 six directions (DexGraspNet) and pushes in the plane's four (Fit2Form), each held or not.

@@ -1,4 +1,4 @@
-"""A video of one simulated grasp (issue "Physics check"): MuJoCo's offscreen renderer
+"""A video of one simulated grasp: MuJoCo's offscreen renderer
 draws the fingers, the palm and the object every few steps while the grasp closes,
 settles and goes through its tests, each frame labelled with the test; written as an
 animated GIF (no video codec needed).

@@ -1,8 +1,8 @@
-"""The simulated world's settings (issue "Physics check"): MuJoCo built with its ``MjSpec``
-API, SI units, and the contact settings that keep friction-held objects from creeping
-(an elliptic friction cone, a high ``impratio``).
+"""The simulated world's settings: MuJoCo built with its ``MjSpec`` API, SI units, and the
+contact settings that keep friction-held objects from creeping (an elliptic friction cone,
+a high ``impratio``).
 
-Defaults follow the peers the issue names, so the numbers compare: an object of 0.05 kg
+Defaults follow the published grasp studies, so the numbers compare: an object of 0.05 kg
 (Fit2Form), friction 0.5 between finger and object (GraspIt!'s plastic-plastic 0.3 and
 plastic-rubber 1.0 bracket it), gravity held for 0.5 s in each of six directions
 (DexGraspNet: 100 steps), and pushes of 1.5 N in the plane's four directions (Fit2Form).
