@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import importlib.util
 
+import pytest
 import yaml
 
 from tests.helpers import ROOT
@@ -17,6 +18,7 @@ def _bench_search():
     return module
 
 
+@pytest.mark.slow
 def test_the_mm_specification_scales_lengths_only():
     specs = _bench_search().hand_specifications()
     inch = yaml.safe_load((ROOT / "tasks" / "mlab_hand.yaml").read_text())

@@ -4,6 +4,8 @@ import json
 import shutil
 import xml.etree.ElementTree as ET
 
+import pytest
+
 from shapecli.app.batch import parse_sweep
 from shapecli.cli import app
 from tests.helpers import ROOT
@@ -168,6 +170,7 @@ def test_schema_is_the_task_models_json_schema(runner):
     assert {"name", "mechanism", "contacts"} <= set(schema["properties"])
 
 
+@pytest.mark.slow
 def test_every_starter_is_valid_as_written(runner, tmp_path):
     from shapecli.app.pipeline import synthesize_design
     from shapecli.app.starters import STARTERS
@@ -198,6 +201,7 @@ def _heavy_sweep_task(tmp_path):
     return task
 
 
+@pytest.mark.slow
 def test_interrupted_batch_keeps_complete_outputs_and_reruns_the_rest(tmp_path):
     import os
     import signal
@@ -252,6 +256,7 @@ def test_interrupted_batch_keeps_complete_outputs_and_reruns_the_rest(tmp_path):
     assert {t["task"] for t in again["tasks"] if t["status"] == "skipped"} >= finished
 
 
+@pytest.mark.slow
 def test_dask_cluster_gives_byte_identical_designs(runner, tmp_path):
     distributed = __import__("pytest").importorskip("distributed")
     folder = _tasks(tmp_path)
@@ -282,6 +287,7 @@ def test_dask_cluster_gives_byte_identical_designs(runner, tmp_path):
         ).read_bytes()
 
 
+@pytest.mark.slow
 def test_unreachable_scheduler_is_a_clear_error(runner, tmp_path):
     __import__("pytest").importorskip("distributed")
     result = runner.invoke(

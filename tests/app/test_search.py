@@ -131,6 +131,7 @@ gripper:
 """
 
 
+@pytest.mark.slow
 def test_the_search_finds_the_derived_optimum_of_parallel_jaws():
     """Two jaws sliding along x onto disks of radius 10-25 on the palm, touched at the
     contact angle a. The profile makes contact r at p(r) = r (cos a, 1 + sin a) plus its
@@ -161,6 +162,7 @@ def test_the_search_finds_the_derived_optimum_of_parallel_jaws():
     assert result.best.margin <= at.margin * (1 + 1e-9)  # none beats the derived optimum
 
 
+@pytest.mark.slow
 def test_a_searched_gripper_passes_with_more_margin_than_the_tuned_one(runner, tmp_path):
     """The joint's x and the start left free: the search's design passes every check in
     full, with a larger margin than the shipped scale-invariant gripper's hand-placed joint
@@ -211,6 +213,7 @@ def test_a_searched_gripper_passes_with_more_margin_than_the_tuned_one(runner, t
     assert redo["checks"]["margin"] == design["checks"]["margin"]
 
 
+@pytest.mark.slow
 def test_the_same_seed_gives_the_same_candidates_on_one_two_jobs_or_a_cluster():
     import distributed
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 
+import pytest
 import yaml
 
 from shapecli.app.search import Evaluation
@@ -123,6 +124,7 @@ def test_a_task_with_parameters_outside_its_grasps_is_searched_at_once():
     assert grasp_stages(space) is None
 
 
+@pytest.mark.slow
 def test_a_stage_that_does_not_pass_searches_again_while_the_budget_leaves_room():
     """Grasp 1's stand-in never passes: its stage searches 1 + STAGE_RETRIES times (each its
     share) where the budget leaves the later stage and a quarter of the polish their room, fewer

@@ -141,6 +141,7 @@ def test_grasps_figure_shows_the_simulated_contacts(shipped):
     assert "OK" in panels[0].get_title()
 
 
+@pytest.mark.slow
 def test_step_assembly_is_one_solid_per_part(runner, tmp_path):
     import trimesh
 

@@ -34,6 +34,7 @@ def test_the_closest_point_leaves_a_saddle_of_the_distance():
     assert np.allclose(yz, [[0.0, 0.2], [0.0, -0.2]], atol=1e-9)
 
 
+@pytest.mark.slow
 def test_cylinder_first_contact_matches_a_brute_force_sweep(shipped):
     """Upright cylinders (prismatic fingertip grasp) against the MLab finger: the first
     touch found by screening + Levenberg-Marquardt on the smooth surface agrees with a
@@ -64,6 +65,7 @@ def test_cylinder_first_contact_matches_a_brute_force_sweep(shipped):
         assert abs(touch.normal[i][2]) <= 1e-7
 
 
+@pytest.mark.slow
 def test_box_first_contact_matches_a_brute_force_sweep(shipped):
     """Prisms (pinch grasp) against the MLab finger, checked by a sweep of a dense vertex
     grid over the travel: face-on touches (boxes square to the finger) agree within two
@@ -99,6 +101,7 @@ def test_box_first_contact_matches_a_brute_force_sweep(shipped):
                 assert touch.t[i] <= first + step
 
 
+@pytest.mark.slow
 def test_exact_body_entry_agrees_with_the_screening_grid(shipped):
     """The body check's exact entry angles (revolute joint) against the configuration-grid
     screening it falls back to for other mechanisms: the grid's first touch is never
@@ -117,6 +120,7 @@ def test_exact_body_entry_agrees_with_the_screening_grid(shipped):
     assert np.all(grid >= exact - 1e-12) and np.all(grid - exact <= step + 1e-12)
 
 
+@pytest.mark.slow
 def test_skipping_by_clearance_changes_no_first_touch(shipped):
     """The screening skips the configurations an object's clearance rules out (the finger
     points' speed about the joint, first_contact3d.first_entries): every first touch of the
@@ -155,6 +159,7 @@ def test_skipping_by_clearance_changes_no_first_touch(shipped):
     assert boxes > 60 and spheres > 100
 
 
+@pytest.mark.slow
 def test_the_sector_screen_is_settled_by_the_fingers_solids(shipped):
     """A closed finger flagged by the sector screen fails only if the fingers' solids
     really overlap: fully open (t_min) they do not, closed 30 deg past upright they do."""

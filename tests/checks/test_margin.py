@@ -5,6 +5,7 @@ outline's edges measured on a densely sampled boundary."""
 import math
 
 import numpy as np
+import pytest
 from scipy.spatial import cKDTree
 
 from shapecli.geometry.se2 import apply, inverse_pose
@@ -60,6 +61,7 @@ def test_edge_distance_matches_a_densely_sampled_outline():
     assert np.allclose(surface.edge_distance(ys, zs), brute, atol=2e-4)
 
 
+@pytest.mark.slow
 def test_the_hand_margin_finds_contacts_at_the_finger_edge(shipped):
     """The shipped MLab finger's fingertip spheres are met at the outline's tip itself and
     the lying cylinders' flank contacts 0.017 in inside the side edge: the margin says so."""
@@ -77,6 +79,7 @@ def test_the_hand_margin_finds_contacts_at_the_finger_edge(shipped):
     assert design.to_dict()["checks"]["margin"]["edge"] == margin.edge
 
 
+@pytest.mark.slow
 def test_the_hand_margin_is_the_check_slack_at_the_object_nearest_to_failing(shipped):
     """The hand's margin is the share of the first-contact limits the worst object leaves
     unused, read here from design.json's own rows (normal error and off-geometry against

@@ -54,6 +54,7 @@ def _overlaps_rectangle(segments: np.ndarray, lo, hi) -> bool:
     return bool(np.sum(x > centre[0]) % 2)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", GRIPPERS + ["pickup_tool"])
 def test_every_shipped_gripper_closes_without_its_part_entering_the_palm(shipped, name):
     outcome = shipped.outcome(name)
@@ -111,6 +112,7 @@ def test_a_hub_inside_the_palm_fails_the_design_with_the_reason(runner, tmp_path
     assert record["part_clearance"]["max_palm_overlap"] > 1.0  # mm^2
 
 
+@pytest.mark.slow
 def test_check_reruns_the_whole_part_from_the_design_file(shipped, runner, tmp_path):
     """`shapecli check DESIGN.json` rebuilds the part from the file and closes it again: the
     shipped design passes; the same file with a hub big enough to enter the palm fails

@@ -15,6 +15,7 @@ from shapecli.config import design_mechanism, load_task
 from tests.helpers import ROOT, SHIPPED
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.stem)
 def test_synth_writes_a_design_that_checks_independently(path, runner, tmp_path):
     out = tmp_path / "o"
@@ -113,6 +114,7 @@ def test_version_and_help(runner):
     assert "--out" in help_text and "design.json" in help_text
 
 
+@pytest.mark.slow
 def test_console_script_runs(tmp_path):
     """The installed entry point, as a user runs it (python -m shapecli)."""
     proc = subprocess.run(
@@ -182,6 +184,7 @@ def test_json_output_is_machine_readable(args, runner, tmp_path):
     json.loads(result.stdout)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "args, extra",
     [

@@ -17,6 +17,7 @@ def mlab(shipped):
     return shipped.synth("mlab_hand.resolved")
 
 
+@pytest.mark.slow
 def test_spatial_tasks_are_shipped():
     assert {p.stem for p in SPATIAL} == {
         "mlab_hand.resolved",
@@ -29,6 +30,7 @@ def _step_data(step: bytes) -> bytes:
     return step.split(b"DATA;", 1)[1]  # the header holds the time it was written
 
 
+@pytest.mark.slow
 def test_two_processes_write_the_files_one_writes(mlab, shipped):
     """synth --jobs 2 makes the STEP and some renders in a worker process
     (:mod:`shapecli.app.hand_run`): every file is the one-process run's (design.json but
@@ -48,6 +50,7 @@ def test_two_processes_write_the_files_one_writes(mlab, shipped):
             assert written == data, name
 
 
+@pytest.mark.slow
 def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
     out, text = mlab
     design = json.loads((out / "design.json").read_text())
@@ -114,6 +117,7 @@ def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab):
         assert all(np.min(np.abs(sizes - v)) <= 1e-9 for v in thesis)
 
 
+@pytest.mark.slow
 def test_surface_from_the_file_holds_every_strip_sample(mlab):
     """Rebuild F(y, z) from design.json alone and re-measure the strips against it."""
     from shapecli.geometry.surface import HeightSurface
@@ -148,6 +152,7 @@ def test_surface_from_the_file_holds_every_strip_sample(mlab):
     assert np.asarray(s["faces"]).max() < len(verts)
 
 
+@pytest.mark.slow
 def test_finger_and_hand_meshes_are_solids(mlab):
     import trimesh
 
@@ -163,6 +168,7 @@ def test_finger_and_hand_meshes_are_solids(mlab):
         assert (out / f"mlab-hand-{fam}.png").read_bytes()[:4] == b"\x89PNG"
 
 
+@pytest.mark.slow
 def test_finger_step_reimports_as_one_solid_with_the_stl_volume(mlab):
     import trimesh
 
@@ -175,6 +181,7 @@ def test_finger_step_reimports_as_one_solid_with_the_stl_volume(mlab):
     assert volume * 25.4**3 == pytest.approx(stl_mm, rel=1e-2)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("change", "message"),
     [
@@ -217,6 +224,7 @@ def test_bad_hand_tasks_are_clear_errors(runner, tmp_path, change, message):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow
 def test_hand_on_a_planar_mechanism_is_explained(runner, tmp_path):
     bad = tmp_path / "p.yaml"
     text = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text()
@@ -242,6 +250,7 @@ def test_spatial_mechanism_without_a_hand_is_explained(runner, tmp_path):
     assert "hand: missing; a spatial mechanism's task needs a hand section" in result.stderr
 
 
+@pytest.mark.slow
 def test_batch_runs_hand_tasks_beside_planar_ones(runner, tmp_path):
     import shutil
 
@@ -260,6 +269,7 @@ def test_batch_runs_hand_tasks_beside_planar_ones(runner, tmp_path):
     assert (out / "spatial_revolute_example" / "spatial-revolute-example.stl").exists()
 
 
+@pytest.mark.slow
 def test_fingers_that_would_collide_fail_the_check(runner, tmp_path):
     """A 1 in wide finger with straight cross-sections (no crown, no narrower tip; the
     shipped task without its pinch, which needs the crown): closed on the smaller enveloped
@@ -291,6 +301,7 @@ def test_fingers_that_would_collide_fail_the_check(runner, tmp_path):
         assert radii and max(radii) < largest
 
 
+@pytest.mark.slow
 def test_check_reruns_a_hand_design_from_its_file(runner, mlab, tmp_path):
     """`shapecli check` rebuilds the joint, the surface (with its taper) and every object
     from design.json alone, gets synth's first touches back, and fails a tampered file."""
@@ -319,6 +330,7 @@ def test_check_reruns_a_hand_design_from_its_file(runner, mlab, tmp_path):
     assert "objects fail their first contact" in result.stderr
 
 
+@pytest.mark.slow
 def test_the_shipped_pinch_is_planned_simulated_and_reported(mlab):
     """tasks/mlab_hand.yaml's pinch: two mirror strips on finger 0 (fingers 1 and 2), every
     prism of side 0.25-1 in closed on by both and touched where planned, the two normals
@@ -344,6 +356,7 @@ def test_the_shipped_pinch_is_planned_simulated_and_reported(mlab):
     assert (out / "mlab-hand-pinch.png").exists()
 
 
+@pytest.mark.slow
 def test_explicit_strip_and_patch_are_solved_and_fitted(runner, tmp_path):
     """tasks/spatial_contacts_example.yaml: the patch was built from a known surface
     x = 0.55 + 0.12 (z - 1.2) + 0.15 y^2 met row by row at t = 0.25 (z - 1.2): the
@@ -366,6 +379,7 @@ def test_explicit_strip_and_patch_are_solved_and_fitted(runner, tmp_path):
     assert "patch side" in result.stdout and "no objects to close" in result.stdout
 
 
+@pytest.mark.slow
 def test_an_incompatible_patch_is_reported(runner, tmp_path):
     """The prismatic-fingertip line contact swept over cylinder sizes (docs/conventions.md §6
     item 3) as an explicit patch: every mapped contact stays in the finger's plane, so the
@@ -391,6 +405,7 @@ def test_an_incompatible_patch_is_reported(runner, tmp_path):
     assert design["checks"]["passed"] is False
 
 
+@pytest.mark.slow
 def test_the_finger_body_reaching_an_object_first_fails(runner, tmp_path):
     """A hub of radius 1.4 in makes the finger's body (the hub and the web, the hull of hub
     and plate) reach objects before the working surface does: the larger enveloped spheres
@@ -417,6 +432,7 @@ def test_the_finger_body_reaching_an_object_first_fails(runner, tmp_path):
     assert all(c["ok"] for c in checks if c["grasp"] == "circular_fingertip")
 
 
+@pytest.mark.slow
 def test_the_finger_back_never_folds_onto_itself(mlab):
     """The slab's back (shapecli.geometry.finger_solid.back_offsets): behind every cross-section
     by at most 0.8 of the surface's smallest convex radius there, so no grid cell of the
@@ -450,6 +466,7 @@ def test_the_finger_back_never_folds_onto_itself(mlab):
         assert plain_across > 0 and plain_along > 0
 
 
+@pytest.mark.slow
 def test_an_outline_from_z_up_to_auto_must_start_below_the_strips(runner, tmp_path):
     """`outline.z: [min, auto]` reaches from min to the highest strip; a min above every
     strip is a located error, exit 2, nothing written."""

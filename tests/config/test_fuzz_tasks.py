@@ -8,6 +8,7 @@ import os
 import tempfile
 from pathlib import Path
 
+import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -84,6 +85,7 @@ def _check(runner, tmp_root, text: bytes):
         assert not out.exists()
 
 
+@pytest.mark.slow
 @settings(
     max_examples=EXAMPLES,
     deadline=None,
@@ -99,6 +101,7 @@ def test_one_mangled_value(runner, tmp_path, base, data, value):
     _check(runner, tmp_path, yaml.safe_dump(mangled, allow_unicode=True).encode())
 
 
+@pytest.mark.slow
 @settings(
     max_examples=EXAMPLES // 3,
     deadline=None,
@@ -112,6 +115,7 @@ def test_binary_junk(runner, tmp_path, raw):
 SPATIAL_BASES = [yaml.safe_load(p.read_text()) for p in SPATIAL]
 
 
+@pytest.mark.slow
 @settings(
     max_examples=EXAMPLES // 2,
     deadline=None,

@@ -14,6 +14,7 @@ def _failures(outcome):
     return [d for d in outcome.diagnostics if d.level == "failure"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["climbing_cam", "pickup_tool", "mlab_hand.resolved"])
 def test_a_passing_design_has_no_failures(shipped, name):
     outcome = shipped.outcome(name)

@@ -30,6 +30,7 @@ def _export(runner, folder, out, *flags):
     return {p.name: p.read_bytes() for p in out.iterdir()}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", ALL, ids=lambda p: p.stem)
 def test_every_design_exports_every_applicable_format(path, shipped, runner, tmp_path):
     folder, _ = shipped.synth(path.stem)
@@ -78,6 +79,7 @@ def test_every_design_exports_every_applicable_format(path, shipped, runner, tmp
             assert files[written.name] == written.read_bytes(), written.name
 
 
+@pytest.mark.slow
 def test_a_hand_design_exports_its_finger_and_assembly(shipped, runner, tmp_path):
     folder, _ = shipped.synth("mlab_hand.resolved")
     files = _export(runner, folder, tmp_path, "--stl", "--glb", "--units", "mm")
@@ -93,12 +95,14 @@ def test_a_hand_design_exports_its_finger_and_assembly(shipped, runner, tmp_path
     assert np.allclose(hi, corners.max(0), atol=1e-7)
 
 
+@pytest.mark.slow
 def test_a_format_no_exporter_has_is_refused(shipped):
     design = shipped.outcome("mlab_hand.resolved").design_dict
     with pytest.raises(ExportError, match="format 'pdf' does not apply to a hand design"):
         export_files(design, None, ["stl", "pdf"])
 
 
+@pytest.mark.slow
 def test_the_finger_drawing_is_in_true_units_and_carries_the_surface(shipped, runner, tmp_path):
     """The side view's centre line is the fitted spline's x = F(c, z) on the centre plane
     (at its vertices and between them, within 1e-4 in); the DXF has a layer per view."""
@@ -170,6 +174,7 @@ def test_the_scene_closed_on_an_object_shows_the_finger_touching_it(shipped, run
     assert bad.exit_code == 2 and "is not an object of this design" in bad.stderr
 
 
+@pytest.mark.slow
 def test_the_hand_scene_closed_on_a_sphere_has_every_finger_touching_it(shipped, runner, tmp_path):
     folder, _ = shipped.synth("mlab_hand.resolved")
     design = json.loads((folder / "design.json").read_text())

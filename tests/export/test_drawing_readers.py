@@ -114,6 +114,7 @@ def _svgs(hand, planar) -> dict[str, str]:
     return {k: v.decode() for k, v in out.items()}
 
 
+@pytest.mark.slow
 def test_the_mm_drawing_has_no_inch_value(hand):
     """Every text of the mm sheet is the inch sheet's with each length times 25.4, and the
     overall length is the mm finger's (89.1 mm)."""
@@ -142,6 +143,7 @@ def test_the_mm_drawing_has_no_inch_value(hand):
         assert not re.search(r"\d\s*in\b|\bin[,)]|\bin$", e.dxf.text), e.dxf.text
 
 
+@pytest.mark.slow
 def test_no_two_text_boxes_overlap_and_none_leaves_the_sheet_or_meets_a_line(hand, planar):
     """In every SVG (the hand's sheets, the planar parts' annotated ones): each font size at
     least 8 user units, the texts' boxes inside the viewBox, apart, and crossed by no path."""
@@ -183,6 +185,7 @@ def _render(svg: str, dpi: float) -> np.ndarray:
     return np.asarray(Image.open(io.BytesIO(bytes(png))).convert("L"), dtype=float)
 
 
+@pytest.mark.slow
 def test_every_text_renders_inside_its_box(hand, planar):
     """resvg renders each text with ink inside its box and none outside the boxes (so not
     garbled, not clipped), and nothing else inside a text's box (no line across it)."""
@@ -226,6 +229,7 @@ def _dxfs(hand, planar):
     return {k: ezdxf.read(io.StringIO(v.decode())) for k, v in out.items()}
 
 
+@pytest.mark.slow
 def test_every_dxf_passes_the_auditor_and_its_extents_hold_every_entity(hand, planar):
     docs = _dxfs(hand, planar)
     assert any("assembly" in k for k in docs) and any("drawing" in k for k in docs)
@@ -269,6 +273,7 @@ def _mark(msp, layer) -> np.ndarray:
     return mids[0]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("units", ["in", "mm"])
 def test_the_dxf_drawing_dimensions_measure_the_finger(hand, units):
     import trimesh
@@ -319,6 +324,7 @@ def test_the_dxf_drawing_dimensions_measure_the_finger(hand, units):
     assert sum(len(v) for v in found.values()) == 5
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("units", ["in", "mm"])
 def test_the_dxf_drawing_carries_the_svg_content(hand, units):
     """Every SVG text (titles, grasp names, section letters, the joint's, notes, dimension

@@ -44,6 +44,7 @@ def _box(vertices):
     return np.ptp(vertices, axis=0)
 
 
+@pytest.mark.slow
 def test_a_slicer_reads_the_inch_finger_in_millimetres(shipped, runner, tmp_path):
     folder, stdout = shipped.synth("mlab_hand.resolved")
     assert "mlab-hand.stl (mm)" in stdout and "mlab-hand.step (inches)" in stdout
@@ -59,6 +60,7 @@ def test_a_slicer_reads_the_inch_finger_in_millimetres(shipped, runner, tmp_path
     assert np.allclose(parts["finger-0"], objects["finger-0"])
 
 
+@pytest.mark.slow
 def test_a_3mf_in_inches_says_so(shipped, runner, tmp_path):
     folder, _ = shipped.synth("mlab_hand.resolved")
     printed = _export(runner, folder, tmp_path, "--stl", "--3mf", "--units", "in")
@@ -124,6 +126,7 @@ def _upward_faces(points, normals):
     return normals[top]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["mlab_hand.resolved", "scale_invariant_gripper"])
 def test_the_glb_stands_in_gltf_frame_with_normals(name, shipped, runner, tmp_path):
     folder, _ = shipped.synth(name)
@@ -148,6 +151,7 @@ def test_the_glb_stands_in_gltf_frame_with_normals(name, shipped, runner, tmp_pa
     assert np.mean(np.einsum("ij,ij->i", points - points.mean(0), normals)) > 0
 
 
+@pytest.mark.slow
 def test_the_hand_glb_is_the_stl_turned_to_y_up(shipped, runner, tmp_path):
     folder, _ = shipped.synth("mlab_hand.resolved")
     _export(runner, folder, tmp_path, "--glb", "--stl")

@@ -5,6 +5,7 @@ surface's back does not spike towards its front."""
 import json
 
 import numpy as np
+import pytest
 
 from shapecli import tolerances as tol
 from shapecli.geometry.finger_solid import back_offsets
@@ -21,6 +22,7 @@ def _share_limit(surface, front, thickness):
     return np.minimum(thickness, tol.FINGER_OFFSET_SHARE / np.maximum(convex, 1e-300))
 
 
+@pytest.mark.slow
 def test_the_back_thickness_changes_gently_and_stays_under_the_share(shipped):
     for name, grid in (("spatial_contacts_example", (17, 401)), ("mlab_hand.resolved", (17, 401))):
         folder, _ = shipped.synth(name)
@@ -39,6 +41,7 @@ def test_the_back_thickness_changes_gently_and_stays_under_the_share(shipped):
             assert np.max(np.abs(np.diff(limit) / np.diff(z))) > 5 * tol.FINGER_OFFSET_SLOPE
 
 
+@pytest.mark.slow
 def test_the_mlab_mesh_back_is_the_share_limit_but_round_its_knuckle(shipped):
     """On the MLab finger's mesh grid the back is the share limit itself but where the
     limit dips steeply (the knuckle, sharply convex), and nowhere thinner than it must be:

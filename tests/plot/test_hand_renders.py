@@ -1,6 +1,7 @@
 """The hand's grasp renders (plot/hand.py): the fingers' solids drawn shaded, in order."""
 
 import matplotlib.pyplot as plt
+import pytest
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 from shapecli import tolerances as tol
@@ -8,6 +9,7 @@ from shapecli.geometry.finger_solid import finger_solid, to_trimesh
 from shapecli.plot.hand import grasp_renders
 
 
+@pytest.mark.slow
 def test_renders_draw_the_fingers_solids_shaded(shipped):
     """Given the finger's solid, every panel draws it (all its triangles) flat-shaded (the
     faces' brightness varies with their slope to the light) above the palm, the object

@@ -25,6 +25,7 @@ def _runs(shipped, name: str, every: int = 8):
     return [(disk, simulate_object(gripper, disk, SimSettings())) for disk in disks]
 
 
+@pytest.mark.slow
 def test_the_scale_invariant_grasp_settles_on_the_planned_contacts_and_holds(shipped):
     """Every eighth sampled disk: the grasp settles under the motor's stall torque within 2 %
     of the disk's radius of the planned contacts, and holds under gravity in each of six
@@ -35,6 +36,7 @@ def test_the_scale_invariant_grasp_settles_on_the_planned_contacts_and_holds(shi
         assert run.success, (disk, run.gravity)
 
 
+@pytest.mark.slow
 def test_the_pose_invariant_fingers_centre_the_disk_and_hold_it(shipped):
     """Every eighth disk, placed off the centre line: the fingers push it to the centre
     line (settled contacts mirror images to 1 % of its radius, so not the planned
@@ -48,6 +50,7 @@ def test_the_pose_invariant_fingers_centre_the_disk_and_hold_it(shipped):
         assert run.success, (disk, run.gravity)
 
 
+@pytest.mark.slow
 def test_friction_held_fingertip_disks_settle_where_planned(shipped):
     """mlab_planar_spheres' three smallest fingertip disks, touched 15 deg below their
     equator (the squeeze pushes them away from the palm; friction holds them): the fingers
@@ -106,6 +109,7 @@ def _finger_touches(model, data, joints, t) -> bool:
     return False
 
 
+@pytest.mark.slow
 def test_simulate_writes_its_report_and_refuses_a_linkage(shipped, tmp_path):
     """The command writes simulation.json (objects and summary as --json prints them);
     a linkage's design file is refused (exit 2), nothing written."""
@@ -141,6 +145,7 @@ def test_simulate_writes_its_report_and_refuses_a_linkage(shipped, tmp_path):
     assert not (linkage / "simulation.json").exists()
 
 
+@pytest.mark.slow
 def test_the_mlab_hand_holds_its_pinched_prisms_and_enveloped_spheres(shipped):
     """The MLab Hand (sim/hand.py): the smallest and the largest sampled pinched prism
     (sides 0.25 to 1 in) and enveloped sphere (0.75 to 1.5 in) are held under gravity in
@@ -166,6 +171,7 @@ def test_the_mlab_hand_holds_its_pinched_prisms_and_enveloped_spheres(shipped):
             assert run.first_contact_error <= 0.1, (obj["radius"], run.first_contact_error)
 
 
+@pytest.mark.slow
 def test_a_lying_cylinder_reaches_past_every_fingers_contact_and_is_held(shipped):
     """A lying cylinder is as long as its plan needs: fingers 1 and 2 plan to meet it
     ~2.4 in along its axis, so a 3 in cylinder's ends caught them short of that and
@@ -195,6 +201,7 @@ def test_a_lying_cylinder_reaches_past_every_fingers_contact_and_is_held(shipped
     assert run.success, (run.gravity, run.pushes)
 
 
+@pytest.mark.slow
 def test_an_object_placed_into_a_finger_is_reported_not_simulated(shipped):
     """A lying cylinder turned 20 deg (as long as its plan needs) overlaps finger 1 of the
     open hand where placed: its row names the finger and the depth and has no tests
@@ -215,6 +222,7 @@ def test_an_object_placed_into_a_finger_is_reported_not_simulated(shipped):
     assert simulate_hand_object(design, lying, SimSettings()).placed_overlap is None
 
 
+@pytest.mark.slow
 def test_a_hand_of_one_finger_is_refused_with_its_reason(shipped, tmp_path):
     """tasks/spatial_revolute_example.yaml's one finger has nothing to oppose it: simulate
     says so (exit 2) and writes nothing."""
@@ -272,6 +280,7 @@ def test_the_mjcf_export_loads_and_grasps_as_simulate_does(shipped, tmp_path):
     assert {model.body("finger0").id, model.body("finger1").id} <= touching
 
 
+@pytest.mark.slow
 def test_the_urdf_export_loads_with_its_meshes_masses_and_convex_collision(shipped, tmp_path):
     """`shapecli export --urdf`, read back by yourdfpy: both finger joints limited to the
     travel (finger 1 mimics finger 0), each finger's mass PLA's density times its plate's
@@ -311,6 +320,7 @@ def test_the_urdf_export_loads_with_its_meshes_masses_and_convex_collision(shipp
         )
 
 
+@pytest.mark.slow
 def test_the_hand_exports_as_mjcf_and_urdf(shipped, tmp_path):
     """`shapecli export --mjcf --urdf` of the MLab Hand: the MJCF loads in MuJoCo (three
     finger joints limited to the travel, the motor's shaft, one actuator) and, with the
@@ -397,6 +407,7 @@ def _area(p) -> float:
     return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
 
 
+@pytest.mark.slow
 def test_the_hand_fingers_convex_pieces_cover_the_solid_and_keep_the_working_surface(shipped):
     """The hand's finger pieces (sim/hand.py): no cell's face lies in front of the working
     surface by more than the surface check's tolerance (so no piece fills the cradle), and
@@ -421,6 +432,7 @@ def test_the_hand_fingers_convex_pieces_cover_the_solid_and_keep_the_working_sur
     assert 1.0 <= total / to_trimesh(solid).volume <= 1.05
 
 
+@pytest.mark.slow
 def test_a_misplaced_disk_is_pushed_to_its_planned_centre(shipped, tmp_path):
     """--offset: disks placed a fifth of their radius off their plan along x are pushed
     back by the mirrored fingers: each settles within 1 % of its radius of its planned
@@ -448,6 +460,7 @@ def test_a_file_that_is_not_a_design_is_refused(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["design.json"]
 
 
+@pytest.mark.slow
 def test_the_pickup_tool_lifts_its_disk_off_the_ground_as_planned(shipped):
     """Thesis §6.2.3 (pickup_tool.yaml, its simulation section's 5 N grip): the disk lies
     on the ground under gravity, the fingers close under it and it rises along them to the
@@ -507,6 +520,7 @@ def test_the_simulation_section_sets_what_simulate_does(shipped, tmp_path):
     assert "grip or stall_torque" in result.stderr
 
 
+@pytest.mark.slow
 def test_simulate_on_a_dask_cluster_gives_the_same_rows(shipped, tmp_path):
     """--scheduler: the objects simulated on a Dask cluster's workers give the rows one
     process gives, in order; an unreachable scheduler is an error naming it (exit 2)."""
@@ -530,6 +544,7 @@ def test_simulate_on_a_dask_cluster_gives_the_same_rows(shipped, tmp_path):
     assert lost.exit_code == 2 and "tcp://127.0.0.1:9: cannot connect" in lost.output
 
 
+@pytest.mark.slow
 def test_video_shows_the_grasp_or_says_why_not(shipped, tmp_path):
     """--video (a fresh process: MuJoCo picks its OpenGL platform when imported): a GIF of
     the first disk's grasp, its frames drawn (the orange disk on them) and as many as the
@@ -576,6 +591,7 @@ def test_video_shows_the_grasp_or_says_why_not(shipped, tmp_path):
     assert orange.mean() > 0.01  # the disk is in view
 
 
+@pytest.mark.slow
 def test_a_turned_object_is_placed_turned_and_the_pinch_still_holds_it(shipped):
     """--turn (Fit2Form's robustness test): a spatial object placed turned about the
     palm's normal through its centre (a cylinder's axis and a prism's axes turned, its
@@ -600,6 +616,7 @@ def test_a_turned_object_is_placed_turned_and_the_pinch_still_holds_it(shipped):
     assert run.closed and all(g["held"] for g in run.gravity.values()), run.gravity
 
 
+@pytest.mark.slow
 def test_a_fingertip_disk_held_below_its_centre_does_not_tip_out_of_the_plane(shipped):
     """mlab_planar_spheres' fingertip disks are touched 15 deg below their equator by two
     fingers alone: gravity across the plane pulls their centre off the line through the
@@ -613,6 +630,7 @@ def test_a_fingertip_disk_held_below_its_centre_does_not_tip_out_of_the_plane(sh
     assert run.closed and run.gravity["+z"]["held"] and run.gravity["-z"]["held"], run.gravity
 
 
+@pytest.mark.slow
 def test_friction_needed_finds_the_least_friction_that_holds(shipped, tmp_path):
     """--friction-needed: without friction the scale-invariant grasp drops its disks when
     gravity is across the plane (they need about 0.08: their weight over the normal
@@ -636,6 +654,7 @@ def test_friction_needed_finds_the_least_friction_that_holds(shipped, tmp_path):
     assert report["summary"]["friction_to_hold"] == {"disks": 0.3}
 
 
+@pytest.mark.slow
 def test_the_thesis_objects_are_each_ranges_ends_and_middle(shipped):
     """--objects thesis: of each grasp's sampled objects the smallest, the largest (the
     ends of the range the thesis gives, e.g. enveloped spheres 0.75 and 1.5 in) and the
@@ -655,6 +674,7 @@ def test_the_thesis_objects_are_each_ranges_ends_and_middle(shipped):
     assert enveloping[0] == pytest.approx(0.75) and enveloping[-1] == pytest.approx(1.5)
 
 
+@pytest.mark.slow
 def test_a_position_servo_closes_the_grasp_as_the_torque_motor_does(shipped):
     """simulation.motor.servo: the motor a position servo commanded to the travel's end,
     its force limited to the stall torque: the grasp it closes settles where the torque
@@ -678,6 +698,7 @@ def test_a_position_servo_closes_the_grasp_as_the_torque_motor_does(shipped):
         assert np.linalg.norm(np.subtract(a, b)) <= 0.01 * disk["radius"]
 
 
+@pytest.mark.slow
 def test_a_parallel_jaw_gripper_on_slides_holds_its_disks(tmp_path):
     """A prismatic gripper (jaws sliding towards the axis, disk_scale, contacts 20 deg
     above the equator): the thesis objects (smallest, middle, largest disk) settle within

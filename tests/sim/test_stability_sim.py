@@ -11,6 +11,7 @@ from shapecli.sim.stability import displaced_disk  # noqa: E402
 from tests.helpers import TASKS  # noqa: E402
 
 
+@pytest.mark.slow
 def test_designed_fingers_push_a_displaced_disk_back_harder_than_straight_ones(shipped):
     """The lateral force on the held disk, measured from the simulated contacts, is eq.
     16's -dU/dx to 5 % for both pairs of fingers (an independent check of the energy
@@ -35,6 +36,7 @@ def test_a_linkage_finger_is_refused_with_its_reason(tmp_path):
     assert not list(tmp_path.iterdir())
 
 
+@pytest.mark.slow
 def test_stability_simulate_sweeps_the_displacement_and_draws_it(tmp_path):
     """`stability --simulate`: the disk displaced by 0.05 to 0.2; at every displacement the
     designed fingers push it back harder than the straight ones and remove more of it;
@@ -58,6 +60,7 @@ def test_stability_simulate_sweeps_the_displacement_and_draws_it(tmp_path):
     assert png.read_bytes()[:4] == b"\x89PNG"
 
 
+@pytest.mark.slow
 def test_simulate_a_stability_task_reports_recentring_designed_and_straight(tmp_path):
     """`shapecli simulate TASK.yaml --json` on a grasp_stability task: a row per finger set
     and displacement in simulate's row format, summary.recentring at x = 0.1 for the

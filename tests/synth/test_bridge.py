@@ -137,6 +137,7 @@ def test_start_jet_matches_the_solved_family(mlab):
     assert jet.curvature == pytest.approx(solved.curvature, rel=1e-6)
 
 
+@pytest.mark.slow
 def test_bridge_that_touches_first_is_reported_with_the_object(runner, tmp_path):
     """Give the fingertip family a start far from the smooth one: its bridge sweeps into
     the held spheres before the fingertip does."""

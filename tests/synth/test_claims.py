@@ -23,6 +23,7 @@ def _moved(tmp_path: Path, start: float):
     return load_task(path)
 
 
+@pytest.mark.slow
 def test_the_shipped_finger_strips_claim_nothing(shipped):
     task = shipped.task("mlab_hand.resolved")
     strips = synthesize(task).strips

@@ -9,6 +9,7 @@ from shapecli.errors import ConflictingLoci
 from tests.helpers import ROOT, make_task
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("interp, bound", [("rbf", 1e-3), ("linear", 1e-2)])
 def test_field_method_approximates_the_cam(interp, bound, shipped):
     task = shipped.task("climbing_cam")

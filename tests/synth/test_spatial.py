@@ -32,6 +32,7 @@ def test_strip_in_a_plane_is_the_climbing_cams_log_spiral():
     assert strip.normal_error_deg.max() <= 1e-6
 
 
+@pytest.mark.slow
 def test_mlab_enveloping_strip_is_exact():
     """Spheres r in [0.75, 1.5] in on the palm, touched 20 deg above the equator in finger
     0's plane (docs/conventions.md §6), finger on a rim joint 0.5 in below the palm (at DESIGN's
@@ -115,6 +116,7 @@ def test_patch_with_wrong_side_normals_is_infeasible():
         solve_patch("wrong", mech, P, N, 0.0)
 
 
+@pytest.mark.slow
 def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger(tmp_path):
     """The hand's strips lie in finger 0's joint plane: their chosen start and bridge are
     those of the same problem posed as a planar task (a revolute at (2, -0.5) in x-z).
@@ -242,6 +244,7 @@ def test_first_entries_finds_each_objects_first_configuration_before_its_limit()
     assert sum(len(c) for c in calls) < asked / 2
 
 
+@pytest.mark.slow
 def test_the_lead_joins_the_lowest_strip_g2_and_recedes_from_the_palm():
     """Below the enveloping strip (the shipped finger's outline reaches z = 0.3 in) the
     centre line follows the lead: it meets the strip's start with the same point, tangent

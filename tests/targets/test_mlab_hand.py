@@ -78,6 +78,7 @@ def test_sphere_strips_are_exact_and_one_surface_holds_both():
     assert point_error.max() <= 0.01 and normal_error.max() <= 0.25
 
 
+@pytest.mark.slow
 def test_lying_cylinders_are_touched_where_planned_by_each_finger():
     """Prismatic enveloping (docs/conventions.md §6 item 4): finger 0's contact in its own plane on
     the +x side; fingers 1, 2 on the -x side, turned onto finger 0: every contact lies on
@@ -124,6 +125,7 @@ def test_lying_cylinders_are_touched_where_planned_by_each_finger():
         assert np.allclose(p2, p1 * mirror) and np.allclose(n2, n1 * mirror)
 
 
+@pytest.mark.slow
 def test_an_unholdable_prismatic_enveloping_is_reported_at_its_grasp(runner, tmp_path):
     """On tasks/mlab_hand.yaml's finger, a second lying-cylinder grasp whose fingers 1 and 2
     touch 60 deg up the cylinders from t = 0 asks for contacts off the finger's outline
@@ -145,6 +147,7 @@ def test_an_unholdable_prismatic_enveloping_is_reported_at_its_grasp(runner, tmp
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("change", "message"),
     [
@@ -194,6 +197,7 @@ def test_a_shared_strip_must_be_the_cylinders_circles(runner, tmp_path, change, 
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow
 def test_shared_strip_plans_finger_0_on_the_spheres_circles():
     """With ``finger0`` the lying cylinders add no strip of finger 0's own (two strips:
     fingers 1 and 2), and finger 0's planned contact with each cylinder is the enveloping
@@ -215,6 +219,7 @@ def test_shared_strip_plans_finger_0_on_the_spheres_circles():
     assert env.radii.min() <= cyl.radii.min() and cyl.radii.max() <= env.radii.max()
 
 
+@pytest.mark.slow
 def test_auto_oblique_contacts_are_the_first_touches_without_them():
     """``oblique_elevation_deg: auto``: fingers 1 and 2's plan is where they first touch the
     lying cylinders on the finger made without those strips; made with them, the finger
@@ -265,6 +270,7 @@ def test_auto_oblique_contacts_are_the_first_touches_without_them():
     assert derived_task(task) is task  # nothing left to derive
 
 
+@pytest.mark.slow
 def test_auto_pinch_start_is_where_the_pad_first_touches_the_prism():
     """``start_deg: auto``: the pinch's strips are planned from where finger 1 first touches
     the smallest prism on the finger made without them. That finger touches it at the
@@ -295,6 +301,7 @@ def test_auto_pinch_start_is_where_the_pad_first_touches_the_prism():
     assert np.linalg.norm(touch.point[0] - p[0]) < 1e-3
 
 
+@pytest.mark.slow
 def test_pinch_offset_and_crown_from_the_finger_crown():
     """A pinch's auto offset is where the crown x = y^2 / (2 R) slopes tan 30 deg, its crown
     radius the parabola's radius of curvature there (closed forms)."""
@@ -311,6 +318,7 @@ def test_pinch_offset_and_crown_from_the_finger_crown():
     assert (kept.offset, kept.crown_radius) == (0.2, 0.3)
 
 
+@pytest.mark.slow
 def test_the_mlab_specification_is_what_its_resolved_file_fills_in():
     """tasks/mlab_hand.yaml states the hand: the enveloping elevation and the starts that
     pass only within a fraction of a degree are free ({search: ...}), the values the finger

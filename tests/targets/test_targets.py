@@ -108,6 +108,7 @@ def test_crack_target_makes_the_core_climbing_cam(designs, shipped):
     assert r.min() == pytest.approx(15, rel=1e-9) and r.max() == pytest.approx(23, rel=1e-9)
 
 
+@pytest.mark.slow
 def test_the_full_core_cam_range_is_reported_infeasible_for_real_cracks(runner, tmp_path):
     """Contacts 15..26 mm: the lobe's tail reaches into the opposite wall of narrow cracks."""
     from shapecli.cli import app
