@@ -1,7 +1,9 @@
 """Domain errors. Each carries the context a user needs to find and fix the problem.
 
-The core raises these; only the CLI turns them into printed lines and exit codes
-(task errors exit 2, infeasible designs exit 1... see ``cli.py``).
+Every error shapecli reports to a user is a :class:`ShapeError` defined here; the core
+raises them and only the CLI turns them into printed lines and exit codes
+(:mod:`shapecli.cli`: 2 for a task or design that cannot be used, 1 for a design that
+fails its checks).
 """
 
 from __future__ import annotations
@@ -17,8 +19,14 @@ __all__ = [
     "ConflictingFamilies",
     "SelfIntersection",
     "ConflictingLoci",
-    "SimulationError",
     "ExportError",
+    "FirstContactError",
+    "LinkageError",
+    "PartError",
+    "PhysicsError",
+    "RenderError",
+    "SchedulerError",
+    "SurfaceError",
 ]
 
 
@@ -168,6 +176,41 @@ class ExportError(ShapeError):
     one whose optional package is not installed."""
 
 
-class SimulationError(ShapeError):
-    """A first-contact simulation that cannot be run as set up (e.g. the object is inside
-    the open effector, or the effector never reaches it)."""
+class FirstContactError(ShapeError):
+    """A first-contact check that cannot be run as set up (e.g. the object is inside the
+    open effector, or the effector never reaches it)."""
+
+
+class PartError(ShapeError):
+    """A planar part that cannot be built with the requested parameters (``key``: the
+    ``export.part`` key at fault)."""
+
+    def __init__(self, key: str, message: str) -> None:
+        super().__init__(f"export.part.{key}: {message}")
+        self.key = key
+
+
+class SurfaceError(ShapeError, ValueError):
+    """Constraints that the graph x = F(y, z) cannot hold (outside the outline, or a
+    normal that does not face -x); ``index`` is the first such constraint's row."""
+
+    def __init__(self, message: str, index: int | None = None):
+        super().__init__(message)
+        self.index = index
+
+
+class LinkageError(ShapeError):
+    """A linkage that cannot assemble, or reaches a dead point, somewhere in its travel."""
+
+
+class PhysicsError(ShapeError):
+    """The physics check cannot run as asked: MuJoCo is not installed, the design is not
+    one it simulates, an object placed overlapping a finger, a cluster not reachable."""
+
+
+class RenderError(PhysicsError):
+    """MuJoCo's offscreen renderer cannot start on this machine."""
+
+
+class SchedulerError(ShapeError):
+    """The Dask scheduler cannot be used (not installed, or not reachable)."""

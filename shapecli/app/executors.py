@@ -6,10 +6,7 @@ from __future__ import annotations
 import signal
 
 from shapecli.app.batch import run_task
-
-
-class SchedulerError(Exception):
-    """The Dask scheduler cannot be used (not installed, or not reachable)."""
+from shapecli.errors import SchedulerError
 
 
 class Interrupted(Exception):

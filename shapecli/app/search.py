@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 
 from shapecli import tolerances as tol
 from shapecli.checks.shortfall import excess_shortfall, mean_shortfall, object_shortfall
-from shapecli.errors import ShapeError, TaskError
+from shapecli.errors import SchedulerError, ShapeError, TaskError
 
 __all__ = [
     "Evaluation",
@@ -402,8 +402,6 @@ class Evaluator:
 
     def __enter__(self) -> Evaluator:
         if self.scheduler:
-            from shapecli.app.executors import SchedulerError
-
             try:
                 from distributed import Client
             except ImportError:

@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.errors import SimulationError
+from shapecli.errors import FirstContactError
 from shapecli.geometry.profile import ProfileCurve
 from shapecli.geometry.se2 import apply, inverse_pose
 from shapecli.mechanisms.base import Mechanism
@@ -469,7 +469,7 @@ def first_contact_disks(
     """First contact of the closing profile with each of several disks of one radius.
 
     ``profile`` is a :class:`TouchProfile`, or an (n, 2) polyline (then the smooth curve is
-    its spline). Raises :class:`SimulationError` if the open effector (t = t_min) already
+    its spline). Raises :class:`FirstContactError` if the open effector (t = t_min) already
     overlaps a disk.
     """
     if not isinstance(profile, TouchProfile):
@@ -479,7 +479,7 @@ def first_contact_disks(
     touch = first_touch_disks(mechanism, profile, centers, np.full(len(centers), radius))
     if touch.overlapping.any():
         bad = centers[np.flatnonzero(touch.overlapping)[0]]
-        raise SimulationError(
+        raise FirstContactError(
             f"the open effector (t = t_min) already overlaps the disk at {bad.tolist()}"
         )
     return [

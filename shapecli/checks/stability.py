@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
 from shapecli.checks.first_contact import first_contact_disks
-from shapecli.errors import SimulationError
+from shapecli.errors import FirstContactError
 from shapecli.geometry.profile import ProfileCurve
 
 __all__ = ["EnergyCurve", "StabilityStudy", "grasp_energy", "straight_finger", "study"]
@@ -107,7 +107,7 @@ def energy_curve(mechanism, profile, model, x: NDArray, label: str) -> EnergyCur
     theta_right = np.array([h.t for h in hits])
     if np.any(np.isnan(theta_right)):
         bad = float(x[np.flatnonzero(np.isnan(theta_right))[0]])
-        raise SimulationError(f"{label}: the finger never touches the disk at x = {bad:.4g}")
+        raise FirstContactError(f"{label}: the finger never touches the disk at x = {bad:.4g}")
     theta_left = theta_right[::-1]  # mirror symmetry: theta_l(x) = theta_r(-x), x symmetric
     energy = grasp_energy(theta_right, theta_left, model.finger_stiffness, model.stall_torque)
     return EnergyCurve(label, x, theta_right, theta_left, energy, np.array([h.point for h in hits]))

@@ -19,7 +19,7 @@ from shapecli.app.staged import grasp_stages, run_staged_search
 from shapecli.cli.options import fail
 from shapecli.cli.root import EXIT_CHECK_FAILED
 from shapecli.config import locate
-from shapecli.errors import ShapeError
+from shapecli.errors import SchedulerError, ShapeError
 
 
 class SearchProgress:
@@ -65,7 +65,6 @@ def search_and_verify(space, options: Options, seed, budget, time_limit, jobs, s
     """Search ``space``, then run the full pipeline on the best screened candidates until
     one passes (or on the best one when none passed). Returns (task, outcome, values,
     result, verified)."""
-    from shapecli.app.executors import SchedulerError
 
     progress = SearchProgress(budget, quiet)
     try:

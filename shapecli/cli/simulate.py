@@ -15,10 +15,10 @@ from shapecli.cli.options import JsonOption, QuietOption, emit_json, fail
 from shapecli.cli.root import EXIT_CHECK_FAILED, app
 from shapecli.cli.tables import simulation_table
 from shapecli.config import design_part_model
-from shapecli.errors import ShapeError
+from shapecli.errors import RenderError, ShapeError
 from shapecli.plot.simulation import simulation_figure
 from shapecli.sim import has_mujoco, simulate_design
-from shapecli.sim.video import RenderError, use_offscreen_gl
+from shapecli.sim.video import use_offscreen_gl
 from shapecli.sim.world import settings_of
 
 

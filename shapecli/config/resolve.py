@@ -25,8 +25,8 @@ from shapecli.config.models import (
 )
 from shapecli.config.problems import points_size, semantic_problems
 from shapecli.config.types import direction
-from shapecli.errors import TaskError, TaskIssue
-from shapecli.mechanisms import LinkageError, from_spec
+from shapecli.errors import LinkageError, TaskError, TaskIssue
+from shapecli.mechanisms import from_spec
 from shapecli.spec import Spec
 from shapecli.synth.task import Task
 from shapecli.targets import plan_targets

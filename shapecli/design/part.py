@@ -16,7 +16,8 @@ import numpy as np
 from shapecli import tolerances as tol
 from shapecli.checks.part import part_clearance
 from shapecli.diagnostics import failure
-from shapecli.geometry.part import Part, PartError, build_part
+from shapecli.errors import PartError
+from shapecli.geometry.part import Part, build_part
 from shapecli.geometry.sweep import palm_polygon, swept_hulls, swept_region
 from shapecli.geometry.units import UNIT_SCALE
 from shapecli.mechanisms import from_spec

@@ -13,7 +13,7 @@ import numpy as np
 
 from shapecli import tolerances as tol
 from shapecli.design.part import design_mechanism_of, part_for_design
-from shapecli.errors import ExportError
+from shapecli.errors import ExportError, PartError
 from shapecli.export.assembly import (
     ASSEMBLY_FORMATS,
     assembly_bytes,
@@ -27,7 +27,7 @@ from shapecli.export.mesh import to_3mf, to_stl, to_trimesh
 from shapecli.export.step import to_step
 from shapecli.export.svg import to_svg
 from shapecli.export.units import MESH_FORMATS, MESH_UNITS, UNIT_SCALE, has_ocp
-from shapecli.geometry.part import Part, PartError, build_part
+from shapecli.geometry.part import Part, build_part
 
 __all__ = [
     "EXPORTERS",
@@ -36,7 +36,6 @@ __all__ = [
     "UNIT_SCALE",
     "is_hand_design",
     "Part",
-    "PartError",
     "build_part",
     "export_bytes",
     "export_files",

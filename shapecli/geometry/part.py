@@ -16,24 +16,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.errors import ShapeError
+from shapecli.errors import PartError
 from shapecli.geometry.polyline import signed_area
 from shapecli.geometry.profile import ProfileCurve
 from shapecli.geometry.web import arm_or_fan, routed_arm
 
-__all__ = ["PartError", "Part", "build_part", "signed_area"]
+__all__ = ["Part", "build_part", "signed_area"]
 
 # Segments of the hub and bore circles: a 1 mm bore then deviates from a circle by
 # r (1 - cos(pi / 128)) = 1.5e-4 of its radius.
 CIRCLE_SEGMENTS = 128
-
-
-class PartError(ShapeError):
-    """A part that cannot be built with the requested parameters."""
-
-    def __init__(self, key: str, message: str) -> None:
-        super().__init__(f"export.part.{key}: {message}")
-        self.key = key
 
 
 @dataclass(frozen=True)

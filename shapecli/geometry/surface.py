@@ -26,18 +26,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
-from shapecli.errors import ShapeError
+from shapecli.errors import SurfaceError
 
-__all__ = ["HeightSurface", "SurfaceError", "fit_surface"]
-
-
-class SurfaceError(ShapeError, ValueError):
-    """Constraints that the graph x = F(y, z) cannot hold (outside the outline, or a
-    normal that does not face -x); ``index`` is the first such constraint's row."""
-
-    def __init__(self, message: str, index: int | None = None):
-        super().__init__(message)
-        self.index = index
+__all__ = ["HeightSurface", "fit_surface"]
 
 
 def _basis(knots: NDArray, k: int, x: NDArray, derivative: int):

@@ -25,7 +25,7 @@ from shapecli.geometry.se2 import inverse_pose, rotation
 from shapecli.mechanisms.base import Mechanism
 from shapecli.mechanisms.double_revolute import DoubleRevolute
 from shapecli.mechanisms.elliptic_trammel import EllipticTrammel
-from shapecli.mechanisms.four_bar import FourBar, LinkageError
+from shapecli.mechanisms.four_bar import FourBar
 from shapecli.mechanisms.poses import PoseTable
 from shapecli.mechanisms.poses3d import PoseTable3D
 from shapecli.mechanisms.prismatic import Prismatic
@@ -37,7 +37,6 @@ __all__ = [
     "DoubleRevolute",
     "EllipticTrammel",
     "FourBar",
-    "LinkageError",
     "Mechanism",
     "PoseTable",
     "PoseTable3D",

@@ -15,14 +15,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from shapecli import tolerances as tol
-from shapecli.errors import ShapeError
+from shapecli.errors import LinkageError
 from shapecli.geometry.se2 import J, inverse_pose, se2
 
-__all__ = ["FourBar", "LinkageError", "hoekens_geometry"]
-
-
-class LinkageError(ShapeError):
-    """A linkage that cannot assemble, or reaches a dead point, somewhere in its travel."""
+__all__ = ["FourBar", "hoekens_geometry"]
 
 
 @dataclass(frozen=True)

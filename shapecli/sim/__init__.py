@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
-from shapecli.errors import ExportError
+from shapecli.errors import PhysicsError
 from shapecli.sim.world import SimSettings
 
 __all__ = ["SimSettings", "gravity_held", "has_mujoco", "simulate_design", "simulation_plan"]
@@ -123,7 +123,7 @@ def simulation_plan(design: dict, part_model, settings: SimSettings, objects: st
     is closed on its objects of every grasp (:mod:`shapecli.sim.hand`); a gripper on its
     disks, a ``disk_lift`` target's disk lifted (:mod:`shapecli.sim.lift`). A linkage, a
     gripper with no disks or a hand of one finger is refused
-    (:class:`~shapecli.errors.ExportError`) with the reason."""
+    (:class:`~shapecli.errors.PhysicsError`) with the reason."""
     from shapecli.sim.lift import lift_items
     from shapecli.sim.planar import PlanarGripper, planar_objects
 
@@ -133,19 +133,19 @@ def simulation_plan(design: dict, part_model, settings: SimSettings, objects: st
         from shapecli.sim.hand import hand_objects, simulate_hand_object
 
         if int(design["hand"].get("fingers", 3)) < 2:
-            raise ExportError(
+            raise PhysicsError(
                 "simulate: a hand of one finger holds nothing: no finger opposes it, so it "
                 "pushes each object across the palm (hand.fingers: 1; expected 2 or 3)"
             )
 
         return simulate_hand_object, design, _chosen(hand_objects(design, which), objects)
     if design["mechanism"]["type"] not in ("revolute", "prismatic"):
-        raise ExportError(
+        raise PhysicsError(
             f"simulate: a {design['mechanism']['type']} mechanism is not simulated; expected "
             "a revolute or prismatic joint"
         )
     if design["mechanism"]["type"] == "prismatic" and math.isfinite(settings.stiffness):
-        raise ExportError(
+        raise PhysicsError(
             "simulate: simulation.motor.stiffness springs a revolute finger to its motor; "
             "a prismatic gripper is geared rigidly (leave the stiffness out)"
         )
@@ -153,7 +153,7 @@ def simulation_plan(design: dict, part_model, settings: SimSettings, objects: st
     disks = [d for d in planar_objects(design, which) if d["target"] not in lifting]
     items = _chosen(disks, objects) + lift_items(design)
     if not items:
-        raise ExportError("simulate: the design has no disks to close on (no disk targets)")
+        raise PhysicsError("simulate: the design has no disks to close on (no disk targets)")
     return _simulate_planar, PlanarGripper.of(design, part_model), items
 
 
@@ -187,13 +187,13 @@ def _on_cluster(address: str, simulate, model, work: list, done) -> None:
     try:
         from distributed import Client, as_completed
     except ImportError:
-        raise ExportError(
+        raise PhysicsError(
             "--scheduler needs dask.distributed: pip install 'shapecli[distributed]'"
         ) from None
     try:
         client = Client(address, timeout="3s")
     except OSError as e:
-        raise ExportError(f"--scheduler {address}: cannot connect ({e})") from None
+        raise PhysicsError(f"--scheduler {address}: cannot connect ({e})") from None
     with client:
         shared = client.scatter(model, broadcast=True)
         futures = {

@@ -24,7 +24,7 @@ import numpy as np
 from shapecli.checks.stability import straight_finger
 from shapecli.checks.stability import study as energy_study
 from shapecli.design.part import part_for_design
-from shapecli.errors import ExportError
+from shapecli.errors import PhysicsError
 from shapecli.geometry.convex import convex_pieces
 from shapecli.geometry.part import build_part
 from shapecli.geometry.polyline import signed_area
@@ -52,7 +52,7 @@ def displaced_disk(task, design, x0: float = 0.1, settings: SimSettings | None =
     curve's prediction of it, and after ``hold_s`` let go the disk's offset and the share
     of x0 removed (recentring)."""
     if task.mechanism.kind != "revolute":
-        raise ExportError(
+        raise PhysicsError(
             f"the §7.2 simulation drives revolute fingers; a {task.mechanism.kind} "
             "finger (a linkage) is not simulated"
         )
@@ -155,7 +155,7 @@ def _held(task, gripper, x0, settings) -> tuple[float, dict]:
     state = {n: float(data.qpos[model.jnt_qposadr[model.joint(n).id]]) for n in JOINTS}
     touching = finger_contacts(model, data, bodies, geom)[0]
     if any(p is None for p in touching.values()):
-        raise ExportError("the §7.2 simulation: a finger does not reach the held disk")
+        raise PhysicsError("the §7.2 simulation: a finger does not reach the held disk")
     return -np.sign(x0) * lateral * gripper.metres / torque, state
 
 

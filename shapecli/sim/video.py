@@ -15,17 +15,13 @@ import os
 
 import numpy as np
 
-from shapecli.errors import ExportError
+from shapecli.errors import RenderError
 from shapecli.sim.world import SimSettings
 
-__all__ = ["RenderError", "Recorder", "grasp_video", "use_offscreen_gl"]
+__all__ = ["Recorder", "grasp_video", "use_offscreen_gl"]
 
 FPS = 20  # frames per simulated second (the video plays in real time)
 SIZE = (480, 360)  # width, height (px)
-
-
-class RenderError(ExportError):
-    """MuJoCo's offscreen renderer cannot start on this machine."""
 
 
 def use_offscreen_gl() -> None:

@@ -15,8 +15,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from shapecli import tolerances as tol
-from shapecli.errors import InfeasibleFamily
-from shapecli.geometry.surface import SurfaceError, fit_surface
+from shapecli.errors import InfeasibleFamily, SurfaceError
+from shapecli.geometry.surface import fit_surface
 from shapecli.geometry.units import UNIT_SCALE
 from shapecli.synth.centre_line import in_joint_plane, lead_in, solve_centre_line
 from shapecli.synth.claims import claimed_twice

@@ -12,7 +12,8 @@ import trimesh
 from shapecli.app.pipeline import synthesize_design
 from shapecli.cli import app
 from shapecli.config import PartModel, spec_of
-from shapecli.export import PartError, export_bytes, part_for_design
+from shapecli.errors import PartError
+from shapecli.export import export_bytes, part_for_design
 from tests.helpers import GOLDEN, GOLDEN_TASKS, ROOT, make_task, svg_of
 
 SVG_NS = "{http://www.w3.org/2000/svg}"

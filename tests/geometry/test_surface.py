@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from shapecli.geometry.surface import SurfaceError, fit_surface
+from shapecli.errors import SurfaceError
+from shapecli.geometry.surface import fit_surface
 
 
 def _known(y, z):

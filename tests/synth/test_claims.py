@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from shapecli.config import load_task
-from shapecli.geometry.surface import SurfaceError
+from shapecli.errors import SurfaceError
 from shapecli.synth import synthesize
 from shapecli.synth.claims import claimed_twice
 from tests.helpers import TASKS
