@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
+from shapecli.errors import LinkageError
 from shapecli.geometry.se2 import apply, inverse_pose
 from shapecli.mechanisms import (
     EllipticTrammel,
     FourBar,
-    LinkageError,
     PoseTable,
     Prismatic,
     Revolute,
