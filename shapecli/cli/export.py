@@ -23,19 +23,23 @@ from shapecli.cli.root import app
 from shapecli.config import EXPORT_FORMATS, design_part_model
 from shapecli.errors import ShapeError
 from shapecli.export import is_hand_design, part_for_design
+from shapecli.export.formats import FORMATS
 from shapecli.export.units import has_ocp
+
+
+def _help(key: str) -> str:
+    """A format flag's help: the registry's line for it."""
+    return FORMATS[key].title + "."
 
 
 @app.command()
 def export(
     design_file: Annotated[Path, typer.Argument(help="A design.json written by synth.")],
-    svg: Annotated[bool, typer.Option("--svg", help="SVG outline in true units.")] = False,
-    dxf: Annotated[bool, typer.Option("--dxf", help="DXF outline on named layers.")] = False,
-    stl: Annotated[bool, typer.Option("--stl", help="Binary STL of the plate.")] = False,
-    three_mf: Annotated[bool, typer.Option("--3mf", help="3MF of the plate.")] = False,
-    glb: Annotated[
-        bool, typer.Option("--glb", help="glTF binary of every part, in metres (any viewer).")
-    ] = False,
+    svg: Annotated[bool, typer.Option("--svg", help=_help("svg"))] = False,
+    dxf: Annotated[bool, typer.Option("--dxf", help=_help("dxf"))] = False,
+    stl: Annotated[bool, typer.Option("--stl", help=_help("stl"))] = False,
+    three_mf: Annotated[bool, typer.Option("--3mf", help=_help("3mf"))] = False,
+    glb: Annotated[bool, typer.Option("--glb", help=_help("glb"))] = False,
     closed_on: Annotated[
         int | None,
         typer.Option(
@@ -45,9 +49,7 @@ def export(
             metavar="INDEX",
         ),
     ] = None,
-    step: Annotated[
-        bool, typer.Option("--step", help="STEP B-rep solid (needs shapecli[step]).")
-    ] = False,
+    step: Annotated[bool, typer.Option("--step", help=_help("step"))] = False,
     mjcf: Annotated[
         bool,
         typer.Option(
@@ -77,7 +79,10 @@ def export(
     out: OutOption = None,
     units: Annotated[
         Units | None,
-        typer.Option("--units", help="Convert to these units (default: the design's)."),
+        typer.Option(
+            "--units",
+            help="Convert to these units (default: the design's; STL and 3MF millimetres).",
+        ),
     ] = None,
     quiet: QuietOption = False,
 ) -> None:
@@ -87,7 +92,7 @@ def export(
     mounting flange otherwise; dimensions from the task's `export.part` section, stored in
     design.json), and the gripper's assembly when it has one. Without a format flag it
     writes the formats the task asked for, or all of them. A hand design: finger 0 (STL,
-    3MF, STEP), the hand's assembly (STL, GLB) and the finger's drawing (SVG, DXF); without
+    3MF, STEP), the hand's assembly (STL, 3MF, GLB) and the finger's drawing (SVG, DXF); without
     a flag STL and STEP, as synth does. A format or option that does not apply to the
     design is refused (exit 2).
     """

@@ -33,6 +33,7 @@ from shapecli.config.types import (
 )
 from shapecli.config.types import Strict as _Strict
 from shapecli.config.types import direction as _direction
+from shapecli.export.formats import PLANAR_FORMATS
 
 __all__ = [
     "TaskModel",
@@ -221,7 +222,7 @@ class GraspStabilityModel(_Strict):
 
 GENERATED_STABILITY_FAMILY = "grasp-stability"
 
-EXPORT_FORMATS = ("svg", "dxf", "stl", "3mf", "step", "glb")
+EXPORT_FORMATS = PLANAR_FORMATS  # the registry's: shapecli/export/formats.py
 
 
 class PartModel(_Strict):

@@ -15,24 +15,30 @@ from shapecli import tolerances as tol
 from shapecli.design.part import design_mechanism_of, part_for_design
 from shapecli.errors import ExportError, PartError
 from shapecli.export.assembly import (
-    ASSEMBLY_FORMATS,
     assembly_bytes,
     assembly_parts,
     has_assembly,
 )
 from shapecli.export.dxf import to_dxf
+from shapecli.export.formats import (
+    ASSEMBLY_FORMATS,
+    FORMATS,
+    HAND_FORMATS,
+    MESH_UNITS,
+    PLANAR_FORMATS,
+)
 from shapecli.export.glb import first_contact_of, to_glb
-from shapecli.export.hand import HAND_FORMATS, hand_files
+from shapecli.export.hand import hand_files
 from shapecli.export.mesh import to_3mf, to_stl, to_trimesh
 from shapecli.export.step import to_step
 from shapecli.export.svg import to_svg
-from shapecli.export.units import MESH_FORMATS, MESH_UNITS, UNIT_SCALE, has_ocp
+from shapecli.export.units import UNIT_SCALE, has_ocp
 from shapecli.geometry.part import Part, build_part
 
 __all__ = [
     "EXPORTERS",
-    "FORMATS",
     "HAND_FORMATS",
+    "PLANAR_FORMATS",
     "UNIT_SCALE",
     "is_hand_design",
     "Part",
@@ -73,10 +79,10 @@ def _step(part, name, units):
     return to_step(part, name, units)
 
 
+# the writer of each planar part format (the registry, export/formats.py, says which
+# formats there are; the GLB is the whole gripper's scene, written by export_files)
 EXPORTERS = {"svg": _svg, "dxf": _dxf, "stl": _stl, "3mf": _3mf, "step": _step}
-
-# every format of a planar design: its part's, and the whole gripper as a glTF scene
-FORMATS = (*EXPORTERS, "glb")
+assert set(EXPORTERS) | {"glb"} == set(PLANAR_FORMATS)
 
 
 def is_hand_design(design: dict) -> bool:
@@ -133,7 +139,7 @@ def export_files(
     if has_assembly(design):
         for fmt in formats:
             if fmt in ASSEMBLY_FORMATS:
-                to = mesh_units if fmt in MESH_FORMATS else part_units
+                to = mesh_units if FORMATS[fmt].units == "mesh" else part_units
                 files[f"{name}-assembly.{fmt}"] = assembly_bytes(parts, fmt, name, part_units, to)
     if "glb" in formats:
         meshes = [(label, to_trimesh(p)) for label, p in parts]
@@ -209,7 +215,7 @@ def export_bytes(
     ``name``)."""
     if fmt == "svg":
         return _svg(part, name, units, annotations)
-    if fmt in MESH_FORMATS:
+    if FORMATS[fmt].units == "mesh":
         return EXPORTERS[fmt](part, label or name, units, mesh_units)
     return EXPORTERS[fmt](part, name, units)
 

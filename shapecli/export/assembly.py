@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from shapecli.export.dxf import INSUNITS, write_dxf
+from shapecli.export.formats import ASSEMBLY_FORMATS
 from shapecli.export.mesh import to_trimesh
 from shapecli.export.step import to_step_assembly
 from shapecli.export.svg import to_svg_assembly
@@ -20,9 +21,7 @@ from shapecli.geometry.part import Part
 from shapecli.geometry.sweep import assembly_palm
 from shapecli.targets.objects import mirror_point
 
-__all__ = ["ASSEMBLY_FORMATS", "assembly_bytes", "assembly_parts", "has_assembly"]
-
-ASSEMBLY_FORMATS = ("svg", "dxf", "stl", "3mf", "step")
+__all__ = ["assembly_bytes", "assembly_parts", "has_assembly"]
 
 
 def has_assembly(design: dict) -> bool:
