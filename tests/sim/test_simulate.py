@@ -207,7 +207,7 @@ def test_an_object_placed_into_a_finger_is_reported_not_simulated(shipped):
     open hand where placed: its row names the finger and the depth and has no tests
     (MuJoCo would throw it out of the overlap); the report says so."""
     from shapecli.cli.tables import simulation_table
-    from shapecli.sim import _summary
+    from shapecli.sim.run import _summary
     from shapecli.sim.hand import hand_objects, simulate_hand_object
 
     design = shipped.outcome("mlab_hand.resolved").design_dict
