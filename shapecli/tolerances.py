@@ -74,6 +74,8 @@ __all__ = [
     "FIRST_CONTACT_3D_NORMAL_DEG",
     "SURFACE_EXPORT_GRID",
     "FINGER_MESH_GRID",
+    "FINGER_MESH_SAG_REL",
+    "FINGER_MESH_SAG_SPLITS",
     "FIRST_CONTACT_3D_COARSE",
     "LM_DAMPING",
     "PATCH_TOL",
@@ -368,10 +370,19 @@ SURFACE_ACROSS_STIFFNESS = 1e3
 # banded_least_squares): each gains back digits the squared condition number cost; two bring
 # the MLab finger's coefficients within 2e-11 of a dense QR's (measured).
 SURFACE_LSTSQ_REFINE = 2
-# The spatial finger's solid for STL and STEP (across, along): 0.06 x 0.025 in on the MLab
-# finger, a chord sag of ~1e-4 in at its sharpest bend; coarse enough that sewing the STEP's
-# ~6k planar faces takes ~8 s (measured: 1.4 ms per triangle).
+# The spatial finger's solid for STL and STEP (across, along): 0.05 x 0.031 in on the MLab
+# finger, whose working face its chords then leave by up to 1.8e-3 in (0.046 mm) across the
+# crown (radius 0.173 in); coarse enough that sewing the fallback STEP's ~7k planar faces
+# takes ~8 s (measured: 1.4 ms per triangle).
 FINGER_MESH_GRID = (17, 81)
+# ... and rows are added (shapecli.geometry.finger_solid.mesh_rows) at the taper's kinks and
+# where the chord between two rows leaves the surface by more than this (of the outline's
+# length): 5e-4 in on the MLab finger, whose uniform rows keep within 4.5e-4 in but round
+# the taper's kinks and at the knuckle (radius 0.054 in between rows 0.031 in apart:
+# 1.9e-3 in, 0.048 mm), where five rows are added (all within 4.8e-4 in, 0.012 mm, then);
+# at most FINGER_MESH_SAG_SPLITS halvings of a row interval.
+FINGER_MESH_SAG_REL = 2e-4
+FINGER_MESH_SAG_SPLITS = 6
 # The finger's back lies at most this share of the local convex radius behind its working
 # surface (shapecli.geometry.finger_solid.back_offsets): an offset past the centre of curvature
 # folds the back onto itself. Measured on the MLab finger with its 0.2 in thickness, on a
