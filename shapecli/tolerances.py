@@ -129,6 +129,7 @@ __all__ = [
     "STEP_RUN_FIT_REL",
     "STEP_FUSE_FUZZY_REL",
     "STEP_BACK_FIT_SHARE",
+    "STEP_BACK_CORNER_SLOPE",
     "STEP_VOLUME_DEFLECTION_REL",
 ]
 
@@ -527,17 +528,21 @@ STEP_ARC_REL = 1e-6
 # to the polyline (else its halves are fitted, down to straight segments): 10x the working
 # edge's fit, still under a thousandth of a millimetre on the shipped parts
 STEP_RUN_FIT_REL = 1e-5
-# The hand finger's B-rep: the slab's fuse with the web and hub, fuzzy by this (of the
-# finger's length): the web's hull grazes the slab near its rim, where an exact fuse left
-# an invalid solid on a shipped finger; where the fuzzy fuse splits the finger in two solids
-# (spatial_contacts_example), the exact one is used
+# The hand finger's B-rep: where the exact fuse of the slab with the web and hub is not one
+# valid solid, the fuse fuzzy by this (of the finger's length) is tried (the exact one makes
+# every shipped finger; the fuzzy one split the MLab and spatial_revolute_example fingers in
+# two solids once the web took the mesh's whole rim)
 STEP_FUSE_FUZZY_REL = 1e-4
-# STEP of a hand finger: the back's B-spline stays within this share of the local thickness
-# of its target (the front moved in by the back's offset, which never folds onto the
-# front), checked 4x denser than it is fitted: so the slab's front and back cannot meet
-# (the fit strays up to ~0.1 of it where the offset's limit kinks at a thin knuckle; a fold
-# or a wave of the fit is far beyond)
+# STEP of a hand finger: the back's B-spline, through the mesh's back vertices, keeps within
+# this share of the local thickness of the mesh's back at its cells' centres: so the slab's
+# front and back cannot meet (the shipped fingers' keep within 0.025 of it; a fold or a
+# wave is far beyond)
 STEP_BACK_FIT_SHARE = 0.5
+# ... and is C0 (as the mesh) at rows where its offset changes slope by more than this (a
+# length per length): where the offset leaves its share limit for FINGER_OFFSET_SLOPE
+# (0.36-2 on the MLab finger) a C2 spline through the mesh's vertices swung 0.07 mm out of
+# the mesh; elsewhere the slope changes by at most 0.04 a row there.
+STEP_BACK_CORNER_SLOPE = 0.1
 # STEP volume read-back: measured on OCP's tessellation of the solid with this deflection (of
 # its size): within 1e-4 of the STL's on the shipped parts, 3.5 s and 0.5 GB on the MLab
 # finger (1e-6 took 260 s and 21 GB); OCP's integration, BRepGProp, drifted by 3 % on a

@@ -5,18 +5,24 @@
   (c_ij, g_i, g_j), g the Greville abscissae of the knots (B-splines reproduce linear
   functions, so the parametrisation is exact). It is trimmed to the outline (its taper) by
   straight lines in (u, v).
-- The **back** is one bicubic B-spline fitted (tensor-product least squares, triple knots
-  where the taper kinks) to the mesh's back: the surface moved in along -n by the part's
-  thickness, less where it is sharply convex (:func:`shapecli.geometry.finger_solid.back_offsets`).
+- The **back** is one bicubic B-spline through the STL mesh's back vertices (the surface
+  moved in along -n by the part's thickness, less where it is sharply convex:
+  :func:`shapecli.geometry.finger_solid.back_offsets`, on the mesh's own grid,
+  :func:`~shapecli.geometry.finger_solid.finger_grid`), C0 where the taper kinks and where
+  the mesh's back turns a corner, C2 elsewhere.
 - The **sides** are ruled faces between each outline edge on the front and its twin on the
   back; the **hub** is a true cylinder on the joint axis; the **web** is the mesh's convex
-  hull of the slab's proximal rim and the hub, as planar faces. The three are fused.
+  hull of the slab's proximal rim (:func:`~shapecli.geometry.finger_solid.web_rim`) and the
+  hub, as planar faces. The three are fused.
 
-The back is checked for folds (``BOPAlgo_ArgumentAnalyzer`` on the face alone, as fits can
-report success on a self-intersecting result) and for keeping within half the local
-thickness of its target, which never folds onto the front (``STEP_BACK_FIT_SHARE``), and is
-refitted with other knots where it fails: so the slab's faces cannot cross (the analyzer on
-the whole slab took seconds). The fused finger is checked for being one valid solid
+So the STEP is the STL's part: built from the same grid, offsets and hull, it differs from
+the mesh by the mesh's chords alone (on the MLab finger within 0.046 mm both ways, the
+working face's chords across the crown; the tests measure it).
+
+The back is checked for folds (``BOPAlgo_ArgumentAnalyzer`` on the face alone) and for
+keeping within half the local thickness of the mesh's back at its cells' centres
+(``STEP_BACK_FIT_SHARE``): so the slab's faces cannot cross (the analyzer on the whole slab
+took seconds). The fused finger is checked for being one valid solid
 (``BRepCheck_Analyzer``); a finger that fails is written as its sewn mesh instead. The
 tests run the self-intersection analyzer on the whole shipped MLab finger.
 """
@@ -27,25 +33,33 @@ import numpy as np
 
 from shapecli import tolerances as tol
 from shapecli.export.step import _quiet, _write, to_step_mesh
-from shapecli.geometry.finger_solid import back_offsets, finger_solid, to_trimesh
+from shapecli.geometry.finger_solid import (
+    back_offsets,
+    finger_grid,
+    finger_solid,
+    hub_solid,
+    to_trimesh,
+    web_rim,
+)
 from shapecli.geometry.surface import HeightSurface
 from shapecli.geometry.units import UNIT_SCALE
 
-__all__ = ["finger_brep", "self_intersections", "to_step_finger", "working_face_surface"]
+__all__ = [
+    "finger_brep",
+    "mesh_grid",
+    "self_intersections",
+    "to_step_finger",
+    "working_face_surface",
+]
 
-# samples of the back for its fit: across the outline, and along z (per piece of the taper)
-BACK_SAMPLES = (41, 201)
-# interior knots of the back's fit (across, along); its fit error is ~1e-3 of the part's
-# thickness where the offset's per-section limit kinks, and it is not a contact surface.
-# A least-squares fit can fold where the offset's limit kinks (measured on one MLab design:
-# 120 knots along folded, 100 and 160 did not): the next count is tried where one folds.
-BACK_KNOTS = (6, 120)
-BACK_KNOTS_ALONG_RETRY = (100, 160, 80)
-# the web's hull meets the hub this far inside the cylinder (of its radius and length), so
-# the hull's faces cross the cylinder instead of touching it
+# the web's hull takes the hub's vertices drawn in by this share towards its centre, so that
+# its faces cross the true cylinder instead of touching it along the polygon's corners
 WEB_INSET = 1e-3
-# ... and the slab's rim (of the thickness) inside the slab's faces, as the mesh's web
-WEB_RIM_INSET = 0.05
+# ... and every this many of them round each end circle: the hull of all 128 has a face for
+# each of the polygon's corners its fans from the rim reach (180 faces, a 2 MB file, a
+# 4.6 s fuse on the MLab finger); every 4th keeps its faces within r (1 - cos(4 pi / 128))
+# = 4.8e-3 r of the mesh's (0.024 mm on the MLab finger's hub)
+WEB_HUB_STEP = 4
 
 
 def _array1(values, kind):
@@ -126,84 +140,88 @@ def _front(surface: HeightSurface, corners: list):
     return BRepBuilderAPI_MakeFace(geom, outline, True).Face(), edges
 
 
-def _back(surface: HeightSurface, thickness: float, breaks: list, along: int = BACK_KNOTS[1]):
-    """The back's B-spline (parameters: s across the outline in [-1, 1], z; ``along``
-    interior knots in z) and its face, with its edges in the front's outline order."""
+def _along(rows: np.ndarray, points: np.ndarray, cuts: np.ndarray):
+    """Cubic B-spline (knots, poles (m, ...)) through ``points`` (rows, ...) at ``rows``:
+    not-a-knot between consecutive ``cuts`` (indices into rows, both ends among them),
+    joined C0 at each (a piece of two or three rows is its line or parabola, as a cubic)."""
+    from scipy.interpolate import make_interp_spline
+
+    knots, poles = None, None
+    for a, b in zip(cuts[:-1], cuts[1:], strict=True):
+        z, p = rows[a : b + 1], points[a : b + 1]
+        piece = make_interp_spline(z, p, k=min(3, len(z) - 1))
+        if piece.k < 3:  # the same curve in the cubic space of one span
+            z4 = np.linspace(z[0], z[-1], 4)
+            piece = make_interp_spline(z4, piece(z4), k=3)
+        if knots is None:
+            knots, poles = piece.t, piece.c
+        else:  # the pieces share the cut's point: its knot three times, one pole
+            knots = np.r_[knots[:-1], piece.t[4:]]
+            poles = np.concatenate([poles, piece.c[1:]])
+    return knots, poles
+
+
+def _back(mesh: tuple, breaks: list):
+    """The back's B-spline through the mesh's back vertices (parameters: s across the
+    outline in [-1, 1], z) and its face, with its edges in the front's outline order.
+
+    ``mesh`` is :func:`mesh_grid`'s. Along z it is C2 but
+    at the taper's kinks and where the back's offset changes its slope by more than
+    ``STEP_BACK_CORNER_SLOPE`` (the mesh's back turns a corner there: a smooth curve
+    through its vertices would swing out), where it is C0, as the mesh; across it is C2."""
     from OCP.BRepBuilderAPI import (
         BRepBuilderAPI_MakeEdge,
         BRepBuilderAPI_MakeFace,
         BRepBuilderAPI_MakeWire,
     )
     from OCP.Geom import Geom_TrimmedCurve
-    from scipy.interpolate import make_lsq_spline
+    from scipy.interpolate import make_interp_spline
 
-    y0, y1, z0, z1 = surface.outline
-    c = 0.5 * (y0 + y1)
-    ns, nz = BACK_SAMPLES
-    front, normals = surface.grid(ns, nz)
-    b_of_z = back_offsets(surface, front, thickness)[0]
-    z_nodes = front[0, :, 2]
-    pieces = list(zip(breaks[:-1], breaks[1:], strict=True))
-    zs = np.unique(
-        np.concatenate(
-            [np.linspace(a, b, max(8, int(nz * (b - a) / (z1 - z0)))) for a, b in pieces]
-        )
-    )
-    s = np.linspace(-1.0, 1.0, ns)
-    S, Z = np.meshgrid(s, zs, indexing="ij")
-    Y = c + S * surface.half_width(Z)
-    points = surface.point(Y, Z) - np.interp(Z, z_nodes, b_of_z)[..., None] * surface.normal(Y, Z)
-
-    def knots(a, b, inner, triple=()):
-        t = np.linspace(a, b, inner + 2)[1:-1]
-        t = [x for x in t if all(abs(x - k) > 0.5 * (b - a) / (inner + 1) for k in triple)]
-        return np.r_[[a] * 4, np.sort([*t, *(k for k in triple for _ in range(3))]), [b] * 4]
-
-    ts, tz = knots(-1.0, 1.0, BACK_KNOTS[0]), knots(z0, z1, along, breaks[1:-1])
-    rows = np.stack([make_lsq_spline(zs, points[i], tz, k=3).c for i in range(ns)])
-    poles = np.stack(
-        [make_lsq_spline(s, rows[:, j], ts, k=3).c for j in range(rows.shape[1])], axis=1
-    )
+    front, _, back, offsets = mesh
+    rows, b = front[0, :, 2], offsets[0]
+    slope = np.diff(b) / np.diff(rows)
+    corners = 1 + np.flatnonzero(np.abs(np.diff(slope)) > tol.STEP_BACK_CORNER_SLOPE)
+    cuts = np.union1d(np.flatnonzero(np.isin(rows, breaks)), corners)
+    tz, along = _along(rows, np.swapaxes(back, 0, 1), cuts)
+    s = np.linspace(-1.0, 1.0, back.shape[0])
+    across = make_interp_spline(s, np.swapaxes(along, 0, 1), k=3)
+    ts, poles = across.t, across.c
     geom = _bspline(poles, ts, tz)
 
     def iso(u=None, v=None, lo=-1.0, hi=1.0, reverse=False):
         curve = Geom_TrimmedCurve(geom.UIso(u) if u is not None else geom.VIso(v), lo, hi)
         return BRepBuilderAPI_MakeEdge(curve.Reversed() if reverse else curve).Edge()
 
+    pieces = list(zip(breaks[:-1], breaks[1:], strict=True))
     n = len(pieces)
     edges = [None] * (2 * n + 2)
-    edges[0] = iso(v=z0)
-    edges[n + 1] = iso(v=z1, reverse=True)
-    for k, (a, b) in enumerate(pieces):
-        edges[1 + k] = iso(u=1.0, lo=a, hi=b)
-        edges[2 * n + 1 - k] = iso(u=-1.0, lo=a, hi=b, reverse=True)
+    edges[0] = iso(v=breaks[0])
+    edges[n + 1] = iso(v=breaks[-1], reverse=True)
+    for k, (a, c) in enumerate(pieces):
+        edges[1 + k] = iso(u=1.0, lo=a, hi=c)
+        edges[2 * n + 1 - k] = iso(u=-1.0, lo=a, hi=c, reverse=True)
     wire = BRepBuilderAPI_MakeWire()
     for edge in edges:
         wire.Add(edge)
     face = BRepBuilderAPI_MakeFace(geom, wire.Wire(), True).Face()
-    return face, edges, _fit_share(surface, (poles, ts, tz), (z_nodes, b_of_z))
+    return face, edges, _fit_share((poles, ts, tz), mesh)
 
 
-def _fit_share(surface: HeightSurface, spline, offsets) -> float:
-    """The back spline's largest distance from its target (the front moved in along -n by
-    the back's offset) over that offset, on a grid 4x denser than the fit's samples."""
+def _fit_share(spline, mesh: tuple) -> float:
+    """The back spline's largest distance from the mesh's back at its cells' centres (the
+    mean of each cell's four vertices) over the offset there."""
     from scipy.interpolate import BSpline
 
     poles, ts, tz = spline
-    z_nodes, b_of_z = offsets
-    y0, y1, z0, z1 = surface.outline
-    c = 0.5 * (y0 + y1)
-    ns, nz = BACK_SAMPLES
-    s = np.linspace(-1.0, 1.0, 4 * (ns - 1) + 1)
-    zs = np.linspace(z0, z1, 4 * (nz - 1) + 1)
-    ms = BSpline.design_matrix(s, ts, 3).toarray()
-    mz = BSpline.design_matrix(zs, tz, 3).toarray()
+    front, _, back, offsets = mesh
+    s = np.linspace(-1.0, 1.0, back.shape[0])
+    rows = front[0, :, 2]
+    ms = BSpline.design_matrix(0.5 * (s[1:] + s[:-1]), ts, 3).toarray()
+    mz = BSpline.design_matrix(0.5 * (rows[1:] + rows[:-1]), tz, 3).toarray()
     fitted = np.einsum("ajk,bj->abk", np.tensordot(ms, poles, axes=1), mz)
-    S, Z = np.meshgrid(s, zs, indexing="ij")
-    Y = c + S * surface.half_width(Z)
-    b = np.interp(Z, z_nodes, b_of_z)
-    target = surface.point(Y, Z) - b[..., None] * surface.normal(Y, Z)
-    return float(np.max(np.linalg.norm(fitted - target, axis=-1) / b))
+    centres = 0.25 * (back[1:, 1:] + back[1:, :-1] + back[:-1, 1:] + back[:-1, :-1])
+    b = 0.5 * (offsets[1:, 1:] + offsets[:-1, :-1])
+    return float(np.max(np.linalg.norm(fitted - centres, axis=-1) / b))
 
 
 def _solid_of(faces, tolerance: float):
@@ -226,37 +244,29 @@ def _solid_of(faces, tolerance: float):
     return fix.Solid()
 
 
-def _web(surface, front_points, back_points, mechanism: dict, part: dict):
-    """The mesh's web: the convex hull of the slab's proximal rim (``front_points``: points
-    and normals, ``back_points``, on a grid across x along the finger) and the hub, as a
-    solid of planar faces (coplanar triangles merged)."""
+def _web(surface, mesh: tuple, mechanism: dict, part: dict):
+    """The mesh's web: the convex hull of the slab's :func:`web_rim` and every
+    ``WEB_HUB_STEP``-th of the hub's vertices, drawn in towards the hub's centre by
+    ``WEB_INSET``, as a solid of planar faces (coplanar triangles merged)."""
     import manifold3d
     from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeFace, BRepBuilderAPI_MakePolygon
     from OCP.gp import gp_Pnt
     from OCP.ShapeUpgrade import ShapeUpgrade_UnifySameDomain
 
-    thickness = float(part["thickness"])
+    front, normals, back, _ = mesh
     point, axis = (np.asarray(mechanism[k], dtype=float) for k in ("point", "axis"))
     axis = axis / np.linalg.norm(axis)
     width = surface.outline[1] - surface.outline[0]
-    r = float(part["hub_radius"])
-    front, normals = front_points
-    inset, row = WEB_RIM_INSET * thickness, min(3, front.shape[1] - 1)
-    rim = np.concatenate(
-        [
-            front[1:-1:2, row] - inset * normals[1:-1:2, row],
-            back_points[1:-1:2, row] + inset * normals[1:-1:2, row],
-        ]
-    )
-    helper = [1.0, 0.0, 0.0] if abs(axis[0]) < 0.9 else [0.0, 0.0, 1.0]
-    e1 = np.cross(axis, helper)
-    e1 /= np.linalg.norm(e1)
-    e2 = np.cross(axis, e1)
-    angle = np.linspace(0.0, 2 * np.pi, 48, endpoint=False)
-    ring = (1 - WEB_INSET) * r * (np.cos(angle)[:, None] * e1 + np.sin(angle)[:, None] * e2)
-    start = point - 0.5 * width * axis
-    ends = [start + WEB_INSET * width * axis, start + (1 - WEB_INSET) * width * axis]
-    cloud = np.concatenate([rim, ends[0] + ring, ends[1] + ring])
+    hub = hub_solid(surface, mechanism, part).to_mesh().vert_properties[:, :3].astype(float)
+    rim = web_rim(front, normals, back, float(part["thickness"]))
+    # every WEB_HUB_STEP-th of the hub's vertices round each of its end circles
+    rel = hub - point
+    e1 = np.cross(axis, [1.0, 0.0, 0.0] if abs(axis[0]) < 0.9 else [0.0, 0.0, 1.0])
+    angle = np.arctan2(rel @ np.cross(axis, e1), rel @ e1)
+    order = np.lexsort((angle, rel @ axis > 0))
+    half = len(hub) // 2
+    ring = hub[np.r_[order[:half][::WEB_HUB_STEP], order[half:][::WEB_HUB_STEP]]]
+    cloud = np.concatenate([rim, point + (1.0 - WEB_INSET) * (ring - point)])
     hull = manifold3d.Manifold.hull_points(cloud.tolist()).to_mesh()
     vertices = hull.vert_properties[:, :3].astype(float)
     faces = []
@@ -265,7 +275,7 @@ def _web(surface, front_points, back_points, mechanism: dict, part: dict):
         faces.append(BRepBuilderAPI_MakeFace(polygon.Wire(), True).Face())
     unify = ShapeUpgrade_UnifySameDomain(_solid_of(faces, 1e-9 * width), True, True, False)
     unify.Build()
-    return unify.Shape(), start, axis, width, r
+    return unify.Shape(), point - 0.5 * width * axis, axis, width, float(part["hub_radius"])
 
 
 def _fuse(a, b, fuzzy: float):
@@ -284,12 +294,19 @@ def _fuse(a, b, fuzzy: float):
     return fuse.Shape()
 
 
+def mesh_grid(surface, thickness: float) -> tuple:
+    """The STL mesh's slab on its grid: (front, normals, back, offsets), each (ny, rows, ...):
+    the working surface's vertices and normals, the back's vertices and their offsets."""
+    front, normals = finger_grid(surface, *tol.FINGER_MESH_GRID)
+    offsets = back_offsets(surface, front, thickness)
+    return front, normals, front - offsets[..., None] * normals, offsets
+
+
 def finger_brep(design: dict):
     """Finger 0 of a hand design file as one OCP solid in W at t = 0 (task units), or None
-    when the construction fails its checks: a back that folds or strays from its target
-    (with every knot count tried), or a fused result that is not one valid solid (the fuse
-    is fuzzy, ``STEP_FUSE_FUZZY_REL`` of the finger's length, and exact where the fuzzy one
-    splits the finger in two)."""
+    when the construction fails its checks: a back that folds or strays from the mesh's,
+    or a fused result that is not one valid solid (the fuse is exact, and fuzzy by
+    ``STEP_FUSE_FUZZY_REL`` of the finger's length where the exact one fails)."""
     from OCP.BRepCheck import BRepCheck_Analyzer
     from OCP.BRepFill import BRepFill
     from OCP.BRepPrimAPI import BRepPrimAPI_MakeCylinder
@@ -300,25 +317,20 @@ def finger_brep(design: dict):
 
     surface = HeightSurface.from_dict(design["surface"])
     part = design["hand"]["part"]
-    thickness = float(part["thickness"])
     corners, breaks = _outline(surface)
     front, front_edges = _front(surface, corners)
-    for along in (BACK_KNOTS[1], *BACK_KNOTS_ALONG_RETRY):
-        back, back_edges, share = _back(surface, thickness, breaks, along)
-        # the face alone (a hundredth of a second), and its fit against its target
-        if not self_intersections(back) and share <= tol.STEP_BACK_FIT_SHARE:
-            break
-    else:
+    mesh = mesh_grid(surface, float(part["thickness"]))
+    back, back_edges, share = _back(mesh, breaks)
+    # the face alone (a hundredth of a second), and its distance from the mesh's back
+    if self_intersections(back) or share > tol.STEP_BACK_FIT_SHARE:
         return None
     sides = [BRepFill.Face_s(f, b) for f, b in zip(front_edges, back_edges, strict=True)]
     size = float(np.ptp(surface.outline[2:]))
     slab = _solid_of([front, back, *sides], tol.STEP_FIT_REL * size * 10)
-    grid = surface.grid(*tol.FINGER_MESH_GRID)
-    mesh_back = grid[0] - back_offsets(surface, grid[0], thickness)[..., None] * grid[1]
-    web, start, axis, width, r = _web(surface, grid, mesh_back, design["mechanism"], part)
+    web, start, axis, width, r = _web(surface, mesh, design["mechanism"], part)
     hub = BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(*start), gp_Dir(*axis)), r, width).Shape()
     rest = _fuse(web, hub, 0.0)
-    for fuzzy in (tol.STEP_FUSE_FUZZY_REL * size, 0.0):  # the fuzzy fuse, else the exact one
+    for fuzzy in (0.0, tol.STEP_FUSE_FUZZY_REL * size):  # the exact fuse, else the fuzzy one
         unify = ShapeUpgrade_UnifySameDomain(_fuse(slab, rest, fuzzy), True, True, False)
         unify.Build()
         shape = unify.Shape()

@@ -102,11 +102,11 @@ def test_a_finger_whose_brep_fails_is_written_as_its_sewn_mesh(shipped, monkeypa
 
 
 def test_a_back_that_strays_from_its_target_is_refused(shipped):
-    """The back's fit is checked against its target 4x denser than it is fitted: the
-    shipped finger's fit keeps within a small share of the local thickness; the same
-    spline with one interior pole pushed forward by three thicknesses is far outside the
-    limit (the slab's front and back could then meet), so finger_brep would refit or fall
-    back to the mesh."""
+    """The back passes through the mesh's back vertices and is checked against the mesh's
+    back at its cells' centres: the shipped finger's keeps within a small share of the
+    local thickness; the same spline with one interior pole pushed forward by three
+    thicknesses is far outside the limit (the slab's front and back could then meet), so
+    finger_brep would fall back to the mesh."""
     from shapecli import tolerances as tol
     from shapecli.export import step_finger as sf
 
@@ -115,21 +115,22 @@ def test_a_back_that_strays_from_its_target_is_refused(shipped):
     surface = HeightSurface.from_dict(design["surface"])
     thickness = float(design["hand"]["part"]["thickness"])
     _, breaks = sf._outline(surface)
+    mesh = sf.mesh_grid(surface, thickness)
     captured = {}
     real = sf._fit_share
 
-    def keep(surface, spline, offsets):
-        captured.update(spline=spline, offsets=offsets)
-        return real(surface, spline, offsets)
+    def keep(spline, mesh):
+        captured.update(spline=spline)
+        return real(spline, mesh)
 
     sf._fit_share = keep
     try:
-        _, _, share = sf._back(surface, thickness, breaks)
+        _, _, share = sf._back(mesh, breaks)
     finally:
         sf._fit_share = real
-    assert share < 0.25 * tol.STEP_BACK_FIT_SHARE  # 0.08: where the offset kinks
+    assert share < 0.1 * tol.STEP_BACK_FIT_SHARE  # 0.017 of the thickness at the knuckle
     poles, ts, tz = captured["spline"]
     bent = poles.copy()
     i, j = poles.shape[0] // 2, poles.shape[1] // 2
     bent[i, j, 0] -= 3.0 * thickness  # towards the working side (-x)
-    assert real(surface, (bent, ts, tz), captured["offsets"]) > (tol.STEP_BACK_FIT_SHARE)
+    assert real((bent, ts, tz), mesh) > tol.STEP_BACK_FIT_SHARE
