@@ -6,6 +6,8 @@ part's size); the rest of the outline is cut at its corners into runs: arcs wher
 on the hub's circle, B-splines through curved runs (the back edge, a routed web's rounds),
 straight edges elsewhere; the bore a true circle. The face is
 extruded by the part's thickness. The STEP file's length unit is the part's (mm or in).
+A gripper's assembly is one STEP assembly named for the design whose products are its
+parts, named as the GLB's nodes (``finger-0``, ``finger-1``, ``palm``).
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from __future__ import annotations
 import os
 import re
 import tempfile
+import time
 
 import numpy as np
 
@@ -30,6 +33,7 @@ __all__ = [
 
 STEP_FIT_REL = tol.STEP_FIT_REL
 STEP_UNITS = {"mm": "MM", "in": "INCH"}
+METRES_PER_UNIT = {"mm": 1e-3, "in": 0.0254}
 
 
 def _quiet() -> None:
@@ -197,18 +201,15 @@ def to_step(part, name: str, units: str) -> bytes:
 
 
 def to_step_assembly(parts, name: str, units: str) -> bytes:
-    """Several parts ((name, Part) pairs: fingers, palm) as one STEP compound of solids."""
-    from OCP.BRep import BRep_Builder
-    from OCP.TopoDS import TopoDS_Compound
-
+    """Several parts ((label, Part) pairs: fingers, palm) as one STEP assembly named
+    ``name``: one product per part, named by its label (the GLB's node names), each with
+    its solid in place."""
     _quiet()
-    builder = BRep_Builder()
-    compound = TopoDS_Compound()
-    builder.MakeCompound(compound)
-    for _, part in parts:
-        solid = _solid(part) if len(part.working_edge) >= 4 else _polygon_solid(part)
-        builder.Add(compound, solid)
-    return _write(compound, name, units)
+    solids = [
+        (label, _solid(part) if len(part.working_edge) >= 4 else _polygon_solid(part))
+        for label, part in parts
+    ]
+    return _write(None, name, units, solids)
 
 
 def to_step_mesh(vertices: np.ndarray, faces: np.ndarray, name: str, units: str) -> bytes:
@@ -240,17 +241,53 @@ def to_step_mesh(vertices: np.ndarray, faces: np.ndarray, name: str, units: str)
     return _write(solid, name, units)
 
 
-def _write(shape, name: str, units: str) -> bytes:
+def _write(shape, name: str, units: str, parts=None) -> bytes:
+    """STEP AP214 bytes of ``shape`` as one product named ``name``, or, with ``parts``
+    ((label, shape) pairs), of an assembly named ``name`` whose components are one product
+    per part named by its label, written through an XCAF document (the names are its
+    labels'). The bytes depend on the shapes and names alone: OCCT numbers the assembly's
+    occurrences by the files this process has written, here by their order in the file;
+    the header's time stamp is the time of writing, or ``SOURCE_DATE_EPOCH``'s where that
+    is set (reproducible builds)."""
     from OCP.Interface import Interface_Static
-    from OCP.STEPControl import STEPControl_AsIs, STEPControl_Writer
+    from OCP.STEPCAFControl import STEPCAFControl_Writer
+    from OCP.STEPControl import STEPControl_AsIs
+    from OCP.TCollection import TCollection_ExtendedString
+    from OCP.TDataStd import TDataStd_Name
+    from OCP.TDocStd import TDocStd_Document
+    from OCP.TopLoc import TopLoc_Location
+    from OCP.XCAFDoc import XCAFDoc_DocumentTool
 
-    writer = STEPControl_Writer()
+    document = TDocStd_Document(TCollection_ExtendedString("MDTV-XCAF"))
+    # the shape's coordinates are in `units`: the document says so (in metres), or the
+    # writer takes them for millimetres
+    XCAFDoc_DocumentTool.SetLengthUnit_s(document, METRES_PER_UNIT[units])
+    tool = XCAFDoc_DocumentTool.ShapeTool_s(document.Main())
+
+    def named(label, text):
+        TDataStd_Name.Set_s(label, TCollection_ExtendedString(text))
+        return label
+
+    if parts is None:
+        named(tool.AddShape(shape, False), name)
+    else:
+        top = named(tool.NewShape(), name)
+        for label, solid in parts:
+            part = named(tool.AddShape(solid, False), label)
+            named(tool.AddComponent(top, part, TopLoc_Location()), label)
+        tool.UpdateAssemblies()
+    # the first writer of a process initialises the STEP parameters to their defaults
+    # (millimetres): create it before setting them
+    writer = STEPCAFControl_Writer()
     Interface_Static.SetCVal_s("write.step.schema", "AP214IS")
     # the shape's coordinates are in `units` already: tell OCP so, or it converts from mm
     Interface_Static.SetCVal_s("xstep.cascade.unit", STEP_UNITS[units])
     Interface_Static.SetCVal_s("write.step.unit", STEP_UNITS[units])
-    Interface_Static.SetCVal_s("write.step.product.name", name)
-    writer.Transfer(shape, STEPControl_AsIs)
+    writer.SetNameMode(True)
+    writer.SetColorMode(False)
+    writer.SetLayerMode(False)
+    if not writer.Transfer(document, STEPControl_AsIs):
+        raise RuntimeError("STEP export: OCP could not transfer the shape")
     fd, tmp = tempfile.mkstemp(suffix=".step")
     os.close(fd)
     try:
@@ -260,11 +297,18 @@ def _write(shape, name: str, units: str) -> bytes:
             data = fh.read()
     finally:
         os.unlink(tmp)
-    # OCCT numbers the product by the STEP files this process has written ("NAME 3"), so
-    # the bytes depended on what ran before: the product is the design's name alone
-    quoted = re.escape(name.replace("'", "''").encode())
-    numbered = re.compile(rb"PRODUCT\('(" + quoted + rb") \d+','" + quoted + rb" \d+'")
-    return numbered.sub(lambda m: b"PRODUCT('" + m[1] + b"','" + m[1] + b"'", data, count=1)
+    count = iter(range(1, len(parts or ()) + 1))
+    data = re.sub(
+        rb"NEXT_ASSEMBLY_USAGE_OCCURRENCE\('\d+'",
+        lambda m: b"NEXT_ASSEMBLY_USAGE_OCCURRENCE('%d'" % next(count),
+        data,
+    )
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    if epoch:
+        stamp = time.strftime("%Y-%m-%dT%H:%M:%S", time.gmtime(int(epoch))).encode()
+        named_file = re.compile(rb"(FILE_NAME\('[^']*',')[^']*'")
+        data = named_file.sub(lambda m: m[1] + stamp + b"'", data, count=1)
+    return data
 
 
 def step_solids(data: bytes, units: str = "mm"):
