@@ -62,8 +62,8 @@ def test_the_finger_step_carries_the_fitted_spline(shipped):
     solids, volume, valid = step_solids(data, "in")
     stl = trimesh.load(folder / "mlab-hand.stl")
     assert solids == 1 and valid
-    # the mesh's own volume moves 0.6 % from its 17 x 81 grid to 41 x 801
-    assert volume == pytest.approx(stl.volume, rel=1e-2)
+    # the B-rep is built from the mesh's grid: 8e-5 apart (the read-back's tessellation)
+    assert volume == pytest.approx(stl.volume, rel=1e-3)
     shape = _read(data)
     assert self_intersections(shape) == 0
     splines, faces = _bspline_faces(shape)
