@@ -165,10 +165,10 @@ def _back(mesh: tuple, breaks: list):
     """The back's B-spline through the mesh's back vertices (parameters: s across the
     outline in [-1, 1], z) and its face, with its edges in the front's outline order.
 
-    ``mesh`` is :func:`mesh_grid`'s. Along z it is C2 but
-    at the taper's kinks and where the back's offset changes its slope by more than
-    ``STEP_BACK_CORNER_SLOPE`` (the mesh's back turns a corner there: a smooth curve
-    through its vertices would swing out), where it is C0, as the mesh; across it is C2."""
+    ``mesh`` is :func:`mesh_grid`'s. Along z the spline is C2 but at the taper's kinks and
+    where the back's offset changes its slope by more than ``STEP_BACK_CORNER_SLOPE`` (the
+    mesh's back turns a corner there: a smooth curve through its vertices would swing
+    out), where it is C0, as the mesh; across it is C2."""
     from OCP.BRepBuilderAPI import (
         BRepBuilderAPI_MakeEdge,
         BRepBuilderAPI_MakeFace,

@@ -45,7 +45,9 @@ def mesh_rows(surface, ny: int, nz: int) -> NDArray[np.float64]:
     does (a sharp bend between uniform rows, as the MLab finger's knuckle)."""
     y0, y1, z0, z1 = surface.outline
     kinks = [] if surface.taper is None else [v for v in surface.taper[:2] if z0 < v < z1]
-    rows = np.unique(np.r_[np.linspace(z0, z1, nz), kinks])
+    uniform = np.linspace(z0, z1, nz)
+    apart = [np.all(np.abs(z - np.asarray(kinks)) > 1e-9 * (z1 - z0)) for z in uniform]
+    rows = np.sort(np.r_[uniform[apart], kinks])  # a row on a kink is the kink
     c, s = 0.5 * (y0 + y1), np.linspace(-1.0, 1.0, ny)[:, None]
     bar = tol.FINGER_MESH_SAG_REL * (z1 - z0)
 
