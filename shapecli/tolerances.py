@@ -74,6 +74,8 @@ __all__ = [
     "FIRST_CONTACT_3D_NORMAL_DEG",
     "SURFACE_EXPORT_GRID",
     "FINGER_MESH_GRID",
+    "FINGER_MESH_SAG_REL",
+    "FINGER_MESH_SAG_SPLITS",
     "FIRST_CONTACT_3D_COARSE",
     "LM_DAMPING",
     "PATCH_TOL",
@@ -130,6 +132,7 @@ __all__ = [
     "STEP_RUN_FIT_REL",
     "STEP_FUSE_FUZZY_REL",
     "STEP_BACK_FIT_SHARE",
+    "STEP_BACK_CORNER_SLOPE",
     "STEP_VOLUME_DEFLECTION_REL",
 ]
 
@@ -371,10 +374,19 @@ SURFACE_ACROSS_STIFFNESS = 1e3
 # banded_least_squares): each gains back digits the squared condition number cost; two bring
 # the MLab finger's coefficients within 2e-11 of a dense QR's (measured).
 SURFACE_LSTSQ_REFINE = 2
-# The spatial finger's solid for STL and STEP (across, along): 0.06 x 0.025 in on the MLab
-# finger, a chord sag of ~1e-4 in at its sharpest bend; coarse enough that sewing the STEP's
-# ~6k planar faces takes ~8 s (measured: 1.4 ms per triangle).
+# The spatial finger's solid for STL and STEP (across, along): 0.05 x 0.031 in on the MLab
+# finger, whose working face its chords then leave by up to 1.8e-3 in (0.046 mm) across the
+# crown (radius 0.173 in); coarse enough that sewing the fallback STEP's ~7k planar faces
+# takes ~8 s (measured: 1.4 ms per triangle).
 FINGER_MESH_GRID = (17, 81)
+# ... and rows are added (shapecli.geometry.finger_solid.mesh_rows) at the taper's kinks and
+# where the chord between two rows leaves the surface by more than this (of the outline's
+# length): 5e-4 in on the MLab finger, whose uniform rows keep within 4.5e-4 in but round
+# the taper's kinks and at the knuckle (radius 0.054 in between rows 0.031 in apart:
+# 1.9e-3 in, 0.048 mm), where five rows are added (all within 4.8e-4 in, 0.012 mm, then);
+# at most FINGER_MESH_SAG_SPLITS halvings of a row interval.
+FINGER_MESH_SAG_REL = 2e-4
+FINGER_MESH_SAG_SPLITS = 6
 # The finger's back lies at most this share of the local convex radius behind its working
 # surface (shapecli.geometry.finger_solid.back_offsets): an offset past the centre of curvature
 # folds the back onto itself. Measured on the MLab finger with its 0.2 in thickness, on a
@@ -530,17 +542,21 @@ STEP_ARC_REL = 1e-6
 # to the polyline (else its halves are fitted, down to straight segments): 10x the working
 # edge's fit, still under a thousandth of a millimetre on the shipped parts
 STEP_RUN_FIT_REL = 1e-5
-# The hand finger's B-rep: the slab's fuse with the web and hub, fuzzy by this (of the
-# finger's length): the web's hull grazes the slab near its rim, where an exact fuse left
-# an invalid solid on a shipped finger; where the fuzzy fuse splits the finger in two solids
-# (spatial_contacts_example), the exact one is used
+# The hand finger's B-rep: where the exact fuse of the slab with the web and hub is not one
+# valid solid, the fuse fuzzy by this (of the finger's length) is tried (the exact one makes
+# every shipped finger; the fuzzy one split the MLab and spatial_revolute_example fingers in
+# two solids once the web took the mesh's whole rim)
 STEP_FUSE_FUZZY_REL = 1e-4
-# STEP of a hand finger: the back's B-spline stays within this share of the local thickness
-# of its target (the front moved in by the back's offset, which never folds onto the
-# front), checked 4x denser than it is fitted: so the slab's front and back cannot meet
-# (the fit strays up to ~0.1 of it where the offset's limit kinks at a thin knuckle; a fold
-# or a wave of the fit is far beyond)
+# STEP of a hand finger: the back's B-spline, through the mesh's back vertices, keeps within
+# this share of the local thickness of the mesh's back at its cells' centres: so the slab's
+# front and back cannot meet (the shipped fingers' keep within 0.025 of it; a fold or a
+# wave is far beyond)
 STEP_BACK_FIT_SHARE = 0.5
+# ... and is C0 (as the mesh) at rows where its offset changes slope by more than this (a
+# length per length): where the offset leaves its share limit for FINGER_OFFSET_SLOPE
+# (0.36-2 on the MLab finger) a C2 spline through the mesh's vertices swung 0.07 mm out of
+# the mesh; elsewhere the slope changes by at most 0.04 a row there.
+STEP_BACK_CORNER_SLOPE = 0.1
 # STEP volume read-back: measured on OCP's tessellation of the solid with this deflection (of
 # its size): within 1e-4 of the STL's on the shipped parts, 3.5 s and 0.5 GB on the MLab
 # finger (1e-6 took 260 s and 21 GB); OCP's integration, BRepGProp, drifted by 3 % on a
