@@ -48,9 +48,9 @@ def test_every_design_exports_every_applicable_format(path, shipped, runner, tmp
         assert solid.volume == pytest.approx(stl.volume, rel=1e-6)
     step = files[f"{name}.step"]
     solids, volume, valid = step_solids(step, units)
-    # a hand's B-rep fits its back and its sides; the mesh's own volume moves 0.6 % from
-    # its 17 x 81 grid to 41 x 801 (the web's rim, the back's facets)
-    rel = 1e-2 if hand else 5e-3
+    # a hand's B-rep is built from its mesh's grid (8e-5 apart on the MLab finger; the
+    # read-back's tessellation), a planar part's from its outline's curves
+    rel = 3e-3 if hand else 5e-3
     assert solids == 1 and valid and volume * to_mm**3 == pytest.approx(stl.volume, rel=rel)
     if hand:  # a B-rep with the spline's own surface, not the faceted fallback
         assert b"B_SPLINE_SURFACE_WITH_KNOTS" in step and len(step) < 2_000_000

@@ -14,6 +14,9 @@ import numpy as np
 import pytest
 import trimesh
 
+# every test here needs an exported design (a hand's takes seconds)
+pytestmark = pytest.mark.slow
+
 pytest.importorskip("OCP")
 
 from shapecli.export import export_files  # noqa: E402
@@ -121,8 +124,10 @@ def _distances(points, mesh, exact_above: float, samples: int = 400_000, near: i
 
 def _agreement(step: bytes, stl: bytes, units: str):
     """(max over the STL's vertices of their distance to the STEP's faces, max over the
-    STEP's tessellation nodes of their distance to the STL's triangles), in mm."""
+    STEP's tessellation nodes of their distance to the STL's triangles), in mm. The STEP is
+    in ``units``, the STL in millimetres (the exports' default)."""
     mesh = trimesh.load(io.BytesIO(stl), file_type="stl")
+    mesh.apply_scale(MM[units])
     faces = _tessellation(_read(step, units), DEFLECTION_MM * MM[units])
     exact = 0.8 * BAR_MM * MM[units]  # bounds below this pass as they are
     to_step = _distances(np.asarray(mesh.vertices, dtype=float), faces, exact) / MM[units]

@@ -12,6 +12,9 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+# every test here needs an exported design (a hand's takes seconds)
+pytestmark = pytest.mark.slow
+
 mujoco = pytest.importorskip("mujoco")
 yourdfpy = pytest.importorskip("yourdfpy")
 
