@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapecli import tolerances as tol
-from shapecli.geometry.sweep import palm_polygon, swept_samples
+from shapecli.geometry.sweep import outline_and_palm, swept_samples
 from shapecli.targets.objects import Disk
 
 __all__ = ["PartClearance", "part_clearance"]
@@ -88,12 +88,7 @@ def part_clearance(
     import manifold3d
 
     gripper = gripper or {}
-    axis = float(gripper.get("axis_x", 0.0))
-    part = manifold3d.CrossSection([p.tolist() for p in polygons], manifold3d.FillRule.EvenOdd)
-    vertices = np.concatenate(polygons)
-    reach = 1.5 * float(np.max(np.linalg.norm(vertices - [axis, 0.0], axis=1)))
-    palm_rect = palm_polygon(gripper, reach)
-    palm = None if palm_rect is None else manifold3d.CrossSection([palm_rect.tolist()])
+    part, axis, vertices, palm = outline_and_palm(polygons, gripper)
     other = gripper.get("fingers", 1) == 2 and gripper.get("coplanar", True)
     limit = tol.PART_OVERLAP_REL * size**2
     slack = tol.PART_OBJECT_SLACK_REL * size

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapecli import tolerances as tol
-from shapecli.geometry.sweep import palm_polygon, swept_samples
+from shapecli.geometry.sweep import outline_and_palm, swept_samples
 
 __all__ = ["TravelStop", "first_overlap", "hand_stop", "planar_stop"]
 
@@ -83,21 +83,14 @@ def planar_stop(mechanism, polygons, gripper: dict | None, size: float) -> Trave
     :func:`~shapecli.geometry.sweep.palm_polygon`, an unbounded one a half-plane) or the
     other finger (the mirror image, when the fingers share a plane) along its travel;
     None when it meets neither. Areas count above ``PART_OVERLAP_REL`` x size^2."""
-    import manifold3d
-
     gripper = gripper or {}
-    axis = float(gripper.get("axis_x", 0.0))
-    part = manifold3d.CrossSection([p.tolist() for p in polygons], manifold3d.FillRule.EvenOdd)
-    vertices = np.concatenate(polygons)
-    reach = 1.5 * float(np.max(np.linalg.norm(vertices - [axis, 0.0], axis=1)))
-    rect = palm_polygon(gripper, reach)
+    part, axis, vertices, palm = outline_and_palm(polygons, gripper)
 
     def placed(t: float):
         return part.transform(mechanism.pose(np.array(t))[:2, :].tolist())
 
     candidates = {}
-    if rect is not None:
-        palm = manifold3d.CrossSection([rect.tolist()])
+    if palm is not None:
         candidates["palm"] = lambda t: (placed(t) ^ palm).area()
     if gripper.get("fingers", 1) == 2 and gripper.get("coplanar", True):
 

@@ -1,4 +1,4 @@
-"""STEP of a hand's finger as a B-rep (issue "Parts a maker can build"), written with OCP.
+"""STEP of a hand's finger as a B-rep, written with OCP.
 
 - The **working face** is one ``Geom_BSplineSurface`` made from the fitted spline's own knots
   and coefficients: x = F(y, z) is the surface S(u, v) = (F(u, v), u, v) whose poles are

@@ -104,3 +104,20 @@ def swept_hulls(pose, t_range: tuple[float, float], polygon: NDArray, step: floa
     ] or [manifold3d.CrossSection([seen[0].tolist()])]
     union = manifold3d.CrossSection.batch_boolean(pieces, manifold3d.OpType.Add)
     return union.offset(step + sagitta, manifold3d.JoinType.Round, circular_segments=32)
+
+
+def outline_and_palm(polygons, gripper: dict | None):
+    """A planar part's outline (``polygons`` at t = 0) as a manifold3d CrossSection, the
+    gripper's axis, the outline's vertices and the palm's CrossSection (None without a
+    palm; an unbounded one a rectangle 1.5 x the part's reach about the axis): what the
+    whole-part clearance and the travel's stop measure overlaps with."""
+    import manifold3d
+
+    gripper = gripper or {}
+    axis = float(gripper.get("axis_x", 0.0))
+    part = manifold3d.CrossSection([p.tolist() for p in polygons], manifold3d.FillRule.EvenOdd)
+    vertices = np.concatenate(polygons)
+    reach = 1.5 * float(np.max(np.linalg.norm(vertices - [axis, 0.0], axis=1)))
+    rect = palm_polygon(gripper, reach)
+    palm = None if rect is None else manifold3d.CrossSection([rect.tolist()])
+    return part, axis, vertices, palm
