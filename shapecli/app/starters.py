@@ -95,75 +95,11 @@ contacts:
     start_deg: 30
 """,
     "mlab-hand": """\
-# The MLab Hand's finger (thesis §8.2.3, Fig. 34-39; docs/conventions.md §6) as a specification, in
-# inches as in the thesis: what the hand must grasp, not how the finger does it. The design
-# search finds the rest, grasp by grasp (`shapecli synth tasks/mlab_hand.yaml --jobs 2 --budget
-# 300`, 3 min on 2 cores); tasks/mlab_hand.resolved.yaml is what it found (seed 0), which
-# `shapecli synth` makes and proves without searching.
-#
-# A palm disk of radius 2 in in z = 0; three identical fingers at 120 deg, each on a joint at
-# the palm's rim whose axis is tangent to the rim (finger 0: through (2, 0, -0.5), axis -y), so
-# t > 0 turns the upright finger towards the palm's centre. shapecli synthesises finger 0's
-# working surface x = F(y, z) (it faces the palm's centre at t = 0) through the strips the
-# grasps ask for, checks it at every strip sample, and closes the fingers on 1088 objects
-# (4x denser than the samples): fingers 1 and 2 make the same contacts turned by 120 and
-# 240 deg (spheres and cylinders on the palm's axis); a pinch is made by fingers 1 and 2.
-#
-# The thesis's five grasps at the thesis's sizes: spheres enveloped (0.75-1.5 in) and held at
-# the fingertips (0.375-0.75 in), upright cylinders (0.125-0.625 in) held square on, square
-# prisms (0.25-1 in) pinched between fingers 1 and 2, and cylinders (0.75-1 in) lying on the
-# palm, enveloped by all three fingers. Along the finger: the proximal flanks (the lying
-# cylinders' fingers 1 and 2), the enveloping cradle, a knuckle, the cylinder pad, a bridge,
-# the sphere pad. The three centre-line strips are solved and joined as the planar finger
-# is (tasks/mlab_planar_spheres.yaml: G2 bridges).
-#
-# Searched ({search: [min, max]}): the elevation at which the spheres are enveloped, and the
-# configurations at which the cylinder pad and the sphere pad start, each over a range 20
-# deg wide. Each start passes only within ~0.1-0.2 deg (the fit of the strips to one
-# surface and the first touches decide it), so they are left to the search. Found by the
-# finger itself (auto): the lying cylinders' contacts on fingers 1 and 2 and the pinch's
-# start (where those fingers first touch them on the finger made without these strips),
-# the pinch's offset and crown (where the crown slopes 30 deg), the surface's top (the
-# highest strip's).
-# The design choices kept, and why:
-#  - the joint is 0.5 in below the palm's surface: at docs/conventions.md §6's 0.25 in above it the
-#    enveloping contacts first approach the joint and then recede (a cusp; tests pin it);
-#  - the enveloping elevation is searched in 20-40 deg: towards 30 deg the three fingertips
-#    meet on the palm's axis round the 0.75 in sphere; low, the finger's proximal end cuts
-#    the enveloped spheres (the cradle osculates the 0.75 in sphere: curvature 1 / 0.75 in);
-#    with the palm 2 in it passes near 26 deg, a larger palm needs it higher;
-#  - the cylinders are touched 2.0 in up on a convex pad past the knuckle, not at the very
-#    tip (docs/conventions.md §6: 3.0 in): a cylinder stands the whole height of the finger, so its
-#    contact must be the finger's innermost point at that t; a 3.0 in tip beyond the sphere
-#    pad (normals 2-12 deg up) is not. From the knuckle to the tip the normals rise
-#    steadily: a convex distal finger, each object touched at its own support point;
-#  - the pinch uses the same pad off its centre line: the finger is crowned across
-#    (cross-sections x = y^2 / (2 x 0.173 in), surface.crown_radius: the pinch 0.1 in off
-#    the centre line), so a face of normal +-y is touched where the crown's slope is tan 30
-#    deg (the pinch's offset: auto), and there the pad's support point is at the cylinders'
-#    height: the pinch's height is 2.0 in too, and the pad's own first touch of the
-#    smallest prism gives the pinch's start (auto: it lands on the planned point). The pad
-#    must reach as far as a 0.61 in cylinder would (the 1 in prism's contact), hence the
-#    cylinders up to 0.625 in (a grid on which the thesis's 0.25 and 0.5 in are checked
-#    sizes); 49 samples: with 25, 310 knot intervals let the pad wave between them;
-#  - the cylinder pad at 2.0 in, not 1.9 in, leaves a knuckle below it: with the pad at
-#    1.9 in the pad touches enveloped spheres over 1.03 in first, 0.67 in off their plan;
-#  - the fingertip spheres are held 3.0 in up (docs/conventions.md §6);
-#  - lying cylinders (docs/conventions.md §6 item 4) from 0.75 in, not 0.5: in finger 0's plane a
-#    cylinder lying along y on the palm's axis is the circle of the sphere of its radius, so
-#    finger 0 makes them with the enveloping strip (finger0: enveloping); below 0.75 in that
-#    strip's cradle is tighter than the sphere. Fingers 1 and 2 meet such a cylinder across
-#    their bases (in their plane it is an ellipse 2r wide): they touch it with the flank of
-#    the proximal part, opened by 35-55 deg, 0.36-0.38 in off the centre line (auto);
-#    planned elsewhere they fight the cradle;
-#  - the working surface reaches down to z = 0.3 in for those flanks and is 0.8 in wide
-#    there, narrowing to 0.4 in between z 1.3 and 1.6 in: the flank contacts need a crown
-#    slope of ~65 deg, 0.37 in out. Below the cradle the centre line follows a lead turned
-#    10 deg away from the palm (lead_deg; 15: the flank contacts reach the outline's edge);
-#  - 320 knot intervals along the finger, spaced by its turning, resolve the knuckle and the
-#    cradle's start (280-380 pass; 224 leaves two spheres near 1.48 in 0.6-0.8 deg off);
-#  - the part is at most 0.2 in thick: behind the crown (radius 0.173 in) and the knuckle
-#    the back keeps to 0.8 of the convex radius.
+# The MLab Hand's finger (thesis §8.2.3, Fig. 34-39) as a specification, in inches as in the
+# thesis: what the hand must grasp, not how the finger does it. The design search finds the
+# rest, grasp by grasp (`shapecli synth tasks/mlab_hand.yaml --jobs 2 --budget 300`, 3 min on
+# 2 cores); tasks/mlab_hand.resolved.yaml is what it found (seed 0), which `shapecli synth`
+# makes and proves without searching. Why each value is what it is: docs/mlab-hand.md.
 name: {name}
 units: in
 mechanism:
