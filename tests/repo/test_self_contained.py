@@ -42,3 +42,11 @@ def test_every_cited_doc_exists():
         if not (ROOT / "docs" / m.group(1)).is_file()
     }
     assert not missing, "\n".join(sorted(missing))
+
+
+def test_every_task_file_opens_with_at_most_ten_lines_of_comment():
+    """A task file says what it is in a short header; its design reasoning lives in docs/."""
+    for path in sorted((ROOT / "tasks").glob("*.yaml")):
+        lines = path.read_text(encoding="utf-8").splitlines()
+        header = next(i for i, line in enumerate(lines) if not line.startswith("#"))
+        assert header <= 10, f"{path.name}: {header} lines of comment"
