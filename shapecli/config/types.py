@@ -1,7 +1,8 @@
 """Field types and the strict base model shared by every task-file section (docs/conventions.md §3).
 
-Kept apart from :mod:`shapecli.config` so that section models living elsewhere (grasp targets,
-the gripper) use the same rules: unknown keys are errors, NaN/inf rejected, coordinates bounded.
+A module of its own so that every section's models (models.py, hand.py, targets.py,
+simulation.py) share the same rules: unknown keys are errors, NaN/inf rejected, coordinates
+bounded.
 """
 
 from __future__ import annotations

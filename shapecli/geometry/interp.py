@@ -41,7 +41,7 @@ def smooth_interpolant(x: ArrayLike, y: ArrayLike):
     their first derivative. A cubic spline makes it only C1 across the knots, where an
     8th-order integrator's error estimate goes blind: measured on a 400-vertex contact
     family driven by a 281-row pose table, cubic splines left 1.1e-4 deg of normal error
-    in the profile, degree 5 left 3.5e-7 deg (tests/test_solver.py, the looping profile).
+    in the profile, degree 5 left 3.5e-7 deg (tests/synth/test_solver.py, the looping profile).
     """
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)

@@ -13,8 +13,9 @@ propagated tangent plane gives grad t = (n . p_lam, n . p_mu) / (n . v); a gradi
 exists only if the requested tangent planes are compatible, so t is found by least squares
 on the grid and the residual is reported: it measures how compatible the patch is.
 
-What is not here yet: the finger surface through all strips and
-patches, the MLab hand's targets, 3D first contact and the spatial exports.
+The finger surface through the strips and patches is :mod:`shapecli.synth.hand`'s, the
+MLab Hand's strips :mod:`shapecli.targets.mlab_hand`'s; the 3D first contact is checked in
+:mod:`shapecli.checks.first_contact3d`.
 """
 
 from __future__ import annotations
@@ -80,7 +81,7 @@ def solve_strip(
     R_t = np.swapaxes(mechanism.pose(t)[:, :3, :3], 1, 2)
     tangent = np.einsum("kij,kj->ki", R_t, dp - rate[:, None] * v)
     # a strip that stops (one effector point making a run of contacts: the contact curve
-    # runs along a motion orbit) has a cusp, as in the plane (planar._check_no_cusp)
+    # runs along a motion orbit) has a cusp, as in the plane (ode._check_no_cusp)
     speed = np.linalg.norm(tangent, axis=1) / np.linalg.norm(dp, axis=1)
     slow = np.flatnonzero(speed < tol.CUSP_SPEED_REL)
     if slow.size:

@@ -42,7 +42,8 @@ class TargetContext:
     axis_x : float
         The gripper's axis: finger 1 is finger 0 mirrored about x = axis_x.
     fingers : int
-    mechanism : pydantic mechanism model
+    mechanism : Spec
+        The task's mechanism section (a frozen Spec, not the pydantic model).
     angular : bool
         Whether t is an angle (then starts are in degrees in the task file).
     """
