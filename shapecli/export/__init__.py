@@ -82,7 +82,6 @@ def _step(part, name, units):
 # the writer of each planar part format (the registry, export/formats.py, says which
 # formats there are; the GLB is the whole gripper's scene, written by export_files)
 EXPORTERS = {"svg": _svg, "dxf": _dxf, "stl": _stl, "3mf": _3mf, "step": _step}
-assert set(EXPORTERS) | {"glb"} == set(PLANAR_FORMATS)
 
 
 def is_hand_design(design: dict) -> bool:
@@ -211,7 +210,7 @@ def export_bytes(
 ) -> bytes:
     """One format's bytes of ``part`` (in ``units``); ``annotations`` (see
     :func:`family_annotations`) only for SVG; STL and 3MF in ``mesh_units`` (default
-    :data:`~shapecli.export.units.MESH_UNITS`), the 3MF's object named ``label`` (default
+    :data:`~shapecli.export.formats.MESH_UNITS`), the 3MF's object named ``label`` (default
     ``name``)."""
     if fmt == "svg":
         return _svg(part, name, units, annotations)

@@ -160,3 +160,14 @@ def test_the_hand_glb_is_the_stl_turned_to_y_up(shipped, runner, tmp_path):
     lo, hi = stl.bounds * 1e-3  # mm -> m; W's (x, y, z) is glTF's (x, -z, y)
     assert points.min(0) == pytest.approx([lo[0], lo[2], -hi[1]], abs=1e-7)
     assert points.max(0) == pytest.approx([hi[0], hi[2], -lo[1]], abs=1e-7)
+
+
+def test_every_registered_planar_format_has_a_writer():
+    from shapecli.export import EXPORTERS, PLANAR_FORMATS
+    from shapecli.export.formats import FORMATS, file_units
+
+    assert set(EXPORTERS) | {"glb"} == set(PLANAR_FORMATS)  # the scene: export_files's
+    assert file_units("a.stl", "in") == "mm" and file_units("a.stl", "in", "in") == "in"
+    assert file_units("a.step", "in") == "in" and file_units("a.glb", "in", "mm") == "m"
+    assert file_units("a-meshes/finger0.stl", "mm") == "m" and file_units("a.png", "mm") is None
+    assert {f.units for f in FORMATS.values()} == {"mesh", "design", "metres"}
