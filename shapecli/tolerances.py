@@ -184,7 +184,7 @@ VERIFY_POSITION_REL = 1e-9
 
 # The verifier screens each locus on LOCUS_COARSE configurations spread over the travel,
 # then resamples each flagged interval at LOCUS_REFINE configurations to seed Newton.
-# The screening rule is exact (see verify._seeds); two crossings of one locus closer than
+# The screening rule is exact (see checks.local._seeds); two crossings of one locus closer than
 # 1/LOCUS_COARSE of the travel (2.3 deg on a 150 deg travel) are reported as one. 64 is
 # where `make bench` met the 20 ms core target (128: 22 ms, 48: 17 ms on the cam).
 LOCUS_COARSE = 64
