@@ -1,0 +1,98 @@
+"""A solution checked and assembled into its design: :func:`build_design` (planar or hand)
+and the planar checks it runs (first contact on the targets, the whole part, the margin)."""
+
+from __future__ import annotations
+
+from typing import Protocol, runtime_checkable
+
+from shapecli.checks.grasp import GripperGeometry, check_objects
+from shapecli.checks.local import verify_local
+from shapecli.checks.margin import planar_margin
+from shapecli.design.hand import hand_design
+from shapecli.design.part import clearance_of_part
+from shapecli.design.planar import Design, design_from_solution
+from shapecli.diagnostics import Diagnostic
+from shapecli.synth.hand import HandSolution
+
+
+@runtime_checkable
+class DesignLike(Protocol):
+    """What every design offers the app and the CLI."""
+
+    name: str
+    units: str
+
+    @property
+    def passed(self) -> bool: ...
+
+    @property
+    def diagnostics(self) -> list[Diagnostic] | tuple[Diagnostic, ...]: ...
+
+    def to_dict(self) -> dict: ...
+
+    def to_json(self, as_dict: dict | None = None) -> str: ...
+
+    def summary_rows(self) -> list[dict]: ...
+
+
+def build_design(task, solution, method: str = "exact", first_contact: bool = True):
+    """Check a solution and assemble its design.
+
+    Planar: every family verified locally (verification 1), then, with ``first_contact``,
+    every target object closed on (verification 2) and, for a gripper, its whole part on
+    the way to each (:mod:`shapecli.checks.part`). Hand: the surface at every strip sample
+    and every object's first contact.
+    """
+    if isinstance(solution, HandSolution):
+        return hand_design(task, solution)
+    profile = [(points, normals) for _, _, points, normals in solution.pieces()]
+    checks = [
+        verify_local(task.mechanism, profile, f.points, f.normals, task.size)
+        for f in solution.families
+    ]
+    design = design_from_solution(task, solution, checks, method)
+    if task.targets and first_contact:
+        design = close_on_targets(task, design)
+    return design
+
+
+def close_on_targets(
+    task, design: Design, sampled_only: bool = False, part: bool = True, step=None
+) -> Design:
+    """The design closed on its targets' objects (all, or the sampled ones: the design
+    search's screen) and, for a gripper, its margin and, once its working profile makes
+    every planned first contact (and with ``part``), its whole part's clearance
+    (``step``: the sweep's, :func:`check_part`)."""
+    design = design.with_first_contact(check_targets(task.mechanism, design, sampled_only))
+    if task.gripper is not None:
+        design = design.with_margin(margin_of(task.mechanism, design))
+        if part and design.first_contact_failed == 0:
+            design = check_part(task, design, step)
+    return design
+
+
+def check_part(task, design: Design, step: float | None = None) -> Design:
+    """The design with its whole part's clearance on the way to every object (the part as
+    exported). A part that cannot be kept out of the palm (its hub or plate inside what the
+    palm sweeps) fails the design with the reason, and is checked as built without the
+    keep-out, so its overlaps are measured and its files can be looked at."""
+    rows, problem = clearance_of_part(
+        design.to_dict(), task.export.part, task.mechanism, design.first_contact, step
+    )
+    return design.with_part_clearance(rows, problem)
+
+
+def margin_of(mechanism, design: Design):
+    """The margin of a gripper's design at its objects' first contacts
+    (:func:`shapecli.checks.margin.planar_margin`)."""
+    return planar_margin(
+        mechanism, design.profile_points, design.gripper, design.first_contact, design.size
+    )
+
+
+def check_targets(mechanism, design: Design, sampled_only: bool = False) -> list:
+    """The first-contact check of every object instance of a design's targets (or of the
+    sampled ones only: the design search's screen)."""
+    instances = [o for t in design.targets for o in t.objects if o.sampled or not sampled_only]
+    pieces = [(name, points, normals) for _, name, points, normals in design.pieces()]
+    return check_objects(mechanism, pieces, instances, GripperGeometry.from_dict(design.gripper))
