@@ -16,6 +16,8 @@ from dataclasses import replace
 import numpy as np
 
 from shapecli.errors import ShapeError, TaskError
+from shapecli.synth.claims import claims
+from shapecli.synth.spatial import solve_strip
 
 __all__ = ["CLAIM_SCAN_GRID", "claim_free", "narrowed"]
 
@@ -58,8 +60,6 @@ def narrowed(space, free: list[float]):
 def _label(space, x: float):
     """Which strips claim which grasps' objects at ``x`` (() when none; None when the
     stage's task has no hand or its strips cannot be solved there)."""
-    from shapecli.synth.claims import claims
-    from shapecli.synth.spatial import solve_strip
 
     try:
         task = space.task_at([float(x)])

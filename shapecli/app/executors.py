@@ -3,9 +3,8 @@ every finished task to a progress object and, on Ctrl-C, returns the tasks that 
 
 from __future__ import annotations
 
-import signal
-
 from shapecli.app.batch import run_task
+from shapecli.app.workers import ignore_sigint
 from shapecli.errors import SchedulerError
 
 
@@ -13,12 +12,6 @@ class Interrupted(Exception):
     def __init__(self, finished) -> None:
         super().__init__("interrupted")
         self.finished = finished
-
-
-def ignore_sigint() -> None:
-    """Pool workers leave Ctrl-C to the parent, which lets running tasks finish."""
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def run_serial(todo, out_root, export, progress):

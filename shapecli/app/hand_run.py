@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import time
 
+from shapecli.app.workers import ignore_sigint
 from shapecli.design import build_design
 from shapecli.design.derive import derived_task
 from shapecli.design.hand import finger_file
@@ -28,8 +29,6 @@ def _start_worker() -> None:
     during the run: two processes on two cores, not four threads."""
     from threadpoolctl import threadpool_limits
 
-    from shapecli.app.executors import ignore_sigint
-
     ignore_sigint()
     threadpool_limits(limits=1)
 
@@ -42,10 +41,10 @@ def _warm() -> None:
         import OCP.BRepAlgoAPI  # noqa: F401
         import trimesh.repair  # noqa: F401
 
-        import shapecli.export.step_finger  # noqa: F401
+        import shapecli.export.step_finger  # noqa: F401  (the warm-up is the point)
     import mpl_toolkits.mplot3d  # noqa: F401
 
-    import shapecli.plot.hand  # noqa: F401
+    import shapecli.plot.hand  # noqa: F401  (the warm-up is the point)
 
 
 def _step(finger: dict) -> dict[str, bytes]:

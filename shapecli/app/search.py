@@ -31,8 +31,14 @@ import time
 from dataclasses import dataclass, field
 
 from shapecli import tolerances as tol
+from shapecli.app.workers import ignore_sigint
 from shapecli.checks.shortfall import excess_shortfall, mean_shortfall, object_shortfall
+from shapecli.design import build_design, close_on_targets
+from shapecli.design.derive import derived_task
+from shapecli.design.hand import hand_design
 from shapecli.errors import SchedulerError, ShapeError, TaskError
+from shapecli.synth import synthesize
+from shapecli.targets.mlab_hand import screen_objects
 
 __all__ = [
     "Evaluation",
@@ -140,9 +146,6 @@ def screen(space, values) -> Evaluation:
 
 
 def _screened(space, values) -> Evaluation:
-    from shapecli.design import build_design, close_on_targets
-    from shapecli.design.derive import derived_task
-    from shapecli.synth import synthesize
 
     started = time.perf_counter()
     values = tuple(float(v) for v in values)
@@ -155,9 +158,6 @@ def _screened(space, values) -> Evaluation:
     try:
         task = derived_task(space.task_at(values))
         if task.hand is not None:
-            from shapecli.design.hand import hand_design
-            from shapecli.targets.mlab_hand import screen_objects
-
             solution = synthesize(task)
             objects = screen_objects(task.hand.objects)
             design = hand_design(task, solution, objects, tol.SEARCH_CONTACT_GRID)
@@ -416,8 +416,6 @@ class Evaluator:
                 ) from None
         elif self.jobs > 1:
             from concurrent.futures import ProcessPoolExecutor
-
-            from shapecli.app.executors import ignore_sigint
 
             self.pool = ProcessPoolExecutor(max_workers=self.jobs, initializer=ignore_sigint)
         return self

@@ -20,7 +20,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.geometry.finger_solid import hand_assembly
 from shapecli.geometry.sweep import outline_and_palm, swept_samples
+from shapecli.targets.mlab_hand import rz
 
 __all__ = ["TravelStop", "first_overlap", "hand_stop", "planar_stop"]
 
@@ -111,8 +113,6 @@ def hand_stop(solid, mechanism, hand: dict, size: float) -> TravelStop | None:
     the palm disk (top face z = 0, as the hand's assembly has it) or finger 1 (the same
     solid turned 120 deg about the palm's axis, at the same configuration) along the
     travel; volumes count above ``COLLISION_VOLUME_REL`` x size^3."""
-    from shapecli.geometry.finger_solid import hand_assembly
-    from shapecli.targets.mlab_hand import rz
 
     fingers = int(hand.get("fingers", 3))
     palm = hand_assembly(solid, {**hand, "fingers": 0})[-1]

@@ -25,6 +25,10 @@ from shapecli.errors import ShapeError
 from shapecli.export import is_hand_design, part_for_design
 from shapecli.export.formats import FORMATS
 from shapecli.export.units import has_ocp
+from shapecli.sim import has_mujoco
+from shapecli.sim.mjcf import gripper_mjcf, hand_mjcf
+from shapecli.sim.urdf import gripper_urdf, hand_urdf
+from shapecli.sim.world import settings_of
 
 
 def _help(key: str) -> str:
@@ -156,13 +160,9 @@ def _robot_or_fail(source: str, design: dict, part_model, kind: str):
     """The design's MuJoCo model (``mjcf``: its bytes) or URDF robot (``urdf``: its files),
     a planar gripper's or a hand's, with the task's ``simulation`` section (grip, density),
     or exit 2 saying why not."""
-    from shapecli.sim import has_mujoco
 
     if kind == "mjcf" and not has_mujoco():
         raise fail("--mjcf needs MuJoCo: pip install 'shapecli[sim]'")
-    from shapecli.sim.mjcf import gripper_mjcf, hand_mjcf
-    from shapecli.sim.urdf import gripper_urdf, hand_urdf
-    from shapecli.sim.world import settings_of
 
     try:
         settings = settings_of(design.get("simulation"))

@@ -10,15 +10,19 @@ from typing import Annotated
 
 import typer
 
-from shapecli.cli.common import write_all
+from shapecli.checks.stability import study as stability_study
+from shapecli.cli.common import design_or_fail, load, write_all
 from shapecli.cli.options import JsonOption, QuietOption, emit_json, fail
 from shapecli.cli.root import EXIT_CHECK_FAILED, app
+from shapecli.cli.stability import simulated_lines, simulated_study
 from shapecli.cli.tables import simulation_table
 from shapecli.config import design_part_model
 from shapecli.errors import RenderError, ShapeError
+from shapecli.plot._mpl import figure_bytes
 from shapecli.plot.simulation import simulation_figure
-from shapecli.sim import has_mujoco, simulate_design
-from shapecli.sim.video import use_offscreen_gl
+from shapecli.plot.stability import stability_figure
+from shapecli.sim import has_mujoco, simulate_design, simulation_plan
+from shapecli.sim.video import grasp_video, use_offscreen_gl
 from shapecli.sim.world import settings_of
 
 
@@ -216,8 +220,6 @@ def simulate(
 
 def _video(design: dict, part_model, settings, objects: Objects, result: dict) -> bytes:
     """The GIF of the first object not held (else the first), simulated again."""
-    from shapecli.sim import simulation_plan
-    from shapecli.sim.video import grasp_video
 
     simulate, model, items = simulation_plan(design, part_model, settings, objects.value)
     rows = result["objects"]
@@ -228,8 +230,6 @@ def _video(design: dict, part_model, settings, objects: Objects, result: dict) -
 def _stability_task(task_file: Path, out: Path | None, quiet: bool, json_out: bool) -> None:
     """Thesis §7.2 in MuJoCo for a task with a grasp_stability section: a row per finger
     set and displacement, summary.recentring at x = 0.1 (designed, straight)."""
-    from shapecli.cli.common import design_or_fail, load
-    from shapecli.cli.stability import simulated_lines, simulated_study
 
     task = load(task_file)
     if task.stability is None:
@@ -237,9 +237,6 @@ def _stability_task(task_file: Path, out: Path | None, quiet: bool, json_out: bo
             f"{task.source}: a task file is simulated for its grasp_stability study only; "
             "for a gripper or a hand, run `shapecli synth` and simulate OUT/design.json"
         )
-    from shapecli.checks.stability import study as stability_study
-    from shapecli.plot._mpl import figure_bytes
-    from shapecli.plot.stability import stability_figure
 
     design = design_or_fail(task)
     sim = simulated_study(task, design)

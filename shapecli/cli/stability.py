@@ -16,6 +16,8 @@ from shapecli.cli.root import app
 from shapecli.config import locate
 from shapecli.errors import ShapeError
 from shapecli.plot.stability import stability_figure
+from shapecli.sim import SimSettings, has_mujoco
+from shapecli.sim.stability import displaced_sweep
 
 
 @app.command()
@@ -110,11 +112,9 @@ def stability(
 
 def simulated_study(task, design) -> dict:
     """The §7.2 displaced-disk simulation (:mod:`shapecli.sim.stability`), or exit 2."""
-    from shapecli.sim import SimSettings, has_mujoco
 
     if not has_mujoco():
         raise fail("--simulate needs MuJoCo: pip install 'shapecli[sim]'")
-    from shapecli.sim.stability import displaced_sweep
 
     try:
         sweep = displaced_sweep(task, design)

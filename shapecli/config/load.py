@@ -8,6 +8,7 @@ from pydantic import (
     ValidationError,
 )
 
+from shapecli.config.free import free_values
 from shapecli.config.hand import (
     SPATIAL_MECHANISMS,
 )
@@ -21,7 +22,6 @@ from shapecli.config.models import (
 )
 from shapecli.config.problems import semantic_problems, spatial_problems, target_problems
 from shapecli.config.resolve import resolve
-from shapecli.config.search import free_values
 from shapecli.errors import TaskError, TaskIssue
 from shapecli.synth.task import Task
 from shapecli.targets.stability import stability_contact

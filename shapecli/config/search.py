@@ -15,12 +15,18 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+from shapecli.config.free import SEARCH_KEY, free_values
 from shapecli.config.lines import format_path
+from shapecli.config.load import load_text
 from shapecli.errors import TaskError, TaskIssue
 
-__all__ = ["FreeParameter", "SearchSpace", "free_values", "load_search_space"]
+__all__ = [
+    "FreeParameter",
+    "SearchSpace",
+    "free_values",
+    "load_search_space",
+]  # free_values: free.py's
 
-SEARCH_KEY = "search"
 # where `search: auto` knows the range: the start of a family or grasp within the travel
 AUTO_FROM_TRAVEL = {"start_deg": "travel_deg", "start": "travel"}
 
@@ -74,8 +80,6 @@ class SearchSpace:
     def task_at(self, values):
         """The resolved task at ``values`` (:class:`shapecli.errors.TaskError` where these
         values make the file invalid, located in the original file's lines)."""
-        from shapecli.config.load import load_text
-
         return load_text(self.text_at(values), self.source)
 
     def midpoint(self) -> list[float]:
@@ -115,17 +119,6 @@ def _nodes(node, prefix: tuple, out: dict) -> None:
     elif isinstance(node, yaml.SequenceNode):
         for i, item in enumerate(node.value):
             _nodes(item, prefix + (i,), out)
-
-
-def free_values(data, prefix: tuple = ()) -> list[tuple[tuple, object]]:
-    """Every ``{search: ...}`` mapping in parsed YAML data: (path, what follows search)."""
-    if isinstance(data, dict):
-        if SEARCH_KEY in data:
-            return [(prefix, data)]
-        return [hit for k, v in data.items() for hit in free_values(v, prefix + (k,))]
-    if isinstance(data, list):
-        return [hit for i, v in enumerate(data) for hit in free_values(v, prefix + (i,))]
-    return []
 
 
 def _travel(data: dict, key: str):

@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from shapecli.export.labels import Occupancy, place
+
 __all__ = ["FONT_FAMILY", "MIN_FONT", "SVG_DECIMALS", "USER_UNITS", "to_svg", "to_svg_assembly"]
 
 SVG_DECIMALS = 7
@@ -48,7 +50,6 @@ def to_svg(part, name: str, units: str, annotations=()) -> str:
 
 def _labels(parts, annotations, size: float, mark: float, frame):
     """Each annotation's label placed clear of the parts' lines, the marks and each other."""
-    from shapecli.export.labels import Occupancy, place
 
     occ = Occupancy(0.15 * size)
     for _, part in parts:

@@ -15,8 +15,9 @@ from __future__ import annotations
 import math
 import textwrap
 
+from shapecli.sim.hand import fingers_meet, hand_objects, hand_spec, hand_torque
 from shapecli.sim.planar import PlanarGripper, gripper_spec, planar_objects, stall_torque
-from shapecli.sim.world import SimSettings
+from shapecli.sim.world import SimSettings, metres_per_unit
 
 __all__ = ["PLANAR_UP", "gripper_mjcf", "hand_mjcf"]
 
@@ -67,8 +68,6 @@ def hand_mjcf(design: dict, settings: SimSettings | None = None) -> bytes:
     each driven from the motor's shaft through a spring (thesis §8: one motor, compliantly
     coupled); the stall torque gives the settings' grip force at the first sampled
     object's centre."""
-    from shapecli.sim.hand import fingers_meet, hand_objects, hand_spec, hand_torque
-    from shapecli.sim.world import metres_per_unit
 
     settings = settings or SimSettings()
     objects = hand_objects(design)

@@ -17,8 +17,10 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from shapecli.sim.drive import solid_inertial
+from shapecli.sim.hand import finger_pieces, hand_finger, hand_objects, hand_torque
 from shapecli.sim.planar import PlanarGripper, finger_origin, planar_objects, stall_torque
-from shapecli.sim.world import SimSettings
+from shapecli.sim.world import SimSettings, metres_per_unit
+from shapecli.targets.mlab_hand import rz
 
 __all__ = ["gripper_urdf", "hand_urdf"]
 
@@ -157,10 +159,6 @@ def hand_urdf(design: dict, settings: SimSettings | None = None) -> dict:
     and 2 mimic finger 0), each finger's solid as its visual and inertia, the convex
     pieces ``simulate`` collides with as its collision."""
     import trimesh
-
-    from shapecli.sim.hand import finger_pieces, hand_finger, hand_objects, hand_torque
-    from shapecli.sim.world import metres_per_unit
-    from shapecli.targets.mlab_hand import rz
 
     settings = settings or SimSettings()
     name, hand, mech = design["name"], design["hand"], design["mechanism"]

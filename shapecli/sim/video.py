@@ -16,7 +16,7 @@ import os
 import numpy as np
 
 from shapecli.errors import RenderError
-from shapecli.sim.world import SimSettings
+from shapecli.sim.world import SimSettings, metres_per_unit
 
 __all__ = ["Recorder", "grasp_video", "use_offscreen_gl"]
 
@@ -116,7 +116,6 @@ def _why(error: Exception) -> str:
 def grasp_video(design: dict, simulate, model, item: dict, settings: SimSettings) -> bytes:
     """One item of :func:`shapecli.sim.simulation_plan` simulated again, recorded: a GIF
     seen from above the plane (a gripper) or from beside the palm (the hand)."""
-    from shapecli.sim.world import metres_per_unit
 
     s = metres_per_unit(design["units"])
     centre = np.zeros(3)
