@@ -19,6 +19,7 @@ __all__ = [
     "ConflictingFamilies",
     "SelfIntersection",
     "ConflictingLoci",
+    "DesignFileError",
     "ExportError",
     "FirstContactError",
     "LinkageError",
@@ -174,6 +175,18 @@ class ConflictingLoci(_ContextError):
 class ExportError(ShapeError):
     """An export that cannot be written: a format that does not apply to the design, or
     one whose optional package is not installed."""
+
+
+class DesignFileError(ShapeError):
+    """A design file that cannot be read: not JSON, not a design, from a newer shapecli, or
+    missing a section every reader needs (``key``: its top-level key, empty for the
+    whole file)."""
+
+    def __init__(self, source: str, key: str, message: str, newer: bool = False) -> None:
+        where = f"{key}: " if key else ""
+        what = "" if newer else "not a shapecli design file: "
+        super().__init__(f"{source}: {what}{where}{message}")
+        self.source, self.key = source, key
 
 
 class FirstContactError(ShapeError):

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 from typing import Annotated
@@ -17,8 +16,9 @@ from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_js
 from shapecli.cli.root import EXIT_CHECK_FAILED, app
 from shapecli.cli.tables import first_contact_table, hand_contact_table, whole_part_line
 from shapecli.config import design_mechanism, design_part_model
+from shapecli.design.file import read_design
 from shapecli.design.part import clearance_of_part
-from shapecli.errors import ShapeError
+from shapecli.errors import DesignFileError, ShapeError
 
 
 @app.command()
@@ -44,8 +44,12 @@ def check(
 
     source = str(design_file)
     try:
-        design = json.loads(design_file.read_text(encoding="utf-8"))
-        if isinstance(design, dict) and design.get("hand") is not None:
+        record = read_design(design_file)
+    except DesignFileError as e:
+        raise fail(str(e)) from None
+    design = record.data
+    try:
+        if record.is_hand:
             _report_hand_check(
                 source,
                 design,

@@ -3,7 +3,6 @@ hand."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Annotated
 
@@ -21,8 +20,9 @@ from shapecli.cli.options import (
 )
 from shapecli.cli.root import app
 from shapecli.config import EXPORT_FORMATS, design_part_model
-from shapecli.errors import ShapeError
-from shapecli.export import is_hand_design, part_for_design
+from shapecli.design.file import read_design
+from shapecli.errors import DesignFileError, ShapeError
+from shapecli.export import part_for_design
 from shapecli.export.formats import FORMATS
 from shapecli.export.units import has_ocp
 from shapecli.sim import has_mujoco
@@ -105,18 +105,18 @@ def export(
 
     source = str(design_file)
     try:
-        design = json.loads(design_file.read_text(encoding="utf-8"))
-        hand = is_hand_design(design)
-        if hand:
-            part_model = None
-            asked = ["stl", "step"] if has_ocp() else ["stl"]
-            design["surface"], design["mechanism"], design["units"], design["name"]
-        else:
-            part_model = design_part_model(design)
-            asked = design.get("export", {}).get("formats") or list(EXPORT_FORMATS)
-            design["profile"], design["mechanism"], design["units"], design["name"]
-    except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
-        raise fail(f"{source}: not a shapecli design file ({e})") from None
+        record = read_design(design_file)
+    except DesignFileError as e:
+        raise fail(str(e)) from None
+    design, hand = record.data, record.is_hand
+    try:
+        part_model = None if hand else design_part_model(design)
+    except (ValueError, KeyError, TypeError, AttributeError) as e:
+        raise fail(f"{source}: export.part: not a part section ({e})") from None
+    if hand:
+        asked = ["stl", "step"] if has_ocp() else ["stl"]
+    else:
+        asked = design.get("export", {}).get("formats") or list(EXPORT_FORMATS)
     flags = {"svg": svg, "dxf": dxf, "stl": stl, "3mf": three_mf, "step": step, "glb": glb}
     formats = [f for f, on in flags.items() if on] or ([] if mjcf or urdf else asked)
     out_dir = out if out is not None else design_file.parent

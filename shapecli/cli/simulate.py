@@ -17,7 +17,8 @@ from shapecli.cli.root import EXIT_CHECK_FAILED, app
 from shapecli.cli.stability import simulated_lines, simulated_study
 from shapecli.cli.tables import simulation_table
 from shapecli.config import design_part_model
-from shapecli.errors import RenderError, ShapeError
+from shapecli.design.file import read_design
+from shapecli.errors import DesignFileError, RenderError, ShapeError
 from shapecli.plot._mpl import figure_bytes
 from shapecli.plot.simulation import simulation_figure
 from shapecli.plot.stability import stability_figure
@@ -161,13 +162,14 @@ def simulate(
         _stability_task(design_file, out, quiet, json_out)
         return
     try:
-        design = json.loads(design_file.read_text(encoding="utf-8"))
-        hand = design.get("hand") is not None
-        design["mechanism"]["type"], design["units"], design["name"]  # a design file's keys
-        design["surface"] if hand else design["profile"]
-        part_model = None if hand else design_part_model(design)
-    except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
-        raise fail(f"{source}: not a shapecli design file ({e})") from None
+        record = read_design(design_file)
+    except DesignFileError as e:
+        raise fail(str(e)) from None
+    design = record.data
+    try:
+        part_model = None if record.is_hand else design_part_model(design)
+    except (ValueError, KeyError, TypeError, AttributeError) as e:
+        raise fail(f"{source}: export.part: not a part section ({e})") from None
     overrides = {"friction": friction, "palm_friction": friction, "grip_force": grip}
     try:
         settings = settings_of(
