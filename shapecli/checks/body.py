@@ -60,7 +60,7 @@ def finger_body_vertices(surface, part: dict, solid) -> NDArray[np.float64]:
 def body_first_touch(
     mechanism, verts: NDArray, obj, before: NDArray, grid_size: int = tol.FIRST_CONTACT_GRID
 ) -> NDArray:
-    """For each object of ``obj`` (SphereObjects with or without axes, or BoxObjects), the
+    """For each object of ``obj`` (RoundObjects with or without axes, or BoxObjects), the
     first configuration of a ``grid_size`` grid, more than a grid step before ``before``
     (k,; NaN: the whole travel), at which a body vertex enters it (NaN: none does)."""
     from scipy.spatial import cKDTree

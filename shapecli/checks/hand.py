@@ -20,7 +20,7 @@ from shapecli.targets.mlab_hand import BoxObjects, HandGeometry, rz
 __all__ = [
     "HandSetting",
     "PatchFit",
-    "SphereCheck",
+    "HandObjectCheck",
     "first_contact_checks",
     "patch_fit",
     "summary_rows",
@@ -61,12 +61,13 @@ def surface_fit_errors(surface, strips) -> tuple[NDArray, NDArray]:
 
 
 @dataclass(frozen=True)
-class SphereCheck:
-    """One sphere's simulated first contact on finger 0 against its plan."""
+class HandObjectCheck:
+    """One object's (a sphere, an upright or lying cylinder, a pinched prism) simulated first
+    contact on finger 0 against its plan."""
 
     family: str
     grasp: str
-    radius: float
+    size: float  # a sphere's or a cylinder's radius, a prism's side
     centre: NDArray[np.float64]
     sampled: bool
     t: float
@@ -103,7 +104,7 @@ class SphereCheck:
             "type": self.kind or ("sphere" if self.axis is None else "cylinder"),
             **({} if self.axis is None or self.kind else {"axis": self.axis.tolist()}),
             "center": self.centre.tolist(),
-            ("side" if self.kind == "prism" else "radius"): self.radius,
+            ("side" if self.kind == "prism" else "radius"): self.size,
             **self.extra,
             "sampled": self.sampled,
             "ok": self.ok,
@@ -119,7 +120,7 @@ class SphereCheck:
         }
 
 
-def summary_rows(checks: list[SphereCheck]) -> list[dict]:
+def summary_rows(checks: list[HandObjectCheck]) -> list[dict]:
     """Per strip: objects checked, failures, worst errors (NaN-safe: a never-touched object
     counts as failed and does not hide the others' errors)."""
 
@@ -174,37 +175,37 @@ def patch_fit(surface, patch) -> PatchFit:
     return PatchFit(patch, float(normal.max()), float(np.abs(on[:, 0] - pts[:, 0]).max()))
 
 
-def _sector_overrun_deg(task, verts: NDArray, t: float, side: float | None = None) -> float:
+def _sector_overrun_deg(setting, verts: NDArray, t: float, side: float | None = None) -> float:
     """How far (deg) finger 0's working surface (``verts`` (n, 3) at t = 0) at
     configuration t reaches past its own sector of the palm (|azimuth| <= 180 deg /
     fingers; with ``side`` +-1 only towards that side's neighbour): where it does, the
     identical fingers beside it, turned by the same t, can collide with it (0: clear)."""
 
-    fingers = task.fingers
+    fingers = setting.fingers
     if fingers == 1 or not math.isfinite(t):
         return 0.0
-    X = apply(task.mechanism.pose(t), verts)
+    X = apply(setting.mechanism.pose(t), verts)
     azimuth = np.arctan2(X[:, 1], X[:, 0])
     azimuth = np.abs(azimuth) if side is None else side * azimuth
     return float(max(0.0, np.degrees(azimuth).max() - 180.0 / fingers))
 
 
-def first_contact_checks(task, surface, body=None) -> list[SphereCheck]:
-    """Finger 0 closed on every object of ``task.objects`` (``task``: a :class:`HandSetting`).
+def first_contact_checks(setting, surface, body=None) -> list[HandObjectCheck]:
+    """Finger 0 closed on every object of ``setting.objects`` (a :class:`HandSetting`).
 
     With ``body`` (:func:`shapecli.checks.body.finger_body`: the finger solid and points on
     its boundary) an object the rest of the part reaches first fails, and where a closed
     finger leaves its sector of the palm the fingers' solids are intersected (a collision
     fails); without it leaving the sector fails (the conservative screen)."""
-    checks = _surface_checks(task, surface)
+    checks = _surface_checks(setting, surface)
     if body is None:
         return [_fail_on_sector(c) for c in checks]
     solid, points = body
-    checks = _body_checks(task, points, checks)
-    return _collision_checks(task, solid, checks)
+    checks = _body_checks(setting, points, checks)
+    return _collision_checks(setting, solid, checks)
 
 
-def _fail_on_sector(check: SphereCheck) -> SphereCheck:
+def _fail_on_sector(check: HandObjectCheck) -> HandObjectCheck:
 
     overrun = check.extra.get("sector_overrun_deg", 0.0)
     if not check.ok or not overrun > 0.0:
@@ -213,11 +214,11 @@ def _fail_on_sector(check: SphereCheck) -> SphereCheck:
     return replace(check, ok=False, reason=_sector_reason(overrun, neighbour))
 
 
-def _finger_configurations(task, checks: list[SphereCheck], k: int) -> list[float]:
+def _finger_configurations(setting, checks: list[HandObjectCheck], k: int) -> list[float]:
     """Each finger's configuration when closed on the object of ``checks[k]``: its own
     strip's first touch where the grasp has one per finger ("NAME.fingerJ"), a pinch's
     finger 0 where it first touches the prism (t_min if it misses), else the same t."""
-    fingers = task.fingers
+    fingers = setting.fingers
     check = checks[k]
     base, _, own = check.family.rpartition(".finger")
     if not (base and own.isdigit()):
@@ -230,25 +231,25 @@ def _finger_configurations(task, checks: list[SphereCheck], k: int) -> list[floa
             out.append(mine[index].t)
         elif check.kind == "prism":
             f0 = check.extra.get("finger0")
-            out.append(math.radians(f0["t_deg"]) if f0 else task.mechanism.travel[0])
+            out.append(math.radians(f0["t_deg"]) if f0 else setting.mechanism.travel[0])
         else:
             out.append(check.t)
     return out
 
 
-def _collision_checks(task, solid, checks: list[SphereCheck]) -> list[SphereCheck]:
+def _collision_checks(setting, solid, checks: list[HandObjectCheck]) -> list[HandObjectCheck]:
     """Where the sector screen flags a closed finger, intersect the fingers' solids at
     their configurations: an overlap of more than ``COLLISION_VOLUME_REL`` x size^3 fails."""
 
-    fingers = task.fingers
-    limit = tol.COLLISION_VOLUME_REL * task.size**3
+    fingers = setting.fingers
+    limit = tol.COLLISION_VOLUME_REL * setting.size**3
     out = list(checks)
     for k, c in enumerate(checks):
         if not c.ok or not c.extra.get("sector_overrun_deg", 0.0) > 0.0 or fingers == 1:
             continue
-        ts = _finger_configurations(task, checks, k)
+        ts = _finger_configurations(setting, checks, k)
         placed = [
-            _placed(solid, task.mechanism, t, 2 * math.pi * j / 3)
+            _placed(solid, setting.mechanism, t, 2 * math.pi * j / 3)
             for j, t in enumerate(ts)
             if math.isfinite(t)
         ]
@@ -264,7 +265,7 @@ def _collision_checks(task, solid, checks: list[SphereCheck]) -> list[SphereChec
                 ok=False,
                 reason=(
                     f"closed on it, fingers {pair[0]} and {pair[1]} overlap ({worst:.3g} "
-                    f"{'cubic units' if not task.units else task.units + '^3'}): they collide"
+                    f"{'cubic units' if not setting.units else setting.units + '^3'}): they collide"
                 ),
             )
     return out
@@ -279,7 +280,7 @@ def _placed(solid, mechanism, t: float, phi: float):
     return solid.transform(M.tolist())
 
 
-def _body_checks(task, body: NDArray, checks: list[SphereCheck]) -> list[SphereCheck]:
+def _body_checks(setting, body: NDArray, checks: list[HandObjectCheck]) -> list[HandObjectCheck]:
     """Fail the objects that the finger's body (:mod:`shapecli.checks.body`) enters before
     its working surface touches them."""
 
@@ -287,10 +288,10 @@ def _body_checks(task, body: NDArray, checks: list[SphereCheck]) -> list[SphereC
     index = {}
     for k, c in enumerate(checks):
         index.setdefault(c.family, []).append(k)
-    for obj in task.objects:
+    for obj in setting.objects:
         ks = index.get(obj.family, [])
         before = np.array([checks[k].t for k in ks])
-        early = body_first_touch(task.mechanism, body, obj, before, task.grid)
+        early = body_first_touch(setting.mechanism, body, obj, before, setting.grid)
         for k, tb in zip(ks, early, strict=True):
             if math.isfinite(tb) and checks[k].ok:
                 t = checks[k].t
@@ -306,19 +307,24 @@ def _body_checks(task, body: NDArray, checks: list[SphereCheck]) -> list[SphereC
     return out
 
 
-def _surface_checks(task, surface) -> list[SphereCheck]:
+def _surface_checks(setting, surface) -> list[HandObjectCheck]:
 
     out = []
     limit = tol.FIRST_CONTACT_3D_NORMAL_DEG
     sector_verts = surface.grid(*tol.FIRST_CONTACT_3D_COARSE)[0].reshape(-1, 3)
-    boxes = [o for o in task.objects if isinstance(o, BoxObjects)]
+    boxes = [o for o in setting.objects if isinstance(o, BoxObjects)]
     if boxes:
-        out += _pinch_checks(task, surface, boxes, sector_verts)
-    for obj in task.objects:
+        out += _pinch_checks(setting, surface, boxes, sector_verts)
+    for obj in setting.objects:
         if isinstance(obj, BoxObjects):
             continue
         touch = first_touch_spheres(
-            task.mechanism, surface, obj.centres, obj.radii, axes=obj.axes, grid_size=task.grid
+            setting.mechanism,
+            surface,
+            obj.centres,
+            obj.radii,
+            axes=obj.axes,
+            grid_size=setting.grid,
         )
         for i in range(len(obj.radii)):
             t = float(touch.t[i])
@@ -331,19 +337,19 @@ def _surface_checks(task, surface) -> list[SphereCheck]:
                 pe = float(np.linalg.norm(touch.point[i] - obj.planned_points[i]))
             else:
                 ne = tc = pe = math.nan
-            overrun = _sector_overrun_deg(task, sector_verts, t)
+            overrun = _sector_overrun_deg(setting, sector_verts, t)
             reason = _unreached(
                 "sphere" if obj.axes is None else "cylinder", bool(touch.overlapping[i]), t
             )
             if not reason and (
-                ne > limit or tc > limit or pe > tol.SURFACE_POSITION_REL * task.size
+                ne > limit or tc > limit or pe > tol.SURFACE_POSITION_REL * setting.size
             ):
                 reason = (
                     f"first touched {pe:.3g} from the planned point, normal {ne:.3g} deg off "
                     f"the plan and {tc:.3g} deg off the centre (limit {limit:g} deg)"
                 )
             out.append(
-                SphereCheck(
+                HandObjectCheck(
                     obj.family,
                     obj.grasp,
                     float(obj.radii[i]),
@@ -390,7 +396,7 @@ def _sector_reason(overrun: float, neighbour: str) -> str:
 _FACES = ("+x", "-x", "+y", "-y", "+z", "-z")  # first_touch_boxes' face order, prism axes
 
 
-def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
+def _pinch_checks(setting, surface, boxes, sector_verts) -> list[HandObjectCheck]:
     """Fingers 1 and 2 closed on every prism (each as finger 0 on the turned prism), the
     two contact normals' opposition in W, and what finger 0 does: closed on the same
     prism, where it first touches it (or that it misses it within its travel)."""
@@ -399,7 +405,7 @@ def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
     limit = tol.FIRST_CONTACT_3D_NORMAL_DEG
     touches = {
         o.family: first_touch_boxes(
-            task.mechanism, surface, o.centres, o.half_sizes, o.box_axes, task.grid
+            setting.mechanism, surface, o.centres, o.half_sizes, o.box_axes, setting.grid
         )
         for o in boxes
     }
@@ -412,7 +418,7 @@ def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
     world_centres = first.centres @ Rz.T
     world_axes = np.einsum("ij,kjl->kil", Rz, first.box_axes)
     finger0 = first_touch_boxes(
-        task.mechanism, surface, world_centres, first.half_sizes, world_axes, task.grid
+        setting.mechanism, surface, world_centres, first.half_sizes, world_axes, setting.grid
     )
     out = []
     for o in boxes:
@@ -434,7 +440,7 @@ def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
             # the finger beside it at the same configuration is the other pinching finger
             # (finger 1's is on its +y side, finger 2's on its -y side)
             side = 1.0 if o.finger == 1 else -1.0
-            overrun = _sector_overrun_deg(task, sector_verts, t, side)
+            overrun = _sector_overrun_deg(setting, sector_verts, t, side)
             t0 = float(finger0.t[i])
             extra = {
                 "finger": o.finger,
@@ -450,7 +456,7 @@ def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
                 ),
             }
             reason = _unreached("prism", bool(touch.overlapping[i]), t)
-            off = ne > limit or pe > tol.SURFACE_POSITION_REL * task.size or not opp <= limit
+            off = ne > limit or pe > tol.SURFACE_POSITION_REL * setting.size or not opp <= limit
             if not reason and off:
                 reason = (
                     f"first touched {pe:.3g} from the planned point ({extra['face']} face), "
@@ -458,7 +464,7 @@ def _pinch_checks(task, surface, boxes, sector_verts) -> list[SphereCheck]:
                     f"other finger's (limit {limit:g} deg)"
                 )
             out.append(
-                SphereCheck(
+                HandObjectCheck(
                     o.family,
                     o.grasp,
                     float(o.sides[i]),

@@ -134,12 +134,12 @@ class HandMargin:
 
 
 def _describe(c) -> str:
-    return f"{c.grasp} {'side' if c.kind == 'prism' else 'r'} = {c.radius:.4g} ({c.family})"
+    return f"{c.grasp} {'side' if c.kind == 'prism' else 'r'} = {c.size:.4g} ({c.family})"
 
 
 def hand_margin(mechanism, surface, checks, size: float) -> HandMargin:
     """The margin of a hand finger closed on ``checks``
-    (:class:`shapecli.checks.hand.SphereCheck`, points in finger 0's frame at their
+    (:class:`shapecli.checks.hand.HandObjectCheck`, points in finger 0's frame at their
     configurations): the check's slack and the contacts' distance inside the outline."""
     reached = [c for c in checks if math.isfinite(c.t) and np.all(np.isfinite(c.point))]
     if not reached:

@@ -20,14 +20,14 @@ from shapecli.checks.body import finger_body
 from shapecli.checks.grasp import GripperGeometry, ObjectCheck, check_objects
 from shapecli.checks.hand import HandSetting, first_contact_checks
 from shapecli.geometry.surface import HeightSurface
-from shapecli.targets.mlab_hand import BoxObjects, SphereObjects
+from shapecli.targets.mlab_hand import BoxObjects, RoundObjects
 from shapecli.targets.objects import ObjectInstance
 
 __all__ = ["check_design_file", "check_hand_design_file"]
 
 
 def _objects(targets: list) -> list:
-    """SphereObjects / BoxObjects per strip from the file's object instances."""
+    """RoundObjects / BoxObjects per strip from the file's object instances."""
 
     out = []
     for target in targets:
@@ -58,7 +58,7 @@ def _objects(targets: list) -> list:
             )
         else:
             out.append(
-                SphereObjects(
+                RoundObjects(
                     target["name"],
                     grasp,
                     col("center"),
@@ -74,7 +74,7 @@ def _objects(targets: list) -> list:
 
 
 def check_hand_design_file(design: dict, mechanism) -> list:
-    """The first-contact checks (:class:`shapecli.checks.hand.SphereCheck`) of a hand
+    """The first-contact checks (:class:`shapecli.checks.hand.HandObjectCheck`) of a hand
     design, re-run from the file with finger 0's joint ``mechanism`` (built from the file's
     ``mechanism`` section).
 

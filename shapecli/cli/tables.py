@@ -192,7 +192,7 @@ def hand_contact_table(checks, u: str, verbose: bool = False) -> list[str]:
     for c in shown[: None if verbose else 5]:
         what = "side" if c.kind == "prism" else "r"
         lines.append(
-            f"    {'OK  ' if c.ok else 'FAIL'} {c.family}, {what} = {c.radius:.6g} {u}: "
+            f"    {'OK  ' if c.ok else 'FAIL'} {c.family}, {what} = {c.size:.6g} {u}: "
             + (c.reason or "as planned")
         )
     if not verbose and len(shown) > 5:

@@ -108,7 +108,7 @@ class HandDesign:
                     "",
                     f"{len(failed)} of {len(self.first_contact)} objects fail their first "
                     f"contact; first: {first.grasp} {'side' if first.kind == 'prism' else 'r'}"
-                    f" = {first.radius:.6g}: {first.reason}",
+                    f" = {first.size:.6g}: {first.reason}",
                 )
             )
         return out

@@ -62,7 +62,7 @@ def _object_grid(check, turn: np.ndarray, reach: float) -> np.ndarray:
     W; a cylinder drawn ``reach`` either side of its centre); a prism as its six faces'
     corners (6, 4, 3)."""
     c = turn @ check.centre
-    r = check.radius
+    r = check.size
     if check.kind == "prism":
         half = np.asarray(check.extra["half_sizes"])
         axes = turn @ np.asarray(check.extra["box_axes"])  # columns, in W
@@ -130,7 +130,7 @@ THESIS_SIZES = {
 def _shown(checks, units: str) -> list[int]:
     """Which of a grasp's checks to draw: the thesis's three sizes where the grasp has them
     and they are among the checked sizes, else the smallest, middle and largest."""
-    sizes = np.array([c.radius for c in checks])
+    sizes = np.array([c.size for c in checks])
     thesis = THESIS_SIZES.get(checks[0].grasp) if units == "in" else None
     if thesis is not None:
         picks = [int(np.argmin(np.abs(sizes - v))) for v in thesis]
@@ -252,7 +252,7 @@ def grasp_renders(task, design, finger_mesh=None, only=None) -> dict:
             ok = all(by_finger[k][i].ok for k in by_finger)
             size = "side" if check.kind == "prism" else "r"
             ax.set_title(
-                f"{check.grasp}, {size} = {check.radius:.4g} {design.units}: "
+                f"{check.grasp}, {size} = {check.size:.4g} {design.units}: "
                 f"{'OK' if ok else 'FAIL'}",
                 fontsize=9,
             )

@@ -25,7 +25,7 @@ __all__ = [
     "BoxObjects",
     "HandGeometry",
     "HandPlan",
-    "SphereObjects",
+    "RoundObjects",
     "along_radius",
     "enveloping_spheres",
     "fingertip_cylinders",
@@ -110,7 +110,7 @@ def fingertip_spheres(radii: NDArray, height: float = 2.2, psi_deg: float = -15.
 
 
 @dataclass(frozen=True)
-class SphereObjects:
+class RoundObjects:
     """The spheres that check one grasp family on finger 0, 4x denser than its samples:
     centres (k, 3), radii (k,), the planned contact points and normals (k, 3), and which
     are samples."""
@@ -168,7 +168,7 @@ class HandPlan:
 
     families: list
     starts: list[float]
-    objects: list[SphereObjects]
+    objects: list[RoundObjects]
     crowns: list = None  # per family: curvature across its strip (pinch), or None
     patches: list = None  # explicit patches: (name, points (m, k, 3), normals, start)
     seconds: float = 0.0  # how long planning took (the "targets" stage)
@@ -223,7 +223,7 @@ def plan_hand(model) -> HandPlan:
             if grasp.type == "prismatic_fingertip"
             else None
         )
-        objects.append(SphereObjects(name, grasp.type, centres, radii, pp, nn, sampled, axes))
+        objects.append(RoundObjects(name, grasp.type, centres, radii, pp, nn, sampled, axes))
     patches = []
     for c in model.contacts:  # explicit strips and patches (no objects to close on)
         if c.grid is None:
@@ -336,7 +336,7 @@ def _plan_prismatic_enveloping(grasp, name, families, starts, objects, shared=No
         fam = f"{name}.finger{finger}"
         pp, nn, centres, axes = lying_cylinders(radii, grasp, finger)
         objects.append(
-            SphereObjects(fam, grasp.type, centres, radii, pp, nn, sampled, axes, finger=finger)
+            RoundObjects(fam, grasp.type, centres, radii, pp, nn, sampled, axes, finger=finger)
         )
         if finger == 0 and shared is not None:
             continue
@@ -361,7 +361,7 @@ def hand_size(plan: HandPlan, joint_point) -> float:
 
 
 def screen_objects(objects: list) -> list:
-    """The objects of each family (:class:`SphereObjects`, :class:`BoxObjects`) that are
+    """The objects of each family (:class:`RoundObjects`, :class:`BoxObjects`) that are
     samples, and every object between the first two and the last two samples: what the
     design search screens a hand on. (At a range's ends the contact is most sensitive: the
     cradle osculates the smallest enveloped sphere, and a touch between its first samples
