@@ -1,0 +1,39 @@
+"""Tolerances of the physics check (MuJoCo), each with the reason for its value (see
+:mod:`shapecli.tolerances`)."""
+
+__all__ = [
+    "SIM_SETTLED_REL",
+    "SIM_MOVED_REL",
+    "SIM_SETTLE_CHUNK_S",
+    "SIM_SETTLE_MAX",
+    "SIM_HELD_SHARE",
+    "SIM_LIFT_REACHED_REL",
+    "SIM_PLACED_OVERLAP_REL",
+]
+
+# The physics check (shapecli.sim): an object rests once it moves less than 1e-3 of its
+# radius per second (and turns less than 1e-3 rad/s), looked at every 0.05 s from the
+# closing time on, for at most 5 closing times (a disk jammed off its plan by friction
+# creeps on at ~1e-2 r/s and is waited for); it is still where it was placed until it has
+# moved 1e-3 of its radius (a first touch after that is another finger's push, not the
+# plan's); a hold keeps it when every finger still touches it over the hold's last fifth
+# (a contact between a mesh piece and the object can flicker off for a single step).
+SIM_SETTLED_REL = 1e-3
+
+SIM_MOVED_REL = 1e-3
+
+SIM_SETTLE_CHUNK_S = 0.05
+
+SIM_SETTLE_MAX = 5
+
+SIM_HELD_SHARE = 0.2
+
+# A lifted disk (shapecli.sim.lift) has reached its planned lift when it rests within 2 % of
+# its radius of it: the quality bar for a settled contact, in the lift's one coordinate.
+SIM_LIFT_REACHED_REL = 0.02
+
+# An object placed where it overlaps a finger or the palm by more than 2 % of its radius
+# (the open hand's fingers, a turned long object) is not simulated: MuJoCo would throw it
+# out of the overlap, not grasp it. An object resting on the palm, as planned, overlaps it
+# by the contact's margin only (~1e-4 of the radius).
+SIM_PLACED_OVERLAP_REL = 0.02

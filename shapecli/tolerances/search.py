@@ -1,0 +1,33 @@
+"""Tolerances of the task file and the design search, each with the reason for its value (see
+:mod:`shapecli.tolerances`)."""
+
+__all__ = [
+    "NORMAL_MIN_NORM",
+    "NORMAL_FLIP_COS",
+    "TRAVEL_MIN_SPAN",
+    "SEARCH_PART_STEP_REL",
+    "SEARCH_CONTACT_GRID",
+]
+
+# A normal given in a task file is unit-able only if its length exceeds this (task files
+# give directions like [0, 1]; anything shorter than 1e-9 is a typo or a zero vector).
+NORMAL_MIN_NORM = 1e-9
+
+# Two consecutive normals of a family whose cosine is below this point in nearly opposite
+# directions: interpolating between them passes through zero length.
+NORMAL_FLIP_COS = -0.9
+
+# A travel shorter than this (radians for angular mechanisms, fraction of the task size for
+# lengths) is degenerate: the mechanism does not move.
+TRAVEL_MIN_SPAN = 1e-9
+
+# The design search screens a candidate's whole part on a coarser sweep: its vertices move
+# by at most this (of the task's size) between the configurations checked (the full check:
+# a quarter of PART_OBJECT_SLACK_REL). An overlap missed between them is caught when the
+# best candidates are verified in full.
+SEARCH_PART_STEP_REL = 2e-3
+
+# The search screens a hand's first touches on this many configurations (the full check:
+# FIRST_CONTACT_GRID): a touch that starts and ends between two of them can be missed by
+# the screen, never by the verification of the best candidates.
+SEARCH_CONTACT_GRID = 128
