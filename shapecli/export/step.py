@@ -28,6 +28,7 @@ __all__ = [
     "to_step_mesh",
     "STEP_FIT_REL",
     "fit_working_edge",
+    "read_step_shape",
     "step_solids",
 ]
 
@@ -311,13 +312,10 @@ def _write(shape, name: str, units: str, parts=None) -> bytes:
     return data
 
 
-def step_solids(data: bytes, units: str = "mm"):
-    """Read STEP bytes back with OCP: (solids, volume in ``units``^3, valid)."""
-    from OCP.BRepCheck import BRepCheck_Analyzer
+def read_step_shape(data: bytes, units: str = "mm"):
+    """STEP bytes read back with OCP's reader, its coordinates in ``units``."""
     from OCP.Interface import Interface_Static
     from OCP.STEPControl import STEPControl_Reader
-    from OCP.TopAbs import TopAbs_SOLID
-    from OCP.TopExp import TopExp_Explorer
 
     _quiet()
     # the first reader of a process initialises the STEP parameters to their defaults
@@ -330,9 +328,18 @@ def step_solids(data: bytes, units: str = "mm"):
     try:
         reader.ReadFile(tmp)
         reader.TransferRoots()
-        shape = reader.OneShape()
+        return reader.OneShape()
     finally:
         os.unlink(tmp)
+
+
+def step_solids(data: bytes, units: str = "mm"):
+    """Read STEP bytes back with OCP: (solids, volume in ``units``^3, valid)."""
+    from OCP.BRepCheck import BRepCheck_Analyzer
+    from OCP.TopAbs import TopAbs_SOLID
+    from OCP.TopExp import TopExp_Explorer
+
+    shape = read_step_shape(data, units)
     explorer = TopExp_Explorer(shape, TopAbs_SOLID)
     solids = 0
     while explorer.More():

@@ -20,7 +20,7 @@ pytestmark = pytest.mark.slow
 pytest.importorskip("OCP")
 
 from shapecli.export import export_files  # noqa: E402
-from shapecli.export.step import STEP_UNITS, _quiet  # noqa: E402
+from shapecli.export.step import read_step_shape  # noqa: E402
 
 # the bar, and the deflection of the STEP's tessellation (mm): its nodes lie on the STEP's
 # faces, its triangles within the deflection of them, so a distance to the tessellation
@@ -31,21 +31,7 @@ MM = {"mm": 1.0, "in": 1.0 / 25.4}  # a millimetre in the part's units
 
 
 def _read(data: bytes, units: str):
-    from OCP.Interface import Interface_Static
-    from OCP.STEPControl import STEPControl_Reader
-
-    _quiet()
-    reader = STEPControl_Reader()  # before the unit: the first reader sets the defaults
-    Interface_Static.SetCVal_s("xstep.cascade.unit", STEP_UNITS[units])
-    fd, path = tempfile.mkstemp(suffix=".step")
-    with os.fdopen(fd, "wb") as fh:
-        fh.write(data)
-    try:
-        reader.ReadFile(path)
-        reader.TransferRoots()
-        return reader.OneShape()
-    finally:
-        os.unlink(path)
+    return read_step_shape(data, units)
 
 
 def _tessellation(shape, deflection: float):
