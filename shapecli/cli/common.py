@@ -14,7 +14,7 @@ from shapecli.cli.options import (
 from shapecli.config import ANGULAR_MECHANISMS, load_task, locate
 from shapecli.errors import ShapeError, TaskError
 from shapecli.export import export_files
-from shapecli.export.formats import file_units
+from shapecli.formats import file_units
 from shapecli.plot._mpl import figure_bytes
 from shapecli.synth.task import Task
 

@@ -23,8 +23,8 @@ from shapecli.config import EXPORT_FORMATS, design_part_model
 from shapecli.design.file import read_design
 from shapecli.errors import DesignFileError, ShapeError
 from shapecli.export import part_for_design
-from shapecli.export.formats import FORMATS
 from shapecli.export.units import has_ocp
+from shapecli.formats import FORMATS
 from shapecli.sim import has_mujoco
 from shapecli.sim.mjcf import gripper_mjcf, hand_mjcf
 from shapecli.sim.urdf import gripper_urdf, hand_urdf

@@ -33,7 +33,7 @@ from shapecli.config.types import (
 )
 from shapecli.config.types import Strict as _Strict
 from shapecli.config.types import direction as _direction
-from shapecli.export.formats import PLANAR_FORMATS
+from shapecli.formats import PLANAR_FORMATS
 
 __all__ = [
     "TaskModel",
@@ -222,7 +222,7 @@ class GraspStabilityModel(_Strict):
 
 GENERATED_STABILITY_FAMILY = "grasp-stability"
 
-EXPORT_FORMATS = PLANAR_FORMATS  # the registry's: shapecli/export/formats.py
+EXPORT_FORMATS = PLANAR_FORMATS  # the registry's: shapecli/formats.py
 
 
 class PartModel(_Strict):

@@ -18,8 +18,8 @@ from shapecli.export.files import (
     family_annotations,
     is_hand_design,
 )
-from shapecli.export.formats import HAND_FORMATS, PLANAR_FORMATS
 from shapecli.export.units import UNIT_SCALE
+from shapecli.formats import HAND_FORMATS, PLANAR_FORMATS
 from shapecli.geometry.part import Part, build_part
 
 __all__ = [

@@ -11,12 +11,12 @@ from __future__ import annotations
 import numpy as np
 
 from shapecli.export.dxf import INSUNITS, write_dxf
-from shapecli.export.formats import ASSEMBLY_FORMATS
 from shapecli.export.mesh import to_trimesh
 from shapecli.export.step import to_step_assembly
 from shapecli.export.svg import to_svg_assembly
 from shapecli.export.threemf import to_3mf_objects
 from shapecli.export.units import UNIT_SCALE
+from shapecli.formats import ASSEMBLY_FORMATS
 from shapecli.geometry.part import Part
 from shapecli.geometry.sweep import assembly_palm
 from shapecli.targets.objects import mirror_point

@@ -15,18 +15,18 @@ from shapecli.export.assembly import (
     has_assembly,
 )
 from shapecli.export.dxf import to_dxf
-from shapecli.export.formats import (
-    ASSEMBLY_FORMATS,
-    FORMATS,
-    HAND_FORMATS,
-    MESH_UNITS,
-)
 from shapecli.export.glb import first_contact_of, to_glb
 from shapecli.export.hand import hand_files
 from shapecli.export.mesh import to_3mf, to_stl, to_trimesh
 from shapecli.export.step import to_step
 from shapecli.export.svg import to_svg
 from shapecli.export.units import UNIT_SCALE, has_ocp
+from shapecli.formats import (
+    ASSEMBLY_FORMATS,
+    FORMATS,
+    HAND_FORMATS,
+    MESH_UNITS,
+)
 from shapecli.geometry.part import Part
 
 
@@ -59,7 +59,7 @@ def _step(part, name, units):
     return to_step(part, name, units)
 
 
-# the writer of each planar part format (the registry, export/formats.py, says which
+# the writer of each planar part format (the registry, shapecli/formats.py, says which
 # formats there are; the GLB is the whole gripper's scene, written by export_files)
 EXPORTERS = {"svg": _svg, "dxf": _dxf, "stl": _stl, "3mf": _3mf, "step": _step}
 
@@ -190,7 +190,7 @@ def export_bytes(
 ) -> bytes:
     """One format's bytes of ``part`` (in ``units``); ``annotations`` (see
     :func:`family_annotations`) only for SVG; STL and 3MF in ``mesh_units`` (default
-    :data:`~shapecli.export.formats.MESH_UNITS`), the 3MF's object named ``label`` (default
+    :data:`~shapecli.formats.MESH_UNITS`), the 3MF's object named ``label`` (default
     ``name``)."""
     if fmt == "svg":
         return _svg(part, name, units, annotations)

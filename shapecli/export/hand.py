@@ -14,11 +14,11 @@ from shapecli import tolerances as tol
 from shapecli.design.part import design_mechanism_of
 from shapecli.errors import ExportError
 from shapecli.export.drawing import drawing_dxf, drawing_svg, finger_views
-from shapecli.export.formats import MESH_UNITS
 from shapecli.export.glb import first_contact_of, to_glb
 from shapecli.export.step_finger import to_step_finger
 from shapecli.export.threemf import to_3mf_objects
 from shapecli.export.units import UNIT_SCALE, has_ocp
+from shapecli.formats import MESH_UNITS
 from shapecli.geometry.finger_solid import finger_solid, hand_assembly, to_trimesh
 from shapecli.geometry.surface import HeightSurface
 

@@ -1,5 +1,5 @@
 """Length units of the exports (which unit each format is written in:
-:mod:`shapecli.export.formats`), and whether the optional STEP writer (OCP) is installed."""
+:mod:`shapecli.formats`), and whether the optional STEP writer (OCP) is installed."""
 
 from __future__ import annotations
 

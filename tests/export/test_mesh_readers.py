@@ -164,7 +164,7 @@ def test_the_hand_glb_is_the_stl_turned_to_y_up(shipped, runner, tmp_path):
 
 def test_every_registered_planar_format_has_a_writer():
     from shapecli.export import EXPORTERS, PLANAR_FORMATS
-    from shapecli.export.formats import FORMATS, file_units
+    from shapecli.formats import FORMATS, file_units
 
     assert set(EXPORTERS) | {"glb"} == set(PLANAR_FORMATS)  # the scene: export_files's
     assert file_units("a.stl", "in") == "mm" and file_units("a.stl", "in", "in") == "in"
