@@ -16,7 +16,7 @@ from shapecli.design import build_design
 from shapecli.design.derive import derived_task
 from shapecli.design.hand import HandDesign
 from shapecli.export import export_files
-from shapecli.export.units import has_ocp
+from shapecli.export.hand import hand_default_formats
 from shapecli.plot.hand import render_files
 from shapecli.synth import synthesize
 from shapecli.synth.task import Task
@@ -65,8 +65,7 @@ def _design_of_derived(task: Task, method: str, interpolation: str, first_contac
 def task_files(task: Task, design, design_dict: dict) -> dict[str, bytes]:
     """The exports the task asks for (a hand: the finger, the assembly and the renders)."""
     if isinstance(design, HandDesign):
-        formats = ("stl", "step") if has_ocp() else ("stl",)  # STEP needs the `step` extra
-        files = export_files(design_dict, None, formats)
+        files = export_files(design_dict, None, hand_default_formats())
         return {**files, **render_files(task, design, design_dict)}
     spec = task.export
     if not spec.formats:

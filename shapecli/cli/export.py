@@ -23,7 +23,7 @@ from shapecli.config import EXPORT_FORMATS, design_part_model
 from shapecli.design.file import read_design
 from shapecli.errors import DesignFileError, ShapeError
 from shapecli.export import part_for_design
-from shapecli.export.units import has_ocp
+from shapecli.export.hand import hand_default_formats
 from shapecli.formats import FORMATS
 from shapecli.sim import has_mujoco
 from shapecli.sim.mjcf import gripper_mjcf, hand_mjcf
@@ -114,7 +114,7 @@ def export(
     except (ValueError, KeyError, TypeError, AttributeError) as e:
         raise fail(f"{source}: export.part: not a part section ({e})") from None
     if hand:
-        asked = ["stl", "step"] if has_ocp() else ["stl"]
+        asked = list(hand_default_formats())
     else:
         asked = design.get("export", {}).get("formats") or list(EXPORT_FORMATS)
     flags = {"svg": svg, "dxf": dxf, "stl": stl, "3mf": three_mf, "step": step, "glb": glb}

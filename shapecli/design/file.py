@@ -20,7 +20,7 @@ from typing import Any
 from shapecli.design.planar import SCHEMA
 from shapecli.errors import DesignFileError
 
-__all__ = ["FORMAT_VERSION", "DesignFile", "design_file_of", "read_design"]
+__all__ = ["FORMAT_VERSION", "DesignFile", "design_file_of", "is_hand_design", "read_design"]
 
 FORMAT_VERSION = int(SCHEMA.rsplit("/", 1)[1])
 _SCHEMA = re.compile(r"shapecli\.design/(\d+)")
@@ -42,6 +42,12 @@ class DesignFile:
     @property
     def is_hand(self) -> bool:
         return self.kind == "hand"
+
+
+def is_hand_design(design: dict) -> bool:
+    """Whether a design file's JSON form is a hand's (spatial finger) rather than a planar
+    part's."""
+    return design.get("hand") is not None
 
 
 def read_design(path: str | Path) -> DesignFile:
@@ -89,7 +95,7 @@ def design_file_of(data: Any, source: str = "<design>") -> DesignFile:
     mechanism = data.get("mechanism")
     if not isinstance(mechanism, dict) or not isinstance(mechanism.get("type"), str):
         raise DesignFileError(source, "mechanism", "expected a mechanism section with its type")
-    kind = "hand" if data.get("hand") is not None else "planar"
+    kind = "hand" if is_hand_design(data) else "planar"
     shape = "surface" if kind == "hand" else "profile"
     if not isinstance(data.get(shape), dict):
         raise DesignFileError(

@@ -10,13 +10,13 @@ and the CLI write the bytes with :func:`shapecli.app.files.write_atomic`. They r
 
 from __future__ import annotations
 
+from shapecli.design.file import is_hand_design
 from shapecli.design.part import part_for_design
 from shapecli.export.files import (
     EXPORTERS,
     export_bytes,
     export_files,
     family_annotations,
-    is_hand_design,
 )
 from shapecli.export.units import UNIT_SCALE
 from shapecli.formats import HAND_FORMATS, PLANAR_FORMATS

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.design.file import is_hand_design
 from shapecli.design.part import design_mechanism_of, part_for_design
 from shapecli.errors import ExportError, PartError
 from shapecli.export.assembly import (
@@ -62,11 +63,6 @@ def _step(part, name, units):
 # the writer of each planar part format (the registry, shapecli/formats.py, says which
 # formats there are; the GLB is the whole gripper's scene, written by export_files)
 EXPORTERS = {"svg": _svg, "dxf": _dxf, "stl": _stl, "3mf": _3mf, "step": _step}
-
-
-def is_hand_design(design: dict) -> bool:
-    """Whether a design file is a hand's (spatial finger) rather than a planar part's."""
-    return design.get("hand") is not None
 
 
 def export_files(

@@ -22,7 +22,13 @@ from shapecli.formats import MESH_UNITS
 from shapecli.geometry.finger_solid import finger_solid, hand_assembly, to_trimesh
 from shapecli.geometry.surface import HeightSurface
 
-__all__ = ["hand_files"]
+__all__ = ["hand_default_formats", "hand_files"]
+
+
+def hand_default_formats() -> tuple[str, ...]:
+    """What synth writes of a hand, and export without a format flag: the finger's STL
+    and, with the ``step`` extra, its STEP."""
+    return ("stl", "step") if has_ocp() else ("stl",)
 
 
 def closed_hand(design: dict, solid, index: int):

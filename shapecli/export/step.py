@@ -30,6 +30,7 @@ __all__ = [
     "fit_working_edge",
     "read_step_shape",
     "step_solids",
+    "step_tessellation",
 ]
 
 STEP_FIT_REL = tol.STEP_FIT_REL
@@ -352,21 +353,28 @@ def _tessellated_volume(shape) -> float:
     """The solid's volume from OCP's own tessellation of it (``STEP_VOLUME_DEFLECTION_REL``),
     read with trimesh: OCP's volume integration (BRepGProp) drifts by percents on planar
     faces bounded by long B-spline edges, its tessellation does not."""
-    import trimesh
     from OCP.Bnd import Bnd_Box
     from OCP.BRepBndLib import BRepBndLib
-    from OCP.BRepMesh import BRepMesh_IncrementalMesh
-    from OCP.StlAPI import StlAPI_Writer
 
     box = Bnd_Box()
     BRepBndLib.Add_s(shape, box)
     lo, hi = box.CornerMin(), box.CornerMax()
     size = max(hi.X() - lo.X(), hi.Y() - lo.Y(), hi.Z() - lo.Z())
-    BRepMesh_IncrementalMesh(shape, tol.STEP_VOLUME_DEFLECTION_REL * size, False, 0.1, True)
+    return float(step_tessellation(shape, tol.STEP_VOLUME_DEFLECTION_REL * size).volume)
+
+
+def step_tessellation(shape, deflection: float):
+    """OCP's own tessellation of a B-rep (within ``deflection`` of its faces, in its
+    units), read as a trimesh: its nodes lie on the faces."""
+    import trimesh
+    from OCP.BRepMesh import BRepMesh_IncrementalMesh
+    from OCP.StlAPI import StlAPI_Writer
+
+    BRepMesh_IncrementalMesh(shape, deflection, False, 0.1, True)
     fd, tmp = tempfile.mkstemp(suffix=".stl")
     os.close(fd)
     try:
         StlAPI_Writer().Write(shape, tmp)
-        return float(trimesh.load(tmp, file_type="stl").volume)
+        return trimesh.load(tmp, file_type="stl")
     finally:
         os.unlink(tmp)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
+from shapecli.design.file import is_hand_design
 from shapecli.errors import PhysicsError
 from shapecli.sim.hand import hand_objects, simulate_hand_object
 from shapecli.sim.lift import lift_items, simulate_lift
@@ -126,7 +127,7 @@ def simulation_plan(design: dict, part_model, settings: SimSettings, objects: st
 
     which = "all" if objects == "all" else "sampled"
 
-    if design.get("hand") is not None:
+    if is_hand_design(design):
         if int(design["hand"].get("fingers", 3)) < 2:
             raise PhysicsError(
                 "simulate: a hand of one finger holds nothing: no finger opposes it, so it "

@@ -15,6 +15,7 @@ import os
 
 import numpy as np
 
+from shapecli.design.file import is_hand_design
 from shapecli.errors import RenderError
 from shapecli.sim.world import SimSettings, metres_per_unit
 
@@ -121,7 +122,7 @@ def grasp_video(design: dict, simulate, model, item: dict, settings: SimSettings
     centre = np.zeros(3)
     centre[: len(item["center"])] = np.asarray(item["center"], dtype=float) * s
     r = float(item["radius"]) * s
-    if design.get("hand") is not None:
+    if is_hand_design(design):
         reach = float(design["hand"]["palm_radius"]) * s
         view = {"lookat": centre, "distance": 4.0 * reach, "azimuth": 150.0, "elevation": -25.0}
     else:

@@ -20,7 +20,7 @@ pytestmark = pytest.mark.slow
 pytest.importorskip("OCP")
 
 from shapecli.export import export_files  # noqa: E402
-from shapecli.export.step import read_step_shape  # noqa: E402
+from shapecli.export.step import read_step_shape, step_tessellation  # noqa: E402
 
 # the bar, and the deflection of the STEP's tessellation (mm): its nodes lie on the STEP's
 # faces, its triangles within the deflection of them, so a distance to the tessellation
@@ -32,20 +32,6 @@ MM = {"mm": 1.0, "in": 1.0 / 25.4}  # a millimetre in the part's units
 
 def _read(data: bytes, units: str):
     return read_step_shape(data, units)
-
-
-def _tessellation(shape, deflection: float):
-    from OCP.BRepMesh import BRepMesh_IncrementalMesh
-    from OCP.StlAPI import StlAPI_Writer
-
-    BRepMesh_IncrementalMesh(shape, deflection, False, 0.1, True)
-    fd, path = tempfile.mkstemp(suffix=".stl")
-    os.close(fd)
-    try:
-        StlAPI_Writer().Write(shape, path)
-        return trimesh.load(path, file_type="stl")
-    finally:
-        os.unlink(path)
 
 
 def _point_triangle(p, a, b, c):
@@ -114,7 +100,7 @@ def _agreement(step: bytes, stl: bytes, units: str):
     in ``units``, the STL in millimetres (the exports' default)."""
     mesh = trimesh.load(io.BytesIO(stl), file_type="stl")
     mesh.apply_scale(MM[units])
-    faces = _tessellation(_read(step, units), DEFLECTION_MM * MM[units])
+    faces = step_tessellation(_read(step, units), DEFLECTION_MM * MM[units])
     exact = 0.8 * BAR_MM * MM[units]  # bounds below this pass as they are
     to_step = _distances(np.asarray(mesh.vertices, dtype=float), faces, exact) / MM[units]
     to_stl = _distances(np.asarray(faces.vertices, dtype=float), mesh, exact) / MM[units]
