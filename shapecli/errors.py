@@ -187,6 +187,10 @@ class DesignFileError(ShapeError):
         what = "" if newer else "not a shapecli design file: "
         super().__init__(f"{source}: {what}{where}{message}")
         self.source, self.key = source, key
+        self._args = (source, key, message, newer)
+
+    def __reduce__(self):  # raised in a worker process, it is pickled back to the parent
+        return type(self), self._args
 
 
 class FirstContactError(ShapeError):

@@ -202,7 +202,7 @@ def run_task(item: BatchItem, out_root: str, export: bool = True) -> TaskResult:
     try:
         task = load_text(item.text, item.source)
         outcome = run(task, Options(export=export))
-        design, as_dict, files = outcome.design, outcome.design_dict, outcome.files
+        design, files = outcome.design, outcome.files
     except TaskError as e:
         result.message = str(e)
     except ShapeError as e:
@@ -214,9 +214,8 @@ def run_task(item: BatchItem, out_root: str, export: bool = True) -> TaskResult:
         if not design.passed:
             failures = [str(d) for d in outcome.diagnostics if d.level == "failure"]
             result.message = "; ".join(failures) or "fails its checks"
-        first = as_dict["checks"]["first_contact"]
-        result.first_contact_checked = len(first)
-        result.first_contact_failed = sum(not c.get("ok", False) for c in first)
+        result.first_contact_checked = len(design.first_contact)
+        result.first_contact_failed = sum(not c.ok for c in design.first_contact)
         result.max_normal_error_deg = _finite(design.max_normal_error_deg)
         result.max_position_error = _finite(design.max_position_error)
         target = Path(out_root) / item.name

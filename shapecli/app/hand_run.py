@@ -90,7 +90,7 @@ def run_hand(task, options):
                     break
                 made.update(render_files(task, design, design_dict, {g}))
             warm.result()
-            name = design_dict["name"]
+            name = design.name
             files[f"{name}.stl"] = mesh.pop(f"{name}.stl")
             if step is not None:
                 files.update(step.result())

@@ -23,6 +23,7 @@ from shapecli.checks.first_contact import (
     first_touch_half_planes,
     first_touch_palm,
 )
+from shapecli.geometry.gripper import GripperLayout, gripper_layout
 from shapecli.geometry.polyline import angle_between, segment_crossings
 from shapecli.geometry.se2 import apply
 from shapecli.targets.objects import (
@@ -49,23 +50,17 @@ class GripperGeometry:
     coplanar: bool = True
 
     @classmethod
-    def from_dict(cls, data: dict | None) -> GripperGeometry:
-        """From design.json's ``gripper`` entry (the task's section with defaults)."""
-        if not data:
+    def from_dict(cls, data: GripperLayout | dict | None) -> GripperGeometry:
+        """From the ``gripper`` section (the task's, with defaults; or its layout)."""
+        layout = gripper_layout(data)
+        if layout is None:
             return cls()
-        palm = data.get("palm")
-        axis = float(data.get("axis_x", 0.0))
-        coplanar = bool(data.get("coplanar", True))
-        if not palm:
+        axis, palm, coplanar = layout.axis_x, layout.palm, layout.coplanar
+        if palm is None:
             return cls(axis_x=axis, coplanar=coplanar)
-        half = palm.get("half_width")
+        half = palm.half_width
         rng = (-math.inf, math.inf) if half is None else (axis - half, axis + half)
-        return cls(
-            axis_x=axis,
-            palm_height=float(palm.get("height", 0.0)),
-            palm_range=rng,
-            coplanar=coplanar,
-        )
+        return cls(axis_x=axis, palm_height=palm.height, palm_range=rng, coplanar=coplanar)
 
 
 @dataclass(frozen=True)

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapecli.checks.grasp import GripperGeometry
+from shapecli.geometry.gripper import gripper_layout
 from shapecli.geometry.se2 import apply, inverse_pose
 
 __all__ = ["HandMargin", "Margin", "hand_margin", "planar_margin"]
@@ -63,10 +64,11 @@ def planar_margin(mechanism, points, gripper, checks, size: float) -> Margin:
     object), for ``gripper`` (design.json's section, or None)."""
     reached = [c for c in checks if math.isfinite(c.t)]
     inf = math.inf
-    if not reached or not gripper:
+    layout = gripper_layout(gripper)
+    if not reached or layout is None:
         return Margin(inf, inf, inf, inf, "")
-    fingers = int(gripper.get("fingers", 2))
-    gripper = GripperGeometry.from_dict(gripper)
+    fingers = layout.fingers
+    gripper = GripperGeometry.from_dict(layout)
     lo, hi = (float(v) for v in mechanism.travel)
     ts = np.array([c.t for c in reached])
     posed = apply(mechanism.pose(ts)[:, None], np.asarray(points, dtype=float)[None])

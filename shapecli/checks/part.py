@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.geometry.gripper import GripperLayout, gripper_layout
 from shapecli.geometry.sweep import outline_and_palm, swept_samples
 from shapecli.targets.objects import Disk
 
@@ -79,7 +80,12 @@ def _turned(section, pose):
 
 
 def part_clearance(
-    mechanism, polygons, gripper: dict | None, checks, size: float, step: float | None = None
+    mechanism,
+    polygons,
+    gripper: GripperLayout | dict | None,
+    checks,
+    size: float,
+    step: float | None = None,
 ) -> list:
     """One :class:`PartClearance` per first-contact check (``checks``: the design's
     :class:`shapecli.checks.grasp.ObjectCheck`) of a part outline (``polygons`` at t = 0).
@@ -87,9 +93,9 @@ def part_clearance(
     at (default a quarter of the object slack; the design search screens coarser)."""
     import manifold3d
 
-    gripper = gripper or {}
+    gripper = gripper_layout(gripper)
     part, axis, vertices, palm = outline_and_palm(polygons, gripper)
-    other = gripper.get("fingers", 1) == 2 and gripper.get("coplanar", True)
+    other = gripper is not None and gripper.fingers_meet
     limit = tol.PART_OVERLAP_REL * size**2
     slack = tol.PART_OBJECT_SLACK_REL * size
     ts = [c.t for c in checks if math.isfinite(c.t)]

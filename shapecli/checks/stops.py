@@ -21,6 +21,7 @@ import numpy as np
 
 from shapecli import tolerances as tol
 from shapecli.geometry.finger_solid import hand_assembly
+from shapecli.geometry.gripper import GripperLayout, gripper_layout
 from shapecli.geometry.sweep import outline_and_palm, swept_samples
 from shapecli.targets.mlab_hand import rz
 
@@ -80,12 +81,14 @@ def _earliest(candidates: dict, ts: np.ndarray, limit: float) -> TravelStop | No
     return TravelStop(t, what, skipped)
 
 
-def planar_stop(mechanism, polygons, gripper: dict | None, size: float) -> TravelStop | None:
+def planar_stop(
+    mechanism, polygons, gripper: GripperLayout | dict | None, size: float
+) -> TravelStop | None:
     """Where a planar part (``polygons`` at t = 0) first meets the palm (the rectangle of
     :func:`~shapecli.geometry.sweep.palm_polygon`, an unbounded one a half-plane) or the
     other finger (the mirror image, when the fingers share a plane) along its travel;
     None when it meets neither. Areas count above ``PART_OVERLAP_REL`` x size^2."""
-    gripper = gripper or {}
+    gripper = gripper_layout(gripper)
     part, axis, vertices, palm = outline_and_palm(polygons, gripper)
 
     def placed(t: float):
@@ -94,7 +97,7 @@ def planar_stop(mechanism, polygons, gripper: dict | None, size: float) -> Trave
     candidates = {}
     if palm is not None:
         candidates["palm"] = lambda t: (placed(t) ^ palm).area()
-    if gripper.get("fingers", 1) == 2 and gripper.get("coplanar", True):
+    if gripper is not None and gripper.fingers_meet:
 
         def other(t: float) -> float:
             here = placed(t)

@@ -10,14 +10,14 @@ import typer
 
 from shapecli.checks.grasp import summarize
 from shapecli.checks.hand import summary_rows
-from shapecli.checks.recheck import check_design_file, check_hand_design_file
 from shapecli.cli.common import angular_design
 from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_json, fail
 from shapecli.cli.root import EXIT_CHECK_FAILED, app
 from shapecli.cli.tables import first_contact_table, hand_contact_table, whole_part_line
 from shapecli.config import design_mechanism, design_part_model
-from shapecli.design.file import read_design
+from shapecli.design.file import DesignFile, read_design
 from shapecli.design.part import clearance_of_part
+from shapecli.design.recheck import check_design_file, check_hand_design_file
 from shapecli.errors import DesignFileError, ShapeError
 
 
@@ -44,22 +44,21 @@ def check(
 
     source = str(design_file)
     try:
-        record = read_design(design_file)
+        design = read_design(design_file)
     except DesignFileError as e:
         raise fail(str(e)) from None
-    design = record.data
     try:
-        if record.is_hand:
+        mechanism = design_mechanism(dict(design.mechanism.spec))
+        if design.is_hand:
             _report_hand_check(
                 source,
                 design,
-                check_hand_design_file(design, design_mechanism(design["mechanism"])),
+                check_hand_design_file(design, mechanism),
                 quiet,
                 json_out,
                 verbose,
             )
             return
-        mechanism = design_mechanism(design["mechanism"])
         checks = check_design_file(design, mechanism)
         part = _part_rows(design, mechanism, checks)
     except ShapeError as e:
@@ -88,15 +87,11 @@ def check(
         if not checks:
             typer.echo(f"{source}: the design has no targets, so there is nothing to close on")
         else:
-            typer.echo(
-                f"{design.get('name', source)}: first-contact check of {len(checks)} objects"
-            )
-            table = first_contact_table(
-                checks, design.get("units", ""), verbose, angular_design(design)
-            )
+            typer.echo(f"{design.name}: first-contact check of {len(checks)} objects")
+            table = first_contact_table(checks, design.units, verbose, angular_design(design))
             typer.echo("\n".join(table))
             if part:
-                typer.echo(whole_part_line(part, design.get("units", "")))
+                typer.echo(whole_part_line(part, design.units))
                 for r in part if verbose else [r for r in part if not r.ok]:
                     typer.echo(f"    {r.target} finger {r.finger} {r.object}: {r.reason or 'OK'}")
     if failed:
@@ -108,24 +103,25 @@ def check(
         )
 
 
-def _part_rows(design: dict, mechanism, checks) -> list:
+def _part_rows(design: DesignFile, mechanism, checks) -> list:
     """The whole part's clearance re-run from the file (a gripper whose every object gets
     its planned first contact, as synth checks it): the part is rebuilt from the file's
     profile and `export.part` dimensions."""
-    if design.get("gripper") is None or any(not c.ok for c in checks):
+    if design.gripper is None or any(not c.ok for c in checks):
         return []
     rows, _ = clearance_of_part(design, design_part_model(design), mechanism, checks)
     return rows
 
 
-def _report_hand_check(source: str, design: dict, checks, quiet, json_out, verbose) -> None:
+def _report_hand_check(source: str, design: DesignFile, checks, quiet, json_out, verbose) -> None:
     """`check` on a hand design: the table, and how the re-run compares with the file."""
 
-    recorded = {
-        (o["family"], i): o.get("t_deg")
-        for t in design.get("targets", [])
-        for i, o in enumerate(t["objects"])
-    }
+    seen_in_file: dict[str, int] = {}
+    recorded = {}
+    for c in design.contacts:
+        i = seen_in_file.get(c.family, 0)
+        seen_in_file[c.family] = i + 1
+        recorded[(c.family, i)] = None if math.isnan(c.t_deg) else c.t_deg
     seen: dict[str, int] = {}
     drift = 0.0
     for c in checks:
@@ -146,9 +142,9 @@ def _report_hand_check(source: str, design: dict, checks, quiet, json_out, verbo
             }
         )
     elif not quiet:
-        u = design.get("units", "")
+        u = design.units
         typer.echo(
-            f"{design.get('name', source)}: first-contact check of {len(checks)} objects "
+            f"{design.name}: first-contact check of {len(checks)} objects "
             f"re-run from the file (first-touch t within {drift:.2g} deg of the file's)"
         )
         typer.echo("\n".join(hand_contact_table(checks, u, verbose)))

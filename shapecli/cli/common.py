@@ -12,6 +12,7 @@ from shapecli.cli.options import (
     fail,
 )
 from shapecli.config import ANGULAR_MECHANISMS, load_task, locate
+from shapecli.design.file import DesignFile
 from shapecli.errors import ShapeError, TaskError
 from shapecli.export import export_files
 from shapecli.formats import file_units
@@ -27,13 +28,19 @@ def load(path: Path) -> Task:
         raise fail(str(e)) from None
 
 
-def angular_design(design: dict) -> bool:
+def angular_design(design: DesignFile) -> bool:
     """Whether a design file's mechanism turns (its t values are angles)."""
-    return design["mechanism"]["type"] in ANGULAR_MECHANISMS
+    return design.mechanism.type in ANGULAR_MECHANISMS
 
 
 def export_or_fail(
-    source: str, design: dict, part_model, formats, units, annotate: bool = False, closed_on=None
+    source: str,
+    design: DesignFile,
+    part_model,
+    formats,
+    units,
+    annotate: bool = False,
+    closed_on=None,
 ) -> dict[str, bytes]:
     """Every requested export of a design, in memory (nothing written if one fails)."""
     try:

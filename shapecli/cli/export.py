@@ -20,7 +20,7 @@ from shapecli.cli.options import (
 )
 from shapecli.cli.root import app
 from shapecli.config import EXPORT_FORMATS, design_part_model
-from shapecli.design.file import read_design
+from shapecli.design.file import DesignFile, read_design
 from shapecli.errors import DesignFileError, ShapeError
 from shapecli.export import part_for_design
 from shapecli.export.hand import hand_default_formats
@@ -105,10 +105,10 @@ def export(
 
     source = str(design_file)
     try:
-        record = read_design(design_file)
+        design = read_design(design_file)
     except DesignFileError as e:
         raise fail(str(e)) from None
-    design, hand = record.data, record.is_hand
+    hand = design.is_hand
     try:
         part_model = None if hand else design_part_model(design)
     except (ValueError, KeyError, TypeError, AttributeError) as e:
@@ -116,7 +116,7 @@ def export(
     if hand:
         asked = list(hand_default_formats())
     else:
-        asked = design.get("export", {}).get("formats") or list(EXPORT_FORMATS)
+        asked = list(design.export.formats) or list(EXPORT_FORMATS)
     flags = {"svg": svg, "dxf": dxf, "stl": stl, "3mf": three_mf, "step": step, "glb": glb}
     formats = [f for f, on in flags.items() if on] or ([] if mjcf or urdf else asked)
     out_dir = out if out is not None else design_file.parent
@@ -126,11 +126,11 @@ def export(
         part_model,
         formats,
         units.value if units else None,
-        annotate or design.get("export", {}).get("annotate", False),
+        annotate or (design.export is not None and design.export.annotate),
         closed_on,
     )
     if mjcf:
-        files[f"{design['name']}.xml"] = _robot_or_fail(source, design, part_model, "mjcf")
+        files[f"{design.name}.xml"] = _robot_or_fail(source, design, part_model, "mjcf")
     if urdf:
         files.update(_robot_or_fail(source, design, part_model, "urdf"))
     written = write_all(out_dir, files)
@@ -151,12 +151,12 @@ def export(
             if path.parent.name.endswith("-meshes"):
                 meshes[path.parent] = meshes.get(path.parent, 0) + 1
             else:
-                typer.echo(written_line(path, design["units"], units.value if units else None))
+                typer.echo(written_line(path, design.units, units.value if units else None))
         for folder, count in meshes.items():
             typer.echo(f"wrote {folder}/ ({count} binary STL meshes, metres)")
 
 
-def _robot_or_fail(source: str, design: dict, part_model, kind: str):
+def _robot_or_fail(source: str, design: DesignFile, part_model, kind: str):
     """The design's MuJoCo model (``mjcf``: its bytes) or URDF robot (``urdf``: its files),
     a planar gripper's or a hand's, with the task's ``simulation`` section (grip, density),
     or exit 2 saying why not."""
@@ -165,7 +165,7 @@ def _robot_or_fail(source: str, design: dict, part_model, kind: str):
         raise fail("--mjcf needs MuJoCo: pip install 'shapecli[sim]'")
 
     try:
-        settings = settings_of(design.get("simulation"))
+        settings = settings_of(design.simulation)
     except (TypeError, ValueError, AttributeError) as e:
         raise fail(f"{source}: the design's simulation section is not one ({e})") from None
     try:

@@ -17,7 +17,7 @@ from shapecli.cli.root import EXIT_CHECK_FAILED, app
 from shapecli.cli.stability import simulated_lines, simulated_study
 from shapecli.cli.tables import simulation_table
 from shapecli.config import design_part_model
-from shapecli.design.file import read_design
+from shapecli.design.file import DesignFile, read_design
 from shapecli.errors import DesignFileError, RenderError, ShapeError
 from shapecli.plot._mpl import figure_bytes
 from shapecli.plot.simulation import simulation_figure
@@ -162,18 +162,17 @@ def simulate(
         _stability_task(design_file, out, quiet, json_out)
         return
     try:
-        record = read_design(design_file)
+        design = read_design(design_file)
     except DesignFileError as e:
         raise fail(str(e)) from None
-    design = record.data
     try:
-        part_model = None if record.is_hand else design_part_model(design)
+        part_model = None if design.is_hand else design_part_model(design)
     except (ValueError, KeyError, TypeError, AttributeError) as e:
         raise fail(f"{source}: export.part: not a part section ({e})") from None
     overrides = {"friction": friction, "palm_friction": friction, "grip_force": grip}
     try:
         settings = settings_of(
-            design.get("simulation"), **overrides, object_mass=mass, offset=offset, turn_deg=turn
+            design.simulation, **overrides, object_mass=mass, offset=offset, turn_deg=turn
         )
     except (TypeError, ValueError, AttributeError) as e:
         raise fail(f"{source}: the design's simulation section is not one ({e})") from None
@@ -198,11 +197,11 @@ def simulate(
     result = {"design": source, **result}
     files = {
         "simulation.json": (json.dumps(result, indent=1) + "\n").encode(),
-        "simulation.png": simulation_figure(result, design.get("units", "")),
+        "simulation.png": simulation_figure(result, design.units),
     }
     if video:
         try:
-            files[f"{design['name']}-grasp.gif"] = _video(
+            files[f"{design.name}-grasp.gif"] = _video(
                 design, part_model, settings, objects, result
             )
         except RenderError as e:
@@ -212,7 +211,7 @@ def simulate(
     if json_out:
         emit_json(result)
     elif not quiet:
-        typer.echo(simulation_table(result, design.get("units", "")))
+        typer.echo(simulation_table(result, design.units))
         for path in written:
             typer.echo(f"wrote {path}")
     summary = result["summary"]
@@ -220,7 +219,7 @@ def simulate(
         raise typer.Exit(EXIT_CHECK_FAILED)
 
 
-def _video(design: dict, part_model, settings, objects: Objects, result: dict) -> bytes:
+def _video(design: DesignFile, part_model, settings, objects: Objects, result: dict) -> bytes:
     """The GIF of the first object not held (else the first), simulated again."""
 
     simulate, model, items = simulation_plan(design, part_model, settings, objects.value)

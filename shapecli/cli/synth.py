@@ -149,7 +149,7 @@ def synth(
             typer.echo("\n".join(searched))
         if verbose and not isinstance(design, HandDesign):
             _print_samples(design, times)
-        units = outcome.design_dict["units"]
+        units = design.units
         for path in written:
             typer.echo(written_line(path, units))
     if not design.passed:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -265,13 +266,18 @@ def design_mechanism(section: dict):
     return from_spec(spec_of(model))
 
 
-def design_part_model(design: dict):
+def design_part_model(design):
     """The part dimensions a planar design file records (``export.part``, validated as a
-    task's; defaults where the file has none), as the exporters take them.
+    task's; defaults where the file has none), as the exporters take them. ``design``: its
+    :class:`~shapecli.design.file.DesignFile` or its JSON form.
 
     Raises
     ------
     pydantic.ValidationError (a ValueError)
         The section is not a part (the CLI reports the file as not a design).
     """
-    return spec_of(PartModel.model_validate(design.get("export", {}).get("part", {})))
+    if isinstance(design, Mapping):
+        part = (design.get("export") or {}).get("part") or {}
+    else:
+        part = {} if design.export is None else design.export.part
+    return spec_of(PartModel.model_validate(dict(part)))

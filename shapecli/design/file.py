@@ -3,24 +3,47 @@ and validates it, so that every command that takes one (``export``, ``check``,
 ``simulate``) refuses a file that is not a design, or one from a newer shapecli, with the
 same located message.
 
-:func:`read_design` gives a :class:`DesignFile`: what every reader needs (its name, units,
-kind and mechanism) checked and typed, and the whole JSON form (``data``) for the
-exporters, the checks and the simulator.
+:func:`read_design` gives a :class:`DesignFile`: its name, units and kind checked, and
+every section as a frozen typed record (:mod:`shapecli.design.records`), built once: the
+exporters, the checks, the simulator and the commands read those fields, not the file's
+keys.
 """
 
 from __future__ import annotations
 
 import json
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
-from types import MappingProxyType
 from typing import Any
 
+from shapecli import tolerances as tol
 from shapecli.design.planar import SCHEMA
+from shapecli.design.records import (
+    ContactRecord,
+    ExportRecord,
+    FamilyRecord,
+    HandRecord,
+    MechanismRecord,
+    ProfileRecord,
+    TargetRecord,
+    contacts_of,
+    frozen_spec,
+)
 from shapecli.errors import DesignFileError
+from shapecli.geometry.gripper import GripperLayout, gripper_layout
+from shapecli.geometry.surface import HeightSurface
 
-__all__ = ["FORMAT_VERSION", "DesignFile", "design_file_of", "is_hand_design", "read_design"]
+__all__ = [
+    "FORMAT_VERSION",
+    "DesignFile",
+    "as_design_file",
+    "design_file_of",
+    "is_hand_design",
+    "read_design",
+]
 
 FORMAT_VERSION = int(SCHEMA.rsplit("/", 1)[1])
 _SCHEMA = re.compile(r"shapecli\.design/(\d+)")
@@ -30,18 +53,44 @@ _UNITS = ("mm", "in")
 @dataclass(frozen=True)
 class DesignFile:
     """A validated design file: ``kind`` is ``planar`` (a profile) or ``hand`` (a finger
-    surface); ``data`` the file's JSON form as written."""
+    surface), each section a typed record; ``data`` the file's JSON form as written (for
+    writing it back and for a digest of it, never for reading a value)."""
 
     source: str
     name: str
     units: str
     kind: str
-    mechanism: MappingProxyType
+    method: str
+    size: float | None  # a hand's scale (the tolerances' unit); None for a planar design
+    mechanism: MechanismRecord
+    families: tuple[FamilyRecord, ...]
+    targets: tuple[TargetRecord, ...]
+    contacts: tuple[ContactRecord, ...]  # checks.first_contact, in the file's order
+    profile: ProfileRecord | None  # planar
+    gripper: GripperLayout | None  # planar
+    export: ExportRecord | None  # planar
+    hand: HandRecord | None  # hand
+    simulation: Mapping | None  # the task's simulation section, when it had one
+    checks: Mapping  # the file's verdicts and measures (checks), as written
     data: dict
 
     @property
     def is_hand(self) -> bool:
         return self.kind == "hand"
+
+    @cached_property
+    def surface(self) -> HeightSurface:
+        """A hand design's working surface, its fitted spline exactly."""
+        return HeightSurface.from_dict(self.data["surface"])
+
+    @property
+    def part_kept_out(self) -> bool:
+        """Whether the part was routed round the palm (or had no palm to keep out of)."""
+        return bool((self.checks.get("part_clearance") or {}).get("kept_out_of_palm", True))
+
+    @property
+    def all_touched_as_planned(self) -> bool:
+        return all(c.ok for c in self.contacts)
 
 
 def is_hand_design(design: dict) -> bool:
@@ -101,4 +150,41 @@ def design_file_of(data: Any, source: str = "<design>") -> DesignFile:
         raise DesignFileError(
             source, shape, f"a {kind} design keeps its shape here; the section is missing"
         )
-    return DesignFile(source, name, units, kind, MappingProxyType(mechanism), data)
+    try:
+        return _records(source, name, units, kind, data)
+    except (KeyError, TypeError, ValueError, IndexError) as e:
+        raise DesignFileError(
+            source, "", f"not a shapecli {kind} design: {type(e).__name__} {e}"
+        ) from None
+
+
+def _records(source: str, name: str, units: str, kind: str, data: dict) -> DesignFile:
+    planar = kind == "planar"
+    size = data.get("size")
+    if not planar and size is None:  # files before "size" was written: the tolerance it set
+        size = data["checks"]["tolerances"]["position_error"] / tol.SURFACE_POSITION_REL
+    return DesignFile(
+        source=source,
+        name=name,
+        units=units,
+        kind=kind,
+        method=str(data.get("method", "")),
+        size=None if size is None else float(size),
+        mechanism=MechanismRecord.from_dict(data["mechanism"]),
+        families=tuple(FamilyRecord.from_dict(f) for f in data.get("families") or []),
+        targets=tuple(TargetRecord.from_dict(t, planar) for t in data.get("targets") or []),
+        contacts=contacts_of(data, planar),
+        profile=ProfileRecord.from_dict(data["profile"]) if planar else None,
+        gripper=gripper_layout(data.get("gripper")) if planar else None,
+        export=ExportRecord.from_dict(data.get("export")) if planar else None,
+        hand=None if planar else HandRecord.from_dict(data["hand"]),
+        simulation=frozen_spec(data.get("simulation")),
+        checks=frozen_spec(data.get("checks") or {}),
+        data=data,
+    )
+
+
+def as_design_file(design: DesignFile | Mapping) -> DesignFile:
+    """A design's typed records: a :class:`DesignFile` as it is, a design's JSON form
+    (what ``Design.to_dict()`` gives, or a parsed file) validated and read into one."""
+    return design if isinstance(design, DesignFile) else design_file_of(dict(design))

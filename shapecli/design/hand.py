@@ -21,6 +21,7 @@ from shapecli.checks.hand import (
 )
 from shapecli.checks.margin import HandMargin, hand_margin
 from shapecli.design.file_text import design_text
+from shapecli.design.planar import SCHEMA
 from shapecli.diagnostics import Diagnostic, failure
 
 __all__ = ["HandDesign", "finger_file", "hand_design", "surface_section"]
@@ -137,7 +138,7 @@ class HandDesign:
 
     def to_dict(self) -> dict:
         return {
-            "schema": "shapecli.design/1",
+            "schema": SCHEMA,
             "name": self.name,
             "units": self.units,
             "size": self.size,
@@ -227,8 +228,10 @@ def finger_file(task, surface) -> dict:
     hand and surface), before the finger is checked: the STEP can be made beside the
     verification."""
     return {
+        "schema": SCHEMA,
         "name": task.name,
         "units": task.units,
+        "size": task.size,
         "mechanism": task.mechanism_spec.to_dict(),
         "hand": task.hand_spec.to_dict(),
         "surface": surface_section(surface),

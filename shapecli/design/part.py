@@ -9,12 +9,12 @@ clearance).
 from __future__ import annotations
 
 import math
-from itertools import pairwise
 
 import numpy as np
 
 from shapecli import tolerances as tol
 from shapecli.checks.part import part_clearance
+from shapecli.design.file import DesignFile, as_design_file
 from shapecli.diagnostics import failure
 from shapecli.errors import PartError
 from shapecli.geometry.part import Part, build_part
@@ -42,39 +42,34 @@ _LENGTHS = (
 )
 
 
-def design_mechanism_of(design: dict):
+def design_mechanism_of(design: DesignFile | dict):
     """The core mechanism of a design file synth wrote (its section has every default
     filled in; ``config.design_mechanism`` validates a file from elsewhere first)."""
-    return from_spec(Spec(design["mechanism"]))
+    return from_spec(Spec(dict(as_design_file(design).mechanism.spec)))
 
 
-def used_travel(design: dict, mechanism) -> tuple[float, float]:
+def used_travel(design: DesignFile, mechanism) -> tuple[float, float]:
     """The configurations the part goes through: from the open end of the travel to the
     last first contact of its objects (the whole travel without objects)."""
     lo, hi = (float(v) for v in mechanism.travel)
-    ts = [
-        c["t"]
-        for c in design.get("checks", {}).get("first_contact", [])
-        if c.get("t") is not None and math.isfinite(c["t"])
-    ]
+    ts = [c.t for c in design.contacts if math.isfinite(c.t)]
     return (lo, max(ts)) if ts else (lo, hi)
 
 
-def finger_points(design: dict) -> np.ndarray:
+def finger_points(design: DesignFile) -> np.ndarray:
     """The working profile's points and, at a revolute joint, its centre: what the
     finger's extent (the clearance's scale) is measured on."""
-    points = np.asarray(design["profile"]["points"], dtype=float)
-    mech = design["mechanism"]
-    if mech["type"] == "revolute":
-        points = np.concatenate([points, [np.asarray(mech["center"], dtype=float)]])
+    points = design.profile.points
+    if design.mechanism.is_revolute:
+        points = np.concatenate([points, [design.mechanism.center]])
     return points
 
 
-def finger_extent(design: dict) -> float:
-    return float(np.max(np.ptp(finger_points(design), axis=0)))
+def finger_extent(design: DesignFile | dict) -> float:
+    return float(np.max(np.ptp(finger_points(as_design_file(design)), axis=0)))
 
 
-def palm_keep_out(design: dict, mechanism, coarse: float | None = None):
+def palm_keep_out(design: DesignFile, mechanism, coarse: float | None = None):
     """The palm's swept region in the finger's frame, grown by the clearance (None without
     a palm): ``tol.PART_CLEARANCE_REL`` of the finger's extent (its profile and joint).
     ``coarse``: sampled that coarsely, with hulls between samples
@@ -82,8 +77,8 @@ def palm_keep_out(design: dict, mechanism, coarse: float | None = None):
     import manifold3d
 
     points = finger_points(design)
-    gripper = design.get("gripper") or {}
-    centre = np.array([float(gripper.get("axis_x", 0.0)), 0.0])
+    gripper = design.gripper
+    centre = np.array([0.0 if gripper is None else gripper.axis_x, 0.0])
     reach = 1.5 * float(np.max(np.linalg.norm(points - centre, axis=1)))
     palm = palm_polygon(gripper, reach)
     if palm is None:
@@ -99,7 +94,7 @@ def palm_keep_out(design: dict, mechanism, coarse: float | None = None):
 
 
 def part_for_design(
-    design: dict,
+    design: DesignFile | dict,
     part_model,
     units: str | None = None,
     mechanism=None,
@@ -113,33 +108,30 @@ def part_for_design(
     file does not record that the part could not be kept out; ``coarse``: the keep-out's
     sweep, see :func:`palm_keep_out`). Returns the part and the units it is in.
     """
-    segments = design["profile"].get("segments", [])
+    design = as_design_file(design)
+    profile = design.profile
     # pieces joined by bridges share their junction points: one contiguous working edge
-    joined = all(b["start"] == a["stop"] - 1 for a, b in pairwise(segments))
-    if not joined:
+    if not profile.joined:
         raise PartError(
             "segments",
-            f"the design's {len(segments)} profile segments are not joined end to end; "
-            "expected one working edge (families joined by bridges)",
+            f"the design's {len(profile.segments)} profile segments are not joined end to "
+            "end; expected one working edge (families joined by bridges)",
         )
-    from_units = design["units"]
+    from_units = design.units
     to_units = units or from_units
     scale = UNIT_SCALE[(from_units, to_units)]
-    raw = np.asarray(design["profile"]["points"], dtype=float)
+    raw = profile.points
     points = raw * scale
-    normals = np.asarray(design["profile"]["normals"], dtype=float)
-    mech = design["mechanism"]
-    joint = np.asarray(mech["center"], dtype=float) * scale if mech["type"] == "revolute" else None
+    normals = profile.normals
+    mech = design.mechanism
+    joint = mech.center * scale if mech.is_revolute else None
     scaled = part_model.replace(**{k: getattr(part_model, k) * scale for k in _LENGTHS})
     extent = float(np.max(np.ptp(raw, axis=0)))
-    checks = design.get("checks", {})
-    contacts = checks.get("first_contact", [])
-    kept = checks.get("part_clearance", {}).get("kept_out_of_palm", True)
     region = None
     # the palm's keep-out once the working profile makes every planned first contact (a
     # failing design is exported as it is, for a look at why it fails)
-    palm = (design.get("gripper") or {}).get("palm")
-    if keep_out and kept and palm and all(c.get("ok") for c in contacts):
+    palm = design.gripper is not None and design.gripper.palm is not None
+    if keep_out and design.part_kept_out and palm and design.all_touched_as_planned:
         region = palm_keep_out(design, mechanism or design_mechanism_of(design), coarse)
         if region is not None and scale != 1.0:
             region = region.scale((scale, scale))
@@ -147,7 +139,7 @@ def part_for_design(
 
 
 def clearance_of_part(
-    design: dict, part_model, mechanism, checks, step: float | None = None
+    design: DesignFile | dict, part_model, mechanism, checks, step: float | None = None
 ) -> tuple[list, object]:
     """The whole part's clearance (:func:`shapecli.checks.part.part_clearance`) on the way
     to each of ``checks`` (the design's first-contact checks), the part built from the
@@ -156,6 +148,7 @@ def clearance_of_part(
     inside what the palm sweeps) is measured as built without the keep-out. ``step``: a
     coarser sweep, for the part's clearance (:func:`shapecli.checks.part.part_clearance`)
     and its palm keep-out (:func:`palm_keep_out`): the design search's screen."""
+    design = as_design_file(design)
     problem = None
     try:
         coarse = None if step is None else tol.SEARCH_SWEEP_HULL_REL * finger_extent(design)
@@ -164,6 +157,6 @@ def clearance_of_part(
         problem = failure("part", e.key, str(e).split(": ", 1)[-1])
         part, _ = part_for_design(design, part_model, None, mechanism, False)
     rows = part_clearance(
-        mechanism, part.polygons, design.get("gripper"), checks, finger_extent(design), step
+        mechanism, part.polygons, design.gripper, checks, finger_extent(design), step
     )
     return rows, problem

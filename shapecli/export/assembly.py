@@ -17,6 +17,7 @@ from shapecli.export.svg import to_svg_assembly
 from shapecli.export.threemf import to_3mf_objects
 from shapecli.export.units import UNIT_SCALE
 from shapecli.formats import ASSEMBLY_FORMATS
+from shapecli.geometry.gripper import GripperLayout
 from shapecli.geometry.part import Part
 from shapecli.geometry.sweep import assembly_palm
 from shapecli.targets.objects import mirror_point
@@ -24,10 +25,9 @@ from shapecli.targets.objects import mirror_point
 __all__ = ["assembly_bytes", "assembly_parts", "has_assembly"]
 
 
-def has_assembly(design: dict) -> bool:
-    """Whether the design describes more than its one part (a second finger or a palm)."""
-    gripper = design.get("gripper") or {}
-    return gripper.get("fingers", 1) == 2 or bool(gripper.get("palm"))
+def has_assembly(gripper: GripperLayout | None) -> bool:
+    """Whether the gripper has more than its one part (a second finger or a palm)."""
+    return gripper is not None and gripper.has_assembly
 
 
 def _part_from_polygons(polygons, working_edge, joint, bore, thickness, hub=0.0) -> Part:
@@ -46,12 +46,12 @@ def _part_from_polygons(polygons, working_edge, joint, bore, thickness, hub=0.0)
     )
 
 
-def assembly_parts(design: dict, finger: Part) -> list[tuple[str, Part]]:
-    """(name, Part) for every part of the gripper: ``finger-0``, ``finger-1``, ``palm``."""
-    gripper = design.get("gripper") or {}
-    axis = float(gripper.get("axis_x", 0.0))
+def assembly_parts(gripper: GripperLayout | None, finger: Part) -> list[tuple[str, Part]]:
+    """(name, Part) for every part of the gripper (its layout in the part's units):
+    ``finger-0``, ``finger-1``, ``palm``."""
+    axis = 0.0 if gripper is None else gripper.axis_x
     parts = [("finger-0", finger)]
-    if gripper.get("fingers", 1) == 2:
+    if gripper is not None and gripper.mirrored:
         mirrored = [mirror_point(p, axis)[::-1] for p in finger.polygons]
         parts.append(
             (

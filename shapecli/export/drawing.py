@@ -28,13 +28,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
+from shapecli.design.file import DesignFile, as_design_file
 from shapecli.export.labels import CHAR_WIDTH, Placed, place, text_box
 from shapecli.export.sheet import Dimension, Sheet, View
 from shapecli.export.sheet_dxf import sheet_dxf
 from shapecli.export.sheet_svg import sheet_svg
 from shapecli.export.svg import MIN_FONT
 from shapecli.geometry.finger_solid import back_offsets, finger_solid
-from shapecli.geometry.surface import HeightSurface
 from shapecli.geometry.units import UNIT_SCALE
 
 __all__ = ["drawing_dxf", "drawing_svg", "finger_views"]
@@ -76,16 +76,16 @@ def _side_view(design, surface, solid, s: float):
     side.lines.append(("centre-line", None, centre))
     stretches: dict = {}
     heights: dict = {}
-    for fam in design.get("families", []):
-        zs = np.array([p["shape_point"][2] for p in fam["samples"]])
+    for fam in design.families:
+        zs = fam.shape_points[:, 2]
         keep = (z >= zs.min()) & (z <= zs.max())
         if keep.sum() >= 2:
-            stretches.setdefault(keep.tobytes(), (keep, []))[1].append(fam["name"])
-        heights.setdefault(fam["name"].split(".")[0], float(np.median(zs)))
+            stretches.setdefault(keep.tobytes(), (keep, []))[1].append(fam.name)
+        heights.setdefault(fam.name.split(".")[0], float(np.median(zs)))
     for keep, names in stretches.values():  # the id: the grasps' names, XML-safe
         key = "grasp-" + re.sub(r"[^\w.-]", "-", "_".join(names))
         side.lines.append((key, _merged(names), centre[keep]))
-    joint = np.asarray(design["mechanism"]["point"], dtype=float)[[0, 2]] * s
+    joint = design.mechanism.point[[0, 2]] * s
     side.marks.append(("joint", "joint", joint))
     side.marks.append(("origin", "W origin", np.zeros(2)))
     return side, heights
@@ -169,7 +169,7 @@ def _dimensions(sheet: Sheet, side: View, palm: View, tip: NDArray, label: float
 def _notes(design, solid, s: float, units: str, joint, built: NDArray) -> list[str]:
     """The notes: ``built`` is the slab's thickness along the finger (the sheet's unit)."""
     lo, hi = (np.asarray(solid.bounding_box()[:3]) * s, np.asarray(solid.bounding_box()[3:]) * s)
-    part = design["hand"]["part"]
+    part = design.hand.part
 
     def n(v):
         return f"{v:.4g}"
@@ -177,25 +177,26 @@ def _notes(design, solid, s: float, units: str, joint, built: NDArray) -> list[s
     return [
         f"overall length {n(hi[2] - lo[2])} {units} (z {n(lo[2])} .. {n(hi[2])}), "
         f"width {n(hi[1] - lo[1])} {units}",
-        f"thickness {n(float(part['thickness']) * s)} {units} asked, built {n(built.min())} .. "
+        f"thickness {n(part.thickness * s)} {units} asked, built {n(built.min())} .. "
         f"{n(built.max())} {units} (less where the surface is sharply convex), "
         f"{n(built[-1])} {units} at the tip",
         f"joint at x {n(joint[0])}, z {n(joint[1])} {units} from the origin of W, axis along "
-        f"y; hub radius {n(float(part['hub_radius']) * s)} {units}",
+        f"y; hub radius {n(part.hub_radius * s)} {units}",
         "all views at t = 0 (the finger upright), in the hand's frame W",
     ]
 
 
-def finger_views(design: dict, solid=None, units: str | None = None) -> Sheet:
+def finger_views(design: DesignFile | dict, solid=None, units: str | None = None) -> Sheet:
     """The finger's drawing sheet from a hand design file (its spline, joint and part), in
     ``units`` (the design's own by default); ``solid``: finger 0's solid when already built
     from them."""
-    surface = HeightSurface.from_dict(design["surface"])
-    part = design["hand"]["part"]
-    units = units or design["units"]
-    s = UNIT_SCALE[(design["units"], units)]
+    design = as_design_file(design)
+    surface = design.surface
+    part = design.hand.part
+    units = units or design.units
+    s = UNIT_SCALE[(design.units, units)]
     if solid is None:
-        solid = finger_solid(surface, design["mechanism"], part, tol.FINGER_MESH_GRID)
+        solid = finger_solid(surface, design.mechanism.spec, part.spec, tol.FINGER_MESH_GRID)
     y0, y1, z0, z1 = surface.outline
     length = (z1 - z0) * s
     side, heights = _side_view(design, surface, solid, s)
@@ -212,7 +213,7 @@ def finger_views(design: dict, solid=None, units: str | None = None) -> Sheet:
     # the slab's thickness (the solid's grid), and at the tip its front and back on the
     # centre plane
     front, normals = surface.grid(*tol.FINGER_MESH_GRID)
-    offs = back_offsets(surface, front, float(part["thickness"]))
+    offs = back_offsets(surface, front, part.thickness)
     mid = front.shape[0] // 2
     tip_back = front[mid, -1] - offs[mid, -1] * normals[mid, -1]
     tip = np.array([front[mid, -1, [0, 2]], tip_back[[0, 2]]]) * s

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from shapecli import tolerances as tol
-from shapecli.design.file import is_hand_design
+from shapecli.design.file import DesignFile, as_design_file
 from shapecli.design.part import design_mechanism_of, part_for_design
 from shapecli.errors import ExportError, PartError
 from shapecli.export.assembly import (
@@ -66,7 +66,7 @@ EXPORTERS = {"svg": _svg, "dxf": _dxf, "stl": _stl, "3mf": _3mf, "step": _step}
 
 
 def export_files(
-    design: dict,
+    design: DesignFile | dict,
     part_model,
     formats,
     units: str | None = None,
@@ -84,7 +84,8 @@ def export_files(
     if closed_on is not None and "glb" not in formats:
         raise ExportError("closed_on: only the GLB scene can show the gripper closed; add glb")
 
-    if is_hand_design(design):
+    design = as_design_file(design)
+    if design.is_hand:
         wrong = [f for f in formats if f not in HAND_FORMATS]
         if wrong:
             raise ExportError(
@@ -94,15 +95,11 @@ def export_files(
         return hand_files(design, formats, units, closed_on)
     part, part_units = part_for_design(design, part_model, units)
     notes = family_annotations(design, part_units) if annotate else ()
-    name = design["name"]
+    name = design.name
     parts = [(name, part)]
-    if has_assembly(design):
-        scaled = dict(design)
-        if design.get("gripper"):
-            scaled["gripper"] = _scaled_gripper(
-                design["gripper"], UNIT_SCALE[(design["units"], part_units)]
-            )
-        parts = assembly_parts(scaled, part)
+    scale = UNIT_SCALE[(design.units, part_units)]
+    if has_assembly(design.gripper):
+        parts = assembly_parts(design.gripper.scaled(scale), part)
     # the part file's one object is named as the scene's node of that part
     label = parts[0][0]
     mesh_units = units or MESH_UNITS
@@ -111,7 +108,7 @@ def export_files(
         for fmt in formats
         if fmt in EXPORTERS
     }
-    if has_assembly(design):
+    if has_assembly(design.gripper):
         for fmt in formats:
             if fmt in ASSEMBLY_FORMATS:
                 to = mesh_units if FORMATS[fmt].units == "mesh" else part_units
@@ -119,26 +116,23 @@ def export_files(
     if "glb" in formats:
         meshes = [(label, to_trimesh(p)) for label, p in parts]
         if closed_on is not None:
-            scale = UNIT_SCALE[(design["units"], part_units)]
             meshes = closed_scene(design, meshes, closed_on, scale, part.thickness)
         files[f"{name}.glb"] = to_glb([(k, (m.vertices, m.faces)) for k, m in meshes], part_units)
     return files
 
 
-def closed_scene(design: dict, meshes: list, index: int, scale: float, thickness: float):
+def closed_scene(design: DesignFile, meshes: list, index: int, scale: float, thickness: float):
     """The scene's meshes with finger 0 (and its mirror image) turned to the first contact
     of object ``index`` and the object added (a disk as a cylinder as thick as the part)."""
     import trimesh
 
     contact = first_contact_of(design, index)
-    objects = [o for t in design.get("targets", []) for o in t["objects"]]
-    t = contact.get("t")
-    if t is None:
+    if not contact.touched:
         raise ExportError(f"closed_on: object {index} is never touched, so no closed pose")
-    pose = design_mechanism_of(design).pose(np.array(t))
+    pose = design_mechanism_of(design).pose(np.array(contact.t))
     move = np.eye(4)
     move[:2, :2], move[:2, 3] = pose[:2, :2], pose[:2, 2] * scale
-    axis = float((design.get("gripper") or {}).get("axis_x", 0.0)) * scale
+    axis = (0.0 if design.gripper is None else design.gripper.axis_x) * scale
     out = []
     finger = None
     for label, mesh in meshes:
@@ -155,23 +149,10 @@ def closed_scene(design: dict, meshes: list, index: int, scale: float, thickness
         twin = finger.copy()
         twin.apply_transform(mirror)  # trimesh flips the winding of a reflection
         out.insert(1, ("finger-1", twin))
-    obj = objects[index]
-    if obj.get("type") == "disk":
-        disk = trimesh.creation.cylinder(radius=float(obj["radius"]) * scale, height=thickness)
-        disk.apply_translation([*(np.asarray(obj["center"], dtype=float) * scale), 0.5 * thickness])
+    if contact.kind == "disk":
+        disk = trimesh.creation.cylinder(radius=contact.radius * scale, height=thickness)
+        disk.apply_translation([*(contact.center * scale), 0.5 * thickness])
         out.append(("object", disk))
-    return out
-
-
-def _scaled_gripper(gripper: dict, scale: float) -> dict:
-    """The gripper section's lengths in the export's units."""
-    out = dict(gripper, axis_x=gripper.get("axis_x", 0.0) * scale)
-    palm = gripper.get("palm")
-    if palm:
-        out["palm"] = {
-            k: (v * scale if isinstance(v, (int, float)) and not isinstance(v, bool) else v)
-            for k, v in palm.items()
-        }
     return out
 
 
@@ -195,19 +176,18 @@ def export_bytes(
     return EXPORTERS[fmt](part, name, units)
 
 
-def family_annotations(design: dict, units: str | None = None, per_family: int = 5):
+def family_annotations(design: DesignFile, units: str | None = None, per_family: int = 5):
     """(label, points) for each family: a few of its contact points on the working edge
     (the profile at the samples), labelled with the family's name and, for a straight
     contact line with a constant normal, the angle between them (a cam's camming angle)."""
-    scale = UNIT_SCALE[(design["units"], units or design["units"])]
+    design = as_design_file(design)
+    scale = UNIT_SCALE[(design.units, units or design.units)]
     out = []
-    for fam in design["families"]:
-        samples = fam["samples"]
-        pick = np.unique(np.linspace(0, len(samples) - 1, per_family).astype(int))
-        shape = np.array([samples[i]["shape_point"] for i in pick]) * scale
-        points = np.array([s["point"] for s in samples])
-        normals = np.array([s["normal"] for s in samples])
-        label = fam["name"]
+    for fam in design.families:
+        pick = np.unique(np.linspace(0, len(fam.t) - 1, per_family).astype(int))
+        shape = fam.shape_points[pick] * scale
+        points, normals = fam.points, fam.normals
+        label = fam.name
         line = points[-1] - points[0]
         rel = points - points[0]
         deviation = np.abs(line[0] * rel[:, 1] - line[1] * rel[:, 0])

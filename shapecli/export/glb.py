@@ -15,6 +15,8 @@ import io
 
 import numpy as np
 
+from shapecli.design.file import DesignFile
+from shapecli.design.records import ContactRecord
 from shapecli.errors import ExportError
 from shapecli.export.units import METRES
 
@@ -33,9 +35,9 @@ _COLOURS = {
 }
 
 
-def first_contact_of(design: dict, index: int) -> dict:
+def first_contact_of(design: DesignFile, index: int) -> ContactRecord:
     """The design file's first-contact record of object ``index`` (for a closed scene)."""
-    checks = design.get("checks", {}).get("first_contact", [])
+    checks = design.contacts
     if not checks:
         raise ExportError("closed_on: the design has no objects (no targets) to close on")
     if not 0 <= index < len(checks):

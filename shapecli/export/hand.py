@@ -11,6 +11,7 @@ part section, so ``shapecli export`` and ``synth`` write the same bytes. The ren
 from __future__ import annotations
 
 from shapecli import tolerances as tol
+from shapecli.design.file import DesignFile, as_design_file
 from shapecli.design.part import design_mechanism_of
 from shapecli.errors import ExportError
 from shapecli.export.drawing import drawing_dxf, drawing_svg, finger_views
@@ -20,7 +21,6 @@ from shapecli.export.threemf import to_3mf_objects
 from shapecli.export.units import UNIT_SCALE, has_ocp
 from shapecli.formats import MESH_UNITS
 from shapecli.geometry.finger_solid import finger_solid, hand_assembly, to_trimesh
-from shapecli.geometry.surface import HeightSurface
 
 __all__ = ["hand_default_formats", "hand_files"]
 
@@ -31,7 +31,7 @@ def hand_default_formats() -> tuple[str, ...]:
     return ("stl", "step") if has_ocp() else ("stl",)
 
 
-def closed_hand(design: dict, solid, index: int):
+def closed_hand(design: DesignFile, solid, index: int):
     """(finger 0's solid closed on object ``index``, the object as a trimesh) for a
     sphere or an upright cylinder on the hand's axis, which every finger closes on alike."""
     import math
@@ -40,19 +40,19 @@ def closed_hand(design: dict, solid, index: int):
     import trimesh
 
     obj = first_contact_of(design, index)
-    centre = np.asarray(obj["center"], dtype=float)
-    upright = obj["type"] == "cylinder" and np.allclose(obj.get("axis"), [0.0, 0.0, 1.0])
-    if not (obj["type"] == "sphere" or upright) or np.hypot(*centre[:2]) > 1e-9:
+    centre = obj.center
+    upright = obj.kind == "cylinder" and np.allclose(obj.axis, [0.0, 0.0, 1.0])
+    if not (obj.kind == "sphere" or upright) or np.hypot(*centre[:2]) > 1e-9:
         raise ExportError(
-            f"closed_on: object {index} ({obj['grasp']}, a {obj['type']}) is not on the hand's "
+            f"closed_on: object {index} ({obj.target}, a {obj.kind}) is not on the hand's "
             "axis, so the fingers do not close on it alike; expected a sphere or an upright "
             "cylinder"
         )
-    if obj.get("t_deg") is None:
+    if math.isnan(obj.t_deg):
         raise ExportError(f"closed_on: object {index} is never touched, so no closed pose")
-    pose = design_mechanism_of(design).pose(np.array(math.radians(obj["t_deg"])))
-    r = float(obj["radius"])
-    if obj["type"] == "sphere":
+    pose = design_mechanism_of(design).pose(np.array(math.radians(obj.t_deg)))
+    r = obj.radius
+    if obj.kind == "sphere":
         shape = trimesh.creation.icosphere(subdivisions=4, radius=r)
     else:
         shape = trimesh.creation.cylinder(radius=r, height=2.0 * centre[2], sections=128)
@@ -61,7 +61,7 @@ def closed_hand(design: dict, solid, index: int):
 
 
 def hand_files(
-    design: dict, formats=("stl", "step"), units: str | None = None, closed_on=None
+    design: DesignFile | dict, formats=("stl", "step"), units: str | None = None, closed_on=None
 ) -> dict:
     """{file name: bytes} of a hand design's exports (its JSON form; not design.json).
 
@@ -70,8 +70,9 @@ def hand_files(
     """
     import trimesh
 
-    name = design["name"]
-    to_units = units or design["units"]
+    design = as_design_file(design)
+    name = design.name
+    to_units = units or design.units
     if "step" in formats and not has_ocp():
         raise ExportError(
             "STEP export needs OCP (Open CASCADE): pip install 'shapecli[step]' "
@@ -79,15 +80,16 @@ def hand_files(
         )
     if set(formats) <= {"step"}:  # the B-rep is built from the spline, not the mesh
         return {f"{name}.step": to_step_finger(design, to_units)} if formats else {}
-    surface = HeightSurface.from_dict(design["surface"])
-    hand = design["hand"]
-    solid = finger_solid(surface, design["mechanism"], hand["part"], tol.FINGER_MESH_GRID)
+    hand = design.hand
+    solid = finger_solid(
+        design.surface, design.mechanism.spec, hand.part.spec, tol.FINGER_MESH_GRID
+    )
     # meshes (STL, 3MF) in millimetres unless asked: STL has no unit, slicers read mm
     mesh_units = units or MESH_UNITS
-    mesh_scale = UNIT_SCALE[(design["units"], mesh_units)]
+    mesh_scale = UNIT_SCALE[(design.units, mesh_units)]
     finger = to_trimesh(solid)
     finger.apply_scale(mesh_scale)
-    parts = [to_trimesh(p) for p in hand_assembly(solid, hand)]
+    parts = [to_trimesh(p) for p in hand_assembly(solid, hand.spec)]
     for part in parts:
         part.apply_scale(mesh_scale)
     names = [f"finger-{k}" for k in range(len(parts) - 1)] + ["palm"]
@@ -119,7 +121,7 @@ def hand_files(
         if closed_on is not None:
             closed, shape = closed_hand(design, solid, closed_on)
             shape.apply_scale(mesh_scale)
-            scene = [to_trimesh(p) for p in hand_assembly(closed, hand)]
+            scene = [to_trimesh(p) for p in hand_assembly(closed, hand.spec)]
             for part in scene:
                 part.apply_scale(mesh_scale)
             scene.append(shape)

@@ -32,6 +32,8 @@ from __future__ import annotations
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.design.file import DesignFile, as_design_file
+from shapecli.design.records import HandPartRecord, MechanismRecord
 from shapecli.export.step import _quiet, _write, to_step_mesh
 from shapecli.geometry.finger_solid import (
     back_offsets,
@@ -244,7 +246,7 @@ def _solid_of(faces, tolerance: float):
     return fix.Solid()
 
 
-def _web(surface, mesh: tuple, mechanism: dict, part: dict):
+def _web(surface, mesh: tuple, mechanism: MechanismRecord, part: HandPartRecord):
     """The mesh's web: the convex hull of the slab's :func:`web_rim` and every
     ``WEB_HUB_STEP``-th of the hub's vertices, drawn in towards the hub's centre by
     ``WEB_INSET``, as a solid of planar faces (coplanar triangles merged)."""
@@ -254,11 +256,12 @@ def _web(surface, mesh: tuple, mechanism: dict, part: dict):
     from OCP.ShapeUpgrade import ShapeUpgrade_UnifySameDomain
 
     front, normals, back, _ = mesh
-    point, axis = (np.asarray(mechanism[k], dtype=float) for k in ("point", "axis"))
+    point, axis = mechanism.point, mechanism.axis
     axis = axis / np.linalg.norm(axis)
     width = surface.outline[1] - surface.outline[0]
-    hub = hub_solid(surface, mechanism, part).to_mesh().vert_properties[:, :3].astype(float)
-    rim = web_rim(front, normals, back, float(part["thickness"]))
+    hub = hub_solid(surface, mechanism.spec, part.spec).to_mesh().vert_properties[:, :3]
+    hub = hub.astype(float)
+    rim = web_rim(front, normals, back, part.thickness)
     # every WEB_HUB_STEP-th of the hub's vertices round each of its end circles
     rel = hub - point
     e1 = np.cross(axis, [1.0, 0.0, 0.0] if abs(axis[0]) < 0.9 else [0.0, 0.0, 1.0])
@@ -275,7 +278,7 @@ def _web(surface, mesh: tuple, mechanism: dict, part: dict):
         faces.append(BRepBuilderAPI_MakeFace(polygon.Wire(), True).Face())
     unify = ShapeUpgrade_UnifySameDomain(_solid_of(faces, 1e-9 * width), True, True, False)
     unify.Build()
-    return unify.Shape(), point - 0.5 * width * axis, axis, width, float(part["hub_radius"])
+    return unify.Shape(), point - 0.5 * width * axis, axis, width, part.hub_radius
 
 
 def _fuse(a, b, fuzzy: float):
@@ -302,7 +305,7 @@ def mesh_grid(surface, thickness: float) -> tuple:
     return front, normals, front - offsets[..., None] * normals, offsets
 
 
-def finger_brep(design: dict):
+def finger_brep(design: DesignFile | dict):
     """Finger 0 of a hand design file as one OCP solid in W at t = 0 (task units), or None
     when the construction fails its checks: a back that folds or strays from the mesh's,
     or a fused result that is not one valid solid (the fuse is exact, and fuzzy by
@@ -315,11 +318,12 @@ def finger_brep(design: dict):
     from OCP.TopAbs import TopAbs_SOLID
     from OCP.TopExp import TopExp_Explorer
 
-    surface = HeightSurface.from_dict(design["surface"])
-    part = design["hand"]["part"]
+    design = as_design_file(design)
+    surface = design.surface
+    part = design.hand.part
     corners, breaks = _outline(surface)
     front, front_edges = _front(surface, corners)
-    mesh = mesh_grid(surface, float(part["thickness"]))
+    mesh = mesh_grid(surface, part.thickness)
     back, back_edges, share = _back(mesh, breaks)
     # the face alone (a hundredth of a second), and its distance from the mesh's back
     if self_intersections(back) or share > tol.STEP_BACK_FIT_SHARE:
@@ -327,7 +331,7 @@ def finger_brep(design: dict):
     sides = [BRepFill.Face_s(f, b) for f, b in zip(front_edges, back_edges, strict=True)]
     size = float(np.ptp(surface.outline[2:]))
     slab = _solid_of([front, back, *sides], tol.STEP_FIT_REL * size * 10)
-    web, start, axis, width, r = _web(surface, mesh, design["mechanism"], part)
+    web, start, axis, width, r = _web(surface, mesh, design.mechanism, part)
     hub = BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(*start), gp_Dir(*axis)), r, width).Shape()
     rest = _fuse(web, hub, 0.0)
     for fuzzy in (0.0, tol.STEP_FUSE_FUZZY_REL * size):  # the exact fuse, else the fuzzy one
@@ -360,26 +364,27 @@ def self_intersections(shape) -> int:
     return len(analyzer.GetCheckResult()) if analyzer.HasFaulty() else 0
 
 
-def to_step_finger(design: dict, units: str | None = None) -> bytes:
+def to_step_finger(design: DesignFile | dict, units: str | None = None) -> bytes:
     """The finger's STEP (AP214) bytes, in ``units`` (the design's by default): the B-rep of
     :func:`finger_brep`, or, where that fails its checks, the finger's mesh sewn into one
     faceted solid (valid and free of self-intersections, but triangles)."""
     from OCP.BRepBuilderAPI import BRepBuilderAPI_Transform
     from OCP.gp import gp_Pnt, gp_Trsf
 
-    from_units = design["units"]
+    design = as_design_file(design)
+    from_units = design.units
     to_units = units or from_units
     scale = UNIT_SCALE[(from_units, to_units)]
     shape = finger_brep(design)
     if shape is None:
-        surface = HeightSurface.from_dict(design["surface"])
-        part = design["hand"]["part"]
-        solid = finger_solid(surface, design["mechanism"], part, tol.FINGER_MESH_GRID)
+        solid = finger_solid(
+            design.surface, design.mechanism.spec, design.hand.part.spec, tol.FINGER_MESH_GRID
+        )
         mesh = to_trimesh(solid)
-        return to_step_mesh(mesh.vertices * scale, mesh.faces, design["name"], to_units)
+        return to_step_mesh(mesh.vertices * scale, mesh.faces, design.name, to_units)
     if scale != 1.0:
         move = gp_Trsf()
         move.SetScale(gp_Pnt(0.0, 0.0, 0.0), scale)
         shape = BRepBuilderAPI_Transform(shape, move, True).Shape()
     _quiet()
-    return _write(shape, design["name"], to_units)
+    return _write(shape, design.name, to_units)

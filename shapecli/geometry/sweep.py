@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from shapecli.geometry.gripper import GripperLayout, gripper_layout
 from shapecli.geometry.se2 import apply, inverse_pose
 
 __all__ = ["assembly_palm", "palm_polygon", "swept_hulls", "swept_region", "swept_samples"]
@@ -21,38 +22,36 @@ __all__ = ["assembly_palm", "palm_polygon", "swept_hulls", "swept_region", "swep
 MAX_SAMPLES = 4096
 
 
-def palm_polygon(gripper: dict | None, reach: float) -> NDArray[np.float64] | None:
+def palm_polygon(gripper: GripperLayout | dict | None, reach: float) -> NDArray[np.float64] | None:
     """The palm's rectangle (counter-clockwise) from design.json's ``gripper`` section, as
     the assembly draws it; an unbounded palm (the ground) is ``reach`` wide either side of
     the axis and as deep, so it stands for a half-plane near the part. None: no palm."""
-    palm = (gripper or {}).get("palm")
-    if not palm:
+    gripper = gripper_layout(gripper)
+    if gripper is None or gripper.palm is None:
         return None
-    axis = float(gripper.get("axis_x", 0.0))
-    h = float(palm.get("height", 0.0))
-    half = palm.get("half_width")
-    if half is None:
+    axis, palm = gripper.axis_x, gripper.palm
+    h = palm.height
+    if palm.half_width is None:
         half, depth = reach, reach
     else:
-        half, depth = float(half), float(palm.get("thickness", 5.0))
+        half, depth = palm.half_width, palm.thickness
     return np.array(
         [[axis - half, h - depth], [axis + half, h - depth], [axis + half, h], [axis - half, h]]
     )
 
 
-def assembly_palm(gripper: dict | None, polygons) -> NDArray[np.float64] | None:
+def assembly_palm(gripper: GripperLayout | dict | None, polygons) -> NDArray[np.float64] | None:
     """The palm's rectangle (counter-clockwise) as the gripper's assembly builds it (and
     the robot files): :func:`palm_polygon`'s, an unbounded palm (the ground) 1.25 x the
     parts' reach from the axis (``polygons``: the fingers' outlines) either side and as
     deep as its thickness. None: no palm."""
-    palm = (gripper or {}).get("palm")
-    if not palm:
+    gripper = gripper_layout(gripper)
+    if gripper is None or gripper.palm is None:
         return None
-    if palm.get("half_width") is None:
-        axis = float(gripper.get("axis_x", 0.0))
+    if gripper.palm.half_width is None:
         extent = np.concatenate(list(polygons))
-        reach = float(np.max(np.abs(extent[:, 0] - axis)))
-        gripper = {**gripper, "palm": {**palm, "half_width": 1.25 * reach}}
+        reach = float(np.max(np.abs(extent[:, 0] - gripper.axis_x)))
+        gripper = gripper.with_palm_half_width(1.25 * reach)
     return palm_polygon(gripper, 0.0)
 
 
@@ -106,15 +105,15 @@ def swept_hulls(pose, t_range: tuple[float, float], polygon: NDArray, step: floa
     return union.offset(step + sagitta, manifold3d.JoinType.Round, circular_segments=32)
 
 
-def outline_and_palm(polygons, gripper: dict | None):
+def outline_and_palm(polygons, gripper: GripperLayout | dict | None):
     """A planar part's outline (``polygons`` at t = 0) as a manifold3d CrossSection, the
     gripper's axis, the outline's vertices and the palm's CrossSection (None without a
     palm; an unbounded one a rectangle 1.5 x the part's reach about the axis): what the
     whole-part clearance and the travel's stop measure overlaps with."""
     import manifold3d
 
-    gripper = gripper or {}
-    axis = float(gripper.get("axis_x", 0.0))
+    gripper = gripper_layout(gripper)
+    axis = 0.0 if gripper is None else gripper.axis_x
     part = manifold3d.CrossSection([p.tolist() for p in polygons], manifold3d.FillRule.EvenOdd)
     vertices = np.concatenate(polygons)
     reach = 1.5 * float(np.max(np.linalg.norm(vertices - [axis, 0.0], axis=1)))

@@ -26,9 +26,10 @@ import numpy as np
 
 from shapecli import tolerances as tol
 from shapecli.checks.stops import TravelStop, hand_stop
+from shapecli.design.file import DesignFile, as_design_file
 from shapecli.design.part import design_mechanism_of
+from shapecli.design.records import ContactRecord
 from shapecli.geometry.finger_solid import back_offsets, finger_solid
-from shapecli.geometry.surface import HeightSurface
 from shapecli.sim.drive import (
     add_finger_joint,
     add_finger_piece,
@@ -81,12 +82,13 @@ HAND_SIM_GRID = (13, 61)
 SPRING_STRETCH = 0.5  # rad: the springs' stretch at stall (tau_m / k_f)
 
 
-def finger_pieces(design: dict, grid=HAND_SIM_GRID) -> list[np.ndarray]:
+def finger_pieces(design: DesignFile | dict, grid=HAND_SIM_GRID) -> list[np.ndarray]:
     """Finger 0's convex pieces (each a point set, task units, W at t = 0): the slab's
     cells and the web with the hub."""
-    surface = HeightSurface.from_dict(design["surface"])
-    part = design["hand"]["part"]
-    thickness = float(part["thickness"])
+    design = as_design_file(design)
+    surface = design.surface
+    part = design.hand.part
+    thickness = part.thickness
     front, normals = surface.grid(*grid)
     back = front - back_offsets(surface, front, thickness)[..., None] * normals
     pieces = []
@@ -95,11 +97,10 @@ def finger_pieces(design: dict, grid=HAND_SIM_GRID) -> list[np.ndarray]:
         for j in range(nz - 1):
             cell = (slice(i, i + 2), slice(j, j + 2))
             pieces.append(np.concatenate([front[cell].reshape(-1, 3), back[cell].reshape(-1, 3)]))
-    mech = design["mechanism"]
-    point, axis = (np.asarray(mech[k], dtype=float) for k in ("point", "axis"))
+    point, axis = design.mechanism.point, design.mechanism.axis
     axis = axis / np.linalg.norm(axis)
     width = surface.outline[1] - surface.outline[0]
-    r = float(part["hub_radius"])
+    r = part.hub_radius
     e1 = np.cross(axis, [1.0, 0.0, 0.0] if abs(axis[0]) < 0.9 else [0.0, 0.0, 1.0])
     e1 /= np.linalg.norm(e1)
     e2 = np.cross(axis, e1)
@@ -125,17 +126,15 @@ class HandFinger:
 _FINGERS: dict = {}  # a few designs' fingers by their digest: hand_spec runs once per object
 
 
-def hand_finger(design: dict) -> HandFinger:
+def hand_finger(design: DesignFile | dict) -> HandFinger:
     """The design's :class:`HandFinger` (built once per design and process)."""
+    design = as_design_file(design)
     key = hashlib.sha256(
-        json.dumps([design.get(k) for k in ("surface", "mechanism", "hand")]).encode()
+        json.dumps([design.data.get(k) for k in ("surface", "mechanism", "hand")]).encode()
     ).hexdigest()
     if key not in _FINGERS:
         solid = finger_solid(
-            HeightSurface.from_dict(design["surface"]),
-            design["mechanism"],
-            design["hand"]["part"],
-            tol.FINGER_MESH_GRID,
+            design.surface, design.mechanism.spec, design.hand.part.spec, tol.FINGER_MESH_GRID
         )
         mesh = solid.to_mesh()
         if len(_FINGERS) >= 4:
@@ -148,99 +147,97 @@ def hand_finger(design: dict) -> HandFinger:
     return _FINGERS[key]
 
 
-def fingers_meet(design: dict) -> TravelStop | None:
+def fingers_meet(design: DesignFile | dict) -> TravelStop | None:
     """Where the hand's fingers, closed together, first meet (or finger 0 first enters
     the palm disk: never on the MLab Hand, whose fingers' roots cross its rim over the
     whole travel): :func:`~shapecli.checks.stops.hand_stop`. Not a joint stop: the
     fingers are sprung apart, and one held open by an object lets the others close on
     (the pinch's finger 0 plans to reach past where the three meet)."""
+    design = as_design_file(design)
     solid = hand_finger(design).solid
-    return hand_stop(solid, design_mechanism_of(design), design["hand"], design["size"])
+    return hand_stop(solid, design_mechanism_of(design), design.hand.spec, design.size)
 
 
-def hand_objects(design: dict, which: str = "sampled") -> list[dict]:
+def hand_objects(design: DesignFile | dict, which: str = "sampled") -> list[dict]:
     """The objects to close on, in W, one per object of each grasp: spheres, upright and
     lying cylinders (as the checks made them for finger 0) and the pinch's prisms (finger
     1's, turned to W), with finger 0's planned contact where finger 0 makes one. A
     cylinder is long enough that every finger meets its side where planned, not an end:
     fingers 1 and 2 meet a lying one ~2.4 in along its axis from the palm's centre."""
+    design = as_design_file(design)
     out = []
     reach = _cylinder_reach(design)
-    for c in design["checks"]["first_contact"]:
-        base, _, own = c["family"].rpartition(".finger")
-        pinch = c.get("type") == "prism"
-        if base and own.isdigit() and not pinch and own != "0":
+    for c in design.contacts:
+        pinch = c.kind == "prism"
+        if c.per_finger and not pinch and c.finger != 0:
             continue  # fingers 1 and 2's view of the same object
-        if pinch and c.get("finger") != 1:
+        if pinch and c.finger != 1:
             continue
-        if which == "sampled" and not c["sampled"]:
+        if which == "sampled" and not c.sampled:
             continue
-        turn = rz(2 * math.pi * c["finger"] / 3) if pinch else np.eye(3)
+        turn = rz(2 * math.pi * c.finger / 3) if pinch else np.eye(3)
         row = {
-            "target": c["grasp"],
-            "family": c["family"],
-            "kind": c.get("type"),
-            "center": (turn @ np.asarray(c["center"], dtype=float)).tolist(),
-            "radius": c.get("radius"),
-            "planned": None if pinch else c["planned_point"],
+            "target": c.target,
+            "family": c.family,
+            "kind": c.kind,
+            "center": (turn @ c.center).tolist(),
+            "radius": c.radius,
+            "planned": None if pinch else c.planned_point.tolist(),
         }
-        if c.get("axis") is not None:
-            row["axis"] = c["axis"]
-        if c.get("type") == "cylinder":
+        if c.axis is not None:
+            row["axis"] = c.axis.tolist()
+        if c.kind == "cylinder":
             row["half_length"] = max(CYLINDER_HALF_LENGTH, reach[_object_key(c)])
         if pinch:
-            row["half_sizes"] = c["half_sizes"]
-            row["box_axes"] = (turn @ np.asarray(c["box_axes"], dtype=float)).tolist()
-            row["radius"] = float(min(c["half_sizes"]))
+            row["half_sizes"] = c.half_sizes.tolist()
+            row["box_axes"] = (turn @ c.box_axes).tolist()
+            row["radius"] = float(min(c.half_sizes))
         out.append(row)
     return out
 
 
-def _object_key(row: dict) -> tuple:
-    """One object of a grasp, whichever finger's view of it ``row`` is."""
-    base = row["family"].rpartition(".finger")[0] or row["family"]
-    return row["grasp"], base, row["radius"], row["center"][2]
+def _object_key(c: ContactRecord) -> tuple:
+    """One object of a grasp, whichever finger's view of it ``c`` is."""
+    return c.target, c.strip, c.radius, float(c.center[2])
 
 
-def _cylinder_reach(design: dict) -> dict:
+def _cylinder_reach(design: DesignFile) -> dict:
     """Per cylinder: how far along its axis its planned contacts reach from its centre
     (every finger's), plus the finger's width (its side then ends clear of the cylinder's
     ends)."""
-    outline = design["surface"]["outline"]
+    outline = design.surface.outline
     width = float(outline[1] - outline[0])
     reach: dict = {}
-    for c in design["checks"]["first_contact"]:
-        if c.get("type") != "cylinder" or c.get("planned_point") is None:
+    for c in design.contacts:
+        if c.kind != "cylinder" or c.planned_point is None:
             continue
-        along = np.asarray(c["planned_point"], dtype=float) - np.asarray(c["center"], dtype=float)
-        far = abs(float(along @ np.asarray(c["axis"], dtype=float))) + width
+        far = abs(float((c.planned_point - c.center) @ c.axis)) + width
         key = _object_key(c)
         reach[key] = max(reach.get(key, 0.0), far)
     return reach
 
 
-def hand_torque(design: dict, obj: dict | None, settings: SimSettings) -> float:
+def hand_torque(design: DesignFile, obj: dict | None, settings: SimSettings) -> float:
     """The motor's stall torque (N m): the settings' stall torque, or their grip force at
     ``obj``'s centre's distance from finger 0's joint (1 N m without an object)."""
     if not math.isnan(settings.stall_torque):
         return settings.stall_torque
     if obj is None:
         return 1.0
-    point = np.asarray(design["mechanism"]["point"], dtype=float)
-    lever = float(np.linalg.norm(np.asarray(obj["center"]) - point)) * metres_per_unit(
-        design["units"]
-    )
+    point = design.mechanism.point
+    lever = float(np.linalg.norm(np.asarray(obj["center"]) - point)) * metres_per_unit(design.units)
     return settings.grip_force * lever
 
 
-def hand_spec(design: dict, obj: dict | None, settings: SimSettings, torque: float):
+def hand_spec(design: DesignFile | dict, obj: dict | None, settings: SimSettings, torque: float):
     """The hand, with ``obj`` (if any) free where the checks put it."""
     import mujoco
 
-    s = metres_per_unit(design["units"])
+    design = as_design_file(design)
+    s = metres_per_unit(design.units)
     spec = new_spec(settings)
-    hand = design["hand"]
-    palm_r, palm_th = float(hand["palm_radius"]), float(hand["part"]["palm_thickness"])
+    hand = design.hand
+    palm_r, palm_th = hand.palm_radius, hand.part.palm_thickness
     root = spec.worldbody.add_body(name="palm")
     root.add_geom(
         name="palm",
@@ -252,13 +249,12 @@ def hand_spec(design: dict, obj: dict | None, settings: SimSettings, torque: flo
         priority=1,
         **contact_params(settings),
     )
-    mech = design["mechanism"]
-    point, axis = (np.asarray(mech[k], dtype=float) for k in ("point", "axis"))
+    point, axis = design.mechanism.point, design.mechanism.axis
     axis = axis / np.linalg.norm(axis)
-    lo, hi = np.radians(mech["travel_deg"])
+    lo, hi = np.radians(design.mechanism.travel_deg)
     damping = motor_damping(torque, hi - lo, settings)
     pieces = finger_pieces(design)
-    fingers = int(hand.get("fingers", 3))
+    fingers = hand.fingers
     solid = hand_finger(design)
     for k in range(fingers):
         R = rz(2 * math.pi * k / 3)
@@ -309,18 +305,20 @@ def _add_object(spec, obj: dict, s: float, settings: SimSettings) -> None:
 CYLINDER_HALF_LENGTH = 1.5  # task units: a cylinder's least half length (an upright one's)
 
 
-def simulate_hand_object(design: dict, obj: dict, settings: SimSettings, watch=None) -> GraspRun:
+def simulate_hand_object(
+    design: DesignFile | dict, obj: dict, settings: SimSettings, watch=None
+) -> GraspRun:
     """Close the hand on one object, finger 0's settled contact against its plan, then
     the gravity and push tests."""
     import mujoco
 
-    s = metres_per_unit(design["units"])
-    mech = design["mechanism"]
+    design = as_design_file(design)
+    s = metres_per_unit(design.units)
     torque = hand_torque(design, obj, settings)
     model = hand_spec(design, placed_object(obj, settings), settings, torque).compile()
     data = mujoco.MjData(model)
-    lo = math.radians(mech["travel_deg"][0])
-    fingers = int(design["hand"].get("fingers", 3))
+    lo = math.radians(design.mechanism.travel_deg[0])
+    fingers = design.hand.fingers
     for name in ["motor.joint", *(f"finger{k}.joint" for k in range(fingers))]:
         data.qpos[model.jnt_qposadr[model.joint(name).id]] = lo
     mujoco.mj_forward(model, data)

@@ -18,6 +18,7 @@ from dataclasses import replace
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.design.file import DesignFile, as_design_file
 from shapecli.sim.drive import close
 from shapecli.sim.planar import PlanarGripper, gripper_spec, planned_error, stall_torque
 from shapecli.sim.protocol import (
@@ -41,33 +42,36 @@ _TRACK_EVERY = 20  # steps between the looks at the rising disk's contacts
 LIFT_STOP_SOLIMP = [0.9, 0.95, 0.001, 0.5, 2.0]  # MuJoCo's default: the end stop's impedance
 
 
-def lift_items(design: dict) -> list[dict]:
+def lift_items(design: DesignFile | dict) -> list[dict]:
     """One item per ``disk_lift`` target of a gripper's design file: the disk on the ground
     (its first object), finger 0's planned configurations (the last: where the fingers
     stop), the contact in the disk's frame, and the lifted disk's planned contacts (both
     fingers)."""
-    families = {f["name"]: f["samples"] for f in design.get("families", [])}
+    design = as_design_file(design)
+    families = {f.name: f for f in design.families}
     out = []
-    for target in design.get("targets", []):
-        if target["type"] != "disk_lift":
+    for target in design.targets:
+        if target.type != "disk_lift":
             continue
-        objects = [o for o in target["objects"] if o.get("type") == "disk"]
-        own = sorted((o for o in objects if o.get("finger", 0) == 0), key=lambda o: o["parameter"])
-        last = own[-1]
-        mates = [o for o in objects if o.get("finger", 0) == 1 and o["center"] == last["center"]]
-        samples = families[target["families"][0]]
-        r = float(own[0]["radius"])
-        centre = np.asarray(own[0]["center"], dtype=float)
+        objects = [o for o in target.objects if o.shape.type == "disk"]
+        own = sorted((o for o in objects if o.finger == 0), key=lambda o: o.parameter)
+        first, last = own[0], own[-1]
+        mates = [
+            o
+            for o in objects
+            if o.finger == 1 and np.array_equal(o.shape.center, last.shape.center)
+        ]
+        centre = first.shape.center
         out.append(
             {
-                "target": target["name"],
-                "center": own[0]["center"],
-                "radius": r,
-                "t": [s["t"] for s in samples],
-                "contact": (np.asarray(own[0]["planned_point"]) - centre).tolist(),
-                "final_center": last["center"],
-                "planned": [last["planned_point"]] + [m["planned_point"] for m in mates[:1]],
-                "lift": float(last["parameter"]),
+                "target": target.name,
+                "center": centre.tolist(),
+                "radius": first.shape.radius,
+                "t": families[target.families[0]].t.tolist(),
+                "contact": (first.planned_point - centre).tolist(),
+                "final_center": last.shape.center.tolist(),
+                "planned": [p.planned_point.tolist() for p in [last, *mates[:1]]],
+                "lift": last.parameter,
             }
         )
     return out

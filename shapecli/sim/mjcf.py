@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 import textwrap
 
+from shapecli.design.file import DesignFile, as_design_file
 from shapecli.sim.hand import fingers_meet, hand_objects, hand_spec, hand_torque
 from shapecli.sim.planar import PlanarGripper, gripper_spec, planar_objects, stall_torque
 from shapecli.sim.world import SimSettings, metres_per_unit
@@ -25,10 +26,13 @@ __all__ = ["PLANAR_UP", "gripper_mjcf", "hand_mjcf"]
 PLANAR_UP = (math.sqrt(0.5), math.sqrt(0.5), 0.0, 0.0)
 
 
-def gripper_mjcf(design: dict, part_model, settings: SimSettings | None = None) -> bytes:
+def gripper_mjcf(
+    design: DesignFile | dict, part_model, settings: SimSettings | None = None
+) -> bytes:
     """The MJCF (XML) bytes of a planar gripper's design file: the motor's stall torque
     gives the settings' grip force at the first sampled disk's planned contact."""
     settings = settings or SimSettings()
+    design = as_design_file(design)
     gripper = PlanarGripper.of(design, part_model, robot=True)
     disks = planar_objects(design)
     torque = stall_torque(gripper, disks[0] if disks else None, settings)
@@ -59,23 +63,24 @@ def gripper_mjcf(design: dict, part_model, settings: SimSettings | None = None) 
     ]
     joints = _joint_lines(fingers, revolute, (lo, hi), travel, gripper.stop, s)
     motor = _motor_lines(settings, torque, revolute, fingers, geared=True)
-    text = _comment(design["name"], settings, palm, fingers, frame, joints, motor, drop)
-    return _xml(spec, design["name"], text, settings)
+    text = _comment(design.name, settings, palm, fingers, frame, joints, motor, drop)
+    return _xml(spec, design.name, text, settings)
 
 
-def hand_mjcf(design: dict, settings: SimSettings | None = None) -> bytes:
+def hand_mjcf(design: DesignFile | dict, settings: SimSettings | None = None) -> bytes:
     """The MJCF bytes of a hand design: the palm disk, the three fingers on their joints,
     each driven from the motor's shaft through a spring (thesis §8: one motor, compliantly
     coupled); the stall torque gives the settings' grip force at the first sampled
     object's centre."""
 
     settings = settings or SimSettings()
+    design = as_design_file(design)
     objects = hand_objects(design)
     torque = hand_torque(design, objects[0] if objects else None, settings)
     spec = hand_spec(design, None, settings, torque)
-    hand, s = design["hand"], metres_per_unit(design["units"])
-    fingers = int(hand.get("fingers", 3))
-    r, th = float(hand["palm_radius"]) * s, float(hand["part"]["palm_thickness"]) * s
+    hand, s = design.hand, metres_per_unit(design.units)
+    fingers = hand.fingers
+    r, th = hand.palm_radius * s, hand.part.palm_thickness * s
     palm = (
         f"palm: body 'palm', a disk of radius {r:.6g} m and {th:.6g} m thick, its top face "
         "at z = 0 (the fingers' roots pass through its rim: the assembly's palm, without "
@@ -85,7 +90,7 @@ def hand_mjcf(design: dict, settings: SimSettings | None = None) -> bytes:
         f"frames: the world is the design's frame W in metres (task units x {s:g}), the "
         "palm's normal +z; finger k's joint is finger 0's turned 120k deg about z"
     ]
-    travel = tuple(math.radians(v) for v in design["mechanism"]["travel_deg"])
+    travel = tuple(math.radians(v) for v in design.mechanism.travel_deg)
     joints = _joint_lines(fingers, True, travel, travel, None, s)
     meet = fingers_meet(design) if fingers > 1 else None
     if meet is not None and math.isfinite(meet.t):
@@ -99,9 +104,9 @@ def hand_mjcf(design: dict, settings: SimSettings | None = None) -> bytes:
         )
     motor = _motor_lines(settings, torque, True, fingers, geared=False)
     text = _comment(
-        design["name"], settings, palm, fingers, frame, joints, motor, (0, 0, 0), geared=False
+        design.name, settings, palm, fingers, frame, joints, motor, (0, 0, 0), geared=False
     )
-    return _xml(spec, design["name"], text, settings)
+    return _xml(spec, design.name, text, settings)
 
 
 def _joint_lines(fingers, revolute, limits, travel, stop, s) -> list[str]:

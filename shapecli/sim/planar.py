@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapecli.checks.stops import TravelStop, planar_stop
+from shapecli.design.file import DesignFile, as_design_file
 from shapecli.design.part import design_mechanism_of, finger_extent, part_for_design
 from shapecli.geometry.convex import convex_pieces
 from shapecli.geometry.polyline import signed_area
@@ -102,27 +103,28 @@ class PlanarGripper:
     stop: TravelStop | None = None
 
     @classmethod
-    def of(cls, design: dict, part_model, robot: bool = False) -> PlanarGripper:
+    def of(cls, design: DesignFile | dict, part_model, robot: bool = False) -> PlanarGripper:
         """The gripper of a design file; ``robot``: with the palm of the assembly (the
         robot files'), not simulate's (an unbounded palm 10 x the size wide, a thickness
         deeper than the plate either side)."""
+        design = as_design_file(design)
         part, _ = part_for_design(design, part_model)
         outer = [p for p in part.polygons if signed_area(p) > 0]  # the bore is never reached
-        gripper = design.get("gripper") or {}
-        mirror = gripper.get("axis_x") if gripper.get("fingers", 1) == 2 else None
-        palm = gripper.get("palm")
-        points = np.asarray(design["profile"]["points"], dtype=float)
+        gripper = design.gripper
+        mirror = gripper.axis_x if gripper is not None and gripper.mirrored else None
+        palm = None if gripper is None else gripper.palm
+        points = design.profile.points
         box, depth = None, (-1.0, 2.0)
         if robot:
             rect = assembly_palm(gripper, part.polygons)
             if rect is not None:
                 lo, hi = rect.min(axis=0), rect.max(axis=0)
                 box, depth = (tuple(0.5 * (lo + hi)), tuple(0.5 * (hi - lo))), (0.0, 1.0)
-        elif palm:
+        elif palm is not None:
             wide = 10.0 * float(np.max(np.ptp(points, axis=0)))  # an unbounded palm line
-            h, th = float(palm["height"]), float(palm["thickness"])
-            w = wide if palm.get("half_width") is None else float(palm["half_width"])
-            box = ((float(gripper.get("axis_x", 0.0)), h - 0.5 * th), (w, 0.5 * th))
+            h, th = palm.height, palm.thickness
+            w = wide if palm.half_width is None else palm.half_width
+            box = ((gripper.axis_x, h - 0.5 * th), (w, 0.5 * th))
         mechanism = design_mechanism_of(design)
         mesh = part.solid().to_mesh()
         solid = (
@@ -135,9 +137,9 @@ class PlanarGripper:
             mechanism,
             None if mirror is None else float(mirror),
             box,
-            design["units"],
+            design.units,
             float(np.max(np.ptp(points, axis=0))),
-            metres_per_unit(design["units"]),
+            metres_per_unit(design.units),
             depth,
             solid,
             planar_stop(mechanism, part.polygons, gripper, finger_extent(design)),
@@ -164,26 +166,28 @@ class PlanarGripper:
         return verts * self.metres, faces
 
 
-def planar_objects(design: dict, which: str = "sampled") -> list[dict]:
+def planar_objects(design: DesignFile | dict, which: str = "sampled") -> list[dict]:
     """The design's disks to simulate, one per object (finger 0's record, with finger 1's
     planned contact beside it): ``sampled`` or ``all``."""
+
+    def key(o):
+        return tuple(o.shape.center.tolist()), o.shape.radius
+
     out = []
-    for target in design.get("targets", []):
-        rows = [o for o in target["objects"] if o.get("type") == "disk"]
-        mates = {}
+    for target in as_design_file(design).targets:
+        rows = [o for o in target.objects if o.shape.type == "disk"]
+        mates = {key(o): o for o in rows if o.finger == 1}
         for o in rows:
-            if o.get("finger", 0) == 1:
-                mates[(tuple(o["center"]), o["radius"])] = o
-        for o in rows:
-            if o.get("finger", 0) != 0 or (which == "sampled" and not o.get("sampled")):
+            if o.finger != 0 or (which == "sampled" and not o.sampled):
                 continue
-            mate = mates.get((tuple(o["center"]), o["radius"]))
+            mate = mates.get(key(o))
+            planned = [o.planned_point] + ([mate.planned_point] if mate else [])
             out.append(
                 {
-                    "target": target["name"],
-                    "center": o["center"],
-                    "radius": o["radius"],
-                    "planned": [o["planned_point"]] + ([mate["planned_point"]] if mate else []),
+                    "target": target.name,
+                    "center": o.shape.center.tolist(),
+                    "radius": o.shape.radius,
+                    "planned": [p.tolist() for p in planned],
                 }
             )
     return out

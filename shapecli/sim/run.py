@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
-from shapecli.design.file import is_hand_design
+from shapecli.design.file import DesignFile, as_design_file
 from shapecli.errors import PhysicsError
 from shapecli.sim.hand import hand_objects, simulate_hand_object
 from shapecli.sim.lift import lift_items, simulate_lift
@@ -29,7 +29,7 @@ FRICTION_STEPS = (0.3, 0.5, 1.0, 2.0)
 
 
 def simulate_design(
-    design: dict,
+    design: DesignFile | dict,
     part_model,
     settings: SimSettings | None = None,
     objects: str = "sampled",
@@ -117,7 +117,9 @@ def _map(simulate, model, work: list, jobs: int, scheduler: str | None, done) ->
                 done(futures[future], future.result())
 
 
-def simulation_plan(design: dict, part_model, settings: SimSettings, objects: str = "sampled"):
+def simulation_plan(
+    design: DesignFile | dict, part_model, settings: SimSettings, objects: str = "sampled"
+):
     """(simulate, model, items): ``simulate(model, item, settings[, watch])`` gives each
     item's :class:`~shapecli.sim.protocol.GraspRun`. A hand design (``part_model`` unused)
     is closed on its objects of every grasp (:mod:`shapecli.sim.hand`); a gripper on its
@@ -126,26 +128,26 @@ def simulation_plan(design: dict, part_model, settings: SimSettings, objects: st
     (:class:`~shapecli.errors.PhysicsError`) with the reason."""
 
     which = "all" if objects == "all" else "sampled"
-
-    if is_hand_design(design):
-        if int(design["hand"].get("fingers", 3)) < 2:
+    design = as_design_file(design)
+    if design.is_hand:
+        if design.hand.fingers < 2:
             raise PhysicsError(
                 "simulate: a hand of one finger holds nothing: no finger opposes it, so it "
                 "pushes each object across the palm (hand.fingers: 1; expected 2 or 3)"
             )
 
         return simulate_hand_object, design, _chosen(hand_objects(design, which), objects)
-    if design["mechanism"]["type"] not in ("revolute", "prismatic"):
+    kind = design.mechanism.type
+    if kind not in ("revolute", "prismatic"):
         raise PhysicsError(
-            f"simulate: a {design['mechanism']['type']} mechanism is not simulated; expected "
-            "a revolute or prismatic joint"
+            f"simulate: a {kind} mechanism is not simulated; expected a revolute or prismatic joint"
         )
-    if design["mechanism"]["type"] == "prismatic" and math.isfinite(settings.stiffness):
+    if kind == "prismatic" and math.isfinite(settings.stiffness):
         raise PhysicsError(
             "simulate: simulation.motor.stiffness springs a revolute finger to its motor; "
             "a prismatic gripper is geared rigidly (leave the stiffness out)"
         )
-    lifting = {t["name"] for t in design.get("targets", []) if t["type"] == "disk_lift"}
+    lifting = {t.name for t in design.targets if t.type == "disk_lift"}
     disks = [d for d in planar_objects(design, which) if d["target"] not in lifting]
     items = _chosen(disks, objects) + lift_items(design)
     if not items:

@@ -16,6 +16,8 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from shapecli.design.file import DesignFile, as_design_file
+from shapecli.design.records import HandRecord
 from shapecli.sim.drive import solid_inertial
 from shapecli.sim.hand import finger_pieces, hand_finger, hand_objects, hand_torque
 from shapecli.sim.planar import PlanarGripper, finger_origin, planar_objects, stall_torque
@@ -43,11 +45,14 @@ def _prism(polygon: np.ndarray, thickness: float) -> tuple[np.ndarray, np.ndarra
     return np.asarray(hull.vertices), np.asarray(hull.faces)
 
 
-def gripper_urdf(design: dict, part_model, settings: SimSettings | None = None) -> dict:
+def gripper_urdf(
+    design: DesignFile | dict, part_model, settings: SimSettings | None = None
+) -> dict:
     """{file name: bytes}: ``NAME.urdf`` and its meshes (``NAME-meshes/``), in metres."""
     settings = settings or SimSettings()
+    design = as_design_file(design)
     gripper = PlanarGripper.of(design, part_model, robot=True)
-    name = design["name"]
+    name = design.name
     s, th = gripper.metres, gripper.thickness * gripper.metres
     mech = gripper.mechanism
     lo, hi = gripper.limits
@@ -153,7 +158,7 @@ def _joint_xml(link, kind, origin, axis, limits, effort, mimic) -> str:
     return "\n".join(lines)
 
 
-def hand_urdf(design: dict, settings: SimSettings | None = None) -> dict:
+def hand_urdf(design: DesignFile | dict, settings: SimSettings | None = None) -> dict:
     """{file name: bytes}: a hand design's ``NAME.urdf`` and meshes (``NAME-meshes/``), in
     metres: the palm disk, the fingers at 0, 120 and 240 deg on their joints (fingers 1
     and 2 mimic finger 0), each finger's solid as its visual and inertia, the convex
@@ -161,18 +166,19 @@ def hand_urdf(design: dict, settings: SimSettings | None = None) -> dict:
     import trimesh
 
     settings = settings or SimSettings()
-    name, hand, mech = design["name"], design["hand"], design["mechanism"]
-    s = metres_per_unit(design["units"])
+    design = as_design_file(design)
+    name, hand, mech = design.name, design.hand, design.mechanism
+    s = metres_per_unit(design.units)
     finger = hand_finger(design)
     pieces = finger_pieces(design)
-    point, axis = (np.asarray(mech[k], dtype=float) for k in ("point", "axis"))
+    point, axis = mech.point, mech.axis
     axis = axis / np.linalg.norm(axis)
-    lo, hi = np.radians(mech["travel_deg"])
+    lo, hi = np.radians(mech.travel_deg)
     objects = hand_objects(design)
     effort = hand_torque(design, objects[0] if objects else None, settings)
     files: dict = {}
     links, joints = [_BASE, _hand_palm_link(hand, s)], [_mount((0.0, 0.0, 0.0))]
-    for k in range(int(hand.get("fingers", 3))):
+    for k in range(hand.fingers):
         link = f"finger{k}"
         R = rz(2 * math.pi * k / 3)
         origin = R @ point
@@ -191,8 +197,8 @@ def hand_urdf(design: dict, settings: SimSettings | None = None) -> dict:
     return {f"{name}.urdf": _robot(name, links, joints), **files}
 
 
-def _hand_palm_link(hand: dict, s: float) -> str:
-    r, th = float(hand["palm_radius"]) * s, float(hand["part"]["palm_thickness"]) * s
+def _hand_palm_link(hand: HandRecord, s: float) -> str:
+    r, th = hand.palm_radius * s, hand.part.palm_thickness * s
     origin = f'<origin xyz="0 0 {-0.5 * th:.9g}"/>'
     geometry = f'{origin}<geometry><cylinder radius="{r:.9g}" length="{th:.9g}"/></geometry>'
     return (

@@ -15,7 +15,7 @@ import os
 
 import numpy as np
 
-from shapecli.design.file import is_hand_design
+from shapecli.design.file import DesignFile, as_design_file
 from shapecli.errors import RenderError
 from shapecli.sim.world import SimSettings, metres_per_unit
 
@@ -114,16 +114,19 @@ def _why(error: Exception) -> str:
     )
 
 
-def grasp_video(design: dict, simulate, model, item: dict, settings: SimSettings) -> bytes:
+def grasp_video(
+    design: DesignFile | dict, simulate, model, item: dict, settings: SimSettings
+) -> bytes:
     """One item of :func:`shapecli.sim.simulation_plan` simulated again, recorded: a GIF
     seen from above the plane (a gripper) or from beside the palm (the hand)."""
 
-    s = metres_per_unit(design["units"])
+    design = as_design_file(design)
+    s = metres_per_unit(design.units)
     centre = np.zeros(3)
     centre[: len(item["center"])] = np.asarray(item["center"], dtype=float) * s
     r = float(item["radius"]) * s
-    if is_hand_design(design):
-        reach = float(design["hand"]["palm_radius"]) * s
+    if design.is_hand:
+        reach = design.hand.palm_radius * s
         view = {"lookat": centre, "distance": 4.0 * reach, "azimuth": 150.0, "elevation": -25.0}
     else:
         view = {"lookat": centre, "distance": 10.0 * r, "azimuth": 90.0, "elevation": -90.0}

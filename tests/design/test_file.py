@@ -20,7 +20,7 @@ def test_a_shipped_design_reads_with_its_kind(shipped):
     folder, _ = shipped.synth("climbing_cam")
     record = read_design(folder / "design.json")
     assert (record.name, record.units, record.kind) == ("climbing-cam", "mm", "planar")
-    assert record.mechanism["type"] == "revolute" and not record.is_hand
+    assert record.mechanism.type == "revolute" and not record.is_hand
     assert record.data == json.loads((folder / "design.json").read_text())
 
 

@@ -1,0 +1,97 @@
+"""Re-check a design from its design.json alone (docs/conventions.md §4: "so the check can be
+re-run by anyone"), planar or hand.
+
+A planar file holds the mechanism, the profile with its segments and every object instance
+with its planned contact; the same first-contact simulation as ``synth``'s is run again
+(:func:`shapecli.checks.grasp.check_objects`). A hand file holds finger 0's joint
+(``mechanism``), the working surface as its spline
+(``surface``: knots, coefficients, outline, taper) and every object instance of every grasp
+with its planned contact (``targets``; spheres, upright cylinders, pinched prisms in finger
+0's frame). From these alone the same first-contact simulation as ``synth``'s
+(:func:`shapecli.checks.hand.first_contact_checks`) is run again.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shapecli.checks.body import finger_body
+from shapecli.checks.grasp import GripperGeometry, ObjectCheck, check_objects
+from shapecli.checks.hand import HandSetting, first_contact_checks
+from shapecli.design.file import DesignFile
+from shapecli.targets.mlab_hand import BoxObjects, RoundObjects
+
+__all__ = ["check_design_file", "check_hand_design_file"]
+
+
+def _strip_objects(design: DesignFile) -> list:
+    """RoundObjects / BoxObjects per strip (a target of a hand file) from its checks."""
+    out = []
+    for target in design.targets:
+        objs = [c for c in design.contacts if c.family == target.name]
+        if not objs:
+            continue
+
+        def col(key, objs=objs):
+            return np.asarray([getattr(o, key) for o in objs], dtype=float)
+
+        sampled = np.asarray([o.sampled for o in objs])
+        first = objs[0]
+        if first.kind == "prism":
+            out.append(
+                BoxObjects(
+                    target.name,
+                    first.target,
+                    first.finger,
+                    col("side"),
+                    col("center"),
+                    col("half_sizes"),
+                    col("box_axes"),
+                    col("planned_point"),
+                    col("planned_normal"),
+                    sampled,
+                )
+            )
+        else:
+            out.append(
+                RoundObjects(
+                    target.name,
+                    first.target,
+                    col("center"),
+                    col("radius"),
+                    col("planned_point"),
+                    col("planned_normal"),
+                    sampled,
+                    col("axis") if first.kind == "cylinder" else None,
+                    finger=first.finger,
+                )
+            )
+    return out
+
+
+def check_hand_design_file(design: DesignFile, mechanism) -> list:
+    """The first-contact checks (:class:`shapecli.checks.hand.HandObjectCheck`) of a hand
+    design, re-run from the file with finger 0's joint ``mechanism`` (built from the file's
+    ``mechanism`` section)."""
+    setting = HandSetting(
+        mechanism=mechanism,
+        size=design.size,
+        objects=_strip_objects(design),
+        fingers=design.hand.fingers,
+        units=design.units,
+    )
+    body = finger_body(design.surface, design.mechanism.spec, design.hand.part.spec)
+    return first_contact_checks(setting, design.surface, body)
+
+
+def check_design_file(design: DesignFile, mechanism) -> list[ObjectCheck]:
+    """Re-run the planar first-contact check from a design file's contents alone
+    (docs/conventions.md §4): its mechanism (built from the file's section), profile (with its
+    segments) and target object instances."""
+    instances = [o for t in design.targets for o in t.objects]
+    return check_objects(
+        mechanism,
+        design.profile.pieces(),
+        instances,
+        GripperGeometry.from_dict(design.gripper),
+    )
