@@ -38,7 +38,7 @@ from shapecli.design.derive import derived_task
 from shapecli.design.hand import hand_design
 from shapecli.errors import SchedulerError, ShapeError, TaskError
 from shapecli.synth import synthesize
-from shapecli.targets.mlab_hand import screen_objects
+from shapecli.targets.hand_objects import screen_objects
 
 __all__ = [
     "Evaluation",

@@ -15,7 +15,9 @@ from shapecli.checks.body import body_first_touch
 from shapecli.checks.first_contact3d import first_touch_boxes, first_touch_spheres
 from shapecli.geometry.polyline import angle_between
 from shapecli.geometry.se2 import apply
-from shapecli.targets.mlab_hand import BoxObjects, HandGeometry, rz
+from shapecli.geometry.se3 import rz
+from shapecli.targets.hand_frame import FINGER_AZIMUTHS, strip_name, strip_of
+from shapecli.targets.hand_objects import BoxObjects
 
 __all__ = [
     "HandSetting",
@@ -83,6 +85,12 @@ class HandObjectCheck:
     axis: NDArray[np.float64] | None = None
     kind: str = ""  # "sphere", "cylinder" or "prism" (set from ``axis`` when empty)
     extra: dict = field(default_factory=dict)
+
+    @property
+    def finger(self) -> int:
+        """The finger whose strip this object checks (0 unless the grasp has one per
+        finger)."""
+        return int(self.extra.get("finger", 0))
 
     def limit_shares(self, size: float) -> tuple[float, float, float]:
         """Its normal error, off-geometry angle and point error, each over the check's
@@ -220,13 +228,13 @@ def _finger_configurations(setting, checks: list[HandObjectCheck], k: int) -> li
     finger 0 where it first touches the prism (t_min if it misses), else the same t."""
     fingers = setting.fingers
     check = checks[k]
-    base, _, own = check.family.rpartition(".finger")
-    if not (base and own.isdigit()):
+    grasp = strip_of(check.family, check.finger)
+    if grasp == check.family:  # one strip for every finger
         return [check.t] * fingers
     index = sum(1 for c in checks[:k] if c.family == check.family)
     out = []
     for j in range(fingers):
-        mine = [c for c in checks if c.family == f"{base}.finger{j}"]
+        mine = [c for c in checks if c.family == strip_name(grasp, j)]
         if mine:
             out.append(mine[index].t)
         elif check.kind == "prism":
@@ -401,7 +409,6 @@ def _pinch_checks(setting, surface, boxes, sector_verts) -> list[HandObjectCheck
     two contact normals' opposition in W, and what finger 0 does: closed on the same
     prism, where it first touches it (or that it misses it within its travel)."""
 
-    geometry = HandGeometry()
     limit = tol.FIRST_CONTACT_3D_NORMAL_DEG
     touches = {
         o.family: first_touch_boxes(
@@ -410,11 +417,11 @@ def _pinch_checks(setting, surface, boxes, sector_verts) -> list[HandObjectCheck
         for o in boxes
     }
     world_normals = {
-        o.family: touches[o.family].normal @ rz(geometry.azimuths[o.finger]).T for o in boxes
+        o.family: touches[o.family].normal @ rz(FINGER_AZIMUTHS[o.finger]).T for o in boxes
     }
     # finger 0 on the same prisms in W (the first pinch family's prisms turned back by phi)
     first = boxes[0]
-    Rz = rz(geometry.azimuths[first.finger])
+    Rz = rz(FINGER_AZIMUTHS[first.finger])
     world_centres = first.centres @ Rz.T
     world_axes = np.einsum("ij,kjl->kil", Rz, first.box_axes)
     finger0 = first_touch_boxes(

@@ -22,8 +22,8 @@ import numpy as np
 from shapecli import tolerances as tol
 from shapecli.geometry.finger_solid import hand_assembly
 from shapecli.geometry.gripper import GripperLayout, gripper_layout
+from shapecli.geometry.se3 import rz
 from shapecli.geometry.sweep import outline_and_palm, swept_samples
-from shapecli.targets.mlab_hand import rz
 
 __all__ = ["TravelStop", "first_overlap", "hand_stop", "planar_stop"]
 

@@ -32,7 +32,9 @@ from shapecli.spec import Spec
 from shapecli.synth.task import Task
 from shapecli.targets import plan_targets
 from shapecli.targets.family import ContactFamily
-from shapecli.targets.mlab_hand import hand_size, pinch_on_crown, plan_hand
+from shapecli.targets.hand_frame import finger_strips
+from shapecli.targets.hand_grasps import pinch_on_crown
+from shapecli.targets.mlab_hand import hand_size, plan_hand
 
 __all__ = ["design_mechanism", "generated_family_paths", "locate", "resolve", "spec_of", "where"]
 
@@ -227,7 +229,7 @@ def _hand_family_path(model: TaskModel, name: str) -> tuple:
             return ("hand", "contacts", k)
     for k, g in enumerate(hand.grasps):
         label = g.name or f"{g.type}-{k}"
-        if name == label or name.startswith(label + ".finger"):
+        if name == label or name in finger_strips(label):
             return ("hand", "grasps", k)
     return ("hand",)
 

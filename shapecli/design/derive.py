@@ -1,7 +1,7 @@
 """Grasp values a hand task leaves to the finger itself (``auto``).
 
 (A pinch's offset and crown radius follow from the finger's crown alone and are found
-when the task loads: :func:`shapecli.targets.mlab_hand.pinch_on_crown`.)
+when the task loads: :func:`shapecli.targets.hand_grasps.pinch_on_crown`.)
 
 A lying cylinder (thesis Fig. 34, prismatic enveloping) meets fingers 1 and 2 across their
 bases: where on the finger's crowned flank it lands follows from the rest of the finger.
@@ -25,15 +25,11 @@ import numpy as np
 from shapecli.checks.first_contact3d import first_touch_boxes, first_touch_spheres
 from shapecli.design.travel import widened_travel
 from shapecli.errors import InfeasibleFamily
+from shapecli.geometry.se3 import rz
 from shapecli.synth.hand import synthesize_hand
-from shapecli.targets.mlab_hand import (
-    HandGeometry,
-    hand_size,
-    pinch_length,
-    pinch_prisms,
-    plan_hand,
-    rz,
-)
+from shapecli.targets.hand_frame import FINGER_AZIMUTHS, finger_strips, strip_name, to_finger0
+from shapecli.targets.hand_grasps import pinch_length, pinch_prisms
+from shapecli.targets.mlab_hand import hand_size, plan_hand
 
 __all__ = ["derived_task"]
 
@@ -69,7 +65,7 @@ def derived_task(task):
     for k in auto:
         label = grasps[k].name or f"{grasps[k].type}-{k}"
         for f in plan.families:
-            if f.name.startswith(label + ".finger"):
+            if f.name in finger_strips(label):
                 paths[f.name] = ("hand", "grasps", k)
     return replace(
         task,
@@ -93,7 +89,7 @@ def pinch_from_first_touch(mechanism, surface, grasp, index: int):
     touch = first_touch_boxes(mechanism, surface, centres, half, axes)
     if not np.isfinite(touch.t[0]):
         raise InfeasibleFamily(
-            f"{grasp.name or f'pinch-{index}'}.finger{_FINGER}",
+            strip_name(grasp.name or f"pinch-{index}", _FINGER),
             0,
             f"finger {_FINGER} never touches the prism of side {side[0]:.6g} within its travel "
             "on the finger made without the pinch's strips, so no start can be derived (auto)",
@@ -110,10 +106,9 @@ def oblique_from_first_touch(mechanism, surface, grasp, index: int):
     x0 = float(grasp.axis_x)
     centres = np.stack([np.full_like(r, x0), np.zeros_like(r), r], -1)
     axes = np.broadcast_to([0.0, 1.0, 0.0], centres.shape)
-    geometry = HandGeometry()
-    c0, a0 = geometry.to_finger0(_FINGER, centres, axes)
+    c0, a0 = to_finger0(_FINGER, centres, axes)
     touch = first_touch_spheres(mechanism, surface, c0, r, axes=a0)
-    name = f"{grasp.name or f'prismatic_enveloping-{index}'}.finger{_FINGER}"
+    name = strip_name(grasp.name or f"prismatic_enveloping-{index}", _FINGER)
     missed = np.flatnonzero(~np.isfinite(touch.t))
     if missed.size:
         i = int(missed[0])
@@ -124,10 +119,10 @@ def oblique_from_first_touch(mechanism, surface, grasp, index: int):
             "on the finger made without its strips, so no contact can be derived (auto)",
             "give oblique_elevation_deg, offset and oblique_start_deg",
         )
-    phi = geometry.azimuths[_FINGER]
+    phi = FINGER_AZIMUTHS[_FINGER]
     p = touch.point @ rz(phi).T  # finger 1's contact in W
     beta = np.degrees(np.arctan2(p[:, 2] - r, x0 - p[:, 0]))
-    side = -1.0  # finger 1's bevel leans to -y (targets.mlab_hand.lying_cylinders)
+    side = -1.0  # finger 1's bevel leans to -y (targets.hand_grasps.lying_cylinders)
     offset = side * (p[:, 1] * math.cos(-phi) + math.sin(-phi) * p[:, 0])
     if not (offset > 0).all():
         i = int(np.flatnonzero(offset <= 0)[0])

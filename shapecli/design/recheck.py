@@ -19,7 +19,7 @@ from shapecli.checks.body import finger_body
 from shapecli.checks.grasp import GripperGeometry, ObjectCheck, check_objects
 from shapecli.checks.hand import HandSetting, first_contact_checks
 from shapecli.design.file import DesignFile
-from shapecli.targets.mlab_hand import BoxObjects, RoundObjects
+from shapecli.targets.hand_objects import BoxObjects, RoundObjects
 
 __all__ = ["check_design_file", "check_hand_design_file"]
 

@@ -16,6 +16,7 @@ from itertools import pairwise
 import numpy as np
 from numpy.typing import NDArray
 
+from shapecli.targets.hand_frame import strip_of
 from shapecli.targets.objects import ObjectInstance
 
 __all__ = [
@@ -30,7 +31,6 @@ __all__ = [
     "TargetRecord",
     "contacts_of",
     "frozen_spec",
-    "strip_of",
 ]
 
 
@@ -48,13 +48,6 @@ def _vec(value) -> NDArray[np.float64] | None:
 def _num(value) -> float:
     """A number the file may hold as null (NaN then)."""
     return math.nan if value is None else float(value)
-
-
-def strip_of(family: str, finger: int) -> str:
-    """The grasp family a strip belongs to: a grasp with a strip per finger names them
-    ``NAME.fingerJ`` (J the strip's finger), one shared by every finger is just ``NAME``."""
-    suffix = f".finger{finger}"
-    return family[: -len(suffix)] if family.endswith(suffix) else family
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,8 @@ v(p, t) = dA/dt A^-1 p for points (..., 3). :func:`shapecli.mechanisms.base.appl
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -39,3 +41,10 @@ def se3(R: ArrayLike, d: ArrayLike) -> NDArray[np.float64]:
     out[..., :3, 3] = d
     out[..., 3, 3] = 1.0
     return out
+
+
+def rz(phi: float) -> NDArray[np.float64]:
+    """The rotation by phi about z (the hand's palm axis), from cos and sin directly
+    (:func:`axis_rotation`'s Rodrigues form rounds its diagonal differently)."""
+    c, s = math.cos(phi), math.sin(phi)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])

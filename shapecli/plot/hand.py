@@ -15,8 +15,8 @@ import numpy as np
 from shapecli import tolerances as tol
 from shapecli.geometry.finger_solid import finger_solid, to_trimesh
 from shapecli.geometry.se2 import apply
+from shapecli.geometry.se3 import rz
 from shapecli.plot._mpl import figure_bytes, pyplot
-from shapecli.targets.mlab_hand import rz
 
 __all__ = ["grasp_renders", "render_files", "render_grasps"]
 

@@ -30,6 +30,7 @@ from shapecli.design.file import DesignFile, as_design_file
 from shapecli.design.part import design_mechanism_of
 from shapecli.design.records import ContactRecord
 from shapecli.geometry.finger_solid import back_offsets, finger_solid
+from shapecli.geometry.se3 import rz
 from shapecli.sim.drive import (
     add_finger_joint,
     add_finger_piece,
@@ -62,7 +63,6 @@ from shapecli.sim.world import (
     metres_per_unit,
     new_spec,
 )
-from shapecli.targets.mlab_hand import rz
 
 __all__ = [
     "HAND_SIM_GRID",

@@ -18,11 +18,11 @@ import numpy as np
 
 from shapecli.design.file import DesignFile, as_design_file
 from shapecli.design.records import HandRecord
+from shapecli.geometry.se3 import rz
 from shapecli.sim.drive import solid_inertial
 from shapecli.sim.hand import finger_pieces, hand_finger, hand_objects, hand_torque
 from shapecli.sim.planar import PlanarGripper, finger_origin, planar_objects, stall_torque
 from shapecli.sim.world import SimSettings, metres_per_unit
-from shapecli.targets.mlab_hand import rz
 
 __all__ = ["gripper_urdf", "hand_urdf"]
 

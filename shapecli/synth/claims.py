@@ -26,7 +26,7 @@ def claims(mechanism, strips, objects, size: float) -> list[tuple]:
     """Every pair (count, total, deepest, grasp A, strip B): strip B's points inside
     ``count`` of grasp A's ``total`` objects where the finger touches them, ``deepest``
     into one. ``objects``: the plan's sphere and cylinder objects per family
-    (:class:`shapecli.targets.mlab_hand.RoundObjects` of the ``STRAIGHT_STRIPS`` grasps;
+    (:class:`shapecli.targets.hand_objects.RoundObjects` of the ``STRAIGHT_STRIPS`` grasps;
     prisms and lying cylinders are not looked at); ``strips``: solved strips (finger 0,
     t = 0), any subset of the plan's."""
     by_name = {s.name: s for s in strips}

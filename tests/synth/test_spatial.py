@@ -36,7 +36,7 @@ def test_strip_in_a_plane_is_the_climbing_cams_log_spiral():
 def test_mlab_enveloping_strip_is_exact():
     """Spheres r in [0.75, 1.5] in on the palm, touched 20 deg above the equator in finger
     0's plane (docs/conventions.md §6), finger on a rim joint 0.5 in below the palm (at DESIGN's
-    0.25 in above it the strip has a cusp: tests/test_mlab_hand.py): normal error
+    0.25 in above it the strip has a cusp: tests/targets/test_mlab_hand.py): normal error
     <= 1e-6 deg (the bar)."""
     finger = Revolute3D((2.0, 0.0, -0.5), (0.0, -1.0, 0.0), (math.radians(-60), math.radians(90)))
     psi = math.radians(20)

@@ -13,8 +13,12 @@ from shapecli.geometry.se2 import apply
 from shapecli.geometry.surface import fit_surface
 from shapecli.synth.spatial import solve_strip
 from shapecli.targets.family import ContactFamily
-from shapecli.targets.mlab_hand import HandGeometry, enveloping_spheres, fingertip_spheres
+from shapecli.targets.hand_frame import FINGER_AZIMUTHS, finger_joint, to_finger0
+from shapecli.targets.hand_grasps import enveloping_spheres, fingertip_spheres
 from tests.helpers import ROOT
+
+# docs/conventions.md §6: a palm of radius 2 in, the joints' travel -60 .. 90 deg
+PALM, TRAVEL = 2.0, (math.radians(-60.0), math.radians(90.0))
 
 
 def _strip(name, mech, points, normals, samples=60):
@@ -23,26 +27,25 @@ def _strip(name, mech, points, normals, samples=60):
 
 
 def test_three_fingers_put_the_same_sphere_constraint_on_finger_0():
-    hand = HandGeometry()
     p0, n0, c = enveloping_spheres(np.array([1.0]))
     for k in (1, 2):
-        c_, s_ = math.cos(hand.azimuths[k]), math.sin(hand.azimuths[k])
+        c_, s_ = math.cos(FINGER_AZIMUTHS[k]), math.sin(FINGER_AZIMUTHS[k])
         Rz = np.array([[c_, -s_, 0.0], [s_, c_, 0.0], [0.0, 0.0, 1.0]])
         pk, nk = p0 @ Rz.T, n0 @ Rz.T  # finger k's contact on the same sphere
-        q, m = hand.to_finger0(k, pk, nk)
+        q, m = to_finger0(k, pk, nk)
         assert np.allclose(q, p0, atol=1e-15) and np.allclose(m, n0, atol=1e-15)
         # and finger k's joint is finger 0's, turned the same way
-        finger = hand.finger(k)
-        assert np.allclose(finger.point, Rz @ np.asarray(hand.finger(0).point), atol=1e-15)
+        finger = finger_joint(k, PALM, 0.25, TRAVEL)
+        first = finger_joint(0, PALM, 0.25, TRAVEL)
+        assert np.allclose(finger.point, Rz @ np.asarray(first.point), atol=1e-15)
 
 
 def test_design_default_joint_height_puts_the_enveloping_strip_on_a_cusp():
     """docs/conventions.md §6's h = 0.25 in: the enveloping contacts first approach the joint, then
     recede (distances 1.50 -> 1.49 -> 1.85 in): the contact line touches a motion orbit."""
-    hand = HandGeometry(joint_height=0.25)
     p, n, _ = enveloping_spheres(np.array([0.75, 1.5]))
     with pytest.raises(InfeasibleFamily, match="motion orbit"):
-        _strip("enveloping", hand.finger(0), p, n)
+        _strip("enveloping", finger_joint(0, PALM, 0.25, TRAVEL), p, n)
 
 
 def test_sphere_strips_are_exact_and_one_surface_holds_both():
@@ -51,8 +54,7 @@ def test_sphere_strips_are_exact_and_one_surface_holds_both():
     both sphere grasps are exact strips (the bar: <= 1e-6 deg before fitting), and one
     bicubic surface through them meets every strip sample within 0.25 deg and 0.01 in
     (the bar after fitting; measured 0.002 deg, 4e-6 in)."""
-    hand = HandGeometry(joint_height=-0.5)
-    finger = hand.finger(0)
+    finger = finger_joint(0, PALM, -0.5, TRAVEL)
     env_p, env_n, _ = enveloping_spheres(np.array([0.75, 1.5]), psi_deg=30.0)
     tip_p, tip_n, _ = fingertip_spheres(np.array([0.75, 0.375]), height=2.5)
     strips = [
@@ -87,7 +89,7 @@ def test_lying_cylinders_are_touched_where_planned_by_each_finger():
     offset given per radius ([smallest, largest]), the same at every radius between."""
     from types import SimpleNamespace
 
-    from shapecli.targets.mlab_hand import lying_cylinders
+    from shapecli.targets.hand_grasps import lying_cylinders
 
     constant = SimpleNamespace(
         axis_x=-0.2, elevation_deg=20.0, oblique_elevation_deg=40.0, offset=0.3
@@ -228,7 +230,7 @@ def test_auto_oblique_contacts_are_the_first_touches_without_them():
     0.003 in: that surface differed a little; the shipped task passing shows the rest)."""
     from shapecli.config import load_task
     from shapecli.design.derive import derived_task
-    from shapecli.targets.mlab_hand import along_radius
+    from shapecli.targets.hand_grasps import along_radius
 
     raw = load_task(ROOT / "tasks" / "mlab_hand.resolved.yaml")
     assert not any(f.name.startswith("lying.") for f in raw.families)
@@ -281,7 +283,8 @@ def test_auto_pinch_start_is_where_the_pad_first_touches_the_prism():
     from shapecli.config import load_task
     from shapecli.design.derive import derived_task
     from shapecli.synth.hand import synthesize_hand
-    from shapecli.targets.mlab_hand import BoxObjects, pinch_length, pinch_prisms
+    from shapecli.targets.hand_grasps import pinch_length, pinch_prisms
+    from shapecli.targets.hand_objects import BoxObjects
 
     raw = load_task(ROOT / "tasks" / "mlab_hand.resolved.yaml")
     pinch = next(g for g in raw.hand_spec.grasps if g.type == "pinch")
@@ -306,7 +309,7 @@ def test_pinch_offset_and_crown_from_the_finger_crown():
     """A pinch's auto offset is where the crown x = y^2 / (2 R) slopes tan 30 deg, its crown
     radius the parabola's radius of curvature there (closed forms)."""
     from shapecli.spec import Spec
-    from shapecli.targets.mlab_hand import pinch_on_crown
+    from shapecli.targets.hand_grasps import pinch_on_crown
 
     R = 0.173
     g = pinch_on_crown(Spec({"offset": "auto", "crown_radius": "auto"}), R)
