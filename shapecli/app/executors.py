@@ -7,6 +7,8 @@ from shapecli.app.batch import run_task
 from shapecli.app.workers import ignore_sigint
 from shapecli.errors import SchedulerError
 
+__all__ = ["Interrupted", "run_in_pool", "run_on_cluster", "run_serial"]
+
 
 class Interrupted(Exception):
     def __init__(self, finished) -> None:

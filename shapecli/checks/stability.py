@@ -27,7 +27,14 @@ from shapecli.checks.first_contact import first_contact_disks
 from shapecli.errors import FirstContactError
 from shapecli.geometry.profile import ProfileCurve
 
-__all__ = ["EnergyCurve", "StabilityStudy", "grasp_energy", "straight_finger", "study"]
+__all__ = [
+    "EnergyCurve",
+    "StabilityStudy",
+    "energy_curve",
+    "grasp_energy",
+    "straight_finger",
+    "study",
+]
 
 
 @dataclass(frozen=True)

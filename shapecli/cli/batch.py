@@ -29,6 +29,8 @@ from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_js
 from shapecli.cli.root import EXIT_BAD_INPUT, EXIT_CHECK_FAILED, app
 from shapecli.cli.tables import batch_table
 
+__all__ = ["batch"]
+
 
 @app.command()
 def batch(

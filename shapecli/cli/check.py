@@ -20,6 +20,8 @@ from shapecli.design.part import clearance_of_part
 from shapecli.design.recheck import check_design_file, check_hand_design_file
 from shapecli.errors import DesignFileError, ShapeError
 
+__all__ = ["check"]
+
 
 @app.command()
 def check(

@@ -19,6 +19,16 @@ from shapecli.formats import file_units
 from shapecli.plot._mpl import figure_bytes
 from shapecli.synth.task import Task
 
+__all__ = [
+    "angular_design",
+    "design_or_fail",
+    "export_or_fail",
+    "load",
+    "save_figure",
+    "write_all",
+    "written_line",
+]
+
 
 def load(path: Path) -> Task:
     """The resolved task of a file; a bad file's located messages and exit 2."""

@@ -30,6 +30,8 @@ from shapecli.sim.mjcf import gripper_mjcf, hand_mjcf
 from shapecli.sim.urdf import gripper_urdf, hand_urdf
 from shapecli.sim.world import settings_of
 
+__all__ = ["export"]
+
 
 def _help(key: str) -> str:
     """A format flag's help: the registry's line for it."""

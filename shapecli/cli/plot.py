@@ -13,6 +13,8 @@ from shapecli.cli.root import app
 from shapecli.cli.tables import summary
 from shapecli.plot.planar import figures
 
+__all__ = ["plot"]
+
 
 @app.command()
 def plot(

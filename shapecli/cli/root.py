@@ -16,7 +16,7 @@ from typer.core import TyperGroup
 
 from shapecli import __version__
 
-__all__ = ["COMMANDS", "EXIT_BAD_INPUT", "EXIT_CHECK_FAILED", "app"]
+__all__ = ["COMMANDS", "EXIT_BAD_INPUT", "EXIT_CHECK_FAILED", "LazyGroup", "app"]
 
 EXIT_CHECK_FAILED = 1
 EXIT_BAD_INPUT = 2

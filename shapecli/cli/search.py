@@ -21,6 +21,8 @@ from shapecli.cli.root import EXIT_CHECK_FAILED
 from shapecli.config import locate
 from shapecli.errors import SchedulerError, ShapeError
 
+__all__ = ["SearchProgress", "record", "search_and_verify", "search_lines"]
+
 
 class SearchProgress:
     """A rich progress bar with the best objective so far on a terminal; a line per

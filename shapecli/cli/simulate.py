@@ -26,6 +26,8 @@ from shapecli.sim import has_mujoco, simulate_design, simulation_plan
 from shapecli.sim.video import grasp_video, use_offscreen_gl
 from shapecli.sim.world import settings_of
 
+__all__ = ["Objects", "simulate"]
+
 
 class Objects(StrEnum):
     sampled = "sampled"

@@ -19,6 +19,8 @@ from shapecli.plot.stability import stability_figure
 from shapecli.sim import SimSettings, has_mujoco
 from shapecli.sim.stability import displaced_sweep
 
+__all__ = ["simulated_lines", "simulated_study", "stability"]
+
 
 @app.command()
 def stability(

@@ -29,6 +29,8 @@ from shapecli.config.search import load_search_space
 from shapecli.design import HandDesign
 from shapecli.errors import ShapeError, TaskError
 
+__all__ = ["synth"]
+
 
 @app.command()
 def synth(

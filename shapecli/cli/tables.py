@@ -10,6 +10,18 @@ from shapecli.checks.hand import summary_rows
 from shapecli.design.planar import nanmax as _nanmax
 from shapecli.sim import gravity_held
 
+__all__ = [
+    "batch_table",
+    "first_contact_table",
+    "fmt_t",
+    "hand_contact_table",
+    "hand_summary",
+    "margin_line",
+    "simulation_table",
+    "summary",
+    "whole_part_line",
+]
+
 
 def batch_table(results, not_run, verbose: bool = False) -> str:
     rows = [

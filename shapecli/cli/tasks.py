@@ -17,6 +17,8 @@ from shapecli.config import TaskModel, load_task
 from shapecli.config.search import load_search_space
 from shapecli.errors import TaskError
 
+__all__ = ["new", "schema", "validate"]
+
 
 @app.command()
 def new(

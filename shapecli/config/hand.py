@@ -14,10 +14,18 @@ from shapecli.config.types import MAX_COORDINATE, Coordinate, PositiveLength, Sp
 
 __all__ = [
     "DoubleRevoluteModel",
+    "HandContactModel",
     "HandModel",
+    "HandPartModel",
+    "OutlineModel",
+    "PatchGridModel",
+    "PinchGraspModel",
     "Poses3DModel",
+    "PrismaticEnvelopingModel",
     "Revolute3DModel",
     "SPATIAL_MECHANISMS",
+    "SphereGraspModel",
+    "SurfaceFitModel",
 ]
 
 Vec3 = tuple[Coordinate, Coordinate, Coordinate]

@@ -6,6 +6,8 @@ import re
 
 from shapecli.errors import TaskIssue
 
+__all__ = ["format_path", "index_lines", "line_of"]
+
 
 def index_lines(node, prefix: tuple, lines: dict, issues: list) -> None:
     """Record the 1-based line of every YAML node by its path; flag duplicate keys."""

@@ -26,6 +26,8 @@ from shapecli.errors import TaskError, TaskIssue
 from shapecli.synth.task import Task
 from shapecli.targets.stability import stability_contact
 
+__all__ = ["load_task", "load_text", "parse_task"]
+
 
 def load_task(path: str | Path) -> Task:
     """Read, validate and resolve a task file.

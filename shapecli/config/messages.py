@@ -17,6 +17,8 @@ from shapecli.config.models import MECHANISM_TYPES, PLANNED_MECHANISMS, TaskMode
 from shapecli.config.targets import TARGET_TYPES
 from shapecli.errors import TaskIssue
 
+__all__ = ["issue_from_pydantic", "without_other_branches"]
+
 
 def _show(value: Any) -> str:
     text = repr(value)

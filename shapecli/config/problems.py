@@ -10,6 +10,8 @@ from shapecli.config.hand import (
 )
 from shapecli.config.models import ANGULAR_MECHANISMS, TaskModel
 
+__all__ = ["points_size", "semantic_problems", "spatial_problems", "target_problems"]
+
 
 def spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
     """A spatial task: a spatial mechanism with a ``hand`` section, nothing planar."""

@@ -36,7 +36,16 @@ from shapecli.targets.hand_frame import finger_strips
 from shapecli.targets.hand_grasps import pinch_on_crown
 from shapecli.targets.mlab_hand import hand_size, plan_hand
 
-__all__ = ["design_mechanism", "generated_family_paths", "locate", "resolve", "spec_of", "where"]
+__all__ = [
+    "design_mechanism",
+    "design_part_model",
+    "generated_family_paths",
+    "locate",
+    "origin_path",
+    "resolve",
+    "spec_of",
+    "where",
+]
 
 
 def spec_of(section) -> Spec | None:

@@ -25,7 +25,8 @@ __all__ = [
     "SearchSpace",
     "free_values",
     "load_search_space",
-]  # free_values: free.py's
+    "parse_search_space",
+]
 
 # where `search: auto` knows the range: the start of a family or grasp within the travel
 AUTO_FROM_TRAVEL = {"start_deg": "travel_deg", "start": "travel"}

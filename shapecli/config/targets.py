@@ -25,6 +25,7 @@ __all__ = [
     "DiskScaleModel",
     "GripperModel",
     "PalmModel",
+    "SphereGraspModel",
     "SpheresPlanarModel",
     "TARGET_TYPES",
     "TargetModel",

@@ -1,7 +1,7 @@
 """Designs: a synthesised effector with its proof, and its JSON form (docs/conventions.md §4).
 
 :func:`build_design` checks a solution (:mod:`shapecli.checks`) and assembles the design:
-:class:`~shapecli.design.planar.Design` for a planar task,
+:class:`~shapecli.design.planar.PlanarDesign` for a planar task,
 :class:`~shapecli.design.hand.HandDesign` for a hand. Both answer the same small protocol,
 :class:`DesignLike`: ``to_dict()``, ``to_json()``, ``summary_rows()``, ``passed`` and
 ``diagnostics`` (:mod:`shapecli.diagnostics`: failures and warnings with their location).
@@ -12,11 +12,11 @@ from __future__ import annotations
 
 from shapecli.design.build import DesignLike, build_design, check_targets, close_on_targets
 from shapecli.design.hand import HandDesign
-from shapecli.design.planar import SCHEMA, Design
+from shapecli.design.planar import SCHEMA, PlanarDesign
 
 __all__ = [
     "SCHEMA",
-    "Design",
+    "PlanarDesign",
     "DesignLike",
     "HandDesign",
     "build_design",

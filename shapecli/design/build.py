@@ -10,9 +10,18 @@ from shapecli.checks.local import verify_local
 from shapecli.checks.margin import planar_margin
 from shapecli.design.hand import hand_design
 from shapecli.design.part import clearance_of_part
-from shapecli.design.planar import Design, design_from_solution
+from shapecli.design.planar import PlanarDesign, design_from_solution
 from shapecli.diagnostics import Diagnostic
 from shapecli.synth.hand import HandSolution
+
+__all__ = [
+    "DesignLike",
+    "build_design",
+    "check_part",
+    "check_targets",
+    "close_on_targets",
+    "margin_of",
+]
 
 
 @runtime_checkable
@@ -57,8 +66,8 @@ def build_design(task, solution, method: str = "exact", first_contact: bool = Tr
 
 
 def close_on_targets(
-    task, design: Design, sampled_only: bool = False, part: bool = True, step=None
-) -> Design:
+    task, design: PlanarDesign, sampled_only: bool = False, part: bool = True, step=None
+) -> PlanarDesign:
     """The design closed on its targets' objects (all, or the sampled ones: the design
     search's screen) and, for a gripper, its margin and, once its working profile makes
     every planned first contact (and with ``part``), its whole part's clearance
@@ -71,7 +80,7 @@ def close_on_targets(
     return design
 
 
-def check_part(task, design: Design, step: float | None = None) -> Design:
+def check_part(task, design: PlanarDesign, step: float | None = None) -> PlanarDesign:
     """The design with its whole part's clearance on the way to every object (the part as
     exported). A part that cannot be kept out of the palm (its hub or plate inside what the
     palm sweeps) fails the design with the reason, and is checked as built without the
@@ -82,7 +91,7 @@ def check_part(task, design: Design, step: float | None = None) -> Design:
     return design.with_part_clearance(rows, problem)
 
 
-def margin_of(mechanism, design: Design):
+def margin_of(mechanism, design: PlanarDesign):
     """The margin of a gripper's design at its objects' first contacts
     (:func:`shapecli.checks.margin.planar_margin`)."""
     return planar_margin(
@@ -90,7 +99,7 @@ def margin_of(mechanism, design: Design):
     )
 
 
-def check_targets(mechanism, design: Design, sampled_only: bool = False) -> list:
+def check_targets(mechanism, design: PlanarDesign, sampled_only: bool = False) -> list:
     """The first-contact check of every object instance of a design's targets (or of the
     sampled ones only: the design search's screen)."""
     instances = [o for t in design.targets for o in t.objects if o.sampled or not sampled_only]

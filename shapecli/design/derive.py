@@ -31,7 +31,7 @@ from shapecli.targets.hand_frame import FINGER_AZIMUTHS, finger_strips, strip_na
 from shapecli.targets.hand_grasps import pinch_length, pinch_prisms
 from shapecli.targets.mlab_hand import hand_size, plan_hand
 
-__all__ = ["derived_task"]
+__all__ = ["derived_task", "oblique_from_first_touch", "pinch_from_first_touch"]
 
 _FINGER = 1  # fingers 1 and 2 are mirror images: finger 1's touches give both
 

@@ -24,7 +24,7 @@ from shapecli.design.planar import SCHEMA
 from shapecli.design.records import (
     ContactRecord,
     ExportRecord,
-    FamilyRecord,
+    FamilySamples,
     HandRecord,
     MechanismRecord,
     ProfileRecord,
@@ -63,7 +63,7 @@ class DesignFile:
     method: str
     size: float | None  # a hand's scale (the tolerances' unit); None for a planar design
     mechanism: MechanismRecord
-    families: tuple[FamilyRecord, ...]
+    families: tuple[FamilySamples, ...]
     targets: tuple[TargetRecord, ...]
     contacts: tuple[ContactRecord, ...]  # checks.first_contact, in the file's order
     profile: ProfileRecord | None  # planar
@@ -171,7 +171,7 @@ def _records(source: str, name: str, units: str, kind: str, data: dict) -> Desig
         method=str(data.get("method", "")),
         size=None if size is None else float(size),
         mechanism=MechanismRecord.from_dict(data["mechanism"]),
-        families=tuple(FamilyRecord.from_dict(f) for f in data.get("families") or []),
+        families=tuple(FamilySamples.from_dict(f) for f in data.get("families") or []),
         targets=tuple(TargetRecord.from_dict(t, planar) for t in data.get("targets") or []),
         contacts=contacts_of(data, planar),
         profile=ProfileRecord.from_dict(data["profile"]) if planar else None,
@@ -186,5 +186,5 @@ def _records(source: str, name: str, units: str, kind: str, data: dict) -> Desig
 
 def as_design_file(design: DesignFile | Mapping) -> DesignFile:
     """A design's typed records: a :class:`DesignFile` as it is, a design's JSON form
-    (what ``Design.to_dict()`` gives, or a parsed file) validated and read into one."""
+    (what ``PlanarDesign.to_dict()`` gives, or a parsed file) validated and read into one."""
     return design if isinstance(design, DesignFile) else design_file_of(dict(design))

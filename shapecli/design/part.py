@@ -27,6 +27,7 @@ __all__ = [
     "clearance_of_part",
     "design_mechanism_of",
     "finger_extent",
+    "finger_points",
     "palm_keep_out",
     "part_for_design",
     "used_travel",

@@ -1,4 +1,5 @@
-"""The Design: a synthesised effector with its proof, and its JSON form (docs/conventions.md §4)."""
+"""A planar design (PlanarDesign): a synthesised effector with its proof, and its JSON form
+(docs/conventions.md §4)."""
 
 from __future__ import annotations
 
@@ -15,7 +16,16 @@ from shapecli.design.file_text import design_text
 from shapecli.diagnostics import Diagnostic, failure, warning
 from shapecli.synth.planar import join_pieces, profile_pieces
 
-__all__ = ["SCHEMA", "Design", "FamilyRecord", "design_from_solution", "nanmax"]
+__all__ = [
+    "FamilyRecord",
+    "PlanarDesign",
+    "SCHEMA",
+    "design_from_solution",
+    "first_contact_failures",
+    "local_diagnostics",
+    "nanmax",
+    "part_clearance_failures",
+]
 
 SCHEMA = "shapecli.design/1"
 
@@ -41,7 +51,7 @@ class FamilyRecord:
 
 
 @dataclass(frozen=True)
-class Design:
+class PlanarDesign:
     """A synthesised planar design.
 
     Attributes
@@ -104,7 +114,7 @@ class Design:
         """The diagnostics as the report and design.json print them."""
         return [str(d) for d in self.diagnostics]
 
-    def with_first_contact(self, checks: list) -> Design:
+    def with_first_contact(self, checks: list) -> PlanarDesign:
         """This design with its first-contact checks (:mod:`shapecli.checks.grasp`)."""
         return replace(
             self,
@@ -112,11 +122,11 @@ class Design:
             diagnostics=self.diagnostics + tuple(first_contact_failures(checks)),
         )
 
-    def with_margin(self, margin: Margin) -> Design:
+    def with_margin(self, margin: Margin) -> PlanarDesign:
         """This design with its margin (:mod:`shapecli.checks.margin`)."""
         return replace(self, margin=margin)
 
-    def with_part_clearance(self, rows: list, problem=None) -> Design:
+    def with_part_clearance(self, rows: list, problem=None) -> PlanarDesign:
         """This design with its whole part's clearance (:mod:`shapecli.checks.part`);
         ``problem``: the failure that kept the part from being routed round the palm."""
         extra = () if problem is None else (problem,)
@@ -293,8 +303,8 @@ def _json_float(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
 
-def design_from_solution(task, solution, checks, method: str = "exact") -> Design:
-    """Assemble a Design from a solved task and the local checks of each family.
+def design_from_solution(task, solution, checks, method: str = "exact") -> PlanarDesign:
+    """Assemble a PlanarDesign from a solved task and the local checks of each family.
 
     Parameters
     ----------
@@ -325,7 +335,7 @@ def design_from_solution(task, solution, checks, method: str = "exact") -> Desig
         "normal_error_deg": tol.VERIFY_NORMAL_DEG,
         "position_error": tol.VERIFY_POSITION_REL * task.size,
     }
-    return Design(
+    return PlanarDesign(
         name=task.name,
         units=task.units,
         mechanism=task.mechanism_spec.to_dict(),

@@ -22,7 +22,7 @@ from shapecli.targets.objects import ObjectInstance
 __all__ = [
     "ContactRecord",
     "ExportRecord",
-    "FamilyRecord",
+    "FamilySamples",
     "HandPartRecord",
     "HandRecord",
     "MechanismRecord",
@@ -130,7 +130,7 @@ class ProfileRecord:
 
 
 @dataclass(frozen=True)
-class FamilyRecord:
+class FamilySamples:
     """A contact family's samples: configurations ``t`` (rad or length), the contact
     points and normals in the workspace and the points on the shape (k, 2 or 3)."""
 
@@ -141,7 +141,7 @@ class FamilyRecord:
     shape_points: NDArray[np.float64]
 
     @classmethod
-    def from_dict(cls, data: Mapping) -> FamilyRecord:
+    def from_dict(cls, data: Mapping) -> FamilySamples:
         samples = data["samples"]
 
         def col(key):

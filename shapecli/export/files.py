@@ -30,6 +30,8 @@ from shapecli.formats import (
 )
 from shapecli.geometry.part import Part
 
+__all__ = ["closed_scene", "export_bytes", "export_files", "family_annotations"]
+
 
 def _svg(part, name, units, annotations=()):
 

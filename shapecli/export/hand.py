@@ -22,7 +22,7 @@ from shapecli.export.units import UNIT_SCALE, has_ocp
 from shapecli.formats import MESH_UNITS
 from shapecli.geometry.finger_solid import finger_solid, hand_assembly, to_trimesh
 
-__all__ = ["hand_default_formats", "hand_files"]
+__all__ = ["closed_hand", "hand_default_formats", "hand_files"]
 
 
 def hand_default_formats() -> tuple[str, ...]:

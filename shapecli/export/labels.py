@@ -24,7 +24,16 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["ASCENT", "CHAR_WIDTH", "DESCENT", "Occupancy", "Placed", "place", "text_box"]
+__all__ = [
+    "ASCENT",
+    "CHAR_WIDTH",
+    "DESCENT",
+    "Occupancy",
+    "Placed",
+    "aligned_box",
+    "place",
+    "text_box",
+]
 
 CHAR_WIDTH = 0.65
 ASCENT = 0.9

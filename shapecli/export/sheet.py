@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from shapecli.export.labels import Occupancy, Placed, place, text_box
 
-__all__ = ["Dimension", "Sheet", "Text", "View", "dimension_value", "fmt_number"]
+__all__ = ["Dimension", "Sheet", "Text", "View", "dimension_value", "fmt_number", "mark_segments"]
 
 # extension lines: their gap from the measured point and their run past the dimension line,
 # in arrow sizes; an arrow's width over its length

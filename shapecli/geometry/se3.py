@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["axis_rotation", "se3", "unit"]
+__all__ = ["axis_rotation", "rz", "se3", "unit"]
 
 
 def unit(v: ArrayLike) -> NDArray[np.float64]:

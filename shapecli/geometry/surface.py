@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from shapecli import tolerances as tol
 from shapecli.errors import SurfaceError
 
-__all__ = ["HeightSurface", "fit_surface"]
+__all__ = ["HeightSurface", "banded_least_squares", "fit_surface"]
 
 
 def _basis(knots: NDArray, k: int, x: NDArray, derivative: int):

@@ -16,7 +16,14 @@ from numpy.typing import NDArray
 from shapecli.geometry.gripper import GripperLayout, gripper_layout
 from shapecli.geometry.se2 import apply, inverse_pose
 
-__all__ = ["assembly_palm", "palm_polygon", "swept_hulls", "swept_region", "swept_samples"]
+__all__ = [
+    "assembly_palm",
+    "outline_and_palm",
+    "palm_polygon",
+    "swept_hulls",
+    "swept_region",
+    "swept_samples",
+]
 
 # at most this many configurations are sampled for one region (a finer step is refused)
 MAX_SAMPLES = 4096

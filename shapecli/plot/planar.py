@@ -25,7 +25,7 @@ from shapecli.plot._mpl import finish, pyplot
 from shapecli.plot.grasps import grasps_figure
 from shapecli.targets.family import locus
 
-__all__ = ["FIGURES", "figures"]
+__all__ = ["FIGURES", "contacts_figure", "figures", "loci_figure", "motion_figure", "shape_figure"]
 
 FIGURES = ("motion", "loci", "shape", "contacts")
 # How many constraints per family a figure shows: enough to see the pattern, few enough

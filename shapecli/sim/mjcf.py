@@ -16,6 +16,7 @@ import math
 import textwrap
 
 from shapecli.design.file import DesignFile, as_design_file
+from shapecli.errors import PhysicsError
 from shapecli.sim.hand import fingers_meet, hand_objects, hand_spec, hand_torque
 from shapecli.sim.planar import PlanarGripper, gripper_spec, planar_objects, stall_torque
 from shapecli.sim.world import SimSettings, metres_per_unit
@@ -201,5 +202,12 @@ def _xml(spec, name: str, comment: str, settings: SimSettings) -> bytes:
     spec.modelname = name
     spec.comment = "\n" + comment.replace("--", "- -")  # an XML comment has no "--"
     spec.option.gravity = [0.0, 0.0, -settings.gravity]
-    spec.compile()  # refuse a model MuJoCo would not load
+    try:
+        spec.compile()  # refuse a model MuJoCo would not load
+    except ValueError as e:
+        raise PhysicsError(
+            f"MuJoCo refuses the model: {str(e).splitlines()[0]} (a part too small or thin "
+            "for MuJoCo's least mass and inertia, 1e-15 in SI units: is the task in its "
+            "true units?)"
+        ) from None
     return spec.to_xml().encode()

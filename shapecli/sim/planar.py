@@ -22,9 +22,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from shapecli import tolerances as tol
 from shapecli.checks.stops import TravelStop, planar_stop
 from shapecli.design.file import DesignFile, as_design_file
 from shapecli.design.part import design_mechanism_of, finger_extent, part_for_design
+from shapecli.errors import PhysicsError
 from shapecli.geometry.convex import convex_pieces
 from shapecli.geometry.polyline import signed_area
 from shapecli.geometry.sweep import assembly_palm
@@ -108,6 +110,11 @@ class PlanarGripper:
         robot files'), not simulate's (an unbounded palm 10 x the size wide, a thickness
         deeper than the plate either side)."""
         design = as_design_file(design)
+        if design.mechanism.type not in ("revolute", "prismatic"):
+            raise PhysicsError(
+                f"a {design.mechanism.type} mechanism is not modelled in MuJoCo or URDF; "
+                "expected a revolute or prismatic joint"
+            )
         part, _ = part_for_design(design, part_model)
         outer = [p for p in part.polygons if signed_area(p) > 0]  # the bore is never reached
         gripper = design.gripper
@@ -132,7 +139,7 @@ class PlanarGripper:
             np.asarray(mesh.tri_verts, dtype=np.int64),
         )
         return cls(
-            convex_pieces(outer),
+            _without_slivers(convex_pieces(outer), float(np.max(np.ptp(points, axis=0)))),
             float(part.thickness),
             mechanism,
             None if mirror is None else float(mirror),
@@ -164,6 +171,12 @@ class PlanarGripper:
             faces = faces[:, ::-1]
         verts[:, :2] -= origin
         return verts * self.metres, faces
+
+
+def _without_slivers(pieces: list, size: float) -> list:
+    """The convex pieces but the slivers (``SIM_PIECE_AREA_REL`` of ``size`` squared)."""
+    keep = tol.SIM_PIECE_AREA_REL * size**2
+    return [p for p in pieces if abs(signed_area(np.asarray(p, dtype=float))) >= keep]
 
 
 def planar_objects(design: DesignFile | dict, which: str = "sampled") -> list[dict]:

@@ -22,7 +22,7 @@ from shapecli.synth.centre_line import in_joint_plane, lead_in, solve_centre_lin
 from shapecli.synth.claims import claimed_twice
 from shapecli.synth.spatial import solve_patch, solve_strip
 
-__all__ = ["HandSolution", "outline_taper", "synthesize_hand"]
+__all__ = ["HandSolution", "outline_taper", "outline_z", "synthesize_hand"]
 
 
 @dataclass(frozen=True)

@@ -34,6 +34,14 @@ from shapecli.geometry.se2 import apply, inverse_pose
 from shapecli.mechanisms.base import Mechanism
 from shapecli.targets.family import ContactFamily
 
+__all__ = [
+    "FamilySolution",
+    "format_t",
+    "integrate_configuration",
+    "solve_family",
+    "to_orbit_space",
+]
+
 
 @dataclass(frozen=True)
 class FamilySolution:

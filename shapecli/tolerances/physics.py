@@ -2,13 +2,14 @@
 :mod:`shapecli.tolerances`)."""
 
 __all__ = [
-    "SIM_SETTLED_REL",
-    "SIM_MOVED_REL",
-    "SIM_SETTLE_CHUNK_S",
-    "SIM_SETTLE_MAX",
     "SIM_HELD_SHARE",
     "SIM_LIFT_REACHED_REL",
+    "SIM_MOVED_REL",
+    "SIM_PIECE_AREA_REL",
     "SIM_PLACED_OVERLAP_REL",
+    "SIM_SETTLED_REL",
+    "SIM_SETTLE_CHUNK_S",
+    "SIM_SETTLE_MAX",
 ]
 
 # The physics check (shapecli.sim): an object rests once it moves less than 1e-3 of its
@@ -37,3 +38,9 @@ SIM_LIFT_REACHED_REL = 0.02
 # out of the overlap, not grasp it. An object resting on the palm, as planned, overlaps it
 # by the contact's margin only (~1e-4 of the radius).
 SIM_PLACED_OVERLAP_REL = 0.02
+
+# A planar finger's convex piece under 1e-7 of the finger's extent squared is a sliver of
+# the outline's triangulation, not a part of the finger: MuJoCo refuses its mesh (volume
+# too small) and it could carry no contact. The shipped fingers' smallest real pieces are
+# 7e-6 of it; the one sliver seen (a revolute stability finger's) 4e-9.
+SIM_PIECE_AREA_REL = 1e-7
