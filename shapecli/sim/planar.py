@@ -112,7 +112,7 @@ class PlanarGripper:
         design = as_design_file(design)
         if design.mechanism.type not in ("revolute", "prismatic"):
             raise PhysicsError(
-                f"a {design.mechanism.type} mechanism is not modelled in MuJoCo or URDF; "
+                f"the {design.mechanism.type} mechanism is not modelled in MuJoCo or URDF; "
                 "expected a revolute or prismatic joint"
             )
         part, _ = part_for_design(design, part_model)

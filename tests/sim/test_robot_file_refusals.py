@@ -20,7 +20,7 @@ def test_a_linkage_design_is_refused_robot_files_with_the_reason(shipped, runner
             app, ["export", str(folder / "design.json"), flag, "--out", str(out)]
         )
         assert result.exit_code == 2, result.output
-        assert "elliptic_trammel mechanism is not modelled in MuJoCo or URDF" in result.output
+        assert "the elliptic_trammel mechanism is not modelled in MuJoCo or URDF" in result.output
         assert "expected a revolute or prismatic joint" in result.output
         assert not out.exists() or not any(out.iterdir())
 
