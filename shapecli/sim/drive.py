@@ -151,6 +151,7 @@ def approach(
 
     lo, hi = travel
     back = APPROACH_SHARE * (hi - lo)
+    obj = int(model.geom_bodyid[geom])
 
     def touching(t: float) -> bool:
         for j in joints:
@@ -158,9 +159,10 @@ def approach(
         mujoco.mj_kinematics(model, data)
         mujoco.mj_collision(model, data)  # the contacts alone: no constraints to make
         pairs = data.contact.geom[: data.ncon]
-        other = np.where(pairs[:, 0] == geom, pairs[:, 1], pairs[:, 0])
+        of_object = model.geom_bodyid[pairs] == obj  # any of the object's geoms
+        other = np.where(of_object[:, 0], pairs[:, 1], pairs[:, 0])
         finger = np.isin(model.geom_bodyid[other], fingers)
-        mine = np.any(pairs == geom, axis=1) & finger & (data.contact.dist[: data.ncon] < 0.0)
+        mine = np.any(of_object, axis=1) & finger & (data.contact.dist[: data.ncon] < 0.0)
         return bool(mine.any())
 
     t = lo

@@ -372,11 +372,13 @@ def _contact_3d(model, data, body: int, geom: int) -> np.ndarray:
     import mujoco
 
     total, weight, force = np.zeros(3), 0.0, np.zeros(6)
+    obj = int(model.geom_bodyid[geom])
     for i in range(data.ncon):
         con = data.contact[i]
-        if geom not in (con.geom1, con.geom2):
+        b1, b2 = model.geom_bodyid[con.geom1], model.geom_bodyid[con.geom2]
+        if obj not in (b1, b2):
             continue
-        other = con.geom2 if con.geom1 == geom else con.geom1
+        other = con.geom2 if b1 == obj else con.geom1
         if int(model.geom_bodyid[other]) != body:
             continue
         mujoco.mj_contactForce(model, data, i, force)

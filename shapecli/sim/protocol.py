@@ -106,18 +106,21 @@ def _finite(x):
 
 def finger_contacts(model, data, body_ids: list[int], obj_geom: int):
     """Per finger body: the force-weighted mean contact point with the object (m, xy); the
-    deepest penetration (m) and the sum of the object's contact normal forces (N)."""
+    deepest penetration (m) and the sum of the object's contact normal forces (N).
+    ``obj_geom``: a geom of the object (every geom of its body counts: an object made of
+    convex pieces)."""
     import mujoco
 
     sums = {b: [np.zeros(2), 0.0] for b in body_ids}
     deepest, total = 0.0, 0.0
     force = np.zeros(6)
+    obj = int(model.geom_bodyid[obj_geom])
     for i in range(data.ncon):
         con = data.contact[i]
         g1, g2 = int(con.geom1), int(con.geom2)
-        if obj_geom not in (g1, g2):
+        if obj not in (model.geom_bodyid[g1], model.geom_bodyid[g2]):
             continue
-        other = g2 if g1 == obj_geom else g1
+        other = g2 if model.geom_bodyid[g1] == obj else g1
         deepest = max(deepest, -float(con.dist))
         mujoco.mj_contactForce(model, data, i, force)
         total += abs(float(force[0]))
@@ -144,13 +147,25 @@ def placed_overlap(model, data, obj_geom: int) -> tuple[str, float]:
     """The body the object overlaps most where placed, and by how much (m; 0 where it
     touches nothing)."""
     worst, body = 0.0, ""
+    obj = int(model.geom_bodyid[obj_geom])
     for i in range(data.ncon):
         con = data.contact[i]
-        if obj_geom not in (con.geom1, con.geom2) or -con.dist <= worst:
+        b1, b2 = model.geom_bodyid[con.geom1], model.geom_bodyid[con.geom2]
+        if obj not in (b1, b2) or -con.dist <= worst:
             continue
-        other = con.geom2 if con.geom1 == obj_geom else con.geom1
+        other = con.geom2 if b1 == obj else con.geom1
         worst, body = -float(con.dist), model.body(int(model.geom_bodyid[other])).name
     return body, worst
+
+
+def object_size(model, obj_geom: int) -> float:
+    """The object's size (m): a primitive's first size (a sphere's, cylinder's radius, a
+    box's half side), a mesh piece's bounding radius."""
+    import mujoco
+
+    if model.geom_type[obj_geom] == mujoco.mjtGeom.mjGEOM_MESH:
+        return float(model.geom_rbound[obj_geom])
+    return float(model.geom_size[obj_geom][0])
 
 
 def first_touches(
@@ -164,7 +179,7 @@ def first_touches(
 
     obj = int(model.geom_bodyid[obj_geom])
     start = data.xpos[obj].copy()
-    moved = tol.SIM_MOVED_REL * float(model.geom_size[obj_geom][0])
+    moved = tol.SIM_MOVED_REL * object_size(model, obj_geom)
     out = {b: None for b in bodies}
     late = set()
     for _ in range(int(settings.close_s / settings.timestep)):
@@ -172,7 +187,7 @@ def first_touches(
         if data.ncon == 0:
             continue
         pairs = data.contact.geom[: data.ncon]
-        touching = np.any(pairs == obj_geom, axis=1)
+        touching = np.any(model.geom_bodyid[pairs] == obj, axis=1)
         if not touching.any():
             continue
         shifted = float(np.linalg.norm(data.xpos[obj] - start)) > moved
