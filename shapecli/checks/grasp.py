@@ -23,12 +23,14 @@ from shapecli.checks.first_contact import (
     first_touch_half_planes,
     first_touch_palm,
 )
+from shapecli.checks.first_contact_outline import first_touch_polygons, seated
 from shapecli.geometry.polyline import angle_between, segment_crossings
 from shapecli.geometry.se2 import apply
 from shapecli.targets.objects import (
     Crack,
     Disk,
     ObjectInstance,
+    Outline,
     mirror_direction,
     mirror_point,
 )
@@ -147,6 +149,8 @@ def _key(shape) -> tuple:
     values.append(round(shape.size, 12))
     if isinstance(shape, Crack):
         values += np.round(np.abs(shape.axis), 12).tolist()
+    if isinstance(shape, Outline):
+        values += np.round(shape.vertices, 12).ravel().tolist()
     return tuple(values)
 
 
@@ -186,11 +190,13 @@ def check_objects(
     out = []
     for inst, (shape, p_plan, n_plan) in zip(instances, frames, strict=True):
         t, point, normal, piece, overlapping = sims[unique[_key(shape)]]
-        out.append(
-            _judge(
-                inst, gripper, t, point, normal, names, piece, overlapping, palm_t, p_plan, n_plan
-            )
+        check = _judge(
+            inst, gripper, t, point, normal, names, piece, overlapping, palm_t, p_plan, n_plan
         )
+        if not check.ok and isinstance(shape, Outline) and check.reason.startswith("first"):
+            if seated(mechanism, profile, t, p_plan, shape.size):
+                check = replace(check, ok=True, reason="")
+        out.append(check)
     if not gripper.coplanar:
         return out
     return _check_fingers_clear(mechanism, profile.points, out, gripper.axis_x)
@@ -265,6 +271,17 @@ def _simulate(mechanism, profile: TouchProfile, shapes) -> list[tuple]:
                 touch.normal[j],
                 int(touch.piece[j]),
                 bool(touch.overlapping[pair].any()),
+            )
+    outlines = [k for k, s in enumerate(shapes) if isinstance(s, Outline)]
+    if outlines:
+        touch = first_touch_polygons(mechanism, profile, [shapes[k].vertices for k in outlines])
+        for i, k in enumerate(outlines):
+            results[k] = (
+                touch.t[i],
+                touch.point[i],
+                touch.normal[i],
+                int(touch.piece[i]),
+                bool(touch.overlapping[i]),
             )
     return results
 

@@ -9,6 +9,7 @@ from shapecli.config.hand import (
     SPATIAL_MECHANISMS,
 )
 from shapecli.config.models import ANGULAR_MECHANISMS, TaskModel
+from shapecli.config.outline import outline_problems
 
 
 def spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
@@ -218,6 +219,8 @@ def target_problems(model: TaskModel) -> list[tuple[tuple, str]]:
                         f"mechanism is {mech.type}",
                     )
                 )
+        elif target.type == "outline":
+            problems += outline_problems(target, where)
         elif target.type == "spheres_planar":
             if not angular:
                 problems.append(

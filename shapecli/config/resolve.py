@@ -23,6 +23,7 @@ from shapecli.config.models import (
     PartModel,
     TaskModel,
 )
+from shapecli.config.outline import outline_spec
 from shapecli.config.problems import points_size, semantic_problems
 from shapecli.config.types import direction
 from shapecli.errors import LinkageError, TaskError, TaskIssue
@@ -32,6 +33,7 @@ from shapecli.synth.task import Task
 from shapecli.targets import plan_targets
 from shapecli.targets.family import ContactFamily
 from shapecli.targets.mlab_hand import hand_size, pinch_on_crown, plan_hand
+from shapecli.targets.outline import OutlineProblem
 
 __all__ = ["design_mechanism", "generated_family_paths", "locate", "resolve", "spec_of", "where"]
 
@@ -71,7 +73,7 @@ def resolve(model: TaskModel, source: str = "<task>", lines: dict | None = None)
     mechanism_spec = spec_of(model.mechanism)
     gripper = spec_of(model.gripper)
     angular = model.mechanism.type in ANGULAR_MECHANISMS
-    plans = plan_targets([spec_of(t) for t in model.targets], gripper, mechanism_spec, angular)
+    plans = _plans(model, source, lines, gripper, mechanism_spec, angular)
     generated = [
         _GeneratedContact(
             fam.name,
@@ -141,6 +143,28 @@ def resolve(model: TaskModel, source: str = "<task>", lines: dict | None = None)
         gripper=gripper,
         stability=spec_of(model.grasp_stability),
     )
+
+
+def _plans(model: TaskModel, source: str, lines: dict, gripper, mechanism_spec, angular):
+    """The targets planned (an outline target's outlines read first); a file that cannot
+    be read or a contact that cannot be planned is a located task error."""
+    specs, issues = [], []
+    for i, target in enumerate(model.targets):
+        if target.type != "outline":
+            specs.append(spec_of(target))
+            continue
+        spec, problems = outline_spec(target, i, source, lines, model.units)
+        specs.append(spec)
+        issues += problems
+    if issues:
+        raise TaskError(source, issues)
+    try:
+        return plan_targets(specs, gripper, mechanism_spec, angular)
+    except OutlineProblem as e:
+        loc = ("targets", e.index) + e.key
+        raise TaskError(
+            source, [TaskIssue(format_path(loc), e.message, line_of(loc, lines))]
+        ) from None
 
 
 def generated_family_paths(model: TaskModel) -> dict[str, tuple]:

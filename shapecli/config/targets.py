@@ -14,9 +14,17 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field
+from pydantic import Field, field_validator
 
-from shapecli.config.types import Coordinate, PositiveLength, Span, Strict
+from shapecli.config.types import (
+    Coordinate,
+    Direction,
+    PositiveLength,
+    Span,
+    Strict,
+    Vec2,
+    direction,
+)
 
 __all__ = [
     "CrackModel",
@@ -24,6 +32,9 @@ __all__ = [
     "DiskPoseModel",
     "DiskScaleModel",
     "GripperModel",
+    "OutlineContactModel",
+    "OutlineModel",
+    "OutlineSourceModel",
     "PalmModel",
     "SpheresPlanarModel",
     "TARGET_TYPES",
@@ -145,11 +156,71 @@ class SpheresPlanarModel(Strict):
     fingertip: SphereGraspModel
 
 
+class OutlineSourceModel(Strict):
+    """One outline: a polygon in the task file or a closed outline in a DXF or SVG file
+    (paths relative to the task file)."""
+
+    polygon: list[Vec2] | None = Field(
+        None, min_length=3, description="vertices [[x, y], ...], task units (closed implicitly)"
+    )
+    dxf: str | None = Field(None, min_length=1, description="a DXF file")
+    layer: str | None = Field(
+        None, min_length=1, description="DXF: the layer of the outline (default: every layer)"
+    )
+    svg: str | None = Field(None, min_length=1, description="an SVG file")
+    id: str | None = Field(None, min_length=1, description="SVG: the id of the outline's element")
+    units: Literal["mm", "cm", "m", "in"] | None = Field(
+        None, description="the file's units where it declares none (DXF $INSUNITS = 0)"
+    )
+
+
+class OutlineContactModel(Strict):
+    """Where finger 0 touches the outline."""
+
+    support_deg: Angle | None = Field(
+        None,
+        description="where the ray from the centroid in this direction leaves the outline "
+        "(a disk's contact angle); the normal is the edge's there",
+    )
+    point: Vec2 | None = Field(
+        None, description="a point on the reference outline as it rests on the palm"
+    )
+    normal: Direction | None = Field(
+        None, description="at a vertex: the object's outward normal there (required)"
+    )
+
+    _check_normal = field_validator("normal")(direction)
+
+
+class OutlineModel(_Start):
+    """Objects of the user's own outline resting on the palm, all touched at the same place
+    on the outline: scaled about the point under the centroid (``scale``), slid along the
+    palm (``position: [min, max]``), lifted (``lift``), or several outlines listed in
+    ``object``. A circle's outline is the disk targets' disk."""
+
+    type: Literal["outline"]
+    name: str = Field("outline", min_length=1)
+    object: OutlineSourceModel | list[OutlineSourceModel] = Field(
+        description="the reference outline, or a list of outlines (a discrete family)"
+    )
+    scale: Span | None = Field(None, description="[min, max] scale of the reference outline")
+    position: Coordinate | Span | None = Field(
+        None,
+        description="x of the centroid (default: the gripper's axis), or [min, max]: slid "
+        "along the palm",
+    )
+    lift: PositiveLength | None = Field(None, description="lifted off the palm by up to this")
+    contact: OutlineContactModel = Field(
+        OutlineContactModel(support_deg=30.0), description="where finger 0 touches"
+    )
+    samples: Samples
+
+
 TargetModel = Annotated[
-    DiskScaleModel | DiskPoseModel | DiskLiftModel | CrackModel | SpheresPlanarModel,
+    DiskScaleModel | DiskPoseModel | DiskLiftModel | CrackModel | SpheresPlanarModel | OutlineModel,
     Field(discriminator="type"),
 ]
-TARGET_TYPES = ("disk_scale", "disk_pose", "disk_lift", "crack", "spheres_planar")
+TARGET_TYPES = ("disk_scale", "disk_pose", "disk_lift", "crack", "spheres_planar", "outline")
 
 
 class PalmModel(Strict):

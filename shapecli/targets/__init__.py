@@ -3,8 +3,8 @@
 
 from __future__ import annotations
 
-from shapecli.targets import crack, disk_lift, disk_pose, disk_scale, spheres_planar
-from shapecli.targets.objects import Crack, Disk, ObjectInstance
+from shapecli.targets import crack, disk_lift, disk_pose, disk_scale, outline, spheres_planar
+from shapecli.targets.objects import Crack, Disk, ObjectInstance, Outline
 from shapecli.targets.plan import CHECK_DENSITY, FamilySpec, TargetContext, TargetPlan
 
 __all__ = [
@@ -14,6 +14,7 @@ __all__ = [
     "Disk",
     "FamilySpec",
     "ObjectInstance",
+    "Outline",
     "TargetContext",
     "TargetPlan",
     "context_of",
@@ -27,6 +28,7 @@ PLANNERS = {
     "disk_lift": disk_lift.plan,
     "crack": crack.plan,
     "spheres_planar": spheres_planar.plan,
+    "outline": outline.plan,
 }
 
 

@@ -13,7 +13,17 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["Crack", "Disk", "ObjectInstance", "mirror_point", "mirror_direction", "shape_from_dict"]
+from shapecli.geometry.polygon import centroid
+
+__all__ = [
+    "Crack",
+    "Disk",
+    "ObjectInstance",
+    "Outline",
+    "mirror_point",
+    "mirror_direction",
+    "shape_from_dict",
+]
 
 
 def mirror_point(p: NDArray, axis_x: float) -> NDArray[np.float64]:
@@ -99,6 +109,37 @@ class Crack:
         return f"crack w = {self.width:.6g}"
 
 
+@dataclass(frozen=True, eq=False)
+class Outline:
+    """A planar object of any outline: a simple polygon, vertices (N, 2) in the workspace
+    (either orientation), ``label`` naming it in reports (its file and family value)."""
+
+    vertices: NDArray[np.float64]
+    label: str = ""
+    type: str = "outline"
+
+    @property
+    def center(self) -> NDArray[np.float64]:
+        """The area centroid."""
+        return centroid(self.vertices)
+
+    @property
+    def size(self) -> float:
+        """The largest distance of a vertex from the centroid (a disk's radius)."""
+        return float(np.max(np.linalg.norm(self.vertices - self.center, axis=1)))
+
+    def mirrored(self, axis_x: float) -> Outline:
+        return replace(self, vertices=mirror_point(self.vertices, axis_x))
+
+    def to_dict(self) -> dict:
+        return {"type": "outline", "vertices": self.vertices.tolist(), "label": self.label}
+
+    def describe(self) -> str:
+        x, y = self.center
+        name = self.label or f"{len(self.vertices)}-gon"
+        return f"outline {name} at ({x:.6g}, {y:.6g})"
+
+
 def shape_from_dict(data: dict):
     """An object shape from its design.json form."""
     if data["type"] == "disk":
@@ -109,7 +150,9 @@ def shape_from_dict(data: dict):
             np.asarray(data["axis"], dtype=float),
             float(data["width"]),
         )
-    raise ValueError(f"unknown object type {data['type']!r}; expected disk or crack")
+    if data["type"] == "outline":
+        return Outline(np.asarray(data["vertices"], dtype=float), str(data.get("label", "")))
+    raise ValueError(f"unknown object type {data['type']!r}; expected disk, crack or outline")
 
 
 @dataclass(frozen=True)
@@ -124,7 +167,7 @@ class ObjectInstance:
         The contact family whose constraints plan this contact.
     finger : int
         0: the designed finger; 1: its mirror image.
-    shape : Disk or Crack
+    shape : Disk, Crack or Outline
     parameter : float
         The target's varying quantity for this object (radius, position, lift, width).
     sampled : bool
@@ -137,7 +180,7 @@ class ObjectInstance:
     target: str
     family: str
     finger: int
-    shape: Disk | Crack
+    shape: Disk | Crack | Outline
     parameter: float
     sampled: bool
     planned_point: NDArray[np.float64]

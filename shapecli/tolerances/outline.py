@@ -1,0 +1,53 @@
+"""Tolerances of outline targets (a user's polygon, DXF or SVG outline: reading the file,
+planning the contact on it), each with the reason for its value (see
+:mod:`shapecli.tolerances`). Lengths are shares of the outline's size (its largest
+distance from its centroid) or of the drawing's extent, as named."""
+
+__all__ = [
+    "OUTLINE_CLOSE_REL",
+    "OUTLINE_DUPLICATE_REL",
+    "OUTLINE_FLATTEN_REL",
+    "OUTLINE_NORMAL_DEG",
+    "OUTLINE_ON_REL",
+    "OUTLINE_SEATED_REL",
+    "OUTLINE_VERTEX_REL",
+]
+
+# A path or a chain of DXF entities closes when its ends are this close (share of the
+# drawing's extent): CAD programs write joined ends to ~1e-9 relative (a float's printed
+# digits); 1e-6 accepts every real file's joints and still refuses a visible gap (1 um on a
+# 1 m drawing).
+OUTLINE_CLOSE_REL = 1e-6
+
+# Consecutive vertices closer than this (share of the extent) are one vertex: a closed
+# LWPOLYLINE that also repeats its first vertex, flattened curves meeting at a joint.
+OUTLINE_DUPLICATE_REL = 1e-9
+
+# Curves (arcs, circles, splines, Bezier segments) are flattened to chords whose sagitta is
+# at most this share of the outline's extent. A chord's normal is off the curve's by at
+# most sqrt(2 x sagitta / radius): ~0.4 deg on a circle filling the drawing, at ~440 chords
+# a circle -- below the first-contact check's normal limit, and few enough edges for the
+# check (vectorised over points x edges) to stay quick.
+OUTLINE_FLATTEN_REL = 1.2e-5
+
+# A contact point within this share of the size of the outline lies on it (the user types
+# a vertex's coordinates to ~7 digits); farther, it is refused.
+OUTLINE_ON_REL = 1e-6
+
+# A contact within this share of the size of a vertex is at the vertex, whose normal is
+# undefined (an edge's normal within this of its end would be a guess between two).
+OUTLINE_VERTEX_REL = 1e-6
+
+# A normal given for a contact on an edge (not a vertex) must be the edge's to this angle:
+# the finger touches an edge flat, with the edge's normal (a normal typed to 4 digits is
+# ~0.006 deg off; the first-contact check's own normal limit is 0.05 deg).
+OUTLINE_NORMAL_DEG = 0.01
+
+# An outline's planned contact lies on an edge. A finger slightly concave across that edge
+# touches the edge's ends (or the next corner) first and the object settles on them: it is
+# seated as planned when, at that first touch, the planned point is within this share of
+# the size of the finger. A 256-gon of a disk on the disk's finger is seated to ~4.5e-5 (a
+# chord of 1.4 deg against the finger's curvature); 1e-4 of a 10 mm nut is 1 um, below any
+# part's tolerance. A finger that really cups the edge (a larger gap) fails: the object is
+# held by its corners, not where planned.
+OUTLINE_SEATED_REL = 1e-4
