@@ -41,8 +41,9 @@ __all__ = ["first_touch_polygons"]
 # polygon vertices per object followed to the smooth curve (the nearest to the profile's
 # polyline): a corner that touches first is among the few nearest the profile
 _NEAREST_VERTICES = 4
-# grid configurations screened per object and round of the forward walk
-_WALK_BLOCK = 8
+# grid configurations screened per object and round of the forward walk, at most (the
+# walk screens 1, 2, 4, ... at a time: the first is most often the touch)
+_WALK_BLOCK = 16
 
 
 class _Polygons:
@@ -53,6 +54,9 @@ class _Polygons:
         self.vertices = vertices  # (k, N, 2)
         self.center = centroid(vertices)  # (k, 2)
         self.radius = np.max(np.linalg.norm(vertices - self.center[:, None], axis=-1), axis=1)
+        # the disk about the centroid inside the polygon (none where the centroid is outside)
+        depth = signed_distance(self.center, vertices, np.arange(len(vertices)))[0]
+        self.inner = np.clip(-depth, 0.0, None)
 
     def at(self, objects: NDArray, t: NDArray) -> NDArray:
         """Vertices (m, N, 2) of polygons ``objects`` (m,) at configurations t (m,)."""
@@ -84,9 +88,10 @@ def _near_profile_gap(profile: TouchProfile, polys: NDArray, radius: NDArray):
     return gap, vertex, edge
 
 
-def _smooth_gap(profile: TouchProfile, polys: NDArray, radius: NDArray):
+def _smooth_gap(profile: TouchProfile, polys: NDArray, radius: NDArray, inner: NDArray):
     """Gap (m,) from polygons (m, N, 2) in the effector frame to the smooth profile, with
-    the piece and position (m,) of the curve point that sets it (see the module notes)."""
+    the piece and position (m,) of the curve point that sets it (see the module notes;
+    ``radius`` and ``inner``: the circles about the centroids round and inside them)."""
     m, n_v = polys.shape[:2]
     flat = polys.reshape(-1, 2)
     owner = np.repeat(np.arange(m), n_v)
@@ -115,10 +120,13 @@ def _smooth_gap(profile: TouchProfile, polys: NDArray, radius: NDArray):
     k = np.argmin(g, axis=1)
     rows = np.arange(m)
     gap, best_piece, best_u = g[rows, k], piece[rows, k], u[rows, k]
+    # deep inside (the polyline in the inner disk): a negative gap is all that is asked
+    deep = profile.polyline_disk_gap(centroid(polys), inner)
+    gap = np.where(deep <= 0, np.minimum(gap, deep), gap)
     # 3. the profile vertices inside the circle (widened by the gap found so far)
     reach = radius + np.clip(gap, 0.0, None)
     g3, pv, edge = _near_profile_gap(profile, polys, reach)
-    has = pv >= 0
+    has = (pv >= 0) & (deep > 0)
     if has.any():
         p3, u3 = profile._start(pv[has])
         better = g3[has] < gap[has]
@@ -150,7 +158,12 @@ def _screen(profile: TouchProfile, polygons: _Polygons, grid: NDArray) -> NDArra
 
     def exact(obj, cols):
         polys = polygons.at(obj, grid[cols])
-        return _near_profile_gap(profile, polys, polygons.radius[obj])[0]
+        # the polyline inside the inner disk is inside the polygon: touched, no more asked
+        inner = profile.polyline_disk_gap(centroid(polys), polygons.inner[obj])
+        gap = np.where(inner <= 0, inner, np.inf)
+        rest = np.flatnonzero(inner > 0)
+        gap[rest] = _near_profile_gap(profile, polys[rest], polygons.radius[obj][rest])[0]
+        return gap
 
     start = circle[:, 0] <= 0
     if start.any():
@@ -159,11 +172,12 @@ def _screen(profile: TouchProfile, polygons: _Polygons, grid: NDArray) -> NDArra
     inside[:, 0] = False
     cols = [np.flatnonzero(row) for row in inside]
     cursor = np.zeros(k, dtype=np.int64)
+    size = np.ones(k, dtype=np.int64)  # columns per round: 1, 2, 4, ... _WALK_BLOCK
     active = np.array([len(c) > 0 for c in cols]) & ~(screened[:, 0] <= 0)
     while active.any():
         obj, col = [], []
         for i in np.flatnonzero(active):
-            block = cols[i][cursor[i] : cursor[i] + _WALK_BLOCK]
+            block = cols[i][cursor[i] : cursor[i] + size[i]]
             obj += [i] * len(block)
             col += block.tolist()
         obj, col = np.asarray(obj), np.asarray(col)
@@ -175,7 +189,8 @@ def _screen(profile: TouchProfile, polygons: _Polygons, grid: NDArray) -> NDArra
                 screened[i, col[mine][hit[0]]] = gap[mine][hit[0]]
                 active[i] = False
             else:
-                cursor[i] += _WALK_BLOCK
+                cursor[i] += size[i]
+                size[i] = min(2 * size[i], _WALK_BLOCK)
                 active[i] = cursor[i] < len(cols[i])
     return screened
 
@@ -187,7 +202,7 @@ def _first_touch_group(mechanism, profile: TouchProfile, vertices: NDArray) -> T
     objects = np.arange(len(vertices))
 
     def smooth(t):
-        return _smooth_gap(profile, polygons.at(objects, t), polygons.radius)
+        return _smooth_gap(profile, polygons.at(objects, t), polygons.radius, polygons.inner)
 
     t, found, overlapping = first_touch_configuration(grid, screened, lambda t: smooth(t)[0])
     _, piece, u = smooth(t)

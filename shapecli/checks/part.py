@@ -18,7 +18,7 @@ import numpy as np
 
 from shapecli import tolerances as tol
 from shapecli.geometry.sweep import outline_and_palm, swept_samples
-from shapecli.targets.objects import Disk
+from shapecli.targets.objects import Disk, Outline
 
 __all__ = ["PartClearance", "part_clearance"]
 
@@ -118,6 +118,11 @@ def part_clearance(
         if isinstance(shape, Disk) and shape.radius > slack:
             disk = manifold3d.CrossSection.circle(shape.radius - slack, DISK_SEGMENTS)
             overlap = (placed ^ disk.translate(tuple(map(float, shape.center)))).area()
+        elif isinstance(shape, Outline):
+            # the outline shrunk by the slack (mitred, so it never reaches past the outline)
+            body = manifold3d.CrossSection([shape.vertices], manifold3d.FillRule.EvenOdd)
+            body = body.offset(-slack, manifold3d.JoinType.Miter, 2.0, 0)
+            overlap = (placed ^ body).area()
         out.append(
             PartClearance(
                 target=inst.target,

@@ -16,7 +16,7 @@ from shapecli.errors import ShapeError
 from shapecli.geometry.part import build_part
 from shapecli.geometry.se2 import apply
 from shapecli.plot._mpl import finish, pyplot
-from shapecli.targets.objects import Crack, Disk, mirror_point
+from shapecli.targets.objects import Crack, Disk, Outline, mirror_point
 
 __all__ = ["PANELS_PER_TARGET", "finger_outline", "grasps_figure"]
 
@@ -60,6 +60,8 @@ def _draw_object(ax, shape, lim) -> None:
         ax.add_patch(
             mpatches.Circle(shape.center, shape.radius, fc="0.85", ec="0.3", lw=1.2, zorder=1)
         )
+    elif isinstance(shape, Outline):
+        ax.add_patch(mpatches.Polygon(shape.vertices, fc="0.85", ec="0.3", lw=1.2, zorder=1))
     elif isinstance(shape, Crack):
         (w0, w1), (m0, m1) = shape.walls()
         for w, m in ((w0, m0), (w1, m1)):
@@ -99,6 +101,8 @@ def grasps_figure(task, design):
         pts = [lo, hi, mirror_point(lo, axis_x), mirror_point(hi, axis_x)]
         if isinstance(shape, Disk):
             pts += [shape.center - shape.radius, shape.center + shape.radius]
+        elif isinstance(shape, Outline):
+            pts += [shape.vertices.min(axis=0), shape.vertices.max(axis=0)]
         span = np.ptp(np.array(pts), axis=0).max()
         _draw_object(ax, shape, span)
         if palm:
