@@ -182,7 +182,9 @@ def read_dxf(path: Path, shown: str, layer: str | None, units: str | None, task_
 
 def _length(text: str | None, file: str, what: str) -> float:
     """An SVG length with its unit, in millimetres."""
-    found = re.fullmatch(r"\s*([-+0-9.eE]+)\s*([a-z%]*)\s*", text or "")
+    found = re.fullmatch(
+        r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([a-z%]*)\s*", text or ""
+    )
     if text is None or found is None:
         raise OutlineFileError(
             file, f"<svg> {what}", "missing; expected the drawing's size with units, like 100mm"
@@ -231,7 +233,12 @@ def _transform(text: str | None) -> NDArray:
     return m
 
 
-def _svg_loops(element, tag: str, chord: float, file: str, label: str):
+# curves of radius at least half the outline's extent e: chords of k e have a sagitta of at
+# most OUTLINE_FLATTEN_REL x e
+_CHORD = math.sqrt(4 * tol.OUTLINE_FLATTEN_REL)
+
+
+def _svg_loops(element, tag: str, file: str, label: str):
     """Closed loops (user units) of one SVG shape element."""
     from svg.path import Close, Line, Move, parse_path
 
@@ -239,7 +246,8 @@ def _svg_loops(element, tag: str, chord: float, file: str, label: str):
     if tag in ("polygon", "polyline"):
         nums = [float(x) for x in re.split(r"[\s,]+", (get("points") or "").strip()) if x]
         pts = np.array(nums[: len(nums) // 2 * 2]).reshape(-1, 2)
-        if tag == "polyline" and (len(pts) < 2 or np.linalg.norm(pts[-1] - pts[0]) > chord):
+        gap = np.linalg.norm(pts[-1] - pts[0]) if len(pts) >= 2 else math.inf
+        if tag == "polyline" and gap > tol.OUTLINE_CLOSE_REL * float(np.max(np.ptp(pts, 0))):
             raise OutlineFileError(file, label, "open path: a polyline that does not close")
         return [pts]
     if tag == "rect":
@@ -250,20 +258,24 @@ def _svg_loops(element, tag: str, chord: float, file: str, label: str):
         cx, cy = float(get("cx", 0)), float(get("cy", 0))
         rx = float(get("r") or get("rx") or 0)
         ry = float(get("r") or get("ry") or 0)
-        n = max(16, math.ceil(2 * math.pi * max(rx, ry) / chord))
+        n = max(16, math.ceil(2 * math.pi * max(rx, ry) / (_CHORD * 2 * min(rx, ry))))
         a = np.linspace(0, 2 * math.pi, n, endpoint=False)
         return [np.stack([cx + rx * np.cos(a), cy + ry * np.sin(a)], 1)]
     if tag != "path":
         raise OutlineFileError(
             file, label, f"a <{tag}>; expected a path, polygon, rect, circle or ellipse"
         )
+    segments = list(parse_path(get("d") or ""))
+    coarse = np.array([(p.real, p.imag) for g in segments for p in (g.start, g.end)] or [(0, 0)])
+    extent = float(np.max(np.ptp(coarse, axis=0)))
+    chord = _CHORD * extent
     loops, current, closed = [], [], False
 
     def finish():
         if not current:
             return
         pts = np.array(current)
-        if not closed and np.linalg.norm(pts[-1] - pts[0]) > chord * 1e-3:
+        if not closed and np.linalg.norm(pts[-1] - pts[0]) > tol.OUTLINE_CLOSE_REL * extent:
             raise OutlineFileError(
                 file,
                 label,
@@ -273,7 +285,7 @@ def _svg_loops(element, tag: str, chord: float, file: str, label: str):
             )
         loops.append(pts)
 
-    for seg in parse_path(get("d") or ""):
+    for seg in segments:
         if isinstance(seg, Move):
             finish()
             current, closed = [(seg.start.real, seg.start.imag)], False
@@ -284,7 +296,7 @@ def _svg_loops(element, tag: str, chord: float, file: str, label: str):
         if isinstance(seg, Line):
             ts = np.array([1.0])
         else:
-            n = max(4, math.ceil(seg.length(error=1e-6) / chord))
+            n = max(4, math.ceil(seg.length(error=1e-6) / max(chord, 1e-300)))
             ts = np.linspace(0.0, 1.0, n + 1)[1:]
         current += [(seg.point(t).real, seg.point(t).imag) for t in ts]
     finish()
@@ -329,9 +341,7 @@ def read_svg(path: Path, shown: str, ident: str, task_units: str):
     while node is not None:
         matrix = _transform(node.get("transform")) @ matrix
         node = parents.get(node)
-    extent_mm = max(width, height)
-    chord_mm = math.sqrt(8 * tol.OUTLINE_FLATTEN_REL * 0.5) * extent_mm
-    loops = _svg_loops(found, tag, chord_mm / max(sx, sy), shown, label)
+    loops = _svg_loops(found, tag, shown, label)
     out = []
     for pts in loops:
         xy = (matrix[:2, :2] @ pts.T).T + matrix[:2, 2]

@@ -183,7 +183,9 @@ class OutlineContactModel(Strict):
         "(a disk's contact angle); the normal is the edge's there",
     )
     point: Vec2 | None = Field(
-        None, description="a point on the reference outline as it rests on the palm"
+        None,
+        description="a point on the reference outline, in its own coordinates (the file's or "
+        "the polygon's; task units)",
     )
     normal: Direction | None = Field(
         None, description="at a vertex: the object's outward normal there (required)"

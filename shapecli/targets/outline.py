@@ -13,8 +13,10 @@ that keeps the contact geometry invariant, as a disk target's (thesis §6.2):
 - a list of outlines: each rests on the palm, the family runs through their contacts.
 
 The contact is where finger 0 touches: ``support_deg: A``, where the ray from the centroid
-in direction A leaves the outline (a disk's contact angle; its normal is the edge's), or
-``point`` on the reference outline (carried by the family's motion) with ``normal`` where
+in direction A leaves the outline (a disk's contact angle; its normal is the edge's, or at a
+vertex of a flattened curve the bisector of its two chords'; a real corner is refused), or
+``point`` on the reference outline in its own coordinates (carried by the placement and
+the family's motion) with ``normal`` where
 the point is a vertex. Finger 1 touches each object where finger 0 touches the object's
 mirror image, mirrored back (a disk's mirror angle).
 """
@@ -133,7 +135,16 @@ def _support_contact(index: int, angle_deg: float):
             )
         edge, frac, p = hit
         vertex = _vertex_near(v, edge, frac, shape.size)
+        normals = edge_normals(v)
         if vertex is not None:
+            before, after = normals[(vertex - 1) % len(v)], normals[vertex]
+            turn = math.degrees(math.acos(float(np.clip(before @ after, -1.0, 1.0))))
+            convex = (before[0] * after[1] - before[1] * after[0]) * np.sign(signed_area(v)) > 0
+            if convex and turn <= tol.OUTLINE_SMOOTH_CORNER_DEG:
+                # a point of a flattened curve: its normal bisects the two chords'
+                n = (before + after) / np.linalg.norm(before + after)
+                _reachable(index, ("contact", "support_deg"), v, v[vertex], n, vertex)
+                return v[vertex].copy(), -n
             raise OutlineProblem(
                 index,
                 ("contact", "support_deg"),
@@ -141,8 +152,8 @@ def _support_contact(index: int, angle_deg: float):
                 f"its vertex {_fmt(v[vertex])}, where the normal is undefined; choose another "
                 "angle, or give contact: {point: [x, y], normal: [nx, ny]}",
             )
-        _reachable(index, ("contact", "support_deg"), v, p, edge_normals(v)[edge], edge)
-        return p, -edge_normals(v)[edge]
+        _reachable(index, ("contact", "support_deg"), v, p, normals[edge], edge)
+        return p, -normals[edge]
 
     return contact
 
@@ -167,8 +178,8 @@ def _reachable(index: int, key: tuple, v: NDArray, p: NDArray, n: NDArray, edge:
 
 
 def _point_rule(index: int, contact, v: NDArray) -> _PointRule:
-    """The carried contact of ``contact: {point, normal}`` on the placed reference ``v``
-    (the point given on the reference as it rests on the palm)."""
+    """The carried contact of ``contact: {point, normal}`` on the reference outline ``v``
+    as read (the point in the outline's own coordinates: the file's, the polygon's)."""
     size = float(np.max(np.linalg.norm(v - centroid(v), axis=1)))
     point = np.asarray(contact.point, dtype=float)
     dist, edge, frac = nearest_on_boundary(point, v)
@@ -266,7 +277,7 @@ def plan(model, index: int, context: TargetContext) -> TargetPlan:
     if model.contact.support_deg is not None:
         contact = _support_contact(index, model.contact.support_deg)
     else:
-        contact = _on_outline(index, _point_rule(index, model.contact, refs[0]))
+        contact = _on_outline(index, _point_rule(index, model.contact, outlines[0]))
     if len(refs) > 1:
         return _listed_plan(model, index, context, refs, labels, contact)
     ref, label = refs[0], labels[0]

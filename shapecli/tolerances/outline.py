@@ -10,6 +10,7 @@ __all__ = [
     "OUTLINE_NORMAL_DEG",
     "OUTLINE_ON_REL",
     "OUTLINE_SEATED_REL",
+    "OUTLINE_SMOOTH_CORNER_DEG",
     "OUTLINE_VERTEX_REL",
 ]
 
@@ -24,7 +25,8 @@ OUTLINE_CLOSE_REL = 1e-6
 OUTLINE_DUPLICATE_REL = 1e-9
 
 # Curves (arcs, circles, splines, Bezier segments) are flattened to chords whose sagitta is
-# at most this share of the outline's extent. A chord's normal is off the curve's by at
+# at most this share of the outline's extent (DXF: of the layer's; SVG: of the element's, for
+# curves of radius at least half of it). A chord's normal is off the curve's by at
 # most sqrt(2 x sagitta / radius): ~0.4 deg on a circle filling the drawing, at ~440 chords
 # a circle -- below the first-contact check's normal limit, and few enough edges for the
 # check (vectorised over points x edges) to stay quick.
@@ -51,3 +53,9 @@ OUTLINE_NORMAL_DEG = 0.01
 # part's tolerance. A finger that really cups the edge (a larger gap) fails: the object is
 # held by its corners, not where planned.
 OUTLINE_SEATED_REL = 1e-4
+
+# A ray of ``support_deg`` through a vertex that turns the outline by at most this is a point
+# of a smooth curve flattened to chords (OUTLINE_FLATTEN_REL turns a drawing-sized circle's
+# chords by ~0.6 deg, a 256-gon's by 1.4 deg): its normal is the bisector of the two chords'.
+# A sharper corner (a hexagon's 60 deg) has no one normal, and the contact is refused.
+OUTLINE_SMOOTH_CORNER_DEG = 2.0
