@@ -65,6 +65,9 @@ def task_file_reference() -> str:
                 default = default[:37] + "..."
             desc = (f.description or "").replace("|", "/")
             out.append(f"| `{name}` | {_type(f.annotation)[:60]} | {default} | {desc} |")
+        notes = getattr(model, "reference_notes", "")  # a section's prose, where it has one
+        if notes:
+            out += ["", notes.strip()]
     return "\n".join(out) + "\n"
 
 

@@ -12,7 +12,7 @@ counter-clockwise: where finger 0 touches it (finger 1 touches the mirror angle,
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, ClassVar, Literal
 
 from pydantic import Field, field_validator
 
@@ -33,7 +33,7 @@ __all__ = [
     "DiskScaleModel",
     "GripperModel",
     "OutlineContactModel",
-    "OutlineModel",
+    "OutlineTargetModel",
     "OutlineSourceModel",
     "PalmModel",
     "SpheresPlanarModel",
@@ -194,11 +194,50 @@ class OutlineContactModel(Strict):
     _check_normal = field_validator("normal")(direction)
 
 
-class OutlineModel(_Start):
+OUTLINE_NOTES = """
+```yaml
+targets:
+  - type: outline
+    name: nuts
+    object: {dxf: parts/hex-nut.dxf, layer: OUTLINE}  # or {polygon: [[x, y], ...]}
+                                 # or {svg: FILE, id: NAME}
+    scale: [1.0, 3.0]            # or position: [min, max], lift: z, or object: a list of outlines
+    contact: {support_deg: 30}   # or {point: [x, y]} (with normal: [nx, ny] at a vertex)
+    samples: 40
+    start_deg: 20
+```
+
+The reference outline rests on the palm: its lowest point at `gripper.palm.height`, its
+centroid over the gripper's axis (or over `position`). `scale` scales it about the point of
+the palm under its centroid, `position: [min, max]` slides it along the palm, `lift` lifts it
+off the palm (the `disk_scale`, `disk_pose` and `disk_lift` families: a circle's outline gives
+their designs); a list of outlines is touched in the order listed. Finger 0 touches where the
+ray from the centroid in direction `support_deg` leaves the outline, with the edge's outward
+normal (a sharp corner there is refused), or at `point` on the reference outline in its own
+coordinates, carried by the placement and the family (at a vertex `normal` is required and
+must lie between the two edges' normals). Finger 1 makes the mirror contact. A contact whose
+outward normal meets the outline again lies in a concavity the finger cannot reach, and is
+refused. Files are relative to the task file. DXF: closed LWPOLYLINE, POLYLINE, SPLINE,
+CIRCLE, ELLIPSE, or LINE/ARC chains joined end to end, on `layer` (default: all), in the units of
+`$INSUNITS` (`units` where it is 0); SVG: the element `id` (path, polygon, rect, circle,
+ellipse; transforms applied), its true size from the root's `width`/`height` units. Curves are
+flattened to chords (sagitta 1.2e-5 of the outline); inner loops (a nut's bore) are holes and
+ignored. A missing file, an open or self-intersecting outline, a missing or empty layer or id
+and a drawing without units are task errors naming the file, the element and the reason.
+The first-contact check closes the fingers on the polygon itself; a touch off the planned
+point passes when the planned point is within 1e-4 of the object's size of the finger then
+(a finger slightly concave across the planned edge touches its ends first and seats the
+object where planned).
+"""
+
+
+class OutlineTargetModel(_Start):
     """Objects of the user's own outline resting on the palm, all touched at the same place
     on the outline: scaled about the point under the centroid (``scale``), slid along the
     palm (``position: [min, max]``), lifted (``lift``), or several outlines listed in
     ``object``. A circle's outline is the disk targets' disk."""
+
+    reference_notes: ClassVar[str] = OUTLINE_NOTES
 
     type: Literal["outline"]
     name: str = Field("outline", min_length=1)
@@ -219,7 +258,12 @@ class OutlineModel(_Start):
 
 
 TargetModel = Annotated[
-    DiskScaleModel | DiskPoseModel | DiskLiftModel | CrackModel | SpheresPlanarModel | OutlineModel,
+    DiskScaleModel
+    | DiskPoseModel
+    | DiskLiftModel
+    | CrackModel
+    | SpheresPlanarModel
+    | OutlineTargetModel,
     Field(discriminator="type"),
 ]
 TARGET_TYPES = ("disk_scale", "disk_pose", "disk_lift", "crack", "spheres_planar", "outline")
