@@ -104,7 +104,7 @@ def _read(src, base: Path, task_units: str, fallback: str):
     try:
         stamp = path.stat().st_mtime_ns
     except OSError:
-        raise OutlineFileError(shown, "file", "no such file or not readable") from None
+        raise OutlineFileError(shown, "file", "no such file") from None
     if src.dxf is not None:
         v = _read_file(str(path), stamp, shown, "dxf", src.layer, src.units, task_units)
         return v, Path(shown).name

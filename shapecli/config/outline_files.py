@@ -137,10 +137,12 @@ def read_dxf(path: Path, shown: str, layer: str | None, units: str | None, task_
     from ezdxf import bbox
     from ezdxf import path as dxf_path
 
+    if not path.is_file():
+        raise OutlineFileError(shown, "file", "no such file")
     try:
         doc = ezdxf.readfile(str(path))
-    except OSError:
-        raise OutlineFileError(shown, "file", "no such file or not readable") from None
+    except OSError:  # ezdxf's word for a file that is no DXF too
+        raise OutlineFileError(shown, "file", "not a DXF file, or not readable") from None
     except ezdxf.DXFError as e:
         raise OutlineFileError(shown, "file", f"not a DXF file ({e})") from None
     scale = _dxf_scale(doc, shown, units) / MM[task_units]
@@ -310,6 +312,8 @@ def read_svg(path: Path, shown: str, ident: str, task_units: str):
     (y turned up)."""
     import xml.etree.ElementTree as ET
 
+    if not path.is_file():
+        raise OutlineFileError(shown, "file", "no such file")
     try:
         root = ET.parse(path).getroot()
     except OSError:
