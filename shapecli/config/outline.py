@@ -35,6 +35,7 @@ def outline_problems(target, where: tuple) -> list[tuple[tuple, str]]:
             ("scale", target.scale is not None),
             ("position: [min, max]", sliding),
             ("lift", target.lift is not None),
+            ("angle_deg", target.angle_deg is not None),
             ("a list of objects", listed),
         )
         if on
@@ -43,8 +44,8 @@ def outline_problems(target, where: tuple) -> list[tuple[tuple, str]]:
         problems.append(
             (
                 where,
-                "expected exactly one family: scale, position: [min, max], lift or a list of "
-                f"objects; got {' and '.join(given) if given else 'none'}",
+                "expected exactly one family: scale, position: [min, max], lift, angle_deg or "
+                f"a list of objects; got {' and '.join(given) if given else 'none'}",
             )
         )
     if target.scale is not None and not 0 < target.scale[0] < target.scale[1]:
@@ -53,6 +54,9 @@ def outline_problems(target, where: tuple) -> list[tuple[tuple, str]]:
     if sliding and not target.position[0] < target.position[1]:
         lo, hi = target.position
         problems.append((where + ("position",), f"[{lo:g}, {hi:g}]: expected min < max"))
+    if target.angle_deg is not None and not target.angle_deg[0] < target.angle_deg[1]:
+        lo, hi = target.angle_deg
+        problems.append((where + ("angle_deg",), f"[{lo:g}, {hi:g}]: expected min < max"))
     if listed and len(target.object) < 2:
         problems.append((where + ("object",), "a list of one outline; expected two or more"))
     contact = target.contact

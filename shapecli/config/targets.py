@@ -201,7 +201,8 @@ targets:
     name: nuts
     object: {dxf: parts/hex-nut.dxf, layer: OUTLINE}  # or {polygon: [[x, y], ...]}
                                  # or {svg: FILE, id: NAME}
-    scale: [1.0, 3.0]            # or position: [min, max], lift: z, or object: a list of outlines
+    scale: [1.0, 3.0]            # or position: [min, max], lift: z, angle_deg: [min, max],
+                                 # or object: a list of outlines
     contact: {support_deg: 30}   # or {point: [x, y]} (with normal: [nx, ny] at a vertex)
     samples: 40
     start_deg: 20
@@ -210,32 +211,35 @@ targets:
 The reference outline rests on the palm: its lowest point at `gripper.palm.height`, its
 centroid over the gripper's axis (or over `position`). `scale` scales it about the point of
 the palm under its centroid, `position: [min, max]` slides it along the palm, `lift` lifts it
-off the palm (the `disk_scale`, `disk_pose` and `disk_lift` families: a circle's outline gives
-their designs); a list of outlines is touched in the order listed. Finger 0 touches where the
-ray from the centroid in direction `support_deg` leaves the outline, with the edge's outward
-normal (a sharp corner there is refused), or at `point` on the reference outline in its own
-coordinates, carried by the placement and the family (at a vertex `normal` is required and
-must lie between the two edges' normals). Finger 1 makes the mirror contact. A contact whose
-outward normal meets the outline again lies in a concavity the finger cannot reach, and is
-refused. Files are relative to the task file. DXF: closed LWPOLYLINE, POLYLINE, SPLINE,
-CIRCLE, ELLIPSE, or LINE/ARC chains joined end to end, on `layer` (default: all), in the units of
-`$INSUNITS` (`units` where it is 0); SVG: the element `id` (path, polygon, rect, circle,
-ellipse; transforms applied), its true size from the root's `width`/`height` units. Curves are
-flattened to chords (sagitta 1.2e-5 of the outline); inner loops (a nut's bore) are holes and
-ignored. A missing file, an open or self-intersecting outline, a missing or empty layer or id
-and a drawing without units are task errors naming the file, the element and the reason.
-The first-contact check closes the fingers on the polygon itself; a touch off the planned
-point passes when the planned point is within 1e-4 of the object's size of the finger then
-(a finger slightly concave across the planned edge touches its ends first and seats the
-object where planned).
+off the palm (the `disk_scale`, `disk_pose` and `disk_lift` families: a circle's outline
+gives their designs), `angle_deg` turns it about its centroid (resting on the palm at every
+angle; the contact, named at angle 0, turns with it); a list of outlines is touched in the
+order listed. Finger 0 touches where the ray from the centroid in direction `support_deg`
+leaves the outline, with the edge's outward normal (a sharp corner there is refused), or at
+`point` on the reference outline in its own coordinates, carried by the placement and the
+family (at a vertex `normal` is required and must lie between the two edges' normals).
+Finger 1 makes the mirror contact (a `point` contact needs an outline symmetric about its
+centroid's vertical). A contact whose outward normal meets the outline again lies in a
+concavity the finger cannot reach, and is refused. Files are relative to the task file.
+DXF: closed LWPOLYLINE, POLYLINE, SPLINE, CIRCLE, ELLIPSE, or LINE/ARC chains joined end
+to end, on `layer` (default: all), in the units of `$INSUNITS` (`units` where it is 0);
+SVG: the element `id` (path, polygon, rect, circle, ellipse; transforms applied), its true
+size from the root's `width`/`height` units. Curves are flattened to chords (sagitta
+1.2e-5 of the outline); inner loops (a nut's bore) are holes and ignored. A missing file,
+an open or self-intersecting outline, a missing or empty layer or id and a drawing without
+units are task errors naming the file, the element and the reason. The first-contact
+check closes the fingers on the polygon itself; a touch off the planned point passes when
+the planned point is within 1e-4 of the object's size of the finger then (a finger
+slightly concave across the planned edge touches its ends first and seats the object
+where planned).
 """
 
 
 class OutlineTargetModel(_Start):
     """Objects of the user's own outline resting on the palm, all touched at the same place
     on the outline: scaled about the point under the centroid (``scale``), slid along the
-    palm (``position: [min, max]``), lifted (``lift``), or several outlines listed in
-    ``object``. A circle's outline is the disk targets' disk."""
+    palm (``position: [min, max]``), lifted (``lift``), turned (``angle_deg``), or several
+    outlines listed in ``object``. A circle's outline is the disk targets' disk."""
 
     reference_notes: ClassVar[str] = OUTLINE_NOTES
 
@@ -251,6 +255,11 @@ class OutlineTargetModel(_Start):
         "along the palm",
     )
     lift: PositiveLength | None = Field(None, description="lifted off the palm by up to this")
+    angle_deg: Span | None = Field(
+        None,
+        description="[min, max] turn about the centroid (counter-clockwise), resting on the "
+        "palm at every angle; the contact is named at angle 0 and turns with the outline",
+    )
     contact: OutlineContactModel = Field(
         OutlineContactModel(support_deg=30.0), description="where finger 0 touches"
     )

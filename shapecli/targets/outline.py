@@ -10,6 +10,8 @@ that keeps the contact geometry invariant, as a disk target's (thesis §6.2):
   r is the disk_scale target of radii [s0 r, s1 r];
 - ``position: [x0, x1]`` slides it along the palm (disk_pose);
 - ``lift: z`` lifts it off the palm by up to z (disk_lift);
+- ``angle_deg: [a0, a1]`` turns it about its centroid, resting on the palm at every angle
+  (its contacts then lie on a curve, and the contact is the one named at angle 0, carried);
 - a list of outlines: each rests on the palm, the family runs through their contacts.
 
 The contact is where finger 0 touches: ``support_deg: A``, where the ray from the centroid
@@ -49,6 +51,10 @@ from shapecli.targets.plan import (
 
 __all__ = ["OutlineProblem", "plan", "rest_on_palm"]
 
+# vertices of a turned outline's contact polyline (the family's splines run through them;
+# the turn's contacts between them differ from the splines' by ~(turn / 64)^4)
+_TURN_POLYLINE = 64
+
 
 class OutlineProblem(ValueError):
     """An outline target that cannot be planned as written: ``key`` is the YAML path
@@ -73,28 +79,41 @@ def _fmt(p) -> str:
 
 @dataclass(frozen=True)
 class _PointRule:
-    """A contact carried with the outline: edge ``edge`` at ``fraction``, the object's
-    outward normal a d + b o in the edge's frame (d along the edge, o its outward normal),
-    on outlines of the reference's orientation ``sign`` (a mirrored one is touched at the
-    mirror image about its centroid's vertical)."""
+    """A contact carried with the outline: the point ``q`` and the object's outward normal
+    ``n`` in the reference's body frame (about its centroid), the reference's vertex
+    ``key`` (its farthest from the centroid, at ``r`` from it) fixing the frame.
 
-    edge: int
-    fraction: float
-    a: float
-    b: float
+    An outline of the reference's orientation is the reference scaled by s, turned by a and
+    moved: touched at c + s R(a) q. A mirrored one (finger 1's view of it) is touched where
+    finger 0 touches the outline it mirrors -- the reference turned by -a: at
+    c + s R(-a) q, which is on it when the reference is symmetric about its vertical."""
+
+    q: tuple[float, float]
+    n: tuple[float, float]
+    key: int
+    r: tuple[float, float]
     sign: float
+
+    @classmethod
+    def of(cls, v: NDArray, p: NDArray, n: NDArray) -> _PointRule:
+        """The rule of the contact at p with the object's outward normal n on outline v."""
+        c = centroid(v)
+        key = int(np.argmax(np.linalg.norm(v - c, axis=1)))
+        return cls(tuple(p - c), tuple(n), key, tuple(v[key] - c), float(np.sign(signed_area(v))))
 
     def __call__(self, shape: Outline):
         v = shape.vertices
-        p = boundary_point(v, self.edge, self.fraction)
-        d = v[(self.edge + 1) % len(v)] - v[self.edge]
-        d = d / np.linalg.norm(d)
-        n = self.a * d + self.b * edge_normals(v)[self.edge]
-        if np.sign(signed_area(v)) != self.sign:
-            cx = centroid(v)[0]
-            p = np.array([2.0 * cx - p[0], p[1]])
-            n = np.array([-n[0], n[1]])
-        return p, -n
+        c = centroid(v)
+        w = v[self.key] - c
+        flipped = np.sign(signed_area(v)) != self.sign
+        if flipped:
+            w = np.array([-w[0], w[1]])  # the outline it mirrors
+        r = np.asarray(self.r)
+        scale = float(np.linalg.norm(w) / np.linalg.norm(r))
+        turn = math.atan2(r[0] * w[1] - r[1] * w[0], r @ w)
+        turn = -turn if flipped else turn
+        rot = np.array([[math.cos(turn), -math.sin(turn)], [math.sin(turn), math.cos(turn)]])
+        return c + scale * rot @ np.asarray(self.q), -(rot @ np.asarray(self.n))
 
 
 def _exit_point(v: NDArray, origin: NDArray, direction: NDArray):
@@ -236,10 +255,9 @@ def _point_rule(index: int, contact, v: NDArray) -> _PointRule:
                 f"{_fmt(n)} is no outward normal of the corner {_fmt(point)}: expected a "
                 f"direction between its edges' normals {_fmt(before)} and {_fmt(after)}",
             )
-    _reachable(index, key, v, boundary_point(v, edge, frac), n, edge)
-    d = v[(edge + 1) % len(v)] - v[edge]
-    d = d / np.linalg.norm(d)
-    return _PointRule(edge, frac, float(n @ d), float(n @ normals[edge]), np.sign(signed_area(v)))
+    p = boundary_point(v, edge, frac)
+    _reachable(index, key, v, p, n, edge)
+    return _PointRule.of(v, p, n)
 
 
 def _on_outline(index: int, contact):
@@ -281,6 +299,8 @@ def plan(model, index: int, context: TargetContext) -> TargetPlan:
     if len(refs) > 1:
         return _listed_plan(model, index, context, refs, labels, contact)
     ref, label = refs[0], labels[0]
+    if model.angle_deg is not None:
+        return _turned_plan(model, index, context, outlines[0], label, x0, contact)
     if model.scale is not None:
         anchor = np.array([x0, h])
 
@@ -301,6 +321,43 @@ def plan(model, index: int, context: TargetContext) -> TargetPlan:
 
         values = (0.0, float(model.lift))
     return line_target_plan(model, index, context, shape_at, contact, values)
+
+
+def _carried(contact, shape: Outline) -> _PointRule:
+    """The contact ``contact`` makes on ``shape``, as a rule carried with the outline."""
+    p, n = contact(shape)
+    return _PointRule.of(shape.vertices, p, -n)
+
+
+def _turned_plan(model, index, context, outline, label, x0, contact) -> TargetPlan:
+    """An outline turned about its centroid through ``angle_deg`` (counter-clockwise),
+    resting on the palm at every angle, touched at the place on it the contact names at
+    angle 0 (carried with the turn): a curved family, given by a dense polyline."""
+    h = context.palm_height
+    c = centroid(outline)
+
+    def shape_at(a: float) -> Outline:
+        t = math.radians(a)
+        rot = np.array([[math.cos(t), -math.sin(t)], [math.sin(t), math.cos(t)]])
+        return Outline(rest_on_palm((outline - c) @ rot.T, x0, h), f"{label} turned {a:.6g} deg")
+
+    rule = _on_outline(index, _carried(contact, shape_at(0.0)))
+    values = tuple(float(a) for a in model.angle_deg)
+    dense = np.linspace(*values, max(model.samples, _TURN_POLYLINE))
+    points, normals = zip(*(rule(shape_at(float(a))) for a in dense), strict=True)
+    family = FamilySpec(
+        name=model.name,
+        points=np.stack(points),
+        normals=np.stack(normals),
+        samples=model.samples,
+        start=model.start_deg if context.angular else model.start,
+        describe=lambda a: shape_at(a).describe(),
+        parameter=values,
+    )
+    objects = object_instances(
+        model.name, model.name, values, model.samples, shape_at, rule, context
+    )
+    return TargetPlan(model.name, model.type, index, [family], objects)
 
 
 def _listed_plan(model, index, context, refs, labels, contact) -> TargetPlan:

@@ -15,6 +15,7 @@ from shapecli.app.pipeline import synthesize_design
 from shapecli.cli import app
 from shapecli.config import load_task
 from shapecli.errors import TaskError
+from shapecli.geometry.polygon import nearest_on_boundary
 from shapecli.targets.objects import Outline, shape_from_dict
 from tests.helpers import make_task
 
@@ -352,3 +353,24 @@ def test_the_cli_refuses_a_bad_file_with_exit_2_and_writes_nothing(runner, tmp_p
     assert result.exit_code == 2, result.output
     assert "none.dxf: file: no such file" in result.output
     assert not out.exists()
+
+
+def test_a_turned_outline_carries_its_contact():
+    flat = [5 * math.cos(math.radians(30)), 5 * math.sin(math.radians(30))]  # a flat's middle
+    task = task_of(
+        outline_target(
+            object={"polygon": hexagon().tolist()},
+            angle_deg=[-10, 10],
+            contact={"point": flat},
+            samples=5,
+        )
+    )
+    (fam,) = task.families
+    for end, a in ((0, -10), (-1, 10)):
+        u = [math.cos(math.radians(30 + a)), math.sin(math.radians(30 + a))]
+        assert np.allclose(fam.normals[end], -np.array(u), atol=1e-9)
+    for o in task.targets[0].objects:
+        v = o.shape.vertices
+        assert np.isclose(v[:, 1].min(), 0.0)  # resting on the palm at every angle
+        d = nearest_on_boundary(o.planned_point, v)[0][0]
+        assert d < 1e-9  # the planned point is on the turned outline (finger 1's too)
