@@ -41,6 +41,8 @@ __all__ = ["first_touch_polygons"]
 # polygon vertices per object followed to the smooth curve (the nearest to the profile's
 # polyline): a corner that touches first is among the few nearest the profile
 _NEAREST_VERTICES = 4
+# points x edges at once in a convex screening's products
+_CHUNK_POINTS = 2_000_000
 # grid configurations screened per object and round of the forward walk, at most (the
 # walk screens 1, 2, 4, ... at a time: the first is most often the touch)
 _WALK_BLOCK = 16
@@ -57,6 +59,11 @@ class _Polygons:
         # the disk about the centroid inside the polygon (none where the centroid is outside)
         depth = signed_distance(self.center, vertices, np.arange(len(vertices)))[0]
         self.inner = np.clip(-depth, 0.0, None)
+        e = np.roll(vertices, -1, axis=1) - vertices
+        turn = (
+            e[..., 0] * np.roll(e, -1, axis=1)[..., 1] - e[..., 1] * np.roll(e, -1, axis=1)[..., 0]
+        )
+        self.convex = np.all(turn >= 0, axis=1) | np.all(turn <= 0, axis=1)
 
     def at(self, objects: NDArray, t: NDArray) -> NDArray:
         """Vertices (m, N, 2) of polygons ``objects`` (m,) at configurations t (m,)."""
@@ -64,10 +71,29 @@ class _Polygons:
         return apply(T[:, None], self.vertices[objects])
 
 
-def _near_profile_gap(profile: TouchProfile, polys: NDArray, radius: NDArray):
+def _edge_gap(points: NDArray, polys: NDArray, which: NDArray) -> NDArray:
+    """max over a convex polygon's edges of m . (x - a): its signed distance inside, a
+    positive lower bound of it outside (enough for a sign), at N products a point."""
+    m = edge_normals(polys)  # (k, N, 2)
+    b = np.sum(m * polys, axis=-1)  # (k, N)
+    out = np.empty(len(points))
+    step = max(1, _CHUNK_POINTS // polys.shape[1])
+    for lo in range(0, len(points), step):
+        sl = slice(lo, lo + step)
+        w = which[sl]
+        out[sl] = np.max(np.einsum("cnk,ck->cn", m[w], points[sl]) - b[w], axis=1)
+    return out
+
+
+def _near_profile_gap(
+    profile: TouchProfile, polys: NDArray, radius: NDArray, sign=False, convex=None
+):
     """Smallest signed distance of the profile vertices within ``radius`` of each
     polygon's centroid: (gap (m,), profile vertex (m,), nearest edge (m,)); inf, -1 where
-    none is that near."""
+    none is that near. ``sign``: the polygons are convex and only the gap's sign is asked
+    (:func:`_edge_gap`; no edge is returned). ``convex`` (m,): which polygons are, for a
+    cheaper exact answer (the exact distance only where the edge gap, its lower bound, is
+    below the exact one at the edge gap's smallest)."""
     m = len(polys)
     c = centroid(polys)
     near = profile.tree.query_ball_point(c, radius)
@@ -79,16 +105,31 @@ def _near_profile_gap(profile: TouchProfile, polys: NDArray, radius: NDArray):
         return gap, vertex, edge
     which = np.repeat(np.arange(m), counts)
     pts = np.concatenate([np.asarray(n, dtype=np.int64) for n in near if len(n)])
-    d, k, _ = signed_distance(profile.points[pts], polys, which)
-    order = np.lexsort((d, which))  # by object, deepest first
     first = np.r_[0, np.cumsum(counts)[:-1]][counts > 0]
+    if sign:
+        d, k = _edge_gap(profile.points[pts], polys, which), np.full(len(pts), -1)
+    elif convex is not None and convex.all():
+        e = _edge_gap(profile.points[pts], polys, which)
+        lowest = np.lexsort((e, which))[first]  # each object's smallest edge gap
+        bound = np.full(m, np.inf)
+        bound[which[lowest]] = signed_distance(profile.points[pts[lowest]], polys, which[lowest])[0]
+        # (inside, the edge gap is the distance itself: equal to rounding)
+        slack = 1e-12 * radius[which]
+        keep = e <= bound[which] + slack
+        keep[lowest] = True
+        keep = np.flatnonzero(keep)
+        d, k = np.full(len(pts), np.inf), np.full(len(pts), -1)
+        d[keep], k[keep], _ = signed_distance(profile.points[pts[keep]], polys, which[keep])
+    else:
+        d, k, _ = signed_distance(profile.points[pts], polys, which)
+    order = np.lexsort((d, which))  # by object, deepest first
     best = order[first]
     rows = which[best]
     gap[rows], vertex[rows], edge[rows] = d[best], pts[best], k[best]
     return gap, vertex, edge
 
 
-def _smooth_gap(profile: TouchProfile, polys: NDArray, radius: NDArray, inner: NDArray):
+def _smooth_gap(profile: TouchProfile, polys: NDArray, radius, inner, convex) -> tuple:
     """Gap (m,) from polygons (m, N, 2) in the effector frame to the smooth profile, with
     the piece and position (m,) of the curve point that sets it (see the module notes;
     ``radius`` and ``inner``: the circles about the centroids round and inside them)."""
@@ -125,7 +166,7 @@ def _smooth_gap(profile: TouchProfile, polys: NDArray, radius: NDArray, inner: N
     gap = np.where(deep <= 0, np.minimum(gap, deep), gap)
     # 3. the profile vertices inside the circle (widened by the gap found so far)
     reach = radius + np.clip(gap, 0.0, None)
-    g3, pv, edge = _near_profile_gap(profile, polys, reach)
+    g3, pv, edge = _near_profile_gap(profile, polys, reach, convex=convex)
     has = (pv >= 0) & (deep > 0)
     if has.any():
         p3, u3 = profile._start(pv[has])
@@ -162,7 +203,12 @@ def _screen(profile: TouchProfile, polygons: _Polygons, grid: NDArray) -> NDArra
         inner = profile.polyline_disk_gap(centroid(polys), polygons.inner[obj])
         gap = np.where(inner <= 0, inner, np.inf)
         rest = np.flatnonzero(inner > 0)
-        gap[rest] = _near_profile_gap(profile, polys[rest], polygons.radius[obj][rest])[0]
+        convex = polygons.convex[obj][rest]
+        for flag in (True, False):
+            sel = rest[convex == flag]
+            if sel.size:
+                near = _near_profile_gap(profile, polys[sel], polygons.radius[obj][sel], flag)
+                gap[sel] = near[0]
         return gap
 
     start = circle[:, 0] <= 0
@@ -202,7 +248,9 @@ def _first_touch_group(mechanism, profile: TouchProfile, vertices: NDArray) -> T
     objects = np.arange(len(vertices))
 
     def smooth(t):
-        return _smooth_gap(profile, polygons.at(objects, t), polygons.radius, polygons.inner)
+        return _smooth_gap(
+            profile, polygons.at(objects, t), polygons.radius, polygons.inner, polygons.convex
+        )
 
     t, found, overlapping = first_touch_configuration(grid, screened, lambda t: smooth(t)[0])
     _, piece, u = smooth(t)
