@@ -374,3 +374,21 @@ def test_a_turned_outline_carries_its_contact():
         assert np.isclose(v[:, 1].min(), 0.0)  # resting on the palm at every angle
         d = nearest_on_boundary(o.planned_point, v)[0][0]
         assert d < 1e-9  # the planned point is on the turned outline (finger 1's too)
+
+
+def test_a_point_contact_on_an_asymmetric_outline_has_no_mirror_contact():
+    # a right triangle: finger 1's mirror image of the point is off it
+    tri = [[0, 0], [10, 0], [0, 6]]
+    with pytest.raises(TaskError, match="finger 1's mirror contact .* is not on"):
+        task_of(outline_target(object={"polygon": tri}, scale=[1, 2], contact={"point": [5, 3]}))
+    one = make_task(
+        {
+            "name": "t",
+            "mechanism": MECHANISM,
+            "targets": [
+                outline_target(object={"polygon": tri}, scale=[1, 2], contact={"point": [5, 3]})
+            ],
+            "gripper": {**GRIPPER, "fingers": 1},
+        }
+    )
+    assert {o.finger for o in one.targets[0].objects} == {0}
