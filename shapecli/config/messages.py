@@ -43,6 +43,8 @@ def _data_path(loc: tuple, data: Any) -> tuple[tuple, bool]:
             pass  # a discriminated union's tag
         elif node is not None and not isinstance(node, dict):
             dropped = True  # a plain union's member label, inside the value
+        elif isinstance(part, str) and (part.endswith("Model") or part.startswith("list[")):
+            dropped = True  # a plain union's member label at a mapping (an outline's object)
         else:
             out.append(part)  # a missing or unknown key
             node = None
