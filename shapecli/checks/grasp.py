@@ -193,7 +193,10 @@ def check_objects(
         check = _judge(
             inst, gripper, t, point, normal, names, piece, overlapping, palm_t, p_plan, n_plan
         )
-        if not check.ok and isinstance(shape, Outline) and check.reason.startswith("first"):
+        # an outline touched off its planned point (not the palm first, not a miss) may
+        # still be seated on it (checks/first_contact_outline.py: seated)
+        off_plan = check.reason.startswith("first touched by")
+        if not check.ok and isinstance(shape, Outline) and off_plan:
             if seated(mechanism, profile, t, p_plan, shape.size):
                 check = replace(check, ok=True, reason="")
         out.append(check)
