@@ -108,7 +108,10 @@ def _read(src, base: Path, task_units: str, fallback: str):
     try:
         stamp = path.stat().st_mtime_ns
     except OSError:
-        raise OutlineFileError(shown, "file", "no such file") from None
+        # (a search's OUT/NAME.resolved.yaml keeps the paths of the task it came from)
+        raise OutlineFileError(
+            shown, "file", f"no such file (paths are relative to the task file: {path})"
+        ) from None
     if src.dxf is not None:
         v = _read_file(str(path), stamp, shown, "dxf", src.layer, src.units, task_units)
         return v, Path(shown).name
