@@ -81,7 +81,8 @@ def _edge_gap(points: NDArray, polys: NDArray, which: NDArray) -> NDArray:
     for lo in range(0, len(points), step):
         sl = slice(lo, lo + step)
         w = which[sl]
-        out[sl] = np.max(np.einsum("cnk,ck->cn", m[w], points[sl]) - b[w], axis=1)
+        mw, x = m[w], points[sl]
+        out[sl] = np.max(mw[..., 0] * x[:, :1] + mw[..., 1] * x[:, 1:] - b[w], axis=1)
     return out
 
 
