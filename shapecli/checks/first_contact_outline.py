@@ -164,6 +164,7 @@ def _smooth_gap(profile: TouchProfile, polys: NDArray, radius, inner, convex) ->
     gap, best_piece, best_u = g[rows, k], piece[rows, k], u[rows, k]
     # deep inside (the polyline in the inner disk): a negative gap is all that is asked
     deep = profile.polyline_disk_gap(centroid(polys), inner)
+    deep = np.where(inner > 0, deep, np.inf)  # no inner disk: a centroid outside
     gap = np.where(deep <= 0, np.minimum(gap, deep), gap)
     # 3. the profile vertices inside the circle (widened by the gap found so far)
     reach = radius + np.clip(gap, 0.0, None)
@@ -202,6 +203,7 @@ def _screen(profile: TouchProfile, polygons: _Polygons, grid: NDArray) -> NDArra
         polys = polygons.at(obj, grid[cols])
         # the polyline inside the inner disk is inside the polygon: touched, no more asked
         inner = profile.polyline_disk_gap(centroid(polys), polygons.inner[obj])
+        inner = np.where(polygons.inner[obj] > 0, inner, np.inf)  # a centroid outside
         gap = np.where(inner <= 0, inner, np.inf)
         rest = np.flatnonzero(inner > 0)
         convex = polygons.convex[obj][rest]

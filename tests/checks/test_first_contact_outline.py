@@ -73,3 +73,11 @@ def test_a_256_gon_is_touched_like_its_disk():
     # on the polygon: between the two circles
     d = np.linalg.norm(polys.point - centers, axis=1)[found]
     assert np.all(d <= r[found] + 1e-9) and np.all(d >= r[found] * math.cos(math.pi / n) - 1e-9)
+
+
+def test_a_non_convex_outline_is_touched_by_its_arms():
+    # a U open towards the jaw (-x): its arms' ends at x = 6, its centroid outside it
+    u = np.array([[6, -3], [6, -2], [8, -2], [8, 2], [6, 2], [6, 3], [9, 3], [9, -3]], float)
+    touch = first_touch_polygons(JAW, FLAT, [u])
+    assert abs(touch.t[0] - 6.0) <= tol.FIRST_CONTACT_TOL_REL * 22.0
+    assert 2.0 - 1e-9 <= abs(touch.point[0][1]) <= 3.0 + 1e-9
