@@ -12,8 +12,9 @@ import yaml
 
 from shapecli import tolerances as tol
 from shapecli.app.pipeline import synthesize_design
+from shapecli.checks.recheck import check_design_file
 from shapecli.cli import app
-from shapecli.config import load_task
+from shapecli.config import design_mechanism, load_task
 from shapecli.errors import TaskError
 from shapecli.geometry.polygon import nearest_on_boundary
 from shapecli.targets.objects import Outline, shape_from_dict
@@ -80,6 +81,9 @@ def test_a_256_gon_gives_the_disk_design_and_the_same_verdicts(disk_and_gon):
     assert obj["type"] == "outline" and len(obj["vertices"]) == 256
     shape = shape_from_dict(obj)
     assert isinstance(shape, Outline) and np.allclose(shape.vertices, obj["vertices"])
+    # and the check re-runs from the design file alone (`shapecli check`)
+    rechecked = check_design_file(b, design_mechanism(b["mechanism"]))
+    assert [c.ok for c in rechecked] == [x["ok"] for x in fb]
 
 
 def test_a_circle_outline_reduces_to_each_disk_family():
