@@ -9,6 +9,7 @@ from shapecli.config.hand import (
     SPATIAL_MECHANISMS,
 )
 from shapecli.config.models import ANGULAR_MECHANISMS, TaskModel
+from shapecli.config.outline import outline_problems
 
 __all__ = ["points_size", "semantic_problems", "spatial_problems", "target_problems"]
 
@@ -220,6 +221,8 @@ def target_problems(model: TaskModel) -> list[tuple[tuple, str]]:
                         f"mechanism is {mech.type}",
                     )
                 )
+        elif target.type == "outline":
+            problems += outline_problems(target, where)
         elif target.type == "spheres_planar":
             if not angular:
                 problems.append(

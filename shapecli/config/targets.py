@@ -12,11 +12,19 @@ counter-clockwise: where finger 0 touches it (finger 1 touches the mirror angle,
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, ClassVar, Literal
 
-from pydantic import Field
+from pydantic import Field, field_validator
 
-from shapecli.config.types import Coordinate, PositiveLength, Span, Strict
+from shapecli.config.types import (
+    Coordinate,
+    Direction,
+    PositiveLength,
+    Span,
+    Strict,
+    Vec2,
+    direction,
+)
 
 __all__ = [
     "CrackModel",
@@ -24,6 +32,9 @@ __all__ = [
     "DiskPoseModel",
     "DiskScaleModel",
     "GripperModel",
+    "OutlineContactModel",
+    "OutlineTargetModel",
+    "OutlineSourceModel",
     "PalmModel",
     "SphereGraspModel",
     "SpheresPlanarModel",
@@ -146,11 +157,126 @@ class SpheresPlanarModel(Strict):
     fingertip: SphereGraspModel
 
 
+class OutlineSourceModel(Strict):
+    """One outline: a polygon in the task file or a closed outline in a DXF or SVG file
+    (paths relative to the task file)."""
+
+    polygon: list[Vec2] | None = Field(
+        None, min_length=3, description="vertices [[x, y], ...], task units (closed implicitly)"
+    )
+    dxf: str | None = Field(None, min_length=1, description="a DXF file")
+    layer: str | None = Field(
+        None, min_length=1, description="DXF: the layer of the outline (default: every layer)"
+    )
+    svg: str | None = Field(None, min_length=1, description="an SVG file")
+    id: str | None = Field(None, min_length=1, description="SVG: the id of the outline's element")
+    units: Literal["mm", "cm", "m", "in"] | None = Field(
+        None, description="the file's units where it declares none (DXF $INSUNITS = 0)"
+    )
+
+
+class OutlineContactModel(Strict):
+    """Where finger 0 touches the outline."""
+
+    support_deg: Angle | None = Field(
+        None,
+        description="where the ray from the centroid in this direction leaves the outline "
+        "(a disk's contact angle); the normal is the edge's there",
+    )
+    point: Vec2 | None = Field(
+        None,
+        description="a point on the reference outline, in its own coordinates (the file's or "
+        "the polygon's; task units)",
+    )
+    normal: Direction | None = Field(
+        None, description="at a vertex: the object's outward normal there (required)"
+    )
+
+    _check_normal = field_validator("normal")(direction)
+
+
+OUTLINE_NOTES = """
+```yaml
+targets:
+  - type: outline
+    name: nuts
+    object: {dxf: parts/hex-nut.dxf, layer: OUTLINE}  # or {polygon: [[x, y], ...]}
+                                 # or {svg: FILE, id: NAME}
+    scale: [1.0, 3.0]            # or position: [min, max], lift: z, angle_deg: [min, max],
+                                 # or object: a list of outlines
+    contact: {support_deg: 30}   # or {point: [x, y]} (with normal: [nx, ny] at a vertex)
+    samples: 40
+    start_deg: 20
+```
+
+The reference outline rests on the palm: its lowest point at `gripper.palm.height`, its
+centroid over the gripper's axis (or over `position`). `scale` scales it about the point of
+the palm under its centroid, `position: [min, max]` slides it along the palm, `lift` lifts it
+off the palm (the `disk_scale`, `disk_pose` and `disk_lift` families: a circle's outline
+gives their designs), `angle_deg` turns it about its centroid (resting on the palm at every
+angle; the contact, named at angle 0, turns with it); a list of outlines is touched in the
+order listed. Finger 0 touches where the ray from the centroid in direction `support_deg`
+leaves the outline, with the edge's outward normal (a sharp corner there is refused), or at
+`point` on the reference outline in its own coordinates, carried by the placement and the
+family (at a vertex `normal` is required and must lie between the two edges' normals).
+Finger 1 makes the mirror contact (a `point` contact needs an outline symmetric about its
+centroid's vertical). A contact whose outward normal meets the outline again lies in a
+concavity the finger cannot reach, and is refused. Files are relative to the task file.
+DXF: closed LWPOLYLINE, POLYLINE, SPLINE, CIRCLE, ELLIPSE, or LINE/ARC chains joined end
+to end, on `layer` (default: all), in the units of `$INSUNITS` (`units` where it is 0);
+SVG: the element `id` (path, polygon, rect, circle, ellipse; transforms applied), its true
+size from the root's `width`/`height` units. Curves are flattened to chords (sagitta
+1.2e-5 of the outline); inner loops (a nut's bore) are holes and ignored. A missing file,
+an open or self-intersecting outline, a missing or empty layer or id and a drawing without
+units are task errors naming the file, the element and the reason. The first-contact
+check closes the fingers on the polygon itself; a touch off the planned point passes when
+the planned point is within 1e-4 of the object's size of the finger then (a finger
+slightly concave across the planned edge touches its ends first and seats the object
+where planned).
+"""
+
+
+class OutlineTargetModel(_Start):
+    """Objects of the user's own outline resting on the palm, all touched at the same place
+    on the outline: scaled about the point under the centroid (``scale``), slid along the
+    palm (``position: [min, max]``), lifted (``lift``), turned (``angle_deg``), or several
+    outlines listed in ``object``. A circle's outline is the disk targets' disk."""
+
+    reference_notes: ClassVar[str] = OUTLINE_NOTES
+
+    type: Literal["outline"]
+    name: str = Field("outline", min_length=1)
+    object: OutlineSourceModel | list[OutlineSourceModel] = Field(
+        description="the reference outline, or a list of outlines (a discrete family)"
+    )
+    scale: Span | None = Field(None, description="[min, max] scale of the reference outline")
+    position: Coordinate | Span | None = Field(
+        None,
+        description="x of the centroid (default: the gripper's axis), or [min, max]: slid "
+        "along the palm",
+    )
+    lift: PositiveLength | None = Field(None, description="lifted off the palm by up to this")
+    angle_deg: Span | None = Field(
+        None,
+        description="[min, max] turn about the centroid (counter-clockwise), resting on the "
+        "palm at every angle; the contact is named at angle 0 and turns with the outline",
+    )
+    contact: OutlineContactModel = Field(
+        OutlineContactModel(support_deg=30.0), description="where finger 0 touches"
+    )
+    samples: Samples
+
+
 TargetModel = Annotated[
-    DiskScaleModel | DiskPoseModel | DiskLiftModel | CrackModel | SpheresPlanarModel,
+    DiskScaleModel
+    | DiskPoseModel
+    | DiskLiftModel
+    | CrackModel
+    | SpheresPlanarModel
+    | OutlineTargetModel,
     Field(discriminator="type"),
 ]
-TARGET_TYPES = ("disk_scale", "disk_pose", "disk_lift", "crack", "spheres_planar")
+TARGET_TYPES = ("disk_scale", "disk_pose", "disk_lift", "crack", "spheres_planar", "outline")
 
 
 class PalmModel(Strict):
