@@ -36,7 +36,7 @@ from shapecli.geometry.polygon import centroid, edge_normals, signed_distance
 from shapecli.geometry.se2 import apply, inverse_pose
 from shapecli.mechanisms.base import Mechanism
 
-__all__ = ["first_touch_polygons"]
+__all__ = ["first_touch_polygons", "seated"]
 
 # polygon vertices per object followed to the smooth curve (the nearest to the profile's
 # polyline): a corner that touches first is among the few nearest the profile

@@ -18,7 +18,7 @@ import numpy as np
 from shapecli.checks.body import finger_body
 from shapecli.checks.grasp import GripperGeometry, ObjectCheck, check_objects
 from shapecli.checks.hand import HandSetting, first_contact_checks
-from shapecli.design.file import DesignFile
+from shapecli.design.file import DesignFile, as_design_file
 from shapecli.targets.hand_objects import BoxObjects, RoundObjects
 
 __all__ = ["check_design_file", "check_hand_design_file"]
@@ -69,10 +69,11 @@ def _strip_objects(design: DesignFile) -> list:
     return out
 
 
-def check_hand_design_file(design: DesignFile, mechanism) -> list:
+def check_hand_design_file(design: DesignFile | dict, mechanism) -> list:
     """The first-contact checks (:class:`shapecli.checks.hand.HandObjectCheck`) of a hand
     design, re-run from the file with finger 0's joint ``mechanism`` (built from the file's
     ``mechanism`` section)."""
+    design = as_design_file(design)
     setting = HandSetting(
         mechanism=mechanism,
         size=design.size,
@@ -84,10 +85,11 @@ def check_hand_design_file(design: DesignFile, mechanism) -> list:
     return first_contact_checks(setting, design.surface, body)
 
 
-def check_design_file(design: DesignFile, mechanism) -> list[ObjectCheck]:
+def check_design_file(design: DesignFile | dict, mechanism) -> list[ObjectCheck]:
     """Re-run the planar first-contact check from a design file's contents alone
     (docs/conventions.md §4): its mechanism (built from the file's section), profile (with its
     segments) and target object instances."""
+    design = as_design_file(design)
     instances = [o for t in design.targets for o in t.objects]
     return check_objects(
         mechanism,

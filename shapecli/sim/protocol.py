@@ -26,10 +26,11 @@ __all__ = [
     "first_touches",
     "grasp_tests",
     "object_frame_error",
+    "object_size",
     "offset_from_plan",
+    "phase",
     "placed_object",
     "placed_overlap",
-    "phase",
     "settle",
     "step",
 ]

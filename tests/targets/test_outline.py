@@ -9,12 +9,12 @@ import math
 import numpy as np
 import pytest
 import yaml
-from shapecli.checks.recheck import check_design_file
 
 from shapecli import tolerances as tol
 from shapecli.app.pipeline import synthesize_design
 from shapecli.cli import app
 from shapecli.config import design_mechanism, load_task
+from shapecli.design.recheck import check_design_file
 from shapecli.errors import TaskError
 from shapecli.geometry.polygon import nearest_on_boundary
 from shapecli.targets.objects import Outline, shape_from_dict
