@@ -45,10 +45,10 @@ def smooth_interpolant(x: ArrayLike, y: ArrayLike):
     """
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
-    from scipy.interpolate import make_interp_spline
-
     n = len(x)
     if n == 2:
         return _Segment(x, y)
+    from scipy.interpolate import make_interp_spline  # heavy (~0.2 s): not for a line
+
     k = 5 if n >= 6 else 3 if n >= 4 else n - 1
     return make_interp_spline(x, y, k=k, axis=0)
