@@ -13,12 +13,11 @@ from dataclasses import dataclass, field
 
 from shapecli.app.hand_run import run_hand
 from shapecli.design import build_design
-from shapecli.design.derive import derived_task
+from shapecli.design.derive import solved_derived
 from shapecli.design.hand import HandDesign
 from shapecli.export import export_files
 from shapecli.export.hand import hand_default_formats
 from shapecli.plot.hand import render_files
-from shapecli.synth import synthesize
 from shapecli.synth.task import Task
 
 __all__ = ["Options", "Outcome", "run", "synthesize_design", "task_files"]
@@ -53,13 +52,15 @@ def synthesize_design(
     task: Task, method: str = "exact", interpolation: str = "rbf", first_contact: bool = True
 ):
     """Synthesise a task and check it: its Design (planar) or HandDesign (its ``auto``
-    grasp values found first: :func:`shapecli.design.derive.derived_task`)."""
-    return _design_of_derived(derived_task(task), method, interpolation, first_contact)
+    grasp values found first and its travel widened: the derived task, solved once by
+    :func:`shapecli.design.derive.solved_derived`)."""
+    return _derived_design(task, method, interpolation, first_contact)[1]
 
 
-def _design_of_derived(task: Task, method: str, interpolation: str, first_contact: bool = True):
-    """The design of a task whose ``auto`` values are found and travel widened already."""
-    return build_design(task, synthesize(task, method, interpolation), method, first_contact)
+def _derived_design(task: Task, method: str, interpolation: str, first_contact: bool = True):
+    """(the derived task, its design): derived and solved once, then checked."""
+    task, solution = solved_derived(task, method, interpolation)
+    return task, build_design(task, solution, method, first_contact)
 
 
 def task_files(task: Task, design, design_dict: dict) -> dict[str, bytes]:
@@ -83,8 +84,7 @@ def run(task: Task, options: Options | None = None) -> Outcome:
     if task.hand is not None and options.export and options.workers > 1:
         design, design_dict, files, solved = run_hand(task, options)  # derives it there
     else:
-        task = derived_task(task)
-        design = _design_of_derived(task, options.method, options.interpolation)
+        task, design = _derived_design(task, options.method, options.interpolation)
         solved = time.perf_counter()
         design_dict = design.to_dict()
         files = {"design.json": design.to_json(design_dict).encode()}

@@ -34,10 +34,9 @@ from shapecli import tolerances as tol
 from shapecli.app.workers import ignore_sigint
 from shapecli.checks.shortfall import excess_shortfall, mean_shortfall, object_shortfall
 from shapecli.design import build_design, close_on_targets
-from shapecli.design.derive import derived_task
+from shapecli.design.derive import solved_derived
 from shapecli.design.hand import hand_design
 from shapecli.errors import SchedulerError, ShapeError, TaskError
-from shapecli.synth import synthesize
 from shapecli.targets.mlab_hand import screen_objects
 
 __all__ = [
@@ -156,13 +155,12 @@ def _screened(space, values) -> Evaluation:
         )
 
     try:
-        task = derived_task(space.task_at(values))
+        task, solution = solved_derived(space.task_at(values))
         if task.hand is not None:
-            solution = synthesize(task)
             objects = screen_objects(task.hand.objects)
             design = hand_design(task, solution, objects, tol.SEARCH_CONTACT_GRID)
             return _judged(done, design)
-        design = build_design(task, synthesize(task), "exact", first_contact=False)
+        design = build_design(task, solution, "exact", first_contact=False)
     except (TaskError, ShapeError) as e:
         return done(UNMADE, failures=[str(e).splitlines()[0]])
     local_failed = not design.passed

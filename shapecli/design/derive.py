@@ -23,8 +23,9 @@ from dataclasses import replace
 import numpy as np
 
 from shapecli.checks.first_contact3d import first_touch_boxes, first_touch_spheres
-from shapecli.design.travel import widened_travel
+from shapecli.design.travel import solved_widened
 from shapecli.errors import InfeasibleFamily
+from shapecli.synth import synthesize
 from shapecli.synth.hand import synthesize_hand
 from shapecli.targets.mlab_hand import (
     HandGeometry,
@@ -35,7 +36,7 @@ from shapecli.targets.mlab_hand import (
     rz,
 )
 
-__all__ = ["derived_task"]
+__all__ = ["derived_task", "solved_derived"]
 
 _FINGER = 1  # fingers 1 and 2 are mirror images: finger 1's touches give both
 
@@ -44,9 +45,24 @@ def derived_task(task):
     """``task`` with every ``auto`` grasp value found and, for a planar one, its travel
     widened where it may and must be (:mod:`shapecli.design.travel`); unchanged when
     there is nothing to find."""
+    return _derived(task)[0]
+
+
+def solved_derived(task, method: str = "exact", interpolation: str = "rbf"):
+    """(:func:`derived_task` of ``task``, its solution by ``method``): the derived task is
+    solved once, the widened travel's last solve reused where it is that solve (the exact
+    method's; :func:`shapecli.design.travel.solved_widened`)."""
+    task, solution = _derived(task)
+    if solution is None or method != "exact":
+        solution = synthesize(task, method, interpolation)
+    return task, solution
+
+
+def _derived(task):
+    """(the derived task, its exact solution or None where deriving did not solve it)."""
     hand = task.hand_spec
     if hand is None:
-        return widened_travel(task)
+        return solved_widened(task)
     grasps = list(hand.grasps)
     lying = [
         k
@@ -56,7 +72,7 @@ def derived_task(task):
     pinch = [k for k, g in enumerate(grasps) if g.type == "pinch" and g.start_deg == "auto"]
     auto = lying + pinch
     if not auto:
-        return task
+        return task, None
     # one finger made without every auto grasp's strips gives them all
     surface = synthesize_hand(task).surface
     for k in lying:
@@ -71,7 +87,7 @@ def derived_task(task):
         for f in plan.families:
             if f.name.startswith(label + ".finger"):
                 paths[f.name] = ("hand", "grasps", k)
-    return replace(
+    out = replace(
         task,
         families=plan.families,
         starts=plan.starts,
@@ -80,6 +96,7 @@ def derived_task(task):
         size=hand_size(plan, task.mechanism_spec.point),
         family_paths=paths,
     )
+    return out, None  # the finger made without the auto strips is not this one
 
 
 def pinch_from_first_touch(mechanism, surface, grasp, index: int):

@@ -21,7 +21,7 @@ from shapecli.diagnostics import warning
 from shapecli.errors import LeavesTravel
 from shapecli.synth import synthesize
 
-__all__ = ["travel_limit", "widened_travel"]
+__all__ = ["solved_widened", "travel_limit", "widened_travel"]
 
 
 def travel_limit(task) -> tuple[float, float]:
@@ -36,11 +36,17 @@ def travel_limit(task) -> tuple[float, float]:
 def widened_travel(task):
     """``task`` with its travel widened to what its families need (unchanged when it needs
     nothing more, or does not allow it)."""
+    return solved_widened(task)[0]
+
+
+def solved_widened(task):
+    """(:func:`widened_travel` of ``task``, the exact solution of that task, or None where
+    ``task`` does not widen and so was not solved): the solve that shows the task solves is
+    the one the design is made from, not repeated."""
     if not task.mechanism_spec.get("widen_travel", False):
-        return task
+        return task, None
     try:
-        synthesize(task)
-        return task
+        return task, synthesize(task)
     except LeavesTravel as e:
         first = e
     limit = travel_limit(task)
@@ -55,10 +61,9 @@ def widened_travel(task):
     hi = min(limit[1], max(hi, float(used.max()) + margin))
     widened = _widened(task, (lo, hi))
     try:  # a chosen start may move with the travel: the widened task must solve too
-        synthesize(widened)
+        return widened, synthesize(widened)
     except LeavesTravel:
         raise first from None
-    return widened
 
 
 def _with_travel(task, travel: tuple[float, float]):

@@ -75,3 +75,43 @@ def test_a_family_beyond_the_joints_half_turn_is_still_reported():
     )
     with pytest.raises(LeavesTravel, match="ends at 40 deg"):
         widened_travel(task)
+
+
+def _counted_solves(monkeypatch) -> list:
+    """Every planar solve from here on (``synthesize`` calls ``solve_families`` once per
+    solve), as a list that grows."""
+    import shapecli.synth.planar as planar
+
+    calls = []
+    solve = planar.solve_families
+
+    def counted(*args, **kwargs):
+        calls.append(1)
+        return solve(*args, **kwargs)
+
+    monkeypatch.setattr(planar, "solve_families", counted)
+    return calls
+
+
+@pytest.mark.parametrize(
+    ("travel", "solves"),
+    [
+        ((-30, 40), 3),  # as written (fails), at the joint's limit, widened: the design's
+        ((-30, 120), 1),  # feasible as written: that solve is the design's
+    ],
+)
+def test_a_run_solves_the_final_task_once(monkeypatch, travel, solves):
+    from shapecli.app.pipeline import Options, run
+    from shapecli.design import build_design
+
+    task = cam(travel)
+    calls = _counted_solves(monkeypatch)
+    outcome = run(task, Options(export=False))
+    assert len(calls) == solves
+    del calls[:]
+    assert synthesize_design(task).to_dict() == outcome.design_dict
+    assert len(calls) == solves
+    # the same design as the final task solved afresh
+    widened = widened_travel(task)
+    fresh = build_design(widened, synthesize(widened), "exact", True)
+    assert fresh.to_json() == outcome.design.to_json()
