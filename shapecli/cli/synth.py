@@ -10,7 +10,7 @@ from typing import Annotated
 import typer
 
 from shapecli.app.pipeline import Options, run
-from shapecli.cli.common import load, write_all, written_line
+from shapecli.cli.common import write_all, written_line
 from shapecli.cli.options import (
     Interpolation,
     JsonOption,
@@ -24,8 +24,9 @@ from shapecli.cli.options import (
 from shapecli.cli.root import EXIT_CHECK_FAILED, app
 from shapecli.cli.search import record, search_and_verify, search_lines
 from shapecli.cli.tables import fmt_t, hand_summary, summary
-from shapecli.config import locate
-from shapecli.config.search import load_search_space
+from shapecli.config import load_text, locate
+from shapecli.config.load import read_task_file
+from shapecli.config.search import parse_search_space
 from shapecli.design import HandDesign
 from shapecli.errors import ShapeError, TaskError
 
@@ -102,7 +103,8 @@ def synth(
     """
     started = time.perf_counter()
     try:
-        space = load_search_space(task_file)
+        doc = read_task_file(task_file)  # read and parsed once: the search space's and the task's
+        space = parse_search_space(doc)
     except TaskError as e:
         raise fail(str(e)) from None
     workers = jobs if jobs is not None else min(2, os.cpu_count() or 1)
@@ -110,7 +112,10 @@ def synth(
     jobs = jobs or 1
     searched = None
     if space is None:
-        task = load(task_file)
+        try:
+            task = load_text(doc)
+        except TaskError as e:
+            raise fail(str(e)) from None
         loaded = time.perf_counter()
         try:
             outcome = run(task, options)

@@ -13,8 +13,9 @@ from shapecli.app.files import write_atomic
 from shapecli.app.starters import PLANNED_STARTERS, STARTERS, starter
 from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_json, fail
 from shapecli.cli.root import EXIT_BAD_INPUT, app
-from shapecli.config import TaskModel, load_task
-from shapecli.config.search import load_search_space
+from shapecli.config import TaskModel, load_text
+from shapecli.config.load import read_task_file
+from shapecli.config.search import parse_search_space
 from shapecli.errors import TaskError
 
 
@@ -67,8 +68,9 @@ def validate(
     report = []
     for path in task_files:
         try:
-            space = load_search_space(path)  # free parameters: valid at their ranges' middle
-            task = load_task(path) if space is None else space.task_at(space.midpoint())
+            doc = read_task_file(path)  # read and parsed once
+            space = parse_search_space(doc)  # free parameters: valid at their ranges' middle
+            task = load_text(doc) if space is None else space.task_at(space.midpoint())
             report.append({"file": str(path), "ok": True, "problems": []})
             if not (quiet or json_out):
                 detail = ""

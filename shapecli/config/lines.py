@@ -43,6 +43,20 @@ def index_lines(node, prefix: tuple, lines: dict, issues: list) -> None:
             index_lines(item, prefix + (i,), lines, issues)
 
 
+def index_nodes(node, prefix: tuple, out: dict) -> None:
+    """Record every YAML node by its path (where a value is written: a free parameter's span)."""
+    import yaml
+
+    out[prefix] = node
+    if isinstance(node, yaml.MappingNode):
+        for key, value in node.value:
+            if isinstance(key, yaml.ScalarNode):
+                index_nodes(value, prefix + (key.value,), out)
+    elif isinstance(node, yaml.SequenceNode):
+        for i, item in enumerate(node.value):
+            index_nodes(item, prefix + (i,), out)
+
+
 def format_path(loc: tuple) -> str:
     out = ""
     for part in loc:

@@ -17,7 +17,7 @@ from pathlib import Path
 
 from shapecli.config.free import SEARCH_KEY, free_values
 from shapecli.config.lines import format_path
-from shapecli.config.load import load_text
+from shapecli.config.load import TaskText, load_text, read_task_file, read_yaml
 from shapecli.errors import TaskError, TaskIssue
 
 __all__ = [
@@ -108,19 +108,6 @@ class SearchSpace:
         return parse_search_space(yaml.safe_dump(data, sort_keys=False), self.source)
 
 
-def _nodes(node, prefix: tuple, out: dict) -> None:
-    import yaml
-
-    out[prefix] = node
-    if isinstance(node, yaml.MappingNode):
-        for key, value in node.value:
-            if isinstance(key, yaml.ScalarNode):
-                _nodes(value, prefix + (key.value,), out)
-    elif isinstance(node, yaml.SequenceNode):
-        for i, item in enumerate(node.value):
-            _nodes(item, prefix + (i,), out)
-
-
 def _travel(data: dict, key: str):
     mech = data.get("mechanism")
     return mech.get(key) if isinstance(mech, dict) else None
@@ -157,8 +144,9 @@ def _range(path: tuple, spec, data: dict) -> tuple[float, float] | str:
     return lo, hi
 
 
-def parse_search_space(text: str, source: str = "<task>") -> SearchSpace | None:
-    """The free parameters of a task file's text (None when it has none).
+def parse_search_space(text: str | TaskText, source: str = "<task>") -> SearchSpace | None:
+    """The free parameters of a task file's text, or of a :class:`TaskText` read already
+    (None when it has none).
 
     Raises
     ------
@@ -166,20 +154,13 @@ def parse_search_space(text: str, source: str = "<task>") -> SearchSpace | None:
         A free value written wrongly, or a file that is not valid at the ranges' middle
         (the located messages of any task file).
     """
-    import yaml
-
-    try:
-        data = yaml.safe_load(text)
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.YAMLError:
+    doc = text if isinstance(text, TaskText) else read_yaml(text, source)
+    if doc.error is not None or not isinstance(doc.data, dict):
         return None  # the task loader reports it, located
-    if not isinstance(data, dict):
-        return None
+    text, source, data, nodes = doc.text, doc.source, doc.data, doc.nodes
     hits = free_values(data)
     if not hits:
         return None
-    nodes: dict = {}
-    _nodes(root, (), nodes)
     params, issues = [], []
     for path, spec in hits:
         node = nodes[path]
@@ -204,7 +185,7 @@ def load_search_space(path: str | Path) -> SearchSpace | None:
     """:func:`parse_search_space` of a file (None without free parameters, or when the
     file cannot be read: the task loader reports that)."""
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
+        doc = read_task_file(path)
+    except TaskError:
         return None
-    return parse_search_space(text, str(path))
+    return parse_search_space(doc)

@@ -5,6 +5,7 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -206,3 +207,32 @@ def test_verbose_adds_detail(args, extra, runner, tmp_path):
     verbose = runner.invoke(app, [*args, "--verbose"])
     assert plain.exit_code == verbose.exit_code == 0, verbose.output
     assert extra in verbose.stdout and extra not in plain.stdout
+
+
+@pytest.mark.parametrize("command", ["synth", "validate"])
+def test_a_task_file_is_read_and_parsed_once(command, runner, tmp_path, monkeypatch):
+    """synth and validate read the task file once and compose its YAML once (the search
+    space and the task are both made from that one read)."""
+    import yaml
+
+    task = ROOT / "tasks" / "prismatic_jaw.yaml"
+    reads, composes = [], []
+    read_text, compose = Path.read_text, yaml.SafeLoader.get_single_node
+
+    def counted_read(self, *args, **kwargs):
+        if self == task:
+            reads.append(1)
+        return read_text(self, *args, **kwargs)
+
+    def counted_compose(self):
+        composes.append(1)
+        return compose(self)
+
+    monkeypatch.setattr(Path, "read_text", counted_read)
+    monkeypatch.setattr(yaml.SafeLoader, "get_single_node", counted_compose)
+    args = [command, str(task)]
+    if command == "synth":
+        args += ["--out", str(tmp_path / "o"), "--no-export", "-q"]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.output
+    assert (len(reads), len(composes)) == (1, 1)
