@@ -71,7 +71,9 @@ def task_files(task: Task, design, design_dict: dict) -> dict[str, bytes]:
     spec = task.export
     if not spec.formats:
         return {}
-    return export_files(design_dict, spec.part, spec.formats, None, spec.annotate)
+    # the part the clearance check built is the one to export (built once)
+    part = getattr(design, "part", None)
+    return export_files(design_dict, spec.part, spec.formats, None, spec.annotate, part=part)
 
 
 def run(task: Task, options: Options | None = None) -> Outcome:

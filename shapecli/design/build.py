@@ -9,7 +9,7 @@ from shapecli.checks.grasp import GripperGeometry, check_objects
 from shapecli.checks.local import verify_local
 from shapecli.checks.margin import planar_margin
 from shapecli.design.hand import hand_design
-from shapecli.design.part import clearance_of_part
+from shapecli.design.part import part_and_clearance
 from shapecli.design.planar import Design, design_from_solution
 from shapecli.diagnostics import Diagnostic
 from shapecli.synth.hand import HandSolution
@@ -76,10 +76,12 @@ def check_part(task, design: Design, step: float | None = None) -> Design:
     exported). A part that cannot be kept out of the palm (its hub or plate inside what the
     palm sweeps) fails the design with the reason, and is checked as built without the
     keep-out, so its overlaps are measured and its files can be looked at."""
-    rows, problem = clearance_of_part(
+    part, rows, problem = part_and_clearance(
         design.to_dict(), task.export.part, task.mechanism, design.first_contact, step
     )
-    return design.with_part_clearance(rows, problem)
+    # the part as exported (task.export.part, the design's units) is kept for the exporter;
+    # a coarser sweep's (the search's screen) is not that part
+    return design.with_part_clearance(rows, problem, part if step is None else None)
 
 
 def margin_of(mechanism, design: Design):

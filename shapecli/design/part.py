@@ -28,6 +28,7 @@ __all__ = [
     "design_mechanism_of",
     "finger_extent",
     "palm_keep_out",
+    "part_and_clearance",
     "part_for_design",
     "used_travel",
 ]
@@ -156,6 +157,16 @@ def clearance_of_part(
     inside what the palm sweeps) is measured as built without the keep-out. ``step``: a
     coarser sweep, for the part's clearance (:func:`shapecli.checks.part.part_clearance`)
     and its palm keep-out (:func:`palm_keep_out`): the design search's screen."""
+    _, rows, problem = part_and_clearance(design, part_model, mechanism, checks, step)
+    return rows, problem
+
+
+def part_and_clearance(
+    design: dict, part_model, mechanism, checks, step: float | None = None
+) -> tuple[Part, list, object]:
+    """(the part measured, :func:`clearance_of_part`'s rows and failure): without ``step``
+    that part is the one :func:`part_for_design` builds for export (``part_model``, the
+    design's units) once the design records the clearance, so the exporter may take it."""
     problem = None
     try:
         coarse = None if step is None else tol.SEARCH_SWEEP_HULL_REL * finger_extent(design)
@@ -166,4 +177,4 @@ def clearance_of_part(
     rows = part_clearance(
         mechanism, part.polygons, design.get("gripper"), checks, finger_extent(design), step
     )
-    return rows, problem
+    return part, rows, problem

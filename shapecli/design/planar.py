@@ -78,6 +78,9 @@ class Design:
     part_routed: bool = True
     margin: Margin | None = None
     simulation: dict | None = None  # the task's `simulation` section, for `shapecli simulate`
+    # the whole part the clearance check built (geometry.part.Part, in the design's units,
+    # with the task's part dimensions): the part export writes, built once (None: unchecked)
+    part: object = field(default=None, repr=False, compare=False)
 
     def pieces(self) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
         """The profile's pieces in order (:func:`shapecli.synth.planar.profile_pieces`)."""
@@ -116,14 +119,16 @@ class Design:
         """This design with its margin (:mod:`shapecli.checks.margin`)."""
         return replace(self, margin=margin)
 
-    def with_part_clearance(self, rows: list, problem=None) -> Design:
+    def with_part_clearance(self, rows: list, problem=None, part=None) -> Design:
         """This design with its whole part's clearance (:mod:`shapecli.checks.part`);
-        ``problem``: the failure that kept the part from being routed round the palm."""
+        ``problem``: the failure that kept the part from being routed round the palm;
+        ``part``: the part measured, where it is the part export builds."""
         extra = () if problem is None else (problem,)
         return replace(
             self,
             part_clearance=list(rows),
             part_routed=problem is None,
+            part=part,
             diagnostics=self.diagnostics + extra + tuple(part_clearance_failures(rows)),
         )
 

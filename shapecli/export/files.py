@@ -72,14 +72,17 @@ def export_files(
     units: str | None = None,
     annotate: bool = False,
     closed_on: int | None = None,
+    part=None,
 ) -> dict[str, bytes]:
     """Every requested export of a design (its JSON form), as {file name: bytes}.
 
     ``part_model`` (the planar part's dimensions) is not used for a hand design, whose
     part section is in the file. ``closed_on``: the GLB shows the gripper closed on this
     object (its index in design.json's ``checks.first_contact``), with the object, instead
-    of open at t = 0. Raises :class:`~shapecli.errors.ExportError` for a format or an
-    option that does not apply to the design.
+    of open at t = 0. ``part``: the planar part as :func:`part_for_design` builds it from
+    these arguments, built already (the pipeline's: the part synth checked for clearance).
+    Raises :class:`~shapecli.errors.ExportError` for a format or an option that does not
+    apply to the design.
     """
     if closed_on is not None and "glb" not in formats:
         raise ExportError("closed_on: only the GLB scene can show the gripper closed; add glb")
@@ -92,7 +95,10 @@ def export_files(
                 f"{', '.join(HAND_FORMATS)}"
             )
         return hand_files(design, formats, units, closed_on)
-    part, part_units = part_for_design(design, part_model, units)
+    if part is None:
+        part, part_units = part_for_design(design, part_model, units)
+    else:
+        part_units = units or design["units"]
     notes = family_annotations(design, part_units) if annotate else ()
     name = design["name"]
     parts = [(name, part)]
