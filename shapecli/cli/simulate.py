@@ -18,6 +18,7 @@ from shapecli.cli.stability import simulated_lines, simulated_study
 from shapecli.cli.tables import simulation_table
 from shapecli.config import design_part_model
 from shapecli.design.file import read_design
+from shapecli.design.stability_file import STABILITY_KEY, stability_study_inputs
 from shapecli.errors import DesignFileError, RenderError, ShapeError
 from shapecli.plot._mpl import figure_bytes
 from shapecli.plot.simulation import simulation_figure
@@ -39,7 +40,7 @@ def simulate(
         Path,
         typer.Argument(
             help="A gripper's or hand's design.json, or a task file with a grasp_stability "
-            "section (thesis §7.2: designed against straight fingers)."
+            "section or its design.json (thesis §7.2: designed against straight fingers)."
         ),
     ],
     objects: Annotated[
@@ -148,6 +149,8 @@ def simulate(
     torque tau_m): the force pushing it back, and the share of the displacement removed
     once let go (summary.recentring: designed and straight at x = 0.1); OUT/simulation.json
     and simulation.png (default out/NAME); exit 1 when a displaced disk is not recentred.
+    The design.json synth writes of such a task runs the same study (its grasp_stability
+    section kept there; OUT by default the design's folder).
     The task's `simulation` section (kept in design.json) sets friction, mass, motor,
     timestep and protocol; the options here override it.
     """
@@ -170,6 +173,13 @@ def simulate(
         part_model = None if record.is_hand else design_part_model(design)
     except (ValueError, KeyError, TypeError, AttributeError) as e:
         raise fail(f"{source}: export.part: not a part section ({e})") from None
+    if part_model is not None and STABILITY_KEY in design:  # the study its task file runs
+        if video:
+            typer.echo(f"{source}: a stability study has no grasp to film; no video", err=True)
+        task, study_design = stability_study_inputs(design, source, part_model)
+        out_dir = out if out is not None else design_file.parent
+        _stability_study(task, study_design, {"design": source}, out_dir, quiet, json_out)
+        return
     overrides = {"friction": friction, "palm_friction": friction, "grip_force": grip}
     try:
         settings = settings_of(
@@ -239,8 +249,13 @@ def _stability_task(task_file: Path, out: Path | None, quiet: bool, json_out: bo
             f"{task.source}: a task file is simulated for its grasp_stability study only; "
             "for a gripper or a hand, run `shapecli synth` and simulate OUT/design.json"
         )
+    out_dir = out if out is not None else Path("out") / task.name
+    _stability_study(task, design_or_fail(task), {"task": str(task_file)}, out_dir, quiet, json_out)
 
-    design = design_or_fail(task)
+
+def _stability_study(task, design, head: dict, out_dir: Path, quiet: bool, json_out: bool):
+    """The study of :func:`_stability_task`, of a task and its design or of a design file's
+    (:mod:`shapecli.design.stability_file`); ``head``: the result's first key, naming the file."""
     sim = simulated_study(task, design)
     try:
         energy = stability_study(task, design)
@@ -271,8 +286,7 @@ def _stability_task(task_file: Path, out: Path | None, quiet: bool, json_out: bo
         "restoring_force": {k: sim[k]["restoring_force"] for k in ("designed", "straight")},
         "hold_s": sim["hold_s"],
     }
-    result = {"task": str(task_file), "objects": rows, "summary": summary}
-    out_dir = out if out is not None else Path("out") / task.name
+    result = {**head, "objects": rows, "summary": summary}
     files = {
         "simulation.json": (json.dumps(result, indent=1) + "\n").encode(),
         # the energy curve, and the simulated force and recentring against the displacement

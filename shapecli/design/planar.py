@@ -12,6 +12,7 @@ from shapecli import tolerances as tol
 from shapecli.checks.grasp import summarize
 from shapecli.checks.margin import Margin
 from shapecli.design.file_text import design_text
+from shapecli.design.stability_file import STABILITY_KEY
 from shapecli.diagnostics import Diagnostic, failure, warning
 from shapecli.synth.planar import join_pieces, profile_pieces
 
@@ -78,6 +79,8 @@ class Design:
     part_routed: bool = True
     margin: Margin | None = None
     simulation: dict | None = None  # the task's `simulation` section, for `shapecli simulate`
+    # the task's `grasp_stability` section, for `shapecli simulate` (design/stability_file.py)
+    stability: dict | None = None
     # the whole part the clearance check built (geometry.part.Part, in the design's units,
     # with the task's part dimensions): the part export writes, built once (None: unchecked)
     part: object = field(default=None, repr=False, compare=False)
@@ -238,6 +241,7 @@ class Design:
                 "warnings": list(self.warnings),
             },
             **({} if self.simulation is None else {"simulation": self.simulation}),
+            **({} if self.stability is None else {STABILITY_KEY: self.stability}),
         }
 
     def _part_clearance_dict(self) -> dict:
@@ -347,6 +351,7 @@ def design_from_solution(task, solution, checks, method: str = "exact") -> Desig
         targets=list(task.targets),
         gripper=task.gripper.to_dict() if task.gripper is not None else None,
         simulation=task.simulation.to_dict() if task.simulation is not None else None,
+        stability=task.stability.to_dict() if task.stability is not None else None,
     )
 
 

@@ -86,3 +86,30 @@ def test_simulate_a_stability_task_reports_recentring_designed_and_straight(tmp_
     assert at[(0.1, "designed")]["recentring"] == recentring["designed"]
     other = CliRunner().invoke(app, ["simulate", str(TASKS / "scale_invariant_gripper.yaml")])
     assert other.exit_code == 2 and "grasp_stability study only" in other.output
+
+
+@pytest.mark.slow
+def test_simulate_a_stability_design_file_runs_its_tasks_study(tmp_path):
+    """design.json of a grasp_stability task keeps the section (added last: nothing else
+    moves), and `shapecli simulate DESIGN.json` runs the study `simulate TASK.yaml` runs:
+    the same rows and summary, number for number, and the same figure."""
+    import json
+
+    runner = CliRunner()
+    task = TASKS / "stability_revolute.yaml"
+    synth = runner.invoke(app, ["synth", str(task), "-o", str(tmp_path / "d"), "--no-export"])
+    assert synth.exit_code == 0, synth.output
+    design_file = tmp_path / "d" / "design.json"
+    design = json.loads(design_file.read_text())
+    assert list(design)[-1] == "grasp_stability"
+    assert design["grasp_stability"]["disk_radius"] == 0.5
+    outs = {}
+    for name, path in (("task", task), ("design", design_file)):
+        result = runner.invoke(app, ["simulate", str(path), "-o", str(tmp_path / name), "--json"])
+        assert result.exit_code == 0, result.output
+        outs[name] = json.loads(result.stdout)
+        assert outs[name] == json.loads((tmp_path / name / "simulation.json").read_text())
+        assert outs[name].pop(name) == str(path)
+    assert outs["design"] == outs["task"]
+    figures = [(tmp_path / n / "simulation.png").read_bytes() for n in ("task", "design")]
+    assert figures[0] == figures[1]
