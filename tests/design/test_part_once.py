@@ -3,6 +3,8 @@ the part the exporter writes (and the exporter alone builds the same one)."""
 
 from __future__ import annotations
 
+import pytest
+
 import shapecli.design.part as design_part
 from shapecli.app.pipeline import Options, run
 from shapecli.config import load_task
@@ -10,6 +12,7 @@ from shapecli.export import export_files
 from tests.helpers import TASKS
 
 
+@pytest.mark.slow  # a gripper synthesised, checked and exported: ~4 s
 def test_a_grippers_part_is_built_once_and_exported_as_checked(monkeypatch):
     task = load_task(TASKS / "pickup_tool.yaml")  # a gripper with a palm: a routed web
     assert task.gripper is not None and task.export.formats
