@@ -67,7 +67,10 @@ def read_yaml(text: str, source: str = "<task>") -> TaskText:
     """``text``'s YAML composed once, indexed, then built into data (safe loader)."""
     import yaml
 
-    loader = yaml.SafeLoader(text)
+    try:
+        loader = yaml.SafeLoader(text)  # its reader refuses some characters already
+    except yaml.YAMLError as e:
+        return TaskText(text, source, error=_yaml_error(source, e))
     try:
         try:
             root = loader.get_single_node()
