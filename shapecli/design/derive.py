@@ -23,15 +23,21 @@ from dataclasses import replace
 import numpy as np
 
 from shapecli.checks.first_contact3d import first_touch_boxes, first_touch_spheres
-from shapecli.design.travel import widened_travel
+from shapecli.design.travel import solved_widened
 from shapecli.errors import InfeasibleFamily
 from shapecli.geometry.se3 import rz
+from shapecli.synth import synthesize
 from shapecli.synth.hand import synthesize_hand
 from shapecli.targets.hand_frame import FINGER_AZIMUTHS, finger_strips, strip_name, to_finger0
 from shapecli.targets.hand_grasps import pinch_length, pinch_prisms
 from shapecli.targets.mlab_hand import hand_size, plan_hand
 
-__all__ = ["derived_task", "oblique_from_first_touch", "pinch_from_first_touch"]
+__all__ = [
+    "derived_task",
+    "oblique_from_first_touch",
+    "pinch_from_first_touch",
+    "solved_derived",
+]
 
 _FINGER = 1  # fingers 1 and 2 are mirror images: finger 1's touches give both
 
@@ -40,9 +46,24 @@ def derived_task(task):
     """``task`` with every ``auto`` grasp value found and, for a planar one, its travel
     widened where it may and must be (:mod:`shapecli.design.travel`); unchanged when
     there is nothing to find."""
+    return _derived(task)[0]
+
+
+def solved_derived(task, method: str = "exact", interpolation: str = "rbf"):
+    """(:func:`derived_task` of ``task``, its solution by ``method``): the derived task is
+    solved once, the widened travel's last solve reused where it is that solve (the exact
+    method's; :func:`shapecli.design.travel.solved_widened`)."""
+    task, solution = _derived(task)
+    if solution is None or method != "exact":
+        solution = synthesize(task, method, interpolation)
+    return task, solution
+
+
+def _derived(task):
+    """(the derived task, its exact solution or None where deriving did not solve it)."""
     hand = task.hand_spec
     if hand is None:
-        return widened_travel(task)
+        return solved_widened(task)
     grasps = list(hand.grasps)
     lying = [
         k
@@ -52,7 +73,7 @@ def derived_task(task):
     pinch = [k for k, g in enumerate(grasps) if g.type == "pinch" and g.start_deg == "auto"]
     auto = lying + pinch
     if not auto:
-        return task
+        return task, None
     # one finger made without every auto grasp's strips gives them all
     surface = synthesize_hand(task).surface
     for k in lying:
@@ -67,7 +88,7 @@ def derived_task(task):
         for f in plan.families:
             if f.name in finger_strips(label):
                 paths[f.name] = ("hand", "grasps", k)
-    return replace(
+    out = replace(
         task,
         families=plan.families,
         starts=plan.starts,
@@ -76,6 +97,7 @@ def derived_task(task):
         size=hand_size(plan, task.mechanism_spec.point),
         family_paths=paths,
     )
+    return out, None  # the finger made without the auto strips is not this one
 
 
 def pinch_from_first_touch(mechanism, surface, grasp, index: int):

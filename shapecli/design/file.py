@@ -20,7 +20,6 @@ from pathlib import Path
 from typing import Any
 
 from shapecli import tolerances as tol
-from shapecli.design.planar import SCHEMA
 from shapecli.design.records import (
     ContactRecord,
     ExportRecord,
@@ -38,6 +37,7 @@ from shapecli.geometry.surface import HeightSurface
 
 __all__ = [
     "FORMAT_VERSION",
+    "SCHEMA",
     "DesignFile",
     "as_design_file",
     "design_file_of",
@@ -45,6 +45,7 @@ __all__ = [
     "read_design",
 ]
 
+SCHEMA = "shapecli.design/1"  # a design file's "schema": its format and version
 FORMAT_VERSION = int(SCHEMA.rsplit("/", 1)[1])
 _SCHEMA = re.compile(r"shapecli\.design/(\d+)")
 _UNITS = ("mm", "in")
@@ -71,6 +72,7 @@ class DesignFile:
     export: ExportRecord | None  # planar
     hand: HandRecord | None  # hand
     simulation: Mapping | None  # the task's simulation section, when it had one
+    stability: Mapping | None  # a planar task's grasp_stability section (thesis §7.2)
     checks: Mapping  # the file's verdicts and measures (checks), as written
     data: dict
 
@@ -179,6 +181,7 @@ def _records(source: str, name: str, units: str, kind: str, data: dict) -> Desig
         export=ExportRecord.from_dict(data.get("export")) if planar else None,
         hand=None if planar else HandRecord.from_dict(data["hand"]),
         simulation=frozen_spec(data.get("simulation")),
+        stability=frozen_spec(data.get("grasp_stability")),
         checks=frozen_spec(data.get("checks") or {}),
         data=data,
     )

@@ -20,8 +20,8 @@ from shapecli.checks.hand import (
     surface_fit_errors,
 )
 from shapecli.checks.margin import HandMargin, hand_margin
+from shapecli.design.file import SCHEMA
 from shapecli.design.file_text import design_text
-from shapecli.design.planar import SCHEMA
 from shapecli.diagnostics import Diagnostic, failure
 
 __all__ = ["HandDesign", "finger_file", "hand_design", "surface_section"]

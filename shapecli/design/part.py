@@ -29,6 +29,7 @@ __all__ = [
     "finger_extent",
     "finger_points",
     "palm_keep_out",
+    "part_and_clearance",
     "part_for_design",
     "used_travel",
 ]
@@ -149,6 +150,16 @@ def clearance_of_part(
     inside what the palm sweeps) is measured as built without the keep-out. ``step``: a
     coarser sweep, for the part's clearance (:func:`shapecli.checks.part.part_clearance`)
     and its palm keep-out (:func:`palm_keep_out`): the design search's screen."""
+    _, rows, problem = part_and_clearance(design, part_model, mechanism, checks, step)
+    return rows, problem
+
+
+def part_and_clearance(
+    design: DesignFile | dict, part_model, mechanism, checks, step: float | None = None
+) -> tuple[Part, list, object]:
+    """(the part measured, :func:`clearance_of_part`'s rows and failure): without ``step``
+    that part is the one :func:`part_for_design` builds for export (``part_model``, the
+    design's units) once the design records the clearance, so the exporter may take it."""
     design = as_design_file(design)
     problem = None
     try:
@@ -160,4 +171,4 @@ def clearance_of_part(
     rows = part_clearance(
         mechanism, part.polygons, design.gripper, checks, finger_extent(design), step
     )
-    return rows, problem
+    return part, rows, problem

@@ -12,7 +12,9 @@ import numpy as np
 from shapecli import tolerances as tol
 from shapecli.checks.grasp import summarize
 from shapecli.checks.margin import Margin
+from shapecli.design.file import SCHEMA
 from shapecli.design.file_text import design_text
+from shapecli.design.stability_file import STABILITY_KEY
 from shapecli.diagnostics import Diagnostic, failure, warning
 from shapecli.synth.planar import join_pieces, profile_pieces
 
@@ -26,8 +28,6 @@ __all__ = [
     "nanmax",
     "part_clearance_failures",
 ]
-
-SCHEMA = "shapecli.design/1"
 
 
 @dataclass(frozen=True)
@@ -88,6 +88,11 @@ class PlanarDesign:
     part_routed: bool = True
     margin: Margin | None = None
     simulation: dict | None = None  # the task's `simulation` section, for `shapecli simulate`
+    # the task's `grasp_stability` section, for `shapecli simulate` (design/stability_file.py)
+    stability: dict | None = None
+    # the whole part the clearance check built (geometry.part.Part, in the design's units,
+    # with the task's part dimensions): the part export writes, built once (None: unchecked)
+    part: object = field(default=None, repr=False, compare=False)
 
     def pieces(self) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
         """The profile's pieces in order (:func:`shapecli.synth.planar.profile_pieces`)."""
@@ -126,14 +131,16 @@ class PlanarDesign:
         """This design with its margin (:mod:`shapecli.checks.margin`)."""
         return replace(self, margin=margin)
 
-    def with_part_clearance(self, rows: list, problem=None) -> PlanarDesign:
+    def with_part_clearance(self, rows: list, problem=None, part=None) -> PlanarDesign:
         """This design with its whole part's clearance (:mod:`shapecli.checks.part`);
-        ``problem``: the failure that kept the part from being routed round the palm."""
+        ``problem``: the failure that kept the part from being routed round the palm;
+        ``part``: the part measured, where it is the part export builds."""
         extra = () if problem is None else (problem,)
         return replace(
             self,
             part_clearance=list(rows),
             part_routed=problem is None,
+            part=part,
             diagnostics=self.diagnostics + extra + tuple(part_clearance_failures(rows)),
         )
 
@@ -243,6 +250,7 @@ class PlanarDesign:
                 "warnings": list(self.warnings),
             },
             **({} if self.simulation is None else {"simulation": self.simulation}),
+            **({} if self.stability is None else {STABILITY_KEY: self.stability}),
         }
 
     def _part_clearance_dict(self) -> dict:
@@ -352,6 +360,7 @@ def design_from_solution(task, solution, checks, method: str = "exact") -> Plana
         targets=list(task.targets),
         gripper=task.gripper.to_dict() if task.gripper is not None else None,
         simulation=task.simulation.to_dict() if task.simulation is not None else None,
+        stability=task.stability.to_dict() if task.stability is not None else None,
     )
 
 

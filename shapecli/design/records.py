@@ -135,6 +135,7 @@ class FamilySamples:
     points and normals in the workspace and the points on the shape (k, 2 or 3)."""
 
     name: str
+    l: NDArray[np.float64]  # the samples' arc length along the contact curve
     t: NDArray[np.float64]
     points: NDArray[np.float64]
     normals: NDArray[np.float64]
@@ -147,7 +148,9 @@ class FamilySamples:
         def col(key):
             return np.asarray([s[key] for s in samples], dtype=float)
 
-        return cls(str(data["name"]), col("t"), col("point"), col("normal"), col("shape_point"))
+        return cls(
+            str(data["name"]), col("l"), col("t"), col("point"), col("normal"), col("shape_point")
+        )
 
 
 @dataclass(frozen=True)
