@@ -6,7 +6,7 @@ import re
 
 from shapecli.errors import TaskIssue
 
-__all__ = ["format_path", "index_lines", "line_of"]
+__all__ = ["format_path", "index_lines", "index_nodes", "line_of"]
 
 
 def index_lines(node, prefix: tuple, lines: dict, issues: list) -> None:

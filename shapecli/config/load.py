@@ -27,7 +27,7 @@ from shapecli.errors import TaskError, TaskIssue
 from shapecli.synth.task import Task
 from shapecli.targets.stability import stability_contact
 
-__all__ = ["load_task", "load_text", "parse_task"]
+__all__ = ["TaskText", "load_task", "load_text", "parse_task", "read_task_file", "read_yaml"]
 
 
 @dataclass(frozen=True)

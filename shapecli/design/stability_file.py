@@ -17,7 +17,7 @@ from shapecli.design.file import DesignFile
 from shapecli.design.part import design_mechanism_of
 from shapecli.spec import Spec
 
-__all__ = ["STABILITY_KEY", "StudyDesign", "StudyTask", "stability_study_inputs"]
+__all__ = ["STABILITY_KEY", "StudyDesign", "StudyFamily", "StudyTask", "stability_study_inputs"]
 
 STABILITY_KEY = "grasp_stability"  # design.json's section: the task's, as written there
 

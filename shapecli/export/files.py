@@ -98,10 +98,10 @@ def export_files(
                 f"{', '.join(HAND_FORMATS)}"
             )
         return hand_files(design, formats, units, closed_on)
-    if part is None:
+    if part is None or (units or design.units) != design.units:
         part, part_units = part_for_design(design, part_model, units)
-    else:
-        part_units = units or design["units"]
+    else:  # the part the checks measured, in the design's units
+        part_units = design.units
     notes = family_annotations(design, part_units) if annotate else ()
     name = design.name
     parts = [(name, part)]
