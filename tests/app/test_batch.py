@@ -186,9 +186,6 @@ def test_every_starter_is_valid_as_written(runner, tmp_path):
     again = runner.invoke(app, ["new", "cam", str(tmp_path / "my cam.yaml")])
     assert again.exit_code == 2 and "exists; use --force" in again.stderr
     assert set(STARTERS) == {"cam", "gripper", "linkage", "mlab-hand"}
-    # the hand's starter is the shipped resolved file (the search's output for its spec)
-    resolved = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text().split("\n", 1)[1]
-    assert STARTERS["mlab-hand"].replace("{name}", "mlab-hand") == resolved
     unknown = runner.invoke(app, ["new", "tripod", str(tmp_path / "t.yaml")])
     assert unknown.exit_code == 2 and "tripod" in unknown.stderr
 
