@@ -1,6 +1,6 @@
 """The repository explains itself: its code, docs, task files, tests and help text cite only
-what is in it (no design notes kept elsewhere, no tracker's titles), and every
-``docs/NAME.md`` they cite exists."""
+what is in it (no design notes kept elsewhere, no tracker's titles), every
+``docs/NAME.md`` they cite exists, and the README's and the docs' links resolve."""
 
 import re
 
@@ -12,6 +12,8 @@ TOP = ("README.md", "Makefile", "pyproject.toml")
 # folder, a tracker's issue titles
 OUTSIDE = re.compile(r"DESIGN\.md|\.\./shared|\bissue \"|\bthe issue'?s?\b|\bissue bar\b", re.I)
 CITED_DOC = re.compile(r"docs/([a-z-]+\.md)")
+LINK = re.compile(r"\]\(([^)\s]+)\)")  # a markdown link's target
+FENCE = re.compile(r"^```.*?^```", re.M | re.S)
 
 
 def _texts():
@@ -50,3 +52,40 @@ def test_every_task_file_opens_with_at_most_ten_lines_of_comment():
         lines = path.read_text(encoding="utf-8").splitlines()
         header = next(i for i, line in enumerate(lines) if not line.startswith("#"))
         assert header <= 10, f"{path.name}: {header} lines of comment"
+
+
+def _links(path):
+    """The relative links of a markdown file (outside code blocks): (target, anchor)."""
+    text = FENCE.sub("", path.read_text(encoding="utf-8"))
+    for target in LINK.findall(text):
+        if not re.match(r"[a-z]+:", target):
+            file, _, anchor = target.partition("#")
+            yield file, anchor
+
+
+def _slugs(path):
+    """GitHub's anchors of a markdown file's headings."""
+    text = FENCE.sub("", path.read_text(encoding="utf-8"))
+    for heading in re.findall(r"^#+ (.*)$", text, re.M):
+        yield re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+
+
+def test_every_doc_the_readme_links_exists_and_every_doc_is_linked():
+    linked = {file for file, _ in _links(ROOT / "README.md")}
+    assert linked, "README.md links no docs"
+    missing = sorted(f for f in linked if not (ROOT / f).is_file())
+    assert not missing, f"README.md links missing files: {missing}"
+    docs = {f"docs/{p.name}" for p in (ROOT / "docs").glob("*.md")}
+    assert docs <= linked, f"docs the README does not link: {sorted(docs - linked)}"
+
+
+def test_every_relative_link_in_the_docs_resolves():
+    broken = []
+    for path in [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]:
+        for file, anchor in _links(path):
+            target = (path.parent / file) if file else path
+            if not target.exists():
+                broken.append(f"{path.relative_to(ROOT)}: {file}")
+            elif anchor and target.suffix == ".md" and anchor not in set(_slugs(target)):
+                broken.append(f"{path.relative_to(ROOT)}: {file}#{anchor}")
+    assert not broken, "\n".join(broken)
