@@ -184,7 +184,7 @@ def hand_times(tables: list, out: Path) -> tuple[bool, dict]:
             grasps.row(
                 c.grasp,
                 c.family,
-                f"{c.radius:.4f}",
+                f"{c.size:.4f}",
                 f"{c.normal_error_deg:.2e}",
                 f"{c.through_centre_deg:.2e}",
                 "ok" if c.ok else "FAIL",
