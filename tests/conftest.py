@@ -1,9 +1,13 @@
 """Test fixtures: the hypothesis profile, a CLI runner, and the shipped tasks synthesised
-once per session (helpers live in tests/helpers.py)."""
+once per test run (helpers live in tests/helpers.py)."""
 
 from __future__ import annotations
 
+import fcntl
 import os
+import pickle
+import shutil
+from pathlib import Path
 
 import pytest
 from hypothesis import settings
@@ -28,16 +32,21 @@ def runner():
 
 
 class Shipped:
-    """Shipped tasks, each loaded, synthesised and written at most once per session.
+    """Shipped tasks, each loaded, synthesised and written at most once per test run.
 
     ``task(name)`` the resolved task, ``outcome(name)`` :func:`shapecli.app.pipeline.run`'s
     outcome (design, files, diagnostics), ``design(name)`` its design, ``synth(name)``
     ``shapecli synth``'s output folder and stdout. The results are shared: read them, do
     not change them.
+
+    Under pytest-xdist every worker has its own ``Shipped``, but the outcomes and the synth
+    folders are made once per run: the first worker to ask makes it, under a lock, in
+    ``shared`` (the run's temporary folder, which every worker sees), and the others wait
+    for it and read it (an outcome pickled, a synth folder as the CLI wrote it).
     """
 
-    def __init__(self, root):
-        self._root = root
+    def __init__(self, shared: Path):
+        self._shared = shared
         self._cache: dict = {}
 
     def _once(self, key, make):
@@ -45,29 +54,67 @@ class Shipped:
             self._cache[key] = make()
         return self._cache[key]
 
+    def _once_per_run(self, kind: str, name: str, make, dump, load):
+        """``make()``'s result, made by the first process of the run to ask: ``dump(result,
+        folder)`` writes it into ``folder`` and ``load(folder)`` reads it back."""
+        folder = self._shared / f"{kind}-{name}"
+        with open(self._shared / f"{kind}-{name}.lock", "w") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes
+            if not (folder / "done").exists():
+                shutil.rmtree(folder, ignore_errors=True)  # what a failed attempt left
+                folder.mkdir()
+                dump(make(folder), folder)
+                (folder / "done").touch()
+            return load(folder)
+
     def task(self, name: str):
         return self._once(("task", name), lambda: load_task(TASKS / f"{name}.yaml"))
 
     def outcome(self, name: str):
-        return self._once(("outcome", name), lambda: run(self.task(name), Options()))
+        def make(_folder):
+            return run(self.task(name), Options())
+
+        def dump(outcome, folder):
+            (folder / "outcome.pickle").write_bytes(pickle.dumps(outcome))
+
+        def load(folder):
+            return pickle.loads((folder / "outcome.pickle").read_bytes())
+
+        return self._once(
+            ("outcome", name), lambda: self._once_per_run("outcome", name, make, dump, load)
+        )
 
     def design(self, name: str):
         return self.outcome(name).design
 
     def synth(self, name: str):
-        def make():
-            out = self._root / name
+        def make(folder):
+            out = folder / "out"
             result = CliRunner().invoke(
                 # two processes (a hand's STEP and renders beside its checks), as on CI's 2 cores
                 app,
                 ["synth", str(TASKS / f"{name}.yaml"), "--out", str(out), "--jobs", "2"],
             )
             assert result.exit_code == 0, result.output
-            return out, result.stdout
+            return result.stdout
 
-        return self._once(("synth", name), make)
+        def dump(stdout, folder):
+            (folder / "stdout.txt").write_text(stdout, encoding="utf-8")
+
+        def load(folder):
+            return folder / "out", (folder / "stdout.txt").read_text(encoding="utf-8")
+
+        return self._once(
+            ("synth", name), lambda: self._once_per_run("synth", name, make, dump, load)
+        )
 
 
 @pytest.fixture(scope="session")
 def shipped(tmp_path_factory):
-    return Shipped(tmp_path_factory.mktemp("shipped"))
+    """The shipped tasks' results, shared by every test of the run (see :class:`Shipped`)."""
+    if os.environ.get("PYTEST_XDIST_WORKER") is None:  # one process: this session's own folder
+        return Shipped(tmp_path_factory.mktemp("shipped"))
+    # xdist workers: the run's folder (each worker's basetemp is inside it), seen by all
+    shared = tmp_path_factory.getbasetemp().parent / "shipped"
+    shared.mkdir(exist_ok=True)
+    return Shipped(shared)
