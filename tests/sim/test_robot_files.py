@@ -19,6 +19,7 @@ mujoco = pytest.importorskip("mujoco")
 yourdfpy = pytest.importorskip("yourdfpy")
 
 from shapecli.cli import app  # noqa: E402
+from shapecli.sim.world import SimSettings  # noqa: E402
 
 GRIPPER, CAM, HAND = "scale_invariant_gripper", "climbing_cam", "mlab_hand.resolved"
 # driven into its stop, a joint may run past it by at most this (MuJoCo's limits are soft)
@@ -300,3 +301,85 @@ def test_the_robot_files_palm_is_the_assemblys(exported, name):
         assert [shape.cylinder.radius, shape.cylinder.length] == pytest.approx(
             [radius, thick], rel=1e-6
         )
+
+
+@pytest.mark.slow
+def test_the_hand_exports_as_mjcf_and_urdf(shipped, tmp_path):
+    """`shapecli export --mjcf --urdf` of the MLab Hand: the MJCF loads in MuJoCo (three
+    finger joints limited to the travel, the motor's shaft, one actuator) and, with the
+    largest enveloped sphere added where the checks put it, the motor closes all three
+    fingers onto it; the URDF, read back by yourdfpy, has the fingers on joints at 0, 120
+    and 240 deg about the palm's axis (fingers 1 and 2 mimic finger 0), each finger's mass
+    PLA's density times its solid's volume, its collision pieces convex."""
+    import mujoco
+    import trimesh
+    import yourdfpy
+
+    from shapecli import tolerances as tol
+    from shapecli.geometry.finger_solid import finger_solid
+    from shapecli.geometry.surface import HeightSurface
+    from shapecli.sim.hand import hand_objects
+
+    design = shipped.outcome("mlab_hand.resolved").design_dict
+    path = tmp_path / "design.json"
+    path.write_text(json.dumps(design))
+    result = CliRunner().invoke(app, ["export", str(path), "--mjcf", "--urdf"])
+    assert result.exit_code == 0, result.output
+    assert "binary STL meshes" in result.output  # the mesh folder: one line
+    name, inch = design["name"], 0.0254
+    lo, hi = (math.radians(v) for v in design["mechanism"]["travel_deg"])
+    spec = mujoco.MjSpec.from_file(str(tmp_path / f"{name}.xml"))
+    model = spec.compile()
+    assert model.njnt == 4 and model.nu == 1
+    for k in range(3):
+        # MuJoCo writes 6 significant digits
+        assert model.jnt_range[model.joint(f"finger{k}.joint").id] == pytest.approx(
+            [lo, hi], abs=1e-5
+        )
+    sphere = max(
+        (o for o in hand_objects(design) if o["target"] == "circular_enveloping"),
+        key=lambda o: o["radius"],
+    )
+    body = spec.worldbody.add_body(pos=[c * inch for c in sphere["center"]])
+    body.add_freejoint()
+    body.add_geom(
+        name="ball",
+        type=mujoco.mjtGeom.mjGEOM_SPHERE,
+        size=[sphere["radius"] * inch],
+        mass=0.05,
+    )
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    for joint in ("motor.joint", "finger0.joint", "finger1.joint", "finger2.joint"):
+        data.qpos[model.jnt_qposadr[model.joint(joint).id]] = lo
+    data.ctrl[0] = model.actuator_ctrlrange[0][1]
+    model.opt.gravity[:] = 0.0
+    for _ in range(1500):
+        mujoco.mj_step(model, data)
+    ball = model.geom("ball").id
+    touching = {
+        int(model.geom_bodyid[g]) for c in data.contact[: data.ncon] for g in c.geom if g != ball
+    }
+    assert {model.body(f"finger{k}").id for k in range(3)} <= touching
+
+    robot = yourdfpy.URDF.load(
+        str(tmp_path / f"{name}.urdf"), mesh_dir=str(tmp_path), build_collision_scene_graph=False
+    )
+    joints = {j.name: j for j in robot.robot.joints if j.type != "fixed"}
+    point = np.asarray(design["mechanism"]["point"]) * inch
+    for k in range(3):
+        joint = joints[f"finger{k}.joint"]
+        assert joint.limit.lower == pytest.approx(lo) and joint.limit.upper == pytest.approx(hi)
+        phi = 2 * math.pi * k / 3
+        turned = [point[0] * math.cos(phi), point[0] * math.sin(phi), point[2]]
+        assert joint.origin[:3, 3] == pytest.approx(turned, abs=1e-9)
+        assert (joint.mimic is not None) == (k > 0)
+    surface = HeightSurface.from_dict(design["surface"])
+    solid = finger_solid(surface, design["mechanism"], design["hand"]["part"], tol.FINGER_MESH_GRID)
+    links = {link.name: link for link in robot.robot.links}
+    for k in range(3):
+        link = links[f"finger{k}"]
+        mass = SimSettings().density * solid.volume() * inch**3
+        assert link.inertial.mass == pytest.approx(mass, rel=1e-6)
+        for c in link.collisions[::97]:
+            assert trimesh.load(tmp_path / c.geometry.mesh.filename, force="mesh").is_convex

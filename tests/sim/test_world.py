@@ -1,5 +1,5 @@
-"""The simulator's physics with shapecli's settings (sim/world.py: elliptic cone, impratio
-10, stiff contacts), against the closed forms of dry friction."""
+"""The simulator's settings (sim/world.py): its physics (elliptic cone, impratio 10, stiff
+contacts) against the closed forms of dry friction, and a task's `simulation:` section."""
 
 import math
 
@@ -8,7 +8,13 @@ import pytest
 
 mujoco = pytest.importorskip("mujoco")
 
+from typer.testing import CliRunner  # noqa: E402
+
+from shapecli.cli import app  # noqa: E402
+from shapecli.config import design_part_model  # noqa: E402
+from shapecli.sim.planar import PlanarGripper, planar_objects  # noqa: E402
 from shapecli.sim.world import SimSettings, contact_params, new_spec  # noqa: E402
+from tests.helpers import TASKS  # noqa: E402
 
 SETTINGS = SimSettings()
 
@@ -82,3 +88,38 @@ def test_a_squeezed_disk_holds_below_twice_mu_times_the_squeeze():
     limit = 2 * mu * force
     assert _pulled_disk(0.9 * limit, force, mu) < 1e-3
     assert _pulled_disk(1.1 * limit, force, mu) > 0.05
+
+
+def test_the_simulation_section_sets_what_simulate_does(shipped, tmp_path):
+    """A task's `simulation` section travels in design.json and sets the settings (the
+    command's options override it; a torque given one way replaces the other); the
+    palm's friction is the palm-object pair's (MuJoCo's geom priority), a spring per
+    finger with a stiffness; a task without the section writes no such key."""
+    from shapecli.sim.planar import gripper_spec
+    from shapecli.sim.world import settings_of
+
+    assert "simulation" not in shipped.outcome("scale_invariant_gripper").design_dict
+    section = {"friction": 0.8, "palm_friction": 0.3, "motor": {"stall_torque": 0.2}, "push": 2}
+    settings = settings_of(section)
+    assert (settings.friction, settings.palm, settings.stall_torque) == (0.8, 0.3, 0.2)
+    assert settings.push_force == 2 and settings.grip_force == SimSettings.grip_force
+    overridden = settings_of(section, grip_force=3.0, friction=0.4, palm_friction=0.4)
+    assert math.isnan(overridden.stall_torque) and overridden.grip_force == 3.0
+    assert overridden.palm == 0.4
+    design = shipped.outcome("scale_invariant_gripper").design_dict
+    gripper = PlanarGripper.of(design, design_part_model(design))
+    disk = planar_objects(design)[0]
+    model = gripper_spec(gripper, disk, settings, 0.2).compile()
+    palm, obj = model.geom("palm").id, model.geom("object").id
+    assert model.geom_priority[palm] > model.geom_priority[obj]
+    assert model.geom_friction[palm][0] == 0.3 and model.geom_friction[obj][0] == 0.8
+    sprung = gripper_spec(gripper, disk, settings, 0.2, stiffness=1.0).compile()
+    assert sprung.ntendon == 2 and sprung.njnt == 4  # two springs from the motor's shaft
+    # the section in a task file: design.json keeps it, a bad value is the file's error
+    text = (TASKS / "scale_invariant_gripper.yaml").read_text()
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text + "simulation:\n  motor: {grip: 2, stall_torque: 1}\n")
+    result = CliRunner().invoke(app, ["validate", str(bad)])
+    assert result.exit_code == 2
+    assert f"{bad}:" in result.stderr and "simulation.motor" in result.stderr
+    assert "grip or stall_torque" in result.stderr
