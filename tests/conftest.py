@@ -118,3 +118,9 @@ def shipped(tmp_path_factory):
     shared = tmp_path_factory.getbasetemp().parent / "shipped"
     shared.mkdir(exist_ok=True)
     return Shipped(shared)
+
+
+@pytest.fixture
+def mlab_synth(shipped):
+    """`shapecli synth tasks/mlab_hand.resolved.yaml`: its output folder and stdout."""
+    return shipped.synth("mlab_hand.resolved")

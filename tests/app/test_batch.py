@@ -310,3 +310,22 @@ def test_unreachable_scheduler_is_a_clear_error(runner, tmp_path):
     )
     assert result.exit_code == 2
     assert "--scheduler tcp://127.0.0.1:9: cannot connect" in result.stderr
+
+
+@pytest.mark.slow
+def test_batch_runs_hand_tasks_beside_planar_ones(runner, tmp_path):
+    import shutil
+
+    folder = tmp_path / "tasks"
+    folder.mkdir()
+    for name in ("spatial_revolute_example.yaml", "prismatic_jaw.yaml"):
+        shutil.copy(ROOT / "tasks" / name, folder / name)
+    out = tmp_path / "out"
+    result = runner.invoke(app, ["batch", str(folder), "--out", str(out), "--jobs", "1"])
+    assert result.exit_code == 0, result.output
+    summary = json.loads((out / "summary.json").read_text())
+    assert {t["task"]: t["status"] for t in summary["tasks"]} == {
+        "spatial_revolute_example": "passed",
+        "prismatic_jaw": "passed",
+    }
+    assert (out / "spatial_revolute_example" / "spatial-revolute-example.stl").exists()

@@ -2,16 +2,13 @@
 and the fingers' solids (checks/first_contact3d.py, checks/body.py, checks/hand.py)."""
 
 import math
-from dataclasses import replace
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
-from shapecli import tolerances as tol
 from shapecli.checks.body import body_first_touch, finger_body
 from shapecli.checks.first_contact3d import _closest, first_touch_boxes, first_touch_spheres
-from shapecli.checks.hand import HandSetting, _collision_checks
 from shapecli.checks.screen import box_distances
 from shapecli.geometry.se2 import apply
 from shapecli.geometry.surface import HeightSurface
@@ -102,25 +99,6 @@ def test_box_first_contact_matches_a_brute_force_sweep(shipped):
 
 
 @pytest.mark.slow
-def test_exact_body_entry_agrees_with_the_screening_grid(shipped):
-    """The body check's exact entry angles (revolute joint) against the configuration-grid
-    screening it falls back to for other mechanisms: the grid's first touch is never
-    earlier and at most one grid step later."""
-
-    task, design = shipped.task("mlab_hand.resolved"), shipped.design("mlab_hand.resolved")
-    part = dict(task.hand_spec.part.to_dict(), hub_radius=1.4)
-    _, body = finger_body(design.surface, task.mechanism_spec.to_dict(), part)
-    obj = task.hand.objects[0]
-    never = np.full(len(obj.radii), np.nan)
-    exact = body_first_touch(task.mechanism, body, obj, never)
-    plain = SimpleNamespace(pose=task.mechanism.pose, travel=task.mechanism.travel)
-    grid = body_first_touch(plain, body, obj, never)
-    step = (plain.travel[1] - plain.travel[0]) / (tol.FIRST_CONTACT_GRID - 1)
-    assert np.all(np.isfinite(exact)) and np.all(np.isfinite(grid))
-    assert np.all(grid >= exact - 1e-12) and np.all(grid - exact <= step + 1e-12)
-
-
-@pytest.mark.slow
 def test_skipping_by_clearance_changes_no_first_touch(shipped):
     """The screening skips the configurations an object's clearance rules out (the finger
     points' speed about the joint, first_contact3d.first_entries): every first touch of the
@@ -157,24 +135,3 @@ def test_skipping_by_clearance_changes_no_first_touch(shipped):
             early = [body_first_touch(m, body, some, never) for m in (mech, plain)]
             assert np.array_equal(early[0], early[1], equal_nan=True)
     assert boxes > 60 and spheres > 100
-
-
-@pytest.mark.slow
-def test_the_sector_screen_is_settled_by_the_fingers_solids(shipped):
-    """A closed finger flagged by the sector screen fails only if the fingers' solids
-    really overlap: fully open (t_min) they do not, closed 30 deg past upright they do."""
-
-    task, design = shipped.task("mlab_hand.resolved"), shipped.design("mlab_hand.resolved")
-    solid, _ = finger_body(
-        design.surface,
-        task.mechanism_spec.to_dict(),
-        task.hand_spec.part.to_dict(),
-    )
-    base = next(c for c in design.first_contact if c.grasp == "circular_enveloping")
-    flagged = [
-        replace(base, t=t, extra={"sector_overrun_deg": 1.0})
-        for t in (task.mechanism.travel[0], math.radians(30.0))
-    ]
-    open_, closed = _collision_checks(HandSetting.of(task), solid, flagged)
-    assert open_.ok
-    assert not closed.ok and "they collide" in closed.reason

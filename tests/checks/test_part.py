@@ -112,27 +112,6 @@ def test_a_hub_inside_the_palm_fails_the_design_with_the_reason(runner, tmp_path
     assert record["part_clearance"]["max_palm_overlap"] > 1.0  # mm^2
 
 
-@pytest.mark.slow
-def test_check_reruns_the_whole_part_from_the_design_file(shipped, runner, tmp_path):
-    """`shapecli check DESIGN.json` rebuilds the part from the file and closes it again: the
-    shipped design passes; the same file with a hub big enough to enter the palm fails
-    (exit 1) with the overlap, its first contacts still passing."""
-    out, _ = shipped.synth("pose_invariant_gripper")
-    good = runner.invoke(app, ["check", str(out / "design.json"), "--json"])
-    assert good.exit_code == 0, good.output
-    record = json.loads(good.stdout)["part_clearance"]
-    assert record["checked"] > 0 and record["failed"] == 0
-    design = json.loads((out / "design.json").read_text())
-    design["export"]["part"]["hub_radius"] = 7.0
-    bad = tmp_path / "design.json"
-    bad.write_text(json.dumps(design))
-    result = runner.invoke(app, ["check", str(bad)])
-    assert result.exit_code == 1, result.output
-    assert "whole part: FAIL" in result.stdout and "enters the palm" in result.stdout
-    assert "fail their first contact" not in result.stderr
-    assert "does not reach" in result.stderr
-
-
 def test_overlaps_are_measured_against_geometry():
     """A square plate on a revolute joint: a disk inside its body overlaps by the disk's
     area, one touching its side from outside by nothing; a palm it swings into is met."""

@@ -12,7 +12,7 @@ import pytest
 from shapecli.checks.local import verify_local
 from shapecli.cli import app
 from shapecli.config import design_mechanism, load_task
-from tests.helpers import ROOT, SHIPPED
+from tests.helpers import ROOT, SHIPPED, SPATIAL
 
 
 @pytest.mark.slow
@@ -206,3 +206,105 @@ def test_verbose_adds_detail(args, extra, runner, tmp_path):
     verbose = runner.invoke(app, [*args, "--verbose"])
     assert plain.exit_code == verbose.exit_code == 0, verbose.output
     assert extra in verbose.stdout and extra not in plain.stdout
+
+
+@pytest.mark.slow
+def test_spatial_tasks_are_shipped():
+    assert {p.stem for p in SPATIAL} == {
+        "mlab_hand.resolved",
+        "spatial_revolute_example",
+        "spatial_contacts_example",
+    }
+
+
+@pytest.mark.slow
+def test_mlab_hand_meets_the_bars_and_prints_its_stages(mlab_synth):
+    out, text = mlab_synth
+    design = json.loads((out / "design.json").read_text())
+    checks = design["checks"]
+    assert checks["passed"] is True
+    assert checks["strip_normal_error_deg"] <= 1e-6  # exact strips, before fitting
+    assert checks["max_normal_error_deg"] <= 0.25 and checks["max_position_error"] <= 0.01
+    # the fit's worst per strip (per grasp type), in the file and the summary
+    fits = {r["family"]: r for r in checks["surface_fit"]}
+    assert set(fits) == {f["name"] for f in design["families"]}
+    assert all(r["max_normal_error_deg"] <= 0.25 for r in fits.values())
+    assert all(r["max_position_error"] <= 0.01 for r in fits.values())
+    assert "worst per strip:" in text and "lying.finger1 " in text
+    assert checks["tolerances"]["position_error"] <= 0.01  # the bar: 0.01 in
+    # one row per strip: the pinch has one per finger, the lying cylinders one per finger
+    # (finger 0's on the enveloping strip)
+    rows = checks["first_contact_summary"]
+    assert sorted(r["grasp"] for r in rows) == sorted(
+        ["circular_enveloping", "circular_fingertip", "prismatic_fingertip"]
+        + ["pinch"] * 2
+        + ["prismatic_enveloping"] * 3
+    )
+    count = {"pinch": 193, "prismatic_enveloping": 77}
+    for row in rows:
+        assert row["objects"] == count.get(row["grasp"], 157)
+        assert row["failed"] == 0
+        assert row["max_normal_error_deg"] <= 0.5 and row["max_through_centre_deg"] <= 0.5
+    # the contact geometry asked of each object type, to the simulation's precision
+    # (where the enveloping cradle osculates the smallest objects -- spheres, and the lying
+    # cylinders finger 0 meets with the same strip -- the touch's position is ill-conditioned)
+    worst = {}
+    for r in rows:
+        key = "lying.finger0" if r["family"] == "lying.finger0" else r["grasp"]
+        worst[key] = max(worst.get(key, 0.0), r["max_through_centre_deg"])
+    assert worst["prismatic_fingertip"] <= 1e-4 and worst["pinch"] <= 1e-4
+    assert worst["prismatic_enveloping"] <= 1e-4  # fingers 1 and 2 on the flanks
+    assert max(worst["circular_enveloping"], worst["lying.finger0"]) <= 1e-2
+    assert worst["circular_fingertip"] <= 1e-2
+    for stage in ("targets", "strips", "surface fit", "verification", "export"):
+        assert stage in text
+    # the thesis's sizes are among the checked spheres
+    by_grasp = {}
+    for t in design["targets"]:
+        for o in t["objects"]:
+            by_grasp.setdefault(o["grasp"], []).append(o.get("radius", o.get("side")))
+    env, tip = np.sort(by_grasp["circular_enveloping"]), np.sort(by_grasp["circular_fingertip"])
+    cyl = np.sort(by_grasp["prismatic_fingertip"])
+    assert env[0] == pytest.approx(0.75) and env[-1] == pytest.approx(1.5)
+    assert tip[0] == pytest.approx(0.375) and tip[-1] == pytest.approx(0.75)
+    assert cyl[0] == pytest.approx(0.125) and cyl[-1] == pytest.approx(0.625)
+    assert np.diff(env).max() <= 0.005 and np.diff(tip).max() <= 0.003  # every size between
+    assert np.diff(cyl).max() <= 0.0033
+    sides = np.sort(by_grasp["pinch"])
+    assert sides[0] == pytest.approx(0.25) and sides[-1] == pytest.approx(1.0)
+    lying = np.unique(by_grasp["prismatic_enveloping"])  # each size once per finger
+    assert lying[0] == pytest.approx(0.75) and lying[-1] == pytest.approx(1.0)
+    assert len(by_grasp["prismatic_enveloping"]) == 3 * len(lying) == 3 * 77
+    # the thesis's sizes (Fig. 37-39) are checked sizes, not only bracketed by them
+    for sizes, thesis in [
+        (env, (0.75, 1.125, 1.5)),
+        (cyl, (0.125, 0.25, 0.5)),
+        (sides, (0.25, 0.5, 1.0)),
+    ]:
+        assert all(np.min(np.abs(sizes - v)) <= 1e-9 for v in thesis)
+
+
+@pytest.mark.slow
+def test_the_shipped_pinch_is_planned_simulated_and_reported(mlab_synth):
+    """tasks/mlab_hand.yaml's pinch: two mirror strips on finger 0 (fingers 1 and 2), every
+    prism of side 0.25-1 in closed on by both and touched where planned, the two normals
+    opposite, and what finger 0 does (it closes on the prism's +x face afterwards), in
+    design.json, the summary and a render."""
+    out, text = mlab_synth
+    design = json.loads((out / "design.json").read_text())
+    prisms = [c for c in design["checks"]["first_contact"] if c["type"] == "prism"]
+    assert len(prisms) == 2 * 193 and {c["finger"] for c in prisms} == {1, 2}
+    for c in prisms:
+        assert {"side", "face", "opposite_deg", "finger0"} <= set(c)
+        assert c["ok"] and c["reason"] == ""
+        assert c["opposite_deg"] <= 0.5 and c["normal_error_deg"] <= 0.5
+    by_side = {}
+    for c in prisms:
+        by_side.setdefault(c["side"], []).append(c)
+    for pair in by_side.values():  # fingers 1 and 2 are mirror images: same t, same errors
+        a, b = pair
+        assert a["t_deg"] == pytest.approx(b["t_deg"], abs=1e-6)
+        # finger 0 reaches the prism only after both pinching fingers have touched it
+        assert a["finger0"]["t_deg"] > a["t_deg"]
+    assert "pinch, finger 0" in text
+    assert (out / "mlab-hand-pinch.png").exists()

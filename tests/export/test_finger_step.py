@@ -135,3 +135,16 @@ def test_a_back_that_strays_from_its_target_is_refused(shipped):
     i, j = poles.shape[0] // 2, poles.shape[1] // 2
     bent[i, j, 0] -= 3.0 * thickness  # towards the working side (-x)
     assert real((bent, ts, tz), mesh) > tol.STEP_BACK_FIT_SHARE
+
+
+@pytest.mark.slow
+def test_finger_step_reimports_as_one_solid_with_the_stl_volume(mlab_synth):
+    import trimesh
+
+    from shapecli.export.step import step_solids
+
+    out, _ = mlab_synth
+    solids, volume, valid = step_solids((out / "mlab-hand.step").read_bytes(), "in")
+    assert solids == 1 and valid
+    stl_mm = trimesh.load(out / "mlab-hand.stl").volume  # STL in millimetres
+    assert volume * 25.4**3 == pytest.approx(stl_mm, rel=1e-2)

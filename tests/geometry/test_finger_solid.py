@@ -63,3 +63,37 @@ def test_the_mlab_mesh_back_is_the_share_limit_but_round_its_knuckle(shipped):
     for i in thinned:  # a thicker section would change faster than the slope limit allows
         steps = [abs(back[i] + eps - back[j]) / abs(z[i] - z[j]) for j in (i - 1, i + 1)]
         assert max(steps) > tol.FINGER_OFFSET_SLOPE
+
+
+@pytest.mark.slow
+def test_the_finger_back_never_folds_onto_itself(mlab_synth):
+    """The slab's back (shapecli.geometry.finger_solid.back_offsets): behind every cross-section
+    by at most 0.8 of the surface's smallest convex radius there, so no grid cell of the
+    back turns over (its neighbours keep their order across and along the finger); the
+    plain 0.2 in offset would fold across the crown (radius 0.173 in) and at the knuckle."""
+    from shapecli import tolerances as tol
+    from shapecli.geometry.finger_solid import back_offsets
+    from shapecli.geometry.surface import HeightSurface
+
+    out, _ = mlab_synth
+    s = json.loads((out / "design.json").read_text())["surface"]
+    surface = HeightSurface(
+        np.asarray(s["knots_y"]),
+        np.asarray(s["knots_z"]),
+        np.asarray(s["coefficients"]),
+        tuple(s["outline"]),
+        tuple(s["taper"]),
+    )
+
+    def folds(front, back):
+        across = np.sum(np.diff(front, axis=0) * np.diff(back, axis=0), -1) <= 0
+        along = np.sum(np.diff(front, axis=1) * np.diff(back, axis=1), -1) <= 0
+        return int(across.sum()), int(along.sum())
+
+    for grid in (tol.FINGER_MESH_GRID, (41, 801)):
+        front, normals = surface.grid(*grid)
+        t = back_offsets(surface, front, 0.2)
+        assert folds(front, front - t[..., None] * normals) == (0, 0)
+        assert 0.04 <= t.min() and t.max() <= 0.2  # at the knuckle: 0.8 x its radius
+        plain_across, plain_along = folds(front, front - 0.2 * normals)
+        assert plain_across > 0 and plain_along > 0

@@ -3,12 +3,14 @@ references: the planar closed form, surfaces made up front, the constraints them
 
 from __future__ import annotations
 
+import json
 import math
 import re
 
 import numpy as np
 import pytest
 
+from shapecli.cli import app
 from shapecli.geometry.se2 import apply
 from shapecli.mechanisms.revolute3d import Revolute3D
 from shapecli.synth.spatial import solve_patch, solve_strip
@@ -285,3 +287,52 @@ def test_the_lead_joins_the_lowest_strip_g2_and_recedes_from_the_palm():
     away = -b.side * np.array([-b.tangent[1], b.tangent[0]])
     assert np.min((pl - b.point) @ away) >= -1e-3 and np.max((pl - b.point) @ away) > 0.1
     assert ProfileCurve(pl, nl).length == pytest.approx(lead.length, rel=1e-3)
+
+
+@pytest.mark.slow
+def test_explicit_strip_and_patch_are_solved_and_fitted(runner, tmp_path):
+    """tasks/spatial_contacts_example.yaml: the patch was built from a known surface
+    x = 0.55 + 0.12 (z - 1.2) + 0.15 y^2 met row by row at t = 0.25 (z - 1.2): the
+    least-squares configuration field and the fitted surface give both back."""
+    out = tmp_path / "o"
+    task = ROOT / "tasks" / "spatial_contacts_example.yaml"
+    result = runner.invoke(app, ["synth", str(task), "--out", str(out), "--no-export"])
+    assert result.exit_code == 0, result.output
+    design = json.loads((out / "design.json").read_text())
+    assert design["checks"]["passed"] is True
+    (patch,) = design["patches"]
+    t = np.radians(np.asarray(patch["t_deg"]))
+    z = np.linspace(1.2, 1.8, 5)
+    # the contacts are rounded to 1e-6 in the file: t back to ~2e-5 rad
+    assert np.abs(t - 0.25 * (z - 1.2)[:, None]).max() <= 5e-5
+    assert patch["gradient_residual"] <= 1e-4 and patch["mapped_normal_error_deg"] <= 0.05
+    shape = np.asarray(patch["shape"]).reshape(-1, 3)
+    known = 0.55 + 0.12 * (shape[:, 2] - 1.2) + 0.15 * shape[:, 1] ** 2
+    assert np.abs(shape[:, 0] - known).max() <= 1e-4  # the t error x ~2.3 in from the joint
+    assert "patch side" in result.stdout and "no objects to close" in result.stdout
+
+
+@pytest.mark.slow
+def test_an_incompatible_patch_is_reported(runner, tmp_path):
+    """The prismatic-fingertip line contact swept over cylinder sizes (docs/conventions.md §6
+    item 3) as an explicit patch: every mapped contact stays in the finger's plane, so the
+    patch's own surface is ~90 deg off its normals and the fitted finger cannot hold them."""
+    rows = []
+    normals = []
+    for r in np.linspace(0.125, 0.5, 4):
+        rows.append([[float(r), 0.0, float(z)] for z in (1.9, 2.0, 2.1)])
+        normals.append([[-1.0, 0.0, 0.0]] * 3)
+    text = (
+        (ROOT / "tasks" / "spatial_contacts_example.yaml").read_text().split("  contacts:")[0]
+        + "  contacts:\n    - name: line\n      start_deg: 0\n      grid:\n"
+        + f"        points: {json.dumps(rows)}\n        normals: {json.dumps(normals)}\n"
+    )
+    task = tmp_path / "line.yaml"
+    task.write_text(text)
+    out = tmp_path / "o"
+    result = runner.invoke(app, ["synth", str(task), "--out", str(out), "--no-export"])
+    assert result.exit_code == 1, result.output
+    design = json.loads((out / "design.json").read_text())
+    (patch,) = design["patches"]
+    assert patch["mapped_normal_error_deg"] >= 60.0
+    assert design["checks"]["passed"] is False
