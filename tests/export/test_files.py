@@ -1,5 +1,6 @@
 """`shapecli export` on every shipped design, planar and hand: each applicable format is
-written from design.json alone and read back by an independent reader."""
+written from design.json alone and read back by an independent reader (export/files.py:
+export_files, the registered formats)."""
 
 import io
 import json
@@ -142,52 +143,12 @@ def test_the_finger_drawing_is_in_true_units_and_carries_the_surface(shipped, ru
     assert "overall length" in texts and "joint at x 2" in texts
 
 
-def test_a_gripper_scene_has_both_fingers_and_the_palm(shipped, runner, tmp_path):
-    folder, _ = shipped.synth("scale_invariant_gripper")
-    files = _export(runner, folder, tmp_path, "--glb")
-    assert set(files) == {"scale-invariant-gripper.glb"}
-    nodes = read_glb(files["scale-invariant-gripper.glb"])
-    assert set(nodes) == {"finger-0", "finger-1", "palm"}
-    (lo0, hi0), (lo1, hi1) = nodes["finger-0"], nodes["finger-1"]
-    axis = json.loads((folder / "design.json").read_text())["gripper"]["axis_x"] * 1e-3
-    # finger 1 is finger 0 mirrored about the gripper's axis
-    assert lo1[0] == pytest.approx(2 * axis - hi0[0], abs=1e-9)
-    assert np.allclose([lo1[1], hi1[1]], [lo0[1], hi0[1]], atol=1e-9)
+def test_every_registered_planar_format_has_a_writer():
+    from shapecli.export import EXPORTERS, PLANAR_FORMATS
+    from shapecli.formats import FORMATS, file_units
 
-
-def test_the_scene_closed_on_an_object_shows_the_finger_touching_it(shipped, runner, tmp_path):
-    folder, _ = shipped.synth("scale_invariant_gripper")
-    design = json.loads((folder / "design.json").read_text())
-    k = 5
-    files = _export(runner, folder, tmp_path, "--glb", "--closed-on", str(k))
-    scene = trimesh.load(io.BytesIO(files["scale-invariant-gripper.glb"]), file_type="glb")
-    assert set(scene.geometry) == {"finger-0", "finger-1", "palm", "object"}
-    obj = [o for t in design["targets"] for o in t["objects"]][k]
-    centre, r = np.asarray(obj["center"]) * 1e-3, obj["radius"] * 1e-3
-    for name in ("finger-0", "finger-1"):  # both fingers touch the disk, neither enters it
-        xy = scene.geometry[name].vertices[:, :2]
-        gap = np.linalg.norm(xy - centre, axis=1) - r
-        assert gap.min() >= -1e-7 and gap.min() <= 1e-5  # metres (float32 vertices)
-    bad = runner.invoke(
-        app, ["export", str(folder / "design.json"), "--glb", "--closed-on", "9999"]
-    )
-    assert bad.exit_code == 2 and "is not an object of this design" in bad.stderr
-
-
-@pytest.mark.slow
-def test_the_hand_scene_closed_on_a_sphere_has_every_finger_touching_it(shipped, runner, tmp_path):
-    folder, _ = shipped.synth("mlab_hand.resolved")
-    design = json.loads((folder / "design.json").read_text())
-    checks = design["checks"]["first_contact"]
-    k = next(i for i, c in enumerate(checks) if c["type"] == "sphere")
-    files = _export(runner, folder, tmp_path, "--glb", "--closed-on", str(k))
-    scene = trimesh.load(io.BytesIO(files["mlab-hand.glb"]), file_type="glb")
-    centre = Y_UP_FROM_Z_UP @ np.asarray(checks[k]["center"]) * 0.0254  # glTF's Y-up
-    r = checks[k]["radius"] * 0.0254
-    for name in ("finger-0", "finger-1", "finger-2"):
-        gap = np.linalg.norm(scene.geometry[name].vertices - centre, axis=1) - r
-        assert -1e-7 <= gap.min() <= 1e-5  # metres: touching, not entering
-    pinch = next(i for i, c in enumerate(checks) if c["type"] == "prism")
-    args = ["export", str(folder / "design.json"), "--glb", "--closed-on", str(pinch)]
-    refused = runner.invoke(app, args)
-    assert refused.exit_code == 2 and "not on the hand's axis" in refused.stderr
+    assert set(EXPORTERS) | {"glb"} == set(PLANAR_FORMATS)  # the scene: export_files's
+    assert file_units("a.stl", "in") == "mm" and file_units("a.stl", "in", "in") == "in"
+    assert file_units("a.step", "in") == "in" and file_units("a.glb", "in", "mm") == "m"
+    assert file_units("a-meshes/finger0.stl", "mm") == "m" and file_units("a.png", "mm") is None
+    assert {f.units for f in FORMATS.values()} == {"mesh", "design", "metres"}

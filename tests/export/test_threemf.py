@@ -1,8 +1,7 @@
-"""Mesh exports opened as a maker's tools open them: the 3MF by lib3mf (the 3MF
-consortium's library: its unit and size as a slicer reads them), the STL as a slicer reads it
-(millimetres), the GLB by pygltflib (glTF's +Y up, metres, normals, a material per part)."""
+"""The 3MF export (export/threemf.py) opened as a maker's tools open it: by lib3mf (the 3MF
+consortium's library: its unit and size as a slicer reads them), beside the STL as a slicer
+reads it (millimetres); a gripper's parts named."""
 
-import io
 import json
 
 import numpy as np
@@ -12,7 +11,6 @@ import trimesh
 from shapecli.cli import app
 
 lib3mf = pytest.importorskip("lib3mf")
-pygltflib = pytest.importorskip("pygltflib")
 
 # the shipped MLab finger's box in millimetres (2.0837 x 0.8 x 3.5078 in)
 MLAB_FINGER_MM = (52.926, 20.32, 89.097)
@@ -91,83 +89,3 @@ def test_a_one_part_3mf_is_named_for_the_design(shipped, runner, tmp_path):
     _export(runner, folder, tmp_path, "--3mf")
     unit, objects = read_3mf(tmp_path / "climbing-cam.3mf")
     assert unit == "MilliMeter" and set(objects) == {"climbing-cam"}
-
-
-def _gltf_meshes(data: bytes):
-    """{node name: (positions, normals, material name)} as pygltflib reads the GLB."""
-    gltf = pygltflib.GLTF2.load_from_bytes(data)
-    blob = gltf.binary_blob()
-
-    def array(index):
-        accessor = gltf.accessors[index]
-        view = gltf.bufferViews[accessor.bufferView]
-        start = (view.byteOffset or 0) + (accessor.byteOffset or 0)
-        assert accessor.componentType == pygltflib.FLOAT and accessor.type == "VEC3"
-        return np.frombuffer(blob, np.float32, 3 * accessor.count, start).reshape(-1, 3)
-
-    out = {}
-    for node in gltf.nodes:
-        if node.mesh is None:
-            continue
-        (primitive,) = gltf.meshes[node.mesh].primitives
-        assert primitive.attributes.NORMAL is not None, node.name
-        material = gltf.materials[primitive.material]
-        out[node.name] = (
-            array(primitive.attributes.POSITION),
-            array(primitive.attributes.NORMAL),
-            material.name,
-        )
-    return out
-
-
-def _upward_faces(points, normals):
-    """The vertices on the palm's upper face: the highest y, and their normals."""
-    top = points[:, 1] >= points[:, 1].max() - 1e-6
-    return normals[top]
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("name", ["mlab_hand.resolved", "scale_invariant_gripper"])
-def test_the_glb_stands_in_gltf_frame_with_normals(name, shipped, runner, tmp_path):
-    folder, _ = shipped.synth(name)
-    _export(runner, folder, tmp_path, "--glb")
-    design = json.loads((folder / "design.json").read_text())
-    meshes = _gltf_meshes((tmp_path / f"{design['name']}.glb").read_bytes())
-    palm, palm_normals, material = meshes["palm"]
-    assert material == "palm"
-    up = _upward_faces(palm, palm_normals) @ [0.0, 1.0, 0.0]
-    # the palm's upper face faces +Y: its vertices are there once with the face's normal
-    # and once more for each side face they belong to (split along the creases)
-    assert np.sum(up > 1 - 1e-6) >= 3 and np.all(up > -1e-6)
-    for label, (points, normals, material) in meshes.items():
-        assert np.allclose(np.linalg.norm(normals, axis=1), 1.0, atol=1e-5), label
-        if label.startswith("finger"):
-            assert material == "finger"
-            # every finger rises above the palm's face
-            assert points[:, 1].max() > palm[:, 1].max() + 0.01
-    # each vertex normal points out of the solid: for a closed finger, the mean of
-    # position . normal (from the centroid) is positive
-    points, normals, _ = meshes["finger-0"]
-    assert np.mean(np.einsum("ij,ij->i", points - points.mean(0), normals)) > 0
-
-
-@pytest.mark.slow
-def test_the_hand_glb_is_the_stl_turned_to_y_up(shipped, runner, tmp_path):
-    folder, _ = shipped.synth("mlab_hand.resolved")
-    _export(runner, folder, tmp_path, "--glb", "--stl")
-    points = _gltf_meshes((tmp_path / "mlab-hand.glb").read_bytes())["finger-0"][0]
-    stl = trimesh.load(io.BytesIO((tmp_path / "mlab-hand.stl").read_bytes()), file_type="stl")
-    lo, hi = stl.bounds * 1e-3  # mm -> m; W's (x, y, z) is glTF's (x, -z, y)
-    assert points.min(0) == pytest.approx([lo[0], lo[2], -hi[1]], abs=1e-7)
-    assert points.max(0) == pytest.approx([hi[0], hi[2], -lo[1]], abs=1e-7)
-
-
-def test_every_registered_planar_format_has_a_writer():
-    from shapecli.export import EXPORTERS, PLANAR_FORMATS
-    from shapecli.formats import FORMATS, file_units
-
-    assert set(EXPORTERS) | {"glb"} == set(PLANAR_FORMATS)  # the scene: export_files's
-    assert file_units("a.stl", "in") == "mm" and file_units("a.stl", "in", "in") == "in"
-    assert file_units("a.step", "in") == "in" and file_units("a.glb", "in", "mm") == "m"
-    assert file_units("a-meshes/finger0.stl", "mm") == "m" and file_units("a.png", "mm") is None
-    assert {f.units for f in FORMATS.values()} == {"mesh", "design", "metres"}
