@@ -10,6 +10,10 @@ import yaml
 from shapecli.config import parse_task, resolve
 from shapecli.config.search import load_search_space
 from shapecli.export import export_bytes, part_for_design
+from shapecli.mechanisms import EllipticTrammel, FourBar, PoseTable, Prismatic, Revolute
+from shapecli.mechanisms.double_revolute import DoubleRevolute
+from shapecli.mechanisms.poses3d import PoseTable3D
+from shapecli.mechanisms.revolute3d import Revolute3D
 
 ROOT = Path(__file__).resolve().parent.parent
 TASKS = ROOT / "tasks"
@@ -22,6 +26,70 @@ SHIPPED = sorted(
     p for p in TASKS.glob("*.yaml") if "\nhand:" not in p.read_text() and p not in SPECS
 )
 SPATIAL = sorted(p for p in TASKS.glob("*.yaml") if "\nhand:" in p.read_text() and p not in SPECS)
+
+# one planar mechanism of each kind (both branches of a four-bar), for the protocol tests
+MECHANISMS = [
+    Revolute(center=(3.0, -2.0), travel=(-1.0, 2.0)),
+    Prismatic(direction=(0.6, -0.8), travel=(-5.0, 5.0)),
+    PoseTable(
+        t=(-2.0, -1.0, 0.0, 1.5, 3.0, 4.0),
+        xy=((1.0, 2.0), (1.5, 2.2), (2.0, 2.0), (3.0, 1.0), (3.5, 0.0), (3.6, -1.0)),
+        theta=(0.3, 0.2, 0.0, -0.4, -0.9, -1.1),
+        travel=(-2.0, 4.0),
+    ),
+    # a crank-rocker (Grashof: 1 + 4 < 3.5 + 3) on both branches
+    FourBar(
+        crank_pivot=(0.0, 0.0),
+        rocker_pivot=(4.0, 0.5),
+        crank=1.0,
+        coupler=3.5,
+        rocker=3.0,
+        crank_angle=0.3,
+        branch="open",
+        travel=(-3.0, 3.0),
+    ),
+    FourBar(
+        crank_pivot=(0.0, 0.0),
+        rocker_pivot=(4.0, 0.5),
+        crank=1.0,
+        coupler=3.5,
+        rocker=3.0,
+        crank_angle=0.3,
+        branch="crossed",
+        travel=(-3.0, 3.0),
+    ),
+    EllipticTrammel(origin=(1.0, -2.0), length=5.0, angle=0.6, travel=(-0.5, 0.9)),
+    # the Hoekens preset as a task file builds it (crank 2, coupler and rocker 5, ground 4)
+    FourBar(
+        crank_pivot=(1.0, 1.0),
+        rocker_pivot=(4.684, 2.558),
+        crank=2.0,
+        coupler=5.0,
+        rocker=5.0,
+        crank_angle=np.pi,
+        branch="open",
+        travel=(-1.4, 1.4),
+        kind="hoekens",
+    ),
+]
+
+
+def spatial_mechanisms():
+    """One spatial mechanism of each kind, by name (for the protocol tests)."""
+    travel = (-1.0, 2.0)
+    finger = Revolute3D((2.0, 0.0, 0.25), (0.0, -1.0, 0.0), travel)
+    wrist = Revolute3D((2.0, 0.0, 1.0), (0.0, 0.0, 1.0), travel)
+    rng = np.random.default_rng(3)
+    t = np.linspace(-1.0, 2.0, 9)
+    rows_o = rng.normal(size=(9, 3))
+    rows_r = 0.4 * rng.normal(size=(9, 3))
+    return {
+        "revolute3d": finger,
+        "double_revolute": DoubleRevolute(finger, wrist, 0.5, travel),
+        "poses3d": PoseTable3D(
+            tuple(t), tuple(map(tuple, rows_o)), tuple(map(tuple, rows_r)), travel
+        ),
+    }
 
 
 def make_task(data: dict, source: str = "<test>"):

@@ -1,6 +1,8 @@
-"""The first-touch bracket's refinement (checks.first_contact.first_touch_configuration):
-each obstacle's touch to the tolerance, on smooth, kinked and flat gaps, in a few probes
-where the gap is smooth and never many more than bisection's where it is not."""
+"""Planar first contact (checks/first_contact.py): the turning arc's wall and disk contacts
+and a straight finger's against geometry, point-to-polyline against brute force, and the
+first-touch bracket's refinement (first_touch_configuration): each obstacle's touch to the
+tolerance, on smooth, kinked and flat gaps, in a few probes where the gap is smooth and
+never many more than bisection's where it is not."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
-"""The hand's first-contact checks on the shipped MLab finger, against brute-force sweeps
-and the fingers' solids (checks/first_contact3d.py, checks/body.py, checks/hand.py)."""
+"""The hand's first-contact checks (checks/first_contact3d.py) on the shipped MLab finger,
+against brute-force sweeps: the closest point, cylinders, boxes, the clearance skip."""
 
 import math
 from types import SimpleNamespace

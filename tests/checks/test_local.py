@@ -1,4 +1,5 @@
-"""Local verification: every shipped design meets its contacts, and a wrong one is caught."""
+"""Local verification (checks/local.py): every shipped design meets its contacts, and a wrong
+one is caught."""
 
 import math
 

@@ -1,6 +1,6 @@
-"""Whole-part clearance of the planar grippers: the exported part, closed on each object,
-stays out of the palm and the other finger; a web that would cross the palm is routed
-round it, a hub inside the palm is refused."""
+"""Whole-part clearance of the planar grippers (checks/part.py): the exported part, closed on
+each object, stays out of the palm and the other finger; a web that would cross the palm
+is routed round it, a hub inside the palm is refused."""
 
 import io
 import json

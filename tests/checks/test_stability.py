@@ -1,4 +1,4 @@
-"""Grasp stability (thesis §7.2): first-contact simulation, eq. (16), the designed wells."""
+"""Grasp stability (checks/stability.py, thesis §7.2): eq. (16), the designed wells."""
 
 import numpy as np
 import pytest

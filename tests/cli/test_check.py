@@ -1,4 +1,5 @@
-"""First contact on the smooth profile against analytic cases, and `shapecli check`."""
+"""`shapecli check`: the first contact and the whole part re-run from a design file alone,
+planar and hand; a tampered file fails, a file that is not a design is refused."""
 
 from __future__ import annotations
 

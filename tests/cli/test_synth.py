@@ -1,5 +1,5 @@
-"""`shapecli synth` end to end: design.json contract (docs/conventions.md §4), summary, exit
-codes."""
+"""`shapecli synth` end to end, planar and hand: design.json contract (docs/conventions.md
+§4), summary, exit codes, the MLab Hand's bars, stages and pinch."""
 
 import json
 import math

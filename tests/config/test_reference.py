@@ -1,4 +1,5 @@
-"""The generated task-file reference is current, and names every top-level key."""
+"""The generated task-file reference (config/reference.py) is current, and names every
+top-level key."""
 
 from shapecli.config.models import TaskModel
 from shapecli.config.reference import task_file_reference

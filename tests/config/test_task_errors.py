@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from shapecli.cli import app
-from tests.helpers import DATA, TASKS
+from tests.helpers import DATA
 
 BAD = sorted((DATA / "bad_tasks").glob("*.yaml"))
 
@@ -34,14 +34,6 @@ def test_bad_task_message_and_exit_code(path, runner, tmp_path):
 def test_every_message_names_the_file(path, runner):
     result = runner.invoke(app, ["synth", str(path), "--out", "/nonexistent/never"])
     assert str(path) in result.stderr
-
-
-def test_validate_reports_bad_and_good(runner):
-    good = TASKS / "climbing_cam.yaml"
-    result = runner.invoke(app, ["validate", str(good), str(BAD[0])])
-    assert result.exit_code == 2
-    assert f"{good}: ok" in result.stdout
-    assert str(BAD[0]) in result.stderr
 
 
 def test_missing_file(runner, tmp_path):

@@ -1,6 +1,6 @@
-"""The finger slab's back (shapecli.geometry.finger_solid.back_offsets): under the convex
-radius's share, and changing along the finger by at most FINGER_OFFSET_SLOPE, so a bumpy
-surface's back does not spike towards its front."""
+"""The finger slab's back (geometry/finger_solid.py: back_offsets): under the convex radius's
+share, changing along the finger by at most FINGER_OFFSET_SLOPE (a bumpy surface's back
+does not spike towards its front), and never folding onto itself."""
 
 import json
 
