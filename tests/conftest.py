@@ -16,6 +16,8 @@ from typer.testing import CliRunner
 from shapecli.app.pipeline import Options, run
 from shapecli.cli import app
 from shapecli.config import load_task
+from shapecli.design.derive import derived_task
+from shapecli.synth import synthesize
 from tests.helpers import TASKS
 
 # CI runs the property tests on a fixed sequence of examples, so that a submission's result
@@ -34,15 +36,18 @@ def runner():
 class Shipped:
     """Shipped tasks, each loaded, synthesised and written at most once per test run.
 
-    ``task(name)`` the resolved task, ``outcome(name)`` :func:`shapecli.app.pipeline.run`'s
-    outcome (design, files, diagnostics), ``design(name)`` its design, ``synth(name)``
-    ``shapecli synth``'s output folder and stdout. The results are shared: read them, do
-    not change them.
+    ``task(name)`` the resolved task, ``derived(name)`` it with its ``auto`` values found,
+    ``solution(name)`` its synthesis as loaded, ``outcome(name)``
+    :func:`shapecli.app.pipeline.run`'s outcome (design, files, diagnostics),
+    ``design(name)`` its design, ``synth(name)`` ``shapecli synth``'s output folder and
+    stdout. The results are shared: read them, do not change them.
 
     Under pytest-xdist every worker has its own ``Shipped``, but the outcomes and the synth
     folders are made once per run: the first worker to ask makes it, under a lock, in
     ``shared`` (the run's temporary folder, which every worker sees), and the others wait
-    for it and read it (an outcome pickled, a synth folder as the CLI wrote it).
+    for it and read it (an outcome pickled, a synth folder as the CLI wrote it). The MLab
+    Hand is so synthesised once for the run by ``outcome`` (run() in this process) and once
+    by ``synth`` (the CLI's two-process run), which app/test_hand_run.py compares.
     """
 
     def __init__(self, shared: Path):
@@ -55,33 +60,65 @@ class Shipped:
         return self._cache[key]
 
     def _once_per_run(self, kind: str, name: str, make, dump, load):
-        """``make()``'s result, made by the first process of the run to ask: ``dump(result,
-        folder)`` writes it into ``folder`` and ``load(folder)`` reads it back."""
+        """``make(folder)``'s result, made by the first process of the run to ask:
+        ``dump(result, folder)`` writes it into ``folder`` and ``load(folder)`` reads it
+        back. An object that cannot be pickled (a planar task's plans hold lambdas, which
+        only cloudpickle writes) is made by each process that asks, as before."""
         folder = self._shared / f"{kind}-{name}"
         with open(self._shared / f"{kind}-{name}.lock", "w") as lock:
             fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes
-            if not (folder / "done").exists():
+            if (folder / "done").exists():
+                return load(folder)
+            if not (folder / "local").exists():
                 shutil.rmtree(folder, ignore_errors=True)  # what a failed attempt left
                 folder.mkdir()
-                dump(make(folder), folder)
+                result = make(folder)
+                try:
+                    dump(result, folder)
+                except (pickle.PicklingError, AttributeError, TypeError):
+                    (folder / "local").touch()  # not shareable: each process makes its own
+                    return result
                 (folder / "done").touch()
-            return load(folder)
+                return load(folder)
+        return make(None)
 
     def task(self, name: str):
         return self._once(("task", name), lambda: load_task(TASKS / f"{name}.yaml"))
 
-    def outcome(self, name: str):
+    def derived(self, name: str):
+        """The task with its ``auto`` grasp values found (a hand's: one synthesis without
+        those grasps; :func:`shapecli.design.derive.derived_task`)."""
+
         def make(_folder):
-            return run(self.task(name), Options())
-
-        def dump(outcome, folder):
-            (folder / "outcome.pickle").write_bytes(pickle.dumps(outcome))
-
-        def load(folder):
-            return pickle.loads((folder / "outcome.pickle").read_bytes())
+            return derived_task(self.task(name))
 
         return self._once(
-            ("outcome", name), lambda: self._once_per_run("outcome", name, make, dump, load)
+            ("derived", name),
+            lambda: self._once_per_run("derived", name, make, _dump_pickle, _load_pickle),
+        )
+
+    def solution(self, name: str):
+        """:func:`shapecli.synth.synthesize` of the task as loaded (a hand's: the finger made
+        without its ``auto`` grasps, which derived_task measures on)."""
+
+        def make(_folder):
+            return synthesize(self.task(name))
+
+        return self._once(
+            ("solution", name),
+            lambda: self._once_per_run("solution", name, make, _dump_pickle, _load_pickle),
+        )
+
+    def outcome(self, name: str):
+        def make(_folder):
+            # a hand's task derived once for the run (run() derives it again otherwise; a
+            # derived task is left as it is)
+            task = self.derived(name) if self.task(name).hand is not None else self.task(name)
+            return run(task, Options())
+
+        return self._once(
+            ("outcome", name),
+            lambda: self._once_per_run("outcome", name, make, _dump_pickle, _load_pickle),
         )
 
     def design(self, name: str):
@@ -107,6 +144,21 @@ class Shipped:
         return self._once(
             ("synth", name), lambda: self._once_per_run("synth", name, make, dump, load)
         )
+
+
+def _dump_pickle(result, folder: Path) -> None:
+    # cloudpickle (with the distributed extra) writes the lambdas a planar task's plans
+    # hold, which pickle cannot; pickle reads what either wrote
+    try:
+        from cloudpickle import dumps
+    except ImportError:
+        dumps = pickle.dumps
+    data = dumps(result)  # before the file: a failure leaves none
+    (folder / "result.pickle").write_bytes(data)
+
+
+def _load_pickle(folder: Path):
+    return pickle.loads((folder / "result.pickle").read_bytes())
 
 
 @pytest.fixture(scope="session")

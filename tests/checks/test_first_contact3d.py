@@ -105,9 +105,7 @@ def test_skipping_by_clearance_changes_no_first_touch(shipped):
     working surface and of the body is the one found trying every configuration (a
     mechanism that gives no speed), on every fifth object of every grasp."""
 
-    from shapecli.design.derive import derived_task
-
-    task = derived_task(shipped.task("mlab_hand.resolved"))  # with its pinch's prisms
+    task = shipped.derived("mlab_hand.resolved")  # with its pinch's prisms
     mech, surface = task.mechanism, shipped.design("mlab_hand.resolved").surface
     plain = SimpleNamespace(pose=mech.pose, travel=mech.travel)
     _, body = finger_body(surface, task.mechanism_spec.to_dict(), task.hand_spec.part.to_dict())

@@ -51,6 +51,7 @@ def _bspline_faces(shape):
     return out, count
 
 
+@pytest.mark.slow  # needs the MLab Hand synthesised
 def test_the_finger_step_carries_the_fitted_spline(shipped):
     from OCP.GeomAPI import GeomAPI_ProjectPointOnSurf
     from OCP.gp import gp_Pnt
@@ -84,6 +85,7 @@ def test_the_finger_step_carries_the_fitted_spline(shipped):
     assert far <= 1e-6
 
 
+@pytest.mark.slow  # needs a spatial design synthesised
 def test_a_finger_whose_brep_fails_is_written_as_its_sewn_mesh(shipped, monkeypatch):
     """Where the B-rep fails its checks the finger is still one valid solid: its mesh's
     triangles sewn, the STL's volume, no B-spline surface."""

@@ -198,14 +198,11 @@ def test_a_shared_strip_must_be_the_cylinders_circles(runner, tmp_path, change, 
 
 
 @pytest.mark.slow
-def test_shared_strip_plans_finger_0_on_the_spheres_circles():
+def test_shared_strip_plans_finger_0_on_the_spheres_circles(shipped):
     """With ``finger0`` the lying cylinders add no strip of finger 0's own (two strips:
     fingers 1 and 2), and finger 0's planned contact with each cylinder is the enveloping
     strip's contact with the sphere of that radius."""
-    from shapecli.config import load_task
-    from shapecli.design.derive import derived_task
-
-    task = derived_task(load_task(ROOT / "tasks" / "mlab_hand.resolved.yaml"))
+    task = shipped.derived("mlab_hand.resolved")
     names = [f.name for f in task.families]
     assert "lying.finger0" not in names and {"lying.finger1", "lying.finger2"} <= set(names)
     objects = {o.family: o for o in task.hand.objects}
@@ -220,7 +217,7 @@ def test_shared_strip_plans_finger_0_on_the_spheres_circles():
 
 
 @pytest.mark.slow
-def test_auto_oblique_contacts_are_the_first_touches_without_them():
+def test_auto_oblique_contacts_are_the_first_touches_without_them(shipped):
     """``oblique_elevation_deg: auto``: fingers 1 and 2's plan is where they first touch the
     lying cylinders on the finger made without those strips; made with them, the finger
     touches the cylinders there (to the check's limits) and the values are those measured
@@ -232,7 +229,7 @@ def test_auto_oblique_contacts_are_the_first_touches_without_them():
 
     raw = load_task(ROOT / "tasks" / "mlab_hand.resolved.yaml")
     assert not any(f.name.startswith("lying.") for f in raw.families)
-    task = derived_task(raw)
+    task = shipped.derived("mlab_hand.resolved")  # derived_task(raw), made once for the run
     lying = next(g for g in task.hand_spec.grasps if g.type == "prismatic_enveloping")
     radii = np.linspace(*lying.radius, lying.samples)
     assert len(lying.oblique_elevation_deg) == len(lying.offset) == lying.samples
@@ -271,7 +268,7 @@ def test_auto_oblique_contacts_are_the_first_touches_without_them():
 
 
 @pytest.mark.slow
-def test_auto_pinch_start_is_where_the_pad_first_touches_the_prism():
+def test_auto_pinch_start_is_where_the_pad_first_touches_the_prism(shipped):
     """``start_deg: auto``: the pinch's strips are planned from where finger 1 first touches
     the smallest prism on the finger made without them. That finger touches it at the
     pinch's planned point (its height and crown offset, to 1e-3 in): the pad the cylinders
@@ -279,8 +276,6 @@ def test_auto_pinch_start_is_where_the_pad_first_touches_the_prism():
     of ~0.1 deg)."""
     from shapecli.checks.first_contact3d import first_touch_boxes
     from shapecli.config import load_task
-    from shapecli.design.derive import derived_task
-    from shapecli.synth.hand import synthesize_hand
     from shapecli.targets.mlab_hand import BoxObjects, pinch_length, pinch_prisms
 
     raw = load_task(ROOT / "tasks" / "mlab_hand.resolved.yaml")
@@ -288,11 +283,11 @@ def test_auto_pinch_start_is_where_the_pad_first_touches_the_prism():
     assert pinch.start_deg == "auto"
     assert not any(f.name.startswith("pinch.") for f in raw.families)
     assert not any(isinstance(o, BoxObjects) for o in raw.hand.objects)
-    task = derived_task(raw)
+    task = shipped.derived("mlab_hand.resolved")  # derived_task(raw), made once for the run
     derived = next(g for g in task.hand_spec.grasps if g.type == "pinch")
     assert {"pinch.finger1", "pinch.finger2"} <= {f.name for f in task.families}
     # the finger without the auto grasps' strips (as loaded), closed on the smallest prism
-    without = synthesize_hand(raw).surface
+    without = shipped.solution("mlab_hand.resolved").surface  # synthesize_hand(raw)
     p, _, c, half, axes = pinch_prisms(
         np.array([pinch.side[0]]), pinch.height, derived.offset, pinch_length(pinch), 1
     )
