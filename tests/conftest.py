@@ -176,3 +176,9 @@ def shipped(tmp_path_factory):
 def mlab_synth(shipped):
     """`shapecli synth tasks/mlab_hand.resolved.yaml`: its output folder and stdout."""
     return shipped.synth("mlab_hand.resolved")
+
+
+@pytest.fixture
+def design_of(shipped):
+    """A shipped task and its design file's dict (synthesised once per run)."""
+    return lambda name: (shipped.task(name), shipped.outcome(name).design_dict)

@@ -12,7 +12,7 @@ from shapecli.errors import LeavesTravel
 from shapecli.synth import synthesize
 from tests.helpers import make_task
 
-# the log-spiral cam of tests/synth/test_solver.py: t(l) = ln(1 + 0.3 l) / tan(13.5 deg),
+# the log-spiral cam of tests/synth/test_ode.py: t(l) = ln(1 + 0.3 l) / tan(13.5 deg),
 # so the family needs t up to ln(1.3) / tan(13.5 deg) = 62.6 deg
 CAM_NORMAL = [-math.sin(math.radians(13.5)), math.cos(math.radians(13.5))]
 T_MAX = math.log(1.3) / math.tan(math.radians(13.5))

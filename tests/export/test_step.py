@@ -4,7 +4,8 @@ triangles, for the MLab hand's finger (its STL is what the first-contact and cle
 checks use) and for planar parts (the climbing cam, the scale-invariant gripper's finger
 and its assembly). The gripper's assembly STEP names its products as the GLB names its
 nodes, under an assembly named for the design, and its bytes do not depend on what the
-process wrote before."""
+process wrote before. A planar part's STEP (export/step.py) is one valid solid with the
+STL's volume, its working edge the profile, in inches with an inch unit."""
 
 import io
 import os
@@ -14,8 +15,7 @@ import numpy as np
 import pytest
 import trimesh
 
-# every test here needs an exported design (a hand's takes seconds)
-pytestmark = pytest.mark.slow
+from shapecli.export import export_bytes, part_for_design
 
 pytest.importorskip("OCP")
 
@@ -107,6 +107,7 @@ def _agreement(step: bytes, stl: bytes, units: str):
     return float(to_step.max()) + DEFLECTION_MM, float(to_stl.max())
 
 
+@pytest.mark.slow  # needs an exported design (a hand's takes seconds)
 def test_the_hand_finger_step_is_its_stl(shipped):
     """The MLab finger (inches) as synth writes it: the B-rep is built from the mesh's
     grid, offsets and hull, so only the mesh's chords part them (0.045 mm, across the
@@ -123,6 +124,7 @@ def _planar_files(shipped, name: str) -> dict:
     )
 
 
+@pytest.mark.slow  # needs an exported design (a hand's takes seconds)
 @pytest.mark.parametrize(
     ("task", "part"),
     [
@@ -147,6 +149,7 @@ def _name(label):
     return attribute.Get().ToExtString()
 
 
+@pytest.mark.slow  # needs an exported design (a hand's takes seconds)
 def test_the_assembly_step_names_its_parts_as_the_glb_does(shipped):
     """Read back with OCCT's XCAF reader (as a CAD tool's tree shows it): one assembly named
     for the design holding finger-0, finger-1 and palm, each a solid; the single part's
@@ -190,6 +193,7 @@ def test_the_assembly_step_names_its_parts_as_the_glb_does(shipped):
     assert names == [(n, n) for n in ("finger-0", "finger-1", "palm")]
 
 
+@pytest.mark.slow  # needs an exported design (a hand's takes seconds)
 def test_step_bytes_depend_on_the_part_alone(shipped, monkeypatch):
     """Written twice in one process (OCCT numbers an assembly's occurrences by the files the
     process wrote) the assembly's bytes are the same; with SOURCE_DATE_EPOCH set, the
@@ -200,3 +204,43 @@ def test_step_bytes_depend_on_the_part_alone(shipped, monkeypatch):
     assembly = first["scale-invariant-gripper-assembly.step"]
     assert b"'2023-11-14T22:13:20'" in assembly
     assert b"NEXT_ASSEMBLY_USAGE_OCCURRENCE('1','finger-0'" in assembly
+
+
+@pytest.mark.parametrize("name", ["climbing_cam", "scale_invariant_finger", "prismatic_jaw"])
+def test_step_is_one_valid_solid_with_the_stl_volume(name, design_of):
+    from shapecli.export.step import step_solids
+
+    task, design = design_of(name)
+    part, units = part_for_design(design, task.export.part)
+    solids, volume, valid = step_solids(export_bytes(part, "step", name, units))
+    stl = trimesh.load(io.BytesIO(export_bytes(part, "stl", name, units)), file_type="stl")
+    assert solids == 1 and valid
+    assert abs(volume - stl.volume) <= 5e-3 * stl.volume
+
+
+def test_step_working_edge_is_the_profile(design_of):
+    from OCP.GeomAPI import GeomAPI_ProjectPointOnCurve
+    from OCP.gp import gp_Pnt
+
+    from shapecli.export.step import fit_working_edge
+
+    _, design = design_of("climbing_cam")
+    points = np.asarray(design["profile"]["points"])
+    size = float(np.max(np.ptp(points, axis=0)))
+    curve = fit_working_edge(points, size)
+    far = max(
+        GeomAPI_ProjectPointOnCurve(gp_Pnt(x, y, 0.0), curve).LowerDistance() for x, y in points
+    )
+    assert far <= 1e-4 * size
+
+
+def test_step_in_inches_has_an_inch_length_unit(design_of):
+    from shapecli.export.step import step_solids
+
+    task, design = design_of("climbing_cam")
+    part_in, units = part_for_design(design, task.export.part, "in")
+    data = export_bytes(part_in, "step", "cam", units)
+    assert b"CONVERSION_BASED_UNIT('INCH'" in data
+    solids, volume, valid = step_solids(data, "in")
+    assert solids == 1 and valid
+    assert volume == pytest.approx(part_in.area * part_in.thickness, rel=5e-3)

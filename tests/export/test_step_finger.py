@@ -104,6 +104,7 @@ def test_a_finger_whose_brep_fails_is_written_as_its_sewn_mesh(shipped, monkeypa
     assert solids == 1 and valid and volume == pytest.approx(mesh.volume, rel=1e-6)
 
 
+@pytest.mark.slow  # needs the MLab Hand synthesised
 def test_a_back_that_strays_from_its_target_is_refused(shipped):
     """The back passes through the mesh's back vertices and is checked against the mesh's
     back at its cells' centres: the shipped finger's keeps within a small share of the

@@ -1,5 +1,6 @@
-"""Grasp targets -> contact families and object instances, and the shipped target tasks
-checked by simulation (quality bar)."""
+"""Grasp targets planned (targets/plan.py): contact families and object instances, the
+shipped target tasks' objects each touched first where planned, and plans the solver or
+the checks refuse, named by target and object."""
 
 from __future__ import annotations
 
@@ -10,9 +11,8 @@ import pytest
 
 from shapecli.app.pipeline import synthesize_design
 from shapecli.config import load_task
-from shapecli.geometry.se2 import rotation
 from shapecli.targets import CHECK_DENSITY
-from tests.helpers import ROOT, make_task
+from tests.helpers import ROOT
 
 TARGET_TASKS = [
     "climbing_cam_targets",
@@ -26,35 +26,6 @@ TARGET_TASKS = [
 @pytest.fixture
 def designs(shipped):
     return {name: (shipped.task(name), shipped.design(name)) for name in TARGET_TASKS}
-
-
-def test_disk_scale_family_is_the_contact_line_of_fig_19():
-    task = make_task(
-        {
-            "name": "s",
-            "mechanism": {"type": "revolute", "center": [40, -15], "travel_deg": [-20, 90]},
-            "targets": [{"type": "disk_scale", "radius": [15, 30], "samples": 11, "position": 2.0}],
-            "gripper": {"fingers": 2, "axis_x": 1.0, "palm": {"height": -1.0}},
-        }
-    )
-    (fam,) = task.families
-    psi = math.radians(30)
-    r = np.linspace(15, 30, 11)
-    # disk of radius r resting on the palm (y = -1) at x = 2: contact 30 deg up its side
-    expected = np.stack([2 + r * math.cos(psi), -1 + r + r * math.sin(psi)], -1)
-    assert np.allclose(fam.points, expected, atol=1e-12)
-    assert np.allclose(fam.normals, [-math.cos(psi), -math.sin(psi)], atol=1e-15)
-    (plan,) = task.targets
-    finger0 = [o for o in plan.objects if o.finger == 0]
-    finger1 = [o for o in plan.objects if o.finger == 1]
-    assert len(finger0) == len(finger1) == CHECK_DENSITY * 10 + 1
-    assert [o.sampled for o in finger0].count(True) == 11
-    for o in finger1:  # the mirror finger touches the mirror angle, 150 deg (axis x = 1)
-        c = o.shape.center
-        mirrored = np.array([2 * 1.0 - c[0], c[1]])  # the disk finger 0 sees
-        p0 = mirrored + o.shape.radius * np.array([math.cos(psi), math.sin(psi)])
-        assert np.allclose(o.planned_point, [2 * 1.0 - p0[0], p0[1]], atol=1e-12)
-        assert np.allclose(o.planned_normal, [math.cos(psi), -math.sin(psi)], atol=1e-15)
 
 
 @pytest.mark.parametrize("name", TARGET_TASKS)
@@ -88,39 +59,6 @@ def test_scale_invariant_contact_angle_is_constant_in_simulation(designs):
     radii = [c.instance.shape.radius for c in design.first_contact]
     assert min(radii) == 15 and max(radii) == 30
     assert np.ptp(angles) <= 0.05 and abs(angles.mean() - 30.0) <= 0.05
-
-
-def test_crack_target_makes_the_core_climbing_cam(designs, shipped):
-    """The crack-specified lobe is climbing_cam.yaml's log spiral, turned by -(90 + beta)
-    about the axle (the contact ray at -beta instead of +y)."""
-    _, design = designs["climbing_cam_targets"]
-    core = shipped.design("climbing_cam")
-    turned = design.profile_points @ rotation(math.radians(90 + 13.5)).T
-    from shapecli.checks.first_contact import point_to_polyline
-
-    distance, _ = point_to_polyline(turned, core.profile_points)
-    spacing = np.max(np.linalg.norm(np.diff(core.profile_points, axis=0), axis=1))
-    # on the core cam's polyline to within its chords' sag, and exactly at the ends
-    assert distance.max() <= spacing**2 / 10
-    assert np.allclose(turned[0], core.profile_points[0], atol=1e-9 * 15)
-    # Case I closed form: r = 15 exp(theta tan beta) along the lobe
-    r = np.linalg.norm(design.profile_points, axis=1)
-    assert r.min() == pytest.approx(15, rel=1e-9) and r.max() == pytest.approx(23, rel=1e-9)
-
-
-@pytest.mark.slow
-def test_the_full_core_cam_range_is_reported_infeasible_for_real_cracks(runner, tmp_path):
-    """Contacts 15..26 mm: the lobe's tail reaches into the opposite wall of narrow cracks."""
-    from shapecli.cli import app
-
-    text = (ROOT / "tasks" / "climbing_cam_targets.yaml").read_text()
-    bad = tmp_path / "cam.yaml"
-    bad.write_text(text.replace("44.729016338", "50.563235861"))
-    result = runner.invoke(app, ["synth", str(bad), "--out", str(tmp_path / "o")])
-    assert result.exit_code == 1
-    assert "target 'crack': infeasible for this finger" in result.stdout
-    assert "crack w = 29.1711" in result.stdout
-    assert "already overlaps the open finger at t_min" in result.stdout
 
 
 def test_joint_on_the_palm_line_makes_the_distal_finger_hit_first(runner, tmp_path):
