@@ -92,6 +92,40 @@ def spatial_mechanisms():
     }
 
 
+# a gripper whose joint's x is a free parameter (PALM: the palm's height, to fill in)
+SEARCHED_GRIPPER = """\
+name: searched-gripper
+units: mm
+mechanism:
+  type: revolute
+  center: [{search: [25, 60]}, -15]   # the joint's x, placed by the search
+  travel_deg: [-20, 90]
+targets:
+  - type: disk_scale
+    name: disks
+    radius: [15, 30]
+    contact_angle_deg: 30
+    samples: 6
+    start_deg:
+      search: auto
+gripper:
+  fingers: 2
+  symmetry: mirror
+  axis_x: 0
+  palm: {height: PALM, half_width: 40, thickness: 6}
+export:
+  formats: [svg]
+  part: {thickness: 8, back_offset: 6, hub_radius: 7, bore_diameter: 5}
+"""
+
+
+def write_task(tmp_path, text, name="task.yaml"):
+    """``text`` written as ``tmp_path / name``."""
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
 def make_task(data: dict, source: str = "<test>"):
     """Validate and resolve a task given as a dict (as if read from YAML)."""
     model, lines = parse_task(yaml.safe_dump(data, sort_keys=False), source)

@@ -1,10 +1,8 @@
-"""The design search (shapecli.config.search, shapecli.app.search): free parameters in a task
-file, a seeded differential evolution that finds the known optimum of an analytic objective
-and a passing gripper with a larger margin than the hand-tuned one, the same design for the
-same seed whatever the jobs, a resolved file that reproduces it, and a specification no
-design meets reported as such."""
+"""The design search (app/search.py): a seeded differential evolution that finds the known
+optimum of an analytic objective and of parallel jaws, the same candidates for the same
+seed whatever the jobs, candidates ranked, stopped with what was screened, a hand's
+screened on its sampled spheres, the polish, a candidate's text in block style."""
 
-import json
 import math
 from types import SimpleNamespace
 
@@ -12,85 +10,8 @@ import numpy as np
 import pytest
 
 from shapecli.app.search import POLISH_TOL, Evaluation, Evaluator, run_search, screen
-from shapecli.cli import app
-from shapecli.config import load_text
 from shapecli.config.search import parse_search_space
-from shapecli.errors import TaskError
-from tests.helpers import TASKS
-
-GRIPPER = """\
-name: searched-gripper
-units: mm
-mechanism:
-  type: revolute
-  center: [{search: [25, 60]}, -15]   # the joint's x, placed by the search
-  travel_deg: [-20, 90]
-targets:
-  - type: disk_scale
-    name: disks
-    radius: [15, 30]
-    contact_angle_deg: 30
-    samples: 6
-    start_deg:
-      search: auto
-gripper:
-  fingers: 2
-  symmetry: mirror
-  axis_x: 0
-  palm: {height: PALM, half_width: 40, thickness: 6}
-export:
-  formats: [svg]
-  part: {thickness: 8, back_offset: 6, hub_radius: 7, bore_diameter: 5}
-"""
-
-
-def _write(tmp_path, text, name="task.yaml"):
-    path = tmp_path / name
-    path.write_text(text)
-    return path
-
-
-def test_free_parameters_are_found_with_their_lines_and_ranges():
-    space = parse_search_space(GRIPPER.replace("PALM", "0"), "g.yaml")
-    names = [(p.name, p.lo, p.hi, p.line) for p in space.parameters]
-    # auto: a start ranges over the travel
-    assert names == [("mechanism.center[0]", 25, 60, 5), ("targets[0].start_deg", -20, 90, 14)]
-    text = space.text_at([40.0, 20.0])
-    assert "center: [40.0, -15]   # the joint's x" in text  # comments and lines kept
-    assert text.count("\n") == GRIPPER.count("\n")
-    task = load_text(text, "g.yaml")
-    assert task.mechanism.center == (40.0, -15.0)
-
-
-@pytest.mark.parametrize(
-    ("value", "expected"),
-    [
-        ("{search: [60, 25]}", "expected min < max, got [60, 25]"),
-        ("{search: [1, two]}", "expected search: [min, max] with two numbers"),
-        ("{search: auto}", "`search: auto` knows the range of a start"),
-        ("{search: [25, 60], step: 1}", "a free parameter takes only `search`, got also step"),
-    ],
-)
-def test_a_free_parameter_written_wrongly_is_a_located_error(value, expected, runner, tmp_path):
-    text = GRIPPER.replace("PALM", "0").replace("{search: [25, 60]}", value)
-    path = _write(tmp_path, text)
-    result = runner.invoke(app, ["synth", str(path), "--out", str(tmp_path / "o")])
-    assert result.exit_code == 2
-    assert f"{path}:5: mechanism.center[0]: {expected}" in result.stderr
-    assert not (tmp_path / "o").exists()
-
-
-def test_only_synth_searches(runner, tmp_path):
-    """plot refuses a free parameter (pointing to the resolved file); validate checks the
-    file at the ranges' middle."""
-    path = _write(tmp_path, GRIPPER.replace("PALM", "0"))
-    result = runner.invoke(app, ["plot", str(path), "--out", str(tmp_path / "p.png")])
-    assert result.exit_code == 2
-    assert f"{path}:5: mechanism.center[0]: a free parameter" in result.stderr
-    checked = runner.invoke(app, ["validate", str(path)])
-    assert checked.exit_code == 0 and "ok (2 free parameters for synth to search)" in checked.stdout
-    with pytest.raises(TaskError, match="resolved.yaml"):
-        load_text(GRIPPER.replace("PALM", "0"), "g.yaml")
+from tests.helpers import SEARCHED_GRIPPER
 
 
 def test_the_search_finds_a_known_optimum():
@@ -163,61 +84,10 @@ def test_the_search_finds_the_derived_optimum_of_parallel_jaws():
 
 
 @pytest.mark.slow
-def test_a_searched_gripper_passes_with_more_margin_than_the_tuned_one(runner, tmp_path):
-    """The joint's x and the start left free: the search's design passes every check in
-    full, with a larger margin than the shipped scale-invariant gripper's hand-placed joint
-    (40, -15) and start 20 deg; the resolved file reproduces it without searching."""
-    path = _write(tmp_path, GRIPPER.replace("PALM", "0"))
-    out = tmp_path / "o"
-    result = runner.invoke(
-        app, ["synth", str(path), "--out", str(out), "--budget", "40", "--seed", "1"]
-    )
-    assert result.exit_code == 0, result.output
-    design = json.loads((out / "design.json").read_text())
-    assert design["checks"]["passed"]
-    search = design["search"]
-    assert search["seed"] == 1 and search["evaluations"] == 40
-    assert [p["path"] for p in search["parameters"]] == [
-        "mechanism.center[0]",
-        "targets[0].start_deg",
-    ]
-    x, start = (p["value"] for p in search["parameters"])
-    assert 25 <= x <= 60 and -20 <= start <= 90
-    assert len(search["objective_history"]) >= 2
-    spread = search["screen_s"]
-    assert 0 < spread["median"] <= spread["max"] and spread["mean"] <= spread["max"]
-    shipped = (
-        (TASKS / "scale_invariant_gripper.yaml").read_text().replace("samples: 40", "samples: 6")
-    )
-    tuned = _write(tmp_path, shipped, "tuned.yaml")
-    assert (
-        runner.invoke(
-            app, ["synth", str(tuned), "--out", str(tmp_path / "t"), "--no-export"]
-        ).exit_code
-        == 0
-    )
-    tuned_margin = json.loads((tmp_path / "t" / "design.json").read_text())["checks"]["margin"]
-    assert design["checks"]["margin"]["value"] > tuned_margin["value"] > 0
-    assert "mechanism.center[0] = " in result.stdout and "search: 40 candidates" in result.stdout
-    # the resolved file: the same design without searching
-    resolved = out / "searched-gripper.resolved.yaml"
-    again = runner.invoke(
-        app, ["synth", str(resolved), "--out", str(tmp_path / "r"), "--no-export"]
-    )
-    assert again.exit_code == 0, again.output
-    redo = json.loads((tmp_path / "r" / "design.json").read_text())
-    assert "search" not in redo
-    assert (
-        np.max(np.abs(np.subtract(redo["profile"]["points"], design["profile"]["points"]))) <= 1e-9
-    )
-    assert redo["checks"]["margin"] == design["checks"]["margin"]
-
-
-@pytest.mark.slow
 def test_the_same_seed_gives_the_same_candidates_on_one_two_jobs_or_a_cluster():
     import distributed
 
-    space = parse_search_space(GRIPPER.replace("PALM", "0"), "g.yaml")
+    space = parse_search_space(SEARCHED_GRIPPER.replace("PALM", "0"), "g.yaml")
     runs = []
     for jobs in (1, 2):
         with Evaluator(space, jobs) as evaluate:
@@ -236,25 +106,12 @@ def test_the_same_seed_gives_the_same_candidates_on_one_two_jobs_or_a_cluster():
     assert [e.values for e in other.evaluations] != [e.values for e in runs[0].evaluations]
 
 
-def test_a_specification_no_design_meets_is_reported(runner, tmp_path):
-    """The joint inside the smallest disk's reach: every candidate's finger crosses its
-    mirror image or misses; exit 1, the best candidate written, the reason printed."""
-    text = GRIPPER.replace("PALM", "0").replace("{search: [25, 60]}", "{search: [1, 4]}")
-    path = _write(tmp_path, text)
-    out = tmp_path / "o"
-    result = runner.invoke(app, ["synth", str(path), "--out", str(out), "--budget", "20"])
-    assert result.exit_code == 1, result.output
-    assert "no candidate in the ranges passes; the best fails:" in result.stdout
-    design = json.loads((out / "design.json").read_text())
-    assert design["checks"]["passed"] is False
-    assert design["search"]["passing_screened"] == 0
-    assert (out / "searched-gripper.resolved.yaml").exists()
-
-
 def test_candidates_are_ranked_made_and_failing_below_passing():
     """Objective: a candidate the solver refuses 3, one whose objects fail 1 + their share,
     a passing one minus its margin."""
-    text = GRIPPER.replace("PALM", "0").replace("{search: [25, 60]}", "{search: [-100, 100]}")
+    text = SEARCHED_GRIPPER.replace("PALM", "0").replace(
+        "{search: [25, 60]}", "{search: [-100, 100]}"
+    )
     space = parse_search_space(text, "g.yaml")
     refused = screen(space, [0.0, 20.0])  # the family leaves the travel
     crossing = screen(space, [5.0, 20.0])  # the fingers cross on the smallest disks
@@ -344,6 +201,25 @@ def test_the_polish_finds_a_narrow_window_the_global_search_lands_near():
     assert [e.values for e in again.evaluations] == [e.values for e in polished.evaluations]
 
 
+def test_a_candidate_whose_family_leaves_the_travel_is_made_where_the_travel_may_widen():
+    """The refused candidate above, with ``widen_travel: true``: screened as a gripper,
+    its travel's start widened below -20 deg (the family runs back past it)."""
+    text = (
+        SEARCHED_GRIPPER.replace("PALM", "0")
+        .replace("{search: [25, 60]}", "{search: [-100, 100]}")
+        .replace("  travel_deg: [-20, 90]\n", "  travel_deg: [-20, 90]\n  widen_travel: true\n")
+    )
+    space = parse_search_space(text, "g.yaml")
+    widened = screen(space, [0.0, 20.0])
+    assert widened.objective < 3.0
+    assert not any("leaves the travel" in f for f in widened.failures)
+    from shapecli.design.derive import derived_task
+
+    task = derived_task(space.task_at((0.0, 20.0)))
+    lo, hi = (math.degrees(t) for t in task.mechanism.travel)
+    assert lo < -20 and hi == pytest.approx(90)
+
+
 def test_a_free_parameter_in_block_style_is_written_in_its_place():
     """`{search: ...}` written as a block mapping (as yaml.safe_dump writes it): the value
     replaces it on its own line, the keys after it keep their indentation and every line
@@ -363,22 +239,3 @@ def test_a_free_parameter_in_block_style_is_written_in_its_place():
         k: v for k, v in data["targets"][0].items() if k != "contact_angle_deg"
     }
     assert space.task_at([12.5]).name == "jaws"
-
-
-def test_a_candidate_whose_family_leaves_the_travel_is_made_where_the_travel_may_widen():
-    """The refused candidate above, with ``widen_travel: true``: screened as a gripper,
-    its travel's start widened below -20 deg (the family runs back past it)."""
-    text = (
-        GRIPPER.replace("PALM", "0")
-        .replace("{search: [25, 60]}", "{search: [-100, 100]}")
-        .replace("  travel_deg: [-20, 90]\n", "  travel_deg: [-20, 90]\n  widen_travel: true\n")
-    )
-    space = parse_search_space(text, "g.yaml")
-    widened = screen(space, [0.0, 20.0])
-    assert widened.objective < 3.0
-    assert not any("leaves the travel" in f for f in widened.failures)
-    from shapecli.design.derive import derived_task
-
-    task = derived_task(space.task_at((0.0, 20.0)))
-    lo, hi = (math.degrees(t) for t in task.mechanism.travel)
-    assert lo < -20 and hi == pytest.approx(90)

@@ -1,4 +1,5 @@
-"""`shapecli batch`: many tasks in parallel, atomic outputs, summary, JUnit, sweeps, reruns."""
+"""`shapecli batch` (cli/batch.py, app/batch.py): many tasks in parallel, atomic outputs,
+summary, JUnit, sweeps, reruns, hand tasks beside planar ones, a Dask cluster."""
 
 import json
 import shutil
@@ -6,7 +7,6 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from shapecli.app.batch import parse_sweep
 from shapecli.cli import app
 from tests.helpers import ROOT
 
@@ -156,11 +156,6 @@ def test_bad_sweep_is_a_usage_error(runner, tmp_path):
         ],
     )
     assert result.exit_code == 2 and "mechanism.radius is not in the task" in result.stderr
-
-
-def test_parse_sweep():
-    path, values = parse_sweep("mechanism.center[0]=-5:5:3")
-    assert path == ("mechanism", "center", 0) and values == [-5.0, 0.0, 5.0]
 
 
 def _heavy_sweep_task(tmp_path):

@@ -1,0 +1,92 @@
+"""`shapecli synth` of a task with free parameters (cli/search.py): only synth searches, a
+searched gripper passes with more margin than the tuned one, a specification no design meets
+is reported."""
+
+import json
+
+import numpy as np
+import pytest
+
+from shapecli.cli import app
+from shapecli.config import load_text
+from shapecli.errors import TaskError
+from tests.helpers import SEARCHED_GRIPPER, TASKS, write_task
+
+
+def test_only_synth_searches(runner, tmp_path):
+    """plot refuses a free parameter (pointing to the resolved file); validate checks the
+    file at the ranges' middle."""
+    path = write_task(tmp_path, SEARCHED_GRIPPER.replace("PALM", "0"))
+    result = runner.invoke(app, ["plot", str(path), "--out", str(tmp_path / "p.png")])
+    assert result.exit_code == 2
+    assert f"{path}:5: mechanism.center[0]: a free parameter" in result.stderr
+    checked = runner.invoke(app, ["validate", str(path)])
+    assert checked.exit_code == 0 and "ok (2 free parameters for synth to search)" in checked.stdout
+    with pytest.raises(TaskError, match="resolved.yaml"):
+        load_text(SEARCHED_GRIPPER.replace("PALM", "0"), "g.yaml")
+
+
+@pytest.mark.slow
+def test_a_searched_gripper_passes_with_more_margin_than_the_tuned_one(runner, tmp_path):
+    """The joint's x and the start left free: the search's design passes every check in
+    full, with a larger margin than the shipped scale-invariant gripper's hand-placed joint
+    (40, -15) and start 20 deg; the resolved file reproduces it without searching."""
+    path = write_task(tmp_path, SEARCHED_GRIPPER.replace("PALM", "0"))
+    out = tmp_path / "o"
+    result = runner.invoke(
+        app, ["synth", str(path), "--out", str(out), "--budget", "40", "--seed", "1"]
+    )
+    assert result.exit_code == 0, result.output
+    design = json.loads((out / "design.json").read_text())
+    assert design["checks"]["passed"]
+    search = design["search"]
+    assert search["seed"] == 1 and search["evaluations"] == 40
+    assert [p["path"] for p in search["parameters"]] == [
+        "mechanism.center[0]",
+        "targets[0].start_deg",
+    ]
+    x, start = (p["value"] for p in search["parameters"])
+    assert 25 <= x <= 60 and -20 <= start <= 90
+    assert len(search["objective_history"]) >= 2
+    spread = search["screen_s"]
+    assert 0 < spread["median"] <= spread["max"] and spread["mean"] <= spread["max"]
+    shipped = (
+        (TASKS / "scale_invariant_gripper.yaml").read_text().replace("samples: 40", "samples: 6")
+    )
+    tuned = write_task(tmp_path, shipped, "tuned.yaml")
+    assert (
+        runner.invoke(
+            app, ["synth", str(tuned), "--out", str(tmp_path / "t"), "--no-export"]
+        ).exit_code
+        == 0
+    )
+    tuned_margin = json.loads((tmp_path / "t" / "design.json").read_text())["checks"]["margin"]
+    assert design["checks"]["margin"]["value"] > tuned_margin["value"] > 0
+    assert "mechanism.center[0] = " in result.stdout and "search: 40 candidates" in result.stdout
+    # the resolved file: the same design without searching
+    resolved = out / "searched-gripper.resolved.yaml"
+    again = runner.invoke(
+        app, ["synth", str(resolved), "--out", str(tmp_path / "r"), "--no-export"]
+    )
+    assert again.exit_code == 0, again.output
+    redo = json.loads((tmp_path / "r" / "design.json").read_text())
+    assert "search" not in redo
+    assert (
+        np.max(np.abs(np.subtract(redo["profile"]["points"], design["profile"]["points"]))) <= 1e-9
+    )
+    assert redo["checks"]["margin"] == design["checks"]["margin"]
+
+
+def test_a_specification_no_design_meets_is_reported(runner, tmp_path):
+    """The joint inside the smallest disk's reach: every candidate's finger crosses its
+    mirror image or misses; exit 1, the best candidate written, the reason printed."""
+    text = SEARCHED_GRIPPER.replace("PALM", "0").replace("{search: [25, 60]}", "{search: [1, 4]}")
+    path = write_task(tmp_path, text)
+    out = tmp_path / "o"
+    result = runner.invoke(app, ["synth", str(path), "--out", str(out), "--budget", "20"])
+    assert result.exit_code == 1, result.output
+    assert "no candidate in the ranges passes; the best fails:" in result.stdout
+    design = json.loads((out / "design.json").read_text())
+    assert design["checks"]["passed"] is False
+    assert design["search"]["passing_screened"] == 0
+    assert (out / "searched-gripper.resolved.yaml").exists()
