@@ -12,7 +12,14 @@ from __future__ import annotations
 import re
 from importlib.resources import files
 
-__all__ = ["STARTERS", "PLANNED_STARTERS", "starter", "starter_file"]
+__all__ = [
+    "PLANNED_STARTERS",
+    "STARTERS",
+    "STARTER_PARTS",
+    "starter",
+    "starter_file",
+    "starter_parts",
+]
 
 # kind -> its file in shapecli/starters/ (and tasks/)
 STARTERS = {
@@ -20,7 +27,10 @@ STARTERS = {
     "gripper": "scale_invariant_gripper.yaml",
     "linkage": "hoekens_pusher.yaml",
     "mlab-hand": "mlab_hand.resolved.yaml",
+    "outline-gripper": "outline_gripper.resolved.yaml",
 }
+# kind -> the object files its task reads, relative to it (written beside the starter)
+STARTER_PARTS = {"outline-gripper": ("parts/hex-nut.dxf",)}
 # Kinds planned but not yet written (none left).
 PLANNED_STARTERS: tuple[str, ...] = ()
 _NAME = re.compile(r"^name: .*$", re.M)
@@ -29,6 +39,18 @@ _NAME = re.compile(r"^name: .*$", re.M)
 def starter_file(kind: str) -> str:
     """The shipped task file of ``kind``, as packaged."""
     return (files("shapecli") / "starters" / STARTERS[kind]).read_text(encoding="utf-8")
+
+
+def starter_parts(kind: str) -> dict[str, bytes]:
+    """{path relative to the starter: bytes} of the object files ``kind``'s task reads."""
+    root = files("shapecli") / "starters"
+    out = {}
+    for rel in STARTER_PARTS.get(kind, ()):
+        node = root
+        for piece in rel.split("/"):
+            node = node / piece
+        out[rel] = node.read_bytes()
+    return out
 
 
 def starter(kind: str, name: str) -> str:

@@ -286,12 +286,20 @@ def first_touch_polygons(mechanism: Mechanism, profile: TouchProfile, polygons) 
     return Touch(t, point, normal, piece, u, overlapping)
 
 
-def seated(mechanism: Mechanism, profile: TouchProfile, t: float, planned: NDArray, size: float):
-    """Whether a first touch off the planned point still seats the outline as planned: at
-    that configuration the planned point is within ``OUTLINE_SEATED_REL`` x size of the
-    finger. A finger slightly concave across the planned edge touches the edge's ends (or
-    the next corner) first, and the object rests on them and, to that gap, on the planned
-    point."""
-    q = apply(inverse_pose(mechanism.pose(np.array([t]))), np.asarray(planned)[None])
-    gap = profile.disk_gap(q, np.zeros(1))[0]
-    return bool(abs(gap[0]) <= tol.OUTLINE_SEATED_REL * size)
+def seated(
+    mechanism: Mechanism, profile: TouchProfile, t: float, planned: NDArray, size: float
+) -> tuple[NDArray, NDArray] | None:
+    """The contact at the planned point when a first touch off it still seats the outline
+    as planned (None when it does not): at that configuration the planned point is within
+    ``OUTLINE_SEATED_REL`` x size of the finger. A finger slightly concave across the
+    planned edge touches the edge's ends (or the next corner) first, and the object rests
+    on them and, to that gap, on the planned point. Returns the finger's point closest to
+    the planned one and its outward normal there, in the workspace at ``t``."""
+    pose = mechanism.pose(np.array([t]))
+    q = apply(inverse_pose(pose), np.asarray(planned)[None])
+    gap, piece, u = profile.disk_gap(q, np.zeros(1))
+    if not abs(gap[0]) <= tol.OUTLINE_SEATED_REL * size:
+        return None
+    point = apply(pose, profile._eval(piece, u))[0]
+    normal = profile._normal(piece, u)[0] @ np.asarray(pose)[0, :2, :2].T
+    return point, normal

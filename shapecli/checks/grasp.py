@@ -189,10 +189,13 @@ def check_objects(
             inst, gripper, t, point, normal, names, piece, overlapping, palm_t, p_plan, n_plan
         )
         # an outline touched off its planned point (not the palm first, not a miss) may
-        # still be seated on it (checks/first_contact_outline.py: seated)
+        # still be seated on it (checks/first_contact_outline.py: seated): its contact is
+        # then the one at the planned point, measured there
         off_plan = check.reason.startswith("first touched by")
         if not check.ok and isinstance(shape, Outline) and off_plan:
-            if seated(mechanism, profile, t, p_plan, shape.size):
+            seat = seated(mechanism, profile, t, p_plan, shape.size)
+            if seat is not None:
+                check = _judge(inst, gripper, t, *seat, names, piece, False, palm_t, p_plan, n_plan)
                 check = replace(check, ok=True, reason="")
         out.append(check)
     if not gripper.coplanar:

@@ -10,7 +10,7 @@ from typing import Annotated
 import typer
 
 from shapecli.app.files import write_atomic
-from shapecli.app.starters import PLANNED_STARTERS, STARTERS, starter
+from shapecli.app.starters import PLANNED_STARTERS, STARTERS, starter, starter_parts
 from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_json, fail
 from shapecli.cli.root import EXIT_BAD_INPUT, app
 from shapecli.config import TaskModel, load_text
@@ -23,13 +23,18 @@ __all__ = ["new", "schema", "validate"]
 
 @app.command()
 def new(
-    kind: Annotated[str, typer.Argument(help="cam, gripper, linkage or mlab-hand.")],
+    kind: Annotated[
+        str, typer.Argument(help="cam, gripper, linkage, mlab-hand or outline-gripper.")
+    ],
     path: Annotated[Path, typer.Argument(help="The task file to write (NAME.yaml).")],
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
     json_out: JsonOption = False,
     verbose: VerboseOption = False,
 ) -> None:
-    """Write a commented starter task of a kind, valid as written: edit it, then synth it."""
+    """Write a commented starter task of a kind, valid as written: edit it, then synth it.
+
+    A starter that grasps an object file (outline-gripper: a hex nut's DXF) writes that file
+    too, where the task looks for it (parts/ beside the task)."""
 
     if kind in PLANNED_STARTERS:
         raise fail(
@@ -38,16 +43,28 @@ def new(
         )
     if kind not in STARTERS:
         raise fail(f"{kind!r}: unknown kind; expected one of {', '.join(STARTERS)}")
-    if path.exists() and not force:
-        raise fail(f"{path}: exists; use --force to overwrite it")
+    parts = {path.parent / rel: data for rel, data in starter_parts(kind).items()}
+    for target in [path, *(p for p, data in parts.items() if not _same(p, data))]:
+        if target.exists() and not force:
+            raise fail(f"{target}: exists; use --force to overwrite it")
     name = re.sub(r"[^A-Za-z0-9._-]+", "-", path.stem).strip("-.") or "task"
+    for target, data in parts.items():
+        write_atomic(target, data)
     write_atomic(path, starter(kind, name))
+    written = [str(p) for p in parts] + [str(path)]
     if json_out:
-        emit_json({"written": [str(path)], "kind": kind, "name": name})
+        emit_json({"written": written, "kind": kind, "name": name})
     else:
         if verbose:
             typer.echo(starter(kind, name), nl=False)
+        for part in parts:
+            typer.echo(f"wrote {part} (the object the task grasps)")
         typer.echo(f"wrote {path}; next: shapecli synth {path}")
+
+
+def _same(path: Path, data: bytes) -> bool:
+    """Whether ``path`` already holds exactly ``data`` (a part a starter shares)."""
+    return path.is_file() and path.read_bytes() == data
 
 
 @app.command()

@@ -5,7 +5,7 @@ from fnmatch import fnmatch
 
 import pytest
 
-from shapecli.app.starters import STARTERS, starter, starter_file
+from shapecli.app.starters import STARTER_PARTS, STARTERS, starter, starter_file, starter_parts
 from shapecli.cli import app
 from tests.helpers import ROOT, TASKS
 
@@ -25,11 +25,37 @@ def test_the_starters_are_declared_package_data():
     patterns = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"][
         "package-data"
     ]["shapecli"]
-    for file in STARTERS.values():
+    parts = [p for files in STARTER_PARTS.values() for p in files]
+    for file in [*STARTERS.values(), *parts]:
         assert any(fnmatch(f"starters/{file}", p) for p in patterns), file
-    assert sorted(p.name for p in (ROOT / "shapecli" / "starters").iterdir()) == sorted(
-        STARTERS.values()
-    )
+    packaged = ROOT / "shapecli" / "starters"
+    assert sorted(p.name for p in packaged.glob("*.yaml")) == sorted(STARTERS.values())
+    assert sorted(str(p.relative_to(packaged)) for p in packaged.glob("parts/*")) == sorted(parts)
+
+
+def test_a_starters_parts_are_the_shipped_ones():
+    for kind, rels in STARTER_PARTS.items():
+        for rel, data in starter_parts(kind).items():
+            assert rel in rels and data == (TASKS / rel).read_bytes(), rel
+
+
+def test_new_writes_the_object_file_its_task_reads(runner, tmp_path):
+    path = tmp_path / "jobs" / "nuts.yaml"
+    result = runner.invoke(app, ["new", "outline-gripper", str(path)])
+    assert result.exit_code == 0, result.output
+    assert (tmp_path / "jobs" / "parts" / "hex-nut.dxf").read_bytes() == (
+        TASKS / "parts" / "hex-nut.dxf"
+    ).read_bytes()
+    assert "wrote " + str(tmp_path / "jobs" / "parts" / "hex-nut.dxf") in result.output
+    valid = runner.invoke(app, ["validate", str(path)])
+    assert valid.exit_code == 0, valid.output
+    # a second starter beside it shares the same part; a different file there is kept
+    again = runner.invoke(app, ["new", "outline-gripper", str(tmp_path / "jobs" / "b.yaml")])
+    assert again.exit_code == 0, again.output
+    (tmp_path / "jobs" / "parts" / "hex-nut.dxf").write_text("mine")
+    refused = runner.invoke(app, ["new", "outline-gripper", str(tmp_path / "jobs" / "c.yaml")])
+    assert refused.exit_code == 2 and "hex-nut.dxf: exists; use --force" in refused.stderr
+    assert not (tmp_path / "jobs" / "c.yaml").exists()
 
 
 @pytest.mark.slow
@@ -37,7 +63,7 @@ def test_every_starter_is_valid_as_written(runner, tmp_path, shipped):
     from shapecli.app.pipeline import synthesize_design
     from shapecli.config import load_task
 
-    assert set(STARTERS) == {"cam", "gripper", "linkage", "mlab-hand"}
+    assert set(STARTERS) == {"cam", "gripper", "linkage", "mlab-hand", "outline-gripper"}
     # the hand's starter is the shipped resolved file (the search's output for its spec)
     resolved = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text().split("\n", 1)[1]
     for kind in STARTERS:
