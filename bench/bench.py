@@ -21,6 +21,7 @@ import tempfile
 from pathlib import Path
 
 # bench/bench_tables.py and bench/bench_runs.py, beside this script
+from bench_objects import object_costs
 from bench_runs import batches, exporters, simulate_times, start_up_times
 from bench_tables import (
     CLI_TARGET_S,
@@ -302,6 +303,7 @@ def stability(tables: list) -> bool:
 SECTIONS = (
     "tasks",
     "targets",
+    "objects",
     "hand",
     "field",
     "starts",
@@ -334,6 +336,8 @@ def main(argv: list[str] | None = None) -> int:
             ok &= task_times(tables, tasks, out)
         if "targets" in chosen:
             ok &= target_checks(tables, tasks)
+        if "objects" in chosen:
+            ok &= object_costs(tables)
         if "hand" in chosen:
             hand_ok, hand_dict = hand_times(tables, out)
             ok &= hand_ok
