@@ -1,0 +1,371 @@
+"""The hand finger's first contact with an object given as a closed triangle mesh (thesis
+§8.2, the MLab Hand's grasps; §9.2, the global compatibility the thesis leaves open: does the
+planned part of the finger touch first?), the mesh counterpart of
+:func:`shapecli.checks.first_contact3d.first_touch_spheres` and ``first_touch_boxes``.
+
+The finger is finger 0 on its joint; its working surface is the graph x = F(y, z) over its
+outline (:class:`shapecli.geometry.surface.HeightSurface`). A point of the object touches the
+surface when its *x-gap* F(y, z) - x is zero with (y, z) in the outline, so the finger and
+the mesh first touch when the least x-gap over the mesh's part above the outline first
+reaches zero. Two stages:
+
+1. *screening* on ``FIRST_CONTACT_GRID`` configurations (conservative advancement, as the
+   spheres': a configuration the clearance cannot close is skipped): (a) the mesh vertices
+   near the finger, moved into its frame by A(t)^-1, inside the outline with an x-gap <= 0
+   (a vertex through the sheet), and (b) the surface's grid points, moved into the
+   workspace by A(t), inside the solid (:meth:`ObjectMesh.contains`, ray parity). The
+   first such configuration brackets the touch.
+2. *refinement* by bisection on t to ``FIRST_CONTACT_TOL_REL`` of the travel of the least
+   x-gap over the faces near the sheet at the bracket's end, each face's least found
+   exactly: at its corners, along its edges (Newton in the edge's parameter) and inside it
+   where the surface bulges towards it (Newton on F's gradient against the face's slope,
+   the face-on touch of ``first_touch_boxes``). A touch the faces cannot account for (the
+   outline's rim against a face) is bisected on the grid points' containment instead and
+   reported as feature ``"grid"``.
+
+Everything is float64 and vectorised over the candidate features.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+from shapecli import tolerances as tol
+from shapecli.checks.screen import first_entries, point_speed
+from shapecli.geometry.mesh import ObjectMesh
+from shapecli.geometry.se2 import apply
+
+__all__ = ["MeshTouch", "first_touch_mesh"]
+
+_NEWTON_STEPS = 8  # quadratic convergence from a face's middle or an edge's best sample
+
+
+@dataclass(frozen=True)
+class MeshTouch:
+    """The first touch of a mesh: t (NaN: never within the travel, or already overlapping),
+    the contact point on the finger's surface in the workspace at t and the surface's
+    outward normal there (3,) (NaN: no touch), its surface coordinates (y, z), which
+    feature of the mesh touches (``"vertex"``, ``"edge"``, ``"face"``, ``"grid"`` (a grid
+    point of the surface entering the solid), ``""`` none) and its index (the vertex, the
+    edge in :attr:`ObjectMesh.edges`, the face, or the grid point), and whether the open
+    finger already overlaps the object at t_min."""
+
+    t: float
+    point: NDArray[np.float64]
+    normal: NDArray[np.float64]
+    yz: NDArray[np.float64]
+    feature: str
+    index: int
+    overlapping: bool
+
+    @property
+    def t_deg(self) -> float:
+        """t in degrees (an angular joint's)."""
+        return math.degrees(self.t)
+
+
+def _pose(mechanism, t: float) -> NDArray[np.float64]:
+    return np.asarray(mechanism.pose(np.asarray(t, dtype=float)), dtype=float)
+
+
+def _to_finger(A: NDArray, x: NDArray) -> NDArray:
+    """Workspace points (n, 3) in the finger's frame at pose A: A^-1 x."""
+    return (x - A[:3, 3]) @ A[:3, :3]
+
+
+def _x_gap(surface, q: NDArray) -> NDArray:
+    """F(y, z) - x for points q (n, 3) in the finger's frame; +inf outside the outline."""
+    inside = surface.inside(q[:, 1], q[:, 2])
+    f = surface.point(q[:, 1], q[:, 2])[:, 0]
+    return np.where(inside, f - q[:, 0], np.inf)
+
+
+def _edge_gaps(surface, p0: NDArray, p1: NDArray):
+    """The least x-gap along each segment p0 -> p1 (e, 3) and its parameter s in (0, 1):
+    the best of five samples, then Newton on phi(s) = F(y(s), z(s)) - x(s) kept in [0, 1]
+    (where phi'' <= 0 the least is at an end, which the vertices hold)."""
+    d = p1 - p0
+    s_try = np.linspace(0.0, 1.0, 7)[1:-1]
+    q = p0[:, None, :] + s_try[None, :, None] * d[:, None, :]
+    g = _x_gap(surface, q.reshape(-1, 3)).reshape(len(p0), -1)
+    s = s_try[np.argmin(g, axis=1)]
+    for _ in range(_NEWTON_STEPS):
+        y, z = p0[:, 1] + s * d[:, 1], p0[:, 2] + s * d[:, 2]
+        _, fy, fz, fyy, fyz, fzz = surface.jet(y, z)
+        g1 = fy * d[:, 1] + fz * d[:, 2] - d[:, 0]
+        g2 = fyy * d[:, 1] ** 2 + 2.0 * fyz * d[:, 1] * d[:, 2] + fzz * d[:, 2] ** 2
+        step = np.where(g2 > 0, g1 / np.where(g2 > 0, g2, 1.0), 0.0)
+        s = np.clip(s - step, 0.0, 1.0)
+    q = p0 + s[:, None] * d
+    return _x_gap(surface, q), s
+
+
+def _face_gaps(surface, tri: NDArray):
+    """The least x-gap over each face's inside (f, 3, 3) where F bulges towards it: F's
+    gradient equal to the face's slope (x = a + b y + c z), by Newton from the face's
+    middle; +inf where F's Hessian there is not positive definite, the point leaves the
+    face's (y, z) footprint or the outline (its least is then on an edge). Also the (y, z)
+    found."""
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    n = np.cross(b - a, c - a)
+    facing = n[:, 0] > 0  # only a face looking towards +x (at the sheet) is met face-on
+    nx = np.where(facing, n[:, 0], 1.0)
+    slope_y, slope_z = -n[:, 1] / nx, -n[:, 2] / nx
+    yz = (a[:, 1:] + b[:, 1:] + c[:, 1:]) / 3.0
+    for _ in range(_NEWTON_STEPS):
+        _, fy, fz, fyy, fyz, fzz = surface.jet(yz[:, 0], yz[:, 1])
+        gy, gz = fy - slope_y, fz - slope_z
+        det = fyy * fzz - fyz * fyz
+        ok = (det > 0) & (fyy > 0)
+        det = np.where(ok, det, 1.0)
+        yz = (
+            yz
+            - np.where(ok[:, None], np.stack([fzz * gy - fyz * gz, fyy * gz - fyz * gy], -1), 0.0)
+            / det[:, None]
+        )
+    _, fy, fz, fyy, fyz, fzz = surface.jet(yz[:, 0], yz[:, 1])
+    converged = np.hypot(fy - slope_y, fz - slope_z) <= 1e-9 * (1.0 + np.hypot(slope_y, slope_z))
+    ok = facing & converged & (fyy * fzz - fyz * fyz > 0) & (fyy > 0)
+    ok &= _in_footprint(tri[:, :, 1:], yz)
+    x_plane = a[:, 0] + slope_y * (yz[:, 0] - a[:, 1]) + slope_z * (yz[:, 1] - a[:, 2])
+    q = np.stack([x_plane, yz[:, 0], yz[:, 1]], -1)
+    return np.where(ok, _x_gap(surface, q), np.inf), yz
+
+
+def _in_footprint(tri2: NDArray, p: NDArray) -> NDArray[np.bool_]:
+    """Whether each point p (f, 2) lies in its triangle's (y, z) footprint (f, 3, 2)."""
+    a, b, c = tri2[:, 0], tri2[:, 1], tri2[:, 2]
+
+    def cross(u, v, w):
+        return (v[:, 0] - u[:, 0]) * (w[:, 1] - u[:, 1]) - (v[:, 1] - u[:, 1]) * (w[:, 0] - u[:, 0])
+
+    s0, s1, s2 = cross(a, b, p), cross(b, c, p), cross(c, a, p)
+    return ((s0 >= 0) & (s1 >= 0) & (s2 >= 0)) | ((s0 <= 0) & (s1 <= 0) & (s2 <= 0))
+
+
+@dataclass(frozen=True)
+class _Candidates:
+    """The features near the sheet at the bracket's end, whose x-gaps the bisection
+    follows: vertices, edges (pairs of vertex indices), faces; and the grid points near the
+    solid, whose containment is the fallback."""
+
+    verts: NDArray[np.int64]
+    edges: NDArray[np.int64]
+    edge_ids: NDArray[np.int64]
+    faces: NDArray[np.int64]
+    grid_points: NDArray[np.int64]
+
+
+def _feature_gaps(mechanism, surface, mesh: ObjectMesh, cand: _Candidates, t: float):
+    """The x-gaps at t of the candidate vertices, edges and faces: each kind's (gaps, the
+    (y, z) of its least)."""
+    A = _pose(mechanism, t)
+    V = mesh.vertices
+    q = _to_finger(A, V[cand.verts])
+    out = {"vertex": (_x_gap(surface, q), q[:, 1:])}
+    p0, p1 = _to_finger(A, V[cand.edges[:, 0]]), _to_finger(A, V[cand.edges[:, 1]])
+    g, s = _edge_gaps(surface, p0, p1)
+    out["edge"] = (g, (p0 + s[:, None] * (p1 - p0))[:, 1:])
+    tri = _to_finger(A, mesh.triangles[cand.faces].reshape(-1, 3)).reshape(-1, 3, 3)
+    out["face"] = _face_gaps(surface, tri)
+    return out
+
+
+def _least(cand: _Candidates, gaps: dict):
+    """The least of the features' gaps: (gap, feature, index, (y, z))."""
+    best = (math.inf, "", -1, np.full(2, np.nan))
+    ids = {"vertex": cand.verts, "edge": cand.edge_ids, "face": cand.faces}
+    for kind, (g, yz) in gaps.items():
+        if g.size:
+            k = int(np.argmin(g))
+            if g[k] < best[0]:
+                best = (float(g[k]), kind, int(ids[kind][k]), yz[k])
+    return best
+
+
+def _pruned(cand: _Candidates, gaps: dict, bound: float) -> _Candidates:
+    """The candidates whose gap may still reach zero within the bracket: those at most
+    ``bound`` (the gaps' greatest rate times the bracket's width)."""
+    keep = {kind: g <= bound for kind, (g, _) in gaps.items()}
+    return _Candidates(
+        cand.verts[keep["vertex"]],
+        cand.edges[keep["edge"]],
+        cand.edge_ids[keep["edge"]],
+        cand.faces[keep["face"]],
+        cand.grid_points,
+    )
+
+
+def _grid_entry(mechanism, mesh: ObjectMesh, cand: _Candidates, grid_f, t: float):
+    """The grid fallback at t: (-1, "grid", grid point, (y, z)) for the first candidate
+    grid point inside the solid; None if none is."""
+    if not cand.grid_points.size:
+        return None
+    inside = mesh.contains(apply(_pose(mechanism, t), grid_f[cand.grid_points]))
+    if not inside.any():
+        return None
+    k = int(cand.grid_points[int(np.flatnonzero(inside)[0])])
+    return (-1.0, "grid", k, grid_f[k, 1:])
+
+
+def first_touch_mesh(
+    mechanism,
+    surface,
+    mesh: ObjectMesh,
+    grid: tuple[int, int] = (41, 241),
+    grid_size: int = tol.FIRST_CONTACT_GRID,
+) -> MeshTouch:
+    """First touch of the closing finger's working surface with a closed mesh (in the
+    workspace, fixed), screened on ``grid_size`` configurations with the surface's
+    ``grid`` (across, along) of points, then bisected on the least x-gap of the faces near
+    it (module docstring)."""
+    from scipy.spatial import cKDTree
+
+    P, _ = surface.grid(*grid)
+    # the smooth surface lies within h of its grid points: half the largest cell's diagonal
+    diag = np.maximum(
+        np.linalg.norm(P[1:, 1:] - P[:-1, :-1], axis=-1),
+        np.linalg.norm(P[1:, :-1] - P[:-1, 1:], axis=-1),
+    )
+    h = 0.6 * float(diag.max())
+    P = P.reshape(-1, 3)
+    V = mesh.vertices
+    tree = cKDTree(V)
+    edges = mesh.edges
+    e_max = float(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1).max())
+    lo, hi = mechanism.travel
+    ts = np.linspace(lo, hi, grid_size)
+    step = float(ts[1] - ts[0])
+    speed = point_speed(mechanism, P) or 0.0
+    # how deep a point may go between two screened configurations (twice: the vertices'
+    # own speed near the sheet is the sheet's, within h)
+    depth = 2.0 * speed * step + h
+    reach_bound = e_max + depth + 64.0 * speed * step
+
+    centre = 0.5 * (V.min(axis=0) + V.max(axis=0))
+    bound_radius = float(np.linalg.norm(V - centre, axis=1).max())
+    grid_tree = cKDTree(P)
+
+    def screen(t: float, every: bool = False):
+        """Whether the solid is entered at t (a grid point in it, a vertex through the
+        sheet) and a lower bound of the clearance: first the solid's bounding ball
+        against the grid, then the grid points in that ball against its vertices."""
+        A = _pose(mechanism, t)
+        c = _to_finger(A, centre[None])[0]
+        if not every:
+            lb = float(grid_tree.query(c)[0]) - h - bound_radius
+            if lb > 0:
+                return False, lb
+            ball = np.asarray(grid_tree.query_ball_point(c, bound_radius + e_max + depth), int)
+        else:  # the open finger: any grid point inside the solid, however deep
+            ball = np.arange(len(P))
+        if not ball.size:
+            return False, depth - h
+        Q = apply(A, P[ball])
+        d, _ = tree.query(Q, distance_upper_bound=reach_bound)
+        clearance = min(float(d.min()) - e_max - h, depth - h)
+        near_solid = np.flatnonzero(d <= e_max + depth) if not every else np.arange(len(ball))
+        inside = near_solid.size > 0 and bool(mesh.contains(Q[near_solid]).any())
+        near_sheet = np.flatnonzero(d <= depth)
+        if not inside and near_sheet.size:
+            lists = tree.query_ball_point(Q[near_sheet], depth)
+            verts = np.unique(np.concatenate([np.asarray(x, dtype=np.int64) for x in lists]))
+            if verts.size:
+                inside = bool((_x_gap(surface, _to_finger(A, V[verts])) <= 0).any())
+        return inside, clearance
+
+    overlapping = screen(ts[0], every=True)[0]
+    nan3 = np.full(3, np.nan)
+    if overlapping:
+        return MeshTouch(math.nan, nan3, nan3, np.full(2, np.nan), "", -1, True)
+
+    def reach(t, todo):
+        inside, clearance = screen(float(t))
+        return np.array([inside]), np.array([clearance])
+
+    first = first_entries(ts, 1, reach, speed=speed or None)
+    j = int(first[0])
+    if j < 0:
+        return MeshTouch(math.nan, nan3, nan3, np.full(2, np.nan), "", -1, False)
+    cand = _candidates(mechanism, surface, mesh, P, ts[j], e_max + depth, tree)
+
+    # how fast a feature's x-gap may change with t: its point's speed (twice the
+    # surface's greatest, for a point up to the candidates' reach off it) times the
+    # greatest |(1, F_y, F_z)|
+    fy, fz = (surface.normal(P[:, 1], P[:, 2])[:, k] for k in (1, 2))
+    slope = float(np.max(1.0 / np.maximum(np.sqrt(1.0 - fy * fy - fz * fz), 1e-12)))
+    rate = 2.0 * speed * slope if speed else math.inf
+
+    def gap(t: float, cand: _Candidates):
+        gaps = _feature_gaps(mechanism, surface, mesh, cand, t)
+        best = _least(cand, gaps)
+        if best[0] > 0:
+            best = _grid_entry(mechanism, mesh, cand, P, t) or best
+        return best, gaps
+
+    a, b = ts[max(j - 1, 0)], ts[j]
+    ga, _ = gap(a, cand)
+    while ga[0] <= 0 and a > lo:  # the smooth surface bulges past its grid points
+        b, a = a, max(a - step, lo)
+        ga, _ = gap(a, cand)
+    if ga[0] <= 0:
+        return MeshTouch(math.nan, nan3, nan3, np.full(2, np.nan), "", -1, True)
+    if cand.grid_points.size:  # the fallback needs only the grid points in it at b
+        inside = mesh.contains(apply(_pose(mechanism, b), P[cand.grid_points]))
+        cand = replace(cand, grid_points=cand.grid_points[inside])
+    gb, gaps = gap(b, cand)
+    if gb[0] > 0:  # the features and the grid fallback both open at the screen's entry
+        gb = (-1.0, "grid", -1, np.full(2, np.nan))
+    else:
+        cand = _pruned(cand, gaps, rate * (b - a))
+    width = tol.FIRST_CONTACT_TOL_REL * (hi - lo)
+    fa, fb, side = ga[0], gb[0], 0
+    while b - a > width:
+        # Illinois regula falsi (the kept end's gap halved when the same end is kept
+        # twice), the probe kept width / 2 inside the bracket so that the probe next to
+        # the touch also closes it; bisection where the gap jumps (the grid fallback)
+        m = b - fb * (b - a) / (fb - fa) if fb < 0 < fa and np.isfinite(fa) else 0.5 * (a + b)
+        if side == 2:  # the same end kept three times: bisect
+            m, side = 0.5 * (a + b), 0
+        m = min(max(m, a + 0.5 * width), b - 0.5 * width)
+        gm, gaps = gap(m, cand)
+        if gm[0] <= 0:
+            b, gb, fb = m, gm, gm[0]
+            fa, side = (0.5 * fa, side + 1) if side > 0 else (fa, 1)
+        else:
+            a, fa = m, gm[0]
+            fb, side = (0.5 * fb, side - 1) if side < 0 else (fb, -1)
+        side = 2 if abs(side) >= 3 else side
+        cand = _pruned(cand, gaps, rate * (b - a))
+    t = 0.5 * (a + b)
+    g, _ = gap(t, cand)
+    if g[0] > 0:  # the middle still open: the touching end's feature
+        g = gb
+    _, feature, index, yz = g
+    A = _pose(mechanism, t)
+    point = apply(A, surface.point(yz[0], yz[1])) if np.all(np.isfinite(yz)) else nan3
+    normal = A[:3, :3] @ surface.normal(yz[0], yz[1]) if np.all(np.isfinite(yz)) else nan3
+    return MeshTouch(float(t), point, normal, np.asarray(yz, dtype=float), feature, index, False)
+
+
+def _candidates(mechanism, surface, mesh: ObjectMesh, P, t: float, radius: float, tree):
+    """The features near the sheet at t: the vertices within ``radius`` of a grid point
+    of the surface, the faces and edges they bound; the grid points within it of a vertex."""
+    A = _pose(mechanism, t)
+    Q = apply(A, P)
+    d, _ = tree.query(Q, distance_upper_bound=radius)
+    grid_points = np.flatnonzero(np.isfinite(d))
+    lists = tree.query_ball_point(Q[grid_points], radius) if grid_points.size else []
+    verts = np.unique(np.concatenate([np.asarray(x, dtype=np.int64) for x in lists] or [[]]))
+    verts = verts.astype(np.int64)
+    mask = np.zeros(len(mesh.vertices), dtype=bool)
+    mask[verts] = True
+    faces = np.flatnonzero(mask[mesh.faces].any(axis=1))
+    edges = mesh.edges
+    edge_ids = np.flatnonzero(mask[edges].any(axis=1))
+    verts = np.unique(mesh.faces[faces].ravel()) if faces.size else verts
+    return _Candidates(verts, edges[edge_ids], edge_ids, faces, grid_points)
