@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from itertools import chain
 
 import numpy as np
 from numpy.typing import NDArray
@@ -42,6 +43,10 @@ from shapecli.geometry.se2 import apply
 __all__ = ["MeshTouch", "first_touch_mesh"]
 
 _NEWTON_STEPS = 8  # quadratic convergence from a face's middle or an edge's best sample
+
+# a face longer than this share of the solid's size (or twice the finger grid's spacing) is
+# screened by points on it as well as its corners
+_SAMPLE_REL = 0.02
 
 
 @dataclass(frozen=True)
@@ -66,6 +71,18 @@ class MeshTouch:
     def t_deg(self) -> float:
         """t in degrees (an angular joint's)."""
         return math.degrees(self.t)
+
+
+def _grid(surface, shape: tuple[int, int]) -> tuple[NDArray, float, NDArray]:
+    """The surface's grid points (n, 3), how near the smooth surface stays to them (within
+    0.6 of the largest cell's diagonal: half of it, and the cells' bulge) and its normals
+    there (n, 3)."""
+    P, N = surface.grid(*shape)
+    diag = np.maximum(
+        np.linalg.norm(P[1:, 1:] - P[:-1, :-1], axis=-1),
+        np.linalg.norm(P[1:, :-1] - P[:-1, 1:], axis=-1),
+    )
+    return P.reshape(-1, 3), 0.6 * float(diag.max()), N.reshape(-1, 3)
 
 
 def _pose(mechanism, t: float) -> NDArray[np.float64]:
@@ -170,7 +187,7 @@ def _feature_gaps(mechanism, surface, mesh: ObjectMesh, cand: _Candidates, t: fl
     p0, p1 = _to_finger(A, V[cand.edges[:, 0]]), _to_finger(A, V[cand.edges[:, 1]])
     g, s = _edge_gaps(surface, p0, p1)
     out["edge"] = (g, (p0 + s[:, None] * (p1 - p0))[:, 1:])
-    tri = _to_finger(A, mesh.triangles[cand.faces].reshape(-1, 3)).reshape(-1, 3, 3)
+    tri = _to_finger(A, V[mesh.faces[cand.faces]].reshape(-1, 3)).reshape(-1, 3, 3)
     out["face"] = _face_gaps(surface, tri)
     return out
 
@@ -225,18 +242,12 @@ def first_touch_mesh(
     it (module docstring)."""
     from scipy.spatial import cKDTree
 
-    P, _ = surface.grid(*grid)
-    # the smooth surface lies within h of its grid points: half the largest cell's diagonal
-    diag = np.maximum(
-        np.linalg.norm(P[1:, 1:] - P[:-1, :-1], axis=-1),
-        np.linalg.norm(P[1:, :-1] - P[:-1, 1:], axis=-1),
-    )
-    h = 0.6 * float(diag.max())
-    P = P.reshape(-1, 3)
+    P, h, normals = _grid(surface, grid)
     V = mesh.vertices
-    tree = cKDTree(V)
-    edges = mesh.edges
-    e_max = float(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1).max())
+    # the solid's surface as points every point of it lies within e_max of (the vertices,
+    # and a grid on each face longer than the finger's grid: a box's six faces)
+    samples, owners, e_max = mesh.samples(max(2.0 * h, _SAMPLE_REL * mesh.size))
+    tree = cKDTree(samples)
     lo, hi = mechanism.travel
     ts = np.linspace(lo, hi, grid_size)
     step = float(ts[1] - ts[0])
@@ -244,36 +255,49 @@ def first_touch_mesh(
     # how deep a point may go between two screened configurations (twice: the vertices'
     # own speed near the sheet is the sheet's, within h)
     depth = 2.0 * speed * step + h
-    reach_bound = e_max + depth + 64.0 * speed * step
 
+    # how fast a feature's x-gap may change with t: its point's speed (twice the
+    # surface's greatest, for a point up to the candidates' reach off it) times the
+    # greatest |(1, F_y, F_z)|
+    slope = float(np.max(1.0 / np.maximum(-normals[:, 0], 1e-12)))
+    rate = 2.0 * speed * slope if speed else math.inf
     centre = 0.5 * (V.min(axis=0) + V.max(axis=0))
     bound_radius = float(np.linalg.norm(V - centre, axis=1).max())
     grid_tree = cKDTree(P)
+    coarse, h_coarse, _ = _grid(surface, tol.FIRST_CONTACT_3D_COARSE)
+    near_bound = e_max + depth + 8.0 * speed * step  # a clearance past it skips 8 steps
 
     def screen(t: float, every: bool = False):
         """Whether the solid is entered at t (a grid point in it, a vertex through the
-        sheet) and a lower bound of the clearance: first the solid's bounding ball
-        against the grid, then the grid points in that ball against its vertices."""
+        sheet) and a lower bound of the clearance: the solid's bounding ball against the
+        grid first, then the coarse grid's points in that ball against its vertices,
+        then the fine grid's."""
         A = _pose(mechanism, t)
         c = _to_finger(A, centre[None])[0]
-        if not every:
+        if every:  # the open finger: any grid point inside the solid, however deep
+            ball = np.arange(len(P))
+        else:
             lb = float(grid_tree.query(c)[0]) - h - bound_radius
             if lb > 0:
                 return False, lb
+            d = tree.query(apply(A, coarse), distance_upper_bound=near_bound)[0]
+            lb = (float(d.min()) if np.isfinite(d.min()) else near_bound) - e_max - h_coarse
+            if lb > 0:
+                return False, lb
             ball = np.asarray(grid_tree.query_ball_point(c, bound_radius + e_max + depth), int)
-        else:  # the open finger: any grid point inside the solid, however deep
-            ball = np.arange(len(P))
         if not ball.size:
             return False, depth - h
         Q = apply(A, P[ball])
-        d, _ = tree.query(Q, distance_upper_bound=reach_bound)
-        clearance = min(float(d.min()) - e_max - h, depth - h)
-        near_solid = np.flatnonzero(d <= e_max + depth) if not every else np.arange(len(ball))
-        inside = near_solid.size > 0 and bool(mesh.contains(Q[near_solid]).any())
-        near_sheet = np.flatnonzero(d <= depth)
-        if not inside and near_sheet.size:
-            lists = tree.query_ball_point(Q[near_sheet], depth)
-            verts = np.unique(np.concatenate([np.asarray(x, dtype=np.int64) for x in lists]))
+        d, _ = tree.query(Q, distance_upper_bound=near_bound)
+        least = float(d.min()) if np.isfinite(d.min()) else near_bound
+        clearance = least - e_max - h
+        solid = np.flatnonzero(d <= e_max + depth) if not every else np.arange(len(ball))
+        inside = solid.size > 0 and bool(mesh.contains(Q[solid]).any())
+        sheet = np.flatnonzero(d <= depth)
+        if not inside and sheet.size:
+            lists = tree.query_ball_point(Q[sheet], depth)
+            verts = np.unique(np.fromiter(chain.from_iterable(lists), dtype=np.int64))
+            verts = verts[verts < len(V)]
             if verts.size:
                 inside = bool((_x_gap(surface, _to_finger(A, V[verts])) <= 0).any())
         return inside, clearance
@@ -291,14 +315,7 @@ def first_touch_mesh(
     j = int(first[0])
     if j < 0:
         return MeshTouch(math.nan, nan3, nan3, np.full(2, np.nan), "", -1, False)
-    cand = _candidates(mechanism, surface, mesh, P, ts[j], e_max + depth, tree)
-
-    # how fast a feature's x-gap may change with t: its point's speed (twice the
-    # surface's greatest, for a point up to the candidates' reach off it) times the
-    # greatest |(1, F_y, F_z)|
-    fy, fz = (surface.normal(P[:, 1], P[:, 2])[:, k] for k in (1, 2))
-    slope = float(np.max(1.0 / np.maximum(np.sqrt(1.0 - fy * fy - fz * fz), 1e-12)))
-    rate = 2.0 * speed * slope if speed else math.inf
+    cand = _candidates(mechanism, mesh, P, ts[j], e_max + depth, tree, grid_tree, samples, owners)
 
     def gap(t: float, cand: _Candidates):
         gaps = _feature_gaps(mechanism, surface, mesh, cand, t)
@@ -352,20 +369,19 @@ def first_touch_mesh(
     return MeshTouch(float(t), point, normal, np.asarray(yz, dtype=float), feature, index, False)
 
 
-def _candidates(mechanism, surface, mesh: ObjectMesh, P, t: float, radius: float, tree):
-    """The features near the sheet at t: the vertices within ``radius`` of a grid point
-    of the surface, the faces and edges they bound; the grid points within it of a vertex."""
+def _candidates(mechanism, mesh, P, t: float, radius: float, tree, grid_tree, samples, owners):
+    """The features near the sheet at t: the faces with a vertex or a sample within
+    ``radius`` of a grid point of the surface, their edges and vertices; the grid points
+    within it of a sample."""
     A = _pose(mechanism, t)
-    Q = apply(A, P)
-    d, _ = tree.query(Q, distance_upper_bound=radius)
+    d, _ = tree.query(apply(A, P), distance_upper_bound=radius)
     grid_points = np.flatnonzero(np.isfinite(d))
-    lists = tree.query_ball_point(Q[grid_points], radius) if grid_points.size else []
-    verts = np.unique(np.concatenate([np.asarray(x, dtype=np.int64) for x in lists] or [[]]))
-    verts = verts.astype(np.int64)
-    mask = np.zeros(len(mesh.vertices), dtype=bool)
-    mask[verts] = True
+    ds, _ = grid_tree.query(_to_finger(A, samples), distance_upper_bound=radius)
+    near = np.isfinite(ds)
+    nv = len(mesh.vertices)
+    mask = near[:nv]
     faces = np.flatnonzero(mask[mesh.faces].any(axis=1))
-    edges = mesh.edges
-    edge_ids = np.flatnonzero(mask[edges].any(axis=1))
-    verts = np.unique(mesh.faces[faces].ravel()) if faces.size else verts
-    return _Candidates(verts, edges[edge_ids], edge_ids, faces, grid_points)
+    faces = np.union1d(faces, owners[nv:][near[nv:]])
+    edge_ids = np.unique(mesh.face_edges[faces].ravel())
+    verts = np.unique(mesh.faces[faces].ravel())
+    return _Candidates(verts, mesh.edges[edge_ids], edge_ids, faces, grid_points)

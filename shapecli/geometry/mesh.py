@@ -51,7 +51,7 @@ class ObjectMesh:
     def face_normals(self) -> NDArray[np.float64]:
         """Outward unit normals of the faces (m, 3) (a degenerate face's: NaN)."""
         a, b, c = np.moveaxis(self.triangles, 1, 0)
-        n = bins["normal"][face]
+        n = np.cross(b - a, c - a)
         with np.errstate(invalid="ignore", divide="ignore"):
             return n / np.linalg.norm(n, axis=1, keepdims=True)
 
@@ -143,8 +143,46 @@ class ObjectMesh:
         """Each undirected edge once (e, 2), the lower vertex index first."""
         if "edges" not in self._cache:
             e = np.sort(self.faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-            self._cache["edges"] = np.unique(e, axis=0)
+            n = max(len(self.vertices), 1)
+            key = np.unique(e[:, 0] * n + e[:, 1])  # one integer an edge: a 1-D unique
+            self._cache["edges"] = np.stack([key // n, key % n], -1)
         return self._cache["edges"]
+
+    @property
+    def face_edges(self) -> NDArray[np.int64]:
+        """Each face's three edges (m, 3) as rows of :attr:`edges`."""
+        if "face_edges" not in self._cache:
+            n = max(len(self.vertices), 1)
+            e = np.sort(self.faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+            edges = self.edges
+            key = edges[:, 0] * n + edges[:, 1]
+            self._cache["face_edges"] = np.searchsorted(key, e[:, 0] * n + e[:, 1]).reshape(-1, 3)
+        return self._cache["face_edges"]
+
+    def samples(self, spacing: float) -> tuple[NDArray[np.float64], NDArray[np.int64], float]:
+        """Points on the surface such that every point of it lies within ``cover`` of one:
+        the vertices first (owner -1), then points on a barycentric grid in each face longer
+        than ``spacing`` (owner: the face); returns (points, owners, cover), cover the
+        longest edge left (of a face, or of a face's grid)."""
+        tri = self.triangles
+        length = np.linalg.norm(tri - np.roll(tri, -1, axis=1), axis=2).max(axis=1)
+        parts = np.maximum(np.ceil(length / spacing).astype(np.int64), 1)
+        points, owners = [self.vertices], [np.full(len(self.vertices), -1, dtype=np.int64)]
+        for n in np.unique(parts[parts > 1]):
+            faces = np.flatnonzero(parts == n)
+            i, j = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
+            keep = (i + j <= n) & ~(((i == 0) & (j == 0)) | ((i == n) | (j == n)))
+            u, v = i[keep] / n, j[keep] / n  # barycentric, the corners left out
+            a, b, c = tri[faces, 0], tri[faces, 1], tri[faces, 2]
+            p = (
+                a[:, None]
+                + u[None, :, None] * (b - a)[:, None]
+                + v[None, :, None] * (c - a)[:, None]
+            )
+            points.append(p.reshape(-1, 3))
+            owners.append(np.repeat(faces, len(u)))
+        cover = float((length / parts).max()) if len(length) else 0.0
+        return np.concatenate(points), np.concatenate(owners), cover
 
     def contains(self, points: ArrayLike) -> NDArray[np.bool_]:
         """Whether each point (..., 3) lies inside the solid: the parity of the faces a ray
