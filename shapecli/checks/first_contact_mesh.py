@@ -265,7 +265,10 @@ def first_touch_mesh(
     bound_radius = float(np.linalg.norm(V - centre, axis=1).max())
     grid_tree = cKDTree(P)
     coarse, h_coarse, _ = _grid(surface, tol.FIRST_CONTACT_3D_COARSE)
-    near_bound = e_max + depth + 8.0 * speed * step  # a clearance past it skips 8 steps
+    h_map, coarse_of = cKDTree(coarse).query(P)  # each fine point's nearest coarse point
+    h_map = float(h_map.max())
+    # a clearance past it skips 8 steps
+    near_bound = e_max + depth + max(8.0 * speed * step, h_map)
 
     def screen(t: float, every: bool = False):
         """Whether the solid is entered at t (a grid point in it, a vertex through the
@@ -284,13 +287,15 @@ def first_touch_mesh(
             lb = (float(d.min()) if np.isfinite(d.min()) else near_bound) - e_max - h_coarse
             if lb > 0:
                 return False, lb
-            ball = np.asarray(grid_tree.query_ball_point(c, bound_radius + e_max + depth), int)
+            # a fine point within e_max + depth of the solid has its nearest coarse point
+            # within e_max + depth + h_map of it
+            ball = np.flatnonzero((d <= e_max + depth + h_map)[coarse_of])
         if not ball.size:
             return False, depth - h
         Q = apply(A, P[ball])
         d, _ = tree.query(Q, distance_upper_bound=near_bound)
         least = float(d.min()) if np.isfinite(d.min()) else near_bound
-        clearance = least - e_max - h
+        clearance = min(least - e_max - h, depth - h)
         solid = np.flatnonzero(d <= e_max + depth) if not every else np.arange(len(ball))
         inside = solid.size > 0 and bool(mesh.contains(Q[solid]).any())
         sheet = np.flatnonzero(d <= depth)
