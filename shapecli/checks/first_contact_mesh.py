@@ -246,8 +246,8 @@ def first_touch_mesh(
     V = mesh.vertices
     # the solid's surface as points every point of it lies within e_max of (the vertices,
     # and a grid on each face longer than the finger's grid: a box's six faces)
-    samples, owners, e_max = mesh.samples(max(2.0 * h, _SAMPLE_REL * mesh.size))
-    tree = cKDTree(samples)
+    spacing = max(2.0 * h, _SAMPLE_REL * mesh.size)
+    tree, samples, owners, e_max = mesh.sample_tree(float(f"{spacing:.3g}"))
     lo, hi = mechanism.travel
     ts = np.linspace(lo, hi, grid_size)
     step = float(ts[1] - ts[0])
@@ -263,9 +263,10 @@ def first_touch_mesh(
     rate = 2.0 * speed * slope if speed else math.inf
     centre = 0.5 * (V.min(axis=0) + V.max(axis=0))
     bound_radius = float(np.linalg.norm(V - centre, axis=1).max())
-    grid_tree = cKDTree(P)
+    grid_tree = cKDTree(P, balanced_tree=False)
     coarse, h_coarse, _ = _grid(surface, tol.FIRST_CONTACT_3D_COARSE)
-    h_map, coarse_of = cKDTree(coarse).query(P)  # each fine point's nearest coarse point
+    # each fine point's nearest coarse point
+    h_map, coarse_of = cKDTree(coarse, balanced_tree=False).query(P)
     h_map = float(h_map.max())
     # a clearance past it skips 8 steps
     near_bound = e_max + depth + max(8.0 * speed * step, h_map)
@@ -277,12 +278,12 @@ def first_touch_mesh(
         then the fine grid's."""
         A = _pose(mechanism, t)
         c = _to_finger(A, centre[None])[0]
+        lb = float(grid_tree.query(c)[0]) - h - bound_radius
+        if lb > 0:
+            return False, lb
         if every:  # the open finger: any grid point inside the solid, however deep
             ball = np.arange(len(P))
         else:
-            lb = float(grid_tree.query(c)[0]) - h - bound_radius
-            if lb > 0:
-                return False, lb
             d = tree.query(apply(A, coarse), distance_upper_bound=near_bound)[0]
             lb = (float(d.min()) if np.isfinite(d.min()) else near_bound) - e_max - h_coarse
             if lb > 0:
@@ -379,10 +380,16 @@ def _candidates(mechanism, mesh, P, t: float, radius: float, tree, grid_tree, sa
     ``radius`` of a grid point of the surface, their edges and vertices; the grid points
     within it of a sample."""
     A = _pose(mechanism, t)
-    d, _ = tree.query(apply(A, P), distance_upper_bound=radius)
-    grid_points = np.flatnonzero(np.isfinite(d))
-    ds, _ = grid_tree.query(_to_finger(A, samples), distance_upper_bound=radius)
-    near = np.isfinite(ds)
+    Q = apply(A, P)
+    lo, hi = mesh.bounds
+    grid_points = np.flatnonzero(np.all((Q >= lo - radius) & (Q <= hi + radius), axis=1))
+    d, _ = tree.query(Q[grid_points], distance_upper_bound=radius)
+    grid_points = grid_points[np.isfinite(d)]
+    S = _to_finger(A, samples)
+    near = np.all((S >= P.min(axis=0) - radius) & (S <= P.max(axis=0) + radius), axis=1)
+    rows = np.flatnonzero(near)
+    ds, _ = grid_tree.query(S[rows], distance_upper_bound=radius)
+    near[rows[~np.isfinite(ds)]] = False
     nv = len(mesh.vertices)
     mask = near[:nv]
     faces = np.flatnonzero(mask[mesh.faces].any(axis=1))

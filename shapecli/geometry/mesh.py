@@ -184,6 +184,18 @@ class ObjectMesh:
         cover = float((length / parts).max()) if len(length) else 0.0
         return np.concatenate(points), np.concatenate(owners), cover
 
+    def sample_tree(self, spacing: float):
+        """Cached: :meth:`samples` at ``spacing`` and a k-d tree of them (scipy's cKDTree):
+        (tree, points, owners, cover). A mesh checked by several fingers or grasps builds it
+        once."""
+        key = ("sample_tree", float(spacing))
+        if key not in self._cache:
+            from scipy.spatial import cKDTree  # heavy: imported when a mesh is screened
+
+            points, owners, cover = self.samples(spacing)
+            self._cache[key] = (cKDTree(points, balanced_tree=False), points, owners, cover)
+        return self._cache[key]
+
     def contains(self, points: ArrayLike) -> NDArray[np.bool_]:
         """Whether each point (..., 3) lies inside the solid: the parity of the faces a ray
         from it along +z crosses. The faces are binned by their (x, y) footprint on a square
@@ -252,8 +264,11 @@ class ObjectMesh:
         tri = self.triangles
         lo, hi = tri[:, :, :2].min(axis=1), tri[:, :, :2].max(axis=1)
         span = np.maximum(hi.max(axis=0) - lo.min(axis=0), 1e-300)
-        # about one face a cell: sqrt(area / faces) on a side, at most 1024 cells a side
-        cell = max(float(np.sqrt(span[0] * span[1] / max(len(tri), 1))), float(span.max()) / 1024)
+        # cells 1.5 x sqrt(footprint area / faces) on a side, at most 1024 a side: of
+        # 1-3 measured on a 20k-face sphere, the fewest (point, face) pairs for the build
+        cell = max(
+            1.5 * float(np.sqrt(span[0] * span[1] / max(len(tri), 1))), float(span.max()) / 1024
+        )
         origin = lo.min(axis=0)
         shape = (int(span[0] // cell) + 1, int(span[1] // cell) + 1)
         i0 = np.clip(((lo - origin) // cell).astype(np.int64), 0, np.array(shape) - 1)
