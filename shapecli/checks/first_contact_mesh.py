@@ -10,13 +10,18 @@ the mesh first touch when the least x-gap over the mesh's part above the outline
 reaches zero. Two stages:
 
 1. *screening* on ``FIRST_CONTACT_GRID`` configurations (conservative advancement, as the
-   spheres': a configuration the clearance cannot close is skipped): (a) the mesh vertices
-   near the finger, moved into its frame by A(t)^-1, inside the outline with an x-gap <= 0
-   (a vertex through the sheet), and (b) the surface's grid points, moved into the
-   workspace by A(t), inside the solid (:meth:`ObjectMesh.contains`, ray parity). The
-   first such configuration brackets the touch.
-2. *refinement* by bisection on t to ``FIRST_CONTACT_TOL_REL`` of the travel of the least
-   x-gap over the faces near the sheet at the bracket's end, each face's least found
+   spheres': a configuration the clearance cannot close is skipped; the clearance bounded
+   by the solid's bounding ball, then the surface's coarse grid, then its fine grid,
+   against points covering the solid's surface: its vertices and, on faces longer than
+   the grid's spacing, points on them): entered where (a) a mesh vertex near the finger,
+   moved into its frame by A(t)^-1, lies inside the outline with an x-gap <= 0 (through
+   the sheet), or (b) a grid point of the surface near the solid, moved into the workspace
+   by A(t), lies inside it (:meth:`ObjectMesh.contains`, ray parity). The first such
+   configuration brackets the touch.
+2. *refinement* on t to ``FIRST_CONTACT_TOL_REL`` of the travel (Illinois regula falsi,
+   bisecting where it stalls) of the least x-gap over the faces near the sheet at the
+   bracket's end (those that cannot reach zero within the bracket dropped as it
+   shrinks), each face's least found
    exactly: at its corners, along its edges (Newton in the edge's parameter) and inside it
    where the surface bulges towards it (Newton on F's gradient against the face's slope,
    the face-on touch of ``first_touch_boxes``). A touch the faces cannot account for (the
@@ -346,23 +351,25 @@ def first_touch_mesh(
     else:
         cand = _pruned(cand, gaps, rate * (b - a))
     width = tol.FIRST_CONTACT_TOL_REL * (hi - lo)
-    fa, fb, side = ga[0], gb[0], 0
+    fa, fb, run = ga[0], gb[0], 0  # run: how many probes in a row kept a (< 0) or b (> 0)
     while b - a > width:
-        # Illinois regula falsi (the kept end's gap halved when the same end is kept
-        # twice), the probe kept width / 2 inside the bracket so that the probe next to
-        # the touch also closes it; bisection where the gap jumps (the grid fallback)
-        m = b - fb * (b - a) / (fb - fa) if fb < 0 < fa and np.isfinite(fa) else 0.5 * (a + b)
-        if side == 2:  # the same end kept three times: bisect
-            m, side = 0.5 * (a + b), 0
+        # Illinois regula falsi: the secant's root, the kept end's gap halved when that
+        # end is kept twice in a row, a bisection after three (or where the gap jumps: the
+        # grid fallback); the probe is kept width / 2 inside the bracket so that the probe
+        # next to the touch also closes it
+        smooth = fb < 0 < fa and np.isfinite(fa) and abs(run) < 3
+        m = b - fb * (b - a) / (fb - fa) if smooth else 0.5 * (a + b)
         m = min(max(m, a + 0.5 * width), b - 0.5 * width)
         gm, gaps = gap(m, cand)
         if gm[0] <= 0:
             b, gb, fb = m, gm, gm[0]
-            fa, side = (0.5 * fa, side + 1) if side > 0 else (fa, 1)
+            run = run + 1 if run > 0 else 1
+            fa = 0.5 * fa if run == 2 else fa
         else:
             a, fa = m, gm[0]
-            fb, side = (0.5 * fb, side - 1) if side < 0 else (fb, -1)
-        side = 2 if abs(side) >= 3 else side
+            run = run - 1 if run < 0 else -1
+            fb = 0.5 * fb if run == -2 else fb
+        run = 0 if abs(run) > 3 else run
         cand = _pruned(cand, gaps, rate * (b - a))
     t = 0.5 * (a + b)
     g, _ = gap(t, cand)
