@@ -90,6 +90,17 @@ def _grid(surface, shape: tuple[int, int]) -> tuple[NDArray, float, NDArray]:
     return P.reshape(-1, 3), 0.6 * float(diag.max()), N.reshape(-1, 3)
 
 
+def _sampled_speed(mechanism, P: NDArray, ts: NDArray) -> float:
+    """The surface points' greatest speed per unit of t over the screening's configurations,
+    by differences between neighbours (every 16th point), doubled: for a mechanism that
+    bounds none (:func:`shapecli.checks.screen.point_speed`). Only the screening's depth and
+    the refinement's pruning use it; no configuration is skipped on it."""
+    A = np.asarray(mechanism.pose(ts), dtype=float)
+    X = np.einsum("kij,nj->kni", A[:, :3, :3], P[::16]) + A[:, None, :3, 3]
+    step = np.linalg.norm(np.diff(X, axis=0), axis=2).max(axis=1) / np.abs(np.diff(ts))
+    return 2.0 * float(step.max())
+
+
 def _pose(mechanism, t: float) -> NDArray[np.float64]:
     return np.asarray(mechanism.pose(np.asarray(t, dtype=float)), dtype=float)
 
@@ -256,7 +267,8 @@ def first_touch_mesh(
     lo, hi = mechanism.travel
     ts = np.linspace(lo, hi, grid_size)
     step = float(ts[1] - ts[0])
-    speed = point_speed(mechanism, P) or 0.0
+    bound = point_speed(mechanism, P)  # None: the mechanism gives no bound
+    speed = bound if bound is not None else _sampled_speed(mechanism, P, ts)
     # how deep a point may go between two screened configurations (twice: the vertices'
     # own speed near the sheet is the sheet's, within h)
     depth = 2.0 * speed * step + h
@@ -265,7 +277,7 @@ def first_touch_mesh(
     # surface's greatest, for a point up to the candidates' reach off it) times the
     # greatest |(1, F_y, F_z)|
     slope = float(np.max(1.0 / np.maximum(-normals[:, 0], 1e-12)))
-    rate = 2.0 * speed * slope if speed else math.inf
+    rate = 2.0 * speed * slope
     centre = 0.5 * (V.min(axis=0) + V.max(axis=0))
     bound_radius = float(np.linalg.norm(V - centre, axis=1).max())
     grid_tree = cKDTree(P, balanced_tree=False)
@@ -322,7 +334,7 @@ def first_touch_mesh(
         inside, clearance = screen(float(t))
         return np.array([inside]), np.array([clearance])
 
-    first = first_entries(ts, 1, reach, speed=speed or None)
+    first = first_entries(ts, 1, reach, speed=bound or None)  # no bound: no skipping
     j = int(first[0])
     if j < 0:
         return MeshTouch(math.nan, nan3, nan3, np.full(2, np.nan), "", -1, False)

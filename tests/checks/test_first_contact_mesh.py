@@ -4,6 +4,7 @@ box mesh against first_touch_boxes, a torus (not convex) against the balls along
 circle, an L-shaped union against its two boxes and its convex hull."""
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -160,6 +161,20 @@ def test_an_l_shaped_union_is_touched_when_its_first_part_is(hand):
     hull = ell.convex_hull
     t_hull = first_touch_mesh(mechanism, surface, ObjectMesh(hull.vertices, hull.faces)).t
     assert t_hull <= touch.t + 1e-9
+
+
+def test_a_mechanism_without_a_speed_bound_finds_the_same_touch(hand):
+    """A mechanism known only by its poses (no bound on its points' speed: no
+    configuration skipped, the depth and pruning from sampled speeds) finds the same first
+    touch."""
+    mechanism, surface, objects = hand
+    obj = _spheres(objects, "fingertip")
+    mesh = _icosphere(obj.centres[0], float(obj.radii[0]))
+    plain = SimpleNamespace(pose=mechanism.pose, travel=mechanism.travel)
+    exact = first_touch_mesh(mechanism, surface, mesh)
+    sampled = first_touch_mesh(plain, surface, mesh)
+    assert abs(sampled.t - exact.t) <= 1e-9
+    assert np.allclose(sampled.point, exact.point, atol=1e-6)
 
 
 def test_overlapping_and_never(hand):
