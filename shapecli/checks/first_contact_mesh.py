@@ -121,6 +121,8 @@ def _edge_gaps(surface, p0: NDArray, p1: NDArray):
     """The least x-gap along each segment p0 -> p1 (e, 3) and its parameter s in (0, 1):
     the best of five samples, then Newton on phi(s) = F(y(s), z(s)) - x(s) kept in [0, 1]
     (where phi'' <= 0 the least is at an end, which the vertices hold)."""
+    if not len(p0):
+        return np.zeros(0), np.zeros(0)
     d = p1 - p0
     s_try = np.linspace(0.0, 1.0, 7)[1:-1]
     q = p0[:, None, :] + s_try[None, :, None] * d[:, None, :]
@@ -143,6 +145,8 @@ def _face_gaps(surface, tri: NDArray):
     middle; +inf where F's Hessian there is not positive definite, the point leaves the
     face's (y, z) footprint or the outline (its least is then on an edge). Also the (y, z)
     found."""
+    if not len(tri):
+        return np.zeros(0), np.zeros((0, 2))
     a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
     n = np.cross(b - a, c - a)
     facing = n[:, 0] > 0  # only a face looking towards +x (at the sheet) is met face-on
