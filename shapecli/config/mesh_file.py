@@ -80,7 +80,9 @@ def _repair(mesh, refuse, soup: bool) -> list[str]:
     if not mesh.is_winding_consistent:
         trimesh.repair.fix_winding(mesh)
         repairs.append("made the faces' winding consistent")
-    if mesh.volume < 0:
+    with np.errstate(invalid="ignore", divide="ignore"):  # a flat solid: 0 / 0 centre
+        volume = float(mesh.volume)
+    if volume < 0:
         mesh.invert()
         repairs.append("turned the faces outward (the file's were inward)")
     return repairs

@@ -40,8 +40,8 @@ def _spheres(objects, family):
     return obj
 
 
-def _icosphere(centre, radius) -> ObjectMesh:
-    ico = trimesh.creation.icosphere(subdivisions=4)
+def _icosphere(centre, radius, subdivisions: int = 4) -> ObjectMesh:
+    ico = trimesh.creation.icosphere(subdivisions=subdivisions)
     return ObjectMesh(ico.vertices * radius + centre, ico.faces)
 
 
@@ -50,20 +50,23 @@ def _edge(mesh: ObjectMesh) -> float:
     return float(np.linalg.norm(mesh.vertices[e[:, 0]] - mesh.vertices[e[:, 1]], axis=1).max())
 
 
+@pytest.mark.parametrize("subdivisions", [4, 5])
 @pytest.mark.parametrize("family", ["enveloping", "fingertip"])
-def test_an_icosphere_is_touched_when_its_sphere_is(hand, family):
-    """The icosphere (subdivision 4: 5120 faces, its vertices on the sphere) is inscribed
-    in the sphere: it is touched no earlier, and later by at most its faces' depth below
-    the sphere over the finger's speed (measured: 2e-4 rad at r = 1.5 in). Its contact
-    point is where one of its faces, edges or vertices meets the finger: within an edge
-    length of the sphere's (measured: 0.06 in at r = 1.5 in, 0.006 in at 0.375 in), not
-    the 1e-3 in a smooth sphere would give -- a polyhedron touches at its corners."""
+def test_an_icosphere_is_touched_when_its_sphere_is(hand, family, subdivisions):
+    """The icosphere (subdivision 4: 5120 faces, 5: 20480; its vertices on the sphere) is
+    inscribed in the sphere: it is touched no earlier, and later by at most its faces'
+    depth below the sphere over the finger's speed (measured, subdivision 4: 1.7e-4 rad at
+    most; 5: 3.7e-5). Its contact point is where one of its faces, edges or vertices meets
+    the finger: within an edge length of the sphere's (measured: up to 0.043 r and 0.015
+    r), not 1e-3 of the size as a smooth sphere would give -- a polyhedron touches at its
+    corners, and where the finger nearly conforms to the sphere (the enveloping cradle) a
+    small change of shape moves the touch far along it."""
     mechanism, surface, objects = hand
     obj = _spheres(objects, family)
     for i in (0, len(obj.radii) // 2, len(obj.radii) - 1):
         c, r = obj.centres[i], float(obj.radii[i])
         sphere = first_touch_spheres(mechanism, surface, c[None], np.array([r]))
-        mesh = _icosphere(c, r)
+        mesh = _icosphere(c, r, subdivisions)
         touch = first_touch_mesh(mechanism, surface, mesh)
         assert touch.feature in ("vertex", "edge", "face")
         dt = touch.t - float(sphere.t[0])

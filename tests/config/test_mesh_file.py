@@ -89,17 +89,17 @@ def test_a_missing_file_and_unknown_units_are_refused(tmp_path):
 def test_not_a_mesh_and_no_volume_are_refused(tmp_path):
     text = tmp_path / "notes.stl"
     text.write_text("solid nothing\nendsolid nothing\n")
-    assert "no triangles" in _refusal(text) or "cannot be read" in _refusal(text)
+    assert "holds no triangles" in _refusal(text)
     other = tmp_path / "cube.step"
     other.write_text("ISO-10303-21;")
     assert "not a mesh format" in _refusal(other)
-    # a closed but flat "solid": two triangles back to back
+    # a closed but flat "solid": a tetrahedron with its four corners in one plane
     flat = trimesh.Trimesh(
         [[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]],
-        [[0, 1, 2], [1, 3, 2], [0, 2, 1], [1, 2, 3]],
+        [[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]],
         process=False,
     )
+    assert flat.is_watertight
     path = tmp_path / "flat.ply"
     flat.export(path)
-    message = _refusal(path)
-    assert "no volume" in message or "not a closed surface" in message or "degenerate" in message
+    assert "encloses no volume" in _refusal(path)
