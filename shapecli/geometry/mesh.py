@@ -20,11 +20,12 @@ from numpy.typing import ArrayLike, NDArray
 __all__ = ["ObjectMesh"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ObjectMesh:
     """A closed, outward-wound triangle mesh: ``vertices`` (n, 3) float64, ``faces`` (m, 3)
     int64 (vertex indices, counter-clockwise seen from outside); ``repairs``: what the reader
-    had to repair in the file it came from (empty: nothing)."""
+    had to repair in the file it came from (empty: nothing). Compared and hashed by
+    identity (arrays have no single truth value): :attr:`digest` is its content's key."""
 
     vertices: NDArray[np.float64]
     faces: NDArray[np.int64]

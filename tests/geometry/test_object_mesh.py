@@ -60,6 +60,8 @@ def test_digest_is_the_content():
     b = _of(trimesh.creation.box((1.0, 1.0, 1.0)))
     assert a.digest == b.digest and len(a.digest) == 64
     assert a.moved((1e-12, 0.0, 0.0)).digest != a.digest
+    assert a != b and len({a, b}) == 2  # identity: the digest is the content's key
+    assert not a.vertices.flags.writeable
 
 
 def test_contains_agrees_with_trimesh_on_a_non_convex_solid():
