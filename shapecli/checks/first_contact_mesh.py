@@ -192,7 +192,7 @@ class _Candidates:
 
     verts: NDArray[np.int64]
     edges: NDArray[np.int64]
-    edge_ids: NDArray[np.int64]
+    edge_ids: NDArray[np.int64]  # a * n + b for the edge (a, b), a < b
     faces: NDArray[np.int64]
     grid_points: NDArray[np.int64]
 
@@ -392,6 +392,9 @@ def first_touch_mesh(
     if g[0] > 0:  # the middle still open: the touching end's feature
         g = gb
     _, feature, index, yz = g
+    if feature == "edge":  # its key: the row of ObjectMesh.edges
+        n = len(mesh.vertices)
+        index = mesh.edge_index(index // n, index % n)
     A = _pose(mechanism, t)
     point = apply(A, surface.point(yz[0], yz[1])) if np.all(np.isfinite(yz)) else nan3
     normal = A[:3, :3] @ surface.normal(yz[0], yz[1]) if np.all(np.isfinite(yz)) else nan3
@@ -417,6 +420,10 @@ def _candidates(mechanism, mesh, P, t: float, radius: float, tree, grid_tree, sa
     mask = near[:nv]
     faces = np.flatnonzero(mask[mesh.faces].any(axis=1))
     faces = np.union1d(faces, owners[nv:][near[nv:]])
-    edge_ids = np.unique(mesh.face_edges[faces].ravel())
+    # the faces' edges, each once, by the key a * n + b of its vertices a < b (an edge's
+    # row in ObjectMesh.edges is looked up only for the one that touches)
+    e = np.sort(mesh.faces[faces][:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    keys = np.unique(e[:, 0] * nv + e[:, 1])
+    edges = np.stack([keys // nv, keys % nv], -1)
     verts = np.unique(mesh.faces[faces].ravel())
-    return _Candidates(verts, mesh.edges[edge_ids], edge_ids, faces, grid_points)
+    return _Candidates(verts, edges, keys, faces, grid_points)

@@ -149,16 +149,14 @@ class ObjectMesh:
             self._cache["edges"] = np.stack([key // n, key % n], -1)
         return self._cache["edges"]
 
-    @property
-    def face_edges(self) -> NDArray[np.int64]:
-        """Each face's three edges (m, 3) as rows of :attr:`edges`."""
-        if "face_edges" not in self._cache:
-            n = max(len(self.vertices), 1)
-            e = np.sort(self.faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-            edges = self.edges
-            key = edges[:, 0] * n + edges[:, 1]
-            self._cache["face_edges"] = np.searchsorted(key, e[:, 0] * n + e[:, 1]).reshape(-1, 3)
-        return self._cache["face_edges"]
+    def edge_index(self, a: int, b: int) -> int:
+        """The row of :attr:`edges` holding the edge between vertices a and b (-1: none)."""
+        a, b = min(a, b), max(a, b)
+        e = self.edges
+        n = max(len(self.vertices), 1)
+        key = e[:, 0] * n + e[:, 1]
+        i = int(np.searchsorted(key, a * n + b))
+        return i if i < len(key) and key[i] == a * n + b else -1
 
     def samples(self, spacing: float) -> tuple[NDArray[np.float64], NDArray[np.int64], float]:
         """Points on the surface such that every point of it lies within ``cover`` of one:
