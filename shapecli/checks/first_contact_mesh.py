@@ -13,11 +13,13 @@ reaches zero. Two stages:
    spheres': a configuration the clearance cannot close is skipped; the clearance bounded
    by the solid's bounding ball, then the surface's coarse grid, then its fine grid,
    against points covering the solid's surface: its vertices and, on faces longer than
-   the grid's spacing, points on them): entered where (a) a mesh vertex near the finger,
+   the grid's spacing, points on them): entered where (a) a vertex or sample near the finger,
    moved into its frame by A(t)^-1, lies inside the outline with an x-gap <= 0 (through
    the sheet), or (b) a grid point of the surface near the solid, moved into the workspace
    by A(t), lies inside it (:meth:`ObjectMesh.contains`, ray parity). The first such
-   configuration brackets the touch.
+   configuration brackets the touch. A feature of the solid thinner than the grid's
+   spacing (0.04 in across the MLab finger at the default grid) whose vertices and
+   samples all miss the outline can slip through the screen: pass a finer ``grid``.
 2. *refinement* on t to ``FIRST_CONTACT_TOL_REL`` of the travel (Illinois regula falsi,
    bisecting where it stalls) of the least x-gap over the faces near the sheet at the
    bracket's end (those that cannot reach zero within the bracket dropped as it
@@ -117,26 +119,35 @@ def _x_gap(surface, q: NDArray) -> NDArray:
     return np.where(inside, f - q[:, 0], np.inf)
 
 
-def _edge_gaps(surface, p0: NDArray, p1: NDArray):
-    """The least x-gap along each segment p0 -> p1 (e, 3) and its parameter s in (0, 1):
-    the best of five samples, then Newton on phi(s) = F(y(s), z(s)) - x(s) kept in [0, 1]
-    (where phi'' <= 0 the least is at an end, which the vertices hold)."""
+def _edge_gaps(surface, p0: NDArray, p1: NDArray, piece: float):
+    """The least x-gap along each segment p0 -> p1 (e, 3) and its parameter s in [0, 1].
+    Each segment is cut in pieces of at most ``piece`` (a long edge crossing the outline's
+    rim: its part inside found by one piece or another); on each piece the best of five
+    samples, then Newton on phi(s) = F(y(s), z(s)) - x(s) kept in the piece (where phi''
+    <= 0 the least is at an end, which the vertices or the neighbouring piece hold)."""
     if not len(p0):
         return np.zeros(0), np.zeros(0)
-    d = p1 - p0
-    s_try = np.linspace(0.0, 1.0, 7)[1:-1]
-    q = p0[:, None, :] + s_try[None, :, None] * d[:, None, :]
-    g = _x_gap(surface, q.reshape(-1, 3)).reshape(len(p0), -1)
-    s = s_try[np.argmin(g, axis=1)]
+    parts = np.maximum(np.ceil(np.linalg.norm(p1 - p0, axis=1) / piece), 1).astype(np.int64)
+    owner = np.repeat(np.arange(len(p0)), parts)
+    k = np.arange(parts.sum()) - np.repeat(np.cumsum(parts) - parts, parts)
+    lo, hi = k / parts[owner], (k + 1) / parts[owner]  # each piece's range of s
+    a, d = p0[owner], (p1 - p0)[owner]
+    s_try = lo[:, None] + (hi - lo)[:, None] * np.linspace(0.0, 1.0, 7)[None, 1:-1]
+    q = a[:, None, :] + s_try[:, :, None] * d[:, None, :]
+    g = _x_gap(surface, q.reshape(-1, 3)).reshape(len(a), -1)
+    s = s_try[np.arange(len(a)), np.argmin(g, axis=1)]
     for _ in range(_NEWTON_STEPS):
-        y, z = p0[:, 1] + s * d[:, 1], p0[:, 2] + s * d[:, 2]
+        y, z = a[:, 1] + s * d[:, 1], a[:, 2] + s * d[:, 2]
         _, fy, fz, fyy, fyz, fzz = surface.jet(y, z)
         g1 = fy * d[:, 1] + fz * d[:, 2] - d[:, 0]
         g2 = fyy * d[:, 1] ** 2 + 2.0 * fyz * d[:, 1] * d[:, 2] + fzz * d[:, 2] ** 2
         step = np.where(g2 > 0, g1 / np.where(g2 > 0, g2, 1.0), 0.0)
-        s = np.clip(s - step, 0.0, 1.0)
-    q = p0 + s[:, None] * d
-    return _x_gap(surface, q), s
+        s = np.clip(s - step, lo, hi)
+    g = _x_gap(surface, a + s[:, None] * d)
+    # each segment's least over its pieces (the first of equal ones)
+    order = np.lexsort((g, owner))
+    first = order[np.searchsorted(owner[order], np.arange(len(p0)))]
+    return g[first], s[first]
 
 
 def _face_gaps(surface, tri: NDArray):
@@ -197,7 +208,7 @@ class _Candidates:
     grid_points: NDArray[np.int64]
 
 
-def _feature_gaps(mechanism, surface, mesh: ObjectMesh, cand: _Candidates, t: float):
+def _feature_gaps(mechanism, surface, mesh: ObjectMesh, cand: _Candidates, t: float, piece):
     """The x-gaps at t of the candidate vertices, edges and faces: each kind's (gaps, the
     (y, z) of its least)."""
     A = _pose(mechanism, t)
@@ -205,7 +216,7 @@ def _feature_gaps(mechanism, surface, mesh: ObjectMesh, cand: _Candidates, t: fl
     q = _to_finger(A, V[cand.verts])
     out = {"vertex": (_x_gap(surface, q), q[:, 1:])}
     p0, p1 = _to_finger(A, V[cand.edges[:, 0]]), _to_finger(A, V[cand.edges[:, 1]])
-    g, s = _edge_gaps(surface, p0, p1)
+    g, s = _edge_gaps(surface, p0, p1, piece)
     out["edge"] = (g, (p0 + s[:, None] * (p1 - p0))[:, 1:])
     tri = _to_finger(A, V[mesh.faces[cand.faces]].reshape(-1, 3)).reshape(-1, 3, 3)
     out["face"] = _face_gaps(surface, tri)
@@ -253,7 +264,7 @@ def first_touch_mesh(
     mechanism,
     surface,
     mesh: ObjectMesh,
-    grid: tuple[int, int] = (41, 241),
+    grid: tuple[int, int] = (21, 121),
     grid_size: int = tol.FIRST_CONTACT_GRID,
 ) -> MeshTouch:
     """First touch of the closing finger's working surface with a closed mesh (in the
@@ -305,7 +316,12 @@ def first_touch_mesh(
         if every:  # the open finger: any grid point inside the solid, however deep
             ball = np.arange(len(P))
         else:
-            d = tree.query(apply(A, coarse), distance_upper_bound=near_bound)[0]
+            # only coarse points within the ball grown by near_bound can be nearer
+            d = np.full(len(coarse), np.inf)
+            sel = np.flatnonzero(
+                np.sum((coarse - c) ** 2, axis=1) <= (bound_radius + near_bound) ** 2
+            )
+            d[sel] = tree.query(apply(A, coarse[sel]), distance_upper_bound=near_bound)[0]
             lb = (float(d.min()) if np.isfinite(d.min()) else near_bound) - e_max - h_coarse
             if lb > 0:
                 return False, lb
@@ -322,11 +338,11 @@ def first_touch_mesh(
         inside = solid.size > 0 and bool(mesh.contains(Q[solid]).any())
         sheet = np.flatnonzero(d <= depth)
         if not inside and sheet.size:
+            # the solid's samples (vertices, points on its long faces) near the sheet
             lists = tree.query_ball_point(Q[sheet], depth)
-            verts = np.unique(np.fromiter(chain.from_iterable(lists), dtype=np.int64))
-            verts = verts[verts < len(V)]
-            if verts.size:
-                inside = bool((_x_gap(surface, _to_finger(A, V[verts])) <= 0).any())
+            near = np.unique(np.fromiter(chain.from_iterable(lists), dtype=np.int64))
+            if near.size:
+                inside = bool((_x_gap(surface, _to_finger(A, samples[near])) <= 0).any())
         return inside, clearance
 
     overlapping = screen(ts[0], every=True)[0]
@@ -345,7 +361,7 @@ def first_touch_mesh(
     cand = _candidates(mechanism, mesh, P, ts[j], e_max + depth, tree, grid_tree, samples, owners)
 
     def gap(t: float, cand: _Candidates):
-        gaps = _feature_gaps(mechanism, surface, mesh, cand, t)
+        gaps = _feature_gaps(mechanism, surface, mesh, cand, t, 2.0 * h)
         best = _least(cand, gaps)
         if best[0] > 0:
             best = _grid_entry(mechanism, mesh, cand, P, t) or best

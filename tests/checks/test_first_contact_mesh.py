@@ -166,6 +166,29 @@ def test_an_l_shaped_union_is_touched_when_its_first_part_is(hand):
     assert t_hull <= touch.t + 1e-9
 
 
+def test_a_thin_plate_met_edge_on_is_found_on_any_grid(hand):
+    """A plate 0.02 in thick (half the default grid's spacing across the finger), edge-on
+    to the closing finger and longer than its outline, so that no corner of it is ever
+    over the finger: its samples find it on the default grid and on a finer one, at the
+    same t (its long edge, by Newton on the pieces inside the outline), and a brute-force
+    sweep of points every 0.02 in on its end face agrees (later by at most a step of the
+    sweep and the samples' spacing's sag)."""
+    mechanism, surface, _ = hand
+    box = trimesh.creation.box(extents=(2.0, 0.02, 6.0))
+    box.apply_translation((0.3, 0.013, 2.0))
+    mesh = ObjectMesh(box.vertices, box.faces)
+    coarse = first_touch_mesh(mechanism, surface, mesh)
+    fine = first_touch_mesh(mechanism, surface, mesh, grid=(41, 241))
+    assert coarse.feature == "edge" and np.isfinite(coarse.t)
+    assert abs(coarse.t - fine.t) <= 1e-9
+    assert coarse.point[0] == pytest.approx(1.3, abs=1e-6)  # on the end face's edge
+    end = mesh.samples(0.02)[0]
+    end = end[end[:, 0] > 1.3 - 1e-9]
+    step = 1e-4
+    swept = _swept(mechanism, surface, end, coarse.t + 0.0029, 0.003, 61)
+    assert coarse.t - 1e-9 <= swept <= coarse.t + step + 1e-4
+
+
 def test_a_mechanism_without_a_speed_bound_finds_the_same_touch(hand):
     """A mechanism known only by its poses (no bound on its points' speed: no
     configuration skipped, the depth and pruning from sampled speeds) finds the same first
