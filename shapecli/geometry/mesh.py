@@ -159,28 +159,52 @@ class ObjectMesh:
         return i if i < len(key) and key[i] == a * n + b else -1
 
     def samples(self, spacing: float) -> tuple[NDArray[np.float64], NDArray[np.int64], float]:
-        """Points on the surface such that every point of it lies within ``cover`` of one:
-        the vertices first (owner -1), then points on a barycentric grid in each face longer
-        than ``spacing`` (owner: the face); returns (points, owners, cover), cover the
-        longest edge left (of a face, or of a face's grid)."""
+        """Points on the surface such that every point of it lies within ``cover`` (<=
+        ``spacing``, or the longest edge where none is longer) of one: the vertices first
+        (owner -1); points every ``spacing`` or less along each longer edge (twice, owned by
+        each of its two faces); and inside each longer face too wide for its edges' points
+        to cover (inradius over spacing / 2), the corners of its pieces after halving their
+        longest edges until none is longer than ``spacing`` (owner: the face). A sliver
+        (CAD's long thin faces) gets its edges' points only, not a grid."""
         tri = self.triangles
-        length = np.linalg.norm(tri - np.roll(tri, -1, axis=1), axis=2).max(axis=1)
-        parts = np.maximum(np.ceil(length / spacing).astype(np.int64), 1)
+        length = np.linalg.norm(tri - np.roll(tri, -1, axis=1), axis=2)
+        long_ = length.max(axis=1) > spacing
+        cover = float(length[~long_].max(initial=0.0))
         points, owners = [self.vertices], [np.full(len(self.vertices), -1, dtype=np.int64)]
-        for n in np.unique(parts[parts > 1]):
-            faces = np.flatnonzero(parts == n)
-            i, j = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
-            keep = (i + j <= n) & ~(((i == 0) & (j == 0)) | ((i == n) | (j == n)))
-            u, v = i[keep] / n, j[keep] / n  # barycentric, the corners left out
-            a, b, c = tri[faces, 0], tri[faces, 1], tri[faces, 2]
-            p = (
-                a[:, None]
-                + u[None, :, None] * (b - a)[:, None]
-                + v[None, :, None] * (c - a)[:, None]
+        # along the long edges: each face's own copy, so that each face owns its points
+        f, k = np.nonzero(length > spacing)
+        if f.size:
+            parts = np.ceil(length[f, k] / spacing).astype(np.int64)
+            owner = np.repeat(f, parts - 1)
+            j = np.arange((parts - 1).sum()) - np.repeat(
+                np.cumsum(parts - 1) - (parts - 1), parts - 1
             )
-            points.append(p.reshape(-1, 3))
-            owners.append(np.repeat(faces, len(u)))
-        cover = float((length / parts).max()) if len(length) else 0.0
+            u = (j + 1) / np.repeat(parts, parts - 1)
+            a, b = tri[f, k], tri[f, (k + 1) % 3]
+            rep = np.repeat(np.arange(f.size), parts - 1)
+            points.append(a[rep] + u[:, None] * (b - a)[rep])
+            owners.append(owner)
+            cover = max(cover, 0.5 * float((length[f, k] / parts).max()))
+        # inside the long faces too wide for that
+        area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+        inradius = 2.0 * area / np.maximum(length.sum(axis=1), 1e-300)
+        wide = long_ & (inradius > 0.5 * spacing)
+        cover = max(cover, float((inradius[long_ & ~wide] + 0.5 * spacing).max(initial=0.0)))
+        T, owner = tri[wide], np.flatnonzero(wide)
+        while len(T):
+            e = np.linalg.norm(T - np.roll(T, -1, axis=1), axis=2)  # edge k: corner k -> k + 1
+            done = e.max(axis=1) <= spacing
+            if done.any():
+                points.append(T[done].reshape(-1, 3))
+                owners.append(np.repeat(owner[done], 3))
+                cover = max(cover, float(e[done].max()))
+            T, owner, e = T[~done], owner[~done], e[~done]
+            j = np.argmax(e, axis=1)
+            rows = np.arange(len(T))
+            a, b, c = T[rows, j], T[rows, (j + 1) % 3], T[rows, (j + 2) % 3]
+            m = 0.5 * (a + b)
+            T = np.concatenate([np.stack([a, m, c], 1), np.stack([m, b, c], 1)])
+            owner = np.concatenate([owner, owner])
         return np.concatenate(points), np.concatenate(owners), cover
 
     def sample_tree(self, spacing: float):
