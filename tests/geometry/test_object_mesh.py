@@ -111,3 +111,17 @@ def test_samples_cover_the_faces():
     on = trimesh.sample.sample_surface(trimesh.creation.box((1.0, 1.0, 1.0)), 500, seed=rng)[0]
     d = np.linalg.norm(on[:, None] - points[None], axis=2).min(axis=1)
     assert d.max() <= cover
+
+
+def test_samples_of_slivers_are_rows_not_grids():
+    """A long thin cylinder's side is slivers (CAD's faces): its samples run along their
+    edges (a few per face), and still cover the surface."""
+    from scipy.spatial import cKDTree
+
+    tube = trimesh.creation.cylinder(radius=1.0, height=50.0, sections=400)
+    mesh = _of(tube)
+    points, _, cover = mesh.samples(1.0)
+    assert cover <= 1.0
+    assert len(points) < 200 * len(mesh.faces)
+    on = trimesh.sample.sample_surface(tube, 5000, seed=0)[0]
+    assert cKDTree(points).query(on)[0].max() <= cover
