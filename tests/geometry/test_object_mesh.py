@@ -109,8 +109,9 @@ def test_samples_cover_the_faces():
     assert np.all(owners[: len(box.vertices)] == -1) and owners.max() == len(box.faces) - 1
     rng = np.random.default_rng(1)
     on = trimesh.sample.sample_surface(trimesh.creation.box((1.0, 1.0, 1.0)), 500, seed=rng)[0]
-    d = np.linalg.norm(on[:, None] - points[None], axis=2).min(axis=1)
-    assert d.max() <= cover
+    from scipy.spatial import cKDTree
+
+    assert cKDTree(points).query(on)[0].max() <= cover
 
 
 def test_samples_of_slivers_are_rows_not_grids():
