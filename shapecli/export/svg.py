@@ -6,8 +6,10 @@ annotations' font sizes (at least ``MIN_FONT``, 1 mm) are many user units (librs
 text out at the user unit's size and garbles fonts far below it). The drawing is one group
 per part whose transform scales it to the viewBox and flips y (SVG's y points down), so the
 path coordinates are the part's own workspace coordinates in its unit. The outline is one
-path with ``fill-rule="evenodd"`` (holes cut); the working (contact) edge is a separate,
-differently coloured path; the joint centre is a small cross. Coordinates keep
+path (the outer contour from the working edge's end round to its start, the holes
+closed); the working (contact) edge is a separate, differently coloured path, so every
+stretch of the contour is drawn once, as a cutter cuts it; the joint centre is a small
+cross. Coordinates keep
 ``SVG_DECIMALS`` decimals (1e-7 units, inside the 1e-6 round-trip bar). Annotation labels
 are placed clear of the outline and of each other (:mod:`shapecli.export.labels`), the
 sheet grown to hold them.
@@ -17,6 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from shapecli.export.dxf import contour_split
 from shapecli.export.labels import Occupancy, place
 
 __all__ = ["FONT_FAMILY", "MIN_FONT", "SVG_DECIMALS", "USER_UNITS", "to_svg", "to_svg_assembly"]
@@ -100,7 +103,16 @@ def to_svg_assembly(parts, name: str, units: str, annotations=(), what="assembly
     ]
     for group, part in parts:
         prefix = "" if len(parts) == 1 else f"{group}-"
-        outline = " ".join("M " + " L ".join(xy(p) for p in poly) + " Z" for poly in part.polygons)
+        # every stretch of the contour drawn once (a cutter cuts each stroke): the outer
+        # contour's rest beside the working edge, the holes closed
+        outer, rest = (-1, None)
+        if len(part.working_edge) >= 2:
+            outer, rest = contour_split(part.polygons, part.working_edge)
+        closed = [poly for k, poly in enumerate(part.polygons) if k != outer]
+        outline = " ".join(
+            ([] if rest is None else ["M " + " L ".join(xy(p) for p in rest)])
+            + ["M " + " L ".join(xy(p) for p in poly) + " Z" for poly in closed]
+        )
         lines += [
             f'  <g id="{group}" {transform}>',
             f'  <path id="{prefix}outline" d="{outline}" fill="none" fill-rule="evenodd" '
