@@ -16,6 +16,7 @@ from itertools import pairwise
 import numpy as np
 from numpy.typing import NDArray
 
+from shapecli.geometry.polygon import centroid
 from shapecli.targets.hand_frame import strip_of
 from shapecli.targets.objects import ObjectInstance
 
@@ -210,12 +211,14 @@ class HandRecord:
 class ContactRecord:
     """One object's first-contact check as the file records it (planar or hand): which
     object (its target or grasp, family, finger, shape), the plan, the contact found
-    (``t`` NaN when never touched) and the verdict. Fields a kind lacks are None."""
+    (``t`` NaN when never touched) and the verdict. Fields a kind lacks are None; an
+    outline's ``vertices`` (N, 2, the workspace) are its target row's, its ``center``
+    their area centroid."""
 
     index: int
     family: str
     finger: int
-    kind: str  # disk, crack (planar: from the target's object), sphere, cylinder, prism
+    kind: str  # disk, crack, outline (planar: the target's object), sphere, cylinder, prism
     target: str  # the planar target's name, or the hand's grasp
     sampled: bool
     ok: bool
@@ -231,6 +234,7 @@ class ContactRecord:
     planned_normal: NDArray[np.float64] | None
     finger0_t_deg: float | None  # a pinch: where finger 0 first touches the prism
     spec: Mapping
+    vertices: NDArray[np.float64] | None = None  # an outline's polygon (N, 2)
 
     @property
     def strip(self) -> str:
@@ -257,6 +261,10 @@ def _contact(index: int, row: Mapping, shape: Mapping | None) -> ContactRecord:
         t = math.radians(row["t_deg"]) if row.get("t_deg") is not None else math.nan
     radius, side = source.get("radius"), source.get("side")
     finger0 = row.get("finger0")
+    vertices = _vec(source.get("vertices"))
+    center = _vec(source.get("center"))
+    if center is None and vertices is not None:
+        center = centroid(vertices)
     return ContactRecord(
         index=index,
         family=str(row.get("family", "")),
@@ -267,7 +275,7 @@ def _contact(index: int, row: Mapping, shape: Mapping | None) -> ContactRecord:
         ok=bool(row.get("ok")),
         t=t,
         t_deg=_num(row.get("t_deg")),
-        center=_vec(source.get("center")),
+        center=center,
         radius=None if radius is None else float(radius),
         side=None if side is None else float(side),
         axis=_vec(source.get("axis")),
@@ -277,6 +285,7 @@ def _contact(index: int, row: Mapping, shape: Mapping | None) -> ContactRecord:
         planned_normal=_vec(row.get("planned_normal")),
         finger0_t_deg=None if not finger0 else _num(finger0.get("t_deg")),
         spec=frozen_spec(row),
+        vertices=vertices,
     )
 
 

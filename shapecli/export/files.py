@@ -125,7 +125,8 @@ def export_files(
 
 def closed_scene(design: DesignFile, meshes: list, index: int, scale: float, thickness: float):
     """The scene's meshes with finger 0 (and its mirror image) turned to the first contact
-    of object ``index`` and the object added (a disk as a cylinder as thick as the part)."""
+    of object ``index`` and the object added (a disk as a cylinder as thick as the part,
+    an outline as its polygon extruded as thick)."""
     import trimesh
 
     contact = first_contact_of(design, index)
@@ -155,7 +156,26 @@ def closed_scene(design: DesignFile, meshes: list, index: int, scale: float, thi
         disk = trimesh.creation.cylinder(radius=contact.radius * scale, height=thickness)
         disk.apply_translation([*(contact.center * scale), 0.5 * thickness])
         out.append(("object", disk))
+    elif contact.kind == "outline" and contact.vertices is not None:
+        out.append(("object", _extruded(contact.vertices * scale, thickness)))
     return out
+
+
+def _extruded(vertices, thickness: float):
+    """A polygon (N, 2; either orientation) extruded from z = 0 to ``thickness``, as a
+    trimesh (its corners exactly the polygon's)."""
+    import manifold3d
+    import trimesh
+
+    v = np.asarray(vertices, dtype=float)
+    section = manifold3d.CrossSection([v.tolist()], manifold3d.FillRule.EvenOdd)
+    mesh = manifold3d.Manifold.extrude(section, thickness).to_mesh()
+    points = np.asarray(mesh.vert_properties[:, :3], dtype=float)
+    # manifold3d keeps float32: each corner back to the polygon's float64 one
+    nearest = np.argmin(np.linalg.norm(points[:, None, :2] - v[None], axis=2), axis=1)
+    points[:, :2] = v[nearest]
+    points[:, 2] = np.where(points[:, 2] > 0.5 * thickness, thickness, 0.0)
+    return trimesh.Trimesh(points, np.asarray(mesh.tri_verts, dtype=np.int64), process=False)
 
 
 def export_bytes(

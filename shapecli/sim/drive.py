@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from shapecli import tolerances as tol
 from shapecli.sim.world import FINGER_RGBA, SimSettings, contact_params, limit_params
 
 __all__ = [
@@ -145,8 +146,9 @@ def approach(
     """Put ``joints`` (the fingers', the motor's shaft) at ``APPROACH_SHARE`` of the travel
     (task units; ``scale``: the joints' units per task unit) short of the first
     configuration at which a finger (a body of ``fingers``) touches ``geom`` (scanned
-    from the travel's start in steps of a quarter of that), at the travel's start at the
-    earliest and where no finger ever touches it; returns it."""
+    from the travel's start in steps of a quarter of that, and at the travel's end), at
+    the travel's start at the earliest and where no finger ever touches it; returns
+    it."""
     import mujoco
 
     lo, hi = travel
@@ -168,6 +170,10 @@ def approach(
     t = lo
     while t < hi and not touching(t):
         t += 0.25 * back
+    # first touched between the last step and the travel's end, or at its very end (a
+    # contact planned at the stop: looked for a hair past it, SIM_REACH_REL)
+    if t >= hi and touching(hi + tol.SIM_REACH_REL * (hi - lo)):
+        t = hi - tol.SIM_REACH_REL * (hi - lo)
     start = max(lo, t - back) if t < hi else lo
     touching(start)
     mujoco.mj_forward(model, data)

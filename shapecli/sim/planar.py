@@ -43,6 +43,7 @@ from shapecli.sim.drive import (
     set_inertial,
     solid_inertial,
 )
+from shapecli.sim.outline import add_outline_object, object_rotation, outline_item
 from shapecli.sim.protocol import (
     Grasp,
     GraspRun,
@@ -180,21 +181,27 @@ def _without_slivers(pieces: list, size: float) -> list:
 
 
 def planar_objects(design: DesignFile | dict, which: str = "sampled") -> list[dict]:
-    """The design's disks to simulate, one per object (finger 0's record, with finger 1's
-    planned contact beside it): ``sampled`` or ``all``."""
+    """The design's disks and outlines to simulate, one per object (finger 0's record,
+    with finger 1's planned contact beside it): ``sampled`` or ``all``. An outline's item
+    is :func:`~shapecli.sim.outline.outline_item`'s."""
 
     def key(o):
+        if o.shape.type == "outline":
+            return "outline", o.shape.vertices.tobytes()
         return tuple(o.shape.center.tolist()), o.shape.radius
 
     out = []
     for target in as_design_file(design).targets:
-        rows = [o for o in target.objects if o.shape.type == "disk"]
+        rows = [o for o in target.objects if o.shape.type in ("disk", "outline")]
         mates = {key(o): o for o in rows if o.finger == 1}
         for o in rows:
             if o.finger != 0 or (which == "sampled" and not o.sampled):
                 continue
             mate = mates.get(key(o))
             planned = [o.planned_point] + ([mate.planned_point] if mate else [])
+            if o.shape.type == "outline":
+                out.append(outline_item(target.name, o.shape, planned))
+                continue
             out.append(
                 {
                     "target": target.name,
@@ -292,12 +299,15 @@ def finger_origin(gripper: PlanarGripper, sign: float) -> np.ndarray:
 
 def _with_disk(spec, gripper: PlanarGripper, disk: dict | None, settings: SimSettings):
     """``spec`` with the disk free at its centre (as thick as ``OBJECT_THICKNESS`` of the
-    plate, centred on it)."""
+    plate, centred on it), or an outline (``vertices``:
+    :func:`~shapecli.sim.outline.add_outline_object`) free at its centroid."""
     import mujoco
 
     if disk is None:
         return spec
     s, th = gripper.metres, gripper.thickness * gripper.metres
+    if disk.get("vertices") is not None:
+        return add_outline_object(spec, disk, s, th, OBJECT_THICKNESS, settings)
     cx, cy = (float(v) for v in disk["center"])
     obj = spec.worldbody.add_body(name="object", pos=[cx * s, cy * s, 0.5 * th])
     obj.add_freejoint()
@@ -351,8 +361,9 @@ def planned_error(found, planned, radius: float, metres: float, every: bool = Tr
 def simulate_object(
     gripper: PlanarGripper, disk: dict, settings: SimSettings, watch=None
 ) -> GraspRun:
-    """Close the gripper on one disk, compare the settled contacts with the plan, then
-    hold it under gravity in six directions (``watch``: told every step, a video)."""
+    """Close the gripper on one disk (or outline), compare the settled contacts with the
+    plan (an outline's in its own frame, however it turned), then hold it under gravity
+    in six directions and push it (``watch``: told every step, a video)."""
     import mujoco
 
     s = gripper.metres
@@ -393,9 +404,13 @@ def simulate_object(
     centre = data.xpos[obj_body][:2] / s
     run.settled_offset = offset_from_plan(centre, disk["center"], r)
     found = [None if p is None else p / s for p in settled]
+    outline = disk.get("vertices") is not None
+    turn = object_rotation(data, obj_body, placed) if outline else None
     run.settled_contact_error_object = object_frame_error(
-        found, centre, disk["planned"], disk["center"], r
+        found, centre, disk["planned"], disk["center"], r, turn=turn
     )
+    if outline:
+        run.shape = f"outline {disk.get('label') or 'polygon'}, size"
     if not closed:
         return run
     model.opt.gravity[:] = 0.0

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.sim.outline import turned_outline
 from shapecli.sim.world import SimSettings
 
 __all__ = [
@@ -226,9 +227,13 @@ def placed_object(obj: dict, settings: SimSettings) -> dict:
     """The object where the simulation puts it: its planned centre, moved along x by the
     settings' ``offset`` (a share of its radius: a placement error) and, for a spatial
     object, turned about the palm's normal (z) through its centre by ``turn_deg`` (its
-    axis, or a prism's axes; a sphere and an upright cylinder look the same)."""
+    axis, or a prism's axes; a sphere and an upright cylinder look the same). A planar
+    outline (``vertices``) is moved by ``offset`` x its size and its vertices turned about
+    its centroid by ``turn_deg`` (:func:`~shapecli.sim.outline.turned_outline`)."""
     if not settings.offset and not settings.turn_deg:
         return obj
+    if obj.get("vertices") is not None:
+        return turned_outline(obj, settings.offset * float(obj["radius"]), settings.turn_deg)
     placed = dict(obj)
     centre = np.asarray(obj["center"], dtype=float).copy()
     centre[0] += settings.offset * float(obj["radius"])
@@ -242,15 +247,23 @@ def placed_object(obj: dict, settings: SimSettings) -> dict:
     return placed
 
 
-def object_frame_error(points, centre, planned, planned_centre, radius: float, axis=None):
+def object_frame_error(
+    points, centre, planned, planned_centre, radius: float, axis=None, turn=None
+):
     """The largest distance (a share of ``radius``) between where each finger touches the
     object, seen from its centre, and where the plan touches it, seen from the planned
-    centre (along a cylinder's ``axis`` not counted); NaN when a finger does not touch."""
+    centre (along a cylinder's ``axis`` not counted); NaN when a finger does not touch.
+    ``turn``: the object's rotation from the planned object's frame (an outline that
+    turned in the grasp): each found contact is turned back by it, into the object's own
+    frame (None: the object's turn is not counted, a disk's)."""
     if not points or any(p is None for p in points):
         return math.nan
     worst = 0.0
     for p, q in zip(points, planned, strict=False):
-        off = (np.asarray(p) - np.asarray(centre)) - (np.asarray(q) - np.asarray(planned_centre))
+        seen = np.asarray(p) - np.asarray(centre)
+        if turn is not None:
+            seen = np.asarray(turn, dtype=float).T @ seen
+        off = seen - (np.asarray(q) - np.asarray(planned_centre))
         worst = max(worst, across(off, axis) / radius)
     return worst
 

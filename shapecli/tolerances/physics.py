@@ -7,6 +7,7 @@ __all__ = [
     "SIM_MOVED_REL",
     "SIM_PIECE_AREA_REL",
     "SIM_PLACED_OVERLAP_REL",
+    "SIM_REACH_REL",
     "SIM_SETTLED_REL",
     "SIM_SETTLE_CHUNK_S",
     "SIM_SETTLE_MAX",
@@ -44,3 +45,11 @@ SIM_PLACED_OVERLAP_REL = 0.02
 # too small) and it could carry no contact. The shipped fingers' smallest real pieces are
 # 7e-6 of it; the one sliver seen (a revolute stability finger's) 4e-9.
 SIM_PIECE_AREA_REL = 1e-7
+
+# A grasp's fingers start just short of where they first touch the object
+# (shapecli.sim.drive.approach); a contact planned at the travel's very end (a target
+# whose first object is met at the stop: tasks/outline_gripper's smallest nut) is looked
+# for 1e-6 of the travel past it: MuJoCo makes no contact between geoms that only touch
+# (its margin is 0) and the kinematic touch there is ~1e-10 of the travel deep, while
+# 1e-6 of it sinks a finger ~1e-7 m (a 50 mm lever), far below the settled penetration.
+SIM_REACH_REL = 1e-6
