@@ -1,6 +1,8 @@
 """The physics check's picture (`shapecli simulate`): per target,
-each object's settled contact error and how many of its tests held, against its size.
-Drawn from simulation.json's rows alone."""
+each object's settled contact error and how many of its tests held, against its size
+(a disk's radius; an outline's size, its farthest vertex from its centroid), and for a
+design of outline objects the user's outline at its planned grasp, with the planned and
+the settled contacts. Drawn from simulation.json's rows alone."""
 
 from __future__ import annotations
 
@@ -19,7 +21,12 @@ def simulation_figure(result: dict, units: str) -> bytes:
 
     plt = pyplot()
     rows = [r for r in result["objects"] if r.get("radius") is not None]
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
+    outlines = [r for r in rows if r.get("outline") is not None]
+    if outlines:
+        fig, (left, right, grasp) = plt.subplots(1, 3, figsize=(15, 4))
+        _outline_panel(grasp, outlines, units)
+    else:
+        fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
     targets = list(dict.fromkeys(r["target"] for r in rows))
     for k, target in enumerate(targets):
         mine = [r for r in rows if r["target"] == target]
@@ -48,10 +55,11 @@ def simulation_figure(result: dict, units: str) -> bytes:
                 label=f"{target}: settled centre off plan",
             )
     left.axhline(2.0, color="0.5", lw=0.8, ls="--")
-    left.set_xlabel(f"object radius ({units})")
-    left.set_ylabel("settled contact error (% of radius)")
+    size = "size" if outlines else "radius"
+    left.set_xlabel(f"object {size} ({units})")
+    left.set_ylabel(f"settled contact error (% of {size})")
     left.set_title("where the grasp settles (dashed: 2 %)", fontsize=10)
-    right.set_xlabel(f"object radius ({units})")
+    right.set_xlabel(f"object {size} ({units})")
     right.set_ylabel("tests held (of gravity x 6 + pushes)")
     right.set_title("which grasps hold", fontsize=10)
     most = max((len(r["gravity"]) + len(r["pushes"]) for r in rows), default=10) or 10
@@ -86,3 +94,29 @@ def _contact_error(row: dict):
 def _held(row: dict) -> int:
     tests = [*row["gravity"].values(), *row["pushes"].values()]
     return sum(bool(t["held"]) for t in tests)
+
+
+def _outline_panel(ax, rows: list[dict], units: str) -> None:
+    """One outline object at its planned grasp (the first not held in every test, else
+    the one settled farthest from the plan): its polygon, the planned contacts (crosses)
+    and the settled ones (dots)."""
+    import matplotlib.patches as mpatches
+
+    failed = [r for r in rows if not r["success"]]
+    row = failed[0] if failed else max(rows, key=lambda r: _contact_error(r) or 0.0)
+    verts = [list(map(float, v)) for v in row["outline"]["vertices"]]
+    ax.add_patch(mpatches.Polygon(verts, fc="0.85", ec="0.3", lw=1.2, label=row["object"]))
+    for k, p in enumerate(row["outline"]["planned"]):
+        ax.plot(*p, "x", color="k", ms=8, mew=1.5, label="planned contact" if k == 0 else None)
+    settled = [p for p in row["settled_contacts"] if p is not None]
+    for k, p in enumerate(settled):
+        ax.plot(*p, "o", color="C3", ms=5, label="settled contact" if k == 0 else None)
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.margins(0.25)
+    ax.set_xlabel(f"x ({units})")
+    ax.set_ylabel(f"y ({units})")
+    verdict = "held" if row["success"] else "not held in every test"
+    ax.set_title(f"the outline at its planned grasp ({verdict})", fontsize=10)
+    ax.grid(True, alpha=0.25)
+    ax.legend(fontsize=7, loc="best")

@@ -411,6 +411,7 @@ def simulate_object(
     )
     if outline:
         run.shape = f"outline {disk.get('label') or 'polygon'}, size"
+        run.outline = {"vertices": disk["vertices"], "planned": disk["planned"]}
     if not closed:
         return run
     model.opt.gravity[:] = 0.0

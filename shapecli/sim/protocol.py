@@ -68,6 +68,8 @@ class GraspRun:
     settled_contact_error_object: float = math.nan
     # where placed the object overlaps a body (its name and depth, task units): not simulated
     placed_overlap: tuple | None = None
+    # an outline object: its vertices and the planned contacts (task units, W), drawn
+    outline: dict | None = None
 
     @property
     def success(self) -> bool:
@@ -95,6 +97,7 @@ class GraspRun:
             "pushes": self.pushes,
             **({} if self.lift is None else {"lift": self.lift}),
             **({} if self.placed_overlap is None else {"placed_overlap": self._overlap()}),
+            **({} if self.outline is None else {"outline": self.outline}),
         }
 
     def _overlap(self) -> dict:
