@@ -31,7 +31,8 @@ def gripper_mjcf(
     design: DesignFile | dict, part_model, settings: SimSettings | None = None
 ) -> bytes:
     """The MJCF (XML) bytes of a planar gripper's design file: the motor's stall torque
-    gives the settings' grip force at the first sampled disk's planned contact."""
+    gives the settings' grip force at the first sampled object's planned contact (a
+    disk's or an outline's)."""
     settings = settings or SimSettings()
     design = as_design_file(design)
     gripper = PlanarGripper.of(design, part_model, robot=True)
