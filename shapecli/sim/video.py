@@ -132,4 +132,5 @@ def grasp_video(
         view = {"lookat": centre, "distance": 10.0 * r, "azimuth": 90.0, "elevation": -90.0}
     recorder = Recorder(view, settings)
     simulate(model, item, settings, recorder)
-    return recorder.gif(f"{design['name']}: {item['target']}, r = {item['radius']:.4g}")
+    size = "size" if item.get("vertices") is not None else "r"  # an outline's size
+    return recorder.gif(f"{design.name}: {item['target']}, {size} = {item['radius']:.4g}")
