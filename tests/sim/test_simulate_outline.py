@@ -75,6 +75,7 @@ def _l_shape(corner, arm: float, width: float) -> np.ndarray:
     )
 
 
+@pytest.mark.slow
 def test_an_outline_of_convex_pieces_is_one_body_of_the_extruded_polygon(shipped):
     """An L (two convex pieces): the geoms ``object`` and ``object.piece1`` of one free body
     at its centroid, with the extruded L's mass and inertia about z (its two rectangles')."""
@@ -112,7 +113,7 @@ def _izz_of(model, data, body: int) -> float:
 
 
 @pytest.mark.slow
-def test_an_l_dropped_on_the_palm_rests_as_one_body_on_both_pieces(shipped):
+def test_an_l_dropped_on_the_palm_lands_level_as_one_body(shipped):
     """The L (its arms along the palm and up) dropped 0.5 mm onto the palm with the
     fingers open: it lands and rests level on its long arm's piece, moving as one body
     (its turn below 0.1 deg, every piece where the body puts it)."""
@@ -128,8 +129,14 @@ def test_an_l_dropped_on_the_palm_rests_as_one_body_on_both_pieces(shipped):
         data.qpos[model.jnt_qposadr[model.joint(f"finger{k}.joint").id]] = gripper.limits[0]
     model.opt.gravity[:] = [0.0, -settings.gravity, 0.0]
     body = model.body("object").id
+    pieces = [g for g in range(model.ngeom) if model.geom_bodyid[g] == body]
+    mujoco.mj_forward(model, data)
+    start = [data.geom_xpos[g] - data.xpos[body] for g in pieces]
     for _ in range(int(0.4 / settings.timestep)):
         mujoco.mj_step(model, data)
+    rot = np.asarray(data.xmat[body]).reshape(3, 3)
+    for g, offset in zip(pieces, start, strict=True):
+        assert np.allclose(rot.T @ (data.geom_xpos[g] - data.xpos[body]), offset, atol=1e-12)
     turn = object_rotation(data, body, item)
     assert abs(math.degrees(math.atan2(turn[1, 0], turn[0, 0]))) < 0.1
     # the body fell by the 0.5 mm gap to the palm's top (y = 0), to its contact's depth
