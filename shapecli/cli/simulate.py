@@ -89,8 +89,9 @@ def simulate(
             "--turn",
             min=-90.0,
             max=90.0,
-            help="The hand's objects turned this many degrees about the palm's normal "
-            "(a placement error; Fit2Form: 10, 20, 30) [default: 0].",
+            help="Objects turned this many degrees about the palm's normal (the hand's, "
+            "through their centres; a gripper's outlines, about their centroids; a "
+            "placement error; Fit2Form: 10, 20, 30) [default: 0].",
         ),
     ] = None,
     jobs: Annotated[

@@ -347,13 +347,13 @@ def simulation_table(result: dict, units: str) -> str:
     rows.append(
         f"  {s['success']} of {s['objects']} objects held under gravity and pushes (friction "
         f"{s['friction']:g}); settled contact within "
-        f"{'-' if worst is None else f'{100 * worst:.2f} %'} of the object's radius from the "
+        f"{'-' if worst is None else f'{100 * worst:.2f} %'} of the object's size from the "
         f"plan; lengths in {units or 'task units'}"
     )
     if s.get("offset"):
         rows.append(
-            f"  placed {s['offset']:g} x its radius off its plan along x, each object settled "
-            f"within {s['max_settled_offset']:.3g} x its radius of its planned centre"
+            f"  placed {s['offset']:g} x its size off its plan along x, each object settled "
+            f"within {s['max_settled_offset']:.3g} x its size of its planned centre"
         )
     for target, mu in s.get("friction_to_hold", {}).items():
         rows.append(
