@@ -17,7 +17,7 @@ targets:
     scale: [1.0, 3.0]           # M6 (10 mm across flats) to M20 (30 mm)
     contact: {support_deg: 30}  # the upper right flat's middle (finger 1: the upper left)
     samples: 40
-    start_deg: {search: auto}
+    start_deg: {search: [0, 80]}  # at most 80: travel left past the smallest nut
 gripper:
   fingers: 2
   symmetry: mirror

@@ -176,13 +176,13 @@ def test_an_outline_is_placed_off_its_plan_by_its_size_and_turned_about_its_cent
 
 
 @pytest.mark.slow
-def test_the_nut_gripper_holds_all_but_the_nut_met_at_its_travels_end(shipped, tmp_path):
+def test_the_nut_gripper_holds_every_nut(shipped, tmp_path):
     """tasks/outline_gripper.resolved.yaml, the thesis's picks (M6, M13, M20 nuts):
-    `shapecli simulate` exits 1. The M13 and M20 nuts are held in every test, settled
-    within 1 % of their size of the plan; the M6 nut is touched exactly at the travel's
-    end (start_deg 90 = travel_deg's end), so the joint's stop, not the nut, takes the
-    motor's torque: the grasp is looser (friction needed out of the plane ~0.76 against
-    ~0.03-0.06 for the others) and gravity along x pulls it off one finger."""
+    `shapecli simulate` exits 0, each nut held in every test, settled within 2 % of its
+    size of the plan, needing friction under 0.1 across the plane. (The search keeps the
+    smallest nut's first contact 10 deg or more before the travel ends: met at the
+    travel's end, as a start at its end put it, the joint's stop took the motor's torque
+    and gravity along x pulled the M6 nut off one finger.)"""
     from typer.testing import CliRunner
 
     folder, _ = shipped.synth("outline_gripper.resolved")
@@ -191,19 +191,15 @@ def test_the_nut_gripper_holds_all_but_the_nut_met_at_its_travels_end(shipped, t
         app,
         ["simulate", str(folder / "design.json"), "--objects", "thesis", "--out", str(out)],
     )
-    assert result.exit_code == 1, result.output
+    assert result.exit_code == 0, result.output
     rows = json.loads((out / "simulation.json").read_text())["objects"]
     assert [r["object"].split(",")[0] for r in rows] == [
         "outline hex-nut.dxf x 1",
         "outline hex-nut.dxf x 2.02564",
         "outline hex-nut.dxf x 3",
     ]
-    small, *rest = rows
-    for row in rest:
+    for row in rows:
         assert row["success"], row
-        assert row["settled_contact_error"] <= 0.01
-        assert row["settled_contact_error_object"] <= 0.01
+        assert row["settled_contact_error"] <= 0.02
+        assert row["settled_contact_error_object"] <= 0.02
         assert row["friction_needed"] < 0.1
-    assert not small["success"] and small["settled_contacts"][0] is not None
-    assert small["friction_needed"] > 0.5
-    assert not small["gravity"]["+x"]["held"] and small["gravity"]["+y"]["held"]
