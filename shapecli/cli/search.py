@@ -7,6 +7,7 @@ import sys
 
 import typer
 
+from shapecli import tolerances as tol
 from shapecli.app.pipeline import Options, run
 from shapecli.app.search import (
     UNMADE,
@@ -163,7 +164,9 @@ def search_lines(space, values, result, verified: int, passed: bool) -> list[str
     if stages:
         lines.append(f"    then all grasps together: {len(result.evaluations)} candidates")
     for p, v in zip(space.parameters, values, strict=True):
-        lines.append(f"    {p.name} = {v:.6g}  (searched {p.lo:g} .. {p.hi:g}, line {p.line})")
+        lines.append(
+            f"    {p.name} = {v:.6g}  (searched {p.lo:g} .. {p.hi:g}, line {p.line}{_at_end(p, v)})"
+        )
     if not passed:
         best = result.best
         if best is not None and best.passed:
@@ -175,6 +178,16 @@ def search_lines(space, values, result, verified: int, passed: bool) -> list[str
             why = "; ".join(best.failures) if best is not None else "none screened"
             lines.append(f"    no candidate in the ranges passes; the best fails: {why}")
     return lines
+
+
+def _at_end(parameter, value: float) -> str:
+    """A note where the chosen value presses against an end of its range (within
+    ``SEARCH_AT_END_REL`` of the span): the range, not the objective, stopped it there."""
+    near = tol.SEARCH_AT_END_REL * (parameter.hi - parameter.lo)
+    for end, name in ((parameter.lo, "lower"), (parameter.hi, "upper")):
+        if abs(value - end) <= near:
+            return f"; at its {name} end: the range stopped the search, a wider one may do better"
+    return ""
 
 
 def _searches(stage: dict) -> str:

@@ -7,6 +7,7 @@ __all__ = [
     "TRAVEL_MIN_SPAN",
     "SEARCH_PART_STEP_REL",
     "SEARCH_CONTACT_GRID",
+    "SEARCH_AT_END_REL",
 ]
 
 # A normal given in a task file is unit-able only if its length exceeds this (task files
@@ -31,3 +32,8 @@ SEARCH_PART_STEP_REL = 2e-3
 # FIRST_CONTACT_GRID): a touch that starts and ends between two of them can be missed by
 # the screen, never by the verification of the best candidates.
 SEARCH_CONTACT_GRID = 128
+
+# A chosen value within 1e-3 of its range's span from an end presses against that end (the
+# search's polish stops within ~1e-4 of the span; a value that close is where the range cut
+# the search off, not where the objective peaked): the report says so.
+SEARCH_AT_END_REL = 1e-3

@@ -90,3 +90,24 @@ def test_a_specification_no_design_meets_is_reported(runner, tmp_path):
     assert design["checks"]["passed"] is False
     assert design["search"]["passing_screened"] == 0
     assert (out / "searched-gripper.resolved.yaml").exists()
+
+
+def test_a_value_chosen_at_an_end_of_its_range_is_said_to_press_against_it():
+    from types import SimpleNamespace
+
+    from shapecli.cli.search import search_lines
+
+    def parameter(name, lo, hi):
+        return SimpleNamespace(name=name, lo=lo, hi=hi, line=7)
+
+    space = SimpleNamespace(
+        parameters=[parameter("a", 0.0, 80.0), parameter("b", -40.0, 90.0), parameter("c", 0, 1)]
+    )
+    result = SimpleNamespace(screened=3, seconds=1.0, stopped="polished", evaluations=[])
+    lines = search_lines(space, [79.995, -39.8, 0.5], result, 1, True)
+    assert lines[1] == (
+        "    a = 79.995  (searched 0 .. 80, line 7; at its upper end: the range stopped the "
+        "search, a wider one may do better)"
+    )
+    assert lines[2] == "    b = -39.8  (searched -40 .. 90, line 7)"  # 1e-3 of 130: 0.13
+    assert lines[3] == "    c = 0.5  (searched 0 .. 1, line 7)"
