@@ -26,6 +26,7 @@ from shapecli.cli.search import record, search_and_verify, search_lines
 from shapecli.cli.tables import fmt_t, hand_summary, summary
 from shapecli.config import load_text, locate
 from shapecli.config.load import read_task_file
+from shapecli.config.relocate import relocated
 from shapecli.config.search import parse_search_space
 from shapecli.design import HandDesign
 from shapecli.errors import ShapeError, TaskError
@@ -131,6 +132,10 @@ def synth(
         searched = search_lines(space, values, result, verified, outcome.design.passed)
         loaded = time.perf_counter() - sum(outcome.stage_times.values())
     out_dir = out if out is not None else Path("out") / task.name
+    resolved = f"{task.name}.resolved.yaml"
+    if resolved in outcome.files:  # its object files' paths, relative to where it is written
+        text = outcome.files[resolved].decode()
+        outcome.files[resolved] = relocated(text, task_file.parent, out_dir).encode()
     written = write_all(out_dir, outcome.files)
     design = outcome.design
     if isinstance(design, HandDesign):
