@@ -23,6 +23,9 @@ __all__ = [
 
 # points x edges evaluated at once in signed_distance (~8 arrays of this many float64s)
 _CHUNK = 2_000_000
+# polygons of more edges are measured on the edges near each point only (a KD-tree of
+# their vertices): the same distances, at O(log N) a point instead of O(N)
+LOCAL_EDGES = 64
 
 
 def _edges(v: NDArray) -> tuple[NDArray, NDArray]:
@@ -125,6 +128,8 @@ def signed_distance(
         polys = polys[None]
     which = np.zeros(len(p), dtype=np.int64) if which is None else np.asarray(which)
     n_edges = polys.shape[1]
+    if n_edges > LOCAL_EDGES and len(p):
+        return _signed_distance_near(p, polys, which)
     out_d = np.empty(len(p))
     out_k = np.empty(len(p), dtype=np.int64)
     out_s = np.empty(len(p))
@@ -150,4 +155,59 @@ def signed_distance(
         out_d[sl] = np.where(inside, -d[rows, k], d[rows, k])
         out_k[sl] = k
         out_s[sl] = s[rows, k]
+    return out_d, out_k, out_s
+
+
+def _signed_distance_near(p: NDArray, polys: NDArray, which: NDArray):
+    """:func:`signed_distance` on the edges near each point: an edge closer than the
+    nearest vertex (distance d0) has an end within d0 + half the longest edge, so those
+    vertices' edges hold the nearest one. Inside is the side of the nearest feature: an
+    edge's outward normal, or at a vertex the sum of its two edges' (the 2D pseudo-normal),
+    exact for a simple polygon off its boundary."""
+    from scipy.spatial import cKDTree
+
+    n = polys.shape[1]
+    out_d = np.empty(len(p))
+    out_k = np.empty(len(p), dtype=np.int64)
+    out_s = np.empty(len(p))
+    used = np.unique(which)
+    all_ab = np.roll(polys[used], -1, axis=1) - polys[used]
+    all_normals = edge_normals(polys[used])
+    halves = 0.5 * np.max(np.linalg.norm(all_ab, axis=-1), axis=1)
+    order_rows = np.argsort(which, kind="stable")
+    bounds = np.searchsorted(which[order_rows], used, side="left")
+    ends = np.searchsorted(which[order_rows], used, side="right")
+    for i, j in enumerate(used):
+        rows = order_rows[bounds[i] : ends[i]]
+        v = polys[j]
+        a, ab, normals, half = v, all_ab[i], all_normals[i], float(halves[i])
+        tree = cKDTree(v)
+        q = p[rows]
+        d0, _ = tree.query(q)
+        near = tree.query_ball_point(q, d0 + half * (1.0 + 1e-9) + 1e-300)
+        counts = np.array([len(c) for c in near])
+        owner = np.repeat(np.arange(len(rows)), counts)
+        verts = np.concatenate([np.asarray(c, dtype=np.int64) for c in near])
+        # each near vertex's two edges, each (point, edge) pair once, edges in order
+        edges = np.concatenate([verts, (verts - 1) % n])
+        owner2 = np.concatenate([owner, owner])
+        pair = np.unique(owner2 * n + edges)
+        owner2, edges = pair // n, pair % n
+        aq = q[owner2] - a[edges]
+        e = ab[edges]
+        s_ = np.clip(np.sum(aq * e, -1) / np.sum(e * e, -1), 0.0, 1.0)
+        d = np.linalg.norm(aq - s_[:, None] * e, axis=-1)
+        order = np.lexsort((edges, d, owner2))  # per point: nearest first, lower edge on ties
+        first = order[np.r_[0, np.flatnonzero(np.diff(owner2[order])) + 1]]
+        k, sk, dk = edges[first], s_[first], d[first]
+        foot = a[k] + sk[:, None] * ab[k]
+        # the nearest feature's outward direction: the edge's, or a vertex's pseudo-normal
+        at_start, at_end = sk <= 0.0, sk >= 1.0
+        side = normals[k].copy()
+        side[at_start] = normals[k[at_start]] + normals[(k[at_start] - 1) % n]
+        side[at_end] = normals[k[at_end]] + normals[(k[at_end] + 1) % n]
+        inside = np.sum((q - foot) * side, -1) < 0.0
+        out_d[rows] = np.where(inside, -dk, dk)
+        out_k[rows] = k
+        out_s[rows] = sk
     return out_d, out_k, out_s
