@@ -115,23 +115,26 @@ def _part_rows(design: DesignFile, mechanism, checks) -> list:
     return rows
 
 
+def _by_family(items) -> list[tuple[str, int]]:
+    """(family, its index among the family's items) of each item, in order: how a re-run
+    check finds the file's record of the same object."""
+    seen: dict[str, int] = {}
+    keys = []
+    for item in items:
+        keys.append((item.family, seen.get(item.family, 0)))
+        seen[item.family] = keys[-1][1] + 1
+    return keys
+
+
 def _report_hand_check(source: str, design: DesignFile, checks, quiet, json_out, verbose) -> None:
     """`check` on a hand design: the table, and how the re-run compares with the file."""
 
-    seen_in_file: dict[str, int] = {}
-    recorded = {}
-    for c in design.contacts:
-        i = seen_in_file.get(c.family, 0)
-        seen_in_file[c.family] = i + 1
-        recorded[(c.family, i)] = None if math.isnan(c.t_deg) else c.t_deg
-    seen: dict[str, int] = {}
+    recorded = dict(zip(_by_family(design.contacts), design.contacts, strict=True))
     drift = 0.0
-    for c in checks:
-        i = seen.get(c.family, 0)
-        seen[c.family] = i + 1
-        before = recorded.get((c.family, i))
-        if before is not None and math.isfinite(c.t):
-            drift = max(drift, abs(math.degrees(c.t) - before))
+    for key, c in zip(_by_family(checks), checks, strict=True):
+        before = recorded.get(key)
+        if before is not None and not math.isnan(before.t_deg) and math.isfinite(c.t):
+            drift = max(drift, abs(math.degrees(c.t) - before.t_deg))
     failed = sum(not c.ok for c in checks)
     if json_out:
         emit_json(

@@ -14,7 +14,7 @@ from shapecli.config.lines import index_nodes
 
 __all__ = ["FILE_KEYS", "relocated"]
 
-FILE_KEYS = ("dxf", "svg", "mesh")  # the keys of an object's source that name a file
+FILE_KEYS = ("dxf", "svg")  # the keys of an outline's source that name a file
 
 
 def relocated(text: str, from_dir: Path, to_dir: Path) -> str:

@@ -29,7 +29,7 @@ from shapecli.design.records import (
     ProfileRecord,
     TargetRecord,
     contacts_of,
-    frozen_spec,
+    section_copy,
 )
 from shapecli.errors import DesignFileError
 from shapecli.geometry.gripper import GripperLayout, gripper_layout
@@ -180,9 +180,9 @@ def _records(source: str, name: str, units: str, kind: str, data: dict) -> Desig
         gripper=gripper_layout(data.get("gripper")) if planar else None,
         export=ExportRecord.from_dict(data.get("export")) if planar else None,
         hand=None if planar else HandRecord.from_dict(data["hand"]),
-        simulation=frozen_spec(data.get("simulation")),
-        stability=frozen_spec(data.get("grasp_stability")),
-        checks=frozen_spec(data.get("checks") or {}),
+        simulation=section_copy(data.get("simulation")),
+        stability=section_copy(data.get("grasp_stability")),
+        checks=section_copy(data.get("checks") or {}),
         data=data,
     )
 

@@ -31,11 +31,11 @@ __all__ = [
     "Segment",
     "TargetRecord",
     "contacts_of",
-    "frozen_spec",
+    "section_copy",
 ]
 
 
-def frozen_spec(data: Mapping | None) -> dict | None:
+def section_copy(data: Mapping | None) -> dict | None:
     """A section in its task-file form, copied (None stays None): read, never changed
     (a plain dict, since designs travel to worker processes and a mapping proxy does not
     pickle)."""
@@ -69,7 +69,7 @@ class MechanismRecord:
         travel = data.get("travel_deg")
         return cls(
             str(data["type"]),
-            frozen_spec(data),
+            section_copy(data),
             None if travel is None else (float(travel[0]), float(travel[1])),
             _vec(data.get("center")),
             _vec(data.get("point")),
@@ -169,7 +169,7 @@ class ExportRecord:
         data = data or {}
         return cls(
             tuple(str(f) for f in data.get("formats") or ()),
-            frozen_spec(data.get("part") or {}),
+            section_copy(data.get("part") or {}),
             bool(data.get("annotate", False)),
         )
 
@@ -204,9 +204,9 @@ class HandRecord:
                 float(part["thickness"]),
                 float(part["hub_radius"]),
                 float(part["palm_thickness"]),
-                frozen_spec(part),
+                section_copy(part),
             ),
-            frozen_spec(data),
+            section_copy(data),
         )
 
 
@@ -287,7 +287,7 @@ def _contact(index: int, row: Mapping, shape: Mapping | None) -> ContactRecord:
         planned_point=_vec(row.get("planned_point")),
         planned_normal=_vec(row.get("planned_normal")),
         finger0_t_deg=None if not finger0 else _num(finger0.get("t_deg")),
-        spec=frozen_spec(row),
+        spec=section_copy(row),
         vertices=vertices,
     )
 

@@ -170,21 +170,16 @@ def _signed_distance_near(p: NDArray, polys: NDArray, which: NDArray):
     out_d = np.empty(len(p))
     out_k = np.empty(len(p), dtype=np.int64)
     out_s = np.empty(len(p))
-    used = np.unique(which)
-    all_ab = np.roll(polys[used], -1, axis=1) - polys[used]
-    all_normals = edge_normals(polys[used])
-    halves = 0.5 * np.max(np.linalg.norm(all_ab, axis=-1), axis=1)
-    order_rows = np.argsort(which, kind="stable")
-    bounds = np.searchsorted(which[order_rows], used, side="left")
-    ends = np.searchsorted(which[order_rows], used, side="right")
-    for i, j in enumerate(used):
-        rows = order_rows[bounds[i] : ends[i]]
+    for j in np.unique(which):
+        rows = np.flatnonzero(which == j)
         v = polys[j]
-        a, ab, normals, half = v, all_ab[i], all_normals[i], float(halves[i])
+        ab = np.roll(v, -1, axis=0) - v
+        normals = edge_normals(v)
+        half = 0.5 * float(np.max(np.linalg.norm(ab, axis=1)))
         tree = cKDTree(v)
         q = p[rows]
         d0, _ = tree.query(q)
-        near = tree.query_ball_point(q, d0 + half * (1.0 + 1e-9) + 1e-300)
+        near = tree.query_ball_point(q, d0 + half * (1.0 + 1e-9))  # the margin: rounding
         counts = np.array([len(c) for c in near])
         owner = np.repeat(np.arange(len(rows)), counts)
         verts = np.concatenate([np.asarray(c, dtype=np.int64) for c in near])
@@ -193,14 +188,14 @@ def _signed_distance_near(p: NDArray, polys: NDArray, which: NDArray):
         owner2 = np.concatenate([owner, owner])
         pair = np.unique(owner2 * n + edges)
         owner2, edges = pair // n, pair % n
-        aq = q[owner2] - a[edges]
+        aq = q[owner2] - v[edges]
         e = ab[edges]
         s_ = np.clip(np.sum(aq * e, -1) / np.sum(e * e, -1), 0.0, 1.0)
         d = np.linalg.norm(aq - s_[:, None] * e, axis=-1)
         order = np.lexsort((edges, d, owner2))  # per point: nearest first, lower edge on ties
         first = order[np.r_[0, np.flatnonzero(np.diff(owner2[order])) + 1]]
         k, sk, dk = edges[first], s_[first], d[first]
-        foot = a[k] + sk[:, None] * ab[k]
+        foot = v[k] + sk[:, None] * ab[k]
         # the nearest feature's outward direction: the edge's, or a vertex's pseudo-normal
         at_start, at_end = sk <= 0.0, sk >= 1.0
         side = normals[k].copy()

@@ -50,6 +50,7 @@ from shapecli.sim.protocol import (
     grasp_tests,
     object_frame_error,
     offset_from_plan,
+    other_geom,
     phase,
     placed_object,
     placed_overlap,
@@ -375,11 +376,8 @@ def _contact_3d(model, data, body: int, geom: int) -> np.ndarray:
     obj = int(model.geom_bodyid[geom])
     for i in range(data.ncon):
         con = data.contact[i]
-        b1, b2 = model.geom_bodyid[con.geom1], model.geom_bodyid[con.geom2]
-        if obj not in (b1, b2):
-            continue
-        other = con.geom2 if b1 == obj else con.geom1
-        if int(model.geom_bodyid[other]) != body:
+        other = other_geom(model, con, obj)
+        if other is None or int(model.geom_bodyid[other]) != body:
             continue
         mujoco.mj_contactForce(model, data, i, force)
         w = abs(float(force[0])) + 1e-12

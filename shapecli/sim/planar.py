@@ -76,6 +76,9 @@ __all__ = [
     "stall_torque",
 ]
 
+# the joints a planar gripper's model has (a linkage's finger is not modelled)
+MODELLED_JOINTS = ("revolute", "prismatic")
+
 # the disk is this share of the plate's thickness, centred on it: it meets the plate's
 # sides, never their edges (whose tilted normals squeeze a disk out of the plane)
 OBJECT_THICKNESS = 0.9
@@ -111,7 +114,7 @@ class PlanarGripper:
         robot files'), not simulate's (an unbounded palm 10 x the size wide, a thickness
         deeper than the plate either side)."""
         design = as_design_file(design)
-        if design.mechanism.type not in ("revolute", "prismatic"):
+        if design.mechanism.type not in MODELLED_JOINTS:
             raise PhysicsError(
                 f"the {design.mechanism.type} mechanism is not modelled in MuJoCo or URDF; "
                 "expected a revolute or prismatic joint"
@@ -122,6 +125,7 @@ class PlanarGripper:
         mirror = gripper.axis_x if gripper is not None and gripper.mirrored else None
         palm = None if gripper is None else gripper.palm
         points = design.profile.points
+        size = float(np.max(np.ptp(points, axis=0)))  # the profile's extent
         box, depth = None, (-1.0, 2.0)
         if robot:
             rect = assembly_palm(gripper, part.polygons)
@@ -129,7 +133,7 @@ class PlanarGripper:
                 lo, hi = rect.min(axis=0), rect.max(axis=0)
                 box, depth = (tuple(0.5 * (lo + hi)), tuple(0.5 * (hi - lo))), (0.0, 1.0)
         elif palm is not None:
-            wide = 10.0 * float(np.max(np.ptp(points, axis=0)))  # an unbounded palm line
+            wide = 10.0 * size  # an unbounded palm line
             h, th = palm.height, palm.thickness
             w = wide if palm.half_width is None else palm.half_width
             box = ((gripper.axis_x, h - 0.5 * th), (w, 0.5 * th))
@@ -140,13 +144,13 @@ class PlanarGripper:
             np.asarray(mesh.tri_verts, dtype=np.int64),
         )
         return cls(
-            _without_slivers(convex_pieces(outer), float(np.max(np.ptp(points, axis=0)))),
+            _without_slivers(convex_pieces(outer), size),
             float(part.thickness),
             mechanism,
             None if mirror is None else float(mirror),
             box,
             design.units,
-            float(np.max(np.ptp(points, axis=0))),
+            size,
             metres_per_unit(design.units),
             depth,
             solid,

@@ -29,6 +29,7 @@ __all__ = [
     "object_frame_error",
     "object_size",
     "offset_from_plan",
+    "other_geom",
     "phase",
     "placed_object",
     "placed_overlap",
@@ -122,10 +123,9 @@ def finger_contacts(model, data, body_ids: list[int], obj_geom: int):
     obj = int(model.geom_bodyid[obj_geom])
     for i in range(data.ncon):
         con = data.contact[i]
-        g1, g2 = int(con.geom1), int(con.geom2)
-        if obj not in (model.geom_bodyid[g1], model.geom_bodyid[g2]):
+        other = other_geom(model, con, obj)
+        if other is None:
             continue
-        other = g2 if model.geom_bodyid[g1] == obj else g1
         deepest = max(deepest, -float(con.dist))
         mujoco.mj_contactForce(model, data, i, force)
         total += abs(float(force[0]))
@@ -155,12 +155,20 @@ def placed_overlap(model, data, obj_geom: int) -> tuple[str, float]:
     obj = int(model.geom_bodyid[obj_geom])
     for i in range(data.ncon):
         con = data.contact[i]
-        b1, b2 = model.geom_bodyid[con.geom1], model.geom_bodyid[con.geom2]
-        if obj not in (b1, b2) or -con.dist <= worst:
+        other = other_geom(model, con, obj)
+        if other is None or -con.dist <= worst:
             continue
-        other = con.geom2 if b1 == obj else con.geom1
         worst, body = -float(con.dist), model.body(int(model.geom_bodyid[other])).name
     return body, worst
+
+
+def other_geom(model, con, obj: int) -> int | None:
+    """The geom a contact ``con`` touches the object (body ``obj``, any of its geoms)
+    with; None for a contact the object is not in."""
+    g1, g2 = int(con.geom1), int(con.geom2)
+    if model.geom_bodyid[g1] == obj:
+        return g2
+    return g1 if model.geom_bodyid[g2] == obj else None
 
 
 def object_size(model, obj_geom: int) -> float:

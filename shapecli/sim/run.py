@@ -10,7 +10,7 @@ from shapecli.design.file import DesignFile, as_design_file
 from shapecli.errors import PhysicsError
 from shapecli.sim.hand import hand_objects, simulate_hand_object
 from shapecli.sim.lift import lift_items, simulate_lift
-from shapecli.sim.planar import PlanarGripper, planar_objects, simulate_object
+from shapecli.sim.planar import MODELLED_JOINTS, PlanarGripper, planar_objects, simulate_object
 from shapecli.sim.world import SimSettings
 
 __all__ = ["FRICTION_STEPS", "gravity_held", "has_mujoco", "simulate_design", "simulation_plan"]
@@ -138,7 +138,7 @@ def simulation_plan(
 
         return simulate_hand_object, design, _chosen(hand_objects(design, which), objects)
     kind = design.mechanism.type
-    if kind not in ("revolute", "prismatic"):
+    if kind not in MODELLED_JOINTS:
         raise PhysicsError(
             f"simulate: a {kind} mechanism is not simulated; expected a revolute or prismatic joint"
         )
