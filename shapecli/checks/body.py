@@ -60,15 +60,18 @@ def finger_body_vertices(surface, part: dict, solid) -> NDArray[np.float64]:
 def body_first_touch(
     mechanism, verts: NDArray, obj, before: NDArray, grid_size: int = tol.FIRST_CONTACT_GRID
 ) -> NDArray:
-    """For each object of ``obj`` (RoundObjects with or without axes, or BoxObjects), the
-    first configuration of a ``grid_size`` grid, more than a grid step before ``before``
-    (k,; NaN: the whole travel), at which a body vertex enters it (NaN: none does)."""
+    """For each object of ``obj`` (RoundObjects with or without axes, BoxObjects or
+    MeshObjects), the first configuration of a ``grid_size`` grid, more than a grid step
+    before ``before`` (k,; NaN: the whole travel), at which a body vertex enters it (NaN:
+    none does)."""
     from scipy.spatial import cKDTree
 
     lo, hi = mechanism.travel
     grid = np.linspace(lo, hi, grid_size)
     step = grid[1] - grid[0]
     limit = np.where(np.isfinite(before), before, hi) - step  # more than a step earlier
+    if hasattr(obj, "instance"):  # a user's mesh
+        return _mesh_entries(mechanism, verts, obj, grid, limit)
     spheres = getattr(obj, "radii", None) is not None and obj.axes is None
     if spheres and hasattr(mechanism, "axis"):  # a revolute joint: exact entry angles
         exact = np.where(np.isfinite(before), before, hi) - tol.BODY_EXACT_MARGIN
@@ -99,6 +102,45 @@ def body_first_touch(
             return boxes_reach(clusters, c, ax, obj.half_sizes[todo])
         a = np.einsum("kij,kj->ki", T[:, :3, :3], obj.axes[todo])
         return lines_reach(clusters, c, a, obj.radii[todo])
+
+    first = first_entries(grid, len(limit), reach, limit, point_speed(mechanism, verts))
+    return np.where(first >= 0, grid[np.maximum(first, 0)], np.nan)
+
+
+def _mesh_entries(mechanism, verts: NDArray, obj, grid: NDArray, limit: NDArray) -> NDArray:
+    """For each instance of a user's mesh (``obj``: MeshObjects), the first configuration
+    of ``grid`` below its ``limit`` at which a point of ``verts`` (the body at t = 0) lies
+    inside it (ray parity; NaN: none). Screened by conservative advancement: the body's
+    points within the instance's bounding ball are measured against points covering its
+    surface (within their cover), the rest bounded by the ball."""
+    from scipy.spatial import cKDTree
+
+    meshes = [obj.instance(i) for i in range(len(limit))]
+    body = cKDTree(verts)
+    balls = []
+    for m in meshes:
+        lo, hi = m.bounds
+        centre = 0.5 * (lo + hi)
+        radius = float(np.linalg.norm(m.vertices - centre, axis=1).max())
+        spacing = float(f"{tol.BODY_MESH_SAMPLE_REL * m.size:.3g}")
+        balls.append((centre, radius, m.sample_tree(spacing)))
+
+    def reach(t, todo):
+        T = mechanism.pose(t)
+        T_inv = inverse_pose(T)
+        inside = np.zeros(todo.size, dtype=bool)
+        clearance = np.zeros(todo.size)
+        for n, k in enumerate(todo):
+            centre, radius, (tree, _, _, cover) = balls[k]
+            c = apply(T_inv, centre)
+            gap = float(body.query(c)[0]) - radius
+            if gap > 0:
+                clearance[n] = gap
+                continue
+            P = apply(T, verts[body.query_ball_point(c, radius)])
+            inside[n] = bool(meshes[k].contains(P).any())
+            clearance[n] = max(float(tree.query(P)[0].min()) - cover, 0.0)
+        return inside, clearance
 
     first = first_entries(grid, len(limit), reach, limit, point_speed(mechanism, verts))
     return np.where(first >= 0, grid[np.maximum(first, 0)], np.nan)

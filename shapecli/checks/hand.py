@@ -13,11 +13,12 @@ from numpy.typing import NDArray
 from shapecli import tolerances as tol
 from shapecli.checks.body import body_first_touch
 from shapecli.checks.first_contact3d import first_touch_boxes, first_touch_spheres
+from shapecli.checks.first_contact_mesh import first_touch_mesh
 from shapecli.geometry.polyline import angle_between
 from shapecli.geometry.se2 import apply
 from shapecli.geometry.se3 import rz
 from shapecli.targets.hand_frame import FINGER_AZIMUTHS, strip_name, strip_of
-from shapecli.targets.hand_objects import BoxObjects
+from shapecli.targets.hand_objects import BoxObjects, MeshObjects
 
 __all__ = [
     "HandSetting",
@@ -92,14 +93,22 @@ class HandObjectCheck:
         finger)."""
         return int(self.extra.get("finger", 0))
 
+    @property
+    def size_label(self) -> str:
+        """What :attr:`size` is, as reports name it: a prism's side, a mesh's scale, else
+        the radius."""
+        return {"prism": "side", "mesh": "scale"}.get(self.kind, "r")
+
     def limit_shares(self, size: float) -> tuple[float, float, float]:
         """Its normal error, off-geometry angle and point error, each over the check's
         limit (NaN where it has none to measure): > 1 fails."""
         normal = tol.FIRST_CONTACT_3D_NORMAL_DEG
+        # a mesh's facets widen its limits (:func:`_mesh_checks`)
+        facet, facet_deg = self.extra.get("facet", 0.0), self.extra.get("facet_deg", 0.0)
         return (
-            self.normal_error_deg / normal,
+            self.normal_error_deg / (normal + facet_deg),
             self.through_centre_deg / normal,
-            self.point_error / (tol.SURFACE_POSITION_REL * size),
+            self.point_error / (tol.SURFACE_POSITION_REL * size + facet),
         )
 
     def to_dict(self) -> dict:
@@ -112,7 +121,11 @@ class HandObjectCheck:
             "type": self.kind or ("sphere" if self.axis is None else "cylinder"),
             **({} if self.axis is None or self.kind else {"axis": self.axis.tolist()}),
             "center": self.centre.tolist(),
-            ("side" if self.kind == "prism" else "radius"): self.size,
+            **(
+                {}
+                if self.kind == "mesh"
+                else {("side" if self.kind == "prism" else "radius"): self.size}
+            ),
             **self.extra,
             "sampled": self.sampled,
             "ok": self.ok,
@@ -326,6 +339,9 @@ def _surface_checks(setting, surface) -> list[HandObjectCheck]:
     for obj in setting.objects:
         if isinstance(obj, BoxObjects):
             continue
+        if isinstance(obj, MeshObjects):
+            out += _mesh_checks(setting, surface, obj, sector_verts)
+            continue
         touch = first_touch_spheres(
             setting.mechanism,
             surface,
@@ -381,6 +397,70 @@ def _surface_checks(setting, surface) -> list[HandObjectCheck]:
                     },
                 )
             )
+    return out
+
+
+def _mesh_checks(setting, surface, obj: MeshObjects, sector_verts) -> list[HandObjectCheck]:
+    """Finger 0 closed on every instance of a user's mesh (each as the finger that makes
+    the strip sees it), its first touch on the facets against the plan. A faceted object
+    is first touched at a vertex, an edge or a face near the planned point of the smooth
+    surface it tessellates, not at it: the touch passes within the facets round the planned
+    point (``obj.facets``: their longest edge) beyond the surface's point limit, and the
+    finger's normal there within the facets' turn from the plan (``obj.facet_deg``) beyond
+    the normal limit."""
+    limit = tol.FIRST_CONTACT_3D_NORMAL_DEG
+    out = []
+    for i in range(len(obj.scales)):
+        touch = first_touch_mesh(
+            setting.mechanism, surface, obj.instance(i), grid_size=setting.grid
+        )
+        t = float(touch.t)
+        if math.isfinite(t):
+            ne = math.degrees(float(angle_between(touch.normal, obj.planned_normals[i])))
+            pe = float(np.linalg.norm(touch.point - obj.planned_points[i]))
+        else:
+            ne = pe = math.nan
+        facet = float(obj.facets[i])
+        point_limit = tol.SURFACE_POSITION_REL * setting.size + facet
+        normal_limit = limit + obj.facet_deg
+        reason = _unreached("object", bool(touch.overlapping), t)
+        if not reason and (ne > normal_limit or pe > point_limit):
+            reason = (
+                f"first touched ({touch.feature}) {pe:.3g} from the planned point, normal "
+                f"{ne:.3g} deg off the plan (limits within its facets there: {point_limit:.3g} "
+                f"and {normal_limit:.3g} deg)"
+            )
+        out.append(
+            HandObjectCheck(
+                obj.family,
+                obj.grasp,
+                float(obj.scales[i]),
+                obj.centres[i],
+                bool(obj.sampled[i]),
+                t,
+                touch.point,
+                touch.normal,
+                obj.planned_points[i],
+                obj.planned_normals[i],
+                ne,
+                math.nan,
+                pe,
+                reason == "",
+                reason,
+                None,
+                "mesh",
+                {
+                    "finger": obj.finger,
+                    "sector_overrun_deg": _sector_overrun_deg(setting, sector_verts, t),
+                    "mesh": obj.label,
+                    "scale": float(obj.scales[i]),
+                    "lift": float(obj.lifts[i]),
+                    "feature": touch.feature or None,
+                    "facet": facet,
+                    "facet_deg": obj.facet_deg,
+                },
+            )
+        )
     return out
 
 

@@ -136,7 +136,7 @@ class HandMargin:
 
 
 def _describe(c) -> str:
-    return f"{c.grasp} {'side' if c.kind == 'prism' else 'r'} = {c.size:.4g} ({c.family})"
+    return f"{c.grasp} {c.size_label} = {c.size:.4g} ({c.family})"
 
 
 def hand_margin(mechanism, surface, checks, size: float) -> HandMargin:

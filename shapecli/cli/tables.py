@@ -176,7 +176,7 @@ def hand_contact_table(checks, u: str, verbose: bool = False) -> list[str]:
         "  first contact (every object closed on by finger 0, fingers 1 and 2 by symmetry, "
         "where a strip is a finger's (NAME.fingerK) by that finger; 'off geometry': a "
         "sphere's normal from its centre, a cylinder's from square to its axis, a pinch's "
-        "from opposite the other finger's):",
+        "from opposite the other finger's; a mesh's limits widened by its facets):",
         f"  {'grasp (strip)':<36}{'objects':>8}{'failed':>8}{'max normal err':>18}"
         f"{'off geometry':>16}{'max point err':>16}",
     ]
@@ -184,7 +184,7 @@ def hand_contact_table(checks, u: str, verbose: bool = False) -> list[str]:
         label = f"{row['grasp']} ({row['family']})"
         lines.append(
             f"  {label:<36}{row['objects']:>8}{row['failed']:>8}"
-            f"{row['max_normal_error_deg']:>14.3g} deg{row['max_through_centre_deg']:>12.3g} deg"
+            f"{row['max_normal_error_deg']:>14.3g} deg{_deg(row['max_through_centre_deg']):>16}"
             f"{row['max_point_error']:>13.2e} {u}"
         )
     pinch = [c for c in checks if c.kind == "prism" and c.extra["finger"] == 1]
@@ -202,7 +202,7 @@ def hand_contact_table(checks, u: str, verbose: bool = False) -> list[str]:
         )
     shown = [c for c in checks if verbose or not c.ok]
     for c in shown[: None if verbose else 5]:
-        what = "side" if c.kind == "prism" else "r"
+        what = c.size_label
         lines.append(
             f"    {'OK  ' if c.ok else 'FAIL'} {c.family}, {what} = {c.size:.6g} {u}: "
             + (c.reason or "as planned")
@@ -367,3 +367,8 @@ def simulation_table(result: dict, units: str) -> str:
             f"force-closed): it needs friction >= {s['friction_needed_out_of_plane']:.3g}"
         )
     return "\n".join(rows)
+
+
+def _deg(value: float) -> str:
+    """An angle for a table column ("-": none to measure, e.g. a mesh's off geometry)."""
+    return "-" if not math.isfinite(value) else f"{value:.3g} deg"

@@ -17,6 +17,8 @@ __all__ = [
     "HandContactModel",
     "HandModel",
     "HandPartModel",
+    "MeshGraspModel",
+    "MeshSourceModel",
     "OutlineModel",
     "PatchGridModel",
     "PinchGraspModel",
@@ -257,6 +259,56 @@ class PrismaticEnvelopingModel(Strict):
         return self
 
 
+class MeshSourceModel(Strict):
+    """A user's object as a mesh file, its path relative to the task file."""
+
+    mesh: str = Field(min_length=1, description="an STL, OBJ or PLY file (a closed solid)")
+    units: Literal["mm", "in"] | None = Field(
+        None,
+        description="the units of the file's numbers (an STL has none); omitted: the file's "
+        "own where it says (OBJ, PLY), else the task's",
+    )
+
+
+ScaleOrSpan = PositiveLength | Span
+
+
+class MeshGraspModel(Strict):
+    """A grasp of the user's own object, a closed mesh (thesis §8.2; docs/mlab-hand.md
+    "Your own object"): it stands on the palm with its centroid over the palm's axis
+    (its lowest point at ``lift`` above the palm), in the mesh file's own orientation, and
+    each finger touches it at its support point along that finger's closing direction,
+    raised ``elevation_deg`` out of the palm's plane (the point of the smooth surface the
+    mesh tessellates where its normal is that direction). The family: the object scaled
+    about the palm point under its centroid (``scale: [min, max]``) and/or lifted
+    (``lift: [min, max]``), both running together from their first value to their
+    last. A mesh unchanged by the hand's 120 deg turn is met alike by every finger (one
+    strip); any other gets a strip per finger."""
+
+    type: Literal["mesh"]
+    name: str | None = Field(None, min_length=1)
+    object: MeshSourceModel
+    scale: ScaleOrSpan = Field(
+        1.0, description="the object's scale, or [first, last] over the family"
+    )
+    lift: Coordinate | Span = Field(
+        0.0,
+        description="its lowest point's height above the palm, or [first, last] over the "
+        "family (0: it rests on the palm)",
+    )
+    elevation_deg: Annotated[float, Field(gt=-90.0, lt=90.0)] = Field(
+        20.0,
+        description="each finger's closing direction's elevation above the palm's plane "
+        "(positive: the finger presses down on the object, towards the palm)",
+    )
+    samples: int = Field(20, ge=10, le=10_000)
+    start_deg: float | None = Field(
+        None,
+        description="t (deg) at which the first object is touched; omitted: as for the other "
+        "grasps (the first grasp at 0, a later one where its bridge bends least)",
+    )
+
+
 # the hand's grasp types (thesis §8.2, Fig. 34), as ``hand.grasps[k].type`` names them
 GRASP_TYPES = (
     "circular_enveloping",
@@ -264,10 +316,12 @@ GRASP_TYPES = (
     "prismatic_fingertip",
     "prismatic_enveloping",
     "pinch",
+    "mesh",
 )
 
 GraspModel = Annotated[
-    SphereGraspModel | PinchGraspModel | PrismaticEnvelopingModel, Field(discriminator="type")
+    SphereGraspModel | PinchGraspModel | PrismaticEnvelopingModel | MeshGraspModel,
+    Field(discriminator="type"),
 ]
 
 

@@ -12,6 +12,7 @@ repair said in the record's ``repairs``) and refused where it cannot. Every refu
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +21,7 @@ from shapecli.errors import TaskError, TaskIssue
 from shapecli.geometry.mesh import ObjectMesh
 from shapecli.geometry.units import UNIT_SCALE
 
-__all__ = ["MESH_SUFFIXES", "read_mesh"]
+__all__ = ["MESH_SUFFIXES", "hand_meshes", "read_mesh"]
 
 # the formats read, by suffix (trimesh reads more; these are the ones tested)
 MESH_SUFFIXES = (".stl", ".obj", ".ply")
@@ -146,4 +147,45 @@ def read_mesh(
     volume = out.volume
     if not volume > 1e-12 * out.size**3:
         raise refuse(f"encloses no volume ({volume:.3g} {task_units}^3): a degenerate solid")
+    return out
+
+
+@functools.lru_cache(maxsize=16)
+def _read_once(path: str, stamp: int, units_of_file, task_units: str) -> ObjectMesh:
+    """A mesh file read once per process and file version (a search re-reads its task for
+    every candidate); the error's location is added by the caller."""
+    return read_mesh(path, units_of_file, task_units)
+
+
+def hand_meshes(model, source: str, lines: dict) -> dict[int, ObjectMesh]:
+    """The mesh of every ``mesh`` grasp of a hand task (grasp index -> mesh, task units),
+    paths relative to the task file. Raises one TaskError naming every file that cannot be
+    read, at its ``hand.grasps[k].object.mesh`` (file, line, reason)."""
+    from shapecli.config.lines import format_path, line_of
+
+    base = Path(source).parent if not source.startswith("<") else Path.cwd()
+    out, issues = {}, []
+    for k, grasp in enumerate(model.hand.grasps):
+        if grasp.type != "mesh":
+            continue
+        loc = ("hand", "grasps", k, "object", "mesh")
+        path = (base / grasp.object.mesh).resolve()
+        try:
+            try:
+                stamp = path.stat().st_mtime_ns
+            except OSError:
+                raise _refuse(
+                    source,
+                    "",
+                    Path(grasp.object.mesh),
+                    f"no such file (paths are relative to the task file: {path})",
+                ) from None
+            out[k] = _read_once(str(path), stamp, grasp.object.units, model.units)
+        except TaskError as e:
+            shown = grasp.object.mesh
+            for issue in e.issues:
+                message = issue.message.replace(f"'{path}'", f"'{shown}'")
+                issues.append(TaskIssue(format_path(loc), message, line_of(loc, lines)))
+    if issues:
+        raise TaskError(source, issues)
     return out

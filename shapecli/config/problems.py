@@ -84,6 +84,9 @@ def spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
             if model.hand.fingers < 3:
                 problems.append((where, "a pinch is made by fingers 1 and 2; expected fingers: 3"))
             continue
+        if grasp.type == "mesh":
+            problems += _mesh_grasp_problems(grasp, where)
+            continue
         r0, r1 = grasp.radius
         if not 0 < r0 < r1:
             problems.append((where + ("radius",), f"[{r0:g}, {r1:g}]: expected 0 < min < max"))
@@ -107,6 +110,29 @@ def spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
             )
         if grasp.type == "circular_enveloping" and grasp.height is not None:
             problems.append((where + ("height",), "enveloped spheres rest on the palm"))
+    return problems
+
+
+def _mesh_grasp_problems(grasp, where: tuple) -> list[tuple[tuple, str]]:
+    """A mesh grasp's family: a scale or a lift range (or both), scales above 0."""
+    problems: list[tuple[tuple, str]] = []
+    spans = {
+        k: getattr(grasp, k) for k in ("scale", "lift") if isinstance(getattr(grasp, k), tuple)
+    }
+    if not spans:
+        problems.append(
+            (
+                where,
+                "one object is no family of contacts; expected scale: [first, last] or "
+                "lift: [first, last]",
+            )
+        )
+    for key, (lo, hi) in spans.items():
+        if lo == hi:
+            problems.append((where + (key,), f"[{lo:g}, {hi:g}]: expected first != last"))
+    if "scale" in spans and not min(spans["scale"]) > 0:
+        lo, hi = spans["scale"]
+        problems.append((where + ("scale",), f"[{lo:g}, {hi:g}]: expected scales above 0"))
     return problems
 
 

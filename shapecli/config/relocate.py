@@ -1,6 +1,7 @@
 """A task file's object files relative to another folder: the design search writes the
 resolved task into its output folder, where the task's relative paths (an outline's
-``dxf`` or ``svg``, relative to the task file) would no longer lead to the files."""
+``dxf`` or ``svg``, a hand grasp's ``mesh``, relative to the task file) would no longer lead
+to the files."""
 
 from __future__ import annotations
 
@@ -14,7 +15,8 @@ from shapecli.config.lines import index_nodes
 
 __all__ = ["FILE_KEYS", "relocated"]
 
-FILE_KEYS = ("dxf", "svg")  # the keys of an outline's source that name a file
+FILE_KEYS = ("dxf", "svg", "mesh")  # the keys of an object's source that name a file
+_SECTIONS = (("targets",), ("hand", "grasps"))  # where objects are named
 
 
 def relocated(text: str, from_dir: Path, to_dir: Path) -> str:
@@ -32,7 +34,7 @@ def relocated(text: str, from_dir: Path, to_dir: Path) -> str:
     for path, node in nodes.items():
         if not (
             len(path) >= 4
-            and path[0] == "targets"
+            and any(path[: len(s)] == s for s in _SECTIONS)
             and "object" in path
             and path[-1] in FILE_KEYS
             and isinstance(node, yaml.ScalarNode)

@@ -17,6 +17,7 @@ import numpy as np
 from pydantic import TypeAdapter
 
 from shapecli.config.lines import format_path, line_of
+from shapecli.config.mesh_file import hand_meshes
 from shapecli.config.models import (
     ANGULAR_MECHANISMS,
     GENERATED_STABILITY_FAMILY,
@@ -229,8 +230,9 @@ def _resolve_hand(model: TaskModel, source: str, lines: dict) -> Task:
             for g in hand.grasps
         )
     )
+    meshes = hand_meshes(model, source, lines)
     started = time.perf_counter()
-    plan = plan_hand(hand)
+    plan = plan_hand(hand, meshes)
     plan = replace(plan, seconds=time.perf_counter() - started)
     size = hand_size(plan, model.mechanism.point)
     paths = {}

@@ -81,7 +81,7 @@ def _derived(task):
     for k in pinch:
         grasps[k] = pinch_from_first_touch(task.mechanism, surface, grasps[k], k)
     derived = hand.replace(grasps=tuple(grasps))
-    plan = replace(plan_hand(derived), seconds=task.hand.seconds)
+    plan = replace(plan_hand(derived, task.hand.meshes), seconds=task.hand.seconds)
     paths = dict(task.family_paths)
     for k in auto:
         label = grasps[k].name or f"{grasps[k].type}-{k}"

@@ -14,10 +14,12 @@ from __future__ import annotations
 import json
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from shapecli import tolerances as tol
 from shapecli.design.records import (
@@ -33,6 +35,7 @@ from shapecli.design.records import (
 )
 from shapecli.errors import DesignFileError
 from shapecli.geometry.gripper import GripperLayout, gripper_layout
+from shapecli.geometry.mesh import ObjectMesh
 from shapecli.geometry.surface import HeightSurface
 
 __all__ = [
@@ -75,6 +78,7 @@ class DesignFile:
     stability: Mapping | None  # a planar task's grasp_stability section (thesis §7.2)
     checks: Mapping  # the file's verdicts and measures (checks), as written
     data: dict
+    meshes: Mapping = field(default_factory=dict)  # a hand's mesh objects: family -> mesh
 
     @property
     def is_hand(self) -> bool:
@@ -184,7 +188,19 @@ def _records(source: str, name: str, units: str, kind: str, data: dict) -> Desig
         stability=section_copy(data.get("grasp_stability")),
         checks=section_copy(data.get("checks") or {}),
         data=data,
+        meshes=_meshes(data.get("meshes") or []),
     )
+
+
+def _meshes(rows: list) -> dict:
+    """``meshes``: each mesh grasp's object as its strip's finger sees it (finger 0's
+    frame, standing on the palm at scale 1), by the strip's family."""
+    return {
+        str(r["family"]): ObjectMesh(
+            np.asarray(r["vertices"], dtype=float), np.asarray(r["faces"], dtype=np.int64)
+        )
+        for r in rows
+    }
 
 
 def as_design_file(design: DesignFile | Mapping) -> DesignFile:

@@ -23,8 +23,9 @@ from shapecli.checks.margin import HandMargin, hand_margin
 from shapecli.design.file import SCHEMA
 from shapecli.design.file_text import design_text
 from shapecli.diagnostics import Diagnostic, failure
+from shapecli.targets.hand_objects import MeshObjects
 
-__all__ = ["HandDesign", "finger_file", "hand_design", "surface_section"]
+__all__ = ["HandDesign", "finger_file", "hand_design", "mesh_section", "surface_section"]
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,7 @@ class HandDesign:
     angular: bool = True
     margin: HandMargin | None = None
     simulation: dict | None = None  # the task's `simulation` section, for `shapecli simulate`
+    meshes: list = field(default_factory=list)  # MeshObjects: the user's objects checked
 
     @property
     def strip_normal_error_deg(self) -> float:
@@ -108,7 +110,7 @@ class HandDesign:
                     "checks",
                     "",
                     f"{len(failed)} of {len(self.first_contact)} objects fail their first "
-                    f"contact; first: {first.grasp} {'side' if first.kind == 'prism' else 'r'}"
+                    f"contact; first: {first.grasp} {first.size_label}"
                     f" = {first.size:.6g}: {first.reason}",
                 )
             )
@@ -187,13 +189,20 @@ class HandDesign:
                     "first_contact_normal_deg": tol.FIRST_CONTACT_3D_NORMAL_DEG,
                 },
                 "surface_fit": self.surface_fit_rows(),
-                "first_contact_summary": self.summary_rows(),
+                "first_contact_summary": [
+                    {
+                        k: None if isinstance(v, float) and math.isnan(v) else v
+                        for k, v in row.items()
+                    }
+                    for row in self.summary_rows()
+                ],
                 "first_contact": [c.to_dict() for c in self.first_contact],
                 **({} if self.margin is None else {"margin": self.margin.to_dict()}),
                 "stage_times_s": self.stage_times,
                 "warnings": list(self.warnings),
             },
             **({} if self.simulation is None else {"simulation": self.simulation}),
+            **({"meshes": [mesh_section(m) for m in self.meshes]} if self.meshes else {}),
         }
 
     def _offsets(self) -> list[int]:
@@ -220,6 +229,22 @@ def surface_section(surface) -> dict:
         "knots_y": surface.knots_y.tolist(),
         "knots_z": surface.knots_z.tolist(),
         "coefficients": surface.coefficients.tolist(),
+    }
+
+
+def mesh_section(objects) -> dict:
+    """One row of design.json's ``meshes``: a mesh grasp's object as its strip's finger sees
+    it (finger 0's frame, on the palm at scale 1; each checked instance's scale and lift
+    are its first-contact row's), so that the file alone re-checks and simulates it."""
+    m = objects.mesh
+    return {
+        "family": objects.family,
+        "file": objects.label,
+        "finger": objects.finger,
+        "digest": m.digest,
+        "repairs": list(m.repairs),
+        "vertices": m.vertices.tolist(),
+        "faces": m.faces.tolist(),
     }
 
 
@@ -273,4 +298,5 @@ def hand_design(task, solution, objects: list | None = None, grid: int | None = 
         stage_times=times,
         margin=hand_margin(task.mechanism, surface, checks, task.size) if checks else None,
         simulation=task.simulation.to_dict() if task.simulation is not None else None,
+        meshes=[o for o in setting.objects if isinstance(o, MeshObjects)],
     )

@@ -19,13 +19,14 @@ from shapecli.checks.body import finger_body
 from shapecli.checks.grasp import GripperGeometry, ObjectCheck, check_objects
 from shapecli.checks.hand import HandSetting, first_contact_checks
 from shapecli.design.file import DesignFile, as_design_file
-from shapecli.targets.hand_objects import BoxObjects, RoundObjects
+from shapecli.targets.hand_objects import BoxObjects, MeshObjects, RoundObjects
 
 __all__ = ["check_design_file", "check_hand_design_file"]
 
 
 def _strip_objects(design: DesignFile) -> list:
-    """RoundObjects / BoxObjects per strip (a target of a hand file) from its checks."""
+    """RoundObjects / BoxObjects / MeshObjects per strip (a target of a hand file) from its
+    checks (and a mesh's object from the file's ``meshes``)."""
     out = []
     for target in design.targets:
         objs = [c for c in design.contacts if c.family == target.name]
@@ -37,7 +38,25 @@ def _strip_objects(design: DesignFile) -> list:
 
         sampled = np.asarray([o.sampled for o in objs])
         first = objs[0]
-        if first.kind == "prism":
+        if first.kind == "mesh":
+            out.append(
+                MeshObjects(
+                    target.name,
+                    first.target,
+                    first.finger,
+                    design.meshes[target.name],
+                    str(first.spec.get("mesh", "")),
+                    np.asarray([o.spec["scale"] for o in objs], dtype=float),
+                    np.asarray([o.spec["lift"] for o in objs], dtype=float),
+                    col("center"),
+                    col("planned_point"),
+                    col("planned_normal"),
+                    sampled,
+                    np.asarray([o.spec["facet"] for o in objs], dtype=float),
+                    float(first.spec["facet_deg"]),
+                )
+            )
+        elif first.kind == "prism":
             out.append(
                 BoxObjects(
                     target.name,

@@ -250,7 +250,7 @@ def grasp_renders(task, design, finger_mesh=None, only=None) -> dict:
             for axis in (ax.xaxis, ax.yaxis, ax.zaxis):  # grid line costs a draw
                 axis.set_major_locator(MaxNLocator(4))
             ok = all(by_finger[k][i].ok for k in by_finger)
-            size = "side" if check.kind == "prism" else "r"
+            size = check.size_label
             ax.set_title(
                 f"{check.grasp}, {size} = {check.size:.4g} {design.units}: "
                 f"{'OK' if ok else 'FAIL'}",

@@ -1,7 +1,8 @@
 """The objects that check the hand's strips on finger 0 (in finger 0's frame), 4x denser
 than the strips' samples (docs/conventions.md §6): spheres and cylinders
-(:class:`RoundObjects`), a pinch's prisms (:class:`BoxObjects`); and the share of them the
-design search screens a candidate on (:func:`screen_objects`).
+(:class:`RoundObjects`), a pinch's prisms (:class:`BoxObjects`), the user's own mesh
+(:class:`MeshObjects`); and the share of them the design search screens a candidate on
+(:func:`screen_objects`).
 """
 
 from __future__ import annotations
@@ -11,7 +12,9 @@ from dataclasses import dataclass, fields, replace
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["BoxObjects", "RoundObjects", "screen_objects"]
+from shapecli.geometry.mesh import ObjectMesh
+
+__all__ = ["BoxObjects", "MeshObjects", "RoundObjects", "screen_objects"]
 
 
 @dataclass(frozen=True)
@@ -48,8 +51,40 @@ class BoxObjects:
     sampled: NDArray[np.bool_]
 
 
+@dataclass(frozen=True)
+class MeshObjects:
+    """The instances of a user's mesh that check one mesh-grasp strip on finger 0, 4x
+    denser than its samples. ``mesh`` is the object as the finger that makes the strip
+    sees it, turned onto finger 0 (in finger 0's frame, task units), standing with its
+    centroid over the palm's axis and its lowest point on the palm; instance i is it scaled
+    by ``scales[i]`` about the origin (the palm point under its centroid) and lifted by
+    ``lifts[i]``. ``facets``: how far off the planned point a facet of each instance lets
+    the finger touch first (the longest edge round it), ``facet_deg``: how far its facets
+    there turn from the planned normal."""
+
+    family: str
+    grasp: str
+    finger: int
+    mesh: ObjectMesh
+    label: str  # the mesh file's name, for reports
+    scales: NDArray[np.float64]
+    lifts: NDArray[np.float64]
+    centres: NDArray[np.float64]
+    planned_points: NDArray[np.float64]
+    planned_normals: NDArray[np.float64]
+    sampled: NDArray[np.bool_]
+    facets: NDArray[np.float64]
+    facet_deg: float = 0.0
+
+    def instance(self, i: int) -> ObjectMesh:
+        """Instance i as a mesh in finger 0's frame."""
+        lifted = self.mesh.scaled(float(self.scales[i])).moved((0.0, 0.0, float(self.lifts[i])))
+        return lifted
+
+
 def screen_objects(objects: list) -> list:
-    """The objects of each family (:class:`RoundObjects`, :class:`BoxObjects`) that are
+    """The objects of each family (:class:`RoundObjects`, :class:`BoxObjects`,
+    :class:`MeshObjects`) that are
     samples, and every object between the first two and the last two samples: what the
     design search screens a hand on. (At a range's ends the contact is most sensitive: the
     cradle osculates the smallest enveloped sphere, and a touch between its first samples

@@ -22,6 +22,7 @@ from shapecli.targets.hand_grasps import (
     pinch_length,
     pinch_prisms,
 )
+from shapecli.targets.hand_mesh import mesh_strips
 from shapecli.targets.hand_objects import BoxObjects, RoundObjects
 from shapecli.targets.plan import CHECK_DENSITY
 
@@ -38,15 +39,21 @@ class HandPlan:
     crowns: list = None  # per family: curvature across its strip (pinch), or None
     patches: list = None  # explicit patches: (name, points (m, k, 3), normals, start)
     seconds: float = 0.0  # how long planning took (the "targets" stage)
+    meshes: dict = None  # the mesh of each mesh grasp, by its index (to plan again)
 
 
-def plan_hand(model) -> HandPlan:
+def plan_hand(model, meshes: dict | None = None) -> HandPlan:
     """Strips and check objects for every grasp and explicit contact of a ``hand`` section
-    (each grasp type planned by its entry in ``_PLANNERS``)."""
+    (each grasp type planned by its entry in ``_PLANNERS``); ``meshes``: the mesh of each
+    ``mesh`` grasp, by its index (:func:`shapecli.config.mesh_file.hand_meshes`)."""
 
     plan = _Lists([], [], [], [])
     for i, grasp in enumerate(model.grasps):
-        _PLANNERS[grasp.type](grasp, grasp.name or f"{grasp.type}-{i}", model, plan)
+        name = grasp.name or f"{grasp.type}-{i}"
+        if grasp.type == "mesh":
+            _mesh(grasp, name, (meshes or {})[i], model, plan)
+            continue
+        _PLANNERS[grasp.type](grasp, name, model, plan)
     families, starts, objects, crowns = plan
     patches = []
     for c in model.contacts:  # explicit strips and patches (no objects to close on)
@@ -60,7 +67,7 @@ def plan_hand(model) -> HandPlan:
             patches.append(
                 (c.name, np.asarray(c.grid.points, dtype=float), normals, math.radians(c.start_deg))
             )
-    return HandPlan(families, starts, objects, crowns, patches)
+    return HandPlan(families, starts, objects, crowns, patches, meshes=meshes or {})
 
 
 class _Lists(NamedTuple):
@@ -78,6 +85,15 @@ def _pinch(grasp, name: str, model, plan: _Lists) -> None:
     if grasp.start_deg != "auto":
         _plan_pinch(grasp, name, plan.families, plan.starts, plan.objects)
         plan.crowns.extend([1.0 / grasp.crown_radius] * 2)
+
+
+def _mesh(grasp, name: str, mesh, model, plan: _Lists) -> None:
+    families, objects = mesh_strips(grasp, name, mesh, int(model.fingers))
+    start = None if grasp.start_deg is None else math.radians(grasp.start_deg)
+    plan.families.extend(families)
+    plan.objects.extend(objects)
+    plan.starts.extend([start] * len(families))
+    plan.crowns.extend([None] * len(families))
 
 
 def _prismatic_enveloping(grasp, name: str, model, plan: _Lists) -> None:

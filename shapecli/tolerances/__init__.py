@@ -12,6 +12,8 @@ from shapecli.tolerances.checks import *  # noqa: F403
 from shapecli.tolerances.checks import __all__ as _checks
 from shapecli.tolerances.export import *  # noqa: F403
 from shapecli.tolerances.export import __all__ as _export
+from shapecli.tolerances.mesh import *  # noqa: F403
+from shapecli.tolerances.mesh import __all__ as _mesh
 from shapecli.tolerances.outline import *  # noqa: F403
 from shapecli.tolerances.outline import __all__ as _outline
 from shapecli.tolerances.physics import *  # noqa: F403
@@ -21,4 +23,4 @@ from shapecli.tolerances.search import __all__ as _search
 from shapecli.tolerances.synthesis import *  # noqa: F403
 from shapecli.tolerances.synthesis import __all__ as _synthesis
 
-__all__ = [*_synthesis, *_checks, *_export, *_physics, *_search, *_outline]
+__all__ = [*_synthesis, *_checks, *_export, *_physics, *_search, *_outline, *_mesh]

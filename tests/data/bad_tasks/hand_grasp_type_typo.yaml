@@ -1,4 +1,4 @@
-# expect: :8: hand\.grasps\[1\]\.type: unknown grasp type 'circular_fingertp' \(did you mean 'circular_fingertip'\?\); expected one of circular_enveloping, circular_fingertip, prismatic_fingertip, prismatic_enveloping, pinch$
+# expect: :8: hand\.grasps\[1\]\.type: unknown grasp type 'circular_fingertp' \(did you mean 'circular_fingertip'\?\); expected one of circular_enveloping, circular_fingertip, prismatic_fingertip, prismatic_enveloping, pinch, mesh$
 name: hand-grasp-type
 mechanism: {type: revolute3d, point: [2, 0, -0.5], axis: [0, -1, 0], travel_deg: [-60, 90]}
 hand:
