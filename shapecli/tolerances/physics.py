@@ -2,10 +2,13 @@
 :mod:`shapecli.tolerances`)."""
 
 __all__ = [
+    "SIM_COACD_THRESHOLD",
+    "SIM_CONVEX_VOLUME_REL",
     "SIM_HELD_SHARE",
     "SIM_LIFT_REACHED_REL",
     "SIM_MOVED_REL",
     "SIM_PIECE_AREA_REL",
+    "SIM_PIECE_VOLUME_REL",
     "SIM_PLACED_OVERLAP_REL",
     "SIM_REACH_REL",
     "SIM_SETTLED_REL",
@@ -53,3 +56,23 @@ SIM_PIECE_AREA_REL = 1e-7
 # (its margin is 0) and the kinematic touch there is ~1e-10 of the travel deep, while
 # 1e-6 of it sinks a finger ~1e-7 m (a 50 mm lever), far below the settled penetration.
 SIM_REACH_REL = 1e-6
+
+# An object mesh is convex, and MuJoCo's hull of it is the object itself, when its volume
+# is its convex hull's to 1e-6 (relative): a convex mesh's float64 volume matches its
+# hull's to ~1e-14, and a concavity holding under 1e-6 of the volume (a cube a hundredth
+# of the object's size on a side) is below the physics check's own bars (a settled
+# contact within 2 % of the size). Any other mesh is cut into convex pieces by CoACD
+# (shapecli.sim.convex_pieces).
+SIM_CONVEX_VOLUME_REL = 1e-6
+
+# CoACD's concavity threshold (its own default): a piece's hull lies within 0.05 of half
+# the mesh's largest extent (CoACD's unit: it scales the mesh into [-1, 1]) of the part it
+# hulls, as CoACD measures it on its samples of the surface. Lower it for an object whose
+# concavity a finger reaches into (more pieces, slower).
+SIM_COACD_THRESHOLD = 0.05
+
+# A convex piece under 1e-9 of the object's volume is a sliver of CoACD's cuts (a plane
+# grazing a face), not a part of the object: at most 1e-3 of the object's size across
+# were it a cube, far under the physics check's bars, while MuJoCo refuses a mesh whose
+# volume it cannot resolve. Such a piece is dropped.
+SIM_PIECE_VOLUME_REL = 1e-9
