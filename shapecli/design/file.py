@@ -36,7 +36,9 @@ from shapecli.design.records import (
 from shapecli.errors import DesignFileError
 from shapecli.geometry.gripper import GripperLayout, gripper_layout
 from shapecli.geometry.mesh import ObjectMesh
+from shapecli.geometry.se3 import rz
 from shapecli.geometry.surface import HeightSurface
+from shapecli.targets.hand_frame import FINGER_AZIMUTHS
 
 __all__ = [
     "FORMAT_VERSION",
@@ -93,6 +95,17 @@ class DesignFile:
     def part_kept_out(self) -> bool:
         """Whether the part was routed round the palm (or had no palm to keep out of)."""
         return bool((self.checks.get("part_clearance") or {}).get("kept_out_of_palm", True))
+
+    def mesh_object(self, contact: ContactRecord, world: bool = True) -> ObjectMesh:
+        """The user's mesh object a hand contact row (kind ``mesh``) checked: its grasp's
+        mesh at the row's scale and lift, in W (``world``; the finger that makes its strip
+        turned back to its azimuth) or in finger 0's frame, where the check saw it."""
+        spec = contact.spec
+        mesh = self.meshes[contact.family].scaled(float(spec["scale"]))
+        mesh = mesh.moved((0.0, 0.0, float(spec["lift"])))
+        if world and contact.finger:
+            mesh = mesh.turned(rz(FINGER_AZIMUTHS[contact.finger]))
+        return mesh
 
     @property
     def all_touched_as_planned(self) -> bool:
