@@ -9,6 +9,7 @@ from shapecli.checks.grasp import summarize
 from shapecli.checks.hand import summary_rows
 from shapecli.design.planar import nanmax as _nanmax
 from shapecli.sim import gravity_held
+from shapecli.targets.hand_frame import strip_of
 
 __all__ = [
     "batch_table",
@@ -136,6 +137,19 @@ def hand_summary(design) -> str:
         lines.append(
             f"  outline narrows from {width:g} to {scale * width:g} {u} between z {za:g} and "
             f"{zb:g} {u}"
+        )
+    for m in getattr(design, "meshes", []):
+        mesh = m.mesh
+        lines.append(
+            f"  object {m.label} ({m.family}): {len(mesh.faces)} triangles, "
+            + (
+                f"as finger {m.finger} sees it, "
+                if strip_of(m.family, m.finger) != m.family
+                else ""
+            )
+            + f"volume {mesh.volume:.4g} {u}^3 at scale 1, facets up to "
+            f"{float(m.facets.max()):.3g} {u} and {m.facet_deg:.3g} deg round the contacts; "
+            + ("repaired: " + "; ".join(mesh.repairs) if mesh.repairs else "no repairs needed")
         )
     for b in design.bridges:
         lines.append(
