@@ -218,7 +218,9 @@ def hand_contact_table(checks, u: str, verbose: bool = False) -> list[str]:
     for c in shown[: None if verbose else 5]:
         what = c.size_label
         lines.append(
-            f"    {'OK  ' if c.ok else 'FAIL'} {c.family}, {what} = {c.size:.6g} {u}: "
+            f"    {'OK  ' if c.ok else 'FAIL'} {c.family}, {what} = {c.size:.6g}"
+            + ("" if c.kind == "mesh" else f" {u}")
+            + ": "
             + (c.reason or "as planned")
         )
     if not verbose and len(shown) > 5:
