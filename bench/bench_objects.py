@@ -1,5 +1,6 @@
 """``make bench``'s objects section: the first-contact check's cost per object, the user's
-outlines against the disks they stand for (the same gripper, the same family)."""
+outlines against the disks they stand for (the same gripper, the same family), and the
+user's meshes against the spheres they stand for (the same hand finger, the same family)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ import numpy as np
 import yaml
 from bench_tables import Table, median_time, verdict
 
-__all__ = ["object_costs"]
+__all__ = ["mesh_costs", "object_costs"]
 
 # the scale-invariant gripper of tasks/scale_invariant_gripper.yaml, on disks and on
 # regular polygons standing for them (an edge's middle where the disk is touched)
@@ -68,6 +69,89 @@ def object_costs(tables: list) -> bool:
         table.row(
             label,
             edges or "-",
+            len(checks),
+            sum(not c.ok for c in checks),
+            f"{ms:.2f}",
+            f"x{ratio:.1f}",
+            verdict(within),
+        )
+    return ok & mesh_costs(tables)
+
+
+# the MLab finger on one enveloping grasp of spheres, and of icospheres standing for them
+_HAND_TASK = """
+name: bench-hand
+units: in
+mechanism: {type: revolute3d, point: [2, 0, -0.5], axis: [0, -1, 0], travel_deg: [-60, 90]}
+hand:
+  palm_radius: 2
+  outline: {width: 0.8, tip_width: 0.4, taper_z: [1.3, 1.6], z: [0.3, auto]}
+  surface: {intervals: [4, 320], smoothing: 1.0e-7, crown_radius: 0.173}
+  grasps:
+    - {type: circular_enveloping, name: balls, radius: [0.75, 1.5], elevation_deg: 26,
+       samples: 20, start_deg: 0}
+"""
+
+
+def _icosphere_objects(task, subdivisions: int, folder):
+    """The sphere grasp's family as MeshObjects of an icosphere (a 3-fold axis upright)."""
+    import trimesh
+
+    from shapecli.config.hand import MeshGraspModel
+    from shapecli.geometry.mesh import ObjectMesh
+    from shapecli.targets.hand_mesh import mesh_strips
+
+    s = trimesh.creation.icosphere(subdivisions=subdivisions, radius=1.0)
+    t = trimesh.Trimesh(np.array(s.vertices), np.array(s.faces))
+    c = trimesh.creation.icosahedron().triangles_center[0]
+    t.apply_transform(trimesh.geometry.align_vectors(c / np.linalg.norm(c), [0, 0, -1]))
+    grasp = MeshGraspModel(
+        type="mesh",
+        name="balls",
+        object={"mesh": "ball.stl"},
+        scale=(0.75, 1.5),
+        elevation_deg=26.0,
+        samples=20,
+        start_deg=0.0,
+    )
+    _, objects = mesh_strips(grasp, "balls", ObjectMesh(t.vertices, t.faces), 3)
+    return objects, len(t.faces)
+
+
+def mesh_costs(tables: list) -> bool:
+    from shapecli.checks.hand import HandSetting, first_contact_checks
+    from shapecli.config.load import load_text
+    from shapecli.synth.hand import synthesize_hand
+
+    table = Table(
+        "Objects: the hand's first-contact check per object",
+        ["object", "triangles", "objects", "failed", "per object (ms)", "x sphere", ""],
+        f"The MLab finger made for spheres (r 0.75..1.5 in, 77 objects) closed on them and on "
+        f"icospheres standing for them (the working surface's first contact; the body's and "
+        f"the neighbours' checks apart); median of 3. Bar: a mesh at most {_BAR:g} x a "
+        f"sphere's time per object.",
+    )
+    tables.append(table)
+    task = load_text(_HAND_TASK)
+    surface = synthesize_hand(task).surface
+    setting = HandSetting.of(task)
+    ok, sphere_ms = True, None
+    cases = [("sphere", 0, setting.objects)]
+    for sub in (4, 5):
+        objects, faces = _icosphere_objects(task, sub, None)
+        cases.append((f"icosphere {sub}", faces, objects))
+    for label, faces, objects in cases:
+        s = HandSetting(setting.mechanism, setting.size, objects, setting.fingers, setting.units)
+        checks = first_contact_checks(s, surface)
+        seconds = median_time(lambda s=s: first_contact_checks(s, surface), 3)
+        ms = 1e3 * seconds / len(checks)
+        sphere_ms = ms if sphere_ms is None else sphere_ms
+        ratio = ms / sphere_ms
+        within = label == "sphere" or ratio <= _BAR
+        ok &= within
+        table.row(
+            label,
+            faces or "-",
             len(checks),
             sum(not c.ok for c in checks),
             f"{ms:.2f}",
