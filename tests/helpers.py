@@ -195,3 +195,51 @@ def read_glb(data: bytes) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         accessor = gltf["accessors"][primitive["attributes"]["POSITION"]]
         out[node["name"]] = (np.array(accessor["min"]), np.array(accessor["max"]))
     return out
+
+
+# a small hand task enveloping the user's own mesh (the finger of
+# tasks/spatial_revolute_example.yaml's kind, three fingers): an icosphere, written beside it
+MESH_HAND_TASK = """\
+name: mesh-hand
+units: in
+mechanism:
+  type: revolute3d
+  point: [2, 0, -0.5]
+  axis: [0, -1, 0]
+  travel_deg: [-60, 90]
+hand:
+  palm_radius: 2
+  fingers: 3
+  outline: {width: 0.8, tip_width: 0.4, taper_z: [1.3, 1.6], z: [0.3, auto]}
+  surface: {intervals: [4, 320], smoothing: 1.0e-7, crown_radius: 0.173, lead_deg: 10}
+  part: {thickness: 0.2, hub_radius: 0.2, palm_thickness: 0.25}
+  grasps:
+    - type: mesh
+      name: enveloping
+      object: {mesh: ball.stl, units: in}
+      scale: [0.75, 1.5]
+      elevation_deg: 26.235619674712225
+      samples: 10
+      start_deg: 0
+"""
+
+
+def mesh_hand_design(folder: Path):
+    """(task, design, design.json's path) of :data:`MESH_HAND_TASK` synthesised and checked
+    in ``folder``: its object a unit icosphere (subdivision 3) turned so that a 3-fold axis
+    of its icosahedron stands upright (the 120 deg turn leaves it unchanged: one strip)."""
+    import trimesh
+
+    from shapecli.app.pipeline import synthesize_design
+    from shapecli.config import load_task
+
+    base = trimesh.creation.icosahedron()
+    axis = base.triangles_center[0] / np.linalg.norm(base.triangles_center[0])
+    ball = trimesh.creation.icosphere(subdivisions=3)
+    ball.apply_transform(trimesh.geometry.align_vectors(axis, [0.0, 0.0, 1.0]))
+    ball.export(folder / "ball.stl")
+    task = load_task(write_task(folder, MESH_HAND_TASK))
+    design = synthesize_design(task)
+    path = folder / "design.json"
+    path.write_text(design.to_json())
+    return task, design, path

@@ -84,7 +84,9 @@ def design_or_fail(task: Task, method: str = "exact", interpolation: str = "rbf"
         raise fail(locate(task, e)) from None
 
 
-def save_figure(fig, out_dir: Path, stem: str, kinds) -> list[Path]:
-    """Write a matplotlib figure once per format, atomically, then close it; the paths."""
-    data = {kind: figure_bytes(fig, kind) for kind in kinds}
+def save_figure(fig, out_dir: Path, stem: str, kinds, dpi: int | None = None) -> list[Path]:
+    """Write a matplotlib figure once per format (``dpi``: the raster's, None: the
+    default), atomically, then close it; the paths."""
+    extra = {} if dpi is None else {"dpi": dpi}
+    data = {kind: figure_bytes(fig, kind, **extra) for kind in kinds}
     return [write_atomic(out_dir / f"{stem}.{kind}", b) for kind, b in data.items()]

@@ -1,10 +1,12 @@
 """Renders of the hand closed on its objects (thesis Fig. 37-39): for each grasp type, the
 palm, the three fingers each at its simulated first-contact configuration, and the grasp's
-smallest, middle and largest object.
+smallest, middle and largest object (a user's mesh: the instances at those scales).
 
 Given the finger's solid (the exported mesh), the fingers and the palm are drawn as shaded
 solids (flat Lambert shading per triangle, lit from the viewer's upper left) and the objects
-as translucent shaded surfaces, so the contacts show; without it, the working surfaces."""
+as translucent shaded surfaces, so the contacts show; without it, the working surfaces.
+:func:`grasp_renders` draws a design in memory (synth's), :func:`design_renders` the same
+from a design file alone (``shapecli plot DESIGN.json``)."""
 
 from __future__ import annotations
 
@@ -13,12 +15,25 @@ import math
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.checks.hand import HandObjectCheck
+from shapecli.design.file import DesignFile
+from shapecli.design.part import design_mechanism_of
 from shapecli.geometry.finger_solid import finger_solid, to_trimesh
 from shapecli.geometry.se2 import apply
 from shapecli.geometry.se3 import rz
 from shapecli.plot._mpl import figure_bytes, pyplot
 
-__all__ = ["grasp_renders", "render_files", "render_grasps"]
+__all__ = [
+    "RENDER_DPI",
+    "design_render_figures",
+    "design_render_files",
+    "design_renders",
+    "grasp_renders",
+    "render_files",
+    "render_grasps",
+]
+
+RENDER_DPI = 110  # the renders' PNG resolution (synth's and plot's alike)
 
 
 # light direction for the flat shading (towards the light, in W): from above, on the
@@ -88,9 +103,25 @@ def _object_grid(check, turn: np.ndarray, reach: float) -> np.ndarray:
     return c + r * unit
 
 
-def _draw_object(ax, check, turn: np.ndarray, solid: bool, reach: float) -> None:
+def _mesh_instance(check, meshes: dict):
+    """The user's mesh a check (kind ``mesh``) closed on, in finger 0's frame: its strip's
+    object (``meshes``: family -> the mesh at scale 1 on the palm) scaled and lifted as the
+    check's instance (as :meth:`shapecli.design.file.DesignFile.mesh_object` places it)."""
+    mesh = meshes[check.family].scaled(float(check.extra["scale"]))
+    return mesh.moved((0.0, 0.0, float(check.extra["lift"])))
+
+
+def _draw_object(ax, check, turn: np.ndarray, solid: bool, reach: float, meshes: dict) -> None:
     """The checked object: translucent shaded surface (``solid``) or a wireframe (a
-    cylinder ``reach`` either side of its centre)."""
+    cylinder ``reach`` either side of its centre); a user's mesh as its triangles."""
+    if check.kind == "mesh":
+        mesh = _mesh_instance(check, meshes)
+        points = mesh.vertices @ turn.T
+        if solid:
+            _shaded(ax, points[mesh.faces], "0.75", 0.3, 3)
+        else:
+            ax.plot_trisurf(*points.T, triangles=mesh.faces, color="0.75", alpha=0.3, lw=0)
+        return
     X = _object_grid(check, turn, reach)
     if check.kind == "prism":
         if solid:
@@ -165,6 +196,74 @@ def grasp_renders(task, design, finger_mesh=None, only=None) -> dict:
 
     ``finger_mesh``: (vertices (n, 3), faces (m, 3)) of finger 0's solid in W at t = 0 (the
     exported STL's), drawn shaded; None: the working surface. ``only``: these grasps'."""
+    meshes = {m.family: m.mesh for m in getattr(design, "meshes", None) or []}
+    return _renders(
+        task.name,
+        design.units,
+        task.mechanism,
+        design.hand,
+        design.first_contact,
+        meshes,
+        design.surface,
+        finger_mesh,
+        only,
+    )
+
+
+def design_renders(design: DesignFile, finger_mesh=None, only=None) -> dict:
+    """:func:`grasp_renders` of a hand design file alone: its mechanism, hand section,
+    surface, user's meshes and first-contact rows as the file records them."""
+    checks = [_check_of_row(c) for c in design.contacts]
+    return _renders(
+        design.name,
+        design.units,
+        design_mechanism_of(design),
+        design.hand.spec,
+        checks,
+        dict(design.meshes),
+        design.surface,
+        finger_mesh,
+        only,
+    )
+
+
+def _check_of_row(row) -> HandObjectCheck:
+    """A hand design file's first-contact row (:class:`~shapecli.design.records.
+    ContactRecord`) as the check that wrote it, for drawing (its extra keys: the row's)."""
+
+    def vec(key):
+        return np.array([math.nan if x is None else float(x) for x in row.spec[key]])
+
+    kind = row.kind if row.kind in ("prism", "mesh") else ""
+    size = {"prism": row.side, "mesh": row.spec.get("scale")}.get(kind, row.radius)
+    return HandObjectCheck(
+        row.family,
+        row.target,
+        float(size),
+        row.center,
+        row.sampled,
+        row.t,
+        vec("point"),
+        vec("normal"),
+        row.planned_point,
+        row.planned_normal,
+        math.nan,
+        math.nan,
+        math.nan,
+        row.ok,
+        str(row.spec.get("reason") or ""),
+        row.axis,
+        kind,
+        dict(row.spec),
+    )
+
+
+def _renders(
+    design_name, units, mechanism, hand, checks, meshes, surface, finger_mesh, only
+) -> dict:
+    """The renders' figures (:func:`grasp_renders`) from their parts: the design's name and
+    units, finger 0's joint, the hand section, the checks, the users' meshes by family and
+    the working surface (drawn when no ``finger_mesh``)."""
 
     plt = pyplot()
     from matplotlib.ticker import MaxNLocator
@@ -173,18 +272,18 @@ def grasp_renders(task, design, finger_mesh=None, only=None) -> dict:
     verts, faces = (
         (np.asarray(finger_mesh[0], float), np.asarray(finger_mesh[1]))
         if solid
-        else design.surface.mesh(13, 41)
+        else surface.mesh(13, 41)
     )
-    palm_th = float(design.hand.get("part", {}).get("palm_thickness", 0.25))
-    palm_r = float(design.hand["palm_radius"])
-    fingers = int(design.hand.get("fingers", 3))
+    palm_th = float(hand.get("part", {}).get("palm_thickness", 0.25))
+    palm_r = float(hand["palm_radius"])
+    fingers = int(hand.get("fingers", 3))
     out = {}
-    for name, by_finger in _groups(design.first_contact).items():
+    for name, by_finger in _groups(checks).items():
         if only is not None and name not in only:
             continue
         lead_k = min(k for k in by_finger if k is not None) if None not in by_finger else None
         lead = by_finger[lead_k]
-        picks = _shown(lead, design.units)
+        picks = _shown(lead, units)
         fig = plt.figure(figsize=(13, 4.6))
         # fixed panel positions: a layout engine draws every figure twice to place them
         fig.subplots_adjust(left=0.0, right=1.0, bottom=0.03, top=0.9, wspace=0.02)
@@ -203,10 +302,10 @@ def grasp_renders(task, design, finger_mesh=None, only=None) -> dict:
                     t = own[i].t
                 else:  # a pinch's finger 0 closes on its own
                     f0 = check.extra.get("finger0")
-                    t = math.radians(f0["t_deg"]) if f0 else task.mechanism.travel[0]
+                    t = math.radians(f0["t_deg"]) if f0 else mechanism.travel[0]
                 if not math.isfinite(t):
                     continue
-                moved = apply(task.mechanism.pose(t), verts)
+                moved = apply(mechanism.pose(t), verts)
                 finger = moved @ rz(2 * math.pi * k / 3).T
                 if solid:
                     solids.append((finger[faces], FINGER_COLOURS[k]))
@@ -240,7 +339,7 @@ def grasp_renders(task, design, finger_mesh=None, only=None) -> dict:
                 )
             made_by = lead_k or 0
             span = 1.1 * palm_r  # a cube round the palm: the fingers and objects fit in it
-            _draw_object(ax, check, rz(2 * math.pi * made_by / 3), solid, span)
+            _draw_object(ax, check, rz(2 * math.pi * made_by / 3), solid, span, meshes)
             ax.set_xlim(-span, span)
             ax.set_ylim(-span, span)
             ax.set_zlim(-0.3 * span, 1.7 * span)
@@ -251,12 +350,14 @@ def grasp_renders(task, design, finger_mesh=None, only=None) -> dict:
                 axis.set_major_locator(MaxNLocator(4))
             ok = all(by_finger[k][i].ok for k in by_finger)
             size = check.size_label
+            unit = "" if check.kind == "mesh" else f" {units}"  # a mesh's scale: a ratio
             ax.set_title(
-                f"{check.grasp}, {size} = {check.size:.4g} {design.units}: "
-                f"{'OK' if ok else 'FAIL'}",
+                f"{check.grasp}, {size} = {check.size:.4g}{unit}: {'OK' if ok else 'FAIL'}",
                 fontsize=9,
             )
-        fig.suptitle(f"{task.name}: {name} (fingers at their simulated first contact)")
+        label = lead[0].extra.get("mesh") if lead[0].kind == "mesh" else None
+        what = f"{name}, {label}" if label else name
+        fig.suptitle(f"{design_name}: {what} (fingers at their simulated first contact)")
         out[name] = fig
     return out
 
@@ -270,4 +371,27 @@ def render_files(task, design, design_dict: dict, only=None) -> dict[str, bytes]
         )
     )
     renders = grasp_renders(task, design, (coarse.vertices, coarse.faces), only)
-    return {f"{task.name}-{fam}.png": figure_bytes(fig, "png", 110) for fam, fig in renders.items()}
+    return {
+        f"{task.name}-{fam}.png": figure_bytes(fig, "png", RENDER_DPI)
+        for fam, fig in renders.items()
+    }
+
+
+def design_render_figures(design: DesignFile, only=None) -> dict:
+    """{grasp name: Figure} of a hand design file, the fingers' solids shaded (the coarser
+    build :func:`render_files` draws)."""
+    coarse = to_trimesh(
+        finger_solid(
+            design.surface, design.mechanism.spec, design.hand.part.spec, tol.FINGER_RENDER_GRID
+        )
+    )
+    return design_renders(design, (coarse.vertices, coarse.faces), only)
+
+
+def design_render_files(design: DesignFile, only=None) -> dict[str, bytes]:
+    """{``NAME-GRASP.png``: bytes} of a hand design file: :func:`render_files`' renders
+    from the file alone."""
+    return {
+        f"{design.name}-{fam}.png": figure_bytes(fig, "png", RENDER_DPI)
+        for fam, fig in design_render_figures(design, only).items()
+    }
