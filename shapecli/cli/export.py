@@ -51,7 +51,8 @@ def export(
         typer.Option(
             "--closed-on",
             help="GLB: the gripper closed on this object (its index in design.json's "
-            "checks.first_contact), with the object.",
+            "checks.first_contact), with the object (a hand: a sphere or upright cylinder "
+            "on its axis, or a user's mesh).",
             metavar="INDEX",
         ),
     ] = None,

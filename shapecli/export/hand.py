@@ -32,21 +32,30 @@ def hand_default_formats() -> tuple[str, ...]:
 
 
 def closed_hand(design: DesignFile, solid, index: int):
-    """(finger 0's solid closed on object ``index``, the object as a trimesh) for a
-    sphere or an upright cylinder on the hand's axis, which every finger closes on alike."""
+    """(finger 0's solid at each finger's closed pose, one per finger, untouched by the
+    finger's turn about the palm; the object as a trimesh in W) for object ``index``: a
+    sphere or an upright cylinder on the hand's axis, which every finger closes on alike,
+    or a user's mesh, each finger at its own first contact with that instance (its strip's,
+    or the one strip every finger shares)."""
     import math
 
     import numpy as np
     import trimesh
 
     obj = first_contact_of(design, index)
+    if obj.kind == "mesh":
+        rows = _mesh_rows(design, obj)
+        mechanism = design_mechanism_of(design)
+        closed = [solid.transform(mechanism.pose(np.array(r.t))[:3, :4].tolist()) for r in rows]
+        shape = design.mesh_object(obj, world=True)
+        return closed, trimesh.Trimesh(shape.vertices, shape.faces, process=False)
     centre = obj.center
     upright = obj.kind == "cylinder" and np.allclose(obj.axis, [0.0, 0.0, 1.0])
     if not (obj.kind == "sphere" or upright) or np.hypot(*centre[:2]) > 1e-9:
         raise ExportError(
             f"closed_on: object {index} ({obj.target}, a {obj.kind}) is not on the hand's "
-            "axis, so the fingers do not close on it alike; expected a sphere or an upright "
-            "cylinder"
+            "axis, so the fingers do not close on it alike; expected a sphere, an upright "
+            "cylinder or a mesh object"
         )
     if math.isnan(obj.t_deg):
         raise ExportError(f"closed_on: object {index} is never touched, so no closed pose")
@@ -57,7 +66,38 @@ def closed_hand(design: DesignFile, solid, index: int):
     else:
         shape = trimesh.creation.cylinder(radius=r, height=2.0 * centre[2], sections=128)
     shape.apply_translation(centre)
-    return solid.transform(pose[:3, :4].tolist()), shape
+    closed = solid.transform(pose[:3, :4].tolist())
+    return [closed] * design.hand.fingers, shape
+
+
+def _mesh_rows(design: DesignFile, obj) -> list:
+    """Each finger's first-contact row on the mesh instance of row ``obj``: the row itself
+    for every finger when its grasp has one strip, else finger k's strip's row at the same
+    scale; refused when a finger never touches it."""
+    rows = []
+    for k in range(design.hand.fingers):
+        if not obj.per_finger:
+            rows.append(obj)
+            continue
+        family = f"{obj.strip}.finger{k}"
+        same = [
+            c
+            for c in design.contacts
+            if c.family == family and c.spec.get("scale") == obj.spec.get("scale")
+        ]
+        if not same:
+            raise ExportError(
+                f"closed_on: object {obj.index} ({obj.target}): finger {k} has no check of "
+                f"this mesh at scale {obj.spec.get('scale')} (no strip {family!r})"
+            )
+        rows.append(same[0])
+    for k, r in enumerate(rows):
+        if not r.touched:
+            raise ExportError(
+                f"closed_on: object {obj.index}: finger {k} never touches the mesh at scale "
+                f"{obj.spec.get('scale')}, so no closed pose"
+            )
+    return rows
 
 
 def hand_files(

@@ -201,14 +201,16 @@ def finger_solid(surface, mechanism_model: dict, part: dict, grid=(41, 201)):
 
 
 def hand_assembly(finger, hand: dict):
-    """Three fingers at 0, 120, 240 deg about z and the palm disk (top face z = 0)."""
+    """Three fingers at 0, 120, 240 deg about z and the palm disk (top face z = 0).
+    ``finger``: finger 0's solid, or one per finger (each as finger 0, before its turn)."""
     import manifold3d
 
     parts = []
     for k in range(int(hand.get("fingers", 3))):
         phi = 2 * math.pi * k / 3
         c, s = math.cos(phi), math.sin(phi)
-        parts.append(finger.transform([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0]]))
+        own = finger[k] if isinstance(finger, list | tuple) else finger
+        parts.append(own.transform([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0]]))
     th = float(hand["part"]["palm_thickness"])
     palm = manifold3d.Manifold.cylinder(th, float(hand["palm_radius"]), -1.0, CIRCLE_SEGMENTS)
     parts.append(palm.translate((0.0, 0.0, -th)))
