@@ -1,6 +1,7 @@
 """Outline targets in the task file: the checks of their keys, and their outlines read
-(:mod:`shapecli.config.outline_files`) into the target's Spec for the planner
-(:mod:`shapecli.targets.outline`). Paths are relative to the task file."""
+(:mod:`shapecli.config.outline_files`, :mod:`shapecli.config.outline_svg`) into the
+target's Spec for the planner (:mod:`shapecli.targets.outline`). Paths are relative to the
+task file."""
 
 from __future__ import annotations
 
@@ -10,7 +11,8 @@ from pathlib import Path
 import numpy as np
 
 from shapecli.config.lines import format_path, line_of
-from shapecli.config.outline_files import OutlineFileError, clean_polygon, read_dxf, read_svg
+from shapecli.config.outline_files import OutlineFileError, clean_polygon, read_dxf
+from shapecli.config.outline_svg import read_svg
 from shapecli.errors import TaskIssue
 from shapecli.spec import Spec
 

@@ -1,10 +1,11 @@
-"""An outline target's outline, read: a polygon from the task file, a closed outline from a
-DXF file (ezdxf: LWPOLYLINE, POLYLINE, SPLINE, CIRCLE, ARC, ELLIPSE and LINE, closed or
-chained end to end, on one layer; ``$INSUNITS`` honoured) or an SVG element by id (its true
-size from the root's width and height units). Curves are flattened to chords
-(``OUTLINE_FLATTEN_REL``). Where a file holds an outline with holes (a nut's bore), the
-outer outline is the object. Every problem is an :class:`OutlineFileError` naming the file,
-the element and the reason.
+"""An outline target's outline, read: a polygon from the task file or a closed outline from
+a DXF file (ezdxf: LWPOLYLINE and POLYLINE with their bulges' arcs, SPLINE, CIRCLE, ARC,
+ELLIPSE and LINE, closed or chained end to end, on one layer; ``$INSUNITS`` honoured); an
+SVG element is read by :mod:`shapecli.config.outline_svg`. Curves are flattened to chords
+within ``OUTLINE_FLATTEN_REL`` of the layer's extent, from their exact geometry (ezdxf's
+construction ellipse, the bulge's arc), not from Bézier approximations of it. Where a file
+holds an outline with holes (a nut's bore), the outer outline is the object. Every problem
+is an :class:`OutlineFileError` naming the file, the element and the reason.
 """
 
 from __future__ import annotations
@@ -17,14 +18,20 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
+from shapecli.geometry.flatten import bulge_arc, chord_steps
 from shapecli.geometry.polygon import signed_area, signed_distance
 
-__all__ = ["OutlineFileError", "clean_polygon", "read_dxf", "read_svg"]
+__all__ = [
+    "OutlineFileError",
+    "clean_polygon",
+    "drop_repeats",
+    "outer_outline",
+    "point_text",
+    "read_dxf",
+]
 
 # one unit in millimetres
 MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
-_SVG_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4, "pt": 25.4 / 72, "pc": 25.4 / 6}
-_SVG_MM["px"] = 25.4 / 96  # CSS: 96 px to the inch
 _DXF_KINDS = ("LWPOLYLINE", "POLYLINE", "SPLINE", "CIRCLE", "ARC", "ELLIPSE", "LINE")
 
 
@@ -37,8 +44,19 @@ class OutlineFileError(ValueError):
         self.file, self.element, self.reason = file, element, reason
 
 
-def _fmt(p, unit: str = "") -> str:
+def point_text(p, unit: str = "") -> str:
+    """A point as the messages print it: (x, y) to 6 digits, with its unit."""
     return f"({p[0]:.6g}, {p[1]:.6g}){' ' + unit if unit else ''}"
+
+
+def drop_repeats(v: NDArray) -> NDArray[np.float64]:
+    """A closed outline's vertices without those that repeat the one before (the last
+    before the first too): within ``OUTLINE_DUPLICATE_REL`` of its extent, as where a
+    closed polyline repeats its start or flattened curves meet."""
+    v = np.asarray(v, dtype=float).reshape(-1, 2)
+    extent = float(np.max(np.ptp(v, axis=0))) if len(v) else 0.0
+    keep = np.linalg.norm(v - np.roll(v, 1, axis=0), axis=1) > tol.OUTLINE_DUPLICATE_REL * extent
+    return v[keep] if keep.any() else v[:1]
 
 
 def clean_polygon(v: NDArray, file: str, element: str, unit: str) -> NDArray[np.float64]:
@@ -47,10 +65,8 @@ def clean_polygon(v: NDArray, file: str, element: str, unit: str) -> NDArray[np.
     from shapely.geometry import Polygon
     from shapely.validation import explain_validity
 
-    v = np.asarray(v, dtype=float)
+    v = drop_repeats(v)
     extent = float(np.max(np.ptp(v, axis=0))) if len(v) else 0.0
-    keep = np.linalg.norm(v - np.roll(v, 1, axis=0), axis=1) > tol.OUTLINE_DUPLICATE_REL * extent
-    v = v[keep] if keep.any() else v[:1]
     if len(v) < 3:
         raise OutlineFileError(file, element, f"{len(v)} distinct vertices; expected 3 or more")
     if abs(float(signed_area(v))) <= 1e-12 * extent**2:
@@ -59,13 +75,13 @@ def clean_polygon(v: NDArray, file: str, element: str, unit: str) -> NDArray[np.
     if not poly.is_valid:
         why = explain_validity(poly)
         found = re.search(r"\[([-0-9.eE+]+)\s+([-0-9.eE+]+)\]", why)
-        where = f" at {_fmt((float(found[1]), float(found[2])), unit)}" if found else ""
+        where = f" at {point_text((float(found[1]), float(found[2])), unit)}" if found else ""
         kind = why.split("[")[0].strip().lower() or "invalid"
         raise OutlineFileError(file, element, f"{kind}{where}; expected a simple outline")
     return v
 
 
-def _outer(loops: list[NDArray], file: str, element: str) -> NDArray:
+def outer_outline(loops: list[NDArray], file: str, element: str) -> NDArray:
     """The outer outline of closed loops: the largest, the others inside it (holes)."""
     areas = [abs(float(signed_area(v))) for v in loops]
     k = int(np.argmax(areas))
@@ -102,10 +118,10 @@ def _chain(pieces: list[tuple[NDArray, str]], close: float, file: str, element: 
                 raise OutlineFileError(
                     file,
                     f"{element}, {name}",
-                    f"open path: it ends at {_fmt(line[-1])}, {gap:.4g} from its start "
-                    f"{_fmt(line[0])}; expected a closed outline",
+                    f"open path: it ends at {point_text(line[-1])}, {gap:.4g} from its start "
+                    f"{point_text(line[0])}; expected a closed outline",
                 )
-        loops.append(line[:-1])
+        loops.append(drop_repeats(line[:-1]))  # its end is its start
     return loops
 
 
@@ -131,11 +147,91 @@ def _dxf_scale(doc, file: str, override: str | None) -> float:
         ) from None
 
 
+def _ellipse_points(e, sagitta: float, tiny: float, refuse) -> NDArray:
+    """A CIRCLE's, ARC's or ELLIPSE's points in the world's x, y: ezdxf's construction
+    ellipse (the entity's exact curve, its OCS turned into the world's) at equal steps of
+    its parameter, each chord within ``sagitta`` of it (|c''| is at most the major
+    radius). Refused (``refuse(reason)``) where it is degenerate: a radius or minor axis of
+    at most ``tiny``, or a zero span."""
+    from ezdxf.math import ConstructionEllipse
+
+    kind = e.dxftype()
+    if kind == "ELLIPSE":
+        major = float(np.linalg.norm(np.asarray(e.dxf.major_axis, dtype=float)))
+        minor = major * float(e.dxf.ratio)
+        if not minor > tiny:
+            raise refuse(
+                f"minor axis {minor:.4g} (major {major:.4g}, ratio {float(e.dxf.ratio):.4g}): "
+                "a degenerate ellipse; expected one with an area"
+            )
+        ell = e.construction_tool()
+    else:
+        radius = float(e.dxf.radius)
+        if not radius > tiny:
+            raise refuse(f"radius {radius:.4g}: a zero-radius {kind.lower()}")
+        angles = (0.0, 360.0) if kind == "CIRCLE" else (e.dxf.start_angle, e.dxf.end_angle)
+        ell = ConstructionEllipse.from_arc(e.dxf.center, radius, e.dxf.extrusion, *angles)
+        major = radius
+    span = float(ell.param_span)
+    if not span > 0:
+        raise refuse("its start and end are one point: a zero-length arc")
+    n = max(chord_steps(span, major, sagitta), math.ceil(8 * span / (2 * math.pi)))
+    params = ell.start_param + span * np.arange(n + 1) / n
+    return np.array([(v.x, v.y) for v in ell.vertices(params)], dtype=float)
+
+
+def _bulged_points(ocs_xyb: NDArray, closed: bool, elevation: float, ocs, sagitta: float):
+    """An LWPOLYLINE's or 2D POLYLINE's points in the world's x, y: its vertices (OCS x, y
+    and bulge) joined by straight segments and bulges' arcs (within ``sagitta``), back to
+    the first where it is closed."""
+    from ezdxf.math import Vec3
+
+    v = np.asarray(ocs_xyb, dtype=float)
+    pairs = len(v) if closed else len(v) - 1
+    out = [v[:1, :2]]
+    for k in range(pairs):
+        out.append(bulge_arc(v[k, :2], v[(k + 1) % len(v), :2], float(v[k, 2]), sagitta))
+    pts = np.concatenate(out)
+    world = ocs.points_to_wcs([Vec3(x, y, elevation) for x, y in pts])
+    return np.array([(w.x, w.y) for w in world], dtype=float)
+
+
+def _entity_points(e, sagitta: float, tiny: float, refuse) -> NDArray:
+    """One outline entity's points in order (the world's x, y), its curves flattened to
+    chords within ``sagitta`` of them."""
+    kind = e.dxftype()
+    if kind == "LINE":
+        return np.array([e.dxf.start, e.dxf.end], dtype=float)[:, :2]
+    if kind in ("CIRCLE", "ARC", "ELLIPSE"):
+        return _ellipse_points(e, sagitta, tiny, refuse)
+    if kind == "LWPOLYLINE":
+        xyb = np.array(list(e.get_points("xyb")), dtype=float).reshape(-1, 3)
+        return _bulged_points(xyb, bool(e.closed), float(e.dxf.elevation), e.ocs(), sagitta)
+    if kind == "POLYLINE":
+        if not (e.is_2d_polyline or e.is_3d_polyline):
+            raise refuse("a polygon or polyface mesh; expected a 2D or 3D polyline")
+        # a spline-fit polyline's frame (its control points, flag 16) is not on the curve
+        verts = [v for v in e.vertices if not v.dxf.flags & 16]
+        xyb = np.array(
+            [
+                (v.dxf.location.x, v.dxf.location.y, v.dxf.bulge if e.is_2d_polyline else 0.0)
+                for v in verts
+            ],
+            dtype=float,
+        ).reshape(-1, 3)
+        if e.is_3d_polyline:  # its vertices are world points
+            pts = xyb[:, :2]
+            return np.concatenate([pts, pts[:1]]) if e.is_closed else pts
+        elevation = float(e.dxf.elevation.z)
+        return _bulged_points(xyb, bool(e.is_closed), elevation, e.ocs(), sagitta)
+    # SPLINE: ezdxf's adaptive flattening of the B-spline itself to this distance
+    return np.array([(v.x, v.y) for v in e.flattening(sagitta)], dtype=float)
+
+
 def read_dxf(path: Path, shown: str, layer: str | None, units: str | None, task_units: str):
     """The closed outline on ``layer`` of a DXF file, in the task's units."""
     import ezdxf
     from ezdxf import bbox
-    from ezdxf import path as dxf_path
 
     if not path.is_file():
         raise OutlineFileError(shown, "file", "no such file")
@@ -164,191 +260,22 @@ def read_dxf(path: Path, shown: str, layer: str | None, units: str | None, task_
     if not extent > 0:
         raise OutlineFileError(shown, element, "its entities have no extent")
     close = tol.OUTLINE_CLOSE_REL * extent
+    sagitta = tol.OUTLINE_FLATTEN_REL * extent
+    tiny = tol.OUTLINE_DUPLICATE_REL * extent
     loops, pieces = [], []
     for e in entities:
-        pts = [
-            (v.x, v.y) for v in dxf_path.make_path(e).flattening(tol.OUTLINE_FLATTEN_REL * extent)
-        ]
-        pts = np.asarray(pts, dtype=float)
         name = f"{e.dxftype()} #{e.dxf.handle}"
-        closed = e.dxftype() == "CIRCLE" or bool(getattr(e, "closed", False))
-        closed = closed or (e.dxftype() == "POLYLINE" and e.is_closed)
-        if len(pts) >= 2 and (closed or np.linalg.norm(pts[-1] - pts[0]) <= close):
-            loops.append(pts[:-1] if np.linalg.norm(pts[-1] - pts[0]) <= close else pts)
-        elif len(pts) >= 2:
+
+        def refuse(reason: str, name: str = name) -> OutlineFileError:
+            return OutlineFileError(shown, f"{element}, {name}", reason)
+
+        pts = _entity_points(e, sagitta, tiny, refuse)
+        if len(pts) < 2 or not float(np.max(np.ptp(pts, axis=0))) > tiny:
+            raise refuse("of zero size (its points coincide); expected a line or curve")
+        if np.linalg.norm(pts[-1] - pts[0]) <= close:
+            loops.append(drop_repeats(pts[:-1]))
+        else:
             pieces.append((pts, name))
     loops += _chain(pieces, close, shown, element)
-    outer = _outer(loops, shown, element)
+    outer = outer_outline(loops, shown, element)
     return clean_polygon(outer * scale, shown, element, task_units)
-
-
-def _length(text: str | None, file: str, what: str) -> float:
-    """An SVG length with its unit, in millimetres."""
-    found = re.fullmatch(
-        r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([a-z%]*)\s*", text or ""
-    )
-    if text is None or found is None:
-        raise OutlineFileError(
-            file, f"<svg> {what}", "missing; expected the drawing's size with units, like 100mm"
-        )
-    unit = found[2]
-    if not unit:
-        raise OutlineFileError(
-            file,
-            f"<svg> {what}",
-            f"{text!r} has no units, so the drawing has no true size; expected units "
-            "(mm, cm, in, pt, pc, px)",
-        )
-    if unit not in _SVG_MM:
-        raise OutlineFileError(
-            file, f"<svg> {what}", f"unknown units {unit!r}; expected mm, cm, m, in, pt, pc, px"
-        )
-    return float(found[1]) * _SVG_MM[unit]
-
-
-def _transform(text: str | None) -> NDArray:
-    """An SVG transform attribute as a 3x3 matrix."""
-    m = np.eye(3)
-    for name, args in re.findall(r"(\w+)\s*\(([^)]*)\)", text or ""):
-        a = [float(x) for x in re.split(r"[\s,]+", args.strip()) if x]
-        t = np.eye(3)
-        if name == "matrix":
-            t[:2] = np.array(a).reshape(3, 2).T
-        elif name == "translate":
-            t[:2, 2] = [a[0], a[1] if len(a) > 1 else 0.0]
-        elif name == "scale":
-            t[0, 0], t[1, 1] = a[0], a[1] if len(a) > 1 else a[0]
-        elif name == "rotate":
-            c, s = math.cos(math.radians(a[0])), math.sin(math.radians(a[0]))
-            r = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
-            if len(a) == 3:
-                r = (
-                    _transform(f"translate({a[1]},{a[2]})")
-                    @ r
-                    @ _transform(f"translate({-a[1]},{-a[2]})")
-                )
-            t = r
-        elif name in ("skewX", "skewY"):
-            k = math.tan(math.radians(a[0]))
-            t[0 if name == "skewX" else 1, 1 if name == "skewX" else 0] = k
-        m = m @ t
-    return m
-
-
-# curves of radius at least half the outline's extent e: chords of k e have a sagitta of at
-# most OUTLINE_FLATTEN_REL x e
-_CHORD = math.sqrt(4 * tol.OUTLINE_FLATTEN_REL)
-
-
-def _svg_loops(element, tag: str, file: str, label: str):
-    """Closed loops (user units) of one SVG shape element."""
-    from svg.path import Close, Line, Move, parse_path
-
-    get = element.get
-    if tag in ("polygon", "polyline"):
-        nums = [float(x) for x in re.split(r"[\s,]+", (get("points") or "").strip()) if x]
-        pts = np.array(nums[: len(nums) // 2 * 2]).reshape(-1, 2)
-        gap = np.linalg.norm(pts[-1] - pts[0]) if len(pts) >= 2 else math.inf
-        if tag == "polyline" and gap > tol.OUTLINE_CLOSE_REL * float(np.max(np.ptp(pts, 0))):
-            raise OutlineFileError(file, label, "open path: a polyline that does not close")
-        return [pts]
-    if tag == "rect":
-        x, y = float(get("x", 0)), float(get("y", 0))
-        w, h = float(get("width", 0)), float(get("height", 0))
-        return [np.array([[x, y], [x + w, y], [x + w, y + h], [x, y + h]])]
-    if tag in ("circle", "ellipse"):
-        cx, cy = float(get("cx", 0)), float(get("cy", 0))
-        rx = float(get("r") or get("rx") or 0)
-        ry = float(get("r") or get("ry") or 0)
-        n = max(16, math.ceil(2 * math.pi * max(rx, ry) / (_CHORD * 2 * min(rx, ry))))
-        a = np.linspace(0, 2 * math.pi, n, endpoint=False)
-        return [np.stack([cx + rx * np.cos(a), cy + ry * np.sin(a)], 1)]
-    if tag != "path":
-        raise OutlineFileError(
-            file, label, f"a <{tag}>; expected a path, polygon, rect, circle or ellipse"
-        )
-    segments = list(parse_path(get("d") or ""))
-    coarse = np.array([(p.real, p.imag) for g in segments for p in (g.start, g.end)] or [(0, 0)])
-    extent = float(np.max(np.ptp(coarse, axis=0)))
-    chord = _CHORD * extent
-    loops, current, closed = [], [], False
-
-    def finish():
-        if not current:
-            return
-        pts = np.array(current)
-        if not closed and np.linalg.norm(pts[-1] - pts[0]) > tol.OUTLINE_CLOSE_REL * extent:
-            raise OutlineFileError(
-                file,
-                label,
-                f"open path: it ends at {_fmt(pts[-1])}, "
-                f"{float(np.linalg.norm(pts[-1] - pts[0])):.4g} from its start; expected a "
-                "closed outline (end it with z)",
-            )
-        loops.append(pts)
-
-    for seg in segments:
-        if isinstance(seg, Move):
-            finish()
-            current, closed = [(seg.start.real, seg.start.imag)], False
-            continue
-        if isinstance(seg, Close):
-            closed = True
-            continue
-        if isinstance(seg, Line):
-            ts = np.array([1.0])
-        else:
-            n = max(4, math.ceil(seg.length(error=1e-6) / max(chord, 1e-300)))
-            ts = np.linspace(0.0, 1.0, n + 1)[1:]
-        current += [(seg.point(t).real, seg.point(t).imag) for t in ts]
-    finish()
-    if not loops:
-        raise OutlineFileError(file, label, "an empty path")
-    return loops
-
-
-def read_svg(path: Path, shown: str, ident: str, task_units: str):
-    """The closed outline of the element ``ident`` of an SVG file, in the task's units
-    (y turned up)."""
-    import xml.etree.ElementTree as ET
-
-    if not path.is_file():
-        raise OutlineFileError(shown, "file", "no such file")
-    try:
-        root = ET.parse(path).getroot()
-    except OSError:
-        raise OutlineFileError(shown, "file", "no such file or not readable") from None
-    except ET.ParseError as e:
-        raise OutlineFileError(shown, "file", f"not an SVG file ({e})") from None
-    if root.tag.rsplit("}", 1)[-1] != "svg":
-        raise OutlineFileError(shown, "file", f"not an SVG file (its root is <{root.tag}>)")
-    width, height = (
-        _length(root.get("width"), shown, "width"),
-        _length(root.get("height"), shown, "height"),
-    )
-    box = [float(x) for x in re.split(r"[\s,]+", (root.get("viewBox") or "").strip()) if x]
-    if len(box) == 4 and box[2] > 0 and box[3] > 0:
-        ox, oy, sx, sy = box[0], box[1], width / box[2], height / box[3]
-    else:
-        ox, oy, sx, sy = 0.0, 0.0, _SVG_MM["px"], _SVG_MM["px"]
-    parents = {child: parent for parent in root.iter() for child in parent}
-    found = next((e for e in root.iter() if e.get("id") == ident), None)
-    if found is None:
-        ids = [e.get("id") for e in root.iter() if e.get("id")]
-        listed = ", ".join(ids[:12]) + (" ..." if len(ids) > 12 else "") if ids else "none"
-        raise OutlineFileError(
-            shown, f"id {ident!r}", f"no element with this id; the file's ids: {listed}"
-        )
-    tag = found.tag.rsplit("}", 1)[-1]
-    label = f"<{tag} id={ident!r}>"
-    matrix, node = np.eye(3), found
-    while node is not None:
-        matrix = _transform(node.get("transform")) @ matrix
-        node = parents.get(node)
-    loops = _svg_loops(found, tag, shown, label)
-    out = []
-    for pts in loops:
-        xy = (matrix[:2, :2] @ pts.T).T + matrix[:2, 2]
-        mm = np.stack([(xy[:, 0] - ox) * sx, -(xy[:, 1] - oy) * sy], 1)
-        out.append(mm / MM[task_units])
-    return clean_polygon(_outer(out, shown, label), shown, label, task_units)

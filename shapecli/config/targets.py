@@ -222,13 +222,16 @@ family (at a vertex `normal` is required and must lie between the two edges' nor
 Finger 1 makes the mirror contact (a `point` contact needs an outline symmetric about its
 centroid's vertical). A contact whose outward normal meets the outline again lies in a
 concavity the finger cannot reach, and is refused. Files are relative to the task file.
-DXF: closed LWPOLYLINE, POLYLINE, SPLINE, CIRCLE, ELLIPSE, or LINE/ARC chains joined end
-to end, on `layer` (default: all), in the units of `$INSUNITS` (`units` where it is 0);
-SVG: the element `id` (path, polygon, rect, circle, ellipse; transforms applied), its true
-size from the root's `width`/`height` units. Curves are flattened to chords (sagitta
-1.2e-5 of the outline); inner loops (a nut's bore) are holes and ignored. A missing file,
-an open or self-intersecting outline, a missing or empty layer or id and a drawing without
-units are task errors naming the file, the element and the reason. The first-contact
+DXF: closed LWPOLYLINE, POLYLINE (bulges are arcs), SPLINE, CIRCLE, ELLIPSE, or chains of
+LINEs, ARCs, elliptical arcs and open polylines joined end to end, on `layer` (default:
+all), in the units of `$INSUNITS` (`units` where it is 0); SVG: the element `id` (path,
+polygon, rect with rx/ry, circle, ellipse; its and its groups' transforms applied), its
+true size from the root's `width`/`height` units and viewBox (preserveAspectRatio
+honoured). Curves are flattened from their exact geometry to chords (sagitta 1.2e-5 of the
+outline); inner loops (a nut's bore) are holes and ignored. A missing file, an open or
+self-intersecting outline, a missing or empty layer or id, a drawing without units and a
+degenerate shape (a zero radius, a rect of no width) are task errors naming the file, the
+element and the reason. The first-contact
 check closes the fingers on the polygon itself; a touch off the planned point passes when
 the planned point is within 1e-4 of the object's size of the finger then (a finger
 slightly concave across the planned edge touches its ends first and seats the object

@@ -24,12 +24,20 @@ OUTLINE_CLOSE_REL = 1e-6
 # LWPOLYLINE that also repeats its first vertex, flattened curves meeting at a joint.
 OUTLINE_DUPLICATE_REL = 1e-9
 
-# Curves (arcs, circles, splines, Bezier segments) are flattened to chords whose sagitta is
-# at most this share of the outline's extent (DXF: of the layer's; SVG: of the element's, for
-# curves of radius at least half of it). A chord's normal is off the curve's by at
-# most sqrt(2 x sagitta / radius): ~0.4 deg on a circle filling the drawing, at ~440 chords
-# a circle -- below the first-contact check's normal limit, and few enough edges for the
-# check (vectorised over points x edges) to stay quick.
+# Curves (arcs, circles, ellipses, bulges, splines, Bezier segments) are flattened to chords
+# whose sagitta (a chord's largest distance from its curve) is at most this share of the
+# outline's extent (DXF: of the layer's; SVG: of the element's where it is drawn), whatever
+# their radius: each curve's chord count follows from a bound on its second derivative
+# (shapecli.geometry.flatten: a chord over a parameter step h is within h^2 max|c''| / 8),
+# the SVG transforms' largest stretch included; a DXF SPLINE takes ezdxf's adaptive
+# flattening to this distance. The vertices lie on the curve (its exact geometry, not a
+# Bezier approximation of it, which is off a circle by 2.7e-4 of its radius). A chord's
+# normal is off the curve's by at most sqrt(2 x sagitta / radius): ~0.4 deg on a circle
+# filling the drawing, at ~454 chords a circle -- below the first-contact check's normal
+# limit, and few enough edges for the check (vectorised over points x edges) to stay quick.
+# A fillet of radius r turns from chord to chord by sqrt(8 x sagitta / r): a contact on a
+# fillet under ~8 % of the extent meets corners, not a smooth curve
+# (OUTLINE_SMOOTH_CORNER_DEG).
 OUTLINE_FLATTEN_REL = 1.2e-5
 
 # A contact point within this share of the size of the outline lies on it (the user types
