@@ -241,6 +241,7 @@ def test_a_task_file_is_read_and_parsed_once(command, runner, tmp_path, monkeypa
 @pytest.mark.slow
 def test_spatial_tasks_are_shipped():
     assert {p.stem for p in SPATIAL} == {
+        "egg_hand.resolved",
         "mlab_hand.resolved",
         "spatial_revolute_example",
         "spatial_contacts_example",
