@@ -182,3 +182,37 @@ def mlab_synth(shipped):
 def design_of(shipped):
     """A shipped task and its design file's dict (synthesised once per run)."""
     return lambda name: (shipped.task(name), shipped.outcome(name).design_dict)
+
+
+@pytest.fixture(scope="session")
+def mesh_hands(tmp_path_factory):
+    """``mesh_hands(name)``: the design dict of a three-finger hand enveloping one object
+    (tests/helpers.py, ENVELOPING_HAND), synthesised once per process: ``sphere`` (spheres
+    r = 0.75 to 1.5 in), ``ico`` (the same as an icosphere mesh of 5120 faces, its
+    vertices on the sphere, a 3-fold axis along z: one strip for the three fingers) or
+    ``peanut`` (two balls' union, not convex, scale 0.8 to 1.2)."""
+    from tests.helpers import mesh_hand_design, peanut_mesh
+
+    folder = tmp_path_factory.mktemp("mesh_hands")
+    made: dict = {}
+
+    def design(name: str) -> dict:
+        if name in made:
+            return made[name]
+        if name == "sphere":
+            grasp, mesh = {"type": "circular_enveloping", "radius": [0.75, 1.5]}, None
+        elif name == "ico":
+            import trimesh
+
+            ico = trimesh.creation.icosphere(subdivisions=4)
+            face = trimesh.creation.icosahedron().triangles_center[0]  # a 3-fold axis
+            ico.apply_transform(trimesh.geometry.align_vectors(face, [0.0, 0.0, 1.0]))
+            grasp = {"type": "mesh", "object": {"mesh": "ico.stl"}, "scale": [0.75, 1.5]}
+            mesh = (ico.vertices, ico.faces)
+        else:
+            grasp = {"type": "mesh", "object": {"mesh": "peanut.stl"}, "scale": [0.8, 1.2]}
+            mesh = peanut_mesh()
+        made[name] = mesh_hand_design(folder, name, grasp, mesh)
+        return made[name]
+
+    return design

@@ -195,3 +195,85 @@ def read_glb(data: bytes) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         accessor = gltf["accessors"][primitive["attributes"]["POSITION"]]
         out[node["name"]] = (np.array(accessor["min"]), np.array(accessor["max"]))
     return out
+
+
+# A three-finger hand enveloping one object at 26.2 deg (a sphere grasp, or the user's mesh
+# of the same object): its grasp's own keys added (mesh_hand_design)
+ENVELOPING_HAND = {
+    "units": "in",
+    "mechanism": {
+        "type": "revolute3d",
+        "point": [2, 0, -0.5],
+        "axis": [0, -1, 0],
+        "travel_deg": [-60, 90],
+    },
+    "hand": {
+        "palm_radius": 2,
+        "fingers": 3,
+        "outline": {"width": 0.8, "tip_width": 0.4, "taper_z": [1.3, 1.6], "z": [0.3, "auto"]},
+        "surface": {
+            "intervals": [4, 320],
+            "smoothing": 1.0e-7,
+            "crown_radius": 0.173,
+            "lead_deg": 10,
+        },
+        "part": {"thickness": 0.2, "hub_radius": 0.2, "palm_thickness": 0.25},
+    },
+}
+ENVELOPING_GRASP = {
+    "name": "enveloping",
+    "elevation_deg": 26.235619674712225,
+    "samples": 10,
+    "start_deg": 0,
+}
+
+
+def peanut_mesh(radius=0.75, apart=0.45, segments=24, rings=13):
+    """A peanut (vertices, faces): two balls of ``radius`` ``2 apart`` apart along z, their
+    union's surface of revolution about z (``segments`` round it, a multiple of 3: the
+    hand's 120 deg turn maps it onto itself), not convex at its waist."""
+    waist = np.arccos(apart / radius)
+    profile = [
+        (radius * np.sin(a), -apart + radius * np.cos(a)) for a in np.linspace(np.pi, waist, rings)
+    ]
+    profile += [
+        (radius * np.sin(a), apart + radius * np.cos(a))
+        for a in np.linspace(np.pi - waist, 0.0, rings)[1:]
+    ]
+    ring = np.array(profile[1:-1])
+    phi = 2 * np.pi * np.arange(segments) / segments
+    vertices = [[0.0, 0.0, profile[0][1]]]
+    vertices += [[r * np.cos(p), r * np.sin(p), z] for r, z in ring for p in phi]
+    vertices.append([0.0, 0.0, profile[-1][1]])
+    top, m = len(vertices) - 1, len(ring)
+
+    def at(i, j):
+        return 1 + i * segments + j % segments
+
+    faces = [[0, at(0, j + 1), at(0, j)] for j in range(segments)]
+    for i in range(m - 1):
+        for j in range(segments):
+            a, b, c, d = at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i + 1, j)
+            faces += [[a, b, c], [a, c, d]]
+    faces += [[top, at(m - 1, j), at(m - 1, j + 1)] for j in range(segments)]
+    return np.asarray(vertices, dtype=float), np.asarray(faces, dtype=np.int64)
+
+
+def mesh_hand_design(folder: Path, name: str, grasp: dict, mesh=None) -> dict:
+    """The design dict of :data:`ENVELOPING_HAND` enveloping with ``grasp`` (its type and
+    object keys, e.g. ``{"type": "mesh", "object": {"mesh": "NAME.stl"}, "scale": [1, 2]}``),
+    synthesised in ``folder``; ``mesh`` (vertices, faces) is written there as ``NAME.stl``
+    first."""
+    import trimesh
+
+    from shapecli.app.pipeline import Options, run
+    from shapecli.config import load_task
+
+    folder.mkdir(parents=True, exist_ok=True)
+    if mesh is not None:
+        trimesh.Trimesh(*mesh, process=False).export(folder / f"{name}.stl")
+    task = {"name": name, **ENVELOPING_HAND}
+    task["hand"] = {**task["hand"], "grasps": [{**grasp, **ENVELOPING_GRASP}]}
+    path = folder / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(task, sort_keys=False))
+    return run(load_task(path), Options(export=False)).design_dict

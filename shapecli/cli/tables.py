@@ -314,10 +314,11 @@ def simulation_table(result: dict, units: str) -> str:
         errors = [
             r["settled_contact_error"] for r in mine if r["settled_contact_error"] is not None
         ]
+        size = "size" if any(r.get("mesh") for r in mine) else "radius"  # a mesh's: its size
         rows.append(
             f"  target '{target}': {sum(r['success'] for r in mine)} of {len(mine)} held in "
             f"every test, {held6} under gravity in all six directions; settled within "
-            f"{share(max(errors) if errors else None)} of the radius"
+            f"{share(max(errors) if errors else None)} of the {size}"
         )
         for r in mine:
             held = " ".join(f"{'ok' if g['held'] else 'NO':>2}" for g in r["gravity"].values())

@@ -1,8 +1,8 @@
 """The physics check's picture (`shapecli simulate`): per target,
 each object's settled contact error and how many of its tests held, against its size
-(a disk's radius; an outline's size, its farthest vertex from its centroid), and for a
-design of outline objects the user's outline at its planned grasp, with the planned and
-the settled contacts. Drawn from simulation.json's rows alone."""
+(a disk's radius; an outline's or a mesh object's size, its farthest vertex from its
+centroid), and for a design of outline objects the user's outline at its planned grasp,
+with the planned and the settled contacts. Drawn from simulation.json's rows alone."""
 
 from __future__ import annotations
 
@@ -55,7 +55,7 @@ def simulation_figure(result: dict, units: str) -> bytes:
                 label=f"{target}: settled centre off plan",
             )
     left.axhline(2.0, color="0.5", lw=0.8, ls="--")
-    size = "size" if outlines else "radius"
+    size = "size" if outlines or any(r.get("mesh") for r in rows) else "radius"
     left.set_xlabel(f"object {size} ({units})")
     left.set_ylabel(f"settled contact error (% of {size})")
     left.set_title("where the grasp settles (dashed: 2 %)", fontsize=10)

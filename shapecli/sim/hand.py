@@ -12,7 +12,10 @@ objects, not each other.
 
 Per object (the sampled ones of each grasp, as the checks closed finger 0 on them, in W):
 close under the stall torque until at rest, finger 0's settled contact against its plan,
-then gravity in six directions and pushes in the palm's plane (:class:`Grasp`).
+then gravity in six directions and pushes in the palm's plane (:class:`Grasp`). A user's
+mesh object (a ``type: mesh`` grasp) is a free body of its convex pieces
+(:func:`~shapecli.sim.convex_pieces.mesh_convex_pieces`) with its solid's inertia, its size
+its farthest vertex from its centroid.
 """
 
 from __future__ import annotations
@@ -31,6 +34,7 @@ from shapecli.design.part import design_mechanism_of
 from shapecli.design.records import ContactRecord
 from shapecli.geometry.finger_solid import back_offsets, finger_solid
 from shapecli.geometry.se3 import rz
+from shapecli.sim.convex_pieces import mesh_convex_pieces
 from shapecli.sim.drive import (
     add_finger_joint,
     add_finger_piece,
@@ -74,6 +78,7 @@ __all__ = [
     "hand_objects",
     "hand_spec",
     "hand_torque",
+    "mesh_item",
     "simulate_hand_object",
 ]
 
@@ -159,15 +164,21 @@ def fingers_meet(design: DesignFile | dict) -> TravelStop | None:
     return hand_stop(solid, design_mechanism_of(design), design.hand.spec, design.size)
 
 
-def hand_objects(design: DesignFile | dict, which: str = "sampled") -> list[dict]:
+def hand_objects(
+    design: DesignFile | dict, which: str = "sampled", cache_dir=None, pieces: bool = True
+) -> list[dict]:
     """The objects to close on, in W, one per object of each grasp: spheres, upright and
-    lying cylinders (as the checks made them for finger 0) and the pinch's prisms (finger
-    1's, turned to W), with finger 0's planned contact where finger 0 makes one. A
-    cylinder is long enough that every finger meets its side where planned, not an end:
-    fingers 1 and 2 meet a lying one ~2.4 in along its axis from the palm's centre."""
+    lying cylinders (as the checks made them for finger 0), the pinch's prisms (finger
+    1's, turned to W) and the user's mesh objects (:func:`mesh_item`), with finger 0's
+    planned contact where finger 0 makes one. A cylinder is long enough that every finger
+    meets its side where planned, not an end: fingers 1 and 2 meet a lying one ~2.4 in
+    along its axis from the palm's centre. ``cache_dir``: where a non-convex mesh's
+    convex pieces are cached (:func:`~shapecli.sim.convex_pieces.cache_folder`);
+    ``pieces`` False: a mesh object without them (its place and size only, no CoACD)."""
     design = as_design_file(design)
     out = []
     reach = _cylinder_reach(design)
+    made: dict = {}  # a mesh grasp's convex pieces, made once per family
     for c in design.contacts:
         pinch = c.kind == "prism"
         if c.per_finger and not pinch and c.finger != 0:
@@ -193,8 +204,45 @@ def hand_objects(design: DesignFile | dict, which: str = "sampled") -> list[dict
             row["half_sizes"] = c.half_sizes.tolist()
             row["box_axes"] = (turn @ c.box_axes).tolist()
             row["radius"] = float(min(c.half_sizes))
+        if c.kind == "mesh":
+            if pieces and c.family not in made:
+                made[c.family] = mesh_convex_pieces(design.meshes[c.family], cache_dir=cache_dir)
+            row.update(mesh_item(design, c, made.get(c.family)))
         out.append(row)
     return out
+
+
+def mesh_item(design: DesignFile, c: ContactRecord, pieces) -> dict:
+    """A mesh contact row's object as :func:`hand_objects` gives it: ``center`` its solid's
+    centroid in W (the body's origin), ``radius`` its size (its farthest vertex from the
+    centroid: an icosphere's is its sphere's radius, an outline's size is measured the
+    same way), and ``mesh``: the instance's triangles and convex pieces (``pieces``, the
+    grasp's :class:`~shapecli.sim.convex_pieces.MeshPieces` at scale 1 in finger 0's
+    frame, scaled and lifted as the check placed the instance; None: none) about the
+    centroid, its file, scale and lift, how the pieces were made."""
+    spec = c.spec
+    scale, lift = float(spec["scale"]), float(spec["lift"])
+    mesh = design.mesh_object(c, world=True)
+    centre = mesh.centroid
+    turn = rz(2 * math.pi * c.finger / 3)  # finger 0's rows: the identity
+    placed = [
+        (scale * p + [0.0, 0.0, lift]) @ turn.T - centre
+        for p in (() if pieces is None else pieces.pieces)
+    ]
+    size = float(np.max(np.linalg.norm(mesh.vertices - centre, axis=1)))
+    return {
+        "center": centre.tolist(),
+        "radius": size,
+        "mesh": {
+            "file": str(spec.get("mesh") or ""),
+            "scale": scale,
+            "lift": lift,
+            "vertices": mesh.vertices - centre,
+            "faces": np.asarray(mesh.faces),
+            "pieces": placed,
+            "method": None if pieces is None else pieces.method,
+        },
+    }
 
 
 def _object_key(c: ContactRecord) -> tuple:
@@ -296,11 +344,34 @@ def _add_object(spec, obj: dict, s: float, settings: SimSettings) -> None:
         mujoco.mju_quatZ2Vec(quat, np.asarray(obj["axis"], dtype=float))
         half = float(obj.get("half_length", CYLINDER_HALF_LENGTH)) * s
         body.add_geom(type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[r, half], quat=quat, **common)
+    elif obj["kind"] == "mesh":
+        _add_mesh_pieces(spec, body, obj, s, common, settings)
     else:
         quat = np.zeros(4)
         mujoco.mju_mat2Quat(quat, np.asarray(obj["box_axes"], dtype=float).ravel())
         half = (np.asarray(obj["half_sizes"], dtype=float) * s).tolist()
         body.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=half, quat=quat, **common)
+
+
+def _add_mesh_pieces(spec, body, obj: dict, s: float, common: dict, settings) -> None:
+    """A mesh object's convex pieces on its ``body`` (at its centroid, turned by the item's
+    ``turn_deg``), mesh geoms ``object``, ``object.piece1``, ...; the body's mass the
+    settings' object mass, its centre of mass and inertia the mesh's solid's (not the
+    pieces' hulls', which overlap and may fill a concavity)."""
+    import mujoco
+
+    mesh = obj["mesh"]
+    turn = math.radians(float(obj.get("turn_deg", 0.0)))
+    if turn:
+        body.quat = [math.cos(0.5 * turn), 0.0, 0.0, math.sin(0.5 * turn)]
+    geom = {k: v for k, v in common.items() if k not in ("name", "mass")}
+    for k, piece in enumerate(mesh["pieces"]):
+        name = "object" if k == 0 else f"object.piece{k}"
+        spec.add_mesh(name=f"{name}.mesh", uservert=(np.asarray(piece) * s).ravel().tolist())
+        body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_MESH, meshname=f"{name}.mesh", **geom)
+    mass, centre, inertia = solid_inertial(np.asarray(mesh["vertices"]) * s, mesh["faces"], 1.0)
+    share = settings.object_mass / mass
+    set_inertial(body, settings.object_mass, centre, share * inertia)
 
 
 CYLINDER_HALF_LENGTH = 1.5  # task units: a cylinder's least half length (an upright one's)
@@ -326,15 +397,20 @@ def simulate_hand_object(
     body, geom = model.body("object").id, model.geom("object").id
     r = float(obj["radius"])
     shape = f"{obj['kind']} r" if obj["kind"] != "prism" else "prism half side"
+    mesh = obj.get("mesh")
+    if mesh is not None:
+        shape = "mesh size"
     blocker, depth = placed_overlap(model, data, geom)
     if depth > tol.SIM_PLACED_OVERLAP_REL * r * s:  # e.g. a turned long cylinder in the open hand
         run = GraspRun(obj["target"], r, [None] * fingers, math.nan, False, math.nan, math.nan)
         run.shape, run.placed_overlap = shape, (blocker, depth / s)
+        _name_mesh(run, mesh)
         return run
     close(model, data)
     bodies = [model.body(f"finger{k}").id for k in range(fingers)]
     phase(watch, "closing")
-    first = first_touches(model, data, bodies, geom, settings, watch, dims=3)[0]
+    size = None if mesh is None else r * s  # a mesh's pieces: the whole object's size
+    first = first_touches(model, data, bodies, geom, settings, watch, dims=3, size=size)[0]
     settle(model, data, body, r * s, settings, watch)
     points, _, normal = finger_contacts(model, data, bodies, geom)
     touching = [b for b in bodies if points[b] is not None]
@@ -344,8 +420,10 @@ def simulate_hand_object(
     if obj["planned"] is not None and p0 is not None:
         found = _contact_3d(model, data, bodies[0], geom) / s
         error = across(found - np.asarray(obj["planned"]), axis) / r
+        # a mesh object's own frame turns with its body (seen from it, as an outline's)
+        turn = None if mesh is None else data.xmat[body].reshape(3, 3)
         on_object = object_frame_error(
-            [found], data.xpos[body] / s, [obj["planned"]], obj["center"], r, axis
+            [found], data.xpos[body] / s, [obj["planned"]], obj["center"], r, axis, turn
         )
     if obj["planned"] is not None and first is not None:
         first_error = across(first / s - np.asarray(obj["planned"]), axis) / r
@@ -362,10 +440,26 @@ def simulate_hand_object(
     )
     run.settled_offset = offset_from_plan(data.xpos[body] / s, obj["center"], r)
     run.settled_contact_error_object = on_object
+    _name_mesh(run, mesh)
     if not closed:
         return run
     grasp_tests(run, Grasp(model, data, touching, body, geom, s, r), settings, watch)
     return run
+
+
+def _name_mesh(run: GraspRun, mesh: dict | None) -> None:
+    """A mesh object's row: named by its scale ("mesh scale 1.12"; its grasp is the row's
+    target), with its file, scale, lift and pieces."""
+    if mesh is None:
+        return
+    run.label = f"mesh scale {mesh['scale']:.4g}"
+    run.mesh = {
+        "file": mesh["file"],
+        "scale": mesh["scale"],
+        "lift": mesh["lift"],
+        "pieces": len(mesh["pieces"]),
+        "method": mesh["method"],
+    }
 
 
 def _contact_3d(model, data, body: int, geom: int) -> np.ndarray:

@@ -1,5 +1,6 @@
 """A gripper or the MLab Hand as a MuJoCo model file (MJCF, `shapecli export --mjcf`):
-the model ``shapecli simulate`` builds, without an object, ready to build on.
+the model ``shapecli simulate`` builds, ready to build on: without an object, but for a
+hand's first mesh object (the user's own, which a file cannot as easily be given by hand).
 
 What it adds to simulate's model: gravity on, in a frame where the palm faces up (a
 planar design's W turned so that its +y, from the palm towards the fingers' reach, is
@@ -73,13 +74,19 @@ def hand_mjcf(design: DesignFile | dict, settings: SimSettings | None = None) ->
     """The MJCF bytes of a hand design: the palm disk, the three fingers on their joints,
     each driven from the motor's shaft through a spring (thesis §8: one motor, compliantly
     coupled); the stall torque gives the settings' grip force at the first sampled
-    object's centre."""
+    object's centre. A design with the user's own mesh objects (``type: mesh`` grasps)
+    has the first mesh grasp's first sampled object in it, as simulate builds it (its
+    convex pieces as mesh assets), and a keyframe 'open' that places it in the open
+    hand."""
 
     settings = settings or SimSettings()
     design = as_design_file(design)
-    objects = hand_objects(design)
+    objects = hand_objects(design, pieces=False)
     torque = hand_torque(design, objects[0] if objects else None, settings)
-    spec = hand_spec(design, None, settings, torque)
+    mesh = next((o for o in objects if o["kind"] == "mesh"), None)
+    if mesh is not None:  # the user's own object: its first sampled instance, in pieces
+        mesh = next(o for o in hand_objects(design) if o["kind"] == "mesh")
+    spec = hand_spec(design, mesh, settings, torque)
     hand, s = design.hand, metres_per_unit(design.units)
     fingers = hand.fingers
     r, th = hand.palm_radius * s, hand.part.palm_thickness * s
@@ -105,10 +112,43 @@ def hand_mjcf(design: DesignFile | dict, settings: SimSettings | None = None) ->
             "are excluded below)",
         )
     motor = _motor_lines(settings, torque, True, fingers, geared=False)
+    if mesh is not None:
+        motor += _mesh_lines(mesh, settings, s)
+        _open_key(spec, travel[0], fingers)
     text = _comment(
         design.name, settings, palm, fingers, frame, joints, motor, (0, 0, 0), geared=False
     )
     return _xml(spec, design.name, text, settings)
+
+
+def _mesh_lines(obj: dict, settings: SimSettings, s: float) -> list[str]:
+    """What the file says of the user's mesh object in it."""
+    mesh = obj["mesh"]
+    n = len(mesh["pieces"])
+    names = ["'object'", *(f"'object.piece{k}'" for k in range(1, n))]
+    names = names if n <= 3 else [names[0], f"{names[1]} .. {names[-1]}"]
+    x, y, z = (v * s for v in obj["center"])
+    return [
+        f"object: body 'object' (a free joint), the mesh {mesh['file'] or 'object'} of "
+        f"grasp family '{obj['family']}' at scale {mesh['scale']:.6g}, its first sampled "
+        f"instance where the check put it (its centroid at {x:.6g} {y:.6g} {z:.6g} m, on "
+        f"the palm): {n} convex piece{'s' if n > 1 else ''} (mesh geoms "
+        f"{', '.join(names)}, each collided by its hull), its mass "
+        f"{settings.object_mass:g} kg with the solid's own centre of mass and inertia",
+        "keyframe 'open': the fingers and the motor's shaft at the travel's open end, the "
+        "object where placed (mj_resetDataKeyframe(model, data, 0)); at qpos 0 the "
+        "fingers may stand in the object",
+    ]
+
+
+def _open_key(spec, open_t: float, fingers: int) -> None:
+    """A keyframe 'open': every joint at ``spec``'s qpos0 but the motor's and the
+    fingers', at ``open_t`` (rad)."""
+    model = spec.compile()
+    qpos = model.qpos0.copy()
+    for name in ["motor.joint", *(f"finger{k}.joint" for k in range(fingers))]:
+        qpos[model.jnt_qposadr[model.joint(name).id]] = open_t
+    spec.add_key(name="open", qpos=qpos.tolist())
 
 
 def _joint_lines(fingers, revolute, limits, travel, stop, s) -> list[str]:

@@ -71,6 +71,10 @@ class GraspRun:
     placed_overlap: tuple | None = None
     # an outline object: its vertices and the planned contacts (task units, W), drawn
     outline: dict | None = None
+    # the object's name in place of "shape = size" (a mesh object: "mesh scale 1.12")
+    label: str | None = None
+    # a mesh object: its file, scale, lift and how its convex pieces were made
+    mesh: dict | None = None
 
     @property
     def success(self) -> bool:
@@ -81,7 +85,7 @@ class GraspRun:
         g = self.gravity.values()
         return {
             "target": self.target,
-            "object": f"{self.shape} = {self.radius:.4g}",
+            "object": self.label or f"{self.shape} = {self.radius:.4g}",
             "radius": self.radius,
             "finger": 0,
             "success": self.success,
@@ -99,6 +103,7 @@ class GraspRun:
             **({} if self.lift is None else {"lift": self.lift}),
             **({} if self.placed_overlap is None else {"placed_overlap": self._overlap()}),
             **({} if self.outline is None else {"outline": self.outline}),
+            **({} if self.mesh is None else {"mesh": self.mesh}),
         }
 
     def _overlap(self) -> dict:
@@ -182,17 +187,24 @@ def object_size(model, obj_geom: int) -> float:
 
 
 def first_touches(
-    model, data, bodies: list[int], obj_geom: int, settings: SimSettings, watch=None, dims=2
+    model,
+    data,
+    bodies: list[int],
+    obj_geom: int,
+    settings: SimSettings,
+    watch=None,
+    dims=2,
+    size: float | None = None,
 ):
     """Step while the fingers close until each has touched the object (at most the
     closing time): where each first touched it (m; xy, or xyz with ``dims`` 3), None
     where it never did or did only once another finger had moved the object
-    (``SIM_MOVED_REL`` of its size): a kinematic first contact is planned for the object
-    where it was placed."""
+    (``SIM_MOVED_REL`` of its size: ``size``, m, else :func:`object_size`): a kinematic
+    first contact is planned for the object where it was placed."""
 
     obj = int(model.geom_bodyid[obj_geom])
     start = data.xpos[obj].copy()
-    moved = tol.SIM_MOVED_REL * object_size(model, obj_geom)
+    moved = tol.SIM_MOVED_REL * (object_size(model, obj_geom) if size is None else size)
     out = {b: None for b in bodies}
     late = set()
     for _ in range(int(settings.close_s / settings.timestep)):
@@ -238,7 +250,8 @@ def placed_object(obj: dict, settings: SimSettings) -> dict:
     """The object where the simulation puts it: its planned centre, moved along x by the
     settings' ``offset`` (a share of its radius: a placement error) and, for a spatial
     object, turned about the palm's normal (z) through its centre by ``turn_deg`` (its
-    axis, or a prism's axes; a sphere and an upright cylinder look the same). A planar
+    axis, or a prism's axes, or a mesh object's body: ``turn_deg``; a sphere and an upright
+    cylinder look the same). A planar
     outline (``vertices``) is moved by ``offset`` x its size and its vertices turned about
     its centroid by ``turn_deg`` (:func:`~shapecli.sim.outline.turned_outline`)."""
     if not settings.offset and not settings.turn_deg:
@@ -255,6 +268,8 @@ def placed_object(obj: dict, settings: SimSettings) -> dict:
         placed["axis"] = (turn @ np.asarray(obj["axis"], dtype=float)).tolist()
     if obj.get("box_axes") is not None:
         placed["box_axes"] = (turn @ np.asarray(obj["box_axes"], dtype=float)).tolist()
+    if obj.get("mesh") is not None:  # a mesh object's body is turned by it
+        placed["turn_deg"] = float(obj.get("turn_deg", 0.0)) + float(settings.turn_deg)
     return placed
 
 

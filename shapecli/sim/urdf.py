@@ -174,7 +174,7 @@ def hand_urdf(design: DesignFile | dict, settings: SimSettings | None = None) ->
     point, axis = mech.point, mech.axis
     axis = axis / np.linalg.norm(axis)
     lo, hi = np.radians(mech.travel_deg)
-    objects = hand_objects(design)
+    objects = hand_objects(design, pieces=False)  # the motor's torque: places only
     effort = hand_torque(design, objects[0] if objects else None, settings)
     files: dict = {}
     links, joints = [_BASE, _hand_palm_link(hand, s)], [_mount((0.0, 0.0, 0.0))]

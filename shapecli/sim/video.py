@@ -132,5 +132,6 @@ def grasp_video(
         view = {"lookat": centre, "distance": 10.0 * r, "azimuth": 90.0, "elevation": -90.0}
     recorder = Recorder(view, settings)
     simulate(model, item, settings, recorder)
-    size = "size" if item.get("vertices") is not None else "r"  # an outline's size
+    # an outline's or a mesh's size
+    size = "size" if item.get("vertices") is not None or item.get("mesh") else "r"
     return recorder.gif(f"{design.name}: {item['target']}, {size} = {item['radius']:.4g}")

@@ -136,3 +136,100 @@ def test_a_turned_object_is_placed_turned_and_the_pinch_still_holds_it(shipped):
     assert axes @ axes.T == pytest.approx(np.eye(3))
     run = simulate_hand_object(design, prism, SimSettings(turn_deg=20.0))
     assert run.closed and all(g["held"] for g in run.gravity.values()), run.gravity
+
+
+def _verdicts(run) -> list[bool]:
+    return [g["held"] for g in (*run.gravity.values(), *run.pushes.values())]
+
+
+@pytest.mark.slow
+def test_an_icosphere_hand_simulates_as_its_sphere_hand(mesh_hands, tmp_path, monkeypatch):
+    """A hand designed for an icosphere mesh (5120 faces, its vertices on the sphere,
+    scaled 0.75 to 1.5) against the same hand for the spheres: each mesh object is one
+    piece (convex: its hull), placed at its sphere's centre (1e-5 in), its size (the
+    farthest vertex from its centroid) the sphere's radius (1e-6 in), named by its scale.
+    Simulated (smallest, middle, largest), the ten tests (gravity x 6, pushes x 4) give the
+    same verdicts on each object but at most one, and finger 0 settles on the icosphere
+    within 0.03 of the radius of where it settles on the sphere (a facet is 0.08 r across:
+    the polyhedron touches at its corners; measured on all 40 of a 40-sample design: the
+    same verdicts, errors within 0.015 r of each other)."""
+    from shapecli.sim.hand import hand_objects, simulate_hand_object
+
+    monkeypatch.setenv("SHAPECLI_CACHE", str(tmp_path))
+    spheres = hand_objects(mesh_hands("sphere"))
+    icos = hand_objects(mesh_hands("ico"))
+    assert len(icos) == len(spheres) == 10
+    for ball, ico in zip(spheres, icos, strict=True):
+        assert ico["kind"] == "mesh" and ico["mesh"]["method"] == "convex"
+        assert len(ico["mesh"]["pieces"]) == 1
+        assert np.allclose(ico["center"], ball["center"], atol=1e-5)
+        assert abs(ico["radius"] - ball["radius"]) < 1e-6
+        assert np.allclose(ico["planned"], ball["planned"], atol=1e-4)
+    settings = SimSettings()
+    ico_design, sphere_design = mesh_hands("ico"), mesh_hands("sphere")
+    for k in (0, len(icos) // 2, len(icos) - 1):
+        mesh_run = simulate_hand_object(ico_design, icos[k], settings)
+        ball_run = simulate_hand_object(sphere_design, spheres[k], settings)
+        row = mesh_run.to_dict()
+        assert row["object"] == f"mesh scale {icos[k]['mesh']['scale']:.4g}"
+        assert row["mesh"]["pieces"] == 1 and row["mesh"]["file"] == "ico.stl"
+        same = sum(a == b for a, b in zip(_verdicts(mesh_run), _verdicts(ball_run), strict=True))
+        assert len(_verdicts(mesh_run)) == 10 and same >= 9, (k, mesh_run.gravity, ball_run.gravity)
+        gap = abs(mesh_run.settled_contact_error - ball_run.settled_contact_error)
+        assert gap <= 0.03, (k, mesh_run.settled_contact_error, ball_run.settled_contact_error)
+
+
+@pytest.mark.slow
+def test_a_non_convex_mesh_object_is_closed_on_as_its_convex_pieces(
+    mesh_hands, tmp_path, monkeypatch
+):
+    """A peanut (two balls' union, not convex at its waist) is cut by CoACD into pieces
+    (measured: 2, its lobes); the object is one free body of them (mesh geoms 'object',
+    'object.piece1'), of the settings' mass with the solid's inertia (not the pieces'
+    hulls'), where the check put it (its lowest point on the palm: not overlapping it or a
+    finger). The largest is held under gravity in all six directions, finger 0 settles
+    within 5 % of its size of the plan, and the report names it by its scale."""
+    import mujoco
+    import trimesh
+
+    from shapecli.cli.tables import simulation_table
+    from shapecli.design.file import as_design_file
+    from shapecli.plot.simulation import simulation_figure
+    from shapecli.sim.hand import hand_objects, hand_spec, hand_torque, simulate_hand_object
+    from shapecli.sim.run import _summary
+
+    monkeypatch.setenv("SHAPECLI_CACHE", str(tmp_path))
+    design = as_design_file(mesh_hands("peanut"))
+    big = hand_objects(design)[-1]
+    mesh = big["mesh"]
+    assert mesh["method"] == "coacd" and len(mesh["pieces"]) >= 2, len(mesh["pieces"])
+    assert abs(mesh["scale"] - 1.2) < 1e-9
+    assert abs(big["radius"] - 1.2 * 1.2) < 1e-6  # the farthest vertex: a pole
+    settings = SimSettings()
+    spec = hand_spec(design, big, settings, hand_torque(design, big, settings))
+    model = spec.compile()
+    body = model.body("object").id
+    geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] == body]
+    assert len(geoms) == len(mesh["pieces"])
+    assert all(model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH for g in geoms)
+    assert abs(model.body_mass[body] - settings.object_mass) < 1e-12
+    solid = trimesh.Trimesh(mesh["vertices"] * 0.0254, mesh["faces"], process=False)
+    inertia = np.linalg.eigvalsh(solid.moment_inertia) * settings.object_mass / solid.volume
+    assert np.allclose(np.sort(model.body_inertia[body]), inertia, rtol=1e-6)
+    run = simulate_hand_object(design, big, settings)
+    assert run.placed_overlap is None
+    assert all(g["held"] for g in run.gravity.values()) and len(run.gravity) == 6, run.gravity
+    assert run.settled_contact_error <= 0.05, run.settled_contact_error
+    row = run.to_dict()
+    assert row["object"] == "mesh scale 1.2"
+    assert row["mesh"] == {
+        "file": "peanut.stl",
+        "scale": mesh["scale"],
+        "lift": 0.0,
+        "pieces": len(mesh["pieces"]),
+        "method": "coacd",
+    }
+    result = {"objects": [row], "summary": _summary([row], settings)}
+    table = simulation_table(result, "in")
+    assert "mesh scale 1.2" in table and "of the size" in table
+    assert simulation_figure(result, "in").startswith(b"\x89PNG")

@@ -58,3 +58,48 @@ def test_the_mjcf_export_loads_and_grasps_as_simulate_does(shipped, tmp_path):
         int(model.geom_bodyid[g]) for c in data.contact[: data.ncon] for g in c.geom if g != geom
     }
     assert {model.body("finger0").id, model.body("finger1").id} <= touching
+
+
+@pytest.mark.slow
+def test_a_hands_mesh_object_is_in_its_mjcf_as_its_convex_pieces(mesh_hands, tmp_path, monkeypatch):
+    """`shapecli export --mjcf` of a hand designed for the user's mesh (a peanut: not
+    convex, cut by CoACD) writes its first sampled object as simulate builds it: a free
+    body 'object' of mesh geoms (its pieces, written into the file as mesh assets), of the
+    object's mass, where the check put it. MuJoCo loads the file alone; from its keyframe
+    'open' (the fingers open) nothing overlaps, the object rests on the palm, and the motor
+    closes the fingers onto it."""
+    import mujoco
+
+    from shapecli.sim.hand import hand_objects
+
+    monkeypatch.setenv("SHAPECLI_CACHE", str(tmp_path / "cache"))
+    design = mesh_hands("peanut")
+    path = tmp_path / "design.json"
+    path.write_text(json.dumps(design))
+    result = CliRunner().invoke(app, ["export", str(path), "--mjcf"])
+    assert result.exit_code == 0, result.output
+    xml = (tmp_path / f"{design['name']}.xml").read_text()
+    assert "body 'object'" in xml and "convex pieces" in xml
+    model = mujoco.MjModel.from_xml_string(xml)
+    first = next(o for o in hand_objects(design) if o["kind"] == "mesh")
+    body = model.body("object").id
+    geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] == body]
+    assert len(geoms) == len(first["mesh"]["pieces"]) >= 2
+    assert all(model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH for g in geoms)
+    assert abs(model.body_mass[body] - 0.05) < 1e-12 and model.nkey == 1
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    mujoco.mj_forward(model, data)
+    assert np.allclose(data.xpos[body], np.asarray(first["center"]) * 0.0254, atol=1e-9)
+    assert all(c.dist > -1e-5 for c in data.contact[: data.ncon])
+    data.ctrl[0] = model.actuator_ctrlrange[0][1]
+    for _ in range(1500):
+        mujoco.mj_step(model, data)
+    touching = {
+        int(model.geom_bodyid[g])
+        for c in data.contact[: data.ncon]
+        for g in c.geom
+        if g not in geoms
+    }
+    assert {model.body(f"finger{k}").id for k in range(3)} <= touching, touching
+    assert data.xpos[body][2] > 0.0  # still on the palm
