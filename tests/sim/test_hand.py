@@ -152,7 +152,7 @@ def test_an_icosphere_hand_simulates_as_its_sphere_hand(mesh_hands, tmp_path, mo
     same verdicts on each object but at most one, and finger 0 settles on the icosphere
     within 0.03 of the radius of where it settles on the sphere (a facet is 0.08 r across:
     the polyhedron touches at its corners; measured on all 40 of a 40-sample design: the
-    same verdicts, errors within 0.015 r of each other)."""
+    same 400 verdicts, errors within 0.014 r of each other)."""
     from shapecli.sim.hand import hand_objects, simulate_hand_object
 
     monkeypatch.setenv("SHAPECLI_CACHE", str(tmp_path))
@@ -188,7 +188,8 @@ def test_a_non_convex_mesh_object_is_closed_on_as_its_convex_pieces(
     'object.piece1'), of the settings' mass with the solid's inertia (not the pieces'
     hulls'), where the check put it (its lowest point on the palm: not overlapping it or a
     finger). The largest is held under gravity in all six directions, finger 0 settles
-    within 5 % of its size of the plan, and the report names it by its scale."""
+    within 5 % of its size of the plan, and the report names it by its scale; sunk into the
+    palm it is reported (the palm, the depth), not simulated."""
     import mujoco
     import trimesh
 
@@ -233,3 +234,9 @@ def test_a_non_convex_mesh_object_is_closed_on_as_its_convex_pieces(
     table = simulation_table(result, "in")
     assert "mesh scale 1.2" in table and "of the size" in table
     assert simulation_figure(result, "in").startswith(b"\x89PNG")
+    # sunk 0.1 in into the palm (past 2 % of its size): reported, not simulated
+    sunk = dict(big, center=[*big["center"][:2], big["center"][2] - 0.1])
+    run = simulate_hand_object(design, sunk, settings)
+    body, depth = run.placed_overlap
+    assert body == "palm" and abs(depth - 0.1) < 1e-3, run.placed_overlap
+    assert run.to_dict()["object"] == "mesh scale 1.2" and not run.gravity
