@@ -12,7 +12,7 @@ import pytest
 from shapecli.cli import app
 from shapecli.design.file import read_design
 from shapecli.export.glb import Y_UP_FROM_Z_UP
-from tests.helpers import mesh_hand_design
+from tests.helpers import small_mesh_hand_design
 
 pygltflib = pytest.importorskip("pygltflib")
 
@@ -35,9 +35,10 @@ def test_finger_and_hand_meshes_are_solids(mlab_synth):
 
 @pytest.fixture(scope="module")
 def mesh_hand(tmp_path_factory):
-    """A small hand design enveloping the user's mesh (:func:`tests.helpers.mesh_hand_design`),
+    """A small hand design enveloping the user's mesh
+    (:func:`tests.helpers.small_mesh_hand_design`),
     synthesised once for this module."""
-    return mesh_hand_design(tmp_path_factory.mktemp("mesh-hand"))
+    return small_mesh_hand_design(tmp_path_factory.mktemp("mesh-hand"))
 
 
 def _node_points(gltf, node) -> np.ndarray:

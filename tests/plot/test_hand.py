@@ -15,7 +15,7 @@ from shapecli.design.file import read_design
 from shapecli.geometry.finger_solid import finger_solid, to_trimesh
 from shapecli.geometry.se3 import rz
 from shapecli.plot.hand import design_render_figures, grasp_renders, render_files
-from tests.helpers import mesh_hand_design
+from tests.helpers import small_mesh_hand_design
 
 
 @pytest.mark.slow
@@ -64,9 +64,10 @@ def test_renders_draw_the_fingers_solids_shaded(shipped):
 
 @pytest.fixture(scope="module")
 def mesh_hand(tmp_path_factory):
-    """A small hand design enveloping the user's mesh (:func:`tests.helpers.mesh_hand_design`),
+    """A small hand design enveloping the user's mesh
+    (:func:`tests.helpers.small_mesh_hand_design`),
     synthesised once for this module."""
-    return mesh_hand_design(tmp_path_factory.mktemp("mesh-hand"))
+    return small_mesh_hand_design(tmp_path_factory.mktemp("mesh-hand"))
 
 
 def _drawn(monkeypatch):
