@@ -32,7 +32,13 @@ from shapecli.checks.first_contact import (
     _effector_contact,
     first_touch_configuration,
 )
-from shapecli.geometry.polygon import centroid, edge_normals, signed_distance
+from shapecli.geometry.polygon import (
+    LOCAL_EDGES,
+    centroid,
+    edge_index,
+    edge_normals,
+    indexed_signed_distance,
+)
 from shapecli.geometry.se2 import apply, inverse_pose
 from shapecli.mechanisms.base import Mechanism
 
@@ -41,6 +47,10 @@ __all__ = ["first_touch_polygons", "seated"]
 # polygon vertices per object followed to the smooth curve (the nearest to the profile's
 # polyline): a corner that touches first is among the few nearest the profile
 _NEAREST_VERTICES = 4
+# polygon vertices per object measured to the profile first, at most (every k-th): the
+# _NEAREST_VERTICES-th nearest of them bounds how far the nearest ones can be, which
+# bounds the profile vertices that can be nearest them
+_SAMPLE_VERTICES = 32
 # points x edges at once in a convex screening's products
 _CHUNK_POINTS = 2_000_000
 # grid configurations screened per object and round of the forward walk, at most (the
@@ -48,36 +58,52 @@ _CHUNK_POINTS = 2_000_000
 _WALK_BLOCK = 16
 
 
-class _Polygons:
-    """k polygons of one vertex count moved into the effector frame: A(t)^-1 applied."""
+class _Outlines:
+    """k polygons of one vertex count where they rest (the workspace), indexed once.
+
+    At configuration t a polygon stands at A(t)^-1 in the effector frame. Its near vertices
+    and edges are found here, in its own frame, from the few effector points moved there by
+    A(t) (distance is invariant under the rigid motion), so the polygons' trees are built
+    once; distances are measured to those edges moved into the effector frame.
+    """
 
     def __init__(self, mechanism: Mechanism, vertices: NDArray) -> None:
         self.mechanism = mechanism
         self.vertices = vertices  # (k, N, 2)
+        self.index = edge_index(vertices)
         self.center = centroid(vertices)  # (k, 2)
         self.radius = np.max(np.linalg.norm(vertices - self.center[:, None], axis=-1), axis=1)
         # the disk about the centroid inside the polygon (none where the centroid is outside)
-        depth = signed_distance(self.center, vertices, np.arange(len(vertices)))[0]
+        depth = indexed_signed_distance(self.center, self.index, np.arange(len(vertices)))[0]
         self.inner = np.clip(-depth, 0.0, None)
         e = np.roll(vertices, -1, axis=1) - vertices
         turn = (
             e[..., 0] * np.roll(e, -1, axis=1)[..., 1] - e[..., 1] * np.roll(e, -1, axis=1)[..., 0]
         )
         self.convex = np.all(turn >= 0, axis=1) | np.all(turn <= 0, axis=1)
+        self.normals = edge_normals(vertices)  # (k, N, 2)
+        self.offset = np.sum(self.normals * vertices, axis=-1)  # (k, N): m . a
+        n = vertices.shape[1]
+        self.sample = np.arange(0, n, max(1, n // _SAMPLE_VERTICES))
 
-    def at(self, objects: NDArray, t: NDArray) -> NDArray:
-        """Vertices (m, N, 2) of polygons ``objects`` (m,) at configurations t (m,)."""
-        T = inverse_pose(self.mechanism.pose(np.asarray(t, dtype=float)))
-        return apply(T[:, None], self.vertices[objects])
+    def poses(self, t: NDArray) -> tuple[NDArray, NDArray]:
+        """A(t) and A(t)^-1 (m, 3, 3): effector to workspace and back."""
+        A = self.mechanism.pose(np.asarray(t, dtype=float))
+        return A, inverse_pose(A)
+
+    def distance(self, points: NDArray, which: NDArray, T: NDArray):
+        """Signed distance, nearest edge and fraction of effector-frame points (m, 2) to
+        polygons ``which`` (m,) moved by ``T`` (m, 3, 3) = A(t)^-1 into that frame."""
+        return indexed_signed_distance(points, self.index, which, T)
 
 
-def _edge_gap(points: NDArray, polys: NDArray, which: NDArray) -> NDArray:
+def _edge_gap(points: NDArray, outlines: _Outlines, which: NDArray) -> NDArray:
     """max over a convex polygon's edges of m . (x - a): its signed distance inside, a
-    positive lower bound of it outside (enough for a sign), at N products a point."""
-    m = edge_normals(polys)  # (k, N, 2)
-    b = np.sum(m * polys, axis=-1)  # (k, N)
+    positive lower bound of it outside (enough for a sign), at N products a point (points
+    in the polygons' frame)."""
+    m, b = outlines.normals, outlines.offset
     out = np.empty(len(points))
-    step = max(1, _CHUNK_POINTS // polys.shape[1])
+    step = max(1, _CHUNK_POINTS // m.shape[1])
     for lo in range(0, len(points), step):
         sl = slice(lo, lo + step)
         w = which[sl]
@@ -87,42 +113,53 @@ def _edge_gap(points: NDArray, polys: NDArray, which: NDArray) -> NDArray:
 
 
 def _near_profile_gap(
-    profile: TouchProfile, polys: NDArray, radius: NDArray, sign=False, convex=None
+    profile: TouchProfile,
+    outlines: _Outlines,
+    ids: NDArray,
+    A: NDArray,
+    radius: NDArray,
+    sign=False,
+    convex=None,
 ):
     """Smallest signed distance of the profile vertices within ``radius`` of each
-    polygon's centroid: (gap (m,), profile vertex (m,), nearest edge (m,)); inf, -1 where
-    none is that near. ``sign``: the polygons are convex and only the gap's sign is asked
-    (:func:`_edge_gap`; no edge is returned). ``convex`` (m,): which polygons are, for a
-    cheaper exact answer (the exact distance only where the edge gap, its lower bound, is
-    below the exact one at the edge gap's smallest)."""
-    m = len(polys)
-    c = centroid(polys)
+    polygon's centroid, polygons ``ids`` (m,) at poses ``A`` (m, 3, 3): (gap (m,), profile
+    vertex (m,), nearest edge (m,)); inf, -1 where none is that near. ``sign``: the
+    polygons are convex and only the gap's sign is asked (:func:`_edge_gap`; no edge is
+    returned). ``convex`` (m,): which polygons are, for a cheaper exact answer on few
+    edges (the exact distance only where the edge gap, its lower bound, is below the exact
+    one at the edge gap's smallest); over ``LOCAL_EDGES`` edges the exact distance, near
+    edges only, is cheaper still."""
+    m = len(ids)
+    T = inverse_pose(A)
+    c = apply(T, outlines.center[ids])
     near = profile.tree.query_ball_point(c, radius)
-    counts = np.array([len(n) for n in near])
+    counts = np.fromiter((len(n) for n in near), dtype=np.int64, count=m)
     gap = np.full(m, np.inf)
     vertex = np.full(m, -1)
     edge = np.full(m, -1)
     if counts.sum() == 0:
         return gap, vertex, edge
     which = np.repeat(np.arange(m), counts)
-    pts = np.concatenate([np.asarray(n, dtype=np.int64) for n in near if len(n)])
+    pts = np.fromiter((i for n in near for i in n), dtype=np.int64, count=int(counts.sum()))
     first = np.r_[0, np.cumsum(counts)[:-1]][counts > 0]
+    q, poly, Tq = profile.points[pts], ids[which], T[which]
+    few = outlines.vertices.shape[1] <= LOCAL_EDGES
     if sign:
-        d, k = _edge_gap(profile.points[pts], polys, which), np.full(len(pts), -1)
-    elif convex is not None and convex.all():
-        e = _edge_gap(profile.points[pts], polys, which)
+        d, k = _edge_gap(apply(A[which], q), outlines, poly), np.full(len(pts), -1)
+    elif few and convex is not None and convex.all():
+        e = _edge_gap(apply(A[which], q), outlines, poly)
         lowest = np.lexsort((e, which))[first]  # each object's smallest edge gap
         bound = np.full(m, np.inf)
-        bound[which[lowest]] = signed_distance(profile.points[pts[lowest]], polys, which[lowest])[0]
+        bound[which[lowest]] = outlines.distance(q[lowest], poly[lowest], Tq[lowest])[0]
         # (inside, the edge gap is the distance itself: equal to rounding)
         slack = 1e-12 * radius[which]
         keep = e <= bound[which] + slack
         keep[lowest] = True
         keep = np.flatnonzero(keep)
         d, k = np.full(len(pts), np.inf), np.full(len(pts), -1)
-        d[keep], k[keep], _ = signed_distance(profile.points[pts[keep]], polys, which[keep])
+        d[keep], k[keep], _ = outlines.distance(q[keep], poly[keep], Tq[keep])
     else:
-        d, k, _ = signed_distance(profile.points[pts], polys, which)
+        d, k, _ = outlines.distance(q, poly, Tq)
     order = np.lexsort((d, which))  # by object, deepest first
     best = order[first]
     rows = which[best]
@@ -130,27 +167,82 @@ def _near_profile_gap(
     return gap, vertex, edge
 
 
-def _smooth_gap(profile: TouchProfile, polys: NDArray, radius, inner, convex) -> tuple:
-    """Gap (m,) from polygons (m, N, 2) in the effector frame to the smooth profile, with
-    the piece and position (m,) of the curve point that sets it (see the module notes;
-    ``radius`` and ``inner``: the circles about the centroids round and inside them)."""
-    m, n_v = polys.shape[:2]
-    flat = polys.reshape(-1, 2)
-    owner = np.repeat(np.arange(m), n_v)
+def _inner_gap(profile: TouchProfile, outlines: _Outlines, ids: NDArray, T: NDArray):
+    """The polyline's gap (m,) to the disk inside each polygon ``ids`` (m,) about its
+    centroid, the polygons moved by ``T`` (m, 3, 3) into the effector frame (inf where
+    there is no such disk: a centroid outside). Only its sign is read where it is positive,
+    so the centroid alone is moved; where it is not (the gap then is the polygon's), or
+    within ``OUTLINE_CENTROID_REL`` of it, it is measured from the moved vertices'
+    centroid, as every other distance of the gap is measured on the moved vertices."""
+    inner = outlines.inner[ids]
+    gap = profile.polyline_disk_gap(apply(T, outlines.center[ids]), inner)
+    close = gap <= tol.OUTLINE_CENTROID_REL * outlines.radius[ids]
+    close = np.flatnonzero(close & (inner > 0))
+    if close.size:
+        c = centroid(apply(T[close][:, None], outlines.vertices[ids[close]]))
+        gap[close] = profile.polyline_disk_gap(c, inner[close])
+    return np.where(inner > 0, gap, np.inf)
 
-    def sd_of(objects):
+
+def _nearest_corners(profile: TouchProfile, outlines: _Outlines, ids, A, T, take: int):
+    """The ``take`` vertices of each polygon ``ids`` (m,) nearest the profile's vertices,
+    nearest first, in the effector frame (m, take, 2), with the nearest profile vertex of
+    each (m, take).
+
+    Not every vertex is measured: the ``take``-th nearest of a sample bounds the distance
+    D of the nearest ones, so the profile vertex nearest one of them is within the circle
+    of the polygon widened by D, and the polygon vertex is among that profile vertex's
+    ``take`` nearest (were ``take`` others nearer it, they would be nearer the profile).
+    The candidates -- the sample and those -- are measured as every vertex was."""
+    m, n = len(ids), outlines.vertices.shape[1]
+    rows = np.repeat(np.arange(m), len(outlines.sample))
+    verts = np.tile(outlines.sample, m)
+    if len(outlines.sample) < n:
+        qs = apply(T[:, None], outlines.vertices[ids][:, outlines.sample])
+        ds = profile.tree.query(qs.reshape(-1, 2))[0].reshape(m, -1)
+        bound = np.partition(ds, take - 1, axis=1)[:, take - 1]
+        c = apply(T, outlines.center[ids])
+        reach = (outlines.radius[ids] + bound) * (1.0 + 1e-9)  # the margin: rounding
+        near = profile.tree.query_ball_point(c, reach)
+        counts = np.fromiter((len(p) for p in near), dtype=np.int64, count=m)
+        owner = np.repeat(np.arange(m), counts)
+        pts = np.fromiter((i for p in near for i in p), dtype=np.int64, count=int(counts.sum()))
+        x = apply(A[owner], profile.points[pts])  # in each polygon's frame
+        _, nearest = outlines.index.tree.query(outlines.index.lifted(x, ids[owner]), k=take)
+        owner = np.repeat(owner, take)
+        nearest = nearest.ravel()
+        mine = nearest // n == ids[owner]
+        key = np.unique(
+            np.r_[rows * n + verts, owner[mine] * n + nearest[mine] % n]
+        )  # each (object, vertex) once, by object
+        rows, verts = key // n, key % n
+    q = apply(T[rows], outlines.vertices[ids[rows], verts])
+    dist, vertex = profile.tree.query(q)
+    order = np.lexsort((dist, rows))
+    start = np.searchsorted(rows[order], np.arange(m))
+    pick = order[start[:, None] + np.arange(take)]
+    return q[pick], vertex[pick]
+
+
+def _smooth_gap(profile: TouchProfile, outlines: _Outlines, ids: NDArray, t: NDArray) -> tuple:
+    """Gap (m,) from polygons ``ids`` (m,) at configurations t (m,) to the smooth profile,
+    with the piece and position (m,) of the curve point that sets it (see the module
+    notes)."""
+    m = len(ids)
+    A, T = outlines.poses(t)
+    radius, convex = outlines.radius[ids], outlines.convex[ids]
+
+    def sd_of(rows):
         def gap_of(piece, u):
-            return signed_distance(profile._eval(piece, u), polys, objects)[0]
+            return outlines.distance(profile._eval(piece, u), ids[rows], T[rows])[0]
 
         return gap_of
 
     # 1. corners: the polygon vertices nearest the polyline, to their closest curve points
-    dist, vertex = profile.tree.query(flat)
-    take = min(_NEAREST_VERTICES, n_v)
-    pick = np.argsort(dist.reshape(m, n_v), axis=1)[:, :take]
-    idx = (pick + np.arange(m)[:, None] * n_v).ravel()
-    q, objects = flat[idx], owner[idx]
-    piece, u = profile._start(vertex[idx])
+    take = min(_NEAREST_VERTICES, outlines.vertices.shape[1])
+    q, vertex = _nearest_corners(profile, outlines, ids, A, T, take)
+    q, objects = q.reshape(-1, 2), np.repeat(np.arange(m), take)
+    piece, u = profile._start(vertex.ravel())
 
     def corner(curve, sel, uk):
         d = curve.spline(uk) - q[sel]
@@ -163,54 +255,55 @@ def _smooth_gap(profile: TouchProfile, polys: NDArray, radius, inner, convex) ->
     rows = np.arange(m)
     gap, best_piece, best_u = g[rows, k], piece[rows, k], u[rows, k]
     # deep inside (the polyline in the inner disk): a negative gap is all that is asked
-    deep = profile.polyline_disk_gap(centroid(polys), inner)
-    deep = np.where(inner > 0, deep, np.inf)  # no inner disk: a centroid outside
+    deep = _inner_gap(profile, outlines, ids, T)
     gap = np.where(deep <= 0, np.minimum(gap, deep), gap)
     # 3. the profile vertices inside the circle (widened by the gap found so far)
     reach = radius + np.clip(gap, 0.0, None)
-    g3, pv, edge = _near_profile_gap(profile, polys, reach, convex=convex)
+    g3, pv, edge = _near_profile_gap(profile, outlines, ids, A, reach, convex=convex)
     has = (pv >= 0) & (deep > 0)
     if has.any():
+        sel_has = np.flatnonzero(has)
         p3, u3 = profile._start(pv[has])
         better = g3[has] < gap[has]
-        sel = np.flatnonzero(has)[better]
+        sel = sel_has[better]
         gap[sel], best_piece[sel], best_u[sel] = g3[has][better], p3[better], u3[better]
         # 2. edges: the curve's deepest point against the edge nearest its deepest vertex
-        mo = edge_normals(polys)[np.flatnonzero(has), edge[has]]
+        mo = outlines.index.normals(ids[sel_has], edge[has], T[sel_has])
         p2, u2 = profile._start(pv[has])
 
         def flat_edge(curve, sel2, uk):
             return np.sum(mo[sel2] * curve.d1(uk), -1), np.sum(mo[sel2] * curve.d2(uk), -1)
 
-        g2, p2, u2 = profile._refine(p2, u2, flat_edge, sd_of(np.flatnonzero(has)))
+        g2, p2, u2 = profile._refine(p2, u2, flat_edge, sd_of(sel_has))
         better = g2 < gap[has]
-        sel = np.flatnonzero(has)[better]
+        sel = sel_has[better]
         gap[sel], best_piece[sel], best_u[sel] = g2[better], p2[better], u2[better]
     return gap, best_piece, best_u
 
 
-def _screen(profile: TouchProfile, polygons: _Polygons, grid: NDArray) -> NDArray:
+def _screen(profile: TouchProfile, outlines: _Outlines, grid: NDArray) -> NDArray:
     """(k, grid) gaps for :func:`first_touch_configuration`: exact on the polyline at
     t_min and at the first touch, positive elsewhere (only those two are read)."""
-    k = len(polygons.vertices)
-    T = inverse_pose(polygons.mechanism.pose(grid))  # (g, 3, 3)
-    c = apply(T[None], polygons.center[:, None])  # (k, g, 2)
-    circle = profile.polyline_disk_gap(c, polygons.radius[:, None])
+    k = len(outlines.vertices)
+    T = inverse_pose(outlines.mechanism.pose(grid))  # (g, 3, 3)
+    c = apply(T[None], outlines.center[:, None])  # (k, g, 2)
+    circle = profile.polyline_disk_gap(c, outlines.radius[:, None])
     screened = np.ones((k, len(grid)))
     objects = np.arange(k)
 
     def exact(obj, cols):
-        polys = polygons.at(obj, grid[cols])
+        A, T = outlines.poses(grid[cols])
         # the polyline inside the inner disk is inside the polygon: touched, no more asked
-        inner = profile.polyline_disk_gap(centroid(polys), polygons.inner[obj])
-        inner = np.where(polygons.inner[obj] > 0, inner, np.inf)  # a centroid outside
+        inner = _inner_gap(profile, outlines, obj, T)
         gap = np.where(inner <= 0, inner, np.inf)
         rest = np.flatnonzero(inner > 0)
-        convex = polygons.convex[obj][rest]
+        convex = outlines.convex[obj][rest]
         for flag in (True, False):
             sel = rest[convex == flag]
             if sel.size:
-                near = _near_profile_gap(profile, polys[sel], polygons.radius[obj][sel], flag)
+                near = _near_profile_gap(
+                    profile, outlines, obj[sel], A[sel], outlines.radius[obj][sel], flag
+                )
                 gap[sel] = near[0]
         return gap
 
@@ -244,16 +337,31 @@ def _screen(profile: TouchProfile, polygons: _Polygons, grid: NDArray) -> NDArra
     return screened
 
 
-def _first_touch_group(mechanism, profile: TouchProfile, vertices: NDArray) -> Touch:
-    polygons = _Polygons(mechanism, vertices)
-    grid = np.linspace(*mechanism.travel, tol.FIRST_CONTACT_GRID)
-    screened = _screen(profile, polygons, grid)
-    objects = np.arange(len(vertices))
+def _last_gap(profile: TouchProfile, outlines: _Outlines):
+    """The smooth gap at one configuration per polygon, ``smooth(t)`` -> (gap, piece, u)
+    (k,), measured only for the polygons whose t changed since the last call: the root
+    finder asks every polygon each round, most of them at the t they were last asked (their
+    bracket already closed), and a polygon's gap depends on its own t alone."""
+    k = len(outlines.vertices)
+    last_t = np.full(k, np.nan)
+    gap, piece, u = np.zeros(k), np.zeros(k, dtype=np.int64), np.zeros(k)
 
     def smooth(t):
-        return _smooth_gap(
-            profile, polygons.at(objects, t), polygons.radius, polygons.inner, polygons.convex
-        )
+        t = np.asarray(t, dtype=float)
+        ids = np.flatnonzero(~(t == last_t))
+        if ids.size:
+            gap[ids], piece[ids], u[ids] = _smooth_gap(profile, outlines, ids, t[ids])
+            last_t[ids] = t[ids]
+        return gap.copy(), piece.copy(), u.copy()
+
+    return smooth
+
+
+def _first_touch_group(mechanism, profile: TouchProfile, vertices: NDArray) -> Touch:
+    outlines = _Outlines(mechanism, vertices)
+    grid = np.linspace(*mechanism.travel, tol.FIRST_CONTACT_GRID)
+    screened = _screen(profile, outlines, grid)
+    smooth = _last_gap(profile, outlines)
 
     t, found, overlapping = first_touch_configuration(grid, screened, lambda t: smooth(t)[0])
     _, piece, u = smooth(t)

@@ -4,6 +4,7 @@ planning the contact on it), each with the reason for its value (see
 distance from its centroid) or of the drawing's extent, as named."""
 
 __all__ = [
+    "OUTLINE_CENTROID_REL",
     "OUTLINE_CLOSE_REL",
     "OUTLINE_DUPLICATE_REL",
     "OUTLINE_FLATTEN_REL",
@@ -59,3 +60,13 @@ OUTLINE_SEATED_REL = 1e-4
 # chords by ~0.6 deg, a 256-gon's by 1.4 deg): its normal is the bisector of the two chords'.
 # A sharper corner (a hexagon's 60 deg) has no one normal, and the contact is refused.
 OUTLINE_SMOOTH_CORNER_DEG = 2.0
+
+# The first-contact check moves an outline's centroid alone into the effector frame (not
+# its every vertex) to ask whether the profile reaches the disk inside it about the
+# centroid: a positive gap is read only for its sign. Where the gap is below this share of
+# the outline's size -- inside the disk, where the gap is the outline's, or at its edge (an
+# edge flat on a straight finger: the inner disk touches the finger), where the sign is
+# rounding -- it is measured from the moved vertices' centroid, as every other distance is
+# measured on them. Moving the centroid or the vertices differs by ~1e-15 of the size; 1e-9
+# is far above that and still picks out only touching outlines.
+OUTLINE_CENTROID_REL = 1e-9
