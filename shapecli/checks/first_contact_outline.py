@@ -47,10 +47,6 @@ __all__ = ["first_touch_polygons", "seated"]
 # polygon vertices per object followed to the smooth curve (the nearest to the profile's
 # polyline): a corner that touches first is among the few nearest the profile
 _NEAREST_VERTICES = 4
-# polygon vertices per object measured to the profile first, at most (every k-th): the
-# _NEAREST_VERTICES-th nearest of them bounds how far the nearest ones can be, which
-# bounds the profile vertices that can be nearest them
-_SAMPLE_VERTICES = 32
 # points x edges at once in a convex screening's products
 _CHUNK_POINTS = 2_000_000
 # grid configurations screened per object and round of the forward walk, at most (the
@@ -83,8 +79,6 @@ class _Outlines:
         self.convex = np.all(turn >= 0, axis=1) | np.all(turn <= 0, axis=1)
         self.normals = edge_normals(vertices)  # (k, N, 2)
         self.offset = np.sum(self.normals * vertices, axis=-1)  # (k, N): m . a
-        n = vertices.shape[1]
-        self.sample = np.arange(0, n, max(1, n // _SAMPLE_VERTICES))
 
     def poses(self, t: NDArray) -> tuple[NDArray, NDArray]:
         """A(t) and A(t)^-1 (m, 3, 3): effector to workspace and back."""
@@ -110,6 +104,41 @@ def _edge_gap(points: NDArray, outlines: _Outlines, which: NDArray) -> NDArray:
         mw, x = m[w], points[sl]
         out[sl] = np.max(mw[..., 0] * x[:, :1] + mw[..., 1] * x[:, 1:] - b[w], axis=1)
     return out
+
+
+def _least(lower: NDArray, group: NDArray, m: int, measure, slack: NDArray, ceiling=None):
+    """Values (n,) and edges (n,) of n points in m groups, measured (``measure(idx)`` ->
+    (values, edges)) only where a point can be its group's least: its lower bound
+    ``lower`` (n,) not above the least measured so far (nor ``ceiling`` (m,), when given)
+    by more than ``slack`` (n,); inf and -1 elsewhere (a point not finite too). Each
+    group's point of least lower bound is measured first. The least of each group, and
+    the first point that has it, are those of every point measured."""
+    d = np.full(len(lower), np.inf)
+    k = np.full(len(lower), -1, dtype=np.int64)
+    idx = np.flatnonzero(np.isfinite(lower))
+    if not idx.size:
+        return d, k
+    order = idx[np.lexsort((lower[idx], group[idx]))]
+    lowest = order[np.r_[0, np.flatnonzero(np.diff(group[order])) + 1]]
+    d[lowest], k[lowest] = measure(lowest)
+    bound = np.full(m, np.inf) if ceiling is None else np.asarray(ceiling, dtype=float).copy()
+    bound[group[lowest]] = np.minimum(bound[group[lowest]], d[lowest])
+    keep = np.zeros(len(lower), dtype=bool)
+    keep[idx] = lower[idx] <= bound[group[idx]] + slack[idx]
+    keep[lowest] = False
+    keep = np.flatnonzero(keep)
+    if keep.size:
+        d[keep], k[keep] = measure(keep)
+    return d, k
+
+
+def _circle_bound(outlines: _Outlines, ids: NDArray, T: NDArray, x: NDArray) -> NDArray:
+    """A lower bound (n,) of the signed distance of effector points x (n, 2) to polygons
+    ``ids`` (n,) moved by ``T`` (n, 3, 3): the distance to their circumscribed circles
+    about the centroid (outside it, the polygon is no nearer; inside, the boundary is
+    met before the circle along the ray from the centre). Tight on round outlines."""
+    c = apply(T, outlines.center[ids])
+    return np.linalg.norm(x - c, axis=-1) - outlines.radius[ids]
 
 
 def _near_profile_gap(
@@ -144,22 +173,20 @@ def _near_profile_gap(
     first = np.r_[0, np.cumsum(counts)[:-1]][counts > 0]
     q, poly, Tq = profile.points[pts], ids[which], T[which]
     few = outlines.vertices.shape[1] <= LOCAL_EDGES
+    # (inside, a convex polygon's edge gap is the distance itself: equal to rounding)
+    slack = 1e-12 * radius[which]
+
+    def exact(i):
+        return outlines.distance(q[i], poly[i], Tq[i])[:2]
+
     if sign:
         d, k = _edge_gap(apply(A[which], q), outlines, poly), np.full(len(pts), -1)
     elif few and convex is not None and convex.all():
-        e = _edge_gap(apply(A[which], q), outlines, poly)
-        lowest = np.lexsort((e, which))[first]  # each object's smallest edge gap
-        bound = np.full(m, np.inf)
-        bound[which[lowest]] = outlines.distance(q[lowest], poly[lowest], Tq[lowest])[0]
-        # (inside, the edge gap is the distance itself: equal to rounding)
-        slack = 1e-12 * radius[which]
-        keep = e <= bound[which] + slack
-        keep[lowest] = True
-        keep = np.flatnonzero(keep)
-        d, k = np.full(len(pts), np.inf), np.full(len(pts), -1)
-        d[keep], k[keep], _ = outlines.distance(q[keep], poly[keep], Tq[keep])
-    else:
+        d, k = _least(_edge_gap(apply(A[which], q), outlines, poly), which, m, exact, slack)
+    elif few:
         d, k, _ = outlines.distance(q, poly, Tq)
+    else:
+        d, k = _least(_circle_bound(outlines, poly, Tq, q), which, m, exact, slack)
     order = np.lexsort((d, which))  # by object, deepest first
     best = order[first]
     rows = which[best]
@@ -167,16 +194,22 @@ def _near_profile_gap(
     return gap, vertex, edge
 
 
-def _inner_gap(profile: TouchProfile, outlines: _Outlines, ids: NDArray, T: NDArray):
+def _inner_gap(profile: TouchProfile, outlines: _Outlines, ids: NDArray, T: NDArray, below=None):
     """The polyline's gap (m,) to the disk inside each polygon ``ids`` (m,) about its
     centroid, the polygons moved by ``T`` (m, 3, 3) into the effector frame (inf where
-    there is no such disk: a centroid outside). Only its sign is read where it is positive,
-    so the centroid alone is moved; where it is not (the gap then is the polygon's), or
-    within ``OUTLINE_CENTROID_REL`` of it, it is measured from the moved vertices'
-    centroid, as every other distance of the gap is measured on the moved vertices."""
+    there is no such disk: a centroid outside).
+
+    The centroid alone is moved where only the gap's sign is read: where it is positive,
+    or (``below`` (m,), the gap found otherwise) negative and above ``below``. Where its
+    value is the polygon's gap (at or under ``below``) or its sign is rounding (within
+    ``OUTLINE_CENTROID_REL`` of zero) it is measured from the moved vertices' centroid, as
+    every other distance of the gap is measured on the moved vertices."""
     inner = outlines.inner[ids]
     gap = profile.polyline_disk_gap(apply(T, outlines.center[ids]), inner)
-    close = gap <= tol.OUTLINE_CENTROID_REL * outlines.radius[ids]
+    slack = tol.OUTLINE_CENTROID_REL * outlines.radius[ids]
+    close = np.abs(gap) <= slack
+    if below is not None:
+        close |= (gap <= 0) & (gap <= below + slack)
     close = np.flatnonzero(close & (inner > 0))
     if close.size:
         c = centroid(apply(T[close][:, None], outlines.vertices[ids[close]]))
@@ -184,38 +217,41 @@ def _inner_gap(profile: TouchProfile, outlines: _Outlines, ids: NDArray, T: NDAr
     return np.where(inner > 0, gap, np.inf)
 
 
-def _nearest_corners(profile: TouchProfile, outlines: _Outlines, ids, A, T, take: int):
+def _nearest_corners(profile: TouchProfile, outlines: _Outlines, ids, T, take: int):
     """The ``take`` vertices of each polygon ``ids`` (m,) nearest the profile's vertices,
     nearest first, in the effector frame (m, take, 2), with the nearest profile vertex of
     each (m, take).
 
-    Not every vertex is measured: the ``take``-th nearest of a sample bounds the distance
-    D of the nearest ones, so the profile vertex nearest one of them is within the circle
-    of the polygon widened by D, and the polygon vertex is among that profile vertex's
-    ``take`` nearest (were ``take`` others nearer it, they would be nearer the profile).
-    The candidates -- the sample and those -- are measured as every vertex was."""
+    On over ``LOCAL_EDGES`` edges not every vertex is measured: the vertices about the
+    run sample nearest the profile bound the distance of the ``take`` nearest, and only
+    the runs that bound can reach (the distance to the profile changes by at most the arc
+    along the boundary: :class:`~shapecli.geometry.polygon.EdgeIndex`) are measured."""
     m, n = len(ids), outlines.vertices.shape[1]
-    rows = np.repeat(np.arange(m), len(outlines.sample))
-    verts = np.tile(outlines.sample, m)
-    if len(outlines.sample) < n:
-        qs = apply(T[:, None], outlines.vertices[ids][:, outlines.sample])
-        ds = profile.tree.query(qs.reshape(-1, 2))[0].reshape(m, -1)
-        bound = np.partition(ds, take - 1, axis=1)[:, take - 1]
-        c = apply(T, outlines.center[ids])
-        reach = (outlines.radius[ids] + bound) * (1.0 + 1e-9)  # the margin: rounding
-        near = profile.tree.query_ball_point(c, reach)
-        counts = np.fromiter((len(p) for p in near), dtype=np.int64, count=m)
-        owner = np.repeat(np.arange(m), counts)
-        pts = np.fromiter((i for p in near for i in p), dtype=np.int64, count=int(counts.sum()))
-        x = apply(A[owner], profile.points[pts])  # in each polygon's frame
-        _, nearest = outlines.index.tree.query(outlines.index.lifted(x, ids[owner]), k=take)
-        owner = np.repeat(owner, take)
-        nearest = nearest.ravel()
-        mine = nearest // n == ids[owner]
-        key = np.unique(
-            np.r_[rows * n + verts, owner[mine] * n + nearest[mine] % n]
-        )  # each (object, vertex) once, by object
-        rows, verts = key // n, key % n
+    index = outlines.index
+    if n <= LOCAL_EDGES:  # every vertex
+        q = apply(T[:, None], outlines.vertices[ids])
+        dist, vertex = profile.tree.query(q.reshape(-1, 2))
+        pick = np.argsort(dist.reshape(m, n), axis=1)[:, :take]
+        return np.take_along_axis(q, pick[..., None], 1), np.take_along_axis(
+            vertex.reshape(m, n), pick, 1
+        )
+    samples = index.samples
+    qs = apply(T[:, None], outlines.vertices[ids[:, None], samples[None]])  # (m, runs, 2)
+    ds = profile.tree.query(qs.reshape(-1, 2))[0].reshape(m, -1)
+    best = samples[np.argmin(ds, axis=1)]
+    around = (best[:, None] + np.arange(-take, take + 1)) % n  # (m, 2 take + 1)
+    qa = apply(T[:, None], outlines.vertices[ids[:, None], around])
+    da = profile.tree.query(qa.reshape(-1, 2))[0].reshape(m, -1)
+    bound = np.partition(da, take - 1, axis=1)[:, take - 1]
+    owner, runs = index.runs_within(ids, ds, bound)
+    inside, _ = index.run_vertices(runs)  # (c, width + 1)
+    key = np.unique(
+        np.r_[
+            (np.arange(m)[:, None] * n + around).ravel(),
+            (owner[:, None] * n + inside).ravel(),
+        ]
+    )  # each (object, vertex) once, by object
+    rows, verts = key // n, key % n
     q = apply(T[rows], outlines.vertices[ids[rows], verts])
     dist, vertex = profile.tree.query(q)
     order = np.lexsort((dist, rows))
@@ -232,15 +268,27 @@ def _smooth_gap(profile: TouchProfile, outlines: _Outlines, ids: NDArray, t: NDA
     A, T = outlines.poses(t)
     radius, convex = outlines.radius[ids], outlines.convex[ids]
 
-    def sd_of(rows):
+    def sd_of(rows, ceiling=None):
+        """The gap of curve points, one per row ``rows`` (polygons ``ids[rows]``): exact
+        where it can be its polygon's least (and below ``ceiling``), inf elsewhere --
+        only the least is read."""
+        poly, Tr = ids[rows], T[rows]
+        slack = 1e-12 * radius[rows]  # rounding: the bound and the distance
+
         def gap_of(piece, u):
-            return outlines.distance(profile._eval(piece, u), ids[rows], T[rows])[0]
+            x = profile._eval(piece, u)
+
+            def exact(i):
+                return outlines.distance(x[i], poly[i], Tr[i])[:2]
+
+            lower = _circle_bound(outlines, poly, Tr, x)
+            return _least(lower, rows, m, exact, slack, ceiling)[0]
 
         return gap_of
 
     # 1. corners: the polygon vertices nearest the polyline, to their closest curve points
     take = min(_NEAREST_VERTICES, outlines.vertices.shape[1])
-    q, vertex = _nearest_corners(profile, outlines, ids, A, T, take)
+    q, vertex = _nearest_corners(profile, outlines, ids, T, take)
     q, objects = q.reshape(-1, 2), np.repeat(np.arange(m), take)
     piece, u = profile._start(vertex.ravel())
 
@@ -255,7 +303,7 @@ def _smooth_gap(profile: TouchProfile, outlines: _Outlines, ids: NDArray, t: NDA
     rows = np.arange(m)
     gap, best_piece, best_u = g[rows, k], piece[rows, k], u[rows, k]
     # deep inside (the polyline in the inner disk): a negative gap is all that is asked
-    deep = _inner_gap(profile, outlines, ids, T)
+    deep = _inner_gap(profile, outlines, ids, T, below=gap)
     gap = np.where(deep <= 0, np.minimum(gap, deep), gap)
     # 3. the profile vertices inside the circle (widened by the gap found so far)
     reach = radius + np.clip(gap, 0.0, None)
@@ -274,7 +322,7 @@ def _smooth_gap(profile: TouchProfile, outlines: _Outlines, ids: NDArray, t: NDA
         def flat_edge(curve, sel2, uk):
             return np.sum(mo[sel2] * curve.d1(uk), -1), np.sum(mo[sel2] * curve.d2(uk), -1)
 
-        g2, p2, u2 = profile._refine(p2, u2, flat_edge, sd_of(sel_has))
+        g2, p2, u2 = profile._refine(p2, u2, flat_edge, sd_of(sel_has, gap))
         better = g2 < gap[has]
         sel = sel_has[better]
         gap[sel], best_piece[sel], best_u[sel] = g2[better], p2[better], u2[better]

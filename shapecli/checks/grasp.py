@@ -144,8 +144,8 @@ def _key(shape) -> tuple:
     values.append(round(shape.size, 12))
     if isinstance(shape, Crack):
         values += np.round(np.abs(shape.axis), 12).tolist()
-    if isinstance(shape, Outline):
-        values += np.round(shape.vertices, 12).ravel().tolist()
+    if isinstance(shape, Outline):  # (+ 0.0: -0.0 is 0.0, as in a tuple of floats)
+        values.append((np.round(shape.vertices, 12) + 0.0).tobytes())
     return tuple(values)
 
 
@@ -173,8 +173,8 @@ def check_objects(
     frames = [_in_finger0_frame(inst, gripper.axis_x) for inst in instances]
     unique: dict[tuple, int] = {}
     shapes = []
-    for shape, _, _ in frames:
-        key = _key(shape)
+    keys = [_key(shape) for shape, _, _ in frames]
+    for (shape, _, _), key in zip(frames, keys, strict=True):
         if key not in unique:
             unique[key] = len(shapes)
             shapes.append(shape)
@@ -183,8 +183,8 @@ def check_objects(
     if gripper.palm_height is not None:
         palm_t = first_touch_palm(mechanism, profile, gripper.palm_height, gripper.palm_range)
     out = []
-    for inst, (shape, p_plan, n_plan) in zip(instances, frames, strict=True):
-        t, point, normal, piece, overlapping = sims[unique[_key(shape)]]
+    for inst, (shape, p_plan, n_plan), key in zip(instances, frames, keys, strict=True):
+        t, point, normal, piece, overlapping = sims[unique[key]]
         check = _judge(
             inst, gripper, t, point, normal, names, piece, overlapping, palm_t, p_plan, n_plan
         )

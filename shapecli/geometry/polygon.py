@@ -30,13 +30,15 @@ __all__ = [
 
 # points x edges evaluated at once in signed_distance (~8 arrays of this many float64s)
 _CHUNK = 2_000_000
-# polygons of more edges are measured on the edges near each point only (a KD-tree of
-# their vertices): the same distances, at O(log N) a point instead of O(N)
+# polygons of more edges are measured on the edges near each point only (runs of edges
+# bounded by their ends, see EdgeIndex): the same distances, at O(sqrt N) a point near the
+# boundary instead of O(N)
 LOCAL_EDGES = 64
-# an EdgeIndex lifts polygon j's vertices to the plane z = j x lift, lift this many times
-# the polygons' size (a power of two above it, so j x lift is exact): a query of polygon j
-# from a point nearer than lift / 2 meets only polygon j's vertices
-_LIFT_REL = 2.0**40
+# the bounds that rule runs of edges out are widened by this share of the polygon's extent
+# (half its box's diagonal): they are computed in the polygon's own frame, the distances
+# on the moved vertices, which differ by ~1e-15 of the extent; and the arc lengths summed
+# (1e-9 is far above both, and rules out no run that can matter)
+_RUN_MARGIN_REL = 1e-9
 
 
 def _edges(v: NDArray) -> tuple[NDArray, NDArray]:
@@ -140,7 +142,7 @@ def signed_distance(
     which = np.zeros(len(p), dtype=np.int64) if which is None else np.asarray(which)
     n_edges = polys.shape[1]
     if n_edges > LOCAL_EDGES and len(p):
-        return _signed_distance_near(p, edge_index(polys), which)
+        return indexed_signed_distance(p, edge_index(polys), which)
     return _signed_distance_every(p, polys, which)
 
 
@@ -177,21 +179,41 @@ def _signed_distance_every(p: NDArray, polys: NDArray, which: NDArray):
 
 @dataclass(frozen=True)
 class EdgeIndex:
-    """k polygons of one vertex count indexed once for many signed-distance queries
-    (:func:`indexed_signed_distance`): a KD-tree of every polygon's vertices, polygon j's
-    lifted to the plane z = j x ``lift`` (one tree for all k, each query meeting only its
-    own polygon's vertices, at the same 2D distances: dz is 0), each polygon's half
-    longest edge and orientation (the sign of its area)."""
+    """k polygons of one vertex count cut into runs of ``width`` edges, for many distance
+    queries (:func:`indexed_signed_distance`): run j starts at vertex j x width (its
+    sample) and is ``lengths[:, j]`` long along the boundary.
+
+    Distance to the boundary changes by at most the arc length along it, so a run of
+    length L whose end samples are d1 and d2 from a point is nowhere nearer it than
+    (d1 + d2 - L) / 2: only the runs that bound leaves below a distance need be measured
+    edge by edge (a point near the boundary: a few runs of sqrt(N) edges)."""
 
     polygons: NDArray[np.float64]  # (k, N, 2)
-    half: NDArray[np.float64]  # (k,)
+    width: int
+    lengths: NDArray[np.float64]  # (k, runs)
+    extent: NDArray[np.float64]  # (k,): half the diagonal of each polygon's box
     sign: NDArray[np.float64]  # (k,): +1 counter-clockwise, -1 clockwise
-    lift: float
-    tree: object  # scipy.spatial.cKDTree of the (k N, 3) lifted vertices
 
-    def lifted(self, points: NDArray, which: NDArray) -> NDArray:
-        """Points (m, 2) of polygons ``which`` (m,) lifted to those polygons' planes."""
-        return np.column_stack([points, np.asarray(which) * self.lift])
+    @property
+    def samples(self) -> NDArray[np.int64]:
+        """Each run's first vertex (runs,)."""
+        return np.arange(0, self.polygons.shape[1], self.width)
+
+    def runs_within(self, which: NDArray, d: NDArray, ceiling: NDArray):
+        """The runs (rows (c,), runs (c,)) that may hold a boundary point (or a vertex)
+        within ``ceiling`` (m,) of a point, for points of polygons ``which`` (m,) whose
+        distances to the samples are ``d`` (m, runs) (any 1-Lipschitz function of the
+        boundary point will do for the distance)."""
+        low = 0.5 * (d + np.roll(d, -1, axis=1) - self.lengths[which])
+        slack = _RUN_MARGIN_REL * self.extent[which]
+        return np.nonzero(low <= (ceiling + slack)[:, None])
+
+    def run_vertices(self, runs: NDArray) -> tuple[NDArray, NDArray]:
+        """The vertices (c, width + 1) of runs ``runs`` (c,), first to last (mod N), and
+        which edges (c, width) of them are the polygon's (the last run may be shorter)."""
+        n = self.polygons.shape[1]
+        i = runs[:, None] * self.width + np.arange(self.width + 1)
+        return i % n, i[:, 1:] <= n
 
     def normals(self, which: NDArray, edges: NDArray, pose: NDArray | None = None) -> NDArray:
         """Outward unit normals (m, 2) of edges ``edges`` of polygons ``which`` (m,), moved
@@ -203,20 +225,17 @@ class EdgeIndex:
 
 
 def edge_index(polygons: ArrayLike) -> EdgeIndex:
-    """The :class:`EdgeIndex` of polygons (N, 2) or (k, N, 2)."""
-    from scipy.spatial import cKDTree
-
+    """The :class:`EdgeIndex` of polygons (N, 2) or (k, N, 2): runs of about sqrt(N)
+    edges (sqrt(N) samples, then a few runs of sqrt(N) edges, a point)."""
     polys = np.asarray(polygons, dtype=float)
     if polys.ndim == 2:
         polys = polys[None]
-    k, n = polys.shape[:2]
-    edges = np.roll(polys, -1, axis=1) - polys
-    size = max(float(np.max(np.abs(polys))), float(np.max(np.ptp(polys, axis=1))), 1e-300)
-    lift = float(2.0 ** np.ceil(np.log2(_LIFT_REL * size)))
-    flat = polys.reshape(-1, 2)
-    tree = cKDTree(np.column_stack([flat, np.repeat(np.arange(k), n) * lift]))
-    half = 0.5 * np.max(np.linalg.norm(edges, axis=-1), axis=1)
-    return EdgeIndex(polys, half, np.sign(signed_area(polys)), lift, tree)
+    n = polys.shape[1]
+    width = max(1, int(np.ceil(np.sqrt(n))))
+    length = np.linalg.norm(np.roll(polys, -1, axis=1) - polys, axis=-1)  # (k, N)
+    runs = np.add.reduceat(length, np.arange(0, n, width), axis=1)
+    extent = 0.5 * np.linalg.norm(np.ptp(polys, axis=1), axis=-1)
+    return EdgeIndex(polys, width, runs, extent, np.sign(signed_area(polys)))
 
 
 def indexed_signed_distance(
@@ -228,25 +247,40 @@ def indexed_signed_distance(
 
     The same numbers as :func:`signed_distance` of the points to the moved polygons (the
     same arithmetic on the same moved vertices): polygons of over ``LOCAL_EDGES`` edges
-    are measured on the edges near each point, found in the tree with the point moved back
-    (distance is invariant under the rigid motion), so a moving polygon's tree is built
-    once; fewer on every edge. A point not finite gets NaN (and edge -1)."""
+    are measured on the runs of edges near each point (:class:`EdgeIndex`), found with the
+    point moved back into the polygon's frame (distance is invariant under the rigid
+    motion), so nothing is built per pose; fewer on every edge. A point not finite gets
+    NaN (on over ``LOCAL_EDGES`` edges, edge -1)."""
     p = np.atleast_2d(np.asarray(points, dtype=float))
     which = np.asarray(which, dtype=np.int64)
     pose = None if pose is None else np.asarray(pose, dtype=float)
-    if index.polygons.shape[1] <= LOCAL_EDGES:
-        polys = index.polygons[which]
-        if pose is not None:
-            polys = _moved(pose[:, None], polys)
-        return _signed_distance_every(p, polys, np.arange(len(p)))
+    n = index.polygons.shape[1]
     d = np.full(len(p), np.nan)
     k = np.full(len(p), -1, dtype=np.int64)
     s = np.full(len(p), np.nan)
-    ok = np.flatnonzero(np.all(np.isfinite(p), axis=1))
-    if ok.size:
-        moved = None if pose is None else pose[ok]
-        d[ok], k[ok], s[ok] = _signed_distance_near(p[ok], index, which[ok], moved)
+    if n <= LOCAL_EDGES:
+        rows, near = np.arange(len(p)), _signed_distance_moved
+    else:
+        rows, near = np.flatnonzero(np.all(np.isfinite(p), axis=1)), _signed_distance_runs
+    step = max(1, _CHUNK // n)
+    for lo in range(0, len(rows), step):
+        r = rows[lo : lo + step]
+        at = None if pose is None else pose[r]
+        d[r], k[r], s[r] = near(p[r], index, which[r], at)
     return d, k, s
+
+
+def _signed_distance_moved(p: NDArray, index: EdgeIndex, which: NDArray, pose):
+    """:func:`signed_distance` on every edge of each point's polygon, moved."""
+    polys = index.polygons[which]
+    if pose is not None:
+        polys = apply(pose[:, None], polys)
+    return _signed_distance_every(p, polys, np.arange(len(p)))
+
+
+def _rows(pose: NDArray | None, rows) -> NDArray | None:
+    """Those rows of a pose stack (or no pose)."""
+    return None if pose is None else pose[rows]
 
 
 def _moved(pose: NDArray | None, points: NDArray) -> NDArray:
@@ -262,65 +296,54 @@ def _outward(a: NDArray, b: NDArray, sign: NDArray) -> NDArray:
     return np.stack([d[..., 1], -d[..., 0]], axis=-1) * sign[:, None]
 
 
-def _nearest_vertex_distance(x: NDArray, index: EdgeIndex, which: NDArray) -> NDArray:
-    """Distance (m,) from each point (in its polygon's frame) to its polygon's nearest
-    vertex: the tree's, except for a point lift / 2 or more from it (another polygon's
-    vertex may be the tree's answer), measured to every vertex of its polygon."""
-    d0, _ = index.tree.query(index.lifted(x, which))
-    far = np.flatnonzero(~(d0 < 0.5 * index.lift))
-    if far.size:
-        v = index.polygons[which[far]]
-        d0[far] = np.min(np.linalg.norm(v - x[far][:, None], axis=-1), axis=1)
-    return d0
-
-
-def _signed_distance_near(p: NDArray, index: EdgeIndex, which: NDArray, pose=None):
-    """:func:`signed_distance` on the edges near each point: an edge closer than the
-    nearest vertex (distance d0) has an end within d0 + half the longest edge, so those
-    vertices' edges hold the nearest one. Inside is the side of the nearest feature: an
-    edge's outward normal, or at a vertex the sum of its two edges' (the 2D pseudo-normal),
-    exact for a simple polygon off its boundary. Vectorised over points and polygons (one
-    tree walk for all); the near edges are found in the polygons' frame, their distances
-    measured to them moved by ``pose``."""
-    n = index.polygons.shape[1]
+def _signed_distance_runs(p: NDArray, index: EdgeIndex, which: NDArray, pose=None):
+    """:func:`signed_distance` on the runs of edges near each point: those the runs'
+    bounds (:meth:`EdgeIndex.runs_within`) do not put beyond its nearest sample, which
+    hold its nearest edges. Inside is the side of the nearest feature: an edge's outward
+    normal, or at a vertex the sum of its two edges' (the 2D pseudo-normal), exact for a
+    simple polygon off its boundary. The bounds are taken in the polygons' frame, the
+    distances measured on the edges moved by ``pose``."""
     x = p if pose is None else apply(inverse_pose(pose), p)  # in each polygon's frame
-    d0 = _nearest_vertex_distance(x, index, which)
-    radius = d0 + index.half[which] * (1.0 + 1e-9)  # the margin: rounding
-    near = index.tree.query_ball_point(index.lifted(x, which), radius)
-    counts = np.fromiter((len(c) for c in near), dtype=np.int64, count=len(near))
-    owner = np.repeat(np.arange(len(p)), counts)
-    verts = np.fromiter((i for c in near for i in c), dtype=np.int64, count=int(counts.sum()))
-    mine = verts // n == which[owner]  # (a point far off may reach other polygons' planes)
-    owner, verts = owner[mine], verts[mine] % n
-    # each near vertex's two edges, each (point, edge) pair once, edges in order
-    edges = np.concatenate([verts, (verts - 1) % n])
-    owner2 = np.concatenate([owner, owner])
-    pair = np.unique(owner2 * n + edges)
-    owner2, edges = pair // n, pair % n
-
-    def vertex(rows, i):  # vertex i (mod n) of row's polygon, moved
-        at = None if pose is None else pose[rows]
-        return _moved(at, index.polygons[which[rows], i % n])
-
-    a, b = vertex(owner2, edges), vertex(owner2, edges + 1)
+    samples = index.polygons[which[:, None], index.samples[None]]  # (m, runs, 2)
+    ds = np.linalg.norm(x[:, None] - samples, axis=-1)
+    owner, runs = index.runs_within(which, ds, np.min(ds, axis=1))
+    # a point far from the boundary, whose runs are most of them, on every edge: as many
+    # products, without the runs' bookkeeping
+    wide = np.bincount(owner, minlength=len(p)) * 2 > ds.shape[1]
+    if wide.any():
+        out = _signed_distance_moved(p[wide], index, which[wide], _rows(pose, wide))
+        near = np.flatnonzero(~wide)
+        if near.size:
+            mine = _signed_distance_runs(p[near], index, which[near], _rows(pose, near))
+        else:
+            mine = (np.empty(0), np.empty(0, dtype=np.int64), np.empty(0))
+        res = [np.empty(len(p)), np.empty(len(p), dtype=np.int64), np.empty(len(p))]
+        for r, w_, n_ in zip(res, out, mine, strict=True):
+            r[wide], r[near] = w_, n_
+        return tuple(res)
+    verts, real = index.run_vertices(runs)  # (c, width + 1), (c, width)
+    at = None if pose is None else pose[owner][:, None]
+    v = _moved(at, index.polygons[which[owner][:, None], verts])
+    a, b = v[:, :-1], v[:, 1:]
     e = b - a
-    aq = p[owner2] - a
+    aq = p[owner][:, None] - a
     s_ = np.clip(np.sum(aq * e, -1) / np.sum(e * e, -1), 0.0, 1.0)
-    d = np.linalg.norm(aq - s_[:, None] * e, axis=-1)
-    order = np.lexsort((edges, d, owner2))  # per point: nearest first, lower edge on ties
-    first = order[np.r_[0, np.flatnonzero(np.diff(owner2[order])) + 1]]
+    d = np.where(real, np.linalg.norm(aq - s_[..., None] * e, axis=-1), np.inf)
+    # the nearest edge of each run (the first of equals: the lower edge), then of each point
+    j = np.argmin(d, axis=1)
+    c = np.arange(len(runs))
+    edges, d, s_ = verts[c, j], d[c, j], s_[c, j]
+    order = np.lexsort((edges, d, owner))  # nearest first, lower edge on ties
+    first = order[np.r_[0, np.flatnonzero(np.diff(owner[order])) + 1]]
     k, sk, dk = edges[first], s_[first], d[first]
-    foot = a[first] + sk[:, None] * e[first]
+    a, b, e = a[first, j[first]], b[first, j[first]], e[first, j[first]]
+    foot = a + sk[:, None] * e
     # the nearest feature's outward direction: the edge's, or a vertex's pseudo-normal
     sign = index.sign[which]
-    side = _outward(a[first], b[first], sign)
-    before = np.flatnonzero(sk <= 0.0)
-    after = np.flatnonzero(sk >= 1.0)
-    if before.size:
-        prev = _outward(vertex(before, k[before] - 1), vertex(before, k[before]), sign[before])
-        side[before] += prev
-    if after.size:
-        nxt = _outward(vertex(after, k[after] + 1), vertex(after, k[after] + 2), sign[after])
-        side[after] += nxt
+    side = _outward(a, b, sign)
+    for ends, step in ((np.flatnonzero(sk <= 0.0), -1), (np.flatnonzero(sk >= 1.0), 1)):
+        if ends.size:
+            at = None if pose is None else pose[ends]
+            side[ends] += index.normals(which[ends], k[ends] + step, at)
     inside = np.sum((p - foot) * side, -1) < 0.0
     return np.where(inside, -dk, dk), k, sk

@@ -51,4 +51,13 @@ def apply(T: ArrayLike, p: ArrayLike) -> NDArray[np.float64]:
     T = np.asarray(T, dtype=float)
     p = np.asarray(p, dtype=float)
     d = T.shape[-1] - 1
+    if d == 2:  # the products written out, in einsum's order (the same numbers, faster)
+        x, y = p[..., 0], p[..., 1]
+        return np.stack(
+            [
+                T[..., 0, 0] * x + T[..., 0, 1] * y + T[..., 0, 2],
+                T[..., 1, 0] * x + T[..., 1, 1] * y + T[..., 1, 2],
+            ],
+            axis=-1,
+        )
     return np.einsum("...ij,...j->...i", T[..., :d, :d], p) + T[..., :d, d]

@@ -9,6 +9,7 @@ lists under ``targets``, so that anyone can re-run the check from the file alone
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -121,9 +122,15 @@ class Outline:
     @property
     def center(self) -> NDArray[np.float64]:
         """The area centroid."""
+        return self._centroid.copy()
+
+    @cached_property
+    def _centroid(self) -> NDArray[np.float64]:
+        # once per object: the checks read the centre and size of outlines of thousands of
+        # vertices per contact
         return centroid(self.vertices)
 
-    @property
+    @cached_property
     def size(self) -> float:
         """The largest distance of a vertex from the centroid (a disk's radius)."""
         return float(np.max(np.linalg.norm(self.vertices - self.center, axis=1)))

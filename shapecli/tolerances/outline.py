@@ -63,10 +63,10 @@ OUTLINE_SMOOTH_CORNER_DEG = 2.0
 
 # The first-contact check moves an outline's centroid alone into the effector frame (not
 # its every vertex) to ask whether the profile reaches the disk inside it about the
-# centroid: a positive gap is read only for its sign. Where the gap is below this share of
-# the outline's size -- inside the disk, where the gap is the outline's, or at its edge (an
-# edge flat on a straight finger: the inner disk touches the finger), where the sign is
-# rounding -- it is measured from the moved vertices' centroid, as every other distance is
-# measured on them. Moving the centroid or the vertices differs by ~1e-15 of the size; 1e-9
-# is far above that and still picks out only touching outlines.
+# centroid, where only the answer's sign is read. Where the gap to that disk is within
+# this share of the outline's size of zero (an edge flat on a straight finger: the inner
+# disk touches the finger), its sign is rounding, and it is measured from the moved
+# vertices' centroid, as every other distance is measured on them. Moving the centroid or
+# the vertices differs by ~1e-15 of the size; 1e-9 is far above that and still picks out
+# only touching outlines.
 OUTLINE_CENTROID_REL = 1e-9
