@@ -42,7 +42,7 @@ from shapecli.geometry.polygon import (
 from shapecli.geometry.se2 import apply, inverse_pose
 from shapecli.mechanisms.base import Mechanism
 
-__all__ = ["first_touch_polygons", "seated"]
+__all__ = ["first_touch_polygons", "seated", "seated_many"]
 
 # polygon vertices per object followed to the smooth curve (the nearest to the profile's
 # polyline): a corner that touches first is among the few nearest the profile
@@ -451,11 +451,22 @@ def seated(
     planned edge touches the edge's ends (or the next corner) first, and the object rests
     on them and, to that gap, on the planned point. Returns the finger's point closest to
     the planned one and its outward normal there, in the workspace at ``t``."""
-    pose = mechanism.pose(np.array([t]))
-    q = apply(inverse_pose(pose), np.asarray(planned)[None])
-    gap, piece, u = profile.disk_gap(q, np.zeros(1))
-    if not abs(gap[0]) <= tol.OUTLINE_SEATED_REL * size:
-        return None
-    point = apply(pose, profile._eval(piece, u))[0]
-    normal = profile._normal(piece, u)[0] @ np.asarray(pose)[0, :2, :2].T
-    return point, normal
+    ok, point, normal = seated_many(
+        mechanism, profile, np.array([t]), np.asarray(planned)[None], np.array([size])
+    )
+    return (point[0], normal[0]) if ok[0] else None
+
+
+def seated_many(
+    mechanism: Mechanism, profile: TouchProfile, t: NDArray, planned: NDArray, size: NDArray
+) -> tuple[NDArray, NDArray, NDArray]:
+    """:func:`seated` for n first touches at once (t (n,), planned points (n, 2), sizes
+    (n,)): (seated (n,), point (n, 2), normal (n, 2)), the point and normal meaningful
+    where seated."""
+    pose = mechanism.pose(np.asarray(t, dtype=float))
+    q = apply(inverse_pose(pose), np.asarray(planned, dtype=float))
+    gap, piece, u = profile.disk_gap(q, np.zeros(len(q)))
+    ok = np.abs(gap) <= tol.OUTLINE_SEATED_REL * np.asarray(size, dtype=float)
+    point = apply(pose, profile._eval(piece, u))
+    normal = (profile._normal(piece, u)[:, None] @ np.swapaxes(pose[:, :2, :2], -1, -2))[:, 0]
+    return ok, point, normal

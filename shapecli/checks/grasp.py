@@ -23,7 +23,7 @@ from shapecli.checks.first_contact import (
     first_touch_half_planes,
     first_touch_palm,
 )
-from shapecli.checks.first_contact_outline import first_touch_polygons, seated
+from shapecli.checks.first_contact_outline import first_touch_polygons, seated_many
 from shapecli.geometry.gripper import GripperLayout, gripper_layout
 from shapecli.geometry.polyline import angle_between, segment_crossings
 from shapecli.geometry.se2 import apply
@@ -182,8 +182,10 @@ def check_objects(
     palm_t = math.nan
     if gripper.palm_height is not None:
         palm_t = first_touch_palm(mechanism, profile, gripper.palm_height, gripper.palm_range)
-    out = []
-    for inst, (shape, p_plan, n_plan), key in zip(instances, frames, keys, strict=True):
+    out, seats = [], []
+    for i, (inst, (shape, p_plan, n_plan), key) in enumerate(
+        zip(instances, frames, keys, strict=True)
+    ):
         t, point, normal, piece, overlapping = sims[unique[key]]
         check = _judge(
             inst, gripper, t, point, normal, names, piece, overlapping, palm_t, p_plan, n_plan
@@ -193,11 +195,23 @@ def check_objects(
         # then the one at the planned point, measured there
         off_plan = check.reason.startswith("first touched by")
         if not check.ok and isinstance(shape, Outline) and off_plan:
-            seat = seated(mechanism, profile, t, p_plan, shape.size)
-            if seat is not None:
-                check = _judge(inst, gripper, t, *seat, names, piece, False, palm_t, p_plan, n_plan)
-                check = replace(check, ok=True, reason="")
+            seats.append(i)
         out.append(check)
+    if seats:
+        sim = [sims[unique[keys[i]]] for i in seats]
+        ok, points, normals = seated_many(
+            mechanism,
+            profile,
+            np.array([s[0] for s in sim]),
+            np.array([frames[i][1] for i in seats]),
+            np.array([frames[i][0].size for i in seats]),
+        )
+        for j, i in enumerate(seats):
+            if ok[j]:
+                inst, (_, p_plan, n_plan), piece = instances[i], frames[i], sim[j][3]
+                args = (points[j], normals[j], names, piece, False, palm_t, p_plan, n_plan)
+                check = _judge(inst, gripper, sim[j][0], *args)
+                out[i] = replace(check, ok=True, reason="")
     if not gripper.coplanar:
         return out
     return _check_fingers_clear(mechanism, profile.points, out, gripper.axis_x)
