@@ -16,6 +16,15 @@ to P (negative inside), as a disk's is min |x - c| - r.
    a touch by a corner or an edge.
 
 The reported normal is the effector's (the profile curve's), as for a disk.
+
+Cost: an outline of many edges is indexed once where it rests
+(:class:`~shapecli.geometry.polygon.EdgeIndex`): at each configuration the few points
+asked about are moved into its frame to find its near edges and vertices, and those are
+measured moved into the effector frame (the numbers an every-edge measure gives); of the
+points whose least gap is asked, only those the circumscribed circle's bound lets be the
+least are measured; and the root finder's rounds re-measure only the outlines whose
+configuration changed. A round outline's check then costs a few runs of about sqrt(N)
+edges per point, not N.
 """
 
 from __future__ import annotations

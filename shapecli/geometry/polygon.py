@@ -278,11 +278,6 @@ def _signed_distance_moved(p: NDArray, index: EdgeIndex, which: NDArray, pose):
     return _signed_distance_every(p, polys, np.arange(len(p)))
 
 
-def _rows(pose: NDArray | None, rows) -> NDArray | None:
-    """Those rows of a pose stack (or no pose)."""
-    return None if pose is None else pose[rows]
-
-
 def _moved(pose: NDArray | None, points: NDArray) -> NDArray:
     """Points moved by SE(2) poses, or as they are (no pose)."""
     return points if pose is None else apply(pose, points)
@@ -302,25 +297,22 @@ def _signed_distance_runs(p: NDArray, index: EdgeIndex, which: NDArray, pose=Non
     hold its nearest edges. Inside is the side of the nearest feature: an edge's outward
     normal, or at a vertex the sum of its two edges' (the 2D pseudo-normal), exact for a
     simple polygon off its boundary. The bounds are taken in the polygons' frame, the
-    distances measured on the edges moved by ``pose``."""
+    distances measured on the edges moved by ``pose``. A point far from the boundary,
+    most of whose runs are kept, is measured on every edge (as many products, without the
+    runs' bookkeeping)."""
     x = p if pose is None else apply(inverse_pose(pose), p)  # in each polygon's frame
     samples = index.polygons[which[:, None], index.samples[None]]  # (m, runs, 2)
     ds = np.linalg.norm(x[:, None] - samples, axis=-1)
     owner, runs = index.runs_within(which, ds, np.min(ds, axis=1))
-    # a point far from the boundary, whose runs are most of them, on every edge: as many
-    # products, without the runs' bookkeeping
     wide = np.bincount(owner, minlength=len(p)) * 2 > ds.shape[1]
+    d, k, s = np.empty(len(p)), np.empty(len(p), dtype=np.int64), np.empty(len(p))
     if wide.any():
-        out = _signed_distance_moved(p[wide], index, which[wide], _rows(pose, wide))
-        near = np.flatnonzero(~wide)
-        if near.size:
-            mine = _signed_distance_runs(p[near], index, which[near], _rows(pose, near))
-        else:
-            mine = (np.empty(0), np.empty(0, dtype=np.int64), np.empty(0))
-        res = [np.empty(len(p)), np.empty(len(p), dtype=np.int64), np.empty(len(p))]
-        for r, w_, n_ in zip(res, out, mine, strict=True):
-            r[wide], r[near] = w_, n_
-        return tuple(res)
+        at = None if pose is None else pose[wide]
+        d[wide], k[wide], s[wide] = _signed_distance_moved(p[wide], index, which[wide], at)
+        keep = ~wide[owner]
+        owner, runs = owner[keep], runs[keep]
+    if not len(owner):
+        return d, k, s
     verts, real = index.run_vertices(runs)  # (c, width + 1), (c, width)
     at = None if pose is None else pose[owner][:, None]
     v = _moved(at, index.polygons[which[owner][:, None], verts])
@@ -328,22 +320,24 @@ def _signed_distance_runs(p: NDArray, index: EdgeIndex, which: NDArray, pose=Non
     e = b - a
     aq = p[owner][:, None] - a
     s_ = np.clip(np.sum(aq * e, -1) / np.sum(e * e, -1), 0.0, 1.0)
-    d = np.where(real, np.linalg.norm(aq - s_[..., None] * e, axis=-1), np.inf)
+    dist = np.where(real, np.linalg.norm(aq - s_[..., None] * e, axis=-1), np.inf)
     # the nearest edge of each run (the first of equals: the lower edge), then of each point
-    j = np.argmin(d, axis=1)
+    j = np.argmin(dist, axis=1)
     c = np.arange(len(runs))
-    edges, d, s_ = verts[c, j], d[c, j], s_[c, j]
-    order = np.lexsort((edges, d, owner))  # nearest first, lower edge on ties
+    edges, dist, s_ = verts[c, j], dist[c, j], s_[c, j]
+    order = np.lexsort((edges, dist, owner))  # nearest first, lower edge on ties
     first = order[np.r_[0, np.flatnonzero(np.diff(owner[order])) + 1]]
-    k, sk, dk = edges[first], s_[first], d[first]
+    pts = owner[first]
+    kk, sk, dk = edges[first], s_[first], dist[first]
     a, b, e = a[first, j[first]], b[first, j[first]], e[first, j[first]]
     foot = a + sk[:, None] * e
     # the nearest feature's outward direction: the edge's, or a vertex's pseudo-normal
-    sign = index.sign[which]
+    sign = index.sign[which[pts]]
     side = _outward(a, b, sign)
     for ends, step in ((np.flatnonzero(sk <= 0.0), -1), (np.flatnonzero(sk >= 1.0), 1)):
         if ends.size:
-            at = None if pose is None else pose[ends]
-            side[ends] += index.normals(which[ends], k[ends] + step, at)
-    inside = np.sum((p - foot) * side, -1) < 0.0
-    return np.where(inside, -dk, dk), k, sk
+            at = None if pose is None else pose[pts[ends]]
+            side[ends] += index.normals(which[pts[ends]], kk[ends] + step, at)
+    inside = np.sum((p[pts] - foot) * side, -1) < 0.0
+    d[pts], k[pts], s[pts] = np.where(inside, -dk, dk), kk, sk
+    return d, k, s
