@@ -23,7 +23,7 @@ from shapecli.checks.first_contact import (
     first_touch_half_planes,
     first_touch_palm,
 )
-from shapecli.checks.first_contact_outline import first_touch_polygons, seated
+from shapecli.checks.first_contact_outline import first_touch_polygons, seated_many
 from shapecli.geometry.gripper import GripperLayout, gripper_layout
 from shapecli.geometry.polyline import angle_between, segment_crossings
 from shapecli.geometry.se2 import apply
@@ -144,8 +144,8 @@ def _key(shape) -> tuple:
     values.append(round(shape.size, 12))
     if isinstance(shape, Crack):
         values += np.round(np.abs(shape.axis), 12).tolist()
-    if isinstance(shape, Outline):
-        values += np.round(shape.vertices, 12).ravel().tolist()
+    if isinstance(shape, Outline):  # (+ 0.0: -0.0 is 0.0, as in a tuple of floats)
+        values.append((np.round(shape.vertices, 12) + 0.0).tobytes())
     return tuple(values)
 
 
@@ -173,8 +173,8 @@ def check_objects(
     frames = [_in_finger0_frame(inst, gripper.axis_x) for inst in instances]
     unique: dict[tuple, int] = {}
     shapes = []
-    for shape, _, _ in frames:
-        key = _key(shape)
+    keys = [_key(shape) for shape, _, _ in frames]
+    for (shape, _, _), key in zip(frames, keys, strict=True):
         if key not in unique:
             unique[key] = len(shapes)
             shapes.append(shape)
@@ -182,9 +182,11 @@ def check_objects(
     palm_t = math.nan
     if gripper.palm_height is not None:
         palm_t = first_touch_palm(mechanism, profile, gripper.palm_height, gripper.palm_range)
-    out = []
-    for inst, (shape, p_plan, n_plan) in zip(instances, frames, strict=True):
-        t, point, normal, piece, overlapping = sims[unique[_key(shape)]]
+    out, seats = [], []
+    for i, (inst, (shape, p_plan, n_plan), key) in enumerate(
+        zip(instances, frames, keys, strict=True)
+    ):
+        t, point, normal, piece, overlapping = sims[unique[key]]
         check = _judge(
             inst, gripper, t, point, normal, names, piece, overlapping, palm_t, p_plan, n_plan
         )
@@ -193,11 +195,23 @@ def check_objects(
         # then the one at the planned point, measured there
         off_plan = check.reason.startswith("first touched by")
         if not check.ok and isinstance(shape, Outline) and off_plan:
-            seat = seated(mechanism, profile, t, p_plan, shape.size)
-            if seat is not None:
-                check = _judge(inst, gripper, t, *seat, names, piece, False, palm_t, p_plan, n_plan)
-                check = replace(check, ok=True, reason="")
+            seats.append(i)
         out.append(check)
+    if seats:
+        sim = [sims[unique[keys[i]]] for i in seats]
+        ok, points, normals = seated_many(
+            mechanism,
+            profile,
+            np.array([s[0] for s in sim]),
+            np.array([frames[i][1] for i in seats]),
+            np.array([frames[i][0].size for i in seats]),
+        )
+        for j, i in enumerate(seats):
+            if ok[j]:
+                inst, (_, p_plan, n_plan), piece = instances[i], frames[i], sim[j][3]
+                args = (points[j], normals[j], names, piece, False, palm_t, p_plan, n_plan)
+                check = _judge(inst, gripper, sim[j][0], *args)
+                out[i] = replace(check, ok=True, reason="")
     if not gripper.coplanar:
         return out
     return _check_fingers_clear(mechanism, profile.points, out, gripper.axis_x)

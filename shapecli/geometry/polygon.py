@@ -8,13 +8,20 @@ or clockwise); outward normals follow from the signed area.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from shapecli.geometry.se2 import apply, inverse_pose
+
 __all__ = [
+    "EdgeIndex",
     "boundary_point",
     "centroid",
+    "edge_index",
     "edge_normals",
+    "indexed_signed_distance",
     "nearest_on_boundary",
     "ray_crossings",
     "signed_area",
@@ -23,9 +30,15 @@ __all__ = [
 
 # points x edges evaluated at once in signed_distance (~8 arrays of this many float64s)
 _CHUNK = 2_000_000
-# polygons of more edges are measured on the edges near each point only (a KD-tree of
-# their vertices): the same distances, at O(log N) a point instead of O(N)
+# polygons of more edges are measured on the edges near each point only (runs of edges
+# bounded by their ends, see EdgeIndex): the same distances, at O(sqrt N) a point near the
+# boundary instead of O(N)
 LOCAL_EDGES = 64
+# the bounds that rule runs of edges out are widened by this share of the polygon's extent
+# (half its box's diagonal): they are computed in the polygon's own frame, the distances
+# on the moved vertices, which differ by ~1e-15 of the extent; and the arc lengths summed
+# (1e-9 is far above both, and rules out no run that can matter)
+_RUN_MARGIN_REL = 1e-9
 
 
 def _edges(v: NDArray) -> tuple[NDArray, NDArray]:
@@ -129,7 +142,13 @@ def signed_distance(
     which = np.zeros(len(p), dtype=np.int64) if which is None else np.asarray(which)
     n_edges = polys.shape[1]
     if n_edges > LOCAL_EDGES and len(p):
-        return _signed_distance_near(p, polys, which)
+        return indexed_signed_distance(p, edge_index(polys), which)
+    return _signed_distance_every(p, polys, which)
+
+
+def _signed_distance_every(p: NDArray, polys: NDArray, which: NDArray):
+    """:func:`signed_distance` over every edge of each point's polygon (m x N products)."""
+    n_edges = polys.shape[1]
     out_d = np.empty(len(p))
     out_k = np.empty(len(p), dtype=np.int64)
     out_s = np.empty(len(p))
@@ -158,51 +177,167 @@ def signed_distance(
     return out_d, out_k, out_s
 
 
-def _signed_distance_near(p: NDArray, polys: NDArray, which: NDArray):
-    """:func:`signed_distance` on the edges near each point: an edge closer than the
-    nearest vertex (distance d0) has an end within d0 + half the longest edge, so those
-    vertices' edges hold the nearest one. Inside is the side of the nearest feature: an
-    edge's outward normal, or at a vertex the sum of its two edges' (the 2D pseudo-normal),
-    exact for a simple polygon off its boundary."""
-    from scipy.spatial import cKDTree
+@dataclass(frozen=True)
+class EdgeIndex:
+    """k polygons of one vertex count cut into runs of ``width`` edges, for many distance
+    queries (:func:`indexed_signed_distance`): run j starts at vertex j x width (its
+    sample) and is ``lengths[:, j]`` long along the boundary.
 
+    Distance to the boundary changes by at most the arc length along it, so a run of
+    length L whose end samples are d1 and d2 from a point is nowhere nearer it than
+    (d1 + d2 - L) / 2: only the runs that bound leaves below a distance need be measured
+    edge by edge (a point near the boundary: a few runs of sqrt(N) edges)."""
+
+    polygons: NDArray[np.float64]  # (k, N, 2)
+    width: int
+    lengths: NDArray[np.float64]  # (k, runs)
+    extent: NDArray[np.float64]  # (k,): half the diagonal of each polygon's box
+    sign: NDArray[np.float64]  # (k,): +1 counter-clockwise, -1 clockwise
+
+    @property
+    def samples(self) -> NDArray[np.int64]:
+        """Each run's first vertex (runs,)."""
+        return np.arange(0, self.polygons.shape[1], self.width)
+
+    def runs_within(self, which: NDArray, d: NDArray, ceiling: NDArray):
+        """The runs (rows (c,), runs (c,)) that may hold a boundary point (or a vertex)
+        within ``ceiling`` (m,) of a point, for points of polygons ``which`` (m,) whose
+        distances to the samples are ``d`` (m, runs) (any 1-Lipschitz function of the
+        boundary point will do for the distance)."""
+        low = 0.5 * (d + np.roll(d, -1, axis=1) - self.lengths[which])
+        slack = _RUN_MARGIN_REL * self.extent[which]
+        return np.nonzero(low <= (ceiling + slack)[:, None])
+
+    def run_vertices(self, runs: NDArray) -> tuple[NDArray, NDArray]:
+        """The vertices (c, width + 1) of runs ``runs`` (c,), first to last (mod N), and
+        which edges (c, width) of them are the polygon's (the last run may be shorter)."""
+        n = self.polygons.shape[1]
+        i = runs[:, None] * self.width + np.arange(self.width + 1)
+        return i % n, i[:, 1:] <= n
+
+    def normals(self, which: NDArray, edges: NDArray, pose: NDArray | None = None) -> NDArray:
+        """Outward unit normals (m, 2) of edges ``edges`` of polygons ``which`` (m,), moved
+        by ``pose`` (m, 3, 3) when given (as :func:`edge_normals` of the moved polygons)."""
+        n = self.polygons.shape[1]
+        a = _moved(pose, self.polygons[which, edges % n])
+        b = _moved(pose, self.polygons[which, (edges + 1) % n])
+        return _outward(a, b, self.sign[which])
+
+
+def edge_index(polygons: ArrayLike) -> EdgeIndex:
+    """The :class:`EdgeIndex` of polygons (N, 2) or (k, N, 2): runs of about sqrt(N)
+    edges (sqrt(N) samples, then a few runs of sqrt(N) edges, a point)."""
+    polys = np.asarray(polygons, dtype=float)
+    if polys.ndim == 2:
+        polys = polys[None]
     n = polys.shape[1]
-    out_d = np.empty(len(p))
-    out_k = np.empty(len(p), dtype=np.int64)
-    out_s = np.empty(len(p))
-    for j in np.unique(which):
-        rows = np.flatnonzero(which == j)
-        v = polys[j]
-        ab = np.roll(v, -1, axis=0) - v
-        normals = edge_normals(v)
-        half = 0.5 * float(np.max(np.linalg.norm(ab, axis=1)))
-        tree = cKDTree(v)
-        q = p[rows]
-        d0, _ = tree.query(q)
-        near = tree.query_ball_point(q, d0 + half * (1.0 + 1e-9))  # the margin: rounding
-        counts = np.array([len(c) for c in near])
-        owner = np.repeat(np.arange(len(rows)), counts)
-        verts = np.concatenate([np.asarray(c, dtype=np.int64) for c in near])
-        # each near vertex's two edges, each (point, edge) pair once, edges in order
-        edges = np.concatenate([verts, (verts - 1) % n])
-        owner2 = np.concatenate([owner, owner])
-        pair = np.unique(owner2 * n + edges)
-        owner2, edges = pair // n, pair % n
-        aq = q[owner2] - v[edges]
-        e = ab[edges]
-        s_ = np.clip(np.sum(aq * e, -1) / np.sum(e * e, -1), 0.0, 1.0)
-        d = np.linalg.norm(aq - s_[:, None] * e, axis=-1)
-        order = np.lexsort((edges, d, owner2))  # per point: nearest first, lower edge on ties
-        first = order[np.r_[0, np.flatnonzero(np.diff(owner2[order])) + 1]]
-        k, sk, dk = edges[first], s_[first], d[first]
-        foot = v[k] + sk[:, None] * ab[k]
-        # the nearest feature's outward direction: the edge's, or a vertex's pseudo-normal
-        at_start, at_end = sk <= 0.0, sk >= 1.0
-        side = normals[k].copy()
-        side[at_start] = normals[k[at_start]] + normals[(k[at_start] - 1) % n]
-        side[at_end] = normals[k[at_end]] + normals[(k[at_end] + 1) % n]
-        inside = np.sum((q - foot) * side, -1) < 0.0
-        out_d[rows] = np.where(inside, -dk, dk)
-        out_k[rows] = k
-        out_s[rows] = sk
-    return out_d, out_k, out_s
+    width = max(1, int(np.ceil(np.sqrt(n))))
+    length = np.linalg.norm(np.roll(polys, -1, axis=1) - polys, axis=-1)  # (k, N)
+    runs = np.add.reduceat(length, np.arange(0, n, width), axis=1)
+    extent = 0.5 * np.linalg.norm(np.ptp(polys, axis=1), axis=-1)
+    return EdgeIndex(polys, width, runs, extent, np.sign(signed_area(polys)))
+
+
+def indexed_signed_distance(
+    points: ArrayLike, index: EdgeIndex, which: ArrayLike, pose: ArrayLike | None = None
+) -> tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.float64]]:
+    """:func:`signed_distance` of points (m, 2) to the indexed polygons ``which`` (m,),
+    each moved by ``pose`` (m, 3, 3) when given (an SE(2) stack, one per point: from the
+    polygon's frame to the points').
+
+    The same numbers as :func:`signed_distance` of the points to the moved polygons (the
+    same arithmetic on the same moved vertices): polygons of over ``LOCAL_EDGES`` edges
+    are measured on the runs of edges near each point (:class:`EdgeIndex`), found with the
+    point moved back into the polygon's frame (distance is invariant under the rigid
+    motion), so nothing is built per pose; fewer on every edge. A point not finite gets
+    NaN (on over ``LOCAL_EDGES`` edges, edge -1)."""
+    p = np.atleast_2d(np.asarray(points, dtype=float))
+    which = np.asarray(which, dtype=np.int64)
+    pose = None if pose is None else np.asarray(pose, dtype=float)
+    n = index.polygons.shape[1]
+    d = np.full(len(p), np.nan)
+    k = np.full(len(p), -1, dtype=np.int64)
+    s = np.full(len(p), np.nan)
+    if n <= LOCAL_EDGES:
+        rows, near = np.arange(len(p)), _signed_distance_moved
+    else:
+        rows, near = np.flatnonzero(np.all(np.isfinite(p), axis=1)), _signed_distance_runs
+    step = max(1, _CHUNK // n)
+    for lo in range(0, len(rows), step):
+        r = rows[lo : lo + step]
+        at = None if pose is None else pose[r]
+        d[r], k[r], s[r] = near(p[r], index, which[r], at)
+    return d, k, s
+
+
+def _signed_distance_moved(p: NDArray, index: EdgeIndex, which: NDArray, pose):
+    """:func:`signed_distance` on every edge of each point's polygon, moved."""
+    polys = index.polygons[which]
+    if pose is not None:
+        polys = apply(pose[:, None], polys)
+    return _signed_distance_every(p, polys, np.arange(len(p)))
+
+
+def _moved(pose: NDArray | None, points: NDArray) -> NDArray:
+    """Points moved by SE(2) poses, or as they are (no pose)."""
+    return points if pose is None else apply(pose, points)
+
+
+def _outward(a: NDArray, b: NDArray, sign: NDArray) -> NDArray:
+    """Outward unit normals (m, 2) of edges a -> b (m, 2) of polygons of orientation
+    ``sign`` (m,) (as :func:`edge_normals` computes them)."""
+    d = b - a
+    d = d / np.linalg.norm(d, axis=-1, keepdims=True)
+    return np.stack([d[..., 1], -d[..., 0]], axis=-1) * sign[:, None]
+
+
+def _signed_distance_runs(p: NDArray, index: EdgeIndex, which: NDArray, pose=None):
+    """:func:`signed_distance` on the runs of edges near each point: those the runs'
+    bounds (:meth:`EdgeIndex.runs_within`) do not put beyond its nearest sample, which
+    hold its nearest edges. Inside is the side of the nearest feature: an edge's outward
+    normal, or at a vertex the sum of its two edges' (the 2D pseudo-normal), exact for a
+    simple polygon off its boundary. The bounds are taken in the polygons' frame, the
+    distances measured on the edges moved by ``pose``. A point far from the boundary,
+    most of whose runs are kept, is measured on every edge (as many products, without the
+    runs' bookkeeping)."""
+    x = p if pose is None else apply(inverse_pose(pose), p)  # in each polygon's frame
+    samples = index.polygons[which[:, None], index.samples[None]]  # (m, runs, 2)
+    ds = np.linalg.norm(x[:, None] - samples, axis=-1)
+    owner, runs = index.runs_within(which, ds, np.min(ds, axis=1))
+    wide = np.bincount(owner, minlength=len(p)) * 2 > ds.shape[1]
+    d, k, s = np.empty(len(p)), np.empty(len(p), dtype=np.int64), np.empty(len(p))
+    if wide.any():
+        at = None if pose is None else pose[wide]
+        d[wide], k[wide], s[wide] = _signed_distance_moved(p[wide], index, which[wide], at)
+        keep = ~wide[owner]
+        owner, runs = owner[keep], runs[keep]
+    if not len(owner):
+        return d, k, s
+    verts, real = index.run_vertices(runs)  # (c, width + 1), (c, width)
+    at = None if pose is None else pose[owner][:, None]
+    v = _moved(at, index.polygons[which[owner][:, None], verts])
+    a, b = v[:, :-1], v[:, 1:]
+    e = b - a
+    aq = p[owner][:, None] - a
+    s_ = np.clip(np.sum(aq * e, -1) / np.sum(e * e, -1), 0.0, 1.0)
+    dist = np.where(real, np.linalg.norm(aq - s_[..., None] * e, axis=-1), np.inf)
+    # the nearest edge of each run (the first of equals: the lower edge), then of each point
+    j = np.argmin(dist, axis=1)
+    c = np.arange(len(runs))
+    edges, dist, s_ = verts[c, j], dist[c, j], s_[c, j]
+    order = np.lexsort((edges, dist, owner))  # nearest first, lower edge on ties
+    first = order[np.r_[0, np.flatnonzero(np.diff(owner[order])) + 1]]
+    pts = owner[first]
+    kk, sk, dk = edges[first], s_[first], dist[first]
+    a, b, e = a[first, j[first]], b[first, j[first]], e[first, j[first]]
+    foot = a + sk[:, None] * e
+    # the nearest feature's outward direction: the edge's, or a vertex's pseudo-normal
+    sign = index.sign[which[pts]]
+    side = _outward(a, b, sign)
+    for ends, step in ((np.flatnonzero(sk <= 0.0), -1), (np.flatnonzero(sk >= 1.0), 1)):
+        if ends.size:
+            at = None if pose is None else pose[pts[ends]]
+            side[ends] += index.normals(which[pts[ends]], kk[ends] + step, at)
+    inside = np.sum((p[pts] - foot) * side, -1) < 0.0
+    d[pts], k[pts], s[pts] = np.where(inside, -dk, dk), kk, sk
+    return d, k, s
