@@ -17,7 +17,7 @@ mechanism:
 hand:
   palm_radius: 2
   fingers: 3
-  outline: {width: 0.8, tip_width: 0.4, taper_z: [1.3, 1.6], z: [0.3, auto]}
+  outline: {width: 0.8, tip_width: 0.4, taper_z: [1.3, 1.6], z: [0.3, 1.9]}  # past the largest egg's contact
   surface: {intervals: [4, 320], smoothing: 1.0e-7, crown_radius: 0.173, lead_deg: 10}
   part: {thickness: 0.2, hub_radius: 0.2, palm_thickness: 0.25}
   grasps:
@@ -25,6 +25,6 @@ hand:
       name: eggs
       object: {mesh: parts/egg.stl, units: mm}   # an STL has no units: millimetres
       scale: [0.8, 1.2]                          # about the palm point under the egg
-      elevation_deg: 26.427200076165327           # where each finger presses on the egg
+      elevation_deg: 26.583450076165327           # where each finger presses on the egg
       samples: 20
       start_deg: 0

@@ -16,7 +16,7 @@ mechanism:
 hand:
   palm_radius: 2
   fingers: 3
-  outline: {width: 0.8, tip_width: 0.4, taper_z: [1.3, 1.6], z: [0.3, auto]}
+  outline: {width: 0.8, tip_width: 0.4, taper_z: [1.3, 1.6], z: [0.3, 1.9]}  # past the largest egg's contact
   surface: {intervals: [4, 320], smoothing: 1.0e-7, crown_radius: 0.173, lead_deg: 10}
   part: {thickness: 0.2, hub_radius: 0.2, palm_thickness: 0.25}
   grasps:
