@@ -301,6 +301,15 @@ class MeshGraspModel(Strict):
         description="each finger's closing direction's elevation above the palm's plane "
         "(positive: the finger presses down on the object, towards the palm)",
     )
+    points: list[Vec3] | None = Field(
+        None,
+        min_length=1,
+        max_length=3,
+        description="instead of elevation_deg, where the fingers touch the object, in the "
+        "mesh file's coordinates and units (object.units, else the task's): one point, "
+        "finger 0's, for an object the hand's turn leaves unchanged, else one per finger; "
+        "each finger's normal is the object's surface normal there",
+    )
     samples: int = Field(20, ge=10, le=10_000)
     start_deg: float | None = Field(
         None,

@@ -130,6 +130,8 @@ def _mesh_grasp_problems(grasp, where: tuple) -> list[tuple[tuple, str]]:
     for key, (lo, hi) in spans.items():
         if lo == hi:
             problems.append((where + (key,), f"[{lo:g}, {hi:g}]: expected first != last"))
+    if grasp.points is not None and "elevation_deg" in grasp.model_fields_set:
+        problems.append((where + ("points",), "given with elevation_deg; expected one of the two"))
     if "scale" in spans and not min(spans["scale"]) > 0:
         lo, hi = spans["scale"]
         problems.append((where + ("scale",), f"[{lo:g}, {hi:g}]: expected scales above 0"))

@@ -29,6 +29,7 @@ from shapecli.config.outline import outline_spec
 from shapecli.config.problems import points_size, semantic_problems
 from shapecli.config.types import direction
 from shapecli.errors import LinkageError, TaskError, TaskIssue
+from shapecli.geometry.units import UNIT_SCALE
 from shapecli.mechanisms import from_spec
 from shapecli.spec import Spec
 from shapecli.synth.task import Task
@@ -36,6 +37,7 @@ from shapecli.targets import plan_targets
 from shapecli.targets.family import ContactFamily
 from shapecli.targets.hand_frame import finger_strips
 from shapecli.targets.hand_grasps import pinch_on_crown
+from shapecli.targets.hand_mesh import MeshContactProblem
 from shapecli.targets.mlab_hand import hand_size, plan_hand
 from shapecli.targets.outline import OutlineProblem
 
@@ -231,8 +233,23 @@ def _resolve_hand(model: TaskModel, source: str, lines: dict) -> Task:
         )
     )
     meshes = hand_meshes(model, source, lines)
+    # a mesh grasp's given points: from the file's units to the task's
+    hand = hand.replace(
+        grasps=tuple(
+            g.replace(points=tuple(_in_task_units(p, g, model.units) for p in g.points))
+            if g.type == "mesh" and g.points is not None
+            else g
+            for g in hand.grasps
+        )
+    )
     started = time.perf_counter()
-    plan = plan_hand(hand, meshes)
+    try:
+        plan = plan_hand(hand, meshes)
+    except MeshContactProblem as e:
+        loc = ("hand", "grasps", e.index) + e.key
+        raise TaskError(
+            source, [TaskIssue(format_path(loc), e.message, line_of(loc, lines))]
+        ) from None
     plan = replace(plan, seconds=time.perf_counter() - started)
     size = hand_size(plan, model.mechanism.point)
     paths = {}
@@ -254,6 +271,13 @@ def _resolve_hand(model: TaskModel, source: str, lines: dict) -> Task:
         hand=plan,
         hand_spec=hand,
     )
+
+
+def _in_task_units(point, grasp, task_units: str) -> tuple:
+    """A point given in a mesh file's units (the grasp's ``object.units``, else the task's)
+    in the task's."""
+    scale = UNIT_SCALE[(grasp.object.units or task_units, task_units)]
+    return tuple(scale * float(v) for v in point)
 
 
 def _hand_family_path(model: TaskModel, name: str) -> tuple:

@@ -28,7 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 from shapecli import tolerances as tol
 from shapecli.geometry.mesh import ObjectMesh
 
-__all__ = ["SupportPoint", "smooth_support", "turn_symmetric"]
+__all__ = ["SupportPoint", "smooth_support", "surface_at", "turn_symmetric"]
 
 
 @dataclass(frozen=True)
@@ -155,6 +155,71 @@ def _fit_cap(V: NDArray, centre: NDArray, d: NDArray, frame: NDArray, k: int, si
     a, b = x
     up = float(_terms(a, b) @ c)
     return centre + r * (a * frame[0] + b * frame[1]) + up * d
+
+
+def _closest_on_faces(tri: NDArray, p: NDArray) -> tuple[NDArray, NDArray]:
+    """The closest point of each triangle (m, 3, 3) to p (3,) and its distance (m,):
+    the plane's foot where it falls inside, else the nearest of the three edges."""
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    n = np.cross(b - a, c - a)
+    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+    foot = p - np.sum((p - a) * n, axis=1, keepdims=True) * n
+    inside = np.ones(len(tri), dtype=bool)
+    for u, v in ((a, b), (b, c), (c, a)):
+        inside &= np.sum(np.cross(v - u, foot - u) * n, axis=1) >= 0.0
+    best = np.where(inside[:, None], foot, np.nan)
+    for u, v in ((a, b), (b, c), (c, a)):
+        e = v - u
+        s = np.clip(np.sum((p - u) * e, axis=1) / np.maximum(np.sum(e * e, axis=1), 1e-300), 0, 1)
+        q = u + s[:, None] * e
+        closer = ~inside & ~(np.linalg.norm(best - p, axis=1) <= np.linalg.norm(q - p, axis=1))
+        best[closer] = q[closer]
+    return best, np.linalg.norm(best - p, axis=1)
+
+
+def surface_at(mesh: ObjectMesh, point: ArrayLike) -> tuple[SupportPoint, NDArray, float]:
+    """The smooth surface the mesh tessellates at a given ``point`` near it (a contact the
+    user places): (the point moved onto the surface, with ``how``/``facet``/``facet_deg``
+    as :func:`smooth_support`'s; the outward unit normal there; the point's distance from
+    the mesh). The height field is fitted along the normal of the nearest face round the
+    nearest point of the mesh; where it does not follow the mesh (a flat face, a crease)
+    that face's own normal is kept, at the mesh's nearest point."""
+    p = np.asarray(point, dtype=float)
+    V = mesh.vertices
+    feet, dist = _closest_on_faces(mesh.triangles, p)
+    f = int(np.argmin(dist))
+    q, gap = feet[f], float(dist[f])
+    d = mesh.face_normals[f]
+    tri = mesh.triangles[f]
+    face_edge = float(np.linalg.norm(tri - np.roll(tri, -1, axis=0), axis=1).max())
+    flat = SupportPoint(q, "face", face_edge, 0.0), d, gap
+    k = min(tol.MESH_SUPPORT_NEIGHBOURS, len(V))
+    if k < 15:
+        return flat
+    frame = _frame(d)
+    near = np.argpartition(np.linalg.norm(V - q, axis=1), k - 1)[:k]
+    r = float(np.linalg.norm(V[near] - q, axis=1).max())
+    uv = (V[near] - q) @ frame.T
+    height = (V[near] - q) @ d
+    A = _terms(uv[:, 0] / r, uv[:, 1] / r)
+    c, *_ = np.linalg.lstsq(A, height, rcond=None)
+    if np.abs(A @ c - height).max() > tol.MESH_SUPPORT_FIT_REL * mesh.size:
+        return flat
+    curved = np.abs(c[3:6]).max() * r > tol.MESH_SUPPORT_FIT_REL * mesh.size  # not a plane
+    if not curved:
+        return flat
+    a, b = ((p - q) @ frame.T) / r
+    h = float(_terms(a, b) @ c)
+    ha, hb = float(_terms(a, b, 1, 0) @ c), float(_terms(a, b, 0, 1) @ c)
+    normal = d - (ha * frame[0] + hb * frame[1]) / r
+    normal /= np.linalg.norm(normal)
+    on = q + r * (a * frame[0] + b * frame[1]) + h * d
+    nearest = int(np.argmin(np.linalg.norm(V - on, axis=1)))
+    ring = np.flatnonzero(np.any(mesh.faces == nearest, axis=1))  # as smooth_support's
+    rt = mesh.triangles[ring]
+    facet = float(np.linalg.norm(rt - np.roll(rt, -1, axis=1), axis=2).max())
+    turn = np.degrees(np.arccos(np.clip(mesh.face_normals[ring] @ normal, -1.0, 1.0)))
+    return SupportPoint(on, "smooth", facet, float(turn.max())), normal, gap
 
 
 def _feature(tied: int) -> str:

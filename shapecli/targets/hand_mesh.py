@@ -25,14 +25,23 @@ from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
 from shapecli.geometry.mesh import ObjectMesh
-from shapecli.geometry.mesh_support import smooth_support, turn_symmetric
+from shapecli.geometry.mesh_support import smooth_support, surface_at, turn_symmetric
 from shapecli.geometry.se3 import rz
 from shapecli.targets.family import ContactFamily
 from shapecli.targets.hand_frame import FINGER_AZIMUTHS, strip_name
 from shapecli.targets.hand_objects import MeshObjects
 from shapecli.targets.plan import CHECK_DENSITY
 
-__all__ = ["closing_direction", "mesh_strips", "placed_on_palm"]
+__all__ = ["MeshContactProblem", "closing_direction", "mesh_strips", "placed_on_palm"]
+
+
+class MeshContactProblem(ValueError):
+    """A contact given on a mesh that cannot be planned: the grasp's index in
+    ``hand.grasps``, the key (``points``) and why."""
+
+    def __init__(self, index: int, key: tuple, message: str):
+        super().__init__(message)
+        self.index, self.key, self.message = index, key, message
 
 
 def placed_on_palm(mesh: ObjectMesh) -> ObjectMesh:
@@ -60,13 +69,54 @@ def _along(value, u: NDArray) -> NDArray[np.float64]:
     return np.full(u.shape, float(value))
 
 
-def mesh_strips(grasp, name: str, mesh: ObjectMesh, fingers: int):
-    """The strips a mesh grasp puts on finger 0 and the instances that check them:
-    ([ContactFamily], [MeshObjects]). One strip (named ``name``) when the object is
-    unchanged by the hand's 120 deg turn (every finger meets it alike); otherwise one per
-    finger, ``NAME.fingerJ``, each from the object as that finger sees it."""
+def _given_contact(seen: ObjectMesh, point, finger: int, placement, index: int):
+    """(point, normal) of a contact the user gives at ``point`` (the file's frame, task
+    units), on the object as finger ``finger`` sees it; refused off the surface or facing
+    away from the finger."""
+    p = rz(-FINGER_AZIMUTHS[finger]) @ (np.asarray(point, dtype=float) + placement)
+    on, normal, gap = surface_at(seen, p)
+    key = ("points", finger)
+    if gap > tol.MESH_ON_REL * seen.size:
+        raise MeshContactProblem(
+            index,
+            key,
+            f"{list(point)} is {gap:.3g} from the object's surface (expected on it, within "
+            f"{tol.MESH_ON_REL:g} of its size)",
+        )
+    if not normal[0] > 0.0:
+        raise MeshContactProblem(
+            index,
+            key,
+            f"the object's surface at {list(point)} faces away from finger {finger} (its "
+            "normal turned onto finger 0 is "
+            f"{np.round(normal, 3).tolist()}; expected a point the closing finger can reach)",
+        )
+    return on, normal
+
+
+def mesh_strips(grasp, name: str, mesh: ObjectMesh, fingers: int, index: int = 0):
+    """The strips a mesh grasp (``hand.grasps[index]``) puts on finger 0 and the instances
+    that check them: ([ContactFamily], [MeshObjects]). One strip (named ``name``) when the
+    object is unchanged by the hand's 120 deg turn (every finger meets it alike);
+    otherwise one per finger, ``NAME.fingerJ``, each from the object as that finger sees
+    it. Each contact is the object's support point along the finger's closing direction,
+    or the point the grasp gives (``points``, the file's frame) with the object's normal."""
     placed = placed_on_palm(mesh)
+    placement = placed.vertices[0] - mesh.vertices[0]
     symmetric = fingers == 1 or turn_symmetric(placed, (0.0, 0.0, 0.0))
+    given = getattr(grasp, "points", None)
+    strips = 1 if symmetric else fingers
+    if given is not None and len(given) != strips:
+        raise MeshContactProblem(
+            index,
+            ("points",),
+            f"{len(given)} point(s) for {strips} strip(s): expected "
+            + (
+                "one, finger 0's (the hand's turn leaves the object unchanged)"
+                if symmetric
+                else f"one per finger ({fingers}): the hand's turn changes the object"
+            ),
+        )
     count = CHECK_DENSITY * (grasp.samples - 1) + 1
     u = np.linspace(0.0, 1.0, count)
     ends = np.array([0.0, 1.0])
@@ -75,19 +125,27 @@ def mesh_strips(grasp, name: str, mesh: ObjectMesh, fingers: int):
     d0 = closing_direction(grasp.elevation_deg)
     label = Path(grasp.object.mesh).name
     families, objects = [], []
-    for finger in range(1 if symmetric else fingers):
+    for finger in range(strips):
         seen = placed.turned(rz(-FINGER_AZIMUTHS[finger]))
-        support = smooth_support(seen, d0)
-        point = support.point.copy()
-        if abs(point[1]) <= tol.MESH_PLANE_SNAP_REL * seen.size:
-            point[1] = 0.0  # in finger 0's plane as far as the fit can tell
+        if given is None:
+            support = smooth_support(seen, d0)
+            point, normal = support.point.copy(), d0
+        else:
+            on, normal = _given_contact(seen, given[finger], finger, placement, index)
+            support, point = on, on.point.copy()
+        if abs(point[1]) <= tol.MESH_PLANE_SNAP_REL * seen.size and (
+            abs(math.degrees(math.asin(min(abs(normal[1]), 1.0)))) <= tol.MESH_PLANE_SNAP_DEG
+        ):
+            # in finger 0's plane as far as the fit can tell
+            point[1] = 0.0
+            normal = np.array([normal[0], 0.0, normal[2]]) / math.hypot(normal[0], normal[2])
         fam = name if symmetric else strip_name(name, finger)
 
         def points(s: NDArray, lift: NDArray, p=point) -> NDArray[np.float64]:
             return s[:, None] * p + lift[:, None] * np.array([0.0, 0.0, 1.0])
 
         p_ends = points(_along(grasp.scale, ends), _along(grasp.lift, ends))
-        n_ends = np.broadcast_to(-d0, p_ends.shape).copy()
+        n_ends = np.broadcast_to(-normal, p_ends.shape).copy()
         families.append(ContactFamily.from_polyline(fam, p_ends, n_ends, grasp.samples))
         centres = points(scales, lifts, seen.centroid)
         planned = points(scales, lifts)
@@ -102,7 +160,7 @@ def mesh_strips(grasp, name: str, mesh: ObjectMesh, fingers: int):
                 lifts,
                 centres,
                 planned,
-                np.broadcast_to(-d0, planned.shape).copy(),
+                np.broadcast_to(-normal, planned.shape).copy(),
                 sampled,
                 scales * support.facet,
                 support.facet_deg,

@@ -51,7 +51,7 @@ def plan_hand(model, meshes: dict | None = None) -> HandPlan:
     for i, grasp in enumerate(model.grasps):
         name = grasp.name or f"{grasp.type}-{i}"
         if grasp.type == "mesh":
-            _mesh(grasp, name, (meshes or {})[i], model, plan)
+            _mesh(grasp, name, (meshes or {})[i], model, plan, i)
             continue
         _PLANNERS[grasp.type](grasp, name, model, plan)
     families, starts, objects, crowns = plan
@@ -87,8 +87,8 @@ def _pinch(grasp, name: str, model, plan: _Lists) -> None:
         plan.crowns.extend([1.0 / grasp.crown_radius] * 2)
 
 
-def _mesh(grasp, name: str, mesh, model, plan: _Lists) -> None:
-    families, objects = mesh_strips(grasp, name, mesh, int(model.fingers))
+def _mesh(grasp, name: str, mesh, model, plan: _Lists, index: int) -> None:
+    families, objects = mesh_strips(grasp, name, mesh, int(model.fingers), index)
     start = None if grasp.start_deg is None else math.radians(grasp.start_deg)
     plan.families.extend(families)
     plan.objects.extend(objects)

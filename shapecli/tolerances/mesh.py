@@ -5,6 +5,8 @@ diagonal) unless named otherwise."""
 
 __all__ = [
     "BODY_MESH_SAMPLE_REL",
+    "MESH_ON_REL",
+    "MESH_PLANE_SNAP_DEG",
     "MESH_PLANE_SNAP_REL",
     "MESH_SUPPORT_FIT_REL",
     "MESH_SUPPORT_NEIGHBOURS",
@@ -46,3 +48,13 @@ BODY_MESH_SAMPLE_REL = 0.02
 # point nearer the plane than 5x that is in it as far as the fit can tell; in the plane, the
 # strip is solved and joined with the centre-line strips (synthesis' PLANE_TOL_REL is 1e-9).
 MESH_PLANE_SNAP_REL = 1e-5
+
+# A contact the user places on a mesh is on it when within this share of its size of the
+# surface: a point read off a CAD model to 3-4 digits (1e-4 of a 50 mm part), the fit's own
+# projection (5e-5 r on a tessellated sphere), with room; a point a visible distance off
+# (1 mm on a 50 mm part) is refused.
+MESH_ON_REL = 1e-3
+
+# ... and a given point's normal (the fitted surface's) this close to finger 0's plane is
+# turned into it: the fit's normal is the sphere's to 0.002 deg on a tessellated sphere.
+MESH_PLANE_SNAP_DEG = 0.01

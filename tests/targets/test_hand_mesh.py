@@ -32,7 +32,9 @@ def mesh_task(tmp_path, mesh: trimesh.Trimesh, **grasp):
     """A hand task with one mesh grasp of ``mesh`` (written as an STL beside it, in mm)."""
     mesh.export(tmp_path / "part.stl")
     g = {"type": "mesh", "name": "part", "object": {"mesh": "part.stl", "units": "mm"}}
-    g.update({"scale": [0.75, 1.5], "elevation_deg": 20, "samples": 10, "start_deg": 0}, **grasp)
+    g.update({"scale": [0.75, 1.5], "samples": 10, "start_deg": 0}, **grasp)
+    if "points" not in grasp:
+        g.setdefault("elevation_deg", 20)
     data = {"name": "m", "units": "in", "mechanism": MECHANISM, "hand": {**HAND, "grasps": [g]}}
     path = tmp_path / "task.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))
@@ -87,3 +89,33 @@ def test_a_mesh_the_turn_changes_gets_a_strip_per_finger(tmp_path):
     assert np.allclose(o0.planned_normals, [-1.0, 0.0, 0.0])
     # finger 1 (at 120 deg) meets a vertical edge or corner of the turned box
     assert not np.allclose(task.hand.objects[1].planned_points, o0.planned_points)
+
+
+def test_a_given_point_takes_the_objects_normal(tmp_path):
+    e = math.radians(26.0)
+    on_ball = [25.4 * math.cos(e), 0.0, 25.4 * math.sin(e)]  # mm, the file's frame
+    by_support = mesh_task(tmp_path, _sphere_stl(25.4), elevation_deg=26.0).hand.objects[0]
+    (tmp_path / "given").mkdir()
+    given = mesh_task(tmp_path / "given", _sphere_stl(25.4), points=[on_ball])
+    (obj,) = given.hand.objects
+    assert np.abs(obj.planned_points - by_support.planned_points).max() < 1e-4
+    assert np.degrees(np.abs(obj.planned_normals - by_support.planned_normals).max()) < 0.01
+    assert np.all(given.families[0].points[:, 1] == 0.0)  # still a centre-line strip
+
+
+def test_a_given_point_off_the_object_or_facing_away_is_refused(tmp_path):
+    import pytest
+
+    from shapecli.errors import TaskError
+
+    with pytest.raises(TaskError) as info:
+        mesh_task(tmp_path, _sphere_stl(25.4), points=[[30.0, 0.0, 0.0]])
+    assert "hand.grasps[0].points[0]" in str(info.value)
+    assert "from the object's surface" in str(info.value)
+    with pytest.raises(TaskError) as info:
+        mesh_task(tmp_path, _sphere_stl(25.4), points=[[-25.4, 0.0, 0.0]])
+    assert "faces away from finger 0" in str(info.value)
+    with pytest.raises(TaskError) as info:
+        box = trimesh.creation.box((30.0, 20.0, 40.0))
+        mesh_task(tmp_path, box, points=[[15.0, 0.0, 0.0]])
+    assert "1 point(s) for 3 strip(s): expected one per finger" in str(info.value)
