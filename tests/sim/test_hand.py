@@ -240,3 +240,22 @@ def test_a_non_convex_mesh_object_is_closed_on_as_its_convex_pieces(
     body, depth = run.placed_overlap
     assert body == "palm" and abs(depth - 0.1) < 1e-3, run.placed_overlap
     assert run.to_dict()["object"] == "mesh scale 1.2" and not run.gravity
+
+
+@pytest.mark.slow
+def test_the_egg_hand_holds_its_smallest_and_largest_eggs(shipped, tmp_path, monkeypatch):
+    """tasks/egg_hand.resolved.yaml (the user's own mesh, tasks/parts/egg.stl): the smallest
+    and the largest sampled egg (0.8 and 1.2 x 57 x 44 mm) are held under gravity in all six
+    directions and against the four pushes at friction 0.5, settled within 1 % of their size
+    of the planned contact (measured: 0.13 % at most over all 20)."""
+    from shapecli.sim.hand import hand_objects, simulate_hand_object
+
+    monkeypatch.setenv("SHAPECLI_CACHE", str(tmp_path))  # the egg is convex: no CoACD
+    design = shipped.outcome("egg_hand.resolved").design_dict
+    eggs = hand_objects(design)
+    assert len(eggs) == 20 and {o["kind"] for o in eggs} == {"mesh"}
+    for obj in (eggs[0], eggs[-1]):
+        run = simulate_hand_object(design, obj, SimSettings())
+        assert run.success, (obj["mesh"], run.gravity, run.pushes)
+        assert len(run.gravity) == 6 and len(run.pushes) == 4
+        assert run.settled_contact_error <= 0.01, run.settled_contact_error
