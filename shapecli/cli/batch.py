@@ -24,7 +24,7 @@ from shapecli.app.executors import (
     run_on_cluster,
     run_serial,
 )
-from shapecli.app.files import write_atomic
+from shapecli.atomic import write_atomic
 from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_json, fail
 from shapecli.cli.root import EXIT_BAD_INPUT, EXIT_CHECK_FAILED, app
 from shapecli.cli.tables import batch_table

@@ -6,8 +6,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from shapecli.app.files import write_atomic
 from shapecli.app.pipeline import synthesize_design
+from shapecli.atomic import write_atomic
 from shapecli.cli.options import (
     fail,
 )

@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from shapecli.app.files import write_atomic
+from shapecli.atomic import write_atomic
 from shapecli.checks.stability import study as stability_study
 from shapecli.cli.common import design_or_fail, load, save_figure
 from shapecli.cli.options import JsonOption, OutOption, QuietOption, VerboseOption, emit_json, fail

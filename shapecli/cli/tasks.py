@@ -9,8 +9,8 @@ from typing import Annotated
 
 import typer
 
-from shapecli.app.files import write_atomic
 from shapecli.app.starters import PLANNED_STARTERS, STARTERS, starter, starter_parts
+from shapecli.atomic import write_atomic
 from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_json, fail
 from shapecli.cli.root import EXIT_BAD_INPUT, app
 from shapecli.config import TaskModel, load_text

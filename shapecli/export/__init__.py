@@ -4,7 +4,7 @@
 SVG, DXF, STL, 3MF and STEP (``EXPORTERS`` maps a format to its function on a
 :class:`~shapecli.geometry.part.Part`), its gripper's assembly, and the whole as GLB; a
 hand design's finger and assembly (:mod:`shapecli.export.hand`). Pure functions: the app
-and the CLI write the bytes with :func:`shapecli.app.files.write_atomic`. They run from
+and the CLI write the bytes with :func:`shapecli.atomic.write_atomic`. They run from
 :mod:`shapecli.export.files`; this package's face names the public ones.
 """
 

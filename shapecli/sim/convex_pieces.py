@@ -22,9 +22,9 @@ them, touch the cache; the rest is pure.
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import os
-import tempfile
 import zipfile
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -33,6 +33,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
+from shapecli.atomic import write_atomic
 from shapecli.errors import PhysicsError
 from shapecli.geometry.mesh import ObjectMesh
 
@@ -186,27 +187,16 @@ def _cache_path(folder: Path, key: dict) -> Path:
 
 def write_pieces(path: Path, pieces: list[NDArray[np.float64]], record: dict) -> None:
     """Write ``pieces`` and ``record`` to ``path`` (npz: the vertices stacked, each piece's
-    count, the record as JSON) through a temporary file in its folder and a rename, so a
+    count, the record as JSON) atomically (:func:`shapecli.atomic.write_atomic`), so a
     reader sees the whole file or none (two processes writing it write the same bytes)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        umask = os.umask(0)  # mkstemp makes the file private; give it open()'s permissions
-        os.umask(umask)
-        os.fchmod(fd, 0o666 & ~umask)
-        with os.fdopen(fd, "wb") as fh:
-            np.savez(
-                fh,
-                vertices=np.concatenate(pieces).astype("<f8"),
-                counts=np.array([len(p) for p in pieces], dtype="<i8"),
-                record=np.array(json.dumps(record, sort_keys=True)),
-            )
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    buffer = io.BytesIO()
+    np.savez(
+        buffer,
+        vertices=np.concatenate(pieces).astype("<f8"),
+        counts=np.array([len(p) for p in pieces], dtype="<i8"),
+        record=np.array(json.dumps(record, sort_keys=True)),
+    )
+    write_atomic(path, buffer.getvalue())
 
 
 def read_pieces(path: Path, key: dict) -> tuple[list[NDArray[np.float64]], dict] | None:
