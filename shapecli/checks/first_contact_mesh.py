@@ -47,7 +47,7 @@ from shapecli.checks.screen import first_entries, point_speed
 from shapecli.geometry.mesh import ObjectMesh
 from shapecli.geometry.se2 import apply
 
-__all__ = ["MeshTouch", "first_touch_mesh"]
+__all__ = ["MeshTouch", "first_touch_mesh", "first_touch_meshes"]
 
 _NEWTON_STEPS = 8  # quadratic convergence from a face's middle or an edge's best sample
 
@@ -208,7 +208,7 @@ class _Candidates:
     grid_points: NDArray[np.int64]
 
 
-def _feature_gaps(mechanism, surface, mesh: ObjectMesh, cand: _Candidates, t: float, piece):
+def _feature_gaps(mechanism, surface, mesh: _Solid, cand: _Candidates, t: float, piece):
     """The x-gaps at t of the candidate vertices, edges and faces: each kind's (gaps, the
     (y, z) of its least)."""
     A = _pose(mechanism, t)
@@ -248,7 +248,7 @@ def _pruned(cand: _Candidates, gaps: dict, bound: float) -> _Candidates:
     )
 
 
-def _grid_entry(mechanism, mesh: ObjectMesh, cand: _Candidates, grid_f, t: float):
+def _grid_entry(mechanism, mesh: _Solid, cand: _Candidates, grid_f, t: float):
     """The grid fallback at t: (-1, "grid", grid point, (y, z)) for the first candidate
     grid point inside the solid; None if none is."""
     if not cand.grid_points.size:
@@ -258,6 +258,128 @@ def _grid_entry(mechanism, mesh: ObjectMesh, cand: _Candidates, grid_f, t: float
         return None
     k = int(cand.grid_points[int(np.flatnonzero(inside)[0])])
     return (-1.0, "grid", k, grid_f[k, 1:])
+
+
+@dataclass(frozen=True)
+class _Finger:
+    """What the screening and the refinement need of the finger alone, the same for every
+    object it closes on (built once per batch): the surface's fine grid ``P`` (n, 3), how
+    near the smooth surface stays to it ``h`` and its k-d tree; the screened
+    configurations ``ts`` and their ``step``; the points' speed (``bound``: the
+    mechanism's, None where it gives none; ``speed``: that or the sampled one), how deep a
+    point may go between two configurations (``depth``) and how fast an x-gap may change
+    (``rate``); the coarse grid, its ``h_coarse``, and each fine point's nearest coarse
+    point (``coarse_of``, within ``h_map``)."""
+
+    P: NDArray[np.float64]
+    h: float
+    grid_tree: object
+    ts: NDArray[np.float64]
+    step: float
+    bound: float | None
+    speed: float
+    depth: float
+    rate: float
+    coarse: NDArray[np.float64]
+    h_coarse: float
+    coarse_of: NDArray[np.int64]
+    h_map: float
+
+
+def _finger(mechanism, surface, grid: tuple[int, int], grid_size: int) -> _Finger:
+    """The finger's side of the check (:class:`_Finger`)."""
+    from scipy.spatial import cKDTree
+
+    P, h, normals = _grid(surface, grid)
+    lo, hi = mechanism.travel
+    ts = np.linspace(lo, hi, grid_size)
+    step = float(ts[1] - ts[0])
+    bound = point_speed(mechanism, P)  # None: the mechanism gives no bound
+    speed = bound if bound is not None else _sampled_speed(mechanism, P, ts)
+    # how deep a point may go between two screened configurations (twice: the vertices'
+    # own speed near the sheet is the sheet's, within h)
+    depth = 2.0 * speed * step + h
+    # how fast a feature's x-gap may change with t: its point's speed (twice the
+    # surface's greatest, for a point up to the candidates' reach off it) times the
+    # greatest |(1, F_y, F_z)|
+    slope = float(np.max(1.0 / np.maximum(-normals[:, 0], 1e-12)))
+    coarse, h_coarse, _ = _grid(surface, tol.FIRST_CONTACT_3D_COARSE)
+    # each fine point's nearest coarse point
+    h_map, coarse_of = cKDTree(coarse, balanced_tree=False).query(P)
+    return _Finger(
+        P,
+        h,
+        cKDTree(P, balanced_tree=False),
+        ts,
+        step,
+        bound,
+        speed,
+        depth,
+        2.0 * speed * slope,
+        coarse,
+        h_coarse,
+        coarse_of,
+        float(h_map.max()),
+    )
+
+
+@dataclass(frozen=True)
+class _Solid:
+    """One placement of a reference mesh: scaled by ``scale`` about the origin, then moved
+    by ``offset``. Its vertices and samples are the placed mesh's
+    (``mesh.scaled(scale).moved(offset)``'s, bit for bit); its point queries (nearest
+    sample, samples in a ball, point-in-solid) move the points into the reference's frame,
+    (x - offset) / scale, so that every placement shares the reference's k-d tree and face
+    bins (built once, not once an instance); distances scale by ``scale``."""
+
+    mesh: ObjectMesh  # the reference
+    scale: float
+    offset: NDArray[np.float64]
+    vertices: NDArray[np.float64]
+    faces: NDArray[np.int64]
+    bounds: NDArray[np.float64]
+    size: float
+    samples: NDArray[np.float64]
+    owners: NDArray[np.int64]
+    cover: float
+    tree: object  # the reference's samples' k-d tree
+
+    @classmethod
+    def of(cls, mesh: ObjectMesh, scale: float, offset, h: float) -> _Solid:
+        """The placement, its samples every max(2 h, ``_SAMPLE_REL`` x its size) (in its
+        own units, to 3 digits)."""
+        offset = np.asarray(offset, dtype=float)
+        V = scale * mesh.vertices + offset
+        bounds = np.stack([V.min(axis=0), V.max(axis=0)])
+        size = float(np.linalg.norm(bounds[1] - bounds[0]))
+        # the solid's surface as points every point of it lies within the cover of (the
+        # vertices, and a grid on each face longer than the finger's grid: a box's six)
+        spacing = float(f"{max(2.0 * h, _SAMPLE_REL * size):.3g}")
+        tree, samples, owners, cover = mesh.sample_tree(spacing / scale)
+        S = scale * samples + offset
+        return cls(mesh, scale, offset, V, mesh.faces, bounds, size, S, owners, scale * cover, tree)
+
+    def local(self, x: NDArray) -> NDArray:
+        """Workspace points (n, 3) in the reference mesh's frame."""
+        return (x - self.offset) / self.scale
+
+    def nearest(self, x: NDArray, upper: float) -> NDArray:
+        """Each point's distance to the nearest sample (inf: farther than ``upper``)."""
+        d, _ = self.tree.query(self.local(x), distance_upper_bound=upper / self.scale)
+        return d * self.scale
+
+    def near_samples(self, x: NDArray, radius: float) -> NDArray[np.int64]:
+        """The samples within ``radius`` of any of the points, each once."""
+        lists = self.tree.query_ball_point(self.local(x), radius / self.scale)
+        return np.unique(np.fromiter(chain.from_iterable(lists), dtype=np.int64))
+
+    def contains(self, x: NDArray) -> NDArray[np.bool_]:
+        """Whether each point lies inside the solid (the reference's ray parity)."""
+        return self.mesh.contains(self.local(x))
+
+    def edge_index(self, a: int, b: int) -> int:
+        """The row of the reference's :attr:`ObjectMesh.edges` holding the edge (a, b)."""
+        return self.mesh.edge_index(a, b)
 
 
 def first_touch_mesh(
@@ -271,35 +393,38 @@ def first_touch_mesh(
     workspace, fixed), screened on ``grid_size`` configurations with the surface's
     ``grid`` (across, along) of points, then bisected on the least x-gap of the faces near
     it (module docstring)."""
-    from scipy.spatial import cKDTree
+    return first_touch_meshes(mechanism, surface, mesh, [1.0], [np.zeros(3)], grid, grid_size)[0]
 
-    P, h, normals = _grid(surface, grid)
-    V = mesh.vertices
-    # the solid's surface as points every point of it lies within e_max of (the vertices,
-    # and a grid on each face longer than the finger's grid: a box's six faces)
-    spacing = max(2.0 * h, _SAMPLE_REL * mesh.size)
-    tree, samples, owners, e_max = mesh.sample_tree(float(f"{spacing:.3g}"))
+
+def first_touch_meshes(
+    mechanism,
+    surface,
+    mesh: ObjectMesh,
+    scales,
+    offsets,
+    grid: tuple[int, int] = (21, 121),
+    grid_size: int = tol.FIRST_CONTACT_GRID,
+) -> list[MeshTouch]:
+    """:func:`first_touch_mesh` on each placement of one mesh: scaled by ``scales[i]``
+    about the origin, then moved by ``offsets[i]`` (3,) (a hand's instances of a user's
+    mesh). The finger's grids and trees are built once for all, and the reference mesh's
+    sample tree and face bins serve every placement (:class:`_Solid`)."""
+    finger = _finger(mechanism, surface, grid, grid_size)
+    return [
+        _first_touch(mechanism, surface, finger, _Solid.of(mesh, float(s), o, finger.h))
+        for s, o in zip(scales, offsets, strict=True)
+    ]
+
+
+def _first_touch(mechanism, surface, finger: _Finger, mesh: _Solid) -> MeshTouch:
+    """:func:`first_touch_mesh` of one placed solid."""
+    P, h, grid_tree, ts, step = finger.P, finger.h, finger.grid_tree, finger.ts, finger.step
+    bound, speed, depth, rate = finger.bound, finger.speed, finger.depth, finger.rate
+    coarse, h_coarse, h_map = finger.coarse, finger.h_coarse, finger.h_map
+    coarse_of, V, samples, e_max = finger.coarse_of, mesh.vertices, mesh.samples, mesh.cover
     lo, hi = mechanism.travel
-    ts = np.linspace(lo, hi, grid_size)
-    step = float(ts[1] - ts[0])
-    bound = point_speed(mechanism, P)  # None: the mechanism gives no bound
-    speed = bound if bound is not None else _sampled_speed(mechanism, P, ts)
-    # how deep a point may go between two screened configurations (twice: the vertices'
-    # own speed near the sheet is the sheet's, within h)
-    depth = 2.0 * speed * step + h
-
-    # how fast a feature's x-gap may change with t: its point's speed (twice the
-    # surface's greatest, for a point up to the candidates' reach off it) times the
-    # greatest |(1, F_y, F_z)|
-    slope = float(np.max(1.0 / np.maximum(-normals[:, 0], 1e-12)))
-    rate = 2.0 * speed * slope
     centre = 0.5 * (V.min(axis=0) + V.max(axis=0))
     bound_radius = float(np.linalg.norm(V - centre, axis=1).max())
-    grid_tree = cKDTree(P, balanced_tree=False)
-    coarse, h_coarse, _ = _grid(surface, tol.FIRST_CONTACT_3D_COARSE)
-    # each fine point's nearest coarse point
-    h_map, coarse_of = cKDTree(coarse, balanced_tree=False).query(P)
-    h_map = float(h_map.max())
     # a clearance past it skips 8 steps
     near_bound = e_max + depth + max(8.0 * speed * step, h_map)
 
@@ -321,7 +446,7 @@ def first_touch_mesh(
             sel = np.flatnonzero(
                 np.sum((coarse - c) ** 2, axis=1) <= (bound_radius + near_bound) ** 2
             )
-            d[sel] = tree.query(apply(A, coarse[sel]), distance_upper_bound=near_bound)[0]
+            d[sel] = mesh.nearest(apply(A, coarse[sel]), near_bound)
             lb = (float(d.min()) if np.isfinite(d.min()) else near_bound) - e_max - h_coarse
             if lb > 0:
                 return False, lb
@@ -331,7 +456,7 @@ def first_touch_mesh(
         if not ball.size:
             return False, depth - h
         Q = apply(A, P[ball])
-        d, _ = tree.query(Q, distance_upper_bound=near_bound)
+        d = mesh.nearest(Q, near_bound)
         least = float(d.min()) if np.isfinite(d.min()) else near_bound
         clearance = min(least - e_max - h, depth - h)
         solid = np.flatnonzero(d <= e_max + depth) if not every else np.arange(len(ball))
@@ -339,8 +464,7 @@ def first_touch_mesh(
         sheet = np.flatnonzero(d <= depth)
         if not inside and sheet.size:
             # the solid's samples (vertices, points on its long faces) near the sheet
-            lists = tree.query_ball_point(Q[sheet], depth)
-            near = np.unique(np.fromiter(chain.from_iterable(lists), dtype=np.int64))
+            near = mesh.near_samples(Q[sheet], depth)
             if near.size:
                 inside = bool((_x_gap(surface, _to_finger(A, samples[near])) <= 0).any())
         return inside, clearance
@@ -358,7 +482,7 @@ def first_touch_mesh(
     j = int(first[0])
     if j < 0:
         return MeshTouch(math.nan, nan3, nan3, np.full(2, np.nan), "", -1, False)
-    cand = _candidates(mechanism, mesh, P, ts[j], e_max + depth, tree, grid_tree, samples, owners)
+    cand = _candidates(mechanism, mesh, P, ts[j], e_max + depth, grid_tree)
 
     def gap(t: float, cand: _Candidates):
         gaps = _feature_gaps(mechanism, surface, mesh, cand, t, 2.0 * h)
@@ -417,7 +541,7 @@ def first_touch_mesh(
     return MeshTouch(float(t), point, normal, np.asarray(yz, dtype=float), feature, index, False)
 
 
-def _candidates(mechanism, mesh, P, t: float, radius: float, tree, grid_tree, samples, owners):
+def _candidates(mechanism, mesh: _Solid, P, t: float, radius: float, grid_tree):
     """The features near the sheet at t: the faces with a vertex or a sample within
     ``radius`` of a grid point of the surface, their edges and vertices; the grid points
     within it of a sample."""
@@ -425,9 +549,8 @@ def _candidates(mechanism, mesh, P, t: float, radius: float, tree, grid_tree, sa
     Q = apply(A, P)
     lo, hi = mesh.bounds
     grid_points = np.flatnonzero(np.all((Q >= lo - radius) & (Q <= hi + radius), axis=1))
-    d, _ = tree.query(Q[grid_points], distance_upper_bound=radius)
-    grid_points = grid_points[np.isfinite(d)]
-    S = _to_finger(A, samples)
+    grid_points = grid_points[np.isfinite(mesh.nearest(Q[grid_points], radius))]
+    S = _to_finger(A, mesh.samples)
     near = np.all((S >= P.min(axis=0) - radius) & (S <= P.max(axis=0) + radius), axis=1)
     rows = np.flatnonzero(near)
     ds, _ = grid_tree.query(S[rows], distance_upper_bound=radius)
@@ -435,7 +558,7 @@ def _candidates(mechanism, mesh, P, t: float, radius: float, tree, grid_tree, sa
     nv = len(mesh.vertices)
     mask = near[:nv]
     faces = np.flatnonzero(mask[mesh.faces].any(axis=1))
-    faces = np.union1d(faces, owners[nv:][near[nv:]])
+    faces = np.union1d(faces, mesh.owners[nv:][near[nv:]])
     # the faces' edges, each once, by the key a * n + b of its vertices a < b (an edge's
     # row in ObjectMesh.edges is looked up only for the one that touches)
     e = np.sort(mesh.faces[faces][:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)

@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 from shapecli import tolerances as tol
 from shapecli.checks.body import body_first_touch
 from shapecli.checks.first_contact3d import first_touch_boxes, first_touch_spheres
-from shapecli.checks.first_contact_mesh import first_touch_mesh
+from shapecli.checks.first_contact_mesh import first_touch_meshes
 from shapecli.geometry.polyline import angle_between
 from shapecli.geometry.se2 import apply
 from shapecli.geometry.se3 import rz
@@ -410,10 +410,11 @@ def _mesh_checks(setting, surface, obj: MeshObjects, sector_verts) -> list[HandO
     the normal limit."""
     limit = tol.FIRST_CONTACT_3D_NORMAL_DEG
     out = []
-    for i in range(len(obj.scales)):
-        touch = first_touch_mesh(
-            setting.mechanism, surface, obj.instance(i), grid_size=setting.grid
-        )
+    lifts = np.stack([np.zeros_like(obj.lifts), np.zeros_like(obj.lifts), obj.lifts], -1)
+    touches = first_touch_meshes(
+        setting.mechanism, surface, obj.mesh, obj.scales, lifts, grid_size=setting.grid
+    )
+    for i, touch in enumerate(touches):
         t = float(touch.t)
         if math.isfinite(t):
             ne = math.degrees(float(angle_between(touch.normal, obj.planned_normals[i])))

@@ -210,14 +210,25 @@ class ObjectMesh:
     def sample_tree(self, spacing: float):
         """Cached: :meth:`samples` at ``spacing`` and a k-d tree of them (scipy's cKDTree):
         (tree, points, owners, cover). A mesh checked by several fingers or grasps builds it
-        once."""
-        key = ("sample_tree", float(spacing))
+        once; every spacing no shorter than the longest edge gives the vertices alone, so
+        those share one (a mesh's instances at their several scales, screened in its
+        frame)."""
+        spacing = min(float(spacing), self._longest_edge())
+        key = ("sample_tree", spacing)
         if key not in self._cache:
             from scipy.spatial import cKDTree  # heavy: imported when a mesh is screened
 
             points, owners, cover = self.samples(spacing)
             self._cache[key] = (cKDTree(points, balanced_tree=False), points, owners, cover)
         return self._cache[key]
+
+    def _longest_edge(self) -> float:
+        """Cached: the longest edge's length (0 without faces)."""
+        if "longest_edge" not in self._cache:
+            tri = self.triangles
+            length = np.linalg.norm(tri - np.roll(tri, -1, axis=1), axis=2)
+            self._cache["longest_edge"] = float(length.max(initial=0.0))
+        return self._cache["longest_edge"]
 
     def contains(self, points: ArrayLike) -> NDArray[np.bool_]:
         """Whether each point (..., 3) lies inside the solid: the parity of the faces a ray
