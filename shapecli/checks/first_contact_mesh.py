@@ -142,7 +142,9 @@ def _edge_gaps(surface, p0: NDArray, p1: NDArray, piece: float):
         g1 = fy * d[:, 1] + fz * d[:, 2] - d[:, 0]
         g2 = fyy * d[:, 1] ** 2 + 2.0 * fyz * d[:, 1] * d[:, 2] + fzz * d[:, 2] ** 2
         step = np.where(g2 > 0, g1 / np.where(g2 > 0, g2, 1.0), 0.0)
-        s = np.clip(s - step, lo, hi)
+        s, last = np.clip(s - step, lo, hi), s
+        if np.array_equal(s, last):  # a fixed point: the steps left would repeat it
+            break
     g = _x_gap(surface, a + s[:, None] * d)
     # each segment's least over its pieces (the first of equal ones)
     order = np.lexsort((g, owner))
@@ -170,11 +172,18 @@ def _face_gaps(surface, tri: NDArray):
         det = fyy * fzz - fyz * fyz
         ok = (det > 0) & (fyy > 0)
         det = np.where(ok, det, 1.0)
-        yz = (
-            yz
-            - np.where(ok[:, None], np.stack([fzz * gy - fyz * gz, fyy * gz - fyz * gy], -1), 0.0)
-            / det[:, None]
+        yz, last = (
+            (
+                yz
+                - np.where(
+                    ok[:, None], np.stack([fzz * gy - fyz * gz, fyy * gz - fyz * gy], -1), 0.0
+                )
+                / det[:, None]
+            ),
+            yz,
         )
+        if np.array_equal(yz, last):  # a fixed point: the steps left would repeat it
+            break
     _, fy, fz, fyy, fyz, fzz = surface.jet(yz[:, 0], yz[:, 1])
     converged = np.hypot(fy - slope_y, fz - slope_z) <= 1e-9 * (1.0 + np.hypot(slope_y, slope_z))
     ok = facing & converged & (fyy * fzz - fyz * fyz > 0) & (fyy > 0)
@@ -246,6 +255,24 @@ def _pruned(cand: _Candidates, gaps: dict, bound: float) -> _Candidates:
         cand.faces[keep["face"]],
         cand.grid_points,
     )
+
+
+def _least_gaps(mechanism, surface, mesh, cand: _Candidates, gaps_b: dict, t, bound, h):
+    """The candidates and their x-gaps at t (a bracket's open end) for their least
+    (:func:`_least`): those whose gaps at the other end ``gaps_b`` are at most ``bound`` (the gaps'
+    greatest rate times the bracket's width) when their least is below every other's
+    gap at b less the bound (what those can have fallen to): the same least as from all
+    of them at a fraction of the cost (the bisection's first probe, on every feature near
+    the sheet). Else all of them. Only the least is meant: the others are left out."""
+    kept = _pruned(cand, gaps_b, bound)
+    floor = min(
+        (float(np.min(g[g > bound])) - bound for g, _ in gaps_b.values() if np.any(g > bound)),
+        default=math.inf,
+    )
+    gaps = _feature_gaps(mechanism, surface, mesh, kept, t, 2.0 * h)
+    if _least(kept, gaps)[0] < floor:
+        return kept, gaps
+    return cand, _feature_gaps(mechanism, surface, mesh, cand, t, 2.0 * h)
 
 
 def _grid_entry(mechanism, mesh: _Solid, cand: _Candidates, grid_f, t: float):
@@ -456,7 +483,9 @@ def _first_touch(mechanism, surface, finger: _Finger, mesh: _Solid) -> MeshTouch
         if not ball.size:
             return False, depth - h
         Q = apply(A, P[ball])
-        d = mesh.nearest(Q, near_bound)
+        # only distances up to e_max + depth count: a farther least leaves the clearance
+        # at depth - h (and a tighter bound prunes the k-d tree's search)
+        d = mesh.nearest(Q, e_max + depth)
         least = float(d.min()) if np.isfinite(d.min()) else near_bound
         clearance = min(least - e_max - h, depth - h)
         solid = np.flatnonzero(d <= e_max + depth) if not every else np.arange(len(ball))
@@ -484,24 +513,26 @@ def _first_touch(mechanism, surface, finger: _Finger, mesh: _Solid) -> MeshTouch
         return MeshTouch(math.nan, nan3, nan3, np.full(2, np.nan), "", -1, False)
     cand = _candidates(mechanism, mesh, P, ts[j], e_max + depth, grid_tree)
 
-    def gap(t: float, cand: _Candidates):
-        gaps = _feature_gaps(mechanism, surface, mesh, cand, t, 2.0 * h)
+    def gap(t: float, cand: _Candidates, gaps: dict | None = None):
+        if gaps is None:
+            gaps = _feature_gaps(mechanism, surface, mesh, cand, t, 2.0 * h)
         best = _least(cand, gaps)
         if best[0] > 0:
             best = _grid_entry(mechanism, mesh, cand, P, t) or best
         return best, gaps
 
     a, b = ts[max(j - 1, 0)], ts[j]
-    ga, _ = gap(a, cand)
+    gaps_b = _feature_gaps(mechanism, surface, mesh, cand, b, 2.0 * h)
+    ga, _ = gap(a, *_least_gaps(mechanism, surface, mesh, cand, gaps_b, a, rate * (b - a), h))
     while ga[0] <= 0 and a > lo:  # the smooth surface bulges past its grid points
-        b, a = a, max(a - step, lo)
+        b, a, gaps_b = a, max(a - step, lo), None
         ga, _ = gap(a, cand)
     if ga[0] <= 0:
         return MeshTouch(math.nan, nan3, nan3, np.full(2, np.nan), "", -1, True)
     if cand.grid_points.size:  # the fallback needs only the grid points in it at b
         inside = mesh.contains(apply(_pose(mechanism, b), P[cand.grid_points]))
         cand = replace(cand, grid_points=cand.grid_points[inside])
-    gb, gaps = gap(b, cand)
+    gb, gaps = gap(b, cand, gaps_b)
     if gb[0] > 0:  # the features and the grid fallback both open at the screen's entry
         gb = (-1.0, "grid", -1, np.full(2, np.nan))
     else:
