@@ -4,7 +4,7 @@ Lengths are relative to the task's size (the largest extent of its contact point
 mechanism geometry) unless the name says otherwise; angles are in radians.
 
 The constants live with the lowest layer that reads them (``synthesis``, ``checks``,
-``export``, ``physics``, ``search``, each a module here); every one is read as
+``export``, ``physics``, ``search``, ``hold``, each a module here); every one is read as
 ``tolerances.NAME``.
 """
 
@@ -12,6 +12,8 @@ from shapecli.tolerances.checks import *  # noqa: F403
 from shapecli.tolerances.checks import __all__ as _checks
 from shapecli.tolerances.export import *  # noqa: F403
 from shapecli.tolerances.export import __all__ as _export
+from shapecli.tolerances.hold import *  # noqa: F403
+from shapecli.tolerances.hold import __all__ as _hold
 from shapecli.tolerances.mesh import *  # noqa: F403
 from shapecli.tolerances.mesh import __all__ as _mesh
 from shapecli.tolerances.outline import *  # noqa: F403
@@ -23,4 +25,4 @@ from shapecli.tolerances.search import __all__ as _search
 from shapecli.tolerances.synthesis import *  # noqa: F403
 from shapecli.tolerances.synthesis import __all__ as _synthesis
 
-__all__ = [*_synthesis, *_checks, *_export, *_physics, *_search, *_outline, *_mesh]
+__all__ = [*_synthesis, *_checks, *_export, *_physics, *_search, *_outline, *_mesh, *_hold]

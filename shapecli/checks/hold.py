@@ -1,0 +1,459 @@
+"""Holding analysis: whether contact forces inside their friction cones, each no larger
+than its finger can push, balance a load on the object (thesis §9.2: "being able to
+produce a given contact normal does not mean the effector will be able to exert enough
+force"; friction cones in place of imposed normals).
+
+Pure functions on a set of :class:`Contacts` (points, inward unit normals, friction, each
+contact's largest normal force; the caller computes that from the finger's joint torque
+and Jacobian, and leaves it infinite for a palm) and load wrenches (the external force
+on the object and its torque about the object's reference point, its centroid):
+
+- :func:`load_margin`: the largest factor s for which s x the load is balanced (one LP),
+  and :func:`holds`: s >= 1;
+- :func:`force_scale_needed`: the least factor on every finger's force bound that holds
+  the load, 1/s exactly (the problem is homogeneous in the forces);
+- :func:`friction_needed`: the least friction coefficient (given to every contact) that
+  holds the load: a safeguarded false position on the load factor, one LP a step (the
+  least mu is not an LP: the cone's bound mu f_n is bilinear);
+- :func:`hold_loads`: all three for many loads at once (their LPs share one HiGHS call a
+  step), and :func:`gravity_loads`, :func:`push_loads`: the physics check's six gravity
+  directions and four pushes;
+- :func:`epsilon`: the grasp's Ferrari-Canny quality (Ferrari & Canny 1992, the L1
+  version): the radius of the largest ball about the origin inside the convex hull of the
+  contacts' unit-normal-force cone-edge wrenches, 0 when the grasp is not force-closed.
+
+A spatial contact's circular cone |f_t| <= mu f_n is the pyramid of ``HOLD_CONE_EDGES``
+edges inscribed in it (within 0.86 % of the circle's reach, exact along its frame's axes:
+:func:`contact_frames`); a planar one's (``planar=True``: wrenches (fx, fy, mz), contacts
+in z = 0) is exact with its two edges. Torques are measured about ``Contacts.centre`` and
+scaled by ``Contacts.length`` (the contacts' largest distance from it unless given: a
+disk's or sphere's radius) wherever forces and torques are compared.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.optimize import linprog
+from scipy.spatial import ConvexHull, QhullError
+
+from shapecli import tolerances as tol
+
+__all__ = [
+    "Contacts",
+    "Hold",
+    "cone_edges",
+    "contact_frames",
+    "contact_wrenches",
+    "epsilon",
+    "force_scale_needed",
+    "friction_needed",
+    "gravity_loads",
+    "hold_loads",
+    "holds",
+    "load_margin",
+    "push_loads",
+]
+
+
+@dataclass(frozen=True, eq=False)
+class Contacts:
+    """Point contacts on one object (thesis §9.2's holding question).
+
+    ``points`` (k, 3) or (k, 2) (a 2-D point lies in z = 0), ``normals`` the same shape:
+    unit, pointing into the object; ``friction``: mu, one or one per contact;
+    ``max_force``: each contact's largest normal force, one or one per contact, ``inf``
+    for none (a palm); ``centre``: the point torques are taken about (the object's
+    centroid, default the origin); ``length``: the length torques are divided by where
+    they meet forces (default the contacts' largest distance from ``centre``); ``planar``:
+    wrenches (fx, fy, mz) and two-edge cones in the plane; ``edges``: a spatial cone's
+    edge count."""
+
+    points: np.ndarray
+    normals: np.ndarray
+    friction: np.ndarray | float = 0.0
+    max_force: np.ndarray | float = math.inf
+    centre: np.ndarray | None = None
+    length: float | None = None
+    planar: bool = False
+    edges: int = tol.HOLD_CONE_EDGES
+    _basis: tuple = field(init=False, repr=False)
+
+    def __post_init__(self):
+        points = _as_3d(self.points)
+        normals = _as_3d(self.normals)
+        if points.shape != normals.shape or len(points) == 0:
+            raise ValueError("contacts need as many normals as points (at least one)")
+        normals = normals / np.linalg.norm(normals, axis=1, keepdims=True)
+        k = len(points)
+        friction = np.broadcast_to(np.asarray(self.friction, float), (k,)).copy()
+        max_force = np.broadcast_to(np.asarray(self.max_force, float), (k,)).copy()
+        if np.any(friction < 0) or np.any(max_force < 0):
+            raise ValueError("friction and force bounds must not be negative")
+        centre = (
+            np.zeros(3) if self.centre is None else _as_3d(np.asarray(self.centre, float)[None])[0]
+        )
+        if self.planar and (np.any(points[:, 2] != centre[2]) or np.any(normals[:, 2] != 0)):
+            raise ValueError("planar contacts lie in the centre's plane with in-plane normals")
+        length = self.length
+        if length is None:
+            length = float(np.max(np.linalg.norm(points - centre, axis=1)))
+        length = length if length > 0 else 1.0
+        for name, value in (
+            ("points", points),
+            ("normals", normals),
+            ("friction", friction),
+            ("max_force", max_force),
+            ("centre", centre),
+            ("length", float(length)),
+        ):
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "_basis", _wrench_basis(self))
+
+    @property
+    def dim(self) -> int:
+        """The wrench's dimension: 3 planar, 6 spatial."""
+        return 3 if self.planar else 6
+
+
+@dataclass(frozen=True)
+class Hold:
+    """One load's holding analysis (thesis §9.2): ``held`` (``margin`` >= 1 within
+    ``HOLD_LOAD_REL``), ``margin`` (the largest factor the load can be scaled by and still
+    be balanced: how much it could grow; ``inf`` past ``HOLD_MARGIN_CAP``),
+    ``force_needed`` (the least factor on every finger's force bound that holds it,
+    1/margin), ``friction_needed`` (the least mu, given to every contact, that holds it;
+    ``inf`` when even ``HOLD_FRICTION_MAX`` does not)."""
+
+    load: str
+    held: bool
+    margin: float
+    force_needed: float
+    friction_needed: float
+
+    def to_dict(self) -> dict:
+        def f(x):
+            return float(x) if math.isfinite(x) else None
+
+        return {
+            "load": self.load,
+            "held": self.held,
+            "margin": f(self.margin),
+            "force_needed": f(self.force_needed),
+            "friction_needed": f(self.friction_needed),
+        }
+
+
+def _as_3d(a) -> np.ndarray:
+    """Rows of 2-D or 3-D vectors as float64 (k, 3), a 2-D row in z = 0."""
+    a = np.atleast_2d(np.asarray(a, dtype=float))
+    if a.shape[1] == 2:
+        a = np.hstack([a, np.zeros((len(a), 1))])
+    if a.ndim != 2 or a.shape[1] != 3:
+        raise ValueError(f"expected rows of 2-D or 3-D vectors, got shape {a.shape}")
+    return a
+
+
+def contact_frames(normals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unit tangents (t1, t2), each (k, 3), completing the normals to right-handed frames
+    (t1, t2, n): t1 = z x n normalised (x x n where n is within 26 deg of z), t2 = n x t1.
+    A contact on a sphere's side gets t1 along its parallel and t2 up its meridian."""
+    n = _as_3d(normals)
+    helper = np.where((np.abs(n[:, 2]) < 0.9)[:, None], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0])
+    t1 = np.cross(helper, n)
+    t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
+    return t1, np.cross(n, t1)
+
+
+def _directions(contacts: Contacts) -> np.ndarray:
+    """The cone edges' unit tangential directions (k, m, 3): planar, the in-plane tangent
+    either way; spatial, ``edges`` directions evenly around (t1 at angle 0)."""
+    n = contacts.normals
+    if contacts.planar:
+        t = np.stack([-n[:, 1], n[:, 0], np.zeros(len(n))], axis=1)
+        return np.stack([t, -t], axis=1)
+    t1, t2 = contact_frames(n)
+    angle = 2.0 * np.pi * np.arange(contacts.edges) / contacts.edges
+    return np.cos(angle)[None, :, None] * t1[:, None] + np.sin(angle)[None, :, None] * t2[:, None]
+
+
+def cone_edges(contacts: Contacts, friction=None) -> np.ndarray:
+    """The friction cones' edges (k, m, 3) with unit normal force, n + mu d (thesis §9.2:
+    the polyhedral cone inscribed in |f_t| <= mu f_n); ``friction`` overrides the
+    contacts' mu (one or one per contact)."""
+    mu = (
+        contacts.friction
+        if friction is None
+        else np.broadcast_to(friction, (len(contacts.points),))
+    )
+    return contacts.normals[:, None] + np.asarray(mu, float)[:, None, None] * _directions(contacts)
+
+
+def _wrench(contacts: Contacts, forces: np.ndarray) -> np.ndarray:
+    """Wrenches (..., D) of forces (..., k, 3) at the contacts: the force and its torque
+    about the centre over the length (planar: fx, fy, mz / length)."""
+    r = (contacts.points - contacts.centre) / contacts.length
+    r = r.reshape((len(r),) + (1,) * (forces.ndim - 2) + (3,))
+    torque = np.cross(np.broadcast_to(r, forces.shape), forces)
+    if contacts.planar:
+        return np.concatenate([forces[..., :2], torque[..., 2:]], axis=-1)
+    return np.concatenate([forces, torque], axis=-1)
+
+
+def _wrench_basis(contacts: Contacts) -> tuple[np.ndarray, np.ndarray]:
+    """The unit normal force's wrench (k, D) and the unit tangential directions' (k, m, D):
+    an edge's wrench with friction mu is the first plus mu times the second (linear)."""
+    directions = _directions(contacts)
+    return _wrench(contacts, contacts.normals), _wrench(contacts, directions)
+
+
+def contact_wrenches(contacts: Contacts) -> np.ndarray:
+    """The cone edges' wrenches with unit normal force, (k m, D), torque over the length:
+    the points whose convex hull is the L1 grasp wrench space (Ferrari & Canny 1992)."""
+    normal, tangential = contacts._basis
+    mu = contacts.friction[:, None, None]
+    return (normal[:, None] + mu * tangential).reshape(-1, contacts.dim)
+
+
+def _load_rows(contacts: Contacts, loads) -> np.ndarray:
+    """Load wrenches (L, 6) (force, torque about the centre) as the LPs' rows (L, D):
+    torque over the length; planar: (fx, fy, mz), which must be the whole load (a planar
+    load may also be given as (fx, fy, mz))."""
+    loads = np.atleast_2d(np.asarray(loads, dtype=float))
+    if contacts.planar and loads.shape[1] == 3:
+        loads = np.hstack([loads[:, :2], np.zeros((len(loads), 3)), loads[:, 2:]])
+    if loads.shape[1] != 6:
+        raise ValueError(f"a load is a wrench (fx, fy, fz, mx, my, mz), got shape {loads.shape}")
+    rows = np.hstack([loads[:, :3], loads[:, 3:] / contacts.length])
+    if not contacts.planar:
+        return rows
+    if np.any(np.abs(rows[:, [2, 3, 4]]) > 0):
+        raise ValueError("a planar analysis takes loads in its plane (fz = mx = my = 0)")
+    return rows[:, [0, 1, 5]]
+
+
+def _margins(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> np.ndarray:
+    """The largest load factor s_b for each load row b (B, D) with friction mu (B, k): the
+    LP max s s.t. sum_ij a_ij w_ij(mu) + s load = 0, a >= 0, sum_j a_ij <= F_i,
+    0 <= s <= HOLD_MARGIN_CAP, the B problems as the blocks of one HiGHS LP (they share no
+    variable, so maximising the sum maximises each). ``inf`` where s reaches the cap."""
+    normal, tangential = contacts._basis
+    k, m, d = tangential.shape
+    b = len(rows)
+    columns = normal[None, :, None] + mu[:, :, None, None] * tangential[None]  # (B, k, m, D)
+    block = np.concatenate([columns.reshape(b, k * m, d), rows[:, None]], axis=1)  # (B, V, D)
+    v = k * m + 1
+    row = np.arange(b)[:, None, None] * d + np.arange(d)[None, None, :]
+    col = np.arange(b)[:, None, None] * v + np.arange(v)[None, :, None]
+    row, col = np.broadcast_to(row, block.shape), np.broadcast_to(col, block.shape)
+    keep = block != 0
+    a_eq = sp.csc_array((block[keep], (row[keep], col[keep])), shape=(b * d, b * v))
+    bounded = np.flatnonzero(np.isfinite(contacts.max_force))
+    a_ub = b_ub = None
+    if len(bounded):
+        nb = len(bounded)
+        ub_row = np.arange(b * nb).repeat(m)
+        ub_col = (
+            np.arange(b)[:, None, None] * v + bounded[None, :, None] * m + np.arange(m)[None, None]
+        ).ravel()
+        a_ub = sp.csc_array((np.ones(len(ub_row)), (ub_row, ub_col)), shape=(b * nb, b * v))
+        b_ub = np.tile(contacts.max_force[bounded], b)
+    cost = np.zeros(b * v)
+    cost[v - 1 :: v] = -1.0
+    upper = np.full(b * v, np.inf)
+    upper[v - 1 :: v] = tol.HOLD_MARGIN_CAP
+    result = linprog(
+        cost,
+        A_ub=a_ub,
+        b_ub=b_ub,
+        A_eq=a_eq,
+        b_eq=np.zeros(b * d),
+        bounds=np.stack([np.zeros(b * v), upper], axis=1),
+        method="highs",
+        options={
+            "primal_feasibility_tolerance": tol.HOLD_LP_TOL,
+            "dual_feasibility_tolerance": tol.HOLD_LP_TOL,
+            "presolve": False,  # measured: 4.5 -> 3.2 ms for 10 loads on 3 fingers
+        },
+    )
+    if result.status != 0:  # a = 0, s = 0 is feasible and s is capped: only HiGHS can fail
+        raise RuntimeError(f"the holding LP failed: {result.message}")
+    s = result.x[v - 1 :: v]
+    return np.where(s >= tol.HOLD_MARGIN_CAP * (1.0 - tol.HOLD_LOAD_REL), np.inf, s)
+
+
+def _held(s: np.ndarray) -> np.ndarray:
+    return s >= 1.0 - tol.HOLD_LOAD_REL
+
+
+def load_margin(contacts: Contacts, load) -> float:
+    """The largest factor s for which s x ``load`` (a wrench: force, torque about the
+    centre) is balanced by contact forces in their cones within their bounds (thesis
+    §9.2); ``inf`` when no bound limits it (``HOLD_MARGIN_CAP``)."""
+    rows = _load_rows(contacts, load)
+    return float(_margins(contacts, rows, contacts.friction[None])[0])
+
+
+def holds(contacts: Contacts, load) -> bool:
+    """Whether forces in the contacts' friction cones, each within its bound, balance
+    ``load`` (thesis §9.2): the LP's load factor is at least 1."""
+    return bool(_held(np.array([load_margin(contacts, load)]))[0])
+
+
+def force_scale_needed(contacts: Contacts, load) -> float:
+    """The least factor on every contact's force bound for which ``load`` is held at the
+    contacts' friction: 1 / :func:`load_margin` (scaling the bounds scales the feasible
+    forces); 0 when the unbounded contacts alone hold it, ``inf`` when nothing does."""
+    s = load_margin(contacts, load)
+    return 0.0 if math.isinf(s) else (math.inf if s == 0 else 1.0 / s)
+
+
+def _searched(contacts: Contacts, rows: np.ndarray, friction: bool):
+    """The load factors at the contacts' friction (L,) and, with ``friction``, each load's
+    least friction (L,) (else ``nan``): the load factors at mu = 0 and HOLD_FRICTION_MAX
+    come from the same LP as the first, and so does a third bracket point, the contacts'
+    own mu, when they share one."""
+    n, k = len(rows), len(contacts.points)
+    given = np.broadcast_to(contacts.friction, (n, k))
+    if not friction:
+        return _margins(contacts, rows, given), np.full(n, np.nan)
+    ends = np.repeat([0.0, tol.HOLD_FRICTION_MAX], n)[:, None] * np.ones(k)
+    s = _margins(contacts, np.vstack([rows, rows, rows]), np.vstack([given, ends]))
+    s_given, s_lo, s_hi = s[:n], s[n : 2 * n], s[2 * n :]
+    mu = float(contacts.friction[0])
+    shared = bool(np.all(contacts.friction == mu)) and 0.0 < mu < tol.HOLD_FRICTION_MAX
+    return s_given, _friction_needed(contacts, rows, s_lo, s_hi, (mu, s_given) if shared else None)
+
+
+def _friction_needed(contacts, rows, s_lo, s_hi, middle=None) -> np.ndarray:
+    """The least mu (every contact's) holding each load row (L, D), to HOLD_FRICTION_TOL,
+    from the load factors s_lo at mu = 0 and s_hi at HOLD_FRICTION_MAX (and ``middle``: a
+    mu and the load factors there, narrowing the bracket first): false position on the
+    load factor s(mu) - 1 (monotone in mu: the cones grow; linear in mu where one set of
+    contacts and edges binds, so the secant is exact there), Illinois-weighted, bisecting
+    while the held end's factor is unbounded or over 1000 (its secant would crawl); every
+    load's step in one LP."""
+    n, k = len(rows), len(contacts.points)
+    out = np.where(_held(s_lo), 0.0, np.where(_held(s_hi), np.nan, np.inf))
+    lo, hi = np.zeros(n), np.full(n, tol.HOLD_FRICTION_MAX)
+    g_lo, g_hi = s_lo - 1.0, s_hi - 1.0
+    if middle is not None:
+        mu, s_mu = middle
+        up = _held(s_mu)
+        hi, g_hi = np.where(up, mu, hi), np.where(up, s_mu - 1.0, g_hi)
+        lo, g_lo = np.where(up, lo, mu), np.where(up, g_lo, s_mu - 1.0)
+    side = np.zeros(n, dtype=int)  # the end the last step moved: -1 low, +1 high
+    for _ in range(tol.HOLD_FRICTION_ITER):
+        active = np.flatnonzero(np.isnan(out))
+        if len(active) == 0:
+            break
+        a_lo, a_hi, ga, gb = lo[active], hi[active], g_lo[active], g_hi[active]
+        secant = np.isfinite(gb) & (gb <= 1e3)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            x = np.where(secant, a_lo - ga * (a_hi - a_lo) / (gb - ga), 0.5 * (a_lo + a_hi))
+        x = np.where((x > a_lo) & (x < a_hi), x, 0.5 * (a_lo + a_hi))
+        g = _margins(contacts, rows[active], x[:, None] * np.ones(k)) - 1.0
+        up = _held(g + 1.0)
+        hi[active] = np.where(up, x, a_hi)
+        lo[active] = np.where(up, a_lo, x)
+        g_hi[active] = np.where(up, g, np.where(side[active] == -1, 0.5 * gb, gb))
+        g_lo[active] = np.where(up, np.where(side[active] == 1, 0.5 * ga, ga), g)
+        side[active] = np.where(up, 1, -1)
+        done = (hi[active] - lo[active] <= tol.HOLD_FRICTION_TOL) | (up & (g <= tol.HOLD_LOAD_REL))
+        out[active[done]] = hi[active[done]]
+    return np.where(np.isnan(out), hi, out)
+
+
+def friction_needed(contacts: Contacts, load) -> float:
+    """The least friction coefficient which, given to every contact, holds ``load`` within
+    the contacts' force bounds (thesis §9.2): 0 when the normal forces alone hold it,
+    ``inf`` when ``HOLD_FRICTION_MAX`` does not. Not an LP (the cone's bound mu f_n is
+    bilinear): a false position on the LP's load factor (see :func:`_friction_needed`)."""
+    return float(_searched(contacts, _load_rows(contacts, load), True)[1][0])
+
+
+def hold_loads(
+    contacts: Contacts, loads: Mapping[str, np.ndarray], friction: bool = True
+) -> tuple[Hold, ...]:
+    """:class:`Hold` for each named load wrench (thesis §9.2), the loads' LPs solved
+    together; ``friction=False`` skips the least friction (left ``nan``), the costly part."""
+    names = list(loads)
+    rows = _load_rows(contacts, np.array([loads[name] for name in names]).reshape(len(names), -1))
+    s, mu = _searched(contacts, rows, friction)
+    with np.errstate(divide="ignore"):
+        scale = np.where(np.isinf(s), 0.0, 1.0 / s)
+    return tuple(
+        Hold(name, bool(h), float(m), float(f), float(u))
+        for name, h, m, f, u in zip(names, _held(s), s, scale, mu, strict=True)
+    )
+
+
+def gravity_loads(mass: float, g: float = tol.HOLD_GRAVITY) -> dict[str, np.ndarray]:
+    """The six gravity loads on an object of ``mass`` (kg; N with g in m/s^2), named
+    ``gravity +x`` ... ``gravity -z`` after gravity's direction: a force m g through the
+    centroid (no torque about it), as the physics check turns gravity."""
+    return _axis_loads("gravity", mass * g, np.eye(3))
+
+
+def push_loads(
+    force: float = tol.HOLD_PUSH_N, plane_normal=(0.0, 0.0, 1.0), at=None, centre=None
+) -> dict[str, np.ndarray]:
+    """Four pushes of ``force`` (N) in the plane normal to ``plane_normal`` (the palm's,
+    default z: along +-x and +-y), named ``push +x`` ... ``push -y`` after the plane's axes
+    (u = the first of x, y, z not along the normal, projected into the plane; v = normal x
+    u; named u and v unless they are coordinate axes): applied at ``at`` (default the
+    centroid), their torque taken about ``centre`` (default the origin)."""
+    n = np.asarray(plane_normal, float)
+    n = n / np.linalg.norm(n)
+    axis = next(e for e in np.eye(3) if abs(e @ n) < 0.9)
+    u = axis - (axis @ n) * n
+    u /= np.linalg.norm(u)
+    axes = np.stack([u, np.cross(n, u)])
+    names = tuple(_axis_name(a, default) for a, default in zip(axes, ("u", "v"), strict=True))
+    loads = _axis_loads("push", force, axes, names)
+    if at is None:
+        return loads
+    arm = _as_3d(np.asarray(at, float)[None])[0] - (
+        np.zeros(3) if centre is None else _as_3d(np.asarray(centre, float)[None])[0]
+    )
+    return {name: np.concatenate([w[:3], np.cross(arm, w[:3])]) for name, w in loads.items()}
+
+
+def _axis_name(axis: np.ndarray, default: str) -> str:
+    """An axis's name: x, y or z (a leading - for the negative one) when it is one."""
+    for i, name in enumerate("xyz"):
+        if abs(abs(axis[i]) - 1.0) < 1e-12:
+            return name if axis[i] > 0 else f"-{name}"
+    return default
+
+
+def _axis_loads(
+    kind: str, size: float, axes: np.ndarray, names=("x", "y", "z")
+) -> dict[str, np.ndarray]:
+    """Forces of ``size`` along +- each axis, no torque, named ``KIND +NAME``/``KIND -NAME``."""
+    return {
+        f"{kind} {sign}{name}": np.concatenate([sgn * size * axis, np.zeros(3)])
+        for axis, name in zip(axes, names, strict=False)
+        for sign, sgn in (("+", 1.0), ("-", -1.0))
+    }
+
+
+def epsilon(contacts: Contacts) -> float:
+    """The grasp's Ferrari-Canny quality epsilon, L1 version (Ferrari & Canny 1992; thesis
+    §9.2's force question): the radius of the largest ball about the origin inside the
+    convex hull of the cone edges' unit-normal-force wrenches (:func:`contact_wrenches`,
+    torque over ``Contacts.length``); 0 when the origin is not strictly inside (not
+    force-closed), including hulls of lower dimension (qhull refuses them). The force
+    bounds play no part: the L1 space is that of unit total normal force."""
+    points = contact_wrenches(contacts)
+    if len(points) <= contacts.dim:
+        return 0.0
+    try:
+        hull = ConvexHull(points)
+    except QhullError:
+        return 0.0
+    return max(0.0, float(np.min(-hull.equations[:, -1])))

@@ -1,0 +1,56 @@
+"""Tolerances of the holding analysis (shapecli.checks.hold: friction cones, contact-force
+LPs, the grasp's Ferrari-Canny epsilon), each with the reason for its value (see
+:mod:`shapecli.tolerances`)."""
+
+__all__ = [
+    "HOLD_CONE_EDGES",
+    "HOLD_LP_TOL",
+    "HOLD_LOAD_REL",
+    "HOLD_MARGIN_CAP",
+    "HOLD_FRICTION_MAX",
+    "HOLD_FRICTION_TOL",
+    "HOLD_FRICTION_ITER",
+    "HOLD_GRAVITY",
+    "HOLD_PUSH_N",
+]
+
+# A spatial contact's circular friction cone is replaced by the pyramid of 24 edges
+# inscribed in it: its tangential reach is mu cos(pi/24) = 0.9914 mu at worst (between two
+# edges) and mu along an edge, so every margin and friction the LPs give is within 0.86 %
+# of the circular cone's (>= 23 edges are needed for 1 %; 16 leave 1.9 %). 24 is a multiple
+# of 4, so a tangent along either axis of a contact's frame is an edge (exact), and the LP
+# stays small (3 fingers: 72 columns a load).
+HOLD_CONE_EDGES = 24
+
+# HiGHS's primal and dual feasibility tolerances (its default is 1e-7): the LPs' columns are
+# unit normal forces and the rows are scaled to forces (torques over the contacts' length),
+# so 1e-10 leaves a load factor or a friction exact to ~1e-9, far below what is asked of it.
+HOLD_LP_TOL = 1e-10
+
+# A load is held when the largest factor it can be scaled by and still be balanced is at
+# least 1 - 1e-7: the LP's round-off (above) must not turn a load that closed forms hold on
+# their boundary into a failure, and no physical margin is that thin.
+HOLD_LOAD_REL = 1e-7
+
+# The largest load factor an LP looks for: a load a million times larger that is still
+# held (a palm or another contact without a force bound takes it, or the load is a
+# millionth of the grip) is reported with an infinite margin. Capping keeps the LP bounded,
+# so that the loads can share one LP.
+HOLD_MARGIN_CAP = 1e6
+
+# The least friction is sought in [0, 10]: rubber on glass reaches ~2; a load that needs
+# more than 10 is reported as needing infinite friction (it is not held by friction).
+HOLD_FRICTION_MAX = 10.0
+
+# ... to within 1e-9 of the friction coefficient (absolute: mu is dimensionless and ~0.1-1),
+# found by a safeguarded false position on the load factor in at most 60 LPs (bisection's
+# 34 steps for 1e-9 over [0, 10], with room for the false position's slow side).
+HOLD_FRICTION_TOL = 1e-9
+
+HOLD_FRICTION_ITER = 60
+
+# The six gravity loads' acceleration (m/s^2) and the four pushes' force (N): the physics
+# check's (shapecli.sim: 9.81 m/s^2, Fit2Form's 1.5 N pushes), so the two can be compared.
+HOLD_GRAVITY = 9.81
+
+HOLD_PUSH_N = 1.5

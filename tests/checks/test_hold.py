@@ -1,0 +1,162 @@
+"""The holding analysis (shapecli.checks.hold) against closed forms: jaws on a disk, three
+fingers under a sphere, the L1 epsilon of an opposed pinch, the polyhedral cone's error."""
+
+import math
+
+import numpy as np
+import pytest
+
+from shapecli import tolerances as tol
+from shapecli.checks.hold import (
+    Contacts,
+    epsilon,
+    force_scale_needed,
+    friction_needed,
+    gravity_loads,
+    hold_loads,
+    holds,
+    load_margin,
+    push_loads,
+)
+
+MU, GRIP, RADIUS = 0.3, 2.0, 5.0
+
+
+def _jaws(mu=MU, planar=True):
+    """Two opposite jaws on a disk of radius RADIUS (or a sphere), each pushing up to GRIP."""
+    points = [[-RADIUS, 0.0], [RADIUS, 0.0]] if planar else [[-RADIUS, 0, 0], [RADIUS, 0, 0]]
+    normals = [[1.0, 0.0], [-1.0, 0.0]] if planar else [[1, 0, 0], [-1, 0, 0]]
+    return Contacts(points, normals, friction=mu, max_force=GRIP, planar=planar)
+
+
+@pytest.mark.parametrize("factor, held", [(0.99, True), (1.01, False)])
+def test_jaws_hold_a_tangential_pull_up_to_twice_mu_times_the_grip(factor, held):
+    """Each jaw's friction reaches mu F along the jaws' plane: a pull P is held exactly
+    when P <= 2 mu F, and needs friction P / (2 F); its margin is 2 mu F / P."""
+    pull = factor * 2 * MU * GRIP
+    load = [0.0, pull, 0.0, 0.0, 0.0, 0.0]
+    assert holds(_jaws(), load) is held
+    assert load_margin(_jaws(), load) == pytest.approx(1 / factor, rel=1e-9)
+    assert friction_needed(_jaws(), load) == pytest.approx(pull / (2 * GRIP), rel=1e-6)
+    assert force_scale_needed(_jaws(), load) == pytest.approx(factor, rel=1e-9)
+
+
+def _sphere(elevation, mu, radius=1.0):
+    """Three fingers at azimuths 0, 120, 240 deg touching a sphere at ``elevation`` below
+    its equator, normals through the centre (pushing in and, for elevation > 0, up)."""
+    azimuth = np.deg2rad([0.0, 120.0, 240.0])
+    c, s = math.cos(elevation), math.sin(elevation)
+    points = radius * np.stack([c * np.cos(azimuth), c * np.sin(azimuth), -s * np.ones(3)], 1)
+    return Contacts(points, -points / radius, friction=mu, max_force=GRIP)
+
+
+@pytest.mark.parametrize("elevation_deg", [-20.0, 0.0, 10.0, 20.0, 35.0])
+def test_three_fingers_hold_a_sphere_exactly_when_the_closed_form_friction_is_there(
+    elevation_deg,
+):
+    """By symmetry each finger carries W/3. At elevation e below the equator the normal is
+    n = (-cos e u, sin e) (u the finger's radial direction) and the meridian tangent up is
+    t = (sin e u, cos e); the vertical balance per finger is f_n sin e + f_t cos e = W/3
+    with |f_t| <= mu f_n, 0 <= f_n <= F (the horizontal parts cancel over the three at
+    120 deg), so its largest lift is F (sin e + mu cos e): the load factor is
+    3 F (sin e + mu cos e) / W and the friction needed mu* = max(0, (W/(3F) - sin e)/cos e).
+    The meridian is an edge of the 24-edge cone, so these are exact."""
+    e, weight = math.radians(elevation_deg), 3.0
+    needed = max(0.0, (weight / (3 * GRIP) - math.sin(e)) / math.cos(e))
+    load = [0.0, 0.0, -weight, 0.0, 0.0, 0.0]
+    assert friction_needed(_sphere(e, 0.5), load) == pytest.approx(needed, rel=1e-6, abs=1e-9)
+    for mu in (0.99 * needed, 1.01 * needed):
+        margin = 3 * GRIP * (math.sin(e) + mu * math.cos(e)) / weight
+        assert load_margin(_sphere(e, mu), load) == pytest.approx(margin, rel=1e-9)
+        assert holds(_sphere(e, mu), load) is (mu >= needed)
+
+
+def test_frictionless_grasps_are_not_force_closed():
+    """Two frictionless opposed contacts span only their line's forces; three frictionless
+    contacts on a disk, normals through its centre, give no torque: epsilon 0 both."""
+    assert epsilon(_jaws(mu=0.0)) == 0.0
+    assert epsilon(_jaws(mu=0.0, planar=False)) == 0.0
+    azimuth = np.deg2rad([90.0, 210.0, 330.0])
+    points = RADIUS * np.stack([np.cos(azimuth), np.sin(azimuth)], 1)
+    assert epsilon(Contacts(points, -points / RADIUS, planar=True)) == 0.0
+    # with friction the same three are force-closed
+    assert epsilon(Contacts(points, -points / RADIUS, friction=0.3, planar=True)) > 0.1
+
+
+@pytest.mark.parametrize("mu", [0.1, 0.3, 1.0])
+def test_an_opposed_pinch_has_the_closed_form_l1_epsilon(mu):
+    """A disk of radius r (or a square of half side r) pinched at (-r, 0) and (r, 0),
+    torque over r: the edge wrenches (fx, fy, mz/r) are (1, mu, -mu), (1, -mu, mu),
+    (-1, mu, mu), (-1, -mu, -mu), a tetrahedron whose faces are all at mu/sqrt(2 + mu^2)
+    from the origin (the face through the first three has normal (mu, 1, 1))."""
+    expected = mu / math.sqrt(2 + mu * mu)
+    assert epsilon(_jaws(mu=mu)) == pytest.approx(expected, abs=1e-9)
+    half = 2.0  # the square: the same contacts, the length its half side
+    square = Contacts([[-half, 0], [half, 0]], [[1, 0], [-1, 0]], friction=mu, planar=True)
+    assert square.length == half
+    assert epsilon(square) == pytest.approx(expected, abs=1e-9)
+    # a spatial pinch by two points cannot resist a twist about their line
+    assert epsilon(_jaws(mu=mu, planar=False)) == 0.0
+
+
+def test_the_polyhedral_cone_is_within_one_percent_of_the_circular_cone():
+    """Jaws on a sphere pulled across their line at angle theta in the tangent plane: the
+    circular cones need mu = P/(2F) at every theta; the 24-edge cone needs P/(2F cos(pi/24))
+    midway between two edges (0.86 % more) and P/(2F) along one."""
+    pull = 1.0
+    circular = pull / (2 * GRIP)
+    for theta, ratio in ((0.0, 1.0), (math.pi / 24, 1 / math.cos(math.pi / 24))):
+        load = [0.0, pull * math.cos(theta), pull * math.sin(theta), 0.0, 0.0, 0.0]
+        needed = friction_needed(_jaws(planar=False), load)
+        assert needed == pytest.approx(ratio * circular, rel=1e-6)
+    assert 1.008 < ratio < 1.01  # it matters, and stays within 1 %
+    thetas = np.linspace(0.0, 2 * math.pi, 37)
+    found = [
+        friction_needed(_jaws(planar=False), [0.0, math.cos(t), math.sin(t), 0.0, 0.0, 0.0])
+        for t in thetas
+    ]
+    assert np.all(np.array(found) / circular <= 1 / math.cos(math.pi / tol.HOLD_CONE_EDGES) + 1e-6)
+    assert np.all(np.array(found) / circular >= 1 - 1e-6)
+
+
+def test_a_palm_without_a_force_bound_holds_what_pushes_into_it():
+    """A sphere on a palm without a force bound: gravity into the palm is held with an
+    infinite margin, no friction and no force; the palm cannot pull, so gravity +z is not
+    held at any friction."""
+    palm = Contacts([[0, 0, -1.0]], [[0, 0, 1.0]], friction=0.5, max_force=math.inf)
+    results = {h.load: h for h in hold_loads(palm, gravity_loads(0.05))}
+    assert results["gravity -z"].held and math.isinf(results["gravity -z"].margin)
+    assert results["gravity -z"].friction_needed == 0.0
+    assert results["gravity -z"].force_needed == 0.0
+    assert not results["gravity +z"].held and results["gravity +z"].margin == 0.0
+    assert math.isinf(results["gravity +z"].friction_needed)
+    # sideways its friction would need a normal force that nothing balances
+    assert not results["gravity +x"].held
+
+
+def test_the_loads_are_the_physics_checks():
+    gravity = gravity_loads(0.05)
+    assert list(gravity) == [f"gravity {s}{a}" for a in "xyz" for s in "+-"]
+    assert np.allclose(gravity["gravity -z"], [0, 0, -0.05 * 9.81, 0, 0, 0])
+    push = push_loads()
+    assert list(push) == [f"push {s}{a}" for a in "xy" for s in "+-"]
+    assert np.allclose(push["push +y"], [0, 1.5, 0, 0, 0, 0])
+    # a push off the centroid brings its torque
+    assert np.allclose(push_loads(at=[0, 0, 1.0])["push +x"], [1.5, 0, 0, 0, 1.5, 0])
+
+
+def test_hold_loads_agrees_with_the_single_load_functions():
+    contacts = _sphere(math.radians(15), 0.5)
+    loads = {**gravity_loads(0.3), **push_loads()}
+    for h in hold_loads(contacts, loads):
+        assert h.held is holds(contacts, loads[h.load])
+        assert h.margin == pytest.approx(load_margin(contacts, loads[h.load]), rel=1e-9)
+        assert h.friction_needed == pytest.approx(
+            friction_needed(contacts, loads[h.load]), rel=1e-6, abs=1e-9
+        )
+        assert h.held is (h.friction_needed <= 0.5 + 1e-7)
+
+
+def test_a_planar_analysis_refuses_a_load_out_of_its_plane():
+    with pytest.raises(ValueError, match="plane"):
+        holds(_jaws(), [0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
