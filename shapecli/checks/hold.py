@@ -61,6 +61,22 @@ __all__ = [
 
 
 @dataclass(frozen=True, eq=False)
+class Joints:
+    """The fingers that make the contacts, as they are driven (thesis §9.2: the force a
+    finger can exert): contact i is on finger ``finger[i]`` (-1: on no finger, e.g. the
+    palm), finger j turns about ``axes[j]`` (unit) through ``points[j]``; the contacts'
+    forces on the object balance each finger's joint torque tau_j = sum_i ((p_i - o_j) x
+    f_i) . a_j, with tau_j >= 0 (a finger pushes, never pulls) and sum_j tau_j <=
+    ``torque`` (one motor drives them all through springs: the torques share its stall
+    torque)."""
+
+    finger: np.ndarray
+    points: np.ndarray
+    axes: np.ndarray
+    torque: float
+
+
+@dataclass(frozen=True, eq=False)
 class Contacts:
     """Point contacts on one object (thesis §9.2's holding question).
 
@@ -71,7 +87,8 @@ class Contacts:
     centroid, default the origin); ``length``: the length torques are divided by where
     they meet forces (default the contacts' largest distance from ``centre``); ``planar``:
     wrenches (fx, fy, mz) and two-edge cones in the plane; ``edges``: a spatial cone's
-    edge count."""
+    edge count; ``joints``: the fingers' joints and their motor (:class:`Joints`), which
+    bound the contact forces through each finger's moment balance."""
 
     points: np.ndarray
     normals: np.ndarray
@@ -81,6 +98,7 @@ class Contacts:
     length: float | None = None
     planar: bool = False
     edges: int = tol.HOLD_CONE_EDGES
+    joints: Joints | None = None
     _basis: tuple = field(init=False, repr=False)
 
     def __post_init__(self):
@@ -262,16 +280,19 @@ def _margins(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> np.ndarray
         ).ravel()
         a_ub = sp.csc_array((np.ones(len(ub_row)), (ub_row, ub_col)), shape=(b * nb, b * v))
         b_ub = np.tile(contacts.max_force[bounded], b)
+    b_eq = np.zeros(b * d)
+    if contacts.joints is not None:
+        a_eq, b_eq, a_ub, b_ub, v = _with_joints(contacts, columns, a_eq, b_eq, a_ub, b_ub, v)
     cost = np.zeros(b * v)
-    cost[v - 1 :: v] = -1.0
+    cost[k * m :: v] = -1.0
     upper = np.full(b * v, np.inf)
-    upper[v - 1 :: v] = tol.HOLD_MARGIN_CAP
+    upper[k * m :: v] = tol.HOLD_MARGIN_CAP
     result = linprog(
         cost,
         A_ub=a_ub,
         b_ub=b_ub,
         A_eq=a_eq,
-        b_eq=np.zeros(b * d),
+        b_eq=b_eq,
         bounds=np.stack([np.zeros(b * v), upper], axis=1),
         method="highs",
         options={
@@ -282,8 +303,66 @@ def _margins(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> np.ndarray
     )
     if result.status != 0:  # a = 0, s = 0 is feasible and s is capped: only HiGHS can fail
         raise RuntimeError(f"the holding LP failed: {result.message}")
-    s = result.x[v - 1 :: v]
+    s = result.x[k * m :: v]
     return np.where(s >= tol.HOLD_MARGIN_CAP * (1.0 - tol.HOLD_LOAD_REL), np.inf, s)
+
+
+def _with_joints(contacts: Contacts, columns, a_eq, b_eq, a_ub, b_ub, v: int):
+    """The LP of :func:`_margins` with each block's joint torques tau_j (J more variables
+    after s, >= 0): the fingers' moment balances sum_ie a_ie ((p_i - o_j) x e_ie) . a_j -
+    tau_j = 0 (J more equalities a block) and the motor's sum_j tau_j <= torque (one more
+    inequality a block). ``columns`` (B, k, m, D): the edges' wrenches, whose first entries
+    are the edges' forces. Returns the grown (a_eq, b_eq, a_ub, b_ub, v)."""
+    joints = contacts.joints
+    b, k, m, _ = columns.shape
+    n_j = len(joints.points)
+    force = columns[..., :3]
+    if contacts.planar:  # (fx, fy, mz / L): the force in the plane
+        force = np.concatenate([columns[..., :2], np.zeros(columns.shape[:-1] + (1,))], -1)
+    moment = np.zeros((b, n_j, k, m))
+    for j in range(n_j):
+        mine = np.flatnonzero(joints.finger == j)
+        arm = (contacts.points[mine] - joints.points[j])[None, :, None, :]
+        moment[:, j, mine] = np.cross(arm, force[:, mine]) @ joints.axes[j]
+    v2 = v + n_j
+
+    def widened(matrix):  # a block's columns moved to the grown layout
+        coo = matrix.tocoo()
+        return coo.row, (coo.col // v) * v2 + coo.col % v, coo.data
+
+    base = a_eq.shape[0]
+    blk, j, cell = np.nonzero(moment.reshape(b, n_j, k * m))
+    rows = base + blk * n_j + j
+    cols = blk * v2 + cell
+    taus = np.arange(b * n_j)
+    r0, c0, d0 = widened(a_eq)
+    a_eq = sp.csc_array(
+        (
+            np.concatenate([d0, moment.reshape(b, n_j, k * m)[blk, j, cell], -np.ones(b * n_j)]),
+            (
+                np.concatenate([r0, rows, base + taus]),
+                np.concatenate([c0, cols, (taus // n_j) * v2 + v + taus % n_j]),
+            ),
+        ),
+        shape=(base + b * n_j, b * v2),
+    )
+    b_eq = np.concatenate([b_eq, np.zeros(b * n_j)])
+    motor_rows = taus // n_j
+    motor_cols = (taus // n_j) * v2 + v + taus % n_j
+    ub_base = 0 if a_ub is None else a_ub.shape[0]
+    parts = ([], [], []) if a_ub is None else widened(a_ub)
+    a_ub = sp.csc_array(
+        (
+            np.concatenate([parts[2], np.ones(b * n_j)]),
+            (
+                np.concatenate([parts[0], ub_base + motor_rows]).astype(np.int64),
+                np.concatenate([parts[1], motor_cols]).astype(np.int64),
+            ),
+        ),
+        shape=(ub_base + b, b * v2),
+    )
+    b_ub = np.concatenate([[] if b_ub is None else b_ub, np.full(b, joints.torque)])
+    return a_eq, b_eq, a_ub, b_ub, v2
 
 
 def _held(s: np.ndarray) -> np.ndarray:

@@ -175,6 +175,8 @@ def hand_summary(design) -> str:
                 f"{1 - m.value:.0%} of its limits: {m.limiting}; the contact nearest the "
                 f"surface's side or tip edge: {m.edge:.3g} {u} inside it, {m.edge_limiting})"
             )
+        if getattr(design, "holds", None):
+            lines += hold_lines(design.holds)
     else:
         lines += ["", "  first contact: no grasps, so no objects to close the finger on"]
     times = ", ".join(f"{k} {v:.2f} s" for k, v in design.stage_times.items())
@@ -389,3 +391,29 @@ def simulation_table(result: dict, units: str) -> str:
 def _deg(value: float) -> str:
     """An angle for a table column ("-": none to measure, e.g. a mesh's off geometry)."""
     return "-" if not math.isfinite(value) else f"{value:.3g} deg"
+
+
+def hold_lines(holds) -> list[str]:
+    """The holding analysis per grasp: how many sampled objects are held under gravity in
+    all six directions and against the four pushes, the least epsilon, and the loads that
+    fail with their least margin (how much of the load is held)."""
+    from shapecli.checks.hand_hold import hold_summary
+
+    lines = [
+        "  holding (thesis §9.2: friction cones, one motor's torque shared by the fingers, "
+        "the palm; the physics check's loads):"
+    ]
+    for row in hold_summary(holds):
+        mine = [h for h in holds if h.grasp == row["grasp"]]
+        worst: dict = {}
+        for h in mine:
+            for load in h.loads:
+                if not load.held:
+                    worst[load.load] = min(worst.get(load.load, math.inf), load.margin)
+        failing = ", ".join(f"{k} (held to {v:.2g} of it)" for k, v in worst.items())
+        lines.append(
+            f"    {row['grasp']}: {row['held_gravity']} of {row['objects']} held under gravity "
+            f"in all six directions, {row['held_pushes']} against the pushes, least epsilon "
+            f"{row['least_epsilon']:.3g}" + (f"; fails {failing}" if failing else "")
+        )
+    return lines

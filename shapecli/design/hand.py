@@ -19,13 +19,21 @@ from shapecli.checks.hand import (
     summary_rows,
     surface_fit_errors,
 )
+from shapecli.checks.hand_hold import HoldConditions, hand_holds, hold_summary
 from shapecli.checks.margin import HandMargin, hand_margin
 from shapecli.design.file import SCHEMA
 from shapecli.design.file_text import design_text
 from shapecli.diagnostics import Diagnostic, failure
 from shapecli.targets.hand_objects import MeshObjects
 
-__all__ = ["HandDesign", "finger_file", "hand_design", "mesh_section", "surface_section"]
+__all__ = [
+    "HandDesign",
+    "finger_file",
+    "hand_design",
+    "hold_section",
+    "mesh_section",
+    "surface_section",
+]
 
 
 @dataclass(frozen=True)
@@ -49,6 +57,7 @@ class HandDesign:
     margin: HandMargin | None = None
     simulation: dict | None = None  # the task's `simulation` section, for `shapecli simulate`
     meshes: list = field(default_factory=list)  # MeshObjects: the user's objects checked
+    holds: list | None = None  # the holding analysis (checks.hand_hold.ObjectHold) or None
 
     @property
     def strip_normal_error_deg(self) -> float:
@@ -198,6 +207,7 @@ class HandDesign:
                 ],
                 "first_contact": [c.to_dict() for c in self.first_contact],
                 **({} if self.margin is None else {"margin": self.margin.to_dict()}),
+                **({} if self.holds is None else {"hold": hold_section(self.holds)}),
                 "stage_times_s": self.stage_times,
                 "warnings": list(self.warnings),
             },
@@ -232,6 +242,16 @@ def surface_section(surface) -> dict:
     }
 
 
+def hold_section(holds) -> dict:
+    """design.json's ``checks.hold``: the holding analysis per grasp (objects, held under
+    gravity in all six directions, against the four pushes, the least epsilon) and per
+    sampled object (each load's verdict, margin and the force it needs)."""
+    return {
+        "summary": hold_summary(holds),
+        "objects": [h.to_dict() for h in holds],
+    }
+
+
 def mesh_section(objects) -> dict:
     """One row of design.json's ``meshes``: a mesh grasp's object as its strip's finger sees
     it (finger 0's frame, on the palm at scale 1; each checked instance's scale and lift
@@ -263,11 +283,15 @@ def finger_file(task, surface) -> dict:
     }
 
 
-def hand_design(task, solution, objects: list | None = None, grid: int | None = None) -> HandDesign:
+def hand_design(
+    task, solution, objects: list | None = None, grid: int | None = None, hold: bool | None = None
+) -> HandDesign:
     """Check a hand's synthesised finger (:class:`shapecli.synth.hand.HandSolution`): the
-    surface at every strip sample and patch point, and every object's first contact
+    surface at every strip sample and patch point, every object's first contact
     (``objects``: only these, and ``grid``: screened on that many configurations, e.g.
-    the samples on a coarser grid when the design search screens)."""
+    the samples on a coarser grid when the design search screens), and whether the hand
+    holds each sampled object it touches (``hold``; default: unless only some objects are
+    checked, as the search's screen does)."""
     times = dict(solution.stage_times)
     mark = time.perf_counter()
     surface = solution.surface
@@ -281,6 +305,12 @@ def hand_design(task, solution, objects: list | None = None, grid: int | None = 
     if grid is not None:
         setting = replace(setting, grid=grid)
     checks = first_contact_checks(setting, surface, body)
+    holds = None
+    if hold if hold is not None else objects is None:
+        conditions = HoldConditions.of(
+            None if task.simulation is None else task.simulation.to_dict()
+        )
+        holds = hand_holds(setting, checks, conditions)
     times["verification"] = time.perf_counter() - mark
     return HandDesign(
         name=task.name,
@@ -299,4 +329,5 @@ def hand_design(task, solution, objects: list | None = None, grid: int | None = 
         margin=hand_margin(task.mechanism, surface, checks, task.size) if checks else None,
         simulation=task.simulation.to_dict() if task.simulation is not None else None,
         meshes=[o for o in setting.objects if isinstance(o, MeshObjects)],
+        holds=holds,
     )

@@ -12,6 +12,8 @@ __all__ = [
     "HOLD_FRICTION_ITER",
     "HOLD_GRAVITY",
     "HOLD_PUSH_N",
+    "HOLD_PALM_REL",
+    "HOLD_EPSILON_EDGES",
 ]
 
 # A spatial contact's circular friction cone is replaced by the pyramid of 24 edges
@@ -54,3 +56,13 @@ HOLD_FRICTION_ITER = 60
 HOLD_GRAVITY = 9.81
 
 HOLD_PUSH_N = 1.5
+
+# An object rests on the palm (a palm contact, unbounded, at its lowest points) when its
+# lowest point is within this share of its size of the palm: the checks place the objects
+# on it exactly, a mesh's facets clear it by their sag (~1e-3 of the size on a fine one).
+HOLD_PALM_REL = 5e-3
+
+# The grasp's epsilon is measured on cones of 8 edges (the hull of 8 wrenches a contact in
+# 6-D: qhull's cost grows fast with the points; 24 edges took 37 ms a sphere grasp): a
+# lower bound of the circular cones' epsilon, cos(pi/8) = 0.92 of their tangential reach.
+HOLD_EPSILON_EDGES = 8

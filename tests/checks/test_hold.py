@@ -160,3 +160,50 @@ def test_hold_loads_agrees_with_the_single_load_functions():
 def test_a_planar_analysis_refuses_a_load_out_of_its_plane():
     with pytest.raises(ValueError, match="plane"):
         holds(_jaws(), [0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+
+
+def _driven_jaws(arm_along: str, torque: float, arm: float = 4.0, planar: bool = True):
+    """The jaws of :func:`_jaws` on revolute fingers sharing one motor's ``torque``: each
+    finger's pivot ``arm`` from its contact along the tangent y (the normal force has the
+    moment f_n arm, a tangential force none) or along the normal (the normal force has
+    no moment: the finger cannot squeeze)."""
+    from shapecli.checks.hold import Joints
+
+    points = np.array([[-RADIUS, 0.0, 0.0], [RADIUS, 0.0, 0.0]])
+    normals = np.array([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
+    if arm_along == "tangent":
+        pivots = points + [[0.0, -arm, 0.0], [0.0, arm, 0.0]]
+    else:
+        pivots = points - normals * arm
+    axes = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 1.0]])
+    # each finger's closing sense: the axis whose moment of its push is positive
+    for j in range(2):
+        if np.cross(points[j] - pivots[j], normals[j]) @ axes[j] < 0:
+            axes[j] = -axes[j]
+    joints = Joints(np.array([0, 1]), pivots, axes, torque)
+    pts = points[:, :2] if planar else points
+    nrm = normals[:, :2] if planar else normals
+    return Contacts(pts, nrm, friction=MU, planar=planar, joints=joints)
+
+
+@pytest.mark.parametrize("planar", [True, False])
+@pytest.mark.parametrize("factor, held", [(0.99, True), (1.01, False)])
+def test_one_motor_through_two_fingers_holds_mu_torque_over_the_arm(planar, factor, held):
+    """Two fingers on one motor of torque T, each pushing at the end of an arm L square to
+    its contact's normal: the squeeze f_n = T / (2 L) a finger (their torques share T), so
+    a pull along the jaws' plane is held up to 2 mu f_n = mu T / L (a tangential force
+    along the arm has no moment: friction costs no torque)."""
+    torque, arm = 8.0, 4.0
+    pull = factor * MU * torque / arm
+    load = [0.0, pull, 0.0, 0.0, 0.0, 0.0]
+    contacts = _driven_jaws("tangent", torque, arm, planar)
+    assert holds(contacts, load) is held
+    assert load_margin(contacts, load) == pytest.approx(1 / factor, rel=1e-7)
+
+
+def test_a_finger_whose_push_has_no_moment_cannot_squeeze():
+    """Pivots on the contacts' normal lines: a normal force has no moment about the joint,
+    so no finger torque makes one (and friction along the arm has no moment either, but it
+    needs a normal force to exist): no pull is held."""
+    contacts = _driven_jaws("normal", torque=8.0)
+    assert load_margin(contacts, [0.0, 0.01, 0.0, 0.0, 0.0, 0.0]) == pytest.approx(0.0, abs=1e-9)

@@ -1,0 +1,250 @@
+"""Whether the hand holds what it first touches (thesis §9.2: "being able to produce a given
+contact normal does not mean the effector will be able to exert enough force"): for every
+sampled object of every grasp, the fingers' first contacts (and the palm's, where the
+object rests on it) as friction cones, each finger's normal force bounded by what the
+motor gives through its joint, against the physics check's loads — the object's weight in
+six directions and four pushes in the palm's plane (:mod:`shapecli.checks.hold`).
+
+The actuation as it is: one motor drives the fingers through springs, so their joint
+torques (each >= 0: a finger pushes) share the motor's stall torque tau (the grip force at
+the object's centre from finger 0's joint, as the physics check sets it); each finger's
+contact forces balance its joint torque about its axis, friction's moment included
+(:class:`shapecli.checks.hold.Joints`). The palm pushes without bound. Contacts, loads
+and torques are taken in W, about the object's centroid.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from shapecli import tolerances as tol
+from shapecli.checks.hold import (
+    Contacts,
+    Hold,
+    Joints,
+    epsilon,
+    gravity_loads,
+    hold_loads,
+    push_loads,
+)
+from shapecli.geometry.se3 import rz
+from shapecli.targets.hand_frame import FINGER_AZIMUTHS, strip_of
+
+__all__ = ["HoldConditions", "ObjectHold", "hand_holds", "hold_summary"]
+
+
+@dataclass(frozen=True)
+class HoldConditions:
+    """What the object is held against (the task's ``simulation`` section's values):
+    finger and palm friction, the object's mass (kg), the grip force (N) that sets the
+    motor's torque, gravity (m/s^2) and the pushes' force (N)."""
+
+    friction: float = 0.5
+    palm_friction: float = 0.5
+    mass: float = 0.05
+    grip_force: float = 2.0
+    gravity: float = tol.HOLD_GRAVITY
+    push: float = tol.HOLD_PUSH_N
+
+    @classmethod
+    def of(cls, section) -> HoldConditions:
+        """From a task's ``simulation`` section (a mapping; None: the defaults)."""
+        s = dict(section or {})
+        friction = float(s.get("friction", cls.friction))
+        palm = s.get("palm_friction")
+        return cls(
+            friction=friction,
+            palm_friction=friction if palm is None else float(palm),
+            mass=float(s.get("object_mass", cls.mass)),
+            grip_force=float(s.get("grip_force", cls.grip_force)),
+        )
+
+
+@dataclass(frozen=True)
+class ObjectHold:
+    """One object's holding analysis: its grasp (strip family of finger 0's view), size,
+    centre (W), the contacts used (fingers, palm), each load's :class:`Hold` and the
+    grasp's epsilon (L1, torque over the object's size)."""
+
+    family: str
+    grasp: str
+    size: float
+    centre: NDArray[np.float64]
+    fingers: int
+    palm_points: int
+    loads: tuple[Hold, ...]
+    epsilon: float
+
+    @property
+    def held_gravity(self) -> bool:
+        return all(h.held for h in self.loads if h.load.startswith("gravity"))
+
+    @property
+    def held_pushes(self) -> bool:
+        return all(h.held for h in self.loads if h.load.startswith("push"))
+
+    def to_dict(self) -> dict:
+        return {
+            "family": self.family,
+            "grasp": self.grasp,
+            "size": self.size,
+            "center": self.centre.tolist(),
+            "fingers": self.fingers,
+            "palm_points": self.palm_points,
+            "held_gravity": self.held_gravity,
+            "held_pushes": self.held_pushes,
+            "epsilon": self.epsilon,
+            "loads": [h.to_dict() for h in self.loads],
+        }
+
+
+def _joint(setting, finger: int) -> tuple[NDArray, NDArray]:
+    R = rz(FINGER_AZIMUTHS[finger])
+    m = setting.mechanism
+    a = np.asarray(m.axis, dtype=float)
+    return R @ np.asarray(m.point, dtype=float), R @ (a / np.linalg.norm(a))
+
+
+def _palm_points(obj, i: int, check, turn: NDArray) -> NDArray[np.float64]:
+    """Where object i rests on the palm (W; none when it does not reach it): a sphere's
+    lowest point, a lying cylinder's line (two points a radius apart), a prism's bottom
+    corners, a mesh's lowest vertices (their hull's corners)."""
+    reach = tol.HOLD_PALM_REL * max(check.size, 1e-300)
+    c = turn @ check.centre
+    if check.kind == "mesh":
+        mesh = obj.instance(i).turned(turn)
+        z = mesh.vertices[:, 2]
+        low = mesh.vertices[z <= z.min() + reach]
+        return low if z.min() <= reach else np.zeros((0, 3))
+    if check.kind == "prism":
+        half = np.asarray(check.extra["half_sizes"], dtype=float)
+        axes = turn @ np.asarray(check.extra["box_axes"], dtype=float)
+        corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+        pts = c + (corners * half) @ axes.T
+        low = pts[pts[:, 2] <= pts[:, 2].min() + reach]
+        return low if pts[:, 2].min() <= reach else np.zeros((0, 3))
+    r = check.size
+    if check.axis is None:  # a sphere
+        return (c - [0, 0, r])[None] if c[2] - r <= reach else np.zeros((0, 3))
+    axis = turn @ check.axis
+    if abs(axis[2]) > 0.5:  # an upright cylinder: held up, not stood on the palm here
+        return np.zeros((0, 3))
+    bottom = c - [0, 0, r]
+    return np.stack([bottom - r * axis, bottom + r * axis]) if bottom[2] <= reach else bottom[:0]
+
+
+def _groups(checks) -> dict[str, list[list]]:
+    """Per grasp: its strips' checks, finger by finger (one list for a strip every finger
+    shares)."""
+    out: dict[str, dict[str, list]] = {}
+    for c in checks:
+        out.setdefault(strip_of(c.family, c.finger), {}).setdefault(c.family, []).append(c)
+    return {g: list(by.values()) for g, by in out.items()}
+
+
+def hand_holds(setting, checks, conditions: HoldConditions, objects=None) -> list[ObjectHold]:
+    """The holding analysis of every sampled object the checks closed the fingers on
+    (``checks``: :class:`shapecli.checks.hand.HandObjectCheck`, finger 0's frame;
+    ``objects``: the setting's objects, for meshes' palm contacts)."""
+    by_family = {o.family: o for o in (objects or setting.objects)}
+    out = []
+    for grasp, strips in _groups(checks).items():
+        shared = len(strips) == 1  # every finger meets the object as finger 0 does
+        fingers = range(setting.fingers) if shared else None
+        for i, first in enumerate(strips[0]):
+            if not first.sampled:
+                continue
+            rows = (
+                [(j, first) for j in fingers]
+                if shared
+                else [(s[i].finger, s[i]) for s in strips if i < len(s)]
+            )
+            out.append(_object_hold(setting, grasp, rows, by_family, i, conditions))
+    return out
+
+
+def _object_hold(setting, grasp, rows, by_family, i, conditions) -> ObjectHold:
+    first = rows[0][1]
+    turn0 = rz(FINGER_AZIMUTHS[first.finger])
+    centre = turn0 @ first.centre
+    points, normals, friction, on = [], [], [], []
+    pivots, axes = [], []
+    for finger, c in rows:
+        if not math.isfinite(c.t):
+            continue
+        turn = rz(FINGER_AZIMUTHS[finger])  # its strip's view turned to its own place
+        o, a = _joint(setting, finger)
+        points.append(turn @ c.point)
+        normals.append(turn @ c.normal)
+        friction.append(conditions.friction)
+        on.append(len(pivots))
+        pivots.append(o)
+        axes.append(a)
+    palm = _palm_points(by_family.get(first.family), i, first, turn0)
+    for q in palm:
+        points.append(q)
+        normals.append([0.0, 0.0, 1.0])
+        friction.append(conditions.palm_friction)
+        on.append(-1)
+    # the motor's stall torque: the grip force at the centre from finger 0's joint
+    torque = conditions.grip_force * float(np.linalg.norm(centre - _joint(setting, 0)[0]))
+    loads = {
+        **gravity_loads(conditions.mass, conditions.gravity),
+        **push_loads(conditions.push),
+    }
+    if len(points) < 2:
+        holds = tuple(Hold(name, False, 0.0, math.inf, math.inf) for name in loads)
+        eps = 0.0
+    else:
+        joints = Joints(np.array(on), np.array(pivots).reshape(-1, 3), np.array(axes), torque)
+        contacts = Contacts(
+            np.array(points),
+            np.array(normals),
+            np.array(friction),
+            centre=centre,
+            length=first.size if first.kind != "mesh" else None,
+            joints=joints if pivots else None,
+        )
+        holds = hold_loads(contacts, loads, friction=False)
+        eps = epsilon(
+            Contacts(
+                contacts.points,
+                contacts.normals,
+                contacts.friction,
+                centre=centre,
+                length=contacts.length,
+                edges=tol.HOLD_EPSILON_EDGES,
+            )
+        )
+    return ObjectHold(
+        first.family,
+        grasp,
+        float(first.size),
+        centre,
+        sum(1 for _, c in rows if math.isfinite(c.t)),
+        len(palm),
+        holds,
+        float(eps),
+    )
+
+
+def hold_summary(holds: list[ObjectHold]) -> list[dict]:
+    """Per grasp: objects analysed, held under gravity in all six directions, against all
+    four pushes, the least epsilon."""
+    out = []
+    for grasp in dict.fromkeys(h.grasp for h in holds):
+        mine = [h for h in holds if h.grasp == grasp]
+        out.append(
+            {
+                "grasp": grasp,
+                "objects": len(mine),
+                "held_gravity": sum(h.held_gravity for h in mine),
+                "held_pushes": sum(h.held_pushes for h in mine),
+                "least_epsilon": min(h.epsilon for h in mine),
+            }
+        )
+    return out
