@@ -46,6 +46,7 @@ from shapecli import tolerances as tol
 __all__ = [
     "Contacts",
     "Hold",
+    "Joints",
     "cone_edges",
     "contact_frames",
     "contact_wrenches",
@@ -287,22 +288,28 @@ def _margins(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> np.ndarray
     cost[k * m :: v] = -1.0
     upper = np.full(b * v, np.inf)
     upper[k * m :: v] = tol.HOLD_MARGIN_CAP
-    result = linprog(
-        cost,
-        A_ub=a_ub,
-        b_ub=b_ub,
-        A_eq=a_eq,
-        b_eq=b_eq,
-        bounds=np.stack([np.zeros(b * v), upper], axis=1),
-        method="highs",
-        options={
-            "primal_feasibility_tolerance": tol.HOLD_LP_TOL,
-            "dual_feasibility_tolerance": tol.HOLD_LP_TOL,
-            "presolve": False,  # measured: 4.5 -> 3.2 ms for 10 loads on 3 fingers
-        },
-    )
+    problem = {
+        "A_ub": a_ub,
+        "b_ub": b_ub,
+        "A_eq": a_eq,
+        "b_eq": b_eq,
+        "bounds": np.stack([np.zeros(b * v), upper], axis=1),
+        "method": "highs",
+    }
+    options = {
+        "primal_feasibility_tolerance": tol.HOLD_LP_TOL,
+        "dual_feasibility_tolerance": tol.HOLD_LP_TOL,
+        "presolve": False,  # measured: 4.5 -> 3.2 ms for 10 loads on 3 fingers
+    }
+    result = linprog(cost, options=options, **problem)
+    if result.status != 0:  # HiGHS without presolve can stall on a badly scaled block
+        result = linprog(cost, options={**options, "presolve": True}, **problem)
     if result.status != 0:  # a = 0, s = 0 is feasible and s is capped: only HiGHS can fail
-        raise RuntimeError(f"the holding LP failed: {result.message}")
+        if b > 1:  # each load on its own, so that one hard block does not sink the rest
+            return np.concatenate(
+                [_margins(contacts, rows[i : i + 1], mu[i : i + 1]) for i in range(b)]
+            )
+        return np.array([0.0])  # reported as not held (margin 0), never a crash
     s = result.x[k * m :: v]
     return np.where(s >= tol.HOLD_MARGIN_CAP * (1.0 - tol.HOLD_LOAD_REL), np.inf, s)
 

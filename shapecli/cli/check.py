@@ -13,11 +13,17 @@ from shapecli.checks.hand import summary_rows
 from shapecli.cli.common import angular_design
 from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_json, fail
 from shapecli.cli.root import EXIT_CHECK_FAILED, app
-from shapecli.cli.tables import first_contact_table, hand_contact_table, whole_part_line
+from shapecli.cli.tables import (
+    first_contact_table,
+    hand_contact_table,
+    hold_lines,
+    whole_part_line,
+)
 from shapecli.config import design_mechanism, design_part_model
 from shapecli.design.file import DesignFile, read_design
+from shapecli.design.hand import hold_section
 from shapecli.design.part import clearance_of_part
-from shapecli.design.recheck import check_design_file, check_hand_design_file
+from shapecli.design.recheck import check_design_file, check_hand_design_file, hand_holds_of_file
 from shapecli.errors import DesignFileError, ShapeError
 
 __all__ = ["check"]
@@ -53,6 +59,7 @@ def check(
         mechanism = design_mechanism(dict(design.mechanism.spec))
         if design.is_hand:
             _report_hand_check(
+                mechanism,
                 source,
                 design,
                 check_hand_design_file(design, mechanism),
@@ -126,8 +133,12 @@ def _by_family(items) -> list[tuple[str, int]]:
     return keys
 
 
-def _report_hand_check(source: str, design: DesignFile, checks, quiet, json_out, verbose) -> None:
-    """`check` on a hand design: the table, and how the re-run compares with the file."""
+def _report_hand_check(
+    mechanism, source: str, design: DesignFile, checks, quiet, json_out, verbose
+) -> None:
+    """`check` on a hand design: the table, how the re-run compares with the file, and the
+    holding analysis of the re-run's contacts."""
+    holds = hand_holds_of_file(design, mechanism, checks)
 
     recorded = dict(zip(_by_family(design.contacts), design.contacts, strict=True))
     drift = 0.0
@@ -143,6 +154,7 @@ def _report_hand_check(source: str, design: DesignFile, checks, quiet, json_out,
                 "passed": failed == 0,
                 "summary": summary_rows(checks),
                 "max_t_change_deg": drift,
+                "hold": hold_section(holds),
                 "first_contact": [c.to_dict() for c in checks if verbose or not c.ok],
             }
         )
@@ -152,6 +164,6 @@ def _report_hand_check(source: str, design: DesignFile, checks, quiet, json_out,
             f"{design.name}: first-contact check of {len(checks)} objects "
             f"re-run from the file (first-touch t within {drift:.2g} deg of the file's)"
         )
-        typer.echo("\n".join(hand_contact_table(checks, u, verbose)))
+        typer.echo("\n".join(hand_contact_table(checks, u, verbose) + hold_lines(holds)))
     if failed:
         raise fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)

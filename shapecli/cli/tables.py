@@ -14,6 +14,7 @@ from shapecli.targets.hand_frame import strip_of
 __all__ = [
     "batch_table",
     "first_contact_table",
+    "hold_lines",
     "fmt_t",
     "hand_contact_table",
     "hand_summary",

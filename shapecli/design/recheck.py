@@ -18,10 +18,11 @@ import numpy as np
 from shapecli.checks.body import finger_body
 from shapecli.checks.grasp import GripperGeometry, ObjectCheck, check_objects
 from shapecli.checks.hand import HandSetting, first_contact_checks
+from shapecli.checks.hand_hold import HoldConditions, hand_holds
 from shapecli.design.file import DesignFile, as_design_file
 from shapecli.targets.hand_objects import BoxObjects, MeshObjects, RoundObjects
 
-__all__ = ["check_design_file", "check_hand_design_file"]
+__all__ = ["check_design_file", "check_hand_design_file", "hand_holds_of_file"]
 
 
 def _strip_objects(design: DesignFile) -> list:
@@ -102,6 +103,20 @@ def check_hand_design_file(design: DesignFile | dict, mechanism) -> list:
     )
     body = finger_body(design.surface, design.mechanism.spec, design.hand.part.spec)
     return first_contact_checks(setting, design.surface, body)
+
+
+def hand_holds_of_file(design: DesignFile | dict, mechanism, checks) -> list:
+    """The holding analysis (:func:`shapecli.checks.hand_hold.hand_holds`) of a hand
+    design's re-run ``checks``, under its file's ``simulation`` section."""
+    design = as_design_file(design)
+    setting = HandSetting(
+        mechanism=mechanism,
+        size=design.size,
+        objects=_strip_objects(design),
+        fingers=design.hand.fingers,
+        units=design.units,
+    )
+    return hand_holds(setting, checks, HoldConditions.of(design.simulation))
 
 
 def check_design_file(design: DesignFile | dict, mechanism) -> list[ObjectCheck]:
