@@ -8,7 +8,9 @@ import numpy as np
 import yaml
 from bench_tables import Table, median_time, verdict
 
-__all__ = ["mesh_costs", "object_costs"]
+__all__ = ["hold_costs", "mesh_costs", "object_costs"]
+
+_HOLD_BAR_MS = 5.0  # the holding analysis's cost per object
 
 # the scale-invariant gripper of tasks/scale_invariant_gripper.yaml, on disks and on
 # regular polygons standing for them (an edge's middle where the disk is touched)
@@ -75,7 +77,7 @@ def object_costs(tables: list) -> bool:
             f"x{ratio:.1f}",
             verdict(within),
         )
-    return ok & mesh_costs(tables)
+    return ok & mesh_costs(tables) & hold_costs(tables)
 
 
 # the MLab finger on one enveloping grasp of spheres, and of icospheres standing for them
@@ -158,4 +160,33 @@ def mesh_costs(tables: list) -> bool:
             f"x{ratio:.1f}",
             verdict(within),
         )
+    return ok
+
+
+def hold_costs(tables: list) -> bool:
+    from bench_tables import ROOT
+
+    from shapecli.app.pipeline import synthesize_design
+    from shapecli.checks.hand import HandSetting
+    from shapecli.checks.hand_hold import HoldConditions, hand_holds
+    from shapecli.config import load_task
+
+    table = Table(
+        "Objects: the holding analysis per object",
+        ["design", "objects", "per object (ms)", ""],
+        f"The shipped MLab Hand's sampled objects (every grasp): the ten loads' LPs and the "
+        f"epsilon's hull; median of 3. Bar: {_HOLD_BAR_MS:g} ms an object.",
+    )
+    tables.append(table)
+    task = load_task(str(ROOT / "tasks" / "mlab_hand.resolved.yaml"))
+    design = synthesize_design(task)
+    setting = HandSetting.of(task)
+
+    def run():
+        return hand_holds(setting, design.first_contact, HoldConditions())
+
+    count = len(run())
+    ms = 1e3 * median_time(run, 3) / count
+    ok = ms <= _HOLD_BAR_MS
+    table.row("mlab_hand.resolved", count, f"{ms:.2f}", verdict(ok))
     return ok
