@@ -13,6 +13,7 @@ from shapecli.targets.hand_frame import strip_of
 
 __all__ = [
     "batch_table",
+    "curvature_line",
     "first_contact_table",
     "hold_lines",
     "fmt_t",
@@ -178,6 +179,7 @@ def hand_summary(design) -> str:
             )
         if getattr(design, "holds", None):
             lines += hold_lines(design.holds)
+        lines.append(curvature_line(design.surface, u))
     else:
         lines += ["", "  first contact: no grasps, so no objects to close the finger on"]
     times = ", ".join(f"{k} {v:.2f} s" for k, v in design.stage_times.items())
@@ -418,3 +420,21 @@ def hold_lines(holds) -> list[str]:
             f"{row['least_epsilon']:.3g}" + (f"; fails {failing}" if failing else "")
         )
     return lines
+
+
+def curvature_line(surface, u: str) -> str:
+    """The working surface's tightest bends: a cutter or a nozzle of a larger radius cannot
+    make the concave one (thesis §9.2's curvature)."""
+    from shapecli.checks.curvature import surface_curvature
+
+    c = surface_curvature(surface)
+
+    def at(radius, where):
+        if where is None:
+            return "none"
+        return f"{radius:.3g} {u} at y {where[0]:.3g}, z {where[1]:.3g} {u}"
+
+    return (
+        f"  curvature: smallest radius convex towards the objects "
+        f"{at(c.convex_radius, c.convex_at)}, concave {at(c.concave_radius, c.concave_at)}"
+    )

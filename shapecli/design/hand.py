@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
 from shapecli.checks.body import finger_body
+from shapecli.checks.curvature import surface_curvature
 from shapecli.checks.hand import (
     HandSetting,
     first_contact_checks,
@@ -208,6 +209,7 @@ class HandDesign:
                 "first_contact": [c.to_dict() for c in self.first_contact],
                 **({} if self.margin is None else {"margin": self.margin.to_dict()}),
                 **({} if self.holds is None else {"hold": hold_section(self.holds)}),
+                "curvature": surface_curvature(self.surface).to_dict(),
                 "stage_times_s": self.stage_times,
                 "warnings": list(self.warnings),
             },

@@ -24,6 +24,7 @@ __all__ = [
     "FIRST_CONTACT_3D_NORMAL_DEG",
     "SURFACE_EXPORT_GRID",
     "FINGER_MESH_GRID",
+    "CURVATURE_GRID",
     "FIRST_CONTACT_3D_COARSE",
     "LM_DAMPING",
     "FIRST_CONTACT_3D_NEWTON_MAX",
@@ -256,3 +257,9 @@ PIECE_END_REL = 1e-12
 SHORTFALL_FLOOR = 0.25
 
 SHORTFALL_DECADES = 6.0
+
+# The working surface's curvature is sampled on this grid (across, along) over its outline:
+# the MLab finger's knot cells are 0.2 in across and ~0.01 in along (320 intervals over
+# 2.5 in): 21 points across and 1001 along put 5 and 3 points in each, enough to find the
+# tightest bend of a bicubic to a few per cent.
+CURVATURE_GRID = (21, 1001)
