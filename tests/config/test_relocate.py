@@ -39,3 +39,14 @@ def test_every_source_of_a_list_is_moved_and_an_absolute_path_kept(tmp_path):
     assert '{svg: "../my parts/b.svg", id: nut}' in moved
     assert moved.endswith("name: x  # a comment\n")
     shutil.rmtree(tmp_path, ignore_errors=True)
+
+
+def test_a_resolved_hand_task_written_elsewhere_still_finds_its_mesh(tmp_path):
+    text = (TASKS / "egg_hand.resolved.yaml").read_text()
+    moved = relocated(text, TASKS, tmp_path / "out" / "eggs")
+    assert "{mesh: parts/egg.stl" in text and "{mesh: parts/egg.stl" not in moved
+    target = tmp_path / "out" / "eggs" / "egg-hand.resolved.yaml"
+    target.parent.mkdir(parents=True)
+    target.write_text(moved)
+    task = load_task(target)
+    assert task.hand is not None and len(task.hand.meshes) == 1
