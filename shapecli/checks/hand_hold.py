@@ -117,9 +117,12 @@ def _palm_points(obj, i: int, check, turn: NDArray) -> NDArray[np.float64]:
     c = turn @ check.centre
     if check.kind == "mesh":
         mesh = obj.instance(i).turned(turn)
+        reach = tol.HOLD_PALM_REL * mesh.size  # (a mesh's size is its scale: a ratio)
         z = mesh.vertices[:, 2]
-        low = mesh.vertices[z <= z.min() + reach]
-        return low if z.min() <= reach else np.zeros((0, 3))
+        if z.min() > reach:
+            return np.zeros((0, 3))
+        flat = tol.HOLD_PALM_FLAT_REL * mesh.size  # a face resting flat: its corners tie
+        return _footprint(mesh.vertices[z <= z.min() + flat], flat)
     if check.kind == "prism":
         half = np.asarray(check.extra["half_sizes"], dtype=float)
         axes = turn @ np.asarray(check.extra["box_axes"], dtype=float)
@@ -135,6 +138,24 @@ def _palm_points(obj, i: int, check, turn: NDArray) -> NDArray[np.float64]:
         return np.zeros((0, 3))
     bottom = c - [0, 0, r]
     return np.stack([bottom - r * axis, bottom + r * axis]) if bottom[2] <= reach else bottom[:0]
+
+
+def _footprint(low: NDArray, reach: float) -> NDArray[np.float64]:
+    """The contacts of a resting face: the corners of the lowest points' footprint on the
+    palm (at most ``HOLD_PALM_CORNERS``, evenly round it), or their middle where the
+    footprint is within ``reach`` across (a curved bottom: a point contact)."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    xy = low[:, :2]
+    if len(low) < 3 or np.ptp(xy, axis=0).max() <= reach:
+        return low.mean(axis=0)[None]
+    try:
+        corners = low[ConvexHull(xy).vertices]
+    except QhullError:  # collinear: the two ends of the line
+        ends = np.argsort(xy @ (xy[-1] - xy[0]))
+        return low[[ends[0], ends[-1]]]
+    step = max(1, int(np.ceil(len(corners) / tol.HOLD_PALM_CORNERS)))
+    return corners[::step]
 
 
 def _groups(checks) -> dict[str, list[list]]:

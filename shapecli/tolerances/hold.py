@@ -14,6 +14,8 @@ __all__ = [
     "HOLD_PUSH_N",
     "HOLD_PALM_REL",
     "HOLD_EPSILON_EDGES",
+    "HOLD_PALM_CORNERS",
+    "HOLD_PALM_FLAT_REL",
 ]
 
 # A spatial contact's circular friction cone is replaced by the pyramid of 24 edges
@@ -66,3 +68,13 @@ HOLD_PALM_REL = 5e-3
 # 6-D: qhull's cost grows fast with the points; 24 edges took 37 ms a sphere grasp): a
 # lower bound of the circular cones' epsilon, cos(pi/8) = 0.92 of their tangential reach.
 HOLD_EPSILON_EDGES = 8
+
+# A face resting on the palm (a bottle's bottom) is held by its footprint's corners: at most
+# this many, evenly round it (each a cone of HOLD_CONE_EDGES columns in every load's LP and
+# of HOLD_EPSILON_EDGES points in the epsilon's hull, whose cost grows fast with them).
+HOLD_PALM_CORNERS = 8
+
+# ... the vertices that make that face: within this share of the mesh's size of its lowest
+# (a flat bottom's corners tie to rounding, 1e-7 in an STL's float32; a curved bottom's next
+# ring of vertices is a facet's sag higher, 1e-4 and more).
+HOLD_PALM_FLAT_REL = 1e-6
