@@ -69,12 +69,17 @@ class Joints:
     forces on the object balance each finger's joint torque tau_j = sum_i ((p_i - o_j) x
     f_i) . a_j, with tau_j >= 0 (a finger pushes, never pulls) and sum_j tau_j <=
     ``torque`` (one motor drives them all through springs: the torques share its stall
-    torque)."""
+    torque). ``jacobians`` (k, 2 or 3), where given, replace the axes: row i is the
+    velocity of finger ``finger[i]``'s point at contact i per unit joint speed (closing
+    positive), and the finger's generalised force is tau_j = sum_i f_i . J_i (a revolute
+    joint's J_i = a_j x (p_i - o_j) gives the moment above; a slide's is its direction,
+    tau_j then a force; a linkage's its instantaneous motion field)."""
 
     finger: np.ndarray
     points: np.ndarray
     axes: np.ndarray
     torque: float
+    jacobians: np.ndarray | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -327,8 +332,12 @@ def _with_joints(contacts: Contacts, columns, a_eq, b_eq, a_ub, b_ub, v: int):
     if contacts.planar:  # (fx, fy, mz / L): the force in the plane
         force = np.concatenate([columns[..., :2], np.zeros(columns.shape[:-1] + (1,))], -1)
     moment = np.zeros((b, n_j, k, m))
+    jac = None if joints.jacobians is None else _as_3d(joints.jacobians)
     for j in range(n_j):
         mine = np.flatnonzero(joints.finger == j)
+        if jac is not None:
+            moment[:, j, mine] = np.einsum("bkmd,kd->bkm", force[:, mine], jac[mine])
+            continue
         arm = (contacts.points[mine] - joints.points[j])[None, :, None, :]
         moment[:, j, mine] = np.cross(arm, force[:, mine]) @ joints.axes[j]
     v2 = v + n_j

@@ -19,6 +19,7 @@ __all__ = [
     "hand_contact_table",
     "hand_summary",
     "margin_line",
+    "planar_hold_lines",
     "simulation_table",
     "summary",
     "whole_part_line",
@@ -101,6 +102,8 @@ def summary(task, design) -> str:
         lines.append(whole_part_line(design.part_clearance, units))
     if design.margin is not None:
         lines.append(margin_line(design.margin, units))
+    if getattr(design, "holds", None):
+        lines += planar_hold_lines(design.holds)
     lines.append("  warnings: " + ("none" if not design.warnings else ""))
     lines += [f"    - {w}" for w in design.warnings]
     return "\n".join(lines)
@@ -398,12 +401,28 @@ def hold_lines(holds) -> list[str]:
     """The holding analysis per grasp: how many sampled objects are held under gravity in
     all six directions and against the four pushes, the least epsilon, and the loads that
     fail with their least margin (how much of the load is held)."""
+    return _hold_rows(
+        holds,
+        "  holding (thesis §9.2: friction cones, one motor's torque shared by the fingers, "
+        "the palm; the physics check's loads):",
+    )
+
+
+def planar_hold_lines(holds) -> list[str]:
+    """A planar gripper's holding analysis per target (:mod:`shapecli.checks.planar_hold`):
+    as :func:`hold_lines`, its loads the planar physics check's."""
+    return _hold_rows(
+        holds,
+        "  holding (thesis §9.2: friction cones at the first contacts and the palm, the "
+        "motor's stall torque through each finger's joint; simulate's loads, gravity along "
+        "z by friction across the plate):",
+    )
+
+
+def _hold_rows(holds, header: str) -> list[str]:
     from shapecli.checks.hand_hold import hold_summary
 
-    lines = [
-        "  holding (thesis §9.2: friction cones, one motor's torque shared by the fingers, "
-        "the palm; the physics check's loads):"
-    ]
+    lines = [header]
     for row in hold_summary(holds):
         mine = [h for h in holds if h.grasp == row["grasp"]]
         worst: dict = {}

@@ -8,6 +8,7 @@ from typing import Protocol, runtime_checkable
 from shapecli.checks.grasp import GripperGeometry, check_objects
 from shapecli.checks.local import verify_local
 from shapecli.checks.margin import planar_margin
+from shapecli.checks.planar_hold import PlanarHoldConditions, planar_holds
 from shapecli.design.hand import hand_design
 from shapecli.design.part import part_and_clearance
 from shapecli.design.planar import PlanarDesign, design_from_solution
@@ -20,6 +21,7 @@ __all__ = [
     "check_part",
     "check_targets",
     "close_on_targets",
+    "holds_of",
     "margin_of",
 ]
 
@@ -77,7 +79,18 @@ def close_on_targets(
         design = design.with_margin(margin_of(task.mechanism, design))
         if part and design.first_contact_failed == 0:
             design = check_part(task, design, step)
+        if not sampled_only:
+            design = design.with_holds(holds_of(task, design))
     return design
+
+
+def holds_of(task, design: PlanarDesign) -> list:
+    """The holding analysis of a gripper's sampled objects at their first contacts
+    (:func:`shapecli.checks.planar_hold.planar_holds`: the task's simulation section's
+    friction, mass, motor and push; the part's thickness)."""
+    conditions = PlanarHoldConditions.of(design.simulation, design.units)
+    thickness = (design.export.get("part") or {}).get("thickness")
+    return planar_holds(task.mechanism, design.first_contact, design.gripper, conditions, thickness)
 
 
 def check_part(task, design: PlanarDesign, step: float | None = None) -> PlanarDesign:

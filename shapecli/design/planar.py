@@ -11,6 +11,7 @@ import numpy as np
 
 from shapecli import tolerances as tol
 from shapecli.checks.grasp import summarize
+from shapecli.checks.hand_hold import hold_summary
 from shapecli.checks.margin import Margin
 from shapecli.design.file import SCHEMA
 from shapecli.design.file_text import design_text
@@ -93,6 +94,8 @@ class PlanarDesign:
     # the whole part the clearance check built (geometry.part.Part, in the design's units,
     # with the task's part dimensions): the part export writes, built once (None: unchecked)
     part: object = field(default=None, repr=False, compare=False)
+    # the holding analysis of a gripper's sampled objects (checks.planar_hold; None: none)
+    holds: list | None = None
 
     def pieces(self) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
         """The profile's pieces in order (:func:`shapecli.synth.planar.profile_pieces`)."""
@@ -126,6 +129,10 @@ class PlanarDesign:
             first_contact=list(checks),
             diagnostics=self.diagnostics + tuple(first_contact_failures(checks)),
         )
+
+    def with_holds(self, holds: list) -> PlanarDesign:
+        """This design with its holding analysis (:mod:`shapecli.checks.planar_hold`)."""
+        return replace(self, holds=list(holds))
 
     def with_margin(self, margin: Margin) -> PlanarDesign:
         """This design with its margin (:mod:`shapecli.checks.margin`)."""
@@ -247,10 +254,20 @@ class PlanarDesign:
                 "first_contact": [c.to_dict(self.angular) for c in self.first_contact],
                 **self._part_clearance_dict(),
                 **({} if self.margin is None else {"margin": self.margin.to_dict()}),
+                **({} if self.holds is None else {"hold": self._hold_dict()}),
                 "warnings": list(self.warnings),
             },
             **({} if self.simulation is None else {"simulation": self.simulation}),
             **({} if self.stability is None else {STABILITY_KEY: self.stability}),
+        }
+
+    def _hold_dict(self) -> dict:
+        """design.json's ``checks.hold``: the holding analysis per target (objects, held
+        under gravity in all six directions, against the four pushes, the least epsilon)
+        and per sampled object (each load's verdict, margin and the force it needs)."""
+        return {
+            "summary": hold_summary(self.holds),
+            "objects": [h.to_dict() for h in self.holds],
         }
 
     def _part_clearance_dict(self) -> dict:
