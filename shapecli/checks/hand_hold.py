@@ -32,6 +32,7 @@ from shapecli.checks.hold import (
     push_loads,
 )
 from shapecli.geometry.se3 import rz
+from shapecli.geometry.units import METRES
 from shapecli.targets.hand_frame import FINGER_AZIMUTHS, strip_of
 
 __all__ = ["HoldConditions", "ObjectHold", "hand_holds", "hold_summary"]
@@ -50,17 +51,24 @@ class HoldConditions:
     gravity: float = tol.HOLD_GRAVITY
     push: float = tol.HOLD_PUSH_N
 
+    stall_torque: float = math.nan  # the motor's, in N task-unit (nan: from the grip)
+
     @classmethod
-    def of(cls, section) -> HoldConditions:
-        """From a task's ``simulation`` section (a mapping; None: the defaults)."""
+    def of(cls, section, units: str = "in") -> HoldConditions:
+        """From a task's ``simulation`` section (a mapping; None: the defaults) and the
+        design's units (a stall torque is given in N m)."""
         s = dict(section or {})
+        motor = dict(s.get("motor") or {})
         friction = float(s.get("friction", cls.friction))
         palm = s.get("palm_friction")
+        stall = motor.get("stall_torque")
         return cls(
             friction=friction,
             palm_friction=friction if palm is None else float(palm),
             mass=float(s.get("object_mass", cls.mass)),
-            grip_force=float(s.get("grip_force", cls.grip_force)),
+            grip_force=float(motor.get("grip") or cls.grip_force),
+            stall_torque=math.nan if stall is None else float(stall) / METRES[units],
+            push=float(s.get("push", cls.push)),
         )
 
 
@@ -212,7 +220,9 @@ def _object_hold(setting, grasp, rows, by_family, i, conditions) -> ObjectHold:
         friction.append(conditions.palm_friction)
         on.append(-1)
     # the motor's stall torque: the grip force at the centre from finger 0's joint
-    torque = conditions.grip_force * float(np.linalg.norm(centre - _joint(setting, 0)[0]))
+    torque = conditions.stall_torque
+    if not math.isfinite(torque):
+        torque = conditions.grip_force * float(np.linalg.norm(centre - _joint(setting, 0)[0]))
     loads = {
         **gravity_loads(conditions.mass, conditions.gravity),
         **push_loads(conditions.push),

@@ -310,7 +310,7 @@ def hand_design(
     holds = None
     if hold if hold is not None else objects is None:
         conditions = HoldConditions.of(
-            None if task.simulation is None else task.simulation.to_dict()
+            None if task.simulation is None else task.simulation.to_dict(), task.units
         )
         holds = hand_holds(setting, checks, conditions)
     times["verification"] = time.perf_counter() - mark

@@ -116,7 +116,7 @@ def hand_holds_of_file(design: DesignFile | dict, mechanism, checks) -> list:
         fingers=design.hand.fingers,
         units=design.units,
     )
-    return hand_holds(setting, checks, HoldConditions.of(design.simulation))
+    return hand_holds(setting, checks, HoldConditions.of(design.simulation, design.units))
 
 
 def check_design_file(design: DesignFile | dict, mechanism) -> list[ObjectCheck]:

@@ -26,3 +26,13 @@ def test_a_line_rests_on_its_two_ends():
     low = np.array([[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [1.0, 0.0, 0.0]])
     ends = _footprint(low, 1e-3)
     assert {tuple(e) for e in ends} == {(0.0, 0.0, 0.0), (1.0, 0.0, 0.0)}
+
+
+def test_the_conditions_are_the_simulation_sections():
+    from shapecli.checks.hand_hold import HoldConditions
+
+    c = HoldConditions.of({"friction": 0.7, "object_mass": 0.2, "motor": {"grip": 3.0}}, "in")
+    assert (c.friction, c.palm_friction, c.mass, c.grip_force) == (0.7, 0.7, 0.2, 3.0)
+    assert np.isnan(c.stall_torque)
+    # a stall torque in N m, in N task-unit: 0.1 N m is 100 N mm
+    assert HoldConditions.of({"motor": {"stall_torque": 0.1}}, "mm").stall_torque == 100.0
