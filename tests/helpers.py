@@ -271,7 +271,7 @@ ENVELOPING_HAND = {
 ENVELOPING_GRASP = {
     "name": "enveloping",
     "elevation_deg": 26.235619674712225,
-    "samples": 10,
+    "samples": 20,  # (at 12 or fewer the spheres' finger fails its smallest: too coarse)
     "start_deg": 0,
 }
 

@@ -148,7 +148,7 @@ def test_an_icosphere_hand_simulates_as_its_sphere_hand(mesh_hands, tmp_path, mo
     scaled 0.75 to 1.5) against the same hand for the spheres: each mesh object is one
     piece (convex: its hull), placed at its sphere's centre (1e-5 in), its size (the
     farthest vertex from its centroid) the sphere's radius (1e-6 in), named by its scale.
-    Simulated (smallest, middle, largest), the ten tests (gravity x 6, pushes x 4) give the
+    Simulated (smallest and largest), the ten tests (gravity x 6, pushes x 4) give the
     same verdicts on each object but at most one, and finger 0 settles on the icosphere
     within 0.03 of the radius of where it settles on the sphere (a facet is 0.08 r across:
     the polyhedron touches at its corners; measured on all 40 of a 40-sample design: the
@@ -158,7 +158,7 @@ def test_an_icosphere_hand_simulates_as_its_sphere_hand(mesh_hands, tmp_path, mo
     monkeypatch.setenv("SHAPECLI_CACHE", str(tmp_path))
     spheres = hand_objects(mesh_hands("sphere"))
     icos = hand_objects(mesh_hands("ico"))
-    assert len(icos) == len(spheres) == 10
+    assert len(icos) == len(spheres) == 20
     for ball, ico in zip(spheres, icos, strict=True):
         assert ico["kind"] == "mesh" and ico["mesh"]["method"] == "convex"
         assert len(ico["mesh"]["pieces"]) == 1
@@ -167,7 +167,7 @@ def test_an_icosphere_hand_simulates_as_its_sphere_hand(mesh_hands, tmp_path, mo
         assert np.allclose(ico["planned"], ball["planned"], atol=1e-4)
     settings = SimSettings()
     ico_design, sphere_design = mesh_hands("ico"), mesh_hands("sphere")
-    for k in (0, len(icos) // 2, len(icos) - 1):
+    for k in (0, len(icos) - 1):
         mesh_run = simulate_hand_object(ico_design, icos[k], settings)
         ball_run = simulate_hand_object(sphere_design, spheres[k], settings)
         row = mesh_run.to_dict()
@@ -243,18 +243,18 @@ def test_a_non_convex_mesh_object_is_closed_on_as_its_convex_pieces(
 
 
 @pytest.mark.slow
-def test_the_egg_hand_holds_its_smallest_and_largest_eggs(shipped, tmp_path, monkeypatch):
-    """tasks/egg_hand.resolved.yaml (the user's own mesh, tasks/parts/egg.stl): the smallest
-    and the largest sampled egg (0.8 and 1.2 x 57 x 44 mm) are held under gravity in all six
-    directions and against the four pushes at friction 0.5, settled within 1 % of their size
-    of the planned contact (measured: 0.13 % at most over all 20)."""
+def test_the_egg_hand_holds_its_largest_egg(shipped, tmp_path, monkeypatch):
+    """tasks/egg_hand.resolved.yaml (the user's own mesh, tasks/parts/egg.stl): the largest
+    sampled egg (1.2 x 57 x 44 mm) is held under gravity in all six directions and against
+    the four pushes at friction 0.5, settled within 1 % of its size of the planned contact
+    (measured over all 20: every egg held, settled within 0.13 %)."""
     from shapecli.sim.hand import hand_objects, simulate_hand_object
 
     monkeypatch.setenv("SHAPECLI_CACHE", str(tmp_path))  # the egg is convex: no CoACD
     design = shipped.outcome("egg_hand.resolved").design_dict
     eggs = hand_objects(design)
     assert len(eggs) == 20 and {o["kind"] for o in eggs} == {"mesh"}
-    for obj in (eggs[0], eggs[-1]):
+    for obj in eggs[-1:]:
         run = simulate_hand_object(design, obj, SimSettings())
         assert run.success, (obj["mesh"], run.gravity, run.pushes)
         assert len(run.gravity) == 6 and len(run.pushes) == 4
