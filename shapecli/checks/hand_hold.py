@@ -16,7 +16,7 @@ and torques are taken in W, about the object's centroid.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -28,7 +28,7 @@ from shapecli.checks.hold import (
     Joints,
     epsilon,
     gravity_loads,
-    hold_loads,
+    hold_loads_many,
     push_loads,
 )
 from shapecli.geometry.se3 import rz
@@ -193,10 +193,17 @@ def hand_holds(setting, checks, conditions: HoldConditions, objects=None) -> lis
                 else [(s[i].finger, s[i]) for s in strips if i < len(s)]
             )
             out.append(_object_hold(setting, grasp, rows, by_family, i, conditions))
-    return out
+    # every object's loads in one LP (a HiGHS call costs ~1 ms however small)
+    solved = iter(hold_loads_many((c, loads) for _, c, loads in out if c is not None))
+    return [
+        replace(hold, loads=next(solved)) if contacts is not None else hold
+        for hold, contacts, _ in out
+    ]
 
 
-def _object_hold(setting, grasp, rows, by_family, i, conditions) -> ObjectHold:
+def _object_hold(setting, grasp, rows, by_family, i, conditions):
+    """(the object's ObjectHold, its Contacts and loads to solve, or None: too few
+    contacts, every load not held)."""
     first = rows[0][1]
     turn0 = rz(FINGER_AZIMUTHS[first.finger])
     centre = turn0 @ first.centre
@@ -227,10 +234,10 @@ def _object_hold(setting, grasp, rows, by_family, i, conditions) -> ObjectHold:
         **gravity_loads(conditions.mass, conditions.gravity),
         **push_loads(conditions.push),
     }
-    if len(points) < 2:
-        holds = tuple(Hold(name, False, 0.0, math.inf, math.inf) for name in loads)
-        eps = 0.0
-    else:
+    contacts = None
+    holds = tuple(Hold(name, False, 0.0, math.inf, math.inf) for name in loads)
+    eps = 0.0
+    if len(points) >= 2:
         joints = Joints(np.array(on), np.array(pivots).reshape(-1, 3), np.array(axes), torque)
         contacts = Contacts(
             np.array(points),
@@ -240,7 +247,6 @@ def _object_hold(setting, grasp, rows, by_family, i, conditions) -> ObjectHold:
             length=first.size if first.kind != "mesh" else None,
             joints=joints if pivots else None,
         )
-        holds = hold_loads(contacts, loads, friction=False)
         eps = epsilon(
             Contacts(
                 contacts.points,
@@ -251,7 +257,7 @@ def _object_hold(setting, grasp, rows, by_family, i, conditions) -> ObjectHold:
                 edges=tol.HOLD_EPSILON_EDGES,
             )
         )
-    return ObjectHold(
+    hold = ObjectHold(
         first.family,
         grasp,
         float(first.size),
@@ -261,6 +267,7 @@ def _object_hold(setting, grasp, rows, by_family, i, conditions) -> ObjectHold:
         holds,
         float(eps),
     )
+    return hold, contacts, loads
 
 
 def hold_summary(holds: list[ObjectHold]) -> list[dict]:

@@ -47,6 +47,7 @@ __all__ = [
     "Contacts",
     "Hold",
     "Joints",
+    "hold_loads_many",
     "cone_edges",
     "contact_frames",
     "contact_wrenches",
@@ -263,8 +264,13 @@ def _load_rows(contacts: Contacts, loads) -> np.ndarray:
 def _margins(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> np.ndarray:
     """The largest load factor s_b for each load row b (B, D) with friction mu (B, k): the
     LP max s s.t. sum_ij a_ij w_ij(mu) + s load = 0, a >= 0, sum_j a_ij <= F_i,
-    0 <= s <= HOLD_MARGIN_CAP, the B problems as the blocks of one HiGHS LP (they share no
-    variable, so maximising the sum maximises each). ``inf`` where s reaches the cap."""
+    0 <= s <= HOLD_MARGIN_CAP (:func:`_part`, :func:`_solve`). ``inf`` where s reaches the
+    cap."""
+    return _solve([_part(contacts, rows, mu)])[0]
+
+
+def _part(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> _Part:
+    """The LP of :func:`_margins`, the B loads as its blocks."""
     normal, tangential = contacts._basis
     k, m, d = tangential.shape
     b = len(rows)
@@ -289,16 +295,51 @@ def _margins(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> np.ndarray
     b_eq = np.zeros(b * d)
     if contacts.joints is not None:
         a_eq, b_eq, a_ub, b_ub, v = _with_joints(contacts, columns, a_eq, b_eq, a_ub, b_ub, v)
-    cost = np.zeros(b * v)
-    cost[k * m :: v] = -1.0
-    upper = np.full(b * v, np.inf)
-    upper[k * m :: v] = tol.HOLD_MARGIN_CAP
+    return _Part(a_eq, b_eq, a_ub, b_ub, v, k * m, b)
+
+
+@dataclass(frozen=True)
+class _Part:
+    """One set of contacts' load-factor LP, ``loads`` blocks of ``v`` variables each (s the
+    ``s_at``-th of a block): its equalities and inequalities, stacked block-diagonally with
+    other parts' to be solved in one HiGHS call (:func:`_solve`)."""
+
+    a_eq: object
+    b_eq: np.ndarray
+    a_ub: object
+    b_ub: np.ndarray | None
+    v: int
+    s_at: int
+    loads: int
+
+
+def _solve(parts: list[_Part]) -> list[np.ndarray]:
+    """Each part's load factors (its ``loads``,), all parts' LPs as the blocks of one HiGHS
+    LP (they share no variable: maximising the sum maximises each s); ``inf`` where s
+    reaches HOLD_MARGIN_CAP. Where HiGHS stalls (a badly scaled block), it is asked again
+    with presolve, then part by part, then load by load (a lone load it still cannot solve
+    is reported not held, margin 0: never a crash)."""
+    n = [p.v * p.loads for p in parts]
+    offsets = np.concatenate([[0], np.cumsum(n)])
+    cost = np.zeros(offsets[-1])
+    upper = np.full(offsets[-1], np.inf)
+    at = []
+    for p, o in zip(parts, offsets, strict=False):
+        idx = o + p.s_at + p.v * np.arange(p.loads)
+        cost[idx], upper[idx] = -1.0, tol.HOLD_MARGIN_CAP
+        at.append(idx)
+    empty = [sp.csc_array((0, p.v * p.loads)) for p in parts]
+    a_ub = sp.block_diag(
+        [p.a_ub if p.a_ub is not None else e for p, e in zip(parts, empty, strict=True)],
+        format="csc",
+    )
+    b_ub = np.concatenate([p.b_ub if p.b_ub is not None else [] for p in parts])
     problem = {
-        "A_ub": a_ub,
-        "b_ub": b_ub,
-        "A_eq": a_eq,
-        "b_eq": b_eq,
-        "bounds": np.stack([np.zeros(b * v), upper], axis=1),
+        "A_ub": a_ub if a_ub.shape[0] else None,
+        "b_ub": b_ub if a_ub.shape[0] else None,
+        "A_eq": sp.block_diag([p.a_eq for p in parts], format="csc"),
+        "b_eq": np.concatenate([p.b_eq for p in parts]),
+        "bounds": np.stack([np.zeros(offsets[-1]), upper], axis=1),
         "method": "highs",
     }
     options = {
@@ -310,13 +351,27 @@ def _margins(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> np.ndarray
     if result.status != 0:  # HiGHS without presolve can stall on a badly scaled block
         result = linprog(cost, options={**options, "presolve": True}, **problem)
     if result.status != 0:  # a = 0, s = 0 is feasible and s is capped: only HiGHS can fail
-        if b > 1:  # each load on its own, so that one hard block does not sink the rest
-            return np.concatenate(
-                [_margins(contacts, rows[i : i + 1], mu[i : i + 1]) for i in range(b)]
-            )
-        return np.array([0.0])  # reported as not held (margin 0), never a crash
-    s = result.x[k * m :: v]
-    return np.where(s >= tol.HOLD_MARGIN_CAP * (1.0 - tol.HOLD_LOAD_REL), np.inf, s)
+        if len(parts) > 1:
+            return [_solve([p])[0] for p in parts]
+        (p,) = parts
+        if p.loads > 1:
+            return [np.concatenate([_solve([_one_load(p, i)])[0] for i in range(p.loads)])]
+        return [np.array([0.0])]
+    cap = tol.HOLD_MARGIN_CAP * (1.0 - tol.HOLD_LOAD_REL)
+    return [np.where(result.x[i] >= cap, np.inf, result.x[i]) for i in at]
+
+
+def _one_load(p: _Part, i: int) -> _Part:
+    """Block i of a part on its own."""
+    rows_eq = p.a_eq.shape[0] // p.loads
+    cols = slice(i * p.v, (i + 1) * p.v)
+    a_eq = p.a_eq[i * rows_eq : (i + 1) * rows_eq][:, cols]
+    a_ub = b_ub = None
+    if p.a_ub is not None:
+        rows_ub = p.a_ub.shape[0] // p.loads
+        a_ub = p.a_ub[i * rows_ub : (i + 1) * rows_ub][:, cols]
+        b_ub = p.b_ub[i * rows_ub : (i + 1) * rows_ub]
+    return _Part(a_eq, p.b_eq[i * rows_eq : (i + 1) * rows_eq], a_ub, b_ub, p.v, p.s_at, 1)
 
 
 def _with_joints(contacts: Contacts, columns, a_eq, b_eq, a_ub, b_ub, v: int):
@@ -469,6 +524,38 @@ def friction_needed(contacts: Contacts, load) -> float:
     ``inf`` when ``HOLD_FRICTION_MAX`` does not. Not an LP (the cone's bound mu f_n is
     bilinear): a false position on the LP's load factor (see :func:`_friction_needed`)."""
     return float(_searched(contacts, _load_rows(contacts, load), True)[1][0])
+
+
+def hold_loads_many(items) -> list[tuple[Hold, ...]]:
+    """:func:`hold_loads` without the least friction for many (contacts, named loads)
+    pairs (e.g. every object of a design), their LPs solved ``HOLD_BATCH`` at a time as the
+    blocks of one: each HiGHS call costs ~1 ms of setting up whatever its size."""
+    items = list(items)
+    parts, names = [], []
+    for contacts, loads in items:
+        keys = list(loads)
+        rows = _load_rows(contacts, np.array([loads[k] for k in keys]).reshape(len(keys), -1))
+        parts.append(
+            _part(
+                contacts,
+                rows,
+                np.broadcast_to(contacts.friction, (len(keys), len(contacts.points))),
+            )
+        )
+        names.append(keys)
+    chunk = tol.HOLD_BATCH
+    solved = [s for i in range(0, len(parts), chunk) for s in _solve(parts[i : i + chunk])]
+    out = []
+    for keys, s in zip(names, solved, strict=True):
+        with np.errstate(divide="ignore"):
+            scale = np.where(np.isinf(s), 0.0, 1.0 / s)
+        out.append(
+            tuple(
+                Hold(k, bool(h), float(m), float(f), math.nan)
+                for k, h, m, f in zip(keys, _held(s), s, scale, strict=True)
+            )
+        )
+    return out
 
 
 def hold_loads(

@@ -36,7 +36,7 @@ Lengths in task units, forces in N (torques N x task unit).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -49,7 +49,7 @@ from shapecli.checks.hold import (
     Joints,
     epsilon,
     gravity_loads,
-    hold_loads,
+    hold_loads_many,
     push_loads,
 )
 from shapecli.geometry.gripper import gripper_layout
@@ -229,7 +229,7 @@ def planar_holds(
     weight = gravity_loads(conditions.mass, conditions.gravity)
     in_plane = {k: w for k, w in weight.items() if not k.endswith("z")}
     out_of_plane = {k: w for k, w in weight.items() if k.endswith("z")}
-    out = []
+    out, todo = [], []
     for first, mate in _pairs(checks):
         if first.instance.shape.type not in ("disk", "outline"):
             continue
@@ -250,9 +250,10 @@ def planar_holds(
                 planar=True,
                 joints=_joints(c),
             )
-            holds = {h.load: h for h in hold_loads(planar, {**in_plane, **pushes}, False)}
             depth = OBJECT_THICKNESS * thickness if thickness else 0.1 * c["size"]
-            holds.update({h.load: h for h in hold_loads(_lifted(c, depth), out_of_plane, False)})
+            todo.append((len(out), planar, {**in_plane, **pushes}))
+            todo.append((len(out), _lifted(c, depth), out_of_plane))
+            holds = {}
             eps = epsilon(
                 Contacts(
                     c["points"],
@@ -271,8 +272,15 @@ def planar_holds(
                 c["centre"],
                 fingers,
                 int(np.sum(c["finger"] < 0)),
-                tuple(holds[n] for n in names),
+                tuple(holds[n] for n in names) if holds else names,
                 float(eps),
             )
         )
-    return out
+    # every object's loads in one LP (a HiGHS call costs ~1 ms however small)
+    solved: dict[int, dict] = {}
+    for (k, _, _), result in zip(todo, hold_loads_many((c, l) for _, c, l in todo), strict=True):
+        solved.setdefault(k, {}).update({h.load: h for h in result})
+    return [
+        replace(o, loads=tuple(solved[k][n] for n in o.loads)) if k in solved else o
+        for k, o in enumerate(out)
+    ]

@@ -16,6 +16,7 @@ __all__ = [
     "HOLD_EPSILON_EDGES",
     "HOLD_PALM_CORNERS",
     "HOLD_PALM_FLAT_REL",
+    "HOLD_BATCH",
 ]
 
 # A spatial contact's circular friction cone is replaced by the pyramid of 24 edges
@@ -78,3 +79,8 @@ HOLD_PALM_CORNERS = 8
 # (a flat bottom's corners tie to rounding, 1e-7 in an STL's float32; a curved bottom's next
 # ring of vertices is a facet's sag higher, 1e-4 and more).
 HOLD_PALM_FLAT_REL = 1e-6
+
+# Objects whose load LPs are solved as one HiGHS LP (block-diagonal): one call's setting up
+# (~1 ms) is shared, but the solve grows faster than its size; measured on the MLab Hand's
+# 189 objects and a planar gripper's 40 (the least total time).
+HOLD_BATCH = 16
