@@ -17,13 +17,19 @@ from shapecli.cli.tables import (
     first_contact_table,
     hand_contact_table,
     hold_lines,
+    planar_hold_lines,
     whole_part_line,
 )
 from shapecli.config import design_mechanism, design_part_model
 from shapecli.design.file import DesignFile, read_design
 from shapecli.design.hand import hold_section
 from shapecli.design.part import clearance_of_part
-from shapecli.design.recheck import check_design_file, check_hand_design_file, hand_holds_of_file
+from shapecli.design.recheck import (
+    check_design_file,
+    check_hand_design_file,
+    hand_holds_of_file,
+    planar_holds_of_file,
+)
 from shapecli.errors import DesignFileError, ShapeError
 
 __all__ = ["check"]
@@ -70,6 +76,7 @@ def check(
             return
         checks = check_design_file(design, mechanism)
         part = _part_rows(design, mechanism, checks)
+        holds = planar_holds_of_file(design, mechanism, checks)
     except ShapeError as e:
         raise fail(f"{source}: {e}") from None
     except (OSError, ValueError, KeyError, TypeError, IndexError) as e:
@@ -90,6 +97,7 @@ def check(
                     "failed": part_failed,
                     "failures": [r.to_dict() for r in part if not r.ok],
                 },
+                **({"hold": hold_section(holds)} if holds else {}),
             }
         )
     elif not quiet:
@@ -103,6 +111,8 @@ def check(
                 typer.echo(whole_part_line(part, design.units))
                 for r in part if verbose else [r for r in part if not r.ok]:
                     typer.echo(f"    {r.target} finger {r.finger} {r.object}: {r.reason or 'OK'}")
+            if holds:
+                typer.echo("\n".join(planar_hold_lines(holds)))
     if failed:
         raise fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
     if part_failed:

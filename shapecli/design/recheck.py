@@ -19,10 +19,16 @@ from shapecli.checks.body import finger_body
 from shapecli.checks.grasp import GripperGeometry, ObjectCheck, check_objects
 from shapecli.checks.hand import HandSetting, first_contact_checks
 from shapecli.checks.hand_hold import HoldConditions, hand_holds
+from shapecli.checks.planar_hold import PlanarHoldConditions, planar_holds
 from shapecli.design.file import DesignFile, as_design_file
 from shapecli.targets.hand_objects import BoxObjects, MeshObjects, RoundObjects
 
-__all__ = ["check_design_file", "check_hand_design_file", "hand_holds_of_file"]
+__all__ = [
+    "check_design_file",
+    "check_hand_design_file",
+    "hand_holds_of_file",
+    "planar_holds_of_file",
+]
 
 
 def _strip_objects(design: DesignFile) -> list:
@@ -117,6 +123,18 @@ def hand_holds_of_file(design: DesignFile | dict, mechanism, checks) -> list:
         units=design.units,
     )
     return hand_holds(setting, checks, HoldConditions.of(design.simulation, design.units))
+
+
+def planar_holds_of_file(design: DesignFile | dict, mechanism, checks) -> list:
+    """The holding analysis (:func:`shapecli.checks.planar_hold.planar_holds`) of a planar
+    gripper design's re-run ``checks``, under its file's ``simulation`` section (none
+    without a gripper)."""
+    design = as_design_file(design)
+    if design.gripper is None:
+        return []
+    conditions = PlanarHoldConditions.of(design.simulation, design.units)
+    thickness = None if design.export is None else (design.export.part or {}).get("thickness")
+    return planar_holds(mechanism, checks, design.gripper, conditions, thickness)
 
 
 def check_design_file(design: DesignFile | dict, mechanism) -> list[ObjectCheck]:

@@ -101,3 +101,17 @@ def test_check_reruns_a_hand_design_from_its_file(runner, mlab_synth, tmp_path):
     result = runner.invoke(app, ["check", str(bad)])
     assert result.exit_code == 1
     assert "objects fail their first contact" in result.stderr
+
+
+def test_check_reruns_a_grippers_holding_analysis_from_its_file(runner, gripper_design):
+    """The holding analysis of the re-run first contacts is the file's (checks.hold), in
+    the report and in --json."""
+    path = gripper_design / "design.json"
+    recorded = json.loads(path.read_text())["checks"]["hold"]
+    result = runner.invoke(app, ["check", str(path), "--json"])
+    assert result.exit_code == 0, result.output
+    again = json.loads(result.stdout)["hold"]
+    assert again["summary"] == recorded["summary"]
+    assert [o["loads"] for o in again["objects"]] == [o["loads"] for o in recorded["objects"]]
+    text = runner.invoke(app, ["check", str(path)]).output
+    assert "40 of 40 held under gravity in all six directions" in text
