@@ -168,7 +168,8 @@ def hold_costs(tables: list) -> bool:
 
     from shapecli.app.pipeline import synthesize_design
     from shapecli.checks.hand import HandSetting
-    from shapecli.checks.hand_hold import HoldConditions, hand_holds
+    from shapecli.checks.hand_hold import hand_holds
+    from shapecli.checks.hold_conditions import HoldConditions
     from shapecli.config import load_task
 
     table = Table(

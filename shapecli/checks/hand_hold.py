@@ -31,45 +31,11 @@ from shapecli.checks.hold import (
     hold_loads_many,
     push_loads,
 )
+from shapecli.checks.hold_conditions import HoldConditions
 from shapecli.geometry.se3 import rz
-from shapecli.geometry.units import METRES
 from shapecli.targets.hand_frame import FINGER_AZIMUTHS, strip_of
 
-__all__ = ["HoldConditions", "ObjectHold", "hand_holds", "hold_summary"]
-
-
-@dataclass(frozen=True)
-class HoldConditions:
-    """What the object is held against (the task's ``simulation`` section's values):
-    finger and palm friction, the object's mass (kg), the grip force (N) that sets the
-    motor's torque, gravity (m/s^2) and the pushes' force (N)."""
-
-    friction: float = 0.5
-    palm_friction: float = 0.5
-    mass: float = 0.05
-    grip_force: float = 2.0
-    gravity: float = tol.HOLD_GRAVITY
-    push: float = tol.HOLD_PUSH_N
-
-    stall_torque: float = math.nan  # the motor's, in N task-unit (nan: from the grip)
-
-    @classmethod
-    def of(cls, section, units: str = "in") -> HoldConditions:
-        """From a task's ``simulation`` section (a mapping; None: the defaults) and the
-        design's units (a stall torque is given in N m)."""
-        s = dict(section or {})
-        motor = dict(s.get("motor") or {})
-        friction = float(s.get("friction", cls.friction))
-        palm = s.get("palm_friction")
-        stall = motor.get("stall_torque")
-        return cls(
-            friction=friction,
-            palm_friction=friction if palm is None else float(palm),
-            mass=float(s.get("object_mass", cls.mass)),
-            grip_force=float(motor.get("grip") or cls.grip_force),
-            stall_torque=math.nan if stall is None else float(stall) / METRES[units],
-            push=float(s.get("push", cls.push)),
-        )
+__all__ = ["ObjectHold", "hand_holds", "hold_summary"]
 
 
 @dataclass(frozen=True)
@@ -227,7 +193,7 @@ def _object_hold(setting, grasp, rows, by_family, i, conditions):
         friction.append(conditions.palm_friction)
         on.append(-1)
     # the motor's stall torque: the grip force at the centre from finger 0's joint
-    torque = conditions.stall_torque
+    torque = conditions.stall_torque / conditions.metres  # N m in N task-unit
     if not math.isfinite(torque):
         torque = conditions.grip_force * float(np.linalg.norm(centre - _joint(setting, 0)[0]))
     loads = {

@@ -36,7 +36,7 @@ Lengths in task units, forces in N (torques N x task unit).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -52,53 +52,14 @@ from shapecli.checks.hold import (
     hold_loads_many,
     push_loads,
 )
+from shapecli.checks.hold_conditions import HoldConditions
 from shapecli.geometry.gripper import gripper_layout
-from shapecli.geometry.units import METRES
 from shapecli.targets.objects import Outline, mirror_point
 
-__all__ = ["PlanarHoldConditions", "object_contacts", "planar_holds"]
+__all__ = ["object_contacts", "planar_holds"]
 
 # the simulated object's share of the plate's thickness (shapecli.sim.planar's)
 OBJECT_THICKNESS = 0.9
-
-
-@dataclass(frozen=True)
-class PlanarHoldConditions:
-    """What the object is held against (a task's ``simulation`` section): finger and palm
-    friction, the object's mass (kg), the motor's grip force at the planned contact (N)
-    or its stall torque (N m; a slide's N; NaN: from the grip), whether it is geared
-    rigidly to the fingers (no springs), gravity (m/s^2), the pushes (N) and one task unit
-    in metres."""
-
-    friction: float = 0.5
-    palm_friction: float = 0.5
-    mass: float = 0.05
-    grip_force: float = 2.0
-    stall_torque: float = math.nan
-    geared: bool = True
-    gravity: float = tol.HOLD_GRAVITY
-    push: float = tol.HOLD_PUSH_N
-    metres: float = 1e-3
-
-    @classmethod
-    def of(cls, section, units: str = "mm") -> PlanarHoldConditions:
-        """From a task's ``simulation`` section (a mapping; None: the defaults) and the
-        design's units."""
-        s = dict(section or {})
-        motor = dict(s.get("motor") or {})
-        friction = float(s.get("friction", cls.friction))
-        palm = s.get("palm_friction")
-        stall = motor.get("stall_torque")
-        return cls(
-            friction=friction,
-            palm_friction=friction if palm is None else float(palm),
-            mass=float(s.get("object_mass", cls.mass)),
-            grip_force=float(motor.get("grip") or cls.grip_force),
-            stall_torque=math.nan if stall is None else float(stall),
-            geared=motor.get("stiffness") is None,
-            push=float(s.get("push", cls.push)),
-            metres=METRES.get(units, 1.0 if units == "m" else 1e-3),
-        )
 
 
 def _pairs(checks) -> list[tuple]:
@@ -139,7 +100,7 @@ def _palm_points(shape, layout) -> NDArray[np.float64]:
     return np.column_stack([low[:, 0], np.full(len(low), palm.height)])
 
 
-def object_contacts(mechanism, first, mate, layout, conditions: PlanarHoldConditions) -> dict:
+def object_contacts(mechanism, first, mate, layout, conditions: HoldConditions) -> dict:
     """One object's contacts (W, task units): ``points``, ``normals`` (into the object),
     ``friction``, ``finger`` (-1: the palm), ``jacobians`` (each finger contact's
     velocity per unit joint speed; 0 on the palm), the motor's budget ``torque`` (shared by
@@ -219,7 +180,7 @@ def _lifted(c: dict, thickness: float) -> Contacts:
 
 
 def planar_holds(
-    mechanism, checks, gripper, conditions: PlanarHoldConditions, thickness: float | None = None
+    mechanism, checks, gripper, conditions: HoldConditions, thickness: float | None = None
 ) -> list[ObjectHold]:
     """The holding analysis of every sampled disk and outline the first-contact check
     closed the gripper on (``checks``: :class:`shapecli.checks.grasp.ObjectCheck`;

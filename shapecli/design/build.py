@@ -6,9 +6,10 @@ from __future__ import annotations
 from typing import Protocol, runtime_checkable
 
 from shapecli.checks.grasp import GripperGeometry, check_objects
+from shapecli.checks.hold_conditions import HoldConditions
 from shapecli.checks.local import verify_local
 from shapecli.checks.margin import planar_margin
-from shapecli.checks.planar_hold import PlanarHoldConditions, planar_holds
+from shapecli.checks.planar_hold import planar_holds
 from shapecli.design.hand import hand_design
 from shapecli.design.part import part_and_clearance
 from shapecli.design.planar import PlanarDesign, design_from_solution
@@ -88,7 +89,7 @@ def holds_of(task, design: PlanarDesign) -> list:
     """The holding analysis of a gripper's sampled objects at their first contacts
     (:func:`shapecli.checks.planar_hold.planar_holds`: the task's simulation section's
     friction, mass, motor and push; the part's thickness)."""
-    conditions = PlanarHoldConditions.of(design.simulation, design.units)
+    conditions = HoldConditions.of(design.simulation, design.units)
     thickness = (design.export.get("part") or {}).get("thickness")
     return planar_holds(task.mechanism, design.first_contact, design.gripper, conditions, thickness)
 

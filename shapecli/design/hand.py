@@ -20,7 +20,8 @@ from shapecli.checks.hand import (
     summary_rows,
     surface_fit_errors,
 )
-from shapecli.checks.hand_hold import HoldConditions, hand_holds, hold_summary
+from shapecli.checks.hand_hold import hand_holds, hold_summary
+from shapecli.checks.hold_conditions import HoldConditions
 from shapecli.checks.margin import HandMargin, hand_margin
 from shapecli.design.file import SCHEMA
 from shapecli.design.file_text import design_text

@@ -18,8 +18,9 @@ import numpy as np
 from shapecli.checks.body import finger_body
 from shapecli.checks.grasp import GripperGeometry, ObjectCheck, check_objects
 from shapecli.checks.hand import HandSetting, first_contact_checks
-from shapecli.checks.hand_hold import HoldConditions, hand_holds
-from shapecli.checks.planar_hold import PlanarHoldConditions, planar_holds
+from shapecli.checks.hand_hold import hand_holds
+from shapecli.checks.hold_conditions import HoldConditions
+from shapecli.checks.planar_hold import planar_holds
 from shapecli.design.file import DesignFile, as_design_file
 from shapecli.targets.hand_objects import BoxObjects, MeshObjects, RoundObjects
 
@@ -95,18 +96,23 @@ def _strip_objects(design: DesignFile) -> list:
     return out
 
 
-def check_hand_design_file(design: DesignFile | dict, mechanism) -> list:
-    """The first-contact checks (:class:`shapecli.checks.hand.HandObjectCheck`) of a hand
-    design, re-run from the file with finger 0's joint ``mechanism`` (built from the file's
-    ``mechanism`` section)."""
-    design = as_design_file(design)
-    setting = HandSetting(
+def _hand_setting(design: DesignFile, mechanism) -> HandSetting:
+    """The hand checks' setting of a hand file: its joint, size, objects and fingers."""
+    return HandSetting(
         mechanism=mechanism,
         size=design.size,
         objects=_strip_objects(design),
         fingers=design.hand.fingers,
         units=design.units,
     )
+
+
+def check_hand_design_file(design: DesignFile | dict, mechanism) -> list:
+    """The first-contact checks (:class:`shapecli.checks.hand.HandObjectCheck`) of a hand
+    design, re-run from the file with finger 0's joint ``mechanism`` (built from the file's
+    ``mechanism`` section)."""
+    design = as_design_file(design)
+    setting = _hand_setting(design, mechanism)
     body = finger_body(design.surface, design.mechanism.spec, design.hand.part.spec)
     return first_contact_checks(setting, design.surface, body)
 
@@ -115,13 +121,7 @@ def hand_holds_of_file(design: DesignFile | dict, mechanism, checks) -> list:
     """The holding analysis (:func:`shapecli.checks.hand_hold.hand_holds`) of a hand
     design's re-run ``checks``, under its file's ``simulation`` section."""
     design = as_design_file(design)
-    setting = HandSetting(
-        mechanism=mechanism,
-        size=design.size,
-        objects=_strip_objects(design),
-        fingers=design.hand.fingers,
-        units=design.units,
-    )
+    setting = _hand_setting(design, mechanism)
     return hand_holds(setting, checks, HoldConditions.of(design.simulation, design.units))
 
 
@@ -132,7 +132,7 @@ def planar_holds_of_file(design: DesignFile | dict, mechanism, checks) -> list:
     design = as_design_file(design)
     if design.gripper is None:
         return []
-    conditions = PlanarHoldConditions.of(design.simulation, design.units)
+    conditions = HoldConditions.of(design.simulation, design.units)
     thickness = None if design.export is None else (design.export.part or {}).get("thickness")
     return planar_holds(mechanism, checks, design.gripper, conditions, thickness)
 

@@ -29,10 +29,11 @@ def test_a_line_rests_on_its_two_ends():
 
 
 def test_the_conditions_are_the_simulation_sections():
-    from shapecli.checks.hand_hold import HoldConditions
+    from shapecli.checks.hold_conditions import HoldConditions
 
     c = HoldConditions.of({"friction": 0.7, "object_mass": 0.2, "motor": {"grip": 3.0}}, "in")
     assert (c.friction, c.palm_friction, c.mass, c.grip_force) == (0.7, 0.7, 0.2, 3.0)
     assert np.isnan(c.stall_torque)
-    # a stall torque in N m, in N task-unit: 0.1 N m is 100 N mm
-    assert HoldConditions.of({"motor": {"stall_torque": 0.1}}, "mm").stall_torque == 100.0
+    # a stall torque in N m, with the task's unit in metres (0.1 N m is 100 N mm)
+    mm = HoldConditions.of({"motor": {"stall_torque": 0.1}}, "mm")
+    assert mm.stall_torque / mm.metres == 100.0

@@ -10,7 +10,8 @@ import pytest
 
 from shapecli.checks.grasp import ObjectCheck
 from shapecli.checks.hold import Contacts, Joints, load_margin
-from shapecli.checks.planar_hold import PlanarHoldConditions, planar_holds
+from shapecli.checks.hold_conditions import HoldConditions
+from shapecli.checks.planar_hold import planar_holds
 from shapecli.mechanisms.revolute import Revolute
 from shapecli.targets.objects import Disk, ObjectInstance, mirror_direction, mirror_point
 from tests.helpers import TASKS
@@ -46,19 +47,19 @@ def test_two_revolute_jaws_hold_a_pull_up_to_mu_t_over_l():
     mu T / L (the friction passes through the joints' centres: no moment)."""
     mech, checks = _jaws()
     gripper = {"fingers": 2, "axis_x": 0.0}
-    springs = PlanarHoldConditions(friction=MU, mass=MASS, grip_force=GRIP, geared=False)
+    springs = HoldConditions(friction=MU, mass=MASS, grip_force=GRIP, geared=False)
     torque = GRIP * LEVER
     m = _margins(planar_holds(mech, checks, gripper, springs))
     assert m["gravity +y"] == pytest.approx(MU * torque / LEVER / (MASS * G), rel=1e-6)
     assert m["gravity -y"] == pytest.approx(m["gravity +y"], rel=1e-6)
     # geared rigidly (simulate's default) the tendon turns each joint with T: twice the pull
-    geared = PlanarHoldConditions(friction=MU, mass=MASS, grip_force=GRIP, geared=True)
+    geared = HoldConditions(friction=MU, mass=MASS, grip_force=GRIP, geared=True)
     m2 = _margins(planar_holds(mech, checks, gripper, geared))
     assert m2["gravity +y"] == pytest.approx(2 * m["gravity +y"], rel=1e-6)
     # out of the plane the two line contacts hold the same friction as in it
     assert m2["gravity +z"] == pytest.approx(m2["gravity +y"], rel=1e-6)
     # the section's stall torque (N m) in place of the grip: T / L in N, the lever in mm
-    stall = PlanarHoldConditions(friction=MU, mass=MASS, stall_torque=0.2, geared=False)
+    stall = HoldConditions(friction=MU, mass=MASS, stall_torque=0.2, geared=False)
     m3 = _margins(planar_holds(mech, checks, gripper, stall))
     assert m3["gravity +y"] == pytest.approx(MU * 0.2 / 1e-3 / LEVER / (MASS * G), rel=1e-6)
 
@@ -70,7 +71,7 @@ def test_a_disk_on_the_palm_with_one_finger():
     the finger's friction could give)."""
     mech, checks = _jaws(centre=(0.0, R))
     gripper = {"fingers": 1, "axis_x": 0.0, "palm": {"height": 0.0, "thickness": 4.0}}
-    conditions = PlanarHoldConditions(friction=MU, mass=MASS, grip_force=GRIP)
+    conditions = HoldConditions(friction=MU, mass=MASS, grip_force=GRIP)
     holds = planar_holds(mech, checks[:1], gripper, conditions)
     assert holds[0].fingers == 1 and holds[0].palm_points == 1
     m = _margins(holds)

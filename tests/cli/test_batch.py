@@ -187,7 +187,7 @@ def test_interrupted_batch_keeps_complete_outputs_and_reruns_the_rest(tmp_path):
         "--no-export",
         "--changed-only",
         "--sweep",
-        "contacts[0].start_deg=0:8:48",  # ~9 s of tasks: not done before the signal
+        "contacts[0].start_deg=0:8:64",  # ~12 s of tasks: far from done at the signal
     ]
     proc = subprocess.Popen(
         args,
@@ -201,7 +201,7 @@ def test_interrupted_batch_keeps_complete_outputs_and_reruns_the_rest(tmp_path):
         done = (
             [p for p in out.glob("cam--*") if (p / "design.json").exists()] if out.exists() else []
         )
-        if len(done) >= 2:
+        if done:  # (signalled at the first: on a busy machine a batch can finish fast)
             break
         time.sleep(0.02)
     proc.send_signal(signal.SIGINT)
@@ -217,7 +217,7 @@ def test_interrupted_batch_keeps_complete_outputs_and_reruns_the_rest(tmp_path):
     rerun = subprocess.run(args, capture_output=True, text=True, timeout=300)
     assert rerun.returncode == 0, rerun.stderr
     again = json.loads((out / "summary.json").read_text())
-    assert not again["not_run"] and len(again["tasks"]) == 48
+    assert not again["not_run"] and len(again["tasks"]) == 64
     assert {t["task"] for t in again["tasks"] if t["status"] == "skipped"} >= finished
 
 
