@@ -195,6 +195,10 @@ def test_interrupted_batch_keeps_complete_outputs_and_reruns_the_rest(tmp_path):
         stderr=subprocess.PIPE,
         text=True,
         env={**os.environ, "PYTHONUNBUFFERED": "1"},
+        # Ctrl-C as a user's shell delivers it: a disposition of SIG_IGN is inherited across
+        # exec, and a library run earlier in this test process (a cluster's nanny) may have
+        # left SIGINT ignored here
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     deadline = time.time() + 60
     while time.time() < deadline:
@@ -205,8 +209,8 @@ def test_interrupted_batch_keeps_complete_outputs_and_reruns_the_rest(tmp_path):
             break
         time.sleep(0.02)
     proc.send_signal(signal.SIGINT)
-    proc.communicate(timeout=60)
-    assert proc.returncode == 130
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, (len(done), stdout[-2000:], stderr[-2000:])
     summary = json.loads((out / "summary.json").read_text())
     assert summary["interrupted"] and summary["not_run"]
     assert not [p for p in out.iterdir() if p.name.startswith(".")]
