@@ -105,12 +105,7 @@ def smooth_support(mesh: ObjectMesh, direction: ArrayLike) -> SupportPoint:
     top = int(np.argmax(h))
     size = mesh.size
     tie = h >= h[top] - 1e-12 * size
-    ring = np.flatnonzero(np.any(mesh.faces == top, axis=1))
-    tri = mesh.triangles[ring]
-    facet = float(np.linalg.norm(tri - np.roll(tri, -1, axis=1), axis=2).max(initial=0.0))
-    normals = mesh.face_normals[ring]
-    turn = np.degrees(np.arccos(np.clip(normals @ d, -1.0, 1.0)))
-    facet_deg = float(np.nanmax(turn, initial=0.0))
+    facet, facet_deg = _ring(mesh, top, d)
     feature = _feature(int(tie.sum()))
     # a face square to the direction is touched square on; an edge or a corner anywhere in
     # its cone of normals, the faces round it
@@ -134,9 +129,21 @@ def smooth_support(mesh: ObjectMesh, direction: ArrayLike) -> SupportPoint:
     return SupportPoint(point, "smooth", facet, facet_deg)
 
 
-def _fit_cap(V: NDArray, centre: NDArray, d: NDArray, frame: NDArray, k: int, size: float):
-    """The stationary point of the quartic height field along d fitted to the k vertices
-    nearest ``centre``; None where the fit does not follow them or is not a cap."""
+def _ring(mesh: ObjectMesh, vertex: int, normal: NDArray) -> tuple[float, float]:
+    """The faces round ``vertex``: their longest edge (how far off a planned point the
+    facets let a touch be) and the largest angle (deg) between their normals and
+    ``normal`` (how far they turn from it)."""
+    ring = np.flatnonzero(np.any(mesh.faces == vertex, axis=1))
+    tri = mesh.triangles[ring]
+    facet = float(np.linalg.norm(tri - np.roll(tri, -1, axis=1), axis=2).max(initial=0.0))
+    turn = np.degrees(np.arccos(np.clip(mesh.face_normals[ring] @ normal, -1.0, 1.0)))
+    return facet, float(np.nanmax(turn, initial=0.0))
+
+
+def _height_field(V: NDArray, centre: NDArray, d: NDArray, frame: NDArray, k: int, size: float):
+    """The quartic height field along d (in ``frame``'s coordinates over r) fitted to the k
+    vertices nearest ``centre``: (its coefficients, r: the neighbourhood's radius); None
+    where it does not follow them to ``MESH_SUPPORT_FIT_REL`` of ``size``."""
     dist = np.linalg.norm(V - centre, axis=1)
     near = np.argpartition(dist, k - 1)[:k]
     r = float(dist[near].max())
@@ -146,6 +153,16 @@ def _fit_cap(V: NDArray, centre: NDArray, d: NDArray, frame: NDArray, k: int, si
     c, *_ = np.linalg.lstsq(A, height, rcond=None)
     if np.abs(A @ c - height).max() > tol.MESH_SUPPORT_FIT_REL * size:
         return None
+    return c, r
+
+
+def _fit_cap(V: NDArray, centre: NDArray, d: NDArray, frame: NDArray, k: int, size: float):
+    """The stationary point of the quartic height field along d fitted to the k vertices
+    nearest ``centre``; None where the fit does not follow them or is not a cap."""
+    fit = _height_field(V, centre, d, frame, k, size)
+    if fit is None:
+        return None
+    c, r = fit
     found = _stationary(c, 1.0)
     if found is None:
         return None
@@ -197,14 +214,10 @@ def surface_at(mesh: ObjectMesh, point: ArrayLike) -> tuple[SupportPoint, NDArra
     if k < 15:
         return flat
     frame = _frame(d)
-    near = np.argpartition(np.linalg.norm(V - q, axis=1), k - 1)[:k]
-    r = float(np.linalg.norm(V[near] - q, axis=1).max())
-    uv = (V[near] - q) @ frame.T
-    height = (V[near] - q) @ d
-    A = _terms(uv[:, 0] / r, uv[:, 1] / r)
-    c, *_ = np.linalg.lstsq(A, height, rcond=None)
-    if np.abs(A @ c - height).max() > tol.MESH_SUPPORT_FIT_REL * mesh.size:
+    fit = _height_field(V, q, d, frame, k, mesh.size)
+    if fit is None:
         return flat
+    c, r = fit
     curved = np.abs(c[3:6]).max() * r > tol.MESH_SUPPORT_FIT_REL * mesh.size  # not a plane
     if not curved:
         return flat
@@ -214,12 +227,8 @@ def surface_at(mesh: ObjectMesh, point: ArrayLike) -> tuple[SupportPoint, NDArra
     normal = d - (ha * frame[0] + hb * frame[1]) / r
     normal /= np.linalg.norm(normal)
     on = q + r * (a * frame[0] + b * frame[1]) + h * d
-    nearest = int(np.argmin(np.linalg.norm(V - on, axis=1)))
-    ring = np.flatnonzero(np.any(mesh.faces == nearest, axis=1))  # as smooth_support's
-    rt = mesh.triangles[ring]
-    facet = float(np.linalg.norm(rt - np.roll(rt, -1, axis=1), axis=2).max())
-    turn = np.degrees(np.arccos(np.clip(mesh.face_normals[ring] @ normal, -1.0, 1.0)))
-    return SupportPoint(on, "smooth", facet, float(turn.max())), normal, gap
+    facet, facet_deg = _ring(mesh, int(np.argmin(np.linalg.norm(V - on, axis=1))), normal)
+    return SupportPoint(on, "smooth", facet, facet_deg), normal, gap
 
 
 def _feature(tied: int) -> str:
