@@ -1,11 +1,13 @@
 """The hand's first-contact checks (thesis §8.2): finger 0 closed on
-every sphere, cylinder and prism of every grasp, sampled and between; the finger's whole body
-closed on them too, its sector of the palm and the fingers' solids against each other."""
+every sphere, cylinder and prism of every grasp, sampled and between (the user's meshes:
+:mod:`shapecli.checks.hand_mesh`); the finger's whole body closed on them too, its sector
+of the palm and the fingers' solids against each other. Each object's verdict is a
+:class:`shapecli.checks.hand_object.HandObjectCheck`."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -13,9 +15,14 @@ from numpy.typing import NDArray
 from shapecli import tolerances as tol
 from shapecli.checks.body import body_first_touch
 from shapecli.checks.first_contact3d import first_touch_boxes, first_touch_spheres
-from shapecli.checks.first_contact_mesh import first_touch_meshes
+from shapecli.checks.hand_mesh import mesh_checks
+from shapecli.checks.hand_object import (
+    HandObjectCheck,
+    sector_overrun_deg,
+    sector_reason,
+    unreached,
+)
 from shapecli.geometry.polyline import angle_between
-from shapecli.geometry.se2 import apply
 from shapecli.geometry.se3 import rz
 from shapecli.targets.hand_frame import FINGER_AZIMUTHS, strip_name, strip_of
 from shapecli.targets.hand_objects import BoxObjects, MeshObjects
@@ -23,10 +30,8 @@ from shapecli.targets.hand_objects import BoxObjects, MeshObjects
 __all__ = [
     "HandSetting",
     "PatchFit",
-    "HandObjectCheck",
     "first_contact_checks",
     "patch_fit",
-    "summary_rows",
     "surface_fit_errors",
 ]
 
@@ -64,109 +69,6 @@ def surface_fit_errors(surface, strips) -> tuple[NDArray, NDArray]:
 
 
 @dataclass(frozen=True)
-class HandObjectCheck:
-    """One object's (a sphere, an upright or lying cylinder, a pinched prism) simulated first
-    contact on finger 0 against its plan."""
-
-    family: str
-    grasp: str
-    size: float  # a sphere's or a cylinder's radius, a prism's side
-    centre: NDArray[np.float64]
-    sampled: bool
-    t: float
-    point: NDArray[np.float64]
-    normal: NDArray[np.float64]
-    planned_point: NDArray[np.float64]
-    planned_normal: NDArray[np.float64]
-    normal_error_deg: float
-    through_centre_deg: float
-    point_error: float
-    ok: bool
-    reason: str
-    axis: NDArray[np.float64] | None = None
-    kind: str = ""  # "sphere", "cylinder" or "prism" (set from ``axis`` when empty)
-    extra: dict = field(default_factory=dict)
-
-    @property
-    def finger(self) -> int:
-        """The finger whose strip this object checks (0 unless the grasp has one per
-        finger)."""
-        return int(self.extra.get("finger", 0))
-
-    @property
-    def size_label(self) -> str:
-        """What :attr:`size` is, as reports name it: a prism's side, a mesh's scale, else
-        the radius."""
-        return {"prism": "side", "mesh": "scale"}.get(self.kind, "r")
-
-    def limit_shares(self, size: float) -> tuple[float, float, float]:
-        """Its normal error, off-geometry angle and point error, each over the check's
-        limit (NaN where it has none to measure): > 1 fails."""
-        normal = tol.FIRST_CONTACT_3D_NORMAL_DEG
-        # a mesh's facets widen its limits (:func:`_mesh_checks`)
-        facet, facet_deg = self.extra.get("facet", 0.0), self.extra.get("facet_deg", 0.0)
-        return (
-            self.normal_error_deg / (normal + facet_deg),
-            self.through_centre_deg / normal,
-            self.point_error / (tol.SURFACE_POSITION_REL * size + facet),
-        )
-
-    def to_dict(self) -> dict:
-        def f(x):
-            return float(x) if math.isfinite(x) else None
-
-        return {
-            "family": self.family,
-            "grasp": self.grasp,
-            "type": self.kind or ("sphere" if self.axis is None else "cylinder"),
-            **({} if self.axis is None or self.kind else {"axis": self.axis.tolist()}),
-            "center": self.centre.tolist(),
-            **(
-                {}
-                if self.kind == "mesh"
-                else {("side" if self.kind == "prism" else "radius"): self.size}
-            ),
-            **self.extra,
-            "sampled": self.sampled,
-            "ok": self.ok,
-            "t_deg": f(math.degrees(self.t)) if math.isfinite(self.t) else None,
-            "point": [f(x) for x in self.point],
-            "normal": [f(x) for x in self.normal],
-            "planned_point": self.planned_point.tolist(),
-            "planned_normal": self.planned_normal.tolist(),
-            "normal_error_deg": f(self.normal_error_deg),
-            "through_centre_deg": f(self.through_centre_deg),
-            "point_error": f(self.point_error),
-            "reason": self.reason,
-        }
-
-
-def summary_rows(checks: list[HandObjectCheck]) -> list[dict]:
-    """Per strip: objects checked, failures, worst errors (NaN-safe: a never-touched object
-    counts as failed and does not hide the others' errors)."""
-
-    def worst(values) -> float:
-        finite = [v for v in values if math.isfinite(v)]
-        return max(finite) if finite else math.nan
-
-    out = []
-    for fam in dict.fromkeys(c.family for c in checks):
-        mine = [c for c in checks if c.family == fam]
-        out.append(
-            {
-                "family": fam,
-                "grasp": mine[0].grasp,
-                "objects": len(mine),
-                "failed": sum(not c.ok for c in mine),
-                "max_normal_error_deg": worst(c.normal_error_deg for c in mine),
-                "max_through_centre_deg": worst(c.through_centre_deg for c in mine),
-                "max_point_error": worst(c.point_error for c in mine),
-            }
-        )
-    return out
-
-
-@dataclass(frozen=True)
 class PatchFit:
     """An explicit patch (:class:`shapecli.synth.spatial.PatchSolution`) and how the fitted
     surface holds it: worst normal (deg) and point errors over its grid."""
@@ -196,21 +98,6 @@ def patch_fit(surface, patch) -> PatchFit:
     return PatchFit(patch, float(normal.max()), float(np.abs(on[:, 0] - pts[:, 0]).max()))
 
 
-def _sector_overrun_deg(setting, verts: NDArray, t: float, side: float | None = None) -> float:
-    """How far (deg) finger 0's working surface (``verts`` (n, 3) at t = 0) at
-    configuration t reaches past its own sector of the palm (|azimuth| <= 180 deg /
-    fingers; with ``side`` +-1 only towards that side's neighbour): where it does, the
-    identical fingers beside it, turned by the same t, can collide with it (0: clear)."""
-
-    fingers = setting.fingers
-    if fingers == 1 or not math.isfinite(t):
-        return 0.0
-    X = apply(setting.mechanism.pose(t), verts)
-    azimuth = np.arctan2(X[:, 1], X[:, 0])
-    azimuth = np.abs(azimuth) if side is None else side * azimuth
-    return float(max(0.0, np.degrees(azimuth).max() - 180.0 / fingers))
-
-
 def first_contact_checks(setting, surface, body=None) -> list[HandObjectCheck]:
     """Finger 0 closed on every object of ``setting.objects`` (a :class:`HandSetting`).
 
@@ -232,7 +119,7 @@ def _fail_on_sector(check: HandObjectCheck) -> HandObjectCheck:
     if not check.ok or not overrun > 0.0:
         return check
     neighbour = "the other pinching finger" if check.kind == "prism" else "the fingers beside it"
-    return replace(check, ok=False, reason=_sector_reason(overrun, neighbour))
+    return replace(check, ok=False, reason=sector_reason(overrun, neighbour))
 
 
 def _finger_configurations(setting, checks: list[HandObjectCheck], k: int) -> list[float]:
@@ -340,7 +227,7 @@ def _surface_checks(setting, surface) -> list[HandObjectCheck]:
         if isinstance(obj, BoxObjects):
             continue
         if isinstance(obj, MeshObjects):
-            out += _mesh_checks(setting, surface, obj, sector_verts)
+            out += mesh_checks(setting, surface, obj, sector_verts)
             continue
         touch = first_touch_spheres(
             setting.mechanism,
@@ -361,8 +248,8 @@ def _surface_checks(setting, surface) -> list[HandObjectCheck]:
                 pe = float(np.linalg.norm(touch.point[i] - obj.planned_points[i]))
             else:
                 ne = tc = pe = math.nan
-            overrun = _sector_overrun_deg(setting, sector_verts, t)
-            reason = _unreached(
+            overrun = sector_overrun_deg(setting, sector_verts, t)
+            reason = unreached(
                 "sphere" if obj.axes is None else "cylinder", bool(touch.overlapping[i]), t
             )
             if not reason and (
@@ -398,88 +285,6 @@ def _surface_checks(setting, surface) -> list[HandObjectCheck]:
                 )
             )
     return out
-
-
-def _mesh_checks(setting, surface, obj: MeshObjects, sector_verts) -> list[HandObjectCheck]:
-    """Finger 0 closed on every instance of a user's mesh (each as the finger that makes
-    the strip sees it), its first touch on the facets against the plan. A faceted object
-    is first touched at a vertex, an edge or a face near the planned point of the smooth
-    surface it tessellates, not at it: the touch passes within the facets round the planned
-    point (``obj.facets``: their longest edge) beyond the surface's point limit, and the
-    finger's normal there within the facets' turn from the plan (``obj.facet_deg``) beyond
-    the normal limit."""
-    limit = tol.FIRST_CONTACT_3D_NORMAL_DEG
-    out = []
-    lifts = np.stack([np.zeros_like(obj.lifts), np.zeros_like(obj.lifts), obj.lifts], -1)
-    touches = first_touch_meshes(
-        setting.mechanism, surface, obj.mesh, obj.scales, lifts, grid_size=setting.grid
-    )
-    for i, touch in enumerate(touches):
-        t = float(touch.t)
-        if math.isfinite(t):
-            ne = math.degrees(float(angle_between(touch.normal, obj.planned_normals[i])))
-            pe = float(np.linalg.norm(touch.point - obj.planned_points[i]))
-        else:
-            ne = pe = math.nan
-        facet = float(obj.facets[i])
-        point_limit = tol.SURFACE_POSITION_REL * setting.size + facet
-        normal_limit = limit + obj.facet_deg
-        reason = _unreached("object", bool(touch.overlapping), t)
-        if not reason and (ne > normal_limit or pe > point_limit):
-            reason = (
-                f"first touched ({touch.feature}) {pe:.3g} from the planned point, normal "
-                f"{ne:.3g} deg off the plan (limits within its facets there: {point_limit:.3g} "
-                f"and {normal_limit:.3g} deg)"
-            )
-        out.append(
-            HandObjectCheck(
-                obj.family,
-                obj.grasp,
-                float(obj.scales[i]),
-                obj.centres[i],
-                bool(obj.sampled[i]),
-                t,
-                touch.point,
-                touch.normal,
-                obj.planned_points[i],
-                obj.planned_normals[i],
-                ne,
-                math.nan,
-                pe,
-                reason == "",
-                reason,
-                None,
-                "mesh",
-                {
-                    "finger": obj.finger,
-                    "sector_overrun_deg": _sector_overrun_deg(setting, sector_verts, t),
-                    "mesh": obj.label,
-                    "scale": float(obj.scales[i]),
-                    "lift": float(obj.lifts[i]),
-                    "feature": touch.feature or None,
-                    "facet": facet,
-                    "facet_deg": obj.facet_deg,
-                },
-            )
-        )
-    return out
-
-
-def _unreached(what: str, overlapping: bool, t: float) -> str:
-    """Why an object is not even reached ("" when it is): it overlaps the open finger, or
-    is never touched."""
-    if overlapping:
-        return f"the {what} already overlaps the open finger at t_min"
-    if not math.isfinite(t):
-        return f"the finger never touches the {what} within its travel"
-    return ""
-
-
-def _sector_reason(overrun: float, neighbour: str) -> str:
-    return (
-        f"closed on it, the finger reaches {overrun:.3g} deg past its sector of the palm: it "
-        f"would collide with {neighbour}"
-    )
 
 
 _FACES = ("+x", "-x", "+y", "-y", "+z", "-z")  # first_touch_boxes' face order, prism axes
@@ -528,7 +333,7 @@ def _pinch_checks(setting, surface, boxes, sector_verts) -> list[HandObjectCheck
             # the finger beside it at the same configuration is the other pinching finger
             # (finger 1's is on its +y side, finger 2's on its -y side)
             side = 1.0 if o.finger == 1 else -1.0
-            overrun = _sector_overrun_deg(setting, sector_verts, t, side)
+            overrun = sector_overrun_deg(setting, sector_verts, t, side)
             t0 = float(finger0.t[i])
             extra = {
                 "finger": o.finger,
@@ -543,7 +348,7 @@ def _pinch_checks(setting, surface, boxes, sector_verts) -> list[HandObjectCheck
                     else None
                 ),
             }
-            reason = _unreached("prism", bool(touch.overlapping[i]), t)
+            reason = unreached("prism", bool(touch.overlapping[i]), t)
             off = ne > limit or pe > tol.SURFACE_POSITION_REL * setting.size or not opp <= limit
             if not reason and off:
                 reason = (

@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 
 from shapecli.checks.grasp import summarize
-from shapecli.checks.hand import summary_rows
+from shapecli.checks.hand_object import summary_rows
 from shapecli.cli.common import angular_design
 from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_json, fail
 from shapecli.cli.root import EXIT_CHECK_FAILED, app

@@ -6,7 +6,7 @@ import math
 
 from shapecli import tolerances as tol
 from shapecli.checks.grasp import summarize
-from shapecli.checks.hand import summary_rows
+from shapecli.checks.hand_object import summary_rows
 from shapecli.design.planar import nanmax as _nanmax
 from shapecli.sim import gravity_held
 from shapecli.targets.hand_frame import strip_of

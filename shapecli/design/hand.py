@@ -17,10 +17,10 @@ from shapecli.checks.hand import (
     HandSetting,
     first_contact_checks,
     patch_fit,
-    summary_rows,
     surface_fit_errors,
 )
 from shapecli.checks.hand_hold import hand_holds, hold_summary
+from shapecli.checks.hand_object import summary_rows
 from shapecli.checks.hold_conditions import HoldConditions
 from shapecli.checks.margin import HandMargin, hand_margin
 from shapecli.design.file import SCHEMA

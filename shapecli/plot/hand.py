@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from shapecli import tolerances as tol
-from shapecli.checks.hand import HandObjectCheck
+from shapecli.checks.hand_object import HandObjectCheck
 from shapecli.design.file import DesignFile
 from shapecli.design.part import design_mechanism_of
 from shapecli.geometry.finger_solid import finger_solid, to_trimesh
