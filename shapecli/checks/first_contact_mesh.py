@@ -28,7 +28,7 @@ reaches zero. Two stages:
    where the surface bulges towards it (Newton on F's gradient against the face's slope,
    the face-on touch of ``first_touch_boxes``). A touch the faces cannot account for (the
    outline's rim against a face) is bisected on the grid points' containment instead and
-   reported as feature ``"grid"``.
+   reported as feature ``"grid"``. The features' gaps are :mod:`shapecli.checks.mesh_gaps`'.
 
 Everything is float64 and vectorised over the candidate features.
 """
@@ -43,13 +43,23 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
+from shapecli.checks.mesh_gaps import (
+    Candidates,
+    candidates,
+    feature_gaps,
+    grid_entry,
+    least,
+    least_gaps,
+    pose,
+    pruned,
+    to_finger,
+    x_gap,
+)
 from shapecli.checks.screen import first_entries, point_speed
 from shapecli.geometry.mesh import ObjectMesh
 from shapecli.geometry.se2 import apply
 
 __all__ = ["MeshTouch", "first_touch_mesh", "first_touch_meshes"]
-
-_NEWTON_STEPS = 8  # quadratic convergence from a face's middle or an edge's best sample
 
 # a face longer than this share of the solid's size (or twice the finger grid's spacing) is
 # screened by points on it as well as its corners
@@ -101,190 +111,6 @@ def _sampled_speed(mechanism, P: NDArray, ts: NDArray) -> float:
     X = np.einsum("kij,nj->kni", A[:, :3, :3], P[::16]) + A[:, None, :3, 3]
     step = np.linalg.norm(np.diff(X, axis=0), axis=2).max(axis=1) / np.abs(np.diff(ts))
     return 2.0 * float(step.max())
-
-
-def _pose(mechanism, t: float) -> NDArray[np.float64]:
-    return np.asarray(mechanism.pose(np.asarray(t, dtype=float)), dtype=float)
-
-
-def _to_finger(A: NDArray, x: NDArray) -> NDArray:
-    """Workspace points (n, 3) in the finger's frame at pose A: A^-1 x."""
-    return (x - A[:3, 3]) @ A[:3, :3]
-
-
-def _x_gap(surface, q: NDArray) -> NDArray:
-    """F(y, z) - x for points q (n, 3) in the finger's frame; +inf outside the outline."""
-    inside = surface.inside(q[:, 1], q[:, 2])
-    f = surface.point(q[:, 1], q[:, 2])[:, 0]
-    return np.where(inside, f - q[:, 0], np.inf)
-
-
-def _edge_gaps(surface, p0: NDArray, p1: NDArray, piece: float):
-    """The least x-gap along each segment p0 -> p1 (e, 3) and its parameter s in [0, 1].
-    Each segment is cut in pieces of at most ``piece`` (a long edge crossing the outline's
-    rim: its part inside found by one piece or another); on each piece the best of five
-    samples, then Newton on phi(s) = F(y(s), z(s)) - x(s) kept in the piece (where phi''
-    <= 0 the least is at an end, which the vertices or the neighbouring piece hold)."""
-    if not len(p0):
-        return np.zeros(0), np.zeros(0)
-    parts = np.maximum(np.ceil(np.linalg.norm(p1 - p0, axis=1) / piece), 1).astype(np.int64)
-    owner = np.repeat(np.arange(len(p0)), parts)
-    k = np.arange(parts.sum()) - np.repeat(np.cumsum(parts) - parts, parts)
-    lo, hi = k / parts[owner], (k + 1) / parts[owner]  # each piece's range of s
-    a, d = p0[owner], (p1 - p0)[owner]
-    s_try = lo[:, None] + (hi - lo)[:, None] * np.linspace(0.0, 1.0, 7)[None, 1:-1]
-    q = a[:, None, :] + s_try[:, :, None] * d[:, None, :]
-    g = _x_gap(surface, q.reshape(-1, 3)).reshape(len(a), -1)
-    s = s_try[np.arange(len(a)), np.argmin(g, axis=1)]
-    for _ in range(_NEWTON_STEPS):
-        y, z = a[:, 1] + s * d[:, 1], a[:, 2] + s * d[:, 2]
-        _, fy, fz, fyy, fyz, fzz = surface.jet(y, z)
-        g1 = fy * d[:, 1] + fz * d[:, 2] - d[:, 0]
-        g2 = fyy * d[:, 1] ** 2 + 2.0 * fyz * d[:, 1] * d[:, 2] + fzz * d[:, 2] ** 2
-        step = np.where(g2 > 0, g1 / np.where(g2 > 0, g2, 1.0), 0.0)
-        s, last = np.clip(s - step, lo, hi), s
-        if np.array_equal(s, last):  # a fixed point: the steps left would repeat it
-            break
-    g = _x_gap(surface, a + s[:, None] * d)
-    # each segment's least over its pieces (the first of equal ones)
-    order = np.lexsort((g, owner))
-    first = order[np.searchsorted(owner[order], np.arange(len(p0)))]
-    return g[first], s[first]
-
-
-def _face_gaps(surface, tri: NDArray):
-    """The least x-gap over each face's inside (f, 3, 3) where F bulges towards it: F's
-    gradient equal to the face's slope (x = a + b y + c z), by Newton from the face's
-    middle; +inf where F's Hessian there is not positive definite, the point leaves the
-    face's (y, z) footprint or the outline (its least is then on an edge). Also the (y, z)
-    found."""
-    if not len(tri):
-        return np.zeros(0), np.zeros((0, 2))
-    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
-    n = np.cross(b - a, c - a)
-    facing = n[:, 0] > 0  # only a face looking towards +x (at the sheet) is met face-on
-    nx = np.where(facing, n[:, 0], 1.0)
-    slope_y, slope_z = -n[:, 1] / nx, -n[:, 2] / nx
-    yz = (a[:, 1:] + b[:, 1:] + c[:, 1:]) / 3.0
-    for _ in range(_NEWTON_STEPS):
-        _, fy, fz, fyy, fyz, fzz = surface.jet(yz[:, 0], yz[:, 1])
-        gy, gz = fy - slope_y, fz - slope_z
-        det = fyy * fzz - fyz * fyz
-        ok = (det > 0) & (fyy > 0)
-        det = np.where(ok, det, 1.0)
-        yz, last = (
-            (
-                yz
-                - np.where(
-                    ok[:, None], np.stack([fzz * gy - fyz * gz, fyy * gz - fyz * gy], -1), 0.0
-                )
-                / det[:, None]
-            ),
-            yz,
-        )
-        if np.array_equal(yz, last):  # a fixed point: the steps left would repeat it
-            break
-    _, fy, fz, fyy, fyz, fzz = surface.jet(yz[:, 0], yz[:, 1])
-    converged = np.hypot(fy - slope_y, fz - slope_z) <= 1e-9 * (1.0 + np.hypot(slope_y, slope_z))
-    ok = facing & converged & (fyy * fzz - fyz * fyz > 0) & (fyy > 0)
-    ok &= _in_footprint(tri[:, :, 1:], yz)
-    x_plane = a[:, 0] + slope_y * (yz[:, 0] - a[:, 1]) + slope_z * (yz[:, 1] - a[:, 2])
-    q = np.stack([x_plane, yz[:, 0], yz[:, 1]], -1)
-    return np.where(ok, _x_gap(surface, q), np.inf), yz
-
-
-def _in_footprint(tri2: NDArray, p: NDArray) -> NDArray[np.bool_]:
-    """Whether each point p (f, 2) lies in its triangle's (y, z) footprint (f, 3, 2)."""
-    a, b, c = tri2[:, 0], tri2[:, 1], tri2[:, 2]
-
-    def cross(u, v, w):
-        return (v[:, 0] - u[:, 0]) * (w[:, 1] - u[:, 1]) - (v[:, 1] - u[:, 1]) * (w[:, 0] - u[:, 0])
-
-    s0, s1, s2 = cross(a, b, p), cross(b, c, p), cross(c, a, p)
-    return ((s0 >= 0) & (s1 >= 0) & (s2 >= 0)) | ((s0 <= 0) & (s1 <= 0) & (s2 <= 0))
-
-
-@dataclass(frozen=True)
-class _Candidates:
-    """The features near the sheet at the bracket's end, whose x-gaps the bisection
-    follows: vertices, edges (pairs of vertex indices), faces; and the grid points near the
-    solid, whose containment is the fallback."""
-
-    verts: NDArray[np.int64]
-    edges: NDArray[np.int64]
-    edge_ids: NDArray[np.int64]  # a * n + b for the edge (a, b), a < b
-    faces: NDArray[np.int64]
-    grid_points: NDArray[np.int64]
-
-
-def _feature_gaps(mechanism, surface, mesh: _Solid, cand: _Candidates, t: float, piece):
-    """The x-gaps at t of the candidate vertices, edges and faces: each kind's (gaps, the
-    (y, z) of its least)."""
-    A = _pose(mechanism, t)
-    V = mesh.vertices
-    q = _to_finger(A, V[cand.verts])
-    out = {"vertex": (_x_gap(surface, q), q[:, 1:])}
-    p0, p1 = _to_finger(A, V[cand.edges[:, 0]]), _to_finger(A, V[cand.edges[:, 1]])
-    g, s = _edge_gaps(surface, p0, p1, piece)
-    out["edge"] = (g, (p0 + s[:, None] * (p1 - p0))[:, 1:])
-    tri = _to_finger(A, V[mesh.faces[cand.faces]].reshape(-1, 3)).reshape(-1, 3, 3)
-    out["face"] = _face_gaps(surface, tri)
-    return out
-
-
-def _least(cand: _Candidates, gaps: dict):
-    """The least of the features' gaps: (gap, feature, index, (y, z))."""
-    best = (math.inf, "", -1, np.full(2, np.nan))
-    ids = {"vertex": cand.verts, "edge": cand.edge_ids, "face": cand.faces}
-    for kind, (g, yz) in gaps.items():
-        if g.size:
-            k = int(np.argmin(g))
-            if g[k] < best[0]:
-                best = (float(g[k]), kind, int(ids[kind][k]), yz[k])
-    return best
-
-
-def _pruned(cand: _Candidates, gaps: dict, bound: float) -> _Candidates:
-    """The candidates whose gap may still reach zero within the bracket: those at most
-    ``bound`` (the gaps' greatest rate times the bracket's width)."""
-    keep = {kind: g <= bound for kind, (g, _) in gaps.items()}
-    return _Candidates(
-        cand.verts[keep["vertex"]],
-        cand.edges[keep["edge"]],
-        cand.edge_ids[keep["edge"]],
-        cand.faces[keep["face"]],
-        cand.grid_points,
-    )
-
-
-def _least_gaps(mechanism, surface, mesh, cand: _Candidates, gaps_b: dict, t, bound, h):
-    """The candidates and their x-gaps at t (a bracket's open end) for their least
-    (:func:`_least`): those whose gaps at the other end ``gaps_b`` are at most ``bound`` (the gaps'
-    greatest rate times the bracket's width) when their least is below every other's
-    gap at b less the bound (what those can have fallen to): the same least as from all
-    of them at a fraction of the cost (the bisection's first probe, on every feature near
-    the sheet). Else all of them. Only the least is meant: the others are left out."""
-    kept = _pruned(cand, gaps_b, bound)
-    floor = min(
-        (float(np.min(g[g > bound])) - bound for g, _ in gaps_b.values() if np.any(g > bound)),
-        default=math.inf,
-    )
-    gaps = _feature_gaps(mechanism, surface, mesh, kept, t, 2.0 * h)
-    if _least(kept, gaps)[0] < floor:
-        return kept, gaps
-    return cand, _feature_gaps(mechanism, surface, mesh, cand, t, 2.0 * h)
-
-
-def _grid_entry(mechanism, mesh: _Solid, cand: _Candidates, grid_f, t: float):
-    """The grid fallback at t: (-1, "grid", grid point, (y, z)) for the first candidate
-    grid point inside the solid; None if none is."""
-    if not cand.grid_points.size:
-        return None
-    inside = mesh.contains(apply(_pose(mechanism, t), grid_f[cand.grid_points]))
-    if not inside.any():
-        return None
-    k = int(cand.grid_points[int(np.flatnonzero(inside)[0])])
-    return (-1.0, "grid", k, grid_f[k, 1:])
 
 
 @dataclass(frozen=True)
@@ -460,8 +286,8 @@ def _first_touch(mechanism, surface, finger: _Finger, mesh: _Solid) -> MeshTouch
         sheet) and a lower bound of the clearance: the solid's bounding ball against the
         grid first, then the coarse grid's points in that ball against its vertices,
         then the fine grid's."""
-        A = _pose(mechanism, t)
-        c = _to_finger(A, centre[None])[0]
+        A = pose(mechanism, t)
+        c = to_finger(A, centre[None])[0]
         lb = float(grid_tree.query(c)[0]) - h - bound_radius
         if lb > 0:
             return False, lb
@@ -495,7 +321,7 @@ def _first_touch(mechanism, surface, finger: _Finger, mesh: _Solid) -> MeshTouch
             # the solid's samples (vertices, points on its long faces) near the sheet
             near = mesh.near_samples(Q[sheet], depth)
             if near.size:
-                inside = bool((_x_gap(surface, _to_finger(A, samples[near])) <= 0).any())
+                inside = bool((x_gap(surface, to_finger(A, samples[near])) <= 0).any())
         return inside, clearance
 
     overlapping = screen(ts[0], every=True)[0]
@@ -511,32 +337,32 @@ def _first_touch(mechanism, surface, finger: _Finger, mesh: _Solid) -> MeshTouch
     j = int(first[0])
     if j < 0:
         return MeshTouch(math.nan, nan3, nan3, np.full(2, np.nan), "", -1, False)
-    cand = _candidates(mechanism, mesh, P, ts[j], e_max + depth, grid_tree)
+    cand = candidates(mechanism, mesh, P, ts[j], e_max + depth, grid_tree)
 
-    def gap(t: float, cand: _Candidates, gaps: dict | None = None):
+    def gap(t: float, cand: Candidates, gaps: dict | None = None):
         if gaps is None:
-            gaps = _feature_gaps(mechanism, surface, mesh, cand, t, 2.0 * h)
-        best = _least(cand, gaps)
+            gaps = feature_gaps(mechanism, surface, mesh, cand, t, 2.0 * h)
+        best = least(cand, gaps)
         if best[0] > 0:
-            best = _grid_entry(mechanism, mesh, cand, P, t) or best
+            best = grid_entry(mechanism, mesh, cand, P, t) or best
         return best, gaps
 
     a, b = ts[max(j - 1, 0)], ts[j]
-    gaps_b = _feature_gaps(mechanism, surface, mesh, cand, b, 2.0 * h)
-    ga, _ = gap(a, *_least_gaps(mechanism, surface, mesh, cand, gaps_b, a, rate * (b - a), h))
+    gaps_b = feature_gaps(mechanism, surface, mesh, cand, b, 2.0 * h)
+    ga, _ = gap(a, *least_gaps(mechanism, surface, mesh, cand, gaps_b, a, rate * (b - a), h))
     while ga[0] <= 0 and a > lo:  # the smooth surface bulges past its grid points
         b, a, gaps_b = a, max(a - step, lo), None
         ga, _ = gap(a, cand)
     if ga[0] <= 0:
         return MeshTouch(math.nan, nan3, nan3, np.full(2, np.nan), "", -1, True)
     if cand.grid_points.size:  # the fallback needs only the grid points in it at b
-        inside = mesh.contains(apply(_pose(mechanism, b), P[cand.grid_points]))
+        inside = mesh.contains(apply(pose(mechanism, b), P[cand.grid_points]))
         cand = replace(cand, grid_points=cand.grid_points[inside])
     gb, gaps = gap(b, cand, gaps_b)
     if gb[0] > 0:  # the features and the grid fallback both open at the screen's entry
         gb = (-1.0, "grid", -1, np.full(2, np.nan))
     else:
-        cand = _pruned(cand, gaps, rate * (b - a))
+        cand = pruned(cand, gaps, rate * (b - a))
     width = tol.FIRST_CONTACT_TOL_REL * (hi - lo)
     fa, fb, run = ga[0], gb[0], 0  # run: how many probes in a row kept a (< 0) or b (> 0)
     while b - a > width:
@@ -557,7 +383,7 @@ def _first_touch(mechanism, surface, finger: _Finger, mesh: _Solid) -> MeshTouch
             run = run - 1 if run < 0 else -1
             fb = 0.5 * fb if run == -2 else fb
         run = 0 if abs(run) > 3 else run
-        cand = _pruned(cand, gaps, rate * (b - a))
+        cand = pruned(cand, gaps, rate * (b - a))
     t = 0.5 * (a + b)
     g, _ = gap(t, cand)
     if g[0] > 0:  # the middle still open: the touching end's feature
@@ -566,34 +392,7 @@ def _first_touch(mechanism, surface, finger: _Finger, mesh: _Solid) -> MeshTouch
     if feature == "edge":  # its key: the row of ObjectMesh.edges
         n = len(mesh.vertices)
         index = mesh.edge_index(index // n, index % n)
-    A = _pose(mechanism, t)
+    A = pose(mechanism, t)
     point = apply(A, surface.point(yz[0], yz[1])) if np.all(np.isfinite(yz)) else nan3
     normal = A[:3, :3] @ surface.normal(yz[0], yz[1]) if np.all(np.isfinite(yz)) else nan3
     return MeshTouch(float(t), point, normal, np.asarray(yz, dtype=float), feature, index, False)
-
-
-def _candidates(mechanism, mesh: _Solid, P, t: float, radius: float, grid_tree):
-    """The features near the sheet at t: the faces with a vertex or a sample within
-    ``radius`` of a grid point of the surface, their edges and vertices; the grid points
-    within it of a sample."""
-    A = _pose(mechanism, t)
-    Q = apply(A, P)
-    lo, hi = mesh.bounds
-    grid_points = np.flatnonzero(np.all((Q >= lo - radius) & (Q <= hi + radius), axis=1))
-    grid_points = grid_points[np.isfinite(mesh.nearest(Q[grid_points], radius))]
-    S = _to_finger(A, mesh.samples)
-    near = np.all((S >= P.min(axis=0) - radius) & (S <= P.max(axis=0) + radius), axis=1)
-    rows = np.flatnonzero(near)
-    ds, _ = grid_tree.query(S[rows], distance_upper_bound=radius)
-    near[rows[~np.isfinite(ds)]] = False
-    nv = len(mesh.vertices)
-    mask = near[:nv]
-    faces = np.flatnonzero(mask[mesh.faces].any(axis=1))
-    faces = np.union1d(faces, mesh.owners[nv:][near[nv:]])
-    # the faces' edges, each once, by the key a * n + b of its vertices a < b (an edge's
-    # row in ObjectMesh.edges is looked up only for the one that touches)
-    e = np.sort(mesh.faces[faces][:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    keys = np.unique(e[:, 0] * nv + e[:, 1])
-    edges = np.stack([keys // nv, keys % nv], -1)
-    verts = np.unique(mesh.faces[faces].ravel())
-    return _Candidates(verts, edges, keys, faces, grid_points)
