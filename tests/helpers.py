@@ -325,3 +325,28 @@ def mesh_hand_design(folder: Path, name: str, grasp: dict, mesh=None) -> dict:
     path = folder / f"{name}.yaml"
     path.write_text(yaml.safe_dump(task, sort_keys=False))
     return run(load_task(path), Options(export=False)).design_dict
+
+
+def synth_outline_task(runner, tmp_path, source: dict):
+    """``synth`` of a two-finger gripper on one outline target whose object is ``source``
+    (e.g. ``{"svg": "e.svg", "id": "egg"}``, a path relative to ``tmp_path``), written to
+    ``tmp_path/task.yaml``, its output to ``tmp_path/out``: the CLI's result."""
+    from shapecli.cli import app
+
+    task = {
+        "name": "t",
+        "mechanism": {"type": "revolute", "center": [40, -15], "travel_deg": [-20, 90]},
+        "targets": [
+            {
+                "type": "outline",
+                "name": "o",
+                "object": source,
+                "scale": [1, 2],
+                "contact": {"support_deg": 30},
+            }
+        ],
+        "gripper": {"fingers": 2, "axis_x": 0, "palm": {"height": 0, "thickness": 6}},
+    }
+    path = tmp_path / "task.yaml"
+    path.write_text(yaml.safe_dump(task, sort_keys=False))
+    return runner.invoke(app, ["synth", str(path), "--out", str(tmp_path / "out")])

@@ -15,9 +15,9 @@ import shapely
 from ezdxf.math import ConstructionEllipse
 
 from shapecli import tolerances as tol
-from shapecli.cli import app
 from shapecli.config.outline_files import OutlineFileError, read_dxf
 from shapecli.geometry.polygon import signed_area
+from tests.helpers import synth_outline_task
 
 
 def drawing(path, add, insunits: int = 4):
@@ -257,26 +257,8 @@ def test_degenerate_entities_name_the_file_the_entity_and_the_reason(tmp_path, c
 
 
 def test_the_cli_refuses_a_degenerate_entity_with_exit_2(runner, tmp_path):
-    import yaml
-
     drawing(tmp_path / "flat.dxf", BAD["flat ellipse"][0])
-    task = {
-        "name": "t",
-        "mechanism": {"type": "revolute", "center": [40, -15], "travel_deg": [-20, 90]},
-        "targets": [
-            {
-                "type": "outline",
-                "name": "o",
-                "object": {"dxf": "flat.dxf", "layer": "OUTLINE"},
-                "scale": [1, 2],
-                "contact": {"support_deg": 30},
-            }
-        ],
-        "gripper": {"fingers": 2, "axis_x": 0, "palm": {"height": 0, "thickness": 6}},
-    }
-    path = tmp_path / "task.yaml"
-    path.write_text(yaml.safe_dump(task, sort_keys=False))
-    result = runner.invoke(app, ["synth", str(path), "--out", str(tmp_path / "out")])
+    result = synth_outline_task(runner, tmp_path, {"dxf": "flat.dxf", "layer": "OUTLINE"})
     assert result.exit_code == 2, result.output
     assert "flat.dxf: layer 'OUTLINE', ELLIPSE #" in result.output
     assert "degenerate ellipse" in result.output and not (tmp_path / "out").exists()

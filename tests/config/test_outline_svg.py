@@ -17,10 +17,10 @@ import shapely
 from PIL import Image
 
 from shapecli import tolerances as tol
-from shapecli.cli import app
 from shapecli.config.outline_files import OutlineFileError
 from shapecli.config.outline_svg import read_svg
 from shapecli.geometry.polygon import signed_area
+from tests.helpers import synth_outline_task
 
 SIZE = 'width="40mm" height="40mm" viewBox="0 0 40 40"'
 
@@ -345,26 +345,8 @@ def test_a_bad_viewbox_is_refused(tmp_path, size, element, reason):
 
 
 def test_the_cli_refuses_a_zero_radius_ellipse_with_exit_2(runner, tmp_path):
-    import yaml
-
     (tmp_path / "e.svg").write_text(svg_text('<ellipse id="egg" cx="5" cy="5" rx="4" ry="0"/>'))
-    task = {
-        "name": "t",
-        "mechanism": {"type": "revolute", "center": [40, -15], "travel_deg": [-20, 90]},
-        "targets": [
-            {
-                "type": "outline",
-                "name": "o",
-                "object": {"svg": "e.svg", "id": "egg"},
-                "scale": [1, 2],
-                "contact": {"support_deg": 30},
-            }
-        ],
-        "gripper": {"fingers": 2, "axis_x": 0, "palm": {"height": 0, "thickness": 6}},
-    }
-    path = tmp_path / "task.yaml"
-    path.write_text(yaml.safe_dump(task, sort_keys=False))
-    result = runner.invoke(app, ["synth", str(path), "--out", str(tmp_path / "out")])
+    result = synth_outline_task(runner, tmp_path, {"svg": "e.svg", "id": "egg"})
     assert result.exit_code == 2, result.output
     assert "e.svg: <ellipse id='egg'>: rx 4, ry 0: a zero-radius ellipse" in result.output
     assert not (tmp_path / "out").exists()
