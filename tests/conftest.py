@@ -191,7 +191,7 @@ def mesh_hands(tmp_path_factory):
     r = 0.75 to 1.5 in), ``ico`` (the same as an icosphere mesh of 5120 faces, its
     vertices on the sphere, a 3-fold axis along z: one strip for the three fingers) or
     ``peanut`` (two balls' union, not convex, scale 0.8 to 1.2)."""
-    from tests.helpers import mesh_hand_design, peanut_mesh
+    from tests.helpers import mesh_hand_design, peanut_mesh, upright_icosphere
 
     folder = tmp_path_factory.mktemp("mesh_hands")
     made: dict = {}
@@ -202,11 +202,7 @@ def mesh_hands(tmp_path_factory):
         if name == "sphere":
             grasp, mesh = {"type": "circular_enveloping", "radius": [0.75, 1.5]}, None
         elif name == "ico":
-            import trimesh
-
-            ico = trimesh.creation.icosphere(subdivisions=4)
-            face = trimesh.creation.icosahedron().triangles_center[0]  # a 3-fold axis
-            ico.apply_transform(trimesh.geometry.align_vectors(face, [0.0, 0.0, 1.0]))
+            ico = upright_icosphere(4, face_to=(0.0, 0.0, 1.0))
             grasp = {"type": "mesh", "object": {"mesh": "ico.stl"}, "scale": [0.75, 1.5]}
             mesh = (ico.vertices, ico.faces)
         else:

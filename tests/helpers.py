@@ -350,3 +350,15 @@ def synth_outline_task(runner, tmp_path, source: dict):
     path = tmp_path / "task.yaml"
     path.write_text(yaml.safe_dump(task, sort_keys=False))
     return runner.invoke(app, ["synth", str(path), "--out", str(tmp_path / "out")])
+
+
+def upright_icosphere(subdivisions: int = 4, radius: float = 1.0, face_to=(0.0, 0.0, -1.0)):
+    """A trimesh icosphere turned so that a 3-fold axis (an icosahedron face's centre) points
+    along ``face_to`` (z either way): the hand's 120 deg turn about z leaves it unchanged."""
+    import trimesh
+
+    s = trimesh.creation.icosphere(subdivisions=subdivisions, radius=radius)
+    t = trimesh.Trimesh(np.array(s.vertices), np.array(s.faces))
+    c = trimesh.creation.icosahedron().triangles_center[0]
+    t.apply_transform(trimesh.geometry.align_vectors(c / np.linalg.norm(c), face_to))
+    return t

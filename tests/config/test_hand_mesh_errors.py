@@ -7,13 +7,14 @@ import trimesh
 import yaml
 
 from shapecli.cli import app
-from tests.targets.test_hand_mesh import HAND, MECHANISM
+from tests.helpers import ENVELOPING_HAND
 
 
 def _task(tmp_path, **grasp):
     g = {"type": "mesh", "name": "part", "object": {"mesh": "part.stl", "units": "mm"}}
     g.update({"scale": [0.75, 1.5], "samples": 10, "start_deg": 0}, **grasp)
-    data = {"name": "m", "units": "in", "mechanism": MECHANISM, "hand": {**HAND, "grasps": [g]}}
+    hand = {**ENVELOPING_HAND["hand"], "grasps": [g]}
+    data = {"name": "m", **ENVELOPING_HAND, "hand": hand}
     path = tmp_path / "task.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     return path

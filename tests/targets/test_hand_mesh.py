@@ -12,20 +12,7 @@ import yaml
 from shapecli.config import load_task
 from shapecli.targets.hand_grasps import enveloping_spheres
 from shapecli.targets.hand_objects import MeshObjects
-
-HAND = {
-    "palm_radius": 2,
-    "fingers": 3,
-    "outline": {"width": 0.8, "tip_width": 0.4, "taper_z": [1.3, 1.6], "z": [0.3, "auto"]},
-    "surface": {"intervals": [4, 320], "smoothing": 1e-7, "crown_radius": 0.173},
-    "part": {"thickness": 0.2, "hub_radius": 0.2, "palm_thickness": 0.25},
-}
-MECHANISM = {
-    "type": "revolute3d",
-    "point": [2, 0, -0.5],
-    "axis": [0, -1, 0],
-    "travel_deg": [-60, 90],
-}
+from tests.helpers import ENVELOPING_HAND, upright_icosphere
 
 
 def mesh_task(tmp_path, mesh: trimesh.Trimesh, **grasp):
@@ -35,20 +22,16 @@ def mesh_task(tmp_path, mesh: trimesh.Trimesh, **grasp):
     g.update({"scale": [0.75, 1.5], "samples": 10, "start_deg": 0}, **grasp)
     if "points" not in grasp:
         g.setdefault("elevation_deg", 20)
-    data = {"name": "m", "units": "in", "mechanism": MECHANISM, "hand": {**HAND, "grasps": [g]}}
+    hand = {**ENVELOPING_HAND["hand"], "grasps": [g]}
+    data = {"name": "m", **ENVELOPING_HAND, "hand": hand}
     path = tmp_path / "task.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     return load_task(str(path))
 
 
 def _sphere_stl(radius_mm: float):
-    """An icosphere of subdivision 4 turned so that a 3-fold axis (a face's centre) is z:
-    the hand's 120 deg turn leaves it unchanged."""
-    s = trimesh.creation.icosphere(subdivisions=4, radius=radius_mm)
-    t = trimesh.Trimesh(np.array(s.vertices), np.array(s.faces))
-    c = trimesh.creation.icosahedron().triangles_center[0]
-    t.apply_transform(trimesh.geometry.align_vectors(c / np.linalg.norm(c), [0, 0, -1]))
-    return t
+    """An icosphere of subdivision 4 the hand's 120 deg turn leaves unchanged."""
+    return upright_icosphere(4, radius_mm)
 
 
 def test_a_tessellated_sphere_plans_the_spheres_contacts(tmp_path):
