@@ -100,6 +100,8 @@ class SearchResult:
     history: list[float] = field(default_factory=list)
     stopped: str = ""
     seconds: float = 0.0
+    # where nothing passed: candidates past the ranges' ends (shapecli.app.search_probe)
+    beyond: list = field(default_factory=list)
 
     def ranked(self) -> list[Evaluation]:
         """Distinct candidates, best objective first (ties: the earlier)."""
@@ -348,10 +350,17 @@ def _never_called(x):  # the mapper screens; differential_evolution needs a func
 
 
 def search_section(
-    space, result: SearchResult, chosen, seed: int, verified: int, budget: int | None = None
+    space,
+    result: SearchResult,
+    chosen,
+    seed: int,
+    verified: int,
+    budget: int | None = None,
+    passed: bool = True,
 ) -> dict:
-    """design.json's ``search`` section: the free parameters with their chosen values, the
-    evaluations, the best objective per generation, time and seed."""
+    """design.json's ``search`` section: the free parameters with their chosen values
+    (``at_end`` where one presses against its range; ``passed``: whether the chosen design
+    passed), the evaluations, the best objective per generation, time and seed."""
     best = result.best
     stages = getattr(result, "stages", None)
     method = (
@@ -365,7 +374,7 @@ def search_section(
         "method": method,
         "seed": seed,
         "budget": budget,
-        "parameters": [p.to_dict(v) for p, v in zip(space.parameters, chosen, strict=True)],
+        "parameters": [p.to_dict(v, passed) for p, v in zip(space.parameters, chosen, strict=True)],
         "evaluations": result.screened,
         "verified": verified,
         "stopped": result.stopped,
@@ -374,6 +383,7 @@ def search_section(
         "best_screened": None if best is None else best.to_dict(),
         "passing_screened": sum(e.passed for e in result.evaluations),
         "screen_s": _spread(result.screen_seconds),
+        **({"beyond_ranges": [p.to_dict() for p in result.beyond]} if result.beyond else {}),
         **extra,
     }
 

@@ -7,7 +7,6 @@ import sys
 
 import typer
 
-from shapecli import tolerances as tol
 from shapecli.app.pipeline import Options, run
 from shapecli.app.search import (
     UNMADE,
@@ -16,6 +15,7 @@ from shapecli.app.search import (
     run_search,
     search_section,
 )
+from shapecli.app.search_probe import probe_beyond
 from shapecli.app.staged import grasp_stages, run_staged_search
 from shapecli.cli.options import fail
 from shapecli.cli.root import EXIT_CHECK_FAILED
@@ -85,6 +85,10 @@ def search_and_verify(space, options: Options, seed, budget, time_limit, jobs, s
                     time_limit=time_limit,
                     on_batch=progress,
                 )
+            ranked = result.ranked()
+            best = ranked[0] if ranked else None
+            if best is not None and not best.passed and best.objective < UNMADE:
+                result.beyond = probe_beyond(space, best.values, evaluate)
     except SchedulerError as e:
         raise fail(str(e)) from None
     finally:
@@ -124,7 +128,8 @@ def search_and_verify(space, options: Options, seed, budget, time_limit, jobs, s
 def record(space, outcome, task, values, result, seed: int, verified: int, budget: int) -> None:
     """Put the search's section into design.json and the resolved task file beside it."""
     design_dict = outcome.design_dict
-    design_dict["search"] = search_section(space, result, values, seed, verified, budget)
+    passed = outcome.design.passed
+    design_dict["search"] = search_section(space, result, values, seed, verified, budget, passed)
     outcome.files["design.json"] = outcome.design.to_json(design_dict).encode()
     header = (
         f"# {space.source} with the values chosen by `shapecli synth --seed {seed} --budget "
@@ -165,7 +170,8 @@ def search_lines(space, values, result, verified: int, passed: bool) -> list[str
         lines.append(f"    then all grasps together: {len(result.evaluations)} candidates")
     for p, v in zip(space.parameters, values, strict=True):
         lines.append(
-            f"    {p.name} = {v:.6g}  (searched {p.lo:g} .. {p.hi:g}, line {p.line}{_at_end(p, v)})"
+            f"    {p.name} = {v:.6g}  (searched {p.lo:g} .. {p.hi:g}, line {p.line}"
+            f"{_at_end(p, v, passed)})"
         )
     if not passed:
         best = result.best
@@ -177,17 +183,49 @@ def search_lines(space, values, result, verified: int, passed: bool) -> list[str
         else:
             why = "; ".join(best.failures) if best is not None else "none screened"
             lines.append(f"    no candidate in the ranges passes; the best fails: {why}")
+        lines += _where_to_look(result.beyond, best)
     return lines
 
 
-def _at_end(parameter, value: float) -> str:
-    """A note where the chosen value presses against an end of its range (within
-    ``SEARCH_AT_END_REL`` of the span): the range, not the objective, stopped it there."""
-    near = tol.SEARCH_AT_END_REL * (parameter.hi - parameter.lo)
-    for end, name in ((parameter.lo, "lower"), (parameter.hi, "upper")):
-        if abs(value - end) <= near:
-            return f"; at its {name} end: the range stopped the search, a wider one may do better"
-    return ""
+def _where_to_look(probes, best) -> list[str]:
+    """The probes past the ranges' ends (:mod:`shapecli.app.search_probe`): the values
+    that pass the screen, else those that come nearer passing than the best did."""
+    if not probes:
+        return []
+    head = "    where to look (each value screened past its range, the others at the best's):"
+    passing = [p for p in probes if p.passed]
+    if passing:
+        ends: dict = {}
+        for p in passing:  # the nearest passing value past each end
+            ends.setdefault(p.parameter, {}).setdefault(p.end, p.value)
+        return [head] + [
+            f"      {name} passes the screen "
+            + " and ".join(f"past its {end} end at {v:.6g}" for end, v in found.items())
+            + ": widen its range and search again"
+            for name, found in ends.items()
+        ]
+    nearer = [p for p in probes if best is not None and p.objective < best.objective]
+    if nearer:
+        p = min(nearer, key=lambda p: p.objective)
+        return [
+            head,
+            f"      none passes; {p.parameter} = {p.value:.6g} (past its {p.end} end) comes "
+            f"nearest (objective {p.objective:.4g}, the best's {best.objective:.4g}): widen "
+            "that range first",
+        ]
+    return [head, "      none passes or comes nearer: the ranges are not what stops it"]
+
+
+def _at_end(parameter, value: float, passed: bool = True) -> str:
+    """A note where the chosen value presses against an end of its range
+    (:meth:`~shapecli.config.search.FreeParameter.end_pressed`): the range, not the
+    objective, stopped it there."""
+    end = parameter.end_pressed(value, passed)
+    if end is None:
+        return ""
+    if passed:
+        return f"; at its {end} end: the range stopped the search, a wider one may do better"
+    return f"; near its {end} end: nothing passed inside the range, it may pass past it"
 
 
 def _searches(stage: dict) -> str:

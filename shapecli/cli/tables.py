@@ -97,6 +97,7 @@ def summary(task, design) -> str:
             f"  bridge {b.name}: G2, length {b.length:.4g} {units}, "
             f"bending int k^2 ds {b.bending:.3g} /{units} ({how})"
         )
+    lines += _cone_lines(design.targets)
     if design.first_contact:
         lines += ["", *first_contact_table(design.first_contact, units, angular=design.angular)]
     if design.part_clearance:
@@ -408,6 +409,16 @@ def hold_lines(holds) -> list[str]:
         "  holding (thesis §9.2: friction cones, one motor's torque shared by the fingers, "
         "the palm; the physics check's loads):",
     )
+
+
+def _cone_lines(targets) -> list[str]:
+    """Where each contact given as a cone (thesis §9.2) put its normal in it."""
+    return [
+        f"  contact cone {t.name}: normal turned {t.cone['normal_offset_deg']:.4g} deg from "
+        f"the stated one, within +-{t.cone['half_angle_deg']:.4g} deg"
+        for t in targets
+        if getattr(t, "cone", None)
+    ]
 
 
 def planar_hold_lines(holds) -> list[str]:

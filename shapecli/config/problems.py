@@ -10,6 +10,7 @@ from shapecli.config.hand import (
 )
 from shapecli.config.models import ANGULAR_MECHANISMS, TaskModel
 from shapecli.config.outline import outline_problems
+from shapecli.targets.cone import cone_deg
 
 __all__ = ["points_size", "semantic_problems", "spatial_problems", "target_problems"]
 
@@ -235,6 +236,8 @@ def target_problems(model: TaskModel) -> list[tuple[tuple, str]]:
                         f"a {mech.type} mechanism's configuration is {what}; use {start_key}",
                     )
                 )
+        if target.type in CONE_TARGETS:
+            problems += _cone_problems(target, where)
         if target.type == "disk_scale":
             span(where + ("radius",), target.radius, "radii", True)
         elif target.type == "disk_pose":
@@ -278,6 +281,40 @@ def target_problems(model: TaskModel) -> list[tuple[tuple, str]]:
                     )
                 )
     return problems
+
+
+# the targets whose contact may be a cone (the disks' and the outlines')
+CONE_TARGETS = ("disk_scale", "disk_pose", "disk_lift", "outline")
+# an offset this far past its cone's edge is round-off (a search range's end), not outside
+_CONE_SLACK_DEG = 1e-9
+
+
+def _cone_problems(target, where: tuple) -> list[tuple[tuple, str]]:
+    """A contact cone given twice, or a normal offset with no cone or outside it."""
+    if target.normal_tolerance_deg is not None and target.friction is not None:
+        return [
+            (
+                where + ("friction",),
+                "the cone is given twice; expected one of normal_tolerance_deg and friction",
+            )
+        ]
+    offset, cone = target.normal_offset_deg, cone_deg(target)
+    if offset != 0.0 and cone is None:
+        return [
+            (
+                where + ("normal_offset_deg",),
+                f"{offset:g}: a normal offset needs the contact's cone; expected "
+                "normal_tolerance_deg or friction beside it",
+            )
+        ]
+    if cone is not None and abs(offset) > cone + _CONE_SLACK_DEG:
+        return [
+            (
+                where + ("normal_offset_deg",),
+                f"{offset:g}: outside the contact's cone; expected -{cone:.6g} .. {cone:.6g}",
+            )
+        ]
+    return []
 
 
 def _shared_strip_problems(model: TaskModel, grasp, where: tuple) -> list[tuple[tuple, str]]:

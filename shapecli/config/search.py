@@ -15,6 +15,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+from shapecli import tolerances as tol
 from shapecli.config.free import SEARCH_KEY, free_values
 from shapecli.config.lines import format_path
 from shapecli.config.load import TaskText, load_text, read_task_file, read_yaml
@@ -30,6 +31,8 @@ __all__ = [
 
 # where `search: auto` knows the range: the start of a family or grasp within the travel
 AUTO_FROM_TRAVEL = {"start_deg": "travel_deg", "start": "travel"}
+# a contact's normal offset: `search: auto` searches its cone
+CONE_OFFSET = "normal_offset_deg"
 
 
 @dataclass(frozen=True)
@@ -47,11 +50,27 @@ class FreeParameter:
     def name(self) -> str:
         return format_path(self.path)
 
-    def to_dict(self, value: float | None = None) -> dict:
+    def to_dict(self, value: float | None = None, passed: bool = True) -> dict:
         out = {"path": self.name, "min": self.lo, "max": self.hi, "line": self.line}
         if value is not None:
             out["value"] = value
+            end = self.end_pressed(value, passed)
+            if end is not None:
+                out["at_end"] = end
         return out
+
+    def end_pressed(self, value: float, passed: bool = True) -> str | None:
+        """``"lower"``/``"upper"`` where a chosen value presses against an end of the range:
+        within ``SEARCH_AT_END_REL`` of the span when the search passed (the range cut its
+        polish off there), within ``SEARCH_FAILED_AT_END_REL`` when nothing passed (its
+        best candidate is graded towards passing: the passing values may lie past it)."""
+        share = tol.SEARCH_AT_END_REL if passed else tol.SEARCH_FAILED_AT_END_REL
+        near = share * (self.hi - self.lo)
+        if value - self.lo <= near:
+            return "lower"
+        if self.hi - value <= near:
+            return "upper"
+        return None
 
 
 @dataclass(frozen=True)
@@ -109,6 +128,26 @@ class SearchSpace:
         return parse_search_space(yaml.safe_dump(data, sort_keys=False), self.source)
 
 
+def _cone_range(path: tuple, data: dict) -> list[float] | str:
+    """A contact's ``normal_offset_deg: {search: auto}``: [-P, P] for its cone of half-angle
+    P (``normal_tolerance_deg``, or atan ``friction``), or what is missing."""
+    node = data
+    for key in path[:-1]:
+        node = node[key]
+    tolerance, friction = node.get("normal_tolerance_deg"), node.get("friction")
+    number = (int, float)
+    if isinstance(tolerance, number) and not isinstance(tolerance, bool) and 0 < tolerance < 90:
+        half = float(tolerance)
+    elif isinstance(friction, number) and not isinstance(friction, bool) and friction > 0:
+        half = math.degrees(math.atan(float(friction)))
+    else:
+        return (
+            "`search: auto` takes a normal offset's range from its cone, which is not given: "
+            "expected normal_tolerance_deg (0 < P < 90) or friction (> 0) beside it"
+        )
+    return [-half, half]
+
+
 def _travel(data: dict, key: str):
     mech = data.get("mechanism")
     return mech.get(key) if isinstance(mech, dict) else None
@@ -120,12 +159,17 @@ def _range(path: tuple, spec, data: dict) -> tuple[float, float] | str:
         extra = ", ".join(sorted(str(k) for k in spec if k != SEARCH_KEY))
         return f"a free parameter takes only `search`, got also {extra}"
     value = spec[SEARCH_KEY]
-    if value == "auto":
-        key = path[-1] if path and isinstance(path[-1], str) else None
+    key = path[-1] if path and isinstance(path[-1], str) else None
+    if value == "auto" and key == CONE_OFFSET:
+        value = _cone_range(path, data)
+        if isinstance(value, str):
+            return value
+    elif value == "auto":
         travel = _travel(data, AUTO_FROM_TRAVEL[key]) if key in AUTO_FROM_TRAVEL else None
         if key not in AUTO_FROM_TRAVEL:
             return (
-                "`search: auto` knows the range of a start (start_deg, start) only; "
+                "`search: auto` knows the range of a start (start_deg, start) and of a "
+                "normal_offset_deg (its cone) only; "
                 "expected search: [min, max] here"
             )
         if not (isinstance(travel, list) and len(travel) == 2):

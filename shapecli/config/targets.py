@@ -63,7 +63,29 @@ class _Start(Strict):
     start: float | None = Field(None, description="other mechanisms: t of the first object")
 
 
-class DiskScaleModel(_Start):
+class _Cone(Strict):
+    """A contact given as a cone instead of an exact normal (thesis §9.2: "replacing the
+    imposed contact normals by friction cones"): the contact may move on the object so
+    that its normal turns by ``normal_offset_deg`` from the stated one, within
+    ``normal_tolerance_deg`` (or atan ``friction``) of it; ``normal_offset_deg: {search:
+    auto}`` lets the design search choose it within the cone."""
+
+    normal_tolerance_deg: float | None = Field(
+        None, gt=0.0, lt=90.0, description="the contact's cone: its half-angle about the normal"
+    )
+    friction: float | None = Field(
+        None, gt=0.0, description="the contact's cone as a friction coefficient (atan friction)"
+    )
+    normal_offset_deg: float = Field(
+        0.0,
+        ge=-90.0,
+        le=90.0,
+        description="the normal turned by this (counter-clockwise) from the stated one, "
+        "within the cone; {search: auto}: the search chooses it in the cone",
+    )
+
+
+class DiskScaleModel(_Start, _Cone):
     """Disks of every radius in ``radius`` resting on the palm at x = ``position``, touched
     at a fixed angle on the disk: scale-invariant grasping (thesis §6.2.1, Fig. 19, 21a).
     The default 30 deg with the palm at -90 deg and finger 1 at 150 deg is the equilateral
@@ -79,7 +101,7 @@ class DiskScaleModel(_Start):
     samples: Samples
 
 
-class DiskPoseModel(_Start):
+class DiskPoseModel(_Start, _Cone):
     """A disk of fixed radius anywhere along a segment of the palm, touched at a fixed angle:
     pose-invariant grasping (thesis §6.2.2, Fig. 20, 21b)."""
 
@@ -91,7 +113,7 @@ class DiskPoseModel(_Start):
     samples: Samples
 
 
-class DiskLiftModel(_Start):
+class DiskLiftModel(_Start, _Cone):
     """A disk lifted off the ground (the palm line) by the closing fingers, the contact
     geometry invariant during the lift: the pick-up tool (thesis §6.2.3, Fig. 22). The
     disk's centre rises from radius to radius + lift above the ground as t grows."""
@@ -239,7 +261,7 @@ where planned).
 """
 
 
-class OutlineTargetModel(_Start):
+class OutlineTargetModel(_Start, _Cone):
     """Objects of the user's own outline resting on the palm, all touched at the same place
     on the outline: scaled about the point under the centroid (``scale``), slid along the
     palm (``position: [min, max]``), lifted (``lift``), turned (``angle_deg``), or several

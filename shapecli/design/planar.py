@@ -236,6 +236,7 @@ class PlanarDesign:
                     "type": t.kind,
                     "families": [f.name for f in t.families],
                     "objects": [o.to_dict() for o in t.objects],
+                    **({} if t.cone is None else {"contact_cone": t.cone}),
                 }
                 for t in self.targets
             ],

@@ -314,14 +314,17 @@ class TargetRecord:
     type: str
     families: tuple[str, ...]
     objects: tuple[ObjectInstance, ...]
+    cone: dict | None = None  # a contact given as a cone (its half-angle, the offset)
 
     @classmethod
     def from_dict(cls, data: Mapping, planar: bool) -> TargetRecord:
         name = str(data["name"])
         objects = data.get("objects") or []
+        cone = data.get("contact_cone")
         return cls(
             name,
             str(data.get("type") or ""),
             tuple(str(f) for f in data.get("families") or []),
             tuple(ObjectInstance.from_dict(name, o) for o in objects) if planar else (),
+            dict(cone) if isinstance(cone, Mapping) else None,
         )

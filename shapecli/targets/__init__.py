@@ -3,7 +3,10 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from shapecli.targets import crack, disk_lift, disk_pose, disk_scale, outline, spheres_planar
+from shapecli.targets.cone import cone_record
 from shapecli.targets.objects import Crack, Disk, ObjectInstance, Outline
 from shapecli.targets.plan import CHECK_DENSITY, FamilySpec, TargetContext, TargetPlan
 
@@ -48,4 +51,13 @@ def context_of(gripper, mechanism, angular: bool) -> TargetContext:
 def plan_targets(targets, gripper, mechanism, angular: bool) -> list[TargetPlan]:
     """Every target (a Spec each, in file order), planned."""
     context = context_of(gripper, mechanism, angular)
-    return [PLANNERS[target.type](target, index, context) for index, target in enumerate(targets)]
+    return [
+        _with_cone(target, PLANNERS[target.type](target, index, context))
+        for index, target in enumerate(targets)
+    ]
+
+
+def _with_cone(target, plan: TargetPlan) -> TargetPlan:
+    """The plan with its contact's cone, where the target gives one (thesis §9.2)."""
+    cone = cone_record(target)
+    return plan if cone is None else replace(plan, cone=cone)

@@ -16,7 +16,13 @@ import numpy as np
 
 from shapecli.targets.objects import Disk
 
-__all__ = ["contact_at_angle", "disk_family_line"]
+__all__ = ["contact_at_angle", "disk_family_line", "planned_angle"]
+
+
+def planned_angle(model) -> float:
+    """The contact angle (rad) a disk target plans: the stated one, turned by its cone's
+    normal offset (the normal -u(psi) turns with psi)."""
+    return math.radians(model.contact_angle_deg + model.normal_offset_deg)
 
 
 def contact_at_angle(psi: float, disk: Disk):

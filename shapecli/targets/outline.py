@@ -196,9 +196,10 @@ def _reachable(index: int, key: tuple, v: NDArray, p: NDArray, n: NDArray, edge:
         )
 
 
-def _point_rule(index: int, contact, v: NDArray) -> _PointRule:
+def _point_rule(index: int, contact, v: NDArray, offset_deg: float = 0.0) -> _PointRule:
     """The carried contact of ``contact: {point, normal}`` on the reference outline ``v``
-    as read (the point in the outline's own coordinates: the file's, the polygon's)."""
+    as read (the point in the outline's own coordinates: the file's, the polygon's); at a
+    vertex the given normal turned by the cone's ``offset_deg`` (counter-clockwise)."""
     size = float(np.max(np.linalg.norm(v - centroid(v), axis=1)))
     point = np.asarray(contact.point, dtype=float)
     dist, edge, frac = nearest_on_boundary(point, v)
@@ -216,6 +217,13 @@ def _point_rule(index: int, contact, v: NDArray) -> _PointRule:
     vertex = _vertex_near(v, edge, frac, size)
     if vertex is None:
         n = normals[edge]
+        if offset_deg != 0.0:
+            raise OutlineProblem(
+                index,
+                ("normal_offset_deg",),
+                f"{offset_deg:g}: {_fmt(point)} is on an edge, whose normal is the edge's; a "
+                "normal offset turns the normal at a vertex contact (contact: {point, normal})",
+            )
         if contact.normal is not None:
             given = np.asarray(contact.normal, dtype=float)
             off = math.degrees(math.acos(float(np.clip(given @ n, -1.0, 1.0))))
@@ -236,7 +244,8 @@ def _point_rule(index: int, contact, v: NDArray) -> _PointRule:
                 f"{_fmt(point)} is a vertex of the outline, where the normal is undefined; "
                 "give contact.normal, the object's outward normal there",
             )
-        n = np.asarray(contact.normal, dtype=float)
+        c, s = math.cos(math.radians(offset_deg)), math.sin(math.radians(offset_deg))
+        n = np.array([[c, -s], [s, c]]) @ np.asarray(contact.normal, dtype=float)
         before, after = normals[(vertex - 1) % len(v)], normals[vertex]
         cross = before[0] * after[1] - before[1] * after[0]
         if cross * np.sign(signed_area(v)) < 0:
@@ -292,10 +301,19 @@ def plan(model, index: int, context: TargetContext) -> TargetPlan:
     sliding = isinstance(position, tuple)
     x0 = context.axis_x if position is None else (position[0] if sliding else float(position))
     refs = [rest_on_palm(v, x0, h) for v in outlines]
+    offset = model.normal_offset_deg
     if model.contact.support_deg is not None:
+        if offset != 0.0:
+            raise OutlineProblem(
+                index,
+                ("normal_offset_deg",),
+                f"{offset:g}: a support_deg contact takes the edge's normal; a normal offset "
+                "turns the normal at a vertex contact (contact: {point, normal})",
+            )
         contact = _support_contact(index, model.contact.support_deg)
     else:
-        contact = _on_outline(index, _point_rule(index, model.contact, outlines[0]))
+        rule = _point_rule(index, model.contact, outlines[0], offset)
+        contact = _on_outline(index, rule)
     if len(refs) > 1:
         return _listed_plan(model, index, context, refs, labels, contact)
     ref, label = refs[0], labels[0]

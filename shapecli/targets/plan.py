@@ -81,6 +81,8 @@ class TargetPlan:
     index: int
     families: list[FamilySpec]
     objects: list[ObjectInstance]
+    # a contact given as a cone: its half-angle and the normal's offset in it (deg)
+    cone: dict | None = None
 
     def family_object(self, family: str, sample: int) -> ObjectInstance | None:
         """The sampled object of ``family``'s ``sample`` (finger 0), for messages."""

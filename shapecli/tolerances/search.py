@@ -8,6 +8,8 @@ __all__ = [
     "SEARCH_PART_STEP_REL",
     "SEARCH_CONTACT_GRID",
     "SEARCH_AT_END_REL",
+    "SEARCH_FAILED_AT_END_REL",
+    "SEARCH_PROBE_STEPS_REL",
 ]
 
 # A normal given in a task file is unit-able only if its length exceeds this (task files
@@ -37,3 +39,11 @@ SEARCH_CONTACT_GRID = 128
 # search's polish stops within ~1e-4 of the span; a value that close is where the range cut
 # the search off, not where the objective peaked): the report says so.
 SEARCH_AT_END_REL = 1e-3
+# Where no candidate passes, a best value within this share of its range's span from an end
+# presses against it: a failing candidate's objective is graded towards passing, so a best
+# this near an end says the passing values may lie past it.
+SEARCH_FAILED_AT_END_REL = 0.05
+# Where no candidate passes, each free value is screened this far past each end of its
+# range (shares of its span), the others at the best candidate's: a quarter span to see
+# the next stretch, a whole span for a range set far too narrow (two screens an end).
+SEARCH_PROBE_STEPS_REL = (0.25, 1.0)

@@ -96,9 +96,10 @@ def test_a_value_chosen_at_an_end_of_its_range_is_said_to_press_against_it():
     from types import SimpleNamespace
 
     from shapecli.cli.search import search_lines
+    from shapecli.config.search import FreeParameter
 
     def parameter(name, lo, hi):
-        return SimpleNamespace(name=name, lo=lo, hi=hi, line=7)
+        return FreeParameter((name,), lo, hi, 7, (0, 0))
 
     space = SimpleNamespace(
         parameters=[parameter("a", 0.0, 80.0), parameter("b", -40.0, 90.0), parameter("c", 0, 1)]
@@ -111,3 +112,37 @@ def test_a_value_chosen_at_an_end_of_its_range_is_said_to_press_against_it():
     )
     assert lines[2] == "    b = -39.8  (searched -40 .. 90, line 7)"  # 1e-3 of 130: 0.13
     assert lines[3] == "    c = 0.5  (searched 0 .. 1, line 7)"
+    # nothing passed: 5 % of the span from an end presses against it
+    failed = SimpleNamespace(**vars(result), best=None, beyond=[])
+    lines = search_lines(space, [76.5, -39.8, 0.5], failed, 1, False)
+    assert lines[1].endswith(
+        "near its upper end: nothing passed inside the range, it may pass past it)"
+    )
+    assert space.parameters[0].to_dict(76.5, passed=False)["at_end"] == "upper"
+    assert "at_end" not in space.parameters[0].to_dict(76.5, passed=True)
+
+
+@pytest.mark.slow
+def test_a_search_that_finds_nothing_says_which_range_to_widen(runner, tmp_path):
+    """The cone gripper at its stated normal with its joint's x searched in 35 .. 60: no
+    candidate passes there, the best presses against 35, yet the probes past the range find
+    passing joints beyond both ends (x = 81 passes at full check: the x range, not the
+    task, is what fails)."""
+    text = (TASKS / "cone_gripper.yaml").read_text()
+    text = text.replace("center: [40, -15]", "center: [{search: [35, 60]}, -15]")
+    text = text.replace("normal_offset_deg: {search: auto}", "normal_offset_deg: 0")
+    path = write_task(tmp_path, text)
+    out = tmp_path / "o"
+    options = ["--budget", "40", "--seed", "0", "--no-export"]
+    result = runner.invoke(app, ["synth", str(path), "--out", str(out), *options])
+    assert result.exit_code == 1, result.output
+    assert "where to look" in result.stdout
+    assert "mechanism.center[0] passes the screen past its" in result.stdout
+    design = json.loads((out / "design.json").read_text())
+    beyond = design["search"]["beyond_ranges"]
+    assert {(b["path"], b["end"]) for b in beyond if b["passed"]} >= {
+        ("mechanism.center[0]", "upper")
+    }
+    wide = write_task(tmp_path, text.replace("[35, 60]", "[35, 90]"), "wide.yaml")
+    again = runner.invoke(app, ["synth", str(wide), "--out", str(tmp_path / "w"), *options])
+    assert again.exit_code == 0, again.output

@@ -1,0 +1,29 @@
+"""A contact given as a cone instead of an exact normal (thesis §9.2: "we could consider
+replacing the imposed contact normals by friction cones"): the contact may move on the
+object so that its normal turns by the target's ``normal_offset_deg`` from the stated one,
+within the cone's half-angle (``normal_tolerance_deg``, or atan ``friction``)."""
+
+from __future__ import annotations
+
+import math
+
+__all__ = ["cone_deg", "cone_record"]
+
+
+def cone_deg(target) -> float | None:
+    """The half-angle (deg) of a target's contact cone, None: an exact normal."""
+    tolerance = getattr(target, "normal_tolerance_deg", None)
+    if tolerance is not None:
+        return float(tolerance)
+    friction = getattr(target, "friction", None)
+    if friction is not None:
+        return math.degrees(math.atan(float(friction)))
+    return None
+
+
+def cone_record(target) -> dict | None:
+    """What design.json keeps of a target's cone: its half-angle and the chosen offset."""
+    half = cone_deg(target)
+    if half is None:
+        return None
+    return {"half_angle_deg": half, "normal_offset_deg": float(target.normal_offset_deg)}
