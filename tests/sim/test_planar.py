@@ -119,3 +119,22 @@ def test_a_parallel_jaw_gripper_on_slides_holds_its_disks(tmp_path):
     rows = json.loads(result.stdout)["objects"]
     assert len(rows) == 3 and all(r["success"] for r in rows)
     assert max(r["settled_contact_error"] for r in rows) <= 0.02
+
+
+@pytest.mark.slow
+def test_the_cone_gripper_holds_its_disks(shipped, tmp_path):
+    """tasks/cone_gripper.resolved.yaml, its contact normal chosen in its friction cone by
+    the search: `shapecli simulate` holds the smallest, middle and largest disks under
+    gravity in every direction and the pushes, settled within 2 % of their size."""
+    folder, _ = shipped.synth("cone_gripper.resolved")
+    out = tmp_path / "sim"
+    result = CliRunner().invoke(
+        app,
+        ["simulate", str(folder / "design.json"), "--objects", "thesis", "--out", str(out)],
+    )
+    assert result.exit_code == 0, result.output
+    rows = json.loads((out / "simulation.json").read_text())["objects"]
+    assert len(rows) == 3
+    for row in rows:
+        assert row["success"], row
+        assert row["settled_contact_error_object"] <= 0.02
