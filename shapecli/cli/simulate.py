@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import sys
 from enum import StrEnum
 from pathlib import Path
@@ -10,6 +11,7 @@ from typing import Annotated
 
 import typer
 
+from shapecli.checks.hold_conditions import HoldConditions
 from shapecli.checks.stability import study as stability_study
 from shapecli.cli.common import design_or_fail, load, write_all
 from shapecli.cli.options import JsonOption, QuietOption, emit_json, fail
@@ -24,6 +26,7 @@ from shapecli.plot._mpl import figure_bytes
 from shapecli.plot.simulation import simulation_figure
 from shapecli.plot.stability import stability_figure
 from shapecli.sim import has_mujoco, simulate_design, simulation_plan
+from shapecli.sim.agreement import analysis_agreement, matched_analysis
 from shapecli.sim.video import grasp_video, use_offscreen_gl
 from shapecli.sim.world import settings_of
 
@@ -208,6 +211,7 @@ def simulate(
     except ShapeError as e:
         raise fail(f"{source}: {e}") from None
     result = {"design": source, **result}
+    _compare_with_analysis(result, design, settings)
     files = {
         "simulation.json": (json.dumps(result, indent=1) + "\n").encode(),
         "simulation.png": simulation_figure(result, design.units),
@@ -230,6 +234,50 @@ def simulate(
     summary = result["summary"]
     if summary["success"] < summary["objects"]:
         raise typer.Exit(EXIT_CHECK_FAILED)
+
+
+def _compare_with_analysis(result: dict, design: DesignFile, settings) -> None:
+    """Each simulated object's verdicts from the design's holding analysis (``analysis``
+    in its row) and the agreement per target (``summary.analysis_agreement``), when the
+    analysis was made under the simulation's conditions (else ``summary.analysis`` says
+    why there is no comparison)."""
+    holds = (design.checks.get("hold") or {}).get("objects") or []
+    if not holds:
+        result["summary"]["analysis"] = "the design has no holding analysis"
+        return
+    planned = HoldConditions.of(design.simulation, design.units)
+    run = {
+        "friction": settings.friction,
+        "object_mass": settings.object_mass,
+        "grip_force": settings.grip_force,
+        "push_force": settings.push_force,
+    }
+    expected = {
+        "friction": planned.friction,
+        "object_mass": planned.mass,
+        "grip_force": planned.grip_force,
+        "push_force": planned.push,
+    }
+    run["stall_torque"], expected["stall_torque"] = settings.stall_torque, planned.stall_torque
+    differ = [k for k in run if not _same(run[k], expected[k])]
+    if differ:
+        what = ", ".join(f"{k} {expected[k]:g} (simulated {run[k]:g})" for k in differ)
+        result["summary"]["analysis"] = (
+            f"the design's holding analysis is at {what}: not compared; simulate at the "
+            "design's settings to compare"
+        )
+        return
+    rows = result["objects"]
+    analysis = matched_analysis(rows, holds)
+    for row, mine in zip(rows, analysis, strict=True):
+        if mine is not None:
+            row["analysis"] = mine
+    result["summary"]["analysis_agreement"] = analysis_agreement(rows, analysis)
+
+
+def _same(a: float, b: float) -> bool:
+    """The same setting (both NaN: both not given)."""
+    return (math.isnan(a) and math.isnan(b)) or math.isclose(a, b, rel_tol=1e-12)
 
 
 def _video(design: DesignFile, part_model, settings, objects: Objects, result: dict) -> bytes:

@@ -381,6 +381,7 @@ def simulation_table(result: dict, units: str) -> str:
             f"  placed {s['offset']:g} x its size off its plan along x, each object settled "
             f"within {s['max_settled_offset']:.3g} x its size of its planned centre"
         )
+    rows += _agreement_lines(s)
     for target, mu in s.get("friction_to_hold", {}).items():
         rows.append(
             f"  target '{target}': every object held under gravity in all six directions "
@@ -393,6 +394,34 @@ def simulation_table(result: dict, units: str) -> str:
             f"force-closed): it needs friction >= {s['friction_needed_out_of_plane']:.3g}"
         )
     return "\n".join(rows)
+
+
+def _agreement_lines(summary: dict) -> list[str]:
+    """The holding analysis against MuJoCo, per target: the gravity and push verdicts they
+    share, and the first few that differ."""
+    if "analysis" in summary:
+        return [f"  holding analysis: {summary['analysis']}"]
+    table = summary.get("analysis_agreement") or []
+    if not table:
+        return []
+    lines = ["  holding analysis (design.json checks.hold) against MuJoCo, verdicts shared:"]
+    for t in table:
+        g, p = t["gravity"], t["pushes"]
+
+        def pct(x):
+            return "-" if not x["of"] else f"{100 * x['agree'] / x['of']:.1f} %"
+
+        lines.append(
+            f"    {t['target']}: gravity {g['agree']} of {g['of']} ({pct(g)}), pushes "
+            f"{p['agree']} of {p['of']} ({pct(p)})"
+        )
+        for d in t["differences"][:3]:
+            lines.append(
+                f"      {d['object']}, {d['test']}: analysis {d['analysis']}, MuJoCo {d['mujoco']}"
+            )
+        if len(t["differences"]) > 3:
+            lines.append(f"      ... {len(t['differences']) - 3} more (simulation.json)")
+    return lines
 
 
 def _deg(value: float) -> str:

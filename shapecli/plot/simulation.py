@@ -2,7 +2,8 @@
 each object's settled contact error and how many of its tests held, against its size
 (a disk's radius; an outline's or a mesh object's size, its farthest vertex from its
 centroid), and for a design of outline objects the user's outline at its planned grasp,
-with the planned and the settled contacts. Drawn from simulation.json's rows alone."""
+with the planned and the settled contacts; beside MuJoCo's tests held, the holding
+analysis's (design.json ``checks.hold``). Drawn from simulation.json's rows alone."""
 
 from __future__ import annotations
 
@@ -16,7 +17,8 @@ _MARKERS = "osD^v<>p*h"
 def simulation_figure(result: dict, units: str) -> bytes:
     """PNG: left, where each object settled against its plan (settled contact error, % of
     its radius; with a placement offset, its settled centre's offset too); right, the
-    tests it held (gravity in six directions, pushes in four), success filled."""
+    tests it held (gravity in six directions, pushes in four), success filled, and as x
+    how many the design's holding analysis says it holds."""
     from matplotlib.ticker import MaxNLocator
 
     plt = pyplot()
@@ -45,6 +47,17 @@ def simulation_figure(result: dict, units: str) -> bytes:
                     edgecolors=f"C{k}" if success else "C3",
                     label=f"{target} ({'held' if success else 'not held'})",
                 )
+        analysed = [r for r in mine if r.get("analysis") is not None]
+        if analysed:
+            right.scatter(
+                [r["radius"] for r in analysed],
+                [_analysis_held(r) for r in analysed],
+                marker="x",
+                s=22,
+                color="0.2",
+                linewidths=0.8,
+                label="holding analysis" if k == 0 else None,
+            )
         offsets = [r for r in mine if r.get("settled_offset") is not None]
         if result["summary"].get("offset") and offsets:
             left.plot(
@@ -61,7 +74,7 @@ def simulation_figure(result: dict, units: str) -> bytes:
     left.set_title("where the grasp settles (dashed: 2 %)", fontsize=10)
     right.set_xlabel(f"object {size} ({units})")
     right.set_ylabel("tests held (of gravity x 6 + pushes)")
-    right.set_title("which grasps hold", fontsize=10)
+    right.set_title("which grasps hold (x: the holding analysis says)", fontsize=10)
     most = max((len(r["gravity"]) + len(r["pushes"]) for r in rows), default=10) or 10
     right.set_ylim(-0.5, most + 0.5)
     right.yaxis.set_major_locator(MaxNLocator(integer=True))
@@ -70,6 +83,8 @@ def simulation_figure(result: dict, units: str) -> bytes:
         ax.grid(True, alpha=0.25)
     if rows:
         left.legend(fontsize=7, loc="best")
+    if any(r.get("analysis") is not None for r in rows):
+        right.legend(fontsize=7, loc="best")
     summary = result["summary"]
     settings = summary["settings"]
     motor = (
@@ -94,6 +109,14 @@ def _contact_error(row: dict):
 def _held(row: dict) -> int:
     tests = [*row["gravity"].values(), *row["pushes"].values()]
     return sum(bool(t["held"]) for t in tests)
+
+
+def _analysis_held(row: dict) -> int:
+    """The tests the holding analysis says the object holds (the row's own tests)."""
+    said = row["analysis"]
+    return sum(
+        bool(said[key].get(d, False)) for key in ("gravity", "pushes") for d in row.get(key, {})
+    )
 
 
 def _outline_panel(ax, rows: list[dict], units: str) -> None:

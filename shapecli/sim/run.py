@@ -53,7 +53,8 @@ def simulate_design(
     rows: list = [None] * len(items)
 
     def done(k: int, run) -> None:
-        rows[k] = run.to_dict()
+        # the planned centre the object was placed from (task units): what names it
+        rows[k] = {**run.to_dict(), "center": list(items[k]["center"])}
         if progress is not None:
             progress(sum(r is not None for r in rows), len(items), "objects")
 

@@ -138,3 +138,26 @@ def test_the_cone_gripper_holds_its_disks(shipped, tmp_path):
     for row in rows:
         assert row["success"], row
         assert row["settled_contact_error_object"] <= 0.02
+    # the design's holding analysis says the same of every test
+    summary = json.loads((out / "simulation.json").read_text())["summary"]
+    (agreement,) = summary["analysis_agreement"]
+    assert agreement["objects"] == 3
+    assert agreement["gravity"] == {"agree": 18, "of": 18}
+    assert agreement["pushes"] == {"agree": 12, "of": 12}
+    assert "verdicts shared" in result.output
+    other = CliRunner().invoke(
+        app,
+        [
+            "simulate",
+            str(folder / "design.json"),
+            "--objects",
+            "thesis",
+            "--friction",
+            "0.3",
+            "--out",
+            str(tmp_path / "sim2"),
+        ],
+    )
+    summary = json.loads((tmp_path / "sim2" / "simulation.json").read_text())["summary"]
+    assert "analysis_agreement" not in summary
+    assert "friction 0.5 (simulated 0.3): not compared" in summary["analysis"], other.output

@@ -1,0 +1,97 @@
+"""Does the holding analysis (thesis §9.2: friction cones at the first contacts, the
+motor's torque; design.json ``checks.hold``) say what MuJoCo finds? Each simulated object
+is matched to the analysis's record of the same object (the same grasp, its centre within
+``_SAME_CENTRE_REL`` of its size) and each of its gravity and push verdicts compared with
+the simulation's. Pure: the rows of simulation.json and the records of design.json in, the
+comparison out."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["analysis_agreement", "matched_analysis"]
+
+# an object's centre as the analysis records it and as the simulation places it: the same
+# numbers through two routes (the hand's turned strips), within round-off of its size
+_SAME_CENTRE_REL = 1e-6
+_KINDS = (("gravity", "gravity"), ("push", "pushes"))
+
+
+def matched_analysis(rows: list[dict], holds: list[dict]) -> list[dict | None]:
+    """Per simulation row, the analysis's verdicts of the same object: ``{"gravity": {D:
+    held}, "pushes": {D: held}, "epsilon": e}`` (directions as the row names them), None
+    where the analysis has no record of it (an object it does not analyse, or settings
+    that differ)."""
+    by_grasp: dict[str, list[dict]] = {}
+    for h in holds:
+        by_grasp.setdefault(str(h.get("grasp")), []).append(h)
+    out: list[dict | None] = []
+    for row in rows:
+        mine = by_grasp.get(str(row.get("target")), [])
+        centre = np.asarray(row.get("center") or [], dtype=float)
+        best, gap = None, np.inf
+        for h in mine:
+            c = np.asarray(h.get("center") or [], dtype=float)
+            if c.shape != centre.shape or not c.size:
+                continue
+            d = float(np.linalg.norm(c - centre))
+            if d < gap:
+                best, gap = h, d
+        size = float(row.get("radius") or 1.0)
+        if best is None or gap > _SAME_CENTRE_REL * max(size, float(best.get("size") or 0)):
+            out.append(None)
+            continue
+        verdicts: dict = {"gravity": {}, "pushes": {}}
+        for load in best.get("loads") or []:
+            kind, _, direction = str(load["load"]).partition(" ")
+            key = dict(_KINDS).get(kind)
+            if key is not None:
+                verdicts[key][direction] = bool(load["held"])
+        verdicts["epsilon"] = best.get("epsilon")
+        out.append(verdicts)
+    return out
+
+
+def analysis_agreement(rows: list[dict], analysis: list[dict | None]) -> list[dict]:
+    """Per target: how many of its gravity and push verdicts the analysis and MuJoCo share
+    (of those both give), and the differing ones (object, test, what each says)."""
+    table: dict[str, dict] = {}
+    for row, mine in zip(rows, analysis, strict=True):
+        t = table.setdefault(
+            str(row.get("target")),
+            {
+                "target": str(row.get("target")),
+                "objects": 0,
+                "gravity": [0, 0],
+                "pushes": [0, 0],
+                "differences": [],
+            },
+        )
+        if mine is None:
+            continue
+        t["objects"] += 1
+        for key in ("gravity", "pushes"):
+            for direction, test in (row.get(key) or {}).items():
+                said = mine[key].get(direction)
+                if said is None:
+                    continue
+                held = bool(test["held"])
+                t[key][1] += 1
+                t[key][0] += int(said == held)
+                if said != held:
+                    t["differences"].append(
+                        {
+                            "object": row.get("object"),
+                            "test": f"{'gravity' if key == 'gravity' else 'push'} {direction}",
+                            "analysis": "held" if said else "not held",
+                            "mujoco": "held" if held else "not held",
+                        }
+                    )
+    return [
+        {
+            **t,
+            "gravity": {"agree": t["gravity"][0], "of": t["gravity"][1]},
+            "pushes": {"agree": t["pushes"][0], "of": t["pushes"][1]},
+        }
+        for t in table.values()
+    ]

@@ -1,0 +1,47 @@
+"""The holding analysis against MuJoCo (sim/agreement.py): objects matched by grasp and
+centre, verdicts compared load by load, unmatched objects left out."""
+
+from shapecli.sim.agreement import analysis_agreement, matched_analysis
+
+
+def _hold(grasp, centre, size, gravity, pushes):
+    loads = [{"load": f"gravity {d}", "held": h} for d, h in gravity.items()]
+    loads += [{"load": f"push {d}", "held": h} for d, h in pushes.items()]
+    return {"grasp": grasp, "center": centre, "size": size, "loads": loads, "epsilon": 0.3}
+
+
+def _row(target, centre, radius, gravity, pushes, name="o"):
+    return {
+        "target": target,
+        "object": name,
+        "center": centre,
+        "radius": radius,
+        "gravity": {d: {"held": h} for d, h in gravity.items()},
+        "pushes": {d: {"held": h} for d, h in pushes.items()},
+    }
+
+
+def test_verdicts_are_matched_by_grasp_and_centre_and_counted():
+    holds = [
+        _hold("disks", [0.0, 15.0], 15.0, {"+x": True, "+z": False}, {"+x": True}),
+        _hold("disks", [0.0, 30.0], 30.0, {"+x": True, "+z": True}, {"+x": False}),
+        _hold("other", [0.0, 15.0], 15.0, {"+x": False}, {}),
+    ]
+    rows = [
+        _row("disks", [0.0, 30.0], 30.0, {"+x": True, "+z": True}, {"+x": True}, "big"),
+        _row("disks", [0.0, 15.0 + 1e-9], 15.0, {"+x": True, "+z": True}, {"+x": True}, "small"),
+        _row("disks", [0.0, 22.0], 22.0, {"+x": True}, {}, "unanalysed"),
+    ]
+    analysis = matched_analysis(rows, holds)
+    assert analysis[0]["gravity"] == {"+x": True, "+z": True}
+    assert analysis[0]["pushes"] == {"+x": False}
+    assert analysis[1]["gravity"] == {"+x": True, "+z": False}  # not the other grasp's
+    assert analysis[2] is None  # no analysed object there
+    (table,) = analysis_agreement(rows, analysis)
+    assert table["objects"] == 2
+    assert table["gravity"] == {"agree": 3, "of": 4}
+    assert table["pushes"] == {"agree": 1, "of": 2}
+    assert {(d["object"], d["test"], d["analysis"], d["mujoco"]) for d in table["differences"]} == {
+        ("small", "gravity +z", "not held", "held"),
+        ("big", "push +x", "not held", "held"),
+    }
