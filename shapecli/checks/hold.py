@@ -489,8 +489,21 @@ def epsilon(contacts: Contacts) -> float:
     points = contact_wrenches(contacts)
     if len(points) <= contacts.dim:
         return 0.0
-    try:
-        hull = ConvexHull(points)
-    except QhullError:
-        return 0.0
-    return max(0.0, float(np.min(-hull.equations[:, -1])))
+    for options in _EPSILON_QHULL:
+        try:
+            hull = ConvexHull(points, qhull_options=options)
+        except QhullError:
+            continue
+        radius = float(np.min(-hull.equations[:, -1]))
+        return radius if radius > _EPSILON_FLOOR else 0.0
+    return 0.0
+
+
+# qhull's options for the epsilon's hull, tried in turn: no facet merging first (measured
+# on the MLab Hand's 189 grasps: 3.4x faster than qhull's default for 6-D, the same
+# epsilon to 2e-16 where it succeeds), then joggled input (where unmerged facets meet a
+# precision error: the fingertip grasps' symmetric cones; within 3e-10 of the default's)
+_EPSILON_QHULL = ("Q0", "QJ")
+# joggling moves the points by ~1e-11 of their size, opening a hull of lower dimension (a
+# grasp that is not force-closed) to a sliver: an epsilon below this is that sliver
+_EPSILON_FLOOR = 1e-8
