@@ -18,6 +18,7 @@ from shapecli.cli.tables import (
     hand_contact_table,
     hold_lines,
     planar_hold_lines,
+    touch_spread_lines,
     whole_part_line,
 )
 from shapecli.config import design_mechanism, design_part_model
@@ -174,6 +175,7 @@ def _report_hand_check(
             f"{design.name}: first-contact check of {len(checks)} objects "
             f"re-run from the file (first-touch t within {drift:.2g} deg of the file's)"
         )
-        typer.echo("\n".join(hand_contact_table(checks, u, verbose) + hold_lines(holds)))
+        table = hand_contact_table(checks, u, verbose) + hold_lines(holds)
+        typer.echo("\n".join(table + touch_spread_lines(checks)))
     if failed:
         raise fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)

@@ -16,6 +16,7 @@ __all__ = [
     "curvature_line",
     "first_contact_table",
     "hold_lines",
+    "touch_spread_lines",
     "fmt_t",
     "hand_contact_table",
     "hand_summary",
@@ -183,6 +184,7 @@ def hand_summary(design) -> str:
             )
         if getattr(design, "holds", None):
             lines += hold_lines(design.holds)
+        lines += touch_spread_lines(design.first_contact)
         lines.append(curvature_line(design.surface, u))
     else:
         lines += ["", "  first contact: no grasps, so no objects to close the finger on"]
@@ -427,6 +429,26 @@ def _agreement_lines(summary: dict) -> list[str]:
 def _deg(value: float) -> str:
     """An angle for a table column ("-": none to measure, e.g. a mesh's off geometry)."""
     return "-" if not math.isfinite(value) else f"{value:.3g} deg"
+
+
+def touch_spread_lines(checks) -> list[str]:
+    """Per grasp whose fingers have strips of their own: how far apart in the travel they
+    first touch its objects (one motor drives them: the first to touch pushes the object
+    until the others arrive)."""
+    from shapecli.checks.touch_spread import touch_spreads
+
+    lines = []
+    for row in touch_spreads(checks):
+        spread = row["largest_spread_deg"]
+        fingers = ", ".join(
+            f"finger {k} at {'-' if v is None else f'{v:.3g}'}" for k, v in row["fingers"].items()
+        )
+        said = "a finger never touches" if spread is None else f"within {spread:.3g} deg"
+        lines.append(
+            f"  touch spread {row['grasp']}: the fingers first touch each of its "
+            f"{row['objects']} objects {said} of each other (largest at {row['at']}: {fingers} deg)"
+        )
+    return lines
 
 
 def hold_lines(holds) -> list[str]:

@@ -23,6 +23,7 @@ from shapecli.checks.hand_hold import hand_holds, hold_summary
 from shapecli.checks.hand_object import summary_rows
 from shapecli.checks.hold_conditions import HoldConditions
 from shapecli.checks.margin import HandMargin, hand_margin
+from shapecli.checks.touch_spread import touch_spreads
 from shapecli.design.file import SCHEMA
 from shapecli.design.file_text import design_text
 from shapecli.diagnostics import Diagnostic, failure
@@ -211,6 +212,7 @@ class HandDesign:
                 **({} if self.margin is None else {"margin": self.margin.to_dict()}),
                 **({} if self.holds is None else {"hold": hold_section(self.holds)}),
                 "curvature": surface_curvature(self.surface).to_dict(),
+                "touch_spread": touch_spreads(self.first_contact),
                 "stage_times_s": self.stage_times,
                 "warnings": list(self.warnings),
             },
