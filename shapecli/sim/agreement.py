@@ -1,9 +1,9 @@
 """Does the holding analysis (thesis §9.2: friction cones at the first contacts, the
 motor's torque; design.json ``checks.hold``) say what MuJoCo finds? Each simulated object
-is matched to the analysis's record of the same object (the same grasp, its centre within
-``_SAME_CENTRE_REL`` of its size) and each of its gravity and push verdicts compared with
-the simulation's. Pure: the rows of simulation.json and the records of design.json in, the
-comparison out."""
+is matched to the analysis's record of the same object (the same family or target, its
+centre within ``_SAME_CENTRE_REL`` of its size) and each of its gravity and push verdicts
+compared with the simulation's. Pure: the rows of simulation.json and the records of
+design.json in, the comparison out."""
 
 from __future__ import annotations
 
@@ -22,12 +22,18 @@ def matched_analysis(rows: list[dict], holds: list[dict]) -> list[dict | None]:
     held}, "pushes": {D: held}, "epsilon": e}`` (directions as the row names them), None
     where the analysis has no record of it (an object it does not analyse, or settings
     that differ)."""
-    by_grasp: dict[str, list[dict]] = {}
+    by_name: dict[tuple, list[dict]] = {}
     for h in holds:
-        by_grasp.setdefault(str(h.get("grasp")), []).append(h)
+        by_name.setdefault(("grasp", str(h.get("grasp"))), []).append(h)
+        by_name.setdefault(("family", str(h.get("family"))), []).append(h)
     out: list[dict | None] = []
     for row in rows:
-        mine = by_grasp.get(str(row.get("target")), [])
+        # a hand's object by its family (its target is the grasp's type), a planar one by
+        # its target
+        key = (
+            ("family", str(row["family"])) if "family" in row else ("grasp", str(row.get("target")))
+        )
+        mine = by_name.get(key, [])
         centre = np.asarray(row.get("center") or [], dtype=float)
         best, gap = None, np.inf
         for h in mine:
@@ -53,14 +59,16 @@ def matched_analysis(rows: list[dict], holds: list[dict]) -> list[dict | None]:
 
 
 def analysis_agreement(rows: list[dict], analysis: list[dict | None]) -> list[dict]:
-    """Per target: how many of its gravity and push verdicts the analysis and MuJoCo share
-    (of those both give), and the differing ones (object, test, what each says)."""
+    """Per target (a hand's: per family): how many of its gravity and push verdicts the
+    analysis and MuJoCo share (of those both give), and the differing ones (object, test,
+    what each says)."""
     table: dict[str, dict] = {}
     for row, mine in zip(rows, analysis, strict=True):
+        name = str(row.get("family") or row.get("target"))  # a hand's by its family
         t = table.setdefault(
-            str(row.get("target")),
+            name,
             {
-                "target": str(row.get("target")),
+                "target": name,
                 "objects": 0,
                 "gravity": [0, 0],
                 "pushes": [0, 0],

@@ -53,8 +53,11 @@ def simulate_design(
     rows: list = [None] * len(items)
 
     def done(k: int, run) -> None:
-        # the planned centre the object was placed from (task units): what names it
-        rows[k] = {**run.to_dict(), "center": list(items[k]["center"])}
+        # the planned centre the object was placed from (task units) and a hand object's
+        # family: what names it
+        item = items[k]
+        family = {"family": item["family"]} if "family" in item else {}
+        rows[k] = {**run.to_dict(), "center": list(item["center"]), **family}
         if progress is not None:
             progress(sum(r is not None for r in rows), len(items), "objects")
 

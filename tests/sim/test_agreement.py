@@ -45,3 +45,27 @@ def test_verdicts_are_matched_by_grasp_and_centre_and_counted():
         ("small", "gravity +z", "not held", "held"),
         ("big", "push +x", "not held", "held"),
     }
+
+
+def test_a_hand_object_is_matched_by_its_family_not_its_grasp_type():
+    """A hand's rows name the grasp's type as their target; two objects of two grasps at one
+    centre (a sphere and a lying cylinder of one radius) are told apart by family."""
+    holds = [
+        {**_hold("balls", [0.0, 0.0, 0.75], 0.75, {"+z": True}, {}), "family": "balls"},
+        {**_hold("lying", [0.0, 0.0, 0.75], 0.75, {"+z": False}, {}), "family": "lying.finger0"},
+    ]
+    rows = [
+        {
+            **_row("circular_enveloping", [0.0, 0.0, 0.75], 0.75, {"+z": True}, {}),
+            "family": "balls",
+        },
+        {
+            **_row("prismatic_enveloping", [0.0, 0.0, 0.75], 0.75, {"+z": True}, {}),
+            "family": "lying.finger0",
+        },
+    ]
+    analysis = matched_analysis(rows, holds)
+    assert [a["gravity"]["+z"] for a in analysis] == [True, False]
+    tables = analysis_agreement(rows, analysis)
+    assert [t["target"] for t in tables] == ["balls", "lying.finger0"]
+    assert [t["gravity"] for t in tables] == [{"agree": 1, "of": 1}, {"agree": 0, "of": 1}]
