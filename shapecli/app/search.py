@@ -163,7 +163,7 @@ def _screened(space, values) -> Evaluation:
         design = build_design(task, solution, "exact", first_contact=False)
     except (TaskError, ShapeError) as e:
         return done(UNMADE, failures=[str(e).splitlines()[0]])
-    local_failed = not design.passed
+    local_failed = not design.local_passed
     if task.targets:
         # the whole part, once the profile passes, on a coarser sweep
         step = tol.SEARCH_PART_STEP_REL * task.size
@@ -172,9 +172,11 @@ def _screened(space, values) -> Evaluation:
         except ShapeError as e:  # a part the task's dimensions cannot build
             return done(PART_UNBUILT, failures=[str(e).splitlines()[0]])
     failed = design.first_contact_failed + design.part_clearance_failed
-    if local_failed or failed or not design.part_routed:
+    bend = design.curvature_shortfall  # a concave radius below the task's min_radius
+    if local_failed or failed or not design.part_routed or bend:
         reasons = [str(d) for d in design.diagnostics if d.level == "failure"][:3]
-        return done(1.0 + _planar_shortfall(design) + float(local_failed), failures=reasons)
+        score = 1.0 + _planar_shortfall(design) + float(local_failed) + bend
+        return done(score, failures=reasons)
     return _passing(done, design)
 
 
@@ -198,8 +200,10 @@ def _planar_shortfall(design) -> float:
 def _judged(done, design):
     """A hand candidate, closed on its sampled objects: 1 + its objects' mean shortfall +
     the surface's (how far it misses its strips; :mod:`shapecli.checks.shortfall`), or
-    minus its margin (:func:`shapecli.checks.margin.hand_margin`: the check's slack)."""
-    if design.first_contact_failed or not design.surface_passed:
+    minus its margin (:func:`shapecli.checks.margin.hand_margin`: the check's slack); a
+    concave radius below the task's min_radius adds its shortfall."""
+    bend = design.curvature_shortfall
+    if design.first_contact_failed or not design.surface_passed or bend:
         reasons = [str(d) for d in design.diagnostics if d.level == "failure"][:3]
         point_limit = tol.SURFACE_POSITION_REL * design.size
         objects = mean_shortfall(
@@ -210,7 +214,7 @@ def _judged(done, design):
             excess_shortfall(design.max_normal_error_deg, tol.SURFACE_NORMAL_DEG),
             excess_shortfall(design.max_position_error, point_limit),
         )
-        return done(1.0 + objects + surface, failures=reasons)
+        return done(1.0 + objects + surface + bend, failures=reasons)
     return _passing(done, design)
 
 

@@ -21,6 +21,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
+from shapecli.checks.shortfall import excess_shortfall
+from shapecli.diagnostics import Diagnostic, failure
 
 __all__ = ["SurfaceCurvature", "principal_curvatures", "surface_curvature"]
 
@@ -49,6 +51,32 @@ class SurfaceCurvature:
     convex_at: tuple[float, float] | None
     concave_radius: float
     concave_at: tuple[float, float] | None
+
+    def too_tight(self, min_radius: float | None) -> bool:
+        """Whether the concave radius is below ``min_radius`` (never without one)."""
+        return min_radius is not None and self.concave_radius < min_radius
+
+    def shortfall(self, min_radius: float | None) -> float:
+        """0 when the concave radius reaches ``min_radius``, else the graded shortfall
+        (:func:`shapecli.checks.shortfall.excess_shortfall` of min_radius over it)."""
+        if not self.too_tight(min_radius):
+            return 0.0
+        return excess_shortfall(min_radius, self.concave_radius)
+
+    def diagnostics(self, min_radius: float | None, units: str) -> list[Diagnostic]:
+        """The failure of a concave radius below ``min_radius``, located (none else)."""
+        if not self.too_tight(min_radius):
+            return []
+        y, z = self.concave_at
+        return [
+            failure(
+                "checks",
+                "",
+                f"the working surface's concave radius {self.concave_radius:.4g} {units} at "
+                f"y {y:.4g}, z {z:.4g} {units} is below min_radius {min_radius:.4g} {units} "
+                f"by {min_radius - self.concave_radius:.3g} {units}",
+            )
+        ]
 
     def to_dict(self) -> dict:
         def f(x):

@@ -14,9 +14,11 @@ from shapecli.cli.common import angular_design
 from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_json, fail
 from shapecli.cli.root import EXIT_CHECK_FAILED, app
 from shapecli.cli.tables import (
+    curvature_line,
     first_contact_table,
     hand_contact_table,
     hold_lines,
+    planar_curvature_lines,
     planar_hold_lines,
     whole_part_line,
 )
@@ -27,6 +29,7 @@ from shapecli.design.part import clearance_of_part
 from shapecli.design.recheck import (
     check_design_file,
     check_hand_design_file,
+    curvature_of_file,
     hand_holds_of_file,
     planar_holds_of_file,
 )
@@ -77,6 +80,7 @@ def check(
         checks = check_design_file(design, mechanism)
         part = _part_rows(design, mechanism, checks)
         holds = planar_holds_of_file(design, mechanism, checks)
+        curvature = curvature_of_file(design, design_part_model(design))
     except ShapeError as e:
         raise fail(f"{source}: {e}") from None
     except (OSError, ValueError, KeyError, TypeError, IndexError) as e:
@@ -87,7 +91,7 @@ def check(
         emit_json(
             {
                 "design": source,
-                "passed": failed == 0 and part_failed == 0,
+                "passed": failed == 0 and part_failed == 0 and curvature.passed,
                 "summary": summarize(checks),
                 "first_contact": [
                     c.to_dict(angular_design(design)) for c in checks if verbose or not c.ok
@@ -98,6 +102,7 @@ def check(
                     "failures": [r.to_dict() for r in part if not r.ok],
                 },
                 **({"hold": hold_section(holds)} if holds else {}),
+                "curvature": curvature.to_dict(),
             }
         )
     elif not quiet:
@@ -113,6 +118,7 @@ def check(
                     typer.echo(f"    {r.target} finger {r.finger} {r.object}: {r.reason or 'OK'}")
             if holds:
                 typer.echo("\n".join(planar_hold_lines(holds)))
+        typer.echo("\n".join(planar_curvature_lines(curvature, design.units)))
     if failed:
         raise fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
     if part_failed:
@@ -120,6 +126,14 @@ def check(
             f"{source}: the whole part does not reach {part_failed} objects cleanly",
             EXIT_CHECK_FAILED,
         )
+    _fail_on_curvature(source, curvature.diagnostics(design.units))
+
+
+def _fail_on_curvature(source: str, diagnostics) -> None:
+    """Exit 1 with the first concave radius below the file's ``min_radius``."""
+    failures = [d for d in diagnostics if d.level == "failure"]
+    if failures:
+        raise fail(f"{source}: {failures[0]}", EXIT_CHECK_FAILED)
 
 
 def _part_rows(design: DesignFile, mechanism, checks) -> list:
@@ -149,6 +163,8 @@ def _report_hand_check(
     """`check` on a hand design: the table, how the re-run compares with the file, and the
     holding analysis of the re-run's contacts."""
     holds = hand_holds_of_file(design, mechanism, checks)
+    curvature = curvature_of_file(design)
+    min_radius = design.min_radius
 
     recorded = dict(zip(_by_family(design.contacts), design.contacts, strict=True))
     drift = 0.0
@@ -161,11 +177,13 @@ def _report_hand_check(
         emit_json(
             {
                 "design": source,
-                "passed": failed == 0,
+                "passed": failed == 0 and not curvature.too_tight(min_radius),
                 "summary": summary_rows(checks),
                 "max_t_change_deg": drift,
                 "hold": hold_section(holds),
                 "first_contact": [c.to_dict() for c in checks if verbose or not c.ok],
+                "curvature": curvature.to_dict()
+                | ({} if min_radius is None else {"min_radius": min_radius}),
             }
         )
     elif not quiet:
@@ -175,5 +193,7 @@ def _report_hand_check(
             f"re-run from the file (first-touch t within {drift:.2g} deg of the file's)"
         )
         typer.echo("\n".join(hand_contact_table(checks, u, verbose) + hold_lines(holds)))
+        typer.echo(curvature_line(curvature, u, min_radius))
     if failed:
         raise fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
+    _fail_on_curvature(source, curvature.diagnostics(min_radius, design.units))

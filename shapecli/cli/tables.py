@@ -20,6 +20,7 @@ __all__ = [
     "hand_contact_table",
     "hand_summary",
     "margin_line",
+    "planar_curvature_lines",
     "planar_hold_lines",
     "simulation_table",
     "summary",
@@ -105,6 +106,8 @@ def summary(task, design) -> str:
         lines.append(margin_line(design.margin, units))
     if getattr(design, "holds", None):
         lines += planar_hold_lines(design.holds)
+    if design.curvature is not None:
+        lines += planar_curvature_lines(design.curvature, units)
     lines.append("  warnings: " + ("none" if not design.warnings else ""))
     lines += [f"    - {w}" for w in design.warnings]
     return "\n".join(lines)
@@ -182,7 +185,7 @@ def hand_summary(design) -> str:
             )
         if getattr(design, "holds", None):
             lines += hold_lines(design.holds)
-        lines.append(curvature_line(design.surface, u))
+        lines.append(curvature_line(design.curvature, u, design.min_radius))
     else:
         lines += ["", "  first contact: no grasps, so no objects to close the finger on"]
     times = ", ".join(f"{k} {v:.2f} s" for k, v in design.stage_times.items())
@@ -441,19 +444,49 @@ def _hold_rows(holds, header: str) -> list[str]:
     return lines
 
 
-def curvature_line(surface, u: str) -> str:
-    """The working surface's tightest bends: a cutter or a nozzle of a larger radius cannot
-    make the concave one (thesis §9.2's curvature)."""
-    from shapecli.checks.curvature import surface_curvature
-
-    c = surface_curvature(surface)
+def curvature_line(curvature, u: str, min_radius: float | None = None) -> str:
+    """The working surface's tightest bends (:class:`shapecli.checks.curvature.
+    SurfaceCurvature`): a cutter or a nozzle of a larger radius cannot make the concave
+    one (thesis §9.2's curvature); with ``min_radius``, its verdict."""
+    c = curvature
 
     def at(radius, where):
         if where is None:
             return "none"
         return f"{radius:.3g} {u} at y {where[0]:.3g}, z {where[1]:.3g} {u}"
 
-    return (
+    line = (
         f"  curvature: smallest radius convex towards the objects "
         f"{at(c.convex_radius, c.convex_at)}, concave {at(c.concave_radius, c.concave_at)}"
     )
+    if min_radius is not None:
+        line += f"; min_radius {min_radius:.4g} {u}: " + (
+            "FAIL" if c.too_tight(min_radius) else "OK"
+        )
+    return line
+
+
+def planar_curvature_lines(curvature, u: str) -> list[str]:
+    """A planar design's tightest bends (:class:`shapecli.checks.profile_curvature.
+    PlanarCurvature`): the working profile's and the part outline's, convex and concave;
+    a tool of a larger radius cannot make the concave ones (thesis §9.2's curvature)."""
+
+    def at(b):
+        return "none" if b.at is None else f"{b.radius:.4g} {u} {b.where(u)}"
+
+    p = curvature.profile
+    lines = [
+        f"  curvature: working profile's smallest radius convex towards the objects "
+        f"{at(p.convex)}, concave {at(p.concave)}"
+    ]
+    o = curvature.outline
+    if o is not None:
+        lines.append(
+            f"    part outline (besides the working edge, corners apart): convex "
+            f"{at(o.convex)}, concave {at(o.concave)}; {o.convex_corners} outside and "
+            f"{len(o.concave_corners)} inside corners"
+        )
+    if curvature.min_radius is not None:
+        verdict = "OK" if curvature.passed else "FAIL"
+        lines.append(f"    min_radius {curvature.min_radius:.4g} {u}: {verdict}")
+    return lines

@@ -284,6 +284,13 @@ class TaskModel(_Strict):
     simulation: SimulationModel | None = Field(
         None, description="how `shapecli simulate` tests the grasps (kept in design.json)"
     )
+    min_radius: PositiveLength | None = Field(
+        None,
+        description="the smallest concave radius of curvature the working profile (a "
+        "hand's surface) and the part's outline may have, task units: the radius of the "
+        "cutter or nozzle that makes the part (inside corners where the part's pieces "
+        "meet are filleted by it and only reported); none: curvature is reported only",
+    )
 
 
 # ----------------------------------------------------------------------------- loading

@@ -5,15 +5,23 @@ from __future__ import annotations
 
 from typing import Protocol, runtime_checkable
 
+import numpy as np
+
 from shapecli.checks.grasp import GripperGeometry, check_objects
 from shapecli.checks.hold_conditions import HoldConditions
 from shapecli.checks.local import verify_local
 from shapecli.checks.margin import planar_margin
 from shapecli.checks.planar_hold import planar_holds
+from shapecli.checks.profile_curvature import (
+    PlanarCurvature,
+    outline_curvature,
+    profile_curvature,
+)
 from shapecli.design.hand import hand_design
-from shapecli.design.part import part_and_clearance
+from shapecli.design.part import part_and_clearance, part_for_design
 from shapecli.design.planar import PlanarDesign, design_from_solution
 from shapecli.diagnostics import Diagnostic
+from shapecli.errors import PartError
 from shapecli.synth.hand import HandSolution
 
 __all__ = [
@@ -22,6 +30,7 @@ __all__ = [
     "check_part",
     "check_targets",
     "close_on_targets",
+    "curvature_of",
     "holds_of",
     "margin_of",
 ]
@@ -52,8 +61,9 @@ def build_design(task, solution, method: str = "exact", first_contact: bool = Tr
 
     Planar: every family verified locally (verification 1), then, with ``first_contact``,
     every target object closed on (verification 2) and, for a gripper, its whole part on
-    the way to each (:mod:`shapecli.checks.part`). Hand: the surface at every strip sample
-    and every object's first contact.
+    the way to each (:mod:`shapecli.checks.part`); then its curvature (the part outline's
+    too with ``first_contact``; :func:`curvature_of`). Hand: the surface at every strip
+    sample and every object's first contact.
     """
     if isinstance(solution, HandSolution):
         return hand_design(task, solution)
@@ -65,7 +75,27 @@ def build_design(task, solution, method: str = "exact", first_contact: bool = Tr
     design = design_from_solution(task, solution, checks, method)
     if task.targets and first_contact:
         design = close_on_targets(task, design)
-    return design
+    return design.with_curvature(curvature_of(task, design, first_contact))
+
+
+def curvature_of(task, design: PlanarDesign, outline: bool = True) -> PlanarCurvature:
+    """How sharply the design's working profile bends and, with ``outline``, its part's
+    outline (the part the clearance check built, else the one the export builds; none
+    where the task's part dimensions cannot build it), held to the task's ``min_radius``
+    (:mod:`shapecli.checks.profile_curvature`)."""
+    ranges = design.piece_ranges()
+    profile = profile_curvature(design.profile_points, design.profile_normals, ranges)
+    part = design.part
+    if outline and part is None:
+        try:
+            part, _ = part_for_design(design.to_dict(), task.export.part)
+        except PartError:
+            part = None
+    shape = None
+    if part is not None:
+        extent = float(np.max(np.ptp(design.profile_points, axis=0)))
+        shape = outline_curvature(part.polygons, part.working_edge, extent)
+    return PlanarCurvature(profile, shape, task.min_radius)
 
 
 def close_on_targets(

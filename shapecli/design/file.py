@@ -108,6 +108,13 @@ class DesignFile:
         return mesh
 
     @property
+    def min_radius(self) -> float | None:
+        """The task's smallest concave radius allowed, as the file records it (None: the
+        task had none, or the file predates it)."""
+        value = (self.checks.get("curvature") or {}).get("min_radius")
+        return None if value is None else float(value)
+
+    @property
     def all_touched_as_planned(self) -> bool:
         return all(c.ok for c in self.contacts)
 

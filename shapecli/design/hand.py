@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -60,6 +61,23 @@ class HandDesign:
     simulation: dict | None = None  # the task's `simulation` section, for `shapecli simulate`
     meshes: list = field(default_factory=list)  # MeshObjects: the user's objects checked
     holds: list | None = None  # the holding analysis (checks.hand_hold.ObjectHold) or None
+    min_radius: float | None = None  # the task's: the smallest concave radius allowed
+
+    @cached_property
+    def curvature(self):
+        """The working surface's tightest bends (:mod:`shapecli.checks.curvature`)."""
+        return surface_curvature(self.surface)
+
+    @property
+    def curvature_shortfall(self) -> float:
+        """How far the concave radius falls below ``min_radius`` (0: it reaches it, or the
+        task has none; :mod:`shapecli.checks.shortfall`)."""
+        return 0.0 if self.min_radius is None else self.curvature.shortfall(self.min_radius)
+
+    @property
+    def curvature_passed(self) -> bool:
+        """Whether the concave radius reaches the task's ``min_radius`` (or it has none)."""
+        return self.min_radius is None or not self.curvature.too_tight(self.min_radius)
 
     @property
     def strip_normal_error_deg(self) -> float:
@@ -91,7 +109,7 @@ class HandDesign:
 
     @property
     def passed(self) -> bool:
-        return self.surface_passed and self.first_contact_failed == 0
+        return self.surface_passed and self.first_contact_failed == 0 and self.curvature_passed
 
     @property
     def diagnostics(self) -> list[Diagnostic]:
@@ -125,6 +143,8 @@ class HandDesign:
                     f" = {first.size:.6g}: {first.reason}",
                 )
             )
+        if self.min_radius is not None:
+            out += self.curvature.diagnostics(self.min_radius, self.units)
         return out
 
     @property
@@ -210,13 +230,21 @@ class HandDesign:
                 "first_contact": [c.to_dict() for c in self.first_contact],
                 **({} if self.margin is None else {"margin": self.margin.to_dict()}),
                 **({} if self.holds is None else {"hold": hold_section(self.holds)}),
-                "curvature": surface_curvature(self.surface).to_dict(),
+                "curvature": self._curvature_dict(),
                 "stage_times_s": self.stage_times,
                 "warnings": list(self.warnings),
             },
             **({} if self.simulation is None else {"simulation": self.simulation}),
             **({"meshes": [mesh_section(m) for m in self.meshes]} if self.meshes else {}),
         }
+
+    def _curvature_dict(self) -> dict:
+        """design.json's ``checks.curvature``: the tightest bends, and the task's
+        ``min_radius`` with its verdict when it has one."""
+        out = self.curvature.to_dict()
+        if self.min_radius is not None:
+            out.update(min_radius=self.min_radius, passed=self.curvature_passed)
+        return out
 
     def _offsets(self) -> list[int]:
         out, k = [], 0
@@ -333,4 +361,5 @@ def hand_design(
         simulation=task.simulation.to_dict() if task.simulation is not None else None,
         meshes=[o for o in setting.objects if isinstance(o, MeshObjects)],
         holds=holds,
+        min_radius=task.min_radius,
     )

@@ -13,6 +13,7 @@ from shapecli import tolerances as tol
 from shapecli.checks.grasp import summarize
 from shapecli.checks.hand_hold import hold_summary
 from shapecli.checks.margin import Margin
+from shapecli.checks.profile_curvature import PlanarCurvature
 from shapecli.design.file import SCHEMA
 from shapecli.design.file_text import design_text
 from shapecli.design.stability_file import STABILITY_KEY
@@ -96,6 +97,8 @@ class PlanarDesign:
     part: object = field(default=None, repr=False, compare=False)
     # the holding analysis of a gripper's sampled objects (checks.planar_hold; None: none)
     holds: list | None = None
+    # how sharply the profile and the part's outline bend (checks.profile_curvature)
+    curvature: PlanarCurvature | None = None
 
     def pieces(self) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
         """The profile's pieces in order (:func:`shapecli.synth.planar.profile_pieces`)."""
@@ -118,6 +121,12 @@ class PlanarDesign:
         return sum(not c.ok for c in self.part_clearance)
 
     @property
+    def curvature_shortfall(self) -> float:
+        """How far a concave radius falls below the task's ``min_radius`` (0: none does,
+        or it has none; :mod:`shapecli.checks.shortfall`)."""
+        return 0.0 if self.curvature is None else self.curvature.shortfall
+
+    @property
     def warnings(self) -> list[str]:
         """The diagnostics as the report and design.json print them."""
         return [str(d) for d in self.diagnostics]
@@ -133,6 +142,15 @@ class PlanarDesign:
     def with_holds(self, holds: list) -> PlanarDesign:
         """This design with its holding analysis (:mod:`shapecli.checks.planar_hold`)."""
         return replace(self, holds=list(holds))
+
+    def with_curvature(self, curvature: PlanarCurvature) -> PlanarDesign:
+        """This design with its curvature record (:mod:`shapecli.checks.profile_curvature`;
+        a concave radius below the task's ``min_radius`` fails it)."""
+        return replace(
+            self,
+            curvature=curvature,
+            diagnostics=self.diagnostics + tuple(curvature.diagnostics(self.units)),
+        )
 
     def with_margin(self, margin: Margin) -> PlanarDesign:
         """This design with its margin (:mod:`shapecli.checks.margin`)."""
@@ -188,26 +206,35 @@ class PlanarDesign:
     @property
     def passed(self) -> bool:
         """The local check, every object's first contact (verifications 1 and 2) and the
-        whole part's clearance on the way to each."""
+        whole part's clearance on the way to each, and every concave radius at least
+        the task's ``min_radius``."""
         return (
             self.local_passed
             and self.first_contact_failed == 0
             and self.part_clearance_failed == 0
             and self.part_routed
+            and (self.curvature is None or self.curvature.passed)
         )
+
+    def piece_ranges(self) -> list[tuple[str, str, int, int]]:
+        """(kind, name, start, stop) of the pieces in the joined profile (``family`` or
+        ``bridge``; neighbours share one point)."""
+        out = []
+        start = 0
+        for kind, name, points, _ in self.pieces():
+            out.append((kind, name, start, start + len(points)))
+            start += len(points) - 1
+        return out
 
     def _segments(self) -> list[dict]:
         """Index ranges of the pieces in the joined profile (neighbours share one point)."""
         out = []
-        start = 0
-        for kind, name, points, _ in self.pieces():
-            stop = start + len(points)
+        for kind, name, start, stop in self.piece_ranges():
             seg = {kind: name, "start": start, "stop": stop}
             if kind == "bridge":
                 b = next(b for b in self.bridges if b.name == name)
                 seg.update(bending=b.bending, length=b.length, start_chosen=b.start_chosen)
             out.append(seg)
-            start = stop - 1
         return out
 
     def summary_rows(self) -> list[dict]:
@@ -255,6 +282,7 @@ class PlanarDesign:
                 **self._part_clearance_dict(),
                 **({} if self.margin is None else {"margin": self.margin.to_dict()}),
                 **({} if self.holds is None else {"hold": self._hold_dict()}),
+                **({} if self.curvature is None else {"curvature": self.curvature.to_dict()}),
                 "warnings": list(self.warnings),
             },
             **({} if self.simulation is None else {"simulation": self.simulation}),

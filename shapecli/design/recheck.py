@@ -16,17 +16,26 @@ from __future__ import annotations
 import numpy as np
 
 from shapecli.checks.body import finger_body
+from shapecli.checks.curvature import SurfaceCurvature, surface_curvature
 from shapecli.checks.grasp import GripperGeometry, ObjectCheck, check_objects
 from shapecli.checks.hand import HandSetting, first_contact_checks
 from shapecli.checks.hand_hold import hand_holds
 from shapecli.checks.hold_conditions import HoldConditions
 from shapecli.checks.planar_hold import planar_holds
+from shapecli.checks.profile_curvature import (
+    PlanarCurvature,
+    outline_curvature,
+    profile_curvature,
+)
 from shapecli.design.file import DesignFile, as_design_file
+from shapecli.design.part import part_for_design
+from shapecli.errors import PartError
 from shapecli.targets.hand_objects import BoxObjects, MeshObjects, RoundObjects
 
 __all__ = [
     "check_design_file",
     "check_hand_design_file",
+    "curvature_of_file",
     "hand_holds_of_file",
     "planar_holds_of_file",
 ]
@@ -148,4 +157,31 @@ def check_design_file(design: DesignFile | dict, mechanism) -> list[ObjectCheck]
         design.profile.pieces(),
         instances,
         GripperGeometry.from_dict(design.gripper),
+    )
+
+
+def curvature_of_file(
+    design: DesignFile | dict, part_model=None
+) -> SurfaceCurvature | PlanarCurvature:
+    """A design's tightest bends from its file alone (thesis §9.2): a hand's working surface
+    (:func:`shapecli.checks.curvature.surface_curvature`, its spline), a planar design's
+    working profile and, with ``part_model`` (the file's part dimensions), its part's
+    outline as the export builds it (none where they cannot build it), held to the file's
+    ``min_radius`` (:class:`shapecli.checks.profile_curvature.PlanarCurvature`)."""
+    design = as_design_file(design)
+    if design.is_hand:
+        return surface_curvature(design.surface)
+    p = design.profile
+    ranges = [("bridge" if s.bridge else "family", s.name, s.start, s.stop) for s in p.segments]
+    outline = None
+    if part_model is not None:
+        try:
+            part, _ = part_for_design(design, part_model)
+        except PartError:
+            part = None
+        if part is not None:
+            size = float(np.max(np.ptp(p.points, axis=0)))
+            outline = outline_curvature(part.polygons, part.working_edge, size)
+    return PlanarCurvature(
+        profile_curvature(p.points, p.normals, ranges), outline, design.min_radius
     )

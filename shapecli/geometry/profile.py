@@ -53,6 +53,14 @@ class ProfileCurve:
         n = self.side * np.stack([-d[..., 1], d[..., 0]], -1)
         return n / np.linalg.norm(n, axis=-1, keepdims=True)
 
+    def convex_curvature(self, u: NDArray) -> NDArray[np.float64]:
+        """Signed curvature at ``u``: positive where the curve bulges towards the outward
+        side (its centre of curvature behind it, on -n), negative where it is hollow."""
+        d1, d2 = self.d1(u), self.d2(u)
+        cross = d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]
+        # cross / speed^3 > 0: the centre on the left of the direction of travel
+        return -self.side * cross / np.linalg.norm(d1, axis=-1) ** 3
+
     def knot_normal_error(self, normals: NDArray) -> NDArray[np.float64]:
         """Angle (rad) between the curve's normal at each point and the given normals."""
         return angle_between(self.normal(self.u), np.asarray(normals, dtype=float))

@@ -54,6 +54,9 @@ class Task:
         The ``export`` section (formats and the part's dimensions).
     simulation : Spec or None
         The ``simulation`` section (`shapecli simulate` reads it from design.json).
+    min_radius : float or None, task units
+        The smallest concave radius of curvature the design may have (a cutter's or a
+        nozzle's radius; thesis §9.2); None: curvature is reported only.
     """
 
     name: str
@@ -74,6 +77,7 @@ class Task:
     stability: Spec | None = field(default=None, repr=False, compare=False)
     notes: tuple = field(default=(), repr=False, compare=False)
     simulation: Spec | None = field(default=None, repr=False, compare=False)
+    min_radius: float | None = field(default=None, repr=False, compare=False)
 
     @property
     def kind(self) -> str:

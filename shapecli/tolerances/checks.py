@@ -25,6 +25,7 @@ __all__ = [
     "SURFACE_EXPORT_GRID",
     "FINGER_MESH_GRID",
     "CURVATURE_GRID",
+    "OUTLINE_CORNER_DEG",
     "FIRST_CONTACT_3D_COARSE",
     "LM_DAMPING",
     "FIRST_CONTACT_3D_NEWTON_MAX",
@@ -263,3 +264,10 @@ SHORTFALL_DECADES = 6.0
 # 2.5 in): 21 points across and 1001 along put 5 and 3 points in each, enough to find the
 # tightest bend of a bicubic to a few per cent.
 CURVATURE_GRID = (21, 1001)
+
+# A planar part's outline is polygons: its curves are sampled finely (the hub's and bore's
+# 128-gons turn 2.8 deg a vertex; the back edge turns as the working profile's samples,
+# measured up to 4.6 deg on the shipped parts), its pieces meet at corners (the strip's
+# ends, the web's and the flange's roots: 19-91 deg on the shipped parts). A vertex that
+# turns more than this is a corner (radius 0), not a sample of a curve.
+OUTLINE_CORNER_DEG = 10.0
