@@ -8,12 +8,17 @@ from typing import Annotated
 
 import typer
 
+from shapecli.checks.contact_curvature import (
+    contact_curvature_failures,
+    contact_curvature_section,
+)
 from shapecli.checks.grasp import summarize
 from shapecli.checks.hand_object import summary_rows
 from shapecli.cli.common import angular_design
 from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_json, fail
 from shapecli.cli.root import EXIT_CHECK_FAILED, app
 from shapecli.cli.tables import (
+    contact_curvature_lines,
     curvature_line,
     first_contact_table,
     hand_contact_table,
@@ -29,6 +34,7 @@ from shapecli.design.part import clearance_of_part
 from shapecli.design.recheck import (
     check_design_file,
     check_hand_design_file,
+    contact_bends_of_file,
     curvature_of_file,
     hand_holds_of_file,
     planar_holds_of_file,
@@ -165,6 +171,8 @@ def _report_hand_check(
     holds = hand_holds_of_file(design, mechanism, checks)
     curvature = curvature_of_file(design)
     min_radius = design.min_radius
+    bends = contact_bends_of_file(design)
+    bent = contact_curvature_failures(bends, design.units)
 
     recorded = dict(zip(_by_family(design.contacts), design.contacts, strict=True))
     drift = 0.0
@@ -177,13 +185,14 @@ def _report_hand_check(
         emit_json(
             {
                 "design": source,
-                "passed": failed == 0 and not curvature.too_tight(min_radius),
+                "passed": failed == 0 and not curvature.too_tight(min_radius) and not bent,
                 "summary": summary_rows(checks),
                 "max_t_change_deg": drift,
                 "hold": hold_section(holds),
                 "first_contact": [c.to_dict() for c in checks if verbose or not c.ok],
                 "curvature": curvature.to_dict()
                 | ({} if min_radius is None else {"min_radius": min_radius}),
+                **({"contact_curvature": contact_curvature_section(bends)} if bends else {}),
             }
         )
     elif not quiet:
@@ -194,6 +203,8 @@ def _report_hand_check(
         )
         typer.echo("\n".join(hand_contact_table(checks, u, verbose) + hold_lines(holds)))
         typer.echo(curvature_line(curvature, u, min_radius))
+        if bends:
+            typer.echo("\n".join(contact_curvature_lines(bends, u)))
     if failed:
         raise fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
-    _fail_on_curvature(source, curvature.diagnostics(min_radius, design.units))
+    _fail_on_curvature(source, curvature.diagnostics(min_radius, design.units) + bent)

@@ -13,6 +13,7 @@ from shapecli.targets.hand_frame import strip_of
 
 __all__ = [
     "batch_table",
+    "contact_curvature_lines",
     "curvature_line",
     "first_contact_table",
     "hold_lines",
@@ -186,6 +187,7 @@ def hand_summary(design) -> str:
         if getattr(design, "holds", None):
             lines += hold_lines(design.holds)
         lines.append(curvature_line(design.curvature, u, design.min_radius))
+        lines += contact_curvature_lines(design.contact_bends, u)
     else:
         lines += ["", "  first contact: no grasps, so no objects to close the finger on"]
     times = ", ".join(f"{k} {v:.2f} s" for k, v in design.stage_times.items())
@@ -489,4 +491,21 @@ def planar_curvature_lines(curvature, u: str) -> list[str]:
     if curvature.min_radius is not None:
         verdict = "OK" if curvature.passed else "FAIL"
         lines.append(f"    min_radius {curvature.min_radius:.4g} {u}: {verdict}")
+    return lines
+
+
+def contact_curvature_lines(bends: list, u: str) -> list[str]:
+    """Per bounded sphere grasp (:mod:`shapecli.checks.contact_curvature`): how hollow the
+    surface is at its sampled spheres' planned contacts, against the bound."""
+    lines = []
+    for family in dict.fromkeys(b.family for b in bends):
+        mine = [b for b in bends if b.family == family]
+        worst = max(mine, key=lambda b: b.rel)
+        failed = sum(not b.ok for b in mine)
+        lines.append(
+            f"    {family}: the surface's hollow curvature at the planned contacts up to "
+            f"{worst.rel:.3g} of the sphere's (r = {worst.radius:.4g} {u}, at y "
+            f"{worst.at[0]:.3g}, z {worst.at[1]:.3g} {u}; bound {worst.max_rel:g}): "
+            + (f"{failed} of {len(mine)} over it" if failed else f"{len(mine)} within it")
+        )
     return lines

@@ -13,6 +13,7 @@ from shapecli import tolerances as tol
 from shapecli.config.types import MAX_COORDINATE, Coordinate, PositiveLength, Span, Strict
 
 __all__ = [
+    "ContactCurvatureModel",
     "DoubleRevoluteModel",
     "HandContactModel",
     "HandModel",
@@ -131,6 +132,22 @@ class HandPartModel(Strict):
     palm_thickness: PositiveLength = Field(0.25, description="the palm disk (assembly)")
 
 
+class ContactCurvatureModel(Strict):
+    """A bound on the finger's curvature at each planned contact relative to the object's
+    (thesis §9.2: a curvature constraint beside the tangent one), so that an object meant
+    to be touched at a point is not cradled: at every sampled sphere's planned contact the
+    working surface's concave (hollow) curvature, in its most hollow direction, is at most
+    ``max_rel`` times the sphere's, 1 / r."""
+
+    max_rel: float = Field(
+        ge=0.0,
+        le=1000.0,
+        description="the surface's hollow curvature at each planned contact over the "
+        "sphere's, at most: below 1 the sphere is touched at a point (1: the surface may "
+        "osculate it; 0: no hollow at the contacts)",
+    )
+
+
 class SphereGraspModel(Strict):
     """A grasp of spheres (circular, thesis Fig. 34, 37) or of upright cylinders
     (prismatic fingertip, Fig. 38: touched along the cylinder's line at ``height``)."""
@@ -154,6 +171,22 @@ class SphereGraspModel(Strict):
         description="t (deg) at which the first object is touched; omitted: the first grasp "
         "starts at 0, a later one where the bridge from the grasp before it bends least",
     )
+    curvature: ContactCurvatureModel | None = Field(
+        None,
+        description="circular grasps: bound the finger's curvature at each sampled "
+        "sphere's planned contact, relative to the sphere's (omitted: reported only)",
+    )
+
+    @field_validator("curvature")
+    @classmethod
+    def _spheres_only(cls, value, info):
+        if value is not None and info.data.get("type") == "prismatic_fingertip":
+            raise PydanticCustomError(
+                "curvature_spheres_only",
+                "a curvature bound is for spheres (circular_enveloping, circular_fingertip); "
+                "expected no curvature on a prismatic_fingertip grasp",
+            )
+        return value
 
 
 class PinchGraspModel(Strict):

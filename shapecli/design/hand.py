@@ -13,6 +13,13 @@ from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
 from shapecli.checks.body import finger_body
+from shapecli.checks.contact_curvature import (
+    contact_bends,
+    contact_curvature_bounds,
+    contact_curvature_failures,
+    contact_curvature_section,
+    contact_curvature_shortfall,
+)
 from shapecli.checks.curvature import surface_curvature
 from shapecli.checks.hand import (
     HandSetting,
@@ -62,6 +69,8 @@ class HandDesign:
     meshes: list = field(default_factory=list)  # MeshObjects: the user's objects checked
     holds: list | None = None  # the holding analysis (checks.hand_hold.ObjectHold) or None
     min_radius: float | None = None  # the task's: the smallest concave radius allowed
+    # the bounded sphere grasps' curvature at their planned contacts (checks.contact_curvature)
+    contact_bends: list = field(default_factory=list)
 
     @cached_property
     def curvature(self):
@@ -70,13 +79,18 @@ class HandDesign:
 
     @property
     def curvature_shortfall(self) -> float:
-        """How far the concave radius falls below ``min_radius`` (0: it reaches it, or the
-        task has none; :mod:`shapecli.checks.shortfall`)."""
-        return 0.0 if self.min_radius is None else self.curvature.shortfall(self.min_radius)
+        """How far the concave radius falls below ``min_radius`` plus how far the bounded
+        grasps' contacts exceed their curvature bounds (0: neither; :mod:`shapecli.checks.
+        shortfall`)."""
+        bend = 0.0 if self.min_radius is None else self.curvature.shortfall(self.min_radius)
+        return bend + contact_curvature_shortfall(self.contact_bends)
 
     @property
     def curvature_passed(self) -> bool:
-        """Whether the concave radius reaches the task's ``min_radius`` (or it has none)."""
+        """Whether the concave radius reaches the task's ``min_radius`` (or it has none) and
+        every bounded grasp's contacts are within their curvature bound."""
+        if any(not b.ok for b in self.contact_bends):
+            return False
         return self.min_radius is None or not self.curvature.too_tight(self.min_radius)
 
     @property
@@ -145,7 +159,7 @@ class HandDesign:
             )
         if self.min_radius is not None:
             out += self.curvature.diagnostics(self.min_radius, self.units)
-        return out
+        return out + contact_curvature_failures(self.contact_bends, self.units)
 
     @property
     def warnings(self) -> list[str]:
@@ -231,6 +245,11 @@ class HandDesign:
                 **({} if self.margin is None else {"margin": self.margin.to_dict()}),
                 **({} if self.holds is None else {"hold": hold_section(self.holds)}),
                 "curvature": self._curvature_dict(),
+                **(
+                    {"contact_curvature": contact_curvature_section(self.contact_bends)}
+                    if self.contact_bends
+                    else {}
+                ),
                 "stage_times_s": self.stage_times,
                 "warnings": list(self.warnings),
             },
@@ -362,4 +381,10 @@ def hand_design(
         meshes=[o for o in setting.objects if isinstance(o, MeshObjects)],
         holds=holds,
         min_radius=task.min_radius,
+        contact_bends=contact_bends(
+            surface,
+            {s.name: s.shape for s in solution.strips},
+            task.hand.objects,
+            contact_curvature_bounds(task.hand_spec.to_dict()),
+        ),
     )

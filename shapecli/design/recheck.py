@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from shapecli.checks.body import finger_body
+from shapecli.checks.contact_curvature import contact_bends, contact_curvature_bounds
 from shapecli.checks.curvature import SurfaceCurvature, surface_curvature
 from shapecli.checks.grasp import GripperGeometry, ObjectCheck, check_objects
 from shapecli.checks.hand import HandSetting, first_contact_checks
@@ -35,6 +36,7 @@ from shapecli.targets.hand_objects import BoxObjects, MeshObjects, RoundObjects
 __all__ = [
     "check_design_file",
     "check_hand_design_file",
+    "contact_bends_of_file",
     "curvature_of_file",
     "hand_holds_of_file",
     "planar_holds_of_file",
@@ -185,3 +187,16 @@ def curvature_of_file(
     return PlanarCurvature(
         profile_curvature(p.points, p.normals, ranges), outline, design.min_radius
     )
+
+
+def contact_bends_of_file(design: DesignFile | dict) -> list:
+    """A hand design's bounded sphere grasps' curvature at their planned contacts
+    (:func:`shapecli.checks.contact_curvature.contact_bends`) from its file: the surface
+    spline, the strips' sample points, the sampled spheres and the hand section's bounds
+    (none in a file whose grasps have none)."""
+    design = as_design_file(design)
+    bounds = contact_curvature_bounds(design.hand.spec)
+    if not bounds:
+        return []
+    points = {f.name: f.shape_points for f in design.families}
+    return contact_bends(design.surface, points, _strip_objects(design), bounds)

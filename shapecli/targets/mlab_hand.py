@@ -26,7 +26,7 @@ from shapecli.targets.hand_mesh import mesh_strips
 from shapecli.targets.hand_objects import BoxObjects, RoundObjects
 from shapecli.targets.plan import CHECK_DENSITY
 
-__all__ = ["HandPlan", "hand_size", "plan_hand"]
+__all__ = ["HandPlan", "grasp_family", "hand_size", "plan_hand"]
 
 
 @dataclass(frozen=True)
@@ -49,7 +49,7 @@ def plan_hand(model, meshes: dict | None = None) -> HandPlan:
 
     plan = _Lists([], [], [], [])
     for i, grasp in enumerate(model.grasps):
-        name = grasp.name or f"{grasp.type}-{i}"
+        name = grasp_family(grasp.name, grasp.type, i)
         if grasp.type == "mesh":
             _mesh(grasp, name, (meshes or {})[i], model, plan, i)
             continue
@@ -68,6 +68,12 @@ def plan_hand(model, meshes: dict | None = None) -> HandPlan:
                 (c.name, np.asarray(c.grid.points, dtype=float), normals, math.radians(c.start_deg))
             )
     return HandPlan(families, starts, objects, crowns, patches, meshes=meshes or {})
+
+
+def grasp_family(name: str | None, kind: str, index: int) -> str:
+    """The strip (family) name of the hand's grasp ``index``: its ``name``, else its type
+    and index."""
+    return name or f"{kind}-{index}"
 
 
 class _Lists(NamedTuple):

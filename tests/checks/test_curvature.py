@@ -71,3 +71,16 @@ def test_a_saddle_has_both_signs():
     c = surface_curvature(_Graph(saddle), (5, 5))
     assert c.convex_radius == pytest.approx(R) and c.concave_radius == pytest.approx(R)
     assert c.convex_at == (0.0, 0.0)
+
+
+@pytest.mark.slow
+def test_the_mlab_cradle_osculates_its_smallest_sphere(mlab_synth):
+    """The MLab finger's enveloping strip cradles spheres of radius 0.75 to 1.5 in, each
+    touched along the centre plane: the surface's tightest concave bend is the smallest
+    sphere's radius, in the centre plane (y = 0), to the spline fit's smoothing (measured
+    1.6 % above it)."""
+    import json
+
+    out, _ = mlab_synth
+    c = json.loads((out / "design.json").read_text())["checks"]["curvature"]
+    assert 0.75 <= c["concave_radius"] <= 0.75 * 1.03 and c["concave_at"][0] == 0.0

@@ -1,0 +1,63 @@
+"""The curvature fields of a task (config/models.py min_radius, config/hand.py a sphere
+grasp's curvature bound): bad values are errors located at their key and line."""
+
+import pytest
+import yaml
+
+from shapecli.config import parse_task
+from shapecli.errors import TaskError
+from tests.app.test_search import HAND
+from tests.design.test_planar_curvature import _jaw
+
+
+def _hand(curvature, kind="circular_enveloping") -> str:
+    task = yaml.safe_load(HAND)
+    task["hand"]["outline"]["z"][0] = 0.3
+    grasp = task["hand"]["grasps"][0]
+    grasp.update(elevation_deg=40.0, type=kind, curvature=curvature)
+    if kind == "prismatic_fingertip":
+        grasp.update(height=1.0, elevation_deg=None)
+    return yaml.safe_dump(task, sort_keys=False)
+
+
+def _line_of(text: str, key: str) -> int:
+    return next(i for i, line in enumerate(text.splitlines(), 1) if line.strip().startswith(key))
+
+
+@pytest.mark.parametrize(
+    ("curvature", "kind", "key", "message"),
+    [
+        ({"max_rel": -1}, "circular_enveloping", "max_rel:", "greater than or equal to 0"),
+        ({"max_rel": 0.5, "min_rel": 1}, "circular_enveloping", "min_rel:", "unknown key"),
+        ({}, "circular_enveloping", "curvature:", "curvature.max_rel: missing required key"),
+        (
+            {"max_rel": 0.5},
+            "prismatic_fingertip",
+            "curvature:",
+            "a curvature bound is for spheres",
+        ),
+    ],
+)
+def test_a_bad_curvature_bound_is_located(curvature, kind, key, message):
+    text = _hand(curvature, kind)
+    with pytest.raises(TaskError) as e:
+        parse_task(text, "h.yaml")
+    assert f"h.yaml:{_line_of(text, key)}: hand.grasps[0].curvature" in str(e.value)
+    assert message in str(e.value)
+
+
+def test_a_good_bound_and_min_radius_are_kept():
+    model, _ = parse_task(_hand({"max_rel": 0.8}), "h.yaml")
+    assert model.hand.grasps[0].curvature.max_rel == 0.8
+    model, _ = parse_task(yaml.safe_dump(_jaw(False, 2.5)), "j.yaml")
+    assert model.min_radius == 2.5
+    model, _ = parse_task(yaml.safe_dump(_jaw(False)), "j.yaml")
+    assert model.min_radius is None
+
+
+@pytest.mark.parametrize("value", [0, -1, "a"])
+def test_a_bad_min_radius_is_located(value):
+    text = yaml.safe_dump(_jaw(False, value), sort_keys=False)
+    with pytest.raises(TaskError) as e:
+        parse_task(text, "j.yaml")
+    assert f"j.yaml:{_line_of(text, 'min_radius:')}: min_radius: input should be" in str(e.value)
