@@ -174,7 +174,7 @@ class SphereGraspModel(Strict):
     curvature: ContactCurvatureModel | None = Field(
         None,
         description="circular grasps: bound the finger's curvature at each sampled "
-        "sphere's planned contact, relative to the sphere's (omitted: reported only)",
+        "sphere's planned contact, relative to the sphere's (omitted: no bound)",
     )
 
     @field_validator("curvature")

@@ -31,6 +31,7 @@ __all__ = [
     "check_targets",
     "close_on_targets",
     "curvature_of",
+    "exported_part",
     "holds_of",
     "margin_of",
 ]
@@ -61,8 +62,9 @@ def build_design(task, solution, method: str = "exact", first_contact: bool = Tr
 
     Planar: every family verified locally (verification 1), then, with ``first_contact``,
     every target object closed on (verification 2) and, for a gripper, its whole part on
-    the way to each (:mod:`shapecli.checks.part`); then its curvature (the part outline's
-    too with ``first_contact``; :func:`curvature_of`). Hand: the surface at every strip
+    the way to each (:mod:`shapecli.checks.part`); then its curvature (with
+    ``first_contact`` its part outline's too, the part kept for the export;
+    :func:`curvature_of`). Hand: the surface at every strip
     sample and every object's first contact.
     """
     if isinstance(solution, HandSolution):
@@ -75,27 +77,32 @@ def build_design(task, solution, method: str = "exact", first_contact: bool = Tr
     design = design_from_solution(task, solution, checks, method)
     if task.targets and first_contact:
         design = close_on_targets(task, design)
-    return design.with_curvature(curvature_of(task, design, first_contact))
+    part = design.part
+    if first_contact and part is None:
+        part = exported_part(task, design)
+    return design.with_curvature(curvature_of(design, part, task.min_radius), part)
 
 
-def curvature_of(task, design: PlanarDesign, outline: bool = True) -> PlanarCurvature:
-    """How sharply the design's working profile bends and, with ``outline``, its part's
-    outline (the part the clearance check built, else the one the export builds; none
-    where the task's part dimensions cannot build it), held to the task's ``min_radius``
+def exported_part(task, design: PlanarDesign):
+    """The part the export builds from the design (:func:`shapecli.design.part.
+    part_for_design`, the task's part dimensions), or None where they cannot build it."""
+    try:
+        return part_for_design(design.to_dict(), task.export.part)[0]
+    except PartError:
+        return None
+
+
+def curvature_of(design: PlanarDesign, part=None, min_radius: float | None = None):
+    """How sharply the design's working profile bends and its ``part``'s outline (the part
+    as exported; None: not measured), held to ``min_radius``
     (:mod:`shapecli.checks.profile_curvature`)."""
     ranges = design.piece_ranges()
     profile = profile_curvature(design.profile_points, design.profile_normals, ranges)
-    part = design.part
-    if outline and part is None:
-        try:
-            part, _ = part_for_design(design.to_dict(), task.export.part)
-        except PartError:
-            part = None
     shape = None
     if part is not None:
         extent = float(np.max(np.ptp(design.profile_points, axis=0)))
         shape = outline_curvature(part.polygons, part.working_edge, extent)
-    return PlanarCurvature(profile, shape, task.min_radius)
+    return PlanarCurvature(profile, shape, min_radius)
 
 
 def close_on_targets(

@@ -143,12 +143,14 @@ class PlanarDesign:
         """This design with its holding analysis (:mod:`shapecli.checks.planar_hold`)."""
         return replace(self, holds=list(holds))
 
-    def with_curvature(self, curvature: PlanarCurvature) -> PlanarDesign:
+    def with_curvature(self, curvature: PlanarCurvature, part=None) -> PlanarDesign:
         """This design with its curvature record (:mod:`shapecli.checks.profile_curvature`;
-        a concave radius below the task's ``min_radius`` fails it)."""
+        a concave radius below the task's ``min_radius`` fails it); ``part``: the part its
+        outline was measured on, as the export builds it (kept for the export)."""
         return replace(
             self,
             curvature=curvature,
+            part=part if part is not None else self.part,
             diagnostics=self.diagnostics + tuple(curvature.diagnostics(self.units)),
         )
 
