@@ -1,14 +1,15 @@
 """A per-contact curvature bound (thesis §9.2: a curvature constraint "in a very similar
-fashion to tangential constraints"): at each sampled sphere's planned contact, the hand's
-working surface may be hollow (concave towards the object) at most ``max_rel`` times the
-sphere's curvature 1 / r, so that a sphere meant to be touched at a point is not cradled
-(osculated, ``max_rel`` 1) or wrapped.
+fashion to tangential constraints"): at each sampled sphere's (a hand) or disk's (a planar
+target) planned contact, the finger may be hollow (concave towards the object) at most
+``max_rel`` times the object's curvature 1 / r, so that an object meant to be touched at a
+point is not cradled (osculated, ``max_rel`` 1) or wrapped.
 
-The planned contacts of a sphere grasp's sampled objects are its strip's samples, in
-order (the shape points, in finger 0's frame); the surface's hollow curvature there is
-minus its smaller principal curvature (:func:`shapecli.checks.curvature.
-principal_curvatures`: negative where it bulges towards the sphere), so a convex surface
-always passes.
+The planned contacts of a grasp's (a target's) sampled objects are its strip's (family's)
+samples, in order (the shape points, in finger 0's frame). A hand surface's hollow
+curvature there is minus its smaller principal curvature (:func:`shapecli.checks.
+curvature.principal_curvatures`: negative where it bulges towards the sphere), a planar
+profile's minus its signed curvature (:meth:`shapecli.geometry.profile.ProfileCurve.
+convex_curvature`) at the point nearest the sample; a convex finger always passes.
 """
 
 from __future__ import annotations
@@ -21,12 +22,14 @@ import numpy as np
 from shapecli.checks.curvature import principal_curvatures
 from shapecli.checks.shortfall import excess_shortfall, mean_shortfall
 from shapecli.diagnostics import Diagnostic, failure
+from shapecli.geometry.profile import ProfileCurve
 from shapecli.targets.hand_objects import RoundObjects
 from shapecli.targets.mlab_hand import grasp_family
 
 __all__ = [
     "ContactBend",
     "contact_bends",
+    "planar_contact_bends",
     "contact_curvature_bounds",
     "contact_curvature_failures",
     "contact_curvature_section",
@@ -36,9 +39,10 @@ __all__ = [
 
 @dataclass(frozen=True)
 class ContactBend:
-    """One sampled sphere's planned contact: its strip (``family``) and sample, the
-    sphere's radius, where the contact is on the surface ((y, z), finger 0's frame), the
-    surface's hollow curvature there (1 / length; negative: convex) and the bound."""
+    """One sampled object's planned contact: its strip or family and sample, the object's
+    radius, where the contact is on the finger (a hand surface's (y, z) in finger 0's
+    frame, a planar profile's (x, y) at t = 0), the finger's hollow curvature there
+    (1 / length; negative: convex) and the bound."""
 
     family: str
     sample: int
@@ -46,6 +50,13 @@ class ContactBend:
     at: tuple[float, float]
     hollow: float
     max_rel: float
+    kind: str = "sphere"  # or disk (planar)
+
+    def where(self, units: str) -> str:
+        a, b = self.at
+        if self.kind == "sphere":
+            return f"y {a:.4g}, z {b:.4g} {units}"
+        return f"({a:.4g}, {b:.4g})"
 
     @property
     def rel(self) -> float:
@@ -110,6 +121,54 @@ def contact_bends(surface, shape_points: Mapping, objects, bounds: Mapping) -> l
     return out
 
 
+def planar_contact_bends(points, normals, shape_points: Mapping, targets) -> list:
+    """A :class:`ContactBend` (kind ``disk``) per sampled disk (finger 0) of each target
+    with a bound (``targets``: the design's target plans or the file's records, each with
+    ``name``, ``max_rel`` and ``objects``), on the working profile (``points``,
+    ``normals`` at t = 0); ``shape_points`` each family's sample points at t = 0. The
+    profile's curvature is taken at its point nearest each sample (Newton on the spline
+    from the nearest vertex)."""
+    bounded = [t for t in targets if t.max_rel is not None]
+    if not bounded:
+        return []
+    curve = ProfileCurve(points, normals)
+    out = []
+    for target in bounded:
+        disks = [o for o in target.objects if o.sampled and o.finger == 0]
+        for family in dict.fromkeys(o.family for o in disks):
+            mine = [o for o in disks if o.family == family]
+            samples = np.asarray(shape_points[family], dtype=float)
+            if len(samples) != len(mine):
+                raise ValueError(f"{family}: {len(mine)} sampled disks for {len(samples)} samples")
+            u = _nearest(curve, samples)
+            hollow = -curve.convex_curvature(u)
+            out += [
+                ContactBend(
+                    family,
+                    i,
+                    float(o.shape.radius),
+                    (float(samples[i, 0]), float(samples[i, 1])),
+                    float(hollow[i]),
+                    float(target.max_rel),
+                    "disk",
+                )
+                for i, o in enumerate(mine)
+            ]
+    return out
+
+
+def _nearest(curve: ProfileCurve, q: np.ndarray) -> np.ndarray:
+    """The profile parameter nearest each point of ``q`` (k, 2): from the nearest vertex,
+    Newton on (C(u) - q) . C'(u) = 0, kept within the profile."""
+    i = np.argmin(np.linalg.norm(curve.points[None, :, :] - q[:, None, :], axis=2), axis=1)
+    u = curve.u[i]
+    for _ in range(4):
+        r, d1, d2 = curve.spline(u) - q, curve.d1(u), curve.d2(u)
+        step = np.sum(r * d1, axis=1) / (np.sum(d1 * d1, axis=1) + np.sum(r * d2, axis=1))
+        u = np.clip(u - step, 0.0, curve.length)
+    return u
+
+
 def contact_curvature_failures(bends: list, units: str) -> list[Diagnostic]:
     """One failure per grasp whose surface is hollower than its bound at some sampled
     sphere's planned contact: how many, and the first, located on the surface."""
@@ -122,13 +181,12 @@ def contact_curvature_failures(bends: list, units: str) -> list[Diagnostic]:
         b = failed[0]
         out.append(
             failure(
-                "grasp",
+                "grasp" if b.kind == "sphere" else "target",
                 family,
-                f"{len(failed)} of {len(mine)} sampled spheres meet a surface hollower than "
+                f"{len(failed)} of {len(mine)} sampled {b.kind}s meet a finger hollower than "
                 f"max_rel {b.max_rel:g} of their curvature; first: r = {b.radius:.4g} {units} "
-                f"at y {b.at[0]:.4g}, z {b.at[1]:.4g} {units}, the surface's hollow "
-                f"curvature {b.hollow:.4g} /{units} is {b.rel:.3g} of the sphere's, over the "
-                f"bound by {b.rel - b.max_rel:.3g}",
+                f"at {b.where(units)}, the finger's hollow curvature {b.hollow:.4g} /{units} "
+                f"is {b.rel:.3g} of the {b.kind}'s, over the bound by {b.rel - b.max_rel:.3g}",
             )
         )
     return out

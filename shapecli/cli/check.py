@@ -87,6 +87,7 @@ def check(
         part = _part_rows(design, mechanism, checks)
         holds = planar_holds_of_file(design, mechanism, checks)
         curvature = curvature_of_file(design, design_part_model(design))
+        bends = contact_bends_of_file(design)
     except ShapeError as e:
         raise fail(f"{source}: {e}") from None
     except (OSError, ValueError, KeyError, TypeError, IndexError) as e:
@@ -97,7 +98,10 @@ def check(
         emit_json(
             {
                 "design": source,
-                "passed": failed == 0 and part_failed == 0 and curvature.passed,
+                "passed": failed == 0
+                and part_failed == 0
+                and curvature.passed
+                and all(b.ok for b in bends),
                 "summary": summarize(checks),
                 "first_contact": [
                     c.to_dict(angular_design(design)) for c in checks if verbose or not c.ok
@@ -109,6 +113,7 @@ def check(
                 },
                 **({"hold": hold_section(holds)} if holds else {}),
                 "curvature": curvature.to_dict(),
+                **({"contact_curvature": contact_curvature_section(bends)} if bends else {}),
             }
         )
     elif not quiet:
@@ -125,6 +130,8 @@ def check(
             if holds:
                 typer.echo("\n".join(planar_hold_lines(holds)))
         typer.echo("\n".join(planar_curvature_lines(curvature, design.units)))
+        if bends:
+            typer.echo("\n".join(contact_curvature_lines(bends, design.units)))
     if failed:
         raise fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
     if part_failed:
@@ -132,7 +139,8 @@ def check(
             f"{source}: the whole part does not reach {part_failed} objects cleanly",
             EXIT_CHECK_FAILED,
         )
-    _fail_on_curvature(source, curvature.diagnostics(design.units))
+    found = curvature.diagnostics(design.units)
+    _fail_on_curvature(source, found + contact_curvature_failures(bends, design.units))
 
 
 def _fail_on_curvature(source: str, diagnostics) -> None:

@@ -109,6 +109,7 @@ def summary(task, design) -> str:
         lines += planar_hold_lines(design.holds)
     if design.curvature is not None:
         lines += planar_curvature_lines(design.curvature, units)
+    lines += contact_curvature_lines(design.contact_bends, units)
     lines.append("  warnings: " + ("none" if not design.warnings else ""))
     lines += [f"    - {w}" for w in design.warnings]
     return "\n".join(lines)
@@ -495,17 +496,17 @@ def planar_curvature_lines(curvature, u: str) -> list[str]:
 
 
 def contact_curvature_lines(bends: list, u: str) -> list[str]:
-    """Per bounded sphere grasp (:mod:`shapecli.checks.contact_curvature`): how hollow the
-    surface is at its sampled spheres' planned contacts, against the bound."""
+    """Per bounded sphere grasp or disk target (:mod:`shapecli.checks.contact_curvature`):
+    how hollow the finger is at its sampled objects' planned contacts, against the bound."""
     lines = []
     for family in dict.fromkeys(b.family for b in bends):
         mine = [b for b in bends if b.family == family]
         worst = max(mine, key=lambda b: b.rel)
         failed = sum(not b.ok for b in mine)
         lines.append(
-            f"    {family}: the surface's hollow curvature at the planned contacts up to "
-            f"{worst.rel:.3g} of the sphere's (r = {worst.radius:.4g} {u}, at y "
-            f"{worst.at[0]:.3g}, z {worst.at[1]:.3g} {u}; bound {worst.max_rel:g}): "
+            f"    {family}: the finger's hollow curvature at the planned contacts up to "
+            f"{worst.rel:.3g} of the {worst.kind}'s (r = {worst.radius:.4g} {u}, at "
+            f"{worst.where(u)}; bound {worst.max_rel:g}): "
             + (f"{failed} of {len(mine)} over it" if failed else f"{len(mine)} within it")
         )
     return lines

@@ -10,7 +10,14 @@ from pydantic import Field, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
 from shapecli import tolerances as tol
-from shapecli.config.types import MAX_COORDINATE, Coordinate, PositiveLength, Span, Strict
+from shapecli.config.types import (
+    MAX_COORDINATE,
+    ContactCurvatureModel,
+    Coordinate,
+    PositiveLength,
+    Span,
+    Strict,
+)
 
 __all__ = [
     "ContactCurvatureModel",
@@ -130,22 +137,6 @@ class HandPartModel(Strict):
     thickness: PositiveLength = Field(0.2, description="finger plate thickness behind the surface")
     hub_radius: PositiveLength = Field(0.2, description="hub round the joint axis")
     palm_thickness: PositiveLength = Field(0.25, description="the palm disk (assembly)")
-
-
-class ContactCurvatureModel(Strict):
-    """A bound on the finger's curvature at each planned contact relative to the object's
-    (thesis §9.2: a curvature constraint beside the tangent one), so that an object meant
-    to be touched at a point is not cradled: at every sampled sphere's planned contact the
-    working surface's concave (hollow) curvature, in its most hollow direction, is at most
-    ``max_rel`` times the sphere's, 1 / r."""
-
-    max_rel: float = Field(
-        ge=0.0,
-        le=1000.0,
-        description="the surface's hollow curvature at each planned contact over the "
-        "sphere's, at most: below 1 the sphere is touched at a point (1: the surface may "
-        "osculate it; 0: no hollow at the contacts)",
-    )
 
 
 class SphereGraspModel(Strict):

@@ -17,6 +17,7 @@ from typing import Annotated, ClassVar, Literal
 from pydantic import Field, field_validator
 
 from shapecli.config.types import (
+    ContactCurvatureModel,
     Coordinate,
     Direction,
     PositiveLength,
@@ -63,7 +64,17 @@ class _Start(Strict):
     start: float | None = Field(None, description="other mechanisms: t of the first object")
 
 
-class DiskScaleModel(_Start):
+class _Disks(_Start):
+    """The disks' curvature bound, shared by the disk targets."""
+
+    curvature: ContactCurvatureModel | None = Field(
+        None,
+        description="bound the finger's curvature at each sampled disk's planned contact, "
+        "relative to the disk's (omitted: no bound)",
+    )
+
+
+class DiskScaleModel(_Disks):
     """Disks of every radius in ``radius`` resting on the palm at x = ``position``, touched
     at a fixed angle on the disk: scale-invariant grasping (thesis §6.2.1, Fig. 19, 21a).
     The default 30 deg with the palm at -90 deg and finger 1 at 150 deg is the equilateral
@@ -79,7 +90,7 @@ class DiskScaleModel(_Start):
     samples: Samples
 
 
-class DiskPoseModel(_Start):
+class DiskPoseModel(_Disks):
     """A disk of fixed radius anywhere along a segment of the palm, touched at a fixed angle:
     pose-invariant grasping (thesis §6.2.2, Fig. 20, 21b)."""
 
@@ -91,7 +102,7 @@ class DiskPoseModel(_Start):
     samples: Samples
 
 
-class DiskLiftModel(_Start):
+class DiskLiftModel(_Disks):
     """A disk lifted off the ground (the palm line) by the closing fingers, the contact
     geometry invariant during the lift: the pick-up tool (thesis §6.2.3, Fig. 22). The
     disk's centre rises from radius to radius + lift above the ground as t grows."""

@@ -20,6 +20,7 @@ __all__ = [
     "Coordinate",
     "Direction",
     "PositiveLength",
+    "ContactCurvatureModel",
     "Span",
     "Vec2",
     "Strict",
@@ -54,3 +55,19 @@ Direction = Annotated[
 ]
 Span = Annotated[tuple[Coordinate, Coordinate], Field(description="[min, max]")]
 PositiveLength = Annotated[float, Field(gt=0, le=MAX_COORDINATE)]
+
+
+class ContactCurvatureModel(Strict):
+    """A bound on the finger's curvature at each planned contact relative to the object's
+    (thesis §9.2: a curvature constraint beside the tangent one), so that an object meant
+    to be touched at a point is not cradled: at every sampled sphere's (disk's) planned
+    contact the working surface (profile) is hollow, in its most hollow direction, at most
+    ``max_rel`` times the object's curvature, 1 / r."""
+
+    max_rel: float = Field(
+        ge=0.0,
+        le=1000.0,
+        description="the finger's hollow curvature at each planned contact over the "
+        "object's, at most: below 1 the object is touched at a point (1: the finger may "
+        "osculate it; 0: no hollow at the contacts)",
+    )

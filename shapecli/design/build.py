@@ -7,6 +7,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from shapecli.checks.contact_curvature import planar_contact_bends
 from shapecli.checks.grasp import GripperGeometry, check_objects
 from shapecli.checks.hold_conditions import HoldConditions
 from shapecli.checks.local import verify_local
@@ -80,7 +81,11 @@ def build_design(task, solution, method: str = "exact", first_contact: bool = Tr
     part = design.part
     if first_contact and part is None:
         part = exported_part(task, design)
-    return design.with_curvature(curvature_of(design, part, task.min_radius), part)
+    shapes = {f.name: f.shape for f in design.families}
+    bends = planar_contact_bends(
+        design.profile_points, design.profile_normals, shapes, design.targets
+    )
+    return design.with_curvature(curvature_of(design, part, task.min_radius), part, bends)
 
 
 def exported_part(task, design: PlanarDesign):

@@ -10,12 +10,18 @@ from typing import Any
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.checks.contact_curvature import (
+    contact_curvature_failures,
+    contact_curvature_section,
+    contact_curvature_shortfall,
+)
 from shapecli.checks.grasp import summarize
 from shapecli.checks.hand_hold import hold_summary
 from shapecli.checks.margin import Margin
 from shapecli.checks.profile_curvature import PlanarCurvature
 from shapecli.design.file import SCHEMA
 from shapecli.design.file_text import design_text
+from shapecli.design.planar_failures import first_contact_failures, part_clearance_failures
 from shapecli.design.stability_file import STABILITY_KEY
 from shapecli.diagnostics import Diagnostic, failure, warning
 from shapecli.synth.planar import join_pieces, profile_pieces
@@ -99,6 +105,8 @@ class PlanarDesign:
     holds: list | None = None
     # how sharply the profile and the part's outline bend (checks.profile_curvature)
     curvature: PlanarCurvature | None = None
+    # the bounded disk targets' curvature at their planned contacts (checks.contact_curvature)
+    contact_bends: list = field(default_factory=list)
 
     def pieces(self) -> list[tuple[str, str, np.ndarray, np.ndarray]]:
         """The profile's pieces in order (:func:`shapecli.synth.planar.profile_pieces`)."""
@@ -122,9 +130,11 @@ class PlanarDesign:
 
     @property
     def curvature_shortfall(self) -> float:
-        """How far a concave radius falls below the task's ``min_radius`` (0: none does,
-        or it has none; :mod:`shapecli.checks.shortfall`)."""
-        return 0.0 if self.curvature is None else self.curvature.shortfall
+        """How far a concave radius falls below the task's ``min_radius`` plus how far the
+        bounded disk targets' contacts exceed their bounds (0: neither;
+        :mod:`shapecli.checks.shortfall`)."""
+        bend = 0.0 if self.curvature is None else self.curvature.shortfall
+        return bend + contact_curvature_shortfall(self.contact_bends)
 
     @property
     def warnings(self) -> list[str]:
@@ -143,15 +153,21 @@ class PlanarDesign:
         """This design with its holding analysis (:mod:`shapecli.checks.planar_hold`)."""
         return replace(self, holds=list(holds))
 
-    def with_curvature(self, curvature: PlanarCurvature, part=None) -> PlanarDesign:
+    def with_curvature(
+        self, curvature: PlanarCurvature, part=None, bends: list = ()
+    ) -> PlanarDesign:
         """This design with its curvature record (:mod:`shapecli.checks.profile_curvature`;
         a concave radius below the task's ``min_radius`` fails it); ``part``: the part its
-        outline was measured on, as the export builds it (kept for the export)."""
+        outline was measured on, as the export builds it (kept for the export); ``bends``:
+        its bounded disk targets' planned contacts (:mod:`shapecli.checks.
+        contact_curvature`; one over its bound fails it)."""
+        found = curvature.diagnostics(self.units) + contact_curvature_failures(bends, self.units)
         return replace(
             self,
             curvature=curvature,
             part=part if part is not None else self.part,
-            diagnostics=self.diagnostics + tuple(curvature.diagnostics(self.units)),
+            contact_bends=list(bends),
+            diagnostics=self.diagnostics + tuple(found),
         )
 
     def with_margin(self, margin: Margin) -> PlanarDesign:
@@ -208,14 +224,15 @@ class PlanarDesign:
     @property
     def passed(self) -> bool:
         """The local check, every object's first contact (verifications 1 and 2) and the
-        whole part's clearance on the way to each, and every concave radius at least
-        the task's ``min_radius``."""
+        whole part's clearance on the way to each, every concave radius at least the
+        task's ``min_radius`` and every bounded disk target's contacts within it."""
         return (
             self.local_passed
             and self.first_contact_failed == 0
             and self.part_clearance_failed == 0
             and self.part_routed
             and (self.curvature is None or self.curvature.passed)
+            and all(b.ok for b in self.contact_bends)
         )
 
     def piece_ranges(self) -> list[tuple[str, str, int, int]]:
@@ -265,6 +282,7 @@ class PlanarDesign:
                     "type": t.kind,
                     "families": [f.name for f in t.families],
                     "objects": [o.to_dict() for o in t.objects],
+                    **({} if t.max_rel is None else {"curvature": {"max_rel": t.max_rel}}),
                 }
                 for t in self.targets
             ],
@@ -285,6 +303,11 @@ class PlanarDesign:
                 **({} if self.margin is None else {"margin": self.margin.to_dict()}),
                 **({} if self.holds is None else {"hold": self._hold_dict()}),
                 **({} if self.curvature is None else {"curvature": self.curvature.to_dict()}),
+                **(
+                    {"contact_curvature": contact_curvature_section(self.contact_bends)}
+                    if self.contact_bends
+                    else {}
+                ),
                 "warnings": list(self.warnings),
             },
             **({} if self.simulation is None else {"simulation": self.simulation}),
@@ -446,42 +469,4 @@ def local_diagnostics(families: list[FamilyRecord], tolerances: dict, units: str
         if not math.isnan(worst) and worst > limit:
             message = f"max {what} error {worst:.3g} {unit} exceeds {limit:.3g} {unit}"
             out.append(failure("checks", "", message))
-    return out
-
-
-def first_contact_failures(checks: list):
-    """One failure per target whose objects' first contacts fail (verification 2)."""
-    failed = [c for c in checks if not c.ok]
-    out = []
-    for target in dict.fromkeys(c.instance.target for c in failed):  # in check order
-        mine = [c for c in failed if c.instance.target == target]
-        first = mine[0]
-        out.append(
-            failure(
-                "target",
-                target,
-                f"infeasible for this finger: {len(mine)} of "
-                f"{sum(c.instance.target == target for c in checks)} objects fail their first "
-                f"contact; first: {first.instance.shape.describe()} (finger "
-                f"{first.instance.finger}): {first.reason}",
-            )
-        )
-    return out
-
-
-def part_clearance_failures(rows: list):
-    """One failure per target whose objects the whole part does not reach cleanly."""
-    out = []
-    for target in dict.fromkeys(r.target for r in rows if not r.ok):
-        mine = [r for r in rows if r.target == target]
-        failed = [r for r in mine if not r.ok]
-        first = failed[0]
-        out.append(
-            failure(
-                "target",
-                target,
-                f"{len(failed)} of {len(mine)} objects are not reached cleanly by the whole "
-                f"part; first: {first.object} (finger {first.finger}): {first.reason}",
-            )
-        )
     return out

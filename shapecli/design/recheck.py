@@ -16,7 +16,11 @@ from __future__ import annotations
 import numpy as np
 
 from shapecli.checks.body import finger_body
-from shapecli.checks.contact_curvature import contact_bends, contact_curvature_bounds
+from shapecli.checks.contact_curvature import (
+    contact_bends,
+    contact_curvature_bounds,
+    planar_contact_bends,
+)
 from shapecli.checks.curvature import SurfaceCurvature, surface_curvature
 from shapecli.checks.grasp import GripperGeometry, ObjectCheck, check_objects
 from shapecli.checks.hand import HandSetting, first_contact_checks
@@ -190,11 +194,16 @@ def curvature_of_file(
 
 
 def contact_bends_of_file(design: DesignFile | dict) -> list:
-    """A hand design's bounded sphere grasps' curvature at their planned contacts
-    (:func:`shapecli.checks.contact_curvature.contact_bends`) from its file: the surface
-    spline, the strips' sample points, the sampled spheres and the hand section's bounds
-    (none in a file whose grasps have none)."""
+    """A design's bounded grasps' (disk targets') curvature at their planned contacts
+    (:mod:`shapecli.checks.contact_curvature`) from its file: a hand's surface spline,
+    strips' sample points, sampled spheres and the hand section's bounds; a planar
+    design's profile, families' sample points and targets with their bounds (none in a
+    file that has none)."""
     design = as_design_file(design)
+    if not design.is_hand:
+        points = {f.name: f.shape_points for f in design.families}
+        p = design.profile
+        return planar_contact_bends(p.points, p.normals, points, design.targets)
     bounds = contact_curvature_bounds(design.hand.spec)
     if not bounds:
         return []

@@ -308,20 +308,24 @@ def contacts_of(data: Mapping, planar: bool) -> tuple[ContactRecord, ...]:
 @dataclass(frozen=True)
 class TargetRecord:
     """A target as the file lists it: its name, type, families and (planar) object
-    instances with their planned contacts; a hand's grasps keep theirs as the checks."""
+    instances with their planned contacts and its curvature bound; a hand's grasps keep
+    theirs as the checks."""
 
     name: str
     type: str
     families: tuple[str, ...]
     objects: tuple[ObjectInstance, ...]
+    max_rel: float | None = None  # a disk target's curvature bound (checks.contact_curvature)
 
     @classmethod
     def from_dict(cls, data: Mapping, planar: bool) -> TargetRecord:
         name = str(data["name"])
         objects = data.get("objects") or []
+        bound = data.get("curvature")
         return cls(
             name,
             str(data.get("type") or ""),
             tuple(str(f) for f in data.get("families") or []),
             tuple(ObjectInstance.from_dict(name, o) for o in objects) if planar else (),
+            None if bound is None else float(bound["max_rel"]),
         )

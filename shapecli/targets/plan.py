@@ -81,6 +81,9 @@ class TargetPlan:
     index: int
     families: list[FamilySpec]
     objects: list[ObjectInstance]
+    # a disk target's bound on the finger's curvature at its planned contacts over the
+    # disk's (checks.contact_curvature); None: no bound
+    max_rel: float | None = None
 
     def family_object(self, family: str, sample: int) -> ObjectInstance | None:
         """The sampled object of ``family``'s ``sample`` (finger 0), for messages."""
@@ -163,4 +166,6 @@ def line_target_plan(
     objects = object_instances(
         model.name, model.name, values, model.samples, shape_at, contact_on, context
     )
-    return TargetPlan(model.name, model.type, index, [family], objects)
+    bound = getattr(model, "curvature", None)
+    max_rel = None if bound is None else float(bound.max_rel)
+    return TargetPlan(model.name, model.type, index, [family], objects, max_rel)

@@ -1,12 +1,12 @@
-"""The curvature fields of a task (config/models.py min_radius, config/hand.py a sphere
-grasp's curvature bound): bad values are errors located at their key and line."""
+"""The curvature fields of a task (config/models.py min_radius, a sphere grasp's and a disk
+target's curvature bound): bad values are errors located at their key and line."""
 
 import pytest
 import yaml
 
 from shapecli.config import parse_task
 from shapecli.errors import TaskError
-from tests.app.test_search import HAND
+from tests.app.test_search import HAND, JAWS
 from tests.design.test_planar_curvature import _jaw
 
 
@@ -61,3 +61,15 @@ def test_a_bad_min_radius_is_located(value):
     with pytest.raises(TaskError) as e:
         parse_task(text, "j.yaml")
     assert f"j.yaml:{_line_of(text, 'min_radius:')}: min_radius: input should be" in str(e.value)
+
+
+def test_a_disk_target_takes_a_bound_located_when_bad():
+    data = yaml.safe_load(JAWS.replace("{search: [10, 40]}", "25"))
+    data["targets"][0]["curvature"] = {"max_rel": 0.5}
+    model, _ = parse_task(yaml.safe_dump(data), "j.yaml")
+    assert model.targets[0].curvature.max_rel == 0.5
+    data["targets"][0]["curvature"] = {"max_rel": "x"}
+    text = yaml.safe_dump(data, sort_keys=False)
+    with pytest.raises(TaskError) as e:
+        parse_task(text, "j.yaml")
+    assert f"j.yaml:{_line_of(text, 'max_rel:')}: targets[0].curvature.max_rel" in str(e.value)
