@@ -60,7 +60,7 @@ class ContactBend:
 
     @property
     def rel(self) -> float:
-        """The surface's hollow curvature over the sphere's (r times it)."""
+        """The finger's hollow curvature over the object's (r times it)."""
         return self.hollow * self.radius
 
     @property

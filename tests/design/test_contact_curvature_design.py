@@ -20,7 +20,7 @@ def test_the_bound_fails_the_design_and_the_file_check(runner, tmp_path):
     path.write_text(yaml.safe_dump(task, sort_keys=False))
     out = tmp_path / "out"
     synth = runner.invoke(app, ["synth", str(path), "-o", str(out), "--no-export"])
-    assert "enveloping: the surface's hollow curvature at the planned contacts" in synth.stdout
+    assert "enveloping: the finger's hollow curvature at the planned contacts" in synth.stdout
     design = json.loads((out / "design.json").read_text())
     (row,) = design["checks"]["contact_curvature"]
     assert row["family"] == "enveloping" and row["max_rel"] == 0.65
