@@ -8,15 +8,22 @@ from typing import Annotated
 
 import typer
 
+from shapecli.checks.contact_curvature import (
+    contact_curvature_failures,
+    contact_curvature_section,
+)
 from shapecli.checks.grasp import summarize
 from shapecli.checks.hand_object import summary_rows
 from shapecli.cli.common import angular_design
 from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_json, fail
 from shapecli.cli.root import EXIT_CHECK_FAILED, app
 from shapecli.cli.tables import (
+    contact_curvature_lines,
+    curvature_line,
     first_contact_table,
     hand_contact_table,
     hold_lines,
+    planar_curvature_lines,
     planar_hold_lines,
     touch_spread_lines,
     whole_part_line,
@@ -28,6 +35,8 @@ from shapecli.design.part import clearance_of_part
 from shapecli.design.recheck import (
     check_design_file,
     check_hand_design_file,
+    contact_bends_of_file,
+    curvature_of_file,
     hand_holds_of_file,
     planar_holds_of_file,
 )
@@ -78,6 +87,8 @@ def check(
         checks = check_design_file(design, mechanism)
         part = _part_rows(design, mechanism, checks)
         holds = planar_holds_of_file(design, mechanism, checks)
+        curvature = curvature_of_file(design, design_part_model(design))
+        bends = contact_bends_of_file(design)
     except ShapeError as e:
         raise fail(f"{source}: {e}") from None
     except (OSError, ValueError, KeyError, TypeError, IndexError) as e:
@@ -88,7 +99,10 @@ def check(
         emit_json(
             {
                 "design": source,
-                "passed": failed == 0 and part_failed == 0,
+                "passed": failed == 0
+                and part_failed == 0
+                and curvature.passed
+                and all(b.ok for b in bends),
                 "summary": summarize(checks),
                 "first_contact": [
                     c.to_dict(angular_design(design)) for c in checks if verbose or not c.ok
@@ -99,6 +113,8 @@ def check(
                     "failures": [r.to_dict() for r in part if not r.ok],
                 },
                 **({"hold": hold_section(holds)} if holds else {}),
+                "curvature": curvature.to_dict(),
+                **({"contact_curvature": contact_curvature_section(bends)} if bends else {}),
             }
         )
     elif not quiet:
@@ -114,6 +130,9 @@ def check(
                     typer.echo(f"    {r.target} finger {r.finger} {r.object}: {r.reason or 'OK'}")
             if holds:
                 typer.echo("\n".join(planar_hold_lines(holds)))
+        typer.echo("\n".join(planar_curvature_lines(curvature, design.units)))
+        if bends:
+            typer.echo("\n".join(contact_curvature_lines(bends, design.units)))
     if failed:
         raise fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
     if part_failed:
@@ -121,6 +140,15 @@ def check(
             f"{source}: the whole part does not reach {part_failed} objects cleanly",
             EXIT_CHECK_FAILED,
         )
+    found = curvature.diagnostics(design.units)
+    _fail_on_curvature(source, found + contact_curvature_failures(bends, design.units))
+
+
+def _fail_on_curvature(source: str, diagnostics) -> None:
+    """Exit 1 with the first concave radius below the file's ``min_radius``."""
+    failures = [d for d in diagnostics if d.level == "failure"]
+    if failures:
+        raise fail(f"{source}: {failures[0]}", EXIT_CHECK_FAILED)
 
 
 def _part_rows(design: DesignFile, mechanism, checks) -> list:
@@ -150,6 +178,10 @@ def _report_hand_check(
     """`check` on a hand design: the table, how the re-run compares with the file, and the
     holding analysis of the re-run's contacts."""
     holds = hand_holds_of_file(design, mechanism, checks)
+    curvature = curvature_of_file(design)
+    min_radius = design.min_radius
+    bends = contact_bends_of_file(design)
+    bent = contact_curvature_failures(bends, design.units)
 
     recorded = dict(zip(_by_family(design.contacts), design.contacts, strict=True))
     drift = 0.0
@@ -162,11 +194,14 @@ def _report_hand_check(
         emit_json(
             {
                 "design": source,
-                "passed": failed == 0,
+                "passed": failed == 0 and not curvature.too_tight(min_radius) and not bent,
                 "summary": summary_rows(checks),
                 "max_t_change_deg": drift,
                 "hold": hold_section(holds),
                 "first_contact": [c.to_dict() for c in checks if verbose or not c.ok],
+                "curvature": curvature.to_dict()
+                | ({} if min_radius is None else {"min_radius": min_radius}),
+                **({"contact_curvature": contact_curvature_section(bends)} if bends else {}),
             }
         )
     elif not quiet:
@@ -177,5 +212,9 @@ def _report_hand_check(
         )
         table = hand_contact_table(checks, u, verbose) + hold_lines(holds)
         typer.echo("\n".join(table + touch_spread_lines(checks)))
+        typer.echo(curvature_line(curvature, u, min_radius))
+        if bends:
+            typer.echo("\n".join(contact_curvature_lines(bends, u)))
     if failed:
         raise fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
+    _fail_on_curvature(source, curvature.diagnostics(min_radius, design.units) + bent)

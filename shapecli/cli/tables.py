@@ -7,12 +7,18 @@ import math
 from shapecli import tolerances as tol
 from shapecli.checks.grasp import summarize
 from shapecli.checks.hand_object import summary_rows
+from shapecli.cli.curvature_lines import (
+    contact_curvature_lines,
+    curvature_line,
+    planar_curvature_lines,
+)
 from shapecli.design.planar import nanmax as _nanmax
 from shapecli.sim import gravity_held
 from shapecli.targets.hand_frame import strip_of
 
 __all__ = [
     "batch_table",
+    "contact_curvature_lines",
     "curvature_line",
     "first_contact_table",
     "hold_lines",
@@ -21,6 +27,7 @@ __all__ = [
     "hand_contact_table",
     "hand_summary",
     "margin_line",
+    "planar_curvature_lines",
     "planar_hold_lines",
     "simulation_table",
     "summary",
@@ -107,6 +114,9 @@ def summary(task, design) -> str:
         lines.append(margin_line(design.margin, units))
     if getattr(design, "holds", None):
         lines += planar_hold_lines(design.holds)
+    if design.curvature is not None:
+        lines += planar_curvature_lines(design.curvature, units)
+    lines += contact_curvature_lines(design.contact_bends, units)
     lines.append("  warnings: " + ("none" if not design.warnings else ""))
     lines += [f"    - {w}" for w in design.warnings]
     return "\n".join(lines)
@@ -185,7 +195,8 @@ def hand_summary(design) -> str:
         if getattr(design, "holds", None):
             lines += hold_lines(design.holds)
         lines += touch_spread_lines(design.first_contact)
-        lines.append(curvature_line(design.surface, u))
+        lines.append(curvature_line(design.curvature, u, design.min_radius))
+        lines += contact_curvature_lines(design.contact_bends, u)
     else:
         lines += ["", "  first contact: no grasps, so no objects to close the finger on"]
     times = ", ".join(f"{k} {v:.2f} s" for k, v in design.stage_times.items())
@@ -501,21 +512,3 @@ def _hold_rows(holds, header: str) -> list[str]:
             f"{row['least_epsilon']:.3g}" + (f"; fails {failing}" if failing else "")
         )
     return lines
-
-
-def curvature_line(surface, u: str) -> str:
-    """The working surface's tightest bends: a cutter or a nozzle of a larger radius cannot
-    make the concave one (thesis §9.2's curvature)."""
-    from shapecli.checks.curvature import surface_curvature
-
-    c = surface_curvature(surface)
-
-    def at(radius, where):
-        if where is None:
-            return "none"
-        return f"{radius:.3g} {u} at y {where[0]:.3g}, z {where[1]:.3g} {u}"
-
-    return (
-        f"  curvature: smallest radius convex towards the objects "
-        f"{at(c.convex_radius, c.convex_at)}, concave {at(c.concave_radius, c.concave_at)}"
-    )

@@ -10,9 +10,17 @@ from pydantic import Field, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
 from shapecli import tolerances as tol
-from shapecli.config.types import MAX_COORDINATE, Coordinate, PositiveLength, Span, Strict
+from shapecli.config.types import (
+    MAX_COORDINATE,
+    ContactCurvatureModel,
+    Coordinate,
+    PositiveLength,
+    Span,
+    Strict,
+)
 
 __all__ = [
+    "ContactCurvatureModel",
     "DoubleRevoluteModel",
     "HandContactModel",
     "HandModel",
@@ -154,6 +162,22 @@ class SphereGraspModel(Strict):
         description="t (deg) at which the first object is touched; omitted: the first grasp "
         "starts at 0, a later one where the bridge from the grasp before it bends least",
     )
+    curvature: ContactCurvatureModel | None = Field(
+        None,
+        description="circular grasps: bound the finger's curvature at each sampled "
+        "sphere's planned contact, relative to the sphere's (omitted: no bound)",
+    )
+
+    @field_validator("curvature")
+    @classmethod
+    def _spheres_only(cls, value, info):
+        if value is not None and info.data.get("type") == "prismatic_fingertip":
+            raise PydanticCustomError(
+                "curvature_spheres_only",
+                "a curvature bound is for spheres (circular_enveloping, circular_fingertip); "
+                "expected no curvature on a prismatic_fingertip grasp",
+            )
+        return value
 
 
 class PinchGraspModel(Strict):

@@ -5,15 +5,24 @@ from __future__ import annotations
 
 from typing import Protocol, runtime_checkable
 
+import numpy as np
+
+from shapecli.checks.contact_curvature import planar_contact_bends
 from shapecli.checks.grasp import GripperGeometry, check_objects
 from shapecli.checks.hold_conditions import HoldConditions
 from shapecli.checks.local import verify_local
 from shapecli.checks.margin import planar_margin
 from shapecli.checks.planar_hold import planar_holds
+from shapecli.checks.profile_curvature import (
+    PlanarCurvature,
+    outline_curvature,
+    profile_curvature,
+)
 from shapecli.design.hand import hand_design
-from shapecli.design.part import part_and_clearance
+from shapecli.design.part import part_and_clearance, part_for_design
 from shapecli.design.planar import PlanarDesign, design_from_solution
 from shapecli.diagnostics import Diagnostic
+from shapecli.errors import PartError
 from shapecli.synth.hand import HandSolution
 
 __all__ = [
@@ -22,6 +31,8 @@ __all__ = [
     "check_part",
     "check_targets",
     "close_on_targets",
+    "curvature_of",
+    "exported_part",
     "holds_of",
     "margin_of",
 ]
@@ -52,8 +63,10 @@ def build_design(task, solution, method: str = "exact", first_contact: bool = Tr
 
     Planar: every family verified locally (verification 1), then, with ``first_contact``,
     every target object closed on (verification 2) and, for a gripper, its whole part on
-    the way to each (:mod:`shapecli.checks.part`). Hand: the surface at every strip sample
-    and every object's first contact.
+    the way to each (:mod:`shapecli.checks.part`); then its curvature (with
+    ``first_contact`` its part outline's too, the part kept for the export;
+    :func:`curvature_of`). Hand: the surface at every strip
+    sample and every object's first contact.
     """
     if isinstance(solution, HandSolution):
         return hand_design(task, solution)
@@ -65,7 +78,36 @@ def build_design(task, solution, method: str = "exact", first_contact: bool = Tr
     design = design_from_solution(task, solution, checks, method)
     if task.targets and first_contact:
         design = close_on_targets(task, design)
-    return design
+    part = design.part
+    if first_contact and part is None:
+        part = exported_part(task, design)
+    shapes = {f.name: f.shape for f in design.families}
+    bends = planar_contact_bends(
+        design.profile_points, design.profile_normals, shapes, design.targets
+    )
+    return design.with_curvature(curvature_of(design, part, task.min_radius), part, bends)
+
+
+def exported_part(task, design: PlanarDesign):
+    """The part the export builds from the design (:func:`shapecli.design.part.
+    part_for_design`, the task's part dimensions), or None where they cannot build it."""
+    try:
+        return part_for_design(design.to_dict(), task.export.part)[0]
+    except PartError:
+        return None
+
+
+def curvature_of(design: PlanarDesign, part=None, min_radius: float | None = None):
+    """How sharply the design's working profile bends and its ``part``'s outline (the part
+    as exported; None: not measured), held to ``min_radius``
+    (:mod:`shapecli.checks.profile_curvature`)."""
+    ranges = design.piece_ranges()
+    profile = profile_curvature(design.profile_points, design.profile_normals, ranges)
+    shape = None
+    if part is not None:
+        extent = float(np.max(np.ptp(design.profile_points, axis=0)))
+        shape = outline_curvature(part.polygons, part.working_edge, extent)
+    return PlanarCurvature(profile, shape, min_radius)
 
 
 def close_on_targets(

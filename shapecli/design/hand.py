@@ -6,12 +6,20 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
 from shapecli.checks.body import finger_body
+from shapecli.checks.contact_curvature import (
+    contact_bends,
+    contact_curvature_bounds,
+    contact_curvature_failures,
+    contact_curvature_section,
+    contact_curvature_shortfall,
+)
 from shapecli.checks.curvature import surface_curvature
 from shapecli.checks.hand import (
     HandSetting,
@@ -61,6 +69,30 @@ class HandDesign:
     simulation: dict | None = None  # the task's `simulation` section, for `shapecli simulate`
     meshes: list = field(default_factory=list)  # MeshObjects: the user's objects checked
     holds: list | None = None  # the holding analysis (checks.hand_hold.ObjectHold) or None
+    min_radius: float | None = None  # the task's: the smallest concave radius allowed
+    # the bounded sphere grasps' curvature at their planned contacts (checks.contact_curvature)
+    contact_bends: list = field(default_factory=list)
+
+    @cached_property
+    def curvature(self):
+        """The working surface's tightest bends (:mod:`shapecli.checks.curvature`)."""
+        return surface_curvature(self.surface)
+
+    @property
+    def curvature_shortfall(self) -> float:
+        """How far the concave radius falls below ``min_radius`` plus how far the bounded
+        grasps' contacts exceed their curvature bounds (0: neither; :mod:`shapecli.checks.
+        shortfall`)."""
+        bend = 0.0 if self.min_radius is None else self.curvature.shortfall(self.min_radius)
+        return bend + contact_curvature_shortfall(self.contact_bends)
+
+    @property
+    def curvature_passed(self) -> bool:
+        """Whether the concave radius reaches the task's ``min_radius`` (or it has none) and
+        every bounded grasp's contacts are within their curvature bound."""
+        if any(not b.ok for b in self.contact_bends):
+            return False
+        return self.min_radius is None or not self.curvature.too_tight(self.min_radius)
 
     @property
     def strip_normal_error_deg(self) -> float:
@@ -92,7 +124,7 @@ class HandDesign:
 
     @property
     def passed(self) -> bool:
-        return self.surface_passed and self.first_contact_failed == 0
+        return self.surface_passed and self.first_contact_failed == 0 and self.curvature_passed
 
     @property
     def diagnostics(self) -> list[Diagnostic]:
@@ -126,7 +158,9 @@ class HandDesign:
                     f" = {first.size:.6g}: {first.reason}",
                 )
             )
-        return out
+        if self.min_radius is not None:
+            out += self.curvature.diagnostics(self.min_radius, self.units)
+        return out + contact_curvature_failures(self.contact_bends, self.units)
 
     @property
     def warnings(self) -> list[str]:
@@ -211,14 +245,27 @@ class HandDesign:
                 "first_contact": [c.to_dict() for c in self.first_contact],
                 **({} if self.margin is None else {"margin": self.margin.to_dict()}),
                 **({} if self.holds is None else {"hold": hold_section(self.holds)}),
-                "curvature": surface_curvature(self.surface).to_dict(),
+                "curvature": self._curvature_dict(),
                 "touch_spread": touch_spreads(self.first_contact),
+                **(
+                    {"contact_curvature": contact_curvature_section(self.contact_bends)}
+                    if self.contact_bends
+                    else {}
+                ),
                 "stage_times_s": self.stage_times,
                 "warnings": list(self.warnings),
             },
             **({} if self.simulation is None else {"simulation": self.simulation}),
             **({"meshes": [mesh_section(m) for m in self.meshes]} if self.meshes else {}),
         }
+
+    def _curvature_dict(self) -> dict:
+        """design.json's ``checks.curvature``: the tightest bends, and the task's
+        ``min_radius`` with its verdict when it has one."""
+        out = self.curvature.to_dict()
+        if self.min_radius is not None:
+            out.update(min_radius=self.min_radius, passed=self.curvature_passed)
+        return out
 
     def _offsets(self) -> list[int]:
         out, k = [], 0
@@ -335,4 +382,11 @@ def hand_design(
         simulation=task.simulation.to_dict() if task.simulation is not None else None,
         meshes=[o for o in setting.objects if isinstance(o, MeshObjects)],
         holds=holds,
+        min_radius=task.min_radius,
+        contact_bends=contact_bends(
+            surface,
+            {s.name: s.shape for s in solution.strips},
+            task.hand.objects,
+            contact_curvature_bounds(task.hand_spec.to_dict()),
+        ),
     )

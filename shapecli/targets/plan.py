@@ -83,6 +83,9 @@ class TargetPlan:
     objects: list[ObjectInstance]
     # a contact given as a cone: its half-angle and the normal's offset in it (deg)
     cone: dict | None = None
+    # a disk target's bound on the finger's curvature at its planned contacts over the
+    # disk's (checks.contact_curvature); None: no bound
+    max_rel: float | None = None
 
     def family_object(self, family: str, sample: int) -> ObjectInstance | None:
         """The sampled object of ``family``'s ``sample`` (finger 0), for messages."""
@@ -165,4 +168,6 @@ def line_target_plan(
     objects = object_instances(
         model.name, model.name, values, model.samples, shape_at, contact_on, context
     )
-    return TargetPlan(model.name, model.type, index, [family], objects)
+    bound = getattr(model, "curvature", None)
+    max_rel = None if bound is None else float(bound.max_rel)
+    return TargetPlan(model.name, model.type, index, [family], objects, max_rel=max_rel)
