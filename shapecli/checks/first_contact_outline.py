@@ -41,13 +41,8 @@ from shapecli.checks.first_contact import (
     _effector_contact,
     first_touch_configuration,
 )
-from shapecli.geometry.polygon import (
-    LOCAL_EDGES,
-    centroid,
-    edge_index,
-    edge_normals,
-    indexed_signed_distance,
-)
+from shapecli.checks.outline_shapes import Outlines, circle_inside, edge_gap, nearest_corners
+from shapecli.geometry.polygon import LOCAL_EDGES
 from shapecli.geometry.se2 import apply, inverse_pose
 from shapecli.mechanisms.base import Mechanism
 
@@ -56,63 +51,9 @@ __all__ = ["first_touch_polygons", "seated", "seated_many"]
 # polygon vertices per object followed to the smooth curve (the nearest to the profile's
 # polyline): a corner that touches first is among the few nearest the profile
 _NEAREST_VERTICES = 4
-# points x edges at once in a convex screening's products
-_CHUNK_POINTS = 2_000_000
 # grid configurations screened per object and round of the forward walk, at most (the
 # walk screens 1, 2, 4, ... at a time: the first is most often the touch)
 _WALK_BLOCK = 16
-
-
-class _Outlines:
-    """k polygons of one vertex count where they rest (the workspace), indexed once.
-
-    At configuration t a polygon stands at A(t)^-1 in the effector frame. Its near vertices
-    and edges are found here, in its own frame, from the few effector points moved there by
-    A(t) (distance is invariant under the rigid motion), so the polygons' trees are built
-    once; distances are measured to those edges moved into the effector frame.
-    """
-
-    def __init__(self, mechanism: Mechanism, vertices: NDArray) -> None:
-        self.mechanism = mechanism
-        self.vertices = vertices  # (k, N, 2)
-        self.index = edge_index(vertices)
-        self.center = centroid(vertices)  # (k, 2)
-        self.radius = np.max(np.linalg.norm(vertices - self.center[:, None], axis=-1), axis=1)
-        # the disk about the centroid inside the polygon (none where the centroid is outside)
-        depth = indexed_signed_distance(self.center, self.index, np.arange(len(vertices)))[0]
-        self.inner = np.clip(-depth, 0.0, None)
-        e = np.roll(vertices, -1, axis=1) - vertices
-        turn = (
-            e[..., 0] * np.roll(e, -1, axis=1)[..., 1] - e[..., 1] * np.roll(e, -1, axis=1)[..., 0]
-        )
-        self.convex = np.all(turn >= 0, axis=1) | np.all(turn <= 0, axis=1)
-        self.normals = edge_normals(vertices)  # (k, N, 2)
-        self.offset = np.sum(self.normals * vertices, axis=-1)  # (k, N): m . a
-
-    def poses(self, t: NDArray) -> tuple[NDArray, NDArray]:
-        """A(t) and A(t)^-1 (m, 3, 3): effector to workspace and back."""
-        A = self.mechanism.pose(np.asarray(t, dtype=float))
-        return A, inverse_pose(A)
-
-    def distance(self, points: NDArray, which: NDArray, T: NDArray):
-        """Signed distance, nearest edge and fraction of effector-frame points (m, 2) to
-        polygons ``which`` (m,) moved by ``T`` (m, 3, 3) = A(t)^-1 into that frame."""
-        return indexed_signed_distance(points, self.index, which, T)
-
-
-def _edge_gap(points: NDArray, outlines: _Outlines, which: NDArray) -> NDArray:
-    """max over a convex polygon's edges of m . (x - a): its signed distance inside, a
-    positive lower bound of it outside (enough for a sign), at N products a point (points
-    in the polygons' frame)."""
-    m, b = outlines.normals, outlines.offset
-    out = np.empty(len(points))
-    step = max(1, _CHUNK_POINTS // m.shape[1])
-    for lo in range(0, len(points), step):
-        sl = slice(lo, lo + step)
-        w = which[sl]
-        mw, x = m[w], points[sl]
-        out[sl] = np.max(mw[..., 0] * x[:, :1] + mw[..., 1] * x[:, 1:] - b[w], axis=1)
-    return out
 
 
 def _least(lower: NDArray, group: NDArray, m: int, measure, slack: NDArray, ceiling=None):
@@ -141,7 +82,7 @@ def _least(lower: NDArray, group: NDArray, m: int, measure, slack: NDArray, ceil
     return d, k
 
 
-def _circle_bound(outlines: _Outlines, ids: NDArray, T: NDArray, x: NDArray) -> NDArray:
+def _circle_bound(outlines: Outlines, ids: NDArray, T: NDArray, x: NDArray) -> NDArray:
     """A lower bound (n,) of the signed distance of effector points x (n, 2) to polygons
     ``ids`` (n,) moved by ``T`` (n, 3, 3): the distance to their circumscribed circles
     about the centroid (outside it, the polygon is no nearer; inside, the boundary is
@@ -152,7 +93,7 @@ def _circle_bound(outlines: _Outlines, ids: NDArray, T: NDArray, x: NDArray) -> 
 
 def _near_profile_gap(
     profile: TouchProfile,
-    outlines: _Outlines,
+    outlines: Outlines,
     ids: NDArray,
     A: NDArray,
     radius: NDArray,
@@ -189,9 +130,9 @@ def _near_profile_gap(
         return outlines.distance(q[i], poly[i], Tq[i])[:2]
 
     if sign:
-        d, k = _edge_gap(apply(A[which], q), outlines, poly), np.full(len(pts), -1)
+        d, k = edge_gap(apply(A[which], q), outlines, poly), np.full(len(pts), -1)
     elif few and convex is not None and convex.all():
-        d, k = _least(_edge_gap(apply(A[which], q), outlines, poly), which, m, exact, slack)
+        d, k = _least(edge_gap(apply(A[which], q), outlines, poly), which, m, exact, slack)
     elif few:
         d, k, _ = outlines.distance(q, poly, Tq)
     else:
@@ -203,73 +144,17 @@ def _near_profile_gap(
     return gap, vertex, edge
 
 
-def _inner_gap(profile: TouchProfile, outlines: _Outlines, ids: NDArray, T: NDArray, below=None):
+def _inner_gap(profile: TouchProfile, outlines: Outlines, ids: NDArray, T: NDArray):
     """The polyline's gap (m,) to the disk inside each polygon ``ids`` (m,) about its
     centroid, the polygons moved by ``T`` (m, 3, 3) into the effector frame (inf where
-    there is no such disk: a centroid outside).
-
-    The centroid alone is moved where only the gap's sign is read: where it is positive,
-    or (``below`` (m,), the gap found otherwise) negative and above ``below``. Where its
-    value is the polygon's gap (at or under ``below``) or its sign is rounding (within
-    ``OUTLINE_CENTROID_REL`` of zero) it is measured from the moved vertices' centroid, as
-    every other distance of the gap is measured on the moved vertices."""
+    there is no such disk: a centroid outside). The centroid alone is moved: the vertices'
+    centroid moved differs from it by rounding (~1e-15 of the size)."""
     inner = outlines.inner[ids]
     gap = profile.polyline_disk_gap(apply(T, outlines.center[ids]), inner)
-    slack = tol.OUTLINE_CENTROID_REL * outlines.radius[ids]
-    close = np.abs(gap) <= slack
-    if below is not None:
-        close |= (gap <= 0) & (gap <= below + slack)
-    close = np.flatnonzero(close & (inner > 0))
-    if close.size:
-        c = centroid(apply(T[close][:, None], outlines.vertices[ids[close]]))
-        gap[close] = profile.polyline_disk_gap(c, inner[close])
     return np.where(inner > 0, gap, np.inf)
 
 
-def _nearest_corners(profile: TouchProfile, outlines: _Outlines, ids, T, take: int):
-    """The ``take`` vertices of each polygon ``ids`` (m,) nearest the profile's vertices,
-    nearest first, in the effector frame (m, take, 2), with the nearest profile vertex of
-    each (m, take).
-
-    On over ``LOCAL_EDGES`` edges not every vertex is measured: the vertices about the
-    run sample nearest the profile bound the distance of the ``take`` nearest, and only
-    the runs that bound can reach (the distance to the profile changes by at most the arc
-    along the boundary: :class:`~shapecli.geometry.polygon.EdgeIndex`) are measured."""
-    m, n = len(ids), outlines.vertices.shape[1]
-    index = outlines.index
-    if n <= LOCAL_EDGES:  # every vertex
-        q = apply(T[:, None], outlines.vertices[ids])
-        dist, vertex = profile.tree.query(q.reshape(-1, 2))
-        pick = np.argsort(dist.reshape(m, n), axis=1)[:, :take]
-        return np.take_along_axis(q, pick[..., None], 1), np.take_along_axis(
-            vertex.reshape(m, n), pick, 1
-        )
-    samples = index.samples
-    qs = apply(T[:, None], outlines.vertices[ids[:, None], samples[None]])  # (m, runs, 2)
-    ds = profile.tree.query(qs.reshape(-1, 2))[0].reshape(m, -1)
-    best = samples[np.argmin(ds, axis=1)]
-    around = (best[:, None] + np.arange(-take, take + 1)) % n  # (m, 2 take + 1)
-    qa = apply(T[:, None], outlines.vertices[ids[:, None], around])
-    da = profile.tree.query(qa.reshape(-1, 2))[0].reshape(m, -1)
-    bound = np.partition(da, take - 1, axis=1)[:, take - 1]
-    owner, runs = index.runs_within(ids, ds, bound)
-    inside, _ = index.run_vertices(runs)  # (c, width + 1)
-    key = np.unique(
-        np.r_[
-            (np.arange(m)[:, None] * n + around).ravel(),
-            (owner[:, None] * n + inside).ravel(),
-        ]
-    )  # each (object, vertex) once, by object
-    rows, verts = key // n, key % n
-    q = apply(T[rows], outlines.vertices[ids[rows], verts])
-    dist, vertex = profile.tree.query(q)
-    order = np.lexsort((dist, rows))
-    start = np.searchsorted(rows[order], np.arange(m))
-    pick = order[start[:, None] + np.arange(take)]
-    return q[pick], vertex[pick]
-
-
-def _smooth_gap(profile: TouchProfile, outlines: _Outlines, ids: NDArray, t: NDArray) -> tuple:
+def _smooth_gap(profile: TouchProfile, outlines: Outlines, ids: NDArray, t: NDArray) -> tuple:
     """Gap (m,) from polygons ``ids`` (m,) at configurations t (m,) to the smooth profile,
     with the piece and position (m,) of the curve point that sets it (see the module
     notes)."""
@@ -297,7 +182,7 @@ def _smooth_gap(profile: TouchProfile, outlines: _Outlines, ids: NDArray, t: NDA
 
     # 1. corners: the polygon vertices nearest the polyline, to their closest curve points
     take = min(_NEAREST_VERTICES, outlines.vertices.shape[1])
-    q, vertex = _nearest_corners(profile, outlines, ids, T, take)
+    q, vertex = nearest_corners(profile, outlines, ids, T, take)
     q, objects = q.reshape(-1, 2), np.repeat(np.arange(m), take)
     piece, u = profile._start(vertex.ravel())
 
@@ -312,7 +197,7 @@ def _smooth_gap(profile: TouchProfile, outlines: _Outlines, ids: NDArray, t: NDA
     rows = np.arange(m)
     gap, best_piece, best_u = g[rows, k], piece[rows, k], u[rows, k]
     # deep inside (the polyline in the inner disk): a negative gap is all that is asked
-    deep = _inner_gap(profile, outlines, ids, T, below=gap)
+    deep = _inner_gap(profile, outlines, ids, T)
     gap = np.where(deep <= 0, np.minimum(gap, deep), gap)
     # 3. the profile vertices inside the circle (widened by the gap found so far)
     reach = radius + np.clip(gap, 0.0, None)
@@ -338,13 +223,13 @@ def _smooth_gap(profile: TouchProfile, outlines: _Outlines, ids: NDArray, t: NDA
     return gap, best_piece, best_u
 
 
-def _screen(profile: TouchProfile, outlines: _Outlines, grid: NDArray) -> NDArray:
+def _screen(profile: TouchProfile, outlines: Outlines, grid: NDArray) -> NDArray:
     """(k, grid) gaps for :func:`first_touch_configuration`: exact on the polyline at
     t_min and at the first touch, positive elsewhere (only those two are read)."""
     k = len(outlines.vertices)
     T = inverse_pose(outlines.mechanism.pose(grid))  # (g, 3, 3)
     c = apply(T[None], outlines.center[:, None])  # (k, g, 2)
-    circle = profile.polyline_disk_gap(c, outlines.radius[:, None])
+    inside = circle_inside(profile, c, outlines.radius)
     screened = np.ones((k, len(grid)))
     objects = np.arange(k)
 
@@ -364,10 +249,9 @@ def _screen(profile: TouchProfile, outlines: _Outlines, grid: NDArray) -> NDArra
                 gap[sel] = near[0]
         return gap
 
-    start = circle[:, 0] <= 0
+    start = inside[:, 0]
     if start.any():
         screened[start, 0] = np.minimum(exact(objects[start], np.zeros(start.sum(), int)), 1.0)
-    inside = circle <= 0
     inside[:, 0] = False
     cols = [np.flatnonzero(row) for row in inside]
     cursor = np.zeros(k, dtype=np.int64)
@@ -394,7 +278,7 @@ def _screen(profile: TouchProfile, outlines: _Outlines, grid: NDArray) -> NDArra
     return screened
 
 
-def _last_gap(profile: TouchProfile, outlines: _Outlines):
+def _last_gap(profile: TouchProfile, outlines: Outlines):
     """The smooth gap at one configuration per polygon, ``smooth(t)`` -> (gap, piece, u)
     (k,), measured only for the polygons whose t changed since the last call: the root
     finder asks every polygon each round, most of them at the t they were last asked (their
@@ -415,7 +299,7 @@ def _last_gap(profile: TouchProfile, outlines: _Outlines):
 
 
 def _first_touch_group(mechanism, profile: TouchProfile, vertices: NDArray) -> Touch:
-    outlines = _Outlines(mechanism, vertices)
+    outlines = Outlines(mechanism, vertices)
     grid = np.linspace(*mechanism.travel, tol.FIRST_CONTACT_GRID)
     screened = _screen(profile, outlines, grid)
     smooth = _last_gap(profile, outlines)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from shapecli.geometry.polygon_copies import Copies, find_copies
 from shapecli.geometry.se2 import apply, inverse_pose
 
 __all__ = [
@@ -35,9 +36,9 @@ _CHUNK = 2_000_000
 # boundary instead of O(N)
 LOCAL_EDGES = 64
 # the bounds that rule runs of edges out are widened by this share of the polygon's extent
-# (half its box's diagonal): they are computed in the polygon's own frame, the distances
-# on the moved vertices, which differ by ~1e-15 of the extent; and the arc lengths summed
-# (1e-9 is far above both, and rules out no run that can matter)
+# (half its reference's box diagonal, scaled): they are computed in the polygon's own
+# frame, the distances on the moved vertices, which differ by ~1e-15 of the extent; and
+# the arc lengths summed (1e-9 is far above both, and rules out no run that can matter)
 _RUN_MARGIN_REL = 1e-9
 
 
@@ -191,8 +192,9 @@ class EdgeIndex:
     polygons: NDArray[np.float64]  # (k, N, 2)
     width: int
     lengths: NDArray[np.float64]  # (k, runs)
-    extent: NDArray[np.float64]  # (k,): half the diagonal of each polygon's box
+    extent: NDArray[np.float64]  # (k,): half the diagonal of its reference's box, scaled
     sign: NDArray[np.float64]  # (k,): +1 counter-clockwise, -1 clockwise
+    copies: Copies  # which polygons are copies of which
 
     @property
     def samples(self) -> NDArray[np.int64]:
@@ -226,16 +228,25 @@ class EdgeIndex:
 
 def edge_index(polygons: ArrayLike) -> EdgeIndex:
     """The :class:`EdgeIndex` of polygons (N, 2) or (k, N, 2): runs of about sqrt(N)
-    edges (sqrt(N) samples, then a few runs of sqrt(N) edges, a point)."""
+    edges (sqrt(N) samples, then a few runs of sqrt(N) edges, a point). The run lengths,
+    extents and orientations are measured on each reference of the polygons' copies
+    (:func:`~shapecli.geometry.polygon_copies.find_copies`) and mapped (a copy's lengths
+    scaled, plus twice its vertices' distance from the reference's image an edge)."""
     polys = np.asarray(polygons, dtype=float)
     if polys.ndim == 2:
         polys = polys[None]
     n = polys.shape[1]
     width = max(1, int(np.ceil(np.sqrt(n))))
-    length = np.linalg.norm(np.roll(polys, -1, axis=1) - polys, axis=-1)  # (k, N)
+    copies = find_copies(polys)
+    refs = copies.references
+    ref = np.searchsorted(refs, copies.ref)  # each polygon's row among the references
+    v = polys[refs]
+    length = np.linalg.norm(np.roll(v, -1, axis=1) - v, axis=-1)  # (r, N)
     runs = np.add.reduceat(length, np.arange(0, n, width), axis=1)
-    extent = 0.5 * np.linalg.norm(np.ptp(polys, axis=1), axis=-1)
-    return EdgeIndex(polys, width, runs, extent, np.sign(signed_area(polys)))
+    runs = copies.scale[:, None] * runs[ref] + (2 * width * copies.dev)[:, None]
+    extent = 0.5 * np.linalg.norm(np.ptp(v, axis=1), axis=-1)[ref] * copies.scale
+    sign = np.sign(signed_area(v))[ref] * np.where(copies.mirrored, -1.0, 1.0)
+    return EdgeIndex(polys, width, runs, extent, sign, copies)
 
 
 def indexed_signed_distance(

@@ -4,8 +4,8 @@ planning the contact on it), each with the reason for its value (see
 distance from its centroid) or of the drawing's extent, as named."""
 
 __all__ = [
-    "OUTLINE_CENTROID_REL",
     "OUTLINE_CLOSE_REL",
+    "OUTLINE_COPY_REL",
     "OUTLINE_DUPLICATE_REL",
     "OUTLINE_FLATTEN_REL",
     "OUTLINE_NORMAL_DEG",
@@ -69,12 +69,13 @@ OUTLINE_SEATED_REL = 1e-4
 # A sharper corner (a hexagon's 60 deg) has no one normal, and the contact is refused.
 OUTLINE_SMOOTH_CORNER_DEG = 2.0
 
-# The first-contact check moves an outline's centroid alone into the effector frame (not
-# its every vertex) to ask whether the profile reaches the disk inside it about the
-# centroid, where only the answer's sign is read. Where the gap to that disk is within
-# this share of the outline's size of zero (an edge flat on a straight finger: the inner
-# disk touches the finger), its sign is rounding, and it is measured from the moved
-# vertices' centroid, as every other distance is measured on them. Moving the centroid or
-# the vertices differs by ~1e-15 of the size; 1e-9 is far above that and still picks out
-# only touching outlines.
-OUTLINE_CENTROID_REL = 1e-9
+# The first-contact check takes polygons that are copies of one outline (scaled, turned,
+# moved or mirrored, vertex for vertex: a target's family on both fingers) as one
+# reference and a similarity each, and computes what it needs of the shape (centroid,
+# circumscribed and inner circles, run lengths, vertex tree) once per reference. A polygon
+# is a copy when each vertex is within this share of its size (the distance between two of
+# its vertices) of the reference's image; making a copy rounds its vertices by ~1e-15 of
+# the size (~1e-13 for an outline placed ~100 sizes from the origin), and the check's bounds
+# add the distance found. The bounds' own slack is 1e-12 of the size: a copy's rounding
+# stays below it. A polygon that is not a copy is its own reference (only slower).
+OUTLINE_COPY_REL = 1e-13
