@@ -42,7 +42,7 @@ from shapecli.checks.first_contact import (
     first_touch_configuration,
 )
 from shapecli.checks.outline_shapes import Outlines, circle_inside, edge_gap, nearest_corners
-from shapecli.geometry.polygon import LOCAL_EDGES
+from shapecli.geometry.polygon import LOCAL_EDGES, centroid
 from shapecli.geometry.se2 import apply, inverse_pose
 from shapecli.mechanisms.base import Mechanism
 
@@ -144,13 +144,27 @@ def _near_profile_gap(
     return gap, vertex, edge
 
 
-def _inner_gap(profile: TouchProfile, outlines: Outlines, ids: NDArray, T: NDArray):
+def _inner_gap(profile: TouchProfile, outlines: Outlines, ids: NDArray, T: NDArray, below=None):
     """The polyline's gap (m,) to the disk inside each polygon ``ids`` (m,) about its
     centroid, the polygons moved by ``T`` (m, 3, 3) into the effector frame (inf where
-    there is no such disk: a centroid outside). The centroid alone is moved: the vertices'
-    centroid moved differs from it by rounding (~1e-15 of the size)."""
+    there is no such disk: a centroid outside).
+
+    The centroid alone is moved (the moved vertices' centroid differs from it by rounding,
+    ~1e-15 of the size). On up to ``LOCAL_EDGES`` edges, where every distance of the gap is
+    measured on the moved vertices at a few products each, so is this one where its value
+    counts: where it is the polygon's gap (negative, at or under ``below`` (m,), the gap
+    found otherwise) or its sign is rounding (within ``OUTLINE_CENTROID_REL`` of zero)."""
     inner = outlines.inner[ids]
     gap = profile.polyline_disk_gap(apply(T, outlines.center[ids]), inner)
+    if outlines.vertices.shape[1] <= LOCAL_EDGES:
+        slack = tol.OUTLINE_CENTROID_REL * outlines.radius[ids]
+        close = np.abs(gap) <= slack
+        if below is not None:
+            close |= (gap <= 0) & (gap <= below + slack)
+        close = np.flatnonzero(close & (inner > 0))
+        if close.size:
+            c = centroid(apply(T[close][:, None], outlines.vertices[ids[close]]))
+            gap[close] = profile.polyline_disk_gap(c, inner[close])
     return np.where(inner > 0, gap, np.inf)
 
 
@@ -197,7 +211,7 @@ def _smooth_gap(profile: TouchProfile, outlines: Outlines, ids: NDArray, t: NDAr
     rows = np.arange(m)
     gap, best_piece, best_u = g[rows, k], piece[rows, k], u[rows, k]
     # deep inside (the polyline in the inner disk): a negative gap is all that is asked
-    deep = _inner_gap(profile, outlines, ids, T)
+    deep = _inner_gap(profile, outlines, ids, T, below=gap)
     gap = np.where(deep <= 0, np.minimum(gap, deep), gap)
     # 3. the profile vertices inside the circle (widened by the gap found so far)
     reach = radius + np.clip(gap, 0.0, None)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from shapecli.geometry.polygon_copies import Copies, find_copies
+from shapecli.geometry.polygon_copies import Copies, find_copies, no_copies
 from shapecli.geometry.se2 import apply, inverse_pose
 
 __all__ = [
@@ -231,13 +231,14 @@ def edge_index(polygons: ArrayLike) -> EdgeIndex:
     edges (sqrt(N) samples, then a few runs of sqrt(N) edges, a point). The run lengths,
     extents and orientations are measured on each reference of the polygons' copies
     (:func:`~shapecli.geometry.polygon_copies.find_copies`) and mapped (a copy's lengths
-    scaled, plus twice its vertices' distance from the reference's image an edge)."""
+    scaled, plus twice its vertices' distance from the reference's image an edge); on up
+    to ``LOCAL_EDGES`` edges (measured on every edge) each polygon is its own."""
     polys = np.asarray(polygons, dtype=float)
     if polys.ndim == 2:
         polys = polys[None]
     n = polys.shape[1]
     width = max(1, int(np.ceil(np.sqrt(n))))
-    copies = find_copies(polys)
+    copies = find_copies(polys) if n > LOCAL_EDGES else no_copies(len(polys))
     refs = copies.references
     ref = np.searchsorted(refs, copies.ref)  # each polygon's row among the references
     v = polys[refs]

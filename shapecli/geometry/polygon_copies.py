@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
 
-__all__ = ["Copies", "find_copies"]
+__all__ = ["Copies", "find_copies", "no_copies"]
 
 # vertices checked before all are (a copy's map is fixed by two vertices; these refuse
 # most polygons that are not copies at a few products each)
@@ -56,6 +56,12 @@ def _images(a: NDArray, b0: NDArray, z: NDArray, mirrored: NDArray, idx: NDArray
     w = (a[idx, 0] - a[0, 0]) + 1j * (a[idx, 1] - a[0, 1])
     w = np.where(mirrored[:, None], np.conj(w)[None], w[None])
     return b0[:, None] + z[:, None] * w
+
+
+def no_copies(k: int) -> Copies:
+    """k polygons each its own reference."""
+    eye = np.broadcast_to(np.eye(3), (k, 3, 3)).copy()
+    return Copies(np.arange(k), eye, eye.copy(), np.ones(k), np.zeros(k, bool), np.zeros(k))
 
 
 def find_copies(polygons: NDArray) -> Copies:

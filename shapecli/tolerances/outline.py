@@ -4,6 +4,7 @@ planning the contact on it), each with the reason for its value (see
 distance from its centroid) or of the drawing's extent, as named."""
 
 __all__ = [
+    "OUTLINE_CENTROID_REL",
     "OUTLINE_CLOSE_REL",
     "OUTLINE_COPY_REL",
     "OUTLINE_DUPLICATE_REL",
@@ -79,3 +80,13 @@ OUTLINE_SMOOTH_CORNER_DEG = 2.0
 # add the distance found. The bounds' own slack is 1e-12 of the size: a copy's rounding
 # stays below it. A polygon that is not a copy is its own reference (only slower).
 OUTLINE_COPY_REL = 1e-13
+
+# The first-contact check moves an outline's centroid alone into the effector frame (not
+# its every vertex) to ask whether the profile reaches the disk inside it about the
+# centroid. On outlines of few edges (up to LOCAL_EDGES), whose every other distance is
+# measured on the moved vertices, so is this one where its value counts (it is the gap)
+# or its sign is rounding: within this share of the outline's size of zero (an edge flat
+# on a straight finger: the inner disk touches the finger). Moving the centroid or the
+# vertices differs by ~1e-15 of the size; 1e-9 is far above that and still picks out only
+# touching outlines.
+OUTLINE_CENTROID_REL = 1e-9
