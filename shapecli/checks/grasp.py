@@ -139,13 +139,14 @@ def _in_finger0_frame(instance: ObjectInstance, axis_x: float):
 
 
 def _key(shape) -> tuple:
-    """Identity of an object's geometry, to simulate each distinct one once."""
+    """Identity of an object's geometry, to simulate each distinct one once (an outline's:
+    its vertices, without its centre and size, which cost a pass over them each)."""
+    if isinstance(shape, Outline):  # (+ 0.0: -0.0 is 0.0, as in a tuple of floats)
+        return (shape.type, (np.round(shape.vertices, 12) + 0.0).tobytes())
     values = [shape.type, *np.round(np.atleast_1d(shape.center), 12).tolist()]
     values.append(round(shape.size, 12))
     if isinstance(shape, Crack):
         values += np.round(np.abs(shape.axis), 12).tolist()
-    if isinstance(shape, Outline):  # (+ 0.0: -0.0 is 0.0, as in a tuple of floats)
-        values.append((np.round(shape.vertices, 12) + 0.0).tobytes())
     return tuple(values)
 
 
@@ -204,7 +205,8 @@ def check_objects(
             profile,
             np.array([s[0] for s in sim]),
             np.array([frames[i][1] for i in seats]),
-            np.array([frames[i][0].size for i in seats]),
+            # (the object's own size: its mirror image's, without a pass over its vertices)
+            np.array([instances[i].shape.size for i in seats]),
         )
         for j, i in enumerate(seats):
             if ok[j]:

@@ -20,6 +20,8 @@ __all__ = ["Copies", "find_copies", "no_copies"]
 # vertices checked before all are (a copy's map is fixed by two vertices; these refuse
 # most polygons that are not copies at a few products each)
 _PROBES = 8
+# vertices x polygons checked at once
+_CHUNK = 100_000
 
 
 @dataclass(frozen=True)
@@ -42,12 +44,12 @@ class Copies:
         return np.unique(self.ref)
 
 
-def _maps(a: NDArray, b: NDArray, anchor: int):
+def _maps(a: NDArray, anchor: int, b: NDArray):
     """The two similarities (proper, mirrored) taking vertices 0 and ``anchor`` of polygon
-    a (N, 2) onto those of each polygon b (c, N, 2), as complex factors z (c,): b = b0 +
-    z (a - a0), or b = b0 + z conj(a - a0)."""
+    a (N, 2) onto each polygon's b (c, 2, 2), as complex factors z (c,): b = b0 + z (a -
+    a0), or b = b0 + z conj(a - a0)."""
     da = complex(*(a[anchor] - a[0]))
-    db = (b[:, anchor, 0] - b[:, 0, 0]) + 1j * (b[:, anchor, 1] - b[:, 0, 1])
+    db = (b[:, 1, 0] - b[:, 0, 0]) + 1j * (b[:, 1, 1] - b[:, 0, 1])
     return db / da, db / np.conj(da)
 
 
@@ -56,6 +58,24 @@ def _images(a: NDArray, b0: NDArray, z: NDArray, mirrored: NDArray, idx: NDArray
     w = (a[idx, 0] - a[0, 0]) + 1j * (a[idx, 1] - a[0, 1])
     w = np.where(mirrored[:, None], np.conj(w)[None], w[None])
     return b0[:, None] + z[:, None] * w
+
+
+def _deviation(a: NDArray, v: NDArray, rows: NDArray, z: NDArray, mirrored: NDArray):
+    """The largest distance (c,) of polygons ``v[rows]``'s vertices from a's images
+    under the maps (vertex 0 onto vertex 0), a few polygons at a time (the arrays stay
+    small)."""
+    w = a - a[0]
+    out = np.empty(len(rows))
+    step = max(1, _CHUNK // len(a))
+    for lo in range(0, len(rows), step):
+        sl = slice(lo, lo + step)
+        b = v[rows[sl]]  # (c, N, 2)
+        zr, zi = z[sl].real[:, None], z[sl].imag[:, None]
+        wy = np.where(mirrored[sl, None], -w[:, 1], w[:, 1])  # (c, N)
+        dx = b[:, :1, 0] + zr * w[:, 0] - zi * wy - b[..., 0]
+        dy = b[:, :1, 1] + zr * wy + zi * w[:, 0] - b[..., 1]
+        out[sl] = np.sqrt(np.max(dx * dx + dy * dy, axis=1))
+    return out
 
 
 def no_copies(k: int) -> Copies:
@@ -77,35 +97,30 @@ def find_copies(polygons: NDArray) -> Copies:
     probes = np.unique(np.linspace(0, n - 1, _PROBES).astype(np.int64))
     while left.size > 1:
         r, rest = left[0], left[1:]
-        a, b = v[r], v[rest]
+        a = v[r]
         span = np.linalg.norm(a - a[0], axis=1)
         anchor = int(np.argmax(span))
         if span[anchor] == 0.0:
             left = rest
             continue
-        proper, flipped = _maps(a, b, anchor)
-        b0 = b[:, 0, 0] + 1j * b[:, 0, 1]
-        bc = b[..., 0] + 1j * b[..., 1]
+        proper, flipped = _maps(a, anchor, v[rest[:, None], [0, anchor]])
+        b0 = v[rest, 0, 0] + 1j * v[rest, 0, 1]
+        at = v[rest[:, None], probes]
+        bp = at[..., 0] + 1j * at[..., 1]
         limit = tol.OUTLINE_COPY_REL * span[anchor] * np.abs(proper)
         off = []
         for flip, zz in ((False, proper), (True, flipped)):
             f = np.full(len(rest), flip)
-            off.append(np.max(np.abs(_images(a, b0, zz, f, probes) - bc[:, probes]), axis=1))
+            off.append(np.max(np.abs(_images(a, b0, zz, f, probes) - bp), axis=1))
         flip = off[1] < off[0]
         zz = np.where(flip, flipped, proper)
         maybe = np.flatnonzero(np.minimum(*off) <= limit)
         if maybe.size:
-            every = np.arange(n)
-            img = _images(a, b0[maybe], zz[maybe], flip[maybe], every)
-            d = np.max(np.abs(img - bc[maybe]), axis=1)
-            ok = maybe[d <= limit[maybe]]
+            d = _deviation(a, v, rest[maybe], zz[maybe], flip[maybe])
+            close = d <= limit[maybe]
+            ok = maybe[close]
             rows = rest[ok]
-            ref[rows], z[rows], mirrored[rows], dev[rows] = (
-                r,
-                zz[ok],
-                flip[ok],
-                d[d <= limit[maybe]],
-            )
+            ref[rows], z[rows], mirrored[rows], dev[rows] = r, zz[ok], flip[ok], d[close]
             taken = np.zeros(len(rest), dtype=bool)
             taken[ok] = True
             rest = rest[~taken]
