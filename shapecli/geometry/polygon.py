@@ -206,9 +206,13 @@ class EdgeIndex:
         within ``ceiling`` (m,) of a point, for points of polygons ``which`` (m,) whose
         distances to the samples are ``d`` (m, runs) (any 1-Lipschitz function of the
         boundary point will do for the distance)."""
-        low = 0.5 * (d + np.roll(d, -1, axis=1) - self.lengths[which])
         slack = _RUN_MARGIN_REL * self.extent[which]
-        return np.nonzero(low <= (ceiling + slack)[:, None])
+        return np.nonzero(self.run_bounds(which, d) <= (ceiling + slack)[:, None])
+
+    def run_bounds(self, which: NDArray, d: NDArray) -> NDArray:
+        """Lower bounds (m, runs) of the distance from points of polygons ``which`` (m,)
+        whose distances to the samples are ``d`` (m, runs) to each run's boundary."""
+        return 0.5 * (d + np.roll(d, -1, axis=1) - self.lengths[which])
 
     def run_vertices(self, runs: NDArray) -> tuple[NDArray, NDArray]:
         """The vertices (c, width + 1) of runs ``runs`` (c,), first to last (mod N), and
@@ -303,15 +307,33 @@ def _outward(a: NDArray, b: NDArray, sign: NDArray) -> NDArray:
     return np.stack([d[..., 1], -d[..., 0]], axis=-1) * sign[:, None]
 
 
+def _nearest_in_runs(p: NDArray, index: EdgeIndex, which: NDArray, pose, owner, runs):
+    """The nearest edge of each run ``runs`` (c,) to point ``owner`` (c,) (the first of
+    equals: the lower edge), its edges moved by ``pose``: (edge, distance, fraction, the
+    edge's ends a and b (c, 2) and b - a)."""
+    verts, real = index.run_vertices(runs)  # (c, width + 1), (c, width)
+    at = None if pose is None else pose[owner][:, None]
+    v = _moved(at, index.polygons[which[owner][:, None], verts])
+    a, b = v[:, :-1], v[:, 1:]
+    e = b - a
+    aq = p[owner][:, None] - a
+    s_ = np.clip(np.sum(aq * e, -1) / np.sum(e * e, -1), 0.0, 1.0)
+    dist = np.where(real, np.linalg.norm(aq - s_[..., None] * e, axis=-1), np.inf)
+    j = np.argmin(dist, axis=1)
+    c = np.arange(len(runs))
+    return verts[c, j], dist[c, j], s_[c, j], a[c, j], b[c, j], e[c, j]
+
+
 def _signed_distance_runs(p: NDArray, index: EdgeIndex, which: NDArray, pose=None):
     """:func:`signed_distance` on the runs of edges near each point: those the runs'
     bounds (:meth:`EdgeIndex.runs_within`) do not put beyond its nearest sample, which
-    hold its nearest edges. Inside is the side of the nearest feature: an edge's outward
-    normal, or at a vertex the sum of its two edges' (the 2D pseudo-normal), exact for a
-    simple polygon off its boundary. The bounds are taken in the polygons' frame, the
-    distances measured on the edges moved by ``pose``. A point far from the boundary,
-    most of whose runs are kept, is measured on every edge (as many products, without the
-    runs' bookkeeping)."""
+    hold its nearest edges; the run of least bound is measured first, and of the others
+    only those its nearest edge does not rule out. Inside is the side of the nearest
+    feature: an edge's outward normal, or at a vertex the sum of its two edges' (the 2D
+    pseudo-normal), exact for a simple polygon off its boundary. The bounds are taken in
+    the polygons' frame, the distances measured on the edges moved by ``pose``. A point far
+    from the boundary, most of whose runs are kept, is measured on every edge (as many
+    products, without the runs' bookkeeping)."""
     x = p if pose is None else apply(inverse_pose(pose), p)  # in each polygon's frame
     samples = index.polygons[which[:, None], index.samples[None]]  # (m, runs, 2)
     ds = np.linalg.norm(x[:, None] - samples, axis=-1)
@@ -325,23 +347,26 @@ def _signed_distance_runs(p: NDArray, index: EdgeIndex, which: NDArray, pose=Non
         owner, runs = owner[keep], runs[keep]
     if not len(owner):
         return d, k, s
-    verts, real = index.run_vertices(runs)  # (c, width + 1), (c, width)
-    at = None if pose is None else pose[owner][:, None]
-    v = _moved(at, index.polygons[which[owner][:, None], verts])
-    a, b = v[:, :-1], v[:, 1:]
-    e = b - a
-    aq = p[owner][:, None] - a
-    s_ = np.clip(np.sum(aq * e, -1) / np.sum(e * e, -1), 0.0, 1.0)
-    dist = np.where(real, np.linalg.norm(aq - s_[..., None] * e, axis=-1), np.inf)
-    # the nearest edge of each run (the first of equals: the lower edge), then of each point
-    j = np.argmin(dist, axis=1)
-    c = np.arange(len(runs))
-    edges, dist, s_ = verts[c, j], dist[c, j], s_[c, j]
+    # the run of least bound (among those kept: its bound is at most the nearest sample's
+    # distance) first; then the kept runs whose bound its nearest edge leaves open
+    low = index.run_bounds(which, ds)
+    asked = np.unique(owner)
+    best = np.argmin(low[asked], axis=1)
+    one = _nearest_in_runs(p, index, which, pose, asked, best)
+    ceiling = np.full(len(p), np.inf)
+    ceiling[asked] = one[1]
+    first = np.zeros(len(p), dtype=np.int64)
+    first[asked] = best
+    slack = _RUN_MARGIN_REL * index.extent[which[owner]]
+    more = (low[owner, runs] <= ceiling[owner] + slack) & (runs != first[owner])
+    rest = _nearest_in_runs(p, index, which, pose, owner[more], runs[more])
+    owner = np.r_[asked, owner[more]]
+    edges, dist, s_, a, b, e = (np.concatenate([u, w]) for u, w in zip(one, rest, strict=True))
     order = np.lexsort((edges, dist, owner))  # nearest first, lower edge on ties
     first = order[np.r_[0, np.flatnonzero(np.diff(owner[order])) + 1]]
     pts = owner[first]
     kk, sk, dk = edges[first], s_[first], dist[first]
-    a, b, e = a[first, j[first]], b[first, j[first]], e[first, j[first]]
+    a, b, e = a[first], b[first], e[first]
     foot = a + sk[:, None] * e
     # the nearest feature's outward direction: the edge's, or a vertex's pseudo-normal
     sign = index.sign[which[pts]]
