@@ -23,8 +23,12 @@ asked about are moved into its frame to find its near edges and vertices, and th
 measured moved into the effector frame (the numbers an every-edge measure gives); of the
 points whose least gap is asked, only those the circumscribed circle's bound lets be the
 least are measured; and the root finder's rounds re-measure only the outlines whose
-configuration changed. A round outline's check then costs a few runs of about sqrt(N)
-edges per point, not N.
+configuration changed. A target's family is copies of one outline: what the check needs
+of the shape (centroid, circles, run lengths, edge lines, a vertex tree) is computed once
+per reference and mapped (:class:`~shapecli.checks.outline_shapes.Outlines`), and the
+corners nearest the profile are looked up from the profile's vertices near the outline.
+A round outline's check then costs about one run of sqrt(N) edges per point, and nothing
+per object that grows with N but the copy's check, once.
 """
 
 from __future__ import annotations
