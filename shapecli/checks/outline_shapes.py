@@ -186,18 +186,20 @@ def _corners_by_tree(profile: TouchProfile, outlines: Outlines, ids, T, take: in
     to_ref = copies.to_ref[ids] @ np.linalg.inv(T)  # effector frame -> reference frame
     s = copies.scale[ids]
 
+    near = take + 2  # two spare: a vertex tied with another to rounding keeps its place
+
     def lookup(rows, pts, within=None):
-        """The ``take`` nearest vertices of profile vertices ``pts`` (c,) in polygons
+        """The ``near`` nearest vertices of profile vertices ``pts`` (c,) in polygons
         ``ids[rows]``, within ``within`` (c,) when given: (rows, profile vertices, vertices,
         distances in the copy's units), a row each."""
         x = apply(to_ref[rows], profile.points[pts])
-        dist, found = np.full((len(rows), take), np.inf), np.zeros((len(rows), take), np.int64)
+        dist, found = np.full((len(rows), near), np.inf), np.zeros((len(rows), near), np.int64)
         ref = outlines.ref[ids[rows]]
         for one in np.unique(ref):
             sel = np.flatnonzero(ref == one)
             upper = np.inf if within is None else float(np.max(within[sel] / s[rows[sel]]))
             dist[sel], found[sel] = outlines.trees[one].query(
-                x[sel], k=take, distance_upper_bound=upper
+                x[sel], k=near, distance_upper_bound=upper
             )
         dist *= s[rows, None]
         keep = np.isfinite(dist) if within is None else dist <= within[:, None]
