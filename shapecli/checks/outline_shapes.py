@@ -34,8 +34,10 @@ _ANNULUS_MARGIN_REL = 1e-9
 # are widened by _SCREEN_MARGIN_REL of the outline's size (rounding, ~1e-15 of it)
 _SCREEN_STRIDE = 8
 _SCREEN_MARGIN_REL = 1e-9
-# profile vertices whose nearest outline vertices bound the nearest ones' distance
-_SEEDS = 4
+# profile vertices whose nearest outline vertices bound the nearest ones' distance: on a
+# finger that hugs a round outline (tens of its vertices within a few edges of it), 16
+# bound it to ~1.1 x the true distance (4: ~4 x, twice the profile vertices looked up)
+_SEEDS = 16
 # outlines whose edges are shorter than this many profile segments find their vertices
 # nearest the profile from the profile's vertices (fewer of them lie along a touch)
 _TREE_SPACING = 2.0
@@ -188,39 +190,53 @@ def _corners_by_tree(profile: TouchProfile, outlines: Outlines, ids, T, take: in
 
     near = take + 2  # two spare: a vertex tied with another to rounding keeps its place
 
-    def lookup(rows, pts, within=None):
-        """The ``near`` nearest vertices of profile vertices ``pts`` (c,) in polygons
-        ``ids[rows]``, within ``within`` (c,) when given: (rows, profile vertices, vertices,
-        distances in the copy's units), a row each."""
+    def lookup(rows, pts, upper=np.inf):
+        """The ``near`` nearest vertices (c, near) of profile vertices ``pts`` (c,) in
+        polygons ``ids[rows]`` and their distances in the copy's units (inf beyond
+        ``upper``, the copy's units)."""
         x = apply(to_ref[rows], profile.points[pts])
         dist, found = np.full((len(rows), near), np.inf), np.zeros((len(rows), near), np.int64)
         ref = outlines.ref[ids[rows]]
         for one in np.unique(ref):
             sel = np.flatnonzero(ref == one)
-            upper = np.inf if within is None else float(np.max(within[sel] / s[rows[sel]]))
+            reach = float(np.max(upper / s[rows[sel]])) if np.ndim(upper) else upper
             dist[sel], found[sel] = outlines.trees[one].query(
-                x[sel], k=near, distance_upper_bound=upper
+                x[sel], k=near, distance_upper_bound=reach
             )
-        dist *= s[rows, None]
-        keep = np.isfinite(dist) if within is None else dist <= within[:, None]
-        i, j = np.nonzero(keep)
-        return rows[i], pts[i], found[i, j], dist[i, j]
+        return found, dist * s[rows, None]
 
-    # the seeds: the few profile vertices of least lower bound
+    # the seeds: the few profile vertices of least lower bound, whose nearest vertices
+    # bound the take-th nearest's distance (rounding and the copy's distance added)
     few = min(_SEEDS, low.shape[1])
     seeds = np.argpartition(low, few - 1, axis=1)[:, :few]  # (m, few)
-    pairs = lookup(np.repeat(np.arange(m), few), seeds.ravel())
-    d_seed = _take_distinct(*pairs, m, take)[2]
+    rows = np.repeat(np.arange(m), few)
+    found, dist = lookup(rows, seeds.ravel())
     slack = _ANNULUS_MARGIN_REL * outlines.radius[ids] + 2 * copies.dev[ids]
-    bound = d_seed[:, -1] + 2 * slack  # the take-th nearest, rounding and copy apart
+    bound = _distinct_least(found.reshape(m, -1), dist.reshape(m, -1), take) + 2 * slack
     more = low <= bound[:, None]
     more[np.arange(m)[:, None], seeds] = False
     extra, p_extra = np.nonzero(more)
-    pairs2 = lookup(extra, p_extra, bound[extra])
-    both = [np.r_[a, b] for a, b in zip(pairs, pairs2, strict=True)]
-    verts, vertex, _ = _take_distinct(*both, m, take)
+    found2, dist2 = lookup(extra, p_extra, bound[extra])
+    # only the pairs within the bound can be among the take nearest
+    rows = np.r_[rows, extra]
+    pts = np.r_[seeds.ravel(), p_extra]
+    found, dist = np.concatenate([found, found2]), np.concatenate([dist, dist2])
+    i, j = np.nonzero(dist <= bound[rows, None])
+    verts, vertex, _ = _take_distinct(rows[i], pts[i], found[i, j], dist[i, j], m, take)
     q = apply(T[:, None], outlines.vertices[ids[:, None], verts])
     return q, vertex
+
+
+def _distinct_least(verts: NDArray, dist: NDArray, take: int) -> NDArray:
+    """Each row's ``take``-th least distance (m,) over distinct vertices, of vertices and
+    distances (m, w) (each vertex at its least)."""
+    order = np.argsort(dist, axis=1, kind="stable")
+    d, v = np.take_along_axis(dist, order, 1), np.take_along_axis(verts, order, 1)
+    order = np.argsort(v, axis=1, kind="stable")  # by vertex, the least distance first
+    d, v = np.take_along_axis(d, order, 1), np.take_along_axis(v, order, 1)
+    first = np.ones(v.shape, dtype=bool)
+    first[:, 1:] = v[:, 1:] != v[:, :-1]
+    return np.partition(np.where(first, d, np.inf), take - 1, axis=1)[:, take - 1]
 
 
 def _take_distinct(rows, pts, verts, dist, m: int, take: int):
