@@ -55,6 +55,7 @@ from shapecli.checks.mesh_gaps import (
     to_finger,
     x_gap,
 )
+from shapecli.checks.mesh_lockstep import swept_touches
 from shapecli.checks.screen import first_entries, point_speed
 from shapecli.geometry.mesh import ObjectMesh
 from shapecli.geometry.se2 import apply
@@ -262,11 +263,29 @@ def first_touch_meshes(
     about the origin, then moved by ``offsets[i]`` (3,) (a hand's instances of a user's
     mesh). The finger's grids and trees are built once for all, and the reference mesh's
     sample tree and face bins serve every placement (:class:`_Solid`)."""
-    finger = _finger(mechanism, surface, grid, grid_size)
-    return [
-        _first_touch(mechanism, surface, finger, _Solid.of(mesh, float(s), o, finger.h))
-        for s, o in zip(scales, offsets, strict=True)
-    ]
+    P, h, normals = _grid(surface, grid)
+    fast = [None] * len(scales)
+    speed = point_speed(mechanism, P)
+    if speed is not None:  # a revolute: the swept surface's bounds (mesh_lockstep)
+        rate = 2.0 * speed * float(np.max(1.0 / np.maximum(-normals[:, 0], 1e-12)))
+        from scipy.spatial import cKDTree
+
+        grid_h = (P, h, cKDTree(P, balanced_tree=False))
+        fast = swept_touches(
+            mechanism, surface, mesh, scales, offsets, grid_h, rate, grid_size
+        )
+    finger, out = None, []
+    for s, o, touch in zip(scales, offsets, fast, strict=True):
+        if touch is None:
+            finger = finger or _finger(mechanism, surface, grid, grid_size)
+            out.append(_first_touch(mechanism, surface, finger, _Solid.of(mesh, float(s), o, h)))
+        elif isinstance(touch, str):
+            nan3 = np.full(3, np.nan)
+            over = touch == "overlapping"
+            out.append(MeshTouch(math.nan, nan3, nan3, np.full(2, np.nan), "", -1, over))
+        else:
+            out.append(_touch(mechanism, surface, mesh, *touch))
+    return out
 
 
 def _first_touch(mechanism, surface, finger: _Finger, mesh: _Solid) -> MeshTouch:
@@ -389,6 +408,12 @@ def _first_touch(mechanism, surface, finger: _Finger, mesh: _Solid) -> MeshTouch
     if g[0] > 0:  # the middle still open: the touching end's feature
         g = gb
     _, feature, index, yz = g
+    return _touch(mechanism, surface, mesh, t, feature, index, yz)
+
+
+def _touch(mechanism, surface, mesh, t: float, feature: str, index: int, yz) -> MeshTouch:
+    """The touch at t by a feature (an edge keyed a * n + b), at (y, z) on the surface."""
+    nan3 = np.full(3, np.nan)
     if feature == "edge":  # its key: the row of ObjectMesh.edges
         n = len(mesh.vertices)
         index = mesh.edge_index(index // n, index % n)

@@ -11,6 +11,8 @@ __all__ = [
     "MESH_SUPPORT_FIT_REL",
     "MESH_SUPPORT_NEIGHBOURS",
     "MESH_SUPPORT_REFITS",
+    "MESH_SWEEP_CELLS",
+    "MESH_SWEEP_SAFETY",
     "MESH_SYMMETRY_REL",
 ]
 
@@ -58,3 +60,16 @@ MESH_ON_REL = 1e-3
 # ... and a given point's normal (the fitted surface's) this close to finger 0's plane is
 # turned into it: the fit's normal is the sphere's to 0.002 deg on a tessellated sphere.
 MESH_PLANE_SNAP_DEG = 0.01
+
+# The revolute finger's surface is tabulated as its angle about the joint's axis over
+# (radius, axial) on square cells of this share of the outline's larger side (1/256: 0.006
+# in on the MLab finger, a bilinear error bound of ~1e-6 rad there), so that a mesh's first
+# touch is bracketed to its faces' sag (checks.mesh_sweep); finer costs the table's
+# inversion (4x the nodes), coarser widens the bracket.
+MESH_SWEEP_CELLS = 256
+
+# The table's error and the turn's curvature are bounded by its second differences' largest
+# values times this: a difference averages the derivative over two cells, so a peak
+# narrower than that is underestimated, by at most half on the smoothed (1e-7) surfaces
+# the fits give (their curvature varies over tens of cells).
+MESH_SWEEP_SAFETY = 2.0

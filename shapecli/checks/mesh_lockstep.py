@@ -1,0 +1,366 @@
+"""A revolute finger's first touches of many placements of one mesh at once (thesis §8.2,
+the MLab Hand closed on a user's object at every scale; the fast path of
+:func:`shapecli.checks.first_contact_mesh.first_touch_meshes`).
+
+The surface swept about the joint's axis (:mod:`shapecli.checks.mesh_sweep`) bounds each
+face's first touch from its corners' turns, all vertices of a placement in one pass: from
+below and above by Theta's largest and least values within reach of the face (first
+order, valid wherever the face meets D), and, where the face's reach stays on D, by the
+table's turn at the corners less its error and the face's sag (e^2 / 6 x the turn's
+second derivative bound, e the face's longest edge: a point of a triangle is a convex
+combination of its corners whose squared distances to them average at most e^2 / 3).
+The least lower bound over the faces ahead of the open finger brackets the touch from
+below, and only the faces whose bounds reach into the bracket are candidates; their exact
+x-gaps (:mod:`shapecli.checks.mesh_gaps`) are then bisected (Illinois regula falsi, as
+the general path's) for every placement in lockstep, one evaluation of all placements'
+candidates per step.
+
+A placement is handed back (None) to the general path where the bounds cannot settle it:
+a face may cross the open finger's sheet, the bracket's ends do not open and close on the
+candidates, or a candidate's footprint reaches the outline's rim (the rim against a face,
+which the general path's grid fallback covers)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from itertools import chain
+
+import numpy as np
+from numpy.typing import NDArray
+
+from shapecli import tolerances as tol
+from shapecli.checks.mesh_gaps import (
+    Candidates,
+    edge_gaps,
+    face_gaps,
+    least,
+    pose,
+    pruned,
+    to_finger,
+    x_gap,
+)
+from shapecli.checks.mesh_sweep import corner_bounds, swept_surface
+from shapecli.geometry.mesh import ObjectMesh
+
+__all__ = ["swept_touches"]
+
+_WIDEN = 4.0  # a bracket whose end does not close on its candidates grows this many times
+_TRIES = 3
+
+
+@dataclass
+class _Job:
+    """One placement on the fast path: its vertices (n, 3) (the mesh's scaled by ``scale``,
+    moved by ``offset``), faces' bounds (``faces``:
+    indices into the mesh's, ``low``), the bracket [a, b] with its ends' gaps, the
+    candidates and the Illinois run."""
+
+    V: NDArray[np.float64]
+    scale: float
+    offset: NDArray[np.float64]
+    faces: NDArray[np.int64]
+    low: NDArray[np.float64]
+    a: float
+    b: float
+    cand: Candidates | None = None
+    fa: float = math.nan
+    fb: float = math.nan
+    gb: tuple | None = None
+    run: int = 0
+    result: tuple | None = None
+
+
+def _candidates(mesh: ObjectMesh, faces: NDArray) -> Candidates:
+    """The faces, their edges (each once, keyed a * n + b, a < b) and vertices."""
+    nv = len(mesh.vertices)
+    e = np.sort(mesh.faces[faces][:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    keys = np.unique(e[:, 0] * nv + e[:, 1])
+    edges = np.stack([keys // nv, keys % nv], -1)
+    verts = np.unique(mesh.faces[faces].ravel())
+    return Candidates(verts, edges, keys, faces, np.zeros(0, dtype=np.int64))
+
+
+def _gaps(mechanism, surface, mesh: ObjectMesh, jobs: list[_Job], ts, piece: float) -> list:
+    """Every job's candidates' x-gaps at its own t (:func:`mesh_gaps.feature_gaps`'s), in
+    one evaluation of each kind over all jobs."""
+    A = np.asarray(mechanism.pose(np.asarray(ts, dtype=float)), dtype=float).reshape(-1, 4, 4)
+    parts = {"v": [], "e0": [], "e1": [], "f": []}
+    owners = {"v": [], "e": [], "f": []}
+    for n, job in enumerate(jobs):
+        c, V = job.cand, job.V
+        parts["v"].append(V[c.verts])
+        parts["e0"].append(V[c.edges[:, 0]])
+        parts["e1"].append(V[c.edges[:, 1]])
+        parts["f"].append(V[mesh.faces[c.faces]].reshape(-1, 3))
+        owners["v"].append(np.full(len(c.verts), n))
+        owners["e"].append(np.full(len(c.edges), n))
+        owners["f"].append(np.full(3 * len(c.faces), n))
+
+    def local(X, own):  # to_finger with each row's own pose
+        own = np.concatenate(own)
+        X = np.concatenate(X)
+        return np.einsum("kj,kji->ki", X - A[own, :3, 3], A[own, :3, :3])
+
+    qv = local(parts["v"], owners["v"])
+    q0, q1 = local(parts["e0"], owners["e"]), local(parts["e1"], owners["e"])
+    tri = local(parts["f"], owners["f"]).reshape(-1, 3, 3)
+    gv = x_gap(surface, qv)
+    ge, se = edge_gaps(surface, q0, q1, piece)
+    ye = (q0 + se[:, None] * (q1 - q0))[:, 1:]
+    gf, yf = face_gaps(surface, tri)
+    out, iv, ie, jf = [], 0, 0, 0
+    for job in jobs:
+        c = job.cand
+        kv, ke, kf = len(c.verts), len(c.edges), len(c.faces)
+        out.append(
+            {
+                "vertex": (gv[iv : iv + kv], qv[iv : iv + kv, 1:]),
+                "edge": (ge[ie : ie + ke], ye[ie : ie + ke]),
+                "face": (gf[jf : jf + kf], yf[jf : jf + kf]),
+            }
+        )
+        iv, ie, jf = iv + kv, ie + ke, jf + kf
+    return out
+
+
+def _face_bounds(bounds, mesh: ObjectMesh, edge: NDArray, V: NDArray, start: float):
+    """The faces that may meet D (every corner within reach of it), and bounds of their
+    first turn over their part on D, in [start, start + 2 pi) (module docstring)."""
+    r, theta, value, high, low, bend, error = bounds.at(V)
+    F = mesh.faces
+    faces = np.flatnonzero(np.isfinite(high)[F].all(axis=1))
+    T = F[faces]
+    th = theta[T]
+    th = th[:, :1] + np.mod(th - th[:, :1] + math.pi, 2.0 * math.pi) - math.pi  # unwrapped
+    e = edge[faces]
+    r_min = r[T].min(axis=1) - e
+    sag = np.where(r_min > 0, e**2 / (6.0 * np.maximum(r_min, 1e-300) ** 2), np.inf)
+    lower = (th - high[T]).min(axis=1) - sag
+    upper = (th - low[T]).max(axis=1) + sag
+    t = th - value[T]
+    margin = (error[T] + bend[T] * (e**2 / 6.0)[:, None]).min(axis=1)
+    second = np.isfinite(t).all(axis=1) & np.isfinite(margin)
+    with np.errstate(invalid="ignore"):
+        lower = np.where(second, np.maximum(lower, t.min(axis=1) - margin), lower)
+        upper = np.where(second, np.minimum(upper, t.max(axis=1) + margin), upper)
+    # where the face lies on D, its least turn is at most its least corner's and margin
+    close = np.where(second, t.min(axis=1) + margin, np.inf)
+    shift = 2.0 * math.pi * np.floor((lower - start) / (2.0 * math.pi))
+    return faces, lower - shift, upper - shift, close - shift
+
+
+def _convex(surface) -> bool:
+    """Whether the outline is convex (a narrowing taper ending below the tip, or a
+    widening one starting above the base, makes a reflex corner)."""
+    if surface.taper is None:
+        return True
+    za, zb, scale = surface.taper
+    _, _, z0, z1 = surface.outline
+    return not ((scale < 1.0 and zb < z1) or (scale > 1.0 and za > z0))
+
+
+def _rim_points(mechanism, surface, mesh, edge, job: _Job, grid) -> NDArray[np.int64]:
+    """The grid points (``grid``: the surface's fine grid and its k-d tree) that may enter
+    the solid through a candidate face over the bracket, where a candidate's (y, z)
+    footprint may reach the outline's rim (the rim against a face, which the features'
+    x-gaps do not see: the general path's grid fallback): those within the face's longest
+    edge and the bracket's turn (the corners' distance from the axis times it) of its
+    corners at the bracket's end. None are needed where every footprint stays inside the
+    outline, clear of the rim by the turn (and by the face's edge, the outline not
+    convex)."""
+    c = job.cand
+    X = job.V[mesh.faces[c.faces]].reshape(-1, 3)
+    d = X - np.asarray(mechanism.point, dtype=float)
+    k = np.asarray(mechanism.axis, dtype=float)
+    k = k / np.linalg.norm(k)
+    radius = np.sqrt(np.maximum(np.sum(d * d, axis=1) - (d @ k) ** 2, 0.0))
+    q = to_finger(pose(mechanism, job.b), X)
+    y, z = q[:, 1], q[:, 2]
+    clear = np.minimum(surface.edge_distance(y, z), z - surface.outline[2])
+    e = np.repeat(edge[c.faces], 3)
+    turn = (radius + e) * (job.b - job.a)
+    need = turn + (0.0 if _convex(surface) else e)
+    if np.all(surface.inside(y, z) & (clear > need)):
+        return np.zeros(0, dtype=np.int64)
+    P, tree = grid
+    lists = tree.query_ball_point(q, e + turn)
+    return np.unique(np.fromiter(chain.from_iterable(lists), dtype=np.int64))
+
+
+def _grid_entries(mechanism, mesh: ObjectMesh, jobs: list[_Job], ts, P) -> list:
+    """For each job, its first candidate grid point inside the solid at its t as
+    (-1, "grid", index, (y, z)), or None: one ray-parity test of all jobs' points."""
+    pts, owner = [], []
+    for n, (job, t) in enumerate(zip(jobs, ts, strict=True)):
+        gp = job.cand.grid_points
+        if gp.size:
+            A = pose(mechanism, t)
+            x = P[gp] @ A[:3, :3].T + A[:3, 3]
+            pts.append((x - job.offset) / job.scale)
+            owner.append(np.full(gp.size, n))
+    out = [None] * len(jobs)
+    if not pts:
+        return out
+    owner = np.concatenate(owner)
+    inside = mesh.contains(np.concatenate(pts))
+    for n in np.unique(owner[inside]):
+        gp = jobs[n].cand.grid_points
+        k = int(gp[np.flatnonzero(inside[owner == n])[0]])
+        out[n] = (-1.0, "grid", k, P[k, 1:])
+    return out
+
+
+def _leasts(mechanism, surface, mesh, jobs: list[_Job], ts, piece, P) -> tuple[list, list]:
+    """Each job's least at its t (:func:`mesh_gaps.least`, the grid fallback where the
+    features are all open) and its features' gaps."""
+    gaps = _gaps(mechanism, surface, mesh, jobs, ts, piece)
+    best = [least(j.cand, g) for j, g in zip(jobs, gaps, strict=True)]
+    open_ = [n for n, (b, j) in enumerate(zip(best, jobs, strict=True)) if b[0] > 0 and j.cand.grid_points.size]
+    if open_:
+        entries = _grid_entries(mechanism, mesh, [jobs[n] for n in open_], [ts[n] for n in open_], P)
+        for n, e in zip(open_, entries, strict=True):
+            best[n] = e or best[n]
+    return best, gaps
+
+
+def swept_touches(
+    mechanism, surface, mesh: ObjectMesh, scales, offsets, grid, rate, grid_size: int
+) -> list:
+    """For each placement (``scales[i]`` about the origin, then ``offsets[i]``): None
+    (the general path's), ``"overlapping"``, ``"never"``, or the first touch (t, feature,
+    index (an edge keyed a * n + b), (y, z)) to ``FIRST_CONTACT_TOL_REL`` of the travel.
+    ``grid``: the surface's fine grid points (n, 3), how near the smooth surface stays to
+    them (the edges' Newton pieces are twice that) and their k-d tree; ``rate``: the
+    x-gaps' largest rate in t (the candidates' pruning); ``grid_size``: the general path's
+    screened configurations (a bracket that may meet the rim is one of theirs)."""
+    count = len(scales)
+    piece, grid = 2.0 * grid[1], (grid[0], grid[2])
+    sweep = swept_surface(mechanism, surface)
+    if sweep is None or not len(mesh.faces):
+        return [None] * count
+    tri = mesh.triangles
+    edge_ref = np.linalg.norm(tri - np.roll(tri, -1, axis=1), axis=2).max(axis=1)
+    bounds = corner_bounds(sweep, float(np.max(scales)) * float(edge_ref.max()))
+    lo, hi = mechanism.travel
+    start = lo - 0.5 * (2.0 * math.pi - (hi - lo))
+    width = tol.FIRST_CONTACT_TOL_REL * (hi - lo)
+    A_lo = pose(mechanism, lo)
+    y0, y1, z0, z1 = surface.outline
+    sheet_point = A_lo[:3, :3] @ surface.point(0.5 * (y0 + y1), 0.5 * (z0 + z1)) + A_lo[:3, 3]
+    out: list = [None] * count
+    jobs: dict[int, _Job] = {}
+    edges: dict[int, NDArray] = {}
+    for i, (s, o) in enumerate(zip(scales, offsets, strict=True)):
+        s, o = float(s), np.asarray(o, dtype=float)
+        V = s * mesh.vertices + o
+        edge = s * edge_ref
+        faces, low, high, close = _face_bounds(bounds, mesh, edge, V, start)
+        if np.any((low < lo) & (high >= lo)):  # may cross the open finger's sheet
+            continue
+        if bool(mesh.contains(((sheet_point - o) / s)[None])[0]):
+            out[i] = "overlapping"  # the whole sheet inside: no face crosses it
+            continue
+        ahead = low >= lo
+        if not np.any(low[ahead] <= hi):
+            out[i] = "never"
+            continue
+        a = float(low[ahead].min())
+        b = float(np.min(close[ahead], initial=np.inf))
+        b = min(max(b if math.isfinite(b) else float(high[ahead].min()), a + width), hi)
+        jobs[i] = _Job(V, s, o, faces[ahead], low[ahead], a, b)
+        edges[i] = edge
+    P = grid[0]
+    ts = np.linspace(lo, hi, grid_size)
+    # the bracket's closing end: the candidates' least gap <= 0 there (widened if not); a
+    # job whose candidates may meet the rim closes at the first of the general path's
+    # screened configurations that does (as there: a feature's x-gap is lost once it slides
+    # off the outline, so the bracket must be as tight)
+    todo = list(jobs)
+    for _ in range(_TRIES):
+        if not todo:
+            break
+        probes = {}
+        for i in todo:
+            job = jobs[i]
+            job.cand = _candidates(mesh, job.faces[job.low <= job.b])
+            rim = _rim_points(mechanism, surface, mesh, edges[i], job, grid)
+            job.cand = replace(job.cand, grid_points=rim)
+            inner = ts[(ts > job.a) & (ts < job.b)] if rim.size else ts[:0]
+            probes[i] = [*inner.tolist(), job.b]
+        retry, step = [], 0
+        while probes:
+            keys = list(probes)
+            batch = [jobs[i] for i in keys]
+            at = [probes[i][step] for i in keys]
+            best, gaps = _leasts(mechanism, surface, mesh, batch, at, piece, P)
+            for i, t, g, bg in zip(keys, at, gaps, best, strict=True):
+                job = jobs[i]
+                if bg[0] <= 0:
+                    job.a = probes[i][step - 1] if step else job.a
+                    job.b, job.gb, job.fb = t, bg, bg[0]
+                    gp = job.cand.grid_points
+                    if gp.size:  # the grid fallback needs only the points in the solid at b
+                        A = pose(mechanism, t)
+                        x = (P[gp] @ A[:3, :3].T + A[:3, 3] - job.offset) / job.scale
+                        job.cand = replace(job.cand, grid_points=gp[mesh.contains(x)])
+                    job.cand = pruned(job.cand, g, rate * (job.b - job.a))
+                    del probes[i]
+                elif step + 1 < len(probes[i]):
+                    continue
+                elif job.b < hi:
+                    job.b = min(job.a + _WIDEN * (job.b - job.a), hi)
+                    retry.append(i)
+                    del probes[i]
+                else:
+                    del jobs[i], probes[i]  # none closes within the travel: the general path's
+            step += 1
+        todo = retry
+    for i in todo:
+        del jobs[i]
+    # the opening end: every candidate clear there (the bounds' promise, checked)
+    batch = list(jobs.values())
+    best, _ = _leasts(mechanism, surface, mesh, batch, [j.a for j in batch], piece, P)
+    for i, bg in zip(list(jobs), best, strict=True):
+        jobs[i].fa = bg[0]
+        if not bg[0] > 0:
+            del jobs[i]
+    _illinois(mechanism, surface, mesh, jobs, piece, rate, width, P)
+    for i, job in jobs.items():
+        out[i] = job.result
+    return out
+
+
+def _illinois(mechanism, surface, mesh, jobs: dict, piece, rate, width, P) -> None:
+    """Every job's bracket shrunk to ``width`` in lockstep (the general path's Illinois
+    regula falsi, one step of every job per evaluation), then its touch at the middle (the
+    closing end's feature where the middle is still open) as ``job.result``."""
+    active = [i for i, j in jobs.items() if j.b - j.a > width]
+    while active:
+        ms = []
+        for i in active:
+            j = jobs[i]
+            smooth = j.fb < 0 < j.fa and np.isfinite(j.fa) and abs(j.run) < 3
+            m = j.b - j.fb * (j.b - j.a) / (j.fb - j.fa) if smooth else 0.5 * (j.a + j.b)
+            ms.append(min(max(m, j.a + 0.5 * width), j.b - 0.5 * width))
+        batch = [jobs[i] for i in active]
+        best, gaps = _leasts(mechanism, surface, mesh, batch, ms, piece, P)
+        for i, m, g, gm in zip(active, ms, gaps, best, strict=True):
+            j = jobs[i]
+            if gm[0] <= 0:
+                j.b, j.gb, j.fb = m, gm, gm[0]
+                j.run = j.run + 1 if j.run > 0 else 1
+                j.fa = 0.5 * j.fa if j.run == 2 else j.fa
+            else:
+                j.a, j.fa = m, gm[0]
+                j.run = j.run - 1 if j.run < 0 else -1
+                j.fb = 0.5 * j.fb if j.run == -2 else j.fb
+            j.run = 0 if abs(j.run) > 3 else j.run
+            j.cand = pruned(j.cand, g, rate * (j.b - j.a))
+        active = [i for i in active if jobs[i].b - jobs[i].a > width]
+    batch = list(jobs.values())
+    mids = [0.5 * (j.a + j.b) for j in batch]
+    best, _ = _leasts(mechanism, surface, mesh, batch, mids, piece, P) if batch else ([], [])
+    for j, t, bg in zip(batch, mids, best, strict=True):
+        _, feature, index, yz = bg if bg[0] <= 0 else j.gb
+        j.result = (t, feature, index, yz)
