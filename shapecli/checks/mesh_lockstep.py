@@ -40,7 +40,9 @@ from shapecli.checks.mesh_gaps import (
     to_finger,
     x_gap,
 )
+from shapecli.checks.mesh_batch import batch_gaps, sag_table
 from shapecli.checks.mesh_sweep import corner_bounds, swept_surface
+from shapecli.checks.mesh_turns import Turns, face_bounds, faces_between, placement_turns
 from shapecli.geometry.mesh import ObjectMesh
 
 __all__ = ["swept_touches"]
@@ -59,7 +61,8 @@ class _Job:
     V: NDArray[np.float64]
     scale: float
     offset: NDArray[np.float64]
-    faces: NDArray[np.int64]
+    turns: Turns
+    faces: NDArray[np.int64] | None
     low: NDArray[np.float64]
     a: float
     b: float
@@ -79,75 +82,6 @@ def _candidates(mesh: ObjectMesh, faces: NDArray) -> Candidates:
     edges = np.stack([keys // nv, keys % nv], -1)
     verts = np.unique(mesh.faces[faces].ravel())
     return Candidates(verts, edges, keys, faces, np.zeros(0, dtype=np.int64))
-
-
-def _gaps(mechanism, surface, mesh: ObjectMesh, jobs: list[_Job], ts, piece: float) -> list:
-    """Every job's candidates' x-gaps at its own t (:func:`mesh_gaps.feature_gaps`'s), in
-    one evaluation of each kind over all jobs."""
-    A = np.asarray(mechanism.pose(np.asarray(ts, dtype=float)), dtype=float).reshape(-1, 4, 4)
-    parts = {"v": [], "e0": [], "e1": [], "f": []}
-    owners = {"v": [], "e": [], "f": []}
-    for n, job in enumerate(jobs):
-        c, V = job.cand, job.V
-        parts["v"].append(V[c.verts])
-        parts["e0"].append(V[c.edges[:, 0]])
-        parts["e1"].append(V[c.edges[:, 1]])
-        parts["f"].append(V[mesh.faces[c.faces]].reshape(-1, 3))
-        owners["v"].append(np.full(len(c.verts), n))
-        owners["e"].append(np.full(len(c.edges), n))
-        owners["f"].append(np.full(3 * len(c.faces), n))
-
-    def local(X, own):  # to_finger with each row's own pose
-        own = np.concatenate(own)
-        X = np.concatenate(X)
-        return np.einsum("kj,kji->ki", X - A[own, :3, 3], A[own, :3, :3])
-
-    qv = local(parts["v"], owners["v"])
-    q0, q1 = local(parts["e0"], owners["e"]), local(parts["e1"], owners["e"])
-    tri = local(parts["f"], owners["f"]).reshape(-1, 3, 3)
-    gv = x_gap(surface, qv)
-    ge, se = edge_gaps(surface, q0, q1, piece)
-    ye = (q0 + se[:, None] * (q1 - q0))[:, 1:]
-    gf, yf = face_gaps(surface, tri)
-    out, iv, ie, jf = [], 0, 0, 0
-    for job in jobs:
-        c = job.cand
-        kv, ke, kf = len(c.verts), len(c.edges), len(c.faces)
-        out.append(
-            {
-                "vertex": (gv[iv : iv + kv], qv[iv : iv + kv, 1:]),
-                "edge": (ge[ie : ie + ke], ye[ie : ie + ke]),
-                "face": (gf[jf : jf + kf], yf[jf : jf + kf]),
-            }
-        )
-        iv, ie, jf = iv + kv, ie + ke, jf + kf
-    return out
-
-
-def _face_bounds(bounds, mesh: ObjectMesh, edge: NDArray, V: NDArray, start: float):
-    """The faces that may meet D (every corner within reach of it), and bounds of their
-    first turn over their part on D, in [start, start + 2 pi) (module docstring)."""
-    r, theta, value, high, low, bend, error = bounds.at(V)
-    F = mesh.faces
-    faces = np.flatnonzero(np.isfinite(high)[F].all(axis=1))
-    T = F[faces]
-    th = theta[T]
-    th = th[:, :1] + np.mod(th - th[:, :1] + math.pi, 2.0 * math.pi) - math.pi  # unwrapped
-    e = edge[faces]
-    r_min = r[T].min(axis=1) - e
-    sag = np.where(r_min > 0, e**2 / (6.0 * np.maximum(r_min, 1e-300) ** 2), np.inf)
-    lower = (th - high[T]).min(axis=1) - sag
-    upper = (th - low[T]).max(axis=1) + sag
-    t = th - value[T]
-    margin = (error[T] + bend[T] * (e**2 / 6.0)[:, None]).min(axis=1)
-    second = np.isfinite(t).all(axis=1) & np.isfinite(margin)
-    with np.errstate(invalid="ignore"):
-        lower = np.where(second, np.maximum(lower, t.min(axis=1) - margin), lower)
-        upper = np.where(second, np.minimum(upper, t.max(axis=1) + margin), upper)
-    # where the face lies on D, its least turn is at most its least corner's and margin
-    close = np.where(second, t.min(axis=1) + margin, np.inf)
-    shift = 2.0 * math.pi * np.floor((lower - start) / (2.0 * math.pi))
-    return faces, lower - shift, upper - shift, close - shift
 
 
 def _convex(surface) -> bool:
@@ -211,14 +145,20 @@ def _grid_entries(mechanism, mesh: ObjectMesh, jobs: list[_Job], ts, P) -> list:
     return out
 
 
-def _leasts(mechanism, surface, mesh, jobs: list[_Job], ts, piece, P) -> tuple[list, list]:
+def _leasts(mechanism, surface, mesh, jobs: list[_Job], ts, piece, P, table) -> tuple[list, list]:
     """Each job's least at its t (:func:`mesh_gaps.least`, the grid fallback where the
     features are all open) and its features' gaps."""
-    gaps = _gaps(mechanism, surface, mesh, jobs, ts, piece)
+    gaps = batch_gaps(mechanism, surface, mesh, jobs, ts, piece, table)
     best = [least(j.cand, g) for j, g in zip(jobs, gaps, strict=True)]
-    open_ = [n for n, (b, j) in enumerate(zip(best, jobs, strict=True)) if b[0] > 0 and j.cand.grid_points.size]
+    open_ = [
+        n
+        for n, (b, j) in enumerate(zip(best, jobs, strict=True))
+        if b[0] > 0 and j.cand.grid_points.size
+    ]
     if open_:
-        entries = _grid_entries(mechanism, mesh, [jobs[n] for n in open_], [ts[n] for n in open_], P)
+        entries = _grid_entries(
+            mechanism, mesh, [jobs[n] for n in open_], [ts[n] for n in open_], P
+        )
         for n, e in zip(open_, entries, strict=True):
             best[n] = e or best[n]
     return best, gaps
@@ -241,7 +181,9 @@ def swept_touches(
         return [None] * count
     tri = mesh.triangles
     edge_ref = np.linalg.norm(tri - np.roll(tri, -1, axis=1), axis=2).max(axis=1)
-    bounds = corner_bounds(sweep, float(np.max(scales)) * float(edge_ref.max()))
+    longest = float(np.max(scales)) * float(edge_ref.max())
+    bounds = corner_bounds(sweep, longest)
+    table = sag_table(surface, longest)
     lo, hi = mechanism.travel
     start = lo - 0.5 * (2.0 * math.pi - (hi - lo))
     width = tol.FIRST_CONTACT_TOL_REL * (hi - lo)
@@ -251,25 +193,31 @@ def swept_touches(
     out: list = [None] * count
     jobs: dict[int, _Job] = {}
     edges: dict[int, NDArray] = {}
+    vertex_edge = np.zeros(len(mesh.vertices))
+    for k in range(3):
+        np.maximum.at(vertex_edge, mesh.faces[:, k], edge_ref)
     for i, (s, o) in enumerate(zip(scales, offsets, strict=True)):
         s, o = float(s), np.asarray(o, dtype=float)
         V = s * mesh.vertices + o
-        edge = s * edge_ref
-        faces, low, high, close = _face_bounds(bounds, mesh, edge, V, start)
+        turns = placement_turns(bounds, mesh, V, s * edge_ref, s * vertex_edge, start)
+        faces, low, high, _ = face_bounds(turns, mesh, faces_between(turns, mesh, lo, lo), start)
         if np.any((low < lo) & (high >= lo)):  # may cross the open finger's sheet
             continue
         if bool(mesh.contains(((sheet_point - o) / s)[None])[0]):
             out[i] = "overlapping"  # the whole sheet inside: no face crosses it
             continue
-        ahead = low >= lo
-        if not np.any(low[ahead] <= hi):
-            out[i] = "never"
-            continue
+        with np.errstate(invalid="ignore"):
+            b = float(np.min(turns.close[turns.lower >= lo], initial=np.inf))
+        b = min(b, hi)
+        faces, low, _, _ = face_bounds(turns, mesh, faces_between(turns, mesh, lo, b), start)
+        ahead = (low >= lo) & (low <= b)
+        if not ahead.any():
+            if b >= hi:
+                out[i] = "never"
+            continue  # (the general path's where the corners' guess misses)
         a = float(low[ahead].min())
-        b = float(np.min(close[ahead], initial=np.inf))
-        b = min(max(b if math.isfinite(b) else float(high[ahead].min()), a + width), hi)
-        jobs[i] = _Job(V, s, o, faces[ahead], low[ahead], a, b)
-        edges[i] = edge
+        jobs[i] = _Job(V, s, o, turns, faces[ahead], low[ahead], a, max(b, a + width))
+        edges[i] = s * edge_ref
     P = grid[0]
     ts = np.linspace(lo, hi, grid_size)
     # the bracket's closing end: the candidates' least gap <= 0 there (widened if not); a
@@ -283,6 +231,12 @@ def swept_touches(
         probes = {}
         for i in todo:
             job = jobs[i]
+            if job.faces is None:  # widened: the faces that may reach the new end
+                f, low, _, _ = face_bounds(
+                    job.turns, mesh, faces_between(job.turns, mesh, lo, job.b), start
+                )
+                keep = (low >= lo) & (low <= job.b)
+                job.faces, job.low = f[keep], low[keep]
             job.cand = _candidates(mesh, job.faces[job.low <= job.b])
             rim = _rim_points(mechanism, surface, mesh, edges[i], job, grid)
             job.cand = replace(job.cand, grid_points=rim)
@@ -293,7 +247,7 @@ def swept_touches(
             keys = list(probes)
             batch = [jobs[i] for i in keys]
             at = [probes[i][step] for i in keys]
-            best, gaps = _leasts(mechanism, surface, mesh, batch, at, piece, P)
+            best, gaps = _leasts(mechanism, surface, mesh, batch, at, piece, P, table)
             for i, t, g, bg in zip(keys, at, gaps, best, strict=True):
                 job = jobs[i]
                 if bg[0] <= 0:
@@ -320,18 +274,18 @@ def swept_touches(
         del jobs[i]
     # the opening end: every candidate clear there (the bounds' promise, checked)
     batch = list(jobs.values())
-    best, _ = _leasts(mechanism, surface, mesh, batch, [j.a for j in batch], piece, P)
+    best, _ = _leasts(mechanism, surface, mesh, batch, [j.a for j in batch], piece, P, table)
     for i, bg in zip(list(jobs), best, strict=True):
         jobs[i].fa = bg[0]
         if not bg[0] > 0:
             del jobs[i]
-    _illinois(mechanism, surface, mesh, jobs, piece, rate, width, P)
+    _illinois(mechanism, surface, mesh, jobs, piece, rate, width, P, table)
     for i, job in jobs.items():
         out[i] = job.result
     return out
 
 
-def _illinois(mechanism, surface, mesh, jobs: dict, piece, rate, width, P) -> None:
+def _illinois(mechanism, surface, mesh, jobs: dict, piece, rate, width, P, table) -> None:
     """Every job's bracket shrunk to ``width`` in lockstep (the general path's Illinois
     regula falsi, one step of every job per evaluation), then its touch at the middle (the
     closing end's feature where the middle is still open) as ``job.result``."""
@@ -344,7 +298,7 @@ def _illinois(mechanism, surface, mesh, jobs: dict, piece, rate, width, P) -> No
             m = j.b - j.fb * (j.b - j.a) / (j.fb - j.fa) if smooth else 0.5 * (j.a + j.b)
             ms.append(min(max(m, j.a + 0.5 * width), j.b - 0.5 * width))
         batch = [jobs[i] for i in active]
-        best, gaps = _leasts(mechanism, surface, mesh, batch, ms, piece, P)
+        best, gaps = _leasts(mechanism, surface, mesh, batch, ms, piece, P, table)
         for i, m, g, gm in zip(active, ms, gaps, best, strict=True):
             j = jobs[i]
             if gm[0] <= 0:
@@ -360,7 +314,7 @@ def _illinois(mechanism, surface, mesh, jobs: dict, piece, rate, width, P) -> No
         active = [i for i in active if jobs[i].b - jobs[i].a > width]
     batch = list(jobs.values())
     mids = [0.5 * (j.a + j.b) for j in batch]
-    best, _ = _leasts(mechanism, surface, mesh, batch, mids, piece, P) if batch else ([], [])
+    best, _ = _leasts(mechanism, surface, mesh, batch, mids, piece, P, table) if batch else ([], [])
     for j, t, bg in zip(batch, mids, best, strict=True):
         _, feature, index, yz = bg if bg[0] <= 0 else j.gb
         j.result = (t, feature, index, yz)

@@ -213,6 +213,26 @@ class HeightSurface:
             out = [np.where(nan, 0.0, o) for o in out]
         return tuple(out)
 
+    def curvature_bounds(self) -> tuple[NDArray, NDArray, NDArray]:
+        """The knots' distinct values across and along, and on each cell between them
+        bounds of |F_yy|, |F_yz| and |F_zz| (cells across, cells along, 3), each from the
+        cell's bicubic coefficients' magnitudes over the cell: exact bounds, not
+        samples."""
+        edges_y, edges_z, cells = self._cells()
+        hu = np.diff(edges_y)[:, None, None]
+        hv = np.diff(edges_z)[None, :, None]
+        m = np.arange(4)
+        c = np.abs(cells)
+        um = hu[..., None] ** np.maximum(m[:, None] - 2, 0) * hv[..., None] ** m[None, :]
+        fyy = np.sum(c * (m * (m - 1))[:, None] * um, axis=(-2, -1))
+        vm = hu[..., None] ** m[:, None] * hv[..., None] ** np.maximum(m[None, :] - 2, 0)
+        fzz = np.sum(c * (m * (m - 1))[None, :] * vm, axis=(-2, -1))
+        wm = hu[..., None] ** np.maximum(m[:, None] - 1, 0) * hv[..., None] ** np.maximum(
+            m[None, :] - 1, 0
+        )
+        fyz = np.sum(c * (m[:, None] * m[None, :]) * wm, axis=(-2, -1))
+        return edges_y, edges_z, np.stack([fyy, fyz, fzz], -1)
+
     def _cells(self) -> tuple[NDArray, NDArray, NDArray]:
         """Cached: the knots' distinct values across and along, and F on each cell between
         them as a bicubic in the cell's local coordinates (u, v) = (y - y_i, z - z_j):

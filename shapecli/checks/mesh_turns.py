@@ -1,0 +1,119 @@
+"""Bounds of a placed mesh's faces' first turn under a revolute finger (thesis §8.2; the
+screen of :mod:`shapecli.checks.mesh_lockstep`), from the swept surface's table
+(:mod:`shapecli.checks.mesh_sweep`) at the mesh's vertices.
+
+A face's least turn over its part on D is bounded below (and its greatest above) two ways:
+to first order, by its corners' angles less Theta's largest value within reach of them
+(valid wherever the face meets D) and the angle's own sag over the face (e^2 / 6r^2: the
+angle about an axis has a Hessian of norm 1/r^2); to second order where the reach stays
+on D, by the table's turns at the corners less their error and the face's sag (e^2 / 6 x
+the turn's second-derivative bound: a point of a triangle is a convex combination of its
+corners whose squared distances to them average at most e^2 / 3). Each corner's own
+bound (the second-order one where every face round it has one, else the looser of the
+two) is no more than the bound of any face at it, so the faces that may reach a given turn
+are found from their corners first and bounded exactly only then."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["Turns", "face_bounds", "faces_between", "placement_turns"]
+
+
+@dataclass(frozen=True)
+class Turns:
+    """One placement's corners (n,): their radius ``r``, angle ``theta``, the table's
+    Theta ``value``, the first-order ``high`` and ``low`` of Theta near them, the
+    second-order ``margin`` (inf where none), each corner's own lower and upper bound
+    (``lower``, ``upper``, in [start, start + 2 pi)) and its turn plus margin (``close``,
+    inf where none), whether it is within reach of D; the faces' longest edges."""
+
+    r: NDArray[np.float64]
+    theta: NDArray[np.float64]
+    value: NDArray[np.float64]
+    high: NDArray[np.float64]
+    low: NDArray[np.float64]
+    margin: NDArray[np.float64]
+    lower: NDArray[np.float64]
+    upper: NDArray[np.float64]
+    close: NDArray[np.float64]
+    reach: NDArray[np.bool_]
+    edge: NDArray[np.float64]
+
+
+def placement_turns(bounds, mesh, V: NDArray, edge: NDArray, vertex_edge: NDArray, start):
+    """The corners' data of a placement with vertices V (n, 3), its faces' longest edges
+    ``edge`` and each vertex's longest edge round it ``vertex_edge``."""
+    r, theta, value, high, low, bend, error = bounds.at(V)
+    e = vertex_edge
+    F = mesh.faces
+    reach = np.isfinite(high)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sag = np.where(r > e, e**2 / (6.0 * (r - e) ** 2), np.inf)
+        lower1, upper1 = theta - high - sag, theta - low + sag
+        margin = error + bend * e**2 / 6.0
+        t = theta - value
+        capable = np.isfinite(t) & np.isfinite(margin)
+        bad = reach & ~capable
+        near_bad = np.zeros(len(V), dtype=bool)
+        near_bad[F[bad[F[:, 0]] | bad[F[:, 1]] | bad[F[:, 2]]].ravel()] = True
+        lower2 = np.where(capable, t - margin, np.nan)
+        upper2 = np.where(capable, t + margin, np.nan)
+        lower = np.where(near_bad, np.fmin(lower1, lower2), lower2)
+        upper = np.where(near_bad, np.fmax(upper1, upper2), upper2)
+    shift = 2.0 * math.pi * np.floor((lower - start) / (2.0 * math.pi))
+    margin = np.where(capable, margin, np.inf)
+    close = np.where(capable, t + margin, np.inf) - shift
+    return Turns(
+        r, theta, value, high, low, margin, lower - shift, upper - shift, close, reach, edge
+    )
+
+
+def faces_between(turns: Turns, mesh, lo: float, below: float) -> NDArray[np.int64]:
+    """The faces that may have a turn of at most ``below`` and also one of at least
+    ``lo``: some corner's lower bound at most ``below``, some corner's upper at least
+    ``lo`` (a superset, for :func:`face_bounds`)."""
+    F = mesh.faces
+    with np.errstate(invalid="ignore"):
+        a = turns.lower <= below
+        b = turns.upper >= lo
+    return np.flatnonzero(
+        (a[F[:, 0]] | a[F[:, 1]] | a[F[:, 2]]) & (b[F[:, 0]] | b[F[:, 1]] | b[F[:, 2]])
+    )
+
+
+def face_bounds(turns: Turns, mesh, faces: NDArray, start: float):
+    """Of the given faces, those that may meet D (every corner within reach of it), and
+    bounds of their first turn over their part on D (lower, upper), in [start, start +
+    2 pi); and ``close``: where a face lies on D (second order), a bound of its least
+    turn from above (its least corner's turn and margin; inf elsewhere)."""
+    F = mesh.faces
+    T = F[faces]
+    keep = turns.reach[T[:, 0]] & turns.reach[T[:, 1]] & turns.reach[T[:, 2]]
+    faces, T = faces[keep], T[keep]
+    th = turns.theta[T]
+    th = th[:, :1] + np.mod(th - th[:, :1] + math.pi, 2.0 * math.pi) - math.pi  # unwrapped
+    e = turns.edge[faces]
+    r = turns.r[T]
+    r_min = np.minimum(np.minimum(r[:, 0], r[:, 1]), r[:, 2]) - e
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sag = np.where(r_min > 0, e**2 / (6.0 * r_min**2), np.inf)
+        lo1 = th - turns.high[T]
+        up1 = th - turns.low[T]
+        lower = np.minimum(np.minimum(lo1[:, 0], lo1[:, 1]), lo1[:, 2]) - sag
+        upper = np.maximum(np.maximum(up1[:, 0], up1[:, 1]), up1[:, 2]) + sag
+        t = th - turns.value[T]
+        m = turns.margin[T]
+        margin = np.minimum(np.minimum(m[:, 0], m[:, 1]), m[:, 2])
+        t_min = np.minimum(np.minimum(t[:, 0], t[:, 1]), t[:, 2])
+        t_max = np.maximum(np.maximum(t[:, 0], t[:, 1]), t[:, 2])
+        second = np.isfinite(t_min) & np.isfinite(t_max) & np.isfinite(margin)
+        lower = np.where(second, np.maximum(lower, t_min - margin), lower)
+        upper = np.where(second, np.minimum(upper, t_max + margin), upper)
+        close = np.where(second, t_min + margin, np.inf)
+    shift = 2.0 * math.pi * np.floor((lower - start) / (2.0 * math.pi))
+    return faces, lower - shift, upper - shift, close - shift
