@@ -271,9 +271,7 @@ def first_touch_meshes(
         from scipy.spatial import cKDTree
 
         grid_h = (P, h, cKDTree(P, balanced_tree=False))
-        fast = swept_touches(
-            mechanism, surface, mesh, scales, offsets, grid_h, rate, grid_size
-        )
+        fast = swept_touches(mechanism, surface, mesh, scales, offsets, grid_h, rate, grid_size)
     finger, out = None, []
     for s, o, touch in zip(scales, offsets, fast, strict=True):
         if touch is None:

@@ -42,13 +42,20 @@ from shapecli.checks.mesh_gaps import (
 )
 from shapecli.checks.mesh_batch import batch_gaps, sag_table
 from shapecli.checks.mesh_sweep import corner_bounds, swept_surface
-from shapecli.checks.mesh_turns import Turns, face_bounds, faces_between, placement_turns
+from shapecli.checks.mesh_turns import (
+    Turns,
+    face_bounds,
+    faces_between,
+    placement_turns,
+    refined,
+)
 from shapecli.geometry.mesh import ObjectMesh
 
 __all__ = ["swept_touches"]
 
 _WIDEN = 4.0  # a bracket whose end does not close on its candidates grows this many times
 _TRIES = 3
+_LEVEL = 3  # the candidate faces' lattices: 8 parts a side (45 points), margins / 64
 
 
 @dataclass
@@ -84,6 +91,20 @@ def _candidates(mesh: ObjectMesh, faces: NDArray) -> Candidates:
     return Candidates(verts, edges, keys, faces, np.zeros(0, dtype=np.int64))
 
 
+def _ahead(fine, mesh, turns, V, edge, lo: float, below: float, start: float):
+    """The faces ahead of the open finger whose first turn may be at most ``below``, their
+    lower bounds and closing guesses (:func:`mesh_turns.face_bounds`, then sharpened on
+    their lattices, :func:`mesh_turns.refined`)."""
+    faces, low, _, close = face_bounds(turns, mesh, faces_between(turns, mesh, lo, below), start)
+    keep = (low >= lo) & (low <= below)
+    faces, low, close = faces[keep], low[keep], close[keep]
+    if faces.size:
+        low, close = refined(fine, mesh, V, faces, edge, low, close, _LEVEL)
+        keep = low <= below
+        faces, low, close = faces[keep], low[keep], close[keep]
+    return faces, low, close
+
+
 def _convex(surface) -> bool:
     """Whether the outline is convex (a narrowing taper ending below the tip, or a
     widening one starting above the base, makes a reflex corner)."""
@@ -100,9 +121,9 @@ def _rim_points(mechanism, surface, mesh, edge, job: _Job, grid) -> NDArray[np.i
     footprint may reach the outline's rim (the rim against a face, which the features'
     x-gaps do not see: the general path's grid fallback): those within the face's longest
     edge and the bracket's turn (the corners' distance from the axis times it) of its
-    corners at the bracket's end. None are needed where every footprint stays inside the
-    outline, clear of the rim by the turn (and by the face's edge, the outline not
-    convex)."""
+    corners at the bracket's end, for the faces whose footprint may leave the outline (not
+    inside it, clear of the rim by the turn and, the outline not convex, by the face's
+    edge)."""
     c = job.cand
     X = job.V[mesh.faces[c.faces]].reshape(-1, 3)
     d = X - np.asarray(mechanism.point, dtype=float)
@@ -115,10 +136,12 @@ def _rim_points(mechanism, surface, mesh, edge, job: _Job, grid) -> NDArray[np.i
     e = np.repeat(edge[c.faces], 3)
     turn = (radius + e) * (job.b - job.a)
     need = turn + (0.0 if _convex(surface) else e)
-    if np.all(surface.inside(y, z) & (clear > need)):
+    free = (surface.inside(y, z) & (clear > need)).reshape(-1, 3).all(axis=1)
+    if free.all():
         return np.zeros(0, dtype=np.int64)
+    rim = np.repeat(~free, 3)
     P, tree = grid
-    lists = tree.query_ball_point(q, e + turn)
+    lists = tree.query_ball_point(q[rim], (e + turn)[rim])
     return np.unique(np.fromiter(chain.from_iterable(lists), dtype=np.int64))
 
 
@@ -183,6 +206,7 @@ def swept_touches(
     edge_ref = np.linalg.norm(tri - np.roll(tri, -1, axis=1), axis=2).max(axis=1)
     longest = float(np.max(scales)) * float(edge_ref.max())
     bounds = corner_bounds(sweep, longest)
+    fine = corner_bounds(sweep, longest / 2**_LEVEL)
     table = sag_table(surface, longest)
     lo, hi = mechanism.travel
     start = lo - 0.5 * (2.0 * math.pi - (hi - lo))
@@ -196,6 +220,9 @@ def swept_touches(
     vertex_edge = np.zeros(len(mesh.vertices))
     for k in range(3):
         np.maximum.at(vertex_edge, mesh.faces[:, k], edge_ref)
+    # the open finger's sheet point in each placement (the reference's frame)
+    places = (sheet_point - np.asarray(offsets, dtype=float)) / np.asarray(scales, float)[:, None]
+    inside_lo = mesh.contains(places)
     for i, (s, o) in enumerate(zip(scales, offsets, strict=True)):
         s, o = float(s), np.asarray(o, dtype=float)
         V = s * mesh.vertices + o
@@ -203,20 +230,20 @@ def swept_touches(
         faces, low, high, _ = face_bounds(turns, mesh, faces_between(turns, mesh, lo, lo), start)
         if np.any((low < lo) & (high >= lo)):  # may cross the open finger's sheet
             continue
-        if bool(mesh.contains(((sheet_point - o) / s)[None])[0]):
+        if inside_lo[i]:
             out[i] = "overlapping"  # the whole sheet inside: no face crosses it
             continue
         with np.errstate(invalid="ignore"):
             b = float(np.min(turns.close[turns.lower >= lo], initial=np.inf))
         b = min(b, hi)
-        faces, low, _, _ = face_bounds(turns, mesh, faces_between(turns, mesh, lo, b), start)
-        ahead = (low >= lo) & (low <= b)
-        if not ahead.any():
+        faces, low, close = _ahead(fine, mesh, turns, V, s * edge_ref, lo, b, start)
+        if not faces.size:
             if b >= hi:
                 out[i] = "never"
             continue  # (the general path's where the corners' guess misses)
-        a = float(low[ahead].min())
-        jobs[i] = _Job(V, s, o, turns, faces[ahead], low[ahead], a, max(b, a + width))
+        b = min(b, float(close.min()))
+        a = float(low.min())
+        jobs[i] = _Job(V, s, o, turns, faces, low, a, max(b, a + width))
         edges[i] = s * edge_ref
     P = grid[0]
     ts = np.linspace(lo, hi, grid_size)
@@ -232,11 +259,9 @@ def swept_touches(
         for i in todo:
             job = jobs[i]
             if job.faces is None:  # widened: the faces that may reach the new end
-                f, low, _, _ = face_bounds(
-                    job.turns, mesh, faces_between(job.turns, mesh, lo, job.b), start
+                job.faces, job.low, _ = _ahead(
+                    fine, mesh, job.turns, job.V, edges[i], lo, job.b, start
                 )
-                keep = (low >= lo) & (low <= job.b)
-                job.faces, job.low = f[keep], low[keep]
             job.cand = _candidates(mesh, job.faces[job.low <= job.b])
             rim = _rim_points(mechanism, surface, mesh, edges[i], job, grid)
             job.cand = replace(job.cand, grid_points=rim)

@@ -25,7 +25,7 @@ from shapecli import tolerances as tol
 
 __all__ = ["CornerBounds", "SweptSurface", "corner_bounds", "swept_surface"]
 
-_NEWTON = 8  # steps of the table's inversion from the nearest sample (quadratic)
+_NEWTON = 8  # at most, the table's inversion from the nearest sample (quadratic)
 
 
 @dataclass(frozen=True)
@@ -73,38 +73,31 @@ class CornerBounds:
         there (NaN where its cell leaves D), and the nearest node's ``high``, ``low``,
         ``bend`` and ``error`` (NaN/inf off the table)."""
         s = self.sweep
+        n = len(X)
         d = X - s.centre
         a = d @ s.axis
         pu, pw = d @ s.u, d @ s.w
-        r = np.hypot(pu, pw)
-        theta = np.mod(np.arctan2(pw, pu) - s.mid + math.pi, 2.0 * math.pi) - math.pi
+        r = np.sqrt(pu * pu + pw * pw)
         fi, fj = (r - self.r0) / s.h, (a - self.a0) / s.h
         T = self.theta
         nr, na = T.shape
-        i, j = np.floor(fi), np.floor(fj)
-        ok = (i >= 0) & (i < nr - 1) & (j >= 0) & (j < na - 1)
-        i, j = np.where(ok, i, 0).astype(np.int64), np.where(ok, j, 0).astype(np.int64)
+        on = np.flatnonzero((fi >= 0) & (fi <= nr - 1) & (fj >= 0) & (fj <= na - 1))
+        out = [np.full(n, np.nan) for _ in range(5)] + [np.full(n, np.inf) for _ in range(2)]
+        out[0] = r
+        fi, fj = fi[on], fj[on]
+        out[1][on] = np.mod(np.arctan2(pw[on], pu[on]) - s.mid + math.pi, 2.0 * math.pi) - math.pi
+        i = np.minimum(fi.astype(np.int64), nr - 2)
+        j = np.minimum(fj.astype(np.int64), na - 2)
         p, q = fi - i, fj - j
-        value = (1 - p) * ((1 - q) * T[i, j] + q * T[i, j + 1]) + p * (
-            (1 - q) * T[i + 1, j] + q * T[i + 1, j + 1]
+        flat = T.ravel()
+        k = i * na + j
+        out[2][on] = (1 - p) * ((1 - q) * flat[k] + q * flat[k + 1]) + p * (
+            (1 - q) * flat[k + na] + q * flat[k + na + 1]
         )
-        value = np.where(ok, value, np.nan)
-        ni, nj = np.rint(fi), np.rint(fj)
-        on = (ni >= 0) & (ni < nr) & (nj >= 0) & (nj < na)
-        ni, nj = np.where(on, ni, 0).astype(np.int64), np.where(on, nj, 0).astype(np.int64)
-
-        def pick(table, off):
-            return np.where(on, table[ni, nj], off)
-
-        return (
-            r,
-            theta,
-            value,
-            pick(self.high, np.nan),
-            pick(self.low, np.nan),
-            pick(self.bend, np.inf),
-            pick(self.error, np.inf),
-        )
+        near = np.rint(fi).astype(np.int64) * na + np.rint(fj).astype(np.int64)
+        for m, table in enumerate((self.high, self.low, self.bend, self.error)):
+            out[3 + m][on] = table.ravel()[near]
+        return tuple(out)
 
 
 def corner_bounds(sweep: SweptSurface, edge: float) -> CornerBounds:
@@ -174,11 +167,20 @@ def swept_surface(mechanism, surface) -> SweptSurface | None:
     """The table of a revolute finger's surface over its footprint; None where the joint
     is not a revolute, the surface is not a graph over (r, a) (the Jacobian of (y, z) ->
     (r, a) vanishes or changes sign on the outline) or it spans too wide an angle with the
-    travel (more than 1.5 pi: the turns' window needs room)."""
-    from scipy.spatial import cKDTree
-
+    travel (more than 1.5 pi: the turns' window needs room). Built once per surface and
+    joint (kept with the surface)."""
     if getattr(mechanism, "kind", "") != "revolute3d":
         return None
+    cache = surface.__dict__.setdefault("_sweep_cache", {})  # once per finger and joint
+    if mechanism not in cache:
+        cache[mechanism] = _swept(mechanism, surface)
+    return cache[mechanism]
+
+
+def _swept(mechanism, surface) -> SweptSurface | None:
+    """:func:`swept_surface`, built."""
+    from scipy.spatial import cKDTree
+
     centre = np.asarray(mechanism.point, dtype=float)
     axis = np.asarray(mechanism.axis, dtype=float)
     axis = axis / np.linalg.norm(axis)
@@ -214,8 +216,14 @@ def swept_surface(mechanism, surface) -> SweptSurface | None:
     target = nodes[near]
     for _ in range(_NEWTON):
         rr, aa, _, Jn = _sheet(surface, yz[:, 0], yz[:, 1], centre, axis, u, w)
-        res = np.stack([rr, aa], -1) - target
-        yz = yz - np.linalg.solve(Jn, res[..., None])[..., 0]
+        dr, da = rr - target[:, 0], aa - target[:, 1]
+        det = Jn[:, 0, 0] * Jn[:, 1, 1] - Jn[:, 0, 1] * Jn[:, 1, 0]
+        step = np.stack(
+            [Jn[:, 1, 1] * dr - Jn[:, 0, 1] * da, Jn[:, 0, 0] * da - Jn[:, 1, 0] * dr], -1
+        )
+        yz = yz - step / det[:, None]
+        if float(np.max(np.abs(step / det[:, None]), initial=0.0)) <= 1e-14 * size:
+            break
     rr, aa, tt, _ = _sheet(surface, yz[:, 0], yz[:, 1], centre, axis, u, w)
     res = np.hypot(rr - target[:, 0], aa - target[:, 1])
     ok = (res <= 1e-12 * size) & surface.inside(yz[:, 0], yz[:, 1])

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["Turns", "face_bounds", "faces_between", "placement_turns"]
+__all__ = ["Turns", "face_bounds", "faces_between", "placement_turns", "refined"]
 
 
 @dataclass(frozen=True)
@@ -117,3 +117,34 @@ def face_bounds(turns: Turns, mesh, faces: NDArray, start: float):
         close = np.where(second, t_min + margin, np.inf)
     shift = 2.0 * math.pi * np.floor((lower - start) / (2.0 * math.pi))
     return faces, lower - shift, upper - shift, close - shift
+
+
+def refined(fine, mesh, V: NDArray, faces: NDArray, edge: NDArray, lower, close, level: int):
+    """The faces' lower bounds and closing guesses sharpened on their lattices of 2^level
+    parts a side, each part bounded as a face is (first order; second order where the
+    whole lattice has the table's turns) from the bounds gathered over a part's edge
+    (``fine``: :func:`mesh_sweep.corner_bounds` over e / 2^level), the face's bound the
+    least of its parts'; its least turn at most a point's turn plus its error."""
+    n = 2**level
+    i, j = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
+    keep = i + j <= n
+    w = np.stack([i[keep], j[keep], n - i[keep] - j[keep]], -1) / n  # (m, 3)
+    corners = V[mesh.faces[faces]]  # (f, 3, 3)
+    X = (w @ corners).reshape(-1, 3)
+    r, theta, value, high, low, bend, error = (x.reshape(len(faces), -1) for x in fine.at(X))
+    theta = theta[:, :1] + np.mod(theta - theta[:, :1] + math.pi, 2.0 * math.pi) - math.pi
+    e = (edge[faces] / n)[:, None]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        r_min = r.min(axis=1, keepdims=True) - e
+        sag = np.where(r_min > 0, e**2 / (6.0 * r_min**2), np.inf)
+        first = np.min(theta - high, axis=1) - sag[:, 0]
+        t = theta - value
+        margin = np.min(error + bend * e**2 / 6.0, axis=1)
+        ok = np.isfinite(t).all(axis=1) & np.isfinite(margin)
+        second = np.where(ok, t.min(axis=1) - margin, -np.inf)
+        up = np.where(ok, np.min(t + error, axis=1), np.inf)
+        low_new = np.fmax(first, second)
+        shift = 2.0 * math.pi * np.round((lower - low_new) / (2.0 * math.pi))
+        new_lower = np.where(np.isfinite(low_new), np.maximum(lower, low_new + shift), lower)
+        new_close = np.minimum(close, up + shift)
+    return new_lower, new_close
