@@ -61,6 +61,8 @@ def _sag(table: SagTable, p: NDArray, d: NDArray) -> NDArray:
 def batch_gaps(mechanism, surface, mesh, jobs: list, ts, piece: float, table: SagTable) -> list:
     """Every job's candidates' x-gaps at its own t (``job.cand``, ``job.V``): a list of
     :func:`mesh_gaps.feature_gaps`-like dicts (module docstring)."""
+    if not jobs:
+        return []
     A = np.asarray(mechanism.pose(np.asarray(ts, dtype=float)), dtype=float).reshape(-1, 4, 4)
     count = len(jobs)
     # each job's corners once: moved into the finger's frame, their gaps taken once

@@ -220,13 +220,17 @@ def swept_touches(
     vertex_edge = np.zeros(len(mesh.vertices))
     for k in range(3):
         np.maximum.at(vertex_edge, mesh.faces[:, k], edge_ref)
+    basis = np.stack([sweep.u, sweep.w, sweep.axis])
+    proj = basis @ mesh.vertices.T  # (3, n): each placement's, scaled and shifted
     # the open finger's sheet point in each placement (the reference's frame)
     places = (sheet_point - np.asarray(offsets, dtype=float)) / np.asarray(scales, float)[:, None]
     inside_lo = mesh.contains(places)
     for i, (s, o) in enumerate(zip(scales, offsets, strict=True)):
         s, o = float(s), np.asarray(o, dtype=float)
         V = s * mesh.vertices + o
-        turns = placement_turns(bounds, mesh, V, s * edge_ref, s * vertex_edge, start)
+        shift = (o - sweep.centre) @ basis.T
+        frame = (s * proj[0] + shift[0], s * proj[1] + shift[1], s * proj[2] + shift[2])
+        turns = placement_turns(bounds, mesh, frame, s * edge_ref, s * vertex_edge, start)
         faces, low, high, _ = face_bounds(turns, mesh, faces_between(turns, mesh, lo, lo), start)
         if np.any((low < lo) & (high >= lo)):  # may cross the open finger's sheet
             continue

@@ -73,10 +73,14 @@ class CornerBounds:
         there (NaN where its cell leaves D), and the nearest node's ``high``, ``low``,
         ``bend`` and ``error`` (NaN/inf off the table)."""
         s = self.sweep
-        n = len(X)
         d = X - s.centre
-        a = d @ s.axis
-        pu, pw = d @ s.u, d @ s.w
+        return self.at_frame(d @ s.u, d @ s.w, d @ s.axis)
+
+    def at_frame(self, pu: NDArray, pw: NDArray, a: NDArray):
+        """:meth:`at` of points given by their coordinates along u, w and the axis from
+        the axis' point."""
+        s = self.sweep
+        n = len(a)
         r = np.sqrt(pu * pu + pw * pw)
         fi, fj = (r - self.r0) / s.h, (a - self.a0) / s.h
         T = self.theta

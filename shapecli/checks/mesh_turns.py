@@ -45,10 +45,11 @@ class Turns:
     edge: NDArray[np.float64]
 
 
-def placement_turns(bounds, mesh, V: NDArray, edge: NDArray, vertex_edge: NDArray, start):
-    """The corners' data of a placement with vertices V (n, 3), its faces' longest edges
-    ``edge`` and each vertex's longest edge round it ``vertex_edge``."""
-    r, theta, value, high, low, bend, error = bounds.at(V)
+def placement_turns(bounds, mesh, frame, edge: NDArray, vertex_edge: NDArray, start):
+    """The corners' data of a placement whose vertices are at ``frame`` (their coordinates
+    along the table's u, w and axis from the axis' point, (3, n)), its faces' longest
+    edges ``edge`` and each vertex's longest edge round it ``vertex_edge``."""
+    r, theta, value, high, low, bend, error = bounds.at_frame(*frame)
     e = vertex_edge
     F = mesh.faces
     reach = np.isfinite(high)
@@ -59,18 +60,19 @@ def placement_turns(bounds, mesh, V: NDArray, edge: NDArray, vertex_edge: NDArra
         t = theta - value
         capable = np.isfinite(t) & np.isfinite(margin)
         bad = reach & ~capable
-        near_bad = np.zeros(len(V), dtype=bool)
+        near_bad = np.zeros(len(r), dtype=bool)
         near_bad[F[bad[F[:, 0]] | bad[F[:, 1]] | bad[F[:, 2]]].ravel()] = True
         lower2 = np.where(capable, t - margin, np.nan)
         upper2 = np.where(capable, t + margin, np.nan)
         lower = np.where(near_bad, np.fmin(lower1, lower2), lower2)
         upper = np.where(near_bad, np.fmax(upper1, upper2), upper2)
-    shift = 2.0 * math.pi * np.floor((lower - start) / (2.0 * math.pi))
-    margin = np.where(capable, margin, np.inf)
-    close = np.where(capable, t + margin, np.inf) - shift
-    return Turns(
-        r, theta, value, high, low, margin, lower - shift, upper - shift, close, reach, edge
-    )
+        shift = np.where(
+            np.isfinite(lower), 2.0 * math.pi * np.floor((lower - start) / (2.0 * math.pi)), 0.0
+        )
+        margin = np.where(capable, margin, np.inf)
+        close = np.where(capable, t + margin, np.inf) - shift
+        lower, upper = lower - shift, upper - shift
+    return Turns(r, theta, value, high, low, margin, lower, upper, close, reach, edge)
 
 
 def faces_between(turns: Turns, mesh, lo: float, below: float) -> NDArray[np.int64]:
@@ -115,8 +117,10 @@ def face_bounds(turns: Turns, mesh, faces: NDArray, start: float):
         lower = np.where(second, np.maximum(lower, t_min - margin), lower)
         upper = np.where(second, np.minimum(upper, t_max + margin), upper)
         close = np.where(second, t_min + margin, np.inf)
-    shift = 2.0 * math.pi * np.floor((lower - start) / (2.0 * math.pi))
-    return faces, lower - shift, upper - shift, close - shift
+        shift = np.where(
+            np.isfinite(lower), 2.0 * math.pi * np.floor((lower - start) / (2.0 * math.pi)), 0.0
+        )
+        return faces, lower - shift, upper - shift, close - shift
 
 
 def refined(fine, mesh, V: NDArray, faces: NDArray, edge: NDArray, lower, close, level: int):
@@ -144,7 +148,9 @@ def refined(fine, mesh, V: NDArray, faces: NDArray, edge: NDArray, lower, close,
         second = np.where(ok, t.min(axis=1) - margin, -np.inf)
         up = np.where(ok, np.min(t + error, axis=1), np.inf)
         low_new = np.fmax(first, second)
-        shift = 2.0 * math.pi * np.round((lower - low_new) / (2.0 * math.pi))
+        shift = np.where(
+            np.isfinite(low_new), 2.0 * math.pi * np.round((lower - low_new) / (2.0 * math.pi)), 0.0
+        )
         new_lower = np.where(np.isfinite(low_new), np.maximum(lower, low_new + shift), lower)
         new_close = np.minimum(close, up + shift)
     return new_lower, new_close
