@@ -30,6 +30,11 @@ reaches zero. Two stages:
    outline's rim against a face) is bisected on the grid points' containment instead and
    reported as feature ``"grid"``. The features' gaps are :mod:`shapecli.checks.mesh_gaps`'.
 
+On a revolute joint the placements are first taken together from the surface swept about
+its axis (:mod:`shapecli.checks.mesh_lockstep`: faces' bounds from the turn at their
+corners, the candidates' x-gaps bisected in lockstep; the same touches to
+``FIRST_CONTACT_TOL_REL``); a placement it cannot settle falls back to the two stages above.
+
 Everything is float64 and vectorised over the candidate features.
 """
 

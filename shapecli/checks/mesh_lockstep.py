@@ -3,22 +3,22 @@ the MLab Hand closed on a user's object at every scale; the fast path of
 :func:`shapecli.checks.first_contact_mesh.first_touch_meshes`).
 
 The surface swept about the joint's axis (:mod:`shapecli.checks.mesh_sweep`) bounds each
-face's first touch from its corners' turns, all vertices of a placement in one pass: from
-below and above by Theta's largest and least values within reach of the face (first
-order, valid wherever the face meets D), and, where the face's reach stays on D, by the
-table's turn at the corners less its error and the face's sag (e^2 / 6 x the turn's
-second derivative bound, e the face's longest edge: a point of a triangle is a convex
-combination of its corners whose squared distances to them average at most e^2 / 3).
-The least lower bound over the faces ahead of the open finger brackets the touch from
-below, and only the faces whose bounds reach into the bracket are candidates; their exact
-x-gaps (:mod:`shapecli.checks.mesh_gaps`) are then bisected (Illinois regula falsi, as
-the general path's) for every placement in lockstep, one evaluation of all placements'
-candidates per step.
+face's first turn from its corners' (:mod:`shapecli.checks.mesh_turns`), all vertices of a
+placement in one pass, then the few faces that may come first on their lattices: the least
+lower bound over the faces ahead of the open finger opens the bracket, the least corner's
+turn (with its margin) guesses its closing end, and the faces whose bounds reach into it
+are the candidates. Their exact x-gaps (:mod:`shapecli.checks.mesh_gaps`, taken lazily by
+:mod:`shapecli.checks.mesh_batch`) must open and close the bracket; they are then bisected
+(the general path's Illinois regula falsi) for every placement in lockstep, one
+evaluation of all placements' candidates a step. Where a candidate's footprint may reach
+the outline's rim, the grid points near it are the fallback there too (a grid point in
+the solid: the rim against a face), and the bracket closes on the first of the general
+path's screened configurations that the candidates do (a feature sliding off the outline
+leaves the x-gaps, so the bracket must be as tight as there).
 
 A placement is handed back (None) to the general path where the bounds cannot settle it:
-a face may cross the open finger's sheet, the bracket's ends do not open and close on the
-candidates, or a candidate's footprint reaches the outline's rim (the rim against a face,
-which the general path's grid fallback covers)."""
+a face may cross the open finger's sheet, a face's turn is unbounded (one larger than its
+distance from the axis), or the bracket's ends do not open and close on the candidates."""
 
 from __future__ import annotations
 
@@ -30,17 +30,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
+from shapecli.checks.mesh_batch import batch_gaps, sag_table
 from shapecli.checks.mesh_gaps import (
     Candidates,
-    edge_gaps,
-    face_gaps,
     least,
     pose,
     pruned,
     to_finger,
-    x_gap,
 )
-from shapecli.checks.mesh_batch import batch_gaps, sag_table
 from shapecli.checks.mesh_sweep import corner_bounds, swept_surface
 from shapecli.checks.mesh_turns import (
     Turns,

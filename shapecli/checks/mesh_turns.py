@@ -143,7 +143,7 @@ def refined(fine, mesh, V: NDArray, faces: NDArray, edge: NDArray, lower, close,
         sag = np.where(r_min > 0, e**2 / (6.0 * r_min**2), np.inf)
         first = np.min(theta - high, axis=1) - sag[:, 0]
         t = theta - value
-        margin = np.min(error + bend * e**2 / 6.0, axis=1)
+        margin = np.max(error + bend * e**2 / 6.0, axis=1)  # a point covers its parts only
         ok = np.isfinite(t).all(axis=1) & np.isfinite(margin)
         second = np.where(ok, t.min(axis=1) - margin, -np.inf)
         up = np.where(ok, np.min(t + error, axis=1), np.inf)
