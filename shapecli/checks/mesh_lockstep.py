@@ -58,9 +58,9 @@ _LEVEL = 3  # the candidate faces' lattices: 8 parts a side (45 points), margins
 @dataclass
 class _Job:
     """One placement on the fast path: its vertices (n, 3) (the mesh's scaled by ``scale``,
-    moved by ``offset``), faces' bounds (``faces``:
-    indices into the mesh's, ``low``), the bracket [a, b] with its ends' gaps, the
-    candidates and the Illinois run."""
+    moved by ``offset``), its corners' turns, the faces that may come first and their
+    lower bounds (``faces``, ``low``; None: to be found for a widened bracket), the bracket
+    [a, b] with its ends' gaps, the candidates, the Illinois run and the touch found."""
 
     V: NDArray[np.float64]
     scale: float
@@ -290,6 +290,7 @@ def swept_touches(
                     continue
                 elif job.b < hi:
                     job.b = min(job.a + _WIDEN * (job.b - job.a), hi)
+                    job.faces = None  # the faces that may reach the new end: found again
                     retry.append(i)
                     del probes[i]
                 else:
