@@ -30,7 +30,8 @@ class Turns:
     Theta ``value``, the first-order ``high`` and ``low`` of Theta near them, the
     second-order ``margin`` (inf where none), each corner's own lower and upper bound
     (``lower``, ``upper``, in [start, start + 2 pi)) and its turn plus margin (``close``,
-    inf where none), whether it is within reach of D; the faces' longest edges."""
+    inf where none); the faces within reach of D (every corner within reach: only they may
+    meet it; their corners alone bounded, NaN elsewhere); the faces' longest edges."""
 
     r: NDArray[np.float64]
     theta: NDArray[np.float64]
@@ -41,7 +42,7 @@ class Turns:
     lower: NDArray[np.float64]
     upper: NDArray[np.float64]
     close: NDArray[np.float64]
-    reach: NDArray[np.bool_]
+    faces: NDArray[np.int64]
     edge: NDArray[np.float64]
 
 
@@ -50,53 +51,65 @@ def placement_turns(bounds, mesh, frame, edge: NDArray, vertex_edge: NDArray, st
     along the table's u, w and axis from the axis' point, (3, n)), its faces' longest
     edges ``edge`` and each vertex's longest edge round it ``vertex_edge``."""
     r, theta, value, high, low, bend, error = bounds.at_frame(*frame)
-    e = vertex_edge
     F = mesh.faces
     reach = np.isfinite(high)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        sag = np.where(r > e, e**2 / (6.0 * (r - e) ** 2), np.inf)
-        lower1, upper1 = theta - high - sag, theta - low + sag
-        margin = error + bend * e**2 / 6.0
-        t = theta - value
-        capable = np.isfinite(t) & np.isfinite(margin)
-        bad = reach & ~capable
-        near_bad = np.zeros(len(r), dtype=bool)
-        near_bad[F[bad[F[:, 0]] | bad[F[:, 1]] | bad[F[:, 2]]].ravel()] = True
-        lower2 = np.where(capable, t - margin, np.nan)
-        upper2 = np.where(capable, t + margin, np.nan)
-        lower = np.where(near_bad, np.fmin(lower1, lower2), lower2)
-        upper = np.where(near_bad, np.fmax(upper1, upper2), upper2)
-        shift = np.where(
-            np.isfinite(lower), 2.0 * math.pi * np.floor((lower - start) / (2.0 * math.pi)), 0.0
-        )
-        margin = np.where(capable, margin, np.inf)
-        close = np.where(capable, t + margin, np.inf) - shift
-        lower, upper = lower - shift, upper - shift
-    return Turns(r, theta, value, high, low, margin, lower, upper, close, reach, edge)
+    # only the faces within reach of D (every corner) may meet it, and only their corners
+    # are bounded
+    faces = np.flatnonzero(reach[F[:, 0]] & reach[F[:, 1]] & reach[F[:, 2]])
+    n = len(r)
+    lower, upper, margin, close = (np.full(n, v) for v in (np.nan, np.nan, np.inf, np.inf))
+    if faces.size:
+        used = np.zeros(n, dtype=bool)
+        used[F[faces]] = True
+        v = np.flatnonzero(used)
+        e = vertex_edge[v]
+        rv, th = r[v], theta[v]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            sag = np.where(rv > e, e**2 / (6.0 * (rv - e) ** 2), np.inf)
+            lower1, upper1 = th - high[v] - sag, th - low[v] + sag
+            m = error[v] + bend[v] * e**2 / 6.0
+            t = th - value[v]
+            capable = np.isfinite(t) & np.isfinite(m)
+            bad = np.zeros(n, dtype=bool)
+            bad[v[~capable]] = True
+            T = F[faces]
+            near = np.zeros(n, dtype=bool)
+            near[T[bad[T[:, 0]] | bad[T[:, 1]] | bad[T[:, 2]]].ravel()] = True
+            near = near[v]
+            lower2 = np.where(capable, t - m, np.nan)
+            upper2 = np.where(capable, t + m, np.nan)
+            lo_v = np.where(near, np.fmin(lower1, lower2), lower2)
+            up_v = np.where(near, np.fmax(upper1, upper2), upper2)
+            shift = np.where(
+                np.isfinite(lo_v), 2.0 * math.pi * np.floor((lo_v - start) / (2.0 * math.pi)), 0.0
+            )
+            m = np.where(capable, m, np.inf)
+            lower[v], upper[v] = lo_v - shift, up_v - shift
+            margin[v] = m
+            close[v] = np.where(capable, t + m, np.inf) - shift
+    return Turns(r, theta, value, high, low, margin, lower, upper, close, faces, edge)
 
 
 def faces_between(turns: Turns, mesh, lo: float, below: float) -> NDArray[np.int64]:
-    """The faces that may have a turn of at most ``below`` and also one of at least
-    ``lo``: some corner's lower bound at most ``below``, some corner's upper at least
-    ``lo`` (a superset, for :func:`face_bounds`)."""
-    F = mesh.faces
+    """The faces within reach of D that may have a turn of at most ``below`` and also one
+    of at least ``lo``: some corner's lower bound at most ``below``, some corner's upper
+    at least ``lo`` (a superset, for :func:`face_bounds`)."""
+    T = mesh.faces[turns.faces]
     with np.errstate(invalid="ignore"):
         a = turns.lower <= below
         b = turns.upper >= lo
-    return np.flatnonzero(
-        (a[F[:, 0]] | a[F[:, 1]] | a[F[:, 2]]) & (b[F[:, 0]] | b[F[:, 1]] | b[F[:, 2]])
-    )
+    return turns.faces[
+        (a[T[:, 0]] | a[T[:, 1]] | a[T[:, 2]]) & (b[T[:, 0]] | b[T[:, 1]] | b[T[:, 2]])
+    ]
 
 
 def face_bounds(turns: Turns, mesh, faces: NDArray, start: float):
-    """Of the given faces, those that may meet D (every corner within reach of it), and
-    bounds of their first turn over their part on D (lower, upper), in [start, start +
-    2 pi); and ``close``: where a face lies on D (second order), a bound of its least
-    turn from above (its least corner's turn and margin; inf elsewhere)."""
+    """The given faces (within reach of D: :func:`faces_between`'s), and bounds of their
+    first turn over their part on D (lower, upper), in [start, start + 2 pi); and
+    ``close``: where a face lies on D (second order), a bound of its least turn from above
+    (its least corner's turn and margin; inf elsewhere)."""
     F = mesh.faces
     T = F[faces]
-    keep = turns.reach[T[:, 0]] & turns.reach[T[:, 1]] & turns.reach[T[:, 2]]
-    faces, T = faces[keep], T[keep]
     th = turns.theta[T]
     th = th[:, :1] + np.mod(th - th[:, :1] + math.pi, 2.0 * math.pi) - math.pi  # unwrapped
     e = turns.edge[faces]
