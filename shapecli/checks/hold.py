@@ -386,22 +386,27 @@ def hold_loads_many(items) -> list[tuple[Hold, ...]]:
     pairs (e.g. every object of a design), their LPs solved ``HOLD_BATCH`` at a time as the
     blocks of one: each HiGHS call costs ~1 ms of setting up whatever its size."""
     items = list(items)
-    parts, names = [], []
+    parts, names, shares = [], [], []
     for contacts, loads in items:
         keys = list(loads)
         rows = _load_rows(contacts, np.array([loads[k] for k in keys]).reshape(len(keys), -1))
+        unique, share = _same_directions(rows)
         parts.append(
             _part(
                 contacts,
-                rows,
-                np.broadcast_to(contacts.friction, (len(keys), len(contacts.points))),
+                rows[unique],
+                np.broadcast_to(contacts.friction, (len(unique), len(contacts.points))),
             )
         )
         names.append(keys)
+        shares.append(share)
     chunk = tol.HOLD_BATCH
     solved = [s for i in range(0, len(parts), chunk) for s in _solve(parts[i : i + chunk])]
+    cap = tol.HOLD_MARGIN_CAP * (1.0 - tol.HOLD_LOAD_REL)
     out = []
-    for keys, s in zip(names, solved, strict=True):
+    for keys, s_unique, (index, ratio) in zip(names, solved, shares, strict=True):
+        s = s_unique[index] * ratio
+        s = np.where(s >= cap, np.inf, s)
         with np.errstate(divide="ignore"):
             scale = np.where(np.isinf(s), 0.0, 1.0 / s)
         out.append(
@@ -411,6 +416,34 @@ def hold_loads_many(items) -> list[tuple[Hold, ...]]:
             )
         )
     return out
+
+
+def _same_directions(rows: np.ndarray) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray]]:
+    """Load rows that are positive multiples of one another share one LP: the load factor
+    is a gauge of the balanced wrenches' set, so s(k w) = s(w) / k (a push along a weight's
+    direction, both at the centre). Returns the rows to solve (the largest of each
+    direction: its s is the least, so a capped one caps the rest) and, per row, which of
+    them and its ratio |that| / |row| (its s is that one's times it)."""
+    norms = np.linalg.norm(rows, axis=1)
+    unit = rows / np.where(norms > 0, norms, 1.0)[:, None]
+    group = np.arange(len(rows))
+    for j in range(len(rows)):
+        for i in range(j):
+            if group[i] == i and norms[i] > 0 and norms[j] > 0:
+                if np.max(np.abs(unit[i] - unit[j])) <= _SAME_DIRECTION:
+                    group[j] = i
+                    break
+    heads = np.unique(group)
+    largest = {h: max(np.flatnonzero(group == h), key=lambda k: norms[k]) for h in heads}
+    unique = np.array([largest[h] for h in heads])
+    index = np.searchsorted(heads, group)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.where(norms > 0, norms[unique][index] / norms, 1.0)
+    return unique, (index, ratio)
+
+
+# two unit load directions this close are one (round-off of the same axis)
+_SAME_DIRECTION = 1e-12
 
 
 def hold_loads(

@@ -207,3 +207,19 @@ def test_a_finger_whose_push_has_no_moment_cannot_squeeze():
     needs a normal force to exist): no pull is held."""
     contacts = _driven_jaws("normal", torque=8.0)
     assert load_margin(contacts, [0.0, 0.01, 0.0, 0.0, 0.0, 0.0]) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_loads_along_one_direction_share_one_lp_and_scale_by_their_size():
+    """A load k times another along the same direction is held to 1/k of its margin (the
+    load factor is a gauge): solved once for both, the margins are the separate LPs'."""
+    from shapecli.checks.hold import hold_loads_many
+
+    jaws = _jaws(mu=0.4)
+    w = np.array([0.0, 0.3, 0.0, 0.0, 0.0, 0.0])
+    loads = {"weight": w, "push": 3.0 * w, "other": np.array([0.2, 0.0, 0.0, 0.0, 0.0, 0.0])}
+    together = hold_loads_many([(jaws, loads)])[0]
+    alone = [hold_loads_many([(jaws, {k: v})])[0][0] for k, v in loads.items()]
+    for a, b in zip(together, alone, strict=True):
+        assert a.load == b.load and a.held == b.held
+        assert a.margin == pytest.approx(b.margin, rel=1e-9)
+    assert together[1].margin == pytest.approx(together[0].margin / 3.0, rel=1e-12)
