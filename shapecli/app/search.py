@@ -31,6 +31,8 @@ import time
 from dataclasses import dataclass, field
 
 from shapecli import tolerances as tol
+from shapecli.app.search_hold import holding
+from shapecli.app.search_sim import simulation_section
 from shapecli.app.workers import ignore_sigint
 from shapecli.checks.shortfall import excess_shortfall, mean_shortfall, object_shortfall
 from shapecli.design import build_design, close_on_targets
@@ -80,13 +82,16 @@ class Evaluation:
     margin: float
     failures: tuple[str, ...] = ()
     seconds: float = 0.0
+    epsilon: float = math.nan  # the least holding epsilon (NaN: not analysed)
 
     def to_dict(self) -> dict:
+        held = {"epsilon": self.epsilon} if math.isfinite(self.epsilon) else {}
         return {
             "values": list(self.values),
             "objective": self.objective,
             "passed": self.passed,
             "margin": self.margin if math.isfinite(self.margin) else None,
+            **held,
             "failures": list(self.failures),
         }
 
@@ -100,6 +105,10 @@ class SearchResult:
     history: list[float] = field(default_factory=list)
     stopped: str = ""
     seconds: float = 0.0
+    # the best candidates closed on in MuJoCo before one was chosen (app.search_sim), or
+    # None: not simulated (the task does not judge by holding, or no MuJoCo: ``why``)
+    simulated: list[dict] | None = None
+    why_not_simulated: str = ""
 
     def ranked(self) -> list[Evaluation]:
         """Distinct candidates, best objective first (ties: the earlier)."""
@@ -149,17 +158,16 @@ def _screened(space, values) -> Evaluation:
     started = time.perf_counter()
     values = tuple(float(v) for v in values)
 
-    def done(objective, passed=False, margin=-math.inf, failures=()):
-        return Evaluation(
-            values, objective, passed, margin, tuple(failures), time.perf_counter() - started
-        )
+    def done(objective, passed=False, margin=-math.inf, failures=(), epsilon=math.nan):
+        seconds = time.perf_counter() - started
+        return Evaluation(values, objective, passed, margin, tuple(failures), seconds, epsilon)
 
     try:
         task, solution = solved_derived(space.task_at(values))
         if task.hand is not None:
             objects = screen_objects(task.hand.objects)
             design = hand_design(task, solution, objects, tol.SEARCH_CONTACT_GRID)
-            return _judged(done, design)
+            return _judged(done, design, holding(task, design, objects))
         design = build_design(task, solution, "exact", first_contact=False)
     except (TaskError, ShapeError) as e:
         return done(UNMADE, failures=[str(e).splitlines()[0]])
@@ -175,7 +183,7 @@ def _screened(space, values) -> Evaluation:
     if local_failed or failed or not design.part_routed:
         reasons = [str(d) for d in design.diagnostics if d.level == "failure"][:3]
         return done(1.0 + _planar_shortfall(design) + float(local_failed), failures=reasons)
-    return _passing(done, design)
+    return _passing(done, design, holding(task, design))
 
 
 def _planar_shortfall(design) -> float:
@@ -195,7 +203,7 @@ def _planar_shortfall(design) -> float:
     return mean_shortfall(rows)
 
 
-def _judged(done, design):
+def _judged(done, design, hold=None):
     """A hand candidate, closed on its sampled objects: 1 + its objects' mean shortfall +
     the surface's (how far it misses its strips; :mod:`shapecli.checks.shortfall`), or
     minus its margin (:func:`shapecli.checks.margin.hand_margin`: the check's slack)."""
@@ -211,13 +219,21 @@ def _judged(done, design):
             excess_shortfall(design.max_position_error, point_limit),
         )
         return done(1.0 + objects + surface, failures=reasons)
-    return _passing(done, design)
+    return _passing(done, design, hold)
 
 
-def _passing(done, design):
-    """A passing candidate scores minus its margin (infinite without one: capped)."""
+def _passing(done, design, hold=None):
+    """A candidate whose contacts pass scores minus its margin (infinite without one:
+    capped); with ``hold`` (:func:`shapecli.app.search_hold.holding`) it passes only when
+    it holds every object under gravity, else scores its hold shortfall (0..1: between
+    failing and passing), and its least epsilon adds to its margin."""
     margin = design.margin.value if design.margin is not None else math.inf
-    return done(-min(margin, MARGIN_CAP), True, margin)
+    if hold is None:
+        return done(-min(margin, MARGIN_CAP), True, margin)
+    verdict = hold()
+    if not verdict.held:
+        return done(verdict.shortfall, failures=verdict.failures, epsilon=verdict.epsilon)
+    return done(-verdict.margin(margin, MARGIN_CAP), True, margin, epsilon=verdict.epsilon)
 
 
 def run_search(
@@ -361,6 +377,10 @@ def search_section(
         else "differential_evolution (scipy) then a compass search, screened on the sampled objects"
     )
     extra = {} if stages is None else {"stages": stages}
+    if result.simulated is not None:
+        extra["simulation"] = simulation_section(result.simulated, chosen)
+    elif result.why_not_simulated:
+        extra["simulation"] = {"verified": False, "why": result.why_not_simulated}
     return {
         "method": method,
         "seed": seed,

@@ -17,7 +17,7 @@ import numpy as np
 
 from shapecli import tolerances as tol
 
-__all__ = ["object_shortfall", "mean_shortfall", "excess_shortfall"]
+__all__ = ["object_shortfall", "mean_shortfall", "excess_shortfall", "hold_shortfall"]
 
 
 def excess_shortfall(value: float, limit: float) -> float:
@@ -46,3 +46,18 @@ def mean_shortfall(values) -> float:
     """The mean over the objects (0 with none)."""
     values = np.asarray(list(values), dtype=float)
     return float(values.mean()) if values.size else 0.0
+
+
+def hold_shortfall(holds) -> float:
+    """How far a candidate's objects (:class:`shapecli.checks.hand_hold.ObjectHold`) are
+    from being held under gravity in all six directions (thesis §9.2): the mean over them of
+    1 - the least of the object's gravity load margins (each the largest factor its load
+    can grow by and still be balanced), 0 for an object held, 1 for one whose worst load
+    cannot be balanced at all; 0 with none."""
+    return mean_shortfall(
+        0.0 if h.held_gravity else 1.0 - min(1.0, max(0.0, _least_gravity(h).margin)) for h in holds
+    )
+
+
+def _least_gravity(hold):
+    return min((h for h in hold.loads if h.load.startswith("gravity")), key=lambda h: h.margin)

@@ -16,11 +16,14 @@ from shapecli.app.search import (
     run_search,
     search_section,
 )
+from shapecli.app.search_hold import search_holds
+from shapecli.app.search_sim import simulated, simulates
 from shapecli.app.staged import grasp_stages, run_staged_search
 from shapecli.cli.options import fail
 from shapecli.cli.root import EXIT_CHECK_FAILED
 from shapecli.config import locate
 from shapecli.errors import SchedulerError, ShapeError
+from shapecli.sim import has_mujoco
 
 __all__ = ["SearchProgress", "record", "search_and_verify", "search_lines"]
 
@@ -100,7 +103,7 @@ def search_and_verify(space, options: Options, seed, budget, time_limit, jobs, s
             EXIT_CHECK_FAILED,
         )
     passing = [e for e in ranked if e.passed][:VERIFY_CANDIDATES]
-    verified, first, problem = 0, None, ""
+    verified, first, problem, held = 0, None, "", None
     for candidate in passing or ranked[:1]:
         task = space.task_at(candidate.values)
         verified += 1
@@ -110,8 +113,16 @@ def search_and_verify(space, options: Options, seed, budget, time_limit, jobs, s
             problem = locate(task, e)
             continue
         if outcome.design.passed:
-            return task, outcome, candidate.values, result, verified
+            found = (task, outcome, candidate.values)
+            if not passing or not _simulated(result, task, found, jobs):
+                return *found, result, verified
+            held = held or found  # the best that passes in full, should none hold in MuJoCo
+            if len(result.simulated) >= tol.SEARCH_SIM_CANDIDATES:
+                break
+            continue
         first = first or (task, outcome, candidate.values)
+    if held is not None:
+        return *held, result, verified
     if first is None:
         raise fail(
             f"{space.source}: no candidate in the ranges passes, and the best cannot be "
@@ -119,6 +130,19 @@ def search_and_verify(space, options: Options, seed, budget, time_limit, jobs, s
             EXIT_CHECK_FAILED,
         )
     return *first, result, verified  # none passes in full: the best screened one
+
+
+def _simulated(result, task, found, jobs: int) -> bool:
+    """Whether a candidate that passes in full is closed on in MuJoCo and drops an object
+    (:mod:`shapecli.app.search_sim`; its run kept in ``result.simulated``): False when it
+    holds, when the simulation refuses the design, or when the task is not simulated."""
+    if not simulates(task):
+        if search_holds(task) and not has_mujoco():
+            result.why_not_simulated = "the sim extra (MuJoCo) is not installed"
+        return False
+    run = simulated(found[1].design_dict, jobs)
+    result.simulated = [*(result.simulated or []), {"values": list(found[2]), **run}]
+    return run["held"] is False
 
 
 def record(space, outcome, task, values, result, seed: int, verified: int, budget: int) -> None:
@@ -142,6 +166,10 @@ def search_lines(space, values, result, verified: int, passed: bool) -> list[str
         f"(stopped: {result.stopped}), {sum(e.passed for e in result.evaluations)} passed the "
         f"screen; {verified} verified in full",
     ]
+    if result.simulated:
+        lines.append(_simulation_line(result.simulated, values))
+    elif result.why_not_simulated:
+        lines.append(f"    not verified in MuJoCo: {result.why_not_simulated}")
     for k, stage in enumerate(stages):
         moved = stage.get("moved", 0)
         later = stages[k + 1]["grasp"] if k + 1 < len(stages) else None
@@ -194,3 +222,19 @@ def _searches(stage: dict) -> str:
     """How many searches a stage took, where it searched again (it had not passed)."""
     n = stage.get("searches", 1)
     return f" in {n} searches" if n > 1 else ""
+
+
+def _simulation_line(runs: list[dict], values) -> str:
+    """The report's line on the candidates closed on in MuJoCo and the chosen one's result."""
+    mine = next((r for r in runs if tuple(r["values"]) == tuple(values)), None)
+    seconds = sum(r["seconds"] for r in runs)
+    head = f"    MuJoCo: {len(runs)} of the best closed on in {seconds:.0f} s"
+    if mine is None:
+        return f"{head}; the chosen one was not simulated"
+    if mine["held"] is None:
+        return f"{head}; the chosen one is not simulated: {mine['why']}"
+    return (
+        f"{head}; the chosen one holds {mine['held_gravity']} of {mine['simulated']} objects "
+        f"under gravity in all six directions, {mine['success']} in every test (each grasp's "
+        f"smallest, middle and largest; friction {mine['friction']:g})"
+    )

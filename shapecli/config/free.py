@@ -10,9 +10,11 @@ SEARCH_KEY = "search"
 
 
 def free_values(data, prefix: tuple = ()) -> list[tuple[tuple, object]]:
-    """Every ``{search: ...}`` mapping in parsed YAML data: (path, what follows search)."""
+    """Every ``{search: ...}`` mapping in parsed YAML data: (path, what follows search). The
+    task's own ``search`` key (at the root) is the search's settings section, not a free
+    value."""
     if isinstance(data, dict):
-        if SEARCH_KEY in data:
+        if SEARCH_KEY in data and prefix:
             return [(prefix, data)]
         return [hit for k, v in data.items() for hit in free_values(v, prefix + (k,))]
     if isinstance(data, list):

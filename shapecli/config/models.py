@@ -21,6 +21,7 @@ from shapecli.config.hand import (
     Poses3DModel,
     Revolute3DModel,
 )
+from shapecli.config.search_settings import SearchSettingsModel
 from shapecli.config.simulation import SimulationModel
 from shapecli.config.targets import GripperModel, TargetModel
 from shapecli.config.types import (
@@ -283,6 +284,9 @@ class TaskModel(_Strict):
     export: ExportModel = Field(default_factory=ExportModel)
     simulation: SimulationModel | None = Field(
         None, description="how `shapecli simulate` tests the grasps (kept in design.json)"
+    )
+    search: SearchSettingsModel | None = Field(
+        None, description="how `shapecli synth` judges the candidates of a design search"
     )
 
 

@@ -32,6 +32,7 @@ __all__ = [
     "HandDesign",
     "finger_file",
     "hand_design",
+    "hand_holds_of",
     "hold_section",
     "mesh_section",
     "surface_section",
@@ -310,10 +311,7 @@ def hand_design(
     checks = first_contact_checks(setting, surface, body)
     holds = None
     if hold if hold is not None else objects is None:
-        conditions = HoldConditions.of(
-            None if task.simulation is None else task.simulation.to_dict(), task.units
-        )
-        holds = hand_holds(setting, checks, conditions)
+        holds = hand_holds(setting, checks, _conditions(task))
     times["verification"] = time.perf_counter() - mark
     return HandDesign(
         name=task.name,
@@ -334,3 +332,19 @@ def hand_design(
         meshes=[o for o in setting.objects if isinstance(o, MeshObjects)],
         holds=holds,
     )
+
+
+def _conditions(task) -> HoldConditions:
+    return HoldConditions.of(
+        None if task.simulation is None else task.simulation.to_dict(), task.units
+    )
+
+
+def hand_holds_of(task, design: HandDesign, objects: list | None = None) -> list:
+    """The holding analysis of a checked hand design's sampled objects (``objects``: those
+    it was closed on, as :func:`hand_design` took them): what :func:`hand_design` adds with
+    ``hold``, run by the design search's screen only once a candidate's contacts pass."""
+    setting = HandSetting.of(task)
+    if objects is not None:
+        setting = replace(setting, objects=objects)
+    return hand_holds(setting, design.first_contact, _conditions(task))

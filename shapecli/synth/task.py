@@ -54,6 +54,8 @@ class Task:
         The ``export`` section (formats and the part's dimensions).
     simulation : Spec or None
         The ``simulation`` section (`shapecli simulate` reads it from design.json).
+    search : Spec or None
+        The ``search`` section (how the design search judges a candidate).
     """
 
     name: str
@@ -74,6 +76,7 @@ class Task:
     stability: Spec | None = field(default=None, repr=False, compare=False)
     notes: tuple = field(default=(), repr=False, compare=False)
     simulation: Spec | None = field(default=None, repr=False, compare=False)
+    search: Spec | None = field(default=None, repr=False, compare=False)
 
     @property
     def kind(self) -> str:

@@ -8,6 +8,8 @@ __all__ = [
     "SEARCH_PART_STEP_REL",
     "SEARCH_CONTACT_GRID",
     "SEARCH_AT_END_REL",
+    "SEARCH_EPSILON_WEIGHT",
+    "SEARCH_SIM_CANDIDATES",
 ]
 
 # A normal given in a task file is unit-able only if its length exceeds this (task files
@@ -37,3 +39,16 @@ SEARCH_CONTACT_GRID = 128
 # search's polish stops within ~1e-4 of the span; a value that close is where the range cut
 # the search off, not where the objective peaked): the report says so.
 SEARCH_AT_END_REL = 1e-3
+
+# A passing candidate's search margin is its check margin (capped at 1) plus this times the
+# least holding epsilon of its sampled objects (L1 Ferrari-Canny, torque over the object's
+# size: 0.12-0.57 on the shipped designs). The check margin stays the first criterion (a
+# contact that misses its plan drops no object only if it holds): an epsilon 0.1 better is
+# worth 0.025 of the check's slack, enough to choose between candidates whose contacts are
+# equally safe (the egg hand's margin is ~0.99 over a wide range of elevations).
+SEARCH_EPSILON_WEIGHT = 0.25
+
+# The search's best candidates that pass in full are closed on in MuJoCo best first, at
+# most this many (each grasp's smallest, middle and largest object: ~20 s for the egg hand,
+# ~1-2 min for the MLab Hand's five grasps on one core), until one holds under gravity.
+SEARCH_SIM_CANDIDATES = 2
