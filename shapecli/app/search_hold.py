@@ -77,7 +77,7 @@ def hold_verdict(holds, friction: float | None = None) -> HoldVerdict:
     for load, h in worst[:2]:
         reasons.append(
             f"{h.grasp}: the object of size {h.size:.4g} is not held under {load.load}{at} "
-            f"(the grip balances {load.margin:.3g} of it; {len(dropped)} of {len(holds)} "
+            f"(the grip balances {max(0.0, load.margin):.3g} of it; {len(dropped)} of {len(holds)} "
             "objects not held under gravity)"
         )
     return HoldVerdict(False, hold_shortfall(holds), least, tuple(reasons))

@@ -166,10 +166,11 @@ def search_lines(space, values, result, verified: int, passed: bool) -> list[str
         f"(stopped: {result.stopped}), {sum(e.passed for e in result.evaluations)} passed the "
         f"screen; {verified} verified in full",
     ]
-    if result.simulated:
-        lines.append(_simulation_line(result.simulated, values))
-    elif result.why_not_simulated:
-        lines.append(f"    not verified in MuJoCo: {result.why_not_simulated}")
+    runs, why_not = getattr(result, "simulated", None), getattr(result, "why_not_simulated", "")
+    if runs:
+        lines.append(_simulation_line(runs, values))
+    elif why_not:
+        lines.append(f"    not verified in MuJoCo: {why_not}")
     for k, stage in enumerate(stages):
         moved = stage.get("moved", 0)
         later = stages[k + 1]["grasp"] if k + 1 < len(stages) else None

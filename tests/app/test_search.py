@@ -9,6 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from shapecli import tolerances as tol
 from shapecli.app.search import POLISH_TOL, Evaluation, Evaluator, run_search, screen
 from shapecli.config.search import parse_search_space
 from tests.helpers import SEARCHED_GRIPPER
@@ -49,6 +50,7 @@ gripper:
   fingers: 2
   axis_x: 0
   palm: {height: 0, half_width: 60, thickness: 6}
+search: {hold: false}  # the derived optimum is the contacts' margin's alone
 """
 
 
@@ -108,7 +110,7 @@ def test_the_same_seed_gives_the_same_candidates_on_one_two_jobs_or_a_cluster():
 
 def test_candidates_are_ranked_made_and_failing_below_passing():
     """Objective: a candidate the solver refuses 3, one whose objects fail 1 + their share,
-    a passing one minus its margin."""
+    a passing one minus its margin and SEARCH_EPSILON_WEIGHT x its least epsilon."""
     text = SEARCHED_GRIPPER.replace("PALM", "0").replace(
         "{search: [25, 60]}", "{search: [-100, 100]}"
     )
@@ -118,7 +120,9 @@ def test_candidates_are_ranked_made_and_failing_below_passing():
     good = screen(space, [40.0, 20.0])
     assert refused.objective == 3.0 and "leaves the travel" in refused.failures[0]
     assert 1 < crossing.objective < 2 and "cross each other" in crossing.failures[0]
-    assert good.passed and good.objective == pytest.approx(-good.margin) and good.margin > 0
+    bonus = tol.SEARCH_EPSILON_WEIGHT * good.epsilon
+    assert good.passed and good.objective == pytest.approx(-(good.margin + bonus))
+    assert good.margin > 0 and good.epsilon > 0
     assert not refused.passed and math.isinf(refused.margin)
 
 
@@ -159,6 +163,7 @@ hand:
   grasps:
     - {type: circular_enveloping, name: enveloping, radius: [0.75, 1.5], samples: 30,
        elevation_deg: {search: [10, 40]}}
+search: {hold: false}
 """
 
 
@@ -173,6 +178,12 @@ def test_a_hand_candidate_is_screened_on_its_sampled_spheres():
     assert not low.passed and 1 < low.objective < 2 and "of 36 objects fail" in low.failures[0]
     outside = screen(space, [0.9, 10.0])  # contacts below the outline
     assert outside.objective == 3.0 and "outside the finger's outline" in outside.failures[0]
+    # judged by holding, one finger touches right but holds nothing: it pushes each sphere
+    # across the palm
+    held = parse_search_space(HAND.replace("search: {hold: false}\n", ""), "hand.yaml")
+    alone = screen(held, [0.3, 40.0])
+    assert not alone.passed and 0 < alone.objective <= 1
+    assert "not held under gravity" in alone.failures[0]
 
 
 def test_the_polish_finds_a_narrow_window_the_global_search_lands_near():

@@ -1,0 +1,141 @@
+"""Holding in the design search (app/search_hold.py, thesis §9.2): a gripper whose fingers
+press disks above their equator, with no palm, holds them against gravity towards where
+the palm would be only by friction: the cone of a contact whose normal lies alpha below
+the horizontal reaches up only when tan(alpha) < mu (the motor's grip made large, so that
+force never limits). A candidate that touches as planned but does not hold fails the
+search; the opt-out ``search: {hold: false}`` judges by first contact alone, as before."""
+
+import json
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from shapecli import tolerances as tol
+from shapecli.app.search import MARGIN_CAP, run_search, screen
+from shapecli.checks.hold import Hold
+from shapecli.checks.shortfall import hold_shortfall
+from shapecli.cli import app
+from shapecli.config import load_text
+from shapecli.config.search import parse_search_space
+from shapecli.errors import TaskError
+from tests.helpers import SEARCHED_GRIPPER, write_task
+
+NO_PALM = SEARCHED_GRIPPER.replace("  palm: {height: PALM, half_width: 40, thickness: 6}\n", "")
+NO_PALM = NO_PALM.replace("contact_angle_deg: 30", "contact_angle_deg: {search: [ANGLES]}")
+
+
+def gripper(friction=0.5, angles="0, 45", hold=None):
+    """The palmless gripper at ``friction``, its joint's x, contact angle and start free."""
+    text = NO_PALM.replace("ANGLES", angles)
+    text += f"simulation: {{friction: {friction}, motor: {{grip: 1000}}}}\n"
+    if hold is not None:
+        text += f"search: {{hold: {str(hold).lower()}}}\n"
+    return parse_search_space(text, "g.yaml")
+
+
+def test_a_candidate_that_touches_but_does_not_hold_fails_and_one_that_holds_passes():
+    """At mu = 0.5 the disks are held up to alpha = atan(0.5) = 26.57 deg: just below it
+    the candidate passes, just above it every contact passes its check but no force in the
+    cones points up, so every load's margin is 0 and its hold shortfall 1; at mu = 0.7
+    (tan 30 deg = 0.577 < 0.7) the 30 deg candidate holds."""
+    edge = math.degrees(math.atan(0.5))
+    space = gripper()
+    below = screen(space, [40.0, edge - 0.5, 20.0])
+    above = screen(space, [40.0, edge + 0.5, 20.0])
+    assert below.passed and below.objective < 0 and below.epsilon > 0
+    assert not above.passed and above.objective == pytest.approx(1.0, abs=1e-9)
+    assert "disks: the object of size 15 is not held under gravity" in above.failures[0]
+    assert "at friction 0.5" in above.failures[0] and "6 of 6 objects" in above.failures[0]
+    assert screen(gripper(friction=0.7), [40.0, 30.0, 20.0]).passed
+
+
+def test_the_opt_out_judges_by_first_contact_alone():
+    """``search: {hold: false}``: the candidate that does not hold passes, scored minus its
+    margin (capped), with no epsilon; the margin is the one the holding search sees."""
+    edge = math.degrees(math.atan(0.5))
+    values = [40.0, edge + 0.5, 20.0]
+    off = screen(gripper(hold=False), values)
+    on = screen(gripper(friction=0.7), values)  # held: the same contacts and margin
+    assert off.passed and off.objective == -min(off.margin, MARGIN_CAP)
+    assert math.isnan(off.epsilon) and "epsilon" not in off.to_dict()
+    assert on.passed and on.margin == off.margin
+    assert on.objective == pytest.approx(-(on.margin + tol.SEARCH_EPSILON_WEIGHT * on.epsilon))
+
+
+def test_a_range_where_nothing_holds_fails_the_search_unless_it_opts_out():
+    """Contact angles 27-35 deg: every candidate touches as planned but none holds at
+    mu = 0.5; with the opt-out the same search passes."""
+    runs = {
+        hold: run_search(
+            space, lambda b, s=space: [screen(s, x) for x in b], seed=0, budget=12, polish=False
+        )
+        for hold, space in (
+            (True, gripper(angles="27, 35")),
+            (False, gripper(angles="27, 35", hold=False)),
+        )
+    }
+    held, free = runs[True], runs[False]
+    assert not any(e.passed for e in held.evaluations)
+    made = [e for e in held.evaluations if e.objective <= 1.0]  # touched as planned
+    assert made and all("not held under gravity" in e.failures[0] for e in made)
+    assert free.best.passed
+    # the same candidates where both touch as planned: held ones fail, the opt-out passes
+    same = {e.values: e for e in free.evaluations}
+    assert all(same[e.values].passed for e in made if e.values in same)
+
+
+def _object(margins):
+    loads = tuple(
+        Hold(f"gravity {axis}", m >= 1.0, m, 1.0 / m if m else math.inf, math.nan)
+        for axis, m in zip(("+x", "-x", "+y", "-y", "+z", "-z"), margins, strict=True)
+    )
+    return SimpleNamespace(held_gravity=min(margins) >= 1.0, loads=loads)
+
+
+def test_the_hold_shortfall_is_the_mean_of_one_minus_each_objects_worst_gravity_margin():
+    held = _object([5.0, 5.0, 3.0, np.inf, 2.0, 2.0])
+    near = _object([5.0, 5.0, 0.9, np.inf, 2.0, 0.95])
+    hopeless = _object([0.0] * 6)
+    assert hold_shortfall([held]) == 0.0
+    assert hold_shortfall([held, near]) == pytest.approx((0.0 + 0.1) / 2)
+    assert hold_shortfall([near, hopeless, held]) == pytest.approx((0.1 + 1.0 + 0.0) / 3)
+
+
+def test_the_search_section_is_a_task_key_and_no_free_value():
+    """``search:`` at the top of a task file is its settings (no free parameter there);
+    an unknown setting is refused."""
+    text = SEARCHED_GRIPPER.replace("PALM", "0") + "search: {hold: false}\n"
+    space = parse_search_space(text, "g.yaml")
+    assert [p.name for p in space.parameters] == ["mechanism.center[0]", "targets[0].start_deg"]
+    assert space.task_at(space.midpoint()).search.hold is False
+    with pytest.raises(TaskError, match="holds"):
+        load_text(
+            SEARCHED_GRIPPER.replace("PALM", "0")
+            .replace("{search: [25, 60]}", "40")
+            .replace("      search: auto", "      20")
+            + "search: {holds: false}\n",
+            "g.yaml",
+        )
+
+
+@pytest.mark.slow
+def test_synth_records_whether_the_chosen_design_held_in_mujoco(runner, tmp_path):
+    """A holding search closes its chosen design on in MuJoCo (each target's smallest,
+    middle and largest disk) and says so in design.json; the opt-out does not."""
+    pytest.importorskip("mujoco")
+    records = {}
+    for hold in (True, False):
+        text = SEARCHED_GRIPPER.replace("PALM", "0") + f"search: {{hold: {str(hold).lower()}}}\n"
+        path = write_task(tmp_path, text, f"g{hold}.yaml")
+        out = tmp_path / f"o{hold}"
+        args = ["synth", str(path), "--out", str(out), "--budget", "12", "--seed", "1"]
+        result = runner.invoke(app, args)
+        assert result.exit_code == 0, result.output
+        records[hold] = json.loads((out / "design.json").read_text())["search"]
+    sim = records[True]["simulation"]
+    assert sim["verified"] and sim["held"] is True
+    run = sim["candidates"][0]
+    assert run["simulated"] == 3 and run["held_gravity"] == 3
+    assert "simulation" not in records[False] and "epsilon" not in records[False]["best_screened"]
