@@ -14,7 +14,9 @@ objects only and, when those pass, its whole part closed on them too (:func:`scr
 Objective: a candidate that cannot be made scores 3; one whose part cannot be built 2; one
 that fails scores 1 + its objects' mean shortfall (:mod:`shapecli.checks.shortfall`: how
 many decades each misses its limits by; and 1 more if a family fails its local check, or
-the hand's surface's shortfall); one that passes scores minus its margin (at most 1).
+the hand's surface's shortfall); one whose contacts pass but which does not hold every
+sampled object under gravity, its hold shortfall (0..1; :mod:`shapecli.app.search_hold`);
+one that passes scores minus its margin (at most 1) and a share of its holding epsilon.
 Differential evolution spends ``GLOBAL_SHARE`` of the budget; a compass search from its
 best spends the rest (:func:`compass_polish`); a hand specification whose free parameters
 belong to several grasps is searched grasp by grasp instead (:mod:`shapecli.app.staged`).
