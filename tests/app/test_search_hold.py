@@ -139,3 +139,43 @@ def test_synth_records_whether_the_chosen_design_held_in_mujoco(runner, tmp_path
     run = sim["candidates"][0]
     assert run["simulated"] == 3 and run["held_gravity"] == 3
     assert "simulation" not in records[False] and "epsilon" not in records[False]["best_screened"]
+
+
+@pytest.mark.slow
+def test_a_candidate_dropping_an_object_in_mujoco_gives_way_to_the_next(monkeypatch):
+    """The best candidate that passes in full is closed on in MuJoCo; where it drops an
+    object the next one is, and the first that holds is chosen (the simulation stood in for:
+    the best 'drops', the next 'holds'); without MuJoCo the best is chosen, and the
+    search section says it was not verified."""
+    import shapecli.cli.search as cli_search
+    from shapecli.app.pipeline import Options
+    from shapecli.app.search import search_section
+
+    space = parse_search_space(SEARCHED_GRIPPER.replace("PALM", "0"), "g.yaml")
+    runs = []
+
+    def fake(design_dict, jobs):
+        runs.append(design_dict["mechanism"]["center"][0])
+        return {"held": len(runs) > 1, "simulated": 3, "held_gravity": 3, "seconds": 0.0}
+
+    monkeypatch.setattr(cli_search, "simulated", fake)
+    monkeypatch.setattr(cli_search, "simulates", lambda task: True)
+    options = Options(export=False)
+    task, outcome, values, result, verified = cli_search.search_and_verify(
+        space, options, 1, 12, None, 1, None, True
+    )
+    ranked = [e for e in result.ranked() if e.passed]
+    assert len(runs) == 2 and verified == 2 and outcome.design.passed
+    assert tuple(values) == ranked[1].values  # the best dropped an object
+    assert runs == [ranked[0].values[0], ranked[1].values[0]]
+    section = search_section(space, result, values, 1, verified)["simulation"]
+    assert section["verified"] and section["held"] and len(section["candidates"]) == 2
+
+    monkeypatch.setattr(cli_search, "simulates", lambda task: False)
+    monkeypatch.setattr(cli_search, "has_mujoco", lambda: False)
+    *_, values, result, verified = cli_search.search_and_verify(
+        space, options, 1, 12, None, 1, None, True
+    )
+    assert tuple(values) == ranked[0].values and verified == 1
+    section = search_section(space, result, values, 1, verified)["simulation"]
+    assert section == {"verified": False, "why": "the sim extra (MuJoCo) is not installed"}
