@@ -107,6 +107,8 @@ def search_and_verify(space, options: Options, seed, budget, time_limit, jobs, s
     for candidate in passing or ranked[:1]:
         task = space.task_at(candidate.values)
         verified += 1
+        if not passing and search_holds(task):
+            result.why_not_simulated = "no candidate passed the screen"
         try:
             outcome = run(task, options)
         except ShapeError as e:  # the best failing candidate's part cannot be built

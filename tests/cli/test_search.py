@@ -89,6 +89,10 @@ def test_a_specification_no_design_meets_is_reported(runner, tmp_path):
     design = json.loads((out / "design.json").read_text())
     assert design["checks"]["passed"] is False
     assert design["search"]["passing_screened"] == 0
+    assert design["search"]["simulation"] == {
+        "verified": False,
+        "why": "no candidate passed the screen",
+    }
     assert (out / "searched-gripper.resolved.yaml").exists()
 
 
