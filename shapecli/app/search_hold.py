@@ -38,9 +38,10 @@ def holding(task, design, objects=None):
     friction = HoldConditions.of(simulation, task.units).friction
 
     def verdict() -> HoldVerdict:
+        # gravity alone: the pushes do not judge a candidate
         if task.hand is not None:
-            return hold_verdict(hand_holds_of(task, design, objects), friction)
-        return hold_verdict(holds_of(task, design), friction)
+            return hold_verdict(hand_holds_of(task, design, objects, screen=True), friction)
+        return hold_verdict(holds_of(task, design, pushes=False), friction)
 
     return verdict
 
@@ -68,7 +69,7 @@ def hold_verdict(holds, friction: float | None = None) -> HoldVerdict:
     failure)."""
     holds = list(holds)
     dropped = [h for h in holds if not h.held_gravity]
-    least = min((h.epsilon for h in holds), default=math.nan)
+    least = min((h.epsilon for h in holds if not math.isnan(h.epsilon)), default=math.nan)
     if not dropped:
         return HoldVerdict(True, 0.0, least)
     at = "" if friction is None else f" at friction {friction:g}"

@@ -141,10 +141,15 @@ def _groups(checks) -> dict[str, list[list]]:
     return {g: list(by.values()) for g, by in out.items()}
 
 
-def hand_holds(setting, checks, conditions: HoldConditions, objects=None) -> list[ObjectHold]:
+def hand_holds(
+    setting, checks, conditions: HoldConditions, objects=None, epsilon_if_held: bool = False
+) -> list[ObjectHold]:
     """The holding analysis of every sampled object the checks closed the fingers on
     (``checks``: :class:`shapecli.checks.hand.HandObjectCheck`, finger 0's frame;
-    ``objects``: the setting's objects, for meshes' palm contacts)."""
+    ``objects``: the setting's objects, for meshes' palm contacts). ``epsilon_if_held``:
+    the epsilons (a hull each, half the analysis's time) only when every object is held
+    under gravity, else NaN (the design search's screen: a candidate that drops one fails
+    whatever its epsilon)."""
     by_family = {o.family: o for o in (objects or setting.objects)}
     out = []
     for grasp, strips in _groups(checks).items():
@@ -161,9 +166,15 @@ def hand_holds(setting, checks, conditions: HoldConditions, objects=None) -> lis
             out.append(_object_hold(setting, grasp, rows, by_family, i, conditions))
     # every object's loads in one LP (a HiGHS call costs ~1 ms however small)
     solved = iter(hold_loads_many((c, loads) for _, c, loads in out if c is not None))
-    return [
+    holds = [
         replace(hold, loads=next(solved)) if contacts is not None else hold
         for hold, contacts, _ in out
+    ]
+    if epsilon_if_held and not all(h.held_gravity for h in holds):
+        return holds
+    return [
+        replace(h, epsilon=0.0 if contacts is None else _epsilon(contacts))
+        for h, (_, contacts, _) in zip(holds, out, strict=True)
     ]
 
 
@@ -198,11 +209,10 @@ def _object_hold(setting, grasp, rows, by_family, i, conditions):
         torque = conditions.grip_force * float(np.linalg.norm(centre - _joint(setting, 0)[0]))
     loads = {
         **gravity_loads(conditions.mass, conditions.gravity),
-        **push_loads(conditions.push),
+        **(push_loads(conditions.push) if conditions.pushes else {}),
     }
     contacts = None
     holds = tuple(Hold(name, False, 0.0, math.inf, math.inf) for name in loads)
-    eps = 0.0
     if len(points) >= 2:
         joints = Joints(np.array(on), np.array(pivots).reshape(-1, 3), np.array(axes), torque)
         contacts = Contacts(
@@ -213,16 +223,6 @@ def _object_hold(setting, grasp, rows, by_family, i, conditions):
             length=first.size if first.kind != "mesh" else None,
             joints=joints if pivots else None,
         )
-        eps = epsilon(
-            Contacts(
-                contacts.points,
-                contacts.normals,
-                contacts.friction,
-                centre=centre,
-                length=contacts.length,
-                edges=tol.HOLD_EPSILON_EDGES,
-            )
-        )
     hold = ObjectHold(
         first.family,
         grasp,
@@ -231,9 +231,25 @@ def _object_hold(setting, grasp, rows, by_family, i, conditions):
         sum(1 for _, c in rows if math.isfinite(c.t)),
         len(palm),
         holds,
-        float(eps),
+        math.nan,  # :func:`_epsilon`, once the loads are solved
     )
     return hold, contacts, loads
+
+
+def _epsilon(contacts: Contacts) -> float:
+    """The grasp's epsilon on the contacts of its loads' LP (cones of HOLD_EPSILON_EDGES)."""
+    return float(
+        epsilon(
+            Contacts(
+                contacts.points,
+                contacts.normals,
+                contacts.friction,
+                centre=contacts.centre,
+                length=contacts.length,
+                edges=tol.HOLD_EPSILON_EDGES,
+            )
+        )
+    )
 
 
 def hold_summary(holds: list[ObjectHold]) -> list[dict]:

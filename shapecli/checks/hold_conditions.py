@@ -20,7 +20,8 @@ class HoldConditions:
     force (N; a gripper's at the planned contact, the hand's at the object's centre) or
     its stall torque (N m; a slide's N; NaN: from the grip), whether it is geared rigidly
     to the fingers (no springs: a gripper without ``motor.stiffness``; the hand has
-    springs), gravity (m/s^2), the pushes (N) and one task unit in metres."""
+    springs), gravity (m/s^2), the pushes (N), whether they are loads at all (the design
+    search's screen asks gravity alone) and one task unit in metres."""
 
     friction: float = 0.5
     palm_friction: float = 0.5
@@ -31,6 +32,7 @@ class HoldConditions:
     gravity: float = tol.HOLD_GRAVITY
     push: float = tol.HOLD_PUSH_N
     metres: float = 1e-3
+    pushes: bool = True
 
     @classmethod
     def of(cls, section, units: str = "mm") -> HoldConditions:

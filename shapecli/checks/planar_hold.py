@@ -195,7 +195,7 @@ def planar_holds(
         if first.instance.shape.type not in ("disk", "outline"):
             continue
         c = object_contacts(mechanism, first, mate, layout, conditions)
-        pushes = push_loads(conditions.push)
+        pushes = push_loads(conditions.push) if conditions.pushes else {}
         names = [*in_plane, *out_of_plane, *pushes]
         fingers = int(np.sum(c["finger"] >= 0))
         if len(c["points"]) < 2 or fingers == 0:

@@ -3,6 +3,7 @@ and the planar checks it runs (first contact on the targets, the whole part, the
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Protocol, runtime_checkable
 
 from shapecli.checks.grasp import GripperGeometry, check_objects
@@ -85,11 +86,12 @@ def close_on_targets(
     return design
 
 
-def holds_of(task, design: PlanarDesign) -> list:
+def holds_of(task, design: PlanarDesign, pushes: bool = True) -> list:
     """The holding analysis of a gripper's sampled objects at their first contacts
     (:func:`shapecli.checks.planar_hold.planar_holds`: the task's simulation section's
-    friction, mass, motor and push; the part's thickness)."""
-    conditions = HoldConditions.of(design.simulation, design.units)
+    friction, mass, motor and push; the part's thickness); without ``pushes``, the
+    gravity loads alone (the design search's screen)."""
+    conditions = replace(HoldConditions.of(design.simulation, design.units), pushes=pushes)
     thickness = (design.export.get("part") or {}).get("thickness")
     return planar_holds(task.mechanism, design.first_contact, design.gripper, conditions, thickness)
 

@@ -340,11 +340,15 @@ def _conditions(task) -> HoldConditions:
     )
 
 
-def hand_holds_of(task, design: HandDesign, objects: list | None = None) -> list:
+def hand_holds_of(
+    task, design: HandDesign, objects: list | None = None, screen: bool = False
+) -> list:
     """The holding analysis of a checked hand design's sampled objects (``objects``: those
     it was closed on, as :func:`hand_design` took them): what :func:`hand_design` adds with
-    ``hold``, run by the design search's screen only once a candidate's contacts pass."""
+    ``hold``; with ``screen`` (the design search's, once a candidate's contacts pass) the
+    gravity loads alone, and the epsilons only when every object is held."""
     setting = HandSetting.of(task)
     if objects is not None:
         setting = replace(setting, objects=objects)
-    return hand_holds(setting, design.first_contact, _conditions(task))
+    conditions = replace(_conditions(task), pushes=not screen)
+    return hand_holds(setting, design.first_contact, conditions, epsilon_if_held=screen)

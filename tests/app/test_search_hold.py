@@ -179,3 +179,40 @@ def test_a_candidate_dropping_an_object_in_mujoco_gives_way_to_the_next(monkeypa
     assert tuple(values) == ranked[0].values and verified == 1
     section = search_section(space, result, values, 1, verified)["simulation"]
     assert section == {"verified": False, "why": "the sim extra (MuJoCo) is not installed"}
+
+
+HAND = """\
+name: screened-hand
+units: in
+mechanism: {type: revolute3d, point: [2, 0, -0.5], axis: [0, -1, 0], travel_deg: [-60, 90]}
+hand:
+  palm_radius: 2
+  fingers: FINGERS
+  outline: {width: 0.8, z: [0.3, 2.1]}
+  grasps:
+    - {type: circular_enveloping, name: enveloping, radius: [0.75, 1.5], samples: 10,
+       elevation_deg: 30}
+"""
+
+
+@pytest.mark.slow
+def test_the_screen_asks_gravity_alone_and_the_epsilons_only_of_a_hand_that_holds():
+    """The screen's holding analysis: the six gravity loads (the same margins as the full
+    analysis's), and the epsilons where every object is held (three fingers: the full
+    analysis's) or none (one finger holds nothing: NaN)."""
+    from shapecli.design.derive import solved_derived
+    from shapecli.design.hand import hand_design, hand_holds_of
+    from shapecli.targets.hand_objects import screen_objects
+
+    for fingers, held in ((3, True), (1, False)):
+        task, solution = solved_derived(load_text(HAND.replace("FINGERS", str(fingers)), "h"))
+        objects = screen_objects(task.hand.objects)
+        design = hand_design(task, solution, objects, tol.SEARCH_CONTACT_GRID)
+        full = hand_holds_of(task, design, objects)
+        quick = hand_holds_of(task, design, objects, screen=True)
+        assert all(h.held_gravity for h in full) is held and len(full) == 10
+        for f, q in zip(full, quick, strict=True):
+            gravity = [h for h in f.loads if h.load.startswith("gravity")]
+            assert [h.load for h in q.loads] == [h.load for h in gravity]
+            assert [h.margin for h in q.loads] == pytest.approx([h.margin for h in gravity])
+            assert q.epsilon == f.epsilon if held else math.isnan(q.epsilon)
