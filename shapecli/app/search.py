@@ -379,10 +379,11 @@ def search_section(
         else "differential_evolution (scipy) then a compass search, screened on the sampled objects"
     )
     extra = {} if stages is None else {"stages": stages}
-    if result.simulated is not None:
-        extra["simulation"] = simulation_section(result.simulated, chosen)
-    elif result.why_not_simulated:
-        extra["simulation"] = {"verified": False, "why": result.why_not_simulated}
+    runs, why_not = getattr(result, "simulated", None), getattr(result, "why_not_simulated", "")
+    if runs is not None:
+        extra["simulation"] = simulation_section(runs, chosen)
+    elif why_not:
+        extra["simulation"] = {"verified": False, "why": why_not}
     return {
         "method": method,
         "seed": seed,
