@@ -21,6 +21,7 @@ from shapecli.config.hand import (
     Poses3DModel,
     Revolute3DModel,
 )
+from shapecli.config.search_settings import SearchSettingsModel
 from shapecli.config.simulation import SimulationModel
 from shapecli.config.targets import GripperModel, TargetModel
 from shapecli.config.types import (
@@ -290,6 +291,9 @@ class TaskModel(_Strict):
         "hand's surface) and the part's outline may have, task units: the radius of the "
         "cutter or nozzle that makes the part (inside corners where the part's pieces "
         "meet are filleted by it and only reported); none: curvature is reported only",
+    )
+    search: SearchSettingsModel | None = Field(
+        None, description="how `shapecli synth` judges the candidates of a design search"
     )
 
 

@@ -41,6 +41,7 @@ __all__ = [
     "HandDesign",
     "finger_file",
     "hand_design",
+    "hand_holds_of",
     "hold_section",
     "mesh_section",
     "surface_section",
@@ -359,10 +360,7 @@ def hand_design(
     checks = first_contact_checks(setting, surface, body)
     holds = None
     if hold if hold is not None else objects is None:
-        conditions = HoldConditions.of(
-            None if task.simulation is None else task.simulation.to_dict(), task.units
-        )
-        holds = hand_holds(setting, checks, conditions)
+        holds = hand_holds(setting, checks, _conditions(task))
     times["verification"] = time.perf_counter() - mark
     return HandDesign(
         name=task.name,
@@ -390,3 +388,23 @@ def hand_design(
             contact_curvature_bounds(task.hand_spec.to_dict()),
         ),
     )
+
+
+def _conditions(task) -> HoldConditions:
+    return HoldConditions.of(
+        None if task.simulation is None else task.simulation.to_dict(), task.units
+    )
+
+
+def hand_holds_of(
+    task, design: HandDesign, objects: list | None = None, screen: bool = False
+) -> list:
+    """The holding analysis of a checked hand design's sampled objects (``objects``: those
+    it was closed on, as :func:`hand_design` took them): what :func:`hand_design` adds with
+    ``hold``; with ``screen`` (the design search's, once a candidate's contacts pass) the
+    gravity loads alone, and the epsilons only when every object is held."""
+    setting = HandSetting.of(task)
+    if objects is not None:
+        setting = replace(setting, objects=objects)
+    conditions = replace(_conditions(task), pushes=not screen)
+    return hand_holds(setting, design.first_contact, conditions, epsilon_if_held=screen)

@@ -57,6 +57,8 @@ class Task:
     min_radius : float or None, task units
         The smallest concave radius of curvature the design may have (a cutter's or a
         nozzle's radius; thesis §9.2); None: curvature is reported only.
+    search : Spec or None
+        The ``search`` section (how the design search judges a candidate).
     """
 
     name: str
@@ -78,6 +80,7 @@ class Task:
     notes: tuple = field(default=(), repr=False, compare=False)
     simulation: Spec | None = field(default=None, repr=False, compare=False)
     min_radius: float | None = field(default=None, repr=False, compare=False)
+    search: Spec | None = field(default=None, repr=False, compare=False)
 
     @property
     def kind(self) -> str:
