@@ -106,7 +106,8 @@ def hand_specifications() -> dict[str, dict]:
         return change
 
     def mm(d):
-        d.update(_scaled({k: v for k, v in d.items() if k != "units"}, 25.4))
+        # the task's search section is settings, not a free value or a length
+        d.update(_scaled({k: v for k, v in d.items() if k not in ("units", "search")}, 25.4))
         d["units"] = "mm"
 
     variant("spec", lambda d: None)  # the specification itself (the <= 10 min bar)

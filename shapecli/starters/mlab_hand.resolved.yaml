@@ -6,6 +6,13 @@
 # makes and proves without searching. Why each value is what it is: docs/mlab-hand.md.
 name: mlab-hand
 units: in
+search:
+  # Judged by first contact alone: the fingertip spheres, touched 15 deg below their
+  # equator, slip with gravity pulling them away from the palm at friction 0.5 (the holding
+  # analysis and MuJoCo agree), so with holding judged no candidate of this specification
+  # passes. Freeing the fingertip elevation ({search: [-15, 5]}) passes with holding:
+  # docs/search.md, "Hand tasks".
+  hold: false
 mechanism:
   type: revolute3d
   point: [2, 0, -0.5]
@@ -54,10 +61,3 @@ hand:
       offset: auto                      # on the finger made without these strips
       samples: 20
       oblique_start_deg: auto
-search:
-  # Judged by first contact alone: the fingertip spheres, touched 15 deg below their
-  # equator, slip with gravity pulling them away from the palm at friction 0.5 (the holding
-  # analysis and MuJoCo agree), so with holding judged no candidate of this specification
-  # passes. Freeing the fingertip elevation ({search: [-15, 5]}) passes with holding:
-  # docs/search.md, "Hand tasks".
-  hold: false
