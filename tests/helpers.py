@@ -119,6 +119,23 @@ export:
 """
 
 
+def simulate_thesis_objects(shipped, name: str, out, *options):
+    """`shapecli simulate --objects thesis` of a shipped task's design (synthesised once by
+    the session's ``shipped`` fixture) into ``out``: (the CLI result, simulation.json's
+    contents or None)."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from shapecli.cli import app
+
+    folder, _ = shipped.synth(name)
+    args = ["simulate", str(folder / "design.json"), "--objects", "thesis", "--out", str(out)]
+    result = CliRunner().invoke(app, [*args, *options])
+    written = out / "simulation.json"
+    return result, json.loads(written.read_text()) if written.exists() else None
+
+
 def write_task(tmp_path, text, name="task.yaml"):
     """``text`` written as ``tmp_path / name``."""
     path = tmp_path / name

@@ -1,7 +1,6 @@
 """`shapecli simulate` on outline objects: a free body of convex mesh pieces at the
 outline's centroid, compared with the plan in its own frame."""
 
-import json
 import math
 
 import numpy as np
@@ -9,7 +8,6 @@ import pytest
 
 pytest.importorskip("mujoco")
 
-from shapecli.cli import app  # noqa: E402
 from shapecli.config import design_part_model  # noqa: E402
 from shapecli.sim.outline import object_rotation, outline_item  # noqa: E402
 from shapecli.sim.planar import (  # noqa: E402
@@ -21,6 +19,7 @@ from shapecli.sim.planar import (  # noqa: E402
 from shapecli.sim.protocol import object_frame_error, placed_object  # noqa: E402
 from shapecli.sim.world import SimSettings  # noqa: E402
 from shapecli.targets.objects import Outline  # noqa: E402
+from tests.helpers import simulate_thesis_objects  # noqa: E402
 
 
 def _gripper(shipped, name: str):
@@ -183,16 +182,9 @@ def test_the_nut_gripper_holds_every_nut(shipped, tmp_path):
     smallest nut's first contact 10 deg or more before the travel ends: met at the
     travel's end, as a start at its end put it, the joint's stop took the motor's torque
     and gravity along x pulled the M6 nut off one finger.)"""
-    from typer.testing import CliRunner
-
-    folder, _ = shipped.synth("outline_gripper.resolved")
-    out = tmp_path / "sim"
-    result = CliRunner().invoke(
-        app,
-        ["simulate", str(folder / "design.json"), "--objects", "thesis", "--out", str(out)],
-    )
+    result, simulation = simulate_thesis_objects(shipped, "outline_gripper.resolved", tmp_path)
     assert result.exit_code == 0, result.output
-    rows = json.loads((out / "simulation.json").read_text())["objects"]
+    rows = simulation["objects"]
     assert [r["object"].split(",")[0] for r in rows] == [
         "outline hex-nut.dxf x 1",
         "outline hex-nut.dxf x 2.02564",

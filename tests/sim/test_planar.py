@@ -12,6 +12,7 @@ from shapecli.cli import app  # noqa: E402
 from shapecli.config import design_part_model  # noqa: E402
 from shapecli.sim.planar import PlanarGripper, planar_objects, simulate_object  # noqa: E402
 from shapecli.sim.world import SimSettings  # noqa: E402
+from tests.helpers import simulate_thesis_objects  # noqa: E402
 
 
 def _runs(shipped, name: str, every: int = 8):
@@ -125,39 +126,24 @@ def test_a_parallel_jaw_gripper_on_slides_holds_its_disks(tmp_path):
 def test_the_cone_gripper_holds_its_disks(shipped, tmp_path):
     """tasks/cone_gripper.resolved.yaml, its contact normal chosen in its friction cone by
     the search: `shapecli simulate` holds the smallest, middle and largest disks under
-    gravity in every direction and the pushes, settled within 2 % of their size."""
-    folder, _ = shipped.synth("cone_gripper.resolved")
-    out = tmp_path / "sim"
-    result = CliRunner().invoke(
-        app,
-        ["simulate", str(folder / "design.json"), "--objects", "thesis", "--out", str(out)],
-    )
+    gravity in every direction and the pushes, settled within 2 % of their size, and the
+    design's holding analysis says the same of every test; under other settings the
+    analysis is not compared."""
+    result, simulation = simulate_thesis_objects(shipped, "cone_gripper.resolved", tmp_path / "a")
     assert result.exit_code == 0, result.output
-    rows = json.loads((out / "simulation.json").read_text())["objects"]
+    rows = simulation["objects"]
     assert len(rows) == 3
     for row in rows:
         assert row["success"], row
         assert row["settled_contact_error_object"] <= 0.02
-    # the design's holding analysis says the same of every test
-    summary = json.loads((out / "simulation.json").read_text())["summary"]
-    (agreement,) = summary["analysis_agreement"]
+    (agreement,) = simulation["summary"]["analysis_agreement"]
     assert agreement["objects"] == 3
     assert agreement["gravity"] == {"agree": 18, "of": 18}
     assert agreement["pushes"] == {"agree": 12, "of": 12}
     assert "verdicts shared" in result.output
-    other = CliRunner().invoke(
-        app,
-        [
-            "simulate",
-            str(folder / "design.json"),
-            "--objects",
-            "thesis",
-            "--friction",
-            "0.3",
-            "--out",
-            str(tmp_path / "sim2"),
-        ],
+    other, simulation = simulate_thesis_objects(
+        shipped, "cone_gripper.resolved", tmp_path / "b", "--friction", "0.3"
     )
-    summary = json.loads((tmp_path / "sim2" / "simulation.json").read_text())["summary"]
+    summary = simulation["summary"]
     assert "analysis_agreement" not in summary
     assert "friction 0.5 (simulated 0.3): not compared" in summary["analysis"], other.output
