@@ -12,6 +12,7 @@ from pydantic_core import PydanticCustomError
 from shapecli import tolerances as tol
 from shapecli.config.types import (
     MAX_COORDINATE,
+    ContactCone,
     ContactCurvatureModel,
     Coordinate,
     PositiveLength,
@@ -139,7 +140,7 @@ class HandPartModel(Strict):
     palm_thickness: PositiveLength = Field(0.25, description="the palm disk (assembly)")
 
 
-class SphereGraspModel(Strict):
+class SphereGraspModel(ContactCone):
     """A grasp of spheres (circular, thesis Fig. 34, 37) or of upright cylinders
     (prismatic fingertip, Fig. 38: touched along the cylinder's line at ``height``)."""
 

@@ -109,6 +109,14 @@ def spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
             problems.append(
                 (where + ("elevation_deg",), "cylinders are touched square on; expected none")
             )
+        if grasp.type == "prismatic_fingertip":
+            cone = [k for k in CONE_KEYS if k in grasp.model_fields_set]
+            if cone:
+                problems.append(
+                    (where + (cone[0],), "cylinders are touched square on; expected no cone")
+                )
+        else:
+            problems += _cone_problems(grasp, where)
         if grasp.type == "circular_enveloping" and grasp.height is not None:
             problems.append((where + ("height",), "enveloped spheres rest on the palm"))
     return problems
@@ -283,8 +291,10 @@ def target_problems(model: TaskModel) -> list[tuple[tuple, str]]:
     return problems
 
 
-# the targets whose contact may be a cone (the disks' and the outlines')
+# the targets whose contact may be a cone (the disks' and the outlines'; a hand's sphere
+# grasps too), and the keys that give one
 CONE_TARGETS = ("disk_scale", "disk_pose", "disk_lift", "outline")
+CONE_KEYS = ("normal_tolerance_deg", "friction", "normal_offset_deg")
 # an offset this far past its cone's edge is round-off (a search range's end), not outside
 _CONE_SLACK_DEG = 1e-9
 

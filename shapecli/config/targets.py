@@ -17,6 +17,7 @@ from typing import Annotated, ClassVar, Literal
 from pydantic import Field, field_validator
 
 from shapecli.config.types import (
+    ContactCone,
     ContactCurvatureModel,
     Coordinate,
     Direction,
@@ -64,29 +65,7 @@ class _Start(Strict):
     start: float | None = Field(None, description="other mechanisms: t of the first object")
 
 
-class _Cone(Strict):
-    """A contact given as a cone instead of an exact normal (thesis §9.2: "replacing the
-    imposed contact normals by friction cones"): the contact may move on the object so
-    that its normal turns by ``normal_offset_deg`` from the stated one, within
-    ``normal_tolerance_deg`` (or atan ``friction``) of it; ``normal_offset_deg: {search:
-    auto}`` lets the design search choose it within the cone."""
-
-    normal_tolerance_deg: float | None = Field(
-        None, gt=0.0, lt=90.0, description="the contact's cone: its half-angle about the normal"
-    )
-    friction: float | None = Field(
-        None, gt=0.0, description="the contact's cone as a friction coefficient (atan friction)"
-    )
-    normal_offset_deg: float = Field(
-        0.0,
-        ge=-90.0,
-        le=90.0,
-        description="the normal turned by this (counter-clockwise) from the stated one, "
-        "within the cone; {search: auto}: the search chooses it in the cone",
-    )
-
-
-class _Disks(_Start, _Cone):
+class _Disks(_Start, ContactCone):
     """The disks' curvature bound, shared by the disk targets."""
 
     curvature: ContactCurvatureModel | None = Field(
@@ -272,7 +251,7 @@ where planned).
 """
 
 
-class OutlineTargetModel(_Start, _Cone):
+class OutlineTargetModel(_Start, ContactCone):
     """Objects of the user's own outline resting on the palm, all touched at the same place
     on the outline: scaled about the point under the centroid (``scale``), slid along the
     palm (``position: [min, max]``), lifted (``lift``), turned (``angle_deg``), or several

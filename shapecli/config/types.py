@@ -17,6 +17,7 @@ from shapecli import tolerances as tol
 
 __all__ = [
     "MAX_COORDINATE",
+    "ContactCone",
     "Coordinate",
     "Direction",
     "PositiveLength",
@@ -70,4 +71,26 @@ class ContactCurvatureModel(Strict):
         description="the finger's hollow curvature at each planned contact over the "
         "object's, at most: below 1 the object is touched at a point (1: the finger may "
         "osculate it; 0: no hollow at the contacts)",
+    )
+
+
+class ContactCone(Strict):
+    """A contact given as a cone instead of an exact normal (thesis §9.2: "replacing the
+    imposed contact normals by friction cones"): the contact may move on the object so
+    that its normal turns by ``normal_offset_deg`` from the stated one, within
+    ``normal_tolerance_deg`` (or atan ``friction``) of it; ``normal_offset_deg: {search:
+    auto}`` lets the design search choose it within the cone."""
+
+    normal_tolerance_deg: float | None = Field(
+        None, gt=0.0, lt=90.0, description="the contact's cone: its half-angle about the normal"
+    )
+    friction: float | None = Field(
+        None, gt=0.0, description="the contact's cone as a friction coefficient (atan friction)"
+    )
+    normal_offset_deg: float = Field(
+        0.0,
+        ge=-90.0,
+        le=90.0,
+        description="the normal turned by this (counter-clockwise) from the stated one, "
+        "within the cone; {search: auto}: the search chooses it in the cone",
     )

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["cone_deg", "cone_record"]
+__all__ = ["cone_deg", "cone_record", "planned_elevation"]
 
 
 def cone_deg(target) -> float | None:
@@ -27,3 +27,11 @@ def cone_record(target) -> dict | None:
     if half is None:
         return None
     return {"half_angle_deg": half, "normal_offset_deg": float(target.normal_offset_deg)}
+
+
+def planned_elevation(grasp) -> float | None:
+    """A hand's sphere grasp's contact elevation (deg): the stated one raised by its cone's
+    normal offset (the normal turns with the contact up the sphere's meridian)."""
+    if grasp.elevation_deg is None:
+        return None
+    return float(grasp.elevation_deg) + float(getattr(grasp, "normal_offset_deg", 0.0) or 0.0)

@@ -12,6 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from shapecli.targets.cone import planned_elevation
 from shapecli.targets.family import ContactFamily
 from shapecli.targets.hand_frame import strip_name
 from shapecli.targets.hand_grasps import (
@@ -134,9 +135,9 @@ def _round(strip, smallest_first: bool, axis=None):
 
 _PLANNERS = {
     # away from the joint: small spheres touch the proximal part
-    "circular_enveloping": _round(lambda r, g: enveloping_spheres(r, g.elevation_deg), True),
+    "circular_enveloping": _round(lambda r, g: enveloping_spheres(r, planned_elevation(g)), True),
     "circular_fingertip": _round(
-        lambda r, g: fingertip_spheres(r, g.height, g.elevation_deg), False
+        lambda r, g: fingertip_spheres(r, g.height, planned_elevation(g)), False
     ),
     "prismatic_fingertip": _round(
         lambda r, g: fingertip_cylinders(r, g.height), False, (0.0, 0.0, 1.0)
@@ -176,7 +177,7 @@ def _plan_prismatic_enveloping(grasp, name, families, starts, objects, shared=No
     radii = np.linspace(lo, hi, count)
     sampled = np.arange(count) % CHECK_DENSITY == 0
     if shared is not None:  # finger 0 touches the circles of the shared grasp's spheres
-        grasp = grasp.replace(elevation_deg=shared.elevation_deg)
+        grasp = grasp.replace(elevation_deg=planned_elevation(shared))
     added = 0
     # auto: fingers 1 and 2's contacts are found on the finger made without them
     # (shapecli.design.derive), which plans this grasp again with their values

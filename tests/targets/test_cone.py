@@ -93,3 +93,28 @@ def test_the_cone_gripper_fails_at_its_stated_normal_and_passes_at_the_chosen_on
     assert stated.read_text() != text
     design = synthesize_design(load_task(stated))
     assert not design.passed and design.first_contact_failed > 0
+
+
+def _hand_task(grasp: dict):
+    from tests.helpers import ENVELOPING_HAND, make_task
+
+    task = {"name": "h", **ENVELOPING_HAND}
+    task["hand"] = {**task["hand"], "grasps": [grasp]}
+    return make_task(task)
+
+
+def test_a_sphere_grasps_cone_raises_its_contact_as_the_elevation_would():
+    """A hand's sphere grasp given as a cone: the offset raises the contact up each sphere's
+    meridian, the strip the one of the stated elevation plus the offset."""
+    base = {"type": "circular_enveloping", "name": "balls", "radius": [0.75, 1.5]}
+    base |= {"samples": 10, "start_deg": 0}
+    coned = _hand_task({**base, "elevation_deg": 20.0, "friction": 0.5, "normal_offset_deg": 6})
+    turned = _hand_task({**base, "elevation_deg": 26.0})
+    (a,), (b,) = coned.hand.families, turned.hand.families
+    assert np.allclose(a.points, b.points, atol=1e-12)
+    assert np.allclose(a.normals, b.normals, atol=1e-12)
+    with pytest.raises(TaskError, match=r"hand\.grasps\[0\]\.normal_offset_deg: 30: outside"):
+        _hand_task({**base, "elevation_deg": 20.0, "friction": 0.5, "normal_offset_deg": 30})
+    cylinders = {"type": "prismatic_fingertip", "radius": [0.2, 0.5], "height": 2.0}
+    with pytest.raises(TaskError, match=r"grasps\[0\]\.friction: cylinders are touched square"):
+        _hand_task({**cylinders, "friction": 0.5, "samples": 10, "start_deg": 0})
