@@ -10,7 +10,8 @@ search:
   # Judged by first contact alone: the fingertip spheres, touched 15 deg below their
   # equator, slip with gravity pulling them away from the palm at friction 0.5 (the holding
   # analysis and MuJoCo agree), so with holding judged no candidate of this specification
-  # passes. Freeing the fingertip elevation ({search: [-15, 5]}) passes with holding:
+  # passes. Giving the fingertip contact as a friction cone (friction: 0.5,
+  # normal_offset_deg: {search: auto}) or its elevation free passes with holding:
   # docs/search.md, "Hand tasks".
   hold: false
 mechanism:
