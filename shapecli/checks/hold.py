@@ -28,7 +28,8 @@ edges inscribed in it (within 0.86 % of the circle's reach, exact along its fram
 in z = 0) is exact with its two edges. Torques are measured about ``Contacts.centre`` and
 scaled by ``Contacts.length`` (the contacts' largest distance from it unless given: a
 disk's or sphere's radius) wherever forces and torques are compared. The contacts and
-their cones are :mod:`shapecli.checks.hold_contacts`' (named here too, for the callers).
+their cones are :mod:`shapecli.checks.hold_contacts`', the epsilon
+:mod:`shapecli.checks.hold_epsilon`'s (named here too, for the callers).
 """
 
 from __future__ import annotations
@@ -40,7 +41,6 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 from scipy.optimize import linprog
-from scipy.spatial import ConvexHull, QhullError
 
 from shapecli import tolerances as tol
 from shapecli.checks.hold_contacts import (
@@ -51,6 +51,8 @@ from shapecli.checks.hold_contacts import (
     contact_frames,
     contact_wrenches,
 )
+from shapecli.checks.hold_epsilon import epsilon
+from shapecli.checks.loads import gravity_loads, push_loads
 
 __all__ = [
     "Contacts",
@@ -460,83 +462,3 @@ def hold_loads(
         Hold(name, bool(h), float(m), float(f), float(u))
         for name, h, m, f, u in zip(names, _held(s), s, scale, mu, strict=True)
     )
-
-
-def gravity_loads(mass: float, g: float = tol.HOLD_GRAVITY) -> dict[str, np.ndarray]:
-    """The six gravity loads on an object of ``mass`` (kg; N with g in m/s^2), named
-    ``gravity +x`` ... ``gravity -z`` after gravity's direction: a force m g through the
-    centroid (no torque about it), as the physics check turns gravity."""
-    return _axis_loads("gravity", mass * g, np.eye(3))
-
-
-def push_loads(
-    force: float = tol.HOLD_PUSH_N, plane_normal=(0.0, 0.0, 1.0), at=None, centre=None
-) -> dict[str, np.ndarray]:
-    """Four pushes of ``force`` (N) in the plane normal to ``plane_normal`` (the palm's,
-    default z: along +-x and +-y), named ``push +x`` ... ``push -y`` after the plane's axes
-    (u = the first of x, y, z not along the normal, projected into the plane; v = normal x
-    u; named u and v unless they are coordinate axes): applied at ``at`` (default the
-    centroid), their torque taken about ``centre`` (default the origin)."""
-    n = np.asarray(plane_normal, float)
-    n = n / np.linalg.norm(n)
-    axis = next(e for e in np.eye(3) if abs(e @ n) < 0.9)
-    u = axis - (axis @ n) * n
-    u /= np.linalg.norm(u)
-    axes = np.stack([u, np.cross(n, u)])
-    names = tuple(_axis_name(a, default) for a, default in zip(axes, ("u", "v"), strict=True))
-    loads = _axis_loads("push", force, axes, names)
-    if at is None:
-        return loads
-    arm = as_3d(np.asarray(at, float)[None])[0] - (
-        np.zeros(3) if centre is None else as_3d(np.asarray(centre, float)[None])[0]
-    )
-    return {name: np.concatenate([w[:3], np.cross(arm, w[:3])]) for name, w in loads.items()}
-
-
-def _axis_name(axis: np.ndarray, default: str) -> str:
-    """An axis's name: x, y or z (a leading - for the negative one) when it is one."""
-    for i, name in enumerate("xyz"):
-        if abs(abs(axis[i]) - 1.0) < 1e-12:
-            return name if axis[i] > 0 else f"-{name}"
-    return default
-
-
-def _axis_loads(
-    kind: str, size: float, axes: np.ndarray, names=("x", "y", "z")
-) -> dict[str, np.ndarray]:
-    """Forces of ``size`` along +- each axis, no torque, named ``KIND +NAME``/``KIND -NAME``."""
-    return {
-        f"{kind} {sign}{name}": np.concatenate([sgn * size * axis, np.zeros(3)])
-        for axis, name in zip(axes, names, strict=False)
-        for sign, sgn in (("+", 1.0), ("-", -1.0))
-    }
-
-
-def epsilon(contacts: Contacts) -> float:
-    """The grasp's Ferrari-Canny quality epsilon, L1 version (Ferrari & Canny 1992; thesis
-    §9.2's force question): the radius of the largest ball about the origin inside the
-    convex hull of the cone edges' unit-normal-force wrenches (:func:`contact_wrenches`,
-    torque over ``Contacts.length``); 0 when the origin is not strictly inside (not
-    force-closed), including hulls of lower dimension (qhull refuses them). The force
-    bounds play no part: the L1 space is that of unit total normal force."""
-    points = contact_wrenches(contacts)
-    if len(points) <= contacts.dim:
-        return 0.0
-    for options in _EPSILON_QHULL:
-        try:
-            hull = ConvexHull(points, qhull_options=options)
-        except QhullError:
-            continue
-        radius = float(np.min(-hull.equations[:, -1]))
-        return radius if radius > _EPSILON_FLOOR else 0.0
-    return 0.0
-
-
-# qhull's options for the epsilon's hull, tried in turn: no facet merging first (measured
-# on the MLab Hand's 189 grasps: 3.4x faster than qhull's default for 6-D, the same
-# epsilon to 2e-16 where it succeeds), then joggled input (where unmerged facets meet a
-# precision error: the fingertip grasps' symmetric cones; within 3e-10 of the default's)
-_EPSILON_QHULL = ("Q0", "QJ")
-# joggling moves the points by ~1e-11 of their size, opening a hull of lower dimension (a
-# grasp that is not force-closed) to a sliver: an epsilon below this is that sliver
-_EPSILON_FLOOR = 1e-8

@@ -12,6 +12,12 @@ from shapecli.cli.curvature_lines import (
     curvature_line,
     planar_curvature_lines,
 )
+from shapecli.cli.hold_lines import (
+    cone_lines,
+    hold_lines,
+    planar_hold_lines,
+    touch_spread_lines,
+)
 from shapecli.design.planar import nanmax as _nanmax
 from shapecli.sim import gravity_held
 from shapecli.targets.hand_frame import strip_of
@@ -105,7 +111,7 @@ def summary(task, design) -> str:
             f"  bridge {b.name}: G2, length {b.length:.4g} {units}, "
             f"bending int k^2 ds {b.bending:.3g} /{units} ({how})"
         )
-    lines += _cone_lines(design.targets)
+    lines += cone_lines(design.targets)
     if design.first_contact:
         lines += ["", *first_contact_table(design.first_contact, units, angular=design.angular)]
     if design.part_clearance:
@@ -440,75 +446,3 @@ def _agreement_lines(summary: dict) -> list[str]:
 def _deg(value: float) -> str:
     """An angle for a table column ("-": none to measure, e.g. a mesh's off geometry)."""
     return "-" if not math.isfinite(value) else f"{value:.3g} deg"
-
-
-def touch_spread_lines(checks) -> list[str]:
-    """Per grasp whose fingers have strips of their own: how far apart in the travel they
-    first touch its objects (one motor drives them: the first to touch pushes the object
-    until the others arrive)."""
-    from shapecli.checks.touch_spread import touch_spreads
-
-    lines = []
-    for row in touch_spreads(checks):
-        spread = row["largest_spread_deg"]
-        fingers = ", ".join(
-            f"finger {k} at {'-' if v is None else f'{v:.3g}'}" for k, v in row["fingers"].items()
-        )
-        said = "a finger never touches" if spread is None else f"within {spread:.3g} deg"
-        lines.append(
-            f"  touch spread {row['grasp']}: the fingers first touch each of its "
-            f"{row['objects']} objects {said} of each other (largest at {row['at']}: {fingers} deg)"
-        )
-    return lines
-
-
-def hold_lines(holds) -> list[str]:
-    """The holding analysis per grasp: how many sampled objects are held under gravity in
-    all six directions and against the four pushes, the least epsilon, and the loads that
-    fail with their least margin (how much of the load is held)."""
-    return _hold_rows(
-        holds,
-        "  holding (thesis §9.2: friction cones, one motor's torque shared by the fingers, "
-        "the palm; the physics check's loads):",
-    )
-
-
-def _cone_lines(targets) -> list[str]:
-    """Where each contact given as a cone (thesis §9.2) put its normal in it."""
-    return [
-        f"  contact cone {t.name}: normal turned {t.cone['normal_offset_deg']:.4g} deg from "
-        f"the stated one, within +-{t.cone['half_angle_deg']:.4g} deg"
-        for t in targets
-        if getattr(t, "cone", None)
-    ]
-
-
-def planar_hold_lines(holds) -> list[str]:
-    """A planar gripper's holding analysis per target (:mod:`shapecli.checks.planar_hold`):
-    as :func:`hold_lines`, its loads the planar physics check's."""
-    return _hold_rows(
-        holds,
-        "  holding (thesis §9.2: friction cones at the first contacts and the palm, the "
-        "motor's stall torque through each finger's joint; simulate's loads, gravity along "
-        "z by friction across the plate):",
-    )
-
-
-def _hold_rows(holds, header: str) -> list[str]:
-    from shapecli.checks.hand_hold import hold_summary
-
-    lines = [header]
-    for row in hold_summary(holds):
-        mine = [h for h in holds if h.grasp == row["grasp"]]
-        worst: dict = {}
-        for h in mine:
-            for load in h.loads:
-                if not load.held:
-                    worst[load.load] = min(worst.get(load.load, math.inf), load.margin)
-        failing = ", ".join(f"{k} (held to {v:.2g} of it)" for k, v in worst.items())
-        lines.append(
-            f"    {row['grasp']}: {row['held_gravity']} of {row['objects']} held under gravity "
-            f"in all six directions, {row['held_pushes']} against the pushes, least epsilon "
-            f"{row['least_epsilon']:.3g}" + (f"; fails {failing}" if failing else "")
-        )
-    return lines

@@ -5,12 +5,12 @@ from __future__ import annotations
 import math
 
 from shapecli import tolerances as tol
+from shapecli.config.cone_rules import CONE_KEYS, CONE_TARGETS, cone_problems
 from shapecli.config.hand import (
     SPATIAL_MECHANISMS,
 )
 from shapecli.config.models import ANGULAR_MECHANISMS, TaskModel
 from shapecli.config.outline import outline_problems
-from shapecli.targets.cone import cone_deg
 
 __all__ = ["points_size", "semantic_problems", "spatial_problems", "target_problems"]
 
@@ -116,7 +116,7 @@ def spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
                     (where + (cone[0],), "cylinders are touched square on; expected no cone")
                 )
         else:
-            problems += _cone_problems(grasp, where)
+            problems += cone_problems(grasp, where)
         if grasp.type == "circular_enveloping" and grasp.height is not None:
             problems.append((where + ("height",), "enveloped spheres rest on the palm"))
     return problems
@@ -245,7 +245,7 @@ def target_problems(model: TaskModel) -> list[tuple[tuple, str]]:
                     )
                 )
         if target.type in CONE_TARGETS:
-            problems += _cone_problems(target, where)
+            problems += cone_problems(target, where)
         if target.type == "disk_scale":
             span(where + ("radius",), target.radius, "radii", True)
         elif target.type == "disk_pose":
@@ -289,42 +289,6 @@ def target_problems(model: TaskModel) -> list[tuple[tuple, str]]:
                     )
                 )
     return problems
-
-
-# the targets whose contact may be a cone (the disks' and the outlines'; a hand's sphere
-# grasps too), and the keys that give one
-CONE_TARGETS = ("disk_scale", "disk_pose", "disk_lift", "outline")
-CONE_KEYS = ("normal_tolerance_deg", "friction", "normal_offset_deg")
-# an offset this far past its cone's edge is round-off (a search range's end), not outside
-_CONE_SLACK_DEG = 1e-9
-
-
-def _cone_problems(target, where: tuple) -> list[tuple[tuple, str]]:
-    """A contact cone given twice, or a normal offset with no cone or outside it."""
-    if target.normal_tolerance_deg is not None and target.friction is not None:
-        return [
-            (
-                where + ("friction",),
-                "the cone is given twice; expected one of normal_tolerance_deg and friction",
-            )
-        ]
-    offset, cone = target.normal_offset_deg, cone_deg(target)
-    if offset != 0.0 and cone is None:
-        return [
-            (
-                where + ("normal_offset_deg",),
-                f"{offset:g}: a normal offset needs the contact's cone; expected "
-                "normal_tolerance_deg or friction beside it",
-            )
-        ]
-    if cone is not None and abs(offset) > cone + _CONE_SLACK_DEG:
-        return [
-            (
-                where + ("normal_offset_deg",),
-                f"{offset:g}: outside the contact's cone; expected -{cone:.6g} .. {cone:.6g}",
-            )
-        ]
-    return []
 
 
 def _shared_strip_problems(model: TaskModel, grasp, where: tuple) -> list[tuple[tuple, str]]:

@@ -1,0 +1,42 @@
+"""The grasp's Ferrari-Canny quality epsilon (Ferrari & Canny 1992, the L1 version; thesis
+§9.2's force question): how large a disturbance wrench, in any direction, the contacts can
+resist with unit total normal force; 0 when the grasp is not force-closed."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+
+from shapecli.checks.hold_contacts import Contacts, contact_wrenches
+
+__all__ = ["epsilon"]
+
+
+def epsilon(contacts: Contacts) -> float:
+    """The grasp's Ferrari-Canny quality epsilon, L1 version (Ferrari & Canny 1992; thesis
+    §9.2's force question): the radius of the largest ball about the origin inside the
+    convex hull of the cone edges' unit-normal-force wrenches (:func:`contact_wrenches`,
+    torque over ``Contacts.length``); 0 when the origin is not strictly inside (not
+    force-closed), including hulls of lower dimension (qhull refuses them). The force
+    bounds play no part: the L1 space is that of unit total normal force."""
+    points = contact_wrenches(contacts)
+    if len(points) <= contacts.dim:
+        return 0.0
+    for options in _EPSILON_QHULL:
+        try:
+            hull = ConvexHull(points, qhull_options=options)
+        except QhullError:
+            continue
+        radius = float(np.min(-hull.equations[:, -1]))
+        return radius if radius > _EPSILON_FLOOR else 0.0
+    return 0.0
+
+
+# qhull's options for the epsilon's hull, tried in turn: no facet merging first (measured
+# on the MLab Hand's 189 grasps: 3.4x faster than qhull's default for 6-D, the same
+# epsilon to 2e-16 where it succeeds), then joggled input (where unmerged facets meet a
+# precision error: the fingertip grasps' symmetric cones; within 3e-10 of the default's)
+_EPSILON_QHULL = ("Q0", "QJ")
+# joggling moves the points by ~1e-11 of their size, opening a hull of lower dimension (a
+# grasp that is not force-closed) to a sliver: an epsilon below this is that sliver
+_EPSILON_FLOOR = 1e-8
