@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
+from shapecli.checks.hand_object import strips_by_grasp
 from shapecli.checks.hold import (
     Contacts,
     Hold,
@@ -33,7 +34,7 @@ from shapecli.checks.hold import (
 )
 from shapecli.checks.hold_conditions import HoldConditions
 from shapecli.geometry.se3 import rz
-from shapecli.targets.hand_frame import FINGER_AZIMUTHS, strip_of
+from shapecli.targets.hand_frame import FINGER_AZIMUTHS
 
 __all__ = ["ObjectHold", "hand_holds", "hold_summary"]
 
@@ -132,15 +133,6 @@ def _footprint(low: NDArray, reach: float) -> NDArray[np.float64]:
     return corners[::step]
 
 
-def _groups(checks) -> dict[str, list[list]]:
-    """Per grasp: its strips' checks, finger by finger (one list for a strip every finger
-    shares)."""
-    out: dict[str, dict[str, list]] = {}
-    for c in checks:
-        out.setdefault(strip_of(c.family, c.finger), {}).setdefault(c.family, []).append(c)
-    return {g: list(by.values()) for g, by in out.items()}
-
-
 def hand_holds(
     setting, checks, conditions: HoldConditions, objects=None, epsilon_if_held: bool = False
 ) -> list[ObjectHold]:
@@ -152,7 +144,7 @@ def hand_holds(
     whatever its epsilon)."""
     by_family = {o.family: o for o in (objects or setting.objects)}
     out = []
-    for grasp, strips in _groups(checks).items():
+    for grasp, strips in strips_by_grasp(checks).items():
         shared = len(strips) == 1  # every finger meets the object as finger 0 does
         fingers = range(setting.fingers) if shared else None
         for i, first in enumerate(strips[0]):

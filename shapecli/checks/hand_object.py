@@ -12,8 +12,10 @@ from numpy.typing import NDArray
 
 from shapecli import tolerances as tol
 from shapecli.geometry.se2 import apply
+from shapecli.targets.hand_frame import strip_of
 
 __all__ = [
+    "strips_by_grasp",
     "HandObjectCheck",
     "sector_overrun_deg",
     "sector_reason",
@@ -155,3 +157,12 @@ def sector_reason(overrun: float, neighbour: str) -> str:
         f"closed on it, the finger reaches {overrun:.3g} deg past its sector of the palm: it "
         f"would collide with {neighbour}"
     )
+
+
+def strips_by_grasp(checks) -> dict[str, list[list]]:
+    """Per grasp: its strips' checks, finger by finger, each strip's in the checks' order
+    (one list for a strip every finger shares)."""
+    out: dict[str, dict[str, list]] = {}
+    for c in checks:
+        out.setdefault(strip_of(c.family, c.finger), {}).setdefault(c.family, []).append(c)
+    return {g: list(by.values()) for g, by in out.items()}

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from shapecli.targets.hand_frame import strip_of
+from shapecli.checks.hand_object import strips_by_grasp
 
 __all__ = ["touch_spreads"]
 
@@ -18,14 +18,10 @@ def touch_spreads(checks) -> list[dict]:
     spread of their fingers' first touches (deg; NaN where a finger never touches) and the
     object and each finger's touch (deg) where it is largest (``checks``:
     :class:`shapecli.checks.hand.HandObjectCheck`, finger 0's frame)."""
-    grasps: dict[str, dict[str, list]] = {}
-    for c in checks:
-        grasps.setdefault(strip_of(c.family, c.finger), {}).setdefault(c.family, []).append(c)
     out = []
-    for grasp, strips in grasps.items():
-        if len(strips) < 2:
+    for grasp, lists in strips_by_grasp(checks).items():
+        if len(lists) < 2:
             continue
-        lists = list(strips.values())
         worst, at = -1.0, None
         count = 0
         for i, first in enumerate(lists[0]):
