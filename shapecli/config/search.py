@@ -20,6 +20,7 @@ from shapecli.config.free import SEARCH_KEY, free_values
 from shapecli.config.lines import format_path
 from shapecli.config.load import TaskText, load_text, read_task_file, read_yaml
 from shapecli.errors import TaskError, TaskIssue
+from shapecli.targets.cone import half_angle
 
 __all__ = [
     "FreeParameter",
@@ -134,13 +135,16 @@ def _cone_range(path: tuple, data: dict) -> list[float] | str:
     node = data
     for key in path[:-1]:
         node = node[key]
-    tolerance, friction = node.get("normal_tolerance_deg"), node.get("friction")
-    number = (int, float)
-    if isinstance(tolerance, number) and not isinstance(tolerance, bool) and 0 < tolerance < 90:
-        half = float(tolerance)
-    elif isinstance(friction, number) and not isinstance(friction, bool) and friction > 0:
-        half = math.degrees(math.atan(float(friction)))
-    else:
+
+    def number(value, ok) -> float | None:  # a valid YAML number, else None
+        plain = isinstance(value, int | float) and not isinstance(value, bool)
+        return float(value) if plain and ok(value) else None
+
+    half = half_angle(
+        number(node.get("normal_tolerance_deg"), lambda v: 0 < v < 90),
+        number(node.get("friction"), lambda v: v > 0),
+    )
+    if half is None:
         return (
             "`search: auto` takes a normal offset's range from its cone, which is not given: "
             "expected normal_tolerance_deg (0 < P < 90) or friction (> 0) beside it"

@@ -7,15 +7,21 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["cone_deg", "cone_record", "planned_elevation"]
+__all__ = ["cone_deg", "cone_record", "half_angle", "planned_elevation"]
 
 
 def cone_deg(target) -> float | None:
     """The half-angle (deg) of a target's contact cone, None: an exact normal."""
-    tolerance = getattr(target, "normal_tolerance_deg", None)
-    if tolerance is not None:
-        return float(tolerance)
-    friction = getattr(target, "friction", None)
+    return half_angle(
+        getattr(target, "normal_tolerance_deg", None), getattr(target, "friction", None)
+    )
+
+
+def half_angle(tolerance_deg: float | None, friction: float | None) -> float | None:
+    """A contact cone's half-angle (deg): the tolerance where given, else atan friction;
+    None: neither (an exact normal)."""
+    if tolerance_deg is not None:
+        return float(tolerance_deg)
     if friction is not None:
         return math.degrees(math.atan(float(friction)))
     return None
