@@ -89,7 +89,7 @@ def search_and_verify(space, options: Options, seed, budget, time_limit, jobs, s
                     time_limit=time_limit,
                     on_batch=progress,
                 )
-            ranked = result.ranked()
+            ranked = result.ranked()  # the probes past the ranges are not candidates
             best = ranked[0] if ranked else None
             if best is not None and not best.passed and best.objective < UNMADE:
                 result.beyond = probe_beyond(space, best.values, evaluate)
@@ -97,7 +97,6 @@ def search_and_verify(space, options: Options, seed, budget, time_limit, jobs, s
         raise fail(str(e)) from None
     finally:
         progress.close()
-    ranked = result.ranked()
     if not ranked:
         raise fail(f"{space.source}: the search stopped before any candidate was evaluated")
     if ranked[0].objective >= UNMADE:

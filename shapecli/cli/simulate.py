@@ -246,22 +246,17 @@ def _compare_with_analysis(result: dict, design: DesignFile, settings) -> None:
         result["summary"]["analysis"] = "the design has no holding analysis"
         return
     planned = HoldConditions.of(design.simulation, design.units)
-    run = {
-        "friction": settings.friction,
-        "object_mass": settings.object_mass,
-        "grip_force": settings.grip_force,
-        "push_force": settings.push_force,
+    # each setting as simulated and as the analysis took it
+    pairs = {
+        "friction": (settings.friction, planned.friction),
+        "object_mass": (settings.object_mass, planned.mass),
+        "grip_force": (settings.grip_force, planned.grip_force),
+        "push_force": (settings.push_force, planned.push),
+        "stall_torque": (settings.stall_torque, planned.stall_torque),
     }
-    expected = {
-        "friction": planned.friction,
-        "object_mass": planned.mass,
-        "grip_force": planned.grip_force,
-        "push_force": planned.push,
-    }
-    run["stall_torque"], expected["stall_torque"] = settings.stall_torque, planned.stall_torque
-    differ = [k for k in run if not _same(run[k], expected[k])]
+    differ = {k: (a, b) for k, (a, b) in pairs.items() if not _same(a, b)}
     if differ:
-        what = ", ".join(f"{k} {expected[k]:g} (simulated {run[k]:g})" for k in differ)
+        what = ", ".join(f"{k} {b:g} (simulated {a:g})" for k, (a, b) in differ.items())
         result["summary"]["analysis"] = (
             f"the design's holding analysis is at {what}: not compared; simulate at the "
             "design's settings to compare"
