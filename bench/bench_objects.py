@@ -11,6 +11,7 @@ from bench_tables import Table, median_time, verdict
 __all__ = ["hold_costs", "mesh_costs", "object_costs"]
 
 _HOLD_BAR_MS = 5.0  # the holding analysis's cost per object
+_SCREEN_BAR = 1.2  # a hand candidate's screen with holding judged, against without
 
 # the scale-invariant gripper of tasks/scale_invariant_gripper.yaml, on disks and on
 # regular polygons standing for them (an edge's middle where the disk is touched)
@@ -190,4 +191,43 @@ def hold_costs(tables: list) -> bool:
     ms = 1e3 * median_time(run, 3) / count
     ok = ms <= _HOLD_BAR_MS
     table.row("mlab_hand.resolved", count, f"{ms:.2f}", verdict(ok))
+    return ok & screen_costs(tables)
+
+
+def screen_costs(tables: list) -> bool:
+    """A passing MLab candidate's screen (the specification at the resolved values) judged by
+    holding and by first contact alone (``search: {hold: false}``), in the same minutes."""
+    from bench_tables import ROOT
+
+    from shapecli.app.search import screen
+    from shapecli.config.search import load_search_space, parse_search_space
+
+    table = Table(
+        "Objects: a hand candidate's screen with holding",
+        ["screen", "seconds", "x first contact alone", ""],
+        f"tasks/mlab_hand.yaml's search screening the values of mlab_hand.resolved.yaml (all "
+        f"its contacts pass), judged by holding and with `search: {{hold: false}}`; median of "
+        f"3, one core. Bar: holding at most x{_SCREEN_BAR:g}.",
+    )
+    tables.append(table)
+    spec = ROOT / "tasks" / "mlab_hand.yaml"
+    held = load_search_space(spec)
+    text = spec.read_text().replace("\nmechanism:", "\nsearch: {hold: false}\nmechanism:", 1)
+    alone = parse_search_space(text, str(spec))
+    resolved = yaml.safe_load((ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text())
+    values = tuple(_at(resolved, p.path) for p in held.parameters)
+    seconds = {}
+    for label, space in (("first contact alone", alone), ("holding judged", held)):
+        assert screen(space, values).passed, label
+        seconds[label] = median_time(lambda s=space: screen(s, values), 3)
+    ratio = seconds["holding judged"] / seconds["first contact alone"]
+    ok = ratio <= _SCREEN_BAR
+    table.row("first contact alone", f"{seconds['first contact alone']:.2f}", "x1.0", "")
+    table.row("holding judged", f"{seconds['holding judged']:.2f}", f"x{ratio:.2f}", verdict(ok))
     return ok
+
+
+def _at(data, path):
+    for key in path:
+        data = data[key]
+    return float(data)

@@ -2,13 +2,16 @@
 does not mean the effector will be able to exert enough force"): a candidate whose sampled
 objects all pass their first-contact check passes the screen only when the holding
 analysis (:mod:`shapecli.checks.hold`) holds every one of them under gravity in all six
-directions at the task's friction and grip; a passing candidate's least epsilon adds to
-its margin. A task opts out with ``search: {hold: false}`` (first contact alone)."""
+directions at the task's friction and grip; a passing candidate's least epsilon and the
+share of the pushes it holds add to its margin. A task opts out with
+``search: {hold: false}`` (first contact alone)."""
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
+import numpy as np
 
 from shapecli import tolerances as tol
 from shapecli.checks.hold_conditions import HoldConditions
@@ -38,10 +41,10 @@ def holding(task, design, objects=None):
     friction = HoldConditions.of(simulation, task.units).friction
 
     def verdict() -> HoldVerdict:
-        # gravity alone: the pushes do not judge a candidate
+        # gravity judges a candidate; the pushes (the same LPs) only rank passing ones
         if task.hand is not None:
             return hold_verdict(hand_holds_of(task, design, objects, screen=True), friction)
-        return hold_verdict(holds_of(task, design, pushes=False), friction)
+        return hold_verdict(holds_of(task, design), friction)
 
     return verdict
 
@@ -50,17 +53,22 @@ def holding(task, design, objects=None):
 class HoldVerdict:
     """Whether every analysed object is held under gravity, the mean shortfall from it
     (:func:`shapecli.checks.shortfall.hold_shortfall`), the least epsilon (NaN: no object
-    analysed) and, when not held, which objects and loads fail."""
+    analysed), the mean over the objects of their least push margin capped at 1 (NaN: no
+    pushes analysed) and, when not held, which objects and loads fail."""
 
     held: bool
     shortfall: float
     epsilon: float
     failures: tuple[str, ...] = ()
+    pushes: float = math.nan
 
     def margin(self, margin: float, cap: float) -> float:
         """The search's margin of a passing candidate: its check margin (up to ``cap``) plus
-        ``SEARCH_EPSILON_WEIGHT`` x its least epsilon (none analysed: the margin alone)."""
+        ``SEARCH_EPSILON_WEIGHT`` x its least epsilon plus ``SEARCH_PUSH_WEIGHT`` x its
+        pushes' share held (each left out where none is analysed)."""
         bonus = tol.SEARCH_EPSILON_WEIGHT * self.epsilon if math.isfinite(self.epsilon) else 0.0
+        if math.isfinite(self.pushes):
+            bonus += tol.SEARCH_PUSH_WEIGHT * self.pushes
         return min(margin, cap) + bonus
 
 
@@ -71,7 +79,7 @@ def hold_verdict(holds, friction: float | None = None) -> HoldVerdict:
     dropped = [h for h in holds if not h.held_gravity]
     least = min((h.epsilon for h in holds if not math.isnan(h.epsilon)), default=math.nan)
     if not dropped:
-        return HoldVerdict(True, 0.0, least)
+        return HoldVerdict(True, 0.0, least, pushes=_pushes_held(holds))
     at = "" if friction is None else f" at friction {friction:g}"
     worst = sorted(((_least_gravity(h), h) for h in dropped), key=lambda lh: lh[0].margin)
     reasons = []
@@ -87,3 +95,14 @@ def hold_verdict(holds, friction: float | None = None) -> HoldVerdict:
 def _least_gravity(hold):
     """An object's gravity load with the least margin."""
     return min((x for x in hold.loads if x.load.startswith("gravity")), key=lambda x: x.margin)
+
+
+def _pushes_held(holds) -> float:
+    """The mean over the objects of their least push margin, capped at 1 (1: every push
+    held; NaN: no push analysed)."""
+    least = [
+        min(x.margin for x in pushes)
+        for pushes in ([x for x in h.loads if x.load.startswith("push")] for h in holds)
+        if pushes
+    ]
+    return float(np.mean(np.minimum(least, 1.0))) if least else math.nan

@@ -27,12 +27,12 @@ from shapecli.checks.hold import (
     Contacts,
     Hold,
     Joints,
-    epsilon,
     gravity_loads,
     hold_loads_many,
     push_loads,
 )
 from shapecli.checks.hold_conditions import HoldConditions
+from shapecli.checks.hold_epsilon import epsilon_from
 from shapecli.geometry.se3 import rz
 from shapecli.targets.hand_frame import FINGER_AZIMUTHS
 
@@ -164,10 +164,14 @@ def hand_holds(
     ]
     if epsilon_if_held and not all(h.held_gravity for h in holds):
         return holds
-    return [
-        replace(h, epsilon=0.0 if contacts is None else _epsilon(contacts))
-        for h, (_, contacts, _) in zip(holds, out, strict=True)
-    ]
+    start: dict[str, int] = {}  # per family: the qhull options its last hull needed
+    with_epsilon = []
+    for h, (_, contacts, _) in zip(holds, out, strict=True):
+        eps = 0.0
+        if contacts is not None:
+            eps, start[h.family] = _epsilon(contacts, start.get(h.family, 0))
+        with_epsilon.append(replace(h, epsilon=eps))
+    return with_epsilon
 
 
 def _object_hold(setting, grasp, rows, by_family, i, conditions):
@@ -228,20 +232,21 @@ def _object_hold(setting, grasp, rows, by_family, i, conditions):
     return hold, contacts, loads
 
 
-def _epsilon(contacts: Contacts) -> float:
-    """The grasp's epsilon on the contacts of its loads' LP (cones of HOLD_EPSILON_EDGES)."""
-    return float(
-        epsilon(
-            Contacts(
-                contacts.points,
-                contacts.normals,
-                contacts.friction,
-                centre=contacts.centre,
-                length=contacts.length,
-                edges=tol.HOLD_EPSILON_EDGES,
-            )
-        )
+def _epsilon(contacts: Contacts, first: int) -> tuple[float, int]:
+    """The grasp's epsilon on the contacts of its loads' LP (cones of HOLD_EPSILON_EDGES),
+    qhull's options tried from the ``first``-th (:func:`epsilon_from`), and the one used."""
+    eps, used = epsilon_from(
+        Contacts(
+            contacts.points,
+            contacts.normals,
+            contacts.friction,
+            centre=contacts.centre,
+            length=contacts.length,
+            edges=tol.HOLD_EPSILON_EDGES,
+        ),
+        first,
     )
+    return float(eps), used
 
 
 def hold_summary(holds: list[ObjectHold]) -> list[dict]:

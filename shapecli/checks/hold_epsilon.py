@@ -9,7 +9,7 @@ from scipy.spatial import ConvexHull, QhullError
 
 from shapecli.checks.hold_contacts import Contacts, contact_wrenches
 
-__all__ = ["epsilon"]
+__all__ = ["epsilon", "epsilon_from"]
 
 
 def epsilon(contacts: Contacts) -> float:
@@ -19,17 +19,25 @@ def epsilon(contacts: Contacts) -> float:
     torque over ``Contacts.length``); 0 when the origin is not strictly inside (not
     force-closed), including hulls of lower dimension (qhull refuses them). The force
     bounds play no part: the L1 space is that of unit total normal force."""
+    return epsilon_from(contacts)[0]
+
+
+def epsilon_from(contacts: Contacts, first: int = 0) -> tuple[float, int]:
+    """:func:`epsilon`, trying qhull's options (``_EPSILON_QHULL``) from the ``first``-th
+    on, and the index of the one that made the hull (the last when none did): a family of
+    like grasps (one grasp's sampled objects) starts where its previous one succeeded, so
+    a family whose hulls all need joggling does not first fail unjoggled each time."""
     points = contact_wrenches(contacts)
     if len(points) <= contacts.dim:
-        return 0.0
-    for options in _EPSILON_QHULL:
+        return 0.0, first
+    for k in range(first, len(_EPSILON_QHULL)):
         try:
-            hull = ConvexHull(points, qhull_options=options)
+            hull = ConvexHull(points, qhull_options=_EPSILON_QHULL[k])
         except QhullError:
             continue
         radius = float(np.min(-hull.equations[:, -1]))
-        return radius if radius > _EPSILON_FLOOR else 0.0
-    return 0.0
+        return (radius if radius > _EPSILON_FLOOR else 0.0), k
+    return 0.0, len(_EPSILON_QHULL) - 1
 
 
 # qhull's options for the epsilon's hull, tried in turn: no facet merging first (measured

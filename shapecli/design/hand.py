@@ -402,9 +402,8 @@ def hand_holds_of(
     """The holding analysis of a checked hand design's sampled objects (``objects``: those
     it was closed on, as :func:`hand_design` took them): what :func:`hand_design` adds with
     ``hold``; with ``screen`` (the design search's, once a candidate's contacts pass) the
-    gravity loads alone, and the epsilons only when every object is held."""
+    epsilons only when every object is held under gravity."""
     setting = HandSetting.of(task)
     if objects is not None:
         setting = replace(setting, objects=objects)
-    conditions = replace(_conditions(task), pushes=not screen)
-    return hand_holds(setting, design.first_contact, conditions, epsilon_if_held=screen)
+    return hand_holds(setting, design.first_contact, _conditions(task), epsilon_if_held=screen)

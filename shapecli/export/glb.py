@@ -65,8 +65,26 @@ def _shaded(vertices: np.ndarray, faces: np.ndarray):
     mesh = trimesh.Trimesh(vertices, faces, process=False)
     split = smooth_shade(mesh, angle=np.radians(CREASE_DEG), facet_minarea=None)
     return trimesh.Trimesh(
-        split.vertices, split.faces, vertex_normals=split.vertex_normals, process=False
+        split.vertices, split.faces, vertex_normals=_filled(split), process=False
     )
+
+
+def _filled(mesh) -> np.ndarray:
+    """The mesh's vertex normals, where trimesh gives none (a vertex only on sliver faces,
+    whose cross product in metres is below trimesh's zero: a few on a finger's tip edge)
+    the sum of its faces' cross products, normalised: every normal a unit vector."""
+    normals = np.array(mesh.vertex_normals, dtype=float)
+    empty = np.linalg.norm(normals, axis=1) < 0.5
+    if not empty.any():
+        return normals
+    v, f = np.asarray(mesh.vertices, float), np.asarray(mesh.faces)
+    cross = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
+    summed = np.zeros_like(v)
+    for corner in range(3):
+        np.add.at(summed, f[:, corner], cross)
+    length = np.linalg.norm(summed[empty], axis=1)
+    normals[empty] = summed[empty] / np.where(length > 0, length, 1.0)[:, None]
+    return normals
 
 
 def to_glb(parts, units: str, z_up: bool = False) -> bytes:

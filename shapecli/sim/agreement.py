@@ -1,7 +1,7 @@
 """Does the holding analysis (thesis §9.2: friction cones at the first contacts, the
 motor's torque; design.json ``checks.hold``) say what MuJoCo finds? Each simulated object
 is matched to the analysis's record of the same object (the same family or target, its
-centre within ``_SAME_CENTRE_REL`` of its size) and each of its gravity and push verdicts
+centre and size within ``_SAME_CENTRE_REL`` of its size) and each of its gravity and push verdicts
 compared with the simulation's. Pure: the rows of simulation.json and the records of
 design.json in, the comparison out."""
 
@@ -21,29 +21,35 @@ def matched_analysis(rows: list[dict], holds: list[dict]) -> list[dict | None]:
     """Per simulation row, the analysis's verdicts of the same object: ``{"gravity": {D:
     held}, "pushes": {D: held}, "epsilon": e}`` (directions as the row names them), None
     where the analysis has no record of it (an object it does not analyse, or settings
-    that differ)."""
+    that differ). Objects of one family may share a centre (a hand's fingertip spheres,
+    its upright cylinders): the size tells them apart, the analysis's size a fixed multiple
+    of the row's radius within a family (a prism's side and half side), the multiple that
+    of their smallest objects (the range's end: always sampled)."""
     by_name: dict[tuple, list[dict]] = {}
     for h in holds:
         by_name.setdefault(("grasp", str(h.get("grasp"))), []).append(h)
         by_name.setdefault(("family", str(h.get("family"))), []).append(h)
+    keys = [_key(row) for row in rows]
+    smallest: dict[tuple, float] = {}
+    for key, row in zip(keys, rows, strict=True):
+        smallest[key] = min(smallest.get(key, np.inf), float(row.get("radius") or 1.0))
     out: list[dict | None] = []
-    for row in rows:
-        # a hand's object by its family (its target is the grasp's type), a planar one by
-        # its target
-        key = (
-            ("family", str(row["family"])) if "family" in row else ("grasp", str(row.get("target")))
-        )
+    for key, row in zip(keys, rows, strict=True):
         mine = by_name.get(key, [])
+        scale = min((float(h.get("size") or 1.0) for h in mine), default=1.0) / smallest[key]
         centre = np.asarray(row.get("center") or [], dtype=float)
+        size = float(row.get("radius") or 1.0)
         best, gap = None, np.inf
         for h in mine:
             c = np.asarray(h.get("center") or [], dtype=float)
             if c.shape != centre.shape or not c.size:
                 continue
-            d = float(np.linalg.norm(c - centre))
+            d = max(
+                float(np.linalg.norm(c - centre)),
+                abs(float(h.get("size") or 1.0) - scale * size) / scale,
+            )
             if d < gap:
                 best, gap = h, d
-        size = float(row.get("radius") or 1.0)
         if best is None or gap > _SAME_CENTRE_REL * max(size, float(best.get("size") or 0)):
             out.append(None)
             continue
@@ -56,6 +62,14 @@ def matched_analysis(rows: list[dict], holds: list[dict]) -> list[dict | None]:
         verdicts["epsilon"] = best.get("epsilon")
         out.append(verdicts)
     return out
+
+
+def _key(row: dict) -> tuple:
+    """A row's family in the analysis's records: a hand's object by its family (its target
+    is the grasp's type), a planar one by its target."""
+    if "family" in row:
+        return ("family", str(row["family"]))
+    return ("grasp", str(row.get("target")))
 
 
 def analysis_agreement(rows: list[dict], analysis: list[dict | None]) -> list[dict]:

@@ -6,14 +6,6 @@
 # makes and proves without searching. Why each value is what it is: docs/mlab-hand.md.
 name: mlab-hand
 units: in
-search:
-  # Judged by first contact alone: the fingertip spheres, touched 15 deg below their
-  # equator, slip with gravity pulling them away from the palm at friction 0.5 (the holding
-  # analysis and MuJoCo agree), so with holding judged no candidate of this specification
-  # passes. Giving the fingertip contact as a friction cone (friction: 0.5,
-  # normal_offset_deg: {search: auto}) or its elevation free passes with holding:
-  # docs/search.md, "Hand tasks".
-  hold: false
 mechanism:
   type: revolute3d
   point: [2, 0, -0.5]
@@ -30,7 +22,7 @@ hand:
     - type: circular_enveloping         # spheres resting on the palm, proximal region
       name: enveloping
       radius: [0.75, 1.5]
-      elevation_deg: 26.235619674712225
+      elevation_deg: 26.157494674712225
       samples: 40
       start_deg: 0
     - type: prismatic_fingertip         # upright cylinders on the palm's axis, square on
@@ -38,14 +30,19 @@ hand:
       radius: [0.125, 0.625]
       height: 2.0
       samples: 40
-      start_deg: -11.658930485596706
+      start_deg: -11.502680485596706
     - type: circular_fingertip          # smaller spheres held 3.0 in up, distal region
       name: fingertip
       radius: [0.375, 0.75]
       height: 3.0
+      # touched about 15 deg below the equator, the normal free within friction 0.5's cone
+      # (+-26.6 deg): exactly at -15 the spheres slip with gravity pulling them away from the
+      # palm; the search, judging holding, raises the contact (docs/mlab-hand.md)
       elevation_deg: -15
+      friction: 0.5
+      normal_offset_deg: 4.986049059322417
       samples: 40
-      start_deg: -10.655620981174222
+      start_deg: -10.765676107257605
     - type: pinch                       # prisms between fingers 1 and 2, off the centre line
       name: pinch
       side: [0.25, 1.0]

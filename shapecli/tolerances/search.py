@@ -11,6 +11,7 @@ __all__ = [
     "SEARCH_FAILED_AT_END_REL",
     "SEARCH_PROBE_STEPS_REL",
     "SEARCH_EPSILON_WEIGHT",
+    "SEARCH_PUSH_WEIGHT",
     "SEARCH_SIM_CANDIDATES",
 ]
 
@@ -57,6 +58,14 @@ SEARCH_PROBE_STEPS_REL = (0.25, 1.0)
 # worth 0.025 of the check's slack, enough to choose between candidates whose contacts are
 # equally safe (the egg hand's margin is ~0.99 over a wide range of elevations).
 SEARCH_EPSILON_WEIGHT = 0.25
+
+# ... and this times the mean over its sampled objects of how much of the physics check's
+# pushes the analysis holds (each object's least push margin, capped at 1): a push is a
+# load 3x the weight (1.5 N on 0.05 kg) that the screen does not require; where pushes
+# can be held a candidate that holds them wins over one whose contacts are a little safer
+# (every object pushed out at 0.8 of the push costs 0.2 of the check's slack). The pushes
+# share their LPs with the weight along the same axis: no cost to the screen.
+SEARCH_PUSH_WEIGHT = 1.0
 
 # The search's best candidates that pass in full are closed on in MuJoCo best first, at
 # most this many (each grasp's smallest, middle and largest object: ~20 s for the egg hand,

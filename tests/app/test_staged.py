@@ -11,17 +11,35 @@ import yaml
 
 from shapecli.app.search import Evaluation
 from shapecli.app.staged import grasp_stages, run_staged_search
-from shapecli.config.search import load_search_space
+from shapecli.config.search import load_search_space, parse_search_space
 from tests.helpers import ROOT
 
 SPEC = ROOT / "tasks" / "mlab_hand.yaml"
-# the enveloping elevation and the passing starts of tasks/mlab_hand.resolved.yaml, as the
-# stand-in's optimum
+# the enveloping elevation, the passing starts and the fingertip cone's normal offset of
+# tasks/mlab_hand.resolved.yaml, as the stand-in's optimum (by parameter)
 TARGET = {
-    0: 26.235619674712225,
-    1: -11.658930485596706,
-    2: -10.655620981174222,
+    "hand.grasps[0].elevation_deg": 26.157494674712225,
+    "hand.grasps[1].start_deg": -11.502680485596706,
+    "hand.grasps[2].normal_offset_deg": 4.986049059322417,
+    "hand.grasps[2].start_deg": -10.765676107257605,
 }
+# the share of its range within which a parameter passes: the starts' windows are as narrow
+# as the real ones; the cone's offset passes wherever the contacts hold (here: within half
+# its range)
+PASS_SHARE = {"hand.grasps[2].normal_offset_deg": 0.5}
+ELEVATION = TARGET["hand.grasps[0].elevation_deg"]
+START1 = TARGET["hand.grasps[1].start_deg"]
+
+
+def _one_per_grasp():
+    """The specification with its fingertip cone's offset written in (the resolved value):
+    one free parameter a grasp, the stages whose retries and moves the tests below count."""
+    offset = TARGET["hand.grasps[2].normal_offset_deg"]
+    text = SPEC.read_text().replace(
+        "normal_offset_deg: {search: auto}", f"normal_offset_deg: {offset}"
+    )
+    assert text != SPEC.read_text()
+    return parse_search_space(text, str(SPEC))
 
 
 def _stand_in(log):
@@ -32,17 +50,24 @@ def _stand_in(log):
 
     def evaluate(xs, space):
         grasps = [space.grasp_of(p) for p in space.parameters]
+        names = [p.name for p in space.parameters]
         widths = [hi - lo for lo, hi in space.bounds]
         count = len(yaml.safe_load(space.text)["hand"]["grasps"])
         log.append((tuple(grasps), count, len(xs)))
         out = []
         for x in xs:
-            miss = max(abs(v - TARGET[g]) / w for v, g, w in zip(x, grasps, widths, strict=True))
+            miss = max(_miss(v, n, w) for v, n, w in zip(x, names, widths, strict=True))
             ok = miss < 2e-3
             out.append(Evaluation(tuple(x), miss, ok, -miss if ok else 0.0))
         return out
 
     return evaluate
+
+
+def _miss(value: float, name: str, width: float) -> float:
+    """How far ``value`` is from TARGET's, in shares of 2e-3 / PASS_SHARE of its range
+    (passing below 2e-3)."""
+    return abs(value - TARGET[name]) / width * 2e-3 / PASS_SHARE.get(name, 2e-3)
 
 
 def _alike(xs):
@@ -67,7 +92,7 @@ def _near_30_deg(band: float):
             x0 = x[0] if 0 in grasps else data[0]["elevation_deg"]
             x1 = x[grasps.index(1)]
             off = max(0.0, abs(x0 - 30.0) - band) / 20.0  # 0 within the band
-            miss = abs(x1 - TARGET[1]) / 20.0 + off
+            miss = abs(x1 - START1) / 20.0 + off
             ok = off == 0.0 and miss < 2e-3
             out.append(Evaluation(tuple(x), -0.5 if ok else 1.0 + miss, ok, 0.5 if ok else 0.0))
         return out
@@ -82,17 +107,17 @@ def test_a_specification_is_searched_grasp_by_grasp_then_whole():
     result = run_staged_search(space, _stand_in(log), seed=0, budget=300)
     # each stage sees its grasp's parameter alone on the task cut to the grasps before it;
     # the last one every grasp (the pinch and the lying cylinders after it: auto)
-    stage_batches = [(g, n) for g, n, _ in log if len(g) == 1]
-    assert {g for g, _ in stage_batches} == {(0,), (1,), (2,)}
+    stage_batches = [(g, n) for g, n, _ in log if len(set(g)) == 1]
+    assert {g for g, _ in stage_batches} == {(0,), (1,), (2, 2)}
     assert all(n == (g[0] + 1 if g[0] < 2 else 5) for g, n in stage_batches)
     assert [s["grasp"] for s in result.stages] == [0, 1, 2]
     assert all(s["passed"] for s in result.stages)
     # ... then the whole specification, from the staged values
-    assert all(n == 5 for g, n, _ in log if len(g) == 3)
+    assert all(n == 5 for g, n, _ in log if len(set(g)) == 3)
     best = result.best
     assert best.passed
-    for v, g, (lo, hi) in zip(best.values, (0, 1, 2), space.bounds, strict=True):
-        assert abs(v - TARGET[g]) < 2e-3 * (hi - lo)
+    for v, p, (lo, hi) in zip(best.values, space.parameters, space.bounds, strict=True):
+        assert _miss(v, p.name, hi - lo) < 2e-3
     assert sum(n for *_, n in log) <= 300
     # every candidate's screen time, the stages' included
     assert len(result.screen_seconds) == result.screened == sum(n for *_, n in log)
@@ -112,11 +137,13 @@ def test_a_stage_writes_the_earlier_grasps_values_in():
     assert len(data["hand"]["grasps"]) == 3
     assert data["hand"]["grasps"][0]["elevation_deg"] == 26.5
     assert data["hand"]["grasps"][1]["start_deg"] == -11.25
-    assert [p.name for p in stage.parameters] == ["hand.grasps[2].start_deg"]
+    assert [p.name for p in stage.parameters] == [
+        "hand.grasps[2].normal_offset_deg",
+        "hand.grasps[2].start_deg",
+    ]
 
 
 def test_a_task_with_parameters_outside_its_grasps_is_searched_at_once():
-    from shapecli.config.search import parse_search_space
 
     text = SPEC.read_text().replace("palm_radius: 2\n", "palm_radius: {search: [1.9, 2.1]}\n")
     space = parse_search_space(text, "spec.yaml")
@@ -132,7 +159,7 @@ def test_a_stage_that_does_not_pass_searches_again_while_the_budget_leaves_room(
     keeps to its budget."""
     from shapecli.app.staged import STAGE_RETRIES
 
-    space = load_search_space(SPEC)
+    space = _one_per_grasp()
     passing = _stand_in([])
 
     def evaluate(xs, stage):
@@ -155,13 +182,14 @@ def test_a_stage_searches_with_the_one_before_where_moving_it_is_not_enough(monk
     where the strips cannot tell where grasp 1 has room (here: made so), the two grasps'
     parameters are then searched together, and both stages' values are the pair found."""
     monkeypatch.setattr("shapecli.app.staged.claim_free", lambda stage: None)
-    space = load_search_space(SPEC)
+    space = _one_per_grasp()
     evaluate = _near_30_deg(1.0)
-    result = run_staged_search(space, evaluate, seed=0, budget=400)
+    # the joint search of the two grasps' values needs its share of 500 to close in
+    result = run_staged_search(space, evaluate, seed=0, budget=500)
     stage0, stage1 = result.stages[0], result.stages[1]
     assert stage1["searches"] == 3 and stage1["passed"]
     assert abs(stage0["values"][0] - 30.0) < 1.0 and stage0["moved"] == 2
-    assert abs(stage1["values"][0] - TARGET[1]) < 2e-3 * 20
+    assert abs(stage1["values"][0] - START1) < 2e-3 * 20
     assert result.best.passed and abs(result.best.values[0] - 30.0) < 1.0
 
 
@@ -170,7 +198,7 @@ def test_a_stage_with_no_room_left_by_the_one_before_moves_that_one():
     above 38 deg), which grasp 0's own stage cannot see (all its values pass alike): when
     grasp 1's stage fails, grasp 0 moves to its passing candidate least like its first
     choice, and grasp 1 passes there."""
-    space = load_search_space(SPEC)
+    space = _one_per_grasp()
     passing = _stand_in([])
 
     def evaluate(xs, stage):
@@ -197,13 +225,13 @@ def test_a_stage_moves_the_one_before_where_the_strips_leave_it_room(monkeypatch
     (stand-in: a window round grasp 1's target start, at grasp 0's values within 3 deg of
     30 deg only): the second retry moves grasp 0 to one of those and searches grasp 1
     within that window, where it passes."""
-    space = load_search_space(SPEC)
+    space = _one_per_grasp()
     asked = []
 
     def free(stage):
         x0 = yaml.safe_load(stage.text)["hand"]["grasps"][0]["elevation_deg"]
         asked.append(x0)
-        return [TARGET[1] - 0.3, TARGET[1] + 0.3] if abs(x0 - 30.0) <= 3.0 else []
+        return [START1 - 0.3, START1 + 0.3] if abs(x0 - 30.0) <= 3.0 else []
 
     monkeypatch.setattr("shapecli.app.staged.claim_free", free)
     evaluate = _near_30_deg(3.0)
@@ -212,7 +240,7 @@ def test_a_stage_moves_the_one_before_where_the_strips_leave_it_room(monkeypatch
     assert len(asked) > 1  # several of grasp 0's passing values looked at
     assert stage1["passed"] and stage1["searches"] == 3
     lo, hi = stage1["claim_free"]
-    assert lo <= TARGET[1] <= hi and hi - lo < 1.2  # the window and a grid step round it
+    assert lo <= START1 <= hi and hi - lo < 1.2  # the window and a grid step round it
     assert abs(stage0["values"][0] - 30.0) <= 3.0 and stage0["moved"] == 2
     assert result.best.passed
 
@@ -224,8 +252,8 @@ def test_the_strips_leave_the_cylinder_pad_a_window_around_its_found_start():
     from shapecli.app.claim_scan import claim_free
 
     space = load_search_space(SPEC)
-    stage = space.cut_to_grasps(2, {space.parameters[0].path: TARGET[0]})
+    stage = space.cut_to_grasps(2, {space.parameters[0].path: ELEVATION})
     assert [p.name for p in stage.parameters] == ["hand.grasps[1].start_deg"]
     free = claim_free(stage)
-    assert free and min(free) <= TARGET[1] <= max(free)
+    assert free and min(free) <= START1 <= max(free)
     assert 0.5 < max(free) - min(free) < 3.0

@@ -68,7 +68,9 @@ def test_an_icosphere_is_touched_when_its_sphere_is(hand, family, subdivisions):
         sphere = first_touch_spheres(mechanism, surface, c[None], np.array([r]))
         mesh = _icosphere(c, r, subdivisions)
         touch = first_touch_mesh(mechanism, surface, mesh)
-        assert touch.feature in ("vertex", "edge", "face")
+        # ("grid": the finger's rim against a face, where the sphere is touched at the
+        # surface's very tip: the shipped fingertip spheres' smallest)
+        assert touch.feature in ("vertex", "edge", "face", "grid")
         dt = touch.t - float(sphere.t[0])
         assert -1e-9 <= dt <= T_BAR, (family, i, dt)
         assert math.degrees(dt) <= math.degrees(T_BAR)

@@ -52,14 +52,14 @@ def test_fingers_that_would_collide_fail_the_check(runner, tmp_path):
     result = runner.invoke(app, ["synth", str(bad), "--out", str(out), "--no-export"])
     assert result.exit_code == 1
     checks = json.loads((out / "design.json").read_text())["checks"]["first_contact"]
-    # measured: 96 of 471 collide (spheres up to 0.83 in enveloped and 0.44 in held,
-    # cylinders up to 0.29 in), and nothing else fails
+    # measured: 72 of 471 collide (spheres up to 0.84 in enveloped, cylinders up to
+    # 0.29 in; the fingertip spheres, touched 10 deg below their equator, clear), and 6
+    # large enveloped spheres are touched off their plan
     failed = [c for c in checks if not c["ok"]]
     collide = [c for c in failed if "overlap" in c["reason"] and "they collide" in c["reason"]]
     assert len(collide) >= 0.9 * len(failed)
     for grasp, largest in [
         ("circular_enveloping", 0.9),
-        ("circular_fingertip", 0.5),
         ("prismatic_fingertip", 0.35),  # the small ones: the pads meet round them
     ]:
         radii = [c["radius"] for c in collide if c["grasp"] == grasp]

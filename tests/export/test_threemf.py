@@ -12,8 +12,8 @@ from shapecli.cli import app
 
 lib3mf = pytest.importorskip("lib3mf")
 
-# the shipped MLab finger's box in millimetres (2.0837 x 0.8 x 3.5078 in)
-MLAB_FINGER_MM = (52.926, 20.32, 89.097)
+# the shipped MLab finger's box in millimetres (2.0769 x 0.8 x 3.5181 in)
+MLAB_FINGER_MM = (52.753, 20.32, 89.360)
 
 
 def _export(runner, folder, out, *flags):

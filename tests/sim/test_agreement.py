@@ -69,3 +69,24 @@ def test_a_hand_object_is_matched_by_its_family_not_its_grasp_type():
     tables = analysis_agreement(rows, analysis)
     assert [t["target"] for t in tables] == ["balls", "lying.finger0"]
     assert [t["gravity"] for t in tables] == [{"agree": 1, "of": 1}, {"agree": 0, "of": 1}]
+
+
+def test_objects_of_one_family_at_one_centre_are_told_apart_by_size():
+    """A hand's fingertip spheres all sit at one centre: each row gets its own size's
+    verdicts, the analysis's size a fixed multiple of the row's radius (a prism's side
+    against its half side); a size the analysis has no record of is left out."""
+    holds = [
+        {**_hold("tips", [0.0, 0.0, 3.0], 2 * r, {"+z": r > 0.5}, {}), "family": "tips"}
+        for r in (0.375, 0.5, 0.75)
+    ]
+    rows = [
+        {**_row("circular_fingertip", [0.0, 0.0, 3.0], r, {"+z": True}, {}), "family": "tips"}
+        for r in (0.75, 0.375, 0.6, 0.5)
+    ]
+    analysis = matched_analysis(rows, holds)
+    assert [None if a is None else a["gravity"]["+z"] for a in analysis] == [
+        True,
+        False,
+        None,
+        False,
+    ]

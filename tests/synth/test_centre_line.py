@@ -19,10 +19,11 @@ def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger(tmp_path
     """The hand's strips lie in finger 0's joint plane: their chosen start and bridge are
     those of the same problem posed as a planar task (a revolute at (2, -0.5) in x-z).
     The hand is tasks/mlab_hand.resolved.yaml's with the spheres alone, the fingertip's start left
-    to the bridge (the planar task's grasps)."""
+    to the bridge (the planar task's grasps), its contact where its cone's offset puts it."""
     from shapecli.config import load_task, parse_task, resolve
     from shapecli.synth import synthesize
     from shapecli.synth.centre_line import in_joint_plane, solve_centre_line
+    from shapecli.targets.cone import planned_elevation
     from tests.helpers import ROOT
 
     shipped = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text()
@@ -35,6 +36,7 @@ def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger(tmp_path
     (tmp_path / "spheres.yaml").write_text(text)
     hand = load_task(tmp_path / "spheres.yaml")
     elevation = hand.hand_spec.grasps[0].elevation_deg  # the searched one
+    tip = planned_elevation(hand.hand_spec.grasps[1])  # -15 raised in its friction cone
     assert len(hand.families) == 2
     assert all(in_joint_plane(hand.mechanism, f, hand.size) for f in hand.families)
     centre = solve_centre_line(hand.mechanism, hand.families, hand.starts, hand.size)
@@ -42,7 +44,7 @@ def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger(tmp_path
         (ROOT / "tasks" / "mlab_planar_spheres.yaml")
         .read_text()
         .replace("contact_angle_deg: 30,", f"contact_angle_deg: {elevation!r},")
-        .replace("height: 2.5, contact_angle_deg: -15", "height: 2.2, contact_angle_deg: -15")
+        .replace("height: 2.5, contact_angle_deg: -15", f"height: 2.2, contact_angle_deg: {tip!r}")
         .replace("travel_deg: [-90, 120]", "travel_deg: [-60, 90]")  # the start search's grid
     )
     model, lines = parse_task(text, "planar")

@@ -318,8 +318,9 @@ def test_pinch_offset_and_crown_from_the_finger_crown():
 
 @pytest.mark.slow
 def test_the_mlab_specification_is_what_its_resolved_file_fills_in():
-    """tasks/mlab_hand.yaml states the hand: the enveloping elevation and the starts that
-    pass only within a fraction of a degree are free ({search: ...}), the values the finger
+    """tasks/mlab_hand.yaml states the hand: the enveloping elevation, the starts that pass
+    only within a fraction of a degree and the fingertip cone's normal offset are free
+    ({search: ...}), the values the finger
     decides are auto, and no grasp carries a measured list or a start to the hundredth.
     tasks/mlab_hand.resolved.yaml is the search's output for it (seed 0): the same text with
     the chosen values written in, each inside its range, and nothing else changed."""
@@ -329,8 +330,11 @@ def test_the_mlab_specification_is_what_its_resolved_file_fills_in():
 
     spec = ROOT / "tasks" / "mlab_hand.yaml"
     space = load_search_space(spec)
-    assert [p.name for p in space.parameters] == ["hand.grasps[0].elevation_deg"] + [
-        f"hand.grasps[{k}].start_deg" for k in (1, 2)
+    assert [p.name for p in space.parameters] == [
+        "hand.grasps[0].elevation_deg",
+        "hand.grasps[1].start_deg",
+        "hand.grasps[2].normal_offset_deg",  # the fingertip contact: a friction cone
+        "hand.grasps[2].start_deg",
     ]
     header, body = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text().split("\n", 1)
     assert header.startswith("# tasks/mlab_hand.yaml with the values chosen by ")
