@@ -16,7 +16,8 @@ that fails scores 1 + its objects' mean shortfall (:mod:`shapecli.checks.shortfa
 many decades each misses its limits by; and 1 more if a family fails its local check, or
 the hand's surface's shortfall); one whose contacts pass but which does not hold every
 sampled object under gravity, its hold shortfall (0..1; :mod:`shapecli.app.search_hold`);
-one that passes scores minus its margin (at most 1) and a share of its holding epsilon.
+one that passes scores minus its margin (at most 1), a share of its holding epsilon and
+the share of the pushes it holds.
 Differential evolution spends ``GLOBAL_SHARE`` of the budget; a compass search from its
 best spends the rest (:func:`compass_polish`); a hand specification whose free parameters
 belong to several grasps is searched grasp by grasp instead (:mod:`shapecli.app.staged`).
@@ -85,9 +86,12 @@ class Evaluation:
     failures: tuple[str, ...] = ()
     seconds: float = 0.0
     epsilon: float = math.nan  # the least holding epsilon (NaN: not analysed)
+    pushes: float = math.nan  # the pushes' share held (search_hold.HoldVerdict; NaN: none)
 
     def to_dict(self) -> dict:
         held = {"epsilon": self.epsilon} if math.isfinite(self.epsilon) else {}
+        if math.isfinite(self.pushes):
+            held["pushes"] = self.pushes
         return {
             "values": list(self.values),
             "objective": self.objective,
@@ -162,9 +166,13 @@ def _screened(space, values) -> Evaluation:
     started = time.perf_counter()
     values = tuple(float(v) for v in values)
 
-    def done(objective, passed=False, margin=-math.inf, failures=(), epsilon=math.nan):
+    def done(
+        objective, passed=False, margin=-math.inf, failures=(), epsilon=math.nan, pushes=math.nan
+    ):
         seconds = time.perf_counter() - started
-        return Evaluation(values, objective, passed, margin, tuple(failures), seconds, epsilon)
+        return Evaluation(
+            values, objective, passed, margin, tuple(failures), seconds, epsilon, pushes
+        )
 
     try:
         task, solution = solved_derived(space.task_at(values))
@@ -234,14 +242,21 @@ def _passing(done, design, hold=None):
     """A candidate whose contacts pass scores minus its margin (infinite without one:
     capped); with ``hold`` (:func:`shapecli.app.search_hold.holding`) it passes only when
     it holds every object under gravity, else scores its hold shortfall (0..1: between
-    failing and passing), and its least epsilon adds to its margin."""
+    failing and passing), and its least epsilon and the share of the pushes it holds add to
+    its margin."""
     margin = design.margin.value if design.margin is not None else math.inf
     if hold is None:
         return done(-min(margin, MARGIN_CAP), True, margin)
     verdict = hold()
     if not verdict.held:
         return done(verdict.shortfall, failures=verdict.failures, epsilon=verdict.epsilon)
-    return done(-verdict.margin(margin, MARGIN_CAP), True, margin, epsilon=verdict.epsilon)
+    return done(
+        -verdict.margin(margin, MARGIN_CAP),
+        True,
+        margin,
+        epsilon=verdict.epsilon,
+        pushes=verdict.pushes,
+    )
 
 
 def run_search(

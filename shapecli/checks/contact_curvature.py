@@ -2,7 +2,9 @@
 fashion to tangential constraints"): at each sampled sphere's (a hand) or disk's (a planar
 target) planned contact, the finger may be hollow (concave towards the object) at most
 ``max_rel`` times the object's curvature 1 / r, so that an object meant to be touched at a
-point is not cradled (osculated, ``max_rel`` 1) or wrapped.
+point is not cradled (osculated, ``max_rel`` 1) or wrapped; or its hollow curvature must
+be ``equals`` (1 / length; 0 a flat pad, negative convex) within ``CURVATURE_EQUALS_REL``
+of the object's curvature.
 
 The planned contacts of a grasp's (a target's) sampled objects are its strip's (family's)
 samples, in order (the shape points, in finger 0's frame). A hand surface's hollow
@@ -27,7 +29,9 @@ from shapecli.targets.hand_objects import RoundObjects
 from shapecli.targets.mlab_hand import grasp_family
 
 __all__ = [
+    "CURVATURE_EQUALS_REL",
     "ContactBend",
+    "CurvatureBound",
     "contact_bends",
     "planar_contact_bends",
     "contact_curvature_bounds",
@@ -35,6 +39,39 @@ __all__ = [
     "contact_curvature_section",
     "contact_curvature_shortfall",
 ]
+
+
+# an exact curvature is met within this share of the object's curvature 1 / r: the fitted
+# surface's curvature at a contact is within ~2 % of the exact strip's (the MLab cradle
+# osculates its 0.75 in sphere to 0.4-1.6 %), the planar profile's within 1e-5
+CURVATURE_EQUALS_REL = 0.05
+
+
+@dataclass(frozen=True)
+class CurvatureBound:
+    """A contact's curvature constraint: at most ``max_rel`` of the object's, and/or
+    exactly ``equals`` (1 / length, hollow positive), either None for none."""
+
+    max_rel: float | None = None
+    equals: float | None = None
+
+    @classmethod
+    def of(cls, value) -> CurvatureBound:
+        """From design.json's form (a mapping), a model's or a bare ``max_rel`` number."""
+        if isinstance(value, CurvatureBound):
+            return value
+        if isinstance(value, int | float):
+            return cls(float(value))
+        get = value.get if isinstance(value, Mapping) else lambda k: getattr(value, k, None)
+        max_rel, equals = get("max_rel"), get("equals")
+        return cls(
+            None if max_rel is None else float(max_rel), None if equals is None else float(equals)
+        )
+
+    def to_dict(self) -> dict:
+        return {
+            k: v for k, v in (("max_rel", self.max_rel), ("equals", self.equals)) if v is not None
+        }
 
 
 @dataclass(frozen=True)
@@ -49,8 +86,9 @@ class ContactBend:
     radius: float
     at: tuple[float, float]
     hollow: float
-    max_rel: float
+    max_rel: float | None
     kind: str = "sphere"  # or disk (planar)
+    equals: float | None = None  # the exact hollow curvature asked (1 / length)
 
     def where(self, units: str) -> str:
         a, b = self.at
@@ -64,8 +102,14 @@ class ContactBend:
         return self.hollow * self.radius
 
     @property
+    def miss(self) -> float:
+        """How far the hollow curvature is from ``equals``, over the object's (0: none)."""
+        return 0.0 if self.equals is None else abs(self.hollow - self.equals) * self.radius
+
+    @property
     def ok(self) -> bool:
-        return self.rel <= self.max_rel
+        under = self.max_rel is None or self.rel <= self.max_rel
+        return under and self.miss <= CURVATURE_EQUALS_REL
 
     def to_dict(self) -> dict:
         return {
@@ -74,18 +118,19 @@ class ContactBend:
             "at": list(self.at),
             "hollow_curvature": self.hollow,
             "rel": self.rel,
+            **({} if self.equals is None else {"miss": self.miss}),
             "ok": self.ok,
         }
 
 
-def contact_curvature_bounds(hand: Mapping) -> dict[str, float]:
+def contact_curvature_bounds(hand: Mapping) -> dict[str, CurvatureBound]:
     """The bound of each sphere grasp that has one (a ``hand`` section in its task-file
-    form, as design.json keeps it): family name -> ``max_rel``."""
+    form, as design.json keeps it): family name -> its :class:`CurvatureBound`."""
     out = {}
     for i, g in enumerate(hand.get("grasps") or []):
         bound = g.get("curvature")
         if bound is not None:
-            out[grasp_family(g.get("name"), g["type"], i)] = float(bound["max_rel"])
+            out[grasp_family(g.get("name"), g["type"], i)] = CurvatureBound.of(bound)
     return out
 
 
@@ -107,6 +152,7 @@ def contact_bends(surface, shape_points: Mapping, objects, bounds: Mapping) -> l
                 f"{obj.family}: {len(radii)} sampled spheres for {len(points)} strip samples"
             )
         k = principal_curvatures(surface, points[:, 1], points[:, 2])
+        bound = CurvatureBound.of(bounds[obj.family])
         out += [
             ContactBend(
                 obj.family,
@@ -114,7 +160,8 @@ def contact_bends(surface, shape_points: Mapping, objects, bounds: Mapping) -> l
                 float(radii[i]),
                 (float(points[i, 1]), float(points[i, 2])),
                 float(-k[i, 0]),
-                bounds[obj.family],
+                bound.max_rel,
+                equals=bound.equals,
             )
             for i in range(len(radii))
         ]
@@ -128,7 +175,7 @@ def planar_contact_bends(points, normals, shape_points: Mapping, targets) -> lis
     ``normals`` at t = 0); ``shape_points`` each family's sample points at t = 0. The
     profile's curvature is taken at its point nearest each sample (Newton on the spline
     from the nearest vertex)."""
-    bounded = [t for t in targets if t.max_rel is not None]
+    bounded = [t for t in targets if t.max_rel is not None or t.curvature_equals is not None]
     if not bounded:
         return []
     curve = ProfileCurve(points, normals)
@@ -149,8 +196,9 @@ def planar_contact_bends(points, normals, shape_points: Mapping, targets) -> lis
                     float(o.shape.radius),
                     (float(samples[i, 0]), float(samples[i, 1])),
                     float(hollow[i]),
-                    float(target.max_rel),
+                    None if target.max_rel is None else float(target.max_rel),
                     "disk",
+                    target.curvature_equals,
                 )
                 for i, o in enumerate(mine)
             ]
@@ -179,23 +227,35 @@ def contact_curvature_failures(bends: list, units: str) -> list[Diagnostic]:
         if not failed:
             continue
         b = failed[0]
-        out.append(
-            failure(
-                "grasp" if b.kind == "sphere" else "target",
-                family,
+        where = f"r = {b.radius:.4g} {units} at {b.where(units)}"
+        if b.max_rel is not None and b.rel > b.max_rel:
+            message = (
                 f"{len(failed)} of {len(mine)} sampled {b.kind}s meet a finger hollower than "
-                f"max_rel {b.max_rel:g} of their curvature; first: r = {b.radius:.4g} {units} "
-                f"at {b.where(units)}, the finger's hollow curvature {b.hollow:.4g} /{units} "
-                f"is {b.rel:.3g} of the {b.kind}'s, over the bound by {b.rel - b.max_rel:.3g}",
+                f"max_rel {b.max_rel:g} of their curvature; first: {where}, the finger's hollow "
+                f"curvature {b.hollow:.4g} /{units} is {b.rel:.3g} of the {b.kind}'s, over the "
+                f"bound by {b.rel - b.max_rel:.3g}"
             )
-        )
+        else:
+            message = (
+                f"{len(failed)} of {len(mine)} sampled {b.kind}s meet a finger whose hollow "
+                f"curvature is not the {b.equals:g} /{units} asked (within "
+                f"{CURVATURE_EQUALS_REL:g} of the {b.kind}'s curvature); first: {where}, "
+                f"{b.hollow:.4g} /{units}, off by {b.miss:.3g} of the {b.kind}'s"
+            )
+        out.append(failure("grasp" if b.kind == "sphere" else "target", family, message))
     return out
 
 
 def contact_curvature_shortfall(bends: list) -> float:
     """The mean over the bounded spheres of each one's shortfall (0 passing; else the
     decades its ratio exceeds the bound by, :mod:`shapecli.checks.shortfall`)."""
-    return mean_shortfall(excess_shortfall(b.rel, b.max_rel) for b in bends)
+    return mean_shortfall(
+        max(
+            0.0 if b.max_rel is None else excess_shortfall(b.rel, b.max_rel),
+            excess_shortfall(b.miss, CURVATURE_EQUALS_REL) if b.equals is not None else 0.0,
+        )
+        for b in bends
+    )
 
 
 def contact_curvature_section(bends: list) -> list[dict]:
@@ -208,6 +268,7 @@ def contact_curvature_section(bends: list) -> list[dict]:
             {
                 "family": family,
                 "max_rel": mine[0].max_rel,
+                **({} if mine[0].equals is None else {"equals": mine[0].equals}),
                 "checked": len(mine),
                 "failed": sum(not b.ok for b in mine),
                 "largest_rel": max(b.rel for b in mine),

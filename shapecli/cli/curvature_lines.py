@@ -61,12 +61,22 @@ def contact_curvature_lines(bends: list, u: str) -> list[str]:
     lines = []
     for family in dict.fromkeys(b.family for b in bends):
         mine = [b for b in bends if b.family == family]
-        worst = max(mine, key=lambda b: b.rel)
         failed = sum(not b.ok for b in mine)
-        lines.append(
-            f"    {family}: the finger's hollow curvature at the planned contacts up to "
-            f"{worst.rel:.3g} of the {worst.kind}'s (r = {worst.radius:.4g} {u}, at "
-            f"{worst.where(u)}; bound {worst.max_rel:g}): "
-            + (f"{failed} of {len(mine)} over it" if failed else f"{len(mine)} within it")
-        )
+        tally = f"{failed} of {len(mine)} over it" if failed else f"{len(mine)} within it"
+        if mine[0].max_rel is not None:
+            worst = max(mine, key=lambda b: b.rel)
+            lines.append(
+                f"    {family}: the finger's hollow curvature at the planned contacts up to "
+                f"{worst.rel:.3g} of the {worst.kind}'s (r = {worst.radius:.4g} {u}, at "
+                f"{worst.where(u)}; bound {worst.max_rel:g}): " + tally
+            )
+        if mine[0].equals is not None:
+            worst = max(mine, key=lambda b: b.miss)
+            lines.append(
+                f"    {family}: the finger's hollow curvature at the planned contacts "
+                f"{min(b.hollow for b in mine):.4g}..{max(b.hollow for b in mine):.4g} /{u} "
+                f"(asked {worst.equals:g} /{u}; off by up to {worst.miss:.3g} of the "
+                f"{worst.kind}'s at r = {worst.radius:.4g} {u}): "
+                + tally.replace("over it", "off it")
+            )
     return lines

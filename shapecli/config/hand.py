@@ -165,8 +165,9 @@ class SphereGraspModel(ContactCone):
     )
     curvature: ContactCurvatureModel | None = Field(
         None,
-        description="circular grasps: bound the finger's curvature at each sampled "
-        "sphere's planned contact, relative to the sphere's (omitted: no bound)",
+        description="circular grasps: the finger's curvature at each sampled sphere's "
+        "planned contact: {max_rel: K} a bound relative to the sphere's, {equals: K} or a "
+        "number exactly (omitted: free)",
     )
 
     @field_validator("curvature")

@@ -70,8 +70,9 @@ class _Disks(_Start, ContactCone):
 
     curvature: ContactCurvatureModel | None = Field(
         None,
-        description="bound the finger's curvature at each sampled disk's planned contact, "
-        "relative to the disk's (omitted: no bound)",
+        description="the finger's curvature at each sampled disk's planned contact: "
+        "{max_rel: K} a bound relative to the disk's, {equals: K} or a number exactly "
+        "(omitted: free)",
     )
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 from pydantic_core import PydanticCustomError
 
 from shapecli import tolerances as tol
@@ -59,19 +59,55 @@ PositiveLength = Annotated[float, Field(gt=0, le=MAX_COORDINATE)]
 
 
 class ContactCurvatureModel(Strict):
-    """A bound on the finger's curvature at each planned contact relative to the object's
-    (thesis §9.2: a curvature constraint beside the tangent one), so that an object meant
-    to be touched at a point is not cradled: at every sampled sphere's (disk's) planned
-    contact the working surface (profile) is hollow, in its most hollow direction, at most
-    ``max_rel`` times the object's curvature, 1 / r."""
+    """The finger's curvature at each planned contact, bounded or exact (thesis §9.2).
 
-    max_rel: float = Field(
+    A curvature constraint beside the tangent one: at every sampled sphere's (disk's)
+    planned contact the working surface (profile) is hollow, in its most hollow direction,
+    at most ``max_rel`` times the object's curvature 1 / r (so that an object meant to be
+    touched at a point is not cradled), and/or exactly ``equals`` (1 / length, within 5 % of
+    the object's curvature: a flat pad 0). ``curvature: K`` alone is ``{equals: K}``."""
+
+    max_rel: float | None = Field(
+        None,
         ge=0.0,
         le=1000.0,
         description="the finger's hollow curvature at each planned contact over the "
         "object's, at most: below 1 the object is touched at a point (1: the finger may "
         "osculate it; 0: no hollow at the contacts)",
     )
+    equals: float | None = Field(
+        None,
+        ge=-1.0e6,
+        le=1.0e6,
+        description="the finger's hollow curvature at each planned contact, exactly (1 / the "
+        "task's length unit; 0: flat, negative: convex towards the object), within 5 % of "
+        "the object's curvature",
+    )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _number_is_equals(cls, value):
+        plain = isinstance(value, int | float) and not isinstance(value, bool)
+        if plain:
+            return {"equals": value}
+        if not isinstance(value, dict | ContactCurvatureModel):
+            raise PydanticCustomError(
+                "curvature_form",
+                "expected a number (the finger's exact hollow curvature, 1 / length) or "
+                "{max_rel: K} and/or {equals: K}; got {got!r}",
+                {"got": value},
+            )
+        return value
+
+    @model_validator(mode="after")
+    def _one_given(self):
+        if self.max_rel is None and self.equals is None:
+            raise PydanticCustomError(
+                "curvature_empty",
+                "a curvature constraint needs max_rel (a bound relative to the object's) or "
+                "equals (an exact curvature, 1 / length); expected one of them",
+            )
+        return self
 
 
 class ContactCone(Strict):

@@ -283,7 +283,7 @@ class PlanarDesign:
                     "families": [f.name for f in t.families],
                     "objects": [o.to_dict() for o in t.objects],
                     **({} if t.cone is None else {"contact_cone": t.cone}),
-                    **({} if t.max_rel is None else {"curvature": {"max_rel": t.max_rel}}),
+                    **_curvature_key(t),
                 }
                 for t in self.targets
             ],
@@ -471,3 +471,10 @@ def local_diagnostics(families: list[FamilyRecord], tolerances: dict, units: str
             message = f"max {what} error {worst:.3g} {unit} exceeds {limit:.3g} {unit}"
             out.append(failure("checks", "", message))
     return out
+
+
+def _curvature_key(target) -> dict:
+    """A target's curvature constraint as design.json keeps it (none: no key)."""
+    bound = {"max_rel": target.max_rel, "equals": target.curvature_equals}
+    bound = {k: v for k, v in bound.items() if v is not None}
+    return {"curvature": bound} if bound else {}

@@ -317,6 +317,7 @@ class TargetRecord:
     objects: tuple[ObjectInstance, ...]
     cone: dict | None = None  # a contact given as a cone (its half-angle, the offset)
     max_rel: float | None = None  # a disk target's curvature bound (checks.contact_curvature)
+    curvature_equals: float | None = None  # ... or its exact hollow curvature (1 / length)
 
     @classmethod
     def from_dict(cls, data: Mapping, planar: bool) -> TargetRecord:
@@ -330,5 +331,12 @@ class TargetRecord:
             tuple(str(f) for f in data.get("families") or []),
             tuple(ObjectInstance.from_dict(name, o) for o in objects) if planar else (),
             cone=dict(cone) if isinstance(cone, Mapping) else None,
-            max_rel=None if bound is None else float(bound["max_rel"]),
+            max_rel=_number(bound, "max_rel"),
+            curvature_equals=_number(bound, "equals"),
         )
+
+
+def _number(mapping, key: str) -> float | None:
+    """``mapping[key]`` as a float (None: no mapping, no key or null)."""
+    value = None if mapping is None else mapping.get(key)
+    return None if value is None else float(value)

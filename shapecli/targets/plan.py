@@ -84,8 +84,9 @@ class TargetPlan:
     # a contact given as a cone: its half-angle and the normal's offset in it (deg)
     cone: dict | None = None
     # a disk target's bound on the finger's curvature at its planned contacts over the
-    # disk's (checks.contact_curvature); None: no bound
+    # disk's (checks.contact_curvature); None: no bound; or its exact hollow curvature
     max_rel: float | None = None
+    curvature_equals: float | None = None
 
     def family_object(self, family: str, sample: int) -> ObjectInstance | None:
         """The sampled object of ``family``'s ``sample`` (finger 0), for messages."""
@@ -169,5 +170,14 @@ def line_target_plan(
         model.name, model.name, values, model.samples, shape_at, contact_on, context
     )
     bound = getattr(model, "curvature", None)
-    max_rel = None if bound is None else float(bound.max_rel)
-    return TargetPlan(model.name, model.type, index, [family], objects, max_rel=max_rel)
+    max_rel = None if bound is None or bound.max_rel is None else float(bound.max_rel)
+    equals = None if bound is None or bound.equals is None else float(bound.equals)
+    return TargetPlan(
+        model.name,
+        model.type,
+        index,
+        [family],
+        objects,
+        max_rel=max_rel,
+        curvature_equals=equals,
+    )

@@ -110,7 +110,8 @@ def test_the_same_seed_gives_the_same_candidates_on_one_two_jobs_or_a_cluster():
 
 def test_candidates_are_ranked_made_and_failing_below_passing():
     """Objective: a candidate the solver refuses 3, one whose objects fail 1 + their share,
-    a passing one minus its margin and SEARCH_EPSILON_WEIGHT x its least epsilon."""
+    a passing one minus its margin, SEARCH_EPSILON_WEIGHT x its least epsilon and
+    SEARCH_PUSH_WEIGHT x the share of the pushes it holds (all: the disks are held)."""
     text = SEARCHED_GRIPPER.replace("PALM", "0").replace(
         "{search: [25, 60]}", "{search: [-100, 100]}"
     )
@@ -120,8 +121,9 @@ def test_candidates_are_ranked_made_and_failing_below_passing():
     good = screen(space, [40.0, 20.0])
     assert refused.objective == 3.0 and "leaves the travel" in refused.failures[0]
     assert 1 < crossing.objective < 2 and "cross each other" in crossing.failures[0]
-    bonus = tol.SEARCH_EPSILON_WEIGHT * good.epsilon
+    bonus = tol.SEARCH_EPSILON_WEIGHT * good.epsilon + tol.SEARCH_PUSH_WEIGHT * good.pushes
     assert good.passed and good.objective == pytest.approx(-(good.margin + bonus))
+    assert good.pushes == 1.0
     assert good.margin > 0 and good.epsilon > 0
     assert not refused.passed and math.isinf(refused.margin)
 

@@ -53,15 +53,18 @@ def test_a_candidate_that_touches_but_does_not_hold_fails_and_one_that_holds_pas
 
 def test_the_opt_out_judges_by_first_contact_alone():
     """``search: {hold: false}``: the candidate that does not hold passes, scored minus its
-    margin (capped), with no epsilon; the margin is the one the holding search sees."""
+    margin (capped), with no epsilon nor pushes; the margin is the one the holding search
+    sees, which adds its epsilon's and its pushes' shares."""
     edge = math.degrees(math.atan(0.5))
     values = [40.0, edge + 0.5, 20.0]
     off = screen(gripper(hold=False), values)
     on = screen(gripper(friction=0.7), values)  # held: the same contacts and margin
     assert off.passed and off.objective == -min(off.margin, MARGIN_CAP)
     assert math.isnan(off.epsilon) and "epsilon" not in off.to_dict()
-    assert on.passed and on.margin == off.margin
-    assert on.objective == pytest.approx(-(on.margin + tol.SEARCH_EPSILON_WEIGHT * on.epsilon))
+    assert math.isnan(off.pushes) and "pushes" not in off.to_dict()
+    assert on.passed and on.margin == off.margin and 0.0 < on.pushes <= 1.0
+    bonus = tol.SEARCH_EPSILON_WEIGHT * on.epsilon + tol.SEARCH_PUSH_WEIGHT * on.pushes
+    assert on.objective == pytest.approx(-(on.margin + bonus))
 
 
 def test_a_range_where_nothing_holds_fails_the_search_unless_it_opts_out():
@@ -196,10 +199,11 @@ hand:
 
 
 @pytest.mark.slow
-def test_the_screen_asks_gravity_alone_and_the_epsilons_only_of_a_hand_that_holds():
-    """The screen's holding analysis: the six gravity loads (the same margins as the full
-    analysis's), and the epsilons where every object is held (three fingers: the full
-    analysis's) or none (one finger holds nothing: NaN)."""
+def test_the_screen_asks_the_loads_and_the_epsilons_only_of_a_hand_that_holds():
+    """The screen's holding analysis: the six gravity loads and the four pushes (the full
+    analysis's loads and margins: the pushes share the weight's LPs), and the epsilons
+    where every object is held (three fingers: the full analysis's) or none (one finger
+    holds nothing: NaN)."""
     from shapecli.design.derive import solved_derived
     from shapecli.design.hand import hand_design, hand_holds_of
     from shapecli.targets.hand_objects import screen_objects
@@ -212,7 +216,6 @@ def test_the_screen_asks_gravity_alone_and_the_epsilons_only_of_a_hand_that_hold
         quick = hand_holds_of(task, design, objects, screen=True)
         assert all(h.held_gravity for h in full) is held and len(full) == 10
         for f, q in zip(full, quick, strict=True):
-            gravity = [h for h in f.loads if h.load.startswith("gravity")]
-            assert [h.load for h in q.loads] == [h.load for h in gravity]
-            assert [h.margin for h in q.loads] == pytest.approx([h.margin for h in gravity])
+            assert [h.load for h in q.loads] == [h.load for h in f.loads]
+            assert [h.margin for h in q.loads] == [h.margin for h in f.loads]
             assert q.epsilon == f.epsilon if held else math.isnan(q.epsilon)

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from shapecli.checks.contact_curvature import (
+    CurvatureBound,
     contact_bends,
     contact_curvature_bounds,
     contact_curvature_failures,
@@ -84,5 +85,30 @@ def test_the_bounds_are_read_from_the_hand_section_by_strip_name():
             {"type": "pinch", "name": "p"},  # no bound (older files: no key)
         ]
     }
-    assert contact_curvature_bounds(hand) == {"env": 0.8, "circular_fingertip-1": 1.0}
+    assert contact_curvature_bounds(hand) == {
+        "env": CurvatureBound(0.8),
+        "circular_fingertip-1": CurvatureBound(1.0),
+    }
     assert contact_curvature_bounds({}) == {}
+
+
+def test_an_exact_curvature_is_met_within_five_percent_of_the_spheres():
+    """A trough of hollow curvature 1 / R (R = 2) asked for exactly 0.5 / in passes at every
+    sphere; asked for 0.46 / in it misses each by 0.04 r (r = 0.5, 1, 1.5: 0.02, 0.04,
+    0.06 of its curvature): the largest fails, located, graded by the shortfall."""
+    objects = [_spheres(RADII, SAMPLED)]
+    exact = contact_bends(
+        _Graph(_trough), {"env": POINTS}, objects, {"env": CurvatureBound(None, 0.5)}
+    )
+    assert all(b.ok for b in exact) and contact_curvature_shortfall(exact) == 0.0
+    assert np.allclose([b.miss for b in exact], 0.0, atol=1e-12)
+    near = contact_bends(
+        _Graph(_trough), {"env": POINTS}, objects, {"env": CurvatureBound(None, 0.46)}
+    )
+    assert np.allclose([b.miss for b in near], [0.02, 0.04, 0.06], rtol=1e-9)
+    assert [b.ok for b in near] == [True, True, False]
+    (fail,) = contact_curvature_failures(near, "in")
+    assert fail.message.startswith("1 of 3 sampled spheres meet a finger whose hollow curvature")
+    assert "not the 0.46 /in asked" in fail.message and "r = 1.5 in" in fail.message
+    assert contact_curvature_shortfall(near) > 0.0
+    assert contact_curvature_section(near)[0]["equals"] == 0.46

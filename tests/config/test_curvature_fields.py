@@ -29,7 +29,8 @@ def _line_of(text: str, key: str) -> int:
     [
         ({"max_rel": -1}, "circular_enveloping", "max_rel:", "greater than or equal to 0"),
         ({"max_rel": 0.5, "min_rel": 1}, "circular_enveloping", "min_rel:", "unknown key"),
-        ({}, "circular_enveloping", "curvature:", "curvature.max_rel: missing required key"),
+        ({}, "circular_enveloping", "curvature:", "needs max_rel (a bound relative to the"),
+        ("flat", "circular_enveloping", "curvature:", "expected a number (the finger's exact"),
         (
             {"max_rel": 0.5},
             "prismatic_fingertip",
@@ -73,3 +74,13 @@ def test_a_disk_target_takes_a_bound_located_when_bad():
     with pytest.raises(TaskError) as e:
         parse_task(text, "j.yaml")
     assert f"j.yaml:{_line_of(text, 'max_rel:')}: targets[0].curvature.max_rel" in str(e.value)
+
+
+def test_a_bare_number_is_an_exact_curvature():
+    """``curvature: K`` is ``{equals: K}``; both keys together are both constraints."""
+    model, _ = parse_task(_hand(0, "circular_enveloping"), "h.yaml")
+    bound = model.hand.grasps[0].curvature
+    assert bound.equals == 0.0 and bound.max_rel is None
+    model, _ = parse_task(_hand({"equals": -2.5, "max_rel": 0.9}), "h.yaml")
+    bound = model.hand.grasps[0].curvature
+    assert (bound.equals, bound.max_rel) == (-2.5, 0.9)

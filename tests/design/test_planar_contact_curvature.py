@@ -83,3 +83,34 @@ def test_a_candidate_over_its_bound_fails_the_screen():
         if not passes:
             assert 1.0 < e.objective < 2.0
             assert e.failures[0].startswith("target 'disks': 40 of 40 sampled disks")
+
+
+def test_straight_jaws_meet_an_exact_flat_curvature_and_not_another(tmp_path, runner):
+    """``curvature: 0`` (flat at every contact) on straight jaws passes; ``curvature: 0.02``
+    (a hollow of radius 50 mm) misses every disk by 0.2-0.5 of its curvature (r 10..25 mm,
+    beyond the 5 % allowed), fails the design with where and by how much, and `shapecli
+    check` re-measures the same from the file."""
+    flat = yaml.safe_load(JAWS.replace("{search: [10, 40]}", "15"))
+    flat["targets"][0]["curvature"] = 0
+    design = synthesize_design(make_task(flat))
+    assert design.passed and {b.equals for b in design.contact_bends} == {0.0}
+    hollow = yaml.safe_load(JAWS.replace("{search: [10, 40]}", "15"))
+    hollow["targets"][0]["curvature"] = 0.02
+    design = synthesize_design(make_task(hollow))
+    misses = [b.miss for b in design.contact_bends]
+    assert misses == pytest.approx([0.02 * b.radius for b in design.contact_bends], abs=1e-6)
+    assert not design.passed and not any(b.ok for b in design.contact_bends)
+    (fail,) = [d for d in design.diagnostics if d.level == "failure"]
+    assert "6 of 6 sampled disks meet a finger whose hollow curvature is not the 0.02" in (
+        fail.message
+    )
+    row = design.to_dict()["checks"]["contact_curvature"][0]
+    assert row["equals"] == 0.02 and row["failed"] == 6 and row["max_rel"] is None
+    path = tmp_path / "task.yaml"
+    path.write_text(yaml.safe_dump(hollow, sort_keys=False))
+    out = tmp_path / "out"
+    runner.invoke(app, ["synth", str(path), "-o", str(out), "--no-export"])
+    check = runner.invoke(app, ["check", str(out / "design.json"), "--json"])
+    assert check.exit_code == 1
+    recorded = json.loads((out / "design.json").read_text())["checks"]["contact_curvature"]
+    assert json.loads(check.stdout)["contact_curvature"] == recorded
