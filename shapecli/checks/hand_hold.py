@@ -233,19 +233,10 @@ def _object_hold(setting, grasp, rows, by_family, i, conditions):
 
 
 def _epsilon(contacts: Contacts, first: int) -> tuple[float, int]:
-    """The grasp's epsilon on the contacts of its loads' LP (cones of HOLD_EPSILON_EDGES),
-    qhull's options tried from the ``first``-th (:func:`epsilon_from`), and the one used."""
-    eps, used = epsilon_from(
-        Contacts(
-            contacts.points,
-            contacts.normals,
-            contacts.friction,
-            centre=contacts.centre,
-            length=contacts.length,
-            edges=tol.HOLD_EPSILON_EDGES,
-        ),
-        first,
-    )
+    """The grasp's epsilon on the contacts of its loads' LP, their cones cut to
+    HOLD_EPSILON_EDGES (every third edge), qhull's options tried from the ``first``-th
+    (:func:`epsilon_from`), and the one used."""
+    eps, used = epsilon_from(contacts, first, edges=tol.HOLD_EPSILON_EDGES)
     return float(eps), used
 
 

@@ -12,22 +12,23 @@ from shapecli.checks.hold_contacts import Contacts, contact_wrenches
 __all__ = ["epsilon", "epsilon_from"]
 
 
-def epsilon(contacts: Contacts) -> float:
+def epsilon(contacts: Contacts, edges: int | None = None) -> float:
     """The grasp's Ferrari-Canny quality epsilon, L1 version (Ferrari & Canny 1992; thesis
     §9.2's force question): the radius of the largest ball about the origin inside the
     convex hull of the cone edges' unit-normal-force wrenches (:func:`contact_wrenches`,
     torque over ``Contacts.length``); 0 when the origin is not strictly inside (not
     force-closed), including hulls of lower dimension (qhull refuses them). The force
-    bounds play no part: the L1 space is that of unit total normal force."""
-    return epsilon_from(contacts)[0]
+    bounds play no part: the L1 space is that of unit total normal force. ``edges``: the
+    cones of that many edges (:func:`contact_wrenches`)."""
+    return epsilon_from(contacts, edges=edges)[0]
 
 
-def epsilon_from(contacts: Contacts, first: int = 0) -> tuple[float, int]:
+def epsilon_from(contacts: Contacts, first: int = 0, edges: int | None = None) -> tuple[float, int]:
     """:func:`epsilon`, trying qhull's options (``_EPSILON_QHULL``) from the ``first``-th
     on, and the index of the one that made the hull (the last when none did): a family of
     like grasps (one grasp's sampled objects) starts where its previous one succeeded, so
     a family whose hulls all need joggling does not first fail unjoggled each time."""
-    points = contact_wrenches(contacts)
+    points = contact_wrenches(contacts, edges)
     if len(points) <= contacts.dim:
         return 0.0, first
     for k in range(first, len(_EPSILON_QHULL)):
