@@ -24,6 +24,19 @@ def _bounded(data: dict, max_rel: float) -> dict:
     return data
 
 
+def _check_fails_the_same(runner, tmp_path, data: dict) -> None:
+    """The task synthesised from its file alone fails, and `shapecli check` of its
+    design.json re-measures the same contact curvature rows."""
+    path = tmp_path / "task.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    out = tmp_path / "out"
+    runner.invoke(app, ["synth", str(path), "-o", str(out), "--no-export"])
+    check = runner.invoke(app, ["check", str(out / "design.json"), "--json"])
+    assert check.exit_code == 1
+    recorded = json.loads((out / "design.json").read_text())["checks"]["contact_curvature"]
+    assert json.loads(check.stdout)["contact_curvature"] == recorded
+
+
 def test_straight_jaws_are_not_hollow_at_their_contacts():
     task = yaml.safe_load(JAWS.replace("{search: [10, 40]}", "25"))
     design = synthesize_design(make_task(_bounded(task, 0.0)))
@@ -60,14 +73,7 @@ def test_a_hollow_finger_fails_a_bound_below_its_contacts(tmp_path, runner):
     row = design.to_dict()["checks"]["contact_curvature"][0]
     assert row["failed"] == len(over) and row["max_rel"] == 0.65
     # the file alone: the bound is in its targets, `shapecli check` measures the same
-    path = tmp_path / "task.yaml"
-    path.write_text(yaml.safe_dump(data, sort_keys=False))
-    out = tmp_path / "out"
-    runner.invoke(app, ["synth", str(path), "-o", str(out), "--no-export"])
-    check = runner.invoke(app, ["check", str(out / "design.json"), "--json"])
-    assert check.exit_code == 1
-    recorded = json.loads((out / "design.json").read_text())["checks"]["contact_curvature"]
-    assert json.loads(check.stdout)["contact_curvature"] == recorded
+    _check_fails_the_same(runner, tmp_path, data)
 
 
 def test_a_candidate_over_its_bound_fails_the_screen():
@@ -106,11 +112,4 @@ def test_straight_jaws_meet_an_exact_flat_curvature_and_not_another(tmp_path, ru
     )
     row = design.to_dict()["checks"]["contact_curvature"][0]
     assert row["equals"] == 0.02 and row["failed"] == 6 and row["max_rel"] is None
-    path = tmp_path / "task.yaml"
-    path.write_text(yaml.safe_dump(hollow, sort_keys=False))
-    out = tmp_path / "out"
-    runner.invoke(app, ["synth", str(path), "-o", str(out), "--no-export"])
-    check = runner.invoke(app, ["check", str(out / "design.json"), "--json"])
-    assert check.exit_code == 1
-    recorded = json.loads((out / "design.json").read_text())["checks"]["contact_curvature"]
-    assert json.loads(check.stdout)["contact_curvature"] == recorded
+    _check_fails_the_same(runner, tmp_path, hollow)
