@@ -9,6 +9,7 @@ import pytest
 from shapecli import tolerances as tol
 from shapecli.checks.hold import (
     Contacts,
+    contact_wrenches,
     epsilon,
     force_scale_needed,
     friction_needed,
@@ -223,3 +224,19 @@ def test_loads_along_one_direction_share_one_lp_and_scale_by_their_size():
         assert a.load == b.load and a.held == b.held
         assert a.margin == pytest.approx(b.margin, rel=1e-9)
     assert together[1].margin == pytest.approx(together[0].margin / 3.0, rel=1e-12)
+
+
+def test_a_coarser_cone_is_every_kth_edge_of_the_contacts_own():
+    """The epsilon's 8-edge pyramid taken from 24-edge contacts is the 8-edge contacts' own
+    (the same wrenches to round-off, the same epsilon); an edge count that does not divide
+    the contacts' is refused."""
+    a, e = np.radians([0.0, 120.0, 240.0]), np.radians(-10.0)  # a fingertip grasp
+    points = np.stack([np.cos(a) * np.cos(e), np.sin(a) * np.cos(e), np.full(3, np.sin(e))], 1)
+    normals = -points
+    fine = Contacts(points, normals, 0.5, edges=24)
+    coarse = Contacts(points, normals, 0.5, edges=8)
+    assert np.allclose(contact_wrenches(fine, 8), contact_wrenches(coarse), atol=1e-15)
+    assert epsilon(fine, 8) == pytest.approx(epsilon(coarse), abs=1e-14)
+    assert epsilon(coarse) > 0
+    with pytest.raises(ValueError, match="not every k-th"):
+        contact_wrenches(fine, 7)
