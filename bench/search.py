@@ -56,10 +56,10 @@ def _scaled(node, factor: float, key: str = ""):
 
 
 def hand_specifications() -> dict[str, dict]:
-    """The MLab specification, and changed as a new user would, as
-    task data: palm radius 1.75, 2.25 and 2.5 in (the joint moved with it), every object range
-    x0.8 and x1.2, the task in mm, the three sphere and cylinder grasps alone, the pinch
-    alone, the fingertip spheres held at 2.9 in."""
+    """The MLab specification, and changed as a new user would, as task data: palm radius
+    1.75, 2.25 and 2.5 in (the joint moved with it), every object range x0.8 and x1.2, the
+    palm 2.2 in with every range x1.1, the task in mm, the three sphere and cylinder grasps
+    alone, the pinch alone, the fingertip spheres held at 2.9 in."""
     import yaml
 
     base = yaml.safe_load(HAND_SPEC.read_text())
@@ -116,6 +116,7 @@ def hand_specifications() -> dict[str, dict]:
     variant("palm_2.5", palm(2.5))
     variant("ranges_x0.8", ranges(0.8))
     variant("ranges_x1.2", ranges(1.2))
+    variant("palm_2.2_x1.1", lambda d: (palm(2.2)(d), ranges(1.1)(d)))
     variant("mm", mm)
     variant(
         "spheres_cylinders",
