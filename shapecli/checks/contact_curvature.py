@@ -57,9 +57,13 @@ class CurvatureBound:
 
     @classmethod
     def of(cls, value) -> CurvatureBound:
-        """From design.json's form (a mapping), a model's or a bare ``max_rel`` number."""
+        """From design.json's form (a mapping) or a model's; a bare number is a ``max_rel``
+        (the checks' callers' shorthand: a task file's bare number, an exact curvature, is
+        the config model's ``equals`` before it gets here)."""
         if isinstance(value, CurvatureBound):
             return value
+        if isinstance(value, bool):
+            raise TypeError("a curvature bound is a number or a mapping, not a bool")
         if isinstance(value, int | float):
             return cls(float(value))
         get = value.get if isinstance(value, Mapping) else lambda k: getattr(value, k, None)
@@ -218,8 +222,9 @@ def _nearest(curve: ProfileCurve, q: np.ndarray) -> np.ndarray:
 
 
 def contact_curvature_failures(bends: list, units: str) -> list[Diagnostic]:
-    """One failure per grasp whose surface is hollower than its bound at some sampled
-    sphere's planned contact: how many, and the first, located on the surface."""
+    """One failure per grasp (target) whose finger is hollower than its bound, or not the
+    exact curvature asked, at some sampled object's planned contact: how many, and the
+    first, located on the finger."""
     out = []
     for family in dict.fromkeys(b.family for b in bends):
         mine = [b for b in bends if b.family == family]
@@ -228,7 +233,7 @@ def contact_curvature_failures(bends: list, units: str) -> list[Diagnostic]:
             continue
         b = failed[0]
         where = f"r = {b.radius:.4g} {units} at {b.where(units)}"
-        if b.max_rel is not None and b.rel > b.max_rel:
+        if b.equals is None or (b.max_rel is not None and not b.rel <= b.max_rel):
             message = (
                 f"{len(failed)} of {len(mine)} sampled {b.kind}s meet a finger hollower than "
                 f"max_rel {b.max_rel:g} of their curvature; first: {where}, the finger's hollow "
@@ -247,8 +252,9 @@ def contact_curvature_failures(bends: list, units: str) -> list[Diagnostic]:
 
 
 def contact_curvature_shortfall(bends: list) -> float:
-    """The mean over the bounded spheres of each one's shortfall (0 passing; else the
-    decades its ratio exceeds the bound by, :mod:`shapecli.checks.shortfall`)."""
+    """The mean over the constrained objects of each one's shortfall (0 passing; else the
+    decades its ratio exceeds the bound by, or its miss of the exact curvature exceeds
+    ``CURVATURE_EQUALS_REL`` by, the larger; :mod:`shapecli.checks.shortfall`)."""
     return mean_shortfall(
         max(
             0.0 if b.max_rel is None else excess_shortfall(b.rel, b.max_rel),

@@ -4,6 +4,8 @@ their planned contacts."""
 
 from __future__ import annotations
 
+from shapecli.checks.contact_curvature import CURVATURE_EQUALS_REL
+
 __all__ = ["contact_curvature_lines", "curvature_line", "planar_curvature_lines"]
 
 
@@ -61,22 +63,23 @@ def contact_curvature_lines(bends: list, u: str) -> list[str]:
     lines = []
     for family in dict.fromkeys(b.family for b in bends):
         mine = [b for b in bends if b.family == family]
-        failed = sum(not b.ok for b in mine)
-        tally = f"{failed} of {len(mine)} over it" if failed else f"{len(mine)} within it"
         if mine[0].max_rel is not None:
             worst = max(mine, key=lambda b: b.rel)
+            over = sum(not b.rel <= b.max_rel for b in mine)
             lines.append(
                 f"    {family}: the finger's hollow curvature at the planned contacts up to "
                 f"{worst.rel:.3g} of the {worst.kind}'s (r = {worst.radius:.4g} {u}, at "
-                f"{worst.where(u)}; bound {worst.max_rel:g}): " + tally
+                f"{worst.where(u)}; bound {worst.max_rel:g}): "
+                + (f"{over} of {len(mine)} over it" if over else f"{len(mine)} within it")
             )
         if mine[0].equals is not None:
             worst = max(mine, key=lambda b: b.miss)
+            off = sum(not b.miss <= CURVATURE_EQUALS_REL for b in mine)
             lines.append(
                 f"    {family}: the finger's hollow curvature at the planned contacts "
                 f"{min(b.hollow for b in mine):.4g}..{max(b.hollow for b in mine):.4g} /{u} "
                 f"(asked {worst.equals:g} /{u}; off by up to {worst.miss:.3g} of the "
                 f"{worst.kind}'s at r = {worst.radius:.4g} {u}): "
-                + tally.replace("over it", "off it")
+                + (f"{off} of {len(mine)} off it" if off else f"{len(mine)} within it")
             )
     return lines

@@ -94,8 +94,7 @@ class ContactCurvatureModel(Strict):
             raise PydanticCustomError(
                 "curvature_form",
                 "expected a number (the finger's exact hollow curvature, 1 / length) or "
-                "{max_rel: K} and/or {equals: K}; got {got!r}",
-                {"got": value},
+                "{max_rel: K} and/or {equals: K}",
             )
         return value
 

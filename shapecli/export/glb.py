@@ -72,7 +72,8 @@ def _shaded(vertices: np.ndarray, faces: np.ndarray):
 def _filled(mesh) -> np.ndarray:
     """The mesh's vertex normals, where trimesh gives none (a vertex only on sliver faces,
     whose cross product in metres is below trimesh's zero: a few on a finger's tip edge)
-    the sum of its faces' cross products, normalised: every normal a unit vector."""
+    the sum of its faces' cross products, normalised (a unit vector wherever the faces give
+    a direction: all but exactly degenerate ones)."""
     normals = np.array(mesh.vertex_normals, dtype=float)
     empty = np.linalg.norm(normals, axis=1) < 0.5
     if not empty.any():

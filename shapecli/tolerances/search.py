@@ -64,7 +64,8 @@ SEARCH_EPSILON_WEIGHT = 0.25
 # load 3x the weight (1.5 N on 0.05 kg) that the screen does not require; where pushes
 # can be held a candidate that holds them wins over one whose contacts are a little safer
 # (every object pushed out at 0.8 of the push costs 0.2 of the check's slack). The pushes
-# share their LPs with the weight along the same axis: no cost to the screen.
+# share their LPs with the weight along the same axis: no extra LP in the screen. The
+# check margin and the pushes weigh alike; the epsilon separates candidates close in both.
 SEARCH_PUSH_WEIGHT = 1.0
 
 # The search's best candidates that pass in full are closed on in MuJoCo best first, at

@@ -112,3 +112,18 @@ def test_an_exact_curvature_is_met_within_five_percent_of_the_spheres():
     assert "not the 0.46 /in asked" in fail.message and "r = 1.5 in" in fail.message
     assert contact_curvature_shortfall(near) > 0.0
     assert contact_curvature_section(near)[0]["equals"] == 0.46
+
+
+def test_the_report_counts_each_constraint_apart():
+    """Both keys on one grasp: the bound's line counts the objects over the bound, the exact
+    curvature's those off it (a trough of 1 / R = 0.5 / in, bound 0.9, asked 0.3 / in)."""
+    from shapecli.cli.curvature_lines import contact_curvature_lines
+
+    objects = [_spheres(RADII, SAMPLED)]
+    both = CurvatureBound(0.9, 0.3)
+    bends = contact_bends(_Graph(_trough), {"env": POINTS}, objects, {"env": both})
+    bound, exact = contact_curvature_lines(bends, "in")
+    assert "bound 0.9" in bound and bound.endswith("3 within it")  # rel 0.25, 0.5, 0.75
+    assert "asked 0.3 /in" in exact and exact.endswith("3 of 3 off it")  # 0.1, 0.2, 0.3 r
+    (fail,) = contact_curvature_failures(bends, "in")
+    assert "not the 0.3 /in asked" in fail.message
