@@ -435,8 +435,10 @@ def _agreement_lines(summary: dict) -> list[str]:
             f"{p['agree']} of {p['of']} ({pct(p)})"
         )
         for d in t["differences"][:3]:
+            why = f" ({d['why']})" if d.get("why") else ""
             lines.append(
-                f"      {d['object']}, {d['test']}: analysis {d['analysis']}, MuJoCo {d['mujoco']}"
+                f"      {d['object']}, {d['test']}: analysis {d['analysis']}, MuJoCo "
+                f"{d['mujoco']}{why}"
             )
         if len(t["differences"]) > 3:
             lines.append(f"      ... {len(t['differences']) - 3} more (simulation.json)")

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["analysis_agreement", "matched_analysis"]
+__all__ = ["analysis_agreement", "matched_analysis", "why_they_differ"]
 
 # an object's centre as the analysis records it and as the simulation places it: the same
 # numbers through two routes (the hand's turned strips), within round-off of its size
@@ -53,12 +53,13 @@ def matched_analysis(rows: list[dict], holds: list[dict]) -> list[dict | None]:
         if best is None or gap > _SAME_CENTRE_REL * max(size, float(best.get("size") or 0)):
             out.append(None)
             continue
-        verdicts: dict = {"gravity": {}, "pushes": {}}
+        verdicts: dict = {"gravity": {}, "pushes": {}, "margins": {"gravity": {}, "pushes": {}}}
         for load in best.get("loads") or []:
             kind, _, direction = str(load["load"]).partition(" ")
             key = dict(_KINDS).get(kind)
             if key is not None:
                 verdicts[key][direction] = bool(load["held"])
+                verdicts["margins"][key][direction] = load.get("margin")
         verdicts["epsilon"] = best.get("epsilon")
         out.append(verdicts)
     return out
@@ -101,12 +102,14 @@ def analysis_agreement(rows: list[dict], analysis: list[dict | None]) -> list[di
                 t[key][1] += 1
                 t[key][0] += int(said == held)
                 if said != held:
+                    margin = (mine.get("margins") or {}).get(key, {}).get(direction)
                     t["differences"].append(
                         {
                             "object": row.get("object"),
                             "test": f"{'gravity' if key == 'gravity' else 'push'} {direction}",
                             "analysis": "held" if said else "not held",
                             "mujoco": "held" if held else "not held",
+                            "why": why_they_differ(test, held, margin, row.get("radius")),
                         }
                     )
     return [
@@ -117,3 +120,23 @@ def analysis_agreement(rows: list[dict], analysis: list[dict | None]) -> list[di
         }
         for t in table.values()
     ]
+
+
+def why_they_differ(test: dict, held: bool, margin, size) -> str:
+    """What a differing verdict's numbers say: where MuJoCo lets go, how far the object
+    moved against the test's limit (half its size: out of the hand beyond twice its size)
+    or that a finger let go of it; the analysis's margin either way (the largest factor
+    its load could grow by and still be balanced)."""
+    said = "" if margin is None else f"the analysis balances {float(margin):.3g} x the load"
+    if held:
+        return f"held in MuJoCo where {said}" if said else "held in MuJoCo"
+    moved, size = test.get("offset"), float(size or 0.0)
+    if moved is None or not size:
+        how = "let go in MuJoCo"
+    elif moved >= 2.0 * size:
+        how = f"pushed out of the hand in MuJoCo (moved {moved:.3g}, its size {size:.3g})"
+    elif moved >= 0.5 * size:
+        how = f"moved {moved:.3g} in MuJoCo (the limit: half of {size:.3g}) and stayed"
+    else:
+        how = f"a finger let go in MuJoCo (the object moved {moved:.3g} only)"
+    return f"{how}; {said}" if said else how

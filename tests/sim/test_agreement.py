@@ -90,3 +90,39 @@ def test_objects_of_one_family_at_one_centre_are_told_apart_by_size():
         None,
         False,
     ]
+
+
+def test_a_difference_says_what_mujoco_did_and_the_analysis_margin():
+    """Each differing verdict says why in numbers: pushed out (moved past twice its size),
+    moved past half its size and stayed, or a finger let go (moved little); held in MuJoCo
+    where the analysis balances only part of the load."""
+    holds = [
+        {
+            **_hold("disks", [0.0, 10.0], 10.0, {"+x": True}, {"+x": True, "-x": True}),
+            "loads": [
+                {"load": "gravity +x", "held": True, "margin": 3.0},
+                {"load": "push +x", "held": True, "margin": 1.02},
+                {"load": "push -x", "held": False, "margin": 0.8},
+                {"load": "push +y", "held": True, "margin": 1.5},
+            ],
+        }
+    ]
+    row = _row("disks", [0.0, 10.0], 10.0, {"+x": True}, {})
+    row["pushes"] = {
+        "+x": {"held": False, "offset": 25.0},
+        "-x": {"held": True, "offset": 1.0},
+        "+y": {"held": False, "offset": 6.0},
+    }
+    (table,) = analysis_agreement([row], matched_analysis([row], holds))
+    why = {d["test"]: d["why"] for d in table["differences"]}
+    assert why["push +x"] == (
+        "pushed out of the hand in MuJoCo (moved 25, its size 10); "
+        "the analysis balances 1.02 x the load"
+    )
+    assert why["push -x"] == "held in MuJoCo where the analysis balances 0.8 x the load"
+    assert why["push +y"].startswith("moved 6 in MuJoCo (the limit: half of 10) and stayed")
+    row["pushes"]["+y"]["offset"] = 0.5
+    (table,) = analysis_agreement([row], matched_analysis([row], holds))
+    assert [d["why"] for d in table["differences"] if d["test"] == "push +y"][0].startswith(
+        "a finger let go in MuJoCo (the object moved 0.5 only)"
+    )
