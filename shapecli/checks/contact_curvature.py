@@ -111,9 +111,18 @@ class ContactBend:
         return 0.0 if self.equals is None else abs(self.hollow - self.equals) * self.radius
 
     @property
+    def over_bound(self) -> bool:
+        """Hollower than ``max_rel`` of the object's curvature (never without a bound)."""
+        return self.max_rel is not None and not self.rel <= self.max_rel
+
+    @property
+    def off_exact(self) -> bool:
+        """Further from ``equals`` than ``CURVATURE_EQUALS_REL`` (never without one)."""
+        return self.equals is not None and not self.miss <= CURVATURE_EQUALS_REL
+
+    @property
     def ok(self) -> bool:
-        under = self.max_rel is None or self.rel <= self.max_rel
-        return under and self.miss <= CURVATURE_EQUALS_REL
+        return not (self.over_bound or self.off_exact)
 
     def to_dict(self) -> dict:
         return {
@@ -233,7 +242,7 @@ def contact_curvature_failures(bends: list, units: str) -> list[Diagnostic]:
             continue
         b = failed[0]
         where = f"r = {b.radius:.4g} {units} at {b.where(units)}"
-        if b.equals is None or (b.max_rel is not None and not b.rel <= b.max_rel):
+        if b.equals is None or b.over_bound:
             message = (
                 f"{len(failed)} of {len(mine)} sampled {b.kind}s meet a finger hollower than "
                 f"max_rel {b.max_rel:g} of their curvature; first: {where}, the finger's hollow "

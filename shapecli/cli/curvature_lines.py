@@ -4,8 +4,6 @@ their planned contacts."""
 
 from __future__ import annotations
 
-from shapecli.checks.contact_curvature import CURVATURE_EQUALS_REL
-
 __all__ = ["contact_curvature_lines", "curvature_line", "planar_curvature_lines"]
 
 
@@ -65,7 +63,7 @@ def contact_curvature_lines(bends: list, u: str) -> list[str]:
         mine = [b for b in bends if b.family == family]
         if mine[0].max_rel is not None:
             worst = max(mine, key=lambda b: b.rel)
-            over = sum(not b.rel <= b.max_rel for b in mine)
+            over = sum(b.over_bound for b in mine)
             lines.append(
                 f"    {family}: the finger's hollow curvature at the planned contacts up to "
                 f"{worst.rel:.3g} of the {worst.kind}'s (r = {worst.radius:.4g} {u}, at "
@@ -74,7 +72,7 @@ def contact_curvature_lines(bends: list, u: str) -> list[str]:
             )
         if mine[0].equals is not None:
             worst = max(mine, key=lambda b: b.miss)
-            off = sum(not b.miss <= CURVATURE_EQUALS_REL for b in mine)
+            off = sum(b.off_exact for b in mine)
             lines.append(
                 f"    {family}: the finger's hollow curvature at the planned contacts "
                 f"{min(b.hollow for b in mine):.4g}..{max(b.hollow for b in mine):.4g} /{u} "

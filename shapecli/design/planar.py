@@ -11,6 +11,7 @@ import numpy as np
 
 from shapecli import tolerances as tol
 from shapecli.checks.contact_curvature import (
+    CurvatureBound,
     contact_curvature_failures,
     contact_curvature_section,
     contact_curvature_shortfall,
@@ -475,6 +476,5 @@ def local_diagnostics(families: list[FamilyRecord], tolerances: dict, units: str
 
 def _curvature_key(target) -> dict:
     """A target's curvature constraint as design.json keeps it (none: no key)."""
-    bound = {"max_rel": target.max_rel, "equals": target.curvature_equals}
-    bound = {k: v for k, v in bound.items() if v is not None}
+    bound = CurvatureBound(target.max_rel, target.curvature_equals).to_dict()
     return {"curvature": bound} if bound else {}

@@ -16,6 +16,7 @@ from itertools import pairwise
 import numpy as np
 from numpy.typing import NDArray
 
+from shapecli.checks.contact_curvature import CurvatureBound
 from shapecli.geometry.polygon import centroid
 from shapecli.targets.hand_frame import strip_of
 from shapecli.targets.objects import ObjectInstance
@@ -324,19 +325,13 @@ class TargetRecord:
         name = str(data["name"])
         objects = data.get("objects") or []
         cone = data.get("contact_cone")
-        bound = data.get("curvature")
+        bound = CurvatureBound.of(data.get("curvature") or {})
         return cls(
             name,
             str(data.get("type") or ""),
             tuple(str(f) for f in data.get("families") or []),
             tuple(ObjectInstance.from_dict(name, o) for o in objects) if planar else (),
             cone=dict(cone) if isinstance(cone, Mapping) else None,
-            max_rel=_number(bound, "max_rel"),
-            curvature_equals=_number(bound, "equals"),
+            max_rel=bound.max_rel,
+            curvature_equals=bound.equals,
         )
-
-
-def _number(mapping, key: str) -> float | None:
-    """``mapping[key]`` as a float (None: no mapping, no key or null)."""
-    value = None if mapping is None else mapping.get(key)
-    return None if value is None else float(value)
