@@ -20,6 +20,9 @@ from bench_tables import (
     verdict,
 )
 
+# the MLab Hand's sampled objects held in every test of `shapecli simulate`, at least
+_PUSH_BAR = 0.95
+
 
 def exporters(tables: list, hand_dict: dict | None) -> bool:
     from shapecli.app.pipeline import synthesize_design
@@ -191,7 +194,9 @@ def hand_simulation_time(tables: list, table: Table) -> bool:
     grasps = Table(
         "`shapecli simulate` of the MLab Hand: what holds",
         ["grasp", "objects", "held under gravity in all six directions", "held in every test"],
-        "Friction 0.5, grip 2 N, 0.05 kg objects (the defaults).",
+        "Friction 0.5, grip 2 N, 0.05 kg objects (the defaults). Bars: every object held "
+        f"under gravity in all six directions; at least {100 * _PUSH_BAR:g} % of them in every "
+        "test (the pushes too).",
     )
     tables.append(grasps)
     for target in dict.fromkeys(r["target"] for r in rows):
@@ -202,7 +207,16 @@ def hand_simulation_time(tables: list, table: Table) -> bool:
             sum(gravity_held(r) for r in mine),
             sum(r["success"] for r in mine),
         )
-    return step_ok
+    gravity = sum(gravity_held(r) for r in rows)
+    every = sum(r["success"] for r in rows)
+    held_ok, pushed_ok = gravity == len(rows), every >= _PUSH_BAR * len(rows)
+    grasps.row(
+        "all",
+        len(rows),
+        f"{gravity} {verdict(held_ok, 'MISSED')}",
+        f"{every} ({100 * every / len(rows):.0f} %) {verdict(pushed_ok, 'MISSED')}",
+    )
+    return step_ok and held_ok and pushed_ok
 
 
 def start_up_times(tables: list) -> bool:
