@@ -230,7 +230,11 @@ class PrismaticEnvelopingModel(Strict):
     With ``finger0`` naming a circular_enveloping grasp, finger 0 puts no strip of its own:
     in finger 0's plane a cylinder lying along y on the palm's axis is the circle of the
     sphere of its radius, so that grasp's strip makes its contact (axis_x 0, the grasp's
-    elevation, radii within its range; no separate strip to conflict with it)."""
+    elevation, radii within its range; no separate strip to conflict with it). With
+    ``finger0: auto`` finger 0 puts none either: it touches where the finger the other grasps
+    shape first meets the cylinder. ``axis_x: auto`` (with ``finger0`` and fingers 1 and 2's
+    contacts auto) lays each cylinder where all three fingers first touch it at once (one
+    motor closes them: a finger that arrives first pushes the object off its plan)."""
 
     type: Literal["prismatic_enveloping"]
     name: str | None = Field(None, min_length=1)
@@ -249,7 +253,13 @@ class PrismaticEnvelopingModel(Strict):
         "fingers 1 and 2 first touch the cylinders on the finger made without these strips "
         "(offset and oblique_start_deg auto too)",
     )
-    axis_x: Coordinate = Field(0.0, description="x of the cylinders' axis")
+    axis_x: Coordinate | Annotated[list[Coordinate], Field(min_length=2)] | Literal["auto"] = Field(
+        0.0,
+        description="x of the cylinders' axis: one number, or a list from the smallest to "
+        "the largest radius (evenly spaced radii, linear between); auto: where finger 0 "
+        "and fingers 1, 2 first touch each cylinder at the same configuration, on the "
+        "finger made without this grasp's strips (finger0 and fingers 1, 2's contacts auto)",
+    )
     offset: (
         PositiveLength | Annotated[list[PositiveLength], Field(min_length=2)] | Literal["auto"]
     ) = Field(
@@ -269,7 +279,8 @@ class PrismaticEnvelopingModel(Strict):
         None,
         min_length=1,
         description="the circular_enveloping grasp whose strip finger 0 shares (omitted: "
-        "finger 0 has a strip of its own)",
+        "finger 0 has a strip of its own); auto: finger 0 has none, it touches where the "
+        "finger the other grasps shape first meets the cylinders (elevation_deg found so)",
     )
 
     @model_validator(mode="after")
@@ -282,6 +293,22 @@ class PrismaticEnvelopingModel(Strict):
                 "oblique_elevation_deg, offset and oblique_start_deg are auto together (one "
                 "first-contact run gives all three); expected all three auto or none",
             )
+        if self.axis_x == "auto" and not (self.finger0 == "auto" and all(autos)):
+            raise PydanticCustomError(
+                "auto_axis",
+                "axis_x: auto lays each cylinder where every finger first touches it at once, "
+                "found on the finger made without this grasp's strips; expected finger0, "
+                "oblique_elevation_deg, offset and oblique_start_deg auto too",
+            )
+        if self.finger0 == "auto":
+            given = [k for k in ("elevation_deg", "start_deg") if k in self.model_fields_set]
+            if given:
+                raise PydanticCustomError(
+                    "auto_finger0",
+                    "finger0: auto: finger 0 touches where the finger first meets the "
+                    "cylinders, so its {keys} is found, not given; expected none",
+                    {"keys": " and ".join(given)},
+                )
         return self
 
 

@@ -96,7 +96,7 @@ def spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
                 problems.append(
                     (where, "fingers 1 and 2 make half of this grasp; expected fingers: 3")
                 )
-            if grasp.finger0 is not None:
+            if grasp.finger0 not in (None, "auto"):
                 problems += _shared_strip_problems(model, grasp, where)
             continue
         if grasp.type == "circular_fingertip" and grasp.height is None:
@@ -310,7 +310,7 @@ def _shared_strip_problems(model: TaskModel, grasp, where: tuple) -> list[tuple[
         problems.append(
             (
                 where + ("axis_x",),
-                f"{grasp.axis_x:g}: finger 0 shares the strip of {grasp.finger0!r}, whose spheres "
+                f"{grasp.axis_x}: finger 0 shares the strip of {grasp.finger0!r}, whose spheres "
                 "are on the palm's axis; expected 0",
             )
         )

@@ -8,7 +8,9 @@ bases: where on the finger's crowned flank it lands follows from the rest of the
 Planned anywhere else the oblique strips fight the cradle. With ``oblique_elevation_deg:
 auto`` the finger is first made without those strips, fingers 1 and 2 are closed on the
 cylinders, and the elevation, offset and start of their first touches become the strips'
-plan (at the grasp's sample radii), so the task states only the cylinders' sizes.
+plan (at the grasp's sample radii), so the task states only the cylinders' sizes; with
+``axis_x: auto`` the cylinders lie where all three fingers touch them at once
+(:mod:`shapecli.design.lying`).
 
 A pinch's prisms meet the pad the other grasps shape (thesis Fig. 39): with ``start_deg:
 auto`` its start is where finger 1 first touches the smallest prism on that same finger
@@ -22,24 +24,26 @@ from dataclasses import replace
 
 import numpy as np
 
-from shapecli.checks.first_contact3d import first_touch_boxes, first_touch_spheres
+from shapecli.checks.first_contact3d import first_touch_boxes
+from shapecli.design.lying import (
+    FINGER,
+    axis_from_first_touch,
+    finger0_from_first_touch,
+    oblique_from_first_touch,
+)
 from shapecli.design.travel import solved_widened
 from shapecli.errors import InfeasibleFamily
-from shapecli.geometry.se3 import rz
 from shapecli.synth import synthesize
 from shapecli.synth.hand import synthesize_hand
-from shapecli.targets.hand_frame import FINGER_AZIMUTHS, finger_strips, strip_name, to_finger0
-from shapecli.targets.hand_grasps import pinch_length, pinch_prisms
+from shapecli.targets.hand_frame import finger_strips, strip_name
+from shapecli.targets.hand_grasps import finger0_pending, pinch_length, pinch_prisms
 from shapecli.targets.mlab_hand import hand_size, plan_hand
 
 __all__ = [
     "derived_task",
-    "oblique_from_first_touch",
     "pinch_from_first_touch",
     "solved_derived",
 ]
-
-_FINGER = 1  # fingers 1 and 2 are mirror images: finger 1's touches give both
 
 
 def derived_task(task):
@@ -68,7 +72,8 @@ def _derived(task):
     lying = [
         k
         for k, g in enumerate(grasps)
-        if g.type == "prismatic_enveloping" and g.oblique_elevation_deg == "auto"
+        if g.type == "prismatic_enveloping"
+        and ("auto" in (g.oblique_elevation_deg, g.axis_x) or finger0_pending(g))
     ]
     pinch = [k for k, g in enumerate(grasps) if g.type == "pinch" and g.start_deg == "auto"]
     auto = lying + pinch
@@ -77,7 +82,7 @@ def _derived(task):
     # one finger made without every auto grasp's strips gives them all
     surface = synthesize_hand(task).surface
     for k in lying:
-        grasps[k] = oblique_from_first_touch(task.mechanism, surface, grasps[k], k)
+        grasps[k] = _lying_from_first_touch(task.mechanism, surface, grasps[k], k, hand)
     for k in pinch:
         grasps[k] = pinch_from_first_touch(task.mechanism, surface, grasps[k], k)
     derived = hand.replace(grasps=tuple(grasps))
@@ -106,57 +111,28 @@ def pinch_from_first_touch(mechanism, surface, grasp, index: int):
     meets the crown where it slopes 30 deg), so planned at any other t they fight it."""
     side = np.array([grasp.side[0]])
     *_, centres, half, axes = pinch_prisms(
-        side, grasp.height, grasp.offset, pinch_length(grasp), _FINGER
+        side, grasp.height, grasp.offset, pinch_length(grasp), FINGER
     )
     touch = first_touch_boxes(mechanism, surface, centres, half, axes)
     if not np.isfinite(touch.t[0]):
         raise InfeasibleFamily(
-            strip_name(grasp.name or f"pinch-{index}", _FINGER),
+            strip_name(grasp.name or f"pinch-{index}", FINGER),
             0,
-            f"finger {_FINGER} never touches the prism of side {side[0]:.6g} within its travel "
+            f"finger {FINGER} never touches the prism of side {side[0]:.6g} within its travel "
             "on the finger made without the pinch's strips, so no start can be derived (auto)",
             "give start_deg (a number or {search: [min, max]})",
         )
     return grasp.replace(start_deg=math.degrees(float(touch.t[0])))
 
 
-def oblique_from_first_touch(mechanism, surface, grasp, index: int):
-    """A prismatic enveloping grasp with fingers 1 and 2's elevation, offset (lists at its
-    sample radii) and start where finger 1 first touches its cylinders on ``surface``."""
-    lo, hi = grasp.radius
-    r = np.linspace(lo, hi, grasp.samples)
-    x0 = float(grasp.axis_x)
-    centres = np.stack([np.full_like(r, x0), np.zeros_like(r), r], -1)
-    axes = np.broadcast_to([0.0, 1.0, 0.0], centres.shape)
-    c0, a0 = to_finger0(_FINGER, centres, axes)
-    touch = first_touch_spheres(mechanism, surface, c0, r, axes=a0)
-    name = strip_name(grasp.name or f"prismatic_enveloping-{index}", _FINGER)
-    missed = np.flatnonzero(~np.isfinite(touch.t))
-    if missed.size:
-        i = int(missed[0])
-        raise InfeasibleFamily(
-            name,
-            i,
-            f"finger {_FINGER} never touches the lying cylinder r = {r[i]:.6g} within its travel "
-            "on the finger made without its strips, so no contact can be derived (auto)",
-            "give oblique_elevation_deg, offset and oblique_start_deg",
-        )
-    phi = FINGER_AZIMUTHS[_FINGER]
-    p = touch.point @ rz(phi).T  # finger 1's contact in W
-    beta = np.degrees(np.arctan2(p[:, 2] - r, x0 - p[:, 0]))
-    side = -1.0  # finger 1's bevel leans to -y (targets.hand_grasps.lying_cylinders)
-    offset = side * (p[:, 1] * math.cos(-phi) + math.sin(-phi) * p[:, 0])
-    if not (offset > 0).all():
-        i = int(np.flatnonzero(offset <= 0)[0])
-        raise InfeasibleFamily(
-            name,
-            i,
-            f"finger {_FINGER} first touches the lying cylinder r = {r[i]:.6g} on the wrong side "
-            f"of its centre line (offset {offset[i]:.3g}), so no flank contact can be derived",
-            "give oblique_elevation_deg, offset and oblique_start_deg",
-        )
-    return grasp.replace(
-        oblique_elevation_deg=tuple(float(b) for b in beta),
-        offset=tuple(float(o) for o in offset),
-        oblique_start_deg=math.degrees(float(touch.t[0])),
-    )
+def _lying_from_first_touch(mechanism, surface, grasp, index: int, hand):
+    """A prismatic enveloping grasp with its ``auto`` values found on ``surface``: the
+    cylinders' axis first (where the fingers touch them together), then finger 0's
+    elevation and fingers 1 and 2's contacts there."""
+    if grasp.axis_x == "auto":
+        grasp = axis_from_first_touch(mechanism, surface, grasp, index, hand.palm_radius)
+    elif finger0_pending(grasp):
+        grasp = finger0_from_first_touch(mechanism, surface, grasp, index)
+    if grasp.oblique_elevation_deg == "auto":
+        grasp = oblique_from_first_touch(mechanism, surface, grasp, index)
+    return grasp

@@ -1,7 +1,7 @@
 # tasks/mlab_hand.yaml with the values chosen by `shapecli synth --seed 0 --budget 300` written in; `shapecli synth` of this file makes the same design without searching.
 # The MLab Hand's finger (thesis §8.2.3, Fig. 34-39) as a specification, in inches as in the
 # thesis: what the hand must grasp, not how the finger does it. The design search finds the
-# rest, grasp by grasp (`shapecli synth tasks/mlab_hand.yaml --jobs 2 --budget 300`, 3 min on
+# rest, grasp by grasp (`shapecli synth tasks/mlab_hand.yaml --jobs 2 --budget 300`, 5 min on
 # 2 cores); tasks/mlab_hand.resolved.yaml is what it found (seed 0), which `shapecli synth`
 # makes and proves without searching. Why each value is what it is: docs/mlab-hand.md.
 name: mlab-hand
@@ -22,7 +22,7 @@ hand:
     - type: circular_enveloping         # spheres resting on the palm, proximal region
       name: enveloping
       radius: [0.75, 1.5]
-      elevation_deg: 26.157494674712225
+      elevation_deg: 27.055932174712225
       samples: 40
       start_deg: 0
     - type: prismatic_fingertip         # upright cylinders on the palm's axis, square on
@@ -40,9 +40,9 @@ hand:
       # palm; the search, judging holding, raises the contact (docs/mlab-hand.md)
       elevation_deg: -15
       friction: 0.5
-      normal_offset_deg: 4.986049059322417
+      normal_offset_deg: 7.476522607173478
       samples: 40
-      start_deg: -10.765676107257605
+      start_deg: -10.453176107257605
     - type: pinch                       # prisms between fingers 1 and 2, off the centre line
       name: pinch
       side: [0.25, 1.0]
@@ -54,7 +54,8 @@ hand:
     - type: prismatic_enveloping        # cylinders lying along y, proximal flanks
       name: lying
       radius: [0.75, 1.0]
-      finger0: enveloping               # finger 0 touches them with the enveloping strip
+      axis_x: auto                      # where all three fingers first touch them at once
+      finger0: auto                     # finger 0: where the cradle first meets them
       oblique_elevation_deg: auto       # fingers 1, 2: where they first touch the cylinders
       offset: auto                      # on the finger made without these strips
       samples: 20

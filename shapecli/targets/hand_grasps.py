@@ -18,6 +18,7 @@ __all__ = [
     "along_radius",
     "enveloping_spheres",
     "fingertip_cylinders",
+    "finger0_pending",
     "fingertip_spheres",
     "lying_cylinders",
     "pinch_length",
@@ -99,13 +100,20 @@ def along_radius(grasp, value, radii: NDArray) -> NDArray[np.float64]:
     return np.interp(r, np.linspace(lo, hi, len(value)), np.asarray(value, dtype=float))
 
 
+def finger0_pending(grasp) -> bool:
+    """Whether a lying-cylinder grasp's finger 0 contact is still to be found (``finger0:
+    auto``: a task cannot give its elevation then, so a list there is the one found)."""
+    return grasp.finger0 == "auto" and not isinstance(grasp.elevation_deg, tuple)
+
+
 def lying_cylinders(radii, grasp, finger: int):
     """Prismatic enveloping (docs/conventions.md §6 item 4): cylinders on the palm, axis along y
-    through x = axis_x, touched by ``finger``. Returns, in finger 0's frame: contact points,
-    normals, axis points (n, 3) and axis directions (n, 3)."""
+    through x = axis_x (one number or a list along the radii), touched by ``finger``.
+    Returns, in finger 0's frame: contact points, normals, axis points (n, 3) and axis
+    directions (n, 3)."""
     r = np.asarray(radii, dtype=float)
-    x0 = float(grasp.axis_x)
-    centres = np.stack([np.full_like(r, x0), np.zeros_like(r), r], -1)
+    x0 = along_radius(grasp, grasp.axis_x, r)
+    centres = np.stack([x0, np.zeros_like(r), r], -1)
     axis = np.broadcast_to([0.0, 1.0, 0.0], centres.shape).copy()
     if finger == 0:
         psi = np.radians(along_radius(grasp, grasp.elevation_deg, r))

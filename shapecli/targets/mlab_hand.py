@@ -17,6 +17,7 @@ from shapecli.targets.family import ContactFamily
 from shapecli.targets.hand_frame import strip_name
 from shapecli.targets.hand_grasps import (
     enveloping_spheres,
+    finger0_pending,
     fingertip_cylinders,
     fingertip_spheres,
     lying_cylinders,
@@ -169,8 +170,9 @@ def _plan_pinch(grasp, name: str, families: list, starts: list, objects: list) -
 
 def _plan_prismatic_enveloping(grasp, name, families, starts, objects, shared=None) -> int:
     """The strips on finger 0 (its own contacts and fingers 1, 2 turned onto it; finger 0's
-    none when it shares the ``shared`` circular_enveloping grasp's strip) and the cylinders
-    that check every finger. Returns how many strips it added."""
+    none when it shares the ``shared`` circular_enveloping grasp's strip or touches where
+    the finger meets it, ``finger0: auto``) and the cylinders that check every finger.
+    Returns how many strips it added."""
 
     lo, hi = grasp.radius
     count = CHECK_DENSITY * (grasp.samples - 1) + 1
@@ -178,17 +180,22 @@ def _plan_prismatic_enveloping(grasp, name, families, starts, objects, shared=No
     sampled = np.arange(count) % CHECK_DENSITY == 0
     if shared is not None:  # finger 0 touches the circles of the shared grasp's spheres
         grasp = grasp.replace(elevation_deg=planned_elevation(shared))
+    if grasp.axis_x == "auto":
+        return 0  # the cylinders' place is found on the finger made without this grasp
     added = 0
-    # auto: fingers 1 and 2's contacts are found on the finger made without them
+    # auto: a finger's contacts are found on the finger made without them
     # (shapecli.design.derive), which plans this grasp again with their values
-    fingers = (0,) if grasp.oblique_elevation_deg == "auto" else (0, 1, 2)
+    own = grasp.finger0 is None
+    fingers = (() if finger0_pending(grasp) else (0,)) + (
+        () if grasp.oblique_elevation_deg == "auto" else (1, 2)
+    )
     for finger in fingers:
         fam = strip_name(name, finger)
         pp, nn, centres, axes = lying_cylinders(radii, grasp, finger)
         objects.append(
             RoundObjects(fam, grasp.type, centres, radii, pp, nn, sampled, axes, finger=finger)
         )
-        if finger == 0 and shared is not None:
+        if finger == 0 and not own:
             continue
         # the strip through its contacts at the sample radii (exactly straight when the
         # elevation and offset are constant: from_polyline keeps a straight polyline so)

@@ -18,10 +18,10 @@ SPEC = ROOT / "tasks" / "mlab_hand.yaml"
 # the enveloping elevation, the passing starts and the fingertip cone's normal offset of
 # tasks/mlab_hand.resolved.yaml, as the stand-in's optimum (by parameter)
 TARGET = {
-    "hand.grasps[0].elevation_deg": 26.157494674712225,
+    "hand.grasps[0].elevation_deg": 27.055932174712225,
     "hand.grasps[1].start_deg": -11.502680485596706,
-    "hand.grasps[2].normal_offset_deg": 4.986049059322417,
-    "hand.grasps[2].start_deg": -10.765676107257605,
+    "hand.grasps[2].normal_offset_deg": 7.476522607173478,
+    "hand.grasps[2].start_deg": -10.453176107257605,
 }
 # the share of its range within which a parameter passes: the starts' windows are as narrow
 # as the real ones; the cone's offset passes wherever the contacts hold (here: within half

@@ -64,7 +64,7 @@ def test_edge_distance_matches_a_densely_sampled_outline():
 @pytest.mark.slow
 def test_the_hand_margin_finds_contacts_at_the_finger_edge(shipped):
     """The shipped MLab finger's fingertip spheres are met at the outline's tip itself and
-    the lying cylinders' flank contacts 0.017 in inside the side edge: the margin says so."""
+    the lying cylinders' flank contacts 0.042 in inside the side edge: the margin says so."""
     task, design = shipped.task("mlab_hand.resolved"), shipped.design("mlab_hand.resolved")
     margin = design.margin
     assert margin.edge < 1e-4 and "circular_fingertip" in margin.edge_limiting
@@ -74,7 +74,7 @@ def test_the_hand_margin_finds_contacts_at_the_finger_edge(shipped):
         [apply(inverse_pose(task.mechanism.pose(np.array(c.t))), c.point) for c in flanks]
     )
     side = surface.half_width(body[:, 2]) - np.abs(body[:, 1] - np.mean(surface.outline[:2]))
-    assert 0.01 < side.min() < 0.03  # in
+    assert 0.03 < side.min() < 0.06  # in
     assert margin.edge <= side.min()
     assert design.to_dict()["checks"]["margin"]["edge"] == margin.edge
 

@@ -52,8 +52,8 @@ def test_a_finger_that_never_touches_makes_the_spread_unknown():
 @pytest.mark.slow
 def test_the_mlab_hand_records_its_lying_cylinders_touch_spread(shipped):
     """design.json's checks.touch_spread against the file's own first touches: the lying
-    cylinders' fingers 1 and 2 touch far before finger 0 (the spread the file's rows give),
-    the pinch's two fingers alike."""
+    cylinders laid where the three fingers touch them at once (axis_x: auto; the spread
+    the file's rows give), the pinch's two fingers alike."""
     data = shipped.outcome("mlab_hand.resolved").design_dict
     rows = {r["grasp"]: r for r in data["checks"]["touch_spread"]}
     assert set(rows) == {"lying", "pinch"}
@@ -63,5 +63,5 @@ def test_the_mlab_hand_records_its_lying_cylinders_touch_spread(shipped):
             by_family.setdefault(c["family"], []).append(c["t_deg"])
     spreads = [max(ts) - min(ts) for ts in zip(*by_family.values(), strict=True)]
     assert rows["lying"]["largest_spread_deg"] == pytest.approx(max(spreads), abs=1e-9)
-    assert rows["lying"]["largest_spread_deg"] > 30.0
+    assert rows["lying"]["largest_spread_deg"] < 0.05
     assert rows["pinch"]["largest_spread_deg"] < 1e-6

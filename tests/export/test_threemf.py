@@ -13,7 +13,7 @@ from shapecli.cli import app
 lib3mf = pytest.importorskip("lib3mf")
 
 # the shipped MLab finger's box in millimetres (2.0769 x 0.8 x 3.5181 in)
-MLAB_FINGER_MM = (52.753, 20.32, 89.360)
+MLAB_FINGER_MM = (52.753, 20.32, 89.836)
 
 
 def _export(runner, folder, out, *flags):

@@ -69,22 +69,22 @@ def test_a_lying_cylinder_reaches_past_every_fingers_contact_and_is_held(shipped
 
 @pytest.mark.slow
 def test_an_object_placed_into_a_finger_is_reported_not_simulated(shipped):
-    """A lying cylinder turned 20 deg (as long as its plan needs) overlaps finger 1 of the
-    open hand where placed: its row names the finger and the depth and has no tests
-    (MuJoCo would throw it out of the overlap); the report says so."""
+    """A lying cylinder turned 75 deg (as long as its plan needs, now nearly along x)
+    overlaps finger 0 of the open hand where placed: its row names the finger and the depth
+    and has no tests (MuJoCo would throw it out of the overlap); the report says so."""
     from shapecli.cli.tables import simulation_table
     from shapecli.sim.hand import hand_objects, simulate_hand_object
     from shapecli.sim.run import _summary
 
     design = shipped.outcome("mlab_hand.resolved").design_dict
     lying = next(o for o in hand_objects(design) if o["target"] == "prismatic_enveloping")
-    run = simulate_hand_object(design, lying, SimSettings(turn_deg=20.0))
+    run = simulate_hand_object(design, lying, SimSettings(turn_deg=75.0))
     row = run.to_dict()
-    assert row["placed_overlap"]["body"] == "finger1"
+    assert row["placed_overlap"]["body"] == "finger0"
     assert row["placed_overlap"]["depth"] > 0.02 * lying["radius"]
     assert not row["success"] and row["gravity"] == {}
-    result = {"objects": [row], "summary": _summary([row], SimSettings(turn_deg=20.0))}
-    assert "overlaps finger1 by" in simulation_table(result, "in")
+    result = {"objects": [row], "summary": _summary([row], SimSettings(turn_deg=75.0))}
+    assert "overlaps finger0 by" in simulation_table(result, "in")
     assert simulate_hand_object(design, lying, SimSettings()).placed_overlap is None
 
 

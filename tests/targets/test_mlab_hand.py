@@ -189,7 +189,7 @@ def test_a_shared_strip_must_be_the_cylinders_circles(runner, tmp_path, change, 
 
     from shapecli.cli import app
 
-    text = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text()
+    text = _shared_lying((ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text())
     assert change[0] in text
     bad = tmp_path / "shared.yaml"
     bad.write_text(text.replace(*change, 1))
@@ -199,12 +199,63 @@ def test_a_shared_strip_must_be_the_cylinders_circles(runner, tmp_path, change, 
     assert not (tmp_path / "o").exists()
 
 
+def _shared_lying(text: str) -> str:
+    """The resolved MLab task with its lying cylinders on the palm's axis, finger 0 sharing
+    the enveloping strip (instead of ``axis_x: auto``, ``finger0: auto``)."""
+    import re
+
+    found = r"      axis_x: auto[^\n]*\n      finger0: auto[^\n]*\n"
+    shared, n = re.subn(found, "      finger0: enveloping\n", text)
+    assert n == 1
+    return shared
+
+
 @pytest.mark.slow
-def test_shared_strip_plans_finger_0_on_the_spheres_circles(shipped):
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (
+            ("      finger0: auto", "      finger0: enveloping  #"),
+            r"hand.grasps\[4\]: axis_x: auto lays each cylinder where every finger first "
+            r"touches it at once.*expected finger0, oblique_elevation_deg, offset and "
+            r"oblique_start_deg auto too",
+        ),
+        (
+            ("      finger0: auto", "      elevation_deg: 20\n      finger0: auto"),
+            r"hand.grasps\[4\]: finger0: auto: .*so its elevation_deg is found, not given; "
+            r"expected none",
+        ),
+    ],
+)
+def test_a_found_axis_needs_every_finger_found(runner, tmp_path, change, message):
+    """``axis_x: auto`` needs finger 0's and fingers 1 and 2's contacts auto (all come from
+    one finger made without the grasp's strips), and ``finger0: auto`` takes no elevation:
+    a clear error at the grasp, exit 2, no files."""
+    import re
+
+    from shapecli.cli import app
+
+    text = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text()
+    assert change[0] in text
+    bad = tmp_path / "found.yaml"
+    bad.write_text(text.replace(*change, 1))
+    result = runner.invoke(app, ["synth", str(bad), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2, result.output
+    assert re.search(message, result.stderr), result.stderr
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.slow
+def test_shared_strip_plans_finger_0_on_the_spheres_circles(tmp_path):
     """With ``finger0`` the lying cylinders add no strip of finger 0's own (two strips:
     fingers 1 and 2), and finger 0's planned contact with each cylinder is the enveloping
     strip's contact with the sphere of that radius."""
-    task = shipped.derived("mlab_hand.resolved")
+    from shapecli.config import load_task
+    from shapecli.design.derive import derived_task
+
+    path = tmp_path / "shared.yaml"
+    path.write_text(_shared_lying((ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text()))
+    task = derived_task(load_task(path))
     names = [f.name for f in task.families]
     assert "lying.finger0" not in names and {"lying.finger1", "lying.finger2"} <= set(names)
     objects = {o.family: o for o in task.hand.objects}
@@ -220,14 +271,13 @@ def test_shared_strip_plans_finger_0_on_the_spheres_circles(shipped):
 
 @pytest.mark.slow
 def test_auto_oblique_contacts_are_the_first_touches_without_them(shipped):
-    """``oblique_elevation_deg: auto``: fingers 1 and 2's plan is where they first touch the
-    lying cylinders on the finger made without those strips; made with them, the finger
-    touches the cylinders there (to the check's limits) and the values are those measured
-    by hand before (the earlier release's 11-value lists, linear between, within 0.3 deg and
-    0.003 in: that surface differed a little; the shipped task passing shows the rest)."""
+    """``oblique_elevation_deg: auto``: fingers 1 and 2's plan is where finger 1 first
+    touches the lying cylinders (at the found axis) on the finger made without those
+    strips, at the grasp's sample radii; nothing is left to derive."""
+    from shapecli.checks.first_contact3d import first_touch_spheres
     from shapecli.config import load_task
     from shapecli.design.derive import derived_task
-    from shapecli.targets.hand_grasps import along_radius
+    from shapecli.targets.hand_grasps import along_radius, lying_cylinders
 
     raw = load_task(ROOT / "tasks" / "mlab_hand.resolved.yaml")
     assert not any(f.name.startswith("lying.") for f in raw.families)
@@ -235,37 +285,14 @@ def test_auto_oblique_contacts_are_the_first_touches_without_them(shipped):
     lying = next(g for g in task.hand_spec.grasps if g.type == "prismatic_enveloping")
     radii = np.linspace(*lying.radius, lying.samples)
     assert len(lying.oblique_elevation_deg) == len(lying.offset) == lying.samples
-    before_elev = [
-        1.827,
-        0.64,
-        -0.515,
-        -1.637,
-        -2.727,
-        -3.789,
-        -4.824,
-        -5.832,
-        -6.818,
-        -7.784,
-        -8.728,
-    ]
-    before_off = [
-        0.3826,
-        0.3829,
-        0.3824,
-        0.3814,
-        0.3798,
-        0.3777,
-        0.3751,
-        0.3721,
-        0.3687,
-        0.365,
-        0.3611,
-    ]
-    old = lying.replace(oblique_elevation_deg=before_elev, offset=before_off)
-    # (measured on an earlier finger, enveloping at 26 deg; this one's elevation is searched)
-    assert np.abs(along_radius(old, before_elev, radii) - lying.oblique_elevation_deg).max() < 0.5
-    assert np.abs(along_radius(old, before_off, radii) - lying.offset).max() < 5e-3
-    assert abs(lying.oblique_start_deg - (-34.945)) < 0.5
+    without = shipped.solution("mlab_hand.resolved").surface  # synthesize_hand(raw)
+    x0 = along_radius(lying, lying.axis_x, radii)
+    centres = np.stack([x0, 0 * radii, radii], -1)
+    c, a = to_finger0(1, centres, np.broadcast_to([0.0, 1.0, 0.0], centres.shape))
+    touch = first_touch_spheres(raw.mechanism, without, c, radii, axes=a)
+    planned, *_ = lying_cylinders(radii, lying, 1)  # finger 1's plan, in finger 0's frame
+    assert np.abs(planned - touch.point).max() < 1e-6  # the touch's own precision
+    assert abs(lying.oblique_start_deg - math.degrees(touch.t[0])) < 1e-12
     assert derived_task(task) is task  # nothing left to derive
 
 
