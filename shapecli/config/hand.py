@@ -300,6 +300,13 @@ class PrismaticEnvelopingModel(Strict):
                 "found on the finger made without this grasp's strips; expected finger0, "
                 "oblique_elevation_deg, offset and oblique_start_deg auto too",
             )
+        if self.finger0 == "auto" and self.oblique_elevation_deg is None:
+            raise PydanticCustomError(
+                "auto_finger0_oblique",
+                "finger0: auto: fingers 1 and 2 cannot take finger 0's elevation (it is found "
+                "on the finger made with theirs); expected oblique_elevation_deg (a value or "
+                "auto)",
+            )
         if self.finger0 == "auto":
             given = [k for k in ("elevation_deg", "start_deg") if k in self.model_fields_set]
             if given:

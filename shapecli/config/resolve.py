@@ -257,6 +257,9 @@ def _resolve_hand(model: TaskModel, source: str, lines: dict) -> Task:
     paths = {}
     for f in plan.families:
         paths[f.name] = _hand_family_path(model, f.name)
+    for k, g in enumerate(hand.grasps):  # strips found later (auto) are the grasp's too
+        for name in finger_strips(g.name or f"{g.type}-{k}"):
+            paths.setdefault(name, ("hand", "grasps", k))
     return Task(
         name=model.name,
         units=model.units,

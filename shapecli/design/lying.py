@@ -60,78 +60,113 @@ def _name(grasp, index: int, finger: int) -> str:
 
 def axis_from_first_touch(mechanism, surface, grasp, index: int, palm_radius: float):
     """The grasp with ``axis_x`` (a list at ``AXIS_RADII`` evenly spaced radii) where finger 0
-    and finger 1 first touch each cylinder at the same configuration, and finger 0's elevation there
-    (:func:`finger0_from_first_touch`). Finger 0 touches sooner the further the axis lies
-    towards it and finger 1 later, so the difference of their touches falls monotonically
-    along x: bracketed between the palm's axis and a point towards the palm's rim (nearer
-    where a finger cannot touch there) and solved by false position (Illinois) to
-    ``TOGETHER_DEG``."""
+    and finger 1 first touch each cylinder at the same configuration, and finger 0's
+    elevation there (:func:`finger0_from_first_touch`). Finger 0 touches sooner the further
+    the axis lies towards it and finger 1 later, so the difference of their touches falls
+    monotonically along x: bracketed from the palm's axis towards finger 0 (:func:`_bracket`)
+    and solved by false position (Illinois) to ``TOGETHER_DEG``."""
     lo_r, hi_r = grasp.radius
     r = np.linspace(lo_r, hi_r, min(AXIS_RADII, grasp.samples))
-
-    def sample(i: int) -> int:  # the grasp's sample nearest the radius r[i]
-        return round(i * (grasp.samples - 1) / max(len(r) - 1, 1))
 
     def gap(x):  # deg; NaN where a finger never touches within its travel
         t0 = _touch(mechanism, surface, x, r, 0).t
         t1 = _touch(mechanism, surface, x, r, FINGER).t
         return np.degrees(t0 - t1)
 
-    near = np.zeros_like(r)
-    f_near = gap(near)
-    way = np.where(f_near < 0, -1.0, 1.0)  # towards finger 0 where finger 1 comes first
-    rim = way * np.maximum(palm_radius - r, 0.0)
-    # identical fingers meet a circle r wide and an ellipse 2 r wide alike with the axis
-    # r / 3 towards finger 0: twice that is a near far end, widened to the rim if need be
-    far = way * np.minimum(2.0 * r / 3.0, np.abs(rim))
-    f_far = gap(far)
-    for _ in range(FAR_STEPS):
-        lost = ~np.isfinite(f_far)  # a finger cannot touch there: come nearer
-        short = (f_far * f_near > 0) & (np.abs(far) < np.abs(rim))  # no sign change yet
-        if not (lost.any() or short.any()):
-            break
-        wider = np.clip(2.0 * far, -np.abs(rim), np.abs(rim))
-        far = np.where(lost, 0.5 * far, np.where(short, wider, far))
-        f_far = gap(far)
-    ahead = f_near > 0  # finger 1 first on the palm's axis: the root lies towards finger 0
-    lo, f_lo = np.where(ahead, near, far), np.where(ahead, f_near, f_far)
-    hi, f_hi = np.where(ahead, far, near), np.where(ahead, f_far, f_near)
-    bad = ~((f_lo > 0) & (f_hi < 0))
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
+    def fail(i: int, x: float, why: str):
+        missing = [
+            k for k in (0, FINGER) if not np.isfinite(_touch(mechanism, surface, x, r, k).t[i])
+        ]
+        if missing:  # say which finger, not a NaN
+            why = (
+                f"finger {missing[0]} never touches it within its travel with its axis at x {x:.3g}"
+            )
         raise InfeasibleFamily(
             _name(grasp, index, 0),
-            sample(i),
-            f"fingers 0 and {FINGER} do not first touch the lying cylinder r = {r[i]:.6g} at "
-            f"one configuration anywhere between x {min(lo[i], hi[i]):.3g} and "
-            f"{max(lo[i], hi[i]):.3g} (their touches {f_lo[i]:.3g} and {f_hi[i]:.3g} deg "
-            "apart at the ends), so no axis can be derived (auto)",
+            round(i * (grasp.samples - 1) / max(len(r) - 1, 1)),  # the nearest sample
+            f"lying cylinder r = {r[i]:.6g}: {why}, so no axis where the fingers touch it "
+            "together can be derived (auto)",
             "give axis_x",
         )
-    last = np.zeros(r.shape, dtype=bool)  # the low end moved last round
-    for n in range(TOGETHER_ROUNDS):
-        x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
-        f = gap(x)
-        if np.all(np.abs(f) <= TOGETHER_DEG) or not np.all(np.isfinite(f)):
-            break
-        up = f > 0  # finger 1 still first: the root lies further towards finger 0
-        # Illinois: an end kept twice running has its value halved (no stalling)
-        again = (up == last) & (n > 0)
-        f_hi = np.where(up, np.where(again, 0.5 * f_hi, f_hi), f)
-        f_lo = np.where(up, f, np.where(again, 0.5 * f_lo, f_lo))
-        hi, lo, last = np.where(up, hi, x), np.where(up, x, lo), up
+
+    lo, f_lo, hi, f_hi = _bracket(gap, r, palm_radius, fail)
+    x, f = _false_position(gap, lo, f_lo, hi, f_hi)
     if not np.all(np.abs(f) <= TOGETHER_DEG):
         i = int(np.argmax(np.where(np.isfinite(f), np.abs(f), np.inf)))
-        raise InfeasibleFamily(
-            _name(grasp, index, 0),
-            sample(i),
-            f"fingers 0 and {FINGER} first touch the lying cylinder r = {r[i]:.6g} "
-            f"{abs(f[i]):.3g} deg apart at best (axis x {x[i]:.6g}): no axis where they "
-            "touch it together was found (auto)",
-            "give axis_x",
-        )
+        fail(i, x[i], f"fingers 0 and {FINGER} first touch it {abs(f[i]):.3g} deg apart at best")
     found = grasp.replace(axis_x=tuple(float(v) for v in x))
     return finger0_from_first_touch(mechanism, surface, found, index)
+
+
+def _bracket(gap, r, palm_radius: float, fail):
+    """(lo, gap there, hi, gap there) per radius with the gap positive at lo and negative at
+    hi (or within ``TOGETHER_DEG`` at an end). From the palm's axis towards the finger that
+    comes second: a far end 2 r / 3 away (identical fingers meet a circle r wide and an
+    ellipse 2 r wide alike with the axis r / 3 towards finger 0), moved out by its own step
+    while the gap keeps its sign (that point the new near end, up to the palm's rim) and
+    halved back towards the near end where a finger cannot touch (``FAR_STEPS`` moves)."""
+    near = np.zeros_like(r)
+    f_near = gap(near)
+    if not np.all(np.isfinite(f_near)):
+        i = int(np.flatnonzero(~np.isfinite(f_near))[0])
+        fail(i, 0.0, "")
+    f_axis = f_near
+    way = np.where(f_near < 0, -1.0, 1.0)  # towards finger 0 where finger 1 comes first
+    rim = np.maximum(palm_radius - r, 0.0)
+    far = way * np.minimum(2.0 * r / 3.0, rim)
+    f_far = gap(far)
+    for _ in range(FAR_STEPS):
+        lost = ~np.isfinite(f_far)
+        short = ~lost & (f_far * f_near > TOGETHER_DEG**2) & (np.abs(far) < rim)
+        if not (lost.any() or short.any()):
+            break
+        step = far - near
+        near, f_near = np.where(short, far, near), np.where(short, f_far, f_near)
+        out = np.clip(far + step, -rim, rim)
+        far = np.where(lost, 0.5 * (near + far), np.where(short, out, far))
+        f_far = gap(far)
+    lo, f_lo = np.where(f_near >= f_far, near, far), np.fmax(f_near, f_far)
+    hi, f_hi = np.where(f_near >= f_far, far, near), np.fmin(f_near, f_far)
+    ok = ((f_lo > 0) & (f_hi < 0)) | (np.abs(f_lo) <= TOGETHER_DEG) | (np.abs(f_hi) <= TOGETHER_DEG)
+    if not np.all(ok):
+        i = int(np.flatnonzero(~ok)[0])
+        fail(
+            i,
+            float(far[i]),
+            f"fingers 0 and {FINGER} do not first touch it at one configuration with its axis "
+            f"anywhere from x 0 to {far[i]:.3g} (their touches {f_axis[i]:.3g} and "
+            f"{f_far[i]:.3g} deg apart at the ends)",
+        )
+    return lo, f_lo, hi, f_hi
+
+
+def _false_position(gap, lo, f_lo, hi, f_hi):
+    """(x, gap there) per radius: false position with Illinois's halving (an end kept twice
+    running has its value halved, so one end cannot stall it) from the bracket, each
+    radius left where its gap is within ``TOGETHER_DEG`` (an end already so, or a round);
+    stops at ``TOGETHER_ROUNDS`` or where a finger cannot touch."""
+    at_lo, at_hi = np.abs(f_lo) <= TOGETHER_DEG, np.abs(f_hi) <= TOGETHER_DEG
+    x = np.where(at_lo, lo, hi)
+    f = np.where(at_lo, f_lo, f_hi)
+    active = ~(at_lo | at_hi)
+    last = np.zeros(lo.shape, dtype=bool)  # the low end moved last round
+    for n in range(TOGETHER_ROUNDS):
+        if not active.any():
+            break
+        denominator = np.where(active, f_hi - f_lo, -1.0)
+        x = np.where(active, (lo * f_hi - hi * f_lo) / denominator, x)
+        f = np.where(active, gap(x), f)
+        if not np.all(np.isfinite(f)):
+            break
+        up = f > 0  # finger 1 still first: the root lies further towards finger 0
+        again = (up == last) & (n > 0)
+        moved = active & (np.abs(f) > TOGETHER_DEG)
+        f_hi = np.where(moved, np.where(up, np.where(again, 0.5 * f_hi, f_hi), f), f_hi)
+        f_lo = np.where(moved, np.where(up, f, np.where(again, 0.5 * f_lo, f_lo)), f_lo)
+        hi = np.where(moved & ~up, x, hi)
+        lo = np.where(moved & up, x, lo)
+        last, active = np.where(moved, up, last), moved
+    return x, f
 
 
 def finger0_from_first_touch(mechanism, surface, grasp, index: int):

@@ -210,7 +210,6 @@ def _shared_lying(text: str) -> str:
     return shared
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize(
     ("change", "message"),
     [
