@@ -37,6 +37,7 @@ __all__ = [
     "SPATIAL_MECHANISMS",
     "SphereGraspModel",
     "SurfaceFitModel",
+    "pinch_height",
 ]
 
 Vec3 = tuple[Coordinate, Coordinate, Coordinate]
@@ -182,6 +183,18 @@ class SphereGraspModel(ContactCone):
         return value
 
 
+def pinch_height(hand, grasp) -> float | None:
+    """A pinch's contact height: its own, or with ``height: auto`` the one
+    prismatic_fingertip grasp's (the pad the pinch shares); None: there is not exactly one
+    with a height."""
+    if grasp.height != "auto":
+        return float(grasp.height)
+    pads = [g for g in hand.grasps if g.type == "prismatic_fingertip"]
+    if len(pads) != 1 or pads[0].height is None:
+        return None
+    return float(pads[0].height)
+
+
 class PinchGraspModel(Strict):
     """Two-finger pinch of upright square prisms (thesis Fig. 34, 39; docs/conventions.md §6
     item 5): prisms of side ``side`` standing on the palm between fingers 1 and 2, their faces
@@ -193,7 +206,10 @@ class PinchGraspModel(Strict):
     type: Literal["pinch"]
     name: str | None = Field(None, min_length=1)
     side: Span = Field(description="[min, max] side of the square prisms")
-    height: PositiveLength = Field(description="the contacts' height above the palm")
+    height: PositiveLength | Literal["auto"] = Field(
+        description="the contacts' height above the palm; auto: the prismatic_fingertip "
+        "grasp's (the pad it shapes, which the pinch shares off its centre line)"
+    )
     length: PositiveLength | None = Field(
         None, description="the prisms' height (omitted: twice the contact height)"
     )

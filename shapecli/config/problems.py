@@ -6,9 +6,7 @@ import math
 
 from shapecli import tolerances as tol
 from shapecli.config.cone_rules import CONE_KEYS, CONE_TARGETS, cone_problems
-from shapecli.config.hand import (
-    SPATIAL_MECHANISMS,
-)
+from shapecli.config.hand import SPATIAL_MECHANISMS, pinch_height
 from shapecli.config.models import ANGULAR_MECHANISMS, TaskModel
 from shapecli.config.outline import outline_problems
 
@@ -74,12 +72,21 @@ def spatial_problems(model: TaskModel) -> list[tuple[tuple, str]]:
             a0, a1 = grasp.side
             if not 0 < a0 < a1:
                 problems.append((where + ("side",), f"[{a0:g}, {a1:g}]: expected 0 < min < max"))
-            length = grasp.length or 2 * grasp.height
-            if length <= grasp.height:
+            height = pinch_height(model.hand, grasp)
+            if height is None:
+                problems.append(
+                    (
+                        where + ("height",),
+                        "auto takes the prismatic_fingertip grasp's height; expected one "
+                        "prismatic_fingertip grasp with a height",
+                    )
+                )
+            length = grasp.length or 2 * (height or 0.0)
+            if height is not None and length <= height:
                 problems.append(
                     (
                         where + ("length",),
-                        f"{length:g}: expected more than the contact height ({grasp.height:g})",
+                        f"{length:g}: expected more than the contact height ({height:g})",
                     )
                 )
             if model.hand.fingers < 3:

@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from pydantic import TypeAdapter
 
+from shapecli.config.hand import pinch_height
 from shapecli.config.lines import format_path, line_of
 from shapecli.config.mesh_file import hand_meshes
 from shapecli.config.models import (
@@ -227,10 +228,13 @@ def _resolve_hand(model: TaskModel, source: str, lines: dict) -> Task:
     mechanism_spec = spec_of(model.mechanism)
     mechanism = _mechanism(mechanism_spec, source, lines)
     hand = spec_of(model.hand)
-    # a pinch's auto offset and crown follow from the finger's crown: numbers from here on
+    # a pinch's auto offset and crown follow from the finger's crown, its auto height from
+    # the pad's: numbers from here on
     hand = hand.replace(
         grasps=tuple(
-            pinch_on_crown(g, hand.surface.crown_radius) if g.type == "pinch" else g
+            pinch_on_crown(g, hand.surface.crown_radius).replace(height=pinch_height(hand, g))
+            if g.type == "pinch"
+            else g
             for g in hand.grasps
         )
     )
