@@ -4,7 +4,7 @@ enveloping), found on the finger made without the grasp's strips (``auto``).
 Fingers 1 and 2 meet a lying cylinder across their bases: where on the crowned flank it
 lands follows from the rest of the finger, so their elevation, offset and start are their
 first touches (``oblique_elevation_deg: auto``). One motor closes all three fingers
-through springs (thesis §7.1, §8.2), so a finger that touches first pushes the cylinder
+through springs (thesis §7.2, §8.2), so a finger that touches first pushes the cylinder
 until the others arrive: with ``axis_x: auto`` each cylinder is laid where finger 0 and
 fingers 1, 2 first touch it at the same configuration (a cylinder along y is a circle r
 wide in finger 0's plane but an ellipse 2 r wide in the others': on the palm's axis they
