@@ -185,13 +185,19 @@ def test_a_shared_strip_must_be_the_cylinders_circles(runner, tmp_path, change, 
     """Lying cylinders whose finger 0 shares the enveloping strip (``finger0``): the named
     grasp must exist and its spheres' circles must be the cylinders' (on the palm's axis,
     its elevation, radii within its range); anything else is a clear error, exit 2."""
+    text = _shared_lying((ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text())
+    _refused(runner, tmp_path, text, change, message)
+
+
+def _refused(runner, tmp_path, text: str, change: tuple, message: str) -> None:
+    """``text`` with ``change`` made is refused by ``shapecli synth``: exit 2, ``message``
+    (a regex) on stderr, no output folder."""
     import re
 
     from shapecli.cli import app
 
-    text = _shared_lying((ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text())
     assert change[0] in text
-    bad = tmp_path / "shared.yaml"
+    bad = tmp_path / "bad.yaml"
     bad.write_text(text.replace(*change, 1))
     result = runner.invoke(app, ["synth", str(bad), "--out", str(tmp_path / "o")])
     assert result.exit_code == 2, result.output
@@ -230,18 +236,8 @@ def test_a_found_axis_needs_every_finger_found(runner, tmp_path, change, message
     """``axis_x: auto`` needs finger 0's and fingers 1 and 2's contacts auto (all come from
     one finger made without the grasp's strips), and ``finger0: auto`` takes no elevation:
     a clear error at the grasp, exit 2, no files."""
-    import re
-
-    from shapecli.cli import app
-
     text = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text()
-    assert change[0] in text
-    bad = tmp_path / "found.yaml"
-    bad.write_text(text.replace(*change, 1))
-    result = runner.invoke(app, ["synth", str(bad), "--out", str(tmp_path / "o")])
-    assert result.exit_code == 2, result.output
-    assert re.search(message, result.stderr), result.stderr
-    assert not (tmp_path / "o").exists()
+    _refused(runner, tmp_path, text, change, message)
 
 
 @pytest.mark.slow
