@@ -313,11 +313,13 @@ def _shared_strip_problems(model: TaskModel, grasp, where: tuple) -> list[tuple[
             )
         ]
     problems = []
-    if grasp.axis_x != 0.0:
+    axis = grasp.axis_x if isinstance(grasp.axis_x, list) else [grasp.axis_x]
+    if any(x != 0.0 for x in axis):  # "auto" too: a shared strip's circles are on the axis
+        shown = grasp.axis_x if len(axis) == 1 else "[" + ", ".join(f"{x:g}" for x in axis) + "]"
         problems.append(
             (
                 where + ("axis_x",),
-                f"{grasp.axis_x}: finger 0 shares the strip of {grasp.finger0!r}, whose spheres "
+                f"{shown}: finger 0 shares the strip of {grasp.finger0!r}, whose spheres "
                 "are on the palm's axis; expected 0",
             )
         )

@@ -163,6 +163,10 @@ def test_an_unholdable_prismatic_enveloping_is_reported_at_its_grasp(runner, tmp
             r"hand.grasps\[4\].axis_x: 0.2: finger 0 shares the strip of 'enveloping'",
         ),
         (
+            ("      finger0: enveloping", "      finger0: enveloping\n      axis_x: [0.1, 0.2]"),
+            r"hand.grasps\[4\].axis_x: \[0.1, 0.2\]: finger 0 shares the strip of 'enveloping'",
+        ),
+        (
             ("      finger0: enveloping", "      finger0: enveloping\n      elevation_deg: 20"),
             r"hand.grasps\[4\].elevation_deg: finger 0 shares the strip of 'enveloping'",
         ),
@@ -187,6 +191,20 @@ def test_a_shared_strip_must_be_the_cylinders_circles(runner, tmp_path, change, 
     its elevation, radii within its range); anything else is a clear error, exit 2."""
     text = _shared_lying((ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text())
     _refused(runner, tmp_path, text, change, message)
+
+
+def test_a_shared_strip_takes_the_palm_axis_as_a_list_too():
+    """``axis_x: [0, 0]`` with ``finger0`` naming the enveloping grasp is the palm's axis:
+    accepted (the rule refuses any other axis)."""
+    from shapecli.config.load import load_text
+
+    text = _shared_lying((ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text())
+    text = text.replace(
+        "      finger0: enveloping", "      finger0: enveloping\n      axis_x: [0, 0]"
+    )
+    task = load_text(text, "shared.yaml")
+    lying = next(g for g in task.hand_spec.grasps if g.type == "prismatic_enveloping")
+    assert lying.axis_x == (0.0, 0.0)
 
 
 def _refused(runner, tmp_path, text: str, change: tuple, message: str) -> None:
