@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from shapecli import tolerances as tol
-from shapecli.checks.hand_object import HandObjectCheck
+from shapecli.checks.hand_object import HandObjectCheck, strips_by_grasp
 from shapecli.design.file import DesignFile
 from shapecli.design.part import design_mechanism_of
 from shapecli.geometry.finger_solid import finger_solid, to_trimesh
@@ -173,15 +173,11 @@ def _shown(checks, units: str) -> list[int]:
 
 def _groups(checks) -> dict:
     """{grasp name: {finger: [checks]}}: a grasp made by several fingers has a strip per
-    finger ("NAME.fingerK"); the others' checks stand for every finger."""
-    out: dict = {}
-    for c in checks:
-        base, _, k = c.family.rpartition(".finger")
-        if base and k.isdigit():
-            out.setdefault(base, {}).setdefault(int(k), []).append(c)
-        else:
-            out.setdefault(c.family, {}).setdefault(None, []).append(c)
-    return out
+    finger ("NAME.fingerK"); the others' checks (finger None) stand for every finger."""
+    return {
+        grasp: {None if s[0].family == grasp else s[0].finger: s for s in strips}
+        for grasp, strips in strips_by_grasp(checks).items()
+    }
 
 
 def render_grasps(design) -> list[str]:
