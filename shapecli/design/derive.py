@@ -35,7 +35,7 @@ from shapecli.design.travel import solved_widened
 from shapecli.errors import InfeasibleFamily
 from shapecli.synth import synthesize
 from shapecli.synth.hand import synthesize_hand
-from shapecli.targets.hand_frame import finger_strips, strip_name
+from shapecli.targets.hand_frame import strip_name
 from shapecli.targets.hand_grasps import finger0_pending, pinch_length, pinch_prisms
 from shapecli.targets.mlab_hand import hand_size, plan_hand
 
@@ -87,12 +87,8 @@ def _derived(task):
         grasps[k] = pinch_from_first_touch(task.mechanism, surface, grasps[k], k)
     derived = hand.replace(grasps=tuple(grasps))
     plan = replace(plan_hand(derived, task.hand.meshes), seconds=task.hand.seconds)
-    paths = dict(task.family_paths)
-    for k in auto:
-        label = grasps[k].name or f"{grasps[k].type}-{k}"
-        for f in plan.families:
-            if f.name in finger_strips(label):
-                paths[f.name] = ("hand", "grasps", k)
+    # the strips found here already have their grasp's path: the task's maps every grasp's
+    # finger strips (shapecli.config.resolve)
     out = replace(
         task,
         families=plan.families,
@@ -100,7 +96,6 @@ def _derived(task):
         hand=plan,
         hand_spec=derived,
         size=hand_size(plan, task.mechanism_spec.point),
-        family_paths=paths,
     )
     return out, None  # the finger made without the auto strips is not this one
 

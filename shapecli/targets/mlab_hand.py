@@ -105,15 +105,10 @@ def _mesh(grasp, name: str, mesh, model, plan: _Lists, index: int) -> None:
 
 
 def _prismatic_enveloping(grasp, name: str, model, plan: _Lists) -> None:
-    named = grasp.finger0 not in (None, "auto")  # auto: found, not a grasp's name
-    shared = next(
-        (
-            g
-            for g in model.grasps
-            if named and g.type == "circular_enveloping" and g.name == grasp.finger0
-        ),
-        None,
-    )
+    shared = None  # finger0 omitted or auto (found): no grasp's strip shared
+    if grasp.finger0 not in (None, "auto"):
+        enveloping = [g for g in model.grasps if g.type == "circular_enveloping"]
+        shared = next((g for g in enveloping if g.name == grasp.finger0), None)
     added = _plan_prismatic_enveloping(
         grasp, name, plan.families, plan.starts, plan.objects, shared
     )
