@@ -9,11 +9,11 @@ differential evolution, then the compass polish) on the specification cut to gra
 0..k (:meth:`SearchSpace.cut_to_grasps`; the last stage: every grasp), the earlier
 grasps' values fixed at their stages' best; then the whole specification is polished
 from the staged values (:func:`compass_polish`). The stages share ``STAGED_SHARE`` of the
-budget; a stage that does not pass searches again (``STAGE_RETRIES``): with the stage
-before it moved to another of its passing values, then with it moved where the strips
-leave this stage the most room and this stage's range cut to that room
-(:mod:`shapecli.app.claim_scan`), or, where the strips cannot tell, with both stages'
-parameters free; the first stage with another seed.
+budget in proportion to their free parameters (:func:`stage_shares`); a stage that does
+not pass searches again (``STAGE_RETRIES``): with the stage before it moved to another of
+its passing values, then with it moved where the strips leave this stage the most room
+and this stage's range cut to that room (:mod:`shapecli.app.claim_scan`), or, where the
+strips cannot tell, with both stages' parameters free; the first stage with another seed.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ import numpy as np
 from shapecli.app.claim_scan import claim_free, narrowed
 from shapecli.app.search import SearchResult, Stop, compass_polish, run_search
 
-__all__ = ["StagedResult", "grasp_stages", "run_staged_search"]
+__all__ = ["StagedResult", "grasp_stages", "run_staged_search", "stage_shares"]
 
 STAGED_SHARE = 0.6
 # a stage whose best candidate fails searches again this many times (its share of the
@@ -121,6 +121,15 @@ def grasp_stages(space) -> list[int] | None:
     return sorted(set(grasps))
 
 
+def stage_shares(space, stages: list[int], budget: int) -> list[int]:
+    """Each stage's evaluations: ``STAGED_SHARE`` of the budget, split in proportion to the
+    stages' free parameters (a stage of three parameters gets three times a stage of one:
+    differential evolution needs a population per dimension), at least 2 each."""
+    dims = [sum(1 for p in space.parameters if space.grasp_of(p) == g) for g in stages]
+    total = int(budget * STAGED_SHARE)
+    return [max(2, total * d // sum(dims)) for d in dims]
+
+
 def run_staged_search(
     space, evaluate_batch, seed: int = 0, budget: int = 400, time_limit=None, on_batch=None
 ) -> StagedResult:
@@ -132,7 +141,7 @@ def run_staged_search(
     stages = grasp_stages(space)
     result = StagedResult()
     seen = result.every  # every evaluation, for the progress and the budget
-    each = max(2, int(budget * STAGED_SHARE) // len(stages))
+    shares = stage_shares(space, stages, budget)
     # a retry leaves room for the later stages and a quarter of the polish's share
     reserve = max(1, int(budget * (1.0 - STAGED_SHARE) / 4))
     fixed: dict = {}
@@ -168,6 +177,7 @@ def run_staged_search(
             report(batch)
             return [_capped(e) for e in batch]
 
+        each = shares[i]
         found = run_search(stage, screened, seed=seed, budget=each, time_limit=left)
         found_in = stage  # the space whose parameters found's values are
         tries, spaces = [found], [stage]
@@ -181,7 +191,7 @@ def run_staged_search(
             found.best is not None
             and not found.best.passed
             and len(tries) <= STAGE_RETRIES
-            and budget - len(seen) >= each * (len(stages) - i) + reserve
+            and budget - len(seen) >= sum(shares[i:]) + reserve
             and not _halted(tries[-1].stopped)
         ):
             other = guided = None

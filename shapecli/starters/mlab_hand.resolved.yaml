@@ -22,31 +22,31 @@ hand:
     - type: circular_enveloping         # spheres resting on the palm, proximal region
       name: enveloping
       radius: [0.75, 1.5]
-      elevation_deg: 27.055932174712225
+      elevation_deg: 26.437587211262695
       samples: 40
       start_deg: 0
     - type: prismatic_fingertip         # upright cylinders on the palm's axis, square on
       name: cylinders
       radius: [0.125, 0.625]
-      height: 2.0
+      height: 2.1115119327791034      # the pad above the cradle (docs/mlab-hand.md)
       samples: 40
-      start_deg: -11.502680485596706
+      start_deg: -12.472422614693642
     - type: circular_fingertip          # smaller spheres held 3.0 in up, distal region
       name: fingertip
       radius: [0.375, 0.75]
-      height: 3.0
+      height: 3.231303591839969      # the sphere pad beyond the cylinders'
       # touched about 15 deg below the equator, the normal free within friction 0.5's cone
       # (+-26.6 deg): exactly at -15 the spheres slip with gravity pulling them away from the
       # palm; the search, judging holding, raises the contact (docs/mlab-hand.md)
       elevation_deg: -15
       friction: 0.5
-      normal_offset_deg: 7.476522607173478
+      normal_offset_deg: 8.236440021289567
       samples: 40
-      start_deg: -10.453176107257605
+      start_deg: -10.110416021198034
     - type: pinch                       # prisms between fingers 1 and 2, off the centre line
       name: pinch
       side: [0.25, 1.0]
-      height: 2.0
+      height: auto                      # on the cylinder pad: its height
       offset: auto                      # where the crown slopes 30 deg: 0.0999 in
       crown_radius: auto                # the crown's curvature there: 0.266 in
       samples: 49

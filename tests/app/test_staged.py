@@ -10,35 +10,45 @@ import pytest
 import yaml
 
 from shapecli.app.search import Evaluation
-from shapecli.app.staged import grasp_stages, run_staged_search
+from shapecli.app.staged import STAGED_SHARE, grasp_stages, run_staged_search, stage_shares
 from shapecli.config.search import load_search_space, parse_search_space
 from tests.helpers import ROOT
 
 SPEC = ROOT / "tasks" / "mlab_hand.yaml"
-# the enveloping elevation, the passing starts and the fingertip cone's normal offset of
-# tasks/mlab_hand.resolved.yaml, as the stand-in's optimum (by parameter)
+# the enveloping elevation, the heights, the passing starts and the fingertip cone's normal
+# offset of tasks/mlab_hand.resolved.yaml, as the stand-in's optimum (by parameter)
 TARGET = {
-    "hand.grasps[0].elevation_deg": 27.055932174712225,
-    "hand.grasps[1].start_deg": -11.502680485596706,
-    "hand.grasps[2].normal_offset_deg": 7.476522607173478,
-    "hand.grasps[2].start_deg": -10.453176107257605,
+    "hand.grasps[0].elevation_deg": 26.437587211262695,
+    "hand.grasps[1].height": 2.1115119327791034,
+    "hand.grasps[1].start_deg": -12.472422614693642,
+    "hand.grasps[2].height": 3.231303591839969,
+    "hand.grasps[2].normal_offset_deg": 8.236440021289567,
+    "hand.grasps[2].start_deg": -10.110416021198034,
 }
 # the share of its range within which a parameter passes: the starts' windows are as narrow
 # as the real ones; the cone's offset passes wherever the contacts hold (here: within half
-# its range)
-PASS_SHARE = {"hand.grasps[2].normal_offset_deg": 0.5}
+# its range), the heights within a tenth of theirs
+PASS_SHARE = {
+    "hand.grasps[2].normal_offset_deg": 0.5,
+    "hand.grasps[1].height": 0.1,
+    "hand.grasps[2].height": 0.1,
+}
 ELEVATION = TARGET["hand.grasps[0].elevation_deg"]
 START1 = TARGET["hand.grasps[1].start_deg"]
 
 
 def _one_per_grasp():
-    """The specification with its fingertip cone's offset written in (the resolved value):
-    one free parameter a grasp, the stages whose retries and moves the tests below count."""
-    offset = TARGET["hand.grasps[2].normal_offset_deg"]
-    text = SPEC.read_text().replace(
-        "normal_offset_deg: {search: auto}", f"normal_offset_deg: {offset}"
-    )
-    assert text != SPEC.read_text()
+    """The specification with its fingertip cone's offset and the heights written in (the
+    resolved values): one free parameter a grasp, the stages whose retries and moves the
+    tests below count."""
+    text = SPEC.read_text()
+    for free, name in (
+        ("normal_offset_deg: {search: auto}", "hand.grasps[2].normal_offset_deg"),
+        ("height: {search: [1.9, 2.4]}", "hand.grasps[1].height"),
+        ("height: {search: [2.9, 3.4]}", "hand.grasps[2].height"),
+    ):
+        assert free in text, free
+        text = text.replace(free, f"{free.split(':')[0]}: {TARGET[name]}")
     return parse_search_space(text, str(SPEC))
 
 
@@ -108,7 +118,7 @@ def test_a_specification_is_searched_grasp_by_grasp_then_whole():
     # each stage sees its grasp's parameter alone on the task cut to the grasps before it;
     # the last one every grasp (the pinch and the lying cylinders after it: auto)
     stage_batches = [(g, n) for g, n, _ in log if len(set(g)) == 1]
-    assert {g for g, _ in stage_batches} == {(0,), (1,), (2, 2)}
+    assert {g for g, _ in stage_batches} == {(0,), (1, 1), (2, 2, 2)}
     assert all(n == (g[0] + 1 if g[0] < 2 else 5) for g, n in stage_batches)
     assert [s["grasp"] for s in result.stages] == [0, 1, 2]
     assert all(s["passed"] for s in result.stages)
@@ -126,18 +136,35 @@ def test_a_specification_is_searched_grasp_by_grasp_then_whole():
     assert [e.values for e in again.evaluations] == [e.values for e in result.evaluations]
 
 
+def test_a_stage_gets_the_budget_in_proportion_to_its_free_parameters():
+    """The staged share of the budget is split by the stages' free parameters: the
+    specification's stages have one, two (the pad's height and start) and three (the
+    sphere pad's height, cone offset and start); with one a grasp they share it evenly."""
+    space = load_search_space(SPEC)
+    stages = grasp_stages(space)
+    total = int(300 * STAGED_SHARE)
+    assert stage_shares(space, stages, 300) == [total // 6, total // 3, total // 2]
+    even = _one_per_grasp()
+    assert stage_shares(even, grasp_stages(even), 300) == [total // 3] * 3
+    # never fewer than two a stage, however small the budget
+    assert stage_shares(space, stages, 3) == [2, 2, 2]
+
+
 def test_a_stage_writes_the_earlier_grasps_values_in():
     space = load_search_space(SPEC)
     fixed = {
         ("hand", "grasps", 0, "elevation_deg"): 26.5,
+        ("hand", "grasps", 1, "height"): 2.1,
         ("hand", "grasps", 1, "start_deg"): -11.25,
     }
     stage = space.cut_to_grasps(3, fixed)
     data = yaml.safe_load(stage.text)
     assert len(data["hand"]["grasps"]) == 3
     assert data["hand"]["grasps"][0]["elevation_deg"] == 26.5
+    assert data["hand"]["grasps"][1]["height"] == 2.1
     assert data["hand"]["grasps"][1]["start_deg"] == -11.25
     assert [p.name for p in stage.parameters] == [
+        "hand.grasps[2].height",
         "hand.grasps[2].normal_offset_deg",
         "hand.grasps[2].start_deg",
     ]
@@ -247,13 +274,14 @@ def test_a_stage_moves_the_one_before_where_the_strips_leave_it_room(monkeypatch
 
 def test_the_strips_leave_the_cylinder_pad_a_window_around_its_found_start():
     """shapecli.app.claim_scan on the MLab specification's cylinder stage at the found
-    elevation: no strip lies inside another grasp's objects for pad starts in a window
-    about 1.5 deg wide that holds the start the search found, and only there."""
+    elevation and pad height (written in: the scan takes a stage of one parameter): no
+    strip lies inside another grasp's objects for pad starts in a window about 3 deg wide
+    (at 2.0 in up it was 1.5) that holds the start the search found, and only there."""
     from shapecli.app.claim_scan import claim_free
 
-    space = load_search_space(SPEC)
+    space = _one_per_grasp()
     stage = space.cut_to_grasps(2, {space.parameters[0].path: ELEVATION})
     assert [p.name for p in stage.parameters] == ["hand.grasps[1].start_deg"]
     free = claim_free(stage)
     assert free and min(free) <= START1 <= max(free)
-    assert 0.5 < max(free) - min(free) < 3.0
+    assert 0.5 < max(free) - min(free) < 4.0
