@@ -72,11 +72,11 @@ def test_box_first_contact_matches_a_brute_force_sweep(shipped):
 
     task, design = shipped.task("mlab_hand.resolved"), shipped.design("mlab_hand.resolved")
     mech = task.mechanism
-    # the first box reaches 0.1 in above the cylinder pad's support point (2.0022 in up on
+    # the first box reaches 0.1 in above the cylinder pad's support point (2.11 in up on
     # the shipped finger): a box ending at the pad's height is touched by its top edge; the
-    # third and fourth stand taller than the finger (2.82 in), whose tip touches them
-    centres = np.array([[-0.2, 0.0, 1.05], [0.1, 0.1, 1.2], [-0.5, -0.1, 1.5], [-0.3, 0.0, 1.5]])
-    half = np.array([[0.3, 0.3, 1.05], [0.2, 0.4, 1.2], [0.5, 0.25, 1.5], [0.2, 0.2, 1.5]])
+    # third and fourth stand taller than the finger (3.07 in), whose tip touches them
+    centres = np.array([[-0.2, 0.0, 1.11], [0.1, 0.1, 1.3], [-0.5, -0.1, 1.6], [-0.3, 0.0, 1.6]])
+    half = np.array([[0.3, 0.3, 1.11], [0.2, 0.4, 1.3], [0.5, 0.25, 1.6], [0.2, 0.2, 1.6]])
     verts, _ = design.surface.grid(61, 301)
     verts = verts.reshape(-1, 3)
     ts = np.linspace(*mech.travel, 1501)

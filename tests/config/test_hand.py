@@ -13,7 +13,10 @@ from tests.helpers import ROOT
 @pytest.mark.parametrize(
     ("change", "message"),
     [
-        (("      height: 3.0\n", ""), "missing height: the held spheres' centre above the palm"),
+        (
+            ("      height: 3.231303591839969      # the sphere pad beyond the cylinders'\n", ""),
+            "missing height: the held spheres' centre above the palm",
+        ),
         (("radius: [0.75, 1.5]", "radius: [1.5, 0.75]"), r"\[1.5, 0.75\]: expected 0 < min < max"),
         (
             ("tip_width: 0.4", "tip_width: 1.2"),
@@ -44,6 +47,7 @@ def test_bad_hand_tasks_are_clear_errors(runner, tmp_path, change, message):
     import re
 
     text = (ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text()
+    assert change[0] in text, change[0]
     bad = tmp_path / "h.yaml"
     bad.write_text(text.replace(*change, 1))
     result = runner.invoke(app, ["synth", str(bad), "--out", str(tmp_path / "o")])

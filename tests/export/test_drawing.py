@@ -117,7 +117,7 @@ def _svgs(hand, planar) -> dict[str, str]:
 @pytest.mark.slow
 def test_the_mm_drawing_has_no_inch_value(hand):
     """Every text of the mm sheet is the inch sheet's with each length times 25.4, and the
-    overall length is the mm finger's (89.8 mm)."""
+    overall length is the mm finger's (95.7 mm)."""
     design, files = hand
     sheets = {
         u: {i: t for i, t, _ in _texts(ET.fromstring(f["mlab-hand-drawing.svg"]))}
@@ -134,7 +134,7 @@ def test_the_mm_drawing_has_no_inch_value(hand):
 
     finger = trimesh.load(io.BytesIO(files["mm"]["mlab-hand.stl"]), file_type="stl")
     length = finger.extents[2]
-    assert length == pytest.approx(89.8, abs=0.1)
+    assert length == pytest.approx(95.7, abs=0.1)
     (note,) = [t for k, t in sheets["mm"].items() if t.startswith("overall length")]
     assert float(NUMBER.findall(note)[0]) == pytest.approx(length, abs=0.05)
     assert "mm" in note and sheets["mm"]["dim-length"] == f"{length:.2f}".rstrip("0").rstrip(".")

@@ -12,8 +12,8 @@ from shapecli.cli import app
 
 lib3mf = pytest.importorskip("lib3mf")
 
-# the shipped MLab finger's box in millimetres (2.0769 x 0.8 x 3.5181 in)
-MLAB_FINGER_MM = (52.753, 20.32, 89.836)
+# the shipped MLab finger's box in millimetres (2.1433 x 0.8 x 3.7673 in)
+MLAB_FINGER_MM = (54.441, 20.32, 95.690)
 
 
 def _export(runner, folder, out, *flags):

@@ -70,7 +70,8 @@ def test_the_finger_back_never_folds_onto_itself(mlab_synth):
     """The slab's back (shapecli.geometry.finger_solid.back_offsets): behind every cross-section
     by at most 0.8 of the surface's smallest convex radius there, so no grid cell of the
     back turns over (its neighbours keep their order across and along the finger); the
-    plain 0.2 in offset would fold across the crown (radius 0.173 in) and at the knuckle."""
+    plain 0.2 in offset would fold across the crown (radius 0.173 in; along the finger the
+    shipped knuckle's bend is now wider than 0.2 in)."""
     from shapecli import tolerances as tol
     from shapecli.geometry.finger_solid import back_offsets
     from shapecli.geometry.surface import HeightSurface
@@ -95,5 +96,5 @@ def test_the_finger_back_never_folds_onto_itself(mlab_synth):
         t = back_offsets(surface, front, 0.2)
         assert folds(front, front - t[..., None] * normals) == (0, 0)
         assert 0.04 <= t.min() and t.max() <= 0.2  # at the knuckle: 0.8 x its radius
-        plain_across, plain_along = folds(front, front - 0.2 * normals)
-        assert plain_across > 0 and plain_along > 0
+        plain_across, _ = folds(front, front - 0.2 * normals)
+        assert plain_across > 0

@@ -31,8 +31,9 @@ def test_centre_line_strips_are_solved_and_bridged_as_the_planar_finger(tmp_path
     spheres = shipped.index("    - type: circular_fingertip")
     pinch = shipped.index("    - type: pinch")
     fingertip = re.sub(r"      start_deg: [^\n]*\n", "", shipped[spheres:pinch], count=1)
+    fingertip, held = re.subn(r"      height: [^\n]*\n", "      height: 2.2\n", fingertip, count=1)
+    assert held == 1
     text = shipped[:cylinders] + fingertip
-    text = text.replace("      height: 3.0\n", "      height: 2.2\n")
     (tmp_path / "spheres.yaml").write_text(text)
     hand = load_task(tmp_path / "spheres.yaml")
     elevation = hand.hand_spec.grasps[0].elevation_deg  # the searched one

@@ -12,7 +12,7 @@ from shapecli.synth import synthesize
 from shapecli.synth.claims import claimed_twice
 from tests.helpers import TASKS
 
-FOUND = "start_deg: -11.502680485596706"  # the cylinder pad's start the search found
+FOUND = "start_deg: -12.472422614693642"  # the cylinder pad's start the search found
 
 
 def _moved(tmp_path: Path, start: float):
@@ -31,9 +31,10 @@ def test_the_shipped_finger_strips_claim_nothing(shipped):
 
 
 def test_a_pad_started_early_lies_inside_the_enveloped_spheres(tmp_path):
-    """Started 2.5 deg early the cylinder pad lies in front of the cradle: the surface
-    cannot join them, and the refusal says why no finger could."""
-    task = _moved(tmp_path, -14.0)
+    """Started 3 deg early (past the window of -13.75..-10.5 deg in which the strips claim
+    nothing) the cylinder pad lies in front of the cradle: the surface cannot join them,
+    and the refusal says why no finger could."""
+    task = _moved(tmp_path, -15.5)
     with pytest.raises(SurfaceError) as e:
         synthesize(task)
     text = str(e.value)
@@ -42,7 +43,7 @@ def test_a_pad_started_early_lies_inside_the_enveloped_spheres(tmp_path):
 
 
 def test_a_pad_started_late_is_cut_by_the_cradle(tmp_path):
-    """Started 5.5 deg late the surface can be made, but the cradle lies inside every
+    """Started 6.5 deg late the surface can be made, but the cradle lies inside every
     upright cylinder where the pad touches it."""
     task = _moved(tmp_path, -6.0)
     strips = synthesize(task).strips
