@@ -1,7 +1,7 @@
 # tasks/mlab_hand.yaml with the values chosen by `shapecli synth --seed 0 --budget 300` written in; `shapecli synth` of this file makes the same design without searching.
 # The MLab Hand's finger (thesis §8.2.3, Fig. 34-39) as a specification, in inches as in the
 # thesis: what the hand must grasp, not how the finger does it. The design search finds the
-# rest, grasp by grasp (`shapecli synth tasks/mlab_hand.yaml --jobs 2 --budget 300`, 5 min on
+# rest, grasp by grasp (`shapecli synth tasks/mlab_hand.yaml --jobs 2 --budget 300`, 3-5 min on
 # 2 cores); tasks/mlab_hand.resolved.yaml is what it found (seed 0), which `shapecli synth`
 # makes and proves without searching. Why each value is what it is: docs/mlab-hand.md.
 name: mlab-hand
@@ -31,7 +31,7 @@ hand:
       height: 2.1115119327791034      # the pad above the cradle (docs/mlab-hand.md)
       samples: 40
       start_deg: -12.472422614693642
-    - type: circular_fingertip          # smaller spheres held 3.0 in up, distal region
+    - type: circular_fingertip          # smaller spheres held higher, distal region
       name: fingertip
       radius: [0.375, 0.75]
       height: 3.231303591839969      # the sphere pad beyond the cylinders'
