@@ -19,7 +19,7 @@ from shapecli.errors import ShapeError, TaskError
 from shapecli.synth.claims import claims
 from shapecli.synth.spatial import solve_strip
 
-__all__ = ["CLAIM_SCAN_GRID", "claim_free", "narrowed"]
+__all__ = ["CLAIM_SCAN_GRID", "claim_free", "narrowed", "scanned"]
 
 # the parameter's range in 80 steps (0.25 deg on a start's usual 20 deg), and 8 more values
 # between two steps whose claims differ: a window where neither grasp claims the other's
@@ -28,41 +28,61 @@ CLAIM_SCAN_GRID = 81
 CLAIM_SCAN_REFINE = 8
 
 
-def claim_free(space) -> list[float] | None:
-    """The values of a one-parameter hand ``space`` (a stage) at which no strip lies
-    inside another grasp's objects, or None when the strips cannot tell (several free
-    parameters, not a hand, the stage's own strip never solved)."""
-    if len(space.parameters) != 1:
+def claim_free(space, at=None) -> list[float] | None:
+    """The values of a hand ``space``'s (a stage's) start at which no strip lies inside
+    another grasp's objects, or None when the strips cannot tell (no start, not a hand, the
+    stage's own strip never solved). A stage of one parameter scans it; of several, its
+    one ``start_deg`` (:func:`scanned`), the others at ``at`` (values of every parameter,
+    the scanned one's ignored; default: their ranges' middles)."""
+    k = scanned(space)
+    if k is None:
         return None
-    p = space.parameters[0]
+    p = space.parameters[k]
+    rest = list(at) if at is not None else [0.5 * (q.lo + q.hi) for q in space.parameters]
+
+    def label(x):
+        return _label(space, [*rest[:k], float(x), *rest[k + 1 :]])
+
     xs = np.linspace(p.lo, p.hi, CLAIM_SCAN_GRID)
-    labels = [_label(space, x) for x in xs]
-    if all(label is None for label in labels):
+    labels = [label(x) for x in xs]
+    if all(lab is None for lab in labels):
         return None
-    free = [float(x) for x, label in zip(xs, labels, strict=True) if label == ()]
+    free = [float(x) for x, lab in zip(xs, labels, strict=True) if lab == ()]
     for a, b, la, lb in zip(xs, xs[1:], labels, labels[1:], strict=False):
         if la != lb and la and lb:  # the claim changes: a window may lie between
             for x in np.linspace(a, b, CLAIM_SCAN_REFINE + 2)[1:-1]:
-                if _label(space, x) == ():
+                if label(x) == ():
                     free.append(float(x))
     return sorted(free)
 
 
+def scanned(space) -> int | None:
+    """Which of a stage's parameters the claim scan moves: its only one, or of several the
+    one start (``...start_deg``); None when there is none or more than one."""
+    if len(space.parameters) == 1:
+        return 0
+    starts = [i for i, p in enumerate(space.parameters) if p.name.endswith("start_deg")]
+    return starts[0] if len(starts) == 1 else None
+
+
 def narrowed(space, free: list[float]):
-    """``space`` with its one parameter's range cut to ``free``'s span and a grid step
-    around it (within the original range)."""
-    p = space.parameters[0]
+    """``space`` with its scanned parameter's range (:func:`scanned`) cut to ``free``'s
+    span and a grid step around it (within the original range)."""
+    k = scanned(space)
+    p = space.parameters[k]
     step = (p.hi - p.lo) / (CLAIM_SCAN_GRID - 1)
     lo, hi = max(p.lo, min(free) - step), min(p.hi, max(free) + step)
-    return replace(space, parameters=(replace(p, lo=lo, hi=hi),))
+    parameters = list(space.parameters)
+    parameters[k] = replace(p, lo=lo, hi=hi)
+    return replace(space, parameters=tuple(parameters))
 
 
-def _label(space, x: float):
-    """Which strips claim which grasps' objects at ``x`` (() when none; None when the
+def _label(space, values: list[float]):
+    """Which strips claim which grasps' objects at ``values`` (() when none; None when the
     stage's task has no hand or its strips cannot be solved there)."""
 
     try:
-        task = space.task_at([float(x)])
+        task = space.task_at(values)
         if task.hand is None:
             return None
         strips = [

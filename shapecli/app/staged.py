@@ -23,7 +23,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from shapecli.app.claim_scan import claim_free, narrowed
+from shapecli.app.claim_scan import claim_free, narrowed, scanned
 from shapecli.app.search import SearchResult, Stop, compass_polish, run_search
 
 __all__ = ["StagedResult", "grasp_stages", "run_staged_search", "stage_shares"]
@@ -80,16 +80,17 @@ def _least_like(candidates: list, had: list, bounds: list):
     return best if best is not None and distance(best) > 0.0 else None
 
 
-def _claim_guided(candidates: list, before, fixed: dict, stage_at):
+def _claim_guided(candidates: list, before, fixed: dict, stage_at, own=None):
     """A stage's second retry: of the stage before's passing values (up to
     ``CLAIM_SCAN_CANDIDATES``, spread over them), the one at which the strips leave this
-    stage the most room (:func:`shapecli.app.claim_scan.claim_free`), with that room:
-    (values, free values of this stage's parameter); None when the strips cannot tell or
+    stage the most room (:func:`shapecli.app.claim_scan.claim_free`; a stage of several
+    parameters: along its start, the others at ``own``, its best so far), with that room:
+    (values, free values of this stage's start); None when the strips cannot tell or
     leave it none (the two stages are then searched together)."""
     best = None
     for values in _spread(candidates, CLAIM_SCAN_CANDIDATES):
         at = {**fixed, **{p.path: v for p, v in zip(before.parameters, values, strict=True)}}
-        free = claim_free(stage_at(at))
+        free = claim_free(stage_at(at), own)
         if free is None:
             return None
         if free and (best is None or len(free) > len(best[1])):
@@ -199,7 +200,11 @@ def run_staged_search(
                 other = _least_like(passing[i - 1], chosen[i - 1], owns[i - 1].bounds)
             elif i:
                 guided = _claim_guided(
-                    passing[i - 1], owns[i - 1], fixed, lambda f, g=g: stage_at(g, f)
+                    passing[i - 1],
+                    owns[i - 1],
+                    fixed,
+                    lambda f, g=g: stage_at(g, f),
+                    tries[-1].best.values,
                 )
             if other is not None:
                 move(i - 1, other)
@@ -207,7 +212,7 @@ def run_staged_search(
             elif guided is not None:  # where the strips leave this grasp room
                 move(i - 1, guided[0])
                 stage = narrowed(stage_at(g, fixed), guided[1])
-                window = list(stage.bounds[0])
+                window = list(stage.bounds[scanned(stage)])
             elif i:  # the stage before and this one together, on this one's grasps
                 before = {p.path for p in owns[i - 1].parameters}
                 stage = stage_at(g, {k: v for k, v in fixed.items() if k not in before})

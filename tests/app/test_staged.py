@@ -208,7 +208,7 @@ def test_a_stage_searches_with_the_one_before_where_moving_it_is_not_enough(monk
     own stage cannot see (all its values pass alike) and its least-like candidate misses;
     where the strips cannot tell where grasp 1 has room (here: made so), the two grasps'
     parameters are then searched together, and both stages' values are the pair found."""
-    monkeypatch.setattr("shapecli.app.staged.claim_free", lambda stage: None)
+    monkeypatch.setattr("shapecli.app.staged.claim_free", lambda stage, at=None: None)
     space = _one_per_grasp()
     evaluate = _near_30_deg(1.0)
     # the joint search of the two grasps' values needs its share of 500 to close in
@@ -255,7 +255,7 @@ def test_a_stage_moves_the_one_before_where_the_strips_leave_it_room(monkeypatch
     space = _one_per_grasp()
     asked = []
 
-    def free(stage):
+    def free(stage, at=None):
         x0 = yaml.safe_load(stage.text)["hand"]["grasps"][0]["elevation_deg"]
         asked.append(x0)
         return [START1 - 0.3, START1 + 0.3] if abs(x0 - 30.0) <= 3.0 else []
@@ -274,10 +274,11 @@ def test_a_stage_moves_the_one_before_where_the_strips_leave_it_room(monkeypatch
 
 def test_the_strips_leave_the_cylinder_pad_a_window_around_its_found_start():
     """shapecli.app.claim_scan on the MLab specification's cylinder stage at the found
-    elevation and pad height (written in: the scan takes a stage of one parameter): no
-    strip lies inside another grasp's objects for pad starts in a window about 3 deg wide
-    (at 2.0 in up it was 1.5) that holds the start the search found, and only there."""
-    from shapecli.app.claim_scan import claim_free
+    elevation and pad height: no strip lies inside another grasp's objects for pad starts
+    in a window about 3 deg wide (at 2.0 in up it was 1.5) that holds the start the search
+    found, and only there; the stage of two parameters (the pad's height and start) scans
+    its start with the height where it is given, and finds the same window."""
+    from shapecli.app.claim_scan import claim_free, narrowed, scanned
 
     space = _one_per_grasp()
     stage = space.cut_to_grasps(2, {space.parameters[0].path: ELEVATION})
@@ -285,3 +286,13 @@ def test_the_strips_leave_the_cylinder_pad_a_window_around_its_found_start():
     free = claim_free(stage)
     assert free and min(free) <= START1 <= max(free)
     assert 0.5 < max(free) - min(free) < 4.0
+    both = load_search_space(SPEC)
+    stage2 = both.cut_to_grasps(2, {both.parameters[0].path: ELEVATION})
+    names = [p.name for p in stage2.parameters]
+    assert names == ["hand.grasps[1].height", "hand.grasps[1].start_deg"]
+    assert scanned(stage2) == 1
+    height = TARGET["hand.grasps[1].height"]
+    assert claim_free(stage2, (height, 0.0)) == free
+    cut = narrowed(stage2, free)
+    assert cut.bounds[0] == stage2.bounds[0]  # the height's range kept
+    assert cut.bounds[1][0] <= min(free) and max(free) <= cut.bounds[1][1] < stage2.bounds[1][1]
