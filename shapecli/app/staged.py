@@ -30,7 +30,8 @@ __all__ = ["StagedResult", "grasp_stages", "run_staged_search", "stage_shares"]
 
 STAGED_SHARE = 0.6
 # a stage whose best candidate fails searches again this many times (its share of the
-# budget each, while the later stages' shares and a quarter of the polish's are left)
+# budget each, or what is left of it down to half, while the later stages' shares and a
+# quarter of the polish's are left)
 STAGE_RETRIES = 2
 # within a stage a passing candidate's margin (the hand's: its check slack) counts up to
 # this: enough that its contacts keep clear of the limits (so the objects between the
@@ -162,6 +163,11 @@ def run_staged_search(
         # but their auto values follow from the finger and can fail it)
         return space.cut_to_grasps(None if g == stages[-1] else g + 1, values)
 
+    def room(i):
+        """What a retry of stage i may screen: its share, or less where the later stages'
+        shares and the reserve would not be left (a retry of half a share or more is run)."""
+        return min(shares[i], budget - len(seen) - sum(shares[i + 1 :]) - reserve)
+
     def move(k, values):
         """Stage k fixed at other values (a later stage found no room at its first)."""
         chosen[k].append(tuple(values))
@@ -192,7 +198,7 @@ def run_staged_search(
             found.best is not None
             and not found.best.passed
             and len(tries) <= STAGE_RETRIES
-            and budget - len(seen) >= sum(shares[i:]) + reserve
+            and room(i) >= max(2, each // 2)
             and not _halted(tries[-1].stopped)
         ):
             other = guided = None
@@ -218,7 +224,7 @@ def run_staged_search(
                 stage = stage_at(g, {k: v for k, v in fixed.items() if k not in before})
             left = None if time_limit is None else time_limit - (time.perf_counter() - started)
             again = run_search(
-                stage, screened, seed=seed + len(tries), budget=each, time_limit=left
+                stage, screened, seed=seed + len(tries), budget=room(i), time_limit=left
             )
             tries.append(again)
             spaces.append(stage)

@@ -180,27 +180,36 @@ def test_a_task_with_parameters_outside_its_grasps_is_searched_at_once():
 
 @pytest.mark.slow
 def test_a_stage_that_does_not_pass_searches_again_while_the_budget_leaves_room():
-    """Grasp 1's stand-in never passes: its stage searches 1 + STAGE_RETRIES times (each its
-    share) where the budget leaves the later stage and a quarter of the polish their room, fewer
-    where it does not; the others once; the later stage still passes, and the whole run
-    keeps to its budget."""
+    """Grasp 1's stand-in never passes: its stage searches 1 + STAGE_RETRIES times (its
+    share each, the last one what is left of it once the later stage's share and a quarter
+    of the polish's are kept: half a share); the others once; the later stage still passes,
+    and the whole run keeps to its budget. With grasp 2 failing too, the last stage gets no
+    retry: the budget leaves it none (only the polish's quarter)."""
     from shapecli.app.staged import STAGE_RETRIES
 
     space = _one_per_grasp()
     passing = _stand_in([])
 
-    def evaluate(xs, stage):
-        out = passing(xs, stage)
-        if any(stage.grasp_of(p) == 1 for p in stage.parameters):
-            return [Evaluation(e.values, 1.0 + e.objective, False, -math.inf) for e in out]
-        return out
+    def failing(*grasps):
+        def evaluate(xs, stage):
+            out = passing(xs, stage)
+            if any(stage.grasp_of(p) in grasps for p in stage.parameters):
+                return [Evaluation(e.values, 1.0 + e.objective, False, -math.inf) for e in out]
+            return out
 
-    for budget, retries in ((300, STAGE_RETRIES), (200, 1)):
-        result = run_staged_search(space, evaluate, seed=0, budget=budget)
-        searches = {s["grasp"]: s["searches"] for s in result.stages}
-        assert searches == {0: 1, 1: 1 + retries, 2: 1}
-        assert not result.stages[1]["passed"] and result.stages[2]["passed"]
-        assert len(result.evaluations) >= 30 and result.screened <= budget
+        return evaluate
+
+    budget = 300
+    result = run_staged_search(space, failing(1), seed=0, budget=budget)
+    searches = {s["grasp"]: s["searches"] for s in result.stages}
+    assert searches == {0: 1, 1: 1 + STAGE_RETRIES, 2: 1}
+    assert result.stages[1]["evaluations"] == 60 + 60 + 30  # the last retry: half a share
+    assert not result.stages[1]["passed"] and result.stages[2]["passed"]
+    assert len(result.evaluations) >= 30 and result.screened <= budget
+    both = run_staged_search(space, failing(1, 2), seed=0, budget=budget)
+    searches = {s["grasp"]: s["searches"] for s in both.stages}
+    assert searches == {0: 1, 1: 1 + STAGE_RETRIES, 2: 1}
+    assert not both.stages[2]["passed"] and both.screened <= budget
 
 
 def test_a_stage_searches_with_the_one_before_where_moving_it_is_not_enough(monkeypatch):
