@@ -90,10 +90,12 @@ def hand_specifications() -> dict[str, dict]:
         def change(d):
             d["hand"]["grasps"] = [g for g in d["hand"]["grasps"] if g["type"] in types]
             for g in d["hand"]["grasps"]:
-                # alone, a pinch has no pad to find its start on (the loader says so): the
-                # range a user would then give
+                # alone, a pinch has no pad to find its start on or take its height from
+                # (the loader says so): the range and the height a user would then give
                 if types == ("pinch",) and g["start_deg"] == "auto":
                     g["start_deg"] = {"search": [-8, 8]}
+                if types == ("pinch",) and g.get("height") == "auto":
+                    g["height"] = 2.0
 
         return change
 
