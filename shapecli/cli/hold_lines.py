@@ -43,11 +43,18 @@ def hold_lines(holds) -> list[str]:
 def cone_lines(targets) -> list[str]:
     """Where each contact given as a cone (thesis §9.2) put its normal in it."""
     return [
-        f"  contact cone {t.name}: normal turned {t.cone['normal_offset_deg']:.4g} deg from "
+        f"  contact cone {t.name}: normal turned {_turn(t.cone['normal_offset_deg'])} from "
         f"the stated one, within +-{t.cone['half_angle_deg']:.4g} deg"
         for t in targets
         if getattr(t, "cone", None)
     ]
+
+
+def _turn(offset) -> str:
+    """A cone's offset: one angle, or a list along the family from its first object."""
+    if isinstance(offset, list):
+        return f"{' .. '.join(f'{v:.4g}' for v in offset)} deg along the family"
+    return f"{offset:.4g} deg"
 
 
 def planar_hold_lines(holds) -> list[str]:

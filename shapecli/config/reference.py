@@ -5,6 +5,7 @@
 
 from __future__ import annotations
 
+import types
 import typing
 
 from pydantic import BaseModel
@@ -28,16 +29,23 @@ def _models(annotation, seen: list) -> None:
 
 
 def _type(annotation) -> str:
+    """A key's type as a reader writes it: constraints dropped (the description and the
+    validation say them), unions with "or"."""
+    origin, args = typing.get_origin(annotation), typing.get_args(annotation)
+    if origin is typing.Annotated:
+        return _type(args[0])
+    if origin in (typing.Union, types.UnionType):
+        return " or ".join(_type(a) for a in args)
+    if origin is typing.Literal:
+        return "Literal[" + ", ".join(repr(a) for a in args) + "]"
+    if origin is not None and args:
+        name = getattr(origin, "__name__", None) or repr(origin).replace("typing.", "")
+        inner = ", ".join("..." if a is Ellipsis else _type(a) for a in args)
+        return f"{name}[{inner}]"
+    if annotation is type(None):
+        return "None"
     text = repr(annotation) if not isinstance(annotation, type) else annotation.__name__
-    for junk in (
-        "typing.",
-        "shapecli.config.models.",
-        "shapecli.config.hand.",
-        "shapecli.config.targets.",
-        "shapecli.config.simulation.",
-    ):
-        text = text.replace(junk, "")
-    return text.replace("|", "or").replace("`", "'")
+    return text.replace("typing.", "").replace("|", "or").replace("`", "'")
 
 
 def task_file_reference() -> str:

@@ -129,11 +129,20 @@ class SearchSpace:
         return parse_search_space(yaml.safe_dump(data, sort_keys=False), self.source)
 
 
+def _offset_key(path: tuple) -> bool:
+    """Whether a free value is a contact's normal offset (one, or one of a list of them
+    along the family)."""
+    if path and path[-1] == CONE_OFFSET:
+        return True
+    return len(path) >= 2 and isinstance(path[-1], int) and path[-2] == CONE_OFFSET
+
+
 def _cone_range(path: tuple, data: dict) -> list[float] | str:
-    """A contact's ``normal_offset_deg: {search: auto}``: [-P, P] for its cone of half-angle
-    P (``normal_tolerance_deg``, or atan ``friction``), or what is missing."""
+    """A contact's ``normal_offset_deg: {search: auto}`` (or an entry of a list of them):
+    [-P, P] for its cone of half-angle P (``normal_tolerance_deg``, or atan ``friction``),
+    or what is missing."""
     node = data
-    for key in path[:-1]:
+    for key in path[: -1 if path[-1] == CONE_OFFSET else -2]:
         node = node[key]
 
     def number(value, ok) -> float | None:  # a valid YAML number, else None
@@ -164,7 +173,7 @@ def _range(path: tuple, spec, data: dict) -> tuple[float, float] | str:
         return f"a free parameter takes only `search`, got also {extra}"
     value = spec[SEARCH_KEY]
     key = path[-1] if path and isinstance(path[-1], str) else None
-    if value == "auto" and key == CONE_OFFSET:
+    if value == "auto" and _offset_key(path):
         value = _cone_range(path, data)
         if isinstance(value, str):
             return value

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
 from shapecli import tolerances as tol
@@ -56,6 +56,7 @@ Direction = Annotated[
 ]
 Span = Annotated[tuple[Coordinate, Coordinate], Field(description="[min, max]")]
 PositiveLength = Annotated[float, Field(gt=0, le=MAX_COORDINATE)]
+NormalOffset = Annotated[float, Field(ge=-90.0, le=90.0)]
 
 
 class ContactCurvatureModel(Strict):
@@ -122,10 +123,21 @@ class ContactCone(Strict):
     friction: float | None = Field(
         None, gt=0.0, description="the contact's cone as a friction coefficient (atan friction)"
     )
-    normal_offset_deg: float = Field(
+    normal_offset_deg: NormalOffset | tuple[NormalOffset, ...] = Field(
         0.0,
-        ge=-90.0,
-        le=90.0,
         description="the normal turned by this (counter-clockwise) from the stated one, "
-        "within the cone; {search: auto}: the search chooses it in the cone",
+        "within the cone; a list: from the family's first object to its last (evenly "
+        "spaced along its varying size or place, linear between); {search: auto} (or a "
+        "list of them): the search chooses it in the cone",
     )
+
+    @field_validator("normal_offset_deg")
+    @classmethod
+    def _two_or_more(cls, value):
+        if isinstance(value, tuple) and len(value) < 2:
+            raise PydanticCustomError(
+                "offset_list_short",
+                "a list of normal offsets runs from the family's first object to its last; "
+                "expected at least two values (or one number)",
+            )
+        return value

@@ -1,13 +1,26 @@
 """A contact given as a cone instead of an exact normal (thesis §9.2: "we could consider
 replacing the imposed contact normals by friction cones"): the contact may move on the
 object so that its normal turns by the target's ``normal_offset_deg`` from the stated one,
-within the cone's half-angle (``normal_tolerance_deg``, or atan ``friction``)."""
+within the cone's half-angle (``normal_tolerance_deg``, or atan ``friction``). The offset
+may vary along the family (a list from its first object to its last, linear between): the
+search then chooses where in the cone each object is touched."""
 
 from __future__ import annotations
 
 import math
 
-__all__ = ["cone_deg", "cone_record", "half_angle", "planned_elevation"]
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "cone_deg",
+    "cone_record",
+    "half_angle",
+    "offset_along",
+    "offset_varies",
+    "planned_elevation",
+    "planned_elevations",
+]
 
 
 def cone_deg(target) -> float | None:
@@ -32,12 +45,41 @@ def cone_record(target) -> dict | None:
     half = cone_deg(target)
     if half is None:
         return None
-    return {"half_angle_deg": half, "normal_offset_deg": float(target.normal_offset_deg)}
+    offset = target.normal_offset_deg
+    record = [float(v) for v in offset] if offset_varies(offset) else float(offset)
+    return {"half_angle_deg": half, "normal_offset_deg": record}
+
+
+def offset_varies(offset) -> bool:
+    """Whether a normal offset is a list along the family (else one number)."""
+    return np.ndim(offset) > 0
+
+
+def offset_along(offset, fraction: ArrayLike) -> NDArray[np.float64]:
+    """A normal offset (deg) at ``fraction`` of the way from the family's first object (0)
+    to its last (1): one number everywhere, a list at evenly spaced fractions, linear
+    between."""
+    u = np.asarray(fraction, dtype=float)
+    if not offset_varies(offset):
+        return np.full(u.shape, float(offset or 0.0))
+    values = np.asarray(offset, dtype=float)
+    return np.interp(u, np.linspace(0.0, 1.0, len(values)), values)
 
 
 def planned_elevation(grasp) -> float | None:
     """A hand's sphere grasp's contact elevation (deg): the stated one raised by its cone's
-    normal offset (the normal turns with the contact up the sphere's meridian)."""
-    if grasp.elevation_deg is None:
+    normal offset (the normal turns with the contact up the sphere's meridian); None also
+    where the offset varies along the radii (:func:`planned_elevations`)."""
+    offset = getattr(grasp, "normal_offset_deg", 0.0)
+    if grasp.elevation_deg is None or offset_varies(offset):
         return None
-    return float(grasp.elevation_deg) + float(getattr(grasp, "normal_offset_deg", 0.0) or 0.0)
+    return float(grasp.elevation_deg) + float(offset or 0.0)
+
+
+def planned_elevations(grasp, radii: ArrayLike) -> NDArray[np.float64]:
+    """A hand's sphere grasp's contact elevation (deg) at each of ``radii``: the stated one
+    raised by the normal offset there (from the smallest radius to the largest)."""
+    r = np.asarray(radii, dtype=float)
+    lo, hi = grasp.radius
+    offset = offset_along(getattr(grasp, "normal_offset_deg", 0.0), (r - lo) / (hi - lo))
+    return float(grasp.elevation_deg) + offset

@@ -14,15 +14,32 @@ from functools import partial
 
 import numpy as np
 
+from shapecli.targets.cone import offset_along, offset_varies
 from shapecli.targets.objects import Disk
 
-__all__ = ["contact_at_angle", "disk_family_line", "planned_angle"]
+__all__ = ["contact_at_angle", "disk_contacts", "disk_family_line", "planned_angle"]
 
 
 def planned_angle(model) -> float:
     """The contact angle (rad) a disk target plans: the stated one, turned by its cone's
     normal offset (the normal -u(psi) turns with psi)."""
     return math.radians(model.contact_angle_deg + model.normal_offset_deg)
+
+
+def disk_contacts(model, values: tuple[float, float]):
+    """A disk target's (contact_on, contact_for) for :func:`~shapecli.targets.plan.line_target_plan`:
+    one angle for every disk, or -- its cone's offset a list along the family -- the angle
+    at each value of its varying quantity (``values``: its first and last)."""
+    offset = model.normal_offset_deg
+    if not offset_varies(offset):
+        return partial(contact_at_angle, planned_angle(model)), None
+    lo, hi = values
+
+    def contact_for(value: float):
+        turn = float(offset_along(offset, (value - lo) / (hi - lo)))
+        return partial(contact_at_angle, math.radians(model.contact_angle_deg + turn))
+
+    return contact_for(lo), contact_for
 
 
 def contact_at_angle(psi: float, disk: Disk):

@@ -3,11 +3,9 @@ along a segment of the palm, always touched at the same angle on the disk."""
 
 from __future__ import annotations
 
-from functools import partial
-
 import numpy as np
 
-from shapecli.targets.disk_contact import contact_at_angle, planned_angle
+from shapecli.targets.disk_contact import disk_contacts
 from shapecli.targets.objects import Disk
 from shapecli.targets.plan import TargetContext, TargetPlan, line_target_plan
 
@@ -28,5 +26,8 @@ def plan(model, index: int, context: TargetContext) -> TargetPlan:
     def shape_at(x: float) -> Disk:
         return Disk(np.array([x, h + r]), r)
 
-    contact = partial(contact_at_angle, planned_angle(model))
-    return line_target_plan(model, index, context, shape_at, contact, tuple(model.position))
+    values = tuple(model.position)
+    contact, contact_for = disk_contacts(model, values)
+    return line_target_plan(
+        model, index, context, shape_at, contact, values, contact_for=contact_for
+    )

@@ -42,29 +42,40 @@ def fingertip_cylinders(radii: NDArray, height: float = 3.0):
     return points, normals, centres
 
 
-def _sphere_strip(radii: NDArray, centre_z: NDArray, psi: float):
-    u = np.array([math.cos(psi), 0.0, math.sin(psi)])
+def _sphere_strip(radii: NDArray, centre_z: NDArray, psi):
+    """Contacts at elevation psi (rad: one, or one a sphere) on spheres of ``radii``."""
     centres = np.stack([np.zeros_like(radii), np.zeros_like(radii), centre_z], -1)
-    points = centres + radii[:, None] * u
-    return points, np.broadcast_to(-u, points.shape).copy(), centres
+    if np.ndim(psi) == 0:
+        u = np.array([math.cos(psi), 0.0, math.sin(psi)])
+        points = centres + radii[:, None] * u
+        return points, np.broadcast_to(-u, points.shape).copy(), centres
+    psi = np.asarray(psi, dtype=float)
+    u = np.stack([np.cos(psi), np.zeros_like(psi), np.sin(psi)], -1)
+    return centres + radii[:, None] * u, -u, centres
 
 
-def enveloping_spheres(radii: NDArray, psi_deg: float = 20.0):
+def _radians(deg):
+    """One elevation or one a sphere, in radians."""
+    return math.radians(deg) if np.ndim(deg) == 0 else np.radians(np.asarray(deg, dtype=float))
+
+
+def enveloping_spheres(radii: NDArray, psi_deg=20.0):
     """Circular enveloping grasp: spheres resting on the palm, centre (0, 0, r), touched in
-    finger 0's radial plane at elevation psi above the equator.
+    finger 0's radial plane at elevation psi above the equator (deg: one, or one a sphere).
 
     Returns (points, normals, centres), each (n, 3): the constraints on finger 0 and the
     spheres that check them.
     """
     r = np.asarray(radii, dtype=float)
-    return _sphere_strip(r, r, math.radians(psi_deg))
+    return _sphere_strip(r, r, _radians(psi_deg))
 
 
-def fingertip_spheres(radii: NDArray, height: float = 2.2, psi_deg: float = -15.0):
+def fingertip_spheres(radii: NDArray, height: float = 2.2, psi_deg=-15.0):
     """Circular fingertip grasp: spheres held with their centre at (0, 0, height), touched
-    at elevation psi (below the equator: the fingertips hold them from beneath)."""
+    at elevation psi (deg: one, or one a sphere; below the equator: the fingertips hold
+    them from beneath)."""
     r = np.asarray(radii, dtype=float)
-    return _sphere_strip(r, np.full_like(r, height), math.radians(psi_deg))
+    return _sphere_strip(r, np.full_like(r, height), _radians(psi_deg))
 
 
 def pinch_length(grasp) -> float:

@@ -12,7 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from shapecli.targets.cone import planned_elevation
+from shapecli.targets.cone import offset_varies, planned_elevation, planned_elevations
 from shapecli.targets.family import ContactFamily
 from shapecli.targets.hand_frame import strip_name
 from shapecli.targets.hand_grasps import (
@@ -115,6 +115,13 @@ def _prismatic_enveloping(grasp, name: str, model, plan: _Lists) -> None:
     plan.crowns.extend([None] * added)
 
 
+def _elevation(grasp, radii):
+    """A sphere grasp's planned elevation (deg): one number, or one a radius where its
+    cone's offset varies along the radii."""
+    one = planned_elevation(grasp)
+    return planned_elevations(grasp, radii) if one is None else one
+
+
 def _round(strip, smallest_first: bool, axis=None):
     """A planner of one strip every finger shares (objects on the palm's axis): ``strip(radii,
     grasp)`` its contacts and objects, from the smallest radius or the largest, the
@@ -123,13 +130,16 @@ def _round(strip, smallest_first: bool, axis=None):
     def plan_round(grasp, name: str, model, plan: _Lists) -> None:
         lo, hi = grasp.radius
         values = (lo, hi) if smallest_first else (hi, lo)
-        p, n, _ = strip(np.array(values), grasp)
-        plan.families.append(ContactFamily.from_polyline(name, p, n, grasp.samples))
-        plan.crowns.append(None)
-        plan.starts.append(None if grasp.start_deg is None else math.radians(grasp.start_deg))
         count = CHECK_DENSITY * (grasp.samples - 1) + 1
         radii = np.linspace(values[0], values[1], count)
         pp, nn, centres = strip(radii, grasp)
+        # a constant elevation makes a straight strip, kept exactly straight from its ends;
+        # one that varies with the radius a curve through every checked sphere's contact
+        curved = offset_varies(getattr(grasp, "normal_offset_deg", 0.0))
+        p, n = (pp, nn) if curved else strip(np.array(values), grasp)[:2]
+        plan.families.append(ContactFamily.from_polyline(name, p, n, grasp.samples))
+        plan.crowns.append(None)
+        plan.starts.append(None if grasp.start_deg is None else math.radians(grasp.start_deg))
         sampled = np.arange(count) % CHECK_DENSITY == 0
         axes = None if axis is None else np.broadcast_to(axis, centres.shape).copy()
         plan.objects.append(RoundObjects(name, grasp.type, centres, radii, pp, nn, sampled, axes))
@@ -139,9 +149,9 @@ def _round(strip, smallest_first: bool, axis=None):
 
 _PLANNERS = {
     # away from the joint: small spheres touch the proximal part
-    "circular_enveloping": _round(lambda r, g: enveloping_spheres(r, planned_elevation(g)), True),
+    "circular_enveloping": _round(lambda r, g: enveloping_spheres(r, _elevation(g, r)), True),
     "circular_fingertip": _round(
-        lambda r, g: fingertip_spheres(r, g.height, planned_elevation(g)), False
+        lambda r, g: fingertip_spheres(r, g.height, _elevation(g, r)), False
     ),
     "prismatic_fingertip": _round(
         lambda r, g: fingertip_cylinders(r, g.height), False, (0.0, 0.0, 1.0)
@@ -182,7 +192,10 @@ def _plan_prismatic_enveloping(grasp, name, families, starts, objects, shared=No
     radii = np.linspace(lo, hi, count)
     sampled = np.arange(count) % CHECK_DENSITY == 0
     if shared is not None:  # finger 0 touches the circles of the shared grasp's spheres
-        grasp = grasp.replace(elevation_deg=planned_elevation(shared))
+        one = planned_elevation(shared)  # or at each checked radius, where it varies
+        grasp = grasp.replace(
+            elevation_deg=one if one is not None else tuple(planned_elevations(shared, radii))
+        )
     if grasp.axis_x == "auto":
         return 0  # the cylinders' place is found on the finger made without this grasp
     added = 0

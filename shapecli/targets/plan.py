@@ -105,6 +105,7 @@ def object_instances(
     shape_at: Callable[[float], object],
     contact_on: Callable[[object], tuple[NDArray, NDArray]],
     context: TargetContext,
+    contact_for: Callable[[float], Callable] | None = None,
 ) -> list[ObjectInstance]:
     """Object instances of one family at CHECK_DENSITY x its sample density, for every finger.
 
@@ -119,11 +120,16 @@ def object_instances(
         The contact finger 0 makes on an object: (point, normal), the finger's outward
         normal. Finger 1's contact on an object is the mirror image of finger 0's on the
         mirrored object.
+    contact_for : callable, optional
+        Where the contact varies along the family (a cone's offset that does): the
+        ``contact_on`` of the object at a value, used instead of ``contact_on``.
     """
     count = CHECK_DENSITY * (samples - 1) + 1
     out = []
     for k, value in enumerate(np.linspace(values[0], values[1], count)):
         shape = shape_at(float(value))
+        if contact_for is not None:
+            contact_on = contact_for(float(value))
         p, n = contact_on(shape)
         sampled = k % CHECK_DENSITY == 0
         out.append(ObjectInstance(target, family, 0, shape, float(value), sampled, p, n))
@@ -152,22 +158,29 @@ def line_target_plan(
     contact_on: Callable[[object], tuple[NDArray, NDArray]],
     values: tuple[float, float],
     describe: Callable[[float], str] | None = None,
+    contact_for: Callable[[float], Callable] | None = None,
 ) -> TargetPlan:
     """The plan of a target with one family whose contacts move linearly with the target's
     varying quantity (all the planar kinds but ``spheres_planar``): the family is the line
-    between the contacts on the first and the last object, and its objects the check's."""
-    (p0, n0), (p1, n1) = contact_on(shape_at(values[0])), contact_on(shape_at(values[1]))
+    between the contacts on the first and the last object, and its objects the check's.
+    With ``contact_for`` (the contact varies along the family: :func:`object_instances`)
+    the family is the curve through the contacts on every checked object."""
+    if contact_for is None:
+        ends = [contact_on(shape_at(v)) for v in values]
+    else:
+        count = CHECK_DENSITY * (model.samples - 1) + 1
+        ends = [contact_for(v)(shape_at(v)) for v in np.linspace(*values, count)]
     family = FamilySpec(
         name=model.name,
-        points=np.stack([p0, p1]),
-        normals=np.stack([n0, n1]),
+        points=np.stack([p for p, _ in ends]),
+        normals=np.stack([n for _, n in ends]),
         samples=model.samples,
         start=model.start_deg if context.angular else model.start,
         describe=describe or (lambda v: shape_at(v).describe()),
         parameter=values,
     )
     objects = object_instances(
-        model.name, model.name, values, model.samples, shape_at, contact_on, context
+        model.name, model.name, values, model.samples, shape_at, contact_on, context, contact_for
     )
     bound = getattr(model, "curvature", None)
     max_rel = None if bound is None or bound.max_rel is None else float(bound.max_rel)
