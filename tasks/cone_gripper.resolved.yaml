@@ -1,9 +1,10 @@
-# tasks/cone_gripper.yaml with the values chosen by `shapecli synth --seed 0 --budget 30` written in; `shapecli synth` of this file makes the same design without searching.
+# tasks/cone_gripper.yaml with the values chosen by `shapecli synth --seed 0 --budget 400` written in; `shapecli synth` of this file makes the same design without searching.
 # The scale-invariant gripper squeezing disks across (the stated normal horizontal: contact
 # at 0 deg on the disk), its contact given as a friction cone instead of an exact normal
 # (thesis §9.2): with friction 0.5 the normal may turn up to atan 0.5 = 26.6 deg from the
-# stated one, and the design search chooses where in the cone, for the largest margin.
-# At the stated normal (offset 0) the design fails its first contact.
+# stated one, and the design search chooses where in the cone, for the largest margin: at
+# the smallest disk and at the largest, linear between. At the stated normal (offset 0) the
+# design fails its first contact; one offset for every disk gives a smaller margin.
 name: cone-gripper
 units: mm
 mechanism:
@@ -16,7 +17,7 @@ targets:
     radius: [15, 30]
     contact_angle_deg: 0        # the stated normal: a squeeze across the disk
     friction: 0.5               # the contact's cone: atan 0.5 = 26.6 deg about it
-    normal_offset_deg: 16.241526533697492   # the search chooses the normal in the cone
+    normal_offset_deg: [26.56505117707799, 13.408104761572186]   # in the cone, smallest to largest
     samples: 40
     start_deg: 20
 gripper:

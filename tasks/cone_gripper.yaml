@@ -1,8 +1,9 @@
 # The scale-invariant gripper squeezing disks across (the stated normal horizontal: contact
 # at 0 deg on the disk), its contact given as a friction cone instead of an exact normal
 # (thesis §9.2): with friction 0.5 the normal may turn up to atan 0.5 = 26.6 deg from the
-# stated one, and the design search chooses where in the cone, for the largest margin.
-# At the stated normal (offset 0) the design fails its first contact.
+# stated one, and the design search chooses where in the cone, for the largest margin: at
+# the smallest disk and at the largest, linear between. At the stated normal (offset 0) the
+# design fails its first contact; one offset for every disk gives a smaller margin.
 name: cone-gripper
 units: mm
 mechanism:
@@ -15,7 +16,7 @@ targets:
     radius: [15, 30]
     contact_angle_deg: 0        # the stated normal: a squeeze across the disk
     friction: 0.5               # the contact's cone: atan 0.5 = 26.6 deg about it
-    normal_offset_deg: {search: auto}   # the search chooses the normal in the cone
+    normal_offset_deg: [{search: auto}, {search: auto}]   # in the cone, smallest to largest
     samples: 40
     start_deg: 20
 gripper:

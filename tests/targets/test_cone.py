@@ -44,15 +44,65 @@ def test_an_offset_turns_the_disk_contact_as_the_angle_would(kind):
     assert turned.targets[0].cone is None
 
 
+def _turn_deg(stated, n) -> float:
+    """The angle (deg, counter-clockwise) from the stated normal to ``n``."""
+    return math.degrees(math.atan2(stated[0] * n[1] - stated[1] * n[0], stated @ n))
+
+
+@pytest.mark.parametrize("kind", ["disk_scale", "disk_pose"])
+def test_a_listed_offset_turns_each_disk_by_its_place_along_the_family(kind):
+    """``normal_offset_deg: [-7, 5]``: the first disk's normal turned -7 deg, the last's 5,
+    each one between by its share of the radius (or position) range; the family runs
+    through every checked disk's contact, which is where it touches that disk."""
+    base = {
+        "disk_scale": DISK,
+        "disk_pose": {**DISK, "type": "disk_pose", "radius": 20, "position": [-5, 5]},
+    }[kind]
+    angle = 30.0
+    task = task_of({**base, "contact_angle_deg": angle, "friction": 0.3, "normal_offset_deg": [-7, 5]})
+    (target,), (family,) = task.targets, task.families
+    stated = -np.array([math.cos(math.radians(angle)), math.sin(math.radians(angle))])
+    lo, hi = base["radius"] if kind == "disk_scale" else base["position"]
+    mine = [o for o in target.objects if o.finger == 0]
+    assert len(mine) == 4 * (base["samples"] - 1) + 1
+    for o in mine:
+        want = -7.0 + 12.0 * (o.parameter - lo) / (hi - lo)
+        assert _turn_deg(stated, o.planned_normal) == pytest.approx(want, abs=1e-9)
+        psi = math.radians(angle + want)  # the contact on the disk at the turned angle
+        u = np.array([math.cos(psi), math.sin(psi)])
+        assert np.allclose(o.planned_point, o.shape.center + o.shape.radius * u, atol=1e-12)
+    assert _turn_deg(stated, family.normals[0]) == pytest.approx(-7.0, abs=1e-9)
+    assert _turn_deg(stated, family.normals[-1]) == pytest.approx(5.0, abs=1e-9)
+    assert np.allclose(family.points[[0, -1]], [mine[0].planned_point, mine[-1].planned_point])
+    assert target.cone["normal_offset_deg"] == [-7.0, 5.0]
+
+
 def test_search_auto_searches_the_cone(tmp_path):
+    """``{search: auto}`` for a normal offset searches its cone, one value or each entry of
+    a list along the family (the shipped cone gripper's: its smallest and largest disk)."""
     task = tmp_path / "t.yaml"
     text = (TASKS / "cone_gripper.yaml").read_text()
     task.write_text(text)
-    (p,) = load_search_space(task).parameters
-    assert (p.lo, p.hi) == pytest.approx((-math.degrees(math.atan(0.5)), 26.56505117707799))
-    task.write_text(text.replace("friction: 0.5 ", "normal_tolerance_deg: 12 "))
-    (p,) = load_search_space(task).parameters
-    assert (p.lo, p.hi) == (-12.0, 12.0)
+    first, last = load_search_space(task).parameters
+    half = math.degrees(math.atan(0.5))
+    assert (first.lo, first.hi, last.lo, last.hi) == pytest.approx((-half, half, -half, half))
+    assert (first.name, last.name) == (
+        "targets[0].normal_offset_deg[0]",
+        "targets[0].normal_offset_deg[1]",
+    )
+    listed = "normal_offset_deg: [{search: auto}, {search: auto}]"
+    assert listed in text
+    task.write_text(
+        text.replace("friction: 0.5 ", "normal_tolerance_deg: 12 ").replace(
+            listed, "normal_offset_deg: [{search: auto}, 3, {search: auto}]"
+        )
+    )
+    first, last = load_search_space(task).parameters
+    assert (first.lo, first.hi, last.lo, last.hi) == (-12.0, 12.0, -12.0, 12.0)
+    assert last.name == "targets[0].normal_offset_deg[2]"
+    task.write_text(text.replace(listed, "normal_offset_deg: {search: auto}"))
+    (one,) = load_search_space(task).parameters
+    assert (one.lo, one.hi) == pytest.approx((-half, half))
 
 
 def test_a_vertex_contact_turns_its_normal_in_the_corner_and_an_edge_refuses():
@@ -84,15 +134,22 @@ def test_the_cone_gripper_fails_at_its_stated_normal_and_passes_at_the_chosen_on
     (target,) = resolved.targets
     half, offset = target.cone["half_angle_deg"], target.cone["normal_offset_deg"]
     assert half == pytest.approx(math.degrees(math.atan(0.5)))
-    assert 0.0 < abs(offset) < half
+    assert len(offset) == 2 and all(0.0 < abs(v) <= half + 1e-9 for v in offset)
     chosen = synthesize_design(resolved)
     assert chosen.passed and chosen.margin.value > 0
     assert chosen.holds and all(h.held_gravity for h in chosen.holds)
+    written = f"normal_offset_deg: [{offset[0]!r}, {offset[1]!r}]"
+    assert written in text
     stated = tmp_path / "stated.yaml"
-    stated.write_text(text.replace(f"normal_offset_deg: {offset!r}", "normal_offset_deg: 0"))
-    assert stated.read_text() != text
+    stated.write_text(text.replace(written, "normal_offset_deg: 0"))
     design = synthesize_design(load_task(stated))
     assert not design.passed and design.first_contact_failed > 0
+    # one offset for every disk (the best a search of one finds): it passes, with a smaller margin
+    # (the search's best single offset, 16.2 deg, gives 0.285 against the list's 0.316)
+    one = tmp_path / "one.yaml"
+    one.write_text(text.replace(written, "normal_offset_deg: 16.241526533697492"))
+    single = synthesize_design(load_task(one))
+    assert single.passed and single.margin.value < chosen.margin.value - 0.02
 
 
 def _hand_task(grasp: dict):
@@ -118,3 +175,22 @@ def test_a_sphere_grasps_cone_raises_its_contact_as_the_elevation_would():
     cylinders = {"type": "prismatic_fingertip", "radius": [0.2, 0.5], "height": 2.0}
     with pytest.raises(TaskError, match=r"grasps\[0\]\.friction: cylinders are touched square"):
         _hand_task({**cylinders, "friction": 0.5, "samples": 10, "start_deg": 0})
+
+
+@pytest.mark.parametrize("kind", ["circular_enveloping", "circular_fingertip"])
+def test_a_listed_offset_raises_each_sphere_by_its_radius(kind):
+    """A sphere grasp's ``normal_offset_deg: [6, -4]``: the smallest sphere touched 6 deg
+    above the stated elevation, the largest 4 deg below, each between by its radius; the
+    strip a curve through every checked sphere's contact."""
+    base = {"type": kind, "name": "balls", "radius": [0.75, 1.5], "samples": 10}
+    base |= {"start_deg": 0} | ({"height": 3.0} if kind == "circular_fingertip" else {})
+    task = _hand_task({**base, "elevation_deg": 20.0, "friction": 0.5, "normal_offset_deg": [6, -4]})
+    (objects,), (family,) = task.hand.objects, task.hand.families
+    r = objects.radii
+    want = 20.0 + 6.0 - 10.0 * (r - 0.75) / 0.75
+    n = -objects.planned_normals  # -u: u = (cos e, 0, sin e) in finger 0's plane
+    assert np.allclose(np.degrees(np.arctan2(n[:, 2], n[:, 0])), want, atol=1e-9)
+    assert np.allclose(np.linalg.norm(objects.planned_points - objects.centres, axis=1), r)
+    assert np.allclose(family.points[[0, -1]], objects.planned_points[[0, -1]], atol=1e-12)
+    raised = _hand_task({**base, "elevation_deg": 26.0 if r[0] < r[-1] else 16.0})
+    assert np.allclose(family.normals[0], raised.hand.families[0].normals[0], atol=1e-12)

@@ -1,0 +1,10 @@
+# expect: target_cone_list_outside.yaml:10: targets\[0\].normal_offset_deg\[1\]: 30: outside the contact.s cone; expected -26.5651 .. 26.5651
+name: cone
+mechanism: {type: revolute, center: [40, -15], travel_deg: [-20, 90]}
+gripper: {fingers: 2, axis_x: 0, palm: {height: 0, half_width: 40, thickness: 6}}
+targets:
+  - type: disk_scale
+    name: d
+    radius: [15, 30]
+    friction: 0.5
+    normal_offset_deg: [10, 30]
