@@ -27,9 +27,10 @@ def planned_angle(model) -> float:
 
 
 def disk_contacts(model, values: tuple[float, float]):
-    """A disk target's (contact_on, contact_for) for :func:`~shapecli.targets.plan.line_target_plan`:
-    one angle for every disk, or -- its cone's offset a list along the family -- the angle
-    at each value of its varying quantity (``values``: its first and last)."""
+    """A disk target's (contact_on, contact_for) for
+    :func:`~shapecli.targets.plan.line_target_plan`: one angle for every disk, or -- its
+    cone's offset a list along the family -- the angle at each value of its varying
+    quantity (``values``: its first and last)."""
     offset = model.normal_offset_deg
     if not offset_varies(offset):
         return partial(contact_at_angle, planned_angle(model)), None

@@ -134,7 +134,9 @@ def test_a_search_that_finds_nothing_says_which_range_to_widen(runner, tmp_path)
     task, is what fails)."""
     text = (TASKS / "cone_gripper.yaml").read_text()
     text = text.replace("center: [40, -15]", "center: [{search: [35, 60]}, -15]")
-    text = text.replace("normal_offset_deg: [{search: auto}, {search: auto}]", "normal_offset_deg: 0")
+    text = text.replace(
+        "normal_offset_deg: [{search: auto}, {search: auto}]", "normal_offset_deg: 0"
+    )
     assert "search: auto" not in text
     path = write_task(tmp_path, text)
     out = tmp_path / "o"

@@ -59,7 +59,9 @@ def test_a_listed_offset_turns_each_disk_by_its_place_along_the_family(kind):
         "disk_pose": {**DISK, "type": "disk_pose", "radius": 20, "position": [-5, 5]},
     }[kind]
     angle = 30.0
-    task = task_of({**base, "contact_angle_deg": angle, "friction": 0.3, "normal_offset_deg": [-7, 5]})
+    task = task_of(
+        {**base, "contact_angle_deg": angle, "friction": 0.3, "normal_offset_deg": [-7, 5]}
+    )
     (target,), (family,) = task.targets, task.families
     stated = -np.array([math.cos(math.radians(angle)), math.sin(math.radians(angle))])
     lo, hi = base["radius"] if kind == "disk_scale" else base["position"]
@@ -184,7 +186,9 @@ def test_a_listed_offset_raises_each_sphere_by_its_radius(kind):
     strip a curve through every checked sphere's contact."""
     base = {"type": kind, "name": "balls", "radius": [0.75, 1.5], "samples": 10}
     base |= {"start_deg": 0} | ({"height": 3.0} if kind == "circular_fingertip" else {})
-    task = _hand_task({**base, "elevation_deg": 20.0, "friction": 0.5, "normal_offset_deg": [6, -4]})
+    task = _hand_task(
+        {**base, "elevation_deg": 20.0, "friction": 0.5, "normal_offset_deg": [6, -4]}
+    )
     (objects,), (family,) = task.hand.objects, task.hand.families
     r = objects.radii
     want = 20.0 + 6.0 - 10.0 * (r - 0.75) / 0.75
