@@ -274,8 +274,21 @@ def _simulation_line(runs: list[dict], values) -> str:
         return f"{head}; the chosen one was not simulated"
     if mine["held"] is None:
         return f"{head}; the chosen one is not simulated: {mine['why']}"
-    return (
+    line = (
         f"{head}; the chosen one holds {mine['held_gravity']} of {mine['simulated']} objects "
         f"under gravity in all six directions, {mine['success']} in every test (each grasp's "
         f"smallest, middle and largest; friction {mine['friction']:g})"
+    )
+    if mine["held"] is not False:
+        return line
+    # none held every object (else one that did was chosen): say where it drops them
+    short = [
+        f"{axis} {n} of {mine['simulated']}"
+        for axis, n in mine.get("gravity_held", {}).items()
+        if n < mine["simulated"]
+    ]
+    return (
+        f"{line}\n      not held in MuJoCo (none of the {len(runs)} closed on held every "
+        f"object): gravity {', '.join(short)} held; `shapecli simulate` of the design "
+        "closes on every sampled object"
     )

@@ -153,3 +153,21 @@ def test_a_search_that_finds_nothing_says_which_range_to_widen(runner, tmp_path)
     wide = write_task(tmp_path, text.replace("[35, 60]", "[35, 90]"), "wide.yaml")
     again = runner.invoke(app, ["synth", str(wide), "--out", str(tmp_path / "w"), *options])
     assert again.exit_code == 0, again.output
+
+
+def test_a_chosen_design_that_mujoco_drops_says_where():
+    """When none of the best candidates closed on in MuJoCo holds every object, the report
+    says which gravity directions drop them and points to `shapecli simulate`; a chosen
+    one that holds gets the one line."""
+    from shapecli.cli.search import _simulation_line
+
+    run = {"values": [1.0], "held": False, "simulated": 15, "held_gravity": 14, "success": 7}
+    run |= {"friction": 0.5, "seconds": 29.0}
+    run["gravity_held"] = {"+x": 15, "-x": 15, "+y": 14, "-y": 14, "+z": 15, "-z": 15}
+    text = _simulation_line([run, {**run, "values": [2.0]}], (1.0,))
+    head, tail = text.split("\n")
+    assert "the chosen one holds 14 of 15 objects under gravity" in head
+    assert "none of the 2 closed on held every object" in tail
+    assert "gravity +y 14 of 15, -y 14 of 15 held" in tail and "shapecli simulate" in tail
+    held = {**run, "held": True, "held_gravity": 15, "gravity_held": {"+x": 15}}
+    assert "\n" not in _simulation_line([held], (1.0,))
