@@ -20,6 +20,7 @@ __all__ = [
     "offset_varies",
     "planned_elevation",
     "planned_elevations",
+    "share_of",
 ]
 
 
@@ -79,7 +80,14 @@ def planned_elevation(grasp) -> float | None:
 def planned_elevations(grasp, radii: ArrayLike) -> NDArray[np.float64]:
     """A hand's sphere grasp's contact elevation (deg) at each of ``radii``: the stated one
     raised by the normal offset there (from the smallest radius to the largest)."""
-    r = np.asarray(radii, dtype=float)
     lo, hi = grasp.radius
-    offset = offset_along(getattr(grasp, "normal_offset_deg", 0.0), (r - lo) / (hi - lo))
+    offset = offset_along(getattr(grasp, "normal_offset_deg", 0.0), share_of(radii, lo, hi))
     return float(grasp.elevation_deg) + offset
+
+
+def share_of(value: ArrayLike, first: float, last: float) -> NDArray[np.float64]:
+    """How far ``value`` lies from a family's ``first`` value to its ``last`` (0 .. 1; 0
+    for a family of one size)."""
+    v = np.asarray(value, dtype=float)
+    span = float(last) - float(first)
+    return np.zeros(v.shape) if span == 0.0 else (v - float(first)) / span

@@ -14,7 +14,7 @@ from functools import partial
 
 import numpy as np
 
-from shapecli.targets.cone import offset_along, offset_varies
+from shapecli.targets.cone import offset_along, offset_varies, share_of
 from shapecli.targets.objects import Disk
 
 __all__ = ["contact_at_angle", "disk_contacts", "disk_family_line", "planned_angle"]
@@ -37,7 +37,7 @@ def disk_contacts(model, values: tuple[float, float]):
     lo, hi = values
 
     def contact_for(value: float):
-        turn = float(offset_along(offset, (value - lo) / (hi - lo)))
+        turn = float(offset_along(offset, share_of(value, lo, hi)))
         return partial(contact_at_angle, math.radians(model.contact_angle_deg + turn))
 
     return contact_for(lo), contact_for
