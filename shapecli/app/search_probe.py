@@ -36,11 +36,14 @@ class Probe:
 
 
 def probe_beyond(space, best, evaluate) -> list[Probe]:
-    """Every parameter of ``space`` moved past each end of its range by the
+    """Every parameter of ``space`` (but a normal offset searched in its cone: past it the
+    task is invalid) moved past each end of its range by the
     ``SEARCH_PROBE_STEPS_REL`` shares of its span, the others at ``best``; screened in
     one batch by ``evaluate`` (the search's :class:`~shapecli.app.search.Evaluator`)."""
     rows, batch = [], []
     for i, p in enumerate(space.parameters):
+        if getattr(p, "cone", False):
+            continue  # past its cone a normal offset is a task error, not a candidate
         span = p.hi - p.lo
         for end, edge, sign in (("lower", p.lo, -1.0), ("upper", p.hi, 1.0)):
             for share in tol.SEARCH_PROBE_STEPS_REL:

@@ -254,6 +254,13 @@ def _at_end(parameter, value: float, passed: bool = True) -> str:
     end = parameter.end_pressed(value, passed)
     if end is None:
         return ""
+    if getattr(parameter, "cone", False):
+        if passed:
+            return (
+                f"; at the cone's {end} edge: a wider cone (more friction, or a larger "
+                "normal_tolerance_deg) may do better"
+            )
+        return f"; near the cone's {end} edge: nothing passed inside the cone"
     if passed:
         return f"; at its {end} end: the range stopped the search, a wider one may do better"
     return f"; near its {end} end: nothing passed inside the range, it may pass past it"

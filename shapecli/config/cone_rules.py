@@ -11,9 +11,9 @@ __all__ = ["CONE_KEYS", "CONE_TARGETS", "cone_problems"]
 # grasps too), and the keys that give one
 CONE_TARGETS = ("disk_scale", "disk_pose", "disk_lift", "outline")
 CONE_KEYS = ("normal_tolerance_deg", "friction", "normal_offset_deg")
-# the targets whose offset is one number: an outline's vertex contact, and a lift (its disk
+# the targets whose offset is one number: an outline's contact, and a lift (its disk
 # keeps one contact as it rises)
-_ONE_OFFSET = {"outline": "an outline's vertex contact", "disk_lift": "a lift's one contact"}
+_ONE_OFFSET = {"outline": "an outline's contact", "disk_lift": "a lift's one contact"}
 # an offset this far past its cone's edge is round-off (a search range's end), not outside
 _CONE_SLACK_DEG = 1e-9
 

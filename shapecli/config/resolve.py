@@ -73,6 +73,9 @@ class _GeneratedContact:
     start_deg: float | None
     start: float | None
     normal: None = None
+    # each vertex's family parameter (0 .. 1) where the contacts vary along the family
+    # (a cone's offset along it); None: the chord length's share
+    along: tuple | None = None
 
 
 def resolve(model: TaskModel, source: str = "<task>", lines: dict | None = None) -> Task:
@@ -98,6 +101,7 @@ def resolve(model: TaskModel, source: str = "<task>", lines: dict | None = None)
             fam.samples,
             fam.start if angular else None,
             None if angular else fam.start,
+            along=fam.along,
         )
         for plan in plans
         for fam in plan.families
@@ -127,7 +131,11 @@ def resolve(model: TaskModel, source: str = "<task>", lines: dict | None = None)
         normals = [c.normal] * len(c.points) if c.normal is not None else c.normals
         families.append(
             ContactFamily.from_polyline(
-                c.name, np.asarray(c.points), np.asarray(normals), c.samples
+                c.name,
+                np.asarray(c.points),
+                np.asarray(normals),
+                c.samples,
+                along=getattr(c, "along", None),
             )
         )
         start = c.start_deg if mechanism.angular else c.start

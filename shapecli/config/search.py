@@ -46,6 +46,9 @@ class FreeParameter:
     hi: float
     line: int
     span: tuple[int, int]
+    # the range is a contact's cone (a normal offset's `search: auto`): past it the task
+    # is invalid, a wider range means a wider cone
+    cone: bool = False
 
     @property
     def name(self) -> str:
@@ -231,7 +234,8 @@ def parse_search_space(text: str | TaskText, source: str = "<task>") -> SearchSp
         # value's, so the span stops at the value's last character
         start, end = node.start_mark.index, node.end_mark.index
         span = (start, start + len(text[start:end].rstrip()))
-        params.append(FreeParameter(path, found[0], found[1], line, span))
+        cone = spec.get(SEARCH_KEY) == "auto" and _offset_key(path)
+        params.append(FreeParameter(path, found[0], found[1], line, span, cone))
     if issues:
         raise TaskError(source, issues)
     space = SearchSpace(text, source, tuple(params))

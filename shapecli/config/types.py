@@ -125,10 +125,11 @@ class ContactCone(Strict):
     )
     normal_offset_deg: NormalOffset | tuple[NormalOffset, ...] = Field(
         0.0,
-        description="the normal turned by this (counter-clockwise) from the stated one, "
-        "within the cone; a list: from the family's first object to its last (evenly "
-        "spaced along its varying size or place, linear between); {search: auto} (or a "
-        "list of them): the search chooses it in the cone",
+        description="the normal turned by this (counter-clockwise, -90 .. 90 deg) from the "
+        "stated one, within the cone; a list (disk_scale, disk_pose, sphere grasps): from "
+        "the smallest disk or sphere (a disk_pose: its first position) to the largest (its "
+        "last), evenly spaced, linear between; {search: auto} (or a list of them): the "
+        "search chooses it in the cone",
     )
 
     @field_validator("normal_offset_deg")
@@ -137,7 +138,8 @@ class ContactCone(Strict):
         if isinstance(value, tuple) and len(value) < 2:
             raise PydanticCustomError(
                 "offset_list_short",
-                "a list of normal offsets runs from the family's first object to its last; "
-                "expected at least two values (or one number)",
+                "a list of normal offsets runs along the family, from its smallest object "
+                "(or first place) to its largest (or last); expected at least two values "
+                "(or one number)",
             )
         return value

@@ -2,8 +2,9 @@
 replacing the imposed contact normals by friction cones"): the contact may move on the
 object so that its normal turns by the target's ``normal_offset_deg`` from the stated one,
 within the cone's half-angle (``normal_tolerance_deg``, or atan ``friction``). The offset
-may vary along the family (a list from its first object to its last, linear between): the
-search then chooses where in the cone each object is touched."""
+may vary along the family (a list over its varying quantity's range: a disk's or sphere's
+radius from the smallest, a disk's place from the first; linear between): the search then
+chooses where in the cone each object is touched."""
 
 from __future__ import annotations
 
@@ -57,9 +58,9 @@ def offset_varies(offset) -> bool:
 
 
 def offset_along(offset, fraction: ArrayLike) -> NDArray[np.float64]:
-    """A normal offset (deg) at ``fraction`` of the way from the family's first object (0)
-    to its last (1): one number everywhere, a list at evenly spaced fractions, linear
-    between."""
+    """A normal offset (deg) at ``fraction`` of its range (0: the smallest radius or the
+    first place, 1: the largest or the last): one number everywhere, a list at evenly
+    spaced fractions, linear between."""
     u = np.asarray(fraction, dtype=float)
     if not offset_varies(offset):
         return np.full(u.shape, float(offset or 0.0))

@@ -43,7 +43,12 @@ class ContactFamily:
 
     @classmethod
     def from_polyline(
-        cls, name: str, points: ArrayLike, normals: ArrayLike, samples: int
+        cls,
+        name: str,
+        points: ArrayLike,
+        normals: ArrayLike,
+        samples: int,
+        along: ArrayLike | None = None,
     ) -> ContactFamily:
         """Build a family from polyline vertices and one normal per vertex.
 
@@ -60,12 +65,20 @@ class ContactFamily:
             Nonzero normals, one per vertex.
         samples : int
             Number of resampled constraints.
+        along : (m,) float, optional
+            Each vertex's family parameter, increasing from 0 to 1, in place of the chord
+            length's share: the objects' own parameter (a target whose contacts vary along
+            the family), so that sample k is the contact on the object at k / (samples - 1).
         """
         points = np.asarray(points, dtype=float)
         normals = np.asarray(normals, dtype=float)
         normals = normals / np.linalg.norm(normals, axis=1, keepdims=True)
-        chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
-        u = chord / chord[-1]
+        if along is None:
+            steps = np.linalg.norm(np.diff(points, axis=0), axis=1)
+            chord = np.concatenate([[0.0], np.cumsum(steps)])
+            u = chord / chord[-1]
+        else:
+            u = np.asarray(along, dtype=float)
         p_spline = smooth_interpolant(u, points)
         n_spline = smooth_interpolant(u, normals)
         fam = cls(

@@ -135,9 +135,11 @@ def _round(strip, smallest_first: bool, axis=None):
         pp, nn, centres = strip(radii, grasp)
         # a constant elevation makes a straight strip, kept exactly straight from its ends;
         # one that varies with the radius a curve through every checked sphere's contact
+        # (sample k the contact on the k-th sampled sphere, every CHECK_DENSITY-th)
         curved = offset_varies(getattr(grasp, "normal_offset_deg", 0.0))
         p, n = (pp, nn) if curved else strip(np.array(values), grasp)[:2]
-        plan.families.append(ContactFamily.from_polyline(name, p, n, grasp.samples))
+        along = np.linspace(0.0, 1.0, count) if curved else None
+        plan.families.append(ContactFamily.from_polyline(name, p, n, grasp.samples, along))
         plan.crowns.append(None)
         plan.starts.append(None if grasp.start_deg is None else math.radians(grasp.start_deg))
         sampled = np.arange(count) % CHECK_DENSITY == 0

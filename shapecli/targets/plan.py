@@ -70,6 +70,9 @@ class FamilySpec:
     start: float | None
     describe: Callable[[float], str] = field(repr=False, compare=False, default=str)
     parameter: tuple[float, float] = (0.0, 1.0)
+    # each vertex's family parameter where the contacts vary along the family (the
+    # objects' share of the varying quantity); None: the polyline's chord length
+    along: tuple | None = None
 
 
 @dataclass(frozen=True)
@@ -165,11 +168,13 @@ def line_target_plan(
     between the contacts on the first and the last object, and its objects the check's.
     With ``contact_for`` (the contact varies along the family: :func:`object_instances`)
     the family is the curve through the contacts on every checked object."""
+    along = None
     if contact_for is None:
         ends = [contact_on(shape_at(v)) for v in values]
-    else:
+    else:  # sample k: the contact on the k-th sampled object (every CHECK_DENSITY-th)
         count = CHECK_DENSITY * (model.samples - 1) + 1
         ends = [contact_for(v)(shape_at(v)) for v in np.linspace(*values, count)]
+        along = tuple(np.linspace(0.0, 1.0, count))
     family = FamilySpec(
         name=model.name,
         points=np.stack([p for p, _ in ends]),
@@ -178,6 +183,7 @@ def line_target_plan(
         start=model.start_deg if context.angular else model.start,
         describe=describe or (lambda v: shape_at(v).describe()),
         parameter=values,
+        along=along,
     )
     objects = object_instances(
         model.name, model.name, values, model.samples, shape_at, contact_on, context, contact_for

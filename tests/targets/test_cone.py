@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from shapecli.app.pipeline import synthesize_design
+from shapecli.cli.search import _at_end
 from shapecli.config import load_task
 from shapecli.config.search import load_search_space
 from shapecli.errors import TaskError
@@ -75,7 +76,12 @@ def test_a_listed_offset_turns_each_disk_by_its_place_along_the_family(kind):
         assert np.allclose(o.planned_point, o.shape.center + o.shape.radius * u, atol=1e-12)
     assert _turn_deg(stated, family.normals[0]) == pytest.approx(-7.0, abs=1e-9)
     assert _turn_deg(stated, family.normals[-1]) == pytest.approx(5.0, abs=1e-9)
-    assert np.allclose(family.points[[0, -1]], [mine[0].planned_point, mine[-1].planned_point])
+    # sample k of the family is the contact on the k-th sampled disk (the curvature check
+    # and the messages pair them)
+    sampled = [o for o in mine if o.sampled]
+    assert len(sampled) == len(family.points)
+    assert np.allclose(family.points, [o.planned_point for o in sampled], atol=1e-12)
+    assert np.allclose(family.normals, [o.planned_normal for o in sampled], atol=1e-12)
     assert target.cone["normal_offset_deg"] == [-7.0, 5.0]
 
 
@@ -105,6 +111,14 @@ def test_search_auto_searches_the_cone(tmp_path):
     task.write_text(text.replace(listed, "normal_offset_deg: {search: auto}"))
     (one,) = load_search_space(task).parameters
     assert (one.lo, one.hi) == pytest.approx((-half, half))
+    # a range searched in the cone: at its edge the report asks for a wider cone, not a
+    # wider range (past the cone the task is invalid); a range of its own is a range
+    assert one.cone
+    line = _at_end(one, half)
+    assert "at the cone's upper edge: a wider cone (more friction" in line
+    task.write_text(text.replace(listed, "normal_offset_deg: {search: [-10, 10]}"))
+    (own,) = load_search_space(task).parameters
+    assert not own.cone and "at its upper end: the range stopped" in _at_end(own, 10.0)
 
 
 def test_a_vertex_contact_turns_its_normal_in_the_corner_and_an_edge_refuses():
@@ -195,6 +209,9 @@ def test_a_listed_offset_raises_each_sphere_by_its_radius(kind):
     n = -objects.planned_normals  # -u: u = (cos e, 0, sin e) in finger 0's plane
     assert np.allclose(np.degrees(np.arctan2(n[:, 2], n[:, 0])), want, atol=1e-9)
     assert np.allclose(np.linalg.norm(objects.planned_points - objects.centres, axis=1), r)
-    assert np.allclose(family.points[[0, -1]], objects.planned_points[[0, -1]], atol=1e-12)
+    # sample k of the strip is the contact on the k-th sampled sphere
+    sampled = objects.sampled
+    assert np.allclose(family.points, objects.planned_points[sampled], atol=1e-12)
+    assert np.allclose(family.normals, objects.planned_normals[sampled], atol=1e-12)
     raised = _hand_task({**base, "elevation_deg": 26.0 if r[0] < r[-1] else 16.0})
     assert np.allclose(family.normals[0], raised.hand.families[0].normals[0], atol=1e-12)
