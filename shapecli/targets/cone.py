@@ -13,15 +13,15 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from shapecli.targets.family import along_family
+
 __all__ = [
     "cone_deg",
     "cone_record",
     "half_angle",
-    "offset_along",
     "offset_varies",
     "planned_elevation",
     "planned_elevations",
-    "share_of",
 ]
 
 
@@ -57,17 +57,6 @@ def offset_varies(offset) -> bool:
     return np.ndim(offset) > 0
 
 
-def offset_along(offset, fraction: ArrayLike) -> NDArray[np.float64]:
-    """A normal offset (deg) at ``fraction`` of its range (0: the smallest radius or the
-    first place, 1: the largest or the last): one number everywhere, a list at evenly
-    spaced fractions, linear between."""
-    u = np.asarray(fraction, dtype=float)
-    if not offset_varies(offset):
-        return np.full(u.shape, float(offset or 0.0))
-    values = np.asarray(offset, dtype=float)
-    return np.interp(u, np.linspace(0.0, 1.0, len(values)), values)
-
-
 def planned_elevation(grasp) -> float | None:
     """A hand's sphere grasp's contact elevation (deg): the stated one raised by its cone's
     normal offset (the normal turns with the contact up the sphere's meridian); None also
@@ -81,14 +70,7 @@ def planned_elevation(grasp) -> float | None:
 def planned_elevations(grasp, radii: ArrayLike) -> NDArray[np.float64]:
     """A hand's sphere grasp's contact elevation (deg) at each of ``radii``: the stated one
     raised by the normal offset there (from the smallest radius to the largest)."""
-    lo, hi = grasp.radius
-    offset = offset_along(getattr(grasp, "normal_offset_deg", 0.0), share_of(radii, lo, hi))
+    lo, hi = (float(v) for v in grasp.radius)  # lo < hi (the loader's rule)
+    share = (np.asarray(radii, dtype=float) - lo) / (hi - lo)
+    offset = along_family(getattr(grasp, "normal_offset_deg", 0.0), share, 0.0, 1.0)
     return float(grasp.elevation_deg) + offset
-
-
-def share_of(value: ArrayLike, first: float, last: float) -> NDArray[np.float64]:
-    """How far ``value`` lies from a family's ``first`` value to its ``last`` (0 .. 1; 0
-    for a family of one size)."""
-    v = np.asarray(value, dtype=float)
-    span = float(last) - float(first)
-    return np.zeros(v.shape) if span == 0.0 else (v - float(first)) / span

@@ -14,7 +14,8 @@ from functools import partial
 
 import numpy as np
 
-from shapecli.targets.cone import offset_along, offset_varies, share_of
+from shapecli.targets.cone import offset_varies
+from shapecli.targets.family import along_family
 from shapecli.targets.objects import Disk
 
 __all__ = ["contact_at_angle", "disk_contacts", "disk_family_line", "planned_angle"]
@@ -34,10 +35,10 @@ def disk_contacts(model, values: tuple[float, float]):
     offset = model.normal_offset_deg
     if not offset_varies(offset):
         return partial(contact_at_angle, planned_angle(model)), None
-    lo, hi = values
+    lo, hi = (float(v) for v in values)  # lo < hi (the loader's rule)
 
     def contact_for(value: float):
-        turn = float(offset_along(offset, share_of(value, lo, hi)))
+        turn = float(along_family(offset, (value - lo) / (hi - lo), 0.0, 1.0))
         return partial(contact_at_angle, math.radians(model.contact_angle_deg + turn))
 
     return contact_for(lo), contact_for

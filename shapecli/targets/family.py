@@ -16,7 +16,17 @@ from shapecli.geometry.interp import smooth_interpolant
 from shapecli.geometry.se2 import apply, inverse_pose
 from shapecli.mechanisms.base import Mechanism
 
-__all__ = ["ContactFamily", "locus"]
+__all__ = ["ContactFamily", "along_family", "locus"]
+
+
+def along_family(value, at: ArrayLike, first: float, last: float) -> NDArray[np.float64]:
+    """A target's parameter given as one number or as a list from the family's ``first``
+    value of its varying quantity (a radius, a place) to its ``last`` (evenly spaced,
+    linear between), at the quantity's values ``at``."""
+    x = np.asarray(at, dtype=float)
+    if np.ndim(value) == 0:
+        return np.full(x.shape, float(value))
+    return np.interp(x, np.linspace(first, last, len(value)), np.asarray(value, dtype=float))
 
 
 @dataclass(frozen=True)

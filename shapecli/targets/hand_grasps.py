@@ -12,6 +12,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from shapecli.targets.family import along_family
 from shapecli.targets.hand_frame import FINGER_AZIMUTHS, to_finger0
 
 __all__ = [
@@ -103,12 +104,11 @@ def pinch_prisms(sides: NDArray, height: float, offset: float, length: float, fi
 
 def along_radius(grasp, value, radii: NDArray) -> NDArray[np.float64]:
     """A grasp parameter given as one number or as a list of values from the smallest to
-    the largest radius (at evenly spaced radii, linear between), at ``radii``."""
-    r = np.asarray(radii, dtype=float)
+    the largest radius (at evenly spaced radii, linear between), at ``radii`` (one number
+    needs no range: ``grasp.radius`` is read for a list only)."""
     if np.ndim(value) == 0:
-        return np.full(r.shape, float(value))
-    lo, hi = grasp.radius
-    return np.interp(r, np.linspace(lo, hi, len(value)), np.asarray(value, dtype=float))
+        return along_family(value, radii, 0.0, 0.0)
+    return along_family(value, radii, *grasp.radius)
 
 
 def finger0_pending(grasp) -> bool:
