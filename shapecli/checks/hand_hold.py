@@ -143,6 +143,10 @@ def hand_holds(
     under gravity, else NaN (the design search's screen: a candidate that drops one fails
     whatever its epsilon)."""
     by_family = {o.family: o for o in (objects or setting.objects)}
+    loads = {  # the same for every object: its weight and the pushes, about its centre
+        **gravity_loads(conditions.mass, conditions.gravity),
+        **(push_loads(conditions.push) if conditions.pushes else {}),
+    }
     out = []
     for grasp, strips in strips_by_grasp(checks).items():
         shared = len(strips) == 1  # every finger meets the object as finger 0 does
@@ -155,7 +159,7 @@ def hand_holds(
                 if shared
                 else [(s[i].finger, s[i]) for s in strips if i < len(s)]
             )
-            out.append(_object_hold(setting, grasp, rows, by_family, i, conditions))
+            out.append(_object_hold(setting, grasp, rows, by_family, i, conditions, loads))
     # every object's loads in one LP (a HiGHS call costs ~1 ms however small)
     solved = iter(hold_loads_many((c, loads) for _, c, loads in out if c is not None))
     holds = [
@@ -174,7 +178,7 @@ def hand_holds(
     return with_epsilon
 
 
-def _object_hold(setting, grasp, rows, by_family, i, conditions):
+def _object_hold(setting, grasp, rows, by_family, i, conditions, loads):
     """(the object's ObjectHold, its Contacts and loads to solve, or None: too few
     contacts, every load not held)."""
     first = rows[0][1]
@@ -203,10 +207,6 @@ def _object_hold(setting, grasp, rows, by_family, i, conditions):
     torque = conditions.stall_torque / conditions.metres  # N m in N task-unit
     if not math.isfinite(torque):
         torque = conditions.grip_force * float(np.linalg.norm(centre - _joint(setting, 0)[0]))
-    loads = {
-        **gravity_loads(conditions.mass, conditions.gravity),
-        **(push_loads(conditions.push) if conditions.pushes else {}),
-    }
     contacts = None
     holds = tuple(Hold(name, False, 0.0, math.inf, math.inf) for name in loads)
     if len(points) >= 2:

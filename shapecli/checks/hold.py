@@ -39,19 +39,17 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
-from scipy.optimize import linprog
 
 from shapecli import tolerances as tol
 from shapecli.checks.hold_contacts import (
     Contacts,
     Joints,
-    as_3d,
     cone_edges,
     contact_frames,
     contact_wrenches,
 )
 from shapecli.checks.hold_epsilon import epsilon
+from shapecli.checks.hold_lp import load_lp, margins, solve
 from shapecli.checks.loads import gravity_loads, push_loads
 
 __all__ = [
@@ -118,181 +116,6 @@ def _load_rows(contacts: Contacts, loads) -> np.ndarray:
     return rows[:, [0, 1, 5]]
 
 
-def _margins(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> np.ndarray:
-    """The largest load factor s_b for each load row b (B, D) with friction mu (B, k): the
-    LP max s s.t. sum_ij a_ij w_ij(mu) + s load = 0, a >= 0, sum_j a_ij <= F_i,
-    0 <= s <= HOLD_MARGIN_CAP (:func:`_part`, :func:`_solve`). ``inf`` where s reaches the
-    cap."""
-    return _solve([_part(contacts, rows, mu)])[0]
-
-
-def _part(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> _Part:
-    """The LP of :func:`_margins`, the B loads as its blocks."""
-    normal, tangential = contacts._basis
-    k, m, d = tangential.shape
-    b = len(rows)
-    columns = normal[None, :, None] + mu[:, :, None, None] * tangential[None]  # (B, k, m, D)
-    block = np.concatenate([columns.reshape(b, k * m, d), rows[:, None]], axis=1)  # (B, V, D)
-    v = k * m + 1
-    row = np.arange(b)[:, None, None] * d + np.arange(d)[None, None, :]
-    col = np.arange(b)[:, None, None] * v + np.arange(v)[None, :, None]
-    row, col = np.broadcast_to(row, block.shape), np.broadcast_to(col, block.shape)
-    keep = block != 0
-    a_eq = sp.csc_array((block[keep], (row[keep], col[keep])), shape=(b * d, b * v))
-    bounded = np.flatnonzero(np.isfinite(contacts.max_force))
-    a_ub = b_ub = None
-    if len(bounded):
-        nb = len(bounded)
-        ub_row = np.arange(b * nb).repeat(m)
-        ub_col = (
-            np.arange(b)[:, None, None] * v + bounded[None, :, None] * m + np.arange(m)[None, None]
-        ).ravel()
-        a_ub = sp.csc_array((np.ones(len(ub_row)), (ub_row, ub_col)), shape=(b * nb, b * v))
-        b_ub = np.tile(contacts.max_force[bounded], b)
-    b_eq = np.zeros(b * d)
-    if contacts.joints is not None:
-        a_eq, b_eq, a_ub, b_ub, v = _with_joints(contacts, columns, a_eq, b_eq, a_ub, b_ub, v)
-    return _Part(a_eq, b_eq, a_ub, b_ub, v, k * m, b)
-
-
-@dataclass(frozen=True)
-class _Part:
-    """One set of contacts' load-factor LP, ``loads`` blocks of ``v`` variables each (s the
-    ``s_at``-th of a block): its equalities and inequalities, stacked block-diagonally with
-    other parts' to be solved in one HiGHS call (:func:`_solve`)."""
-
-    a_eq: object
-    b_eq: np.ndarray
-    a_ub: object
-    b_ub: np.ndarray | None
-    v: int
-    s_at: int
-    loads: int
-
-
-def _solve(parts: list[_Part]) -> list[np.ndarray]:
-    """Each part's load factors (its ``loads``,), all parts' LPs as the blocks of one HiGHS
-    LP (they share no variable: maximising the sum maximises each s); ``inf`` where s
-    reaches HOLD_MARGIN_CAP. Where HiGHS stalls (a badly scaled block), it is asked again
-    with presolve, then part by part, then load by load (a lone load it still cannot solve
-    is reported not held, margin 0: never a crash)."""
-    n = [p.v * p.loads for p in parts]
-    offsets = np.concatenate([[0], np.cumsum(n)])
-    cost = np.zeros(offsets[-1])
-    upper = np.full(offsets[-1], np.inf)
-    at = []
-    for p, o in zip(parts, offsets, strict=False):
-        idx = o + p.s_at + p.v * np.arange(p.loads)
-        cost[idx], upper[idx] = -1.0, tol.HOLD_MARGIN_CAP
-        at.append(idx)
-    empty = [sp.csc_array((0, p.v * p.loads)) for p in parts]
-    a_ub = sp.block_diag(
-        [p.a_ub if p.a_ub is not None else e for p, e in zip(parts, empty, strict=True)],
-        format="csc",
-    )
-    b_ub = np.concatenate([p.b_ub if p.b_ub is not None else [] for p in parts])
-    problem = {
-        "A_ub": a_ub if a_ub.shape[0] else None,
-        "b_ub": b_ub if a_ub.shape[0] else None,
-        "A_eq": sp.block_diag([p.a_eq for p in parts], format="csc"),
-        "b_eq": np.concatenate([p.b_eq for p in parts]),
-        "bounds": np.stack([np.zeros(offsets[-1]), upper], axis=1),
-        "method": "highs",
-    }
-    options = {
-        "primal_feasibility_tolerance": tol.HOLD_LP_TOL,
-        "dual_feasibility_tolerance": tol.HOLD_LP_TOL,
-        "presolve": False,  # measured: 4.5 -> 3.2 ms for 10 loads on 3 fingers
-    }
-    result = linprog(cost, options=options, **problem)
-    if result.status != 0:  # HiGHS without presolve can stall on a badly scaled block
-        result = linprog(cost, options={**options, "presolve": True}, **problem)
-    if result.status != 0:  # a = 0, s = 0 is feasible and s is capped: only HiGHS can fail
-        if len(parts) > 1:
-            return [_solve([p])[0] for p in parts]
-        (p,) = parts
-        if p.loads > 1:
-            return [np.concatenate([_solve([_one_load(p, i)])[0] for i in range(p.loads)])]
-        return [np.array([0.0])]
-    cap = tol.HOLD_MARGIN_CAP * (1.0 - tol.HOLD_LOAD_REL)
-    return [np.where(result.x[i] >= cap, np.inf, result.x[i]) for i in at]
-
-
-def _one_load(p: _Part, i: int) -> _Part:
-    """Block i of a part on its own."""
-    rows_eq = p.a_eq.shape[0] // p.loads
-    cols = slice(i * p.v, (i + 1) * p.v)
-    a_eq = p.a_eq[i * rows_eq : (i + 1) * rows_eq][:, cols]
-    a_ub = b_ub = None
-    if p.a_ub is not None:
-        rows_ub = p.a_ub.shape[0] // p.loads
-        a_ub = p.a_ub[i * rows_ub : (i + 1) * rows_ub][:, cols]
-        b_ub = p.b_ub[i * rows_ub : (i + 1) * rows_ub]
-    return _Part(a_eq, p.b_eq[i * rows_eq : (i + 1) * rows_eq], a_ub, b_ub, p.v, p.s_at, 1)
-
-
-def _with_joints(contacts: Contacts, columns, a_eq, b_eq, a_ub, b_ub, v: int):
-    """The LP of :func:`_margins` with each block's joint torques tau_j (J more variables
-    after s, >= 0): the fingers' moment balances sum_ie a_ie ((p_i - o_j) x e_ie) . a_j -
-    tau_j = 0 (J more equalities a block) and the motor's sum_j tau_j <= torque (one more
-    inequality a block). ``columns`` (B, k, m, D): the edges' wrenches, whose first entries
-    are the edges' forces. Returns the grown (a_eq, b_eq, a_ub, b_ub, v)."""
-    joints = contacts.joints
-    b, k, m, _ = columns.shape
-    n_j = len(joints.points)
-    force = columns[..., :3]
-    if contacts.planar:  # (fx, fy, mz / L): the force in the plane
-        force = np.concatenate([columns[..., :2], np.zeros(columns.shape[:-1] + (1,))], -1)
-    moment = np.zeros((b, n_j, k, m))
-    jac = None if joints.jacobians is None else as_3d(joints.jacobians)
-    for j in range(n_j):
-        mine = np.flatnonzero(joints.finger == j)
-        if jac is not None:
-            moment[:, j, mine] = np.einsum("bkmd,kd->bkm", force[:, mine], jac[mine])
-            continue
-        arm = (contacts.points[mine] - joints.points[j])[None, :, None, :]
-        moment[:, j, mine] = np.cross(arm, force[:, mine]) @ joints.axes[j]
-    v2 = v + n_j
-
-    def widened(matrix):  # a block's columns moved to the grown layout
-        coo = matrix.tocoo()
-        return coo.row, (coo.col // v) * v2 + coo.col % v, coo.data
-
-    base = a_eq.shape[0]
-    blk, j, cell = np.nonzero(moment.reshape(b, n_j, k * m))
-    rows = base + blk * n_j + j
-    cols = blk * v2 + cell
-    taus = np.arange(b * n_j)
-    r0, c0, d0 = widened(a_eq)
-    a_eq = sp.csc_array(
-        (
-            np.concatenate([d0, moment.reshape(b, n_j, k * m)[blk, j, cell], -np.ones(b * n_j)]),
-            (
-                np.concatenate([r0, rows, base + taus]),
-                np.concatenate([c0, cols, (taus // n_j) * v2 + v + taus % n_j]),
-            ),
-        ),
-        shape=(base + b * n_j, b * v2),
-    )
-    b_eq = np.concatenate([b_eq, np.zeros(b * n_j)])
-    motor_rows = taus // n_j
-    motor_cols = (taus // n_j) * v2 + v + taus % n_j
-    ub_base = 0 if a_ub is None else a_ub.shape[0]
-    parts = ([], [], []) if a_ub is None else widened(a_ub)
-    a_ub = sp.csc_array(
-        (
-            np.concatenate([parts[2], np.ones(b * n_j)]),
-            (
-                np.concatenate([parts[0], ub_base + motor_rows]).astype(np.int64),
-                np.concatenate([parts[1], motor_cols]).astype(np.int64),
-            ),
-        ),
-        shape=(ub_base + b, b * v2),
-    )
-    b_ub = np.concatenate([[] if b_ub is None else b_ub, np.full(b, joints.torque)])
-    return a_eq, b_eq, a_ub, b_ub, v2
-
-
 def _held(s: np.ndarray) -> np.ndarray:
     return s >= 1.0 - tol.HOLD_LOAD_REL
 
@@ -302,7 +125,7 @@ def load_margin(contacts: Contacts, load) -> float:
     centre) is balanced by contact forces in their cones within their bounds (thesis
     §9.2); ``inf`` when no bound limits it (``HOLD_MARGIN_CAP``)."""
     rows = _load_rows(contacts, load)
-    return float(_margins(contacts, rows, contacts.friction[None])[0])
+    return float(margins(contacts, rows, contacts.friction[None])[0])
 
 
 def holds(contacts: Contacts, load) -> bool:
@@ -327,9 +150,9 @@ def _searched(contacts: Contacts, rows: np.ndarray, friction: bool):
     n, k = len(rows), len(contacts.points)
     given = np.broadcast_to(contacts.friction, (n, k))
     if not friction:
-        return _margins(contacts, rows, given), np.full(n, np.nan)
+        return margins(contacts, rows, given), np.full(n, np.nan)
     ends = np.repeat([0.0, tol.HOLD_FRICTION_MAX], n)[:, None] * np.ones(k)
-    s = _margins(contacts, np.vstack([rows, rows, rows]), np.vstack([given, ends]))
+    s = margins(contacts, np.vstack([rows, rows, rows]), np.vstack([given, ends]))
     s_given, s_lo, s_hi = s[:n], s[n : 2 * n], s[2 * n :]
     mu = float(contacts.friction[0])
     shared = bool(np.all(contacts.friction == mu)) and 0.0 < mu < tol.HOLD_FRICTION_MAX
@@ -363,7 +186,7 @@ def _friction_needed(contacts, rows, s_lo, s_hi, middle=None) -> np.ndarray:
         with np.errstate(invalid="ignore", divide="ignore"):
             x = np.where(secant, a_lo - ga * (a_hi - a_lo) / (gb - ga), 0.5 * (a_lo + a_hi))
         x = np.where((x > a_lo) & (x < a_hi), x, 0.5 * (a_lo + a_hi))
-        g = _margins(contacts, rows[active], x[:, None] * np.ones(k)) - 1.0
+        g = margins(contacts, rows[active], x[:, None] * np.ones(k)) - 1.0
         up = _held(g + 1.0)
         hi[active] = np.where(up, x, a_hi)
         lo[active] = np.where(up, a_lo, x)
@@ -389,12 +212,16 @@ def hold_loads_many(items) -> list[tuple[Hold, ...]]:
     blocks of one: each HiGHS call costs ~1 ms of setting up whatever its size."""
     items = list(items)
     parts, names, shares = [], [], []
+    directions: dict[bytes, tuple] = {}
     for contacts, loads in items:
         keys = list(loads)
         rows = _load_rows(contacts, np.array([loads[k] for k in keys]).reshape(len(keys), -1))
-        unique, share = _same_directions(rows)
+        key = rows.tobytes()  # objects under the same loads share their directions
+        if key not in directions:
+            directions[key] = _same_directions(rows)
+        unique, share = directions[key]
         parts.append(
-            _part(
+            load_lp(
                 contacts,
                 rows[unique],
                 np.broadcast_to(contacts.friction, (len(unique), len(contacts.points))),
@@ -403,7 +230,7 @@ def hold_loads_many(items) -> list[tuple[Hold, ...]]:
         names.append(keys)
         shares.append(share)
     chunk = tol.HOLD_BATCH
-    solved = [s for i in range(0, len(parts), chunk) for s in _solve(parts[i : i + chunk])]
+    solved = [s for i in range(0, len(parts), chunk) for s in solve(parts[i : i + chunk])]
     cap = tol.HOLD_MARGIN_CAP * (1.0 - tol.HOLD_LOAD_REL)
     out = []
     for keys, s_unique, (index, ratio) in zip(names, solved, shares, strict=True):
@@ -428,13 +255,14 @@ def _same_directions(rows: np.ndarray) -> tuple[np.ndarray, tuple[np.ndarray, np
     them and its ratio |that| / |row| (its s is that one's times it)."""
     norms = np.linalg.norm(rows, axis=1)
     unit = rows / np.where(norms > 0, norms, 1.0)[:, None]
+    close = (np.max(np.abs(unit[:, None] - unit[None]), axis=2) <= _SAME_DIRECTION).tolist()
+    live = (norms > 0).tolist()
     group = np.arange(len(rows))
     for j in range(len(rows)):
         for i in range(j):
-            if group[i] == i and norms[i] > 0 and norms[j] > 0:
-                if np.max(np.abs(unit[i] - unit[j])) <= _SAME_DIRECTION:
-                    group[j] = i
-                    break
+            if group[i] == i and live[i] and live[j] and close[i][j]:
+                group[j] = i
+                break
     heads = np.unique(group)
     largest = {h: max(np.flatnonzero(group == h), key=lambda k: norms[k]) for h in heads}
     unique = np.array([largest[h] for h in heads])

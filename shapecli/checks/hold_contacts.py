@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.geometry.se3 import cross
 
 __all__ = [
     "Contacts",
@@ -122,9 +123,9 @@ def contact_frames(normals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     A contact on a sphere's side gets t1 along its parallel and t2 up its meridian."""
     n = as_3d(normals)
     helper = np.where((np.abs(n[:, 2]) < 0.9)[:, None], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0])
-    t1 = np.cross(helper, n)
+    t1 = cross(helper, n)
     t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
-    return t1, np.cross(n, t1)
+    return t1, cross(n, t1)
 
 
 def _directions(contacts: Contacts) -> np.ndarray:
@@ -156,7 +157,7 @@ def _wrench(contacts: Contacts, forces: np.ndarray) -> np.ndarray:
     about the centre over the length (planar: fx, fy, mz / length)."""
     r = (contacts.points - contacts.centre) / contacts.length
     r = r.reshape((len(r),) + (1,) * (forces.ndim - 2) + (3,))
-    torque = np.cross(np.broadcast_to(r, forces.shape), forces)
+    torque = cross(r, forces)
     if contacts.planar:
         return np.concatenate([forces[..., :2], torque[..., 2:]], axis=-1)
     return np.concatenate([forces, torque], axis=-1)

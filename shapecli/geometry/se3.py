@@ -13,13 +13,22 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["axis_rotation", "rz", "se3", "unit"]
+__all__ = ["axis_rotation", "cross", "rz", "se3", "unit"]
 
 
 def unit(v: ArrayLike) -> NDArray[np.float64]:
     """v / |v| (the caller guarantees v != 0: task directions are validated at load)."""
     v = np.asarray(v, dtype=float)
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def cross(a: ArrayLike, b: ArrayLike) -> NDArray[np.float64]:
+    """a x b over the last axis (3), broadcast: ``np.cross``'s products in its order (the
+    same bits) without its axis handling, which costs ~0.1 ms a call on small stacks."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
 def axis_rotation(axis: ArrayLike, angle: ArrayLike) -> NDArray[np.float64]:

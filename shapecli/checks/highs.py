@@ -1,0 +1,101 @@
+"""One linear program solved by HiGHS, as ``scipy.optimize.linprog(method="highs")``
+solves it but without the wrapper's per-column Python work (its marginals, which the
+holding analysis does not read: ~20 ms of a 50 ms call on the MLab Hand's LPs).
+
+The model and options passed are linprog's (dual simplex, its inputs' infinities as
+HiGHS's), through the HiGHS build scipy ships, so the solution is linprog's to the bit
+(tests compare them). Where that build's bindings are not there (another scipy), linprog
+itself solves it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+try:  # scipy >= 1.15's own HiGHS bindings (private: linprog's fallback below)
+    import scipy.optimize._highspy._core as _h
+except ImportError:  # pragma: no cover - depends on scipy's version
+    _h = None
+
+__all__ = ["solve_lp"]
+
+
+def solve_lp(
+    cost: np.ndarray,
+    a_ub,
+    b_ub: np.ndarray | None,
+    a_eq,
+    b_eq: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    tolerance: float,
+    presolve: bool,
+) -> np.ndarray | None:
+    """min cost . x s.t. a_ub x <= b_ub, a_eq x = b_eq, lower <= x <= upper (sparse
+    matrices; ``a_ub`` None for none) with HiGHS's primal and dual feasibility tolerances
+    ``tolerance``: x, or None when HiGHS does not report the optimum."""
+    if _h is None:  # pragma: no cover - depends on scipy's version
+        return _by_linprog(cost, a_ub, b_ub, a_eq, b_eq, lower, upper, tolerance, presolve)
+    n = len(cost)
+    if a_ub is None:
+        a_ub, b_ub = sp.csc_array((0, n)), np.zeros(0)
+    a = sp.csc_array(sp.vstack((a_ub, a_eq)))
+    inf = _h.kHighsInf
+    lhs = np.concatenate((np.full(len(b_ub), -inf), b_eq))
+    rhs = np.concatenate((b_ub, b_eq))
+    highs = _h._Highs()
+    options = _h.HighsOptions()
+    options.presolve = "on" if presolve else "off"
+    options.highs_debug_level = _h.HighsDebugLevel.kHighsDebugLevelNone
+    options.dual_feasibility_tolerance = tolerance
+    options.primal_feasibility_tolerance = tolerance
+    options.log_to_console = False
+    options.output_flag = False
+    options.simplex_strategy = _h.simplex_constants.SimplexStrategy.kSimplexStrategyDual
+    if highs.passOptions(options) == _h.HighsStatus.kError:
+        return None
+    model = (  # HiGHS's array form: no copy through Python lists
+        n,
+        len(rhs),
+        a.nnz,
+        1,  # column-wise
+        1,  # minimise
+        0.0,
+        np.asarray(cost, dtype=float),
+        np.clip(lower, -inf, inf),  # an infinity as HiGHS's
+        np.clip(upper, -inf, inf),
+        np.clip(lhs, -inf, inf),
+        np.clip(rhs, -inf, inf),
+        a.indptr.astype(np.int32),
+        a.indices.astype(np.int32),
+        a.data,
+        np.zeros(n, dtype=np.int32),  # every column continuous
+    )
+    if highs.passModel(*model) == _h.HighsStatus.kError:
+        return None
+    if highs.run() == _h.HighsStatus.kError:
+        return None
+    if highs.getModelStatus() != _h.HighsModelStatus.kOptimal:
+        return None
+    return np.array(highs.getSolution().col_value)
+
+
+def _by_linprog(cost, a_ub, b_ub, a_eq, b_eq, lower, upper, tolerance, presolve):
+    from scipy.optimize import linprog
+
+    result = linprog(
+        cost,
+        A_ub=a_ub,
+        b_ub=b_ub,
+        A_eq=a_eq,
+        b_eq=b_eq,
+        bounds=np.stack([lower, upper], axis=1),
+        method="highs",
+        options={
+            "primal_feasibility_tolerance": tolerance,
+            "dual_feasibility_tolerance": tolerance,
+            "presolve": presolve,
+        },
+    )
+    return result.x if result.status == 0 else None

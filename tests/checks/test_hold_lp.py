@@ -1,0 +1,110 @@
+"""The holding analysis's LP layer: HiGHS called directly gives scipy linprog's solution to
+the bit, the triplet-built block LP is the one scipy's sparse blocks make, and a part
+solved load by load (the fallback when HiGHS stalls) gives the batch's margins."""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+from scipy.optimize import linprog
+
+from shapecli import tolerances as tol
+from shapecli.checks.highs import _by_linprog, solve_lp
+from shapecli.checks.hold import Contacts, Joints, gravity_loads, push_loads
+from shapecli.checks.hold_lp import _one_load, load_lp, solve
+from shapecli.geometry.se3 import cross
+
+
+def _three_fingers(palm: bool = True) -> Contacts:
+    """Three driven fingers 10 deg below a unit sphere's equator, and a palm point under
+    it: the hand's kind of LP (joints, a shared motor, an unbounded contact)."""
+    a, e = np.radians([0.0, 120.0, 240.0]), np.radians(10.0)
+    points = np.stack([np.cos(a) * np.cos(e), np.sin(a) * np.cos(e), -np.full(3, np.sin(e))], 1)
+    normals = -points
+    pivots = 1.6 * np.stack([np.cos(a), np.sin(a), -np.ones(3)], 1)
+    axes = np.stack([-np.sin(a), np.cos(a), np.zeros(3)], 1)
+    for j in range(3):  # each joint's closing sense
+        if cross(points[j] - pivots[j], normals[j]) @ axes[j] < 0:
+            axes[j] = -axes[j]
+    finger = [0, 1, 2]
+    if palm:
+        points = np.vstack([points, [0.0, 0.0, -1.0]])
+        normals = np.vstack([normals, [0.0, 0.0, 1.0]])
+        finger.append(-1)
+    joints = Joints(np.array(finger), pivots, axes, torque=0.3)
+    return Contacts(points, normals, 0.5, centre=np.zeros(3), length=1.0, joints=joints)
+
+
+def _rows(contacts):
+    loads = {**gravity_loads(0.05), **push_loads()}
+    w = np.array(list(loads.values()))
+    return np.hstack([w[:, :3], w[:, 3:] / contacts.length])
+
+
+def _mu(contacts, n):
+    return np.broadcast_to(contacts.friction, (n, len(contacts.points)))
+
+
+def _problem(lp):
+    """The single-part LP of :func:`solve` in linprog's terms."""
+    n = lp.v * lp.loads
+    cost, upper = np.zeros(n), np.full(n, np.inf)
+    idx = lp.s_at + lp.v * np.arange(lp.loads)
+    cost[idx], upper[idx] = -1.0, tol.HOLD_MARGIN_CAP
+    a_eq = sp.csc_array((lp.eq[2], (lp.eq[0], lp.eq[1])), shape=(lp.n_eq, n))
+    a_ub = sp.csc_array((lp.ub[2], (lp.ub[0], lp.ub[1])), shape=(lp.n_ub, n))
+    return cost, a_ub, lp.b_ub, a_eq, lp.b_eq, np.zeros(n), upper
+
+
+@pytest.mark.parametrize("palm", [True, False])
+def test_highs_called_directly_is_linprogs_solution_to_the_bit(palm):
+    contacts = _three_fingers(palm)
+    rows = _rows(contacts)
+    lp = load_lp(contacts, rows, _mu(contacts, len(rows)))
+    problem = _problem(lp)
+    for presolve in (False, True):
+        direct = solve_lp(*problem, tol.HOLD_LP_TOL, presolve)
+        scipy_x = _by_linprog(*problem, tol.HOLD_LP_TOL, presolve)
+        assert direct is not None and np.array_equal(direct, scipy_x)
+        assert np.max(direct[lp.s_at :: lp.v]) > 0  # the fingers hold some load
+
+
+def test_an_infeasible_lp_is_none_as_linprog_fails():
+    """x >= 0 with x <= -1: no solution, reported as None (linprog: status 2)."""
+    args = (np.ones(1), sp.csc_array(np.ones((1, 1))), np.array([-1.0]))
+    eq = (sp.csc_array((0, 1)), np.zeros(0), np.zeros(1), np.full(1, np.inf))
+    assert solve_lp(*args, *eq, tol.HOLD_LP_TOL, False) is None
+    assert linprog(np.ones(1), A_ub=[[1.0]], b_ub=[-1.0]).status == 2
+
+
+def test_the_triplet_blocks_are_scipys_block_diagonal():
+    """Two parts stacked (CSC, rows sorted in each column) equal scipy's block_diag of
+    their own matrices."""
+    from shapecli.checks.hold_lp import _stacked
+
+    a, b = _three_fingers(True), _three_fingers(False)
+    parts = [load_lp(c, _rows(c), _mu(c, 10)) for c in (a, b)]
+    offsets = np.concatenate([[0], np.cumsum([p.v * p.loads for p in parts])])
+    mine = _stacked([p.eq for p in parts], [p.n_eq for p in parts], offsets)
+    theirs = sp.block_diag([_problem(p)[3] for p in parts], format="csc")
+    assert mine.has_sorted_indices
+    assert np.array_equal(mine.indptr, theirs.indptr)
+    assert np.array_equal(mine.indices, theirs.indices)
+    assert np.array_equal(mine.data, theirs.data)
+
+
+def test_a_part_solved_load_by_load_gives_the_batchs_margins():
+    """The fallback's single blocks (joint rows included, which lie apart from the
+    balance rows) are the batch's LPs: the same load factors."""
+    contacts = _three_fingers(True)
+    rows = _rows(contacts)
+    lp = load_lp(contacts, rows, _mu(contacts, len(rows)))
+    together = solve([lp])[0]
+    alone = np.concatenate([solve([_one_load(lp, i)])[0] for i in range(lp.loads)])
+    assert np.all(together > 0) and np.sum(np.isfinite(together)) >= 8  # the palm: -z capped
+    np.testing.assert_allclose(alone, together, rtol=1e-9)
+
+
+def test_cross_is_numpys_to_the_bit():
+    r = np.random.default_rng(0)
+    a, b = r.normal(size=(4, 1, 3)), r.normal(size=(4, 24, 3))
+    assert np.array_equal(cross(a, b), np.cross(a, b))
