@@ -61,8 +61,8 @@ def load_lp(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> LoadLP:
         (np.arange(b)[:, None, None] * v + bounded[None, :, None] * m + np.arange(m)).ravel(),
         np.ones(b * nb * m),
     )
-    lp = LoadLP(eq, b * d, np.zeros(b * d), ub, b * nb, np.tile(contacts.max_force[bounded], b),
-                v, k * m, b)  # fmt: skip
+    bounds = np.tile(contacts.max_force[bounded], b)
+    lp = LoadLP(eq, b * d, np.zeros(b * d), ub, b * nb, bounds, v, k * m, b)
     return lp if contacts.joints is None else _with_joints(contacts, columns, lp)
 
 
