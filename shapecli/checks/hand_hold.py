@@ -160,7 +160,7 @@ def hand_holds(
                 else [(s[i].finger, s[i]) for s in strips if i < len(s)]
             )
             out.append(_object_hold(setting, grasp, rows, by_family, i, conditions, loads))
-    # every object's loads in one LP (a HiGHS call costs ~1 ms however small)
+    # every object's loads in few LPs (HOLD_BATCH objects a HiGHS call: its setting up shared)
     solved = iter(hold_loads_many((c, loads) for _, c, loads in out if c is not None))
     holds = [
         replace(hold, loads=next(solved)) if contacts is not None else hold

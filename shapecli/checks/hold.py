@@ -28,8 +28,9 @@ edges inscribed in it (within 0.86 % of the circle's reach, exact along its fram
 in z = 0) is exact with its two edges. Torques are measured about ``Contacts.centre`` and
 scaled by ``Contacts.length`` (the contacts' largest distance from it unless given: a
 disk's or sphere's radius) wherever forces and torques are compared. The contacts and
-their cones are :mod:`shapecli.checks.hold_contacts`', the epsilon
-:mod:`shapecli.checks.hold_epsilon`'s (named here too, for the callers).
+their cones are :mod:`shapecli.checks.hold_contacts`', the load-factor LP
+:mod:`shapecli.checks.hold_lp`'s, the epsilon :mod:`shapecli.checks.hold_epsilon`'s (named
+here too, for the callers).
 """
 
 from __future__ import annotations
@@ -209,7 +210,7 @@ def friction_needed(contacts: Contacts, load) -> float:
 def hold_loads_many(items) -> list[tuple[Hold, ...]]:
     """:func:`hold_loads` without the least friction for many (contacts, named loads)
     pairs (e.g. every object of a design), their LPs solved ``HOLD_BATCH`` at a time as the
-    blocks of one: each HiGHS call costs ~1 ms of setting up whatever its size."""
+    blocks of one (a call's setting up shared)."""
     items = list(items)
     parts, names, shares = [], [], []
     directions: dict[bytes, tuple] = {}

@@ -237,7 +237,7 @@ def planar_holds(
                 float(eps),
             )
         )
-    # every object's loads in one LP (a HiGHS call costs ~1 ms however small)
+    # every object's loads in few LPs (HOLD_BATCH objects a HiGHS call: its setting up shared)
     solved: dict[int, dict] = {}
     for (k, _, _), result in zip(todo, hold_loads_many((c, l) for _, c, l in todo), strict=True):
         solved.setdefault(k, {}).update({h.load: h for h in result})

@@ -80,7 +80,8 @@ HOLD_PALM_CORNERS = 8
 # ring of vertices is a facet's sag higher, 1e-4 and more).
 HOLD_PALM_FLAT_REL = 1e-6
 
-# Objects whose load LPs are solved as one HiGHS LP (block-diagonal): one call's setting up
-# (~1 ms) is shared, but the solve grows faster than its size; measured on the MLab Hand's
-# 189 objects and a planar gripper's 40 (the least total time).
+# Objects whose load LPs are solved as one HiGHS LP (block-diagonal), sharing a call's
+# setting up. With HiGHS called directly the size barely matters (1 to 32: within 10 % on
+# the MLab Hand's 189 objects), but the margins' last digits do (~1e-10 apart between
+# sizes: another pivoting order), so it stays where the designs were made.
 HOLD_BATCH = 16
