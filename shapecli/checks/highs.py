@@ -34,13 +34,17 @@ def solve_lp(
 ) -> np.ndarray | None:
     """min cost . x s.t. a_ub x <= b_ub, a_eq x = b_eq, lower <= x <= upper (sparse
     matrices; ``a_ub`` None for none) with HiGHS's primal and dual feasibility tolerances
-    ``tolerance``: x, or None when HiGHS does not report the optimum."""
+    ``tolerance``: x, or None when HiGHS does not report the optimum or its x misses the
+    constraints by more than linprog accepts (``_ACCEPT``). A NaN or infinite entry (a
+    NaN bound) is refused with ValueError, as linprog refuses it."""
     if _h is None:  # pragma: no cover - depends on scipy's version
         return _by_linprog(cost, a_ub, b_ub, a_eq, b_eq, lower, upper, tolerance, presolve)
     n = len(cost)
     if a_ub is None:
         a_ub, b_ub = sp.csc_array((0, n)), np.zeros(0)
     a = sp.csc_array(sp.vstack((a_ub, a_eq)))
+    if not (np.all(np.isfinite(a.data)) and np.all(np.isfinite(b_eq))) or np.any(np.isnan(b_ub)):
+        raise ValueError("a linear program's constraints must be finite numbers (got NaN or inf)")
     inf = _h.kHighsInf
     lhs = np.concatenate((np.full(len(b_ub), -inf), b_eq))
     rhs = np.concatenate((b_ub, b_eq))
@@ -78,7 +82,25 @@ def solve_lp(
         return None
     if highs.getModelStatus() != _h.HighsModelStatus.kOptimal:
         return None
-    return np.array(highs.getSolution().col_value)
+    x = np.array(highs.getSolution().col_value)
+    return x if _accepted(x, a_ub, b_ub, a_eq, b_eq, lower, upper) else None
+
+
+def _accepted(x, a_ub, b_ub, a_eq, b_eq, lower, upper) -> bool:
+    """linprog's check of an optimum it is given: no NaN, every bound, inequality and
+    equality met within ``_ACCEPT``."""
+    if np.any(np.isnan(x)):
+        return False
+    slack = b_ub - a_ub @ x
+    residual = b_eq - a_eq @ x
+    if np.any(np.isnan(slack)) or np.any(np.isnan(residual)):
+        return False
+    within = np.all((x >= lower - _ACCEPT) & (x <= upper + _ACCEPT))
+    return bool(within and np.all(slack >= -_ACCEPT) and np.all(np.abs(residual) <= _ACCEPT))
+
+
+# linprog's tolerance for a solution's constraints (scipy's _check_result: 10 sqrt(1e-9))
+_ACCEPT = 10.0 * np.sqrt(1e-9)
 
 
 def _by_linprog(cost, a_ub, b_ub, a_eq, b_eq, lower, upper, tolerance, presolve):

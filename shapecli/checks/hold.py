@@ -213,11 +213,11 @@ def hold_loads_many(items) -> list[tuple[Hold, ...]]:
     blocks of one (a call's setting up shared)."""
     items = list(items)
     parts, names, shares = [], [], []
-    directions: dict[bytes, tuple] = {}
+    directions: dict[tuple, tuple] = {}
     for contacts, loads in items:
         keys = list(loads)
         rows = _load_rows(contacts, np.array([loads[k] for k in keys]).reshape(len(keys), -1))
-        key = rows.tobytes()  # objects under the same loads share their directions
+        key = (rows.shape, rows.tobytes())  # objects under the same loads share them
         if key not in directions:
             directions[key] = _same_directions(rows)
         unique, share = directions[key]

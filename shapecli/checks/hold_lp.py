@@ -25,7 +25,8 @@ __all__ = ["LoadLP", "load_lp", "margins", "solve"]
 class LoadLP:
     """One set of contacts' load-factor LP, ``loads`` blocks of ``v`` variables each (s the
     ``s_at``-th of a block): its equalities (``eq``: rows, columns, values; ``n_eq`` rows,
-    right-hand side ``b_eq``) and inequalities (``ub``, ``n_ub``, ``b_ub``)."""
+    right-hand side ``b_eq``, the block of each row ``eq_block``) and inequalities (``ub``,
+    ``n_ub``, ``b_ub``, ``ub_block``)."""
 
     eq: tuple[np.ndarray, np.ndarray, np.ndarray]
     n_eq: int
@@ -36,6 +37,8 @@ class LoadLP:
     v: int
     s_at: int
     loads: int
+    eq_block: np.ndarray
+    ub_block: np.ndarray
 
 
 def margins(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> np.ndarray:
@@ -62,7 +65,9 @@ def load_lp(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> LoadLP:
         np.ones(b * nb * m),
     )
     bounds = np.tile(contacts.max_force[bounded], b)
-    lp = LoadLP(eq, b * d, np.zeros(b * d), ub, b * nb, bounds, v, k * m, b)
+    blocks = np.arange(b)
+    rows_of = blocks.repeat(d), blocks.repeat(nb)  # each row's block
+    lp = LoadLP(eq, b * d, np.zeros(b * d), ub, b * nb, bounds, v, k * m, b, *rows_of)
     return lp if contacts.joints is None else _with_joints(contacts, columns, lp)
 
 
@@ -117,6 +122,8 @@ def _with_joints(contacts: Contacts, columns: np.ndarray, lp: LoadLP) -> LoadLP:
         v2,
         lp.s_at,
         b,
+        np.concatenate([lp.eq_block, np.arange(b).repeat(n_j)]),
+        np.concatenate([lp.ub_block, np.arange(b)]),
     )
 
 
@@ -175,14 +182,18 @@ def _stacked(triplets, heights, offsets) -> sp.csc_array:
 
 
 def _one_load(p: LoadLP, i: int) -> LoadLP:
-    """Block i of a part on its own: its columns' entries, their rows renumbered in order."""
+    """Block i of a part on its own: its rows (an empty one too) renumbered in order, its
+    columns from 0."""
 
-    def block(triplet, rhs):
+    def block(triplet, rhs, of_row):
         r, c, x = triplet
-        mine = (c >= i * p.v) & (c < (i + 1) * p.v)
-        rows, renumbered = np.unique(r[mine], return_inverse=True)
-        return (renumbered, c[mine] - i * p.v, x[mine]), len(rows), rhs[rows]
+        rows = np.flatnonzero(of_row == i)
+        number = np.full(len(of_row), -1)
+        number[rows] = np.arange(len(rows))
+        mine = of_row[r] == i
+        return (number[r[mine]], c[mine] - i * p.v, x[mine]), len(rows), rhs[rows]
 
-    eq, n_eq, b_eq = block(p.eq, p.b_eq)
-    ub, n_ub, b_ub = block(p.ub, p.b_ub)
-    return LoadLP(eq, n_eq, b_eq, ub, n_ub, b_ub, p.v, p.s_at, 1)
+    eq, n_eq, b_eq = block(p.eq, p.b_eq, p.eq_block)
+    ub, n_ub, b_ub = block(p.ub, p.b_ub, p.ub_block)
+    alone = np.zeros(n_eq, dtype=int), np.zeros(n_ub, dtype=int)  # every row block 0
+    return LoadLP(eq, n_eq, b_eq, ub, n_ub, b_ub, p.v, p.s_at, 1, *alone)

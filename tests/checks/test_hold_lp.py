@@ -108,3 +108,58 @@ def test_cross_is_numpys_to_the_bit():
     r = np.random.default_rng(0)
     a, b = r.normal(size=(4, 1, 3)), r.normal(size=(4, 24, 3))
     assert np.array_equal(cross(a, b), np.cross(a, b))
+
+
+def test_a_nan_in_the_lp_is_refused_as_linprog_refuses_it():
+    """A NaN contact point must not come back as a margin ("held"): ValueError, as
+    linprog raises."""
+    contacts = _three_fingers(True)
+    rows = _rows(contacts)
+    cost, a_ub, b_ub, a_eq, b_eq, lower, upper = _problem(
+        load_lp(contacts, rows, _mu(contacts, len(rows)))
+    )
+    a_eq = a_eq.copy()
+    a_eq.data[3] = np.nan
+    for solver in (solve_lp, _by_linprog):
+        with pytest.raises(ValueError):
+            solver(cost, a_ub, b_ub, a_eq, b_eq, lower, upper, tol.HOLD_LP_TOL, False)
+
+
+def test_a_block_alone_keeps_its_empty_rows():
+    """Frictionless contacts through a sphere's centre leave its torque rows empty: the
+    block on its own still has all six balance rows (the batch's LP, not a smaller one)."""
+    a = np.radians([0.0, 120.0, 240.0])
+    points = np.stack([np.cos(a), np.sin(a), np.zeros(3)], 1)
+    contacts = Contacts(points, -points, 0.0, max_force=1.0, length=1.0)
+    rows = np.array([[0.1, 0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.2, 0.0, 0.0, 0.0, 0.0]])
+    lp = load_lp(contacts, rows, _mu(contacts, 2))
+    alone = _one_load(lp, 1)
+    assert alone.n_eq == 6 and alone.n_ub == 3
+    assert solve([alone])[0][0] == pytest.approx(solve([lp])[0][1], rel=1e-12)
+
+
+def test_an_unbounded_contact_without_joints_has_no_inequalities():
+    """A palm alone (no force bound, no finger): a load it pushes against is held without
+    limit (inf), one pulling the object off it not at all (0)."""
+    palm = Contacts([[0.0, 0.0, -1.0]], [[0.0, 0.0, 1.0]], 0.5, centre=np.zeros(3))
+    lp = load_lp(palm, np.array([[0, 0, -1.0, 0, 0, 0], [0, 0, 1.0, 0, 0, 0]]), _mu(palm, 2))
+    assert lp.n_ub == 0
+    s = solve([lp])[0]
+    assert s[0] == np.inf and s[1] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_objects_whose_load_rows_share_their_bytes_keep_their_own_directions():
+    """A planar object's two 3-D load rows and a spatial object's one 6-D row can be the
+    same bytes: each keeps its own loads' directions (their margins as alone)."""
+    from shapecli.checks.hold import hold_loads_many
+
+    jaws = Contacts([[-1.0, 0.0], [1.0, 0.0]], [[1.0, 0.0], [-1.0, 0.0]], 0.3, max_force=2.0,
+                    planar=True, length=1.0)  # fmt: skip
+    flat = {"a": np.array([0.1, 0.2, 0.0]), "b": np.array([0.0, 0.1, 0.0])}
+    spatial_loads = {"c": np.array([0.1, 0.2, 0.0, 0.0, 0.1, 0.0])}
+    sphere = _three_fingers(True)
+    together = hold_loads_many([(jaws, flat), (sphere, spatial_loads)])
+    alone = [hold_loads_many([(jaws, flat)])[0], hold_loads_many([(sphere, spatial_loads)])[0]]
+    for mine, theirs in zip(together, alone, strict=True):
+        assert [h.load for h in mine] == [h.load for h in theirs]
+        np.testing.assert_allclose([h.margin for h in mine], [h.margin for h in theirs])
