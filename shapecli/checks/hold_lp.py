@@ -24,21 +24,30 @@ __all__ = ["LoadLP", "load_lp", "margins", "solve"]
 @dataclass(frozen=True)
 class LoadLP:
     """One set of contacts' load-factor LP, ``loads`` blocks of ``v`` variables each (s the
-    ``s_at``-th of a block): its equalities (``eq``: rows, columns, values; ``n_eq`` rows,
-    right-hand side ``b_eq``, the block of each row ``eq_block``) and inequalities (``ub``,
-    ``n_ub``, ``b_ub``, ``ub_block``)."""
+    ``s_at``-th of a block): its equalities (``eq``: rows, columns, values; ``eq_block``:
+    each row's block; every right-hand side 0, they are balances) and inequalities (``ub``,
+    ``ub_block``, their bounds ``b_ub``)."""
 
     eq: tuple[np.ndarray, np.ndarray, np.ndarray]
-    n_eq: int
-    b_eq: np.ndarray
+    eq_block: np.ndarray
     ub: tuple[np.ndarray, np.ndarray, np.ndarray]
-    n_ub: int
+    ub_block: np.ndarray
     b_ub: np.ndarray
     v: int
     s_at: int
     loads: int
-    eq_block: np.ndarray
-    ub_block: np.ndarray
+
+    @property
+    def n_eq(self) -> int:
+        return len(self.eq_block)
+
+    @property
+    def n_ub(self) -> int:
+        return len(self.ub_block)
+
+    @property
+    def b_eq(self) -> np.ndarray:
+        return np.zeros(self.n_eq)
 
 
 def margins(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> np.ndarray:
@@ -66,8 +75,7 @@ def load_lp(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> LoadLP:
     )
     bounds = np.tile(contacts.max_force[bounded], b)
     blocks = np.arange(b)
-    rows_of = blocks.repeat(d), blocks.repeat(nb)  # each row's block
-    lp = LoadLP(eq, b * d, np.zeros(b * d), ub, b * nb, bounds, v, k * m, b, *rows_of)
+    lp = LoadLP(eq, blocks.repeat(d), ub, blocks.repeat(nb), bounds, v, k * m, b)
     return lp if contacts.joints is None else _with_joints(contacts, columns, lp)
 
 
@@ -114,16 +122,13 @@ def _with_joints(contacts: Contacts, columns: np.ndarray, lp: LoadLP) -> LoadLP:
     )
     return LoadLP(
         eq,
-        lp.n_eq + b * n_j,
-        np.concatenate([lp.b_eq, np.zeros(b * n_j)]),
+        np.concatenate([lp.eq_block, np.arange(b).repeat(n_j)]),
         ub,
-        lp.n_ub + b,
+        np.concatenate([lp.ub_block, np.arange(b)]),
         np.concatenate([lp.b_ub, np.full(b, joints.torque)]),
         v2,
         lp.s_at,
         b,
-        np.concatenate([lp.eq_block, np.arange(b).repeat(n_j)]),
-        np.concatenate([lp.ub_block, np.arange(b)]),
     )
 
 
@@ -185,15 +190,14 @@ def _one_load(p: LoadLP, i: int) -> LoadLP:
     """Block i of a part on its own: its rows (an empty one too) renumbered in order, its
     columns from 0."""
 
-    def block(triplet, rhs, of_row):
+    def block(triplet, of_row):
         r, c, x = triplet
         rows = np.flatnonzero(of_row == i)
         number = np.full(len(of_row), -1)
         number[rows] = np.arange(len(rows))
         mine = of_row[r] == i
-        return (number[r[mine]], c[mine] - i * p.v, x[mine]), len(rows), rhs[rows]
+        return (number[r[mine]], c[mine] - i * p.v, x[mine]), np.zeros(len(rows), int), rows
 
-    eq, n_eq, b_eq = block(p.eq, p.b_eq, p.eq_block)
-    ub, n_ub, b_ub = block(p.ub, p.b_ub, p.ub_block)
-    alone = np.zeros(n_eq, dtype=int), np.zeros(n_ub, dtype=int)  # every row block 0
-    return LoadLP(eq, n_eq, b_eq, ub, n_ub, b_ub, p.v, p.s_at, 1, *alone)
+    eq, eq_block, _ = block(p.eq, p.eq_block)
+    ub, ub_block, ub_rows = block(p.ub, p.ub_block)
+    return LoadLP(eq, eq_block, ub, ub_block, p.b_ub[ub_rows], p.v, p.s_at, 1)

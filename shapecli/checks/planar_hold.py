@@ -190,13 +190,13 @@ def planar_holds(
     weight = gravity_loads(conditions.mass, conditions.gravity)
     in_plane = {k: w for k, w in weight.items() if not k.endswith("z")}
     out_of_plane = {k: w for k, w in weight.items() if k.endswith("z")}
+    pushes = push_loads(conditions.push) if conditions.pushes else {}  # every object's
+    names = [*in_plane, *out_of_plane, *pushes]
     out, todo = [], []
     for first, mate in _pairs(checks):
         if first.instance.shape.type not in ("disk", "outline"):
             continue
         c = object_contacts(mechanism, first, mate, layout, conditions)
-        pushes = push_loads(conditions.push) if conditions.pushes else {}
-        names = [*in_plane, *out_of_plane, *pushes]
         fingers = int(np.sum(c["finger"] >= 0))
         if len(c["points"]) < 2 or fingers == 0:
             holds = {n: Hold(n, False, 0.0, math.inf, math.inf) for n in names}
