@@ -32,7 +32,7 @@ from shapecli.checks.hold import (
     push_loads,
 )
 from shapecli.checks.hold_conditions import HoldConditions
-from shapecli.checks.hold_epsilon import epsilon_from
+from shapecli.checks.hold_epsilon import epsilon_from, least_epsilons
 from shapecli.geometry.se3 import rz
 from shapecli.targets.hand_frame import FINGER_AZIMUTHS
 
@@ -138,10 +138,11 @@ def hand_holds(
 ) -> list[ObjectHold]:
     """The holding analysis of every sampled object the checks closed the fingers on
     (``checks``: :class:`shapecli.checks.hand.HandObjectCheck`, finger 0's frame;
-    ``objects``: the setting's objects, for meshes' palm contacts). ``epsilon_if_held``:
-    the epsilons (a hull each, half the analysis's time) only when every object is held
-    under gravity, else NaN (the design search's screen: a candidate that drops one fails
-    whatever its epsilon)."""
+    ``objects``: the setting's objects, for meshes' palm contacts). ``epsilon_if_held``
+    (the design search's screen, which ranks a candidate by its least epsilon): only when
+    every object is held under gravity (a candidate that drops one fails whatever its
+    epsilon), and then only those that may be the least (:func:`least_epsilons`; a hull
+    each is half the analysis's time), else NaN."""
     by_family = {o.family: o for o in (objects or setting.objects)}
     loads = {  # the same for every object: its weight and the pushes, about its centre
         **gravity_loads(conditions.mass, conditions.gravity),
@@ -166,8 +167,8 @@ def hand_holds(
         replace(hold, loads=next(solved)) if contacts is not None else hold
         for hold, contacts, _ in out
     ]
-    if epsilon_if_held and not all(h.held_gravity for h in holds):
-        return holds
+    if epsilon_if_held:
+        return _least_epsilon(holds, [c for _, c, _ in out])
     start: dict[str, int] = {}  # per family: the qhull options its last hull needed
     with_epsilon = []
     for h, (_, contacts, _) in zip(holds, out, strict=True):
@@ -176,6 +177,30 @@ def hand_holds(
             eps, start[h.family] = _epsilon(contacts, start.get(h.family, 0))
         with_epsilon.append(replace(h, epsilon=eps))
     return with_epsilon
+
+
+def _least_epsilon(holds: list[ObjectHold], contacts: list) -> list[ObjectHold]:
+    """The holds with the epsilons that may be the least (the rest NaN; all NaN when an
+    object is not held under gravity), :func:`hand_holds`' families in its order."""
+    if not all(h.held_gravity for h in holds):
+        return holds
+    if any(c is None for c in contacts):  # an object without contacts: epsilon 0, the least
+        return [
+            h if c is not None else replace(h, epsilon=0.0)
+            for h, c in zip(holds, contacts, strict=True)
+        ]
+    families: dict[str, list[int]] = {}
+    for k, h in enumerate(holds):
+        families.setdefault(h.family, []).append(k)
+    found = least_epsilons(
+        [[contacts[k] for k in ks] for ks in families.values()], edges=tol.HOLD_EPSILON_EDGES
+    )
+    eps = {
+        k: e
+        for ks, es in zip(families.values(), found, strict=True)
+        for k, e in zip(ks, es, strict=True)
+    }
+    return [replace(h, epsilon=eps[k]) for k, h in enumerate(holds)]
 
 
 def _object_hold(setting, grasp, rows, by_family, i, conditions, loads):

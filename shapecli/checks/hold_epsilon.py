@@ -1,15 +1,19 @@
 """The grasp's Ferrari-Canny quality epsilon (Ferrari & Canny 1992, the L1 version; thesis
 §9.2's force question): how large a disturbance wrench, in any direction, the contacts can
-resist with unit total normal force; 0 when the grasp is not force-closed."""
+resist with unit total normal force; 0 when the grasp is not force-closed. Also the least
+epsilon of many grasps (:func:`least_epsilons`: the design search's, which ranks a
+candidate by it) without a hull for the grasps that certainly are not the least."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
 from shapecli.checks.hold_contacts import Contacts, contact_wrenches
 
-__all__ = ["epsilon", "epsilon_from"]
+__all__ = ["epsilon", "epsilon_from", "least_epsilons"]
 
 
 def epsilon(contacts: Contacts, edges: int | None = None) -> float:
@@ -28,8 +32,12 @@ def epsilon_from(contacts: Contacts, first: int = 0, edges: int | None = None) -
     on, and the index of the one that made the hull (the last when none did): a family of
     like grasps (one grasp's sampled objects) starts where its previous one succeeded, so
     a family whose hulls all need joggling does not first fail unjoggled each time."""
-    points = contact_wrenches(contacts, edges)
-    if len(points) <= contacts.dim:
+    return _hull_epsilon(contact_wrenches(contacts, edges), contacts.dim, first)
+
+
+def _hull_epsilon(points: np.ndarray, dim: int, first: int) -> tuple[float, int]:
+    """(epsilon, the option used) of wrench points, qhull's options tried from ``first``."""
+    if len(points) <= dim:
         return 0.0, first
     for k in range(first, len(_EPSILON_QHULL)):
         try:
@@ -41,6 +49,70 @@ def epsilon_from(contacts: Contacts, first: int = 0, edges: int | None = None) -
     return 0.0, len(_EPSILON_QHULL) - 1
 
 
+def least_epsilons(families, edges: int | None = None) -> list[list[float]]:
+    """Families of grasps (each a list of :class:`Contacts` in order, as :func:`epsilon_from`
+    takes them: a family's qhull option carried from one grasp to the next), each grasp's
+    epsilon where it may be the least of all, NaN where it certainly is not: the least of
+    the values is, to the bit, the least of every grasp's :func:`epsilon_from` in turn (the
+    design search ranks a candidate by it).
+
+    A grasp is skipped when a bound puts it above the least found so far: a wrench set each
+    of whose points is within d of a point of another set has at least that set's epsilon
+    less d (the support function, the largest of the points' products with a direction,
+    drops by at most d; the epsilon is its least over unit directions). The like grasps of
+    a family lie close: on the MLab Hand 58 hulls of 189. A skipped grasp that would have
+    failed unjoggled would have started the family's next hulls joggled; where a value
+    found unjoggled after such skips could be the least, those skipped are tried
+    unjoggled, and on a failure the value is found again joggled, as in turn."""
+    points = [[contact_wrenches(c, edges) for c in family] for family in families]
+    dims = [[c.dim for c in family] for family in families]
+    out = [[math.nan] * len(f) for f in families]
+    state = [0] * len(families)  # the option each family's next hull starts from
+    skipped: list[list[int]] = [[] for _ in families]  # skipped while starting unjoggled
+    unsure: list[tuple[int, int]] = []  # found unjoggled after such a skip
+    for f, family in enumerate(points):
+        if family:
+            out[f][0], state[f] = _hull_epsilon(family[0], dims[f][0], 0)
+    least = min((row[0] for row in out if row), default=math.inf)
+    for f in sorted((f for f in range(len(points)) if points[f]), key=lambda f: out[f][0]):
+        ref = 0
+        for i in range(1, len(points[f])):
+            if least <= 0.0:  # no epsilon is below 0
+                break
+            if out[f][ref] - _hausdorff(points[f][ref], points[f][i]) - _LEAST_TOL > least:
+                if state[f] == 0:
+                    skipped[f].append(i)
+                continue
+            out[f][i], state[f] = _hull_epsilon(points[f][i], dims[f][i], state[f])
+            if state[f] == 0 and skipped[f] and len(points[f][i]) > dims[f][i]:
+                unsure.append((f, i))
+            least, ref = min(least, out[f][i]), i
+    for f, i in unsure:
+        if out[f][i] > least + _LEAST_TOL:
+            out[f][i] = math.nan  # not the least, and perhaps not its value in turn
+        elif any(_fails_unjoggled(points[f][j], dims[f][j]) for j in skipped[f] if j < i):
+            out[f][i] = _hull_epsilon(points[f][i], dims[f][i], 1)[0]
+    return out
+
+
+def _hausdorff(a: np.ndarray, b: np.ndarray) -> float:
+    """The largest distance from a point of ``a`` to its nearest in ``b``."""
+    d2 = np.sum((a[:, None, :] - b[None, :, :]) ** 2, axis=-1)
+    return float(np.sqrt(np.max(np.min(d2, axis=1))))
+
+
+def _fails_unjoggled(points: np.ndarray, dim: int) -> bool:
+    """Whether the hull, tried unjoggled first, needs joggling (a family then goes on
+    joggled)."""
+    if len(points) <= dim:
+        return False
+    try:
+        ConvexHull(points, qhull_options=_EPSILON_QHULL[0])
+    except QhullError:
+        return True
+    return False
+
+
 # qhull's options for the epsilon's hull, tried in turn: no facet merging first (measured
 # on the MLab Hand's 189 grasps: 3.4x faster than qhull's default for 6-D, the same
 # epsilon to 2e-16 where it succeeds), then joggled input (where unmerged facets meet a
@@ -49,3 +121,7 @@ _EPSILON_QHULL = ("Q0", "QJ")
 # joggling moves the points by ~1e-11 of their size, opening a hull of lower dimension (a
 # grasp that is not force-closed) to a sliver: an epsilon below this is that sliver
 _EPSILON_FLOOR = 1e-8
+# a bound must clear the least by this to skip a hull: above joggling's effect on an
+# epsilon (within 3e-10 of the unjoggled, measured) and the floor (1e-8), below the gaps
+# that decide which grasp is the least (1e-4 and more on the MLab Hand)
+_LEAST_TOL = 1e-6

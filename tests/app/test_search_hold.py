@@ -202,8 +202,8 @@ hand:
 def test_the_screen_asks_the_loads_and_the_epsilons_only_of_a_hand_that_holds():
     """The screen's holding analysis: the six gravity loads and the four pushes (the full
     analysis's loads and margins: the pushes share the weight's LPs), and the epsilons
-    where every object is held (three fingers: the full analysis's) or none (one finger
-    holds nothing: NaN)."""
+    where every object is held (three fingers: the full analysis's least, and its value
+    for each object that may be the least) or none (one finger holds nothing: NaN)."""
     from shapecli.design.derive import solved_derived
     from shapecli.design.hand import hand_design, hand_holds_of
     from shapecli.targets.hand_objects import screen_objects
@@ -218,4 +218,13 @@ def test_the_screen_asks_the_loads_and_the_epsilons_only_of_a_hand_that_holds():
         for f, q in zip(full, quick, strict=True):
             assert [h.load for h in q.loads] == [h.load for h in f.loads]
             assert [h.margin for h in q.loads] == [h.margin for h in f.loads]
-            assert q.epsilon == f.epsilon if held else math.isnan(q.epsilon)
+            if not held:
+                assert math.isnan(q.epsilon)
+            elif not math.isnan(q.epsilon):  # given where it may be the least: the full's
+                assert q.epsilon == f.epsilon
+        if held:  # the least, which ranks the candidate, is the full analysis's
+            least = min(h.epsilon for h in full)
+            assert min(h.epsilon for h in quick if not math.isnan(h.epsilon)) == least
+            assert all(
+                f.epsilon > least for f, q in zip(full, quick, strict=True) if math.isnan(q.epsilon)
+            )
