@@ -18,7 +18,7 @@ try:  # scipy >= 1.15's own HiGHS bindings (private: linprog's fallback below)
 except ImportError:  # pragma: no cover - depends on scipy's version
     _h = None
 
-__all__ = ["solve_lp"]
+__all__ = ["solve_lp", "solve_stacked"]
 
 
 def solve_lp(
@@ -37,16 +37,36 @@ def solve_lp(
     ``tolerance``: x, or None when HiGHS does not report the optimum or its x misses the
     constraints by more than linprog accepts (``_ACCEPT``). A NaN or infinite entry (a
     NaN bound) is refused with ValueError, as linprog refuses it."""
-    if _h is None:  # pragma: no cover - depends on scipy's version
-        return _by_linprog(cost, a_ub, b_ub, a_eq, b_eq, lower, upper, tolerance, presolve)
     n = len(cost)
     if a_ub is None:
         a_ub, b_ub = sp.csc_array((0, n)), np.zeros(0)
     a = sp.csc_array(sp.vstack((a_ub, a_eq)))
+    return solve_stacked(cost, a, b_ub, b_eq, lower, upper, tolerance, presolve)
+
+
+def solve_stacked(
+    cost: np.ndarray,
+    a: sp.csc_array,
+    b_ub: np.ndarray,
+    b_eq: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    tolerance: float,
+    presolve: bool,
+) -> np.ndarray | None:
+    """:func:`solve_lp` with its constraints stacked, the inequalities' rows first (one CSC,
+    each column's rows sorted: what :func:`solve_lp` makes of a_ub over a_eq)."""
+    n_ub = len(b_ub)
+    if _h is None:  # pragma: no cover - depends on scipy's version
+        a_ub = a[:n_ub] if n_ub else None
+        return _by_linprog(
+            cost, a_ub, b_ub if n_ub else None, a[n_ub:], b_eq, lower, upper, tolerance, presolve
+        )
     if not (np.all(np.isfinite(a.data)) and np.all(np.isfinite(b_eq))) or np.any(np.isnan(b_ub)):
         raise ValueError("a linear program's constraints must be finite numbers (got NaN or inf)")
+    n = len(cost)
     inf = _h.kHighsInf
-    lhs = np.concatenate((np.full(len(b_ub), -inf), b_eq))
+    lhs = np.concatenate((np.full(n_ub, -inf), b_eq))
     rhs = np.concatenate((b_ub, b_eq))
     highs = _h._Highs()
     options = _h.HighsOptions()
@@ -83,16 +103,17 @@ def solve_lp(
     if highs.getModelStatus() != _h.HighsModelStatus.kOptimal:
         return None
     x = np.array(highs.getSolution().col_value)
-    return x if _accepted(x, a_ub, b_ub, a_eq, b_eq, lower, upper) else None
+    return x if _accepted(x, a, b_ub, b_eq, lower, upper) else None
 
 
-def _accepted(x, a_ub, b_ub, a_eq, b_eq, lower, upper) -> bool:
+def _accepted(x, a, b_ub, b_eq, lower, upper) -> bool:
     """linprog's check of an optimum it is given: no NaN, every bound, inequality and
-    equality met within ``_ACCEPT``."""
+    equality met within ``_ACCEPT`` (``a``: the inequalities' rows over the equalities')."""
     if np.any(np.isnan(x)):
         return False
-    slack = b_ub - a_ub @ x
-    residual = b_eq - a_eq @ x
+    ax = a @ x
+    slack = b_ub - ax[: len(b_ub)]
+    residual = b_eq - ax[len(b_ub) :]
     if np.any(np.isnan(slack)) or np.any(np.isnan(residual)):
         return False
     within = np.all((x >= lower - _ACCEPT) & (x <= upper + _ACCEPT))

@@ -14,7 +14,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from shapecli import tolerances as tol
-from shapecli.checks.highs import solve_lp
+from shapecli.checks.highs import solve_stacked
 from shapecli.checks.hold_contacts import Contacts, as_3d
 from shapecli.geometry.se3 import cross
 
@@ -147,21 +147,24 @@ def solve(parts: list[LoadLP]) -> list[np.ndarray]:
         idx = o + p.s_at + p.v * np.arange(p.loads)
         cost[idx], upper[idx] = -1.0, tol.HOLD_MARGIN_CAP
         at.append(idx)
-    a_ub = _stacked([p.ub for p in parts], [p.n_ub for p in parts], offsets)
-    problem = (
+    n_ub = sum(p.n_ub for p in parts)
+    problem = (  # the inequalities' rows over the equalities', as one matrix
         cost,
-        a_ub if a_ub.shape[0] else None,
-        np.concatenate([p.b_ub for p in parts]) if a_ub.shape[0] else None,
-        _stacked([p.eq for p in parts], [p.n_eq for p in parts], offsets),
+        _stacked(
+            [p.ub for p in parts] + [p.eq for p in parts],
+            [p.n_ub for p in parts] + [p.n_eq for p in parts],
+            np.concatenate([offsets[:-1], offsets]),
+        ),
+        np.concatenate([p.b_ub for p in parts]) if n_ub else np.zeros(0),
         np.concatenate([p.b_eq for p in parts]),
         np.zeros(offsets[-1]),
         upper,
         tol.HOLD_LP_TOL,
     )
     # presolve off: measured 4.5 -> 3.2 ms for 10 loads on 3 fingers
-    x = solve_lp(*problem, presolve=False)
+    x = solve_stacked(*problem, presolve=False)
     if x is None:  # HiGHS without presolve can stall on a badly scaled block
-        x = solve_lp(*problem, presolve=True)
+        x = solve_stacked(*problem, presolve=True)
     if x is None:  # a = 0, s = 0 is feasible and s is capped: only HiGHS can fail
         if len(parts) > 1:
             return [solve([p])[0] for p in parts]
@@ -174,8 +177,9 @@ def solve(parts: list[LoadLP]) -> list[np.ndarray]:
 
 
 def _stacked(triplets, heights, offsets) -> sp.csc_array:
-    """The parts' matrices as the diagonal blocks of one (CSC, each column's rows sorted):
-    part i's rows after the earlier parts', its columns from ``offsets[i]``."""
+    """The parts' matrices as one (CSC, each column's rows sorted): part i's rows after the
+    earlier parts', its columns from ``offsets[i]``, ``offsets[-1]`` columns in all (the
+    diagonal blocks of the LPs' equalities, or their inequalities over their equalities)."""
     row_at = np.concatenate([[0], np.cumsum(heights)])
     rows = np.concatenate([t[0] + r for t, r in zip(triplets, row_at, strict=False)])
     cols = np.concatenate([t[1] + o for t, o in zip(triplets, offsets, strict=False)])
