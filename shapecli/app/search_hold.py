@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.checks.hand_hold import gravity_drops
 from shapecli.checks.hold_conditions import HoldConditions
 from shapecli.checks.shortfall import hold_shortfall
 from shapecli.design.build import holds_of
@@ -80,21 +81,7 @@ def hold_verdict(holds, friction: float | None = None) -> HoldVerdict:
     least = min((h.epsilon for h in holds if not math.isnan(h.epsilon)), default=math.nan)
     if not dropped:
         return HoldVerdict(True, 0.0, least, pushes=_pushes_held(holds))
-    at = "" if friction is None else f" at friction {friction:g}"
-    worst = sorted(((_least_gravity(h), h) for h in dropped), key=lambda lh: lh[0].margin)
-    reasons = []
-    for load, h in worst[:2]:
-        reasons.append(
-            f"{h.grasp}: the object of size {h.size:.4g} is not held under {load.load}{at} "
-            f"(the grip balances {max(0.0, load.margin):.3g} of it; {len(dropped)} of {len(holds)} "
-            "objects not held under gravity)"
-        )
-    return HoldVerdict(False, hold_shortfall(holds), least, tuple(reasons))
-
-
-def _least_gravity(hold):
-    """An object's gravity load with the least margin."""
-    return min((x for x in hold.loads if x.load.startswith("gravity")), key=lambda x: x.margin)
+    return HoldVerdict(False, hold_shortfall(holds), least, tuple(gravity_drops(holds, friction)))
 
 
 def _pushes_held(holds) -> float:

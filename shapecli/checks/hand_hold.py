@@ -33,10 +33,18 @@ from shapecli.checks.hold import (
 )
 from shapecli.checks.hold_conditions import HoldConditions
 from shapecli.checks.hold_epsilon import epsilon_from, least_epsilons
+from shapecli.diagnostics import Diagnostic, warning
 from shapecli.geometry.se3 import rz
 from shapecli.targets.hand_frame import FINGER_AZIMUTHS
 
-__all__ = ["ObjectHold", "hand_holds", "hold_summary"]
+__all__ = [
+    "ObjectHold",
+    "gravity_drops",
+    "hand_holds",
+    "hold_summary",
+    "hold_warnings",
+    "least_gravity",
+]
 
 
 @dataclass(frozen=True)
@@ -61,6 +69,11 @@ class ObjectHold:
     @property
     def held_pushes(self) -> bool:
         return all(h.held for h in self.loads if h.load.startswith("push"))
+
+    @property
+    def least_gravity(self) -> Hold:
+        """Its gravity load with the least margin."""
+        return least_gravity(self)
 
     def to_dict(self) -> dict:
         return {
@@ -184,11 +197,7 @@ def _least_epsilon(holds: list[ObjectHold], contacts: list) -> list[ObjectHold]:
     object is not held under gravity), :func:`hand_holds`' families in its order."""
     if not all(h.held_gravity for h in holds):
         return holds
-    if any(c is None for c in contacts):  # an object without contacts: epsilon 0, the least
-        return [
-            h if c is not None else replace(h, epsilon=0.0)
-            for h, c in zip(holds, contacts, strict=True)
-        ]
+    # (an object without contacts holds nothing: every object here has them)
     families: dict[str, list[int]] = {}
     for k, h in enumerate(holds):
         families.setdefault(h.family, []).append(k)
@@ -281,3 +290,32 @@ def hold_summary(holds: list[ObjectHold]) -> list[dict]:
             }
         )
     return out
+
+
+def least_gravity(hold) -> Hold:
+    """An object's (anything with ``loads``) gravity load with the least margin."""
+    return min((h for h in hold.loads if h.load.startswith("gravity")), key=lambda h: h.margin)
+
+
+def gravity_drops(holds: list[ObjectHold], friction: float | None = None, first: int = 2):
+    """Why objects are not held under gravity: for the ``first`` whose least gravity margin
+    is least, its grasp, size and load, at ``friction`` (named when given), how much of it
+    the grip balances and how many objects are not held (none: every one is)."""
+    dropped = [h for h in holds if not h.held_gravity]
+    at = "" if friction is None else f" at friction {friction:g}"
+    worst = sorted(((h.least_gravity, h) for h in dropped), key=lambda lh: lh[0].margin)
+    return [
+        f"{h.grasp}: the object of size {h.size:.4g} is not held under {load.load}{at} "
+        f"(the grip balances {max(0.0, load.margin):.3g} of it; {len(dropped)} of {len(holds)} "
+        "objects not held under gravity)"
+        for load, h in worst[:first]
+    ]
+
+
+def hold_warnings(holds, simulation: dict | None, units: str) -> list[Diagnostic]:
+    """A design's warning when its holding analysis (``holds``; None: not run) drops an
+    object under gravity: the worst, at the friction of its ``simulation`` section."""
+    if not holds:
+        return []
+    drops = gravity_drops(holds, HoldConditions.of(simulation, units).friction, first=1)
+    return [warning("checks", "", f"holding analysis: {drops[0]}")] if drops else []

@@ -52,18 +52,20 @@ def _hull_epsilon(points: np.ndarray, dim: int, first: int) -> tuple[float, int]
 def least_epsilons(families, edges: int | None = None) -> list[list[float]]:
     """Families of grasps (each a list of :class:`Contacts` in order, as :func:`epsilon_from`
     takes them: a family's qhull option carried from one grasp to the next), each grasp's
-    epsilon where it may be the least of all, NaN where it certainly is not: the least of
-    the values is, to the bit, the least of every grasp's :func:`epsilon_from` in turn (the
-    design search ranks a candidate by it).
+    epsilon where it may be the least of all, NaN where it is certainly not below it: the
+    least of the values is, to the bit, the least of every grasp's :func:`epsilon_from` in
+    turn (the design search ranks a candidate by it).
 
-    A grasp is skipped when a bound puts it above the least found so far: a wrench set each
-    of whose points is within d of a point of another set has at least that set's epsilon
-    less d (the support function, the largest of the points' products with a direction,
-    drops by at most d; the epsilon is its least over unit directions). The like grasps of
-    a family lie close: on the MLab Hand 58 hulls of 189. A skipped grasp that would have
+    A grasp B is skipped when a bound puts it above the least found so far: when every
+    wrench of a computed grasp A lies within d of one of B's, B's epsilon is at least A's
+    less d (B's support function, its wrenches' largest product with a direction, is at
+    least A's less d; the epsilon is its least over unit directions). The like grasps of a
+    family lie close: on the MLab Hand 58 hulls of 189. A skipped grasp that would have
     failed unjoggled would have started the family's next hulls joggled; where a value
     found unjoggled after such skips could be the least, those skipped are tried
-    unjoggled, and on a failure the value is found again joggled, as in turn."""
+    unjoggled, and on a failure the value is found again joggled, as in turn. Assumed: a
+    hull qhull cannot make even joggled (taken as 0 in turn) is one of lower dimension,
+    whose epsilon the bound gives as 0 too (never seen otherwise on the shipped hands)."""
     points = [[contact_wrenches(c, edges) for c in family] for family in families]
     dims = [[c.dim for c in family] for family in families]
     out = [[math.nan] * len(f) for f in families]
@@ -96,7 +98,8 @@ def least_epsilons(families, edges: int | None = None) -> list[list[float]]:
 
 
 def _hausdorff(a: np.ndarray, b: np.ndarray) -> float:
-    """The largest distance from a point of ``a`` to its nearest in ``b``."""
+    """The largest distance from a point of ``a`` to its nearest in ``b`` (the directed
+    Hausdorff distance: ``b``'s epsilon is at least ``a``'s less it)."""
     d2 = np.sum((a[:, None, :] - b[None, :, :]) ** 2, axis=-1)
     return float(np.sqrt(np.max(np.min(d2, axis=1))))
 
@@ -122,6 +125,6 @@ _EPSILON_QHULL = ("Q0", "QJ")
 # grasp that is not force-closed) to a sliver: an epsilon below this is that sliver
 _EPSILON_FLOOR = 1e-8
 # a bound must clear the least by this to skip a hull: above joggling's effect on an
-# epsilon (within 3e-10 of the unjoggled, measured) and the floor (1e-8), below the gaps
-# that decide which grasp is the least (1e-4 and more on the MLab Hand)
+# epsilon (within 1e-9 of the exact hull's, measured on the MLab Hand) and the floor
+# (1e-8), below the gaps that decide which grasp is the least (1e-4 and more there)
 _LEAST_TOL = 1e-6

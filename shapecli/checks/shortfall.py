@@ -16,6 +16,7 @@ import math
 import numpy as np
 
 from shapecli import tolerances as tol
+from shapecli.checks.hand_hold import least_gravity
 
 __all__ = ["object_shortfall", "mean_shortfall", "excess_shortfall", "hold_shortfall"]
 
@@ -55,9 +56,5 @@ def hold_shortfall(holds) -> float:
     can grow by and still be balanced), 0 for an object held, 1 for one whose worst load
     cannot be balanced at all; 0 with none."""
     return mean_shortfall(
-        0.0 if h.held_gravity else 1.0 - min(1.0, max(0.0, _least_gravity(h).margin)) for h in holds
+        0.0 if h.held_gravity else 1.0 - min(1.0, max(0.0, least_gravity(h).margin)) for h in holds
     )
-
-
-def _least_gravity(hold):
-    return min((h for h in hold.loads if h.load.startswith("gravity")), key=lambda h: h.margin)

@@ -52,7 +52,7 @@ def check(
     json_out: JsonOption = False,
     verbose: VerboseOption = False,
 ) -> None:
-    """Re-run the first-contact check of a design from its file alone.
+    """Re-run a design's first-contact check and its holding analysis from its file alone.
 
     For every object instance the design lists under `targets` (the sampled objects and
     those between them, for each finger), close the finger from t_min until it first
@@ -62,7 +62,9 @@ def check(
     cylinders and pinched prisms. A planar gripper's whole part (plate, web, hub, rebuilt
     from the file's profile and `export.part`) is closed on every object again: it must
     not enter the palm or the other finger, nor touch the object before its working
-    profile. Exit 0 when every object gets its planned first contact (and the part is
+    profile. The holding analysis (friction cones at the first contacts, the motor's
+    torque, the file's `simulation` section) and the curvature are re-run and reported
+    beside it. Exit 0 when every object gets its planned first contact (and the part is
     clear), 1 otherwise, 2 for a file that is not a design.
     """
 

@@ -32,7 +32,7 @@ def touch_spread_lines(checks) -> list[str]:
 def hold_lines(holds) -> list[str]:
     """The holding analysis per grasp: how many sampled objects are held under gravity in
     all six directions and against the four pushes, the least epsilon, and the loads that
-    fail with their least margin (how much of the load is held)."""
+    fail, with how many objects fail each and the least margin (how much of it is held)."""
     return _hold_rows(
         holds,
         "  holding (thesis §9.2: friction cones, one motor's torque shared by the fingers, "
@@ -74,15 +74,30 @@ def _hold_rows(holds, header: str) -> list[str]:
     lines = [header]
     for row in hold_summary(holds):
         mine = [h for h in holds if h.grasp == row["grasp"]]
-        worst: dict = {}
+        worst: dict = {}  # per failing load: its least margin and how many objects fail it
         for h in mine:
             for load in h.loads:
                 if not load.held:
-                    worst[load.load] = min(worst.get(load.load, math.inf), load.margin)
-        failing = ", ".join(f"{k} (held to {v:.2g} of it)" for k, v in worst.items())
+                    least, count = worst.get(load.load, (math.inf, 0))
+                    worst[load.load] = (min(least, load.margin), count + 1)
+        failing = ", ".join(
+            f"{k} ({n} of {len(mine)}; held to {_share(v)} of it)" for k, (v, n) in worst.items()
+        )
         lines.append(
             f"    {row['grasp']}: {row['held_gravity']} of {row['objects']} held under gravity "
             f"in all six directions, {row['held_pushes']} against the pushes, least epsilon "
             f"{row['least_epsilon']:.3g}" + (f"; fails {failing}" if failing else "")
         )
     return lines
+
+
+def _share(margin: float) -> str:
+    """How much of a failing load is held (below 1): three digits, more where they would
+    round it up to 1; 0 for none."""
+    if not margin > 0.0:
+        return "0"
+    for digits in range(3, 8):
+        text = f"{margin:.{digits}g}"
+        if float(text) < 1.0:
+            return text
+    return text

@@ -31,7 +31,10 @@ COMMANDS = {
         "export",
         "Write a design's part as SVG, DXF, STL, 3MF, STEP and GLB, from its design.json alone.",
     ),
-    "check": ("check", "Re-run the first-contact check of a design from its file alone."),
+    "check": (
+        "check",
+        "Re-run a design's first-contact check and its holding analysis from its file alone.",
+    ),
     "simulate": (
         "simulate",
         "Close a gripper (or the MLab Hand) on its objects in MuJoCo and hold them.",

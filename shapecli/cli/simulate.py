@@ -39,6 +39,14 @@ class Objects(StrEnum):
     thesis = "thesis"
 
 
+def _positive(value: float | None) -> float | None:
+    """A force or mass option: above 0 (MuJoCo refuses a massless object or a motor without
+    force)."""
+    if value is not None and not value > 0.0:
+        raise typer.BadParameter(f"{value:g} is not above 0")
+    return value
+
+
 @app.command()
 def simulate(
     design_file: Annotated[
@@ -69,14 +77,19 @@ def simulate(
         float | None,
         typer.Option(
             "--grip",
-            min=0.0,
-            help="The motor's stall force at the planned contact, N [default: the section's "
-            "motor, else 2].",
+            callback=_positive,
+            help="The motor's stall force, N: at the planned contact (a gripper), at the "
+            "object's centre from finger 0's joint (a hand) [default: the section's motor, "
+            "else 2].",
         ),
     ] = None,
     mass: Annotated[
         float | None,
-        typer.Option("--mass", min=0.0, help="The object's mass, kg [default: 0.05]."),
+        typer.Option(
+            "--mass",
+            callback=_positive,
+            help="The object's mass, kg [default: the design's simulation section, else 0.05].",
+        ),
     ] = None,
     offset: Annotated[
         float | None,
@@ -158,7 +171,9 @@ def simulate(
     The design.json synth writes of such a task runs the same study (its grasp_stability
     section kept there; OUT by default the design's folder).
     The task's `simulation` section (kept in design.json) sets friction, mass, motor,
-    timestep and protocol; the options here override it.
+    timestep and protocol; the options here override it. Each object's verdicts are set
+    beside those of the design's holding analysis (design.json `checks.hold`; not when
+    --friction, --grip or --mass change what it was run at).
     """
     source = str(design_file)
     if video:

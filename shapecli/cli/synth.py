@@ -102,7 +102,15 @@ def synth(
     all together), screens candidates (--jobs in parallel, --budget, --time-limit;
     Ctrl-C stops with the best so far), the best are verified in full, and
     OUT/NAME.resolved.yaml gets the chosen values (synth of it makes the same design
-    without searching). Objective: every object passes, then the largest margin.
+    without searching). Objective: every object passes its first contact and, unless the
+    task says `search: {hold: false}`, is held under gravity in all six directions; then
+    the largest margin, with a share of the least holding epsilon and of the pushes held.
+
+    Every gripper and hand design also says whether it holds what it touches: the holding
+    analysis (friction cones at the first contacts, the motor's torque through each
+    finger, at the task's `simulation` friction, grip and mass) against the object's
+    weight in six directions and four 1.5 N pushes, per object, with its grasp's epsilon;
+    a design that drops an object under gravity warns.
     """
     started = time.perf_counter()
     try:

@@ -283,7 +283,11 @@ class TaskModel(_Strict):
     )
     export: ExportModel = Field(default_factory=ExportModel)
     simulation: SimulationModel | None = Field(
-        None, description="how `shapecli simulate` tests the grasps (kept in design.json)"
+        None,
+        description=(
+            "how the grasps are tested: the holding analysis of synth, check and the "
+            "search, and `shapecli simulate` (kept in design.json)"
+        ),
     )
     min_radius: PositiveLength | None = Field(
         None,

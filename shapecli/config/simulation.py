@@ -22,7 +22,13 @@ class MotorModel(Strict):
     """
 
     grip: float | None = Field(
-        None, gt=0, le=1e4, description="N: the stall force at the planned contact (default 2)"
+        None,
+        gt=0,
+        le=1e4,
+        description=(
+            "N: the stall force at the planned contact (a gripper), at the object's centre "
+            "from finger 0's joint (a hand) (default 2)"
+        ),
     )
     stall_torque: float | None = Field(
         None, gt=0, le=1e4, description="N m (prismatic: N): the same torque for every object"

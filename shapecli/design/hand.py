@@ -27,7 +27,7 @@ from shapecli.checks.hand import (
     patch_fit,
     surface_fit_errors,
 )
-from shapecli.checks.hand_hold import hand_holds, hold_summary
+from shapecli.checks.hand_hold import hand_holds, hold_summary, hold_warnings
 from shapecli.checks.hand_object import summary_rows
 from shapecli.checks.hold_conditions import HoldConditions
 from shapecli.checks.margin import HandMargin, hand_margin
@@ -161,7 +161,11 @@ class HandDesign:
             )
         if self.min_radius is not None:
             out += self.curvature.diagnostics(self.min_radius, self.units)
-        return out + contact_curvature_failures(self.contact_bends, self.units)
+        return (
+            out
+            + contact_curvature_failures(self.contact_bends, self.units)
+            + hold_warnings(self.holds, self.simulation, self.units)
+        )
 
     @property
     def warnings(self) -> list[str]:

@@ -17,7 +17,7 @@ from shapecli.checks.contact_curvature import (
     contact_curvature_shortfall,
 )
 from shapecli.checks.grasp import summarize
-from shapecli.checks.hand_hold import hold_summary
+from shapecli.checks.hand_hold import hold_summary, hold_warnings
 from shapecli.checks.margin import Margin
 from shapecli.checks.profile_curvature import PlanarCurvature
 from shapecli.design.file import SCHEMA
@@ -151,8 +151,10 @@ class PlanarDesign:
         )
 
     def with_holds(self, holds: list) -> PlanarDesign:
-        """This design with its holding analysis (:mod:`shapecli.checks.planar_hold`)."""
-        return replace(self, holds=list(holds))
+        """This design with its holding analysis (:mod:`shapecli.checks.planar_hold`), and a
+        warning where it drops an object under gravity."""
+        found = tuple(hold_warnings(holds, self.simulation, self.units))
+        return replace(self, holds=list(holds), diagnostics=self.diagnostics + found)
 
     def with_curvature(
         self, curvature: PlanarCurvature, part=None, bends: list = ()

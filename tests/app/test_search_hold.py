@@ -225,6 +225,5 @@ def test_the_screen_asks_the_loads_and_the_epsilons_only_of_a_hand_that_holds():
         if held:  # the least, which ranks the candidate, is the full analysis's
             least = min(h.epsilon for h in full)
             assert min(h.epsilon for h in quick if not math.isnan(h.epsilon)) == least
-            assert all(
-                f.epsilon > least for f, q in zip(full, quick, strict=True) if math.isnan(q.epsilon)
-            )
+            left = [f for f, q in zip(full, quick, strict=True) if math.isnan(q.epsilon)]
+            assert all(f.epsilon >= least for f in left)

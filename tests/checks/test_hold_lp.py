@@ -78,7 +78,8 @@ def test_an_infeasible_lp_is_none_as_linprog_fails():
 
 def test_the_triplet_blocks_are_scipys_block_diagonal():
     """Two parts stacked (CSC, rows sorted in each column) equal scipy's block_diag of
-    their own matrices."""
+    their own matrices, and their inequalities over their equalities scipy's vstack of
+    the two (what HiGHS is given)."""
     from shapecli.checks.hold_lp import _stacked
 
     a, b = _three_fingers(True), _three_fingers(False)
@@ -86,10 +87,19 @@ def test_the_triplet_blocks_are_scipys_block_diagonal():
     offsets = np.concatenate([[0], np.cumsum([p.v * p.loads for p in parts])])
     mine = _stacked([p.eq for p in parts], [p.n_eq for p in parts], offsets)
     theirs = sp.block_diag([_problem(p)[3] for p in parts], format="csc")
-    assert mine.has_sorted_indices
-    assert np.array_equal(mine.indptr, theirs.indptr)
-    assert np.array_equal(mine.indices, theirs.indices)
-    assert np.array_equal(mine.data, theirs.data)
+    both = _stacked(  # the inequalities' rows over the equalities', as solve() passes them
+        [p.ub for p in parts] + [p.eq for p in parts],
+        [p.n_ub for p in parts] + [p.n_eq for p in parts],
+        np.concatenate([offsets[:-1], offsets]),
+    )
+    stacked = sp.csc_array(
+        sp.vstack((sp.block_diag([_problem(p)[1] for p in parts], format="csc"), theirs))
+    )
+    for got, want in ((mine, theirs), (both, stacked)):
+        assert got.has_sorted_indices and got.shape == want.shape
+        assert np.array_equal(got.indptr, want.indptr)
+        assert np.array_equal(got.indices, want.indices)
+        assert np.array_equal(got.data, want.data)
 
 
 def test_a_part_solved_load_by_load_gives_the_batchs_margins():

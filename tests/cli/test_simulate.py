@@ -93,3 +93,18 @@ def test_friction_needed_finds_the_least_friction_that_holds(shipped, tmp_path):
         assert 0.0 < row["friction_needed"] < 0.3
         assert row["friction_to_hold"] == 0.3
     assert report["summary"]["friction_to_hold"] == {"disks": 0.3}
+
+
+@pytest.mark.parametrize("option", ["--mass", "--grip"])
+@pytest.mark.parametrize("value", ["0", "-1"])
+def test_a_massless_object_or_a_forceless_motor_is_refused_before_simulating(
+    tmp_path, option, value
+):
+    """MuJoCo cannot move a massless object or drive a motor without force: refused at
+    the option (exit 2, naming it), nothing written."""
+    path = tmp_path / "design.json"
+    path.write_text("{}")
+    result = CliRunner().invoke(app, ["simulate", str(path), option, value])
+    assert result.exit_code == 2, result.output
+    assert option in result.output and "not above 0" in result.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["design.json"]
