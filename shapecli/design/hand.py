@@ -164,7 +164,11 @@ class HandDesign:
         return (
             out
             + contact_curvature_failures(self.contact_bends, self.units)
-            + hold_warnings(self.holds, self.simulation, self.units)
+            + (  # one finger alone holds nothing: no grasp to warn of
+                hold_warnings(self.holds, self.simulation, self.units)
+                if self.hand.get("fingers", 3) > 1
+                else []
+            )
         )
 
     @property

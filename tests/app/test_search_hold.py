@@ -215,6 +215,9 @@ def test_the_screen_asks_the_loads_and_the_epsilons_only_of_a_hand_that_holds():
         full = hand_holds_of(task, design, objects)
         quick = hand_holds_of(task, design, objects, screen=True)
         assert all(h.held_gravity for h in full) is held and len(full) == 10
+        # one finger alone holds nothing and is not warned of; three hold every sphere
+        made = hand_design(task, solution, objects, hold=True)
+        assert not [w for w in made.warnings if "holding" in w]
         for f, q in zip(full, quick, strict=True):
             assert [h.load for h in q.loads] == [h.load for h in f.loads]
             assert [h.margin for h in q.loads] == [h.margin for h in f.loads]
