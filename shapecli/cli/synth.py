@@ -172,6 +172,9 @@ def synth(
         units = design.units
         for path in written:
             typer.echo(written_line(path, units))
+    else:  # --quiet prints only problems: the checks' findings
+        for d in design.diagnostics:
+            typer.echo(f"{task.source}: {d.level}: {d}", err=True)
     if not design.passed:
         hint = "" if isinstance(design, HandDesign) else " (see warnings above)"
         raise fail(f"{task.source}: design fails its checks{hint}", EXIT_CHECK_FAILED)

@@ -339,3 +339,27 @@ def test_the_shipped_pinch_is_planned_simulated_and_reported(mlab_synth):
         assert a["finger0"]["t_deg"] > a["t_deg"]
     assert "pinch, finger 0" in text
     assert (out / "mlab-hand-pinch.png").exists()
+
+
+def test_quiet_prints_only_the_designs_problems(runner, tmp_path):
+    """--quiet: nothing for a design without findings; the pick-up tool's holding warning
+    (its lifted disk held only by its weight on the fingers) on stderr, exit 0."""
+    clean = runner.invoke(
+        app,
+        [
+            "synth",
+            str(ROOT / "tasks" / "climbing_cam.yaml"),
+            "-q",
+            "--out",
+            str(tmp_path / "a"),
+            "--no-export",
+        ],
+    )
+    assert clean.exit_code == 0 and clean.stdout == "" and clean.stderr == ""
+    path = ROOT / "tasks" / "pickup_tool.yaml"
+    warned = runner.invoke(
+        app, ["synth", str(path), "-q", "--out", str(tmp_path / "b"), "--no-export"]
+    )
+    assert warned.exit_code == 0 and warned.stdout == ""
+    (line,) = warned.stderr.splitlines()
+    assert line.startswith(f"{path}: warning: holding analysis: lift: the object of size 15")
