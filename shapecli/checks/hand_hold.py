@@ -70,11 +70,6 @@ class ObjectHold:
     def held_pushes(self) -> bool:
         return all(h.held for h in self.loads if h.load.startswith("push"))
 
-    @property
-    def least_gravity(self) -> Hold:
-        """Its gravity load with the least margin."""
-        return least_gravity(self)
-
     def to_dict(self) -> dict:
         return {
             "family": self.family,
@@ -303,7 +298,7 @@ def gravity_drops(holds: list[ObjectHold], friction: float | None = None, first:
     the grip balances and how many objects are not held (none: every one is)."""
     dropped = [h for h in holds if not h.held_gravity]
     at = "" if friction is None else f" at friction {friction:g}"
-    worst = sorted(((h.least_gravity, h) for h in dropped), key=lambda lh: lh[0].margin)
+    worst = sorted(((least_gravity(h), h) for h in dropped), key=lambda lh: lh[0].margin)
     return [
         f"{h.grasp}: the object of size {h.size:.4g} is not held under {load.load}{at} "
         f"(the grip balances {max(0.0, load.margin):.3g} of it; {len(dropped)} of {len(holds)} "

@@ -92,7 +92,8 @@ def least_epsilons(families, edges: int | None = None) -> list[list[float]]:
     for f, i in unsure:
         if out[f][i] > least + _LEAST_TOL:
             out[f][i] = math.nan  # not the least, and perhaps not its value in turn
-        elif any(_fails_unjoggled(points[f][j], dims[f][j]) for j in skipped[f] if j < i):
+        elif any(_hull_epsilon(points[f][j], dims[f][j], 0)[1] for j in skipped[f] if j < i):
+            # a skipped hull that needs joggling started the family's next ones joggled
             out[f][i] = _hull_epsilon(points[f][i], dims[f][i], 1)[0]
     return out
 
@@ -102,18 +103,6 @@ def _hausdorff(a: np.ndarray, b: np.ndarray) -> float:
     Hausdorff distance: ``b``'s epsilon is at least ``a``'s less it)."""
     d2 = np.sum((a[:, None, :] - b[None, :, :]) ** 2, axis=-1)
     return float(np.sqrt(np.max(np.min(d2, axis=1))))
-
-
-def _fails_unjoggled(points: np.ndarray, dim: int) -> bool:
-    """Whether the hull, tried unjoggled first, needs joggling (a family then goes on
-    joggled)."""
-    if len(points) <= dim:
-        return False
-    try:
-        ConvexHull(points, qhull_options=_EPSILON_QHULL[0])
-    except QhullError:
-        return True
-    return False
 
 
 # qhull's options for the epsilon's hull, tried in turn: no facet merging first (measured
