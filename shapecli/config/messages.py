@@ -137,6 +137,9 @@ def issue_from_pydantic(err: dict, data: Any, lines: dict) -> TaskIssue:
             "'-', starting with a letter or digit",
             line,
         )
+    if kind == "as_written":  # a model's check of one key's raw value: the key's own line
+        path = loc_t + tuple(err["ctx"]["path"])
+        return TaskIssue(format_path(path), err["msg"], line_of(path, lines))
     if kind == "zero_vector":
         return TaskIssue(format_path(loc_t), err["msg"], line)
     if kind in ("finite_number",):

@@ -56,8 +56,9 @@ def task_file_reference() -> str:
         "# Task-file reference",
         "",
         "Generated from the task file's pydantic models (`python -m shapecli.config.reference`);",
-        "every key below is checked, and an unknown key is an error. Lengths are in the task's",
-        "`units`, angles in degrees (keys ending in `_deg`).",
+        "every key below is checked, and an unknown key is an error, as is a value of the wrong",
+        'kind: a quoted number (`"0.5"` is text in YAML), `yes` for a number, `1` for a',
+        "switch. Lengths are in the task's `units`, angles in degrees (keys ending in `_deg`).",
     ]
     for model in seen:
         out += ["", f"## {model.__name__}", ""]

@@ -157,8 +157,14 @@ def _cone_range(path: tuple, data: dict) -> list[float] | str:
         number(node.get("friction"), lambda v: v > 0),
     )
     if half is None:
+        given = [k for k in ("normal_tolerance_deg", "friction") if node.get(k) is not None]
+        what = (
+            f"whose {given[0]} is {node[given[0]]!r}, no valid cone"
+            if given
+            else "which is not given"
+        )
         return (
-            "`search: auto` takes a normal offset's range from its cone, which is not given: "
+            f"`search: auto` takes a normal offset's range from its cone, {what}: "
             "expected normal_tolerance_deg (0 < P < 90) or friction (> 0) beside it"
         )
     return [-half, half]

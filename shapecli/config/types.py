@@ -14,6 +14,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 from pydantic_core import PydanticCustomError
 
 from shapecli import tolerances as tol
+from shapecli.config.plain import plain_problem
 
 __all__ = [
     "MAX_COORDINATE",
@@ -30,7 +31,23 @@ __all__ = [
 
 
 class Strict(BaseModel):
+    """Unknown keys are errors, NaN/inf rejected, and numbers and switches taken only as
+    written (a quoted number or a 1 for true is reported: :mod:`shapecli.config.plain`)."""
+
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=False)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _as_written(cls, value):
+        if not isinstance(value, dict):
+            return value
+        for key, given in value.items():
+            field = cls.model_fields.get(key) if isinstance(key, str) else None
+            problem = None if field is None else plain_problem(field.annotation, given)
+            if problem:  # the key's path in ctx: a model validator's errors are the model's
+                where, message = problem
+                raise PydanticCustomError("as_written", message, {"path": (key, *where)})
+        return value
 
 
 def direction(value: tuple[float, float] | None) -> tuple[float, float] | None:

@@ -56,12 +56,15 @@ def test_a_good_bound_and_min_radius_are_kept():
     assert model.min_radius is None
 
 
-@pytest.mark.parametrize("value", [0, -1, "a"])
-def test_a_bad_min_radius_is_located(value):
+@pytest.mark.parametrize(
+    "value, said",
+    [(0, "input should be greater"), (-1, "input should be greater"), ("a", "expected a number")],
+)
+def test_a_bad_min_radius_is_located(value, said):
     text = yaml.safe_dump(_jaw(False, value), sort_keys=False)
     with pytest.raises(TaskError) as e:
         parse_task(text, "j.yaml")
-    assert f"j.yaml:{_line_of(text, 'min_radius:')}: min_radius: input should be" in str(e.value)
+    assert f"j.yaml:{_line_of(text, 'min_radius:')}: min_radius: {said}" in str(e.value)
 
 
 def test_a_disk_target_takes_a_bound_located_when_bad():

@@ -1,4 +1,4 @@
-# expect: not_a_number.yaml:5: mechanism\.center\[0\]: input should be a valid number.*; got 'left'
+# expect: not_a_number.yaml:5: mechanism\.center\[0\]: expected a number, got the text 'left'
 name: cam
 mechanism:
   type: revolute

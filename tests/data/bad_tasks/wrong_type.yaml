@@ -1,4 +1,4 @@
-# expect: wrong_type.yaml:10: contacts\[0\]\.samples: input should be a valid integer.*; got 'many'
+# expect: wrong_type.yaml:10: contacts\[0\]\.samples: expected a whole number, got the text 'many'
 name: cam
 mechanism:
   type: revolute

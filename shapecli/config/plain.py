@@ -1,0 +1,124 @@
+"""Numbers and switches as the task file writes them (docs/conventions.md §3).
+
+pydantic's lax mode would turn the text ``"0.5"`` into 0.5, ``yes``/``1`` into true and
+``true`` into 1.0; in a task file each of those is a typo (a quoted number is text in YAML)
+that should be reported, not guessed. Strict mode would also refuse YAML's lists for tuples,
+so the rule is this one check of a field's raw value against its annotation.
+"""
+
+from __future__ import annotations
+
+import types
+import typing
+from typing import Annotated, Any, Literal, Union
+
+__all__ = ["plain_problem"]
+
+_NUMBERS = (int, float)
+_CACHE: dict[int, tuple] = {}
+
+
+def _strip(annotation):
+    while typing.get_origin(annotation) is Annotated:
+        annotation = typing.get_args(annotation)[0]
+    return annotation
+
+
+def _members(annotation) -> tuple:
+    """The annotation's union members (None left out), Annotated stripped."""
+    annotation = _strip(annotation)
+    if typing.get_origin(annotation) in (Union, types.UnionType):
+        out = []
+        for m in typing.get_args(annotation):
+            out.extend(_members(m))
+        return tuple(out)
+    return () if annotation is type(None) else (annotation,)
+
+
+def _kinds(annotation) -> tuple[set, tuple, list]:
+    """What a field takes: its kinds ('number', 'switch', 'text', 'sequence', 'other'), the
+    Literal values it takes, and its sequence members (cached by the annotation's id: the
+    annotations live as long as their models)."""
+    key = id(annotation)
+    if key not in _CACHE:
+        kinds, literals, sequences = set(), [], []
+        for m in _members(annotation):
+            origin = typing.get_origin(m)
+            if m is bool:
+                kinds.add("switch")
+            elif m is int:
+                kinds |= {"number", "whole"}
+            elif m is float:
+                kinds |= {"number", "real"}
+            elif m is str:
+                kinds.add("text")
+            elif origin is Literal:
+                literals.extend(typing.get_args(m))
+            elif origin in (tuple, list):
+                kinds.add("sequence")
+                sequences.append(m)
+            else:
+                kinds.add("other")  # a model, a mapping, Any: its own validation decides
+        _CACHE[key] = (annotation, kinds, tuple(literals), sequences)
+    return _CACHE[key][1:]
+
+
+def _item(sequence, index: int):
+    """The annotation of a sequence's ``index``-th item (None: beyond a fixed tuple)."""
+    args = typing.get_args(sequence)
+    if typing.get_origin(sequence) is list or (len(args) == 2 and args[1] is Ellipsis):
+        return args[0] if args else None
+    return args[index] if index < len(args) else None
+
+
+def _reads_as_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _expected(kinds: set, literals: tuple) -> str:
+    number = "a whole number" if "real" not in kinds else "a number"
+    named = [n for k, n in (("number", number), ("switch", "true or false")) if k in kinds]
+    named += [repr(v) for v in literals]
+    return " or ".join(named)
+
+
+def plain_problem(annotation, value: Any) -> tuple[tuple, str] | None:
+    """Where in ``value`` (a list's item index, or ()) and why it does not fit
+    ``annotation`` as the YAML file wrote it, or None: text where only numbers or switches
+    are taken, a switch for a number, a number for a switch; inside lists item by item."""
+    kinds, literals, sequences = _kinds(annotation)
+    if "other" in kinds or "text" in kinds or not (kinds or literals):
+        return None
+    scalar = kinds & {"number", "switch"}
+    if isinstance(value, str):
+        if not scalar or value in literals:
+            return None
+        hint = " (quoted in YAML a number is text: leave out the quotes)"
+        return (), f"expected {_expected(kinds, literals)}, got the text {value!r}" + (
+            hint if "number" in kinds and _reads_as_number(value) else ""
+        )
+    if isinstance(value, bool):
+        if ("number" in kinds or any(type(v) is int for v in literals)) and "switch" not in kinds:
+            return (), f"expected {_expected(kinds, literals)}, got {str(value).lower()}"
+        return None
+    if isinstance(value, _NUMBERS):
+        if "switch" in kinds and "number" not in kinds:
+            return (), f"expected {_expected(kinds, literals)}, got {value!r}"
+        return None
+    if isinstance(value, list | tuple) and sequences:
+        problems = [_item_problem(m, value) for m in sequences]
+        return None if None in problems else problems[0]  # some form of list takes it
+    return None
+
+
+def _item_problem(sequence, value) -> tuple[tuple, str] | None:
+    for i, v in enumerate(value):
+        item = _item(sequence, i)
+        problem = None if item is None else plain_problem(item, v)
+        if problem:
+            return (i, *problem[0]), problem[1]
+    return None
