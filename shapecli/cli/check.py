@@ -13,6 +13,7 @@ from shapecli.checks.contact_curvature import (
     contact_curvature_section,
 )
 from shapecli.checks.grasp import summarize
+from shapecli.checks.hand_hold import hold_warnings
 from shapecli.checks.hand_object import summary_rows
 from shapecli.cli.common import angular_design
 from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_json, fail
@@ -117,6 +118,9 @@ def check(
                 **({"hold": hold_section(holds)} if holds else {}),
                 "curvature": curvature.to_dict(),
                 **({"contact_curvature": contact_curvature_section(bends)} if bends else {}),
+                "warnings": [
+                    str(d) for d in _warnings(design, holds, curvature.diagnostics(design.units))
+                ],
             }
         )
     elif not quiet:
@@ -135,6 +139,10 @@ def check(
         typer.echo("\n".join(planar_curvature_lines(curvature, design.units)))
         if bends:
             typer.echo("\n".join(contact_curvature_lines(bends, design.units)))
+    if not json_out:
+        _print_warnings(
+            source, _warnings(design, holds, curvature.diagnostics(design.units)), quiet
+        )
     if failed:
         raise fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
     if part_failed:
@@ -151,6 +159,19 @@ def _fail_on_curvature(source: str, diagnostics) -> None:
     failures = [d for d in diagnostics if d.level == "failure"]
     if failures:
         raise fail(f"{source}: {failures[0]}", EXIT_CHECK_FAILED)
+
+
+def _warnings(design: DesignFile, holds, curvature_found) -> list:
+    """The re-run's warnings (its failures exit 1 with their own message): an object the
+    holding analysis drops under gravity, a curvature finding short of a failure."""
+    found = hold_warnings(holds, design.simulation, design.units) + list(curvature_found)
+    return [d for d in found if d.level == "warning"]
+
+
+def _print_warnings(source: str, found, quiet: bool) -> None:
+    """The warnings after the report, or alone on stderr with ``--quiet`` (only problems)."""
+    for d in found:
+        typer.echo(f"{source}: warning: {d}" if quiet else f"warning: {d}", err=quiet)
 
 
 def _part_rows(design: DesignFile, mechanism, checks) -> list:
@@ -184,6 +205,10 @@ def _report_hand_check(
     min_radius = design.min_radius
     bends = contact_bends_of_file(design)
     bent = contact_curvature_failures(bends, design.units)
+    lone = design.hand.fingers < 2  # one finger alone holds nothing: no grasp to warn of
+    found = _warnings(
+        design, [] if lone else holds, curvature.diagnostics(min_radius, design.units)
+    )
 
     recorded = dict(zip(_by_family(design.contacts), design.contacts, strict=True))
     drift = 0.0
@@ -204,6 +229,7 @@ def _report_hand_check(
                 "curvature": curvature.to_dict()
                 | ({} if min_radius is None else {"min_radius": min_radius}),
                 **({"contact_curvature": contact_curvature_section(bends)} if bends else {}),
+                "warnings": [str(d) for d in found],
             }
         )
     elif not quiet:
@@ -217,6 +243,8 @@ def _report_hand_check(
         typer.echo(curvature_line(curvature, u, min_radius))
         if bends:
             typer.echo("\n".join(contact_curvature_lines(bends, u)))
+    if not json_out:
+        _print_warnings(source, found, quiet)
     if failed:
         raise fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
     _fail_on_curvature(source, curvature.diagnostics(min_radius, design.units) + bent)

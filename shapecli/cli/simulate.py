@@ -14,10 +14,10 @@ import typer
 from shapecli.checks.hold_conditions import HoldConditions
 from shapecli.checks.stability import study as stability_study
 from shapecli.cli.common import design_or_fail, load, write_all
-from shapecli.cli.options import JsonOption, QuietOption, emit_json, fail
+from shapecli.cli.options import JsonOption, QuietOption, VerboseOption, emit_json, fail
 from shapecli.cli.root import EXIT_CHECK_FAILED, app
 from shapecli.cli.stability import simulated_lines, simulated_study
-from shapecli.cli.tables import simulation_table
+from shapecli.cli.tables import simulation_problems, simulation_table
 from shapecli.config import design_part_model
 from shapecli.design.file import DesignFile, read_design
 from shapecli.design.stability_file import stability_study_inputs
@@ -147,6 +147,7 @@ def simulate(
     ] = None,
     quiet: QuietOption = False,
     json_out: JsonOption = False,
+    verbose: VerboseOption = False,
 ) -> None:
     """Close a gripper (or the MLab Hand) on its objects in MuJoCo and hold them.
 
@@ -243,9 +244,12 @@ def simulate(
     if json_out:
         emit_json(result)
     elif not quiet:
-        typer.echo(simulation_table(result, design.units))
+        typer.echo(simulation_table(result, design.units, verbose))
         for path in written:
             typer.echo(f"wrote {path}")
+    else:  # only problems
+        for line in simulation_problems(result, design.units):
+            typer.echo(f"{source}: {line}", err=True)
     summary = result["summary"]
     if summary["success"] < summary["objects"]:
         raise typer.Exit(EXIT_CHECK_FAILED)

@@ -335,11 +335,13 @@ def margin_line(margin, units: str) -> str:
     )
 
 
-def simulation_table(result: dict, units: str) -> str:
+def simulation_table(result: dict, units: str, verbose: bool = False) -> str:
     """A simulation's report, target by target: per object its first and settled contact
     against the plan (and where on the object it settled against where the plan touches
     it), whether each gravity direction and push held, the largest offset and
-    penetration, the friction needed across the plane; each target's tally; the summary."""
+    penetration, the friction needed across the plane; each target's tally; the summary.
+    ``verbose``: each failed test's offset against its limit, and every verdict the
+    holding analysis and MuJoCo do not share."""
 
     def num(x):
         return "-" if x is None else f"{x:.3g}"
@@ -380,6 +382,8 @@ def simulation_table(result: dict, units: str) -> str:
                 f"{held:<27}{pushed:<18}{num(r['final_offset']):>10}{num(r['penetration']):>10}"
                 f"{num(r.get('friction_needed')):>10}"
             )
+            if verbose:
+                rows += [f"    {line}" for line in failed_tests(r, units)]
             if r.get("lift"):
                 lift = r["lift"]
                 rows.append(
@@ -400,7 +404,7 @@ def simulation_table(result: dict, units: str) -> str:
             f"  placed {s['offset']:g} x its size off its plan along x, each object settled "
             f"within {s['max_settled_offset']:.3g} x its size of its planned centre"
         )
-    rows += _agreement_lines(s)
+    rows += _agreement_lines(s, None if verbose else 3)
     for target, mu in s.get("friction_to_hold", {}).items():
         rows.append(
             f"  target '{target}': every object held under gravity in all six directions "
@@ -415,9 +419,43 @@ def simulation_table(result: dict, units: str) -> str:
     return "\n".join(rows)
 
 
-def _agreement_lines(summary: dict) -> list[str]:
+def failed_tests(row: dict, units: str) -> list[str]:
+    """One simulated object's failed tests: how far it moved (against half its radius, the
+    protocol's limit) or that a finger let go of it."""
+    limit = 0.5 * row["radius"]
+    size = "size" if row.get("mesh") else "radius"
+    out = []
+    for kind, tests in (("gravity", row.get("gravity", {})), ("push", row.get("pushes", {}))):
+        for label, test in tests.items():
+            if test["held"]:
+                continue
+            moved = test["offset"]
+            why = (
+                f"moved {moved:.3g} {units} (more than half its {size}, {limit:.3g})"
+                if moved >= limit
+                else f"a finger let go (moved {moved:.3g} {units})"
+            )
+            out.append(f"{kind} {label}: {why}")
+    return out
+
+
+def simulation_problems(result: dict, units: str) -> list[str]:
+    """What ``--quiet`` prints: the objects not held in every test, the first's tests."""
+    failed = [r for r in result["objects"] if not r["success"]]
+    if not failed:
+        return []
+    first = failed[0]
+    tests = failed_tests(first, units) or ["not closed on (see simulation.json)"]
+    return [
+        f"{len(failed)} of {len(result['objects'])} objects not held in every test; first: "
+        f"{first['target']} {first['object']}: {'; '.join(tests[:3])}"
+        + (f"; {len(tests) - 3} more test{'s' if len(tests) > 4 else ''}" if len(tests) > 3 else "")
+    ]
+
+
+def _agreement_lines(summary: dict, first: int | None = 3) -> list[str]:
     """The holding analysis against MuJoCo, per target: the gravity and push verdicts they
-    share, and the first few that differ."""
+    share, and the ``first`` that differ (None: all)."""
     if "analysis" in summary:
         return [f"  holding analysis: {summary['analysis']}"]
     table = summary.get("analysis_agreement") or []
@@ -434,14 +472,16 @@ def _agreement_lines(summary: dict) -> list[str]:
             f"    {t['target']}: gravity {g['agree']} of {g['of']} ({pct(g)}), pushes "
             f"{p['agree']} of {p['of']} ({pct(p)})"
         )
-        for d in t["differences"][:3]:
+        shown = t["differences"] if first is None else t["differences"][:first]
+        for d in shown:
             why = f" ({d['why']})" if d.get("why") else ""
             lines.append(
                 f"      {d['object']}, {d['test']}: analysis {d['analysis']}, MuJoCo "
                 f"{d['mujoco']}{why}"
             )
-        if len(t["differences"]) > 3:
-            lines.append(f"      ... {len(t['differences']) - 3} more (simulation.json)")
+        if len(t["differences"]) > len(shown):
+            more = len(t["differences"]) - len(shown)
+            lines.append(f"      ... {more} more (--verbose, simulation.json)")
     return lines
 
 

@@ -115,3 +115,21 @@ def test_check_reruns_a_grippers_holding_analysis_from_its_file(runner, gripper_
     assert [o["loads"] for o in again["objects"]] == [o["loads"] for o in recorded["objects"]]
     text = runner.invoke(app, ["check", str(path)]).output
     assert "40 of 40 held under gravity in all six directions" in text
+
+
+def test_quiet_check_prints_only_its_warnings(runner, shipped, gripper_design):
+    """--quiet: nothing for a design the re-run finds nothing in; the pick-up tool's holding
+    warning (its lifted disk held by its weight on the fingers alone) on stderr, exit 0;
+    the report and --json carry it too."""
+    clean = runner.invoke(app, ["check", str(gripper_design / "design.json"), "-q"])
+    assert clean.exit_code == 0 and clean.stdout == "" and clean.stderr == ""
+    path = shipped.synth("pickup_tool")[0] / "design.json"
+    warned = runner.invoke(app, ["check", str(path), "-q"])
+    assert warned.exit_code == 0 and warned.stdout == ""
+    (line,) = warned.stderr.splitlines()
+    said = "warning: holding analysis: lift: the object of size 15 is not held under gravity"
+    assert line.startswith(f"{path}: {said}")
+    report = runner.invoke(app, ["check", str(path)])
+    assert report.stdout.splitlines()[-1].startswith(said)
+    printed = json.loads(runner.invoke(app, ["check", str(path), "--json"]).stdout)
+    assert [f"warning: {w}" for w in printed["warnings"]] == [line.split(": ", 1)[1]]

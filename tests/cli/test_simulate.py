@@ -108,3 +108,22 @@ def test_a_massless_object_or_a_forceless_motor_is_refused_before_simulating(
     assert result.exit_code == 2, result.output
     assert option in result.output and "not above 0" in result.output
     assert sorted(p.name for p in tmp_path.iterdir()) == ["design.json"]
+
+
+@pytest.mark.slow
+def test_quiet_prints_what_fails_and_verbose_why(shipped, tmp_path):
+    """The pick-up tool's lifted disk (held only by its weight on the fingers) fails its
+    tests in MuJoCo: --quiet prints that alone on stderr (exit 1), --verbose each failed
+    test's reason under the object's row."""
+    path = shipped.synth("pickup_tool")[0] / "design.json"
+    runner = CliRunner()
+    quiet = runner.invoke(app, ["simulate", str(path), "-q", "--out", str(tmp_path / "q")])
+    assert quiet.exit_code == 1 and quiet.stdout == ""
+    (line,) = quiet.stderr.splitlines()
+    assert line.startswith(f"{path}: 1 of 1 objects not held in every test; first: lift disk")
+    verbose = runner.invoke(app, ["simulate", str(path), "-v", "--out", str(tmp_path / "v")])
+    assert verbose.exit_code == 1
+    lines = verbose.stdout.splitlines()
+    row = next(k for k, s in enumerate(lines) if s.startswith("  disk r = 15"))
+    assert lines[row + 1].startswith("    gravity ")
+    assert "more than half its radius" in verbose.stdout or "let go" in verbose.stdout

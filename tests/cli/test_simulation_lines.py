@@ -1,0 +1,39 @@
+"""`shapecli simulate`'s lines for --verbose and --quiet: each failed test's reason (moved
+past half the object's radius, or a finger let go), and the quiet summary of what failed."""
+
+from __future__ import annotations
+
+from shapecli.cli.tables import failed_tests, simulation_problems
+
+
+def _row(name: str, gravity: dict, pushes: dict, radius: float = 10.0) -> dict:
+    def test(offset):
+        return {"held": offset is None, "offset": offset or 0.1}
+
+    return {
+        "target": "disks",
+        "object": name,
+        "radius": radius,
+        "success": all(v is None for v in (*gravity.values(), *pushes.values())),
+        "gravity": {k: test(v) for k, v in gravity.items()},
+        "pushes": {k: test(v) for k, v in pushes.items()},
+    }
+
+
+def test_a_failed_test_says_how_far_the_object_moved_or_that_a_finger_let_go():
+    row = _row("disk r = 10", {"+x": None, "-z": 7.0}, {"+y": 2.0})
+    assert failed_tests(row, "mm") == [
+        "gravity -z: moved 7 mm (more than half its radius, 5)",
+        "push +y: a finger let go (moved 2 mm)",
+    ]
+    assert failed_tests(_row("disk r = 10", {"+x": None}, {}), "mm") == []
+
+
+def test_quiet_names_how_many_objects_fail_and_the_first_ones_tests():
+    held = _row("disk r = 10", {"+x": None}, {"+x": None})
+    first = _row("disk r = 12", {"+x": 9.0, "-x": 9.0, "+y": 9.0, "-y": 9.0}, {})
+    result = {"objects": [held, first, _row("disk r = 14", {"+z": 8.0}, {})]}
+    (line,) = simulation_problems(result, "mm")
+    assert line.startswith("2 of 3 objects not held in every test; first: disks disk r = 12: ")
+    assert line.endswith("gravity +y: moved 9 mm (more than half its radius, 5); 1 more test")
+    assert simulation_problems({"objects": [held]}, "mm") == []
