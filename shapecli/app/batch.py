@@ -24,6 +24,7 @@ from pathlib import Path
 from shapecli import __version__
 from shapecli.app.pipeline import Options, run
 from shapecli.config import load_text
+from shapecli.config.yaml_numbers import task_loader
 from shapecli.errors import ShapeError, TaskError
 
 __all__ = [
@@ -138,7 +139,7 @@ def expand_sweeps(name: str, source: str, text: str, sweeps: list[str]) -> list[
     if not sweeps:
         return [BatchItem(name, source, text)]
     axes = [parse_sweep(s) for s in sweeps]
-    data = yaml.safe_load(text)
+    data = yaml.load(text, Loader=task_loader())
     # libyaml's dumper when present: the variants are written in the parent, serially, and
     # the pure-Python one took 4 ms each (a fifth of a 50-variant batch's serial time)
     dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)

@@ -420,10 +420,10 @@ def simulation_table(result: dict, units: str, verbose: bool = False) -> str:
 
 
 def failed_tests(row: dict, units: str) -> list[str]:
-    """One simulated object's failed tests: how far it moved (against half its radius, the
-    protocol's limit) or that a finger let go of it."""
+    """One simulated object's failed tests: how far it moved (against half its size, the
+    protocol's limit: a disk's or sphere's radius, a prism's half side, a mesh's scale) or
+    that a finger let go of it."""
     limit = 0.5 * row["radius"]
-    size = "size" if row.get("mesh") else "radius"
     out = []
     for kind, tests in (("gravity", row.get("gravity", {})), ("push", row.get("pushes", {}))):
         for label, test in tests.items():
@@ -431,7 +431,7 @@ def failed_tests(row: dict, units: str) -> list[str]:
                 continue
             moved = test["offset"]
             why = (
-                f"moved {moved:.3g} {units} (more than half its {size}, {limit:.3g})"
+                f"moved {moved:.3g} {units} (more than half its size: {limit:.3g} {units})"
                 if moved >= limit
                 else f"a finger let go (moved {moved:.3g} {units})"
             )
@@ -445,7 +445,12 @@ def simulation_problems(result: dict, units: str) -> list[str]:
     if not failed:
         return []
     first = failed[0]
-    tests = failed_tests(first, units) or ["not closed on (see simulation.json)"]
+    overlap = first.get("placed_overlap")
+    tests = failed_tests(first, units) or [
+        f"overlaps {overlap['body']} by {overlap['depth']:.3g} {units} where placed: not simulated"
+        if overlap
+        else "not closed on (see simulation.json)"
+    ]
     return [
         f"{len(failed)} of {len(result['objects'])} objects not held in every test; first: "
         f"{first['target']} {first['object']}: {'; '.join(tests[:3])}"

@@ -23,6 +23,7 @@ from shapecli.config.models import (
 )
 from shapecli.config.problems import semantic_problems, spatial_problems, target_problems
 from shapecli.config.resolve import resolve
+from shapecli.config.yaml_numbers import task_loader
 from shapecli.errors import TaskError, TaskIssue
 from shapecli.synth.task import Task
 from shapecli.targets.stability import stability_contact
@@ -70,7 +71,7 @@ def read_yaml(text: str, source: str = "<task>") -> TaskText:
     import yaml
 
     try:
-        loader = yaml.SafeLoader(text)  # its reader refuses some characters already
+        loader = task_loader()(text)  # its reader refuses some characters already
     except yaml.YAMLError as e:
         return TaskText(text, source, error=_yaml_error(source, e))
     try:

@@ -14,6 +14,7 @@ from pydantic import (
 from shapecli.config.hand import GRASP_TYPES
 from shapecli.config.lines import format_path, line_of
 from shapecli.config.models import MECHANISM_TYPES, PLANNED_MECHANISMS, TaskModel
+from shapecli.config.plain import NotAsWritten
 from shapecli.config.targets import TARGET_TYPES
 from shapecli.errors import TaskIssue
 
@@ -137,9 +138,8 @@ def issue_from_pydantic(err: dict, data: Any, lines: dict) -> TaskIssue:
             "'-', starting with a letter or digit",
             line,
         )
-    if kind == "as_written":  # a model's check of one key's raw value: the key's own line
-        path = loc_t + tuple(err["ctx"]["path"])
-        return TaskIssue(format_path(path), err["msg"], line_of(path, lines))
+    if isinstance(value, NotAsWritten):  # a number or switch not as written (config.plain)
+        return TaskIssue(format_path(loc_t), value.message, line)
     if kind == "zero_vector":
         return TaskIssue(format_path(loc_t), err["msg"], line)
     if kind in ("finite_number",):

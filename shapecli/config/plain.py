@@ -12,10 +12,33 @@ import types
 import typing
 from typing import Annotated, Any, Literal, Union
 
-__all__ = ["plain_problem"]
+__all__ = ["NotAsWritten", "plain_problem"]
 
 _NUMBERS = (int, float)
 _CACHE: dict[int, tuple] = {}
+
+
+class NotAsWritten:
+    """A value the task file did not write as its field takes it (``given``), put in its
+    place so that its field's validation fails there; ``message`` says why."""
+
+    __slots__ = ("given", "message")
+
+    def __init__(self, given, message: str):
+        self.given, self.message = given, message
+
+    def __repr__(self) -> str:
+        return repr(self.given)
+
+    @classmethod
+    def put(cls, value, where: tuple, message: str):
+        """``value`` with the item at ``where`` (list indices; () the value itself) swapped
+        for a NotAsWritten (lists copied, not changed)."""
+        if not where:
+            return cls(value, message)
+        out = list(value)
+        out[where[0]] = cls.put(value[where[0]], where[1:], message)
+        return out
 
 
 def _strip(annotation):
@@ -81,33 +104,45 @@ def _reads_as_number(text: str) -> bool:
 
 def _expected(kinds: set, literals: tuple) -> str:
     number = "a whole number" if "real" not in kinds else "a number"
-    named = [n for k, n in (("number", number), ("switch", "true or false")) if k in kinds]
+    named = [
+        n
+        for k, n in (("number", number), ("switch", "true or false"), ("sequence", "a list"))
+        if k in kinds
+    ]
     named += [repr(v) for v in literals]
-    return " or ".join(named)
+    return named[0] if len(named) == 1 else f"{', '.join(named[:-1])} or {named[-1]}"
 
 
-def plain_problem(annotation, value: Any) -> tuple[tuple, str] | None:
+def plain_problem(annotation, value: Any, item: bool = False) -> tuple[tuple, str] | None:
     """Where in ``value`` (a list's item index, or ()) and why it does not fit
     ``annotation`` as the YAML file wrote it, or None: text where only numbers or switches
-    are taken, a switch for a number, a number for a switch; inside lists item by item."""
+    are taken, a switch for a number, a number for a switch (a whole one for 1, 2 or 3);
+    inside lists item by item (``item``: a list's item, where a word it does not take is
+    reported too, so that a list one of whose forms takes a word, [0.3, auto], is not
+    coerced by the other)."""
     kinds, literals, sequences = _kinds(annotation)
     if "other" in kinds or "text" in kinds or not (kinds or literals):
         return None
-    scalar = kinds & {"number", "switch"}
+    counts = tuple(v for v in literals if type(v) is int)  # Literal[1, 2, 3]
+    numeric = "number" in kinds or bool(counts)
+    scalar = numeric or "switch" in kinds
+    expected = f"expected {_expected(kinds, literals)}"
     if isinstance(value, str):
-        if not scalar or value in literals:
+        if value in literals or not (scalar or item):
             return None
         hint = " (quoted in YAML a number is text: leave out the quotes)"
-        return (), f"expected {_expected(kinds, literals)}, got the text {value!r}" + (
-            hint if "number" in kinds and _reads_as_number(value) else ""
+        return (), f"{expected}, got the text {value!r}" + (
+            hint if numeric and _reads_as_number(value) else ""
         )
     if isinstance(value, bool):
-        if ("number" in kinds or any(type(v) is int for v in literals)) and "switch" not in kinds:
-            return (), f"expected {_expected(kinds, literals)}, got {str(value).lower()}"
+        if numeric and "switch" not in kinds:
+            return (), f"{expected}, got {str(value).lower()}"
         return None
     if isinstance(value, _NUMBERS):
         if "switch" in kinds and "number" not in kinds:
-            return (), f"expected {_expected(kinds, literals)}, got {value!r}"
+            return (), f"{expected}, got {value!r}"
+        if counts and "number" not in kinds and type(value) is not int:
+            return (), f"{expected}, got {value!r}"  # 3.0 for one of 1, 2, 3
         return None
     if isinstance(value, list | tuple) and sequences:
         problems = [_item_problem(m, value) for m in sequences]
@@ -118,7 +153,7 @@ def plain_problem(annotation, value: Any) -> tuple[tuple, str] | None:
 def _item_problem(sequence, value) -> tuple[tuple, str] | None:
     for i, v in enumerate(value):
         item = _item(sequence, i)
-        problem = None if item is None else plain_problem(item, v)
+        problem = None if item is None else plain_problem(item, v, item=True)
         if problem:
             return (i, *problem[0]), problem[1]
     return None

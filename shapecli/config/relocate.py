@@ -12,6 +12,7 @@ from pathlib import Path
 import yaml
 
 from shapecli.config.lines import index_nodes
+from shapecli.config.yaml_numbers import task_loader
 
 __all__ = ["FILE_KEYS", "relocated"]
 
@@ -23,7 +24,7 @@ def relocated(text: str, from_dir: Path, to_dir: Path) -> str:
     """``text`` (a task file written for ``from_dir``) with every relative object file
     path of its targets rewritten relative to ``to_dir``; the rest of the text as it is."""
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        root = yaml.compose(text, Loader=task_loader())
     except yaml.YAMLError:
         return text
     if root is None:

@@ -14,7 +14,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 from pydantic_core import PydanticCustomError
 
 from shapecli import tolerances as tol
-from shapecli.config.plain import plain_problem
+from shapecli.config.plain import NotAsWritten, plain_problem
 
 __all__ = [
     "MAX_COORDINATE",
@@ -39,15 +39,19 @@ class Strict(BaseModel):
     @model_validator(mode="before")
     @classmethod
     def _as_written(cls, value):
+        # a value not as written is swapped for a NotAsWritten, which fails its field's
+        # validation where it is (its message then reported): the mapping's other keys are
+        # still checked, each error at its own line
         if not isinstance(value, dict):
             return value
+        out = value
         for key, given in value.items():
             field = cls.model_fields.get(key) if isinstance(key, str) else None
             problem = None if field is None else plain_problem(field.annotation, given)
-            if problem:  # the key's path in ctx: a model validator's errors are the model's
-                where, message = problem
-                raise PydanticCustomError("as_written", message, {"path": (key, *where)})
-        return value
+            if problem:
+                out = dict(out) if out is value else out
+                out[key] = NotAsWritten.put(given, *problem)
+        return out
 
 
 def direction(value: tuple[float, float] | None) -> tuple[float, float] | None:

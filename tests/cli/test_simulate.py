@@ -126,4 +126,4 @@ def test_quiet_prints_what_fails_and_verbose_why(shipped, tmp_path):
     lines = verbose.stdout.splitlines()
     row = next(k for k, s in enumerate(lines) if s.startswith("  disk r = 15"))
     assert lines[row + 1].startswith("    gravity ")
-    assert "more than half its radius" in verbose.stdout or "let go" in verbose.stdout
+    assert "more than half its size" in verbose.stdout or "let go" in verbose.stdout

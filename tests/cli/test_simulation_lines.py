@@ -23,7 +23,7 @@ def _row(name: str, gravity: dict, pushes: dict, radius: float = 10.0) -> dict:
 def test_a_failed_test_says_how_far_the_object_moved_or_that_a_finger_let_go():
     row = _row("disk r = 10", {"+x": None, "-z": 7.0}, {"+y": 2.0})
     assert failed_tests(row, "mm") == [
-        "gravity -z: moved 7 mm (more than half its radius, 5)",
+        "gravity -z: moved 7 mm (more than half its size: 5 mm)",
         "push +y: a finger let go (moved 2 mm)",
     ]
     assert failed_tests(_row("disk r = 10", {"+x": None}, {}), "mm") == []
@@ -35,5 +35,14 @@ def test_quiet_names_how_many_objects_fail_and_the_first_ones_tests():
     result = {"objects": [held, first, _row("disk r = 14", {"+z": 8.0}, {})]}
     (line,) = simulation_problems(result, "mm")
     assert line.startswith("2 of 3 objects not held in every test; first: disks disk r = 12: ")
-    assert line.endswith("gravity +y: moved 9 mm (more than half its radius, 5); 1 more test")
+    assert line.endswith("gravity +y: moved 9 mm (more than half its size: 5 mm); 1 more test")
     assert simulation_problems({"objects": [held]}, "mm") == []
+
+
+def test_quiet_says_an_object_overlapping_a_finger_where_placed_was_not_simulated():
+    placed = _row("cylinder r = 0.88", {}, {}) | {"success": False}
+    placed["placed_overlap"] = {"body": "finger1", "depth": 0.0974}
+    (line,) = simulation_problems({"objects": [placed]}, "in")
+    assert line.endswith(
+        "cylinder r = 0.88: overlaps finger1 by 0.0974 in where placed: not simulated"
+    )
