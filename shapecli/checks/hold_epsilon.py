@@ -7,6 +7,7 @@ candidate by it) without a hull for the grasps that certainly are not the least.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
@@ -37,16 +38,24 @@ def epsilon_from(contacts: Contacts, first: int = 0, edges: int | None = None) -
 
 def _hull_epsilon(points: np.ndarray, dim: int, first: int) -> tuple[float, int]:
     """(epsilon, the option used) of wrench points, qhull's options tried from ``first``."""
+    return _hull(points, dim, first)[:2]
+
+
+def _hull(points: np.ndarray, dim: int, first: int):
+    """:func:`_hull_epsilon` and the hull's facets (:class:`_Facets`; None: no hull, or
+    one not about the origin)."""
     if len(points) <= dim:
-        return 0.0, first
+        return 0.0, first, None
     for k in range(first, len(_EPSILON_QHULL)):
         try:
             hull = ConvexHull(points, qhull_options=_EPSILON_QHULL[k])
         except QhullError:
             continue
         radius = float(np.min(-hull.equations[:, -1]))
-        return (radius if radius > _EPSILON_FLOOR else 0.0), k
-    return 0.0, len(_EPSILON_QHULL) - 1
+        if radius <= _EPSILON_FLOOR:
+            return 0.0, k, None
+        return radius, k, _Facets(hull.simplices, hull.equations[:, :-1], -hull.equations[:, -1])
+    return 0.0, len(_EPSILON_QHULL) - 1, None
 
 
 def least_epsilons(families, edges: int | None = None) -> list[list[float]]:
@@ -59,8 +68,10 @@ def least_epsilons(families, edges: int | None = None) -> list[list[float]]:
     A grasp B is skipped when a bound puts it above the least found so far: when every
     wrench of a computed grasp A lies within d of one of B's, B's epsilon is at least A's
     less d (B's support function, its wrenches' largest product with a direction, is at
-    least A's less d; the epsilon is its least over unit directions). The like grasps of a
-    family lie close: on the MLab Hand 58 hulls of 189. A skipped grasp that would have
+    least A's less d; the epsilon is its least over unit directions); or when A's hull's
+    facets carried to B's wrenches bound it (:func:`_facet_bound`: wrenches that slide
+    along the facets, as a pinched prism's do from one size to the next, blur the first
+    bound, not this one). On the MLab Hand 14 hulls of 189. A skipped grasp that would have
     failed unjoggled would have started the family's next hulls joggled; where a value
     found unjoggled after such skips could be the least, those skipped are tried
     unjoggled, and on a failure the value is found again joggled, as in turn. Assumed: a
@@ -72,20 +83,23 @@ def least_epsilons(families, edges: int | None = None) -> list[list[float]]:
     state = [0] * len(families)  # the option each family's next hull starts from
     skipped: list[list[int]] = [[] for _ in families]  # skipped while starting unjoggled
     unsure: list[tuple[int, int]] = []  # found unjoggled after such a skip
+    facets: list = [None] * len(families)  # each family's last hull's facets
     for f, family in enumerate(points):
         if family:
-            out[f][0], state[f] = _hull_epsilon(family[0], dims[f][0], 0)
+            out[f][0], state[f], facets[f] = _hull(family[0], dims[f][0], 0)
     least = min((row[0] for row in out if row), default=math.inf)
     for f in sorted((f for f in range(len(points)) if points[f]), key=lambda f: out[f][0]):
         ref = 0
         for i in range(1, len(points[f])):
             if least <= 0.0:  # no epsilon is below 0
                 break
-            if out[f][ref] - _hausdorff(points[f][ref], points[f][i]) - _LEAST_TOL > least:
+            above = least + _LEAST_TOL
+            near = out[f][ref] - _hausdorff(points[f][ref], points[f][i])
+            if near > above or _facet_bound(facets[f], points[f][i], above) > above:
                 if state[f] == 0:
                     skipped[f].append(i)
                 continue
-            out[f][i], state[f] = _hull_epsilon(points[f][i], dims[f][i], state[f])
+            out[f][i], state[f], facets[f] = _hull(points[f][i], dims[f][i], state[f])
             if state[f] == 0 and skipped[f] and len(points[f][i]) > dims[f][i]:
                 unsure.append((f, i))
             least, ref = min(least, out[f][i]), i
@@ -95,6 +109,59 @@ def least_epsilons(families, edges: int | None = None) -> list[list[float]]:
         elif any(_hull_epsilon(points[f][j], dims[f][j], 0)[1] for j in skipped[f] if j < i):
             # a skipped hull that needs joggling started the family's next ones joggled
             out[f][i] = _hull_epsilon(points[f][i], dims[f][i], 1)[0]
+    return out
+
+
+@dataclass(frozen=True)
+class _Facets:
+    """A computed hull's facets: each one's vertices (indices of its wrench points), unit
+    outward normal and distance from the origin (qhull's, of its own points: joggled ones
+    under QJ)."""
+
+    simplices: np.ndarray  # (F, D)
+    normals: np.ndarray  # (F, D)
+    offsets: np.ndarray  # (F,)
+
+
+def _facet_bound(facets: _Facets | None, points: np.ndarray, above: float) -> float:
+    """A lower bound on the epsilon of the wrench points ``points`` from the facets of a
+    like grasp's hull (points of the same count, the same indices), or -inf: the bound
+    where it is ``above`` or lower, else a value over ``above``.
+
+    Each facet's simplex, its vertices moved in a straight line from the hull's points to
+    these, stays beyond the distance beta of the origin (the least of its offset and
+    these vertices' products with its normal, over its vertices: every point of the
+    moving simplex has at least that product with the unit normal). When every facet's
+    beta is positive, no simplex passes through the origin on the way: the moved facets
+    still cover every direction from it (the degree of their map onto the sphere stays
+    1), so these points' hull holds every point of those simplices' cones up to their
+    simplices, and its epsilon is at least the least distance of a moved simplex from the
+    origin: beta, or where that is not above ``above`` the distance of the simplex's
+    hyperplane. Unlike the Hausdorff bound it is not blurred by wrenches sliding along
+    their facets (a prism's palm corners, a little further out on the next size)."""
+    if facets is None or len(points) <= int(facets.simplices.max()):
+        return -math.inf
+    beta = np.einsum("fd,fvd->fv", facets.normals, points[facets.simplices]).min(axis=1)
+    beta = np.minimum(beta, facets.offsets)
+    if not beta.min() > 0.0:
+        return -math.inf
+    low = np.flatnonzero(beta <= above)
+    if len(low):
+        beta[low] = np.maximum(beta[low], _plane_distances(points[facets.simplices[low]]))
+    return float(beta.min())
+
+
+def _plane_distances(simplices: np.ndarray) -> np.ndarray:
+    """Each simplex's (S, D, D: D points) hyperplane's distance from the origin (0 where
+    its points are affinely dependent or their hyperplane passes through the origin: no
+    better bound)."""
+    dim = simplices.shape[-1]
+    size = np.prod(np.linalg.norm(simplices, axis=2), axis=1)
+    ok = np.abs(np.linalg.det(simplices)) > _DEGENERATE_REL * size
+    out = np.zeros(len(simplices))
+    if ok.any():
+        normal = np.linalg.solve(simplices[ok], np.ones((int(ok.sum()), dim, 1)))[..., 0]
+        out[ok] = 1.0 / np.linalg.norm(normal, axis=1)
     return out
 
 
@@ -117,3 +184,6 @@ _EPSILON_FLOOR = 1e-8
 # epsilon (within 1e-9 of the exact hull's, measured on the MLab Hand) and the floor
 # (1e-8), below the gaps that decide which grasp is the least (1e-4 and more there)
 _LEAST_TOL = 1e-6
+# a simplex whose points' determinant is below this share of their norms' product is
+# taken as flat (its hyperplane's distance not computed: the bound keeps its beta)
+_DEGENERATE_REL = 1e-9

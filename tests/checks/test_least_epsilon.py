@@ -93,3 +93,58 @@ def test_a_grasp_that_is_not_force_closed_is_the_least(first_eps_zero):
     family = [pair, _grasp(0.5)] if first_eps_zero else [_grasp(0.5), pair]
     found = least_epsilons([family, [_grasp(0.6)]], edges=EDGES)
     assert _least(found) == 0.0 == _least(_in_turn([family, [_grasp(0.6)]]))
+
+
+def _turned(contacts: Contacts, deg: float) -> Contacts:
+    """The grasp turned about z: its epsilon the same, its wrenches moved along its hull."""
+    c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+    rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    return Contacts(contacts.points @ rot.T, contacts.normals @ rot.T, 0.5, length=1.0)
+
+
+def test_the_facet_bound_never_exceeds_the_epsilon_and_meets_it_when_facets_persist():
+    """Wrenches moved from a computed hull's (at random, from 1e-8 to 1 of their size, some
+    swapped): the bound carried by the hull's facets is never above the moved grasp's
+    epsilon, and for moves too small to change which points make the facets it is the
+    epsilon. The hull's points are made general first: a facet of coplanar points (a
+    symmetric grasp's) splits differently once they move, and the bound is then lower."""
+    rng = np.random.default_rng(0)
+    base = contact_wrenches(_grasp(0.5), EDGES) + 1e-3 * rng.normal(size=(24, 6))
+    _, _, facets = hold_epsilon._hull(base, 6, 0)
+    bounded, tight = 0, 0
+    for trial in range(300):
+        scale = 10.0 ** rng.uniform(-8, 0)
+        moved = base + scale * rng.normal(size=base.shape)
+        if trial % 3 == 0:  # two points swapped: the facets' vertices land elsewhere
+            k = rng.choice(len(base), 2, replace=False)
+            moved[k] = moved[k[::-1]]
+        eps = hold_epsilon._hull_epsilon(moved, 6, 0)[0]
+        bound = hold_epsilon._facet_bound(facets, moved, math.inf)
+        assert bound <= eps + 1e-12
+        bounded += bound > -math.inf
+        if scale < 1e-6 and trial % 3:
+            tight += 1
+            assert bound == pytest.approx(eps, abs=1e-12)
+    assert bounded > 100 and tight > 30
+    assert hold_epsilon._facet_bound(facets, base[:10], math.inf) == -math.inf  # too few
+    # moved clear of the origin (not force-closed): its simplices' planes are still off
+    # the origin, but the facets no longer cover every direction from it: no bound
+    off = base + 2.0 * np.abs(base).max() * np.eye(6)[0]
+    assert hold_epsilon._hull_epsilon(off, 6, 0)[0] == 0.0
+    assert hold_epsilon._facet_bound(facets, off, math.inf) == -math.inf
+
+
+def test_a_family_turning_along_its_hull_is_skipped_by_its_facets(monkeypatch):
+    """A grasp turned 3 degrees at a time about z (its epsilon unchanged, each wrench
+    moved ~0.05 along the hull) above a least 4 % below it: the Hausdorff bound alone
+    skips none of it, the facets carried along skip most; the least is the in-turn one."""
+    family = [_turned(_grasp(0.5), 3.0 * k) for k in range(12)]
+    families = [family, [_grasp(0.48)]]
+    expected = _in_turn(families)
+    found = least_epsilons(families, edges=EDGES)
+    assert _least(found) == _least(expected)
+    made = sum(not math.isnan(e) for e in found[0])
+    monkeypatch.setattr(hold_epsilon, "_facet_bound", lambda *a: -math.inf)
+    alone = least_epsilons(families, edges=EDGES)
+    assert _least(alone) == _least(expected)
+    assert sum(not math.isnan(e) for e in alone[0]) == 12 and made <= 3
