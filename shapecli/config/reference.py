@@ -58,7 +58,8 @@ def task_file_reference() -> str:
         "Generated from the task file's pydantic models (`python -m shapecli.config.reference`);",
         "every key below is checked, and an unknown key is an error, as is a value of the wrong",
         'kind: a quoted number (`"0.5"` is text in YAML), `yes` for a number, `1` for a',
-        "switch. Lengths are in the task's `units`, angles in degrees (keys ending in `_deg`).",
+        "switch (`1e-7` is a number, as in YAML 1.2). Lengths are in the task's `units`, angles",
+        "in degrees (keys ending in `_deg`).",
     ]
     for model in seen:
         out += ["", f"## {model.__name__}", ""]
