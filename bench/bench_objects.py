@@ -4,6 +4,8 @@ user's meshes against the spheres they stand for (the same hand finger, the same
 
 from __future__ import annotations
 
+import statistics
+
 import numpy as np
 import yaml
 from bench_tables import Table, median_time, verdict
@@ -12,6 +14,7 @@ __all__ = ["hold_costs", "mesh_costs", "object_costs"]
 
 _HOLD_BAR_MS = 5.0  # the holding analysis's cost per object
 _SCREEN_BAR = 1.2  # a hand candidate's screen with holding judged, against without
+_SCREEN_ROUNDS = 5  # rounds of the two screens in turn
 
 # the scale-invariant gripper of tasks/scale_invariant_gripper.yaml, on disks and on
 # regular polygons standing for them (an edge's middle where the disk is touched)
@@ -206,8 +209,9 @@ def screen_costs(tables: list) -> bool:
         "Objects: a hand candidate's screen with holding",
         ["screen", "seconds", "x first contact alone", ""],
         f"tasks/mlab_hand.yaml's search screening the values of mlab_hand.resolved.yaml (all "
-        f"its contacts pass), judged by holding and with `search: {{hold: false}}`; median of "
-        f"3, one core. Bar: holding at most x{_SCREEN_BAR:g}.",
+        f"its contacts pass), judged by holding and with `search: {{hold: false}}`; the two "
+        f"screened in turn {_SCREEN_ROUNDS} times, the median of the rounds' ratios, one "
+        f"core. Bar: holding at most x{_SCREEN_BAR:g}.",
     )
     tables.append(table)
     spec = ROOT / "tasks" / "mlab_hand.yaml"
@@ -216,11 +220,19 @@ def screen_costs(tables: list) -> bool:
     alone = parse_search_space(text, str(spec))
     resolved = yaml.safe_load((ROOT / "tasks" / "mlab_hand.resolved.yaml").read_text())
     values = tuple(_at(resolved, p.path) for p in held.parameters)
-    seconds = {}
-    for label, space in (("first contact alone", alone), ("holding judged", held)):
+    spaces = {"first contact alone": alone, "holding judged": held}
+    for label, space in spaces.items():
         assert screen(space, values).passed, label
-        seconds[label] = median_time(lambda s=space: screen(s, values), 3)
-    ratio = seconds["holding judged"] / seconds["first contact alone"]
+    # the two in turn, round by round: the machine's speed drifts over minutes, and a
+    # round's ratio is taken within it (the median of the rounds' ratios)
+    times: dict[str, list[float]] = {label: [] for label in spaces}
+    for _ in range(_SCREEN_ROUNDS):
+        for label, space in spaces.items():
+            times[label].append(median_time(lambda s=space: screen(s, values), 1))
+    seconds = {label: statistics.median(t) for label, t in times.items()}
+    ratio = statistics.median(
+        h / a for h, a in zip(times["holding judged"], times["first contact alone"], strict=True)
+    )
     ok = ratio <= _SCREEN_BAR
     table.row("first contact alone", f"{seconds['first contact alone']:.2f}", "x1.0", "")
     table.row("holding judged", f"{seconds['holding judged']:.2f}", f"x{ratio:.2f}", verdict(ok))
