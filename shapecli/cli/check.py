@@ -98,6 +98,8 @@ def check(
         raise fail(f"{source}: not a shapecli design file ({type(e).__name__}: {e})") from None
     failed = sum(not c.ok for c in checks)
     part_failed = sum(not r.ok for r in part)
+    bent = curvature.diagnostics(design.units)
+    warned = _warnings(design, holds, bent)
     if json_out:
         emit_json(
             {
@@ -118,9 +120,7 @@ def check(
                 **({"hold": hold_section(holds)} if holds else {}),
                 "curvature": curvature.to_dict(),
                 **({"contact_curvature": contact_curvature_section(bends)} if bends else {}),
-                "warnings": [
-                    str(d) for d in _warnings(design, holds, curvature.diagnostics(design.units))
-                ],
+                "warnings": [str(d) for d in warned],
             }
         )
     elif not quiet:
@@ -140,9 +140,7 @@ def check(
         if bends:
             typer.echo("\n".join(contact_curvature_lines(bends, design.units)))
     if not json_out:
-        _print_warnings(
-            source, _warnings(design, holds, curvature.diagnostics(design.units)), quiet
-        )
+        _print_warnings(source, warned, quiet)
     if failed:
         raise fail(f"{source}: {failed} objects fail their first contact", EXIT_CHECK_FAILED)
     if part_failed:
@@ -150,8 +148,7 @@ def check(
             f"{source}: the whole part does not reach {part_failed} objects cleanly",
             EXIT_CHECK_FAILED,
         )
-    found = curvature.diagnostics(design.units)
-    _fail_on_curvature(source, found + contact_curvature_failures(bends, design.units))
+    _fail_on_curvature(source, bent + contact_curvature_failures(bends, design.units))
 
 
 def _fail_on_curvature(source: str, diagnostics) -> None:

@@ -12,7 +12,7 @@ import types
 import typing
 from typing import Annotated, Any, Literal, Union
 
-__all__ = ["NotAsWritten", "plain_problem"]
+__all__ = ["NotAsWritten", "plain_problem", "written"]
 
 _NUMBERS = (int, float)
 _CACHE: dict[int, tuple] = {}
@@ -94,12 +94,18 @@ def _item(sequence, index: int):
     return args[index] if index < len(args) else None
 
 
-def _reads_as_number(text: str) -> bool:
+def written(value) -> str:
+    """A value as the task file wrote it, for a message: text quoted (with the hint when it
+    reads as a number), a switch as true or false."""
+    if isinstance(value, bool):
+        return str(value).lower()
+    if not isinstance(value, str):
+        return repr(value)
     try:
-        float(text)
+        float(value)
     except ValueError:
-        return False
-    return True
+        return f"the text {value!r}"
+    return f"the text {value!r} (quoted in YAML a number is text: leave out the quotes)"
 
 
 def _expected(kinds: set, literals: tuple) -> str:
@@ -130,20 +136,16 @@ def plain_problem(annotation, value: Any, item: bool = False) -> tuple[tuple, st
     if isinstance(value, str):
         if value in literals or not (scalar or item):
             return None
-        hint = " (quoted in YAML a number is text: leave out the quotes)"
-        return (), f"{expected}, got the text {value!r}" + (
-            hint if numeric and _reads_as_number(value) else ""
-        )
+        # the quoting hint where a number is taken (a switch's text is no number)
+        return (), f"{expected}, got {written(value) if numeric else f'the text {value!r}'}"
     if isinstance(value, bool):
         if numeric and "switch" not in kinds:
-            return (), f"{expected}, got {str(value).lower()}"
+            return (), f"{expected}, got {written(value)}"
         return None
     if isinstance(value, _NUMBERS):
-        if "switch" in kinds and "number" not in kinds:
-            return (), f"{expected}, got {value!r}"
-        if counts and "number" not in kinds and type(value) is not int:
-            return (), f"{expected}, got {value!r}"  # 3.0 for one of 1, 2, 3
-        return None
+        switch_only = "switch" in kinds and "number" not in kinds
+        fraction = counts and "number" not in kinds and type(value) is not int  # 3.0: 1, 2, 3
+        return ((), f"{expected}, got {value!r}") if switch_only or fraction else None
     if isinstance(value, list | tuple) and sequences:
         problems = [_item_problem(m, value) for m in sequences]
         return None if None in problems else problems[0]  # some form of list takes it

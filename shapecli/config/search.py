@@ -19,6 +19,7 @@ from shapecli import tolerances as tol
 from shapecli.config.free import SEARCH_KEY, free_values
 from shapecli.config.lines import format_path
 from shapecli.config.load import TaskText, load_text, read_task_file, read_yaml
+from shapecli.config.plain import written
 from shapecli.config.yaml_numbers import task_loader
 from shapecli.errors import TaskError, TaskIssue
 from shapecli.targets.cone import half_angle
@@ -160,16 +161,10 @@ def _cone_range(path: tuple, data: dict) -> list[float] | str:
     if half is None:
         given = [k for k in ("normal_tolerance_deg", "friction") if node.get(k) is not None]
         if given:
-            value = node[given[0]]
-            shown = (
-                f"the text {value!r} (quoted in YAML a number is text)"
-                if isinstance(value, str)
-                else (str(value).lower() if isinstance(value, bool) else f"{value!r}")
-            )
             return (
                 f"`search: auto` takes a normal offset's range from its cone, whose "
-                f"{given[0]} is {shown}: expected normal_tolerance_deg (0 < P < 90) or "
-                "friction (> 0), a number"
+                f"{given[0]} is {written(node[given[0]])}: expected normal_tolerance_deg "
+                "(0 < P < 90) or friction (> 0), a number"
             )
         return (
             "`search: auto` takes a normal offset's range from its cone, which is not given: "
@@ -212,14 +207,10 @@ def _range(path: tuple, spec, data: dict) -> tuple[float, float] | str:
         and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
     )
     if not ok or not all(math.isfinite(v) for v in value):
-        bad = [v for v in value if isinstance(v, str | bool)] if isinstance(value, list) else []
-        if len(value if isinstance(value, list) else ()) == 2 and bad:
-            said = (
-                f"the text {bad[0]!r} (quoted in YAML a number is text)"
-                if isinstance(bad[0], str)
-                else str(bad[0]).lower()
-            )
-            return f"expected search: [min, max] with two numbers, got {said} in it"
+        pair = isinstance(value, list) and len(value) == 2
+        bad = [v for v in value if isinstance(v, str | bool)] if pair else []
+        if bad:
+            return f"expected search: [min, max] with two numbers, got {written(bad[0])} in it"
         return f"expected search: [min, max] with two numbers (or search: auto), got {value!r}"
     lo, hi = float(value[0]), float(value[1])
     if not lo < hi:
