@@ -142,15 +142,16 @@ def _footprint(low: NDArray, reach: float) -> NDArray[np.float64]:
 
 
 def hand_holds(
-    setting, checks, conditions: HoldConditions, objects=None, epsilon_if_held: bool = False
+    setting, checks, conditions: HoldConditions, objects=None, screen: bool = False
 ) -> list[ObjectHold]:
     """The holding analysis of every sampled object the checks closed the fingers on
     (``checks``: :class:`shapecli.checks.hand.HandObjectCheck`, finger 0's frame;
-    ``objects``: the setting's objects, for meshes' palm contacts). ``epsilon_if_held``
-    (the design search's screen, which ranks a candidate by its least epsilon): only when
-    every object is held under gravity (a candidate that drops one fails whatever its
-    epsilon), and then only those that may be the least (:func:`least_epsilons`; a hull
-    each is half the analysis's time), else NaN."""
+    ``objects``: the setting's objects, for meshes' palm contacts). ``screen`` (the design
+    search's, which reads a load's margin only up to 1 and ranks a candidate by its least
+    epsilon): margins of 1 or more as lower bounds (:func:`hold_loads_many`'s ``enough``),
+    and the epsilons only when every object is held under gravity (a candidate that drops
+    one fails whatever its epsilon), and then only those that may be the least
+    (:func:`least_epsilons`; a hull each is half the analysis's time), else NaN."""
     by_family = {o.family: o for o in (objects or setting.objects)}
     loads = {  # the same for every object: its weight and the pushes, about its centre
         **gravity_loads(conditions.mass, conditions.gravity),
@@ -170,12 +171,16 @@ def hand_holds(
             )
             out.append(_object_hold(setting, grasp, rows, by_family, i, conditions, loads))
     # every object's loads in few LPs (HOLD_BATCH objects a HiGHS call: its setting up shared)
-    solved = iter(hold_loads_many((c, loads) for _, c, loads in out if c is not None))
+    solved = iter(
+        hold_loads_many(
+            ((c, loads) for _, c, loads in out if c is not None), 1.0 if screen else None
+        )
+    )
     holds = [
         replace(hold, loads=next(solved)) if contacts is not None else hold
         for hold, contacts, _ in out
     ]
-    if epsilon_if_held:
+    if screen:
         return _least_epsilon(holds, [c for _, c, _ in out])
     start: dict[str, int] = {}  # per family: the qhull options its last hull needed
     with_epsilon = []

@@ -207,12 +207,16 @@ def friction_needed(contacts: Contacts, load) -> float:
     return float(_searched(contacts, _load_rows(contacts, load), True)[1][0])
 
 
-def hold_loads_many(items) -> list[tuple[Hold, ...]]:
+def hold_loads_many(items, enough: float | None = None) -> list[tuple[Hold, ...]]:
     """:func:`hold_loads` without the least friction for many (contacts, named loads)
     pairs (e.g. every object of a design), their LPs solved ``HOLD_BATCH`` at a time as the
-    blocks of one (a call's setting up shared)."""
+    blocks of one (a call's setting up shared). ``enough`` (the design search's screen,
+    which reads a margin only up to it): the spatial cones first cut to
+    ``HOLD_SCREEN_EDGES`` edges, and only the loads whose margin on them (a lower bound) is
+    below ``enough`` solved on the whole cones; a margin reported at or above ``enough`` is
+    then that bound, not the margin."""
     items = list(items)
-    parts, names, shares = [], [], []
+    todo, names, shares = [], [], []
     directions: dict[tuple, tuple] = {}
     for contacts, loads in items:
         keys = list(loads)
@@ -221,17 +225,10 @@ def hold_loads_many(items) -> list[tuple[Hold, ...]]:
         if key not in directions:
             directions[key] = _same_directions(rows)
         unique, share = directions[key]
-        parts.append(
-            load_lp(
-                contacts,
-                rows[unique],
-                np.broadcast_to(contacts.friction, (len(unique), len(contacts.points))),
-            )
-        )
+        todo.append((contacts, rows[unique]))
         names.append(keys)
         shares.append(share)
-    chunk = tol.HOLD_BATCH
-    solved = [s for i in range(0, len(parts), chunk) for s in solve(parts[i : i + chunk])]
+    solved = _margins_many(todo) if enough is None else _screened(todo, enough)
     cap = tol.HOLD_MARGIN_CAP * (1.0 - tol.HOLD_LOAD_REL)
     out = []
     for keys, s_unique, (index, ratio) in zip(names, solved, shares, strict=True):
@@ -246,6 +243,40 @@ def hold_loads_many(items) -> list[tuple[Hold, ...]]:
             )
         )
     return out
+
+
+def _margins_many(todo, every=None) -> list[np.ndarray]:
+    """Each (contacts, load rows)'s margins (:func:`shapecli.checks.hold_lp.margins`),
+    ``HOLD_BATCH`` sets a HiGHS call; ``every``: each set's cones cut to every k-th edge."""
+    every = every or [1] * len(todo)
+    parts = [
+        load_lp(c, rows, np.broadcast_to(c.friction, (len(rows), len(c.points))), k)
+        for (c, rows), k in zip(todo, every, strict=True)
+    ]
+    chunk = tol.HOLD_BATCH
+    return [s for i in range(0, len(parts), chunk) for s in solve(parts[i : i + chunk])]
+
+
+def _screened(todo, enough: float) -> list[np.ndarray]:
+    """:func:`_margins_many`, a margin known only to be at least ``enough`` where it is
+    (:func:`hold_loads_many`): the inscribed pyramids' margins first, the whole cones'
+    where those are below it."""
+    every = [
+        c.edges // tol.HOLD_SCREEN_EDGES
+        if not c.planar and c.edges % tol.HOLD_SCREEN_EDGES == 0
+        else 1  # planar cones are exact already
+        for c, _ in todo
+    ]
+    bound = _margins_many(todo, every)
+    again = [
+        (i, low)
+        for i, (b, k) in enumerate(zip(bound, every, strict=True))
+        if k > 1 and len(low := np.flatnonzero(b < enough))
+    ]
+    exact = _margins_many([(todo[i][0], todo[i][1][low]) for i, low in again])
+    for (i, low), s in zip(again, exact, strict=True):
+        bound[i][low] = s
+    return bound
 
 
 def _same_directions(rows: np.ndarray) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray]]:

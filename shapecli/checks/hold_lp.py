@@ -56,9 +56,13 @@ def margins(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> np.ndarray:
     return solve([load_lp(contacts, rows, mu)])[0]
 
 
-def load_lp(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> LoadLP:
-    """The LP of :func:`margins`, the B load rows as its blocks."""
+def load_lp(contacts: Contacts, rows: np.ndarray, mu: np.ndarray, every: int = 1) -> LoadLP:
+    """The LP of :func:`margins`, the B load rows as its blocks; ``every``: the spatial
+    cones cut to every ``every``-th edge (the pyramid inscribed in the whole one: its
+    margins are lower bounds of the whole cones')."""
     normal, tangential = contacts._basis
+    if every > 1 and not contacts.planar:
+        tangential = tangential[:, ::every]
     k, m, d = tangential.shape
     b = len(rows)
     columns = normal[None, :, None] + mu[:, :, None, None] * tangential[None]  # (B, k, m, D)

@@ -414,4 +414,4 @@ def hand_holds_of(
     setting = HandSetting.of(task)
     if objects is not None:
         setting = replace(setting, objects=objects)
-    return hand_holds(setting, design.first_contact, _conditions(task), epsilon_if_held=screen)
+    return hand_holds(setting, design.first_contact, _conditions(task), screen=screen)

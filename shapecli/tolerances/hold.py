@@ -17,6 +17,7 @@ __all__ = [
     "HOLD_PALM_CORNERS",
     "HOLD_PALM_FLAT_REL",
     "HOLD_BATCH",
+    "HOLD_SCREEN_EDGES",
 ]
 
 # A spatial contact's circular friction cone is replaced by the pyramid of 24 edges
@@ -85,3 +86,10 @@ HOLD_PALM_FLAT_REL = 1e-6
 # the MLab Hand's 189 objects), but the margins' last digits do (~1e-10 apart between
 # sizes: another pivoting order), so it stays where the designs were made.
 HOLD_BATCH = 16
+
+# The design search's screen reads a load's margin only up to 1 (held, and the pushes' share
+# capped at 1): its LPs are first solved on cones of this many edges (every third of
+# HOLD_CONE_EDGES: the pyramid inscribed in theirs, so its margin is a lower bound), and
+# only the loads whose bound is below 1 again on the whole cones (a third of the columns:
+# the screen's LPs ~0.3 -> ~0.15 s on an MLab candidate).
+HOLD_SCREEN_EDGES = 8

@@ -201,7 +201,8 @@ hand:
 @pytest.mark.slow
 def test_the_screen_asks_the_loads_and_the_epsilons_only_of_a_hand_that_holds():
     """The screen's holding analysis: the six gravity loads and the four pushes (the full
-    analysis's loads and margins: the pushes share the weight's LPs), and the epsilons
+    analysis's loads and verdicts; their margins below 1 the full's, from 1 on a lower
+    bound of them: the screen reads a margin only up to 1), and the epsilons
     where every object is held (three fingers: the full analysis's least, and its value
     for each object that may be the least) or none (one finger holds nothing: NaN)."""
     from shapecli.design.derive import solved_derived
@@ -220,7 +221,12 @@ def test_the_screen_asks_the_loads_and_the_epsilons_only_of_a_hand_that_holds():
         assert not [w for w in made.warnings if "holding" in w]
         for f, q in zip(full, quick, strict=True):
             assert [h.load for h in q.loads] == [h.load for h in f.loads]
-            assert [h.margin for h in q.loads] == [h.margin for h in f.loads]
+            assert [h.held for h in q.loads] == [h.held for h in f.loads]
+            for a, b in zip(q.loads, f.loads, strict=True):
+                if b.margin < 1.0:  # solved on the whole cones, in another HiGHS batch
+                    assert a.margin == pytest.approx(b.margin, rel=1e-9)
+                else:
+                    assert 1.0 <= a.margin <= b.margin * (1 + 1e-9)
             if not held:
                 assert math.isnan(q.epsilon)
             elif not math.isnan(q.epsilon):  # given where it may be the least: the full's

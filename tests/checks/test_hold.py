@@ -226,6 +226,32 @@ def test_loads_along_one_direction_share_one_lp_and_scale_by_their_size():
     assert together[1].margin == pytest.approx(together[0].margin / 3.0, rel=1e-12)
 
 
+@pytest.mark.parametrize("factor", [0.5, 0.97, 1.03])
+def test_the_screen_reads_a_margin_to_one_on_the_inscribed_pyramid_and_below_it_exactly(factor):
+    """The driven jaws pulled in their tangent plane 15 deg off y (an edge of the 24-edge
+    cone, between two of the 8-edge pyramid's), where friction costs no torque: held up to
+    mu T / L on the whole cones, to cos(22.5)/cos(7.5) = 0.932 of it on the pyramid. The
+    screen (``enough=1``) gives the whole cones' margin below 1 (factor 0.97 is held on
+    them and not on the pyramid: it must be solved again) and a bound of at least 1 above
+    it (0.5: the pyramid's 1.86 of the exact 2)."""
+    from shapecli.checks.hold import hold_loads_many
+
+    torque, arm = 8.0, 4.0
+    a = math.radians(15.0)
+    pull = factor * MU * torque / arm
+    load = {"pull": np.array([0.0, math.cos(a), math.sin(a), 0.0, 0.0, 0.0]) * pull}
+    jaws = _driven_jaws("tangent", torque, arm, planar=False)
+    full = hold_loads_many([(jaws, load)])[0][0]
+    screened = hold_loads_many([(jaws, load)], 1.0)[0][0]
+    assert full.margin == pytest.approx(1 / factor, rel=1e-7)
+    assert screened.held is full.held is (factor < 1)
+    pyramid = math.cos(math.pi / 8) / math.cos(math.radians(7.5)) / factor
+    if pyramid >= 1.0:
+        assert screened.margin == pytest.approx(pyramid, rel=1e-7)
+    else:
+        assert screened.margin == pytest.approx(full.margin, rel=1e-9)
+
+
 def test_a_coarser_cone_is_every_kth_edge_of_the_contacts_own():
     """The epsilon's 8-edge pyramid taken from 24-edge contacts is the 8-edge contacts' own
     (the same wrenches to round-off, the same epsilon); an edge count that does not divide
