@@ -86,9 +86,23 @@ def _hold_rows(holds, header: str) -> list[str]:
         lines.append(
             f"    {row['grasp']}: {row['held_gravity']} of {row['objects']} held under gravity "
             f"in all six directions, {row['held_pushes']} against the pushes, least epsilon "
-            f"{row['least_epsilon']:.3g}" + (f"; fails {failing}" if failing else "")
+            f"{row['least_epsilon']:.3g}"
+            + (f"; fails {failing}{_torque_needed(worst)}" if worst else "")
         )
     return lines
+
+
+def _torque_needed(worst: dict) -> str:
+    """How much more torque would hold every failing load (``worst``: each one's least
+    margin, below 1, and count): the analysis's only force bound is the motor's torque, so
+    the balanced forces scale with it and a load is held from 1/margin times it."""
+    least = min(v for v, _ in worst.values())
+    if not least > 0.0:
+        return " (no torque holds it)"
+    factor = 1.0 / least
+    scale = 10.0 ** (2 - math.floor(math.log10(factor)))  # three significant, rounded up
+    up = math.ceil(factor * scale * (1.0 - 1e-12)) / scale  # (not up past a round value)
+    return f"; every load held from {up:g}x the motor's torque (the grip)"
 
 
 def _share(margin: float) -> str:
