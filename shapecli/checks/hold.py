@@ -214,7 +214,7 @@ def hold_loads_many(items, enough: float | None = None) -> list[tuple[Hold, ...]
     which reads a margin only up to it): the spatial cones first cut to
     ``HOLD_SCREEN_EDGES`` edges, and only the loads whose margin on them (a lower bound) is
     below ``enough`` solved on the whole cones; a margin reported at or above ``enough`` is
-    then that bound, not the margin."""
+    then that bound, not the margin (and its force needed an upper bound)."""
     items = list(items)
     todo, names, shares = [], [], []
     directions: dict[tuple, tuple] = {}

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import math
 
+from shapecli import tolerances as tol
+
 __all__ = ["cone_lines", "hold_lines", "planar_hold_lines", "touch_spread_lines"]
 
 
@@ -97,12 +99,12 @@ def _torque_needed(worst: dict) -> str:
     margin, below 1, and count): the analysis's only force bound is the motor's torque, so
     the balanced forces scale with it and a load is held from 1/margin times it."""
     least = min(v for v, _ in worst.values())
-    if not least > 0.0:
-        return " (no torque holds it)"
-    factor = 1.0 / least
+    factor = 1.0 / least if least > 0.0 else math.inf
+    if not math.isfinite(factor) or factor > tol.HOLD_MARGIN_CAP:  # a load no force holds
+        return "; no torque holds every load"
     scale = 10.0 ** (2 - math.floor(math.log10(factor)))  # three significant, rounded up
     up = math.ceil(factor * scale * (1.0 - 1e-12)) / scale  # (not up past a round value)
-    return f"; every load held from {up:g}x the motor's torque (the grip)"
+    return f"; every load held from {up:g}x the motor's torque"
 
 
 def _share(margin: float) -> str:

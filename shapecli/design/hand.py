@@ -409,8 +409,9 @@ def hand_holds_of(
 ) -> list:
     """The holding analysis of a checked hand design's sampled objects (``objects``: those
     it was closed on, as :func:`hand_design` took them): what :func:`hand_design` adds with
-    ``hold``; with ``screen`` (the design search's, once a candidate's contacts pass) the
-    epsilons only when every object is held under gravity."""
+    ``hold``; with ``screen`` (the design search's, once a candidate's contacts pass)
+    margins of 1 or more as lower bounds and the epsilons only when every object is held
+    under gravity (:func:`shapecli.checks.hand_hold.hand_holds`)."""
     setting = HandSetting.of(task)
     if objects is not None:
         setting = replace(setting, objects=objects)

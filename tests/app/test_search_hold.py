@@ -231,6 +231,12 @@ def test_the_screen_asks_the_loads_and_the_epsilons_only_of_a_hand_that_holds():
                 assert math.isnan(q.epsilon)
             elif not math.isnan(q.epsilon):  # given where it may be the least: the full's
                 assert q.epsilon == f.epsilon
+        if held:  # the screen's bounds are the pyramids', below the full analysis's
+            assert any(
+                a.margin < b.margin * (1 - 1e-6)
+                for f, q in zip(full, quick, strict=True)
+                for a, b in zip(q.loads, f.loads, strict=True)
+            )
         if held:  # the least, which ranks the candidate, is the full analysis's
             least = min(h.epsilon for h in full)
             assert min(h.epsilon for h in quick if not math.isnan(h.epsilon)) == least

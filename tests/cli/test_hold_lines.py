@@ -35,7 +35,7 @@ def test_a_failing_load_says_how_many_objects_fail_it_and_is_never_held_to_1():
     assert "3 of 3 held under gravity in all six directions, 1 against the pushes" in line
     assert "push -x (2 of 3; held to 0.99996 of it)" in line
     assert "push +y (1 of 3; held to 0 of it)" in line  # not "-0"
-    assert line.endswith("(no torque holds it)")  # a load held by no force at all
+    assert line.endswith("; no torque holds every load")  # a load held by no force at all
 
 
 def test_a_failing_grasp_says_how_much_more_torque_holds_every_load():
@@ -47,7 +47,7 @@ def test_a_failing_grasp_says_how_much_more_torque_holds_every_load():
 
     holds = [_object(0.5, {"push -x": 0.779}), _object(0.6, {"push +x": 0.9})]
     (line,) = hold_lines(holds)[1:]
-    assert line.endswith("; every load held from 1.29x the motor's torque (the grip)")
+    assert line.endswith("; every load held from 1.29x the motor's torque")
     # the scaling it rests on: two jaws on one motor, a pull held in proportion to its torque
     points, normals = np.array([[-1.0, 0, 0], [1.0, 0, 0]]), np.array([[1.0, 0, 0], [-1.0, 0, 0]])
     axes = np.array([[0.0, 0, -1], [0.0, 0, -1]])  # each finger's push closes it
