@@ -396,8 +396,8 @@ def simulation_table(result: dict, units: str, verbose: bool = False) -> str:
     s = result["summary"]
     worst = s["max_settled_contact_error"]
     rows.append(
-        f"  {s['success']} of {s['objects']} objects held under gravity and pushes (friction "
-        f"{s['friction']:g}); settled contact within "
+        f"  {s['success']} of {s['objects']} objects held under gravity and pushes "
+        f"({_conditions(s)}); settled contact within "
         f"{'-' if worst is None else f'{100 * worst:.2f} %'} of the object's size from the "
         f"plan; lengths in {units or 'task units'}"
     )
@@ -419,6 +419,24 @@ def simulation_table(result: dict, units: str, verbose: bool = False) -> str:
             f"force-closed): it needs friction >= {s['friction_needed_out_of_plane']:.3g}"
         )
     return "\n".join(rows)
+
+
+def _conditions(summary: dict) -> str:
+    """What a simulation was run at: friction, the motor (its grip or stall torque, its
+    springs where given), the pushes and the object's mass (simulation.json's settings)."""
+    settings = summary.get("settings") or {}
+    parts = [f"friction {summary['friction']:g}"]
+    if "stall_torque" in settings:  # (unset values are left out of the settings)
+        parts.append(f"stall torque {settings['stall_torque']:g} N m")
+    elif "grip_force" in settings:
+        parts.append(f"grip {settings['grip_force']:g} N")
+    if "stiffness" in settings:
+        parts.append(f"springs {settings['stiffness']:g} N m/rad")
+    if "push_force" in settings:
+        parts.append(f"pushes {settings['push_force']:g} N")
+    if "object_mass" in settings:
+        parts.append(f"object {settings['object_mass']:g} kg")
+    return ", ".join(parts)
 
 
 def failed_tests(row: dict, units: str) -> list[str]:

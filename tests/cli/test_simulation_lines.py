@@ -46,3 +46,28 @@ def test_quiet_says_an_object_overlapping_a_finger_where_placed_was_not_simulate
     assert line.endswith(
         "cylinder r = 0.88: overlaps finger1 by 0.0974 in where placed: not simulated"
     )
+
+
+def test_the_summary_says_what_the_simulation_was_run_at():
+    """Friction, the motor (its grip, or its stall torque where given; its springs where
+    given), the pushes and the mass, from the settings simulation.json keeps."""
+    from shapecli.cli.tables import simulation_table
+    from shapecli.sim.world import SimSettings
+
+    row = {
+        **_row("disk r = 10", {"+x": None}, {"+x": None}),
+        "first_contact_error": 0.01,
+        "settled_contact_error": 0.01,
+        "final_offset": 0.0,
+        "penetration": 0.0,
+    }
+    cases = (
+        (SimSettings(), "(friction 0.5, grip 2 N, pushes 1.5 N, object 0.05 kg)"),
+        (SimSettings(grip_force=2.6, stiffness=3.342), "grip 2.6 N, springs 3.342 N m/rad,"),
+        (SimSettings(stall_torque=0.4, friction=0.3), "(friction 0.3, stall torque 0.4 N m,"),
+    )
+    for settings, said in cases:
+        summary = {"success": 1, "objects": 1, "max_settled_contact_error": 0.01}
+        summary |= {"friction": settings.friction, "settings": settings.to_dict()}
+        text = simulation_table({"objects": [row], "summary": summary}, "mm")
+        assert said in text
