@@ -91,5 +91,5 @@ HOLD_BATCH = 16
 # capped at 1): its LPs are first solved on cones of this many edges (every third of
 # HOLD_CONE_EDGES: the pyramid inscribed in theirs, so its margin is a lower bound), and
 # only the loads whose bound is below 1 again on the whole cones (a third of the columns:
-# the screen's LPs ~0.3 -> ~0.15 s on an MLab candidate).
+# HiGHS 0.31 -> 0.18 s on an MLab candidate).
 HOLD_SCREEN_EDGES = 8
