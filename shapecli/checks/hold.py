@@ -50,7 +50,7 @@ from shapecli.checks.hold_contacts import (
     contact_wrenches,
 )
 from shapecli.checks.hold_epsilon import epsilon
-from shapecli.checks.hold_lp import load_lp, margins, solve
+from shapecli.checks.hold_lp import like, load_lp_run, margins, solve
 from shapecli.checks.loads import gravity_loads, push_loads
 
 __all__ = [
@@ -247,14 +247,40 @@ def hold_loads_many(items, enough: float | None = None) -> list[tuple[Hold, ...]
 
 def _margins_many(todo, every=None) -> list[np.ndarray]:
     """Each (contacts, load rows)'s margins (:func:`shapecli.checks.hold_lp.margins`),
-    ``HOLD_BATCH`` sets a HiGHS call; ``every``: each set's cones cut to every k-th edge."""
+    ``HOLD_BATCH`` sets a HiGHS call, each run of like sets in it built at once
+    (:func:`shapecli.checks.hold_lp.load_lp_run`: the same LP as set by set); ``every``:
+    each set's cones cut to every k-th edge."""
     every = every or [1] * len(todo)
-    parts = [
-        load_lp(c, rows, np.broadcast_to(c.friction, (len(rows), len(c.points))), k)
-        for (c, rows), k in zip(todo, every, strict=True)
-    ]
-    chunk = tol.HOLD_BATCH
-    return [s for i in range(0, len(parts), chunk) for s in solve(parts[i : i + chunk])]
+    out = []
+    for first in range(0, len(todo), tol.HOLD_BATCH):
+        runs = _runs(todo, every, first, min(first + tol.HOLD_BATCH, len(todo)))
+        parts = []
+        for run in runs:
+            sets = [todo[i] for i in run]
+            rows = np.stack([r for _, r in sets])
+            mu = np.stack([np.broadcast_to(c.friction, (len(r), len(c.points))) for c, r in sets])
+            parts.append(load_lp_run([c for c, _ in sets], rows, mu, every[run[0]]))
+        for run, s in zip(runs, solve(parts), strict=True):
+            out += np.split(s, len(run))
+    return out
+
+
+def _runs(todo, every, start: int, stop: int) -> list[list[int]]:
+    """The sets ``start`` to ``stop`` as runs of consecutive ones whose LPs have one shape
+    (:func:`shapecli.checks.hold_lp.like` contacts, as many load rows, the same cut)."""
+    runs: list[list[int]] = []
+    for i in range(start, stop):
+        last = runs[-1][0] if runs else None
+        if (
+            last is not None
+            and every[i] == every[last]
+            and todo[i][1].shape == todo[last][1].shape
+            and like(todo[i][0], todo[last][0])
+        ):
+            runs[-1].append(i)
+        else:
+            runs.append([i])
+    return runs
 
 
 def _screened(todo, enough: float) -> list[np.ndarray]:

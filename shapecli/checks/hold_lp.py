@@ -18,7 +18,7 @@ from shapecli.checks.highs import solve_stacked
 from shapecli.checks.hold_contacts import Contacts, as_3d
 from shapecli.geometry.se3 import cross
 
-__all__ = ["LoadLP", "load_lp", "margins", "solve"]
+__all__ = ["LoadLP", "like", "load_lp", "load_lp_run", "margins", "solve"]
 
 
 @dataclass(frozen=True)
@@ -60,80 +60,132 @@ def load_lp(contacts: Contacts, rows: np.ndarray, mu: np.ndarray, every: int = 1
     """The LP of :func:`margins`, the B load rows as its blocks; ``every``: the spatial
     cones cut to every ``every``-th edge (the pyramid inscribed in the whole one: its
     margins are lower bounds of the whole cones')."""
-    normal, tangential = contacts._basis
-    if every > 1 and not contacts.planar:
-        tangential = tangential[:, ::every]
-    k, m, d = tangential.shape
-    b = len(rows)
-    columns = normal[None, :, None] + mu[:, :, None, None] * tangential[None]  # (B, k, m, D)
-    block = np.concatenate([columns.reshape(b, k * m, d), rows[:, None]], axis=1)  # (B, V, D)
+    return load_lp_run([contacts], rows[None], mu[None], every)
+
+
+def like(a: Contacts, b: Contacts) -> bool:
+    """Whether two sets of contacts make LPs of one shape (:func:`load_lp_run`): as many
+    contacts and cone edges, the same bounded contacts, the same fingers and joint kind."""
+    ja, jb = a.joints, b.joints
+    return (
+        len(a.points) == len(b.points)
+        and a.planar == b.planar
+        and a.edges == b.edges
+        and np.array_equal(np.isfinite(a.max_force), np.isfinite(b.max_force))
+        and (ja is None) == (jb is None)
+        and (
+            ja is None
+            or (
+                np.array_equal(ja.finger, jb.finger)
+                and len(ja.points) == len(jb.points)
+                and (ja.jacobians is None) == (jb.jacobians is None)
+            )
+        )
+    )
+
+
+def load_lp_run(run: list[Contacts], rows: np.ndarray, mu: np.ndarray, every: int = 1) -> LoadLP:
+    """The LPs of N :func:`like` sets of contacts (``rows`` (N, B, D), ``mu`` (N, B, k)) as
+    one part, laid out as their own :func:`load_lp` parts one after the other (the same
+    matrix once :func:`solve` stacks them: its values the same products), made with one
+    set of array operations: each part's rows and columns from its offsets. Each block's
+    joint torques tau_j (J more variables after s, >= 0) where the contacts have joints:
+    the fingers' moment balances sum_ie a_ie (their edge's generalised force) - tau_j = 0
+    (J more equalities a block) and the motor's sum_j tau_j <= torque (one more
+    inequality a block)."""
+    c0 = run[0]
+    normal = np.stack([c._basis[0] for c in run])  # (N, k, D)
+    tangential = np.stack([c._basis[1] for c in run])  # (N, k, m, D)
+    if every > 1 and not c0.planar:
+        tangential = tangential[:, :, ::every]
+    n, k, m, d = tangential.shape
+    b = rows.shape[1]
+    columns = normal[:, None, :, None] + mu[..., None, None] * tangential[:, None]  # N,B,k,m,D
+    block = np.concatenate([columns.reshape(n, b, k * m, d), rows[:, :, None]], axis=2)
     v = k * m + 1
-    blk, var, dim = np.nonzero(block)
-    eq = (blk * d + dim, blk * v + var, block[blk, var, dim])
-    bounded = np.flatnonzero(np.isfinite(contacts.max_force))
+    g, blk, var, dim = np.nonzero(block)
+    # each part's triplets (part, row, column, value) in its own numbering
+    eq = [(g, blk * d + dim, blk * v + var, block[g, blk, var, dim])]
+    bounded = np.flatnonzero(np.isfinite(c0.max_force))
     nb = len(bounded)
-    ub = (
-        np.arange(b * nb).repeat(m),
-        (np.arange(b)[:, None, None] * v + bounded[None, :, None] * m + np.arange(m)).ravel(),
-        np.ones(b * nb * m),
-    )
-    bounds = np.tile(contacts.max_force[bounded], b)
-    blocks = np.arange(b)
-    lp = LoadLP(eq, blocks.repeat(d), ub, blocks.repeat(nb), bounds, v, k * m, b)
-    return lp if contacts.joints is None else _with_joints(contacts, columns, lp)
+    ub_cols = (np.arange(b)[:, None, None] * v + bounded[None, :, None] * m + np.arange(m)).ravel()
+    ub = [(np.arange(n).repeat(len(ub_cols)), np.tile(np.arange(b * nb).repeat(m), n),
+           np.tile(ub_cols, n), np.ones(n * len(ub_cols)))]  # fmt: skip
+    b_ub = [np.stack([np.tile(c.max_force[bounded], b) for c in run])]  # (N, B nb)
+    eq_block, ub_block = [np.arange(b).repeat(d)], [np.arange(b).repeat(nb)]
+    v2 = v
+    if c0.joints is not None:
+        n_j = len(c0.joints.points)
+        v2 = v + n_j
+        eq[0] = (g, eq[0][1], blk * v2 + var, eq[0][3])  # a block's columns, widened
+        ub[0] = (ub[0][0], ub[0][1], (ub[0][2] // v) * v2 + ub[0][2] % v, ub[0][3])
+        moment = _moments(run, columns).reshape(n, b, n_j, k * m)
+        g, blk, j, cell = np.nonzero(moment)
+        taus = np.tile(np.arange(b * n_j), n)
+        tau_part = np.arange(n).repeat(b * n_j)
+        tau_cols = (taus // n_j) * v2 + v + taus % n_j
+        eq += [
+            (g, b * d + blk * n_j + j, blk * v2 + cell, moment[g, blk, j, cell]),
+            (tau_part, b * d + taus, tau_cols, -np.ones(len(taus))),
+        ]
+        ub.append((tau_part, b * nb + taus // n_j, tau_cols, np.ones(len(taus))))
+        b_ub.append(np.array([[c.joints.torque] * b for c in run]))
+        eq_block.append(np.arange(b).repeat(n_j))
+        ub_block.append(np.arange(b))
+    n_eq, n_ub = sum(len(x) for x in eq_block), sum(len(x) for x in ub_block)
 
+    def numbered(triplets, height):  # every part's rows and columns from its offsets
+        part = np.concatenate([t[0] for t in triplets])
+        return (
+            part * height + np.concatenate([t[1] for t in triplets]),
+            part * (b * v2) + np.concatenate([t[2] for t in triplets]),
+            np.concatenate([t[3] for t in triplets]),
+        )
 
-def _with_joints(contacts: Contacts, columns: np.ndarray, lp: LoadLP) -> LoadLP:
-    """:func:`load_lp` with each block's joint torques tau_j (J more variables after s,
-    >= 0): the fingers' moment balances sum_ie a_ie (their edge's generalised force) -
-    tau_j = 0 (J more equalities a block) and the motor's sum_j tau_j <= torque (one more
-    inequality a block). ``columns`` (B, k, m, D): the edges' wrenches, whose first entries
-    are the edges' forces."""
-    joints = contacts.joints
-    b, k, m, _ = columns.shape
-    n_j = len(joints.points)
-    force = columns[..., :3]
-    if contacts.planar:  # (fx, fy, mz / L): the force in the plane
-        force = np.concatenate([columns[..., :2], np.zeros(columns.shape[:-1] + (1,))], -1)
-    moment = np.zeros((b, n_j, k, m))
-    jac = None if joints.jacobians is None else as_3d(joints.jacobians)
-    for j in range(n_j):
-        mine = np.flatnonzero(joints.finger == j)
-        if jac is not None:
-            moment[:, j, mine] = np.einsum("bkmd,kd->bkm", force[:, mine], jac[mine])
-            continue
-        arm = (contacts.points[mine] - joints.points[j])[None, :, None, :]
-        moment[:, j, mine] = cross(arm, force[:, mine]) @ joints.axes[j]
-    v, v2 = lp.v, lp.v + n_j
+    def blocks(local):  # each row's block, the parts' blocks numbered on
+        return (np.arange(n)[:, None] * b + np.concatenate(local)[None]).ravel()
 
-    def widened(col):  # a block's columns moved to the grown layout
-        return (col // v) * v2 + col % v
-
-    moment = moment.reshape(b, n_j, k * m)
-    blk, j, cell = np.nonzero(moment)
-    taus = np.arange(b * n_j)
-    tau_cols = (taus // n_j) * v2 + v + taus % n_j
-    (r0, c0, d0), (u0, uc0, ud0) = lp.eq, lp.ub
-    eq = (
-        np.concatenate([r0, lp.n_eq + blk * n_j + j, lp.n_eq + taus]),
-        np.concatenate([widened(c0), blk * v2 + cell, tau_cols]),
-        np.concatenate([d0, moment[blk, j, cell], -np.ones(b * n_j)]),
-    )
-    ub = (
-        np.concatenate([u0, lp.n_ub + taus // n_j]),
-        np.concatenate([widened(uc0), tau_cols]),
-        np.concatenate([ud0, np.ones(b * n_j)]),
-    )
     return LoadLP(
-        eq,
-        np.concatenate([lp.eq_block, np.arange(b).repeat(n_j)]),
-        ub,
-        np.concatenate([lp.ub_block, np.arange(b)]),
-        np.concatenate([lp.b_ub, np.full(b, joints.torque)]),
+        numbered(eq, n_eq),
+        blocks(eq_block),
+        numbered(ub, n_ub),
+        blocks(ub_block),
+        np.concatenate(b_ub, axis=1).ravel(),
         v2,
-        lp.s_at,
-        b,
+        k * m,
+        n * b,
     )
+
+
+def _moments(run: list[Contacts], columns: np.ndarray) -> np.ndarray:
+    """(N, B, J, k, m): each edge's generalised force on each finger's joint (0 on the
+    others), ``columns`` (N, B, k, m, D) the edges' wrenches, whose first entries are the
+    edges' forces: a revolute joint's moment ((p - o_j) x f) . a_j, a Jacobian's f . J_i."""
+    c0 = run[0]
+    n, b, k, m, _ = columns.shape
+    n_j = len(c0.joints.points)
+    force = columns[..., :3]
+    if c0.planar:  # (fx, fy, mz / L): the force in the plane
+        force = np.concatenate([columns[..., :2], np.zeros(columns.shape[:-1] + (1,))], -1)
+    moment = np.zeros((n, b, n_j, k, m))
+    finger = c0.joints.finger
+    if c0.joints.jacobians is not None:
+        jac = np.stack([as_3d(c.joints.jacobians) for c in run])  # (N, k, 3)
+        for j in range(n_j):
+            mine = np.flatnonzero(finger == j)
+            for i in range(n):  # each part's products as its own LP's (the same bits)
+                moment[i][:, j, mine] = np.einsum("bkmd,kd->bkm", force[i][:, mine], jac[i, mine])
+        return moment
+    points = np.stack([c.points for c in run])  # (N, k, 3)
+    pivots = np.stack([c.joints.points for c in run])  # (N, J, 3)
+    axes = np.stack([c.joints.axes for c in run])  # (N, J, 3)
+    for j in range(n_j):
+        mine = np.flatnonzero(finger == j)
+        arm = (points[:, mine] - pivots[:, j, None])[:, None, :, None, :]
+        turning = cross(arm, force[:, :, mine])  # (N, B, k_j, m, 3)
+        for i in range(n):  # its own LP's product with its axis (a matrix-vector one)
+            moment[i][:, j, mine] = turning[i] @ axes[i, j]
+    return moment
 
 
 def solve(parts: list[LoadLP]) -> list[np.ndarray]:

@@ -173,3 +173,44 @@ def test_objects_whose_load_rows_share_their_bytes_keep_their_own_directions():
     for mine, theirs in zip(together, alone, strict=True):
         assert [h.load for h in mine] == [h.load for h in theirs]
         np.testing.assert_allclose([h.margin for h in mine], [h.margin for h in theirs])
+
+
+def test_a_run_of_like_contacts_is_their_own_lps_one_after_the_other():
+    """load_lp_run builds N like sets of contacts' LPs at once: the same matrix, bounds and
+    blocks as each set's own load_lp stacked by solve (to the bit: HiGHS then solves the
+    same LP), and the same margins; a set of another shape is not like them."""
+    from shapecli.checks.hold_lp import _stacked, like, load_lp_run
+
+    rng = np.random.default_rng(3)
+    base = _three_fingers()
+    run = []
+    for _ in range(4):  # the fingers' contacts moved a little, the torque changed
+        j = base.joints
+        moved = base.points + 0.02 * rng.normal(size=base.points.shape)
+        joints = Joints(
+            j.finger, j.points + 0.01 * rng.normal(size=(3, 3)), j.axes, rng.uniform(0.2, 0.4)
+        )
+        run.append(
+            Contacts(moved, base.normals, 0.5, centre=np.zeros(3), length=1.0, joints=joints)
+        )
+    assert all(like(run[0], c) for c in run) and not like(run[0], _three_fingers(palm=False))
+    for every in (1, 3):
+        rows = np.stack([_rows(c) for c in run])
+        mu = np.stack([_mu(c, rows.shape[1]) for c in run])
+        one = load_lp_run(run, rows, mu, every)
+        own = [load_lp(c, r, m, every) for c, r, m in zip(run, rows, mu, strict=True)]
+
+        def matrix(parts):
+            widths = np.array([p.v * p.loads for p in parts])
+            at = np.concatenate([[0], np.cumsum(widths)])
+            heights = [p.n_ub for p in parts] + [p.n_eq for p in parts]
+            triplets = [p.ub for p in parts] + [p.eq for p in parts]
+            return _stacked(triplets, heights, np.concatenate([at[:-1], at])).toarray()
+
+        assert np.array_equal(matrix([one]), matrix(own))
+        assert np.array_equal(one.b_ub, np.concatenate([p.b_ub for p in own]))
+        shift = [p.eq_block + i * p.loads for i, p in enumerate(own)]
+        assert np.array_equal(one.eq_block, np.concatenate(shift))
+        margins = np.concatenate(solve(own))
+        assert np.allclose(solve([one])[0], margins, rtol=1e-9)
+        assert np.all(np.isfinite(margins)) and margins.min() > 0
