@@ -95,6 +95,7 @@ def run(task: Task, options: Options | None = None) -> Outcome:
     finished = time.perf_counter()
     times = {"synthesis": solved - started, "write": finished - solved}
     if isinstance(design, HandDesign):
-        design.stage_times["export"] = finished - solved
+        # writing design.json, and the part's files where asked (--no-export: none)
+        design.stage_times["export" if options.export else "write"] = finished - solved
         times = dict(design.stage_times)
     return Outcome(design, design_dict, files, list(design.diagnostics), times)

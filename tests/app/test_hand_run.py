@@ -29,3 +29,23 @@ def test_two_processes_write_the_files_one_writes(mlab_synth, shipped):
             assert _step_data(written) == _step_data(data)
         else:
             assert written == data, name
+
+
+@pytest.mark.slow
+def test_a_run_without_exports_times_writing_not_exporting():
+    """Without the part's files (synth --no-export) the last stage writes design.json
+    alone, and the report's times call it that."""
+    from shapecli.app.pipeline import Options, run
+    from shapecli.config import load_text
+
+    task = load_text(
+        "name: h\nunits: in\nmechanism: {type: revolute3d, point: [2, 0, -0.5], axis: [0, -1, 0],"
+        " travel_deg: [-60, 90]}\nhand:\n  palm_radius: 2\n  fingers: 3\n"
+        "  outline: {width: 0.8, z: [0.3, 2.1]}\n  grasps:\n"
+        "    - {type: circular_enveloping, name: e, radius: [0.75, 1.5], samples: 10,"
+        " elevation_deg: 30}\n",
+        "h.yaml",
+    )
+    for export, stage in ((False, "write"), (True, "export")):
+        times = run(task, Options(export=export)).stage_times
+        assert list(times)[-1] == stage and times[stage] > 0
