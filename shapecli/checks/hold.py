@@ -245,27 +245,27 @@ def hold_loads_many(items, enough: float | None = None) -> list[tuple[Hold, ...]
     return out
 
 
-def _margins_many(todo, every=None) -> list[np.ndarray]:
+def _margins_many(todo, edges=None) -> list[np.ndarray]:
     """Each (contacts, load rows)'s margins (:func:`shapecli.checks.hold_lp.margins`),
     ``HOLD_BATCH`` sets a HiGHS call, each run of like sets in it built at once
-    (:func:`shapecli.checks.hold_lp.load_lp_run`: the same LP as set by set); ``every``:
-    each set's cones cut to every k-th edge."""
-    every = every or [1] * len(todo)
+    (:func:`shapecli.checks.hold_lp.load_lp_run`: the same LP as set by set); ``edges``:
+    each set's cones cut to that many (None: whole)."""
+    edges = edges or [None] * len(todo)
     out = []
     for first in range(0, len(todo), tol.HOLD_BATCH):
-        runs = _runs(todo, every, first, min(first + tol.HOLD_BATCH, len(todo)))
+        runs = _runs(todo, edges, first, min(first + tol.HOLD_BATCH, len(todo)))
         parts = []
         for run in runs:
             sets = [todo[i] for i in run]
             rows = np.stack([r for _, r in sets])
             mu = np.stack([np.broadcast_to(c.friction, (len(r), len(c.points))) for c, r in sets])
-            parts.append(load_lp_run([c for c, _ in sets], rows, mu, every[run[0]]))
+            parts.append(load_lp_run([c for c, _ in sets], rows, mu, edges[run[0]]))
         for run, s in zip(runs, solve(parts), strict=True):
             out += np.split(s, len(run))
     return out
 
 
-def _runs(todo, every, start: int, stop: int) -> list[list[int]]:
+def _runs(todo, edges, start: int, stop: int) -> list[list[int]]:
     """The sets ``start`` to ``stop`` as runs of consecutive ones whose LPs have one shape
     (:func:`shapecli.checks.hold_lp.like` contacts, as many load rows, the same cut)."""
     runs: list[list[int]] = []
@@ -273,7 +273,7 @@ def _runs(todo, every, start: int, stop: int) -> list[list[int]]:
         last = runs[-1][0] if runs else None
         if (
             last is not None
-            and every[i] == every[last]
+            and edges[i] == edges[last]
             and todo[i][1].shape == todo[last][1].shape
             and like(todo[i][0], todo[last][0])
         ):
@@ -287,17 +287,17 @@ def _screened(todo, enough: float) -> list[np.ndarray]:
     """:func:`_margins_many`, a margin known only to be at least ``enough`` where it is
     (:func:`hold_loads_many`): the inscribed pyramids' margins first, the whole cones'
     where those are below it."""
-    every = [
-        c.edges // tol.HOLD_SCREEN_EDGES
-        if not c.planar and c.edges % tol.HOLD_SCREEN_EDGES == 0
-        else 1  # planar cones are exact already
+    edges = [
+        tol.HOLD_SCREEN_EDGES
+        if not c.planar and c.edges > tol.HOLD_SCREEN_EDGES and c.edges % tol.HOLD_SCREEN_EDGES == 0
+        else None  # planar cones are exact already, coarse ones left whole
         for c, _ in todo
     ]
-    bound = _margins_many(todo, every)
+    bound = _margins_many(todo, edges)
     again = [
         (i, low)
-        for i, (b, k) in enumerate(zip(bound, every, strict=True))
-        if k > 1 and len(low := np.flatnonzero(b < enough))
+        for i, (b, cut) in enumerate(zip(bound, edges, strict=True))
+        if cut is not None and len(low := np.flatnonzero(b < enough))
     ]
     exact = _margins_many([(todo[i][0], todo[i][1][low]) for i, low in again])
     for (i, low), s in zip(again, exact, strict=True):

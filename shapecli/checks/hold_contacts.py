@@ -21,6 +21,7 @@ __all__ = [
     "cone_edges",
     "contact_frames",
     "contact_wrenches",
+    "wrench_basis",
 ]
 
 
@@ -170,15 +171,24 @@ def _wrench_basis(contacts: Contacts) -> tuple[np.ndarray, np.ndarray]:
     return _wrench(contacts, contacts.normals), _wrench(contacts, directions)
 
 
-def contact_wrenches(contacts: Contacts, edges: int | None = None) -> np.ndarray:
-    """The cone edges' wrenches with unit normal force, (k m, D), torque over the length:
-    the points whose convex hull is the L1 grasp wrench space (Ferrari & Canny 1992).
+def wrench_basis(contacts: Contacts, edges: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The unit normal force's wrench (k, D) and the cone edges' unit tangential ones (k,
+    m, D) (an edge's wrench with friction mu: the first plus mu times the second).
     ``edges``: a spatial cone of that many edges instead, every (``Contacts.edges`` /
-    ``edges``)-th of the contacts' own (it must divide them: the same pyramid, built once)."""
+    ``edges``)-th of the contacts' own (it must divide them: the pyramid inscribed in
+    theirs, built once)."""
     normal, tangential = contacts._basis
     if edges is not None and not contacts.planar and edges != contacts.edges:
         if contacts.edges % edges:
             raise ValueError(f"{edges} cone edges are not every k-th of {contacts.edges}")
         tangential = tangential[:, :: contacts.edges // edges]
+    return normal, tangential
+
+
+def contact_wrenches(contacts: Contacts, edges: int | None = None) -> np.ndarray:
+    """The cone edges' wrenches with unit normal force, (k m, D), torque over the length:
+    the points whose convex hull is the L1 grasp wrench space (Ferrari & Canny 1992).
+    ``edges``: a coarser spatial cone (:func:`wrench_basis`)."""
+    normal, tangential = wrench_basis(contacts, edges)
     mu = contacts.friction[:, None, None]
     return (normal[:, None] + mu * tangential).reshape(-1, contacts.dim)

@@ -15,7 +15,7 @@ import scipy.sparse as sp
 
 from shapecli import tolerances as tol
 from shapecli.checks.highs import solve_stacked
-from shapecli.checks.hold_contacts import Contacts, as_3d
+from shapecli.checks.hold_contacts import Contacts, as_3d, wrench_basis
 from shapecli.geometry.se3 import cross
 
 __all__ = ["LoadLP", "like", "load_lp", "load_lp_run", "margins", "solve"]
@@ -56,11 +56,14 @@ def margins(contacts: Contacts, rows: np.ndarray, mu: np.ndarray) -> np.ndarray:
     return solve([load_lp(contacts, rows, mu)])[0]
 
 
-def load_lp(contacts: Contacts, rows: np.ndarray, mu: np.ndarray, every: int = 1) -> LoadLP:
-    """The LP of :func:`margins`, the B load rows as its blocks; ``every``: the spatial
-    cones cut to every ``every``-th edge (the pyramid inscribed in the whole one: its
-    margins are lower bounds of the whole cones')."""
-    return load_lp_run([contacts], rows[None], mu[None], every)
+def load_lp(
+    contacts: Contacts, rows: np.ndarray, mu: np.ndarray, edges: int | None = None
+) -> LoadLP:
+    """The LP of :func:`margins`, the B load rows as its blocks; ``edges``: the spatial
+    cones cut to that many (:func:`shapecli.checks.hold_contacts.wrench_basis`: the
+    pyramid inscribed in the whole one, whose margins are lower bounds of the whole
+    cones')."""
+    return load_lp_run([contacts], rows[None], mu[None], edges)
 
 
 def like(a: Contacts, b: Contacts) -> bool:
@@ -84,7 +87,9 @@ def like(a: Contacts, b: Contacts) -> bool:
     )
 
 
-def load_lp_run(run: list[Contacts], rows: np.ndarray, mu: np.ndarray, every: int = 1) -> LoadLP:
+def load_lp_run(
+    run: list[Contacts], rows: np.ndarray, mu: np.ndarray, edges: int | None = None
+) -> LoadLP:
     """The LPs of N :func:`like` sets of contacts (``rows`` (N, B, D), ``mu`` (N, B, k)) as
     one part, laid out as their own :func:`load_lp` parts one after the other (the same
     matrix once :func:`solve` stacks them: its values the same products), made with one
@@ -94,31 +99,27 @@ def load_lp_run(run: list[Contacts], rows: np.ndarray, mu: np.ndarray, every: in
     (J more equalities a block) and the motor's sum_j tau_j <= torque (one more
     inequality a block)."""
     c0 = run[0]
-    normal = np.stack([c._basis[0] for c in run])  # (N, k, D)
-    tangential = np.stack([c._basis[1] for c in run])  # (N, k, m, D)
-    if every > 1 and not c0.planar:
-        tangential = tangential[:, :, ::every]
+    bases = [wrench_basis(c, edges) for c in run]
+    normal = np.stack([nrm for nrm, _ in bases])  # (N, k, D)
+    tangential = np.stack([t for _, t in bases])  # (N, k, m, D)
     n, k, m, d = tangential.shape
     b = rows.shape[1]
     columns = normal[:, None, :, None] + mu[..., None, None] * tangential[:, None]  # N,B,k,m,D
     block = np.concatenate([columns.reshape(n, b, k * m, d), rows[:, :, None]], axis=2)
-    v = k * m + 1
+    v = k * m + 1  # a block's edge forces and s, then its joint torques
+    n_j = 0 if c0.joints is None else len(c0.joints.points)
+    v2 = v + n_j
     g, blk, var, dim = np.nonzero(block)
     # each part's triplets (part, row, column, value) in its own numbering
-    eq = [(g, blk * d + dim, blk * v + var, block[g, blk, var, dim])]
+    eq = [(g, blk * d + dim, blk * v2 + var, block[g, blk, var, dim])]
     bounded = np.flatnonzero(np.isfinite(c0.max_force))
     nb = len(bounded)
-    ub_cols = (np.arange(b)[:, None, None] * v + bounded[None, :, None] * m + np.arange(m)).ravel()
+    ub_cols = (np.arange(b)[:, None, None] * v2 + bounded[None, :, None] * m + np.arange(m)).ravel()
     ub = [(np.arange(n).repeat(len(ub_cols)), np.tile(np.arange(b * nb).repeat(m), n),
            np.tile(ub_cols, n), np.ones(n * len(ub_cols)))]  # fmt: skip
     b_ub = [np.stack([np.tile(c.max_force[bounded], b) for c in run])]  # (N, B nb)
     eq_block, ub_block = [np.arange(b).repeat(d)], [np.arange(b).repeat(nb)]
-    v2 = v
-    if c0.joints is not None:
-        n_j = len(c0.joints.points)
-        v2 = v + n_j
-        eq[0] = (g, eq[0][1], blk * v2 + var, eq[0][3])  # a block's columns, widened
-        ub[0] = (ub[0][0], ub[0][1], (ub[0][2] // v) * v2 + ub[0][2] % v, ub[0][3])
+    if n_j:
         moment = _moments(run, columns).reshape(n, b, n_j, k * m)
         g, blk, j, cell = np.nonzero(moment)
         taus = np.tile(np.arange(b * n_j), n)

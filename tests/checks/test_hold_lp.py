@@ -194,11 +194,11 @@ def test_a_run_of_like_contacts_is_their_own_lps_one_after_the_other():
             Contacts(moved, base.normals, 0.5, centre=np.zeros(3), length=1.0, joints=joints)
         )
     assert all(like(run[0], c) for c in run) and not like(run[0], _three_fingers(palm=False))
-    for every in (1, 3):
+    for edges in (None, 8):
         rows = np.stack([_rows(c) for c in run])
         mu = np.stack([_mu(c, rows.shape[1]) for c in run])
-        one = load_lp_run(run, rows, mu, every)
-        own = [load_lp(c, r, m, every) for c, r, m in zip(run, rows, mu, strict=True)]
+        one = load_lp_run(run, rows, mu, edges)
+        own = [load_lp(c, r, m, edges) for c, r, m in zip(run, rows, mu, strict=True)]
 
         def matrix(parts):
             widths = np.array([p.v * p.loads for p in parts])
