@@ -88,8 +88,9 @@ HOLD_PALM_FLAT_REL = 1e-6
 HOLD_BATCH = 16
 
 # The design search's screen reads a load's margin only up to 1 (held, and the pushes' share
-# capped at 1): its LPs are first solved on cones of this many edges (every third of
-# HOLD_CONE_EDGES: the pyramid inscribed in theirs, so its margin is a lower bound), and
-# only the loads whose bound is below 1 again on the whole cones (a third of the columns:
-# HiGHS 0.31 -> 0.18 s on an MLab candidate).
-HOLD_SCREEN_EDGES = 8
+# capped at 1): its LPs are first solved on cones of this many edges (every sixth of
+# HOLD_CONE_EDGES, along the contact frame's axes: the square pyramid inscribed in theirs,
+# so its margin is a lower bound, at least 0.71 of the whole cone's reach), and only the
+# loads whose bound is below 1 again on the whole cones (a sixth of the columns; on an MLab
+# candidate the same loads are solved again as on 8-edge pyramids, in 0.7 of the time).
+HOLD_SCREEN_EDGES = 4

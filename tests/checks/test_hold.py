@@ -229,11 +229,11 @@ def test_loads_along_one_direction_share_one_lp_and_scale_by_their_size():
 @pytest.mark.parametrize("factor", [0.5, 0.97, 1.03])
 def test_the_screen_reads_a_margin_to_one_on_the_inscribed_pyramid_and_below_it_exactly(factor):
     """The driven jaws pulled in their tangent plane 15 deg off y (an edge of the 24-edge
-    cone, between two of the 8-edge pyramid's), where friction costs no torque: held up to
-    mu T / L on the whole cones, to cos(22.5)/cos(7.5) = 0.932 of it on the pyramid. The
-    screen (``enough=1``) gives the whole cones' margin below 1 (factor 0.97 is held on
-    them and not on the pyramid: it must be solved again) and a bound of at least 1 above
-    it (0.5: the pyramid's 1.86 of the exact 2)."""
+    cone, between two of the screen's square pyramid's, along the frame's axes), where
+    friction costs no torque: held up to mu T / L on the whole cones, to cos(45)/cos(30) =
+    0.816 of it on the pyramid. The screen (``enough=1``) gives the whole cones' margin
+    below 1 (factor 0.97 is held on them and not on the pyramid: it must be solved again)
+    and a bound of at least 1 above it (0.5: the pyramid's 1.63 of the exact 2)."""
     from shapecli.checks.hold import hold_loads_many
 
     torque, arm = 8.0, 4.0
@@ -245,7 +245,9 @@ def test_the_screen_reads_a_margin_to_one_on_the_inscribed_pyramid_and_below_it_
     screened = hold_loads_many([(jaws, load)], 1.0)[0][0]
     assert full.margin == pytest.approx(1 / factor, rel=1e-7)
     assert screened.held is full.held is (factor < 1)
-    pyramid = math.cos(math.pi / 8) / math.cos(math.radians(7.5)) / factor
+    half = math.pi / tol.HOLD_SCREEN_EDGES  # the pyramid's half angle between its edges
+    assert a <= 2 * half  # the pull lies between its first two edges
+    pyramid = math.cos(half) / math.cos(half - a) / factor
     if pyramid >= 1.0:
         assert screened.margin == pytest.approx(pyramid, rel=1e-7)
     else:
