@@ -11,10 +11,13 @@ bounded parameters a task leaves free.
 
 Each candidate is **screened**: synthesised, checked locally, closed on its *sampled*
 objects only and, when those pass, its whole part closed on them too (:func:`screen`).
-Objective: a candidate that cannot be made scores 3; one whose part cannot be built 2; one
-that fails scores 1 + its objects' mean shortfall (:mod:`shapecli.checks.shortfall`: how
-many decades each misses its limits by; and 1 more if a family fails its local check, or
-the hand's surface's shortfall); one whose contacts pass but which does not hold every
+Objective: a candidate that cannot be made scores ``UNMADE``; a gripper whose objects fail
+their first contact 2 + their mean shortfall (:mod:`shapecli.checks.shortfall`: how many
+decades each misses its limits by; its part, checked only after, counts as failing); one
+whose part fails (first contacts passing) 1 + its part rows' mean shortfall (by their
+overlaps), 2 when the part cannot be built; 1 more if a family fails its local check; a
+hand 1 + its objects' and its surface's shortfalls; one whose contacts pass but which does
+not hold every
 sampled object under gravity, its hold shortfall (0..1; :mod:`shapecli.app.search_hold`);
 one that passes scores minus its margin (at most 1), a share of its holding epsilon and
 the share of the pushes it holds.
@@ -55,9 +58,13 @@ __all__ = [
     "search_section",
 ]
 
-# objective of a candidate the task loader or the solver refuses
-UNMADE = 3.0
-# ... and of one whose profile passes but whose part cannot be built (export.part)
+# objective of a candidate the task loader or the solver refuses (above every graded
+# failure: a planar one's first contacts, its part unchecked, its local check and its
+# curvature each add at most 1 to 1)
+UNMADE = 6.0
+# ... and of one whose profile makes its first contacts but whose part cannot be built
+# (export.part): as bad as a part that overlaps everything, better than a first contact
+# missed
 PART_UNBUILT = 2.0
 # a passing candidate's margin counts up to this (an infinite margin: nothing to keep clear)
 MARGIN_CAP = 1.0
@@ -195,26 +202,34 @@ def _screened(space, values) -> Evaluation:
     bend = design.curvature_shortfall  # a concave radius below the task's min_radius
     if local_failed or failed or not design.part_routed or bend:
         reasons = [str(d) for d in design.diagnostics if d.level == "failure"][:3]
-        score = 1.0 + _planar_shortfall(design) + float(local_failed) + bend
+        score = 1.0 + _planar_shortfall(design, not local_failed) + float(local_failed) + bend
         return done(score, failures=reasons)
     return _passing(done, design, holding(task, design))
 
 
-def _planar_shortfall(design) -> float:
-    """The mean shortfall (:mod:`shapecli.checks.shortfall`) of a gripper's objects: their
-    first contacts against the check's limits, and their whole-part clearance rows."""
-    rows = [
-        object_shortfall(
-            c.ok,
-            (
-                c.normal_error_deg / tol.FIRST_CONTACT_NORMAL_DEG,
-                c.point_error / (tol.FIRST_CONTACT_POINT_REL * c.instance.shape.size),
-            ),
+def _planar_shortfall(design, part_checked: bool) -> float:
+    """How far a gripper's candidate is from passing (:mod:`shapecli.checks.shortfall`),
+    first contacts first: with an object missing its first contact (its whole part not
+    checked: counted as failing), 1 + its objects' mean shortfall against the check's
+    limits; else its whole-part clearance rows' mean shortfall, each graded by its largest
+    overlap over the check's limit (``PART_SHORTFALL_DECADES``: the search follows a hub
+    or a plate out of the palm), at least the floor when the part cannot be kept out."""
+    if design.first_contact_failed or not part_checked:
+        return 1.0 + mean_shortfall(
+            object_shortfall(
+                c.ok,
+                (
+                    c.normal_error_deg / tol.FIRST_CONTACT_NORMAL_DEG,
+                    c.point_error / (tol.FIRST_CONTACT_POINT_REL * c.instance.shape.size),
+                ),
+            )
+            for c in design.first_contact
         )
-        for c in design.first_contact
-    ]
-    rows += [0.0 if r.ok else 1.0 for r in design.part_clearance]
-    return mean_shortfall(rows)
+    part = mean_shortfall(
+        object_shortfall(r.ok, (r.overlap / r.limit,), tol.PART_SHORTFALL_DECADES)
+        for r in design.part_clearance
+    )
+    return part if design.part_routed else max(part, tol.SHORTFALL_FLOOR)
 
 
 def _judged(done, design, hold=None):

@@ -46,8 +46,13 @@ class PartClearance:
     limit: float
 
     @property
+    def overlap(self) -> float:
+        """The largest of the three overlaps (task units^2)."""
+        return max(self.palm, self.other_finger, self.object_overlap)
+
+    @property
     def ok(self) -> bool:
-        return max(self.palm, self.other_finger, self.object_overlap) <= self.limit
+        return self.overlap <= self.limit
 
     @property
     def reason(self) -> str:

@@ -21,18 +21,19 @@ from shapecli.checks.hand_hold import least_gravity
 __all__ = ["object_shortfall", "mean_shortfall", "excess_shortfall", "hold_shortfall"]
 
 
-def excess_shortfall(value: float, limit: float) -> float:
-    """0 when ``value`` <= ``limit``, else the floor plus its decades over the limit."""
+def excess_shortfall(value: float, limit: float, decades: float = tol.SHORTFALL_DECADES) -> float:
+    """0 when ``value`` <= ``limit``, else the floor plus its decades over the limit (1 from
+    ``decades`` on)."""
     if not math.isfinite(value):
         return 1.0
     if value <= limit:
         return 0.0
-    decades = math.log10(value / limit) if limit > 0 else math.inf
+    over = math.log10(value / limit) if limit > 0 else math.inf
     spread = 1.0 - tol.SHORTFALL_FLOOR
-    return tol.SHORTFALL_FLOOR + spread * min(1.0, decades / tol.SHORTFALL_DECADES)
+    return tol.SHORTFALL_FLOOR + spread * min(1.0, over / decades)
 
 
-def object_shortfall(ok: bool, ratios) -> float:
+def object_shortfall(ok: bool, ratios, decades: float = tol.SHORTFALL_DECADES) -> float:
     """One object's shortfall from its errors over their limits (``ratios``: error / limit;
     none or NaN where the failure has nothing to measure)."""
     if ok:
@@ -40,7 +41,7 @@ def object_shortfall(ok: bool, ratios) -> float:
     finite = [r for r in ratios if math.isfinite(r)]
     worst = max(finite, default=math.inf)
     # a failure whose errors all lie within their limits failed on something else
-    return excess_shortfall(worst, 1.0) if worst > 1.0 else 1.0
+    return excess_shortfall(worst, 1.0, decades) if worst > 1.0 else 1.0
 
 
 def mean_shortfall(values) -> float:

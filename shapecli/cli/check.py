@@ -65,8 +65,9 @@ def check(
     not enter the palm or the other finger, nor touch the object before its working
     profile. The holding analysis (friction cones at the first contacts, the motor's
     torque, the file's `simulation` section) and the curvature are re-run and reported
-    beside it. Exit 0 when every object gets its planned first contact (and the part is
-    clear), 1 otherwise, 2 for a file that is not a design.
+    beside it. Exit 0 when every object gets its planned first contact, the part is clear
+    and the curvature within its bounds (`min_radius`, a contact's `curvature`), 1
+    otherwise, 2 for a file that is not a design.
     """
 
     source = str(design_file)
@@ -152,10 +153,14 @@ def check(
 
 
 def _fail_on_curvature(source: str, diagnostics) -> None:
-    """Exit 1 with the first concave radius below the file's ``min_radius``."""
+    """Exit 1 naming every curvature failure (a concave radius below the file's
+    ``min_radius``, a contact's bend past its bound), as synth lists them."""
     failures = [d for d in diagnostics if d.level == "failure"]
-    if failures:
+    if len(failures) == 1:
         raise fail(f"{source}: {failures[0]}", EXIT_CHECK_FAILED)
+    if failures:
+        lines = "\n".join(f"  - {d}" for d in failures)
+        raise fail(f"{source}: {len(failures)} curvature failures:\n{lines}", EXIT_CHECK_FAILED)
 
 
 def _warnings(design: DesignFile, holds, curvature_found) -> list:

@@ -52,6 +52,7 @@ __all__ = [
     "PIECE_END_REL",
     "SHORTFALL_FLOOR",
     "SHORTFALL_DECADES",
+    "PART_SHORTFALL_DECADES",
 ]
 
 # Newton iterations in the verifier stop at this step size relative to the task size;
@@ -258,6 +259,11 @@ PIECE_END_REL = 1e-12
 SHORTFALL_FLOOR = 0.25
 
 SHORTFALL_DECADES = 6.0
+
+# ... and a whole-part clearance row by its largest overlap's decades over the check's limit
+# up to this many: the limit is 1e-9 of the size squared (PART_OVERLAP_REL), so an overlap
+# of the size squared counts 1 and the search can follow a hub or a plate out of the palm.
+PART_SHORTFALL_DECADES = 9.0
 
 # The working surface's curvature is sampled on this grid (across, along) over its outline:
 # the MLab finger's knot cells are 0.2 in across and ~0.01 in along (320 intervals over

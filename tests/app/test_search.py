@@ -10,7 +10,14 @@ import numpy as np
 import pytest
 
 from shapecli import tolerances as tol
-from shapecli.app.search import POLISH_TOL, Evaluation, Evaluator, run_search, screen
+from shapecli.app.search import (
+    POLISH_TOL,
+    UNMADE,
+    Evaluation,
+    Evaluator,
+    run_search,
+    screen,
+)
 from shapecli.config.search import parse_search_space
 from tests.helpers import SEARCHED_GRIPPER
 
@@ -109,9 +116,10 @@ def test_the_same_seed_gives_the_same_candidates_on_one_two_jobs_or_a_cluster():
 
 
 def test_candidates_are_ranked_made_and_failing_below_passing():
-    """Objective: a candidate the solver refuses 3, one whose objects fail 1 + their share,
-    a passing one minus its margin, SEARCH_EPSILON_WEIGHT x its least epsilon and
-    SEARCH_PUSH_WEIGHT x the share of the pushes it holds (all: the disks are held)."""
+    """Objective: a candidate the solver refuses UNMADE, one whose objects fail their first
+    contact 2 + their share, a passing one minus its margin, SEARCH_EPSILON_WEIGHT x its
+    least epsilon and SEARCH_PUSH_WEIGHT x the share of the pushes it holds (all: the
+    disks are held)."""
     text = SEARCHED_GRIPPER.replace("PALM", "0").replace(
         "{search: [25, 60]}", "{search: [-100, 100]}"
     )
@@ -119,8 +127,8 @@ def test_candidates_are_ranked_made_and_failing_below_passing():
     refused = screen(space, [0.0, 20.0])  # the family leaves the travel
     crossing = screen(space, [5.0, 20.0])  # the fingers cross on the smallest disks
     good = screen(space, [40.0, 20.0])
-    assert refused.objective == 3.0 and "leaves the travel" in refused.failures[0]
-    assert 1 < crossing.objective < 2 and "cross each other" in crossing.failures[0]
+    assert refused.objective == UNMADE and "leaves the travel" in refused.failures[0]
+    assert 2 < crossing.objective < 3 and "cross each other" in crossing.failures[0]
     bonus = tol.SEARCH_EPSILON_WEIGHT * good.epsilon + tol.SEARCH_PUSH_WEIGHT * good.pushes
     assert good.passed and good.objective == pytest.approx(-(good.margin + bonus))
     assert good.pushes == 1.0
@@ -169,6 +177,26 @@ search: {hold: false}
 """
 
 
+def test_a_part_in_the_palm_scores_by_its_overlap_and_below_a_missed_first_contact():
+    """The joint moved down below the palm (its y searched): at -8 the smallest disks are
+    touched by the wrong part of the finger (first contact fails: 2 + its objects'
+    shortfall); at -9 .. -13 every first contact passes but the hub enters the palm, by
+    less the lower it sits (1 + the part rows' shortfall, falling with the overlap); at -14
+    it passes. The search, and its probes past a range, follow the hub out of the palm."""
+    text = SEARCHED_GRIPPER.replace("PALM", "0").replace(
+        "center: [{search: [25, 60]}, -15]", "center: [40, {search: [-20, 0]}]"
+    )
+    space = parse_search_space(text, "g.yaml")
+    missed = screen(space, [-8.0, 20.0])
+    assert not missed.passed and 2 < missed.objective < 3
+    assert "fail their first contact" in missed.failures[0]
+    hub = [screen(space, [y, 20.0]) for y in (-9.0, -11.0, -13.0)]
+    assert all(not e.passed and "the hub enters the palm" in e.failures[0] for e in hub)
+    scores = [e.objective for e in hub]
+    assert 1 < scores[2] < scores[1] < scores[0] < 2
+    assert screen(space, [-14.0, 20.0]).passed
+
+
 def test_a_hand_candidate_is_screened_on_its_sampled_spheres():
     """A hand's free parameters (the outline's base, the grasp's elevation): a candidate is
     closed on its sampled spheres and those between its first two and last two samples (36
@@ -179,7 +207,7 @@ def test_a_hand_candidate_is_screened_on_its_sampled_spheres():
     low = screen(space, [0.5, 20.0])  # the smallest spheres touch the finger's base first
     assert not low.passed and 1 < low.objective < 2 and "of 36 objects fail" in low.failures[0]
     outside = screen(space, [0.9, 10.0])  # contacts below the outline
-    assert outside.objective == 3.0 and "outside the finger's outline" in outside.failures[0]
+    assert outside.objective == UNMADE and "outside the finger's outline" in outside.failures[0]
     # judged by holding, one finger touches right but holds nothing: it pushes each sphere
     # across the palm
     held = parse_search_space(HAND.replace("search: {hold: false}\n", ""), "hand.yaml")
@@ -224,7 +252,7 @@ def test_a_candidate_whose_family_leaves_the_travel_is_made_where_the_travel_may
     )
     space = parse_search_space(text, "g.yaml")
     widened = screen(space, [0.0, 20.0])
-    assert widened.objective < 3.0
+    assert widened.objective < UNMADE
     assert not any("leaves the travel" in f for f in widened.failures)
     from shapecli.design.derive import derived_task
 

@@ -133,3 +133,17 @@ def test_quiet_check_prints_only_its_warnings(runner, shipped, gripper_design):
     assert report.stdout.splitlines()[-1].startswith(said)
     printed = json.loads(runner.invoke(app, ["check", str(path), "--json"]).stdout)
     assert [f"warning: {w}" for w in printed["warnings"]] == [line.split(": ", 1)[1]]
+
+
+def test_check_names_every_curvature_failure(runner, gripper_design, tmp_path):
+    """A file whose ``min_radius`` (30 mm) is wider than both its working profile's hollow
+    (21.9 mm) and its bore (2.5 mm): `check` fails (exit 1) naming both, as synth does."""
+    design = json.loads((gripper_design / "design.json").read_text())
+    design["checks"]["curvature"]["min_radius"] = 30.0
+    path = tmp_path / "design.json"
+    path.write_text(json.dumps(design))
+    result = runner.invoke(app, ["check", str(path)])
+    assert result.exit_code == 1
+    assert "2 curvature failures" in result.stderr
+    assert "family 'disks': the working profile's concave radius 21.91 mm" in result.stderr
+    assert "part 'outline': the part outline's concave radius 2.5 mm" in result.stderr
