@@ -142,7 +142,12 @@ class ContactCone(Strict):
         None, gt=0.0, lt=90.0, description="the contact's cone: its half-angle about the normal"
     )
     friction: float | None = Field(
-        None, gt=0.0, description="the contact's cone as a friction coefficient (atan friction)"
+        None,
+        gt=0.0,
+        description=(
+            "the contact's cone as a friction coefficient (atan friction): the normal's freedom "
+            "only; the holding analysis and simulate use the simulation section's friction"
+        ),
     )
     normal_offset_deg: NormalOffset | tuple[NormalOffset, ...] = Field(
         0.0,

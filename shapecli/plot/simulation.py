@@ -74,7 +74,10 @@ def simulation_figure(result: dict, units: str) -> bytes:
     left.set_title("where the grasp settles (dashed: 2 %)", fontsize=10)
     right.set_xlabel(f"object {size} ({units})")
     right.set_ylabel("tests held (of gravity x 6 + pushes)")
-    right.set_title("which grasps hold (x: the holding analysis says)", fontsize=10)
+    compared = any(r.get("analysis") is not None for r in rows)
+    right.set_title(
+        "which grasps hold" + (" (x: the holding analysis says)" if compared else ""), fontsize=10
+    )
     most = max((len(r["gravity"]) + len(r["pushes"]) for r in rows), default=10) or 10
     right.set_ylim(-0.5, most + 0.5)
     right.yaxis.set_major_locator(MaxNLocator(integer=True))
@@ -83,7 +86,7 @@ def simulation_figure(result: dict, units: str) -> bytes:
         ax.grid(True, alpha=0.25)
     if rows:
         left.legend(fontsize=7, loc="best")
-    if any(r.get("analysis") is not None for r in rows):
+    if compared:
         right.legend(fontsize=7, loc="best")
     summary = result["summary"]
     settings = summary["settings"]
