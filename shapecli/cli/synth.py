@@ -111,6 +111,12 @@ def synth(
     finger, at the task's `simulation` friction, grip and mass) against the object's
     weight in six directions and four 1.5 N pushes, per object, with its grasp's epsilon;
     a design that drops an object under gravity warns.
+
+    A contact may be given as a cone (`normal_tolerance_deg`, or `friction` for atan of
+    it): its normal is then turned within it by `normal_offset_deg`, or chosen by the
+    search (`{search: auto}`). The report gives the working profile's and the part's
+    tightest bends; `min_radius` (a cutter's, a nozzle's) and a contact's `curvature`
+    bound fail the design when missed.
     """
     started = time.perf_counter()
     try:
