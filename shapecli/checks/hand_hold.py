@@ -61,6 +61,7 @@ class ObjectHold:
     palm_points: int
     loads: tuple[Hold, ...]
     epsilon: float
+    name: str = ""  # as reports name the object ("disk r = 15 at (0, 15)", "sphere r = 0.7")
 
     @property
     def held_gravity(self) -> bool:
@@ -262,6 +263,7 @@ def _object_hold(setting, grasp, rows, by_family, i, conditions, loads):
         len(palm),
         holds,
         math.nan,  # :func:`_epsilon`, once the loads are solved
+        f"{first.kind} {first.size_label} = {first.size:.4g}",
     )
     return hold, contacts, loads
 
@@ -305,7 +307,8 @@ def gravity_drops(holds: list[ObjectHold], friction: float | None = None, first:
     at = "" if friction is None else f" at friction {friction:g}"
     worst = sorted(((least_gravity(h), h) for h in dropped), key=lambda lh: lh[0].margin)
     return [
-        f"{h.grasp}: the object of size {h.size:.4g} is not held under {load.load}{at} "
+        f"{h.grasp}: {h.name or f'the object of size {h.size:.4g}'} is not held under "
+        f"{load.load}{at} "
         f"(the grip balances {max(0.0, load.margin):.3g} of it; {len(dropped)} of {len(holds)} "
         "objects not held under gravity)"
         for load, h in worst[:first]

@@ -235,6 +235,7 @@ def planar_holds(
                 int(np.sum(c["finger"] < 0)),
                 tuple(holds[n] for n in names) if holds else names,
                 float(eps),
+                first.instance.shape.describe(),
             )
         )
     # every object's loads in few LPs (HOLD_BATCH objects a HiGHS call: its setting up shared)

@@ -46,7 +46,7 @@ def test_a_candidate_that_touches_but_does_not_hold_fails_and_one_that_holds_pas
     above = screen(space, [40.0, edge + 0.5, 20.0])
     assert below.passed and below.objective < 0 and below.epsilon > 0
     assert not above.passed and above.objective == pytest.approx(1.0, abs=1e-9)
-    assert "disks: the object of size 15 is not held under gravity" in above.failures[0]
+    assert "disks: disk r = 15 at (0, 15) is not held under gravity" in above.failures[0]
     assert "at friction 0.5" in above.failures[0] and "6 of 6 objects" in above.failures[0]
     assert screen(gripper(friction=0.7), [40.0, 30.0, 20.0]).passed
 

@@ -127,7 +127,7 @@ def test_quiet_check_prints_only_its_warnings(runner, shipped, gripper_design):
     warned = runner.invoke(app, ["check", str(path), "-q"])
     assert warned.exit_code == 0 and warned.stdout == ""
     (line,) = warned.stderr.splitlines()
-    said = "warning: holding analysis: lift: the object of size 15 is not held under gravity"
+    said = "warning: holding analysis: lift: disk r = 15 at (0, 15) is not held under gravity"
     assert line.startswith(f"{path}: {said}")
     report = runner.invoke(app, ["check", str(path)])
     assert report.stdout.splitlines()[-1].startswith(said)
