@@ -362,4 +362,5 @@ def test_quiet_prints_only_the_designs_problems(runner, tmp_path):
     )
     assert warned.exit_code == 0 and warned.stdout == ""
     (line,) = warned.stderr.splitlines()
-    assert line.startswith(f"{path}: warning: holding analysis: lift: disk r = 15 at (0, 15) is not held")
+    said = "warning: holding analysis: lift: disk r = 15 at (0, 15) is not held"
+    assert line.startswith(f"{path}: {said}")
