@@ -98,6 +98,16 @@ class ObjectCheck:
     ok: bool
     reason: str
 
+    @property
+    def touches(self) -> bool:
+        """Whether the finger reaches the object: a first contact within its travel and
+        before the palm stops the finger."""
+        return (
+            math.isfinite(self.t)
+            and not (math.isfinite(self.palm_t) and self.palm_t < self.t)
+            and bool(np.all(np.isfinite(self.point)))
+        )
+
     def to_dict(self, angular: bool) -> dict:
         def f(x):
             return float(x) if math.isfinite(x) else None

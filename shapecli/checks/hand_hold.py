@@ -222,7 +222,7 @@ def _object_hold(setting, grasp, rows, by_family, i, conditions, loads):
     points, normals, friction, on = [], [], [], []
     pivots, axes = [], []
     for finger, c in rows:
-        if not math.isfinite(c.t):
+        if not c.touches:  # never reached, or closed into another finger first
             continue
         turn = rz(FINGER_AZIMUTHS[finger])  # its strip's view turned to its own place
         o, a = _joint(setting, finger)
@@ -259,11 +259,11 @@ def _object_hold(setting, grasp, rows, by_family, i, conditions, loads):
         grasp,
         float(first.size),
         centre,
-        sum(1 for _, c in rows if math.isfinite(c.t)),
+        sum(1 for _, c in rows if c.touches),
         len(palm),
         holds,
         math.nan,  # :func:`_epsilon`, once the loads are solved
-        f"{first.kind} {first.size_label} = {first.size:.4g}",
+        f"{first.object_type} {first.size_label} = {first.size:.4g}",
     )
     return hold, contacts, loads
 

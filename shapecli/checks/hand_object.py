@@ -49,6 +49,21 @@ class HandObjectCheck:
     extra: dict = field(default_factory=dict)
 
     @property
+    def object_type(self) -> str:
+        """What the object is: "sphere", "cylinder", "prism" or "mesh"."""
+        return self.kind or ("sphere" if self.axis is None else "cylinder")
+
+    @property
+    def touches(self) -> bool:
+        """Whether the finger reaches the object: a first contact within its travel, with a
+        point and a normal (a finger closed into another first has neither)."""
+        return (
+            math.isfinite(self.t)
+            and bool(np.all(np.isfinite(self.point)))
+            and bool(np.all(np.isfinite(self.normal)))
+        )
+
+    @property
     def finger(self) -> int:
         """The finger whose strip this object checks (0 unless the grasp has one per
         finger)."""
@@ -79,7 +94,7 @@ class HandObjectCheck:
         return {
             "family": self.family,
             "grasp": self.grasp,
-            "type": self.kind or ("sphere" if self.axis is None else "cylinder"),
+            "type": self.object_type,
             **({} if self.axis is None or self.kind else {"axis": self.axis.tolist()}),
             "center": self.centre.tolist(),
             **(

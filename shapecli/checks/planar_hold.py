@@ -110,7 +110,7 @@ def object_contacts(mechanism, first, mate, layout, conditions: HoldConditions) 
     rows = [(0, first)] + ([] if mate is None else [(1, mate)])
     axis_x = 0.0 if layout is None else layout.axis_x
     for j, c in rows:
-        if not math.isfinite(c.t):
+        if not c.touches:  # never reached, or the palm stops the finger first
             continue
         p = np.asarray(c.point, dtype=float)
         if j == 0:

@@ -242,3 +242,32 @@ def test_the_screen_asks_the_loads_and_the_epsilons_only_of_a_hand_that_holds():
             assert min(h.epsilon for h in quick if not math.isnan(h.epsilon)) == least
             left = [f for f, q in zip(full, quick, strict=True) if math.isnan(q.epsilon)]
             assert all(f.epsilon >= least for f in left)
+
+
+def test_a_finger_closed_into_another_first_gives_no_contact():
+    """A finger whose check has a first-touch configuration but no point or normal (fingers
+    that collide before it reaches the object: a box mesh's first contact in a failing
+    design) is left out of the object's holding analysis, not fed to the LP as NaN: here
+    finger 0's check is every finger's (the grasp is three-fold), so the sphere is not
+    grasped at all."""
+    from dataclasses import replace
+
+    from shapecli.design.derive import solved_derived
+    from shapecli.design.hand import hand_design, hand_holds_of
+    from shapecli.targets.hand_objects import screen_objects
+
+    task, solution = solved_derived(load_text(HAND.replace("FINGERS", "3"), "h"))
+    objects = screen_objects(task.hand.objects)
+    design = hand_design(task, solution, objects, tol.SEARCH_CONTACT_GRID)
+    checks = list(design.first_contact)
+    k = next(i for i, c in enumerate(checks) if c.sampled and math.isfinite(c.t))
+    nan = np.full(3, np.nan)
+    checks[k] = replace(checks[k], point=nan, normal=nan, ok=False, reason="they collide")
+    assert not checks[k].touches and math.isfinite(checks[k].t)
+    full = hand_holds_of(task, design, objects)
+    broken = hand_holds_of(task, replace(design, first_contact=tuple(checks)), objects)
+    assert len(broken) == len(full)
+    changed = [(a, b) for a, b in zip(full, broken, strict=True) if a.fingers != b.fingers]
+    ((before, after),) = changed
+    assert before.fingers == 3 and after.fingers == 0 and before.held_gravity
+    assert not any(h.held for h in after.loads) and after.name == f"sphere r = {before.size:.4g}"

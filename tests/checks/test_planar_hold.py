@@ -19,10 +19,12 @@ from tests.helpers import TASKS
 R, LEVER, MU, GRIP, MASS, G = 10.0, 40.0, 0.5, 2.0, 0.05, 9.81
 
 
-def _check(finger: int, disk: Disk, point, normal, t: float = 0.1) -> ObjectCheck:
+def _check(
+    finger: int, disk: Disk, point, normal, t: float = 0.1, palm_t: float = math.nan
+) -> ObjectCheck:
     point, normal = np.asarray(point, float), np.asarray(normal, float)
     inst = ObjectInstance("jaws", "grip", finger, disk, 0.0, True, point, normal)
-    return ObjectCheck(inst, t, point, normal, "grip", 0.0, 0.0, math.nan, True, "")
+    return ObjectCheck(inst, t, point, normal, "grip", 0.0, 0.0, palm_t, True, "")
 
 
 def _jaws(centre=(0.0, 0.0)):
@@ -79,6 +81,27 @@ def test_a_disk_on_the_palm_with_one_finger():
     assert m["gravity -x"] == pytest.approx(GRIP / (MASS * G), rel=1e-6)
     assert m["gravity +x"] == pytest.approx(0.0, abs=1e-9)
     assert not holds[0].held_gravity
+
+
+def test_a_finger_the_palm_stops_before_the_object_gives_no_contact():
+    """The one-finger disk on the palm, the finger reaching the palm (t = 0.05) before the
+    disk (t = 0.1): it never touches it, so the disk is not grasped (no load held);
+    reaching the disk first (palm at t = 0.2), as above."""
+    mech, checks = _jaws(centre=(0.0, R))
+    gripper = {"fingers": 1, "axis_x": 0.0, "palm": {"height": 0.0, "thickness": 4.0}}
+    conditions = HoldConditions(friction=MU, mass=MASS, grip_force=GRIP)
+    c = checks[0]
+    for palm_t, fingers in ((0.05, 0), (0.2, 1)):
+        stopped = _check(0, c.instance.shape, c.point, c.normal, palm_t=palm_t)
+        assert stopped.touches is bool(fingers)
+        (hold,) = planar_holds(mech, [stopped], gripper, conditions)
+        assert hold.fingers == fingers
+        m = _margins([hold])
+        if fingers == 0:
+            assert not any(h.held for h in hold.loads) and max(m.values()) == 0.0
+        else:
+            assert math.isinf(m["gravity -y"])
+            assert m["gravity -x"] == pytest.approx(GRIP / (MASS * G), rel=1e-6)
 
 
 def test_jacobians_give_the_revolute_joints_moments():
