@@ -69,10 +69,14 @@ def clean_polygon(v: NDArray, file: str, element: str, unit: str) -> NDArray[np.
     extent = float(np.max(np.ptp(v, axis=0))) if len(v) else 0.0
     if len(v) < 3:
         raise OutlineFileError(file, element, f"{len(v)} distinct vertices; expected 3 or more")
-    if abs(float(signed_area(v))) <= 1e-12 * extent**2:
-        raise OutlineFileError(file, element, "zero area: its vertices lie on one line")
     poly = Polygon(v)
-    if not poly.is_valid:
+    flat = abs(float(signed_area(v))) <= 1e-12 * extent**2
+    # on one line: no spread across the vertices' main direction (a crossing outline's two
+    # lobes may cancel its signed area without being flat)
+    across = np.linalg.svd(v - v.mean(axis=0), compute_uv=False)[-1]
+    if flat and across <= 1e-12 * extent * math.sqrt(len(v)):
+        raise OutlineFileError(file, element, "zero area: its vertices lie on one line")
+    if flat or not poly.is_valid:
         why = explain_validity(poly)
         found = re.search(r"\[([-0-9.eE+]+)\s+([-0-9.eE+]+)\]", why)
         where = f" at {point_text((float(found[1]), float(found[2])), unit)}" if found else ""
@@ -243,8 +247,10 @@ def read_dxf(path: Path, shown: str, layer: str | None, units: str | None, task_
         raise OutlineFileError(shown, "file", f"not a DXF file ({e})") from None
     scale = _dxf_scale(doc, shown, units) / MM[task_units]
     element = f"layer {layer!r}" if layer else "modelspace"
-    if layer is not None and not any(lay.dxf.name.lower() == layer.lower() for lay in doc.layers):
-        names = ", ".join(sorted(lay.dxf.name for lay in doc.layers))
+    # a layer is the table's or any entity's (a drawing may leave a layer out of its table)
+    layers = {lay.dxf.name for lay in doc.layers} | {e.dxf.layer for e in doc.modelspace()}
+    if layer is not None and not any(name.lower() == layer.lower() for name in layers):
+        names = ", ".join(sorted(layers))
         raise OutlineFileError(shown, element, f"no such layer; the drawing's layers: {names}")
     entities = [
         e

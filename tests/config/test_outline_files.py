@@ -7,6 +7,7 @@ tolerance; degenerate entities refused with the file, the entity and the reason.
 from __future__ import annotations
 
 import math
+import re
 
 import ezdxf
 import numpy as np
@@ -262,3 +263,36 @@ def test_the_cli_refuses_a_degenerate_entity_with_exit_2(runner, tmp_path):
     assert result.exit_code == 2, result.output
     assert "flat.dxf: layer 'OUTLINE', ELLIPSE #" in result.output
     assert "degenerate ellipse" in result.output and not (tmp_path / "out").exists()
+
+
+def test_a_layer_left_out_of_the_layer_table_is_the_entities_own(tmp_path):
+    """ezdxf (and other writers) may put entities on a layer the drawing's table does not
+    list: the layer is found by its entities; one on no entity and not in the table is
+    refused naming the layers there are."""
+    doc = ezdxf.new("R2010", setup=False)
+    doc.header["$INSUNITS"] = 4
+    doc.modelspace().add_lwpolyline(
+        [(0, 0), (10, 0), (10, 5), (0, 5)], close=True, dxfattribs={"layer": "PART"}
+    )
+    path = tmp_path / "untabled.dxf"
+    doc.saveas(path)
+    outline = read_dxf(path, path.name, "part", None, "mm")
+    assert abs(signed_area(outline)) == pytest.approx(50.0)
+    with pytest.raises(
+        OutlineFileError, match="no such layer; the drawing's layers: 0, Defpoints, PART"
+    ):
+        read_dxf(path, path.name, "OUTLINE", None, "mm")
+
+
+@pytest.mark.parametrize(
+    "vertices, said",
+    [
+        ([[-5, 0], [5, 0], [-5, 8], [5, 8]], "self-intersection at (0, 4) mm"),  # no net area
+        ([[0, 0], [1, 1], [2, 2], [3, 3]], "zero area: its vertices lie on one line"),
+    ],
+)
+def test_a_crossing_outline_whose_lobes_cancel_is_not_called_flat(vertices, said):
+    from shapecli.config.outline_files import clean_polygon
+
+    with pytest.raises(OutlineFileError, match=re.escape(said)):
+        clean_polygon(np.array(vertices, float), "task.yaml", "polygon", "mm")
