@@ -132,6 +132,14 @@ def failed_tests(row: dict, units: str) -> list[str]:
     return out
 
 
+def _not_closed(row: dict) -> str:
+    """Why an object was not tested: the fingers that do not touch it once it settles."""
+    missing = [k for k, c in enumerate(row.get("settled_contacts") or []) if c is None]
+    who = " and ".join(f"finger {k}" for k in missing) or "a finger"
+    verb = "do" if len(missing) > 1 else "does"
+    return f"not closed on: {who} {verb} not touch it once it settles (no test run)"
+
+
 def simulation_problems(result: dict, units: str) -> list[str]:
     """What ``--quiet`` prints: the objects not held in every test, the first's tests."""
     failed = [r for r in result["objects"] if not r["success"]]
@@ -142,7 +150,7 @@ def simulation_problems(result: dict, units: str) -> list[str]:
     tests = failed_tests(first, units) or [
         f"overlaps {overlap['body']} by {overlap['depth']:.3g} {units} where placed: not simulated"
         if overlap
-        else "not closed on (see simulation.json)"
+        else _not_closed(first)
     ]
     return [
         f"{len(failed)} of {len(result['objects'])} objects not held in every test; first: "

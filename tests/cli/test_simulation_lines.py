@@ -71,3 +71,15 @@ def test_the_summary_says_what_the_simulation_was_run_at():
         summary |= {"friction": settings.friction, "settings": settings.to_dict()}
         text = simulation_table({"objects": [row], "summary": summary}, "mm")
         assert said in text
+
+
+def test_quiet_says_which_finger_left_an_object_untested():
+    """An object a finger does not touch once it settles is not tested (no gravity or push
+    rows): the line names the finger, not a file with no reason in it."""
+    unclosed = _row("disk r = 9.6", {}, {}) | {"success": False}
+    unclosed["settled_contacts"] = [[1.0, 2.0], None]
+    (line,) = simulation_problems({"objects": [unclosed]}, "mm")
+    assert line.endswith(
+        "disks disk r = 9.6: not closed on: finger 1 does not touch it once it settles "
+        "(no test run)"
+    )
