@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from shapecli import tolerances as tol
 from shapecli.errors import TaskError, TaskIssue
 from shapecli.geometry.mesh import ObjectMesh
 from shapecli.geometry.units import UNIT_SCALE
@@ -157,6 +158,26 @@ def _read_once(path: str, stamp: int, units_of_file, task_units: str) -> ObjectM
     return read_mesh(path, units_of_file, task_units)
 
 
+def _sized_for(mesh: ObjectMesh, grasp, model, source: str, path: Path) -> None:
+    """Refuse a mesh far too big for the hand (``MESH_PALM_SPAN_MAX`` times the palm's
+    diameter across at its largest scale): read in the wrong units (an STL or PLY file
+    carries none; 25.4 or 1000 times too big), it would only fail later as contacts off
+    the finger's outline."""
+    scale = grasp.scale if isinstance(grasp.scale, (int, float)) else max(grasp.scale)
+    across = float(np.max(np.ptp(mesh.vertices, axis=0))) * float(scale)
+    palm = 2.0 * float(model.hand.palm_radius)
+    if across > tol.MESH_PALM_SPAN_MAX * palm:
+        read_as = grasp.object.units or f"the task's {model.units}"
+        raise _refuse(
+            source,
+            "",
+            path,
+            f"{across:.4g} {model.units} across at scale {float(scale):g} (its lengths read "
+            f"as {read_as}), against a palm {palm:g} {model.units} across: expected an "
+            f"object the hand can close on (its units wrong? give the file's as units:)",
+        )
+
+
 def hand_meshes(model, source: str, lines: dict) -> dict[int, ObjectMesh]:
     """The mesh of every ``mesh`` grasp of a hand task (grasp index -> mesh, task units),
     paths relative to the task file. Raises one TaskError naming every file that cannot be
@@ -181,6 +202,7 @@ def hand_meshes(model, source: str, lines: dict) -> dict[int, ObjectMesh]:
                     f"no such file (paths are relative to the task file: {path})",
                 ) from None
             out[k] = _read_once(str(path), stamp, grasp.object.units, model.units)
+            _sized_for(out[k], grasp, model, source, path)
         except TaskError as e:
             shown = grasp.object.mesh
             for issue in e.issues:

@@ -70,3 +70,19 @@ def test_a_repaired_mesh_is_used_and_its_repair_kept(tmp_path):
 def test_bad_mesh_grasp_values(runner, tmp_path, grasp, expected):
     trimesh.creation.box((30.0, 30.0, 30.0)).export(tmp_path / "part.stl")
     assert expected in _refused(runner, _task(tmp_path, **grasp), tmp_path)
+
+
+def test_a_mesh_read_in_the_wrong_units_is_refused_with_its_size(runner, tmp_path):
+    """A 30 mm box written in micrometres (1000 times too big) read as millimetres: it is
+    far larger than the palm, so it is refused at once with its size against the palm's,
+    not later as contacts off the finger's outline; in its own units it loads."""
+    from shapecli.config import load_task
+
+    trimesh.creation.box((30000.0, 30000.0, 30000.0)).export(tmp_path / "part.stl")
+    message = _refused(runner, _task(tmp_path), tmp_path)
+    assert "hand.grasps[0].object.mesh: mesh file 'part.stl': 1772 in across at scale 1.5" in (
+        message
+    )
+    assert "against a palm 4 in across" in message and "give the file's as units:" in message
+    trimesh.creation.box((30.0, 30.0, 30.0)).export(tmp_path / "part.stl")
+    assert load_task(str(_task(tmp_path))).hand.objects
