@@ -12,12 +12,13 @@ bounded parameters a task leaves free.
 Each candidate is **screened**: synthesised, checked locally, closed on its *sampled*
 objects only and, when those pass, its whole part closed on them too (:func:`screen`).
 Objective: a candidate that cannot be made scores ``UNMADE``; a gripper whose objects fail
-their first contact 2 + their mean shortfall (:mod:`shapecli.checks.shortfall`: how many
-decades each misses its limits by; its part, checked only after, counts as failing); one
-whose part fails (first contacts passing) 1 + its part rows' mean shortfall (by their
-overlaps), 2 when the part cannot be built; 1 more if a family fails its local check; a
-hand 1 + its objects' and its surface's shortfalls; one whose contacts pass but which does
-not hold every
+their first contact 3 + their mean shortfall (:mod:`shapecli.checks.shortfall`: how many
+decades each misses its limits by; its part, checked only after, counts as failing), 1
+more if a family fails its local check (its part unchecked too: 4 at least); one whose
+part fails (first contacts passing) 1 + its part rows' mean shortfall (by their
+overlaps), 2 when the part cannot be built; its curvature's shortfall (min_radius, a
+contact's bound; at most 1) added to each; a hand 1 + its objects', its surface's and its
+curvature's shortfalls; one whose contacts pass but which does not hold every
 sampled object under gravity, its hold shortfall (0..1; :mod:`shapecli.app.search_hold`);
 one that passes scores minus its margin (at most 1), a share of its holding epsilon and
 the share of the pushes it holds.
@@ -58,10 +59,10 @@ __all__ = [
     "search_section",
 ]
 
-# objective of a candidate the task loader or the solver refuses (above every graded
-# failure: a planar one's first contacts, its part unchecked, its local check and its
-# curvature each add at most 1 to 1)
-UNMADE = 6.0
+# objective of a candidate the task loader or the solver refuses: above every graded
+# failure (a planar one's at most 1 + 2 for its part unchecked + 1 for its first contacts
+# + 1 for its local check + 1 for its curvature, capped)
+UNMADE = 7.0
 # ... and of one whose profile makes its first contacts but whose part cannot be built
 # (export.part): as bad as a part that overlaps everything, better than a first contact
 # missed
@@ -202,20 +203,24 @@ def _screened(space, values) -> Evaluation:
     bend = design.curvature_shortfall  # a concave radius below the task's min_radius
     if local_failed or failed or not design.part_routed or bend:
         reasons = [str(d) for d in design.diagnostics if d.level == "failure"][:3]
-        score = 1.0 + _planar_shortfall(design, not local_failed) + float(local_failed) + bend
+        # the curvature's shortfall (a profile's and a contact's, each up to 1) capped at 1:
+        # the tiers 1 + part and 3 + first contacts stay apart
+        score = 1.0 + _planar_shortfall(design, not local_failed) + float(local_failed)
+        score += min(bend, 1.0)
         return done(score, failures=reasons)
     return _passing(done, design, holding(task, design))
 
 
 def _planar_shortfall(design, part_checked: bool) -> float:
     """How far a gripper's candidate is from passing (:mod:`shapecli.checks.shortfall`),
-    first contacts first: with an object missing its first contact (its whole part not
-    checked: counted as failing), 1 + its objects' mean shortfall against the check's
-    limits; else its whole-part clearance rows' mean shortfall, each graded by its largest
-    overlap over the check's limit (``PART_SHORTFALL_DECADES``: the search follows a hub
-    or a plate out of the palm), at least the floor when the part cannot be kept out."""
+    first contacts first: with an object missing its first contact, or a family failing
+    its local check (its whole part not checked then: counted as failing, 2), 2 + its
+    objects' mean shortfall against the check's limits; else its whole-part clearance
+    rows' mean shortfall (0..1), each graded by its largest overlap over the check's
+    limit (``PART_SHORTFALL_DECADES``: the search follows a hub or a plate out of the
+    palm), at least the floor when the part cannot be kept out."""
     if design.first_contact_failed or not part_checked:
-        return 1.0 + mean_shortfall(
+        return 2.0 + mean_shortfall(
             object_shortfall(
                 c.ok,
                 (

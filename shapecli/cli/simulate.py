@@ -156,8 +156,9 @@ def simulate(
     finger follows finger 0 on one motor. The MLab Hand: each finger's solid cut into
     convex cells, the three fingers each driven from the motor through a spring. Per
     object: the fingers close under the motor's stall torque (the grip force at the
-    planned contact) from 5 % of the travel short of where one first touches the object
-    (the travel's open end at the earliest) until the object rests; the settled
+    planned contact) until the object rests, a gripper's from 5 % of the travel short of
+    where one first touches the object (the travel's open end at the earliest), the
+    hand's and a lift's from the travel's open end; the settled
     contact is compared with the planned one (a share of the object's size); then gravity
     (9.81 m/s^2) is held for 0.5 s in each of +-x, +-y and +-z, and the object is pushed
     with 1.5 N in the four directions of the plane. A disk_lift target's disk is lifted

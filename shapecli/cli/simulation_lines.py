@@ -132,9 +132,16 @@ def failed_tests(row: dict, units: str) -> list[str]:
     return out
 
 
-def _not_closed(row: dict) -> str:
-    """Why an object was not tested: the fingers that do not touch it once it settles."""
+def _not_closed(row: dict, units: str) -> str:
+    """Why an object was not tested: the fingers that do not touch it once it settles, or
+    a lifted disk's lift not reached."""
     missing = [k for k, c in enumerate(row.get("settled_contacts") or []) if c is None]
+    lift = row.get("lift")
+    if not missing and lift:
+        return (
+            f"lifted {lift['reached']:.3g} {units} of the planned {lift['planned']:.3g} "
+            f"{units} (no test run)"
+        )
     who = " and ".join(f"finger {k}" for k in missing) or "a finger"
     verb = "do" if len(missing) > 1 else "does"
     return f"not closed on: {who} {verb} not touch it once it settles (no test run)"
@@ -150,7 +157,7 @@ def simulation_problems(result: dict, units: str) -> list[str]:
     tests = failed_tests(first, units) or [
         f"overlaps {overlap['body']} by {overlap['depth']:.3g} {units} where placed: not simulated"
         if overlap
-        else _not_closed(first)
+        else _not_closed(first, units)
     ]
     return [
         f"{len(failed)} of {len(result['objects'])} objects not held in every test; first: "

@@ -159,22 +159,24 @@ def _read_once(path: str, stamp: int, units_of_file, task_units: str) -> ObjectM
 
 
 def _sized_for(mesh: ObjectMesh, grasp, model, source: str, path: Path) -> None:
-    """Refuse a mesh far too big for the hand (``MESH_PALM_SPAN_MAX`` times the palm's
-    diameter across at its largest scale): read in the wrong units (an STL or PLY file
-    carries none; 25.4 or 1000 times too big), it would only fail later as contacts off
-    the finger's outline."""
+    """Refuse a mesh far too big for the hand (over ``MESH_PALM_SPAN_MAX`` times the
+    palm's diameter across in the palm's plane, at its largest scale): read in the wrong
+    units (an STL or PLY file carries none; 25.4 or 1000 times too big), it would only
+    fail later as contacts off the finger's outline. Its height is not judged (a tall
+    object may stand on the palm)."""
     scale = grasp.scale if isinstance(grasp.scale, (int, float)) else max(grasp.scale)
-    across = float(np.max(np.ptp(mesh.vertices, axis=0))) * float(scale)
+    across = float(np.max(np.ptp(mesh.vertices[:, :2], axis=0))) * float(scale)
     palm = 2.0 * float(model.hand.palm_radius)
     if across > tol.MESH_PALM_SPAN_MAX * palm:
-        read_as = grasp.object.units or f"the task's {model.units}"
+        read_as = grasp.object.units or f"its own units, else the task's ({model.units})"
         raise _refuse(
             source,
             "",
             path,
-            f"{across:.4g} {model.units} across at scale {float(scale):g} (its lengths read "
-            f"as {read_as}), against a palm {palm:g} {model.units} across: expected an "
-            f"object the hand can close on (its units wrong? give the file's as units:)",
+            f"{across:.4g} {model.units} across the palm's plane at scale {float(scale):g} "
+            f"(its lengths read in {read_as}), against a palm {palm:g} {model.units} across: "
+            f"expected an object the hand can close on (are its units right? object.units "
+            f"gives them)",
         )
 
 

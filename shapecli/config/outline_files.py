@@ -76,7 +76,9 @@ def clean_polygon(v: NDArray, file: str, element: str, unit: str) -> NDArray[np.
     across = np.linalg.svd(v - v.mean(axis=0), compute_uv=False)[-1]
     if flat and across <= 1e-12 * extent * math.sqrt(len(v)):
         raise OutlineFileError(file, element, "zero area: its vertices lie on one line")
-    if flat or not poly.is_valid:
+    if flat and poly.is_valid:  # a sliver folded back on itself
+        raise OutlineFileError(file, element, "zero area: its outline encloses nothing")
+    if not poly.is_valid:
         why = explain_validity(poly)
         found = re.search(r"\[([-0-9.eE+]+)\s+([-0-9.eE+]+)\]", why)
         where = f" at {point_text((float(found[1]), float(found[2])), unit)}" if found else ""

@@ -75,8 +75,9 @@ MESH_SWEEP_CELLS = 256
 # the fits give (their curvature varies over tens of cells).
 MESH_SWEEP_SAFETY = 2.0
 
-# A mesh object more than this many times the palm's diameter across (at its largest scale)
-# is refused as read in the wrong units: fingers standing on the palm's rim close on
-# objects about the palm's size, and a file 25.4 or 1000 times too big (an STL or PLY has no
-# units) lands far past it, where a long bar across the palm (twice its diameter) does not.
+# A mesh object more than this many times the palm's diameter across in the palm's plane
+# (at its largest scale) is refused as read in the wrong units: fingers standing on the
+# palm's rim close on objects about the palm's size, and a file 25.4 or 1000 times too big
+# (an STL or PLY has no units) lands far past it, where a long bar across the palm (twice
+# its diameter) does not.
 MESH_PALM_SPAN_MAX = 5.0

@@ -117,7 +117,7 @@ def test_the_same_seed_gives_the_same_candidates_on_one_two_jobs_or_a_cluster():
 
 def test_candidates_are_ranked_made_and_failing_below_passing():
     """Objective: a candidate the solver refuses UNMADE, one whose objects fail their first
-    contact 2 + their share, a passing one minus its margin, SEARCH_EPSILON_WEIGHT x its
+    contact 3 + their share, a passing one minus its margin, SEARCH_EPSILON_WEIGHT x its
     least epsilon and SEARCH_PUSH_WEIGHT x the share of the pushes it holds (all: the
     disks are held)."""
     text = SEARCHED_GRIPPER.replace("PALM", "0").replace(
@@ -128,7 +128,7 @@ def test_candidates_are_ranked_made_and_failing_below_passing():
     crossing = screen(space, [5.0, 20.0])  # the fingers cross on the smallest disks
     good = screen(space, [40.0, 20.0])
     assert refused.objective == UNMADE and "leaves the travel" in refused.failures[0]
-    assert 2 < crossing.objective < 3 and "cross each other" in crossing.failures[0]
+    assert 3 < crossing.objective < 4 and "cross each other" in crossing.failures[0]
     bonus = tol.SEARCH_EPSILON_WEIGHT * good.epsilon + tol.SEARCH_PUSH_WEIGHT * good.pushes
     assert good.passed and good.objective == pytest.approx(-(good.margin + bonus))
     assert good.pushes == 1.0
@@ -179,7 +179,7 @@ search: {hold: false}
 
 def test_a_part_in_the_palm_scores_by_its_overlap_and_below_a_missed_first_contact():
     """The joint moved down below the palm (its y searched): at -8 the smallest disks are
-    touched by the wrong part of the finger (first contact fails: 2 + its objects'
+    touched by the wrong part of the finger (first contact fails: 3 + its objects'
     shortfall); at -9 .. -13 every first contact passes but the hub enters the palm, by
     less the lower it sits (1 + the part rows' shortfall, falling with the overlap); at -14
     it passes. The search, and its probes past a range, follow the hub out of the palm."""
@@ -188,7 +188,7 @@ def test_a_part_in_the_palm_scores_by_its_overlap_and_below_a_missed_first_conta
     )
     space = parse_search_space(text, "g.yaml")
     missed = screen(space, [-8.0, 20.0])
-    assert not missed.passed and 2 < missed.objective < 3
+    assert not missed.passed and 3 < missed.objective < 4
     assert "fail their first contact" in missed.failures[0]
     hub = [screen(space, [y, 20.0]) for y in (-9.0, -11.0, -13.0)]
     assert all(not e.passed and "the hub enters the palm" in e.failures[0] for e in hub)

@@ -83,3 +83,7 @@ def test_quiet_says_which_finger_left_an_object_untested():
         "disks disk r = 9.6: not closed on: finger 1 does not touch it once it settles "
         "(no test run)"
     )
+    lifted = unclosed | {"settled_contacts": [[1.0, 2.0], [3.0, 2.0]]}
+    lifted["lift"] = {"planned": 15.0, "reached": 0.04, "contact_error": 0.0}
+    (line,) = simulation_problems({"objects": [lifted]}, "mm")
+    assert line.endswith("lifted 0.04 mm of the planned 15 mm (no test run)")

@@ -80,9 +80,8 @@ def test_a_mesh_read_in_the_wrong_units_is_refused_with_its_size(runner, tmp_pat
 
     trimesh.creation.box((30000.0, 30000.0, 30000.0)).export(tmp_path / "part.stl")
     message = _refused(runner, _task(tmp_path), tmp_path)
-    assert "hand.grasps[0].object.mesh: mesh file 'part.stl': 1772 in across at scale 1.5" in (
-        message
-    )
-    assert "against a palm 4 in across" in message and "give the file's as units:" in message
+    said = "hand.grasps[0].object.mesh: mesh file 'part.stl': 1772 in across the palm's plane"
+    assert said in message and "at scale 1.5 (its lengths read in mm)" in message
+    assert "against a palm 4 in across" in message and "are its units right?" in message
     trimesh.creation.box((30.0, 30.0, 30.0)).export(tmp_path / "part.stl")
     assert load_task(str(_task(tmp_path))).hand.objects
