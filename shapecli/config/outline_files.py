@@ -70,14 +70,14 @@ def clean_polygon(v: NDArray, file: str, element: str, unit: str) -> NDArray[np.
     if len(v) < 3:
         raise OutlineFileError(file, element, f"{len(v)} distinct vertices; expected 3 or more")
     poly = Polygon(v)
-    flat = abs(float(signed_area(v))) <= 1e-12 * extent**2
-    # on one line: no spread across the vertices' main direction (a crossing outline's two
-    # lobes may cancel its signed area without being flat)
-    across = np.linalg.svd(v - v.mean(axis=0), compute_uv=False)[-1]
-    if flat and across <= 1e-12 * extent * math.sqrt(len(v)):
-        raise OutlineFileError(file, element, "zero area: its vertices lie on one line")
-    if flat and poly.is_valid:  # a sliver folded back on itself
-        raise OutlineFileError(file, element, "zero area: its outline encloses nothing")
+    if abs(float(signed_area(v))) <= 1e-12 * extent**2:
+        # on one line: no spread across the vertices' main direction (a crossing outline's
+        # two lobes may cancel its signed area without being flat)
+        across = np.linalg.svd(v - v.mean(axis=0), compute_uv=False)[-1]
+        if across <= 1e-12 * extent * math.sqrt(len(v)):
+            raise OutlineFileError(file, element, "zero area: its vertices lie on one line")
+        if poly.is_valid:  # a sliver folded back on itself
+            raise OutlineFileError(file, element, "zero area: its outline encloses nothing")
     if not poly.is_valid:
         why = explain_validity(poly)
         found = re.search(r"\[([-0-9.eE+]+)\s+([-0-9.eE+]+)\]", why)
